@@ -1,0 +1,26 @@
+"""uavdc_core: the simulator, the optimal scheduler, the datasets and the decision transformers of
+"Large Language Model-Empowered Decision Transformer for UAV-Enabled Data Collection" (LLM-CRDT).
+
+Modules (one concept each): ``config`` (Table III), ``physics`` (Section II), ``allocator``
+(Algorithm 1), ``env`` (the MDP of Section III-B), ``policies`` (reference policies and the
+ceiling), ``evaluation`` (the shared protocol), ``profiles`` and ``cache``.
+"""
+from __future__ import annotations
+
+import gymnasium as _gym
+
+from .allocator import allocate, edge_weights, schedule
+from .config import SystemConfig
+from .env import ENV_ID, UAVDataCollectionEnv
+from .evaluation import evaluate, mean_ci, run_episode
+from .physics import achievable_rate, channel_gain, los_probability, propulsion_power
+from .policies import HoverPlanner, RandomPolicy, energy_efficiency_upper_bound
+from .profiles import load_profile
+
+__all__ = ["SystemConfig", "UAVDataCollectionEnv", "ENV_ID", "allocate", "edge_weights", "schedule",
+           "propulsion_power", "los_probability", "channel_gain", "achievable_rate", "evaluate",
+           "run_episode", "mean_ci", "HoverPlanner", "RandomPolicy", "energy_efficiency_upper_bound",
+           "load_profile"]
+
+if ENV_ID not in _gym.registry:
+    _gym.register(id=ENV_ID, entry_point="uavdc_core.env:UAVDataCollectionEnv")

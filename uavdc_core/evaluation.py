@@ -1,0 +1,115 @@
+"""The evaluation protocol shared by every figure: one function evaluates any policy.
+
+Energy efficiency of a policy = mean episode return (sum over slots of the slot efficiency,
+MB/J) over fixed evaluation seeds, disjoint from every training and collection seed. Across
+training seeds we report the mean and a 95 % confidence interval (Student t).
+
+A policy is either
+* a *controller* with ``begin_episode(env)``, ``act(obs) -> action`` and ``observe(reward)``
+  (history-dependent policies such as the decision transformers and the planner), or
+* anything with the stable-baselines3 ``predict(obs, deterministic=True)`` method.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Iterable, Protocol, Sequence
+
+import numpy as np
+from scipy import stats
+
+__all__ = ["Controller", "as_controller", "EpisodeResult", "run_episode", "evaluate", "mean_ci",
+           "make_env"]
+
+
+class Controller(Protocol):
+    def begin_episode(self, env) -> None: ...
+    def act(self, obs: np.ndarray) -> np.ndarray: ...
+    def observe(self, reward: float) -> None: ...
+
+
+class _PredictController:
+    """Wraps an SB3-style ``predict`` policy as a controller (deterministic actions)."""
+
+    def __init__(self, model, deterministic: bool = True):
+        self.model, self.deterministic = model, deterministic
+
+    def begin_episode(self, env) -> None:
+        pass
+
+    def act(self, obs):
+        action, _ = self.model.predict(obs, deterministic=self.deterministic)
+        return action
+
+    def observe(self, reward: float) -> None:
+        pass
+
+
+def as_controller(policy, deterministic: bool = True) -> Controller:
+    if all(hasattr(policy, m) for m in ("begin_episode", "act", "observe")):
+        return policy
+    if hasattr(policy, "predict"):
+        return _PredictController(policy, deterministic)
+    raise TypeError(f"policy must have predict() or begin_episode/act/observe, got {type(policy).__name__}")
+
+
+def make_env(cfg=None, layout_seed: int = 0, scheduler: str = "optimal", method: str = "hungarian"):
+    from .env import UAVDataCollectionEnv
+    return UAVDataCollectionEnv(cfg, layout_seed=layout_seed, scheduler=scheduler, method=method)
+
+
+@dataclass
+class EpisodeResult:
+    seed: int
+    episode_return: float
+    length: int
+    collected: float
+    total_data: float
+    energy: float
+    trajectory: np.ndarray = field(repr=False)
+    rewards: np.ndarray = field(repr=False)
+
+    @property
+    def collected_fraction(self) -> float:
+        return self.collected / self.total_data
+
+
+def run_episode(env, policy, seed: int, record: bool = True) -> EpisodeResult:
+    """Run one episode from ``env.reset(seed=seed)`` to termination or truncation."""
+    ctrl = as_controller(policy)
+    obs, info = env.reset(seed=int(seed))
+    ctrl.begin_episode(env)
+    rewards, collected, energy = [], 0.0, 0.0
+    done = False
+    while not done:
+        obs, reward, terminated, truncated, step_info = env.step(ctrl.act(obs))
+        ctrl.observe(reward)
+        rewards.append(reward)
+        collected += step_info["collected"]
+        energy += step_info["energy"]
+        done = terminated or truncated
+    unwrapped = env.unwrapped
+    traj = np.array(unwrapped.trajectory) if record else np.zeros((0, 2))
+    return EpisodeResult(int(seed), float(np.sum(rewards)), len(rewards), collected,
+                         info["total_data"], energy, traj, np.asarray(rewards))
+
+
+def evaluate(policy, env, seeds: Iterable[int], progress: bool = False) -> np.ndarray:
+    """Episode returns (MB/J) of ``policy`` on the fixed evaluation ``seeds``, in order."""
+    seeds = list(seeds)
+    it = seeds
+    if progress:
+        from tqdm.auto import tqdm
+        it = tqdm(seeds, desc="evaluate", leave=False)
+    return np.array([run_episode(env, policy, s, record=False).episode_return for s in it])
+
+
+def mean_ci(values: Sequence[float], confidence: float = 0.95) -> dict[str, Any]:
+    """Mean and Student-t confidence half-width over independent runs (e.g. training seeds)."""
+    v = np.asarray(values, dtype=float)
+    n = v.size
+    if n == 0:
+        raise ValueError("mean_ci needs at least one value")
+    mean = float(v.mean())
+    half = float(stats.t.ppf(0.5 + confidence / 2, n - 1) * v.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
+    return {"mean": mean, "ci95": half, "low": mean - half, "high": mean + half, "n": int(n),
+            "values": v.tolist()}

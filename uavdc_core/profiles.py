@@ -1,0 +1,123 @@
+"""Named profiles: the scale at which the book runs, as data (YAML files in ``profiles/``).
+
+* ``smoke`` -- tiny budgets: every notebook runs in well under a minute (tests, CI).
+* ``cpu`` -- Table III's system, budgets calibrated for a 2-core machine (``make book``).
+* ``paper`` -- the paper's settings: 1000 trajectories per dataset, its training budgets (GPU).
+
+A profile file holds sections (``system``, ``evaluation``, ``behaviour``, ``dataset``,
+``baselines``, ``dt``, ...). Each module that runs an expensive step defines a dataclass of its
+knobs with the paper's values as defaults, and reads its section with :meth:`Profile.section`.
+Notebooks take ``profile`` as a papermill parameter and may override single fields with
+dotted keys, e.g. ``{"dt.steps": 200}``.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, TypeVar
+
+import yaml
+
+from .config import SystemConfig
+
+__all__ = ["Profile", "load_profile", "PROFILE_NAMES", "EvaluationConfig"]
+
+_DIR = Path(__file__).resolve().parent / "profiles"
+PROFILE_NAMES = tuple(sorted(p.stem for p in _DIR.glob("*.yaml")))
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class EvaluationConfig:
+    """How every policy is evaluated (the protocol of the whole book)."""
+
+    episodes: int = 10
+    """Evaluation episodes per trained model."""
+    seed_base: int = 1_000_000
+    """Evaluation episode seeds are seed_base, seed_base + 1, ...: disjoint from training seeds."""
+    train_seeds: tuple[int, ...] = (0, 1, 2)
+    """Training seeds of every learned method; the book reports mean and 95 % CI over them."""
+    layout_seed: int = 0
+    """The device layout of the environment (fixed for a profile)."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "train_seeds", tuple(int(s) for s in self.train_seeds))
+        if self.episodes < 1:
+            raise ValueError(f"evaluation.episodes must be >= 1, got {self.episodes}")
+        if not self.train_seeds:
+            raise ValueError("evaluation.train_seeds must name at least one seed")
+        if any(s >= self.seed_base for s in self.train_seeds):
+            raise ValueError(f"evaluation.train_seeds must stay below seed_base={self.seed_base} "
+                             "so evaluation seeds are disjoint from training")
+
+    @property
+    def seeds(self) -> list[int]:
+        """The fixed evaluation episode seeds."""
+        return [self.seed_base + i for i in range(self.episodes)]
+
+
+@dataclass(frozen=True)
+class Profile:
+    name: str
+    sections: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+
+    def section(self, name: str, cls: type[T]) -> T:
+        """Build ``cls`` (a dataclass) from the section ``name``; unknown keys raise ValueError."""
+        values = dict(self.sections.get(name, {}) or {})
+        allowed = {f.name for f in dataclasses.fields(cls)}
+        unknown = set(values) - allowed
+        if unknown:
+            raise ValueError(f"profile {self.name!r}, section {name!r}: unknown field(s) "
+                             f"{sorted(unknown)}; allowed: {sorted(allowed)}")
+        for f in dataclasses.fields(cls):
+            if f.name in values and isinstance(values[f.name], list):
+                values[f.name] = tuple(values[f.name])
+        return cls(**values)
+
+    @property
+    def system(self) -> SystemConfig:
+        """The profile's SystemConfig: Table III with the ``system`` section's overrides."""
+        return SystemConfig().replace(**dict(self.sections.get("system", {}) or {}))
+
+    @property
+    def evaluation(self) -> EvaluationConfig:
+        return self.section("evaluation", EvaluationConfig)
+
+    def override(self, overrides: Mapping[str, Any] | None = None) -> "Profile":
+        """A copy with dotted-key overrides, e.g. ``{"system.n_devices": 50, "dt.steps": 10}``."""
+        if not overrides:
+            return self
+        sections = copy.deepcopy({k: dict(v or {}) for k, v in self.sections.items()})
+        for key, value in overrides.items():
+            if "." not in key:
+                raise ValueError(f"override key {key!r} must be 'section.field', e.g. 'dt.steps'")
+            sec, fld = key.split(".", 1)
+            sections.setdefault(sec, {})[fld] = value
+        return Profile(self.name, sections)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "sections": {k: dict(v or {}) for k, v in self.sections.items()}}
+
+
+def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = None) -> Profile:
+    """Load a named profile (``smoke``, ``cpu``, ``paper``) or a path to a YAML file."""
+    if isinstance(profile, Profile):
+        return profile.override(overrides)
+    if not isinstance(profile, str):
+        raise ValueError(f"profile must be one of {PROFILE_NAMES} or a path to a YAML file, "
+                         f"got {profile!r}")
+    path = _DIR / f"{profile}.yaml"
+    if not path.is_file():
+        path = Path(profile)
+        if not (path.suffix in (".yaml", ".yml") and path.is_file()):
+            raise ValueError(f"profile must be one of {PROFILE_NAMES} or a path to a YAML file, "
+                             f"got {profile!r}")
+    data = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"profile file {path} must hold a mapping of sections")
+    prof = Profile(path.stem, data)
+    prof.system  # validate early: a bad system value names its field
+    prof.evaluation
+    return prof.override(overrides)
