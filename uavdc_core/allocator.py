@@ -17,7 +17,8 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment, linprog
 from scipy.sparse import coo_matrix
 
-__all__ = ["edge_weights", "allocate", "matching_value", "schedule", "METHODS", "SCHEDULERS"]
+__all__ = ["edge_weights", "allocate", "matching_value", "schedule", "random_weights", "compare_methods",
+           "METHODS", "SCHEDULERS"]
 
 METHODS = ("hungarian", "lp")
 SCHEDULERS = ("optimal", "random", "data_aware", "gain_aware")
@@ -118,3 +119,36 @@ def schedule(scheduler: str, weights: np.ndarray, remaining_mb: np.ndarray, gain
         raise ValueError(f"scheduler must be one of {SCHEDULERS}, got {scheduler!r}")
     keep = w[rows, cols] > 0
     return rows[keep].astype(int), cols[keep].astype(int)
+
+
+def random_weights(rng: np.random.Generator, n: int, m: int, zero_fraction: float = 0.3,
+                   tie_levels: int | None = None) -> np.ndarray:
+    """A random (n, m) weight matrix for checking the solvers: some zeros (devices with nothing to
+    send), optionally only ``tie_levels`` distinct values so that optima are tied."""
+    w = rng.random((n, m))
+    if tie_levels:
+        w = np.ceil(w * tie_levels) / tie_levels
+    w[rng.random((n, m)) < zero_fraction] = 0.0
+    return w
+
+
+def compare_methods(rng: np.random.Generator, instances: int = 100,
+                    sizes: tuple[tuple[int, int], ...] = ((100, 10), (5, 10), (10, 10), (30, 3))) -> dict:
+    """Solve random instances with both exact methods; returns the largest gap between their
+    optimal values and the mean solve time of each, per size."""
+    import time
+
+    out = {}
+    for n, m in sizes:
+        gap, times = 0.0, {k: 0.0 for k in METHODS}
+        for i in range(instances):
+            w = random_weights(rng, n, m, tie_levels=4 if i % 2 else None)
+            values = {}
+            for meth in METHODS:
+                t0 = time.perf_counter()
+                rows, cols = allocate(w, meth)
+                times[meth] += time.perf_counter() - t0
+                values[meth] = matching_value(w, rows, cols)
+            gap = max(gap, abs(values["lp"] - values["hungarian"]))
+        out[f"{n}x{m}"] = {"max_gap": gap, **{f"{k}_ms": 1e3 * v / instances for k, v in times.items()}}
+    return out

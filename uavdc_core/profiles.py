@@ -104,7 +104,9 @@ class Profile:
 def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = None) -> Profile:
     """Load a named profile (``smoke``, ``cpu``, ``paper``) or a path to a YAML file."""
     if isinstance(profile, Profile):
-        return profile.override(overrides)
+        prof = profile.override(overrides)
+        prof.system
+        return prof
     if not isinstance(profile, str):
         raise ValueError(f"profile must be one of {PROFILE_NAMES} or a path to a YAML file, "
                          f"got {profile!r}")
@@ -117,7 +119,7 @@ def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = N
     data = yaml.safe_load(path.read_text()) or {}
     if not isinstance(data, dict):
         raise ValueError(f"profile file {path} must hold a mapping of sections")
-    prof = Profile(path.stem, data)
+    prof = Profile(path.stem, data).override(overrides)
     prof.system  # validate early: a bad system value names its field
     prof.evaluation
-    return prof.override(overrides)
+    return prof

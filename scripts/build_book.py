@@ -1,0 +1,152 @@
+"""Build the book: execute every page of book/pages.yml with papermill, then render with Jupyter Book.
+
+    python scripts/build_book.py --profile cpu          # what `make book` runs
+    python scripts/build_book.py --profile smoke --only 01_system_model --no-html
+
+Executed notebooks go to generated/ (git-ignored), with generated/build_log.json and the
+generated reproducibility page (profile, packages, machine, wall time of every page).
+Expensive steps inside the notebooks are cached (uavdc_core.cache), so a second build reuses them.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+GENERATED = ROOT / "generated"
+KEY_PACKAGES = ["uavdc", "numpy", "scipy", "torch", "transformers", "peft", "gymnasium",
+                "stable-baselines3", "minari", "papermill", "jupyter-book", "matplotlib"]
+
+
+def load_pages() -> list[dict]:
+    pages = yaml.safe_load((ROOT / "book" / "pages.yml").read_text())
+    for p in pages:
+        p.setdefault("parameters", {})
+    return pages
+
+
+def kernel_name() -> str:
+    from jupyter_client.kernelspec import KernelSpecManager
+    return "uavdc" if "uavdc" in KernelSpecManager().find_kernel_specs() else "python3"
+
+
+def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERATED,
+            extra: dict | None = None) -> list[dict]:
+    """Run each page's notebook with papermill; returns one log record per page."""
+    import papermill as pm
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    log = []
+    for page in load_pages():
+        if only and page["output"] not in only:
+            continue
+        params = {"profile": profile, **page["parameters"], **(extra or {})}
+        out = out_dir / f"{page['output']}.ipynb"
+        print(f"[book] {page['output']}: {page['notebook']} {params}", flush=True)
+        t0 = time.perf_counter()
+        pm.execute_notebook(str(ROOT / page["notebook"]), str(out), parameters=params,
+                            kernel_name=kernel_name(), cwd=str(ROOT), progress_bar=False)
+        wall = time.perf_counter() - t0
+        print(f"[book] {page['output']}: {wall:.1f} s", flush=True)
+        log.append({"page": page["output"], "notebook": page["notebook"], "parameters": params,
+                    "wall_s": round(wall, 2)})
+    return log
+
+
+def _version(name: str) -> str:
+    try:
+        return version(name)
+    except PackageNotFoundError:
+        return "not installed"
+
+
+def _machine() -> dict:
+    info = {"platform": platform.platform(), "python": sys.version.split()[0],
+            "cpu_count": os.cpu_count(), "processor": platform.processor() or platform.machine()}
+    try:
+        with open("/proc/meminfo") as f:
+            kb = int(f.readline().split()[1])
+        info["memory_gib"] = round(kb / 2**20, 1)
+    except OSError:
+        pass
+    try:
+        import torch
+        info["torch_threads"] = torch.get_num_threads()
+        info["gpu"] = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "none"
+    except ImportError:
+        pass
+    return info
+
+
+def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERATED) -> Path:
+    """The generated page that says how this book was built."""
+    old = {}
+    old_path = out_dir / "build_log.json"
+    if old_path.is_file():
+        old = {r["page"]: r for r in json.loads(old_path.read_text()).get("pages", [])}
+    old.update({r["page"]: r for r in log})
+    records = [old[p["output"]] for p in load_pages() if p["output"] in old]
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                                text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        commit = "unknown"
+    machine = _machine()
+    old_path.write_text(json.dumps({"profile": profile, "commit": commit, "machine": machine,
+                                    "pages": records}, indent=1))
+    lines = ["# Reproducibility", "",
+             "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
+             "each page ran at, its parameters and wall time, the package versions and the machine.", "",
+             f"Commit: `{commit}`. Total execution time of the pages below: "
+             f"{sum(r['wall_s'] for r in records):.0f} s (expensive steps are cached; a rebuild reuses them).", "",
+             "## Pages", "", "| page | profile | parameters | wall time (s) |", "|---|---|---|---|"]
+    for r in records:
+        params = ", ".join(f"`{k}={v}`" for k, v in r["parameters"].items() if k != "profile")
+        lines.append(f"| {r['page']} | `{r['parameters'].get('profile')}` | {params or '–'} | {r['wall_s']:.1f} |")
+    lines += ["", "## Packages", "", "| package | version |", "|---|---|"]
+    lines += [f"| {p} | {_version(p)} |" for p in KEY_PACKAGES]
+    lines += ["", "## Machine", "", "| | |", "|---|---|"]
+    lines += [f"| {k} | {v} |" for k, v in machine.items()]
+    lines += ["", "## Rebuild", "", "```", f"make book PROFILE={profile}", "```", "",
+              "Re-execute one page with other parameters, e.g.:", "", "```",
+              ".venv/bin/papermill notebooks/01_system_model.ipynb out.ipynb -p profile smoke -p seed 3",
+              "```"]
+    path = out_dir / "reproducibility.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def build_html() -> None:
+    jb = Path(sys.executable).with_name("jupyter-book")
+    cmd = [str(jb) if jb.exists() else "jupyter-book", "build", str(ROOT), "--builder", "html"]
+    subprocess.run(cmd, cwd=ROOT, check=True)
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--profile", default="cpu", help="smoke, cpu, paper, or a path to a profile YAML")
+    ap.add_argument("--only", nargs="*", help="execute only these pages (by output name)")
+    ap.add_argument("--no-html", action="store_true", help="execute the pages but do not render")
+    args = ap.parse_args(argv)
+    from uavdc_core.profiles import load_profile
+    load_profile(args.profile)  # an unknown profile fails here, before any work
+    os.environ.setdefault("UAVDC_RESULTS", str(ROOT / "results"))
+    t0 = time.perf_counter()
+    log = execute(args.profile, args.only)
+    write_reproducibility(log, args.profile)
+    if not args.no_html:
+        build_html()
+    print(f"[book] done in {time.perf_counter() - t0:.0f} s: {ROOT / '_build' / 'html' / 'index.html'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,38 @@
+"""Validation of notebook parameters: a bad value fails at the parameters cell, naming the
+parameter and what is allowed."""
+from __future__ import annotations
+
+from typing import Any, Iterable
+
+__all__ = ["check_int", "check_choice", "check_fraction_list", "check_seeds"]
+
+
+def check_int(name: str, value: Any, low: int | None = None, high: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"parameter {name!r} must be an integer, got {value!r} ({type(value).__name__})")
+    if (low is not None and value < low) or (high is not None and value > high):
+        bounds = f"[{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
+        raise ValueError(f"parameter {name!r} must lie in {bounds}, got {value}")
+    return value
+
+
+def check_choice(name: str, value: Any, allowed: Iterable[Any]) -> Any:
+    allowed = list(allowed)
+    if value not in allowed:
+        raise ValueError(f"parameter {name!r} must be one of {allowed}, got {value!r}")
+    return value
+
+
+def check_fraction_list(name: str, values: Any) -> list[float]:
+    if not isinstance(values, (list, tuple)) or not values:
+        raise ValueError(f"parameter {name!r} must be a non-empty list of fractions in (0, 1], got {values!r}")
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v <= 1.0:
+            raise ValueError(f"parameter {name!r} must hold fractions in (0, 1], got {v!r}")
+    return [float(v) for v in values]
+
+
+def check_seeds(name: str, values: Any) -> list[int]:
+    if not isinstance(values, (list, tuple)) or not values:
+        raise ValueError(f"parameter {name!r} must be a non-empty list of integer seeds, got {values!r}")
+    return [check_int(f"{name}[{i}]", v, 0) for i, v in enumerate(values)]
