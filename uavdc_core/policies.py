@@ -9,7 +9,7 @@ import numpy as np
 
 from .config import SystemConfig
 from .env import control_to_action
-from .physics import achievable_rate, channel_gain, dbm_to_watt, min_power_speed
+from .physics import achievable_rate, channel_gain, dbm_to_watt, max_range_speed, min_power_speed
 
 __all__ = ["RandomPolicy", "HoverPlanner", "energy_efficiency_upper_bound"]
 
@@ -33,13 +33,14 @@ class RandomPolicy:
 
 
 class HoverPlanner:
-    """A greedy full-knowledge planner: pick a hover point, fly there, hover only as long as needed.
+    """A greedy full-knowledge planner: pick a hover point, approach it for free, hover only as needed.
 
     Each slot it scores every device position with data left as a hover point: the data that M RBs
-    could collect there in one slot (at mean interference), divided by the slots it takes to get
-    there. It flies straight at the target; when the target is reachable within the slot it hovers
-    only as long as the slowest of the best M covered devices needs, and spends the rest of the slot
-    flying, slowly enough to end on the target (any speed up to ~2 v* costs less than hovering).
+    could collect there in one slot, divided by the slots it takes to get there. A slot that
+    collects nothing earns reward 0 whatever its energy, so the planner crosses the distance in
+    transit slots and stops a short hop away; the collecting slot then hovers only as long as the
+    slowest of the best M covered devices needs (at mean interference) and spends the rest of the
+    slot on that hop at the minimum-power speed v*, cheaper than hovering.
     """
 
     def __init__(self, cfg: SystemConfig | None = None):
@@ -87,13 +88,19 @@ class HoverPlanner:
         dist = float(np.hypot(*gap))
         theta = float(np.arctan2(gap[1], gap[0]))
         _, hover = self._hover_need(target, remaining)
-        if dist > cfg.v_max * cfg.slot_s:          # out of reach this slot: transit at full speed
+        fly = cfg.slot_s - hover
+        v_star, _ = min_power_speed(cfg)
+        v_fast, _ = max_range_speed(cfg)   # P(v) stays below the hover power up to here
+        if dist > v_fast * fly:
+            # A slot that collects nothing earns reward 0 whatever it costs, so approach in
+            # transit slots and stop v* * fly short of the target: the collecting slot then
+            # flies its spare time at the cheapest speed instead of rushing at V_max.
+            approach = dist - v_star * fly
+            if approach <= cfg.v_max * cfg.slot_s:
+                return control_to_action(theta, approach / cfg.slot_s, cfg.slot_s, cfg)
             return control_to_action(theta, cfg.v_max, cfg.slot_s, cfg)
-        fly = max(cfg.slot_s - hover, dist / cfg.v_max)
         if dist < 1e-6:
-            # Already there with time to spare: hovering costs P1 + P2, flying at v* costs less,
-            # so shuttle a few tens of metres across the target and keep its devices covered.
-            v_star, _ = min_power_speed(cfg)
+            # Already there (more data than one slot): shuttle across the target at v*.
             self._shuttle = getattr(self, "_shuttle", 0.0) + np.pi
             return control_to_action(self._shuttle, v_star if fly > 0 else 0.0, fly, cfg)
         return control_to_action(theta, dist / fly if fly > 0 else 0.0, fly, cfg)
