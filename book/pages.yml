@@ -1,4 +1,30 @@
-# The executed pages of the book: each entry runs one source notebook with papermill into
-# generated/<output>.ipynb (parameters are added to the page's own; `profile` comes from make).
+# The executed pages of the book, in order: each entry runs one source notebook with papermill
+# into generated/<output>.ipynb (its parameters are added to `profile`, which comes from make).
 - notebook: notebooks/01_system_model.ipynb
   output: 01_system_model
+- notebook: notebooks/02_behaviour_policies.ipynb
+  output: 02_behaviour_policies
+- notebook: notebooks/03_offline_comparison.ipynb
+  output: 03_offline_comparison
+- notebook: notebooks/04_system_settings.ipynb
+  output: 04_system_settings_n_devices
+  parameters: {sweep: n_devices}
+- notebook: notebooks/04_system_settings.ipynb
+  output: 04_system_settings_d_max
+  parameters: {sweep: d_max}
+- notebook: notebooks/04_system_settings.ipynb
+  output: 04_system_settings_omega_max
+  parameters: {sweep: omega_max}
+- notebook: notebooks/04_system_settings.ipynb
+  output: 04_system_settings_height
+  parameters: {sweep: height}
+- notebook: notebooks/05_dataset_quality.ipynb
+  output: 05_dataset_quality
+- notebook: notebooks/06_scheduler_comparison.ipynb
+  output: 06_scheduler_comparison
+- notebook: notebooks/07_lora_rank.ipynb
+  output: 07_lora_rank
+- notebook: notebooks/08_context_and_backbone.ipynb
+  output: 08_context_and_backbone
+- notebook: notebooks/09_claims.ipynb
+  output: 09_claims

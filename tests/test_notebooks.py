@@ -27,7 +27,7 @@ def test_system_model_page(smoke_book):
 def test_every_toc_page_has_html_with_its_figures(smoke_book):
     root = smoke_book[0]
     toc = yaml.safe_load((root / "_toc.yml").read_text())
-    files = [toc["root"]] + [c["file"] for c in toc["chapters"]]
+    files = [toc["root"]] + [c["file"] for part in toc["parts"] for c in part["chapters"]]
     for f in files:
         html = root / "_build" / "html" / f"{f}.html"
         assert html.is_file(), f"{f} produced no HTML"

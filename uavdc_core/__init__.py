@@ -3,7 +3,11 @@
 
 Modules (one concept each): ``config`` (Table III), ``physics`` (Section II), ``allocator``
 (Algorithm 1), ``env`` (the MDP of Section III-B), ``policies`` (reference policies and the
-ceiling), ``evaluation`` (the shared protocol), ``profiles`` and ``cache``.
+ceiling), ``evaluation`` (the shared protocol), ``agents`` (SAC/TD3 behaviour agents),
+``datasets`` (offline datasets, Minari), ``networks`` and ``baselines`` (BC, TD3+BC, SAC-N),
+``backbones``, ``dt`` and ``crdt`` (DT, LLM-DT, LLM-CRDT: Algorithms 2 and 3), ``experiments``
+and ``studies`` (cached jobs behind every figure), ``claims``, ``profiles``, ``cache``,
+``results``, ``checks`` and ``plotting``.
 """
 from __future__ import annotations
 
@@ -11,6 +15,7 @@ import gymnasium as _gym
 
 from .allocator import allocate, edge_weights, schedule
 from .config import SystemConfig
+from .crdt import DTConfig, TrainedDT, count_parameters, train_dt
 from .env import ENV_ID, UAVDataCollectionEnv
 from .evaluation import evaluate, mean_ci, run_episode
 from .physics import achievable_rate, channel_gain, los_probability, propulsion_power
@@ -20,7 +25,7 @@ from .profiles import load_profile
 __all__ = ["SystemConfig", "UAVDataCollectionEnv", "ENV_ID", "allocate", "edge_weights", "schedule",
            "propulsion_power", "los_probability", "channel_gain", "achievable_rate", "evaluate",
            "run_episode", "mean_ci", "HoverPlanner", "RandomPolicy", "energy_efficiency_upper_bound",
-           "load_profile"]
+           "load_profile", "DTConfig", "TrainedDT", "count_parameters", "train_dt"]
 
 if ENV_ID not in _gym.registry:
     _gym.register(id=ENV_ID, entry_point="uavdc_core.env:UAVDataCollectionEnv")

@@ -20,7 +20,7 @@ import types
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
-__all__ = ["cache_root", "entry_key", "cached_dir", "cached_value", "code_version", "CacheEntryError"]
+__all__ = ["cache_root", "entry_key", "lookup", "cached_dir", "cached_value", "code_version", "CacheEntryError"]
 
 MANIFEST = "MANIFEST.json"
 _PACKAGE_DIR = Path(__file__).resolve().parent
@@ -92,6 +92,12 @@ def _valid(entry: Path) -> bool:
         return False
 
 
+def lookup(kind: str, config: Any, code: Iterable[types.ModuleType | str] | None = None) -> Path | None:
+    """The folder of a valid cache entry, or None when it would have to be built."""
+    entry = cache_root() / entry_key(kind, config, code_version(code))
+    return entry if _valid(entry) else None
+
+
 def cached_dir(kind: str, config: Any, build: Callable[[Path], None],
                code: Iterable[types.ModuleType | str] | None = None) -> Path:
     """The folder of a cache entry, built by ``build(tmp_folder)`` when missing or corrupt.
@@ -114,9 +120,14 @@ def cached_dir(kind: str, config: Any, build: Callable[[Path], None],
                                                     indent=1))
         files["config.json"] = _sha256(tmp / "config.json")
         (tmp / MANIFEST).write_text(json.dumps({"files": files}, indent=1))
-        if entry.exists():  # a corrupt or partial entry: replace it
+        if entry.exists() and not _valid(entry):  # a corrupt or partial entry: replace it
             shutil.rmtree(entry, ignore_errors=True)
-        os.replace(tmp, entry)
+        try:
+            os.replace(tmp, entry)
+        except OSError:
+            if not _valid(entry):  # not a concurrent writer's finished entry: a real failure
+                raise
+            shutil.rmtree(tmp, ignore_errors=True)  # another process built the same entry first
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -3,15 +3,27 @@
 :class:`OfflineDataset` is the in-memory form every offline method trains from: episodes
 concatenated along the first axis, with ``episode_offsets`` marking where each starts.
 Subsets are views (an index array of episodes), never copies of the data.
+
+:func:`collect_dataset` rolls out a trained behaviour agent (:mod:`uavdc_core.agents`, SAC or
+TD3, as in the paper's Section V) for ``n_trajectories`` episodes and stores them as a Minari
+dataset inside a cache entry; :func:`load_offline_dataset` reads any such dataset back.
 """
 from __future__ import annotations
 
+import copy
+import dataclasses
+import json
+import os
+import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import Any, Iterator
 
 import numpy as np
 
-__all__ = ["OfflineDataset"]
+__all__ = ["OfflineDataset", "DatasetConfig", "collect_dataset", "rollout", "to_minari",
+           "load_offline_dataset", "dataset_id", "collection_seeds", "minari_root"]
 
 
 @dataclass
@@ -121,3 +133,287 @@ class OfflineDataset:
             episode_offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
             metadata=dict(metadata or {}),
         )
+
+
+# -- collection ----------------------------------------------------------------------------------
+COLLECTION_SEED_STRIDE = 100_000
+"""Behaviour seed s collects episode e with reset seed seed_base + s * stride + e."""
+
+
+@dataclass(frozen=True)
+class DatasetConfig:
+    """How an offline dataset is collected (the ``dataset`` section of a profile)."""
+
+    n_trajectories: int = 1000
+    """Episodes per dataset (the paper: 1000)."""
+    seed_base: int = 500_000
+    """Collection reset seeds start here: above every training seed, below the evaluation seeds."""
+    stochastic: bool = True
+    """Explore while collecting: SAC samples its policy, TD3 adds Gaussian noise to its actor."""
+    td3_sigma: float = 0.1
+    """Std of TD3's collection noise, in action units (actions are clipped to [-1, 1])."""
+    batch_envs: int = 50
+    """Episodes rolled out in lockstep, one batched policy call per step (speed only)."""
+
+    def __post_init__(self) -> None:
+        for name in ["n_trajectories", "batch_envs"]:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(f"DatasetConfig.{name} must be an integer >= 1, got {value!r}")
+        if self.n_trajectories > COLLECTION_SEED_STRIDE:
+            raise ValueError(f"DatasetConfig.n_trajectories must be <= {COLLECTION_SEED_STRIDE}, "
+                             f"got {self.n_trajectories!r}")
+        if isinstance(self.seed_base, bool) or not isinstance(self.seed_base, int) or self.seed_base < 100_000:
+            raise ValueError("DatasetConfig.seed_base must be an integer >= 100000 (training seeds live "
+                             f"below it), got {self.seed_base!r}")
+        if not isinstance(self.stochastic, bool):
+            raise ValueError(f"DatasetConfig.stochastic must be true or false, got {self.stochastic!r}")
+        if not isinstance(self.td3_sigma, (int, float)) or self.td3_sigma < 0:
+            raise ValueError(f"DatasetConfig.td3_sigma must be a number >= 0, got {self.td3_sigma!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def collection_seeds(profile, cfg: DatasetConfig, seed: int) -> list[int]:
+    """Reset seeds of the collected episodes, checked disjoint from the evaluation seeds."""
+    first = cfg.seed_base + seed * COLLECTION_SEED_STRIDE
+    seeds = list(range(first, first + cfg.n_trajectories))
+    if seeds[-1] >= profile.evaluation.seed_base:
+        raise ValueError(f"collection seeds up to {seeds[-1]} would reach the evaluation seeds "
+                         f"(seed_base={profile.evaluation.seed_base}); lower dataset.seed_base or seed")
+    return seeds
+
+
+def dataset_id(profile, algo: str, seed: int = 0) -> str:
+    """The Minari id of a profile's dataset, ``uavdc/<algo>-<profile>-s<seed>-v0``."""
+    return f"uavdc/{algo}-{profile.name}-s{int(seed)}-v0"
+
+
+def rollout(model, env_fn, seeds: list[int], mode: str, sigma: float = 0.1, rng_seed: int = 0,
+            batch_envs: int = 50, progress: bool = True) -> list[dict[str, np.ndarray]]:
+    """Roll out a policy for one episode per reset seed, ``batch_envs`` episodes in lockstep.
+
+    :param model: anything with SB3's ``predict(obs, deterministic=...)`` on a batch of observations.
+    :param env_fn: makes a fresh environment (true reward).
+    :param seeds: reset seed of each episode.
+    :param mode: ``"deterministic"``, ``"sample"`` (the policy's own distribution, SAC) or
+        ``"gaussian"`` (deterministic action + N(0, sigma^2) noise, clipped to [-1, 1], TD3).
+    :param rng_seed: seeds torch (SAC sampling) and numpy (Gaussian noise), so the data are reproducible.
+    :return: episodes in the format of :meth:`OfflineDataset.from_episodes`, with ``seed``.
+    """
+    import torch
+    from tqdm.auto import tqdm
+
+    modes = ("deterministic", "sample", "gaussian")
+    if mode not in modes:
+        raise ValueError(f"mode must be one of {modes}, got {mode!r}")
+    noise_rng = np.random.default_rng(rng_seed)
+    envs = [env_fn() for _ in range(min(batch_envs, len(seeds)))]
+    episodes: list[dict[str, np.ndarray]] = []
+    bar = tqdm(total=len(seeds), desc="collect", unit="episode", leave=False, disable=not progress)
+    with torch.random.fork_rng(devices=[]):
+        torch.manual_seed(rng_seed)
+        for start in range(0, len(seeds), len(envs)):
+            chunk = seeds[start:start + len(envs)]
+            buf = [{"seed": s, "observations": [], "actions": [], "rewards": [], "terminations": [],
+                    "truncations": []} for s in chunk]
+            obs = [env.reset(seed=int(s))[0] for env, s in zip(envs, chunk)]
+            for b, o in zip(buf, obs):
+                b["observations"].append(o)
+            live = list(range(len(chunk)))
+            while live:
+                batch = np.stack([obs[i] for i in live])
+                actions, _ = model.predict(batch, deterministic=mode != "sample")
+                actions = np.asarray(actions, dtype=np.float32).reshape(len(live), -1)
+                if mode == "gaussian":
+                    actions = actions + sigma * noise_rng.standard_normal(actions.shape)
+                actions = np.clip(actions, -1.0, 1.0).astype(np.float32)
+                still = []
+                for i, a in zip(live, actions):
+                    o, r, term, trunc, _ = envs[i].step(a)
+                    b = buf[i]
+                    b["actions"].append(a)
+                    b["rewards"].append(r)
+                    b["terminations"].append(term)
+                    b["truncations"].append(trunc)
+                    b["observations"].append(o)
+                    obs[i] = o
+                    if not (term or trunc):
+                        still.append(i)
+                    else:
+                        bar.update(1)
+                live = still
+            for b in buf:
+                episodes.append({"seed": int(b["seed"]),
+                                 "observations": np.asarray(b["observations"], np.float32),
+                                 "actions": np.asarray(b["actions"], np.float32),
+                                 "rewards": np.asarray(b["rewards"], np.float64),
+                                 "terminations": np.asarray(b["terminations"], bool),
+                                 "truncations": np.asarray(b["truncations"], bool)})
+    bar.close()
+    return episodes
+
+
+# -- Minari storage ------------------------------------------------------------------------------
+@contextmanager
+def minari_root(path: str | os.PathLike) -> Iterator[Path]:
+    """Point Minari (``MINARI_DATASETS_PATH``) at ``path`` for the duration of the block."""
+    old = os.environ.get("MINARI_DATASETS_PATH")
+    os.environ["MINARI_DATASETS_PATH"] = str(path)
+    try:
+        yield Path(path)
+    finally:
+        if old is None:
+            os.environ.pop("MINARI_DATASETS_PATH", None)
+        else:
+            os.environ["MINARI_DATASETS_PATH"] = old
+
+
+def _env_spec(system: dict[str, Any], layout_seed: int):
+    """The registered env's spec, its kwargs JSON-serialisable (the SystemConfig as a dict)."""
+    import gymnasium as gym
+
+    from .env import ENV_ID
+
+    spec = copy.deepcopy(gym.spec(ENV_ID))
+    spec.kwargs = {"cfg": dict(system), "layout_seed": int(layout_seed)}
+    return spec
+
+
+def to_minari(dataset: OfflineDataset, dataset_id: str, root: str | os.PathLike, system: dict[str, Any],
+              layout_seed: int, algorithm_name: str | None = None, description: str | None = None):
+    """Write every episode of ``dataset`` (all of them, not just a view's) as a Minari dataset.
+
+    :param dataset_id: the Minari id, e.g. ``uavdc/sac-cpu-s0-v0``.
+    :param root: Minari datasets root (``MINARI_DATASETS_PATH`` for readers).
+    :param system: ``SystemConfig.to_dict()`` of the environment (enters the env spec).
+    :return: the :class:`minari.MinariDataset`.
+    """
+    import minari
+    from minari.data_collector.episode_buffer import EpisodeBuffer
+
+    from .config import SystemConfig
+    from .env import UAVDataCollectionEnv
+
+    env = UAVDataCollectionEnv(SystemConfig.from_dict(system), layout_seed=layout_seed)
+    env.spec = _env_spec(system, layout_seed)
+    seeds = dataset.metadata.get("episode_seeds")
+    buffers = []
+    for k in range(len(dataset.episode_offsets) - 1):
+        lo, hi = int(dataset.episode_offsets[k]), int(dataset.episode_offsets[k + 1])
+        obs = np.concatenate([dataset.observations[lo:hi], dataset.next_observations[hi - 1:hi]])
+        buffers.append(EpisodeBuffer(id=k, seed=None if seeds is None else int(seeds[k]), observations=obs,
+                                     actions=dataset.actions[lo:hi], rewards=dataset.rewards[lo:hi],
+                                     terminations=dataset.terminations[lo:hi],
+                                     truncations=dataset.truncations[lo:hi], infos={}))
+    meta = {k: v for k, v in dataset.metadata.items() if k not in ("cache_key", "subset")}
+    with minari_root(root), warnings.catch_warnings():
+        # Minari nags about optional fields (author e-mail, ...): not ours to fill.
+        warnings.filterwarnings("ignore", category=UserWarning, module="minari")
+        ds = minari.create_dataset_from_buffers(
+            dataset_id, buffers, env=env, eval_env=env, algorithm_name=algorithm_name, author="uavdc",
+            code_permalink="uavdc_core/datasets.py", description=description)
+        ds.storage.update_metadata({"uavdc": json.dumps(meta)})
+    return ds
+
+
+def _from_minari(ds) -> OfflineDataset:
+    episodes = [{"observations": ep.observations, "actions": ep.actions, "rewards": ep.rewards,
+                 "terminations": ep.terminations, "truncations": ep.truncations}
+                for ep in ds.iterate_episodes()]
+    raw = ds.storage.metadata.get("uavdc")
+    meta = json.loads(raw) if isinstance(raw, str) else {}
+    meta["dataset_id"] = ds.spec.dataset_id
+    return OfflineDataset.from_episodes(episodes, meta)
+
+
+def load_offline_dataset(source: str | os.PathLike, root: str | os.PathLike | None = None) -> OfflineDataset:
+    """Read a Minari dataset back as an :class:`OfflineDataset` (arrays identical to the collected).
+
+    :param source: a :func:`collect_dataset` cache entry folder, a Minari dataset folder (the one
+        holding ``data/``), or a Minari dataset id (looked up under ``root``, else under
+        ``MINARI_DATASETS_PATH``).
+    """
+    import minari
+
+    path = Path(source)
+    if path.is_dir() and (path / "dataset.json").is_file():           # a cache entry
+        info = json.loads((path / "dataset.json").read_text())
+        with minari_root(path / "minari"):
+            data = _from_minari(minari.load_dataset(info["dataset_id"]))
+        data.metadata["cache_key"] = path.name
+        return data
+    if path.is_dir() and (path / "data" / "metadata.json").is_file():  # a Minari dataset folder
+        return _from_minari(minari.MinariDataset(path / "data"))
+    if root is not None:
+        with minari_root(root):
+            return _from_minari(minari.load_dataset(str(source)))
+    try:
+        return _from_minari(minari.load_dataset(str(source)))
+    except FileNotFoundError as e:
+        raise ValueError(f"source must be a dataset cache entry, a Minari dataset folder or a Minari "
+                         f"dataset id under MINARI_DATASETS_PATH, got {source!r}") from e
+
+
+# The modules whose code determines a dataset.
+def _code():
+    from . import agents, allocator, config, env, evaluation, physics
+    return [config, physics, allocator, env, evaluation, agents, __name__]
+
+
+def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) -> OfflineDataset:
+    """The offline dataset of a profile: ``n_trajectories`` episodes of the trained ``algo`` agent.
+
+    Trains (or loads) the behaviour agent with :func:`uavdc_core.agents.train_behaviour`, rolls it
+    out on reset seeds disjoint from the evaluation seeds, and stores the episodes as a Minari
+    dataset in a cache entry. ``metadata["cache_key"]`` names that entry.
+
+    :param profile: a :class:`~uavdc_core.profiles.Profile` or a profile name.
+    :param algo: ``"sac"`` or ``"td3"``.
+    :param seed: behaviour agent training seed; also selects the collection seeds.
+    """
+    from . import cache
+    from .agents import _check_algo, make_behaviour_env, train_behaviour
+    from .profiles import load_profile
+
+    _check_algo(algo)
+    profile = load_profile(profile)
+    cfg = profile.section("dataset", DatasetConfig)
+    seeds = collection_seeds(profile, cfg, int(seed))
+    agent = train_behaviour(profile, algo, seed, checkpoint="selected")
+    system = profile.system.to_dict()
+    layout = profile.evaluation.layout_seed
+    did = dataset_id(profile, algo, seed)
+    key_config = {"system": system, "layout_seed": layout, "dataset": cfg.to_dict(), "algo": algo,
+                  "seed": int(seed), "behaviour_key": agent.cache_key, "dataset_id": did}
+    kind = f"dataset-{algo}"
+    code = _code()
+    entry_name = cache.entry_key(kind, key_config, cache.code_version(code))
+
+    def build(folder: Path) -> None:
+        if not cfg.stochastic:
+            mode = "deterministic"
+        else:
+            mode = "sample" if algo == "sac" else "gaussian"
+        episodes = rollout(agent.model, lambda: make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
+                           rng_seed=cfg.seed_base + int(seed), batch_envs=cfg.batch_envs, progress=progress)
+        data = OfflineDataset.from_episodes(episodes)
+        data.metadata.update({
+            "profile": profile.name, "system": system, "layout_seed": layout, "dataset": cfg.to_dict(),
+            "collection_mode": mode, "episode_seeds": [e["seed"] for e in episodes],
+            "behaviour": {"algo": algo, "seed": int(seed), "config": agent.config.to_dict(),
+                          "total_timesteps": agent.config.total_timesteps,
+                          "final_efficiency": agent.final_efficiency, "wall_s": agent.wall_s,
+                          "cache_key": agent.cache_key},
+            "return_mean": float(data.returns.mean()), "return_std": float(data.returns.std()),
+            "dataset_cache_key": entry_name,
+        })
+        to_minari(data, did, folder / "minari", system, layout, algorithm_name=f"sb3-{algo}",
+                  description=f"{cfg.n_trajectories} episodes of a {algo.upper()} behaviour agent on the "
+                              f"UAV data-collection env (profile {profile.name})")
+        (folder / "dataset.json").write_text(json.dumps({"dataset_id": did, "metadata": data.metadata},
+                                                        indent=1))
+
+    entry = cache.cached_dir(kind, key_config, build, code=code)
+    return load_offline_dataset(entry)

@@ -67,7 +67,7 @@ class UAVDataCollectionEnv(gym.Env):
     ``terminated`` when every device is empty; ``truncated`` after ``cfg.horizon`` slots.
 
     ## Arguments
-    ``cfg`` (:class:`SystemConfig`), ``layout_seed``, ``scheduler`` (one of
+    ``cfg`` (:class:`SystemConfig` or its ``to_dict()``), ``layout_seed``, ``scheduler`` (one of
     :data:`~uavdc_core.allocator.SCHEDULERS`), ``method`` (exact solver of the optimal
     scheduler: ``"hungarian"`` or ``"lp"``), ``render_mode`` (``"rgb_array"`` or None).
 
@@ -82,6 +82,8 @@ class UAVDataCollectionEnv(gym.Env):
 
     def __init__(self, cfg: SystemConfig | None = None, layout_seed: int = 0, scheduler: str = "optimal",
                  method: str = "hungarian", render_mode: str | None = None):
+        if isinstance(cfg, dict):  # e.g. from a Minari env spec, stored as JSON
+            cfg = SystemConfig.from_dict(cfg)
         self.cfg = cfg if cfg is not None else SystemConfig()
         if not isinstance(self.cfg, SystemConfig):
             raise ValueError(f"cfg must be a SystemConfig, got {type(self.cfg).__name__}")

@@ -9,7 +9,8 @@ import numpy as np
 from .config import SystemConfig
 from .physics import achievable_rate, channel_gain, dbm_to_watt, max_range_speed, min_power_speed, propulsion_power
 
-__all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "table", "MARKERS"]
+__all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "table", "plot_learning_curves",
+           "plot_log", "plot_method_bars", "plot_sweep", "MARKERS"]
 
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*", "<", ">"]
 
@@ -97,3 +98,88 @@ def table(rows: dict, columns: list[str] | None = None, fmt: str = "{:.4g}", ind
     lines += ["| " + " | ".join([str(name)] + [cell(r.get(c, float("nan"))) for c in columns]) + " |"
               for name, r in rows.items()]
     return Markdown("\n".join(lines))
+
+
+def _label(method: str) -> str:
+    from .experiments import LABELS
+    return LABELS.get(method, method)
+
+
+def plot_learning_curves(ax, records: dict, ylabel: str = "episode energy efficiency (MB/J)") -> None:
+    """Mean over training seeds of each method's evaluation curve, with a min-max band."""
+    for i, (m, rs) in enumerate(records.items()):
+        curves = [r["curve"] for r in rs if r["curve"].get("steps")]
+        if not curves:
+            continue
+        n = min(len(c["steps"]) for c in curves)
+        steps = np.asarray(curves[0]["steps"][:n], dtype=float)
+        ys = np.array([c["returns"][:n] for c in curves])
+        ax.plot(steps, ys.mean(0), marker=MARKERS[i % len(MARKERS)], ms=4, label=_label(m))
+        if len(ys) > 1:
+            ax.fill_between(steps, ys.min(0), ys.max(0), alpha=0.15)
+    ax.set_xlabel("training steps")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
+def plot_log(ax, records: dict, key: str, ylabel: str, smooth: int = 10, logy: bool = False) -> None:
+    """A training metric (e.g. ``losses/action_mse``) over steps, mean over seeds, smoothed."""
+    for i, (m, rs) in enumerate(records.items()):
+        logs = [r["log"] for r in rs if r["log"].get(key)]
+        if not logs:
+            continue
+        n = min(len(lg[key]) for lg in logs)
+        steps = np.asarray(logs[0]["step"][:n], dtype=float)
+        y = np.nanmean(np.array([lg[key][:n] for lg in logs], dtype=float), axis=0)
+        k = max(1, min(smooth, n // 5))
+        if k > 1:
+            y = np.convolve(y, np.ones(k) / k, mode="valid")
+            steps = steps[k - 1:]
+        ax.plot(steps, y, label=_label(m), marker=MARKERS[i % len(MARKERS)], ms=3, markevery=max(1, len(y) // 8))
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel("training steps")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
+def plot_method_bars(ax, summary: dict, reference: dict | None = None, paper: dict | None = None) -> None:
+    """Energy efficiency of each method (mean and 95 % CI over training seeds), reference lines,
+    and the paper's numbers as hollow markers where it states them."""
+    names = list(summary)
+    x = np.arange(len(names))
+    means = [summary[m]["mean"] for m in names]
+    errs = [0.0 if np.isnan(summary[m]["ci95"]) else summary[m]["ci95"] for m in names]
+    ax.bar(x, means, yerr=errs, capsize=3, color=["tab:gray"] * 5 + ["tab:blue", "tab:orange", "tab:red"][: max(0, len(names) - 5)])
+    for name, value in (reference or {}).items():
+        ax.axhline(value, ls="--", lw=1, color="k" if "bound" in name else "tab:green", label=name)
+    for m, value in (paper or {}).items():
+        if m in names:
+            ax.plot(names.index(m), value, "D", mfc="none", mec="k", ms=8, label=f"paper: {_label(m)} {value:.2f}")
+    ax.set_xticks(x, [_label(m) for m in names], rotation=30)
+    ax.set_ylabel("energy efficiency (MB/J)")
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=8)
+
+
+def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None,
+               ylabel: str = "energy efficiency (MB/J)") -> None:
+    """Lines with markers over a swept value, one per series, 95 % CI error bars.
+
+    :param points: {series name: {x value: {"mean": ..., "ci95": ...}}}.
+    :param reference: the same shape, drawn dashed (the planner, the upper bound).
+    """
+    for i, (name, series) in enumerate(points.items()):
+        xs = list(series)
+        ax.errorbar(xs, [series[x]["mean"] for x in xs],
+                    yerr=[0 if np.isnan(series[x]["ci95"]) else series[x]["ci95"] for x in xs],
+                    marker=MARKERS[i % len(MARKERS)], ms=5, capsize=3, label=_label(name))
+    for j, (name, series) in enumerate((reference or {}).items()):
+        xs = list(series)
+        ax.plot(xs, [series[x]["mean"] for x in xs], ls="--", color=["k", "tab:gray", "tab:green"][j % 3], label=name)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)

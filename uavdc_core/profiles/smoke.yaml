@@ -7,3 +7,43 @@ system:
 evaluation:
   episodes: 2
   train_seeds: [0, 1]
+baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines): seconds each
+  steps: 200
+  batch_size: 64
+  actor_hidden: 64
+  critic_hidden: 64
+  critic_layers: 2
+  eval_every: 100
+  log_every: 1
+behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): a few seconds each
+  total_timesteps: 600
+  learning_starts: 200
+  net_arch: [32, 32]
+  features: covered_data  # as the cpu profile
+  batch_size: 64
+  buffer_size: 10000
+  eval_every: 200
+  eval_episodes: 2
+dataset:                # offline datasets (uavdc_core.datasets)
+  n_trajectories: 5
+  batch_envs: 5
+dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): seconds each
+  backbone: smollm2
+  n_layers: 1
+  context_len: 5
+  batch_size: 8
+  steps: 20
+  lr: 1.0e-3
+  critic_lr: 1.0e-3
+  critic_hidden: 64
+  eval_every: 10
+studies:                # Section V studies (uavdc_core.studies): the base value of each sweep is
+  seeds: [0, 1]         # the main comparison's own point (no overrides), so only one new point each
+  n_devices: [10, 20]
+  d_max: [20.0, 30.0]
+  omega_max: [0.8, 1.0]
+  height: [60.0, 100.0, 150.0]
+  fractions: [0.4, 1.0]
+  lora_ranks: [0, 4, "full"]
+  context_lens: [3, 5]
+  backbone_layers: [1, 2]

@@ -1,0 +1,90 @@
+"""Throughput of one LLM-CRDT training step against the bare backbone's forward + backward.
+
+The ratio shows what Algorithm 2 adds around the LLM: the data encoder and action decoder, the
+target-DT forward pass, the twin critics and their targets, two optimisers and the soft updates.
+Also reports the peak resident memory of the process.
+
+    .venv/bin/python benchmarks/bench_dt_train.py                # cpu profile, 1 thread
+    .venv/bin/python benchmarks/bench_dt_train.py --threads 2 --method llm_dt
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import time
+
+import numpy as np
+import torch
+
+from uavdc_core import load_profile
+from uavdc_core.crdt import CRDTLearner, DTConfig, _returns_to_go, sample_segments
+from uavdc_core.datasets import OfflineDataset
+
+
+def synthetic_dataset(obs_dim: int, horizon: int, n_episodes: int = 20, seed: int = 0) -> OfflineDataset:
+    """Random episodes of the profile's shapes: throughput does not depend on the values."""
+    rng = np.random.default_rng(seed)
+    eps = [{"observations": rng.random((horizon + 1, obs_dim)), "actions": rng.uniform(-1, 1, (horizon, 3)),
+            "rewards": rng.random(horizon) * 5e-3, "terminations": np.zeros(horizon, bool),
+            "truncations": np.r_[np.zeros(horizon - 1, bool), True]} for _ in range(n_episodes)]
+    return OfflineDataset.from_episodes(eps)
+
+
+def timed(fn, repeats: int) -> float:
+    fn()  # warm-up
+    t = time.perf_counter()
+    for _ in range(repeats):
+        fn()
+    return (time.perf_counter() - t) / repeats
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--profile", default="cpu")
+    ap.add_argument("--method", default="llm_crdt", choices=("dt", "llm_dt", "llm_crdt"))
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--repeats", type=int, default=10)
+    args = ap.parse_args()
+    torch.set_num_threads(args.threads)
+
+    prof = load_profile(args.profile)
+    cfg = prof.section("dt", DTConfig)
+    system = prof.system
+    data = synthetic_dataset(2 + 2 * system.n_devices, system.horizon)
+    learner = CRDTLearner(args.method, cfg, data.obs_dim, 3, system.horizon, rtg_scale=2.0)
+    batch = learner.batch(sample_segments(data, _returns_to_go(data), cfg.batch_size, cfg.context_len,
+                                          np.random.default_rng(0)))
+    step_s = timed(lambda: learner.update(batch), args.repeats)
+
+    # The bare backbone (same truncation and adapters) on a batch of the same token shape.
+    model = learner.model
+    B, K = batch["mask"].shape
+    embeds = torch.randn(B, 3 * K, model.hidden, device=learner.device)
+    tok_mask = batch["mask"].long().repeat_interleave(3, dim=1)
+    position_ids = (tok_mask.cumsum(1) - 1).clamp(min=0)
+
+    def bare() -> None:
+        embeds.requires_grad_(True)  # a frozen backbone still back-propagates to its inputs
+        out = model.transformer(inputs_embeds=embeds, attention_mask=tok_mask,
+                                position_ids=position_ids).last_hidden_state
+        out.square().mean().backward()
+        model.zero_grad(set_to_none=True)
+        embeds.grad = None
+
+    bare_s = timed(bare, args.repeats)
+    info = model.backbone_info
+    report = {
+        "profile": args.profile, "method": args.method, "threads": args.threads,
+        "backbone": f"{info.name} {info.n_layers}/{info.n_layers_full} layers, d={info.hidden}",
+        "batch": {"B": B, "K": K, "tokens": 3 * K},
+        "step_s": round(step_s, 4), "samples_per_s": round(B / step_s, 1),
+        "bare_backbone_fwd_bwd_s": round(bare_s, 4), "bare_samples_per_s": round(B / bare_s, 1),
+        "overhead_ratio": round(step_s / bare_s, 2),
+        "peak_rss_MiB": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
+    }
+    print(json.dumps(report, indent=1))
+
+
+if __name__ == "__main__":
+    main()

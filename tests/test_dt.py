@@ -1,0 +1,236 @@
+"""The decision transformer (Fig. 3), Algorithm 2 (segments, TD targets, losses, soft updates)
+and Algorithm 3 (inference), on tiny datasets of the smoke system."""
+from __future__ import annotations
+
+import copy
+import os
+
+import numpy as np
+import pytest
+import torch
+from transformers import GPT2Config, GPT2Model
+
+from uavdc_core import HoverPlanner, RandomPolicy, load_profile
+from uavdc_core.backbones import apply_lora, load_backbone, smollm2_folder
+from uavdc_core.crdt import (DTConfig, TrainedDT, _returns_to_go, _share_frozen, _soft_update_trainable,
+                             build_dt, n_step_td_targets, sample_segments, train_dt)
+from uavdc_core.datasets import OfflineDataset
+from uavdc_core.dt import DecisionTransformer
+from uavdc_core.evaluation import make_env, run_episode
+
+
+@pytest.fixture(scope="session")
+def smollm2(tmp_path_factory):
+    with pytest.MonkeyPatch.context() as mp:
+        if "UAVDC_CACHE" not in os.environ:
+            mp.setenv("UAVDC_CACHE", str(tmp_path_factory.mktemp("uavdc-cache")))
+        return smollm2_folder()
+
+
+@pytest.fixture(scope="module")
+def env():
+    prof = load_profile("smoke")
+    return make_env(prof.system, prof.evaluation.layout_seed)
+
+
+def _rollout(env, policy, seed):
+    obs, _ = env.reset(seed=seed)
+    if hasattr(policy, "begin_episode"):
+        policy.begin_episode(env)
+    ep = {"observations": [obs], "actions": [], "rewards": [], "terminations": [], "truncations": []}
+    done = False
+    while not done:
+        a = policy.act(obs) if hasattr(policy, "act") else policy.predict(obs)[0]
+        obs, r, term, trunc, _ = env.step(a)
+        for k, v in zip(("observations", "actions", "rewards", "terminations", "truncations"),
+                        (obs, a, r, term, trunc)):
+            ep[k].append(v)
+        done = term or trunc
+    return {k: np.asarray(v) for k, v in ep.items()}
+
+
+@pytest.fixture(scope="module")
+def dataset(env):
+    """Planner episodes (they terminate: every device emptied) and random ones (truncated)."""
+    eps = [_rollout(env, HoverPlanner(), s) for s in range(3)]
+    eps += [_rollout(env, RandomPolicy(env.action_space, s), 100 + s) for s in range(3)]
+    return OfflineDataset.from_episodes(eps, {"system": {"horizon": env.unwrapped.cfg.horizon}})
+
+
+@pytest.fixture(scope="module")
+def tiny_gpt2(tmp_path_factory):
+    path = tmp_path_factory.mktemp("tiny-gpt2")
+    torch.manual_seed(0)
+    cfg = GPT2Config(n_layer=2, n_embd=32, n_head=2, n_positions=128, vocab_size=64)
+    GPT2Model(cfg).save_pretrained(path)
+    return str(path)
+
+
+def _inputs(B, K, obs_dim, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    return (torch.rand(B, K, generator=g), torch.rand(B, K, obs_dim, generator=g),
+            torch.rand(B, K, 3, generator=g) * 2 - 1, torch.arange(K).repeat(B, 1) + 3,
+            torch.ones(B, K, dtype=torch.bool))
+
+
+def _left_pad(x, n, value):
+    pad = torch.full((x.shape[0], n) + tuple(x.shape[2:]), value, dtype=x.dtype)
+    return torch.cat([pad, x], dim=1)
+
+
+@pytest.mark.parametrize("backbone", ["tiny-gpt2", "smollm2"])
+def test_shapes_range_and_padding_invariance(backbone, tiny_gpt2, request):
+    if backbone == "smollm2":
+        request.getfixturevalue("smollm2")
+    bb, info = load_backbone(tiny_gpt2 if backbone == "tiny-gpt2" else "smollm2", n_layers=2)
+    torch.manual_seed(0)
+    model = DecisionTransformer(apply_lora(bb, 4, 8), info.hidden, obs_dim=12, horizon=40,
+                                rtg_scale=2.0, info=info).eval()
+    B, K, P = 3, 5, 4
+    rtg, s, a, ts, mask = _inputs(B, K, 12)
+    with torch.no_grad():
+        out = model(rtg, s, a, ts, mask)
+        # padding with arbitrary (non-zero) contents, masked out
+        padded = model(_left_pad(rtg, P, 7.0), _left_pad(s, P, 0.9), _left_pad(a, P, 0.5),
+                       _left_pad(ts, P, 11), _left_pad(mask, P, False))
+    assert out.shape == (B, K, 3) and padded.shape == (B, K + P, 3)
+    assert out.abs().max() <= 1.0 and torch.isfinite(padded).all()
+    torch.testing.assert_close(padded[:, P:], out, atol=1e-5, rtol=1e-4)
+    # causality: a_i is not visible at step i, but is at step i + 1
+    a2 = a.clone()
+    a2[:, 2] = -a2[:, 2]
+    with torch.no_grad():
+        out2 = model(rtg, s, a2, ts, mask)
+    torch.testing.assert_close(out2[:, :3], out[:, :3])
+    assert not torch.allclose(out2[:, 3:], out[:, 3:])
+
+
+def test_sample_segments(dataset):
+    rtg = _returns_to_go(dataset)
+    first = dataset.episode_slice(0)
+    np.testing.assert_allclose(rtg[first][0], dataset.returns[0], rtol=1e-5)
+    K = 8
+    seg = sample_segments(dataset, rtg, 64, K, np.random.default_rng(0))
+    assert seg["states"].shape == (64, K, dataset.obs_dim) and seg["mask"].shape == (64, K)
+    assert seg["mask"][:, -1].all()                                 # t_e is always real
+    assert (np.diff(seg["mask"].astype(int), axis=1) >= 0).all()    # padding only on the left
+    assert (~seg["mask"][:, 0]).any()                               # some windows start early
+    assert (seg["states"][~seg["mask"]] == 0).all() and (seg["rewards"][~seg["mask"]] == 0).all()
+    ts = seg["timesteps"]
+    assert (np.diff(ts, axis=1)[seg["mask"][:, 1:] & seg["mask"][:, :-1]] == 1).all()
+    # each real step is the dataset row of that episode and slot
+    for b in range(8):
+        real = seg["mask"][b]
+        obs = seg["states"][b, real]
+        match = [np.flatnonzero((dataset.observations == o).all(1)) for o in obs]
+        assert all(m.size for m in match)
+        np.testing.assert_allclose(seg["returns_to_go"][b, real], rtg[[m[0] for m in match]])
+
+
+def test_n_step_td_targets_by_hand():
+    gamma, q = 0.5, torch.tensor([10.0, 10.0, 10.0])
+    rewards = torch.tensor([[1.0, 2.0, 3.0, 4.0]] * 3)
+    terminals = torch.zeros(3, 4, dtype=torch.bool)
+    terminals[1, 1] = True                       # episode 1 ends after step 1
+    mask = torch.ones(3, 4, dtype=torch.bool)
+    mask[2, 0] = False                           # window 2 is left-padded by one step
+    rewards[2, 0] = 0.0
+    targets, valid = n_step_td_targets(rewards, terminals, mask, q, gamma)
+    # Q^_i = sum_{j=i}^{t-1} gamma^{j-i} r_j + gamma^{t-i} Q'(s_t, a^_t), t = 3
+    expected0 = [1 + 0.5 * 2 + 0.25 * 3 + 0.125 * 10, 2 + 0.5 * 3 + 0.25 * 10, 3 + 0.5 * 10]
+    torch.testing.assert_close(targets[0], torch.tensor(expected0))
+    # an episode end at step 1: no bootstrap beyond it, the sum stops at r_1
+    torch.testing.assert_close(targets[1], torch.tensor([1 + 0.5 * 2, 2.0, 3 + 0.5 * 10]))
+    assert valid.shape == (3, 3) and valid[:2].all() and valid[2].tolist() == [False, True, True]
+
+
+def test_soft_update_of_the_target_dt(tiny_gpt2):
+    cfg = DTConfig(backbone=tiny_gpt2, lora_rank=2, lora_alpha=4)
+    model = build_dt("llm_crdt", cfg, 12, 3, 40, 1.0)
+    target = copy.deepcopy(model).requires_grad_(False)
+    _share_frozen(target, model)
+    frozen = [(t, s) for t, s in zip(target.parameters(), model.parameters()) if not s.requires_grad]
+    assert frozen and all(t.data_ptr() == s.data_ptr() for t, s in frozen)
+    before = [t.clone() for t in target.parameters()]
+    with torch.no_grad():
+        for p in model.parameters():
+            if p.requires_grad:
+                p.add_(1.0)
+    _soft_update_trainable(target, model, 0.1)
+    for b, t, s in zip(before, target.parameters(), model.parameters()):
+        torch.testing.assert_close(t, 0.1 * s + 0.9 * b if s.requires_grad else s)
+
+
+def test_invalid_method_and_config(dataset):
+    with pytest.raises(ValueError, match="method"):
+        train_dt("ppo", dataset, DTConfig(steps=1))
+    for bad, field in (({"lora_rank": -1}, "lora_rank"), ({"lora_rank": "half"}, "lora_rank"),
+                       ({"lam_mode": "x"}, "lam_mode"), ({"context_len": 0}, "context_len"),
+                       ({"rho": 0.0}, "rho"), ({"lr": -1.0}, "lr"), ({"n_layers": 0}, "n_layers")):
+        with pytest.raises(ValueError, match=field):
+            DTConfig(**bad)
+    for name in ("smoke", "cpu", "paper"):
+        assert isinstance(load_profile(name).section("dt", DTConfig), DTConfig)
+    paper = load_profile("paper").section("dt", DTConfig)
+    assert (paper.context_len, paper.lora_rank, paper.lora_alpha, paper.batch_size) == (20, 16, 32, 128)
+    assert (paper.rho, paper.lam, paper.lr) == (0.005, 1.0, 1e-5)
+
+
+def test_dt_trains_every_weight_of_a_random_backbone(dataset, tiny_gpt2):
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=16, steps=60, lr=3e-3, device="cpu")
+    trained = train_dt("dt", dataset, cfg, seed=0)
+    info = trained.backbone_info
+    assert not info.pretrained and trained.n_trainable == trained.n_total and trained.critics is None
+    loss = trained.log["losses/action_mse"]
+    assert np.mean(loss[-10:]) < 0.7 * np.mean(loss[:5])
+    assert np.isnan(trained.log["losses/critic"]).all()
+
+
+def test_llm_crdt_smoke_training_inference_and_reload(dataset, env, smollm2, tmp_path):
+    cfg = DTConfig(n_layers=1, context_len=5, batch_size=8, steps=40, lr=1e-3, critic_lr=1e-3,
+                   eval_every=20, device="cpu")
+    curve_calls = []
+
+    def eval_fn(controller):
+        curve_calls.append(1)
+        return run_episode(env, controller, seed=1_000_000, record=False).episode_return
+
+    trained = train_dt("llm_crdt", dataset, cfg, seed=0, eval_fn=eval_fn)
+    log = trained.log
+    assert len(log["step"]) == 40 and [s for s, _ in trained.curve] == [20, 40] and len(curve_calls) == 2
+    assert np.mean(log["losses/dt"][-10:]) < 0.8 * np.mean(log["losses/dt"][:5])
+    for key in ("losses/critic", "losses/q_term", "q/mean", "q/std"):
+        assert np.isfinite(log[key]).all()
+    np.testing.assert_allclose(log["losses/q_term"], -np.asarray(log["q/mean"]), rtol=1e-4, atol=1e-6)
+    assert trained.backbone_info.n_layers == 1 and trained.backbone_info.pretrained
+    assert 0 < trained.n_trainable < trained.n_total
+    assert trained.default_target_return == pytest.approx(dataset.returns.max())
+
+    # Algorithm 3 through the shared evaluation protocol; horizon 40 > K, so t < K is padded.
+    ctrl = trained.controller()
+    result = run_episode(env, ctrl, seed=1_000_001, record=False)
+    assert result.length >= 1
+    obs, _ = env.reset(seed=5)
+    ctrl.begin_episode(env)
+    a0 = ctrl.act(obs)
+    assert a0.shape == (3,) and a0.dtype == np.float32 and np.abs(a0).max() <= 1.0
+    assert int(ctrl.mask.sum()) == 1
+    with torch.no_grad():  # the padded first step equals an unpadded context of one step
+        ref = trained.model(torch.tensor([[trained.default_target_return]]),
+                            torch.as_tensor(obs, dtype=torch.float32)[None, None],
+                            torch.zeros(1, 1, 3), torch.zeros(1, 1, dtype=torch.long),
+                            torch.ones(1, 1, dtype=torch.bool))[0, -1]
+    np.testing.assert_allclose(a0, ref.numpy(), atol=1e-5)
+    ctrl.observe(0.25)
+    assert ctrl.R == pytest.approx(trained.default_target_return - 0.25)
+
+    # save / load: only trainable tensors are stored; the rebuilt controller acts identically.
+    folder = trained.save(tmp_path / "run")
+    from safetensors.torch import load_file
+    stored = load_file(str(folder / "dt.safetensors"))
+    assert all(("lora_" in k) or k.startswith(("embed_", "predict_")) for k in stored)
+    again = TrainedDT.load(folder, device="cpu")
+    assert again.log == trained.log and again.curve == trained.curve
+    r1 = run_episode(env, trained.controller(), seed=7, record=False).rewards
+    r2 = run_episode(env, again.controller(), seed=7, record=False).rewards
+    np.testing.assert_allclose(r1, r2)

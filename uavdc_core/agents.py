@@ -1,0 +1,459 @@
+"""The online behaviour agents that collect the offline datasets: SAC and TD3 (stable-baselines3).
+
+The paper trains its offline methods on trajectories collected by online agents (Section V,
+Fig. "Data_behavior": SAC learns a better policy than TD3, so its datasets are better). Here the
+agents are stable-baselines3's SAC and TD3 on :class:`~uavdc_core.env.UAVDataCollectionEnv`.
+
+The slot reward (energy efficiency, eq. 22) is of order 1e-3 MB/J, far below the scale SB3's
+defaults are tuned for; training therefore sees the reward multiplied by ``reward_scale``
+(:class:`ScaledReward`). Every number this module reports (the learning curve, the final
+efficiency) and every dataset uses the true reward.
+
+The learning curve evaluates the deterministic policy every ``eval_every`` steps on the fixed
+evaluation seeds. Online deep RL here is jumpy from one checkpoint to the next, so with
+``keep_best`` the returned agent is the curve checkpoint best on separate *validation* seeds
+(from the training seed range, as SB3's ``EvalCallback`` keeps its best model); its final
+efficiency is then measured on the evaluation seeds.
+
+A trained agent is a cache entry (:func:`uavdc_core.cache.cached_dir`): the SB3 zip, the learning
+curve and the wall time. Loading it never retrains.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from . import allocator, cache, config, env as env_module, evaluation, physics
+from .env import UAVDataCollectionEnv
+from .evaluation import evaluate
+
+__all__ = ["ALGOS", "BehaviourConfig", "BehaviourAgent", "ScaledReward", "SeededResets", "train_behaviour",
+           "load_behaviour", "training_seeds", "validation_seeds", "curve_seeds", "make_behaviour_env"]
+
+ALGOS = ("sac", "td3")
+FEATURES = ("raw", "covered_data")
+TRAIN_SEED_STRIDE = 10_000
+"""Training episode k of training seed s resets with seed s * TRAIN_SEED_STRIDE + k."""
+
+
+@dataclass(frozen=True)
+class BehaviourConfig:
+    """Knobs of the online behaviour agents (the ``behaviour`` section of a profile)."""
+
+    total_timesteps: int = 300_000
+    """Environment steps of online training."""
+    reward_scale: float = 100.0
+    """Training reward = reward_scale * slot efficiency (training only; curves use the true reward)."""
+    net_arch: tuple[int, ...] = (256, 256)
+    """Hidden layers of the actor and of each critic."""
+    features: str = "raw"
+    """Network input: "raw" (the observation) or "covered_data" (it, plus the data left on each
+    covered device, coverage x remaining: a product an MLP finds hard to learn)."""
+    td3_features: str | None = None
+    """TD3's network input if it differs from ``features`` (None: ``features``)."""
+    learning_rate: float = 3e-4
+    """Adam learning rate of actor and critics."""
+    batch_size: int = 256
+    """Minibatch size of each gradient step."""
+    buffer_size: int = 300_000
+    """Replay buffer capacity, transitions."""
+    learning_starts: int = 5_000
+    """Random-action steps before the first update."""
+    train_freq: int = 4
+    """Environment steps between update phases."""
+    gradient_steps: int = 2
+    """Gradient steps per update phase."""
+    gamma: float = 0.99
+    """Discount factor."""
+    tau: float = 0.005
+    """Polyak coefficient of the target networks (eq. 26's form)."""
+    ent_coef: str | float = "auto"
+    """SAC entropy coefficient: a float, or "auto" / "auto_<init>" to tune it."""
+    target_entropy: str | float = "auto"
+    """SAC target entropy: "auto" (= -action_dim) or a float."""
+    td3_sigma: float = 0.1
+    """TD3 Gaussian exploration noise (std, in action units) during training."""
+    td3_noise: str = "normal"
+    """TD3 exploration noise: "normal" (i.i.d. Gaussian) or "ou" (Ornstein-Uhlenbeck, correlated in time)."""
+    td3_policy_delay: int = 2
+    """TD3 actor update delay."""
+    td3_gamma: float | None = None
+    """TD3's discount factor if it differs from ``gamma`` (None: ``gamma``)."""
+    td3_reward_scale: float | None = None
+    """TD3's training reward scale if it differs from ``reward_scale`` (None: ``reward_scale``)."""
+    eval_every: int = 10_000
+    """Environment steps between learning-curve evaluations."""
+    eval_episodes: int = 5
+    """Episodes per learning-curve point (the first of the fixed evaluation seeds)."""
+    keep_best: bool = True
+    """Also keep the curve checkpoint best on the validation seeds, to collect the datasets with
+    (the agent as a compared method is always its last checkpoint)."""
+    val_episodes: int = 5
+    """Validation episodes per curve point for ``keep_best`` (training-range seeds, not evaluation)."""
+    device: str = "cpu"
+    """torch device of the SB3 model ("cpu", "cuda", "auto"); small MLPs are often fastest on CPU."""
+    torch_threads: int = 1
+    """torch intra-op threads while training (small nets: one thread is fastest and leaves cores free)."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "net_arch", tuple(int(h) for h in self.net_arch))
+        positive_ints = ["total_timesteps", "batch_size", "buffer_size", "train_freq", "gradient_steps",
+                         "td3_policy_delay", "eval_every", "eval_episodes", "val_episodes", "torch_threads"]
+        for name in positive_ints:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(f"BehaviourConfig.{name} must be an integer >= 1, got {value!r}")
+        if isinstance(self.learning_starts, bool) or not isinstance(self.learning_starts, int) \
+                or self.learning_starts < 0:
+            raise ValueError(f"BehaviourConfig.learning_starts must be an integer >= 0, "
+                             f"got {self.learning_starts!r}")
+        for name in ["reward_scale", "learning_rate", "tau"]:
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not value > 0:
+                raise ValueError(f"BehaviourConfig.{name} must be a number > 0, got {value!r}")
+        for name in ["gamma", "td3_gamma"]:
+            value = getattr(self, name)
+            if value is not None and not (isinstance(value, (int, float)) and 0.0 <= value < 1.0):
+                raise ValueError(f"BehaviourConfig.{name} must lie in [0, 1), got {value!r}")
+        if self.td3_reward_scale is not None and not (isinstance(self.td3_reward_scale, (int, float))
+                                                      and self.td3_reward_scale > 0):
+            raise ValueError(f"BehaviourConfig.td3_reward_scale must be a number > 0 or null, "
+                             f"got {self.td3_reward_scale!r}")
+        if not isinstance(self.td3_sigma, (int, float)) or self.td3_sigma < 0:
+            raise ValueError(f"BehaviourConfig.td3_sigma must be a number >= 0, got {self.td3_sigma!r}")
+        if not self.net_arch or min(self.net_arch) < 1:
+            raise ValueError(f"BehaviourConfig.net_arch must list positive layer widths, got {self.net_arch!r}")
+        if not isinstance(self.keep_best, bool):
+            raise ValueError(f"BehaviourConfig.keep_best must be true or false, got {self.keep_best!r}")
+        for name in ["features", "td3_features"]:
+            value = getattr(self, name)
+            if value is not None and value not in FEATURES:
+                raise ValueError(f"BehaviourConfig.{name} must be one of {FEATURES}, got {value!r}")
+        if self.td3_noise not in ("normal", "ou"):
+            raise ValueError(f"BehaviourConfig.td3_noise must be one of ('normal', 'ou'), got {self.td3_noise!r}")
+        if isinstance(self.ent_coef, str) and not self.ent_coef.startswith("auto"):
+            raise ValueError(f"BehaviourConfig.ent_coef must be a float, 'auto' or 'auto_<init>', "
+                             f"got {self.ent_coef!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        d["net_arch"] = list(self.net_arch)
+        return d
+
+    def gamma_of(self, algo: str) -> float:
+        """The discount factor ``algo`` trains with."""
+        return self.td3_gamma if algo == "td3" and self.td3_gamma is not None else self.gamma
+
+    def reward_scale_of(self, algo: str) -> float:
+        """The training reward scale of ``algo``."""
+        return self.td3_reward_scale if algo == "td3" and self.td3_reward_scale is not None \
+            else self.reward_scale
+
+    def features_of(self, algo: str) -> str:
+        """The network input of ``algo``."""
+        return self.td3_features if algo == "td3" and self.td3_features is not None else self.features
+
+    def for_algo(self, algo: str) -> dict[str, Any]:
+        """The fields that determine ``algo``'s agent (the other algorithm's knobs left out, so
+        tuning TD3 does not invalidate a cached SAC agent)."""
+        other = ALGO_ONLY["td3" if _check_algo(algo) == "sac" else "sac"]
+        return {k: v for k, v in self.to_dict().items() if k not in other}
+
+
+ALGO_ONLY = {"sac": ("ent_coef", "target_entropy"),
+             "td3": ("td3_sigma", "td3_noise", "td3_policy_delay", "td3_gamma", "td3_reward_scale",
+                     "td3_features")}
+"""Fields of :class:`BehaviourConfig` that only one algorithm reads."""
+
+
+def _covered_data_extractor():
+    import torch
+    from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+
+    class CoveredDataExtractor(BaseFeaturesExtractor):
+        """[s, c * d]: the observation s = [x, y, d (N), c (N)] and the data on covered devices."""
+
+        def __init__(self, observation_space: gym.spaces.Box):
+            n = (observation_space.shape[0] - 2) // 2
+            super().__init__(observation_space, features_dim=2 + 3 * n)
+            self.n = n
+
+        def forward(self, obs: torch.Tensor) -> torch.Tensor:
+            remaining, covered = obs[:, 2:2 + self.n], obs[:, 2 + self.n:]
+            return torch.cat([obs, remaining * covered], dim=1)  # (B, 2 + 3N)
+
+    return CoveredDataExtractor
+
+
+class ScaledReward(gym.RewardWrapper):
+    """Multiplies the reward by ``scale``: used for training only, never for data or evaluation."""
+
+    def __init__(self, env: gym.Env, scale: float):
+        super().__init__(env)
+        self.scale = float(scale)
+
+    def reward(self, reward: float) -> float:
+        return self.scale * float(reward)
+
+
+class SeededResets(gym.Wrapper):
+    """Resets episode k with seed ``first_seed + k``: training episodes are reproducible and,
+    being far below the evaluation ``seed_base``, disjoint from the evaluation episodes."""
+
+    def __init__(self, env: gym.Env, first_seed: int):
+        super().__init__(env)
+        self.next_seed = int(first_seed)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        # SB3 passes its own seed on the first reset; our explicit sequence overrides it.
+        obs, info = self.env.reset(seed=self.next_seed, options=options)
+        info = dict(info, episode_seed=self.next_seed)
+        self.next_seed += 1
+        return obs, info
+
+
+def training_seeds(seed: int, episodes: int) -> list[int]:
+    """The reset seeds of the first ``episodes`` training episodes of training seed ``seed``."""
+    return [seed * TRAIN_SEED_STRIDE + k for k in range(episodes)]
+
+
+def validation_seeds(seed: int, episodes: int) -> list[int]:
+    """Checkpoint-selection seeds: the top of training seed ``seed``'s range (training never gets there)."""
+    top = (seed + 1) * TRAIN_SEED_STRIDE
+    return list(range(top - episodes, top))
+
+
+def curve_seeds(profile, cfg: BehaviourConfig) -> list[int]:
+    """The learning-curve episode seeds: the first ``eval_episodes`` fixed evaluation seeds."""
+    return [profile.evaluation.seed_base + i for i in range(cfg.eval_episodes)]
+
+
+def make_behaviour_env(profile) -> UAVDataCollectionEnv:
+    """The profile's environment (its system, its fixed layout), with the true reward."""
+    return UAVDataCollectionEnv(profile.system, layout_seed=profile.evaluation.layout_seed)
+
+
+@dataclass
+class BehaviourAgent:
+    """A trained behaviour agent, as loaded from its cache entry."""
+
+    algo: str
+    """"sac" or "td3"."""
+    model: Any
+    """The SB3 model (``predict(obs, deterministic=...)``)."""
+    curve: dict[str, np.ndarray]
+    """Learning curve: ``steps`` (env steps), ``mean_return`` and ``returns`` (MB/J, true reward)."""
+    wall_s: float
+    """Wall time of training (learning-curve evaluations included), seconds."""
+    cache_key: str
+    """Name of the cache entry folder."""
+    config: BehaviourConfig
+    """The knobs it was trained with."""
+    seed: int
+    """Training seed."""
+    final_returns: np.ndarray
+    """Returns (MB/J) of the returned (selected) deterministic policy on the profile's evaluation seeds."""
+    selected_steps: int
+    """Env steps of the loaded checkpoint."""
+    path: Path
+    """The cache entry folder."""
+
+    @property
+    def final_efficiency(self) -> float:
+        """Mean of :attr:`final_returns`: the agent's energy efficiency, MB/J."""
+        return float(np.mean(self.final_returns))
+
+    def predict(self, obs, state=None, episode_start=None, deterministic: bool = True):
+        """SB3's ``predict``, so the agent itself is a policy for :func:`evaluation.evaluate`."""
+        return self.model.predict(obs, state=state, episode_start=episode_start,
+                                  deterministic=deterministic)
+
+
+def _check_algo(algo: str) -> str:
+    if algo not in ALGOS:
+        raise ValueError(f"algo must be one of {ALGOS}, got {algo!r}")
+    return algo
+
+
+def _model_class(algo: str):
+    from stable_baselines3 import SAC, TD3
+    return {"sac": SAC, "td3": TD3}[_check_algo(algo)]
+
+
+def _build_model(algo: str, cfg: BehaviourConfig, env: gym.Env, seed: int):
+    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+
+    policy_kwargs: dict[str, Any] = {"net_arch": list(cfg.net_arch)}
+    if cfg.features_of(algo) == "covered_data":
+        policy_kwargs["features_extractor_class"] = _covered_data_extractor()
+    common = dict(learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,
+                  learning_starts=cfg.learning_starts, batch_size=cfg.batch_size, tau=cfg.tau,
+                  gamma=cfg.gamma_of(algo), train_freq=cfg.train_freq, gradient_steps=cfg.gradient_steps,
+                  policy_kwargs=policy_kwargs, seed=seed, device=cfg.device, verbose=0)
+    if algo == "sac":
+        return _model_class(algo)("MlpPolicy", env, ent_coef=cfg.ent_coef,
+                                  target_entropy=cfg.target_entropy, **common)
+    n = env.action_space.shape[0]
+    noise_cls = NormalActionNoise if cfg.td3_noise == "normal" else OrnsteinUhlenbeckActionNoise
+    noise = noise_cls(np.zeros(n), cfg.td3_sigma * np.ones(n))
+    return _model_class(algo)("MlpPolicy", env, action_noise=noise, policy_delay=cfg.td3_policy_delay,
+                              **common)
+
+
+def _callbacks(cfg: BehaviourConfig, eval_env: gym.Env, seeds: list[int], val_seeds: list[int],
+               points: list[dict], best: dict):
+    from stable_baselines3.common.callbacks import BaseCallback
+    from tqdm.auto import tqdm
+
+    class LearningCurve(BaseCallback):
+        """Evaluates the deterministic policy every ``eval_every`` env steps (and at 0 and the end)."""
+
+        def _evaluate(self) -> None:
+            returns = evaluate(self.model, eval_env, seeds)
+            point = {"steps": int(self.num_timesteps), "returns": returns.tolist()}
+            if cfg.keep_best:
+                point["val_return"] = float(evaluate(self.model, eval_env, val_seeds).mean())
+                if point["val_return"] > best.get("val_return", -np.inf):
+                    best.update(val_return=point["val_return"], steps=point["steps"],
+                                state=copy.deepcopy(self.model.policy.state_dict()))
+            points.append(point)
+
+        def _on_training_start(self) -> None:
+            self._evaluate()
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps % cfg.eval_every == 0:
+                self._evaluate()
+            return True
+
+        def _on_training_end(self) -> None:
+            if points[-1]["steps"] != self.num_timesteps:
+                self._evaluate()
+
+    class Progress(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.bar = tqdm(total=cfg.total_timesteps, desc="behaviour", unit="step", leave=False)
+
+        def _on_step(self) -> bool:
+            self.bar.update(self.training_env.num_envs)
+            if points:
+                self.bar.set_postfix(eval=f"{np.mean(points[-1]['returns']):.3f}", refresh=False)
+            return True
+
+        def _on_training_end(self) -> None:
+            self.bar.close()
+
+    return [LearningCurve(), Progress()]
+
+
+def _train(profile, algo: str, cfg: BehaviourConfig, seed: int, folder: Path) -> None:
+    import torch
+
+    system_env = make_behaviour_env(profile)
+    train_env = SeededResets(ScaledReward(make_behaviour_env(profile), cfg.reward_scale_of(algo)),
+                             first_seed=training_seeds(seed, 1)[0])
+    points: list[dict] = []
+    best: dict[str, Any] = {}
+    val_seeds = validation_seeds(seed, cfg.val_episodes)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(cfg.torch_threads)
+    try:
+        start = time.perf_counter()
+        model = _build_model(algo, cfg, train_env, seed)
+        model.learn(cfg.total_timesteps, callback=_callbacks(cfg, system_env, curve_seeds(profile, cfg),
+                                                             val_seeds, points, best))
+        wall = time.perf_counter() - start
+        # The method "SAC"/"TD3" of the comparison is the last checkpoint; the validation-selected
+        # one (keep_best) is only the data-collection policy of the offline datasets.
+        final = evaluate(model, system_env, profile.evaluation.seeds)
+        model.save(folder / "model.zip")
+        selected = final
+        if cfg.keep_best:
+            model.policy.load_state_dict(best["state"])
+            model.save(folder / "model_selected.zip")
+            selected = evaluate(model, system_env, profile.evaluation.seeds)
+    finally:
+        torch.set_num_threads(threads)
+    episodes = train_env.next_seed - training_seeds(seed, 1)[0]
+    if training_seeds(seed, episodes)[-1] >= min(profile.evaluation.seed_base, val_seeds[0]):
+        raise ValueError(f"training used {episodes} episodes: their seeds would reach the evaluation "
+                         f"seeds or the next training seed's range; lower total_timesteps")
+    steps = np.array([p["steps"] for p in points], dtype=np.int64)
+    returns = np.array([p["returns"] for p in points], dtype=float)
+    np.savez(folder / "curve.npz", steps=steps, returns=returns, mean_return=returns.mean(axis=1),
+             val_return=np.array([p.get("val_return", np.nan) for p in points], dtype=float))
+    (folder / "result.json").write_text(json.dumps({
+        "algo": algo, "seed": seed, "wall_s": wall, "steps_per_s": cfg.total_timesteps / wall,
+        "training_episodes": episodes, "final_returns": final.tolist(),
+        "final_efficiency": float(final.mean()), "eval_seeds": list(profile.evaluation.seeds),
+        "selected_returns": selected.tolist(),
+        "selected_steps": best.get("steps", int(steps[-1])), "validation_seeds": val_seeds,
+        "val_returns": [p.get("val_return") for p in points],
+        "curve": {"steps": steps.tolist(), "mean_return": returns.mean(axis=1).tolist()},
+        "config": cfg.to_dict(),
+    }, indent=1))
+
+
+def _entry_config(profile, algo: str, cfg: BehaviourConfig, seed: int) -> dict[str, Any]:
+    return {"system": profile.system.to_dict(), "behaviour": cfg.for_algo(algo), "algo": algo,
+            "layout_seed": profile.evaluation.layout_seed, "seed": int(seed),
+            "eval_seeds": list(profile.evaluation.seeds), "seed_base": profile.evaluation.seed_base}
+
+
+# The modules whose code determines a trained agent (others may change without retraining).
+CODE = [config, physics, allocator, env_module, evaluation, __name__]
+
+
+def train_behaviour(profile, algo: str, seed: int = 0, checkpoint: str = "last") -> BehaviourAgent:
+    """Train (or load from the cache) the ``algo`` behaviour agent of a profile.
+
+    :param profile: a :class:`~uavdc_core.profiles.Profile` or a profile name.
+    :param algo: ``"sac"`` or ``"td3"``.
+    :param seed: training seed (network init, exploration, training episodes).
+    :param checkpoint: ``"last"`` (default; the method SAC/TD3 of every comparison) or
+        ``"selected"`` (best on validation seeds; what collects the datasets).
+    :return: the trained agent, its learning curve and its wall time.
+    """
+    from .profiles import load_profile
+
+    _check_algo(algo)
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    seed = int(seed)
+    profile = load_profile(profile)
+    cfg = profile.section("behaviour", BehaviourConfig)
+    entry = cache.cached_dir(f"behaviour-{algo}", _entry_config(profile, algo, cfg, seed),
+                             lambda folder: _train(profile, algo, cfg, seed, folder), code=CODE)
+    return load_behaviour(entry, checkpoint)
+
+
+def load_behaviour(entry: str | Path, checkpoint: str = "last") -> BehaviourAgent:
+    """Load a trained agent from its cache entry folder (no training).
+
+    :param checkpoint: ``"last"`` (the method of the comparison) or ``"selected"`` (the checkpoint
+        best on the validation seeds, which collects the datasets; the last one without keep_best).
+    """
+    if checkpoint not in ("last", "selected"):
+        raise ValueError(f"checkpoint must be 'last' or 'selected', got {checkpoint!r}")
+    entry = Path(entry)
+    result = json.loads((entry / "result.json").read_text())
+    use_selected = checkpoint == "selected" and (entry / "model_selected.zip").is_file()
+    curve_npz = np.load(entry / "curve.npz")
+    curve = {k: curve_npz[k] for k in curve_npz.files}
+    model = _model_class(result["algo"]).load(entry / ("model_selected.zip" if use_selected else "model.zip"),
+                                              device="cpu")
+    cfg_dict = dict(result["config"])
+    cfg_dict["net_arch"] = tuple(cfg_dict["net_arch"])
+    return BehaviourAgent(algo=result["algo"], model=model, curve=curve, wall_s=float(result["wall_s"]),
+                          cache_key=entry.name, config=BehaviourConfig(**cfg_dict), seed=int(result["seed"]),
+                          final_returns=np.asarray(result["selected_returns" if use_selected else "final_returns"]),
+                          selected_steps=int(result["selected_steps"] if use_selected else result["curve"]["steps"][-1]),
+                          path=entry)

@@ -1,0 +1,603 @@
+"""Training (Algorithm 2) and inference (Algorithm 3) of the three decision transformers.
+
+* ``"dt"`` -- the decision transformer with a randomly initialised backbone of the same
+  architecture, every parameter trained, DT loss only;
+* ``"llm_dt"`` -- a pre-trained causal LM, frozen and adapted with LoRA, DT loss only;
+* ``"llm_crdt"`` -- ``llm_dt`` plus critic regularisation: twin critics learn n-step TD targets
+  inside the context window (eqs. 23-24) and the DT loss subtracts lambda Q_phi1(s_i, a^_i)
+  (eq. 25); target critics and a target DT follow by soft updates (eq. 26).
+
+Each training step samples B segments of K steps (Algorithm 2): a random episode, a random end
+slot t_e, the K steps ending there, left-padded when t_e < K. Losses are means over the real
+(unpadded) steps of the batch, so the paper's sums over one window keep their relative weight
+lambda whatever B and K are.
+
+One "epoch" of the paper (1000 of them) is read as one pass over the trajectories: E / B
+batches (1000 / 128, i.e. 8), hence the paper profile's 8000 steps.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import torch
+from torch import nn
+
+from .backbones import BackboneInfo, apply_lora, backbone_family, load_backbone
+from .datasets import OfflineDataset
+from .dt import DecisionTransformer
+from .networks import CriticEnsemble, soft_update
+
+__all__ = ["METHODS", "LOG_KEYS", "DTConfig", "TrainedDT", "DTController", "CRDTLearner", "train_dt",
+           "build_dt", "sample_segments", "n_step_td_targets", "count_parameters"]
+
+METHODS = ("dt", "llm_dt", "llm_crdt")
+LAM_MODES = ("literal", "normalised")
+_TOKEN_EMBEDDINGS = ("wte.weight", "embed_tokens.weight")  # never used: we feed inputs_embeds
+
+
+@dataclass(frozen=True)
+class DTConfig:
+    """Knobs of the decision transformers; defaults are the paper's (Section V)."""
+
+    backbone: str = "smollm2"
+    """'smollm2' (embedded), 'gpt2' ... 'gpt2-xl' (the paper uses gpt2; needs local weights),
+    'random[:name]' or a folder. Method 'dt' always uses this architecture with random weights."""
+    n_layers: int | None = None
+    """Keep the first n_layers transformer blocks (None: all)."""
+    lora_rank: int | str = 16
+    """LoRA rank r; 0 = frozen backbone, no adapters; 'full' = full fine-tuning. Ignored by 'dt'."""
+    lora_alpha: float = 32.0
+    """LoRA scaling alpha (W + alpha / r B A)."""
+    context_len: int = 20
+    """Context length K (steps; the backbone sees 3K tokens)."""
+    batch_size: int = 128
+    """Segments per batch B."""
+    steps: int = 8000
+    """Gradient steps (1000 epochs x E / B = 1000 / 128 batches)."""
+    lr: float = 1e-5
+    """AdamW learning rate of the DT (encoder, decoder and, unless lr_backbone, the backbone part)."""
+    lr_backbone: float | None = None
+    """Separate learning rate of the trainable backbone part (LoRA adapters or all weights)."""
+    critic_lr: float = 1e-5
+    """AdamW learning rate of the critics."""
+    weight_decay: float = 1e-4
+    """AdamW weight decay of the DT (the critics use none)."""
+    grad_clip: float = 0.25
+    """Clip the global gradient norm of each optimiser's parameters (the original DT's 0.25)."""
+    warmup_steps: int = 0
+    """Linear learning-rate warm-up of the DT."""
+    gamma: float = 0.99
+    """Discount of the n-step TD target, eq. (23)."""
+    rho: float = 0.005
+    """Soft-update coefficient, eq. (26)."""
+    lam: float = 1.0
+    """Weight lambda of the critic term in eq. (25)."""
+    lam_mode: str = "literal"
+    """'literal': L_DT - lambda mean Q (eq. 25); 'normalised': the Q term divided by the detached
+    mean |Q|, as TD3+BC and QT do, so lambda is scale free."""
+    critic_hidden: int = 512
+    critic_layers: int = 3
+    rtg_scale: float | None = None
+    """R^ is divided by it before the encoder; None = the largest return in the dataset."""
+    target_return: float | None = None
+    """R^_1 at inference; None = the largest return in the training dataset."""
+    eval_every: int = 0
+    """Call eval_fn every eval_every steps (0: only at the end)."""
+    device: str = "auto"
+    """'auto' (cuda when available), 'cpu', 'cuda', ..."""
+
+    def __post_init__(self) -> None:
+        def bad(name: str, allowed: str) -> ValueError:
+            return ValueError(f"dt.{name} must be {allowed}, got {getattr(self, name)!r}")
+
+        def is_int(v: Any) -> bool:
+            return isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+
+        if not isinstance(self.backbone, str) or not self.backbone:
+            raise bad("backbone", "'smollm2', a GPT-2 name, 'random[:name]' or a folder")
+        if self.n_layers is not None and not (is_int(self.n_layers) and self.n_layers >= 1):
+            raise bad("n_layers", "None or an int >= 1")
+        if self.lora_rank != "full" and not (is_int(self.lora_rank) and self.lora_rank >= 0):
+            raise bad("lora_rank", "an int >= 0 or 'full'")
+        for name in ("context_len", "batch_size", "steps", "critic_hidden", "critic_layers"):
+            if not (is_int(getattr(self, name)) and getattr(self, name) >= 1):
+                raise bad(name, "an int >= 1")
+        for name in ("warmup_steps", "eval_every"):
+            if not (is_int(getattr(self, name)) and getattr(self, name) >= 0):
+                raise bad(name, "an int >= 0")
+        for name in ("lora_alpha", "lr", "critic_lr", "grad_clip"):
+            if not (isinstance(getattr(self, name), (int, float)) and getattr(self, name) > 0):
+                raise bad(name, "a number > 0")
+        if self.lr_backbone is not None and not self.lr_backbone > 0:
+            raise bad("lr_backbone", "None or a number > 0")
+        if not (isinstance(self.weight_decay, (int, float)) and self.weight_decay >= 0):
+            raise bad("weight_decay", "a number >= 0")
+        if not 0.0 <= self.gamma <= 1.0:
+            raise bad("gamma", "in [0, 1]")
+        if not 0.0 < self.rho <= 1.0:
+            raise bad("rho", "in (0, 1]")
+        if not self.lam >= 0:
+            raise bad("lam", "a number >= 0")
+        if self.lam_mode not in LAM_MODES:
+            raise bad("lam_mode", f"one of {LAM_MODES}")
+        if self.rtg_scale is not None and not self.rtg_scale > 0:
+            raise bad("rtg_scale", "None or a number > 0")
+        if not isinstance(self.device, str):
+            raise bad("device", "'auto' or a torch device string")
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    def replace(self, **changes: Any) -> "DTConfig":
+        return DTConfig(**{**self.to_dict(), **changes})
+
+
+def _check_method(method: str) -> None:
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+
+
+def _device(name: str) -> torch.device:
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(name)
+
+
+# -- model construction ----------------------------------------------------------------------------
+def build_dt(method: str, cfg: DTConfig, obs_dim: int, act_dim: int, horizon: int,
+             rtg_scale: float, seed: int = 0) -> DecisionTransformer:
+    """The DT of a method: backbone (pre-trained or random), adaptation (LoRA / frozen / full),
+    encoder and decoder. The seed fixes every freshly initialised weight."""
+    _check_method(method)
+    torch.manual_seed(seed)
+    backbone, info = load_backbone(cfg.backbone, cfg.n_layers, pretrained=method != "dt")
+    rank = "full" if method == "dt" else cfg.lora_rank
+    backbone = apply_lora(backbone, rank, cfg.lora_alpha)
+    return DecisionTransformer(backbone, info.hidden, obs_dim, act_dim, horizon, rtg_scale, info)
+
+
+def _critics(cfg: DTConfig, obs_dim: int, act_dim: int) -> CriticEnsemble:
+    return CriticEnsemble(obs_dim, act_dim, n=2, hidden=cfg.critic_hidden, layers=cfg.critic_layers)
+
+
+def count_parameters(backbone_config, n_devices: int, lora_rank: int | str, lora_alpha: float = 32.0,
+                     *, horizon: int = 500, act_dim: int = 3, critics: bool = True,
+                     critic_hidden: int = 512, critic_layers: int = 3) -> dict[str, Any]:
+    """Parameters of LLM-CRDT (Table V), counted on the meta device (no memory, no weights).
+
+    :param backbone_config: a transformers config, e.g. ``transformers.GPT2Config()`` (GPT-2 124M).
+    :param n_devices: N; the state has 2 + 2N entries.
+    :param lora_rank: r (0: frozen backbone, no adapters) or ``"full"``.
+    :return: ``backbone`` (pre-trained weights, adapters excluded), ``lora``, ``encoder``,
+        ``decoder``, ``critics`` (the two online critics; targets are copies, not parameters of
+        the model), ``total``, ``trainable`` and ``trainable_fraction``.
+    """
+    from transformers import AutoModel
+    obs_dim = 2 + 2 * int(n_devices)
+    with torch.device("meta"):
+        backbone = AutoModel.from_config(copy.deepcopy(backbone_config))
+        backbone_family(backbone.config)
+        backbone = apply_lora(backbone, lora_rank, lora_alpha)
+        model = DecisionTransformer(backbone, int(backbone_config.hidden_size), obs_dim, act_dim, horizon)
+        ens = CriticEnsemble(obs_dim, act_dim, 2, critic_hidden, critic_layers) if critics else nn.Identity()
+    return _count(model, ens)
+
+
+def _count(model: DecisionTransformer, critics: nn.Module | None) -> dict[str, Any]:
+    n = {"lora": 0, "backbone": 0}
+    for name, p in model.transformer.named_parameters():
+        n["lora" if "lora_" in name else "backbone"] += p.numel()
+    n["encoder"] = sum(p.numel() for p in model.encoder_parameters())
+    n["decoder"] = sum(p.numel() for p in model.decoder_parameters())
+    n["critics"] = sum(p.numel() for p in critics.parameters()) if critics is not None else 0
+    n["total"] = sum(p.numel() for p in model.parameters()) + n["critics"]
+    n["trainable"] = sum(p.numel() for p in model.parameters() if p.requires_grad) + n["critics"]
+    n["trainable_fraction"] = n["trainable"] / n["total"]
+    return n
+
+
+# -- Algorithm 2: segments and targets -----------------------------------------------------------------
+def _returns_to_go(data: OfflineDataset) -> np.ndarray:
+    """R^_t = sum_{t' >= t} r_t' within each episode, for every row of the full arrays."""
+    rtg = np.zeros(len(data.rewards), np.float64)
+    offs = data.episode_offsets
+    for k in range(len(offs) - 1):
+        r = data.rewards[offs[k]:offs[k + 1]].astype(np.float64)
+        rtg[offs[k]:offs[k + 1]] = np.cumsum(r[::-1])[::-1]
+    return rtg.astype(np.float32)
+
+
+def sample_segments(data: OfflineDataset, rtg: np.ndarray, batch_size: int, context_len: int,
+                    rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """B segments of K steps (Algorithm 2, lines 5-6): episode e uniform over the view, end slot
+    t_e uniform in the episode, the K steps ending at t_e, left-padded when t_e < K - 1.
+
+    :return: ``returns_to_go`` (B, K), ``states`` (B, K, obs), ``actions`` (B, K, act),
+        ``rewards`` (B, K), ``terminals`` (B, K), ``timesteps`` (B, K) and ``mask`` (B, K);
+        padded entries are zeros and mask False. The last column is always the real step t_e.
+    """
+    K = context_len
+    episodes = data.episodes[rng.integers(0, data.n_episodes, batch_size)]
+    start = data.episode_offsets[episodes]                                   # (B,)
+    length = data.episode_offsets[episodes + 1] - start                      # (B,)
+    t_end = (rng.random(batch_size) * length).astype(np.int64)               # (B,) in [0, T_e)
+    steps = t_end[:, None] - (K - 1) + np.arange(K)[None, :]                 # (B, K) slot indices
+    mask = steps >= 0
+    rows = np.where(mask, start[:, None] + steps, start[:, None])            # (B, K) valid rows
+    m3 = mask[..., None]
+    return {
+        "returns_to_go": np.where(mask, rtg[rows], 0.0).astype(np.float32),
+        "states": np.where(m3, data.observations[rows], 0.0).astype(np.float32),
+        "actions": np.where(m3, data.actions[rows], 0.0).astype(np.float32),
+        "rewards": np.where(mask, data.rewards[rows], 0.0).astype(np.float32),
+        "terminals": mask & data.terminations[rows],
+        "timesteps": np.where(mask, steps, 0).astype(np.int64),
+        "mask": mask,
+    }
+
+
+def n_step_td_targets(rewards: torch.Tensor, terminals: torch.Tensor, mask: torch.Tensor,
+                      q_boot: torch.Tensor, gamma: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """The n-step TD targets of eq. (23) for the steps i = t-K+1 .. t-1 of a window ending at t:
+
+        Q^_i = sum_{j=i}^{t-1} gamma^{j-i} r_j + gamma^{t-i} min_h Q_phi'_h(s_t, a^_t),
+
+    computed backwards, G_{t} = q_boot and G_i = r_i + gamma (1 - term_i) G_{i+1}: a transition that
+    ends the episode (term_i, s_{i+1} terminal) stops the sum there and nothing is bootstrapped
+    beyond it.
+
+    :param rewards: (B, K).
+    :param terminals: (B, K) bool: transition i ended the episode.
+    :param mask: (B, K) bool, real steps (left padding).
+    :param q_boot: (B,) min of the target critics at (s_t, a^_t), a^_t from the target DT.
+    :return: targets (B, K-1) for the first K-1 steps, and where they count (B, K-1) bool.
+    """
+    B, K = rewards.shape
+    cont = 1.0 - terminals.to(rewards.dtype)
+    g = q_boot
+    out = []
+    for i in range(K - 2, -1, -1):
+        g = rewards[:, i] + gamma * cont[:, i] * g                            # (B,)
+        out.append(g)
+    targets = torch.stack(out[::-1], dim=1) if out else rewards[:, :0]      # (B, K-1)
+    return targets, mask[:, :-1].bool()
+
+
+def _masked_mean(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    """Mean of x over the True entries of mask (a zero when none): padding never counts."""
+    m = mask.to(x.dtype)
+    return (x * m).sum() / m.sum().clamp(min=1.0)
+
+
+# -- the learned model, its controller, save / load --------------------------------------------------
+class DTController:
+    """Algorithm 3: the autoregressive control loop of a trained DT (an evaluation controller).
+
+    The context holds the K most recent (R^_i, s_i, a_i); the current step contributes (R^_t, s_t)
+    and a placeholder action (the state token cannot see it: causal attention). While t < K the
+    context is left-padded and masked. R^_1 = ``target_return``; R^_{t+1} = R^_t - r_t.
+    """
+
+    def __init__(self, model: DecisionTransformer, context_len: int, target_return: float):
+        self.model, self.K, self.target_return = model, int(context_len), float(target_return)
+        self.device = next(model.parameters()).device
+        self.begin_episode(None)
+
+    def begin_episode(self, env) -> None:
+        if env is not None:
+            obs_dim = int(np.prod(env.observation_space.shape))
+            if obs_dim != self.model.obs_dim:
+                raise ValueError(f"the environment's observations have {obs_dim} entries but the DT "
+                                 f"was trained on {self.model.obs_dim} (another n_devices?)")
+        K, dev, m = self.K, self.device, self.model
+        self.rtg = torch.zeros(1, K, device=dev)
+        self.states = torch.zeros(1, K, m.obs_dim, device=dev)
+        self.actions = torch.zeros(1, K, m.act_dim, device=dev)
+        self.timesteps = torch.zeros(1, K, dtype=torch.long, device=dev)
+        self.mask = torch.zeros(1, K, dtype=torch.bool, device=dev)
+        self.t, self.R = 0, self.target_return
+
+    @torch.inference_mode()
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        for buf in (self.rtg, self.states, self.actions, self.timesteps, self.mask):
+            buf[:, :-1] = buf[:, 1:].clone()  # slide the window by one step
+        self.rtg[0, -1] = self.R
+        self.states[0, -1] = torch.as_tensor(np.asarray(obs, np.float32), device=self.device)
+        self.actions[0, -1] = 0.0
+        self.timesteps[0, -1] = self.t
+        self.mask[0, -1] = True
+        was_training = self.model.training
+        self.model.eval()
+        action = self.model(self.rtg, self.states, self.actions, self.timesteps, self.mask)[0, -1]
+        self.model.train(was_training)
+        self.actions[0, -1] = action
+        return action.clamp(-1.0, 1.0).cpu().numpy().astype(np.float32)
+
+    def observe(self, reward: float) -> None:
+        self.R -= float(reward)
+        self.t += 1
+
+
+@dataclass
+class TrainedDT:
+    """A trained decision transformer with its training record (SB3-like ``save`` / ``load``)."""
+
+    method: str
+    cfg: DTConfig
+    model: DecisionTransformer
+    critics: CriticEnsemble | None
+    obs_dim: int
+    act_dim: int
+    horizon: int
+    rtg_scale: float
+    default_target_return: float
+    seed: int
+    log: dict[str, list[float]] = field(default_factory=dict)
+    curve: list[tuple[int, float]] = field(default_factory=list)
+    wall_s: float = 0.0
+    """Seconds to build and train the model (the evaluations of eval_fn excluded)."""
+
+    @property
+    def backbone_info(self) -> BackboneInfo:
+        return self.model.backbone_info
+
+    @property
+    def parameter_counts(self) -> dict[str, Any]:
+        return _count(self.model, self.critics)
+
+    @property
+    def n_trainable(self) -> int:
+        return int(self.parameter_counts["trainable"])
+
+    @property
+    def n_total(self) -> int:
+        return int(self.parameter_counts["total"])
+
+    def controller(self, target_return: float | None = None) -> DTController:
+        """An Algorithm-3 controller; R^_1 = target_return (default: cfg.target_return or the
+        largest return in the training dataset)."""
+        R1 = self.default_target_return if target_return is None else float(target_return)
+        return DTController(self.model, self.cfg.context_len, R1)
+
+    def save(self, folder: str | Path) -> Path:
+        """Write the trainable tensors (never the frozen pre-trained weights), the config and the
+        training record into ``folder``."""
+        from safetensors.torch import save_file
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        save_file(_trainable_state(self.model), str(folder / "dt.safetensors"))
+        if self.critics is not None:
+            save_file({k: v.detach().cpu().contiguous() for k, v in self.critics.state_dict().items()},
+                      str(folder / "critics.safetensors"))
+        meta = {"method": self.method, "cfg": self.cfg.to_dict(), "obs_dim": self.obs_dim,
+                "act_dim": self.act_dim, "horizon": self.horizon, "rtg_scale": self.rtg_scale,
+                "default_target_return": self.default_target_return, "seed": self.seed,
+                "wall_s": self.wall_s, "curve": self.curve, "log": self.log,
+                "backbone_info": self.backbone_info.to_dict(), "parameters": self.parameter_counts}
+        (folder / "trained_dt.json").write_text(json.dumps(meta))
+        return folder
+
+    @classmethod
+    def load(cls, folder: str | Path, device: str | None = None) -> "TrainedDT":
+        """Rebuild from :meth:`save`: the backbone comes from the backbone loader again, the
+        trainable tensors from the folder."""
+        from safetensors.torch import load_file
+        folder = Path(folder)
+        meta = json.loads((folder / "trained_dt.json").read_text())
+        cfg = DTConfig(**meta["cfg"])
+        dev = _device(device or cfg.device)
+        model = build_dt(meta["method"], cfg, meta["obs_dim"], meta["act_dim"], meta["horizon"],
+                         meta["rtg_scale"], meta["seed"])
+        state = load_file(str(folder / "dt.safetensors"))
+        expected = set(_trainable_state(model))
+        if set(state) != expected:
+            raise ValueError(f"{folder}: stored tensors do not match the rebuilt model "
+                             f"(missing {sorted(expected - set(state))[:5]}, "
+                             f"unexpected {sorted(set(state) - expected)[:5]})")
+        model.load_state_dict(state, strict=False)
+        critics = None
+        if (folder / "critics.safetensors").is_file():
+            critics = _critics(cfg, meta["obs_dim"], meta["act_dim"])
+            critics.load_state_dict(load_file(str(folder / "critics.safetensors")))
+            critics.to(dev)
+        return cls(meta["method"], cfg, model.to(dev).eval(), critics, meta["obs_dim"], meta["act_dim"],
+                   meta["horizon"], meta["rtg_scale"], meta["default_target_return"], meta["seed"],
+                   meta["log"], [tuple(c) for c in meta["curve"]], meta["wall_s"])
+
+
+def _trainable_state(model: nn.Module) -> dict[str, torch.Tensor]:
+    """Trainable tensors by name, without the token embedding (inputs_embeds bypasses it, so it
+    never changes from its initial value)."""
+    return {n: p.detach().cpu().contiguous() for n, p in model.named_parameters()
+            if p.requires_grad and not n.endswith(_TOKEN_EMBEDDINGS)}
+
+
+def _share_frozen(target: nn.Module, source: nn.Module) -> None:
+    """Let the target DT use the online DT's frozen tensors (they never change): no second copy
+    of the pre-trained backbone in memory, and eq. (26) only has the trainable part to mix."""
+    for (_, t), (_, s) in zip(target.named_parameters(), source.named_parameters()):
+        if not s.requires_grad:
+            t.data = s.data
+
+
+@torch.no_grad()
+def _soft_update_trainable(target: nn.Module, source: nn.Module, rho: float) -> None:
+    """Eq. (26) over the parameters that train (the frozen ones are shared, see _share_frozen)."""
+    pairs = [(t, s) for t, s in zip(target.parameters(), source.parameters()) if s.requires_grad]
+    if pairs:
+        torch._foreach_lerp_([t for t, _ in pairs], [s for _, s in pairs], rho)
+
+
+# -- Algorithm 2 ----------------------------------------------------------------------------------------
+def _horizon(data: OfflineDataset, horizon: int | None) -> int:
+    if horizon is not None:
+        return int(horizon)
+    system = data.metadata.get("system") or {}
+    if isinstance(system, dict) and "horizon" in system:
+        return int(system["horizon"])
+    return int(data.lengths.max())
+
+
+def _optimizer(model: DecisionTransformer, cfg: DTConfig) -> torch.optim.Optimizer:
+    backbone = [p for p in model.transformer.parameters() if p.requires_grad]
+    heads = [p for p in model.encoder_parameters() + model.decoder_parameters() if p.requires_grad]
+    groups = [{"params": heads, "lr": cfg.lr}]
+    if backbone:
+        groups.append({"params": backbone, "lr": cfg.lr_backbone or cfg.lr})
+    return torch.optim.AdamW(groups, weight_decay=cfg.weight_decay)
+
+
+LOG_KEYS = ("losses/action_mse", "losses/dt", "losses/critic", "losses/q_term", "q/mean", "q/std")
+
+
+class CRDTLearner:
+    """The networks of Algorithm 2 and one update (its lines 7-12).
+
+    Holds the DT pi_theta and its optimiser; for ``"llm_crdt"`` also the twin critics, their
+    targets, the target DT pi_theta' (sharing the frozen backbone tensors) and the critic optimiser.
+    """
+
+    def __init__(self, method: str, cfg: DTConfig, obs_dim: int, act_dim: int, horizon: int,
+                 rtg_scale: float, seed: int = 0):
+        _check_method(method)
+        self.method, self.cfg, self.act_dim = method, cfg, act_dim
+        self.device = _device(cfg.device)
+        self.model = build_dt(method, cfg, obs_dim, act_dim, horizon, rtg_scale, seed)
+        self.model.to(self.device).train()
+        self.optim = _optimizer(self.model, cfg)
+        self.warmup = torch.optim.lr_scheduler.LambdaLR(
+            self.optim, lambda s: min(1.0, (s + 1) / max(1, cfg.warmup_steps)))
+        self.actor_params = [p for g in self.optim.param_groups for p in g["params"]]
+        self.regularised = method == "llm_crdt"
+        self.critics = self.target_critics = self.target_dt = self.critic_optim = None
+        if self.regularised:
+            self.critics = _critics(cfg, obs_dim, act_dim).to(self.device)
+            self.target_critics = copy.deepcopy(self.critics).requires_grad_(False)
+            self.critic_optim = torch.optim.AdamW(self.critics.parameters(), lr=cfg.critic_lr,
+                                                  weight_decay=0.0)
+            self.target_dt = copy.deepcopy(self.model).eval().requires_grad_(False)
+            _share_frozen(self.target_dt, self.model)
+
+    def batch(self, segments: dict[str, np.ndarray]) -> dict[str, torch.Tensor]:
+        return {k: torch.as_tensor(v, device=self.device) for k, v in segments.items()}
+
+    def update(self, b: dict[str, torch.Tensor]) -> dict[str, float]:
+        """One gradient step on a batch of segments (:func:`sample_segments`, as tensors)."""
+        cfg, model, critics = self.cfg, self.model, self.critics
+        inputs = (b["returns_to_go"], b["states"], b["actions"], b["timesteps"], b["mask"])
+        mask = b["mask"]
+        row = {k: float("nan") for k in LOG_KEYS}
+
+        if self.regularised:
+            # Lines 7-9: a^_t from the target DT, n-step TD targets (eq. 23), critic loss (eq. 24).
+            with torch.no_grad():
+                a_t = self.target_dt(*inputs)[:, -1]                                      # (B, act)
+                q_boot = self.target_critics(b["states"][:, -1], a_t).min(dim=0).values   # (B,)
+                td, td_mask = n_step_td_targets(b["rewards"], b["terminals"], mask, q_boot, cfg.gamma)
+            q_data = critics(b["states"][:, :-1], b["actions"][:, :-1])                   # (2, B, K-1)
+            critic_loss = sum(_masked_mean((q - td) ** 2, td_mask) for q in q_data)
+            self.critic_optim.zero_grad(set_to_none=True)
+            critic_loss.backward()
+            nn.utils.clip_grad_norm_(critics.parameters(), cfg.grad_clip)
+            self.critic_optim.step()
+            row["losses/critic"] = critic_loss.item()
+
+        # Lines 10-11: the DT's actions at every step of the window and its loss (eq. 25).
+        a_hat = model(*inputs)                                                             # (B, K, act)
+        dt_loss = _masked_mean(((a_hat - b["actions"]) ** 2).sum(-1), mask)                # L_DT
+        loss = dt_loss
+        if self.regularised:
+            critics.requires_grad_(False)  # the Q term trains the DT, not the critic
+            q_pi = critics.critics[0](b["states"], a_hat)                                  # (B, K)
+            critics.requires_grad_(True)
+            scale = 1.0
+            if cfg.lam_mode == "normalised":
+                scale = _masked_mean(q_pi.abs(), mask).detach().clamp(min=1e-6)
+            q_term = -cfg.lam * _masked_mean(q_pi, mask) / scale
+            loss = dt_loss + q_term
+            q_real = q_pi.detach()[mask]
+            row.update({"losses/q_term": q_term.item(), "q/mean": q_real.mean().item(),
+                        "q/std": q_real.std().item() if q_real.numel() > 1 else 0.0})
+        self.optim.zero_grad(set_to_none=True)
+        loss.backward()
+        nn.utils.clip_grad_norm_(self.actor_params, cfg.grad_clip)
+        self.optim.step()
+        self.warmup.step()
+
+        # Line 12: soft updates of the target critics and the target DT (eq. 26).
+        if self.regularised:
+            soft_update(self.target_critics, critics, cfg.rho)
+            _soft_update_trainable(self.target_dt, model, cfg.rho)
+
+        row["losses/dt"] = dt_loss.item()
+        row["losses/action_mse"] = row["losses/dt"] / self.act_dim  # per action component
+        return row
+
+
+def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, seed: int = 0, *,
+             horizon: int | None = None, eval_fn: Callable[[DTController], float] | None = None,
+             progress: bool = False) -> TrainedDT:
+    """Train one of the three decision transformers on an offline dataset (Algorithm 2).
+
+    :param method: ``"dt"``, ``"llm_dt"`` or ``"llm_crdt"``.
+    :param dataset: the offline trajectories D (a view: only its episodes are sampled).
+    :param cfg: the ``dt`` section of a profile (default: the paper's values).
+    :param seed: seeds every random initialisation and the segment sampler.
+    :param horizon: the episode horizon T (time-embedding size); default: the dataset's system
+        metadata, else its longest episode.
+    :param eval_fn: ``eval_fn(controller) -> float`` is called every ``cfg.eval_every`` steps and
+        after the last step; its values form ``TrainedDT.curve``. The last model is returned,
+        never the best of the curve.
+    :return: the trained model; ``log`` holds one entry per step of ``step`` and
+        :data:`LOG_KEYS` (NaN where a method has no critic).
+    """
+    _check_method(method)
+    cfg = cfg or DTConfig()
+    if not isinstance(dataset, OfflineDataset):
+        raise ValueError(f"dataset must be an OfflineDataset, got {type(dataset).__name__}")
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    obs_dim, act_dim, T = dataset.obs_dim, dataset.act_dim, _horizon(dataset, horizon)
+    returns = dataset.returns
+    rtg_scale = float(cfg.rtg_scale or max(float(np.abs(returns).max()), 1e-6))
+    target_return = float(cfg.target_return if cfg.target_return is not None else returns.max())
+    rtg = _returns_to_go(dataset)
+    learner = CRDTLearner(method, cfg, obs_dim, act_dim, T, rtg_scale, seed)
+    model = learner.model
+    trained = TrainedDT(method, cfg, model, learner.critics, obs_dim, act_dim, T, rtg_scale,
+                        target_return, seed)
+    log: dict[str, list[float]] = {"step": [], **{k: [] for k in LOG_KEYS}}
+    eval_s = 0.0
+
+    def evaluate(step: int) -> None:
+        nonlocal eval_s
+        if eval_fn is not None:
+            t_eval = time.perf_counter()
+            model.eval()
+            trained.curve.append((step, float(eval_fn(trained.controller()))))
+            model.train()
+            eval_s += time.perf_counter() - t_eval
+
+    it = range(1, cfg.steps + 1)
+    if progress:
+        from tqdm.auto import tqdm
+        it = tqdm(it, desc=f"{method} seed {seed}", leave=False)
+    for step in it:
+        segments = sample_segments(dataset, rtg, cfg.batch_size, cfg.context_len, rng)
+        row = learner.update(learner.batch(segments))
+        log["step"].append(step)
+        for k in LOG_KEYS:
+            log[k].append(row[k])
+        if cfg.eval_every and step % cfg.eval_every == 0 and step != cfg.steps:
+            evaluate(step)
+    evaluate(cfg.steps)
+    model.eval()
+    trained.log = log
+    trained.wall_s = time.perf_counter() - t0 - eval_s  # building + training, evaluation excluded
+    return trained

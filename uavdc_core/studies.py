@@ -1,0 +1,160 @@
+"""The studies of Section V beyond the main comparison, as lists of pure jobs.
+
+* system sweeps (Fig. "sys_settings_EE"): every method at every value of N, D_max, omega_max, H --
+  each point with its own behaviour agents, dataset and offline training;
+* dataset quality and quantity (Fig. "Data_QA" (b), (c));
+* the schedulers of Algorithm 1's comparison (Fig. "device_selection");
+* LoRA rank (Table IV), context length and backbone size (Fig. "LLMs_contextLen").
+
+Each study reads its values and budgets from the ``studies`` section of a profile
+(:class:`StudyConfig`). Its ``overrides`` are dotted profile overrides applied to every job of
+the studies (smaller budgets on a CPU), so the main comparison keeps its own budgets.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Iterable
+
+import numpy as np
+
+from . import experiments as ex
+from .profiles import Profile, load_profile
+
+__all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
+           "dataset_quantity", "schedulers", "lora_ranks", "context_and_backbone"]
+
+SWEEPS = ("n_devices", "d_max", "omega_max", "height")
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Values and budgets of the studies (the ``studies`` section of a profile)."""
+
+    seeds: tuple[int, ...] = (0, 1, 2)
+    """Training seeds of every study job."""
+    overrides: dict[str, Any] = field(default_factory=dict)
+    """Dotted profile overrides for study jobs, e.g. {"dt.steps": 300} (budgets only)."""
+    n_devices: tuple[int, ...] = (50, 100, 150, 200)
+    """Values of the device-count sweep, Fig. "sys_settings_EE" (a)."""
+    d_max: tuple[float, ...] = (10.0, 20.0, 30.0, 40.0)
+    """Values of the maximum-data sweep (MB), (b)."""
+    omega_max: tuple[float, ...] = (0.6, 0.8, 1.0, 1.2)
+    """Values of the maximum-azimuth sweep (radians), (c)."""
+    height: tuple[float, ...] = (60.0, 100.0, 150.0, 200.0)
+    """Values of the flight-height sweep (m), (d)."""
+    sweep_methods: tuple[str, ...] = ex.METHODS
+    """Methods drawn in the sweeps."""
+    fractions: tuple[float, ...] = (0.1, 0.2, 0.4, 0.8, 1.0)
+    """Shares of the SAC dataset, Fig. "Data_QA" (c)."""
+    scheduler_sweep: str = "n_devices"
+    """System parameter across which the schedulers are compared."""
+    lora_ranks: tuple[Any, ...] = (0, 8, 16, 24, 32, "full")
+    """LoRA ranks of Table IV ("full" = full fine-tuning)."""
+    context_lens: tuple[int, ...] = (5, 10, 20, 30)
+    """Context lengths K of Fig. "LLMs_contextLen"."""
+    backbone_layers: tuple[int, ...] = (2, 4, 8)
+    """Backbone sizes of Fig. "LLMs_contextLen": layers kept of the embedded SmolLM2."""
+
+    def __post_init__(self) -> None:
+        for name in ("seeds", "n_devices", "d_max", "omega_max", "height", "sweep_methods", "fractions",
+                     "lora_ranks", "context_lens", "backbone_layers"):
+            value = getattr(self, name)
+            if not isinstance(value, (list, tuple)) or not value:
+                raise ValueError(f"studies.{name} must be a non-empty list, got {value!r}")
+            object.__setattr__(self, name, tuple(value))
+        bad = set(self.sweep_methods) - set(ex.METHODS)
+        if bad:
+            raise ValueError(f"studies.sweep_methods must be among {ex.METHODS}, got {sorted(bad)}")
+        if self.scheduler_sweep not in SWEEPS:
+            raise ValueError(f"studies.scheduler_sweep must be one of {SWEEPS}, got {self.scheduler_sweep!r}")
+        if any(not 0 < f <= 1 for f in self.fractions):
+            raise ValueError(f"studies.fractions must lie in (0, 1], got {self.fractions}")
+
+
+def study_config(profile: str | Profile) -> StudyConfig:
+    return load_profile(profile).section("studies", StudyConfig)
+
+
+def study_profile(profile: str | Profile) -> Profile:
+    """The profile with the studies' budget overrides applied."""
+    profile = load_profile(profile)
+    return profile.override(study_config(profile).overrides)
+
+
+def sweep_profile(profile: str | Profile, parameter: str, value: Any) -> Profile:
+    """The study profile at one point of a system sweep."""
+    if parameter not in SWEEPS:
+        raise ValueError(f"sweep must be one of {SWEEPS}, got {parameter!r}")
+    return load_profile(study_profile(profile), {f"system.{parameter}": value})
+
+
+def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None = None,
+          methods: Iterable[str] | None = None) -> dict[Any, dict[str, list[dict]]]:
+    """Every method at every value of ``parameter``: {value: records of :func:`experiments.run`}."""
+    sc = study_config(profile)
+    values = list(getattr(sc, parameter) if values is None else values) if parameter in SWEEPS else None
+    if values is None:
+        raise ValueError(f"sweep must be one of {SWEEPS}, got {parameter!r}")
+    methods = list(sc.sweep_methods if methods is None else methods)
+    return {v: ex.run(sweep_profile(profile, parameter, v), methods, sc.seeds) for v in values}
+
+
+def dataset_quality(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY) -> dict[str, dict]:
+    """Fig. "Data_QA" (b): the DT family trained on the SAC and on the TD3 dataset."""
+    p, sc = study_profile(profile), study_config(profile)
+    return {d: ex.run(p, list(methods), sc.seeds, dataset=d) for d in ex.ONLINE[::-1]}
+
+
+def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY,
+                     fractions: Iterable[float] | None = None) -> dict[float, dict]:
+    """Fig. "Data_QA" (c): the DT family on shares of the SAC dataset (views, not copies)."""
+    p, sc = study_profile(profile), study_config(profile)
+    fractions = list(sc.fractions if fractions is None else fractions)
+    return {f: ex.run(p, list(methods), sc.seeds, fraction=f) for f in fractions}
+
+
+def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
+               method: str = "llm_crdt") -> dict[Any, dict[str, dict[str, Any]]]:
+    """Fig. "device_selection": each scheduler with the UAV flown by ``method`` (its trained models
+    of the sweep) and by the full-knowledge planner, at each value of the scheduler sweep."""
+    from .allocator import SCHEDULERS
+    from .evaluation import evaluate, make_env, mean_ci
+    from .policies import HoverPlanner
+
+    sc = study_config(profile)
+    parameter = sc.scheduler_sweep
+    values = list(getattr(sc, parameter) if values is None else values)
+    out: dict[Any, dict[str, dict[str, Any]]] = {}
+    for v in values:
+        p = sweep_profile(profile, parameter, v)
+        ev = p.evaluation
+        trained = [ex.train(p, ex.Job(method, s)) for s in sc.seeds]
+        out[v] = {}
+        for sched in SCHEDULERS:
+            per_seed = [float(np.mean(ex.evaluate_job(p, t, sched))) for t in trained]
+            env = make_env(p.system, layout_seed=ev.layout_seed, scheduler=sched)
+            planner = evaluate(HoverPlanner(), env, ev.seeds)
+            out[v][sched] = {method: mean_ci(per_seed), "planner": mean_ci(planner)}
+    return out
+
+
+def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> dict[Any, list[dict]]:
+    """Table IV: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
+    p, sc = study_profile(profile), study_config(profile)
+    ranks = list(sc.lora_ranks if ranks is None else ranks)
+    return {r: ex.run(p, ["llm_crdt"], sc.seeds, dt_overrides=(("lora_rank", r),))["llm_crdt"] for r in ranks}
+
+
+def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | None = None,
+                         layers: Iterable[int] | None = None) -> dict[tuple[str, int], list[dict]]:
+    """Fig. "LLMs_contextLen": LLM-CRDT for each (backbone, context length K). The backbones are
+    the embedded SmolLM2 truncated to each of ``layers`` ("smollm2:<L>"), and every GPT-2 whose
+    weights are present locally ("gpt2", ...)."""
+    from .backbones import GPT2_NAMES, weights_available
+    p, sc = study_profile(profile), study_config(profile)
+    context_lens = list(sc.context_lens if context_lens is None else context_lens)
+    layers = list(sc.backbone_layers if layers is None else layers)
+    variants = {f"smollm2:{n}": (("backbone", "smollm2"), ("n_layers", n)) for n in layers}
+    variants |= {g: (("backbone", g), ("n_layers", None)) for g in GPT2_NAMES if weights_available(g)}
+    return {(name, k): ex.run(p, ["llm_crdt"], sc.seeds, dt_overrides=ov + (("context_len", k),))["llm_crdt"]
+            for name, ov in variants.items() for k in context_lens}
