@@ -43,7 +43,7 @@ studies:                # Section V studies (uavdc_core.studies): the base value
   d_max: [20.0, 30.0]
   omega_max: [0.8, 1.0]
   height: [60.0, 100.0, 150.0]
-  fractions: [0.4, 1.0]
+  fractions: [0.2, 1.0]
   lora_ranks: [0, 4, "full"]
   context_lens: [3, 5]
   backbone_layers: [1, 2]
