@@ -36,7 +36,8 @@ def test_every_toc_page_has_html_with_its_figures(smoke_book):
         if nb.is_file():
             n_figures = sum(1 for c in json.loads(nb.read_text())["cells"] for o in c.get("outputs", [])
                             if "image/png" in o.get("data", {}))
-            assert n_figures > 0 and len(re.findall(r"<img ", text)) >= n_figures, f"{f} lost its figures"
+            assert n_figures > 0 or f.endswith("09_claims"), f"{f} drew no figure"  # the claims page is a table
+            assert len(re.findall(r"<img ", text)) >= n_figures, f"{f} lost its figures"
     assert "tex-chtml" in (root / "_build" / "html" / "generated" / "01_system_model.html").read_text()
 
 
@@ -46,4 +47,89 @@ def test_bad_parameters_fail_at_the_parameters_cell(tmp_path, monkeypatch, param
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     with pytest.raises(pm.PapermillExecutionError, match=needle):
         pm.execute_notebook(str(ROOT / "notebooks" / "01_system_model.ipynb"), str(tmp_path / "out.ipynb"),
+                            parameters={"profile": "smoke", **params}, progress_bar=False, cwd=str(ROOT))
+
+
+def test_behaviour_page(smoke_book):
+    r = results(smoke_book, "02_behaviour_policies")
+    assert set(r["methods"]) == {"sac", "td3", "bc", "td3_bc", "sac_n"}
+    for m, s in r["methods"].items():
+        assert s["n"] == 2 and len(s["values"]) == 2, m
+    assert set(r["datasets"]) == {"SAC", "TD3"} and all(d["episodes"] > 0 for d in r["datasets"].values())
+    assert all(len(c) == 2 and c[0]["steps"] for c in r["curves"].values())
+
+
+def test_offline_comparison_has_all_eight_methods(smoke_book):
+    from uavdc_core.experiments import METHODS
+    r = results(smoke_book, "03_offline_comparison")
+    assert list(r["methods"]) == list(METHODS)
+    assert r["paper"] == {"llm_crdt": 2.2975}
+    assert r["backbone"]["name"] == "smollm2" and r["backbone"]["pretrained"]
+    dt = r["methods"]
+    assert dt["llm_crdt"]["n_trainable"] < dt["llm_crdt"]["n_total"]   # LoRA: the backbone is frozen
+    assert dt["dt"]["n_trainable"] == dt["dt"]["n_total"]               # DT: everything trains
+    assert r["upper_bound"] > r["reference"]["planner"]["mean"]
+
+
+@pytest.mark.parametrize("sweep", ["n_devices", "d_max", "omega_max", "height"])
+def test_every_sweep_value_is_present(smoke_book, sweep):
+    from uavdc_core import load_profile, studies
+    r = results(smoke_book, f"04_system_settings_{sweep}")
+    values = [str(v) for v in getattr(studies.study_config(load_profile("smoke")), sweep)]
+    assert len(r["methods"]) == 8
+    for m, per_value in r["methods"].items():
+        assert list(per_value) == values, (m, list(per_value))
+    assert list(r["reference"]) == values
+
+
+def test_dataset_quality_and_quantity(smoke_book):
+    r = results(smoke_book, "05_dataset_quality")
+    assert set(r["quality"]) == {"sac", "td3"}
+    assert set(r["quantity"]) == {"0.2", "1.0"}
+    assert all(set(v) == {"dt", "llm_dt", "llm_crdt"} for v in r["quality"].values())
+
+
+def test_scheduler_page(smoke_book):
+    r = results(smoke_book, "06_scheduler_comparison")
+    for per_value in r["results"].values():
+        assert set(per_value) == {"optimal", "random", "data_aware", "gain_aware"}
+        # the planner flies the same path whatever the scheduler: Algorithm 1 is optimal per slot
+        assert per_value["optimal"]["planner"]["mean"] >= per_value["random"]["planner"]["mean"] - 1e-9
+
+
+def test_lora_page_parameter_counts(smoke_book):
+    r = results(smoke_book, "07_lora_rank")
+    assert r["gpt2_increments_match_paper"] is True
+    base = r["gpt2_counts"]["0"]["total"]
+    assert [r["gpt2_counts"][k]["total"] - base for k in ("8", "16", "24", "32")] == [442_368, 884_736, 1_327_104, 1_769_472]
+    assert r["trained_counts"]["full"]["trainable_fraction"] == 1.0
+    assert r["trained_counts"]["0"]["lora"] == 0
+
+
+def test_context_page(smoke_book):
+    r = results(smoke_book, "08_context_and_backbone")
+    assert set(r["efficiency"]) == {f"smollm2:{n}|{k}" for n in (1, 2) for k in (3, 5)}
+    assert r["backbones"]["gpt2"]["#layers"] == 12 and r["backbones"]["gpt2-xl"]["hidden size"] == 1600
+
+
+def test_claims_page_has_a_verdict_in_every_row(smoke_book):
+    from uavdc_core.claims import VERDICTS
+    r = results(smoke_book, "09_claims")
+    assert len(r["rows"]) >= 12
+    assert all(row["verdict"] in VERDICTS for row in r["rows"])
+    tested = [row for row in r["rows"] if row["verdict"] in VERDICTS[:2]]
+    assert len(tested) >= 10, [row["claim"] for row in r["rows"] if row not in tested]
+
+
+@pytest.mark.parametrize("notebook,params,needle", [
+    ("04_system_settings.ipynb", {"sweep": "speed"}, "sweep"),
+    ("05_dataset_quality.ipynb", {"fractions": [-0.1, 1.0]}, "fractions"),
+    ("07_lora_rank.ipynb", {"ranks": [0, 100_000]}, "ranks"),
+    ("08_context_and_backbone.ipynb", {"layers": [99]}, "layers"),
+    ("02_behaviour_policies.ipynb", {"profile": "laptop"}, "profile"),
+])
+def test_bad_parameters_of_later_pages(tmp_path, monkeypatch, notebook, params, needle):
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))  # the default cache keeps SmolLM2's conversion
+    with pytest.raises(pm.PapermillExecutionError, match=needle):
+        pm.execute_notebook(str(ROOT / "notebooks" / notebook), str(tmp_path / "out.ipynb"),
                             parameters={"profile": "smoke", **params}, progress_bar=False, cwd=str(ROOT))
