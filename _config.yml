@@ -16,6 +16,7 @@ sphinx:
     - sphinx-mathjax-offline
   config:
     html_show_copyright: false
+    nb_render_markdown_format: myst   # tables printed by the notebooks (text/markdown) render as tables
     suppress_warnings: ["mystnb.unknown_mime_type"]
 parse:
   myst_enable_extensions: ["dollarmath", "amsmath", "colon_fence", "deflist"]

@@ -8,15 +8,19 @@
   output: 03_offline_comparison
 - notebook: notebooks/04_system_settings.ipynb
   output: 04_system_settings_n_devices
+  title: "Energy efficiency against the number of devices"
   parameters: {sweep: n_devices}
 - notebook: notebooks/04_system_settings.ipynb
   output: 04_system_settings_d_max
+  title: "Energy efficiency against the maximum data amount"
   parameters: {sweep: d_max}
 - notebook: notebooks/04_system_settings.ipynb
   output: 04_system_settings_omega_max
+  title: "Energy efficiency against the maximum azimuth angle"
   parameters: {sweep: omega_max}
 - notebook: notebooks/04_system_settings.ipynb
   output: 04_system_settings_height
+  title: "Energy efficiency against the flight height"
   parameters: {sweep: height}
 - notebook: notebooks/05_dataset_quality.ipynb
   output: 05_dataset_quality

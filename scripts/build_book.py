@@ -56,10 +56,25 @@ def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERAT
         pm.execute_notebook(str(ROOT / page["notebook"]), str(out), parameters=params,
                             kernel_name=kernel_name(), cwd=str(ROOT), progress_bar=False)
         wall = time.perf_counter() - t0
+        if page.get("title"):
+            retitle(out, page["title"])
         print(f"[book] {page['output']}: {wall:.1f} s", flush=True)
         log.append({"page": page["output"], "notebook": page["notebook"], "parameters": params,
                     "wall_s": round(wall, 2)})
     return log
+
+
+def retitle(notebook: Path, title: str) -> None:
+    """Replace the first Markdown heading of an executed notebook (its page title in the book)."""
+    import nbformat
+
+    nb = nbformat.read(notebook, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "markdown" and cell.source.lstrip().startswith("# "):
+            first, _, rest = cell.source.lstrip().partition("\n")
+            cell.source = f"# {title}\n{rest}"
+            break
+    nbformat.write(nb, notebook)
 
 
 def _version(name: str) -> str:
