@@ -29,6 +29,24 @@ def smoke_book(tmp_path_factory):
 
 
 @pytest.fixture
+def profile():
+    from uavdc_core import load_profile
+    return load_profile("smoke")
+
+
+@pytest.fixture(scope="module")
+def module_cache(tmp_path_factory, request):
+    """One cache per test module: its tests share trained agents and datasets."""
+    return tmp_path_factory.mktemp(f"{request.module.__name__}-cache")
+
+
+@pytest.fixture
+def cache(module_cache, monkeypatch):
+    monkeypatch.setenv("UAVDC_CACHE", str(module_cache))
+    return module_cache
+
+
+@pytest.fixture
 def tmp_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "cache"))
     return tmp_path / "cache"

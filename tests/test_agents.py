@@ -10,20 +10,7 @@ from uavdc_core import agents, evaluate, load_profile
 from uavdc_core.agents import BehaviourConfig, ScaledReward, SeededResets, train_behaviour
 
 
-@pytest.fixture
-def profile():
-    return load_profile("smoke")
-
-
-@pytest.fixture(scope="module")
-def module_cache(tmp_path_factory):
-    return tmp_path_factory.mktemp("agents-cache")
-
-
-@pytest.fixture
-def cache(module_cache, monkeypatch):
-    monkeypatch.setenv("UAVDC_CACHE", str(module_cache))
-    return module_cache
+# `profile` (smoke) and `cache` (a module-wide temporary cache) come from conftest.py.
 
 
 def test_invalid_algo_raises(profile, cache):

@@ -14,20 +14,7 @@ ARRAYS = ["observations", "actions", "rewards", "next_observations", "terminatio
           "episode_offsets"]
 
 
-@pytest.fixture
-def profile():
-    return load_profile("smoke")
-
-
-@pytest.fixture(scope="module")
-def module_cache(tmp_path_factory):
-    return tmp_path_factory.mktemp("datasets-cache")
-
-
-@pytest.fixture
-def cache(module_cache, monkeypatch):
-    monkeypatch.setenv("UAVDC_CACHE", str(module_cache))
-    return module_cache
+# `profile` (smoke) and `cache` (a module-wide temporary cache) come from conftest.py.
 
 
 def assert_same_arrays(a: OfflineDataset, b: OfflineDataset) -> None:
