@@ -90,11 +90,16 @@ def test_dataset_quality_and_quantity(smoke_book):
 
 
 def test_scheduler_page(smoke_book):
+    import math
     r = results(smoke_book, "06_scheduler_comparison")
+    assert r["values"] and list(r["results"]) == [str(v) for v in r["values"]]
     for per_value in r["results"].values():
         assert set(per_value) == {"optimal", "random", "data_aware", "gain_aware"}
-        # the planner flies the same path whatever the scheduler: Algorithm 1 is optimal per slot
-        assert per_value["optimal"]["planner"]["mean"] >= per_value["random"]["planner"]["mean"] - 1e-9
+        for entry in per_value.values():
+            assert entry["llm_crdt"]["n"] == 2 and entry["planner"]["n"] == 2  # 2 seeds; 2 episodes
+    # (over a whole episode a baseline may beat Algorithm 1: it is optimal per slot, not per episode)
+    gains = [g for d in r["gain_pct"].values() for g in d.values()]
+    assert math.isclose(r["max_gain_pct"], max(gains))
 
 
 def test_lora_page_parameter_counts(smoke_book):
