@@ -20,28 +20,12 @@ import torch
 from uavdc_core import HoverPlanner, load_profile
 from uavdc_core.baselines import BASELINES, BaselineConfig, train_baseline
 from uavdc_core.datasets import OfflineDataset
-from uavdc_core.evaluation import as_controller, evaluate, make_env
+from uavdc_core.evaluation import evaluate, make_env
 
 
 def planner_episodes(env, seeds) -> OfflineDataset:
-    """Roll out the HoverPlanner once per reset seed, in OfflineDataset.from_episodes form."""
-    episodes = []
-    for seed in seeds:
-        ctrl = as_controller(HoverPlanner())
-        obs, _ = env.reset(seed=int(seed))
-        ctrl.begin_episode(env)
-        ep = {"observations": [obs], "actions": [], "rewards": [], "terminations": [], "truncations": []}
-        done = False
-        while not done:
-            action = np.asarray(ctrl.act(obs), np.float32)
-            obs, reward, term, trunc, _ = env.step(action)
-            ctrl.observe(reward)
-            for k, v in zip(("observations", "actions", "rewards", "terminations", "truncations"),
-                            (obs, action, reward, term, trunc)):
-                ep[k].append(v)
-            done = term or trunc
-        episodes.append({k: np.asarray(v) for k, v in ep.items()})
-    return OfflineDataset.from_episodes(episodes, {"behaviour": "HoverPlanner"})
+    """One HoverPlanner episode per reset seed."""
+    return OfflineDataset.from_policy(env, HoverPlanner(), seeds, {"behaviour": "HoverPlanner"})
 
 
 def main() -> None:

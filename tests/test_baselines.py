@@ -11,24 +11,11 @@ from uavdc_core import HoverPlanner, RandomPolicy, load_profile
 from uavdc_core.baselines import (BASELINES, BaselineConfig, TrainedBaseline, _clipped_td_target,
                                   train_baseline)
 from uavdc_core.datasets import OfflineDataset
-from uavdc_core.evaluation import as_controller, evaluate, make_env
+from uavdc_core.evaluation import evaluate, make_env, run_episode
 
 
 def _episode(env, policy, seed: int) -> dict[str, np.ndarray]:
-    ctrl = as_controller(policy)
-    obs, _ = env.reset(seed=seed)
-    ctrl.begin_episode(env)
-    ep = {"observations": [obs], "actions": [], "rewards": [], "terminations": [], "truncations": []}
-    done = False
-    while not done:
-        action = np.asarray(ctrl.act(obs), np.float32)
-        obs, reward, term, trunc, _ = env.step(action)
-        ctrl.observe(reward)
-        for k, v in zip(("observations", "actions", "rewards", "terminations", "truncations"),
-                        (obs, action, reward, term, trunc)):
-            ep[k].append(v)
-        done = term or trunc
-    return {k: np.asarray(v) for k, v in ep.items()}
+    return run_episode(env, policy, seed, record=False, transitions=True).transitions
 
 
 @pytest.fixture(scope="module", autouse=True)

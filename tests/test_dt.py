@@ -34,19 +34,7 @@ def env():
 
 
 def _rollout(env, policy, seed):
-    obs, _ = env.reset(seed=seed)
-    if hasattr(policy, "begin_episode"):
-        policy.begin_episode(env)
-    ep = {"observations": [obs], "actions": [], "rewards": [], "terminations": [], "truncations": []}
-    done = False
-    while not done:
-        a = policy.act(obs) if hasattr(policy, "act") else policy.predict(obs)[0]
-        obs, r, term, trunc, _ = env.step(a)
-        for k, v in zip(("observations", "actions", "rewards", "terminations", "truncations"),
-                        (obs, a, r, term, trunc)):
-            ep[k].append(v)
-        done = term or trunc
-    return {k: np.asarray(v) for k, v in ep.items()}
+    return run_episode(env, policy, seed, record=False, transitions=True).transitions
 
 
 @pytest.fixture(scope="module")

@@ -67,30 +67,44 @@ class EpisodeResult:
     energy: float
     trajectory: np.ndarray = field(repr=False)
     rewards: np.ndarray = field(repr=False)
+    transitions: dict[str, np.ndarray] | None = field(default=None, repr=False)
+    """With ``run_episode(..., transitions=True)``: the episode in
+    :meth:`~uavdc_core.datasets.OfflineDataset.from_episodes` form."""
 
     @property
     def collected_fraction(self) -> float:
         return self.collected / self.total_data
 
 
-def run_episode(env, policy, seed: int, record: bool = True) -> EpisodeResult:
-    """Run one episode from ``env.reset(seed=seed)`` to termination or truncation."""
+def run_episode(env, policy, seed: int, record: bool = True, transitions: bool = False) -> EpisodeResult:
+    """Run one episode from ``env.reset(seed=seed)`` to termination or truncation.
+
+    :param record: keep the UAV's trajectory.
+    :param transitions: also keep every (s, a, r, done) for an offline dataset.
+    """
     ctrl = as_controller(policy)
     obs, info = env.reset(seed=int(seed))
     ctrl.begin_episode(env)
     rewards, collected, energy = [], 0.0, 0.0
+    ep = {"observations": [obs], "actions": [], "terminations": [], "truncations": []}
     done = False
     while not done:
-        obs, reward, terminated, truncated, step_info = env.step(ctrl.act(obs))
+        action = np.asarray(ctrl.act(obs), dtype=np.float32)
+        obs, reward, terminated, truncated, step_info = env.step(action)
         ctrl.observe(reward)
         rewards.append(reward)
         collected += step_info["collected"]
         energy += step_info["energy"]
         done = terminated or truncated
+        if transitions:
+            for key, value in zip(ep, (obs, action, terminated, truncated)):
+                ep[key].append(value)
     unwrapped = env.unwrapped
     traj = np.array(unwrapped.trajectory) if record else np.zeros((0, 2))
+    arrays = ({**{k: np.asarray(v) for k, v in ep.items()}, "rewards": np.asarray(rewards, dtype=np.float32)}
+              if transitions else None)
     return EpisodeResult(int(seed), float(np.sum(rewards)), len(rewards), collected,
-                         info["total_data"], energy, traj, np.asarray(rewards))
+                         info["total_data"], energy, traj, np.asarray(rewards), arrays)
 
 
 def evaluate(policy, env, seeds: Iterable[int], progress: bool = False) -> np.ndarray:

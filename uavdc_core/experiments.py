@@ -84,9 +84,24 @@ class Trained:
     info: dict[str, Any] = field(default_factory=dict)
 
 
-def _dataset(profile: Profile, job: Job):
+_LOADED: dict[str, Any] = {}
+
+
+def _full_dataset(profile: Profile, algo: str):
+    """The profile's seed-0 dataset, loaded once per process: every job key and every training
+    run of a page needs it, and reading and verifying it costs seconds at the cpu profile. Only
+    the two most recent are kept (a sweep visits many profiles)."""
     from .datasets import collect_dataset
-    data = collect_dataset(profile, job.dataset, seed=0)
+    key = json.dumps([profile.to_dict(), algo], sort_keys=True, default=str)
+    if key not in _LOADED:
+        while len(_LOADED) >= 2:
+            _LOADED.pop(next(iter(_LOADED)))
+        _LOADED[key] = collect_dataset(profile, algo, seed=0)
+    return _LOADED[key]
+
+
+def _dataset(profile: Profile, job: Job):
+    data = _full_dataset(profile, job.dataset)
     return data if job.fraction >= 1.0 else data.subset(job.fraction, seed=0)
 
 
@@ -109,8 +124,7 @@ def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
     if job.method in ONLINE:
         key["behaviour"] = profile.sections.get("behaviour", {})
     else:
-        from .datasets import collect_dataset
-        key["dataset_key"] = collect_dataset(profile, job.dataset, seed=0).metadata.get("cache_key")
+        key["dataset_key"] = _full_dataset(profile, job.dataset).metadata.get("cache_key")
         key["section"] = (_dt_config(profile, job).to_dict() if job.method in DT_FAMILY
                           else profile.sections.get("baselines", {}))
     return key
@@ -217,8 +231,6 @@ def prefetch(profile: str | Profile, jobs: list[Job], scheduler: str = "optimal"
     import concurrent.futures as cf
     import multiprocessing as mp
 
-    from .datasets import collect_dataset
-
     profile = load_profile(profile)
     workers = default_workers() if workers is None else workers
     if workers <= 1:
@@ -244,7 +256,7 @@ def prefetch(profile: str | Profile, jobs: list[Job], scheduler: str = "optimal"
                     f.result()
             if stage == "online":
                 for d in sorted({j.dataset for j in offline}):
-                    collect_dataset(profile, d, seed=0, progress=progress)
+                    _full_dataset(profile, d)
     finally:
         if pool is not None:
             pool.shutdown()
