@@ -282,46 +282,63 @@ class DTController:
     The context holds the K most recent (R^_i, s_i, a_i); the current step contributes (R^_t, s_t)
     and a placeholder action (the state token cannot see it: causal attention). While t < K the
     context is left-padded and masked. R^_1 = ``target_return``; R^_{t+1} = R^_t - r_t.
+
+    It runs E episodes in lockstep (``begin_episodes`` / ``act_batch`` / ``observe_batch``, used by
+    :func:`uavdc_core.evaluation.evaluate`): one forward pass serves all E contexts, and on a CPU
+    that costs about what one context does. ``begin_episode`` / ``act`` / ``observe`` are the
+    single-episode case, E = 1.
     """
 
     def __init__(self, model: DecisionTransformer, context_len: int, target_return: float):
         self.model, self.K, self.target_return = model, int(context_len), float(target_return)
         self.device = next(model.parameters()).device
-        self.begin_episode(None)
+        self.begin_episodes([None])
 
-    def begin_episode(self, env) -> None:
-        if env is not None:
+    def begin_episodes(self, envs: list) -> None:
+        for env in envs:
+            if env is None:
+                continue
             obs_dim = int(np.prod(env.observation_space.shape))
             if obs_dim != self.model.obs_dim:
                 raise ValueError(f"the environment's observations have {obs_dim} entries but the DT "
                                  f"was trained on {self.model.obs_dim} (another n_devices?)")
-        K, dev, m = self.K, self.device, self.model
-        self.rtg = torch.zeros(1, K, device=dev)
-        self.states = torch.zeros(1, K, m.obs_dim, device=dev)
-        self.actions = torch.zeros(1, K, m.act_dim, device=dev)
-        self.timesteps = torch.zeros(1, K, dtype=torch.long, device=dev)
-        self.mask = torch.zeros(1, K, dtype=torch.bool, device=dev)
-        self.t, self.R = 0, self.target_return
+        E, K, dev, m = len(envs), self.K, self.device, self.model
+        self.rtg = torch.zeros(E, K, device=dev)
+        self.states = torch.zeros(E, K, m.obs_dim, device=dev)
+        self.actions = torch.zeros(E, K, m.act_dim, device=dev)
+        self.timesteps = torch.zeros(E, K, dtype=torch.long, device=dev)
+        self.mask = torch.zeros(E, K, dtype=torch.bool, device=dev)
+        self.t, self.R = 0, np.full(E, self.target_return)  # float64, as the rewards
 
     @torch.inference_mode()
-    def act(self, obs: np.ndarray) -> np.ndarray:
+    def act_batch(self, obs: np.ndarray) -> np.ndarray:
+        """Actions (E, act_dim) for the current observations (E, obs_dim) of the E episodes."""
         for buf in (self.rtg, self.states, self.actions, self.timesteps, self.mask):
             buf[:, :-1] = buf[:, 1:].clone()  # slide the window by one step
-        self.rtg[0, -1] = self.R
-        self.states[0, -1] = torch.as_tensor(np.asarray(obs, np.float32), device=self.device)
-        self.actions[0, -1] = 0.0
-        self.timesteps[0, -1] = self.t
-        self.mask[0, -1] = True
+        self.rtg[:, -1] = torch.as_tensor(self.R, dtype=torch.float32, device=self.device)
+        self.states[:, -1] = torch.as_tensor(np.asarray(obs, np.float32), device=self.device)
+        self.actions[:, -1] = 0.0
+        self.timesteps[:, -1] = self.t
+        self.mask[:, -1] = True
         was_training = self.model.training
         self.model.eval()
-        action = self.model(self.rtg, self.states, self.actions, self.timesteps, self.mask)[0, -1]
+        action = self.model(self.rtg, self.states, self.actions, self.timesteps, self.mask)[:, -1]
         self.model.train(was_training)
-        self.actions[0, -1] = action
+        self.actions[:, -1] = action
         return action.clamp(-1.0, 1.0).cpu().numpy().astype(np.float32)
 
-    def observe(self, reward: float) -> None:
-        self.R -= float(reward)
+    def observe_batch(self, rewards: np.ndarray) -> None:
+        self.R = self.R - np.asarray(rewards, dtype=np.float64)
         self.t += 1
+
+    def begin_episode(self, env) -> None:
+        self.begin_episodes([env])
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        return self.act_batch(np.asarray(obs)[None])[0]
+
+    def observe(self, reward: float) -> None:
+        self.observe_batch(np.array([reward]))
 
 
 @dataclass

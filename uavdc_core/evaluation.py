@@ -8,9 +8,15 @@ A policy is either
 * a *controller* with ``begin_episode(env)``, ``act(obs) -> action`` and ``observe(reward)``
   (history-dependent policies such as the decision transformers and the planner), or
 * anything with the stable-baselines3 ``predict(obs, deterministic=True)`` method.
+
+A controller that also has ``begin_episodes(envs)``, ``act_batch(obs)`` and
+``observe_batch(rewards)`` is evaluated on all seeds at once, in lockstep (the decision
+transformers: one forward pass per slot instead of one per slot and episode). The episodes and
+their returns are the same as one at a time.
 """
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Protocol, Sequence
 
@@ -28,17 +34,34 @@ class Controller(Protocol):
 
 
 class _PredictController:
-    """Wraps an SB3-style ``predict`` policy as a controller (deterministic actions)."""
+    """Wraps an SB3-style ``predict`` policy as a controller (deterministic actions).
+
+    A stable-baselines3 model is called through its policy's ``_predict`` with the policy put in
+    evaluation mode once per episode: ``predict`` itself re-sets the mode of every module on each
+    call, which is most of its cost on one observation. The actions are those of ``predict``.
+    """
 
     def __init__(self, model, deterministic: bool = True):
         self.model, self.deterministic = model, deterministic
+        policy = getattr(model, "policy", None)
+        self.sb3 = policy is not None and hasattr(policy, "_predict") and hasattr(policy, "unscale_action")
 
     def begin_episode(self, env) -> None:
-        pass
+        if self.sb3:
+            self.model.policy.set_training_mode(False)
 
     def act(self, obs):
-        action, _ = self.model.predict(obs, deterministic=self.deterministic)
-        return action
+        if not self.sb3:
+            action, _ = self.model.predict(obs, deterministic=self.deterministic)
+            return action
+        import torch
+        policy = self.model.policy
+        with torch.no_grad():
+            obs_t = torch.as_tensor(np.asarray(obs, dtype=np.float32)[None], device=policy.device)
+            action = policy._predict(obs_t, deterministic=self.deterministic).cpu().numpy()[0]
+        if policy.squash_output:
+            return policy.unscale_action(action)
+        return np.clip(action, policy.action_space.low, policy.action_space.high)
 
     def observe(self, reward: float) -> None:
         pass
@@ -110,11 +133,32 @@ def run_episode(env, policy, seed: int, record: bool = True, transitions: bool =
 def evaluate(policy, env, seeds: Iterable[int], progress: bool = False) -> np.ndarray:
     """Episode returns (MB/J) of ``policy`` on the fixed evaluation ``seeds``, in order."""
     seeds = list(seeds)
+    if len(seeds) > 1 and all(hasattr(policy, m) for m in ("begin_episodes", "act_batch", "observe_batch")):
+        return _evaluate_lockstep(policy, env, seeds)
     it = seeds
     if progress:
         from tqdm.auto import tqdm
         it = tqdm(seeds, desc="evaluate", leave=False)
     return np.array([run_episode(env, policy, s, record=False).episode_return for s in it])
+
+
+def _evaluate_lockstep(policy, env, seeds: list[int]) -> np.ndarray:
+    """:func:`evaluate` for a batched controller: one copy of ``env`` per seed, all stepped
+    together; an episode that has ended is no longer stepped (its slot of the batch idles)."""
+    envs = [env] + [copy.deepcopy(env) for _ in seeds[1:]]
+    obs = np.stack([e.reset(seed=int(s))[0] for e, s in zip(envs, seeds)])
+    policy.begin_episodes(envs)
+    rewards: list[list[float]] = [[] for _ in seeds]
+    active = np.ones(len(seeds), dtype=bool)
+    while active.any():
+        actions = np.asarray(policy.act_batch(obs), dtype=np.float32)
+        step_rewards = np.zeros(len(seeds))
+        for i in np.flatnonzero(active):
+            obs[i], step_rewards[i], terminated, truncated, _ = envs[i].step(actions[i])
+            rewards[i].append(step_rewards[i])
+            active[i] = not (terminated or truncated)
+        policy.observe_batch(step_rewards)
+    return np.array([float(np.sum(r)) for r in rewards])
 
 
 def mean_ci(values: Sequence[float], confidence: float = 0.95) -> dict[str, Any]:

@@ -36,7 +36,7 @@ from .evaluation import evaluate, make_env, mean_ci
 from .profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "Job", "Trained", "train", "load_policy",
-           "evaluate_job", "run", "prefetch", "default_workers", "summarise", "reference"]
+           "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise", "reference"]
 
 ONLINE = ("td3", "sac")
 BASELINES = ("td3_bc", "sac_n", "bc")
@@ -90,11 +90,11 @@ _LOADED: dict[str, Any] = {}
 def _full_dataset(profile: Profile, algo: str):
     """The profile's seed-0 dataset, loaded once per process: every job key and every training
     run of a page needs it, and reading and verifying it costs seconds at the cpu profile. Only
-    the two most recent are kept (a sweep visits many profiles)."""
+    the four most recent are kept (a sweep visits many profiles)."""
     from .datasets import collect_dataset
     key = json.dumps([profile.to_dict(), algo], sort_keys=True, default=str)
     if key not in _LOADED:
-        while len(_LOADED) >= 2:
+        while len(_LOADED) >= 4:
             _LOADED.pop(next(iter(_LOADED)))
         _LOADED[key] = collect_dataset(profile, algo, seed=0)
     return _LOADED[key]
@@ -106,7 +106,10 @@ def _dataset(profile: Profile, job: Job):
 
 
 def _curve_fn(profile: Profile):
-    """A cheap learning-curve evaluation: the first ``curve_episodes`` evaluation seeds."""
+    """A cheap learning-curve evaluation: the first ``curve_episodes`` evaluation seeds (None:
+    no curve)."""
+    if profile.evaluation.curve_episodes == 0:
+        return None
     env = make_env(profile.system, layout_seed=profile.evaluation.layout_seed)
     seeds = profile.evaluation.seeds[:profile.evaluation.curve_episodes]
     return lambda policy: float(np.mean(evaluate(policy, env, seeds)))
@@ -197,8 +200,7 @@ def evaluate_job(profile: str | Profile, trained: Trained, scheduler: str = "opt
         env = make_env(profile.system, layout_seed=ev.layout_seed, scheduler=scheduler)
         return evaluate(load_policy(trained), env, ev.seeds)
 
-    return cache.cached_value("eval", {"entry": trained.entry.name, "scheduler": scheduler, "seeds": ev.seeds,
-                                       "system": profile.system.to_dict()}, compute, _code())
+    return cache.cached_value("eval", _eval_config(profile, trained.entry.name, scheduler), compute, _code())
 
 
 def default_workers() -> int:
@@ -216,50 +218,124 @@ def default_workers() -> int:
     return max(1, min(4, os.cpu_count() or 1))
 
 
-def _train_and_evaluate(profile: Profile, job: Job, scheduler: str) -> str:
+Task = tuple[Profile, Job]
+"""A job of a profile: the unit of work of :func:`prefetch`."""
+
+# Rough relative cost, heaviest first: the longest jobs start first so that no core idles at the end.
+_COST_ORDER = ("llm_crdt", "dt", "llm_dt", "sac", "td3", "sac_n", "td3_bc", "bc")
+
+
+def tasks(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,
+          **job_fields) -> list[Task]:
+    """The (profile, job) pairs of ``methods`` x training ``seeds`` (default: the profile's)."""
+    profile = load_profile(profile)
+    seeds = list(profile.evaluation.train_seeds if seeds is None else seeds)
+    return [(profile, Job(m, s, **job_fields)) for m in methods for s in seeds]
+
+
+def _eval_config(profile: Profile, entry_name: str, scheduler: str) -> dict[str, Any]:
+    return {"entry": entry_name, "scheduler": scheduler, "seeds": profile.evaluation.seeds,
+            "system": profile.system.to_dict()}
+
+
+def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str]) -> bool:
+    """Whether the job's model and its evaluation under every scheduler are in the cache."""
+    entry = cache.lookup(f"job-{job.method}", _job_config(profile, job), _code())
+    return entry is not None and all(cache.lookup("eval", _eval_config(profile, entry.name, s), _code()) is not None
+                                     for s in schedulers)
+
+
+def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: bool) -> Job:
+    """One worker process's task: train, evaluate under each scheduler and, for the seed-0
+    agent of a dataset, collect that dataset."""
     import torch
     torch.set_num_threads(1)  # one core per worker process
-    evaluate_job(profile, train(profile, job), scheduler)
-    return job.method
+    trained = train(profile, job)
+    for scheduler in schedulers:
+        evaluate_job(profile, trained, scheduler)
+    if collects:
+        from .datasets import collect_dataset
+        collect_dataset(profile, job.method, seed=0, progress=False)
+    return job
 
 
-def prefetch(profile: str | Profile, jobs: list[Job], scheduler: str = "optimal", workers: int | None = None,
+def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), workers: int | None = None,
              progress: bool = True) -> None:
-    """Train the jobs missing from the cache with ``workers`` processes. The online agents go
-    first (the seed-0 ones also collect the datasets), then the datasets (in this process), then
-    the offline jobs. Nothing is started when everything is cached."""
+    """Train and evaluate every (profile, job) missing from the cache with ``workers`` processes.
+
+    The work of many profiles (all the points of a sweep) goes into one pool, so that no core
+    waits for a point to finish. An offline job needs its dataset, which the profile's seed-0
+    agent of that algorithm collects: those agents are queued first, and each offline job is
+    queued as soon as its dataset exists. Nothing is started when everything is cached; with one
+    worker nothing is done here (the callers compute lazily, in order).
+    """
     import concurrent.futures as cf
     import multiprocessing as mp
 
-    profile = load_profile(profile)
+    work = [(load_profile(p), j) for p, j in work]
+    schedulers = tuple(schedulers)
     workers = default_workers() if workers is None else workers
-    if workers <= 1:
+    if workers <= 1 or not work:
         return
-    offline = [j for j in jobs if j.method not in ONLINE]
-    online = {j for j in jobs if j.method in ONLINE} | {Job(d, 0) for d in {j.dataset for j in offline}}
+    pkey = lambda p: json.dumps(p.to_dict(), sort_keys=True, default=str)  # noqa: E731
+    profiles = {pkey(p): p for p, _ in work}
+    offline: dict[tuple[str, str], list[Job]] = {}
+    online: dict[tuple[str, Job], bool] = {}  # (profile, job) -> collects a dataset
+    for p, j in work:
+        if j.method in ONLINE:
+            online.setdefault((pkey(p), j), False)
+        else:
+            offline.setdefault((pkey(p), j.dataset), []).append(j)
+    for k, algo in offline:
+        online[(k, Job(algo, 0))] = True
+    order = sorted(online, key=lambda kj: (not online[kj], _COST_ORDER.index(kj[1].method), kj[1].seed))
 
-    def missing(stage):
-        return [j for j in sorted(stage, key=repr) if cache.lookup(f"job-{j.method}", _job_config(profile, j), _code()) is None]
+    pool, pending, bar = None, {}, None
 
-    pool = None
+    def submit(k: str, job: Job, collects: bool = False) -> None:
+        nonlocal pool, bar
+        if pool is None:
+            pool = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+            if progress:
+                from tqdm.auto import tqdm
+                bar = tqdm(total=0, desc=f"training and evaluating ({workers} processes)")
+        pending[pool.submit(_work, profiles[k], job, schedulers, collects)] = (k, job, collects)
+        if bar is not None:
+            bar.total += 1
+            bar.refresh()
+
+    def release(k: str, algo: str) -> None:
+        """Queue the offline jobs of a dataset that now exists."""
+        _full_dataset(profiles[k], algo)  # loads it (or, if only the agent was cached, collects it)
+        jobs = sorted(set(offline.pop((k, algo), [])), key=lambda j: (_COST_ORDER.index(j.method), repr(j)))
+        for job in jobs:
+            if not _is_cached(profiles[k], job, schedulers):
+                submit(k, job)
+
     try:
-        for stage in ("online", "offline"):
-            todo = missing(online) if stage == "online" else missing(offline)
-            if len(todo) > 1:
-                pool = pool or cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
-                futures = [pool.submit(_train_and_evaluate, profile, j, scheduler) for j in todo]
-                it = cf.as_completed(futures)
-                if progress:
-                    from tqdm.auto import tqdm
-                    it = tqdm(it, total=len(futures), desc=f"{profile.name}: {stage} jobs ({workers} processes)")
-                for f in it:
-                    f.result()
-            if stage == "online":
-                for d in sorted({j.dataset for j in offline}):
-                    _full_dataset(profile, d)
+        collecting = set()
+        for k, job in order:
+            if not _is_cached(profiles[k], job, schedulers):
+                submit(k, job, online[(k, job)])
+                if online[(k, job)]:
+                    collecting.add((k, job.method))
+        for k, algo in list(offline):
+            if (k, algo) not in collecting:  # its agent is cached: the dataset is (or is quickly) there
+                release(k, algo)
+        while pending:
+            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            for f in done:
+                k, job, collects = pending.pop(f)
+                f.result()
+                if bar is not None:
+                    bar.update(1)
+                if collects:
+                    release(k, job.method)
     finally:
         if pool is not None:
-            pool.shutdown()
+            pool.shutdown(cancel_futures=True)
+        if bar is not None:
+            bar.close()
 
 
 def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,
@@ -268,21 +344,20 @@ def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterabl
     """Train and evaluate ``methods`` for every training seed; one record per (method, seed).
     Missing jobs are computed by :func:`prefetch` in parallel first."""
     profile = load_profile(profile)
-    seeds = list(profile.evaluation.train_seeds if seeds is None else seeds)
-    pairs = [(m, s) for m in methods for s in seeds]
-    prefetch(profile, [Job(m, s, **job_fields) for m, s in pairs], scheduler, workers, progress)
-    it = pairs
+    work = tasks(profile, methods, seeds, **job_fields)
+    prefetch(work, (scheduler,), workers, progress)
+    it = work
     if progress:
         from tqdm.auto import tqdm
-        it = tqdm(pairs, desc=f"{profile.name}: train + evaluate")
+        it = tqdm(work, desc=f"{profile.name}: train + evaluate")
     out: dict[str, list[dict[str, Any]]] = {}
-    for m, s in it:
-        trained = train(profile, Job(m, s, **job_fields))
+    for _, job in it:
+        trained = train(profile, job)
         returns = evaluate_job(profile, trained, scheduler)
-        out.setdefault(m, []).append({"seed": s, "efficiency": float(np.mean(returns)), "returns": returns.tolist(),
-                                      "wall_s": trained.wall_s, "n_trainable": trained.n_trainable,
-                                      "n_total": trained.n_total, "curve": trained.curve, "log": trained.log,
-                                      "info": trained.info})
+        out.setdefault(job.method, []).append({
+            "seed": job.seed, "efficiency": float(np.mean(returns)), "returns": returns.tolist(),
+            "wall_s": trained.wall_s, "n_trainable": trained.n_trainable, "n_total": trained.n_total,
+            "curve": trained.curve, "log": trained.log, "info": trained.info})
     return out
 
 

@@ -42,14 +42,15 @@ class EvaluationConfig:
     layout_seed: int = 0
     """The device layout of the environment (fixed for a profile)."""
     curve_episodes: int = 2
-    """Evaluation episodes per point of a learning curve (the first of the evaluation seeds)."""
+    """Evaluation episodes per point of a learning curve (the first of the evaluation seeds);
+    0: no learning curves (the studies draw none, and a curve point costs a DT several seconds)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "train_seeds", tuple(int(s) for s in self.train_seeds))
         if self.episodes < 1:
             raise ValueError(f"evaluation.episodes must be >= 1, got {self.episodes}")
-        if not 1 <= self.curve_episodes <= self.episodes:
-            raise ValueError(f"evaluation.curve_episodes must lie in [1, episodes={self.episodes}], "
+        if not 0 <= self.curve_episodes <= self.episodes:
+            raise ValueError(f"evaluation.curve_episodes must lie in [0, episodes={self.episodes}], "
                              f"got {self.curve_episodes}")
         if not self.train_seeds:
             raise ValueError("evaluation.train_seeds must name at least one seed")

@@ -96,12 +96,15 @@ def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None =
     if values is None:
         raise ValueError(f"sweep must be one of {SWEEPS}, got {parameter!r}")
     methods = list(sc.sweep_methods if methods is None else methods)
-    return {v: ex.run(sweep_profile(profile, parameter, v), methods, sc.seeds) for v in values}
+    points = {v: sweep_profile(profile, parameter, v) for v in values}
+    ex.prefetch([t for p in points.values() for t in ex.tasks(p, methods, sc.seeds)])
+    return {v: ex.run(p, methods, sc.seeds) for v, p in points.items()}
 
 
 def dataset_quality(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY) -> dict[str, dict]:
     """Fig. "Data_QA" (b): the DT family trained on the SAC and on the TD3 dataset."""
     p, sc = study_profile(profile), study_config(profile)
+    ex.prefetch([t for d in ex.ONLINE for t in ex.tasks(p, methods, sc.seeds, dataset=d)])
     return {d: ex.run(p, list(methods), sc.seeds, dataset=d) for d in ex.ONLINE[::-1]}
 
 
@@ -110,6 +113,7 @@ def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMI
     """Fig. "Data_QA" (c): the DT family on shares of the SAC dataset (views, not copies)."""
     p, sc = study_profile(profile), study_config(profile)
     fractions = list(sc.fractions if fractions is None else fractions)
+    ex.prefetch([t for f in fractions for t in ex.tasks(p, methods, sc.seeds, fraction=f)])
     return {f: ex.run(p, list(methods), sc.seeds, fraction=f) for f in fractions}
 
 
@@ -124,9 +128,10 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
     sc = study_config(profile)
     parameter = sc.scheduler_sweep
     values = list(getattr(sc, parameter) if values is None else values)
+    points = {v: sweep_profile(profile, parameter, v) for v in values}
+    ex.prefetch([t for p in points.values() for t in ex.tasks(p, [method], sc.seeds)], SCHEDULERS)
     out: dict[Any, dict[str, dict[str, Any]]] = {}
-    for v in values:
-        p = sweep_profile(profile, parameter, v)
+    for v, p in points.items():
         ev = p.evaluation
         trained = [ex.train(p, ex.Job(method, s)) for s in sc.seeds]
         out[v] = {}
@@ -142,6 +147,7 @@ def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> di
     """Table IV: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
     p, sc = study_profile(profile), study_config(profile)
     ranks = list(sc.lora_ranks if ranks is None else ranks)
+    ex.prefetch([t for r in ranks for t in ex.tasks(p, ["llm_crdt"], sc.seeds, dt_overrides=(("lora_rank", r),))])
     return {r: ex.run(p, ["llm_crdt"], sc.seeds, dt_overrides=(("lora_rank", r),))["llm_crdt"] for r in ranks}
 
 
@@ -156,5 +162,6 @@ def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | N
     layers = list(sc.backbone_layers if layers is None else layers)
     variants = {f"smollm2:{n}": (("backbone", "smollm2"), ("n_layers", n)) for n in layers}
     variants |= {g: (("backbone", g), ("n_layers", None)) for g in GPT2_NAMES if weights_available(g)}
-    return {(name, k): ex.run(p, ["llm_crdt"], sc.seeds, dt_overrides=ov + (("context_len", k),))["llm_crdt"]
-            for name, ov in variants.items() for k in context_lens}
+    grid = {(name, k): ov + (("context_len", k),) for name, ov in variants.items() for k in context_lens}
+    ex.prefetch([t for ov in grid.values() for t in ex.tasks(p, ["llm_crdt"], sc.seeds, dt_overrides=ov)])
+    return {nk: ex.run(p, ["llm_crdt"], sc.seeds, dt_overrides=ov)["llm_crdt"] for nk, ov in grid.items()}
