@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from uavdc_core import agents, evaluate, load_profile
+from uavdc_core.evaluation import as_controller
 from uavdc_core.agents import BehaviourConfig, ScaledReward, SeededResets, train_behaviour
 
 
@@ -45,6 +46,15 @@ def test_train_curve_and_evaluation(profile, cache, algo):
     returns = evaluate(agent.model, env, profile.evaluation.seeds)
     np.testing.assert_allclose(returns, agent.final_returns)
     assert agent.wall_s > 0
+    # The evaluation calls the SB3 policy directly; its actions are those of SB3's own predict.
+    ctrl = as_controller(agent.model)
+    obs, _ = env.reset(seed=3)
+    ctrl.begin_episode(env)
+    for _ in range(5):
+        expected_action, _ = agent.model.predict(obs, deterministic=True)
+        action = ctrl.act(obs)
+        np.testing.assert_allclose(action, expected_action, rtol=1e-6)
+        obs, *_ = env.step(action)
 
 
 def test_cache_hit_does_not_retrain(profile, cache, monkeypatch):

@@ -16,7 +16,7 @@ from uavdc_core.crdt import (DTConfig, TrainedDT, _returns_to_go, _share_frozen,
                              build_dt, n_step_td_targets, sample_segments, train_dt)
 from uavdc_core.datasets import OfflineDataset
 from uavdc_core.dt import DecisionTransformer
-from uavdc_core.evaluation import make_env, run_episode
+from uavdc_core.evaluation import evaluate, make_env, run_episode
 
 
 @pytest.fixture(scope="session")
@@ -222,3 +222,8 @@ def test_llm_crdt_smoke_training_inference_and_reload(dataset, env, smollm2, tmp
     r1 = run_episode(env, trained.controller(), seed=7, record=False).rewards
     r2 = run_episode(env, again.controller(), seed=7, record=False).rewards
     np.testing.assert_allclose(r1, r2)
+
+    # Several episodes in lockstep (one batched forward per slot) return what one at a time does.
+    seeds = [11, 12, 13]
+    one_by_one = [run_episode(env, trained.controller(), seed=s, record=False).episode_return for s in seeds]
+    np.testing.assert_allclose(evaluate(trained.controller(), env, seeds), one_by_one, rtol=1e-6)

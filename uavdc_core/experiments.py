@@ -149,7 +149,7 @@ def _build(profile: Profile, job: Job, folder: Path) -> None:
         model = train_baseline(job.method, _dataset(profile, job), cfg, seed=job.seed,
                                eval_fn=_curve_fn(profile))
         model.save(folder / "model.pt")
-        steps, returns = model.curve
+        steps, returns = model.curve if model.curve is not None else (np.zeros(0), np.zeros(0))
         record = {"wall_s": model.wall_s, "n_trainable": model.n_trainable, "n_total": model.n_trainable,
                   "curve": {"steps": steps.tolist(), "returns": returns.tolist()},
                   "log": {k: v.tolist() for k, v in model.log.items()}, "info": {}}

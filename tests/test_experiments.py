@@ -1,0 +1,38 @@
+"""The job layer: prefetching many profiles' jobs in one pool, and profiles without learning curves."""
+from __future__ import annotations
+
+import pytest
+
+from uavdc_core import experiments as ex
+from uavdc_core import load_profile
+
+TINY = {"behaviour.total_timesteps": 300, "behaviour.learning_starts": 100, "behaviour.eval_every": 150,
+        "dataset.n_trajectories": 3, "baselines.steps": 20, "baselines.eval_every": 10, "evaluation.episodes": 2}
+
+
+def test_prefetch_fills_the_cache_for_several_profiles(tmp_cache, monkeypatch):
+    a = load_profile("smoke", TINY)
+    b = load_profile("smoke", {**TINY, "system.n_devices": 10})
+    # b's BC jobs need b's SAC dataset, which no task names: prefetch adds its agent and collects it.
+    work = ex.tasks(a, ["td3", "bc"], [0]) + ex.tasks(b, ["bc"], [0, 1])
+    assert not any(ex._is_cached(p, j, ("optimal",)) for p, j in work)
+    ex.prefetch(work, ("optimal", "random"), workers=2, progress=False)
+    assert all(ex._is_cached(p, j, ("optimal", "random")) for p, j in work)
+    assert ex._is_cached(b, ex.Job("sac", 0), ("optimal",))
+
+    def no_training(*args):
+        raise AssertionError("a job was trained again after prefetch")
+
+    monkeypatch.setattr(ex, "_build", no_training)
+    out = ex.run(b, ["bc"], [0, 1], workers=2, progress=False)
+    assert [r["seed"] for r in out["bc"]] == [0, 1]
+    assert out["bc"][0]["curve"]["steps"][-1] == 20
+
+
+def test_profile_without_learning_curves(tmp_cache):
+    p = load_profile("smoke", {**TINY, "evaluation.curve_episodes": 0})
+    assert ex._curve_fn(p) is None
+    out = ex.run(p, ["bc"], [0], workers=1, progress=False)
+    assert out["bc"][0]["curve"] == {"steps": [], "returns": []} or not out["bc"][0]["curve"].get("steps")
+    with pytest.raises(ValueError, match="evaluation.curve_episodes"):
+        load_profile("smoke", {"evaluation.curve_episodes": -1})
