@@ -102,7 +102,14 @@ def _machine() -> dict:
     return info
 
 
-def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERATED) -> Path:
+def cache_entries() -> set[str]:
+    """Names of the finished entries in the experiment cache (uavdc_core.cache)."""
+    from uavdc_core.cache import cache_root
+    return {p.name for p in cache_root().iterdir() if p.is_dir() and not p.name.startswith(".tmp-")}
+
+
+def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERATED,
+                          built: int | None = None, reused: int | None = None) -> Path:
     """The generated page that says how this book was built."""
     old = {}
     old_path = out_dir / "build_log.json"
@@ -117,12 +124,16 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
         commit = "unknown"
     machine = _machine()
     old_path.write_text(json.dumps({"profile": profile, "commit": commit, "machine": machine,
-                                    "pages": records}, indent=1))
+                                    "cache": {"built": built, "reused": reused}, "pages": records}, indent=1))
+    cache_line = ("" if built is None else
+                  f" This build computed {built} new cache entries (trained models, datasets, evaluations) "
+                  f"on top of the {reused} entries that earlier builds had left in it (an entry is used only if "
+                  f"its configuration and code are those of this build).")
     lines = ["# Reproducibility", "",
              "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
              "each page ran at, its parameters and wall time, the package versions and the machine.", "",
              f"Commit: `{commit}`. Total execution time of the pages below: "
-             f"{sum(r['wall_s'] for r in records):.0f} s (expensive steps are cached; a rebuild reuses them).", "",
+             f"{sum(r['wall_s'] for r in records):.0f} s (expensive steps are cached; a rebuild reuses them).{cache_line}", "",
              "## Pages", "", "| page | profile | parameters | wall time (s) |", "|---|---|---|---|"]
     for r in records:
         params = ", ".join(f"`{k}={v}`" for k, v in r["parameters"].items() if k != "profile")
@@ -133,7 +144,7 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
     lines += [f"| {k} | {v} |" for k, v in machine.items()]
     lines += ["", "## Rebuild", "", "```", f"make book PROFILE={profile}", "```", "",
               "Re-execute one page with other parameters, e.g.:", "", "```",
-              ".venv/bin/papermill notebooks/01_system_model.ipynb out.ipynb -p profile smoke -p seed 3",
+              ".venv/bin/papermill notebooks/07_lora_rank.ipynb out.ipynb -p profile smoke -p ranks \"[0, 16]\"",
               "```"]
     path = out_dir / "reproducibility.md"
     path.write_text("\n".join(lines) + "\n")
@@ -156,8 +167,10 @@ def main(argv: list[str] | None = None) -> None:
     load_profile(args.profile)  # an unknown profile fails here, before any work
     os.environ.setdefault("UAVDC_RESULTS", str(ROOT / "results"))
     t0 = time.perf_counter()
+    before = cache_entries()
     log = execute(args.profile, args.only)
-    write_reproducibility(log, args.profile)
+    after = cache_entries()
+    write_reproducibility(log, args.profile, built=len(after - before), reused=len(after & before))
     if not args.no_html:
         build_html()
     print(f"[book] done in {time.perf_counter() - t0:.0f} s: {ROOT / '_build' / 'html' / 'index.html'}")

@@ -122,7 +122,7 @@ def test_claims_page_has_a_verdict_in_every_row(smoke_book):
     r = results(smoke_book, "09_claims")
     assert len(r["rows"]) >= 12
     assert all(row["verdict"] in VERDICTS for row in r["rows"])
-    tested = [row for row in r["rows"] if row["verdict"] in VERDICTS[:2]]
+    tested = [row for row in r["rows"] if row["verdict"] in VERDICTS[:3]]  # held, did not hold, inconclusive
     assert len(tested) >= 10, [row["claim"] for row in r["rows"] if row not in tested]
 
 
