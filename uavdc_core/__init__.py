@@ -15,7 +15,6 @@ import gymnasium as _gym
 
 from .allocator import allocate, edge_weights, schedule
 from .config import SystemConfig
-from .crdt import DTConfig, TrainedDT, count_parameters, train_dt
 from .env import ENV_ID, UAVDataCollectionEnv
 from .evaluation import evaluate, mean_ci, run_episode
 from .physics import achievable_rate, channel_gain, los_probability, propulsion_power
@@ -26,6 +25,18 @@ __all__ = ["SystemConfig", "UAVDataCollectionEnv", "ENV_ID", "allocate", "edge_w
            "propulsion_power", "los_probability", "channel_gain", "achievable_rate", "evaluate",
            "run_episode", "mean_ci", "HoverPlanner", "RandomPolicy", "energy_efficiency_upper_bound",
            "load_profile", "DTConfig", "TrainedDT", "count_parameters", "train_dt"]
+
+# The decision transformers pull in torch and transformers (seconds): they load on first use, so
+# `import uavdc_core` stays cheap for the pages and scripts that never touch them.
+_LAZY = {"DTConfig", "TrainedDT", "count_parameters", "train_dt"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        from . import crdt
+        return getattr(crdt, name)
+    raise AttributeError(f"module 'uavdc_core' has no attribute {name!r}")
+
 
 if ENV_ID not in _gym.registry:
     _gym.register(id=ENV_ID, entry_point="uavdc_core.env:UAVDataCollectionEnv")

@@ -88,6 +88,16 @@ def sweep_profile(profile: str | Profile, parameter: str, value: Any) -> Profile
     return load_profile(study_profile(profile), {f"system.{parameter}": value})
 
 
+def _run_points(points: dict[Any, tuple[Profile, dict[str, Any]]], methods: Iterable[str],
+                seeds: Iterable[int]) -> dict[Any, dict[str, list[dict]]]:
+    """Every method x seed at every point {key: (profile, job fields)}: all the missing jobs of all
+    the points go into one :func:`experiments.prefetch` pool, then each point's records are read."""
+    methods, seeds = list(methods), list(seeds)
+    ex.prefetch([t for p, fields in points.values() for t in ex.tasks(p, methods, seeds, **fields)])
+    # workers=1: the prefetch above has run, so run() only reads the cache and skips a second pass.
+    return {k: ex.run(p, methods, seeds, workers=1, **fields) for k, (p, fields) in points.items()}
+
+
 def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None = None,
           methods: Iterable[str] | None = None) -> dict[Any, dict[str, list[dict]]]:
     """Every method at every value of ``parameter``: {value: records of :func:`experiments.run`}."""
@@ -96,16 +106,13 @@ def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None =
     if values is None:
         raise ValueError(f"sweep must be one of {SWEEPS}, got {parameter!r}")
     methods = list(sc.sweep_methods if methods is None else methods)
-    points = {v: sweep_profile(profile, parameter, v) for v in values}
-    ex.prefetch([t for p in points.values() for t in ex.tasks(p, methods, sc.seeds)])
-    return {v: ex.run(p, methods, sc.seeds) for v, p in points.items()}
+    return _run_points({v: (sweep_profile(profile, parameter, v), {}) for v in values}, methods, sc.seeds)
 
 
 def dataset_quality(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY) -> dict[str, dict]:
     """Fig. "Data_QA" (b): the DT family trained on the SAC and on the TD3 dataset."""
     p, sc = study_profile(profile), study_config(profile)
-    ex.prefetch([t for d in ex.ONLINE for t in ex.tasks(p, methods, sc.seeds, dataset=d)])
-    return {d: ex.run(p, list(methods), sc.seeds, dataset=d) for d in ex.ONLINE[::-1]}
+    return _run_points({d: (p, {"dataset": d}) for d in ex.ONLINE[::-1]}, methods, sc.seeds)
 
 
 def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY,
@@ -113,8 +120,7 @@ def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMI
     """Fig. "Data_QA" (c): the DT family on shares of the SAC dataset (views, not copies)."""
     p, sc = study_profile(profile), study_config(profile)
     fractions = list(sc.fractions if fractions is None else fractions)
-    ex.prefetch([t for f in fractions for t in ex.tasks(p, methods, sc.seeds, fraction=f)])
-    return {f: ex.run(p, list(methods), sc.seeds, fraction=f) for f in fractions}
+    return _run_points({f: (p, {"fraction": f}) for f in fractions}, methods, sc.seeds)
 
 
 def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
@@ -147,8 +153,8 @@ def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> di
     """Table IV: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
     p, sc = study_profile(profile), study_config(profile)
     ranks = list(sc.lora_ranks if ranks is None else ranks)
-    ex.prefetch([t for r in ranks for t in ex.tasks(p, ["llm_crdt"], sc.seeds, dt_overrides=(("lora_rank", r),))])
-    return {r: ex.run(p, ["llm_crdt"], sc.seeds, dt_overrides=(("lora_rank", r),))["llm_crdt"] for r in ranks}
+    points = {r: (p, {"dt_overrides": (("lora_rank", r),)}) for r in ranks}
+    return {r: recs["llm_crdt"] for r, recs in _run_points(points, ["llm_crdt"], sc.seeds).items()}
 
 
 def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | None = None,
@@ -162,6 +168,6 @@ def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | N
     layers = list(sc.backbone_layers if layers is None else layers)
     variants = {f"smollm2:{n}": (("backbone", "smollm2"), ("n_layers", n)) for n in layers}
     variants |= {g: (("backbone", g), ("n_layers", None)) for g in GPT2_NAMES if weights_available(g)}
-    grid = {(name, k): ov + (("context_len", k),) for name, ov in variants.items() for k in context_lens}
-    ex.prefetch([t for ov in grid.values() for t in ex.tasks(p, ["llm_crdt"], sc.seeds, dt_overrides=ov)])
-    return {nk: ex.run(p, ["llm_crdt"], sc.seeds, dt_overrides=ov)["llm_crdt"] for nk, ov in grid.items()}
+    points = {(name, k): (p, {"dt_overrides": ov + (("context_len", k),)})
+              for name, ov in variants.items() for k in context_lens}
+    return {nk: recs["llm_crdt"] for nk, recs in _run_points(points, ["llm_crdt"], sc.seeds).items()}
