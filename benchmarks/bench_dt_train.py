@@ -19,7 +19,7 @@ import torch
 
 from uavdc_core import load_profile
 from uavdc_core.crdt import CRDTLearner, DTConfig, _returns_to_go, sample_segments
-from uavdc_core.datasets import OfflineDataset
+from uavdc_core.offline_data import OfflineDataset
 
 
 def synthetic_dataset(obs_dim: int, horizon: int, n_episodes: int = 20, seed: int = 0) -> OfflineDataset:
@@ -45,11 +45,17 @@ def main() -> None:
     ap.add_argument("--method", default="llm_crdt", choices=("dt", "llm_dt", "llm_crdt"))
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--repeats", type=int, default=10)
+    ap.add_argument("--precision", default=None, choices=("fp32", "bf16"), help="default: the profile's")
+    ap.add_argument("--batch-size", type=int, default=None)
+    ap.add_argument("--n-layers", type=int, default=None)
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
 
     prof = load_profile(args.profile)
     cfg = prof.section("dt", DTConfig)
+    changes = {k: v for k, v in {"precision": args.precision, "batch_size": args.batch_size,
+                                 "n_layers": args.n_layers}.items() if v is not None}
+    cfg = cfg.replace(**changes)
     system = prof.system
     data = synthetic_dataset(2 + 2 * system.n_devices, system.horizon)
     learner = CRDTLearner(args.method, cfg, data.obs_dim, 3, system.horizon, rtg_scale=2.0)
@@ -66,8 +72,9 @@ def main() -> None:
 
     def bare() -> None:
         embeds.requires_grad_(True)  # a frozen backbone still back-propagates to its inputs
-        out = model.transformer(inputs_embeds=embeds, attention_mask=tok_mask,
-                                position_ids=position_ids).last_hidden_state
+        with torch.autocast(learner.device.type, dtype=torch.bfloat16, enabled=cfg.precision == "bf16"):
+            out = model.transformer(inputs_embeds=embeds, attention_mask=tok_mask,
+                                    position_ids=position_ids).last_hidden_state.float()
         out.square().mean().backward()
         model.zero_grad(set_to_none=True)
         embeds.grad = None
@@ -75,7 +82,7 @@ def main() -> None:
     bare_s = timed(bare, args.repeats)
     info = model.backbone_info
     report = {
-        "profile": args.profile, "method": args.method, "threads": args.threads,
+        "profile": args.profile, "method": args.method, "threads": args.threads, "precision": cfg.precision,
         "backbone": f"{info.name} {info.n_layers}/{info.n_layers_full} layers, d={info.hidden}",
         "batch": {"B": B, "K": K, "tokens": 3 * K},
         "step_s": round(step_s, 4), "samples_per_s": round(B / step_s, 1),

@@ -41,7 +41,7 @@ def test_failed_build_leaves_nothing_and_keeps_finished_entries(tmp_cache):
 
     with pytest.raises(KeyboardInterrupt):
         cache.cached_dir("demo", {"job": 2}, crash)
-    names = [p.name for p in tmp_cache.iterdir()]
+    names = [p.name for p in tmp_cache.iterdir() if p.name != ".locks"]
     assert names == [done.name], names  # no temp folder left, finished job kept
     assert json.loads((done / "config.json").read_text())["config"] == {"job": 1}
 

@@ -35,8 +35,9 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     methods = {m: ci(0.5, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")}
     methods["llm_crdt"] = ci(1.5, 0.05)
+    budget = {m: {"at_plateau": True} for m in methods}
     save_results("03_offline_comparison", "syn", {
-        "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0,
+        "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
     rows = {r["claim"]: r for r in claims_table("syn")}
     assert rows["LLM-CRDT beats every benchmark"]["verdict"] == HELD
@@ -46,8 +47,17 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     assert rows["Efficiency rises then falls with height"]["verdict"] == NOT_TESTED
     methods["sac"] = ci(1.4, 0.2)  # now within LLM-CRDT's interval
     save_results("03_offline_comparison", "syn", {
-        "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0,
+        "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
     rows = {r["claim"]: r for r in claims_table("syn")}
     assert rows["LLM-CRDT beats every benchmark"]["verdict"] == INCONCLUSIVE
     assert np.isfinite(float(rows["LLM-CRDT beats every benchmark"]["ours"].split()[1]))
+    # A model that more training might still change is not judged.
+    budget["dt"] = {"at_plateau": False}
+    save_results("03_offline_comparison", "syn", {
+        "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
+        "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
+    rows = {r["claim"]: r for r in claims_table("syn")}
+    assert rows["LLM-CRDT beats every benchmark"]["verdict"] == NOT_TESTED
+    assert "not at plateau" in rows["LLM-CRDT beats every benchmark"]["note"]
+    assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"]["note"]

@@ -11,6 +11,8 @@ and ``studies`` (cached jobs behind every figure), ``claims``, ``profiles``, ``c
 """
 from __future__ import annotations
 
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
 import gymnasium as _gym
 
 from .allocator import allocate, edge_weights, schedule

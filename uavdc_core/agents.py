@@ -31,7 +31,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from . import allocator, cache, config, env as env_module, evaluation, physics
+from . import cache
 from .env import UAVDataCollectionEnv
 from .evaluation import evaluate
 
@@ -39,6 +39,7 @@ __all__ = ["ALGOS", "BehaviourConfig", "BehaviourAgent", "ScaledReward", "Seeded
            "load_behaviour", "training_seeds", "validation_seeds", "curve_seeds", "make_behaviour_env"]
 
 ALGOS = ("sac", "td3")
+CHECKPOINTS = ("last", "selected", "half")
 FEATURES = ("raw", "covered_data")
 TRAIN_SEED_STRIDE = 10_000
 """Training episode k of training seed s resets with seed s * TRAIN_SEED_STRIDE + k."""
@@ -332,6 +333,8 @@ def _callbacks(cfg: BehaviourConfig, eval_env: gym.Env, seeds: list[int], val_se
         def _on_step(self) -> bool:
             if self.num_timesteps % cfg.eval_every == 0:
                 self._evaluate()
+            if self.num_timesteps == cfg.total_timesteps // 2:  # the budget check's checkpoint
+                best["half"] = copy.deepcopy(self.model.policy.state_dict())
             return True
 
         def _on_training_end(self) -> None:
@@ -375,6 +378,11 @@ def _train(profile, algo: str, cfg: BehaviourConfig, seed: int, folder: Path) ->
         # one (keep_best) is only the data-collection policy of the offline datasets.
         final = evaluate(model, system_env, profile.evaluation.seeds)
         model.save(folder / "model.zip")
+        if "half" in best:
+            last_state = copy.deepcopy(model.policy.state_dict())
+            model.policy.load_state_dict(best["half"])
+            model.save(folder / "model_half.zip")
+            model.policy.load_state_dict(last_state)
         selected = final
         if cfg.keep_best:
             model.policy.load_state_dict(best["state"])
@@ -408,8 +416,21 @@ def _entry_config(profile, algo: str, cfg: BehaviourConfig, seed: int) -> dict[s
             "eval_seeds": list(profile.evaluation.seeds), "seed_base": profile.evaluation.seed_base}
 
 
-# The modules whose code determines a trained agent (others may change without retraining).
-CODE = [config, physics, allocator, env_module, evaluation, __name__]
+def behaviour_key(profile, algo: str, seed: int = 0) -> str:
+    """The cache key of a behaviour agent, computed from its inputs alone (nothing is loaded or
+    trained): the datasets it collects and the jobs that use it are keyed by it."""
+    from .profiles import load_profile
+
+    profile = load_profile(profile)
+    cfg = profile.section("behaviour", BehaviourConfig, variant=algo)
+    return cache.entry_key(f"behaviour-{_check_algo(algo)}", _entry_config(profile, algo, cfg, _check_seed(seed)),
+                           cache.code_version([__name__]))
+
+
+def _check_seed(seed) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    return int(seed)
 
 
 def train_behaviour(profile, algo: str, seed: int = 0, checkpoint: str = "last") -> BehaviourAgent:
@@ -418,20 +439,19 @@ def train_behaviour(profile, algo: str, seed: int = 0, checkpoint: str = "last")
     :param profile: a :class:`~uavdc_core.profiles.Profile` or a profile name.
     :param algo: ``"sac"`` or ``"td3"``.
     :param seed: training seed (network init, exploration, training episodes).
-    :param checkpoint: ``"last"`` (default; the method SAC/TD3 of every comparison) or
-        ``"selected"`` (best on validation seeds; what collects the datasets).
+    :param checkpoint: ``"last"`` (default; the method SAC/TD3 of every comparison),
+        ``"selected"`` (best on validation seeds; what collects the datasets) or ``"half"``
+        (at half the budget, for the budget check).
     :return: the trained agent, its learning curve and its wall time.
     """
     from .profiles import load_profile
 
     _check_algo(algo)
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-    seed = int(seed)
+    seed = _check_seed(seed)
     profile = load_profile(profile)
-    cfg = profile.section("behaviour", BehaviourConfig)
+    cfg = profile.section("behaviour", BehaviourConfig, variant=algo)
     entry = cache.cached_dir(f"behaviour-{algo}", _entry_config(profile, algo, cfg, seed),
-                             lambda folder: _train(profile, algo, cfg, seed, folder), code=CODE)
+                             lambda folder: _train(profile, algo, cfg, seed, folder), code=[__name__])
     return load_behaviour(entry, checkpoint)
 
 
@@ -441,10 +461,16 @@ def load_behaviour(entry: str | Path, checkpoint: str = "last") -> BehaviourAgen
     :param checkpoint: ``"last"`` (the method of the comparison) or ``"selected"`` (the checkpoint
         best on the validation seeds, which collects the datasets; the last one without keep_best).
     """
-    if checkpoint not in ("last", "selected"):
-        raise ValueError(f"checkpoint must be 'last' or 'selected', got {checkpoint!r}")
+    if checkpoint not in CHECKPOINTS:
+        raise ValueError(f"checkpoint must be one of {CHECKPOINTS}, got {checkpoint!r}")
     entry = Path(entry)
     result = json.loads((entry / "result.json").read_text())
+    if checkpoint == "half":
+        if not (entry / "model_half.zip").is_file():
+            raise ValueError(f"{entry.name} has no half-budget checkpoint (trained before it was kept)")
+        agent = load_behaviour(entry)
+        agent.model = _model_class(result["algo"]).load(entry / "model_half.zip", device="cpu")
+        return agent
     use_selected = checkpoint == "selected" and (entry / "model_selected.zip").is_file()
     curve_npz = np.load(entry / "curve.npz")
     curve = {k: curve_npz[k] for k in curve_npz.files}
@@ -457,3 +483,31 @@ def load_behaviour(entry: str | Path, checkpoint: str = "last") -> BehaviourAgen
                           final_returns=np.asarray(result["selected_returns" if use_selected else "final_returns"]),
                           selected_steps=int(result["selected_steps"] if use_selected else result["curve"]["steps"][-1]),
                           path=entry)
+
+
+# -- the learner interface of the experiments (uavdc_core.experiments.LEARNERS) ---------------------
+def train_job(method: str, cfg: BehaviourConfig, inputs, folder: Path) -> dict[str, Any]:
+    """SAC or TD3 as a compared method: the behaviour agent of ``inputs.seed`` (trained, or found
+    in the cache, where it is also what collects the datasets), its last and half-budget
+    checkpoints copied into ``folder`` so the job's entry stands on its own."""
+    import shutil
+
+    agent = train_behaviour(inputs.profile, method, seed=inputs.seed)
+    for name in ("model.zip", "model_half.zip"):
+        if (agent.path / name).is_file():
+            shutil.copy(agent.path / name, folder / name)
+    (folder / "algo.txt").write_text(method)
+    n = int(sum(p.numel() for p in agent.model.policy.parameters()))
+    return {"wall_s": agent.wall_s, "n_trainable": n, "n_total": n,
+            "curve": {"steps": agent.curve["steps"].tolist(), "returns": agent.curve["mean_return"].tolist()},
+            "log": {}, "info": {"behaviour_key": agent.cache_key}}
+
+
+def load_job(folder: Path, checkpoint: str = "last"):
+    """The SB3 model of a :func:`train_job` entry (``checkpoint`` "last" or "half")."""
+    name = {"last": "model.zip", "half": "model_half.zip"}.get(checkpoint)
+    if name is None:
+        raise ValueError(f"checkpoint must be 'last' or 'half', got {checkpoint!r}")
+    if not (folder / name).is_file():
+        raise ValueError(f"{folder.name} has no {checkpoint!r} checkpoint")
+    return _model_class((folder / "algo.txt").read_text()).load(folder / name, device="cpu")

@@ -21,6 +21,7 @@ checkpoint (never the best of training) and round-trips through ``state_dict`` /
 from __future__ import annotations
 
 import contextlib
+import copy
 import dataclasses
 import math
 import time
@@ -33,7 +34,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from .datasets import OfflineDataset
+from .offline_data import OfflineDataset
 from .networks import CriticEnsemble, TanhActor, frozen_copy, mlp, soft_update
 
 __all__ = ["BASELINES", "BaselineConfig", "GaussianActor", "BaselinePolicy", "TrainedBaseline",
@@ -104,10 +105,25 @@ class BaselineConfig:
     """Steps between logged rows of the training metrics."""
     device: str = "cpu"
     """"cpu", "cuda" or "auto" (cuda when available)."""
+    torch_threads: int = 1
+    """torch threads of the job (part of its key: results depend on the thread count)."""
+
+    # Fields only some methods read: the others' cache keys leave them out (changing SAC-N's
+    # n_critics retrains SAC-N alone). A field not listed here counts for every method.
+    ONLY = {"critic_lr": ("td3_bc", "sac_n"), "gamma": ("td3_bc", "sac_n"), "tau": ("td3_bc", "sac_n"),
+            "critic_hidden": ("td3_bc", "sac_n"), "critic_layers": ("td3_bc", "sac_n"),
+            "critic_activation": ("td3_bc", "sac_n"), "reward_scale": ("td3_bc", "sac_n"),
+            "td3_alpha": ("td3_bc",), "policy_noise": ("td3_bc",), "noise_clip": ("td3_bc",),
+            "policy_freq": ("td3_bc",), "n_critics": ("sac_n",), "alpha_lr": ("sac_n",),
+            "init_temperature": ("sac_n",), "auto_entropy": ("sac_n",), "target_entropy": ("sac_n",)}
+
+    def for_method(self, method: str) -> dict[str, Any]:
+        """The fields that determine ``method``'s model (its part of a cache key)."""
+        return {k: v for k, v in dataclasses.asdict(self).items() if method in self.ONLY.get(k, (method,))}
 
     def __post_init__(self) -> None:
         positive_int = ("steps", "batch_size", "actor_hidden", "actor_layers", "critic_hidden",
-                        "critic_layers", "policy_freq", "n_critics", "eval_every", "log_every")
+                        "critic_layers", "policy_freq", "n_critics", "eval_every", "log_every", "torch_threads")
         for name in positive_int:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
@@ -422,6 +438,16 @@ class TrainedBaseline:
     """Parameters trained: actor, critics and (SAC-N) the log temperature."""
     critic: CriticEnsemble | None = None
     """The trained critics (TD3+BC: 2, SAC-N: N), for diagnostics; None for BC."""
+    half_policy: dict[str, torch.Tensor] | None = None
+    """The policy's tensors at half the steps (the budget check's checkpoint); not saved."""
+
+    def at_half(self) -> "TrainedBaseline":
+        """This baseline with the policy it had at half its steps (logs and curve unchanged)."""
+        if self.half_policy is None:
+            raise ValueError("no half-budget checkpoint was kept")
+        policy = copy.deepcopy(self.policy)
+        policy.load_state_dict(self.half_policy)
+        return dataclasses.replace(self, policy=policy, critic=None, half_policy=None)
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
@@ -535,6 +561,7 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
     n = len(tr["rewards"])
 
     rows: list[dict[str, torch.Tensor | float]] = []
+    half_policy = None
     curve_steps: list[int] = []
     curve_returns: list[float] = []
     train_s = 0.0
@@ -551,6 +578,8 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
         out = learner.update(batch, step, log)
         if log:
             rows.append({"step": step, **out})
+        if step == cfg.steps // 2:
+            half_policy = {k: v.detach().cpu().clone() for k, v in policy.state_dict().items()}
         if eval_fn is not None and (step % cfg.eval_every == 0 or step == cfg.steps):
             train_s += time.perf_counter() - t0
             evaluate_now(step)
@@ -567,4 +596,25 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
         critic = learner.critic.cpu().eval()
         critic.requires_grad_(False)
     curve = None if eval_fn is None else (np.array(curve_steps, np.int64), np.array(curve_returns))
-    return TrainedBaseline(name, cfg, int(seed), policy, log_arrays, curve, train_s, n_trainable, critic)
+    return TrainedBaseline(name, cfg, int(seed), policy, log_arrays, curve, train_s, n_trainable, critic,
+                           half_policy)
+
+
+# -- the learner interface of the experiments (uavdc_core.experiments.LEARNERS) ---------------------
+def train_job(method: str, cfg: BaselineConfig, inputs, folder: Path) -> dict[str, Any]:
+    """Train one baseline on ``inputs.dataset``; its last and half-budget policies go to ``folder``."""
+    model = train_baseline(method, inputs.dataset, cfg, seed=inputs.seed, eval_fn=inputs.eval_fn)
+    model.save(folder / "model.pt")
+    if model.half_policy is not None:
+        model.at_half().save(folder / "model_half.pt")
+    steps, returns = model.curve if model.curve is not None else (np.zeros(0), np.zeros(0))
+    return {"wall_s": model.wall_s, "n_trainable": model.n_trainable, "n_total": model.n_trainable,
+            "curve": {"steps": steps.tolist(), "returns": returns.tolist()},
+            "log": {k: v.tolist() for k, v in model.log.items()}, "info": {}}
+
+
+def load_job(folder: Path, checkpoint: str = "last") -> TrainedBaseline:
+    name = {"last": "model.pt", "half": "model_half.pt"}.get(checkpoint)
+    if name is None:
+        raise ValueError(f"checkpoint must be 'last' or 'half', got {checkpoint!r}")
+    return TrainedBaseline.load(folder / name)

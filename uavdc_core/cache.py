@@ -5,33 +5,54 @@ folder beside it and renamed into place only when complete, with a manifest of t
 every file; an entry whose manifest is missing or does not match (an interrupted or corrupt
 write) is rebuilt. A sweep whose run was interrupted therefore resumes at the first missing job.
 
+Entries refer to each other by key (never by path), so a cache can be copied or moved whole.
+While one process builds an entry it holds a lock on it (``.locks/<key>``, an ``flock`` that
+dies with its holder): a second process asking for the same entry waits and then reuses it.
+
+The code version of an entry is derived, not listed: the source of the module that computes it
+and of every project module that module imports (directly or inside a function), found by
+reading their ``import`` statements. Modules that only move results around (this cache, the
+profiles, the studies, the report) declare ``RESULT_NEUTRAL = True`` and are left out, so
+editing them retrains nothing.
+
 The location is ``$UAVDC_CACHE`` or ``.cache/uavdc`` under the working directory.
 """
 from __future__ import annotations
 
+import ast
+import contextlib
+import fcntl
+import functools
 import hashlib
 import json
 import os
 import pickle
 import shutil
-import sys
 import tempfile
 import types
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, Iterator
 
-__all__ = ["cache_root", "entry_key", "lookup", "cached_dir", "cached_value", "code_version", "CacheEntryError"]
+__all__ = ["cache_root", "entry_key", "lookup", "cached_dir", "cached_value", "code_version",
+           "module_closure", "lookup_key", "resolve", "verify", "CacheEntryError"]
 
+RESULT_NEUTRAL = True
 MANIFEST = "MANIFEST.json"
+STAT = ".stat.json"
+_PACKAGE = "uavdc_core"
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
 
 class CacheEntryError(RuntimeError):
-    """A cache entry failed to build; nothing was written in its place."""
+    """A cache entry failed to build, or a referenced entry is missing; nothing was written."""
 
 
 def cache_root() -> Path:
+    """``$UAVDC_CACHE`` (or ``.cache/uavdc``), created if missing."""
     root = Path(os.environ.get("UAVDC_CACHE", Path.cwd() / ".cache" / "uavdc")).expanduser()
+    if root.exists() and not root.is_dir():
+        raise ValueError(f"UAVDC_CACHE must name a folder (or a path where one can be created), "
+                         f"got the file {root}")
     root.mkdir(parents=True, exist_ok=True)
     return root
 
@@ -44,22 +65,84 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
+# -- code versions ---------------------------------------------------------------------------------
+def _module_file(name: str) -> Path | None:
+    rel = name.split(".")[1:]
+    for cand in (_PACKAGE_DIR.joinpath(*rel).with_suffix(".py"), _PACKAGE_DIR.joinpath(*rel, "__init__.py")):
+        if cand.is_file():
+            return cand
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _imports(name: str) -> tuple[tuple[str, ...], bool]:
+    """The project modules that module ``name`` imports anywhere in its source, and whether it
+    declares itself RESULT_NEUTRAL."""
+    path = _module_file(name)
+    tree = ast.parse(path.read_text())
+    neutral = any(isinstance(n, ast.Assign) and any(getattr(t, "id", None) == "RESULT_NEUTRAL" for t in n.targets)
+                  for n in tree.body)
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names if a.name.split(".")[0] == _PACKAGE)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            if mod.split(".")[0] != _PACKAGE:
+                continue
+            for a in node.names:  # `from . import env` names a module, `from .env import X` a member
+                sub = f"{mod}.{a.name}"
+                found.add(sub if _module_file(sub) else mod)
+    return tuple(sorted(m for m in found if _module_file(m) and m != name)), neutral
+
+
+def module_closure(modules: Iterable[str]) -> list[Path]:
+    """Source files of ``modules`` and of every project module they import, transitively.
+    RESULT_NEUTRAL modules are neither hashed nor walked: they compute nothing a result depends
+    on, so whatever a computing module needs it imports itself."""
+    seen: set[str] = set()
+    files: set[Path] = set()
+    todo = [m if isinstance(m, str) else m.__name__ for m in modules]
+    roots = set(todo)
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        deps, neutral = _imports(name)
+        if not neutral or name in roots:
+            files.add(_module_file(name))
+            todo.extend(deps)
+    return sorted(files)
+
+
 def code_version(modules: Iterable[types.ModuleType | str] | None = None) -> str:
-    """Hash of the source of the given modules (default: the whole ``uavdc_core`` package)."""
+    """Hash of the source that can change a result computed by ``modules`` (their import
+    closure; default: every module of the package). ``[]``: no project code (e.g. a converted
+    weight file)."""
     if modules is None:
-        files = sorted(p for p in _PACKAGE_DIR.glob("*.py") if p.name != "plotting.py")
+        files = [p for p in sorted(_PACKAGE_DIR.rglob("*.py")) if not _imports(_name_of(p))[1]]
     else:
-        files = []
-        for m in modules:
-            mod = sys.modules[m] if isinstance(m, str) else m
-            files.append(Path(mod.__file__).resolve())
+        files = module_closure(m if isinstance(m, str) else m.__name__ for m in modules)
     h = hashlib.sha256()
     for f in files:
-        h.update(f.name.encode())
+        h.update(str(f.relative_to(_PACKAGE_DIR)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()[:16]
 
 
+def _name_of(path: Path) -> str:
+    rel = path.relative_to(_PACKAGE_DIR).with_suffix("")
+    parts = [p for p in rel.parts if p != "__init__"]
+    return ".".join([_PACKAGE, *parts])
+
+
+# -- keys and entries ------------------------------------------------------------------------------
 def _canonical(obj: Any) -> Any:
     if hasattr(obj, "to_dict"):
         return _canonical(obj.to_dict())
@@ -80,22 +163,106 @@ def entry_key(kind: str, config: Any, code: str) -> str:
     return f"{kind}-{hashlib.sha256(payload.encode()).hexdigest()[:20]}"
 
 
-def _valid(entry: Path) -> bool:
-    manifest = entry / MANIFEST
-    if not manifest.is_file():
-        return False
+def _stat(entry: Path, names: Iterable[str]) -> dict[str, list[int]]:
+    out = {}
+    for name in names:
+        st = (entry / name).stat()
+        out[name] = [st.st_size, st.st_mtime_ns]
+    return out
+
+
+def verify(entry: Path) -> bool:
+    """Full check: every file of the manifest is there with its SHA-256."""
     try:
-        files = json.loads(manifest.read_text())["files"]
-        return all((entry / name).is_file() and _sha256(entry / name) == digest
-                   for name, digest in files.items())
+        files = json.loads((entry / MANIFEST).read_text())["files"]
+        ok = all((entry / name).is_file() and _sha256(entry / name) == digest for name, digest in files.items())
     except (ValueError, KeyError, OSError):
         return False
+    if ok:  # remember what the verified files look like: later lookups compare size and mtime
+        with contextlib.suppress(OSError):
+            _atomic_write(entry / STAT, json.dumps(_stat(entry, files)))
+    return ok
+
+
+def _valid(entry: Path) -> bool:
+    """Cheap check (size and mtime as recorded by the last full check); a full check when they
+    differ, e.g. on first use after a copy."""
+    if not (entry / MANIFEST).is_file():
+        return False
+    try:
+        files = json.loads((entry / MANIFEST).read_text())["files"]
+        if json.loads((entry / STAT).read_text()) == _stat(entry, files):
+            return True
+    except (ValueError, KeyError, OSError):
+        pass
+    return verify(entry)
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 def lookup(kind: str, config: Any, code: Iterable[types.ModuleType | str] | None = None) -> Path | None:
     """The folder of a valid cache entry, or None when it would have to be built."""
     entry = cache_root() / entry_key(kind, config, code_version(code))
     return entry if _valid(entry) else None
+
+
+def lookup_key(key: str) -> Path | None:
+    """The folder of the valid entry named ``key``, or None."""
+    entry = cache_root() / key
+    return entry if _valid(entry) else None
+
+
+def resolve(key: str) -> Path:
+    """The folder of the entry named ``key`` (entries refer to each other by key)."""
+    entry = cache_root() / key
+    if not _valid(entry):
+        raise CacheEntryError(f"cache entry {key} is missing or corrupt under {cache_root()}; "
+                              "rebuild the job that made it")
+    return entry
+
+
+@contextlib.contextmanager
+def _locked(root: Path, name: str) -> Iterator[None]:
+    """An exclusive lock on one entry; released when the holder exits, also when it is killed."""
+    locks = root / ".locks"
+    locks.mkdir(exist_ok=True)
+    with open(locks / name, "a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _sweep(root: Path, name: str) -> None:
+    """Remove temporary folders of ``name`` whose builder process is gone (killed mid-build)."""
+    for tmp in root.glob(f".tmp-{name}-*"):
+        try:
+            pid = int(tmp.name[len(f".tmp-{name}-"):].split("-")[0])
+        except ValueError:
+            pid = -1
+        if pid != os.getpid() and not _pid_alive(pid):
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _umask_mode(mode: int) -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mode & ~mask
 
 
 def cached_dir(kind: str, config: Any, build: Callable[[Path], None],
@@ -106,31 +273,32 @@ def cached_dir(kind: str, config: Any, build: Callable[[Path], None],
     :param config: anything JSON-like (dataclasses and objects with ``to_dict`` included) that
         determines the result completely.
     :param build: writes the entry's files into the folder it is given.
-    :param code: modules whose source enters the key (default: the whole package).
+    :param code: modules whose import closure enters the key (default: the whole package).
     """
     root = cache_root()
     entry = root / entry_key(kind, config, code_version(code))
     if _valid(entry):
         return entry
-    tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{entry.name}-", dir=root))
-    try:
-        build(tmp)
-        files = {str(p.relative_to(tmp)): _sha256(p) for p in sorted(tmp.rglob("*")) if p.is_file()}
-        (tmp / "config.json").write_text(json.dumps({"kind": kind, "config": _canonical(config)},
-                                                    indent=1))
-        files["config.json"] = _sha256(tmp / "config.json")
-        (tmp / MANIFEST).write_text(json.dumps({"files": files}, indent=1))
-        if entry.exists() and not _valid(entry):  # a corrupt or partial entry: replace it
-            shutil.rmtree(entry, ignore_errors=True)
+    with _locked(root, entry.name):
+        if _valid(entry):  # another process built it while we waited
+            return entry
+        _sweep(root, entry.name)
+        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{entry.name}-{os.getpid()}-", dir=root))
         try:
+            os.chmod(tmp, _umask_mode(0o777))
+            build(tmp)
+            files = {str(p.relative_to(tmp)): _sha256(p) for p in sorted(tmp.rglob("*")) if p.is_file()}
+            (tmp / "config.json").write_text(json.dumps({"kind": kind, "config": _canonical(config)},
+                                                        indent=1))
+            files["config.json"] = _sha256(tmp / "config.json")
+            (tmp / MANIFEST).write_text(json.dumps({"files": files}, indent=1))
+            (tmp / STAT).write_text(json.dumps(_stat(tmp, files)))
+            if entry.exists():  # a corrupt or partial entry: replace it
+                shutil.rmtree(entry, ignore_errors=True)
             os.replace(tmp, entry)
-        except OSError:
-            if not _valid(entry):  # not a concurrent writer's finished entry: a real failure
-                raise
-            shutil.rmtree(tmp, ignore_errors=True)  # another process built the same entry first
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
     return entry
 
 

@@ -2,6 +2,8 @@
 parameter and what is allowed."""
 from __future__ import annotations
 
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
 from typing import Any, Iterable
 
 __all__ = ["check_int", "check_choice", "check_fraction_list", "check_seeds"]

@@ -8,12 +8,15 @@ Each claim becomes one row: the paper's figure, ours with its interval, and a ve
   for a claim of equality, the intervals are disjoint);
 * ``inconclusive`` -- the intervals overlap: at this profile's seeds and budgets the data cannot
   tell the claim from its opposite;
-* ``not tested at this profile`` -- a results file it needs is missing.
+* ``not tested at this profile`` -- a results file it needs is missing, or a model it compares is
+  not shown to be at its plateau (page 03's budget check; the studies have none at a CPU's budget).
 
 Verdicts judge the direction of a claim (who beats whom, where a curve peaks); magnitudes are laid
 side by side for the reader to compare. An interval from a single seed is unknown, never zero.
 """
 from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 
 import numpy as np
@@ -58,6 +61,20 @@ def _verdict(outcomes: list[int], need: str = "all") -> str:
     return HELD if favour else INCONCLUSIVE
 
 
+class _NotAtPlateau(Exception):
+    """A claim compares a model that more training might still change."""
+
+
+def _need_plateau(budget: dict | None, methods, where: str) -> None:
+    from .experiments import LABELS
+    if not budget:
+        raise _NotAtPlateau(f"{where} has no budget check at this profile: its models are not shown "
+                            "to be at their plateau")
+    bad = [LABELS.get(m, m) for m in methods if not budget.get(m, {}).get("at_plateau")]
+    if bad:
+        raise _NotAtPlateau(f"not at plateau at this profile's budget: {', '.join(bad)}")
+
+
 def _row(claim: str, paper: str, ours: str, verdict: str | None, note: str = "") -> dict[str, str]:
     return {"claim": claim, "paper": paper, "ours": ours, "verdict": verdict or NOT_TESTED, "note": note}
 
@@ -79,11 +96,14 @@ def claims_table(profile: str) -> list[dict[str, str]]:
     def guard(make, claim, paper):
         try:
             return make()
-        except (TypeError, KeyError):  # a results file this claim needs is missing
+        except (TypeError, KeyError, AttributeError):  # a results file this claim needs is missing
             return _row(claim, paper, "–", None)
+        except _NotAtPlateau as e:
+            return _row(claim, paper, "–", None, str(e))
 
     def beats_all():
         m = r03["methods"]
+        _need_plateau(r03.get("budget_check"), m, "the offline comparison")
         others = {k: v for k, v in m.items() if k != "llm_crdt"}
         best = max(others, key=lambda k: others[k]["mean"])
         outcomes = {k: _compare(m["llm_crdt"], v) for k, v in others.items()}
@@ -96,6 +116,8 @@ def claims_table(profile: str) -> list[dict[str, str]]:
 
     def gain_over_dt(sweep_names, claim, paper):
         def make():
+            for s in sweep_names:
+                _need_plateau(sweeps[s].get("budget_check"), ["llm_crdt", "dt"], f"the {s} sweep")
             gains = [g for s in sweep_names for g in sweeps[s]["gain_over_dt_pct"].values() if g is not None]
             if not gains:
                 raise KeyError(claim)
@@ -112,6 +134,7 @@ def claims_table(profile: str) -> list[dict[str, str]]:
 
     def theorem1():
         m, b = r03["methods"], r03["behaviour_dataset"]
+        _need_plateau(r03.get("budget_check"), ["dt"], "the offline comparison")
         same = _overlap(m["dt"], b)
         return _row("DT performs like its behaviour policy (Theorem 1)", "DT ≈ SAC",
                     f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: "
@@ -121,6 +144,7 @@ def claims_table(profile: str) -> list[dict[str, str]]:
 
     def td3_dataset():
         q = r05["quality"]
+        _need_plateau(r05.get("budget_check"), ["llm_crdt", "llm_dt", "dt"], "the dataset study")
         same = _overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
         beats = [_compare(q["td3"]["llm_crdt"], q["sac"][m]) for m in ("llm_dt", "dt")]
         verdict = NOT_HELD if not same else _verdict(beats)
@@ -134,6 +158,7 @@ def claims_table(profile: str) -> list[dict[str, str]]:
 
     def low_data():
         qn = r05["quantity"]
+        _need_plateau(r05.get("budget_check"), ["llm_crdt"], "the dataset study")
         low = [f for f in qn if float(f) < 0.4]
         if not low:
             raise KeyError("no fraction below 40 %")
@@ -145,6 +170,7 @@ def claims_table(profile: str) -> list[dict[str, str]]:
     rows.append(guard(low_data, "Below 40 % of the data DT stalls while the LLM variants do not", "yes"))
 
     def scheduler():
+        _need_plateau(r06.get("budget_check"), ["llm_crdt"], "the scheduler study")
         gains = [g for d in r06["gain_pct"].values() for g in d.values() if g is not None]
         res = r06["results"]
         outcomes = [_compare(res[v]["optimal"][ctrl], res[v][sched][ctrl])
@@ -157,6 +183,7 @@ def claims_table(profile: str) -> list[dict[str, str]]:
 
     def lora():
         e = r07["efficiency"]
+        _need_plateau(r07.get("budget_check"), ["llm_crdt"], "the LoRA-rank study")
         small = [r for r in ("8", "16", "24", "32") if r in e]
         if "0" not in e or "full" not in e or not small:
             raise KeyError("ranks")
@@ -174,6 +201,7 @@ def claims_table(profile: str) -> list[dict[str, str]]:
     rows.append(guard(lora, "A small LoRA rank beats freezing and full fine-tuning", "Table IV"))
 
     def backbone_context():
+        _need_plateau(r08.get("budget_check"), ["llm_crdt"], "the context and backbone study")
         eff = {}
         for key, v in r08["efficiency"].items():  # "smollm2:<layers>|<K>"; the layer count is the size axis
             name, k = key.split("|")
@@ -198,6 +226,7 @@ def claims_table(profile: str) -> list[dict[str, str]]:
 
     def height():
         h = sweeps["height"]["methods"]["llm_crdt"]
+        _need_plateau(sweeps["height"].get("budget_check"), ["llm_crdt"], "the height sweep")
         vals = list(h)
         means = [h[v]["mean"] for v in vals]
         peak = int(np.argmax(means))

@@ -29,7 +29,7 @@ import torch
 from torch import nn
 
 from .backbones import BackboneInfo, apply_lora, backbone_family, load_backbone
-from .datasets import OfflineDataset
+from .offline_data import OfflineDataset
 from .dt import DecisionTransformer
 from .networks import CriticEnsemble, soft_update
 
@@ -38,6 +38,7 @@ __all__ = ["METHODS", "LOG_KEYS", "DTConfig", "TrainedDT", "DTController", "CRDT
 
 METHODS = ("dt", "llm_dt", "llm_crdt")
 LAM_MODES = ("literal", "normalised")
+PRECISIONS = ("fp32", "bf16")
 _TOKEN_EMBEDDINGS = ("wte.weight", "embed_tokens.weight")  # never used: we feed inputs_embeds
 
 
@@ -91,6 +92,21 @@ class DTConfig:
     """Call eval_fn every eval_every steps (0: only at the end)."""
     device: str = "auto"
     """'auto' (cuda when available), 'cpu', 'cuda', ..."""
+    precision: str = "fp32"
+    """'fp32', or 'bf16': forward and backward under torch.autocast (bfloat16 matmuls, fp32
+    master weights and optimiser state), in training and in the controller."""
+    torch_threads: int = 1
+    """torch threads of the job (part of its key: results depend on the thread count)."""
+
+    # Fields only some methods read: the others' cache keys leave them out, so changing one
+    # (say lam) retrains only the methods that use it. A field not listed here counts for all.
+    ONLY = {"lam": ("llm_crdt",), "lam_mode": ("llm_crdt",), "critic_lr": ("llm_crdt",),
+            "critic_hidden": ("llm_crdt",), "critic_layers": ("llm_crdt",), "gamma": ("llm_crdt",),
+            "rho": ("llm_crdt",), "lora_rank": ("llm_dt", "llm_crdt"), "lora_alpha": ("llm_dt", "llm_crdt")}
+
+    def for_method(self, method: str) -> dict[str, Any]:
+        """The fields that determine ``method``'s model (its part of a cache key)."""
+        return {k: v for k, v in self.to_dict().items() if method in self.ONLY.get(k, (method,))}
 
     def __post_init__(self) -> None:
         def bad(name: str, allowed: str) -> ValueError:
@@ -130,6 +146,10 @@ class DTConfig:
             raise bad("rtg_scale", "None or a number > 0")
         if not isinstance(self.device, str):
             raise bad("device", "'auto' or a torch device string")
+        if self.precision not in PRECISIONS:
+            raise bad("precision", f"one of {PRECISIONS}")
+        if not (is_int(self.torch_threads) and self.torch_threads >= 1):
+            raise bad("torch_threads", "an int >= 1")
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -147,6 +167,11 @@ def _device(name: str) -> torch.device:
     if name == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     return torch.device(name)
+
+
+def _autocast(precision: str, device: torch.device):
+    """bf16 autocast (AMX on this CPU, tensor cores on a GPU) or nothing."""
+    return torch.autocast(device.type, dtype=torch.bfloat16, enabled=precision == "bf16")
 
 
 # -- model construction ----------------------------------------------------------------------------
@@ -289,9 +314,11 @@ class DTController:
     single-episode case, E = 1.
     """
 
-    def __init__(self, model: DecisionTransformer, context_len: int, target_return: float):
+    def __init__(self, model: DecisionTransformer, context_len: int, target_return: float,
+                 precision: str = "fp32"):
         self.model, self.K, self.target_return = model, int(context_len), float(target_return)
         self.device = next(model.parameters()).device
+        self.precision = precision
         self.begin_episodes([None])
 
     def begin_episodes(self, envs: list) -> None:
@@ -322,7 +349,9 @@ class DTController:
         self.mask[:, -1] = True
         was_training = self.model.training
         self.model.eval()
-        action = self.model(self.rtg, self.states, self.actions, self.timesteps, self.mask)[:, -1]
+        with _autocast(self.precision, self.device):
+            action = self.model(self.rtg, self.states, self.actions, self.timesteps, self.mask)[:, -1]
+        action = action.float()
         self.model.train(was_training)
         self.actions[:, -1] = action
         return action.clamp(-1.0, 1.0).cpu().numpy().astype(np.float32)
@@ -359,6 +388,8 @@ class TrainedDT:
     curve: list[tuple[int, float]] = field(default_factory=list)
     wall_s: float = 0.0
     """Seconds to build and train the model (the evaluations of eval_fn excluded)."""
+    half_state: dict[str, torch.Tensor] | None = None
+    """The trainable tensors at half the steps (the budget check's checkpoint), if kept."""
 
     @property
     def backbone_info(self) -> BackboneInfo:
@@ -380,7 +411,7 @@ class TrainedDT:
         """An Algorithm-3 controller; R^_1 = target_return (default: cfg.target_return or the
         largest return in the training dataset)."""
         R1 = self.default_target_return if target_return is None else float(target_return)
-        return DTController(self.model, self.cfg.context_len, R1)
+        return DTController(self.model, self.cfg.context_len, R1, self.cfg.precision)
 
     def save(self, folder: str | Path) -> Path:
         """Write the trainable tensors (never the frozen pre-trained weights), the config and the
@@ -389,6 +420,8 @@ class TrainedDT:
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         save_file(_trainable_state(self.model), str(folder / "dt.safetensors"))
+        if self.half_state is not None:
+            save_file(self.half_state, str(folder / "dt_half.safetensors"))
         if self.critics is not None:
             save_file({k: v.detach().cpu().contiguous() for k, v in self.critics.state_dict().items()},
                       str(folder / "critics.safetensors"))
@@ -401,17 +434,19 @@ class TrainedDT:
         return folder
 
     @classmethod
-    def load(cls, folder: str | Path, device: str | None = None) -> "TrainedDT":
+    def load(cls, folder: str | Path, device: str | None = None, checkpoint: str = "last") -> "TrainedDT":
         """Rebuild from :meth:`save`: the backbone comes from the backbone loader again, the
-        trainable tensors from the folder."""
+        trainable tensors from the folder (``checkpoint="half"``: those at half the steps)."""
         from safetensors.torch import load_file
         folder = Path(folder)
+        if checkpoint not in ("last", "half"):
+            raise ValueError(f"checkpoint must be 'last' or 'half', got {checkpoint!r}")
         meta = json.loads((folder / "trained_dt.json").read_text())
         cfg = DTConfig(**meta["cfg"])
         dev = _device(device or cfg.device)
         model = build_dt(meta["method"], cfg, meta["obs_dim"], meta["act_dim"], meta["horizon"],
                          meta["rtg_scale"], meta["seed"])
-        state = load_file(str(folder / "dt.safetensors"))
+        state = load_file(str(folder / ("dt_half.safetensors" if checkpoint == "half" else "dt.safetensors")))
         expected = set(_trainable_state(model))
         if set(state) != expected:
             raise ValueError(f"{folder}: stored tensors do not match the rebuilt model "
@@ -511,13 +546,15 @@ class CRDTLearner:
         mask = b["mask"]
         row = {k: float("nan") for k in LOG_KEYS}
 
+        amp = _autocast(cfg.precision, self.device)
         if self.regularised:
             # Lines 7-9: a^_t from the target DT, n-step TD targets (eq. 23), critic loss (eq. 24).
-            with torch.no_grad():
-                a_t = self.target_dt(*inputs)[:, -1]                                      # (B, act)
-                q_boot = self.target_critics(b["states"][:, -1], a_t).min(dim=0).values   # (B,)
-                td, td_mask = n_step_td_targets(b["rewards"], b["terminals"], mask, q_boot, cfg.gamma)
-            q_data = critics(b["states"][:, :-1], b["actions"][:, :-1])                   # (2, B, K-1)
+            with torch.no_grad(), amp:
+                a_t = self.target_dt(*inputs)[:, -1].float()                              # (B, act)
+                q_boot = self.target_critics(b["states"][:, -1], a_t).min(dim=0).values.float()   # (B,)
+            td, td_mask = n_step_td_targets(b["rewards"], b["terminals"], mask, q_boot, cfg.gamma)
+            with amp:
+                q_data = critics(b["states"][:, :-1], b["actions"][:, :-1]).float()       # (2, B, K-1)
             critic_loss = sum(_masked_mean((q - td) ** 2, td_mask) for q in q_data)
             self.critic_optim.zero_grad(set_to_none=True)
             critic_loss.backward()
@@ -526,12 +563,14 @@ class CRDTLearner:
             row["losses/critic"] = critic_loss.item()
 
         # Lines 10-11: the DT's actions at every step of the window and its loss (eq. 25).
-        a_hat = model(*inputs)                                                             # (B, K, act)
+        with amp:
+            a_hat = model(*inputs).float()                                                 # (B, K, act)
         dt_loss = _masked_mean(((a_hat - b["actions"]) ** 2).sum(-1), mask)                # L_DT
         loss = dt_loss
         if self.regularised:
             critics.requires_grad_(False)  # the Q term trains the DT, not the critic
-            q_pi = critics.critics[0](b["states"], a_hat)                                  # (B, K)
+            with amp:
+                q_pi = critics.critics[0](b["states"], a_hat).float()                      # (B, K)
             critics.requires_grad_(True)
             scale = 1.0
             if cfg.lam_mode == "normalised":
@@ -613,8 +652,28 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
             log[k].append(row[k])
         if cfg.eval_every and step % cfg.eval_every == 0 and step != cfg.steps:
             evaluate(step)
+        if step == cfg.steps // 2:  # the budget check compares this checkpoint with the last
+            trained.half_state = {k: v.clone() for k, v in _trainable_state(model).items()}
     evaluate(cfg.steps)
     model.eval()
     trained.log = log
     trained.wall_s = time.perf_counter() - t0 - eval_s  # building + training, evaluation excluded
     return trained
+
+
+# -- the learner interface of the experiments (uavdc_core.experiments.LEARNERS) ---------------------
+def train_job(method: str, cfg: DTConfig, inputs, folder: Path) -> dict[str, Any]:
+    """Train one decision transformer on ``inputs.dataset`` (Algorithm 2); the trainable tensors
+    of the last and the half-budget checkpoints go to ``folder``."""
+    model = train_dt(method, inputs.dataset, cfg, seed=inputs.seed, horizon=inputs.horizon,
+                     eval_fn=inputs.eval_fn, progress=True)
+    model.save(folder / "model")
+    return {"wall_s": model.wall_s, "n_trainable": model.n_trainable, "n_total": model.n_total,
+            "curve": {"steps": [c[0] for c in model.curve], "returns": [c[1] for c in model.curve]},
+            "log": model.log, "info": {"backbone": model.backbone_info.to_dict(),
+                                       "parameters": model.parameter_counts,
+                                       "target_return": model.default_target_return}}
+
+
+def load_job(folder: Path, checkpoint: str = "last") -> DTController:
+    return TrainedDT.load(folder / "model", checkpoint=checkpoint).controller()

@@ -1,8 +1,5 @@
-"""Offline trajectory datasets D = {tau_e} (Section III-B): arrays in memory, Minari on disk.
-
-:class:`OfflineDataset` is the in-memory form every offline method trains from: episodes
-concatenated along the first axis, with ``episode_offsets`` marking where each starts.
-Subsets are views (an index array of episodes), never copies of the data.
+"""Offline trajectory datasets D = {tau_e} (Section III-B): collected by the behaviour agents,
+stored as Minari datasets in the cache, read back as :class:`~uavdc_core.offline_data.OfflineDataset`.
 
 :func:`collect_dataset` rolls out a trained behaviour agent (:mod:`uavdc_core.agents`, SAC or
 TD3, as in the paper's Section V) for ``n_trajectories`` episodes and stores them as a Minari
@@ -22,125 +19,10 @@ from typing import Any, Iterator
 
 import numpy as np
 
+from .offline_data import OfflineDataset
+
 __all__ = ["OfflineDataset", "DatasetConfig", "collect_dataset", "rollout", "to_minari",
            "load_offline_dataset", "dataset_id", "collection_seeds", "minari_root"]
-
-
-@dataclass
-class OfflineDataset:
-    """Episodes stored end to end.
-
-    ``observations[i]`` is s_t, ``next_observations[i]`` is s_{t+1}; ``terminations[i]`` is True
-    when s_{t+1} is terminal (every device empty), ``truncations[i]`` when the horizon cut the
-    episode there.
-    """
-
-    observations: np.ndarray      # (sum T_e, obs_dim) float32
-    actions: np.ndarray           # (sum T_e, 3) float32 in [-1, 1]
-    rewards: np.ndarray           # (sum T_e,) float32, MB/J
-    next_observations: np.ndarray  # (sum T_e, obs_dim) float32
-    terminations: np.ndarray      # (sum T_e,) bool
-    truncations: np.ndarray       # (sum T_e,) bool
-    episode_offsets: np.ndarray   # (E + 1,) int64: episode e is rows offsets[e]:offsets[e+1]
-    metadata: dict[str, Any] = field(default_factory=dict)
-    episode_index: np.ndarray | None = None
-    """Which episodes this view holds (None: all). Set by :meth:`subset`."""
-
-    # -- episodes ------------------------------------------------------------------------------
-    @property
-    def episodes(self) -> np.ndarray:
-        n_all = len(self.episode_offsets) - 1
-        return np.arange(n_all) if self.episode_index is None else self.episode_index
-
-    @property
-    def n_episodes(self) -> int:
-        return int(len(self.episodes))
-
-    @property
-    def obs_dim(self) -> int:
-        return int(self.observations.shape[1])
-
-    @property
-    def act_dim(self) -> int:
-        return int(self.actions.shape[1])
-
-    def episode_slice(self, e: int) -> slice:
-        """Rows of the e-th episode of this view."""
-        k = int(self.episodes[e])
-        return slice(int(self.episode_offsets[k]), int(self.episode_offsets[k + 1]))
-
-    @property
-    def lengths(self) -> np.ndarray:
-        k = self.episodes
-        return (self.episode_offsets[k + 1] - self.episode_offsets[k]).astype(int)
-
-    @property
-    def returns(self) -> np.ndarray:
-        """g(tau_e) = sum_t r_t of each episode of this view."""
-        csum = np.concatenate([[0.0], np.cumsum(self.rewards, dtype=float)])
-        k = self.episodes
-        return csum[self.episode_offsets[k + 1]] - csum[self.episode_offsets[k]]
-
-    @property
-    def rows(self) -> np.ndarray:
-        """Row indices (into the full arrays) of every transition of this view."""
-        if self.episode_index is None:
-            return np.arange(len(self.rewards))
-        return np.concatenate([np.arange(self.episode_offsets[k], self.episode_offsets[k + 1])
-                               for k in self.episodes]) if self.n_episodes else np.zeros(0, int)
-
-    def subset(self, fraction: float, seed: int = 0) -> "OfflineDataset":
-        """A view of a random ``fraction`` (0, 1] of this view's episodes (at least one)."""
-        if not isinstance(fraction, (int, float)) or not 0.0 < fraction <= 1.0:
-            raise ValueError(f"fraction must lie in (0, 1], got {fraction!r}")
-        n = max(1, int(round(fraction * self.n_episodes)))
-        chosen = np.sort(np.random.default_rng(seed).permutation(self.episodes)[:n])
-        view = OfflineDataset(self.observations, self.actions, self.rewards, self.next_observations,
-                              self.terminations, self.truncations, self.episode_offsets,
-                              dict(self.metadata), chosen)
-        view.metadata["subset"] = {"fraction": float(fraction), "seed": int(seed), "episodes": int(n)}
-        return view
-
-    def transitions(self) -> dict[str, np.ndarray]:
-        """(s, a, r, s', done) arrays of this view for the MLP baselines; done = terminated only
-        (a truncated episode bootstraps)."""
-        r = self.rows
-        return {"observations": self.observations[r], "actions": self.actions[r],
-                "rewards": self.rewards[r], "next_observations": self.next_observations[r],
-                "dones": self.terminations[r].astype(np.float32)}
-
-    @classmethod
-    def from_policy(cls, env, policy, seeds, metadata: dict[str, Any] | None = None) -> "OfflineDataset":
-        """One episode of ``policy`` (any policy :func:`~uavdc_core.evaluation.run_episode` takes)
-        per reset seed, as a dataset."""
-        from .evaluation import run_episode
-        return cls.from_episodes([run_episode(env, policy, s, record=False, transitions=True).transitions
-                                  for s in seeds], metadata)
-
-    @classmethod
-    def from_episodes(cls, episodes: list[dict[str, np.ndarray]], metadata: dict[str, Any] | None = None
-                      ) -> "OfflineDataset":
-        """Build from a list of episodes, each a dict with ``observations`` (T+1, obs_dim)
-        (the last is the final next-state), ``actions`` (T, 3), ``rewards`` (T,),
-        ``terminations`` (T,) and ``truncations`` (T,)."""
-        if not episodes:
-            raise ValueError("an OfflineDataset needs at least one episode")
-        obs = [np.asarray(e["observations"], np.float32) for e in episodes]
-        lengths = [len(e["actions"]) for e in episodes]
-        for o, t in zip(obs, lengths):
-            if len(o) != t + 1:
-                raise ValueError("each episode's observations must hold T + 1 states (the last "
-                                 f"is the final next state): got {len(o)} for T = {t}")
-        return cls(
-            observations=np.concatenate([o[:-1] for o in obs]),
-            actions=np.concatenate([np.asarray(e["actions"], np.float32) for e in episodes]),
-            rewards=np.concatenate([np.asarray(e["rewards"], np.float32) for e in episodes]),
-            next_observations=np.concatenate([o[1:] for o in obs]),
-            terminations=np.concatenate([np.asarray(e["terminations"], bool) for e in episodes]),
-            truncations=np.concatenate([np.asarray(e["truncations"], bool) for e in episodes]),
-            episode_offsets=np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
-            metadata=dict(metadata or {}),
-        )
 
 
 # -- collection ----------------------------------------------------------------------------------
@@ -364,10 +246,23 @@ def load_offline_dataset(source: str | os.PathLike, root: str | os.PathLike | No
                          f"dataset id under MINARI_DATASETS_PATH, got {source!r}") from e
 
 
-# The modules whose code determines a dataset.
-def _code():
-    from . import agents, allocator, config, env, evaluation, physics
-    return [config, physics, allocator, env, evaluation, agents, __name__]
+def _key_config(profile, algo: str, seed: int) -> dict[str, Any]:
+    from .agents import behaviour_key
+    return {"system": profile.system.to_dict(), "layout_seed": profile.evaluation.layout_seed,
+            "dataset": profile.section("dataset", DatasetConfig).to_dict(), "algo": algo, "seed": int(seed),
+            "behaviour_key": behaviour_key(profile, algo, seed), "dataset_id": dataset_id(profile, algo, seed)}
+
+
+def dataset_key(profile, algo: str, seed: int = 0) -> str:
+    """The cache key of a profile's dataset: its behaviour agent's key and the dataset config.
+    Computed from those inputs alone: nothing is loaded, collected or trained."""
+    from . import cache
+    from .agents import _check_algo
+    from .profiles import load_profile
+
+    profile = load_profile(profile)
+    return cache.entry_key(f"dataset-{_check_algo(algo)}", _key_config(profile, algo, seed),
+                           cache.code_version([__name__]))
 
 
 def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) -> OfflineDataset:
@@ -389,17 +284,15 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
     profile = load_profile(profile)
     cfg = profile.section("dataset", DatasetConfig)
     seeds = collection_seeds(profile, cfg, int(seed))
-    agent = train_behaviour(profile, algo, seed, checkpoint="selected")
     system = profile.system.to_dict()
     layout = profile.evaluation.layout_seed
     did = dataset_id(profile, algo, seed)
-    key_config = {"system": system, "layout_seed": layout, "dataset": cfg.to_dict(), "algo": algo,
-                  "seed": int(seed), "behaviour_key": agent.cache_key, "dataset_id": did}
+    key_config = _key_config(profile, algo, seed)
     kind = f"dataset-{algo}"
-    code = _code()
-    entry_name = cache.entry_key(kind, key_config, cache.code_version(code))
+    entry_name = dataset_key(profile, algo, seed)
 
     def build(folder: Path) -> None:
+        agent = train_behaviour(profile, algo, seed, checkpoint="selected")
         if not cfg.stochastic:
             mode = "deterministic"
         else:
@@ -423,5 +316,5 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
         (folder / "dataset.json").write_text(json.dumps({"dataset_id": did, "metadata": data.metadata},
                                                         indent=1))
 
-    entry = cache.cached_dir(kind, key_config, build, code=code)
+    entry = cache.cached_dir(kind, key_config, build, code=[__name__])
     return load_offline_dataset(entry)

@@ -17,9 +17,15 @@ ENV_ID = "uavdc/UAVDataCollection-v0"
 
 
 def action_to_control(action: np.ndarray, cfg: SystemConfig) -> tuple[float, float, float]:
-    """Map a normalised action in [-1, 1]^3 to (theta, v, delta_fly) within constraints (a)-(c)."""
+    """Map a normalised action in [-1, 1]^3 to (theta, v, delta_fly) within constraints (a)-(c).
+
+    theta = pi a_0 (mod 2 pi): east is a_0 = 0 and the seam where a_0 = -1 and +1 meet is west.
+    The UAV starts in the south-west corner, where every useful heading lies in [0, pi/2]; with
+    the seam there (theta = pi (a_0 + 1)) a regression learner that sees both a_0 = -1 and +1
+    for "east" predicts their mean, west, and SAC's squashed Gaussian must sit at its edge.
+    """
     a = np.clip(np.asarray(action, dtype=float).reshape(3), -1.0, 1.0)
-    theta = (a[0] + 1.0) * np.pi
+    theta = np.mod(a[0] * np.pi, 2 * np.pi)
     v = (a[1] + 1.0) / 2.0 * cfg.v_max
     fly = (a[2] + 1.0) / 2.0 * cfg.slot_s
     return float(theta), float(v), float(fly)
@@ -27,8 +33,8 @@ def action_to_control(action: np.ndarray, cfg: SystemConfig) -> tuple[float, flo
 
 def control_to_action(theta: float, v: float, fly_s: float, cfg: SystemConfig) -> np.ndarray:
     """Inverse of :func:`action_to_control` (theta taken modulo 2 pi)."""
-    theta = float(np.mod(theta, 2 * np.pi))
-    return np.array([theta / np.pi - 1.0, 2.0 * v / cfg.v_max - 1.0, 2.0 * fly_s / cfg.slot_s - 1.0],
+    theta = float(np.mod(theta + np.pi, 2 * np.pi) - np.pi)  # in [-pi, pi)
+    return np.array([theta / np.pi, 2.0 * v / cfg.v_max - 1.0, 2.0 * fly_s / cfg.slot_s - 1.0],
                     dtype=np.float32).clip(-1.0, 1.0)
 
 
@@ -46,7 +52,7 @@ class UAVDataCollectionEnv(gym.Env):
 
     | index | meaning | mapped to |
     |---|---|---|
-    | 0 | flight direction theta | [0, 2 pi] |
+    | 0 | flight direction theta | pi a_0 mod 2 pi (east at 0, west at the ends) |
     | 1 | speed v | [0, V_max] m/s |
     | 2 | flight time delta_fly | [0, delta] s |
 
@@ -143,7 +149,12 @@ class UAVDataCollectionEnv(gym.Env):
 
     def step(self, action):
         cfg = self.cfg
-        theta, v, fly = action_to_control(action, cfg)
+        a = np.asarray(action, dtype=float)
+        if a.shape != (3,):
+            raise ValueError(f"action must have shape (3,) (heading, speed, flight time), got shape {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be finite, got {a.tolist()}")
+        theta, v, fly = action_to_control(a, cfg)
         hover = cfg.slot_s - fly
         # Eq. (1), clipped to the region: constraints (d) and (e).
         self.uav_xy = np.clip(self.uav_xy + v * fly * np.array([np.cos(theta), np.sin(theta)]),

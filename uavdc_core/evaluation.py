@@ -16,6 +16,7 @@ their returns are the same as one at a time.
 """
 from __future__ import annotations
 
+import contextlib
 import copy
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Protocol, Sequence
@@ -24,7 +25,36 @@ import numpy as np
 from scipy import stats
 
 __all__ = ["Controller", "as_controller", "EpisodeResult", "run_episode", "evaluate", "mean_ci",
-           "make_env"]
+           "make_env", "fixed_threads", "curve_fn"]
+
+
+@contextlib.contextmanager
+def fixed_threads(n: int):
+    """Run the block with ``n`` torch intra-op threads, whatever the caller had.
+
+    Float reductions (matmuls, sums) are split differently across threads, and RL training
+    amplifies a last-bit difference into a different policy. Every cached job therefore fixes
+    its own thread count (part of its key) instead of inheriting one from where it runs: a pool
+    worker or a notebook kernel then give the same numbers.
+    """
+    import torch
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ValueError(f"torch_threads must be an integer >= 1, got {n!r}")
+    before = torch.get_num_threads()
+    torch.set_num_threads(n)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
+def curve_fn(system, layout_seed: int, seeds: Sequence[int]):
+    """A learning-curve evaluation: ``policy -> mean return`` on ``seeds`` (None when empty)."""
+    if not seeds:
+        return None
+    env = make_env(system, layout_seed=layout_seed)
+    seeds = list(seeds)
+    return lambda policy: float(np.mean(evaluate(policy, env, seeds)))
 
 
 class Controller(Protocol):

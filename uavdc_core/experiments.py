@@ -12,6 +12,8 @@ with each training seed), TD3+BC, SAC-N and BC (offline MLP baselines), DT, LLM-
 """
 from __future__ import annotations
 
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,29 +23,60 @@ import numpy as np
 
 from . import cache
 
-# The modules whose code determines a trained job or an evaluation: editing any other module
-# (the studies, the claims, the plots) reuses every cached model.
-CODE = ["uavdc_core.config", "uavdc_core.physics", "uavdc_core.allocator", "uavdc_core.env",
-        "uavdc_core.evaluation", "uavdc_core.policies", "uavdc_core.agents", "uavdc_core.datasets",
-        "uavdc_core.networks", "uavdc_core.baselines", "uavdc_core.backbones", "uavdc_core.dt",
-        "uavdc_core.crdt"]
-
-
-def _code():
-    import importlib
-    return [importlib.import_module(m) for m in CODE]
-from .evaluation import evaluate, make_env, mean_ci
+from .evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
 from .profiles import Profile, load_profile
 
-__all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "Job", "Trained", "train", "load_policy",
-           "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise", "reference"]
+__all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "Learner", "Job", "Trained",
+           "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
+           "reference", "job_key", "budget_check"]
 
-ONLINE = ("td3", "sac")
-BASELINES = ("td3_bc", "sac_n", "bc")
-DT_FAMILY = ("dt", "llm_dt", "llm_crdt")
-METHODS = ONLINE + BASELINES + DT_FAMILY
-LABELS = {"td3": "TD3", "sac": "SAC", "td3_bc": "TD3+BC", "sac_n": "SAC-N", "bc": "BC", "dt": "DT",
-          "llm_dt": "LLM-DT", "llm_crdt": "LLM-CRDT"}
+
+@dataclass(frozen=True)
+class Learner:
+    """One method of the comparison, as the experiments see it.
+
+    ``module`` implements ``train_job(method, config, inputs, folder) -> record`` and
+    ``load_job(folder, checkpoint) -> policy``; its import closure is the code version of the
+    method's cache entries (:func:`uavdc_core.cache.code_version`). ``section`` is the profile
+    section its config class reads; ``config.for_method(name)`` (or ``for_algo``) picks the
+    fields that determine its model. Adding a method is one module plus one line below.
+    """
+
+    name: str
+    label: str
+    module: str
+    section: str
+    config_class: str
+    online: bool = False
+
+    def impl(self):
+        import importlib
+        return importlib.import_module(self.module)
+
+    def config(self, profile: Profile, job: "Job"):
+        cfg = profile.section(self.section, getattr(self.impl(), self.config_class), variant=self.name)
+        return cfg.replace(**dict(job.dt_overrides)) if job.dt_overrides else cfg
+
+    def own_config(self, cfg) -> dict[str, Any]:
+        return cfg.for_algo(self.name) if self.online else cfg.for_method(self.name)
+
+
+LEARNERS: dict[str, Learner] = {l.name: l for l in (
+    Learner("td3", "TD3", "uavdc_core.agents", "behaviour", "BehaviourConfig", online=True),
+    Learner("sac", "SAC", "uavdc_core.agents", "behaviour", "BehaviourConfig", online=True),
+    Learner("td3_bc", "TD3+BC", "uavdc_core.baselines", "baselines", "BaselineConfig"),
+    Learner("sac_n", "SAC-N", "uavdc_core.baselines", "baselines", "BaselineConfig"),
+    Learner("bc", "BC", "uavdc_core.baselines", "baselines", "BaselineConfig"),
+    Learner("dt", "DT", "uavdc_core.crdt", "dt", "DTConfig"),
+    Learner("llm_dt", "LLM-DT", "uavdc_core.crdt", "dt", "DTConfig"),
+    Learner("llm_crdt", "LLM-CRDT", "uavdc_core.crdt", "dt", "DTConfig"),
+)}
+ONLINE = tuple(m for m, l in LEARNERS.items() if l.online)
+BASELINES = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.baselines")
+DT_FAMILY = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.crdt")
+METHODS = tuple(LEARNERS)
+LABELS = {m: l.label for m, l in LEARNERS.items()}
+CHECKPOINTS = ("last", "half")
 
 
 @dataclass(frozen=True)
@@ -55,9 +88,9 @@ class Job:
     dataset: str = "sac"
     """Which behaviour agent collected the training data ("sac" or "td3"); unused by online methods."""
     fraction: float = 1.0
-    """Share of the dataset's trajectories used (a view, Fig. "Data_QA" (c))."""
+    """Share of the dataset's trajectories used (a view, Fig. 6 (c))."""
     dt_overrides: tuple[tuple[str, Any], ...] = ()
-    """Changes to the profile's ``dt`` section for this job (e.g. lora_rank, context_len)."""
+    """Changes to the method's profile section for this job (e.g. lora_rank, context_len)."""
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -84,15 +117,27 @@ class Trained:
     info: dict[str, Any] = field(default_factory=dict)
 
 
+@dataclass
+class JobInputs:
+    """What a learner's ``train_job`` gets besides its config."""
+
+    profile: Profile
+    seed: int
+    dataset: Any = None
+    """The training data (an OfflineDataset view) of an offline method; None for online ones."""
+    eval_fn: Any = None
+    """``policy -> mean return`` for the learning curve, or None."""
+    horizon: int = 0
+
+
 _LOADED: dict[str, Any] = {}
 
 
 def _full_dataset(profile: Profile, algo: str):
-    """The profile's seed-0 dataset, loaded once per process: every job key and every training
-    run of a page needs it, and reading and verifying it costs seconds at the cpu profile. Only
-    the four most recent are kept (a sweep visits many profiles)."""
-    from .datasets import collect_dataset
-    key = json.dumps([profile.to_dict(), algo], sort_keys=True, default=str)
+    """The profile's seed-0 dataset, loaded once per process (reading and verifying it costs
+    seconds at the cpu profile); only the four most recent are kept."""
+    from .datasets import collect_dataset, dataset_key
+    key = dataset_key(profile, algo, 0)
     if key not in _LOADED:
         while len(_LOADED) >= 4:
             _LOADED.pop(next(iter(_LOADED)))
@@ -105,66 +150,48 @@ def _dataset(profile: Profile, job: Job):
     return data if job.fraction >= 1.0 else data.subset(job.fraction, seed=0)
 
 
+def _curve_seeds(profile: Profile) -> list[int]:
+    return profile.evaluation.seeds[:profile.evaluation.curve_episodes]
+
+
 def _curve_fn(profile: Profile):
     """A cheap learning-curve evaluation: the first ``curve_episodes`` evaluation seeds (None:
     no curve)."""
-    if profile.evaluation.curve_episodes == 0:
-        return None
-    env = make_env(profile.system, layout_seed=profile.evaluation.layout_seed)
-    seeds = profile.evaluation.seeds[:profile.evaluation.curve_episodes]
-    return lambda policy: float(np.mean(evaluate(policy, env, seeds)))
+    return curve_fn(profile.system, profile.evaluation.layout_seed, _curve_seeds(profile))
 
 
-def _dt_config(profile: Profile, job: Job):
-    from .crdt import DTConfig
-    cfg = profile.section("dt", DTConfig)
-    return cfg.replace(**dict(job.dt_overrides)) if job.dt_overrides else cfg
+def _code(job: Job) -> list[str]:
+    return [LEARNERS[job.method].module, "uavdc_core.evaluation"]
 
 
 def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
-    key: dict[str, Any] = {"job": job, "system": profile.system.to_dict(),
-                           "evaluation": profile.sections.get("evaluation", {})}
-    if job.method in ONLINE:
-        key["behaviour"] = profile.sections.get("behaviour", {})
-    else:
-        key["dataset_key"] = _full_dataset(profile, job.dataset).metadata.get("cache_key")
-        key["section"] = (_dt_config(profile, job).to_dict() if job.method in DT_FAMILY
-                          else profile.sections.get("baselines", {}))
-    return key
+    """A job's own inputs, computed without loading or training anything: the behaviour agent's
+    key (online methods) or the dataset's key and the method's own config fields (offline)."""
+    learner = LEARNERS[job.method]
+    if learner.online:
+        from .agents import behaviour_key
+        return {"method": job.method, "behaviour_key": behaviour_key(profile, job.method, job.seed)}
+    from .datasets import dataset_key
+    return {"method": job.method, "seed": job.seed, "fraction": float(job.fraction),
+            "dataset_key": dataset_key(profile, job.dataset, 0),
+            "config": learner.own_config(learner.config(profile, job)),
+            "curve_seeds": _curve_seeds(profile), "horizon": profile.system.horizon}
+
+
+def job_key(profile: str | Profile, job: Job) -> str:
+    """The cache key of a job (nothing is loaded or trained)."""
+    profile = load_profile(profile)
+    return cache.entry_key(f"job-{job.method}", _job_config(profile, job), cache.code_version(_code(job)))
 
 
 def _build(profile: Profile, job: Job, folder: Path) -> None:
-    record: dict[str, Any]
-    if job.method in ONLINE:
-        from .agents import train_behaviour
-        agent = train_behaviour(profile, job.method, seed=job.seed)
-        (folder / "agent.json").write_text(json.dumps({"entry": str(agent.path)}))
-        n = int(sum(p.numel() for p in agent.model.policy.parameters()))
-        record = {"wall_s": agent.wall_s, "n_trainable": n, "n_total": n,
-                  "curve": {"steps": agent.curve["steps"].tolist(), "returns": agent.curve["mean_return"].tolist()},
-                  "log": {}, "info": {"behaviour_key": agent.cache_key}}
-    elif job.method in BASELINES:
-        from .baselines import BaselineConfig, train_baseline
-        cfg = profile.section("baselines", BaselineConfig)
-        model = train_baseline(job.method, _dataset(profile, job), cfg, seed=job.seed,
-                               eval_fn=_curve_fn(profile))
-        model.save(folder / "model.pt")
-        steps, returns = model.curve if model.curve is not None else (np.zeros(0), np.zeros(0))
-        record = {"wall_s": model.wall_s, "n_trainable": model.n_trainable, "n_total": model.n_trainable,
-                  "curve": {"steps": steps.tolist(), "returns": returns.tolist()},
-                  "log": {k: v.tolist() for k, v in model.log.items()}, "info": {}}
-    else:
-        from .crdt import train_dt
-        cfg = _dt_config(profile, job)
-        data = _dataset(profile, job)
-        model = train_dt(job.method, data, cfg, seed=job.seed, horizon=profile.system.horizon,
-                         eval_fn=_curve_fn(profile), progress=True)
-        model.save(folder / "model")
-        record = {"wall_s": model.wall_s, "n_trainable": model.n_trainable, "n_total": model.n_total,
-                  "curve": {"steps": [c[0] for c in model.curve], "returns": [c[1] for c in model.curve]},
-                  "log": model.log, "info": {"backbone": model.backbone_info.to_dict(),
-                                             "parameters": model.parameter_counts,
-                                             "target_return": model.default_target_return}}
+    learner = LEARNERS[job.method]
+    cfg = learner.config(profile, job)
+    inputs = JobInputs(profile, job.seed, eval_fn=_curve_fn(profile), horizon=profile.system.horizon)
+    if not learner.online:
+        inputs.dataset = _dataset(profile, job)
+    with fixed_threads(cfg.torch_threads):
+        record = learner.impl().train_job(job.method, cfg, inputs, folder)
     (folder / "record.json").write_text(json.dumps(record))
 
 
@@ -172,35 +199,34 @@ def train(profile: str | Profile, job: Job) -> Trained:
     """Train ``job`` (or find it in the cache) and return its record."""
     profile = load_profile(profile)
     entry = cache.cached_dir(f"job-{job.method}", _job_config(profile, job),
-                             lambda folder: _build(profile, job, folder), _code())
+                             lambda folder: _build(profile, job, folder), _code(job))
     r = json.loads((entry / "record.json").read_text())
     return Trained(job, entry, float(r["wall_s"]), int(r["n_trainable"]), int(r["n_total"]),
                    r["curve"], r["log"], r["info"])
 
 
-def load_policy(trained: Trained):
-    """The trained policy of a job, ready for :func:`uavdc_core.evaluation.evaluate`."""
-    m = trained.job.method
-    if m in ONLINE:
-        from .agents import load_behaviour
-        return load_behaviour(json.loads((trained.entry / "agent.json").read_text())["entry"])
-    if m in BASELINES:
-        from .baselines import TrainedBaseline
-        return TrainedBaseline.load(trained.entry / "model.pt")
-    from .crdt import TrainedDT
-    return TrainedDT.load(trained.entry / "model").controller()
+def load_policy(trained: Trained, checkpoint: str = "last"):
+    """The trained policy of a job (``checkpoint`` "last", or "half": at half its budget),
+    ready for :func:`uavdc_core.evaluation.evaluate`."""
+    if checkpoint not in CHECKPOINTS:
+        raise ValueError(f"checkpoint must be one of {CHECKPOINTS}, got {checkpoint!r}")
+    return LEARNERS[trained.job.method].impl().load_job(trained.entry, checkpoint)
 
 
-def evaluate_job(profile: str | Profile, trained: Trained, scheduler: str = "optimal") -> np.ndarray:
-    """Returns (MB/J) of a trained job on the profile's fixed evaluation seeds, under a scheduler."""
+def evaluate_job(profile: str | Profile, trained: Trained, scheduler: str = "optimal",
+                 checkpoint: str = "last") -> np.ndarray:
+    """Returns (MB/J) of a trained job on the profile's fixed evaluation seeds, under a scheduler
+    (``checkpoint="half"``: the model at half its budget, for :func:`budget_check`)."""
     profile = load_profile(profile)
     ev = profile.evaluation
 
     def compute():
         env = make_env(profile.system, layout_seed=ev.layout_seed, scheduler=scheduler)
-        return evaluate(load_policy(trained), env, ev.seeds)
+        with fixed_threads(ev.torch_threads):
+            return evaluate(load_policy(trained, checkpoint), env, ev.seeds)
 
-    return cache.cached_value("eval", _eval_config(profile, trained.entry.name, scheduler), compute, _code())
+    return cache.cached_value("eval", _eval_config(profile, trained.entry.name, scheduler, checkpoint),
+                              compute, _code(trained.job))
 
 
 def default_workers() -> int:
@@ -233,34 +259,54 @@ def tasks(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Itera
     return [(profile, Job(m, s, **job_fields)) for m in methods for s in seeds]
 
 
-def _eval_config(profile: Profile, entry_name: str, scheduler: str) -> dict[str, Any]:
-    return {"entry": entry_name, "scheduler": scheduler, "seeds": profile.evaluation.seeds,
-            "system": profile.system.to_dict()}
+def _eval_config(profile: Profile, entry_name: str, scheduler: str, checkpoint: str = "last") -> dict[str, Any]:
+    out = {"entry": entry_name, "scheduler": scheduler, "seeds": profile.evaluation.seeds,
+           "system": profile.system.to_dict(), "torch_threads": profile.evaluation.torch_threads}
+    if checkpoint != "last":
+        out["checkpoint"] = checkpoint
+    return out
 
 
-def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str]) -> bool:
-    """Whether the job's model and its evaluation under every scheduler are in the cache."""
-    entry = cache.lookup(f"job-{job.method}", _job_config(profile, job), _code())
-    return entry is not None and all(cache.lookup("eval", _eval_config(profile, entry.name, s), _code()) is not None
-                                     for s in schedulers)
+def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> bool:
+    """Whether the job's model and its evaluations under every scheduler are in the cache."""
+    entry = cache.lookup(f"job-{job.method}", _job_config(profile, job), _code(job))
+    return entry is not None and all(
+        cache.lookup("eval", _eval_config(profile, entry.name, s, c), _code(job)) is not None
+        for s in schedulers for c in checkpoints)
 
 
-def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: bool) -> Job:
+def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: bool,
+          checkpoints: tuple[str, ...] = ("last",)) -> Job:
     """One worker process's task: train, evaluate under each scheduler and, for the seed-0
-    agent of a dataset, collect that dataset."""
-    import torch
-    torch.set_num_threads(1)  # one core per worker process
+    agent of a dataset, collect that dataset. Every step fixes its own torch thread count."""
     trained = train(profile, job)
     for scheduler in schedulers:
-        evaluate_job(profile, trained, scheduler)
+        for checkpoint in checkpoints:
+            evaluate_job(profile, trained, scheduler, checkpoint)
     if collects:
         from .datasets import collect_dataset
         collect_dataset(profile, job.method, seed=0, progress=False)
     return job
 
 
+def _die_with_parent() -> None:
+    """Pool-worker initialiser: the kernel kills the worker when its parent dies (Linux), so a
+    killed build leaves no worker behind."""
+    import ctypes
+    import signal
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def _dataset_cached(profile: Profile, algo: str) -> bool:
+    from .datasets import dataset_key
+    return cache.lookup_key(dataset_key(profile, algo, 0)) is not None
+
+
 def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), workers: int | None = None,
-             progress: bool = True) -> None:
+             progress: bool = True, checkpoints: Iterable[str] = ("last",)) -> None:
     """Train and evaluate every (profile, job) missing from the cache with ``workers`` processes.
 
     The work of many profiles (all the points of a sweep) goes into one pool, so that no core
@@ -273,7 +319,7 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
     import multiprocessing as mp
 
     work = [(load_profile(p), j) for p, j in work]
-    schedulers = tuple(schedulers)
+    schedulers, checkpoints = tuple(schedulers), tuple(checkpoints)
     workers = default_workers() if workers is None else workers
     if workers <= 1 or not work:
         return
@@ -295,28 +341,32 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
     def submit(k: str, job: Job, collects: bool = False) -> None:
         nonlocal pool, bar
         if pool is None:
-            pool = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+            pool = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"),
+                                          initializer=_die_with_parent)
             if progress:
                 from tqdm.auto import tqdm
                 bar = tqdm(total=0, desc=f"training and evaluating ({workers} processes)")
-        pending[pool.submit(_work, profiles[k], job, schedulers, collects)] = (k, job, collects)
+        pending[pool.submit(_work, profiles[k], job, schedulers, collects, checkpoints)] = (k, job, collects)
         if bar is not None:
             bar.total += 1
             bar.refresh()
 
     def release(k: str, algo: str) -> None:
         """Queue the offline jobs of a dataset that now exists."""
-        _full_dataset(profiles[k], algo)  # loads it (or, if only the agent was cached, collects it)
         jobs = sorted(set(offline.pop((k, algo), [])), key=lambda j: (_COST_ORDER.index(j.method), repr(j)))
         for job in jobs:
-            if not _is_cached(profiles[k], job, schedulers):
+            if not _is_cached(profiles[k], job, schedulers, checkpoints):
                 submit(k, job)
 
     try:
         collecting = set()
         for k, job in order:
-            if not _is_cached(profiles[k], job, schedulers):
-                submit(k, job, online[(k, job)])
+            collects = online[(k, job)]
+            missing = collects and any(_is_cached(profiles[k], j, schedulers, checkpoints) is False
+                                       for j in offline.get((k, job.method), []))
+            if not _is_cached(profiles[k], job, schedulers, checkpoints) or (
+                    missing and not _dataset_cached(profiles[k], job.method)):
+                submit(k, job, collects)
                 if online[(k, job)]:
                     collecting.add((k, job.method))
         for k, algo in list(offline):
@@ -331,6 +381,15 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
                     bar.update(1)
                 if collects:
                     release(k, job.method)
+    except BaseException:
+        # An interrupt (or a failed job) stops at once: what finished is in the cache, running
+        # jobs are killed and leave only temporary folders, swept by the next build.
+        if pool is not None:
+            for proc in list(getattr(pool, "_processes", {}).values()):
+                proc.kill()
+            pool.shutdown(wait=False, cancel_futures=True)
+            pool = None
+        raise
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
@@ -340,12 +399,14 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
 
 def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,
         scheduler: str = "optimal", progress: bool = True, workers: int | None = None,
-        **job_fields) -> dict[str, list[dict[str, Any]]]:
+        budget_check: bool = False, **job_fields) -> dict[str, list[dict[str, Any]]]:
     """Train and evaluate ``methods`` for every training seed; one record per (method, seed).
-    Missing jobs are computed by :func:`prefetch` in parallel first."""
+    Missing jobs are computed by :func:`prefetch` in parallel first. With ``budget_check`` each
+    record also holds ``efficiency_half``: the model at half its budget (:func:`budget_check`)."""
     profile = load_profile(profile)
     work = tasks(profile, methods, seeds, **job_fields)
-    prefetch(work, (scheduler,), workers, progress)
+    checkpoints = ("last", "half") if budget_check else ("last",)
+    prefetch(work, (scheduler,), workers, progress, checkpoints)
     it = work
     if progress:
         from tqdm.auto import tqdm
@@ -358,6 +419,23 @@ def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterabl
             "seed": job.seed, "efficiency": float(np.mean(returns)), "returns": returns.tolist(),
             "wall_s": trained.wall_s, "n_trainable": trained.n_trainable, "n_total": trained.n_total,
             "curve": trained.curve, "log": trained.log, "info": trained.info})
+        if budget_check:
+            out[job.method][-1]["efficiency_half"] = float(np.mean(evaluate_job(profile, trained, scheduler, "half")))
+    return out
+
+
+def budget_check(records: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, Any]]:
+    """Issue 10's plateau test of each method: the mean over training seeds at half its budget and
+    at its full budget (both on the evaluation seeds). A method is *at plateau* when the change
+    is smaller than the half-width of the full budget's 95 % interval."""
+    out = {}
+    for m, rs in records.items():
+        full = mean_ci([r["efficiency"] for r in rs])
+        half = mean_ci([r["efficiency_half"] for r in rs])
+        change = full["mean"] - half["mean"]
+        at_plateau = bool(np.isfinite(full["ci95"]) and abs(change) < full["ci95"])
+        out[m] = {"half": half["mean"], "full": full["mean"], "change": change, "ci95": full["ci95"],
+                  "at_plateau": at_plateau}
     return out
 
 

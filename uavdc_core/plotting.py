@@ -4,6 +4,8 @@ Plotting only: no experiment logic lives here (and this module does not enter ca
 """
 from __future__ import annotations
 
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
 import numpy as np
 
 from .config import SystemConfig

@@ -12,6 +12,8 @@ dotted keys, e.g. ``{"dt.steps": 200}``.
 """
 from __future__ import annotations
 
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
 import copy
 import dataclasses
 from dataclasses import dataclass, field
@@ -41,6 +43,8 @@ class EvaluationConfig:
     """Training seeds of every learned method; the book reports mean and 95 % CI over them."""
     layout_seed: int = 0
     """The device layout of the environment (fixed for a profile)."""
+    torch_threads: int = 1
+    """torch threads of every evaluation (part of its key: results depend on the thread count)."""
     curve_episodes: int = 2
     """Evaluation episodes per point of a learning curve (the first of the evaluation seeds);
     0: no learning curves (the studies draw none, and a curve point costs a DT several seconds)."""
@@ -69,14 +73,32 @@ class Profile:
     name: str
     sections: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
 
-    def section(self, name: str, cls: type[T]) -> T:
-        """Build ``cls`` (a dataclass) from the section ``name``; unknown keys raise ValueError."""
-        values = dict(self.sections.get(name, {}) or {})
+    def section(self, name: str, cls: type[T], variant: str | None = None) -> T:
+        """Build ``cls`` (a dataclass) from the section ``name``; unknown keys raise ValueError.
+
+        A section may hold one sub-mapping per method (``baselines: {steps: 5000, td3_bc:
+        {steps: 20000}}``): ``variant`` picks the one whose values replace the shared ones;
+        every other method's sub-mapping is ignored. A dotted override key
+        ``baselines.td3_bc.steps`` lands in the same place.
+        """
         allowed = {f.name for f in dataclasses.fields(cls)}
-        unknown = set(values) - allowed
-        if unknown:
-            raise ValueError(f"profile {self.name!r}, section {name!r}: unknown field(s) "
-                             f"{sorted(unknown)}; allowed: {sorted(allowed)}")
+        shared: dict[str, Any] = {}
+        variants: dict[str, dict[str, Any]] = {}
+        for key, value in dict(self.sections.get(name, {}) or {}).items():
+            head, _, rest = str(key).partition(".")
+            if rest:
+                variants.setdefault(head, {})[rest] = value
+            elif key not in allowed and isinstance(value, Mapping):
+                variants.setdefault(key, {}).update(value)
+            else:
+                shared[key] = value
+        for label, values in [(None, shared), *variants.items()]:
+            unknown = set(values) - allowed
+            if unknown:
+                where = name if label is None else f"{name}.{label}"
+                raise ValueError(f"profile {self.name!r}, section {where!r}: unknown field(s) "
+                                 f"{sorted(unknown)}; allowed: {sorted(allowed)}")
+        values = {**shared, **variants.get(variant, {})}
         for f in dataclasses.fields(cls):
             if f.name in values and isinstance(values[f.name], list):
                 values[f.name] = tuple(values[f.name])

@@ -5,6 +5,8 @@ Files live in ``$UAVDC_RESULTS`` (default ``results/``), one JSON file per page 
 """
 from __future__ import annotations
 
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
 import json
 import math
 import os

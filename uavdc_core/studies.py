@@ -12,6 +12,8 @@ the studies (smaller budgets on a CPU), so the main comparison keeps its own bud
 """
 from __future__ import annotations
 
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 

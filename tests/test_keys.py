@@ -1,0 +1,98 @@
+"""Cache keys follow each job's own inputs, and a job's numbers do not depend on where it runs."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from uavdc_core import cache, load_profile
+from uavdc_core import experiments as ex
+from uavdc_core.agents import behaviour_key
+from uavdc_core.datasets import dataset_key
+
+
+def _keys(profile) -> dict[str, str]:
+    out = {f"{m}/{s}": ex.job_key(profile, ex.Job(m, s)) for m in ex.METHODS for s in profile.evaluation.train_seeds}
+    out.update({f"agent-{a}/{s}": behaviour_key(profile, a, s) for a in ex.ONLINE for s in profile.evaluation.train_seeds})
+    out.update({f"dataset-{a}": dataset_key(profile, a, 0) for a in ex.ONLINE})
+    return out
+
+
+def _changed(base: dict[str, str], other: dict[str, str]) -> set[str]:
+    return {k.split("/")[0] for k in base if base[k] != other[k]}
+
+
+@pytest.fixture
+def nothing_trains(monkeypatch):
+    import uavdc_core.agents as agents
+    import uavdc_core.datasets as datasets
+
+    def fail(*args, **kwargs):
+        raise AssertionError("computing a key trained, collected or loaded something")
+
+    monkeypatch.setattr(agents, "_train", fail)
+    monkeypatch.setattr(datasets, "collect_dataset", fail)
+    monkeypatch.setattr(ex, "_build", fail)
+
+
+def test_every_cpu_key_is_computed_without_training_in_under_a_second(tmp_cache, nothing_trains):
+    cpu = load_profile("cpu")
+    _keys(cpu)  # warm the parsed-source cache, as any page does once
+    t = time.perf_counter()
+    keys = _keys(cpu)
+    assert time.perf_counter() - t < 1.0
+    assert len(set(keys.values())) == len(keys)
+    assert not tmp_cache.exists() or not any(p.name.startswith(("job-", "behaviour-", "dataset-"))
+                                             for p in tmp_cache.iterdir())
+
+
+@pytest.mark.parametrize("override, retrained", [
+    ({"dt.lam": 2.0}, {"llm_crdt"}),
+    ({"dt.lora_rank": 8}, {"llm_dt", "llm_crdt"}),
+    ({"dt.steps": 10}, {"dt", "llm_dt", "llm_crdt"}),
+    ({"baselines.n_critics": 6}, {"sac_n"}),
+    ({"baselines.td3_bc.steps": 7}, {"td3_bc"}),
+    ({"baselines.actor_lr": 1e-4}, {"bc", "td3_bc", "sac_n"}),
+    ({"behaviour.td3_sigma": 0.2}, {"td3", "agent-td3", "dataset-td3"}),  # offline jobs train on SAC's data
+    ({"dataset.n_trajectories": 20}, {"dataset-sac", "dataset-td3", "bc", "td3_bc", "sac_n", "dt", "llm_dt",
+                                      "llm_crdt"}),
+])
+def test_a_setting_retrains_only_the_jobs_that_read_it(tmp_cache, nothing_trains, override, retrained):
+    cpu = load_profile("cpu")
+    assert _changed(_keys(cpu), _keys(load_profile("cpu", override))) == retrained
+
+
+def test_code_version_follows_the_imports():
+    names = lambda m: {p.name for p in cache.module_closure([m])}  # noqa: E731
+    dt, mlp, agents = names("uavdc_core.crdt"), names("uavdc_core.baselines"), names("uavdc_core.agents")
+    assert {"crdt.py", "dt.py", "backbones.py", "networks.py", "offline_data.py", "env.py"} <= dt
+    assert "baselines.py" not in dt and "agents.py" not in dt and "datasets.py" not in dt
+    assert "crdt.py" not in mlp and "backbones.py" not in mlp and "agents.py" not in mlp
+    assert {"agents.py", "env.py", "physics.py", "allocator.py"} <= agents and "crdt.py" not in agents
+    for closure in (dt, mlp, agents):  # editing the plumbing or the report retrains nothing
+        assert not closure & {"experiments.py", "cache.py", "studies.py", "claims.py", "plotting.py"}
+
+
+TINY = {"behaviour.total_timesteps": 300, "behaviour.learning_starts": 100, "behaviour.eval_every": 150,
+        "dataset.n_trajectories": 3, "baselines.steps": 30, "baselines.eval_every": 10, "dt.steps": 6,
+        "dt.eval_every": 3, "evaluation.episodes": 2}
+
+
+def test_same_numbers_in_a_worker_and_in_the_caller(tmp_path, monkeypatch):
+    """Issue 13: one worker (the caller computes lazily, with its own thread count) and a pool of
+    two give identical results, because every job fixes its thread count."""
+    import torch
+
+    prof = load_profile("smoke", TINY)
+    methods = ["sac", "bc", "td3_bc", "llm_crdt"]
+    out = {}
+    for workers in (1, 2):
+        monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / f"w{workers}"))
+        torch.set_num_threads(2)
+        out[workers] = ex.run(prof, methods, [0], workers=workers, progress=False, budget_check=True)
+    for m in methods:
+        a, b = out[1][m][0], out[2][m][0]
+        assert a["returns"] == b["returns"] and a["efficiency_half"] == b["efficiency_half"], m
+        assert a["curve"] == b["curve"], m
+    assert np.isfinite(out[1]["bc"][0]["efficiency_half"])
