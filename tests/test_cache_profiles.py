@@ -68,3 +68,67 @@ def test_profiles_load_and_validate():
         load_profile("smoke", {"evaluation.episods": 3}).evaluation
     with pytest.raises(ValueError, match="train_seeds"):
         EvaluationConfig(train_seeds=(5,), seed_base=5)
+
+
+def test_profile_errors_name_the_field(tmp_path):
+    bad = tmp_path / "typo.yaml"
+    bad.write_text("sytem: {n_devices: 10}\n")
+    with pytest.raises(ValueError, match=r"unknown section.*sytem.*allowed"):
+        load_profile(str(bad))
+    from uavdc_core.crdt import DTConfig
+    with pytest.raises(ValueError, match=r"dt\.lr must be a number.*1\.0e-3"):
+        load_profile("smoke", {"dt.lr": "1e-3"}).section("dt", DTConfig)
+    with pytest.raises(ValueError, match=r"evaluation\.episodes must be a number"):
+        load_profile("smoke", {"evaluation.episodes": "2"})
+    with pytest.raises(ValueError, match=r"section 'dt\.llm_crdt'.*unknown field"):
+        load_profile("smoke", {"dt.llm_crdt.lamb": 1.0}).section("dt", DTConfig, variant="llm_crdt")
+
+
+def test_cache_entries_survive_a_move_and_lookups_are_cheap(tmp_path, monkeypatch):
+    import shutil
+    monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "a"))
+    entry = cache.cached_dir("demo", {"k": 3}, lambda d: (d / "w.bin").write_bytes(b"x" * 1000))
+    shutil.copytree(tmp_path / "a", tmp_path / "b")          # copy: new mtimes, full check once
+    shutil.rmtree(tmp_path / "a")
+    monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "b"))
+    calls = []
+    moved = cache.cached_dir("demo", {"k": 3}, lambda d: calls.append(d))
+    assert moved == tmp_path / "b" / entry.name and not calls
+    (moved / "w.bin").write_bytes(b"y" * 1000)               # same size, new content and mtime
+    assert cache.lookup("demo", {"k": 3}) is None
+    monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "f"))
+    (tmp_path / "f").write_text("not a folder")
+    with pytest.raises(ValueError, match="UAVDC_CACHE"):
+        cache.cache_root()
+
+
+def test_a_nan_result_stops_the_page_and_files_respect_the_umask(tmp_path, tmp_cache, monkeypatch):
+    import os
+    from uavdc_core.results import save_results
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    with pytest.raises(ValueError, match=r"methods\.bc\.mean is NaN"):
+        save_results("p", "x", {"methods": {"bc": {"mean": float("nan"), "ci95": 0.1}}})
+    old = os.umask(0o022)
+    try:
+        path = save_results("p", "x", {"methods": {"bc": {"mean": 1.0, "ci95": float("nan")}}})
+        entry = cache.cached_dir("demo", {"umask": 1}, lambda d: (d / "f").write_text("1"))
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == 0o644
+    assert entry.stat().st_mode & 0o777 == 0o755
+    assert not list(tmp_path.glob("x/.p-*"))
+
+
+def test_results_are_named_by_profile_content(tmp_path, monkeypatch):
+    from uavdc_core.results import load_results, save_results
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path / "results"))
+    book = save_results("p", load_profile("smoke"), {"x": 1})
+    tuned = save_results("p", load_profile("smoke", {"dt.steps": 3}), {"x": 2})
+    other = tmp_path / "elsewhere" / "smoke.yaml"
+    other.parent.mkdir()
+    other.write_text("system: {n_devices: 7}\n")
+    elsewhere = save_results("p", load_profile(str(other)), {"x": 3})
+    assert book.parent.name == "smoke"
+    assert len({book.parent, tuned.parent, elsewhere.parent}) == 3
+    assert json.loads(tuned.read_text())["profile_sections"]["dt"]["steps"] == 3
+    assert load_results("p", "smoke")["x"] == 1 and load_results("p", str(other))["x"] == 3

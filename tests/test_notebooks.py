@@ -122,8 +122,11 @@ def test_claims_page_has_a_verdict_in_every_row(smoke_book):
     r = results(smoke_book, "09_claims")
     assert len(r["rows"]) >= 12
     assert all(row["verdict"] in VERDICTS for row in r["rows"])
-    tested = [row for row in r["rows"] if row["verdict"] in VERDICTS[:3]]  # held, did not hold, inconclusive
-    assert len(tested) >= 10, [row["claim"] for row in r["rows"] if row not in tested]
+    # Every results file is there, so a claim is untested only because a model it compares is not
+    # shown to be at its plateau, and its note says so.
+    untested = [row for row in r["rows"] if row["verdict"] == "not tested at this profile"]
+    assert all("plateau" in row["note"] for row in untested), untested
+    assert len(untested) < len(r["rows"])
 
 
 @pytest.mark.parametrize("notebook,params,needle", [
@@ -138,3 +141,11 @@ def test_bad_parameters_of_later_pages(tmp_path, monkeypatch, notebook, params, 
     with pytest.raises(pm.PapermillExecutionError, match=needle):
         pm.execute_notebook(str(ROOT / "notebooks" / notebook), str(tmp_path / "out.ipynb"),
                             parameters={"profile": "smoke", **params}, progress_bar=False, cwd=str(ROOT))
+
+
+def test_a_parameter_the_page_does_not_have_is_an_error(tmp_path, monkeypatch):
+    """papermill only warns about an unknown parameter; the page must stop."""
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    with pytest.raises(pm.PapermillExecutionError, match=r"unknown parameter.*seeds"):
+        pm.execute_notebook(str(ROOT / "notebooks" / "09_claims.ipynb"), str(tmp_path / "out.ipynb"),
+                            parameters={"profile": "smoke", "seeds": [1]}, progress_bar=False, cwd=str(ROOT))

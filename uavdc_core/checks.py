@@ -6,7 +6,21 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from typing import Any, Iterable
 
-__all__ = ["check_int", "check_choice", "check_fraction_list", "check_seeds"]
+__all__ = ["check_int", "check_choice", "check_fraction_list", "check_seeds", "reject_unknown_parameters"]
+
+_KERNEL_NAMES = {"In", "Out", "exit", "quit", "get_ipython", "open"}
+
+
+def reject_unknown_parameters(namespace: dict[str, Any], declared: Iterable[str]) -> None:
+    """Fail when papermill injected a parameter the page does not have (``-p seeds ...`` on a
+    page without ``seeds``): papermill itself only warns, and the page would run to the end with
+    the parameter ignored. ``declared`` is ``set(globals())`` taken at the end of the parameters
+    cell, before papermill's injected cell runs."""
+    declared = set(declared)
+    unknown = sorted(k for k in namespace if k not in declared and not k.startswith("_") and k not in _KERNEL_NAMES)
+    if unknown:
+        allowed = sorted(k for k in declared if not k.startswith("_") and k not in _KERNEL_NAMES)
+        raise ValueError(f"unknown parameter(s) {unknown}; this page takes {allowed}")
 
 
 def check_int(name: str, value: Any, low: int | None = None, high: int | None = None) -> int:

@@ -28,6 +28,8 @@ __all__ = ["Profile", "load_profile", "PROFILE_NAMES", "EvaluationConfig"]
 
 _DIR = Path(__file__).resolve().parent / "profiles"
 PROFILE_NAMES = tuple(sorted(p.stem for p in _DIR.glob("*.yaml")))
+SECTIONS = ("system", "evaluation", "behaviour", "dataset", "baselines", "dt", "studies")
+"""The sections a profile may hold (each read by one config class)."""
 T = TypeVar("T")
 
 
@@ -100,6 +102,10 @@ class Profile:
                                  f"{sorted(unknown)}; allowed: {sorted(allowed)}")
         values = {**shared, **variants.get(variant, {})}
         for f in dataclasses.fields(cls):
+            ann = str(f.type)
+            if isinstance(values.get(f.name), str) and ("float" in ann or "int" in ann) and "str" not in ann:
+                raise ValueError(f"{name}.{f.name} must be a number ({ann}), got the string {values[f.name]!r}"
+                                 + (" (YAML reads 1e-3 as a string: write 1.0e-3)" if "e" in values[f.name] else ""))
             if f.name in values and isinstance(values[f.name], list):
                 values[f.name] = tuple(values[f.name])
         return cls(**values)
@@ -128,6 +134,19 @@ class Profile:
     def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "sections": {k: dict(v or {}) for k, v in self.sections.items()}}
 
+    @property
+    def results_name(self) -> str:
+        """``name`` when the content is the built-in profile of that name, else ``name-<hash>``
+        (overrides, or another file of the same name): the folder of its results files."""
+        import hashlib
+        import json
+        content = json.dumps(self.to_dict()["sections"], sort_keys=True, default=str)
+        if self.name in PROFILE_NAMES:
+            builtin = yaml.safe_load((_DIR / f"{self.name}.yaml").read_text()) or {}
+            if json.dumps({k: dict(v or {}) for k, v in builtin.items()}, sort_keys=True, default=str) == content:
+                return self.name
+        return f"{self.name}-{hashlib.sha256(content.encode()).hexdigest()[:8]}"
+
 
 def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = None) -> Profile:
     """Load a named profile (``smoke``, ``cpu``, ``paper``) or a path to a YAML file."""
@@ -147,6 +166,9 @@ def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = N
     data = yaml.safe_load(path.read_text()) or {}
     if not isinstance(data, dict):
         raise ValueError(f"profile file {path} must hold a mapping of sections")
+    unknown = sorted(set(data) - set(SECTIONS))
+    if unknown:
+        raise ValueError(f"profile file {path}: unknown section(s) {unknown}; allowed: {list(SECTIONS)}")
     prof = Profile(path.stem, data).override(overrides)
     prof.system  # validate early: a bad system value names its field
     prof.evaluation

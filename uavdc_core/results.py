@@ -1,7 +1,11 @@
 """Machine-readable results files: what each notebook measured, for the tests and the claims page.
 
 Files live in ``$UAVDC_RESULTS`` (default ``results/``), one JSON file per page and profile:
-``results/<profile>/<page>.json``. Writes are atomic.
+``results/<name>/<page>.json``, where the name is the profile's (``cpu``) when its content is the
+built-in profile's, and the name plus a hash of its content otherwise (``smoke-1a2b3c4d`` for
+``smoke`` with overrides, or for another file called ``smoke.yaml``), so runs with other settings
+never overwrite the book's. Each file records the profile's sections and the commit. Writes are
+atomic.
 """
 from __future__ import annotations
 
@@ -16,24 +20,55 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["results_dir", "save_results", "load_results"]
+__all__ = ["results_dir", "results_name", "save_results", "load_results"]
 
 
-def results_dir(profile: str) -> Path:
-    d = Path(os.environ.get("UAVDC_RESULTS", "results")) / profile
+def results_name(profile) -> str:
+    """The folder name of a profile's results (a Profile, a profile name or YAML path; any other
+    string is used as it is, as a label)."""
+    from .profiles import PROFILE_NAMES, Profile, load_profile
+    if isinstance(profile, str):
+        if profile not in PROFILE_NAMES and not profile.endswith((".yaml", ".yml")):
+            return profile
+        profile = load_profile(profile)
+    if not isinstance(profile, Profile):
+        raise ValueError(f"profile must be a Profile, a profile name or a YAML path, got {profile!r}")
+    return profile.results_name
+
+
+def results_dir(profile) -> Path:
+    d = Path(os.environ.get("UAVDC_RESULTS", "results")) / results_name(profile)
     d.mkdir(parents=True, exist_ok=True)
     return d
 
 
-def _plain(obj: Any) -> Any:
+def _commit() -> str | None:
+    import subprocess
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
+                             cwd=Path(__file__).resolve().parent)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None
+
+
+# A measured number under one of these keys is never NaN: a NaN there means a diverged model or a
+# broken evaluation, and the page must stop instead of writing `null`. (An interval's half-width
+# from one seed is NaN by design: it is unknown, and is written as null.)
+_NEVER_NAN = ("mean", "efficiency", "full", "half")
+
+
+def _plain(obj: Any, where: str = "") -> Any:
     if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
+        return {str(k): _plain(v, f"{where}.{k}" if where else str(k)) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
+        return [_plain(v, where) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _plain(obj.tolist())
+        return _plain(obj.tolist(), where)
     if isinstance(obj, (np.floating, float)):
         f = float(obj)
+        if math.isnan(f) and where.rsplit(".", 1)[-1] in _NEVER_NAN:
+            raise ValueError(f"result {where} is NaN: a model diverged or an evaluation broke; not saved")
         return None if math.isnan(f) else f
     if isinstance(obj, np.integer):
         return int(obj)
@@ -42,17 +77,29 @@ def _plain(obj: Any) -> Any:
     return obj
 
 
-def save_results(page: str, profile: str, data: dict[str, Any]) -> Path:
-    """Write ``data`` to results/<profile>/<page>.json atomically; returns the path."""
+def save_results(page: str, profile, data: dict[str, Any]) -> Path:
+    """Write ``data`` to results/<name>/<page>.json atomically (see :func:`results_name`); returns
+    the path."""
+    from .profiles import Profile
     path = results_dir(profile) / f"{page}.json"
+    if isinstance(profile, Profile):
+        data = {"profile_sections": profile.to_dict()["sections"], "commit": _commit(), **data}
+        profile = profile.name
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{page}-", suffix=".json")
-    with os.fdopen(fd, "w") as f:
-        json.dump({"page": page, "profile": profile, **_plain(data)}, f, indent=1)
-    os.replace(tmp, path)
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump({"page": page, "profile": profile, **_plain(data)}, f, indent=1)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600: results are for every reader the umask allows
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
     return path
 
 
-def load_results(page: str, profile: str) -> dict[str, Any] | None:
+def load_results(page: str, profile) -> dict[str, Any] | None:
     """The results of a page, or None when that page has not run at this profile."""
     path = results_dir(profile) / f"{page}.json"
     return json.loads(path.read_text()) if path.is_file() else None
