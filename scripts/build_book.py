@@ -109,7 +109,7 @@ def cache_entries() -> set[str]:
 
 
 def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERATED,
-                          built: int | None = None, reused: int | None = None) -> Path:
+                          built: int | None = None, reused: int | None = None, train_s: float | None = None) -> Path:
     """The generated page that says how this book was built."""
     old = {}
     old_path = out_dir / "build_log.json"
@@ -124,7 +124,8 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
         commit = "unknown"
     machine = _machine()
     old_path.write_text(json.dumps({"profile": profile, "commit": commit, "machine": machine,
-                                    "cache": {"built": built, "reused": reused}, "pages": records}, indent=1))
+                                    "cache": {"built": built, "reused": reused}, "train_s": train_s,
+                                    "pages": records}, indent=1))
     cache_line = ("" if built is None else
                   f" This build computed {built} new cache entries (trained models, datasets, evaluations) "
                   f"on top of the {reused} entries that earlier builds had left in it (an entry is used only if "
@@ -133,7 +134,10 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
              "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
              "each page ran at, its parameters and wall time, the package versions and the machine.", "",
              f"Commit: `{commit}`. Total execution time of the pages below: "
-             f"{sum(r['wall_s'] for r in records):.0f} s (expensive steps are cached; a rebuild reuses them).{cache_line}", "",
+             f"{sum(r['wall_s'] for r in records):.0f} s (expensive steps are cached; a rebuild reuses them).{cache_line}",
+             "" if train_s is None else
+             f"Before executing the pages, the build trained and evaluated every job the pages ask for in one "
+             f"pool of worker processes: {train_s:.0f} s. The page times below are then mostly reading the cache.", "",
              "## Pages", "", "| page | profile | parameters | wall time (s) |", "|---|---|---|---|"]
     for r in records:
         params = ", ".join(f"`{k}={v}`" for k, v in r["parameters"].items() if k != "profile")
@@ -168,9 +172,18 @@ def main(argv: list[str] | None = None) -> None:
     os.environ.setdefault("UAVDC_RESULTS", str(ROOT / "results"))
     t0 = time.perf_counter()
     before = cache_entries()
+    train_s = None
+    if not args.only:
+        # Every job of every page in one pool, heaviest first: no core waits at the end of a page.
+        from uavdc_core import experiments, studies
+        print("[book] training every job of the book (uavdc_core.studies.book_work)", flush=True)
+        experiments.prefetch(studies.book_work(args.profile))
+        train_s = round(time.perf_counter() - t0, 1)
+        print(f"[book] training: {train_s} s", flush=True)
     log = execute(args.profile, args.only)
     after = cache_entries()
-    write_reproducibility(log, args.profile, built=len(after - before), reused=len(after & before))
+    write_reproducibility(log, args.profile, built=len(after - before), reused=len(after & before),
+                          train_s=train_s)
     if not args.no_html:
         build_html()
     print(f"[book] done in {time.perf_counter() - t0:.0f} s: {ROOT / '_build' / 'html' / 'index.html'}")

@@ -1,6 +1,8 @@
 """The job layer: prefetching many profiles' jobs in one pool, and profiles without learning curves."""
 from __future__ import annotations
 
+import collections
+
 import pytest
 
 from uavdc_core import experiments as ex
@@ -36,3 +38,25 @@ def test_profile_without_learning_curves(tmp_cache):
     assert out["bc"][0]["curve"] == {"steps": [], "returns": []} or not out["bc"][0]["curve"].get("steps")
     with pytest.raises(ValueError, match="evaluation.curve_episodes"):
         load_profile("smoke", {"evaluation.curve_episodes": -1})
+
+
+def test_book_work_holds_every_job_the_study_pages_ask_for(monkeypatch):
+    """``make book`` trains studies.book_work() up front; a job missing from it would be computed
+    lazily by its page (correct, but with idle cores), so the two must not drift apart."""
+    from uavdc_core import studies
+
+    asked: set = set()
+    monkeypatch.setattr(ex, "prefetch", lambda work, *a, **k: asked.update((p.to_dict().__repr__(), j) for p, j in work))
+    monkeypatch.setattr(ex, "run", lambda *a, **k: collections.defaultdict(list))
+    monkeypatch.setattr(ex, "train", lambda p, j: None)
+    monkeypatch.setattr(ex, "evaluate_job", lambda *a, **k: [0.0])
+    prof = load_profile("smoke")
+    for parameter in studies.SWEEPS:
+        studies.sweep(prof, parameter)
+    studies.dataset_quality(prof)
+    studies.dataset_quantity(prof)
+    studies.lora_ranks(prof)
+    studies.context_and_backbone(prof)
+    studies.schedulers(prof)
+    planned = {(p.to_dict().__repr__(), j) for p, j, *_ in studies.book_work(prof)}
+    assert asked and asked <= planned, sorted(map(repr, asked - planned))[:3]

@@ -1,6 +1,10 @@
 """Every notebook at the smoke profile (through the book build), and bad parameters."""
 import json
+import os
 import re
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import papermill as pm
@@ -149,3 +153,33 @@ def test_a_parameter_the_page_does_not_have_is_an_error(tmp_path, monkeypatch):
     with pytest.raises(pm.PapermillExecutionError, match=r"unknown parameter.*seeds"):
         pm.execute_notebook(str(ROOT / "notebooks" / "09_claims.ipynb"), str(tmp_path / "out.ipynb"),
                             parameters={"profile": "smoke", "seeds": [1]}, progress_bar=False, cwd=str(ROOT))
+
+
+def _without_timings(obj):
+    if isinstance(obj, dict):
+        return {k: _without_timings(v) for k, v in obj.items()
+                if not (k.endswith(("wall_s", "_ms")) or k in ("commit", "train time (s)"))}
+    if isinstance(obj, list):
+        return [_without_timings(v) for v in obj]
+    return obj
+
+
+def test_same_commit_same_numbers_with_one_worker_or_two(smoke_book, tmp_path):
+    """Issue 13: the smoke book (every job trained up front by two pool workers) and pages 01-03
+    rebuilt from an empty cache with one worker (each job computed lazily in the page's kernel,
+    which has two threads) give the same results files, timings aside."""
+    from conftest import BOOK_SOURCES
+    first, results = smoke_book
+    root = tmp_path / "book"
+    for name in BOOK_SOURCES:
+        (shutil.copytree if (first / name).is_dir() else shutil.copy)(first / name, root / name)
+    env = dict(os.environ, UAVDC_CACHE=str(tmp_path / "cache"), UAVDC_RESULTS=str(tmp_path / "results"),
+               UAVDC_WORKERS="1")
+    pages = ["01_system_model", "02_behaviour_policies", "03_offline_comparison"]
+    proc = subprocess.run([sys.executable, str(root / "scripts" / "build_book.py"), "--profile", "smoke",
+                           "--no-html", "--only", *pages], cwd=root, env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    for page in pages:
+        a = json.loads((results / f"{page}.json").read_text())
+        b = json.loads((tmp_path / "results" / "smoke" / f"{page}.json").read_text())
+        assert _without_timings(a) == _without_timings(b), page

@@ -318,23 +318,37 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
     import concurrent.futures as cf
     import multiprocessing as mp
 
-    work = [(load_profile(p), j) for p, j in work]
     schedulers, checkpoints = tuple(schedulers), tuple(checkpoints)
     workers = default_workers() if workers is None else workers
-    if workers <= 1 or not work:
+    if workers <= 1:
         return
     pkey = lambda p: json.dumps(p.to_dict(), sort_keys=True, default=str)  # noqa: E731
-    profiles = {pkey(p): p for p, _ in work}
+    profiles: dict[str, Profile] = {}
+    needs: dict[tuple[str, Job], tuple[tuple[str, ...], tuple[str, ...]]] = {}  # -> (schedulers, checkpoints)
+
+    def need(k: str, job: Job, sched: Iterable[str], ckpt: Iterable[str]) -> None:
+        s0, c0 = needs.get((k, job), ((), ()))
+        needs[(k, job)] = (tuple(dict.fromkeys(s0 + tuple(sched))), tuple(dict.fromkeys(c0 + tuple(ckpt))))
+
+    for item in work:
+        p = load_profile(item[0])
+        k = pkey(p)
+        profiles.setdefault(k, p)
+        need(k, item[1], item[2] if len(item) > 2 else schedulers, item[3] if len(item) > 3 else checkpoints)
+    if not needs:
+        return
     offline: dict[tuple[str, str], list[Job]] = {}
     online: dict[tuple[str, Job], bool] = {}  # (profile, job) -> collects a dataset
-    for p, j in work:
+    for k, j in list(needs):
         if j.method in ONLINE:
-            online.setdefault((pkey(p), j), False)
+            online.setdefault((k, j), False)
         else:
-            offline.setdefault((pkey(p), j.dataset), []).append(j)
+            offline.setdefault((k, j.dataset), []).append(j)
     for k, algo in offline:
         online[(k, Job(algo, 0))] = True
+        need(k, Job(algo, 0), (), ())
     order = sorted(online, key=lambda kj: (not online[kj], _COST_ORDER.index(kj[1].method), kj[1].seed))
+    cached = lambda k, j: _is_cached(profiles[k], j, needs[(k, j)][0] or ("optimal",), needs[(k, j)][1] or ("last",))  # noqa: E731
 
     pool, pending, bar = None, {}, None
 
@@ -346,7 +360,8 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
             if progress:
                 from tqdm.auto import tqdm
                 bar = tqdm(total=0, desc=f"training and evaluating ({workers} processes)")
-        pending[pool.submit(_work, profiles[k], job, schedulers, collects, checkpoints)] = (k, job, collects)
+        sched, ckpt = needs[(k, job)]
+        pending[pool.submit(_work, profiles[k], job, sched or ("optimal",), collects, ckpt or ("last",))] = (k, job, collects)
         if bar is not None:
             bar.total += 1
             bar.refresh()
@@ -355,17 +370,15 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
         """Queue the offline jobs of a dataset that now exists."""
         jobs = sorted(set(offline.pop((k, algo), [])), key=lambda j: (_COST_ORDER.index(j.method), repr(j)))
         for job in jobs:
-            if not _is_cached(profiles[k], job, schedulers, checkpoints):
+            if not cached(k, job):
                 submit(k, job)
 
     try:
         collecting = set()
         for k, job in order:
             collects = online[(k, job)]
-            missing = collects and any(_is_cached(profiles[k], j, schedulers, checkpoints) is False
-                                       for j in offline.get((k, job.method), []))
-            if not _is_cached(profiles[k], job, schedulers, checkpoints) or (
-                    missing and not _dataset_cached(profiles[k], job.method)):
+            missing = collects and not all(cached(k, j) for j in offline.get((k, job.method), []))
+            if not cached(k, job) or (missing and not _dataset_cached(profiles[k], job.method)):
                 submit(k, job, collects)
                 if online[(k, job)]:
                     collecting.add((k, job.method))

@@ -23,7 +23,7 @@ from . import experiments as ex
 from .profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "lora_ranks", "context_and_backbone"]
+           "dataset_quantity", "schedulers", "lora_ranks", "context_and_backbone", "book_work"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 
@@ -90,53 +90,74 @@ def sweep_profile(profile: str | Profile, parameter: str, value: Any) -> Profile
     return load_profile(study_profile(profile), {f"system.{parameter}": value})
 
 
-def _run_points(points: dict[Any, tuple[Profile, dict[str, Any]]], methods: Iterable[str],
-                seeds: Iterable[int]) -> dict[Any, dict[str, list[dict]]]:
-    """Every method x seed at every point {key: (profile, job fields)}: all the missing jobs of all
-    the points go into one :func:`experiments.prefetch` pool, then each point's records are read."""
+Points = dict[Any, tuple[Profile, dict[str, Any]]]
+"""A study's points: {key: (profile, job fields)}; each point runs its methods x the study's seeds."""
+
+
+def _run_points(points: Points, methods: Iterable[str], seeds: Iterable[int]) -> dict[Any, dict[str, list[dict]]]:
+    """Every method x seed at every point: all the missing jobs of all the points go into one
+    :func:`experiments.prefetch` pool, then each point's records are read."""
     methods, seeds = list(methods), list(seeds)
     ex.prefetch([t for p, fields in points.values() for t in ex.tasks(p, methods, seeds, **fields)])
     # workers=1: the prefetch above has run, so run() only reads the cache and skips a second pass.
     return {k: ex.run(p, methods, seeds, workers=1, **fields) for k, (p, fields) in points.items()}
 
 
+def sweep_points(profile: str | Profile, parameter: str, values: Iterable[Any] | None = None) -> Points:
+    sc = study_config(profile)
+    if parameter not in SWEEPS:
+        raise ValueError(f"sweep must be one of {SWEEPS}, got {parameter!r}")
+    values = list(getattr(sc, parameter) if values is None else values)
+    return {v: (sweep_profile(profile, parameter, v), {}) for v in values}
+
+
 def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None = None,
           methods: Iterable[str] | None = None) -> dict[Any, dict[str, list[dict]]]:
     """Every method at every value of ``parameter``: {value: records of :func:`experiments.run`}."""
     sc = study_config(profile)
-    values = list(getattr(sc, parameter) if values is None else values) if parameter in SWEEPS else None
-    if values is None:
-        raise ValueError(f"sweep must be one of {SWEEPS}, got {parameter!r}")
     methods = list(sc.sweep_methods if methods is None else methods)
-    return _run_points({v: (sweep_profile(profile, parameter, v), {}) for v in values}, methods, sc.seeds)
+    return _run_points(sweep_points(profile, parameter, values), methods, sc.seeds)
+
+
+def quality_points(profile: str | Profile) -> Points:
+    p = study_profile(profile)
+    return {d: (p, {"dataset": d}) for d in ex.ONLINE[::-1]}
 
 
 def dataset_quality(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY) -> dict[str, dict]:
-    """Fig. "Data_QA" (b): the DT family trained on the SAC and on the TD3 dataset."""
+    """Fig. 6 (b): the DT family trained on the SAC and on the TD3 dataset."""
+    return _run_points(quality_points(profile), methods, study_config(profile).seeds)
+
+
+def quantity_points(profile: str | Profile, fractions: Iterable[float] | None = None) -> Points:
     p, sc = study_profile(profile), study_config(profile)
-    return _run_points({d: (p, {"dataset": d}) for d in ex.ONLINE[::-1]}, methods, sc.seeds)
+    fractions = list(sc.fractions if fractions is None else fractions)
+    return {f: (p, {"fraction": f}) for f in fractions}
 
 
 def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY,
                      fractions: Iterable[float] | None = None) -> dict[float, dict]:
-    """Fig. "Data_QA" (c): the DT family on shares of the SAC dataset (views, not copies)."""
-    p, sc = study_profile(profile), study_config(profile)
-    fractions = list(sc.fractions if fractions is None else fractions)
-    return _run_points({f: (p, {"fraction": f}) for f in fractions}, methods, sc.seeds)
+    """Fig. 6 (c): the DT family on shares of the SAC dataset (views, not copies)."""
+    return _run_points(quantity_points(profile, fractions), methods, study_config(profile).seeds)
+
+
+def scheduler_points(profile: str | Profile, values: Iterable[Any] | None = None) -> dict[Any, Profile]:
+    sc = study_config(profile)
+    parameter = sc.scheduler_sweep
+    values = list(getattr(sc, parameter) if values is None else values)
+    return {v: sweep_profile(profile, parameter, v) for v in values}
 
 
 def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
                method: str = "llm_crdt") -> dict[Any, dict[str, dict[str, Any]]]:
-    """Fig. "device_selection": each scheduler with the UAV flown by ``method`` (its trained models
-    of the sweep) and by the full-knowledge planner, at each value of the scheduler sweep."""
+    """Fig. 7: each scheduler with the UAV flown by ``method`` (its trained models of the sweep)
+    and by the full-knowledge planner, at each value of the scheduler sweep."""
     from .allocator import SCHEDULERS
     from .evaluation import evaluate, make_env, mean_ci
     from .policies import HoverPlanner
 
     sc = study_config(profile)
-    parameter = sc.scheduler_sweep
-    values = list(getattr(sc, parameter) if values is None else values)
-    points = {v: sweep_profile(profile, parameter, v) for v in values}
+    points = scheduler_points(profile, values)
     ex.prefetch([t for p in points.values() for t in ex.tasks(p, [method], sc.seeds)], SCHEDULERS)
     out: dict[Any, dict[str, dict[str, Any]]] = {}
     for v, p in points.items():
@@ -151,25 +172,59 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
     return out
 
 
-def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> dict[Any, list[dict]]:
-    """Table IV: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
+def lora_points(profile: str | Profile, ranks: Iterable[Any] | None = None) -> Points:
     p, sc = study_profile(profile), study_config(profile)
     ranks = list(sc.lora_ranks if ranks is None else ranks)
-    points = {r: (p, {"dt_overrides": (("lora_rank", r),)}) for r in ranks}
-    return {r: recs["llm_crdt"] for r, recs in _run_points(points, ["llm_crdt"], sc.seeds).items()}
+    return {r: (p, {"dt_overrides": (("lora_rank", r),)}) for r in ranks}
 
 
-def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | None = None,
-                         layers: Iterable[int] | None = None) -> dict[tuple[str, int], list[dict]]:
-    """Fig. "LLMs_contextLen": LLM-CRDT for each (backbone, context length K). The backbones are
-    the embedded SmolLM2 truncated to each of ``layers`` ("smollm2:<L>"), and every GPT-2 whose
-    weights are present locally ("gpt2", ...)."""
+def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> dict[Any, list[dict]]:
+    """Table II: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
+    points = lora_points(profile, ranks)
+    return {r: recs["llm_crdt"] for r, recs in _run_points(points, ["llm_crdt"], study_config(profile).seeds).items()}
+
+
+def context_points(profile: str | Profile, context_lens: Iterable[int] | None = None,
+                   layers: Iterable[int] | None = None) -> Points:
     from .backbones import GPT2_NAMES, weights_available
     p, sc = study_profile(profile), study_config(profile)
     context_lens = list(sc.context_lens if context_lens is None else context_lens)
     layers = list(sc.backbone_layers if layers is None else layers)
     variants = {f"smollm2:{n}": (("backbone", "smollm2"), ("n_layers", n)) for n in layers}
     variants |= {g: (("backbone", g), ("n_layers", None)) for g in GPT2_NAMES if weights_available(g)}
-    points = {(name, k): (p, {"dt_overrides": ov + (("context_len", k),)})
-              for name, ov in variants.items() for k in context_lens}
-    return {nk: recs["llm_crdt"] for nk, recs in _run_points(points, ["llm_crdt"], sc.seeds).items()}
+    return {(name, k): (p, {"dt_overrides": ov + (("context_len", k),)})
+            for name, ov in variants.items() for k in context_lens}
+
+
+def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | None = None,
+                         layers: Iterable[int] | None = None) -> dict[tuple[str, int], list[dict]]:
+    """Fig. 8 and Table III: LLM-CRDT for each (backbone, context length K). The backbones are
+    the embedded SmolLM2 truncated to each of ``layers`` ("smollm2:<L>"), and every GPT-2 whose
+    weights are present locally ("gpt2", ...)."""
+    points = context_points(profile, context_lens, layers)
+    return {nk: recs["llm_crdt"] for nk, recs in _run_points(points, ["llm_crdt"], study_config(profile).seeds).items()}
+
+
+def book_work(profile: str | Profile) -> list[tuple]:
+    """Every job that every page of the book asks for at its default parameters, as
+    (profile, job, schedulers, checkpoints): the main comparison with its budget check, then each
+    study's points. ``make book`` computes them all in one pool before executing the pages, so no
+    core waits at the end of a page; each page still computes whatever it finds missing."""
+    from .allocator import SCHEDULERS
+
+    prof, sc = load_profile(profile), study_config(profile)
+    work = [(p, j, ("optimal",), ("last", "half")) for p, j in ex.tasks(prof, ex.METHODS)]
+
+    def add(points: Points, methods: Iterable[str]) -> None:
+        work.extend((p, j, ("optimal",), ("last",)) for p, fields in points.values()
+                    for p, j in ex.tasks(p, methods, sc.seeds, **fields))
+
+    for parameter in SWEEPS:
+        add(sweep_points(prof, parameter), sc.sweep_methods)
+    add(quality_points(prof), ex.DT_FAMILY)
+    add(quantity_points(prof), ex.DT_FAMILY)
+    work.extend((p, j, SCHEDULERS, ("last",)) for p in scheduler_points(prof).values()
+                for p, j in ex.tasks(p, ["llm_crdt"], sc.seeds))
+    add(lora_points(prof), ["llm_crdt"])
+    add(context_points(prof), ["llm_crdt"])
+    return work
