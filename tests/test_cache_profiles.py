@@ -132,3 +132,14 @@ def test_results_are_named_by_profile_content(tmp_path, monkeypatch):
     assert len({book.parent, tuned.parent, elsewhere.parent}) == 3
     assert json.loads(tuned.read_text())["profile_sections"]["dt"]["steps"] == 3
     assert load_results("p", "smoke")["x"] == 1 and load_results("p", str(other))["x"] == 3
+
+
+def test_every_section_is_checked_when_the_profile_loads():
+    with pytest.raises(ValueError, match=r"dt\.lr must be a number > 0"):
+        load_profile("smoke", {"dt.lr": -1.0})
+    with pytest.raises(ValueError, match=r"unknown section 'sytem'"):
+        load_profile("smoke", {"sytem.n_devices": 3})
+    with pytest.raises(ValueError, match=r"section 'dt'.*stepz"):
+        load_profile("smoke", {"studies.overrides": {"dt.stepz": 3}})
+    with pytest.raises(ValueError, match=r"baselines\.steps must be an integer"):
+        load_profile("smoke", {"baselines.td3_bc.steps": 0})

@@ -297,8 +297,10 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
             mode = "deterministic"
         else:
             mode = "sample" if algo == "sac" else "gaussian"
-        episodes = rollout(agent.model, lambda: make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
-                           rng_seed=cfg.seed_base + int(seed), batch_envs=cfg.batch_envs, progress=progress)
+        from .evaluation import fixed_threads
+        with fixed_threads(agent.config.torch_threads):  # the same data in a worker and in a kernel
+            episodes = rollout(agent.model, lambda: make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
+                               rng_seed=cfg.seed_base + int(seed), batch_envs=cfg.batch_envs, progress=progress)
         data = OfflineDataset.from_episodes(episodes)
         data.metadata.update({
             "profile": profile.name, "system": system, "layout_seed": layout, "dataset": cfg.to_dict(),

@@ -30,6 +30,11 @@ _DIR = Path(__file__).resolve().parent / "profiles"
 PROFILE_NAMES = tuple(sorted(p.stem for p in _DIR.glob("*.yaml")))
 SECTIONS = ("system", "evaluation", "behaviour", "dataset", "baselines", "dt", "studies")
 """The sections a profile may hold (each read by one config class)."""
+_SECTION_CLASSES = {"behaviour": ("uavdc_core.agents", "BehaviourConfig"),
+                    "dataset": ("uavdc_core.datasets", "DatasetConfig"),
+                    "baselines": ("uavdc_core.baselines", "BaselineConfig"),
+                    "dt": ("uavdc_core.crdt", "DTConfig"),
+                    "studies": ("uavdc_core.studies", "StudyConfig")}
 T = TypeVar("T")
 
 
@@ -110,6 +115,23 @@ class Profile:
                 values[f.name] = tuple(values[f.name])
         return cls(**values)
 
+    def validate(self, studies: bool = True) -> "Profile":
+        """Build every section's config, and each method's variant of it, so that a bad value fails
+        when the profile loads (naming its field), not when the first job reads it; with
+        ``studies``, also the profile that the studies' overrides make."""
+        import importlib
+        for name, (module, cls_name) in _SECTION_CLASSES.items():
+            cls = getattr(importlib.import_module(module), cls_name)
+            allowed = {f.name for f in dataclasses.fields(cls)}
+            values = dict(self.sections.get(name, {}) or {})
+            variants = {str(k).partition(".")[0] for k, v in values.items()
+                        if "." in str(k) or (k not in allowed and isinstance(v, Mapping))}
+            for variant in [None, *sorted(variants)]:
+                cfg = self.section(name, cls, variant=variant)
+                if studies and name == "studies" and cfg.overrides:
+                    self.override(dict(cfg.overrides)).validate(studies=False)
+        return self
+
     @property
     def system(self) -> SystemConfig:
         """The profile's SystemConfig: Table III with the ``system`` section's overrides."""
@@ -128,6 +150,8 @@ class Profile:
             if "." not in key:
                 raise ValueError(f"override key {key!r} must be 'section.field', e.g. 'dt.steps'")
             sec, fld = key.split(".", 1)
+            if sec not in SECTIONS:
+                raise ValueError(f"override key {key!r}: unknown section {sec!r}; allowed: {list(SECTIONS)}")
             sections.setdefault(sec, {})[fld] = value
         return Profile(self.name, sections)
 
@@ -152,7 +176,10 @@ def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = N
     """Load a named profile (``smoke``, ``cpu``, ``paper``) or a path to a YAML file."""
     if isinstance(profile, Profile):
         prof = profile.override(overrides)
-        prof.system
+        if overrides:
+            prof.system
+            prof.evaluation
+            prof.validate()
         return prof
     if not isinstance(profile, str):
         raise ValueError(f"profile must be one of {PROFILE_NAMES} or a path to a YAML file, "
@@ -170,6 +197,6 @@ def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = N
     if unknown:
         raise ValueError(f"profile file {path}: unknown section(s) {unknown}; allowed: {list(SECTIONS)}")
     prof = Profile(path.stem, data).override(overrides)
-    prof.system  # validate early: a bad system value names its field
+    prof.system  # validate early: a bad value names its field
     prof.evaluation
-    return prof
+    return prof.validate()

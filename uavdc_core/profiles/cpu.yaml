@@ -19,7 +19,9 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines)
     steps: 10000
     eval_every: 2000
 behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): ~5 min each on one core
-  total_timesteps: 80000  # SAC's curve (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.65 at 100k MB/J
+  total_timesteps: 80000  # TD3: its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
+  sac:                    # SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
+    total_timesteps: 120000
   reward_scale: 50.0    # slot rewards are ~2e-3 MB/J: SB3's defaults need them x50 (training only)
   net_arch: [64, 64]    # 256 x 256 costs 3.5x per update on this CPU and learns no faster here
   features: covered_data  # + coverage x remaining data: TD3 on the raw observation stays < 0.35 MB/J
@@ -52,11 +54,15 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): ~2-4 min per
   lam: 1.0
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
   eval_every: 200
+  dt:                   # the plain DT still rose from 400 to 800 steps (1.41 -> 1.57 MB/J, seeds within 0.04)
+    steps: 1600
+    eval_every: 400
 studies:                # Section V studies (uavdc_core.studies), at reduced budgets on a CPU
   seeds: [0]            # one seed: what is left of the hour after the main comparison
   overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
     evaluation.curve_episodes: 0    # the studies draw no learning curves
     behaviour.total_timesteps: 8000
+    behaviour.sac.total_timesteps: 8000
     behaviour.learning_starts: 1000
     behaviour.gradient_steps: 1
     behaviour.eval_every: 4000
@@ -67,10 +73,11 @@ studies:                # Section V studies (uavdc_core.studies), at reduced bud
     dt.n_layers: 1                  # one SmolLM2 block: a DT evaluation episode costs ~2 s instead of ~3.5 s
     dt.batch_size: 8
     dt.steps: 120
+    dt.dt.steps: 120
     dt.warmup_steps: 20
-  n_devices: [50, 100, 150]
-  d_max: [10.0, 20.0, 30.0]
-  omega_max: [0.6, 1.0, 1.2]
+  n_devices: [50, 150]              # two points a sweep (three for the height: its claim is a peak)
+  d_max: [10.0, 30.0]
+  omega_max: [0.6, 1.2]
   height: [60.0, 100.0, 200.0]
   fractions: [0.1, 0.2, 0.4, 0.8, 1.0]
   lora_ranks: [0, 8, 16, 32, "full"]
