@@ -44,6 +44,9 @@ def test_action_mapping_round_trip():
     theta, v, fly = action_to_control(a, SMALL)
     np.testing.assert_allclose(control_to_action(theta, v, fly, SMALL), a, atol=1e-6)
     assert action_to_control(np.array([1, 1, 1]), SMALL)[1:] == (SMALL.v_max, SMALL.slot_s)
+    heading = lambda a0: action_to_control(np.array([a0, 0, 0]), SMALL)[0]  # noqa: E731
+    assert heading(0.0) == 0.0 and np.isclose(heading(0.5), np.pi / 2)  # east at a_0 = 0, north at 0.5
+    assert np.isclose(heading(-1.0), np.pi) and np.isclose(heading(1.0), np.pi)  # the seam is west
 
 
 actions = st.lists(st.tuples(*[st.floats(-1, 1)] * 3), min_size=1, max_size=30)
@@ -128,3 +131,15 @@ def test_gymnasium_registration():
     import uavdc_core
     env = gym.make(uavdc_core.ENV_ID, cfg=SMALL)
     assert env.reset(seed=0)[0].shape == (32,)
+
+
+def test_step_rejects_bad_actions():
+    """A NaN action would make the UAV's position NaN for the rest of the episode."""
+    env = UAVDataCollectionEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan, 0.0, 0.0]))
+    for shape in [(2,), (1, 3)]:
+        with pytest.raises(ValueError, match=r"shape \(3,\)"):
+            env.step(np.zeros(shape))
+    env.step(np.zeros(3))  # a good action still steps

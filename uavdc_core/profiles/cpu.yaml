@@ -6,7 +6,7 @@ evaluation:
   episodes: 5
   train_seeds: [0, 1, 2]
 baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines)
-  steps: 5000           # BC: 1.3M action targets
+  steps: 2000           # BC: 512k action targets, as many as the DT family's (its score fell from 1.65 at 2.5k to 1.57 at 5k)
   batch_size: 256
   critic_hidden: 128    # narrower than the paper's 512 x 3 critics: SAC-N runs 4 of them
   critic_layers: 2
