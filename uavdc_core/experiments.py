@@ -14,6 +14,8 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
+import heapq
+import itertools
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -289,6 +291,28 @@ def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: boo
     return job
 
 
+# Training seconds per unit of budget on one core of the 2-core build machine, measured on the
+# cpu build of this commit's parent (job records' wall_s / units; evaluations excluded). Units:
+# environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and steps x batch x K x
+# blocks (the decision transformers). Only the order of jobs depends on them.
+_SECONDS_PER_UNIT = {"sac": 3.8e-3, "td3": 2.4e-3, "bc": 2.4e-3, "td3_bc": 7.5e-3, "sac_n": 1.7e-2,
+                     "dt": 3.0e-4, "llm_dt": 2.5e-4, "llm_crdt": 4.3e-4}
+
+
+def estimated_seconds(profile: Profile, job: Job) -> float:
+    """The training time a job should take on one core (evaluations excluded): its budget in
+    units of :data:`_SECONDS_PER_UNIT`."""
+    learner = LEARNERS[job.method]
+    cfg = learner.config(profile, job)
+    if learner.online:
+        units = cfg.total_timesteps
+    elif job.method in DT_FAMILY:
+        units = cfg.steps * cfg.batch_size * cfg.context_len * (cfg.n_layers or 30)
+    else:
+        units = cfg.steps
+    return _SECONDS_PER_UNIT[job.method] * units
+
+
 def _die_with_parent() -> None:
     """Pool-worker initialiser: the kernel kills the worker when its parent dies (Linux), so a
     killed build leaves no worker behind."""
@@ -311,9 +335,11 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
 
     The work of many profiles (all the points of a sweep) goes into one pool, so that no core
     waits for a point to finish. An offline job needs its dataset, which the profile's seed-0
-    agent of that algorithm collects: those agents are queued first, and each offline job is
-    queued as soon as its dataset exists. Nothing is started when everything is cached; with one
-    worker nothing is done here (the callers compute lazily, in order).
+    agent of that algorithm collects: those agents go first, and each offline job is queued as
+    soon as its dataset exists. A free worker takes the longest queued job
+    (:func:`estimated_seconds`), so that the last jobs to finish are short ones and no core idles
+    long at the end. Nothing is started when everything is cached; with one worker nothing is
+    done here (the callers compute lazily, in order).
     """
     import concurrent.futures as cf
     import multiprocessing as mp
@@ -352,19 +378,32 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
 
     pool, pending, bar = None, {}, None
 
+    ready: list[tuple[float, int, str, Job, bool]] = []  # a heap: the longest job first
+    seq = itertools.count()
+
     def submit(k: str, job: Job, collects: bool = False) -> None:
-        nonlocal pool, bar
-        if pool is None:
-            pool = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"),
-                                          initializer=_die_with_parent)
-            if progress:
-                from tqdm.auto import tqdm
-                bar = tqdm(total=0, desc=f"training and evaluating ({workers} processes)")
-        sched, ckpt = needs[(k, job)]
-        pending[pool.submit(_work, profiles[k], job, sched or ("optimal",), collects, ckpt or ("last",))] = (k, job, collects)
+        """Queue a job; a free worker takes the longest queued one (an agent that collects a
+        dataset before anything, since the dataset's offline jobs wait for it)."""
+        nonlocal bar
+        if bar is None and progress:
+            from tqdm.auto import tqdm
+            bar = tqdm(total=0, desc=f"training and evaluating ({workers} processes)")
+        heapq.heappush(ready, (-(1e9 * collects + estimated_seconds(profiles[k], job)), next(seq), k, job, collects))
         if bar is not None:
             bar.total += 1
             bar.refresh()
+        pump()
+
+    def pump() -> None:
+        nonlocal pool
+        while ready and len(pending) < workers:
+            if pool is None:
+                pool = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"),
+                                              initializer=_die_with_parent)
+            _, _, k, job, collects = heapq.heappop(ready)
+            sched, ckpt = needs[(k, job)]
+            pending[pool.submit(_work, profiles[k], job, sched or ("optimal",), collects,
+                                ckpt or ("last",))] = (k, job, collects)
 
     def release(k: str, algo: str) -> None:
         """Queue the offline jobs of a dataset that now exists."""
@@ -394,6 +433,7 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
                     bar.update(1)
                 if collects:
                     release(k, job.method)
+            pump()
     except BaseException:
         # An interrupt (or a failed job) stops at once: what finished is in the cache, running
         # jobs are killed and leave only temporary folders, swept by the next build.
