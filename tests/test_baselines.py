@@ -219,6 +219,5 @@ def test_invalid_name_and_config_raise(dataset, cfg):
     for field, value in bad.items():
         with pytest.raises(ValueError, match=field):
             dataclasses.replace(cfg, **{field: value})
-    profile = load_profile("smoke", {"baselines.n_critic": 4})
-    with pytest.raises(ValueError, match="n_critic"):
-        profile.section("baselines", BaselineConfig)
+    with pytest.raises(ValueError, match="n_critic"):  # a typo fails when the profile loads
+        load_profile("smoke", {"baselines.n_critic": 4})

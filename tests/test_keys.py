@@ -50,7 +50,8 @@ def test_every_cpu_key_is_computed_without_training_in_under_a_second(tmp_cache,
 @pytest.mark.parametrize("override, retrained", [
     ({"dt.lam": 2.0}, {"llm_crdt"}),
     ({"dt.lora_rank": 8}, {"llm_dt", "llm_crdt"}),
-    ({"dt.steps": 10}, {"dt", "llm_dt", "llm_crdt"}),
+    ({"dt.context_len": 5}, {"dt", "llm_dt", "llm_crdt"}),
+    ({"dt.steps": 10}, {"llm_dt", "llm_crdt"}),  # the plain DT has its own steps at cpu (dt.dt.steps)
     ({"baselines.n_critics": 6}, {"sac_n"}),
     ({"baselines.td3_bc.steps": 7}, {"td3_bc"}),
     ({"baselines.actor_lr": 1e-4}, {"bc", "td3_bc", "sac_n"}),

@@ -171,6 +171,7 @@ def test_same_commit_same_numbers_with_one_worker_or_two(smoke_book, tmp_path):
     from conftest import BOOK_SOURCES
     first, results = smoke_book
     root = tmp_path / "book"
+    root.mkdir()
     for name in BOOK_SOURCES:
         (shutil.copytree if (first / name).is_dir() else shutil.copy)(first / name, root / name)
     env = dict(os.environ, UAVDC_CACHE=str(tmp_path / "cache"), UAVDC_RESULTS=str(tmp_path / "results"),
