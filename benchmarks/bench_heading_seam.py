@@ -14,6 +14,8 @@ from __future__ import annotations
 import argparse
 import copy
 import json
+import tempfile
+from pathlib import Path
 from unittest import mock
 
 import numpy as np
@@ -59,8 +61,6 @@ def main() -> None:
                 inputs = ex.JobInputs(prof, seed, dataset=d, horizon=prof.system.horizon)
                 with fixed_threads(1), mock.patch.object(env_module, "action_to_control",
                                                         east_seam_control if seam == "east" else env_module.action_to_control):
-                    import tempfile
-                    from pathlib import Path
                     with tempfile.TemporaryDirectory() as tmp:
                         learner.impl().train_job(method, cfg, inputs, Path(tmp))
                         policy = learner.impl().load_job(Path(tmp))

@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator
 
 __all__ = ["cache_root", "entry_key", "lookup", "cached_dir", "cached_value", "code_version",
-           "module_closure", "lookup_key", "resolve", "verify", "CacheEntryError"]
+           "module_closure", "lookup_key", "verify", "umask_mode", "CacheEntryError"]
 
 RESULT_NEUTRAL = True
 MANIFEST = "MANIFEST.json"
@@ -124,11 +124,18 @@ def module_closure(modules: Iterable[str]) -> list[Path]:
 def code_version(modules: Iterable[types.ModuleType | str] | None = None) -> str:
     """Hash of the source that can change a result computed by ``modules`` (their import
     closure; default: every module of the package). ``[]``: no project code (e.g. a converted
-    weight file)."""
+    weight file). Computed once per process and set of modules: every key asks for it, and the
+    code a process runs does not change while it runs."""
+    names = None if modules is None else tuple(sorted(m if isinstance(m, str) else m.__name__ for m in modules))
+    return _code_version(names)
+
+
+@functools.lru_cache(maxsize=None)
+def _code_version(modules: tuple[str, ...] | None) -> str:
     if modules is None:
         files = [p for p in sorted(_PACKAGE_DIR.rglob("*.py")) if not _imports(_name_of(p))[1]]
     else:
-        files = module_closure(m if isinstance(m, str) else m.__name__ for m in modules)
+        files = module_closure(modules)
     h = hashlib.sha256()
     for f in files:
         h.update(str(f.relative_to(_PACKAGE_DIR)).encode())
@@ -206,23 +213,13 @@ def _atomic_write(path: Path, text: str) -> None:
 
 def lookup(kind: str, config: Any, code: Iterable[types.ModuleType | str] | None = None) -> Path | None:
     """The folder of a valid cache entry, or None when it would have to be built."""
-    entry = cache_root() / entry_key(kind, config, code_version(code))
-    return entry if _valid(entry) else None
+    return lookup_key(entry_key(kind, config, code_version(code)))
 
 
 def lookup_key(key: str) -> Path | None:
     """The folder of the valid entry named ``key``, or None."""
     entry = cache_root() / key
     return entry if _valid(entry) else None
-
-
-def resolve(key: str) -> Path:
-    """The folder of the entry named ``key`` (entries refer to each other by key)."""
-    entry = cache_root() / key
-    if not _valid(entry):
-        raise CacheEntryError(f"cache entry {key} is missing or corrupt under {cache_root()}; "
-                              "rebuild the job that made it")
-    return entry
 
 
 @contextlib.contextmanager
@@ -259,7 +256,8 @@ def _sweep(root: Path, name: str) -> None:
             shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _umask_mode(mode: int) -> int:
+def umask_mode(mode: int) -> int:
+    """``mode`` less the process's umask (files made by mkstemp / mkdtemp ignore the umask)."""
     mask = os.umask(0)
     os.umask(mask)
     return mode & ~mask
@@ -285,7 +283,7 @@ def cached_dir(kind: str, config: Any, build: Callable[[Path], None],
         _sweep(root, entry.name)
         tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{entry.name}-{os.getpid()}-", dir=root))
         try:
-            os.chmod(tmp, _umask_mode(0o777))
+            os.chmod(tmp, umask_mode(0o777))
             build(tmp)
             files = {str(p.relative_to(tmp)): _sha256(p) for p in sorted(tmp.rglob("*")) if p.is_file()}
             (tmp / "config.json").write_text(json.dumps({"kind": kind, "config": _canonical(config)},

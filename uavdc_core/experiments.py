@@ -247,10 +247,8 @@ def default_workers() -> int:
 
 
 Task = tuple[Profile, Job]
-"""A job of a profile: the unit of work of :func:`prefetch`."""
-
-# Rough relative cost, heaviest first: the longest jobs start first so that no core idles at the end.
-_COST_ORDER = ("llm_crdt", "dt", "llm_dt", "sac", "td3", "sac_n", "td3_bc", "bc")
+"""A job of a profile: the unit of work of :func:`prefetch` (which also takes (profile, job,
+schedulers, checkpoints))."""
 
 
 def tasks(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,
@@ -372,9 +370,8 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
             offline.setdefault((k, j.dataset), []).append(j)
     for k, algo in offline:
         online[(k, Job(algo, 0))] = True
-        need(k, Job(algo, 0), (), ())
-    order = sorted(online, key=lambda kj: (not online[kj], _COST_ORDER.index(kj[1].method), kj[1].seed))
-    cached = lambda k, j: _is_cached(profiles[k], j, needs[(k, j)][0] or ("optimal",), needs[(k, j)][1] or ("last",))  # noqa: E731
+        need(k, Job(algo, 0), ("optimal",), ("last",))
+    cached = lambda k, j: _is_cached(profiles[k], j, *needs[(k, j)])  # noqa: E731
 
     pool, pending, bar = None, {}, None
 
@@ -402,19 +399,17 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
                                               initializer=_die_with_parent)
             _, _, k, job, collects = heapq.heappop(ready)
             sched, ckpt = needs[(k, job)]
-            pending[pool.submit(_work, profiles[k], job, sched or ("optimal",), collects,
-                                ckpt or ("last",))] = (k, job, collects)
+            pending[pool.submit(_work, profiles[k], job, sched, collects, ckpt)] = (k, job, collects)
 
     def release(k: str, algo: str) -> None:
         """Queue the offline jobs of a dataset that now exists."""
-        jobs = sorted(set(offline.pop((k, algo), [])), key=lambda j: (_COST_ORDER.index(j.method), repr(j)))
-        for job in jobs:
+        for job in dict.fromkeys(offline.pop((k, algo), [])):  # the heap orders them
             if not cached(k, job):
                 submit(k, job)
 
     try:
         collecting = set()
-        for k, job in order:
+        for k, job in online:
             collects = online[(k, job)]
             missing = collects and not all(cached(k, j) for j in offline.get((k, job.method), []))
             if not cached(k, job) or (missing and not _dataset_cached(profiles[k], job.method)):

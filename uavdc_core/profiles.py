@@ -16,6 +16,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 import copy
 import dataclasses
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, TypeVar
@@ -88,6 +89,19 @@ class Profile:
         every other method's sub-mapping is ignored. A dotted override key
         ``baselines.td3_bc.steps`` lands in the same place.
         """
+        shared, variants = self._split(name, cls)
+        values = {**shared, **variants.get(variant, {})}
+        for f in dataclasses.fields(cls):
+            ann = str(f.type)
+            if isinstance(values.get(f.name), str) and ("float" in ann or "int" in ann) and "str" not in ann:
+                raise ValueError(f"{name}.{f.name} must be a number ({ann}), got the string {values[f.name]!r}"
+                                 + (" (YAML reads 1e-3 as a string: write 1.0e-3)" if "e" in values[f.name] else ""))
+            if f.name in values and isinstance(values[f.name], list):
+                values[f.name] = tuple(values[f.name])
+        return cls(**values)
+
+    def _split(self, name: str, cls: type) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+        """A section's shared values and its per-method sub-mappings, every key checked."""
         allowed = {f.name for f in dataclasses.fields(cls)}
         shared: dict[str, Any] = {}
         variants: dict[str, dict[str, Any]] = {}
@@ -105,15 +119,7 @@ class Profile:
                 where = name if label is None else f"{name}.{label}"
                 raise ValueError(f"profile {self.name!r}, section {where!r}: unknown field(s) "
                                  f"{sorted(unknown)}; allowed: {sorted(allowed)}")
-        values = {**shared, **variants.get(variant, {})}
-        for f in dataclasses.fields(cls):
-            ann = str(f.type)
-            if isinstance(values.get(f.name), str) and ("float" in ann or "int" in ann) and "str" not in ann:
-                raise ValueError(f"{name}.{f.name} must be a number ({ann}), got the string {values[f.name]!r}"
-                                 + (" (YAML reads 1e-3 as a string: write 1.0e-3)" if "e" in values[f.name] else ""))
-            if f.name in values and isinstance(values[f.name], list):
-                values[f.name] = tuple(values[f.name])
-        return cls(**values)
+        return shared, variants
 
     def validate(self, studies: bool = True) -> "Profile":
         """Build every section's config, and each method's variant of it, so that a bad value fails
@@ -122,11 +128,7 @@ class Profile:
         import importlib
         for name, (module, cls_name) in _SECTION_CLASSES.items():
             cls = getattr(importlib.import_module(module), cls_name)
-            allowed = {f.name for f in dataclasses.fields(cls)}
-            values = dict(self.sections.get(name, {}) or {})
-            variants = {str(k).partition(".")[0] for k, v in values.items()
-                        if "." in str(k) or (k not in allowed and isinstance(v, Mapping))}
-            for variant in [None, *sorted(variants)]:
+            for variant in [None, *sorted(self._split(name, cls)[1])]:
                 cfg = self.section(name, cls, variant=variant)
                 if studies and name == "studies" and cfg.overrides:
                     self.override(dict(cfg.overrides)).validate(studies=False)
@@ -165,11 +167,17 @@ class Profile:
         import hashlib
         import json
         content = json.dumps(self.to_dict()["sections"], sort_keys=True, default=str)
-        if self.name in PROFILE_NAMES:
-            builtin = yaml.safe_load((_DIR / f"{self.name}.yaml").read_text()) or {}
-            if json.dumps({k: dict(v or {}) for k, v in builtin.items()}, sort_keys=True, default=str) == content:
-                return self.name
+        if self.name in PROFILE_NAMES and _builtin_content(self.name) == content:
+            return self.name
         return f"{self.name}-{hashlib.sha256(content.encode()).hexdigest()[:8]}"
+
+
+@functools.lru_cache(maxsize=None)
+def _builtin_content(name: str) -> str:
+    """The built-in profile's sections as canonical JSON (read once per process)."""
+    import json
+    sections = yaml.safe_load((_DIR / f"{name}.yaml").read_text()) or {}
+    return json.dumps({k: dict(v or {}) for k, v in sections.items()}, sort_keys=True, default=str)
 
 
 def load_profile(profile: str | Profile, overrides: Mapping[str, Any] | None = None) -> Profile:

@@ -20,6 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from .cache import umask_mode
+
 __all__ = ["results_dir", "results_name", "save_results", "load_results"]
 
 
@@ -28,8 +30,8 @@ def results_name(profile) -> str:
     string is used as it is, as a label)."""
     from .profiles import PROFILE_NAMES, Profile, load_profile
     if isinstance(profile, str):
-        if profile not in PROFILE_NAMES and not profile.endswith((".yaml", ".yml")):
-            return profile
+        if profile in PROFILE_NAMES or not profile.endswith((".yaml", ".yml")):
+            return profile  # a built-in profile by name is its own content; anything else is a label
         profile = load_profile(profile)
     if not isinstance(profile, Profile):
         raise ValueError(f"profile must be a Profile, a profile name or a YAML path, got {profile!r}")
@@ -89,9 +91,7 @@ def save_results(page: str, profile, data: dict[str, Any]) -> Path:
     try:
         with os.fdopen(fd, "w") as f:
             json.dump({"page": page, "profile": profile, **_plain(data)}, f, indent=1)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600: results are for every reader the umask allows
+        os.chmod(tmp, umask_mode(0o666))  # mkstemp makes 0600: results are for every reader the umask allows
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
