@@ -34,7 +34,8 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator
 
 __all__ = ["cache_root", "entry_key", "lookup", "cached_dir", "cached_value", "code_version",
-           "module_closure", "lookup_key", "verify", "umask_mode", "CacheEntryError"]
+           "module_closure", "lookup_key", "verify", "umask_mode", "CacheEntryError", "entry_names",
+           "export_entries", "import_entries"]
 
 RESULT_NEUTRAL = True
 MANIFEST = "MANIFEST.json"
@@ -310,3 +311,71 @@ def cached_value(kind: str, config: Any, compute: Callable[[], Any],
     entry = cached_dir(kind, config, build, code)
     with open(entry / "value.pkl", "rb") as f:
         return pickle.load(f)
+
+
+# -- moving entries between machines -----------------------------------------------------------
+def entry_names(root: Path | None = None) -> set[str]:
+    """Names of the finished entries under ``root`` (default: the cache), valid or not."""
+    root = cache_root() if root is None else root
+    return {p.name for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")}
+
+
+def export_entries(names: Iterable[str], root: Path | None = None) -> bytes:
+    """Valid entries ``names`` of ``root`` as one tar archive (what a remote worker sends back)."""
+    import io
+    import tarfile
+
+    root = cache_root() if root is None else root
+    buf = io.BytesIO()
+    with tarfile.open(fileobj=buf, mode="w") as tar:
+        for name in sorted(set(names)):
+            entry = root / name
+            if not _valid(entry):
+                raise CacheEntryError(f"cannot export cache entry {name!r}: it is missing or corrupt in {root}")
+            for path in sorted(entry.rglob("*")):
+                if path.is_file() and path.name != STAT:  # the stat record is of this machine's files
+                    tar.add(path, arcname=f"{name}/{path.relative_to(entry)}", recursive=False)
+    return buf.getvalue()
+
+
+def import_entries(blob: bytes, root: Path | None = None) -> list[str]:
+    """Unpack an :func:`export_entries` archive into ``root`` (default: the cache). Each entry is
+    extracted beside its place, checked against its manifest and renamed into place under its
+    lock, as a locally built one: an interrupted import leaves only a temporary folder. Entries
+    already present and valid are kept. Returns the names imported."""
+    import io
+    import tarfile
+
+    root = cache_root() if root is None else root
+    root.mkdir(parents=True, exist_ok=True)
+    imported = []
+    with tarfile.open(fileobj=io.BytesIO(blob), mode="r") as tar:
+        members: dict[str, list[tarfile.TarInfo]] = {}
+        for m in tar.getmembers():
+            name, _, rest = m.name.partition("/")
+            if not m.isfile() or not rest or name.startswith(".") or ".." in Path(m.name).parts:
+                raise CacheEntryError(f"not a cache archive: unexpected member {m.name!r}")
+            members.setdefault(name, []).append(m)
+        for name, files in members.items():
+            if _valid(root / name):
+                continue
+            with _locked(root, name):
+                if _valid(root / name):
+                    continue
+                _sweep(root, name)
+                tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{name}-{os.getpid()}-", dir=root))
+                try:
+                    os.chmod(tmp, umask_mode(0o777))
+                    for m in files:
+                        m.name = m.name.partition("/")[2]
+                        tar.extract(m, tmp, filter="data")
+                    if not verify(tmp):
+                        raise CacheEntryError(f"cache archive entry {name!r} does not match its manifest")
+                    if (root / name).exists():
+                        shutil.rmtree(root / name, ignore_errors=True)
+                    os.replace(tmp, root / name)
+                except BaseException:
+                    shutil.rmtree(tmp, ignore_errors=True)
+                    raise
+            imported.append(name)
+    return imported

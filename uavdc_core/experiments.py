@@ -14,8 +14,6 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
-import heapq
-import itertools
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,7 +28,7 @@ from .profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "Learner", "Job", "Trained",
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
-           "reference", "job_key", "budget_check"]
+           "reference", "job_key", "budget_check", "budget_units", "estimated_seconds"]
 
 
 @dataclass(frozen=True)
@@ -275,17 +273,19 @@ def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoint
         for s in schedulers for c in checkpoints)
 
 
-def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: bool,
+def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: Iterable[Profile] = (),
           checkpoints: tuple[str, ...] = ("last",)) -> Job:
-    """One worker process's task: train, evaluate under each scheduler and, for the seed-0
-    agent of a dataset, collect that dataset. Every step fixes its own torch thread count."""
+    """One worker process's task: train, evaluate under each scheduler and, for a seed-0 agent,
+    collect the dataset of each profile in ``collects``. Every step fixes its own torch thread
+    count."""
     trained = train(profile, job)
     for scheduler in schedulers:
         for checkpoint in checkpoints:
             evaluate_job(profile, trained, scheduler, checkpoint)
     if collects:
         from .datasets import collect_dataset
-        collect_dataset(profile, job.method, seed=0, progress=False)
+        for p in collects:
+            collect_dataset(p, job.method, seed=0, progress=False)
     return job
 
 
@@ -297,18 +297,21 @@ _SECONDS_PER_UNIT = {"sac": 3.8e-3, "td3": 2.4e-3, "bc": 2.4e-3, "td3_bc": 7.5e-
                      "dt": 3.0e-4, "llm_dt": 2.5e-4, "llm_crdt": 4.3e-4}
 
 
-def estimated_seconds(profile: Profile, job: Job) -> float:
-    """The training time a job should take on one core (evaluations excluded): its budget in
-    units of :data:`_SECONDS_PER_UNIT`."""
+def budget_units(profile: Profile, job: Job) -> int:
+    """A job's training budget in the units of :data:`_SECONDS_PER_UNIT`."""
     learner = LEARNERS[job.method]
     cfg = learner.config(profile, job)
     if learner.online:
-        units = cfg.total_timesteps
-    elif job.method in DT_FAMILY:
-        units = cfg.steps * cfg.batch_size * cfg.context_len * (cfg.n_layers or 30)
-    else:
-        units = cfg.steps
-    return _SECONDS_PER_UNIT[job.method] * units
+        return int(cfg.total_timesteps)
+    if job.method in DT_FAMILY:
+        return int(cfg.steps * cfg.batch_size * cfg.context_len * (cfg.n_layers or 30))
+    return int(cfg.steps)
+
+
+def estimated_seconds(profile: Profile, job: Job) -> float:
+    """The training time a job should take on one core (evaluations excluded), at the built-in
+    rates (:func:`uavdc_core.jobs.rates` has those measured by this cache's runs)."""
+    return _SECONDS_PER_UNIT[job.method] * budget_units(profile, job)
 
 
 def _die_with_parent() -> None:
@@ -322,127 +325,23 @@ def _die_with_parent() -> None:
         pass
 
 
-def _dataset_cached(profile: Profile, algo: str) -> bool:
-    from .datasets import dataset_key
-    return cache.lookup_key(dataset_key(profile, algo, 0)) is not None
-
-
 def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), workers: int | None = None,
              progress: bool = True, checkpoints: Iterable[str] = ("last",)) -> None:
-    """Train and evaluate every (profile, job) missing from the cache with ``workers`` processes.
+    """Train and evaluate every (profile, job) missing from the cache with ``workers`` processes:
+    the local executor of the job graph (:mod:`uavdc_core.jobs`).
 
     The work of many profiles (all the points of a sweep) goes into one pool, so that no core
-    waits for a point to finish. An offline job needs its dataset, which the profile's seed-0
-    agent of that algorithm collects: those agents go first, and each offline job is queued as
-    soon as its dataset exists. A free worker takes the longest queued job
-    (:func:`estimated_seconds`), so that the last jobs to finish are short ones and no core idles
-    long at the end. Nothing is started when everything is cached; with one worker nothing is
-    done here (the callers compute lazily, in order).
+    waits for a point to finish. An offline job waits for its dataset, which the profile's seed-0
+    agent of that algorithm collects; a free worker takes the longest ready job, so that the last
+    jobs to finish are short ones. Nothing is started when everything is cached; with one worker
+    nothing is done here (the callers compute lazily, in order).
     """
-    import concurrent.futures as cf
-    import multiprocessing as mp
+    from . import jobs
 
-    schedulers, checkpoints = tuple(schedulers), tuple(checkpoints)
     workers = default_workers() if workers is None else workers
     if workers <= 1:
         return
-    pkey = lambda p: json.dumps(p.to_dict(), sort_keys=True, default=str)  # noqa: E731
-    profiles: dict[str, Profile] = {}
-    needs: dict[tuple[str, Job], tuple[tuple[str, ...], tuple[str, ...]]] = {}  # -> (schedulers, checkpoints)
-
-    def need(k: str, job: Job, sched: Iterable[str], ckpt: Iterable[str]) -> None:
-        s0, c0 = needs.get((k, job), ((), ()))
-        needs[(k, job)] = (tuple(dict.fromkeys(s0 + tuple(sched))), tuple(dict.fromkeys(c0 + tuple(ckpt))))
-
-    for item in work:
-        p = load_profile(item[0])
-        k = pkey(p)
-        profiles.setdefault(k, p)
-        need(k, item[1], item[2] if len(item) > 2 else schedulers, item[3] if len(item) > 3 else checkpoints)
-    if not needs:
-        return
-    offline: dict[tuple[str, str], list[Job]] = {}
-    online: dict[tuple[str, Job], bool] = {}  # (profile, job) -> collects a dataset
-    for k, j in list(needs):
-        if j.method in ONLINE:
-            online.setdefault((k, j), False)
-        else:
-            offline.setdefault((k, j.dataset), []).append(j)
-    for k, algo in offline:
-        online[(k, Job(algo, 0))] = True
-        need(k, Job(algo, 0), ("optimal",), ("last",))
-    cached = lambda k, j: _is_cached(profiles[k], j, *needs[(k, j)])  # noqa: E731
-
-    pool, pending, bar = None, {}, None
-
-    ready: list[tuple[float, int, str, Job, bool]] = []  # a heap: the longest job first
-    seq = itertools.count()
-
-    def submit(k: str, job: Job, collects: bool = False) -> None:
-        """Queue a job; a free worker takes the longest queued one (an agent that collects a
-        dataset before anything, since the dataset's offline jobs wait for it)."""
-        nonlocal bar
-        if bar is None and progress:
-            from tqdm.auto import tqdm
-            bar = tqdm(total=0, desc=f"training and evaluating ({workers} processes)")
-        heapq.heappush(ready, (-(1e9 * collects + estimated_seconds(profiles[k], job)), next(seq), k, job, collects))
-        if bar is not None:
-            bar.total += 1
-            bar.refresh()
-        pump()
-
-    def pump() -> None:
-        nonlocal pool
-        while ready and len(pending) < workers:
-            if pool is None:
-                pool = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"),
-                                              initializer=_die_with_parent)
-            _, _, k, job, collects = heapq.heappop(ready)
-            sched, ckpt = needs[(k, job)]
-            pending[pool.submit(_work, profiles[k], job, sched, collects, ckpt)] = (k, job, collects)
-
-    def release(k: str, algo: str) -> None:
-        """Queue the offline jobs of a dataset that now exists."""
-        for job in dict.fromkeys(offline.pop((k, algo), [])):  # the heap orders them
-            if not cached(k, job):
-                submit(k, job)
-
-    try:
-        collecting = set()
-        for k, job in online:
-            collects = online[(k, job)]
-            missing = collects and not all(cached(k, j) for j in offline.get((k, job.method), []))
-            if not cached(k, job) or (missing and not _dataset_cached(profiles[k], job.method)):
-                submit(k, job, collects)
-                if online[(k, job)]:
-                    collecting.add((k, job.method))
-        for k, algo in list(offline):
-            if (k, algo) not in collecting:  # its agent is cached: the dataset is (or is quickly) there
-                release(k, algo)
-        while pending:
-            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
-            for f in done:
-                k, job, collects = pending.pop(f)
-                f.result()
-                if bar is not None:
-                    bar.update(1)
-                if collects:
-                    release(k, job.method)
-            pump()
-    except BaseException:
-        # An interrupt (or a failed job) stops at once: what finished is in the cache, running
-        # jobs are killed and leave only temporary folders, swept by the next build.
-        if pool is not None:
-            for proc in list(getattr(pool, "_processes", {}).values()):
-                proc.kill()
-            pool.shutdown(wait=False, cancel_futures=True)
-            pool = None
-        raise
-    finally:
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
-        if bar is not None:
-            bar.close()
+    jobs.run(jobs.graph(work, schedulers, checkpoints), "local", workers=workers, progress=progress)
 
 
 def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,

@@ -1,0 +1,423 @@
+"""The book's work as one job graph, and the executors that compute what is missing.
+
+Every point of every figure is a pure, cached job (:mod:`uavdc_core.experiments`): a behaviour
+agent (TD3 or SAC; the seed-0 agent of a profile also collects that profile's dataset), an
+offline learner trained on a dataset, and the job's evaluations under each scheduler. The graph
+has one :class:`Node` per distinct job key (a study point whose config equals the main
+comparison's is the same node), with
+
+* ``deps``: the agent node that collects the dataset an offline job trains on (none once that
+  dataset is cached);
+* ``cached``: whether the model, every evaluation it needs and every dataset it collects are in
+  the cache;
+* ``seconds``: its estimated training time on one core, from the seconds per unit of budget
+  that earlier runs recorded (:func:`rates`; the constants of :mod:`experiments` before any).
+
+Two executors compute the missing nodes: ``local`` (a process pool of this machine, the default,
+what ``make book`` runs) and ``ray`` (a Ray cluster: each node one task with its resource
+request; a worker builds its entries in a private folder and sends them back as an archive, and
+only the driver writes the cache). ``uavdc jobs plan`` / ``uavdc jobs run`` (:mod:`uavdc_core.cli`)
+are their command line.
+"""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+import json
+import os
+import statistics
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+from . import cache
+from . import experiments as ex
+from .profiles import Profile, load_profile
+
+__all__ = ["Node", "graph", "book_graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys"]
+
+EXECUTORS = ("local", "ray")
+_RATES = ".rates.jsonl"
+"""Per-job measured training seconds per unit of budget, appended by the driver (cache root)."""
+
+
+@dataclass
+class Node:
+    """One job of the graph: train ``job`` of ``profile``, evaluate it under ``schedulers`` at
+    ``checkpoints``, and collect the datasets ``collects`` names (dataset key -> the profile
+    whose dataset section it follows)."""
+
+    key: str
+    profile: Profile
+    job: ex.Job
+    schedulers: tuple[str, ...]
+    checkpoints: tuple[str, ...]
+    collects: dict[str, Profile] = field(default_factory=dict)
+    deps: set[str] = field(default_factory=set)
+    cached: bool = False
+    seconds: float = 0.0
+
+    @property
+    def method(self) -> str:
+        return self.job.method
+
+    def merge(self, schedulers: Iterable[str], checkpoints: Iterable[str]) -> None:
+        self.schedulers = tuple(dict.fromkeys(self.schedulers + tuple(schedulers)))
+        self.checkpoints = tuple(dict.fromkeys(self.checkpoints + tuple(checkpoints)))
+
+    def eval_keys(self) -> list[str]:
+        code = cache.code_version(ex._code(self.job))
+        return [cache.entry_key("eval", ex._eval_config(self.profile, self.key, s, c), code)
+                for s in self.schedulers for c in self.checkpoints]
+
+    def is_cached(self) -> bool:
+        return (ex._is_cached(self.profile, self.job, self.schedulers, self.checkpoints)
+                and all(cache.lookup_key(k) is not None for k in self.collects))
+
+
+def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
+          checkpoints: Iterable[str] = ("last",)) -> dict[str, Node]:
+    """The nodes of ``work``: (profile, job[, schedulers[, checkpoints]]) items, as
+    :func:`uavdc_core.studies.book_work` lists them; the seed-0 agent of every dataset an
+    offline job needs is added (it collects that dataset). Nothing is loaded or trained."""
+    from .datasets import dataset_key
+
+    schedulers, checkpoints = tuple(schedulers), tuple(checkpoints)
+    nodes: dict[str, Node] = {}
+
+    def add(profile: Profile, job: ex.Job, sched: Iterable[str], ckpt: Iterable[str]) -> Node:
+        key = ex.job_key(profile, job)
+        if key not in nodes:
+            nodes[key] = Node(key, profile, job, (), ())
+        nodes[key].merge(sched, ckpt)
+        return nodes[key]
+
+    for item in work:
+        profile, job = load_profile(item[0]), item[1]
+        node = add(profile, job, item[2] if len(item) > 2 else schedulers, item[3] if len(item) > 3 else checkpoints)
+        if job.method not in ex.ONLINE:
+            agent = add(profile, ex.Job(job.dataset, 0), ("optimal",), ("last",))
+            agent.collects.setdefault(dataset_key(profile, job.dataset, 0), profile)
+            node.deps.add(agent.key)
+    measured = rates()
+    for node in nodes.values():
+        node.cached = node.is_cached()
+        node.seconds = _seconds(node, measured)
+    for node in nodes.values():  # a cached dataset is all an offline job needs of its agent
+        node.deps = {d for d in node.deps if not nodes[d].cached and not _has_dataset(node, nodes[d])}
+    return nodes
+
+
+def _has_dataset(node: Node, agent: Node) -> bool:
+    from .datasets import dataset_key
+    return cache.lookup_key(dataset_key(node.profile, node.job.dataset, 0)) is not None
+
+
+def book_graph(profile: str | Profile) -> dict[str, Node]:
+    """Every job of every page of the book at ``profile`` (:func:`uavdc_core.studies.book_work`)."""
+    from .studies import book_work
+    return graph(book_work(profile))
+
+
+# -- costs ---------------------------------------------------------------------------------------
+def rates(root: Path | None = None) -> dict[str, float]:
+    """Median measured training seconds per unit of budget, by method, from the runs recorded in
+    the cache (:func:`_record_rate`); methods never measured here are missing."""
+    path = (cache.cache_root() if root is None else root) / _RATES
+    by_method: dict[str, list[float]] = {}
+    if path.is_file():
+        for line in path.read_text().splitlines():
+            try:
+                r = json.loads(line)
+                by_method.setdefault(r["method"], []).append(float(r["seconds_per_unit"]))
+            except (ValueError, KeyError, TypeError):
+                continue  # a line cut by a killed writer
+    return {m: statistics.median(v) for m, v in by_method.items()}
+
+
+def _seconds(node: Node, measured: dict[str, float]) -> float:
+    rate = measured.get(node.method, ex._SECONDS_PER_UNIT[node.method])
+    return rate * ex.budget_units(node.profile, node.job)
+
+
+def _record_rate(node: Node) -> None:
+    """Append the measured seconds per unit of a job the driver just saw trained."""
+    entry = cache.lookup_key(node.key)
+    if entry is None:
+        return
+    wall = float(json.loads((entry / "record.json").read_text())["wall_s"])
+    row = {"method": node.method, "seconds_per_unit": wall / max(1, ex.budget_units(node.profile, node.job)),
+           "key": node.key}
+    with open(cache.cache_root() / _RATES, "a") as f:  # one short line: an atomic append
+        f.write(json.dumps(row) + "\n")
+
+
+# -- the plan ------------------------------------------------------------------------------------
+def plan(nodes: dict[str, Node]) -> list[dict[str, Any]]:
+    """One row per method (in the paper's order) and a total: jobs, cached, to run, evaluations
+    to run, datasets to collect, estimated core-hours remaining."""
+    rows = []
+    for m in ex.METHODS:
+        ns = [n for n in nodes.values() if n.method == m]
+        if not ns:
+            continue
+        todo = [n for n in ns if not n.cached]
+        rows.append({"method": ex.LABELS[m], "jobs": len(ns), "cached": len(ns) - len(todo), "to_run": len(todo),
+                     "evaluations": sum(len(n.schedulers) * len(n.checkpoints) for n in todo),
+                     "datasets": sum(len(n.collects) for n in todo),
+                     "core_hours": sum(n.seconds for n in todo) / 3600})
+    total = {"method": "total", **{k: sum(r[k] for r in rows) for k in
+                                   ("jobs", "cached", "to_run", "evaluations", "datasets", "core_hours")}}
+    return rows + [total]
+
+
+def format_plan(rows: list[dict[str, Any]], title: str = "") -> str:
+    head = f"{'method':<10} {'jobs':>6} {'cached':>7} {'to run':>7} {'evals':>6} {'datasets':>9} {'core-h left':>12}"
+    lines = [title, head, "-" * len(head)] if title else [head, "-" * len(head)]
+    for r in rows:
+        if r["method"] == "total":
+            lines.append("-" * len(head))
+        lines.append(f"{r['method']:<10} {r['jobs']:>6} {r['cached']:>7} {r['to_run']:>7} {r['evaluations']:>6} "
+                     f"{r['datasets']:>9} {r['core_hours']:>12.2f}")
+    return "\n".join(lines)
+
+
+def referenced_keys(nodes: dict[str, Node]) -> set[str]:
+    """Every cache entry the graph's jobs read or write: models, evaluations, datasets and the
+    behaviour agents behind the online jobs (not the backbone weights, which no profile owns)."""
+    from .agents import behaviour_key
+    keys: set[str] = set()
+    for n in nodes.values():
+        keys |= {n.key, *n.eval_keys(), *n.collects}
+        if n.method in ex.ONLINE:
+            keys.add(behaviour_key(n.profile, n.method, n.job.seed))
+    return keys
+
+
+# -- running -------------------------------------------------------------------------------------
+def _order(nodes: dict[str, Node], max_jobs: int | None) -> list[Node]:
+    """The nodes to run, agents that collect first (their datasets gate other jobs), then the
+    longest first; with ``max_jobs``, the first that many whose dependencies are among them."""
+    todo = sorted((n for n in nodes.values() if not n.cached),
+                  key=lambda n: (not n.collects, n.method not in ex.ONLINE, -n.seconds))
+    if max_jobs is None:
+        return todo
+    chosen: list[Node] = []
+    for n in todo:
+        if len(chosen) >= max_jobs:
+            break
+        if n.deps <= {c.key for c in chosen}:
+            chosen.append(n)
+    return chosen
+
+
+def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = None, address: str | None = None,
+        max_jobs: int | None = None, progress: bool = True) -> int:
+    """Compute every missing node of ``nodes`` (at most ``max_jobs``; an offline job only with its
+    agent) and return how many ran. ``local``: ``workers`` processes of this machine (default
+    :func:`uavdc_core.experiments.default_workers`; 1 computes them in this process, in
+    order); ``ray``: the cluster at ``address`` (None: a local instance with ``workers`` CPUs)."""
+    if executor not in EXECUTORS:
+        raise ValueError(f"executor must be one of {EXECUTORS}, got {executor!r}")
+    if max_jobs is not None and (isinstance(max_jobs, bool) or not isinstance(max_jobs, int) or max_jobs < 0):
+        raise ValueError(f"max_jobs must be an integer >= 0, got {max_jobs!r}")
+    todo = _order(nodes, max_jobs)
+    if not todo:
+        return 0
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+        bar = tqdm(total=len(todo), desc=f"jobs ({executor})")
+    try:
+        if executor == "ray":
+            _run_ray(todo, address, workers, bar)
+        else:
+            _run_local(todo, ex.default_workers() if workers is None else workers, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    return len(todo)
+
+
+def _done(node: Node, bar) -> None:
+    _record_rate(node)
+    node.cached = True
+    if bar is not None:
+        bar.update(1)
+
+
+def _run_local(todo: list[Node], workers: int, bar) -> None:
+    """A process pool; a free worker takes the longest job whose dependencies are done."""
+    import concurrent.futures as cf
+    import heapq
+    import itertools
+    import multiprocessing as mp
+
+    waiting = {n.key: n for n in todo}
+    ready: list[tuple] = []
+    seq = itertools.count()
+    done_keys: set[str] = set()
+
+    def release() -> None:
+        for key, n in list(waiting.items()):
+            if n.deps <= done_keys:
+                del waiting[key]
+                heapq.heappush(ready, ((not n.collects, -n.seconds), next(seq), n))
+
+    release()
+    if workers <= 1:
+        while ready:
+            n = heapq.heappop(ready)[2]
+            ex._work(n.profile, n.job, n.schedulers, list(n.collects.values()), n.checkpoints)
+            done_keys.add(n.key)
+            _done(n, bar)
+            release()
+        return
+    pool = cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=ex._die_with_parent)
+    pending: dict[cf.Future, Node] = {}
+    try:
+        while ready or pending:
+            while ready and len(pending) < workers:
+                n = heapq.heappop(ready)[2]
+                pending[pool.submit(ex._work, n.profile, n.job, n.schedulers, list(n.collects.values()),
+                                    n.checkpoints)] = n
+            finished, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            for f in finished:
+                n = pending.pop(f)
+                f.result()
+                done_keys.add(n.key)
+                _done(n, bar)
+            release()
+    except BaseException:
+        # An interrupt (or a failed job) stops at once: what finished is in the cache, running
+        # jobs are killed and leave only temporary folders, swept by the next build.
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            proc.kill()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
+def _resources(node: Node) -> dict[str, float]:
+    """A job's Ray resource request: its torch threads, and a GPU when its config asks for one."""
+    cfg = ex.LEARNERS[node.method].config(node.profile, node.job)
+    gpu = getattr(cfg, "device", "cpu") == "cuda"
+    return {"num_cpus": max(1, int(getattr(cfg, "torch_threads", 1) or 1)), "num_gpus": 1 if gpu else 0}
+
+
+def _run_ray(todo: list[Node], address: str | None, workers: int | None, bar) -> None:
+    """Each node one Ray task; an offline job's task takes its dataset (an archive of cache
+    entries) as a task dependency, either the output of its agent's task or, when the dataset is
+    cached here, put into the object store once."""
+    import ray
+
+    from .datasets import dataset_key
+
+    started = not ray.is_initialized()
+    if started:
+        kwargs: dict[str, Any] = {"address": address, "log_to_driver": False}
+        if address is None:  # a local instance; a cluster's resources are its own
+            kwargs.update(num_cpus=ex.default_workers() if workers is None else workers, include_dashboard=False)
+        ray.init(**kwargs)
+    task = ray.remote(_remote_job)
+    try:
+        outputs: dict[str, Any] = {}   # agent node key -> its datasets' archive (an ObjectRef)
+        cached_data: dict[str, Any] = {}
+        running: dict[Any, Node] = {}
+        for n in todo:
+            inputs = [ray.put(cache.export_entries(_own_cached(n)))]  # e.g. a model whose evaluation is missing
+            if n.method not in ex.ONLINE:
+                dk = dataset_key(n.profile, n.job.dataset, 0)
+                (agent,) = n.deps or {None}
+                if agent is not None:
+                    inputs.append(outputs[agent])
+                else:
+                    if dk not in cached_data:
+                        cached_data[dk] = ray.put(cache.export_entries([dk]))
+                    inputs.append(cached_data[dk])
+            entries, datasets = task.options(num_returns=2, max_retries=3, retry_exceptions=False,
+                                             **_resources(n)).remote(
+                n.profile, n.job, n.schedulers, n.checkpoints, n.collects, *inputs)
+            outputs[n.key] = datasets
+            running[entries] = n
+        while running:
+            finished, _ = ray.wait(list(running), num_returns=1)
+            for ref in finished:
+                n = running.pop(ref)
+                cache.import_entries(ray.get(ref))  # only the driver writes the cache
+                _done(n, bar)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def _own_cached(node: Node) -> list[str]:
+    """What the driver already has of a node that is not complete (its model, its agent)."""
+    from .agents import behaviour_key
+    keys = [node.key] + ([behaviour_key(node.profile, node.method, node.job.seed)] if node.method in ex.ONLINE else [])
+    return [k for k in keys if cache.lookup_key(k) is not None]
+
+
+def _worker_store() -> Path:
+    """This machine's store of the entries every job rebuilds identically (the backbone
+    weights): built once per machine, never shipped."""
+    import tempfile
+    root = Path(os.environ.get("UAVDC_WORKER_STORE", Path(tempfile.gettempdir()) / "uavdc-worker-store"))
+    root.mkdir(parents=True, exist_ok=True)
+    return root
+
+
+def _remote_job(profile: Profile, job: ex.Job, schedulers, checkpoints, collects: dict[str, Profile],
+                *archives: bytes) -> tuple[bytes, bytes]:
+    """One job on a Ray worker, in a private cache folder seeded with ``archives`` (its dataset):
+    returns (every entry it made, the datasets it collected) as archives."""
+    import shutil
+    import tempfile
+
+    from . import backbones
+
+    store = _worker_store()
+    if job.method in ex.DT_FAMILY:  # the frozen weights: converted once on this machine
+        with _cache_at(store):
+            backbones.smollm2_folder()
+    _sweep_tasks(store.parent)
+    root = Path(tempfile.mkdtemp(prefix=f"uavdc-task-{os.getpid()}-", dir=store.parent))
+    try:
+        for blob in archives:
+            cache.import_entries(blob, root)
+        seeded = cache.entry_names(root)
+        with _cache_at(root):
+            ex._work(profile, job, schedulers, list(collects.values()), checkpoints)
+        made = cache.entry_names(root) - seeded
+        return cache.export_entries(made, root), cache.export_entries(set(collects) & made, root)
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def _sweep_tasks(parent: Path) -> None:
+    """Remove the private folders of task attempts whose worker died (a retried task)."""
+    import shutil
+    for tmp in parent.glob("uavdc-task-*-*"):
+        try:
+            pid = int(tmp.name.split("-")[2])
+        except (IndexError, ValueError):
+            continue
+        if pid != os.getpid() and not cache._pid_alive(pid):
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class _cache_at:
+    """Point the cache (``$UAVDC_CACHE``) at ``root`` inside a with block."""
+
+    def __init__(self, root: Path) -> None:
+        self.root, self.old = root, None
+
+    def __enter__(self) -> None:
+        self.old = os.environ.get("UAVDC_CACHE")
+        os.environ["UAVDC_CACHE"] = str(self.root)
+
+    def __exit__(self, *exc) -> None:
+        if self.old is None:
+            os.environ.pop("UAVDC_CACHE", None)
+        else:
+            os.environ["UAVDC_CACHE"] = self.old

@@ -1,0 +1,71 @@
+# full: the paper's whole grid (every sweep at its four points, five training seeds, every LoRA
+# rank, context length and backbone size) at the budgets the cpu profile's budget check shows to be
+# at their plateau (page 03). Every study job gets the main comparison's budgets: no overrides.
+# `uavdc jobs plan --profile full` gives its size in jobs and core-hours; it runs on a cluster with `uavdc jobs run --profile full --executor ray --address auto`; `make book` does
+# not build it (README, "More than one machine").
+system: {}
+evaluation:
+  episodes: 10
+  train_seeds: [0, 1, 2, 3, 4]
+baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines)
+  steps: 2000           # BC: 512k action targets, as many as the DT family's (its score fell from 1.65 at 2.5k to 1.57 at 5k)
+  batch_size: 256
+  critic_hidden: 128    # narrower than the paper's 512 x 3 critics: SAC-N runs 4 of them
+  critic_layers: 2
+  eval_every: 1000
+  log_every: 10
+  td3_bc:               # at 2k steps its half-fitted critic pulls the actor to the hover corner
+    steps: 20000
+    eval_every: 2000
+  sac_n:
+    steps: 10000
+    eval_every: 2000
+behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): ~5 min each on one core
+  total_timesteps: 80000  # TD3: its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
+  sac:                    # SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
+    total_timesteps: 120000
+  reward_scale: 50.0    # slot rewards are ~2e-3 MB/J: SB3's defaults need them x50 (training only)
+  net_arch: [64, 64]    # 256 x 256 costs 3.5x per update on this CPU and learns no faster here
+  features: covered_data  # + coverage x remaining data: TD3 on the raw observation stays < 0.35 MB/J
+  batch_size: 256
+  buffer_size: 100000
+  learning_starts: 3000
+  train_freq: 4
+  gradient_steps: 2
+  gamma: 0.99
+  eval_every: 10000
+  eval_episodes: 5
+  val_episodes: 5
+  td3_sigma: 0.3
+dataset:                # offline datasets (uavdc_core.datasets): ~10-30 s of collection each
+  n_trajectories: 200
+  batch_envs: 50
+dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): ~2-4 min per method x seed on one core
+  backbone: smollm2     # embedded SmolLM2-135M (the paper's GPT-2 weights cannot be downloaded here)
+  n_layers: 1           # first block of 30
+  context_len: 10
+  batch_size: 64
+  steps: 800            # 800 x 64 x 10 = 512k action targets, as many as 2000 BC steps
+  precision: bf16       # AMX: one LLM-CRDT step (B 64, 2 blocks) 0.81 -> 0.46 s on one thread
+  lr: 1.0e-3            # the paper's 1e-5 is for 1000 epochs; 300 steps at 3e-4 learned only the mean action
+  lr_backbone: 3.0e-4   # the trainable backbone part (LoRA adapters; all of DT's random backbone) moves slower
+  warmup_steps: 50
+  critic_lr: 3.0e-4
+  lora_rank: 16
+  lora_alpha: 32
+  lam: 1.0
+  lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
+  eval_every: 200
+  dt:                   # the plain DT still rose from 400 to 800 steps (1.41 -> 1.57 MB/J, seeds within 0.04)
+    steps: 1600
+    eval_every: 400
+studies:                # Section V at the paper's points, each job at the main comparison's budgets
+  seeds: [0, 1, 2, 3, 4]
+  n_devices: [50, 100, 150, 200]
+  d_max: [10.0, 20.0, 30.0, 40.0]
+  omega_max: [0.6, 0.8, 1.0, 1.2]
+  height: [60.0, 100.0, 150.0, 200.0]
+  fractions: [0.1, 0.2, 0.4, 0.8, 1.0]
+  lora_ranks: [0, 8, 16, 24, 32, "full"]
+  context_lens: [5, 10, 20, 30]
+  backbone_layers: [1, 2, 4, 8]     # SmolLM2 truncated: the embedded stand-in for the GPT-2 family
