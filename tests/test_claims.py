@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from uavdc_core.claims import HELD, INCONCLUSIVE, NOT_HELD, NOT_TESTED, VERDICTS, _compare, _overlap, _verdict
+from uavdc_core.claims import (HELD, INCONCLUSIVE, MEASURED, NOT_HELD, NOT_TESTED, VERDICTS, _compare, _equal, _overlap,
+                               _verdict)
 
 
 def ci(mean, half):
@@ -41,8 +42,11 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
     rows = {r["claim"]: r for r in claims_table("syn")}
     assert rows["LLM-CRDT beats every benchmark"]["verdict"] == HELD
-    assert rows["DT performs like its behaviour policy (Theorem 1)"]["verdict"] == HELD
-    assert "above: llm_crdt" in rows["Learned methods against the random policy"]["ours"]
+    # DT 0.5 ± 0.05 against 0.5 ± 0.01: the intervals overlap, but a difference of up to 12 % is
+    # not ruled out, so equality is not shown.
+    theorem1 = rows["DT performs like its behaviour policy (Theorem 1)"]
+    assert theorem1["verdict"] == INCONCLUSIVE and "does not show equality" in theorem1["note"]
+    assert "above: LLM-CRDT" in rows["Learned methods against the random policy"]["ours"]
     # Pages whose results are missing are reported as such, never guessed.
     assert rows["Efficiency rises then falls with height"]["verdict"] == NOT_TESTED
     methods["sac"] = ci(1.4, 0.2)  # now within LLM-CRDT's interval
@@ -61,3 +65,62 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     assert rows["LLM-CRDT beats every benchmark"]["verdict"] == NOT_TESTED
     assert "not at plateau" in rows["LLM-CRDT beats every benchmark"]["note"]
     assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"]["note"]
+
+
+def test_a_claim_of_equality_needs_an_equivalence_margin():
+    assert _equal(ci(0.5, 0.005), ci(0.5, 0.005)) == HELD          # the difference's interval is within 5 %
+    assert _equal(ci(0.5, 0.1), ci(0.5, 0.01)) == INCONCLUSIVE      # overlapping, but wide
+    assert _equal(ci(0.8, 0.01), ci(0.5, 0.01)) == NOT_HELD         # disjoint
+    assert _equal(ci(0.5, float("nan")), ci(0.5, 0.01)) == INCONCLUSIVE
+
+
+def _synthetic(tmp_path, monkeypatch):
+    from uavdc_core.results import save_results
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    methods = {m: ci(0.5, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")}
+    methods["llm_crdt"] = ci(1.5, 0.05)
+    methods["sac_n"] = ci(1.9, 0.05)   # above LLM-CRDT
+    save_results("03_offline_comparison", "syn", {
+        "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "paper": {"llm_crdt": 2.2975},
+        "budget_check": {m: {"at_plateau": True} for m in methods},
+        "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
+    save_results("01_system_model", "syn", {"table1_ceiling": {"mean": 2.384, "min": 2.35, "max": 2.44}})
+    save_results("07_lora_rank", "syn", {"paper": {"0": [1.1704, 0, 0], "16": [2.2975, 0, 0], "24": [2.3945, 0, 0],
+                                                   "32": [2.4632, 0, 0]}})
+
+
+def test_notes_name_methods_never_keys(tmp_path, monkeypatch):
+    from uavdc_core.claims import claims_table
+    from uavdc_core.experiments import METHODS
+    _synthetic(tmp_path, monkeypatch)
+    rows = claims_table("syn")
+    assert "SAC-N" in rows[0]["note"]
+    for row in rows:
+        for field in ("claim", "ours", "note", "paper"):
+            words = set(row[field].replace(",", " ").replace(";", " ").replace(":", " ").split())
+            assert not words & set(METHODS), (field, row[field])
+        assert row["page"], row["claim"]
+
+
+def test_ceiling_audit_says_which_paper_numbers_exceed_it(tmp_path, monkeypatch):
+    from uavdc_core.claims import claims_table
+    _synthetic(tmp_path, monkeypatch)
+    audit = {r["claim"]: r for r in claims_table("syn") if r["claim"].startswith("Ceiling audit")}
+    assert len(audit) == 4 and all(r["verdict"] == MEASURED and r["page"] == "01_system_model" for r in audit.values())
+    r32 = next(r for c, r in audit.items() if "r = 32" in c)
+    r24 = next(r for c, r in audit.items() if "r = 24" in c)
+    r0 = next(r for c, r in audit.items() if "r = 0" in c)
+    assert "103.3 %" in r32["ours"] and "cannot reach it" in r32["note"]   # 2.4632 > every episode's ceiling
+    assert "within the per-episode range" in r24["note"]                     # 2.3945: above the mean only
+    assert r0["note"] == "below the ceiling"
+
+
+def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
+    from uavdc_core.claims import claims_markdown, claims_table
+    _synthetic(tmp_path, monkeypatch)
+    rows = claims_table("syn")
+    md = claims_markdown(rows, only_claims=True, caption="c", name="x")
+    assert "{bdg-danger}`did not hold`" in md                       # SAC-N beats LLM-CRDT here
+    assert "{doc}`LLM-CRDT beats every benchmark </generated/03_offline_comparison>`" in md
+    assert "Ceiling audit" not in md and ":name: tbl-x" in md
+    assert "{bdg-info}`measured`" in claims_markdown(rows)

@@ -10,7 +10,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from typing import Any
 
-__all__ = ["REPRODUCES", "banner"]
+__all__ = ["REPRODUCES", "TITLES", "banner", "setup", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone", "fmt_ci", "overrides_table"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
 REPRODUCES: dict[str, tuple[str, str]] = {
@@ -29,7 +29,162 @@ REPRODUCES: dict[str, tuple[str, str]] = {
     "09_claims": ("the claims", "its abstract and Section V, each beside what this build measured"),
 }
 
+# Short titles of the pages, for links from the intro, the claims and the reproducibility page.
+TITLES: dict[str, str] = {
+    "01_system_model": "The system model and the optimal scheduler",
+    "02_behaviour_policies": "Behaviour policies and the MLP baselines",
+    "03_offline_comparison": "The offline comparison",
+    "04_system_settings_n_devices": "System settings: the number of devices",
+    "04_system_settings_d_max": "System settings: the maximum data amount",
+    "04_system_settings_omega_max": "System settings: the maximum azimuth angle",
+    "04_system_settings_height": "System settings: the flight height",
+    "05_dataset_quality": "Dataset quality and quantity",
+    "06_scheduler_comparison": "Device selection and RB allocation",
+    "07_lora_rank": "The LoRA rank",
+    "08_context_and_backbone": "Context length and backbone size",
+    "09_claims": "Which of the paper's claims held",
+}
+
 _STUDIES = ("04_", "05_", "06_", "07_", "08_")
+
+
+def doc_link(page: str, text: str | None = None) -> str:
+    """A MyST link to a page of the book (absolute, so it works from every page)."""
+    return f"{{doc}}`{text or TITLES.get(page, page)} </generated/{page}>`"
+
+
+def setup() -> None:
+    """The look shared by every page: sharp (SVG) figures and one set of matplotlib defaults."""
+    import matplotlib as mpl
+    from matplotlib_inline.backend_inline import set_matplotlib_formats
+
+    set_matplotlib_formats("svg")
+    mpl.rcParams.update({"figure.dpi": 100, "savefig.bbox": "tight", "font.size": 10, "axes.titlesize": 10,
+                         "axes.labelsize": 10, "legend.fontsize": 8, "xtick.labelsize": 9, "ytick.labelsize": 9,
+                         "axes.grid": True, "grid.alpha": 0.3, "svg.fonttype": "path"})
+
+
+def figure(fig, name: str, caption: str):
+    """Glue ``fig`` under ``name`` and return the numbered, captioned figure that shows it (label
+    ``fig-<name>``, for ``{numref}`` references). The figure is closed, so it is not drawn twice."""
+    import matplotlib.pyplot as plt
+    from IPython.display import Markdown
+    from myst_nb import glue
+
+    glue(name, fig, display=False)
+    plt.close(fig)
+    return Markdown(f"::::{{glue:figure}} {name}\n:name: fig-{name}\n\n{caption.strip()}\n::::\n")
+
+
+def intervals(prof: Any, study: bool = False, what: str = "bars") -> str:
+    """The sentence a caption needs: how many seeds, how many episodes, what the interval is."""
+    from .studies import study_config
+
+    ev = prof.evaluation
+    seeds = list(study_config(prof).seeds) if study else list(ev.train_seeds)
+    n = len(seeds)
+    interval = (f"{what}: 95 % confidence interval over the {n} training seeds, clipped at zero"
+                if n > 1 else f"one training seed ({seeds[0]}), so no interval")
+    return (f"Each point is the mean over {n} training seed{'s' * (n > 1)} of the return on "
+            f"{ev.episodes} fixed evaluation episodes; {interval}.")
+
+
+def describe_backbone(info: dict) -> str:
+    """A backbone's record (``info["backbone"]`` of a trained model) in words."""
+    name = {"smollm2": "SmolLM2-135M-Instruct"}.get(info.get("name"), info.get("name"))
+    kind = "pre-trained" if info.get("pretrained") else "randomly initialised"
+    depth = (f"its first {info['n_layers']} of {info['n_layers_full']} layers" if info.get("n_layers_full")
+             and info.get("n_layers") != info.get("n_layers_full") else f"all {info.get('n_layers')} layers")
+    src = f", weights from {info['source']}" if info.get("source") else ""
+    return f"{name} ({info.get('family', '')}, {kind}), {depth}, hidden size {info.get('hidden')}{src}"
+
+
+def fmt_ci(s: dict | None, digits: int = 3) -> str:
+    """``mean ± half-width`` of a summary, or the mean and "one seed" when the interval is unknown."""
+    if not s:
+        return "–"
+    ci = s.get("ci95")
+    known = ci is not None and ci == ci
+    return f"{s['mean']:.{digits}f}" + (f" ± {ci:.{digits}f}" if known else " (one seed: no interval)")
+
+
+def overrides_table(overrides: dict, name: str):
+    """The study budgets (the profile's ``studies.overrides``) as a numbered table."""
+    from IPython.display import Markdown
+    if not overrides:
+        return Markdown("The studies run at the main comparison's budgets (no `studies.overrides`).")
+    from .experiments import LABELS
+
+    def words(key: str) -> str:  # "baselines.sac_n.steps" -> "baselines › SAC-N › steps"
+        return " › ".join(LABELS.get(part, part.replace("_", " ")) for part in key.split("."))
+
+    lines = ["| setting (profile section › method › field) | study value |", "|:--|--:|"]
+    lines += [f"| {words(k)} | {v} |" for k, v in overrides.items()]
+    body = "\n".join(lines)
+    return Markdown(f":::{{table}} The study budgets of this profile (`studies.overrides`): they replace the main "
+                    f"comparison's settings for every model of this page.\n:name: tbl-{name}\n:align: left\n\n{body}\n:::\n")
+
+
+# Table I of the paper (System Parameters): field of SystemConfig -> (symbol, unit). Its values are
+# read from SystemConfig's defaults (the paper's) and from the profile (this build).
+TABLE1: dict[str, tuple[str, str]] = {
+    "n_devices": ("$N$", ""), "height": ("$H$", "m"), "v_max": ("$V_{\\max}$", "m/s"),
+    "path_loss_exp": ("$\\iota$", ""), "kappa": ("$\\kappa$", ""), "los_a": ("$a$", ""), "los_b": ("$b$", ""),
+    "g0_db": ("$g_0$", "dB"), "tx_power_w": ("$p_n$", "W"), "d_max": ("$D_{\\max}$", "MB"),
+    "n_rbs": ("$M$", ""), "bandwidth_hz": ("$W$", "MHz"), "noise_dbm_hz": ("$N_0$", "dBm/Hz"),
+    "omega_max": ("$\\omega_{\\max}$", "rad"), "horizon": ("$T$", "slots"), "slot_s": ("$\\delta$", "s"),
+    "P1": ("$P_1$", "W"), "P2": ("$P_2$", "W"), "U_tip": ("$U_{\\rm tip}$", "m/s"), "v0": ("$v_0$", "m/s"),
+    "d0": ("$d_0$", ""), "rho": ("$\\rho$", "kg/m³"), "solidity": ("$g$ (rotor solidity)", ""),
+    "rotor_area": ("$A$", "m²"),
+}
+# Set in the text of Section V, or our assumptions where the paper is silent.
+_OTHER: dict[str, tuple[str, str, str]] = {
+    "x_max": ("$X_{\\max}$", "m", "Section V"), "y_max": ("$Y_{\\max}$", "m", "Section V"),
+    "interference_dbm": ("mean $I_{m,t}$ per RB", "dBm", "our assumption"),
+    "data_unit_bits": ("1 MB", "bits", "our assumption"), "start_xy": ("UAV start", "m", "our assumption"),
+}
+
+
+def _value(field: str, v: Any) -> str:
+    if v is None:
+        return "off"
+    if field == "bandwidth_hz":
+        v = v / 1e6
+    if isinstance(v, tuple):
+        return "(" + ", ".join(f"{x:g}" for x in v) + ")"
+    if isinstance(v, float):
+        return f"{v:g}"
+    return str(v)
+
+
+def table1(cfg: Any, name: str = "table1"):
+    """Table I as the paper prints it (symbol, value, unit), the paper's value beside this build's,
+    then the settings the paper gives in its text or leaves open."""
+    from IPython.display import Markdown
+
+    from .config import SystemConfig
+
+    paper = SystemConfig()
+
+    def rows(fields, source=None):
+        out = []
+        for f in fields:
+            sym, unit = (fields[f][0], fields[f][1])
+            ours, theirs = _value(f, getattr(cfg, f)), _value(f, getattr(paper, f))
+            mark = "" if ours == theirs else " (differs)"
+            out.append(f"| {sym} | {theirs} | {ours}{mark} | {unit or '–'} |"
+                       + (f" {fields[f][2]} |" if source else ""))
+        return out
+
+    head = ["| symbol | the paper | this build | unit |", "|:--|--:|--:|:--|"]
+    t1 = "\n".join(head + rows(TABLE1))
+    head2 = ["| quantity | the paper's text or default | this build | unit | source |", "|:--|--:|--:|:--|:--|"]
+    t2 = "\n".join(head2 + rows(_OTHER, source=True))
+    return Markdown(f":::{{table}} Table I of the paper (System Parameters): its value beside the one this build "
+                    f"ran with.\n:name: tbl-{name}\n:align: left\n\n{t1}\n:::\n\n"
+                    f":::{{table}} The other settings of the system: from the text of Section V, or our "
+                    f"assumptions where the paper leaves them open.\n:name: tbl-{name}-other\n:align: left\n\n"
+                    f"{t2}\n:::\n")
 
 
 def banner(page: str, prof: Any):

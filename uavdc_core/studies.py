@@ -1,10 +1,10 @@
 """The studies of Section V beyond the main comparison, as lists of pure jobs.
 
-* system sweeps (Fig. "sys_settings_EE"): every method at every value of N, D_max, omega_max, H --
+* system sweeps (the paper's Fig. 5): every method at every value of N, D_max, omega_max, H --
   each point with its own behaviour agents, dataset and offline training;
-* dataset quality and quantity (Fig. "Data_QA" (b), (c));
-* the schedulers of Algorithm 1's comparison (Fig. "device_selection");
-* LoRA rank (Table IV), context length and backbone size (Fig. "LLMs_contextLen").
+* dataset quality and quantity (Fig. 6 (b), (c));
+* the schedulers of Algorithm 1's comparison (Fig. 7);
+* LoRA rank (Table II), context length and backbone size (Fig. 8, Table III).
 
 Each study reads its values and budgets from the ``studies`` section of a profile
 (:class:`StudyConfig`). Its ``overrides`` are dotted profile overrides applied to every job of
@@ -37,7 +37,7 @@ class StudyConfig:
     overrides: dict[str, Any] = field(default_factory=dict)
     """Dotted profile overrides for study jobs, e.g. {"dt.steps": 300} (budgets only)."""
     n_devices: tuple[int, ...] = (50, 100, 150, 200)
-    """Values of the device-count sweep, Fig. "sys_settings_EE" (a)."""
+    """Values of the device-count sweep, Fig. 5 (a)."""
     d_max: tuple[float, ...] = (10.0, 20.0, 30.0, 40.0)
     """Values of the maximum-data sweep (MB), (b)."""
     omega_max: tuple[float, ...] = (0.6, 0.8, 1.0, 1.2)
@@ -47,15 +47,15 @@ class StudyConfig:
     sweep_methods: tuple[str, ...] = ex.METHODS
     """Methods drawn in the sweeps."""
     fractions: tuple[float, ...] = (0.1, 0.2, 0.4, 0.8, 1.0)
-    """Shares of the SAC dataset, Fig. "Data_QA" (c)."""
+    """Shares of the SAC dataset, Fig. 6 (c)."""
     scheduler_sweep: str = "n_devices"
     """System parameter across which the schedulers are compared."""
     lora_ranks: tuple[Any, ...] = (0, 8, 16, 24, 32, "full")
-    """LoRA ranks of Table IV ("full" = full fine-tuning)."""
+    """LoRA ranks of Table II ("full" = full fine-tuning)."""
     context_lens: tuple[int, ...] = (5, 10, 20, 30)
-    """Context lengths K of Fig. "LLMs_contextLen"."""
+    """Context lengths K of Fig. 8."""
     backbone_layers: tuple[int, ...] = (2, 4, 8)
-    """Backbone sizes of Fig. "LLMs_contextLen": layers kept of the embedded SmolLM2."""
+    """Backbone sizes of Fig. 8: layers kept of the embedded SmolLM2."""
 
     def __post_init__(self) -> None:
         for name in ("seeds", "n_devices", "d_max", "omega_max", "height", "sweep_methods", "fractions",
