@@ -5,7 +5,7 @@ author: uavdc
 copyright: "2026"
 only_build_toc_files: true
 exclude_patterns: [".venv/*", "_build/*", "tests/*", ".cache/*", "notebooks/*", "**.ipynb_checkpoints",
-                   "README.md", "benchmarks/*", "scripts/*", "uavdc_core/*"]
+                   "README.md", ".pytest_cache/*", "benchmarks/*", "scripts/*", "uavdc_core/*"]
 execute:
   execute_notebooks: "off"
 html:
@@ -14,6 +14,7 @@ html:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline
+    - sphinx_design           # the verdict badges and the chapter cards
   config:
     html_show_copyright: false
     nb_render_markdown_format: myst   # tables printed by the notebooks (text/markdown) render as tables

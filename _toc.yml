@@ -1,5 +1,7 @@
 format: jb-book
 root: book/intro
+defaults:
+  numbered: true   # chapters, figures and tables are numbered in the book's own sequence (3.2, ...)
 parts:
   - caption: The system and the data
     chapters:

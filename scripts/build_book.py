@@ -45,6 +45,11 @@ def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERAT
     import papermill as pm
 
     out_dir.mkdir(parents=True, exist_ok=True)
+    # The pages' kernels draw no progress bars (a static page would show them as stderr noise) and
+    # do not warn that ipywidgets is missing (tqdm's notebook bars need it); every other warning
+    # and everything else a page writes to stderr stays visible in the book.
+    os.environ["TQDM_DISABLE"] = "1"
+    os.environ["PYTHONWARNINGS"] = ",".join(filter(None, [os.environ.get("PYTHONWARNINGS"), "ignore:IProgress not found"]))
     log = []
     for page in load_pages():
         if only and page["output"] not in only:
@@ -56,12 +61,59 @@ def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERAT
         pm.execute_notebook(str(ROOT / page["notebook"]), str(out), parameters=params,
                             kernel_name=kernel_name(), cwd=str(ROOT), progress_bar=False)
         wall = time.perf_counter() - t0
+        hide_parameters(out)
         if page.get("title"):
             retitle(out, page["title"])
         print(f"[book] {page['output']}: {wall:.1f} s", flush=True)
         log.append({"page": page["output"], "notebook": page["notebook"], "parameters": params,
                     "wall_s": round(wall, 2)})
     return log
+
+
+def hide_parameters(notebook: Path) -> None:
+    """Tag the cell papermill injected (the page's parameters) ``remove-cell``: the banner says
+    how the page was built, the parameters themselves are on the reproducibility page."""
+    import nbformat
+
+    nb = nbformat.read(notebook, as_version=4)
+    for cell in nb.cells:
+        tags = cell.metadata.get("tags", [])
+        if "injected-parameters" in tags and "remove-cell" not in tags:
+            cell.metadata["tags"] = [*tags, "remove-cell"]
+    nbformat.write(nb, notebook)
+
+
+def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
+    """The verdicts that open the intro (``book/intro.md`` includes this file): the claims page's
+    rows of this build, with badges and links, or a note that the claims page has not run."""
+    from uavdc_core.claims import claims_markdown, verdict_badge
+    from uavdc_core.pages import doc_link
+    from uavdc_core.results import load_results
+
+    r = load_results("09_claims", profile)
+    path = out_dir / "verdicts.md"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if not r:
+        path.write_text(":::{admonition} No verdicts in this build\n:class: warning\nThe claims page "
+                        f"({doc_link('09_claims')}) has not run at profile **{profile}** in this build.\n:::\n")
+        return path
+    claims = [row for row in r["rows"] if row["verdict"] != "measured"]
+    counts: dict[str, int] = {}
+    for row in claims:
+        counts[row["verdict"]] = counts.get(row["verdict"], 0) + 1
+    smoke = r["profile"] == "smoke"
+    lines = [f":::{{admonition}} The verdicts of this build — {r['profile']} profile",
+             f":class: {'warning' if smoke else 'note'}",
+             f"Built at profile **{r['profile']}** from the results of commit `{(r.get('commit') or 'unknown')[:7]}`: "
+             + ", ".join(f"{verdict_badge(v)} {n}" for v, n in counts.items()) + ". "
+             f"How each verdict is decided, and the rows that put them in context, are on {doc_link('09_claims', 'the claims page')}.",
+             *(["", "**Smoke profile:** toy budgets that only check that the book builds. These verdicts mean nothing "
+                    "about the methods."] if smoke else []),
+             ":::", "",
+             claims_markdown(claims, caption="The paper's claims and what this build found, each linked to the "
+                                             "chapter that measures it.", name="intro-verdicts")]
+    path.write_text("\n".join(lines) + "\n")
+    return path
 
 
 def retitle(notebook: Path, title: str) -> None:
@@ -130,7 +182,15 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
                   f" This build computed {built} new cache entries (trained models, datasets, evaluations) "
                   f"on top of the {reused} entries that earlier builds had left in it (an entry is used only if "
                   f"its configuration and code are those of this build).")
+    from uavdc_core.pages import TITLES
+    from uavdc_core.results import load_results
+
     lines = ["# Reproducibility", "",
+             f":::{{admonition}} How this book was built — {profile} profile",
+             f":class: {'warning' if profile == 'smoke' else 'note'}",
+             f"Built at profile **{profile}** from commit `{commit}`. Every page below ran at that profile; "
+             "the commit that wrote each page's results file is in its row.",
+             ":::", "",
              "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
              "each page ran at, its parameters and wall time, the package versions and the machine.", "",
              f"Commit: `{commit}`. Total execution time of the pages below: "
@@ -138,14 +198,18 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
              "" if train_s is None else
              f"Before executing the pages, the build trained and evaluated every job the pages ask for in one "
              f"pool of worker processes: {train_s:.0f} s. The page times below are then mostly reading the cache.", "",
-             "## Pages", "", "| page | profile | parameters | wall time (s) |", "|---|---|---|---|"]
+             "## Pages", "", "| page | profile | parameters | wall time (s) | results file written at commit |",
+             "|:--|:--|:--|--:|:--|"]
     for r in records:
         params = ", ".join(f"`{k}={v}`" for k, v in r["parameters"].items() if k != "profile")
-        lines.append(f"| {r['page']} | `{r['parameters'].get('profile')}` | {params or '–'} | {r['wall_s']:.1f} |")
-    lines += ["", "## Packages", "", "| package | version |", "|---|---|"]
+        res = load_results(r["page"], r["parameters"].get("profile", profile)) or {}
+        written = f"`{res['commit'][:7]}`" if res.get("commit") else "–"
+        link = f"{{doc}}`{TITLES.get(r['page'], r['page'])} <{r['page']}>`"
+        lines.append(f"| {link} | `{r['parameters'].get('profile')}` | {params or '–'} | {r['wall_s']:.1f} | {written} |")
+    lines += ["", "## Packages", "", "| package | version |", "|:--|:--|"]
     lines += [f"| {p} | {_version(p)} |" for p in KEY_PACKAGES]
-    lines += ["", "## Machine", "", "| | |", "|---|---|"]
-    lines += [f"| {k} | {v} |" for k, v in machine.items()]
+    lines += ["", "## Machine", "", "| property | value |", "|:--|:--|"]
+    lines += [f"| {k.replace('_', ' ')} | {v} |" for k, v in machine.items()]
     lines += ["", "## Rebuild", "", "```", f"make book PROFILE={profile}", "```", "",
               "Re-execute one page with other parameters, e.g.:", "", "```",
               ".venv/bin/papermill notebooks/07_lora_rank.ipynb out.ipynb -p profile smoke -p ranks \"[0, 16]\"",
@@ -184,6 +248,7 @@ def main(argv: list[str] | None = None) -> None:
     after = cache_entries()
     write_reproducibility(log, args.profile, built=len(after - before), reused=len(after & before),
                           train_s=train_s)
+    write_verdicts(args.profile)
     if not args.no_html:
         build_html()
     print(f"[book] done in {time.perf_counter() - t0:.0f} s: {ROOT / '_build' / 'html' / 'index.html'}")
