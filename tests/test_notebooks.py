@@ -38,10 +38,18 @@ def test_every_toc_page_has_html_with_its_figures(smoke_book):
         text = html.read_text()
         nb = root / f"{f}.ipynb"
         if nb.is_file():
-            n_figures = sum(1 for c in json.loads(nb.read_text())["cells"] for o in c.get("outputs", [])
-                            if "image/png" in o.get("data", {}))
-            assert n_figures > 0 or f.endswith("09_claims"), f"{f} drew no figure"  # the claims page is a table
+            cells = json.loads(nb.read_text())["cells"]
+            n_figures = sum(1 for c in cells for o in c.get("outputs", [])
+                            if {"image/png", "image/svg+xml"} & set(o.get("data", {})))
+            assert n_figures > 0, f"{f} drew no figure"
+            # Every figure is glued (SVG, sharp at any zoom) and shown once, numbered, with its caption.
+            assert not any("image/png" in o.get("data", {}) for c in cells for o in c.get("outputs", [])), f
             assert len(re.findall(r"<img ", text)) >= n_figures, f"{f} lost its figures"
+            assert text.count("<figcaption") >= n_figures, f"{f}: a figure without a caption"
+            # Parameter cells (the page's own and papermill's) are not shown; code is one click away.
+            assert all("remove-cell" in c["metadata"].get("tags", []) for c in cells
+                       if {"parameters", "injected-parameters"} & set(c["metadata"].get("tags", []))), f
+            assert "remove-stderr" not in json.dumps([c["metadata"] for c in cells]), f"{f} hides its stderr"
     assert "tex-chtml" in (root / "_build" / "html" / "generated" / "01_system_model.html").read_text()
 
 
