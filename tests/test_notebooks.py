@@ -39,11 +39,12 @@ def test_every_toc_page_has_html_with_its_figures(smoke_book):
         nb = root / f"{f}.ipynb"
         if nb.is_file():
             cells = json.loads(nb.read_text())["cells"]
-            n_figures = sum(1 for c in cells for o in c.get("outputs", [])
-                            if {"image/png", "image/svg+xml"} & set(o.get("data", {})))
+            outputs = [o for c in cells for o in c.get("outputs", [])]
+            # Every figure is glued (myst-nb's glue: papermill.record outputs) as SVG, sharp at any zoom,
+            # and shown once, numbered, with its caption, where the page's {glue:figure} puts it.
+            n_figures = sum(1 for o in outputs if "application/papermill.record/image/svg+xml" in o.get("data", {}))
             assert n_figures > 0, f"{f} drew no figure"
-            # Every figure is glued (SVG, sharp at any zoom) and shown once, numbered, with its caption.
-            assert not any("image/png" in o.get("data", {}) for c in cells for o in c.get("outputs", [])), f
+            assert not any(k.endswith("image/png") for o in outputs for k in o.get("data", {})), f"{f}: a PNG figure"
             assert len(re.findall(r"<img ", text)) >= n_figures, f"{f} lost its figures"
             assert text.count("<figcaption") >= n_figures, f"{f}: a figure without a caption"
             # Parameter cells (the page's own and papermill's) are not shown; code is one click away.

@@ -76,15 +76,21 @@ def figure(fig, name: str, caption: str):
     return Markdown(f"::::{{glue:figure}} {name}\n:name: fig-{name}\n\n{caption.strip()}\n::::\n")
 
 
-def intervals(prof: Any, study: bool = False, what: str = "bars") -> str:
-    """The sentence a caption needs: how many seeds, how many episodes, what the interval is."""
+def intervals(prof: Any, study: bool = False, what: str = "bars", kind: str = "ci") -> str:
+    """The sentence a caption needs: how many seeds, how many episodes, what the interval is.
+
+    :param what: what draws the interval ("error bars", "band").
+    :param kind: ``"ci"`` (95 % confidence interval over training seeds, clipped at zero) or
+        ``"range"`` (smallest to largest training seed).
+    """
     from .studies import study_config
 
     ev = prof.evaluation
     seeds = list(study_config(prof).seeds) if study else list(ev.train_seeds)
     n = len(seeds)
-    interval = (f"{what}: 95 % confidence interval over the {n} training seeds, clipped at zero"
-                if n > 1 else f"one training seed ({seeds[0]}), so no interval")
+    spread = (f"95 % confidence interval over the {n} training seeds, clipped at zero" if kind == "ci"
+              else f"the range from the lowest to the highest of the {n} training seeds")
+    interval = f"{what}: {spread}" if n > 1 else f"one training seed ({seeds[0]}), so no interval"
     return (f"Each point is the mean over {n} training seed{'s' * (n > 1)} of the return on "
             f"{ev.episodes} fixed evaluation episodes; {interval}.")
 
@@ -116,7 +122,9 @@ def overrides_table(overrides: dict, name: str):
     from .experiments import LABELS
 
     def words(key: str) -> str:  # "baselines.sac_n.steps" -> "baselines › SAC-N › steps"
-        return " › ".join(LABELS.get(part, part.replace("_", " ")) for part in key.split("."))
+        section, *rest = key.split(".")
+        return " › ".join([{"dt": "DT family"}.get(section, section)]
+                          + [LABELS.get(part, part.replace("_", " ")) for part in rest])
 
     lines = ["| setting (profile section › method › field) | study value |", "|:--|--:|"]
     lines += [f"| {words(k)} | {v} |" for k, v in overrides.items()]
@@ -150,6 +158,8 @@ def _value(field: str, v: Any) -> str:
         return "off"
     if field == "bandwidth_hz":
         v = v / 1e6
+    if field == "data_unit_bits":
+        return f"{v:,.0f}"
     if isinstance(v, tuple):
         return "(" + ", ".join(f"{x:g}" for x in v) + ")"
     if isinstance(v, float):
@@ -172,13 +182,15 @@ def table1(cfg: Any, name: str = "table1"):
             sym, unit = (fields[f][0], fields[f][1])
             ours, theirs = _value(f, getattr(cfg, f)), _value(f, getattr(paper, f))
             mark = "" if ours == theirs else " (differs)"
+            if source and fields[f][2] == "our assumption":  # the paper gives no value: ours is the default
+                theirs, mark = "not stated", ""
             out.append(f"| {sym} | {theirs} | {ours}{mark} | {unit or '–'} |"
                        + (f" {fields[f][2]} |" if source else ""))
         return out
 
     head = ["| symbol | the paper | this build | unit |", "|:--|--:|--:|:--|"]
     t1 = "\n".join(head + rows(TABLE1))
-    head2 = ["| quantity | the paper's text or default | this build | unit | source |", "|:--|--:|--:|:--|:--|"]
+    head2 = ["| quantity | the paper | this build | unit | source |", "|:--|--:|--:|:--|:--|"]
     t2 = "\n".join(head2 + rows(_OTHER, source=True))
     return Markdown(f":::{{table}} Table I of the paper (System Parameters): its value beside the one this build "
                     f"ran with.\n:name: tbl-{name}\n:align: left\n\n{t1}\n:::\n\n"

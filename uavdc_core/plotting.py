@@ -66,7 +66,7 @@ def plot_layout(ax, env, points=None) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.legend(loc="upper right", fontsize=8)
+    legend_outside(ax, where="below", ncol=2)
 
 
 def plot_power(ax, cfg: SystemConfig) -> None:
@@ -82,7 +82,7 @@ def plot_power(ax, cfg: SystemConfig) -> None:
     ax.set_xlabel("speed $v$ (m/s)")
     ax.set_ylabel("propulsion power (W)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    legend_outside(ax)
 
 
 def plot_channel(ax_gain, ax_rate, cfg: SystemConfig) -> None:
@@ -99,7 +99,7 @@ def plot_channel(ax_gain, ax_rate, cfg: SystemConfig) -> None:
     for ax in (ax_gain, ax_rate):
         ax.axvline(cfg.coverage_radius, ls="--", color="tab:red", label="$R_{\\max}$")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+    legend_outside(ax_rate)
 
 
 def plot_trajectories(axes, env, episodes: dict) -> None:
