@@ -212,7 +212,7 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
     lines += [f"| {k.replace('_', ' ')} | {v} |" for k, v in machine.items()]
     lines += ["", "## Rebuild", "", "```", f"make book PROFILE={profile}", "```", "",
               "Re-execute one page with other parameters, e.g.:", "", "```",
-              ".venv/bin/papermill notebooks/07_lora_rank.ipynb out.ipynb -p profile smoke -p ranks \"[0, 16]\"",
+              ".venv/bin/papermill notebooks/07_lora_rank.ipynb out.ipynb -p profile smoke -y \"ranks: [0, 16]\"",
               "```"]
     path = out_dir / "reproducibility.md"
     path.write_text("\n".join(lines) + "\n")
