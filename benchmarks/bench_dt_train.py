@@ -2,6 +2,7 @@
 
 The ratio shows what Algorithm 2 adds around the LLM: the data encoder and action decoder, the
 target-DT forward pass, the twin critics and their targets, two optimisers and the soft updates.
+For LLM-CRDT the step is also timed in those parts, each against the bare backbone.
 Also reports the peak resident memory of the process.
 
     .venv/bin/python benchmarks/bench_dt_train.py                # cpu profile, 1 thread
@@ -37,6 +38,45 @@ def timed(fn, repeats: int) -> float:
     for _ in range(repeats):
         fn()
     return (time.perf_counter() - t) / repeats
+
+
+def breakdown(learner: CRDTLearner, b: dict, repeats: int) -> dict[str, float]:
+    """LLM-CRDT's step in its parts (Algorithm 2): the target DT's forward pass (line 9), the
+    critics' update (lines 10-11 with their targets) and the DT's forward + backward with the Q
+    term (lines 12-13), each timed alone on the same batch."""
+    import torch
+
+    from uavdc_core.crdt import _autocast
+
+    cfg, model, critics = learner.cfg, learner.model, learner.critics
+    amp = _autocast(cfg.precision, learner.device)
+    inputs = (b["returns_to_go"], b["states"], b["actions"], b["timesteps"], b["mask"])
+
+    def target_forward() -> None:
+        with torch.no_grad(), amp:
+            learner.target_dt(*inputs)
+
+    def critic_update() -> None:
+        with torch.no_grad(), amp:
+            a_t = b["actions"][:, -1]
+            learner.target_critics(b["states"][:, -1], a_t)
+        with amp:
+            q = critics(b["states"][:, :-1], b["actions"][:, :-1]).float()
+        learner.critic_optim.zero_grad(set_to_none=True)
+        q.square().mean().backward()
+        learner.critic_optim.step()
+
+    def dt_with_q_term() -> None:
+        with amp:
+            a_hat = model(*inputs).float()
+            q_pi = critics.critics[0](b["states"], a_hat).float()
+        loss = (a_hat - b["actions"]).square().mean() - q_pi.mean()
+        learner.optim.zero_grad(set_to_none=True)
+        loss.backward()
+        critics.zero_grad(set_to_none=True)
+
+    return {"target_dt_forward": timed(target_forward, repeats), "critic_update": timed(critic_update, repeats),
+            "dt_fwd_bwd_with_q_term": timed(dt_with_q_term, repeats)}
 
 
 def main() -> None:
@@ -80,6 +120,7 @@ def main() -> None:
         embeds.grad = None
 
     bare_s = timed(bare, args.repeats)
+    parts = breakdown(learner, batch, args.repeats) if learner.regularised else {}
     info = model.backbone_info
     report = {
         "profile": args.profile, "method": args.method, "threads": args.threads, "precision": cfg.precision,
@@ -88,6 +129,8 @@ def main() -> None:
         "step_s": round(step_s, 4), "samples_per_s": round(B / step_s, 1),
         "bare_backbone_fwd_bwd_s": round(bare_s, 4), "bare_samples_per_s": round(B / bare_s, 1),
         "overhead_ratio": round(step_s / bare_s, 2),
+        **{f"{k}_s": round(v, 4) for k, v in parts.items()},
+        **{f"{k}_over_bare": round(v / bare_s, 2) for k, v in parts.items()},
         "peak_rss_MiB": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
     }
     print(json.dumps(report, indent=1))

@@ -340,12 +340,17 @@ def _run_ray(todo: list[Node], address: str | None, workers: int | None, bar) ->
                 n.profile, n.job, n.schedulers, n.checkpoints, n.collects, *inputs)
             outputs[n.key] = datasets
             running[entries] = n
-        while running:
-            finished, _ = ray.wait(list(running), num_returns=1)
-            for ref in finished:
-                n = running.pop(ref)
-                cache.import_entries(ray.get(ref))  # only the driver writes the cache
-                _done(n, bar)
+        try:
+            while running:
+                finished, _ = ray.wait(list(running), num_returns=1)
+                for ref in finished:
+                    n = running.pop(ref)
+                    cache.import_entries(ray.get(ref))  # only the driver writes the cache
+                    _done(n, bar)
+        except BaseException:  # a failed job or an interrupt: stop the cluster's other tasks of this run
+            for ref in running:
+                ray.cancel(ref, force=True)
+            raise
     finally:
         if started:
             ray.shutdown()
