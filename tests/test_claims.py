@@ -123,4 +123,6 @@ def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
     assert "{bdg-danger}`did not hold`" in md                       # SAC-N beats LLM-CRDT here
     assert "{doc}`LLM-CRDT beats every benchmark </generated/03_offline_comparison>`" in md
     assert "Ceiling audit" not in md and ":name: tbl-x" in md
-    assert "{bdg-info}`measured`" in claims_markdown(rows)
+    full = claims_markdown(rows)
+    assert "{bdg-info}`measured`" in full
+    assert "{ref}`Ceiling audit: LLM-CRDT, LoRA rank r = 32 (Table II) <ceiling>`" in full   # to its derivation

@@ -55,7 +55,12 @@ def claims_markdown(rows: list[dict], only_claims: bool = False, caption: str | 
     shown = [r for r in rows if not (only_claims and r["verdict"] == MEASURED)]
     lines = ["| claim | the paper | ours | verdict | note |", "|:--|:--|:--|:--|:--|"]
     for r in shown:
-        claim = doc_link(r["page"], _cell(r["claim"])) if r.get("page") else _cell(r["claim"])
+        if r.get("ref"):  # a label inside the page (the ceiling's derivation on page 01)
+            claim = f"{{ref}}`{_cell(r['claim'])} <{r['ref']}>`"
+        elif r.get("page"):
+            claim = doc_link(r["page"], _cell(r["claim"]))
+        else:
+            claim = _cell(r["claim"])
         lines.append(f"| {claim} | {_cell(r['paper'])} | {_cell(r['ours'])} | {verdict_badge(r['verdict'])} | "
                      f"{_cell(r['note']) or '–'} |")
     body = "\n".join(lines)
@@ -173,7 +178,7 @@ def _ceiling_rows(r01: dict | None, r03: dict | None, r07: dict | None) -> list[
         rows.append(_row(f"Ceiling audit: {what}", f"{v:g} MB/J",
                          f"{100 * share:.1f} % of the ceiling {ceiling['mean']:.3f} MB/J "
                          f"(per episode {ceiling['min']:.2f}–{ceiling['max']:.2f})", MEASURED, note,
-                         "01_system_model"))
+                         "01_system_model") | {"ref": "ceiling"})
     return rows
 
 
