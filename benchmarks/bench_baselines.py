@@ -1,9 +1,9 @@
 """Speed and sanity of the offline baselines (BC, TD3+BC, SAC-N) at the cpu profile.
 
 1. Wall time per 1000 gradient steps of each method at the cpu profile's dimensions
-   (Table III: obs_dim 202, the profile's batch size and network widths).
+   (Table I: obs_dim 202, the profile's batch size and network widths).
 2. A sanity figure: each baseline trained on HoverPlanner episodes (the full-knowledge planner,
-   ~1.66 MB/J on Table III) and evaluated with ``evaluation.evaluate`` on seeds >= 1_000_000.
+   ~1.66 MB/J on Table I) and evaluated with ``evaluation.evaluate`` on seeds >= 1_000_000.
    BC should move towards the planner; nothing here is a result of the paper.
 
 Run: ``.venv/bin/python benchmarks/bench_baselines.py [--episodes 150] [--eval-seeds 3]``.

@@ -1,4 +1,4 @@
-"""Environment speed: env steps/s at Table III, random actions, for each scheduler.
+"""Environment speed: env steps/s at Table I, random actions, for each scheduler.
 
     .venv/bin/python benchmarks/bench_env.py [--steps 20000]
 """

@@ -1,7 +1,7 @@
 """uavdc_core: the simulator, the optimal scheduler, the datasets and the decision transformers of
 "Large Language Model-Empowered Decision Transformer for UAV-Enabled Data Collection" (LLM-CRDT).
 
-Modules (one concept each): ``config`` (Table III), ``physics`` (Section II), ``allocator``
+Modules (one concept each): ``config`` (Table I), ``physics`` (Section II), ``allocator``
 (Algorithm 1), ``env`` (the MDP of Section III-B), ``policies`` (reference policies and the
 ceiling), ``evaluation`` (the shared protocol), ``agents`` (SAC/TD3 behaviour agents),
 ``datasets`` (offline datasets, Minari), ``networks`` and ``baselines`` (BC, TD3+BC, SAC-N),

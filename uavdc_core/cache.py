@@ -237,13 +237,19 @@ def _locked(root: Path, name: str) -> Iterator[None]:
 
 
 def _pid_alive(pid: int) -> bool:
+    """Whether process ``pid`` still runs. A killed worker whose parent died too can stay a zombie
+    (where nothing reaps orphans, as in some containers): it builds nothing, so it counts as gone."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
         return True
-    return True
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rpartition(")")[2].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True
 
 
 def _sweep(root: Path, name: str) -> None:

@@ -1,7 +1,7 @@
 """Named profiles: the scale at which the book runs, as data (YAML files in ``profiles/``).
 
 * ``smoke`` -- tiny budgets: every notebook runs in well under a minute (tests, CI).
-* ``cpu`` -- Table III's system, budgets calibrated for a 2-core machine (``make book``).
+* ``cpu`` -- Table I's system, budgets calibrated for a 2-core machine (``make book``).
 * ``paper`` -- the paper's settings: 1000 trajectories per dataset, its training budgets (GPU).
 
 A profile file holds sections (``system``, ``evaluation``, ``behaviour``, ``dataset``,
@@ -136,7 +136,7 @@ class Profile:
 
     @property
     def system(self) -> SystemConfig:
-        """The profile's SystemConfig: Table III with the ``system`` section's overrides."""
+        """The profile's SystemConfig: Table I with the ``system`` section's overrides."""
         return SystemConfig().replace(**dict(self.sections.get("system", {}) or {}))
 
     @property

@@ -80,6 +80,6 @@ studies:                # Section V studies (uavdc_core.studies), at reduced bud
   omega_max: [0.6, 1.2]
   height: [60.0, 100.0, 200.0]
   fractions: [0.1, 0.2, 0.4, 0.8, 1.0]
-  lora_ranks: [0, 8, 16, 32, "full"]
+  lora_ranks: [0, 8, 16, 24, 32, "full"]
   context_lens: [5, 10, 20]
   backbone_layers: [1, 2]           # 4 layers at K = 20 would cost 8 of the 1-layer, K = 10 jobs
