@@ -1,7 +1,9 @@
 """Cache keys follow each job's own inputs, and a job's numbers do not depend on where it runs."""
 from __future__ import annotations
 
+import shutil
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -73,6 +75,25 @@ def test_code_version_follows_the_imports():
     assert {"agents.py", "env.py", "physics.py", "allocator.py"} <= agents and "crdt.py" not in agents
     for closure in (dt, mlp, agents):  # editing the plumbing or the report retrains nothing
         assert not closure & {"experiments.py", "cache.py", "studies.py", "claims.py", "plotting.py"}
+
+
+def test_code_version_ignores_documentation_but_not_code(tmp_path, monkeypatch):
+    """Rewording a docstring or a comment of a module that decides results keeps its models; a
+    change of one constant retrains them."""
+    pkg = tmp_path / "pkg"
+    shutil.copytree(Path(cache.__file__).parent, pkg / "uavdc_core", ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(cache, "_PACKAGE_DIR", pkg / "uavdc_core")
+    versions = []
+    physics = pkg / "uavdc_core" / "physics.py"
+    src = physics.read_text()
+    for text in (src,
+                 src.replace('"""', '"""Reworded. ', 1) + "\n# a new comment\n",
+                 src.replace("def ", "def _unused():\n    return 1\n\n\ndef ", 1)):
+        physics.write_text(text)
+        cache._code_version.cache_clear()
+        versions.append(cache.code_version(["uavdc_core.physics"]))
+    cache._code_version.cache_clear()
+    assert versions[0] == versions[1] != versions[2]
 
 
 TINY = {"behaviour.total_timesteps": 300, "behaviour.learning_starts": 100, "behaviour.eval_every": 150,

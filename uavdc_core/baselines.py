@@ -2,9 +2,9 @@
 
 Each is trained from an :class:`~uavdc_core.datasets.OfflineDataset` alone (its
 ``transitions()``); the environment is touched only through an optional evaluation callback,
-which gives the learning curve of the paper's Fig. "offlineAlgs" (b). Every method logs
+which gives the learning curve of the paper's Fig. 4 (b). Every method logs
 ``losses/action_mse``, the squared error between the policy's (deterministic) action and the
-dataset action on the batch: the "action prediction error" of Fig. "offlineAlgs" (a).
+dataset action on the batch: the "action prediction error" of Fig. 4 (a).
 
 * **BC** -- behaviour cloning: a tanh MLP policy regressed onto the dataset actions (MSE).
 * **TD3+BC** (Fujimoto & Gu, 2021) -- TD3 with twin critics, target policy smoothing and delayed
@@ -253,7 +253,7 @@ class BaselinePolicy(nn.Module):
 # The three learners: each reads top to bottom next to its paper.
 # ---------------------------------------------------------------------------------------------
 def _mse(policy: BaselinePolicy, obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
-    """The action prediction error of Fig. "offlineAlgs" (a): mean over batch and action dims."""
+    """The action prediction error of Fig. 4 (a): mean over batch and action dims."""
     return F.mse_loss(policy.act_normalized(obs), act)
 
 

@@ -9,9 +9,9 @@ Entries refer to each other by key (never by path), so a cache can be copied or 
 While one process builds an entry it holds a lock on it (``.locks/<key>``, an ``flock`` that
 dies with its holder): a second process asking for the same entry waits and then reuses it.
 
-The code version of an entry is derived, not listed: the source of the module that computes it
-and of every project module that module imports (directly or inside a function), found by
-reading their ``import`` statements. Modules that only move results around (this cache, the
+The code version of an entry is derived, not listed: the code (the syntax tree, without
+docstrings and comments) of the module that computes it and of every project module that module
+imports (directly or inside a function), found by reading their ``import`` statements. Modules that only move results around (this cache, the
 profiles, the studies, the report) declare ``RESULT_NEUTRAL = True`` and are left out, so
 editing them retrains nothing.
 
@@ -140,8 +140,21 @@ def _code_version(modules: tuple[str, ...] | None) -> str:
     h = hashlib.sha256()
     for f in files:
         h.update(str(f.relative_to(_PACKAGE_DIR)).encode())
-        h.update(f.read_bytes())
+        h.update(_code_of(f))
     return h.hexdigest()[:16]
+
+
+def _code_of(path: Path) -> bytes:
+    """A module's code without its docstrings and comments (its syntax tree, less every bare
+    string statement): rewording documentation retrains nothing, any change of code does."""
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(body, list):
+            kept = [s for s in body if not (isinstance(s, ast.Expr) and isinstance(s.value, ast.Constant)
+                                            and isinstance(s.value.value, str))]
+            node.body = kept or [ast.Pass()]
+    return ast.dump(tree, include_attributes=False).encode()
 
 
 def _name_of(path: Path) -> str:

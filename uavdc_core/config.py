@@ -1,4 +1,4 @@
-"""The system model's parameters: Table III of the paper, validated on construction."""
+"""The system model's parameters: Table I of the paper, validated on construction."""
 from __future__ import annotations
 
 import dataclasses
@@ -11,7 +11,7 @@ __all__ = ["SystemConfig"]
 
 @dataclass(frozen=True)
 class SystemConfig:
-    """Table III of the paper. Units are in the names; data amounts are in MB = ``data_unit_bits`` bits.
+    """Table I of the paper. Units are in the names; data amounts are in MB = ``data_unit_bits`` bits.
 
     Every field is checked in ``__post_init__``; a bad value raises ``ValueError`` naming the field
     and the allowed range.
@@ -74,7 +74,7 @@ class SystemConfig:
     rho: float = 1.225
     """Air density, kg/m^3."""
     solidity: float = 0.05
-    """Rotor solidity (the paper's g in eq. 2 and Table III)."""
+    """Rotor solidity (the paper's g in eq. 2 and Table I)."""
     rotor_area: float = 0.503
     """Rotor disc area A, m^2."""
 

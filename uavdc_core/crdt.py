@@ -194,7 +194,7 @@ def _critics(cfg: DTConfig, obs_dim: int, act_dim: int) -> CriticEnsemble:
 def count_parameters(backbone_config, n_devices: int, lora_rank: int | str, lora_alpha: float = 32.0,
                      *, horizon: int = 500, act_dim: int = 3, critics: bool = True,
                      critic_hidden: int = 512, critic_layers: int = 3) -> dict[str, Any]:
-    """Parameters of LLM-CRDT (Table V), counted on the meta device (no memory, no weights).
+    """Parameters of LLM-CRDT (Table II), counted on the meta device (no memory, no weights).
 
     :param backbone_config: a transformers config, e.g. ``transformers.GPT2Config()`` (GPT-2 124M).
     :param n_devices: N; the state has 2 + 2N entries.

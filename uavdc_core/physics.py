@@ -1,7 +1,7 @@
 """Section II of the paper: propulsion power, the probabilistic LoS channel and the achievable rate.
 
 Every function is vectorised over numpy arrays and takes the system parameters from a
-:class:`~uavdc_core.config.SystemConfig` (Table III by default).
+:class:`~uavdc_core.config.SystemConfig` (Table I by default).
 """
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ def dbm_to_watt(dbm):
 def propulsion_power(v, cfg: SystemConfig = _DEFAULT):
     """Rotary-wing propulsion power P(v), eq. (2): blade profile + induced + parasite, in watts.
 
-    ``P(0) = P1 + P2`` is the hovering power (168.49 W with Table III).
+    ``P(0) = P1 + P2`` is the hovering power (168.49 W with Table I).
     """
     v = np.asarray(v, dtype=float)
     blade = cfg.P1 * (1.0 + 3.0 * v**2 / cfg.U_tip**2)
