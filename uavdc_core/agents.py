@@ -1,7 +1,7 @@
 """The online behaviour agents that collect the offline datasets: SAC and TD3 (stable-baselines3).
 
 The paper trains its offline methods on trajectories collected by online agents (Section V,
-Fig. "Data_behavior": SAC learns a better policy than TD3, so its datasets are better). Here the
+Fig. 6 (a): SAC learns a better policy than TD3, so its datasets are better). Here the
 agents are stable-baselines3's SAC and TD3 on :class:`~uavdc_core.env.UAVDataCollectionEnv`.
 
 The slot reward (energy efficiency, eq. 22) is of order 1e-3 MB/J, far below the scale SB3's
