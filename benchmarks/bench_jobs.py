@@ -11,12 +11,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import pickle
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from uavdc_core import jobs
 
 
 def fill(executor: str, root: Path, workers: int) -> float:
@@ -27,18 +28,6 @@ def fill(executor: str, root: Path, workers: int) -> float:
     return time.perf_counter() - t0
 
 
-def numbers(root: Path) -> dict[str, object]:
-    out = {}
-    for e in root.iterdir():
-        if e.name.startswith("eval-"):
-            out[e.name] = pickle.loads((e / "value.pkl").read_bytes()).tolist()
-        elif e.name.startswith("job-"):
-            r = json.loads((e / "record.json").read_text())
-            r.pop("wall_s")
-            out[e.name] = r
-    return out
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
@@ -46,7 +35,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         walls = {ex: fill(ex, tmp / ex, args.workers) for ex in ("local", "ray")}
-        same = numbers(tmp / "local") == numbers(tmp / "ray")
+        same = jobs.numbers(tmp / "local") == jobs.numbers(tmp / "ray")
         env = dict(os.environ, UAVDC_CACHE=str(tmp / "local"))
         t0 = time.perf_counter()
         plan = subprocess.run([sys.executable, "-m", "uavdc_core.cli", "jobs", "plan", "--profile", "smoke", "--json"],

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import json
 import os
-import pickle
 import shutil
 import signal
 import subprocess
@@ -32,19 +31,6 @@ def cli(*args, cache_dir, timeout=600):
     env = dict(os.environ, UAVDC_CACHE=str(cache_dir))
     return subprocess.run([sys.executable, "-m", "uavdc_core.cli", *args], env=env, capture_output=True,
                           text=True, timeout=timeout)
-
-
-def values(root: Path) -> dict[str, object]:
-    """What a cache holds, timings aside: evaluation returns and job records."""
-    out = {}
-    for entry in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
-        if entry.name.startswith("eval-"):
-            out[entry.name] = pickle.loads((entry / "value.pkl").read_bytes()).tolist()
-        elif entry.name.startswith("job-"):
-            r = json.loads((entry / "record.json").read_text())
-            r.pop("wall_s")
-            out[entry.name] = r
-    return out
 
 
 def test_the_graph_has_one_node_per_job_key_and_its_datasets_as_dependencies(tmp_cache):
@@ -169,8 +155,8 @@ def test_a_killed_ray_worker_is_retried_and_the_results_do_not_change(smoke_book
     driver = tmp_path / "driver"
     assert jobs.plan(small_graph())[-1]["to_run"] == 0
     assert not list(driver.glob(".tmp-*"))  # no partial entry in the driver's cache
-    reference = values(smoke_book[0] / "cache")
-    got = values(driver)
+    reference = jobs.numbers(smoke_book[0] / "cache")
+    got = jobs.numbers(driver)
     assert got and all(reference[k] == v for k, v in got.items())
 
 

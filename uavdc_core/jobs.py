@@ -34,7 +34,8 @@ from . import cache
 from . import experiments as ex
 from .profiles import Profile, load_profile
 
-__all__ = ["Node", "graph", "book_graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys"]
+__all__ = ["Node", "graph", "book_graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys",
+           "numbers"]
 
 EXECUTORS = ("local", "ray")
 _RATES = ".rates.jsonl"
@@ -192,6 +193,21 @@ def referenced_keys(nodes: dict[str, Node]) -> set[str]:
         if n.method in ex.ONLINE:
             keys.add(behaviour_key(n.profile, n.method, n.job.seed))
     return keys
+
+
+def numbers(root: Path) -> dict[str, Any]:
+    """What the cache at ``root`` holds, timings aside: every evaluation's returns and every job's
+    record (less its wall time), by entry name. Two executors, or two machines, agree when these do."""
+    import pickle
+    out: dict[str, Any] = {}
+    for entry in sorted(cache.entry_names(root)):
+        if entry.startswith("eval-"):
+            out[entry] = pickle.loads((root / entry / "value.pkl").read_bytes()).tolist()
+        elif entry.startswith("job-"):
+            record = json.loads((root / entry / "record.json").read_text())
+            record.pop("wall_s", None)
+            out[entry] = record
+    return out
 
 
 # -- running -------------------------------------------------------------------------------------
