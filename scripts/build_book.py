@@ -61,18 +61,17 @@ def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERAT
         pm.execute_notebook(str(ROOT / page["notebook"]), str(out), parameters=params,
                             kernel_name=kernel_name(), cwd=str(ROOT), progress_bar=False)
         wall = time.perf_counter() - t0
-        hide_parameters(out)
-        if page.get("title"):
-            retitle(out, page["title"])
+        finish_page(out, page.get("title"))
         print(f"[book] {page['output']}: {wall:.1f} s", flush=True)
         log.append({"page": page["output"], "notebook": page["notebook"], "parameters": params,
                     "wall_s": round(wall, 2)})
     return log
 
 
-def hide_parameters(notebook: Path) -> None:
-    """Tag the cell papermill injected (the page's parameters) ``remove-cell``: the banner says
-    how the page was built, the parameters themselves are on the reproducibility page."""
+def finish_page(notebook: Path, title: str | None = None) -> None:
+    """One pass over an executed notebook: tag the cell papermill injected (the page's parameters)
+    ``remove-cell`` (the banner says how the page was built, the parameters are on the
+    reproducibility page) and, with ``title``, replace its first Markdown heading (its page title)."""
     import nbformat
 
     nb = nbformat.read(notebook, as_version=4)
@@ -80,6 +79,10 @@ def hide_parameters(notebook: Path) -> None:
         tags = cell.metadata.get("tags", [])
         if "injected-parameters" in tags and "remove-cell" not in tags:
             cell.metadata["tags"] = [*tags, "remove-cell"]
+    for cell in nb.cells if title else []:
+        if cell.cell_type == "markdown" and cell.source.lstrip().startswith("# "):
+            cell.source = f"# {title}\n{cell.source.lstrip().partition(chr(10))[2]}"
+            break
     nbformat.write(nb, notebook)
 
 
@@ -98,9 +101,7 @@ def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
                         f"({doc_link('09_claims')}) has not run at profile **{profile}** in this build.\n:::\n")
         return path
     claims = [row for row in r["rows"] if row["verdict"] != "measured"]
-    counts: dict[str, int] = {}
-    for row in claims:
-        counts[row["verdict"]] = counts.get(row["verdict"], 0) + 1
+    counts = {v: n for v, n in r["counts"].items() if v != "measured"}
     smoke = r["profile"] == "smoke"
     lines = [f":::{{admonition}} The verdicts of this build — {r['profile']} profile",
              f":class: {'warning' if smoke else 'note'}",
@@ -114,19 +115,6 @@ def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
                                              "chapter that measures it.", name="intro-verdicts")]
     path.write_text("\n".join(lines) + "\n")
     return path
-
-
-def retitle(notebook: Path, title: str) -> None:
-    """Replace the first Markdown heading of an executed notebook (its page title in the book)."""
-    import nbformat
-
-    nb = nbformat.read(notebook, as_version=4)
-    for cell in nb.cells:
-        if cell.cell_type == "markdown" and cell.source.lstrip().startswith("# "):
-            first, _, rest = cell.source.lstrip().partition("\n")
-            cell.source = f"# {title}\n{rest}"
-            break
-    nbformat.write(nb, notebook)
 
 
 def _version(name: str) -> str:
@@ -152,12 +140,6 @@ def _machine() -> dict:
     except ImportError:
         pass
     return info
-
-
-def cache_entries() -> set[str]:
-    """Names of the finished entries in the experiment cache (uavdc_core.cache)."""
-    from uavdc_core.cache import cache_root
-    return {p.name for p in cache_root().iterdir() if p.is_dir() and not p.name.startswith(".tmp-")}
 
 
 def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERATED,
@@ -231,11 +213,12 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--only", nargs="*", help="execute only these pages (by output name)")
     ap.add_argument("--no-html", action="store_true", help="execute the pages but do not render")
     args = ap.parse_args(argv)
+    from uavdc_core.cache import entry_names
     from uavdc_core.profiles import load_profile
     load_profile(args.profile)  # an unknown profile fails here, before any work
     os.environ.setdefault("UAVDC_RESULTS", str(ROOT / "results"))
     t0 = time.perf_counter()
-    before = cache_entries()
+    before = entry_names()
     train_s = None
     if not args.only:
         # Every job of every page in one pool, heaviest first: no core waits at the end of a page.
@@ -245,7 +228,7 @@ def main(argv: list[str] | None = None) -> None:
         train_s = round(time.perf_counter() - t0, 1)
         print(f"[book] training: {train_s} s", flush=True)
     log = execute(args.profile, args.only)
-    after = cache_entries()
+    after = entry_names()
     write_reproducibility(log, args.profile, built=len(after - before), reused=len(after & before),
                           train_s=train_s)
     write_verdicts(args.profile)

@@ -35,7 +35,7 @@ from typing import Any, Callable, Iterable, Iterator
 
 __all__ = ["cache_root", "entry_key", "lookup", "cached_dir", "cached_value", "code_version",
            "module_closure", "lookup_key", "verify", "umask_mode", "CacheEntryError", "entry_names",
-           "export_entries", "import_entries"]
+           "export_entries", "import_entries", "sweep_dead"]
 
 RESULT_NEUTRAL = True
 MANIFEST = "MANIFEST.json"
@@ -265,11 +265,12 @@ def _pid_alive(pid: int) -> bool:
         return True
 
 
-def _sweep(root: Path, name: str) -> None:
-    """Remove temporary folders of ``name`` whose builder process is gone (killed mid-build)."""
-    for tmp in root.glob(f".tmp-{name}-*"):
+def sweep_dead(parent: Path, prefix: str) -> None:
+    """Remove the folders ``<prefix><pid>-*`` under ``parent`` whose process ``pid`` is gone (a
+    builder killed mid-build)."""
+    for tmp in parent.glob(f"{prefix}*"):
         try:
-            pid = int(tmp.name[len(f".tmp-{name}-"):].split("-")[0])
+            pid = int(tmp.name[len(prefix):].split("-")[0])
         except ValueError:
             pid = -1
         if pid != os.getpid() and not _pid_alive(pid):
@@ -294,23 +295,33 @@ def cached_dir(kind: str, config: Any, build: Callable[[Path], None],
     :param code: modules whose import closure enters the key (default: the whole package).
     """
     root = cache_root()
-    entry = root / entry_key(kind, config, code_version(code))
+
+    def fill(tmp: Path) -> None:
+        build(tmp)
+        files = {str(p.relative_to(tmp)): _sha256(p) for p in sorted(tmp.rglob("*")) if p.is_file()}
+        (tmp / "config.json").write_text(json.dumps({"kind": kind, "config": _canonical(config)}, indent=1))
+        files["config.json"] = _sha256(tmp / "config.json")
+        (tmp / MANIFEST).write_text(json.dumps({"files": files}, indent=1))
+        (tmp / STAT).write_text(json.dumps(_stat(tmp, files)))
+
+    return _install(root, entry_key(kind, config, code_version(code)), fill)
+
+
+def _install(root: Path, name: str, fill: Callable[[Path], None]) -> Path:
+    """The valid entry ``name`` of ``root``; when missing or corrupt, ``fill(tmp)`` writes it (its
+    files and manifest) into a temporary folder beside it, renamed into place under the entry's
+    lock only when complete. A second process waits for the lock and reuses the entry."""
+    entry = root / name
     if _valid(entry):
         return entry
-    with _locked(root, entry.name):
+    with _locked(root, name):
         if _valid(entry):  # another process built it while we waited
             return entry
-        _sweep(root, entry.name)
-        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{entry.name}-{os.getpid()}-", dir=root))
+        sweep_dead(root, f".tmp-{name}-")
+        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{name}-{os.getpid()}-", dir=root))
         try:
             os.chmod(tmp, umask_mode(0o777))
-            build(tmp)
-            files = {str(p.relative_to(tmp)): _sha256(p) for p in sorted(tmp.rglob("*")) if p.is_file()}
-            (tmp / "config.json").write_text(json.dumps({"kind": kind, "config": _canonical(config)},
-                                                        indent=1))
-            files["config.json"] = _sha256(tmp / "config.json")
-            (tmp / MANIFEST).write_text(json.dumps({"files": files}, indent=1))
-            (tmp / STAT).write_text(json.dumps(_stat(tmp, files)))
+            fill(tmp)
             if entry.exists():  # a corrupt or partial entry: replace it
                 shutil.rmtree(entry, ignore_errors=True)
             os.replace(tmp, entry)
@@ -378,23 +389,14 @@ def import_entries(blob: bytes, root: Path | None = None) -> list[str]:
         for name, files in members.items():
             if _valid(root / name):
                 continue
-            with _locked(root, name):
-                if _valid(root / name):
-                    continue
-                _sweep(root, name)
-                tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{name}-{os.getpid()}-", dir=root))
-                try:
-                    os.chmod(tmp, umask_mode(0o777))
-                    for m in files:
-                        m.name = m.name.partition("/")[2]
-                        tar.extract(m, tmp, filter="data")
-                    if not verify(tmp):
-                        raise CacheEntryError(f"cache archive entry {name!r} does not match its manifest")
-                    if (root / name).exists():
-                        shutil.rmtree(root / name, ignore_errors=True)
-                    os.replace(tmp, root / name)
-                except BaseException:
-                    shutil.rmtree(tmp, ignore_errors=True)
-                    raise
+
+            def fill(tmp: Path, name: str = name, files: list = files) -> None:
+                for m in files:
+                    m.name = m.name.partition("/")[2]
+                    tar.extract(m, tmp, filter="data")
+                if not verify(tmp):
+                    raise CacheEntryError(f"cache archive entry {name!r} does not match its manifest")
+
+            _install(root, name, fill)
             imported.append(name)
     return imported

@@ -73,7 +73,7 @@ def _jobs_run(args) -> int:
     nodes = jobs.book_graph(args.profile)
     t0 = time.perf_counter()
     n = jobs.run(nodes, args.executor, workers=args.workers, address=args.address, max_jobs=args.max_jobs)
-    left = jobs.plan(jobs.book_graph(args.profile))[-1]["to_run"]
+    left = jobs.plan(nodes)[-1]["to_run"]  # run() marks what it computed
     print(f"ran {n} jobs with the {args.executor} executor in {time.perf_counter() - t0:.0f} s; {left} left to run")
     return 0
 

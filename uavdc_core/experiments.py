@@ -28,7 +28,7 @@ from .profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "Learner", "Job", "Trained",
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
-           "reference", "job_key", "budget_check", "budget_units", "estimated_seconds"]
+           "reference", "job_key", "budget_check", "budget_units"]
 
 
 @dataclass(frozen=True)
@@ -265,12 +265,17 @@ def _eval_config(profile: Profile, entry_name: str, scheduler: str, checkpoint: 
     return out
 
 
+def _eval_keys(profile: Profile, job: Job, key: str, schedulers: Iterable[str],
+               checkpoints: Iterable[str] = ("last",)) -> list[str]:
+    """The cache keys of the evaluations of the job whose key is ``key``."""
+    code = cache.code_version(_code(job))
+    return [cache.entry_key("eval", _eval_config(profile, key, s, c), code) for s in schedulers for c in checkpoints]
+
+
 def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> bool:
     """Whether the job's model and its evaluations under every scheduler are in the cache."""
-    entry = cache.lookup(f"job-{job.method}", _job_config(profile, job), _code(job))
-    return entry is not None and all(
-        cache.lookup("eval", _eval_config(profile, entry.name, s, c), _code(job)) is not None
-        for s in schedulers for c in checkpoints)
+    key = job_key(profile, job)
+    return all(cache.lookup_key(k) is not None for k in [key, *_eval_keys(profile, job, key, schedulers, checkpoints)])
 
 
 def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: Iterable[Profile] = (),
@@ -306,12 +311,6 @@ def budget_units(profile: Profile, job: Job) -> int:
     if job.method in DT_FAMILY:
         return int(cfg.steps * cfg.batch_size * cfg.context_len * (cfg.n_layers or 30))
     return int(cfg.steps)
-
-
-def estimated_seconds(profile: Profile, job: Job) -> float:
-    """The training time a job should take on one core (evaluations excluded), at the built-in
-    rates (:func:`uavdc_core.jobs.rates` has those measured by this cache's runs)."""
-    return _SECONDS_PER_UNIT[job.method] * budget_units(profile, job)
 
 
 def _die_with_parent() -> None:

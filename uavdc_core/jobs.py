@@ -54,6 +54,8 @@ class Node:
     schedulers: tuple[str, ...]
     checkpoints: tuple[str, ...]
     collects: dict[str, Profile] = field(default_factory=dict)
+    dataset: str | None = None
+    """The key of the dataset an offline job trains on (None for an online job)."""
     deps: set[str] = field(default_factory=set)
     cached: bool = False
     seconds: float = 0.0
@@ -67,13 +69,10 @@ class Node:
         self.checkpoints = tuple(dict.fromkeys(self.checkpoints + tuple(checkpoints)))
 
     def eval_keys(self) -> list[str]:
-        code = cache.code_version(ex._code(self.job))
-        return [cache.entry_key("eval", ex._eval_config(self.profile, self.key, s, c), code)
-                for s in self.schedulers for c in self.checkpoints]
+        return ex._eval_keys(self.profile, self.job, self.key, self.schedulers, self.checkpoints)
 
     def is_cached(self) -> bool:
-        return (ex._is_cached(self.profile, self.job, self.schedulers, self.checkpoints)
-                and all(cache.lookup_key(k) is not None for k in self.collects))
+        return all(cache.lookup_key(k) is not None for k in [self.key, *self.eval_keys(), *self.collects])
 
 
 def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
@@ -97,21 +96,18 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
         profile, job = load_profile(item[0]), item[1]
         node = add(profile, job, item[2] if len(item) > 2 else schedulers, item[3] if len(item) > 3 else checkpoints)
         if job.method not in ex.ONLINE:
+            node.dataset = dataset_key(profile, job.dataset, 0)
             agent = add(profile, ex.Job(job.dataset, 0), ("optimal",), ("last",))
-            agent.collects.setdefault(dataset_key(profile, job.dataset, 0), profile)
+            agent.collects.setdefault(node.dataset, profile)
             node.deps.add(agent.key)
     measured = rates()
     for node in nodes.values():
         node.cached = node.is_cached()
         node.seconds = _seconds(node, measured)
     for node in nodes.values():  # a cached dataset is all an offline job needs of its agent
-        node.deps = {d for d in node.deps if not nodes[d].cached and not _has_dataset(node, nodes[d])}
+        if node.dataset is not None and cache.lookup_key(node.dataset) is not None:
+            node.deps = set()
     return nodes
-
-
-def _has_dataset(node: Node, agent: Node) -> bool:
-    from .datasets import dataset_key
-    return cache.lookup_key(dataset_key(node.profile, node.job.dataset, 0)) is not None
 
 
 def book_graph(profile: str | Profile) -> dict[str, Node]:
@@ -211,11 +207,15 @@ def numbers(root: Path) -> dict[str, Any]:
 
 
 # -- running -------------------------------------------------------------------------------------
+def _priority(n: Node) -> tuple:
+    """Agents that collect first (their datasets gate other jobs), then the longest first."""
+    return not n.collects, n.method not in ex.ONLINE, -n.seconds
+
+
 def _order(nodes: dict[str, Node], max_jobs: int | None) -> list[Node]:
-    """The nodes to run, agents that collect first (their datasets gate other jobs), then the
-    longest first; with ``max_jobs``, the first that many whose dependencies are among them."""
-    todo = sorted((n for n in nodes.values() if not n.cached),
-                  key=lambda n: (not n.collects, n.method not in ex.ONLINE, -n.seconds))
+    """The nodes to run in :func:`_priority` order; with ``max_jobs``, the first that many whose
+    dependencies are among them."""
+    todo = sorted((n for n in nodes.values() if not n.cached), key=_priority)
     if max_jobs is None:
         return todo
     chosen: list[Node] = []
@@ -278,7 +278,7 @@ def _run_local(todo: list[Node], workers: int, bar) -> None:
         for key, n in list(waiting.items()):
             if n.deps <= done_keys:
                 del waiting[key]
-                heapq.heappush(ready, ((not n.collects, -n.seconds), next(seq), n))
+                heapq.heappush(ready, (_priority(n), next(seq), n))
 
     release()
     if workers <= 1:
@@ -327,8 +327,6 @@ def _run_ray(todo: list[Node], address: str | None, workers: int | None, bar) ->
     cached here, put into the object store once."""
     import ray
 
-    from .datasets import dataset_key
-
     started = not ray.is_initialized()
     if started:
         kwargs: dict[str, Any] = {"address": address, "log_to_driver": False}
@@ -342,15 +340,14 @@ def _run_ray(todo: list[Node], address: str | None, workers: int | None, bar) ->
         running: dict[Any, Node] = {}
         for n in todo:
             inputs = [ray.put(cache.export_entries(_own_cached(n)))]  # e.g. a model whose evaluation is missing
-            if n.method not in ex.ONLINE:
-                dk = dataset_key(n.profile, n.job.dataset, 0)
+            if n.dataset is not None:
                 (agent,) = n.deps or {None}
                 if agent is not None:
                     inputs.append(outputs[agent])
                 else:
-                    if dk not in cached_data:
-                        cached_data[dk] = ray.put(cache.export_entries([dk]))
-                    inputs.append(cached_data[dk])
+                    if n.dataset not in cached_data:
+                        cached_data[n.dataset] = ray.put(cache.export_entries([n.dataset]))
+                    inputs.append(cached_data[n.dataset])
             entries, datasets = task.options(num_returns=2, max_retries=3, retry_exceptions=False,
                                              **_resources(n)).remote(
                 n.profile, n.job, n.schedulers, n.checkpoints, n.collects, *inputs)
@@ -401,7 +398,7 @@ def _remote_job(profile: Profile, job: ex.Job, schedulers, checkpoints, collects
     if job.method in ex.DT_FAMILY:  # the frozen weights: converted once on this machine
         with _cache_at(store):
             backbones.smollm2_folder()
-    _sweep_tasks(store.parent)
+    cache.sweep_dead(store.parent, "uavdc-task-")  # attempts whose worker died (a retried task)
     root = Path(tempfile.mkdtemp(prefix=f"uavdc-task-{os.getpid()}-", dir=store.parent))
     try:
         for blob in archives:
@@ -413,18 +410,6 @@ def _remote_job(profile: Profile, job: ex.Job, schedulers, checkpoints, collects
         return cache.export_entries(made, root), cache.export_entries(set(collects) & made, root)
     finally:
         shutil.rmtree(root, ignore_errors=True)
-
-
-def _sweep_tasks(parent: Path) -> None:
-    """Remove the private folders of task attempts whose worker died (a retried task)."""
-    import shutil
-    for tmp in parent.glob("uavdc-task-*-*"):
-        try:
-            pid = int(tmp.name.split("-")[2])
-        except (IndexError, ValueError):
-            continue
-        if pid != os.getpid() and not cache._pid_alive(pid):
-            shutil.rmtree(tmp, ignore_errors=True)
 
 
 class _cache_at:
