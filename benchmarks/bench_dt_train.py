@@ -88,13 +88,16 @@ def main() -> None:
     ap.add_argument("--precision", default=None, choices=("fp32", "bf16"), help="default: the profile's")
     ap.add_argument("--batch-size", type=int, default=None)
     ap.add_argument("--n-layers", type=int, default=None)
+    ap.add_argument("--critic-hidden", type=int, default=None, help="default: the profile's")
+    ap.add_argument("--critic-layers", type=int, default=None, help="default: the profile's")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
 
     prof = load_profile(args.profile)
     cfg = prof.section("dt", DTConfig)
     changes = {k: v for k, v in {"precision": args.precision, "batch_size": args.batch_size,
-                                 "n_layers": args.n_layers}.items() if v is not None}
+                                 "n_layers": args.n_layers, "critic_hidden": args.critic_hidden,
+                                 "critic_layers": args.critic_layers}.items() if v is not None}
     cfg = cfg.replace(**changes)
     system = prof.system
     data = synthetic_dataset(2 + 2 * system.n_devices, system.horizon)
@@ -125,6 +128,7 @@ def main() -> None:
     report = {
         "profile": args.profile, "method": args.method, "threads": args.threads, "precision": cfg.precision,
         "backbone": f"{info.name} {info.n_layers}/{info.n_layers_full} layers, d={info.hidden}",
+        "critics": f"{cfg.critic_layers} x {cfg.critic_hidden}",
         "batch": {"B": B, "K": K, "tokens": 3 * K},
         "step_s": round(step_s, 4), "samples_per_s": round(B / step_s, 1),
         "bare_backbone_fwd_bwd_s": round(bare_s, 4), "bare_samples_per_s": round(B / bare_s, 1),

@@ -27,11 +27,42 @@ KEY_PACKAGES = ["uavdc", "numpy", "scipy", "torch", "transformers", "peft", "gym
                 "stable-baselines3", "minari", "papermill", "jupyter-book", "matplotlib"]
 
 
-def load_pages() -> list[dict]:
-    pages = yaml.safe_load((ROOT / "book" / "pages.yml").read_text())
+def load_pages(path: Path = ROOT / "book" / "pages.yml") -> list[dict]:
+    """book/pages.yml: every page of the book in order (those with a ``notebook`` are executed)."""
+    pages = yaml.safe_load(path.read_text())
     for p in pages:
         p.setdefault("parameters", {})
+        for field in ("output", "part"):
+            if not p.get(field):
+                raise ValueError(f"book/pages.yml: every page needs '{field}', got {p!r}")
     return pages
+
+
+TOC_HEADER = """# Written by scripts/build_book.py from book/pages.yml (edit that file, not this one).
+format: jb-book
+root: book/intro
+defaults:
+  numbered: true   # chapters, figures and tables are numbered in the book's own sequence (3.2, ...)
+"""
+
+
+def toc_text(pages: list[dict] | None = None) -> str:
+    """The Jupyter Book table of contents that follows book/pages.yml: one part per run of pages
+    with the same ``part`` caption."""
+    parts: list[dict] = []
+    for p in load_pages() if pages is None else pages:
+        if not parts or parts[-1]["caption"] != p["part"]:
+            parts.append({"caption": p["part"], "chapters": []})
+        parts[-1]["chapters"].append({"file": f"generated/{p['output']}"})
+    return TOC_HEADER + yaml.safe_dump({"parts": parts}, sort_keys=False, allow_unicode=True)
+
+
+def write_toc() -> Path:
+    path = ROOT / "_toc.yml"
+    text = toc_text()
+    if not path.is_file() or path.read_text() != text:
+        path.write_text(text)
+    return path
 
 
 def kernel_name() -> str:
@@ -52,7 +83,7 @@ def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERAT
     os.environ["PYTHONWARNINGS"] = ",".join(filter(None, [os.environ.get("PYTHONWARNINGS"), "ignore:IProgress not found"]))
     log = []
     for page in load_pages():
-        if only and page["output"] not in only:
+        if "notebook" not in page or (only and page["output"] not in only):
             continue
         params = {"profile": profile, **page["parameters"], **(extra or {})}
         out = out_dir / f"{page['output']}.ipynb"
@@ -232,6 +263,7 @@ def main(argv: list[str] | None = None) -> None:
     write_reproducibility(log, args.profile, built=len(after - before), reused=len(after & before),
                           train_s=train_s)
     write_verdicts(args.profile)
+    write_toc()
     if not args.no_html:
         build_html()
     print(f"[book] done in {time.perf_counter() - t0:.0f} s: {ROOT / '_build' / 'html' / 'index.html'}")

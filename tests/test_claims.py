@@ -67,6 +67,34 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"]["note"]
 
 
+def test_scheduler_claim_is_judged_at_table_i_on_the_main_models(tmp_path, monkeypatch):
+    from uavdc_core.claims import claims_table
+    from uavdc_core.results import save_results
+
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    claim = "The optimal scheduler beats the baselines (by up to 55 %)"
+    methods = {m: ci(1.0, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt", "llm_crdt")}
+
+    def save(plateau: bool, baseline: dict) -> dict:
+        save_results("03_offline_comparison", "syn", {
+            "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0,
+            "budget_check": {m: {"at_plateau": plateau} for m in methods},
+            "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
+        t1 = {"optimal": {"llm_crdt": ci(1.5, 0.05), "planner": ci(2.0, 0.01)}}
+        t1 |= {s: {"llm_crdt": baseline, "planner": ci(1.9, 0.01)} for s in ("random", "data_aware", "gain_aware")}
+        save_results("06_scheduler_comparison", "syn", {
+            "table_i": t1, "table_i_gain_pct": {"llm_crdt": {s: 1.0 for s in t1 if s != "optimal"}},
+            # the sweep's study-budget models say the opposite: they must not decide the verdict
+            "results": {"50": {s: {"llm_crdt": ci(0.1, 0.01)} for s in t1}}, "gain_pct": {"50": {"random": -50.0}}})
+        return {r["claim"]: r for r in claims_table("syn")}[claim]
+
+    assert save(True, ci(1.0, 0.05))["verdict"] == HELD
+    assert save(True, ci(1.45, 0.05))["verdict"] == INCONCLUSIVE
+    assert save(True, ci(2.0, 0.05))["verdict"] == NOT_HELD
+    row = save(False, ci(1.0, 0.05))
+    assert row["verdict"] == NOT_TESTED and "LLM-CRDT" in row["note"]
+
+
 def test_a_claim_of_equality_needs_an_equivalence_margin():
     assert _equal(ci(0.5, 0.005), ci(0.5, 0.005)) == HELD          # the difference's interval is within 5 %
     assert _equal(ci(0.5, 0.1), ci(0.5, 0.01)) == INCONCLUSIVE      # overlapping, but wide

@@ -28,6 +28,24 @@ def test_system_model_page(smoke_book):
     assert set(r["allocator_check"]) >= {"100x10"}
 
 
+def test_the_toc_is_written_from_pages_yml(tmp_path):
+    """book/pages.yml is the one list of pages: the committed _toc.yml is what the build writes
+    from it, and every executed page has its notebook."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import build_book
+
+    pages = build_book.load_pages()
+    assert (ROOT / "_toc.yml").read_text() == build_book.toc_text(pages), \
+        "_toc.yml differs from book/pages.yml: run scripts/build_book.py (or its write_toc())"
+    assert all((ROOT / p["notebook"]).is_file() for p in pages if "notebook" in p)
+    moved = pages[1:] + pages[:1]                  # a reordered list gives another toc
+    assert build_book.toc_text(moved) != build_book.toc_text(pages)
+    bad = tmp_path / "pages.yml"
+    bad.write_text(yaml.safe_dump([{k: v for k, v in p.items() if k != "part"} for p in pages]))
+    with pytest.raises(ValueError, match="needs 'part'"):
+        build_book.load_pages(bad)
+
+
 def test_every_toc_page_has_html_with_its_figures(smoke_book):
     root = smoke_book[0]
     toc = yaml.safe_load((root / "_toc.yml").read_text())

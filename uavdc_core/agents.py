@@ -39,7 +39,7 @@ __all__ = ["ALGOS", "BehaviourConfig", "BehaviourAgent", "ScaledReward", "Seeded
            "load_behaviour", "training_seeds", "validation_seeds", "curve_seeds", "make_behaviour_env"]
 
 ALGOS = ("sac", "td3")
-CHECKPOINTS = ("last", "selected", "half")
+CHECKPOINTS = ("last", "selected")
 FEATURES = ("raw", "covered_data")
 TRAIN_SEED_STRIDE = 10_000
 """Training episode k of training seed s resets with seed s * TRAIN_SEED_STRIDE + k."""
@@ -440,8 +440,8 @@ def train_behaviour(profile, algo: str, seed: int = 0, checkpoint: str = "last")
     :param algo: ``"sac"`` or ``"td3"``.
     :param seed: training seed (network init, exploration, training episodes).
     :param checkpoint: ``"last"`` (default; the method SAC/TD3 of every comparison),
-        ``"selected"`` (best on validation seeds; what collects the datasets) or ``"half"``
-        (at half the budget, for the budget check).
+        or ``"selected"`` (best on validation seeds; what collects the datasets). The half-budget
+        checkpoint of the budget check is the compared method's (:func:`load_job`).
     :return: the trained agent, its learning curve and its wall time.
     """
     from .profiles import load_profile
@@ -465,12 +465,6 @@ def load_behaviour(entry: str | Path, checkpoint: str = "last") -> BehaviourAgen
         raise ValueError(f"checkpoint must be one of {CHECKPOINTS}, got {checkpoint!r}")
     entry = Path(entry)
     result = json.loads((entry / "result.json").read_text())
-    if checkpoint == "half":
-        if not (entry / "model_half.zip").is_file():
-            raise ValueError(f"{entry.name} has no half-budget checkpoint (trained before it was kept)")
-        agent = load_behaviour(entry)
-        agent.model = _model_class(result["algo"]).load(entry / "model_half.zip", device="cpu")
-        return agent
     use_selected = checkpoint == "selected" and (entry / "model_selected.zip").is_file()
     curve_npz = np.load(entry / "curve.npz")
     curve = {k: curve_npz[k] for k in curve_npz.files}
@@ -505,9 +499,6 @@ def train_job(method: str, cfg: BehaviourConfig, inputs, folder: Path) -> dict[s
 
 def load_job(folder: Path, checkpoint: str = "last"):
     """The SB3 model of a :func:`train_job` entry (``checkpoint`` "last" or "half")."""
-    name = {"last": "model.zip", "half": "model_half.zip"}.get(checkpoint)
-    if name is None:
-        raise ValueError(f"checkpoint must be 'last' or 'half', got {checkpoint!r}")
-    if not (folder / name).is_file():
-        raise ValueError(f"{folder.name} has no {checkpoint!r} checkpoint")
-    return _model_class((folder / "algo.txt").read_text()).load(folder / name, device="cpu")
+    from .checks import checkpoint_file
+    path = checkpoint_file(folder, checkpoint, {"last": "model.zip", "half": "model_half.zip"})
+    return _model_class((folder / "algo.txt").read_text()).load(path, device="cpu")

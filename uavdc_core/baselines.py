@@ -505,6 +505,41 @@ def _resolve_device(name: str) -> torch.device:
     return torch.device(name)
 
 
+def _checked_inputs(name: str, dataset: OfflineDataset, cfg: BaselineConfig | None
+                    ) -> tuple[BaselineConfig, dict[str, np.ndarray]]:
+    """The config (defaults for None) and the dataset's transitions, or an error naming the input."""
+    if name not in BASELINES:
+        raise ValueError(f"name must be one of {BASELINES}, got {name!r}")
+    cfg = BaselineConfig() if cfg is None else cfg
+    if not isinstance(cfg, BaselineConfig):
+        raise ValueError(f"cfg must be a BaselineConfig, got {type(cfg).__name__}")
+    if not isinstance(dataset, OfflineDataset):
+        raise ValueError(f"dataset must be an OfflineDataset, got {type(dataset).__name__}")
+    tr = dataset.transitions()
+    if len(tr["rewards"]) == 0:
+        raise ValueError("dataset must hold at least one transition")
+    return cfg, tr
+
+
+@torch.no_grad()
+def _on_device(tr: dict[str, np.ndarray], policy: BaselinePolicy, reward_scale: float,
+               device: torch.device) -> dict[str, torch.Tensor]:
+    """The whole dataset on the device, states normalised once (s and s' alike), rewards scaled."""
+    def tensor(x: np.ndarray) -> torch.Tensor:
+        return torch.as_tensor(np.asarray(x, dtype=np.float32), device=device)
+
+    return {"obs": policy.normalize(tensor(tr["observations"])), "act": tensor(tr["actions"]),
+            "rew": tensor(tr["rewards"]) * reward_scale,
+            "next_obs": policy.normalize(tensor(tr["next_observations"])), "done": tensor(tr["dones"])}
+
+
+def _log_arrays(rows: list[dict[str, torch.Tensor | float]]) -> dict[str, np.ndarray]:
+    """Logged rows as one array per metric (NaN where a row lacks it)."""
+    keys = sorted({k for row in rows for k in row})
+    return {k: np.array([float(row.get(k, math.nan)) for row in rows], dtype=np.int64 if k == "step" else np.float64)
+            for k in keys}
+
+
 def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | None = None, seed: int = 0,
                    eval_fn: Callable[[BaselinePolicy], float] | None = None) -> TrainedBaseline:
     """Train one offline baseline from ``dataset`` alone and return its last checkpoint.
@@ -524,16 +559,7 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
         ``q/mean``, ``q/std`` (ensemble spread), ``q/policy`` (min over the ensemble),
         ``sac_n/alpha`` and ``sac_n/entropy``. Q values are in units of ``reward_scale`` x MB/J.
     """
-    if name not in BASELINES:
-        raise ValueError(f"name must be one of {BASELINES}, got {name!r}")
-    cfg = BaselineConfig() if cfg is None else cfg
-    if not isinstance(cfg, BaselineConfig):
-        raise ValueError(f"cfg must be a BaselineConfig, got {type(cfg).__name__}")
-    if not isinstance(dataset, OfflineDataset):
-        raise ValueError(f"dataset must be an OfflineDataset, got {type(dataset).__name__}")
-    tr = dataset.transitions()
-    if len(tr["rewards"]) == 0:
-        raise ValueError("dataset must hold at least one transition")
+    cfg, tr = _checked_inputs(name, dataset, cfg)
     device = _resolve_device(cfg.device)
     torch.manual_seed(seed)
     np.random.seed(seed)
@@ -548,16 +574,7 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
     policy.to(device)
     learner = _LEARNERS[name](policy, cfg, obs_dim, act_dim, device, g)
 
-    # The whole dataset lives on the device, normalised once (s and s' alike).
-    def tensor(x: np.ndarray) -> torch.Tensor:
-        return torch.as_tensor(np.asarray(x, dtype=np.float32), device=device)
-
-    with torch.no_grad():
-        data = {"obs": policy.normalize(tensor(tr["observations"])),
-                "act": tensor(tr["actions"]),
-                "rew": tensor(tr["rewards"]) * cfg.reward_scale,
-                "next_obs": policy.normalize(tensor(tr["next_observations"])),
-                "done": tensor(tr["dones"])}
+    data = _on_device(tr, policy, cfg.reward_scale, device)
     n = len(tr["rewards"])
 
     rows: list[dict[str, torch.Tensor | float]] = []
@@ -586,9 +603,7 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
             t0 = time.perf_counter()
     train_s += time.perf_counter() - t0
 
-    keys = sorted({k for row in rows for k in row})
-    log_arrays = {k: np.array([float(row.get(k, math.nan)) for row in rows],
-                              dtype=np.int64 if k == "step" else np.float64) for k in keys}
+    log_arrays = _log_arrays(rows)
     n_trainable = int(sum(p.numel() for p in learner.parameters()))
     policy = policy.cpu().eval()
     critic = None
@@ -614,7 +629,5 @@ def train_job(method: str, cfg: BaselineConfig, inputs, folder: Path) -> dict[st
 
 
 def load_job(folder: Path, checkpoint: str = "last") -> TrainedBaseline:
-    name = {"last": "model.pt", "half": "model_half.pt"}.get(checkpoint)
-    if name is None:
-        raise ValueError(f"checkpoint must be 'last' or 'half', got {checkpoint!r}")
-    return TrainedBaseline.load(folder / name)
+    from .checks import checkpoint_file
+    return TrainedBaseline.load(checkpoint_file(folder, checkpoint, {"last": "model.pt", "half": "model_half.pt"}))

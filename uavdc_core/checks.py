@@ -4,11 +4,23 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
-from typing import Any, Iterable
+from pathlib import Path
+from typing import Any, Iterable, Mapping
 
-__all__ = ["check_int", "check_choice", "check_fraction_list", "check_seeds", "reject_unknown_parameters"]
+__all__ = ["checkpoint_file", "check_int", "check_choice", "check_fraction_list", "check_seeds", "reject_unknown_parameters"]
 
 _KERNEL_NAMES = {"In", "Out", "exit", "quit", "get_ipython", "open"}
+
+
+def checkpoint_file(folder: Path, checkpoint: str, files: Mapping[str, str]) -> Path:
+    """The file of a trained model's ``checkpoint`` in its cache entry (``files``: checkpoint name ->
+    file name, as the learner saves them), or an error naming what is allowed or missing."""
+    if checkpoint not in files:
+        raise ValueError(f"checkpoint must be one of {tuple(files)}, got {checkpoint!r}")
+    path = Path(folder) / files[checkpoint]
+    if not path.is_file():
+        raise ValueError(f"{Path(folder).name} has no {checkpoint!r} checkpoint ({files[checkpoint]} is missing)")
+    return path
 
 
 def reject_unknown_parameters(namespace: dict[str, Any], declared: Iterable[str]) -> None:

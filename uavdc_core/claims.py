@@ -280,15 +280,21 @@ def claims_table(profile: str) -> list[dict[str, str]]:
                       "05_dataset_quality"))
 
     def scheduler():
-        _need_plateau(r06.get("budget_check"), ["llm_crdt"], "the scheduler study")
-        gains = [g for d in r06["gain_pct"].values() for g in d.values() if g is not None]
-        res = r06["results"]
-        outcomes = [_compare(res[v]["optimal"][ctrl], res[v][sched][ctrl])
-                    for v in res for sched in res[v] if sched != "optimal" for ctrl in res[v][sched]]
+        # Judged at Table I's system, where the flight policy is the main comparison's LLM-CRDT with
+        # its budget check; the sweep's gains, from study-budget models, are shown beside it.
+        _need_plateau(r03.get("budget_check"), ["llm_crdt"], "the offline comparison")
+        t1 = r06["table_i"]
+        outcomes = [_compare(t1["optimal"]["llm_crdt"], t1[s]["llm_crdt"]) for s in t1 if s != "optimal"]
+        gains = r06["table_i_gain_pct"]["llm_crdt"]
+        sweep = [g for d in r06["gain_pct"].values() for g in d.values() if g is not None]
         return _row("The optimal scheduler beats the baselines (by up to 55 %)", "up to 55 % (Fig. 7)",
-                    f"gains {min(gains):.1f} % to {max(gains):.1f} %", _verdict(outcomes, "some"),
-                    f"comparisons (scheduler x value x controller) with disjoint intervals: "
-                    f"{sum(o != 0 for o in outcomes)} of {len(outcomes)}")
+                    "at Table I's system, LLM-CRDT flying: " + ", ".join(f"{g:+.1f} % over {s.replace('_', '-')}"
+                                                                          for s, g in gains.items()),
+                    _verdict(outcomes),
+                    f"baselines beaten with disjoint intervals: {sum(o > 0 for o in outcomes)} of {len(outcomes)}; "
+                    f"the device-count sweep (study budgets, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
+                    + (f"; more covered devices than RBs in {100 * r06['rb_contention']['share_contended']:.1f} % of "
+                       "the planner's slots" if r06.get("rb_contention") else ""))
     rows.append(guard(scheduler, "The optimal scheduler beats the baselines (by up to 55 %)", "up to 55 % (Fig. 7)",
                       "06_scheduler_comparison"))
 

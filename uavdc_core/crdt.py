@@ -438,15 +438,15 @@ class TrainedDT:
         """Rebuild from :meth:`save`: the backbone comes from the backbone loader again, the
         trainable tensors from the folder (``checkpoint="half"``: those at half the steps)."""
         from safetensors.torch import load_file
+        from .checks import checkpoint_file
         folder = Path(folder)
-        if checkpoint not in ("last", "half"):
-            raise ValueError(f"checkpoint must be 'last' or 'half', got {checkpoint!r}")
+        weights = checkpoint_file(folder, checkpoint, {"last": "dt.safetensors", "half": "dt_half.safetensors"})
         meta = json.loads((folder / "trained_dt.json").read_text())
         cfg = DTConfig(**meta["cfg"])
         dev = _device(device or cfg.device)
         model = build_dt(meta["method"], cfg, meta["obs_dim"], meta["act_dim"], meta["horizon"],
                          meta["rtg_scale"], meta["seed"])
-        state = load_file(str(folder / ("dt_half.safetensors" if checkpoint == "half" else "dt.safetensors")))
+        state = load_file(str(weights))
         expected = set(_trainable_state(model))
         if set(state) != expected:
             raise ValueError(f"{folder}: stored tensors do not match the rebuilt model "

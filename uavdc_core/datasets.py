@@ -253,16 +253,19 @@ def _key_config(profile, algo: str, seed: int) -> dict[str, Any]:
             "behaviour_key": behaviour_key(profile, algo, seed), "dataset_id": dataset_id(profile, algo, seed)}
 
 
+def _entry_name(algo: str, key_config: dict[str, Any]) -> str:
+    from . import cache
+    from .agents import _check_algo
+    return cache.entry_key(f"dataset-{_check_algo(algo)}", key_config, cache.code_version([__name__]))
+
+
 def dataset_key(profile, algo: str, seed: int = 0) -> str:
     """The cache key of a profile's dataset: its behaviour agent's key and the dataset config.
     Computed from those inputs alone: nothing is loaded, collected or trained."""
-    from . import cache
-    from .agents import _check_algo
     from .profiles import load_profile
 
     profile = load_profile(profile)
-    return cache.entry_key(f"dataset-{_check_algo(algo)}", _key_config(profile, algo, seed),
-                           cache.code_version([__name__]))
+    return _entry_name(algo, _key_config(profile, algo, seed))
 
 
 def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) -> OfflineDataset:
@@ -288,8 +291,7 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
     layout = profile.evaluation.layout_seed
     did = dataset_id(profile, algo, seed)
     key_config = _key_config(profile, algo, seed)
-    kind = f"dataset-{algo}"
-    entry_name = dataset_key(profile, algo, seed)
+    entry_name = _entry_name(algo, key_config)
 
     def build(folder: Path) -> None:
         agent = train_behaviour(profile, algo, seed, checkpoint="selected")
@@ -318,5 +320,5 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
         (folder / "dataset.json").write_text(json.dumps({"dataset_id": did, "metadata": data.metadata},
                                                         indent=1))
 
-    entry = cache.cached_dir(kind, key_config, build, code=[__name__])
+    entry = cache.cached_dir(f"dataset-{algo}", key_config, build, code=[__name__])
     return load_offline_dataset(entry)

@@ -222,6 +222,9 @@ def banner(page: str, prof: Any):
         lines += ["", "The studies run at smaller budgets than the main comparison (the profile's "
                       "`studies.overrides`) and have no budget check, so their models are not shown to be at "
                       "their plateau: the claims page does not judge their claims at this profile."]
+        if page == "06_scheduler_comparison":
+            lines += ["", "Its first figure is the exception: at Table I's system it flies the main comparison's "
+                          "models (page 03, with their budget check), and the claims page judges the claim there."]
     kind = "note"
     if prof.name == "smoke":
         kind = "warning"

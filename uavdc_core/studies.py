@@ -23,7 +23,7 @@ from . import experiments as ex
 from .profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "lora_ranks", "context_and_backbone", "book_work"]
+           "dataset_quantity", "schedulers", "schedulers_table_i", "rb_contention", "lora_ranks", "context_and_backbone", "book_work"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 
@@ -172,6 +172,54 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
     return out
 
 
+def schedulers_table_i(profile: str | Profile, method: str = "llm_crdt") -> dict[str, dict[str, dict[str, Any]]]:
+    """Fig. 7 at Table I's system, with the main comparison's models of ``method`` (page 03's, whose
+    budget check says whether they are at their plateau) and its training seeds: {scheduler:
+    {method: interval over training seeds, "planner": interval over evaluation episodes}}. A
+    scheduler decides only the uploads of a slot, so it needs no retraining of the flight policy."""
+    from .allocator import SCHEDULERS
+    from .evaluation import evaluate, make_env, mean_ci
+    from .policies import HoverPlanner
+
+    p = load_profile(profile)
+    ev = p.evaluation
+    ex.prefetch(ex.tasks(p, [method]), SCHEDULERS)
+    trained = [ex.train(p, ex.Job(method, s)) for s in ev.train_seeds]
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for sched in SCHEDULERS:
+        per_seed = [float(np.mean(ex.evaluate_job(p, t, sched))) for t in trained]
+        planner = evaluate(HoverPlanner(), make_env(p.system, layout_seed=ev.layout_seed, scheduler=sched), ev.seeds)
+        out[sched] = {method: mean_ci(per_seed), "planner": mean_ci(planner)}
+    return out
+
+
+def rb_contention(profile: str | Profile) -> dict[str, float]:
+    """Why the scheduler can matter: along the full-knowledge planner's flights on the evaluation
+    episodes at the profile's system, how many covered devices still hold data in a slot, against
+    the M RBs. A scheduler only chooses when more than M of them compete; with M or fewer, every
+    covered device gets an RB and the schedulers differ only in which RB it gets."""
+    import gymnasium as gym
+
+    from .evaluation import make_env, run_episode
+    from .policies import HoverPlanner
+
+    class _Covered(gym.Wrapper):
+        def step(self, action):
+            out = super().step(action)
+            self.counts.append(out[4]["n_covered"])
+            return out
+
+    p = load_profile(profile)
+    env = _Covered(make_env(p.system, layout_seed=p.evaluation.layout_seed))
+    env.counts = []
+    for seed in p.evaluation.seeds:
+        run_episode(env, HoverPlanner(), seed, record=False)
+    n = np.asarray(env.counts)
+    m = p.system.n_rbs
+    return {"n_rbs": m, "slots": int(n.size), "mean_covered": float(n.mean()), "max_covered": int(n.max()),
+            "share_contended": float((n > m).mean()), "share_idle": float((n == 0).mean())}
+
+
 def lora_points(profile: str | Profile, ranks: Iterable[Any] | None = None) -> Points:
     p, sc = study_profile(profile), study_config(profile)
     ranks = list(sc.lora_ranks if ranks is None else ranks)
@@ -213,7 +261,9 @@ def book_work(profile: str | Profile) -> list[tuple]:
     from .allocator import SCHEDULERS
 
     prof, sc = load_profile(profile), study_config(profile)
-    work = [(p, j, ("optimal",), ("last", "half")) for p, j in ex.tasks(prof, ex.METHODS)]
+    # The main comparison's LLM-CRDT also flies under every scheduler (Fig. 7 at Table I's system).
+    work = [(p, j, SCHEDULERS if j.method == "llm_crdt" else ("optimal",), ("last", "half"))
+            for p, j in ex.tasks(prof, ex.METHODS)]
 
     def add(points: Points, methods: Iterable[str]) -> None:
         work.extend((p, j, ("optimal",), ("last",)) for p, fields in points.values()
