@@ -113,7 +113,8 @@ def _synthetic(tmp_path, monkeypatch):
         "budget_check": {m: {"at_plateau": True} for m in methods},
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
     save_results("01_system_model", "syn", {"table1_ceiling": {"mean": 2.384, "min": 2.35, "max": 2.44}})
-    save_results("07_lora_rank", "syn", {"paper": {"0": [1.1704, 0, 0], "16": [2.2975, 0, 0], "24": [2.3945, 0, 0],
+    save_results("07_lora_rank", "syn", {"efficiency": {"0": ci(1.0, 0.1)},  # no budget check: not judged
+                                         "paper": {"0": [1.1704, 0, 0], "16": [2.2975, 0, 0], "24": [2.3945, 0, 0],
                                                    "32": [2.4632, 0, 0]}})
 
 
@@ -154,3 +155,71 @@ def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
     full = claims_markdown(rows)
     assert "{bdg-info}`measured`" in full
     assert "{ref}`Ceiling audit: LLM-CRDT, LoRA rank r = 32 (Table II) <ceiling>`" in full   # to its derivation
+
+
+def _every_page(tmp_path, monkeypatch, llm_crdt=1.5, dt=1.0):
+    """A complete synthetic results set, every study with a passing budget check."""
+    from uavdc_core.results import save_results
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    ok = lambda ms: {m: {"at_plateau": True} for m in ms}  # noqa: E731
+    methods = {m: ci(1.0, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")} | {"llm_crdt": ci(llm_crdt, 0.05)}
+    pages = {"01_system_model": {"table1_ceiling": {"mean": 2.384, "min": 2.35, "max": 2.44}},
+             "03_offline_comparison": {"methods": methods, "behaviour_dataset": ci(1.0, 0.01), "upper_bound": 2.0,
+                                       "budget_check": ok(methods), "paper": {"llm_crdt": 2.2975},
+                                       "reference": {"planner": ci(1.8, 0.01), "random": ci(0.5, 0.1)}}}
+    for s, vals in (("n_devices", ["50", "150"]), ("d_max", ["10", "30"]), ("omega_max", ["0.6", "1.2"]),
+                    ("height", ["60", "100", "200"])):
+        crdt = {v: ci(llm_crdt + (0.5 if v == "100" else 0.0), 0.05) for v in vals}
+        pages[f"04_system_settings_{s}"] = {"methods": {"llm_crdt": crdt, "dt": {v: ci(dt, 0.05) for v in vals}},
+                                            "gain_over_dt_pct": {v: 100 * (crdt[v]["mean"] / dt - 1) for v in vals},
+                                            "budget_check": ok(["llm_crdt", "dt"])}
+    fam = lambda: {"llm_crdt": ci(llm_crdt, 0.05), "llm_dt": ci(1.2, 0.05), "dt": ci(dt, 0.05)}  # noqa: E731
+    pages["05_dataset_quality"] = {"quality": {"sac": fam(), "td3": fam()}, "quantity": {"0.1": fam(), "1.0": fam()},
+                                   "budget_check": ok(["llm_crdt", "llm_dt", "dt"])}
+    t1 = {"optimal": {"llm_crdt": ci(1.5, 0.05)}} | {s: {"llm_crdt": ci(1.0, 0.05)} for s in ("random", "gain_aware")}
+    pages["06_scheduler_comparison"] = {"table_i": t1, "table_i_gain_pct": {"llm_crdt": {"random": 50.0, "gain_aware": 50.0}},
+                                        "gain_pct": {"50": {"random": 10.0}}}
+    pages["07_lora_rank"] = {"efficiency": {"0": ci(1.0, 0.05), "16": ci(1.5, 0.05), "32": ci(1.52, 0.05),
+                                            "full": ci(1.1, 0.05)}, "budget_check": ok(["llm_crdt"]), "paper": {}}
+    pages["08_context_and_backbone"] = {"smollm2": [{"layers": n, "context_len": k, **ci(1.0 + 0.1 * n + 0.01 * k, 0.01)}
+                                                    for n in (1, 2) for k in (5, 20)], "budget_check": ok(["llm_crdt"])}
+    for page, data in pages.items():
+        save_results(page, "syn", data)
+    return pages
+
+
+def test_every_claim_is_judged_when_every_page_is_at_plateau(tmp_path, monkeypatch):
+    from uavdc_core.claims import CLAIMS, claims_table
+    _every_page(tmp_path, monkeypatch)
+    rows = {r["claim"]: r for r in claims_table("syn")}
+    verdicts = {text: rows[text]["verdict"] for text, *_ in CLAIMS}
+    assert NOT_TESTED not in verdicts.values(), verdicts
+    assert verdicts["LLM-CRDT beats every benchmark"] == HELD
+    assert verdicts["Efficiency rises then falls with height"] == HELD          # the peak at H = 100
+    assert verdicts["The optimal scheduler beats the baselines (by up to 55 %)"] == HELD
+    # DT 1.0 ± 0.05 against its data's 1.0 ± 0.01: a difference of up to 6 % is not ruled out
+    assert verdicts["DT performs like its behaviour policy (Theorem 1)"] == INCONCLUSIVE
+
+def test_a_renamed_result_stops_the_claims_page(tmp_path, monkeypatch):
+    import pytest
+    from uavdc_core.claims import claims_table
+    from uavdc_core.results import save_results
+    pages = _every_page(tmp_path, monkeypatch)
+    r07 = dict(pages["07_lora_rank"])
+    r07["efficiency_by_rank"] = r07.pop("efficiency")
+    save_results("07_lora_rank", "syn", r07)
+    with pytest.raises(KeyError, match="efficiency"):
+        claims_table("syn")
+
+
+def test_results_of_two_commits_are_not_mixed(tmp_path, monkeypatch):
+    import json
+
+    import pytest
+    from uavdc_core.claims import StaleResults, claims_table
+    _every_page(tmp_path, monkeypatch)
+    for page, commit in (("03_offline_comparison", "a" * 40), ("07_lora_rank", "b" * 40)):
+        path = tmp_path / "syn" / f"{page}.json"
+        path.write_text(json.dumps(json.loads(path.read_text()) | {"commit": commit}))
+    with pytest.raises(StaleResults, match="07_lora_rank.*make book PROFILE=syn"):
+        claims_table("syn")

@@ -22,6 +22,8 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 
+from typing import Callable
+
 import numpy as np
 
 from .results import load_results
@@ -182,207 +184,282 @@ def _ceiling_rows(r01: dict | None, r03: dict | None, r07: dict | None) -> list[
     return rows
 
 
-def claims_table(profile: str) -> list[dict[str, str]]:
-    """One row per claim of the paper, plus our own context rows, from ``results/<profile>/*``."""
-    r03 = load_results("03_offline_comparison", profile)
-    r05 = load_results("05_dataset_quality", profile)
-    r06 = load_results("06_scheduler_comparison", profile)
-    r07 = load_results("07_lora_rank", profile)
-    r08 = load_results("08_context_and_backbone", profile)
-    sweeps = {s: load_results(f"04_system_settings_{s}", profile) for s in ("n_devices", "d_max", "omega_max", "height")}
-    rows: list[dict[str, str]] = []
+class Missing(Exception):
+    """A results file a claim needs has not been written at this profile (its page has not run)."""
 
-    def guard(make, claim, paper, page):
-        try:
-            row = make()
-        except (TypeError, KeyError, AttributeError):  # a results file this claim needs is missing
-            row = _row(claim, paper, "–", None, "a results file it needs is missing")
-        except _NotAtPlateau as e:
-            row = _row(claim, paper, "–", None, str(e))
-        return {**row, "page": page}
 
-    def beats_all():
-        m = r03["methods"]
-        _need_plateau(r03.get("budget_check"), m, "the offline comparison")
-        others = {k: v for k, v in m.items() if k != "llm_crdt"}
-        best = max(others, key=lambda k: others[k]["mean"])
-        outcomes = {k: _compare(m["llm_crdt"], v) for k, v in others.items()}
-        above = [k for k, o in outcomes.items() if o < 0]
-        return _row("LLM-CRDT beats every benchmark", "yes (Fig. 4, Fig. 5)",
-                    f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}",
-                    _verdict(list(outcomes.values())),
-                    f"significantly above LLM-CRDT: {_labels(above)}" if above else "")
-    rows.append(guard(beats_all, "LLM-CRDT beats every benchmark", "yes (Fig. 4, Fig. 5)", "03_offline_comparison"))
+class _NotMeasured(Exception):
+    """The results hold no point the claim needs at this profile (e.g. no fraction below 40 %)."""
 
-    def gain_over_dt(sweep_names, claim, paper):
-        def make():
-            for s in sweep_names:
-                _need_plateau(sweeps[s].get("budget_check"), ["llm_crdt", "dt"], f"the {_SWEEP_NAME[s]}")
-            gains = [g for s in sweep_names for g in sweeps[s]["gain_over_dt_pct"].values() if g is not None]
-            if not gains:
-                raise KeyError(claim)
-            best = float(np.nanmax(gains))
-            outcomes = [_compare(sweeps[s]["methods"]["llm_crdt"][v], sweeps[s]["methods"]["dt"][v])
-                        for s in sweep_names for v in sweeps[s]["methods"]["llm_crdt"]]
-            return _row(claim, paper, f"up to {best:.1f} % (max over the sweep values)", _verdict(outcomes, "some"),
-                        f"sweep values with disjoint intervals: {sum(o != 0 for o in outcomes)} of {len(outcomes)}")
-        return guard(make, claim, paper, f"04_system_settings_{sweep_names[-1]}")
 
-    rows.append(gain_over_dt(list(sweeps), "LLM-CRDT up to 36.7 % more efficient than DT", "36.7 % (Fig. 5)"))
-    rows.append(gain_over_dt(["n_devices"], "LLM-CRDT over DT across device counts", "29.5 % (Fig. 5 (a))"))
-    rows.append(gain_over_dt(["height"], "LLM-CRDT over DT across heights", "25 % (Fig. 5 (d))"))
+class StaleResults(ValueError):
+    """Two results files of one profile come from different commits or profile settings."""
 
-    def theorem1():
-        m, b = r03["methods"], r03["behaviour_dataset"]
-        _need_plateau(r03.get("budget_check"), ["dt"], "the offline comparison")
-        verdict = _equal(m["dt"], b)
-        bound = abs(m["dt"]["mean"] - b["mean"]) + (m["dt"].get("ci95") or float("nan")) + (b.get("ci95") or float("nan"))
-        note = {NOT_HELD: "the intervals are disjoint: DT is " + ("above" if m["dt"]["mean"] > b["mean"] else "below")
-                          + " its behaviour data",
-                HELD: f"the difference is within {100 * EQUAL_MARGIN:.0f} % of the behaviour data's return, "
-                      "interval included",
-                INCONCLUSIVE: f"the intervals overlap, but the difference could be as large as {bound:.3f} MB/J "
-                              f"({100 * bound / b['mean']:.0f} % of the behaviour data's return; equal would need "
-                              f"{100 * EQUAL_MARGIN:.0f} %): overlap does not show equality"}[verdict]
-        return _row("DT performs like its behaviour policy (Theorem 1)", "DT ≈ SAC",
-                    f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: "
-                    f"{_fmt(m['sac'])})", verdict, note)
-    rows.append(guard(theorem1, "DT performs like its behaviour policy (Theorem 1)", "DT ≈ SAC", "03_offline_comparison"))
 
-    def td3_dataset():
-        q = r05["quality"]
-        _need_plateau(r05.get("budget_check"), ["llm_crdt", "llm_dt", "dt"], "the dataset study")
-        same = _overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
-        beats = [_compare(q["td3"]["llm_crdt"], q["sac"][m]) for m in ("llm_dt", "dt")]
-        verdict = NOT_HELD if not same else _verdict(beats)
-        return _row("LLM-CRDT on the weaker TD3 dataset matches itself on SAC and beats LLM-DT and DT on SAC",
-                    "yes (Fig. 6 (b))",
-                    f"TD3: {_fmt(q['td3']['llm_crdt'])}; SAC: {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
-                    f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}", verdict,
-                    ("its TD3 and SAC intervals overlap" if same else "its TD3 and SAC intervals are disjoint")
-                    + "; on TD3 against LLM-DT and DT on SAC: "
-                    + ", ".join(f"{_label(m)} {_WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)))
-    rows.append(guard(td3_dataset, "LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC",
-                      "yes (Fig. 6 (b))", "05_dataset_quality"))
+class Results:
+    """The results files of one profile, each read once, all from the same commit and settings:
+    a file written by another commit (or with other profile sections) than the first one read is
+    an error naming the stale page and how to rebuild it, never a silent mix."""
 
-    def low_data():
-        qn = r05["quantity"]
-        _need_plateau(r05.get("budget_check"), ["llm_crdt"], "the dataset study")
-        low = [f for f in qn if float(f) < 0.4]
-        if not low:
-            raise KeyError("no fraction below 40 %")
-        outcomes = [_compare(qn[f][m], qn[f]["dt"]) for f in low for m in ("llm_dt", "llm_crdt")]
-        ours = "; ".join(f"{100 * float(f):.0f} %: DT {qn[f]['dt']['mean']:.3f}, LLM-DT {qn[f]['llm_dt']['mean']:.3f}, "
-                         f"LLM-CRDT {qn[f]['llm_crdt']['mean']:.3f}" for f in low)
-        return _row("Below 40 % of the data DT stalls while the LLM variants do not", "yes (Fig. 6 (c))", ours,
-                    _verdict(outcomes))
-    rows.append(guard(low_data, "Below 40 % of the data DT stalls while the LLM variants do not", "yes (Fig. 6 (c))",
-                      "05_dataset_quality"))
+    def __init__(self, profile: str):
+        self.profile = profile
+        self._pages: dict[str, dict | None] = {}
+        self._origin: tuple[str, dict] | None = None
 
-    def scheduler():
-        # Judged at Table I's system, where the flight policy is the main comparison's LLM-CRDT with
-        # its budget check; the sweep's gains, from study-budget models, are shown beside it.
-        _need_plateau(r03.get("budget_check"), ["llm_crdt"], "the offline comparison")
-        t1 = r06["table_i"]
-        outcomes = [_compare(t1["optimal"]["llm_crdt"], t1[s]["llm_crdt"]) for s in t1 if s != "optimal"]
-        gains = r06["table_i_gain_pct"]["llm_crdt"]
-        sweep = [g for d in r06["gain_pct"].values() for g in d.values() if g is not None]
-        return _row("The optimal scheduler beats the baselines (by up to 55 %)", "up to 55 % (Fig. 7)",
-                    "at Table I's system, LLM-CRDT flying: " + ", ".join(f"{g:+.1f} % over {s.replace('_', '-')}"
-                                                                          for s, g in gains.items()),
-                    _verdict(outcomes),
-                    f"baselines beaten with disjoint intervals: {sum(o > 0 for o in outcomes)} of {len(outcomes)}; "
-                    f"the device-count sweep (study budgets, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
-                    + (f"; more covered devices than RBs in {100 * r06['rb_contention']['share_contended']:.1f} % of "
-                       "the planner's slots" if r06.get("rb_contention") else ""))
-    rows.append(guard(scheduler, "The optimal scheduler beats the baselines (by up to 55 %)", "up to 55 % (Fig. 7)",
-                      "06_scheduler_comparison"))
+    def get(self, page: str) -> dict | None:
+        if page not in self._pages:
+            r = load_results(page, self.profile)
+            if r is not None:
+                self._check_origin(page, r)
+            self._pages[page] = r
+        return self._pages[page]
 
-    def lora():
-        e = r07["efficiency"]
-        _need_plateau(r07.get("budget_check"), ["llm_crdt"], "the LoRA-rank study")
-        small = [r for r in ("8", "16", "24", "32") if r in e]
-        if "0" not in e or "full" not in e or not small:
-            raise KeyError("ranks")
-        best = max(small, key=lambda r: e[r]["mean"])
-        best_small = e[best]["mean"]
-        outcomes = [_compare(e[best], e["0"]), _compare(e[best], e["full"])]
-        beyond = [e[r]["mean"] for r in ("24", "32") if r in e]
-        little = (None if "16" not in e or not beyond
-                  else _gain(max(beyond), e["16"]["mean"]) < 5.0)
-        return _row("A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16",
-                    "r=0: 1.17, r=16: 2.30, full: 1.78 (Table II)",
-                    f"r=0 {_fmt(e['0'])}, best small {best_small:.3f}, full {_fmt(e['full'])}",
-                    NOT_HELD if little is False else _verdict(outcomes),
-                    f"best small rank: r = {best}; "
-                    + ("gain beyond r = 16 not measured" if little is None else
-                       "less than 5 % gain beyond r = 16" if little else "5 % or more gain beyond r = 16"))
-    rows.append(guard(lora, "A small LoRA rank beats freezing and full fine-tuning", "Table II", "07_lora_rank"))
+    def __getitem__(self, page: str) -> dict:
+        r = self.get(page)
+        if r is None:
+            raise Missing(page)
+        return r
 
-    def backbone_context():
-        _need_plateau(r08.get("budget_check"), ["llm_crdt"], "the context and backbone study")
-        eff = {}
-        for key, v in r08["efficiency"].items():  # "smollm2:<layers>|<K>"; the layer count is the size axis
-            name, k = key.split("|")
-            if name.startswith("smollm2:"):
-                eff[(int(name.split(":")[1]), int(k))] = v
-        layers = sorted({n for n, _ in eff})
-        ks = sorted({k for _, k in eff})
-        k_ref = 20 if 20 in ks else ks[-1]
-        bigger = _compare(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
-        mean_k = {k: np.mean([eff[(n, k)]["mean"] for n in layers]) for k in ks}
-        rising = [_compare(eff[(n, k_ref)], eff[(n, ks[0])]) for n in layers]
-        after = [k for k in ks if k > k_ref]
-        flat = all(abs(_gain(mean_k[k], mean_k[k_ref])) < 5.0 for k in after) if after else None
-        return _row("Larger backbones and longer contexts help, saturating near K = 20", "yes (Fig. 8)",
-                    f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
-                    f"{eff[(layers[-1], k_ref)]['mean']:.3f}; mean over sizes by K: "
-                    + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()),
-                    NOT_HELD if flat is False else _verdict([bigger] + rising),
-                    f"the deepest backbone against the shallowest: {_WORD[bigger]}; K = {k_ref} against K = {ks[0]}, "
-                    f"per depth: {', '.join(_WORD[o] for o in rising)}; "
-                    + ("nothing measured beyond K = %d" % k_ref if flat is None else
-                       f"{'flat' if flat else 'not flat'} (within 5 %) beyond K = {k_ref}"))
-    rows.append(guard(backbone_context, "Larger backbones and longer contexts help, up to K = 20", "yes (Fig. 8)",
-                      "08_context_and_backbone"))
+    def _check_origin(self, page: str, r: dict) -> None:
+        if self._origin is None:
+            self._origin = (page, r)
+            return
+        first, f = self._origin
+        for field in ("commit", "profile_sections"):
+            a, b = f.get(field), r.get(field)
+            if a is not None and b is not None and a != b:
+                what = f"commit {str(b)[:12]} against {str(a)[:12]}" if field == "commit" else "other profile settings"
+                raise StaleResults(f"results of profile {self.profile!r} are mixed: {page} was written with {what} "
+                                   f"than {first}; rebuild the book (make book PROFILE={self.profile}) so that every "
+                                   "page comes from one commit")
 
-    def height():
-        h = sweeps["height"]["methods"]["llm_crdt"]
-        _need_plateau(sweeps["height"].get("budget_check"), ["llm_crdt"], "the height sweep")
-        vals = list(h)
-        means = [h[v]["mean"] for v in vals]
-        peak = int(np.argmax(means))
-        interior = 0 < peak < len(vals) - 1
-        # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim
-        # if it stands above every other value.
-        outcomes = ([_compare(h[vals[peak]], h[vals[0]]), _compare(h[vals[peak]], h[vals[-1]])] if interior
-                    else [-1 if all(_compare(h[vals[peak]], h[v]) > 0 for v in vals if v != vals[peak]) else 0])
-        return _row("Efficiency rises then falls with height", "yes (Fig. 5 (d))",
-                    ", ".join(f"H={v}: {_fmt(h[v])}" for v in vals), _verdict(outcomes),
-                    f"LLM-CRDT peaks at H = {vals[peak]}")
-    rows.append(guard(height, "Efficiency rises then falls with height", "yes (Fig. 5 (d))", "04_system_settings_height"))
-    rows += _ceiling_rows(load_results("01_system_model", profile), r03, r07)
 
-    # Our own context rows.
-    if r03:
-        bound = r03["upper_bound"]
-        for m, s in r03["methods"].items():
-            rows.append(_row(f"{_label(m)}: share of the efficiency upper bound", "–",
-                             f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED, "",
-                             "03_offline_comparison"))
-        planner = r03["reference"]["planner"]
-        rows.append(_row("LLM-CRDT against the full-knowledge planner", "–",
-                         f"LLM-CRDT {_fmt(r03['methods']['llm_crdt'])} vs planner {_fmt(planner)}",
-                         MEASURED, "the planner reads device positions, hidden from the learned methods",
-                         "03_offline_comparison"))
-        rnd = r03["reference"]["random"]
-        side = {m: _compare(v, rnd) for m, v in r03["methods"].items()}
-        names = lambda o: _labels(m for m, x in side.items() if x == o) or "none"  # noqa: E731
-        rows.append(_row("Learned methods against the random policy", "–",
-                         f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {_fmt(rnd)})",
-                         MEASURED, "below the random policy, a method has not learned to fly at this profile's budget",
-                         "03_offline_comparison"))
-    else:
-        rows.append(_row("Each method's share of the upper bound; LLM-CRDT against the planner", "–", "–", None,
-                         "a results file it needs is missing", "03_offline_comparison"))
+def _need(cond: bool, reason: str) -> None:
+    if not cond:
+        raise _NotMeasured(reason)
+
+
+# Each claim of the paper: its text, the paper's figure, the page that measures it, and a function
+# of the results that returns (ours, verdict, note). A claim function reads the keys its pages
+# write: a renamed key is a KeyError that stops the claims page, never a quiet "not tested".
+Judgement = tuple[str, str, str]
+CLAIMS: list[tuple[str, str, str, Callable[[Results], Judgement]]] = []
+
+
+def claim(text: str, paper: str, page: str):
+    def register(fn: Callable[[Results], Judgement]) -> Callable[[Results], Judgement]:
+        CLAIMS.append((text, paper, page, fn))
+        return fn
+    return register
+
+
+@claim("LLM-CRDT beats every benchmark", "yes (Fig. 4, Fig. 5)", "03_offline_comparison")
+def beats_all(r: Results) -> Judgement:
+    r03 = r["03_offline_comparison"]
+    m = r03["methods"]
+    _need_plateau(r03.get("budget_check"), m, "the offline comparison")
+    others = {k: v for k, v in m.items() if k != "llm_crdt"}
+    best = max(others, key=lambda k: others[k]["mean"])
+    outcomes = {k: _compare(m["llm_crdt"], v) for k, v in others.items()}
+    above = [k for k, o in outcomes.items() if o < 0]
+    return (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}",
+            _verdict(list(outcomes.values())), f"significantly above LLM-CRDT: {_labels(above)}" if above else "")
+
+
+def _gain_over_dt(r: Results, sweep_names: list[str]) -> Judgement:
+    sweeps = {s: r[f"04_system_settings_{s}"] for s in sweep_names}
+    for s, res in sweeps.items():
+        _need_plateau(res.get("budget_check"), ["llm_crdt", "dt"], f"the {_SWEEP_NAME[s]}")
+    gains = [g for res in sweeps.values() for g in res["gain_over_dt_pct"].values() if g is not None]
+    _need(bool(gains), "no sweep value has both LLM-CRDT and DT")
+    outcomes = [_compare(res["methods"]["llm_crdt"][v], res["methods"]["dt"][v])
+                for res in sweeps.values() for v in res["methods"]["llm_crdt"]]
+    return (f"up to {float(np.nanmax(gains)):.1f} % (max over the sweep values)", _verdict(outcomes, "some"),
+            f"sweep values with disjoint intervals: {sum(o != 0 for o in outcomes)} of {len(outcomes)}")
+
+
+@claim("LLM-CRDT up to 36.7 % more efficient than DT", "36.7 % (Fig. 5)", "04_system_settings_height")
+def gain_over_dt_all(r: Results) -> Judgement:
+    return _gain_over_dt(r, ["n_devices", "d_max", "omega_max", "height"])
+
+
+@claim("LLM-CRDT over DT across device counts", "29.5 % (Fig. 5 (a))", "04_system_settings_n_devices")
+def gain_over_dt_devices(r: Results) -> Judgement:
+    return _gain_over_dt(r, ["n_devices"])
+
+
+@claim("LLM-CRDT over DT across heights", "25 % (Fig. 5 (d))", "04_system_settings_height")
+def gain_over_dt_height(r: Results) -> Judgement:
+    return _gain_over_dt(r, ["height"])
+
+
+@claim("DT performs like its behaviour policy (Theorem 1)", "DT ≈ SAC", "03_offline_comparison")
+def theorem1(r: Results) -> Judgement:
+    r03 = r["03_offline_comparison"]
+    m, b = r03["methods"], r03["behaviour_dataset"]
+    _need_plateau(r03.get("budget_check"), ["dt"], "the offline comparison")
+    verdict = _equal(m["dt"], b)
+    bound = abs(m["dt"]["mean"] - b["mean"]) + (m["dt"].get("ci95") or float("nan")) + (b.get("ci95") or float("nan"))
+    note = {NOT_HELD: "the intervals are disjoint: DT is " + ("above" if m["dt"]["mean"] > b["mean"] else "below")
+                      + " its behaviour data",
+            HELD: f"the difference is within {100 * EQUAL_MARGIN:.0f} % of the behaviour data's return, "
+                  "interval included",
+            INCONCLUSIVE: f"the intervals overlap, but the difference could be as large as {bound:.3f} MB/J "
+                          f"({100 * bound / b['mean']:.0f} % of the behaviour data's return; equal would need "
+                          f"{100 * EQUAL_MARGIN:.0f} %): overlap does not show equality"}[verdict]
+    return (f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: {_fmt(m['sac'])})",
+            verdict, note)
+
+
+@claim("LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC", "yes (Fig. 6 (b))",
+       "05_dataset_quality")
+def td3_dataset(r: Results) -> Judgement:
+    r05 = r["05_dataset_quality"]
+    q = r05["quality"]
+    _need_plateau(r05.get("budget_check"), ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    same = _overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
+    beats = [_compare(q["td3"]["llm_crdt"], q["sac"][m]) for m in ("llm_dt", "dt")]
+    return (f"TD3: {_fmt(q['td3']['llm_crdt'])}; SAC: {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
+            f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}",
+            NOT_HELD if not same else _verdict(beats),
+            ("its TD3 and SAC intervals overlap" if same else "its TD3 and SAC intervals are disjoint")
+            + "; on TD3 against LLM-DT and DT on SAC: "
+            + ", ".join(f"{_label(m)} {_WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)))
+
+
+@claim("Below 40 % of the data DT stalls while the LLM variants do not", "yes (Fig. 6 (c))", "05_dataset_quality")
+def low_data(r: Results) -> Judgement:
+    r05 = r["05_dataset_quality"]
+    qn = r05["quantity"]
+    _need_plateau(r05.get("budget_check"), ["llm_crdt"], "the dataset study")
+    low = [f for f in qn if float(f) < 0.4]
+    _need(bool(low), "no fraction below 40 % at this profile")
+    outcomes = [_compare(qn[f][m], qn[f]["dt"]) for f in low for m in ("llm_dt", "llm_crdt")]
+    return ("; ".join(f"{100 * float(f):.0f} %: DT {qn[f]['dt']['mean']:.3f}, LLM-DT {qn[f]['llm_dt']['mean']:.3f}, "
+                      f"LLM-CRDT {qn[f]['llm_crdt']['mean']:.3f}" for f in low), _verdict(outcomes), "")
+
+
+@claim("The optimal scheduler beats the baselines (by up to 55 %)", "up to 55 % (Fig. 7)", "06_scheduler_comparison")
+def scheduler(r: Results) -> Judgement:
+    # Judged at Table I's system, where the flight policy is the main comparison's LLM-CRDT with
+    # its budget check; the sweep's gains, from study-budget models, are shown beside it.
+    r06 = r["06_scheduler_comparison"]
+    _need_plateau(r["03_offline_comparison"].get("budget_check"), ["llm_crdt"], "the offline comparison")
+    t1 = r06["table_i"]
+    outcomes = [_compare(t1["optimal"]["llm_crdt"], t1[s]["llm_crdt"]) for s in t1 if s != "optimal"]
+    gains = r06["table_i_gain_pct"]["llm_crdt"]
+    sweep = [g for d in r06["gain_pct"].values() for g in d.values() if g is not None]
+    contention = r06.get("rb_contention")
+    return ("at Table I's system, LLM-CRDT flying: " + ", ".join(f"{g:+.1f} % over {s.replace('_', '-')}"
+                                                                  for s, g in gains.items()),
+            _verdict(outcomes),
+            f"baselines beaten with disjoint intervals: {sum(o > 0 for o in outcomes)} of {len(outcomes)}; "
+            f"the device-count sweep (study budgets, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
+            + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
+               "slots" if contention else ""))
+
+
+@claim("A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16", "Table II",
+       "07_lora_rank")
+def lora(r: Results) -> Judgement:
+    r07 = r["07_lora_rank"]
+    e = r07["efficiency"]
+    _need_plateau(r07.get("budget_check"), ["llm_crdt"], "the LoRA-rank study")
+    small = [k for k in ("8", "16", "24", "32") if k in e]
+    _need("0" in e and "full" in e and bool(small), "the study has no rank 0, full fine-tuning or small rank")
+    best = max(small, key=lambda k: e[k]["mean"])
+    outcomes = [_compare(e[best], e["0"]), _compare(e[best], e["full"])]
+    beyond = [e[k]["mean"] for k in ("24", "32") if k in e]
+    little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < 5.0
+    return (f"r=0 {_fmt(e['0'])}, best small {e[best]['mean']:.3f}, full {_fmt(e['full'])} (the paper: r=0 1.17, "
+            "r=16 2.30, full 1.78)",
+            NOT_HELD if little is False else _verdict(outcomes),
+            f"best small rank: r = {best}; " + ("gain beyond r = 16 not measured" if little is None else
+                                                "less than 5 % gain beyond r = 16" if little else
+                                                "5 % or more gain beyond r = 16"))
+
+
+@claim("Larger backbones and longer contexts help, saturating near K = 20", "yes (Fig. 8)", "08_context_and_backbone")
+def backbone_context(r: Results) -> Judgement:
+    r08 = r["08_context_and_backbone"]
+    _need_plateau(r08.get("budget_check"), ["llm_crdt"], "the context and backbone study")
+    eff = {(int(v["layers"]), int(v["context_len"])): v for v in r08["smollm2"]}
+    layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
+    _need(len(layers) > 1 and len(ks) > 1, "the study has one backbone size or one context length")
+    k_ref = 20 if 20 in ks else ks[-1]
+    bigger = _compare(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
+    mean_k = {k: np.mean([eff[(n, k)]["mean"] for n in layers]) for k in ks}
+    rising = [_compare(eff[(n, k_ref)], eff[(n, ks[0])]) for n in layers]
+    after = [k for k in ks if k > k_ref]
+    flat = all(abs(_gain(mean_k[k], mean_k[k_ref])) < 5.0 for k in after) if after else None
+    return (f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
+            f"{eff[(layers[-1], k_ref)]['mean']:.3f}; mean over sizes by K: "
+            + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()),
+            NOT_HELD if flat is False else _verdict([bigger] + rising),
+            f"the deepest backbone against the shallowest: {_WORD[bigger]}; K = {k_ref} against K = {ks[0]}, "
+            f"per depth: {', '.join(_WORD[o] for o in rising)}; "
+            + (f"nothing measured beyond K = {k_ref}" if flat is None else
+               f"{'flat' if flat else 'not flat'} (within 5 %) beyond K = {k_ref}"))
+
+
+@claim("Efficiency rises then falls with height", "yes (Fig. 5 (d))", "04_system_settings_height")
+def height(r: Results) -> Judgement:
+    res = r["04_system_settings_height"]
+    h = res["methods"]["llm_crdt"]
+    _need_plateau(res.get("budget_check"), ["llm_crdt"], "the height sweep")
+    vals = list(h)
+    _need(len(vals) > 2, "the height sweep has fewer than three values")
+    means = [h[v]["mean"] for v in vals]
+    peak = int(np.argmax(means))
+    interior = 0 < peak < len(vals) - 1
+    # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim if
+    # it stands above every other value.
+    outcomes = ([_compare(h[vals[peak]], h[vals[0]]), _compare(h[vals[peak]], h[vals[-1]])] if interior
+                else [-1 if all(_compare(h[vals[peak]], h[v]) > 0 for v in vals if v != vals[peak]) else 0])
+    return ", ".join(f"H={v}: {_fmt(h[v])}" for v in vals), _verdict(outcomes), f"LLM-CRDT peaks at H = {vals[peak]}"
+
+
+def judge(text: str, paper: str, page: str, fn: Callable[[Results], Judgement], results: Results) -> dict[str, str]:
+    """One claim's row; "not tested" only for a page that has not run, a point the profile does not
+    measure, or a model not at its plateau."""
+    try:
+        ours, verdict, note = fn(results)
+    except Missing as e:
+        ours, verdict, note = "–", None, (f"page {e} has not run at this profile (make book PROFILE="
+                                          f"{results.profile})")
+    except (_NotAtPlateau, _NotMeasured) as e:
+        ours, verdict, note = "–", None, str(e)
+    return _row(text, paper, ours, verdict, note, page)
+
+
+def _context_rows(r03: dict | None) -> list[dict[str, str]]:
+    """Our own rows, not claims of the paper: where each method stands."""
+    if not r03:
+        return [_row("Each method's share of the upper bound; LLM-CRDT against the planner", "–", "–", None,
+                     "page 03_offline_comparison has not run at this profile", "03_offline_comparison")]
+    bound = r03["upper_bound"]
+    rows = [_row(f"{_label(m)}: share of the efficiency upper bound", "–",
+                 f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED, "", "03_offline_comparison")
+            for m, s in r03["methods"].items()]
+    planner = r03["reference"]["planner"]
+    rows.append(_row("LLM-CRDT against the full-knowledge planner", "–",
+                     f"LLM-CRDT {_fmt(r03['methods']['llm_crdt'])} vs planner {_fmt(planner)}", MEASURED,
+                     "the planner reads device positions, hidden from the learned methods", "03_offline_comparison"))
+    rnd = r03["reference"]["random"]
+    side = {m: _compare(v, rnd) for m, v in r03["methods"].items()}
+    names = lambda o: _labels(m for m, x in side.items() if x == o) or "none"  # noqa: E731
+    rows.append(_row("Learned methods against the random policy", "–",
+                     f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {_fmt(rnd)})",
+                     MEASURED, "below the random policy, a method has not learned to fly at this profile's budget",
+                     "03_offline_comparison"))
     return rows
+
+
+def claims_table(profile: str) -> list[dict[str, str]]:
+    """One row per claim of the paper (:data:`CLAIMS`), the ceiling audit and our own context rows,
+    from ``results/<profile>/*``."""
+    results = Results(profile)
+    rows = [judge(*c, results) for c in CLAIMS]
+    rows += _ceiling_rows(results.get("01_system_model"), results.get("03_offline_comparison"),
+                          results.get("07_lora_rank"))
+    return rows + _context_rows(results.get("03_offline_comparison"))
