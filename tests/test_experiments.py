@@ -60,3 +60,17 @@ def test_book_work_holds_every_job_the_study_pages_ask_for(monkeypatch):
     studies.schedulers(prof)
     planned = {(p.to_dict().__repr__(), j) for p, j, *_ in studies.book_work(prof)}
     assert asked and asked <= planned, sorted(map(repr, asked - planned))[:3]
+
+
+def test_a_missing_or_unknown_checkpoint_names_what_is_allowed(tmp_path):
+    from uavdc_core import agents, baselines, crdt
+
+    (tmp_path / "model.pt").write_bytes(b"")
+    with pytest.raises(ValueError, match=r"checkpoint must be one of \('last', 'half'\), got 'best'"):
+        baselines.load_job(tmp_path, "best")
+    with pytest.raises(ValueError, match="has no 'half' checkpoint \\(model_half.pt is missing\\)"):
+        baselines.load_job(tmp_path, "half")
+    with pytest.raises(ValueError, match="has no 'half' checkpoint \\(model_half.zip is missing\\)"):
+        agents.load_job(tmp_path, "half")
+    with pytest.raises(ValueError, match="has no 'last' checkpoint \\(dt.safetensors is missing\\)"):
+        crdt.TrainedDT.load(tmp_path)

@@ -26,6 +26,7 @@ from typing import Callable
 
 import numpy as np
 
+from . import paper as _paper
 from .results import load_results
 
 __all__ = ["claims_table", "VERDICTS", "EQUAL_MARGIN", "verdict_badge", "claims_markdown"]
@@ -278,17 +279,20 @@ def _gain_over_dt(r: Results, sweep_names: list[str]) -> Judgement:
             f"sweep values with disjoint intervals: {sum(o != 0 for o in outcomes)} of {len(outcomes)}")
 
 
-@claim("LLM-CRDT up to 36.7 % more efficient than DT", "36.7 % (Fig. 5)", "04_system_settings_height")
+@claim(f"LLM-CRDT up to {_paper.MAX_GAIN_OVER_DT_PCT:g} % more efficient than DT",
+       f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (Fig. 5)", "04_system_settings_height")
 def gain_over_dt_all(r: Results) -> Judgement:
     return _gain_over_dt(r, ["n_devices", "d_max", "omega_max", "height"])
 
 
-@claim("LLM-CRDT over DT across device counts", "29.5 % (Fig. 5 (a))", "04_system_settings_n_devices")
+@claim("LLM-CRDT over DT across device counts", f"{_paper.GAIN_OVER_DT_PCT['n_devices']:g} % (Fig. 5 (a))",
+       "04_system_settings_n_devices")
 def gain_over_dt_devices(r: Results) -> Judgement:
     return _gain_over_dt(r, ["n_devices"])
 
 
-@claim("LLM-CRDT over DT across heights", "25 % (Fig. 5 (d))", "04_system_settings_height")
+@claim("LLM-CRDT over DT across heights", f"{_paper.GAIN_OVER_DT_PCT['height']:g} % (Fig. 5 (d))",
+       "04_system_settings_height")
 def gain_over_dt_height(r: Results) -> Judgement:
     return _gain_over_dt(r, ["height"])
 
@@ -339,7 +343,8 @@ def low_data(r: Results) -> Judgement:
                       f"LLM-CRDT {qn[f]['llm_crdt']['mean']:.3f}" for f in low), _verdict(outcomes), "")
 
 
-@claim("The optimal scheduler beats the baselines (by up to 55 %)", "up to 55 % (Fig. 7)", "06_scheduler_comparison")
+@claim(f"The optimal scheduler beats the baselines (by up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} %)",
+       f"up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} % (Fig. 7)", "06_scheduler_comparison")
 def scheduler(r: Results) -> Judgement:
     # Judged at Table I's system, where the flight policy is the main comparison's LLM-CRDT with
     # its budget check; the sweep's gains, from study-budget models, are shown beside it.
@@ -371,8 +376,9 @@ def lora(r: Results) -> Judgement:
     outcomes = [_compare(e[best], e["0"]), _compare(e[best], e["full"])]
     beyond = [e[k]["mean"] for k in ("24", "32") if k in e]
     little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < 5.0
-    return (f"r=0 {_fmt(e['0'])}, best small {e[best]['mean']:.3f}, full {_fmt(e['full'])} (the paper: r=0 1.17, "
-            "r=16 2.30, full 1.78)",
+    t2 = _paper.TABLE_II
+    return (f"r=0 {_fmt(e['0'])}, best small {e[best]['mean']:.3f}, full {_fmt(e['full'])} (the paper: r=0 "
+            f"{t2[0].efficiency:.2f}, r=16 {t2[16].efficiency:.2f}, full {t2['full'].efficiency:.2f})",
             NOT_HELD if little is False else _verdict(outcomes),
             f"best small rank: r = {best}; " + ("gain beyond r = 16 not measured" if little is None else
                                                 "less than 5 % gain beyond r = 16" if little else

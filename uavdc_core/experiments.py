@@ -392,15 +392,29 @@ def summarise(records: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, A
             for m, rs in records.items()}
 
 
-def reference(profile: str | Profile, scheduler: str = "optimal") -> dict[str, dict[str, Any]]:
-    """The random policy, the full-knowledge planner and the upper bound on the profile's
-    evaluation episodes (intervals over episodes: nothing is trained)."""
-    from .policies import HoverPlanner, RandomPolicy, energy_efficiency_upper_bound
+def reference_episodes(profile: str | Profile, scheduler: str = "optimal") -> dict[str, list]:
+    """The episodes behind :func:`reference` (:class:`~uavdc_core.evaluation.EpisodeResult`, with
+    their paths): the random policy -- one generator, seeded once, drawing through the evaluation
+    episodes in order -- and the full-knowledge planner."""
+    from .evaluation import run_episode
+    from .policies import HoverPlanner, RandomPolicy
 
     profile = load_profile(profile)
     ev = profile.evaluation
     env = make_env(profile.system, layout_seed=ev.layout_seed, scheduler=scheduler)
-    bounds = [energy_efficiency_upper_bound(profile.system, env.reset(seed=s)[1]["total_data"]) for s in ev.seeds]
-    return {"random": mean_ci(evaluate(RandomPolicy(env.action_space, seed=0), env, ev.seeds)),
-            "planner": mean_ci(evaluate(HoverPlanner(), env, ev.seeds)),
-            "upper_bound": mean_ci(bounds)}
+    random = RandomPolicy(env.action_space, seed=0)
+    return {"random": [run_episode(env, random, s) for s in ev.seeds],
+            "planner": [run_episode(env, HoverPlanner(), s) for s in ev.seeds]}
+
+
+def reference(profile: str | Profile, scheduler: str = "optimal") -> dict[str, dict[str, Any]]:
+    """The random policy, the full-knowledge planner and the upper bound on the profile's
+    evaluation episodes (intervals over episodes: nothing is trained). Every page's reference
+    numbers come from here (page 01 draws the same episodes)."""
+    from .policies import energy_efficiency_upper_bound
+
+    profile = load_profile(profile)
+    episodes = reference_episodes(profile, scheduler)
+    bounds = [energy_efficiency_upper_bound(profile.system, e.total_data) for e in episodes["random"]]
+    return {name: mean_ci([e.episode_return for e in eps]) for name, eps in episodes.items()} \
+        | {"upper_bound": mean_ci(bounds)}
