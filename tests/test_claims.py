@@ -64,6 +64,9 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     rows = {r["claim"]: r for r in claims_table("syn")}
     assert rows["LLM-CRDT beats every benchmark"]["verdict"] == NOT_TESTED
     assert "not at plateau" in rows["LLM-CRDT beats every benchmark"]["note"]
+    # ... but the reader learns what the methods at their plateau show
+    assert "at their plateau it would be inconclusive" in rows["LLM-CRDT beats every benchmark"]["note"]
+    assert "SAC: overlapping" in rows["LLM-CRDT beats every benchmark"]["note"]
     assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"]["note"]
 
 

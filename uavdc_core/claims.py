@@ -258,10 +258,19 @@ def claim(text: str, paper: str, page: str):
 def beats_all(r: Results) -> Judgement:
     r03 = r["03_offline_comparison"]
     m = r03["methods"]
-    _need_plateau(r03.get("budget_check"), m, "the offline comparison")
     others = {k: v for k, v in m.items() if k != "llm_crdt"}
-    best = max(others, key=lambda k: others[k]["mean"])
     outcomes = {k: _compare(m["llm_crdt"], v) for k, v in others.items()}
+    try:
+        _need_plateau(r03.get("budget_check"), m, "the offline comparison")
+    except _NotAtPlateau as e:
+        # Not judged; what the methods at their plateau show is still worth a line.
+        at = {k: o for k, o in outcomes.items() if (r03.get("budget_check") or {}).get(k, {}).get("at_plateau")}
+        if at and (r03.get("budget_check") or {}).get("llm_crdt", {}).get("at_plateau"):
+            raise _NotAtPlateau(f"{e}; against the methods at their plateau it would be {_verdict(list(at.values()))} "
+                                f"(LLM-CRDT against {', '.join(f'{_label(k)}: {_WORD[o]}' for k, o in at.items())})"
+                                ) from None
+        raise
+    best = max(others, key=lambda k: others[k]["mean"])
     above = [k for k, o in outcomes.items() if o < 0]
     return (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}",
             _verdict(list(outcomes.values())), f"significantly above LLM-CRDT: {_labels(above)}" if above else "")
