@@ -26,6 +26,10 @@ def test_system_model_page(smoke_book):
     ref = r["reference"]
     assert ref["random"]["mean"] < ref["planner"]["mean"] < r["upper_bound"]
     assert set(r["allocator_check"]) >= {"100x10"}
+    # one function for every page's reference numbers: page 01's random policy and planner are page 03's
+    r03 = results(smoke_book, "03_offline_comparison")["reference"]
+    for name in ("random", "planner"):
+        assert ref[name]["mean"] == pytest.approx(r03[name]["mean"], rel=1e-12), name
 
 
 def test_the_toc_is_written_from_pages_yml(tmp_path):
@@ -131,6 +135,14 @@ def test_scheduler_page(smoke_book):
     # (over a whole episode a baseline may beat Algorithm 1: it is optimal per slot, not per episode)
     gains = [g for d in r["gain_pct"].values() for g in d.values()]
     assert math.isclose(r["max_gain_pct"], max(gains))
+    # At Table I's system the page flies the main comparison's models: page 03's seeds, page 03's
+    # LLM-CRDT under Algorithm 1, the reference's planner.
+    r03 = results(smoke_book, "03_offline_comparison")
+    t1 = r["table_i"]
+    assert set(t1) == {"optimal", "random", "data_aware", "gain_aware"}
+    assert t1["optimal"]["llm_crdt"]["values"] == r03["methods"]["llm_crdt"]["values"]
+    assert math.isclose(t1["optimal"]["planner"]["mean"], r03["reference"]["planner"]["mean"])
+    assert 0 <= r["rb_contention"]["share_contended"] <= 1
 
 
 def test_lora_page_parameter_counts(smoke_book):
