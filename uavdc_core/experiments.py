@@ -265,28 +265,35 @@ def _eval_config(profile: Profile, entry_name: str, scheduler: str, checkpoint: 
     return out
 
 
-def _eval_keys(profile: Profile, job: Job, key: str, schedulers: Iterable[str],
-               checkpoints: Iterable[str] = ("last",)) -> list[str]:
-    """The cache keys of the evaluations of the job whose key is ``key``."""
+Evals = tuple[tuple[str, str], ...]
+"""The evaluations a job needs, as (scheduler, checkpoint) pairs."""
+
+
+def eval_pairs(schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> Evals:
+    """Every scheduler at every checkpoint."""
+    return tuple((s, c) for s in schedulers for c in checkpoints)
+
+
+def _eval_keys(profile: Profile, job: Job, key: str, evals: Iterable[tuple[str, str]]) -> list[str]:
+    """The cache keys of the evaluations ``evals`` of the job whose key is ``key``."""
     code = cache.code_version(_code(job))
-    return [cache.entry_key("eval", _eval_config(profile, key, s, c), code) for s in schedulers for c in checkpoints]
+    return [cache.entry_key("eval", _eval_config(profile, key, s, c), code) for s, c in evals]
 
 
 def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> bool:
     """Whether the job's model and its evaluations under every scheduler are in the cache."""
     key = job_key(profile, job)
-    return all(cache.lookup_key(k) is not None for k in [key, *_eval_keys(profile, job, key, schedulers, checkpoints)])
+    return all(cache.lookup_key(k) is not None
+               for k in [key, *_eval_keys(profile, job, key, eval_pairs(schedulers, checkpoints))])
 
 
-def _work(profile: Profile, job: Job, schedulers: tuple[str, ...], collects: Iterable[Profile] = (),
-          checkpoints: tuple[str, ...] = ("last",)) -> Job:
-    """One worker process's task: train, evaluate under each scheduler and, for a seed-0 agent,
-    collect the dataset of each profile in ``collects``. Every step fixes its own torch thread
-    count."""
+def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] = ()) -> Job:
+    """One worker process's task: train, run each (scheduler, checkpoint) evaluation and, for a
+    seed-0 agent, collect the dataset of each profile in ``collects``. Every step fixes its own
+    torch thread count."""
     trained = train(profile, job)
-    for scheduler in schedulers:
-        for checkpoint in checkpoints:
-            evaluate_job(profile, trained, scheduler, checkpoint)
+    for scheduler, checkpoint in evals:
+        evaluate_job(profile, trained, scheduler, checkpoint)
     if collects:
         from .datasets import collect_dataset
         for p in collects:

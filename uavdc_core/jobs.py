@@ -44,15 +44,14 @@ _RATES = ".rates.jsonl"
 
 @dataclass
 class Node:
-    """One job of the graph: train ``job`` of ``profile``, evaluate it under ``schedulers`` at
-    ``checkpoints``, and collect the datasets ``collects`` names (dataset key -> the profile
+    """One job of the graph: train ``job`` of ``profile``, run its ``evals`` ((scheduler,
+    checkpoint) pairs), and collect the datasets ``collects`` names (dataset key -> the profile
     whose dataset section it follows)."""
 
     key: str
     profile: Profile
     job: ex.Job
-    schedulers: tuple[str, ...]
-    checkpoints: tuple[str, ...]
+    evals: ex.Evals = ()
     collects: dict[str, Profile] = field(default_factory=dict)
     dataset: str | None = None
     """The key of the dataset an offline job trains on (None for an online job)."""
@@ -64,12 +63,20 @@ class Node:
     def method(self) -> str:
         return self.job.method
 
+    @property
+    def schedulers(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(s for s, _ in self.evals))
+
+    @property
+    def checkpoints(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(c for _, c in self.evals))
+
     def merge(self, schedulers: Iterable[str], checkpoints: Iterable[str]) -> None:
-        self.schedulers = tuple(dict.fromkeys(self.schedulers + tuple(schedulers)))
-        self.checkpoints = tuple(dict.fromkeys(self.checkpoints + tuple(checkpoints)))
+        """Add every scheduler at every checkpoint (two items of one job add their own pairs only)."""
+        self.evals = tuple(dict.fromkeys(self.evals + ex.eval_pairs(schedulers, checkpoints)))
 
     def eval_keys(self) -> list[str]:
-        return ex._eval_keys(self.profile, self.job, self.key, self.schedulers, self.checkpoints)
+        return ex._eval_keys(self.profile, self.job, self.key, self.evals)
 
     def is_cached(self) -> bool:
         return all(cache.lookup_key(k) is not None for k in [self.key, *self.eval_keys(), *self.collects])
@@ -88,7 +95,7 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
     def add(profile: Profile, job: ex.Job, sched: Iterable[str], ckpt: Iterable[str]) -> Node:
         key = ex.job_key(profile, job)
         if key not in nodes:
-            nodes[key] = Node(key, profile, job, (), ())
+            nodes[key] = Node(key, profile, job)
         nodes[key].merge(sched, ckpt)
         return nodes[key]
 
@@ -160,7 +167,7 @@ def plan(nodes: dict[str, Node]) -> list[dict[str, Any]]:
             continue
         todo = [n for n in ns if not n.cached]
         rows.append({"method": ex.LABELS[m], "jobs": len(ns), "cached": len(ns) - len(todo), "to_run": len(todo),
-                     "evaluations": sum(len(n.schedulers) * len(n.checkpoints) for n in todo),
+                     "evaluations": sum(len(n.evals) for n in todo),
                      "datasets": sum(len(n.collects) for n in todo),
                      "core_hours": sum(n.seconds for n in todo) / 3600})
     total = {"method": "total", **{k: sum(r[k] for r in rows) for k in
@@ -284,7 +291,7 @@ def _run_local(todo: list[Node], workers: int, bar) -> None:
     if workers <= 1:
         while ready:
             n = heapq.heappop(ready)[2]
-            ex._work(n.profile, n.job, n.schedulers, list(n.collects.values()), n.checkpoints)
+            ex._work(n.profile, n.job, n.evals, list(n.collects.values()))
             done_keys.add(n.key)
             _done(n, bar)
             release()
@@ -295,8 +302,7 @@ def _run_local(todo: list[Node], workers: int, bar) -> None:
         while ready or pending:
             while ready and len(pending) < workers:
                 n = heapq.heappop(ready)[2]
-                pending[pool.submit(ex._work, n.profile, n.job, n.schedulers, list(n.collects.values()),
-                                    n.checkpoints)] = n
+                pending[pool.submit(ex._work, n.profile, n.job, n.evals, list(n.collects.values()))] = n
             finished, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
             for f in finished:
                 n = pending.pop(f)
@@ -350,7 +356,7 @@ def _run_ray(todo: list[Node], address: str | None, workers: int | None, bar) ->
                     inputs.append(cached_data[n.dataset])
             entries, datasets = task.options(num_returns=2, max_retries=3, retry_exceptions=False,
                                              **_resources(n)).remote(
-                n.profile, n.job, n.schedulers, n.checkpoints, n.collects, *inputs)
+                n.profile, n.job, n.evals, n.collects, *inputs)
             outputs[n.key] = datasets
             running[entries] = n
         try:
@@ -385,7 +391,7 @@ def _worker_store() -> Path:
     return root
 
 
-def _remote_job(profile: Profile, job: ex.Job, schedulers, checkpoints, collects: dict[str, Profile],
+def _remote_job(profile: Profile, job: ex.Job, evals: ex.Evals, collects: dict[str, Profile],
                 *archives: bytes) -> tuple[bytes, bytes]:
     """One job on a Ray worker, in a private cache folder seeded with ``archives`` (its dataset):
     returns (every entry it made, the datasets it collected) as archives."""
@@ -405,7 +411,7 @@ def _remote_job(profile: Profile, job: ex.Job, schedulers, checkpoints, collects
             cache.import_entries(blob, root)
         seeded = cache.entry_names(root)
         with _cache_at(root):
-            ex._work(profile, job, schedulers, list(collects.values()), checkpoints)
+            ex._work(profile, job, evals, list(collects.values()))
         made = cache.entry_names(root) - seeded
         return cache.export_entries(made, root), cache.export_entries(set(collects) & made, root)
     finally:

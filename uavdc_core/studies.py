@@ -261,9 +261,9 @@ def book_work(profile: str | Profile) -> list[tuple]:
     from .allocator import SCHEDULERS
 
     prof, sc = load_profile(profile), study_config(profile)
-    # The main comparison's LLM-CRDT also flies under every scheduler (Fig. 7 at Table I's system).
-    work = [(p, j, SCHEDULERS if j.method == "llm_crdt" else ("optimal",), ("last", "half"))
-            for p, j in ex.tasks(prof, ex.METHODS)]
+    work = [(p, j, ("optimal",), ("last", "half")) for p, j in ex.tasks(prof, ex.METHODS)]
+    # The main comparison's last LLM-CRDT models also fly under every scheduler (Fig. 7 at Table I).
+    work += [(p, j, SCHEDULERS, ("last",)) for p, j in ex.tasks(prof, ["llm_crdt"])]
 
     def add(points: Points, methods: Iterable[str]) -> None:
         work.extend((p, j, ("optimal",), ("last",)) for p, fields in points.values()
