@@ -48,7 +48,11 @@ def test_a_dead_builders_temporary_folder_is_swept(tmp_path, monkeypatch):
 
 
 DRIVER = textwrap.dedent("""
+    import signal
     import sys
+    # Ctrl-C as in a terminal: a suite started in the background (make test &) hands its children
+    # SIGINT ignored, and Python then keeps it ignored.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     from uavdc_core import experiments as ex, load_profile
     prof = load_profile("smoke", {"behaviour.total_timesteps": 200000, "behaviour.eval_every": 100000})
     ex.prefetch(ex.tasks(prof, ["sac", "td3"], [0]), workers=2, progress=False)
@@ -84,8 +88,13 @@ def test_killing_the_driver_kills_its_workers(tmp_path):
 
 def test_an_interrupt_stops_promptly_and_leaves_no_worker(tmp_path):
     proc, workers = _start_driver(tmp_path)
-    t = time.time()
-    proc.send_signal(signal.SIGINT)
-    proc.wait(timeout=30)
-    assert time.time() - t < 30
-    assert _gone(workers, within=10), [w.pid for w in workers if w.is_running()]
+    try:
+        t = time.time()
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=30)
+        assert time.time() - t < 30
+        assert _gone(workers, within=10), [w.pid for w in workers if w.is_running()]
+    finally:  # a failure must not leave a training driver behind
+        for p in [proc, *workers]:
+            if p.poll() is None if p is proc else p.is_running():
+                p.kill()
