@@ -260,12 +260,13 @@ def beats_all(r: Results) -> Judgement:
     m = r03["methods"]
     others = {k: v for k, v in m.items() if k != "llm_crdt"}
     outcomes = {k: _compare(m["llm_crdt"], v) for k, v in others.items()}
+    budget = r03.get("budget_check")
     try:
-        _need_plateau(r03.get("budget_check"), m, "the offline comparison")
+        _need_plateau(budget, m, "the offline comparison")
     except _NotAtPlateau as e:
         # Not judged; what the methods at their plateau show is still worth a line.
-        at = {k: o for k, o in outcomes.items() if (r03.get("budget_check") or {}).get(k, {}).get("at_plateau")}
-        if at and (r03.get("budget_check") or {}).get("llm_crdt", {}).get("at_plateau"):
+        at = {k: o for k, o in outcomes.items() if budget[k].get("at_plateau")} if budget else {}
+        if at and budget["llm_crdt"].get("at_plateau"):
             raise _NotAtPlateau(f"{e}; against the methods at their plateau it would be {_verdict(list(at.values()))} "
                                 f"(LLM-CRDT against {', '.join(f'{_label(k)}: {_WORD[o]}' for k, o in at.items())})"
                                 ) from None

@@ -64,10 +64,6 @@ class Node:
         return self.job.method
 
     @property
-    def schedulers(self) -> tuple[str, ...]:
-        return tuple(dict.fromkeys(s for s, _ in self.evals))
-
-    @property
     def checkpoints(self) -> tuple[str, ...]:
         return tuple(dict.fromkeys(c for _, c in self.evals))
 

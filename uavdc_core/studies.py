@@ -153,22 +153,27 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
     """Fig. 7: each scheduler with the UAV flown by ``method`` (its trained models of the sweep)
     and by the full-knowledge planner, at each value of the scheduler sweep."""
     from .allocator import SCHEDULERS
-    from .evaluation import evaluate, make_env, mean_ci
-    from .policies import HoverPlanner
 
     sc = study_config(profile)
     points = scheduler_points(profile, values)
     ex.prefetch([t for p in points.values() for t in ex.tasks(p, [method], sc.seeds)], SCHEDULERS)
-    out: dict[Any, dict[str, dict[str, Any]]] = {}
-    for v, p in points.items():
-        ev = p.evaluation
-        trained = [ex.train(p, ex.Job(method, s)) for s in sc.seeds]
-        out[v] = {}
-        for sched in SCHEDULERS:
-            per_seed = [float(np.mean(ex.evaluate_job(p, t, sched))) for t in trained]
-            env = make_env(p.system, layout_seed=ev.layout_seed, scheduler=sched)
-            planner = evaluate(HoverPlanner(), env, ev.seeds)
-            out[v][sched] = {method: mean_ci(per_seed), "planner": mean_ci(planner)}
+    return {v: _under_schedulers(p, method, sc.seeds) for v, p in points.items()}
+
+
+def _under_schedulers(p: Profile, method: str, seeds: Iterable[int]) -> dict[str, dict[str, dict[str, Any]]]:
+    """{scheduler: {method: interval over the training seeds' models, "planner": interval over the
+    evaluation episodes}} at one profile, the models trained (or found in the cache)."""
+    from .allocator import SCHEDULERS
+    from .evaluation import evaluate, make_env, mean_ci
+    from .policies import HoverPlanner
+
+    ev = p.evaluation
+    trained = [ex.train(p, ex.Job(method, s)) for s in seeds]
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for sched in SCHEDULERS:
+        per_seed = [float(np.mean(ex.evaluate_job(p, t, sched))) for t in trained]
+        planner = evaluate(HoverPlanner(), make_env(p.system, layout_seed=ev.layout_seed, scheduler=sched), ev.seeds)
+        out[sched] = {method: mean_ci(per_seed), "planner": mean_ci(planner)}
     return out
 
 
@@ -178,19 +183,10 @@ def schedulers_table_i(profile: str | Profile, method: str = "llm_crdt") -> dict
     {method: interval over training seeds, "planner": interval over evaluation episodes}}. A
     scheduler decides only the uploads of a slot, so it needs no retraining of the flight policy."""
     from .allocator import SCHEDULERS
-    from .evaluation import evaluate, make_env, mean_ci
-    from .policies import HoverPlanner
 
     p = load_profile(profile)
-    ev = p.evaluation
     ex.prefetch(ex.tasks(p, [method]), SCHEDULERS)
-    trained = [ex.train(p, ex.Job(method, s)) for s in ev.train_seeds]
-    out: dict[str, dict[str, dict[str, Any]]] = {}
-    for sched in SCHEDULERS:
-        per_seed = [float(np.mean(ex.evaluate_job(p, t, sched))) for t in trained]
-        planner = evaluate(HoverPlanner(), make_env(p.system, layout_seed=ev.layout_seed, scheduler=sched), ev.seeds)
-        out[sched] = {method: mean_ci(per_seed), "planner": mean_ci(planner)}
-    return out
+    return _under_schedulers(p, method, p.evaluation.train_seeds)
 
 
 def rb_contention(profile: str | Profile) -> dict[str, float]:
@@ -203,7 +199,11 @@ def rb_contention(profile: str | Profile) -> dict[str, float]:
     from .evaluation import make_env, run_episode
     from .policies import HoverPlanner
 
-    class _Covered(gym.Wrapper):
+    class _Covered(gym.Wrapper):  # keeps each slot's count of covered devices with data
+        def __init__(self, env):
+            super().__init__(env)
+            self.counts: list[int] = []
+
         def step(self, action):
             out = super().step(action)
             self.counts.append(out[4]["n_covered"])
@@ -211,7 +211,6 @@ def rb_contention(profile: str | Profile) -> dict[str, float]:
 
     p = load_profile(profile)
     env = _Covered(make_env(p.system, layout_seed=p.evaluation.layout_seed))
-    env.counts = []
     for seed in p.evaluation.seeds:
         run_episode(env, HoverPlanner(), seed, record=False)
     n = np.asarray(env.counts)
