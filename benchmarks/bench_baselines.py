@@ -19,13 +19,13 @@ import torch
 
 from uavdc_core import HoverPlanner, load_profile
 from uavdc_core.baselines import BASELINES, BaselineConfig, train_baseline
-from uavdc_core.datasets import OfflineDataset
+from uavdc_core.datasets import OfflineDataset, policy_dataset
 from uavdc_core.evaluation import evaluate, make_env
 
 
 def planner_episodes(env, seeds) -> OfflineDataset:
     """One HoverPlanner episode per reset seed."""
-    return OfflineDataset.from_policy(env, HoverPlanner(), seeds, {"behaviour": "HoverPlanner"})
+    return policy_dataset(env, HoverPlanner(), seeds, {"behaviour": "HoverPlanner"})
 
 
 def main() -> None:

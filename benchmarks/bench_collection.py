@@ -32,7 +32,7 @@ def main() -> None:
     print(f"profile={profile.name} algo={args.algo} episodes={len(seeds)} agent={agent.cache_key}")
     for batch in sorted({1, cfg.batch_envs}):
         start = time.perf_counter()
-        episodes = rollout(agent.model, lambda: make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
+        episodes = rollout(agent.model, make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
                            batch_envs=batch, progress=False)
         wall = time.perf_counter() - start
         steps = sum(len(e["actions"]) for e in episodes)

@@ -20,7 +20,7 @@ import torch
 
 from uavdc_core import RandomPolicy, load_profile
 from uavdc_core.crdt import train_dt
-from uavdc_core.datasets import OfflineDataset
+from uavdc_core.datasets import OfflineDataset, policy_dataset
 from uavdc_core.evaluation import evaluate, make_env, run_episode
 
 
@@ -55,7 +55,7 @@ def main() -> None:
     out: dict[str, object] = {"profile": prof.name, "episodes": args.episodes, "horizon": prof.system.horizon}
 
     # A DT of the profile's shape (two training steps: evaluation cost does not depend on weights).
-    data = OfflineDataset.from_policy(env, RandomPolicy(env.action_space, seed=0), [1, 2])
+    data = policy_dataset(env, RandomPolicy(env.action_space, seed=0), [1, 2])
     from uavdc_core.experiments import Job, _dt_config
     cfg = _dt_config(prof, Job("llm_crdt")).replace(steps=2, eval_every=0)
     if args.layers is not None:

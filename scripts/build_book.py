@@ -23,6 +23,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"
+CLAIMS_PAGE = "09_claims"  # reads every other page's results, so it runs last
 KEY_PACKAGES = ["uavdc", "numpy", "scipy", "torch", "transformers", "peft", "gymnasium",
                 "stable-baselines3", "minari", "papermill", "jupyter-book", "matplotlib"]
 
@@ -71,9 +72,14 @@ def kernel_name() -> str:
 
 
 def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERATED,
-            extra: dict | None = None) -> list[dict]:
-    """Run each page's notebook with papermill; returns one log record per page."""
-    import papermill as pm
+            extra: dict | None = None, workers: int | None = None) -> list[dict]:
+    """Run each page's notebook with papermill; returns one log record per page, in book order.
+
+    Pages run ``workers`` at a time (default: the training pool's count), each in its own kernel:
+    no page reads another's results except the claims page, which runs after all the others."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from uavdc_core.experiments import default_workers
 
     out_dir.mkdir(parents=True, exist_ok=True)
     # The pages' kernels draw no progress bars (a static page would show them as stderr noise) and
@@ -81,22 +87,28 @@ def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERAT
     # and everything else a page writes to stderr stays visible in the book.
     os.environ["TQDM_DISABLE"] = "1"
     os.environ["PYTHONWARNINGS"] = ",".join(filter(None, [os.environ.get("PYTHONWARNINGS"), "ignore:IProgress not found"]))
-    log = []
-    for page in load_pages():
-        if "notebook" not in page or (only and page["output"] not in only):
-            continue
-        params = {"profile": profile, **page["parameters"], **(extra or {})}
-        out = out_dir / f"{page['output']}.ipynb"
-        print(f"[book] {page['output']}: {page['notebook']} {params}", flush=True)
-        t0 = time.perf_counter()
-        pm.execute_notebook(str(ROOT / page["notebook"]), str(out), parameters=params,
-                            kernel_name=kernel_name(), cwd=str(ROOT), progress_bar=False)
-        wall = time.perf_counter() - t0
-        finish_page(out, page.get("title"))
-        print(f"[book] {page['output']}: {wall:.1f} s", flush=True)
-        log.append({"page": page["output"], "notebook": page["notebook"], "parameters": params,
-                    "wall_s": round(wall, 2)})
-    return log
+    pages = [p for p in load_pages() if "notebook" in p and (not only or p["output"] in only)]
+    readers = [p for p in pages if p["output"] == CLAIMS_PAGE]
+    with ThreadPoolExecutor(max_workers=workers or default_workers()) as pool:
+        log = list(pool.map(lambda page: _execute_page(page, profile, out_dir, extra),
+                            [p for p in pages if p not in readers]))
+    return log + [_execute_page(page, profile, out_dir, extra) for page in readers]
+
+
+def _execute_page(page: dict, profile: str, out_dir: Path, extra: dict | None) -> dict:
+    import papermill as pm
+
+    params = {"profile": profile, **page["parameters"], **(extra or {})}
+    out = out_dir / f"{page['output']}.ipynb"
+    print(f"[book] {page['output']}: {page['notebook']} {params}", flush=True)
+    t0 = time.perf_counter()
+    pm.execute_notebook(str(ROOT / page["notebook"]), str(out), parameters=params,
+                        kernel_name=kernel_name(), cwd=str(ROOT), progress_bar=False)
+    wall = time.perf_counter() - t0
+    finish_page(out, page.get("title"))
+    print(f"[book] {page['output']}: {wall:.1f} s", flush=True)
+    return {"page": page["output"], "notebook": page["notebook"], "parameters": params,
+            "wall_s": round(wall, 2)}
 
 
 def finish_page(notebook: Path, title: str | None = None) -> None:
@@ -124,7 +136,7 @@ def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
     from uavdc_core.pages import doc_link
     from uavdc_core.results import load_results
 
-    r = load_results("09_claims", profile)
+    r = load_results(CLAIMS_PAGE, profile)
     path = out_dir / "verdicts.md"
     out_dir.mkdir(parents=True, exist_ok=True)
     if not r:
@@ -207,7 +219,8 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
              "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
              "each page ran at, its parameters and wall time, the package versions and the machine.", "",
              f"Commit: `{commit}`. Total execution time of the pages below: "
-             f"{sum(r['wall_s'] for r in records):.0f} s (expensive steps are cached; a rebuild reuses them).{cache_line}",
+             f"{sum(r['wall_s'] for r in records):.0f} s, summed over pages that run side by side, the claims page "
+             f"last (expensive steps are cached; a rebuild reuses them).{cache_line}",
              "" if train_s is None else
              f"Before executing the pages, the build trained and evaluated every job the pages ask for in one "
              f"pool of worker processes: {train_s:.0f} s. The page times below are then mostly reading the cache.", "",

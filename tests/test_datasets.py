@@ -128,12 +128,12 @@ def test_rollout_is_deterministic_given_seeds(profile, cache):
 
     agent = train_behaviour(profile, "sac")
     seeds = [600_001, 600_002, 600_003]
-    runs = [datasets.rollout(agent.model, lambda: make_behaviour_env(profile), seeds, "sample",
+    runs = [datasets.rollout(agent.model, make_behaviour_env(profile), seeds, "sample",
                              rng_seed=5, batch_envs=2, progress=False) for _ in range(2)]
     for a, b in zip(*runs):
         for key in ("observations", "actions", "rewards"):
             np.testing.assert_array_equal(a[key], b[key])
-    other = datasets.rollout(agent.model, lambda: make_behaviour_env(profile), seeds, "sample",
+    other = datasets.rollout(agent.model, make_behaviour_env(profile), seeds, "sample",
                              rng_seed=6, batch_envs=2, progress=False)
     assert not np.array_equal(other[0]["actions"], runs[0][0]["actions"])
 

@@ -21,7 +21,6 @@ curve and the wall time. Loading it never retrains.
 from __future__ import annotations
 
 import copy
-import dataclasses
 import json
 import time
 from dataclasses import dataclass
@@ -32,6 +31,7 @@ import gymnasium as gym
 import numpy as np
 
 from . import cache
+from .checks import Checked, choice, flag, integer, number, seq, spec, text
 from .env import UAVDataCollectionEnv
 from .evaluation import evaluate
 
@@ -46,108 +46,70 @@ TRAIN_SEED_STRIDE = 10_000
 
 
 @dataclass(frozen=True)
-class BehaviourConfig:
+class BehaviourConfig(Checked):
     """Knobs of the online behaviour agents (the ``behaviour`` section of a profile)."""
 
-    total_timesteps: int = 300_000
+    SECTION = "behaviour"
+
+    total_timesteps: int = spec(300_000, integer(1))
     """Environment steps of online training."""
-    reward_scale: float = 100.0
+    reward_scale: float = spec(100.0, number(0, low_open=True))
     """Training reward = reward_scale * slot efficiency (training only; curves use the true reward)."""
-    net_arch: tuple[int, ...] = (256, 256)
+    net_arch: tuple[int, ...] = spec((256, 256), seq(integer(1)))
     """Hidden layers of the actor and of each critic."""
-    features: str = "raw"
+    features: str = spec("raw", choice(*FEATURES))
     """Network input: "raw" (the observation) or "covered_data" (it, plus the data left on each
     covered device, coverage x remaining: a product an MLP finds hard to learn)."""
-    td3_features: str | None = None
+    td3_features: str | None = spec(None, choice(*FEATURES, optional=True))
     """TD3's network input if it differs from ``features`` (None: ``features``)."""
-    learning_rate: float = 3e-4
+    learning_rate: float = spec(3e-4, number(0, low_open=True))
     """Adam learning rate of actor and critics."""
-    batch_size: int = 256
+    batch_size: int = spec(256, integer(1))
     """Minibatch size of each gradient step."""
-    buffer_size: int = 300_000
+    buffer_size: int = spec(300_000, integer(1))
     """Replay buffer capacity, transitions."""
-    learning_starts: int = 5_000
+    learning_starts: int = spec(5_000, integer(0))
     """Random-action steps before the first update."""
-    train_freq: int = 4
+    train_freq: int = spec(4, integer(1))
     """Environment steps between update phases."""
-    gradient_steps: int = 2
+    gradient_steps: int = spec(2, integer(1))
     """Gradient steps per update phase."""
-    gamma: float = 0.99
+    gamma: float = spec(0.99, number(0, 1, high_open=True))
     """Discount factor."""
-    tau: float = 0.005
+    tau: float = spec(0.005, number(0, low_open=True))
     """Polyak coefficient of the target networks (eq. 26's form)."""
     ent_coef: str | float = "auto"
     """SAC entropy coefficient: a float, or "auto" / "auto_<init>" to tune it."""
     target_entropy: str | float = "auto"
     """SAC target entropy: "auto" (= -action_dim) or a float."""
-    td3_sigma: float = 0.1
+    td3_sigma: float = spec(0.1, number(0))
     """TD3 Gaussian exploration noise (std, in action units) during training."""
-    td3_noise: str = "normal"
+    td3_noise: str = spec("normal", choice("normal", "ou"))
     """TD3 exploration noise: "normal" (i.i.d. Gaussian) or "ou" (Ornstein-Uhlenbeck, correlated in time)."""
-    td3_policy_delay: int = 2
+    td3_policy_delay: int = spec(2, integer(1))
     """TD3 actor update delay."""
-    td3_gamma: float | None = None
+    td3_gamma: float | None = spec(None, number(0, 1, high_open=True, optional=True))
     """TD3's discount factor if it differs from ``gamma`` (None: ``gamma``)."""
-    td3_reward_scale: float | None = None
+    td3_reward_scale: float | None = spec(None, number(0, low_open=True, optional=True))
     """TD3's training reward scale if it differs from ``reward_scale`` (None: ``reward_scale``)."""
-    eval_every: int = 10_000
+    eval_every: int = spec(10_000, integer(1))
     """Environment steps between learning-curve evaluations."""
-    eval_episodes: int = 5
+    eval_episodes: int = spec(5, integer(1))
     """Episodes per learning-curve point (the first of the fixed evaluation seeds)."""
-    keep_best: bool = True
+    keep_best: bool = spec(True, flag())
     """Also keep the curve checkpoint best on the validation seeds, to collect the datasets with
     (the agent as a compared method is always its last checkpoint)."""
-    val_episodes: int = 5
+    val_episodes: int = spec(5, integer(1))
     """Validation episodes per curve point for ``keep_best`` (training-range seeds, not evaluation)."""
-    device: str = "cpu"
+    device: str = spec("cpu", text())
     """torch device of the SB3 model ("cpu", "cuda", "auto"); small MLPs are often fastest on CPU."""
-    torch_threads: int = 1
+    torch_threads: int = spec(1, integer(1))
     """torch intra-op threads while training (small nets: one thread is fastest and leaves cores free)."""
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "net_arch", tuple(int(h) for h in self.net_arch))
-        positive_ints = ["total_timesteps", "batch_size", "buffer_size", "train_freq", "gradient_steps",
-                         "td3_policy_delay", "eval_every", "eval_episodes", "val_episodes", "torch_threads"]
-        for name in positive_ints:
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError(f"BehaviourConfig.{name} must be an integer >= 1, got {value!r}")
-        if isinstance(self.learning_starts, bool) or not isinstance(self.learning_starts, int) \
-                or self.learning_starts < 0:
-            raise ValueError(f"BehaviourConfig.learning_starts must be an integer >= 0, "
-                             f"got {self.learning_starts!r}")
-        for name in ["reward_scale", "learning_rate", "tau"]:
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not value > 0:
-                raise ValueError(f"BehaviourConfig.{name} must be a number > 0, got {value!r}")
-        for name in ["gamma", "td3_gamma"]:
-            value = getattr(self, name)
-            if value is not None and not (isinstance(value, (int, float)) and 0.0 <= value < 1.0):
-                raise ValueError(f"BehaviourConfig.{name} must lie in [0, 1), got {value!r}")
-        if self.td3_reward_scale is not None and not (isinstance(self.td3_reward_scale, (int, float))
-                                                      and self.td3_reward_scale > 0):
-            raise ValueError(f"BehaviourConfig.td3_reward_scale must be a number > 0 or null, "
-                             f"got {self.td3_reward_scale!r}")
-        if not isinstance(self.td3_sigma, (int, float)) or self.td3_sigma < 0:
-            raise ValueError(f"BehaviourConfig.td3_sigma must be a number >= 0, got {self.td3_sigma!r}")
-        if not self.net_arch or min(self.net_arch) < 1:
-            raise ValueError(f"BehaviourConfig.net_arch must list positive layer widths, got {self.net_arch!r}")
-        if not isinstance(self.keep_best, bool):
-            raise ValueError(f"BehaviourConfig.keep_best must be true or false, got {self.keep_best!r}")
-        for name in ["features", "td3_features"]:
-            value = getattr(self, name)
-            if value is not None and value not in FEATURES:
-                raise ValueError(f"BehaviourConfig.{name} must be one of {FEATURES}, got {value!r}")
-        if self.td3_noise not in ("normal", "ou"):
-            raise ValueError(f"BehaviourConfig.td3_noise must be one of ('normal', 'ou'), got {self.td3_noise!r}")
-        if isinstance(self.ent_coef, str) and not self.ent_coef.startswith("auto"):
-            raise ValueError(f"BehaviourConfig.ent_coef must be a float, 'auto' or 'auto_<init>', "
+    def check_together(self) -> None:
+        if isinstance(self.ent_coef, str) and not self.ent_coef.startswith("auto"):  # SB3's forms
+            raise ValueError(f"{self.field_name('ent_coef')} must be a number, 'auto' or 'auto_<init>', "
                              f"got {self.ent_coef!r}")
-
-    def to_dict(self) -> dict[str, Any]:
-        d = dataclasses.asdict(self)
-        d["net_arch"] = list(self.net_arch)
-        return d
 
     def gamma_of(self, algo: str) -> float:
         """The discount factor ``algo`` trains with."""
@@ -292,7 +254,9 @@ def _model_class(algo: str):
 def _build_model(algo: str, cfg: BehaviourConfig, env: gym.Env, seed: int):
     from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 
-    policy_kwargs: dict[str, Any] = {"net_arch": list(cfg.net_arch)}
+    # Adam's multi-tensor step: the same arithmetic as the per-tensor loop (bit-identical parameters
+    # after 6k SAC and TD3 steps), ~7 % less wall time at these small networks.
+    policy_kwargs: dict[str, Any] = {"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"foreach": True}}
     if cfg.features_of(algo) == "covered_data":
         policy_kwargs["features_extractor_class"] = _covered_data_extractor()
     common = dict(learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,

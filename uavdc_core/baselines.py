@@ -34,6 +34,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from .checks import Checked, choice, flag, integer, number, spec
 from .offline_data import OfflineDataset
 from .networks import CriticEnsemble, TanhActor, frozen_copy, mlp, soft_update
 
@@ -46,66 +47,68 @@ _ACTIVATIONS = {"mish": nn.Mish, "relu": nn.ReLU}
 
 
 @dataclass(frozen=True)
-class BaselineConfig:
+class BaselineConfig(Checked):
     """Knobs of the three baselines. Defaults follow the original papers (TD3+BC, SAC-N) and the
     paper's critic (three layers of 512 Mish units); the ``baselines`` profile section scales them."""
 
-    steps: int = 1_000_000
+    SECTION = "baselines"
+
+    steps: int = spec(1_000_000, integer(1))
     """Gradient steps (one batch each)."""
-    batch_size: int = 256
+    batch_size: int = spec(256, integer(1))
     """Transitions per batch, sampled uniformly with replacement."""
-    actor_lr: float = 3e-4
+    actor_lr: float = spec(3e-4, number(0, low_open=True))
     """Adam learning rate of the policy."""
-    critic_lr: float = 3e-4
+    critic_lr: float = spec(3e-4, number(0, low_open=True))
     """Adam learning rate of the critics (TD3+BC, SAC-N)."""
-    gamma: float = 0.99
+    gamma: float = spec(0.99, number(0, 1, high_open=True))
     """Discount factor of the TD targets."""
-    tau: float = 0.005
+    tau: float = spec(0.005, number(0, 1, low_open=True))
     """Soft-update coefficient rho of the target networks, eq. (26)."""
-    actor_hidden: int = 256
+    actor_hidden: int = spec(256, integer(1))
     """Width of the policy MLP's hidden layers."""
-    actor_layers: int = 2
+    actor_layers: int = spec(2, integer(1))
     """Hidden layers of the policy MLP."""
-    critic_hidden: int = 512
+    critic_hidden: int = spec(512, integer(1))
     """Width of every critic's hidden layers (the paper's critics: 512)."""
-    critic_layers: int = 3
+    critic_layers: int = spec(3, integer(1))
     """Hidden layers of every critic (the paper's critics: 3)."""
-    critic_activation: str = "mish"
+    critic_activation: str = spec("mish", choice(*_ACTIVATIONS))
     """Activation of the critics: "mish" (the paper's) or "relu" (TD3+BC's original)."""
-    normalize_states: bool = True
+    normalize_states: bool = spec(True, flag())
     """Standardise states with the dataset's mean and std (TD3+BC does; the policy keeps the
     statistics and applies them at inference)."""
-    norm_eps: float = 1e-3
+    norm_eps: float = spec(1e-3, number(0, low_open=True))
     """Added to the state std, as in TD3+BC, so constant features do not divide by zero."""
-    reward_scale: float = 100.0
+    reward_scale: float = spec(100.0, number(0, low_open=True))
     """Rewards are multiplied by this in the TD targets. Slot efficiencies are ~1e-2 MB/J, far
     below the ~1 per step that SAC's temperature (which starts at 1) and Adam's learning rates
     are tuned for; TD3+BC is invariant to it (lambda divides by mean |Q|), BC ignores rewards."""
-    td3_alpha: float = 2.5
+    td3_alpha: float = spec(2.5, number(0))
     """TD3+BC's alpha: lambda = alpha / mean |Q| weighs the Q term against the BC term."""
-    policy_noise: float = 0.2
+    policy_noise: float = spec(0.2, number(0))
     """TD3 target policy smoothing: std of the Gaussian noise added to the target action."""
-    noise_clip: float = 0.5
+    noise_clip: float = spec(0.5, number(0))
     """TD3 target policy smoothing: the noise is clipped to [-noise_clip, noise_clip]."""
-    policy_freq: int = 2
+    policy_freq: int = spec(2, integer(1))
     """TD3 delayed updates: actor and targets are updated every ``policy_freq`` critic steps."""
-    n_critics: int = 4
+    n_critics: int = spec(4, integer(1))
     """SAC-N's ensemble size N (the paper uses four critics)."""
-    alpha_lr: float = 3e-4
+    alpha_lr: float = spec(3e-4, number(0, low_open=True))
     """Adam learning rate of SAC-N's log entropy temperature."""
-    init_temperature: float = 1.0
+    init_temperature: float = spec(1.0, number(0, low_open=True))
     """SAC-N's initial entropy temperature alpha (the fixed one when ``auto_entropy`` is off)."""
-    auto_entropy: bool = True
+    auto_entropy: bool = spec(True, flag())
     """Tune SAC-N's temperature towards ``target_entropy`` (Haarnoja et al., 2018)."""
-    target_entropy: float | None = None
+    target_entropy: float | None = spec(None, number(optional=True))
     """SAC-N's target entropy; None means -dim(action) = -3."""
-    eval_every: int = 5000
+    eval_every: int = spec(5000, integer(1))
     """Steps between calls of the evaluation callback (also called after the last step)."""
-    log_every: int = 1
+    log_every: int = spec(1, integer(1))
     """Steps between logged rows of the training metrics."""
-    device: str = "cpu"
+    device: str = spec("cpu", choice(*_DEVICES))
     """"cpu", "cuda" or "auto" (cuda when available)."""
-    torch_threads: int = 1
+    torch_threads: int = spec(1, integer(1))
     """torch threads of the job (part of its key: results depend on the thread count)."""
 
     # Fields only some methods read: the others' cache keys leave them out (changing SAC-N's
@@ -120,41 +123,6 @@ class BaselineConfig:
     def for_method(self, method: str) -> dict[str, Any]:
         """The fields that determine ``method``'s model (its part of a cache key)."""
         return {k: v for k, v in dataclasses.asdict(self).items() if method in self.ONLY.get(k, (method,))}
-
-    def __post_init__(self) -> None:
-        positive_int = ("steps", "batch_size", "actor_hidden", "actor_layers", "critic_hidden",
-                        "critic_layers", "policy_freq", "n_critics", "eval_every", "log_every", "torch_threads")
-        for name in positive_int:
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-                raise ValueError(f"baselines.{name} must be an integer >= 1, got {v!r}")
-        positive = ("actor_lr", "critic_lr", "alpha_lr", "norm_eps", "reward_scale", "init_temperature")
-        for name in positive:
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not v > 0:
-                raise ValueError(f"baselines.{name} must be a number > 0, got {v!r}")
-        for name in ("td3_alpha", "policy_noise", "noise_clip"):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not v >= 0:
-                raise ValueError(f"baselines.{name} must be a number >= 0, got {v!r}")
-        for name in ("normalize_states", "auto_entropy"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"baselines.{name} must be true or false, got {getattr(self, name)!r}")
-        if not 0.0 <= self.gamma < 1.0:
-            raise ValueError(f"baselines.gamma must lie in [0, 1), got {self.gamma!r}")
-        if not 0.0 < self.tau <= 1.0:
-            raise ValueError(f"baselines.tau must lie in (0, 1], got {self.tau!r}")
-        if self.critic_activation not in _ACTIVATIONS:
-            raise ValueError(f"baselines.critic_activation must be one of {sorted(_ACTIVATIONS)}, "
-                             f"got {self.critic_activation!r}")
-        if self.device not in _DEVICES:
-            raise ValueError(f"baselines.device must be one of {_DEVICES}, got {self.device!r}")
-        if self.target_entropy is not None and not isinstance(self.target_entropy, (int, float)):
-            raise ValueError("baselines.target_entropy must be a number or None, "
-                             f"got {self.target_entropy!r}")
-
-    def replace(self, **changes: Any) -> "BaselineConfig":
-        return dataclasses.replace(self, **changes)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -277,13 +245,19 @@ def _frozen(module: nn.Module):
         module.requires_grad_(True)
 
 
+def _adam(params, lr: float) -> torch.optim.Adam:
+    """Adam with its multi-tensor step: the per-tensor loop's arithmetic (bit-identical parameters
+    after 600 steps of BC, TD3+BC and SAC-N), and TD3+BC trains ~15 % faster."""
+    return torch.optim.Adam(params, lr=lr, foreach=True)
+
+
 class _BC:
     """Behaviour cloning: minimise E (pi(s) - a)^2 over the dataset."""
 
     def __init__(self, policy: BaselinePolicy, cfg: BaselineConfig, obs_dim: int, act_dim: int,
                  device: torch.device, generator: torch.Generator):
         self.policy = policy
-        self.opt = torch.optim.Adam(policy.actor.parameters(), lr=cfg.actor_lr)
+        self.opt = _adam(policy.actor.parameters(), cfg.actor_lr)
         self.critic = None
 
     def parameters(self) -> list[nn.Parameter]:
@@ -307,8 +281,8 @@ class _TD3BC:
         self.critic = CriticEnsemble(obs_dim, act_dim, 2, cfg.critic_hidden, cfg.critic_layers,
                                      _ACTIVATIONS[cfg.critic_activation]).to(device)
         self.critic_target = frozen_copy(self.critic)
-        self.actor_opt = torch.optim.Adam(policy.actor.parameters(), lr=cfg.actor_lr)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.critic_lr)
+        self.actor_opt = _adam(policy.actor.parameters(), cfg.actor_lr)
+        self.critic_opt = _adam(self.critic.parameters(), cfg.critic_lr)
         self._last_actor: dict[str, torch.Tensor] = {}
 
     def parameters(self) -> list[nn.Parameter]:
@@ -361,8 +335,8 @@ class _SACN:
         self.critic = CriticEnsemble(obs_dim, act_dim, cfg.n_critics, cfg.critic_hidden,
                                      cfg.critic_layers, _ACTIVATIONS[cfg.critic_activation]).to(device)
         self.critic_target = frozen_copy(self.critic)
-        self.actor_opt = torch.optim.Adam(policy.actor.parameters(), lr=cfg.actor_lr)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.critic_lr)
+        self.actor_opt = _adam(policy.actor.parameters(), cfg.actor_lr)
+        self.critic_opt = _adam(self.critic.parameters(), cfg.critic_lr)
         self.log_alpha = torch.tensor(math.log(cfg.init_temperature), device=device,
                                       requires_grad=cfg.auto_entropy)
         self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr) if cfg.auto_entropy else None

@@ -1,13 +1,144 @@
-"""Validation of notebook parameters: a bad value fails at the parameters cell, naming the
-parameter and what is allowed."""
+"""Validation in one place: of every config field (declared once, beside the field, as a
+:class:`Rule` in its ``metadata``; :class:`Checked` applies them) and of notebook parameters. A bad
+value fails where it enters, naming the field as a user writes it in YAML (``dt.lora_rank``) or the
+page parameter, what is allowed, and what it got."""
 from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
+import dataclasses
+import math
+import numbers
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, ClassVar, Iterable, Mapping
 
-__all__ = ["checkpoint_file", "check_int", "check_choice", "check_fraction_list", "check_seeds", "reject_unknown_parameters"]
+__all__ = ["Rule", "Checked", "spec", "integer", "number", "flag", "choice", "text", "seq",
+           "checkpoint_file", "check_int", "check_choice", "check_fraction_list", "check_seeds",
+           "reject_unknown_parameters"]
+
+
+# -- config fields -----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Rule:
+    """What one config field accepts. ``also``: literal values allowed besides the rule (e.g.
+    ``"full"`` for a LoRA rank); ``optional``: None (YAML ``null``) is allowed."""
+
+    kind: str  # "int", "number", "flag", "choice", "text" or "seq"
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+    choices: tuple = ()
+    optional: bool = False
+    also: tuple = ()
+    item: "Rule | None" = None
+
+    def describe(self) -> str:
+        what = {"int": "an integer", "number": "a number", "flag": "true or false", "text": "a non-empty string",
+                "choice": f"one of {self.choices}", "seq": "a non-empty list"}[self.kind]
+        if self.low is not None and self.high is not None:
+            what += f" in {'(' if self.low_open else '['}{self.low:g}, {self.high:g}{')' if self.high_open else ']'}"
+        elif self.low is not None:
+            what += f" {'>' if self.low_open else '>='} {self.low:g}"
+        elif self.high is not None:
+            what += f" {'<' if self.high_open else '<='} {self.high:g}"
+        if self.item is not None:
+            what += f" of {self.item.describe().replace('an integer', 'integers').replace('a number', 'numbers')}"
+        alternatives = [repr(a) for a in self.also] + (["null"] if self.optional else [])
+        return what + "".join(f" or {a}" for a in alternatives)
+
+    def accepts(self, value: Any) -> bool:
+        if (value is None and self.optional) or (value in self.also and not isinstance(value, bool)):
+            return True
+        if self.kind == "flag":
+            return isinstance(value, bool)
+        if self.kind == "choice":
+            return value in self.choices
+        if self.kind == "text":
+            return isinstance(value, str) and bool(value)
+        if self.kind == "seq":
+            return isinstance(value, (list, tuple)) and bool(value) and (
+                self.item is None or all(self.item.accepts(v) for v in value))
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+            return False
+        if self.kind == "int" and not isinstance(value, numbers.Integral):
+            return False
+        if self.low is not None and (value <= self.low if self.low_open else value < self.low):
+            return False
+        return self.high is None or (value < self.high if self.high_open else value <= self.high)
+
+
+def integer(low: float | None = None, high: float | None = None, *, optional: bool = False, also: tuple = ()) -> Rule:
+    return Rule("int", low, high, optional=optional, also=also)
+
+
+def number(low: float | None = None, high: float | None = None, *, low_open: bool = False,
+           high_open: bool = False, optional: bool = False) -> Rule:
+    return Rule("number", low, high, low_open, high_open, optional=optional)
+
+
+def flag() -> Rule:
+    return Rule("flag")
+
+
+def choice(*options: Any, optional: bool = False) -> Rule:
+    return Rule("choice", choices=tuple(options), optional=optional)
+
+
+def text(*, optional: bool = False) -> Rule:
+    return Rule("text", optional=optional)
+
+
+def seq(item: Rule | None = None) -> Rule:
+    return Rule("seq", item=item)
+
+
+def spec(default: Any = dataclasses.MISSING, rule: Rule | None = None, *, factory: Any = dataclasses.MISSING) -> Any:
+    """A dataclass field with its :class:`Rule` (``dataclasses.field`` with ``metadata={"rule": rule}``)."""
+    return dataclasses.field(default=default, default_factory=factory, metadata={"rule": rule})
+
+
+class Checked:
+    """Base of every config dataclass: each field's :class:`Rule` is checked on construction (and
+    so by :meth:`replace`), lists become tuples (configs are frozen and hashable), and
+    :meth:`check_together` holds the few checks that span fields. ``SECTION`` is the profile section
+    the fields are written under, and prefixes every error."""
+
+    SECTION: ClassVar[str] = ""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, list):
+                value = tuple(value)
+                object.__setattr__(self, f.name, value)
+            rule = f.metadata.get("rule")
+            if rule is not None and not rule.accepts(value):
+                raise ValueError(f"{self.field_name(f.name)} must be {rule.describe()}, got {value!r}")
+        self.check_together()
+
+    def check_together(self) -> None:
+        """Checks that span fields (override; raise ``ValueError`` via :meth:`field_name`)."""
+
+    @classmethod
+    def field_name(cls, name: str) -> str:
+        return f"{cls.SECTION}.{name}" if cls.SECTION else name
+
+    def replace(self, **changes: Any):
+        """A copy with some fields changed, checked again; an unknown field is an error."""
+        allowed = [f.name for f in dataclasses.fields(self)]
+        unknown = sorted(set(changes) - set(allowed))
+        if unknown:
+            raise ValueError(f"{self.SECTION or type(self).__name__} has no field(s) {unknown}; allowed: {allowed}")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as YAML would hold them (tuples as lists)."""
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(self).items()}
+
+
+# -- notebook parameters -----------------------------------------------------------------------------
 
 _KERNEL_NAMES = {"In", "Out", "exit", "quit", "get_ipython", "open"}
 

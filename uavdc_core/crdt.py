@@ -20,7 +20,7 @@ from __future__ import annotations
 import copy
 import json
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
@@ -28,6 +28,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from .checks import Checked, choice, integer, number, spec, text
 from .backbones import BackboneInfo, apply_lora, backbone_family, load_backbone
 from .offline_data import OfflineDataset
 from .dt import DecisionTransformer
@@ -43,59 +44,61 @@ _TOKEN_EMBEDDINGS = ("wte.weight", "embed_tokens.weight")  # never used: we feed
 
 
 @dataclass(frozen=True)
-class DTConfig:
+class DTConfig(Checked):
     """Knobs of the decision transformers; defaults are the paper's (Section V)."""
 
-    backbone: str = "smollm2"
+    SECTION = "dt"
+
+    backbone: str = spec("smollm2", text())
     """'smollm2' (embedded), 'gpt2' ... 'gpt2-xl' (the paper uses gpt2; needs local weights),
     'random[:name]' or a folder. Method 'dt' always uses this architecture with random weights."""
-    n_layers: int | None = None
+    n_layers: int | None = spec(None, integer(1, optional=True))
     """Keep the first n_layers transformer blocks (None: all)."""
-    lora_rank: int | str = 16
+    lora_rank: int | str = spec(16, integer(0, also=("full",)))
     """LoRA rank r; 0 = frozen backbone, no adapters; 'full' = full fine-tuning. Ignored by 'dt'."""
-    lora_alpha: float = 32.0
+    lora_alpha: float = spec(32.0, number(0, low_open=True))
     """LoRA scaling alpha (W + alpha / r B A)."""
-    context_len: int = 20
+    context_len: int = spec(20, integer(1))
     """Context length K (steps; the backbone sees 3K tokens)."""
-    batch_size: int = 128
+    batch_size: int = spec(128, integer(1))
     """Segments per batch B."""
-    steps: int = 8000
+    steps: int = spec(8000, integer(1))
     """Gradient steps (1000 epochs x E / B = 1000 / 128 batches)."""
-    lr: float = 1e-5
+    lr: float = spec(1e-5, number(0, low_open=True))
     """AdamW learning rate of the DT (encoder, decoder and, unless lr_backbone, the backbone part)."""
-    lr_backbone: float | None = None
+    lr_backbone: float | None = spec(None, number(0, low_open=True, optional=True))
     """Separate learning rate of the trainable backbone part (LoRA adapters or all weights)."""
-    critic_lr: float = 1e-5
+    critic_lr: float = spec(1e-5, number(0, low_open=True))
     """AdamW learning rate of the critics."""
-    weight_decay: float = 1e-4
+    weight_decay: float = spec(1e-4, number(0))
     """AdamW weight decay of the DT (the critics use none)."""
-    grad_clip: float = 0.25
+    grad_clip: float = spec(0.25, number(0, low_open=True))
     """Clip the global gradient norm of each optimiser's parameters (the original DT's 0.25)."""
-    warmup_steps: int = 0
+    warmup_steps: int = spec(0, integer(0))
     """Linear learning-rate warm-up of the DT."""
-    gamma: float = 0.99
+    gamma: float = spec(0.99, number(0, 1, high_open=True))
     """Discount of the n-step TD target, eq. (23)."""
-    rho: float = 0.005
+    rho: float = spec(0.005, number(0, 1, low_open=True))
     """Soft-update coefficient, eq. (26)."""
-    lam: float = 1.0
+    lam: float = spec(1.0, number(0))
     """Weight lambda of the critic term in eq. (25)."""
-    lam_mode: str = "literal"
+    lam_mode: str = spec("literal", choice(*LAM_MODES))
     """'literal': L_DT - lambda mean Q (eq. 25); 'normalised': the Q term divided by the detached
     mean |Q|, as TD3+BC and QT do, so lambda is scale free."""
-    critic_hidden: int = 512
-    critic_layers: int = 3
-    rtg_scale: float | None = None
+    critic_hidden: int = spec(512, integer(1))
+    critic_layers: int = spec(3, integer(1))
+    rtg_scale: float | None = spec(None, number(0, low_open=True, optional=True))
     """R^ is divided by it before the encoder; None = the largest return in the dataset."""
-    target_return: float | None = None
+    target_return: float | None = spec(None, number(optional=True))
     """R^_1 at inference; None = the largest return in the training dataset."""
-    eval_every: int = 0
+    eval_every: int = spec(0, integer(0))
     """Call eval_fn every eval_every steps (0: only at the end)."""
-    device: str = "auto"
+    device: str = spec("auto", text())
     """'auto' (cuda when available), 'cpu', 'cuda', ..."""
-    precision: str = "fp32"
+    precision: str = spec("fp32", choice(*PRECISIONS))
     """'fp32', or 'bf16': forward and backward under torch.autocast (bfloat16 matmuls, fp32
     master weights and optimiser state), in training and in the controller."""
-    torch_threads: int = 1
+    torch_threads: int = spec(1, integer(1))
     """torch threads of the job (part of its key: results depend on the thread count)."""
 
     # Fields only some methods read: the others' cache keys leave them out, so changing one
@@ -107,55 +110,6 @@ class DTConfig:
     def for_method(self, method: str) -> dict[str, Any]:
         """The fields that determine ``method``'s model (its part of a cache key)."""
         return {k: v for k, v in self.to_dict().items() if method in self.ONLY.get(k, (method,))}
-
-    def __post_init__(self) -> None:
-        def bad(name: str, allowed: str) -> ValueError:
-            return ValueError(f"dt.{name} must be {allowed}, got {getattr(self, name)!r}")
-
-        def is_int(v: Any) -> bool:
-            return isinstance(v, (int, np.integer)) and not isinstance(v, bool)
-
-        if not isinstance(self.backbone, str) or not self.backbone:
-            raise bad("backbone", "'smollm2', a GPT-2 name, 'random[:name]' or a folder")
-        if self.n_layers is not None and not (is_int(self.n_layers) and self.n_layers >= 1):
-            raise bad("n_layers", "None or an int >= 1")
-        if self.lora_rank != "full" and not (is_int(self.lora_rank) and self.lora_rank >= 0):
-            raise bad("lora_rank", "an int >= 0 or 'full'")
-        for name in ("context_len", "batch_size", "steps", "critic_hidden", "critic_layers"):
-            if not (is_int(getattr(self, name)) and getattr(self, name) >= 1):
-                raise bad(name, "an int >= 1")
-        for name in ("warmup_steps", "eval_every"):
-            if not (is_int(getattr(self, name)) and getattr(self, name) >= 0):
-                raise bad(name, "an int >= 0")
-        for name in ("lora_alpha", "lr", "critic_lr", "grad_clip"):
-            if not (isinstance(getattr(self, name), (int, float)) and getattr(self, name) > 0):
-                raise bad(name, "a number > 0")
-        if self.lr_backbone is not None and not self.lr_backbone > 0:
-            raise bad("lr_backbone", "None or a number > 0")
-        if not (isinstance(self.weight_decay, (int, float)) and self.weight_decay >= 0):
-            raise bad("weight_decay", "a number >= 0")
-        if not 0.0 <= self.gamma <= 1.0:
-            raise bad("gamma", "in [0, 1]")
-        if not 0.0 < self.rho <= 1.0:
-            raise bad("rho", "in (0, 1]")
-        if not self.lam >= 0:
-            raise bad("lam", "a number >= 0")
-        if self.lam_mode not in LAM_MODES:
-            raise bad("lam_mode", f"one of {LAM_MODES}")
-        if self.rtg_scale is not None and not self.rtg_scale > 0:
-            raise bad("rtg_scale", "None or a number > 0")
-        if not isinstance(self.device, str):
-            raise bad("device", "'auto' or a torch device string")
-        if self.precision not in PRECISIONS:
-            raise bad("precision", f"one of {PRECISIONS}")
-        if not (is_int(self.torch_threads) and self.torch_threads >= 1):
-            raise bad("torch_threads", "an int >= 1")
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    def replace(self, **changes: Any) -> "DTConfig":
-        return DTConfig(**{**self.to_dict(), **changes})
 
 
 def _check_method(method: str) -> None:
@@ -338,8 +292,9 @@ class DTController:
         self.t, self.R = 0, np.full(E, self.target_return)  # float64, as the rewards
 
     @torch.inference_mode()
-    def act_batch(self, obs: np.ndarray) -> np.ndarray:
-        """Actions (E, act_dim) for the current observations (E, obs_dim) of the E episodes."""
+    def act_batch(self, obs: np.ndarray, active: np.ndarray | None = None) -> np.ndarray:
+        """Actions (E, act_dim) for the current observations (E, obs_dim) of the E episodes (all
+        E contexts advance together, so an ended episode's row, ``active`` False, is computed too)."""
         for buf in (self.rtg, self.states, self.actions, self.timesteps, self.mask):
             buf[:, :-1] = buf[:, 1:].clone()  # slide the window by one step
         self.rtg[:, -1] = torch.as_tensor(self.R, dtype=torch.float32, device=self.device)
@@ -502,7 +457,9 @@ def _optimizer(model: DecisionTransformer, cfg: DTConfig) -> torch.optim.Optimiz
     groups = [{"params": heads, "lr": cfg.lr}]
     if backbone:
         groups.append({"params": backbone, "lr": cfg.lr_backbone or cfg.lr})
-    return torch.optim.AdamW(groups, weight_decay=cfg.weight_decay)
+    # foreach: the per-tensor loop's arithmetic in fewer kernel calls (bit-identical parameters
+    # after 60 DT and LLM-CRDT steps)
+    return torch.optim.AdamW(groups, weight_decay=cfg.weight_decay, foreach=True)
 
 
 LOG_KEYS = ("losses/action_mse", "losses/dt", "losses/critic", "losses/q_term", "q/mean", "q/std")
@@ -532,7 +489,7 @@ class CRDTLearner:
             self.critics = _critics(cfg, obs_dim, act_dim).to(self.device)
             self.target_critics = copy.deepcopy(self.critics).requires_grad_(False)
             self.critic_optim = torch.optim.AdamW(self.critics.parameters(), lr=cfg.critic_lr,
-                                                  weight_decay=0.0)
+                                                  weight_decay=0.0, foreach=True)
             self.target_dt = copy.deepcopy(self.model).eval().requires_grad_(False)
             _share_frozen(self.target_dt, self.model)
 

@@ -8,20 +8,21 @@ dataset inside a cache entry; :func:`load_offline_dataset` reads any such datase
 from __future__ import annotations
 
 import copy
-import dataclasses
 import json
 import os
 import warnings
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
 
+from .checks import Checked, flag, integer, number, spec
 from .offline_data import OfflineDataset
 
-__all__ = ["OfflineDataset", "DatasetConfig", "collect_dataset", "rollout", "to_minari",
+__all__ = ["OfflineDataset", "DatasetConfig", "collect_dataset", "rollout", "BehaviourCollector",
+           "policy_dataset", "to_minari",
            "load_offline_dataset", "dataset_id", "collection_seeds", "minari_root"]
 
 
@@ -31,38 +32,21 @@ COLLECTION_SEED_STRIDE = 100_000
 
 
 @dataclass(frozen=True)
-class DatasetConfig:
+class DatasetConfig(Checked):
     """How an offline dataset is collected (the ``dataset`` section of a profile)."""
 
-    n_trajectories: int = 1000
+    SECTION = "dataset"
+
+    n_trajectories: int = spec(1000, integer(1, COLLECTION_SEED_STRIDE))
     """Episodes per dataset (the paper: 1000)."""
-    seed_base: int = 500_000
+    seed_base: int = spec(500_000, integer(100_000))
     """Collection reset seeds start here: above every training seed, below the evaluation seeds."""
-    stochastic: bool = True
+    stochastic: bool = spec(True, flag())
     """Explore while collecting: SAC samples its policy, TD3 adds Gaussian noise to its actor."""
-    td3_sigma: float = 0.1
+    td3_sigma: float = spec(0.1, number(0))
     """Std of TD3's collection noise, in action units (actions are clipped to [-1, 1])."""
-    batch_envs: int = 50
+    batch_envs: int = spec(50, integer(1))
     """Episodes rolled out in lockstep, one batched policy call per step (speed only)."""
-
-    def __post_init__(self) -> None:
-        for name in ["n_trajectories", "batch_envs"]:
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError(f"DatasetConfig.{name} must be an integer >= 1, got {value!r}")
-        if self.n_trajectories > COLLECTION_SEED_STRIDE:
-            raise ValueError(f"DatasetConfig.n_trajectories must be <= {COLLECTION_SEED_STRIDE}, "
-                             f"got {self.n_trajectories!r}")
-        if isinstance(self.seed_base, bool) or not isinstance(self.seed_base, int) or self.seed_base < 100_000:
-            raise ValueError("DatasetConfig.seed_base must be an integer >= 100000 (training seeds live "
-                             f"below it), got {self.seed_base!r}")
-        if not isinstance(self.stochastic, bool):
-            raise ValueError(f"DatasetConfig.stochastic must be true or false, got {self.stochastic!r}")
-        if not isinstance(self.td3_sigma, (int, float)) or self.td3_sigma < 0:
-            raise ValueError(f"DatasetConfig.td3_sigma must be a number >= 0, got {self.td3_sigma!r}")
-
-    def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
 
 
 def collection_seeds(profile, cfg: DatasetConfig, seed: int) -> list[int]:
@@ -80,69 +64,71 @@ def dataset_id(profile, algo: str, seed: int = 0) -> str:
     return f"uavdc/{algo}-{profile.name}-s{int(seed)}-v0"
 
 
-def rollout(model, env_fn, seeds: list[int], mode: str, sigma: float = 0.1, rng_seed: int = 0,
-            batch_envs: int = 50, progress: bool = True) -> list[dict[str, np.ndarray]]:
-    """Roll out a policy for one episode per reset seed, ``batch_envs`` episodes in lockstep.
+COLLECTION_MODES = ("deterministic", "sample", "gaussian")
+
+
+class BehaviourCollector:
+    """A behaviour agent as a batched controller of :func:`~uavdc_core.evaluation.run_episodes`:
+    one ``predict`` call per slot for the episodes still running.
 
     :param model: anything with SB3's ``predict(obs, deterministic=...)`` on a batch of observations.
-    :param env_fn: makes a fresh environment (true reward).
-    :param seeds: reset seed of each episode.
     :param mode: ``"deterministic"``, ``"sample"`` (the policy's own distribution, SAC) or
         ``"gaussian"`` (deterministic action + N(0, sigma^2) noise, clipped to [-1, 1], TD3).
+    :param noise: the generator of the Gaussian noise.
+    """
+
+    def __init__(self, model, mode: str, sigma: float, noise: np.random.Generator):
+        if mode not in COLLECTION_MODES:
+            raise ValueError(f"mode must be one of {COLLECTION_MODES}, got {mode!r}")
+        self.model, self.mode, self.sigma, self.noise = model, mode, float(sigma), noise
+
+    def begin_episodes(self, envs: list) -> None:
+        pass
+
+    def act_batch(self, obs: np.ndarray, active: np.ndarray) -> np.ndarray:
+        # Only the running episodes are asked: SAC's sampling and the Gaussian noise draw one
+        # row each, so an episode's data do not depend on when the others ended.
+        live = np.flatnonzero(active)
+        actions, _ = self.model.predict(obs[live], deterministic=self.mode != "sample")
+        actions = np.asarray(actions, dtype=np.float32).reshape(len(live), -1)
+        if self.mode == "gaussian":
+            actions = actions + self.sigma * self.noise.standard_normal(actions.shape)
+        out = np.zeros((len(obs), actions.shape[1]), dtype=np.float32)
+        out[live] = np.clip(actions, -1.0, 1.0)
+        return out
+
+    def observe_batch(self, rewards: np.ndarray) -> None:
+        pass
+
+
+def rollout(model, env, seeds: list[int], mode: str, sigma: float = 0.1, rng_seed: int = 0,
+            batch_envs: int = 50, progress: bool = True) -> list[dict[str, np.ndarray]]:
+    """Collect one episode per reset seed with a behaviour agent, ``batch_envs`` in lockstep:
+    :func:`~uavdc_core.evaluation.run_episodes` with a :class:`BehaviourCollector`, recording the
+    transitions.
+
+    :param env: the environment (true reward); the lockstep groups run on copies of it.
     :param rng_seed: seeds torch (SAC sampling) and numpy (Gaussian noise), so the data are reproducible.
     :return: episodes in the format of :meth:`OfflineDataset.from_episodes`, with ``seed``.
     """
     import torch
-    from tqdm.auto import tqdm
 
-    modes = ("deterministic", "sample", "gaussian")
-    if mode not in modes:
-        raise ValueError(f"mode must be one of {modes}, got {mode!r}")
-    noise_rng = np.random.default_rng(rng_seed)
-    envs = [env_fn() for _ in range(min(batch_envs, len(seeds)))]
-    episodes: list[dict[str, np.ndarray]] = []
-    bar = tqdm(total=len(seeds), desc="collect", unit="episode", leave=False, disable=not progress)
+    from .evaluation import run_episodes
+
+    collector = BehaviourCollector(model, mode, sigma, np.random.default_rng(rng_seed))
     with torch.random.fork_rng(devices=[]):
         torch.manual_seed(rng_seed)
-        for start in range(0, len(seeds), len(envs)):
-            chunk = seeds[start:start + len(envs)]
-            buf = [{"seed": s, "observations": [], "actions": [], "rewards": [], "terminations": [],
-                    "truncations": []} for s in chunk]
-            obs = [env.reset(seed=int(s))[0] for env, s in zip(envs, chunk)]
-            for b, o in zip(buf, obs):
-                b["observations"].append(o)
-            live = list(range(len(chunk)))
-            while live:
-                batch = np.stack([obs[i] for i in live])
-                actions, _ = model.predict(batch, deterministic=mode != "sample")
-                actions = np.asarray(actions, dtype=np.float32).reshape(len(live), -1)
-                if mode == "gaussian":
-                    actions = actions + sigma * noise_rng.standard_normal(actions.shape)
-                actions = np.clip(actions, -1.0, 1.0).astype(np.float32)
-                still = []
-                for i, a in zip(live, actions):
-                    o, r, term, trunc, _ = envs[i].step(a)
-                    b = buf[i]
-                    b["actions"].append(a)
-                    b["rewards"].append(r)
-                    b["terminations"].append(term)
-                    b["truncations"].append(trunc)
-                    b["observations"].append(o)
-                    obs[i] = o
-                    if not (term or trunc):
-                        still.append(i)
-                    else:
-                        bar.update(1)
-                live = still
-            for b in buf:
-                episodes.append({"seed": int(b["seed"]),
-                                 "observations": np.asarray(b["observations"], np.float32),
-                                 "actions": np.asarray(b["actions"], np.float32),
-                                 "rewards": np.asarray(b["rewards"], np.float64),
-                                 "terminations": np.asarray(b["terminations"], bool),
-                                 "truncations": np.asarray(b["truncations"], bool)})
-    bar.close()
-    return episodes
+        episodes = run_episodes(collector, env, seeds, record=False, transitions=True, batch=batch_envs,
+                                progress="collect" if progress else None)
+    return [{"seed": e.seed, **e.transitions} for e in episodes]
+
+
+def policy_dataset(env, policy, seeds, metadata: dict[str, Any] | None = None) -> OfflineDataset:
+    """One episode of ``policy`` (any policy :func:`~uavdc_core.evaluation.run_episodes` takes)
+    per reset seed, as a dataset."""
+    from .evaluation import run_episodes
+    return OfflineDataset.from_episodes([e.transitions for e in run_episodes(policy, env, seeds, record=False,
+                                                                                transitions=True)], metadata)
 
 
 # -- Minari storage ------------------------------------------------------------------------------
@@ -301,7 +287,7 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
             mode = "sample" if algo == "sac" else "gaussian"
         from .evaluation import fixed_threads
         with fixed_threads(agent.config.torch_threads):  # the same data in a worker and in a kernel
-            episodes = rollout(agent.model, lambda: make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
+            episodes = rollout(agent.model, make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
                                rng_seed=cfg.seed_base + int(seed), batch_envs=cfg.batch_envs, progress=progress)
         data = OfflineDataset.from_episodes(episodes)
         data.metadata.update({

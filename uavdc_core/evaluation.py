@@ -9,10 +9,11 @@ A policy is either
   (history-dependent policies such as the decision transformers and the planner), or
 * anything with the stable-baselines3 ``predict(obs, deterministic=True)`` method.
 
-A controller that also has ``begin_episodes(envs)``, ``act_batch(obs)`` and
-``observe_batch(rewards)`` is evaluated on all seeds at once, in lockstep (the decision
-transformers: one forward pass per slot instead of one per slot and episode). The episodes and
-their returns are the same as one at a time.
+A controller that also has ``begin_episodes(envs)``, ``act_batch(obs, active)`` and
+``observe_batch(rewards)`` runs all seeds at once, in lockstep (the decision transformers: one
+forward pass per slot instead of one per slot and episode). The episodes and their returns are
+the same as one at a time. :func:`run_episodes` is the one loop: evaluation, learning curves and
+dataset collection (which records the transitions) all run there.
 """
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ from typing import Any, Iterable, Protocol, Sequence
 import numpy as np
 from scipy import stats
 
-__all__ = ["Controller", "as_controller", "EpisodeResult", "run_episode", "evaluate", "mean_ci",
+__all__ = ["Controller", "as_controller", "EpisodeResult", "run_episodes", "run_episode", "evaluate", "mean_ci",
            "make_env", "fixed_threads", "curve_fn"]
 
 
@@ -129,66 +130,104 @@ class EpisodeResult:
         return self.collected / self.total_data
 
 
-def run_episode(env, policy, seed: int, record: bool = True, transitions: bool = False) -> EpisodeResult:
-    """Run one episode from ``env.reset(seed=seed)`` to termination or truncation.
+class _OneAtATime:
+    """A single-episode controller seen as a batch of one, so that :func:`run_episodes` is the one
+    loop for every policy. Its episodes run one after another, in seed order, as the controller
+    expects (a random policy draws from one generator across them)."""
 
-    :param record: keep the UAV's trajectory.
-    :param transitions: also keep every (s, a, r, done) for an offline dataset.
+    def __init__(self, controller: Controller):
+        self.controller = controller
+
+    def begin_episodes(self, envs: list) -> None:
+        self.controller.begin_episode(envs[0])
+
+    def act_batch(self, obs: np.ndarray, active: np.ndarray | None = None) -> np.ndarray:
+        return np.asarray(self.controller.act(obs[0].copy()), dtype=np.float32)[None]
+
+    def observe_batch(self, rewards: np.ndarray) -> None:
+        self.controller.observe(float(rewards[0]))
+
+
+def _as_batched(policy) -> tuple[Any, bool]:
+    """(a batched controller, whether it runs several episodes at once)."""
+    if all(hasattr(policy, m) for m in ("begin_episodes", "act_batch", "observe_batch")):
+        return policy, True
+    return _OneAtATime(as_controller(policy)), False
+
+
+def run_episodes(policy, env, seeds: Iterable[int], *, record: bool = True, transitions: bool = False,
+                 batch: int | None = None, progress: str | None = None) -> list[EpisodeResult]:
+    """The one episode loop of the package: every evaluation, curve point and dataset runs here.
+
+    One episode per reset seed, from ``env.reset(seed=seed)`` to termination or truncation. A
+    batched controller (``begin_episodes`` / ``act_batch(obs, active)`` / ``observe_batch``: the
+    decision transformers, a behaviour agent collecting data) runs ``batch`` episodes (default:
+    all) in lockstep, one copy of ``env`` each, with one policy call per slot; an ended episode's
+    row idles (``active`` is False) until its group is done. Any other policy runs its episodes
+    one at a time on ``env``. Either way an episode is the same as if it ran alone.
+
+    :param record: keep each UAV trajectory.
+    :param transitions: also keep every (s, a, r, done), in
+        :meth:`~uavdc_core.offline_data.OfflineDataset.from_episodes` form.
+    :param progress: a progress-bar label (None: no bar), counted in finished episodes.
     """
-    ctrl = as_controller(policy)
-    obs, info = env.reset(seed=int(seed))
-    ctrl.begin_episode(env)
-    rewards, collected, energy = [], 0.0, 0.0
-    ep = {"observations": [obs], "actions": [], "terminations": [], "truncations": []}
-    done = False
-    while not done:
-        action = np.asarray(ctrl.act(obs), dtype=np.float32)
-        obs, reward, terminated, truncated, step_info = env.step(action)
-        ctrl.observe(reward)
-        rewards.append(reward)
-        collected += step_info["collected"]
-        energy += step_info["energy"]
-        done = terminated or truncated
-        if transitions:
-            for key, value in zip(ep, (obs, action, terminated, truncated)):
-                ep[key].append(value)
-    unwrapped = env.unwrapped
-    traj = np.array(unwrapped.trajectory) if record else np.zeros((0, 2))
-    arrays = ({**{k: np.asarray(v) for k, v in ep.items()}, "rewards": np.asarray(rewards, dtype=np.float32)}
-              if transitions else None)
-    return EpisodeResult(int(seed), float(np.sum(rewards)), len(rewards), collected,
-                         info["total_data"], energy, traj, np.asarray(rewards), arrays)
+    from tqdm.auto import tqdm
+
+    seeds = [int(s) for s in seeds]
+    ctrl, batched = _as_batched(policy)
+    width = max(1, min(batch or len(seeds), len(seeds))) if batched else 1
+    envs = [env] + [copy.deepcopy(env) for _ in range(width - 1)]
+    results: list[EpisodeResult] = []
+    with tqdm(total=len(seeds), desc=progress, unit="episode", leave=False, disable=progress is None) as bar:
+        for start in range(0, len(seeds), width):
+            group = seeds[start:start + width]
+            results += _lockstep(ctrl, envs[:len(group)], group, record, transitions, bar)
+    return results
+
+
+def _lockstep(ctrl, envs: list, seeds: list[int], record: bool, transitions: bool, bar) -> list[EpisodeResult]:
+    n = len(seeds)
+    first = [e.reset(seed=s) for e, s in zip(envs, seeds)]
+    obs = np.stack([o for o, _ in first])
+    ctrl.begin_episodes(envs)
+    rewards: list[list[float]] = [[] for _ in range(n)]
+    collected, energy = np.zeros(n), np.zeros(n)
+    eps = [{"observations": [o], "actions": [], "terminations": [], "truncations": []} for o, _ in first]
+    active = np.ones(n, dtype=bool)
+    while active.any():
+        actions = np.asarray(ctrl.act_batch(obs, active), dtype=np.float32)
+        step_rewards = np.zeros(n)
+        for i in np.flatnonzero(active):
+            obs[i], step_rewards[i], terminated, truncated, info = envs[i].step(actions[i])
+            rewards[i].append(step_rewards[i])
+            collected[i] += info["collected"]
+            energy[i] += info["energy"]
+            if transitions:
+                for key, value in zip(eps[i], (obs[i].copy(), actions[i], terminated, truncated)):
+                    eps[i][key].append(value)
+            active[i] = not (terminated or truncated)
+            bar.update(0 if active[i] else 1)
+        ctrl.observe_batch(step_rewards)
+    out = []
+    for i, (env, seed) in enumerate(zip(envs, seeds)):
+        traj = np.array(env.unwrapped.trajectory) if record else np.zeros((0, 2))
+        r = np.asarray(rewards[i])
+        arrays = ({**{k: np.asarray(v) for k, v in eps[i].items()}, "rewards": r.astype(np.float32)}
+                  if transitions else None)
+        out.append(EpisodeResult(seed, float(np.sum(rewards[i])), len(r), float(collected[i]),
+                                 first[i][1]["total_data"], float(energy[i]), traj, r, arrays))
+    return out
+
+
+def run_episode(env, policy, seed: int, record: bool = True, transitions: bool = False) -> EpisodeResult:
+    """One episode of :func:`run_episodes`."""
+    return run_episodes(policy, env, [seed], record=record, transitions=transitions)[0]
 
 
 def evaluate(policy, env, seeds: Iterable[int], progress: bool = False) -> np.ndarray:
     """Episode returns (MB/J) of ``policy`` on the fixed evaluation ``seeds``, in order."""
-    seeds = list(seeds)
-    if len(seeds) > 1 and all(hasattr(policy, m) for m in ("begin_episodes", "act_batch", "observe_batch")):
-        return _evaluate_lockstep(policy, env, seeds)
-    it = seeds
-    if progress:
-        from tqdm.auto import tqdm
-        it = tqdm(seeds, desc="evaluate", leave=False)
-    return np.array([run_episode(env, policy, s, record=False).episode_return for s in it])
-
-
-def _evaluate_lockstep(policy, env, seeds: list[int]) -> np.ndarray:
-    """:func:`evaluate` for a batched controller: one copy of ``env`` per seed, all stepped
-    together; an episode that has ended is no longer stepped (its slot of the batch idles)."""
-    envs = [env] + [copy.deepcopy(env) for _ in seeds[1:]]
-    obs = np.stack([e.reset(seed=int(s))[0] for e, s in zip(envs, seeds)])
-    policy.begin_episodes(envs)
-    rewards: list[list[float]] = [[] for _ in seeds]
-    active = np.ones(len(seeds), dtype=bool)
-    while active.any():
-        actions = np.asarray(policy.act_batch(obs), dtype=np.float32)
-        step_rewards = np.zeros(len(seeds))
-        for i in np.flatnonzero(active):
-            obs[i], step_rewards[i], terminated, truncated, _ = envs[i].step(actions[i])
-            rewards[i].append(step_rewards[i])
-            active[i] = not (terminated or truncated)
-        policy.observe_batch(step_rewards)
-    return np.array([float(np.sum(r)) for r in rewards])
+    episodes = run_episodes(policy, env, seeds, record=False, progress="evaluate" if progress else None)
+    return np.array([e.episode_return for e in episodes])
 
 
 def mean_ci(values: Sequence[float], confidence: float = 0.95) -> dict[str, Any]:

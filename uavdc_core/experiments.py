@@ -22,6 +22,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from . import cache
+from .checks import Checked, choice, integer, number, spec
 
 from .evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
 from .profiles import Profile, load_profile
@@ -80,25 +81,17 @@ CHECKPOINTS = ("last", "half")
 
 
 @dataclass(frozen=True)
-class Job:
+class Job(Checked):
     """One trained model: a pure function of these fields (and the profile's sections)."""
 
-    method: str
-    seed: int = 0
-    dataset: str = "sac"
+    method: str = spec(rule=choice(*METHODS))
+    seed: int = spec(0, integer(0))
+    dataset: str = spec("sac", choice(*ONLINE))
     """Which behaviour agent collected the training data ("sac" or "td3"); unused by online methods."""
-    fraction: float = 1.0
+    fraction: float = spec(1.0, number(0, 1, low_open=True))
     """Share of the dataset's trajectories used (a view, Fig. 6 (c))."""
     dt_overrides: tuple[tuple[str, Any], ...] = ()
     """Changes to the method's profile section for this job (e.g. lora_rank, context_len)."""
-
-    def __post_init__(self) -> None:
-        if self.method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got {self.method!r}")
-        if self.dataset not in ONLINE:
-            raise ValueError(f"dataset must be one of {ONLINE}, got {self.dataset!r}")
-        if not 0.0 < float(self.fraction) <= 1.0:
-            raise ValueError(f"fraction must lie in (0, 1], got {self.fraction!r}")
 
 
 @dataclass

@@ -100,14 +100,6 @@ class OfflineDataset:
                 "dones": self.terminations[r].astype(np.float32)}
 
     @classmethod
-    def from_policy(cls, env, policy, seeds, metadata: dict[str, Any] | None = None) -> "OfflineDataset":
-        """One episode of ``policy`` (any policy :func:`~uavdc_core.evaluation.run_episode` takes)
-        per reset seed, as a dataset."""
-        from .evaluation import run_episode
-        return cls.from_episodes([run_episode(env, policy, s, record=False, transitions=True).transitions
-                                  for s in seeds], metadata)
-
-    @classmethod
     def from_episodes(cls, episodes: list[dict[str, np.ndarray]], metadata: dict[str, Any] | None = None
                       ) -> "OfflineDataset":
         """Build from a list of episodes, each a dict with ``observations`` (T+1, obs_dim)

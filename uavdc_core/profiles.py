@@ -23,6 +23,7 @@ from typing import Any, Mapping, TypeVar
 
 import yaml
 
+from .checks import Checked, integer, seq, spec
 from .config import SystemConfig
 
 __all__ = ["Profile", "load_profile", "PROFILE_NAMES", "EvaluationConfig"]
@@ -40,34 +41,31 @@ T = TypeVar("T")
 
 
 @dataclass(frozen=True)
-class EvaluationConfig:
+class EvaluationConfig(Checked):
     """How every policy is evaluated (the protocol of the whole book)."""
 
-    episodes: int = 10
+    SECTION = "evaluation"
+
+    episodes: int = spec(10, integer(1))
     """Evaluation episodes per trained model."""
-    seed_base: int = 1_000_000
+    seed_base: int = spec(1_000_000, integer(1))
     """Evaluation episode seeds are seed_base, seed_base + 1, ...: disjoint from training seeds."""
-    train_seeds: tuple[int, ...] = (0, 1, 2)
+    train_seeds: tuple[int, ...] = spec((0, 1, 2), seq(integer(0)))
     """Training seeds of every learned method; the book reports mean and 95 % CI over them."""
-    layout_seed: int = 0
+    layout_seed: int = spec(0, integer(0))
     """The device layout of the environment (fixed for a profile)."""
-    torch_threads: int = 1
+    torch_threads: int = spec(1, integer(1))
     """torch threads of every evaluation (part of its key: results depend on the thread count)."""
-    curve_episodes: int = 2
+    curve_episodes: int = spec(2, integer(0))
     """Evaluation episodes per point of a learning curve (the first of the evaluation seeds);
     0: no learning curves (the studies draw none, and a curve point costs a DT several seconds)."""
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "train_seeds", tuple(int(s) for s in self.train_seeds))
-        if self.episodes < 1:
-            raise ValueError(f"evaluation.episodes must be >= 1, got {self.episodes}")
-        if not 0 <= self.curve_episodes <= self.episodes:
-            raise ValueError(f"evaluation.curve_episodes must lie in [0, episodes={self.episodes}], "
+    def check_together(self) -> None:
+        if self.curve_episodes > self.episodes:
+            raise ValueError(f"{self.field_name('curve_episodes')} must lie in [0, episodes={self.episodes}], "
                              f"got {self.curve_episodes}")
-        if not self.train_seeds:
-            raise ValueError("evaluation.train_seeds must name at least one seed")
         if any(s >= self.seed_base for s in self.train_seeds):
-            raise ValueError(f"evaluation.train_seeds must stay below seed_base={self.seed_base} "
+            raise ValueError(f"{self.field_name('train_seeds')} must stay below seed_base={self.seed_base} "
                              "so evaluation seeds are disjoint from training")
 
     @property

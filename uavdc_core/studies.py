@@ -20,6 +20,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from . import experiments as ex
+from .checks import Checked, choice, integer, number, seq, spec
 from .profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
@@ -29,48 +30,35 @@ SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 
 
 @dataclass(frozen=True)
-class StudyConfig:
+class StudyConfig(Checked):
     """Values and budgets of the studies (the ``studies`` section of a profile)."""
 
-    seeds: tuple[int, ...] = (0, 1, 2)
+    SECTION = "studies"
+
+    seeds: tuple[int, ...] = spec((0, 1, 2), seq(integer(0)))
     """Training seeds of every study job."""
     overrides: dict[str, Any] = field(default_factory=dict)
     """Dotted profile overrides for study jobs, e.g. {"dt.steps": 300} (budgets only)."""
-    n_devices: tuple[int, ...] = (50, 100, 150, 200)
+    n_devices: tuple[int, ...] = spec((50, 100, 150, 200), seq(integer(1)))
     """Values of the device-count sweep, Fig. 5 (a)."""
-    d_max: tuple[float, ...] = (10.0, 20.0, 30.0, 40.0)
+    d_max: tuple[float, ...] = spec((10.0, 20.0, 30.0, 40.0), seq(number(0, low_open=True)))
     """Values of the maximum-data sweep (MB), (b)."""
-    omega_max: tuple[float, ...] = (0.6, 0.8, 1.0, 1.2)
+    omega_max: tuple[float, ...] = spec((0.6, 0.8, 1.0, 1.2), seq(number(0, low_open=True)))
     """Values of the maximum-azimuth sweep (radians), (c)."""
-    height: tuple[float, ...] = (60.0, 100.0, 150.0, 200.0)
+    height: tuple[float, ...] = spec((60.0, 100.0, 150.0, 200.0), seq(number(0, low_open=True)))
     """Values of the flight-height sweep (m), (d)."""
-    sweep_methods: tuple[str, ...] = ex.METHODS
+    sweep_methods: tuple[str, ...] = spec(ex.METHODS, seq(choice(*ex.METHODS)))
     """Methods drawn in the sweeps."""
-    fractions: tuple[float, ...] = (0.1, 0.2, 0.4, 0.8, 1.0)
+    fractions: tuple[float, ...] = spec((0.1, 0.2, 0.4, 0.8, 1.0), seq(number(0, 1, low_open=True)))
     """Shares of the SAC dataset, Fig. 6 (c)."""
-    scheduler_sweep: str = "n_devices"
+    scheduler_sweep: str = spec("n_devices", choice(*SWEEPS))
     """System parameter across which the schedulers are compared."""
-    lora_ranks: tuple[Any, ...] = (0, 8, 16, 24, 32, "full")
+    lora_ranks: tuple[Any, ...] = spec((0, 8, 16, 24, 32, "full"), seq(integer(0, also=("full",))))
     """LoRA ranks of Table II ("full" = full fine-tuning)."""
-    context_lens: tuple[int, ...] = (5, 10, 20, 30)
+    context_lens: tuple[int, ...] = spec((5, 10, 20, 30), seq(integer(1)))
     """Context lengths K of Fig. 8."""
-    backbone_layers: tuple[int, ...] = (2, 4, 8)
+    backbone_layers: tuple[int, ...] = spec((2, 4, 8), seq(integer(1)))
     """Backbone sizes of Fig. 8: layers kept of the embedded SmolLM2."""
-
-    def __post_init__(self) -> None:
-        for name in ("seeds", "n_devices", "d_max", "omega_max", "height", "sweep_methods", "fractions",
-                     "lora_ranks", "context_lens", "backbone_layers"):
-            value = getattr(self, name)
-            if not isinstance(value, (list, tuple)) or not value:
-                raise ValueError(f"studies.{name} must be a non-empty list, got {value!r}")
-            object.__setattr__(self, name, tuple(value))
-        bad = set(self.sweep_methods) - set(ex.METHODS)
-        if bad:
-            raise ValueError(f"studies.sweep_methods must be among {ex.METHODS}, got {sorted(bad)}")
-        if self.scheduler_sweep not in SWEEPS:
-            raise ValueError(f"studies.scheduler_sweep must be one of {SWEEPS}, got {self.scheduler_sweep!r}")
-        if any(not 0 < f <= 1 for f in self.fractions):
-            raise ValueError(f"studies.fractions must lie in (0, 1], got {self.fractions}")
 
 
 def study_config(profile: str | Profile) -> StudyConfig:

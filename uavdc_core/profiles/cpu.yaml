@@ -12,12 +12,12 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines)
   critic_layers: 2
   eval_every: 1000
   log_every: 10
-  td3_bc:               # at 2k steps its half-fitted critic pulls the actor to the hover corner
-    steps: 20000
+  td3_bc:               # at 2k steps its half-fitted critic pulls the actor to the hover corner;
+    steps: 12000        # its seeds reach 1.5-1.7 by 6k and stay there (a 20k build: 1.740 vs 1.606 at 10k)
     eval_every: 2000
-  sac_n:
-    steps: 10000
-    eval_every: 2000
+  sac_n:                # it does not learn at any budget tried: 0.28-0.43 from 2k to 10k steps on validation
+    steps: 4000         # seeds, then diverges (0.04 at 36k-40k, Q 29 -> 323); page 03 shows why
+    eval_every: 1000
 behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): ~5 min each on one core
   total_timesteps: 80000  # TD3: its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
   sac:                    # SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
@@ -56,9 +56,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): ~2-4 min per
   lam: 1.0
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
   eval_every: 200
-  dt:                   # the plain DT still rose from 400 to 800 steps (1.41 -> 1.57 MB/J, seeds within 0.04)
-    steps: 1600
-    eval_every: 400
+  dt:                   # the plain DT (random backbone): a 1600-step build scored 1.74, 1.73, 1.80, 1.76 at
+    steps: 1000         # 400, 800, 1200, 1600 steps (curve episodes): flat from 400; 1000 x 64 x 10 > BC's 512k
+    eval_every: 250
 studies:                # Section V studies (uavdc_core.studies), at reduced budgets on a CPU
   seeds: [0]            # one seed: what is left of the hour after the main comparison
   overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
