@@ -7,7 +7,7 @@ import timeit
 
 import numpy as np
 
-from uavdc_core.allocator import allocate, random_weights
+from uavdc_core.sim.allocator import allocate, random_weights
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()

@@ -18,9 +18,9 @@ import numpy as np
 import torch
 
 from uavdc_core import HoverPlanner, load_profile
-from uavdc_core.baselines import BASELINES, BaselineConfig, train_baseline
-from uavdc_core.datasets import OfflineDataset, policy_dataset
-from uavdc_core.evaluation import evaluate, make_env
+from uavdc_core.learn.baselines import BASELINES, BaselineConfig, train_baseline
+from uavdc_core.pipeline.datasets import OfflineDataset, policy_dataset
+from uavdc_core.sim.evaluation import evaluate, make_env
 
 
 def planner_episodes(env, seeds) -> OfflineDataset:

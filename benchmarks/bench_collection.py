@@ -2,7 +2,7 @@
 
 Usage: ``python benchmarks/bench_collection.py [--profile smoke|cpu] [--algo sac|td3] [--episodes N]``.
 Trains (or loads from the cache) the profile's behaviour agent, then times
-:func:`uavdc_core.datasets.rollout` on fresh collection seeds.
+:func:`uavdc_core.pipeline.datasets.rollout` on fresh collection seeds.
 """
 from __future__ import annotations
 
@@ -12,8 +12,8 @@ import time
 import torch
 
 from uavdc_core import load_profile
-from uavdc_core.agents import make_behaviour_env, train_behaviour
-from uavdc_core.datasets import DatasetConfig, collection_seeds, rollout
+from uavdc_core.learn.agents import make_behaviour_env, train_behaviour
+from uavdc_core.pipeline.datasets import DatasetConfig, collection_seeds, rollout
 
 
 def main() -> None:

@@ -17,9 +17,9 @@ import time
 import numpy as np
 import torch
 
-from uavdc_core import experiments as ex
+from uavdc_core.pipeline import experiments as ex
 from uavdc_core import load_profile
-from uavdc_core.crdt import DTConfig, train_dt
+from uavdc_core.learn.crdt import DTConfig, train_dt
 
 
 def main() -> None:

@@ -19,8 +19,8 @@ import numpy as np
 import torch
 
 from uavdc_core import load_profile
-from uavdc_core.crdt import CRDTLearner, DTConfig, _returns_to_go, sample_segments
-from uavdc_core.offline_data import OfflineDataset
+from uavdc_core.learn.crdt import CRDTLearner, DTConfig, _returns_to_go, sample_segments
+from uavdc_core.data.offline_data import OfflineDataset
 
 
 def synthetic_dataset(obs_dim: int, horizon: int, n_episodes: int = 20, seed: int = 0) -> OfflineDataset:
@@ -46,7 +46,7 @@ def breakdown(learner: CRDTLearner, b: dict, repeats: int) -> dict[str, float]:
     term (lines 12-13), each timed alone on the same batch."""
     import torch
 
-    from uavdc_core.crdt import _autocast
+    from uavdc_core.learn.crdt import _autocast
 
     cfg, model, critics = learner.cfg, learner.model, learner.critics
     amp = _autocast(cfg.precision, learner.device)

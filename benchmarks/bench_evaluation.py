@@ -1,7 +1,7 @@
 """Cost of the evaluation protocol: lockstep DT episodes and the direct SB3 policy call.
 
 * A decision transformer evaluated on E seeds one episode at a time makes E x T forward passes;
-  in lockstep (:func:`uavdc_core.evaluation.evaluate` with a batched controller) it makes T, each
+  in lockstep (:func:`uavdc_core.sim.evaluation.evaluate` with a batched controller) it makes T, each
   on E contexts. Both give the same returns.
 * A stable-baselines3 agent is evaluated through its policy's ``_predict``; SB3's ``predict``
   re-sets the training mode of every module on each call. Both give the same actions.
@@ -19,9 +19,9 @@ import numpy as np
 import torch
 
 from uavdc_core import RandomPolicy, load_profile
-from uavdc_core.crdt import train_dt
-from uavdc_core.datasets import OfflineDataset, policy_dataset
-from uavdc_core.evaluation import evaluate, make_env, run_episode
+from uavdc_core.learn.crdt import train_dt
+from uavdc_core.pipeline.datasets import OfflineDataset, policy_dataset
+from uavdc_core.sim.evaluation import evaluate, make_env, run_episode
 
 
 class _PlainPredict:
@@ -56,7 +56,7 @@ def main() -> None:
 
     # A DT of the profile's shape (two training steps: evaluation cost does not depend on weights).
     data = policy_dataset(env, RandomPolicy(env.action_space, seed=0), [1, 2])
-    from uavdc_core.experiments import Job, _dt_config
+    from uavdc_core.pipeline.experiments import Job, _dt_config
     cfg = _dt_config(prof, Job("llm_crdt")).replace(steps=2, eval_every=0)
     if args.layers is not None:
         cfg = cfg.replace(n_layers=args.layers)
@@ -68,7 +68,7 @@ def main() -> None:
                  "speedup": round(t_one / t_lock, 2), "max_return_gap": float(np.max(np.abs(np.subtract(one, lock))))}
 
     from stable_baselines3 import SAC
-    from uavdc_core.agents import make_behaviour_env
+    from uavdc_core.learn.agents import make_behaviour_env
     sac = SAC("MlpPolicy", make_behaviour_env(prof), seed=0, device="cpu")
     t_plain, plain = timed(lambda: evaluate(_PlainPredict(sac), env, seeds))
     t_direct, direct = timed(lambda: evaluate(sac, env, seeds))

@@ -21,10 +21,10 @@ from unittest import mock
 import numpy as np
 import torch
 
-from uavdc_core import env as env_module
-from uavdc_core import experiments as ex
+from uavdc_core.sim import env as env_module
+from uavdc_core.pipeline import experiments as ex
 from uavdc_core import load_profile
-from uavdc_core.evaluation import evaluate, fixed_threads, make_env
+from uavdc_core.sim.evaluation import evaluate, fixed_threads, make_env
 
 
 def east_seam_control(action, cfg):

@@ -17,13 +17,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from uavdc_core import jobs
+from uavdc_core.pipeline import jobs
 
 
 def fill(executor: str, root: Path, workers: int) -> float:
     env = dict(os.environ, UAVDC_CACHE=str(root), UAVDC_WORKER_STORE=str(root.parent / f"{executor}-store"))
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "uavdc_core.cli", "jobs", "run", "--profile", "smoke", "--executor",
+    subprocess.run([sys.executable, "-m", "uavdc_core.pipeline.cli", "jobs", "run", "--profile", "smoke", "--executor",
                     executor, "--workers", str(workers)], env=env, check=True, stderr=subprocess.DEVNULL)
     return time.perf_counter() - t0
 
@@ -38,7 +38,7 @@ def main() -> None:
         same = jobs.numbers(tmp / "local") == jobs.numbers(tmp / "ray")
         env = dict(os.environ, UAVDC_CACHE=str(tmp / "local"))
         t0 = time.perf_counter()
-        plan = subprocess.run([sys.executable, "-m", "uavdc_core.cli", "jobs", "plan", "--profile", "smoke", "--json"],
+        plan = subprocess.run([sys.executable, "-m", "uavdc_core.pipeline.cli", "jobs", "plan", "--profile", "smoke", "--json"],
                               env=env, check=True, capture_output=True, text=True)
         plan_s = time.perf_counter() - t0
     total = json.loads(plan.stdout)[-1]

@@ -10,11 +10,11 @@ import argparse
 import json
 import time
 
-from uavdc_core import experiments as ex
+from uavdc_core.pipeline import experiments as ex
 from uavdc_core import load_profile
-from uavdc_core.agents import validation_seeds
-from uavdc_core.baselines import BaselineConfig, train_baseline
-from uavdc_core.evaluation import curve_fn, fixed_threads
+from uavdc_core.learn.agents import validation_seeds
+from uavdc_core.learn.baselines import BaselineConfig, train_baseline
+from uavdc_core.sim.evaluation import curve_fn, fixed_threads
 
 
 def main() -> None:

@@ -79,7 +79,7 @@ def execute(profile: str, only: list[str] | None = None, out_dir: Path = GENERAT
     no page reads another's results except the claims page, which runs after all the others."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from uavdc_core.experiments import default_workers
+    from uavdc_core.pipeline.experiments import default_workers
 
     out_dir.mkdir(parents=True, exist_ok=True)
     # The pages' kernels draw no progress bars (a static page would show them as stderr noise) and
@@ -132,9 +132,9 @@ def finish_page(notebook: Path, title: str | None = None) -> None:
 def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
     """The verdicts that open the intro (``book/intro.md`` includes this file): the claims page's
     rows of this build, with badges and links, or a note that the claims page has not run."""
-    from uavdc_core.claims import claims_markdown, verdict_badge
-    from uavdc_core.pages import doc_link
-    from uavdc_core.results import load_results
+    from uavdc_core.report.claims import claims_markdown, verdict_badge
+    from uavdc_core.report.pages import doc_link
+    from uavdc_core.report.results import load_results
 
     r = load_results(CLAIMS_PAGE, profile)
     path = out_dir / "verdicts.md"
@@ -207,8 +207,8 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
                   f" This build computed {built} new cache entries (trained models, datasets, evaluations) "
                   f"on top of the {reused} entries that earlier builds had left in it (an entry is used only if "
                   f"its configuration and code are those of this build).")
-    from uavdc_core.pages import TITLES
-    from uavdc_core.results import load_results
+    from uavdc_core.report.pages import TITLES
+    from uavdc_core.report.results import load_results
 
     lines = ["# Reproducibility", "",
              f":::{{admonition}} How this book was built — {profile} profile",
@@ -266,8 +266,8 @@ def main(argv: list[str] | None = None) -> None:
     train_s = None
     if not args.only:
         # Every job of every page in one pool, heaviest first: no core waits at the end of a page.
-        from uavdc_core import experiments, studies
-        print("[book] training every job of the book (uavdc_core.studies.book_work)", flush=True)
+        from uavdc_core.pipeline import experiments, studies
+        print("[book] training every job of the book (uavdc_core.pipeline.studies.book_work)", flush=True)
         experiments.prefetch(studies.book_work(args.profile))
         train_s = round(time.perf_counter() - t0, 1)
         print(f"[book] training: {train_s} s", flush=True)

@@ -1,4 +1,4 @@
-"""The online behaviour agents (uavdc_core.agents) at the smoke profile, in a temporary cache."""
+"""The online behaviour agents (uavdc_core.learn.agents) at the smoke profile, in a temporary cache."""
 from __future__ import annotations
 
 import json
@@ -6,9 +6,10 @@ import json
 import numpy as np
 import pytest
 
-from uavdc_core import agents, evaluate, load_profile
-from uavdc_core.evaluation import as_controller
-from uavdc_core.agents import BehaviourConfig, ScaledReward, SeededResets, train_behaviour
+from uavdc_core.learn import agents
+from uavdc_core import evaluate, load_profile
+from uavdc_core.sim.evaluation import as_controller
+from uavdc_core.learn.agents import BehaviourConfig, ScaledReward, SeededResets, train_behaviour
 
 
 # `profile` (smoke) and `cache` (a module-wide temporary cache) come from conftest.py.

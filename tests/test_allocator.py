@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from uavdc_core.allocator import (SCHEDULERS, allocate, compare_methods, edge_weights, matching_value,
+from uavdc_core.sim.allocator import (SCHEDULERS, allocate, compare_methods, edge_weights, matching_value,
                                   random_weights, schedule)
 
 

@@ -9,10 +9,10 @@ import pytest
 import torch
 from transformers import GPT2Config, GPT2Model, LlamaConfig, LlamaModel
 
-from uavdc_core.backbones import (apply_lora, backbone_config, load_backbone, lora_target_modules,
+from uavdc_core.learn.backbones import (apply_lora, backbone_config, load_backbone, lora_target_modules,
                                   smollm2_folder, smollm2_gguf)
-from uavdc_core.crdt import _count, count_parameters
-from uavdc_core.dt import DecisionTransformer
+from uavdc_core.learn.crdt import _count, count_parameters
+from uavdc_core.learn.dt import DecisionTransformer
 
 
 @pytest.fixture(scope="session")
@@ -146,7 +146,7 @@ def test_count_parameters_matches_a_real_model(tmp_path):
     cfg = GPT2Config(n_layer=2, n_embd=32, n_head=2, n_positions=128, vocab_size=64)
     counted = count_parameters(cfg, n_devices=5, lora_rank=4, lora_alpha=8, horizon=40,
                                critic_hidden=16, critic_layers=2)
-    from uavdc_core.networks import CriticEnsemble
+    from uavdc_core.learn.networks import CriticEnsemble
     real = DecisionTransformer(apply_lora(GPT2Model(cfg), 4, 8), 32, obs_dim=12, horizon=40)
     assert counted == _count(real, CriticEnsemble(12, 3, 2, 16, 2))
     assert backbone_config("gpt2-xl").n_embd == 1600

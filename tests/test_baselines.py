@@ -8,10 +8,10 @@ import pytest
 import torch
 
 from uavdc_core import HoverPlanner, RandomPolicy, load_profile
-from uavdc_core.baselines import (BASELINES, BaselineConfig, TrainedBaseline, _clipped_td_target,
+from uavdc_core.learn.baselines import (BASELINES, BaselineConfig, TrainedBaseline, _clipped_td_target,
                                   train_baseline)
-from uavdc_core.datasets import OfflineDataset
-from uavdc_core.evaluation import evaluate, make_env, run_episode
+from uavdc_core.pipeline.datasets import OfflineDataset
+from uavdc_core.sim.evaluation import evaluate, make_env, run_episode
 
 
 def _episode(env, policy, seed: int) -> dict[str, np.ndarray]:

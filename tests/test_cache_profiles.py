@@ -75,7 +75,7 @@ def test_profile_errors_name_the_field(tmp_path):
     bad.write_text("sytem: {n_devices: 10}\n")
     with pytest.raises(ValueError, match=r"unknown section.*sytem.*allowed"):
         load_profile(str(bad))
-    from uavdc_core.crdt import DTConfig
+    from uavdc_core.learn.crdt import DTConfig
     with pytest.raises(ValueError, match=r"dt\.lr must be a number.*1\.0e-3"):
         load_profile("smoke", {"dt.lr": "1e-3"}).section("dt", DTConfig)
     with pytest.raises(ValueError, match=r"evaluation\.episodes must be a number"):
@@ -104,7 +104,7 @@ def test_cache_entries_survive_a_move_and_lookups_are_cheap(tmp_path, monkeypatc
 
 def test_a_nan_result_stops_the_page_and_files_respect_the_umask(tmp_path, tmp_cache, monkeypatch):
     import os
-    from uavdc_core.results import save_results
+    from uavdc_core.report.results import save_results
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     with pytest.raises(ValueError, match=r"methods\.bc\.mean is NaN"):
         save_results("p", "x", {"methods": {"bc": {"mean": float("nan"), "ci95": 0.1}}})
@@ -120,7 +120,7 @@ def test_a_nan_result_stops_the_page_and_files_respect_the_umask(tmp_path, tmp_c
 
 
 def test_results_are_named_by_profile_content(tmp_path, monkeypatch):
-    from uavdc_core.results import load_results, save_results
+    from uavdc_core.report.results import load_results, save_results
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path / "results"))
     book = save_results("p", load_profile("smoke"), {"x": 1})
     tuned = save_results("p", load_profile("smoke", {"dt.steps": 3}), {"x": 2})

@@ -4,15 +4,15 @@ import dataclasses
 
 import pytest
 
-from uavdc_core.agents import BehaviourConfig
-from uavdc_core.baselines import BaselineConfig
+from uavdc_core.learn.agents import BehaviourConfig
+from uavdc_core.learn.baselines import BaselineConfig
 from uavdc_core.checks import Checked, choice, integer, number, seq
-from uavdc_core.config import SystemConfig
-from uavdc_core.crdt import DTConfig
-from uavdc_core.datasets import DatasetConfig
-from uavdc_core.experiments import Job
+from uavdc_core.sim.config import SystemConfig
+from uavdc_core.learn.crdt import DTConfig
+from uavdc_core.pipeline.datasets import DatasetConfig
+from uavdc_core.pipeline.experiments import Job
 from uavdc_core.profiles import EvaluationConfig
-from uavdc_core.studies import StudyConfig
+from uavdc_core.pipeline.studies import StudyConfig
 
 CONFIGS = [SystemConfig, BehaviourConfig, BaselineConfig, DTConfig, DatasetConfig, EvaluationConfig,
            StudyConfig]

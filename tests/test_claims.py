@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from uavdc_core.claims import (HELD, INCONCLUSIVE, MEASURED, NOT_HELD, NOT_TESTED, VERDICTS, _compare, _equal, _overlap,
+from uavdc_core.report.claims import (HELD, INCONCLUSIVE, MEASURED, NOT_HELD, NOT_TESTED, VERDICTS, _compare, _equal, _overlap,
                                _verdict)
 
 
@@ -30,8 +30,8 @@ def test_verdict_rules():
 
 
 def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
-    from uavdc_core.claims import claims_table
-    from uavdc_core.results import save_results
+    from uavdc_core.report.claims import claims_table
+    from uavdc_core.report.results import save_results
 
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     methods = {m: ci(0.5, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")}
@@ -71,8 +71,8 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
 
 
 def test_scheduler_claim_is_judged_at_table_i_on_the_main_models(tmp_path, monkeypatch):
-    from uavdc_core.claims import claims_table
-    from uavdc_core.results import save_results
+    from uavdc_core.report.claims import claims_table
+    from uavdc_core.report.results import save_results
 
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     claim = "The optimal scheduler beats the baselines (by up to 55 %)"
@@ -106,7 +106,7 @@ def test_a_claim_of_equality_needs_an_equivalence_margin():
 
 
 def _synthetic(tmp_path, monkeypatch):
-    from uavdc_core.results import save_results
+    from uavdc_core.report.results import save_results
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     methods = {m: ci(0.5, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")}
     methods["llm_crdt"] = ci(1.5, 0.05)
@@ -122,8 +122,8 @@ def _synthetic(tmp_path, monkeypatch):
 
 
 def test_notes_name_methods_never_keys(tmp_path, monkeypatch):
-    from uavdc_core.claims import claims_table
-    from uavdc_core.experiments import METHODS
+    from uavdc_core.report.claims import claims_table
+    from uavdc_core.pipeline.experiments import METHODS
     _synthetic(tmp_path, monkeypatch)
     rows = claims_table("syn")
     assert "SAC-N" in rows[0]["note"]
@@ -135,7 +135,7 @@ def test_notes_name_methods_never_keys(tmp_path, monkeypatch):
 
 
 def test_ceiling_audit_says_which_paper_numbers_exceed_it(tmp_path, monkeypatch):
-    from uavdc_core.claims import claims_table
+    from uavdc_core.report.claims import claims_table
     _synthetic(tmp_path, monkeypatch)
     audit = {r["claim"]: r for r in claims_table("syn") if r["claim"].startswith("Ceiling audit")}
     assert len(audit) == 4 and all(r["verdict"] == MEASURED and r["page"] == "01_system_model" for r in audit.values())
@@ -148,7 +148,7 @@ def test_ceiling_audit_says_which_paper_numbers_exceed_it(tmp_path, monkeypatch)
 
 
 def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
-    from uavdc_core.claims import claims_markdown, claims_table
+    from uavdc_core.report.claims import claims_markdown, claims_table
     _synthetic(tmp_path, monkeypatch)
     rows = claims_table("syn")
     md = claims_markdown(rows, only_claims=True, caption="c", name="x")
@@ -162,7 +162,7 @@ def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
 
 def _every_page(tmp_path, monkeypatch, llm_crdt=1.5, dt=1.0):
     """A complete synthetic results set, every study with a passing budget check."""
-    from uavdc_core.results import save_results
+    from uavdc_core.report.results import save_results
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     ok = lambda ms: {m: {"at_plateau": True} for m in ms}  # noqa: E731
     methods = {m: ci(1.0, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")} | {"llm_crdt": ci(llm_crdt, 0.05)}
@@ -192,7 +192,7 @@ def _every_page(tmp_path, monkeypatch, llm_crdt=1.5, dt=1.0):
 
 
 def test_every_claim_is_judged_when_every_page_is_at_plateau(tmp_path, monkeypatch):
-    from uavdc_core.claims import CLAIMS, claims_table
+    from uavdc_core.report.claims import CLAIMS, claims_table
     _every_page(tmp_path, monkeypatch)
     rows = {r["claim"]: r for r in claims_table("syn")}
     verdicts = {text: rows[text]["verdict"] for text, *_ in CLAIMS}
@@ -205,8 +205,8 @@ def test_every_claim_is_judged_when_every_page_is_at_plateau(tmp_path, monkeypat
 
 def test_a_renamed_result_stops_the_claims_page(tmp_path, monkeypatch):
     import pytest
-    from uavdc_core.claims import claims_table
-    from uavdc_core.results import save_results
+    from uavdc_core.report.claims import claims_table
+    from uavdc_core.report.results import save_results
     pages = _every_page(tmp_path, monkeypatch)
     r07 = dict(pages["07_lora_rank"])
     r07["efficiency_by_rank"] = r07.pop("efficiency")
@@ -219,7 +219,7 @@ def test_results_of_two_commits_are_not_mixed(tmp_path, monkeypatch):
     import json
 
     import pytest
-    from uavdc_core.claims import StaleResults, claims_table
+    from uavdc_core.report.claims import StaleResults, claims_table
     _every_page(tmp_path, monkeypatch)
     for page, commit in (("03_offline_comparison", "a" * 40), ("07_lora_rank", "b" * 40)):
         path = tmp_path / "syn" / f"{page}.json"

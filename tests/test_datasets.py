@@ -1,4 +1,4 @@
-"""Offline dataset collection and Minari storage (uavdc_core.datasets) at the smoke profile."""
+"""Offline dataset collection and Minari storage (uavdc_core.pipeline.datasets) at the smoke profile."""
 from __future__ import annotations
 
 import json
@@ -6,8 +6,9 @@ import json
 import numpy as np
 import pytest
 
-from uavdc_core import datasets, load_profile
-from uavdc_core.datasets import (DatasetConfig, OfflineDataset, collect_dataset, load_offline_dataset,
+from uavdc_core.pipeline import datasets
+from uavdc_core import load_profile
+from uavdc_core.pipeline.datasets import (DatasetConfig, OfflineDataset, collect_dataset, load_offline_dataset,
                                  minari_root)
 
 ARRAYS = ["observations", "actions", "rewards", "next_observations", "terminations", "truncations",
@@ -124,7 +125,7 @@ def test_corruption_recovery_and_determinism(profile, cache):
 
 
 def test_rollout_is_deterministic_given_seeds(profile, cache):
-    from uavdc_core.agents import make_behaviour_env, train_behaviour
+    from uavdc_core.learn.agents import make_behaviour_env, train_behaviour
 
     agent = train_behaviour(profile, "sac")
     seeds = [600_001, 600_002, 600_003]

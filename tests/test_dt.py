@@ -11,12 +11,12 @@ import torch
 from transformers import GPT2Config, GPT2Model
 
 from uavdc_core import HoverPlanner, RandomPolicy, load_profile
-from uavdc_core.backbones import apply_lora, load_backbone, smollm2_folder
-from uavdc_core.crdt import (DTConfig, TrainedDT, _returns_to_go, _share_frozen, _soft_update_trainable,
+from uavdc_core.learn.backbones import apply_lora, load_backbone, smollm2_folder
+from uavdc_core.learn.crdt import (DTConfig, TrainedDT, _returns_to_go, _share_frozen, _soft_update_trainable,
                              build_dt, n_step_td_targets, sample_segments, train_dt)
-from uavdc_core.datasets import OfflineDataset
-from uavdc_core.dt import DecisionTransformer
-from uavdc_core.evaluation import evaluate, make_env, run_episode
+from uavdc_core.pipeline.datasets import OfflineDataset
+from uavdc_core.learn.dt import DecisionTransformer
+from uavdc_core.sim.evaluation import evaluate, make_env, run_episode
 
 
 @pytest.fixture(scope="session")

@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uavdc_core import SystemConfig, UAVDataCollectionEnv
-from uavdc_core.env import action_to_control, control_to_action
-from uavdc_core.physics import propulsion_power
+from uavdc_core.sim.env import action_to_control, control_to_action
+from uavdc_core.sim.physics import propulsion_power
 
 SMALL = SystemConfig(n_devices=15, x_max=300.0, y_max=300.0, horizon=30)
 

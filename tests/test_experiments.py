@@ -5,7 +5,7 @@ import collections
 
 import pytest
 
-from uavdc_core import experiments as ex
+from uavdc_core.pipeline import experiments as ex
 from uavdc_core import load_profile
 
 TINY = {"behaviour.total_timesteps": 300, "behaviour.learning_starts": 100, "behaviour.eval_every": 150,
@@ -43,7 +43,7 @@ def test_profile_without_learning_curves(tmp_cache):
 def test_book_work_holds_every_job_the_study_pages_ask_for(monkeypatch):
     """``make book`` trains studies.book_work() up front; a job missing from it would be computed
     lazily by its page (correct, but with idle cores), so the two must not drift apart."""
-    from uavdc_core import studies
+    from uavdc_core.pipeline import studies
 
     asked: set = set()
     monkeypatch.setattr(ex, "prefetch", lambda work, *a, **k: asked.update((p.to_dict().__repr__(), j) for p, j in work))
@@ -63,7 +63,7 @@ def test_book_work_holds_every_job_the_study_pages_ask_for(monkeypatch):
 
 
 def test_a_missing_or_unknown_checkpoint_names_what_is_allowed(tmp_path):
-    from uavdc_core import agents, baselines, crdt
+    from uavdc_core.learn import agents, baselines, crdt
 
     (tmp_path / "model.pt").write_bytes(b"")
     with pytest.raises(ValueError, match=r"checkpoint must be one of \('last', 'half'\), got 'best'"):

@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uavdc_core import cache, jobs, load_profile
-from uavdc_core import experiments as ex
+from uavdc_core import cache, load_profile
+from uavdc_core.pipeline import jobs
+from uavdc_core.pipeline import experiments as ex
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = [("bc", 0), ("bc", 1), ("td3_bc", 0)]
@@ -29,13 +30,13 @@ def small_graph():
 
 def cli(*args, cache_dir, timeout=600):
     env = dict(os.environ, UAVDC_CACHE=str(cache_dir))
-    return subprocess.run([sys.executable, "-m", "uavdc_core.cli", *args], env=env, capture_output=True,
+    return subprocess.run([sys.executable, "-m", "uavdc_core.pipeline.cli", *args], env=env, capture_output=True,
                           text=True, timeout=timeout)
 
 
 def test_the_graph_has_one_node_per_job_key_and_its_datasets_as_dependencies(tmp_cache):
-    from uavdc_core.datasets import dataset_key
-    from uavdc_core.studies import book_work
+    from uavdc_core.pipeline.datasets import dataset_key
+    from uavdc_core.pipeline.studies import book_work
 
     work = book_work("smoke")
     nodes = jobs.book_graph("smoke")
@@ -78,7 +79,7 @@ def test_a_killed_driver_resumes_and_computes_only_what_is_missing(tmp_path):
     """Kill the driver once the dataset and one offline job are in the cache, then rerun: the
     rerun computes exactly the jobs the plan says are missing, and retrains nothing."""
     cache_dir = tmp_path / "cache"
-    script = ("import sys; from uavdc_core import jobs, load_profile, experiments as ex; "
+    script = ("import sys; from uavdc_core import load_profile; from uavdc_core.pipeline import jobs, experiments as ex; "
               f"p = load_profile('smoke'); n = jobs.graph([(p, ex.Job(m, s)) for m, s in {SMALL!r}]); "
               "print('RAN', jobs.run(n, 'local', workers=int(sys.argv[1]), progress=False))")
     env = dict(os.environ, UAVDC_CACHE=str(cache_dir))
@@ -244,7 +245,7 @@ def test_the_command_line_names_a_bad_argument(tmp_path):
 
 
 def test_the_full_profile_plans_the_paper_grid_without_training(tmp_cache):
-    from uavdc_core.studies import study_config
+    from uavdc_core.pipeline.studies import study_config
 
     sc = study_config("full")
     assert not sc.overrides and len(sc.seeds) == 5 and len(sc.n_devices) == 4

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from uavdc_core import cache, load_profile
-from uavdc_core import experiments as ex
-from uavdc_core.agents import behaviour_key
-from uavdc_core.datasets import dataset_key
+from uavdc_core.pipeline import experiments as ex
+from uavdc_core.learn.agents import behaviour_key
+from uavdc_core.pipeline.datasets import dataset_key
 
 
 def _keys(profile) -> dict[str, str]:
@@ -27,8 +27,8 @@ def _changed(base: dict[str, str], other: dict[str, str]) -> set[str]:
 
 @pytest.fixture
 def nothing_trains(monkeypatch):
-    import uavdc_core.agents as agents
-    import uavdc_core.datasets as datasets
+    import uavdc_core.learn.agents as agents
+    import uavdc_core.pipeline.datasets as datasets
 
     def fail(*args, **kwargs):
         raise AssertionError("computing a key trained, collected or loaded something")
@@ -68,7 +68,7 @@ def test_a_setting_retrains_only_the_jobs_that_read_it(tmp_cache, nothing_trains
 
 def test_code_version_follows_the_imports():
     names = lambda m: {p.name for p in cache.module_closure([m])}  # noqa: E731
-    dt, mlp, agents = names("uavdc_core.crdt"), names("uavdc_core.baselines"), names("uavdc_core.agents")
+    dt, mlp, agents = names("uavdc_core.learn.crdt"), names("uavdc_core.learn.baselines"), names("uavdc_core.learn.agents")
     assert {"crdt.py", "dt.py", "backbones.py", "networks.py", "offline_data.py", "env.py"} <= dt
     assert "baselines.py" not in dt and "agents.py" not in dt and "datasets.py" not in dt
     assert "crdt.py" not in mlp and "backbones.py" not in mlp and "agents.py" not in mlp
@@ -91,7 +91,7 @@ def test_code_version_ignores_documentation_but_not_code(tmp_path, monkeypatch):
                  src.replace("def ", "def _unused():\n    return 1\n\n\ndef ", 1)):
         physics.write_text(text)
         cache._code_version.cache_clear()
-        versions.append(cache.code_version(["uavdc_core.physics"]))
+        versions.append(cache.code_version(["uavdc_core.sim.physics"]))
     cache._code_version.cache_clear()
     assert versions[0] == versions[1] != versions[2]
 

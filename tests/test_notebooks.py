@@ -32,6 +32,24 @@ def test_system_model_page(smoke_book):
         assert ref[name]["mean"] == pytest.approx(r03[name]["mean"], rel=1e-12), name
 
 
+def test_smoke_results_equal_the_golden_copy(smoke_book):
+    """Every number of the smoke book is what the committed copy holds (timings and the commit
+    aside): a refactor that moves code changes none of them. A change meant to alter results
+    refreshes the copy (tests/golden) and says so."""
+    import golden
+
+    expected = sorted(p.name for p in golden.HERE.glob("*.json"))
+    assert expected == sorted(p.name for p in smoke_book[1].glob("*.json"))
+    changed = {name: golden.differences(json.loads((golden.HERE / name).read_text()),
+                                        golden.strip(json.loads((smoke_book[1] / name).read_text())))
+               for name in expected}
+    changed = {k: v[:5] for k, v in changed.items() if v}
+    assert not changed, f"results differ from tests/golden (refresh it if that is intended): {changed}"
+    one = json.loads((golden.HERE / "03_offline_comparison.json").read_text())
+    one["methods"]["bc"]["mean"] += 1e-12                     # the comparison sees the last bit
+    assert golden.differences(one, golden.strip(results(smoke_book, "03_offline_comparison")))
+
+
 def test_the_toc_is_written_from_pages_yml(tmp_path):
     """book/pages.yml is the one list of pages: the committed _toc.yml is what the build writes
     from it, and every executed page has its notebook."""
@@ -95,7 +113,7 @@ def test_behaviour_page(smoke_book):
 
 
 def test_offline_comparison_has_all_eight_methods(smoke_book):
-    from uavdc_core.experiments import METHODS
+    from uavdc_core.pipeline.experiments import METHODS
     r = results(smoke_book, "03_offline_comparison")
     assert list(r["methods"]) == list(METHODS)
     assert r["paper"] == {"llm_crdt": 2.2975}
@@ -108,7 +126,8 @@ def test_offline_comparison_has_all_eight_methods(smoke_book):
 
 @pytest.mark.parametrize("sweep", ["n_devices", "d_max", "omega_max", "height"])
 def test_every_sweep_value_is_present(smoke_book, sweep):
-    from uavdc_core import load_profile, studies
+    from uavdc_core import load_profile
+    from uavdc_core.pipeline import studies
     r = results(smoke_book, f"04_system_settings_{sweep}")
     values = [str(v) for v in getattr(studies.study_config(load_profile("smoke")), sweep)]
     assert len(r["methods"]) == 8
@@ -161,7 +180,7 @@ def test_context_page(smoke_book):
 
 
 def test_claims_page_has_a_verdict_in_every_row(smoke_book):
-    from uavdc_core.claims import VERDICTS
+    from uavdc_core.report.claims import VERDICTS
     r = results(smoke_book, "09_claims")
     assert len(r["rows"]) >= 12
     assert all(row["verdict"] in VERDICTS for row in r["rows"])

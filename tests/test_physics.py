@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from uavdc_core import SystemConfig
-from uavdc_core.physics import (achievable_rate, channel_gain, elevation_angle_deg, los_probability,
+from uavdc_core.sim.physics import (achievable_rate, channel_gain, elevation_angle_deg, los_probability,
                                 min_power_speed, noise_power_w, propulsion_power)
-from uavdc_core.policies import energy_efficiency_upper_bound
+from uavdc_core.sim.policies import energy_efficiency_upper_bound
 
 CFG = SystemConfig()
 

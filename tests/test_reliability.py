@@ -53,7 +53,8 @@ DRIVER = textwrap.dedent("""
     # Ctrl-C as in a terminal: a suite started in the background (make test &) hands its children
     # SIGINT ignored, and Python then keeps it ignored.
     signal.signal(signal.SIGINT, signal.default_int_handler)
-    from uavdc_core import experiments as ex, load_profile
+    from uavdc_core.pipeline import experiments as ex
+    from uavdc_core import load_profile
     prof = load_profile("smoke", {"behaviour.total_timesteps": 200000, "behaviour.eval_every": 100000})
     ex.prefetch(ex.tasks(prof, ["sac", "td3"], [0]), workers=2, progress=False)
 """)

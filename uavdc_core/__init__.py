@@ -1,13 +1,11 @@
 """uavdc_core: the simulator, the optimal scheduler, the datasets and the decision transformers of
 "Large Language Model-Empowered Decision Transformer for UAV-Enabled Data Collection" (LLM-CRDT).
 
-Modules (one concept each): ``config`` (Table I), ``physics`` (Section II), ``allocator``
-(Algorithm 1), ``env`` (the MDP of Section III-B), ``policies`` (reference policies and the
-ceiling), ``evaluation`` (the shared protocol), ``agents`` (SAC/TD3 behaviour agents),
-``datasets`` (offline datasets, Minari), ``networks`` and ``baselines`` (BC, TD3+BC, SAC-N),
-``backbones``, ``dt`` and ``crdt`` (DT, LLM-DT, LLM-CRDT: Algorithms 2 and 3), ``experiments``
-and ``studies`` (cached jobs behind every figure), ``claims``, ``profiles``, ``cache``,
-``results``, ``checks`` and ``plotting``.
+Folders are layers, imports point down them: ``checks`` and ``cache`` (the foundation), ``sim``
+(Table I, physics, Algorithm 1, the MDP, reference policies, the one episode loop), ``profiles``,
+``data`` (the offline-dataset container, collection, Minari), ``learn`` (behaviour agents, the MLP
+baselines, backbones, DT / LLM-DT / LLM-CRDT), ``pipeline`` (cached jobs, studies, the job graph, the
+``uavdc`` command) and ``report`` (the paper's numbers, results, claims, figures).
 """
 from __future__ import annotations
 
@@ -15,12 +13,12 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 import gymnasium as _gym
 
-from .allocator import allocate, edge_weights, schedule
-from .config import SystemConfig
-from .env import ENV_ID, UAVDataCollectionEnv
-from .evaluation import evaluate, mean_ci, run_episode
-from .physics import achievable_rate, channel_gain, los_probability, propulsion_power
-from .policies import HoverPlanner, RandomPolicy, energy_efficiency_upper_bound
+from .sim.allocator import allocate, edge_weights, schedule
+from .sim.config import SystemConfig
+from .sim.env import ENV_ID, UAVDataCollectionEnv
+from .sim.evaluation import evaluate, mean_ci, run_episode
+from .sim.physics import achievable_rate, channel_gain, los_probability, propulsion_power
+from .sim.policies import HoverPlanner, RandomPolicy, energy_efficiency_upper_bound
 from .profiles import load_profile
 
 __all__ = ["SystemConfig", "UAVDataCollectionEnv", "ENV_ID", "allocate", "edge_weights", "schedule",
@@ -35,10 +33,10 @@ _LAZY = {"DTConfig", "TrainedDT", "count_parameters", "train_dt"}
 
 def __getattr__(name: str):
     if name in _LAZY:
-        from . import crdt
+        from .learn import crdt
         return getattr(crdt, name)
     raise AttributeError(f"module 'uavdc_core' has no attribute {name!r}")
 
 
 if ENV_ID not in _gym.registry:
-    _gym.register(id=ENV_ID, entry_point="uavdc_core.env:UAVDataCollectionEnv")
+    _gym.register(id=ENV_ID, entry_point="uavdc_core.sim.env:UAVDataCollectionEnv")

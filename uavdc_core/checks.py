@@ -4,7 +4,7 @@ value fails where it enters, naming the field as a user writes it in YAML (``dt.
 page parameter, what is allowed, and what it got."""
 from __future__ import annotations
 
-RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+RESULT_NEUTRAL = True  # accepts or refuses values (its one change to a value, list -> tuple, no key or learner sees)
 
 import dataclasses
 import math

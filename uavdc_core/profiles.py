@@ -24,7 +24,7 @@ from typing import Any, Mapping, TypeVar
 import yaml
 
 from .checks import Checked, integer, seq, spec
-from .config import SystemConfig
+from .sim.config import SystemConfig
 
 __all__ = ["Profile", "load_profile", "PROFILE_NAMES", "EvaluationConfig"]
 
@@ -32,11 +32,11 @@ _DIR = Path(__file__).resolve().parent / "profiles"
 PROFILE_NAMES = tuple(sorted(p.stem for p in _DIR.glob("*.yaml")))
 SECTIONS = ("system", "evaluation", "behaviour", "dataset", "baselines", "dt", "studies")
 """The sections a profile may hold (each read by one config class)."""
-_SECTION_CLASSES = {"behaviour": ("uavdc_core.agents", "BehaviourConfig"),
-                    "dataset": ("uavdc_core.datasets", "DatasetConfig"),
-                    "baselines": ("uavdc_core.baselines", "BaselineConfig"),
-                    "dt": ("uavdc_core.crdt", "DTConfig"),
-                    "studies": ("uavdc_core.studies", "StudyConfig")}
+_SECTION_CLASSES = {"behaviour": ("uavdc_core.learn.agents", "BehaviourConfig"),
+                    "dataset": ("uavdc_core.pipeline.datasets", "DatasetConfig"),
+                    "baselines": ("uavdc_core.learn.baselines", "BaselineConfig"),
+                    "dt": ("uavdc_core.learn.crdt", "DTConfig"),
+                    "studies": ("uavdc_core.pipeline.studies", "StudyConfig")}
 T = TypeVar("T")
 
 

@@ -5,7 +5,7 @@ system: {}
 evaluation:
   episodes: 5
   train_seeds: [0, 1, 2]
-baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines)
+baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines)
   steps: 2000           # BC: 512k action targets, as many as the DT family's (its score fell from 1.65 at 2.5k to 1.57 at 5k)
   batch_size: 256
   critic_hidden: 128    # narrower than the paper's 512 x 3 critics: SAC-N runs 4 of them
@@ -18,7 +18,7 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines)
   sac_n:                # it does not learn at any budget tried: 0.28-0.43 from 2k to 10k steps on validation
     steps: 4000         # seeds, then diverges (0.04 at 36k-40k, Q 29 -> 323); page 03 shows why
     eval_every: 1000
-behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): ~5 min each on one core
+behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents): ~5 min each on one core
   total_timesteps: 80000  # TD3: its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
   sac:                    # SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
     total_timesteps: 120000
@@ -35,10 +35,10 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): ~5 min
   eval_episodes: 5
   val_episodes: 5
   td3_sigma: 0.3
-dataset:                # offline datasets (uavdc_core.datasets): ~10-30 s of collection each
+dataset:                # offline datasets (uavdc_core.pipeline.datasets): ~10-30 s of collection each
   n_trajectories: 200
   batch_envs: 50
-dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): ~2-4 min per method x seed on one core
+dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 min per method x seed on one core
   backbone: smollm2     # embedded SmolLM2-135M (the paper's GPT-2 weights cannot be downloaded here)
   n_layers: 1           # first block of 30
   context_len: 10
@@ -59,7 +59,7 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): ~2-4 min per
   dt:                   # the plain DT (random backbone): a 1600-step build scored 1.74, 1.73, 1.80, 1.76 at
     steps: 1000         # 400, 800, 1200, 1600 steps (curve episodes): flat from 400; 1000 x 64 x 10 > BC's 512k
     eval_every: 250
-studies:                # Section V studies (uavdc_core.studies), at reduced budgets on a CPU
+studies:                # Section V studies (uavdc_core.pipeline.studies), at reduced budgets on a CPU
   seeds: [0]            # one seed: what is left of the hour after the main comparison
   overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
     evaluation.curve_episodes: 0    # the studies draw no learning curves

@@ -4,7 +4,7 @@ system: {}
 evaluation:
   episodes: 20
   train_seeds: [0, 1, 2, 3, 4]
-baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines): the papers' budgets, the paper's critics
+baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines): the papers' budgets, the paper's critics
   steps: 300000
   batch_size: 256
   critic_hidden: 512
@@ -12,7 +12,7 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines): the papers' 
   eval_every: 5000
   log_every: 100
   device: auto
-behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): larger budgets and nets
+behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents): larger budgets and nets
   total_timesteps: 500000
   reward_scale: 50.0
   net_arch: [256, 256]
@@ -30,7 +30,7 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): larger
 dataset:                # the paper: 1000 trajectories per dataset
   n_trajectories: 1000
   batch_envs: 100
-dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): Section V's values
+dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): Section V's values
   backbone: smollm2     # the paper uses gpt2 (124M): set dt.backbone: gpt2 where its weights are local
   n_layers: null        # all layers
   context_len: 20

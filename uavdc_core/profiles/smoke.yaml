@@ -7,7 +7,7 @@ system:
 evaluation:
   episodes: 2
   train_seeds: [0, 1]
-baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines): seconds each
+baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines): seconds each
   steps: 200
   batch_size: 64
   actor_hidden: 64
@@ -15,7 +15,7 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.baselines): seconds each
   critic_layers: 2
   eval_every: 100
   log_every: 1
-behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): a few seconds each
+behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents): a few seconds each
   total_timesteps: 600
   learning_starts: 200
   net_arch: [32, 32]
@@ -24,10 +24,10 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.agents): a few 
   buffer_size: 10000
   eval_every: 200
   eval_episodes: 2
-dataset:                # offline datasets (uavdc_core.datasets)
+dataset:                # offline datasets (uavdc_core.pipeline.datasets)
   n_trajectories: 5
   batch_envs: 5
-dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): seconds each
+dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): seconds each
   backbone: smollm2
   n_layers: 1
   context_len: 5
@@ -37,7 +37,7 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.crdt): seconds each
   critic_lr: 1.0e-3
   critic_hidden: 64
   eval_every: 10
-studies:                # Section V studies (uavdc_core.studies): the base value of each sweep is
+studies:                # Section V studies (uavdc_core.pipeline.studies): the base value of each sweep is
   seeds: [0, 1]         # the main comparison's own point (no overrides), so only one new point each
   n_devices: [10, 20]
   d_max: [20.0, 30.0]

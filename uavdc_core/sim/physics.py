@@ -1,7 +1,7 @@
 """Section II of the paper: propulsion power, the probabilistic LoS channel and the achievable rate.
 
 Every function is vectorised over numpy arrays and takes the system parameters from a
-:class:`~uavdc_core.config.SystemConfig` (Table I by default).
+:class:`~uavdc_core.sim.config.SystemConfig` (Table I by default).
 """
 from __future__ import annotations
 

@@ -20,8 +20,8 @@ from typing import Any, Iterable
 import numpy as np
 
 from . import experiments as ex
-from .checks import Checked, choice, integer, number, seq, spec
-from .profiles import Profile, load_profile
+from ..checks import Checked, choice, integer, number, seq, spec
+from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
            "dataset_quantity", "schedulers", "schedulers_table_i", "rb_contention", "lora_ranks", "context_and_backbone", "book_work"]
@@ -140,7 +140,7 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
                method: str = "llm_crdt") -> dict[Any, dict[str, dict[str, Any]]]:
     """Fig. 7: each scheduler with the UAV flown by ``method`` (its trained models of the sweep)
     and by the full-knowledge planner, at each value of the scheduler sweep."""
-    from .allocator import SCHEDULERS
+    from ..sim.allocator import SCHEDULERS
 
     sc = study_config(profile)
     points = scheduler_points(profile, values)
@@ -151,9 +151,9 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
 def _under_schedulers(p: Profile, method: str, seeds: Iterable[int]) -> dict[str, dict[str, dict[str, Any]]]:
     """{scheduler: {method: interval over the training seeds' models, "planner": interval over the
     evaluation episodes}} at one profile, the models trained (or found in the cache)."""
-    from .allocator import SCHEDULERS
-    from .evaluation import evaluate, make_env, mean_ci
-    from .policies import HoverPlanner
+    from ..sim.allocator import SCHEDULERS
+    from ..sim.evaluation import evaluate, make_env, mean_ci
+    from ..sim.policies import HoverPlanner
 
     ev = p.evaluation
     trained = [ex.train(p, ex.Job(method, s)) for s in seeds]
@@ -170,7 +170,7 @@ def schedulers_table_i(profile: str | Profile, method: str = "llm_crdt") -> dict
     budget check says whether they are at their plateau) and its training seeds: {scheduler:
     {method: interval over training seeds, "planner": interval over evaluation episodes}}. A
     scheduler decides only the uploads of a slot, so it needs no retraining of the flight policy."""
-    from .allocator import SCHEDULERS
+    from ..sim.allocator import SCHEDULERS
 
     p = load_profile(profile)
     ex.prefetch(ex.tasks(p, [method]), SCHEDULERS)
@@ -184,8 +184,8 @@ def rb_contention(profile: str | Profile) -> dict[str, float]:
     covered device gets an RB and the schedulers differ only in which RB it gets."""
     import gymnasium as gym
 
-    from .evaluation import make_env, run_episode
-    from .policies import HoverPlanner
+    from ..sim.evaluation import make_env, run_episode
+    from ..sim.policies import HoverPlanner
 
     class _Covered(gym.Wrapper):  # keeps each slot's count of covered devices with data
         def __init__(self, env):
@@ -221,7 +221,7 @@ def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> di
 
 def context_points(profile: str | Profile, context_lens: Iterable[int] | None = None,
                    layers: Iterable[int] | None = None) -> Points:
-    from .backbones import GPT2_NAMES, weights_available
+    from ..learn.backbones import GPT2_NAMES, weights_available
     p, sc = study_profile(profile), study_config(profile)
     context_lens = list(sc.context_lens if context_lens is None else context_lens)
     layers = list(sc.backbone_layers if layers is None else layers)
@@ -245,7 +245,7 @@ def book_work(profile: str | Profile) -> list[tuple]:
     (profile, job, schedulers, checkpoints): the main comparison with its budget check, then each
     study's points. ``make book`` computes them all in one pool before executing the pages, so no
     core waits at the end of a page; each page still computes whatever it finds missing."""
-    from .allocator import SCHEDULERS
+    from ..sim.allocator import SCHEDULERS
 
     prof, sc = load_profile(profile), study_config(profile)
     work = [(p, j, ("optimal",), ("last", "half")) for p, j in ex.tasks(prof, ex.METHODS)]

@@ -5,7 +5,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .checks import Checked, integer, number, seq, spec
+from ..checks import Checked, integer, number, seq, spec
 
 __all__ = ["SystemConfig"]
 

@@ -83,7 +83,7 @@ def intervals(prof: Any, study: bool = False, what: str = "bars", kind: str = "c
     :param kind: ``"ci"`` (95 % confidence interval over training seeds, clipped at zero) or
         ``"range"`` (smallest to largest training seed).
     """
-    from .studies import study_config
+    from ..pipeline.studies import study_config
 
     ev = prof.evaluation
     seeds = list(study_config(prof).seeds) if study else list(ev.train_seeds)
@@ -119,7 +119,7 @@ def overrides_table(overrides: dict, name: str):
     from IPython.display import Markdown
     if not overrides:
         return Markdown("The studies run at the main comparison's budgets (no `studies.overrides`).")
-    from .experiments import LABELS
+    from ..pipeline.experiments import LABELS
 
     def words(key: str) -> str:  # "baselines.sac_n.steps" -> "baselines › SAC-N › steps"
         section, *rest = key.split(".")
@@ -172,7 +172,7 @@ def table1(cfg: Any, name: str = "table1"):
     then the settings the paper gives in its text or leaves open."""
     from IPython.display import Markdown
 
-    from .config import SystemConfig
+    from ..sim.config import SystemConfig
 
     paper = SystemConfig()
 
@@ -203,7 +203,7 @@ def banner(page: str, prof: Any):
     """The page's opening admonition (rendered by the book as a MyST note)."""
     from IPython.display import Markdown
 
-    from .studies import study_config
+    from ..pipeline.studies import study_config
 
     if page not in REPRODUCES:
         raise ValueError(f"page must be one of {sorted(REPRODUCES)}, got {page!r}")

@@ -3,7 +3,7 @@
 Every offline learner trains from an :class:`OfflineDataset`: episodes concatenated along the
 first axis, with ``episode_offsets`` marking where each starts. Subsets are views (an index
 array of episodes), never copies of the data. Collection and Minari I/O live in
-:mod:`uavdc_core.datasets`; this module depends on nothing else of the project, so a learner
+:mod:`uavdc_core.pipeline.datasets`; this module depends on nothing else of the project, so a learner
 that reads datasets does not depend on how they were collected.
 """
 from __future__ import annotations

@@ -83,7 +83,7 @@ def _size(path) -> int:
 
 
 def _cache_verify(args) -> int:
-    from . import cache
+    from .. import cache
 
     root = cache.cache_root()
     names = sorted(cache.entry_names(root))
@@ -97,7 +97,8 @@ def _cache_verify(args) -> int:
 def _cache_gc(args) -> int:
     import os
 
-    from . import cache, jobs
+    from .. import cache
+    from . import jobs
 
     keep: set[str] = set()
     for profile in args.keep_profile:

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from .cache import umask_mode
+from ..cache import umask_mode
 
 __all__ = ["results_dir", "results_name", "save_results", "load_results"]
 
@@ -28,7 +28,7 @@ __all__ = ["results_dir", "results_name", "save_results", "load_results"]
 def results_name(profile) -> str:
     """The folder name of a profile's results (a Profile, a profile name or YAML path; any other
     string is used as it is, as a label)."""
-    from .profiles import PROFILE_NAMES, Profile, load_profile
+    from ..profiles import PROFILE_NAMES, Profile, load_profile
     if isinstance(profile, str):
         if profile in PROFILE_NAMES or not profile.endswith((".yaml", ".yml")):
             return profile  # a built-in profile by name is its own content; anything else is a label
@@ -82,7 +82,7 @@ def _plain(obj: Any, where: str = "") -> Any:
 def save_results(page: str, profile, data: dict[str, Any]) -> Path:
     """Write ``data`` to results/<name>/<page>.json atomically (see :func:`results_name`); returns
     the path."""
-    from .profiles import Profile
+    from ..profiles import Profile
     path = results_dir(profile) / f"{page}.json"
     if isinstance(profile, Profile):
         data = {"profile_sections": profile.to_dict()["sections"], "commit": _commit(), **data}

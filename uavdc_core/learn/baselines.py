@@ -1,6 +1,6 @@
 """The classical offline RL baselines of Section V: BC, TD3+BC and SAC-N.
 
-Each is trained from an :class:`~uavdc_core.datasets.OfflineDataset` alone (its
+Each is trained from an :class:`~uavdc_core.pipeline.datasets.OfflineDataset` alone (its
 ``transitions()``); the environment is touched only through an optional evaluation callback,
 which gives the learning curve of the paper's Fig. 4 (b). Every method logs
 ``losses/action_mse``, the squared error between the policy's (deterministic) action and the
@@ -34,8 +34,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from .checks import Checked, choice, flag, integer, number, spec
-from .offline_data import OfflineDataset
+from ..checks import Checked, choice, flag, integer, number, spec
+from ..data.offline_data import OfflineDataset
 from .networks import CriticEnsemble, TanhActor, frozen_copy, mlp, soft_update
 
 __all__ = ["BASELINES", "BaselineConfig", "GaussianActor", "BaselinePolicy", "TrainedBaseline",
@@ -524,7 +524,7 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
     :param seed: seeds torch (initialisation, batches, noise): the same seed gives the same
         numbers on the same device.
     :param eval_fn: optional ``eval_fn(policy) -> float`` (e.g. the mean of
-        :func:`uavdc_core.evaluation.evaluate`), called every ``cfg.eval_every`` steps and after
+        :func:`uavdc_core.sim.evaluation.evaluate`), called every ``cfg.eval_every`` steps and after
         the last one; its values form ``curve``.
     :return: the :class:`TrainedBaseline`. Its ``log`` holds ``step``, ``losses/action_mse``
         and ``losses/actor`` for every method; TD3+BC adds ``losses/critic``, ``q/mean``
@@ -589,7 +589,7 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
                            half_policy)
 
 
-# -- the learner interface of the experiments (uavdc_core.experiments.LEARNERS) ---------------------
+# -- the learner interface of the experiments (uavdc_core.pipeline.experiments.LEARNERS) ---------------------
 def train_job(method: str, cfg: BaselineConfig, inputs, folder: Path) -> dict[str, Any]:
     """Train one baseline on ``inputs.dataset``; its last and half-budget policies go to ``folder``."""
     model = train_baseline(method, inputs.dataset, cfg, seed=inputs.seed, eval_fn=inputs.eval_fn)
@@ -603,5 +603,5 @@ def train_job(method: str, cfg: BaselineConfig, inputs, folder: Path) -> dict[st
 
 
 def load_job(folder: Path, checkpoint: str = "last") -> TrainedBaseline:
-    from .checks import checkpoint_file
+    from ..checks import checkpoint_file
     return TrainedBaseline.load(checkpoint_file(folder, checkpoint, {"last": "model.pt", "half": "model_half.pt"}))

@@ -1,6 +1,6 @@
 """The book's work as one job graph, and the executors that compute what is missing.
 
-Every point of every figure is a pure, cached job (:mod:`uavdc_core.experiments`): a behaviour
+Every point of every figure is a pure, cached job (:mod:`uavdc_core.pipeline.experiments`): a behaviour
 agent (TD3 or SAC; the seed-0 agent of a profile also collects that profile's dataset), an
 offline learner trained on a dataset, and the job's evaluations under each scheduler. The graph
 has one :class:`Node` per distinct job key (a study point whose config equals the main
@@ -16,7 +16,7 @@ comparison's is the same node), with
 Two executors compute the missing nodes: ``local`` (a process pool of this machine, the default,
 what ``make book`` runs) and ``ray`` (a Ray cluster: each node one task with its resource
 request; a worker builds its entries in a private folder and sends them back as an archive, and
-only the driver writes the cache). ``uavdc jobs plan`` / ``uavdc jobs run`` (:mod:`uavdc_core.cli`)
+only the driver writes the cache). ``uavdc jobs plan`` / ``uavdc jobs run`` (:mod:`uavdc_core.pipeline.cli`)
 are their command line.
 """
 from __future__ import annotations
@@ -30,9 +30,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
-from . import cache
+from .. import cache
 from . import experiments as ex
-from .profiles import Profile, load_profile
+from ..profiles import Profile, load_profile
 
 __all__ = ["Node", "graph", "book_graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys",
            "numbers"]
@@ -81,7 +81,7 @@ class Node:
 def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
           checkpoints: Iterable[str] = ("last",)) -> dict[str, Node]:
     """The nodes of ``work``: (profile, job[, schedulers[, checkpoints]]) items, as
-    :func:`uavdc_core.studies.book_work` lists them; the seed-0 agent of every dataset an
+    :func:`uavdc_core.pipeline.studies.book_work` lists them; the seed-0 agent of every dataset an
     offline job needs is added (it collects that dataset). Nothing is loaded or trained."""
     from .datasets import dataset_key
 
@@ -114,7 +114,7 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
 
 
 def book_graph(profile: str | Profile) -> dict[str, Node]:
-    """Every job of every page of the book at ``profile`` (:func:`uavdc_core.studies.book_work`)."""
+    """Every job of every page of the book at ``profile`` (:func:`uavdc_core.pipeline.studies.book_work`)."""
     from .studies import book_work
     return graph(book_work(profile))
 
@@ -185,7 +185,7 @@ def format_plan(rows: list[dict[str, Any]], title: str = "") -> str:
 def referenced_keys(nodes: dict[str, Node]) -> set[str]:
     """Every cache entry the graph's jobs read or write: models, evaluations, datasets and the
     behaviour agents behind the online jobs (not the backbone weights, which no profile owns)."""
-    from .agents import behaviour_key
+    from ..learn.agents import behaviour_key
     keys: set[str] = set()
     for n in nodes.values():
         keys |= {n.key, *n.eval_keys(), *n.collects}
@@ -234,7 +234,7 @@ def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = N
         max_jobs: int | None = None, progress: bool = True) -> int:
     """Compute every missing node of ``nodes`` (at most ``max_jobs``; an offline job only with its
     agent) and return how many ran. ``local``: ``workers`` processes of this machine (default
-    :func:`uavdc_core.experiments.default_workers`; 1 computes them in this process, in
+    :func:`uavdc_core.pipeline.experiments.default_workers`; 1 computes them in this process, in
     order); ``ray``: the cluster at ``address`` (None: a local instance with ``workers`` CPUs)."""
     if executor not in EXECUTORS:
         raise ValueError(f"executor must be one of {EXECUTORS}, got {executor!r}")
@@ -373,7 +373,7 @@ def _run_ray(todo: list[Node], address: str | None, workers: int | None, bar) ->
 
 def _own_cached(node: Node) -> list[str]:
     """What the driver already has of a node that is not complete (its model, its agent)."""
-    from .agents import behaviour_key
+    from ..learn.agents import behaviour_key
     keys = [node.key] + ([behaviour_key(node.profile, node.method, node.job.seed)] if node.method in ex.ONLINE else [])
     return [k for k in keys if cache.lookup_key(k) is not None]
 
@@ -394,7 +394,7 @@ def _remote_job(profile: Profile, job: ex.Job, evals: ex.Evals, collects: dict[s
     import shutil
     import tempfile
 
-    from . import backbones
+    from ..learn import backbones
 
     store = _worker_store()
     if job.method in ex.DT_FAMILY:  # the frozen weights: converted once on this machine

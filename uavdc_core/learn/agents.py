@@ -2,7 +2,7 @@
 
 The paper trains its offline methods on trajectories collected by online agents (Section V,
 Fig. 6 (a): SAC learns a better policy than TD3, so its datasets are better). Here the
-agents are stable-baselines3's SAC and TD3 on :class:`~uavdc_core.env.UAVDataCollectionEnv`.
+agents are stable-baselines3's SAC and TD3 on :class:`~uavdc_core.sim.env.UAVDataCollectionEnv`.
 
 The slot reward (energy efficiency, eq. 22) is of order 1e-3 MB/J, far below the scale SB3's
 defaults are tuned for; training therefore sees the reward multiplied by ``reward_scale``
@@ -30,10 +30,10 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from . import cache
-from .checks import Checked, choice, flag, integer, number, seq, spec, text
-from .env import UAVDataCollectionEnv
-from .evaluation import evaluate
+from .. import cache
+from ..checks import Checked, choice, flag, integer, number, seq, spec, text
+from ..sim.env import UAVDataCollectionEnv
+from ..sim.evaluation import evaluate
 
 __all__ = ["ALGOS", "BehaviourConfig", "BehaviourAgent", "ScaledReward", "SeededResets", "train_behaviour",
            "load_behaviour", "training_seeds", "validation_seeds", "curve_seeds", "make_behaviour_env"]
@@ -383,7 +383,7 @@ def _entry_config(profile, algo: str, cfg: BehaviourConfig, seed: int) -> dict[s
 def behaviour_key(profile, algo: str, seed: int = 0) -> str:
     """The cache key of a behaviour agent, computed from its inputs alone (nothing is loaded or
     trained): the datasets it collects and the jobs that use it are keyed by it."""
-    from .profiles import load_profile
+    from ..profiles import load_profile
 
     profile = load_profile(profile)
     cfg = profile.section("behaviour", BehaviourConfig, variant=algo)
@@ -408,7 +408,7 @@ def train_behaviour(profile, algo: str, seed: int = 0, checkpoint: str = "last")
         checkpoint of the budget check is the compared method's (:func:`load_job`).
     :return: the trained agent, its learning curve and its wall time.
     """
-    from .profiles import load_profile
+    from ..profiles import load_profile
 
     _check_algo(algo)
     seed = _check_seed(seed)
@@ -443,7 +443,7 @@ def load_behaviour(entry: str | Path, checkpoint: str = "last") -> BehaviourAgen
                           path=entry)
 
 
-# -- the learner interface of the experiments (uavdc_core.experiments.LEARNERS) ---------------------
+# -- the learner interface of the experiments (uavdc_core.pipeline.experiments.LEARNERS) ---------------------
 def train_job(method: str, cfg: BehaviourConfig, inputs, folder: Path) -> dict[str, Any]:
     """SAC or TD3 as a compared method: the behaviour agent of ``inputs.seed`` (trained, or found
     in the cache, where it is also what collects the datasets), its last and half-budget
@@ -463,6 +463,6 @@ def train_job(method: str, cfg: BehaviourConfig, inputs, folder: Path) -> dict[s
 
 def load_job(folder: Path, checkpoint: str = "last"):
     """The SB3 model of a :func:`train_job` entry (``checkpoint`` "last" or "half")."""
-    from .checks import checkpoint_file
+    from ..checks import checkpoint_file
     path = checkpoint_file(folder, checkpoint, {"last": "model.zip", "half": "model_half.zip"})
     return _model_class((folder / "algo.txt").read_text()).load(path, device="cpu")

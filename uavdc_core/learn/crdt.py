@@ -28,9 +28,9 @@ import numpy as np
 import torch
 from torch import nn
 
-from .checks import Checked, choice, integer, number, spec, text
+from ..checks import Checked, choice, integer, number, spec, text
 from .backbones import BackboneInfo, apply_lora, backbone_family, load_backbone
-from .offline_data import OfflineDataset
+from ..data.offline_data import OfflineDataset
 from .dt import DecisionTransformer
 from .networks import CriticEnsemble, soft_update
 
@@ -263,7 +263,7 @@ class DTController:
     context is left-padded and masked. R^_1 = ``target_return``; R^_{t+1} = R^_t - r_t.
 
     It runs E episodes in lockstep (``begin_episodes`` / ``act_batch`` / ``observe_batch``, used by
-    :func:`uavdc_core.evaluation.evaluate`): one forward pass serves all E contexts, and on a CPU
+    :func:`uavdc_core.sim.evaluation.evaluate`): one forward pass serves all E contexts, and on a CPU
     that costs about what one context does. ``begin_episode`` / ``act`` / ``observe`` are the
     single-episode case, E = 1.
     """
@@ -393,7 +393,7 @@ class TrainedDT:
         """Rebuild from :meth:`save`: the backbone comes from the backbone loader again, the
         trainable tensors from the folder (``checkpoint="half"``: those at half the steps)."""
         from safetensors.torch import load_file
-        from .checks import checkpoint_file
+        from ..checks import checkpoint_file
         folder = Path(folder)
         weights = checkpoint_file(folder, checkpoint, {"last": "dt.safetensors", "half": "dt_half.safetensors"})
         meta = json.loads((folder / "trained_dt.json").read_text())
@@ -618,7 +618,7 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
     return trained
 
 
-# -- the learner interface of the experiments (uavdc_core.experiments.LEARNERS) ---------------------
+# -- the learner interface of the experiments (uavdc_core.pipeline.experiments.LEARNERS) ---------------------
 def train_job(method: str, cfg: DTConfig, inputs, folder: Path) -> dict[str, Any]:
     """Train one decision transformer on ``inputs.dataset`` (Algorithm 2); the trainable tensors
     of the last and the half-budget checkpoints go to ``folder``."""

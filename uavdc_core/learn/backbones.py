@@ -94,7 +94,7 @@ def smollm2_folder() -> Path:
     backbone) and ``AutoModelForCausalLM`` (the language-model check) read it."""
     import transformers
 
-    from .cache import cached_dir
+    from ..cache import cached_dir
     gguf = smollm2_gguf()
     key = {"gguf": gguf.name, "bytes": gguf.stat().st_size, "transformers": transformers.__version__}
     return cached_dir("backbone-smollm2", key, _convert_smollm2, code=[]) / "model"

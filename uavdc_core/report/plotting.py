@@ -8,8 +8,8 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 import numpy as np
 
-from .config import SystemConfig
-from .physics import achievable_rate, channel_gain, dbm_to_watt, max_range_speed, min_power_speed, propulsion_power
+from ..sim.config import SystemConfig
+from ..sim.physics import achievable_rate, channel_gain, dbm_to_watt, max_range_speed, min_power_speed, propulsion_power
 
 __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "table", "plot_learning_curves",
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
@@ -119,7 +119,7 @@ def plot_trajectories(axes, env, episodes: dict) -> None:
 
 def label(method: str) -> str:
     """The paper's name of a method (LLM-CRDT, SAC-N), never its key."""
-    from .experiments import LABELS
+    from ..pipeline.experiments import LABELS
     return LABELS.get(method, method)
 
 

@@ -45,7 +45,7 @@ class UAVDataCollectionEnv(gym.Env):
     In every slot of length delta the UAV picks a flight direction, a speed and a flight time,
     flies, then hovers for the rest of the slot while the covered devices upload over M RBs.
     Which devices upload on which RB is decided by a scheduler, by default the optimal one of
-    Algorithm 1 (:mod:`uavdc_core.allocator`).
+    Algorithm 1 (:mod:`uavdc_core.sim.allocator`).
 
     ## Action Space
     ``Box(-1, 1, (3,), float32)``:
@@ -74,7 +74,7 @@ class UAVDataCollectionEnv(gym.Env):
 
     ## Arguments
     ``cfg`` (:class:`SystemConfig` or its ``to_dict()``), ``layout_seed``, ``scheduler`` (one of
-    :data:`~uavdc_core.allocator.SCHEDULERS`), ``method`` (exact solver of the optimal
+    :data:`~uavdc_core.sim.allocator.SCHEDULERS`), ``method`` (exact solver of the optimal
     scheduler: ``"hungarian"`` or ``"lp"``), ``render_mode`` (``"rgb_array"`` or None).
 
     ## Interference (our assumption)

@@ -21,11 +21,11 @@ from typing import Any, Iterable
 
 import numpy as np
 
-from . import cache
-from .checks import Checked, choice, integer, number, spec
+from .. import cache
+from ..checks import Checked, choice, integer, number, spec
 
-from .evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
-from .profiles import Profile, load_profile
+from ..sim.evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
+from ..profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "Learner", "Job", "Trained",
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
@@ -63,18 +63,18 @@ class Learner:
 
 
 LEARNERS: dict[str, Learner] = {l.name: l for l in (
-    Learner("td3", "TD3", "uavdc_core.agents", "behaviour", "BehaviourConfig", online=True),
-    Learner("sac", "SAC", "uavdc_core.agents", "behaviour", "BehaviourConfig", online=True),
-    Learner("td3_bc", "TD3+BC", "uavdc_core.baselines", "baselines", "BaselineConfig"),
-    Learner("sac_n", "SAC-N", "uavdc_core.baselines", "baselines", "BaselineConfig"),
-    Learner("bc", "BC", "uavdc_core.baselines", "baselines", "BaselineConfig"),
-    Learner("dt", "DT", "uavdc_core.crdt", "dt", "DTConfig"),
-    Learner("llm_dt", "LLM-DT", "uavdc_core.crdt", "dt", "DTConfig"),
-    Learner("llm_crdt", "LLM-CRDT", "uavdc_core.crdt", "dt", "DTConfig"),
+    Learner("td3", "TD3", "uavdc_core.learn.agents", "behaviour", "BehaviourConfig", online=True),
+    Learner("sac", "SAC", "uavdc_core.learn.agents", "behaviour", "BehaviourConfig", online=True),
+    Learner("td3_bc", "TD3+BC", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
+    Learner("sac_n", "SAC-N", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
+    Learner("bc", "BC", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
+    Learner("dt", "DT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
+    Learner("llm_dt", "LLM-DT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
+    Learner("llm_crdt", "LLM-CRDT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
 )}
 ONLINE = tuple(m for m, l in LEARNERS.items() if l.online)
-BASELINES = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.baselines")
-DT_FAMILY = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.crdt")
+BASELINES = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.learn.baselines")
+DT_FAMILY = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.learn.crdt")
 METHODS = tuple(LEARNERS)
 LABELS = {m: l.label for m, l in LEARNERS.items()}
 CHECKPOINTS = ("last", "half")
@@ -154,7 +154,7 @@ def _curve_fn(profile: Profile):
 
 
 def _code(job: Job) -> list[str]:
-    return [LEARNERS[job.method].module, "uavdc_core.evaluation"]
+    return [LEARNERS[job.method].module, "uavdc_core.sim.evaluation"]
 
 
 def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
@@ -162,7 +162,7 @@ def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
     key (online methods) or the dataset's key and the method's own config fields (offline)."""
     learner = LEARNERS[job.method]
     if learner.online:
-        from .agents import behaviour_key
+        from ..learn.agents import behaviour_key
         return {"method": job.method, "behaviour_key": behaviour_key(profile, job.method, job.seed)}
     from .datasets import dataset_key
     return {"method": job.method, "seed": job.seed, "fraction": float(job.fraction),
@@ -200,7 +200,7 @@ def train(profile: str | Profile, job: Job) -> Trained:
 
 def load_policy(trained: Trained, checkpoint: str = "last"):
     """The trained policy of a job (``checkpoint`` "last", or "half": at half its budget),
-    ready for :func:`uavdc_core.evaluation.evaluate`."""
+    ready for :func:`uavdc_core.sim.evaluation.evaluate`."""
     if checkpoint not in CHECKPOINTS:
         raise ValueError(f"checkpoint must be one of {CHECKPOINTS}, got {checkpoint!r}")
     return LEARNERS[trained.job.method].impl().load_job(trained.entry, checkpoint)
@@ -327,7 +327,7 @@ def _die_with_parent() -> None:
 def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), workers: int | None = None,
              progress: bool = True, checkpoints: Iterable[str] = ("last",)) -> None:
     """Train and evaluate every (profile, job) missing from the cache with ``workers`` processes:
-    the local executor of the job graph (:mod:`uavdc_core.jobs`).
+    the local executor of the job graph (:mod:`uavdc_core.pipeline.jobs`).
 
     The work of many profiles (all the points of a sweep) goes into one pool, so that no core
     waits for a point to finish. An offline job waits for its dataset, which the profile's seed-0
@@ -393,11 +393,11 @@ def summarise(records: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, A
 
 
 def reference_episodes(profile: str | Profile, scheduler: str = "optimal") -> dict[str, list]:
-    """The episodes behind :func:`reference` (:class:`~uavdc_core.evaluation.EpisodeResult`, with
+    """The episodes behind :func:`reference` (:class:`~uavdc_core.sim.evaluation.EpisodeResult`, with
     their paths): the random policy -- one generator, seeded once, drawing through the evaluation
     episodes in order -- and the full-knowledge planner."""
-    from .evaluation import run_episode
-    from .policies import HoverPlanner, RandomPolicy
+    from ..sim.evaluation import run_episode
+    from ..sim.policies import HoverPlanner, RandomPolicy
 
     profile = load_profile(profile)
     ev = profile.evaluation
@@ -411,7 +411,7 @@ def reference(profile: str | Profile, scheduler: str = "optimal") -> dict[str, d
     """The random policy, the full-knowledge planner and the upper bound on the profile's
     evaluation episodes (intervals over episodes: nothing is trained). Every page's reference
     numbers come from here (page 01 draws the same episodes)."""
-    from .policies import energy_efficiency_upper_bound
+    from ..sim.policies import energy_efficiency_upper_bound
 
     profile = load_profile(profile)
     episodes = reference_episodes(profile, scheduler)

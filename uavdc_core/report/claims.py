@@ -109,7 +109,7 @@ class _NotAtPlateau(Exception):
 
 
 def _label(m: str) -> str:
-    from .experiments import LABELS
+    from ..pipeline.experiments import LABELS
     return LABELS.get(m, m)
 
 
@@ -128,7 +128,7 @@ def _equal(a: dict, b: dict) -> str:
 
 
 def _need_plateau(budget: dict | None, methods, where: str) -> None:
-    from .experiments import LABELS
+    from ..pipeline.experiments import LABELS
     if not budget:
         raise _NotAtPlateau(f"{where} has no budget check at this profile: its models are not shown "
                             "to be at their plateau")

@@ -123,7 +123,7 @@ class EpisodeResult:
     rewards: np.ndarray = field(repr=False)
     transitions: dict[str, np.ndarray] | None = field(default=None, repr=False)
     """With ``run_episode(..., transitions=True)``: the episode in
-    :meth:`~uavdc_core.datasets.OfflineDataset.from_episodes` form."""
+    :meth:`~uavdc_core.pipeline.datasets.OfflineDataset.from_episodes` form."""
 
     @property
     def collected_fraction(self) -> float:
@@ -168,7 +168,7 @@ def run_episodes(policy, env, seeds: Iterable[int], *, record: bool = True, tran
 
     :param record: keep each UAV trajectory.
     :param transitions: also keep every (s, a, r, done), in
-        :meth:`~uavdc_core.offline_data.OfflineDataset.from_episodes` form.
+        :meth:`~uavdc_core.data.offline_data.OfflineDataset.from_episodes` form.
     :param progress: a progress-bar label (None: no bar), counted in finished episodes.
     """
     from tqdm.auto import tqdm
