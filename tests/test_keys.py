@@ -69,7 +69,10 @@ def test_a_setting_retrains_only_the_jobs_that_read_it(tmp_cache, nothing_trains
 def test_code_version_follows_the_imports():
     names = lambda m: {p.name for p in cache.module_closure([m])}  # noqa: E731
     dt, mlp, agents = names("uavdc_core.learn.crdt"), names("uavdc_core.learn.baselines"), names("uavdc_core.learn.agents")
-    assert {"crdt.py", "dt.py", "backbones.py", "networks.py", "offline_data.py", "env.py"} <= dt
+    assert {"crdt.py", "dt.py", "backbones.py", "networks.py", "offline_data.py"} <= dt
+    from uavdc_core.pipeline import experiments as ex
+    job = {p.name for p in cache.module_closure(ex._code(ex.Job("llm_crdt")))}
+    assert {"crdt.py", "evaluation.py", "env.py"} <= job  # its record holds a learning curve
     assert "baselines.py" not in dt and "agents.py" not in dt and "datasets.py" not in dt
     assert "crdt.py" not in mlp and "backbones.py" not in mlp and "agents.py" not in mlp
     assert {"agents.py", "env.py", "physics.py", "allocator.py"} <= agents and "crdt.py" not in agents
@@ -84,7 +87,7 @@ def test_code_version_ignores_documentation_but_not_code(tmp_path, monkeypatch):
     shutil.copytree(Path(cache.__file__).parent, pkg / "uavdc_core", ignore=shutil.ignore_patterns("__pycache__"))
     monkeypatch.setattr(cache, "_PACKAGE_DIR", pkg / "uavdc_core")
     versions = []
-    physics = pkg / "uavdc_core" / "physics.py"
+    physics = pkg / "uavdc_core" / "sim" / "physics.py"
     src = physics.read_text()
     for text in (src,
                  src.replace('"""', '"""Reworded. ', 1) + "\n# a new comment\n",
