@@ -1,6 +1,6 @@
 """The classical offline RL baselines of Section V: BC, TD3+BC and SAC-N.
 
-Each is trained from an :class:`~uavdc_core.pipeline.datasets.OfflineDataset` alone (its
+Each is trained from an :class:`~uavdc_core.data.offline_data.OfflineDataset` alone (its
 ``transitions()``); the environment is touched only through an optional evaluation callback,
 which gives the learning curve of the paper's Fig. 4 (b). Every method logs
 ``losses/action_mse``, the squared error between the policy's (deterministic) action and the

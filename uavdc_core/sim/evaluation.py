@@ -123,7 +123,7 @@ class EpisodeResult:
     rewards: np.ndarray = field(repr=False)
     transitions: dict[str, np.ndarray] | None = field(default=None, repr=False)
     """With ``run_episode(..., transitions=True)``: the episode in
-    :meth:`~uavdc_core.pipeline.datasets.OfflineDataset.from_episodes` form."""
+    :meth:`~uavdc_core.data.offline_data.OfflineDataset.from_episodes` form."""
 
     @property
     def collected_fraction(self) -> float:
