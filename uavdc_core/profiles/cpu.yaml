@@ -12,8 +12,8 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines)
   critic_layers: 2
   eval_every: 1000
   log_every: 10
-  td3_bc:               # at 2k steps its half-fitted critic pulls the actor to the hover corner;
-    steps: 12000        # its seeds reach 1.5-1.7 by 6k and stay there (a 20k build: 1.740 vs 1.606 at 10k)
+  td3_bc:               # at 2k steps its half-fitted critic pulls the actor to the hover corner; a 12k
+    steps: 20000        # build scored 1.551 (half 1.538) where 20k scores 1.740: it still rises after 12k
     eval_every: 2000
   sac_n:                # it does not learn at any budget tried: 0.28-0.43 from 2k to 10k steps on validation
     steps: 4000         # seeds, then diverges (0.04 at 36k-40k, Q 29 -> 323); page 03 shows why
@@ -56,9 +56,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   lam: 1.0
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
   eval_every: 200
-  dt:                   # the plain DT (random backbone): a 1600-step build scored 1.74, 1.73, 1.80, 1.76 at
-    steps: 1000         # 400, 800, 1200, 1600 steps (curve episodes): flat from 400; 1000 x 64 x 10 > BC's 512k
-    eval_every: 250
+  dt:                   # the plain DT (random backbone): at 1000 steps it scored 1.744 with 1.572 at its
+    steps: 1600         # half (not at plateau); at 1600 1.772 with 1.781 at its half, 800
+    eval_every: 400
 studies:                # Section V studies (uavdc_core.pipeline.studies), at reduced budgets on a CPU
   seeds: [0]            # one seed: what is left of the hour after the main comparison
   overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
