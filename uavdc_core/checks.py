@@ -48,6 +48,13 @@ class Rule:
         alternatives = [repr(a) for a in self.also] + (["null"] if self.optional else [])
         return what + "".join(f" or {a}" for a in alternatives)
 
+    def check(self, where: str, value: Any) -> Any:
+        """``value`` if the rule accepts it, else a ``ValueError`` naming ``where``, what is allowed
+        and what it got (the one error format of config fields and page parameters)."""
+        if not self.accepts(value):
+            raise ValueError(f"{where} must be {self.describe()}, got {value!r}")
+        return value
+
     def accepts(self, value: Any) -> bool:
         if (value is None and self.optional) or (value in self.also and not isinstance(value, bool)):
             return True
@@ -94,9 +101,9 @@ def seq(item: Rule | None = None) -> Rule:
     return Rule("seq", item=item)
 
 
-def spec(default: Any = dataclasses.MISSING, rule: Rule | None = None, *, factory: Any = dataclasses.MISSING) -> Any:
+def spec(default: Any = dataclasses.MISSING, rule: Rule | None = None) -> Any:
     """A dataclass field with its :class:`Rule` (``dataclasses.field`` with ``metadata={"rule": rule}``)."""
-    return dataclasses.field(default=default, default_factory=factory, metadata={"rule": rule})
+    return dataclasses.field(default=default, metadata={"rule": rule})
 
 
 class Checked:
@@ -114,8 +121,8 @@ class Checked:
                 value = tuple(value)
                 object.__setattr__(self, f.name, value)
             rule = f.metadata.get("rule")
-            if rule is not None and not rule.accepts(value):
-                raise ValueError(f"{self.field_name(f.name)} must be {rule.describe()}, got {value!r}")
+            if rule is not None:
+                rule.check(self.field_name(f.name), value)
         self.check_together()
 
     def check_together(self) -> None:
@@ -167,31 +174,16 @@ def reject_unknown_parameters(namespace: dict[str, Any], declared: Iterable[str]
 
 
 def check_int(name: str, value: Any, low: int | None = None, high: int | None = None) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise ValueError(f"parameter {name!r} must be an integer, got {value!r} ({type(value).__name__})")
-    if (low is not None and value < low) or (high is not None and value > high):
-        bounds = f"[{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
-        raise ValueError(f"parameter {name!r} must lie in {bounds}, got {value}")
-    return value
+    return integer(low, high).check(f"parameter {name!r}", value)
 
 
 def check_choice(name: str, value: Any, allowed: Iterable[Any]) -> Any:
-    allowed = list(allowed)
-    if value not in allowed:
-        raise ValueError(f"parameter {name!r} must be one of {allowed}, got {value!r}")
-    return value
+    return choice(*allowed).check(f"parameter {name!r}", value)
 
 
 def check_fraction_list(name: str, values: Any) -> list[float]:
-    if not isinstance(values, (list, tuple)) or not values:
-        raise ValueError(f"parameter {name!r} must be a non-empty list of fractions in (0, 1], got {values!r}")
-    for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v <= 1.0:
-            raise ValueError(f"parameter {name!r} must hold fractions in (0, 1], got {v!r}")
-    return [float(v) for v in values]
+    return [float(v) for v in seq(number(0, 1, low_open=True)).check(f"parameter {name!r}", values)]
 
 
 def check_seeds(name: str, values: Any) -> list[int]:
-    if not isinstance(values, (list, tuple)) or not values:
-        raise ValueError(f"parameter {name!r} must be a non-empty list of integer seeds, got {values!r}")
-    return [check_int(f"{name}[{i}]", v, 0) for i, v in enumerate(values)]
+    return [int(v) for v in seq(integer(0)).check(f"parameter {name!r}", values)]
