@@ -75,8 +75,9 @@ class BehaviourCollector:
         pass
 
     def act_batch(self, obs: np.ndarray, active: np.ndarray) -> np.ndarray:
-        # Only the running episodes are asked: SAC's sampling and the Gaussian noise draw one
-        # row each, so an episode's data do not depend on when the others ended.
+        # Only the running episodes are asked, as the collection always did: SAC's sampling and
+        # the Gaussian noise draw from one stream a row at a time, so asking the ended ones too
+        # would shift every later draw and change the datasets.
         live = np.flatnonzero(active)
         actions, _ = self.model.predict(obs[live], deterministic=self.mode != "sample")
         actions = np.asarray(actions, dtype=np.float32).reshape(len(live), -1)
