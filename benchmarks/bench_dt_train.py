@@ -54,7 +54,7 @@ def breakdown(learner: CRDTLearner, b: dict, repeats: int) -> dict[str, float]:
 
     def target_forward() -> None:
         with torch.no_grad(), amp:
-            learner.target_dt(*inputs)
+            learner.target_dt.last_action(*inputs)
 
     def critic_update() -> None:
         with torch.no_grad(), amp:
@@ -84,7 +84,9 @@ def main() -> None:
     ap.add_argument("--profile", default="cpu")
     ap.add_argument("--method", default="llm_crdt", choices=("dt", "llm_dt", "llm_crdt"))
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--repeats", type=int, default=10)
+    ap.add_argument("--repeats", type=int, default=10, help="steps per timing")
+    ap.add_argument("--rounds", type=int, default=5,
+                    help="alternate step and bare timings this often; the ratio is the rounds' median")
     ap.add_argument("--precision", default=None, choices=("fp32", "bf16"), help="default: the profile's")
     ap.add_argument("--batch-size", type=int, default=None)
     ap.add_argument("--n-layers", type=int, default=None)
@@ -104,7 +106,6 @@ def main() -> None:
     learner = CRDTLearner(args.method, cfg, data.obs_dim, 3, system.horizon, rtg_scale=2.0)
     batch = learner.batch(sample_segments(data, _returns_to_go(data), cfg.batch_size, cfg.context_len,
                                           np.random.default_rng(0)))
-    step_s = timed(lambda: learner.update(batch), args.repeats)
 
     # The bare backbone (same truncation and adapters) on a batch of the same token shape.
     model = learner.model
@@ -122,7 +123,12 @@ def main() -> None:
         model.zero_grad(set_to_none=True)
         embeds.grad = None
 
-    bare_s = timed(bare, args.repeats)
+    # Step and bare pass alternate, so a slow spell of the machine hits both alike.
+    rounds = [(timed(lambda: learner.update(batch), args.repeats), timed(bare, args.repeats))
+              for _ in range(args.rounds)]
+    step_s = float(np.median([s for s, _ in rounds]))
+    bare_s = float(np.median([b for _, b in rounds]))
+    ratios = [s / b for s, b in rounds]
     parts = breakdown(learner, batch, args.repeats) if learner.regularised else {}
     info = model.backbone_info
     report = {
@@ -132,7 +138,8 @@ def main() -> None:
         "batch": {"B": B, "K": K, "tokens": 3 * K},
         "step_s": round(step_s, 4), "samples_per_s": round(B / step_s, 1),
         "bare_backbone_fwd_bwd_s": round(bare_s, 4), "bare_samples_per_s": round(B / bare_s, 1),
-        "overhead_ratio": round(step_s / bare_s, 2),
+        "overhead_ratio": round(float(np.median(ratios)), 2),
+        "overhead_ratio_range": [round(min(ratios), 2), round(max(ratios), 2)],
         **{f"{k}_s": round(v, 4) for k, v in parts.items()},
         **{f"{k}_over_bare": round(v / bare_s, 2) for k, v in parts.items()},
         "peak_rss_MiB": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),

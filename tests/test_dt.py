@@ -93,6 +93,30 @@ def test_shapes_range_and_padding_invariance(backbone, tiny_gpt2, request):
     assert not torch.allclose(out2[:, 3:], out[:, 3:])
 
 
+@pytest.mark.parametrize("backbone", ["tiny-gpt2", "smollm2"])
+def test_last_action_is_the_full_forward_at_the_last_step(backbone, tiny_gpt2, request):
+    """The target DT's a^_t (Algorithm 2, line 9) comes from DecisionTransformer.last_action; for
+    SmolLM2 its last block runs at one token only, yet it must equal the full pass at step t, with
+    trained adapters and rows padded by different amounts."""
+    if backbone == "smollm2":
+        request.getfixturevalue("smollm2")
+    bb, info = load_backbone(tiny_gpt2 if backbone == "tiny-gpt2" else "smollm2", n_layers=2)
+    torch.manual_seed(0)
+    model = DecisionTransformer(apply_lora(bb, 4, 8), info.hidden, obs_dim=12, horizon=40,
+                                rtg_scale=2.0, info=info).eval()
+    for name, p in model.named_parameters():
+        if "lora_B" in name:  # zero at initialisation: give the adapters something to do
+            p.data.normal_(0.0, 0.05)
+    rtg, s, a, ts, mask = _inputs(4, 6, 12)
+    mask[0, :5] = False   # one real step
+    mask[1, :2] = False
+    with torch.no_grad():
+        full = model(rtg, s, a, ts, mask)[:, -1]
+        last = model.last_action(rtg, s, a, ts, mask)
+    assert last.shape == (4, 3)
+    torch.testing.assert_close(last, full, atol=1e-5, rtol=1e-4)
+
+
 def test_sample_segments(dataset):
     rtg = _returns_to_go(dataset)
     first = dataset.episode_slice(0)

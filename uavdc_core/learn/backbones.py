@@ -277,3 +277,67 @@ def apply_lora(model: nn.Module, rank: int | str, alpha: float = 32.0) -> nn.Mod
                           target_modules=_LORA_TARGETS[family],
                           fan_in_fan_out=family == "gpt2")  # GPT-2 uses Conv1D (in, out) weights
     return peft.get_peft_model(model, cfg)
+
+
+# -- the output at one position ----------------------------------------------------------------------
+class _BeforeLastBlock(Exception):
+    """Raised by a pre-hook to end the backbone's forward pass at its last block."""
+
+
+def _base_model(model: nn.Module) -> nn.Module:
+    """The Hugging Face base model under a peft wrapper (the wrapper itself otherwise)."""
+    get = getattr(model, "get_base_model", None)
+    return get() if callable(get) else model
+
+
+def last_token_hidden(model: nn.Module, inputs_embeds: torch.Tensor, attention_mask: torch.Tensor,
+                      position_ids: torch.Tensor) -> torch.Tensor:
+    """The backbone's final hidden state at the last position of each row, (B, C).
+
+    Causal attention makes it equal ``model(...).last_hidden_state[:, -1]``. For Llama blocks the
+    last block runs at that position only: its keys and values still come from every position,
+    but its query, attention output, MLP and the final norm are computed for one row instead of T
+    (with one block, as the cpu profile has, that is most of the forward pass). Other families
+    (GPT-2) take the full forward pass. The caller must make the last position a real token.
+
+    :param inputs_embeds: (B, T, C).
+    :param attention_mask: (B, T), 1 at real tokens (padding on the left).
+    :param position_ids: (B, T).
+    """
+    base = _base_model(model)
+    if getattr(base.config, "model_type", "") != "llama":
+        return model(inputs_embeds=inputs_embeds, attention_mask=attention_mask,
+                     position_ids=position_ids).last_hidden_state[:, -1]
+    from transformers.models.llama.modeling_llama import apply_rotary_pos_emb
+    last = _decoder_layers(base)[1][-1]
+    seen: dict[str, Any] = {}
+
+    def stop(module, args, kwargs):
+        seen["h"] = args[0] if args else kwargs["hidden_states"]
+        seen["cos_sin"] = kwargs["position_embeddings"]
+        raise _BeforeLastBlock
+
+    handle = last.register_forward_pre_hook(stop, with_kwargs=True)
+    try:
+        model(inputs_embeds=inputs_embeds, attention_mask=attention_mask, position_ids=position_ids)
+    except _BeforeLastBlock:
+        pass
+    finally:
+        handle.remove()
+    h, (cos, sin) = seen["h"], seen["cos_sin"]                              # (B, T, C), (B, T, D)
+    attn = last.self_attn
+    B, T, _ = h.shape
+    x = last.input_layernorm(h)
+    q = attn.q_proj(x[:, -1:]).view(B, 1, -1, attn.head_dim).transpose(1, 2)   # (B, H, 1, D)
+    k = attn.k_proj(x).view(B, T, -1, attn.head_dim).transpose(1, 2)           # (B, Hkv, T, D)
+    v = attn.v_proj(x).view(B, T, -1, attn.head_dim).transpose(1, 2)
+    q, _ = apply_rotary_pos_emb(q, q, cos[:, -1:], sin[:, -1:])
+    k, _ = apply_rotary_pos_emb(k, k, cos, sin)
+    k = k.repeat_interleave(attn.num_key_value_groups, dim=1)                  # (B, H, T, D)
+    v = v.repeat_interleave(attn.num_key_value_groups, dim=1)
+    # the query is the last token, so "causal" only excludes the left padding
+    keep = attention_mask.bool()[:, None, None, :]                            # (B, 1, 1, T)
+    o = nn.functional.scaled_dot_product_attention(q, k, v, attn_mask=keep, scale=attn.scaling)
+    h = h[:, -1:] + attn.o_proj(o.transpose(1, 2).reshape(B, 1, -1))
+    h = h + last.mlp(last.post_attention_layernorm(h))
+    return base.norm(h)[:, 0]

@@ -507,7 +507,7 @@ class CRDTLearner:
         if self.regularised:
             # Lines 7-9: a^_t from the target DT, n-step TD targets (eq. 23), critic loss (eq. 24).
             with torch.no_grad(), amp:
-                a_t = self.target_dt(*inputs)[:, -1].float()                              # (B, act)
+                a_t = self.target_dt.last_action(*inputs).float()                         # (B, act)
                 q_boot = self.target_critics(b["states"][:, -1], a_t).min(dim=0).values.float()   # (B,)
             td, td_mask = n_step_td_targets(b["rewards"], b["terminals"], mask, q_boot, cfg.gamma)
             with amp:

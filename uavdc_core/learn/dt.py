@@ -23,7 +23,7 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from .backbones import BackboneInfo
+from .backbones import BackboneInfo, last_token_hidden
 
 __all__ = ["DecisionTransformer"]
 
@@ -71,6 +71,26 @@ class DecisionTransformer(nn.Module):
         :return: (B, K, act_dim) in [-1, 1]; values at padded steps are meaningless.
         """
         B, K = states.shape[:2]
+        tokens, tok_mask, position_ids = self._tokens(returns_to_go, states, actions, timesteps, mask)
+        out = self.transformer(inputs_embeds=tokens, attention_mask=tok_mask,
+                               position_ids=position_ids).last_hidden_state    # (B, 3K, C)
+        s_out = out.reshape(B, K, 3, self.hidden)[:, :, 1]                      # (B, K, C)
+        return torch.tanh(self.predict_action(s_out))                           # (B, K, act_dim)
+
+    def last_action(self, returns_to_go: torch.Tensor, states: torch.Tensor, actions: torch.Tensor,
+                    timesteps: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        """a^_t at the last step of the window only, (B, act_dim): ``forward(...)[:, -1]``, computed
+        without the tokens it cannot see (the last action token) and, for Llama backbones, with the
+        last block at the last state token only (:func:`~.backbones.last_token_hidden`). The last
+        step must be real (``mask[:, -1]`` True), as in every segment of Algorithm 2."""
+        tokens, tok_mask, position_ids = self._tokens(returns_to_go, states, actions, timesteps, mask)
+        s_t = last_token_hidden(self.transformer, tokens[:, :-1], tok_mask[:, :-1],
+                                position_ids[:, :-1])                           # (B, C)
+        return torch.tanh(self.predict_action(s_t))                              # (B, act_dim)
+
+    def _tokens(self, returns_to_go, states, actions, timesteps, mask):
+        """The data encoder (eq. 18): tokens (B, 3K, C), their mask (B, 3K) and positions (B, 3K)."""
+        B, K = states.shape[:2]
         mask = mask.to(torch.long)
         t_emb = self.embed_timestep(timesteps.clamp(0, self.horizon))         # (B, K, C)
         r_tok = self.embed_return(returns_to_go.unsqueeze(-1) / self.rtg_scale) + t_emb
@@ -81,10 +101,7 @@ class DecisionTransformer(nn.Module):
         tokens = self.embed_ln(tokens)
         tok_mask = mask.repeat_interleave(3, dim=1)                             # (B, 3K)
         position_ids = (tok_mask.cumsum(dim=1) - 1).clamp(min=0)                # (B, 3K)
-        out = self.transformer(inputs_embeds=tokens, attention_mask=tok_mask,
-                               position_ids=position_ids).last_hidden_state    # (B, 3K, C)
-        s_out = out.reshape(B, K, 3, self.hidden)[:, :, 1]                      # (B, K, C)
-        return torch.tanh(self.predict_action(s_out))                           # (B, K, act_dim)
+        return tokens, tok_mask, position_ids
 
     def encoder_parameters(self) -> list[nn.Parameter]:
         """Parameters of the data encoder (eq. 18)."""

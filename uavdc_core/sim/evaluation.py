@@ -206,7 +206,8 @@ def _lockstep(ctrl, envs: list, seeds: list[int], record: bool, transitions: boo
                 for key, value in zip(eps[i], (obs[i].copy(), actions[i], terminated, truncated)):
                     eps[i][key].append(value)
             active[i] = not (terminated or truncated)
-            bar.update(0 if active[i] else 1)
+            if not active[i]:
+                bar.update(1)  # the bar counts finished episodes
         ctrl.observe_batch(step_rewards)
     out = []
     for i, (env, seed) in enumerate(zip(envs, seeds)):
