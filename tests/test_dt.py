@@ -66,14 +66,20 @@ def _left_pad(x, n, value):
     return torch.cat([pad, x], dim=1)
 
 
-@pytest.mark.parametrize("backbone", ["tiny-gpt2", "smollm2"])
-def test_shapes_range_and_padding_invariance(backbone, tiny_gpt2, request):
+def _two_block_dt(backbone, tiny_gpt2, request) -> DecisionTransformer:
+    """A DT on two blocks of the named backbone with rank-4 adapters, in eval mode."""
     if backbone == "smollm2":
         request.getfixturevalue("smollm2")
     bb, info = load_backbone(tiny_gpt2 if backbone == "tiny-gpt2" else "smollm2", n_layers=2)
     torch.manual_seed(0)
     model = DecisionTransformer(apply_lora(bb, 4, 8), info.hidden, obs_dim=12, horizon=40,
                                 rtg_scale=2.0, info=info).eval()
+    return model
+
+
+@pytest.mark.parametrize("backbone", ["tiny-gpt2", "smollm2"])
+def test_shapes_range_and_padding_invariance(backbone, tiny_gpt2, request):
+    model = _two_block_dt(backbone, tiny_gpt2, request)
     B, K, P = 3, 5, 4
     rtg, s, a, ts, mask = _inputs(B, K, 12)
     with torch.no_grad():
@@ -98,12 +104,7 @@ def test_last_action_is_the_full_forward_at_the_last_step(backbone, tiny_gpt2, r
     """The target DT's a^_t (Algorithm 2, line 9) comes from DecisionTransformer.last_action; for
     SmolLM2 its last block runs at one token only, yet it must equal the full pass at step t, with
     trained adapters and rows padded by different amounts."""
-    if backbone == "smollm2":
-        request.getfixturevalue("smollm2")
-    bb, info = load_backbone(tiny_gpt2 if backbone == "tiny-gpt2" else "smollm2", n_layers=2)
-    torch.manual_seed(0)
-    model = DecisionTransformer(apply_lora(bb, 4, 8), info.hidden, obs_dim=12, horizon=40,
-                                rtg_scale=2.0, info=info).eval()
+    model = _two_block_dt(backbone, tiny_gpt2, request)
     for name, p in model.named_parameters():
         if "lora_B" in name:  # zero at initialisation: give the adapters something to do
             p.data.normal_(0.0, 0.05)

@@ -49,8 +49,8 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   lr_backbone: 3.0e-4   # the trainable backbone part (LoRA adapters; all of DT's random backbone) moves slower
   warmup_steps: 50
   critic_lr: 3.0e-4
-  critic_hidden: 256    # the paper's 3 layers at half its 512 width: the step falls from ~1.7x to <=1.5x the
-                        # bare backbone's forward + backward (benchmarks/bench_dt_train.py)
+  critic_hidden: 256    # the paper's 3 layers at half its 512 width: the LLM-CRDT step costs ~1.4x the bare
+                        # backbone's forward + backward, ~1.5x at 512 (benchmarks/bench_dt_train.py)
   lora_rank: 16
   lora_alpha: 32
   lam: 1.0
