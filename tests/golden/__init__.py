@@ -5,7 +5,6 @@ Refresh it only when a change is meant to alter results, and say so in the commi
 ``python -m tests.golden <results folder of a smoke build>`` (e.g. ``results/smoke``).
 """
 import json
-import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent / "smoke"
@@ -40,7 +39,3 @@ def write(results: Path) -> None:
     HERE.mkdir(exist_ok=True)
     for f in sorted(Path(results).glob("*.json")):
         (HERE / f.name).write_text(json.dumps(strip(json.loads(f.read_text())), indent=1, sort_keys=True) + "\n")
-
-
-if __name__ == "__main__":
-    write(Path(sys.argv[1]))
