@@ -72,9 +72,8 @@ def _two_block_dt(backbone, tiny_gpt2, request) -> DecisionTransformer:
         request.getfixturevalue("smollm2")
     bb, info = load_backbone(tiny_gpt2 if backbone == "tiny-gpt2" else "smollm2", n_layers=2)
     torch.manual_seed(0)
-    model = DecisionTransformer(apply_lora(bb, 4, 8), info.hidden, obs_dim=12, horizon=40,
-                                rtg_scale=2.0, info=info).eval()
-    return model
+    return DecisionTransformer(apply_lora(bb, 4, 8), info.hidden, obs_dim=12, horizon=40,
+                               rtg_scale=2.0, info=info).eval()
 
 
 @pytest.mark.parametrize("backbone", ["tiny-gpt2", "smollm2"])
