@@ -148,7 +148,8 @@ def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
     smoke = r["profile"] == "smoke"
     lines = [f":::{{admonition}} The verdicts of this build — {r['profile']} profile",
              f":class: {'warning' if smoke else 'note'}",
-             f"Built at profile **{r['profile']}** from the results of commit `{(r.get('commit') or 'unknown')[:7]}`: "
+             f"Built at profile **{r['profile']}** from the results of commit `{(r.get('commit') or 'unknown')[:7]}` "
+             f"(CPU family {r.get('cpu_family', 'unknown')}, decision transformers in {r.get('dt_precision', 'unknown')}): "
              + ", ".join(f"{verdict_badge(v)} {n}" for v, n in counts.items()) + ". "
              f"How each verdict is decided, and the rows that put them in context, are on {doc_link('09_claims', 'the claims page')}.",
              *(["", "**Smoke profile:** toy budgets that only check that the book builds. These verdicts mean nothing "
@@ -185,6 +186,14 @@ def _machine() -> dict:
     return info
 
 
+def _precision(profile: str) -> dict:
+    """The CPU family and the DT precision this build ran with (what its results files record)."""
+    from uavdc_core import provenance
+    from uavdc_core.profiles import load_profile
+    sections = load_profile(profile).to_dict()["sections"]
+    return provenance.describe((sections.get("dt") or {}).get("precision", "fp32"))
+
+
 def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERATED,
                           built: int | None = None, reused: int | None = None, train_s: float | None = None) -> Path:
     """The generated page that says how this book was built."""
@@ -194,12 +203,11 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
         old = {r["page"]: r for r in json.loads(old_path.read_text()).get("pages", [])}
     old.update({r["page"]: r for r in log})
     records = [old[p["output"]] for p in load_pages() if p["output"] in old]
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                                text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
+    from uavdc_core import provenance
+    commit = provenance.commit(short=True) or "unknown"  # the results files' commit, from one place
     machine = _machine()
+    origin = _precision(profile)
+    machine.update(origin)
     old_path.write_text(json.dumps({"profile": profile, "commit": commit, "machine": machine,
                                     "cache": {"built": built, "reused": reused}, "train_s": train_s,
                                     "pages": records}, indent=1))
@@ -213,8 +221,10 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
     lines = ["# Reproducibility", "",
              f":::{{admonition}} How this book was built — {profile} profile",
              f":class: {'warning' if profile == 'smoke' else 'note'}",
-             f"Built at profile **{profile}** from commit `{commit}`. Every page below ran at that profile; "
-             "the commit that wrote each page's results file is in its row.",
+             f"Built at profile **{profile}** from commit `{commit}` on a CPU of family **{origin['cpu_family']}**, "
+             f"the decision transformers in **{origin['dt_precision']}**. Every page below ran at that profile; "
+             "the commit that wrote each page's results file is in its row. The same commit gives the same numbers "
+             "on a CPU of the same family: kernels of other instruction sets round differently, even in fp32.",
              ":::", "",
              "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
              "each page ran at, its parameters and wall time, the package versions and the machine.", "",

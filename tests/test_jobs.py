@@ -46,8 +46,9 @@ def test_the_graph_has_one_node_per_job_key_and_its_datasets_as_dependencies(tmp
         if n.method in ex.ONLINE:
             assert not n.deps
             continue
-        (agent,) = n.deps  # on an empty cache every offline job waits for the agent of its dataset
-        assert dataset_key(n.profile, n.job.dataset, 0) in nodes[agent].collects
+        (agent,) = n.deps  # on an empty cache every offline job waits for the agent of its dataset,
+        assert dataset_key(n.profile, n.job.dataset, n.job.seed) in nodes[agent].collects
+        assert nodes[agent].job == ex.Job(n.job.dataset, n.job.seed)  # its own seed's agent
     rows = jobs.plan(nodes)
     assert rows[-1]["jobs"] == rows[-1]["to_run"] == len(nodes) and rows[-1]["core_hours"] > 0
     # The main comparison's evaluations at half the budget are in the graph (page 03's budget check).

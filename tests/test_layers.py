@@ -4,8 +4,8 @@ from pathlib import Path
 import uavdc_core
 from uavdc_core import cache
 
-# bottom to top; the root modules checks and cache are the foundation, profiles sits on the simulator
-LAYERS = [("checks", "cache"), ("sim",), ("profiles",), ("data",), ("learn",), ("pipeline",), ("report",)]
+# bottom to top; the root modules checks, cache and provenance are the foundation, profiles sits on the simulator
+LAYERS = [("checks", "cache", "provenance"), ("sim",), ("profiles",), ("data",), ("learn",), ("pipeline",), ("report",)]
 
 
 def _layer(module: str) -> int:

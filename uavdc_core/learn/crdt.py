@@ -29,6 +29,7 @@ import torch
 from torch import nn
 
 from ..checks import Checked, choice, integer, number, spec, text
+from ..provenance import PRECISIONS, resolve_precision, warn_if_emulated
 from .backbones import BackboneInfo, apply_lora, backbone_family, load_backbone
 from ..data.offline_data import OfflineDataset
 from .dt import DecisionTransformer
@@ -39,7 +40,6 @@ __all__ = ["METHODS", "LOG_KEYS", "DTConfig", "TrainedDT", "DTController", "CRDT
 
 METHODS = ("dt", "llm_dt", "llm_crdt")
 LAM_MODES = ("literal", "normalised")
-PRECISIONS = ("fp32", "bf16")
 _TOKEN_EMBEDDINGS = ("wte.weight", "embed_tokens.weight")  # never used: we feed inputs_embeds
 
 
@@ -96,8 +96,11 @@ class DTConfig(Checked):
     device: str = spec("auto", text())
     """'auto' (cuda when available), 'cpu', 'cuda', ..."""
     precision: str = spec("fp32", choice(*PRECISIONS))
-    """'fp32', or 'bf16': forward and backward under torch.autocast (bfloat16 matmuls, fp32
-    master weights and optimiser state), in training and in the controller."""
+    """'fp32', 'bf16' (forward and backward under torch.autocast: bfloat16 matmuls, fp32 master
+    weights and optimiser state, in training and in the controller) or 'auto': bf16 where the
+    device computes it natively, fp32 elsewhere (:func:`uavdc_core.provenance.resolve_precision`).
+    'auto' is resolved when the config is made, so a job's key and record hold the precision
+    that ran."""
     torch_threads: int = spec(1, integer(1))
     """torch threads of the job (part of its key: results depend on the thread count)."""
 
@@ -106,6 +109,11 @@ class DTConfig(Checked):
     ONLY = {"lam": ("llm_crdt",), "lam_mode": ("llm_crdt",), "critic_lr": ("llm_crdt",),
             "critic_hidden": ("llm_crdt",), "critic_layers": ("llm_crdt",), "gamma": ("llm_crdt",),
             "rho": ("llm_crdt",), "lora_rank": ("llm_dt", "llm_crdt"), "lora_alpha": ("llm_dt", "llm_crdt")}
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.precision == "auto":
+            object.__setattr__(self, "precision", resolve_precision("auto", self.device))
 
     def for_method(self, method: str) -> dict[str, Any]:
         """The fields that determine ``method``'s model (its part of a cache key)."""
@@ -259,7 +267,8 @@ class DTController:
     """Algorithm 3: the autoregressive control loop of a trained DT (an evaluation controller).
 
     The context holds the K most recent (R^_i, s_i, a_i); the current step contributes (R^_t, s_t)
-    and a placeholder action (the state token cannot see it: causal attention). While t < K the
+    and a placeholder action (the state token cannot see it: causal attention), so only a^_t is
+    computed (:meth:`~.dt.DecisionTransformer.last_action`). While t < K the
     context is left-padded and masked. R^_1 = ``target_return``; R^_{t+1} = R^_t - r_t.
 
     It runs E episodes in lockstep (``begin_episodes`` / ``act_batch`` / ``observe_batch``, used by
@@ -304,8 +313,8 @@ class DTController:
         self.mask[:, -1] = True
         was_training = self.model.training
         self.model.eval()
-        with _autocast(self.precision, self.device):
-            action = self.model(self.rtg, self.states, self.actions, self.timesteps, self.mask)[:, -1]
+        with _autocast(self.precision, self.device):  # a^_t alone: the full pass's last row, fewer FLOPs
+            action = self.model.last_action(self.rtg, self.states, self.actions, self.timesteps, self.mask)
         action = action.float()
         self.model.train(was_training)
         self.actions[:, -1] = action
@@ -477,6 +486,7 @@ class CRDTLearner:
         _check_method(method)
         self.method, self.cfg, self.act_dim = method, cfg, act_dim
         self.device = _device(cfg.device)
+        warn_if_emulated(cfg.precision, self.device.type)
         self.model = build_dt(method, cfg, obs_dim, act_dim, horizon, rtg_scale, seed)
         self.model.to(self.device).train()
         self.optim = _optimizer(self.model, cfg)
@@ -553,9 +563,26 @@ class CRDTLearner:
         return row
 
 
+_STEP_REPORTED = False
+
+
+def _report_step_time(method: str, cfg: DTConfig, seconds: float, estimate: float) -> None:
+    """Say once per process how long a training step takes against what the plan assumed, so that a
+    machine much slower than planned shows in the first minute, not after an hour."""
+    global _STEP_REPORTED
+    if _STEP_REPORTED:
+        return
+    _STEP_REPORTED = True
+    from ..provenance import cpu_family
+    ratio = seconds / max(estimate, 1e-9)
+    verdict = f" -- {ratio:.1f}x slower than planned" if ratio > 1.5 else ""
+    print(f"[{method}] a training step takes {seconds:.2f} s here ({cpu_family()}, {cfg.precision}); the plan "
+          f"assumed {estimate:.2f} s{verdict}", flush=True)
+
+
 def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, seed: int = 0, *,
              horizon: int | None = None, eval_fn: Callable[[DTController], float] | None = None,
-             progress: bool = False) -> TrainedDT:
+             progress: bool = False, step_estimate_s: float | None = None) -> TrainedDT:
     """Train one of the three decision transformers on an offline dataset (Algorithm 2).
 
     :param method: ``"dt"``, ``"llm_dt"`` or ``"llm_crdt"``.
@@ -567,6 +594,8 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
     :param eval_fn: ``eval_fn(controller) -> float`` is called every ``cfg.eval_every`` steps and
         after the last step; its values form ``TrainedDT.curve``. The last model is returned,
         never the best of the curve.
+    :param step_estimate_s: the seconds a step was planned to take; the second step's time is
+        printed against it (once per process).
     :return: the trained model; ``log`` holds one entry per step of ``step`` and
         :data:`LOG_KEYS` (NaN where a method has no critic).
     """
@@ -602,8 +631,11 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
         from tqdm.auto import tqdm
         it = tqdm(it, desc=f"{method} seed {seed}", leave=False)
     for step in it:
+        t_step = time.perf_counter()
         segments = sample_segments(dataset, rtg, cfg.batch_size, cfg.context_len, rng)
         row = learner.update(learner.batch(segments))
+        if step == 2 and step_estimate_s:  # the first step also pays for one-off set-up
+            _report_step_time(method, cfg, time.perf_counter() - t_step, step_estimate_s)
         log["step"].append(step)
         for k in LOG_KEYS:
             log[k].append(row[k])
@@ -623,7 +655,7 @@ def train_job(method: str, cfg: DTConfig, inputs, folder: Path) -> dict[str, Any
     """Train one decision transformer on ``inputs.dataset`` (Algorithm 2); the trainable tensors
     of the last and the half-budget checkpoints go to ``folder``."""
     model = train_dt(method, inputs.dataset, cfg, seed=inputs.seed, horizon=inputs.horizon,
-                     eval_fn=inputs.eval_fn, progress=True)
+                     eval_fn=inputs.eval_fn, progress=True, step_estimate_s=getattr(inputs, "step_estimate_s", None))
     model.save(folder / "model")
     return {"wall_s": model.wall_s, "n_trainable": model.n_trainable, "n_total": model.n_total,
             "curve": {"steps": [c[0] for c in model.curve], "returns": [c[1] for c in model.curve]},

@@ -57,13 +57,17 @@ def _parser() -> argparse.ArgumentParser:
 def _jobs_plan(args) -> int:
     from . import jobs
 
+    from .experiments import default_workers
+
     t0 = time.perf_counter()
-    rows = jobs.plan(jobs.book_graph(args.profile))
+    nodes = jobs.book_graph(args.profile)
+    rows = jobs.plan(nodes)
     if args.json:
         print(json.dumps(rows, indent=1))
     else:
         print(jobs.format_plan(rows, f"profile {args.profile}: the jobs of every page of its book "
                                      f"(planned in {time.perf_counter() - t0:.1f} s)"))
+        print(jobs.estimate_line([n for n in nodes.values() if not n.cached], default_workers()))
     return 0
 
 

@@ -29,7 +29,7 @@ from ..profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "Learner", "Job", "Trained",
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
-           "reference", "job_key", "budget_check", "budget_units"]
+           "reference", "job_key", "budget_check", "budget_units", "builtin_rate", "dataset_seed"]
 
 
 @dataclass(frozen=True)
@@ -121,25 +121,44 @@ class JobInputs:
     eval_fn: Any = None
     """``policy -> mean return`` for the learning curve, or None."""
     horizon: int = 0
+    step_estimate_s: float | None = None
+    """What the plan assumed one training step takes (the decision transformers; None otherwise):
+    the learner says early when this machine is much slower."""
+
+
+def _step_estimate(profile: Profile, job: Job) -> float | None:
+    if job.method not in DT_FAMILY:
+        return None
+    from .jobs import rates
+    rate = rates().get(job.method, builtin_rate(profile, job))
+    return rate * budget_units(profile, job) / LEARNERS[job.method].config(profile, job).steps
 
 
 _LOADED: dict[str, Any] = {}
 
 
-def _full_dataset(profile: Profile, algo: str):
-    """The profile's seed-0 dataset, loaded once per process (reading and verifying it costs
-    seconds at the cpu profile); only the four most recent are kept."""
+def _full_dataset(profile: Profile, algo: str, seed: int = 0):
+    """The profile's dataset collected by its seed-``seed`` ``algo`` agent, loaded once per process
+    (reading and verifying it costs seconds at the cpu profile); only the four most recent are kept."""
     from .datasets import collect_dataset, dataset_key
-    key = dataset_key(profile, algo, 0)
+    key = dataset_key(profile, algo, seed)
     if key not in _LOADED:
         while len(_LOADED) >= 4:
             _LOADED.pop(next(iter(_LOADED)))
-        _LOADED[key] = collect_dataset(profile, algo, seed=0)
+        _LOADED[key] = collect_dataset(profile, algo, seed=seed)
     return _LOADED[key]
 
 
+def dataset_seed(job: Job) -> int:
+    """The seed of the behaviour agent whose dataset an offline job trains on: its own training
+    seed. Each seed's model then trains on its own seed's dataset, so the variance of the behaviour
+    agent's training (chaotic in the floats: one SAC agent's dataset returned 1.735 on one CPU
+    family and 1.553 on another) lies inside the intervals over training seeds."""
+    return job.seed
+
+
 def _dataset(profile: Profile, job: Job):
-    data = _full_dataset(profile, job.dataset)
+    data = _full_dataset(profile, job.dataset, dataset_seed(job))
     return data if job.fraction >= 1.0 else data.subset(job.fraction, seed=0)
 
 
@@ -166,7 +185,7 @@ def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
         return {"method": job.method, "behaviour_key": behaviour_key(profile, job.method, job.seed)}
     from .datasets import dataset_key
     return {"method": job.method, "seed": job.seed, "fraction": float(job.fraction),
-            "dataset_key": dataset_key(profile, job.dataset, 0),
+            "dataset_key": dataset_key(profile, job.dataset, dataset_seed(job)),
             "config": learner.own_config(learner.config(profile, job)),
             "curve_seeds": _curve_seeds(profile), "horizon": profile.system.horizon}
 
@@ -180,7 +199,8 @@ def job_key(profile: str | Profile, job: Job) -> str:
 def _build(profile: Profile, job: Job, folder: Path) -> None:
     learner = LEARNERS[job.method]
     cfg = learner.config(profile, job)
-    inputs = JobInputs(profile, job.seed, eval_fn=_curve_fn(profile), horizon=profile.system.horizon)
+    inputs = JobInputs(profile, job.seed, eval_fn=_curve_fn(profile), horizon=profile.system.horizon,
+                       step_estimate_s=_step_estimate(profile, job))
     if not learner.online:
         inputs.dataset = _dataset(profile, job)
     with fixed_threads(cfg.torch_threads):
@@ -281,8 +301,8 @@ def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoint
 
 
 def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] = ()) -> Job:
-    """One worker process's task: train, run each (scheduler, checkpoint) evaluation and, for a
-    seed-0 agent, collect the dataset of each profile in ``collects``. Every step fixes its own
+    """One worker process's task: train, run each (scheduler, checkpoint) evaluation and, for an
+    agent, collect its dataset at each profile in ``collects``. Every step fixes its own
     torch thread count."""
     trained = train(profile, job)
     for scheduler, checkpoint in evals:
@@ -290,7 +310,7 @@ def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] 
     if collects:
         from .datasets import collect_dataset
         for p in collects:
-            collect_dataset(p, job.method, seed=0, progress=False)
+            collect_dataset(p, job.method, seed=job.seed, progress=False)
     return job
 
 
@@ -300,6 +320,18 @@ def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] 
 # blocks (the decision transformers). Only the order of jobs depends on them.
 _SECONDS_PER_UNIT = {"sac": 3.8e-3, "td3": 2.4e-3, "bc": 2.4e-3, "td3_bc": 7.5e-3, "sac_n": 1.7e-2,
                      "dt": 3.0e-4, "llm_dt": 2.5e-4, "llm_crdt": 4.3e-4}
+_FP32_FACTOR = 2.5
+"""The decision transformers' rates above are bf16 on AMX; in fp32 a step costs about this much
+more (a cpu-profile DT step: 0.52 s in fp32 on AVX2, 0.21 s in bf16 on AMX; fp32 on AMX is 1.6-2.2x).
+The MLP learners and SB3's agents are bound by per-step overhead and run alike on both families."""
+
+
+def builtin_rate(profile: Profile, job: Job) -> float:
+    """The built-in seconds per unit of a job, for the precision its config resolves to here."""
+    rate = _SECONDS_PER_UNIT[job.method]
+    if job.method in DT_FAMILY and LEARNERS[job.method].config(profile, job).precision == "fp32":
+        rate *= _FP32_FACTOR
+    return rate
 
 
 def budget_units(profile: Profile, job: Job) -> int:
@@ -330,8 +362,8 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
     the local executor of the job graph (:mod:`uavdc_core.pipeline.jobs`).
 
     The work of many profiles (all the points of a sweep) goes into one pool, so that no core
-    waits for a point to finish. An offline job waits for its dataset, which the profile's seed-0
-    agent of that algorithm collects; a free worker takes the longest ready job, so that the last
+    waits for a point to finish. An offline job waits for its dataset, which the profile's agent
+    of that algorithm and of the job's seed collects; a free worker takes the longest ready job, so that the last
     jobs to finish are short ones. Nothing is started when everything is cached; with one worker
     nothing is done here (the callers compute lazily, in order).
     """

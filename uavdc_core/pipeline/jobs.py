@@ -1,7 +1,7 @@
 """The book's work as one job graph, and the executors that compute what is missing.
 
 Every point of every figure is a pure, cached job (:mod:`uavdc_core.pipeline.experiments`): a behaviour
-agent (TD3 or SAC; the seed-0 agent of a profile also collects that profile's dataset), an
+agent (TD3 or SAC; the seed-s agent of a profile also collects that profile's seed-s dataset), an
 offline learner trained on a dataset, and the job's evaluations under each scheduler. The graph
 has one :class:`Node` per distinct job key (a study point whose config equals the main
 comparison's is the same node), with
@@ -35,7 +35,7 @@ from . import experiments as ex
 from ..profiles import Profile, load_profile
 
 __all__ = ["Node", "graph", "book_graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys",
-           "numbers"]
+           "numbers", "wall_estimate", "estimate_line"]
 
 EXECUTORS = ("local", "ray")
 _RATES = ".rates.jsonl"
@@ -81,8 +81,9 @@ class Node:
 def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
           checkpoints: Iterable[str] = ("last",)) -> dict[str, Node]:
     """The nodes of ``work``: (profile, job[, schedulers[, checkpoints]]) items, as
-    :func:`uavdc_core.pipeline.studies.book_work` lists them; the seed-0 agent of every dataset an
-    offline job needs is added (it collects that dataset). Nothing is loaded or trained."""
+    :func:`uavdc_core.pipeline.studies.book_work` lists them; the agent of every dataset an
+    offline job needs is added (it collects that dataset: the agent of the job's seed, see
+    :func:`~uavdc_core.pipeline.experiments.dataset_seed`). Nothing is loaded or trained."""
     from .datasets import dataset_key
 
     schedulers, checkpoints = tuple(schedulers), tuple(checkpoints)
@@ -99,8 +100,9 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
         profile, job = load_profile(item[0]), item[1]
         node = add(profile, job, item[2] if len(item) > 2 else schedulers, item[3] if len(item) > 3 else checkpoints)
         if job.method not in ex.ONLINE:
-            node.dataset = dataset_key(profile, job.dataset, 0)
-            agent = add(profile, ex.Job(job.dataset, 0), ("optimal",), ("last",))
+            seed = ex.dataset_seed(job)
+            node.dataset = dataset_key(profile, job.dataset, seed)
+            agent = add(profile, ex.Job(job.dataset, seed), ("optimal",), ("last",))
             agent.collects.setdefault(node.dataset, profile)
             node.deps.add(agent.key)
     measured = rates()
@@ -120,23 +122,28 @@ def book_graph(profile: str | Profile) -> dict[str, Node]:
 
 
 # -- costs ---------------------------------------------------------------------------------------
-def rates(root: Path | None = None) -> dict[str, float]:
+def rates(root: Path | None = None, family: str | None = None) -> dict[str, float]:
     """Median measured training seconds per unit of budget, by method, from the runs recorded in
-    the cache (:func:`_record_rate`); methods never measured here are missing."""
+    the cache (:func:`_record_rate`) on CPUs of ``family`` (default: this machine's); methods never
+    measured on that family are missing."""
+    from .. import provenance
+    family = provenance.cpu_family() if family is None else family
     path = (cache.cache_root() if root is None else root) / _RATES
     by_method: dict[str, list[float]] = {}
     if path.is_file():
         for line in path.read_text().splitlines():
             try:
                 r = json.loads(line)
+                if r.get("cpu_family") != family:
+                    continue  # another family's speed (or a line written before families were kept)
                 by_method.setdefault(r["method"], []).append(float(r["seconds_per_unit"]))
-            except (ValueError, KeyError, TypeError):
+            except (ValueError, KeyError, TypeError, AttributeError):
                 continue  # a line cut by a killed writer
     return {m: statistics.median(v) for m, v in by_method.items()}
 
 
 def _seconds(node: Node, measured: dict[str, float]) -> float:
-    rate = measured.get(node.method, ex._SECONDS_PER_UNIT[node.method])
+    rate = measured.get(node.method) or ex.builtin_rate(node.profile, node.job)
     return rate * ex.budget_units(node.profile, node.job)
 
 
@@ -146,8 +153,9 @@ def _record_rate(node: Node) -> None:
     if entry is None:
         return
     wall = float(json.loads((entry / "record.json").read_text())["wall_s"])
+    from .. import provenance
     row = {"method": node.method, "seconds_per_unit": wall / max(1, ex.budget_units(node.profile, node.job)),
-           "key": node.key}
+           "key": node.key, "cpu_family": provenance.cpu_family()}
     with open(cache.cache_root() / _RATES, "a") as f:  # one short line: an atomic append
         f.write(json.dumps(row) + "\n")
 
@@ -209,6 +217,29 @@ def numbers(root: Path) -> dict[str, Any]:
     return out
 
 
+def wall_estimate(todo: list[Node], workers: int) -> float:
+    """Seconds the local pool would take: each node, in :func:`_priority` order, goes to the worker
+    that frees first (dependencies aside: an agent's dataset gates only a few seconds of work)."""
+    import heapq
+    free = [0.0] * max(1, workers)
+    for n in sorted(todo, key=_priority):
+        heapq.heappush(free, heapq.heappop(free) + n.seconds)
+    return max(free)
+
+
+def estimate_line(todo: list[Node], workers: int, executor: str = "local") -> str:
+    """What a run will cost, said before it starts: core-hours, wall time at ``workers``, and the
+    CPU family and rates it assumes."""
+    from .. import provenance
+    core_s = sum(n.seconds for n in todo)
+    measured = rates()
+    source = (f"rates measured on this family ({len(measured)} of {len(ex.METHODS)} methods)" if measured
+              else "built-in rates")
+    wall = f", about {wall_estimate(todo, workers) / 60:.0f} min on {workers} workers" if executor == "local" else ""
+    return (f"[jobs] {len(todo)} jobs to run: {core_s / 3600:.2f} core-hours{wall} "
+            f"(CPU family {provenance.cpu_family()}; {source})")
+
+
 # -- running -------------------------------------------------------------------------------------
 def _priority(n: Node) -> tuple:
     """Agents that collect first (their datasets gate other jobs), then the longest first."""
@@ -243,6 +274,8 @@ def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = N
     todo = _order(nodes, max_jobs)
     if not todo:
         return 0
+    if progress:
+        print(estimate_line(todo, ex.default_workers() if workers is None else workers, executor), flush=True)
     bar = None
     if progress:
         from tqdm.auto import tqdm

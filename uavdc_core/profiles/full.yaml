@@ -46,7 +46,8 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   context_len: 10
   batch_size: 64
   steps: 800            # 800 x 64 x 10 = 512k action targets, as many as 2000 BC steps
-  precision: bf16       # AMX: one LLM-CRDT step (B 64, 2 blocks) 0.81 -> 0.46 s on one thread
+  precision: auto       # bf16 where the CPU has AMX or AVX512_BF16 (an LLM-CRDT step 0.81 -> 0.46 s), else fp32:
+                        # emulated bf16 runs 40-60x slower than fp32 (uavdc_core.provenance)
   lr: 1.0e-3            # the paper's 1e-5 is for 1000 epochs; 300 steps at 3e-4 learned only the mean action
   lr_backbone: 3.0e-4   # the trainable backbone part (LoRA adapters; all of DT's random backbone) moves slower
   warmup_steps: 50

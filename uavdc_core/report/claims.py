@@ -194,12 +194,13 @@ class _NotMeasured(Exception):
 
 
 class StaleResults(ValueError):
-    """Two results files of one profile come from different commits or profile settings."""
+    """Two results files of one profile come from different commits, profile settings, CPU families
+    or precisions (:mod:`uavdc_core.provenance`)."""
 
 
 class Results:
-    """The results files of one profile, each read once, all from the same commit and settings:
-    a file written by another commit (or with other profile sections) than the first one read is
+    """The results files of one profile, each read once, all from the same commit, settings, CPU
+    family and precision: a file written otherwise than the first one read is
     an error naming the stale page and how to rebuild it, never a silent mix."""
 
     def __init__(self, profile: str):
@@ -226,13 +227,16 @@ class Results:
             self._origin = (page, r)
             return
         first, f = self._origin
-        for field in ("commit", "profile_sections"):
+        for field in ("commit", "profile_sections", "cpu_family", "dt_precision"):
             a, b = f.get(field), r.get(field)
             if a is not None and b is not None and a != b:
-                what = f"commit {str(b)[:12]} against {str(a)[:12]}" if field == "commit" else "other profile settings"
+                what = {"commit": f"commit {str(b)[:12]} against {str(a)[:12]}",
+                        "profile_sections": "other profile settings",
+                        "cpu_family": f"CPU family {b} against {a}",
+                        "dt_precision": f"DT precision {b} against {a}"}[field]
                 raise StaleResults(f"results of profile {self.profile!r} are mixed: {page} was written with {what} "
                                    f"than {first}; rebuild the book (make book PROFILE={self.profile}) so that every "
-                                   "page comes from one commit")
+                                   "page comes from one commit, one CPU family and one precision")
 
 
 def _need(cond: bool, reason: str) -> None:

@@ -4,7 +4,8 @@ Files live in ``$UAVDC_RESULTS`` (default ``results/``), one JSON file per page 
 ``results/<name>/<page>.json``, where the name is the profile's (``cpu``) when its content is the
 built-in profile's, and the name plus a hash of its content otherwise (``smoke-1a2b3c4d`` for
 ``smoke`` with overrides, or for another file called ``smoke.yaml``), so runs with other settings
-never overwrite the book's. Each file records the profile's sections and the commit. Writes are
+never overwrite the book's. Each file records the profile's sections, the commit, the CPU family
+and the precision of the decision transformers (:func:`uavdc_core.provenance.describe`). Writes are
 atomic.
 """
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import provenance
 from ..cache import umask_mode
 
 __all__ = ["results_dir", "results_name", "save_results", "load_results"]
@@ -42,16 +44,6 @@ def results_dir(profile) -> Path:
     d = Path(os.environ.get("UAVDC_RESULTS", "results")) / results_name(profile)
     d.mkdir(parents=True, exist_ok=True)
     return d
-
-
-def _commit() -> str | None:
-    import subprocess
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
-                             cwd=Path(__file__).resolve().parent)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() or None
 
 
 # A measured number under one of these keys is never NaN: a NaN there means a diverged model or a
@@ -85,7 +77,9 @@ def save_results(page: str, profile, data: dict[str, Any]) -> Path:
     from ..profiles import Profile
     path = results_dir(profile) / f"{page}.json"
     if isinstance(profile, Profile):
-        data = {"profile_sections": profile.to_dict()["sections"], "commit": _commit(), **data}
+        sections = profile.to_dict()["sections"]
+        origin = provenance.describe((sections.get("dt") or {}).get("precision", "fp32"))
+        data = {"profile_sections": sections, "commit": provenance.commit(), **origin, **data}
         profile = profile.name
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{page}-", suffix=".json")
     try:
