@@ -6,7 +6,9 @@ the run. bf16 is worth using when it is faster and its loss curve lies within th
 the training seed alone causes in fp32.
 
 Run: ``.venv/bin/python benchmarks/bench_dt_precision.py [--method llm_crdt] [--steps 300] [--seeds 0,1]``
-(needs the profile's SAC dataset, which page 02 collects). One thread, as every job runs.
+(needs the profile's SAC dataset, which page 02 collects). One thread, as every job runs. It names
+the CPU family it ran on, and skips bf16 with a message where that CPU only emulates it (40-60x
+slower than fp32: no gain to measure).
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ import numpy as np
 import torch
 
 from uavdc_core.pipeline import experiments as ex
-from uavdc_core import load_profile
+from uavdc_core import load_profile, provenance
 from uavdc_core.learn.crdt import DTConfig, train_dt
 
 
@@ -35,7 +37,13 @@ def main() -> None:
     data = ex._full_dataset(prof, "sac")
     base = prof.section("dt", DTConfig, variant=args.method).replace(steps=args.steps, eval_every=0)
     report: dict[str, dict] = {}
-    for precision in ("fp32", "bf16"):
+    print(f"CPU family {provenance.cpu_family()}", flush=True)
+    precisions = ("fp32", "bf16")
+    if not provenance.native_bf16():
+        print(f"skipped bf16: {provenance.cpu_family()} only emulates it "
+              f"({provenance.bf16_slowdown():.0f}x slower than fp32 per matmul, measured now)", flush=True)
+        precisions = ("fp32",)
+    for precision in precisions:
         for seed in map(int, args.seeds.split(",")):
             t = time.perf_counter()
             model = train_dt(args.method, data, base.replace(precision=precision), seed=seed,
@@ -48,6 +56,8 @@ def main() -> None:
             print(json.dumps(report, indent=1), flush=True)
     fp = [v for k, v in report.items() if k.startswith("fp32")]
     bf = [v for k, v in report.items() if k.startswith("bf16")]
+    if not bf:
+        return
     last = lambda rs: [r["action_mse by window"][-1] for r in rs]  # noqa: E731
     print(json.dumps({"speed-up": round(np.mean([r["s_per_step"] for r in fp]) / np.mean([r["s_per_step"] for r in bf]), 2),
                       "last-window loss fp32": last(fp), "last-window loss bf16": last(bf)}, indent=1))

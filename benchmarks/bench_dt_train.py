@@ -3,7 +3,11 @@
 The ratio shows what Algorithm 2 adds around the LLM: the data encoder and action decoder, the
 target-DT forward pass, the twin critics and their targets, two optimisers and the soft updates.
 For LLM-CRDT the step is also timed in those parts, each against the bare backbone.
-Also reports the peak resident memory of the process.
+Also reports the peak resident memory of the process, the CPU family and precision it ran with,
+and the bare pass against the matmul roofline of this machine at the same FLOPs (an fp32 matmul of
+one MLP's shapes, and a bf16 one where the CPU computes bf16 natively), measured in the same run.
+bf16 where the CPU only emulates it (40-60x slower than fp32) is refused unless asked for with
+``--allow-emulated-bf16``.
 
     .venv/bin/python benchmarks/bench_dt_train.py                # cpu profile, 1 thread
     .venv/bin/python benchmarks/bench_dt_train.py --threads 2 --method llm_dt
@@ -18,7 +22,7 @@ import time
 import numpy as np
 import torch
 
-from uavdc_core import load_profile
+from uavdc_core import load_profile, provenance
 from uavdc_core.learn.crdt import CRDTLearner, DTConfig, _returns_to_go, sample_segments
 from uavdc_core.data.offline_data import OfflineDataset
 
@@ -79,6 +83,23 @@ def breakdown(learner: CRDTLearner, b: dict, repeats: int) -> dict[str, float]:
             "dt_fwd_bwd_with_q_term": timed(dt_with_q_term, repeats)}
 
 
+def matmul_flops_per_s(dtype: torch.dtype, repeats: int = 5) -> float:
+    """This machine's matmul rate at one SmolLM2 MLP's shapes (1920 x 576 @ 576 x 1536 @ 1536 x 576,
+    the cpu profile's B 64 x 3K 30 tokens): the roofline the backbone's pass is measured against."""
+    gen = torch.Generator().manual_seed(0)
+    x, w1, w2 = (torch.randn(*s, generator=gen).to(dtype) for s in ((1920, 576), (576, 1536), (1536, 576)))
+    seconds = timed(lambda: (x @ w1) @ w2, repeats)
+    return 2 * 2 * 1920 * 576 * 1536 / seconds
+
+
+def backbone_flops(model, tokens: int) -> float:
+    """Forward + backward FLOPs of the backbone's blocks at ``tokens`` tokens: 6 per weight and token
+    (the training convention; a frozen weight skips its own gradient, so it is an upper bound)."""
+    weights = sum(p.numel() for n, p in model.transformer.named_parameters()
+                  if p.dim() == 2 and "embed" not in n and "wte" not in n and "wpe" not in n)
+    return 6.0 * weights * tokens
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--profile", default="cpu")
@@ -92,6 +113,8 @@ def main() -> None:
     ap.add_argument("--n-layers", type=int, default=None)
     ap.add_argument("--critic-hidden", type=int, default=None, help="default: the profile's")
     ap.add_argument("--critic-layers", type=int, default=None, help="default: the profile's")
+    ap.add_argument("--allow-emulated-bf16", action="store_true",
+                    help="time bf16 even where this CPU only emulates it (minutes a step)")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
 
@@ -101,6 +124,10 @@ def main() -> None:
                                  "n_layers": args.n_layers, "critic_hidden": args.critic_hidden,
                                  "critic_layers": args.critic_layers}.items() if v is not None}
     cfg = cfg.replace(**changes)
+    if cfg.precision == "bf16" and cfg.device != "cuda" and not provenance.native_bf16() and not args.allow_emulated_bf16:
+        raise SystemExit(f"skipped: bf16 on {provenance.cpu_family()} is emulated "
+                         f"({provenance.bf16_slowdown():.0f}x slower than fp32 per matmul); use --precision fp32, "
+                         "or --allow-emulated-bf16 to time it anyway")
     system = prof.system
     data = synthetic_dataset(2 + 2 * system.n_devices, system.horizon)
     learner = CRDTLearner(args.method, cfg, data.obs_dim, 3, system.horizon, rtg_scale=2.0)
@@ -131,7 +158,12 @@ def main() -> None:
     ratios = [s / b for s, b in rounds]
     parts = breakdown(learner, batch, args.repeats) if learner.regularised else {}
     info = model.backbone_info
+    flops = backbone_flops(model, B * 3 * K)
+    roofline = {"fp32": matmul_flops_per_s(torch.float32)}
+    if provenance.native_bf16():
+        roofline["bf16"] = matmul_flops_per_s(torch.bfloat16)
     report = {
+        "cpu_family": provenance.cpu_family(),
         "profile": args.profile, "method": args.method, "threads": args.threads, "precision": cfg.precision,
         "backbone": f"{info.name} {info.n_layers}/{info.n_layers_full} layers, d={info.hidden}",
         "critics": f"{cfg.critic_layers} x {cfg.critic_hidden}",
@@ -142,6 +174,9 @@ def main() -> None:
         "overhead_ratio_range": [round(min(ratios), 2), round(max(ratios), 2)],
         **{f"{k}_s": round(v, 4) for k, v in parts.items()},
         **{f"{k}_over_bare": round(v / bare_s, 2) for k, v in parts.items()},
+        "bare_backbone_GFLOP": round(flops / 1e9, 1),
+        **{f"matmul_roofline_{k}_TFLOP_per_s": round(v / 1e12, 3) for k, v in roofline.items()},
+        **{f"bare_backbone_fraction_of_{k}_roofline": round(flops / bare_s / v, 2) for k, v in roofline.items()},
         "peak_rss_MiB": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
     }
     print(json.dumps(report, indent=1))

@@ -33,21 +33,56 @@ def test_system_model_page(smoke_book):
 
 
 def test_smoke_results_equal_the_golden_copy(smoke_book):
-    """Every number of the smoke book is what the committed copy holds (timings and the commit
-    aside): a refactor that moves code changes none of them. A change meant to alter results
-    refreshes the copy (tests/golden) and says so."""
+    """Every number of the smoke book is what the committed copy of this CPU family holds (timings
+    and the commit aside): a refactor that moves code changes none of them. The copies of the other
+    families hold the same numbers within golden.REL_TOL. A change meant to alter results refreshes
+    this family's copy (``python -m tests.golden results/smoke``) and says so."""
+    import golden
+    from uavdc_core import provenance
+
+    built = smoke_book[1]
+    copies = golden.copies()
+    assert copies, "tests/golden/smoke holds no copy: python -m tests.golden <results folder of a smoke build>"
+    assert golden.family_of(built) == provenance.cpu_family()
+    for family, folder in copies.items():
+        own = family == provenance.cpu_family()
+        drop = () if own else golden.FAMILY_KEYS
+        rel = 0.0 if own else golden.REL_TOL
+        expected = sorted(p.name for p in folder.glob("*.json"))
+        assert expected == sorted(p.name for p in built.glob("*.json")), family
+        changed = {name: golden.differences(golden.strip(json.loads((folder / name).read_text()), drop),
+                                            golden.strip(json.loads((built / name).read_text()), drop), rel=rel)
+                   for name in expected}
+        changed = {k: v[:5] for k, v in changed.items() if v}
+        how = "bit for bit" if own else f"within {rel:g} (another CPU family)"
+        assert not changed, (f"results differ from tests/golden/smoke/{folder.name} {how} "
+                             f"(refresh this family's copy if that is intended): {changed}")
+    own = copies.get(provenance.cpu_family())
+    if own is not None:
+        one = json.loads((own / "03_offline_comparison.json").read_text())
+        one["methods"]["bc"]["mean"] += 1e-12                     # the exact comparison sees the last bit
+        assert golden.differences(one, golden.strip(results(smoke_book, "03_offline_comparison")))
+    one = golden.strip(results(smoke_book, "03_offline_comparison"))
+    moved = json.loads(json.dumps(one))
+    moved["methods"]["bc"]["mean"] *= 1 + 10 * golden.REL_TOL    # ... and the tolerant one a real change
+    assert golden.differences(one, moved, rel=golden.REL_TOL)
+    assert not golden.differences(one, json.loads(json.dumps(one)), rel=golden.REL_TOL)
+
+
+def test_the_golden_copy_is_written_for_the_family_that_made_the_results(tmp_path, monkeypatch):
     import golden
 
-    expected = sorted(p.name for p in golden.HERE.glob("*.json"))
-    assert expected == sorted(p.name for p in smoke_book[1].glob("*.json"))
-    changed = {name: golden.differences(json.loads((golden.HERE / name).read_text()),
-                                        golden.strip(json.loads((smoke_book[1] / name).read_text())))
-               for name in expected}
-    changed = {k: v[:5] for k, v in changed.items() if v}
-    assert not changed, f"results differ from tests/golden (refresh it if that is intended): {changed}"
-    one = json.loads((golden.HERE / "03_offline_comparison.json").read_text())
-    one["methods"]["bc"]["mean"] += 1e-12                     # the comparison sees the last bit
-    assert golden.differences(one, golden.strip(results(smoke_book, "03_offline_comparison")))
+    results = tmp_path / "results"
+    results.mkdir()
+    for page, family in (("a", "AVX2"), ("b", "AVX2")):
+        (results / f"{page}.json").write_text(json.dumps({"cpu_family": family, "x": 1.0, "wall_s": 3.0}))
+    monkeypatch.setattr(golden, "HERE", tmp_path / "golden")
+    out = golden.write(results)
+    assert out.name == "avx2" and set(golden.copies()) == {"AVX2"}
+    assert json.loads((out / "a.json").read_text()) == {"cpu_family": "AVX2", "x": 1.0}   # timings dropped
+    (results / "b.json").write_text(json.dumps({"cpu_family": "AVX512+AMX", "x": 1.0}))
+    with pytest.raises(ValueError, match="2 CPU families"):
+        golden.write(results)
 
 
 def test_the_toc_is_written_from_pages_yml(tmp_path):

@@ -1,13 +1,34 @@
-"""The smoke book's results, as a committed copy: a change that should leave every number as it is
-(a refactor, a move, a faster kernel) is checked against it by ``tests/test_notebooks.py``.
+"""The smoke book's results, as committed copies, one per CPU family: a change that should leave
+every number as it is (a refactor, a move, a faster kernel) is checked against them by
+``tests/test_notebooks.py``.
 
-Refresh it only when a change is meant to alter results, and say so in the commit:
-``python -m tests.golden <results folder of a smoke build>`` (e.g. ``results/smoke``).
+Kernels of different instruction sets round differently, even in fp32, so the same commit gives
+the same numbers only on the same CPU family (:func:`uavdc_core.provenance.cpu_family`). A build is
+compared bit for bit with the copy of its own family, and within :data:`REL_TOL` with every other
+family's copy.
+
+Refresh this machine's family's copy only when a change is meant to alter results, and say so in
+the commit: ``python -m tests.golden <results folder of a smoke build>`` (e.g. ``results/smoke``).
+The copy goes to ``smoke/<family>/``, the family read from the results files themselves.
 """
 import json
+import math
+import re
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent / "smoke"
+FAMILY_FILE = "cpu_family.txt"
+
+REL_TOL = 1e-4
+"""How far two CPU families' smoke numbers may lie apart, relative to the larger magnitude (or
+absolute below :data:`ABS_FLOOR`). Measured: an AMD EPYC (AVX2) smoke build against the AMX copy
+differed by at most 3.3e-8 (relative); this AMX machine with its kernels limited to AVX2
+(``ATEN_CPU_CAPABILITY``, ``ONEDNN_MAX_CPU_ISA``, ``MKL_ENABLE_INSTRUCTIONS``) by the figure in
+``smoke/README.md``. The margin above those covers SB3's training, which amplifies a last-bit
+difference a little with every update; a changed formula moves numbers by far more."""
+ABS_FLOOR = 1e-9
+FAMILY_KEYS = ("cpu_family", "cpu_capability", "native_bf16")
+"""Keys that name the machine, not a measurement: compared only within a family."""
 
 
 def volatile(key: str) -> bool:
@@ -15,27 +36,81 @@ def volatile(key: str) -> bool:
     return key == "commit" or key.endswith("wall_s") or key.endswith("_ms")
 
 
-def strip(value):
+def strip(value, drop: tuple[str, ...] = ()):
     if isinstance(value, dict):
-        return {k: strip(v) for k, v in value.items() if not volatile(str(k))}
+        return {k: strip(v, drop) for k, v in value.items() if not volatile(str(k)) and k not in drop}
     if isinstance(value, list):
-        return [strip(v) for v in value]
+        return [strip(v, drop) for v in value]
     return value
 
 
-def differences(expected, actual, path: str = "") -> list[str]:
+def _close(e, a, rel: float) -> bool:
+    if rel == 0.0 or isinstance(e, bool) or isinstance(a, bool):
+        return e == a
+    if isinstance(e, (int, float)) and isinstance(a, (int, float)):
+        if math.isnan(e) or math.isnan(a):
+            return math.isnan(e) and math.isnan(a)
+        return abs(e - a) <= max(rel * max(abs(e), abs(a)), ABS_FLOOR)
+    return e == a
+
+
+def differences(expected, actual, path: str = "", rel: float = 0.0) -> list[str]:
+    """Where ``actual`` differs from ``expected``: exactly (``rel`` 0), or numbers by more than
+    ``rel`` of their magnitude (strings, booleans and structure always exactly)."""
     if isinstance(expected, dict) and isinstance(actual, dict):
         out = [f"{path}.{k}: missing" for k in expected if k not in actual]
         out += [f"{path}.{k}: new" for k in actual if k not in expected]
         for k in expected.keys() & actual.keys():
-            out += differences(expected[k], actual[k], f"{path}.{k}")
+            out += differences(expected[k], actual[k], f"{path}.{k}", rel)
         return out
     if isinstance(expected, list) and isinstance(actual, list) and len(expected) == len(actual):
-        return [d for i, (e, a) in enumerate(zip(expected, actual)) for d in differences(e, a, f"{path}[{i}]")]
-    return [] if expected == actual else [f"{path}: {str(expected)[:80]} -> {str(actual)[:80]}"]
+        return [d for i, (e, a) in enumerate(zip(expected, actual)) for d in differences(e, a, f"{path}[{i}]", rel)]
+    return [] if _close(expected, actual, rel) else [f"{path}: {str(expected)[:80]} -> {str(actual)[:80]}"]
 
 
-def write(results: Path) -> None:
-    HERE.mkdir(exist_ok=True)
+def largest_relative_difference(expected, actual) -> float:
+    """The largest relative difference between two results trees' numbers (0 where equal)."""
+    if isinstance(expected, dict) and isinstance(actual, dict):
+        return max([largest_relative_difference(expected[k], actual[k]) for k in expected.keys() & actual.keys()],
+                   default=0.0)
+    if isinstance(expected, list) and isinstance(actual, list):
+        return max([largest_relative_difference(e, a) for e, a in zip(expected, actual)], default=0.0)
+    if (isinstance(expected, (int, float)) and isinstance(actual, (int, float)) and not isinstance(expected, bool)
+            and not isinstance(actual, bool) and not (math.isnan(expected) or math.isnan(actual))):
+        scale = max(abs(expected), abs(actual))
+        return 0.0 if scale <= ABS_FLOOR else abs(expected - actual) / scale
+    return 0.0
+
+
+def slug(family: str) -> str:
+    """A folder name for a CPU family: ``AVX512+AMX`` -> ``avx512-amx``."""
+    return re.sub(r"[^a-z0-9]+", "-", family.lower()).strip("-")
+
+
+def copies() -> dict[str, Path]:
+    """The committed copies: CPU family -> folder."""
+    return {(d / FAMILY_FILE).read_text().strip(): d for d in sorted(HERE.iterdir())
+            if (d / FAMILY_FILE).is_file()} if HERE.is_dir() else {}
+
+
+def family_of(results: Path) -> str:
+    """The one CPU family that wrote a results folder (an error if its files disagree)."""
+    families = {json.loads(f.read_text()).get("cpu_family") for f in Path(results).glob("*.json")}
+    families.discard(None)
+    if len(families) != 1:
+        raise ValueError(f"{results}: the results files name {len(families)} CPU families ({sorted(families)}); "
+                         "a copy is of one family's build")
+    return families.pop()
+
+
+def write(results: Path) -> Path:
+    """Write the copy of the family that made ``results``; returns its folder."""
+    family = family_of(results)
+    out = HERE / slug(family)
+    out.mkdir(parents=True, exist_ok=True)
+    for old in out.glob("*.json"):
+        old.unlink()
     for f in sorted(Path(results).glob("*.json")):
-        (HERE / f.name).write_text(json.dumps(strip(json.loads(f.read_text())), indent=1, sort_keys=True) + "\n")
+        (out / f.name).write_text(json.dumps(strip(json.loads(f.read_text())), indent=1, sort_keys=True) + "\n")
+    (out / FAMILY_FILE).write_text(family + "\n")
+    return out

@@ -1,0 +1,124 @@
+"""CPU families and precision: 'auto' follows what the CPU computes natively, the resolved precision
+is part of a job's key and of every results file, and results of two families are never mixed."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from uavdc_core import provenance
+from uavdc_core.pipeline import experiments as ex
+
+LIMITED_TO_AVX2 = {"ATEN_CPU_CAPABILITY": "avx2", "ONEDNN_MAX_CPU_ISA": "AVX2", "MKL_ENABLE_INSTRUCTIONS": "AVX2"}
+
+
+@pytest.mark.parametrize("native, expected", [(False, "fp32"), (True, "bf16")])
+def test_auto_resolves_by_native_bf16_and_the_key_follows(monkeypatch, native, expected):
+    from uavdc_core.learn.crdt import DTConfig
+
+    keys = {}
+    for simulated in (native, not native):
+        monkeypatch.setattr(provenance, "native_bf16", lambda simulated=simulated: simulated)
+        keys[simulated] = {m: ex.job_key("cpu", ex.Job(m, 0)) for m in ("llm_crdt", "dt", "bc")}
+    monkeypatch.setattr(provenance, "native_bf16", lambda: native)
+    assert DTConfig(precision="auto").precision == expected
+    assert DTConfig(precision="fp32").precision == "fp32" and DTConfig(precision="bf16").precision == "bf16"
+    assert DTConfig(precision="auto", device="cpu").to_dict()["precision"] == expected   # the key's field
+    for m in ("llm_crdt", "dt"):
+        assert keys[True][m] != keys[False][m], m       # another precision is another model
+    assert keys[True]["bc"] == keys[False]["bc"]        # the MLP baselines have no precision
+
+
+def test_a_bad_precision_names_the_field_and_the_choices():
+    from uavdc_core.learn.crdt import DTConfig
+
+    with pytest.raises(ValueError, match=r"dt.precision must be one of .*'auto'.*got 'fp16'"):
+        DTConfig(precision="fp16")
+    with pytest.raises(ValueError, match="precision must be one of"):
+        provenance.resolve_precision("half")
+
+
+def test_kernels_limited_to_avx2_are_another_family_without_native_bf16():
+    """On any x86 machine: the variables that limit torch's kernels to AVX2 make it report an AVX2
+    family without native bf16, and 'auto' then resolves to fp32 (on an AMX machine this is the
+    emulation the closing notes measure: bf16 matmuls 40-65x slower than fp32)."""
+    code = ("import json; from uavdc_core import provenance as p; "
+            "print(json.dumps(p.describe('auto')))")
+    out = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, **LIMITED_TO_AVX2),
+                         capture_output=True, text=True, check=True)
+    d = json.loads(out.stdout)
+    if d["machine"] not in ("x86_64", "AMD64"):
+        pytest.skip("AVX2 limits apply to x86 CPUs only")
+    assert d["cpu_capability"] == "AVX2" and d["native_bf16"] is False and d["dt_precision"] == "fp32"
+    assert d["cpu_family"].startswith("AVX2 (limited: ATEN_CPU_CAPABILITY=avx2")
+    assert d["cpu_family"] != provenance.cpu_family()   # never the unlimited machine's family
+
+
+def test_onednn_limited_below_bf16_has_no_native_bf16(monkeypatch):
+    monkeypatch.setenv("ONEDNN_MAX_CPU_ISA", "AVX2")
+    assert provenance.native_bf16() is False
+    assert provenance.resolve_precision("auto", "cpu") == "fp32"
+    assert "(limited: ONEDNN_MAX_CPU_ISA=AVX2)" in provenance.cpu_family()
+
+
+def test_explicit_bf16_warns_once_with_the_measured_slowdown(monkeypatch):
+    monkeypatch.setattr(provenance, "native_bf16", lambda: False)
+    monkeypatch.setattr(provenance, "bf16_slowdown", lambda: 42.0)
+    monkeypatch.setattr(provenance, "_WARNED", set())
+    with pytest.warns(RuntimeWarning, match="42x slower than fp32"):
+        provenance.warn_if_emulated("bf16", "cpu")
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        provenance.warn_if_emulated("bf16", "cpu")     # once per process
+        provenance.warn_if_emulated("fp32", "cpu")
+
+
+def test_results_files_record_family_and_precision_and_are_not_mixed(tmp_path, monkeypatch):
+    from uavdc_core import load_profile
+    from uavdc_core.report.claims import Results, StaleResults
+    from uavdc_core.report.results import save_results
+
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    prof = load_profile("cpu")
+    path = save_results("03_offline_comparison", prof, {"x": 1.0})
+    r = json.loads(path.read_text())
+    assert r["cpu_family"] == provenance.cpu_family()
+    assert r["dt_precision"] == provenance.resolve_precision("auto") and r["commit"] == provenance.commit()
+    other = save_results("07_lora_rank", prof, {"x": 2.0})
+    results = Results(prof.results_name)
+    assert results["03_offline_comparison"]["x"] == 1.0 and results["07_lora_rank"]["x"] == 2.0
+    other.write_text(json.dumps(json.loads(other.read_text()) | {"cpu_family": "AVX2"}))
+    mixed = Results(prof.results_name)
+    mixed.get("03_offline_comparison")
+    with pytest.raises(StaleResults, match="07_lora_rank was written with CPU family AVX2"):
+        mixed.get("07_lora_rank")
+
+
+def test_rates_are_kept_per_cpu_family(tmp_path):
+    from uavdc_core.pipeline import jobs
+
+    rows = [{"method": "dt", "seconds_per_unit": 1.0, "cpu_family": "AVX2"},
+            {"method": "dt", "seconds_per_unit": 3.0, "cpu_family": "AVX512+AMX"},
+            {"method": "bc", "seconds_per_unit": 5.0}]            # a line from before families were kept
+    (tmp_path / jobs._RATES).write_text("".join(json.dumps(r) + "\n" for r in rows) + '{"method": "dt", "sec')
+    assert jobs.rates(tmp_path, "AVX2") == {"dt": 1.0}
+    assert jobs.rates(tmp_path, "AVX512+AMX") == {"dt": 3.0}
+
+
+def test_the_plan_says_its_cost_before_a_run(tmp_cache, monkeypatch):
+    from uavdc_core.pipeline import jobs
+
+    nodes = jobs.book_graph("smoke")
+    todo = [n for n in nodes.values() if not n.cached]
+    line = jobs.estimate_line(todo, 2)
+    assert "core-hours" in line and "on 2 workers" in line and provenance.cpu_family() in line
+    one, two = jobs.wall_estimate(todo, 1), jobs.wall_estimate(todo, 2)
+    assert one == pytest.approx(sum(n.seconds for n in todo))
+    assert max(n.seconds for n in todo) <= two < one
+    # an fp32 DT is planned slower than a bf16 one
+    monkeypatch.setattr(provenance, "native_bf16", lambda: True)
+    bf16 = ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0))
+    monkeypatch.setattr(provenance, "native_bf16", lambda: False)
+    assert ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0)) == pytest.approx(bf16 * ex._FP32_FACTOR)
