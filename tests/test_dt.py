@@ -251,3 +251,24 @@ def test_llm_crdt_smoke_training_inference_and_reload(dataset, env, smollm2, tmp
     seeds = [11, 12, 13]
     one_by_one = [run_episode(env, trained.controller(), seed=s, record=False).episode_return for s in seeds]
     np.testing.assert_allclose(evaluate(trained.controller(), env, seeds), one_by_one, rtol=1e-6)
+
+    # The critic evidence of page 03 on the trained critics: finite, and the scale is Q over G.
+    from uavdc_core.pipeline import critic
+    ev = critic.critic_evidence(trained, dataset, n_segments=64)
+    assert ev["q_over_return"] == pytest.approx(ev["q_mean"] / ev["return_mean"])
+    assert np.isfinite([ev["q_mean"], ev["return_mean"], ev["pull"]]).all() and 0 <= ev["pull_positive_share"] <= 1
+    trend = critic.critic_trend(trained.log, ev["return_mean"])
+    assert trend["q_mean_full"] == pytest.approx(np.mean(log["q/mean"][-4:]))       # the last tenth of 40 steps
+    assert trend["q_mean_half"] == pytest.approx(np.mean(log["q/mean"][16:20]))
+    with pytest.raises(ValueError, match="no critics"):
+        critic.critic_evidence(train_dt("llm_dt", dataset, cfg.replace(steps=2, eval_every=0)), dataset)
+
+
+def test_discounted_returns_by_hand():
+    from uavdc_core.pipeline.critic import discounted_returns
+    eps = [{"observations": np.zeros((3, 2)), "actions": np.zeros((2, 3)), "rewards": np.array([1.0, 2.0]),
+            "terminations": np.array([False, True]), "truncations": np.zeros(2, bool)},
+           {"observations": np.zeros((2, 2)), "actions": np.zeros((1, 3)), "rewards": np.array([4.0]),
+            "terminations": np.zeros(1, bool), "truncations": np.ones(1, bool)}]
+    g = discounted_returns(OfflineDataset.from_episodes(eps), 0.5)
+    np.testing.assert_allclose(g, [1.0 + 0.5 * 2.0, 2.0, 4.0])   # never across an episode's end

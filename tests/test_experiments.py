@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import collections
 
+import numpy as np
 import pytest
 
 from uavdc_core.pipeline import experiments as ex
@@ -74,3 +75,29 @@ def test_a_missing_or_unknown_checkpoint_names_what_is_allowed(tmp_path):
         agents.load_job(tmp_path, "half")
     with pytest.raises(ValueError, match="has no 'last' checkpoint \\(dt.safetensors is missing\\)"):
         crdt.TrainedDT.load(tmp_path)
+
+
+def test_the_plateau_test_is_paired_and_a_wide_interval_does_not_pass():
+    flat = ex.plateau_test([1.70, 1.75, 1.72], [1.69, 1.74, 1.73])
+    assert flat["status"] == "at plateau" and flat["at_plateau"]
+    assert flat["margin"] == pytest.approx(0.05 * np.mean([1.70, 1.75, 1.72]))
+    assert ex.plateau_test([1.9, 1.95, 1.92], [1.6, 1.64, 1.63])["status"] == "still rising"
+    assert ex.plateau_test([1.6, 1.64, 1.63], [1.9, 1.95, 1.92])["status"] == "falling"
+    # a noisy method (TD3-like): a small mean change inside a wide interval is undetermined, not a plateau
+    noisy = ex.plateau_test([0.3, 1.6, 0.9], [0.4, 1.5, 0.92])
+    assert noisy["status"] == "undetermined" and not noisy["at_plateau"] and "training seeds" in noisy["decide"]
+    beyond = ex.plateau_test([0.3, 1.6, 0.9], [0.5, 1.2, 0.7])    # mean change beyond the margin, wide interval
+    assert beyond["status"] == "undetermined" and "larger budget" in beyond["decide"]
+    # one seed has no interval: never at plateau
+    assert ex.plateau_test([1.7], [1.7])["status"] == "undetermined"
+    # the same scores, unpaired in their order, give another answer: the test pairs seed by seed
+    assert ex.plateau_test([1.70, 1.75, 1.72], [1.74, 1.73, 1.69])["status"] != "at plateau"
+
+
+def test_paired_difference_pairs_by_seed():
+    records = {"a": [{"seed": 0, "efficiency": 1.0}, {"seed": 1, "efficiency": 2.0}],
+               "b": [{"seed": 1, "efficiency": 1.5}, {"seed": 0, "efficiency": 0.9}]}
+    d = ex.paired_difference(records, "a", "b")
+    assert d["values"] == pytest.approx([0.1, 0.5]) and d["seeds"] == [0, 1]
+    with pytest.raises(ValueError, match="share no training seed"):
+        ex.paired_difference({"a": [{"seed": 0, "efficiency": 1.0}], "b": [{"seed": 1, "efficiency": 1.0}]}, "a", "b")

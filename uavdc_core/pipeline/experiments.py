@@ -17,7 +17,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Sequence
 
 import numpy as np
 
@@ -29,7 +29,8 @@ from ..profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "Learner", "Job", "Trained",
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
-           "reference", "job_key", "budget_check", "budget_units", "builtin_rate", "dataset_seed"]
+           "reference", "job_key", "budget_check", "plateau_test", "paired_difference", "PLATEAU_MARGIN",
+           "budget_units", "builtin_rate", "dataset_seed"]
 
 
 @dataclass(frozen=True)
@@ -402,19 +403,80 @@ def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterabl
     return out
 
 
+PLATEAU_MARGIN = 0.05
+"""The equivalence margin of the budget check, as a share of the full budget's mean: the claims'
+5 % (a gain smaller than that is not one the claims page would call a difference)."""
+PLATEAU_STATUSES = ("at plateau", "still rising", "falling", "undetermined")
+
+
+def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | None = None) -> dict[str, Any]:
+    """The paired plateau test over training seeds: the change full - half of each seed, its mean
+    and 95 % interval (Student t), against an equivalence margin (default :data:`PLATEAU_MARGIN`
+    of the full mean's magnitude).
+
+    * **at plateau**: the interval lies inside (-margin, +margin): more budget would not change
+      the number by as much as a difference the claims count;
+    * **still rising** / **falling**: the interval lies above +margin / below -margin;
+    * **undetermined**: neither; ``decide`` says roughly how many seeds would settle it (the interval
+      shrinks as 1 / sqrt(n)), or that the budget must grow when the mean change itself is beyond
+      the margin.
+
+    A noisy method no longer passes because its interval is wide: a wide interval is undetermined.
+    """
+    full, half = np.asarray(full, float), np.asarray(half, float)
+    change = full - half
+    m = float(PLATEAU_MARGIN * abs(full.mean()) if margin is None else margin)
+    ci = mean_ci(change.tolist())
+    lo, hi = ci["low"], ci["high"]
+    if not np.isfinite(ci["ci95"]):
+        status = "undetermined"
+    elif -m < lo and hi < m:
+        status = "at plateau"
+    elif lo >= m:
+        status = "still rising"
+    elif hi <= -m:
+        status = "falling"
+    else:
+        status = "undetermined"
+    decide = ""
+    if status == "undetermined":
+        if abs(ci["mean"]) >= m:
+            decide = "the mean change is beyond the margin: a larger budget (or more seeds to confirm the trend)"
+        elif np.isfinite(ci["ci95"]) and ci["ci95"] > 0:
+            room = m - abs(ci["mean"])
+            need = int(np.ceil(len(change) * (ci["ci95"] / room) ** 2)) if room > 0 else None
+            decide = (f"about {need} training seeds would narrow the interval inside the margin, if the spread "
+                      f"stays as it is" if need else "a larger budget")
+        else:
+            decide = "at least two training seeds"
+    return {"change": ci["mean"], "change_ci95": ci["ci95"], "change_low": lo, "change_high": hi,
+            "per_seed_change": change.tolist(), "margin": m, "status": status,
+            "at_plateau": status == "at plateau", "decide": decide}
+
+
 def budget_check(records: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, Any]]:
-    """Issue 10's plateau test of each method: the mean over training seeds at half its budget and
-    at its full budget (both on the evaluation seeds). A method is *at plateau* when the change
-    is smaller than the half-width of the full budget's 95 % interval."""
+    """The plateau test of each method (:func:`plateau_test`): each training seed's model at half
+    its budget and at its full budget, scored on the same evaluation seeds, and the paired change.
+    ``half``, ``full`` and ``ci95`` are the means over seeds and the full budget's interval."""
     out = {}
     for m, rs in records.items():
         full = mean_ci([r["efficiency"] for r in rs])
         half = mean_ci([r["efficiency_half"] for r in rs])
-        change = full["mean"] - half["mean"]
-        at_plateau = bool(np.isfinite(full["ci95"]) and abs(change) < full["ci95"])
-        out[m] = {"half": half["mean"], "full": full["mean"], "change": change, "ci95": full["ci95"],
-                  "at_plateau": at_plateau}
+        test = plateau_test([r["efficiency"] for r in rs], [r["efficiency_half"] for r in rs])
+        out[m] = {"half": half["mean"], "full": full["mean"], "ci95": full["ci95"], **test}
     return out
+
+
+def paired_difference(records: dict[str, list[dict[str, Any]]], a: str, b: str) -> dict[str, Any]:
+    """``a`` - ``b`` per training seed (the same seed: the same dataset and segment stream), with
+    its mean and 95 % interval: what ``a`` adds to ``b`` with the seed-to-seed variance they share
+    taken out (for LLM-CRDT - LLM-DT, the critic and nothing else)."""
+    by_seed = {r["seed"]: r["efficiency"] for r in records[b]}
+    pairs = [(r["efficiency"], by_seed[r["seed"]]) for r in records[a] if r["seed"] in by_seed]
+    if not pairs:
+        raise ValueError(f"{a} and {b} share no training seed")
+    return {**mean_ci([x - y for x, y in pairs]), "a": a, "b": b, "seeds": [r["seed"] for r in records[a]
+                                                                             if r["seed"] in by_seed]}
 
 
 def summarise(records: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, Any]]:

@@ -1,0 +1,129 @@
+"""Evidence that LLM-CRDT's critics have learned (issue 21): what Q_phi1 knows of the returns, and
+where its pull on the DT (eq. 25) points.
+
+A critic that knows only how the return falls with time-to-go correlates with the Monte-Carlo
+return at 0.98 and still carries too little value to pull anywhere, so the correlation alone proves
+little: the *scale* (mean Q over mean return) and the *pull* (Q of the policy's action against Q
+of the data's action on the same states) say whether eq. (25) can move the DT.
+
+* :func:`held_out_dataset`: episodes of the same behaviour agent on reset seeds it never collected
+  (the training dataset's collection seeds are followed by these), so the critic is scored on
+  trajectories it never saw, from the distribution it trained on;
+* :func:`critic_evidence`: at the last checkpoint, on held-out segments: Q1(s, a) against the
+  discounted return G(s, a) (gamma of eq. 23), and Q1(s, a^) with a^ the DT's own action from the
+  window's real history;
+* :func:`critic_trend`: from the training log, the critic's TD loss (eq. 24) and its mean Q at half
+  and at full budget, so that the budget check can ask whether the critic, too, stopped changing.
+"""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # reads trained models and computes page numbers; retrains nothing
+
+from typing import Any, Sequence
+
+import numpy as np
+
+__all__ = ["HELD_OUT_EPISODES", "held_out_dataset", "discounted_returns", "critic_evidence", "critic_trend",
+           "critic_plateau"]
+
+HELD_OUT_EPISODES = 20
+
+
+def held_out_dataset(profile, algo: str, seed: int, n: int = HELD_OUT_EPISODES):
+    """``n`` episodes of the profile's seed-``seed`` ``algo`` agent, collected as its dataset was
+    (same mode and noise), on the reset seeds right after the dataset's: never in the training data,
+    never evaluation seeds."""
+    from ..data.collection import COLLECTION_SEED_STRIDE, DatasetConfig, collection_seeds, rollout
+    from ..data.offline_data import OfflineDataset
+    from ..learn.agents import make_behaviour_env, train_behaviour
+    from ..sim.evaluation import fixed_threads
+
+    cfg = profile.section("dataset", DatasetConfig)
+    first = collection_seeds(profile, cfg, seed)[-1] + 1
+    if cfg.n_trajectories + n > COLLECTION_SEED_STRIDE:
+        raise ValueError(f"held-out episodes: n_trajectories + {n} exceeds the collection seed stride")
+    seeds = list(range(first, first + n))
+    agent = train_behaviour(profile, algo, seed, checkpoint="selected")
+    mode = "deterministic" if not cfg.stochastic else ("sample" if algo == "sac" else "gaussian")
+    with fixed_threads(agent.config.torch_threads):
+        episodes = rollout(agent.model, make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
+                           rng_seed=cfg.seed_base + 7919 + int(seed), batch_envs=cfg.batch_envs, progress=False)
+    return OfflineDataset.from_episodes(episodes)
+
+
+def discounted_returns(data, gamma: float) -> np.ndarray:
+    """G_t = sum_{j >= t} gamma^(j - t) r_j within each episode, for every row of the dataset: the
+    value that the n-step targets of eq. (23) estimate for the data's own actions."""
+    out = np.zeros(len(data.rewards), np.float64)
+    offs = data.episode_offsets
+    for k in range(len(offs) - 1):
+        g = 0.0
+        for i in range(offs[k + 1] - 1, offs[k] - 1, -1):
+            g = float(data.rewards[i]) + gamma * g
+            out[i] = g
+    return out
+
+
+def critic_evidence(model, data, n_segments: int = 2000, seed: int = 0) -> dict[str, Any]:
+    """The trained critics of one LLM-CRDT model (:class:`~uavdc_core.learn.crdt.TrainedDT`) on
+    ``n_segments`` segments of ``data`` (Algorithm 2's sampler), scored at each segment's last step:
+
+    * ``q_over_return``: mean Q1(s, a) over mean G(s, a) (1 when the critic knows how much is at
+      stake), and ``correlation`` of the two;
+    * ``pull``: mean Q1(s, a^) - Q1(s, a) over mean |Q1(s, a)|, a^ the DT's action from the same
+      window (the direction eq. (25) moves the DT, relative to the critic's scale), and
+      ``pull_positive_share``: how often the critic prefers the DT's action to the data's.
+    """
+    import torch
+
+    from ..learn.crdt import _autocast, _returns_to_go, sample_segments
+
+    if model.critics is None:
+        raise ValueError(f"a {model.method} model has no critics: critic evidence is for llm_crdt")
+    gamma = model.cfg.gamma
+    rtg, g = _returns_to_go(data), discounted_returns(data, gamma).astype(np.float32)
+    seg = sample_segments(data, rtg, n_segments, model.cfg.context_len, np.random.default_rng(seed))
+    ret = sample_segments(data, g, n_segments, model.cfg.context_len, np.random.default_rng(seed))["returns_to_go"][:, -1]
+    dev = next(model.model.parameters()).device
+    b = {k: torch.as_tensor(v, device=dev) for k, v in seg.items()}
+    with torch.inference_mode(), _autocast(model.cfg.precision, dev):
+        a_hat = model.model.last_action(b["returns_to_go"], b["states"], b["actions"], b["timesteps"], b["mask"]).float()
+        s_t, a_t = b["states"][:, -1], b["actions"][:, -1]
+        q_data = model.critics.critics[0](s_t, a_t).float().cpu().numpy().ravel()
+        q_pi = model.critics.critics[0](s_t, a_hat.clamp(-1, 1)).float().cpu().numpy().ravel()
+    scale = float(np.abs(q_data).mean()) or 1e-12
+    return {"q_mean": float(q_data.mean()), "return_mean": float(ret.mean()),
+            "q_over_return": float(q_data.mean() / ret.mean()) if ret.mean() else float("nan"),
+            "correlation": float(np.corrcoef(q_data, ret)[0, 1]) if q_data.std() > 0 and ret.std() > 0 else float("nan"),
+            "q_policy_mean": float(q_pi.mean()), "pull": float((q_pi - q_data).mean() / scale),
+            "pull_positive_share": float((q_pi > q_data).mean()), "segments": int(n_segments), "gamma": gamma}
+
+
+def _window_mean(log: dict[str, list[float]], key: str, at: int, width: int) -> float:
+    steps = np.asarray(log["step"])
+    vals = np.asarray(log[key], float)
+    sel = (steps > at - width) & (steps <= at) & np.isfinite(vals)
+    return float(vals[sel].mean()) if sel.any() else float("nan")
+
+
+def critic_trend(log: dict[str, list[float]], return_mean: float, window: float = 0.1) -> dict[str, float]:
+    """The critic's TD loss and mean Q (on the DT's actions, as logged) over the last ``window`` of the
+    steps before half and before full budget, and that mean Q over ``return_mean`` (the training
+    data's mean discounted return)."""
+    last = int(log["step"][-1])
+    width = max(1, int(window * last))
+    out = {}
+    for name, at in (("half", last // 2), ("full", last)):
+        q = _window_mean(log, "q/mean", at, width)
+        out[f"td_loss_{name}"] = _window_mean(log, "losses/critic", at, width)
+        out[f"q_mean_{name}"] = q
+        out[f"q_over_return_{name}"] = q / return_mean if return_mean else float("nan")
+    return out
+
+
+def critic_plateau(trends: Sequence[dict[str, float]]) -> dict[str, Any]:
+    """The budget check of the critics (:func:`~uavdc_core.pipeline.experiments.plateau_test` on the
+    per-seed mean Q at half and full budget): a critic still carrying value back is not at its
+    plateau, and neither is its LLM-CRDT."""
+    from .experiments import plateau_test
+    return plateau_test([t["q_mean_full"] for t in trends], [t["q_mean_half"] for t in trends])
