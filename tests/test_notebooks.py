@@ -277,3 +277,21 @@ def test_same_commit_same_numbers_with_one_worker_or_two(smoke_book, tmp_path):
         a = json.loads((results / f"{page}.json").read_text())
         b = json.loads((tmp_path / "results" / "smoke" / f"{page}.json").read_text())
         assert _without_timings(a) == _without_timings(b), page
+
+
+def test_the_book_names_one_commit_cpu_family_and_precision(smoke_book):
+    """The landing page's verdicts, the reproducibility page and every results file take the
+    commit, the CPU family and the precision from one place (uavdc_core.provenance)."""
+    from uavdc_core import provenance
+
+    root, res = smoke_book
+    files = [json.loads(p.read_text()) for p in sorted(res.glob("*.json"))]
+    assert {r["commit"] for r in files} == {provenance.commit()}
+    assert {r["cpu_family"] for r in files} == {provenance.cpu_family()}
+    assert {r["dt_precision"] for r in files} == {provenance.resolve_precision("fp32")}   # smoke's dt.precision
+    short = provenance.commit(short=True)
+    repro = (root / "generated" / "reproducibility.md").read_text()
+    verdicts = (root / "generated" / "verdicts.md").read_text()
+    for page in (repro, verdicts):
+        assert f"`{short}`" in page and provenance.cpu_family() in page, page[:400]
+    assert "commit `unknown`" not in repro

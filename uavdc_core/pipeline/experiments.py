@@ -445,8 +445,13 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
         elif np.isfinite(ci["ci95"]) and ci["ci95"] > 0:
             room = m - abs(ci["mean"])
             need = int(np.ceil(len(change) * (ci["ci95"] / room) ** 2)) if room > 0 else None
-            decide = (f"about {need} training seeds would narrow the interval inside the margin, if the spread "
-                      f"stays as it is" if need else "a larger budget")
+            if not need:
+                decide = "a larger budget"
+            elif need <= 30:
+                decide = f"about {need} training seeds would narrow the interval inside the margin, if the spread stays as it is"
+            else:
+                decide = (f"its seeds disagree too much for more seeds to settle it (about {need} would): a budget or "
+                          "setting that makes them agree")
         else:
             decide = "at least two training seeds"
     return {"change": ci["mean"], "change_ci95": ci["ci95"], "change_low": lo, "change_high": hi,
