@@ -101,8 +101,56 @@ def inspect(html: Path, browser: str) -> dict:
     return found
 
 
-def problems(found: dict, profile: str, notebook_page: bool) -> list[str]:
-    out = []
+# "At Table I's system" says where a number was measured: only true where the build's system is Table I's.
+TABLE_I_CLAIM = re.compile(r"\b(?:at|on|in|with|for) Table I's system")
+# A figure number of the paper (the book numbers its own figures 8.1, 8.2, ...): it must say "paper".
+PAPER_FIGURE = re.compile(r"\bFigs?\. \d+(?!\.\d)")
+STUDY_PAGES = ("generated/04_", "generated/05_", "generated/06_", "generated/07_", "generated/08_")
+
+
+def _snippet(text: str, i: int) -> str:
+    return repr(text[max(0, i - 60):i + 60])
+
+
+def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
+    """What a page says against what it measured (issue 23): each check one class of defect a
+    program can see in the text a reader gets."""
+    text, out = found["text"], []
+    if not table_i:
+        for m in TABLE_I_CLAIM.finditer(text):
+            out.append(f"says {m.group(0)!r} at a profile whose system is not Table I's: …{_snippet(text, m.start())}…")
+    for m in PAPER_FIGURE.finditer(text):
+        if not re.search(r"paper(?:'s)? $", text[max(0, m.start() - 9):m.start()]):
+            out.append(f"{m.group(0)!r} without 'paper' (the book's own figures are numbered too): "
+                       f"…{_snippet(text, m.start())}…")
+    for line in text.splitlines():  # a table row of the claims: its cells are separated by tabs
+        if re.search(r"\tnot tested\t", line) and not (re.search(r"profile \w+", line) and "core-hours" in line):
+            out.append(f"a 'not tested' row names no profile and cost that would test it: {line[:160]!r}")
+    for m in re.finditer(r"by a constant ([+−-][\d,]+)", text):
+        cells = [c.strip() for ln in text.splitlines() if "\t" in ln for c in ln.split("\t")]
+        if m.group(1).replace("−", "-") not in [c.replace("−", "-") for c in cells]:
+            out.append(f"the text's constant {m.group(1)} is in no table cell of the page")
+    if page == "book/intro":
+        for what, pattern in (("the CPU cores", r"\d+ CPU cores"), ("the CPU family", r"CPU (?:cores )?of family \S+"),
+                              ("the precision", r"\b(?:fp32|bf16)\b"), ("the seeds", r"\d+ seeds? \("),
+                              ("the evaluation episodes", r"\d+ fixed evaluation episodes"),
+                              ("the backbone and its depth", r"(?:SmolLM2|GPT-2)[^.]*\blayers\b")):
+            if not re.search(pattern, text):
+                out.append(f"the landing page does not name {what}")
+    if page.startswith(STUDY_PAGES):
+        if not any(a.startswith("This page's verdict") for a in found["admonitions"]):
+            out.append("a study page without its own verdict")
+        if "smaller budgets than the main comparison" in text and "run at the main comparison's budgets" in text:
+            out.append("says both that the studies run at smaller budgets and at the main comparison's")
+    if page == "generated/reproducibility":
+        for what in ("How to cite", "environment.lock", "overrides", ".json"):
+            if what not in text:
+                out.append(f"the reproducibility page does not give {what!r}")
+    return out
+
+
+def problems(found: dict, profile: str, notebook_page: bool, page: str = "", table_i: bool = True) -> list[str]:
+    out = content_problems(found, page, table_i)
     for pattern in FORBIDDEN:
         hits = [m.group(0) for m in re.finditer(pattern, found["text"])]
         if hits:
@@ -118,13 +166,17 @@ def problems(found: dict, profile: str, notebook_page: bool) -> list[str]:
 
 
 def check_book(root: Path, html_root: Path, profile: str) -> dict[str, list[str]]:
+    from uavdc_core import load_profile
+    from uavdc_core.report.pages import is_table_i
+
     browser = chromium()
     assert browser, f"Chromium is missing: {INSTALL}"
+    table_i = is_table_i(load_profile(profile).system)
     report = {}
     for page in toc_pages(root):
         html = html_root / f"{page}.html"
         assert html.is_file(), f"{page} produced no HTML"
-        report[page] = problems(inspect(html, browser), profile, page.startswith("generated/0"))
+        report[page] = problems(inspect(html, browser), profile, page.startswith("generated/0"), page, table_i)
     return report
 
 
@@ -158,6 +210,52 @@ def test_the_checks_catch_what_they_look_for(tmp_path):
     assert any("no banner naming the smoke profile" in x for x in p)
     assert not problems({**found, "text": "LLM-CRDT", "uncaptioned": [], "n_wide": 0,
                          "admonitions": ["Table II — smoke profile"]}, "smoke", True)
+
+
+def test_the_content_checks_catch_what_they_look_for(tmp_path):
+    """Each check of what a page says (issue 23) fails on a page built to break it, read by the
+    browser as a reader gets it, and passes once the page is mended."""
+    browser = chromium()
+    assert browser, f"Chromium is missing: {INSTALL}"
+    page = tmp_path / "page.html"
+
+    def found(body: str) -> dict:
+        page.write_text(f"<html><body><article class='bd-article' style='width:900px'>{body}</article></body></html>")
+        return inspect(page, browser)
+
+    row = ("<table><tr><th>claim</th><th>verdict</th><th>note</th></tr><tr><td>Below 40 %</td>"
+           "<td><span>not tested</span></td><td>{note}</td></tr></table>")
+    bad = found("<p>The schedulers at Table I's system (Fig. 7).</p>"
+                "<p>The totals differ by a constant −5 parameters.</p><table><tr><td>r = 0</td><td>+5</td></tr></table>"
+                + row.format(note="no fraction below 40 %"))
+    p = content_problems(bad, "generated/06_scheduler_comparison", table_i=False)
+    assert any(x.startswith("says \"at Table I's system\"") for x in p)
+    assert any("'Fig. 7' without 'paper'" in x for x in p)
+    assert any("names no profile and cost" in x for x in p)
+    assert any("constant −5 is in no table cell" in x for x in p)
+    assert any("without its own verdict" in x for x in p)
+    good = found("<p>The schedulers at this build's system (the paper's Fig. 7; book Fig. 6.1).</p>"
+                 "<p>The totals differ by a constant +5 parameters.</p><table><tr><td>r = 0</td><td>+5</td></tr></table>"
+                 + row.format(note="tested at profile full: 695 jobs, 65.0 core-hours still to run"))
+    assert not content_problems({**good, "admonitions": ["This page's verdict — smoke profile"]},
+                                "generated/06_scheduler_comparison", table_i=False)
+    # At Table I's system the words are true.
+    assert not any(x.startswith("says") for x in content_problems(bad, "generated/06_x", table_i=True))
+
+    both = {"text": "The studies run at smaller budgets than the main comparison. The studies run at the main "
+                    "comparison's budgets (no overrides).", "admonitions": ["This page's verdict"]}
+    assert any("says both" in x for x in content_problems(both, "generated/05_dataset_quality", True))
+
+    landing = "Built at profile smoke (CPU family AVX2, decision transformers in fp32)."
+    p = content_problems({"text": landing, "admonitions": []}, "book/intro", True)
+    assert {x.split("name ")[-1] for x in p} == {"the CPU cores", "the CPU family", "the seeds",
+                                                 "the evaluation episodes", "the backbone and its depth"}
+    landing += (" Machine: 2 CPU cores of family AVX2. The main comparison trains 2 seeds (0, 1); every model is "
+                "scored on 2 fixed evaluation episodes. Backbone: SmolLM2-135M-Instruct, its first 1 of 30 layers.")
+    assert not content_problems({"text": landing, "admonitions": []}, "book/intro", True)
+
+    repro = {"text": "Rebuild: make book PROFILE=smoke", "admonitions": []}
+    assert len(content_problems(repro, "generated/reproducibility", True)) == 4
 
 
 if __name__ == "__main__":

@@ -226,3 +226,79 @@ def test_results_of_two_commits_are_not_mixed(tmp_path, monkeypatch):
         path.write_text(json.dumps(json.loads(path.read_text()) | {"commit": commit}))
     with pytest.raises(StaleResults, match="07_lora_rank.*make book PROFILE=syn"):
         claims_table("syn")
+
+
+def _costs(profile):
+    return {"smoke": (120, 0.04), "cpu": (121, 1.5), "full": (695, 65.0), "paper": (695, 50928.6)}.get(profile)
+
+
+def _study_pages(tmp_path, monkeypatch, overrides: dict, fractions=("0.2", "1.0"), plateau=True, system=None):
+    """Page 03 and the dataset study, written as a profile writes them (with its sections)."""
+    from uavdc_core.report.results import save_results
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    methods = {m: ci(1.0, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt", "llm_crdt")}
+    sections = {"system": {"n_devices": 20} if system is None else system, "studies": {"overrides": overrides},
+                "dt": {"steps": 20}}
+    save_results("03_offline_comparison", "syn", {
+        "profile_sections": sections, "methods": methods, "behaviour_dataset": ci(1.0, 0.01), "upper_bound": 2.0,
+        "budget_check": {m: {"at_plateau": plateau} for m in methods},
+        "reference": {"planner": ci(1.8, 0.01), "random": ci(0.5, 0.1)}})
+    fam = {"llm_crdt": ci(1.5, 0.05), "llm_dt": ci(1.2, 0.05), "dt": ci(1.0, 0.05)}
+    save_results("05_dataset_quality", "syn", {"profile_sections": sections, "quality": {"sac": fam, "td3": fam},
+                                               "quantity": {f: fam for f in fractions}, "fractions": list(fractions)})
+
+
+def test_a_study_at_the_main_budgets_is_judged_by_page_03s_budget_check(tmp_path, monkeypatch):
+    """Issue 23: the studies' models, trained at the main comparison's budgets, passed its budget
+    check; their claims must not read "no budget check"."""
+    from uavdc_core.report.claims import claims_table
+    claim = "LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC"
+    _study_pages(tmp_path, monkeypatch, overrides={})
+    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row["verdict"] == HELD, row
+    _study_pages(tmp_path, monkeypatch, overrides={"dt.steps": 5})
+    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row["verdict"] == NOT_TESTED and "smaller budgets" in row["note"]
+    assert row["ours"].startswith("TD3: 1.500")                       # what was measured, though not judged
+    assert "tested at profile full: 695 jobs, 65.0 core-hours" in row["note"]   # cpu has study overrides
+    _study_pages(tmp_path, monkeypatch, overrides={}, plateau=False)
+    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row["verdict"] == NOT_TESTED and "not at plateau" in row["note"] and "offline comparison" in row["note"]
+
+
+def test_every_not_tested_row_names_a_profile_and_its_cost(tmp_path, monkeypatch):
+    from uavdc_core.report.claims import claims_table
+    _study_pages(tmp_path, monkeypatch, overrides={})
+    rows = claims_table("syn", cost=_costs)
+    untested = [r for r in rows if r["verdict"] == NOT_TESTED]
+    assert len(untested) >= 5                                          # the pages that have not run, and the grid
+    for r in untested:
+        assert "profile" in r["note"], r
+    below = next(r for r in rows if r["claim"].startswith("Below 40 %"))
+    # its grid (20 %, 100 %) cannot test the claim's shape; the cpu profile's could, but at study
+    # budgets: the full profile is the one that judges it
+    assert "cannot test DT's stall “below 40 %”" in below["note"] and "tested at profile full" in below["note"]
+    assert "20 %: DT" in below["ours"]
+
+
+def test_a_grid_that_cannot_test_the_whole_claim_says_so():
+    from uavdc_core.report.claims import _grid_context, _grid_height, _grid_lora, _grid_low
+    assert "cannot test" in _grid_low({"fractions": [0.2, 1.0]}) and _grid_low({"fractions": [0.1, 0.2, 1.0]}) is None
+    assert "above it" in _grid_lora({"lora_ranks": [0, 4, "full"]})
+    assert _grid_lora({"lora_ranks": [0, 8, 16, 24, 32, "full"]}) is None
+    assert "K = 20 and a K above it" in _grid_context({"context_lens": [3, 5], "backbone_layers": [1, 2]})
+    assert _grid_context({"context_lens": [5, 10, 20, 30], "backbone_layers": [2, 4, 8]}) is None
+    assert "three heights" in _grid_height({"height": [60, 100]}) and _grid_height({"height": [60, 100, 150]}) is None
+
+
+def test_the_scheduler_row_names_the_system_it_ran_at(tmp_path, monkeypatch):
+    from uavdc_core.report.claims import claims_table
+    from uavdc_core.report.results import save_results
+    t1 = {s: {"llm_crdt": ci(1.0, 0.05)} for s in ("optimal", "random")}
+    for system, words in (({"n_devices": 20}, "this build's system, not Table I's ($N$ = 20"), ({}, "at Table I's system")):
+        _study_pages(tmp_path, monkeypatch, overrides={}, system=system)
+        save_results("06_scheduler_comparison", "syn", {
+            "profile_sections": {"system": system, "studies": {"overrides": {}}, "dt": {"steps": 20}},
+            "table_i": t1, "table_i_gain_pct": {"llm_crdt": {"random": 0.0}}, "gain_pct": {"10": {"random": 1.0}}})
+        row = next(r for r in claims_table("syn", cost=_costs) if r["claim"].startswith("The optimal scheduler"))
+        assert words in row["ours"], row["ours"]

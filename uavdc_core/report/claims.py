@@ -11,8 +11,12 @@ Each claim becomes one row: the paper's figure, ours with its interval, and a ve
   a claim of equality holds only when the whole interval of the difference (|a - b| plus both
   half-widths) lies within ``EQUAL_MARGIN`` of the reference (an equivalence test), and is
   inconclusive when the intervals overlap but are wider than that;
-* ``not tested at this profile`` -- a results file it needs is missing, or a model it compares is
-  not shown to be at its plateau (page 03's budget check; the studies have none at a CPU's budget).
+* ``not tested at this profile`` -- a results file it needs is missing, the profile's grid lacks the
+  points the claim's shape needs (no fraction below 40 %, no K beyond 20), or a model it compares
+  is not shown to be at its plateau (page 03's budget check, which also covers the studies when
+  they run at the main comparison's budgets; studies at smaller budgets have none). Such a row
+  still shows what was measured, and names the profile that would judge the claim and its cost
+  (:func:`where_tested`, from the plan of ``uavdc jobs plan``).
 
 Verdicts judge the direction of a claim (who beats whom, where a curve peaks); magnitudes are laid
 side by side for the reader to compare. An interval from a single seed is unknown, never zero.
@@ -22,10 +26,12 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 
-from typing import Callable
+import functools
+from typing import Callable, NamedTuple
 
 import numpy as np
 
+from . import pages
 from . import paper as _paper
 from .results import load_results
 
@@ -104,10 +110,6 @@ def _verdict(outcomes: list[int], need: str = "all") -> str:
     return HELD if favour else INCONCLUSIVE
 
 
-class _NotAtPlateau(Exception):
-    """A claim compares a model that more training might still change."""
-
-
 def _label(m: str) -> str:
     from ..pipeline.experiments import LABELS
     return LABELS.get(m, m)
@@ -127,24 +129,9 @@ def _equal(a: dict, b: dict) -> str:
     return HELD if abs(a["mean"] - b["mean"]) + ca + cb <= EQUAL_MARGIN * abs(b["mean"]) else INCONCLUSIVE
 
 
-def _need_plateau(budget: dict | None, methods, where: str) -> None:
-    from ..pipeline.experiments import LABELS
-    if not budget:
-        raise _NotAtPlateau(f"{where} has no budget check at this profile: its models are not shown "
-                            "to be at their plateau")
-    bad = [LABELS.get(m, m) for m in methods if not budget.get(m, {}).get("at_plateau")]
-    if bad:
-        raise _NotAtPlateau(f"not at plateau at this profile's budget: {', '.join(bad)}")
-
-
 def _row(claim: str, paper: str, ours: str, verdict: str | None, note: str = "", page: str = "") -> dict[str, str]:
     return {"claim": claim, "paper": paper, "ours": ours, "verdict": verdict or NOT_TESTED, "note": note,
             "page": page}
-
-
-# The page that measures each claim (a link from the claims table to it).
-_SWEEP_NAME = {"n_devices": "device-count sweep (Fig. 5 (a))", "d_max": "data-amount sweep (Fig. 5 (b))",
-               "omega_max": "azimuth sweep (Fig. 5 (c))", "height": "height sweep (Fig. 5 (d))"}
 
 
 def _gain(a: float, b: float) -> float:
@@ -181,16 +168,13 @@ def _ceiling_rows(r01: dict | None, r03: dict | None, r07: dict | None) -> list[
         rows.append(_row(f"Ceiling audit: {what}", f"{v:g} MB/J",
                          f"{100 * share:.1f} % of the ceiling {ceiling['mean']:.3f} MB/J "
                          f"(per episode {ceiling['min']:.2f}–{ceiling['max']:.2f})", MEASURED, note,
-                         "01_system_model") | {"ref": "ceiling"})
+                         "01_system_model")
+                    | {"ref": "ceiling", "above_ceiling": "every episode" if above_all else "mean" if share > 1 else ""})
     return rows
 
 
 class Missing(Exception):
     """A results file a claim needs has not been written at this profile (its page has not run)."""
-
-
-class _NotMeasured(Exception):
-    """The results hold no point the claim needs at this profile (e.g. no fraction below 40 %)."""
 
 
 class StaleResults(ValueError):
@@ -216,6 +200,10 @@ class Results:
             self._pages[page] = r
         return self._pages[page]
 
+    def sections(self) -> dict | None:
+        """The profile sections the results were written with (None for files without them)."""
+        return next((r.get("profile_sections") for r in self._pages.values() if r and r.get("profile_sections")), None)
+
     def __getitem__(self, page: str) -> dict:
         r = self.get(page)
         if r is None:
@@ -239,74 +227,167 @@ class Results:
                                    "page comes from one commit, one CPU family and one precision")
 
 
-def _need(cond: bool, reason: str) -> None:
-    if not cond:
-        raise _NotMeasured(reason)
-
-
 # Each claim of the paper: its text, the paper's figure, the page that measures it, and a function
-# of the results that returns (ours, verdict, note). A claim function reads the keys its pages
-# write: a renamed key is a KeyError that stops the claims page, never a quiet "not tested".
-Judgement = tuple[str, str, str]
-CLAIMS: list[tuple[str, str, str, Callable[[Results], Judgement]]] = []
+# of the results that returns (ours, verdict, note, gaps). A claim function reads the keys its pages
+# write: a renamed key is a KeyError that stops the claims page, never a quiet "not tested". Where
+# the build cannot judge a claim, its function still says what was measured (ours) and returns the
+# verdict None with the reason, and ``gaps`` names what a profile that tests it must have:
+# "grid" (the points the claim's shape needs), "overrides" (no smaller study budgets) or "plateau"
+# (other budgets than this profile's).
+Judgement = tuple[str, "str | None", str, frozenset]
 
 
-def claim(text: str, paper: str, page: str):
+class Claim(NamedTuple):
+    text: str
+    paper: str
+    page: str
+    fn: Callable[[Results], Judgement]
+    study: bool
+    """Judged on a study's models (chapters 4-8), not on the main comparison's."""
+    grid: "Callable[[dict], str | None] | None"
+    """Why a study grid ({"fractions": [...], "lora_ranks": [...], ...}, as a StudyConfig names
+    them) cannot test the claim's shape, or None where it can."""
+
+
+CLAIMS: list[Claim] = []
+
+
+def claim(text: str, paper: str, page: str, study: bool = False, grid: Callable[[dict], str | None] | None = None):
     def register(fn: Callable[[Results], Judgement]) -> Callable[[Results], Judgement]:
-        CLAIMS.append((text, paper, page, fn))
+        CLAIMS.append(Claim(text, paper, page, fn, study, grid))
         return fn
     return register
 
 
-@claim("LLM-CRDT beats every benchmark", "yes (Fig. 4, Fig. 5)", "03_offline_comparison")
+_NONE: frozenset = frozenset()
+
+
+def _budget_gap(r: Results, res: dict, methods, where: str, study: bool = True) -> tuple[str | None, frozenset]:
+    """Why the models a claim compares are not shown to be at their plateau (None if they are), and
+    what a profile that tests the claim must have. A study without a budget check of its own that
+    runs at the main comparison's budgets (no ``studies.overrides``) is judged by page 03's check."""
+    budget = res.get("budget_check")
+    if budget is None and study and res.get("profile_sections") is not None:
+        if (res["profile_sections"].get("studies") or {}).get("overrides"):
+            return ("the studies run at smaller budgets than the main comparison (`studies.overrides`) and have no "
+                    "budget check, so their models are not shown to be at their plateau"), frozenset({"overrides"})
+        budget = r["03_offline_comparison"].get("budget_check")
+        where = "the offline comparison, whose budgets the studies share"
+    if not budget:
+        return (f"{where} has no budget check at this profile: its models are not shown to be at their plateau",
+                frozenset({"overrides" if study else "plateau"}))
+    bad = [_label(m) for m in methods if not budget.get(m, {}).get("at_plateau")]
+    if bad:
+        return f"not at plateau at this profile's budget ({where}): {', '.join(bad)}", frozenset({"plateau"})
+    return None, _NONE
+
+
+def _untested(ours: str, reason: str, gaps: frozenset) -> Judgement:
+    return ours, None, reason, gaps
+
+
+# The page that measures each claim (a link from the claims table to it).
+_SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "data-amount sweep (paper Fig. 5 (b))",
+               "omega_max": "azimuth sweep (paper Fig. 5 (c))", "height": "height sweep (paper Fig. 5 (d))"}
+
+
+@claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5)", "03_offline_comparison")
 def beats_all(r: Results) -> Judgement:
     r03 = r["03_offline_comparison"]
     m = r03["methods"]
     others = {k: v for k, v in m.items() if k != "llm_crdt"}
     outcomes = {k: _compare(m["llm_crdt"], v) for k, v in others.items()}
+    critic_effect = (r03.get("paired") or {}).get("llm_crdt-llm_dt")
+    if critic_effect is not None and "llm_dt" in outcomes:  # the same seeds: judged on the paired difference
+        outcomes["llm_dt"] = _sign(critic_effect)
+    best = max(others, key=lambda k: others[k]["mean"])
+    ours = f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
+    if critic_effect is not None:
+        ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
     budget = r03.get("budget_check")
-    try:
-        _need_plateau(budget, m, "the offline comparison")
-    except _NotAtPlateau as e:
+    gap, gaps = _budget_gap(r, r03, m, "the offline comparison", study=False)
+    if gap:
         # Not judged; what the methods at their plateau show is still worth a line.
         at = {k: o for k, o in outcomes.items() if budget[k].get("at_plateau")} if budget else {}
         if at and budget["llm_crdt"].get("at_plateau"):
-            raise _NotAtPlateau(f"{e}; against the methods at their plateau it would be {_verdict(list(at.values()))} "
-                                f"(LLM-CRDT against {', '.join(f'{_label(k)}: {_WORD[o]}' for k, o in at.items())})"
-                                ) from None
-        raise
-    best = max(others, key=lambda k: others[k]["mean"])
+            gap += (f"; against the methods at their plateau it would be {_verdict(list(at.values()))} "
+                    f"(LLM-CRDT against {', '.join(f'{_label(k)}: {_WORD[o]}' for k, o in at.items())})")
+        return _untested(ours, gap, gaps)
     above = [k for k, o in outcomes.items() if o < 0]
-    return (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}",
-            _verdict(list(outcomes.values())), f"significantly above LLM-CRDT: {_labels(above)}" if above else "")
+    return (ours, _verdict(list(outcomes.values())), f"significantly above LLM-CRDT: {_labels(above)}" if above else "",
+            _NONE)
+
+
+def _sign(d: dict) -> int:
+    """+1 / -1 when a paired difference's 95 % interval lies above / below zero, else 0."""
+    ci = d.get("ci95")
+    if ci is None or not np.isfinite(ci):
+        return 0
+    return 1 if d["mean"] - ci > 0 else (-1 if d["mean"] + ci < 0 else 0)
+
+
+@claim("Critic regularisation helps: LLM-CRDT above LLM-DT", "yes (paper Figs. 4-6, Table II)",
+       "03_offline_comparison")
+def critic_helps(r: Results) -> Judgement:
+    """Judged on LLM-CRDT - LLM-DT of the same training seed (page 03): the same data, segments and
+    backbone, so the difference is the critic's alone; both models and the critics at plateau."""
+    r03 = r["03_offline_comparison"]
+    d = (r03.get("paired") or {}).get("llm_crdt-llm_dt")
+    if d is None:
+        return _untested("–", "page 03 measured no paired difference", _NONE)
+    ours = f"LLM-CRDT − LLM-DT per seed {_fmt(d)}"
+    critic = (r03.get("budget_check") or {}).get("llm_crdt", {}).get("critic")
+    if critic is not None:
+        ours += f"; critics {critic['status']}"
+    gap, gaps = _budget_gap(r, r03, ["llm_crdt", "llm_dt"], "the offline comparison", study=False)
+    if gap:
+        return _untested(ours, gap, gaps)
+    o = _sign(d)
+    return ours, _verdict([o]), {1: "", 0: "the paired interval contains zero", -1: "the critic lowers the score"}[o], _NONE
 
 
 def _gain_over_dt(r: Results, sweep_names: list[str]) -> Judgement:
     sweeps = {s: r[f"04_system_settings_{s}"] for s in sweep_names}
+    gains = {(s, v): g for s, res in sweeps.items() for v, g in res["gain_over_dt_pct"].items() if g is not None}
+    if not gains:
+        return _untested("–", "no sweep value has both LLM-CRDT and DT", frozenset({"grid"}))
+    (s_best, v_best), g_best = max(gains.items(), key=lambda kv: kv[1])
+    symbol = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
+    ours = f"up to {g_best:.1f} % ({symbol[s_best]} = {v_best}" + (f", the {_SWEEP_NAME[s_best]})" if len(sweeps) > 1 else ")")
+    if len(sweeps) > 1 and "omega_max" in sweeps:  # where the paper puts its 36.7 %
+        ours += "; on the azimuth sweep: up to " + f"{max(g for (s, _), g in gains.items() if s == 'omega_max'):.1f} %"
     for s, res in sweeps.items():
-        _need_plateau(res.get("budget_check"), ["llm_crdt", "dt"], f"the {_SWEEP_NAME[s]}")
-    gains = [g for res in sweeps.values() for g in res["gain_over_dt_pct"].values() if g is not None]
-    _need(bool(gains), "no sweep value has both LLM-CRDT and DT")
+        gap, gaps = _budget_gap(r, res, ["llm_crdt", "dt"], f"the {_SWEEP_NAME[s]}")
+        if gap:
+            return _untested(ours, gap, gaps)
     outcomes = [_compare(res["methods"]["llm_crdt"][v], res["methods"]["dt"][v])
                 for res in sweeps.values() for v in res["methods"]["llm_crdt"]]
-    return (f"up to {float(np.nanmax(gains)):.1f} % (max over the sweep values)", _verdict(outcomes, "some"),
-            f"sweep values with disjoint intervals: {sum(o != 0 for o in outcomes)} of {len(outcomes)}")
+    return (ours, _verdict(outcomes, "some"),
+            f"sweep values with disjoint intervals: {sum(o != 0 for o in outcomes)} of {len(outcomes)}", _NONE)
 
 
-@claim(f"LLM-CRDT up to {_paper.MAX_GAIN_OVER_DT_PCT:g} % more efficient than DT",
-       f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (Fig. 5)", "04_system_settings_height")
+@claim(f"LLM-CRDT up to {_paper.MAX_GAIN_OVER_DT_PCT:g} % more efficient than DT (the abstract)",
+       f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (the abstract, over DT; Section V-B puts it on the azimuth sweep, paper "
+       "Fig. 5 (c), as a gain “than the benchmarks”)", "04_system_settings_omega_max", study=True)
 def gain_over_dt_all(r: Results) -> Judgement:
     return _gain_over_dt(r, ["n_devices", "d_max", "omega_max", "height"])
 
 
-@claim("LLM-CRDT over DT across device counts", f"{_paper.GAIN_OVER_DT_PCT['n_devices']:g} % (Fig. 5 (a))",
-       "04_system_settings_n_devices")
+@claim("LLM-CRDT over DT across device counts", f"{_paper.GAIN_OVER_DT_PCT['n_devices']:g} % (paper Fig. 5 (a))",
+       "04_system_settings_n_devices", study=True)
 def gain_over_dt_devices(r: Results) -> Judgement:
     return _gain_over_dt(r, ["n_devices"])
 
 
-@claim("LLM-CRDT over DT across heights", f"{_paper.GAIN_OVER_DT_PCT['height']:g} % (Fig. 5 (d))",
-       "04_system_settings_height")
+@claim("LLM-CRDT over DT across maximum data amounts",
+       f"{_paper.GAIN_OVER_DT_PCT['d_max']:g} % (paper Fig. 5 (b), as a gain “than the benchmarks”)",
+       "04_system_settings_d_max", study=True)
+def gain_over_dt_data(r: Results) -> Judgement:
+    return _gain_over_dt(r, ["d_max"])
+
+
+@claim("LLM-CRDT over DT across heights", f"{_paper.GAIN_OVER_DT_PCT['height']:g} % (paper Fig. 5 (d))",
+       "04_system_settings_height", study=True)
 def gain_over_dt_height(r: Results) -> Judgement:
     return _gain_over_dt(r, ["height"])
 
@@ -315,7 +396,10 @@ def gain_over_dt_height(r: Results) -> Judgement:
 def theorem1(r: Results) -> Judgement:
     r03 = r["03_offline_comparison"]
     m, b = r03["methods"], r03["behaviour_dataset"]
-    _need_plateau(r03.get("budget_check"), ["dt"], "the offline comparison")
+    ours = f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: {_fmt(m['sac'])})"
+    gap, gaps = _budget_gap(r, r03, ["dt"], "the offline comparison", study=False)
+    if gap:
+        return _untested(ours, gap, gaps)
     verdict = _equal(m["dt"], b)
     bound = abs(m["dt"]["mean"] - b["mean"]) + (m["dt"].get("ci95") or float("nan")) + (b.get("ci95") or float("nan"))
     note = {NOT_HELD: "the intervals are disjoint: DT is " + ("above" if m["dt"]["mean"] > b["mean"] else "below")
@@ -325,138 +409,296 @@ def theorem1(r: Results) -> Judgement:
             INCONCLUSIVE: f"the intervals overlap, but the difference could be as large as {bound:.3f} MB/J "
                           f"({100 * bound / b['mean']:.0f} % of the behaviour data's return; equal would need "
                           f"{100 * EQUAL_MARGIN:.0f} %): overlap does not show equality"}[verdict]
-    return (f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: {_fmt(m['sac'])})",
-            verdict, note)
+    return ours, verdict, note, _NONE
 
 
-@claim("LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC", "yes (Fig. 6 (b))",
-       "05_dataset_quality")
+@claim("LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC", "yes (paper Fig. 6 (b))",
+       "05_dataset_quality", study=True)
 def td3_dataset(r: Results) -> Judgement:
     r05 = r["05_dataset_quality"]
     q = r05["quality"]
-    _need_plateau(r05.get("budget_check"), ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    ours = (f"TD3: {_fmt(q['td3']['llm_crdt'])}; SAC: {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
+            f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}")
+    gap, gaps = _budget_gap(r, r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    if gap:
+        return _untested(ours, gap, gaps)
     same = _overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
     beats = [_compare(q["td3"]["llm_crdt"], q["sac"][m]) for m in ("llm_dt", "dt")]
-    return (f"TD3: {_fmt(q['td3']['llm_crdt'])}; SAC: {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
-            f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}",
-            NOT_HELD if not same else _verdict(beats),
+    return (ours, NOT_HELD if not same else _verdict(beats),
             ("its TD3 and SAC intervals overlap" if same else "its TD3 and SAC intervals are disjoint")
             + "; on TD3 against LLM-DT and DT on SAC: "
-            + ", ".join(f"{_label(m)} {_WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)))
+            + ", ".join(f"{_label(m)} {_WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)), _NONE)
 
 
-@claim("Below 40 % of the data DT stalls while the LLM variants do not", "yes (Fig. 6 (c))", "05_dataset_quality")
+def _pct(fs) -> str:
+    return ", ".join(f"{100 * float(f):.0f} %" for f in fs)
+
+
+def _grid_low(g: dict) -> str | None:
+    fr = sorted(float(f) for f in g["fractions"])
+    low = [f for f in fr if f < 0.4]
+    if len(low) > 1:
+        return None
+    return (f"its shares of the dataset ({_pct(fr)}) cannot test " + ("the claim" if not low else "DT's stall")
+            + " “below 40 %”: that needs two shares below 40 %")
+
+
+@claim("Below 40 % of the data DT stalls while the LLM variants do not", "yes (paper Fig. 6 (c))", "05_dataset_quality",
+       study=True, grid=_grid_low)
 def low_data(r: Results) -> Judgement:
     r05 = r["05_dataset_quality"]
     qn = r05["quantity"]
-    _need_plateau(r05.get("budget_check"), ["llm_crdt"], "the dataset study")
-    low = [f for f in qn if float(f) < 0.4]
-    _need(bool(low), "no fraction below 40 % at this profile")
+    ours = "; ".join(f"{100 * float(f):.0f} %: DT {qn[f]['dt']['mean']:.3f}, LLM-DT {qn[f]['llm_dt']['mean']:.3f}, "
+                     f"LLM-CRDT {qn[f]['llm_crdt']['mean']:.3f}" for f in qn)
+    no_grid = _grid_low({"fractions": list(qn)})
+    low = sorted((f for f in qn if float(f) < 0.4), key=float)
+    if not low:
+        return _untested(ours, no_grid, frozenset({"grid"}))
+    gap, gaps = _budget_gap(r, r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    if gap:
+        return _untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({"grid"} if no_grid else set()))
     outcomes = [_compare(qn[f][m], qn[f]["dt"]) for f in low for m in ("llm_dt", "llm_crdt")]
-    return ("; ".join(f"{100 * float(f):.0f} %: DT {qn[f]['dt']['mean']:.3f}, LLM-DT {qn[f]['llm_dt']['mean']:.3f}, "
-                      f"LLM-CRDT {qn[f]['llm_crdt']['mean']:.3f}" for f in low), _verdict(outcomes), "")
+    if len(low) > 1:  # DT rising across the low shares with disjoint intervals goes against its stall
+        outcomes.append(-1 if _compare(qn[low[-1]]["dt"], qn[low[0]]["dt"]) > 0 else 0)
+    note = (f"the LLM variants against DT at {_pct(low)}"
+            + (f"; judged without DT's stall: {no_grid}" if no_grid else
+               f"; DT from {_pct(low[:1])} to {_pct(low[-1:])}: {_WORD[_compare(qn[low[-1]]['dt'], qn[low[0]]['dt'])]}"))
+    return ours, _verdict(outcomes), note, frozenset({"grid"}) if no_grid else _NONE
+
+
+def _system_of(res: dict) -> str:
+    sections = res.get("profile_sections")
+    return f"at {pages.system_words(sections.get('system') or {})}" if sections else "at the main comparison's system"
 
 
 @claim(f"The optimal scheduler beats the baselines (by up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} %)",
-       f"up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} % (Fig. 7)", "06_scheduler_comparison")
+       f"up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} % (paper Fig. 7)", "06_scheduler_comparison")
 def scheduler(r: Results) -> Judgement:
-    # Judged at Table I's system, where the flight policy is the main comparison's LLM-CRDT with
-    # its budget check; the sweep's gains, from study-budget models, are shown beside it.
+    # Judged at the main comparison's system, where the flight policy is the main comparison's
+    # LLM-CRDT with its budget check; the sweep's gains are shown beside it.
     r06 = r["06_scheduler_comparison"]
-    _need_plateau(r["03_offline_comparison"].get("budget_check"), ["llm_crdt"], "the offline comparison")
     t1 = r06["table_i"]
-    outcomes = [_compare(t1["optimal"]["llm_crdt"], t1[s]["llm_crdt"]) for s in t1 if s != "optimal"]
     gains = r06["table_i_gain_pct"]["llm_crdt"]
     sweep = [g for d in r06["gain_pct"].values() for g in d.values() if g is not None]
+    ours = (f"{_system_of(r06)}, LLM-CRDT flying: "
+            + ", ".join(f"{g:+.1f} % over {s.replace('_', '-')}" for s, g in gains.items()))
+    gap, gaps = _budget_gap(r, r["03_offline_comparison"], ["llm_crdt"], "the offline comparison", study=False)
+    if gap:
+        return _untested(ours, gap, gaps)
+    outcomes = [_compare(t1["optimal"]["llm_crdt"], t1[s]["llm_crdt"]) for s in t1 if s != "optimal"]
     contention = r06.get("rb_contention")
-    return ("at Table I's system, LLM-CRDT flying: " + ", ".join(f"{g:+.1f} % over {s.replace('_', '-')}"
-                                                                  for s, g in gains.items()),
-            _verdict(outcomes),
+    return (ours, _verdict(outcomes),
             f"baselines beaten with disjoint intervals: {sum(o > 0 for o in outcomes)} of {len(outcomes)}; "
-            f"the device-count sweep (study budgets, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
+            f"the device-count sweep (its own models, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
-               "slots" if contention else ""))
+               "slots" if contention else ""), _NONE)
 
 
-@claim("A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16", "Table II",
-       "07_lora_rank")
+def _rank(k: str | int) -> int | str:
+    return k if k == "full" else int(k)
+
+
+def _grid_lora(g: dict) -> str | None:
+    ranks = [_rank(k) for k in g["lora_ranks"]]
+    ints = [k for k in ranks if k != "full"]
+    missing = ([] if 0 in ints and "full" in ranks and any(k > 0 for k in ints) else
+               ["rank 0, full fine-tuning and a small rank"])
+    if 16 not in ints or not any(k > 16 for k in ints):
+        missing.append("r = 16 and a rank above it, for “little gain beyond r = 16”")
+    shown = ", ".join("full" if k == "full" else str(k) for k in ranks)
+    return f"its ranks ({shown}) cannot test the whole claim: it needs {' and '.join(missing)}" if missing else None
+
+
+_T2 = _paper.TABLE_II
+
+
+@claim("A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16",
+       f"r=0 {_T2[0].efficiency:.2f}, r=16 {_T2[16].efficiency:.2f}, full {_T2['full'].efficiency:.2f} MB/J "
+       "(paper Table II, GPT-2)",
+       "07_lora_rank", study=True, grid=_grid_lora)
 def lora(r: Results) -> Judgement:
     r07 = r["07_lora_rank"]
     e = r07["efficiency"]
-    _need_plateau(r07.get("budget_check"), ["llm_crdt"], "the LoRA-rank study")
-    small = [k for k in ("8", "16", "24", "32") if k in e]
-    _need("0" in e and "full" in e and bool(small), "the study has no rank 0, full fine-tuning or small rank")
+    small = [k for k in e if k not in ("0", "full")]
+    ours = ", ".join(f"r={k} {_fmt(e[k])}" for k in e)
+    no_grid = _grid_lora({"lora_ranks": list(e)})
+    if "0" not in e or "full" not in e or not small:
+        return _untested(ours, no_grid, frozenset({"grid"}))
+    gap, gaps = _budget_gap(r, r07, ["llm_crdt"], "the LoRA-rank study")
+    if gap:
+        return _untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({"grid"} if no_grid else set()))
     best = max(small, key=lambda k: e[k]["mean"])
     outcomes = [_compare(e[best], e["0"]), _compare(e[best], e["full"])]
-    beyond = [e[k]["mean"] for k in ("24", "32") if k in e]
+    beyond = [e[k]["mean"] for k in small if int(k) > 16]
     little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < 5.0
-    t2 = _paper.TABLE_II
-    return (f"r=0 {_fmt(e['0'])}, best small {e[best]['mean']:.3f}, full {_fmt(e['full'])} (the paper: r=0 "
-            f"{t2[0].efficiency:.2f}, r=16 {t2[16].efficiency:.2f}, full {t2['full'].efficiency:.2f})",
-            NOT_HELD if little is False else _verdict(outcomes),
-            f"best small rank: r = {best}; " + ("gain beyond r = 16 not measured" if little is None else
+    return (ours, NOT_HELD if little is False else _verdict(outcomes),
+            f"best small rank: r = {best}; " + (f"judged on its first half only: {no_grid}" if little is None else
                                                 "less than 5 % gain beyond r = 16" if little else
-                                                "5 % or more gain beyond r = 16"))
+                                                "5 % or more gain beyond r = 16"), frozenset({"grid"}) if no_grid else _NONE)
 
 
-@claim("Larger backbones and longer contexts help, saturating near K = 20", "yes (Fig. 8)", "08_context_and_backbone")
+def _grid_context(g: dict) -> str | None:
+    ks, ls = sorted(int(k) for k in g["context_lens"]), sorted(int(n) for n in g["backbone_layers"])
+    missing = ([] if len(ls) > 1 else ["two backbone depths"]) + ([] if len(ks) > 1 else ["two context lengths"])
+    if 20 not in ks or not any(k > 20 for k in ks):
+        missing.append("K = 20 and a K above it, for “saturating near K = 20”")
+    return (f"its grid (depths {', '.join(map(str, ls))}; K = {', '.join(map(str, ks))}) cannot test the whole claim: "
+            f"it needs {' and '.join(missing)}") if missing else None
+
+
+@claim("Larger backbones and longer contexts help, saturating near K = 20", "yes (paper Fig. 8)",
+       "08_context_and_backbone", study=True, grid=_grid_context)
 def backbone_context(r: Results) -> Judgement:
     r08 = r["08_context_and_backbone"]
-    _need_plateau(r08.get("budget_check"), ["llm_crdt"], "the context and backbone study")
     eff = {(int(v["layers"]), int(v["context_len"])): v for v in r08["smollm2"]}
     layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
-    _need(len(layers) > 1 and len(ks) > 1, "the study has one backbone size or one context length")
+    no_grid = _grid_context({"context_lens": ks, "backbone_layers": layers})
+    if len(layers) < 2 or len(ks) < 2:
+        return _untested("–", no_grid, frozenset({"grid"}))
     k_ref = 20 if 20 in ks else ks[-1]
-    bigger = _compare(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
     mean_k = {k: np.mean([eff[(n, k)]["mean"] for n in layers]) for k in ks}
+    ours = (f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
+            f"{eff[(layers[-1], k_ref)]['mean']:.3f}; mean over depths by K: "
+            + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()))
+    gap, gaps = _budget_gap(r, r08, ["llm_crdt"], "the context and backbone study")
+    if gap:
+        return _untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({"grid"} if no_grid else set()))
+    bigger = _compare(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
     rising = [_compare(eff[(n, k_ref)], eff[(n, ks[0])]) for n in layers]
     after = [k for k in ks if k > k_ref]
     flat = all(abs(_gain(mean_k[k], mean_k[k_ref])) < 5.0 for k in after) if after else None
-    return (f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
-            f"{eff[(layers[-1], k_ref)]['mean']:.3f}; mean over sizes by K: "
-            + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()),
-            NOT_HELD if flat is False else _verdict([bigger] + rising),
+    return (ours, NOT_HELD if flat is False else _verdict([bigger] + rising),
             f"the deepest backbone against the shallowest: {_WORD[bigger]}; K = {k_ref} against K = {ks[0]}, "
             f"per depth: {', '.join(_WORD[o] for o in rising)}; "
-            + (f"nothing measured beyond K = {k_ref}" if flat is None else
-               f"{'flat' if flat else 'not flat'} (within 5 %) beyond K = {k_ref}"))
+            + (f"judged without its saturation: {no_grid}" if flat is None else
+               f"{'flat' if flat else 'not flat'} (within 5 %) beyond K = {k_ref}"),
+            frozenset({"grid"}) if no_grid else _NONE)
 
 
-@claim("Efficiency rises then falls with height", "yes (Fig. 5 (d))", "04_system_settings_height")
+def _grid_height(g: dict) -> str | None:
+    hs = list(g["height"])
+    return None if len(hs) > 2 else (f"its heights ({', '.join(f'{float(h):g} m' for h in hs)}) cannot test a rise and "
+                                     "a fall: that needs three heights or more")
+
+
+def _shape(vals: list[str], means: list[float]) -> str:
+    """The shape of a curve in words (of the means alone; the verdict reads the intervals)."""
+    peak = int(np.argmax(means))
+    if peak == 0:
+        return f"LLM-CRDT's mean is highest at the lowest height, H = {vals[0]}: it falls from there"
+    if peak == len(vals) - 1:
+        return f"LLM-CRDT's mean is highest at the greatest height, H = {vals[-1]}: it rises throughout"
+    return f"LLM-CRDT's mean rises from H = {vals[0]} to its peak at H = {vals[peak]}, then falls to H = {vals[-1]}"
+
+
+@claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
+       study=True, grid=_grid_height)
 def height(r: Results) -> Judgement:
     res = r["04_system_settings_height"]
     h = res["methods"]["llm_crdt"]
-    _need_plateau(res.get("budget_check"), ["llm_crdt"], "the height sweep")
     vals = list(h)
-    _need(len(vals) > 2, "the height sweep has fewer than three values")
+    ours = ", ".join(f"H={v}: {_fmt(h[v])}" for v in vals)
+    no_grid = _grid_height({"height": vals})
+    if no_grid:
+        return _untested(ours, no_grid, frozenset({"grid"}))
     means = [h[v]["mean"] for v in vals]
+    shape = _shape(vals, means)
+    gap, gaps = _budget_gap(r, res, ["llm_crdt"], "the height sweep")
+    if gap:
+        return _untested(ours, f"{shape}; but {gap}", gaps)
     peak = int(np.argmax(means))
     interior = 0 < peak < len(vals) - 1
     # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim if
     # it stands above every other value.
     outcomes = ([_compare(h[vals[peak]], h[vals[0]]), _compare(h[vals[peak]], h[vals[-1]])] if interior
                 else [-1 if all(_compare(h[vals[peak]], h[v]) > 0 for v in vals if v != vals[peak]) else 0])
-    return ", ".join(f"H={v}: {_fmt(h[v])}" for v in vals), _verdict(outcomes), f"LLM-CRDT peaks at H = {vals[peak]}"
+    return ours, _verdict(outcomes), shape, _NONE
 
 
-def judge(text: str, paper: str, page: str, fn: Callable[[Results], Judgement], results: Results) -> dict[str, str]:
-    """One claim's row; "not tested" only for a page that has not run, a point the profile does not
-    measure, or a model not at its plateau."""
+# -- where a claim this build cannot judge would be judged -----------------------------------------
+CANDIDATES = ("cpu", "full", "paper")
+"""The built-in profiles a reader could build instead, cheapest first."""
+_BUDGETS = ("behaviour", "dataset", "baselines", "dt")
+"""The sections that hold a profile's training budgets."""
+
+
+def plan_cost(profile: str) -> tuple[int, float] | None:
+    """Jobs and core-hours still to run for the whole book at ``profile`` in this cache, as
+    ``uavdc jobs plan`` prints them (None for a profile that cannot be planned here)."""
+    return _plan_cost(profile, str(_cache_root()))
+
+
+def _cache_root():
+    from ..cache import cache_root
+    return cache_root()
+
+
+@functools.lru_cache(maxsize=None)
+def _plan_cost(profile: str, _root: str) -> tuple[int, float] | None:
+    from ..pipeline import jobs
     try:
-        ours, verdict, note = fn(results)
+        total = jobs.plan(jobs.book_graph(profile))[-1]
+    except (ValueError, FileNotFoundError):
+        return None
+    return int(total["jobs"]), float(total["core_hours"])
+
+
+def _cost_words(profile: str, cost: Callable[[str], tuple[int, float] | None]) -> str:
+    c = cost(profile)
+    how = f"`uavdc jobs plan --profile {profile}`"
+    return (f"{c[0]:,} jobs, {c[1]:,.1f} core-hours still to run in this cache ({how})" if c else
+            f"its cost: {how}")
+
+
+def _tests(c: Claim, name: str, gaps: frozenset, current: dict | None) -> bool:
+    """Whether the built-in profile ``name`` fills every gap that keeps this build from judging ``c``."""
+    from ..pipeline.studies import study_config
+    from ..profiles import load_profile
+
+    prof = load_profile(name)
+    sc = study_config(prof)
+    if (c.study or "overrides" in gaps) and sc.overrides:
+        return False
+    if "grid" in gaps and c.grid is not None and c.grid(sc.to_dict()):
+        return False
+    if "plateau" in gaps and current is not None:
+        sections = prof.to_dict()["sections"]
+        return any(sections.get(k) != current.get(k) for k in _BUDGETS)
+    return True
+
+
+def where_tested(c: Claim, gaps: frozenset, profile: str, current: dict | None,
+                 cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> str:
+    """The sentence a claim this build cannot judge (fully) ends with: the first built-in profile
+    that would judge it, and what that profile costs."""
+    for name in CANDIDATES:
+        if name != profile and _tests(c, name, gaps, current):
+            return f"tested at profile {name}: {_cost_words(name, cost)}"
+    return "no built-in profile tests it: a profile with other budgets or points would"
+
+
+def _not_run(what: str, profile: str, cost: Callable[[str], tuple[int, float] | None]) -> str:
+    return f"{what} at this profile: make book PROFILE={profile} runs it, {_cost_words(profile, cost)}"
+
+
+def judge(c: Claim, results: Results, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> dict[str, str]:
+    """One claim's row; "not tested" only for a page that has not run, a point the profile does not
+    measure, or a model not at its plateau, and then the row names the profile that tests it."""
+    try:
+        ours, verdict, note, gaps = c.fn(results)
     except Missing as e:
-        ours, verdict, note = "–", None, (f"page {e} has not run at this profile (make book PROFILE="
-                                          f"{results.profile})")
-    except (_NotAtPlateau, _NotMeasured) as e:
-        ours, verdict, note = "–", None, str(e)
-    return _row(text, paper, ours, verdict, note, page)
+        ours, verdict, gaps, note = "–", None, _NONE, _not_run(f"page {e} has not run", results.profile, cost)
+    else:
+        if gaps:
+            note = f"{note}; {where_tested(c, gaps, results.profile, results.sections(), cost)}"
+    return _row(c.text, c.paper, ours, verdict, note, c.page)
 
 
 def _context_rows(r03: dict | None) -> list[dict[str, str]]:
     """Our own rows, not claims of the paper: where each method stands."""
     if not r03:
         return [_row("Each method's share of the upper bound; LLM-CRDT against the planner", "–", "–", None,
-                     "page 03_offline_comparison has not run at this profile", "03_offline_comparison")]
+                     "page 03_offline_comparison has not run", "03_offline_comparison")]
     bound = r03["upper_bound"]
     rows = [_row(f"{_label(m)}: share of the efficiency upper bound", "–",
                  f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED, "", "03_offline_comparison")
@@ -475,11 +717,18 @@ def _context_rows(r03: dict | None) -> list[dict[str, str]]:
     return rows
 
 
-def claims_table(profile: str) -> list[dict[str, str]]:
+def claims_table(profile: str, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> list[dict[str, str]]:
     """One row per claim of the paper (:data:`CLAIMS`), the ceiling audit and our own context rows,
-    from ``results/<profile>/*``."""
+    from ``results/<profile>/*``.
+
+    :param cost: jobs and core-hours of a profile's whole book (default: :func:`plan_cost`, the
+        plan of this cache), named by every claim this build cannot judge.
+    """
     results = Results(profile)
-    rows = [judge(*c, results) for c in CLAIMS]
+    rows = [judge(c, results, cost) for c in CLAIMS]
     rows += _ceiling_rows(results.get("01_system_model"), results.get("03_offline_comparison"),
                           results.get("07_lora_rank"))
-    return rows + _context_rows(results.get("03_offline_comparison"))
+    rows += _context_rows(results.get("03_offline_comparison"))
+    # A row that could not be measured says which build would measure it, and its cost.
+    return [r if r["verdict"] != NOT_TESTED or "profile" in r["note"] else
+            {**r, "note": _not_run(r["note"].removesuffix(" at this profile"), profile, cost)} for r in rows]

@@ -13,7 +13,8 @@ from ..sim.physics import achievable_rate, channel_gain, dbm_to_watt, max_range_
 
 __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "table", "plot_learning_curves",
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
-           "STYLE", "REFERENCE_STYLE", "SCHEDULER_STYLE", "SWEEP_AXIS", "MARKERS", "label"]
+           "STYLE", "REFERENCE_STYLE", "SCHEDULER_STYLE", "SWEEP_AXIS", "MARKERS", "label", "legend_problems",
+           "plot_schedulers", "plot_dataset_quality", "cut_words", "SCHEDULER_NAMES", "plot_scheduler_bars"]
 
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*", "<", ">"]
 
@@ -35,13 +36,18 @@ REFERENCE_STYLE: dict[str, dict] = {
     "upper bound": {"color": "0.45", "ls": ":", "lw": 1.5},
     "random": {"color": "0.6", "ls": "-.", "lw": 1.2},
 }
-# Page 06's schedulers (the UAV flown by LLM-CRDT): Algorithm 1 in LLM-CRDT's emphasis.
+# Page 06's schedulers (the UAV flown by LLM-CRDT): Algorithm 1, the paper's, in LLM-CRDT's emphasis;
+# the baselines in colours that no method has, so that no scheduler reads as a method.
 SCHEDULER_STYLE: dict[str, dict] = {
     "optimal": {"color": "#d62728", "marker": "*", "lw": 2.4, "ms": 10, "zorder": 10},
     "random": {"color": "#7f7f7f", "marker": "o"},
-    "data_aware": {"color": "#1f77b4", "marker": "s"},
-    "gain_aware": {"color": "#2ca02c", "marker": "^"},
+    "data_aware": {"color": "#bcbd22", "marker": "s"},
+    "gain_aware": {"color": "#393b79", "marker": "^"},
 }
+SCHEDULER_NAMES = {"optimal": "Algorithm 1 (optimal)", "random": "random", "data_aware": "remaining-data-aware",
+                   "gain_aware": "channel-gain-aware"}
+# Legend entries that share a method's look on purpose: the paper's scheduler is drawn as the paper's method.
+_SHARED_LOOK = {SCHEDULER_NAMES["optimal"]: "llm_crdt"}
 # The axis of each system-settings sweep: symbol and unit.
 SWEEP_AXIS = {"n_devices": "number of devices $N$", "d_max": "maximum data amount $D_{\\max}$ (MB)",
               "omega_max": "maximum azimuth angle $\\omega_{\\max}$ (rad)", "height": "flight height $H$ (m)"}
@@ -146,6 +152,49 @@ def legend_outside(ax, where: str = "right", ncol: int = 1) -> None:
     else:
         ax.figure.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=ncol, fontsize=8,
                          frameon=False)
+
+
+def _seen_colour(handle) -> str | None:
+    """The colour a reader sees in a legend entry: a line's, a marker's where there is no line, a
+    patch's face (its edge where it is hollow)."""
+    from matplotlib.colors import to_hex
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    try:
+        if isinstance(handle, Line2D):
+            if handle.get_linestyle() not in ("None", "none", "", " "):
+                return to_hex(handle.get_color())
+            face = handle.get_markerfacecolor()
+            return to_hex(handle.get_markeredgecolor() if str(face).lower() == "none" else face)
+        if isinstance(handle, Patch):
+            face = handle.get_facecolor()
+            return to_hex(handle.get_edgecolor() if face[3] == 0 else face, keep_alpha=False)
+    except ValueError:
+        return None
+    return None
+
+
+def legend_problems(fig) -> list[str]:
+    """Legend entries that misread the book's one look per method: a method's entry not in its
+    colour, or another entry (a dataset, a scheduler) in a method's colour without naming it."""
+    from matplotlib.colors import to_hex
+
+    own = {to_hex(v["color"]): m for m, v in STYLE.items()}
+    legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    out = []
+    for lg in legends:
+        for handle, text in zip(lg.legend_handles, lg.get_texts()):
+            name, colour = text.get_text(), _seen_colour(handle)
+            if colour is None:
+                continue
+            method = next((m for m in STYLE if label(m) == name), None)
+            if method is not None and colour != to_hex(STYLE[method]["color"]):
+                out.append(f"legend entry {name!r} is drawn in {colour}, not in {label(method)}'s {STYLE[method]['color']}")
+            elif method is None and colour in own and label(own[colour]) not in name \
+                    and _SHARED_LOOK.get(name) != own[colour]:
+                out.append(f"legend entry {name!r} is drawn in {label(own[colour])}'s colour {colour}")
+    return out
 
 
 def _fmt_cell(v, fmt: str) -> str:
@@ -282,45 +331,145 @@ def plot_method_bars(ax, summary: dict, reference: dict | None = None, paper: di
     legend_outside(ax)
 
 
+def _top(means: list[float], margin: float = 1.15) -> float:
+    """The top of an efficiency axis: above every mean and reference line, but not stretched to a
+    wide error bar, which would squash every curve into the bottom of the panel."""
+    finite = [m for m in means if m is not None and np.isfinite(m)]
+    return margin * max(finite) if finite and max(finite) > 0 else 1.0
+
+
 def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, ylabel: str = EFFICIENCY,
-               legend: bool = True, styles: dict | None = None) -> None:
+               legend: bool = True, styles: dict | None = None, dodge: float = 0.0) -> int:
     """Lines with markers over a swept value, one per series, 95 % CI error bars clipped at zero;
-    the x ticks are the swept values.
+    the x ticks are the swept values. The y axis spans the means and reference lines: an error bar
+    that reaches above it is cut at the top of the panel.
 
     :param points: {series name (a method key or a label): {x value: {"mean": ..., "ci95": ...}}}.
     :param reference: the same shape, drawn dashed (the planner, the upper bound).
     :param styles: {series name: style keywords} for series that are not methods.
+    :param dodge: shift of each series along x, as a share of the smallest gap between x values,
+        so that series that coincide stay visible.
+    :returns: how many error bars are cut at the top (for the caption to say so).
     """
-    xs_all: list = []
+    xs_all = sorted({float(x) for series in points.values() for x in series})
+    gap = min(np.diff(xs_all)) if len(xs_all) > 1 else 1.0
+    tops: list[float] = []
+    bars: list[float] = []
     for i, (name, series) in enumerate(points.items()):
-        xs = [float(x) for x in series]
-        xs_all += xs
+        shift = dodge * gap * (i - (len(points) - 1) / 2)
+        xs = [float(x) + shift for x in series]
         means = [series[x]["mean"] for x in series]
+        yerr = _yerr(means, [series[x]["ci95"] for x in series])
+        tops += means
+        bars += list(np.asarray(means) + yerr[1])
         kw = {**style(name, i), **((styles or {}).get(name, {}))}
-        ax.errorbar(xs, means, yerr=_yerr(means, [series[x]["ci95"] for x in series]), capsize=3, **kw)
+        ax.errorbar(xs, means, yerr=yerr, capsize=3, **kw)
     for name, series in (reference or {}).items():
         key = "upper bound" if "bound" in name else ("planner" if "planner" in name else "random")
-        ax.plot([float(x) for x in series], [series[x]["mean"] for x in series], **{**REFERENCE_STYLE[key], "label": name})
-    ticks = sorted(set(xs_all))
-    if ticks:
-        ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
+        ys = [series[x]["mean"] for x in series]
+        tops += ys
+        ax.plot([float(x) for x in series], ys, **{**REFERENCE_STYLE[key], "label": name})
+    if xs_all:
+        ax.set_xticks(xs_all, [f"{t:g}" for t in xs_all])
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    ax.set_ylim(bottom=0)
+    top = _top(tops)
+    ax.set_ylim(0, top)
     ax.grid(alpha=0.3)
     if legend:
         legend_outside(ax)
+    return int(sum(b > top for b in bars))
 
 
-def plot_system_settings(axes, sweeps: dict) -> None:
+def cut_words(n: int) -> str:
+    """The caption's sentence for the error bars :func:`plot_sweep` cut at the top of a panel."""
+    return (f" {n} error bar{'s' * (n > 1)} reach{'es' * (n == 1)} above the panel and {'are' if n > 1 else 'is'} "
+            "cut at its top, so that the means stay readable." if n else "")
+
+
+def plot_system_settings(axes, sweeps: dict) -> int:
     """The paper's Fig. 5: one panel per sweep ((a) N, (b) D_max, (c) omega_max, (d) H), from the
     results files of page 04, and one legend for all four.
 
     :param sweeps: {sweep name: results of ``04_system_settings_<sweep>``}.
+    :returns: how many error bars are cut at the top of their panel.
     """
+    cut = 0
     for k, (ax, (sweep, r)) in enumerate(zip(np.ravel(axes), sweeps.items())):
         reference = {"planner (full knowledge)": {v: ref["planner"] for v, ref in r["reference"].items()},
                      "upper bound": {v: ref["upper_bound"] for v, ref in r["reference"].items()}}
-        plot_sweep(ax, r["methods"], SWEEP_AXIS[sweep], reference, legend=False)
+        cut += plot_sweep(ax, r["methods"], SWEEP_AXIS[sweep], reference, legend=False)
         ax.set_title(f"({'abcd'[k]})", loc="left")
     legend_outside(np.ravel(axes)[0], where="below", ncol=5)
+    return cut
+
+
+def plot_schedulers(axes, res: dict, values: list, xlabel: str) -> int:
+    """The paper's Fig. 7 in two panels that share their y axis: the UAV flown by LLM-CRDT (left)
+    and by the full-knowledge planner (right), one line per scheduler, each nudged along x so that
+    schedulers that coincide stay visible; one legend of the four schedulers.
+
+    :param res: {value: {scheduler: {"llm_crdt": summary, "planner": summary}}}.
+    :returns: how many error bars are cut at the top.
+    """
+    cut = 0
+    for ax, ctrl, title in zip(axes, ("llm_crdt", "planner"), ("LLM-CRDT flying", "the planner flying")):
+        points = {SCHEDULER_NAMES[s]: {v: res[v][s][ctrl] for v in values} for s in SCHEDULER_STYLE}
+        styles = {SCHEDULER_NAMES[s]: kw for s, kw in SCHEDULER_STYLE.items()}
+        cut += plot_sweep(ax, points, xlabel, legend=False, styles=styles, dodge=0.04)
+        ax.set_title(title, loc="left")
+    top = max(ax.get_ylim()[1] for ax in axes)
+    for ax in axes:
+        ax.set_ylim(0, top)
+    axes[1].set_ylabel("")
+    legend_outside(axes[0], where="below", ncol=4)
+    return cut
+
+
+def plot_dataset_quality(ax, q: dict, methods: list[str]) -> None:
+    """The paper's Fig. 6 (b): one pair of bars per method, in the method's colour, the SAC dataset
+    solid and the TD3 dataset hatched; the legend says which is which in grey, never in a method's
+    colour (the x ticks name the methods).
+
+    :param q: {dataset: {method: summary}}.
+    """
+    from matplotlib.patches import Patch
+
+    width = 0.38
+    look = {"sac": {"alpha": 0.9, "hatch": None}, "td3": {"alpha": 0.45, "hatch": "//"}}
+    for j, d in enumerate(q):
+        xs = np.arange(len(methods)) + (j - 0.5) * width
+        means = [q[d][m]["mean"] for m in methods]
+        ax.bar(xs, means, width, yerr=_yerr(means, [q[d][m]["ci95"] for m in methods]), capsize=3,
+               color=[style(m)["color"] for m in methods], edgecolor="k", **look[d])
+    ax.set_xticks(np.arange(len(methods)), [label(m) for m in methods])
+    ax.set_ylabel(EFFICIENCY)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(handles=[Patch(facecolor="0.6", edgecolor="k", label=f"{d.upper()} dataset", **look[d]) for d in q],
+              loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+
+
+def plot_scheduler_bars(ax, t1: dict) -> None:
+    """The paper's Fig. 7 at one system: a pair of bars per scheduler, in the scheduler's colour,
+    the UAV flown by LLM-CRDT (solid) and by the planner (hatched); the legend says which is which
+    in grey (the x ticks name the schedulers).
+
+    :param t1: {scheduler: {"llm_crdt": summary, "planner": summary}}.
+    """
+    from matplotlib.patches import Patch
+
+    names = list(SCHEDULER_STYLE)
+    x = np.arange(len(names))
+    look = {"llm_crdt": {"alpha": 1.0, "hatch": None}, "planner": {"alpha": 0.45, "hatch": "//"}}
+    for off, ctrl in ((-0.2, "llm_crdt"), (0.2, "planner")):
+        means = [t1[s][ctrl]["mean"] for s in names]
+        ax.bar(x + off, means, 0.4, yerr=_yerr(means, [t1[s][ctrl]["ci95"] for s in names]), capsize=3,
+               color=[SCHEDULER_STYLE[s]["color"] for s in names], edgecolor="k", lw=0.6, **look[ctrl])
+    ax.set_xticks(x, [SCHEDULER_NAMES[s] for s in names], rotation=12)
+    ax.set_ylabel(EFFICIENCY)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(handles=[Patch(facecolor="0.6", edgecolor="k", label=f"{who} flying", **look[ctrl])
+                       for ctrl, who in (("llm_crdt", "LLM-CRDT"), ("planner", "the planner"))],
+              loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
