@@ -129,6 +129,51 @@ def finish_page(notebook: Path, title: str | None = None) -> None:
     nbformat.write(nb, notebook)
 
 
+def _landing_facts(r: dict, profile: str, out_dir: Path) -> list[str]:
+    """The 30-second read of a build: the machine (from the build log), the CPU family and precision
+    (from the results files), seeds, episodes and backbone (from the profile the results record)."""
+    from uavdc_core.pipeline.studies import study_config
+    from uavdc_core.profiles import load_profile
+    from uavdc_core.report.pages import backbone_words
+
+    log = out_dir / "build_log.json"
+    machine = json.loads(log.read_text()).get("machine", {}) if log.is_file() else {}
+    cores = machine.get("cpu_count")
+    gpu = machine.get("gpu") or "none"
+    prof = load_profile(profile)
+    ev = prof.evaluation
+    seeds = list(ev.train_seeds)
+    study_seeds = list(study_config(prof).seeds)
+    return [f"**Machine:** {f'{cores} CPU cores' if cores else 'CPU cores unknown'} of family "
+            f"**{r.get('cpu_family', 'unknown')}** ({r.get('machine', 'unknown architecture')}), GPU: {gpu}; the decision "
+            f"transformers in **{r.get('dt_precision', 'unknown')}**.",
+            f"**Seeds and episodes:** the main comparison trains {len(seeds)} seed{'s' * (len(seeds) > 1)} "
+            f"({', '.join(map(str, seeds))}) of every learned method, the studies {len(study_seeds)} "
+            f"({', '.join(map(str, study_seeds))}); every model is scored on {ev.episodes} fixed evaluation episodes.",
+            f"**Backbone:** {backbone_words(prof)}."]
+
+
+def _ceiling_finding(rows: list[dict]) -> list[str]:
+    """The book's one finding about the paper itself, from the claims page's ceiling audit: the
+    paper's efficiencies above the ceiling of its own Table I, with the unit reading it rests on."""
+    from uavdc_core.report.pages import doc_link
+    from uavdc_core.sim.config import SystemConfig
+
+    above = [row for row in rows if row.get("above_ceiling") == "every episode"]
+    if not above:
+        return []
+    bits = SystemConfig().data_unit_bits
+    which = "; ".join(f"{row['claim'].removeprefix('Ceiling audit: ')}: {row['paper']}, {row['ours']}" for row in above)
+    return ["", f"**A finding about the paper itself.** {len(above)} of the efficiencies the paper reports lie above the "
+                f"efficiency ceiling of its own Table I system on every evaluation episode of this build ({which}): no "
+                "flight of the system its text describes can reach them. The ceiling counts data in the paper's own "
+                "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits; this book "
+                f"reads 1 MB as {bits:,.0f} bits (the reading that fits the paper's reported efficiencies), which sets "
+                "how fast data can be uploaded, not the ceiling. The derivation is on "
+                f"{doc_link('01_system_model', 'the system model page')}, the audit on "
+                f"{doc_link('09_claims', 'the claims page')}."]
+
+
 def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
     """The verdicts that open the intro (``book/intro.md`` includes this file): the claims page's
     rows of this build, with badges and links, or a note that the claims page has not run."""
@@ -152,6 +197,8 @@ def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
              f"(CPU family {r.get('cpu_family', 'unknown')}, decision transformers in {r.get('dt_precision', 'unknown')}): "
              + ", ".join(f"{verdict_badge(v)} {n}" for v, n in counts.items()) + ". "
              f"How each verdict is decided, and the rows that put them in context, are on {doc_link('09_claims', 'the claims page')}.",
+             *[x for fact in _landing_facts(r, profile, out_dir) for x in ("", fact)],
+             *_ceiling_finding(r["rows"]),
              *(["", "**Smoke profile:** toy budgets that only check that the book builds. These verdicts mean nothing "
                     "about the methods."] if smoke else []),
              ":::", "",
@@ -159,6 +206,37 @@ def write_verdicts(profile: str, out_dir: Path = GENERATED) -> Path:
                                              "chapter that measures it.", name="intro-verdicts")]
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def write_page_verdicts(profile: str, out_dir: Path = GENERATED) -> list[Path]:
+    """Each page's own verdict: the claims page's rows for that page, written into the page's cell
+    tagged ``verdict`` (``uavdc_core.report.pages.VERDICT_TAG``) once every page has run, so that a
+    page and the claims page are one judgement and never disagree."""
+    import nbformat
+
+    from uavdc_core.report.claims import claims_markdown
+    from uavdc_core.report.pages import VERDICT_TAG, doc_link
+    from uavdc_core.report.results import load_results
+
+    r = load_results(CLAIMS_PAGE, profile)
+    written = []
+    for page in (p["output"] for p in load_pages() if "notebook" in p):
+        path = out_dir / f"{page}.ipynb"
+        if not path.is_file():
+            continue
+        nb = nbformat.read(path, as_version=4)
+        cells = [c for c in nb.cells if VERDICT_TAG in c.metadata.get("tags", [])]
+        if not cells:
+            continue
+        rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
+        body = (claims_markdown(rows) + f"\n\nEach verdict is decided as on {doc_link('09_claims', 'the claims page')}."
+                if rows else "No claim of the paper is judged on this page." if r else
+                f"The claims page has not run at profile **{profile}**: this page has no verdict yet.")
+        for cell in cells:
+            cell.source = f"::::{{admonition}} This page's verdict — {profile} profile\n:class: tip\n{body}\n::::\n"
+        nbformat.write(nb, path)
+        written.append(path)
+    return written
 
 
 def _version(name: str) -> str:
@@ -194,8 +272,55 @@ def _precision(profile: str) -> dict:
     return provenance.describe((sections.get("dt") or {}).get("precision", "fp32"))
 
 
+def notebook_parameters(notebook: Path) -> list[tuple[str, str, str]]:
+    """(name, default, what it is) of each parameter a notebook declares in its ``parameters``
+    cell, read from the cell itself (the page's copy of that cell is not shown)."""
+    import nbformat
+
+    nb = nbformat.read(notebook, as_version=4)
+    cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
+    out = []
+    for line in cell.source.splitlines():
+        code, _, comment = line.partition("#")
+        name, eq, default = code.partition("=")
+        if eq and name.strip().isidentifier() and not name.strip().startswith("_"):
+            default, comment = default.strip(), comment.strip()
+            if default == "None":  # "None: the profile's values" reads as its own default, in words
+                default, comment = "unset", comment.removeprefix("None:").strip()
+            out.append((name.strip(), default, comment))
+    return out
+
+
+def copy_results(profile: str, out_dir: Path = GENERATED) -> list[Path]:
+    """The results files of this build, copied beside the generated pages so that the book links
+    them for download."""
+    import shutil
+
+    from uavdc_core.report.results import results_dir
+
+    dest = out_dir / "results"
+    dest.mkdir(parents=True, exist_ok=True)
+    copied = []
+    for page in (p["output"] for p in load_pages() if "notebook" in p):
+        src = results_dir(profile) / f"{page}.json"
+        if src.is_file():
+            shutil.copy(src, dest / src.name)
+            copied.append(dest / src.name)
+    return copied
+
+
+CITATION = """@article{chen2025llmcrdt,
+  title   = {Large Language Model-Empowered Decision Transformer for {UAV}-Enabled Data Collection},
+  author  = {Chen, Zhixiong and Wang, Jiangzhou and Shin, Hyundong and Nallanathan, Arumugam},
+  journal = {arXiv preprint arXiv:2509.13934},
+  year    = {2025}
+}"""
+"""The paper this book re-executes (its arXiv record)."""
+
+
 def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERATED,
-                          built: int | None = None, reused: int | None = None, train_s: float | None = None) -> Path:
+                          built: int | None = None, reused: int | None = None, train_s: float | None = None,
+                          pages_s: float | None = None, workers: int | None = None) -> Path:
     """The generated page that says how this book was built."""
     old = {}
     old_path = out_dir / "build_log.json"
@@ -218,6 +343,7 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
     from uavdc_core.report.pages import TITLES
     from uavdc_core.report.results import load_results
 
+    downloads = {p.stem: p for p in copy_results(profile, out_dir)}
     lines = ["# Reproducibility", "",
              f":::{{admonition}} How this book was built — {profile} profile",
              f":class: {'warning' if profile == 'smoke' else 'note'}",
@@ -228,28 +354,51 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
              ":::", "",
              "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
              "each page ran at, its parameters and wall time, the package versions and the machine.", "",
-             f"Commit: `{commit}`. Total execution time of the pages below: "
-             f"{sum(r['wall_s'] for r in records):.0f} s, summed over pages that run side by side, the claims page "
-             f"last (expensive steps are cached; a rebuild reuses them).{cache_line}",
+             f"Commit: `{commit}`. The pages' wall times below add up to {sum(r['wall_s'] for r in records):.0f} s of "
+             "kernel time" + ("" if pages_s is None else
+                              f"; they ran {workers or 'several'} at a time, the claims page last, so executing them took "
+                              f"{pages_s:.0f} s of wall-clock time")
+             + f" (expensive steps are cached; a rebuild reuses them).{cache_line}",
              "" if train_s is None else
              f"Before executing the pages, the build trained and evaluated every job the pages ask for in one "
              f"pool of worker processes: {train_s:.0f} s. The page times below are then mostly reading the cache.", "",
-             "## Pages", "", "| page | profile | parameters | wall time (s) | results file written at commit |",
-             "|:--|:--|:--|--:|:--|"]
+             "## Pages", "", "| page | profile | parameters | wall time (s) | results file written at commit | results file |",
+             "|:--|:--|:--|--:|:--|:--|"]
     for r in records:
         params = ", ".join(f"`{k}={v}`" for k, v in r["parameters"].items() if k != "profile")
         res = load_results(r["page"], r["parameters"].get("profile", profile)) or {}
         written = f"`{res['commit'][:7]}`" if res.get("commit") else "–"
         link = f"{{doc}}`{TITLES.get(r['page'], r['page'])} <{r['page']}>`"
-        lines.append(f"| {link} | `{r['parameters'].get('profile')}` | {params or '–'} | {r['wall_s']:.1f} | {written} |")
+        get = (f"{{download}}`{r['page']}.json <results/{r['page']}.json>`" if r["page"] in downloads else "–")
+        lines.append(f"| {link} | `{r['parameters'].get('profile')}` | {params or '–'} | {r['wall_s']:.1f} | {written} | {get} |")
     lines += ["", "## Packages", "", "| package | version |", "|:--|:--|"]
     lines += [f"| {p} | {_version(p)} |" for p in KEY_PACKAGES]
     lines += ["", "## Machine", "", "| property | value |", "|:--|:--|"]
     lines += [f"| {k.replace('_', ' ')} | {v} |" for k, v in machine.items()]
-    lines += ["", "## Rebuild", "", "```", f"make book PROFILE={profile}", "```", "",
-              "Re-execute one page with other parameters, e.g.:", "", "```",
+    lines += ["", "## Install and rebuild", "",
+              "On Linux with Python 3 and `make`: clone the repository at the commit above, then", "", "```",
+              "make venv                  # .venv from environment.lock: every package pinned, installed with --no-deps",
+              f"make book PROFILE={profile}   # train every job, execute every page, render _build/html",
+              "make test                  # the test suite", "```", "",
+              "`environment.lock` pins every package and its version (`make lock` writes it from `requirements.in`). "
+              "Trained models are cached in `.cache/uavdc` (or `$UAVDC_CACHE`) and the results files are written "
+              "to `results/<profile>/` (or `$UAVDC_RESULTS`); the links in the table above download this build's.",
+              "", "## The parameters of each notebook", "",
+              "Each notebook declares its parameters in its first code cell (tagged `parameters`, hidden on its page); "
+              "papermill replaces them, e.g.", "", "```",
               ".venv/bin/papermill notebooks/07_lora_rank.ipynb out.ipynb -p profile smoke -y \"ranks: [0, 16]\"",
-              "```"]
+              ".venv/bin/papermill notebooks/05_dataset_quality.ipynb out.ipynb -p profile cpu -y \"overrides: {dt.steps: 400}\"",
+              "```", "",
+              "`overrides` is a mapping of dotted profile settings (`section.field`, or `section.method.field` for one "
+              "method, e.g. `baselines.td3_bc.steps`) applied on top of the profile; a page run with overrides writes "
+              "its results to `results/<profile>-<hash>/`, never over the book's. A bad value stops the page in its "
+              "first cells with a message that names the parameter.", "",
+              "| notebook | parameter | default | what it is |", "|:--|:--|:--|:--|"]
+    for nb in dict.fromkeys(p["notebook"] for p in load_pages() if "notebook" in p):
+        for name, default, what in notebook_parameters(ROOT / nb):
+            lines.append(f"| `{nb}` | `{name}` | `{default}` | {what or '–'} |")
+    lines += ["", "## How to cite", "", "The paper:", "", "```bibtex", CITATION, "```", "",
+              f"This book: the repository at commit `{commit}`, built at profile `{profile}` (this page).", ""]
     path = out_dir / "reproducibility.md"
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -281,11 +430,15 @@ def main(argv: list[str] | None = None) -> None:
         experiments.prefetch(studies.book_work(args.profile))
         train_s = round(time.perf_counter() - t0, 1)
         print(f"[book] training: {train_s} s", flush=True)
+    from uavdc_core.pipeline.experiments import default_workers
+    t_pages = time.perf_counter()
     log = execute(args.profile, args.only)
+    pages_s = round(time.perf_counter() - t_pages, 1)
     after = entry_names()
     write_reproducibility(log, args.profile, built=len(after - before), reused=len(after & before),
-                          train_s=train_s)
+                          train_s=train_s, pages_s=pages_s, workers=default_workers())
     write_verdicts(args.profile)
+    write_page_verdicts(args.profile)
     write_toc()
     if not args.no_html:
         build_html()
