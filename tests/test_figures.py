@@ -24,6 +24,7 @@ def test_a_legend_in_another_methods_colour_is_caught():
     fig, ax = plt.subplots()
     for j, d in enumerate(_quality()):
         ax.bar(np.arange(3) + 0.4 * j, [1, 1, 1], 0.4, color=[P.STYLE[m]["color"] for m in FAMILY], label=f"{d.upper()} dataset")
+    ax.set_xticks(np.arange(3), [P.label(m) for m in FAMILY])
     ax.legend()
     assert [p.split(" is drawn")[0] for p in P.legend_problems(fig)] == ["legend entry 'SAC dataset'",
                                                                           "legend entry 'TD3 dataset'"]
@@ -48,10 +49,19 @@ def test_the_books_figures_keep_their_colours():
     assert not P.legend_problems(fig)
 
 
+def test_a_figure_without_methods_may_use_any_colour():
+    # the system model's figures (coverage in red): no method on them, so nothing to misread
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1], color=P.STYLE["llm_crdt"]["color"], label="coverage")
+    ax.legend()
+    assert not P.legend_problems(fig)
+
+
 def test_pages_refuse_a_misleading_legend():
     from uavdc_core.report.pages import figure
     fig, ax = plt.subplots()
     ax.plot([0, 1], [0, 1], color=P.STYLE["dt"]["color"], label="SAC dataset")
+    ax.set_xticks([0, 1], ["DT", "LLM-DT"])
     ax.legend()
     with pytest.raises(ValueError, match="SAC dataset"):
         figure(fig, "x", "caption")

@@ -182,6 +182,11 @@ def legend_problems(fig) -> list[str]:
 
     own = {to_hex(v["color"]): m for m, v in STYLE.items()}
     legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    names = {label(m) for m in STYLE}
+    shown = [t.get_text() for ax in fig.axes for t in ax.get_xticklabels() + ax.get_yticklabels()] + \
+            [t.get_text() for lg in legends for t in lg.get_texts()] + [ax.get_title(loc="left") for ax in fig.axes]
+    if not any(n in text for text in shown for n in names):
+        return []  # no method on this figure (the system model's): its colours cannot be misread as one
     out = []
     for lg in legends:
         for handle, text in zip(lg.legend_handles, lg.get_texts()):
