@@ -145,8 +145,7 @@ def _landing_facts(r: dict, profile: str, out_dir: Path) -> list[str]:
     seeds = list(ev.train_seeds)
     study_seeds = list(study_config(prof).seeds)
     return [f"**Machine:** {f'{cores} CPU cores' if cores else 'CPU cores unknown'} of family "
-            f"**{r.get('cpu_family', 'unknown')}** ({r.get('machine', 'unknown architecture')}), GPU: {gpu}; the decision "
-            f"transformers in **{r.get('dt_precision', 'unknown')}**.",
+            f"**{r.get('cpu_family', 'unknown')}** ({r.get('machine', 'unknown architecture')}), GPU: {gpu}.",
             f"**Seeds and episodes:** the main comparison trains {len(seeds)} seed{'s' * (len(seeds) > 1)} "
             f"({', '.join(map(str, seeds))}) of every learned method, the studies {len(study_seeds)} "
             f"({', '.join(map(str, study_seeds))}); every model is scored on {ev.episodes} fixed evaluation episodes.",
@@ -164,9 +163,10 @@ def _ceiling_finding(rows: list[dict]) -> list[str]:
         return []
     bits = SystemConfig().data_unit_bits
     which = "; ".join(f"{row['claim'].removeprefix('Ceiling audit: ')}: {row['paper']}, {row['ours']}" for row in above)
-    return ["", f"**A finding about the paper itself.** {len(above)} of the efficiencies the paper reports lie above the "
+    return ["", f"**A finding about the paper itself.** {len(above)} of the efficiencies the paper reports "
+                f"{'lies' if len(above) == 1 else 'lie'} above the "
                 f"efficiency ceiling of its own Table I system on every evaluation episode of this build ({which}): no "
-                "flight of the system its text describes can reach them. The ceiling counts data in the paper's own "
+                f"flight of the system its text describes can reach {'it' if len(above) == 1 else 'them'}. The ceiling counts data in the paper's own "
                 "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits; this book "
                 f"reads 1 MB as {bits:,.0f} bits (the reading that fits the paper's reported efficiencies), which sets "
                 "how fast data can be uploaded, not the ceiling. The derivation is on "
