@@ -93,11 +93,12 @@ def matmul_flops_per_s(dtype: torch.dtype, repeats: int = 5) -> float:
 
 
 def backbone_flops(model, tokens: int) -> float:
-    """Forward + backward FLOPs of the backbone's blocks at ``tokens`` tokens: 6 per weight and token
-    (the training convention; a frozen weight skips its own gradient, so it is an upper bound)."""
-    weights = sum(p.numel() for n, p in model.transformer.named_parameters()
-                  if p.dim() == 2 and "embed" not in n and "wte" not in n and "wpe" not in n)
-    return 6.0 * weights * tokens
+    """Forward + backward FLOPs of the backbone's blocks at ``tokens`` tokens: per weight and token
+    2 forward and 2 for the gradient of its input, and 2 more for its own gradient if it trains
+    (a frozen LoRA backbone: about 4; the plain DT, trained in full: 6)."""
+    mats = [p for n, p in model.transformer.named_parameters()
+            if p.dim() == 2 and "embed" not in n and "wte" not in n and "wpe" not in n]
+    return float(tokens) * sum((6.0 if p.requires_grad else 4.0) * p.numel() for p in mats)
 
 
 def main() -> None:
