@@ -169,6 +169,7 @@ def _every_page(tmp_path, monkeypatch, llm_crdt=1.5, dt=1.0):
     pages = {"01_system_model": {"table1_ceiling": {"mean": 2.384, "min": 2.35, "max": 2.44}},
              "03_offline_comparison": {"methods": methods, "behaviour_dataset": ci(1.0, 0.01), "upper_bound": 2.0,
                                        "budget_check": ok(methods), "paper": {"llm_crdt": 2.2975},
+                                       "paired": {"llm_crdt-llm_dt": ci(llm_crdt - 1.0, 0.05)},
                                        "reference": {"planner": ci(1.8, 0.01), "random": ci(0.5, 0.1)}}}
     for s, vals in (("n_devices", ["50", "150"]), ("d_max", ["10", "30"]), ("omega_max", ["0.6", "1.2"]),
                     ("height", ["60", "100", "200"])):
