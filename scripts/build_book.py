@@ -287,6 +287,7 @@ def notebook_parameters(notebook: Path) -> list[tuple[str, str, str]]:
             default, comment = default.strip(), comment.strip()
             if default == "None":  # "None: the profile's values" reads as its own default, in words
                 default, comment = "unset", comment.removeprefix("None:").strip()
+            comment = comment.replace("None:", "unset:")
             out.append((name.strip(), default, comment))
     return out
 
@@ -374,29 +375,32 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
     lines += ["", "## Packages", "", "| package | version |", "|:--|:--|"]
     lines += [f"| {p} | {_version(p)} |" for p in KEY_PACKAGES]
     lines += ["", "## Machine", "", "| property | value |", "|:--|:--|"]
-    lines += [f"| {k.replace('_', ' ')} | {v} |" for k, v in machine.items()]
+    lines += [f"| {k.replace('_', ' ')} | {({True: 'yes', False: 'no'}.get(v, v) if isinstance(v, bool) else v)} |"
+              for k, v in machine.items()]
     lines += ["", "## Install and rebuild", "",
               "On Linux with Python 3 and `make`: clone the repository at the commit above, then", "", "```",
-              "make venv                  # .venv from environment.lock: every package pinned, installed with --no-deps",
-              f"make book PROFILE={profile}   # train every job, execute every page, render _build/html",
-              "make test                  # the test suite", "```", "",
+              "make venv          # .venv from environment.lock (pip --no-deps)",
+              f"make book PROFILE={profile}",
+              "make test          # the test suite", "```", "",
               "`environment.lock` pins every package and its version (`make lock` writes it from `requirements.in`). "
               "Trained models are cached in `.cache/uavdc` (or `$UAVDC_CACHE`) and the results files are written "
               "to `results/<profile>/` (or `$UAVDC_RESULTS`); the links in the table above download this build's.",
               "", "## The parameters of each notebook", "",
               "Each notebook declares its parameters in its first code cell (tagged `parameters`, hidden on its page); "
               "papermill replaces them, e.g.", "", "```",
-              ".venv/bin/papermill notebooks/07_lora_rank.ipynb out.ipynb -p profile smoke -y \"ranks: [0, 16]\"",
-              ".venv/bin/papermill notebooks/05_dataset_quality.ipynb out.ipynb -p profile cpu -y \"overrides: {dt.steps: 400}\"",
+              ".venv/bin/papermill notebooks/07_lora_rank.ipynb out.ipynb \\",
+              "    -p profile smoke -y \"ranks: [0, 16]\"",
+              ".venv/bin/papermill notebooks/05_dataset_quality.ipynb out.ipynb \\",
+              "    -p profile cpu -y \"overrides: {dt.steps: 400}\"",
               "```", "",
               "`overrides` is a mapping of dotted profile settings (`section.field`, or `section.method.field` for one "
-              "method, e.g. `baselines.td3_bc.steps`) applied on top of the profile; a page run with overrides writes "
+              "method, e.g. `behaviour.sac.total_timesteps`) applied on top of the profile; a page run with overrides writes "
               "its results to `results/<profile>-<hash>/`, never over the book's. A bad value stops the page in its "
               "first cells with a message that names the parameter.", "",
-              "| notebook | parameter | default | what it is |", "|:--|:--|:--|:--|"]
+              "| notebook (`notebooks/`) | parameter | default | what it is |", "|:--|:--|:--|:--|"]
     for nb in dict.fromkeys(p["notebook"] for p in load_pages() if "notebook" in p):
         for name, default, what in notebook_parameters(ROOT / nb):
-            lines.append(f"| `{nb}` | `{name}` | `{default}` | {what or '–'} |")
+            lines.append(f"| `{Path(nb).stem}` | `{name}` | `{default}` | {what or '–'} |")
     lines += ["", "## How to cite", "", "The paper:", "", "```bibtex", CITATION, "```", "",
               f"This book: the repository at commit `{commit}`, built at profile `{profile}` (this page).", ""]
     path = out_dir / "reproducibility.md"

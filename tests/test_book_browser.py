@@ -56,8 +56,10 @@ function check() {
   }).map(function (img) { return img.getAttribute('src'); });
   var admonitions = Array.prototype.slice.call(art.querySelectorAll('.admonition')).map(function (a) {
     return a.innerText.slice(0, 300); });
+  var rows = Array.prototype.slice.call(art.querySelectorAll('tr')).map(function (tr) {
+    return Array.prototype.slice.call(tr.cells).map(function (c) { return c.innerText.trim(); }); });
   var pre = document.createElement('pre'); pre.id = '__uavdc_check';
-  pre.textContent = JSON.stringify({text: art.innerText, wide: wide.slice(0, 20), n_wide: wide.length,
+  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, wide: wide.slice(0, 20), n_wide: wide.length,
                                     images: imgs.length, uncaptioned: uncaptioned, admonitions: admonitions,
                                     column: Math.round(col.width)});
   document.body.appendChild(pre);
@@ -102,9 +104,9 @@ def inspect(html: Path, browser: str) -> dict:
 
 
 # "At Table I's system" says where a number was measured: only true where the build's system is Table I's.
-TABLE_I_CLAIM = re.compile(r"\b(?:at|on|in|with|for) Table I's system")
+TABLE_I_CLAIM = re.compile(r"\b(?:at|on|in|with|for) Table I['’]s system")
 # A figure number of the paper (the book numbers its own figures 8.1, 8.2, ...): it must say "paper".
-PAPER_FIGURE = re.compile(r"\bFigs?\. \d+(?!\.\d)")
+PAPER_FIGURE = re.compile(r"\bFigs?\. \d+(?!\d)(?!\.\d)")
 STUDY_PAGES = ("generated/04_", "generated/05_", "generated/06_", "generated/07_", "generated/08_")
 
 
@@ -115,20 +117,22 @@ def _snippet(text: str, i: int) -> str:
 def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
     """What a page says against what it measured (issue 23): each check one class of defect a
     program can see in the text a reader gets."""
-    text, out = found["text"], []
+    text, out = found["text"].replace("’", "'"), []  # the book sets curly apostrophes
     if not table_i:
         for m in TABLE_I_CLAIM.finditer(text):
             out.append(f"says {m.group(0)!r} at a profile whose system is not Table I's: …{_snippet(text, m.start())}…")
     for m in PAPER_FIGURE.finditer(text):
-        if not re.search(r"paper(?:'s)? $", text[max(0, m.start() - 9):m.start()]):
+        if not re.search(r"paper(?:['’]s)? $", text[max(0, m.start() - 9):m.start()], re.I):
             out.append(f"{m.group(0)!r} without 'paper' (the book's own figures are numbered too): "
                        f"…{_snippet(text, m.start())}…")
-    for line in text.splitlines():  # a table row of the claims: its cells are separated by tabs
-        if re.search(r"\tnot tested\t", line) and not (re.search(r"profile \w+", line) and "core-hours" in line):
+    rows = found.get("rows", [])
+    for row in rows:  # a claims table's row whose verdict badge reads "not tested"
+        line = " | ".join(row)
+        if "not tested" in row and not (re.search(r"profile \w+", line) and "core-hours" in line):
             out.append(f"a 'not tested' row names no profile and cost that would test it: {line[:160]!r}")
+    cells = [c.replace("−", "-") for row in rows for c in row]
     for m in re.finditer(r"by a constant ([+−-][\d,]+)", text):
-        cells = [c.strip() for ln in text.splitlines() if "\t" in ln for c in ln.split("\t")]
-        if m.group(1).replace("−", "-") not in [c.replace("−", "-") for c in cells]:
+        if m.group(1).replace("−", "-") not in cells:
             out.append(f"the text's constant {m.group(1)} is in no table cell of the page")
     if page == "book/intro":
         for what, pattern in (("the CPU cores", r"\d+ CPU cores"), ("the CPU family", r"CPU (?:cores )?of family \S+"),
@@ -138,7 +142,7 @@ def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
             if not re.search(pattern, text):
                 out.append(f"the landing page does not name {what}")
     if page.startswith(STUDY_PAGES):
-        if not any(a.startswith("This page's verdict") for a in found["admonitions"]):
+        if not any(a.replace("’", "'").startswith("This page's verdict") for a in found["admonitions"]):
             out.append("a study page without its own verdict")
         if "smaller budgets than the main comparison" in text and "run at the main comparison's budgets" in text:
             out.append("says both that the studies run at smaller budgets and at the main comparison's")
@@ -223,27 +227,27 @@ def test_the_content_checks_catch_what_they_look_for(tmp_path):
         page.write_text(f"<html><body><article class='bd-article' style='width:900px'>{body}</article></body></html>")
         return inspect(page, browser)
 
-    row = ("<table><tr><th>claim</th><th>verdict</th><th>note</th></tr><tr><td>Below 40 %</td>"
-           "<td><span>not tested</span></td><td>{note}</td></tr></table>")
-    bad = found("<p>The schedulers at Table I's system (Fig. 7).</p>"
+    row = ("<table><tr><th>claim</th><th>verdict</th><th>note</th></tr><tr><td><p>Below 40 %</p></td>"
+           "<td><p><span>not tested</span></p></td><td><p>{note}</p></td></tr></table>")
+    bad = found("<p>The schedulers at Table I’s system (Fig. 7; see Fig. 10.1).</p>"
                 "<p>The totals differ by a constant −5 parameters.</p><table><tr><td>r = 0</td><td>+5</td></tr></table>"
                 + row.format(note="no fraction below 40 %"))
     p = content_problems(bad, "generated/06_scheduler_comparison", table_i=False)
-    assert any(x.startswith("says \"at Table I's system\"") for x in p)
-    assert any("'Fig. 7' without 'paper'" in x for x in p)
+    assert any(x.startswith("says \"at Table I’s system\"") for x in p)
+    assert [x.split(" without")[0] for x in p if "without 'paper'" in x] == ["'Fig. 7'"]   # not the book's 10.1
     assert any("names no profile and cost" in x for x in p)
     assert any("constant −5 is in no table cell" in x for x in p)
     assert any("without its own verdict" in x for x in p)
-    good = found("<p>The schedulers at this build's system (the paper's Fig. 7; book Fig. 6.1).</p>"
+    good = found("<p>The schedulers at this build’s system (the paper’s Fig. 7; Paper Fig. 8; book Fig. 6.1).</p>"
                  "<p>The totals differ by a constant +5 parameters.</p><table><tr><td>r = 0</td><td>+5</td></tr></table>"
                  + row.format(note="tested at profile full: 695 jobs, 65.0 core-hours still to run"))
-    assert not content_problems({**good, "admonitions": ["This page's verdict — smoke profile"]},
+    assert not content_problems({**good, "admonitions": ["This page’s verdict — smoke profile"]},
                                 "generated/06_scheduler_comparison", table_i=False)
     # At Table I's system the words are true.
     assert not any(x.startswith("says") for x in content_problems(bad, "generated/06_x", table_i=True))
 
     both = {"text": "The studies run at smaller budgets than the main comparison. The studies run at the main "
-                    "comparison's budgets (no overrides).", "admonitions": ["This page's verdict"]}
+                    "comparison’s budgets (no overrides).".replace("’", "'"), "admonitions": ["This page’s verdict"]}
     assert any("says both" in x for x in content_problems(both, "generated/05_dataset_quality", True))
 
     landing = "Built at profile smoke (CPU family AVX2, decision transformers in fp32)."
