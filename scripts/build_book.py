@@ -311,7 +311,8 @@ def copy_results(profile: str, out_dir: Path = GENERATED) -> list[Path]:
 
 
 CITATION = """@article{chen2025llmcrdt,
-  title   = {Large Language Model-Empowered Decision Transformer for {UAV}-Enabled Data Collection},
+  title   = {Large Language Model-Empowered Decision Transformer
+             for {UAV}-Enabled Data Collection},
   author  = {Chen, Zhixiong and Wang, Jiangzhou and Shin, Hyundong and Nallanathan, Arumugam},
   journal = {arXiv preprint arXiv:2509.13934},
   year    = {2025}

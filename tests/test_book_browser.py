@@ -233,7 +233,7 @@ def test_the_content_checks_catch_what_they_look_for(tmp_path):
                 "<p>The totals differ by a constant −5 parameters.</p><table><tr><td>r = 0</td><td>+5</td></tr></table>"
                 + row.format(note="no fraction below 40 %"))
     p = content_problems(bad, "generated/06_scheduler_comparison", table_i=False)
-    assert any(x.startswith("says \"at Table I’s system\"") for x in p)
+    assert any(x.startswith("says \"at Table I's system\"") for x in p)
     assert [x.split(" without")[0] for x in p if "without 'paper'" in x] == ["'Fig. 7'"]   # not the book's 10.1
     assert any("names no profile and cost" in x for x in p)
     assert any("constant −5 is in no table cell" in x for x in p)
