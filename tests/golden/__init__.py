@@ -19,14 +19,22 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent / "smoke"
 FAMILY_FILE = "cpu_family.txt"
 
-REL_TOL = 1e-4
-"""How far two CPU families' smoke numbers may lie apart, relative to the larger magnitude (or
-absolute below :data:`ABS_FLOOR`). Measured: an AMD EPYC (AVX2) smoke build against the AMX copy
-differed by at most 3.3e-8 (relative); this AMX machine with its kernels limited to AVX2
-(``ATEN_CPU_CAPABILITY``, ``ONEDNN_MAX_CPU_ISA``, ``MKL_ENABLE_INSTRUCTIONS``) by the figure in
-``smoke/README.md``. The margin above those covers SB3's training, which amplifies a last-bit
-difference a little with every update; a changed formula moves numbers by far more."""
-ABS_FLOOR = 1e-9
+REL_TOL = 1e-3
+"""How far two CPU families' smoke numbers may lie apart: relative to the larger magnitude, or
+:data:`ABS_FLOOR` absolute, whichever is larger (numbers inside texts too, as the texts print them).
+Measured on the smoke book: this AMX machine against itself with its kernels limited to AVX2
+(``ATEN_CPU_CAPABILITY``, ``ONEDNN_MAX_CPU_ISA``, ``MKL_ENABLE_INSTRUCTIONS``) differed in about a
+thousand numbers: by at most 4.2e-4 absolute (an interval's lower end near zero, -0.02828 against
+-0.02786: SB3's training amplifies a last-bit difference with every update) and, beyond 1e-3
+absolute, by at most 2.6e-5 relative (a count of seeds printed in a text); the issue's AMD EPYC
+(AVX2) build differed from the AMX copy by 3.3e-8 relative in the numbers it quoted. A changed
+formula moves numbers by far more than either bound."""
+ABS_FLOOR = 1e-3
+"""In the results' units (MB/J for efficiencies): well below any difference the book reports."""
+_MACHINE_TEXT = re.compile(r"\d[\d.,]* core-hours")
+"""Figures that a results text takes from the machine's measured speed (a plan's core-hours): they
+differ between families as timings do, and between two runs of one family."""
+_NUMBER = re.compile(r"[-+]?\d[\d,]*\.?\d*(?:[eE][-+]?\d+)?")
 FAMILY_KEYS = ("cpu_family", "cpu_capability", "native_bf16")
 """Keys that name the machine, not a measurement: compared only within a family."""
 
@@ -37,10 +45,14 @@ def volatile(key: str) -> bool:
 
 
 def strip(value, drop: tuple[str, ...] = ()):
+    """The results without what two builds of the same numbers may differ in (see :func:`volatile`,
+    :data:`_MACHINE_TEXT`), and without the keys ``drop``."""
     if isinstance(value, dict):
         return {k: strip(v, drop) for k, v in value.items() if not volatile(str(k)) and k not in drop}
     if isinstance(value, list):
         return [strip(v, drop) for v in value]
+    if isinstance(value, str):
+        return _MACHINE_TEXT.sub("# core-hours", value)
     return value
 
 
@@ -51,6 +63,10 @@ def _close(e, a, rel: float) -> bool:
         if math.isnan(e) or math.isnan(a):
             return math.isnan(e) and math.isnan(a)
         return abs(e - a) <= max(rel * max(abs(e), abs(a)), ABS_FLOOR)
+    if isinstance(e, str) and isinstance(a, str) and e != a:  # the same words, numbers within tolerance
+        ne, na = _NUMBER.findall(e), _NUMBER.findall(a)
+        return (_NUMBER.sub("#", e) == _NUMBER.sub("#", a) and len(ne) == len(na)
+                and all(_close(float(x.replace(",", "")), float(y.replace(",", "")), rel) for x, y in zip(ne, na)))
     return e == a
 
 
@@ -78,7 +94,7 @@ def largest_relative_difference(expected, actual) -> float:
     if (isinstance(expected, (int, float)) and isinstance(actual, (int, float)) and not isinstance(expected, bool)
             and not isinstance(actual, bool) and not (math.isnan(expected) or math.isnan(actual))):
         scale = max(abs(expected), abs(actual))
-        return 0.0 if scale <= ABS_FLOOR else abs(expected - actual) / scale
+        return 0.0 if abs(expected - actual) <= ABS_FLOOR else abs(expected - actual) / scale
     return 0.0
 
 
