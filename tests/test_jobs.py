@@ -20,7 +20,8 @@ from uavdc_core.pipeline import experiments as ex
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = [("bc", 0), ("bc", 1), ("td3_bc", 0)]
-"""A small graph: the SAC agent that collects the smoke dataset, and three offline jobs on it."""
+"""A small graph: the SAC agents of seeds 0 and 1, which collect their seeds' smoke datasets, and
+three offline jobs on them."""
 
 
 def small_graph():
@@ -97,8 +98,9 @@ def test_a_killed_driver_resumes_and_computes_only_what_is_missing(tmp_path):
     os.environ["UAVDC_CACHE"] = str(cache_dir)
     try:
         before = {p.name: p.stat().st_mtime_ns for p in cache_dir.glob("job-*")}
-        missing = jobs.plan(small_graph())[-1]["to_run"]
-        assert 0 < missing <= len(SMALL)
+        graph = small_graph()
+        missing = jobs.plan(graph)[-1]["to_run"]
+        assert 0 < missing < len(graph) == len(SMALL) + 2   # the offline jobs and their two agents
         again = subprocess.run([sys.executable, "-c", script, "1"], env=env, capture_output=True, text=True)
         assert again.returncode == 0, again.stderr[-3000:]
         assert f"RAN {missing}" in again.stdout

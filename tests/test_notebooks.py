@@ -249,12 +249,10 @@ def test_a_parameter_the_page_does_not_have_is_an_error(tmp_path, monkeypatch):
 
 
 def _without_timings(obj):
-    if isinstance(obj, dict):
-        return {k: _without_timings(v) for k, v in obj.items()
-                if not (k.endswith(("wall_s", "_ms")) or k in ("commit", "train time (s)"))}
-    if isinstance(obj, list):
-        return [_without_timings(v) for v in obj]
-    return obj
+    """A results file less what two builds of the same numbers differ in: timings, the commit and
+    the plan's core-hours, which come from the cache's measured speed (golden.strip)."""
+    import golden
+    return golden.strip(obj)
 
 
 def test_same_commit_same_numbers_with_one_worker_or_two(smoke_book, tmp_path):

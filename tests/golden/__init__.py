@@ -41,7 +41,7 @@ FAMILY_KEYS = ("cpu_family", "cpu_capability", "native_bf16")
 
 def volatile(key: str) -> bool:
     """What differs between two builds of the same numbers: timings and the commit."""
-    return key == "commit" or key.endswith("wall_s") or key.endswith("_ms")
+    return key in ("commit", "train time (s)") or key.endswith("wall_s") or key.endswith("_ms")
 
 
 def strip(value, drop: tuple[str, ...] = ()):
