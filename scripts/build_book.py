@@ -264,14 +264,6 @@ def _machine() -> dict:
     return info
 
 
-def _precision(profile: str) -> dict:
-    """The CPU family and the DT precision this build ran with (what its results files record)."""
-    from uavdc_core import provenance
-    from uavdc_core.profiles import load_profile
-    sections = load_profile(profile).to_dict()["sections"]
-    return provenance.describe((sections.get("dt") or {}).get("precision", "fp32"))
-
-
 def notebook_parameters(notebook: Path) -> list[tuple[str, str, str]]:
     """(name, default, what it is) of each parameter a notebook declares in its ``parameters``
     cell, read from the cell itself (the page's copy of that cell is not shown)."""
@@ -333,7 +325,8 @@ def write_reproducibility(log: list[dict], profile: str, out_dir: Path = GENERAT
     from uavdc_core import provenance
     commit = provenance.commit(short=True) or "unknown"  # the results files' commit, from one place
     machine = _machine()
-    origin = _precision(profile)
+    from uavdc_core.report.results import origin as results_origin
+    origin = results_origin(profile)  # what the results files of this build record
     machine.update(origin)
     old_path.write_text(json.dumps({"profile": profile, "commit": commit, "machine": machine,
                                     "cache": {"built": built, "reused": reused}, "train_s": train_s,

@@ -43,13 +43,14 @@ def test_kernels_limited_to_avx2_are_another_family_without_native_bf16():
     """On any x86 machine: the variables that limit torch's kernels to AVX2 make it report an AVX2
     family without native bf16, and 'auto' then resolves to fp32 (on an AMX machine this is the
     emulation the closing notes measure: bf16 matmuls 40-65x slower than fp32)."""
+    import platform
+    if platform.machine() not in ("x86_64", "AMD64"):  # deliberate: an ARM laptop has no AVX2 to limit to
+        pytest.skip("AVX2 limits apply to x86 CPUs only")
     code = ("import json; from uavdc_core import provenance as p; "
             "print(json.dumps(p.describe('auto')))")
     out = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, **LIMITED_TO_AVX2),
                          capture_output=True, text=True, check=True)
     d = json.loads(out.stdout)
-    if d["machine"] not in ("x86_64", "AMD64"):
-        pytest.skip("AVX2 limits apply to x86 CPUs only")
     assert d["cpu_capability"] == "AVX2" and d["native_bf16"] is False and d["dt_precision"] == "fp32"
     assert d["cpu_family"].startswith("AVX2 (limited: ATEN_CPU_CAPABILITY=avx2")
     assert d["cpu_family"] != provenance.cpu_family()   # never the unlimited machine's family

@@ -38,17 +38,21 @@ LIMIT_VARIABLES = ("ATEN_CPU_CAPABILITY", "ONEDNN_MAX_CPU_ISA", "MKL_ENABLE_INST
 _BF16_FLAGS = ("amx_bf16", "avx512_bf16")
 
 
-@functools.lru_cache(maxsize=1)
 def commit(short: bool = False) -> str | None:
     """The commit of the checked-out package (None outside a git work tree): the one place that
     the results files, the landing page and the reproducibility page take it from."""
+    sha = _head()
+    return sha[:7] if sha and short else sha
+
+
+@functools.lru_cache(maxsize=1)
+def _head() -> str | None:
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
                              cwd=Path(__file__).resolve().parent)
     except (OSError, subprocess.SubprocessError):
         return None
-    sha = out.stdout.strip() if out.returncode == 0 else ""
-    return (sha[:7] if short else sha) or None
+    return (out.stdout.strip() if out.returncode == 0 else "") or None
 
 
 def cpu_capability() -> str:
@@ -121,6 +125,7 @@ def resolve_precision(precision: str, device: str = "cpu") -> str:
 
 
 _WARNED: set[str] = set()
+"""What this process has warned of already (``"bf16"``)."""
 
 
 def warn_if_emulated(precision: str, device: str) -> None:

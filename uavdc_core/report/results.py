@@ -24,7 +24,7 @@ import numpy as np
 from .. import provenance
 from ..cache import umask_mode
 
-__all__ = ["results_dir", "results_name", "save_results", "load_results"]
+__all__ = ["results_dir", "results_name", "save_results", "load_results", "origin"]
 
 
 def results_name(profile) -> str:
@@ -71,15 +71,22 @@ def _plain(obj: Any, where: str = "") -> Any:
     return obj
 
 
+def origin(profile) -> dict[str, Any]:
+    """What a results file of ``profile`` records of the machine: its CPU family and the precision
+    that the profile's ``dt.precision`` resolves to here (:func:`uavdc_core.provenance.describe`)."""
+    from ..profiles import load_profile
+    sections = load_profile(profile).to_dict()["sections"]
+    return provenance.describe((sections.get("dt") or {}).get("precision", "fp32"))
+
+
 def save_results(page: str, profile, data: dict[str, Any]) -> Path:
     """Write ``data`` to results/<name>/<page>.json atomically (see :func:`results_name`); returns
     the path."""
     from ..profiles import Profile
     path = results_dir(profile) / f"{page}.json"
     if isinstance(profile, Profile):
-        sections = profile.to_dict()["sections"]
-        origin = provenance.describe((sections.get("dt") or {}).get("precision", "fp32"))
-        data = {"profile_sections": sections, "commit": provenance.commit(), **origin, **data}
+        data = {"profile_sections": profile.to_dict()["sections"], "commit": provenance.commit(), **origin(profile),
+                **data}
         profile = profile.name
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{page}-", suffix=".json")
     try:
