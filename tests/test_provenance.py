@@ -108,6 +108,34 @@ def test_rates_are_kept_per_cpu_family(tmp_path):
     assert jobs.rates(tmp_path, "AVX512+AMX") == {"dt": 3.0}
 
 
+def test_a_rate_counts_the_jobs_cpu_seconds_not_the_wall_clock(tmp_cache, monkeypatch):
+    """On a busy machine a job waits for a core: its wall time grows, its own CPU time does not. A
+    job whose training sleeps 1 s records far less than 1 s; a wall-clock row written before CPU
+    time was kept still loads, and counts only until its method has a CPU-timed one."""
+    import time
+
+    from uavdc_core.learn import agents
+    from uavdc_core.pipeline import jobs
+
+    def sleeping(method, cfg, inputs, folder):
+        time.sleep(1.0)
+        return {"wall_s": 1.0, "n_trainable": 1, "n_total": 1, "curve": {}, "log": {}, "info": {}}
+
+    monkeypatch.setattr(agents, "train_job", sleeping)
+    prof, job = ex.load_profile("smoke"), ex.Job("td3", 0)
+    units = ex.budget_units(prof, job)
+    tmp_cache.mkdir(parents=True)
+    old = {"method": "td3", "seconds_per_unit": 1.0 / units, "cpu_family": provenance.cpu_family()}
+    (tmp_cache / jobs._RATES).write_text(json.dumps(old) + "\n")
+    assert jobs.rates() == {"td3": pytest.approx(1.0 / units)}
+    ex.train(prof, job)
+    jobs._record_rate(jobs.Node(ex.job_key(prof, job), prof, job))
+    row = json.loads((tmp_cache / jobs._RATES).read_text().splitlines()[-1])
+    assert row["wall_s"] == 1.0 and row["cpu_s"] < 0.5  # it slept
+    assert row["seconds_per_unit"] == pytest.approx(row["cpu_s"] / units)
+    assert jobs.rates() == {"td3": pytest.approx(row["seconds_per_unit"])}
+
+
 def test_the_plan_says_its_cost_before_a_run(tmp_cache, monkeypatch):
     from uavdc_core.pipeline import jobs
 

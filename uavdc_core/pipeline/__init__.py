@@ -1,5 +1,6 @@
-"""From profiles to cached results: the offline datasets of a profile (``datasets``), the job
-registry and the evaluations (``experiments``), the studies' points (``studies``), the job graph and
-its executors (``jobs``) and the ``uavdc`` command (``cli``)."""
+"""From profiles to cached results, in layers: the offline datasets of a profile (``datasets``), what
+a job is and its keys (``registry``), the job graph and its executors (``jobgraph``), training and
+evaluation of jobs (``experiments``), the critics' evidence (``critic``), the studies' points
+(``studies``), the book's graph (``jobs``) and the ``uavdc`` command (``cli``)."""
 
 RESULT_NEUTRAL = True  # a folder's docstring; its modules decide results (see cache.code_version)

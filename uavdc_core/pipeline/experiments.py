@@ -9,12 +9,17 @@ interrupted sweep resumes at the first missing job, and a sweep could be spread 
 The eight methods of the paper, in its order: TD3 and SAC (online; the behaviour agents trained
 with each training seed), TD3+BC, SAC-N and BC (offline MLP baselines), DT, LLM-DT and LLM-CRDT
 (the decision transformers).
+
+What a job is (the methods, its fields, its cache keys and its cost) is defined in :mod:`registry`,
+and the graph that plans and runs many jobs in :mod:`jobgraph`; the names the pages use of them
+are importable from here too.
 """
 from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 import json
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
@@ -22,8 +27,12 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from .. import cache
-from ..checks import Checked, choice, integer, number, spec
-
+from . import jobgraph
+from .jobgraph import _die_with_parent, default_workers  # noqa: F401  (named here too)
+from .registry import (BASELINES, CHECKPOINTS, DT_FAMILY, LABELS, LEARNERS, METHODS, ONLINE,  # noqa: F401
+                       _FP32_FACTOR, _SECONDS_PER_UNIT, Evals, Job, Learner, Task, _code, _curve_seeds,
+                       _eval_config, _eval_keys, _is_cached, _job_config, budget_units, builtin_rate,
+                       dataset_seed, eval_pairs, job_key, tasks)
 from ..sim.evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
 from ..profiles import Profile, load_profile
 
@@ -31,68 +40,6 @@ __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", 
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
            "reference", "job_key", "budget_check", "plateau_test", "paired_difference", "PLATEAU_MARGIN",
            "budget_units", "builtin_rate", "dataset_seed"]
-
-
-@dataclass(frozen=True)
-class Learner:
-    """One method of the comparison, as the experiments see it.
-
-    ``module`` implements ``train_job(method, config, inputs, folder) -> record`` and
-    ``load_job(folder, checkpoint) -> policy``; its import closure is the code version of the
-    method's cache entries (:func:`uavdc_core.cache.code_version`). ``section`` is the profile
-    section its config class reads; ``config.for_method(name)`` (or ``for_algo``) picks the
-    fields that determine its model. Adding a method is one module plus one line below.
-    """
-
-    name: str
-    label: str
-    module: str
-    section: str
-    config_class: str
-    online: bool = False
-
-    def impl(self):
-        import importlib
-        return importlib.import_module(self.module)
-
-    def config(self, profile: Profile, job: "Job"):
-        cfg = profile.section(self.section, getattr(self.impl(), self.config_class), variant=self.name)
-        return cfg.replace(**dict(job.dt_overrides)) if job.dt_overrides else cfg
-
-    def own_config(self, cfg) -> dict[str, Any]:
-        return cfg.for_algo(self.name) if self.online else cfg.for_method(self.name)
-
-
-LEARNERS: dict[str, Learner] = {l.name: l for l in (
-    Learner("td3", "TD3", "uavdc_core.learn.agents", "behaviour", "BehaviourConfig", online=True),
-    Learner("sac", "SAC", "uavdc_core.learn.agents", "behaviour", "BehaviourConfig", online=True),
-    Learner("td3_bc", "TD3+BC", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
-    Learner("sac_n", "SAC-N", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
-    Learner("bc", "BC", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
-    Learner("dt", "DT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
-    Learner("llm_dt", "LLM-DT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
-    Learner("llm_crdt", "LLM-CRDT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
-)}
-ONLINE = tuple(m for m, l in LEARNERS.items() if l.online)
-BASELINES = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.learn.baselines")
-DT_FAMILY = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.learn.crdt")
-METHODS = tuple(LEARNERS)
-LABELS = {m: l.label for m, l in LEARNERS.items()}
-CHECKPOINTS = ("last", "half")
-
-
-@dataclass(frozen=True)
-class Job(Checked):
-    """One trained model: a pure function of these fields (and the profile's sections)."""
-
-    method: str = spec(rule=choice(*METHODS))
-    seed: int = spec(0, integer(0))
-    dataset: str = spec("sac", choice(*ONLINE))
-    """Which behaviour agent collected the training data ("sac" or "td3"); unused by online methods."""
-    fraction: float = spec(1.0, number(0, 1, low_open=True))
-    """Share of the dataset's trajectories used (a view, Fig. 6 (c))."""
-    dt_overrides: tuple[tuple[str, Any], ...] = ()
-    """Changes to the method's profile section for this job (e.g. lora_rank, context_len)."""
 
 
 @dataclass
@@ -130,8 +77,7 @@ class JobInputs:
 def _step_estimate(profile: Profile, job: Job) -> float | None:
     if job.method not in DT_FAMILY:
         return None
-    from .jobs import rates
-    rate = rates().get(job.method, builtin_rate(profile, job))
+    rate = jobgraph.rates().get(job.method, builtin_rate(profile, job))
     return rate * budget_units(profile, job) / LEARNERS[job.method].config(profile, job).steps
 
 
@@ -150,51 +96,15 @@ def _full_dataset(profile: Profile, algo: str, seed: int = 0):
     return _LOADED[key]
 
 
-def dataset_seed(job: Job) -> int:
-    """The seed of the behaviour agent whose dataset an offline job trains on: its own training
-    seed. Each seed's model then trains on its own seed's dataset, so the variance of the behaviour
-    agent's training (chaotic in the floats: one SAC agent's dataset returned 1.735 on one CPU
-    family and 1.553 on another) lies inside the intervals over training seeds."""
-    return job.seed
-
-
 def _dataset(profile: Profile, job: Job):
     data = _full_dataset(profile, job.dataset, dataset_seed(job))
     return data if job.fraction >= 1.0 else data.subset(job.fraction, seed=0)
-
-
-def _curve_seeds(profile: Profile) -> list[int]:
-    return profile.evaluation.seeds[:profile.evaluation.curve_episodes]
 
 
 def _curve_fn(profile: Profile):
     """A cheap learning-curve evaluation: the first ``curve_episodes`` evaluation seeds (None:
     no curve)."""
     return curve_fn(profile.system, profile.evaluation.layout_seed, _curve_seeds(profile))
-
-
-def _code(job: Job) -> list[str]:
-    return [LEARNERS[job.method].module, "uavdc_core.sim.evaluation"]
-
-
-def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
-    """A job's own inputs, computed without loading or training anything: the behaviour agent's
-    key (online methods) or the dataset's key and the method's own config fields (offline)."""
-    learner = LEARNERS[job.method]
-    if learner.online:
-        from ..learn.agents import behaviour_key
-        return {"method": job.method, "behaviour_key": behaviour_key(profile, job.method, job.seed)}
-    from .datasets import dataset_key
-    return {"method": job.method, "seed": job.seed, "fraction": float(job.fraction),
-            "dataset_key": dataset_key(profile, job.dataset, dataset_seed(job)),
-            "config": learner.own_config(learner.config(profile, job)),
-            "curve_seeds": _curve_seeds(profile), "horizon": profile.system.horizon}
-
-
-def job_key(profile: str | Profile, job: Job) -> str:
-    """The cache key of a job (nothing is loaded or trained)."""
-    profile = load_profile(profile)
-    return cache.entry_key(f"job-{job.method}", _job_config(profile, job), cache.code_version(_code(job)))
 
 
 def _build(profile: Profile, job: Job, folder: Path) -> None:
@@ -205,7 +115,13 @@ def _build(profile: Profile, job: Job, folder: Path) -> None:
     if not learner.online:
         inputs.dataset = _dataset(profile, job)
     with fixed_threads(cfg.torch_threads):
+        cpu, wall = time.process_time(), time.perf_counter()
         record = learner.impl().train_job(job.method, cfg, inputs, folder)
+        cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
+    # This process's own CPU seconds, for the plan's rates (a busy machine inflates the wall time);
+    # none when the training took longer than this call (a behaviour agent found in the cache).
+    if wall >= float(record["wall_s"]):
+        record["cpu_s"] = cpu
     (folder / "record.json").write_text(json.dumps(record))
 
 
@@ -243,64 +159,6 @@ def evaluate_job(profile: str | Profile, trained: Trained, scheduler: str = "opt
                               compute, _code(trained.job))
 
 
-def default_workers() -> int:
-    """Parallel training processes: ``$UAVDC_WORKERS``, else one per core (at most 4) on a CPU
-    machine and 1 with a GPU."""
-    import os
-    if "UAVDC_WORKERS" in os.environ:
-        return max(1, int(os.environ["UAVDC_WORKERS"]))
-    try:
-        import torch
-        if torch.cuda.is_available():
-            return 1
-    except ImportError:
-        pass
-    return max(1, min(4, os.cpu_count() or 1))
-
-
-Task = tuple[Profile, Job]
-"""A job of a profile: the unit of work of :func:`prefetch` (which also takes (profile, job,
-schedulers, checkpoints))."""
-
-
-def tasks(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,
-          **job_fields) -> list[Task]:
-    """The (profile, job) pairs of ``methods`` x training ``seeds`` (default: the profile's)."""
-    profile = load_profile(profile)
-    seeds = list(profile.evaluation.train_seeds if seeds is None else seeds)
-    return [(profile, Job(m, s, **job_fields)) for m in methods for s in seeds]
-
-
-def _eval_config(profile: Profile, entry_name: str, scheduler: str, checkpoint: str = "last") -> dict[str, Any]:
-    out = {"entry": entry_name, "scheduler": scheduler, "seeds": profile.evaluation.seeds,
-           "system": profile.system.to_dict(), "torch_threads": profile.evaluation.torch_threads}
-    if checkpoint != "last":
-        out["checkpoint"] = checkpoint
-    return out
-
-
-Evals = tuple[tuple[str, str], ...]
-"""The evaluations a job needs, as (scheduler, checkpoint) pairs."""
-
-
-def eval_pairs(schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> Evals:
-    """Every scheduler at every checkpoint."""
-    return tuple((s, c) for s in schedulers for c in checkpoints)
-
-
-def _eval_keys(profile: Profile, job: Job, key: str, evals: Iterable[tuple[str, str]]) -> list[str]:
-    """The cache keys of the evaluations ``evals`` of the job whose key is ``key``."""
-    code = cache.code_version(_code(job))
-    return [cache.entry_key("eval", _eval_config(profile, key, s, c), code) for s, c in evals]
-
-
-def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> bool:
-    """Whether the job's model and its evaluations under every scheduler are in the cache."""
-    key = job_key(profile, job)
-    return all(cache.lookup_key(k) is not None
-               for k in [key, *_eval_keys(profile, job, key, eval_pairs(schedulers, checkpoints))])
-
-
 def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] = ()) -> Job:
     """One worker process's task: train, run each (scheduler, checkpoint) evaluation and, for an
     agent, collect its dataset at each profile in ``collects``. Every step fixes its own
@@ -315,52 +173,10 @@ def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] 
     return job
 
 
-# Training seconds per unit of budget on one core of the 2-core build machine, measured on the
-# cpu build of this commit's parent (job records' wall_s / units; evaluations excluded). Units:
-# environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and steps x batch x K x
-# blocks (the decision transformers). Only the order of jobs depends on them.
-_SECONDS_PER_UNIT = {"sac": 3.8e-3, "td3": 2.4e-3, "bc": 2.4e-3, "td3_bc": 7.5e-3, "sac_n": 1.7e-2,
-                     "dt": 3.0e-4, "llm_dt": 2.5e-4, "llm_crdt": 4.3e-4}
-_FP32_FACTOR = 2.5
-"""The decision transformers' rates above are bf16 on AMX; in fp32 a step costs about this much
-more (a cpu-profile DT step: 0.52 s in fp32 on AVX2, 0.21 s in bf16 on AMX; fp32 on AMX is 1.6-2.2x).
-The MLP learners and SB3's agents are bound by per-step overhead and run alike on both families."""
-
-
-def builtin_rate(profile: Profile, job: Job) -> float:
-    """The built-in seconds per unit of a job, for the precision its config resolves to here."""
-    rate = _SECONDS_PER_UNIT[job.method]
-    if job.method in DT_FAMILY and LEARNERS[job.method].config(profile, job).precision == "fp32":
-        rate *= _FP32_FACTOR
-    return rate
-
-
-def budget_units(profile: Profile, job: Job) -> int:
-    """A job's training budget in the units of :data:`_SECONDS_PER_UNIT`."""
-    learner = LEARNERS[job.method]
-    cfg = learner.config(profile, job)
-    if learner.online:
-        return int(cfg.total_timesteps)
-    if job.method in DT_FAMILY:
-        return int(cfg.steps * cfg.batch_size * cfg.context_len * (cfg.n_layers or 30))
-    return int(cfg.steps)
-
-
-def _die_with_parent() -> None:
-    """Pool-worker initialiser: the kernel kills the worker when its parent dies (Linux), so a
-    killed build leaves no worker behind."""
-    import ctypes
-    import signal
-    try:
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        pass
-
-
 def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), workers: int | None = None,
              progress: bool = True, checkpoints: Iterable[str] = ("last",)) -> None:
     """Train and evaluate every (profile, job) missing from the cache with ``workers`` processes:
-    the local executor of the job graph (:mod:`uavdc_core.pipeline.jobs`).
+    the local executor of the job graph (:mod:`uavdc_core.pipeline.jobgraph`).
 
     The work of many profiles (all the points of a sweep) goes into one pool, so that no core
     waits for a point to finish. An offline job waits for its dataset, which the profile's agent
@@ -368,12 +184,11 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
     jobs to finish are short ones. Nothing is started when everything is cached; with one worker
     nothing is done here (the callers compute lazily, in order).
     """
-    from . import jobs
-
     workers = default_workers() if workers is None else workers
     if workers <= 1:
         return
-    jobs.run(jobs.graph(work, schedulers, checkpoints), "local", workers=workers, progress=progress)
+    jobgraph.run(jobgraph.graph(work, schedulers, checkpoints), "local", workers=workers, progress=progress,
+                 work=_work)
 
 
 def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,
