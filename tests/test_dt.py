@@ -272,3 +272,76 @@ def test_discounted_returns_by_hand():
             "terminations": np.zeros(1, bool), "truncations": np.ones(1, bool)}]
     g = discounted_returns(OfflineDataset.from_episodes(eps), 0.5)
     np.testing.assert_allclose(g, [1.0 + 0.5 * 2.0, 2.0, 4.0])   # never across an episode's end
+
+
+def _trainable(trained):
+    return {n: p.detach().clone() for n, p in trained.model.named_parameters() if p.requires_grad}
+
+
+def test_llm_crdt_at_lambda_zero_is_llm_dt_exactly(dataset, tiny_gpt2):
+    """Same seed, same segments: with lambda = 0 the critics train beside the DT without touching it,
+    so LLM-CRDT - LLM-DT measures the critic and nothing else. A nonzero lambda does move the DT."""
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=12, lr=3e-3, critic_lr=1e-3,
+                   lam_mode="normalised", device="cpu")
+    llm_dt = _trainable(train_dt("llm_dt", dataset, cfg, seed=3))
+    crdt0 = train_dt("llm_crdt", dataset, cfg.replace(lam=0.0, critic_warmup=5, critic_updates=2), seed=3)
+    assert crdt0.critics is not None and np.isfinite(crdt0.log["losses/critic"]).all()
+    assert set(llm_dt) == set(_trainable(crdt0))
+    for name, p in _trainable(crdt0).items():
+        assert torch.equal(p, llm_dt[name]), name
+    crdt1 = _trainable(train_dt("llm_crdt", dataset, cfg.replace(lam=1.0), seed=3))
+    assert any(not torch.equal(p, llm_dt[n]) for n, p in crdt1.items())
+
+
+def test_critic_warmup_fits_the_data_returns_and_q_keeps_its_units(dataset, tiny_gpt2):
+    """The warm-up regresses both critics onto G(s, a) of the data (their loss falls), the target
+    critics start from them, and the critics' reward scale never shows in a reported Q."""
+    from uavdc_core.learn.crdt import WARMUP_KEY, CRDTLearner, discounted_returns
+    base = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=16, steps=1, critic_lr=3e-3,
+                    critic_warmup=300, critic_precision="fp32", device="cpu")
+    g = torch.as_tensor(discounted_returns(dataset, base.gamma), dtype=torch.float32)
+    s, a = torch.as_tensor(dataset.observations), torch.as_tensor(dataset.actions)
+    fits = {}
+    for c in (1.0, 100.0):
+        cfg = base.replace(critic_reward_scale=c)
+        learner = CRDTLearner("llm_crdt", cfg, dataset.obs_dim, dataset.act_dim, 40, 1.0, seed=0)
+        with torch.no_grad():
+            before = float(((learner.q1(s, a) - g) ** 2).mean())
+        losses = learner.warm_up_critics(dataset, np.random.default_rng(0))
+        with torch.no_grad():
+            q = learner.q1(s, a)
+            fits[c] = float(((q - g) ** 2).mean())
+            for t, o in zip(learner.target_critics.parameters(), learner.critics.parameters()):
+                assert torch.equal(t, o)
+        assert len(losses) == 300 and np.mean(losses[-20:]) < 0.2 * np.mean(losses[:20])
+        assert fits[c] < 0.2 * before, (c, fits[c], before)
+    assert fits[100.0] < float(g.var())  # in the rewards' units, better than the mean
+    trained = train_dt("llm_crdt", dataset, base.replace(critic_warmup=3), seed=0)
+    assert len(trained.log[WARMUP_KEY]) == 3 and len(trained.log["step"]) == 1
+    with pytest.raises(ValueError, match="critic_precision"):
+        DTConfig(critic_precision="bf17")
+
+
+def test_q_guided_inference_picks_the_candidate_the_critics_value_most(dataset, env, tiny_gpt2):
+    from uavdc_core.learn.q_guided import QGuidedController
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=20, lr=3e-3, critic_lr=1e-3,
+                   critic_warmup=20, lam_mode="normalised", device="cpu")
+    trained = train_dt("llm_crdt", dataset, cfg, seed=0)
+    # one factor, 1: Algorithm 3 exactly
+    plain = run_episode(env, trained.controller(), seed=9, record=False).rewards
+    one = run_episode(env, QGuidedController(trained, factors=(1.0,)), seed=9, record=False).rewards
+    np.testing.assert_array_equal(plain, one)
+    # several: the flown action is the candidate of the largest min-Q, here at the first step
+    ctrl = QGuidedController(trained, factors=(0.5, 1.0, 2.0))
+    obs, _ = env.reset(seed=9)
+    ctrl.begin_episode(env)
+    a = torch.as_tensor(ctrl.act(obs))
+    s = torch.as_tensor(obs, dtype=torch.float32)[None]
+    with torch.no_grad():
+        cands = [ctrl.actions_for(ctrl.rtg * f)[0].clamp(-1, 1) for f in (0.5, 1.0, 2.0)]
+        q = [float(trained.critics(s, c[None]).min(dim=0).values) for c in cands]
+    np.testing.assert_allclose(a.numpy(), cands[int(np.argmax(q))].numpy(), atol=1e-6)
+    with pytest.raises(ValueError, match="needs critics"):
+        QGuidedController(train_dt("llm_dt", dataset, cfg.replace(steps=1), seed=0))
+    with pytest.raises(ValueError, match="factors"):
+        QGuidedController(trained, factors=(0.0, 1.0))

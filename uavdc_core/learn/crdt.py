@@ -35,8 +35,8 @@ from ..data.offline_data import OfflineDataset
 from .dt import DecisionTransformer
 from .networks import CriticEnsemble, soft_update
 
-__all__ = ["METHODS", "LOG_KEYS", "DTConfig", "TrainedDT", "DTController", "CRDTLearner", "train_dt",
-           "build_dt", "sample_segments", "n_step_td_targets", "count_parameters"]
+__all__ = ["METHODS", "LOG_KEYS", "WARMUP_KEY", "DTConfig", "TrainedDT", "DTController", "CRDTLearner", "train_dt",
+           "build_dt", "sample_segments", "discounted_returns", "n_step_td_targets", "count_parameters"]
 
 METHODS = ("dt", "llm_dt", "llm_crdt")
 LAM_MODES = ("literal", "normalised")
@@ -87,6 +87,18 @@ class DTConfig(Checked):
     mean |Q|, as TD3+BC and QT do, so lambda is scale free."""
     critic_hidden: int = spec(512, integer(1))
     critic_layers: int = spec(3, integer(1))
+    critic_warmup: int = spec(0, integer(0))
+    """Critic steps before the joint phase of Algorithm 2: Q_phi1 and Q_phi2 regress onto the data's
+    discounted returns (a Monte-Carlo evaluation of the data's actions, no DT pass), and the target
+    critics start from them. 0: the paper's critics start from their random initialisation."""
+    critic_updates: int = spec(1, integer(1))
+    """Critic gradient steps (eq. 24) per DT step, on the same window and its targets."""
+    critic_precision: str = spec("same", choice("same", "fp32"))
+    """'same': the critics run under the DT's precision; 'fp32': always in fp32 (they are small MLPs,
+    and bf16 values near Q = 0.03 lie 1-2e-4 apart, the size of one action's effect on a slot)."""
+    critic_reward_scale: float = spec(1.0, number(0, low_open=True))
+    """The critics learn Q of the rewards times this factor; every Q reported is divided back. With
+    ``lam_mode: normalised`` the DT's loss does not see the factor, only the critics' optimiser does."""
     rtg_scale: float | None = spec(None, number(0, low_open=True, optional=True))
     """R^ is divided by it before the encoder; None = the largest return in the dataset."""
     target_return: float | None = spec(None, number(optional=True))
@@ -108,7 +120,8 @@ class DTConfig(Checked):
     # (say lam) retrains only the methods that use it. A field not listed here counts for all.
     ONLY = {"lam": ("llm_crdt",), "lam_mode": ("llm_crdt",), "critic_lr": ("llm_crdt",),
             "critic_hidden": ("llm_crdt",), "critic_layers": ("llm_crdt",), "gamma": ("llm_crdt",),
-            "rho": ("llm_crdt",), "lora_rank": ("llm_dt", "llm_crdt"), "lora_alpha": ("llm_dt", "llm_crdt")}
+            "rho": ("llm_crdt",), "critic_warmup": ("llm_crdt",), "critic_updates": ("llm_crdt",),
+            "critic_precision": ("llm_crdt",), "critic_reward_scale": ("llm_crdt",), "lora_rank": ("llm_dt", "llm_crdt"), "lora_alpha": ("llm_dt", "llm_crdt")}
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -136,6 +149,17 @@ def _autocast(precision: str, device: torch.device):
     return torch.autocast(device.type, dtype=torch.bfloat16, enabled=precision == "bf16")
 
 
+def _critic_autocast(cfg: "DTConfig", device: torch.device):
+    return _autocast("fp32" if cfg.critic_precision == "fp32" else cfg.precision, device)
+
+
+def _q1(critics: CriticEnsemble, cfg: "DTConfig", device: torch.device, states: torch.Tensor,
+        actions: torch.Tensor) -> torch.Tensor:
+    """Q_phi1(s, a) in the rewards' units (MB/J): the critics' reward scale divided out."""
+    with _critic_autocast(cfg, device):
+        return critics.critics[0](states, actions).float() / cfg.critic_reward_scale
+
+
 # -- model construction ----------------------------------------------------------------------------
 def build_dt(method: str, cfg: DTConfig, obs_dim: int, act_dim: int, horizon: int,
              rtg_scale: float, seed: int = 0) -> DecisionTransformer:
@@ -149,8 +173,17 @@ def build_dt(method: str, cfg: DTConfig, obs_dim: int, act_dim: int, horizon: in
     return DecisionTransformer(backbone, info.hidden, obs_dim, act_dim, horizon, rtg_scale, info)
 
 
-def _critics(cfg: DTConfig, obs_dim: int, act_dim: int) -> CriticEnsemble:
-    return CriticEnsemble(obs_dim, act_dim, n=2, hidden=cfg.critic_hidden, layers=cfg.critic_layers)
+def _critics(cfg: DTConfig, obs_dim: int, act_dim: int, seed: int | None = None) -> CriticEnsemble:
+    """The twin critics; with ``seed``, initialised from their own random stream, so that adding
+    them leaves every other random draw of the run (the DT's) as it was."""
+    if seed is None:
+        return CriticEnsemble(obs_dim, act_dim, n=2, hidden=cfg.critic_hidden, layers=cfg.critic_layers)
+    with torch.random.fork_rng(devices=[]):
+        torch.manual_seed(seed + _CRITIC_SEED_OFFSET)
+        return CriticEnsemble(obs_dim, act_dim, n=2, hidden=cfg.critic_hidden, layers=cfg.critic_layers)
+
+
+_CRITIC_SEED_OFFSET = 7_777  # the critics' stream: their seed is the run's plus this
 
 
 def count_parameters(backbone_config, n_devices: int, lora_rank: int | str, lora_alpha: float = 32.0,
@@ -198,6 +231,25 @@ def _returns_to_go(data: OfflineDataset) -> np.ndarray:
         r = data.rewards[offs[k]:offs[k + 1]].astype(np.float64)
         rtg[offs[k]:offs[k + 1]] = np.cumsum(r[::-1])[::-1]
     return rtg.astype(np.float32)
+
+
+def discounted_returns(data: OfflineDataset, gamma: float) -> np.ndarray:
+    """G_t = sum_{j >= t} gamma^(j - t) r_j within each episode, for every row of the full arrays:
+    the value of the data's own actions, which the n-step targets of eq. (23) estimate."""
+    out = np.zeros(len(data.rewards), np.float64)
+    offs = data.episode_offsets
+    for k in range(len(offs) - 1):
+        g = 0.0
+        for i in range(offs[k + 1] - 1, offs[k] - 1, -1):
+            g = float(data.rewards[i]) + gamma * g
+            out[i] = g
+    return out
+
+
+def _view_rows(data: OfflineDataset) -> np.ndarray:
+    """The rows of the episodes a view holds."""
+    offs = data.episode_offsets
+    return np.concatenate([np.arange(offs[e], offs[e + 1]) for e in data.episodes])
 
 
 def sample_segments(data: OfflineDataset, rtg: np.ndarray, batch_size: int, context_len: int,
@@ -311,14 +363,26 @@ class DTController:
         self.actions[:, -1] = 0.0
         self.timesteps[:, -1] = self.t
         self.mask[:, -1] = True
+        action = self.decide()
+        self.actions[:, -1] = action
+        return action.clamp(-1.0, 1.0).cpu().numpy().astype(np.float32)
+
+    def decide(self) -> torch.Tensor:
+        """a^_t (E, act_dim) from the current contexts (Algorithm 3, line 4)."""
+        return self.actions_for(self.rtg)
+
+    def actions_for(self, rtg: torch.Tensor) -> torch.Tensor:
+        """a^_t for the current contexts with the returns-to-go track ``rtg`` (E', K); E' may be a
+        multiple of E (the contexts repeated), as a controller that compares several asks needs."""
+        reps = rtg.shape[0] // self.states.shape[0]
+        ctx = [x.repeat_interleave(reps, 0) if reps > 1 else x
+               for x in (self.states, self.actions, self.timesteps, self.mask)]
         was_training = self.model.training
         self.model.eval()
         with _autocast(self.precision, self.device):  # a^_t alone: the full pass's last row, fewer FLOPs
-            action = self.model.last_action(self.rtg, self.states, self.actions, self.timesteps, self.mask)
-        action = action.float()
+            action = self.model.last_action(rtg, *ctx)
         self.model.train(was_training)
-        self.actions[:, -1] = action
-        return action.clamp(-1.0, 1.0).cpu().numpy().astype(np.float32)
+        return action.float()
 
     def observe_batch(self, rewards: np.ndarray) -> None:
         self.R = self.R - np.asarray(rewards, dtype=np.float64)
@@ -370,6 +434,12 @@ class TrainedDT:
     @property
     def n_total(self) -> int:
         return int(self.parameter_counts["total"])
+
+    def q1(self, states: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        """Q_phi1(s, a) of the trained critics in the rewards' units (MB/J)."""
+        if self.critics is None:
+            raise ValueError(f"a {self.method} model has no critics: Q is for llm_crdt")
+        return _q1(self.critics, self.cfg, next(self.critics.parameters()).device, states, actions)
 
     def controller(self, target_return: float | None = None) -> DTController:
         """An Algorithm-3 controller; R^_1 = target_return (default: cfg.target_return or the
@@ -472,6 +542,8 @@ def _optimizer(model: DecisionTransformer, cfg: DTConfig) -> torch.optim.Optimiz
 
 
 LOG_KEYS = ("losses/action_mse", "losses/dt", "losses/critic", "losses/q_term", "q/mean", "q/std")
+WARMUP_KEY = "warmup/critic"
+"""The log's entry of the critics' warm-up losses (MB/J squared), one per warm-up step."""
 
 
 class CRDTLearner:
@@ -496,7 +568,7 @@ class CRDTLearner:
         self.regularised = method == "llm_crdt"
         self.critics = self.target_critics = self.target_dt = self.critic_optim = None
         if self.regularised:
-            self.critics = _critics(cfg, obs_dim, act_dim).to(self.device)
+            self.critics = _critics(cfg, obs_dim, act_dim, seed).to(self.device)
             self.target_critics = copy.deepcopy(self.critics).requires_grad_(False)
             self.critic_optim = torch.optim.AdamW(self.critics.parameters(), lr=cfg.critic_lr,
                                                   weight_decay=0.0, foreach=True)
@@ -505,6 +577,45 @@ class CRDTLearner:
 
     def batch(self, segments: dict[str, np.ndarray]) -> dict[str, torch.Tensor]:
         return {k: torch.as_tensor(v, device=self.device) for k, v in segments.items()}
+
+    def _critic_amp(self):
+        return _critic_autocast(self.cfg, self.device)
+
+    def _critic_step(self, states: torch.Tensor, actions: torch.Tensor, targets: torch.Tensor,
+                     where: torch.Tensor) -> float:
+        """One step of eq. (24) for both critics on (s, a) against fixed targets (scaled units)."""
+        with self._critic_amp():
+            q = self.critics(states, actions).float()                                      # (2, ...)
+        loss = sum(_masked_mean((q_h - targets) ** 2, where) for q_h in q)
+        self.critic_optim.zero_grad(set_to_none=True)
+        loss.backward()
+        nn.utils.clip_grad_norm_(self.critics.parameters(), self.cfg.grad_clip)
+        self.critic_optim.step()
+        return loss.item()
+
+    def warm_up_critics(self, data: OfflineDataset, rng: np.random.Generator) -> list[float]:
+        """``cfg.critic_warmup`` steps of Monte-Carlo evaluation of the data's actions: both critics
+        regress onto the discounted return G(s, a) of B x K rows of the data a step (as many
+        transitions as a DT step sees); the target critics then start from them. Without it the
+        bootstrap of eq. (23) carries value back at the pace of rho: after 800 steps the targets
+        still hold 0.995^800 ~ 2 % of their random initialisation."""
+        cfg = self.cfg
+        rows = _view_rows(data)
+        g = torch.as_tensor(discounted_returns(data, cfg.gamma) * cfg.critic_reward_scale,
+                            dtype=torch.float32, device=self.device)
+        obs = torch.as_tensor(data.observations, device=self.device)
+        act = torch.as_tensor(data.actions, device=self.device)
+        losses = []
+        for _ in range(cfg.critic_warmup):
+            idx = torch.as_tensor(rows[rng.integers(0, len(rows), cfg.batch_size * cfg.context_len)],
+                                  device=self.device)
+            losses.append(self._critic_step(obs[idx], act[idx], g[idx], torch.ones_like(g[idx], dtype=torch.bool))
+                          / cfg.critic_reward_scale ** 2)
+        self.target_critics.load_state_dict(self.critics.state_dict())
+        return losses
+
+    def q1(self, states: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        return _q1(self.critics, self.cfg, self.device, states, actions)
 
     def update(self, b: dict[str, torch.Tensor]) -> dict[str, float]:
         """One gradient step on a batch of segments (:func:`sample_segments`, as tensors)."""
@@ -516,18 +627,17 @@ class CRDTLearner:
         amp = _autocast(cfg.precision, self.device)
         if self.regularised:
             # Lines 7-9: a^_t from the target DT, n-step TD targets (eq. 23), critic loss (eq. 24).
-            with torch.no_grad(), amp:
-                a_t = self.target_dt.last_action(*inputs).float()                         # (B, act)
-                q_boot = self.target_critics(b["states"][:, -1], a_t).min(dim=0).values.float()   # (B,)
-            td, td_mask = n_step_td_targets(b["rewards"], b["terminals"], mask, q_boot, cfg.gamma)
-            with amp:
-                q_data = critics(b["states"][:, :-1], b["actions"][:, :-1]).float()       # (2, B, K-1)
-            critic_loss = sum(_masked_mean((q - td) ** 2, td_mask) for q in q_data)
-            self.critic_optim.zero_grad(set_to_none=True)
-            critic_loss.backward()
-            nn.utils.clip_grad_norm_(critics.parameters(), cfg.grad_clip)
-            self.critic_optim.step()
-            row["losses/critic"] = critic_loss.item()
+            # The critics learn in scaled units (critic_reward_scale); the losses are logged in MB/J.
+            c = cfg.critic_reward_scale
+            with torch.no_grad():
+                with amp:
+                    a_t = self.target_dt.last_action(*inputs).float()                     # (B, act)
+                with self._critic_amp():
+                    q_boot = self.target_critics(b["states"][:, -1], a_t).min(dim=0).values.float()  # (B,)
+            td, td_mask = n_step_td_targets(b["rewards"] * c, b["terminals"], mask, q_boot, cfg.gamma)
+            for _ in range(cfg.critic_updates):
+                critic_loss = self._critic_step(b["states"][:, :-1], b["actions"][:, :-1], td, td_mask)
+            row["losses/critic"] = critic_loss / c ** 2
 
         # Lines 10-11: the DT's actions at every step of the window and its loss (eq. 25).
         with amp:
@@ -535,15 +645,18 @@ class CRDTLearner:
         dt_loss = _masked_mean(((a_hat - b["actions"]) ** 2).sum(-1), mask)                # L_DT
         loss = dt_loss
         if self.regularised:
+            # lambda = 0 leaves the Q term out of the graph: the DT then trains exactly as LLM-DT's
+            # (same seed, same segments), so LLM-CRDT - LLM-DT measures the critic and nothing else.
             critics.requires_grad_(False)  # the Q term trains the DT, not the critic
-            with amp:
-                q_pi = critics.critics[0](b["states"], a_hat).float()                      # (B, K)
+            with torch.set_grad_enabled(cfg.lam > 0):
+                q_pi = self.q1(b["states"], a_hat if cfg.lam > 0 else a_hat.detach())     # (B, K), MB/J
             critics.requires_grad_(True)
-            scale = 1.0
+            scale = 1.0  # literal eq. (25): -lambda Q, Q in the rewards' units
             if cfg.lam_mode == "normalised":
                 scale = _masked_mean(q_pi.abs(), mask).detach().clamp(min=1e-6)
             q_term = -cfg.lam * _masked_mean(q_pi, mask) / scale
-            loss = dt_loss + q_term
+            if cfg.lam > 0:
+                loss = dt_loss + q_term
             q_real = q_pi.detach()[mask]
             row.update({"losses/q_term": q_term.item(), "q/mean": q_real.mean().item(),
                         "q/std": q_real.std().item() if q_real.numel() > 1 else 0.0})
@@ -615,6 +728,8 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
     trained = TrainedDT(method, cfg, model, learner.critics, obs_dim, act_dim, T, rtg_scale,
                         target_return, seed)
     log: dict[str, list[float]] = {"step": [], **{k: [] for k in LOG_KEYS}}
+    if learner.regularised and cfg.critic_warmup:  # its own random stream: the segments stay LLM-DT's
+        log[WARMUP_KEY] = learner.warm_up_critics(dataset, np.random.default_rng([seed, 1]))
     eval_s = 0.0
 
     def evaluate(step: int) -> None:

@@ -12,6 +12,9 @@ of the data's action on the same states) say whether eq. (25) can move the DT.
 * :func:`critic_evidence`: at the last checkpoint, on held-out segments: Q1(s, a) against the
   discounted return G(s, a) (gamma of eq. 23), and Q1(s, a^) with a^ the DT's own action from the
   window's real history;
+* :func:`q_guided_returns`: a trained LLM-CRDT flown with Q-guided inference (beyond the paper,
+  :mod:`uavdc_core.learn.q_guided`) on the evaluation episodes;
+* :func:`tuning_records`: what ``scripts/tune_critic.py`` measured on validation seeds;
 * :func:`critic_trend`: from the training log, the critic's TD loss (eq. 24) and its mean Q at half
   and at full budget, so that the budget check can ask whether the critic, too, stopped changing.
 """
@@ -23,8 +26,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..learn.crdt import discounted_returns  # noqa: F401  (the page reads it from here too)
+
 __all__ = ["HELD_OUT_EPISODES", "held_out_dataset", "discounted_returns", "critic_evidence", "critic_trend",
-           "critic_plateau"]
+           "critic_plateau", "q_guided_returns", "tuning_records", "tuning_summary"]
 
 HELD_OUT_EPISODES = 20
 
@@ -49,19 +54,6 @@ def held_out_dataset(profile, algo: str, seed: int, n: int = HELD_OUT_EPISODES):
         episodes = rollout(agent.model, make_behaviour_env(profile), seeds, mode, cfg.td3_sigma,
                            rng_seed=cfg.seed_base + 7919 + int(seed), batch_envs=cfg.batch_envs, progress=False)
     return OfflineDataset.from_episodes(episodes)
-
-
-def discounted_returns(data, gamma: float) -> np.ndarray:
-    """G_t = sum_{j >= t} gamma^(j - t) r_j within each episode, for every row of the dataset: the
-    value that the n-step targets of eq. (23) estimate for the data's own actions."""
-    out = np.zeros(len(data.rewards), np.float64)
-    offs = data.episode_offsets
-    for k in range(len(offs) - 1):
-        g = 0.0
-        for i in range(offs[k + 1] - 1, offs[k] - 1, -1):
-            g = float(data.rewards[i]) + gamma * g
-            out[i] = g
-    return out
 
 
 def critic_evidence(model, data, n_segments: int = 2000, seed: int = 0) -> dict[str, Any]:
@@ -89,8 +81,8 @@ def critic_evidence(model, data, n_segments: int = 2000, seed: int = 0) -> dict[
     with torch.inference_mode(), _autocast(model.cfg.precision, dev):
         a_hat = model.model.last_action(b["returns_to_go"], b["states"], b["actions"], b["timesteps"], b["mask"]).float()
         s_t, a_t = b["states"][:, -1], b["actions"][:, -1]
-        q_data = model.critics.critics[0](s_t, a_t).float().cpu().numpy().ravel()
-        q_pi = model.critics.critics[0](s_t, a_hat.clamp(-1, 1)).float().cpu().numpy().ravel()
+        q_data = model.q1(s_t, a_t).cpu().numpy().ravel()
+        q_pi = model.q1(s_t, a_hat.clamp(-1, 1)).cpu().numpy().ravel()
     scale = float(np.abs(q_data).mean()) or 1e-12
     return {"q_mean": float(q_data.mean()), "return_mean": float(ret.mean()),
             "q_over_return": float(q_data.mean() / ret.mean()) if ret.mean() else float("nan"),
@@ -127,3 +119,56 @@ def critic_plateau(trends: Sequence[dict[str, float]]) -> dict[str, Any]:
     plateau, and neither is its LLM-CRDT."""
     from .experiments import plateau_test
     return plateau_test([t["q_mean_full"] for t in trends], [t["q_mean_half"] for t in trends])
+
+
+def q_guided_returns(profile, trained, factors=None) -> "np.ndarray":
+    """Returns (MB/J) of one trained LLM-CRDT job (:func:`~uavdc_core.pipeline.experiments.train`) on
+    the profile's evaluation episodes under Q-guided inference (cached like every evaluation)."""
+    from .. import cache
+    from ..learn.crdt import TrainedDT
+    from ..learn.q_guided import DEFAULT_FACTORS, QGuidedController
+    from ..sim.evaluation import evaluate, fixed_threads, make_env
+    factors = tuple(DEFAULT_FACTORS if factors is None else factors)
+    ev = profile.evaluation
+
+    def compute():
+        model = TrainedDT.load(trained.entry / "model")
+        env = make_env(profile.system, layout_seed=ev.layout_seed)
+        with fixed_threads(ev.torch_threads):
+            return evaluate(QGuidedController(model, factors=factors), env, ev.seeds)
+
+    config = {"entry": trained.entry.name, "inference": "q-guided", "factors": list(factors), "seeds": ev.seeds,
+              "system": profile.system.to_dict(), "torch_threads": ev.torch_threads}
+    return cache.cached_value("eval", config, compute, ["uavdc_core.learn.q_guided", "uavdc_core.sim.evaluation"])
+
+
+def tuning_records(profile_name: str, folder=None) -> list[dict[str, Any]]:
+    """The records of ``scripts/tune_critic.py`` for a profile (``book/tuning/critic_<profile>.json``;
+    empty when it was not run there): one per critic setting and training seed, each scored on
+    validation seeds, with the commit and CPU family that made it."""
+    import json
+    from pathlib import Path
+    path = Path(folder or Path(__file__).resolve().parents[2] / "book" / "tuning") / f"critic_{profile_name}.json"
+    return json.loads(path.read_text()) if path.is_file() else []
+
+
+def tuning_summary(records: Sequence[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per setting (in the order first seen): the seeds, the mean validation return, the mean return of
+    the seeds' datasets, the held-out critic evidence and the validation return per R^_1 asked for,
+    each averaged over the seeds."""
+    out: dict[str, dict[str, Any]] = {}
+    for name in dict.fromkeys(r["variant"] for r in records):
+        rs = [r for r in records if r["variant"] == name]
+        mean = lambda f: float(np.mean([f(r) for r in rs]))  # noqa: E731
+        out[name] = {"seeds": [r["seed"] for r in rs], "overrides": rs[0]["overrides"],
+                     "validation_return": mean(lambda r: r["validation_return"]),
+                     "per_seed": [r["validation_return"] for r in rs],
+                     "dataset_return": mean(lambda r: r["dataset_return"]),
+                     "q_over_return": mean(lambda r: r["critic"]["q_over_return"]),
+                     "correlation": mean(lambda r: r["critic"]["correlation"]),
+                     "pull": mean(lambda r: r["critic"]["pull"]),
+                     "pull_positive_share": mean(lambda r: r["critic"]["pull_positive_share"]),
+                     "by_target_return": {k: mean(lambda r, k=k: r["by_target_return"][k]) for k in rs[0]["by_target_return"]},
+                     "train_wall_s": mean(lambda r: r["train_wall_s"]),
+                     "made_by": sorted({(r["commit"], r["cpu_family"], r["precision"]) for r in rs})}
+    return out

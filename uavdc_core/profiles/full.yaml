@@ -56,7 +56,10 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
                         # backbone's forward + backward, ~1.5x at 512 (benchmarks/bench_dt_train.py)
   lora_rank: 16
   lora_alpha: 32
-  lam: 1.0
+  critic_warmup: 2000    # Monte-Carlo warm-up of the critics (not in Algorithm 2): their Q / return on held-out
+                         # episodes 0.27 and 1.04 (seeds 0, 1) without it, 0.97 and 1.03 with it (validation seeds,
+  critic_precision: fp32 # scripts/tune_critic.py, book/tuning/); fp32 critics: the same critic on either CPU family
+  lam: 1.0               # 0.3 and 1 score as LLM-DT (lambda 0) on validation seeds; 3 collapses one seed (0.88)
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
   eval_every: 200
   dt:                   # the plain DT still rose from 400 to 800 steps (1.41 -> 1.57 MB/J, seeds within 0.04)
