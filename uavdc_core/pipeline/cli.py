@@ -106,7 +106,7 @@ def _cache_gc(args) -> int:
 
     keep: set[str] = set()
     for profile in args.keep_profile:
-        keep |= jobs.referenced_keys(jobs.book_graph(profile))
+        keep |= jobs.book_keys(profile)
     root = cache.cache_root()
     drop = sorted(n for n in cache.entry_names(root) if n.startswith(_GRAPH_KINDS) and n not in keep)
     freed = 0

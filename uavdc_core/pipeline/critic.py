@@ -29,7 +29,7 @@ import numpy as np
 from ..learn.crdt import discounted_returns  # noqa: F401  (the page reads it from here too)
 
 __all__ = ["HELD_OUT_EPISODES", "held_out_dataset", "discounted_returns", "critic_evidence", "critic_trend",
-           "critic_plateau", "q_guided_returns", "tuning_records", "tuning_summary"]
+           "critic_plateau", "q_guided_returns", "q_guided_keys", "tuning_records", "tuning_summary"]
 
 HELD_OUT_EPISODES = 20
 
@@ -121,6 +121,15 @@ def critic_plateau(trends: Sequence[dict[str, float]]) -> dict[str, Any]:
     return plateau_test([t["q_mean_full"] for t in trends], [t["q_mean_half"] for t in trends])
 
 
+_Q_GUIDED_CODE = ["uavdc_core.learn.q_guided", "uavdc_core.sim.evaluation"]
+
+
+def _q_guided_config(profile, entry_name: str, factors) -> dict[str, Any]:
+    ev = profile.evaluation
+    return {"entry": entry_name, "inference": "q-guided", "factors": list(factors), "seeds": ev.seeds,
+            "system": profile.system.to_dict(), "torch_threads": ev.torch_threads}
+
+
 def q_guided_returns(profile, trained, factors=None) -> "np.ndarray":
     """Returns (MB/J) of one trained LLM-CRDT job (:func:`~uavdc_core.pipeline.experiments.train`) on
     the profile's evaluation episodes under Q-guided inference (cached like every evaluation)."""
@@ -137,9 +146,18 @@ def q_guided_returns(profile, trained, factors=None) -> "np.ndarray":
         with fixed_threads(ev.torch_threads):
             return evaluate(QGuidedController(model, factors=factors), env, ev.seeds)
 
-    config = {"entry": trained.entry.name, "inference": "q-guided", "factors": list(factors), "seeds": ev.seeds,
-              "system": profile.system.to_dict(), "torch_threads": ev.torch_threads}
-    return cache.cached_value("eval", config, compute, ["uavdc_core.learn.q_guided", "uavdc_core.sim.evaluation"])
+    return cache.cached_value("eval", _q_guided_config(profile, trained.entry.name, factors), compute, _Q_GUIDED_CODE)
+
+
+def q_guided_keys(profile) -> set[str]:
+    """The cache keys of page 03's Q-guided evaluations (one per LLM-CRDT seed of the main comparison),
+    computed without loading anything, so that ``uavdc cache gc`` keeps them."""
+    from .. import cache
+    from ..learn.q_guided import DEFAULT_FACTORS
+    from .registry import job_key, tasks
+    code = cache.code_version(_Q_GUIDED_CODE)
+    return {cache.entry_key("eval", _q_guided_config(p, job_key(p, job), DEFAULT_FACTORS), code)
+            for p, job in tasks(profile, ("llm_crdt",))}
 
 
 def tuning_records(profile_name: str, folder=None) -> list[dict[str, Any]]:

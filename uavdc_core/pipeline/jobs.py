@@ -26,6 +26,14 @@ def book_graph(profile: str | Profile) -> dict[str, Node]:
     return graph(book_work(profile))
 
 
+def book_keys(profile: str | Profile) -> set[str]:
+    """Every cache entry the book at ``profile`` reads: its graph's (:func:`referenced_keys`) and the
+    evaluations its pages add beyond the graph (page 03's Q-guided inference)."""
+    from ..profiles import load_profile
+    from .critic import q_guided_keys
+    return referenced_keys(book_graph(profile)) | q_guided_keys(load_profile(profile))
+
+
 def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = None, address: str | None = None,
         max_jobs: int | None = None, progress: bool = True) -> int:
     """Compute every missing node of ``nodes`` (at most ``max_jobs``; an offline job only with its
