@@ -23,7 +23,7 @@ import json
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -110,7 +110,6 @@ def main(argv=None) -> int:
     print(f"[tune_critic] {len(todo)} runs to do, {len(done)} done; writing {out}", flush=True)
     with ProcessPoolExecutor(max(1, args.workers)) as pool:
         futures = {pool.submit(_one, args.profile, v, s): (v, s) for v, s in todo}
-        from concurrent.futures import as_completed
         for f in as_completed(futures):
             r = f.result()
             records.append(r)

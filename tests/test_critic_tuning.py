@@ -27,8 +27,7 @@ def test_tuning_summary_means_over_seeds_per_setting():
 
 def test_committed_tuning_never_used_evaluation_seeds():
     records = critic.tuning_records("cpu")
-    if not records:
-        pytest.skip("no tuning records for the cpu profile")
+    assert records, "book/tuning/critic_cpu.json is committed: page 03 of the cpu book shows it"
     ev = load_profile("cpu").evaluation
     assert len({(r["variant"], r["seed"]) for r in records}) == len(records)
     for r in records:
