@@ -293,6 +293,45 @@ def test_llm_crdt_at_lambda_zero_is_llm_dt_exactly(dataset, tiny_gpt2):
     assert any(not torch.equal(p, llm_dt[n]) for n, p in crdt1.items())
 
 
+def test_weight_average_leaves_training_alone_and_is_what_is_saved(dataset, tiny_gpt2, tmp_path):
+    """dt.ema averages the weights without touching the training path (same losses, step for step);
+    the saved model and its half-budget checkpoint hold the average, which an independent running
+    average of the last iterates reproduces, and the curve scores the average."""
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=12, lr=3e-3, device="cpu")
+    iterates = []
+
+    def keep(ctrl):  # the weights the curve evaluates
+        iterates.append({n: p.detach().clone() for n, p in ctrl.model.named_parameters() if p.requires_grad})
+        return 0.0
+
+    raw = train_dt("dt", dataset, cfg.replace(eval_every=1), seed=2, eval_fn=keep)
+    path = [dict(w) for w in iterates[:-1]] + [_trainable(raw)]  # the last iterate of every step
+    iterates.clear()
+    avg = train_dt("dt", dataset, cfg.replace(ema=0.9, eval_every=1), seed=2, eval_fn=keep)
+    assert avg.log["losses/dt"] == raw.log["losses/dt"]
+    start = build_dt("dt", cfg, dataset.obs_dim, dataset.act_dim, raw.horizon, raw.rtg_scale, 2)
+    expected = {n: p.detach().clone() for n, p in start.named_parameters() if p.requires_grad}
+    for t, w in enumerate(path, start=1):
+        decay = min(0.9, (1 + t) / (10 + t))
+        for n in expected:
+            expected[n] = decay * expected[n] + (1 - decay) * w[n]
+        if t == 6:
+            half = {n: p.clone() for n, p in expected.items()}
+        for n in expected:  # what the curve saw at step t is the average, not the iterate
+            assert torch.allclose(iterates[t - 1][n], expected[n], atol=1e-6), (t, n)
+    final = _trainable(avg)
+    assert any(not torch.allclose(final[n], path[-1][n], atol=1e-4) for n in final)
+    for n in final:
+        assert torch.allclose(final[n], expected[n], atol=1e-6), n
+    for n in avg.half_state:
+        assert torch.allclose(avg.half_state[n], half[n], atol=1e-6), n
+    avg.save(tmp_path / "m")
+    for ckpt, want in (("last", expected), ("half", half)):
+        loaded = _trainable(TrainedDT.load(tmp_path / "m", checkpoint=ckpt))
+        for n in want:
+            assert torch.allclose(loaded[n], want[n], atol=1e-6), (ckpt, n)
+
+
 def test_critic_warmup_fits_the_data_returns_and_q_keeps_its_units(dataset, tiny_gpt2):
     """The warm-up regresses both critics onto G(s, a) of the data (their loss falls), the target
     critics start from them, and the critics' reward scale never shows in a reported Q."""

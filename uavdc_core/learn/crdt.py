@@ -20,6 +20,7 @@ from __future__ import annotations
 import copy
 import json
 import time
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -35,7 +36,7 @@ from ..data.offline_data import OfflineDataset
 from .dt import DecisionTransformer
 from .networks import CriticEnsemble, soft_update
 
-__all__ = ["METHODS", "LOG_KEYS", "WARMUP_KEY", "DTConfig", "TrainedDT", "DTController", "CRDTLearner", "train_dt",
+__all__ = ["METHODS", "LOG_KEYS", "WARMUP_KEY", "DTConfig", "TrainedDT", "DTController", "CRDTLearner", "WeightAverage", "train_dt",
            "build_dt", "sample_segments", "discounted_returns", "n_step_td_targets", "count_parameters"]
 
 METHODS = ("dt", "llm_dt", "llm_crdt")
@@ -99,6 +100,11 @@ class DTConfig(Checked):
     critic_reward_scale: float = spec(1.0, number(0, low_open=True))
     """The critics learn Q of the rewards times this factor; every Q reported is divided back. With
     ``lam_mode: normalised`` the DT's loss does not see the factor, only the critics' optimiser does."""
+    ema: float = spec(0.0, number(0, 1, high_open=True))
+    """Decay of a moving average of the trainable weights (Polyak averaging, as the target DT of
+    eq. (26) averages the DT), ramped in as min(ema, (1 + t) / (10 + t)) at step t. The averaged
+    weights are the ones evaluated on the curve, kept at half the budget and saved: a constant
+    learning rate leaves the last iterate jumping between checkpoints. 0: the last iterate (the paper)."""
     rtg_scale: float | None = spec(None, number(0, low_open=True, optional=True))
     """R^ is divided by it before the encoder; None = the largest return in the dataset."""
     target_return: float | None = spec(None, number(optional=True))
@@ -520,6 +526,39 @@ def _soft_update_trainable(target: nn.Module, source: nn.Module, rho: float) -> 
         torch._foreach_lerp_([t for t, _ in pairs], [s for _, s in pairs], rho)
 
 
+class WeightAverage:
+    """The moving average of a model's trainable weights (:attr:`DTConfig.ema`).
+
+    Training moves the model's own tensors; :meth:`swapped` puts the average in their place for as
+    long as a checkpoint is evaluated or copied, and :meth:`install` leaves it there for good."""
+
+    def __init__(self, model: nn.Module, decay: float):
+        self.decay, self.t = float(decay), 0
+        self.params = [p for p in model.parameters() if p.requires_grad]
+        self.average = [p.detach().clone() for p in self.params]
+
+    @torch.no_grad()
+    def update(self) -> None:
+        self.t += 1
+        decay = min(self.decay, (1 + self.t) / (10 + self.t))  # early steps: the start is soon forgotten
+        torch._foreach_lerp_(self.average, [p.detach() for p in self.params], 1.0 - decay)
+
+    @contextmanager
+    def swapped(self):
+        with torch.no_grad():
+            held = [p.detach().clone() for p in self.params]
+            torch._foreach_copy_(self.params, self.average)
+        try:
+            yield
+        finally:
+            with torch.no_grad():
+                torch._foreach_copy_(self.params, held)
+
+    @torch.no_grad()
+    def install(self) -> None:
+        torch._foreach_copy_(self.params, self.average)
+
+
 # -- Algorithm 2 ----------------------------------------------------------------------------------------
 def _horizon(data: OfflineDataset, horizon: int | None) -> int:
     if horizon is not None:
@@ -709,7 +748,7 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
         never the best of the curve.
     :param step_estimate_s: the seconds a step was planned to take; the second step's time is
         printed against it (once per process).
-    :return: the trained model; ``log`` holds one entry per step of ``step`` and
+    :return: the trained model (with ``cfg.ema``: its averaged weights); ``log`` holds one entry per step of ``step`` and
         :data:`LOG_KEYS` (NaN where a method has no critic).
     """
     _check_method(method)
@@ -732,12 +771,18 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
         log[WARMUP_KEY] = learner.warm_up_critics(dataset, np.random.default_rng([seed, 1]))
     eval_s = 0.0
 
+    average = WeightAverage(model, cfg.ema) if cfg.ema else None
+
+    def averaged():
+        return average.swapped() if average else nullcontext()
+
     def evaluate(step: int) -> None:
         nonlocal eval_s
         if eval_fn is not None:
             t_eval = time.perf_counter()
             model.eval()
-            trained.curve.append((step, float(eval_fn(trained.controller()))))
+            with averaged():
+                trained.curve.append((step, float(eval_fn(trained.controller()))))
             model.train()
             eval_s += time.perf_counter() - t_eval
 
@@ -749,6 +794,8 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
         t_step = time.perf_counter()
         segments = sample_segments(dataset, rtg, cfg.batch_size, cfg.context_len, rng)
         row = learner.update(learner.batch(segments))
+        if average:
+            average.update()
         if step == 2 and step_estimate_s:  # the first step also pays for one-off set-up
             _report_step_time(method, cfg, time.perf_counter() - t_step, step_estimate_s)
         log["step"].append(step)
@@ -757,7 +804,10 @@ def train_dt(method: str, dataset: OfflineDataset, cfg: DTConfig | None = None, 
         if cfg.eval_every and step % cfg.eval_every == 0 and step != cfg.steps:
             evaluate(step)
         if step == cfg.steps // 2:  # the budget check compares this checkpoint with the last
-            trained.half_state = {k: v.clone() for k, v in _trainable_state(model).items()}
+            with averaged():
+                trained.half_state = {k: v.clone() for k, v in _trainable_state(model).items()}
+    if average:
+        average.install()
     evaluate(cfg.steps)
     model.eval()
     trained.log = log

@@ -43,7 +43,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   n_layers: 1           # first block of 30
   context_len: 10
   batch_size: 64
-  steps: 800            # 800 x 64 x 10 = 512k action targets, as many as 2000 BC steps
+  steps: 1600           # with ema, LLM-DT seed 2 (validation seeds): 1.37 at 400, 1.45 at 800, 1.45 at 1600 steps
+  ema: 0.99             # averaged weights (not in the paper): at a constant lr the last iterate jumps by up to 0.5
+                        # MB/J between checkpoints (LLM-DT seed 2: 1.38 at 400, 0.93 at 800; averaged 1.37, 1.45)
   precision: auto       # bf16 where the CPU has AMX or AVX512_BF16 (an LLM-CRDT step 0.81 -> 0.46 s), else fp32:
                         # emulated bf16 runs 40-60x slower than fp32 (uavdc_core.provenance)
   lr: 1.0e-3            # the paper's 1e-5 is for 1000 epochs; 300 steps at 3e-4 learned only the mean action
@@ -59,10 +61,7 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   critic_precision: fp32 # scripts/tune_critic.py, book/tuning/); fp32 critics: the same critic on either CPU family
   lam: 1.0               # 0.3 and 1 score as LLM-DT (lambda 0) on validation seeds; 3 collapses one seed (0.88)
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
-  eval_every: 200
-  dt:                   # the plain DT (random backbone): at 1000 steps it scored 1.744 with 1.572 at its
-    steps: 1600         # half (not at plateau); at 1600 1.772 with 1.781 at its half, 800
-    eval_every: 400
+  eval_every: 400       # the plain DT (random backbone), averaged, seed 1: 1.48 at 400, 1.62 at 800, 1.54-1.67 to 1600
 studies:                # Section V studies (uavdc_core.pipeline.studies), at reduced budgets on a CPU
   seeds: [0]            # one seed: what is left of the hour after the main comparison
   overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
@@ -79,7 +78,6 @@ studies:                # Section V studies (uavdc_core.pipeline.studies), at re
     dt.n_layers: 1                  # one SmolLM2 block: a DT evaluation episode costs ~2 s instead of ~3.5 s
     dt.batch_size: 8
     dt.steps: 120
-    dt.dt.steps: 120
     dt.warmup_steps: 20
   n_devices: [50, 150]              # two points a sweep (three for the height: its claim is a peak)
   d_max: [10.0, 30.0]

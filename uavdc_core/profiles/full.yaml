@@ -45,7 +45,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   n_layers: 1           # first block of 30
   context_len: 10
   batch_size: 64
-  steps: 800            # 800 x 64 x 10 = 512k action targets, as many as 2000 BC steps
+  steps: 1600           # with ema, LLM-DT seed 2 (validation seeds): 1.37 at 400, 1.45 at 800, 1.45 at 1600 steps
+  ema: 0.99             # averaged weights (not in the paper): at a constant lr the last iterate jumps by up to 0.5
+                        # MB/J between checkpoints (LLM-DT seed 2: 1.38 at 400, 0.93 at 800; averaged 1.37, 1.45)
   precision: auto       # bf16 where the CPU has AMX or AVX512_BF16 (an LLM-CRDT step 0.81 -> 0.46 s), else fp32:
                         # emulated bf16 runs 40-60x slower than fp32 (uavdc_core.provenance)
   lr: 1.0e-3            # the paper's 1e-5 is for 1000 epochs; 300 steps at 3e-4 learned only the mean action
@@ -61,10 +63,7 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   critic_precision: fp32 # scripts/tune_critic.py, book/tuning/); fp32 critics: the same critic on either CPU family
   lam: 1.0               # 0.3 and 1 score as LLM-DT (lambda 0) on validation seeds; 3 collapses one seed (0.88)
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
-  eval_every: 200
-  dt:                   # the plain DT still rose from 400 to 800 steps (1.41 -> 1.57 MB/J, seeds within 0.04)
-    steps: 1600
-    eval_every: 400
+  eval_every: 400       # the plain DT (random backbone), averaged, seed 1: 1.48 at 400, 1.62 at 800, 1.54-1.67 to 1600
 studies:                # Section V at the paper's points, each job at the main comparison's budgets
   seeds: [0, 1, 2, 3, 4]
   n_devices: [50, 100, 150, 200]

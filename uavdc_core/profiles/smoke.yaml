@@ -38,6 +38,7 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): second
   critic_hidden: 64
   critic_warmup: 20     # the cpu profile's critic settings, at toy budgets
   critic_precision: fp32
+  ema: 0.99            # the cpu profile's averaged weights
   eval_every: 10
 studies:                # Section V studies (uavdc_core.pipeline.studies): the base value of each sweep is
   seeds: [0, 1]         # the main comparison's own point (no overrides), so only one new point each
