@@ -36,3 +36,19 @@ def test_committed_tuning_never_used_evaluation_seeds():
         for k, v in r["overrides"].items():   # each record ran the setting its name stands for
             assert r["dt"][k] == v, (r["variant"], k)
         assert np.isfinite(r["validation_return"])
+
+
+def test_committed_weight_average_probe_used_validation_seeds_and_shows_the_jitter():
+    """book/tuning/weight_average_cpu.json (scripts/probe_weight_average.py), the evidence for dt.ema: no
+    evaluation seed, and along every run the average moves less from row to row than the last iterate."""
+    import json
+    from pathlib import Path
+    records = json.loads((Path(__file__).resolve().parents[1] / "book/tuning/weight_average_cpu.json").read_text())
+    ev = load_profile("cpu").evaluation
+    assert records
+    for r in records:
+        assert not set(r["validation_seeds"]) & set(ev.seeds) and max(r["validation_seeds"]) < ev.seed_base
+        assert r["dt"]["ema"] == 0.0 and r["done"]
+        last = np.array([row["last iterate"] for row in r["rows"]])
+        avg = np.array([row["average 0.99"] for row in r["rows"]])
+        assert np.abs(np.diff(avg)).mean() < np.abs(np.diff(last)).mean(), (r["method"], r["seed"])

@@ -1,0 +1,120 @@
+"""Why the decision transformers are scored on averaged weights (dt.ema): train one of them on the
+seed-s SAC dataset and score, every ``--every`` steps, both its last iterate and moving averages of its
+weights on validation reset seeds (the top of seed s's training range; the book's evaluation episodes
+are never touched).
+
+    python scripts/probe_weight_average.py --method llm_dt --seed 2 --steps 1600
+    python scripts/probe_weight_average.py --method dt --seed 1 --lr-scale 2
+
+The averages ride along one training run (averaging does not change the training path, see
+tests/test_dt.py), so each row compares them on the same iterates. Each run is one record of ``--out``
+(default book/tuning/weight_average_<profile>.json), replaced atomically after every row, with the
+commit, CPU family and precision that made it; a finished run is not repeated.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+VAL_EPISODES = 10
+
+
+def _write(path: Path, records: list[dict]) -> None:
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(records, indent=1))
+    os.replace(tmp, path)
+
+
+def probe(profile_name: str, method: str, seed: int, steps: int | None, lr_scale: float, every: int,
+          decays: list[float], out: Path, records: list[dict]) -> dict:
+    import numpy as np
+    import torch
+
+    from uavdc_core import load_profile, provenance
+    from uavdc_core.learn.agents import validation_seeds
+    from uavdc_core.learn.crdt import (CRDTLearner, DTConfig, TrainedDT, WeightAverage, _returns_to_go,
+                                       sample_segments)
+    from uavdc_core.pipeline import experiments as ex
+    from uavdc_core.sim.evaluation import evaluate, fixed_threads, make_env
+
+    torch.set_num_threads(1)
+    prof = load_profile(profile_name)
+    cfg = prof.section("dt", DTConfig, method).replace(ema=0.0)  # the probe keeps its own averages
+    cfg = cfg.replace(steps=steps or cfg.steps, lr=cfg.lr * lr_scale,
+                      lr_backbone=(cfg.lr_backbone or cfg.lr) * lr_scale)
+    data = ex._full_dataset(prof, "sac", seed)
+    T = prof.system.horizon
+    rtg_scale = float(cfg.rtg_scale or max(float(np.abs(data.returns).max()), 1e-6))
+    learner = CRDTLearner(method, cfg, data.obs_dim, data.act_dim, T, rtg_scale, seed)
+    if learner.regularised and cfg.critic_warmup:
+        learner.warm_up_critics(data, np.random.default_rng([seed, 1]))
+    averages = {str(d): WeightAverage(learner.model, d) for d in decays}
+    trained = TrainedDT(method, cfg, learner.model, learner.critics, data.obs_dim, data.act_dim, T, rtg_scale,
+                        float(data.returns.max()), seed)
+    env, seeds = make_env(prof.system, prof.evaluation.layout_seed), validation_seeds(seed, VAL_EPISODES)
+
+    def score() -> float:
+        learner.model.eval()
+        with fixed_threads(1):
+            r = float(np.mean(evaluate(trained.controller(), env, seeds)))
+        learner.model.train()
+        return r
+
+    record = {"method": method, "seed": seed, "steps": cfg.steps, "lr_scale": lr_scale, "decays": decays,
+              "validation_seeds": seeds, "dt": cfg.to_dict(), "commit": provenance.commit(),
+              "cpu_family": provenance.cpu_family(), "precision": cfg.precision, "rows": []}
+    records.append(record)
+    rng, rtg = np.random.default_rng(seed), _returns_to_go(data)
+    for step in range(1, cfg.steps + 1):
+        learner.update(learner.batch(sample_segments(data, rtg, cfg.batch_size, cfg.context_len, rng)))
+        for a in averages.values():
+            a.update()
+        if step % every == 0:
+            row = {"step": step, "last iterate": score()}
+            for name, a in averages.items():
+                with a.swapped():
+                    row[f"average {name}"] = score()
+            record["rows"].append(row)
+            _write(out, records)
+            print(f"[probe] {method} seed {seed} step {step}: " +
+                  ", ".join(f"{k} {v:.3f}" for k, v in row.items() if k != "step"), flush=True)
+    record["done"] = True
+    _write(out, records)
+    return record
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--profile", default="cpu")
+    ap.add_argument("--method", choices=("dt", "llm_dt", "llm_crdt"), default="llm_dt")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--steps", type=int, default=None, help="default: the profile's")
+    ap.add_argument("--lr-scale", type=float, default=1.0, help="both learning rates times this")
+    ap.add_argument("--every", type=int, default=200)
+    ap.add_argument("--decays", type=float, nargs="+", default=[0.99, 0.998])
+    ap.add_argument("--out", type=Path, default=None)
+    args = ap.parse_args(argv)
+    if args.every < 1:
+        ap.error(f"--every must be a positive number of steps, got {args.every}")
+    bad = [d for d in args.decays if not 0 < d < 1]
+    if bad:
+        ap.error(f"--decays must lie in (0, 1), got {bad}")
+    out = args.out or ROOT / "book" / "tuning" / f"weight_average_{args.profile}.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    records = json.loads(out.read_text()) if out.is_file() else []
+    same = lambda r: (r["method"], r["seed"], r["lr_scale"], r["decays"]) == (args.method, args.seed, args.lr_scale,
+                                                                            args.decays)
+    if any(same(r) and r.get("done") and (args.steps is None or r["steps"] == args.steps) for r in records):
+        print(f"[probe] already in {out}", flush=True)
+        return 0
+    records = [r for r in records if not (same(r) and not r.get("done"))]  # an interrupted run starts again
+    probe(args.profile, args.method, args.seed, args.steps, args.lr_scale, args.every, args.decays, out, records)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
