@@ -160,13 +160,16 @@ def q_guided_keys(profile) -> set[str]:
             for p, job in tasks(profile, ("llm_crdt",))}
 
 
-def tuning_records(profile_name: str, folder=None) -> list[dict[str, Any]]:
-    """The records of ``scripts/tune_critic.py`` for a profile (``book/tuning/critic_<profile>.json``;
-    empty when it was not run there): one per critic setting and training seed, each scored on
-    validation seeds, with the commit and CPU family that made it."""
+def tuning_records(profile_name: str, folder=None, kind: str = "critic") -> list[dict[str, Any]]:
+    """The committed records of a tuning script for a profile (``book/tuning/<kind>_<profile>.json``; empty
+    when it was not run there), each scored on validation seeds, with the commit and CPU family that made
+    it. ``kind="critic"``: ``scripts/tune_critic.py``, one per critic setting and training seed;
+    ``kind="weight_average"``: ``scripts/probe_weight_average.py``, one per probed training run."""
     import json
     from pathlib import Path
-    path = Path(folder or Path(__file__).resolve().parents[2] / "book" / "tuning") / f"critic_{profile_name}.json"
+    if kind not in ("critic", "weight_average"):
+        raise ValueError(f"kind must be 'critic' or 'weight_average', got {kind!r}")
+    path = Path(folder or Path(__file__).resolve().parents[2] / "book" / "tuning") / f"{kind}_{profile_name}.json"
     return json.loads(path.read_text()) if path.is_file() else []
 
 
