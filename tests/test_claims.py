@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from uavdc_core.report.claims import (HELD, INCONCLUSIVE, MEASURED, NOT_HELD, NOT_TESTED, VERDICTS, _compare, _equal, _overlap,
                                _verdict)
@@ -70,32 +71,56 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"]["note"]
 
 
-def test_scheduler_claim_is_judged_at_table_i_on_the_main_models(tmp_path, monkeypatch):
+def scheduler_table(optimal: list[float], baseline: list[float], schedulers=("random", "data_aware", "gain_aware")) -> dict:
+    """Page 06's Table I results: LLM-CRDT's per-seed scores under Algorithm 1 and under each baseline."""
+    from uavdc_core.pipeline.studies import scheduler_gains
+    from uavdc_core.sim.evaluation import mean_ci
+    t1 = {"optimal": {"llm_crdt": mean_ci(optimal), "planner": mean_ci([2.0, 2.1])}}
+    t1 |= {s: {"llm_crdt": mean_ci(baseline), "planner": mean_ci([1.9, 2.0])} for s in schedulers}
+    return {"table_i": t1, "table_i_paired": {c: scheduler_gains(t1, c) for c in ("llm_crdt", "planner")},
+            "table_i_gain_pct": {"llm_crdt": {s: 1.0 for s in schedulers}}}
+
+
+def test_scheduler_claim_is_judged_at_table_i_on_the_main_models_paired(tmp_path, monkeypatch):
     from uavdc_core.report.claims import claims_table
     from uavdc_core.report.results import save_results
 
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     claim = "The optimal scheduler beats the baselines (by up to 55 %)"
     methods = {m: ci(1.0, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt", "llm_crdt")}
+    optimal = [1.5, 1.0, 2.0]   # the seeds differ a lot: unpaired, every interval is wide
 
-    def save(plateau: bool, baseline: dict) -> dict:
+    def save(plateau: bool, shift: list[float]) -> dict:
         save_results("03_offline_comparison", "syn", {
             "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0,
             "budget_check": {m: {"at_plateau": plateau} for m in methods},
             "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
-        t1 = {"optimal": {"llm_crdt": ci(1.5, 0.05), "planner": ci(2.0, 0.01)}}
-        t1 |= {s: {"llm_crdt": baseline, "planner": ci(1.9, 0.01)} for s in ("random", "data_aware", "gain_aware")}
-        save_results("06_scheduler_comparison", "syn", {
-            "table_i": t1, "table_i_gain_pct": {"llm_crdt": {s: 1.0 for s in t1 if s != "optimal"}},
-            # the sweep's study-budget models say the opposite: they must not decide the verdict
-            "results": {"50": {s: {"llm_crdt": ci(0.1, 0.01)} for s in t1}}, "gain_pct": {"50": {"random": -50.0}}})
+        page = scheduler_table(optimal, [o - d for o, d in zip(optimal, shift)])
+        # the sweep's study-budget models say the opposite: they must not decide the verdict
+        save_results("06_scheduler_comparison", "syn", page | {
+            "results": {"50": {s: {"llm_crdt": ci(0.1, 0.01)} for s in page["table_i"]}}, "gain_pct": {"50": {"random": -50.0}}})
         return {r["claim"]: r for r in claims_table("syn")}[claim]
 
-    assert save(True, ci(1.0, 0.05))["verdict"] == HELD
-    assert save(True, ci(1.45, 0.05))["verdict"] == INCONCLUSIVE
-    assert save(True, ci(2.0, 0.05))["verdict"] == NOT_HELD
-    row = save(False, ci(1.0, 0.05))
+    # 0.3 MB/J below Algorithm 1 on every seed: the unpaired intervals overlap, the paired ones do not
+    assert _compare(ci(1.5, 0.62), ci(1.2, 0.62)) == 0
+    row = save(True, [0.3, 0.32, 0.28])
+    assert row["verdict"] == HELD and "+2" in row["ours"] and "%" in row["ours"]
+    assert save(True, [0.3, -0.3, 0.05])["verdict"] == INCONCLUSIVE
+    assert save(True, [-0.3, -0.32, -0.28])["verdict"] == NOT_HELD
+    row = save(False, [0.3, 0.32, 0.28])
     assert row["verdict"] == NOT_TESTED and "LLM-CRDT" in row["note"]
+
+
+def test_scheduler_gains_pair_the_same_models_and_episodes():
+    from uavdc_core.pipeline.studies import scheduler_gains
+    page = scheduler_table([1.5, 1.0, 2.0], [1.2, 0.7, 1.7])
+    g = page["table_i_paired"]["llm_crdt"]["random"]
+    assert g["difference"]["values"] == [pytest.approx(0.3)] * 3 and g["difference"]["ci95"] == pytest.approx(0.0, abs=1e-9)
+    assert g["gain_pct"]["values"] == pytest.approx([25.0, 100 * (1.0 / 0.7 - 1), 100 * (2.0 / 1.7 - 1)])
+    t1 = page["table_i"]
+    t1["random"]["llm_crdt"]["values"] = [1.2, 0.7]
+    with pytest.raises(ValueError, match="scheduler 'random' has 2 values of 'llm_crdt', optimal has 3"):
+        scheduler_gains(t1)
 
 
 def test_a_claim_of_equality_needs_an_equivalence_margin():
@@ -180,9 +205,8 @@ def _every_page(tmp_path, monkeypatch, llm_crdt=1.5, dt=1.0):
     fam = lambda: {"llm_crdt": ci(llm_crdt, 0.05), "llm_dt": ci(1.2, 0.05), "dt": ci(dt, 0.05)}  # noqa: E731
     pages["05_dataset_quality"] = {"quality": {"sac": fam(), "td3": fam()}, "quantity": {"0.1": fam(), "1.0": fam()},
                                    "budget_check": ok(["llm_crdt", "llm_dt", "dt"])}
-    t1 = {"optimal": {"llm_crdt": ci(1.5, 0.05)}} | {s: {"llm_crdt": ci(1.0, 0.05)} for s in ("random", "gain_aware")}
-    pages["06_scheduler_comparison"] = {"table_i": t1, "table_i_gain_pct": {"llm_crdt": {"random": 50.0, "gain_aware": 50.0}},
-                                        "gain_pct": {"50": {"random": 10.0}}}
+    pages["06_scheduler_comparison"] = scheduler_table([1.5, 1.52, 1.48], [1.0, 1.01, 0.99], ("random", "gain_aware")) | {
+        "gain_pct": {"50": {"random": 10.0}}}
     pages["07_lora_rank"] = {"efficiency": {"0": ci(1.0, 0.05), "16": ci(1.5, 0.05), "32": ci(1.52, 0.05),
                                             "full": ci(1.1, 0.05)}, "budget_check": ok(["llm_crdt"]), "paper": {}}
     pages["08_context_and_backbone"] = {"smollm2": [{"layers": n, "context_len": k, **ci(1.0 + 0.1 * n + 0.01 * k, 0.01)}
@@ -233,8 +257,10 @@ def _costs(profile):
     return {"smoke": (120, 0.04), "cpu": (121, 1.5), "full": (695, 65.0), "paper": (695, 50928.6)}.get(profile)
 
 
-def _study_pages(tmp_path, monkeypatch, overrides: dict, fractions=("0.2", "1.0"), plateau=True, system=None):
-    """Page 03 and the dataset study, written as a profile writes them (with its sections)."""
+def _study_pages(tmp_path, monkeypatch, overrides: dict, fractions=("0.2", "1.0"), plateau=True, system=None,
+                 study_plateau: bool | None = True):
+    """Page 03 and the dataset study, written as a profile writes them (with its sections); the
+    study with its own budget check (``study_plateau`` None: without one)."""
     from uavdc_core.report.results import save_results
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     methods = {m: ci(1.0, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt", "llm_crdt")}
@@ -245,26 +271,33 @@ def _study_pages(tmp_path, monkeypatch, overrides: dict, fractions=("0.2", "1.0"
         "budget_check": {m: {"at_plateau": plateau} for m in methods},
         "reference": {"planner": ci(1.8, 0.01), "random": ci(0.5, 0.1)}})
     fam = {"llm_crdt": ci(1.5, 0.05), "llm_dt": ci(1.2, 0.05), "dt": ci(1.0, 0.05)}
+    check = None if overrides or study_plateau is None else {
+        m: {"at_plateau": study_plateau, "not_at_plateau": [] if study_plateau else ["TD3 data"]} for m in fam}
     save_results("05_dataset_quality", "syn", {"profile_sections": sections, "quality": {"sac": fam, "td3": fam},
-                                               "quantity": {f: fam for f in fractions}, "fractions": list(fractions)})
+                                               "quantity": {f: fam for f in fractions}, "fractions": list(fractions),
+                                               "budget_check": check})
 
 
-def test_a_study_at_the_main_budgets_is_judged_by_page_03s_budget_check(tmp_path, monkeypatch):
-    """Issue 23: the studies' models, trained at the main comparison's budgets, passed its budget
-    check; their claims must not read "no budget check"."""
+def test_a_study_at_the_main_budgets_is_judged_by_its_own_budget_check(tmp_path, monkeypatch):
+    """Issue 22: a study's models are judged by the study's own budget check, point by point; page
+    03's passing check does not vouch for a model trained on other data."""
     from uavdc_core.report.claims import claims_table
     claim = "LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC"
     _study_pages(tmp_path, monkeypatch, overrides={})
     row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
     assert row["verdict"] == HELD, row
+    _study_pages(tmp_path, monkeypatch, overrides={}, study_plateau=False)     # page 03 passes, the study does not
+    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row["verdict"] == NOT_TESTED and "not at plateau" in row["note"] and "the dataset study" in row["note"]
+    assert "at TD3 data" in row["note"]
+    _study_pages(tmp_path, monkeypatch, overrides={}, study_plateau=None)      # at the main budgets, but unchecked
+    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row["verdict"] == NOT_TESTED and "has no budget check" in row["note"]
     _study_pages(tmp_path, monkeypatch, overrides={"dt.steps": 5})
     row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
     assert row["verdict"] == NOT_TESTED and "smaller budgets" in row["note"]
     assert row["ours"].startswith("TD3: 1.500")                       # what was measured, though not judged
     assert "tested at profile full: 695 jobs, 65.0 core-hours" in row["note"]   # cpu has study overrides
-    _study_pages(tmp_path, monkeypatch, overrides={}, plateau=False)
-    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
-    assert row["verdict"] == NOT_TESTED and "not at plateau" in row["note"] and "offline comparison" in row["note"]
 
 
 def test_every_not_tested_row_names_a_profile_and_its_cost(tmp_path, monkeypatch):
@@ -295,11 +328,10 @@ def test_a_grid_that_cannot_test_the_whole_claim_says_so():
 def test_the_scheduler_row_names_the_system_it_ran_at(tmp_path, monkeypatch):
     from uavdc_core.report.claims import claims_table
     from uavdc_core.report.results import save_results
-    t1 = {s: {"llm_crdt": ci(1.0, 0.05)} for s in ("optimal", "random")}
     for system, words in (({"n_devices": 20}, "this build's system, not Table I's ($N$ = 20"), ({}, "at Table I's system")):
         _study_pages(tmp_path, monkeypatch, overrides={}, system=system)
         save_results("06_scheduler_comparison", "syn", {
             "profile_sections": {"system": system, "studies": {"overrides": {}}, "dt": {"steps": 20}},
-            "table_i": t1, "table_i_gain_pct": {"llm_crdt": {"random": 0.0}}, "gain_pct": {"10": {"random": 1.0}}})
+            **scheduler_table([1.0, 1.1], [1.0, 1.1], ("random",)), "gain_pct": {"10": {"random": 1.0}}})
         row = next(r for r in claims_table("syn", cost=_costs) if r["claim"].startswith("The optimal scheduler"))
         assert words in row["ours"], row["ours"]

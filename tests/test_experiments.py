@@ -103,3 +103,70 @@ def test_paired_difference_pairs_by_seed():
     assert d["values"] == pytest.approx([0.1, 0.5]) and d["seeds"] == [0, 1]
     with pytest.raises(ValueError, match="share no training seed"):
         ex.paired_difference({"a": [{"seed": 0, "efficiency": 1.0}], "b": [{"seed": 1, "efficiency": 1.0}]}, "a", "b")
+
+
+def test_the_budget_check_plays_its_own_validation_episodes(tmp_cache):
+    """``evaluation.check_episodes``: both checkpoints of the budget check on that many validation
+    episodes of each training seed -- the same episodes for half and full, none of them an
+    evaluation, training or collection episode; without it the check reuses the evaluation."""
+    from uavdc_core.data.collection import DatasetConfig, collection_seeds
+    from uavdc_core.learn.agents import training_seeds, validation_seeds
+    from uavdc_core.pipeline import registry
+
+    p = load_profile("smoke", {**TINY, "evaluation.check_episodes": 3})
+    assert registry.eval_pairs(["optimal"], ["last", "half"]) == (
+        ("optimal", "last", "evaluation"), ("optimal", "half", "check"), ("optimal", "last", "check"))
+    for seed in (0, 1):
+        check = registry.episode_seeds(p, ex.Job("bc", seed), "check")
+        assert check == validation_seeds(seed, 3)
+        others = (set(p.evaluation.seeds) | set(training_seeds(seed, 1000))
+                  | set(collection_seeds(p, p.section("dataset", DatasetConfig), seed)))
+        assert not set(check) & others
+    pairs = registry.eval_pairs(["optimal"], ["last", "half"])
+    assert len(ex._eval_keys(p, ex.Job("bc", 0), "k", pairs)) == 3
+    # without check_episodes, the full budget's check is the evaluation itself: one entry, not two
+    no_check = load_profile("smoke", {**TINY, "evaluation.check_episodes": 0})
+    assert len(ex._eval_keys(no_check, ex.Job("bc", 0), "k", pairs)) == 2
+    with pytest.raises(ValueError, match=r"episodes must be one of \('evaluation', 'check'\), got 'test'"):
+        registry.episode_seeds(p, ex.Job("bc", 0), "test")
+    with pytest.raises(ValueError, match="evaluation.check_episodes"):
+        load_profile("smoke", {"evaluation.check_episodes": -1})
+
+    records = ex.run(p, ["bc"], [0, 1], workers=1, progress=False, budget_check=True)
+    for r in records["bc"]:
+        trained = ex.train(p, ex.Job("bc", r["seed"]))
+        half = ex.evaluate_job(p, trained, "optimal", "half", "check")
+        full = ex.evaluate_job(p, trained, "optimal", "last", "check")
+        assert len(half) == len(full) == 3 and len(r["returns"]) == p.evaluation.episodes
+        assert r["efficiency_half"] == pytest.approx(float(np.mean(half)))
+        assert r["efficiency_check"] == pytest.approx(float(np.mean(full)))
+    check = ex.budget_check(records)["bc"]
+    assert check["episodes"] == 3
+    assert check["full"] == pytest.approx(np.mean([r["efficiency_check"] for r in records["bc"]]))
+    assert check["per_seed_change"] == pytest.approx([r["efficiency_check"] - r["efficiency_half"] for r in records["bc"]])
+
+
+def test_a_study_is_at_its_plateau_only_where_every_point_is():
+    """studies.budget_checks: page 03's test at each point; a method is at its plateau only if it
+    is at every point, and the points where it is not are named."""
+    from uavdc_core.pipeline import studies
+
+    def recs(full, half):
+        return [{"seed": s, "efficiency": f, "efficiency_check": f, "efficiency_half": h, "returns": [f]}
+                for s, (f, h) in enumerate(zip(full, half))]
+
+    prof = load_profile("smoke")
+    points = {0.2: (prof, {"fraction": 0.2}), 1.0: (prof, {})}
+    results = {0.2: {"dt": recs([1.0, 1.3, 1.2], [0.7, 0.9, 0.8]), "bc": recs([1.70, 1.75, 1.72], [1.69, 1.74, 1.73])},
+               1.0: {"dt": recs([1.70, 1.75, 1.72], [1.69, 1.74, 1.73]), "bc": recs([1.70, 1.75, 1.72], [1.69, 1.74, 1.73])}}
+    check = studies.budget_checks(points, results, label=lambda f: f"{100 * f:.0f} %")
+    assert check["points"]["20 %"]["dt"]["status"] == "still rising" and check["points"]["100 %"]["dt"]["at_plateau"]
+    assert check["methods"]["bc"] == {"at_plateau": True, "not_at_plateau": [], "status": "at plateau"}
+    assert not check["methods"]["dt"]["at_plateau"] and check["methods"]["dt"]["not_at_plateau"] == ["20 %"]
+    other = studies.budget_checks({"td3": (prof, {"dataset": "td3"})}, {"td3": {"dt": results[1.0]["dt"]}})
+    merged = studies.merged_checks(check, other)
+    assert set(merged["points"]) == {"20 %", "100 %", "td3"} and merged["methods"]["dt"]["not_at_plateau"] == ["20 %"]
+    assert "1 of 3 points" in merged["methods"]["dt"]["status"]
+    with pytest.raises(ValueError, match="share point labels"):
+        studies.merged_checks(check, check)
+    assert not studies.checked("cpu") and studies.checked("full") and studies.checked("smoke")

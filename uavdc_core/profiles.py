@@ -59,6 +59,11 @@ class EvaluationConfig(Checked):
     curve_episodes: int = spec(2, integer(0))
     """Evaluation episodes per point of a learning curve (the first of the evaluation seeds);
     0: no learning curves (the studies draw none, and a curve point costs a DT several seconds)."""
+    check_episodes: int = spec(0, integer(0, 1000))
+    """Episodes per training seed on which the budget check scores a model at half and at its full
+    budget: that seed's validation episodes (the top of its training range,
+    :func:`uavdc_core.learn.agents.validation_seeds`), never the evaluation episodes; more of them
+    than the evaluation has make the check's paired change decidable. 0: the evaluation episodes."""
 
     def check_together(self) -> None:
         if self.curve_episodes > self.episodes:

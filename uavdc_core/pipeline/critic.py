@@ -121,6 +121,30 @@ def critic_plateau(trends: Sequence[dict[str, float]]) -> dict[str, Any]:
     return plateau_test([t["q_mean_full"] for t in trends], [t["q_mean_half"] for t in trends])
 
 
+def with_critic_check(check: dict[str, Any], profile, records: Sequence[dict[str, Any]],
+                      **job_fields) -> tuple[dict[str, Any], dict[int, dict[str, float]]]:
+    """LLM-CRDT's budget check (one entry of :func:`~uavdc_core.pipeline.experiments.budget_check`)
+    with its critics' own (:func:`critic_plateau`) folded in: at its plateau only if both are. Each
+    seed's mean Q is read from its training log against its training data's mean discounted return
+    (the data of the job ``Job("llm_crdt", seed, **job_fields)``). Returns the merged entry and the
+    per-seed :func:`critic_trend`."""
+    from . import experiments as ex
+
+    trends = {}
+    for r in records:
+        job = ex.Job("llm_crdt", r["seed"], **job_fields)
+        gamma = ex.LEARNERS["llm_crdt"].config(profile, job).gamma
+        trends[r["seed"]] = critic_trend(r["log"], float(discounted_returns(ex._dataset(profile, job), gamma).mean()))
+    crit = critic_plateau(list(trends.values()))
+    merged = {**check, "efficiency_status": check["status"], "critic": crit,
+              "at_plateau": check["at_plateau"] and crit["at_plateau"],
+              "status": check["status"] if check["status"] != "at plateau" else
+                        ("at plateau" if crit["at_plateau"] else f"critic {crit['status']}")}
+    if not crit["at_plateau"] and crit["decide"]:
+        merged["decide"] = "; ".join(filter(None, [check.get("decide"), "critic: " + crit["decide"]]))
+    return merged, trends
+
+
 _Q_GUIDED_CODE = ["uavdc_core.learn.q_guided", "uavdc_core.sim.evaluation"]
 
 

@@ -32,7 +32,7 @@ from .jobgraph import _die_with_parent, default_workers  # noqa: F401  (named he
 from .registry import (BASELINES, CHECKPOINTS, DT_FAMILY, LABELS, LEARNERS, METHODS, ONLINE,  # noqa: F401
                        _FP32_FACTOR, _SECONDS_PER_UNIT, Evals, Job, Learner, Task, _code, _curve_seeds,
                        _eval_config, _eval_keys, _is_cached, _job_config, budget_units, builtin_rate,
-                       dataset_seed, eval_pairs, job_key, tasks)
+                       dataset_seed, episode_seeds, eval_pairs, job_key, tasks)
 from ..sim.evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
 from ..profiles import Profile, load_profile
 
@@ -144,28 +144,29 @@ def load_policy(trained: Trained, checkpoint: str = "last"):
 
 
 def evaluate_job(profile: str | Profile, trained: Trained, scheduler: str = "optimal",
-                 checkpoint: str = "last") -> np.ndarray:
-    """Returns (MB/J) of a trained job on the profile's fixed evaluation seeds, under a scheduler
-    (``checkpoint="half"``: the model at half its budget, for :func:`budget_check`)."""
+                 checkpoint: str = "last", episodes: str = "evaluation") -> np.ndarray:
+    """Returns (MB/J) of a trained job under a scheduler, on the profile's fixed evaluation
+    episodes, or on the budget check's (``episodes="check"``, :func:`registry.episode_seeds`);
+    ``checkpoint="half"``: the model at half its budget, for :func:`budget_check`."""
     profile = load_profile(profile)
     ev = profile.evaluation
+    config = _eval_config(profile, trained.job, trained.entry.name, scheduler, checkpoint, episodes)
 
     def compute():
         env = make_env(profile.system, layout_seed=ev.layout_seed, scheduler=scheduler)
         with fixed_threads(ev.torch_threads):
-            return evaluate(load_policy(trained, checkpoint), env, ev.seeds)
+            return evaluate(load_policy(trained, checkpoint), env, config["seeds"])
 
-    return cache.cached_value("eval", _eval_config(profile, trained.entry.name, scheduler, checkpoint),
-                              compute, _code(trained.job))
+    return cache.cached_value("eval", config, compute, _code(trained.job))
 
 
 def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] = ()) -> Job:
-    """One worker process's task: train, run each (scheduler, checkpoint) evaluation and, for an
-    agent, collect its dataset at each profile in ``collects``. Every step fixes its own
-    torch thread count."""
+    """One worker process's task: train, run each (scheduler, checkpoint, episodes) evaluation
+    and, for an agent, collect its dataset at each profile in ``collects``. Every step fixes its
+    own torch thread count."""
     trained = train(profile, job)
-    for scheduler, checkpoint in evals:
-        evaluate_job(profile, trained, scheduler, checkpoint)
+    for scheduler, checkpoint, episodes in evals:
+        evaluate_job(profile, trained, scheduler, checkpoint, episodes)
     if collects:
         from .datasets import collect_dataset
         for p in collects:
@@ -196,7 +197,8 @@ def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterabl
         budget_check: bool = False, **job_fields) -> dict[str, list[dict[str, Any]]]:
     """Train and evaluate ``methods`` for every training seed; one record per (method, seed).
     Missing jobs are computed by :func:`prefetch` in parallel first. With ``budget_check`` each
-    record also holds ``efficiency_half``: the model at half its budget (:func:`budget_check`)."""
+    record also holds ``efficiency_half`` and ``efficiency_check``: the model at half and at its full
+    budget, on the budget check's episodes (:func:`budget_check`)."""
     profile = load_profile(profile)
     work = tasks(profile, methods, seeds, **job_fields)
     checkpoints = ("last", "half") if budget_check else ("last",)
@@ -213,8 +215,11 @@ def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterabl
             "seed": job.seed, "efficiency": float(np.mean(returns)), "returns": returns.tolist(),
             "wall_s": trained.wall_s, "n_trainable": trained.n_trainable, "n_total": trained.n_total,
             "curve": trained.curve, "log": trained.log, "info": trained.info})
-        if budget_check:
-            out[job.method][-1]["efficiency_half"] = float(np.mean(evaluate_job(profile, trained, scheduler, "half")))
+        if budget_check:  # both checkpoints on the check's own episodes (the evaluation's, without check_episodes)
+            out[job.method][-1] |= {
+                "efficiency_half": float(np.mean(evaluate_job(profile, trained, scheduler, "half", "check"))),
+                "efficiency_check": float(np.mean(evaluate_job(profile, trained, scheduler, "last", "check"))),
+                "check_episodes": len(episode_seeds(profile, job, "check"))}
     return out
 
 
@@ -276,14 +281,17 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
 
 def budget_check(records: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, Any]]:
     """The plateau test of each method (:func:`plateau_test`): each training seed's model at half
-    its budget and at its full budget, scored on the same evaluation seeds, and the paired change.
-    ``half``, ``full`` and ``ci95`` are the means over seeds and the full budget's interval."""
+    its budget and at its full budget, scored on the same episodes (the check's own, see
+    :attr:`~uavdc_core.profiles.EvaluationConfig.check_episodes`), and the paired change.
+    ``half`` and ``full`` are the means over seeds on those episodes, ``ci95`` the full budget's
+    interval there, ``episodes`` their number per seed."""
     out = {}
     for m, rs in records.items():
-        full = mean_ci([r["efficiency"] for r in rs])
-        half = mean_ci([r["efficiency_half"] for r in rs])
-        test = plateau_test([r["efficiency"] for r in rs], [r["efficiency_half"] for r in rs])
-        out[m] = {"half": half["mean"], "full": full["mean"], "ci95": full["ci95"], **test}
+        full = [r.get("efficiency_check", r["efficiency"]) for r in rs]
+        half = [r["efficiency_half"] for r in rs]
+        test = plateau_test(full, half)
+        out[m] = {"half": mean_ci(half)["mean"], "full": mean_ci(full)["mean"], "ci95": mean_ci(full)["ci95"],
+                  "episodes": rs[0].get("check_episodes", len(rs[0]["returns"])), **test}
     return out
 
 

@@ -53,7 +53,7 @@ collect its datasets (:func:`uavdc_core.pipeline.experiments._work`)."""
 @dataclass
 class Node:
     """One job of the graph: train ``job`` of ``profile``, run its ``evals`` ((scheduler,
-    checkpoint) pairs), and collect the datasets ``collects`` names (dataset key -> the profile
+    checkpoint, episode set) triples), and collect the datasets ``collects`` names (dataset key -> the profile
     whose dataset section it follows)."""
 
     key: str
@@ -65,7 +65,11 @@ class Node:
     """The key of the dataset an offline job trains on (None for an online job)."""
     deps: set[str] = field(default_factory=set)
     cached: bool = False
+    """Whether the model, its evaluations and its datasets are all in the cache."""
+    trained: bool = False
+    """Whether the model is (its evaluations may still be missing: they cost no training)."""
     seconds: float = 0.0
+    """Estimated training seconds still to spend (0 once it is trained)."""
 
     @property
     def method(self) -> str:
@@ -73,7 +77,7 @@ class Node:
 
     @property
     def checkpoints(self) -> tuple[str, ...]:
-        return tuple(dict.fromkeys(c for _, c in self.evals))
+        return tuple(dict.fromkeys(c for _, c, _ in self.evals))
 
     def merge(self, schedulers: Iterable[str], checkpoints: Iterable[str]) -> None:
         """Add every scheduler at every checkpoint (two items of one job add their own pairs only)."""
@@ -116,7 +120,8 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
     measured = rates()
     for node in nodes.values():
         node.cached = node.is_cached()
-        node.seconds = _seconds(node, measured)
+        node.trained = node.cached or cache.lookup_key(node.key) is not None
+        node.seconds = 0.0 if node.trained else _seconds(node, measured)
     for node in nodes.values():  # a cached dataset is all an offline job needs of its agent
         if node.dataset is not None and cache.lookup_key(node.dataset) is not None:
             node.deps = set()
@@ -183,8 +188,8 @@ def plan(nodes: dict[str, Node]) -> list[dict[str, Any]]:
             continue
         todo = [n for n in ns if not n.cached]
         rows.append({"method": reg.LABELS[m], "jobs": len(ns), "cached": len(ns) - len(todo), "to_run": len(todo),
-                     "evaluations": sum(len(n.evals) for n in todo),
-                     "datasets": sum(len(n.collects) for n in todo),
+                     "evaluations": sum(cache.lookup_key(k) is None for n in todo for k in n.eval_keys()),
+                     "datasets": sum(cache.lookup_key(k) is None for n in todo for k in n.collects),
                      "core_hours": sum(n.seconds for n in todo) / 3600})
     total = {"method": "total", **{k: sum(r[k] for r in rows) for k in
                                    ("jobs", "cached", "to_run", "evaluations", "datasets", "core_hours")}}
@@ -330,8 +335,9 @@ def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = N
 
 
 def _done(node: Node, bar) -> None:
-    _record_rate(node)
-    node.cached = True
+    if not node.trained:  # a model found in the cache was timed when it was trained
+        _record_rate(node)
+    node.cached = node.trained = True
     if bar is not None:
         bar.update(1)
 

@@ -16,7 +16,7 @@ from ..checks import Checked, choice, integer, number, spec
 from ..profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "CHECKPOINTS", "Learner", "Job",
-           "dataset_seed", "job_key", "Task", "tasks", "Evals", "eval_pairs", "builtin_rate", "budget_units"]
+           "dataset_seed", "job_key", "Task", "tasks", "Evals", "EPISODE_SETS", "episode_seeds", "eval_pairs", "builtin_rate", "budget_units"]
 
 
 @dataclass(frozen=True)
@@ -130,27 +130,51 @@ def tasks(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Itera
     return [(profile, Job(m, s, **job_fields)) for m in methods for s in seeds]
 
 
-def _eval_config(profile: Profile, entry_name: str, scheduler: str, checkpoint: str = "last") -> dict[str, Any]:
-    out = {"entry": entry_name, "scheduler": scheduler, "seeds": profile.evaluation.seeds,
+EPISODE_SETS = ("evaluation", "check")
+"""The episodes an evaluation plays: the profile's fixed evaluation episodes, or the budget check's
+(``evaluation.check_episodes`` validation episodes of the job's training seed)."""
+
+
+def episode_seeds(profile: Profile, job: Job, episodes: str = "evaluation") -> list[int]:
+    """The reset seeds of a job's evaluation on the episode set ``episodes`` (:data:`EPISODE_SETS`)."""
+    if episodes not in EPISODE_SETS:
+        raise ValueError(f"episodes must be one of {EPISODE_SETS}, got {episodes!r}")
+    n = profile.evaluation.check_episodes
+    if episodes == "evaluation" or n == 0:
+        return profile.evaluation.seeds
+    from ..learn.agents import validation_seeds
+    return validation_seeds(job.seed, n)
+
+
+def _eval_config(profile: Profile, job: Job, entry_name: str, scheduler: str, checkpoint: str = "last",
+                 episodes: str = "evaluation") -> dict[str, Any]:
+    out = {"entry": entry_name, "scheduler": scheduler, "seeds": episode_seeds(profile, job, episodes),
            "system": profile.system.to_dict(), "torch_threads": profile.evaluation.torch_threads}
     if checkpoint != "last":
         out["checkpoint"] = checkpoint
     return out
 
 
-Evals = tuple[tuple[str, str], ...]
-"""The evaluations a job needs, as (scheduler, checkpoint) pairs."""
+Evals = tuple[tuple[str, str, str], ...]
+"""The evaluations a job needs, as (scheduler, checkpoint, episode set) triples."""
 
 
 def eval_pairs(schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> Evals:
-    """Every scheduler at every checkpoint."""
-    return tuple((s, c) for s in schedulers for c in checkpoints)
+    """Every scheduler at every checkpoint: "last" on the evaluation episodes; "half" asks for the
+    budget check, both checkpoints on the check's episodes (which are the evaluation episodes when
+    the profile has no ``check_episodes``: the same cache entry)."""
+    out: list[tuple[str, str, str]] = []
+    for s in schedulers:
+        for c in checkpoints:
+            out += [(s, "half", "check"), (s, "last", "check")] if c == "half" else [(s, c, "evaluation")]
+    return tuple(dict.fromkeys(out))
 
 
-def _eval_keys(profile: Profile, job: Job, key: str, evals: Iterable[tuple[str, str]]) -> list[str]:
-    """The cache keys of the evaluations ``evals`` of the job whose key is ``key``."""
+def _eval_keys(profile: Profile, job: Job, key: str, evals: Iterable[tuple[str, str, str]]) -> list[str]:
+    """The cache keys of the evaluations ``evals`` of the job whose key is ``key`` (each once)."""
     code = cache.code_version(_code(job))
-    return [cache.entry_key("eval", _eval_config(profile, key, s, c), code) for s, c in evals]
+    return list(dict.fromkeys(cache.entry_key("eval", _eval_config(profile, job, key, s, c, e), code)
+                              for s, c, e in evals))
 
 
 def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> bool:

@@ -24,7 +24,7 @@ from ..checks import Checked, choice, integer, number, seq, spec
 from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "schedulers_table_i", "rb_contention", "lora_ranks", "context_and_backbone", "book_work"]
+           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "paired_differences", "rb_contention", "lora_ranks", "context_and_backbone", "book_work"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 
@@ -82,13 +82,75 @@ Points = dict[Any, tuple[Profile, dict[str, Any]]]
 """A study's points: {key: (profile, job fields)}; each point runs its methods x the study's seeds."""
 
 
-def _run_points(points: Points, methods: Iterable[str], seeds: Iterable[int]) -> dict[Any, dict[str, list[dict]]]:
+def checked(profile: str | Profile) -> bool:
+    """Whether the studies carry their own budget check: they do when they run at the main
+    comparison's budgets (no ``studies.overrides``). Smaller study budgets make a demonstration,
+    whose models no check is needed to call short of their plateau."""
+    return not study_config(profile).overrides
+
+
+def _checkpoints(profile: str | Profile) -> tuple[str, ...]:
+    return ("last", "half") if checked(profile) else ("last",)
+
+
+def _run_points(points: Points, methods: Iterable[str], seeds: Iterable[int],
+                budget_check: bool = False) -> dict[Any, dict[str, list[dict]]]:
     """Every method x seed at every point: all the missing jobs of all the points go into one
-    :func:`experiments.prefetch` pool, then each point's records are read."""
+    :func:`experiments.prefetch` pool, then each point's records are read (with the models at half
+    their budget, for :func:`budget_checks`, where ``budget_check``)."""
     methods, seeds = list(methods), list(seeds)
-    ex.prefetch([t for p, fields in points.values() for t in ex.tasks(p, methods, seeds, **fields)])
+    ex.prefetch([t for p, fields in points.values() for t in ex.tasks(p, methods, seeds, **fields)],
+                checkpoints=("last", "half") if budget_check else ("last",))
     # workers=1: the prefetch above has run, so run() only reads the cache and skips a second pass.
-    return {k: ex.run(p, methods, seeds, workers=1, **fields) for k, (p, fields) in points.items()}
+    return {k: ex.run(p, methods, seeds, workers=1, budget_check=budget_check, **fields)
+            for k, (p, fields) in points.items()}
+
+
+def budget_checks(points: Points, results: dict[Any, dict[str, list[dict]]],
+                  label=str) -> dict[str, dict[str, Any]]:
+    """A study's own budget check (page 03's, point by point): at each point, each method's
+    :func:`experiments.budget_check` (LLM-CRDT's with its critics', :func:`critic.with_critic_check`);
+    and for each method whether it is at its plateau at every point. Returns {"points": {label(point):
+    {method: check}}, "methods": {method: {"at_plateau", "status", "not_at_plateau": [labels]}}}."""
+    from .critic import with_critic_check
+
+    per_point: dict[str, dict[str, Any]] = {}
+    for k, (p, fields) in points.items():
+        check = ex.budget_check(results[k])
+        if "llm_crdt" in check:
+            check["llm_crdt"], _ = with_critic_check(check["llm_crdt"], p, results[k]["llm_crdt"], **fields)
+        per_point[label(k)] = check
+    methods: dict[str, dict[str, Any]] = {}
+    for m in dict.fromkeys(m for c in per_point.values() for m in c):
+        at = {k: c[m] for k, c in per_point.items() if m in c}
+        bad = [k for k, c in at.items() if not c["at_plateau"]]
+        methods[m] = {"at_plateau": not bad, "not_at_plateau": bad,
+                      "status": "at plateau" if not bad else f"not shown at its plateau at {len(bad)} of {len(at)} points"}
+    return {"points": per_point, "methods": methods}
+
+
+def merged_checks(*checks: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Several :func:`budget_checks` of one page as one (their points' labels must differ)."""
+    points: dict[str, dict[str, Any]] = {}
+    for c in checks:
+        if set(points) & set(c["points"]):
+            raise ValueError(f"the checks share point labels {sorted(set(points) & set(c['points']))}")
+        points |= c["points"]
+    methods = {}
+    for m in dict.fromkeys(m for c in checks for m in c["methods"]):
+        bad = [k for c in checks if m in c["methods"] for k in c["methods"][m]["not_at_plateau"]]
+        n = sum(m in per for per in points.values())
+        methods[m] = {"at_plateau": not bad, "not_at_plateau": bad,
+                      "status": "at plateau" if not bad else f"not shown at its plateau at {len(bad)} of {n} points"}
+    return {"points": points, "methods": methods}
+
+
+def paired_differences(results: dict[Any, dict[str, list[dict]]], pairs: Iterable[tuple[str, str]],
+                       label=str) -> dict[str, dict[str, Any]]:
+    """At each point of a study, each (a, b) of ``pairs`` as :func:`experiments.paired_difference`
+    (a - b of the same training seed): {label(point): {"a-b": interval}}."""
+    return {label(k): {f"{a}-{b}": ex.paired_difference(recs, a, b) for a, b in pairs if a in recs and b in recs}
+            for k, recs in results.items()}
 
 
 def sweep_points(profile: str | Profile, parameter: str, values: Iterable[Any] | None = None) -> Points:
@@ -104,7 +166,7 @@ def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None =
     """Every method at every value of ``parameter``: {value: records of :func:`experiments.run`}."""
     sc = study_config(profile)
     methods = list(sc.sweep_methods if methods is None else methods)
-    return _run_points(sweep_points(profile, parameter, values), methods, sc.seeds)
+    return _run_points(sweep_points(profile, parameter, values), methods, sc.seeds, checked(profile))
 
 
 def quality_points(profile: str | Profile) -> Points:
@@ -114,7 +176,7 @@ def quality_points(profile: str | Profile) -> Points:
 
 def dataset_quality(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY) -> dict[str, dict]:
     """Fig. 6 (b): the DT family trained on the SAC and on the TD3 dataset."""
-    return _run_points(quality_points(profile), methods, study_config(profile).seeds)
+    return _run_points(quality_points(profile), methods, study_config(profile).seeds, checked(profile))
 
 
 def quantity_points(profile: str | Profile, fractions: Iterable[float] | None = None) -> Points:
@@ -126,7 +188,7 @@ def quantity_points(profile: str | Profile, fractions: Iterable[float] | None = 
 def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY,
                      fractions: Iterable[float] | None = None) -> dict[float, dict]:
     """Fig. 6 (c): the DT family on shares of the SAC dataset (views, not copies)."""
-    return _run_points(quantity_points(profile, fractions), methods, study_config(profile).seeds)
+    return _run_points(quantity_points(profile, fractions), methods, study_config(profile).seeds, checked(profile))
 
 
 def scheduler_points(profile: str | Profile, values: Iterable[Any] | None = None) -> dict[Any, Profile]:
@@ -177,6 +239,29 @@ def schedulers_table_i(profile: str | Profile, method: str = "llm_crdt") -> dict
     return _under_schedulers(p, method, p.evaluation.train_seeds)
 
 
+def scheduler_gains(table: dict[str, dict[str, dict[str, Any]]], flown_by: str = "llm_crdt") -> dict[str, dict[str, Any]]:
+    """Algorithm 1 against each baseline scheduler, paired: for each baseline, the difference
+    optimal - baseline of each of ``flown_by``'s models (per training seed, both on the same
+    evaluation episodes; for the planner, per episode), in MB/J, and the gain in % of the
+    baseline, each with its mean and 95 % interval. ``table`` is what :func:`schedulers_table_i`
+    (or one point of :func:`schedulers`) returns."""
+    from ..sim.evaluation import mean_ci
+
+    best = np.asarray(table["optimal"][flown_by]["values"], float)
+    out: dict[str, dict[str, Any]] = {}
+    for sched, row in table.items():
+        if sched == "optimal":
+            continue
+        other = np.asarray(row[flown_by]["values"], float)
+        if other.shape != best.shape:
+            raise ValueError(f"scheduler {sched!r} has {other.size} values of {flown_by!r}, optimal has {best.size}: "
+                             "the pairs must be the same models on the same episodes")
+        gain = np.where(other > 0, 100 * (best / np.where(other > 0, other, 1.0) - 1), np.nan)
+        out[sched] = {"difference": mean_ci((best - other).tolist()),
+                      "gain_pct": mean_ci(gain.tolist()) if np.isfinite(gain).all() else None}
+    return out
+
+
 def rb_contention(profile: str | Profile) -> dict[str, float]:
     """Why the scheduler can matter: along the full-knowledge planner's flights on the evaluation
     episodes at the profile's system, how many covered devices still hold data in a slot, against
@@ -216,7 +301,8 @@ def lora_points(profile: str | Profile, ranks: Iterable[Any] | None = None) -> P
 def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> dict[Any, list[dict]]:
     """Table II: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
     points = lora_points(profile, ranks)
-    return {r: recs["llm_crdt"] for r, recs in _run_points(points, ["llm_crdt"], study_config(profile).seeds).items()}
+    return {r: recs["llm_crdt"] for r, recs in
+            _run_points(points, ["llm_crdt"], study_config(profile).seeds, checked(profile)).items()}
 
 
 def context_points(profile: str | Profile, context_lens: Iterable[int] | None = None,
@@ -237,7 +323,8 @@ def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | N
     the embedded SmolLM2 truncated to each of ``layers`` ("smollm2:<L>"), and every GPT-2 whose
     weights are present locally ("gpt2", ...)."""
     points = context_points(profile, context_lens, layers)
-    return {nk: recs["llm_crdt"] for nk, recs in _run_points(points, ["llm_crdt"], study_config(profile).seeds).items()}
+    return {nk: recs["llm_crdt"] for nk, recs in
+            _run_points(points, ["llm_crdt"], study_config(profile).seeds, checked(profile)).items()}
 
 
 def book_work(profile: str | Profile) -> list[tuple]:
@@ -253,7 +340,7 @@ def book_work(profile: str | Profile) -> list[tuple]:
     work += [(p, j, SCHEDULERS, ("last",)) for p, j in ex.tasks(prof, ["llm_crdt"])]
 
     def add(points: Points, methods: Iterable[str]) -> None:
-        work.extend((p, j, ("optimal",), ("last",)) for p, fields in points.values()
+        work.extend((p, j, ("optimal",), _checkpoints(prof)) for p, fields in points.values()
                     for p, j in ex.tasks(p, methods, sc.seeds, **fields))
 
     for parameter in SWEEPS:

@@ -5,6 +5,8 @@ system: {}
 evaluation:
   episodes: 5
   train_seeds: [0, 1, 2]
+  check_episodes: 200   # the budget check's own episodes: validation episodes of each training seed; on 5, 20
+                        # or 40 of them the DT family's half -> full change per seed was mostly episode noise (tbl-p03-budget)
 baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines)
   steps: 2000           # BC: 512k action targets, as many as the DT family's (its score fell from 1.65 at 2.5k to 1.57 at 5k)
   batch_size: 256

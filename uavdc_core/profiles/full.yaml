@@ -7,6 +7,7 @@ system: {}
 evaluation:
   episodes: 10
   train_seeds: [0, 1, 2, 3, 4]
+  check_episodes: 200   # the budget check's own episodes (validation episodes of each training seed), as at cpu
 baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines)
   steps: 2000           # BC: 512k action targets, as many as the DT family's (its score fell from 1.65 at 2.5k to 1.57 at 5k)
   batch_size: 256

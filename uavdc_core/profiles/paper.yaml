@@ -4,6 +4,7 @@ system: {}
 evaluation:
   episodes: 20
   train_seeds: [0, 1, 2, 3, 4]
+  check_episodes: 200   # the budget check's own episodes (validation episodes of each training seed), as at cpu
 baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines): the papers' budgets, the paper's critics
   steps: 300000
   batch_size: 256

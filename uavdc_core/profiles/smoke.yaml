@@ -7,6 +7,7 @@ system:
 evaluation:
   episodes: 2
   train_seeds: [0, 1]
+  check_episodes: 4     # the budget check on validation episodes of each seed (cpu: 200)
 baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines): seconds each
   steps: 200
   batch_size: 64

@@ -264,19 +264,20 @@ _NONE: frozenset = frozenset()
 
 def _budget_gap(r: Results, res: dict, methods, where: str, study: bool = True) -> tuple[str | None, frozenset]:
     """Why the models a claim compares are not shown to be at their plateau (None if they are), and
-    what a profile that tests the claim must have. A study without a budget check of its own that
-    runs at the main comparison's budgets (no ``studies.overrides``) is judged by page 03's check."""
+    what a profile that tests the claim must have. A study is judged on its own budget check, point
+    by point (:func:`uavdc_core.pipeline.studies.budget_checks`): page 03's says only that the main
+    comparison's models are at their plateau, not that a model on a tenth of the data or at another
+    context length is."""
     budget = res.get("budget_check")
     if budget is None and study and res.get("profile_sections") is not None:
         if (res["profile_sections"].get("studies") or {}).get("overrides"):
             return ("the studies run at smaller budgets than the main comparison (`studies.overrides`) and have no "
                     "budget check, so their models are not shown to be at their plateau"), frozenset({"overrides"})
-        budget = r["03_offline_comparison"].get("budget_check")
-        where = "the offline comparison, whose budgets the studies share"
     if not budget:
         return (f"{where} has no budget check at this profile: its models are not shown to be at their plateau",
                 frozenset({"overrides" if study else "plateau"}))
-    bad = [_label(m) for m in methods if not budget.get(m, {}).get("at_plateau")]
+    bad = [_label(m) + (f" (at {', '.join(budget[m]['not_at_plateau'])})" if budget.get(m, {}).get("not_at_plateau") else "")
+           for m in methods if not budget.get(m, {}).get("at_plateau")]
     if bad:
         return f"not at plateau at this profile's budget ({where}): {', '.join(bad)}", frozenset({"plateau"})
     return None, _NONE
@@ -457,7 +458,10 @@ def low_data(r: Results) -> Judgement:
     gap, gaps = _budget_gap(r, r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
     if gap:
         return _untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({"grid"} if no_grid else set()))
-    outcomes = [_compare(qn[f][m], qn[f]["dt"]) for f in low for m in ("llm_dt", "llm_crdt")]
+    # the LLM variants against DT of the same seed on the same share, where page 05 paired them
+    paired = (r05.get("paired") or {}).get("quantity") or {}
+    outcomes = [_sign(paired[f][f"{m}-dt"]) if f"{m}-dt" in paired.get(f, {}) else _compare(qn[f][m], qn[f]["dt"])
+                for f in low for m in ("llm_dt", "llm_crdt")]
     if len(low) > 1:  # DT rising across the low shares with disjoint intervals goes against its stall
         outcomes.append(-1 if _compare(qn[low[-1]]["dt"], qn[low[0]]["dt"]) > 0 else 0)
     note = (f"the LLM variants against DT at {_pct(low)}"
@@ -475,23 +479,30 @@ def _system_of(res: dict) -> str:
        f"up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} % (paper Fig. 7)", "06_scheduler_comparison")
 def scheduler(r: Results) -> Judgement:
     # Judged at the main comparison's system, where the flight policy is the main comparison's
-    # LLM-CRDT with its budget check; the sweep's gains are shown beside it.
+    # LLM-CRDT with its budget check, on Algorithm 1 - each baseline of the same model on the same
+    # episodes (paired per training seed); the sweep's gains are shown beside it.
     r06 = r["06_scheduler_comparison"]
-    t1 = r06["table_i"]
-    gains = r06["table_i_gain_pct"]["llm_crdt"]
+    paired = r06["table_i_paired"]["llm_crdt"]
     sweep = [g for d in r06["gain_pct"].values() for g in d.values() if g is not None]
-    ours = (f"{_system_of(r06)}, LLM-CRDT flying: "
-            + ", ".join(f"{g:+.1f} % over {s.replace('_', '-')}" for s, g in gains.items()))
+    ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's gain per seed: "
+            + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {s.replace('_', '-')}" for s, g in paired.items()))
     gap, gaps = _budget_gap(r, r["03_offline_comparison"], ["llm_crdt"], "the offline comparison", study=False)
     if gap:
         return _untested(ours, gap, gaps)
-    outcomes = [_compare(t1["optimal"]["llm_crdt"], t1[s]["llm_crdt"]) for s in t1 if s != "optimal"]
+    outcomes = [_sign(g["difference"]) for g in paired.values()]
     contention = r06.get("rb_contention")
     return (ours, _verdict(outcomes),
-            f"baselines beaten with disjoint intervals: {sum(o > 0 for o in outcomes)} of {len(outcomes)}; "
+            f"baselines whose paired difference lies above zero: {sum(o > 0 for o in outcomes)} of {len(outcomes)}; "
             f"the device-count sweep (its own models, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
                "slots" if contention else ""), _NONE)
+
+
+def _fmt_pct(s: dict | None) -> str:
+    if not s:
+        return "–"
+    ci = s.get("ci95")
+    return f"{s['mean']:+.1f}" + ("" if ci is None or not np.isfinite(ci) else f" ± {ci:.1f}") + " %"
 
 
 def _rank(k: str | int) -> int | str:

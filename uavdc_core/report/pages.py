@@ -139,6 +139,37 @@ def overrides_table(overrides: dict, name: str):
                     f"comparison's settings for every model of this page.\n:name: tbl-{name}\n:align: left\n\n{body}\n:::\n")
 
 
+def budget_table(check: dict | None, overrides: dict, name: str, point: str = "", episodes: str = "the same episodes"):
+    """A study's budget check (:func:`uavdc_core.pipeline.studies.budget_checks`) as a numbered
+    table, one row per point and method, the columns of page 03's; a study without one (it runs at
+    smaller budgets) shows those budgets instead (:func:`overrides_table`)."""
+    if check is None:
+        return overrides_table(overrides, name)
+    from ..pipeline.experiments import LABELS
+    from .plotting import table
+    rows = {f"{point}{k} · {LABELS.get(m, m)}": {
+        "half budget (MB/J)": b["half"], "full budget (MB/J)": b["full"],
+        "change per seed (MB/J)": fmt_ci({"mean": b["change"], "ci95": b["change_ci95"]}),
+        "margin (MB/J)": b["margin"], "verdict": b["status"], "what would decide it": b.get("decide") or "–"}
+        for k, per in check["points"].items() for m, b in per.items()}
+    bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
+    verdict = ("every model of this page is at its plateau" if not bad else
+               "not shown at their plateau: " + "; ".join(f"{LABELS.get(m, m)} at {', '.join(c['not_at_plateau'])}"
+                                                         for m, c in bad.items()))
+    return table(rows, index="point · method", fmt="{:.3f}", name=name,
+                 caption=f"This page's budget check (page 03's test, point by point): each method's score at half and "
+                         f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "
+                         f"margin of 5 % of the full budget's mean; LLM-CRDT's verdict includes its critics'. {verdict}; a "
+                         "claim is judged only on models at their plateau.")
+
+
+def check_episode_words(prof: Any) -> str:
+    """Which episodes the budget check plays at ``prof``."""
+    ev = prof.evaluation
+    return (f"{ev.check_episodes} validation episodes of each training seed" if ev.check_episodes
+            else f"the same {ev.episodes} evaluation episodes")
+
+
 # Table I of the paper (System Parameters): field of SystemConfig -> (symbol, unit). Its values are
 # read from SystemConfig's defaults (the paper's) and from the profile (this build).
 TABLE1: dict[str, tuple[str, str]] = {
@@ -271,11 +302,12 @@ def study_budget_words(prof: Any) -> str:
 
     if study_config(prof).overrides:
         return ("The studies run at smaller budgets than the main comparison (the profile's `studies.overrides`, "
-                "listed at the end of the page) and have no budget check of their own, so their models are not "
+                "listed in the page's budget section) and have no budget check of their own, so their models are not "
                 "shown to be at their plateau: the claims page does not judge their claims at this profile.")
     return (f"The studies run at the main comparison's budgets (this profile has no `studies.overrides`), so their "
-            f"models are trained as those of {doc_link('03_offline_comparison', 'the offline comparison')} are, and "
-            "the claims page judges their claims by that page's budget check.")
+            f"models are trained as those of {doc_link('03_offline_comparison', 'the offline comparison')} are; each "
+            "study page has its own budget check, point by point, at its end, and the claims page judges a study's "
+            "claims by it.")
 
 
 VERDICT_TAG = "verdict"
