@@ -90,6 +90,9 @@ def test_the_plateau_test_is_paired_and_a_wide_interval_does_not_pass():
     assert close["status"] == "undetermined" and "about 15 training seeds" in close["decide"]
     beyond = ex.plateau_test([0.3, 1.6, 0.9], [0.5, 1.2, 0.7])    # mean change beyond the margin, wide interval
     assert beyond["status"] == "undetermined" and "larger budget" in beyond["decide"]
+    # the seeds agree, but their mean change sits near the margin: more seeds cannot help, more budget may
+    near = ex.plateau_test([1.0 - 0.042, 1.0 - 0.024, 1.0 - 0.038], [1.0, 1.0, 1.0], margin=0.041)
+    assert near["status"] == "undetermined" and "close to the margin" in near["decide"]
     # one seed has no interval: never at plateau
     assert ex.plateau_test([1.7], [1.7])["status"] == "undetermined"
     # the same scores, unpaired in their order, give another answer: the test pairs seed by seed
@@ -170,3 +173,16 @@ def test_a_study_is_at_its_plateau_only_where_every_point_is():
     with pytest.raises(ValueError, match="share point labels"):
         studies.merged_checks(check, check)
     assert not studies.checked("cpu") and studies.checked("full") and studies.checked("smoke")
+
+
+def test_a_study_page_shows_its_budget_check_or_its_smaller_budgets():
+    from uavdc_core.report import pages
+
+    check = {"points": {"20 %": {"dt": {"half": 0.8, "full": 1.17, "change": 0.37, "change_ci95": 0.05, "margin": 0.06,
+                                        "status": "still rising", "decide": ""}}},
+             "methods": {"dt": {"at_plateau": False, "not_at_plateau": ["20 %"], "status": "not shown"}}}
+    shown = pages.budget_table(check, {}, "p05-budgets", episodes="4 validation episodes of each training seed").data
+    assert "| 20 % · DT |" in shown and "still rising" in shown and "0.370 ± 0.050" in shown
+    assert "not shown at their plateau: DT at 20 %" in shown and "tbl-p05-budgets" in shown
+    smaller = pages.budget_table(None, {"dt.steps": 120}, "p05-budgets").data
+    assert "studies.overrides" in smaller and "120" in smaller

@@ -269,6 +269,9 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
                 decide = "a larger budget"
             elif need <= 30:
                 decide = f"about {need} training seeds would narrow the interval inside the margin, if the spread stays as it is"
+            elif abs(ci["mean"]) > m / 2:
+                decide = (f"the mean change ({ci['mean']:+.3g}) lies close to the margin (±{m:.3g}), so no interval fits "
+                          "between them: a larger budget, to see whether it keeps changing")
             else:
                 decide = (f"its seeds disagree too much for more seeds to settle it (about {need} would): a budget or "
                           "setting that makes them agree")
