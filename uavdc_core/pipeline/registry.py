@@ -187,11 +187,12 @@ def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoint
 # Training seconds per unit of budget on one core of the 2-core build machine (evaluations excluded).
 # Units: environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and steps x batch x K x
 # blocks (the decision transformers). The MLP and SB3 rates are job records' wall_s / units of an
-# earlier cpu build; the decision transformers' are process CPU seconds of the cpu build of f1a2cac
-# on AVX512+AMX in bf16 (1600 steps: DT 431-435 s, LLM-DT 368-375 s, LLM-CRDT 532-551 s with its
-# critics' warm-up). The plan and the order of jobs depend on them, no result does.
+# earlier cpu build; the decision transformers' are process CPU seconds of cpu builds on AVX512+AMX in
+# bf16 (DT at 1600 steps, f1a2cac: 431-435 s; LLM-DT and LLM-CRDT at 3200 steps: 640-734 s and 880-919 s,
+# the latter with its critics' warm-up, which does not grow with the steps). The plan and the order of
+# jobs depend on them, no result does.
 _SECONDS_PER_UNIT = {"sac": 3.8e-3, "td3": 2.4e-3, "bc": 2.4e-3, "td3_bc": 7.5e-3, "sac_n": 1.7e-2,
-                     "dt": 4.2e-4, "llm_dt": 3.6e-4, "llm_crdt": 5.3e-4}
+                     "dt": 4.2e-4, "llm_dt": 3.3e-4, "llm_crdt": 4.4e-4}
 _FP32_FACTOR = 2.5
 """The decision transformers' rates above are bf16 on AMX; in fp32 a step costs about this much
 more (a cpu-profile DT step: 0.52 s in fp32 on AVX2, 0.21 s in bf16 on AMX; fp32 on AMX is 1.6-2.2x).

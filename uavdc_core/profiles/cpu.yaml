@@ -64,6 +64,10 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   lam: 1.0               # 0.3 and 1 score as LLM-DT (lambda 0) on validation seeds; 3 collapses one seed (0.88)
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
   eval_every: 400       # the plain DT (random backbone), averaged, seed 1: 1.48 at 400, 1.62 at 800, 1.54-1.67 to 1600
+  llm_dt:               # the budget check on 200 validation episodes (AVX512+AMX, 1600 steps): DT at its plateau
+    steps: 3200         # (+0.008 +- 0.060, margin 0.080), but LLM-DT's and LLM-CRDT's seed 1 still rose by 0.12 and 0.11
+  llm_crdt:             # MB/J from 800 to 1600 steps; from 1600 to 3200: -0.007 +- 0.022 and -0.007 +- 0.029
+    steps: 3200
 studies:                # Section V studies (uavdc_core.pipeline.studies), at reduced budgets on a CPU
   seeds: [0]            # one seed: what is left of the hour after the main comparison
   overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
@@ -80,6 +84,8 @@ studies:                # Section V studies (uavdc_core.pipeline.studies), at re
     dt.n_layers: 1                  # one SmolLM2 block: a DT evaluation episode costs ~2 s instead of ~3.5 s
     dt.batch_size: 8
     dt.steps: 120
+    dt.llm_dt.steps: 120            # the main comparison's per-method budgets would replace dt.steps
+    dt.llm_crdt.steps: 120
     dt.warmup_steps: 20
   n_devices: [50, 150]              # two points a sweep (three for the height: its claim is a peak)
   d_max: [10.0, 30.0]

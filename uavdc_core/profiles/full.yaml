@@ -65,6 +65,10 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   lam: 1.0               # 0.3 and 1 score as LLM-DT (lambda 0) on validation seeds; 3 collapses one seed (0.88)
   lam_mode: normalised  # slot rewards ~2e-3 MB/J make Q ~0.03: the literal -lambda Q would vanish
   eval_every: 400       # the plain DT (random backbone), averaged, seed 1: 1.48 at 400, 1.62 at 800, 1.54-1.67 to 1600
+  llm_dt:               # as at cpu: at 1600 steps LLM-DT's and LLM-CRDT's seed 1 still rose by 0.12 and 0.11 MB/J
+    steps: 3200         # from 800 (budget check on 200 validation episodes, AVX512+AMX); at 3200 all three are at
+  llm_crdt:             # their plateau there
+    steps: 3200
 studies:                # Section V at the paper's points, each job at the main comparison's budgets
   seeds: [0, 1, 2, 3, 4]
   n_devices: [50, 100, 150, 200]
