@@ -50,8 +50,9 @@ def test_every_cpu_key_is_computed_without_training(tmp_cache, nothing_trains):
     ({"dt.lam": 2.0}, {"llm_crdt"}),
     ({"dt.lora_rank": 8}, {"llm_dt", "llm_crdt"}),
     ({"dt.context_len": 5}, {"dt", "llm_dt", "llm_crdt"}),
-    ({"dt.steps": 10}, {"dt", "llm_dt", "llm_crdt"}),
+    ({"dt.steps": 10}, {"dt"}),  # LLM-DT and LLM-CRDT have their own steps at cpu (dt.llm_dt, dt.llm_crdt)
     ({"dt.dt.steps": 10}, {"dt"}),  # a method's own section
+    ({"dt.llm_crdt.steps": 10}, {"llm_crdt"}),
     ({"dt.ema": 0.9}, {"dt", "llm_dt", "llm_crdt"}),  # the averaged weights are every DT's
     ({"baselines.n_critics": 6}, {"sac_n"}),
     ({"baselines.td3_bc.steps": 7}, {"td3_bc"}),
