@@ -244,7 +244,9 @@ def scheduler_gains(table: dict[str, dict[str, dict[str, Any]]], flown_by: str =
     optimal - baseline of each of ``flown_by``'s models (per training seed, both on the same
     evaluation episodes; for the planner, per episode), in MB/J, and the gain in % of the
     baseline, each with its mean and 95 % interval. ``table`` is what :func:`schedulers_table_i`
-    (or one point of :func:`schedulers`) returns."""
+    (or one point of :func:`schedulers`) returns: there every scheduler's values come from the same
+    list of models in the same order (and the planner's from the same episodes), which is what
+    makes position i the same model under both schedulers."""
     from ..sim.evaluation import mean_ci
 
     best = np.asarray(table["optimal"][flown_by]["values"], float)

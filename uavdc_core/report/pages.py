@@ -295,19 +295,23 @@ def backbone_words(prof: Any, layers: Any = None) -> str:
     return f"{name}; the decision transformers compute in {provenance.resolve_precision(dt.precision)}"
 
 
-def study_budget_words(prof: Any) -> str:
+def study_budget_words(prof: Any, page: str = "") -> str:
     """What the studies' budgets are at this profile, and so whether their claims are judged: one
-    sentence, the same in a page's banner and at its end."""
+    sentence, the same in a page's banner and at its end. Page 06's sweep judges nothing (its claim
+    is judged at Table I on page 03's models), so it has no budget section of its own."""
     from ..pipeline.studies import study_config
 
+    sweep_only = page.startswith("06_")
     if study_config(prof).overrides:
         return ("The studies run at smaller budgets than the main comparison (the profile's `studies.overrides`, "
-                "listed in the page's budget section) and have no budget check of their own, so their models are not "
-                "shown to be at their plateau: the claims page does not judge their claims at this profile.")
+                + ("listed on the study pages 04, 05, 07 and 08" if sweep_only else "listed in the page's budget section")
+                + ") and have no budget check of their own, so their models are not shown to be at their plateau: the "
+                "claims page does not judge their claims at this profile.")
     return (f"The studies run at the main comparison's budgets (this profile has no `studies.overrides`), so their "
-            f"models are trained as those of {doc_link('03_offline_comparison', 'the offline comparison')} are; each "
-            "study page has its own budget check, point by point, at its end, and the claims page judges a study's "
-            "claims by it.")
+            f"models are trained as those of {doc_link('03_offline_comparison', 'the offline comparison')} are; "
+            + ("the sweep below is shown, not judged." if sweep_only else
+               "each study page has its own budget check, point by point, at its end, and the claims page judges a "
+               "study's claims by it."))
 
 
 VERDICT_TAG = "verdict"
@@ -345,7 +349,7 @@ def banner(page: str, prof: Any):
         layers = study_config(prof).backbone_layers if page == "08_context_and_backbone" else None
         lines += ["", f"Backbone: {backbone_words(study_profile(prof) if study else prof, layers)}."]
     if study:
-        lines += ["", study_budget_words(prof)]
+        lines += ["", study_budget_words(prof, page)]
         if page == "06_scheduler_comparison":
             lines += ["", f"Its first figure flies the main comparison's LLM-CRDT models "
                           f"({trained(list(ev.train_seeds))}, with the budget check of "
