@@ -93,17 +93,27 @@ def _checkpoints(profile: str | Profile) -> tuple[str, ...]:
     return ("last", "half") if checked(profile) else ("last",)
 
 
-def _run_points(points: Points, methods: Iterable[str], seeds: Iterable[int],
-                budget_check: bool = False) -> dict[Any, dict[str, list[dict]]]:
-    """Every method x seed at every point: all the missing jobs of all the points go into one
+def _run_points(profile: str | Profile, points: Points, methods: Iterable[str]) -> dict[Any, dict[str, list[dict]]]:
+    """Every method x study seed at every point: all the missing jobs of all the points go into one
     :func:`experiments.prefetch` pool, then each point's records are read (with the models at half
-    their budget, for :func:`budget_checks`, where ``budget_check``)."""
-    methods, seeds = list(methods), list(seeds)
+    their budget, for :func:`budget_checks`, where the studies are :func:`checked`)."""
+    methods, seeds, check = list(methods), list(study_config(profile).seeds), checked(profile)
     ex.prefetch([t for p, fields in points.values() for t in ex.tasks(p, methods, seeds, **fields)],
-                checkpoints=("last", "half") if budget_check else ("last",))
+                checkpoints=_checkpoints(profile))
     # workers=1: the prefetch above has run, so run() only reads the cache and skips a second pass.
-    return {k: ex.run(p, methods, seeds, workers=1, budget_check=budget_check, **fields)
+    return {k: ex.run(p, methods, seeds, workers=1, budget_check=check, **fields)
             for k, (p, fields) in points.items()}
+
+
+def _by_method(per_point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Whether each method is at its plateau at every point of ``per_point`` ({label: {method: check}})."""
+    out: dict[str, dict[str, Any]] = {}
+    for m in dict.fromkeys(m for c in per_point.values() for m in c):
+        at = {k: c[m] for k, c in per_point.items() if m in c}
+        bad = [k for k, c in at.items() if not c["at_plateau"]]
+        out[m] = {"at_plateau": not bad, "not_at_plateau": bad,
+                  "status": "at plateau" if not bad else f"not shown at its plateau at {len(bad)} of {len(at)} points"}
+    return out
 
 
 def budget_checks(points: Points, results: dict[Any, dict[str, list[dict]]],
@@ -120,13 +130,7 @@ def budget_checks(points: Points, results: dict[Any, dict[str, list[dict]]],
         if "llm_crdt" in check:
             check["llm_crdt"], _ = with_critic_check(check["llm_crdt"], p, results[k]["llm_crdt"], **fields)
         per_point[label(k)] = check
-    methods: dict[str, dict[str, Any]] = {}
-    for m in dict.fromkeys(m for c in per_point.values() for m in c):
-        at = {k: c[m] for k, c in per_point.items() if m in c}
-        bad = [k for k, c in at.items() if not c["at_plateau"]]
-        methods[m] = {"at_plateau": not bad, "not_at_plateau": bad,
-                      "status": "at plateau" if not bad else f"not shown at its plateau at {len(bad)} of {len(at)} points"}
-    return {"points": per_point, "methods": methods}
+    return {"points": per_point, "methods": _by_method(per_point)}
 
 
 def merged_checks(*checks: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -136,13 +140,7 @@ def merged_checks(*checks: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any
         if set(points) & set(c["points"]):
             raise ValueError(f"the checks share point labels {sorted(set(points) & set(c['points']))}")
         points |= c["points"]
-    methods = {}
-    for m in dict.fromkeys(m for c in checks for m in c["methods"]):
-        bad = [k for c in checks if m in c["methods"] for k in c["methods"][m]["not_at_plateau"]]
-        n = sum(m in per for per in points.values())
-        methods[m] = {"at_plateau": not bad, "not_at_plateau": bad,
-                      "status": "at plateau" if not bad else f"not shown at its plateau at {len(bad)} of {n} points"}
-    return {"points": points, "methods": methods}
+    return {"points": points, "methods": _by_method(points)}
 
 
 def paired_differences(results: dict[Any, dict[str, list[dict]]], pairs: Iterable[tuple[str, str]],
@@ -166,7 +164,7 @@ def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None =
     """Every method at every value of ``parameter``: {value: records of :func:`experiments.run`}."""
     sc = study_config(profile)
     methods = list(sc.sweep_methods if methods is None else methods)
-    return _run_points(sweep_points(profile, parameter, values), methods, sc.seeds, checked(profile))
+    return _run_points(profile, sweep_points(profile, parameter, values), methods)
 
 
 def quality_points(profile: str | Profile) -> Points:
@@ -176,7 +174,7 @@ def quality_points(profile: str | Profile) -> Points:
 
 def dataset_quality(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY) -> dict[str, dict]:
     """Fig. 6 (b): the DT family trained on the SAC and on the TD3 dataset."""
-    return _run_points(quality_points(profile), methods, study_config(profile).seeds, checked(profile))
+    return _run_points(profile, quality_points(profile), methods)
 
 
 def quantity_points(profile: str | Profile, fractions: Iterable[float] | None = None) -> Points:
@@ -188,7 +186,7 @@ def quantity_points(profile: str | Profile, fractions: Iterable[float] | None = 
 def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY,
                      fractions: Iterable[float] | None = None) -> dict[float, dict]:
     """Fig. 6 (c): the DT family on shares of the SAC dataset (views, not copies)."""
-    return _run_points(quantity_points(profile, fractions), methods, study_config(profile).seeds, checked(profile))
+    return _run_points(profile, quantity_points(profile, fractions), methods)
 
 
 def scheduler_points(profile: str | Profile, values: Iterable[Any] | None = None) -> dict[Any, Profile]:
@@ -258,7 +256,8 @@ def scheduler_gains(table: dict[str, dict[str, dict[str, Any]]], flown_by: str =
         if other.shape != best.shape:
             raise ValueError(f"scheduler {sched!r} has {other.size} values of {flown_by!r}, optimal has {best.size}: "
                              "the pairs must be the same models on the same episodes")
-        gain = np.where(other > 0, 100 * (best / np.where(other > 0, other, 1.0) - 1), np.nan)
+        with np.errstate(divide="ignore", invalid="ignore"):  # a baseline at 0 MB/J has no gain in %
+            gain = 100 * (best / other - 1)
         out[sched] = {"difference": mean_ci((best - other).tolist()),
                       "gain_pct": mean_ci(gain.tolist()) if np.isfinite(gain).all() else None}
     return out
@@ -303,8 +302,7 @@ def lora_points(profile: str | Profile, ranks: Iterable[Any] | None = None) -> P
 def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> dict[Any, list[dict]]:
     """Table II: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
     points = lora_points(profile, ranks)
-    return {r: recs["llm_crdt"] for r, recs in
-            _run_points(points, ["llm_crdt"], study_config(profile).seeds, checked(profile)).items()}
+    return {r: recs["llm_crdt"] for r, recs in _run_points(profile, points, ["llm_crdt"]).items()}
 
 
 def context_points(profile: str | Profile, context_lens: Iterable[int] | None = None,
@@ -325,8 +323,7 @@ def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | N
     the embedded SmolLM2 truncated to each of ``layers`` ("smollm2:<L>"), and every GPT-2 whose
     weights are present locally ("gpt2", ...)."""
     points = context_points(profile, context_lens, layers)
-    return {nk: recs["llm_crdt"] for nk, recs in
-            _run_points(points, ["llm_crdt"], study_config(profile).seeds, checked(profile)).items()}
+    return {nk: recs["llm_crdt"] for nk, recs in _run_points(profile, points, ["llm_crdt"]).items()}
 
 
 def book_work(profile: str | Profile) -> list[tuple]:
