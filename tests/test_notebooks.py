@@ -88,19 +88,18 @@ def test_the_golden_copy_is_written_for_the_family_that_made_the_results(tmp_pat
 def test_the_toc_is_written_from_pages_yml(tmp_path):
     """book/pages.yml is the one list of pages: the committed _toc.yml is what the build writes
     from it, and every executed page has its notebook."""
-    sys.path.insert(0, str(ROOT / "scripts"))
-    import build_book
+    from uavdc_core.report import book
 
-    pages = build_book.load_pages()
-    assert (ROOT / "_toc.yml").read_text() == build_book.toc_text(pages), \
-        "_toc.yml differs from book/pages.yml: run scripts/build_book.py (or its write_toc())"
+    pages = book.load_pages(ROOT / "book" / "pages.yml")
+    assert (ROOT / "_toc.yml").read_text() == book.toc_text(pages), \
+        "_toc.yml differs from book/pages.yml: run scripts/build_book.py (or uavdc_core.report.book.write_toc)"
     assert all((ROOT / p["notebook"]).is_file() for p in pages if "notebook" in p)
     moved = pages[1:] + pages[:1]                  # a reordered list gives another toc
-    assert build_book.toc_text(moved) != build_book.toc_text(pages)
+    assert book.toc_text(moved) != book.toc_text(pages)
     bad = tmp_path / "pages.yml"
     bad.write_text(yaml.safe_dump([{k: v for k, v in p.items() if k != "part"} for p in pages]))
     with pytest.raises(ValueError, match="needs 'part'"):
-        build_book.load_pages(bad)
+        book.load_pages(bad)
 
 
 def test_every_toc_page_has_html_with_its_figures(smoke_book):
