@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uavdc_core.report.claims import (HELD, INCONCLUSIVE, MEASURED, NOT_HELD, NOT_TESTED, VERDICTS, _compare, _equal, _overlap,
-                               _verdict)
+from uavdc_core.report.verdicts import (HELD, INCONCLUSIVE, MEASURED, NOT_HELD, NOT_TESTED, VERDICTS, compare, equal,
+                                        overlap, verdict)
 
 
 def ci(mean, half):
@@ -13,20 +13,20 @@ def ci(mean, half):
 
 
 def test_compare_uses_disjoint_intervals():
-    assert _compare(ci(1.0, 0.1), ci(0.5, 0.1)) == 1
-    assert _compare(ci(0.5, 0.1), ci(1.0, 0.1)) == -1
-    assert _compare(ci(1.0, 0.3), ci(0.5, 0.3)) == 0          # a 2x gap, but the intervals overlap
-    assert _overlap(ci(1.0, float("nan")), ci(0.0, 0.0))      # one seed: its interval is unknown
-    assert _compare(ci(1.0, float("nan")), ci(0.0, 0.0)) == 0
+    assert compare(ci(1.0, 0.1), ci(0.5, 0.1)) == 1
+    assert compare(ci(0.5, 0.1), ci(1.0, 0.1)) == -1
+    assert compare(ci(1.0, 0.3), ci(0.5, 0.3)) == 0          # a 2x gap, but the intervals overlap
+    assert overlap(ci(1.0, float("nan")), ci(0.0, 0.0))      # one seed: its interval is unknown
+    assert compare(ci(1.0, float("nan")), ci(0.0, 0.0)) == 0
 
 
 def test_verdict_rules():
-    assert _verdict([1, 1]) == HELD
-    assert _verdict([1, 0]) == INCONCLUSIVE                   # "beats every method" needs all
-    assert _verdict([1, 0], need="some") == HELD              # "up to x %" needs one
-    assert _verdict([1, -1], need="some") == NOT_HELD         # ... and none against
-    assert _verdict([0, 0], need="some") == INCONCLUSIVE
-    assert _verdict([]) == NOT_TESTED
+    assert verdict([1, 1]) == HELD
+    assert verdict([1, 0]) == INCONCLUSIVE                   # "beats every method" needs all
+    assert verdict([1, 0], need="some") == HELD              # "up to x %" needs one
+    assert verdict([1, -1], need="some") == NOT_HELD         # ... and none against
+    assert verdict([0, 0], need="some") == INCONCLUSIVE
+    assert verdict([]) == NOT_TESTED
     assert set(VERDICTS) >= {HELD, NOT_HELD, INCONCLUSIVE, NOT_TESTED}
 
 
@@ -41,34 +41,34 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     save_results("03_offline_comparison", "syn", {
         "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
-    rows = {r["claim"]: r for r in claims_table("syn")}
-    assert rows["LLM-CRDT beats every benchmark"]["verdict"] == HELD
+    rows = {r.claim: r for r in claims_table("syn")}
+    assert rows["LLM-CRDT beats every benchmark"].verdict == HELD
     # DT 0.5 ± 0.05 against 0.5 ± 0.01: the intervals overlap, but a difference of up to 12 % is
     # not ruled out, so equality is not shown.
     theorem1 = rows["DT performs like its behaviour policy (Theorem 1)"]
-    assert theorem1["verdict"] == INCONCLUSIVE and "does not show equality" in theorem1["note"]
-    assert "above: LLM-CRDT" in rows["Learned methods against the random policy"]["ours"]
+    assert theorem1.verdict == INCONCLUSIVE and "does not show equality" in theorem1.note
+    assert "above: LLM-CRDT" in rows["Learned methods against the random policy"].ours
     # Pages whose results are missing are reported as such, never guessed.
-    assert rows["Efficiency rises then falls with height"]["verdict"] == NOT_TESTED
+    assert rows["Efficiency rises then falls with height"].verdict == NOT_TESTED
     methods["sac"] = ci(1.4, 0.2)  # now within LLM-CRDT's interval
     save_results("03_offline_comparison", "syn", {
         "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
-    rows = {r["claim"]: r for r in claims_table("syn")}
-    assert rows["LLM-CRDT beats every benchmark"]["verdict"] == INCONCLUSIVE
-    assert np.isfinite(float(rows["LLM-CRDT beats every benchmark"]["ours"].split()[1]))
+    rows = {r.claim: r for r in claims_table("syn")}
+    assert rows["LLM-CRDT beats every benchmark"].verdict == INCONCLUSIVE
+    assert np.isfinite(float(rows["LLM-CRDT beats every benchmark"].ours.split()[1]))
     # A model that more training might still change is not judged.
     budget["dt"] = {"at_plateau": False}
     save_results("03_offline_comparison", "syn", {
         "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
-    rows = {r["claim"]: r for r in claims_table("syn")}
-    assert rows["LLM-CRDT beats every benchmark"]["verdict"] == NOT_TESTED
-    assert "not at plateau" in rows["LLM-CRDT beats every benchmark"]["note"]
+    rows = {r.claim: r for r in claims_table("syn")}
+    assert rows["LLM-CRDT beats every benchmark"].verdict == NOT_TESTED
+    assert "not at plateau" in rows["LLM-CRDT beats every benchmark"].note
     # ... but the reader learns what the methods at their plateau show
-    assert "at their plateau it would be inconclusive" in rows["LLM-CRDT beats every benchmark"]["note"]
-    assert "SAC: overlapping" in rows["LLM-CRDT beats every benchmark"]["note"]
-    assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"]["note"]
+    assert "at their plateau it would be inconclusive" in rows["LLM-CRDT beats every benchmark"].note
+    assert "SAC: overlapping" in rows["LLM-CRDT beats every benchmark"].note
+    assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"].note
 
 
 def scheduler_table(optimal: list[float], baseline: list[float], schedulers=("random", "data_aware", "gain_aware")) -> dict:
@@ -99,16 +99,16 @@ def test_scheduler_claim_is_judged_at_table_i_on_the_main_models_paired(tmp_path
         # the sweep's study-budget models say the opposite: they must not decide the verdict
         save_results("06_scheduler_comparison", "syn", page | {
             "results": {"50": {s: {"llm_crdt": ci(0.1, 0.01)} for s in page["table_i"]}}, "gain_pct": {"50": {"random": -50.0}}})
-        return {r["claim"]: r for r in claims_table("syn")}[claim]
+        return {r.claim: r for r in claims_table("syn")}[claim]
 
     # 0.3 MB/J below Algorithm 1 on every seed: the unpaired intervals overlap, the paired ones do not
-    assert _compare(ci(1.5, 0.62), ci(1.2, 0.62)) == 0
+    assert compare(ci(1.5, 0.62), ci(1.2, 0.62)) == 0
     row = save(True, [0.3, 0.32, 0.28])
-    assert row["verdict"] == HELD and "+2" in row["ours"] and "%" in row["ours"]
-    assert save(True, [0.3, -0.3, 0.05])["verdict"] == INCONCLUSIVE
-    assert save(True, [-0.3, -0.32, -0.28])["verdict"] == NOT_HELD
+    assert row.verdict == HELD and "+2" in row.ours and "%" in row.ours
+    assert save(True, [0.3, -0.3, 0.05]).verdict == INCONCLUSIVE
+    assert save(True, [-0.3, -0.32, -0.28]).verdict == NOT_HELD
     row = save(False, [0.3, 0.32, 0.28])
-    assert row["verdict"] == NOT_TESTED and "LLM-CRDT" in row["note"]
+    assert row.verdict == NOT_TESTED and "LLM-CRDT" in row.note
 
 
 def test_scheduler_gains_pair_the_same_models_and_episodes():
@@ -124,10 +124,10 @@ def test_scheduler_gains_pair_the_same_models_and_episodes():
 
 
 def test_a_claim_of_equality_needs_an_equivalence_margin():
-    assert _equal(ci(0.5, 0.005), ci(0.5, 0.005)) == HELD          # the difference's interval is within 5 %
-    assert _equal(ci(0.5, 0.1), ci(0.5, 0.01)) == INCONCLUSIVE      # overlapping, but wide
-    assert _equal(ci(0.8, 0.01), ci(0.5, 0.01)) == NOT_HELD         # disjoint
-    assert _equal(ci(0.5, float("nan")), ci(0.5, 0.01)) == INCONCLUSIVE
+    assert equal(ci(0.5, 0.005), ci(0.5, 0.005)) == HELD          # the difference's interval is within 5 %
+    assert equal(ci(0.5, 0.1), ci(0.5, 0.01)) == INCONCLUSIVE      # overlapping, but wide
+    assert equal(ci(0.8, 0.01), ci(0.5, 0.01)) == NOT_HELD         # disjoint
+    assert equal(ci(0.5, float("nan")), ci(0.5, 0.01)) == INCONCLUSIVE
 
 
 def _synthetic(tmp_path, monkeypatch):
@@ -151,25 +151,25 @@ def test_notes_name_methods_never_keys(tmp_path, monkeypatch):
     from uavdc_core.pipeline.experiments import METHODS
     _synthetic(tmp_path, monkeypatch)
     rows = claims_table("syn")
-    assert "SAC-N" in rows[0]["note"]
+    assert "SAC-N" in rows[0].note
     for row in rows:
         for field in ("claim", "ours", "note", "paper"):
-            words = set(row[field].replace(",", " ").replace(";", " ").replace(":", " ").split())
-            assert not words & set(METHODS), (field, row[field])
-        assert row["page"], row["claim"]
+            words = set(getattr(row, field).replace(",", " ").replace(";", " ").replace(":", " ").split())
+            assert not words & set(METHODS), (field, getattr(row, field))
+        assert row.page, row.claim
 
 
 def test_ceiling_audit_says_which_paper_numbers_exceed_it(tmp_path, monkeypatch):
     from uavdc_core.report.claims import claims_table
     _synthetic(tmp_path, monkeypatch)
-    audit = {r["claim"]: r for r in claims_table("syn") if r["claim"].startswith("Ceiling audit")}
-    assert len(audit) == 4 and all(r["verdict"] == MEASURED and r["page"] == "01_system_model" for r in audit.values())
+    audit = {r.claim: r for r in claims_table("syn") if r.ceiling_audit}
+    assert len(audit) == 4 and all(r.verdict == MEASURED and r.page == "01_system_model" for r in audit.values())
     r32 = next(r for c, r in audit.items() if "r = 32" in c)
     r24 = next(r for c, r in audit.items() if "r = 24" in c)
     r0 = next(r for c, r in audit.items() if "r = 0" in c)
-    assert "103.3 %" in r32["ours"] and "cannot reach it" in r32["note"]   # 2.4632 > every episode's ceiling
-    assert "within the per-episode range" in r24["note"]                     # 2.3945: above the mean only
-    assert r0["note"] == "below the ceiling"
+    assert "103.3 %" in r32.ours and "cannot reach it" in r32.note   # 2.4632 > every episode's ceiling
+    assert "within the per-episode range" in r24.note                     # 2.3945: above the mean only
+    assert r0.note == "below the ceiling"
 
 
 def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
@@ -219,8 +219,8 @@ def _every_page(tmp_path, monkeypatch, llm_crdt=1.5, dt=1.0):
 def test_every_claim_is_judged_when_every_page_is_at_plateau(tmp_path, monkeypatch):
     from uavdc_core.report.claims import CLAIMS, claims_table
     _every_page(tmp_path, monkeypatch)
-    rows = {r["claim"]: r for r in claims_table("syn")}
-    verdicts = {text: rows[text]["verdict"] for text, *_ in CLAIMS}
+    rows = {r.claim: r for r in claims_table("syn")}
+    verdicts = {text: rows[text].verdict for text, *_ in CLAIMS}
     assert NOT_TESTED not in verdicts.values(), verdicts
     assert verdicts["LLM-CRDT beats every benchmark"] == HELD
     assert verdicts["Efficiency rises then falls with height"] == HELD          # the peak at H = 100
@@ -284,35 +284,35 @@ def test_a_study_at_the_main_budgets_is_judged_by_its_own_budget_check(tmp_path,
     from uavdc_core.report.claims import claims_table
     claim = "LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC"
     _study_pages(tmp_path, monkeypatch, overrides={})
-    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
-    assert row["verdict"] == HELD, row
+    row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row.verdict == HELD, row
     _study_pages(tmp_path, monkeypatch, overrides={}, study_plateau=False)     # page 03 passes, the study does not
-    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
-    assert row["verdict"] == NOT_TESTED and "not at plateau" in row["note"] and "the dataset study" in row["note"]
-    assert "at TD3 data" in row["note"]
+    row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row.verdict == NOT_TESTED and "not at plateau" in row.note and "the dataset study" in row.note
+    assert "at TD3 data" in row.note
     _study_pages(tmp_path, monkeypatch, overrides={}, study_plateau=None)      # at the main budgets, but unchecked
-    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
-    assert row["verdict"] == NOT_TESTED and "has no budget check" in row["note"]
+    row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row.verdict == NOT_TESTED and "has no budget check" in row.note
     _study_pages(tmp_path, monkeypatch, overrides={"dt.steps": 5})
-    row = {r["claim"]: r for r in claims_table("syn", cost=_costs)}[claim]
-    assert row["verdict"] == NOT_TESTED and "smaller budgets" in row["note"]
-    assert row["ours"].startswith("TD3: 1.500")                       # what was measured, though not judged
-    assert "tested at profile full: 695 jobs, 65.0 core-hours" in row["note"]   # cpu has study overrides
+    row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
+    assert row.verdict == NOT_TESTED and "smaller budgets" in row.note
+    assert row.ours.startswith("TD3: 1.500")                       # what was measured, though not judged
+    assert "tested at profile full: 695 jobs, 65.0 core-hours" in row.note   # cpu has study overrides
 
 
 def test_every_not_tested_row_names_a_profile_and_its_cost(tmp_path, monkeypatch):
     from uavdc_core.report.claims import claims_table
     _study_pages(tmp_path, monkeypatch, overrides={})
     rows = claims_table("syn", cost=_costs)
-    untested = [r for r in rows if r["verdict"] == NOT_TESTED]
+    untested = [r for r in rows if r.verdict == NOT_TESTED]
     assert len(untested) >= 5                                          # the pages that have not run, and the grid
     for r in untested:
-        assert "profile" in r["note"], r
-    below = next(r for r in rows if r["claim"].startswith("Below 40 %"))
+        assert "profile" in r.note, r
+    below = next(r for r in rows if r.claim.startswith("Below 40 %"))
     # its grid (20 %, 100 %) cannot test the claim's shape; the cpu profile's could, but at study
     # budgets: the full profile is the one that judges it
-    assert "cannot test DT's stall “below 40 %”" in below["note"] and "tested at profile full" in below["note"]
-    assert "20 %: DT" in below["ours"]
+    assert "cannot test DT's stall “below 40 %”" in below.note and "tested at profile full" in below.note
+    assert "20 %: DT" in below.ours
 
 
 def test_a_grid_that_cannot_test_the_whole_claim_says_so():
@@ -333,5 +333,5 @@ def test_the_scheduler_row_names_the_system_it_ran_at(tmp_path, monkeypatch):
         save_results("06_scheduler_comparison", "syn", {
             "profile_sections": {"system": system, "studies": {"overrides": {}}, "dt": {"steps": 20}},
             **scheduler_table([1.0, 1.1], [1.0, 1.1], ("random",)), "gain_pct": {"10": {"random": 1.0}}})
-        row = next(r for r in claims_table("syn", cost=_costs) if r["claim"].startswith("The optimal scheduler"))
-        assert words in row["ours"], row["ours"]
+        row = next(r for r in claims_table("syn", cost=_costs) if r.claim.startswith("The optimal scheduler"))
+        assert words in row.ours, row.ours

@@ -13,7 +13,7 @@ of the data's action on the same states) say whether eq. (25) can move the DT.
   discounted return G(s, a) (gamma of eq. 23), and Q1(s, a^) with a^ the DT's own action from the
   window's real history;
 * :func:`q_guided_returns`: a trained LLM-CRDT flown with Q-guided inference (beyond the paper,
-  :mod:`uavdc_core.learn.q_guided`) on the evaluation episodes;
+  :mod:`uavdc_core.learn.crdt.control`) on the evaluation episodes;
 * :func:`tuning_records`: what ``scripts/tune_critic.py`` measured on validation seeds;
 * :func:`critic_trend`: from the training log, the critic's TD loss (eq. 24) and its mean Q at half
   and at full budget, so that the budget check can ask whether the critic, too, stopped changing.
@@ -28,8 +28,9 @@ import numpy as np
 
 from ..learn.crdt import discounted_returns  # noqa: F401  (the page reads it from here too)
 
-__all__ = ["HELD_OUT_EPISODES", "held_out_dataset", "discounted_returns", "critic_evidence", "critic_trend",
-           "critic_plateau", "q_guided_returns", "q_guided_keys", "tuning_records", "tuning_summary"]
+__all__ = ["HELD_OUT_EPISODES", "held_out_dataset", "discounted_returns", "critic_evidence", "evidence_per_seed",
+           "critic_trend", "critic_plateau", "q_guided_returns", "q_guided_summary", "q_guided_keys", "tuning_records",
+           "tuning_summary"]
 
 HELD_OUT_EPISODES = 20
 
@@ -68,17 +69,17 @@ def critic_evidence(model, data, n_segments: int = 2000, seed: int = 0) -> dict[
     """
     import torch
 
-    from ..learn.crdt import _autocast, _returns_to_go, sample_segments
+    from ..learn.crdt import _autocast as autocast, _returns_to_go as returns_to_go, sample_segments
 
     if model.critics is None:
         raise ValueError(f"a {model.method} model has no critics: critic evidence is for llm_crdt")
     gamma = model.cfg.gamma
-    rtg, g = _returns_to_go(data), discounted_returns(data, gamma).astype(np.float32)
+    rtg, g = returns_to_go(data), discounted_returns(data, gamma).astype(np.float32)
     seg = sample_segments(data, rtg, n_segments, model.cfg.context_len, np.random.default_rng(seed))
     ret = sample_segments(data, g, n_segments, model.cfg.context_len, np.random.default_rng(seed))["returns_to_go"][:, -1]
     dev = next(model.model.parameters()).device
     b = {k: torch.as_tensor(v, device=dev) for k, v in seg.items()}
-    with torch.inference_mode(), _autocast(model.cfg.precision, dev):
+    with torch.inference_mode(), autocast(model.cfg.precision, dev):
         a_hat = model.model.last_action(b["returns_to_go"], b["states"], b["actions"], b["timesteps"], b["mask"]).float()
         s_t, a_t = b["states"][:, -1], b["actions"][:, -1]
         q_data = model.q1(s_t, a_t).cpu().numpy().ravel()
@@ -89,6 +90,22 @@ def critic_evidence(model, data, n_segments: int = 2000, seed: int = 0) -> dict[
             "correlation": float(np.corrcoef(q_data, ret)[0, 1]) if q_data.std() > 0 and ret.std() > 0 else float("nan"),
             "q_policy_mean": float(q_pi.mean()), "pull": float((q_pi - q_data).mean() / scale),
             "pull_positive_share": float((q_pi > q_data).mean()), "segments": int(n_segments), "gamma": gamma}
+
+
+def evidence_per_seed(profile, records: Sequence[dict[str, Any]],
+                      trends: dict[int, dict[str, float]]) -> dict[int, dict[str, Any]]:
+    """:func:`critic_evidence` of each LLM-CRDT model of ``records`` (the main comparison's jobs) on
+    held-out episodes of its own seed's SAC agent, with its :func:`critic_trend` from the log."""
+    from . import experiments as ex
+    from ..learn.crdt import TrainedDT
+
+    evidence = {}
+    for r in records:
+        s = r["seed"]
+        model = TrainedDT.load(ex.train(profile, ex.Job("llm_crdt", s)).entry / "model")
+        evidence[s] = critic_evidence(model, held_out_dataset(profile, "sac", ex.dataset_seed(ex.Job("llm_crdt", s))))
+        evidence[s].update(trends[s])
+    return evidence
 
 
 def _window_mean(log: dict[str, list[float]], key: str, at: int, width: int) -> float:
@@ -171,6 +188,20 @@ def q_guided_returns(profile, trained, factors=None) -> "np.ndarray":
             return evaluate(QGuidedController(model, factors=factors), env, ev.seeds)
 
     return cache.cached_value("eval", _q_guided_config(profile, trained.entry.name, factors), compute, _Q_GUIDED_CODE)
+
+
+def q_guided_summary(profile, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The main comparison's LLM-CRDT models (``records``) under Q-guided inference: the mean return
+    per seed, its interval over seeds, the paired difference to Algorithm 3 and the factors asked."""
+    from . import experiments as ex
+    from ..learn.q_guided import DEFAULT_FACTORS
+    from ..sim.evaluation import mean_ci
+
+    per_seed = {r["seed"]: float(np.mean(q_guided_returns(profile, ex.train(profile, ex.Job("llm_crdt", r["seed"])))))
+                for r in records}
+    plain = {r["seed"]: r["efficiency"] for r in records}
+    return {"per_seed": per_seed, "summary": mean_ci(list(per_seed.values())),
+            "minus_algorithm_3": mean_ci([per_seed[s] - plain[s] for s in per_seed]), "factors": list(DEFAULT_FACTORS)}
 
 
 def q_guided_keys(profile) -> set[str]:

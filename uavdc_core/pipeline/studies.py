@@ -24,7 +24,7 @@ from ..checks import Checked, choice, integer, number, seq, spec
 from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "paired_differences", "rb_contention", "lora_ranks", "context_and_backbone", "book_work"]
+           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "rb_contention", "lora_ranks", "context_and_backbone", "book_work"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 
@@ -143,12 +143,21 @@ def merged_checks(*checks: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any
     return {"points": points, "methods": _by_method(points)}
 
 
-def paired_differences(results: dict[Any, dict[str, list[dict]]], pairs: Iterable[tuple[str, str]],
+PAIRS = (("llm_crdt", "llm_dt"), ("llm_crdt", "dt"), ("llm_dt", "dt"))
+"""The differences the paper's claims make: what the critic adds to LLM-DT, what LLM-CRDT and what
+the pre-trained backbone add to DT."""
+
+
+def paired(records: dict[str, list[dict]], pairs: Iterable[tuple[str, str]] = PAIRS) -> dict[str, dict[str, Any]]:
+    """Each (a, b) of ``pairs`` present in ``records`` as :func:`experiments.paired_difference` (a - b
+    of the same training seed), keyed ``"a-b"``."""
+    return {f"{a}-{b}": ex.paired_difference(records, a, b) for a, b in pairs if a in records and b in records}
+
+
+def paired_differences(results: dict[Any, dict[str, list[dict]]], pairs: Iterable[tuple[str, str]] = PAIRS,
                        label=str) -> dict[str, dict[str, Any]]:
-    """At each point of a study, each (a, b) of ``pairs`` as :func:`experiments.paired_difference`
-    (a - b of the same training seed): {label(point): {"a-b": interval}}."""
-    return {label(k): {f"{a}-{b}": ex.paired_difference(recs, a, b) for a, b in pairs if a in recs and b in recs}
-            for k, recs in results.items()}
+    """:func:`paired` at each point of a study: {label(point): {"a-b": interval}}."""
+    return {label(k): paired(recs, pairs) for k, recs in results.items()}
 
 
 def sweep_points(profile: str | Profile, parameter: str, values: Iterable[Any] | None = None) -> Points:

@@ -10,9 +10,11 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from typing import Any
 
+import numpy as np
+
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
            "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_words", "backbone_words",
-           "study_budget_words", "VERDICT_TAG"]
+           "study_budget_words", "VERDICT_TAG", "budget_row", "budget_table", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
 REPRODUCES: dict[str, tuple[str, str]] = {
@@ -111,13 +113,17 @@ def describe_backbone(info: dict) -> str:
     return f"{name} ({info.get('family', '')}, {kind}), {depth}, hidden size {info.get('hidden')}{src}"
 
 
-def fmt_ci(s: dict | None, digits: int = 3) -> str:
-    """``mean ± half-width`` of a summary, or the mean and "one seed" when the interval is unknown."""
+def fmt_ci(s: dict | None, digits: int = 3, sign: bool = False, unknown: str = " (one seed: no interval)",
+           unit: str = "") -> str:
+    """``mean ± half-width`` of a summary (``sign``: the mean with its sign; ``unit`` after both), or
+    the mean and ``unknown`` when the interval is unknown (one seed); "–" for no summary. The one
+    interval formatter of the book: the pages and the claims page use it."""
     if not s:
         return "–"
     ci = s.get("ci95")
-    known = ci is not None and ci == ci
-    return f"{s['mean']:.{digits}f}" + (f" ± {ci:.{digits}f}" if known else " (one seed: no interval)")
+    known = ci is not None and bool(np.isfinite(ci))
+    mean = f"{s['mean']:+.{digits}f}" if sign else f"{s['mean']:.{digits}f}"
+    return mean + (f" ± {ci:.{digits}f}" if known else unknown) + unit
 
 
 def overrides_table(overrides: dict, name: str):
@@ -139,6 +145,13 @@ def overrides_table(overrides: dict, name: str):
                     f"comparison's settings for every model of this page.\n:name: tbl-{name}\n:align: left\n\n{body}\n:::\n")
 
 
+def budget_row(b: dict) -> dict:
+    """One method's budget check (:func:`uavdc_core.pipeline.experiments.plateau_test`) as a table row."""
+    return {"half budget (MB/J)": b["half"], "full budget (MB/J)": b["full"],
+            "change per seed (MB/J)": fmt_ci({"mean": b["change"], "ci95": b["change_ci95"]}),
+            "margin (MB/J)": b["margin"], "verdict": b["status"], "what would decide it": b.get("decide") or "–"}
+
+
 def budget_table(check: dict | None, overrides: dict, name: str, point: str = "", episodes: str = "the same episodes"):
     """A study's budget check (:func:`uavdc_core.pipeline.studies.budget_checks`) as a numbered
     table, one row per point and method, the columns of page 03's; a study without one (it runs at
@@ -147,11 +160,7 @@ def budget_table(check: dict | None, overrides: dict, name: str, point: str = ""
         return overrides_table(overrides, name)
     from ..pipeline.experiments import LABELS
     from .plotting import table
-    rows = {f"{point}{k} · {LABELS.get(m, m)}": {
-        "half budget (MB/J)": b["half"], "full budget (MB/J)": b["full"],
-        "change per seed (MB/J)": fmt_ci({"mean": b["change"], "ci95": b["change_ci95"]}),
-        "margin (MB/J)": b["margin"], "verdict": b["status"], "what would decide it": b.get("decide") or "–"}
-        for k, per in check["points"].items() for m, b in per.items()}
+    rows = {f"{point}{k} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
     bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
     verdict = ("every model of this page is at its plateau" if not bad else
                "not shown at their plateau: " + "; ".join(f"{LABELS.get(m, m)} at {', '.join(c['not_at_plateau'])}"

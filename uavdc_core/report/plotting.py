@@ -14,7 +14,8 @@ from ..sim.physics import achievable_rate, channel_gain, dbm_to_watt, max_range_
 __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "table", "plot_learning_curves",
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
            "STYLE", "REFERENCE_STYLE", "SCHEDULER_STYLE", "SWEEP_AXIS", "MARKERS", "label", "legend_problems",
-           "plot_schedulers", "plot_dataset_quality", "cut_words", "SCHEDULER_NAMES", "plot_scheduler_bars"]
+           "plot_schedulers", "plot_dataset_quality", "cut_words", "SCHEDULER_NAMES", "plot_scheduler_bars",
+           "system_settings_figure", "error_bars"]
 
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*", "<", ">"]
 
@@ -240,7 +241,7 @@ def table(rows: dict, columns: list[str] | None = None, fmt: str | dict = "{:.3f
     return Markdown(f":::{{table}} {caption.strip()}\n{label_line}:align: {align}\n\n{body}\n:::\n")
 
 
-def _yerr(means, cis):
+def error_bars(means, cis):
     """Error bars of 95 % intervals, clipped at zero (an efficiency is never negative)."""
     lo = [0.0 if ci is None or np.isnan(ci) else min(ci, max(m, 0.0)) for m, ci in zip(means, cis)]
     hi = [0.0 if ci is None or np.isnan(ci) else ci for ci in cis]
@@ -314,7 +315,7 @@ def plot_method_bars(ax, summary: dict, reference: dict | None = None, paper: di
     names = list(summary)
     x = np.arange(len(names))
     means = [summary[m]["mean"] for m in names]
-    yerr = _yerr(means, [summary[m]["ci95"] for m in names])
+    yerr = error_bars(means, [summary[m]["ci95"] for m in names])
     colours = [style(m)["color"] if m in STYLE else "tab:gray" for m in names]
     ax.bar(x, means, yerr=yerr, capsize=3, color=colours, alpha=0.55,
            edgecolor=["k" if m == "llm_crdt" else "none" for m in names], linewidth=1.5)
@@ -364,7 +365,7 @@ def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, yla
         shift = dodge * gap * (i - (len(points) - 1) / 2)
         xs = [float(x) + shift for x in series]
         means = [series[x]["mean"] for x in series]
-        yerr = _yerr(means, [series[x]["ci95"] for x in series])
+        yerr = error_bars(means, [series[x]["ci95"] for x in series])
         tops += means
         bars += list(np.asarray(means) + yerr[1])
         kw = {**style(name, i), **((styles or {}).get(name, {}))}
@@ -445,7 +446,7 @@ def plot_dataset_quality(ax, q: dict, methods: list[str]) -> None:
     for j, d in enumerate(q):
         xs = np.arange(len(methods)) + (j - 0.5) * width
         means = [q[d][m]["mean"] for m in methods]
-        ax.bar(xs, means, width, yerr=_yerr(means, [q[d][m]["ci95"] for m in methods]), capsize=3,
+        ax.bar(xs, means, width, yerr=error_bars(means, [q[d][m]["ci95"] for m in methods]), capsize=3,
                color=[style(m)["color"] for m in methods], edgecolor="k", **look[d])
     ax.set_xticks(np.arange(len(methods)), [label(m) for m in methods])
     ax.set_ylabel(EFFICIENCY)
@@ -469,7 +470,7 @@ def plot_scheduler_bars(ax, t1: dict) -> None:
     look = {"llm_crdt": {"alpha": 1.0, "hatch": None}, "planner": {"alpha": 0.45, "hatch": "//"}}
     for off, ctrl in ((-0.2, "llm_crdt"), (0.2, "planner")):
         means = [t1[s][ctrl]["mean"] for s in names]
-        ax.bar(x + off, means, 0.4, yerr=_yerr(means, [t1[s][ctrl]["ci95"] for s in names]), capsize=3,
+        ax.bar(x + off, means, 0.4, yerr=error_bars(means, [t1[s][ctrl]["ci95"] for s in names]), capsize=3,
                color=[SCHEDULER_STYLE[s]["color"] for s in names], edgecolor="k", lw=0.6, **look[ctrl])
     ax.set_xticks(x, [SCHEDULER_NAMES[s] for s in names], rotation=12)
     ax.set_ylabel(EFFICIENCY)
@@ -478,3 +479,26 @@ def plot_scheduler_bars(ax, t1: dict) -> None:
     ax.legend(handles=[Patch(facecolor="0.6", edgecolor="k", label=f"{who} flying", **look[ctrl])
                        for ctrl, who in (("llm_crdt", "LLM-CRDT"), ("planner", "the planner"))],
               loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+
+
+def system_settings_figure(prof):
+    """The claims page's Fig. 5 from the four results files of page 04 (a :class:`~.views.Figure`),
+    or the sentence that names the sweeps that have not run (a :class:`~.views.Text`)."""
+    import matplotlib.pyplot as plt
+
+    from . import pages
+    from .results import load_results
+    from .views import Figure, Text
+    sweeps = {s: load_results(f"04_system_settings_{s}", prof) for s in ("n_devices", "d_max", "omega_max", "height")}
+    if not all(sweeps.values()):
+        return Text("Fig. 5 needs the results of all four system-settings pages at this profile; missing: "
+                    + ", ".join(pages.TITLES[f"04_system_settings_{s}"] for s, r in sweeps.items() if not r) + ".")
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    cut = plot_system_settings(axes, sweeps)
+    fig.tight_layout()
+    return Figure(fig, "p09-fig5",
+                  "Comparison between LLM-CRDT and the benchmarks on different system settings (the paper's Fig. 5): "
+                  "(a) the number of IoT devices $N$; (b) the maximum data amount $D_{\\max}$; (c) the maximum azimuth "
+                  "angle $\\omega_{\\max}$; (d) the flight height $H$. "
+                  + pages.intervals(prof, study=True, what="error bars")
+                  + " Dashed: the full-knowledge planner; dotted: the efficiency ceiling." + cut_words(cut))

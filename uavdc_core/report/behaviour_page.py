@@ -1,0 +1,117 @@
+"""Page 02's figures and tables of the offline datasets and of its methods."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+from typing import Any
+
+import numpy as np
+
+from .views import Figure, Table
+from ..pipeline import experiments as ex
+
+__all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares", "heading_figure", "heading_table",
+           "methods_table"]
+
+
+def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
+
+    from .plotting import style
+    fig, axes = plt.subplots(2, 2, figsize=(10, 8))
+    axes = axes.ravel()
+    for algo, d in datasets.items():
+        colour = style(algo)["color"]
+        axes[0].hist(d.returns, bins=20, alpha=0.6, color=colour, label=f"{algo.upper()} dataset")
+        axes[1].hist(d.lengths, bins=20, alpha=0.6, color=colour, label=f"{algo.upper()} dataset")
+    axes[0].set_xlabel("episode return (MB/J)")
+    axes[1].set_xlabel("episode length (slots)")
+    for ax in axes[:2]:
+        ax.set_ylabel("episodes")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+    axes[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    for ax, (algo, d) in zip(axes[2:], datasets.items()):
+        xy = d.observations[:, :2] * [cfg.x_max, cfg.y_max]
+        ax.hist2d(xy[:, 0], xy[:, 1], bins=25, range=[[0, cfg.x_max], [0, cfg.y_max]], cmap="magma", cmin=1)
+        ax.scatter(env.device_xy[:, 0], env.device_xy[:, 1], s=4, color="tab:cyan")
+        ax.set_title(f"{algo.upper()} dataset: UAV positions visited")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+    fig.tight_layout()
+    return Figure(fig, "p02-datasets",
+                  f"The two offline datasets ({datasets['sac'].n_episodes} and {datasets['td3'].n_episodes} episodes): "
+                  "the distribution of their episode returns and lengths, and the UAV positions each visited (the "
+                  "brighter, the more often; devices in cyan).")
+
+
+def dataset_stats(datasets: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    return {algo.upper(): {"episodes": d.n_episodes, "transitions": int(d.lengths.sum()),
+                           "mean return (MB/J)": float(d.returns.mean()), "std (MB/J)": float(d.returns.std()),
+                           "max return (MB/J)": float(d.returns.max()), "mean length (slots)": float(d.lengths.mean()),
+                           "collection mode": d.metadata.get("collection_mode")}
+            for algo, d in datasets.items()}
+
+
+def datasets_table(stats: dict[str, dict[str, Any]]) -> Table:
+    return Table(stats, index="dataset", fmt={"mean length (slots)": "{:.1f}"},
+                 caption="The offline datasets: size, and the returns of their episodes.", name="p02-datasets")
+
+
+def _heading_histogram(cfg, d) -> tuple[np.ndarray, np.ndarray]:
+    from ..sim.env import action_to_control
+    theta = np.array([action_to_control(a, cfg)[0] for a in d.actions[::5]])
+    counts, edges = np.histogram(theta, bins=16, range=(0, 2 * np.pi))
+    return counts / counts.sum(), edges
+
+
+def heading_shares(cfg, datasets: dict[str, Any]) -> dict[str, dict[str, float]]:
+    """How concentrated each dataset's headings are: the largest share of actions in one 45° sector."""
+    out = {}
+    for algo, d in datasets.items():
+        share, _ = _heading_histogram(cfg, d)
+        out[algo.upper()] = {"largest 45° sector (share of actions)": float(np.max(share[::2] + share[1::2])),
+                             "uniform would be": 1 / 8}
+    return out
+
+
+def heading_figure(cfg, datasets: dict[str, Any]) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import style
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.2), subplot_kw={"projection": "polar"})
+    for ax, (algo, d) in zip(axes, datasets.items()):
+        share, edges = _heading_histogram(cfg, d)
+        ax.bar(edges[:-1], share, width=edges[1] - edges[0], align="edge", alpha=0.7, color=style(algo)["color"])
+        ax.plot(np.linspace(0, 2 * np.pi, 100), np.full(100, 1 / 16), "k--", lw=0.8)
+        ax.set_yticklabels([])
+        ax.set_title(f"{algo.upper()} dataset: heading of each action")
+    fig.tight_layout()
+    return Figure(fig, "p02-heading",
+                  "The heading $\\theta$ of every fifth action in each dataset, as shares of 16 sectors (east at 0°, "
+                  "counter-clockwise; the radius is the share); the dashed circle is a uniform heading (1/16 per "
+                  "sector).")
+
+
+def heading_table(shares: dict[str, dict[str, float]]) -> Table:
+    return Table(shares, index="dataset", name="p02-heading",
+                 caption="How concentrated the headings are: the largest share of actions in one 45° sector, against "
+                         "a uniform heading.")
+
+
+def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
+    bound, episodes = ref["upper_bound"]["mean"], prof.evaluation.episodes
+    rows = {ex.LABELS[m]: {"energy efficiency (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"], "seeds": s["n"],
+                           "share of the bound (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"],
+                           "trainable params": s["n_trainable"]}
+            for m, s in summary.items()}
+    for name in ("random", "planner"):
+        rows[name] = {"energy efficiency (MB/J)": ref[name]["mean"], "95 % CI (MB/J)": ref[name]["ci95"],
+                      "seeds": f"{episodes} episodes", "share of the bound (%)": 100 * ref[name]["mean"] / bound}
+    rows["upper bound"] = {"energy efficiency (MB/J)": bound, "share of the bound (%)": 100.0}
+    return Table(rows, index="method",
+                 fmt={"share of the bound (%)": "{:.1f}", "train time (s)": "{:.0f}", "trainable params": "{:,}"},
+                 caption="Every method of this page on the same evaluation episodes; the intervals of the learned "
+                         "methods are over training seeds, those of the two reference policies over evaluation "
+                         "episodes.", name="p02-methods")

@@ -1,0 +1,38 @@
+"""The claims page (page 09): its opening sentence, its three tables and what it writes, from the
+rows of :func:`uavdc_core.report.claims.claims_table`."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+from collections import Counter
+
+from .results import ClaimsResults
+from .verdicts import MEASURED, ClaimRow, claims_markdown, verdict_badge
+from .views import Text
+
+__all__ = ["verdict_counts_text", "rows_table", "claims_results"]
+
+def verdict_counts_text(rows: list[ClaimRow]) -> Text:
+    """The sentence that opens the claims page: how many claims got each verdict."""
+    counts = Counter(r.verdict for r in rows if r.verdict != MEASURED)
+    return Text("Verdicts on the paper's claims at this profile: "
+                + ", ".join(f"{verdict_badge(v)} {n}" for v, n in counts.items())
+                + ". Each claim links to the page that measures it.")
+
+
+def rows_table(rows: list[ClaimRow], part: str) -> Text:
+    """One of the claims page's three tables: ``part`` is "claims", "audit" or "context"."""
+    audit = [r for r in rows if r.ceiling_audit]
+    chosen = {"claims": [r for r in rows if r.verdict != MEASURED], "audit": audit,
+              "context": [r for r in rows if r.verdict == MEASURED and r not in audit]}[part]
+    caption, name = {
+        "claims": ("The paper's claims, each beside what this build measured, with its verdict.", "p09-claims"),
+        "audit": ("Each efficiency the paper reports, as a share of the ceiling of its Table I system on this build's "
+                  "evaluation episodes.", "p09-audit"),
+        "context": ("Where this build's methods stand (not claims of the paper).", "p09-context")}[part]
+    return Text(claims_markdown(chosen, caption=caption, name=name))
+
+
+def claims_results(rows: list[ClaimRow]) -> ClaimsResults:
+    """What the claims page writes: every row and the count of each verdict."""
+    return ClaimsResults(rows=[r.to_dict() for r in rows], counts=dict(Counter(r.verdict for r in rows)))

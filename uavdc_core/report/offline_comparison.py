@@ -1,0 +1,342 @@
+"""Page 03's tables, figures and sentences, each from the page's one measurement
+(:func:`uavdc_core.pipeline.comparison.main_comparison`), and the results it writes
+(:func:`results`)."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+import numpy as np
+
+from . import pages, paper
+from .results import OfflineComparisonResults
+from .views import Figure, Printed, Shown, Table, Text
+from ..pipeline import experiments as ex
+from ..pipeline.comparison import MainComparison
+
+__all__ = ["PAPER", "shown_paper", "dt_config", "backbone_text", "learning_figure", "methods_figure", "methods_table",
+           "params_table", "budget_table", "averaging_table", "sac_n_figure", "actions_table", "sac_n_text",
+           "critics_figure", "critic_table", "paired_table", "critic_effect_text", "tuning_tables",
+           "q_guided_table", "dt_table", "verdict_text", "results"]
+
+PAPER = {"llm_crdt": paper.LLM_CRDT_DEFAULT}
+"""The paper's Table II, r = 16: its only number for the default setting."""
+
+
+def shown_paper(c: MainComparison) -> dict[str, float]:
+    """The paper's number beside ours only on the paper's system."""
+    return PAPER if pages.is_table_i(c.profile.system) else {}
+
+
+def dt_config(c: MainComparison):
+    from ..learn.crdt import DTConfig
+    return c.profile.section("dt", DTConfig)
+
+
+def _seeds(c: MainComparison) -> str:
+    return pages.intervals(c.profile, what="band", kind="range")
+
+
+def backbone_text(c: MainComparison) -> Text:
+    dtcfg = dt_config(c)
+    return Text(
+        f"**Backbone used for the numbers on this page:** {pages.describe_backbone(c.backbone)}. "
+        f"The regularisation weight is used in its **{dtcfg.lam_mode}** form with λ = {dtcfg.lam:g}: "
+        + ("the Q term is divided by the detached mean |Q| of the batch (as TD3+BC and QT do), so λ keeps one "
+           "meaning whatever the scale of the rewards — with slot rewards of order 1e-3 MB/J the paper's literal "
+           "−λ·ΣQ with λ = 1 would be negligible against the action loss." if dtcfg.lam_mode == "normalised"
+           else "the paper's literal −λ·ΣQ over the window (eq. 25).")
+        + " The other settings of the DT family are in {numref}`tbl-p03-dt`.")
+
+
+def learning_figure(c: MainComparison) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import legend_outside, plot_learning_curves, plot_log
+    offline = {m: c.records[m] for m in ex.BASELINES[::-1] + ex.DT_FAMILY}
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    plot_log(a, offline, "losses/action_mse", "action prediction error", logy=True, x="fraction", legend=False)
+    plot_learning_curves(b, offline, x="fraction", legend=False)
+    a.set_title("(a) action prediction error", loc="left")
+    b.set_title("(b) evaluation episode reward", loc="left")
+    fig.tight_layout()
+    legend_outside(a, where="below", ncol=6)
+    return Figure(fig, "p03-learning",
+                  "Comparison of learning performance for offline RL approaches (the paper's Fig. 4): (a) the "
+                  "action-prediction error on training batches (log scale, smoothed), (b) the energy efficiency on the "
+                  "evaluation episodes, against the fraction of each method's training budget. " + _seeds(c))
+
+
+def methods_figure(c: MainComparison) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_method_bars
+    ev, shown = c.profile.evaluation, shown_paper(c)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    plot_method_bars(ax, c.summary, {"planner (full knowledge)": c.reference["planner"]["mean"],
+                                     "upper bound": c.upper_bound}, shown)
+    return Figure(fig, "p03-methods",
+                  "Energy efficiency of the eight methods on the evaluation episodes: bars are the mean over "
+                  f"{len(ev.train_seeds)} training seeds, dots each seed's model, error bars the 95 % confidence interval "
+                  f"over training seeds (clipped at zero), {ev.episodes} evaluation episodes, last checkpoints. Dashed: "
+                  "the full-knowledge planner; dotted: the efficiency ceiling"
+                  + ("; hollow diamond: the paper's LLM-CRDT (Table II, r = 16)." if shown else "."))
+
+
+def methods_table(c: MainComparison) -> Table:
+    shown, bound, ev, planner, data = shown_paper(c), c.upper_bound, c.profile.evaluation, c.reference["planner"], c.behaviour
+    versus = lambda m, s: ({"the paper (MB/J)": shown.get(m), "ours − the paper": s["mean"] - shown[m] if m in shown  # noqa: E731
+                            else None} if shown else {})
+    rows = {ex.LABELS[m]: {"ours (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"], **versus(m, s), "seeds": s["n"],
+                           "share of the bound (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"]}
+            for m, s in c.summary.items()}
+    rows["planner (full knowledge)"] = {"ours (MB/J)": planner["mean"], "95 % CI (MB/J)": planner["ci95"],
+                                        "seeds": f"{ev.episodes} episodes",
+                                        "share of the bound (%)": 100 * planner["mean"] / bound}
+    rows["SAC datasets (behaviour)"] = {"ours (MB/J)": data["mean"], "95 % CI (MB/J)": data["ci95"], "seeds": data["n"],
+                                        "share of the bound (%)": 100 * data["mean"] / bound}
+    rows["upper bound"] = {"ours (MB/J)": bound, "share of the bound (%)": 100.0}
+    return Table(rows, index="method", fmt={"the paper (MB/J)": "{:.4f}", "ours − the paper": "{:+.3f}",
+                                            "share of the bound (%)": "{:.1f}", "train time (s)": "{:.0f}"},
+                 caption="The eight methods, the planner, the SAC datasets' own episodes and the ceiling: "
+                         + ("ours beside the paper's where it states one" if shown else
+                            "ours alone: the paper measured Table I's system, and this build runs "
+                            f"{pages.system_words(c.profile.system)}")
+                         + "; intervals over training seeds (the datasets: the mean return of each seed's dataset; "
+                         "the planner: over evaluation episodes).", name="p03-methods")
+
+
+def params_table(c: MainComparison) -> Table:
+    return Table({ex.LABELS[m]: {"trainable": s["n_trainable"], "total": s["n_total"],
+                                 "trainable (%)": 100 * s["n_trainable"] / s["n_total"] if s["n_total"] else None}
+                  for m, s in c.summary.items()}, index="method",
+                 fmt={"trainable": "{:,}", "total": "{:,}", "trainable (%)": "{:.2f}"},
+                 caption="Parameters of each trained model: the LLM family trains only its adapters, encoder, decoder "
+                         "(and critics).", name="p03-params")
+
+
+def budget_table(c: MainComparison) -> Table:
+    prof = c.profile
+    return Table({ex.LABELS[m]: pages.budget_row(b) for m, b in c.plateau.items()}, index="method", fmt="{:.3f}",
+                 caption=f"The budget check: each method's score at half and at full budget on "
+                         f"{pages.check_episode_words(prof)}; the change is the mean over "
+                         f"{len(prof.evaluation.train_seeds)} training seeds of each seed's change, with its 95 % "
+                         "interval, against a margin of 5 % of the full budget's mean. LLM-CRDT's verdict includes its "
+                         "critics' check.", name="p03-budget")
+
+
+def averaging_table(c: MainComparison) -> Table | Printed:
+    probes = c.probes
+    if not probes:
+        return Printed(f"no weight-average probe was committed for the {c.profile.name} profile "
+                       "(scripts/probe_weight_average.py)")
+    rows = {}
+    for r in probes:
+        by_step = {row["step"]: row for row in r["rows"]}
+        half, full = by_step[r["steps"] // 2], by_step[r["steps"]]
+        jitter = {k: float(np.abs(np.diff([row[k] for row in r["rows"]])).mean()) for k in ("last iterate", "average 0.99")}
+        rows[f"{ex.LABELS[r['method']]} seed {r['seed']}, {r['steps']} steps, lr x{r['lr_scale']:g}"] = {
+            "last iterate: half / full": f"{half['last iterate']:.3f} / {full['last iterate']:.3f}",
+            "average: half / full": f"{half['average 0.99']:.3f} / {full['average 0.99']:.3f}",
+            "mean jump between checkpoints: last / average": f"{jitter['last iterate']:.3f} / {jitter['average 0.99']:.3f}"}
+    made = sorted({(r["cpu_family"], r["precision"], r["commit"][:7]) for r in probes})
+    every = " or ".join(str(e) for e in sorted({r["rows"][1]["step"] - r["rows"][0]["step"] for r in probes}))
+    return Table(rows, index="training run (validation seeds)", name="p03-averaging",
+                 caption="Why the decision transformers are scored on averaged weights: the last iterate and the moving "
+                         "average of the weights (decay at most 0.99, ramped in) along one training run each, scored on "
+                         f"{len(probes[0]['validation_seeds'])} validation episodes every {every} steps "
+                         "(MB/J; scripts/probe_weight_average.py, book/tuning/). Made by "
+                         + "; ".join(f"{f}, {p}, commit {m}" for f, p, m in made) + ".")
+
+
+def sac_n_figure(c: MainComparison) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_log
+    sac_n = {"sac_n": c.records["sac_n"]}
+    fig, axes = plt.subplots(1, 4, figsize=(15, 3.3))
+    plot_log(axes[0], sac_n, "sac_n/alpha", "temperature $\\alpha$", logy=True, legend=False)
+    plot_log(axes[1], sac_n, "sac_n/entropy", "policy entropy (nats)", legend=False)
+    axes[1].axhline(c.target_entropy, color="0.45", ls=":", lw=1.5, label="target")
+    plot_log(axes[2], sac_n, "q/mean", "mean Q (reward scale x MB/J)", legend=False)
+    plot_log(axes[2], sac_n, "q/policy", "mean Q (reward scale x MB/J)", legend=False)
+    axes[2].lines[-1].set(ls="--", color="k", marker="", lw=1.0)   # the two nearly coincide
+    axes[2].legend(["SAC-N: Q on the data's actions", "SAC-N: Q on the policy's actions"], fontsize=8)
+    plot_log(axes[3], sac_n, "q/std", "std of Q across the N critics", legend=False)
+    for ax, t in zip(axes, "abcd"):
+        ax.set_title(f"({t})", loc="left")
+    fig.tight_layout()
+    return Figure(fig, "p03-sac-n",
+                  "SAC-N during training: (a) the entropy temperature (log scale), (b) the policy's entropy and its "
+                  "target (dotted), (c) the critics' mean Q on the dataset's actions (solid) and on the policy's own "
+                  "actions (black, dashed), (d) the spread of Q across the N critics on the dataset's actions; means over "
+                  "training seeds, smoothed.")
+
+
+COMPONENTS = ("heading a0", "speed a1", "flight time a2")
+
+
+def actions_table(c: MainComparison) -> Table:
+    n, first = c.n_states, c.profile.evaluation.train_seeds[0]
+    return Table({name: {f"mean {k}": float(a[:, i].mean()) for i, k in enumerate(COMPONENTS)}
+                  | {"share with speed a1 < -0.5 (%)": 100 * float((a[:, 1] < -0.5).mean())}
+                  for name, a in c.actions.items()},
+                 index=f"actions on {n:,} dataset states", fmt={"share with speed a1 < -0.5 (%)": "{:.1f}"},
+                 caption="Where the policies point: the mean of each action component (in [-1, 1]; a speed or flight "
+                         f"time of -1 is zero, +1 the maximum) of the deterministic actions on {n:,} states of the "
+                         f"seed-{first} SAC dataset, pooled over training seeds, against that dataset's own actions.",
+                 name="p03-actions")
+
+
+def sac_n_text(c: MainComparison) -> Text:
+    last, b = c.sac_n_last, c.plateau["sac_n"]
+    return Text(
+        f"At its last step SAC-N's temperature is {last['sac_n/alpha']:.3f} and its entropy {last['sac_n/entropy']:.2f} "
+        f"(target {c.target_entropy:g}); its critics value the policy's own actions at {last['q/policy']:.1f} against "
+        f"{last['q/mean']:.1f} on the data's, and differ across the ensemble by {last['q/std']:.2f} — "
+        f"{100 * last['q/std'] / max(abs(last['q/mean']), 1e-9):.1f} % of Q. "
+        + ("The critics barely disagree, so the minimum over them is no more pessimistic than one critic, and "
+           "nothing holds the actor to the data's actions. " if last["q/std"] < 0.01 * abs(last["q/mean"]) else "")
+        + f"Its score moved by {b['change']:+.3f} MB/J from half to full budget "
+        + ("(at plateau)." if b["at_plateau"] else
+           f"(per seed {pages.fmt_ci({'mean': b['change'], 'ci95': b['change_ci95']})}, {b['status']} against a "
+           f"margin of ±{b['margin']:.3f}): not shown to be at its plateau, so no claim that compares it is judged at "
+           "this profile."))
+
+
+def critics_figure(c: MainComparison) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import legend_outside, plot_log
+    crdt = {"llm_crdt": c.records["llm_crdt"]}
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.5))
+    plot_log(axes[0], crdt, "losses/critic", "critic loss (eq. 24)", logy=True, legend=False)
+    plot_log(axes[1], crdt, "q/mean", "mean Q of predicted actions", legend=False)
+    plot_log(axes[2], {m: c.records[m] for m in ex.DT_FAMILY}, "losses/action_mse", "action error (L_DT)", logy=True,
+             legend=False)
+    fig.tight_layout()
+    legend_outside(axes[2], where="below", ncol=3)
+    return Figure(fig, "p03-critics",
+                  "LLM-CRDT's critic loss (eq. 24, log scale) and the mean of $Q_{\\phi_1}$ on the DT's predicted "
+                  "actions over training steps, and the action error of the three DT variants; means over training "
+                  "seeds, smoothed.")
+
+
+def critic_table(c: MainComparison) -> Table:
+    from ..pipeline.critic import HELD_OUT_EPISODES
+    ev = c.evidence
+    return Table({f"seed {s}": {"Q / return (half, log)": e["q_over_return_half"],
+                                "Q / return (full, log)": e["q_over_return_full"],
+                                "Q / return (held out)": e["q_over_return"], "correlation (held out)": e["correlation"],
+                                "pull (held out)": e["pull"], "DT action preferred (%)": 100 * e["pull_positive_share"],
+                                "TD loss (half)": e["td_loss_half"], "TD loss (full)": e["td_loss_full"]}
+                  for s, e in ev.items()}, index="LLM-CRDT model",
+                 fmt={"DT action preferred (%)": "{:.0f}", "TD loss (half)": "{:.2e}", "TD loss (full)": "{:.2e}"},
+                 caption=f"Evidence that LLM-CRDT's critics have learned, per training seed: held out = "
+                         f"{HELD_OUT_EPISODES} episodes of the seed's own SAC agent on reset seeds its dataset never "
+                         f"used ({ev[next(iter(ev))]['segments']} segments); log = the training log at half and at "
+                         f"full budget. The critics' own budget check (mean Q, half against full): "
+                         f"{c.critic_check['status']}.", name="p03-critic")
+
+
+def _per_seed(d: dict, fmt: str = "{:+.3f}") -> str:
+    return ", ".join(fmt.format(v) for v in d["values"])
+
+
+def paired_table(c: MainComparison) -> Table:
+    name = lambda key: " − ".join(ex.LABELS[m] for m in key.split("-"))  # noqa: E731
+    rows = {name(k): {"per seed (MB/J)": _per_seed(d), "mean ± 95 % CI (MB/J)": pages.fmt_ci(d)}
+            for k, d in c.paired.items()}
+    rows |= {f"{ex.LABELS[m]} − its dataset": {"per seed (MB/J)": _per_seed(d), "mean ± 95 % CI (MB/J)": pages.fmt_ci(d)}
+             for m, d in c.above_data.items()}
+    return Table(rows, index="paired difference", name="p03-paired",
+                 caption=f"Paired differences over the {len(c.profile.evaluation.train_seeds)} training seeds (seed by "
+                         "seed, on the same evaluation episodes): what the critic adds to LLM-DT, what the pre-trained "
+                         "backbone adds, and each offline method against the mean return of its own seed's dataset.")
+
+
+def critic_effect_text(c: MainComparison) -> Text:
+    d = c.paired["llm_crdt-llm_dt"]
+    return Text("The critic's effect at this profile: LLM-CRDT − LLM-DT = " + pages.fmt_ci(d) + " MB/J, "
+                + ("an interval above zero: the critic helps." if d["low"] > 0 else
+                   "an interval below zero: the critic hurts." if d["high"] < 0 else
+                   "an interval that contains zero: no effect of the critic is shown.")
+                + f" Its critics' scale (held out, mean over seeds): Q / return = "
+                f"{np.mean([e['q_over_return'] for e in c.evidence.values()]):.2f}.")
+
+
+def _tuning_table(c: MainComparison) -> Table:
+    dtcfg, tuning, runs = dt_config(c), c.tuning, c.tuning_runs
+    own = {k: dtcfg.to_dict()[k] for k in ("critic_warmup", "critic_precision", "critic_reward_scale", "critic_updates",
+                                           "lam")}
+    made = sorted({m for t in tuning.values() for m in t["made_by"]})
+    return Table({name + (" (this profile)" if t["overrides"] == own else ""): {
+                      "validation (MB/J)": t["validation_return"],
+                      "per seed (MB/J)": ", ".join(f"{v:.3f}" for v in t["per_seed"]),
+                      "Q / return (held out)": t["q_over_return"], "correlation": t["correlation"], "pull": t["pull"],
+                      "DT action preferred (%)": 100 * t["pull_positive_share"], "train time (s)": t["train_wall_s"]}
+                  for name, t in tuning.items()}, index="critic setting",
+                 fmt={"DT action preferred (%)": "{:.0f}", "train time (s)": "{:.0f}"},
+                 caption=f"LLM-CRDT's critic settings on validation seeds: mean return over training seeds "
+                         f"{sorted({s for t in tuning.values() for s in t['seeds']})} "
+                         f"({len(next(iter(tuning.values()))['per_seed'])} models a row, "
+                         f"{len(runs[0]['validation_seeds'])} validation episodes each), and the critics' evidence on "
+                         "held-out episodes, as in the critic table above. Measured by scripts/tune_critic.py at "
+                         + "; ".join(f"commit {m[0]} ({m[1]}, {m[2]})" for m in made) + ".", name="p03-tuning")
+
+
+def tuning_tables(c: MainComparison) -> Shown | Text:
+    """The critic settings tried on validation seeds and the return asked for, both numbered."""
+    if not c.tuning:
+        name = c.profile.name
+        return Text(f"No critic tuning was run at profile {name} (`scripts/tune_critic.py --profile {name}` runs it).")
+    ask = Table({name: {f"R^1 = {k}": v for k, v in t["by_target_return"].items()} for name, t in c.tuning.items()},
+                index="critic setting", fmt="{:.3f}", name="p03-ask",
+                caption="The return asked for (R^1 of Algorithm 3): each model of the table above flown on the same "
+                        "validation episodes asking for the mean return of its dataset, its largest (the paper's choice, "
+                        "this book's default), 1.1 times the largest, and the planner's mean on those episodes.")
+    return Shown((_tuning_table(c), ask))
+
+
+def q_guided_table(c: MainComparison) -> Table:
+    q, plain = c.q_guided, {r["seed"]: r["efficiency"] for r in c.records["llm_crdt"]}
+    per_seed = q["per_seed"]
+    return Table({"LLM-CRDT (Algorithm 3)": {"per seed (MB/J)": ", ".join(f"{plain[s]:.3f}" for s in per_seed),
+                                             "mean ± 95 % CI (MB/J)": pages.fmt_ci(c.summary["llm_crdt"])},
+                  "LLM-CRDT + Q-guided inference": {"per seed (MB/J)": ", ".join(f"{v:.3f}" for v in per_seed.values()),
+                                                    "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["summary"])},
+                  "Q-guided − Algorithm 3 (paired)": {
+                      "per seed (MB/J)": ", ".join(f"{per_seed[s] - plain[s]:+.3f}" for s in per_seed),
+                      "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["minus_algorithm_3"])}},
+                 index="LLM-CRDT's models", name="p03-q-guided",
+                 caption=f"LLM-CRDT's models flown by Algorithm 3 and by Q-guided inference (asks "
+                         f"{', '.join(f'{f:g}' for f in q['factors'])} times the returns-to-go, the critics' minimum "
+                         f"picks), on the same {c.profile.evaluation.episodes} evaluation episodes; beyond the paper.")
+
+
+def dt_table(c: MainComparison) -> Table:
+    return Table({k: {"value": v} for k, v in dt_config(c).to_dict().items()}, index="setting (profile section `dt`)",
+                 fmt="{:g}", caption=f"The settings of DT, LLM-DT and LLM-CRDT at profile {c.profile.name}.",
+                 name="p03-dt")
+
+
+def verdict_text(c: MainComparison) -> Text:
+    from .verdicts import WORD_IT, compare
+    others = {m: s for m, s in c.summary.items() if m != "llm_crdt"}
+    best = max(others, key=lambda m: others[m]["mean"])
+    return Text(f"LLM-CRDT reaches {pages.fmt_ci(c.summary['llm_crdt'])} MB/J; the best other "
+                f"method is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is "
+                f"{WORD_IT[compare(c.summary['llm_crdt'], others[best])]}. "
+                f"The verdict on the paper's claim, which also needs every model at its plateau, is on "
+                f"{pages.doc_link('09_claims', 'the claims page')}.")
+
+
+def results(c: MainComparison) -> OfflineComparisonResults:
+    """What page 03 writes for the claims page and the tests."""
+    dtcfg = dt_config(c)
+    return OfflineComparisonResults(
+        methods=c.summary, budget_check=c.plateau, paper=PAPER, reference=c.reference, upper_bound=c.upper_bound,
+        behaviour_dataset=c.behaviour, behaviour_dataset_per_seed=c.dataset_returns, critic_evidence=c.evidence,
+        critic_check=c.critic_check, paired=c.paired, above_own_dataset=c.above_data, critic_tuning=c.tuning,
+        q_guided=c.q_guided, backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
+        curves={m: [r["curve"] for r in rs] for m, rs in c.records.items()}, sac_n_last_log=c.sac_n_last,
+        mean_actions={name: a.mean(axis=0).tolist() for name, a in c.actions.items()})

@@ -1,0 +1,186 @@
+"""The verdict rules of the claims page (:mod:`uavdc_core.report.claims`) and its rows.
+
+A comparison of two summaries (``{"mean", "ci95"}``) goes one way only with disjoint 95 % intervals
+(:func:`compare`); a paired difference only where its interval excludes zero (:func:`sign`); a claim
+of equality holds only when the whole interval of the difference lies within :data:`EQUAL_MARGIN`
+of the reference (:func:`equal`, an equivalence test). An interval from one seed is unknown, never
+zero, and overlaps everything.
+"""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+import enum
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from ..pipeline.experiments import PLATEAU_MARGIN
+
+__all__ = ["VERDICTS", "HELD", "NOT_HELD", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "EQUAL_MARGIN", "verdict_badge",
+           "overlap", "compare", "sign", "verdict", "equal", "WORD", "WORD_IT", "Gap", "NO_GAPS", "Judgement",
+           "ClaimRow", "claims_markdown", "CEILING_PREFIX", "CEILING_REF"]
+
+VERDICTS = ("held", "did not hold", "inconclusive", "not tested at this profile", "measured")
+HELD, NOT_HELD, INCONCLUSIVE, NOT_TESTED, MEASURED = VERDICTS
+EQUAL_MARGIN = PLATEAU_MARGIN
+"""A claim of equality holds when the difference's whole interval is within this share of the
+reference: the budget check's margin, one equivalence margin for the book."""
+
+# The badge (sphinx-design) of each verdict.
+_BADGE = {HELD: "bdg-success", NOT_HELD: "bdg-danger", INCONCLUSIVE: "bdg-warning",
+          NOT_TESTED: "bdg-muted", MEASURED: "bdg-info"}
+
+WORD = {1: "above (disjoint intervals)", 0: "overlapping", -1: "below (disjoint intervals)"}
+"""A :func:`compare` outcome in the words of a note."""
+WORD_IT = {1: "above it with disjoint 95 % intervals", 0: "within overlapping intervals of it",
+           -1: "below it with disjoint 95 % intervals"}
+"""A :func:`compare` outcome in the words of a sentence ("LLM-CRDT is ... [the best other]")."""
+
+
+def verdict_badge(v: str) -> str:
+    text = "not tested" if v == NOT_TESTED else v
+    return f"{{{_BADGE[v]}}}`{text}`"
+
+
+def _known(ci: Any) -> bool:
+    return ci is not None and bool(np.isfinite(ci))
+
+
+def overlap(a: dict, b: dict) -> bool:
+    """Whether the two 95 % intervals overlap (an unknown interval, from one seed, overlaps all)."""
+    ca, cb = a.get("ci95"), b.get("ci95")
+    if not (_known(ca) and _known(cb)):
+        return True
+    return abs(a["mean"] - b["mean"]) <= ca + cb
+
+
+def compare(a: dict, b: dict) -> int:
+    """+1 if a is above b with disjoint 95 % intervals, -1 if below, 0 if they overlap."""
+    return 0 if overlap(a, b) else (1 if a["mean"] > b["mean"] else -1)
+
+
+def sign(d: dict) -> int:
+    """+1 / -1 when a paired difference's 95 % interval lies above / below zero, else 0."""
+    ci = d.get("ci95")
+    if not _known(ci):
+        return 0
+    return 1 if d["mean"] - ci > 0 else (-1 if d["mean"] + ci < 0 else 0)
+
+
+def verdict(outcomes: list[int], need: str = "all") -> str:
+    """A claim's verdict from its comparisons (each :func:`compare` of claimed-better vs worse):
+    any against -> did not hold; all (``need="all"``) or any (``need="some"``, an "up to" claim)
+    in favour -> held; else inconclusive."""
+    if not outcomes:
+        return NOT_TESTED
+    if any(o < 0 for o in outcomes):
+        return NOT_HELD
+    favour = all(o > 0 for o in outcomes) if need == "all" else any(o > 0 for o in outcomes)
+    return HELD if favour else INCONCLUSIVE
+
+
+def equal(a: dict, b: dict) -> str:
+    """The verdict of a claim that ``a`` equals ``b`` (an equivalence test, see the module's docstring)."""
+    if not overlap(a, b):
+        return NOT_HELD
+    ca, cb = a.get("ci95"), b.get("ci95")
+    if not (_known(ca) and _known(cb)):
+        return INCONCLUSIVE
+    return HELD if abs(a["mean"] - b["mean"]) + ca + cb <= EQUAL_MARGIN * abs(b["mean"]) else INCONCLUSIVE
+
+
+class Gap(enum.Enum):
+    """What a profile must have to judge a claim this build cannot judge."""
+    GRID = "grid"
+    """The points the claim's shape needs."""
+    OVERRIDES = "overrides"
+    """No smaller study budgets (``studies.overrides``)."""
+    PLATEAU = "plateau"
+    """Other budgets than this profile's."""
+
+
+NO_GAPS: frozenset[Gap] = frozenset()
+
+
+@dataclass(frozen=True)
+class Judgement:
+    """What a claim function finds: what was measured (``ours``), the verdict (None: not judged,
+    with the reason in ``note``) and the gaps a profile that judges it must fill."""
+    ours: str
+    verdict: str | None
+    note: str = ""
+    gaps: frozenset[Gap] = NO_GAPS
+
+    @classmethod
+    def untested(cls, ours: str, reason: str, gaps: frozenset[Gap]) -> "Judgement":
+        return cls(ours, None, reason, gaps)
+
+
+CEILING_PREFIX = "Ceiling audit: "
+CEILING_REF = "ceiling"
+"""The label on page 01 of the ceiling's derivation, which each ceiling-audit row links to."""
+
+
+@dataclass(frozen=True)
+class ClaimRow:
+    """One row of the claims page: a claim of the paper, a ceiling audit or one of our own context
+    rows. :meth:`to_dict` is what the results file holds."""
+    claim: str
+    paper: str
+    ours: str
+    verdict: str
+    note: str = ""
+    page: str = ""
+    ref: str | None = None
+    """A label inside the page to link to instead of the page (the ceiling's derivation on page 01)."""
+    above_ceiling: str | None = None
+    """Ceiling-audit rows only: "every episode", "mean" or ""; None on every other row."""
+
+    @property
+    def ceiling_audit(self) -> bool:
+        """Whether the row audits one of the paper's efficiencies against its own ceiling."""
+        return self.above_ceiling is not None
+
+    @property
+    def audited(self) -> str:
+        """What a ceiling-audit row audits (the claim's words after :data:`CEILING_PREFIX`)."""
+        return self.claim.removeprefix(CEILING_PREFIX)
+
+    def with_note(self, note: str) -> "ClaimRow":
+        return ClaimRow(**{**asdict(self), "note": note})
+
+    def to_dict(self) -> dict[str, str]:
+        return {k: v for k, v in asdict(self).items() if v is not None or k not in ("ref", "above_ceiling")}
+
+    @classmethod
+    def from_dict(cls, d: "dict | ClaimRow") -> "ClaimRow":
+        return d if isinstance(d, ClaimRow) else cls(**d)
+
+
+def _cell(text: str) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def claims_markdown(rows: list, only_claims: bool = False, caption: str | None = None,
+                    name: str | None = None) -> str:
+    """The claims x verdict table (MyST), each verdict a badge and each claim linked to the page
+    that measures it. ``rows``: :class:`ClaimRow` (or their dicts, as the results file holds them).
+    ``only_claims`` leaves out our own context rows (verdict ``measured``)."""
+    from .pages import doc_link
+    shown = [r for r in map(ClaimRow.from_dict, rows) if not (only_claims and r.verdict == MEASURED)]
+    lines = ["| claim | the paper | ours | verdict | note |", "|:--|:--|:--|:--|:--|"]
+    for r in shown:
+        if r.ref:  # a label inside the page (the ceiling's derivation on page 01)
+            claim = f"{{ref}}`{_cell(r.claim)} <{r.ref}>`"
+        elif r.page:
+            claim = doc_link(r.page, _cell(r.claim))
+        else:
+            claim = _cell(r.claim)
+        lines.append(f"| {claim} | {_cell(r.paper)} | {_cell(r.ours)} | {verdict_badge(r.verdict)} | "
+                     f"{_cell(r.note) or '–'} |")
+    body = "\n".join(lines)
+    if caption is None:
+        return body
+    return f":::{{table}} {caption}\n:name: tbl-{name or 'claims'}\n:align: left\n\n{body}\n:::\n"

@@ -1,0 +1,77 @@
+"""Where a claim this build cannot judge would be judged: the first built-in profile that fills
+every gap (:class:`~uavdc_core.report.verdicts.Gap`) of the claim, and what building it costs
+(from the plan of ``uavdc jobs plan``)."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+import functools
+from typing import Callable
+
+from .verdicts import Gap
+
+__all__ = ["CANDIDATES", "plan_cost", "where_tested", "not_run"]
+
+CANDIDATES = ("cpu", "full", "paper")
+"""The built-in profiles a reader could build instead, cheapest first."""
+_BUDGETS = ("behaviour", "dataset", "baselines", "dt")
+"""The sections that hold a profile's training budgets."""
+
+
+def plan_cost(profile: str) -> tuple[int, float] | None:
+    """Jobs and core-hours still to run for the whole book at ``profile`` in this cache, as
+    ``uavdc jobs plan`` prints them (None for a profile that cannot be planned here)."""
+    return _plan_cost(profile, str(_cache_root()))
+
+
+def _cache_root():
+    from ..cache import cache_root
+    return cache_root()
+
+
+@functools.lru_cache(maxsize=None)
+def _plan_cost(profile: str, _root: str) -> tuple[int, float] | None:
+    from ..pipeline import jobs
+    try:
+        total = jobs.plan(jobs.book_graph(profile))[-1]
+    except (ValueError, FileNotFoundError):
+        return None
+    return int(total["jobs"]), float(total["core_hours"])
+
+
+def _cost_words(profile: str, cost: Callable[[str], tuple[int, float] | None]) -> str:
+    c = cost(profile)
+    how = f"`uavdc jobs plan --profile {profile}`"
+    return (f"{c[0]:,} jobs, {c[1]:,.1f} core-hours still to run in this cache ({how})" if c else
+            f"its cost: {how}")
+
+
+def _tests(c, name: str, gaps: frozenset[Gap], current: dict | None) -> bool:
+    """Whether the built-in profile ``name`` fills every gap that keeps this build from judging ``c``."""
+    from ..pipeline.studies import study_config
+    from ..profiles import load_profile
+
+    prof = load_profile(name)
+    sc = study_config(prof)
+    if (c.study or Gap.OVERRIDES in gaps) and sc.overrides:
+        return False
+    if Gap.GRID in gaps and c.grid is not None and c.grid(sc.to_dict()):
+        return False
+    if Gap.PLATEAU in gaps and current is not None:
+        sections = prof.to_dict()["sections"]
+        return any(sections.get(k) != current.get(k) for k in _BUDGETS)
+    return True
+
+
+def where_tested(c, gaps: frozenset[Gap], profile: str, current: dict | None,
+                 cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> str:
+    """The sentence a claim this build cannot judge (fully) ends with: the first built-in profile
+    that would judge it, and what that profile costs."""
+    for name in CANDIDATES:
+        if name != profile and _tests(c, name, gaps, current):
+            return f"tested at profile {name}: {_cost_words(name, cost)}"
+    return "no built-in profile tests it: a profile with other budgets or points would"
+
+
+def not_run(what: str, profile: str, cost: Callable[[str], tuple[int, float] | None]) -> str:
+    return f"{what} at this profile: make book PROFILE={profile} runs it, {_cost_words(profile, cost)}"
