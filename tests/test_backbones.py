@@ -11,7 +11,7 @@ from transformers import GPT2Config, GPT2Model, LlamaConfig, LlamaModel
 
 from uavdc_core.learn.backbones import (apply_lora, backbone_config, load_backbone, lora_target_modules,
                                   smollm2_folder, smollm2_gguf)
-from uavdc_core.learn.crdt import _count, count_parameters
+from uavdc_core.learn.crdt import count_parameters, parameter_counts
 from uavdc_core.learn.dt import DecisionTransformer
 
 
@@ -148,7 +148,7 @@ def test_count_parameters_matches_a_real_model(tmp_path):
                                critic_hidden=16, critic_layers=2)
     from uavdc_core.learn.networks import CriticEnsemble
     real = DecisionTransformer(apply_lora(GPT2Model(cfg), 4, 8), 32, obs_dim=12, horizon=40)
-    assert counted == _count(real, CriticEnsemble(12, 3, 2, 16, 2))
+    assert counted == parameter_counts(real, CriticEnsemble(12, 3, 2, 16, 2))
     assert backbone_config("gpt2-xl").n_embd == 1600
 
 

@@ -12,8 +12,10 @@ from transformers import GPT2Config, GPT2Model
 
 from uavdc_core import HoverPlanner, RandomPolicy, load_profile
 from uavdc_core.learn.backbones import apply_lora, load_backbone, smollm2_folder
-from uavdc_core.learn.crdt import (DTConfig, TrainedDT, _returns_to_go, _share_frozen, _soft_update_trainable,
-                             build_dt, n_step_td_targets, sample_segments, train_dt)
+from uavdc_core.learn.crdt import (DTConfig, TrainedDT, build_dt, n_step_td_targets, returns_to_go,
+                                   sample_segments, train_dt)
+from uavdc_core.learn.crdt.build import share_frozen
+from uavdc_core.learn.crdt.learner import soft_update_trainable
 from uavdc_core.pipeline.datasets import OfflineDataset
 from uavdc_core.learn.dt import DecisionTransformer
 from uavdc_core.sim.evaluation import evaluate, make_env, run_episode
@@ -118,7 +120,7 @@ def test_last_action_is_the_full_forward_at_the_last_step(backbone, tiny_gpt2, r
 
 
 def test_sample_segments(dataset):
-    rtg = _returns_to_go(dataset)
+    rtg = returns_to_go(dataset)
     first = dataset.episode_slice(0)
     np.testing.assert_allclose(rtg[first][0], dataset.returns[0], rtol=1e-5)
     K = 8
@@ -160,7 +162,7 @@ def test_soft_update_of_the_target_dt(tiny_gpt2):
     cfg = DTConfig(backbone=tiny_gpt2, lora_rank=2, lora_alpha=4)
     model = build_dt("llm_crdt", cfg, 12, 3, 40, 1.0)
     target = copy.deepcopy(model).requires_grad_(False)
-    _share_frozen(target, model)
+    share_frozen(target, model)
     frozen = [(t, s) for t, s in zip(target.parameters(), model.parameters()) if not s.requires_grad]
     assert frozen and all(t.data_ptr() == s.data_ptr() for t, s in frozen)
     before = [t.clone() for t in target.parameters()]
@@ -168,7 +170,7 @@ def test_soft_update_of_the_target_dt(tiny_gpt2):
         for p in model.parameters():
             if p.requires_grad:
                 p.add_(1.0)
-    _soft_update_trainable(target, model, 0.1)
+    soft_update_trainable(target, model, 0.1)
     for b, t, s in zip(before, target.parameters(), model.parameters()):
         torch.testing.assert_close(t, 0.1 * s + 0.9 * b if s.requires_grad else s)
 
@@ -362,7 +364,7 @@ def test_critic_warmup_fits_the_data_returns_and_q_keeps_its_units(dataset, tiny
 
 
 def test_q_guided_inference_picks_the_candidate_the_critics_value_most(dataset, env, tiny_gpt2):
-    from uavdc_core.learn.q_guided import QGuidedController
+    from uavdc_core.learn.crdt import QGuidedController
     cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=20, lr=3e-3, critic_lr=1e-3,
                    critic_warmup=20, lam_mode="normalised", device="cpu")
     trained = train_dt("llm_crdt", dataset, cfg, seed=0)
@@ -384,3 +386,40 @@ def test_q_guided_inference_picks_the_candidate_the_critics_value_most(dataset, 
         QGuidedController(train_dt("llm_dt", dataset, cfg.replace(steps=1), seed=0))
     with pytest.raises(ValueError, match="factors"):
         QGuidedController(trained, factors=(0.0, 1.0))
+
+
+def test_frozen_restores_each_parameters_flag_even_when_the_block_raises():
+    from uavdc_core.learn.torch_support import frozen
+    net = torch.nn.Sequential(torch.nn.Linear(2, 2), torch.nn.Linear(2, 1))
+    net[1].bias.requires_grad_(False)
+    with pytest.raises(RuntimeError):
+        with frozen(net):
+            assert not any(p.requires_grad for p in net.parameters())
+            raise RuntimeError("inside")
+    assert [p.requires_grad for p in net.parameters()] == [True, True, True, False]
+
+
+def test_a_missing_cuda_device_is_an_error_naming_the_field(monkeypatch):
+    from uavdc_core.learn.torch_support import resolve_device
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    assert resolve_device("auto", "dt.device").type == "cpu"
+    with pytest.raises(ValueError, match="dt.device is 'cuda' but no CUDA device"):
+        resolve_device("cuda", "dt.device")
+
+
+def test_a_callback_sees_every_step_and_changes_nothing(dataset, tiny_gpt2):
+    from uavdc_core.learn.crdt import Callback
+    cfg = DTConfig(backbone=tiny_gpt2, steps=6, batch_size=4, context_len=3, device="cpu", lr=1e-3)
+
+    class Steps(Callback):
+        seen: list = []
+
+        def on_step(self, run, step):
+            self.seen.append((step, run.log["losses/dt"][-1]))
+
+    plain = train_dt("llm_crdt", dataset, cfg, seed=1)
+    hooked = train_dt("llm_crdt", dataset, cfg, seed=1, callbacks=[Steps()])
+    assert [s for s, _ in Steps.seen] == list(range(1, 7))
+    assert [v for _, v in Steps.seen] == hooked.log["losses/dt"] == plain.log["losses/dt"]
+    for (n, a), (_, b) in zip(plain.model.named_parameters(), hooked.model.named_parameters()):
+        assert torch.equal(a, b), n

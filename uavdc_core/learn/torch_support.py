@@ -1,0 +1,44 @@
+"""The torch helpers that the decision transformers and the MLP baselines share: where a learner
+runs, its mixed precision, and freezing networks for one term of a loss."""
+from __future__ import annotations
+
+from contextlib import contextmanager
+from typing import Iterator
+
+import torch
+from torch import nn
+
+__all__ = ["resolve_device", "autocast", "frozen"]
+
+
+def resolve_device(name: str, field: str = "device") -> torch.device:
+    """The torch device a config's ``field`` names: ``"auto"`` is CUDA where there is one, else the
+    CPU. A CUDA device that is not there is an error naming the field (torch would fail later, at the
+    first tensor, with a message that names no config)."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    if name.split(":")[0] == "cuda" and not torch.cuda.is_available():
+        raise ValueError(f"{field} is {name!r} but no CUDA device is available; use 'cpu' or 'auto'")
+    return torch.device(name)
+
+
+def autocast(precision: str, device: torch.device):
+    """bf16 autocast (AMX on a CPU that has it, tensor cores on a GPU) for ``precision == "bf16"``;
+    otherwise a context that changes nothing."""
+    return torch.autocast(device.type, dtype=torch.bfloat16, enabled=precision == "bf16")
+
+
+@contextmanager
+def frozen(*modules: nn.Module) -> Iterator[None]:
+    """The modules' parameters take no gradient inside the block (a loss term that trains another
+    network through them, as eq. (25) trains the DT through the critic); each parameter's own
+    ``requires_grad`` comes back afterwards, also when the block raises."""
+    params = [p for m in modules for p in m.parameters()]
+    held = [p.requires_grad for p in params]
+    for p in params:
+        p.requires_grad_(False)
+    try:
+        yield
+    finally:
+        for p, r in zip(params, held):
+            p.requires_grad_(r)
