@@ -34,7 +34,7 @@ def main() -> None:
     args = ap.parse_args()
     torch.set_num_threads(1)
     prof = load_profile(args.profile)
-    data = ex._full_dataset(prof, "sac")
+    data = ex.full_dataset(prof, "sac")
     base = prof.section("dt", DTConfig, variant=args.method).replace(steps=args.steps, eval_every=0)
     report: dict[str, dict] = {}
     print(f"CPU family {provenance.cpu_family()}", flush=True)

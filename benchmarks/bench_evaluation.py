@@ -56,8 +56,8 @@ def main() -> None:
 
     # A DT of the profile's shape (two training steps: evaluation cost does not depend on weights).
     data = policy_dataset(env, RandomPolicy(env.action_space, seed=0), [1, 2])
-    from uavdc_core.pipeline.experiments import Job, _dt_config
-    cfg = _dt_config(prof, Job("llm_crdt")).replace(steps=2, eval_every=0)
+    from uavdc_core.pipeline.experiments import LEARNERS, Job
+    cfg = LEARNERS["llm_crdt"].config(prof, Job("llm_crdt")).replace(steps=2, eval_every=0)
     if args.layers is not None:
         cfg = cfg.replace(n_layers=args.layers)
     dt = train_dt("llm_crdt", data, cfg, seed=0, horizon=prof.system.horizon)

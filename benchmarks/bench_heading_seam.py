@@ -49,7 +49,7 @@ def main() -> None:
     ap.add_argument("--seeds", default="0,1,2")
     args = ap.parse_args()
     prof = load_profile(args.profile)
-    data = ex._full_dataset(prof, "sac")
+    data = ex.full_dataset(prof, "sac")
     ev = prof.evaluation
     report = {}
     for method in args.methods.split(","):

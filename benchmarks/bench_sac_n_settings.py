@@ -29,7 +29,7 @@ def main() -> None:
     score = curve_fn(prof.system, prof.evaluation.layout_seed, validation_seeds(args.seed, 5))
     t0 = time.perf_counter()
     with fixed_threads(cfg.torch_threads):
-        model = train_baseline("sac_n", ex._full_dataset(prof, "sac"), cfg, seed=args.seed, eval_fn=score)
+        model = train_baseline("sac_n", ex.full_dataset(prof, "sac"), cfg, seed=args.seed, eval_fn=score)
     steps, returns = model.curve
     print(json.dumps({"overrides": overrides, "steps": steps.tolist(), "validation_returns": [round(float(r), 3) for r in returns],
                       "wall_s": round(time.perf_counter() - t0), **{k: round(float(v[-1]), 3) for k, v in model.log.items()}},

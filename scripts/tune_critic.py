@@ -59,7 +59,7 @@ def _one(profile_name: str, name: str, seed: int) -> dict:
     torch.set_num_threads(1)
     prof = load_profile(profile_name)
     cfg = prof.section("dt", DTConfig, "llm_crdt").replace(**VARIANTS[name], eval_every=0)
-    data = ex._full_dataset(prof, "sac", seed)
+    data = ex.full_dataset(prof, "sac", seed)
     t0 = time.perf_counter()
     trained = train_dt("llm_crdt", data, cfg, seed=seed, horizon=prof.system.horizon)
     wall = time.perf_counter() - t0

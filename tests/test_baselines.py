@@ -8,8 +8,8 @@ import pytest
 import torch
 
 from uavdc_core import HoverPlanner, RandomPolicy, load_profile
-from uavdc_core.learn.baselines import (BASELINES, BaselineConfig, TrainedBaseline, _clipped_td_target,
-                                  train_baseline)
+from uavdc_core.learn.baseline_algos import clipped_td_target
+from uavdc_core.learn.baselines import BASELINES, BaselineConfig, TrainedBaseline, train_baseline
 from uavdc_core.pipeline.datasets import OfflineDataset
 from uavdc_core.sim.evaluation import evaluate, make_env, run_episode
 
@@ -184,7 +184,7 @@ def test_sac_n_has_four_critics_and_takes_the_minimum(trained, cfg):
     assert cfg.n_critics == 4 and len(res.critic.critics) == 4
     assert len(trained["td3_bc"].critic.critics) == 2 and trained["bc"].critic is None
     q_next = torch.tensor([[1.0, 5.0], [0.5, 7.0], [2.0, 4.0], [3.0, 6.0]])  # (N=4, B=2)
-    y = _clipped_td_target(q_next, torch.tensor([1.0, 1.0]), torch.tensor([0.0, 1.0]), 0.9,
+    y = clipped_td_target(q_next, torch.tensor([1.0, 1.0]), torch.tensor([0.0, 1.0]), 0.9,
                            torch.tensor([0.1, 0.1]))
     torch.testing.assert_close(y, torch.tensor([1.0 + 0.9 * (0.5 - 0.1), 1.0]))
     # Every critic and the log temperature count as trained parameters.

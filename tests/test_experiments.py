@@ -18,10 +18,10 @@ def test_prefetch_fills_the_cache_for_several_profiles(tmp_cache, monkeypatch):
     b = load_profile("smoke", {**TINY, "system.n_devices": 10})
     # b's BC jobs need b's SAC dataset, which no task names: prefetch adds its agent and collects it.
     work = ex.tasks(a, ["td3", "bc"], [0]) + ex.tasks(b, ["bc"], [0, 1])
-    assert not any(ex._is_cached(p, j, ("optimal",)) for p, j in work)
+    assert not any(ex.is_cached(p, j, ("optimal",)) for p, j in work)
     ex.prefetch(work, ("optimal", "random"), workers=2, progress=False)
-    assert all(ex._is_cached(p, j, ("optimal", "random")) for p, j in work)
-    assert ex._is_cached(b, ex.Job("sac", 0), ("optimal",))
+    assert all(ex.is_cached(p, j, ("optimal", "random")) for p, j in work)
+    assert ex.is_cached(b, ex.Job("sac", 0), ("optimal",))
 
     def no_training(*args):
         raise AssertionError("a job was trained again after prefetch")
@@ -34,7 +34,7 @@ def test_prefetch_fills_the_cache_for_several_profiles(tmp_cache, monkeypatch):
 
 def test_profile_without_learning_curves(tmp_cache):
     p = load_profile("smoke", {**TINY, "evaluation.curve_episodes": 0})
-    assert ex._curve_fn(p) is None
+    assert ex.learning_curve_fn(p) is None
     out = ex.run(p, ["bc"], [0], workers=1, progress=False)
     assert out["bc"][0]["curve"] == {"steps": [], "returns": []} or not out["bc"][0]["curve"].get("steps")
     with pytest.raises(ValueError, match="evaluation.curve_episodes"):
@@ -126,10 +126,10 @@ def test_the_budget_check_plays_its_own_validation_episodes(tmp_cache):
                   | set(collection_seeds(p, p.section("dataset", DatasetConfig), seed)))
         assert not set(check) & others
     pairs = registry.eval_pairs(["optimal"], ["last", "half"])
-    assert len(ex._eval_keys(p, ex.Job("bc", 0), "k", pairs)) == 3
+    assert len(ex.eval_keys(p, ex.Job("bc", 0), "k", pairs)) == 3
     # without check_episodes, the full budget's check is the evaluation itself: one entry, not two
     no_check = load_profile("smoke", {**TINY, "evaluation.check_episodes": 0})
-    assert len(ex._eval_keys(no_check, ex.Job("bc", 0), "k", pairs)) == 2
+    assert len(ex.eval_keys(no_check, ex.Job("bc", 0), "k", pairs)) == 2
     with pytest.raises(ValueError, match=r"episodes must be one of \('evaluation', 'check'\), got 'test'"):
         registry.episode_seeds(p, ex.Job("bc", 0), "test")
     with pytest.raises(ValueError, match="evaluation.check_episodes"):

@@ -68,9 +68,9 @@ def test_plan_of_the_built_smoke_book_has_nothing_to_run(smoke_book):
 
 def test_max_jobs_takes_an_offline_job_only_with_its_agent(tmp_cache):
     nodes = small_graph()
-    (first,) = jobs._order(nodes, 1)
+    (first,) = jobs.run_order(nodes, 1)
     assert first.method == "sac" and first.collects  # the agent that collects the dataset comes first
-    assert [n.method for n in jobs._order(nodes, 2)][0] == "sac"
+    assert [n.method for n in jobs.run_order(nodes, 2)][0] == "sac"
     with pytest.raises(ValueError, match="max_jobs"):
         jobs.run(nodes, max_jobs=-1)
     with pytest.raises(ValueError, match="executor must be one of"):

@@ -69,13 +69,13 @@ def test_a_setting_retrains_only_the_jobs_that_read_it(tmp_cache, nothing_trains
 def test_code_version_follows_the_imports():
     names = lambda m: {p.name for p in cache.module_closure([m])}  # noqa: E731
     dt, mlp, agents = names("uavdc_core.learn.crdt"), names("uavdc_core.learn.baselines"), names("uavdc_core.learn.agents")
-    assert {"crdt.py", "dt.py", "backbones.py", "networks.py", "offline_data.py"} <= dt
+    assert {"learner.py", "segments.py", "dt.py", "backbones.py", "networks.py", "offline_data.py"} <= dt
     from uavdc_core.pipeline import experiments as ex
-    job = {p.name for p in cache.module_closure(ex._code(ex.Job("llm_crdt")))}
-    assert {"crdt.py", "evaluation.py", "env.py"} <= job  # its record holds a learning curve
+    job = {p.name for p in cache.module_closure(ex.job_code(ex.Job("llm_crdt")))}
+    assert {"learner.py", "evaluation.py", "env.py"} <= job  # its record holds a learning curve
     assert "baselines.py" not in dt and "agents.py" not in dt and "datasets.py" not in dt
-    assert "crdt.py" not in mlp and "backbones.py" not in mlp and "agents.py" not in mlp
-    assert {"agents.py", "env.py", "physics.py", "allocator.py"} <= agents and "crdt.py" not in agents
+    assert "learner.py" not in mlp and "backbones.py" not in mlp and "agents.py" not in mlp
+    assert {"agents.py", "env.py", "physics.py", "allocator.py"} <= agents and "learner.py" not in agents
     for closure in (dt, mlp, agents):  # editing the plumbing or the report retrains nothing
         assert not closure & {"experiments.py", "cache.py", "studies.py", "claims.py", "plotting.py"}
 

@@ -103,7 +103,7 @@ def test_rates_are_kept_per_cpu_family(tmp_path):
     rows = [{"method": "dt", "seconds_per_unit": 1.0, "cpu_family": "AVX2"},
             {"method": "dt", "seconds_per_unit": 3.0, "cpu_family": "AVX512+AMX"},
             {"method": "bc", "seconds_per_unit": 5.0}]            # a line from before families were kept
-    (tmp_path / jobs._RATES).write_text("".join(json.dumps(r) + "\n" for r in rows) + '{"method": "dt", "sec')
+    (tmp_path / jobs.RATES_FILE).write_text("".join(json.dumps(r) + "\n" for r in rows) + '{"method": "dt", "sec')
     assert jobs.rates(tmp_path, "AVX2") == {"dt": 1.0}
     assert jobs.rates(tmp_path, "AVX512+AMX") == {"dt": 3.0}
 
@@ -126,11 +126,11 @@ def test_a_rate_counts_the_jobs_cpu_seconds_not_the_wall_clock(tmp_cache, monkey
     units = ex.budget_units(prof, job)
     tmp_cache.mkdir(parents=True)
     old = {"method": "td3", "seconds_per_unit": 1.0 / units, "cpu_family": provenance.cpu_family()}
-    (tmp_cache / jobs._RATES).write_text(json.dumps(old) + "\n")
+    (tmp_cache / jobs.RATES_FILE).write_text(json.dumps(old) + "\n")
     assert jobs.rates() == {"td3": pytest.approx(1.0 / units)}
     ex.train(prof, job)
-    jobs._record_rate(jobs.Node(ex.job_key(prof, job), prof, job))
-    row = json.loads((tmp_cache / jobs._RATES).read_text().splitlines()[-1])
+    jobs.record_rate(jobs.Node(ex.job_key(prof, job), prof, job))
+    row = json.loads((tmp_cache / jobs.RATES_FILE).read_text().splitlines()[-1])
     assert row["wall_s"] == 1.0 and row["cpu_s"] < 0.5  # it slept
     assert row["seconds_per_unit"] == pytest.approx(row["cpu_s"] / units)
     assert jobs.rates() == {"td3": pytest.approx(row["seconds_per_unit"])}
@@ -150,4 +150,4 @@ def test_the_plan_says_its_cost_before_a_run(tmp_cache, monkeypatch):
     monkeypatch.setattr(provenance, "native_bf16", lambda: True)
     bf16 = ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0))
     monkeypatch.setattr(provenance, "native_bf16", lambda: False)
-    assert ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0)) == pytest.approx(bf16 * ex._FP32_FACTOR)
+    assert ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0)) == pytest.approx(bf16 * ex.FP32_FACTOR)

@@ -16,34 +16,33 @@ dataset action on the batch: the "action prediction error" of Fig. 4 (a).
   Gaussian actor and automatic entropy tuning; it acts with the mean action when evaluated.
 
 One entry point, :func:`train_baseline`; the result, :class:`TrainedBaseline`, holds the last
-checkpoint (never the best of training) and round-trips through ``state_dict`` / ``save``.
+checkpoint (never the best of training) and round-trips through ``state_dict`` / ``save``. The
+policies and the three learners' updates are :mod:`uavdc_core.learn.baseline_algos`'.
 """
 from __future__ import annotations
 
-import contextlib
 import copy
 import dataclasses
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 import torch
-import torch.nn.functional as F
-from torch import nn
 
 from ..checks import Checked, choice, flag, integer, number, spec
 from ..data.offline_data import OfflineDataset
-from .networks import CriticEnsemble, TanhActor, frozen_copy, mlp, soft_update
+from .baseline_algos import ACTIVATIONS, LEARNER_CLASSES, BaselinePolicy, GaussianActor, critic_ensemble  # noqa: F401
+from .networks import CriticEnsemble
+from .torch_support import resolve_device
 
 __all__ = ["BASELINES", "BaselineConfig", "GaussianActor", "BaselinePolicy", "TrainedBaseline",
-           "train_baseline"]
+           "train_baseline", "train_job", "load_job"]
 
 BASELINES = ("bc", "td3_bc", "sac_n")
 _DEVICES = ("auto", "cpu", "cuda")
-_ACTIVATIONS = {"mish": nn.Mish, "relu": nn.ReLU}
 
 
 @dataclass(frozen=True)
@@ -73,7 +72,7 @@ class BaselineConfig(Checked):
     """Width of every critic's hidden layers (the paper's critics: 512)."""
     critic_layers: int = spec(3, integer(1))
     """Hidden layers of every critic (the paper's critics: 3)."""
-    critic_activation: str = spec("mish", choice(*_ACTIVATIONS))
+    critic_activation: str = spec("mish", choice(*ACTIVATIONS))
     """Activation of the critics: "mish" (the paper's) or "relu" (TD3+BC's original)."""
     normalize_states: bool = spec(True, flag())
     """Standardise states with the dataset's mean and std (TD3+BC does; the policy keeps the
@@ -112,283 +111,14 @@ class BaselineConfig(Checked):
     """torch threads of the job (part of its key: results depend on the thread count)."""
 
     # Fields only some methods read: the others' cache keys leave them out (changing SAC-N's
-    # n_critics retrains SAC-N alone). A field not listed here counts for every method.
+    # n_critics retrains SAC-N alone; uavdc_core.pipeline.registry.Learner.own_config reads the
+    # table). A field not listed here counts for every method.
     ONLY = {"critic_lr": ("td3_bc", "sac_n"), "gamma": ("td3_bc", "sac_n"), "tau": ("td3_bc", "sac_n"),
             "critic_hidden": ("td3_bc", "sac_n"), "critic_layers": ("td3_bc", "sac_n"),
             "critic_activation": ("td3_bc", "sac_n"), "reward_scale": ("td3_bc", "sac_n"),
             "td3_alpha": ("td3_bc",), "policy_noise": ("td3_bc",), "noise_clip": ("td3_bc",),
             "policy_freq": ("td3_bc",), "n_critics": ("sac_n",), "alpha_lr": ("sac_n",),
             "init_temperature": ("sac_n",), "auto_entropy": ("sac_n",), "target_entropy": ("sac_n",)}
-
-    def for_method(self, method: str) -> dict[str, Any]:
-        """The fields that determine ``method``'s model (its part of a cache key)."""
-        return {k: v for k, v in dataclasses.asdict(self).items() if method in self.ONLY.get(k, (method,))}
-
-
-# ---------------------------------------------------------------------------------------------
-# Policies
-# ---------------------------------------------------------------------------------------------
-class GaussianActor(nn.Module):
-    """SAC's policy: a = tanh(u), u ~ N(mu(s), sigma(s)^2), mu and log sigma from one MLP."""
-
-    log_std_min, log_std_max = -5.0, 2.0  # the usual SAC bounds keep sigma in [7e-3, 7.4]
-
-    def __init__(self, obs_dim: int, act_dim: int, hidden: int = 256, layers: int = 2):
-        super().__init__()
-        self.net = mlp(obs_dim, 2 * act_dim, hidden, layers)
-
-    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        mu, log_std = self.net(obs).chunk(2, dim=-1)  # (B, A) each
-        return mu, log_std.clamp(self.log_std_min, self.log_std_max)
-
-    def mean_action(self, obs: torch.Tensor) -> torch.Tensor:
-        """The deterministic action tanh(mu(s)), used at evaluation."""
-        return torch.tanh(self(obs)[0])
-
-    def sample(self, obs: torch.Tensor, generator: torch.Generator | None = None
-               ) -> tuple[torch.Tensor, torch.Tensor]:
-        """A reparameterised sample a and its log-density log pi(a|s) (tanh change of variables)."""
-        mu, log_std = self(obs)
-        eps = torch.randn(mu.shape, generator=generator, device=mu.device, dtype=mu.dtype)
-        u = mu + log_std.exp() * eps
-        log_normal = (-0.5 * eps.pow(2) - log_std - 0.5 * math.log(2 * math.pi)).sum(-1)
-        # log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), stable for large |u|.
-        log_jacobian = (2.0 * (math.log(2.0) - u - F.softplus(-2.0 * u))).sum(-1)
-        return torch.tanh(u), log_normal - log_jacobian  # (B, A), (B,)
-
-
-class BaselinePolicy(nn.Module):
-    """A trained baseline's policy with the SB3 ``predict`` interface.
-
-    It holds the actor and the state statistics it was trained with, so raw observations go in:
-    a = actor((s - mean) / std). ``kind`` is "tanh" (BC, TD3+BC) or "gaussian" (SAC-N).
-    """
-
-    def __init__(self, kind: str, obs_dim: int, act_dim: int, hidden: int, layers: int):
-        super().__init__()
-        if kind not in ("tanh", "gaussian"):
-            raise ValueError(f"kind must be 'tanh' or 'gaussian', got {kind!r}")
-        self.kind, self.obs_dim, self.act_dim = kind, int(obs_dim), int(act_dim)
-        actor_cls = TanhActor if kind == "tanh" else GaussianActor
-        self.actor = actor_cls(obs_dim, act_dim, hidden, layers)
-        self.register_buffer("obs_mean", torch.zeros(obs_dim))
-        self.register_buffer("obs_std", torch.ones(obs_dim))
-        self._generator: torch.Generator | None = None
-
-    def set_normalization(self, mean: np.ndarray, std: np.ndarray) -> None:
-        self.obs_mean.copy_(torch.as_tensor(mean, dtype=torch.float32))
-        self.obs_std.copy_(torch.as_tensor(std, dtype=torch.float32))
-
-    def normalize(self, obs: torch.Tensor) -> torch.Tensor:
-        return (obs - self.obs_mean) / self.obs_std
-
-    def act_normalized(self, obs_n: torch.Tensor) -> torch.Tensor:
-        """Deterministic action from already normalised states (what training sees)."""
-        return self.actor(obs_n) if self.kind == "tanh" else self.actor.mean_action(obs_n)
-
-    def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.act_normalized(self.normalize(obs))
-
-    @torch.no_grad()
-    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        """SB3-style action for one observation (obs_dim,) or a batch (B, obs_dim).
-
-        :param obs: raw observation(s) from the environment.
-        :param state: unused (the policies are memoryless); returned unchanged.
-        :param episode_start: unused.
-        :param deterministic: SAC-N samples from its Gaussian when False; the tanh policies
-            are deterministic either way.
-        :return: (float32 action(s) in [-1, 1], ``state``).
-        """
-        x = np.asarray(obs, dtype=np.float32)
-        if x.ndim not in (1, 2) or x.shape[-1] != self.obs_dim:
-            raise ValueError(f"obs must have shape ({self.obs_dim},) or (B, {self.obs_dim}), "
-                             f"got {x.shape}")
-        device = self.obs_mean.device
-        t = torch.as_tensor(x, device=device).reshape(-1, self.obs_dim)
-        if deterministic or self.kind == "tanh":
-            a = self(t)
-        else:
-            if self._generator is None:
-                self._generator = torch.Generator(device=device).manual_seed(0)
-            a, _ = self.actor.sample(self.normalize(t), self._generator)
-        a = a.clamp(-1.0, 1.0).cpu().numpy().astype(np.float32)
-        return (a[0] if x.ndim == 1 else a), state
-
-
-# ---------------------------------------------------------------------------------------------
-# The three learners: each reads top to bottom next to its paper.
-# ---------------------------------------------------------------------------------------------
-def _mse(policy: BaselinePolicy, obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
-    """The action prediction error of Fig. 4 (a): mean over batch and action dims."""
-    return F.mse_loss(policy.act_normalized(obs), act)
-
-
-def _clipped_td_target(q_next: torch.Tensor, reward: torch.Tensor, done: torch.Tensor,
-                       gamma: float, alpha_logp: torch.Tensor | float = 0.0) -> torch.Tensor:
-    """y = r + gamma (1 - done) (min_i Q'_i(s', a') - alpha log pi(a'|s')), with q_next (N, B).
-
-    The minimum over the ensemble is TD3's clipped double Q (N = 2) and SAC-N's pessimism (N = 4).
-    """
-    return reward + gamma * (1.0 - done) * (q_next.min(dim=0).values - alpha_logp)
-
-
-@contextlib.contextmanager
-def _frozen(module: nn.Module):
-    """The actor's gradient flows through the critic, but the critic's own weight gradients
-    would be thrown away (its optimiser zeroes them): do not compute them."""
-    module.requires_grad_(False)
-    try:
-        yield module
-    finally:
-        module.requires_grad_(True)
-
-
-def _adam(params, lr: float) -> torch.optim.Adam:
-    """Adam with its multi-tensor step: the per-tensor loop's arithmetic (bit-identical parameters
-    after 600 steps of BC, TD3+BC and SAC-N), and TD3+BC trains ~15 % faster."""
-    return torch.optim.Adam(params, lr=lr, foreach=True)
-
-
-class _BC:
-    """Behaviour cloning: minimise E (pi(s) - a)^2 over the dataset."""
-
-    def __init__(self, policy: BaselinePolicy, cfg: BaselineConfig, obs_dim: int, act_dim: int,
-                 device: torch.device, generator: torch.Generator):
-        self.policy = policy
-        self.opt = _adam(policy.actor.parameters(), cfg.actor_lr)
-        self.critic = None
-
-    def parameters(self) -> list[nn.Parameter]:
-        return list(self.policy.actor.parameters())
-
-    def update(self, b: dict[str, torch.Tensor], step: int, log: bool) -> dict[str, torch.Tensor]:
-        loss = _mse(self.policy, b["obs"], b["act"])
-        self.opt.zero_grad()
-        loss.backward()
-        self.opt.step()
-        return {"losses/actor": loss.detach(), "losses/action_mse": loss.detach()} if log else {}
-
-
-class _TD3BC:
-    """TD3+BC (Fujimoto & Gu, 2021), Algorithm 1 of that paper with its two-line change."""
-
-    def __init__(self, policy: BaselinePolicy, cfg: BaselineConfig, obs_dim: int, act_dim: int,
-                 device: torch.device, generator: torch.Generator):
-        self.cfg, self.policy, self.g = cfg, policy, generator
-        self.actor_target = frozen_copy(policy.actor)
-        self.critic = CriticEnsemble(obs_dim, act_dim, 2, cfg.critic_hidden, cfg.critic_layers,
-                                     _ACTIVATIONS[cfg.critic_activation]).to(device)
-        self.critic_target = frozen_copy(self.critic)
-        self.actor_opt = _adam(policy.actor.parameters(), cfg.actor_lr)
-        self.critic_opt = _adam(self.critic.parameters(), cfg.critic_lr)
-        self._last_actor: dict[str, torch.Tensor] = {}
-
-    def parameters(self) -> list[nn.Parameter]:
-        return list(self.policy.actor.parameters()) + list(self.critic.parameters())
-
-    def update(self, b: dict[str, torch.Tensor], step: int, log: bool) -> dict[str, torch.Tensor]:
-        cfg = self.cfg
-        s, a, r, s2, d = b["obs"], b["act"], b["rew"], b["next_obs"], b["done"]
-        # Critic: clipped double Q with target policy smoothing.
-        with torch.no_grad():
-            noise = (torch.randn(a.shape, generator=self.g, device=a.device) * cfg.policy_noise
-                     ).clamp(-cfg.noise_clip, cfg.noise_clip)
-            a2 = (self.actor_target(s2) + noise).clamp(-1.0, 1.0)
-            y = _clipped_td_target(self.critic_target(s2, a2), r, d, cfg.gamma)  # (B,)
-        q = self.critic(s, a)  # (2, B)
-        critic_loss = (q - y).pow(2).mean(dim=1).sum()
-        self.critic_opt.zero_grad()
-        critic_loss.backward()
-        self.critic_opt.step()
-        # Delayed actor: maximise lambda Q1(s, pi(s)) while staying close to the data.
-        if (step - 1) % cfg.policy_freq == 0:  # steps 1, 1 + d, ...: every logged row has an actor
-            pi = self.policy.actor(s)
-            with _frozen(self.critic):
-                q_pi = self.critic.critics[0](s, pi)
-            lmbda = cfg.td3_alpha / q_pi.abs().mean().detach()
-            bc = F.mse_loss(pi, a)
-            actor_loss = -lmbda * q_pi.mean() + bc
-            self.actor_opt.zero_grad()
-            actor_loss.backward()
-            self.actor_opt.step()
-            soft_update(self.actor_target, self.policy.actor, cfg.tau)
-            soft_update(self.critic_target, self.critic, cfg.tau)
-            # Logged rows between actor updates repeat the latest one.
-            self._last_actor = {"losses/actor": actor_loss.detach(), "q/policy": q_pi.mean().detach(),
-                                "td3_bc/lambda": lmbda}
-        if not log:
-            return {}
-        with torch.no_grad():
-            out = {"losses/critic": critic_loss.detach(), "q/mean": q.mean(),
-                   "losses/action_mse": _mse(self.policy, s, a)}
-        return out | self._last_actor
-
-
-class _SACN:
-    """SAC-N (An et al., 2021): SAC with N critics and the minimum over all of them."""
-
-    def __init__(self, policy: BaselinePolicy, cfg: BaselineConfig, obs_dim: int, act_dim: int,
-                 device: torch.device, generator: torch.Generator):
-        self.cfg, self.policy, self.g = cfg, policy, generator
-        self.critic = CriticEnsemble(obs_dim, act_dim, cfg.n_critics, cfg.critic_hidden,
-                                     cfg.critic_layers, _ACTIVATIONS[cfg.critic_activation]).to(device)
-        self.critic_target = frozen_copy(self.critic)
-        self.actor_opt = _adam(policy.actor.parameters(), cfg.actor_lr)
-        self.critic_opt = _adam(self.critic.parameters(), cfg.critic_lr)
-        self.log_alpha = torch.tensor(math.log(cfg.init_temperature), device=device,
-                                      requires_grad=cfg.auto_entropy)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr) if cfg.auto_entropy else None
-        self.target_entropy = -float(act_dim) if cfg.target_entropy is None else float(cfg.target_entropy)
-
-    def parameters(self) -> list[nn.Parameter | torch.Tensor]:
-        extra = [self.log_alpha] if self.cfg.auto_entropy else []
-        return list(self.policy.actor.parameters()) + list(self.critic.parameters()) + extra
-
-    def update(self, b: dict[str, torch.Tensor], step: int, log: bool) -> dict[str, torch.Tensor]:
-        cfg, actor = self.cfg, self.policy.actor
-        s, a, r, s2, d = b["obs"], b["act"], b["rew"], b["next_obs"], b["done"]
-        alpha = self.log_alpha.detach().exp()
-        # Critics: soft TD target with the minimum over the N target critics.
-        with torch.no_grad():
-            a2, logp2 = actor.sample(s2, self.g)
-            y = _clipped_td_target(self.critic_target(s2, a2), r, d, cfg.gamma, alpha * logp2)
-        q = self.critic(s, a)  # (N, B)
-        critic_loss = (q - y).pow(2).mean(dim=1).sum()
-        self.critic_opt.zero_grad()
-        critic_loss.backward()
-        self.critic_opt.step()
-        # Actor: maximise min_i Q_i(s, a~pi) + alpha H(pi(.|s)).
-        pi, logp = actor.sample(s, self.g)
-        with _frozen(self.critic):
-            q_pi = self.critic(s, pi).min(dim=0).values
-        actor_loss = (alpha * logp - q_pi).mean()
-        self.actor_opt.zero_grad()
-        actor_loss.backward()
-        self.actor_opt.step()
-        # Temperature: drive the policy entropy towards the target.
-        alpha_loss = None
-        if self.alpha_opt is not None:
-            alpha_loss = -(self.log_alpha * (logp.detach() + self.target_entropy)).mean()
-            self.alpha_opt.zero_grad()
-            alpha_loss.backward()
-            self.alpha_opt.step()
-        soft_update(self.critic_target, self.critic, cfg.tau)
-        if not log:
-            return {}
-        with torch.no_grad():
-            out = {"losses/critic": critic_loss.detach(), "losses/actor": actor_loss.detach(),
-                   "q/mean": q.mean(), "q/std": q.std(dim=0).mean(), "q/policy": q_pi.mean().detach(),
-                   "sac_n/alpha": alpha, "sac_n/entropy": -logp.mean().detach(),
-                   "losses/action_mse": _mse(self.policy, s, a)}
-            if alpha_loss is not None:
-                out["losses/alpha"] = alpha_loss.detach()
-        return out
-
-
-_LEARNERS = {"bc": _BC, "td3_bc": _TD3BC, "sac_n": _SACN}
-_POLICY_KIND = {"bc": "tanh", "td3_bc": "tanh", "sac_n": "gaussian"}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -447,15 +177,14 @@ class TrainedBaseline:
         if name not in BASELINES:
             raise ValueError(f"name must be one of {BASELINES}, got {name!r}")
         cfg = BaselineConfig(**sd["config"])
-        policy = BaselinePolicy(_POLICY_KIND[name], sd["obs_dim"], sd["act_dim"], cfg.actor_hidden,
+        learner = LEARNER_CLASSES[name]
+        policy = BaselinePolicy(learner.policy_kind, sd["obs_dim"], sd["act_dim"], cfg.actor_hidden,
                                 cfg.actor_layers)
         policy.load_state_dict(sd["policy"])
         policy.eval()
         critic = None
         if sd.get("critic") is not None:
-            n = 2 if name == "td3_bc" else cfg.n_critics
-            critic = CriticEnsemble(sd["obs_dim"], sd["act_dim"], n, cfg.critic_hidden, cfg.critic_layers,
-                                    _ACTIVATIONS[cfg.critic_activation])
+            critic = critic_ensemble(cfg, sd["obs_dim"], sd["act_dim"], learner.n_critics(cfg))
             critic.load_state_dict(sd["critic"])
             critic.requires_grad_(False)
         log = {k: v.numpy() for k, v in sd["log"].items()}
@@ -469,14 +198,6 @@ class TrainedBaseline:
     @classmethod
     def load(cls, path: str | Path) -> "TrainedBaseline":
         return cls.load_state_dict(torch.load(Path(path), map_location="cpu", weights_only=True))
-
-
-def _resolve_device(name: str) -> torch.device:
-    if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    if name == "cuda" and not torch.cuda.is_available():
-        raise ValueError("baselines.device is 'cuda' but no CUDA device is available; use 'cpu' or 'auto'")
-    return torch.device(name)
 
 
 def _checked_inputs(name: str, dataset: OfflineDataset, cfg: BaselineConfig | None
@@ -534,33 +255,49 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
         ``sac_n/alpha`` and ``sac_n/entropy``. Q values are in units of ``reward_scale`` x MB/J.
     """
     cfg, tr = _checked_inputs(name, dataset, cfg)
-    device = _resolve_device(cfg.device)
+    device = resolve_device(cfg.device, BaselineConfig.field_name("device"))
     torch.manual_seed(seed)
     np.random.seed(seed)
     g = torch.Generator(device=device).manual_seed(int(seed))
-
-    obs_dim, act_dim = dataset.obs_dim, dataset.act_dim
-    policy = BaselinePolicy(_POLICY_KIND[name], obs_dim, act_dim, cfg.actor_hidden, cfg.actor_layers)
+    learner_class = LEARNER_CLASSES[name]
+    policy = BaselinePolicy(learner_class.policy_kind, dataset.obs_dim, dataset.act_dim, cfg.actor_hidden,
+                            cfg.actor_layers)
     if cfg.normalize_states:
-        mean = tr["observations"].mean(0)
-        std = tr["observations"].std(0) + cfg.norm_eps
-        policy.set_normalization(mean, std)
+        policy.set_normalization(tr["observations"].mean(0), tr["observations"].std(0) + cfg.norm_eps)
     policy.to(device)
-    learner = _LEARNERS[name](policy, cfg, obs_dim, act_dim, device, g)
-
+    learner = learner_class(policy, cfg, dataset.obs_dim, dataset.act_dim, device, g)
     data = _on_device(tr, policy, cfg.reward_scale, device)
-    n = len(tr["rewards"])
+    run = _run_steps(learner, data, cfg, g, device, eval_fn)
+    n_trainable = int(sum(p.numel() for p in learner.parameters()))
+    critic = None
+    if learner.critic is not None:
+        critic = learner.critic.cpu().eval()
+        critic.requires_grad_(False)
+    return TrainedBaseline(name, cfg, int(seed), policy.cpu().eval(), _log_arrays(run.rows), run.curve(eval_fn),
+                           run.train_s, n_trainable, critic, run.half_policy)
 
-    rows: list[dict[str, torch.Tensor | float]] = []
-    half_policy = None
-    curve_steps: list[int] = []
-    curve_returns: list[float] = []
-    train_s = 0.0
 
-    def evaluate_now(step: int) -> None:
-        curve_steps.append(step)
-        curve_returns.append(float(eval_fn(policy)))
+@dataclass
+class _Run:
+    """What the training steps leave: the logged rows, the policy at half the steps, the learning
+    curve and the seconds spent training (evaluations excluded)."""
 
+    rows: list[dict[str, torch.Tensor | float]] = field(default_factory=list)
+    half_policy: dict[str, torch.Tensor] | None = None
+    curve_steps: list[int] = field(default_factory=list)
+    curve_returns: list[float] = field(default_factory=list)
+    train_s: float = 0.0
+
+    def curve(self, eval_fn) -> tuple[np.ndarray, np.ndarray] | None:
+        return None if eval_fn is None else (np.array(self.curve_steps, np.int64), np.array(self.curve_returns))
+
+
+def _run_steps(learner, data: dict[str, torch.Tensor], cfg: BaselineConfig, g: torch.Generator,
+               device: torch.device, eval_fn: Callable[[BaselinePolicy], float] | None) -> _Run:
+    """``cfg.steps`` updates on uniform batches drawn (with replacement) from ``g``; the clock stops
+    while ``eval_fn`` scores the policy."""
+    run, policy = _Run(), learner.policy
+    n = len(data["rew"])
     t0 = time.perf_counter()
     for step in range(1, cfg.steps + 1):
         idx = torch.randint(n, (cfg.batch_size,), generator=g, device=device)
@@ -568,28 +305,19 @@ def train_baseline(name: str, dataset: OfflineDataset, cfg: BaselineConfig | Non
         log = step % cfg.log_every == 0 or step == 1 or step == cfg.steps
         out = learner.update(batch, step, log)
         if log:
-            rows.append({"step": step, **out})
+            run.rows.append({"step": step, **out})
         if step == cfg.steps // 2:
-            half_policy = {k: v.detach().cpu().clone() for k, v in policy.state_dict().items()}
+            run.half_policy = {k: v.detach().cpu().clone() for k, v in policy.state_dict().items()}
         if eval_fn is not None and (step % cfg.eval_every == 0 or step == cfg.steps):
-            train_s += time.perf_counter() - t0
-            evaluate_now(step)
+            run.train_s += time.perf_counter() - t0
+            run.curve_steps.append(step)
+            run.curve_returns.append(float(eval_fn(policy)))
             t0 = time.perf_counter()
-    train_s += time.perf_counter() - t0
-
-    log_arrays = _log_arrays(rows)
-    n_trainable = int(sum(p.numel() for p in learner.parameters()))
-    policy = policy.cpu().eval()
-    critic = None
-    if learner.critic is not None:
-        critic = learner.critic.cpu().eval()
-        critic.requires_grad_(False)
-    curve = None if eval_fn is None else (np.array(curve_steps, np.int64), np.array(curve_returns))
-    return TrainedBaseline(name, cfg, int(seed), policy, log_arrays, curve, train_s, n_trainable, critic,
-                           half_policy)
+    run.train_s += time.perf_counter() - t0
+    return run
 
 
-# -- the learner interface of the experiments (uavdc_core.pipeline.experiments.LEARNERS) ---------------------
+# -- the learner interface of the experiments (uavdc_core.pipeline.registry.MLP_BASELINES) ------------------
 def train_job(method: str, cfg: BaselineConfig, inputs, folder: Path) -> dict[str, Any]:
     """Train one baseline on ``inputs.dataset``; its last and half-budget policies go to ``folder``."""
     model = train_baseline(method, inputs.dataset, cfg, seed=inputs.seed, eval_fn=inputs.eval_fn)
@@ -603,5 +331,6 @@ def train_job(method: str, cfg: BaselineConfig, inputs, folder: Path) -> dict[st
 
 
 def load_job(folder: Path, checkpoint: str = "last") -> TrainedBaseline:
+    """The baseline of a :func:`train_job` entry at ``checkpoint`` ("last" or "half")."""
     from ..checks import checkpoint_file
     return TrainedBaseline.load(checkpoint_file(folder, checkpoint, {"last": "model.pt", "half": "model_half.pt"}))

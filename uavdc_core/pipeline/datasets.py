@@ -27,10 +27,15 @@ def _key_config(profile, algo: str, seed: int) -> dict[str, Any]:
             "behaviour_key": behaviour_key(profile, algo, seed), "dataset_id": dataset_id(profile, algo, seed)}
 
 
+def _checked_algo(algo: str) -> str:
+    from ..checks import choice
+    from ..learn.agents import ALGOS
+    return choice(*ALGOS).check("algo", algo)
+
+
 def _entry_name(algo: str, key_config: dict[str, Any]) -> str:
     from .. import cache
-    from ..learn.agents import _check_algo
-    return cache.entry_key(f"dataset-{_check_algo(algo)}", key_config, cache.code_version([__name__]))
+    return cache.entry_key(f"dataset-{_checked_algo(algo)}", key_config, cache.code_version([__name__]))
 
 
 def dataset_key(profile, algo: str, seed: int = 0) -> str:
@@ -54,10 +59,10 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
     :param seed: behaviour agent training seed; also selects the collection seeds.
     """
     from .. import cache
-    from ..learn.agents import _check_algo, make_behaviour_env, train_behaviour
+    from ..learn.agents import make_behaviour_env, train_behaviour
     from ..profiles import load_profile
 
-    _check_algo(algo)
+    _checked_algo(algo)
     profile = load_profile(profile)
     cfg = profile.section("dataset", DatasetConfig)
     seeds = collection_seeds(profile, cfg, int(seed))

@@ -28,18 +28,19 @@ import numpy as np
 
 from .. import cache
 from . import jobgraph
-from .jobgraph import _die_with_parent, default_workers  # noqa: F401  (named here too)
-from .registry import (BASELINES, CHECKPOINTS, DT_FAMILY, LABELS, LEARNERS, METHODS, ONLINE,  # noqa: F401
-                       _FP32_FACTOR, _SECONDS_PER_UNIT, Evals, Job, Learner, Task, _code, _curve_seeds,
-                       _eval_config, _eval_keys, _is_cached, _job_config, budget_units, builtin_rate,
-                       dataset_seed, episode_seeds, eval_pairs, job_key, tasks)
+from .jobgraph import default_workers  # noqa: F401  (named here too)
+from .registry import (BASELINES, CHECKPOINTS, DECISION_TRANSFORMERS, DT_FAMILY, FP32_FACTOR, LABELS,  # noqa: F401
+                       LEARNERS, METHODS, ONLINE, Evals, Job, Learner, Task, budget_units, builtin_rate, dataset_seed,
+                       episode_seeds, eval_config, eval_keys, eval_pairs, is_cached, job_code, job_config, job_key,
+                       learning_curve_seeds, tasks)
 from ..sim.evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
 from ..profiles import Profile, load_profile
 
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "Learner", "Job", "Trained",
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
            "reference", "job_key", "budget_check", "plateau_test", "paired_difference", "PLATEAU_MARGIN",
-           "budget_units", "builtin_rate", "dataset_seed"]
+           "budget_units", "builtin_rate", "dataset_seed", "full_dataset", "job_dataset", "learning_curve_fn",
+           "worker_task", "is_cached", "eval_keys", "job_code", "FP32_FACTOR"]
 
 
 @dataclass
@@ -75,7 +76,7 @@ class JobInputs:
 
 
 def _step_estimate(profile: Profile, job: Job) -> float | None:
-    if job.method not in DT_FAMILY:
+    if LEARNERS[job.method].family is not DECISION_TRANSFORMERS:
         return None
     rate = jobgraph.rates().get(job.method, builtin_rate(profile, job))
     return rate * budget_units(profile, job) / LEARNERS[job.method].config(profile, job).steps
@@ -84,7 +85,7 @@ def _step_estimate(profile: Profile, job: Job) -> float | None:
 _LOADED: dict[str, Any] = {}
 
 
-def _full_dataset(profile: Profile, algo: str, seed: int = 0):
+def full_dataset(profile: Profile, algo: str, seed: int = 0):
     """The profile's dataset collected by its seed-``seed`` ``algo`` agent, loaded once per process
     (reading and verifying it costs seconds at the cpu profile); only the four most recent are kept."""
     from .datasets import collect_dataset, dataset_key
@@ -96,24 +97,26 @@ def _full_dataset(profile: Profile, algo: str, seed: int = 0):
     return _LOADED[key]
 
 
-def _dataset(profile: Profile, job: Job):
-    data = _full_dataset(profile, job.dataset, dataset_seed(job))
+def job_dataset(profile: Profile, job: Job):
+    """The training data of an offline job: its seed's dataset (:func:`full_dataset`), or the share
+    ``job.fraction`` of its trajectories."""
+    data = full_dataset(profile, job.dataset, dataset_seed(job))
     return data if job.fraction >= 1.0 else data.subset(job.fraction, seed=0)
 
 
-def _curve_fn(profile: Profile):
+def learning_curve_fn(profile: Profile):
     """A cheap learning-curve evaluation: the first ``curve_episodes`` evaluation seeds (None:
     no curve)."""
-    return curve_fn(profile.system, profile.evaluation.layout_seed, _curve_seeds(profile))
+    return curve_fn(profile.system, profile.evaluation.layout_seed, learning_curve_seeds(profile))
 
 
 def _build(profile: Profile, job: Job, folder: Path) -> None:
     learner = LEARNERS[job.method]
     cfg = learner.config(profile, job)
-    inputs = JobInputs(profile, job.seed, eval_fn=_curve_fn(profile), horizon=profile.system.horizon,
+    inputs = JobInputs(profile, job.seed, eval_fn=learning_curve_fn(profile), horizon=profile.system.horizon,
                        step_estimate_s=_step_estimate(profile, job))
     if not learner.online:
-        inputs.dataset = _dataset(profile, job)
+        inputs.dataset = job_dataset(profile, job)
     with fixed_threads(cfg.torch_threads):
         cpu, wall = time.process_time(), time.perf_counter()
         record = learner.impl().train_job(job.method, cfg, inputs, folder)
@@ -128,8 +131,8 @@ def _build(profile: Profile, job: Job, folder: Path) -> None:
 def train(profile: str | Profile, job: Job) -> Trained:
     """Train ``job`` (or find it in the cache) and return its record."""
     profile = load_profile(profile)
-    entry = cache.cached_dir(f"job-{job.method}", _job_config(profile, job),
-                             lambda folder: _build(profile, job, folder), _code(job))
+    entry = cache.cached_dir(f"job-{job.method}", job_config(profile, job),
+                             lambda folder: _build(profile, job, folder), job_code(job))
     r = json.loads((entry / "record.json").read_text())
     return Trained(job, entry, float(r["wall_s"]), int(r["n_trainable"]), int(r["n_total"]),
                    r["curve"], r["log"], r["info"])
@@ -150,17 +153,17 @@ def evaluate_job(profile: str | Profile, trained: Trained, scheduler: str = "opt
     ``checkpoint="half"``: the model at half its budget, for :func:`budget_check`."""
     profile = load_profile(profile)
     ev = profile.evaluation
-    config = _eval_config(profile, trained.job, trained.entry.name, scheduler, checkpoint, episodes)
+    config = eval_config(profile, trained.job, trained.entry.name, scheduler, checkpoint, episodes)
 
     def compute():
         env = make_env(profile.system, layout_seed=ev.layout_seed, scheduler=scheduler)
         with fixed_threads(ev.torch_threads):
             return evaluate(load_policy(trained, checkpoint), env, config["seeds"])
 
-    return cache.cached_value("eval", config, compute, _code(trained.job))
+    return cache.cached_value("eval", config, compute, job_code(trained.job))
 
 
-def _work(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] = ()) -> Job:
+def worker_task(profile: Profile, job: Job, evals: Evals, collects: Iterable[Profile] = ()) -> Job:
     """One worker process's task: train, run each (scheduler, checkpoint, episodes) evaluation
     and, for an agent, collect its dataset at each profile in ``collects``. Every step fixes its
     own torch thread count."""
@@ -189,7 +192,7 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
     if workers <= 1:
         return
     jobgraph.run(jobgraph.graph(work, schedulers, checkpoints), "local", workers=workers, progress=progress,
-                 work=_work)
+                 work=worker_task)
 
 
 def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,

@@ -20,7 +20,7 @@ only the driver writes the cache). ``uavdc jobs plan`` / ``uavdc jobs run`` (:mo
 are their command line.
 
 An executor runs a worker task given to it, ``work(profile, job, evals, collects)``
-(:func:`uavdc_core.pipeline.experiments._work`), so that this module sits below the experiments,
+(:func:`uavdc_core.pipeline.experiments.worker_task`), so that this module sits below the experiments,
 whose :func:`~uavdc_core.pipeline.experiments.prefetch` runs the graph; :mod:`uavdc_core.pipeline.jobs`
 binds the two for the book.
 """
@@ -40,14 +40,14 @@ from . import registry as reg
 from ..profiles import Profile, load_profile
 
 __all__ = ["Node", "graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys", "numbers",
-           "wall_estimate", "estimate_line", "default_workers", "Work"]
+           "wall_estimate", "estimate_line", "default_workers", "Work", "RATES_FILE", "record_rate", "run_order"]
 
 EXECUTORS = ("local", "ray")
-_RATES = ".rates.jsonl"
+RATES_FILE = ".rates.jsonl"
 """Per-job measured training seconds per unit of budget, appended by the driver (cache root)."""
 Work = Callable[..., Any]
 """A worker task, ``work(profile, job, evals, collects)``: train the job, run its evaluations and
-collect its datasets (:func:`uavdc_core.pipeline.experiments._work`)."""
+collect its datasets (:func:`uavdc_core.pipeline.experiments.worker_task`)."""
 
 
 @dataclass
@@ -84,7 +84,7 @@ class Node:
         self.evals = tuple(dict.fromkeys(self.evals + reg.eval_pairs(schedulers, checkpoints)))
 
     def eval_keys(self) -> list[str]:
-        return reg._eval_keys(self.profile, self.job, self.key, self.evals)
+        return reg.eval_keys(self.profile, self.job, self.key, self.evals)
 
     def is_cached(self) -> bool:
         return all(cache.lookup_key(k) is not None for k in [self.key, *self.eval_keys(), *self.collects])
@@ -131,12 +131,12 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
 # -- costs ---------------------------------------------------------------------------------------
 def rates(root: Path | None = None, family: str | None = None) -> dict[str, float]:
     """Median measured training seconds per unit of budget, by method, from the runs recorded in
-    the cache (:func:`_record_rate`) on CPUs of ``family`` (default: this machine's); methods never
+    the cache (:func:`record_rate`) on CPUs of ``family`` (default: this machine's); methods never
     measured on that family are missing. A method's rows timed in CPU seconds (``cpu_s``) count
     once it has any; older rows, timed by the wall clock, only until then."""
     from .. import provenance
     family = provenance.cpu_family() if family is None else family
-    path = (cache.cache_root() if root is None else root) / _RATES
+    path = (cache.cache_root() if root is None else root) / RATES_FILE
     by_method: dict[str, tuple[list[float], list[float]]] = {}  # (CPU-timed, wall-timed)
     if path.is_file():
         for line in path.read_text().splitlines():
@@ -156,7 +156,7 @@ def _seconds(node: Node, measured: dict[str, float]) -> float:
     return rate * reg.budget_units(node.profile, node.job)
 
 
-def _record_rate(node: Node) -> None:
+def record_rate(node: Node) -> None:
     """Append the measured seconds per unit of a job the driver just saw trained: the CPU seconds
     its training took in its own process (``cpu_s`` of its record), which other processes on the
     machine do not inflate as they do its wall time. A record without them (a model trained
@@ -173,7 +173,7 @@ def _record_rate(node: Node) -> None:
         row |= {"cpu_s": float(record["cpu_s"]), "seconds_per_unit": float(record["cpu_s"]) / units}
     else:
         row["seconds_per_unit"] = row["wall_s"] / units
-    with open(cache.cache_root() / _RATES, "a") as f:  # one short line: an atomic append
+    with open(cache.cache_root() / RATES_FILE, "a") as f:  # one short line: an atomic append
         f.write(json.dumps(row) + "\n")
 
 
@@ -289,7 +289,7 @@ def _priority(n: Node) -> tuple:
     return not n.collects, n.method not in reg.ONLINE, -n.seconds
 
 
-def _order(nodes: dict[str, Node], max_jobs: int | None) -> list[Node]:
+def run_order(nodes: dict[str, Node], max_jobs: int | None) -> list[Node]:
     """The nodes to run in :func:`_priority` order; with ``max_jobs``, the first that many whose
     dependencies are among them."""
     todo = sorted((n for n in nodes.values() if not n.cached), key=_priority)
@@ -314,7 +314,7 @@ def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = N
         raise ValueError(f"executor must be one of {EXECUTORS}, got {executor!r}")
     if max_jobs is not None and (isinstance(max_jobs, bool) or not isinstance(max_jobs, int) or max_jobs < 0):
         raise ValueError(f"max_jobs must be an integer >= 0, got {max_jobs!r}")
-    todo = _order(nodes, max_jobs)
+    todo = run_order(nodes, max_jobs)
     if not todo:
         return 0
     if progress:
@@ -336,7 +336,7 @@ def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = N
 
 def _done(node: Node, bar) -> None:
     if not node.trained:  # a model found in the cache was timed when it was trained
-        _record_rate(node)
+        record_rate(node)
     node.cached = node.trained = True
     if bar is not None:
         bar.update(1)

@@ -12,12 +12,12 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from . import experiments as ex
 from . import jobgraph
-from .jobgraph import (EXECUTORS, _RATES, Node, _order, _record_rate, estimate_line, format_plan,  # noqa: F401
-                       graph, numbers, plan, rates, referenced_keys, wall_estimate)
+from .jobgraph import (EXECUTORS, RATES_FILE, Node, estimate_line, format_plan, graph, numbers, plan,  # noqa: F401
+                       rates, record_rate, referenced_keys, run_order, wall_estimate)
 from ..profiles import Profile
 
 __all__ = ["Node", "graph", "book_graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys",
-           "numbers", "wall_estimate", "estimate_line"]
+           "numbers", "wall_estimate", "estimate_line", "RATES_FILE", "record_rate", "run_order"]
 
 
 def book_graph(profile: str | Profile) -> dict[str, Node]:
@@ -38,7 +38,7 @@ def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = N
         max_jobs: int | None = None, progress: bool = True) -> int:
     """Compute every missing node of ``nodes`` (at most ``max_jobs``; an offline job only with its
     agent) and return how many ran: :func:`uavdc_core.pipeline.jobgraph.run` with the worker task
-    :func:`uavdc_core.pipeline.experiments._work`. ``local``: ``workers`` processes of this machine
+    :func:`uavdc_core.pipeline.experiments.worker_task`. ``local``: ``workers`` processes of this machine
     (default :func:`uavdc_core.pipeline.experiments.default_workers`; 1 computes them in this
     process, in order); ``ray``: the cluster at ``address`` (None: a local instance with ``workers`` CPUs)."""
-    return jobgraph.run(nodes, executor, workers, address, max_jobs, progress, work=ex._work)
+    return jobgraph.run(nodes, executor, workers, address, max_jobs, progress, work=ex.worker_task)

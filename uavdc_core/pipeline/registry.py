@@ -15,53 +15,92 @@ from .. import cache
 from ..checks import Checked, choice, integer, number, spec
 from ..profiles import Profile, load_profile
 
-__all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "CHECKPOINTS", "Learner", "Job",
-           "dataset_seed", "job_key", "Task", "tasks", "Evals", "EPISODE_SETS", "episode_seeds", "eval_pairs", "builtin_rate", "budget_units"]
+__all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "CHECKPOINTS", "Family", "FAMILIES",
+           "AGENTS", "MLP_BASELINES", "DECISION_TRANSFORMERS", "Learner", "Job", "dataset_seed", "job_key", "job_config",
+           "job_code", "learning_curve_seeds", "Task", "tasks", "Evals", "EPISODE_SETS", "episode_seeds", "eval_pairs",
+           "eval_config", "eval_keys", "is_cached", "SECONDS_PER_UNIT", "FP32_FACTOR", "builtin_rate", "budget_units"]
 
 
 @dataclass(frozen=True)
-class Learner:
-    """One method of the comparison, as the experiments see it.
+class Family:
+    """The methods one module trains, with one config class read from one profile section.
 
     ``module`` implements ``train_job(method, config, inputs, folder) -> record`` and
-    ``load_job(folder, checkpoint) -> policy``; its import closure is the code version of the
-    method's cache entries (:func:`uavdc_core.cache.code_version`). ``section`` is the profile
-    section its config class reads; ``config.for_method(name)`` (or ``for_algo``) picks the
-    fields that determine its model. Adding a method is one module plus one line below.
+    ``load_job(folder, checkpoint) -> policy``; its import closure is the code version of its
+    methods' cache entries (:func:`uavdc_core.cache.code_version`). ``config_class`` is the name of
+    its config class in ``module``, read from the profile section ``section``.
     """
 
     name: str
-    label: str
     module: str
     section: str
     config_class: str
     online: bool = False
+    """Trained by interacting with the environment (no dataset)."""
 
     def impl(self):
         import importlib
         return importlib.import_module(self.module)
 
+
+AGENTS = Family("behaviour agents", "uavdc_core.learn.agents", "behaviour", "BehaviourConfig", online=True)
+MLP_BASELINES = Family("offline MLP baselines", "uavdc_core.learn.baselines", "baselines", "BaselineConfig")
+DECISION_TRANSFORMERS = Family("decision transformers", "uavdc_core.learn.crdt", "dt", "DTConfig")
+FAMILIES = (AGENTS, MLP_BASELINES, DECISION_TRANSFORMERS)
+
+
+def _only_table(cfg) -> dict[str, tuple[str, ...]]:
+    """Which methods read each field of a config, where not all do (field -> methods): the config
+    class's ``ONLY`` table. The behaviour config declares the inverse (algorithm -> the fields only
+    it reads, :data:`uavdc_core.learn.agents.ALGO_ONLY`)."""
+    only = getattr(type(cfg), "ONLY", None)
+    if only is not None:
+        return only
+    from ..learn.agents import ALGO_ONLY
+    return {f: (algo,) for algo, fields in ALGO_ONLY.items() for f in fields}
+
+
+@dataclass(frozen=True)
+class Learner:
+    """One method of the comparison, as the experiments see it: its name, its label and its
+    :class:`Family`. Adding a method is one line below (and a family for a new module)."""
+
+    name: str
+    label: str
+    family: Family
+
+    @property
+    def online(self) -> bool:
+        return self.family.online
+
+    def impl(self):
+        return self.family.impl()
+
     def config(self, profile: Profile, job: "Job"):
-        cfg = profile.section(self.section, getattr(self.impl(), self.config_class), variant=self.name)
+        f = self.family
+        cfg = profile.section(f.section, getattr(self.impl(), f.config_class), variant=self.name)
         return cfg.replace(**dict(job.dt_overrides)) if job.dt_overrides else cfg
 
     def own_config(self, cfg) -> dict[str, Any]:
-        return cfg.for_algo(self.name) if self.online else cfg.for_method(self.name)
+        """The fields of ``cfg`` that determine this method's model (its part of a cache key): all
+        but those that only other methods read."""
+        only = _only_table(cfg)
+        return {k: v for k, v in cfg.to_dict().items() if self.name in only.get(k, (self.name,))}
 
 
 LEARNERS: dict[str, Learner] = {l.name: l for l in (
-    Learner("td3", "TD3", "uavdc_core.learn.agents", "behaviour", "BehaviourConfig", online=True),
-    Learner("sac", "SAC", "uavdc_core.learn.agents", "behaviour", "BehaviourConfig", online=True),
-    Learner("td3_bc", "TD3+BC", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
-    Learner("sac_n", "SAC-N", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
-    Learner("bc", "BC", "uavdc_core.learn.baselines", "baselines", "BaselineConfig"),
-    Learner("dt", "DT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
-    Learner("llm_dt", "LLM-DT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
-    Learner("llm_crdt", "LLM-CRDT", "uavdc_core.learn.crdt", "dt", "DTConfig"),
+    Learner("td3", "TD3", AGENTS),
+    Learner("sac", "SAC", AGENTS),
+    Learner("td3_bc", "TD3+BC", MLP_BASELINES),
+    Learner("sac_n", "SAC-N", MLP_BASELINES),
+    Learner("bc", "BC", MLP_BASELINES),
+    Learner("dt", "DT", DECISION_TRANSFORMERS),
+    Learner("llm_dt", "LLM-DT", DECISION_TRANSFORMERS),
+    Learner("llm_crdt", "LLM-CRDT", DECISION_TRANSFORMERS),
 )}
 ONLINE = tuple(m for m, l in LEARNERS.items() if l.online)
-BASELINES = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.learn.baselines")
-DT_FAMILY = tuple(m for m, l in LEARNERS.items() if l.module == "uavdc_core.learn.crdt")
+BASELINES = tuple(m for m, l in LEARNERS.items() if l.family is MLP_BASELINES)
+DT_FAMILY = tuple(m for m, l in LEARNERS.items() if l.family is DECISION_TRANSFORMERS)
 METHODS = tuple(LEARNERS)
 LABELS = {m: l.label for m, l in LEARNERS.items()}
 CHECKPOINTS = ("last", "half")
@@ -89,15 +128,17 @@ def dataset_seed(job: Job) -> int:
     return job.seed
 
 
-def _curve_seeds(profile: Profile) -> list[int]:
+def learning_curve_seeds(profile: Profile) -> list[int]:
+    """The evaluation episodes of a job's learning curve: the first ``curve_episodes`` of the profile's."""
     return profile.evaluation.seeds[:profile.evaluation.curve_episodes]
 
 
-def _code(job: Job) -> list[str]:
-    return [LEARNERS[job.method].module, "uavdc_core.sim.evaluation"]
+def job_code(job: Job) -> list[str]:
+    """The modules whose code is part of a job's cache keys (its learner's and the evaluation's)."""
+    return [LEARNERS[job.method].family.module, "uavdc_core.sim.evaluation"]
 
 
-def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
+def job_config(profile: Profile, job: Job) -> dict[str, Any]:
     """A job's own inputs, computed without loading or training anything: the behaviour agent's
     key (online methods) or the dataset's key and the method's own config fields (offline)."""
     learner = LEARNERS[job.method]
@@ -108,13 +149,13 @@ def _job_config(profile: Profile, job: Job) -> dict[str, Any]:
     return {"method": job.method, "seed": job.seed, "fraction": float(job.fraction),
             "dataset_key": dataset_key(profile, job.dataset, dataset_seed(job)),
             "config": learner.own_config(learner.config(profile, job)),
-            "curve_seeds": _curve_seeds(profile), "horizon": profile.system.horizon}
+            "curve_seeds": learning_curve_seeds(profile), "horizon": profile.system.horizon}
 
 
 def job_key(profile: str | Profile, job: Job) -> str:
     """The cache key of a job (nothing is loaded or trained)."""
     profile = load_profile(profile)
-    return cache.entry_key(f"job-{job.method}", _job_config(profile, job), cache.code_version(_code(job)))
+    return cache.entry_key(f"job-{job.method}", job_config(profile, job), cache.code_version(job_code(job)))
 
 
 Task = tuple[Profile, Job]
@@ -146,8 +187,10 @@ def episode_seeds(profile: Profile, job: Job, episodes: str = "evaluation") -> l
     return validation_seeds(job.seed, n)
 
 
-def _eval_config(profile: Profile, job: Job, entry_name: str, scheduler: str, checkpoint: str = "last",
-                 episodes: str = "evaluation") -> dict[str, Any]:
+def eval_config(profile: Profile, job: Job, entry_name: str, scheduler: str, checkpoint: str = "last",
+                episodes: str = "evaluation") -> dict[str, Any]:
+    """What an evaluation's cache key hashes: the job's entry, the scheduler, the episodes' seeds,
+    the system and the thread count (and the checkpoint, when not the last)."""
     out = {"entry": entry_name, "scheduler": scheduler, "seeds": episode_seeds(profile, job, episodes),
            "system": profile.system.to_dict(), "torch_threads": profile.evaluation.torch_threads}
     if checkpoint != "last":
@@ -170,49 +213,47 @@ def eval_pairs(schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)
     return tuple(dict.fromkeys(out))
 
 
-def _eval_keys(profile: Profile, job: Job, key: str, evals: Iterable[tuple[str, str, str]]) -> list[str]:
+def eval_keys(profile: Profile, job: Job, key: str, evals: Iterable[tuple[str, str, str]]) -> list[str]:
     """The cache keys of the evaluations ``evals`` of the job whose key is ``key`` (each once)."""
-    code = cache.code_version(_code(job))
-    return list(dict.fromkeys(cache.entry_key("eval", _eval_config(profile, job, key, s, c, e), code)
+    code = cache.code_version(job_code(job))
+    return list(dict.fromkeys(cache.entry_key("eval", eval_config(profile, job, key, s, c, e), code)
                               for s, c, e in evals))
 
 
-def _is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> bool:
+def is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints: Iterable[str] = ("last",)) -> bool:
     """Whether the job's model and its evaluations under every scheduler are in the cache."""
     key = job_key(profile, job)
     return all(cache.lookup_key(k) is not None
-               for k in [key, *_eval_keys(profile, job, key, eval_pairs(schedulers, checkpoints))])
+               for k in [key, *eval_keys(profile, job, key, eval_pairs(schedulers, checkpoints))])
 
 
-# Training seconds per unit of budget on one core of the 2-core build machine (evaluations excluded).
-# Units: environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and steps x batch x K x
-# blocks (the decision transformers). The MLP and SB3 rates are job records' wall_s / units of an
-# earlier cpu build; the decision transformers' are process CPU seconds of cpu builds on AVX512+AMX in
-# bf16 (DT at 1600 steps, f1a2cac: 431-435 s; LLM-DT and LLM-CRDT at 3200 steps: 640-734 s and 880-919 s,
-# the latter with its critics' warm-up, which does not grow with the steps). The plan and the order of
-# jobs depend on them, no result does.
-_SECONDS_PER_UNIT = {"sac": 3.8e-3, "td3": 2.4e-3, "bc": 2.4e-3, "td3_bc": 7.5e-3, "sac_n": 1.7e-2,
-                     "dt": 4.2e-4, "llm_dt": 3.3e-4, "llm_crdt": 4.4e-4}
-_FP32_FACTOR = 2.5
-"""The decision transformers' rates above are bf16 on AMX; in fp32 a step costs about this much
-more (a cpu-profile DT step: 0.52 s in fp32 on AVX2, 0.21 s in bf16 on AMX; fp32 on AMX is 1.6-2.2x).
-The MLP learners and SB3's agents are bound by per-step overhead and run alike on both families."""
+SECONDS_PER_UNIT = {"sac": 3.8e-3, "td3": 2.4e-3, "bc": 2.4e-3, "td3_bc": 7.5e-3, "sac_n": 1.7e-2,
+                    "dt": 4.2e-4, "llm_dt": 3.3e-4, "llm_crdt": 4.4e-4}
+"""Training seconds per unit of budget on one core (evaluations excluded), until this machine has
+measured its own (:func:`uavdc_core.pipeline.jobgraph.rates`): the plan and the order of jobs depend
+on them, no result does. Units: environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and
+steps x batch x K x blocks (the decision transformers, in bf16 on AMX)."""
+FP32_FACTOR = 2.5
+"""How much more a decision transformer's step costs in fp32 than the bf16 of
+:data:`SECONDS_PER_UNIT`. The MLP learners and SB3's agents are bound by per-step overhead and run
+alike in either."""
 
 
 def builtin_rate(profile: Profile, job: Job) -> float:
     """The built-in seconds per unit of a job, for the precision its config resolves to here."""
-    rate = _SECONDS_PER_UNIT[job.method]
-    if job.method in DT_FAMILY and LEARNERS[job.method].config(profile, job).precision == "fp32":
-        rate *= _FP32_FACTOR
+    rate = SECONDS_PER_UNIT[job.method]
+    learner = LEARNERS[job.method]
+    if learner.family is DECISION_TRANSFORMERS and learner.config(profile, job).precision == "fp32":
+        rate *= FP32_FACTOR
     return rate
 
 
 def budget_units(profile: Profile, job: Job) -> int:
-    """A job's training budget in the units of :data:`_SECONDS_PER_UNIT`."""
+    """A job's training budget in the units of :data:`SECONDS_PER_UNIT`."""
     learner = LEARNERS[job.method]
     cfg = learner.config(profile, job)
     if learner.online:
         return int(cfg.total_timesteps)
-    if job.method in DT_FAMILY:
+    if learner.family is DECISION_TRANSFORMERS:
         return int(cfg.steps * cfg.batch_size * cfg.context_len * (cfg.n_layers or 30))
     return int(cfg.steps)
