@@ -1,0 +1,199 @@
+"""Page 01's figures, tables and sentences, each from the page's one measurement
+(:func:`system_model`), and the results it writes (:func:`results`)."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import pages
+from .results import SystemModelResults
+from .views import Figure, Table, Text
+
+__all__ = ["SystemModel", "system_model", "table1", "layout_figure", "power_figure", "channel_figure", "lp_table",
+           "lp_text", "trajectories_figure", "reference_rows", "reference_table", "table1_ceiling", "ceiling_text",
+           "results"]
+
+
+@dataclass
+class SystemModel:
+    """What page 01 measures: the environment of the profile, the LP against the Hungarian algorithm,
+    the two reference policies' episodes and the efficiency ceilings."""
+    profile: Any
+    env: Any
+    seed: int
+    lp_instances: int
+    check: dict[str, dict[str, float]]
+    """:func:`uavdc_core.sim.allocator.compare_methods` per size."""
+    runs: dict[str, list]
+    """The reference policies' episodes (:func:`uavdc_core.pipeline.experiments.reference_episodes`)."""
+    bounds: list[float]
+    """The ceiling of this build's system on each evaluation episode."""
+    table1_bounds: list[float]
+    """The ceiling of Table I's system on each evaluation episode."""
+
+    @property
+    def worst_gap(self) -> float:
+        return max(v["max_gap"] for v in self.check.values())
+
+
+def system_model(prof, seed: int = 0, lp_instances: int = 100) -> SystemModel:
+    """Check the page's parameters and measure everything page 01 shows."""
+    from .. import energy_efficiency_upper_bound
+    from ..checks import check_int
+    from ..pipeline import experiments as ex
+    from ..sim.allocator import compare_methods
+    from ..sim.config import SystemConfig
+    from ..sim.evaluation import make_env
+    check_int("seed", seed, 0)
+    check_int("lp_instances", lp_instances, 1)
+    cfg, ev = prof.system, prof.evaluation
+    env = make_env(cfg, layout_seed=ev.layout_seed)
+    check = compare_methods(np.random.default_rng(seed), instances=lp_instances)
+    runs = ex.reference_episodes(prof)  # the episodes of every page's reference numbers
+    bounds = [energy_efficiency_upper_bound(cfg, ep.total_data) for ep in runs["random"]]
+    paper_cfg = SystemConfig()  # Table I of the paper
+    paper_env = make_env(paper_cfg, layout_seed=ev.layout_seed)
+    table1_bounds = [energy_efficiency_upper_bound(paper_cfg, paper_env.reset(seed=s)[1]["total_data"])
+                     for s in ev.seeds]
+    return SystemModel(prof, env, seed, lp_instances, check, runs, bounds, table1_bounds)
+
+
+def table1(m: SystemModel) -> Text:
+    return Text(pages.table1(m.profile.system, name="p01-table1").data)
+
+
+def layout_figure(m: SystemModel) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_layout
+    cfg, ev = m.profile.system, m.profile.evaluation
+    fig, ax = plt.subplots(figsize=(5, 5))
+    probe = np.array([[cfg.x_max / 4, cfg.y_max / 4], [cfg.x_max / 2, cfg.y_max / 2],
+                      [0.75 * cfg.x_max, 0.6 * cfg.y_max]])
+    plot_layout(ax, m.env, probe)
+    return Figure(fig, "p01-layout",
+                  f"The region ($X_{{\\max}} \\times Y_{{\\max}}$ = {cfg.x_max:g} m × {cfg.y_max:g} m) with its $N$ = "
+                  f"{cfg.n_devices} devices (layout seed {ev.layout_seed}) and the coverage disc of radius $R_{{\\max}} = "
+                  f"H\\tan\\omega_{{\\max}}$ = {cfg.coverage_radius:.1f} m at three UAV positions (triangles); covered "
+                  "devices in red.")
+
+
+def power_figure(m: SystemModel) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from ..sim.physics import max_range_speed, min_power_speed, propulsion_power
+    from .plotting import plot_power
+    cfg = m.profile.system
+    v_star, p_star = min_power_speed(cfg)
+    v_range, j_per_m = max_range_speed(cfg)
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    plot_power(ax, cfg)
+    return Figure(fig, "p01-power",
+                  f"Propulsion power $P(v)$ of eq. (2) over $[0, V_{{\\max}}]$: hovering costs "
+                  f"{float(propulsion_power(0.0, cfg)):.2f} W, the minimum {p_star:.2f} W is reached at $v^*$ = "
+                  f"{v_star:.2f} m/s, and the energy per metre is lowest, {j_per_m:.2f} J/m, at {v_range:.2f} m/s.")
+
+
+def channel_figure(m: SystemModel) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_channel
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.3))
+    plot_channel(a1, a2, m.profile.system)
+    fig.tight_layout()
+    return Figure(fig, "p01-channel",
+                  "Left: the expected channel gain of eq. (6) against the horizontal distance from the UAV; right: the "
+                  "rate of one RB (eq. 7) at the mean interference, in MB/s. The dashed line is the coverage radius "
+                  "$R_{\\max}$.")
+
+
+def lp_table(m: SystemModel) -> Table:
+    return Table({size.replace("x", " × "): {"largest gap (MB)": r["max_gap"], "Hungarian (ms)": r["hungarian_ms"],
+                                              "LP (ms)": r["lp_ms"], "LP / Hungarian time": r["lp_ms"] / r["hungarian_ms"]}
+                  for size, r in m.check.items()}, index="$N \\times M$",
+                 fmt={"largest gap (MB)": "{:.1e}", "Hungarian (ms)": "{:.3f}", "LP (ms)": "{:.2f}",
+                      "LP / Hungarian time": "{:.0f}"},
+                 caption=f"The LP route of Algorithm 1 (HiGHS) against the Hungarian algorithm on {m.lp_instances} "
+                         f"random instances per size (seed {m.seed}): the largest difference of their optimal values, "
+                         "and the mean time of one instance.", name="p01-lp")
+
+
+def lp_text(m: SystemModel) -> Text:
+    return Text(f"Over {m.lp_instances} instances per size, the two optimal values differ by at most "
+                f"**{m.worst_gap:.1e} MB**.")
+
+
+def trajectories_figure(m: SystemModel) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_trajectories
+    seeds = m.profile.evaluation.seeds
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.3))
+    plot_trajectories(axes, m.env, {name: eps[0] for name, eps in m.runs.items()})
+    fig.tight_layout()
+    return Figure(fig, "p01-trajectories",
+                  f"The path of the random policy (left) and of the full-knowledge planner (right) on the first "
+                  f"evaluation episode (seed {seeds[0]}); the dot is the start. Each title gives the episode's energy "
+                  "efficiency and length.")
+
+
+def reference_rows(m: SystemModel) -> dict[str, dict[str, float]]:
+    """The two reference policies and the ceiling, one row each."""
+    from .. import mean_ci
+    rows = {}
+    for name, eps in m.runs.items():
+        s = mean_ci([e.episode_return for e in eps])
+        rows[name] = {"energy efficiency (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"],
+                      "share of the ceiling (%)": 100 * s["mean"] / np.mean(m.bounds),
+                      "data collected (%)": 100 * np.mean([e.collected_fraction for e in eps]),
+                      "slots used": np.mean([e.length for e in eps])}
+    rows["ceiling"] = {"energy efficiency (MB/J)": float(np.mean(m.bounds)), "95 % CI (MB/J)": mean_ci(m.bounds)["ci95"],
+                       "share of the ceiling (%)": 100.0, "data collected (%)": 100.0}
+    return rows
+
+
+def reference_table(m: SystemModel) -> Table:
+    seeds = m.profile.evaluation.seeds
+    return Table(reference_rows(m), index="policy",
+                 fmt={"energy efficiency (MB/J)": "{:.3f}", "95 % CI (MB/J)": "{:.3f}",
+                      "share of the ceiling (%)": "{:.1f}", "data collected (%)": "{:.1f}", "slots used": "{:.1f}"},
+                 caption=f"The two reference policies on the {len(seeds)} fixed evaluation episodes (seeds "
+                         f"{seeds[0]}–{seeds[-1]}): mean and 95 % confidence interval over episodes, against the "
+                         "efficiency ceiling.", name="p01-reference")
+
+
+def table1_ceiling(m: SystemModel) -> dict[str, Any]:
+    b = m.table1_bounds
+    return {"mean": float(np.mean(b)), "min": float(np.min(b)), "max": float(np.max(b)), "per_episode": b,
+            "seeds": list(m.profile.evaluation.seeds)}
+
+
+def ceiling_text(m: SystemModel) -> Text:
+    from ..sim.config import SystemConfig
+    from ..sim.physics import min_power_speed
+    paper_cfg, cfg = SystemConfig(), m.profile.system
+    t = table1_ceiling(m)
+    return Text(f"On the {len(t['seeds'])} evaluation episodes, the ceiling of Table I's system is **{t['mean']:.3f} "
+                f"MB/J** on average ({t['min']:.3f} to {t['max']:.3f} per episode, with "
+                f"$\\min_v P(v)$ = {min_power_speed(paper_cfg)[1]:.2f} W and $\\delta$ = {paper_cfg.slot_s:g} s)"
+                + ("." if cfg == paper_cfg else "; this build's system differs from Table I, and its own ceiling is "
+                   f"{np.mean(m.bounds):.3f} MB/J."))
+
+
+def results(m: SystemModel) -> SystemModelResults:
+    """What page 01 writes for the claims page and the tests."""
+    from ..sim.physics import min_power_speed, propulsion_power
+    cfg = m.profile.system
+    v_star, p_star = min_power_speed(cfg)
+    return SystemModelResults(
+        hover_power_w=float(propulsion_power(0.0, cfg)), min_power={"speed": v_star, "power_w": p_star},
+        coverage_radius_m=cfg.coverage_radius, allocator_check=m.check, lp_hungarian_max_gap=m.worst_gap,
+        reference={("upper bound" if k == "ceiling" else k): {"mean": v["energy efficiency (MB/J)"],
+                                                             "ci95": v["95 % CI (MB/J)"]}
+                   for k, v in reference_rows(m).items()},
+        upper_bound=float(np.mean(m.bounds)), upper_bound_per_episode=m.bounds, table1_ceiling=table1_ceiling(m),
+        eval_seeds=m.profile.evaluation.seeds)
