@@ -14,7 +14,7 @@ import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
            "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_words", "backbone_words",
-           "study_budget_words", "VERDICT_TAG", "budget_row", "budget_table", "check_episode_words"]
+           "study_budget_words", "VERDICT_TAG", "budget_row", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
 REPRODUCES: dict[str, tuple[str, str]] = {
@@ -156,16 +156,22 @@ def budget_table(check: dict | None, overrides: dict, name: str, point: str = ""
     """A study's budget check (:func:`uavdc_core.pipeline.studies.budget_checks`) as a numbered
     table, one row per point and method, the columns of page 03's; a study without one (it runs at
     smaller budgets) shows those budgets instead (:func:`overrides_table`)."""
+    return budget_view(check, overrides, name, point, episodes).show()
+
+
+def budget_view(check: dict | None, overrides: dict, name: str, point: str = "", episodes: str = "the same episodes"):
+    """:func:`budget_table` as a record to show (:class:`~uavdc_core.report.views.Table`, or the
+    study budgets as :class:`~uavdc_core.report.views.Text`)."""
+    from .views import Table, Text
     if check is None:
-        return overrides_table(overrides, name)
+        return Text(overrides_table(overrides, name).data)
     from ..pipeline.experiments import LABELS
-    from .plotting import table
     rows = {f"{point}{k} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
     bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
     verdict = ("every model of this page is at its plateau" if not bad else
                "not shown at their plateau: " + "; ".join(f"{LABELS.get(m, m)} at {', '.join(c['not_at_plateau'])}"
                                                          for m, c in bad.items()))
-    return table(rows, index="point · method", fmt="{:.3f}", name=name,
+    return Table(rows, index="point · method", fmt="{:.3f}", name=name,
                  caption=f"This page's budget check (page 03's test, point by point): each method's score at half and "
                          f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "
                          f"margin of 5 % of the full budget's mean; LLM-CRDT's verdict includes its critics'. {verdict}; a "

@@ -1,0 +1,267 @@
+"""Pages 04 (one system setting swept) and 05 (dataset quality and quantity): each page's figures,
+tables and sentences from its one measurement (:func:`system_settings`, :func:`dataset_study`),
+and the results it writes. What a measurement computes is computed on first use, in the order
+the page shows it."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+from . import pages, paper
+from .results import DatasetQualityResults, SystemSettingsResults
+from .views import Figure, Table, Text
+from ..pipeline import experiments as ex
+from ..pipeline import studies
+
+__all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "gains",
+           "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
+           "quality_table", "quantity_figure", "quantity_table", "quality_words", "share_words", "paired_table", "dataset_budget_table",
+           "dataset_results"]
+
+SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
+"""Each swept system parameter's symbol."""
+
+
+def checked_values(name: str, values: Any) -> None:
+    """A page's list parameter: None or a non-empty list."""
+    if values is not None and (not isinstance(values, (list, tuple)) or not values):
+        raise ValueError(f"parameter '{name}' must be None or a non-empty list, got {values!r}")
+
+
+# -- page 04 ----------------------------------------------------------------------------------------
+@dataclass
+class SystemSettings:
+    """Page 04: every method at every value of one system parameter."""
+    profile: Any
+    sweep: str
+    values: list
+
+    @property
+    def page(self) -> str:
+        return f"04_system_settings_{self.sweep}"
+
+    @property
+    def symbol(self) -> str:
+        return SYMBOL[self.sweep]
+
+    @cached_property
+    def results(self) -> dict[Any, dict[str, list[dict]]]:
+        return studies.sweep(self.profile, self.sweep, self.values)
+
+    @cached_property
+    def summary(self) -> dict[Any, dict[str, dict]]:
+        return {v: ex.summarise(r) for v, r in self.results.items()}
+
+    @cached_property
+    def refs(self) -> dict[Any, dict]:
+        return {v: ex.reference(studies.sweep_profile(self.profile, self.sweep, v)) for v in self.values}
+
+    @cached_property
+    def check(self) -> dict | None:
+        prof = self.profile
+        return (studies.budget_checks(studies.sweep_points(prof, self.sweep, self.values), self.results)
+                if studies.checked(prof) else None)
+
+
+def system_settings(prof, sweep: str, values: list | None = None) -> SystemSettings:
+    """Check page 04's parameters; the sweep is trained when the page first shows it."""
+    sc = studies.study_config(prof)
+    checked_values("values", values)
+    values = list(getattr(sc, sweep) if values is None else values)
+    for v in values:
+        studies.sweep_profile(prof, sweep, v)  # a bad value fails here, naming the field
+    return SystemSettings(prof, sweep, values)
+
+
+def sweep_figure(s: SystemSettings) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import SWEEP_AXIS, cut_words, plot_sweep
+    prof, values = s.profile, s.values
+    points = {m: {v: s.summary[v][m] for v in values} for m in studies.study_config(prof).sweep_methods}
+    reference = {"planner (full knowledge)": {v: s.refs[v]["planner"] for v in values},
+                 "upper bound": {v: s.refs[v]["upper_bound"] for v in values}}
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    cut = plot_sweep(ax, points, SWEEP_AXIS[s.sweep], reference)
+    item, words = pages.REPRODUCES[s.page]
+    return Figure(fig, f"p04-{s.sweep}",
+                  f"Energy efficiency of the eight methods against {s.symbol} (the paper's {item}: *{words}*), at "
+                  f"{', '.join(f'{v:g}' for v in values)}. {pages.intervals(prof, study=True, what='error bars')} "
+                  f"Dashed: the full-knowledge planner; dotted: the efficiency ceiling.{cut_words(cut)}")
+
+
+def means_table(s: SystemSettings, part: str) -> Table:
+    """The means of the sweep's figure: part ``"a"`` the online and MLP offline methods, ``"b"`` the
+    DT family and the references."""
+    methods = studies.study_config(s.profile).sweep_methods
+    rows = {f"{s.symbol} = {v:g}": {**{ex.LABELS[m]: s.summary[v][m]["mean"] for m in methods},
+                                    "planner": s.refs[v]["planner"]["mean"], "ceiling": s.refs[v]["upper_bound"]["mean"]}
+            for v in s.values}
+    cols = list(next(iter(rows.values())))
+    cols = cols[:5] if part == "a" else cols[5:]
+    what = "the online and MLP offline methods" if part == "a" else "the DT family and the references"
+    return Table({k: {c: r[c] for c in cols} for k, r in rows.items()}, index="setting",
+                 caption=f"The means of {{numref}}`fig-p04-{s.sweep}` (MB/J): {what}.", name=f"p04-{s.sweep}-{part}")
+
+
+def gains_text(s: SystemSettings) -> Text:
+    g = paper.GAIN_OVER_DT_PCT
+    return Text(f"The paper reports LLM-CRDT's largest gain over DT as {g['n_devices']:g} % across device counts, "
+                f"{g['d_max']:g} % (over the benchmarks) across $D_{{\\max}}$, {g['omega_max']:g} % (over the "
+                f"benchmarks) across $\\omega_{{\\max}}$ and {g['height']:g} % across heights, each with the other "
+                f"settings of its Table I. {{numref}}`tbl-p04-{s.sweep}-gain` gives ours at each value of this sweep "
+                "(ratio of means)"
+                + (", beside the paper's largest." if pages.is_table_i(s.profile.system) else
+                   f", not beside the paper's: ours come from {pages.system_words(s.profile.system)}, so the two "
+                   "gains would come from different systems."))
+
+
+def gains(s: SystemSettings) -> dict[Any, float]:
+    """LLM-CRDT's gain over DT at each value (%, ratio of the means over seeds)."""
+    return {v: 100 * (s.summary[v]["llm_crdt"]["mean"] / s.summary[v]["dt"]["mean"] - 1)
+            if s.summary[v]["dt"]["mean"] > 0 else float("nan") for v in s.values}
+
+
+def gains_table(s: SystemSettings) -> Table:
+    table_i, paper_gain = pages.is_table_i(s.profile.system), paper.GAIN_OVER_DT_PCT[s.sweep]
+
+    def versus(g: float) -> dict[str, float]:
+        return {"the paper, largest (%)": paper_gain, "ours − the paper (points)": g - paper_gain} if table_i else {}
+    return Table({f"{s.symbol} = {v:g}": {"ours (%)": g, **versus(g)} for v, g in gains(s).items()}, index="setting",
+                 fmt={"ours (%)": "{:.1f}", "the paper, largest (%)": "{:.1f}", "ours − the paper (points)": "{:+.1f}"},
+                 caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}"
+                         + (", beside the paper's." if table_i else "."), name=f"p04-{s.sweep}-gain")
+
+
+def sweep_budget_table(s: SystemSettings):
+    return pages.budget_view(s.check, studies.study_config(s.profile).overrides, f"p04-{s.sweep}-budgets",
+                             point=f"{s.symbol} = ", episodes=pages.check_episode_words(s.profile))
+
+
+def sweep_results(s: SystemSettings) -> SystemSettingsResults:
+    """What page 04 writes (to ``s.page``: one file per sweep)."""
+    sc, values, check = studies.study_config(s.profile), s.values, s.check
+    return SystemSettingsResults(
+        sweep=s.sweep, values=values, methods={m: {str(v): s.summary[v][m] for v in values} for m in sc.sweep_methods},
+        reference={str(v): s.refs[v] for v in values}, gain_over_dt_pct={str(v): g for v, g in gains(s).items()},
+        paper_gain_over_dt_pct=paper.GAIN_OVER_DT_PCT[s.sweep], seeds=list(sc.seeds), study_overrides=sc.overrides,
+        budget_check=check and check["methods"], budget_check_points=check and check["points"])
+
+
+# -- page 05 ----------------------------------------------------------------------------------------
+def quality_words(d: str) -> str:
+    return f"{d.upper()} data"
+
+
+def share_words(f: float) -> str:
+    return f"{100 * f:.0f} %"
+
+
+@dataclass
+class DatasetStudy:
+    """Page 05: the DT family on the SAC and the TD3 dataset, and on shares of the SAC dataset."""
+    profile: Any
+    fractions: list[float]
+
+    @cached_property
+    def quality(self) -> dict[str, dict[str, list[dict]]]:
+        return studies.dataset_quality(self.profile)
+
+    @cached_property
+    def q(self) -> dict[str, dict[str, dict]]:
+        return {d: ex.summarise(r) for d, r in self.quality.items()}
+
+    @cached_property
+    def quantity(self) -> dict[float, dict[str, list[dict]]]:
+        return studies.dataset_quantity(self.profile, fractions=self.fractions)
+
+    @cached_property
+    def n(self) -> dict[float, dict[str, dict]]:
+        return {f: ex.summarise(r) for f, r in self.quantity.items()}
+
+    @cached_property
+    def paired(self) -> dict[str, dict[str, Any]]:
+        return {"quality": studies.paired_differences(self.quality, studies.PAIRS),
+                "quantity": studies.paired_differences(self.quantity, studies.PAIRS)}
+
+    @cached_property
+    def check(self) -> dict | None:
+        prof = self.profile
+        if not studies.checked(prof):
+            return None
+        return studies.merged_checks(
+            studies.budget_checks(studies.quality_points(prof), self.quality, quality_words),
+            studies.budget_checks(studies.quantity_points(prof, self.fractions), self.quantity, share_words))
+
+
+def dataset_study(prof, fractions: list[float] | None = None) -> DatasetStudy:
+    """Check page 05's parameters; the models are trained when the page first shows them."""
+    from ..checks import check_fraction_list
+    sc = studies.study_config(prof)
+    return DatasetStudy(prof, check_fraction_list("fractions", list(sc.fractions) if fractions is None else fractions))
+
+
+def quality_figure(d: DatasetStudy) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_dataset_quality
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    plot_dataset_quality(ax, d.q, list(ex.DT_FAMILY))
+    return Figure(fig, "p05-quality",
+                  "Effect of dataset quality (the paper's Fig. 6 (b)): DT, LLM-DT and LLM-CRDT, each in its colour, "
+                  "trained on the SAC dataset (solid) and on the TD3 dataset (hatched). "
+                  f"{pages.intervals(d.profile, study=True, what='error bars')}")
+
+
+def quality_table(d: DatasetStudy) -> Table:
+    q = d.q
+    return Table({ex.LABELS[m]: {"SAC dataset (MB/J)": pages.fmt_ci(q["sac"][m]),
+                                 "TD3 dataset (MB/J)": pages.fmt_ci(q["td3"][m]),
+                                 "TD3 − SAC (MB/J)": q["td3"][m]["mean"] - q["sac"][m]["mean"]} for m in ex.DT_FAMILY},
+                 index="method", fmt={"TD3 − SAC (MB/J)": "{:+.3f}"},
+                 caption="The means and 95 % intervals of {numref}`fig-p05-quality`.", name="p05-quality")
+
+
+def quantity_figure(d: DatasetStudy) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import cut_words, plot_sweep
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    cut = plot_sweep(ax, {m: {100 * f: d.n[f][m] for f in d.fractions} for m in ex.DT_FAMILY},
+                     "share of the SAC dataset (%)")
+    return Figure(fig, "p05-quantity",
+                  "Effect of training data quantity (the paper's Fig. 6 (c)): the three DT variants trained on "
+                  f"{', '.join(f'{100 * f:.0f} %' for f in d.fractions)} of the SAC dataset's episodes. "
+                  f"{pages.intervals(d.profile, study=True, what='error bars')}{cut_words(cut)}")
+
+
+def quantity_table(d: DatasetStudy) -> Table:
+    return Table({f"{100 * f:.0f} %": {ex.LABELS[m]: d.n[f][m]["mean"] for m in ex.DT_FAMILY} for f in d.fractions},
+                 index="share", caption="The means of {numref}`fig-p05-quantity` (MB/J).", name="p05-quantity")
+
+
+def paired_table(d: DatasetStudy) -> Table:
+    words = {"quality": quality_words, "quantity": lambda k: share_words(float(k))}
+    return Table({words[part](point): {f"{ex.LABELS[a]} − {ex.LABELS[b]} (MB/J)": pages.fmt_ci(diff[f"{a}-{b}"])
+                                       for a, b in studies.PAIRS}
+                  for part in d.paired for point, diff in d.paired[part].items()}, index="training data",
+                 caption="The differences the paper's claims make, paired: each training seed's LLM-CRDT, LLM-DT and DT "
+                         "share that seed's dataset (or share of it), so a difference per seed takes the seed-to-seed "
+                         "variance they share out; mean and 95 % interval over the seeds.", name="p05-paired")
+
+
+def dataset_budget_table(d: DatasetStudy):
+    return pages.budget_view(d.check, studies.study_config(d.profile).overrides, "p05-budgets",
+                             episodes=pages.check_episode_words(d.profile))
+
+
+def dataset_results(d: DatasetStudy) -> DatasetQualityResults:
+    """What page 05 writes for the claims page and the tests."""
+    sc, check = studies.study_config(d.profile), d.check
+    return DatasetQualityResults(
+        quality={k: d.q[k] for k in d.q}, quantity={str(f): d.n[f] for f in d.fractions}, fractions=d.fractions,
+        seeds=list(sc.seeds), study_overrides=sc.overrides, paired=d.paired,
+        budget_check=check and check["methods"], budget_check_points=check and check["points"])
