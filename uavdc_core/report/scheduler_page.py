@@ -1,0 +1,184 @@
+"""Page 06 (the schedulers of Algorithm 1's comparison): its figures, tables and sentences from its
+one measurement (:func:`scheduler_study`), and the results it writes (:func:`results`). What the
+measurement computes is computed on first use, in the order the page shows it."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from . import pages, paper
+from .results import SchedulerComparisonResults
+from .study_pages import SYMBOL, checked_values
+from .views import Figure, Table, Text
+from ..pipeline import studies
+
+__all__ = ["SchedulerStudy", "scheduler_study", "models_text", "table_i_figure", "table_i_gain_pct", "table_i_table",
+           "contention_text", "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table",
+           "best_gain_text", "results"]
+
+
+@dataclass
+class SchedulerStudy:
+    """Page 06: LLM-CRDT and the planner under each scheduler, at Table I's setting and across one
+    system parameter."""
+    profile: Any
+    values: list
+
+    @property
+    def param(self) -> str:
+        return studies.study_config(self.profile).scheduler_sweep
+
+    @property
+    def symbol(self) -> str:
+        return SYMBOL.get(self.param, self.param)
+
+    @property
+    def system(self) -> str:
+        return pages.system_words(self.profile.system)  # "Table I's system" only where it is
+
+    @cached_property
+    def table_i(self) -> dict[str, dict[str, dict[str, Any]]]:
+        return studies.schedulers_table_i(self.profile)
+
+    @cached_property
+    def paired_table_i(self) -> dict[str, dict[str, Any]]:
+        return {ctrl: studies.scheduler_gains(self.table_i, ctrl) for ctrl in ("llm_crdt", "planner")}
+
+    @cached_property
+    def rb(self) -> dict[str, float]:
+        return studies.rb_contention(self.profile)
+
+    @cached_property
+    def res(self) -> dict[Any, dict]:
+        return studies.schedulers(self.profile, self.values)
+
+
+def scheduler_study(prof, values: list | None = None) -> SchedulerStudy:
+    """Check page 06's parameters; the schedulers are run when the page first shows them."""
+    checked_values("values", values)
+    sc = studies.study_config(prof)
+    return SchedulerStudy(prof, list(getattr(sc, sc.scheduler_sweep) if values is None else values))
+
+
+def models_text(s: SchedulerStudy) -> Text:
+    seeds = list(s.profile.evaluation.train_seeds)
+    return Text(f"The main comparison's system here: {s.system}. Its {len(seeds)} LLM-CRDT model{'s' * (len(seeds) > 1)} "
+                f"(training seed{'s' * (len(seeds) > 1)} {', '.join(map(str, seeds))}), and the planner, each flown under "
+                "the four schedulers.")
+
+
+def table_i_figure(s: SchedulerStudy) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_scheduler_bars
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    plot_scheduler_bars(ax, s.table_i)
+    return Figure(fig, "p06-table-i",
+                  f"The schedulers at {s.system} (the paper's Fig. 7 at its default setting): energy efficiency, in each "
+                  "scheduler's colour, with the UAV flown by the main comparison's LLM-CRDT (solid) or by the "
+                  f"full-knowledge planner (hatched). {pages.intervals(s.profile, what='error bars (LLM-CRDT)')} The "
+                  "planner's bars: 95 % interval over the evaluation episodes.")
+
+
+def table_i_gain_pct(s: SchedulerStudy) -> dict[str, dict[str, float]]:
+    """Algorithm 1's gain over each scheduler at Table I's setting (%, mean of the paired ratios)."""
+    return {ctrl: {sch: g["gain_pct"]["mean"] if g["gain_pct"] else float("nan") for sch, g in per.items()}
+            for ctrl, per in s.paired_table_i.items()}
+
+
+def table_i_table(s: SchedulerStudy) -> Table:
+    from ..sim.allocator import SCHEDULERS
+    from .plotting import SCHEDULER_NAMES as NAMES
+    t1, paired = s.table_i, s.paired_table_i
+    none = {"difference": None, "gain_pct": None}
+    return Table({NAMES[sch]: {"LLM-CRDT (MB/J)": pages.fmt_ci(t1[sch]["llm_crdt"]),
+                               "planner (MB/J)": pages.fmt_ci(t1[sch]["planner"]),
+                               "Algorithm 1 − it, LLM-CRDT (MB/J)": pages.fmt_ci(paired["llm_crdt"].get(sch, none)["difference"]),
+                               "Algorithm 1's gain, LLM-CRDT (%)": pages.fmt_ci(paired["llm_crdt"].get(sch, none)["gain_pct"], 1),
+                               "Algorithm 1's gain, planner (%)": pages.fmt_ci(paired["planner"].get(sch, none)["gain_pct"], 1)}
+                  for sch in SCHEDULERS}, index="scheduler",
+                 caption=f"Each scheduler at {s.system}: the means and 95 % intervals of {{numref}}`fig-p06-table-i`, "
+                 "and Algorithm 1 against it, paired: the same LLM-CRDT model on the same evaluation episodes under both "
+                 f"schedulers, one difference per training seed ({len(t1['optimal']['llm_crdt']['values'])} seeds; the "
+                 "interval is over them), and for the planner one per episode.", name="p06-table-i")
+
+
+def contention_text(s: SchedulerStudy) -> Text:
+    rb = s.rb
+    return Text(f"A scheduler only has a choice when more covered devices still hold data than there are RBs. Along the "
+                f"planner's flights at {s.system} (M = {rb['n_rbs']} RBs, {rb['slots']} slots of the evaluation "
+                f"episodes), a slot covers {rb['mean_covered']:.1f} such devices on average (at most "
+                f"{rb['max_covered']}); more than M compete in **{100 * rb['share_contended']:.1f} %** of the slots, and "
+                f"none in {100 * rb['share_idle']:.1f} %. In the other slots every covered device gets an RB whichever "
+                "scheduler runs, and the schedulers differ only in which RB it gets — which bounds the gain that "
+                "Algorithm 1 can show at this system.")
+
+
+def schedulers_figure(s: SchedulerStudy) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import SWEEP_AXIS, cut_words, plot_schedulers
+    fig, axes = plt.subplots(1, 2, figsize=(8, 3.8), sharey=True)
+    cut = plot_schedulers(axes, s.res, s.values, SWEEP_AXIS.get(s.param, s.param))
+    return Figure(fig, "p06-schedulers",
+                  "Comparison of device selection and resource allocation approaches (the paper's Fig. 7): energy "
+                  f"efficiency against {s.symbol} under each scheduler, the UAV flown by LLM-CRDT (left) or by the "
+                  "full-knowledge planner (right); the lines are nudged sideways so that schedulers that coincide stay "
+                  f"visible. {pages.intervals(s.profile, study=True, what='error bars')} The planner's bars: 95 % "
+                  f"interval over the evaluation episodes.{cut_words(cut)}")
+
+
+def gains(s: SchedulerStudy) -> dict[Any, dict[str, float]]:
+    """Algorithm 1's gain over each baseline scheduler, LLM-CRDT flying (%, ratio of the means)."""
+    from ..sim.allocator import SCHEDULERS
+    res = s.res
+    return {v: {sch: 100 * (res[v]["optimal"]["llm_crdt"]["mean"] / res[v][sch]["llm_crdt"]["mean"] - 1)
+                if res[v][sch]["llm_crdt"]["mean"] > 0 else float("nan") for sch in SCHEDULERS if sch != "optimal"}
+            for v in s.values}
+
+
+def best_gain(s: SchedulerStudy) -> float:
+    return float(np.nanmax([g for d in gains(s).values() for g in d.values()]))
+
+
+def efficiency_table(s: SchedulerStudy) -> Table:
+    from ..sim.allocator import SCHEDULERS
+    from .plotting import SCHEDULER_NAMES as NAMES
+    return Table({f"{s.symbol} = {v:g}": {NAMES[sch]: s.res[v][sch]["llm_crdt"]["mean"] for sch in SCHEDULERS}
+                  for v in s.values}, index="setting",
+                 caption="LLM-CRDT's energy efficiency (MB/J) under each scheduler: the means of "
+                         "{numref}`fig-p06-schedulers`.", name="p06-efficiency")
+
+
+def gain_table(s: SchedulerStudy) -> Table:
+    from .plotting import SCHEDULER_NAMES as NAMES
+    return Table({f"{s.symbol} = {v:g}": {f"over {NAMES[sch]}": g for sch, g in per.items()}
+                  for v, per in gains(s).items()}, index="setting", fmt="{:+.1f}",
+                 caption="The gain of Algorithm 1 over each baseline scheduler, LLM-CRDT flying (%): the ratio of the "
+                         "means over training seeds (at Table I, {numref}`tbl-p06-table-i` gives the mean of the "
+                         "per-seed ratios, paired).", name="p06-gain")
+
+
+def best_gain_text(s: SchedulerStudy) -> Text:
+    best, theirs = best_gain(s), paper.SCHEDULER_MAX_GAIN_PCT
+    return Text(f"The largest gain of Algorithm 1 over a baseline scheduler with LLM-CRDT flying: **{best:.1f} %**"
+                + (f" (the paper's: up to {theirs:g} %; difference {best - theirs:+.1f} points)."
+                   if pages.is_table_i(s.profile.system) else
+                   f". The paper's up to {theirs:g} % comes from its Table I system, ours from {s.system}, so the "
+                   "two are not compared."))
+
+
+def results(s: SchedulerStudy) -> SchedulerComparisonResults:
+    """What page 06 writes for the claims page and the tests."""
+    g = gains(s)
+    return SchedulerComparisonResults(
+        parameter=s.param, values=s.values, results={str(v): s.res[v] for v in s.values},
+        gain_pct={str(v): g[v] for v in s.values}, max_gain_pct=best_gain(s), table_i=s.table_i, rb_contention=s.rb,
+        table_i_gain_pct=table_i_gain_pct(s), table_i_paired=s.paired_table_i,
+        table_i_seeds=list(s.profile.evaluation.train_seeds), paper_max_gain_pct=paper.SCHEDULER_MAX_GAIN_PCT,
+        seeds=list(studies.study_config(s.profile).seeds))
