@@ -1,0 +1,350 @@
+"""Pages 07 (LoRA rank) and 08 (context length and backbone): each page's figures, tables and
+sentences from its one measurement (:func:`lora_study`, :func:`context_study`), and the results
+it writes. What a measurement trains is trained on first use, in the order the page shows it."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from . import pages, paper
+from .results import ContextBackboneResults, LoraRankResults
+from .views import Figure, Shown, Table, Text
+from ..pipeline import experiments as ex
+from ..pipeline import studies
+
+__all__ = ["rank_words", "LoraStudy", "lora_study", "gpt2_counts", "gpt2_totals_table", "gpt2_lora_table",
+           "increments_match", "gpt2_text", "ranks_table", "ranks_figure", "lora_budget_table", "lora_results", "PAPER_TABLE_III",
+           "GPT2_SHOWN", "describe", "ContextStudy", "context_study", "backbone_words", "backbones_table", "depth_text",
+           "context_figure", "context_table", "used_text", "context_budget_table", "context_results"]
+
+
+def rank_words(r) -> str:
+    return "full fine-tuning" if r == "full" else f"r = {r}"
+
+
+# -- page 07 ----------------------------------------------------------------------------------------
+@dataclass
+class LoraStudy:
+    """Page 07: LLM-CRDT at each LoRA rank, and the parameter counts of the paper's Table II."""
+    profile: Any
+    ranks: list
+    dtcfg: Any
+    trained_cfg: Any
+
+    @cached_property
+    def results(self) -> dict[Any, list[dict]]:
+        return studies.lora_ranks(self.profile, self.ranks)
+
+    @cached_property
+    def summary(self) -> dict[Any, dict]:
+        return {r: ex.summarise({"llm_crdt": self.results[r]})["llm_crdt"] for r in self.ranks}
+
+    @cached_property
+    def counts(self) -> dict[Any, dict]:
+        from ..learn.crdt import count_parameters
+        prof, dtcfg = self.profile, self.dtcfg
+        return {r: count_parameters(self.trained_cfg, prof.system.n_devices, r, dtcfg.lora_alpha,
+                                    horizon=prof.system.horizon, critic_hidden=dtcfg.critic_hidden,
+                                    critic_layers=dtcfg.critic_layers) for r in self.ranks}
+
+    @cached_property
+    def check(self) -> dict | None:
+        prof = self.profile
+        return (studies.budget_checks(studies.lora_points(prof, self.ranks),
+                                      {r: {"llm_crdt": self.results[r]} for r in self.ranks})
+                if studies.checked(prof) else None)
+
+
+def lora_study(prof, ranks: list | None = None) -> LoraStudy:
+    """Check page 07's parameters; the models are trained when the page first shows them."""
+    from ..learn.backbones import backbone_config
+    from ..learn.crdt import DTConfig
+    dtcfg = studies.study_profile(prof).section("dt", DTConfig)
+    trained_cfg = backbone_config(dtcfg.backbone)
+    if dtcfg.n_layers:
+        trained_cfg.num_hidden_layers = dtcfg.n_layers
+    hidden = trained_cfg.hidden_size
+    ranks = list(studies.study_config(prof).lora_ranks) if ranks is None else ranks
+    if not isinstance(ranks, (list, tuple)) or not ranks:
+        raise ValueError(f"parameter 'ranks' must be a non-empty list of ints in [0, {hidden}] or 'full', got {ranks!r}")
+    for r in ranks:
+        if r != "full" and (isinstance(r, bool) or not isinstance(r, int) or not 0 <= r <= hidden):
+            raise ValueError(f"parameter 'ranks' must hold ints in [0, hidden size = {hidden}] or 'full', got {r!r}")
+    return LoraStudy(prof, ranks, dtcfg, trained_cfg)
+
+
+def gpt2_counts() -> dict[Any, dict]:
+    """LLM-CRDT's parameters on the paper's GPT-2 (124M), N = 100, at each rank of its Table II."""
+    from transformers import GPT2Config
+
+    from ..learn.crdt import count_parameters
+    return {r: count_parameters(GPT2Config(), 100, r) for r in paper.TABLE_II}
+
+
+def gpt2_totals_table() -> Table:
+    gpt2, theirs = gpt2_counts(), paper.TABLE_II
+    return Table({rank_words(r): {"ours: total": gpt2[r]["total"], "the paper: total": theirs[r][1],
+                                  "ours − the paper": gpt2[r]["total"] - theirs[r][1]} for r in theirs}, index="rank",
+                 fmt={"ours: total": "{:,}", "the paper: total": "{:,}", "ours − the paper": "{:+,}"},
+                 caption="Total parameters of LLM-CRDT on the paper's GPT-2 (124M) configuration, $N$ = 100: ours beside "
+                         "the paper's Table II.", name="p07-gpt2-totals")
+
+
+def gpt2_lora_table() -> Table:
+    gpt2, theirs = gpt2_counts(), paper.TABLE_II
+    base = gpt2[0]["total"]
+    return Table({rank_words(r): {"ours: LoRA increment": gpt2[r]["total"] - base,
+                                  "the paper: increment": theirs[r][1] - theirs[0][1],
+                                  "ours: trainable (%)": 100 * gpt2[r]["trainable_fraction"],
+                                  "the paper: trainable (%)": theirs[r][2]} for r in theirs}, index="rank",
+                 fmt={"ours: LoRA increment": "{:,}", "the paper: increment": "{:,}", "ours: trainable (%)": "{:.2f}",
+                      "the paper: trainable (%)": "{:.2f}"},
+                 caption="What each rank adds over r = 0, and the share of trainable parameters: ours beside the "
+                         "paper's.", name="p07-gpt2-lora")
+
+
+def increments_match() -> bool:
+    """Whether our LoRA increments over r = 0 on GPT-2 equal the paper's Table II's."""
+    gpt2, theirs = gpt2_counts(), paper.TABLE_II
+    return all(gpt2[r]["total"] - gpt2[0]["total"] == theirs[r][1] - theirs[0][1] for r in (8, 16, 24, 32))
+
+
+def gpt2_text() -> Text:
+    import torch
+    from transformers import GPT2Config, GPT2Model
+    gpt2, theirs, match = gpt2_counts(), paper.TABLE_II, increments_match()
+    offset = {r: gpt2[r]["total"] - theirs[r][1] for r in theirs}  # ours − the paper, as in the table
+    constant = len({offset[r] for r in (0, 8, 16, 24, 32)}) == 1
+    full_added = theirs["full"][1] - theirs[0][1]  # what the paper's full row adds over r = 0
+    with torch.device("meta"):  # GPT-2 itself, counted without weights
+        n_gpt2 = sum(p.numel() for p in GPT2Model(GPT2Config()).parameters())
+    return Text(
+        f"The LoRA increments {'equal' if match else 'differ from'} the paper's exactly. From $r = 0$ to "
+        f"$r = 32$ the totals differ by {'a constant' if constant else 'between'} "
+        + (f"{offset[0]:+,}" if constant else f"{min(offset.values()):+,} and {max(offset.values()):+,}")
+        + " parameters (ours − the paper): the paper's encoder, decoder and critics are not described to the parameter, "
+        "so ours (the architecture of Section III-B with 3×512 Mish critics) need not match, while the increments, which "
+        "only depend on GPT-2 and the rank, do.\n\n"
+        f"Full fine-tuning is the exception, and an anomaly of the paper: it adds no parameter, it only makes every "
+        f"parameter trainable, so our total at full fine-tuning is our total at $r = 0$ ({gpt2['full']['total']:,}). The "
+        f"paper's Table II gives {theirs['full'][1]:,} instead, {full_added:,} more than its own $r = 0$ row and "
+        f"{theirs['full'][1] / n_gpt2:.1f} times the {n_gpt2:,} parameters of GPT-2 itself; hence our "
+        f"{offset['full']:+,} in that row. The paper does not say what its full-fine-tuning row counts.")
+
+
+def ranks_table(s: LoraStudy) -> Shown:
+    """The backbone in words, then LLM-CRDT's efficiency at each rank beside the paper's."""
+    theirs, summary, counts = paper.TABLE_II, s.summary, s.counts
+    info = s.results[s.ranks[0]][0]["info"]["backbone"]
+    table_i = pages.is_table_i(s.profile.system)  # only there are the paper's efficiencies comparable with ours
+    text = Text(f"Backbone: {pages.describe_backbone(info)}."
+                + ("" if table_i else " The paper's efficiencies (GPT-2, at its Table I system) are not set beside "
+                                      f"ours: ours come from {pages.system_words(s.profile.system)}."))
+
+    def versus(r) -> dict[str, Any]:
+        return ({"the paper (MB/J, GPT-2)": theirs[r][0] if r in theirs else None,
+                 "ours − the paper": summary[r]["mean"] - theirs[r][0] if r in theirs else None} if table_i else {})
+    table = Table({rank_words(r): {"ours (MB/J)": pages.fmt_ci(summary[r]), **versus(r),
+                                   "total params": counts[r]["total"], "trainable (%)": 100 * counts[r]["trainable_fraction"]}
+                   for r in s.ranks},
+                  index="rank", fmt={"the paper (MB/J, GPT-2)": "{:.4f}", "ours − the paper": "{:+.3f}",
+                                     "total params": "{:,}", "trainable (%)": "{:.2f}"},
+                  caption="Effect of LoRA adapter rank (the paper's Table II): LLM-CRDT's energy efficiency at each rank "
+                          "on this book's backbone, mean ± 95 % interval over training seeds"
+                          + (", beside the paper's (on GPT-2)." if table_i else "."), name="p07-ranks")
+    return Shown((text, table))
+
+
+def ranks_figure(s: LoraStudy) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import error_bars, legend_outside, style
+    theirs, summary, ranks = paper.TABLE_II, s.summary, s.ranks
+    table_i = pages.is_table_i(s.profile.system)
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    means = [summary[r]["mean"] for r in ranks]
+    ax.bar([str(r) for r in ranks], means, yerr=error_bars(means, [summary[r]["ci95"] for r in ranks]), capsize=3,
+           color=style("llm_crdt")["color"], alpha=0.6, label="LLM-CRDT (ours)")
+    for i, r in enumerate(ranks):
+        vals = summary[r].get("values") or []
+        ax.plot(np.full(len(vals), i), vals, ".", color="k", ms=4, label="one training seed" if i == 0 else None)
+    if table_i:  # the paper's markers only beside numbers of the same system
+        ax.plot([str(r) for r in ranks if r in theirs], [theirs[r][0] for r in ranks if r in theirs], "D", mfc="none",
+                mec="k", ms=8, label="the paper (GPT-2)")
+    ax.set_xlabel("LoRA rank $r$")
+    ax.set_ylabel("energy efficiency (MB/J)")
+    ax.grid(alpha=0.3, axis="y")
+    legend_outside(ax)
+    return Figure(fig, "p07-ranks",
+                  "LLM-CRDT's energy efficiency at each LoRA rank $r$ (\"full\": full fine-tuning): bars are the mean, "
+                  "dots each training seed's model" + (", hollow diamonds the paper's Table II" if table_i else "")
+                  + f". {pages.intervals(s.profile, study=True, what='error bars')}")
+
+
+def lora_budget_table(s: LoraStudy):
+    return pages.budget_view(s.check, studies.study_config(s.profile).overrides, "p07-budgets", point="r = ",
+                             episodes=pages.check_episode_words(s.profile))
+
+
+def lora_results(s: LoraStudy) -> LoraRankResults:
+    """What page 07 writes for the claims page and the tests."""
+    gpt2, check = gpt2_counts(), s.check
+    return LoraRankResults(
+        ranks=[str(r) for r in s.ranks], efficiency={str(r): s.summary[r] for r in s.ranks},
+        gpt2_counts={str(r): gpt2[r] for r in paper.TABLE_II}, gpt2_increments_match_paper=increments_match(),
+        trained_counts={str(r): s.counts[r] for r in s.ranks}, backbone=s.results[s.ranks[0]][0]["info"]["backbone"],
+        paper={str(k): v for k, v in paper.TABLE_II.items()},
+        budget_check=check and check["methods"], budget_check_points=check and check["points"])
+
+
+# -- page 08 ----------------------------------------------------------------------------------------
+PAPER_TABLE_III = {"gpt2": "124M", "gpt2-medium": "355M", "gpt2-large": "774M", "gpt2-xl": "1.5B"}
+"""The paper's Table III: the size of each GPT-2."""
+GPT2_SHOWN = {"gpt2": "GPT-2", "gpt2-medium": "GPT-2 Medium", "gpt2-large": "GPT-2 Large", "gpt2-xl": "GPT-2 XL"}
+
+
+def describe(name: str, n_layers: int | None = None) -> dict[str, Any]:
+    """A backbone's configuration (cut to ``n_layers``) as a row of page 08's table, its parameters
+    counted without weights."""
+    import torch
+    from transformers import AutoModel
+
+    from ..learn.backbones import backbone_config, weights_available
+    cfg = backbone_config(name)
+    if n_layers:
+        cfg.num_hidden_layers = n_layers
+    with torch.device("meta"):
+        n = sum(p.numel() for p in AutoModel.from_config(cfg).parameters())
+    return {"#params, ours": f"{n / 1e6:.0f}M", "#layers": cfg.num_hidden_layers, "hidden size": cfg.hidden_size,
+            "#heads": cfg.num_attention_heads, "weights here": "yes" if weights_available(name) else "no"}
+
+
+@dataclass
+class ContextStudy:
+    """Page 08: LLM-CRDT at each context length K on each backbone depth."""
+    profile: Any
+    context_lens: list[int]
+    layers: list[int]
+    full_layers: int
+
+    @cached_property
+    def rows(self) -> dict[str, dict[str, Any]]:
+        from ..learn.backbones import GPT2_NAMES
+        rows = {name: {**describe(name), "#params, the paper": PAPER_TABLE_III[name]} for name in GPT2_NAMES}
+        rows["smollm2 (embedded)"] = {**describe("smollm2"), "#params, the paper": "–"}
+        rows |= {f"smollm2:{n}": {**describe("smollm2", n), "#params, the paper": "–"} for n in self.layers}
+        return rows
+
+    @cached_property
+    def results(self) -> dict[tuple[str, int], list[dict]]:
+        return studies.context_and_backbone(self.profile, self.context_lens, self.layers)
+
+    @cached_property
+    def summary(self) -> dict[tuple[str, int], dict]:
+        return {key: ex.summarise({"llm_crdt": r})["llm_crdt"] for key, r in self.results.items()}
+
+    @property
+    def series(self) -> dict[str, dict[int, dict]]:
+        names = list(dict.fromkeys(name for name, _ in self.summary))
+        return {(f"SmolLM2, {name.split(':')[1]} layers" if name.startswith("smollm2:") else name):
+                {k: self.summary[(name, k)] for k in self.context_lens} for name in names}
+
+    @property
+    def used(self) -> list[str]:
+        return sorted({r[0]["info"]["backbone"]["name"] for r in self.results.values()})
+
+    @cached_property
+    def check(self) -> dict | None:
+        prof = self.profile
+        return (studies.budget_checks(studies.context_points(prof, self.context_lens, self.layers),
+                                      {k: {"llm_crdt": r} for k, r in self.results.items()},
+                                      lambda k: f"{k[0]}, K = {k[1]}") if studies.checked(prof) else None)
+
+
+def context_study(prof, context_lens: list[int] | None = None, layers: list[int] | None = None) -> ContextStudy:
+    """Check page 08's parameters; the models are trained when the page first shows them."""
+    from ..checks import check_int
+    from ..learn.backbones import backbone_config
+    sc = studies.study_config(prof)
+    context_lens = list(sc.context_lens if context_lens is None else context_lens)
+    layers = list(sc.backbone_layers if layers is None else layers)
+    full_layers = backbone_config("smollm2").num_hidden_layers
+    for i, k in enumerate(context_lens):
+        check_int(f"context_lens[{i}]", k, 1, prof.system.horizon)
+    for i, n in enumerate(layers):
+        check_int(f"layers[{i}]", n, 1, full_layers)
+    return ContextStudy(prof, context_lens, layers, full_layers)
+
+
+def backbone_words(key: str) -> str:
+    """A row of page 08's backbone table in words."""
+    return GPT2_SHOWN.get(key) or ("SmolLM2-135M (embedded)" if key == "smollm2 (embedded)" else
+                                   f"SmolLM2, its first {key.split(':')[1]} layer(s) (trained here)")
+
+
+def backbones_table(c: ContextStudy) -> Table:
+    return Table({backbone_words(k): v for k, v in c.rows.items()}, index="backbone",
+                 caption="The backbones: the paper's GPT-2 family (its Table III) beside the configurations here, the "
+                         "SmolLM2 backbone this book embeds, and the truncations of it this page trains.",
+                 name="p08-backbones")
+
+
+def depth_text(c: ContextStudy) -> Text:
+    cut = {n: describe("smollm2", n)["#params, ours"] for n in c.layers}
+    t = PAPER_TABLE_III
+    return Text(f"This page's size axis is not the paper's. Each GPT-2 of the paper's Table III "
+                f"({t['gpt2']}–{t['gpt2-xl']}) is a model pre-trained whole at its size. SmolLM2-135M cut to its first "
+                f"{' or '.join(f'{n} ({cut[n]} parameters)' for n in c.layers)} of {c.full_layers} layers is not a "
+                "pre-trained model of that size: its layers were trained as the bottom of a deeper network whose upper "
+                "layers are dropped here, so a deeper cut adds pre-trained layers, never the scale of pre-training. The "
+                "paper's claim about larger backbones is therefore approached here by depth only.")
+
+
+def context_figure(c: ContextStudy) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_sweep
+    series = c.series
+    reds = plt.get_cmap("Reds")
+    styles = {s: {"color": reds(0.45 + 0.55 * i / max(1, len(series) - 1)), "marker": "*o^sD"[i % 5]}
+              for i, s in enumerate(series)}
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    plot_sweep(ax, series, "context length $K$", styles=styles)
+    return Figure(fig, "p08-context",
+                  "Comparison of different LLMs (the paper's Fig. 8): LLM-CRDT's energy efficiency against the context "
+                  "length $K$, one line per backbone (the darker, the deeper). "
+                  f"{pages.intervals(c.profile, study=True, what='error bars')}")
+
+
+def context_table(c: ContextStudy) -> Table:
+    return Table({f"K = {k}": {name: s[k]["mean"] for name, s in c.series.items()} for k in c.context_lens},
+                 index="context", caption="The means of {numref}`fig-p08-context` (MB/J).", name="p08-context")
+
+
+def used_text(c: ContextStudy) -> Text:
+    from ..learn.backbones import GPT2_NAMES, weights_available
+    present = [GPT2_SHOWN[n] for n in GPT2_NAMES if weights_available(n)]
+    return Text(f"Backbones trained on this page: "
+                f"{', '.join({'smollm2': 'SmolLM2-135M-Instruct'}.get(u, u) for u in c.used)}, truncated to "
+                f"{', '.join(map(str, c.layers))} layers. GPT-2 weights present: {', '.join(present) or 'none'}.")
+
+
+def context_budget_table(c: ContextStudy):
+    return pages.budget_view(c.check, studies.study_config(c.profile).overrides, "p08-budgets", point="",
+                             episodes=pages.check_episode_words(c.profile))
+
+
+def context_results(c: ContextStudy) -> ContextBackboneResults:
+    """What page 08 writes for the claims page and the tests."""
+    summary, check = c.summary, c.check
+    return ContextBackboneResults(
+        context_lens=c.context_lens, layers=c.layers, backbones=c.rows, used=c.used,
+        efficiency={f"{name}|{k}": summary[(name, k)] for (name, k) in summary},
+        smollm2=[{"layers": int(name.split(":")[1]), "context_len": int(k), **summary[(name, k)]}
+                 for (name, k) in summary if name.startswith("smollm2:")],
+        budget_check=check and check["methods"], budget_check_points=check and check["points"])
