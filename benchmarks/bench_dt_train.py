@@ -23,7 +23,8 @@ import numpy as np
 import torch
 
 from uavdc_core import load_profile, provenance
-from uavdc_core.learn.crdt import CRDTLearner, DTConfig, _returns_to_go, sample_segments
+from uavdc_core.learn.crdt import CRDTLearner, DTConfig, returns_to_go, sample_segments
+from uavdc_core.learn.torch_support import autocast
 from uavdc_core.data.offline_data import OfflineDataset
 
 
@@ -45,15 +46,11 @@ def timed(fn, repeats: int) -> float:
 
 
 def breakdown(learner: CRDTLearner, b: dict, repeats: int) -> dict[str, float]:
-    """LLM-CRDT's step in its parts (Algorithm 2): the target DT's forward pass (line 9), the
-    critics' update (lines 10-11 with their targets) and the DT's forward + backward with the Q
-    term (lines 12-13), each timed alone on the same batch."""
-    import torch
-
-    from uavdc_core.learn.crdt import _autocast
-
+    """LLM-CRDT's step in its parts (Algorithm 2): the target DT's forward pass (line 7), the
+    critics' update (lines 8-9 with their targets) and the DT's forward + backward with the Q
+    term (lines 10-11), each timed alone on the same batch."""
     cfg, model, critics = learner.cfg, learner.model, learner.critics
-    amp = _autocast(cfg.precision, learner.device)
+    amp = autocast(cfg.precision, learner.device)
     inputs = (b["returns_to_go"], b["states"], b["actions"], b["timesteps"], b["mask"])
 
     def target_forward() -> None:
@@ -132,7 +129,7 @@ def main() -> None:
     system = prof.system
     data = synthetic_dataset(2 + 2 * system.n_devices, system.horizon)
     learner = CRDTLearner(args.method, cfg, data.obs_dim, 3, system.horizon, rtg_scale=2.0)
-    batch = learner.batch(sample_segments(data, _returns_to_go(data), cfg.batch_size, cfg.context_len,
+    batch = learner.batch(sample_segments(data, returns_to_go(data), cfg.batch_size, cfg.context_len,
                                           np.random.default_rng(0)))
 
     # The bare backbone (same truncation and adapters) on a batch of the same token shape.

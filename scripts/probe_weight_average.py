@@ -6,8 +6,8 @@ are never touched).
     python scripts/probe_weight_average.py --method llm_dt --seed 2 --steps 1600
     python scripts/probe_weight_average.py --method dt --seed 1 --lr-scale 2
 
-The averages ride along one training run (averaging does not change the training path, see
-tests/test_dt.py), so each row compares them on the same iterates. Each run is one record of ``--out``
+The averages ride along one training run as a callback of its loop (averaging does not change the
+training path, see tests/test_dt.py), so each row compares them on the same iterates. Each run is one record of ``--out``
 (default book/tuning/weight_average_<profile>.json), replaced atomically after every row, with the
 commit, CPU family and precision that made it; a finished run is not repeated.
 """
@@ -19,6 +19,15 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+import torch
+
+from uavdc_core import load_profile, provenance
+from uavdc_core.learn.agents import validation_seeds
+from uavdc_core.learn.crdt import Callback, DTConfig, WeightAverage, train_dt
+from uavdc_core.pipeline import experiments as ex
+from uavdc_core.sim.evaluation import evaluate, fixed_threads, make_env
+
 ROOT = Path(__file__).resolve().parents[1]
 VAL_EPISODES = 10
 
@@ -29,62 +38,58 @@ def _write(path: Path, records: list[dict]) -> None:
     os.replace(tmp, path)
 
 
+class AverageScores(Callback):
+    """The probe as a callback of the training loop (:func:`uavdc_core.learn.crdt.train_dt`): one
+    moving average per decay, and every ``every`` steps the scores of the last iterate and of each
+    average on validation episodes, written to ``out`` at once."""
+
+    def __init__(self, prof, seed: int, decays: list[float], every: int, out: Path, records: list[dict]):
+        self.decays, self.every, self.out, self.records = decays, every, out, records
+        self.env = make_env(prof.system, prof.evaluation.layout_seed)
+        self.seeds = validation_seeds(seed, VAL_EPISODES)
+        self.record: dict = {"rows": []}
+
+    def on_start(self, run) -> None:
+        self.averages = {str(d): WeightAverage(run.learner.model, d) for d in self.decays}
+
+    def score(self, run) -> float:
+        run.learner.model.eval()
+        with fixed_threads(1):
+            r = float(np.mean(evaluate(run.trained.controller(), self.env, self.seeds)))
+        run.learner.model.train()
+        return r
+
+    def on_step(self, run, step: int) -> None:
+        for a in self.averages.values():
+            a.update()
+        if step % self.every:
+            return
+        row = {"step": step, "last iterate": self.score(run)}
+        for name, a in self.averages.items():
+            with a.swapped():
+                row[f"average {name}"] = self.score(run)
+        self.record["rows"].append(row)
+        _write(self.out, self.records)
+        print(f"[probe] {run.learner.method} seed {run.trained.seed} step {step}: " +
+              ", ".join(f"{k} {v:.3f}" for k, v in row.items() if k != "step"), flush=True)
+
+
 def probe(profile_name: str, method: str, seed: int, steps: int | None, lr_scale: float, every: int,
           decays: list[float], out: Path, records: list[dict]) -> dict:
-    import numpy as np
-    import torch
-
-    from uavdc_core import load_profile, provenance
-    from uavdc_core.learn.agents import validation_seeds
-    from uavdc_core.learn.crdt import (CRDTLearner, DTConfig, TrainedDT, WeightAverage, _returns_to_go,
-                                       sample_segments)
-    from uavdc_core.pipeline import experiments as ex
-    from uavdc_core.sim.evaluation import evaluate, fixed_threads, make_env
-
     torch.set_num_threads(1)
     prof = load_profile(profile_name)
     cfg = prof.section("dt", DTConfig, method).replace(ema=0.0)  # the probe keeps its own averages
     cfg = cfg.replace(steps=steps or cfg.steps, lr=cfg.lr * lr_scale,
                       lr_backbone=(cfg.lr_backbone or cfg.lr) * lr_scale)
-    data = ex._full_dataset(prof, "sac", seed)
-    T = prof.system.horizon
-    rtg_scale = float(cfg.rtg_scale or max(float(np.abs(data.returns).max()), 1e-6))
-    learner = CRDTLearner(method, cfg, data.obs_dim, data.act_dim, T, rtg_scale, seed)
-    if learner.regularised and cfg.critic_warmup:
-        learner.warm_up_critics(data, np.random.default_rng([seed, 1]))
-    averages = {str(d): WeightAverage(learner.model, d) for d in decays}
-    trained = TrainedDT(method, cfg, learner.model, learner.critics, data.obs_dim, data.act_dim, T, rtg_scale,
-                        float(data.returns.max()), seed)
-    env, seeds = make_env(prof.system, prof.evaluation.layout_seed), validation_seeds(seed, VAL_EPISODES)
-
-    def score() -> float:
-        learner.model.eval()
-        with fixed_threads(1):
-            r = float(np.mean(evaluate(trained.controller(), env, seeds)))
-        learner.model.train()
-        return r
-
-    record = {"method": method, "seed": seed, "steps": cfg.steps, "lr_scale": lr_scale, "decays": decays,
-              "validation_seeds": seeds, "dt": cfg.to_dict(), "commit": provenance.commit(),
-              "cpu_family": provenance.cpu_family(), "precision": cfg.precision, "rows": []}
-    records.append(record)
-    rng, rtg = np.random.default_rng(seed), _returns_to_go(data)
-    for step in range(1, cfg.steps + 1):
-        learner.update(learner.batch(sample_segments(data, rtg, cfg.batch_size, cfg.context_len, rng)))
-        for a in averages.values():
-            a.update()
-        if step % every == 0:
-            row = {"step": step, "last iterate": score()}
-            for name, a in averages.items():
-                with a.swapped():
-                    row[f"average {name}"] = score()
-            record["rows"].append(row)
-            _write(out, records)
-            print(f"[probe] {method} seed {seed} step {step}: " +
-                  ", ".join(f"{k} {v:.3f}" for k, v in row.items() if k != "step"), flush=True)
-    record["done"] = True
+    scores = AverageScores(prof, seed, decays, every, out, records)
+    scores.record = {"method": method, "seed": seed, "steps": cfg.steps, "lr_scale": lr_scale, "decays": decays,
+                     "validation_seeds": scores.seeds, "dt": cfg.to_dict(), "commit": provenance.commit(),
+                     "cpu_family": provenance.cpu_family(), "precision": cfg.precision, "rows": []}
+    records.append(scores.record)
+    train_dt(method, ex.full_dataset(prof, "sac", seed), cfg, seed, horizon=prof.system.horizon, callbacks=[scores])
+    scores.record["done"] = True
     _write(out, records)
-    return record
+    return scores.record
 
 
 def main(argv=None) -> int:

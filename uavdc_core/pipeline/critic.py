@@ -69,7 +69,8 @@ def critic_evidence(model, data, n_segments: int = 2000, seed: int = 0) -> dict[
     """
     import torch
 
-    from ..learn.crdt import _autocast as autocast, _returns_to_go as returns_to_go, sample_segments
+    from ..learn.crdt import returns_to_go, sample_segments
+    from ..learn.torch_support import autocast
 
     if model.critics is None:
         raise ValueError(f"a {model.method} model has no critics: critic evidence is for llm_crdt")
@@ -151,7 +152,7 @@ def with_critic_check(check: dict[str, Any], profile, records: Sequence[dict[str
     for r in records:
         job = ex.Job("llm_crdt", r["seed"], **job_fields)
         gamma = ex.LEARNERS["llm_crdt"].config(profile, job).gamma
-        trends[r["seed"]] = critic_trend(r["log"], float(discounted_returns(ex._dataset(profile, job), gamma).mean()))
+        trends[r["seed"]] = critic_trend(r["log"], float(discounted_returns(ex.job_dataset(profile, job), gamma).mean()))
     crit = critic_plateau(list(trends.values()))
     merged = {**check, "efficiency_status": check["status"], "critic": crit,
               "at_plateau": check["at_plateau"] and crit["at_plateau"],
@@ -162,7 +163,7 @@ def with_critic_check(check: dict[str, Any], profile, records: Sequence[dict[str
     return merged, trends
 
 
-_Q_GUIDED_CODE = ["uavdc_core.learn.q_guided", "uavdc_core.sim.evaluation"]
+_Q_GUIDED_CODE = ["uavdc_core.learn.crdt.control", "uavdc_core.sim.evaluation"]
 
 
 def _q_guided_config(profile, entry_name: str, factors) -> dict[str, Any]:
@@ -176,7 +177,7 @@ def q_guided_returns(profile, trained, factors=None) -> "np.ndarray":
     the profile's evaluation episodes under Q-guided inference (cached like every evaluation)."""
     from .. import cache
     from ..learn.crdt import TrainedDT
-    from ..learn.q_guided import DEFAULT_FACTORS, QGuidedController
+    from ..learn.crdt import DEFAULT_FACTORS, QGuidedController
     from ..sim.evaluation import evaluate, fixed_threads, make_env
     factors = tuple(DEFAULT_FACTORS if factors is None else factors)
     ev = profile.evaluation
@@ -194,7 +195,7 @@ def q_guided_summary(profile, records: Sequence[dict[str, Any]]) -> dict[str, An
     """The main comparison's LLM-CRDT models (``records``) under Q-guided inference: the mean return
     per seed, its interval over seeds, the paired difference to Algorithm 3 and the factors asked."""
     from . import experiments as ex
-    from ..learn.q_guided import DEFAULT_FACTORS
+    from ..learn.crdt import DEFAULT_FACTORS
     from ..sim.evaluation import mean_ci
 
     per_seed = {r["seed"]: float(np.mean(q_guided_returns(profile, ex.train(profile, ex.Job("llm_crdt", r["seed"])))))
@@ -208,7 +209,7 @@ def q_guided_keys(profile) -> set[str]:
     """The cache keys of page 03's Q-guided evaluations (one per LLM-CRDT seed of the main comparison),
     computed without loading anything, so that ``uavdc cache gc`` keeps them."""
     from .. import cache
-    from ..learn.q_guided import DEFAULT_FACTORS
+    from ..learn.crdt import DEFAULT_FACTORS
     from .registry import job_key, tasks
     code = cache.code_version(_Q_GUIDED_CODE)
     return {cache.entry_key("eval", _q_guided_config(p, job_key(p, job), DEFAULT_FACTORS), code)
