@@ -255,3 +255,10 @@ def test_the_full_profile_plans_the_paper_grid_without_training(tmp_cache):
     rows = jobs.plan(jobs.book_graph("full"))
     assert rows[-1]["to_run"] == rows[-1]["jobs"] > 500
     assert not tmp_cache.exists() or not cache.entry_names(tmp_cache)  # nothing was trained
+
+
+def test_a_plan_over_two_hours_is_said_in_hours():
+    from uavdc_core.pipeline.jobgraph import duration_words
+    assert duration_words(79 * 60) == "79 min"
+    assert duration_words(2 * 3600) == "120 min"
+    assert duration_words(5843 * 60) == "97.4 h"

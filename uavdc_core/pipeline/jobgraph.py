@@ -40,7 +40,7 @@ from . import registry as reg
 from ..profiles import Profile, load_profile
 
 __all__ = ["Node", "graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys", "numbers",
-           "wall_estimate", "estimate_line", "default_workers", "Work", "RATES_FILE", "record_rate", "run_order"]
+           "wall_estimate", "duration_words", "estimate_line", "default_workers", "Work", "RATES_FILE", "record_rate", "run_order"]
 
 EXECUTORS = ("local", "ray")
 RATES_FILE = ".rates.jsonl"
@@ -245,6 +245,13 @@ def wall_estimate(todo: list[Node], workers: int) -> float:
     return max(free)
 
 
+def duration_words(seconds: float) -> str:
+    """A wall time as a reader takes it in: minutes up to two hours, hours beyond."""
+    if seconds > 2 * 3600:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 60:.0f} min"
+
+
 def estimate_line(todo: list[Node], workers: int, executor: str = "local") -> str:
     """What a run will cost, said before it starts: core-hours, wall time at ``workers``, and the
     CPU family and rates it assumes."""
@@ -253,7 +260,7 @@ def estimate_line(todo: list[Node], workers: int, executor: str = "local") -> st
     measured = rates()
     source = (f"rates measured on this family ({len(measured)} of {len(reg.METHODS)} methods)" if measured
               else "built-in rates")
-    wall = f", about {wall_estimate(todo, workers) / 60:.0f} min on {workers} workers" if executor == "local" else ""
+    wall = f", about {duration_words(wall_estimate(todo, workers))} on {workers} workers" if executor == "local" else ""
     return (f"[jobs] {len(todo)} jobs to run: {core_s / 3600:.2f} core-hours{wall} "
             f"(CPU family {provenance.cpu_family()}; {source})")
 
