@@ -20,8 +20,6 @@ __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_tex
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
 
-CEILING_PREFIX = "Ceiling audit: "
-
 TOC_HEADER = """# Written by scripts/build_book.py from book/pages.yml (edit that file, not this one).
 format: jb-book
 root: book/intro
@@ -111,10 +109,11 @@ def landing_facts(r: dict, profile: str, out_dir: Path) -> list[str]:
 
 
 def ceiling_rows(rows: list[dict]) -> list[tuple[str, dict]]:
-    """The claims page's ceiling-audit rows, each as (what it audits, the row)."""
-    # helper B: replace by the registered claim's attribute
-    return [(row["claim"].removeprefix(CEILING_PREFIX), row) for row in rows
-            if row["claim"].startswith(CEILING_PREFIX)]
+    """The claims page's ceiling-audit rows (:attr:`~.verdicts.ClaimRow.ceiling_audit`), each as
+    (what it audits, the row)."""
+    from .verdicts import ClaimRow
+    audits = [ClaimRow.from_dict(row) for row in rows]
+    return [(row.audited, row.to_dict()) for row in audits if row.ceiling_audit]
 
 
 def ceiling_finding(rows: list[dict]) -> list[str]:
