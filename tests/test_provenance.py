@@ -77,24 +77,29 @@ def test_explicit_bf16_warns_once_with_the_measured_slowdown(monkeypatch):
 
 
 def test_results_files_record_family_and_precision_and_are_not_mixed(tmp_path, monkeypatch):
+    from dataclasses import dataclass
+
     from uavdc_core import load_profile
-    from uavdc_core.report.claims import Results, StaleResults
-    from uavdc_core.report.results import save_results
+    from uavdc_core.report.results import PageResults, Results, StaleResults
+
+    @dataclass(kw_only=True)
+    class Page(PageResults):
+        x: float
 
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     prof = load_profile("cpu")
-    path = save_results("03_offline_comparison", prof, {"x": 1.0})
+    path = Page(x=1.0).save(prof, "03_offline_comparison")
     r = json.loads(path.read_text())
     assert r["cpu_family"] == provenance.cpu_family()
     assert r["dt_precision"] == provenance.resolve_precision("auto") and r["commit"] == provenance.commit()
-    other = save_results("07_lora_rank", prof, {"x": 2.0})
+    other = Page(x=2.0).save(prof, "07_lora_rank")
     results = Results(prof.results_name)
-    assert results["03_offline_comparison"]["x"] == 1.0 and results["07_lora_rank"]["x"] == 2.0
+    assert results[Page, "03_offline_comparison"].x == 1.0 and results[Page, "07_lora_rank"].x == 2.0
     other.write_text(json.dumps(json.loads(other.read_text()) | {"cpu_family": "AVX2"}))
     mixed = Results(prof.results_name)
-    mixed.get("03_offline_comparison")
+    mixed.get(Page, "03_offline_comparison")
     with pytest.raises(StaleResults, match="07_lora_rank was written with CPU family AVX2"):
-        mixed.get("07_lora_rank")
+        mixed.get(Page, "07_lora_rank")
 
 
 def test_rates_are_kept_per_cpu_family(tmp_path):
