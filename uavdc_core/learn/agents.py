@@ -254,8 +254,8 @@ def _model_class(algo: str):
 def _build_model(algo: str, cfg: BehaviourConfig, env: gym.Env, seed: int):
     from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 
-    # Adam's multi-tensor step: the same arithmetic as the per-tensor loop (bit-identical parameters
-    # after 6k SAC and TD3 steps), ~7 % less wall time at these small networks.
+    # Adam's multi-tensor step: the per-tensor loop's arithmetic in fewer kernel calls, which is
+    # what these small networks' updates are bound by.
     policy_kwargs: dict[str, Any] = {"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"foreach": True}}
     if cfg.features_of(algo) == "covered_data":
         policy_kwargs["features_extractor_class"] = _covered_data_extractor()
