@@ -8,6 +8,8 @@ from contextlib import contextmanager
 import torch
 from torch import nn
 
+from .build import TOKEN_EMBEDDINGS
+
 __all__ = ["WeightAverage"]
 
 
@@ -19,7 +21,9 @@ class WeightAverage:
 
     def __init__(self, model: nn.Module, decay: float):
         self.decay, self.t = float(decay), 0
-        self.params = [p for p in model.parameters() if p.requires_grad]
+        # The token embeddings train in name only (the DT feeds inputs_embeds): their average is
+        # themselves, and averaging SmolLM2's 28 M of them cost a tenth of a DT step.
+        self.params = [p for n, p in model.named_parameters() if p.requires_grad and not n.endswith(TOKEN_EMBEDDINGS)]
         self.average = [p.detach().clone() for p in self.params]
 
     @torch.no_grad()

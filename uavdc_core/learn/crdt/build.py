@@ -11,7 +11,12 @@ from ..networks import CriticEnsemble
 from ..torch_support import autocast
 from .config import DTConfig, dt_method
 
-__all__ = ["build_dt", "build_critics", "CRITIC_SEED_OFFSET", "critic_autocast", "q1", "share_frozen"]
+__all__ = ["build_dt", "build_critics", "CRITIC_SEED_OFFSET", "TOKEN_EMBEDDINGS", "critic_autocast", "q1",
+           "share_frozen"]
+
+TOKEN_EMBEDDINGS = ("wte.weight", "embed_tokens.weight")
+"""The backbone's token embeddings: never used (the DT feeds ``inputs_embeds``), so never saved or
+averaged."""
 
 CRITIC_SEED_OFFSET = 7_777
 """The critics' random stream: their seed is the run's plus this, so adding them leaves every other

@@ -19,15 +19,13 @@ from ..backbones import BackboneInfo
 from ..dt import DecisionTransformer
 from ..networks import CriticEnsemble
 from ..torch_support import resolve_device
-from .build import build_critics, build_dt, q1
+from .build import TOKEN_EMBEDDINGS, build_critics, build_dt, q1
 from .config import DTConfig
 from .control import DTController
 from .parameters import parameter_counts
 
-__all__ = ["TrainedDT", "trainable_state", "TOKEN_EMBEDDINGS", "CHECKPOINT_FILES"]
+__all__ = ["TrainedDT", "trainable_state", "CHECKPOINT_FILES"]
 
-TOKEN_EMBEDDINGS = ("wte.weight", "embed_tokens.weight")
-"""The backbone's token embeddings: never used (the DT feeds ``inputs_embeds``), so never saved."""
 CHECKPOINT_FILES = {"last": "dt.safetensors", "half": "dt_half.safetensors"}
 
 
