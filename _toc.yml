@@ -1,6 +1,6 @@
 # Written by scripts/build_book.py from book/pages.yml (edit that file, not this one).
 format: jb-book
-root: book/intro
+root: generated/intro
 defaults:
   numbered: true   # chapters, figures and tables are numbered in the book's own sequence (3.2, ...)
 parts:

@@ -7,7 +7,7 @@ Executed notebooks go to generated/ (git-ignored), with generated/build_log.json
 generated reproducibility page (profile, packages, machine, wall time of every page).
 Expensive steps inside the notebooks are cached (uavdc_core.cache), so a second build reuses them.
 What the build writes besides the executed pages is in uavdc_core.report.book (the table of
-contents, the verdicts) and uavdc_core.report.reproducibility.
+contents, the landing page filled from book/intro.md, the verdicts) and uavdc_core.report.reproducibility.
 """
 from __future__ import annotations
 
@@ -114,6 +114,7 @@ def main(argv: list[str] | None = None) -> None:
                        workers=default_workers())
     write_reproducibility(log, args.profile, pages, ROOT, GENERATED, stats)
     book.write_verdicts(args.profile, GENERATED)
+    book.write_intro(ROOT, args.profile, pages, GENERATED, default_workers())
     book.write_page_verdicts(args.profile, pages, GENERATED)
     book.write_toc(ROOT, pages)
     if not args.no_html:

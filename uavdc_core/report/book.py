@@ -1,6 +1,7 @@
 """The book as a whole: its list of pages (``book/pages.yml``) and table of contents, the finishing
-touches on an executed page, and the verdicts the build writes once every page has run (the
-landing page's verdicts and each page's own verdict cell, both from the claims page's rows).
+touches on an executed page, and what the build writes once every page has run: the landing page
+(``book/intro.md`` filled with this build's profile and results), its verdicts and each page's own
+verdict cell, both from the claims page's rows.
 
 Every function takes the book's folders as arguments: the build (``scripts/build_book.py``) may
 run from a copy of the book's sources, with this package installed elsewhere.
@@ -9,20 +10,27 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # writes pages from results; editing it retrains nothing (see cache.code_version)
 
+import re
 from pathlib import Path
 
 import yaml
 
 __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_text", "write_toc", "finish_page",
            "landing_facts", "ceiling_rows", "ceiling_finding", "write_verdicts", "page_verdict",
-           "write_page_verdicts"]
+           "write_page_verdicts", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
+           "profile_cost", "intro_facts", "fill_intro", "write_intro"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
 
+INTRO_TEMPLATE = Path("book") / "intro.md"
+"""The landing page's text, with ``{{...}}`` placeholders that :func:`write_intro` fills."""
+INTRO_PAGE = "intro"
+"""The landing page the build writes (``generated/intro.md``), the root of the table of contents."""
+
 TOC_HEADER = """# Written by scripts/build_book.py from book/pages.yml (edit that file, not this one).
 format: jb-book
-root: book/intro
+root: generated/intro
 defaults:
   numbered: true   # chapters, figures and tables are numbered in the book's own sequence (3.2, ...)
 """
@@ -222,3 +230,121 @@ def write_page_verdicts(profile: str, pages: list[dict], out_dir: Path) -> list[
         nbformat.write(nb, path)
         written.append(path)
     return written
+
+
+# -- the landing page ------------------------------------------------------------------------------
+def chapter_numbers(pages: list[dict]) -> dict[str, int]:
+    """Each page's chapter number as Jupyter Book numbers it (``numbered: true`` over every part of
+    the toc, the root unnumbered): its position in book/pages.yml."""
+    return {p["output"]: i for i, p in enumerate(pages, 1)}
+
+
+def chapter_ref(pages: list[dict], page: str, last: str | None = None, word: str = "chapter") -> str:
+    """"chapter N" (or, with ``last``, "chapters N–M") as links to the pages, numbered from ``pages``;
+    an unknown page is a KeyError, never a wrong number. ``word``: "Chapter" to open a sentence."""
+    n = chapter_numbers(pages)
+    if last is None:
+        return f"{{doc}}`{word} {n[page]} </generated/{page}>`"
+    return f"{word}s {{doc}}`{n[page]} </generated/{page}>`–{{doc}}`{n[last]} </generated/{last}>`"
+
+
+def profile_cost(profile: str, workers: int) -> tuple[int, float, float]:
+    """The whole book at ``profile``, cached or not: jobs, core-hours and the wall seconds of the
+    local pool at ``workers`` (the rates of ``uavdc jobs plan``)."""
+    from ..pipeline.jobgraph import wall_estimate
+    from ..pipeline.jobs import book_graph
+
+    nodes = list(book_graph(profile).values())
+    return len(nodes), sum(n.seconds for n in nodes) / 3600, wall_estimate(nodes, workers)
+
+
+def _sac_n_words(r03: dict | None) -> dict[str, str]:
+    """SAC-N against the random policy, and its critics' spread, from page 03's results."""
+    from .pages import fmt_ci
+
+    if not r03:
+        return {"sac_n_vs_random": "Chapter 3 has not run at this build, so it does not compare SAC-N with the random "
+                                   "policy here.", "sac_n_critics": "Chapter 3 shows how far its critics disagree."}
+    sac, rnd, log = r03["methods"]["sac_n"], r03["reference"]["random"], r03["sac_n_last_log"]
+    relation = ("SAC-N below it, the two intervals apart" if sac["high"] < rnd["low"] else
+                "SAC-N above it, the two intervals apart" if sac["low"] > rnd["high"] else "the two intervals overlap")
+    spread = 100 * log["q/std"] / max(abs(log["q/mean"]), 1e-9)
+    agree = "; so little that the minimum over them adds almost no pessimism" if spread < 1 else ""
+    return {"sac_n_vs_random": f"At this build SAC-N scores {fmt_ci(sac)} MB/J and the random policy "
+                               f"{fmt_ci(rnd)} MB/J: {relation}.",
+            "sac_n_critics": f"At the end of its training its critics differ across the ensemble by {spread:.1f} % of "
+                             f"their mean Q on the data's actions{agree}."}
+
+
+def _budget_words(r03: dict | None) -> str:
+    from ..pipeline.experiments import LABELS
+
+    checks = (r03 or {}).get("budget_check", {})
+    found = [f"{LABELS[m]} {checks[m]['status']}" for m in ("dt", "llm_dt", "llm_crdt") if m in checks]
+    return (f"At this build the budget check finds {', '.join(found)}." if found
+            else "Chapter 3's budget check says which of them are flat over the second half of their budgets.")
+
+
+def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, str]:
+    """Every number and finding the landing page states, from the profile and the results of this
+    build (``{{name}}`` in :data:`INTRO_TEMPLATE`)."""
+    from ..learn.baselines import BaselineConfig
+    from ..learn.crdt import DTConfig
+    from ..pipeline.jobgraph import duration_words
+    from ..profiles import load_profile
+    from .pages import check_episode_words
+    from .results import load_results
+
+    prof = load_profile(profile)
+    dt = {m: prof.section("dt", DTConfig, variant=m) for m in ("dt", "llm_dt", "llm_crdt")}
+    crdt, paper = dt["llm_crdt"], load_profile("paper").section("dt", DTConfig, variant="llm_crdt")
+    sac_n = prof.section("baselines", BaselineConfig, variant="sac_n")
+    jobs, core_h, wall_s = profile_cost("cpu", workers)
+    r03 = load_results("03_offline_comparison", profile)
+    return {"profile": prof.name,
+            "dt_steps": f"{dt['dt'].steps:,}", "llm_dt_steps": f"{dt['llm_dt'].steps:,}",
+            "llm_crdt_steps": f"{crdt.steps:,}", "sac_n_steps": f"{sac_n.steps:,}",
+            "cpu_sac_n_steps": f"{load_profile('cpu').section('baselines', BaselineConfig, variant='sac_n').steps:,}",
+            "budget_check": _budget_words(r03),
+            "check_episodes": check_episode_words(prof),
+            "cpu_cost": f"{jobs:,} jobs, {core_h:,.1f} core-hours, about {duration_words(wall_s)} on {workers} workers, "
+                        "as `uavdc jobs plan --profile cpu` plans them",
+            "critic_layers": str(crdt.critic_layers), "critic_hidden": str(crdt.critic_hidden),
+            "critic_warmup": f"{crdt.critic_warmup:,}", "critic_precision": crdt.critic_precision,
+            "precision": crdt.precision, "rho": f"{crdt.rho:g}",
+            "target_share": f"{100 * (1 - crdt.rho) ** crdt.steps:.0f}",
+            "lam": f"{crdt.lam:g}", "lam_mode": crdt.lam_mode, "paper_lam": f"{paper.lam:g}",
+            "ema": f"{crdt.ema:g}", "lr": _number(crdt.lr), "paper_lr": _number(paper.lr),
+            **_sac_n_words(r03)}
+
+
+def _number(x: float) -> str:
+    """A setting as its profile writes it: 0.001, 1e-5."""
+    return f"{x:g}".replace("e-0", "e-")
+
+
+_PLACEHOLDER = re.compile(r"\{\{([\w:.]+)\}\}")
+
+
+def fill_intro(template: str, facts: dict[str, str], pages: list[dict]) -> str:
+    """``template`` with each ``{{name}}`` replaced by ``facts[name]``, ``{{chapter:PAGE}}`` by a
+    link "chapter N" (``{{Chapter:PAGE}}`` "Chapter N") and ``{{chapters:FIRST..LAST}}`` by
+    "chapters N–M"; an unknown name is a KeyError."""
+    def one(m: re.Match) -> str:
+        key = m.group(1)
+        word, _, target = key.partition(":")
+        if word.lower() == "chapter":
+            return chapter_ref(pages, target, word=word)
+        if word.lower() == "chapters":
+            first, _, last = target.partition("..")
+            return chapter_ref(pages, first, last, word=word[:-1])
+        return facts[key]
+    return _PLACEHOLDER.sub(one, template)
+
+
+def write_intro(root: Path, profile: str, pages: list[dict], out_dir: Path, workers: int = 2) -> Path:
+    """``out_dir``/intro.md: :data:`INTRO_TEMPLATE` filled with this build's facts (:func:`intro_facts`)."""
+    text = fill_intro((Path(root) / INTRO_TEMPLATE).read_text(), intro_facts(profile, pages, workers), pages)
+    path = Path(out_dir) / f"{INTRO_PAGE}.md"
+    path.write_text(text)
+    return path
