@@ -58,8 +58,10 @@ function check() {
     return a.innerText.slice(0, 300); });
   var rows = Array.prototype.slice.call(art.querySelectorAll('tr')).map(function (tr) {
     return Array.prototype.slice.call(tr.cells).map(function (c) { return c.innerText.trim(); }); });
+  var links = Array.prototype.slice.call(art.querySelectorAll('a')).map(function (a) {
+    return [a.innerText.trim(), a.getAttribute('href') || '']; });
   var pre = document.createElement('pre'); pre.id = '__uavdc_check';
-  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, wide: wide.slice(0, 20), n_wide: wide.length,
+  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, links: links, wide: wide.slice(0, 20), n_wide: wide.length,
                                     images: imgs.length, uncaptioned: uncaptioned, admonitions: admonitions,
                                     column: Math.round(col.width)});
   document.body.appendChild(pre);
@@ -107,6 +109,11 @@ def inspect(html: Path, browser: str) -> dict:
 TABLE_I_CLAIM = re.compile(r"\b(?:at|on|in|with|for) Table I['’]s system")
 # A figure number of the paper (the book numbers its own figures 8.1, 8.2, ...): it must say "paper".
 PAPER_FIGURE = re.compile(r"\bFigs?\. \d+(?!\d)(?!\.\d)")
+# A cross-reference Sphinx could not resolve renders as its raw label (or its role, unparsed).
+UNRESOLVED = re.compile(r"\b(?:tbl|fig|eq|sec)-p\d\d-[\w-]+|\{(?:numref|doc|ref|eq)\}")
+INTRO = "generated/intro"
+# A chapter reference in the landing page's prose: "chapter 3", "chapters 4–11".
+CHAPTER_REF = re.compile(r"\b[Cc]hapters? (\d+)(?:\s*[–-]\s*(\d+))?")
 STUDY_PAGES = ("generated/04_", "generated/05_", "generated/06_", "generated/07_", "generated/08_")
 
 
@@ -114,10 +121,63 @@ def _snippet(text: str, i: int) -> str:
     return repr(text[max(0, i - 60):i + 60])
 
 
+def chapter_problems(found: dict, chapters: list[str]) -> list[str]:
+    """Every chapter number in the text is a link, to the page of that number in the book's order
+    (``chapters``: the toc's numbered pages, in order)."""
+    out, linked = [], set()
+    for text, href in found.get("links", []):
+        m, page = re.fullmatch(r"(?:chapters? )?(\d+)", text), re.search(r"([\w-]+)\.html", href)
+        if not (m and page):
+            continue
+        linked.add(m.group(1))
+        want = f"generated/{page.group(1)}"
+        if want in chapters and chapters.index(want) + 1 != int(m.group(1)):
+            out.append(f"the link {text!r} leads to {want}, which is chapter {chapters.index(want) + 1}")
+    for m in CHAPTER_REF.finditer(found["text"]):
+        for n in filter(None, m.groups()):
+            if n not in linked:
+                out.append(f"chapter {n} is named without a link to it (a number typed, not computed): "
+                           f"…{_snippet(found['text'], m.start())}…")
+    return out
+
+
+def intro_problems(found: dict, profile: str, results: dict | None) -> list[str]:
+    """The landing page's numbers against the build's profile and page 03's ``results``."""
+    from uavdc_core import load_profile
+    from uavdc_core.learn.crdt import DTConfig
+
+    text, out = found["text"].replace("−", "-"), []
+    prof = load_profile(profile)
+    steps = [f"{prof.section('dt', DTConfig, variant=m).steps:,}" for m in ("dt", "llm_dt", "llm_crdt")]
+    m = re.search(r"DT trains ([\d,]+) steps, LLM-DT ([\d,]+) and LLM-CRDT ([\d,]+)", text)
+    if not m:
+        out.append("the landing page does not state the DT family's step budgets")
+    elif list(m.groups()) != steps:
+        out.append(f"the landing page's step budgets {m.groups()} are not the profile's {tuple(steps)}")
+    mode = prof.section("dt", DTConfig, variant="llm_crdt").lam_mode
+    for m in re.finditer(r"lam_mode:? (\w+)", text):
+        if m.group(1) != mode:
+            out.append(f"the landing page says lam_mode {m.group(1)}, the profile {mode}")
+    m = re.search(r"SAC-N scores (-?[\d.]+) ± [\d.]+ MB/J and the random policy (-?[\d.]+)", text)
+    if results and not m:
+        out.append("the landing page does not set SAC-N beside the random policy")
+    elif results:
+        want = (f"{results['methods']['sac_n']['mean']:.3f}", f"{results['reference']['random']['mean']:.3f}")
+        if m.groups() != want:
+            out.append(f"the landing page's SAC-N and random {m.groups()} are not page 03's {want}")
+    if results and "SAC-N stays below the random policy" in text:
+        sac, rnd = results["methods"]["sac_n"], results["reference"]["random"]
+        if not sac["high"] < rnd["low"]:
+            out.append("says SAC-N stays below the random policy where page 03's intervals do not show it")
+    return out
+
+
 def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
     """What a page says against what it measured (issue 23): each check one class of defect a
     program can see in the text a reader gets."""
     text, out = found["text"].replace("’", "'"), []  # the book sets curly apostrophes
+    for m in UNRESOLVED.finditer(text):
+        out.append(f"an unresolved cross-reference {m.group(0)!r}: …{_snippet(text, m.start())}…")
     if not table_i:
         for m in TABLE_I_CLAIM.finditer(text):
             out.append(f"says {m.group(0)!r} at a profile whose system is not Table I's: …{_snippet(text, m.start())}…")
@@ -134,7 +194,7 @@ def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
     for m in re.finditer(r"by a constant ([+−-][\d,]+)", text):
         if m.group(1).replace("−", "-") not in cells:
             out.append(f"the text's constant {m.group(1)} is in no table cell of the page")
-    if page == "book/intro":
+    if page == INTRO:
         for what, pattern in (("the CPU cores", r"\d+ CPU cores"), ("the CPU family", r"CPU (?:cores )?of family \S+"),
                               ("the precision", r"\b(?:fp32|bf16)\b"), ("the seeds", r"\d+ seeds? \("),
                               ("the evaluation episodes", r"\d+ fixed evaluation episodes"),
@@ -169,9 +229,12 @@ def problems(found: dict, profile: str, notebook_page: bool, page: str = "", tab
     return out
 
 
-def check_book(root: Path, html_root: Path, profile: str) -> dict[str, list[str]]:
+def check_book(root: Path, html_root: Path, profile: str, results: Path | None = None) -> dict[str, list[str]]:
+    """Every page of the book at ``root`` as rendered in ``html_root``; ``results``: the build's results
+    folder of ``profile`` (default: ``$UAVDC_RESULTS``), against which the landing page's numbers are read."""
     from uavdc_core import load_profile
     from uavdc_core.report.pages import is_table_i
+    from uavdc_core.report.results import results_dir
 
     browser = chromium()
     assert browser, f"Chromium is missing: {INSTALL}"
@@ -180,7 +243,12 @@ def check_book(root: Path, html_root: Path, profile: str) -> dict[str, list[str]
     for page in toc_pages(root):
         html = html_root / f"{page}.html"
         assert html.is_file(), f"{page} produced no HTML"
-        report[page] = problems(inspect(html, browser), profile, page.startswith("generated/0"), page, table_i)
+        found = inspect(html, browser)
+        report[page] = problems(found, profile, page.startswith("generated/0"), page, table_i)
+        if page == INTRO:
+            report[page] += chapter_problems(found, toc_pages(root)[1:])
+            r03 = (results or results_dir(profile)) / "03_offline_comparison.json"
+            report[page] += intro_problems(found, profile, json.loads(r03.read_text()) if r03.is_file() else None)
     return report
 
 
@@ -188,7 +256,7 @@ def check_book(root: Path, html_root: Path, profile: str) -> dict[str, list[str]
 def test_every_page_reads_clean_in_a_browser(smoke_book):
     assert chromium(), f"Chromium is missing: {INSTALL}"
     root = smoke_book[0]
-    report = check_book(root, root / "_build" / "html", "smoke")
+    report = check_book(root, root / "_build" / "html", "smoke", smoke_book[1])
     bad = {page: p for page, p in report.items() if p}
     assert not bad, json.dumps(bad, indent=1, ensure_ascii=False)
 
@@ -216,9 +284,8 @@ def test_the_checks_catch_what_they_look_for(tmp_path):
                          "admonitions": ["Table II — smoke profile"]}, "smoke", True)
 
 
-def test_the_content_checks_catch_what_they_look_for(tmp_path):
-    """Each check of what a page says (issue 23) fails on a page built to break it, read by the
-    browser as a reader gets it, and passes once the page is mended."""
+def page_reader(tmp_path: Path):
+    """A function that writes a page of the given body into ``tmp_path`` and returns what the browser reads there."""
     browser = chromium()
     assert browser, f"Chromium is missing: {INSTALL}"
     page = tmp_path / "page.html"
@@ -226,6 +293,13 @@ def test_the_content_checks_catch_what_they_look_for(tmp_path):
     def found(body: str) -> dict:
         page.write_text(f"<html><body><article class='bd-article' style='width:900px'>{body}</article></body></html>")
         return inspect(page, browser)
+    return found
+
+
+def test_the_content_checks_catch_what_they_look_for(tmp_path):
+    """Each check of what a page says (issue 23) fails on a page built to break it, read by the
+    browser as a reader gets it, and passes once the page is mended."""
+    found = page_reader(tmp_path)
 
     row = ("<table><tr><th>claim</th><th>verdict</th><th>note</th></tr><tr><td><p>Below 40 %</p></td>"
            "<td><p><span>not tested</span></p></td><td><p>{note}</p></td></tr></table>")
@@ -251,15 +325,66 @@ def test_the_content_checks_catch_what_they_look_for(tmp_path):
     assert any("says both" in x for x in content_problems(both, "generated/05_dataset_quality", True))
 
     landing = "Built at profile smoke (CPU family AVX2, decision transformers in fp32)."
-    p = content_problems({"text": landing, "admonitions": []}, "book/intro", True)
+    p = content_problems({"text": landing, "admonitions": []}, INTRO, True)
     assert {x.split("name ")[-1] for x in p} == {"the CPU cores", "the CPU family", "the seeds",
                                                  "the evaluation episodes", "the backbone and its depth"}
     landing += (" Machine: 2 CPU cores of family AVX2. The main comparison trains 2 seeds (0, 1); every model is "
                 "scored on 2 fixed evaluation episodes. Backbone: SmolLM2-135M-Instruct, its first 1 of 30 layers.")
-    assert not content_problems({"text": landing, "admonitions": []}, "book/intro", True)
+    assert not content_problems({"text": landing, "admonitions": []}, INTRO, True)
 
     repro = {"text": "Rebuild: make book PROFILE=smoke", "admonitions": []}
     assert len(content_problems(repro, "generated/reproducibility", True)) == 4
+
+
+
+def test_the_reference_and_intro_checks_catch_what_they_look_for(tmp_path):
+    """An unresolved cross-reference on any page, a chapter number typed or linked to another page,
+    and a number of the landing page that is not the build's profile's or results' each fail, read by
+    the browser from a page built to have them, and pass once the page is mended."""
+    from uavdc_core import load_profile
+    from uavdc_core.learn.crdt import DTConfig
+
+    found = page_reader(tmp_path)
+
+    raw = found("<p>Stitching is in tbl-p03-paired; the probe in <span>fig-p03-sac-n</span>; "
+                "and {numref}`tbl-p03-ask`.</p>")
+    assert len([x for x in content_problems(raw, "generated/03_offline_comparison", True)
+                if x.startswith("an unresolved cross-reference")]) == 4  # the role and its label
+    assert not [x for x in content_problems(found("<p>Stitching is in Table 3.7 (tbl_p03 is no label).</p>"),
+                                            "generated/03_offline_comparison", True) if "unresolved" in x]
+
+    chapters = toc_pages(ROOT)[1:]
+    azimuth = chapters.index("generated/04_system_settings_omega_max") + 1
+    bad = found(f"<p>The studies of chapters 4–8; <a href='06_scheduler_comparison.html'>chapter {azimuth}</a> "
+                "flies the main comparison's LLM-CRDT.</p>")
+    p = chapter_problems(bad, chapters)
+    assert any("leads to generated/06_scheduler_comparison" in x for x in p)
+    assert {x.split(" is named")[0] for x in p if "without a link" in x} == {"chapter 4", "chapter 8"}
+    first, last = (chapters.index(f"generated/{x}") + 1 for x in ("04_system_settings_n_devices", "08_context_and_backbone"))
+    good = found(f"<p>The studies of chapters <a href='04_system_settings_n_devices.html'>{first}</a>–"
+                 f"<a href='08_context_and_backbone.html'>{last}</a>; <a href='06_scheduler_comparison.html#x'>chapter "
+                 f"{chapters.index('generated/06_scheduler_comparison') + 1}</a> flies it.</p>")
+    assert not chapter_problems(good, chapters)
+
+    results = {"methods": {"sac_n": {"mean": 0.2909, "low": -0.32, "high": 0.90}},
+               "reference": {"random": {"mean": 0.1651, "low": 0.02, "high": 0.31}}}
+    static = found("<p>DT is trained 1600 steps, LLM-DT and LLM-CRDT 3200. SAC-N stays below the random policy "
+                   "at every budget. The normalised form of the critic term (<code>dt.lam_mode: normalised</code>).</p>")
+    p = intro_problems(static, "smoke", results)
+    assert any("does not state the DT family's step budgets" in x for x in p)
+    assert any("does not set SAC-N beside the random policy" in x for x in p)
+    assert any("stays below the random policy where" in x for x in p)
+    assert any("says lam_mode normalised, the profile literal" in x for x in p)
+    wrong = found("<p>At this build DT trains 1,600 steps, LLM-DT 3,200 and LLM-CRDT 3,200. At this build SAC-N "
+                  "scores 0.280 ± 0.611 MB/J and the random policy 0.165 ± 0.145 MB/J.</p>")
+    p = intro_problems(wrong, "smoke", results)
+    assert any("step budgets ('1,600', '3,200', '3,200') are not the profile's" in x for x in p)
+    assert any("SAC-N and random ('0.280', '0.165') are not page 03's ('0.291', '0.165')" in x for x in p)
+    steps = [f"{load_profile('smoke').section('dt', DTConfig, variant=m).steps:,}" for m in ("dt", "llm_dt", "llm_crdt")]
+    mended = found(f"<p>At this build DT trains {steps[0]} steps, LLM-DT {steps[1]} and LLM-CRDT {steps[2]}. At this "
+                   "build SAC-N scores 0.291 ± 0.611 MB/J and the random policy 0.165 ± 0.145 MB/J: the two intervals "
+                   "overlap. The form of the critic term (<code>dt.lam_mode</code>: literal at this build).</p>")
+    assert not intro_problems(mended, "smoke", results)
 
 
 if __name__ == "__main__":
