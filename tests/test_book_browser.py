@@ -387,6 +387,31 @@ def test_the_reference_and_intro_checks_catch_what_they_look_for(tmp_path):
     assert not intro_problems(mended, "smoke", results)
 
 
+
+def test_the_landing_page_is_filled_from_the_build(tmp_path, monkeypatch):
+    """book/intro.md leaves no placeholder unfilled, states the profile's budgets and numbers its
+    chapter references from book/pages.yml; an unknown fact or page stops the build."""
+    from uavdc_core.report import book
+
+    results = tmp_path / "results" / "smoke"
+    results.mkdir(parents=True)
+    golden = next(d for d in sorted((ROOT / "tests" / "golden" / "smoke").iterdir()) if d.is_dir())
+    shutil.copy(golden / "03_offline_comparison.json", results)
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path / "results"))
+    monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "cache"))
+    pages = book.load_pages(ROOT / "book" / "pages.yml")
+    text = book.fill_intro((ROOT / book.INTRO_TEMPLATE).read_text(), book.intro_facts("smoke", pages), pages)
+    assert "{{" not in text and "}}" not in text
+    assert "DT trains 20 steps, LLM-DT 20 and LLM-CRDT 20" in text and "`dt.lam_mode`: literal" in text
+    n = book.chapter_numbers(pages)
+    assert n["06_scheduler_comparison"] == 9 and n["04_system_settings_omega_max"] == 6
+    assert f"{{doc}}`chapter 9 </generated/06_scheduler_comparison>` flies" in text
+    assert "chapters {doc}`4 </generated/04_system_settings_n_devices>`–{doc}`11 </generated/08_" in text
+    for bad in ("{{no_such_fact}}", "{{chapter:99_no_such_page}}"):
+        with pytest.raises(KeyError):
+            book.fill_intro(bad, {}, pages)
+
+
 if __name__ == "__main__":
     html_root, profile = Path(sys.argv[1]), sys.argv[2]
     rep = check_book(ROOT, html_root, profile)
