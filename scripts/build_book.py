@@ -18,7 +18,7 @@ import sys
 import time
 from pathlib import Path
 
-from uavdc_core.report import book
+from uavdc_core.report import book, forest
 from uavdc_core.report.reproducibility import BuildStats, write_reproducibility
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -114,6 +114,7 @@ def main(argv: list[str] | None = None) -> None:
                        workers=default_workers())
     write_reproducibility(log, args.profile, pages, ROOT, GENERATED, stats)
     book.write_verdicts(args.profile, GENERATED)
+    forest.write_forest(args.profile, GENERATED)
     book.write_intro(ROOT, args.profile, pages, GENERATED, default_workers())
     book.write_page_verdicts(args.profile, pages, GENERATED)
     book.write_toc(ROOT, pages)

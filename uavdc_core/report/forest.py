@@ -1,0 +1,212 @@
+"""The landing page's one-glance figure: a forest plot of the paper's percentage claims against this
+build's paired gains, each row coloured by the claims page's verdict.
+
+A row is a claim of the paper that states a gain in % and that a page measures as a gain of the same
+kind (LLM-CRDT over DT in a system sweep, Algorithm 1 over a baseline scheduler): ours is the mean and
+95 % interval of the per-seed gains (each seed's model against the same seed's model), the paper's is
+its stated figure (:mod:`uavdc_core.report.paper`). Claims the paper states without a percentage, and
+claims without an interval at a profile, are left off and named in the caption.
+"""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # draws results; editing it retrains nothing (see cache.code_version)
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import paper as _paper
+
+__all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
+           "forest_markdown", "write_forest", "gain_words"]
+
+FOREST_FILE = "forest.svg"
+"""The figure's file, beside the landing page in the build's ``generated/`` folder."""
+FOREST_LABEL = "fig-intro-forest"
+
+VERDICT_COLOUR = {"held": "#2ca02c", "did not hold": "#d62728", "inconclusive": "#ff7f0e",
+                  "not tested at this profile": "0.45"}
+"""The colour of a row's point and interval: the verdict of the claims page."""
+
+_SWEEPS = ("n_devices", "d_max", "omega_max", "height")
+_SYMBOL = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
+_SCHEDULER = {"random": "random", "data_aware": "remaining-data-aware", "gain_aware": "channel-gain-aware"}
+# Each claim of claims.CLAIMS (by its function's name) that the figure shows: its row's label, the
+# sweeps it reads (None: the scheduler comparison) and the paper's gain in %.
+_GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float]] = {
+    "gain_over_dt_all": ("LLM-CRDT over DT, every sweep (abstract)", _SWEEPS, _paper.MAX_GAIN_OVER_DT_PCT),
+    "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.GAIN_OVER_DT_PCT["n_devices"]),
+    "gain_over_dt_data": ("LLM-CRDT over DT, data amount", ("d_max",), _paper.GAIN_OVER_DT_PCT["d_max"]),
+    "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.GAIN_OVER_DT_PCT["height"]),
+    "scheduler": ("Algorithm 1 over a baseline scheduler", None, _paper.SCHEDULER_MAX_GAIN_PCT),
+}
+
+
+@dataclass(frozen=True)
+class ForestRow:
+    """One row of the forest plot: a claim of the paper, where ours was measured, our per-seed gain
+    (a summary ``{"mean", "ci95", "low", "high", "n"}`` in %, or None where the page has not run) and
+    the paper's gain in %, with the claims page's verdict."""
+    claim: str
+    label: str
+    page: str
+    where: str
+    ours: dict[str, Any] | None
+    paper: float
+    verdict: str
+
+    @property
+    def has_interval(self) -> bool:
+        """Whether ours has a 95 % interval (two seeds or more)."""
+        return self.ours is not None and bool(np.isfinite(self.ours.get("ci95", np.nan)))
+
+
+def _seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
+    """The per-seed gain in % of ``a`` over ``b`` (summaries whose ``values`` are the same seeds in order)."""
+    from ..sim.evaluation import mean_ci
+
+    va, vb = np.asarray(a.get("values", []), float), np.asarray(b.get("values", []), float)
+    if va.size == 0 or va.shape != vb.shape or not (vb > 0).all():
+        return None
+    return mean_ci((100 * (va / vb - 1)).tolist())
+
+
+def _sweep_gain(profile: str, sweeps: tuple[str, ...]) -> tuple[str, dict | None]:
+    """At the sweep point where LLM-CRDT's gain over DT is largest (the claim's "up to" point, from the
+    same ``gain_over_dt_pct`` the claims page reads): where, and the per-seed gain there."""
+    from .results import load_results
+
+    points = []
+    for s in sweeps:
+        r = load_results(f"04_system_settings_{s}", profile)
+        for v, g in ((r or {}).get("gain_over_dt_pct") or {}).items():
+            if g is not None:
+                points.append((g, s, v, r))
+    if not points:
+        return "not run", None
+    _, s, v, r = max(points, key=lambda p: p[0])
+    return f"{_SYMBOL[s]} = {v}", _seed_gain(r["methods"]["llm_crdt"][v], r["methods"]["dt"][v])
+
+
+def _scheduler_gain(profile: str) -> tuple[str, dict | None]:
+    """Algorithm 1's per-seed gain over the baseline scheduler it beats by most (LLM-CRDT flying, page 06)."""
+    from .results import load_results
+
+    r = load_results("06_scheduler_comparison", profile)
+    gains = {s: g["gain_pct"] for s, g in ((r or {}).get("table_i_paired") or {}).get("llm_crdt", {}).items()
+             if g.get("gain_pct")}
+    if not gains:
+        return "not run", None
+    best = max(gains, key=lambda s: gains[s]["mean"])
+    return f"over {_SCHEDULER.get(best, best)}", gains[best]
+
+
+def forest_rows(profile: str) -> list[ForestRow]:
+    """Every claim the figure can show, from the results of ``profile`` (the claims page's verdicts,
+    the pages' per-seed values); rows without an interval are kept (:attr:`ForestRow.has_interval`)."""
+    from .claims import CLAIMS, NOT_TESTED
+    from .results import load_results
+
+    verdicts = {row["claim"]: row["verdict"] for row in (load_results("09_claims", profile) or {}).get("rows", [])}
+    rows = []
+    for c in CLAIMS:
+        if c.fn.__name__ not in _GAIN_CLAIMS:
+            continue
+        label, sweeps, paper = _GAIN_CLAIMS[c.fn.__name__]
+        where, ours = _sweep_gain(profile, sweeps) if sweeps else _scheduler_gain(profile)
+        rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED)))
+    return rows
+
+
+def _axis_limit(rows: list[ForestRow]) -> float:
+    """Half the x range: room for every mean and every paper figure, not for every interval."""
+    reach = [abs(r.ours["mean"]) for r in rows] + [abs(r.paper) for r in rows]
+    return 1.3 * max(reach + [10.0])
+
+
+def plot_forest(ax, rows: list[ForestRow]) -> list[ForestRow]:
+    """Draw ``rows`` (those with an interval) on ``ax``, top to bottom; returns the rows whose
+    interval runs past the axis and is cut there (an arrow at the cut end)."""
+    from matplotlib.lines import Line2D
+
+    lim, cut = _axis_limit(rows), []
+    for y, r in enumerate(reversed(rows)):
+        colour, m, lo, hi = VERDICT_COLOUR.get(r.verdict, "0.45"), r.ours["mean"], r.ours["low"], r.ours["high"]
+        ax.plot([max(lo, -lim), min(hi, lim)], [y, y], color=colour, lw=2, solid_capstyle="butt", zorder=2)
+        ax.plot(m, y, "o", color=colour, ms=7, zorder=3)
+        for end, marker in ((hi > lim and lim, ">"), (lo < -lim and -lim, "<")):
+            if end:
+                ax.plot(end, y, marker, color=colour, ms=7, zorder=3, clip_on=False)
+        if hi > lim or lo < -lim:
+            cut.insert(0, r)
+        ax.plot(r.paper, y, "D", mfc="white", mec="k", mew=1.5, ms=7, zorder=4)
+    ax.axvline(0, color="k", lw=1, zorder=1)
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-0.6, len(rows) - 0.4)
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels([f"{r.label}\n({r.where}): {r.verdict.replace(' at this profile', '')}" for r in reversed(rows)])
+    ax.set_xlabel("gain (%)")
+    ax.grid(axis="y", visible=False)
+    handles = [Line2D([], [], color=c, marker="o", lw=2, label=f"ours, {v.replace(' at this profile', '')}")
+               for v, c in VERDICT_COLOUR.items() if any(r.verdict == v for r in rows)]
+    handles.append(Line2D([], [], ls="", marker="D", mfc="white", mec="k", mew=1.5, label="the paper's claimed gain"))
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.55 / (0.7 * len(rows))), ncol=3, frameon=False)
+    return cut
+
+
+def gain_words(s: dict) -> str:
+    """A gain summary in words: "+12.3 % (95 % interval −4.0 to +28.6 %)"."""
+    return f"{s['mean']:+.1f} % (95 % interval {s['low']:+.1f} to {s['high']:+.1f} %)".replace("-", "−")
+
+
+def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow], profile: str) -> str:
+    from .claims import CLAIMS
+
+    others = len(CLAIMS) - len(shown) - len(left)
+    text = (f"The paper's percentage claims against this build ({profile} profile). Each row: our gain, the mean over "
+            "training seeds of each seed's gain (its model against the same seed's model, on the same evaluation "
+            "episodes), with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
+            "gain the paper states for it; the vertical line is no gain. A sweep's row is its point of largest gain, "
+            "as the claims table's “up to” reads it; every point is on its page.")
+    if cut:
+        same: dict[str, list[str]] = {}  # rows with one gain (the same models) are named together
+        for r in cut:
+            same.setdefault(gain_words(r.ours), []).append(r.label)
+        text += " Cut at the axis (arrow): " + "; ".join(f"{', '.join(labels)}: {g}" for g, labels in same.items()) + "."
+    if left:
+        text += (" Left off, with no interval at this profile: " + "; ".join(
+            f"{r.label} ({'its page has not run' if r.ours is None else 'one seed'})" for r in left) + ".")
+    return text + (f" The {others} other claims state no percentage of the paper's and are on the claims page."
+                   if others else "")
+
+
+def forest_markdown(profile: str, out_dir: Path) -> str:
+    """Draw the figure into ``out_dir``/:data:`FOREST_FILE` and return the MyST figure that shows it
+    (or a note, where no claim has an interval at ``profile``)."""
+    from matplotlib.figure import Figure
+
+    rows = forest_rows(profile)
+    shown = [r for r in rows if r.has_interval]
+    left = [r for r in rows if not r.has_interval]
+    if not shown:
+        return (":::{note}\nNo claim of the paper's percentage gains has an interval at profile "
+                f"**{profile}** in this build (its pages have not run, or ran with one seed): no summary figure.\n:::\n")
+    fig = Figure(figsize=(6.5, 1.0 + 0.7 * len(shown)))
+    ax = fig.add_subplot()
+    ax.grid(True, alpha=0.3)
+    cut = plot_forest(ax, shown)
+    fig.savefig(Path(out_dir) / FOREST_FILE, bbox_inches="tight")
+    return (f":::{{figure}} {FOREST_FILE}\n:name: {FOREST_LABEL}\n:width: 100%\n"
+            f":alt: forest plot of the paper's claimed gains against this build's\n\n"
+            f"{_caption(shown, left, cut, profile)}\n:::\n")
+
+
+def write_forest(profile: str, out_dir: Path) -> Path:
+    """``out_dir``/forest.md, which the landing page includes: :func:`forest_markdown`."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path = out_dir / "forest.md"
+    path.write_text(forest_markdown(profile, out_dir))
+    return path
