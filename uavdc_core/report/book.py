@@ -17,7 +17,7 @@ import yaml
 
 __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_text", "write_toc", "finish_page",
            "landing_facts", "ceiling_rows", "ceiling_finding", "write_verdicts", "page_verdict",
-           "write_page_verdicts", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
+           "write_page_verdicts", "FOUND_TAG", "FOUND_HEADING", "page_found", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
            "profile_cost", "intro_facts", "fill_intro", "write_intro"]
 
 CLAIMS_PAGE = "09_claims"
@@ -205,10 +205,46 @@ def page_verdict(page: str, profile: str, r: dict | None) -> str:
     return f"The claims page has not run at profile **{profile}**: this page has no verdict yet."
 
 
+FOUND_TAG = "found"
+"""The tag of the closing cell that :func:`write_page_verdicts` appends to a page with claims."""
+FOUND_HEADING = "What this page found"
+
+
+def page_found(page: str, profile: str, r: dict | None) -> str | None:
+    """The closing section of ``page``: one sentence per claim the claims page (results ``r``)
+    judges on it, its verdict and ours against the paper's figure (the forest plot's per-seed gain
+    where the landing page's figure shows the claim); None for a page without claims."""
+    from .forest import forest_rows, gain_words
+    from .pages import doc_link
+
+    rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
+    if not rows:
+        return None
+    gains = {f.claim: f for f in forest_rows(profile) if f.has_interval}
+    lines = [f"## {FOUND_HEADING}", ""]
+    for row in rows:
+        f = gains.get(row["claim"])
+        against = (f"our per-seed gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %" if f else
+                   f"ours: {row['ours']}; the paper: {row['paper']}")
+        lines += [f"* **{row['claim']}** — {row['verdict']}: {against}.", ""]
+    lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
+    return "\n".join(lines) + "\n"
+
+
+def _set_found(nb, body: str | None) -> None:
+    """Replace the page's closing section (the cell tagged :data:`FOUND_TAG`) by ``body``, last."""
+    import nbformat
+
+    nb.cells = [c for c in nb.cells if FOUND_TAG not in c.metadata.get("tags", [])]
+    if body:
+        nb.cells.append(nbformat.v4.new_markdown_cell(body, metadata={"tags": [FOUND_TAG]}))
+
+
 def write_page_verdicts(profile: str, pages: list[dict], out_dir: Path) -> list[Path]:
     """Each page's own verdict: the claims page's rows for that page, written into the page's cell
     tagged ``verdict`` (:data:`uavdc_core.report.pages.VERDICT_TAG`) once every page has run, so
-    that a page and the claims page are one judgement and never disagree."""
+    that a page and the claims page are one judgement and never disagree; and its closing section
+    (:func:`page_found`), for a page with claims."""
     import nbformat
 
     from .pages import VERDICT_TAG
@@ -222,11 +258,13 @@ def write_page_verdicts(profile: str, pages: list[dict], out_dir: Path) -> list[
             continue
         nb = nbformat.read(path, as_version=4)
         cells = [c for c in nb.cells if VERDICT_TAG in c.metadata.get("tags", [])]
-        if not cells:
+        found = page_found(page, profile, r)
+        if not cells and not found:
             continue
         body = page_verdict(page, profile, r)
         for cell in cells:
             cell.source = f"::::{{admonition}} This page's verdict — {profile} profile\n:class: tip\n{body}\n::::\n"
+        _set_found(nb, found)
         nbformat.write(nb, path)
         written.append(path)
     return written
