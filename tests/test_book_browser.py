@@ -60,8 +60,15 @@ function check() {
     return Array.prototype.slice.call(tr.cells).map(function (c) { return c.innerText.trim(); }); });
   var links = Array.prototype.slice.call(art.querySelectorAll('a')).map(function (a) {
     return [a.innerText.trim(), a.getAttribute('href') || '']; });
+  var loaded = imgs.map(function (img) {
+    var r = img.getBoundingClientRect();
+    return [img.getAttribute('src') || '', img.complete ? img.naturalWidth : 0, Math.round(r.width), Math.round(r.height)]; });
+  var headings = Array.prototype.slice.call(art.querySelectorAll('h1, h2')).map(function (h) { return h.innerText.trim(); });
+  var captions = Array.prototype.slice.call(art.querySelectorAll('figcaption, caption')).map(function (c) {
+    var n = c.querySelector('.caption-number'), t = c.querySelector('.caption-text');
+    return [n ? n.innerText.trim() : '', t ? t.innerText.trim().slice(0, 40) : '']; });
   var pre = document.createElement('pre'); pre.id = '__uavdc_check';
-  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, links: links, wide: wide.slice(0, 20), n_wide: wide.length,
+  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, links: links, loaded: loaded, headings: headings, captions: captions, wide: wide.slice(0, 20), n_wide: wide.length,
                                     images: imgs.length, uncaptioned: uncaptioned, admonitions: admonitions,
                                     column: Math.round(col.width)});
   document.body.appendChild(pre);
@@ -172,6 +179,39 @@ def intro_problems(found: dict, profile: str, results: dict | None) -> list[str]
     return out
 
 
+FOUND = "What this page found"
+FOREST = "forest.svg"
+
+
+def findings_problems(found: dict, page: str, claims: dict | None) -> list[str]:
+    """A page with claims (the claims page's results ``claims``) ends with "What this page found",
+    which gives each of its claims with the claims page's verdict."""
+    rows = [r for r in (claims or {}).get("rows", []) if f"generated/{r['page']}" == page and r["verdict"] != "measured"]
+    if not rows:
+        return []
+    heads, text = found.get("headings", []), found["text"]
+    if not heads or FOUND not in heads[-1]:
+        return [f"a page with {len(rows)} claim(s) does not end with a '{FOUND}' section (last heading: "
+                f"{heads[-1] if heads else None!r})"]
+    section, out = text[text.rfind(FOUND):], []
+    for r in rows:
+        m = re.search(re.escape(r["claim"]) + r"\s*—\s*([^:]+):", section)
+        if not m:
+            out.append(f"'{FOUND}' does not give the claim {r['claim']!r} with its verdict")
+        elif m.group(1).strip() != r["verdict"]:
+            out.append(f"'{FOUND}' says {m.group(1).strip()!r} for {r['claim']!r}, the claims page {r['verdict']!r}")
+    return out
+
+
+def forest_problems(found: dict) -> list[str]:
+    """The landing page shows its summary figure, loaded and of non-zero size."""
+    shown = [x for x in found.get("loaded", []) if x[0].endswith(FOREST)]
+    if not shown:
+        return [f"the landing page has no summary figure ({FOREST})"]
+    return [f"the summary figure {src} did not load or has no size ({w} px wide loaded, {rw}×{rh} px shown)"
+            for src, w, rw, rh in shown if not (w > 0 and rw > 0 and rh > 0)]
+
+
 def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
     """What a page says against what it measured (issue 23): each check one class of defect a
     program can see in the text a reader gets."""
@@ -181,7 +221,10 @@ def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
     if not table_i:
         for m in TABLE_I_CLAIM.finditer(text):
             out.append(f"says {m.group(0)!r} at a profile whose system is not Table I's: …{_snippet(text, m.start())}…")
+    own = [(n, t.replace("’", "'")) for n, t in found.get("captions", []) if n]  # the book's own numbers
     for m in PAPER_FIGURE.finditer(text):
+        if any(n == m.group(0) and text[m.end():].lstrip().startswith(t) for n, t in own):
+            continue  # a caption's own number ("Fig. 1" on the unnumbered landing page)
         if not re.search(r"paper(?:['’]s)? $", text[max(0, m.start() - 9):m.start()], re.I):
             out.append(f"{m.group(0)!r} without 'paper' (the book's own figures are numbered too): "
                        f"…{_snippet(text, m.start())}…")
@@ -239,14 +282,17 @@ def check_book(root: Path, html_root: Path, profile: str, results: Path | None =
     browser = chromium()
     assert browser, f"Chromium is missing: {INSTALL}"
     table_i = is_table_i(load_profile(profile).system)
+    r09 = (results or results_dir(profile)) / "09_claims.json"
+    claims = json.loads(r09.read_text()) if r09.is_file() else None
     report = {}
     for page in toc_pages(root):
         html = html_root / f"{page}.html"
         assert html.is_file(), f"{page} produced no HTML"
         found = inspect(html, browser)
         report[page] = problems(found, profile, page.startswith("generated/0"), page, table_i)
+        report[page] += findings_problems(found, page, claims)
         if page == INTRO:
-            report[page] += chapter_problems(found, toc_pages(root)[1:])
+            report[page] += chapter_problems(found, toc_pages(root)[1:]) + forest_problems(found)
             r03 = (results or results_dir(profile)) / "03_offline_comparison.json"
             report[page] += intro_problems(found, profile, json.loads(r03.read_text()) if r03.is_file() else None)
     return report
@@ -309,6 +355,10 @@ def test_the_content_checks_catch_what_they_look_for(tmp_path):
     p = content_problems(bad, "generated/06_scheduler_comparison", table_i=False)
     assert any(x.startswith("says \"at Table I's system\"") for x in p)
     assert [x.split(" without")[0] for x in p if "without 'paper'" in x] == ["'Fig. 7'"]   # not the book's 10.1
+    landing = found("<figure><img src='x.svg' width='10' height='10'><figcaption><p><span class='caption-number'>Fig. 1 "
+                    "</span><span class='caption-text'>The paper’s claims against ours.</span></p></figcaption></figure>"
+                    "<p>As Fig. 1 shows.</p>")
+    assert [x.split(" without")[0] for x in content_problems(landing, INTRO, True) if "without 'paper'" in x] == ["'Fig. 1'"]
     assert any("names no profile and cost" in x for x in p)
     assert any("constant −5 is in no table cell" in x for x in p)
     assert any("without its own verdict" in x for x in p)
@@ -387,6 +437,35 @@ def test_the_reference_and_intro_checks_catch_what_they_look_for(tmp_path):
     assert not intro_problems(mended, "smoke", results)
 
 
+def test_the_findings_and_summary_figure_checks_catch_what_they_look_for(tmp_path):
+    """A page with claims that does not end with "What this page found", or gives a verdict other
+    than the claims page's, and a landing page without its summary figure, or with one that does not
+    load, each fail, read by the browser from a page built to have them, and pass once mended."""
+    found = page_reader(tmp_path)
+    page = "generated/06_scheduler_comparison"
+    claim = "The optimal scheduler beats the baselines (by up to 55 %)"
+    claims = {"rows": [{"page": "06_scheduler_comparison", "claim": claim, "verdict": "inconclusive"},
+                       {"page": "06_scheduler_comparison", "claim": "context", "verdict": "measured"}]}
+    section = "<h2>9.5. What this page found</h2><ul><li><strong>{c}</strong> — {v}: our gain +1.0 %.</li></ul>"
+    missing = found("<h1>Schedulers</h1><h2>Algorithm 1</h2><p>The optimal scheduler.</p>")
+    assert any("does not end with a 'What this page found' section" in x for x in findings_problems(missing, page, claims))
+    last = found(section.format(c=claim, v="inconclusive") + "<h2>Afterwards</h2>")
+    assert any("does not end with" in x for x in findings_problems(last, page, claims))
+    wrong = found("<h1>Schedulers</h1>" + section.format(c=claim, v="held"))
+    assert any("says 'held'" in x for x in findings_problems(wrong, page, claims))
+    other = found("<h1>Schedulers</h1>" + section.format(c="Another claim", v="inconclusive"))
+    assert any("does not give the claim" in x for x in findings_problems(other, page, claims))
+    good = found("<h1>Schedulers</h1>" + section.format(c=claim, v="inconclusive"))
+    assert not findings_problems(good, page, claims)
+    assert not findings_problems(missing, "generated/01_system_model", claims)  # a page without claims
+
+    assert forest_problems(found("<p>No figure.</p>")) == ["the landing page has no summary figure (forest.svg)"]
+    broken = found("<figure><img src='forest.svg'><figcaption>Fig. 1</figcaption></figure>")
+    assert any("did not load or has no size" in x for x in forest_problems(broken))
+    (tmp_path / "forest.svg").write_text("<svg xmlns='http://www.w3.org/2000/svg' width='200' height='100'>"
+                                         "<rect width='200' height='100' fill='grey'/></svg>")
+    assert not forest_problems(found("<figure><img src='forest.svg'><figcaption>Fig. 1</figcaption></figure>"))
+
 
 def test_the_landing_page_is_filled_from_the_build(tmp_path, monkeypatch):
     """book/intro.md leaves no placeholder unfilled, states the profile's budgets and numbers its
@@ -414,7 +493,7 @@ def test_the_landing_page_is_filled_from_the_build(tmp_path, monkeypatch):
 
 if __name__ == "__main__":
     html_root, profile = Path(sys.argv[1]), sys.argv[2]
-    rep = check_book(ROOT, html_root, profile)
+    rep = check_book(ROOT, html_root.resolve(), profile)
     for page, p in rep.items():
         print(f"{page}: {len(p)} problem(s)")
         for x in p:
