@@ -29,7 +29,7 @@ from contextlib import contextmanager
 import numpy as np
 import torch
 
-from bench_dt_train import backbone_flops, matmul_flops_per_s, synthetic_dataset
+from bench_dt_train import backbone_flops, matmul_flops_per_s, synthetic_dataset, timed
 from uavdc_core import load_profile, provenance
 from uavdc_core.learn.crdt import CRDTLearner, DTConfig, WeightAverage, returns_to_go, sample_segments
 
@@ -45,15 +45,6 @@ KINDS = {
                     "aten::layer_norm", "aten::native_layer_norm", "aten::mish", "aten::relu", "aten::exp",
                     "aten::sqrt", "aten::fill_", "aten::zero_", "aten::square", "aten::cumsum", "aten::clamp"),
 }
-
-
-def cpu_seconds(fn, repeats: int) -> float:
-    """Process CPU seconds per call (all threads), after one call of warm-up."""
-    fn()
-    t = time.process_time()
-    for _ in range(repeats):
-        fn()
-    return (time.process_time() - t) / repeats
 
 
 def step_flops(learner: CRDTLearner, tokens: int, B: int) -> float:
@@ -101,7 +92,7 @@ def profile_step(learner: CRDTLearner, data, cfg: DTConfig, rng, steps: int) -> 
     """Self CPU time per step by operator kind, and total CPU time per step by phase (milliseconds)."""
     from torch.profiler import ProfilerActivity, profile, record_function
     rtg = returns_to_go(data)
-    average = WeightAverage(learner.model, 0.99) if cfg.ema else None
+    average = WeightAverage(learner.model, cfg.ema) if cfg.ema else None
 
     def one() -> None:
         with record_function("phase::sample"):
@@ -144,7 +135,7 @@ def method_cost(prof, method: str, repeats: int, rounds: int, profile_steps: int
         if average:
             average.update()
 
-    step_s = float(np.median([cpu_seconds(step, repeats) for _ in range(rounds)]))
+    step_s = float(np.median([timed(step, repeats, time.process_time) for _ in range(rounds)]))
     warmup_s = 0.0
     if learner.regularised and cfg.critic_warmup:  # its rate on a few steps: it does not grow with the budget
         n = min(cfg.critic_warmup, 20 * repeats)
@@ -173,14 +164,19 @@ def sac_cost(prof, timesteps: int) -> dict:
     from uavdc_core.learn import agents
     short = load_profile(prof.name, {"behaviour.sac.total_timesteps": timesteps, "behaviour.eval_every": 10 * timesteps})
     cfg = short.section("behaviour", agents.BehaviourConfig, variant="sac")
+    held = os.environ.get("UAVDC_CACHE")
     with tempfile.TemporaryDirectory() as tmp:
-        os.environ["UAVDC_CACHE"] = tmp
+        os.environ["UAVDC_CACHE"] = tmp  # a throw-away cache: the agent is trained, never found
         pr = cProfile.Profile()
         t, c = time.perf_counter(), time.process_time()
         pr.enable()
         agents.train_behaviour(short, "sac", seed=0)
         pr.disable()
         wall, cpu = time.perf_counter() - t, time.process_time() - c
+    if held is None:
+        os.environ.pop("UAVDC_CACHE")
+    else:
+        os.environ["UAVDC_CACHE"] = held
     stats = pstats.Stats(pr)
     cum = {f"{fn[0].rsplit('/', 1)[-1]}:{fn[2]}": v[3] for fn, v in stats.stats.items()}  # cumulative seconds
 

@@ -37,12 +37,14 @@ def synthetic_dataset(obs_dim: int, horizon: int, n_episodes: int = 20, seed: in
     return OfflineDataset.from_episodes(eps)
 
 
-def timed(fn, repeats: int) -> float:
-    fn()  # warm-up
-    t = time.perf_counter()
+def timed(fn, repeats: int, clock=time.perf_counter) -> float:
+    """Seconds per call of ``fn`` on ``clock`` (wall time; ``time.process_time`` for CPU time),
+    after one call of warm-up."""
+    fn()
+    t = clock()
     for _ in range(repeats):
         fn()
-    return (time.perf_counter() - t) / repeats
+    return (clock() - t) / repeats
 
 
 def breakdown(learner: CRDTLearner, b: dict, repeats: int) -> dict[str, float]:

@@ -50,7 +50,6 @@ class CRDTLearner:
                  rtg_scale: float, seed: int = 0):
         self.spec = dt_method(method)
         self.method, self.cfg, self.act_dim = method, cfg, act_dim
-        self.regularised = self.spec.regularised
         self.device = resolve_device(cfg.device, "dt.device")
         warn_if_emulated(cfg.precision, self.device.type)
         self.model = build_dt(method, cfg, obs_dim, act_dim, horizon, rtg_scale, seed)
@@ -67,6 +66,11 @@ class CRDTLearner:
                                                   weight_decay=0.0, foreach=True)
             self.target_dt = copy.deepcopy(self.model).eval().requires_grad_(False)
             share_frozen(self.target_dt, self.model)
+
+    @property
+    def regularised(self) -> bool:
+        """LLM-CRDT: the critics, the Q term of eq. (25) and the target networks take part."""
+        return self.spec.regularised
 
     def update(self, b: Batch) -> dict[str, float]:
         """One step of Algorithm 2 on a batch of segments; returns :data:`LOG_KEYS`."""
