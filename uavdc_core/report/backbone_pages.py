@@ -6,7 +6,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 from typing import Any
 
 import numpy as np
@@ -78,8 +78,10 @@ def lora_study(prof, ranks: list | None = None) -> LoraStudy:
     return LoraStudy(prof, ranks, dtcfg, trained_cfg)
 
 
+@cache
 def gpt2_counts() -> dict[Any, dict]:
-    """LLM-CRDT's parameters on the paper's GPT-2 (124M), N = 100, at each rank of its Table II."""
+    """LLM-CRDT's parameters on the paper's GPT-2 (124M), N = 100, at each rank of its Table II
+    (counted once a process: five tables and sentences of page 07 read them; none changes them)."""
     from transformers import GPT2Config
 
     from ..learn.crdt import count_parameters

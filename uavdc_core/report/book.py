@@ -210,17 +210,18 @@ FOUND_TAG = "found"
 FOUND_HEADING = "What this page found"
 
 
-def page_found(page: str, profile: str, r: dict | None) -> str | None:
+def page_found(page: str, profile: str, r: dict | None, forest: list | None = None) -> str | None:
     """The closing section of ``page``: one sentence per claim the claims page (results ``r``)
     judges on it, its verdict and ours against the paper's figure (the forest plot's per-seed gain
-    where the landing page's figure shows the claim); None for a page without claims."""
+    where the landing page's figure shows the claim); None for a page without claims. ``forest``:
+    the figure's rows (:func:`~.forest.forest_rows`), read here when not given."""
     from .forest import forest_rows, gain_words
     from .pages import doc_link
 
     rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
     if not rows:
         return None
-    gains = {f.claim: f for f in forest_rows(profile) if f.has_interval}
+    gains = {f.claim: f for f in (forest_rows(profile) if forest is None else forest) if f.has_interval}
     lines = [f"## {FOUND_HEADING}", ""]
     for row in rows:
         f = gains.get(row["claim"])
@@ -247,10 +248,13 @@ def write_page_verdicts(profile: str, pages: list[dict], out_dir: Path) -> list[
     (:func:`page_found`), for a page with claims."""
     import nbformat
 
+    from .forest import forest_rows
     from .pages import VERDICT_TAG
     from .results import load_results
 
     r = load_results(CLAIMS_PAGE, profile)
+    judged = any(row["verdict"] != "measured" for row in (r or {}).get("rows", []))
+    forest = forest_rows(profile) if judged else []  # read once for every page's closing section
     written = []
     for page in executed_pages(pages):
         path = Path(out_dir) / f"{page}.ipynb"
@@ -258,7 +262,7 @@ def write_page_verdicts(profile: str, pages: list[dict], out_dir: Path) -> list[
             continue
         nb = nbformat.read(path, as_version=4)
         cells = [c for c in nb.cells if VERDICT_TAG in c.metadata.get("tags", [])]
-        found = page_found(page, profile, r)
+        found = page_found(page, profile, r, forest)
         if not cells and not found:
             continue
         body = page_verdict(page, profile, r)

@@ -116,7 +116,7 @@ def load_results(page: str, profile) -> dict[str, Any] | None:
 
 @dataclass
 class PageResults:
-    """The results one page writes (:meth:`save`) and the claims page reads by attribute (:meth:`load`)."""
+    """The results one page writes (:meth:`save`) and the claims page reads by attribute (:class:`Results`)."""
     PAGE: ClassVar[str] = ""
     origin_keys: dict[str, Any] = field(default_factory=dict, kw_only=True, repr=False, compare=False)
     """What :func:`save_results` adds to a file: the page, profile, its sections, commit and machine."""
@@ -137,12 +137,6 @@ class PageResults:
                            f"({cls.__name__}): they were written by another version of the page; rebuild it")
         return cls(**{n: raw[n] for n in names if n in raw},
                    origin_keys={k: v for k, v in raw.items() if k not in names})
-
-    @classmethod
-    def load(cls, profile, page: str | None = None):
-        """The page's results at ``profile``, or None when the page has not run there."""
-        raw = load_results(page or cls.PAGE, profile)
-        return None if raw is None else cls.from_dict(raw, page)
 
     @property
     def profile_sections(self) -> dict[str, Any] | None:

@@ -6,8 +6,6 @@ pre-trained LLM, and whether twin critics regularise it (eq. 25), are its fields
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
-
 from ...checks import Checked, choice, integer, number, spec, text
 from ...provenance import PRECISIONS, resolve_precision
 
@@ -131,7 +129,3 @@ class DTConfig(Checked):
         super().__post_init__()
         if self.precision == "auto":
             object.__setattr__(self, "precision", resolve_precision("auto", self.device))
-
-    def for_method(self, method: str) -> dict[str, Any]:
-        """The fields that determine ``method``'s model (its part of a cache key)."""
-        return {k: v for k, v in self.to_dict().items() if method in self.ONLY.get(k, (method,))}
