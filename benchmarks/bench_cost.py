@@ -3,7 +3,8 @@
 For each decision transformer at a profile's settings (default ``cpu``, its per-method budgets):
 
 * the process CPU seconds of one step (median of ``--rounds`` timings of ``--repeats`` steps) and,
-  from it, of one whole model: ``steps`` x step + the critics' warm-up (LLM-CRDT);
+  from it, of one whole model: ``steps`` x step + the critics' warm-up (LLM-CRDT) + the compilation
+  (``dt.compile``, with a cold Inductor cache);
 * the step's FLOPs (the backbone's blocks, the encoder and decoder, and for LLM-CRDT the target DT's
   last-token pass and the critics) against this machine's matmul roofline at the backbone's shapes;
 * a ``torch.profiler`` breakdown of the step by phase of Algorithm 2 (sampling, the target DT, the
@@ -122,6 +123,31 @@ def profile_step(learner: CRDTLearner, data, cfg: DTConfig, rng, steps: int) -> 
             "profiled_self_ms": round(total / 1e3 / steps, 2)}
 
 
+def first_steps_cpu_s(step, n: int = 2) -> float:
+    """CPU seconds of a compiled learner's first ``n`` steps beyond ``n`` warm steps' cost: the
+    compilation, with Inductor's C++ compiler processes counted and its cache cold (a build's first
+    job of a method pays it; the later ones find the kernels in the project's cache)."""
+    import os
+    import tempfile
+
+    def cpu() -> float:
+        kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return time.process_time() + kids.ru_utime + kids.ru_stime
+
+    held = os.environ.get("TORCHINDUCTOR_CACHE_DIR")
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ["TORCHINDUCTOR_CACHE_DIR"] = tmp
+        t = cpu()
+        for _ in range(n):
+            step()
+        first = cpu() - t
+    if held is None:
+        os.environ.pop("TORCHINDUCTOR_CACHE_DIR")
+    else:
+        os.environ["TORCHINDUCTOR_CACHE_DIR"] = held
+    return max(0.0, first - n * timed(step, n, time.process_time))
+
+
 def method_cost(prof, method: str, repeats: int, rounds: int, profile_steps: int, roofline: dict) -> dict:
     cfg = prof.section("dt", DTConfig, variant=method)
     system = prof.system
@@ -135,6 +161,7 @@ def method_cost(prof, method: str, repeats: int, rounds: int, profile_steps: int
         if average:
             average.update()
 
+    compile_s = first_steps_cpu_s(step) if cfg.compile else 0.0
     step_s = float(np.median([timed(step, repeats, time.process_time) for _ in range(rounds)]))
     warmup_s = 0.0
     if learner.regularised and cfg.critic_warmup:  # its rate on a few steps: it does not grow with the budget
@@ -146,7 +173,8 @@ def method_cost(prof, method: str, repeats: int, rounds: int, profile_steps: int
     B, K = cfg.batch_size, cfg.context_len
     flops = step_flops(learner, B * 3 * K, B)
     out = {"steps": cfg.steps, "step_cpu_s": round(step_s, 4), "critic_warmup_cpu_s": round(warmup_s, 1),
-           "model_cpu_s": round(cfg.steps * step_s + warmup_s, 1), "step_GFLOP": round(flops / 1e9, 1),
+           "compile_cpu_s": round(compile_s, 1), "compile": cfg.compile,
+           "model_cpu_s": round(cfg.steps * step_s + warmup_s + compile_s, 1), "step_GFLOP": round(flops / 1e9, 1),
            **{f"fraction_of_{k}_roofline": round(flops / step_s / v, 3) for k, v in roofline.items()}}
     if profile_steps:
         out["profile"] = profile_step(learner, data, cfg, rng, profile_steps)

@@ -423,3 +423,42 @@ def test_a_callback_sees_every_step_and_changes_nothing(dataset, tiny_gpt2):
     assert [v for _, v in Steps.seen] == hooked.log["losses/dt"] == plain.log["losses/dt"]
     for (n, a), (_, b) in zip(plain.model.named_parameters(), hooked.model.named_parameters()):
         assert torch.equal(a, b), n
+
+
+def test_a_compiled_learner_trains_as_the_eager_one_and_saves_the_same_model(dataset, tmp_path):
+    """dt.compile: the DT's training forward and the critics run through torch.compile. The floats
+    round differently, but the run is the same run: the losses step for step agree to float noise,
+    the saved model has the eager one's tensors by name, and it reloads and flies. (The backbone has
+    no dropout, as SmolLM2 has none: compiled dropout draws its masks from Inductor's own stream.)"""
+    torch.manual_seed(0)
+    GPT2Model(GPT2Config(n_layer=2, n_embd=32, n_head=2, n_positions=128, vocab_size=64, resid_pdrop=0.0,
+                         embd_pdrop=0.0, attn_pdrop=0.0)).save_pretrained(tmp_path / "gpt2")
+    cfg = DTConfig(backbone=str(tmp_path / "gpt2"), context_len=4, batch_size=8, steps=6, lr=3e-3, critic_lr=1e-3,
+                   critic_warmup=3, lam_mode="normalised", device="cpu")
+    eager = train_dt("llm_crdt", dataset, cfg, seed=5)
+    fast = train_dt("llm_crdt", dataset, cfg.replace(compile=True), seed=5)
+    assert fast.model._compiled_call_impl is not None and eager.model._compiled_call_impl is None
+    assert all(c._compiled_call_impl is not None for c in fast.critics.critics)
+    for key in ("losses/dt", "losses/critic", "q/mean"):
+        np.testing.assert_allclose(fast.log[key], eager.log[key], rtol=1e-3, atol=1e-6, err_msg=key)
+    assert set(_trainable(fast)) == set(_trainable(eager))
+    fast.save(tmp_path / "compiled")
+    back = TrainedDT.load(tmp_path / "compiled")
+    for name, p in _trainable(back).items():
+        assert torch.equal(p, _trainable(fast)[name]), name
+    env = make_env(load_profile("smoke").system, 0)
+    assert np.isfinite(evaluate(back.controller(), env, [0])).all()
+
+
+def test_the_cosine_schedule_warms_up_then_decays_to_lr_final_at_the_last_step():
+    from uavdc_core.learn.crdt.learner import lr_factor
+    const = DTConfig(steps=100, warmup_steps=10)
+    assert [lr_factor(const, s) for s in (0, 4, 9, 50, 99)] == [0.1, 0.5, 1.0, 1.0, 1.0]
+    cos = const.replace(lr_schedule="cosine", lr_final=0.2)
+    f = [lr_factor(cos, s) for s in range(100)]
+    assert f[:10] == [lr_factor(const, s) for s in range(10)]        # the same warm-up
+    assert f[10] == 1.0 and f[99] == pytest.approx(0.2) and f[-1] == min(f[10:])
+    assert all(a >= b for a, b in zip(f[10:], f[11:]))                 # decays, never rises
+    assert f[10 + 89 // 2] == pytest.approx(0.2 + 0.8 * 0.5 * (1 + np.cos(np.pi * 44 / 89)))
+    with pytest.raises(ValueError, match="lr_schedule"):
+        DTConfig(lr_schedule="linear")

@@ -203,6 +203,12 @@ def truncate_layers(model: nn.Module, n_layers: int | None) -> nn.Module:
     return model
 
 
+ATTENTION = "eager"
+"""The backbones' attention kernel. A DT's sequences are 3K = 30 tokens: there the CPU's fused SDPA
+kernels cost more than the attention's arithmetic (an LLM-DT step at ``cpu``, AVX512+AMX: 0.181 s
+with the flash kernel, 0.159 s with SDPA's math kernel, 0.132 s eager; benchmarks/bench_cost.py)."""
+
+
 def load_backbone(name: str, n_layers: int | None = None, pretrained: bool = True,
                   cache_dir: str | None = None) -> tuple[nn.Module, BackboneInfo]:
     """The bare transformer (``AutoModel``: no LM head) of a backbone, optionally truncated.
@@ -222,12 +228,13 @@ def load_backbone(name: str, n_layers: int | None = None, pretrained: bool = Tru
     if pretrained:
         if arch == SMOLLM2:
             folder = smollm2_folder()
-            model = AutoModel.from_pretrained(folder, dtype=torch.float32)
+            model = AutoModel.from_pretrained(folder, dtype=torch.float32, attn_implementation=ATTENTION)
             source = f"{smollm2_gguf().name} (dequantised)"
         elif arch in GPT2_NAMES or Path(arch).is_dir():
             folder = _local_snapshot(arch, cache_dir) if arch in GPT2_NAMES else Path(arch)
             try:
-                model = AutoModel.from_pretrained(folder, local_files_only=True, dtype=torch.float32)
+                model = AutoModel.from_pretrained(folder, local_files_only=True, dtype=torch.float32,
+                                                  attn_implementation=ATTENTION)
             except (OSError, ValueError) as err:
                 raise _missing_weights_error(arch, err) from err
             source = str(folder)
@@ -240,7 +247,7 @@ def load_backbone(name: str, n_layers: int | None = None, pretrained: bool = Tru
         full = _n_layers(config)
         if n_layers is not None and isinstance(n_layers, int) and 1 <= n_layers <= full:
             config = _with_layers(config, n_layers)  # initialise only the blocks we keep
-        model = AutoModel.from_config(config, dtype=torch.float32)
+        model = AutoModel.from_config(config, dtype=torch.float32, attn_implementation=ATTENTION)
     model = model.float()
     truncate_layers(model, n_layers)
     info = BackboneInfo(name=arch, pretrained=pretrained, family=backbone_family(model.config),

@@ -1,14 +1,15 @@
 """The torch helpers that the decision transformers and the MLP baselines share: where a learner
-runs, its mixed precision, and freezing networks for one term of a loss."""
+runs, its mixed precision, compiling its networks, and freezing networks for one term of a loss."""
 from __future__ import annotations
 
+import os
 from contextlib import contextmanager
 from typing import Iterator
 
 import torch
 from torch import nn
 
-__all__ = ["resolve_device", "autocast", "frozen"]
+__all__ = ["resolve_device", "autocast", "compiled", "frozen"]
 
 
 def resolve_device(name: str, field: str = "device") -> torch.device:
@@ -26,6 +27,21 @@ def autocast(precision: str, device: torch.device):
     """bf16 autocast (AMX on a CPU that has it, tensor cores on a GPU) for ``precision == "bf16"``;
     otherwise a context that changes nothing."""
     return torch.autocast(device.type, dtype=torch.bfloat16, enabled=precision == "bf16")
+
+
+def compiled(module: nn.Module, enabled: bool = True) -> nn.Module:
+    """``module`` itself, its calls compiled by ``torch.compile`` (Inductor) where ``enabled``; its
+    parameters, state dict and other methods stay as they are. A training step's shapes never change,
+    so the graphs are static. Inductor fuses the elementwise operations and casts between the matmuls,
+    where an eager bf16 step spent most of its time (benchmarks/bench_cost.py); its kernels round
+    differently, so a config that compiles is a config of its own. The compiled kernels are kept in
+    the project's cache (``$TORCHINDUCTOR_CACHE_DIR``, default ``<cache>/inductor``): the jobs of a
+    build, and the next build, compile each graph once."""
+    if enabled:
+        from ..cache import cache_root
+        os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(cache_root() / "inductor"))
+        module.compile(dynamic=False)
+    return module
 
 
 @contextmanager

@@ -51,6 +51,8 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
                         # MB/J between checkpoints (LLM-DT seed 2: 1.38 at 400, 0.93 at 800; averaged 1.37, 1.45)
   precision: auto       # bf16 where the CPU has AMX or AVX512_BF16 (an LLM-CRDT step 0.81 -> 0.46 s), else fp32:
                         # emulated bf16 runs 40-60x slower than fp32 (uavdc_core.provenance)
+  compile: true         # torch.compile (Inductor) of the training forward and the critics, the eager attention kernel
+                        # and a fused AdamW: a step 0.18-0.25 s -> 0.10-0.16 s (AVX512+AMX; benchmarks/bench_cost.py)
   lr: 1.0e-3            # the paper's 1e-5 is for 1000 epochs; 300 steps at 3e-4 learned only the mean action
   lr_backbone: 3.0e-4   # the trainable backbone part (LoRA adapters; all of DT's random backbone) moves slower
   warmup_steps: 50

@@ -6,10 +6,10 @@ pre-trained LLM, and whether twin critics regularise it (eq. 25), are its fields
 from __future__ import annotations
 
 from dataclasses import dataclass
-from ...checks import Checked, choice, integer, number, spec, text
+from ...checks import Checked, choice, flag, integer, number, spec, text
 from ...provenance import PRECISIONS, resolve_precision
 
-__all__ = ["DTMethod", "DT_METHODS", "METHODS", "LAM_MODES", "DTConfig", "dt_method"]
+__all__ = ["DTMethod", "DT_METHODS", "METHODS", "LAM_MODES", "LR_SCHEDULES", "DTConfig", "dt_method"]
 
 
 @dataclass(frozen=True)
@@ -31,6 +31,7 @@ DT_METHODS = {m.name: m for m in (
 )}
 METHODS = tuple(DT_METHODS)
 LAM_MODES = ("literal", "normalised")
+LR_SCHEDULES = ("constant", "cosine")
 
 
 def dt_method(name: str) -> DTMethod:
@@ -73,6 +74,11 @@ class DTConfig(Checked):
     """Clip the global gradient norm of each optimiser's parameters (the original DT's 0.25)."""
     warmup_steps: int = spec(0, integer(0))
     """Linear learning-rate warm-up of the DT."""
+    lr_schedule: str = spec("constant", choice(*LR_SCHEDULES))
+    """After the warm-up: 'constant', or 'cosine' down to ``lr_final`` times the rate at the last
+    step (:func:`~.learner.lr_factor`)."""
+    lr_final: float = spec(0.1, number(0, 1))
+    """The cosine schedule's last learning rate, as a fraction of ``lr`` (and of ``lr_backbone``)."""
     gamma: float = spec(0.99, number(0, 1, high_open=True))
     """Discount of the n-step TD target, eq. (23)."""
     rho: float = spec(0.005, number(0, 1, low_open=True))
@@ -115,6 +121,10 @@ class DTConfig(Checked):
     device computes it natively, fp32 elsewhere (:func:`uavdc_core.provenance.resolve_precision`).
     'auto' is resolved when the config is made, so a job's key and record hold the precision
     that ran."""
+    compile: bool = spec(False, flag())
+    """Compile the DT's training forward (and with it its backward) and the critics with
+    ``torch.compile`` (:func:`~..torch_support.compiled`). The controller, which flies one slot at a
+    time, stays eager."""
     torch_threads: int = spec(1, integer(1))
     """torch threads of the job (part of its key: results depend on the thread count)."""
 

@@ -13,6 +13,7 @@ values skip: ``critic_reward_scale`` (:meth:`CRDTLearner.scaled`), ``critic_upda
 from __future__ import annotations
 
 import copy
+import math
 
 import numpy as np
 import torch
@@ -22,12 +23,12 @@ from ...data.offline_data import OfflineDataset
 from ...provenance import warn_if_emulated
 from ..dt import DecisionTransformer
 from ..networks import soft_update
-from ..torch_support import autocast, frozen, resolve_device
+from ..torch_support import autocast, compiled, frozen, resolve_device
 from .build import build_critics, build_dt, critic_autocast, q1, share_frozen
 from .config import DTConfig, dt_method
 from .segments import discounted_returns, masked_mean, n_step_td_targets, view_rows
 
-__all__ = ["LOG_KEYS", "WARMUP_KEY", "CRDTLearner", "make_optimizer", "soft_update_trainable"]
+__all__ = ["LOG_KEYS", "WARMUP_KEY", "CRDTLearner", "lr_factor", "make_optimizer", "soft_update_trainable"]
 
 LOG_KEYS = ("losses/action_mse", "losses/dt", "losses/critic", "losses/q_term", "q/mean", "q/std")
 """What :meth:`CRDTLearner.update` logs each step (NaN where a method has no critic)."""
@@ -55,17 +56,19 @@ class CRDTLearner:
         self.model = build_dt(method, cfg, obs_dim, act_dim, horizon, rtg_scale, seed)
         self.model.to(self.device).train()
         self.optim = make_optimizer(self.model, cfg)
-        self.warmup = torch.optim.lr_scheduler.LambdaLR(
-            self.optim, lambda s: min(1.0, (s + 1) / max(1, cfg.warmup_steps)))
+        self.schedule = torch.optim.lr_scheduler.LambdaLR(self.optim, lambda s: lr_factor(cfg, s))
         self.actor_params = [p for g in self.optim.param_groups for p in g["params"]]
         self.critics = self.target_critics = self.target_dt = self.critic_optim = None
         if self.regularised:
             self.critics = build_critics(cfg, obs_dim, act_dim, seed).to(self.device)
             self.target_critics = copy.deepcopy(self.critics).requires_grad_(False)
             self.critic_optim = torch.optim.AdamW(self.critics.parameters(), lr=cfg.critic_lr,
-                                                  weight_decay=0.0, foreach=True)
+                                                  weight_decay=0.0, fused=True)
             self.target_dt = copy.deepcopy(self.model).eval().requires_grad_(False)
             share_frozen(self.target_dt, self.model)
+            for critic in (*self.critics.critics, *self.target_critics.critics):
+                compiled(critic, cfg.compile)
+        compiled(self.model, cfg.compile)  # after the copies: the target DT flies last_action only
 
     @property
     def regularised(self) -> bool:
@@ -136,7 +139,7 @@ class CRDTLearner:
         loss.backward()
         nn.utils.clip_grad_norm_(self.actor_params, self.cfg.grad_clip)
         self.optim.step()
-        self.warmup.step()
+        self.schedule.step()
         row["losses/dt"] = dt_loss.item()
         row["losses/action_mse"] = row["losses/dt"] / self.act_dim  # per action component
         return row
@@ -203,16 +206,29 @@ class CRDTLearner:
         return b["returns_to_go"], b["states"], b["actions"], b["timesteps"], b["mask"]
 
 
+def lr_factor(cfg: DTConfig, step: int) -> float:
+    """The DT's learning rate at ``step`` as a fraction of its configured one: a linear warm-up over
+    ``warmup_steps``, then constant (``lr_schedule: constant``) or a cosine from 1 down to
+    ``lr_final`` at the last step (``cosine``, as most DT trainers decay, so that the last iterate
+    settles instead of jumping)."""
+    warm = min(1.0, (step + 1) / max(1, cfg.warmup_steps))
+    if cfg.lr_schedule == "constant":
+        return warm
+    progress = min(1.0, max(0.0, (step - cfg.warmup_steps) / max(1, cfg.steps - 1 - cfg.warmup_steps)))
+    return warm * (cfg.lr_final + (1.0 - cfg.lr_final) * 0.5 * (1.0 + math.cos(math.pi * progress)))
+
+
 def make_optimizer(model: DecisionTransformer, cfg: DTConfig) -> torch.optim.Optimizer:
     """AdamW over the DT's trainable parameters: the encoder and decoder at ``lr``, the trainable
     backbone part (LoRA adapters, or every weight of the plain DT) at ``lr_backbone`` or ``lr``.
-    foreach: the per-tensor loop's arithmetic in fewer kernel calls."""
+    fused: the whole update in one kernel a parameter group (a DT step at ``cpu``, AVX512+AMX:
+    0.186 -> 0.176 s against the per-tensor loops of ``foreach``)."""
     backbone = [p for p in model.transformer.parameters() if p.requires_grad]
     heads = [p for p in model.encoder_parameters() + model.decoder_parameters() if p.requires_grad]
     groups = [{"params": heads, "lr": cfg.lr}]
     if backbone:
         groups.append({"params": backbone, "lr": cfg.lr_backbone or cfg.lr})
-    return torch.optim.AdamW(groups, weight_decay=cfg.weight_decay, foreach=True)
+    return torch.optim.AdamW(groups, weight_decay=cfg.weight_decay, fused=True)
 
 
 @torch.no_grad()
