@@ -89,6 +89,7 @@ studies:                # Section V studies (uavdc_core.pipeline.studies), at re
     dt.llm_dt.steps: 120            # the main comparison's per-method budgets would replace dt.steps
     dt.llm_crdt.steps: 120
     dt.warmup_steps: 20
+    dt.compile: false               # 120 steps of batch 8 take less time than compiling them
   n_devices: [50, 150]              # two points a sweep (three for the height: its claim is a peak)
   d_max: [10.0, 30.0]
   omega_max: [0.6, 1.2]
