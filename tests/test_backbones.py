@@ -139,7 +139,10 @@ def test_lora_parameter_table_of_the_paper():
         assert counts[r]["backbone"] == counts[0]["backbone"]
     assert counts[0]["trainable"] == counts[0]["total"] - counts[0]["backbone"]
     full = count_parameters(GPT2Config(), 100, "full")
-    assert full["trainable"] == full["total"] == counts[0]["total"]
+    assert full["total"] == counts[0]["total"]
+    # the token embeddings count in the total, as the paper counts them, but never train (inputs_embeds)
+    assert full["token_embeddings"] == counts[0]["token_embeddings"] == 50_257 * 768
+    assert full["trainable"] == full["used"] == full["total"] - full["token_embeddings"]
 
 
 def test_count_parameters_matches_a_real_model(tmp_path):

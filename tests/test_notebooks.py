@@ -203,7 +203,8 @@ def test_lora_page_parameter_counts(smoke_book):
     assert r["gpt2_increments_match_paper"] is True
     base = r["gpt2_counts"]["0"]["total"]
     assert [r["gpt2_counts"][k]["total"] - base for k in ("8", "16", "24", "32")] == [442_368, 884_736, 1_327_104, 1_769_472]
-    assert r["trained_counts"]["full"]["trainable_fraction"] == 1.0
+    full = r["trained_counts"]["full"]
+    assert full["trainable"] == full["used"] == full["total"] - full["token_embeddings"] > 0
     assert r["trained_counts"]["0"]["lora"] == 0
 
 

@@ -136,7 +136,10 @@ def gpt2_text() -> Text:
         f"parameter trainable, so our total at full fine-tuning is our total at $r = 0$ ({gpt2['full']['total']:,}). The "
         f"paper's Table II gives {theirs['full'][1]:,} instead, {full_added:,} more than its own $r = 0$ row and "
         f"{theirs['full'][1] / n_gpt2:.1f} times the {n_gpt2:,} parameters of GPT-2 itself; hence our "
-        f"{offset['full']:+,} in that row. The paper does not say what its full-fine-tuning row counts.")
+        f"{offset['full']:+,} in that row. The paper does not say what its full-fine-tuning row counts. Our trainable "
+        f"share at full fine-tuning is {100 * gpt2['full']['trainable_fraction']:.1f} %, not 100 %: GPT-2's "
+        f"token-embedding table ({gpt2['full']['token_embeddings']:,} parameters) is counted in the total, as the "
+        "paper counts it, but never trains, because the DT feeds the backbone its own tokens (`inputs_embeds`).")
 
 
 def ranks_table(s: LoraStudy) -> Shown:
@@ -210,18 +213,31 @@ PAPER_TABLE_III = {"gpt2": "124M", "gpt2-medium": "355M", "gpt2-large": "774M", 
 GPT2_SHOWN = {"gpt2": "GPT-2", "gpt2-medium": "GPT-2 Medium", "gpt2-large": "GPT-2 Large", "gpt2-xl": "GPT-2 XL"}
 
 
-def describe(name: str, n_layers: int | None = None) -> dict[str, Any]:
-    """A backbone's configuration (cut to ``n_layers``) as a row of page 08's table, its parameters
-    counted without weights."""
+def backbone_parameters(name: str, n_layers: int | None = None) -> tuple[int, int]:
+    """A backbone's parameters (cut to ``n_layers``), counted without weights: all of them, as the
+    paper's Table III counts, and those of its token-embedding table, which a DT never reads."""
     import torch
     from transformers import AutoModel
 
-    from ..learn.backbones import backbone_config, weights_available
+    from ..learn.backbones import backbone_config
+    from ..learn.crdt import TOKEN_EMBEDDINGS
     cfg = backbone_config(name)
     if n_layers:
         cfg.num_hidden_layers = n_layers
     with torch.device("meta"):
-        n = sum(p.numel() for p in AutoModel.from_config(cfg).parameters())
+        named = list(AutoModel.from_config(cfg).named_parameters())
+    return (sum(p.numel() for _, p in named),
+            sum(p.numel() for n, p in named if n.endswith(TOKEN_EMBEDDINGS)))
+
+
+def describe(name: str, n_layers: int | None = None) -> dict[str, Any]:
+    """A backbone's configuration (cut to ``n_layers``) as a row of page 08's table, its parameters
+    counted without weights."""
+    from ..learn.backbones import backbone_config, weights_available
+    cfg = backbone_config(name)
+    if n_layers:
+        cfg.num_hidden_layers = n_layers
+    n, _ = backbone_parameters(name, n_layers)
     return {"#params, ours": f"{n / 1e6:.0f}M", "#layers": cfg.num_hidden_layers, "hidden size": cfg.hidden_size,
             "#heads": cfg.num_attention_heads, "weights here": "yes" if weights_available(name) else "no"}
 
@@ -297,11 +313,14 @@ def backbones_table(c: ContextStudy) -> Table:
 
 
 def depth_text(c: ContextStudy) -> Text:
-    cut = {n: describe("smollm2", n)["#params, ours"] for n in c.layers}
+    cut = {n: backbone_parameters("smollm2", n) for n in c.layers}
+    table = next(iter(cut.values()))[1]
     t = PAPER_TABLE_III
     return Text(f"This page's size axis is not the paper's. Each GPT-2 of the paper's Table III "
                 f"({t['gpt2']}–{t['gpt2-xl']}) is a model pre-trained whole at its size. SmolLM2-135M cut to its first "
-                f"{' or '.join(f'{n} ({cut[n]} parameters)' for n in c.layers)} of {c.full_layers} layers is not a "
+                f"{' or '.join(f'{n} ({(cut[n][0] - cut[n][1]) / 1e6:.1f}M parameters)' for n in c.layers)} of "
+                f"{c.full_layers} layers (not counting its token-embedding table of {table / 1e6:.1f}M, which the DT "
+                "never reads: it feeds the backbone its own tokens) is not a "
                 "pre-trained model of that size: its layers were trained as the bottom of a deeper network whose upper "
                 "layers are dropped here, so a deeper cut adds pre-trained layers, never the scale of pre-training. The "
                 "paper's claim about larger backbones is therefore approached here by depth only.")

@@ -28,7 +28,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # a facade: its modules decide results (see cache.code_version)
 
 from .averaging import WeightAverage
-from .build import build_critics, build_dt, critic_autocast
+from .build import TOKEN_EMBEDDINGS, build_critics, build_dt, critic_autocast
 from .checkpoint import TrainedDT, trainable_state
 from .config import DT_METHODS, LAM_MODES, METHODS, DTConfig, DTMethod, dt_method
 from .control import DEFAULT_FACTORS, DTController, QGuidedController
@@ -42,6 +42,6 @@ from .training import (AveragedWeights, Callback, HalfCheckpoint, LearningCurve,
 __all__ = ["METHODS", "DT_METHODS", "DTMethod", "dt_method", "LAM_MODES", "LOG_KEYS", "WARMUP_KEY", "DTConfig",
            "TrainedDT", "DTController", "QGuidedController", "DEFAULT_FACTORS", "CRDTLearner", "WeightAverage",
            "train_dt", "prepare", "Run", "Callback", "AveragedWeights", "StepTimeReport", "LearningCurve",
-           "HalfCheckpoint", "build_dt", "build_critics", "critic_autocast", "trainable_state",
+           "HalfCheckpoint", "TOKEN_EMBEDDINGS", "build_dt", "build_critics", "critic_autocast", "trainable_state",
            "sample_segments", "returns_to_go", "discounted_returns", "n_step_td_targets", "masked_mean",
            "count_parameters", "parameter_counts", "train_job", "load_job"]

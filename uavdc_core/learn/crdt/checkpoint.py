@@ -64,7 +64,9 @@ class TrainedDT:
 
     @property
     def n_total(self) -> int:
-        return int(self.parameter_counts["total"])
+        """The parameters the model uses: the backbone's token-embedding table, never read (the DT
+        feeds ``inputs_embeds``), is not among them (SmolLM2's is 28 M of a one-block DT's 32 M)."""
+        return int(self.parameter_counts["used"])
 
     def q1(self, states: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Q_phi1(s, a) of the trained critics in the rewards' units (MB/J)."""

@@ -11,6 +11,7 @@ from torch import nn
 from ..backbones import apply_lora, backbone_family
 from ..dt import DecisionTransformer
 from ..networks import CriticEnsemble
+from .build import TOKEN_EMBEDDINGS
 
 __all__ = ["count_parameters", "parameter_counts"]
 
@@ -25,7 +26,11 @@ def count_parameters(backbone_config, n_devices: int, lora_rank: int | str, lora
     :param lora_rank: r (0: frozen backbone, no adapters) or ``"full"``.
     :return: ``backbone`` (pre-trained weights, adapters excluded), ``lora``, ``encoder``,
         ``decoder``, ``critics`` (the two online critics; targets are copies, not parameters of
-        the model), ``total``, ``trainable`` and ``trainable_fraction``.
+        the model), ``total`` (every parameter, as the paper's Table II counts them),
+        ``token_embeddings`` (the backbone's token-embedding table, part of ``total`` but never
+        read: the DT feeds ``inputs_embeds``), ``used`` (``total`` without them), ``trainable``
+        (the parameters that train, never the token embeddings) and ``trainable_fraction``
+        (``trainable`` / ``total``, the paper's share).
     """
     from transformers import AutoModel
     obs_dim = 2 + 2 * int(n_devices)
@@ -47,6 +52,9 @@ def parameter_counts(model: DecisionTransformer, critics: nn.Module | None) -> d
     n["decoder"] = sum(p.numel() for p in model.decoder_parameters())
     n["critics"] = sum(p.numel() for p in critics.parameters()) if critics is not None else 0
     n["total"] = sum(p.numel() for p in model.parameters()) + n["critics"]
-    n["trainable"] = sum(p.numel() for p in model.parameters() if p.requires_grad) + n["critics"]
+    n["token_embeddings"] = sum(p.numel() for name, p in model.named_parameters() if name.endswith(TOKEN_EMBEDDINGS))
+    n["used"] = n["total"] - n["token_embeddings"]
+    n["trainable"] = sum(p.numel() for name, p in model.named_parameters()
+                         if p.requires_grad and not name.endswith(TOKEN_EMBEDDINGS)) + n["critics"]
     n["trainable_fraction"] = n["trainable"] / n["total"]
     return n
