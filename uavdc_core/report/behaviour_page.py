@@ -11,7 +11,7 @@ from .views import Figure, Table
 from ..pipeline import experiments as ex
 
 __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares", "heading_figure", "heading_table",
-           "methods_table"]
+           "methods_figure", "methods_table"]
 
 
 def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
@@ -100,18 +100,33 @@ def heading_table(shares: dict[str, dict[str, float]]) -> Table:
                          "a uniform heading.")
 
 
+def methods_figure(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_method_bars
+    ev = prof.evaluation
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    plot_method_bars(ax, summary, {"planner (full knowledge)": ref["planner"]["mean"],
+                                   "efficiency ceiling": ref["upper_bound"]["mean"]})
+    return Figure(fig, "p02-methods",
+                  "Energy efficiency of the methods of this page on the evaluation episodes: bars are the mean over "
+                  "training seeds, dots each seed's model, error bars the 95 % confidence interval over training seeds "
+                  f"(clipped at zero); {len(ev.train_seeds)} training seeds, {ev.episodes} evaluation episodes, last "
+                  "checkpoints. Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")
+
+
 def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
     bound, episodes = ref["upper_bound"]["mean"], prof.evaluation.episodes
     rows = {ex.LABELS[m]: {"energy efficiency (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"], "seeds": s["n"],
-                           "share of the bound (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"],
+                           "share of the ceiling (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"],
                            "trainable params": s["n_trainable"]}
             for m, s in summary.items()}
     for name in ("random", "planner"):
         rows[name] = {"energy efficiency (MB/J)": ref[name]["mean"], "95 % CI (MB/J)": ref[name]["ci95"],
-                      "seeds": f"{episodes} episodes", "share of the bound (%)": 100 * ref[name]["mean"] / bound}
-    rows["upper bound"] = {"energy efficiency (MB/J)": bound, "share of the bound (%)": 100.0}
+                      "seeds": f"{episodes} episodes", "share of the ceiling (%)": 100 * ref[name]["mean"] / bound}
+    rows["efficiency ceiling"] = {"energy efficiency (MB/J)": bound, "share of the ceiling (%)": 100.0}
     return Table(rows, index="method",
-                 fmt={"share of the bound (%)": "{:.1f}", "train time (s)": "{:.0f}", "trainable params": "{:,}"},
+                 fmt={"share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}", "trainable params": "{:,}"},
                  caption="Every method of this page on the same evaluation episodes; the intervals of the learned "
                          "methods are over training seeds, those of the two reference policies over evaluation "
                          "episodes.", name="p02-methods")

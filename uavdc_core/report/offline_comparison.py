@@ -73,7 +73,7 @@ def methods_figure(c: MainComparison) -> Figure:
     ev, shown = c.profile.evaluation, shown_paper(c)
     fig, ax = plt.subplots(figsize=(7, 4))
     plot_method_bars(ax, c.summary, {"planner (full knowledge)": c.reference["planner"]["mean"],
-                                     "upper bound": c.upper_bound}, shown)
+                                     "efficiency ceiling": c.upper_bound}, shown)
     return Figure(fig, "p03-methods",
                   "Energy efficiency of the eight methods on the evaluation episodes: bars are the mean over "
                   f"{len(ev.train_seeds)} training seeds, dots each seed's model, error bars the 95 % confidence interval "
@@ -87,19 +87,19 @@ def methods_table(c: MainComparison) -> Table:
     versus = lambda m, s: ({"the paper (MB/J)": shown.get(m), "ours − the paper": s["mean"] - shown[m] if m in shown  # noqa: E731
                             else None} if shown else {})
     rows = {ex.LABELS[m]: {"ours (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"], **versus(m, s), "seeds": s["n"],
-                           "share of the bound (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"]}
+                           "share of the ceiling (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"]}
             for m, s in c.summary.items()}
     rows["planner (full knowledge)"] = {"ours (MB/J)": planner["mean"], "95 % CI (MB/J)": planner["ci95"],
                                         "seeds": f"{ev.episodes} episodes",
-                                        "share of the bound (%)": 100 * planner["mean"] / bound}
+                                        "share of the ceiling (%)": 100 * planner["mean"] / bound}
     rows["SAC datasets (behaviour)"] = {"ours (MB/J)": data["mean"], "95 % CI (MB/J)": data["ci95"], "seeds": data["n"],
-                                        "share of the bound (%)": 100 * data["mean"] / bound}
-    rows["upper bound"] = {"ours (MB/J)": bound, "share of the bound (%)": 100.0}
+                                        "share of the ceiling (%)": 100 * data["mean"] / bound}
+    rows["efficiency ceiling"] = {"ours (MB/J)": bound, "share of the ceiling (%)": 100.0}
     return Table(rows, index="method", fmt={"the paper (MB/J)": "{:.4f}", "ours − the paper": "{:+.3f}",
-                                            "share of the bound (%)": "{:.1f}", "train time (s)": "{:.0f}"},
+                                            "share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}"},
                  caption="The eight methods, the planner, the SAC datasets' own episodes and the ceiling: "
                          + ("ours beside the paper's where it states one" if shown else
-                            "ours alone: the paper measured Table I's system, and this build runs "
+                            "ours alone: the paper measured Table I's system, and these were measured at "
                             f"{pages.system_words(c.profile.system)}")
                          + "; intervals over training seeds (the datasets: the mean return of each seed's dataset; "
                          "the planner: over evaluation episodes).", name="p03-methods")

@@ -10,12 +10,13 @@ import numpy as np
 
 from ..sim.config import SystemConfig
 from ..sim.physics import achievable_rate, channel_gain, dbm_to_watt, max_range_speed, min_power_speed, propulsion_power
+from .panel_scale import cap_error_bars, cut_words, error_bars  # the axis every efficiency panel shares
 
 __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "table", "plot_learning_curves",
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
            "STYLE", "REFERENCE_STYLE", "SCHEDULER_STYLE", "SWEEP_AXIS", "MARKERS", "label", "legend_problems",
            "plot_schedulers", "plot_dataset_quality", "cut_words", "SCHEDULER_NAMES", "plot_scheduler_bars",
-           "system_settings_figure", "error_bars"]
+           "system_settings_figure", "error_bars", "reference_key"]
 
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*", "<", ">"]
 
@@ -34,7 +35,7 @@ STYLE: dict[str, dict] = {
 # The references (not learned): black and grey, dashed or dotted, no markers.
 REFERENCE_STYLE: dict[str, dict] = {
     "planner": {"color": "k", "ls": "--", "lw": 1.2},
-    "upper bound": {"color": "0.45", "ls": ":", "lw": 1.5},
+    "efficiency ceiling": {"color": "0.45", "ls": ":", "lw": 1.5},
     "random": {"color": "0.6", "ls": "-.", "lw": 1.2},
 }
 # Page 06's schedulers (the UAV flown by LLM-CRDT): Algorithm 1, the paper's, in LLM-CRDT's emphasis;
@@ -143,6 +144,11 @@ def style(name: str, i: int = 0) -> dict:
     return {"marker": MARKERS[i % len(MARKERS)], "lw": 1.5, "ms": 6, "label": name}
 
 
+def reference_key(name: str) -> str:
+    """The look of a reference line, from its name: the efficiency ceiling, the planner or the random policy."""
+    return "efficiency ceiling" if "ceiling" in name else ("planner" if "planner" in name else "random")
+
+
 def legend_outside(ax, where: str = "right", ncol: int = 1) -> None:
     """A legend beside the axes (or below a figure), never over the data."""
     handles, labels = ax.get_legend_handles_labels()
@@ -241,13 +247,6 @@ def table(rows: dict, columns: list[str] | None = None, fmt: str | dict = "{:.3f
     return Markdown(f":::{{table}} {caption.strip()}\n{label_line}:align: {align}\n\n{body}\n:::\n")
 
 
-def error_bars(means, cis):
-    """Error bars of 95 % intervals, clipped at zero (an efficiency is never negative)."""
-    lo = [0.0 if ci is None or np.isnan(ci) else min(ci, max(m, 0.0)) for m, ci in zip(means, cis)]
-    hi = [0.0 if ci is None or np.isnan(ci) else ci for ci in cis]
-    return np.array([lo, hi])
-
-
 def _budget_x(steps: np.ndarray, x: str) -> np.ndarray:
     return steps / steps[-1] if x == "fraction" and len(steps) and steps[-1] > 0 else steps
 
@@ -325,33 +324,25 @@ def plot_method_bars(ax, summary: dict, reference: dict | None = None, paper: di
             ax.plot(np.full(len(vals), i) + np.linspace(-0.15, 0.15, len(vals)), vals, ".", color="k", ms=4,
                     label="one training seed" if i == 0 else None, zorder=5)
     for name, value in (reference or {}).items():
-        key = "upper bound" if "bound" in name else ("planner" if "planner" in name else "random")
-        ax.axhline(value, **{**REFERENCE_STYLE[key], "label": name})
+        ax.axhline(value, **{**REFERENCE_STYLE[reference_key(name)], "label": name})
     for m, value in (paper or {}).items():
         if m in names:
             ax.plot(names.index(m), value, "D", mfc="none", mec="k", ms=8, label=f"the paper: {label(m)}")
     ax.set_xticks(x, [label(m) for m in names], rotation=30, ha="right")
     ax.set_ylabel(EFFICIENCY)
-    ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3, axis="y")
+    cap_error_bars(ax)
     legend_outside(ax)
-
-
-def _top(means: list[float], margin: float = 1.15) -> float:
-    """The top of an efficiency axis: above every mean and reference line, but not stretched to a
-    wide error bar, which would squash every curve into the bottom of the panel."""
-    finite = [m for m in means if m is not None and np.isfinite(m)]
-    return margin * max(finite) if finite and max(finite) > 0 else 1.0
 
 
 def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, ylabel: str = EFFICIENCY,
                legend: bool = True, styles: dict | None = None, dodge: float = 0.0) -> int:
     """Lines with markers over a swept value, one per series, 95 % CI error bars clipped at zero;
     the x ticks are the swept values. The y axis spans the means and reference lines: an error bar
-    that reaches above it is cut at the top of the panel.
+    that reaches far above it is cut at the top of the panel (:func:`~.panel_scale.cap_error_bars`).
 
     :param points: {series name (a method key or a label): {x value: {"mean": ..., "ci95": ...}}}.
-    :param reference: the same shape, drawn dashed (the planner, the upper bound).
+    :param reference: the same shape, drawn dashed (the planner, the efficiency ceiling).
     :param styles: {series name: style keywords} for series that are not methods.
     :param dodge: shift of each series along x, as a share of the smallest gap between x values,
         so that series that coincide stay visible.
@@ -359,38 +350,25 @@ def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, yla
     """
     xs_all = sorted({float(x) for series in points.values() for x in series})
     gap = min(np.diff(xs_all)) if len(xs_all) > 1 else 1.0
-    tops: list[float] = []
-    bars: list[float] = []
     for i, (name, series) in enumerate(points.items()):
         shift = dodge * gap * (i - (len(points) - 1) / 2)
         xs = [float(x) + shift for x in series]
         means = [series[x]["mean"] for x in series]
         yerr = error_bars(means, [series[x]["ci95"] for x in series])
-        tops += means
-        bars += list(np.asarray(means) + yerr[1])
         kw = {**style(name, i), **((styles or {}).get(name, {}))}
         ax.errorbar(xs, means, yerr=yerr, capsize=3, **kw)
     for name, series in (reference or {}).items():
-        key = "upper bound" if "bound" in name else ("planner" if "planner" in name else "random")
-        ys = [series[x]["mean"] for x in series]
-        tops += ys
-        ax.plot([float(x) for x in series], ys, **{**REFERENCE_STYLE[key], "label": name})
+        ax.plot([float(x) for x in series], [series[x]["mean"] for x in series],
+                **{**REFERENCE_STYLE[reference_key(name)], "label": name})
     if xs_all:
         ax.set_xticks(xs_all, [f"{t:g}" for t in xs_all])
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    top = _top(tops)
-    ax.set_ylim(0, top)
     ax.grid(alpha=0.3)
+    cut = cap_error_bars(ax)
     if legend:
         legend_outside(ax)
-    return int(sum(b > top for b in bars))
-
-
-def cut_words(n: int) -> str:
-    """The caption's sentence for the error bars :func:`plot_sweep` cut at the top of a panel."""
-    return (f" {n} error bar{'s' * (n > 1)} reach{'es' * (n == 1)} above the panel and {'are' if n > 1 else 'is'} "
-            "cut at its top, so that the means stay readable." if n else "")
+    return len(cut)
 
 
 def plot_system_settings(axes, sweeps: dict) -> int:
@@ -403,7 +381,7 @@ def plot_system_settings(axes, sweeps: dict) -> int:
     cut = 0
     for k, (ax, (sweep, r)) in enumerate(zip(np.ravel(axes), sweeps.items())):
         reference = {"planner (full knowledge)": {v: ref["planner"] for v, ref in r["reference"].items()},
-                     "upper bound": {v: ref["upper_bound"] for v, ref in r["reference"].items()}}
+                     "efficiency ceiling": {v: ref["upper_bound"] for v, ref in r["reference"].items()}}
         cut += plot_sweep(ax, r["methods"], SWEEP_AXIS[sweep], reference, legend=False)
         ax.set_title(f"({'abcd'[k]})", loc="left")
     legend_outside(np.ravel(axes)[0], where="below", ncol=5)
@@ -418,18 +396,17 @@ def plot_schedulers(axes, res: dict, values: list, xlabel: str) -> int:
     :param res: {value: {scheduler: {"llm_crdt": summary, "planner": summary}}}.
     :returns: how many error bars are cut at the top.
     """
-    cut = 0
     for ax, ctrl, title in zip(axes, ("llm_crdt", "planner"), ("LLM-CRDT flying", "the planner flying")):
         points = {SCHEDULER_NAMES[s]: {v: res[v][s][ctrl] for v in values} for s in SCHEDULER_STYLE}
         styles = {SCHEDULER_NAMES[s]: kw for s, kw in SCHEDULER_STYLE.items()}
-        cut += plot_sweep(ax, points, xlabel, legend=False, styles=styles, dodge=0.04)
+        plot_sweep(ax, points, xlabel, legend=False, styles=styles, dodge=0.04)
         ax.set_title(title, loc="left")
-    top = max(ax.get_ylim()[1] for ax in axes)
-    for ax in axes:
-        ax.set_ylim(0, top)
+    if not axes[0].get_shared_y_axes().joined(axes[0], axes[1]):
+        axes[1].sharey(axes[0])  # one scale for both fliers
     axes[1].set_ylabel("")
+    cut = cap_error_bars(axes[0].figure)
     legend_outside(axes[0], where="below", ncol=4)
-    return cut
+    return len(cut)
 
 
 def plot_dataset_quality(ax, q: dict, methods: list[str]) -> None:
@@ -447,11 +424,11 @@ def plot_dataset_quality(ax, q: dict, methods: list[str]) -> None:
         xs = np.arange(len(methods)) + (j - 0.5) * width
         means = [q[d][m]["mean"] for m in methods]
         ax.bar(xs, means, width, yerr=error_bars(means, [q[d][m]["ci95"] for m in methods]), capsize=3,
-               color=[style(m)["color"] for m in methods], edgecolor="k", **look[d])
+               color=[style(m)["color"] for m in methods], edgecolor="k", label=f"{d.upper()} dataset", **look[d])
     ax.set_xticks(np.arange(len(methods)), [label(m) for m in methods])
     ax.set_ylabel(EFFICIENCY)
-    ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3, axis="y")
+    cap_error_bars(ax)
     ax.legend(handles=[Patch(facecolor="0.6", edgecolor="k", label=f"{d.upper()} dataset", **look[d]) for d in q],
               loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
 
@@ -468,16 +445,18 @@ def plot_scheduler_bars(ax, t1: dict) -> None:
     names = list(SCHEDULER_STYLE)
     x = np.arange(len(names))
     look = {"llm_crdt": {"alpha": 1.0, "hatch": None}, "planner": {"alpha": 0.45, "hatch": "//"}}
+    who = {"llm_crdt": "LLM-CRDT", "planner": "the planner"}
     for off, ctrl in ((-0.2, "llm_crdt"), (0.2, "planner")):
         means = [t1[s][ctrl]["mean"] for s in names]
         ax.bar(x + off, means, 0.4, yerr=error_bars(means, [t1[s][ctrl]["ci95"] for s in names]), capsize=3,
-               color=[SCHEDULER_STYLE[s]["color"] for s in names], edgecolor="k", lw=0.6, **look[ctrl])
+               color=[SCHEDULER_STYLE[s]["color"] for s in names], edgecolor="k", lw=0.6,
+               label=f"{who[ctrl]} flying", **look[ctrl])
     ax.set_xticks(x, [SCHEDULER_NAMES[s] for s in names], rotation=12)
     ax.set_ylabel(EFFICIENCY)
-    ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3, axis="y")
-    ax.legend(handles=[Patch(facecolor="0.6", edgecolor="k", label=f"{who} flying", **look[ctrl])
-                       for ctrl, who in (("llm_crdt", "LLM-CRDT"), ("planner", "the planner"))],
+    cap_error_bars(ax)
+    ax.legend(handles=[Patch(facecolor="0.6", edgecolor="k", label=f"{who[ctrl]} flying", **look[ctrl])
+                       for ctrl in ("llm_crdt", "planner")],
               loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
 
 
@@ -494,11 +473,11 @@ def system_settings_figure(prof):
         return Text("Fig. 5 needs the results of all four system-settings pages at this profile; missing: "
                     + ", ".join(pages.TITLES[f"04_system_settings_{s}"] for s, r in sweeps.items() if not r) + ".")
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
-    cut = plot_system_settings(axes, sweeps)
+    plot_system_settings(axes, sweeps)
     fig.tight_layout()
     return Figure(fig, "p09-fig5",
                   "Comparison between LLM-CRDT and the benchmarks on different system settings (the paper's Fig. 5): "
                   "(a) the number of IoT devices $N$; (b) the maximum data amount $D_{\\max}$; (c) the maximum azimuth "
                   "angle $\\omega_{\\max}$; (d) the flight height $H$. "
                   + pages.intervals(prof, study=True, what="error bars")
-                  + " Dashed: the full-knowledge planner; dotted: the efficiency ceiling." + cut_words(cut))
+                  + " Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")

@@ -79,18 +79,18 @@ def system_settings(prof, sweep: str, values: list | None = None) -> SystemSetti
 def sweep_figure(s: SystemSettings) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import SWEEP_AXIS, cut_words, plot_sweep
+    from .plotting import SWEEP_AXIS, plot_sweep
     prof, values = s.profile, s.values
     points = {m: {v: s.summary[v][m] for v in values} for m in studies.study_config(prof).sweep_methods}
     reference = {"planner (full knowledge)": {v: s.refs[v]["planner"] for v in values},
-                 "upper bound": {v: s.refs[v]["upper_bound"] for v in values}}
+                 "efficiency ceiling": {v: s.refs[v]["upper_bound"] for v in values}}
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
-    cut = plot_sweep(ax, points, SWEEP_AXIS[s.sweep], reference)
+    plot_sweep(ax, points, SWEEP_AXIS[s.sweep], reference)
     item, words = pages.REPRODUCES[s.page]
     return Figure(fig, f"p04-{s.sweep}",
                   f"Energy efficiency of the eight methods against {s.symbol} (the paper's {item}: *{words}*), at "
                   f"{', '.join(f'{v:g}' for v in values)}. {pages.intervals(prof, study=True, what='error bars')} "
-                  f"Dashed: the full-knowledge planner; dotted: the efficiency ceiling.{cut_words(cut)}")
+                  "Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")
 
 
 def means_table(s: SystemSettings, part: str) -> Table:
@@ -98,7 +98,7 @@ def means_table(s: SystemSettings, part: str) -> Table:
     DT family and the references."""
     methods = studies.study_config(s.profile).sweep_methods
     rows = {f"{s.symbol} = {v:g}": {**{ex.LABELS[m]: s.summary[v][m]["mean"] for m in methods},
-                                    "planner": s.refs[v]["planner"]["mean"], "ceiling": s.refs[v]["upper_bound"]["mean"]}
+                                    "planner": s.refs[v]["planner"]["mean"], "efficiency ceiling": s.refs[v]["upper_bound"]["mean"]}
             for v in s.values}
     cols = list(next(iter(rows.values())))
     cols = cols[:5] if part == "a" else cols[5:]
@@ -228,14 +228,14 @@ def quality_table(d: DatasetStudy) -> Table:
 def quantity_figure(d: DatasetStudy) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import cut_words, plot_sweep
+    from .plotting import plot_sweep
     fig, ax = plt.subplots(figsize=(6, 3.8))
-    cut = plot_sweep(ax, {m: {100 * f: d.n[f][m] for f in d.fractions} for m in ex.DT_FAMILY},
+    plot_sweep(ax, {m: {100 * f: d.n[f][m] for f in d.fractions} for m in ex.DT_FAMILY},
                      "share of the SAC dataset (%)")
     return Figure(fig, "p05-quantity",
                   "Effect of training data quantity (the paper's Fig. 6 (c)): the three DT variants trained on "
                   f"{', '.join(f'{100 * f:.0f} %' for f in d.fractions)} of the SAC dataset's episodes. "
-                  f"{pages.intervals(d.profile, study=True, what='error bars')}{cut_words(cut)}")
+                  f"{pages.intervals(d.profile, study=True, what='error bars')}")
 
 
 def quantity_table(d: DatasetStudy) -> Table:

@@ -151,8 +151,9 @@ def reference_rows(m: SystemModel) -> dict[str, dict[str, float]]:
                       "share of the ceiling (%)": 100 * s["mean"] / np.mean(m.bounds),
                       "data collected (%)": 100 * np.mean([e.collected_fraction for e in eps]),
                       "slots used": np.mean([e.length for e in eps])}
-    rows["ceiling"] = {"energy efficiency (MB/J)": float(np.mean(m.bounds)), "95 % CI (MB/J)": mean_ci(m.bounds)["ci95"],
-                       "share of the ceiling (%)": 100.0, "data collected (%)": 100.0}
+    rows["efficiency ceiling"] = {"energy efficiency (MB/J)": float(np.mean(m.bounds)),
+                                  "95 % CI (MB/J)": mean_ci(m.bounds)["ci95"], "share of the ceiling (%)": 100.0,
+                                  "data collected (%)": 100.0}
     return rows
 
 
@@ -192,8 +193,8 @@ def results(m: SystemModel) -> SystemModelResults:
     return SystemModelResults(
         hover_power_w=float(propulsion_power(0.0, cfg)), min_power={"speed": v_star, "power_w": p_star},
         coverage_radius_m=cfg.coverage_radius, allocator_check=m.check, lp_hungarian_max_gap=m.worst_gap,
-        reference={("upper bound" if k == "ceiling" else k): {"mean": v["energy efficiency (MB/J)"],
-                                                             "ci95": v["95 % CI (MB/J)"]}
+        reference={("upper bound" if k == "efficiency ceiling" else k):  # the results file's key, kept
+                   {"mean": v["energy efficiency (MB/J)"], "ci95": v["95 % CI (MB/J)"]}
                    for k, v in reference_rows(m).items()},
         upper_bound=float(np.mean(m.bounds)), upper_bound_per_episode=m.bounds, table1_ceiling=table1_ceiling(m),
         eval_seeds=m.profile.evaluation.seeds)

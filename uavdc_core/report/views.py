@@ -33,10 +33,21 @@ class Table:
 
 @dataclass(frozen=True)
 class Figure:
-    """A drawn figure, glued under ``name`` with its caption (label ``fig-<name>``)."""
+    """A drawn figure, glued under ``name`` with its caption (label ``fig-<name>``).
+
+    Every figure of the book passes here, so here its error bars are kept from setting its scale:
+    each panel is scaled to what it shows, an error bar far above is cut and marked
+    (:func:`~.panel_scale.cap_error_bars`), and the caption gains the sentence that names each cut
+    bar and where its interval ends."""
     fig: Any
     name: str
     caption: str
+
+    def __post_init__(self):
+        from .panel_scale import cap_error_bars, cut_words
+        cuts = cap_error_bars(self.fig)
+        if cuts:  # the caption is a field of a frozen record: set once, here, before anyone reads it
+            object.__setattr__(self, "caption", self.caption.rstrip() + cut_words(cuts))
 
     def show(self):
         from .pages import figure

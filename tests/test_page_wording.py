@@ -1,0 +1,67 @@
+"""The pages' words (issue 32, item 11): one name for the per-episode energy-efficiency bound, "the
+efficiency ceiling", in every table, legend and caption of pages 01-06, and captions that do not
+say "this build runs this build's system"."""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import matplotlib
+
+matplotlib.use("agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import pytest  # noqa: E402
+
+from uavdc_core import load_profile  # noqa: E402
+from uavdc_core.report import behaviour_page, offline_comparison, plotting, system_model_page  # noqa: E402
+
+OTHER_NAMES = ("upper bound", "the bound", "of the bound")
+
+
+def _summary(mean: float) -> dict:
+    return {"mean": mean, "ci95": 0.01, "n": 2, "wall_s": 1.0, "n_trainable": 10, "values": [mean, mean]}
+
+
+def _words(table) -> str:
+    """Everything a reader sees of a table: its caption, row names and column names."""
+    return " ".join([table.caption, *table.rows, *(c for r in table.rows.values() for c in r)]).lower()
+
+
+@pytest.fixture(scope="module")
+def smoke():
+    return load_profile("smoke")   # not Table I's system: the captions name this build's
+
+
+def test_page_03s_methods_table_says_where_it_was_measured_once(smoke):
+    c = SimpleNamespace(profile=smoke, summary={"dt": _summary(0.3), "llm_crdt": _summary(0.4)},
+                        reference={"planner": {"mean": 0.5, "ci95": 0.02}}, behaviour=_summary(0.2), upper_bound=0.6)
+    table = offline_comparison.methods_table(c)
+    assert "this build runs" not in table.caption
+    assert table.caption.count("this build's system") == 1
+    assert "efficiency ceiling" in table.rows and not any(w in _words(table) for w in OTHER_NAMES)
+
+
+def test_page_02s_table_and_figure_name_the_ceiling(smoke):
+    ref = {"planner": {"mean": 0.5, "ci95": 0.02}, "random": {"mean": 0.1, "ci95": 0.02},
+           "upper_bound": {"mean": 0.6, "ci95": 0.0}}
+    summary = {"sac": _summary(0.3), "bc": _summary(0.2)}
+    table = behaviour_page.methods_table(smoke, summary, ref)
+    assert "efficiency ceiling" in table.rows and not any(w in _words(table) for w in OTHER_NAMES)
+    fig = behaviour_page.methods_figure(smoke, summary, ref).fig
+    legend = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+    assert "efficiency ceiling" in legend and not any(w in " ".join(legend) for w in OTHER_NAMES)
+    plt.close(fig)
+
+
+def test_page_01s_reference_rows_name_the_ceiling_and_keep_the_results_key():
+    episode = SimpleNamespace(episode_return=0.3, collected_fraction=1.0, length=10)
+    m = SimpleNamespace(runs={"random": [episode, episode]}, bounds=[0.6, 0.62])
+    rows = system_model_page.reference_rows(m)
+    assert "efficiency ceiling" in rows and "share of the ceiling (%)" in rows["random"]
+    assert not any(w in " ".join([*rows, *rows["random"]]).lower() for w in OTHER_NAMES)
+
+
+def test_every_reference_line_has_a_look():
+    for name in ("planner (full knowledge)", "efficiency ceiling", "random"):
+        assert plotting.reference_key(name) in plotting.REFERENCE_STYLE
+    assert "upper bound" not in plotting.REFERENCE_STYLE
