@@ -18,8 +18,10 @@ from .views import Figure, Table, Text
 from ..pipeline import studies
 
 __all__ = ["SchedulerStudy", "scheduler_study", "models_text", "table_i_figure", "table_i_gain_pct", "table_i_table",
-           "contention_text", "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table",
+           "table_i_text", "contention_text", "proxy_matchings_agree", "twin_baselines", "twin_baselines_text",
+           "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table", "gain_ranges",
            "best_gain_text", "results"]
+BASELINES = ("random", "data_aware", "gain_aware")
 
 
 @dataclass
@@ -108,6 +110,29 @@ def table_i_table(s: SchedulerStudy) -> Table:
                  "interval is over them), and for the planner one per episode.", name="p06-table-i")
 
 
+def table_i_text(s: SchedulerStudy) -> Text:
+    """What :func:`table_i_table` found, LLM-CRDT flying: Algorithm 1 above or below each baseline,
+    by how much, and whether the interval settles the sign."""
+    from .plotting import SCHEDULER_NAMES as NAMES
+    paired, parts, settled = s.paired_table_i["llm_crdt"], [], []
+    for sch in BASELINES:
+        g = paired[sch]["gain_pct"]
+        if not g:
+            continue
+        size = abs(g["mean"])
+        where = "level with" if round(size, 1) == 0 else f"{size:.1f} % {'below' if g['mean'] < 0 else 'above'}"
+        parts.append(f"**{where}** {NAMES[sch]} ({paired[sch]['difference']['mean']:+.3f} MB/J, "
+                     f"95 % interval {g['low']:+.1f} to {g['high']:+.1f} %)")
+        if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
+            settled.append(NAMES[sch])
+    n = len(s.table_i["optimal"]["llm_crdt"]["values"])
+    sign = (f"The interval excludes zero against {', '.join(settled)} only." if settled else
+            f"No interval excludes zero: with {n} training seed{'s' * (n > 1)}, the sign of none of these gaps "
+            "is settled.")
+    return Text(f"At {s.system}, with LLM-CRDT flying, Algorithm 1 lies " + ", ".join(parts)
+                + f" (the paired means of {{numref}}`tbl-p06-table-i`). {sign}")
+
+
 def contention_text(s: SchedulerStudy) -> Text:
     rb = s.rb
     return Text(f"A scheduler only has a choice when more covered devices still hold data than there are RBs. Along the "
@@ -115,22 +140,75 @@ def contention_text(s: SchedulerStudy) -> Text:
                 f"episodes), a slot covers {rb['mean_covered']:.1f} such devices on average (at most "
                 f"{rb['max_covered']}); more than M compete in **{100 * rb['share_contended']:.1f} %** of the slots, and "
                 f"none in {100 * rb['share_idle']:.1f} %. In the other slots every covered device gets an RB whichever "
-                "scheduler runs, and the schedulers differ only in which RB it gets — which bounds the gain that "
-                "Algorithm 1 can show at this system.")
+                "scheduler runs, and the schedulers differ only in which RB it gets — which limits the gain that "
+                "Algorithm 1 can show at this system. The same count along LLM-CRDT's own flights is not measured: "
+                "its evaluation keeps each episode's return, not the slots flown.")
+
+
+def proxy_matchings_agree(n_rbs: int, instances: int = 200, seed: int = 0) -> dict[str, int]:
+    """Do the remaining-data-aware and channel-gain-aware schedulers pick the same matching? Both
+    maximise a score that is the same on every RB (a device's data, or its gain), so on a slot with
+    at most M devices either one takes every device; this checks, on random slots of 1 to 2M
+    devices, that they also give each device the same RB, whatever the scores.
+
+    :returns: {"few": slots with at most M devices, "few_same": of them, the same matching;
+        "many", "many_same": the same for more than M devices}.
+    """
+    from ..sim.allocator import random_weights, schedule
+    rng = np.random.default_rng(seed)
+    out = {"few": 0, "few_same": 0, "many": 0, "many_same": 0}
+    for _ in range(instances):
+        n = int(rng.integers(1, 2 * n_rbs + 1))
+        w = random_weights(rng, n, n_rbs, zero_fraction=0.0)
+        data, gain = rng.random(n), rng.random(n)
+        a, b = (schedule(sch, w, data, gain, rng) for sch in ("data_aware", "gain_aware"))
+        key = "few" if n <= n_rbs else "many"
+        out[key] += 1
+        out[f"{key}_same"] += int(all(np.array_equal(x, y) for x, y in zip(a, b)))
+    return out
+
+
+def twin_baselines(s: SchedulerStudy) -> dict[str, float]:
+    """The largest gap between the remaining-data-aware and the channel-gain-aware efficiency at
+    :func:`table_i_table`'s system, per model (LLM-CRDT) and per episode (the planner), in MB/J."""
+    t = s.table_i
+    return {ctrl: float(np.max(np.abs(np.subtract(t["data_aware"][ctrl]["values"], t["gain_aware"][ctrl]["values"]))))
+            for ctrl in ("llm_crdt", "planner")}
+
+
+def twin_baselines_text(s: SchedulerStudy) -> Text:
+    """Why remaining-data-aware and channel-gain-aware may coincide for one flier and not another:
+    what the code shows (they can differ only in slots with more than M covered devices) and what
+    the page counts (such slots along the planner's flights; LLM-CRDT's flights are not counted)."""
+    rb, gap, agree = s.rb, twin_baselines(s), proxy_matchings_agree(s.rb["n_rbs"])
+    words = {c: "identical" if g == 0 else f"different (by up to {g:.2e} MB/J)" for c, g in gap.items()}
+    why = (f"Both rank the covered devices by one score per device, the same on every RB, so with at most M = "
+           f"{rb['n_rbs']} covered devices both serve every device, and on {agree['few_same']} of {agree['few']} "
+           f"random slots with at most M devices they gave the same matching (the same RB for each device), against "
+           f"{agree['many_same']} of {agree['many']} with more. They can part only in a slot with more than M.")
+    planner = (f"The planner's flights have such slots ({100 * rb['share_contended']:.1f} % of them)"
+               + (", where its two efficiencies part." if gap["planner"] > 0 else
+                  ", yet its two efficiencies agree: there the two picked the same devices."))
+    llm = ("LLM-CRDT's identical efficiencies are what its flights give if they have no such slot, or only slots "
+           "where the M devices with the most data also have the best channels; the page does not count LLM-CRDT's "
+           "slots, so this is an explanation the numbers allow, not one they show." if gap["llm_crdt"] == 0 else
+           "LLM-CRDT's flights therefore have slots where the two pick different devices.")
+    return Text(f"At {s.system}, remaining-data-aware and channel-gain-aware are {words['llm_crdt']} with LLM-CRDT "
+                f"flying and {words['planner']} with the planner flying. {why} {planner} {llm}")
 
 
 def schedulers_figure(s: SchedulerStudy) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import SWEEP_AXIS, cut_words, plot_schedulers
+    from .plotting import SWEEP_AXIS, plot_schedulers
     fig, axes = plt.subplots(1, 2, figsize=(8, 3.8), sharey=True)
-    cut = plot_schedulers(axes, s.res, s.values, SWEEP_AXIS.get(s.param, s.param))
+    plot_schedulers(axes, s.res, s.values, SWEEP_AXIS.get(s.param, s.param))
     return Figure(fig, "p06-schedulers",
                   "Comparison of device selection and resource allocation approaches (the paper's Fig. 7): energy "
                   f"efficiency against {s.symbol} under each scheduler, the UAV flown by LLM-CRDT (left) or by the "
                   "full-knowledge planner (right); the lines are nudged sideways so that schedulers that coincide stay "
                   f"visible. {pages.intervals(s.profile, study=True, what='error bars')} The planner's bars: 95 % "
-                  f"interval over the evaluation episodes.{cut_words(cut)}")
+                  "interval over the evaluation episodes.")
 
 
 def gains(s: SchedulerStudy) -> dict[Any, dict[str, float]]:
@@ -164,9 +242,24 @@ def gain_table(s: SchedulerStudy) -> Table:
                          "per-seed ratios, paired).", name="p06-gain")
 
 
+def gain_ranges(s: SchedulerStudy) -> dict[str, tuple[float, float]]:
+    """Algorithm 1's smallest and largest gain over each baseline across the sweep (%, :func:`gains`)."""
+    g = gains(s)
+    return {sch: (float(np.nanmin([g[v][sch] for v in s.values])), float(np.nanmax([g[v][sch] for v in s.values])))
+            for sch in BASELINES}
+
+
 def best_gain_text(s: SchedulerStudy) -> Text:
+    from .plotting import SCHEDULER_NAMES as NAMES
     best, theirs = best_gain(s), paper.SCHEDULER_MAX_GAIN_PCT
-    return Text(f"The largest gain of Algorithm 1 over a baseline scheduler with LLM-CRDT flying: **{best:.1f} %**"
+
+    def side(lo: float, hi: float) -> str:
+        return "below it at every value" if hi < 0 else ("above it at every value" if lo > 0 else "on both sides of it")
+    ranges = "; ".join(f"over {NAMES[sch]} {lo:+.1f} to {hi:+.1f} % ({side(lo, hi)})"
+                       for sch, (lo, hi) in gain_ranges(s).items())
+    return Text(f"Across {s.symbol} ({', '.join(f'{v:g}' for v in s.values)}), with LLM-CRDT flying, Algorithm 1's gain "
+                f"({{numref}}`tbl-p06-gain`) is {ranges}. "
+                f"The largest gain of Algorithm 1 over a baseline scheduler: **{best:+.1f} %**"
                 + (f" (the paper's: up to {theirs:g} %; difference {best - theirs:+.1f} points)."
                    if pages.is_table_i(s.profile.system) else
                    f". The paper's up to {theirs:g} % comes from its Table I system, ours from {s.system}, so the "

@@ -1,0 +1,54 @@
+"""Page 06 says what it found (issue 32, item 6): Algorithm 1 below or above each baseline with the
+sign and size from its tables, and why two baselines coincide for one flier only, as far as the
+page's numbers show it."""
+from __future__ import annotations
+
+import pytest
+
+from uavdc_core import load_profile
+from uavdc_core.report import scheduler_page as p06
+from uavdc_core.sim.evaluation import mean_ci
+
+
+def _point(optimal, data_aware, gain_aware, planner_gap=0.01):
+    per = {"optimal": optimal, "random": optimal, "data_aware": data_aware, "gain_aware": gain_aware}
+    return {s: {"llm_crdt": mean_ci(v), "planner": mean_ci([0.5, 0.6] if s != "gain_aware" else [0.5 + planner_gap, 0.6])}
+            for s, v in per.items()}
+
+
+@pytest.fixture
+def study():
+    s = p06.SchedulerStudy(load_profile("smoke"), [10, 20])
+    s.__dict__["table_i"] = _point([0.20, 0.30], [0.22, 0.33], [0.22, 0.33])   # filled as the page would compute them
+    s.__dict__["res"] = {10: _point([0.10, 0.12], [0.11, 0.13], [0.11, 0.13]),
+                         20: _point([0.20, 0.30], [0.22, 0.33], [0.22, 0.33])}
+    s.__dict__["rb"] = {"n_rbs": 10, "slots": 40, "mean_covered": 3.0, "max_covered": 12, "share_contended": 0.05,
+                        "share_idle": 0.1}
+    return s
+
+
+def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
+    text = p06.table_i_text(study).markdown
+    gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
+    assert gain < 0 and f"**{abs(gain):.1f} % below** remaining-data-aware" in text
+    assert "**level with** random (+0.000 MB/J" in text
+
+
+def test_the_sweeps_range_is_said_with_its_sign(study):
+    text = p06.best_gain_text(study).markdown
+    lo, hi = p06.gain_ranges(study)["data_aware"]
+    assert hi < 0 and f"over remaining-data-aware {lo:+.1f} to {hi:+.1f} % (below it at every value)" in text
+
+
+def test_the_two_proxy_schedulers_agree_whenever_at_most_m_devices_are_covered():
+    agree = p06.proxy_matchings_agree(10, instances=120)
+    assert agree["few"] > 0 and agree["few_same"] == agree["few"]
+    assert agree["many"] > 0 and agree["many_same"] < agree["many"]   # with more, they choose
+
+
+def test_the_twin_baselines_text_claims_only_what_the_numbers_show(study):
+    text = p06.twin_baselines_text(study).markdown
+    assert "identical with LLM-CRDT flying" in text and "different (by up to 1.00e-02 MB/J) with the planner" in text
+    assert "5.0 % of them" in text and "not one they show" in text
+    study.__dict__["table_i"] = _point([0.20, 0.30], [0.22, 0.33], [0.21, 0.33])
+    assert "have slots where the two pick different devices" in p06.twin_baselines_text(study).markdown
