@@ -65,12 +65,13 @@ def _shown_extent(ax, skip: set[int]) -> tuple[float, float]:
     return (float(flat.min()), float(flat.max())) if flat.size else (0.0, 0.0)
 
 
-def _upper_ends(container) -> list[tuple[float, float]]:
-    """(x, upper end) of each error bar of a container."""
+def _ends(container) -> list[tuple[float, float, float]]:
+    """(x, lower end, upper end) of each error bar of a container."""
     _, _, cols = container.lines
     if not cols:
         return []
-    return [(float(seg[:, 0].mean()), float(seg[:, 1].max())) for seg in cols[0].get_segments() if len(seg)]
+    return [(float(seg[:, 0].mean()), float(seg[:, 1].min()), float(seg[:, 1].max()))
+            for seg in cols[0].get_segments() if len(seg)]
 
 
 def _x_name(ax, x: float) -> str:
@@ -106,7 +107,8 @@ def _cap_group(group: list, titled: bool) -> list[CutBar]:
             line.remove()
     skip = {id(cap) for _, c, _ in found for cap in c.lines[1]}
     lows, highs = zip(*(_shown_extent(ax, skip) for ax in group))
-    ends = [(ax, c, label, x, hi) for ax, c, label in found for x, hi in _upper_ends(c)]
+    ends = [(ax, label, x, lo, hi) for ax, c, label in found for x, lo, hi in _ends(c)]
+    lowest = min([*lows, 0.0] + [lo for *_, lo, _ in ends])  # nothing is cut at the bottom
     shown, highest = max(highs), max([hi for *_, hi in ends], default=0.0)
     if shown <= 0 or highest <= ALLOW * shown:  # every interval fits: show them whole
         top = 1.05 * max(shown, highest)
@@ -115,10 +117,10 @@ def _cap_group(group: list, titled: bool) -> list[CutBar]:
     if top <= 0:
         return []
     for ax in group:
-        ax.set_ylim(min(0.0, min(lows)), top)
+        ax.set_ylim(lowest, top)
     units = [u for ax in group for u in re.findall(r"\(([^()]+)\)\s*$", ax.get_ylabel())]
     cuts = []
-    for ax, _, label, x, hi in ends:
+    for ax, label, x, _, hi in ends:
         if hi <= top * (1 + 1e-9):
             continue
         ax.plot([x], [top], "^", color="k", ms=6, clip_on=False, zorder=20, gid=CUT_GID)
