@@ -67,7 +67,7 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     assert "not at plateau" in rows["LLM-CRDT beats every benchmark"].note
     # ... but the reader learns what the methods at their plateau show
     assert "at their plateau it would be inconclusive" in rows["LLM-CRDT beats every benchmark"].note
-    assert "SAC: overlapping" in rows["LLM-CRDT beats every benchmark"].note
+    assert "SAC: undecided" in rows["LLM-CRDT beats every benchmark"].note
     assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"].note
 
 
@@ -159,17 +159,41 @@ def test_notes_name_methods_never_keys(tmp_path, monkeypatch):
         assert row.page, row.claim
 
 
-def test_ceiling_audit_says_which_paper_numbers_exceed_it(tmp_path, monkeypatch):
+def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, monkeypatch):
+    """Issue 32 item 1: each number against the expected ceiling of Table I with its per-episode
+    spread, and against this build's evaluation episodes; the numbers from the draws, none typed."""
+    from uavdc_core.report.audit import expected_ceiling
     from uavdc_core.report.claims import claims_table
     _synthetic(tmp_path, monkeypatch)
     audit = {r.claim: r for r in claims_table("syn") if r.ceiling_audit}
     assert len(audit) == 4 and all(r.verdict == MEASURED and r.page == "01_system_model" for r in audit.values())
-    r32 = next(r for c, r in audit.items() if "r = 32" in c)
-    r24 = next(r for c, r in audit.items() if "r = 24" in c)
-    r0 = next(r for c, r in audit.items() if "r = 0" in c)
-    assert "103.3 %" in r32.ours and "cannot reach it" in r32.note   # 2.4632 > every episode's ceiling
-    assert "within the per-episode range" in r24.note                     # 2.3945: above the mean only
-    assert r0.note == "below the ceiling"
+    r32, r24, r0 = (next(r for c, r in audit.items() if f"r = {k}" in c) for k in (32, 24, 0))
+    e = expected_ceiling()
+    assert f"{100 * 2.4632 / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J" in r32.ours
+    assert f"per-episode SD {e['sd']:.3f}" in r32.ours
+    assert f"{(2.4632 - e['mean']) / e['sd']:.2f} per-episode SDs above" in r32.note
+    assert "rules the number out even for a single episode" in r32.note     # fewer than 5 % of draws reach it
+    assert r32.above_ceiling == "every episode" and "it cannot come from them" in r32.note   # 2.4632 > 2.44
+    # 2.3945: above the expected ceiling, but a third of single episodes reach it: only a mean over
+    # many episodes is ruled out; above the mean of our episodes' ceilings, not above all of them
+    assert "a mean over" in r24.note and "or more episodes" in r24.note and "single episode" not in r24.note
+    assert r24.above_ceiling == "mean" and "above the ceiling of 1 of this build's 2 evaluation episodes" in r24.note
+    assert r0.note.startswith("below the expected ceiling: it rules nothing out") and r0.above_ceiling == ""
+
+
+def test_the_paper_default_point_is_set_against_a_ceiling_without_hovering(tmp_path, monkeypatch):
+    """Issue 32 item 1: r = 16 against a ceiling that assumes no hovering, beside the planner's share."""
+    from uavdc_core.report.audit import expected_ceiling
+    from uavdc_core.report.claims import claims_table
+    from uavdc_core.report.results import save_results
+    _synthetic(tmp_path, monkeypatch)
+    save_results("01_system_model", "syn", {"table1_ceiling": {"mean": 2.384, "min": 2.35, "max": 2.44},
+                                            "reference": {"planner": ci(0.41, 0.1)}, "upper_bound": 0.48})
+    row = next(r for r in claims_table("syn") if r.ceiling_audit and "r = 16" in r.claim)
+    e = expected_ceiling()
+    assert f"at {100 * 2.2975 / e['mean']:.1f} % of a ceiling that assumes no hovering at all" in row.note
+    assert f"{e['hover_power_w']:.2f} W" in row.note and f"{e['min_power_w']:.2f} W" in row.note
+    assert f"the full-knowledge planner reaches {100 * 0.41 / 0.48:.1f} %" in row.note
 
 
 def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
@@ -191,7 +215,8 @@ def _every_page(tmp_path, monkeypatch, llm_crdt=1.5, dt=1.0):
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
     ok = lambda ms: {m: {"at_plateau": True} for m in ms}  # noqa: E731
     methods = {m: ci(1.0, 0.05) for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")} | {"llm_crdt": ci(llm_crdt, 0.05)}
-    pages = {"01_system_model": {"table1_ceiling": {"mean": 2.384, "min": 2.35, "max": 2.44}},
+    pages = {"01_system_model": {"table1_ceiling": {"mean": 2.384, "min": 2.35, "max": 2.44},
+                                 "lp_hungarian_max_gap": 0.0, "allocator_check": {"5x10": {"max_gap": 0.0}}},
              "03_offline_comparison": {"methods": methods, "behaviour_dataset": ci(1.0, 0.01), "upper_bound": 2.0,
                                        "budget_check": ok(methods), "paper": {"llm_crdt": 2.2975},
                                        "paired": {"llm_crdt-llm_dt": ci(llm_crdt - 1.0, 0.05)},
@@ -297,7 +322,7 @@ def test_a_study_at_the_main_budgets_is_judged_by_its_own_budget_check(tmp_path,
     row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
     assert row.verdict == NOT_TESTED and "smaller budgets" in row.note
     assert row.ours.startswith("TD3: 1.500")                       # what was measured, though not judged
-    assert "tested at profile full: 695 jobs, 65.0 core-hours" in row.note   # cpu has study overrides
+    assert "tested at profile full (695 jobs, 65.0 core-hours)" in row.note   # cpu has study overrides
 
 
 def test_every_not_tested_row_names_a_profile_and_its_cost(tmp_path, monkeypatch):

@@ -1,25 +1,15 @@
-"""The paper's claims (abstract and Section V) checked against the results files of the book.
+"""The paper's claims (abstract, Section III's Remark 1 and Section V) checked against the results
+files of the book.
 
-Each claim becomes one row: the paper's figure, ours with its interval, and a verdict:
+Each claim becomes one row: the paper's figure, ours with its interval, and a verdict
+(:data:`~uavdc_core.report.verdicts.VERDICTS`). How a verdict is decided -- which interval decides
+(the paired one, by training seed), the t multiplier, what each verdict means, the margin within
+which an effect does not count, where the paper's own magnitude lies against ours, and what "at
+plateau" means -- is :mod:`uavdc_core.report.rules`, and the claims page shows it as one table.
 
-* ``held`` -- every comparison the claim makes goes its way with disjoint 95 % intervals (for an
-  "up to" claim: at least one sweep value does, and none goes against it);
-* ``did not hold`` -- at least one comparison goes against the claim with disjoint intervals (or,
-  for a claim of equality, the intervals are disjoint);
-* ``inconclusive`` -- the intervals overlap: at this profile's seeds and budgets the data cannot
-  tell the claim from its opposite. Overlapping intervals never show that two numbers are equal:
-  a claim of equality holds only when the whole interval of the difference (|a - b| plus both
-  half-widths) lies within ``EQUAL_MARGIN`` of the reference (an equivalence test), and is
-  inconclusive when the intervals overlap but are wider than that;
-* ``not tested at this profile`` -- a results file it needs is missing, the profile's grid lacks the
-  points the claim's shape needs (no fraction below 40 %, no K beyond 20), or a model it compares
-  is not shown to be at its plateau (page 03's budget check, which also covers the studies when
-  they run at the main comparison's budgets; studies at smaller budgets have none). Such a row
-  still shows what was measured, and names the profile that would judge the claim and its cost
-  (:func:`where_tested`, from the plan of ``uavdc jobs plan``).
-
-Verdicts judge the direction of a claim (who beats whom, where a curve peaks); magnitudes are laid
-side by side for the reader to compare. An interval from a single seed is unknown, never zero.
+A row that is not judged still shows what was measured, and names the profile that would judge
+the claim and its cost (:func:`where_tested`, from the plan of ``uavdc jobs plan``). The measured
+rows (the ceiling audit, where our methods stand) are :mod:`uavdc_core.report.audit`.
 """
 from __future__ import annotations
 
@@ -32,17 +22,22 @@ import numpy as np
 
 from . import pages
 from . import paper as _paper
+from . import rules
+from .audit import ceiling_rows, context_rows
 from .pages import fmt_ci
 from .results import (Missing, Results, StaleResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
-                      PageResults, SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
-from .where_tested import CANDIDATES, not_run, plan_cost, where_tested
-from .verdicts import (CEILING_PREFIX, CEILING_REF, EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_GAPS, NOT_HELD,
-                       NOT_TESTED, VERDICTS, WORD, ClaimRow, Gap, Judgement, claims_markdown, compare, equal, overlap,
-                       sign, verdict, verdict_badge)
+                      SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
+from .where_tested import CANDIDATES, budget_gap, not_run, plan_cost, where_tested
+from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO_GAPS, NOT_HELD, NOT_TESTED, VERDICTS,
+                       WITHIN, WORD, ClaimRow, Gap, Judgement, claims_markdown, equal, overlap, paired_outcome, verdict,
+                       verdict_badge)
 
 __all__ = ["claims_table", "VERDICTS", "EQUAL_MARGIN", "verdict_badge", "claims_markdown", "CLAIMS", "Claim", "claim",
            "Results", "Missing", "StaleResults", "judge", "where_tested", "plan_cost", "CANDIDATES", "HELD", "NOT_HELD",
-           "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "ClaimRow", "Judgement", "Gap"]
+           "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "ClaimRow", "Judgement", "Gap"]
+
+_MARGIN_PCT = 100 * EQUAL_MARGIN
+"""The margin in % of the reference: a gain beyond it is one the claims count."""
 
 
 def _fmt(s: dict | None) -> str:
@@ -70,39 +65,6 @@ def _gain(a: float, b: float) -> float:
     return 100.0 * (a / b - 1.0) if b > 0 else float("nan")
 
 
-def _ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults | None,
-                  r07: LoraRankResults | None) -> list[ClaimRow]:
-    """The paper audited against its own model: each efficiency the paper reports as a share of the
-    ceiling of its Table I system (total data / (delta * min_v P(v)), page 01) on our evaluation
-    episodes. A number above the ceiling cannot come from the system the text describes."""
-    ceiling = r01.table1_ceiling if r01 else None
-    paper: dict[str, float] = {}
-    if r03 and (r03.paper or {}).get("llm_crdt") is not None:
-        paper["LLM-CRDT at the default setting (Table II, r = 16)"] = r03.paper["llm_crdt"]
-    for r, v in ((r07.paper if r07 else None) or {}).items():
-        if r != "16":
-            paper[f"LLM-CRDT, LoRA {'full fine-tuning' if r == 'full' else f'rank r = {r}'} (Table II)"] = v[0]
-    if not ceiling or not paper:
-        return [_row("The paper's efficiencies against the ceiling of its own Table I", "–", "–", None,
-                     "page 01 or the pages that quote the paper's numbers have not run", "01_system_model")]
-    rows = []
-    for what, v in paper.items():
-        share = v / ceiling["mean"]
-        above_all = v > ceiling["max"]
-        note = ("above the ceiling of every evaluation episode: the system Table I describes cannot reach it, so the "
-                "paper's number needs another energy model, metric or data draw than its text states"
-                if above_all else
-                "above the mean ceiling, within the per-episode range: only the episodes with the most data could "
-                "reach it, with every slot at the minimum power" if share > 1 else
-                "below the ceiling")
-        rows.append(_row(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
-                         f"{100 * share:.1f} % of the ceiling {ceiling['mean']:.3f} MB/J "
-                         f"(per episode {ceiling['min']:.2f}–{ceiling['max']:.2f})", MEASURED, note,
-                         "01_system_model", ref=CEILING_REF,
-                         above_ceiling="every episode" if above_all else "mean" if share > 1 else ""))
-    return rows
-
-
 # Each claim of the paper: its text, the paper's figure, the page that measures it, and a function
 # of the results that returns a Judgement. A claim function reads its pages' results by attribute
 # (:class:`~uavdc_core.report.results.PageResults`): a renamed field stops the claims page when the
@@ -117,7 +79,7 @@ class Claim(NamedTuple):
     page: str
     fn: Callable[[Results], Judgement]
     study: bool
-    """Judged on a study's models (chapters 4-8), not on the main comparison's."""
+    """Judged on a study's models (the pages after the main comparison), not on the main comparison's."""
     grid: "Callable[[dict], str | None] | None"
     """Why a study grid ({"fractions": [...], "lora_ranks": [...], ...}, as a StudyConfig names
     them) cannot test the claim's shape, or None where it can."""
@@ -133,29 +95,6 @@ def claim(text: str, paper: str, page: str, study: bool = False, grid: Callable[
     return register
 
 
-def _budget_gap(r: Results, res: PageResults, methods, where: str, study: bool = True) -> tuple[str | None, frozenset[Gap]]:
-    """Why the models a claim compares are not shown to be at their plateau (None if they are), and
-    what a profile that tests the claim must have. A study is judged on its own budget check, point
-    by point (:func:`uavdc_core.pipeline.studies.budget_checks`): page 03's says only that the main
-    comparison's models are at their plateau, not that a model on a tenth of the data or at another
-    context length is."""
-    budget = res.budget_check
-    if budget is None and study and res.profile_sections is not None:
-        if (res.profile_sections.get("studies") or {}).get("overrides"):
-            return ("the studies run at smaller budgets than the main comparison (`studies.overrides`) and have no "
-                    "budget check, so their models are not shown to be at their plateau"), frozenset({Gap.OVERRIDES})
-    if not budget:
-        return (f"{where} has no budget check at this profile: its models are not shown to be at their plateau",
-                frozenset({Gap.OVERRIDES if study else Gap.PLATEAU}))
-    bad = [_label(m) + (f" (at {', '.join(budget[m]['not_at_plateau'])})" if budget.get(m, {}).get("not_at_plateau") else "")
-           for m in methods if not budget.get(m, {}).get("at_plateau")]
-    if bad:
-        return f"not at plateau at this profile's budget ({where}): {', '.join(bad)}", frozenset({Gap.PLATEAU})
-    return None, NO_GAPS
-
-
-
-
 # The page that measures each claim (a link from the claims table to it).
 _SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "data-amount sweep (paper Fig. 5 (b))",
                "omega_max": "azimuth sweep (paper Fig. 5 (c))", "height": "height sweep (paper Fig. 5 (d))"}
@@ -166,16 +105,16 @@ def beats_all(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m = r03.methods
     others = {k: v for k, v in m.items() if k != "llm_crdt"}
-    outcomes = {k: compare(m["llm_crdt"], v) for k, v in others.items()}
+    outcomes = {k: rules.outcome(m["llm_crdt"], v) for k, v in others.items()}
     critic_effect = (r03.paired or {}).get("llm_crdt-llm_dt")
-    if critic_effect is not None and "llm_dt" in outcomes:  # the same seeds: judged on the paired difference
-        outcomes["llm_dt"] = sign(critic_effect)
+    if critic_effect is not None and "llm_dt" in outcomes:  # the page's own paired difference, as critic_helps reads it
+        outcomes["llm_dt"] = paired_outcome(critic_effect, m["llm_dt"]["mean"])
     best = max(others, key=lambda k: others[k]["mean"])
     ours = f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
     budget = r03.budget_check
-    gap, gaps = _budget_gap(r, r03, m, "the offline comparison", study=False)
+    gap, gaps = budget_gap(r03, m, "the offline comparison", study=False)
     if gap:
         # Not judged; what the methods at their plateau show is still worth a line.
         at = {k: o for k, o in outcomes.items() if budget[k].get("at_plateau")} if budget else {}
@@ -184,8 +123,10 @@ def beats_all(r: Results) -> Judgement:
                     f"(LLM-CRDT against {', '.join(f'{_label(k)}: {WORD[o]}' for k, o in at.items())})")
         return Judgement.untested(ours, gap, gaps)
     above = [k for k, o in outcomes.items() if o < 0]
-    return Judgement(ours, verdict(list(outcomes.values())), f"significantly above LLM-CRDT: {_labels(above)}" if above else "",
-            NO_GAPS)
+    level = [k for k, o in outcomes.items() if o == WITHIN]
+    note = "; ".join(filter(None, [f"above LLM-CRDT: {_labels(above)}" if above else "",
+                                   f"within ±{_MARGIN_PCT:g} % of LLM-CRDT: {_labels(level)}" if level else ""]))
+    return Judgement(ours, verdict(list(outcomes.values())), note, NO_GAPS)
 
 
 
@@ -203,57 +144,103 @@ def critic_helps(r: Results) -> Judgement:
     critic = (r03.budget_check or {}).get("llm_crdt", {}).get("critic")
     if critic is not None:
         ours += f"; critics {critic['status']}"
-    gap, gaps = _budget_gap(r, r03, ["llm_crdt", "llm_dt"], "the offline comparison", study=False)
+    gap, gaps = budget_gap(r03, ["llm_crdt", "llm_dt"], "the offline comparison", study=False)
     if gap:
         return Judgement.untested(ours, gap, gaps)
-    o = sign(d)
-    return Judgement(ours, verdict([o]), {1: "", 0: "the paired interval contains zero", -1: "the critic lowers the score"}[o], NO_GAPS)
+    o = paired_outcome(d, r03.methods["llm_dt"]["mean"])
+    return Judgement(ours, verdict([o]), {
+        1: "", 0: "the paired interval contains zero", -1: "the critic lowers the score",
+        WITHIN: f"the paired interval lies within ±{_MARGIN_PCT:g} % of LLM-DT's mean "
+                f"(±{EQUAL_MARGIN * abs(r03.methods['llm_dt']['mean']):.3f} MB/J)"}[o], NO_GAPS)
 
 
-def _gain_over_dt(r: Results, sweep_names: list[str]) -> Judgement:
-    sweeps = {s: r[SystemSettingsResults, f"04_system_settings_{s}"] for s in sweep_names}
-    gains = {(s, v): g for s, res in sweeps.items() for v, g in res.gain_over_dt_pct.items() if g is not None}
+_SYMBOL = rules.SWEEP_SYMBOL
+
+
+def _tally(outcomes: list[int], what: str = "points") -> str:
+    """How many comparisons went each way: "above 1, undecided 1 (of 2 points)"."""
+    counts = {o: outcomes.count(o) for o in WORD if o in outcomes}
+    return ", ".join(f"{WORD[o]} {n}" for o, n in counts.items()) + f" (of {len(outcomes)} {what})"
+
+
+def _default_point(res: SystemSettingsResults, sweep: str) -> str | None:
+    """The sweep's value at this build's system (the main comparison's point, whose models every
+    sweep shares), as the page keys it; None where the file does not say."""
+    from ..sim.config import SystemConfig
+    system = (res.profile_sections or {}).get("system")
+    if system is None:
+        return None
+    at = float(system.get(sweep, getattr(SystemConfig(), sweep)))
+    return next((v for v in res.methods["llm_crdt"] if float(v) == at), None)
+
+
+def _sweep_words(res: SystemSettingsResults, sweep: str, gains: dict) -> str:
+    """A sweep's range of LLM-CRDT's per-seed gain over DT, and at which system it was measured."""
+    system = (res.profile_sections or {}).get("system")
+    where = "" if system is None else ", at Table I's system" if pages.is_table_i(system) else \
+        ", at this build's system, not Table I's"
+    shared = _default_point(res, sweep)
+    text = rules.range_words(gains, _SYMBOL[sweep]) + where
+    if shared is not None and len(gains) > 1:
+        text += f"; {_SYMBOL[sweep]} = {shared} is the main comparison's point, whose models every sweep shares"
+    return text
+
+
+def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, ...] = ()) -> Judgement:
+    """An "up to" gain of LLM-CRDT over DT on one sweep of Fig. 5: ours is the range of the per-seed
+    gain over every point and the paper's number against our interval at our point of largest gain
+    (``context``: other sweeps whose range is shown beside it, not judged); the verdict reads every
+    point of the sweep."""
+    res = r[SystemSettingsResults, f"04_system_settings_{sweep}"]
+    gains = rules.point_gains(res.methods["llm_crdt"], res.methods["dt"], res.gain_over_dt_pct)
     if not gains:
         return Judgement.untested("–", "no sweep value has both LLM-CRDT and DT", frozenset({Gap.GRID}))
-    (s_best, v_best), g_best = max(gains.items(), key=lambda kv: kv[1])
-    symbol = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
-    ours = f"up to {g_best:.1f} % ({symbol[s_best]} = {v_best}" + (f", the {_SWEEP_NAME[s_best]})" if len(sweeps) > 1 else ")")
-    if len(sweeps) > 1 and "omega_max" in sweeps:  # where the paper puts its 36.7 %
-        ours += "; on the azimuth sweep: up to " + f"{max(g for (s, _), g in gains.items() if s == 'omega_max'):.1f} %"
-    for s, res in sweeps.items():
-        gap, gaps = _budget_gap(r, res, ["llm_crdt", "dt"], f"the {_SWEEP_NAME[s]}")
-        if gap:
-            return Judgement.untested(ours, gap, gaps)
-    outcomes = [compare(res.methods["llm_crdt"][v], res.methods["dt"][v])
-                for res in sweeps.values() for v in res.methods["llm_crdt"]]
-    return Judgement(ours, verdict(outcomes, "some"),
-            f"sweep values with disjoint intervals: {sum(o != 0 for o in outcomes)} of {len(outcomes)}", NO_GAPS)
+    best = rules.largest(gains)
+    system = (res.profile_sections or {}).get("system")
+    ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over DT per seed: {_sweep_words(res, sweep, gains)}; "
+            + rules.magnitude_words(paper_pct, gains[best][0], f"at {_SYMBOL[sweep]} = {best}",
+                                    other_system=system is not None and not pages.is_table_i(system)))
+    others = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in context if s != sweep}
+    for s, o in others.items():
+        if o is not None:
+            g = rules.point_gains(o.methods["llm_crdt"], o.methods["dt"], o.gain_over_dt_pct)
+            ours += f"; the {_SWEEP_NAME[s]} (not judged here): {rules.range_words(g, _SYMBOL[s])}" if g else ""
+    gap, gaps = budget_gap(res, ["llm_crdt", "dt"], f"the {_SWEEP_NAME[sweep]}")
+    if gap:
+        return Judgement.untested(ours, gap, gaps)
+    outcomes = [o for _, o in gains.values()]
+    return Judgement(ours, verdict(outcomes, "some"), f"per point: {_tally(outcomes)}", NO_GAPS)
+
+
+_SWEEPS = tuple(_SYMBOL)
 
 
 @claim(f"LLM-CRDT up to {_paper.MAX_GAIN_OVER_DT_PCT:g} % more efficient than DT (the abstract)",
        f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (the abstract, over DT; Section V-B puts it on the azimuth sweep, paper "
        "Fig. 5 (c), as a gain “than the benchmarks”)", "04_system_settings_omega_max", study=True)
-def gain_over_dt_all(r: Results) -> Judgement:
-    return _gain_over_dt(r, ["n_devices", "d_max", "omega_max", "height"])
+def gain_over_dt_azimuth(r: Results) -> Judgement:
+    """Judged on the azimuth sweep, where Section V-B puts the abstract's number; the other sweeps'
+    ranges are shown beside it."""
+    return _gain_over_dt(r, "omega_max", _paper.MAX_GAIN_OVER_DT_PCT, context=_SWEEPS)
 
 
 @claim("LLM-CRDT over DT across device counts", f"{_paper.GAIN_OVER_DT_PCT['n_devices']:g} % (paper Fig. 5 (a))",
        "04_system_settings_n_devices", study=True)
 def gain_over_dt_devices(r: Results) -> Judgement:
-    return _gain_over_dt(r, ["n_devices"])
+    return _gain_over_dt(r, "n_devices", _paper.GAIN_OVER_DT_PCT["n_devices"])
 
 
 @claim("LLM-CRDT over DT across maximum data amounts",
        f"{_paper.GAIN_OVER_DT_PCT['d_max']:g} % (paper Fig. 5 (b), as a gain “than the benchmarks”)",
        "04_system_settings_d_max", study=True)
 def gain_over_dt_data(r: Results) -> Judgement:
-    return _gain_over_dt(r, ["d_max"])
+    return _gain_over_dt(r, "d_max", _paper.GAIN_OVER_DT_PCT["d_max"])
 
 
 @claim("LLM-CRDT over DT across heights", f"{_paper.GAIN_OVER_DT_PCT['height']:g} % (paper Fig. 5 (d))",
        "04_system_settings_height", study=True)
 def gain_over_dt_height(r: Results) -> Judgement:
-    return _gain_over_dt(r, ["height"])
+    return _gain_over_dt(r, "height", _paper.GAIN_OVER_DT_PCT["height"])
 
 
 @claim("DT performs like its behaviour policy (Theorem 1)", "DT ≈ SAC", "03_offline_comparison")
@@ -261,7 +248,7 @@ def theorem1(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m, b = r03.methods, r03.behaviour_dataset
     ours = f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: {_fmt(m['sac'])})"
-    gap, gaps = _budget_gap(r, r03, ["dt"], "the offline comparison", study=False)
+    gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=False)
     if gap:
         return Judgement.untested(ours, gap, gaps)
     v = equal(m["dt"], b)
@@ -283,11 +270,11 @@ def td3_dataset(r: Results) -> Judgement:
     q = r05.quality
     ours = (f"TD3: {_fmt(q['td3']['llm_crdt'])}; SAC: {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
             f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}")
-    gap, gaps = _budget_gap(r, r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
     if gap:
         return Judgement.untested(ours, gap, gaps)
     same = overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
-    beats = [compare(q["td3"]["llm_crdt"], q["sac"][m]) for m in ("llm_dt", "dt")]
+    beats = [rules.outcome(q["td3"]["llm_crdt"], q["sac"][m]) for m in ("llm_dt", "dt")]
     return Judgement(ours, NOT_HELD if not same else verdict(beats),
             ("its TD3 and SAC intervals overlap" if same else "its TD3 and SAC intervals are disjoint")
             + "; on TD3 against LLM-DT and DT on SAC: "
@@ -318,24 +305,45 @@ def low_data(r: Results) -> Judgement:
     low = sorted((f for f in qn if float(f) < 0.4), key=float)
     if not low:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
-    gap, gaps = _budget_gap(r, r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     # the LLM variants against DT of the same seed on the same share, where page 05 paired them
     paired = (r05.paired or {}).get("quantity") or {}
-    outcomes = [sign(paired[f][f"{m}-dt"]) if f"{m}-dt" in paired.get(f, {}) else compare(qn[f][m], qn[f]["dt"])
-                for f in low for m in ("llm_dt", "llm_crdt")]
-    if len(low) > 1:  # DT rising across the low shares with disjoint intervals goes against its stall
-        outcomes.append(-1 if compare(qn[low[-1]]["dt"], qn[low[0]]["dt"]) > 0 else 0)
-    note = (f"the LLM variants against DT at {_pct(low)}"
+    outcomes = [paired_outcome(paired[f][f"{m}-dt"], qn[f]["dt"]["mean"]) if f"{m}-dt" in paired.get(f, {})
+                else rules.outcome(qn[f][m], qn[f]["dt"]) for f in low for m in ("llm_dt", "llm_crdt")]
+    rise = rules.outcome(qn[low[-1]]["dt"], qn[low[0]]["dt"])
+    if len(low) > 1:  # DT rising across the low shares goes against its stall
+        outcomes.append(-1 if rise == 1 else 0)
+    note = (f"the LLM variants against DT at {_pct(low)}: {_tally(outcomes[:2 * len(low)], 'comparisons')}"
             + (f"; judged without DT's stall: {no_grid}" if no_grid else
-               f"; DT from {_pct(low[:1])} to {_pct(low[-1:])}: {WORD[compare(qn[low[-1]]['dt'], qn[low[0]]['dt'])]}"))
+               f"; DT from {_pct(low[:1])} to {_pct(low[-1:])}: {WORD[rise]}"))
     return Judgement(ours, verdict(outcomes), note, frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 
 def _system_of(res: dict) -> str:
     sections = res.profile_sections
     return f"at {pages.system_words(sections.get('system') or {})}" if sections else "at the main comparison's system"
+
+
+@claim("The LP relaxation of the slot's matching attains the matching's optimum (Remark 1)",
+       "equal optima: the LP's constraint matrix is totally unimodular (paper Remark 1)", "01_system_model")
+def remark1(r: Results) -> Judgement:
+    """Judged on page 01's check: the LP route of Algorithm 1 (HiGHS, its vertex rounded to a matching)
+    against the Hungarian algorithm on random instances; equal optima to within
+    :data:`~uavdc_core.report.rules.REMARK1_TOLERANCE_MB` hold."""
+    r01 = r[SystemModelResults]
+    gap = r01.lp_hungarian_max_gap
+    if gap is None or not r01.allocator_check:
+        return Judgement.untested("–", "page 01 wrote no LP-against-Hungarian check", NO_GAPS)
+    sizes = ", ".join(k.replace("x", " × ") for k in r01.allocator_check)
+    ours = (f"largest gap between the LP's and the Hungarian algorithm's optimal values: {gap:.1e} MB, over page 01's "
+            f"random instances of N × M = {sizes}")
+    held = gap <= rules.REMARK1_TOLERANCE_MB
+    return Judgement(ours, HELD if held else NOT_HELD,
+                     "equal on every instance solved: a numerical check of the Remark on random instances, not a proof"
+                     if held else f"the LP's optimum differs from the matching's by more than "
+                                  f"{rules.REMARK1_TOLERANCE_MB:.1e} MB", NO_GAPS)
 
 
 @claim(f"The optimal scheduler beats the baselines (by up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} %)",
@@ -347,16 +355,24 @@ def scheduler(r: Results) -> Judgement:
     r06 = r[SchedulerComparisonResults]
     paired = r06.table_i_paired["llm_crdt"]
     sweep = [g for d in r06.gain_pct.values() for g in d.values() if g is not None]
+    best = max(paired, key=lambda s: paired[s]["gain_pct"]["mean"])
+    system = (r06.profile_sections or {}).get("system")
     ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's gain per seed: "
-            + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {s.replace('_', '-')}" for s, g in paired.items()))
-    gap, gaps = _budget_gap(r, r[OfflineComparisonResults], ["llm_crdt"], "the offline comparison", study=False)
+            + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {s.replace('_', '-')}" for s, g in paired.items())
+            + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
+                                           f"over {best.replace('_', '-')}, where ours is largest",
+                                           other_system=system is not None and not pages.is_table_i(system)))
+    gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the offline comparison", study=False)
     if gap:
         return Judgement.untested(ours, gap, gaps)
-    outcomes = [sign(g["difference"]) for g in paired.values()]
+    # each baseline's paired difference against its own mean (Table I's results), as the margin reads it
+    outcomes = [paired_outcome(g["difference"], ((r06.table_i or {}).get(s) or {}).get("llm_crdt", {}).get("mean", 0.0))
+                for s, g in paired.items()]
     contention = r06.rb_contention
     return Judgement(ours, verdict(outcomes),
-            f"baselines whose paired difference lies above zero: {sum(o > 0 for o in outcomes)} of {len(outcomes)}; "
-            f"the device-count sweep (its own models, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
+            f"against the baselines: {_tally(outcomes, 'baselines')}; "
+            + (f"the device-count sweep (its own models, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
+               if sweep else "the device-count sweep has no gain")
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
                "slots" if contention else ""), NO_GAPS)
 
@@ -381,6 +397,20 @@ def _grid_lora(g: dict) -> str | None:
 _T2 = _paper.TABLE_II
 
 
+def _table_ii_words(e: dict, other_system: bool) -> str:
+    """Each rank's per-seed gain over r = 0 against the paper's own gain over r = 0 (Table II, GPT-2):
+    the same paired quantity, in %."""
+    bits = []
+    for k in e:
+        if k == "0" or "0" not in e or _rank(k) not in _T2 or (g := rules.seed_gain(e[k], e["0"])) is None:
+            continue
+        paper_gain = round(100 * (_T2[_rank(k)].efficiency / _T2[0].efficiency - 1), 1)
+        name = "full fine-tuning" if k == "full" else f"r = {k}"
+        bits.append(f"{name}: {_fmt_pct(g)}, " + rules.magnitude_words(paper_gain, g, other_system=other_system))
+    return ("; per seed over r = 0, against the paper's gain over r = 0 (its Table II, GPT-2): " + "; ".join(bits)
+            if bits else "")
+
+
 @claim("A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16",
        f"r=0 {_T2[0].efficiency:.2f}, r=16 {_T2[16].efficiency:.2f}, full {_T2['full'].efficiency:.2f} MB/J "
        "(paper Table II, GPT-2)",
@@ -389,21 +419,24 @@ def lora(r: Results) -> Judgement:
     r07 = r[LoraRankResults]
     e = r07.efficiency
     small = [k for k in e if k not in ("0", "full")]
-    ours = ", ".join(f"r={k} {_fmt(e[k])}" for k in e)
+    system = (r07.profile_sections or {}).get("system")
+    ours = ", ".join(f"r={k} {_fmt(e[k])}" for k in e) + _table_ii_words(
+        e, other_system=system is not None and not pages.is_table_i(system))
     no_grid = _grid_lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
-    gap, gaps = _budget_gap(r, r07, ["llm_crdt"], "the LoRA-rank study")
+    gap, gaps = budget_gap(r07, ["llm_crdt"], "the LoRA-rank study")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     best = max(small, key=lambda k: e[k]["mean"])
-    outcomes = [compare(e[best], e["0"]), compare(e[best], e["full"])]
+    outcomes = [rules.outcome(e[best], e["0"]), rules.outcome(e[best], e["full"])]
     beyond = [e[k]["mean"] for k in small if int(k) > 16]
-    little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < 5.0
+    little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < _MARGIN_PCT
     return Judgement(ours, NOT_HELD if little is False else verdict(outcomes),
-            f"best small rank: r = {best}; " + (f"judged on its first half only: {no_grid}" if little is None else
-                                                "less than 5 % gain beyond r = 16" if little else
-                                                "5 % or more gain beyond r = 16"), frozenset({Gap.GRID}) if no_grid else NO_GAPS)
+            f"best small rank: r = {best}, against r = 0 and full fine-tuning: {_tally(outcomes, 'comparisons')}; "
+            + (f"judged on its first half only: {no_grid}" if little is None else
+               f"{'less than' if little else 'as much as or more than'} {_MARGIN_PCT:g} % gain beyond r = 16 (the means)"),
+            frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 
 def _grid_context(g: dict) -> str | None:
@@ -429,18 +462,18 @@ def backbone_context(r: Results) -> Judgement:
     ours = (f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
             f"{eff[(layers[-1], k_ref)]['mean']:.3f}; mean over depths by K: "
             + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()))
-    gap, gaps = _budget_gap(r, r08, ["llm_crdt"], "the context and backbone study")
+    gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
-    bigger = compare(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
-    rising = [compare(eff[(n, k_ref)], eff[(n, ks[0])]) for n in layers]
+    bigger = rules.outcome(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
+    rising = [rules.outcome(eff[(n, k_ref)], eff[(n, ks[0])]) for n in layers]
     after = [k for k in ks if k > k_ref]
-    flat = all(abs(_gain(mean_k[k], mean_k[k_ref])) < 5.0 for k in after) if after else None
+    flat = all(abs(_gain(mean_k[k], mean_k[k_ref])) < _MARGIN_PCT for k in after) if after else None
     return Judgement(ours, NOT_HELD if flat is False else verdict([bigger] + rising),
             f"the deepest backbone against the shallowest: {WORD[bigger]}; K = {k_ref} against K = {ks[0]}, "
             f"per depth: {', '.join(WORD[o] for o in rising)}; "
             + (f"judged without its saturation: {no_grid}" if flat is None else
-               f"{'flat' if flat else 'not flat'} (within 5 %) beyond K = {k_ref}"),
+               f"{'flat' if flat else 'not flat'} (the means within {_MARGIN_PCT:g} %) beyond K = {k_ref}"),
             frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 
@@ -465,22 +498,22 @@ def _shape(vals: list[str], means: list[float]) -> str:
 def height(r: Results) -> Judgement:
     res = r[SystemSettingsResults, "04_system_settings_height"]
     h = res.methods["llm_crdt"]
-    vals = list(h)
+    vals = sorted(h, key=float)  # a curve's shape reads its points in order of height
     ours = ", ".join(f"H={v}: {_fmt(h[v])}" for v in vals)
     no_grid = _grid_height({"height": vals})
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
     means = [h[v]["mean"] for v in vals]
     shape = _shape(vals, means)
-    gap, gaps = _budget_gap(r, res, ["llm_crdt"], "the height sweep")
+    gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep")
     if gap:
         return Judgement.untested(ours, f"{shape}; but {gap}", gaps)
     peak = int(np.argmax(means))
     interior = 0 < peak < len(vals) - 1
     # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim if
     # it stands above every other value.
-    outcomes = ([compare(h[vals[peak]], h[vals[0]]), compare(h[vals[peak]], h[vals[-1]])] if interior
-                else [-1 if all(compare(h[vals[peak]], h[v]) > 0 for v in vals if v != vals[peak]) else 0])
+    outcomes = ([rules.outcome(h[vals[peak]], h[vals[0]]), rules.outcome(h[vals[peak]], h[vals[-1]])] if interior
+                else [-1 if all(rules.outcome(h[vals[peak]], h[v]) == 1 for v in vals if v != vals[peak]) else 0])
     return Judgement(ours, verdict(outcomes), shape, NO_GAPS)
 
 
@@ -497,29 +530,6 @@ def judge(c: Claim, results: Results, cost: Callable[[str], tuple[int, float] | 
     return _row(c.text, c.paper, j.ours, j.verdict, j.note, c.page)
 
 
-def _context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
-    """Our own rows, not claims of the paper: where each method stands."""
-    if not r03:
-        return [_row("Each method's share of the upper bound; LLM-CRDT against the planner", "–", "–", None,
-                     "page 03_offline_comparison has not run", "03_offline_comparison")]
-    bound = r03.upper_bound
-    rows = [_row(f"{_label(m)}: share of the efficiency upper bound", "–",
-                 f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED, "", "03_offline_comparison")
-            for m, s in r03.methods.items()]
-    planner = r03.reference["planner"]
-    rows.append(_row("LLM-CRDT against the full-knowledge planner", "–",
-                     f"LLM-CRDT {_fmt(r03.methods['llm_crdt'])} vs planner {_fmt(planner)}", MEASURED,
-                     "the planner reads device positions, hidden from the learned methods", "03_offline_comparison"))
-    rnd = r03.reference["random"]
-    side = {m: compare(v, rnd) for m, v in r03.methods.items()}
-    names = lambda o: _labels(m for m, x in side.items() if x == o) or "none"  # noqa: E731
-    rows.append(_row("Learned methods against the random policy", "–",
-                     f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {_fmt(rnd)})",
-                     MEASURED, "below the random policy, a method has not learned to fly at this profile's budget",
-                     "03_offline_comparison"))
-    return rows
-
-
 def claims_table(profile: str, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> list[ClaimRow]:
     """One row per claim of the paper (:data:`CLAIMS`), the ceiling audit and our own context rows,
     from ``results/<profile>/*``.
@@ -529,9 +539,9 @@ def claims_table(profile: str, cost: Callable[[str], tuple[int, float] | None] =
     """
     results = Results(profile)
     rows = [judge(c, results, cost) for c in CLAIMS]
-    rows += _ceiling_rows(results.get(SystemModelResults), results.get(OfflineComparisonResults),
-                          results.get(LoraRankResults))
-    rows += _context_rows(results.get(OfflineComparisonResults))
+    rows += ceiling_rows(results.get(SystemModelResults), results.get(OfflineComparisonResults),
+                         results.get(LoraRankResults))
+    rows += context_rows(results.get(OfflineComparisonResults))
     # A row that could not be measured says which build would measure it, and its cost.
     return [r if r.verdict != NOT_TESTED or "profile" in r.note else
             r.with_note(not_run(r.note.removesuffix(" at this profile"), profile, cost)) for r in rows]

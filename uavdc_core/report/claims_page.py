@@ -1,5 +1,6 @@
-"""The claims page (page 09): its opening sentence, its three tables and what it writes, from the
-rows of :func:`uavdc_core.report.claims.claims_table`."""
+"""The claims page (page 09): its opening sentence, its rules table (:func:`rules_table`), its
+three tables of rows and what it writes, from the rows of
+:func:`uavdc_core.report.claims.claims_table`."""
 from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
@@ -7,10 +8,12 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 from collections import Counter
 
 from .results import ClaimsResults
+from .rules import rules_table
 from .verdicts import MEASURED, ClaimRow, claims_markdown, verdict_badge
 from .views import Text
 
-__all__ = ["verdict_counts_text", "rows_table", "claims_results"]
+__all__ = ["verdict_counts_text", "rules_table", "rows_table", "claims_results"]
+
 
 def verdict_counts_text(rows: list[ClaimRow]) -> Text:
     """The sentence that opens the claims page: how many claims got each verdict."""
@@ -27,8 +30,9 @@ def rows_table(rows: list[ClaimRow], part: str) -> Text:
               "context": [r for r in rows if r.verdict == MEASURED and r not in audit]}[part]
     caption, name = {
         "claims": ("The paper's claims, each beside what this build measured, with its verdict.", "p09-claims"),
-        "audit": ("Each efficiency the paper reports, as a share of the ceiling of its Table I system on this build's "
-                  "evaluation episodes.", "p09-audit"),
+        "audit": ("Each efficiency the paper reports, as a share of the expected ceiling of its Table I system, and "
+                  "what the expected ceiling with its per-episode spread and this build's evaluation episodes rule "
+                  "out.", "p09-audit"),
         "context": ("Where this build's methods stand (not claims of the paper).", "p09-context")}[part]
     return Text(claims_markdown(chosen, caption=caption, name=name))
 

@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 
 from . import paper as _paper
+from .rules import SWEEP_SYMBOL, largest, point_gains
+from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
            "forest_markdown", "write_forest", "gain_words"]
@@ -26,17 +28,15 @@ FOREST_FILE = "forest.svg"
 """The figure's file, beside the landing page in the build's ``generated/`` folder."""
 FOREST_LABEL = "fig-intro-forest"
 
-VERDICT_COLOUR = {"held": "#2ca02c", "did not hold": "#d62728", "inconclusive": "#ff7f0e",
-                  "not tested at this profile": "0.45"}
+VERDICT_COLOUR = {HELD: "#2ca02c", NOT_HELD: "#d62728", NO_EFFECT: "#8c564b", INCONCLUSIVE: "#ff7f0e",
+                  NOT_TESTED: "0.45"}
 """The colour of a row's point and interval: the verdict of the claims page."""
 
-_SWEEPS = ("n_devices", "d_max", "omega_max", "height")
-_SYMBOL = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
 _SCHEDULER = {"random": "random", "data_aware": "remaining-data-aware", "gain_aware": "channel-gain-aware"}
 # Each claim of claims.CLAIMS (by its function's name) that the figure shows: its row's label, the
 # sweeps it reads (None: the scheduler comparison) and the paper's gain in %.
 _GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float]] = {
-    "gain_over_dt_all": ("LLM-CRDT over DT, every sweep (abstract)", _SWEEPS, _paper.MAX_GAIN_OVER_DT_PCT),
+    "gain_over_dt_azimuth": ("LLM-CRDT over DT, azimuth (abstract)", ("omega_max",), _paper.MAX_GAIN_OVER_DT_PCT),
     "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.GAIN_OVER_DT_PCT["n_devices"]),
     "gain_over_dt_data": ("LLM-CRDT over DT, data amount", ("d_max",), _paper.GAIN_OVER_DT_PCT["d_max"]),
     "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.GAIN_OVER_DT_PCT["height"]),
@@ -63,31 +63,22 @@ class ForestRow:
         return self.ours is not None and bool(np.isfinite(self.ours.get("ci95", np.nan)))
 
 
-def _seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
-    """The per-seed gain in % of ``a`` over ``b`` (summaries whose ``values`` are the same seeds in order)."""
-    from ..sim.evaluation import mean_ci
-
-    va, vb = np.asarray(a.get("values", []), float), np.asarray(b.get("values", []), float)
-    if va.size == 0 or va.shape != vb.shape or not (vb > 0).all():
-        return None
-    return mean_ci((100 * (va / vb - 1)).tolist())
-
-
 def _sweep_gain(profile: str, sweeps: tuple[str, ...]) -> tuple[str, dict | None]:
-    """At the sweep point where LLM-CRDT's gain over DT is largest (the claim's "up to" point, from the
-    same ``gain_over_dt_pct`` the claims page reads): where, and the per-seed gain there."""
+    """At the sweep point where LLM-CRDT's mean per-seed gain over DT is largest (the claim's "up to"
+    point, as the claims page picks it, :func:`~uavdc_core.report.rules.largest`): where, and the
+    per-seed gain there."""
     from .results import load_results
 
-    points = []
+    points = {}
     for s in sweeps:
         r = load_results(f"04_system_settings_{s}", profile)
-        for v, g in ((r or {}).get("gain_over_dt_pct") or {}).items():
-            if g is not None:
-                points.append((g, s, v, r))
+        if r:
+            m = r["methods"]
+            points |= {(s, v): g for v, g in point_gains(m["llm_crdt"], m["dt"], r.get("gain_over_dt_pct")).items()}
     if not points:
         return "not run", None
-    _, s, v, r = max(points, key=lambda p: p[0])
-    return f"{_SYMBOL[s]} = {v}", _seed_gain(r["methods"]["llm_crdt"][v], r["methods"]["dt"][v])
+    s, v = largest(points)
+    return f"{SWEEP_SYMBOL[s]} = {v}", points[s, v][0]
 
 
 def _scheduler_gain(profile: str) -> tuple[str, dict | None]:
@@ -106,7 +97,7 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None]:
 def forest_rows(profile: str) -> list[ForestRow]:
     """Every claim the figure can show, from the results of ``profile`` (the claims page's verdicts,
     the pages' per-seed values); rows without an interval are kept (:attr:`ForestRow.has_interval`)."""
-    from .claims import CLAIMS, NOT_TESTED
+    from .claims import CLAIMS
     from .results import load_results
 
     verdicts = {row["claim"]: row["verdict"] for row in (load_results("09_claims", profile) or {}).get("rows", [])}

@@ -1,10 +1,13 @@
 """The verdict rules of the claims page (:mod:`uavdc_core.report.claims`) and its rows.
 
 A comparison of two summaries (``{"mean", "ci95"}``) goes one way only with disjoint 95 % intervals
-(:func:`compare`); a paired difference only where its interval excludes zero (:func:`sign`); a claim
-of equality holds only when the whole interval of the difference lies within :data:`EQUAL_MARGIN`
-of the reference (:func:`equal`, an equivalence test). An interval from one seed is unknown, never
-zero, and overlaps everything.
+(:func:`compare`); a paired difference only where its interval excludes zero (:func:`sign`), and
+not at all where its interval lies inside :data:`EQUAL_MARGIN` of its reference
+(:func:`paired_outcome`: :data:`WITHIN`, an effect too small to count); a claim of equality holds
+only when the whole interval of the difference lies within :data:`EQUAL_MARGIN` of the reference
+(:func:`equal`, an equivalence test). An interval from one seed is unknown, never zero, and
+overlaps everything. Which interval decides, and the table that says so, is
+:mod:`uavdc_core.report.rules`.
 """
 from __future__ import annotations
 
@@ -18,22 +21,28 @@ import numpy as np
 
 from ..pipeline.experiments import PLATEAU_MARGIN
 
-__all__ = ["VERDICTS", "HELD", "NOT_HELD", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "EQUAL_MARGIN", "verdict_badge",
-           "overlap", "compare", "sign", "verdict", "equal", "WORD", "WORD_IT", "Gap", "NO_GAPS", "Judgement",
-           "ClaimRow", "claims_markdown", "CEILING_PREFIX", "CEILING_REF"]
+__all__ = ["VERDICTS", "HELD", "NOT_HELD", "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "EQUAL_MARGIN",
+           "WITHIN", "verdict_badge", "overlap", "compare", "sign", "paired_outcome", "verdict", "equal", "WORD",
+           "WORD_IT", "Gap", "NO_GAPS", "Judgement", "ClaimRow", "claims_markdown", "CEILING_PREFIX", "CEILING_REF"]
 
-VERDICTS = ("held", "did not hold", "inconclusive", "not tested at this profile", "measured")
-HELD, NOT_HELD, INCONCLUSIVE, NOT_TESTED, MEASURED = VERDICTS
 EQUAL_MARGIN = PLATEAU_MARGIN
-"""A claim of equality holds when the difference's whole interval is within this share of the
-reference: the budget check's margin, one equivalence margin for the book."""
+"""The book's one equivalence margin, as a share of the reference (the budget check's): a claim of
+equality holds when the difference's whole interval is within it, and a paired interval inside it
+is no effect the claims count."""
+VERDICTS = ("held", "did not hold", f"did not hold: no effect beyond {100 * EQUAL_MARGIN:g} %", "inconclusive",
+            "not tested at this profile", "measured")
+HELD, NOT_HELD, NO_EFFECT, INCONCLUSIVE, NOT_TESTED, MEASURED = VERDICTS
 
 # The badge (sphinx-design) of each verdict.
-_BADGE = {HELD: "bdg-success", NOT_HELD: "bdg-danger", INCONCLUSIVE: "bdg-warning",
+_BADGE = {HELD: "bdg-success", NOT_HELD: "bdg-danger", NO_EFFECT: "bdg-danger", INCONCLUSIVE: "bdg-warning",
           NOT_TESTED: "bdg-muted", MEASURED: "bdg-info"}
 
-WORD = {1: "above (disjoint intervals)", 0: "overlapping", -1: "below (disjoint intervals)"}
-"""A :func:`compare` outcome in the words of a note."""
+WITHIN = 2
+"""An outcome beside +1 / 0 / -1 (:func:`paired_outcome`): the paired interval lies inside
+±:data:`EQUAL_MARGIN` of its reference, an effect too small to count in either direction."""
+WORD = {1: "above", 0: "undecided", -1: "below", WITHIN: f"within ±{100 * EQUAL_MARGIN:g} %"}
+"""An outcome (:func:`compare`, :func:`paired_outcome`) in the words of a note; the rules table
+says which interval decides."""
 WORD_IT = {1: "above it with disjoint 95 % intervals", 0: "within overlapping intervals of it",
            -1: "below it with disjoint 95 % intervals"}
 """A :func:`compare` outcome in the words of a sentence ("LLM-CRDT is ... [the best other]")."""
@@ -69,16 +78,30 @@ def sign(d: dict) -> int:
     return 1 if d["mean"] - ci > 0 else (-1 if d["mean"] + ci < 0 else 0)
 
 
+def paired_outcome(d: dict, ref: float) -> int:
+    """A paired difference (or gain) ``d`` against its reference ``ref`` (the compared method's mean;
+    100 for a gain in %): :data:`WITHIN` where its known interval lies inside ±:data:`EQUAL_MARGIN`
+    of ``ref`` (strictly, as the budget check's), else :func:`sign`."""
+    ci = d.get("ci95")
+    if _known(ci) and abs(d["mean"]) + ci < EQUAL_MARGIN * abs(ref):
+        return WITHIN
+    return sign(d)
+
+
 def verdict(outcomes: list[int], need: str = "all") -> str:
-    """A claim's verdict from its comparisons (each :func:`compare` of claimed-better vs worse):
-    any against -> did not hold; all (``need="all"``) or any (``need="some"``, an "up to" claim)
-    in favour -> held; else inconclusive."""
+    """A claim's verdict from its comparisons (each an outcome of claimed-better vs worse): any
+    against -> did not hold; else, for ``need="all"``, any :data:`WITHIN` -> no effect beyond the
+    margin, all in favour -> held; for ``need="some"`` (an "up to" claim), any in favour -> held,
+    all :data:`WITHIN` -> no effect beyond the margin; else inconclusive."""
     if not outcomes:
         return NOT_TESTED
     if any(o < 0 for o in outcomes):
         return NOT_HELD
-    favour = all(o > 0 for o in outcomes) if need == "all" else any(o > 0 for o in outcomes)
-    return HELD if favour else INCONCLUSIVE
+    if need == "all":
+        return NO_EFFECT if WITHIN in outcomes else (HELD if all(o == 1 for o in outcomes) else INCONCLUSIVE)
+    if 1 in outcomes:
+        return HELD
+    return NO_EFFECT if all(o == WITHIN for o in outcomes) else INCONCLUSIVE
 
 
 def equal(a: dict, b: dict) -> str:

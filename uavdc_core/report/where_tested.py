@@ -1,6 +1,8 @@
-"""Where a claim this build cannot judge would be judged: the first built-in profile that fills
-every gap (:class:`~uavdc_core.report.verdicts.Gap`) of the claim, and what building it costs
-(from the plan of ``uavdc jobs plan``)."""
+"""Why a claim is not judged at this build and where it would be: whether the models it compares
+are at their plateau (:func:`budget_gap`), the first built-in profile that fills every gap
+(:class:`~uavdc_core.report.verdicts.Gap`) of the claim, and what building it costs (from the plan
+of ``uavdc jobs plan``). The cost is said briefly on each row; what it counts is said once, in the
+claims page's rules table (:func:`uavdc_core.report.rules.verdict_meanings`)."""
 from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
@@ -8,9 +10,9 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 import functools
 from typing import Callable
 
-from .verdicts import Gap
+from .verdicts import NO_GAPS, Gap
 
-__all__ = ["CANDIDATES", "plan_cost", "where_tested", "not_run"]
+__all__ = ["CANDIDATES", "plan_cost", "where_tested", "not_run", "budget_gap"]
 
 CANDIDATES = ("cpu", "full", "paper")
 """The built-in profiles a reader could build instead, cheapest first."""
@@ -40,10 +42,9 @@ def _plan_cost(profile: str, _root: str) -> tuple[int, float] | None:
 
 
 def _cost_words(profile: str, cost: Callable[[str], tuple[int, float] | None]) -> str:
+    """The jobs and core-hours the profile's whole book still has to run in this cache, briefly."""
     c = cost(profile)
-    how = f"`uavdc jobs plan --profile {profile}`"
-    return (f"{c[0]:,} jobs, {c[1]:,.1f} core-hours still to run in this cache ({how})" if c else
-            f"its cost: {how}")
+    return f"{c[0]:,} jobs, {c[1]:,.1f} core-hours" if c else f"its core-hours: `uavdc jobs plan --profile {profile}`"
 
 
 def _tests(c, name: str, gaps: frozenset[Gap], current: dict | None) -> bool:
@@ -69,9 +70,34 @@ def where_tested(c, gaps: frozenset[Gap], profile: str, current: dict | None,
     that would judge it, and what that profile costs."""
     for name in CANDIDATES:
         if name != profile and _tests(c, name, gaps, current):
-            return f"tested at profile {name}: {_cost_words(name, cost)}"
+            return f"tested at profile {name} ({_cost_words(name, cost)})"
     return "no built-in profile tests it: a profile with other budgets or points would"
 
 
 def not_run(what: str, profile: str, cost: Callable[[str], tuple[int, float] | None]) -> str:
-    return f"{what} at this profile: make book PROFILE={profile} runs it, {_cost_words(profile, cost)}"
+    return f"{what} at this profile: make book PROFILE={profile} runs it ({_cost_words(profile, cost)})"
+
+
+def budget_gap(res, methods, where: str, study: bool = True) -> tuple[str | None, frozenset[Gap]]:
+    """Why the models a claim compares (``methods``, in the results ``res`` of a page) are not shown
+    to be at their plateau (None if they are), and what a profile that tests the claim must have. A
+    study is judged on its own budget check, point by point
+    (:func:`uavdc_core.pipeline.studies.budget_checks`): page 03's says only that the main
+    comparison's models are at their plateau, not that a model on a tenth of the data or at another
+    context length is."""
+    from ..pipeline.experiments import LABELS
+
+    budget = res.budget_check
+    if budget is None and study and res.profile_sections is not None:
+        if (res.profile_sections.get("studies") or {}).get("overrides"):
+            return ("the studies run at smaller budgets than the main comparison (`studies.overrides`) and have no "
+                    "budget check, so their models are not shown to be at their plateau"), frozenset({Gap.OVERRIDES})
+    if not budget:
+        return (f"{where} has no budget check at this profile: its models are not shown to be at their plateau",
+                frozenset({Gap.OVERRIDES if study else Gap.PLATEAU}))
+    bad = [LABELS.get(m, m) + (f" (at {', '.join(budget[m]['not_at_plateau'])})"
+                               if budget.get(m, {}).get("not_at_plateau") else "")
+           for m in methods if not budget.get(m, {}).get("at_plateau")]
+    if bad:
+        return f"not at plateau ({where}): {', '.join(bad)}", frozenset({Gap.PLATEAU})
+    return None, NO_GAPS

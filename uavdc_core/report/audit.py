@@ -1,0 +1,151 @@
+"""The claims page's measured rows (verdict ``measured``): the paper's efficiencies audited against
+the ceiling of its own Table I system, and where this build's methods stand.
+
+The ceiling of an episode is its total data over delta * min_v P(v) (page 01): every slot flown at
+the minimum-power speed, none hovering, every bit collected, so no return exceeds it. Two bounds
+judge a number the paper reports:
+
+* the **expected ceiling** of Table I's system and its per-episode spread, over many draws of its
+  data (:func:`expected_ceiling`): a number above it exceeds what the system yields on average,
+  and the row says by how many per-episode standard deviations, how often a single episode's
+  ceiling reaches it, and over how many averaged episodes it could not arise;
+* the ceilings of **this build's evaluation episodes** (page 01's results): a number above every
+  one of them cannot come from these episodes, whatever the paper averaged.
+"""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+import functools
+import math
+from typing import Any
+
+import numpy as np
+
+from .pages import fmt_ci
+from .results import LoraRankResults, OfflineComparisonResults, SystemModelResults
+from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
+
+__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "expected_ceiling", "paper_efficiencies", "ceiling_rows", "context_rows"]
+
+EXPECTED_DRAWS = 50_000
+"""Draws of Table I's data behind the expected ceiling: its standard error, the per-episode spread
+over about 224, lies below the third decimal the rows print (the draws take about a second)."""
+ONE_SIDED = 0.95
+"""The confidence at which a bound rules a reported number out (one-sided: it lies above)."""
+DEFAULT_POINT = "LLM-CRDT at the default setting (Table II, r = 16)"
+
+
+@functools.lru_cache(maxsize=None)
+def expected_ceiling(draws: int = EXPECTED_DRAWS) -> dict[str, Any]:
+    """The ceiling of Table I's system over ``draws`` resets of its environment (seeds 0, 1, ...):
+    mean, per-episode standard deviation and the draws; with Table I's minimum and hover powers."""
+    from ..sim.config import SystemConfig
+    from ..sim.evaluation import make_env
+    from ..sim.physics import min_power_speed
+    from ..sim.policies import energy_efficiency_upper_bound
+
+    cfg = SystemConfig()
+    env = make_env(cfg)
+    b = np.array([energy_efficiency_upper_bound(cfg, env.reset(seed=s)[1]["total_data"]) for s in range(draws)])
+    return {"mean": float(b.mean()), "sd": float(b.std(ddof=1)), "draws": draws, "values": b,
+            "min_power_w": min_power_speed(cfg)[1], "hover_power_w": cfg.hover_power_w}
+
+
+def paper_efficiencies(r03: OfflineComparisonResults | None, r07: LoraRankResults | None) -> dict[str, float]:
+    """Each efficiency the paper reports (Table II), by what it is, as the pages that quote it wrote it."""
+    paper: dict[str, float] = {}
+    if r03 and (r03.paper or {}).get("llm_crdt") is not None:
+        paper[DEFAULT_POINT] = r03.paper["llm_crdt"]
+    for r, v in ((r07.paper if r07 else None) or {}).items():
+        if r != "16":
+            paper[f"LLM-CRDT, LoRA {'full fine-tuning' if r == 'full' else f'rank r = {r}'} (Table II)"] = v[0]
+    return paper
+
+
+def _against_expected(v: float, e: dict[str, Any]) -> str:
+    """What the expected ceiling says of the paper's ``v``."""
+    from scipy import stats
+
+    z = (v - e["mean"]) / e["sd"]
+    if z <= 0:
+        return "below the expected ceiling: it rules nothing out"
+    reach, rare = float(np.mean(e["values"] >= v)), 1 - ONE_SIDED
+    head = (f"{z:.2f} per-episode SDs above the expected ceiling: {100 * reach:.1f} % of {e['draws']:,} draws of "
+            "Table I's data give an episode a ceiling this high")
+    if reach < rare:
+        return head + f", fewer than {100 * rare:g} %: it rules the number out even for a single episode"
+    n = math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)  # the mean of n ceilings spreads by SD / sqrt(n)
+    return head + f"; a mean over {n} or more episodes has one this high less than {100 * rare:g} % of the time"
+
+
+def _against_episodes(v: float, ceiling: dict[str, Any]) -> tuple[str, str]:
+    """What this build's evaluation episodes' ceilings say of ``v``, and the row's ``above_ceiling``."""
+    per = ceiling.get("per_episode") or [ceiling["min"], ceiling["max"]]
+    above = sum(v > c for c in per)
+    words = (f"above the ceiling of each of this build's {len(per)} evaluation episodes: it cannot come from them"
+             if above == len(per) else
+             f"above the ceiling of {above} of this build's {len(per)} evaluation episodes" if above else
+             f"below the ceiling of each of this build's {len(per)} evaluation episodes")
+    return words, "every episode" if above == len(per) else "mean" if v > ceiling["mean"] else ""
+
+
+def _default_point_words(v: float, e: dict[str, Any], r01: SystemModelResults) -> str:
+    """The sentence the paper's default point deserves: how near a flight that never hovers it sits,
+    against the full-knowledge planner's share of its own ceiling."""
+    from .pages import is_table_i
+
+    planner = (r01.reference or {}).get("planner")
+    if not planner or not r01.upper_bound:
+        return ""
+    system = (r01.profile_sections or {}).get("system") or {}
+    where = "Table I's system" if is_table_i(system) else "this build's system"
+    return (f"; at {100 * v / e['mean']:.1f} % of a ceiling that assumes no hovering at all (every slot at the minimum "
+            f"power, {e['min_power_w']:.2f} W, where hovering costs {e['hover_power_w']:.2f} W), the paper's default "
+            f"leaves almost no room for the hovering that collection needs, while the full-knowledge planner reaches "
+            f"{100 * planner['mean'] / r01.upper_bound:.1f} % of the ceiling of {where} on this build's episodes")
+
+
+def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults | None,
+                 r07: LoraRankResults | None) -> list[ClaimRow]:
+    """One row per efficiency the paper reports: its share of the expected ceiling and what each
+    bound (the expected ceiling with its spread, this build's evaluation episodes) rules out."""
+    ceiling = r01.table1_ceiling if r01 else None
+    paper = paper_efficiencies(r03, r07)
+    if not ceiling or not paper:
+        return [ClaimRow("The paper's efficiencies against the ceiling of its own Table I", "–", "–", NOT_TESTED,
+                         "page 01 or the pages that quote the paper's numbers have not run", "01_system_model")]
+    e = expected_ceiling()
+    rows = []
+    for what, v in paper.items():
+        episodes, above = _against_episodes(v, ceiling)
+        note = f"{_against_expected(v, e)}; {episodes}" + (_default_point_words(v, e, r01) if what == DEFAULT_POINT else "")
+        rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
+                             f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
+                             f"{e['sd']:.3f}); this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",
+                             MEASURED, note, "01_system_model", ref=CEILING_REF, above_ceiling=above))
+    return rows
+
+
+def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
+    """Our own rows, not claims of the paper: where each method stands."""
+    from ..pipeline.experiments import LABELS
+
+    if not r03:
+        return [ClaimRow("Each method's share of the upper bound; LLM-CRDT against the planner", "–", "–", NOT_TESTED,
+                         "page 03_offline_comparison has not run", "03_offline_comparison")]
+    bound, fmt = r03.upper_bound, (lambda s: fmt_ci(s, unknown=""))  # noqa: E731
+    rows = [ClaimRow(f"{LABELS.get(m, m)}: share of the efficiency upper bound", "–",
+                     f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED, "", "03_offline_comparison")
+            for m, s in r03.methods.items()]
+    rows.append(ClaimRow("LLM-CRDT against the full-knowledge planner", "–",
+                         f"LLM-CRDT {fmt(r03.methods['llm_crdt'])} vs planner {fmt(r03.reference['planner'])}", MEASURED,
+                         "the planner reads device positions, hidden from the learned methods", "03_offline_comparison"))
+    rnd = r03.reference["random"]
+    side = {m: compare(v, rnd) for m, v in r03.methods.items()}
+    names = lambda o: ", ".join(LABELS.get(m, m) for m, x in side.items() if x == o) or "none"  # noqa: E731
+    rows.append(ClaimRow("Learned methods against the random policy", "–",
+                         f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {fmt(rnd)})",
+                         MEASURED, "below the random policy, a method has not learned to fly at this profile's budget",
+                         "03_offline_comparison"))
+    return rows

@@ -1,0 +1,215 @@
+"""The rules by which the claims page (:mod:`uavdc_core.report.claims`) decides, and the one table
+that states them (:func:`rules_table`).
+
+* **Which interval decides.** Two methods trained on the same training seeds are compared seed by
+  seed: each seed's model against the same seed's model on the same evaluation episodes
+  (:func:`seed_gain`, :func:`outcome`), so that the seed-to-seed spread they share drops out.
+  Only where a page records no per-seed values are the two methods' own intervals compared, and
+  then they must be disjoint (:func:`~uavdc_core.report.verdicts.compare`).
+* **No effect beyond the margin.** A paired interval inside ±:data:`~.verdicts.EQUAL_MARGIN` of its
+  reference is an effect too small for the claims page to count, in either direction
+  (:func:`~uavdc_core.report.verdicts.paired_outcome`): a directional claim that rests on it reads
+  :data:`~uavdc_core.report.verdicts.NO_EFFECT`, not "inconclusive".
+* **The paper's magnitude.** Where the paper states a number, the row says whether it lies inside,
+  above or below our 95 % interval of the same paired quantity (:func:`magnitude_words`).
+"""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
+
+from typing import Any
+
+import numpy as np
+
+from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NOT_HELD, NOT_TESTED, VERDICTS, WITHIN,
+                       compare, paired_outcome, verdict_badge)
+from .views import Table
+
+__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "seed_gain", "outcome", "point_gains", "largest",
+           "bounds", "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
+           "rules_rows", "rules_table"]
+
+SWEEP_SYMBOL = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
+"""The symbol of each system sweep of Fig. 5, as a row names its points."""
+CONFIDENCE = 0.95
+"""The confidence of every interval the claims page reads (:func:`uavdc_core.sim.evaluation.mean_ci`)."""
+SEED_COUNTS = (2, 3, 5)
+"""The seed counts whose t multiplier the rules table gives: the smoke, cpu and full profiles'."""
+REMARK1_TOLERANCE_MB = float(np.sqrt(np.finfo(float).eps))
+"""Two optimal values of one slot (in MB) equal to within this are equal: the square root of
+float64's machine epsilon, the usual tolerance of a floating-point equality. The LP's value is
+measured on its rounded matching, so a real gap is a whole edge weight, far above it."""
+
+
+def seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
+    """The per-seed gain in % of ``a`` over ``b`` (summaries whose ``values`` are the same training
+    seeds in order), with its mean and 95 % interval; None where either lacks per-seed values."""
+    from ..sim.evaluation import mean_ci
+
+    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
+    if va.size == 0 or va.shape != vb.shape or not (vb > 0).all():
+        return None
+    return mean_ci((100 * (va / vb - 1)).tolist(), CONFIDENCE)
+
+
+def outcome(a: dict, b: dict) -> int:
+    """``a`` against ``b``: on the per-seed gain where both carry per-seed values (+1 / -1 where its
+    interval lies above / below zero, :data:`~.verdicts.WITHIN` inside the margin, else 0), or on
+    disjoint intervals where they do not (:func:`~uavdc_core.report.verdicts.compare`)."""
+    g = seed_gain(a, b)
+    return compare(a, b) if g is None else paired_outcome(g, 100.0)
+
+
+def point_gains(a: dict[str, dict], b: dict[str, dict], page_gain: dict[str, float | None] | None = None
+                ) -> dict[str, tuple[dict, int]]:
+    """At each point of a sweep, ``a``'s gain over ``b`` in % and its :func:`outcome`: the per-seed
+    gain where the page recorded per-seed values, else the page's own gain (``page_gain``, no
+    interval) and the unpaired comparison."""
+    out = {}
+    for v in a:
+        if v not in b:
+            continue
+        g = seed_gain(a[v], b[v])
+        if g is None:
+            if (page_gain or {}).get(v) is None:
+                continue
+            g = {"mean": float(page_gain[v]), "ci95": float("nan")}
+        out[v] = (g, outcome(a[v], b[v]))
+    return out
+
+
+def largest(gains: dict[str, tuple[dict, int]]) -> str:
+    """The point of largest mean gain (an "up to" claim's point)."""
+    return max(gains, key=lambda v: gains[v][0]["mean"])
+
+
+def bounds(s: dict) -> tuple[float, float] | None:
+    """The 95 % interval of a summary, or None where it is unknown (one seed)."""
+    ci = s.get("ci95")
+    if ci is None or not np.isfinite(ci):
+        return None
+    return s.get("low", s["mean"] - ci), s.get("high", s["mean"] + ci)
+
+
+def paper_position(paper: float, s: dict) -> str | None:
+    """Where the paper's number lies against our interval ``s`` of the same quantity: "inside",
+    "above" or "below"; None where our interval is unknown."""
+    b = bounds(s)
+    if b is None:
+        return None
+    return "inside" if b[0] <= paper <= b[1] else ("above" if paper > b[1] else "below")
+
+
+def _signed(x: float, unit: str) -> str:
+    return f"{x:+.1f}{unit}".replace("-", "−")
+
+
+def magnitude_words(paper: float, s: dict, where: str = "", unit: str = " %", other_system: bool = False) -> str:
+    """The sentence that sets the paper's number beside our interval of the same quantity, e.g.
+    "the paper's 29.5 % lies below our 95 % interval at N = 50 (+31.0 to +40.2 %)"."""
+    at = f" {where}" if where else ""
+    system = " (measured at this build's system, not the paper's Table I)" if other_system else ""
+    pos = paper_position(paper, s)
+    if pos is None:
+        return f"the paper's {paper:g}{unit} cannot be placed: our interval{at} is unknown (one seed){system}"
+    lo, hi = bounds(s)
+    return f"the paper's {paper:g}{unit} lies {pos} our 95 % interval{at} ({_signed(lo, '')} to {_signed(hi, unit)}){system}"
+
+
+def range_words(gains: dict[str, tuple[dict, int]], symbol: str) -> str:
+    """The range of the gain over every point of a sweep, negative points included: "from −9.0 %
+    (N = 10) to +164.8 % (N = 20), 2 points"."""
+    lo = min(gains, key=lambda v: gains[v][0]["mean"])
+    hi = largest(gains)
+    if lo == hi:
+        return f"{_signed(gains[hi][0]['mean'], ' %')} ({symbol} = {hi}), one point"
+    return (f"from {_signed(gains[lo][0]['mean'], ' %')} ({symbol} = {lo}) to {_signed(gains[hi][0]['mean'], ' %')} "
+            f"({symbol} = {hi}), {len(gains)} points")
+
+
+def t_multiplier(n: int) -> float:
+    """The Student-t multiplier of a 95 % interval over ``n`` seeds (n - 1 degrees of freedom)."""
+    from scipy import stats
+    return float(stats.t.ppf(0.5 + CONFIDENCE / 2, n - 1))
+
+
+def verdict_meanings() -> dict[str, str]:
+    """What each verdict of :data:`~uavdc_core.report.verdicts.VERDICTS` means (every one is here)."""
+    m = f"{100 * EQUAL_MARGIN:g} %"
+    meanings = {
+        HELD: "every comparison the claim makes goes its way: its paired interval lies above zero and not wholly "
+              f"within ±{m} of its reference (an “up to” claim: at least one point does, and none goes against it; a "
+              f"claim of equality: the difference's whole interval, both half-widths added, lies within {m} of the "
+              "reference)",
+        NOT_HELD: "at least one comparison goes against the claim: its paired interval lies below zero (a claim of "
+                  "equality: the two intervals are disjoint; a claim of little gain or saturation: the means still "
+                  f"move by {m} or more)",
+        NO_EFFECT: f"no comparison goes against the claim, but one it needs lies wholly within ±{m} of its reference "
+                   "(an “up to” claim: every point does): an effect that small, if any, is not the effect the paper "
+                   "claims",
+        INCONCLUSIVE: f"neither: an interval spans zero and reaches beyond ±{m}, so at this profile's seeds the data "
+                      "cannot tell the claim from its opposite (overlapping intervals never show that two numbers are "
+                      "equal)",
+        NOT_TESTED: "not judged: a page it needs has not run, the profile's grid lacks the points the claim's shape "
+                    "needs, or a model it compares is not at plateau (below). The row still shows what was measured "
+                    "and names the first built-in profile that would judge it, with the jobs and core-hours that "
+                    "profile's whole book still has to run in this cache (as `uavdc jobs plan --profile <name>` "
+                    "prints them)",
+        MEASURED: "not a claim of the paper: context for the claims (the ceiling audit, where our methods stand)",
+    }
+    assert set(meanings) == set(VERDICTS), "a verdict without its meaning"
+    return meanings
+
+
+def _plateau_rows() -> dict[str, str]:
+    """What "at plateau" means: :func:`uavdc_core.pipeline.experiments.plateau_test`, read."""
+    from ..pipeline.experiments import PLATEAU_MARGIN, PLATEAU_STATUSES
+    m = f"{100 * PLATEAU_MARGIN:g} %"
+    at, rising, falling, undetermined = PLATEAU_STATUSES
+    return {
+        f"“{at}” (the budget check)": "each training seed's model is scored at half and at its full budget on the "
+                                      "check's own episodes; the per-seed change full − half has a 95 % t-interval "
+                                      f"that lies inside ±{m} of the full budget's mean: more budget would not move "
+                                      "the number by as much as a difference the claims count. Only models at "
+                                      "plateau are judged; a study is checked point by point",
+        f"“{rising}”, “{falling}”, “{undetermined}”": f"that interval lies above +{m}, below −{m}, or across the "
+                                                      "margin (too wide, or its mean near the margin): not at plateau",
+        f"“critics {undetermined}” (and the other statuses after “critics”)":
+            "the same test on LLM-CRDT's critics, on their mean Q at half and at full budget: LLM-CRDT is at plateau "
+            "only if its critics are too",
+    }
+
+
+def rules_rows() -> dict[str, dict[str, str]]:
+    """The rules table's rows, in reading order: which interval decides, its t multiplier, the margin,
+    every verdict, the paper's magnitudes, "up to" rows, "at plateau" and Remark 1's tolerance."""
+    ts = ", ".join(f"{t_multiplier(n):.2f} at n = {n}" for n in SEED_COUNTS)
+    m, c = f"{100 * EQUAL_MARGIN:g} %", f"{100 * CONFIDENCE:g} %"
+    rows = {
+        "which interval decides": "a paired one: each training seed's model against the same seed's model on the same "
+                                  f"evaluation episodes (their difference, or the gain in % per seed), with its {c} "
+                                  "interval over seeds. Only where a page records no per-seed values are the two "
+                                  "methods' own intervals compared, and then they must be disjoint",
+        "the ± of every row": f"a {c} Student-t half-width over the n training seeds, t × s / √n with n − 1 degrees of "
+                              f"freedom: t = {ts}. From one seed the interval is unknown, never zero",
+        f"“within ±{m}”": f"a paired interval wholly inside ±{m} of its reference (the compared method's mean; for a gain "
+                          f"in %, ±{m} itself): an effect too small to count, the budget check's margin (below)",
+        **{verdict_badge(v): text for v, text in verdict_meanings().items()},
+        "above, below, undecided": "a comparison's outcome in a note: its interval above zero, below zero, or neither "
+                                   "(spanning zero and reaching beyond the margin)",
+        "the paper's magnitude": "where the paper states a number, the row says whether it lies inside, above or below "
+                                 "our 95 % interval of the same paired quantity (for an “up to”: at our point of "
+                                 "largest gain), and says so when ours was measured at another system than Table I's",
+        "an “up to” row": "gives the range of our gain over every point of its sweep, the smallest and the largest, "
+                          "negative points included",
+        **_plateau_rows(),
+        "Remark 1": f"held when the LP's and the Hungarian algorithm's optimal values agree to {REMARK1_TOLERANCE_MB:.1e} MB "
+                    "(the square root of float64's machine epsilon) on every instance page 01 solved",
+    }
+    return {k: {"meaning": v} for k, v in rows.items()}
+
+
+def rules_table() -> Table:
+    """The claims page's rules, one table (the notebook shows it)."""
+    return Table(rules_rows(), caption="How the claims page decides: the interval, the verdicts and the budget check.",
+                 name="p09-rules", index="rule or verdict", columns=["meaning"])
