@@ -65,3 +65,8 @@ def test_every_reference_line_has_a_look():
     for name in ("planner (full knowledge)", "efficiency ceiling", "random"):
         assert plotting.reference_key(name) in plotting.REFERENCE_STYLE
     assert "upper bound" not in plotting.REFERENCE_STYLE
+
+
+def test_page_08s_legends_count_layers_in_the_right_number():
+    from uavdc_core.report.backbone_pages import smollm2_words
+    assert smollm2_words(1) == "SmolLM2, 1 layer" and smollm2_words(2) == "SmolLM2, 2 layers"

@@ -242,6 +242,11 @@ def describe(name: str, n_layers: int | None = None) -> dict[str, Any]:
             "#heads": cfg.num_attention_heads, "weights here": "yes" if weights_available(name) else "no"}
 
 
+def smollm2_words(n_layers: int) -> str:
+    """A SmolLM2 cut to its first ``n_layers`` blocks, as page 08's legends name it."""
+    return f"SmolLM2, {n_layers} layer{'s' * (n_layers != 1)}"
+
+
 @dataclass
 class ContextStudy:
     """Page 08: LLM-CRDT at each context length K on each backbone depth."""
@@ -269,7 +274,7 @@ class ContextStudy:
     @property
     def series(self) -> dict[str, dict[int, dict]]:
         names = list(dict.fromkeys(name for name, _ in self.summary))
-        return {(f"SmolLM2, {name.split(':')[1]} layers" if name.startswith("smollm2:") else name):
+        return {(smollm2_words(int(name.split(':')[1])) if name.startswith("smollm2:") else name):
                 {k: self.summary[(name, k)] for k in self.context_lens} for name in names}
 
     @property
