@@ -110,7 +110,9 @@ def beats_all(r: Results) -> Judgement:
     if critic_effect is not None and "llm_dt" in outcomes:  # the page's own paired difference, as critic_helps reads it
         outcomes["llm_dt"] = paired_outcome(critic_effect, m["llm_dt"]["mean"])
     best = max(others, key=lambda k: others[k]["mean"])
-    ours = f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
+    g = rules.seed_gain(m["llm_crdt"], others[best])  # what decides: the per-seed gain
+    ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
+            + (f", per seed {_fmt_pct(g)}" if g else ""))
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
     budget = r03.budget_check
