@@ -194,12 +194,14 @@ def findings_problems(found: dict, page: str, claims: dict | None) -> list[str]:
         return [f"a page with {len(rows)} claim(s) does not end with a '{FOUND}' section (last heading: "
                 f"{heads[-1] if heads else None!r})"]
     section, out = text[text.rfind(FOUND):], []
+    from uavdc_core.report.verdicts import VERDICTS
+    said = "|".join(re.escape(v) for v in sorted(VERDICTS, key=len, reverse=True))  # "did not hold: ..." before "did not hold"
     for r in rows:
-        m = re.search(re.escape(r["claim"]) + r"\s*—\s*([^:]+):", section)
+        m = re.search(re.escape(r["claim"]) + rf"\s*—\s*({said}):", section)
         if not m:
             out.append(f"'{FOUND}' does not give the claim {r['claim']!r} with its verdict")
-        elif m.group(1).strip() != r["verdict"]:
-            out.append(f"'{FOUND}' says {m.group(1).strip()!r} for {r['claim']!r}, the claims page {r['verdict']!r}")
+        elif m.group(1) != r["verdict"]:
+            out.append(f"'{FOUND}' says {m.group(1)!r} for {r['claim']!r}, the claims page {r['verdict']!r}")
     return out
 
 

@@ -162,7 +162,7 @@ def test_notes_name_methods_never_keys(tmp_path, monkeypatch):
 def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, monkeypatch):
     """Issue 32 item 1: each number against the expected ceiling of Table I with its per-episode
     spread, and against this build's evaluation episodes; the numbers from the draws, none typed."""
-    from uavdc_core.report.audit import expected_ceiling
+    from uavdc_core.report.audit import MEAN_OF_EPISODES, SINGLE_EPISODE, expected_ceiling
     from uavdc_core.report.claims import claims_table
     _synthetic(tmp_path, monkeypatch)
     audit = {r.claim: r for r in claims_table("syn") if r.ceiling_audit}
@@ -173,11 +173,16 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
     assert f"per-episode SD {e['sd']:.3f}" in r32.ours
     assert f"{(2.4632 - e['mean']) / e['sd']:.2f} per-episode SDs above" in r32.note
     assert "rules the number out even for a single episode" in r32.note     # fewer than 5 % of draws reach it
-    assert r32.above_ceiling == "every episode" and "it cannot come from them" in r32.note   # 2.4632 > 2.44
+    assert r32.above_ceiling == SINGLE_EPISODE and "it cannot come from them" in r32.note   # 2.4632 > 2.44
     # 2.3945: above the expected ceiling, but a third of single episodes reach it: only a mean over
     # many episodes is ruled out; above the mean of our episodes' ceilings, not above all of them
     assert "a mean over" in r24.note and "or more episodes" in r24.note and "single episode" not in r24.note
-    assert r24.above_ceiling == "mean" and "above the ceiling of 1 of this build's 2 evaluation episodes" in r24.note
+    assert r24.above_ceiling == MEAN_OF_EPISODES and "above the ceiling of 1 of this build's 2 evaluation episodes" in r24.note
+    # the landing page's finding names r = 32 as out of reach of any episode, r = 24 only as a mean
+    from uavdc_core.report.book import ceiling_finding
+    finding = " ".join(ceiling_finding([r.to_dict() for r in audit.values()]))
+    head, also = finding.split("per-episode spread (", 1)[1].split("):", 1)
+    assert "r = 32" in head and "r = 24" not in head and "r = 24" in also and "only as a mean" in also
     assert r0.note.startswith("below the expected ceiling: it rules nothing out") and r0.above_ceiling == ""
 
 

@@ -26,7 +26,7 @@ from .pages import fmt_ci
 from .results import LoraRankResults, OfflineComparisonResults, SystemModelResults
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
-__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "expected_ceiling", "paper_efficiencies", "ceiling_rows", "context_rows"]
+__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "expected_ceiling", "paper_efficiencies", "ceiling_rows", "context_rows"]
 
 EXPECTED_DRAWS = 50_000
 """Draws of Table I's data behind the expected ceiling: its standard error, the per-episode spread
@@ -63,31 +63,36 @@ def paper_efficiencies(r03: OfflineComparisonResults | None, r07: LoraRankResult
     return paper
 
 
-def _against_expected(v: float, e: dict[str, Any]) -> str:
-    """What the expected ceiling says of the paper's ``v``."""
+SINGLE_EPISODE, MEAN_OF_EPISODES = "a single episode", "a mean over episodes"
+"""A row's ``above_ceiling``: what the expected ceiling rules the paper's number out for (every
+episode's ceiling lies below it but for a rare draw; or only a mean over enough episodes), or ''."""
+
+
+def _against_expected(v: float, e: dict[str, Any]) -> tuple[str, str]:
+    """What the expected ceiling says of the paper's ``v``, and the row's ``above_ceiling``."""
     from scipy import stats
 
     z = (v - e["mean"]) / e["sd"]
     if z <= 0:
-        return "below the expected ceiling: it rules nothing out"
+        return "below the expected ceiling: it rules nothing out", ""
     reach, rare = float(np.mean(e["values"] >= v)), 1 - ONE_SIDED
     head = (f"{z:.2f} per-episode SDs above the expected ceiling: {100 * reach:.1f} % of {e['draws']:,} draws of "
             "Table I's data give an episode a ceiling this high")
     if reach < rare:
-        return head + f", fewer than {100 * rare:g} %: it rules the number out even for a single episode"
+        return head + f", fewer than {100 * rare:g} %: it rules the number out even for a single episode", SINGLE_EPISODE
     n = math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)  # the mean of n ceilings spreads by SD / sqrt(n)
-    return head + f"; a mean over {n} or more episodes has one this high less than {100 * rare:g} % of the time"
+    return (head + f"; a mean over {n} or more episodes has one this high less than {100 * rare:g} % of the time",
+            MEAN_OF_EPISODES)
 
 
-def _against_episodes(v: float, ceiling: dict[str, Any]) -> tuple[str, str]:
-    """What this build's evaluation episodes' ceilings say of ``v``, and the row's ``above_ceiling``."""
+def _against_episodes(v: float, ceiling: dict[str, Any]) -> str:
+    """What this build's evaluation episodes' ceilings say of ``v``."""
     per = ceiling.get("per_episode") or [ceiling["min"], ceiling["max"]]
     above = sum(v > c for c in per)
-    words = (f"above the ceiling of each of this build's {len(per)} evaluation episodes: it cannot come from them"
-             if above == len(per) else
-             f"above the ceiling of {above} of this build's {len(per)} evaluation episodes" if above else
-             f"below the ceiling of each of this build's {len(per)} evaluation episodes")
-    return words, "every episode" if above == len(per) else "mean" if v > ceiling["mean"] else ""
+    return (f"above the ceiling of each of this build's {len(per)} evaluation episodes: it cannot come from them"
+            if above == len(per) else
+            f"above the ceiling of {above} of this build's {len(per)} evaluation episodes" if above else
+            f"below the ceiling of each of this build's {len(per)} evaluation episodes")
 
 
 def _default_point_words(v: float, e: dict[str, Any], r01: SystemModelResults) -> str:
@@ -118,8 +123,8 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
     e = expected_ceiling()
     rows = []
     for what, v in paper.items():
-        episodes, above = _against_episodes(v, ceiling)
-        note = f"{_against_expected(v, e)}; {episodes}" + (_default_point_words(v, e, r01) if what == DEFAULT_POINT else "")
+        expected, above = _against_expected(v, e)
+        note = f"{expected}; {_against_episodes(v, ceiling)}" + (_default_point_words(v, e, r01) if what == DEFAULT_POINT else "")
         rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
                              f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
                              f"{e['sd']:.3f}); this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",

@@ -130,16 +130,24 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
     from ..sim.config import SystemConfig
     from .pages import doc_link
 
-    above = [(what, row) for what, row in ceiling_rows(rows) if row.get("above_ceiling") == "every episode"]
+    from .audit import MEAN_OF_EPISODES, ONE_SIDED, SINGLE_EPISODE
+
+    audited = ceiling_rows(rows)
+    above = [(what, row) for what, row in audited if row.get("above_ceiling") == SINGLE_EPISODE]
     if not above:
         return []
     bits = SystemConfig().data_unit_bits
     which = "; ".join(f"{what}: {row['paper']}, {row['ours']}" for what, row in above)
-    one = len(above) == 1
+    one, rare = len(above) == 1, 100 * (1 - ONE_SIDED)
+    means = [what for what, row in audited if row.get("above_ceiling") == MEAN_OF_EPISODES]
+    also = (f" {'; '.join(means)} {'lies' if len(means) == 1 else 'lie'} above the expected ceiling too, but within "
+            "its per-episode spread: ruled out only as a mean over enough episodes (the claims page says how many)."
+            if means else "")
     return ["", f"**A finding about the paper itself.** {len(above)} of the efficiencies the paper reports "
                 f"{'lies' if one else 'lie'} above the "
-                f"efficiency ceiling of its own Table I system on every evaluation episode of this build ({which}): no "
-                f"flight of the system its text describes can reach {'it' if one else 'them'}. The ceiling counts data in the paper's own "
+                f"efficiency ceiling of its own Table I system by more than its per-episode spread ({which}): fewer "
+                f"than {rare:g} % of the episodes that system draws could reach {'it' if one else 'them'} even "
+                f"once.{also} The ceiling counts data in the paper's own "
                 "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits; this book "
                 f"reads 1 MB as {bits:,.0f} bits (the reading that fits the paper's reported efficiencies), which sets "
                 "how fast data can be uploaded, not the ceiling. The derivation is on "

@@ -159,7 +159,8 @@ class ClaimRow:
     ref: str | None = None
     """A label inside the page to link to instead of the page (the ceiling's derivation on page 01)."""
     above_ceiling: str | None = None
-    """Ceiling-audit rows only: "every episode", "mean" or ""; None on every other row."""
+    """Ceiling-audit rows only: what the expected ceiling rules the paper's number out for
+    (:data:`~.audit.SINGLE_EPISODE`, :data:`~.audit.MEAN_OF_EPISODES`) or ""; None on every other row."""
 
     @property
     def ceiling_audit(self) -> bool:
