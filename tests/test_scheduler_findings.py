@@ -24,6 +24,8 @@ def study():
                          20: _point([0.20, 0.30], [0.22, 0.33], [0.22, 0.33])}
     s.__dict__["rb"] = {"n_rbs": 10, "slots": 40, "mean_covered": 3.0, "max_covered": 12, "share_contended": 0.05,
                         "share_idle": 0.1}
+    s.__dict__["rb_llm_crdt"] = {"n_rbs": 10, "slots": 60, "mean_covered": 2.0, "max_covered": 9,
+                                 "share_contended": 0.0, "share_idle": 0.2}
     return s
 
 
@@ -49,6 +51,23 @@ def test_the_two_proxy_schedulers_agree_whenever_at_most_m_devices_are_covered()
 def test_the_twin_baselines_text_claims_only_what_the_numbers_show(study):
     text = p06.twin_baselines_text(study).markdown
     assert "identical with LLM-CRDT flying" in text and "different (by up to 1.00e-02 MB/J) with the planner" in text
-    assert "5.0 % of them" in text and "not one they show" in text
+    assert "5.0 % of them" in text and "have no such slot, which is why" in text   # LLM-CRDT's own count: 0 %
+    study.__dict__["rb_llm_crdt"] = dict(study.rb_llm_crdt, share_contended=0.02)
+    assert "(2.0 %), yet its two efficiencies are identical" in p06.twin_baselines_text(study).markdown
     study.__dict__["table_i"] = _point([0.20, 0.30], [0.22, 0.33], [0.21, 0.33])
-    assert "have slots where the two pick different devices" in p06.twin_baselines_text(study).markdown
+    assert "pick different devices" in p06.twin_baselines_text(study).markdown
+
+
+def test_contention_is_counted_along_llm_crdts_own_flights(study):
+    text = p06.contention_text(study).markdown
+    assert "more than M compete in **5.0 %**" in text and "Along LLM-CRDT's own flights" in text
+    assert "60 slots" in text and "more than M compete in **0.0 %** of them" in text
+
+
+def test_contention_counts_the_slots_of_every_flight():
+    """The planner's count: one entry per slot flown on the evaluation episodes, shares in [0, 1]."""
+    from uavdc_core.pipeline import studies
+    with pytest.raises(ValueError, match="flown_by"):
+        studies.rb_contention("smoke", flown_by="dt")
+    rb = studies.rb_contention("smoke")
+    assert rb["slots"] > 0 and 0 <= rb["share_contended"] <= 1 and rb["max_covered"] >= rb["mean_covered"]

@@ -24,7 +24,7 @@ from ..checks import Checked, choice, integer, number, seq, spec
 from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "rb_contention", "lora_ranks", "context_and_backbone", "book_work"]
+           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_ranks", "context_and_backbone", "book_work"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 
@@ -272,17 +272,39 @@ def scheduler_gains(table: dict[str, dict[str, dict[str, Any]]], flown_by: str =
     return out
 
 
-def rb_contention(profile: str | Profile) -> dict[str, float]:
-    """Why the scheduler can matter: along the full-knowledge planner's flights on the evaluation
-    episodes at the profile's system, how many covered devices still hold data in a slot, against
-    the M RBs. A scheduler only chooses when more than M of them compete; with M or fewer, every
-    covered device gets an RB and the schedulers differ only in which RB it gets."""
+CONTENTION_FLIERS = ("planner", "llm_crdt")
+"""Whose flights :func:`rb_contention` counts: the full-knowledge planner's, or the main comparison's
+LLM-CRDT models' (one flight per training seed and evaluation episode)."""
+
+
+def rb_contention(profile: str | Profile, flown_by: str = "planner") -> dict[str, float]:
+    """Why the scheduler can matter: along ``flown_by``'s flights on the evaluation episodes at the
+    profile's system, how many covered devices still hold data in a slot, against the M RBs. A
+    scheduler only chooses when more than M of them compete; with M or fewer, every covered device
+    gets an RB and the schedulers differ only in which RB it gets. LLM-CRDT's count is cached with
+    its models' keys (its flights cost a DT pass a slot)."""
+    from .. import cache
+    from .registry import job_key, tasks
+
+    if flown_by not in CONTENTION_FLIERS:
+        raise ValueError(f"flown_by must be one of {CONTENTION_FLIERS}, got {flown_by!r}")
+    p = load_profile(profile)
+    if flown_by == "planner":
+        return contention_counts(p, [None])
+    jobs = [job for _, job in tasks(p, [flown_by])]
+    config = {"system": p.system.to_dict(), "layout_seed": p.evaluation.layout_seed, "seeds": list(p.evaluation.seeds),
+              "flown_by": flown_by, "models": [job_key(p, job) for job in jobs]}
+    return cache.cached_value("contention", config, lambda: contention_counts(p, jobs), cache.code_version([__name__]))
+
+
+def contention_counts(p: Profile, jobs: list) -> dict[str, float]:
+    """:func:`rb_contention`'s count over the flights of each job's model (None: the planner)."""
     import gymnasium as gym
 
-    from ..sim.evaluation import make_env, run_episode
+    from ..sim.evaluation import make_env, run_episodes
     from ..sim.policies import HoverPlanner
 
-    class _Covered(gym.Wrapper):  # keeps each slot's count of covered devices with data
+    class Covered(gym.Wrapper):  # keeps each slot's count of covered devices with data
         def __init__(self, env):
             super().__init__(env)
             self.counts: list[int] = []
@@ -292,10 +314,10 @@ def rb_contention(profile: str | Profile) -> dict[str, float]:
             self.counts.append(out[4]["n_covered"])
             return out
 
-    p = load_profile(profile)
-    env = _Covered(make_env(p.system, layout_seed=p.evaluation.layout_seed))
-    for seed in p.evaluation.seeds:
-        run_episode(env, HoverPlanner(), seed, record=False)
+    env = Covered(make_env(p.system, layout_seed=p.evaluation.layout_seed))
+    for job in jobs:
+        policy = HoverPlanner() if job is None else ex.load_policy(ex.train(p, job))
+        run_episodes(policy, env, p.evaluation.seeds, record=False, batch=1)  # one env: its counts are all
     n = np.asarray(env.counts)
     m = p.system.n_rbs
     return {"n_rbs": m, "slots": int(n.size), "mean_covered": float(n.mean()), "max_covered": int(n.max()),

@@ -370,13 +370,14 @@ def scheduler(r: Results) -> Judgement:
     # each baseline's paired difference against its own mean (Table I's results), as the margin reads it
     outcomes = [paired_outcome(g["difference"], ((r06.table_i or {}).get(s) or {}).get("llm_crdt", {}).get("mean", 0.0))
                 for s, g in paired.items()]
-    contention = r06.rb_contention
+    contention, own = r06.rb_contention, r06.rb_contention_llm_crdt
     return Judgement(ours, verdict(outcomes),
             f"against the baselines: {_tally(outcomes, 'baselines')}; "
             + (f"the device-count sweep (its own models, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
                if sweep else "the device-count sweep has no gain")
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
-               "slots" if contention else ""), NO_GAPS)
+               "slots" if contention else "")
+            + (f" and {100 * own['share_contended']:.1f} % of LLM-CRDT's" if contention and own else ""), NO_GAPS)
 
 
 

@@ -233,6 +233,9 @@ class SchedulerComparisonResults(PageResults):
     max_gain_pct: float | None = None
     table_i: dict[str, Any] | None = None
     rb_contention: dict[str, Any] | None = None
+    """:func:`~uavdc_core.pipeline.studies.rb_contention` along the planner's flights."""
+    rb_contention_llm_crdt: dict[str, Any] | None = None
+    """The same along the main comparison's LLM-CRDT flights."""
     table_i_gain_pct: dict[str, Any] | None = None
     table_i_paired: dict[str, Any]
     table_i_seeds: list[int] | None = None

@@ -56,6 +56,11 @@ class SchedulerStudy:
         return studies.rb_contention(self.profile)
 
     @cached_property
+    def rb_llm_crdt(self) -> dict[str, float]:
+        """The same count along the main comparison's LLM-CRDT flights (the models of Table I's row)."""
+        return studies.rb_contention(self.profile, flown_by="llm_crdt")
+
+    @cached_property
     def res(self) -> dict[Any, dict]:
         return studies.schedulers(self.profile, self.values)
 
@@ -134,15 +139,17 @@ def table_i_text(s: SchedulerStudy) -> Text:
 
 
 def contention_text(s: SchedulerStudy) -> Text:
-    rb = s.rb
+    rb, own = s.rb, s.rb_llm_crdt
     return Text(f"A scheduler only has a choice when more covered devices still hold data than there are RBs. Along the "
                 f"planner's flights at {s.system} (M = {rb['n_rbs']} RBs, {rb['slots']} slots of the evaluation "
                 f"episodes), a slot covers {rb['mean_covered']:.1f} such devices on average (at most "
                 f"{rb['max_covered']}); more than M compete in **{100 * rb['share_contended']:.1f} %** of the slots, and "
-                f"none in {100 * rb['share_idle']:.1f} %. In the other slots every covered device gets an RB whichever "
+                f"none in {100 * rb['share_idle']:.1f} %. Along LLM-CRDT's own flights (each training seed's model on "
+                f"the same episodes, {own['slots']} slots) a slot covers {own['mean_covered']:.1f} on average (at most "
+                f"{own['max_covered']}); more than M compete in **{100 * own['share_contended']:.1f} %** of them, and "
+                f"none in {100 * own['share_idle']:.1f} %. In the other slots every covered device gets an RB whichever "
                 "scheduler runs, and the schedulers differ only in which RB it gets — which limits the gain that "
-                "Algorithm 1 can show at this system. The same count along LLM-CRDT's own flights is not measured: "
-                "its evaluation keeps each episode's return, not the slots flown.")
+                "Algorithm 1 can show at this system.")
 
 
 def proxy_matchings_agree(n_rbs: int, instances: int = 200, seed: int = 0) -> dict[str, int]:
@@ -189,10 +196,14 @@ def twin_baselines_text(s: SchedulerStudy) -> Text:
     planner = (f"The planner's flights have such slots ({100 * rb['share_contended']:.1f} % of them)"
                + (", where its two efficiencies part." if gap["planner"] > 0 else
                   ", yet its two efficiencies agree: there the two picked the same devices."))
-    llm = ("LLM-CRDT's identical efficiencies are what its flights give if they have no such slot, or only slots "
-           "where the M devices with the most data also have the best channels; the page does not count LLM-CRDT's "
-           "slots, so this is an explanation the numbers allow, not one they show." if gap["llm_crdt"] == 0 else
-           "LLM-CRDT's flights therefore have slots where the two pick different devices.")
+    own = s.rb_llm_crdt["share_contended"]
+    if gap["llm_crdt"] > 0:
+        llm = (f"LLM-CRDT's flights have such slots too ({100 * own:.1f} %), and there the two pick different devices.")
+    elif own == 0:
+        llm = "LLM-CRDT's flights have no such slot, which is why its two efficiencies are identical."
+    else:
+        llm = (f"LLM-CRDT's flights have such slots ({100 * own:.1f} %), yet its two efficiencies are identical: in "
+               "them the M devices with the most data also had the best channels.")
     return Text(f"At {s.system}, remaining-data-aware and channel-gain-aware are {words['llm_crdt']} with LLM-CRDT "
                 f"flying and {words['planner']} with the planner flying. {why} {planner} {llm}")
 
@@ -272,6 +283,7 @@ def results(s: SchedulerStudy) -> SchedulerComparisonResults:
     return SchedulerComparisonResults(
         parameter=s.param, values=s.values, results={str(v): s.res[v] for v in s.values},
         gain_pct={str(v): g[v] for v in s.values}, max_gain_pct=best_gain(s), table_i=s.table_i, rb_contention=s.rb,
+        rb_contention_llm_crdt=s.rb_llm_crdt,
         table_i_gain_pct=table_i_gain_pct(s), table_i_paired=s.paired_table_i,
         table_i_seeds=list(s.profile.evaluation.train_seeds), paper_max_gain_pct=paper.SCHEDULER_MAX_GAIN_PCT,
         seeds=list(studies.study_config(s.profile).seeds))
