@@ -155,12 +155,15 @@ def ranks_table(s: LoraStudy) -> Shown:
         return ({"the paper (MB/J, GPT-2)": theirs[r][0] if r in theirs else None,
                  "ours − the paper": summary[r]["mean"] - theirs[r][0] if r in theirs else None} if table_i else {})
     table = Table({rank_words(r): {"ours (MB/J)": pages.fmt_ci(summary[r]), **versus(r),
-                                   "total params": counts[r]["total"], "trainable (%)": 100 * counts[r]["trainable_fraction"]}
+                                   "params used": counts[r]["used"],
+                                   "trainable (% of used)": 100 * counts[r]["trainable"] / counts[r]["used"]}
                    for r in s.ranks},
                   index="rank", fmt={"the paper (MB/J, GPT-2)": "{:.4f}", "ours − the paper": "{:+.3f}",
-                                     "total params": "{:,}", "trainable (%)": "{:.2f}"},
+                                     "params used": "{:,}", "trainable (% of used)": "{:.2f}"},
                   caption="Effect of LoRA adapter rank (the paper's Table II): LLM-CRDT's energy efficiency at each rank "
-                          "on this book's backbone, mean ± 95 % interval over training seeds"
+                          "on this book's backbone, mean ± 95 % interval over training seeds; its parameters without the "
+                          f"backbone's token-embedding table ({counts[s.ranks[0]]['token_embeddings']:,}), which the DT "
+                          "never reads"
                           + (", beside the paper's (on GPT-2)." if table_i else "."), name="p07-ranks")
     return Shown((text, table))
 

@@ -111,7 +111,8 @@ def params_table(c: MainComparison) -> Table:
                   for m, s in c.summary.items()}, index="method",
                  fmt={"trainable": "{:,}", "total": "{:,}", "trainable (%)": "{:.2f}"},
                  caption="Parameters of each trained model: the LLM family trains only its adapters, encoder, decoder "
-                         "(and critics).", name="p03-params")
+                         "(and critics). A decision transformer's total leaves out its backbone's token-embedding table, "
+                         "which it never reads (it feeds the backbone its own tokens).", name="p03-params")
 
 
 def budget_table(c: MainComparison) -> Table:
