@@ -16,6 +16,8 @@ from pathlib import Path
 import pytest
 import yaml
 
+from uavdc_core.report.verdicts import NO_EFFECT, VERDICTS
+
 ROOT = Path(__file__).resolve().parents[1]
 INSTALL = "apt-get install -y chromium   (Debian's package; .ci/run installs it)"
 # Raw Python in the text a reader sees: reprs, tracebacks, dicts, internal method keys.
@@ -183,6 +185,10 @@ FOUND = "What this page found"
 FOREST = "forest.svg"
 
 
+STRAIGHT = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"', "\u201d": '"'})
+"""Curly quotes back to straight ones (Sphinx's smartquotes curl them in the rendered text)."""
+
+
 def findings_problems(found: dict, page: str, claims: dict | None) -> list[str]:
     """A page with claims (the claims page's results ``claims``) ends with "What this page found",
     which gives each of its claims with the claims page's verdict."""
@@ -193,8 +199,8 @@ def findings_problems(found: dict, page: str, claims: dict | None) -> list[str]:
     if not heads or FOUND not in heads[-1]:
         return [f"a page with {len(rows)} claim(s) does not end with a '{FOUND}' section (last heading: "
                 f"{heads[-1] if heads else None!r})"]
-    section, out = text[text.rfind(FOUND):], []
-    from uavdc_core.report.verdicts import VERDICTS
+    # Sphinx's smartquotes curl the claims' quotes and apostrophes on the page: compare them straight
+    section, out = text[text.rfind(FOUND):].translate(STRAIGHT), []
     said = "|".join(re.escape(v) for v in sorted(VERDICTS, key=len, reverse=True))  # "did not hold: ..." before "did not hold"
     for r in rows:
         m = re.search(re.escape(r["claim"]) + rf"\s*—\s*({said}):", section)
@@ -460,6 +466,13 @@ def test_the_findings_and_summary_figure_checks_catch_what_they_look_for(tmp_pat
     good = found("<h1>Schedulers</h1>" + section.format(c=claim, v="inconclusive"))
     assert not findings_problems(good, page, claims)
     assert not findings_problems(missing, "generated/01_system_model", claims)  # a page without claims
+    # a claim with an apostrophe, curled on the page by smartquotes; and the longer of two verdicts
+    # that share their start
+    quoted = {"rows": [{"page": "06_scheduler_comparison", "claim": "The slot's matching", "verdict": NO_EFFECT}]}
+    curled = found("<h1>Schedulers</h1>" + section.format(c="The slot\u2019s matching", v=NO_EFFECT))
+    assert not findings_problems(curled, page, quoted)
+    assert any("says 'did not hold'" in x for x in findings_problems(
+        found("<h1>Schedulers</h1>" + section.format(c="The slot\u2019s matching", v="did not hold")), page, quoted))
 
     assert forest_problems(found("<p>No figure.</p>")) == ["the landing page has no summary figure (forest.svg)"]
     broken = found("<figure><img src='forest.svg'><figcaption>Fig. 1</figcaption></figure>")
