@@ -69,7 +69,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   llm_dt:               # the budget check on 200 validation episodes (AVX512+AMX, 1600 steps): DT at its plateau
     steps: 3200         # (+0.008 +- 0.060, margin 0.080), but LLM-DT's and LLM-CRDT's seed 1 still rose by 0.12 and 0.11
   llm_crdt:             # MB/J from 800 to 1600 steps; from 1600 to 3200: -0.007 +- 0.022 and -0.007 +- 0.029
-    steps: 3200
+    steps: 3200         # compiled (dt.compile), the same check: DT +0.004 +- 0.038, LLM-DT -0.009 +- 0.058, LLM-CRDT
+                        # -0.013 +- 0.055, all at plateau. Half these budgets with lr_schedule: cosine left all three
+                        # undetermined (one seed rose by 0.09-0.13 in the second half; issue 30's note)
 studies:                # Section V studies (uavdc_core.pipeline.studies), at reduced budgets on a CPU
   seeds: [0]            # one seed: what is left of the hour after the main comparison
   overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
