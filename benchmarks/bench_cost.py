@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
+import tempfile
 import time
 from collections import defaultdict
 from contextlib import contextmanager
@@ -123,28 +125,35 @@ def profile_step(learner: CRDTLearner, data, cfg: DTConfig, rng, steps: int) -> 
             "profiled_self_ms": round(total / 1e3 / steps, 2)}
 
 
+@contextmanager
+def throwaway_folder(variable: str):
+    """The environment variable ``variable`` names a fresh temporary folder inside the block (a cold
+    cache); its own value comes back afterwards, also when the block raises."""
+    held = os.environ.get(variable)
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ[variable] = tmp
+        try:
+            yield tmp
+        finally:
+            if held is None:
+                os.environ.pop(variable, None)
+            else:
+                os.environ[variable] = held
+
+
 def first_steps_cpu_s(step, n: int = 2) -> float:
     """CPU seconds of a compiled learner's first ``n`` steps beyond ``n`` warm steps' cost: the
     compilation, with Inductor's C++ compiler processes counted and its cache cold (a build's first
     job of a method pays it; the later ones find the kernels in the project's cache)."""
-    import os
-    import tempfile
-
     def cpu() -> float:
         kids = resource.getrusage(resource.RUSAGE_CHILDREN)
         return time.process_time() + kids.ru_utime + kids.ru_stime
 
-    held = os.environ.get("TORCHINDUCTOR_CACHE_DIR")
-    with tempfile.TemporaryDirectory() as tmp:
-        os.environ["TORCHINDUCTOR_CACHE_DIR"] = tmp
+    with throwaway_folder("TORCHINDUCTOR_CACHE_DIR"):
         t = cpu()
         for _ in range(n):
             step()
         first = cpu() - t
-    if held is None:
-        os.environ.pop("TORCHINDUCTOR_CACHE_DIR")
-    else:
-        os.environ["TORCHINDUCTOR_CACHE_DIR"] = held
     return max(0.0, first - n * timed(step, n, time.process_time))
 
 
@@ -185,26 +194,18 @@ def sac_cost(prof, timesteps: int) -> dict:
     """SB3 SAC at the profile's behaviour settings, trained ``timesteps`` env steps in a throw-away
     cache: env steps per second and cProfile's split of the time."""
     import cProfile
-    import os
     import pstats
-    import tempfile
 
     from uavdc_core.learn import agents
     short = load_profile(prof.name, {"behaviour.sac.total_timesteps": timesteps, "behaviour.eval_every": 10 * timesteps})
     cfg = short.section("behaviour", agents.BehaviourConfig, variant="sac")
-    held = os.environ.get("UAVDC_CACHE")
-    with tempfile.TemporaryDirectory() as tmp:
-        os.environ["UAVDC_CACHE"] = tmp  # a throw-away cache: the agent is trained, never found
+    with throwaway_folder("UAVDC_CACHE"):  # a throw-away cache: the agent is trained, never found
         pr = cProfile.Profile()
         t, c = time.perf_counter(), time.process_time()
         pr.enable()
         agents.train_behaviour(short, "sac", seed=0)
         pr.disable()
         wall, cpu = time.perf_counter() - t, time.process_time() - c
-    if held is None:
-        os.environ.pop("UAVDC_CACHE")
-    else:
-        os.environ["UAVDC_CACHE"] = held
     stats = pstats.Stats(pr)
     cum = {f"{fn[0].rsplit('/', 1)[-1]}:{fn[2]}": v[3] for fn, v in stats.stats.items()}  # cumulative seconds
 
