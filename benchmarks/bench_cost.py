@@ -11,12 +11,10 @@ For each decision transformer at a profile's settings (default ``cpu``, its per-
   critics, the DT's forward, its backward, the optimiser, the soft updates, the weight average) and
   by kind of operator (matmuls, attention, elementwise and casts, optimiser kernels, the rest).
 
-``--sac`` adds SB3's SAC behaviour agent at the profile's settings: env steps per second, and the
-split of its time between the environment, the policy's action, the replay buffer and the gradient
-steps (cProfile of ``model.learn``).
+The behaviour agents' cost (SAC, TD3, on either backend) is ``benchmarks/bench_agents.py``'s.
 
     .venv/bin/python benchmarks/bench_cost.py                       # cpu profile, 1 thread
-    .venv/bin/python benchmarks/bench_cost.py --methods dt --rounds 3 --sac
+    .venv/bin/python benchmarks/bench_cost.py --methods dt --rounds 3
 """
 from __future__ import annotations
 
@@ -190,39 +188,6 @@ def method_cost(prof, method: str, repeats: int, rounds: int, profile_steps: int
     return out
 
 
-def sac_cost(prof, timesteps: int) -> dict:
-    """SB3 SAC at the profile's behaviour settings, trained ``timesteps`` env steps in a throw-away
-    cache: env steps per second and cProfile's split of the time."""
-    import cProfile
-    import pstats
-
-    from uavdc_core.learn import agents
-    short = load_profile(prof.name, {"behaviour.sac.total_timesteps": timesteps, "behaviour.eval_every": 10 * timesteps})
-    cfg = short.section("behaviour", agents.BehaviourConfig, variant="sac")
-    with throwaway_folder("UAVDC_CACHE"):  # a throw-away cache: the agent is trained, never found
-        pr = cProfile.Profile()
-        t, c = time.perf_counter(), time.process_time()
-        pr.enable()
-        agents.train_behaviour(short, "sac", seed=0)
-        pr.disable()
-        wall, cpu = time.perf_counter() - t, time.process_time() - c
-    stats = pstats.Stats(pr)
-    cum = {f"{fn[0].rsplit('/', 1)[-1]}:{fn[2]}": v[3] for fn, v in stats.stats.items()}  # cumulative seconds
-
-    def share(*names: str) -> float:
-        return round(max((v for k, v in cum.items() if any(k.endswith(n) for n in names)), default=0.0) / wall, 3)
-
-    return {"timesteps": timesteps, "env_steps_per_s": round(timesteps / wall, 1),
-            "cpu_s_per_1k_steps": round(1e3 * cpu / timesteps, 2),
-            "share_of_wall": {"gradient steps (SAC.train)": share("sac.py:train"),
-                              "collecting (collect_rollouts)": share("off_policy_algorithm.py:collect_rollouts"),
-                              "environment (env.step)": share("env.py:step"),
-                              "policy action (_sample_action)": share("off_policy_algorithm.py:_sample_action"),
-                              "replay buffer add": share("buffers.py:add"),
-                              "evaluations (callbacks)": share("agents.py:_evaluate")},
-            "gradient_steps_per_env_step": cfg.gradient_steps / cfg.train_freq}
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--profile", default="cpu")
@@ -231,8 +196,6 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5, help="steps per timing")
     ap.add_argument("--rounds", type=int, default=3, help="timings per method; the median is reported")
     ap.add_argument("--profile-steps", type=int, default=5, help="steps under torch.profiler (0: none)")
-    ap.add_argument("--sac", action="store_true", help="also SB3's SAC behaviour agent")
-    ap.add_argument("--sac-timesteps", type=int, default=6000, help="env steps; the first learning_starts collect only")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     prof = load_profile(args.profile)
@@ -244,8 +207,6 @@ def main() -> None:
               **{f"matmul_roofline_{k}_TFLOP_per_s": round(v / 1e12, 3) for k, v in roofline.items()},
               "methods": {m: method_cost(prof, m, args.repeats, args.rounds, args.profile_steps, roofline)
                           for m in args.methods}}
-    if args.sac:
-        report["sac"] = sac_cost(prof, args.sac_timesteps)
     report["peak_rss_MiB"] = round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)
     print(json.dumps(report, indent=1))
 

@@ -47,7 +47,7 @@ def test_train_curve_and_evaluation(profile, cache, algo):
     returns = evaluate(agent.model, env, profile.evaluation.seeds)
     np.testing.assert_allclose(returns, agent.final_returns)
     assert agent.wall_s > 0
-    # The evaluation calls the SB3 policy directly; its actions are those of SB3's own predict.
+    # The evaluation's controller acts as the model's own predict does.
     ctrl = as_controller(agent.model)
     obs, _ = env.reset(seed=3)
     ctrl.begin_episode(env)
@@ -119,13 +119,13 @@ def test_keep_best_selects_the_best_validation_checkpoint(profile, cache):
 def test_covered_data_features():
     import torch
 
-    extractor_cls = agents._covered_data_extractor()
+    from uavdc_core.learn.online_rl import covered_data
     env = agents.make_behaviour_env(load_profile("smoke"))
     obs, _ = env.reset(seed=0)
     for _ in range(3):
         obs, *_ = env.step(np.array([0.2, 0.0, 0.0], dtype=np.float32))
     n = env.cfg.n_devices
-    out = extractor_cls(env.observation_space)(torch.as_tensor(obs[None]))
+    out = covered_data(torch.as_tensor(obs[None]))
     assert out.shape == (1, 2 + 3 * n)
     expected = env.remaining / env.cfg.d_max * env.covered()
     np.testing.assert_allclose(out[0, 2 + 2 * n:].numpy(), expected, rtol=1e-6, atol=1e-7)
@@ -138,3 +138,19 @@ def test_other_algorithms_knobs_do_not_change_the_key(profile):
     assert base.for_algo("sac") == tuned_cfg.for_algo("sac")
     assert base.for_algo("td3") != tuned_cfg.for_algo("td3")
     assert tuned_cfg.gamma_of("td3") == 0.9 and tuned_cfg.gamma_of("sac") == base.gamma
+
+
+def test_sb3_backend_trains_loads_and_keys_apart(profile, cache):
+    """``backend: sb3`` still trains SB3's agents; the backend is part of the agent's key."""
+    from stable_baselines3 import SAC
+
+    sb3 = load_profile("smoke", {"behaviour.backend": "sb3"})
+    agent = train_behaviour(sb3, "sac")
+    assert isinstance(agent.model, SAC)
+    assert agent.cache_key != agents.behaviour_key(profile, "sac")
+    again = agents.load_behaviour(agent.path, "selected")
+    assert isinstance(again.model, SAC)
+    returns = evaluate(again.model, agents.make_behaviour_env(sb3), sb3.evaluation.seeds)
+    np.testing.assert_allclose(returns, again.final_returns)
+    with pytest.raises(ValueError, match="backend"):
+        BehaviourConfig(backend="ray")

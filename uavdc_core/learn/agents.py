@@ -1,11 +1,14 @@
-"""The online behaviour agents that collect the offline datasets: SAC and TD3 (stable-baselines3).
+"""The online behaviour agents that collect the offline datasets: SAC and TD3.
 
 The paper trains its offline methods on trajectories collected by online agents (Section V,
-Fig. 6 (a): SAC learns a better policy than TD3, so its datasets are better). Here the
-agents are stable-baselines3's SAC and TD3 on :class:`~uavdc_core.sim.env.UAVDataCollectionEnv`.
+Fig. 6 (a): SAC learns a better policy than TD3, so its datasets are better). Here the agents
+are SAC and TD3 on :class:`~uavdc_core.sim.env.UAVDataCollectionEnv`, trained by the config's
+``backend``: :mod:`uavdc_core.learn.online_rl` ("lean", the default) or stable-baselines3
+(:mod:`uavdc_core.learn.sb3_agents`). This module is what both share: the config, the seeds of
+training, validation and evaluation, the learning curve, the cache entry.
 
-The slot reward (energy efficiency, eq. 22) is of order 1e-3 MB/J, far below the scale SB3's
-defaults are tuned for; training therefore sees the reward multiplied by ``reward_scale``
+The slot reward (energy efficiency, eq. 22) is of order 1e-3 MB/J, far below the scale the
+algorithms' defaults are tuned for; training therefore sees the reward multiplied by ``reward_scale``
 (:class:`ScaledReward`). Every number this module reports (the learning curve, the final
 efficiency) and every dataset uses the true reward.
 
@@ -15,8 +18,8 @@ evaluation seeds. Online deep RL here is jumpy from one checkpoint to the next, 
 (from the training seed range, as SB3's ``EvalCallback`` keeps its best model); its final
 efficiency is then measured on the evaluation seeds.
 
-A trained agent is a cache entry (:func:`uavdc_core.cache.cached_dir`): the SB3 zip, the learning
-curve and the wall time. Loading it never retrains.
+A trained agent is a cache entry (:func:`uavdc_core.cache.cached_dir`): the model's zip (the last,
+half-budget and selected checkpoints), the learning curve and the wall time. Loading it never retrains.
 """
 from __future__ import annotations
 
@@ -35,12 +38,13 @@ from ..checks import Checked, choice, flag, integer, number, seq, spec, text
 from ..sim.env import UAVDataCollectionEnv
 from ..sim.evaluation import evaluate
 
-__all__ = ["ALGOS", "BehaviourConfig", "BehaviourAgent", "ScaledReward", "SeededResets", "train_behaviour",
+__all__ = ["ALGOS", "BACKENDS", "BehaviourConfig", "BehaviourAgent", "ScaledReward", "SeededResets", "train_behaviour",
            "load_behaviour", "training_seeds", "validation_seeds", "curve_seeds", "make_behaviour_env"]
 
 ALGOS = ("sac", "td3")
 CHECKPOINTS = ("last", "selected")
 FEATURES = ("raw", "covered_data")
+BACKENDS = ("lean", "sb3")
 TRAIN_SEED_STRIDE = 10_000
 """Training episode k of training seed s resets with seed s * TRAIN_SEED_STRIDE + k."""
 
@@ -101,8 +105,12 @@ class BehaviourConfig(Checked):
     (the agent as a compared method is always its last checkpoint)."""
     val_episodes: int = spec(5, integer(1))
     """Validation episodes per curve point for ``keep_best`` (training-range seeds, not evaluation)."""
+    backend: str = spec("lean", choice(*BACKENDS))
+    """"lean" (:mod:`uavdc_core.learn.online_rl`: the same algorithms, a gradient step about 2x cheaper
+    on these small networks) or "sb3" (stable-baselines3's SAC and TD3, :mod:`uavdc_core.learn.sb3_agents`)."""
     device: str = spec("cpu", text())
-    """torch device of the SB3 model ("cpu", "cuda", "auto"); small MLPs are often fastest on CPU."""
+    """torch device of an SB3 model ("cpu", "cuda", "auto"; the lean backend trains on the CPU):
+    small MLPs are often fastest there."""
     torch_threads: int = spec(1, integer(1))
     """torch intra-op threads while training (small nets: one thread is fastest and leaves cores free)."""
 
@@ -135,25 +143,6 @@ ALGO_ONLY = {"sac": ("ent_coef", "target_entropy"),
              "td3": ("td3_sigma", "td3_noise", "td3_policy_delay", "td3_gamma", "td3_reward_scale",
                      "td3_features")}
 """Fields of :class:`BehaviourConfig` that only one algorithm reads."""
-
-
-def _covered_data_extractor():
-    import torch
-    from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
-
-    class CoveredDataExtractor(BaseFeaturesExtractor):
-        """[s, c * d]: the observation s = [x, y, d (N), c (N)] and the data on covered devices."""
-
-        def __init__(self, observation_space: gym.spaces.Box):
-            n = (observation_space.shape[0] - 2) // 2
-            super().__init__(observation_space, features_dim=2 + 3 * n)
-            self.n = n
-
-        def forward(self, obs: torch.Tensor) -> torch.Tensor:
-            remaining, covered = obs[:, 2:2 + self.n], obs[:, 2 + self.n:]
-            return torch.cat([obs, remaining * covered], dim=1)  # (B, 2 + 3N)
-
-    return CoveredDataExtractor
 
 
 class ScaledReward(gym.RewardWrapper):
@@ -211,7 +200,8 @@ class BehaviourAgent:
     algo: str
     """"sac" or "td3"."""
     model: Any
-    """The SB3 model (``predict(obs, deterministic=...)``)."""
+    """The trained model (``predict(obs, deterministic=...)``): an :class:`~uavdc_core.learn.online_rl.OffPolicyAgent`
+    or, with ``backend: sb3``, an SB3 model."""
     curve: dict[str, np.ndarray]
     """Learning curve: ``steps`` (env steps), ``mean_return`` and ``returns`` (MB/J, true reward)."""
     wall_s: float
@@ -246,79 +236,65 @@ def _check_algo(algo: str) -> str:
     return algo
 
 
-def _model_class(algo: str):
-    from stable_baselines3 import SAC, TD3
-    return {"sac": SAC, "td3": TD3}[_check_algo(algo)]
+def _load_model(algo: str, backend: str, path: Path):
+    if backend == "sb3":
+        from .sb3_agents import load_model
+        return load_model(algo, path)
+    from .online_rl import OffPolicyAgent
+    return OffPolicyAgent.load(path)
 
 
-def _build_model(algo: str, cfg: BehaviourConfig, env: gym.Env, seed: int):
-    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+class _Curve:
+    """The learning curve and the checkpoints a run keeps, as hooks either backend calls: the
+    deterministic policy evaluated at 0, every ``eval_every`` env steps and at the end; the state of
+    the half-budget step (the budget check's); the curve point best on the validation seeds."""
 
-    # Adam's multi-tensor step: the per-tensor loop's arithmetic in fewer kernel calls, which is
-    # what these small networks' updates are bound by.
-    policy_kwargs: dict[str, Any] = {"net_arch": list(cfg.net_arch), "optimizer_kwargs": {"foreach": True}}
-    if cfg.features_of(algo) == "covered_data":
-        policy_kwargs["features_extractor_class"] = _covered_data_extractor()
-    common = dict(learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,
-                  learning_starts=cfg.learning_starts, batch_size=cfg.batch_size, tau=cfg.tau,
-                  gamma=cfg.gamma_of(algo), train_freq=cfg.train_freq, gradient_steps=cfg.gradient_steps,
-                  policy_kwargs=policy_kwargs, seed=seed, device=cfg.device, verbose=0)
-    if algo == "sac":
-        return _model_class(algo)("MlpPolicy", env, ent_coef=cfg.ent_coef,
-                                  target_entropy=cfg.target_entropy, **common)
-    n = env.action_space.shape[0]
-    noise_cls = NormalActionNoise if cfg.td3_noise == "normal" else OrnsteinUhlenbeckActionNoise
-    noise = noise_cls(np.zeros(n), cfg.td3_sigma * np.ones(n))
-    return _model_class(algo)("MlpPolicy", env, action_noise=noise, policy_delay=cfg.td3_policy_delay,
-                              **common)
+    def __init__(self, cfg: BehaviourConfig, eval_env: gym.Env, seeds: list[int], val_seeds: list[int]):
+        from tqdm.auto import tqdm
+
+        self.cfg, self.eval_env, self.seeds, self.val_seeds = cfg, eval_env, seeds, val_seeds
+        self.points: list[dict] = []
+        self.best: dict[str, Any] = {}
+        self.bar = tqdm(total=cfg.total_timesteps, desc="behaviour", unit="step", leave=False)
+
+    def evaluate(self, model, steps: int) -> None:
+        point = {"steps": int(steps), "returns": evaluate(model, self.eval_env, self.seeds).tolist()}
+        if self.cfg.keep_best:
+            point["val_return"] = float(evaluate(model, self.eval_env, self.val_seeds).mean())
+            if point["val_return"] > self.best.get("val_return", -np.inf):
+                self.best.update(val_return=point["val_return"], steps=point["steps"],
+                                 state=copy.deepcopy(model.policy.state_dict()))
+        self.points.append(point)
+        self.bar.set_postfix(eval=f"{np.mean(point['returns']):.3f}", refresh=False)
+
+    def start(self, model) -> None:
+        self.evaluate(model, 0)
+
+    def step(self, model, steps: int) -> None:
+        self.bar.update(1)
+        if steps % self.cfg.eval_every == 0:
+            self.evaluate(model, steps)
+        if steps == self.cfg.total_timesteps // 2:
+            self.best["half"] = copy.deepcopy(model.policy.state_dict())
+
+    def end(self, model, steps: int) -> None:
+        if self.points[-1]["steps"] != steps:
+            self.evaluate(model, steps)
+        self.bar.close()
 
 
-def _callbacks(cfg: BehaviourConfig, eval_env: gym.Env, seeds: list[int], val_seeds: list[int],
-               points: list[dict], best: dict):
-    from stable_baselines3.common.callbacks import BaseCallback
-    from tqdm.auto import tqdm
-
-    class LearningCurve(BaseCallback):
-        """Evaluates the deterministic policy every ``eval_every`` env steps (and at 0 and the end)."""
-
-        def _evaluate(self) -> None:
-            returns = evaluate(self.model, eval_env, seeds)
-            point = {"steps": int(self.num_timesteps), "returns": returns.tolist()}
-            if cfg.keep_best:
-                point["val_return"] = float(evaluate(self.model, eval_env, val_seeds).mean())
-                if point["val_return"] > best.get("val_return", -np.inf):
-                    best.update(val_return=point["val_return"], steps=point["steps"],
-                                state=copy.deepcopy(self.model.policy.state_dict()))
-            points.append(point)
-
-        def _on_training_start(self) -> None:
-            self._evaluate()
-
-        def _on_step(self) -> bool:
-            if self.num_timesteps % cfg.eval_every == 0:
-                self._evaluate()
-            if self.num_timesteps == cfg.total_timesteps // 2:  # the budget check's checkpoint
-                best["half"] = copy.deepcopy(self.model.policy.state_dict())
-            return True
-
-        def _on_training_end(self) -> None:
-            if points[-1]["steps"] != self.num_timesteps:
-                self._evaluate()
-
-    class Progress(BaseCallback):
-        def _on_training_start(self) -> None:
-            self.bar = tqdm(total=cfg.total_timesteps, desc="behaviour", unit="step", leave=False)
-
-        def _on_step(self) -> bool:
-            self.bar.update(self.training_env.num_envs)
-            if points:
-                self.bar.set_postfix(eval=f"{np.mean(points[-1]['returns']):.3f}", refresh=False)
-            return True
-
-        def _on_training_end(self) -> None:
-            self.bar.close()
-
-    return [LearningCurve(), Progress()]
+def _learn(algo: str, cfg: BehaviourConfig, train_env: gym.Env, seed: int, curve: _Curve):
+    """The trained model of the config's backend, the curve's hooks called as it goes."""
+    if cfg.backend == "sb3":
+        from .sb3_agents import build_model, curve_callback
+        model = build_model(algo, cfg, train_env, seed)
+        return model.learn(cfg.total_timesteps, callback=curve_callback(curve))
+    from .online_rl import AGENT_CLASSES
+    model = AGENT_CLASSES[algo](cfg, train_env.observation_space.shape[0], train_env.action_space.shape[0], seed)
+    curve.start(model)
+    model.learn(train_env, cfg.total_timesteps, on_step=lambda m: curve.step(m, m.num_timesteps))
+    curve.end(model, model.num_timesteps)
+    return model
 
 
 def _train(profile, algo: str, cfg: BehaviourConfig, seed: int, folder: Path) -> None:
@@ -327,17 +303,15 @@ def _train(profile, algo: str, cfg: BehaviourConfig, seed: int, folder: Path) ->
     system_env = make_behaviour_env(profile)
     train_env = SeededResets(ScaledReward(make_behaviour_env(profile), cfg.reward_scale_of(algo)),
                              first_seed=training_seeds(seed, 1)[0])
-    points: list[dict] = []
-    best: dict[str, Any] = {}
     val_seeds = validation_seeds(seed, cfg.val_episodes)
     threads = torch.get_num_threads()
     torch.set_num_threads(cfg.torch_threads)
     try:
         start = time.perf_counter()
-        model = _build_model(algo, cfg, train_env, seed)
-        model.learn(cfg.total_timesteps, callback=_callbacks(cfg, system_env, curve_seeds(profile, cfg),
-                                                             val_seeds, points, best))
+        curve = _Curve(cfg, system_env, curve_seeds(profile, cfg), val_seeds)
+        model = _learn(algo, cfg, train_env, seed, curve)
         wall = time.perf_counter() - start
+        points, best = curve.points, curve.best
         # The method "SAC"/"TD3" of the comparison is the last checkpoint; the validation-selected
         # one (keep_best) is only the data-collection policy of the offline datasets.
         final = evaluate(model, system_env, profile.evaluation.seeds)
@@ -432,9 +406,9 @@ def load_behaviour(entry: str | Path, checkpoint: str = "last") -> BehaviourAgen
     use_selected = checkpoint == "selected" and (entry / "model_selected.zip").is_file()
     curve_npz = np.load(entry / "curve.npz")
     curve = {k: curve_npz[k] for k in curve_npz.files}
-    model = _model_class(result["algo"]).load(entry / ("model_selected.zip" if use_selected else "model.zip"),
-                                              device="cpu")
     cfg_dict = dict(result["config"])
+    model = _load_model(result["algo"], cfg_dict.get("backend", "sb3"),
+                        entry / ("model_selected.zip" if use_selected else "model.zip"))
     cfg_dict["net_arch"] = tuple(cfg_dict["net_arch"])
     return BehaviourAgent(algo=result["algo"], model=model, curve=curve, wall_s=float(result["wall_s"]),
                           cache_key=entry.name, config=BehaviourConfig(**cfg_dict), seed=int(result["seed"]),
@@ -455,6 +429,7 @@ def train_job(method: str, cfg: BehaviourConfig, inputs, folder: Path) -> dict[s
         if (agent.path / name).is_file():
             shutil.copy(agent.path / name, folder / name)
     (folder / "algo.txt").write_text(method)
+    (folder / "backend.txt").write_text(agent.config.backend)
     n = int(sum(p.numel() for p in agent.model.policy.parameters()))
     return {"wall_s": agent.wall_s, "n_trainable": n, "n_total": n,
             "curve": {"steps": agent.curve["steps"].tolist(), "returns": agent.curve["mean_return"].tolist()},
@@ -462,7 +437,8 @@ def train_job(method: str, cfg: BehaviourConfig, inputs, folder: Path) -> dict[s
 
 
 def load_job(folder: Path, checkpoint: str = "last"):
-    """The SB3 model of a :func:`train_job` entry (``checkpoint`` "last" or "half")."""
+    """The model of a :func:`train_job` entry (``checkpoint`` "last" or "half")."""
     from ..checks import checkpoint_file
     path = checkpoint_file(folder, checkpoint, {"last": "model.zip", "half": "model_half.zip"})
-    return _model_class((folder / "algo.txt").read_text()).load(path, device="cpu")
+    backend = folder / "backend.txt"
+    return _load_model((folder / "algo.txt").read_text(), backend.read_text() if backend.is_file() else "sb3", path)

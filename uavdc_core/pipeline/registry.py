@@ -237,8 +237,7 @@ seconds of the cpu profile's main-comparison jobs in a cold build on 2 AVX512+AM
 TD3 80k env steps, DT 1600 and LLM-DT / LLM-CRDT 3200 steps, each with its learning curve)."""
 FP32_FACTOR = 2.5
 """How much more a decision transformer's step costs in fp32 than the bf16 of
-:data:`SECONDS_PER_UNIT`. The MLP learners and SB3's agents are bound by per-step overhead and run
-alike in either."""
+:data:`SECONDS_PER_UNIT`. The MLP learners and the behaviour agents run in fp32 on either family."""
 
 
 def builtin_rate(profile: Profile, job: Job) -> float:

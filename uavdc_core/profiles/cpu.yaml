@@ -24,7 +24,7 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents): 
   total_timesteps: 80000  # TD3: its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
   sac:                    # SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
     total_timesteps: 120000
-  reward_scale: 50.0    # slot rewards are ~2e-3 MB/J: SB3's defaults need them x50 (training only)
+  reward_scale: 50.0    # slot rewards are ~2e-3 MB/J: the algorithms' defaults need them x50 (training only)
   net_arch: [64, 64]    # 256 x 256 costs 3.5x per update on this CPU and learns no faster here
   features: covered_data  # + coverage x remaining data: TD3 on the raw observation stays < 0.35 MB/J
   batch_size: 256
