@@ -450,6 +450,30 @@ def test_a_compiled_learner_trains_as_the_eager_one_and_saves_the_same_model(dat
     assert np.isfinite(evaluate(back.controller(), env, [0])).all()
 
 
+def test_the_compiled_target_dt_follows_its_soft_updates(dataset, tmp_path):
+    """LLM-CRDT's target DT (line 7) runs compiled too; its parameters stay graph inputs, so after a
+    soft update (rho = 1: the target becomes the DT) the compiled pass gives the DT's own action."""
+    from uavdc_core.learn.crdt import CRDTLearner
+
+    torch.manual_seed(0)
+    GPT2Model(GPT2Config(n_layer=1, n_embd=32, n_head=2, n_positions=128, vocab_size=64, resid_pdrop=0.0,
+                         embd_pdrop=0.0, attn_pdrop=0.0)).save_pretrained(tmp_path / "gpt2")
+    cfg = DTConfig(backbone=str(tmp_path / "gpt2"), context_len=4, batch_size=8, steps=2, critic_warmup=0,
+                   device="cpu", compile=True)
+    learner = CRDTLearner("llm_crdt", cfg, dataset.observations.shape[1], 3, 30, 1.0, seed=0)
+    b = learner.batch(sample_segments(dataset, returns_to_go(dataset), 8, 4, np.random.default_rng(0)))
+    with torch.no_grad():
+        before = learner.target_dt.last_action(*learner.inputs(b))
+        for p in learner.model.parameters():
+            if p.requires_grad:
+                p.add_(0.5 * torch.randn_like(p))
+        soft_update_trainable(learner.target_dt, learner.model, 1.0)
+        after = learner.target_dt.last_action(*learner.inputs(b))
+        own = learner.model(*learner.inputs(b))[:, -1]
+    assert not torch.allclose(after, before, atol=1e-3)
+    torch.testing.assert_close(after, own, rtol=1e-4, atol=1e-5)
+
+
 def test_the_cosine_schedule_warms_up_then_decays_to_lr_final_at_the_last_step():
     from uavdc_core.learn.crdt.learner import lr_factor
     const = DTConfig(steps=100, warmup_steps=10)

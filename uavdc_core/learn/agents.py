@@ -106,8 +106,9 @@ class BehaviourConfig(Checked):
     val_episodes: int = spec(5, integer(1))
     """Validation episodes per curve point for ``keep_best`` (training-range seeds, not evaluation)."""
     backend: str = spec("lean", choice(*BACKENDS))
-    """"lean" (:mod:`uavdc_core.learn.online_rl`: the same algorithms, a gradient step about 2x cheaper
-    on these small networks) or "sb3" (stable-baselines3's SAC and TD3, :mod:`uavdc_core.learn.sb3_agents`)."""
+    """"lean" (:mod:`uavdc_core.learn.online_rl`: the same algorithms, a SAC update of the cpu profile
+    3.5 ms against SB3's ~7, an agent 1.3-1.6x cheaper) or "sb3" (stable-baselines3's SAC and TD3,
+    :mod:`uavdc_core.learn.sb3_agents`)."""
     device: str = spec("cpu", text())
     """torch device of an SB3 model ("cpu", "cuda", "auto"; the lean backend trains on the CPU):
     small MLPs are often fastest there."""

@@ -3,8 +3,8 @@ paper (Haarnoja et al., 2018, with the tuned temperature; Fujimoto et al., 2018)
 stable-baselines3's conventions (``learn``, ``predict``, ``save``/``load``, the same knobs).
 
 Why not SB3 itself (``behaviour.backend: sb3`` still trains with it). A SAC gradient step of SB3
-on the cpu profile's 64 x 64 networks costs about 7 ms on one AVX512+AMX core, where its matmuls
-take 1.7 ms (``benchmarks/bench_agents.py``). The rest is work these networks do not need:
+on the cpu profile's 64 x 64 networks costs about 7 ms on one AVX512+AMX core, where the matmuls
+of a SAC step take 1.7 ms (``benchmarks/bench_agents.py``); this one costs 3.5 ms. The rest is work these networks do not need:
 three per-tensor Adam loops, the actor's loss back-propagated into the critics' weights only to
 be zeroed, the policy's train/eval mode switched on every call. Here the losses of a step share
 one backward pass and one fused Adam step (a single kernel over all tensors), the actor's gradient

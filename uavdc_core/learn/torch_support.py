@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import os
 from contextlib import contextmanager
-from typing import Iterator
+from typing import Any, Callable, Iterator
 
 import torch
 from torch import nn
 
-__all__ = ["resolve_device", "autocast", "compiled", "frozen"]
+__all__ = ["resolve_device", "autocast", "compiled", "compiled_function", "frozen"]
 
 
 def resolve_device(name: str, field: str = "device") -> torch.device:
@@ -38,10 +38,25 @@ def compiled(module: nn.Module, enabled: bool = True) -> nn.Module:
     the project's cache (``$TORCHINDUCTOR_CACHE_DIR``, default ``<cache>/inductor``): the jobs of a
     build, and the next build, compile each graph once."""
     if enabled:
-        from ..cache import cache_root
-        os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(cache_root() / "inductor"))
+        _use_project_inductor_cache()
         module.compile(dynamic=False)
     return module
+
+
+def compiled_function(fn: Callable[..., Any], enabled: bool = True) -> Callable[..., Any]:
+    """``fn`` (a method other than ``forward``, say) compiled as :func:`compiled` compiles a module,
+    with static shapes and the same kernel cache, where ``enabled``; ``fn`` itself otherwise. The
+    parameters it reads stay inputs of the compiled graph: updating them in place (a soft update)
+    is seen by the next call."""
+    if not enabled:
+        return fn
+    _use_project_inductor_cache()
+    return torch.compile(fn, dynamic=False)
+
+
+def _use_project_inductor_cache() -> None:
+    from ..cache import cache_root
+    os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(cache_root() / "inductor"))
 
 
 @contextmanager
