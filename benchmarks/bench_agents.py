@@ -59,7 +59,6 @@ def agent_cost(prof, backend: str, algo: str, short: int, long: int) -> dict:
     share = {name: round(sum(v for k, v in cum.items() if any(k.endswith(n) for n in names)) / second, 3)
              for name, names in SHARES[backend].items()}
     return {"cpu_ms_per_env_step": round(1e3 * per_step, 3),
-            "cpu_ms_per_gradient_step": round(1e3 * per_step * cfg.train_freq / cfg.gradient_steps, 3),
             "gradient_phase_cpu_s": round(per_step * (cfg.total_timesteps - start), 1),
             "total_timesteps": cfg.total_timesteps, "share_of_cpu": share}
 

@@ -10,6 +10,7 @@ from uavdc_core.learn import agents
 from uavdc_core import evaluate, load_profile
 from uavdc_core.sim.evaluation import as_controller
 from uavdc_core.learn.agents import BehaviourConfig, ScaledReward, SeededResets, train_behaviour
+from uavdc_core.learn.online_rl import OffPolicyAgent
 
 
 # `profile` (smoke) and `cache` (a module-wide temporary cache) come from conftest.py.
@@ -42,6 +43,7 @@ def test_train_curve_and_evaluation(profile, cache, algo):
     assert agent.curve["returns"].shape == (len(expected), cfg.eval_episodes)
     np.testing.assert_allclose(agent.curve["mean_return"], agent.curve["returns"].mean(axis=1))
     assert agent.algo == algo and agent.cache_key.startswith(f"behaviour-{algo}-")
+    assert isinstance(agent.model, OffPolicyAgent)  # the default backend: lean
     # The stored final efficiency is the model's (true-reward) return on the evaluation seeds.
     env = agents.make_behaviour_env(profile)
     returns = evaluate(agent.model, env, profile.evaluation.seeds)

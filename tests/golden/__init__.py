@@ -25,12 +25,12 @@ REL_TOL = 1e-3
 Measured on the smoke book: this AMX machine against itself with its kernels limited to AVX2
 (``ATEN_CPU_CAPABILITY``, ``ONEDNN_MAX_CPU_ISA``, ``MKL_ENABLE_INSTRUCTIONS``) differed in about a
 thousand numbers: by at most 4.2e-4 absolute (an interval's lower end near zero, -0.02828 against
--0.02786: SB3's training amplifies a last-bit difference with every update) and, beyond 1e-3
+-0.02786: the behaviour agents' online training amplifies a last-bit difference with every update) and, beyond 1e-3
 absolute, by at most 2.6e-5 relative (a count of seeds printed in a text); the issue's AMD EPYC
 (AVX2) build differed from the AMX copy by 3.3e-8 relative in the numbers it quoted. Since the study
 pages carry budget checks (about 2,100 numbers differ), the largest gap is 1.4e-3 absolute: SAC-N's
 half-to-full interval at one point of the D_max sweep (SAC-N's diverging critics amplify a last bit
-as SB3 does). A changed formula moves numbers by far more than either bound."""
+as the agents' training does). A changed formula moves numbers by far more than either bound."""
 ABS_FLOOR = 2e-3
 """In the results' units (MB/J for efficiencies): well below any difference the book reports."""
 _MACHINE_TEXT = re.compile(r"\d[\d.,]* core-hours")

@@ -116,9 +116,15 @@ class BehaviourConfig(Checked):
     """torch intra-op threads while training (small nets: one thread is fastest and leaves cores free)."""
 
     def check_together(self) -> None:
-        if isinstance(self.ent_coef, str) and not self.ent_coef.startswith("auto"):  # SB3's forms
-            raise ValueError(f"{self.field_name('ent_coef')} must be a number, 'auto' or 'auto_<init>', "
-                             f"got {self.ent_coef!r}")
+        ent = self.ent_coef
+        auto_init = isinstance(ent, str) and ent.startswith("auto_")
+        if (isinstance(ent, str) and not ent.startswith("auto")) or (auto_init and not _positive(ent[5:])) \
+                or (not isinstance(ent, str) and not ent >= 0):  # SB3's forms
+            raise ValueError(f"{self.field_name('ent_coef')} must be a number >= 0, 'auto' or 'auto_<init>' "
+                             f"with <init> > 0, got {ent!r}")
+        if self.backend == "lean" and len(set(self.net_arch)) != 1:
+            raise ValueError(f"{self.field_name('net_arch')} must repeat one width for the lean backend "
+                             f"(its twin critics are one batched network), got {list(self.net_arch)}")
 
     def gamma_of(self, algo: str) -> float:
         """The discount factor ``algo`` trains with."""
@@ -138,6 +144,13 @@ class BehaviourConfig(Checked):
         tuning TD3 does not invalidate a cached SAC agent)."""
         other = ALGO_ONLY["td3" if _check_algo(algo) == "sac" else "sac"]
         return {k: v for k, v in self.to_dict().items() if k not in other}
+
+
+def _positive(text: str) -> bool:
+    try:
+        return float(text) > 0
+    except ValueError:
+        return False
 
 
 ALGO_ONLY = {"sac": ("ent_coef", "target_entropy"),
@@ -408,7 +421,8 @@ def load_behaviour(entry: str | Path, checkpoint: str = "last") -> BehaviourAgen
     curve_npz = np.load(entry / "curve.npz")
     curve = {k: curve_npz[k] for k in curve_npz.files}
     cfg_dict = dict(result["config"])
-    model = _load_model(result["algo"], cfg_dict.get("backend", "sb3"),
+    cfg_dict.setdefault("backend", "sb3")  # entries from before the lean backend are SB3's
+    model = _load_model(result["algo"], cfg_dict["backend"],
                         entry / ("model_selected.zip" if use_selected else "model.zip"))
     cfg_dict["net_arch"] = tuple(cfg_dict["net_arch"])
     return BehaviourAgent(algo=result["algo"], model=model, curve=curve, wall_s=float(result["wall_s"]),

@@ -11,11 +11,23 @@ one backward pass and one fused Adam step (a single kernel over all tensors), th
 passes through critics whose weights take none, the twin critics share the state's share of their
 first layer (:class:`TwinQ`), and acting is one forward.
 
-The networks are the offline baselines' (:mod:`uavdc_core.learn.networks`,
-:class:`~uavdc_core.learn.baseline_algos.GaussianActor`): SAC's actor is SAC-N's, its twin critics
-are an ensemble of two in one batched network. The training reward is the scaled one (``ScaledReward``); the
-buffer keeps the environment's ``terminated`` as the TD target's done flag, so an episode cut at
-the horizon still bootstraps (SB3's ``handle_timeout_termination``).
+The actors are the offline baselines' (:class:`~uavdc_core.learn.baseline_algos.GaussianActor`, SAC-N's;
+:class:`~uavdc_core.learn.networks.TanhActor`, TD3+BC's); the twin critics are :class:`TwinQ`. The
+training reward is the scaled one (``ScaledReward``); the buffer keeps the environment's
+``terminated`` as the TD target's done flag, so an episode cut at the horizon still bootstraps
+(SB3's ``handle_timeout_termination``).
+
+Where this differs from SB3 with the same knobs, on purpose or by simplicity:
+
+* a step's losses share one backward pass, so the actor's loss sees the critics of before the
+  step's update (the original SAC's simultaneous updates; SB3 updates the critics first);
+* SAC's log sigma is clamped to [-5, 2] (SB3: [-20, 2]) and the tanh's log-Jacobian is exact
+  (SB3 adds 1e-6 inside the log);
+* the random warm-up actions of TD3 carry no exploration noise (SB3 adds it to them too);
+* ``on_step`` runs after the step's updates (SB3's callbacks before them): a curve point or the
+  half-budget checkpoint at step t includes the updates of step t;
+* ``predict`` is deterministic unless told otherwise (SB3's default is stochastic; every caller here
+  says which it wants).
 """
 from __future__ import annotations
 
@@ -151,10 +163,11 @@ class OffPolicyAgent:
     algo = ""
 
     def __init__(self, cfg, obs_dim: int, act_dim: int, seed: int = 0, buffer: bool = True):
-        torch.manual_seed(seed)
         self.cfg, self.seed, self.num_timesteps, self.n_updates = cfg, int(seed), 0, 0
         self.gamma = cfg.gamma_of(self.algo)
-        self.policy = AgentNetworks(self.algo, obs_dim, act_dim, tuple(cfg.net_arch), cfg.features_of(self.algo))
+        with torch.random.fork_rng(devices=[]):  # the seed's initial weights; torch's own stream untouched
+            torch.manual_seed(seed)
+            self.policy = AgentNetworks(self.algo, obs_dim, act_dim, tuple(cfg.net_arch), cfg.features_of(self.algo))
         self.rng = np.random.default_rng(seed)  # minibatches and the random warm-up actions
         self.g = torch.Generator().manual_seed(seed)  # the algorithm's own noise
         self.buffer = ReplayBuffer(cfg.buffer_size if buffer else 1, obs_dim, act_dim)  # none to act only
@@ -249,9 +262,17 @@ class SAC(OffPolicyAgent):
         ent = cfg.ent_coef
         self.tune_alpha = isinstance(ent, str)  # "auto" (alpha starts at 1) or "auto_<init>"
         init = float(ent.split("_")[1]) if self.tune_alpha and "_" in ent else (1.0 if self.tune_alpha else float(ent))
-        self.log_alpha = nn.Parameter(torch.tensor(math.log(init)), requires_grad=self.tune_alpha)
+        # A fixed alpha may be 0 (no entropy bonus), so it is kept as itself; a tuned one as its log.
+        self.log_alpha = nn.Parameter(torch.tensor(math.log(init)), requires_grad=True) if self.tune_alpha else None
+        self.fixed_alpha = torch.tensor(init)
         self.target_entropy = -float(act_dim) if cfg.target_entropy == "auto" else float(cfg.target_entropy)
-        self.opt = self.adam([*self.policy.actor.parameters(), *self.policy.critic.parameters(), self.log_alpha])
+        extra = [self.log_alpha] if self.tune_alpha else []
+        self.opt = self.adam([*self.policy.actor.parameters(), *self.policy.critic.parameters(), *extra])
+
+    @property
+    def alpha(self) -> torch.Tensor:
+        """The temperature of this step (no gradient)."""
+        return self.log_alpha.detach().exp() if self.tune_alpha else self.fixed_alpha
 
     def explore(self, obs: np.ndarray) -> np.ndarray:
         with torch.no_grad():
@@ -261,7 +282,7 @@ class SAC(OffPolicyAgent):
     def update(self, s, a, r, s2, d) -> None:
         p = self.policy
         f, f2 = p.features_of(s), p.features_of(s2)
-        alpha = self.log_alpha.detach().exp()
+        alpha = self.alpha
         # Critics: the soft TD target with the smaller of the twin target critics.
         with torch.no_grad():
             a2, logp2 = p.actor.sample(f2, self.g)

@@ -93,7 +93,7 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
             "return_mean": float(data.returns.mean()), "return_std": float(data.returns.std()),
             "dataset_cache_key": entry_name,
         })
-        to_minari(data, did, folder / "minari", system, layout, algorithm_name=f"sb3-{algo}",
+        to_minari(data, did, folder / "minari", system, layout, algorithm_name=f"{agent.config.backend}-{algo}",
                   description=f"{cfg.n_trajectories} episodes of a {algo.upper()} behaviour agent on the "
                               f"UAV data-collection env (profile {profile.name})")
         (folder / "dataset.json").write_text(json.dumps({"dataset_id": did, "metadata": data.metadata},
