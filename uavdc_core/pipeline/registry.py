@@ -227,14 +227,17 @@ def is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints
                for k in [key, *eval_keys(profile, job, key, eval_pairs(schedulers, checkpoints))])
 
 
-SECONDS_PER_UNIT = {"sac": 4.4e-3, "td3": 2.75e-3, "bc": 2.4e-3, "td3_bc": 7.5e-3, "sac_n": 1.7e-2,
-                    "dt": 2.2e-4, "llm_dt": 1.45e-4, "llm_crdt": 2.9e-4}
+SECONDS_PER_UNIT = {"sac": 4.4e-3, "td3": 2.75e-3, "bc": 4.1e-3, "td3_bc": 1.23e-2, "sac_n": 2.6e-2,
+                    "dt": 2.75e-4, "llm_dt": 1.38e-4, "llm_crdt": 3.5e-4}
 """Training seconds per unit of budget on one core (evaluations excluded), until this machine has
 measured its own (:func:`uavdc_core.pipeline.jobgraph.rates`): the plan and the order of jobs depend
 on them, no result does. Units: environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and
 steps x batch x K x blocks (the decision transformers, in bf16 on AMX, compiled). Measured: the CPU
-seconds of the cpu profile's main-comparison jobs in a cold build on 2 AVX512+AMX cores (SAC 120k and
-TD3 80k env steps, DT 1600 and LLM-DT / LLM-CRDT 3200 steps, each with its learning curve)."""
+seconds of the cpu profile's main-comparison jobs in a cold build on 2 AVX512+AMX cores, the two
+workers side by side (48f8c84: DT 1600 and LLM-DT / LLM-CRDT 3200 steps, the baselines, each with
+its learning curve; SAC 120k and TD3 80k env steps on SB3, from 8154047: the lean backend's agents
+took 2.55e-3 and 1.78e-3). Two bf16 jobs side by side slow each other: LLM-CRDT took 715-727 CPU s
+beside another LLM-CRDT, 531 beside LLM-DT."""
 FP32_FACTOR = 2.5
 """How much more a decision transformer's step costs in fp32 than the bf16 of
 :data:`SECONDS_PER_UNIT`. The MLP learners and the behaviour agents run in fp32 on either family."""

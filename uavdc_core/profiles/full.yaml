@@ -25,6 +25,10 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents, l
                         # ~170 CPU s (AVX512+AMX; SB3's: 517-549 and 219-225). Lean, 3 seeds: SAC last 1.60 / 1.69 /
                         # 1.44 (SB3 1.76 / 1.43 / 1.56), TD3 1.13 / 1.14 / 1.04 (SB3 0.77 / 0.66 / 1.32). One update
                         # per 4 env steps instead of 2: SAC 220 CPU s, still rising at 120k (seeds 0, 1), not adopted
+  backend: sb3          # kept until the DT family's budgets are checked on the lean agents' datasets: a cold
+                        # build with the lean agents (48f8c84, AVX512+AMX) left DT, LLM-DT and LLM-CRDT
+                        # undetermined by the budget check (seed 2 rose by 0.15-0.18 MB/J from half to full);
+                        # on SB3's datasets all three were at their plateau (8154047)
   total_timesteps: 80000  # TD3 (SB3's): its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
   sac:                    # SB3's SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
     total_timesteps: 120000
