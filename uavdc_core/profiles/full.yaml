@@ -21,7 +21,7 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines)
   sac_n:
     steps: 10000
     eval_every: 2000
-behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents, lean backend): SAC 120k ~330, TD3 80k
+behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents). The lean backend: SAC 120k ~330, TD3 80k
                         # ~170 CPU s (AVX512+AMX; SB3's: 517-549 and 219-225). Lean, 3 seeds: SAC last 1.60 / 1.69 /
                         # 1.44 (SB3 1.76 / 1.43 / 1.56), TD3 1.13 / 1.14 / 1.04 (SB3 0.77 / 0.66 / 1.32). One update
                         # per 4 env steps instead of 2: SAC 220 CPU s, still rising at 120k (seeds 0, 1), not adopted
