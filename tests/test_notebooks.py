@@ -64,7 +64,8 @@ def test_smoke_results_equal_the_golden_copy(smoke_book):
         assert golden.differences(one, golden.strip(results(smoke_book, "03_offline_comparison")))
     one = golden.strip(results(smoke_book, "03_offline_comparison"))
     moved = json.loads(json.dumps(one))
-    moved["methods"]["bc"]["mean"] *= 1 + 10 * golden.REL_TOL    # ... and the tolerant one a real change
+    bc = moved["methods"]["bc"]["mean"]                           # ... and the tolerant one a real change
+    moved["methods"]["bc"]["mean"] = bc + max(10 * golden.REL_TOL * abs(bc), 2 * golden.ABS_FLOOR)
     assert golden.differences(one, moved, rel=golden.REL_TOL)
     assert not golden.differences(one, json.loads(json.dumps(one)), rel=golden.REL_TOL)
 

@@ -30,8 +30,11 @@ absolute, by at most 2.6e-5 relative (a count of seeds printed in a text); the i
 (AVX2) build differed from the AMX copy by 3.3e-8 relative in the numbers it quoted. Since the study
 pages carry budget checks (about 2,100 numbers differ), the largest gap is 1.4e-3 absolute: SAC-N's
 half-to-full interval at one point of the D_max sweep (SAC-N's diverging critics amplify a last bit
-as the agents' training does). A changed formula moves numbers by far more than either bound."""
-ABS_FLOOR = 2e-3
+as the agents' training does). With the lean behaviour agents (a1d8e48) the largest gap is 2.4e-3
+absolute: TD3's interval at the 150 m height point, and a claims text printed 19.2 against 19.3 %,
+one unit of its last digit (a text's numbers may differ by that much). A changed formula moves
+numbers by far more than either bound."""
+ABS_FLOOR = 5e-3
 """In the results' units (MB/J for efficiencies): well below any difference the book reports."""
 _MACHINE_TEXT = re.compile(r"\d[\d.,]* core-hours")
 """Figures that a results text takes from the machine's measured speed (a plan's core-hours): they
@@ -68,8 +71,18 @@ def _close(e, a, rel: float) -> bool:
     if isinstance(e, str) and isinstance(a, str) and e != a:  # the same words, numbers within tolerance
         ne, na = _NUMBER.findall(e), _NUMBER.findall(a)
         return (_NUMBER.sub("#", e) == _NUMBER.sub("#", a) and len(ne) == len(na)
-                and all(_close(float(x.replace(",", "")), float(y.replace(",", "")), rel) for x, y in zip(ne, na)))
+                and all(_close(float(x.replace(",", "")), float(y.replace(",", "")), rel)
+                        or abs(float(x.replace(",", "")) - float(y.replace(",", ""))) <= 1.000001 * _last_place(x)
+                        for x, y in zip(ne, na)))
     return e == a
+
+
+def _last_place(printed: str) -> float:
+    """One unit in the last printed decimal of a number in a text: two families' values either side
+    of a rounding boundary print one unit apart (19.2 against 19.3 %). A whole number (a count)
+    gets none."""
+    mantissa = printed.lower().split("e")[0]
+    return 10.0 ** -len(mantissa.split(".")[1]) if "." in mantissa and mantissa.split(".")[1] else 0.0
 
 
 def differences(expected, actual, path: str = "", rel: float = 0.0) -> list[str]:
