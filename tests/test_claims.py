@@ -327,7 +327,7 @@ def test_a_study_at_the_main_budgets_is_judged_by_its_own_budget_check(tmp_path,
     row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
     assert row.verdict == NOT_TESTED and "smaller budgets" in row.note
     assert row.ours.startswith("TD3: 1.500")                       # what was measured, though not judged
-    assert "tested at profile full (695 jobs, 65.0 core-hours)" in row.note   # cpu has study overrides
+    assert "tested at profile cpu (121 jobs, 1.5 core-hours)" in row.note   # cpu judges the dataset study
 
 
 def test_every_not_tested_row_names_a_profile_and_its_cost(tmp_path, monkeypatch):
@@ -339,20 +339,24 @@ def test_every_not_tested_row_names_a_profile_and_its_cost(tmp_path, monkeypatch
     for r in untested:
         assert "profile" in r.note, r
     below = next(r for r in rows if r.claim.startswith("Below 40 %"))
-    # its grid (20 %, 100 %) cannot test the claim's shape; the cpu profile's could, but at study
-    # budgets: the full profile is the one that judges it
-    assert "cannot test DT's stall “below 40 %”" in below.note and "tested at profile full" in below.note
+    # its grid (20 %, 100 %) cannot test the claim's shape; the cpu profile's can, and judges the study
+    assert "cannot test DT's stall “below 40 %”" in below.note and "tested at profile cpu" in below.note
     assert "20 %: DT" in below.ours
 
 
 def test_a_grid_that_cannot_test_the_whole_claim_says_so():
-    from uavdc_core.report.claims import _grid_context, _grid_height, _grid_lora, _grid_low
-    assert "cannot test" in _grid_low({"fractions": [0.2, 1.0]}) and _grid_low({"fractions": [0.1, 0.2, 1.0]}) is None
-    assert "above it" in _grid_lora({"lora_ranks": [0, 4, "full"]})
-    assert _grid_lora({"lora_ranks": [0, 8, 16, 24, 32, "full"]}) is None
-    assert "K = 20 and a K above it" in _grid_context({"context_lens": [3, 5], "backbone_layers": [1, 2]})
-    assert _grid_context({"context_lens": [5, 10, 20, 30], "backbone_layers": [2, 4, 8]}) is None
-    assert "three heights" in _grid_height({"height": [60, 100]}) and _grid_height({"height": [60, 100, 150]}) is None
+    from uavdc_core.report import grids
+    assert "cannot test" in grids.low_data({"fractions": [0.2, 1.0]}) and grids.low_data({"fractions": [0.1, 0.2, 1.0]}) is None
+    assert "above it" in grids.lora({"lora_ranks": [0, 4, "full"]})
+    assert grids.lora({"lora_ranks": [0, 8, 16, 24, 32, "full"]}) is None
+    assert "K = 20 and a K above it" in grids.context({"context_lens": [3, 5]})
+    assert grids.context({"context_lens": [5, 10, 20, 30]}) is None
+    # the context claim needs one backbone depth, the backbone claim two (the cpu profile trains one)
+    assert "needs two" in grids.depth({"backbone_layers": [1]}) and grids.depth({"backbone_layers": [1, 2]}) is None
+    assert "three heights" in grids.height({"height": [60, 100]}) and grids.height({"height": [60, 100, 150]}) is None
+    from uavdc_core.pipeline.studies import study_config
+    cpu = study_config("cpu").to_dict()
+    assert all(g(cpu) is None for g in (grids.low_data, grids.lora, grids.context))  # the four studies, at cpu
 
 
 def test_the_scheduler_row_names_the_system_it_ran_at(tmp_path, monkeypatch):

@@ -41,7 +41,8 @@ def test_profile_without_learning_curves(tmp_cache):
         load_profile("smoke", {"evaluation.curve_episodes": -1})
 
 
-def test_book_work_holds_every_job_the_study_pages_ask_for(monkeypatch):
+@pytest.mark.parametrize("name", ["smoke", "cpu"])  # cpu: judged studies beside demonstrations
+def test_book_work_holds_every_job_the_study_pages_ask_for(monkeypatch, name):
     """``make book`` trains studies.book_work() up front; a job missing from it would be computed
     lazily by its page (correct, but with idle cores), so the two must not drift apart."""
     from uavdc_core.pipeline import studies
@@ -51,7 +52,7 @@ def test_book_work_holds_every_job_the_study_pages_ask_for(monkeypatch):
     monkeypatch.setattr(ex, "run", lambda *a, **k: collections.defaultdict(list))
     monkeypatch.setattr(ex, "train", lambda p, j: None)
     monkeypatch.setattr(ex, "evaluate_job", lambda *a, **k: [0.0])
-    prof = load_profile("smoke")
+    prof = load_profile(name)
     for parameter in studies.SWEEPS:
         studies.sweep(prof, parameter)
     studies.dataset_quality(prof)
@@ -172,7 +173,37 @@ def test_a_study_is_at_its_plateau_only_where_every_point_is():
     assert "1 of 3 points" in merged["methods"]["dt"]["status"]
     with pytest.raises(ValueError, match="share point labels"):
         studies.merged_checks(check, check)
-    assert not studies.checked("cpu") and studies.checked("full") and studies.checked("smoke")
+
+
+def test_a_study_is_judged_or_a_demonstration():
+    """At cpu the four studies of the design card train at the main comparison's budgets and seeds
+    (their point with the main comparison's settings is its job: the same key) with their own budget
+    check; the sweeps are demonstrations at smaller budgets with one seed. Without overrides every
+    study is judged."""
+    from uavdc_core.learn.crdt import DTConfig
+    from uavdc_core.pipeline import studies
+    from uavdc_core.pipeline.registry import Job, job_key
+
+    assert all(studies.checked(p, s) for p in ("smoke", "full") for s in studies.STUDIES)
+    for s in ("dataset", "lora", "context"):
+        assert studies.checked("cpu", s) and studies.study_seeds("cpu", s) == [0, 1, 2]
+    for s in ("sweeps", "schedulers"):
+        assert not studies.checked("cpu", s) and studies.study_seeds("cpu", s) == [0]
+        assert studies.study_profile("cpu", s).section("dt", DTConfig, variant="llm_crdt").steps == 120
+    cpu = load_profile("cpu")
+    main = job_key(cpu, Job("llm_crdt", 1))
+    (rank_16,) = [(p, f) for r, (p, f) in studies.lora_points(cpu).items() if r == 16]
+    assert job_key(rank_16[0], Job("llm_crdt", 1, **rank_16[1])) == main
+    assert job_key(studies.sweep_profile(cpu, "n_devices", 100), Job("llm_crdt", 1)) != main  # smaller budgets
+    judged = {t[1].seed for t in studies.book_work(cpu) if t[1].dt_overrides}
+    assert judged == {0, 1, 2}
+    # a results file from before the field: every study took the overrides
+    assert studies.overrides_in({"overrides": {"dt.steps": 3}}, "lora") == {"dt.steps": 3}
+    assert studies.overrides_in({"overrides": {"dt.steps": 3}, "demonstrations": ["sweeps"]}, "lora") == {}
+    with pytest.raises(ValueError, match=r"studies.demonstrations must be a non-empty list of one of \('sweeps'"):
+        load_profile("smoke", {"studies.demonstrations": ["sweep"]})
+    with pytest.raises(ValueError, match="study must be one of"):
+        studies.checked("cpu", "fig5")
 
 
 def test_a_study_page_shows_its_budget_check_or_its_smaller_budgets():

@@ -97,8 +97,8 @@ def text(*, optional: bool = False) -> Rule:
     return Rule("text", optional=optional)
 
 
-def seq(item: Rule | None = None) -> Rule:
-    return Rule("seq", item=item)
+def seq(item: Rule | None = None, *, optional: bool = False) -> Rule:
+    return Rule("seq", item=item, optional=optional)
 
 
 def spec(default: Any = dataclasses.MISSING, rule: Rule | None = None) -> Any:

@@ -7,8 +7,11 @@
 * LoRA rank (Table II), context length and backbone size (Fig. 8, Table III).
 
 Each study reads its values and budgets from the ``studies`` section of a profile
-(:class:`StudyConfig`). Its ``overrides`` are dotted profile overrides applied to every job of
-the studies (smaller budgets on a CPU), so the main comparison keeps its own budgets.
+(:class:`StudyConfig`). A study is either judged or a demonstration (``demonstrations``): a judged
+study trains at the main comparison's budgets with ``seeds``, and carries its own budget check,
+point by point; a demonstration takes the section's ``overrides`` (dotted profile overrides:
+smaller budgets on a CPU) and ``demonstration_seeds``, and no check. The main comparison keeps its
+own budgets either way.
 """
 from __future__ import annotations
 
@@ -23,10 +26,14 @@ from . import experiments as ex
 from ..checks import Checked, choice, integer, number, seq, spec
 from ..profiles import Profile, load_profile
 
-__all__ = ["StudyConfig", "SWEEPS", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_ranks", "context_and_backbone", "book_work"]
+__all__ = ["StudyConfig", "SWEEPS", "STUDIES", "study_overrides", "overrides_in", "study_seeds", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
+           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_ranks", "context_and_backbone", "main_work", "book_work"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
+STUDIES = ("sweeps", "dataset", "schedulers", "lora", "context")
+"""The studies, one a page: the system sweeps of Fig. 5 (page 04), dataset quality and quantity
+(Fig. 6 (b), (c)), the schedulers' sweep (Fig. 7), the LoRA rank (Table II), the context length
+and backbone (Fig. 8, Table III)."""
 
 
 @dataclass(frozen=True)
@@ -36,9 +43,16 @@ class StudyConfig(Checked):
     SECTION = "studies"
 
     seeds: tuple[int, ...] = spec((0, 1, 2), seq(integer(0)))
-    """Training seeds of every study job."""
+    """Training seeds of the judged studies' jobs (those not in ``demonstrations``). A judged point
+    that shares its settings with the main comparison is the main comparison's job, so the same
+    seeds make every comparison with the main point a paired one."""
     overrides: dict[str, Any] = field(default_factory=dict)
-    """Dotted profile overrides for study jobs, e.g. {"dt.steps": 300} (budgets only)."""
+    """Dotted profile overrides for the demonstrations' jobs, e.g. {"dt.steps": 300} (budgets only)."""
+    demonstrations: tuple[str, ...] = spec(STUDIES, seq(choice(*STUDIES)))
+    """The studies that take ``overrides`` and ``demonstration_seeds`` (default: all of them). With
+    no ``overrides`` every study is judged, whatever this says."""
+    demonstration_seeds: tuple[int, ...] | None = spec(None, seq(integer(0), optional=True))
+    """Training seeds of the demonstrations' jobs; null: ``seeds``."""
     n_devices: tuple[int, ...] = spec((50, 100, 150, 200), seq(integer(1)))
     """Values of the device-count sweep, Fig. 5 (a)."""
     d_max: tuple[float, ...] = spec((10.0, 20.0, 30.0, 40.0), seq(number(0, low_open=True)))
@@ -65,41 +79,68 @@ def study_config(profile: str | Profile) -> StudyConfig:
     return load_profile(profile).section("studies", StudyConfig)
 
 
-def study_profile(profile: str | Profile) -> Profile:
-    """The profile with the studies' budget overrides applied."""
+def _study(study: str) -> str:
+    if study not in STUDIES:
+        raise ValueError(f"study must be one of {STUDIES}, got {study!r}")
+    return study
+
+
+def overrides_in(section: dict[str, Any], study: str) -> dict[str, Any]:
+    """:func:`study_overrides` from a profile's ``studies`` section as a dict (a results file's
+    record of its profile; a record from before ``demonstrations`` has every study take them)."""
+    overrides = dict(section.get("overrides") or {})
+    return overrides if _study(study) in section.get("demonstrations", STUDIES) else {}
+
+
+def study_overrides(profile: str | Profile, study: str) -> dict[str, Any]:
+    """The overrides the jobs of ``study`` take: the section's ``overrides`` for a demonstration,
+    none for a judged study."""
+    return overrides_in(study_config(profile).to_dict(), study)
+
+
+def study_seeds(profile: str | Profile, study: str) -> list[int]:
+    """The training seeds of ``study``'s jobs."""
+    sc = study_config(profile)
+    demo = bool(study_overrides(profile, study))
+    return list(sc.demonstration_seeds or sc.seeds) if demo else list(sc.seeds)
+
+
+def study_profile(profile: str | Profile, study: str) -> Profile:
+    """The profile with ``study``'s budget overrides applied (:func:`study_overrides`)."""
     profile = load_profile(profile)
-    return profile.override(study_config(profile).overrides)
+    return profile.override(study_overrides(profile, study))
 
 
-def sweep_profile(profile: str | Profile, parameter: str, value: Any) -> Profile:
-    """The study profile at one point of a system sweep."""
+def sweep_profile(profile: str | Profile, parameter: str, value: Any, study: str = "sweeps") -> Profile:
+    """The study profile at one point of a system sweep (of Fig. 5's, or of the schedulers' sweep)."""
     if parameter not in SWEEPS:
         raise ValueError(f"sweep must be one of {SWEEPS}, got {parameter!r}")
-    return load_profile(study_profile(profile), {f"system.{parameter}": value})
+    return load_profile(study_profile(profile, study), {f"system.{parameter}": value})
 
 
 Points = dict[Any, tuple[Profile, dict[str, Any]]]
 """A study's points: {key: (profile, job fields)}; each point runs its methods x the study's seeds."""
 
 
-def checked(profile: str | Profile) -> bool:
-    """Whether the studies carry their own budget check: they do when they run at the main
-    comparison's budgets (no ``studies.overrides``). Smaller study budgets make a demonstration,
-    whose models no check is needed to call short of their plateau."""
-    return not study_config(profile).overrides
+def checked(profile: str | Profile, study: str) -> bool:
+    """Whether ``study`` carries its own budget check: it does when it runs at the main
+    comparison's budgets (no :func:`study_overrides`). Smaller budgets make a demonstration, whose
+    models no check is needed to call short of their plateau."""
+    return not study_overrides(profile, study)
 
 
-def _checkpoints(profile: str | Profile) -> tuple[str, ...]:
-    return ("last", "half") if checked(profile) else ("last",)
+def _checkpoints(profile: str | Profile, study: str) -> tuple[str, ...]:
+    return ("last", "half") if checked(profile, study) else ("last",)
 
 
-def _run_points(profile: str | Profile, points: Points, methods: Iterable[str]) -> dict[Any, dict[str, list[dict]]]:
-    """Every method x study seed at every point: all the missing jobs of all the points go into one
-    :func:`experiments.prefetch` pool, then each point's records are read (with the models at half
-    their budget, for :func:`budget_checks`, where the studies are :func:`checked`)."""
-    methods, seeds, check = list(methods), list(study_config(profile).seeds), checked(profile)
+def _run_points(profile: str | Profile, points: Points, methods: Iterable[str],
+                study: str) -> dict[Any, dict[str, list[dict]]]:
+    """Every method x seed of ``study`` at every point: all the missing jobs of all the points go
+    into one :func:`experiments.prefetch` pool, then each point's records are read (with the models
+    at half their budget, for :func:`budget_checks`, where the study is :func:`checked`)."""
+    methods, seeds, check = list(methods), study_seeds(profile, study), checked(profile, study)
     ex.prefetch([t for p, fields in points.values() for t in ex.tasks(p, methods, seeds, **fields)],
-                checkpoints=_checkpoints(profile))
+                checkpoints=_checkpoints(profile, study))
     # workers=1: the prefetch above has run, so run() only reads the cache and skips a second pass.
     return {k: ex.run(p, methods, seeds, workers=1, budget_check=check, **fields)
             for k, (p, fields) in points.items()}
@@ -173,21 +214,21 @@ def sweep(profile: str | Profile, parameter: str, values: Iterable[Any] | None =
     """Every method at every value of ``parameter``: {value: records of :func:`experiments.run`}."""
     sc = study_config(profile)
     methods = list(sc.sweep_methods if methods is None else methods)
-    return _run_points(profile, sweep_points(profile, parameter, values), methods)
+    return _run_points(profile, sweep_points(profile, parameter, values), methods, "sweeps")
 
 
 def quality_points(profile: str | Profile) -> Points:
-    p = study_profile(profile)
+    p = study_profile(profile, "dataset")
     return {d: (p, {"dataset": d}) for d in ex.ONLINE[::-1]}
 
 
 def dataset_quality(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY) -> dict[str, dict]:
     """Fig. 6 (b): the DT family trained on the SAC and on the TD3 dataset."""
-    return _run_points(profile, quality_points(profile), methods)
+    return _run_points(profile, quality_points(profile), methods, "dataset")
 
 
 def quantity_points(profile: str | Profile, fractions: Iterable[float] | None = None) -> Points:
-    p, sc = study_profile(profile), study_config(profile)
+    p, sc = study_profile(profile, "dataset"), study_config(profile)
     fractions = list(sc.fractions if fractions is None else fractions)
     return {f: (p, {"fraction": f}) for f in fractions}
 
@@ -195,14 +236,14 @@ def quantity_points(profile: str | Profile, fractions: Iterable[float] | None = 
 def dataset_quantity(profile: str | Profile, methods: Iterable[str] = ex.DT_FAMILY,
                      fractions: Iterable[float] | None = None) -> dict[float, dict]:
     """Fig. 6 (c): the DT family on shares of the SAC dataset (views, not copies)."""
-    return _run_points(profile, quantity_points(profile, fractions), methods)
+    return _run_points(profile, quantity_points(profile, fractions), methods, "dataset")
 
 
 def scheduler_points(profile: str | Profile, values: Iterable[Any] | None = None) -> dict[Any, Profile]:
     sc = study_config(profile)
     parameter = sc.scheduler_sweep
     values = list(getattr(sc, parameter) if values is None else values)
-    return {v: sweep_profile(profile, parameter, v) for v in values}
+    return {v: sweep_profile(profile, parameter, v, "schedulers") for v in values}
 
 
 def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
@@ -211,10 +252,10 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
     and by the full-knowledge planner, at each value of the scheduler sweep."""
     from ..sim.allocator import SCHEDULERS
 
-    sc = study_config(profile)
+    seeds = study_seeds(profile, "schedulers")
     points = scheduler_points(profile, values)
-    ex.prefetch([t for p in points.values() for t in ex.tasks(p, [method], sc.seeds)], SCHEDULERS)
-    return {v: _under_schedulers(p, method, sc.seeds) for v, p in points.items()}
+    ex.prefetch([t for p in points.values() for t in ex.tasks(p, [method], seeds)], SCHEDULERS)
+    return {v: _under_schedulers(p, method, seeds) for v, p in points.items()}
 
 
 def _under_schedulers(p: Profile, method: str, seeds: Iterable[int]) -> dict[str, dict[str, dict[str, Any]]]:
@@ -325,7 +366,7 @@ def contention_counts(p: Profile, jobs: list) -> dict[str, float]:
 
 
 def lora_points(profile: str | Profile, ranks: Iterable[Any] | None = None) -> Points:
-    p, sc = study_profile(profile), study_config(profile)
+    p, sc = study_profile(profile, "lora"), study_config(profile)
     ranks = list(sc.lora_ranks if ranks is None else ranks)
     return {r: (p, {"dt_overrides": (("lora_rank", r),)}) for r in ranks}
 
@@ -333,13 +374,13 @@ def lora_points(profile: str | Profile, ranks: Iterable[Any] | None = None) -> P
 def lora_ranks(profile: str | Profile, ranks: Iterable[Any] | None = None) -> dict[Any, list[dict]]:
     """Table II: LLM-CRDT at each LoRA rank (0 = frozen backbone, "full" = full fine-tuning)."""
     points = lora_points(profile, ranks)
-    return {r: recs["llm_crdt"] for r, recs in _run_points(profile, points, ["llm_crdt"]).items()}
+    return {r: recs["llm_crdt"] for r, recs in _run_points(profile, points, ["llm_crdt"], "lora").items()}
 
 
 def context_points(profile: str | Profile, context_lens: Iterable[int] | None = None,
                    layers: Iterable[int] | None = None) -> Points:
     from ..learn.backbones import GPT2_NAMES, weights_available
-    p, sc = study_profile(profile), study_config(profile)
+    p, sc = study_profile(profile, "context"), study_config(profile)
     context_lens = list(sc.context_lens if context_lens is None else context_lens)
     layers = list(sc.backbone_layers if layers is None else layers)
     variants = {f"smollm2:{n}": (("backbone", "smollm2"), ("n_layers", n)) for n in layers}
@@ -354,31 +395,40 @@ def context_and_backbone(profile: str | Profile, context_lens: Iterable[int] | N
     the embedded SmolLM2 truncated to each of ``layers`` ("smollm2:<L>"), and every GPT-2 whose
     weights are present locally ("gpt2", ...)."""
     points = context_points(profile, context_lens, layers)
-    return {nk: recs["llm_crdt"] for nk, recs in _run_points(profile, points, ["llm_crdt"]).items()}
+    return {nk: recs["llm_crdt"] for nk, recs in _run_points(profile, points, ["llm_crdt"], "context").items()}
+
+
+def main_work(profile: str | Profile) -> list[tuple]:
+    """The main comparison's jobs (pages 02-03, and page 06's flights at Table I), as
+    (profile, job, schedulers, checkpoints): every method with its budget check, and the last
+    LLM-CRDT models under every scheduler."""
+    from ..sim.allocator import SCHEDULERS
+
+    prof = load_profile(profile)
+    work = [(p, j, ("optimal",), ("last", "half")) for p, j in ex.tasks(prof, ex.METHODS)]
+    return work + [(p, j, SCHEDULERS, ("last",)) for p, j in ex.tasks(prof, ["llm_crdt"])]
 
 
 def book_work(profile: str | Profile) -> list[tuple]:
     """Every job that every page of the book asks for at its default parameters, as
-    (profile, job, schedulers, checkpoints): the main comparison with its budget check, then each
-    study's points. ``make book`` computes them all in one pool before executing the pages, so no
-    core waits at the end of a page; each page still computes whatever it finds missing."""
+    (profile, job, schedulers, checkpoints): the main comparison's (:func:`main_work`), then each
+    study's points. ``make book`` computes them in one pool before executing the pages, so no core
+    waits at the end of a page; each page still computes whatever it finds missing."""
     from ..sim.allocator import SCHEDULERS
 
     prof, sc = load_profile(profile), study_config(profile)
-    work = [(p, j, ("optimal",), ("last", "half")) for p, j in ex.tasks(prof, ex.METHODS)]
-    # The main comparison's last LLM-CRDT models also fly under every scheduler (Fig. 7 at Table I).
-    work += [(p, j, SCHEDULERS, ("last",)) for p, j in ex.tasks(prof, ["llm_crdt"])]
+    work = main_work(prof)
 
-    def add(points: Points, methods: Iterable[str]) -> None:
-        work.extend((p, j, ("optimal",), _checkpoints(prof)) for p, fields in points.values()
-                    for p, j in ex.tasks(p, methods, sc.seeds, **fields))
+    def add(points: Points, methods: Iterable[str], study: str) -> None:
+        work.extend((p, j, ("optimal",), _checkpoints(prof, study)) for p, fields in points.values()
+                    for p, j in ex.tasks(p, methods, study_seeds(prof, study), **fields))
 
     for parameter in SWEEPS:
-        add(sweep_points(prof, parameter), sc.sweep_methods)
-    add(quality_points(prof), ex.DT_FAMILY)
-    add(quantity_points(prof), ex.DT_FAMILY)
+        add(sweep_points(prof, parameter), sc.sweep_methods, "sweeps")
+    add(quality_points(prof), ex.DT_FAMILY, "dataset")
+    add(quantity_points(prof), ex.DT_FAMILY, "dataset")
     work.extend((p, j, SCHEDULERS, ("last",)) for p in scheduler_points(prof).values()
-                for p, j in ex.tasks(p, ["llm_crdt"], sc.seeds))
-    add(lora_points(prof), ["llm_crdt"])
-    add(context_points(prof), ["llm_crdt"])
+                for p, j in ex.tasks(p, ["llm_crdt"], study_seeds(prof, "schedulers")))
+    add(lora_points(prof), ["llm_crdt"], "lora")
+    add(context_points(prof), ["llm_crdt"], "context")
     return work

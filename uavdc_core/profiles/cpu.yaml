@@ -79,9 +79,15 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
     steps: 3200         # compiled (dt.compile), the same check: DT +0.004 +- 0.038, LLM-DT -0.009 +- 0.058, LLM-CRDT
                         # -0.013 +- 0.055, all at plateau. Half these budgets with lr_schedule: cosine left all three
                         # undetermined (one seed rose by 0.09-0.13 in the second half; issue 30's note)
-studies:                # Section V studies (uavdc_core.pipeline.studies), at reduced budgets on a CPU
-  seeds: [0]            # one seed: what is left of the hour after the main comparison
-  overrides:            # study jobs only (~110 of them); the main comparison keeps the budgets above
+studies:                # Section V studies (uavdc_core.pipeline.studies). The four the design card names are judged:
+                        # dataset quality and quantity (page 05), the LoRA rank (07), the context length (08), with
+                        # the main comparison's budgets and seeds (a point equal to the main one is its job) and each
+                        # point's own budget check; the schedulers are judged at Table I on page 03's models (06).
+                        # The system sweeps of Fig. 5 and the schedulers' sweep stay demonstrations (overrides, seed 0)
+  seeds: [0, 1, 2]
+  demonstrations: [sweeps, schedulers]
+  demonstration_seeds: [0]
+  overrides:            # the demonstrations' jobs only (~60 of them); the main comparison keeps the budgets above
     evaluation.curve_episodes: 0    # the studies draw no learning curves
     behaviour.total_timesteps: 8000
     behaviour.sac.total_timesteps: 8000
@@ -103,7 +109,8 @@ studies:                # Section V studies (uavdc_core.pipeline.studies), at re
   d_max: [10.0, 30.0]
   omega_max: [0.6, 1.2]
   height: [60.0, 100.0, 200.0]
-  fractions: [0.1, 0.2, 0.4, 0.8, 1.0]
-  lora_ranks: [0, 8, 16, 24, 32, "full"]
-  context_lens: [5, 10, 20]
-  backbone_layers: [1, 2]           # 4 layers at K = 20 would cost 8 of the 1-layer, K = 10 jobs
+  fractions: [0.1, 0.2, 0.4, 1.0]   # the low-data claim needs two shares below 40 % (0.8: 9 models more)
+  lora_ranks: [0, 8, 16, 32, "full"] # Table II's ranks but 24 (3 LLM-CRDT models more)
+  context_lens: [5, 10, 20, 30]     # the saturation claim needs a point beyond 20
+  backbone_layers: [1]              # the main comparison's depth: a second depth at plateau costs 4 more points
+                                    # of LLM-CRDT ("larger backbones help" is not one of the four: not tested)

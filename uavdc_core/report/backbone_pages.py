@@ -57,14 +57,14 @@ class LoraStudy:
         prof = self.profile
         return (studies.budget_checks(studies.lora_points(prof, self.ranks),
                                       {r: {"llm_crdt": self.results[r]} for r in self.ranks})
-                if studies.checked(prof) else None)
+                if studies.checked(prof, "lora") else None)
 
 
 def lora_study(prof, ranks: list | None = None) -> LoraStudy:
     """Check page 07's parameters; the models are trained when the page first shows them."""
     from ..learn.backbones import backbone_config
     from ..learn.crdt import DTConfig
-    dtcfg = studies.study_profile(prof).section("dt", DTConfig)
+    dtcfg = studies.study_profile(prof, "lora").section("dt", DTConfig)
     trained_cfg = backbone_config(dtcfg.backbone)
     if dtcfg.n_layers:
         trained_cfg.num_hidden_layers = dtcfg.n_layers
@@ -191,11 +191,11 @@ def ranks_figure(s: LoraStudy) -> Figure:
     return Figure(fig, "p07-ranks",
                   "LLM-CRDT's energy efficiency at each LoRA rank $r$ (\"full\": full fine-tuning): bars are the mean, "
                   "dots each training seed's model" + (", hollow diamonds the paper's Table II" if table_i else "")
-                  + f". {pages.intervals(s.profile, study=True, what='error bars')}")
+                  + f". {pages.intervals(s.profile, study='lora', what='error bars')}")
 
 
 def lora_budget_table(s: LoraStudy):
-    return pages.budget_view(s.check, studies.study_config(s.profile).overrides, "p07-budgets", point="r = ",
+    return pages.budget_view(s.check, studies.study_overrides(s.profile, "lora"), "p07-budgets", point="r = ",
                              episodes=pages.check_episode_words(s.profile))
 
 
@@ -289,7 +289,7 @@ class ContextStudy:
         prof = self.profile
         return (studies.budget_checks(studies.context_points(prof, self.context_lens, self.layers),
                                       {k: {"llm_crdt": r} for k, r in self.results.items()},
-                                      lambda k: f"{k[0]}, K = {k[1]}") if studies.checked(prof) else None)
+                                      lambda k: f"{k[0]}, K = {k[1]}") if studies.checked(prof, "context") else None)
 
 
 def context_study(prof, context_lens: list[int] | None = None, layers: list[int] | None = None) -> ContextStudy:
@@ -347,7 +347,7 @@ def context_figure(c: ContextStudy) -> Figure:
     return Figure(fig, "p08-context",
                   "Comparison of different LLMs (the paper's Fig. 8): LLM-CRDT's energy efficiency against the context "
                   "length $K$, one line per backbone (the darker, the deeper). "
-                  f"{pages.intervals(c.profile, study=True, what='error bars')}")
+                  f"{pages.intervals(c.profile, study='context', what='error bars')}")
 
 
 def context_table(c: ContextStudy) -> Table:
@@ -364,7 +364,7 @@ def used_text(c: ContextStudy) -> Text:
 
 
 def context_budget_table(c: ContextStudy):
-    return pages.budget_view(c.check, studies.study_config(c.profile).overrides, "p08-budgets", point="",
+    return pages.budget_view(c.check, studies.study_overrides(c.profile, "context"), "p08-budgets", point="",
                              episodes=pages.check_episode_words(c.profile))
 
 

@@ -96,9 +96,9 @@ def landing_facts(r: dict, profile: str, out_dir: Path) -> list[str]:
     the profile the results record)."""
     import json
 
-    from ..pipeline.studies import study_config
+    from ..pipeline.studies import STUDIES, study_seeds
     from ..profiles import load_profile
-    from .pages import backbone_words
+    from .pages import STUDY_WORDS, backbone_words
 
     log = Path(out_dir) / "build_log.json"
     machine = json.loads(log.read_text()).get("machine", {}) if log.is_file() else {}
@@ -107,12 +107,17 @@ def landing_facts(r: dict, profile: str, out_dir: Path) -> list[str]:
     prof = load_profile(profile)
     ev = prof.evaluation
     seeds = list(ev.train_seeds)
-    study_seeds = list(study_config(prof).seeds)
+    by_seeds: dict[tuple[int, ...], list[str]] = {}
+    for study in STUDIES:
+        by_seeds.setdefault(tuple(study_seeds(prof, study)), []).append(STUDY_WORDS[study])
+    studies = ("the studies " + "; ".join(f"{len(s)} ({', '.join(map(str, s))})" for s in by_seeds) if len(by_seeds) == 1
+               else "the studies: " + "; ".join(f"{', '.join(names)} {len(s)} ({', '.join(map(str, s))})"
+                                                for s, names in by_seeds.items()))
     return [f"**Machine:** {f'{cores} CPU cores' if cores else 'CPU cores unknown'} of family "
             f"**{r.get('cpu_family', 'unknown')}** ({r.get('machine', 'unknown architecture')}), GPU: {gpu}.",
             f"**Seeds and episodes:** the main comparison trains {len(seeds)} seed{'s' * (len(seeds) > 1)} "
-            f"({', '.join(map(str, seeds))}) of every learned method, the studies {len(study_seeds)} "
-            f"({', '.join(map(str, study_seeds))}); every model is scored on {ev.episodes} fixed evaluation episodes.",
+            f"({', '.join(map(str, seeds))}) of every learned method, {studies}; every model is scored on "
+            f"{ev.episodes} fixed evaluation episodes.",
             f"**Backbone:** {backbone_words(prof)}."]
 
 
@@ -335,6 +340,25 @@ def _budget_words(r03: dict | None) -> str:
             else "Chapter 3's budget check says which of them are flat over the second half of their budgets.")
 
 
+def _study_kinds_words(prof) -> str:
+    """Which studies this profile judges and which it shows as demonstrations, in one sentence."""
+    from ..pipeline.studies import STUDIES, checked
+    from .pages import STUDY_WORDS
+
+    judged = [STUDY_WORDS[s] for s in STUDIES if checked(prof, s)]
+    shown = [STUDY_WORDS[s] for s in STUDIES if not checked(prof, s)]
+    if not shown:
+        return f"At profile {prof.name} every study is judged."
+    if not judged:
+        return f"At profile {prof.name} every study is a demonstration."
+    return (f"At profile {prof.name} {_and(judged)} {'are' if len(judged) > 1 else 'is'} judged, and "
+            f"{_and(shown)} {'are demonstrations' if len(shown) > 1 else 'is a demonstration'}.")
+
+
+def _and(words: list[str]) -> str:
+    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} and {words[-1]}"
+
+
 def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, str]:
     """Every number and finding the landing page states, from the profile and the results of this
     build (``{{name}}`` in :data:`INTRO_TEMPLATE`)."""
@@ -357,6 +381,7 @@ def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, 
             "cpu_sac_n_steps": f"{load_profile('cpu').section('baselines', BaselineConfig, variant='sac_n').steps:,}",
             "budget_check": _budget_words(r03),
             "check_episodes": check_episode_words(prof),
+            "study_kinds": _study_kinds_words(prof),
             "cpu_cost": f"{jobs:,} jobs, {core_h:,.1f} core-hours, about {duration_words(wall_s)} on {workers} workers, "
                         "as `uavdc jobs plan --profile cpu` plans them",
             "critic_layers": str(crdt.critic_layers), "critic_hidden": str(crdt.critic_hidden),

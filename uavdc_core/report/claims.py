@@ -22,7 +22,7 @@ import numpy as np
 
 from . import pages
 from . import paper as _paper
-from . import rules
+from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .pages import fmt_ci
 from .results import (Missing, Results, StaleResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
@@ -116,7 +116,7 @@ def beats_all(r: Results) -> Judgement:
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
     budget = r03.budget_check
-    gap, gaps = budget_gap(r03, m, "the offline comparison", study=False)
+    gap, gaps = budget_gap(r03, m, "the offline comparison", study=None)
     if gap:
         # Not judged; what the methods at their plateau show is still worth a line.
         at = {k: o for k, o in outcomes.items() if budget[k].get("at_plateau")} if budget else {}
@@ -146,7 +146,7 @@ def critic_helps(r: Results) -> Judgement:
     critic = (r03.budget_check or {}).get("llm_crdt", {}).get("critic")
     if critic is not None:
         ours += f"; critics {critic['status']}"
-    gap, gaps = budget_gap(r03, ["llm_crdt", "llm_dt"], "the offline comparison", study=False)
+    gap, gaps = budget_gap(r03, ["llm_crdt", "llm_dt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
     o = paired_outcome(d, r03.methods["llm_dt"]["mean"])
@@ -207,7 +207,7 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, 
         if o is not None:
             g = rules.point_gains(o.methods["llm_crdt"], o.methods["dt"], o.gain_over_dt_pct)
             ours += f"; the {_SWEEP_NAME[s]} (not judged here): {rules.range_words(g, _SYMBOL[s])}" if g else ""
-    gap, gaps = budget_gap(res, ["llm_crdt", "dt"], f"the {_SWEEP_NAME[sweep]}")
+    gap, gaps = budget_gap(res, ["llm_crdt", "dt"], f"the {_SWEEP_NAME[sweep]}", "sweeps")
     if gap:
         return Judgement.untested(ours, gap, gaps)
     outcomes = [o for _, o in gains.values()]
@@ -250,7 +250,7 @@ def theorem1(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m, b = r03.methods, r03.behaviour_dataset
     ours = f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: {_fmt(m['sac'])})"
-    gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=False)
+    gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
     v = equal(m["dt"], b)
@@ -272,7 +272,7 @@ def td3_dataset(r: Results) -> Judgement:
     q = r05.quality
     ours = (f"TD3: {_fmt(q['td3']['llm_crdt'])}; SAC: {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
             f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}")
-    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset")
     if gap:
         return Judgement.untested(ours, gap, gaps)
     same = overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
@@ -283,31 +283,18 @@ def td3_dataset(r: Results) -> Judgement:
             + ", ".join(f"{_label(m)} {WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)), NO_GAPS)
 
 
-def _pct(fs) -> str:
-    return ", ".join(f"{100 * float(f):.0f} %" for f in fs)
-
-
-def _grid_low(g: dict) -> str | None:
-    fr = sorted(float(f) for f in g["fractions"])
-    low = [f for f in fr if f < 0.4]
-    if len(low) > 1:
-        return None
-    return (f"its shares of the dataset ({_pct(fr)}) cannot test " + ("the claim" if not low else "DT's stall")
-            + " “below 40 %”: that needs two shares below 40 %")
-
-
 @claim("Below 40 % of the data DT stalls while the LLM variants do not", "yes (paper Fig. 6 (c))", "05_dataset_quality",
-       study=True, grid=_grid_low)
+       study=True, grid=grids.low_data)
 def low_data(r: Results) -> Judgement:
     r05 = r[DatasetQualityResults]
     qn = r05.quantity
     ours = "; ".join(f"{100 * float(f):.0f} %: DT {qn[f]['dt']['mean']:.3f}, LLM-DT {qn[f]['llm_dt']['mean']:.3f}, "
                      f"LLM-CRDT {qn[f]['llm_crdt']['mean']:.3f}" for f in qn)
-    no_grid = _grid_low({"fractions": list(qn)})
+    no_grid = grids.low_data({"fractions": list(qn)})
     low = sorted((f for f in qn if float(f) < 0.4), key=float)
     if not low:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
-    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study")
+    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     # the LLM variants against DT of the same seed on the same share, where page 05 paired them
@@ -317,9 +304,9 @@ def low_data(r: Results) -> Judgement:
     rise = rules.outcome(qn[low[-1]]["dt"], qn[low[0]]["dt"])
     if len(low) > 1:  # DT rising across the low shares goes against its stall
         outcomes.append(-1 if rise == 1 else 0)
-    note = (f"the LLM variants against DT at {_pct(low)}: {_tally(outcomes[:2 * len(low)], 'comparisons')}"
+    note = (f"the LLM variants against DT at {grids.pct(low)}: {_tally(outcomes[:2 * len(low)], 'comparisons')}"
             + (f"; judged without DT's stall: {no_grid}" if no_grid else
-               f"; DT from {_pct(low[:1])} to {_pct(low[-1:])}: {WORD[rise]}"))
+               f"; DT from {grids.pct(low[:1])} to {grids.pct(low[-1:])}: {WORD[rise]}"))
     return Judgement(ours, verdict(outcomes), note, frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 
@@ -364,7 +351,7 @@ def scheduler(r: Results) -> Judgement:
             + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
                                            f"over {best.replace('_', '-')}, where ours is largest",
                                            other_system=system is not None and not pages.is_table_i(system)))
-    gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the offline comparison", study=False)
+    gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
     # each baseline's paired difference against its own mean (Table I's results), as the margin reads it
@@ -382,21 +369,6 @@ def scheduler(r: Results) -> Judgement:
 
 
 
-def _rank(k: str | int) -> int | str:
-    return k if k == "full" else int(k)
-
-
-def _grid_lora(g: dict) -> str | None:
-    ranks = [_rank(k) for k in g["lora_ranks"]]
-    ints = [k for k in ranks if k != "full"]
-    missing = ([] if 0 in ints and "full" in ranks and any(k > 0 for k in ints) else
-               ["rank 0, full fine-tuning and a small rank"])
-    if 16 not in ints or not any(k > 16 for k in ints):
-        missing.append("r = 16 and a rank above it, for “little gain beyond r = 16”")
-    shown = ", ".join("full" if k == "full" else str(k) for k in ranks)
-    return f"its ranks ({shown}) cannot test the whole claim: it needs {' and '.join(missing)}" if missing else None
-
-
 _T2 = _paper.TABLE_II
 
 
@@ -405,9 +377,9 @@ def _table_ii_words(e: dict, other_system: bool) -> str:
     the same paired quantity, in %."""
     bits = []
     for k in e:
-        if k == "0" or "0" not in e or _rank(k) not in _T2 or (g := rules.seed_gain(e[k], e["0"])) is None:
+        if k == "0" or "0" not in e or grids.rank(k) not in _T2 or (g := rules.seed_gain(e[k], e["0"])) is None:
             continue
-        paper_gain = round(100 * (_T2[_rank(k)].efficiency / _T2[0].efficiency - 1), 1)
+        paper_gain = round(100 * (_T2[grids.rank(k)].efficiency / _T2[0].efficiency - 1), 1)
         name = "full fine-tuning" if k == "full" else f"r = {k}"
         bits.append(f"{name}: {_fmt_pct(g)}, " + rules.magnitude_words(paper_gain, g, other_system=other_system))
     return ("; per seed over r = 0, against the paper's gain over r = 0 (its Table II, GPT-2): " + "; ".join(bits)
@@ -417,7 +389,7 @@ def _table_ii_words(e: dict, other_system: bool) -> str:
 @claim("A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16",
        f"r=0 {_T2[0].efficiency:.2f}, r=16 {_T2[16].efficiency:.2f}, full {_T2['full'].efficiency:.2f} MB/J "
        "(paper Table II, GPT-2)",
-       "07_lora_rank", study=True, grid=_grid_lora)
+       "07_lora_rank", study=True, grid=grids.lora)
 def lora(r: Results) -> Judgement:
     r07 = r[LoraRankResults]
     e = r07.efficiency
@@ -425,10 +397,10 @@ def lora(r: Results) -> Judgement:
     system = (r07.profile_sections or {}).get("system")
     ours = ", ".join(f"r={k} {_fmt(e[k])}" for k in e) + _table_ii_words(
         e, other_system=system is not None and not pages.is_table_i(system))
-    no_grid = _grid_lora({"lora_ranks": list(e)})
+    no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
-    gap, gaps = budget_gap(r07, ["llm_crdt"], "the LoRA-rank study")
+    gap, gaps = budget_gap(r07, ["llm_crdt"], "the LoRA-rank study", "lora")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     best = max(small, key=lambda k: e[k]["mean"])
@@ -442,48 +414,52 @@ def lora(r: Results) -> Judgement:
             frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 
-def _grid_context(g: dict) -> str | None:
-    ks, ls = sorted(int(k) for k in g["context_lens"]), sorted(int(n) for n in g["backbone_layers"])
-    missing = ([] if len(ls) > 1 else ["two backbone depths"]) + ([] if len(ks) > 1 else ["two context lengths"])
-    if 20 not in ks or not any(k > 20 for k in ks):
-        missing.append("K = 20 and a K above it, for “saturating near K = 20”")
-    return (f"its grid (depths {', '.join(map(str, ls))}; K = {', '.join(map(str, ks))}) cannot test the whole claim: "
-            f"it needs {' and '.join(missing)}") if missing else None
-
-
-@claim("Larger backbones and longer contexts help, saturating near K = 20", "yes (paper Fig. 8)",
-       "08_context_and_backbone", study=True, grid=_grid_context)
-def backbone_context(r: Results) -> Judgement:
-    r08 = r[ContextBackboneResults]
+def _smollm2_grid(r08) -> tuple[dict, list[int], list[int], int]:
+    """Page 08's SmolLM2 points as {(layers, K): summary}, their depths, their Ks and the K the
+    claims compare at (20 where it was trained)."""
     eff = {(int(v["layers"]), int(v["context_len"])): v for v in r08.smollm2}
     layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
-    no_grid = _grid_context({"context_lens": ks, "backbone_layers": layers})
-    if len(layers) < 2 or len(ks) < 2:
+    return eff, layers, ks, (20 if 20 in ks else ks[-1])
+
+
+@claim("Longer contexts help, saturating near K = 20", "yes (paper Fig. 8)", "08_context_and_backbone",
+       study=True, grid=grids.context)
+def context_length(r: Results) -> Judgement:
+    r08 = r[ContextBackboneResults]
+    eff, layers, ks, k_ref = _smollm2_grid(r08)
+    no_grid = grids.context({"context_lens": ks})
+    if len(ks) < 2:
         return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
-    k_ref = 20 if 20 in ks else ks[-1]
     mean_k = {k: np.mean([eff[(n, k)]["mean"] for n in layers]) for k in ks}
-    ours = (f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
-            f"{eff[(layers[-1], k_ref)]['mean']:.3f}; mean over depths by K: "
-            + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()))
-    gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study")
+    ours = "mean over depths by K: " + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items())
+    gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
-    bigger = rules.outcome(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
     rising = [rules.outcome(eff[(n, k_ref)], eff[(n, ks[0])]) for n in layers]
     after = [k for k in ks if k > k_ref]
     flat = all(abs(_gain(mean_k[k], mean_k[k_ref])) < _MARGIN_PCT for k in after) if after else None
-    return Judgement(ours, NOT_HELD if flat is False else verdict([bigger] + rising),
-            f"the deepest backbone against the shallowest: {WORD[bigger]}; K = {k_ref} against K = {ks[0]}, "
-            f"per depth: {', '.join(WORD[o] for o in rising)}; "
-            + (f"judged without its saturation: {no_grid}" if flat is None else
-               f"{'flat' if flat else 'not flat'} (the means within {_MARGIN_PCT:g} %) beyond K = {k_ref}"),
-            frozenset({Gap.GRID}) if no_grid else NO_GAPS)
+    return Judgement(ours, NOT_HELD if flat is False else verdict(rising),
+                     f"K = {k_ref} against K = {ks[0]}, per depth: {', '.join(WORD[o] for o in rising)}; "
+                     + (f"judged without its saturation: {no_grid}" if flat is None else
+                        f"{'flat' if flat else 'not flat'} (the means within {_MARGIN_PCT:g} %) beyond K = {k_ref}"),
+                     frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 
-def _grid_height(g: dict) -> str | None:
-    hs = list(g["height"])
-    return None if len(hs) > 2 else (f"its heights ({', '.join(f'{float(h):g} m' for h in hs)}) cannot test a rise and "
-                                     "a fall: that needs three heights or more")
+@claim("Larger backbones help", "yes (paper Fig. 8, Table III)", "08_context_and_backbone", study=True,
+       grid=grids.depth)
+def backbone_depth(r: Results) -> Judgement:
+    r08 = r[ContextBackboneResults]
+    eff, layers, ks, k_ref = _smollm2_grid(r08)
+    no_grid = grids.depth({"backbone_layers": layers})
+    if no_grid:
+        return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
+    ours = (f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
+            f"{eff[(layers[-1], k_ref)]['mean']:.3f}")
+    gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
+    if gap:
+        return Judgement.untested(ours, gap, gaps)
+    bigger = rules.outcome(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
+    return Judgement(ours, verdict([bigger]), f"the deepest backbone against the shallowest at K = {k_ref}: {WORD[bigger]}")
 
 
 def _shape(vals: list[str], means: list[float]) -> str:
@@ -497,18 +473,18 @@ def _shape(vals: list[str], means: list[float]) -> str:
 
 
 @claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
-       study=True, grid=_grid_height)
+       study=True, grid=grids.height)
 def height(r: Results) -> Judgement:
     res = r[SystemSettingsResults, "04_system_settings_height"]
     h = res.methods["llm_crdt"]
     vals = sorted(h, key=float)  # a curve's shape reads its points in order of height
     ours = ", ".join(f"H={v}: {_fmt(h[v])}" for v in vals)
-    no_grid = _grid_height({"height": vals})
+    no_grid = grids.height({"height": vals})
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
     means = [h[v]["mean"] for v in vals]
     shape = _shape(vals, means)
-    gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep")
+    gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:
         return Judgement.untested(ours, f"{shape}; but {gap}", gaps)
     peak = int(np.argmax(means))

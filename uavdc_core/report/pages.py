@@ -49,7 +49,18 @@ TITLES: dict[str, str] = {
     "09_claims": "Which of the paper's claims held",
 }
 
-_STUDIES = ("04_", "05_", "06_", "07_", "08_")
+PAGE_STUDIES = {"04_": "sweeps", "05_": "dataset", "06_": "schedulers", "07_": "lora", "08_": "context"}
+"""The study each study page shows (:data:`uavdc_core.pipeline.studies.STUDIES`), by the page's prefix."""
+
+
+STUDY_WORDS = {"sweeps": "the system sweeps", "dataset": "dataset quality and quantity",
+               "schedulers": "the schedulers' sweep", "lora": "the LoRA rank", "context": "context length and backbone"}
+"""Each study (:data:`uavdc_core.pipeline.studies.STUDIES`) in words."""
+
+
+def page_study(page: str) -> str | None:
+    """The study a page shows, None for a page of the main comparison (or the claims)."""
+    return next((study for prefix, study in PAGE_STUDIES.items() if page.startswith(prefix)), None)
 
 
 def doc_link(page: str, text: str | None = None) -> str:
@@ -84,17 +95,18 @@ def figure(fig, name: str, caption: str):
     return Markdown(f"::::{{glue:figure}} {name}\n:name: fig-{name}\n\n{caption.strip()}\n::::\n")
 
 
-def intervals(prof: Any, study: bool = False, what: str = "bars", kind: str = "ci") -> str:
+def intervals(prof: Any, study: str | None = None, what: str = "bars", kind: str = "ci") -> str:
     """The sentence a caption needs: how many seeds, how many episodes, what the interval is.
 
+    :param study: the study whose seeds the figure shows (None: the main comparison's).
     :param what: what draws the interval ("error bars", "band").
     :param kind: ``"ci"`` (95 % confidence interval over training seeds, clipped at zero) or
         ``"range"`` (smallest to largest training seed).
     """
-    from ..pipeline.studies import study_config
+    from ..pipeline.studies import study_seeds
 
     ev = prof.evaluation
-    seeds = list(study_config(prof).seeds) if study else list(ev.train_seeds)
+    seeds = study_seeds(prof, study) if study else list(ev.train_seeds)
     n = len(seeds)
     spread = (f"95 % confidence interval over the {n} training seeds, clipped at zero" if kind == "ci"
               else f"the range from the lowest to the highest of the {n} training seeds")
@@ -127,10 +139,11 @@ def fmt_ci(s: dict | None, digits: int = 3, sign: bool = False, unknown: str = "
 
 
 def overrides_table(overrides: dict, name: str):
-    """The study budgets (the profile's ``studies.overrides``) as a numbered table."""
+    """A study's budgets (the profile's ``studies.overrides``, where the study is a demonstration)
+    as a numbered table."""
     from IPython.display import Markdown
     if not overrides:
-        return Markdown("The studies run at the main comparison's budgets (no `studies.overrides`).")
+        return Markdown("This study runs at the main comparison's budgets (it takes no `studies.overrides`).")
     from ..pipeline.experiments import LABELS
 
     def words(key: str) -> str:  # "baselines.sac_n.steps" -> "baselines › SAC-N › steps"
@@ -311,21 +324,22 @@ def backbone_words(prof: Any, layers: Any = None) -> str:
 
 
 def study_budget_words(prof: Any, page: str = "") -> str:
-    """What the studies' budgets are at this profile, and so whether their claims are judged: one
-    sentence, the same in a page's banner and at its end. Page 06's sweep judges nothing (its claim
-    is judged at Table I on page 03's models), so it has no budget section of its own."""
-    from ..pipeline.studies import study_config
+    """What the budgets of a page's study are at this profile, and so whether its claims are judged:
+    one sentence, the same in a page's banner and at its end. Page 06's sweep judges nothing (its
+    claim is judged at Table I on page 03's models), so it has no budget section of its own."""
+    from ..pipeline.studies import study_overrides
 
     sweep_only = page.startswith("06_")
-    if study_config(prof).overrides:
-        return ("The studies run at smaller budgets than the main comparison (the profile's `studies.overrides`, "
-                + ("listed on the study pages 04, 05, 07 and 08" if sweep_only else "listed in the page's budget section")
-                + ") and have no budget check of their own, so their models are not shown to be at their plateau: the "
-                "claims page does not judge their claims at this profile.")
-    return (f"The studies run at the main comparison's budgets (this profile has no `studies.overrides`), so their "
-            f"models are trained as those of {doc_link('03_offline_comparison', 'the offline comparison')} are; "
+    if study_overrides(prof, page_study(page)):
+        return ("This study is a demonstration: it runs at smaller budgets than the main comparison (the profile's "
+                "`studies.overrides`, "
+                + ("listed on the study pages" if sweep_only else "listed in the page's budget section")
+                + ") and has no budget check of its own, so its models are not shown to be at their plateau: the "
+                "claims page does not judge its claims at this profile.")
+    return (f"This study runs at the main comparison's budgets, so its models are trained as those of "
+            f"{doc_link('03_offline_comparison', 'the offline comparison')} are; "
             + ("the sweep below is shown, not judged." if sweep_only else
-               "each study page has its own budget check, point by point, at its end, and the claims page judges a "
+               "the page has its own budget check, point by point, at its end, and the claims page judges the "
                "study's claims by it."))
 
 
@@ -340,15 +354,15 @@ def banner(page: str, prof: Any):
     each computed from the profile."""
     from IPython.display import Markdown
 
-    from ..pipeline.studies import study_config, study_profile
+    from ..pipeline.studies import study_config, study_profile, study_seeds
 
     if page not in REPRODUCES:
         raise ValueError(f"page must be one of {sorted(REPRODUCES)}, got {page!r}")
     item, caption = REPRODUCES[page]
     what = item.removeprefix("the ")  # "the claims" -> the paper's claims
     ev = prof.evaluation
-    study = page.startswith(_STUDIES)
-    seeds = list(study_config(prof).seeds) if study else list(ev.train_seeds)
+    study = page_study(page)
+    seeds = study_seeds(prof, study) if study else list(ev.train_seeds)
 
     def trained(s: list) -> str:
         return f"{len(s)} training seed{'s' * (len(s) > 1)} ({', '.join(map(str, s))})"
@@ -362,7 +376,7 @@ def banner(page: str, prof: Any):
                "training seeds (none from one seed)."]
     if page not in ("01_system_model", "02_behaviour_policies", "09_claims"):
         layers = study_config(prof).backbone_layers if page == "08_context_and_backbone" else None
-        lines += ["", f"Backbone: {backbone_words(study_profile(prof) if study else prof, layers)}."]
+        lines += ["", f"Backbone: {backbone_words(study_profile(prof, study) if study else prof, layers)}."]
     if study:
         lines += ["", study_budget_words(prof, page)]
         if page == "06_scheduler_comparison":

@@ -479,5 +479,5 @@ def system_settings_figure(prof):
                   "Comparison between LLM-CRDT and the benchmarks on different system settings (the paper's Fig. 5): "
                   "(a) the number of IoT devices $N$; (b) the maximum data amount $D_{\\max}$; (c) the maximum azimuth "
                   "angle $\\omega_{\\max}$; (d) the flight height $H$. "
-                  + pages.intervals(prof, study=True, what="error bars")
+                  + pages.intervals(prof, study="sweeps", what="error bars")
                   + " Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")

@@ -218,7 +218,7 @@ def schedulers_figure(s: SchedulerStudy) -> Figure:
                   "Comparison of device selection and resource allocation approaches (the paper's Fig. 7): energy "
                   f"efficiency against {s.symbol} under each scheduler, the UAV flown by LLM-CRDT (left) or by the "
                   "full-knowledge planner (right); the lines are nudged sideways so that schedulers that coincide stay "
-                  f"visible. {pages.intervals(s.profile, study=True, what='error bars')} The planner's bars: 95 % "
+                  f"visible. {pages.intervals(s.profile, study='schedulers', what='error bars')} The planner's bars: 95 % "
                   "interval over the evaluation episodes.")
 
 
@@ -286,4 +286,4 @@ def results(s: SchedulerStudy) -> SchedulerComparisonResults:
         rb_contention_llm_crdt=s.rb_llm_crdt,
         table_i_gain_pct=table_i_gain_pct(s), table_i_paired=s.paired_table_i,
         table_i_seeds=list(s.profile.evaluation.train_seeds), paper_max_gain_pct=paper.SCHEDULER_MAX_GAIN_PCT,
-        seeds=list(studies.study_config(s.profile).seeds))
+        seeds=studies.study_seeds(s.profile, "schedulers"))

@@ -63,7 +63,7 @@ class SystemSettings:
     def check(self) -> dict | None:
         prof = self.profile
         return (studies.budget_checks(studies.sweep_points(prof, self.sweep, self.values), self.results)
-                if studies.checked(prof) else None)
+                if studies.checked(prof, "sweeps") else None)
 
 
 def system_settings(prof, sweep: str, values: list | None = None) -> SystemSettings:
@@ -89,7 +89,7 @@ def sweep_figure(s: SystemSettings) -> Figure:
     item, words = pages.REPRODUCES[s.page]
     return Figure(fig, f"p04-{s.sweep}",
                   f"Energy efficiency of the eight methods against {s.symbol} (the paper's {item}: *{words}*), at "
-                  f"{', '.join(f'{v:g}' for v in values)}. {pages.intervals(prof, study=True, what='error bars')} "
+                  f"{', '.join(f'{v:g}' for v in values)}. {pages.intervals(prof, study='sweeps', what='error bars')} "
                   "Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")
 
 
@@ -137,7 +137,7 @@ def gains_table(s: SystemSettings) -> Table:
 
 
 def sweep_budget_table(s: SystemSettings):
-    return pages.budget_view(s.check, studies.study_config(s.profile).overrides, f"p04-{s.sweep}-budgets",
+    return pages.budget_view(s.check, studies.study_overrides(s.profile, "sweeps"), f"p04-{s.sweep}-budgets",
                              point=f"{s.symbol} = ", episodes=pages.check_episode_words(s.profile))
 
 
@@ -147,7 +147,8 @@ def sweep_results(s: SystemSettings) -> SystemSettingsResults:
     return SystemSettingsResults(
         sweep=s.sweep, values=values, methods={m: {str(v): s.summary[v][m] for v in values} for m in sc.sweep_methods},
         reference={str(v): s.refs[v] for v in values}, gain_over_dt_pct={str(v): g for v, g in gains(s).items()},
-        paper_gain_over_dt_pct=paper.GAIN_OVER_DT_PCT[s.sweep], seeds=list(sc.seeds), study_overrides=sc.overrides,
+        paper_gain_over_dt_pct=paper.GAIN_OVER_DT_PCT[s.sweep], seeds=studies.study_seeds(s.profile, "sweeps"),
+        study_overrides=studies.study_overrides(s.profile, "sweeps"),
         budget_check=check and check["methods"], budget_check_points=check and check["points"])
 
 
@@ -190,7 +191,7 @@ class DatasetStudy:
     @cached_property
     def check(self) -> dict | None:
         prof = self.profile
-        if not studies.checked(prof):
+        if not studies.checked(prof, "dataset"):
             return None
         return studies.merged_checks(
             studies.budget_checks(studies.quality_points(prof), self.quality, quality_words),
@@ -213,7 +214,7 @@ def quality_figure(d: DatasetStudy) -> Figure:
     return Figure(fig, "p05-quality",
                   "Effect of dataset quality (the paper's Fig. 6 (b)): DT, LLM-DT and LLM-CRDT, each in its colour, "
                   "trained on the SAC dataset (solid) and on the TD3 dataset (hatched). "
-                  f"{pages.intervals(d.profile, study=True, what='error bars')}")
+                  f"{pages.intervals(d.profile, study='dataset', what='error bars')}")
 
 
 def quality_table(d: DatasetStudy) -> Table:
@@ -235,7 +236,7 @@ def quantity_figure(d: DatasetStudy) -> Figure:
     return Figure(fig, "p05-quantity",
                   "Effect of training data quantity (the paper's Fig. 6 (c)): the three DT variants trained on "
                   f"{', '.join(f'{100 * f:.0f} %' for f in d.fractions)} of the SAC dataset's episodes. "
-                  f"{pages.intervals(d.profile, study=True, what='error bars')}")
+                  f"{pages.intervals(d.profile, study='dataset', what='error bars')}")
 
 
 def quantity_table(d: DatasetStudy) -> Table:
@@ -254,14 +255,15 @@ def paired_table(d: DatasetStudy) -> Table:
 
 
 def dataset_budget_table(d: DatasetStudy):
-    return pages.budget_view(d.check, studies.study_config(d.profile).overrides, "p05-budgets",
+    return pages.budget_view(d.check, studies.study_overrides(d.profile, "dataset"), "p05-budgets",
                              episodes=pages.check_episode_words(d.profile))
 
 
 def dataset_results(d: DatasetStudy) -> DatasetQualityResults:
     """What page 05 writes for the claims page and the tests."""
-    sc, check = studies.study_config(d.profile), d.check
+    check = d.check
     return DatasetQualityResults(
         quality={k: d.q[k] for k in d.q}, quantity={str(f): d.n[f] for f in d.fractions}, fractions=d.fractions,
-        seeds=list(sc.seeds), study_overrides=sc.overrides, paired=d.paired,
+        seeds=studies.study_seeds(d.profile, "dataset"), study_overrides=studies.study_overrides(d.profile, "dataset"),
+        paired=d.paired,
         budget_check=check and check["methods"], budget_check_points=check and check["points"])

@@ -49,12 +49,13 @@ def _cost_words(profile: str, cost: Callable[[str], tuple[int, float] | None]) -
 
 def _tests(c, name: str, gaps: frozenset[Gap], current: dict | None) -> bool:
     """Whether the built-in profile ``name`` fills every gap that keeps this build from judging ``c``."""
-    from ..pipeline.studies import study_config
+    from ..pipeline.studies import study_config, study_overrides
     from ..profiles import load_profile
+    from .pages import page_study
 
     prof = load_profile(name)
     sc = study_config(prof)
-    if (c.study or Gap.OVERRIDES in gaps) and sc.overrides:
+    if c.study and study_overrides(prof, page_study(c.page)):
         return False
     if Gap.GRID in gaps and c.grid is not None and c.grid(sc.to_dict()):
         return False
@@ -78,20 +79,23 @@ def not_run(what: str, profile: str, cost: Callable[[str], tuple[int, float] | N
     return f"{what} at this profile: make book PROFILE={profile} runs it ({_cost_words(profile, cost)})"
 
 
-def budget_gap(res, methods, where: str, study: bool = True) -> tuple[str | None, frozenset[Gap]]:
+def budget_gap(res, methods, where: str, study: str | None) -> tuple[str | None, frozenset[Gap]]:
     """Why the models a claim compares (``methods``, in the results ``res`` of a page) are not shown
-    to be at their plateau (None if they are), and what a profile that tests the claim must have. A
-    study is judged on its own budget check, point by point
+    to be at their plateau (None if they are), and what a profile that tests the claim must have.
+    ``study`` names the study whose models they are (None: the main comparison's). A study is judged
+    on its own budget check, point by point
     (:func:`uavdc_core.pipeline.studies.budget_checks`): page 03's says only that the main
     comparison's models are at their plateau, not that a model on a tenth of the data or at another
     context length is."""
     from ..pipeline.experiments import LABELS
+    from ..pipeline.studies import overrides_in
 
     budget = res.budget_check
     if budget is None and study and res.profile_sections is not None:
-        if (res.profile_sections.get("studies") or {}).get("overrides"):
-            return ("the studies run at smaller budgets than the main comparison (`studies.overrides`) and have no "
-                    "budget check, so their models are not shown to be at their plateau"), frozenset({Gap.OVERRIDES})
+        if overrides_in(res.profile_sections.get("studies") or {}, study):
+            return ("the study is a demonstration: it runs at smaller budgets than the main comparison "
+                    "(`studies.overrides`) and has no budget check, so its models are not shown to be at their "
+                    "plateau"), frozenset({Gap.OVERRIDES})
     if not budget:
         return (f"{where} has no budget check at this profile: its models are not shown to be at their plateau",
                 frozenset({Gap.OVERRIDES if study else Gap.PLATEAU}))
