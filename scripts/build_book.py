@@ -78,17 +78,55 @@ def build_html() -> None:
     subprocess.run(cmd, cwd=ROOT, check=True)
 
 
-def train_all(profile: str) -> float:
-    """Every job of every page in one pool, heaviest first, so that no core waits at the end of a
-    page; returns its wall time."""
+EARLY_PAGES_AFTER_S = 600.0
+"""When the studies' jobs still need more than this (wall seconds at the build's workers, by the
+plan; ``$UAVDC_EARLY_PAGES_AFTER_S`` replaces it), the main comparison's pages are executed and
+rendered first, so that a reader can open them while the studies train."""
+
+
+def early_pages_after_s() -> float:
+    return float(os.environ.get("UAVDC_EARLY_PAGES_AFTER_S", EARLY_PAGES_AFTER_S))
+
+
+def train_all(profile: str, work_of=None, what: str = "every job of the book") -> float:
+    """The jobs of ``work_of(profile)`` (default: every page's, ``studies.book_work``) in one pool,
+    heaviest first, so that no core waits at the end of a page; returns its wall time."""
     from uavdc_core.pipeline import experiments, studies
 
+    work_of = work_of or studies.book_work
     t0 = time.perf_counter()
-    print("[book] training every job of the book (uavdc_core.pipeline.studies.book_work)", flush=True)
-    experiments.prefetch(studies.book_work(profile))
+    print(f"[book] training {what} (uavdc_core.pipeline.studies.{work_of.__name__})", flush=True)
+    experiments.prefetch(work_of(profile))
     train_s = round(time.perf_counter() - t0, 1)
     print(f"[book] training: {train_s} s", flush=True)
     return train_s
+
+
+def studies_wall_s(profile: str, workers: int) -> float:
+    """The plan's wall time of what the whole book still has to train (the main comparison's jobs
+    being done, the studies')."""
+    from uavdc_core.pipeline import jobgraph, studies
+    return jobgraph.wall_estimate(jobgraph.run_order(jobgraph.graph(studies.book_work(profile)), None), workers)
+
+
+def main_pages(pages: list[dict]) -> list[str]:
+    """The pages of the main comparison: every executed page that shows no study, but the claims page."""
+    from uavdc_core.report.pages import page_study
+    return [p for p in book.executed_pages(pages) if page_study(p) is None and p != book.CLAIMS_PAGE]
+
+
+def render(profile: str, log: list[dict], pages: list[dict], stats, html: bool,
+           shown: list[dict] | None = None) -> None:
+    """Everything the build writes besides the executed pages, then the HTML of the ``shown`` pages
+    (default: all ``pages``, book/pages.yml's)."""
+    write_reproducibility(log, profile, pages, ROOT, GENERATED, stats)
+    book.write_verdicts(profile, GENERATED)
+    forest.write_forest(profile, GENERATED)
+    book.write_intro(ROOT, profile, pages, GENERATED, stats.workers)
+    book.write_page_verdicts(profile, pages, GENERATED)
+    book.write_toc(ROOT, shown or pages)
+    if html:
+        build_html()
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -99,27 +137,40 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     from uavdc_core.cache import entry_names
     from uavdc_core.pipeline.experiments import default_workers
+    from uavdc_core.pipeline.jobgraph import duration_words
     from uavdc_core.profiles import load_profile
     load_profile(args.profile)  # an unknown profile fails here, before any work
     os.environ.setdefault("UAVDC_RESULTS", str(ROOT / "results"))
     t0 = time.perf_counter()
     before = entry_names()
-    train_s = None if args.only else train_all(args.profile)
+    pages = book.load_pages(PAGES)
+    workers = default_workers()
+    train_s, first, log = None, [], []
+    if not args.only:
+        from uavdc_core.pipeline import studies
+        train_s = train_all(args.profile, studies.main_work, "the main comparison's jobs first")
+        left = studies_wall_s(args.profile, workers)
+        if left > early_pages_after_s():
+            first = main_pages(pages)
+            t_pages = time.perf_counter()
+            log = execute(args.profile, first)
+            shown = [p for p in pages if "notebook" not in p or p["output"] in first]
+            render(args.profile, log, pages, BuildStats(
+                built=len(entry_names() - before), reused=len(entry_names() & before), train_s=train_s,
+                pages_s=round(time.perf_counter() - t_pages, 1), workers=workers), not args.no_html, shown)
+            print(f"[book] the main comparison's pages ({', '.join(first)}) are ready"
+                  + ("" if args.no_html else f" at {ROOT / '_build' / 'html' / 'index.html'}")
+                  + f"; the studies train for about {duration_words(left)} more", flush=True)
+        train_s += train_all(args.profile)
     t_pages = time.perf_counter()
-    log = execute(args.profile, args.only)
+    rest = [p for p in (args.only or book.executed_pages(pages)) if p not in first]
+    order = book.executed_pages(pages)
+    log = sorted(log + (execute(args.profile, rest) if rest else []), key=lambda r: order.index(r["page"]))
     pages_s = round(time.perf_counter() - t_pages, 1)
     after = entry_names()
-    pages = book.load_pages(PAGES)
     stats = BuildStats(built=len(after - before), reused=len(after & before), train_s=train_s, pages_s=pages_s,
-                       workers=default_workers())
-    write_reproducibility(log, args.profile, pages, ROOT, GENERATED, stats)
-    book.write_verdicts(args.profile, GENERATED)
-    forest.write_forest(args.profile, GENERATED)
-    book.write_intro(ROOT, args.profile, pages, GENERATED, default_workers())
-    book.write_page_verdicts(args.profile, pages, GENERATED)
-    book.write_toc(ROOT, pages)
-    if not args.no_html:
-        build_html()
+                       workers=workers)
+    render(args.profile, log, pages, stats, not args.no_html)
     print(f"[book] done in {time.perf_counter() - t0:.0f} s: {ROOT / '_build' / 'html' / 'index.html'}")
 
 

@@ -16,14 +16,18 @@ BOOK_SOURCES = ["_config.yml", "_toc.yml", "book", "notebooks", "scripts"]
 
 @pytest.fixture(scope="session")
 def smoke_book(tmp_path_factory):
-    """Build the whole book at the smoke profile; returns (root, results folder)."""
+    """Build the whole book at the smoke profile; returns (root, results folder). The build renders
+    the main comparison's pages first whatever the studies still cost (``UAVDC_EARLY_PAGES_AFTER_S``),
+    so that this path of ``make book`` runs too; its output is kept in ``build.out``."""
     root = tmp_path_factory.mktemp("book")
     for name in BOOK_SOURCES:
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
-    env = dict(os.environ, UAVDC_CACHE=str(root / "cache"), UAVDC_RESULTS=str(root / "results"))
+    env = dict(os.environ, UAVDC_CACHE=str(root / "cache"), UAVDC_RESULTS=str(root / "results"),
+               UAVDC_EARLY_PAGES_AFTER_S="-1")
     proc = subprocess.run([sys.executable, str(root / "scripts" / "build_book.py"), "--profile", "smoke"],
                           cwd=root, env=env, capture_output=True, text=True)
+    (root / "build.out").write_text(proc.stdout)
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
     return root, root / "results" / "smoke"
 
