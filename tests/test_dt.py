@@ -388,6 +388,47 @@ def test_q_guided_inference_picks_the_candidate_the_critics_value_most(dataset, 
         QGuidedController(trained, factors=(0.0, 1.0))
 
 
+def test_the_critic_greedy_probe_flies_the_critics_choice_around_its_base(dataset, env, tiny_gpt2):
+    """Issue 33's probe: spread 0 flies the base itself (the DT: Algorithm 3 exactly); a spread flies the
+    candidate of the largest min-Q, one of them the base's action; the DT's context records the action
+    flown; a behaviour agent (predict) can be the base; bad spreads and counts name what is allowed."""
+    from uavdc_core.learn.crdt import UNIFORM, CriticGreedyController
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=20, lr=3e-3, critic_lr=1e-3,
+                   critic_warmup=20, lam_mode="normalised", device="cpu")
+    trained = train_dt("llm_crdt", dataset, cfg, seed=0)
+    plain = run_episode(env, trained.controller(), seed=9, record=False).rewards
+    same = evaluate(CriticGreedyController(trained, trained.controller(), 0.0), env, [9])
+    np.testing.assert_allclose(same, [plain.sum()], rtol=1e-12)
+
+    class Hover:  # a behaviour policy with SB3's predict
+        def predict(self, obs, deterministic=True):
+            return np.zeros((len(obs), 3), np.float32), None
+
+    obs, _ = env.reset(seed=9)
+    s = torch.as_tensor(obs, dtype=torch.float32)[None]
+    for spread in (0.1, UNIFORM):
+        ctrl = CriticGreedyController(trained, Hover(), spread, n_candidates=16, seed=3)
+        a = ctrl.act_batch(obs[None])[0]
+        rng = np.random.default_rng(3)  # the candidates it drew
+        cands = (rng.uniform(-1, 1, (16, 3)) if spread == UNIFORM else np.clip(0.1 * rng.standard_normal((16, 3)), -1, 1))
+        if spread != UNIFORM:
+            cands[0] = 0.0
+        with torch.no_grad():
+            q = trained.critics(s.repeat(16, 1), torch.as_tensor(cands, dtype=torch.float32)).min(dim=0).values
+        np.testing.assert_allclose(a, cands[int(q.argmax())], atol=1e-6)
+    dt = trained.controller()
+    ctrl = CriticGreedyController(trained, dt, 0.3, n_candidates=8, seed=1)
+    ctrl.begin_episodes([env])
+    a = ctrl.act_batch(obs[None])
+    np.testing.assert_allclose(dt.actions[0, -1].numpy(), a[0], atol=1e-6)
+    with pytest.raises(ValueError, match="spread must be a number >= 0 or 'uniform'"):
+        CriticGreedyController(trained, Hover(), -0.1)
+    with pytest.raises(ValueError, match="n_candidates must be an integer >= 1"):
+        CriticGreedyController(trained, Hover(), 0.1, n_candidates=0)
+    with pytest.raises(ValueError, match="need critics"):
+        CriticGreedyController(train_dt("llm_dt", dataset, cfg.replace(steps=1), seed=0), Hover(), 0.1)
+
+
 def test_frozen_restores_each_parameters_flag_even_when_the_block_raises():
     from uavdc_core.learn.torch_support import frozen
     net = torch.nn.Sequential(torch.nn.Linear(2, 2), torch.nn.Linear(2, 1))
@@ -486,3 +527,28 @@ def test_the_cosine_schedule_warms_up_then_decays_to_lr_final_at_the_last_step()
     assert f[10 + 89 // 2] == pytest.approx(0.2 + 0.8 * 0.5 * (1 + np.cos(np.pi * 44 / 89)))
     with pytest.raises(ValueError, match="lr_schedule"):
         DTConfig(lr_schedule="linear")
+
+
+def test_the_log_gives_each_term_of_eq_25s_pull_on_the_dts_actions(dataset, tiny_gpt2):
+    """grad/dt and grad/q_term are the norms of dL_DT/da^ and of the critic term's gradient, each as
+    autograd gives it alone; NaN where nothing pulls (LLM-DT, or lambda = 0)."""
+    from uavdc_core.learn.crdt import CRDTLearner, masked_mean
+
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=2, critic_warmup=0, lam=2.0,
+                   lam_mode="normalised", device="cpu")
+    learner = CRDTLearner("llm_crdt", cfg, dataset.obs_dim, dataset.act_dim, 40, 1.0, seed=0)
+    b = learner.batch(sample_segments(dataset, returns_to_go(dataset), 8, 4, np.random.default_rng(0)))
+    with torch.no_grad():
+        start = learner.dt_actions(b)
+    refs = []
+    for term in ("dt", "q"):
+        a = start.clone().requires_grad_(True)
+        loss = (masked_mean(((a - b["actions"]) ** 2).sum(-1), b["mask"]) if term == "dt"
+                else learner.critic_term(b, a)[0])
+        refs.append(torch.autograd.grad(loss, a)[0].norm().item())
+    row = learner.dt_update(b, start.clone().requires_grad_(True))
+    assert row["grad/dt"] == pytest.approx(refs[0], rel=1e-5) and row["grad/q_term"] == pytest.approx(refs[1], rel=1e-4)
+    assert refs[1] > 0
+    for method, lam in (("llm_dt", 1.0), ("llm_crdt", 0.0)):
+        log = train_dt(method, dataset, cfg.replace(lam=lam, steps=2), seed=0).log
+        assert np.isnan(log["grad/dt"]).all() and np.isnan(log["grad/q_term"]).all(), method

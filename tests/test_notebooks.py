@@ -173,6 +173,11 @@ def test_offline_comparison_has_all_eight_methods(smoke_book):
     assert dt["llm_crdt"]["n_trainable"] < dt["llm_crdt"]["n_total"]   # LoRA: the backbone is frozen
     assert dt["dt"]["n_trainable"] == dt["dt"]["n_total"]               # DT: everything trains
     assert r["upper_bound"] > r["reference"]["planner"]["mean"]
+    greedy = r["critic_greedy"]  # issue 33's probe: every training seed's critics, both bases, every spread
+    assert set(greedy["per_seed"]) == {"0", "1"} and greedy["spreads"][0] == "0.0" and "uniform" in greedy["spreads"]
+    for per_base in greedy["per_seed"].values():
+        assert set(per_base) == {"behaviour", "dt"} and all(set(v) == set(greedy["spreads"]) for v in per_base.values())
+    assert all(len(greedy["minus_base"][b]) == len(greedy["spreads"]) - 1 for b in ("behaviour", "dt"))
 
 
 @pytest.mark.parametrize("sweep", ["n_devices", "d_max", "omega_max", "height"])

@@ -70,3 +70,25 @@ def test_every_reference_line_has_a_look():
 def test_page_08s_legends_count_layers_in_the_right_number():
     from uavdc_core.report.backbone_pages import smollm2_words
     assert smollm2_words(1) == "SmolLM2, 1 layer" and smollm2_words(2) == "SmolLM2, 2 layers"
+
+
+def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
+    """Issue 33: the sentence follows the paired intervals: the first spread around the data's actions
+    whose interval lies below zero is where the critics' ranking fails."""
+    def d(mean, ci=0.01):
+        return {"mean": mean, "ci95": ci, "low": mean - ci, "high": mean + ci, "values": [mean, mean]}
+
+    spreads = ["0.0", "0.05", "0.1", "0.3", "uniform"]
+    greedy = {"spreads": spreads, "minus_base": {
+        "behaviour": {"0.05": d(0.002, 0.05), "0.1": d(0.03), "0.3": d(-0.2), "uniform": d(-1.0)},
+        "dt": {"0.05": d(0.0, 0.05), "0.1": d(0.0, 0.05), "0.3": d(-0.4), "uniform": d(-1.0)}}}
+    text = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
+    assert "σ = 0.05 level with the base, σ = 0.1 above the base, σ = 0.3 below the base" in text
+    assert "fails from σ = 0.3 around the data's actions on" in text
+    greedy["minus_base"]["behaviour"]["0.3"] = d(0.0, 0.05)
+    assert "fails only far from the data" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
+    greedy["minus_base"]["behaviour"]["0.05"] = d(-0.1)
+    assert "fails at the smallest spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
+    for sp in spreads[1:]:
+        greedy["minus_base"]["behaviour"][sp] = d(0.1)
+    assert "holds at every spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown

@@ -4,7 +4,8 @@
 measures, in this order: the summaries and the reference policies, the SAC datasets each seed trained
 on, the budget check with LLM-CRDT's critics folded in, the policies' actions on dataset states,
 SAC-N's last logged values, the critics' evidence on held-out episodes, the paired differences, the
-committed critic tuning and Q-guided inference. The page shows the record; nothing here draws.
+committed critic tuning, Q-guided inference and the critic-greedy probe. The page shows the record;
+nothing here draws.
 """
 from __future__ import annotations
 
@@ -55,6 +56,9 @@ class MainComparison:
     tuning_runs: list[dict[str, Any]]
     tuning: dict[str, dict[str, Any]]
     q_guided: dict[str, Any]
+    greedy: dict[str, Any]
+    """The critics' own choice of action around the behaviour agent's and the DT's, per seed
+    (:func:`~uavdc_core.pipeline.critic.greedy_summary`)."""
 
     @property
     def upper_bound(self) -> float:
@@ -122,4 +126,4 @@ def main_comparison(profile: Profile) -> MainComparison:
         profile, records, summary, reference, sac_data, dataset_returns, mean_ci(list(dataset_returns.values())),
         plateau, trends, probes, target_entropy, n_states, actions, last, evidence, paired(records, PAIRS),
         above_own_dataset(records, dataset_returns), tuning_runs, critic.tuning_summary(tuning_runs),
-        critic.q_guided_summary(profile, records["llm_crdt"]))
+        critic.q_guided_summary(profile, records["llm_crdt"]), critic.greedy_summary(profile, records["llm_crdt"]))

@@ -14,6 +14,9 @@ of the data's action on the same states) say whether eq. (25) can move the DT.
   window's real history;
 * :func:`q_guided_returns`: a trained LLM-CRDT flown with Q-guided inference (beyond the paper,
   :mod:`uavdc_core.learn.crdt.control`) on the evaluation episodes;
+* :func:`critic_greedy`: how far from the data the critics' ranking of actions holds: the critics'
+  own choice among candidates drawn at each spread around the behaviour agent's action and around
+  the DT's, flown on validation episodes of each training seed (issue 33);
 * :func:`tuning_records`: what ``scripts/tune_critic.py`` measured on validation seeds;
 * :func:`critic_trend`: from the training log, the critic's TD loss (eq. 24) and its mean Q at half
   and at full budget, so that the budget check can ask whether the critic, too, stopped changing.
@@ -29,7 +32,8 @@ import numpy as np
 from ..learn.crdt import discounted_returns  # noqa: F401  (the page reads it from here too)
 
 __all__ = ["HELD_OUT_EPISODES", "held_out_dataset", "discounted_returns", "critic_evidence", "evidence_per_seed",
-           "critic_trend", "critic_plateau", "q_guided_returns", "q_guided_summary", "q_guided_keys", "tuning_records",
+           "critic_trend", "critic_plateau", "q_guided_returns", "q_guided_summary", "q_guided_keys", "GREEDY_SPREADS",
+           "GREEDY_BASES", "GREEDY_EPISODES", "GREEDY_CANDIDATES", "critic_greedy", "greedy_keys", "greedy_summary", "tuning_records",
            "tuning_summary"]
 
 HELD_OUT_EPISODES = 20
@@ -214,6 +218,91 @@ def q_guided_keys(profile) -> set[str]:
     code = cache.code_version(_Q_GUIDED_CODE)
     return {cache.entry_key("eval", _q_guided_config(p, job_key(p, job), DEFAULT_FACTORS), code)
             for p, job in tasks(profile, ("llm_crdt",))}
+
+
+GREEDY_SPREADS = (0.0, 0.05, 0.1, 0.3, "uniform")
+"""The candidates' spreads of :func:`critic_greedy` around the base action (0: the base itself;
+"uniform": anywhere in the action box), in the action's normalised units ([-1, 1] a component)."""
+GREEDY_BASES = ("behaviour", "dt")
+"""The actions the candidates are drawn around: the training seed's SAC agent's (the behaviour policy
+of its dataset, deterministic) and the LLM-CRDT model's own (Algorithm 3)."""
+GREEDY_EPISODES = 20
+"""Validation episodes of each training seed (the top of its seed range: never evaluation seeds)."""
+GREEDY_CANDIDATES = 64
+_GREEDY_CODE = ["uavdc_core.learn.crdt.control", "uavdc_core.sim.evaluation", __name__]
+
+
+def _greedy_config(profile, seed: int, spreads, episodes: int, n_candidates: int) -> dict[str, Any]:
+    """What a :func:`critic_greedy` entry's key hashes, computed without loading or training anything."""
+    from . import experiments as ex
+    from ..learn.agents import behaviour_key, validation_seeds
+    from .registry import job_key
+
+    job = ex.Job("llm_crdt", seed)
+    ev = profile.evaluation
+    return {"probe": "critic-greedy", "entry": job_key(profile, job),
+            "behaviour": [behaviour_key(profile, job.dataset, ex.dataset_seed(job)), "selected"],
+            "spreads": [str(s) for s in spreads], "seeds": validation_seeds(seed, episodes),
+            "candidates": n_candidates, "system": profile.system.to_dict(), "torch_threads": ev.torch_threads}
+
+
+def critic_greedy(profile, seed: int, spreads=GREEDY_SPREADS, episodes: int = GREEDY_EPISODES,
+                  n_candidates: int = GREEDY_CANDIDATES) -> dict[str, dict[str, float]]:
+    """The main comparison's LLM-CRDT model of training seed ``seed``, its critics flying
+    :class:`~uavdc_core.learn.crdt.CriticGreedyController` around each of :data:`GREEDY_BASES` at each
+    of ``spreads``: {base: {spread: mean return (MB/J)}} on ``episodes`` validation episodes of the
+    seed, cached with the two models' keys. Where the critics' ranking holds, a spread beats its
+    base (spread 0); where they extrapolate, it falls below it. The behaviour base is the agent
+    that collected the model's dataset, at the checkpoint that collected it."""
+    from .. import cache
+    from . import experiments as ex
+    from ..learn.agents import train_behaviour
+    from ..learn.crdt import CriticGreedyController, DTController, TrainedDT
+    from ..sim.evaluation import evaluate, fixed_threads, make_env
+
+    ev = profile.evaluation
+    config = _greedy_config(profile, seed, spreads, episodes, n_candidates)
+
+    def compute():
+        crdt = ex.train(profile, ex.Job("llm_crdt", seed))
+        agent = train_behaviour(profile, crdt.job.dataset, ex.dataset_seed(crdt.job), checkpoint="selected")
+        model = TrainedDT.load(crdt.entry / "model")
+        env = make_env(profile.system, layout_seed=ev.layout_seed)
+        out: dict[str, dict[str, float]] = {}
+        with fixed_threads(ev.torch_threads):
+            for base in GREEDY_BASES:
+                out[base] = {}
+                for spread in spreads:
+                    policy = (DTController(model.model, model.cfg.context_len, model.default_target_return,
+                                           model.cfg.precision) if base == "dt" else agent.model)
+                    ctrl = CriticGreedyController(model, policy, spread, n_candidates, seed=seed)
+                    out[base][str(spread)] = float(np.mean(evaluate(ctrl, env, config["seeds"])))
+        return out
+
+    return cache.cached_value("critic_greedy", config, compute, _GREEDY_CODE)
+
+
+def greedy_keys(profile) -> set[str]:
+    """The cache keys of page 03's critic-greedy probes (one per LLM-CRDT seed of the main comparison),
+    computed without loading anything, so that ``uavdc cache gc`` keeps them."""
+    from .. import cache
+    code = cache.code_version(_GREEDY_CODE)
+    return {cache.entry_key("critic_greedy", _greedy_config(profile, s, GREEDY_SPREADS, GREEDY_EPISODES,
+                                                            GREEDY_CANDIDATES), code)
+            for s in profile.evaluation.train_seeds}
+
+
+def greedy_summary(profile, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """:func:`critic_greedy` of each LLM-CRDT model of ``records`` (the main comparison's), and per base
+    and spread the paired difference to the base (spread 0) over training seeds."""
+    from ..sim.evaluation import mean_ci
+
+    per_seed = {r["seed"]: critic_greedy(profile, r["seed"]) for r in records}
+    spreads = [str(s) for s in GREEDY_SPREADS]
+    minus_base = {base: {sp: mean_ci([g[base][sp] - g[base][spreads[0]] for g in per_seed.values()])
+                         for sp in spreads[1:]} for base in GREEDY_BASES}
+    return {"per_seed": per_seed, "spreads": spreads, "minus_base": minus_base, "episodes": GREEDY_EPISODES,
+            "candidates": GREEDY_CANDIDATES}
 
 
 def tuning_records(profile_name: str, folder=None, kind: str = "critic") -> list[dict[str, Any]]:

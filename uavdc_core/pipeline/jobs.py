@@ -28,10 +28,10 @@ def book_graph(profile: str | Profile) -> dict[str, Node]:
 
 def book_keys(profile: str | Profile) -> set[str]:
     """Every cache entry the book at ``profile`` reads: its graph's (:func:`referenced_keys`) and the
-    evaluations its pages add beyond the graph (page 03's Q-guided inference)."""
+    evaluations its pages add beyond the graph (page 03's Q-guided inference and critic-greedy probe)."""
     from ..profiles import load_profile
-    from .critic import q_guided_keys
-    return referenced_keys(book_graph(profile)) | q_guided_keys(load_profile(profile))
+    from .critic import greedy_keys, q_guided_keys
+    return referenced_keys(book_graph(profile)) | q_guided_keys(load_profile(profile)) | greedy_keys(load_profile(profile))
 
 
 def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = None, address: str | None = None,

@@ -16,7 +16,8 @@ from ..pipeline.comparison import MainComparison
 __all__ = ["PAPER", "shown_paper", "dt_config", "backbone_text", "learning_figure", "methods_figure", "methods_table",
            "params_table", "budget_table", "averaging_table", "sac_n_figure", "actions_table", "sac_n_text",
            "critics_figure", "critic_table", "paired_table", "critic_effect_text", "tuning_tables",
-           "q_guided_table", "dt_table", "verdict_text", "results"]
+           "q_guided_table", "dt_table", "verdict_text", "results", "GREEDY_BASE_WORDS", "greedy_figure", "greedy_table",
+           "greedy_text", "pull_ratio", "late_pull_ratio"]
 
 PAPER = {"llm_crdt": paper.LLM_CRDT_DEFAULT}
 """The paper's Table II, r = 16: its only number for the default setting."""
@@ -209,17 +210,37 @@ def critics_figure(c: MainComparison) -> Figure:
 
     from .plotting import legend_outside, plot_log
     crdt = {"llm_crdt": c.records["llm_crdt"]}
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.5))
+    ratio = {"llm_crdt": [{**r, "log": {**r["log"], "pull ratio": pull_ratio(r["log"])}} for r in c.records["llm_crdt"]]}
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5))
+    axes = axes.ravel()
     plot_log(axes[0], crdt, "losses/critic", "critic loss (eq. 24)", logy=True, legend=False)
     plot_log(axes[1], crdt, "q/mean", "mean Q of predicted actions", legend=False)
     plot_log(axes[2], {m: c.records[m] for m in ex.DT_FAMILY}, "losses/action_mse", "action error (L_DT)", logy=True,
              legend=False)
+    plot_log(axes[3], ratio, "pull ratio", "critic term's pull / L_DT's", logy=True, legend=False)
     fig.tight_layout()
     legend_outside(axes[2], where="below", ncol=3)
     return Figure(fig, "p03-critics",
-                  "LLM-CRDT's critic loss (eq. 24, log scale) and the mean of $Q_{\\phi_1}$ on the DT's predicted "
-                  "actions over training steps, and the action error of the three DT variants; means over training "
-                  "seeds, smoothed.")
+                  "LLM-CRDT's critic loss (eq. 24, log scale), the mean of $Q_{\\phi_1}$ on the DT's predicted "
+                  "actions over training steps, the action error of the three DT variants, and how hard eq. (25)'s "
+                  "critic term pulls the DT's actions against its MSE term: the norm of its gradient with respect to "
+                  "$\\hat a$ over the norm of $L_{DT}$'s (log scale); means over training seeds, smoothed.")
+
+
+def pull_ratio(log: dict) -> list[float]:
+    """Per step, the norm of eq. (25)'s critic term's gradient on a^ over that of L_DT (NaN where the
+    log has none: LLM-DT, lambda = 0, or a model logged before the gradients were)."""
+    n = len(log["step"])
+    q, dt = (np.asarray(log.get(k, [np.nan] * n), float) for k in ("grad/q_term", "grad/dt"))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return (q / dt).tolist()
+
+
+def late_pull_ratio(c: MainComparison, share: float = 0.1) -> float:
+    """:func:`pull_ratio` over the last ``share`` of training: its median per seed, then the mean over seeds."""
+    per_seed = [np.nanmedian(r[-max(1, int(share * len(r))):]) if np.isfinite(r).any() else np.nan
+                for r in (np.asarray(pull_ratio(rec["log"])) for rec in c.records["llm_crdt"])]
+    return float(np.mean(per_seed))
 
 
 def critic_table(c: MainComparison) -> Table:
@@ -262,7 +283,83 @@ def critic_effect_text(c: MainComparison) -> Text:
                    "an interval below zero: the critic hurts." if d["high"] < 0 else
                    "an interval that contains zero: no effect of the critic is shown.")
                 + f" Its critics' scale (held out, mean over seeds): Q / return = "
-                f"{np.mean([e['q_over_return'] for e in c.evidence.values()]):.2f}.")
+                f"{np.mean([e['q_over_return'] for e in c.evidence.values()]):.2f}."
+                + (f" Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "
+                   f"{100 * ratio:.3g} % of the force of its MSE term (the norms of their gradients with respect to "
+                   "$\\hat a$, median over those steps, mean over seeds; {numref}`fig-p03-critics`)."
+                   if np.isfinite(ratio := late_pull_ratio(c)) else ""))
+
+
+GREEDY_BASE_WORDS = {"behaviour": "around the SAC agent's action (the data's policy)", "dt": "around LLM-CRDT's own action"}
+_BASE_NAMES = {"behaviour": "the SAC agent", "dt": "LLM-CRDT's DT"}
+
+
+def _spread_words(spread: str) -> str:
+    return "uniform in the box" if spread == "uniform" else f"σ = {float(spread):g}"
+
+
+def greedy_figure(c: MainComparison) -> Figure:
+    import matplotlib.pyplot as plt
+
+    from .plotting import EFFICIENCY, STYLE, legend_outside
+    g = c.greedy
+    spreads, x = g["spreads"], np.arange(len(g["spreads"]))
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    for base, look in (("behaviour", STYLE["sac"]), ("dt", STYLE["llm_crdt"])):
+        per_seed = np.array([[v[base][sp] for sp in spreads] for v in g["per_seed"].values()])   # (seeds, spreads)
+        for row in per_seed:
+            ax.plot(x, row, color=look["color"], lw=0.8, alpha=0.35)
+        ax.plot(x, per_seed.mean(axis=0), color=look["color"], marker=look["marker"], lw=2,
+                label=f"critic-greedy {GREEDY_BASE_WORDS[base]}")
+    ax.set_xticks(x, ["0 (the base)"] + [_spread_words(sp) for sp in spreads[1:]])
+    ax.set_xlabel("spread of the candidates around the base action")
+    ax.set_ylabel(EFFICIENCY)
+    ax.grid(alpha=0.3)
+    legend_outside(ax, where="below", ncol=1)
+    fig.tight_layout()
+    return Figure(fig, "p03-greedy",
+                  f"Where the critics' ranking of actions holds: in each slot the UAV flies the candidate with the "
+                  f"largest $\\min_h Q_{{\\phi_h}}(s, a)$ among {g['candidates']}, drawn around the base action at "
+                  f"each spread (Gaussian, clipped to the action box; the base action is one of them) or uniform in "
+                  f"the box; spread 0 is the base itself. Thick: the mean over the {len(g['per_seed'])} training "
+                  f"seeds' critics, thin: each seed, on {g['episodes']} validation episodes of each seed (never "
+                  "evaluation episodes).")
+
+
+def greedy_table(c: MainComparison) -> Table:
+    g = c.greedy
+    return Table({f"{_spread_words(sp)}, around the {_BASE_NAMES[base]}": {"per seed (MB/J)": _per_seed(g["minus_base"][base][sp]),
+                                                   "mean ± 95 % CI (MB/J)": pages.fmt_ci(g["minus_base"][base][sp], sign=True)}
+                  for base in g["minus_base"] for sp in g["spreads"][1:]}, index="candidates, base",
+                 caption="The critics' choice minus the action it starts from (spread 0), paired by training seed on "
+                         "the same validation episodes: above zero where the critics' ranking improves on the base, "
+                         "below where it extrapolates (base: the SAC agent, or LLM-CRDT's own DT).", name="p03-greedy")
+
+
+def greedy_text(c: MainComparison) -> Text:
+    """What the critic-greedy probe says of eq. (25)'s pull, in two sentences computed from it."""
+    def side(d: dict) -> str:
+        ci = d.get("ci95")
+        if ci is None or not np.isfinite(ci):
+            return "above the base" if d["mean"] > 0 else "below the base"  # one seed: its sign alone
+        return "above the base" if d["low"] > 0 else "below the base" if d["high"] < 0 else "level with the base"
+
+    g = c.greedy
+    words = {b: {sp: side(g["minus_base"][b][sp]) for sp in g["spreads"][1:]} for b in g["minus_base"]}
+    first_below = {b: next((sp for sp in g["spreads"][1:] if w[sp] == "below the base"), None) for b, w in words.items()}
+    parts = [f"{GREEDY_BASE_WORDS[b]}: " + ", ".join(f"{_spread_words(sp)} {w[sp]}" for sp in g["spreads"][1:])
+             for b, w in words.items()]
+    near = first_below["behaviour"]
+    return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds; "
+                "level: it contains zero). "
+                + ("The critics' ranking fails only far from the data (candidates uniform in the box); at every "
+                   "spread tried near it, their choice is no worse than the data's own action." if near == "uniform" else
+                   f"The critics' ranking fails from {_spread_words(near)} around the data's actions on, so eq. (25) "
+                   "can pull the DT only nearer to the data than that, where its MSE term already holds it."
+                   if near and near != g["spreads"][1] else
+                   "The critics' ranking fails at the smallest spread around the data's actions, so eq. (25) has "
+                   "nowhere to pull the DT that the MSE term does not already hold it." if near else
+                   "The critics' ranking holds at every spread tried, so the probe does not explain a nil pull here."))
 
 
 def _tuning_table(c: MainComparison) -> Table:
@@ -338,6 +435,6 @@ def results(c: MainComparison) -> OfflineComparisonResults:
         methods=c.summary, budget_check=c.plateau, paper=PAPER, reference=c.reference, upper_bound=c.upper_bound,
         behaviour_dataset=c.behaviour, behaviour_dataset_per_seed=c.dataset_returns, critic_evidence=c.evidence,
         critic_check=c.critic_check, paired=c.paired, above_own_dataset=c.above_data, critic_tuning=c.tuning,
-        q_guided=c.q_guided, backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
+        q_guided=c.q_guided, critic_greedy=c.greedy, backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
         curves={m: [r["curve"] for r in rs] for m, rs in c.records.items()}, sac_n_last_log=c.sac_n_last,
         mean_actions={name: a.mean(axis=0).tolist() for name, a in c.actions.items()})

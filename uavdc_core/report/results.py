@@ -187,6 +187,9 @@ class OfflineComparisonResults(PageResults):
     above_own_dataset: dict[str, Any] | None = None
     critic_tuning: dict[str, Any] | None = None
     q_guided: dict[str, Any] | None = None
+    critic_greedy: dict[str, Any] | None = None
+    """The critic-greedy probe (:func:`uavdc_core.pipeline.critic.greedy_summary`): per training seed, base
+    and spread the mean validation return, and per base and spread the paired difference to the base."""
     backbone: dict[str, Any] | None = None
     lam_mode: str | None = None
     dt_config: dict[str, Any] | None = None

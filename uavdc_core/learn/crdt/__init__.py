@@ -6,7 +6,7 @@
 * :mod:`.learner` -- one update, lines 7-12: eqs. (23), (24), (25) and (26) in the algorithm's order;
 * :mod:`.training` -- the loop and its callbacks (averaged weights, curve, half-budget checkpoint);
 * :mod:`.averaging` -- Polyak averaging of the trainable weights;
-* :mod:`.control` -- Algorithm 3's controller, and Q-guided inference beyond the paper;
+* :mod:`.control` -- Algorithm 3's controller, Q-guided inference beyond the paper, and the critic-greedy probe;
 * :mod:`.checkpoint` -- :class:`TrainedDT`, save and load;
 * :mod:`.parameters` -- parameter counts (Table II);
 * :mod:`.jobs` -- ``train_job`` / ``load_job``, the interface of the experiments.
@@ -31,7 +31,7 @@ from .averaging import WeightAverage
 from .build import TOKEN_EMBEDDINGS, build_critics, build_dt, critic_autocast
 from .checkpoint import TrainedDT, trainable_state
 from .config import DT_METHODS, LAM_MODES, METHODS, DTConfig, DTMethod, dt_method
-from .control import DEFAULT_FACTORS, DTController, QGuidedController
+from .control import DEFAULT_FACTORS, UNIFORM, CriticGreedyController, DTController, QGuidedController
 from .jobs import load_job, train_job
 from .learner import LOG_KEYS, WARMUP_KEY, CRDTLearner
 from .parameters import count_parameters, parameter_counts
@@ -40,7 +40,7 @@ from .training import (AveragedWeights, Callback, HalfCheckpoint, LearningCurve,
                        prepare, train_dt)
 
 __all__ = ["METHODS", "DT_METHODS", "DTMethod", "dt_method", "LAM_MODES", "LOG_KEYS", "WARMUP_KEY", "DTConfig",
-           "TrainedDT", "DTController", "QGuidedController", "DEFAULT_FACTORS", "CRDTLearner", "WeightAverage",
+           "TrainedDT", "DTController", "QGuidedController", "DEFAULT_FACTORS", "CriticGreedyController", "UNIFORM", "CRDTLearner", "WeightAverage",
            "train_dt", "prepare", "Run", "Callback", "AveragedWeights", "StepTimeReport", "LearningCurve",
            "HalfCheckpoint", "TOKEN_EMBEDDINGS", "build_dt", "build_critics", "critic_autocast", "trainable_state",
            "sample_segments", "returns_to_go", "discounted_returns", "n_step_td_targets", "masked_mean",

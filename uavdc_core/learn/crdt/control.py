@@ -7,6 +7,10 @@ context scaled by each factor -- and the trained twin critics score the candidat
 flies the one with the largest min_h Q_phi_h(s_t, a). The track the context keeps is Algorithm 3's
 own (R^_{t+1} = R^_t - r_t), so only the choice among candidates differs. The book reports it as its
 own row, "LLM-CRDT + Q-guided inference", never in place of Algorithm 3.
+
+:class:`CriticGreedyController` is a probe, not a method: it flies the critics' own choice among
+actions drawn around a base policy's, and so measures how far from the data the critics' ranking of
+actions holds (issue 33). Eq. (25) can pull the DT only where that ranking holds.
 """
 from __future__ import annotations
 
@@ -22,7 +26,7 @@ from .build import critic_autocast
 if TYPE_CHECKING:
     from .checkpoint import TrainedDT
 
-__all__ = ["DTController", "DEFAULT_FACTORS", "QGuidedController"]
+__all__ = ["DTController", "DEFAULT_FACTORS", "QGuidedController", "UNIFORM", "CriticGreedyController"]
 
 
 class DTController:
@@ -135,3 +139,62 @@ class QGuidedController(DTController):
             q = self.trained.critics(s_t, candidates.clamp(-1.0, 1.0)).float().min(dim=0).values  # (E*M,)
         best = q.view(E, M).argmax(dim=1)                                                # (E,)
         return candidates.view(E, M, -1)[torch.arange(E, device=self.device), best]
+
+
+UNIFORM = "uniform"
+"""The spread of :class:`CriticGreedyController` whose candidates are uniform in the action box."""
+
+
+class CriticGreedyController:
+    """The critics' choice among actions around a base policy's (a batched evaluation controller).
+
+    In each slot the base proposes a_0; the candidates are a_0 and ``n_candidates`` - 1 draws
+    clip(a_0 + spread * N(0, I), -1, 1), or ``n_candidates`` draws uniform in the box (spread
+    :data:`UNIFORM`: the critics' argmax over the whole box); the UAV flies the candidate with the
+    largest min_h Q_phi_h(s_t, a) of the twin critics. Spread 0 flies the base itself.
+
+    The base is a :class:`DTController` (its context then records the action flown, as Algorithm 3
+    records the action it takes) or any policy with SB3's ``predict`` (a behaviour agent,
+    deterministic). ``seed`` fixes the draws.
+    """
+
+    def __init__(self, trained: "TrainedDT", base, spread: float | str, n_candidates: int = 64, seed: int = 0):
+        if trained.critics is None:
+            raise ValueError(f"critic-greedy actions need critics: a {trained.method} model has none")
+        if spread != UNIFORM and (isinstance(spread, bool) or not isinstance(spread, (int, float)) or spread < 0):
+            raise ValueError(f"spread must be a number >= 0 or {UNIFORM!r}, got {spread!r}")
+        if isinstance(n_candidates, bool) or not isinstance(n_candidates, int) or n_candidates < 1:
+            raise ValueError(f"n_candidates must be an integer >= 1, got {n_candidates!r}")
+        self.trained, self.base, self.spread, self.n = trained, base, spread, n_candidates
+        self.dt = isinstance(base, DTController)
+        self.device = next(trained.critics.parameters()).device
+        self.rng = np.random.default_rng(seed)
+
+    def begin_episodes(self, envs: list) -> None:
+        if self.dt:
+            self.base.begin_episodes(envs)
+
+    def act_batch(self, obs: np.ndarray, active: np.ndarray | None = None) -> np.ndarray:
+        obs = np.asarray(obs, np.float32)
+        a0 = (self.base.act_batch(obs, active) if self.dt
+              else np.asarray(self.base.predict(obs, deterministic=True)[0], np.float32))          # (E, act)
+        if self.spread == 0:
+            return a0
+        E, A = a0.shape
+        if self.spread == UNIFORM:
+            cand = self.rng.uniform(-1.0, 1.0, (E, self.n, A))
+        else:
+            cand = np.clip(a0[:, None] + self.spread * self.rng.standard_normal((E, self.n, A)), -1.0, 1.0)
+            cand[:, 0] = a0
+        cand = torch.as_tensor(cand, dtype=torch.float32, device=self.device)                     # (E, n, act)
+        s_t = torch.as_tensor(obs, device=self.device).repeat_interleave(self.n, 0)               # (E*n, obs)
+        with torch.inference_mode(), critic_autocast(self.trained.cfg, self.device):
+            q = self.trained.critics(s_t, cand.reshape(E * self.n, A)).float().min(dim=0).values  # (E*n,)
+        chosen = cand[torch.arange(E, device=self.device), q.view(E, self.n).argmax(dim=1)]        # (E, act)
+        if self.dt:
+            self.base.actions[:, -1] = chosen
+        return chosen.cpu().numpy().astype(np.float32)
+
+    def observe_batch(self, rewards: np.ndarray) -> None:
+        if self.dt:
+            self.base.observe_batch(rewards)

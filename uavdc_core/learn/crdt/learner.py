@@ -30,8 +30,11 @@ from .segments import discounted_returns, masked_mean, n_step_td_targets, view_r
 
 __all__ = ["LOG_KEYS", "WARMUP_KEY", "CRDTLearner", "lr_factor", "make_optimizer", "soft_update_trainable"]
 
-LOG_KEYS = ("losses/action_mse", "losses/dt", "losses/critic", "losses/q_term", "q/mean", "q/std")
-"""What :meth:`CRDTLearner.update` logs each step (NaN where a method has no critic)."""
+LOG_KEYS = ("losses/action_mse", "losses/dt", "losses/critic", "losses/q_term", "q/mean", "q/std", "grad/dt",
+            "grad/q_term")
+"""What :meth:`CRDTLearner.update` logs each step (NaN where a method has no critic). ``grad/dt`` and
+``grad/q_term``: the norms of eq. (25)'s two terms' gradients with respect to the DT's actions a^,
+over the batch (LLM-CRDT with lambda > 0): how hard each pulls a^ (issue 33)."""
 WARMUP_KEY = "warmup/critic"
 """The log's entry of the critics' warm-up losses (MB/J squared), one per warm-up step."""
 
@@ -130,15 +133,21 @@ class CRDTLearner:
         mask, row = b["mask"], {}
         dt_loss = masked_mean(((a_hat - b["actions"]) ** 2).sum(-1), mask)                # L_DT
         loss = dt_loss
+        pulled = self.regularised and self.cfg.lam > 0
         if self.regularised:
             q_term, q_pi = self.critic_term(b, a_hat)
-            if self.cfg.lam > 0:
+            if pulled:
                 loss = dt_loss + q_term
+                a_hat.retain_grad()  # for the two terms' pulls on a^, read after the backward pass
             q_real = q_pi.detach()[mask]
             row.update({"losses/q_term": q_term.item(), "q/mean": q_real.mean().item(),
                         "q/std": q_real.std().item() if q_real.numel() > 1 else 0.0})
         self.optim.zero_grad(set_to_none=True)
         loss.backward()
+        if pulled:  # dL_DT/da^ in closed form (the masked mean of squares); the Q term's is the rest
+            m = mask.to(a_hat.dtype)[..., None]
+            g_dt = 2.0 * (a_hat.detach() - b["actions"]) * m / m.sum().clamp(min=1.0)
+            row.update({"grad/dt": g_dt.norm().item(), "grad/q_term": (a_hat.grad - g_dt).norm().item()})
         nn.utils.clip_grad_norm_(self.actor_params, self.cfg.grad_clip)
         self.optim.step()
         self.schedule.step()
