@@ -172,7 +172,7 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
     assert f"{100 * 2.4632 / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J" in r32.ours
     assert f"per-episode SD {e['sd']:.3f}" in r32.ours
     assert f"{(2.4632 - e['mean']) / e['sd']:.2f} per-episode SDs above" in r32.note
-    assert "rules the number out even for a single episode" in r32.note     # fewer than 5 % of draws reach it
+    assert "unlikely (one-sided 5 % level) even for a single episode" in r32.note  # fewer than 5 % of draws reach it
     assert r32.above_ceiling == SINGLE_EPISODE and "it cannot come from them" in r32.note   # 2.4632 > 2.44
     # 2.3945: above the expected ceiling, but a third of single episodes reach it: only a mean over
     # many episodes is ruled out; above the mean of our episodes' ceilings, not above all of them

@@ -1,6 +1,7 @@
-# cpu: Table I's system; budgets for a 2-core machine. The main comparison (pages 02-03) gets the
-# budgets its methods need to reach their plateau (page 03's budget check tests it); the studies
-# get what is left of the hour (measured: see the reproducibility page of a build).
+# cpu: Table I's system on a 2-core machine. The main comparison (pages 02-03) and the four studies of
+# the design card get the budgets their methods need to reach their plateau (each page's budget check
+# tests it); the system sweeps are one-seed demonstrations at small budgets. make book prints the plan's
+# core-hours and wall time before the first job (uavdc jobs plan --profile cpu).
 system: {}
 evaluation:
   episodes: 5

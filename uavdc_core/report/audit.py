@@ -79,7 +79,8 @@ def _against_expected(v: float, e: dict[str, Any]) -> tuple[str, str]:
     head = (f"{z:.2f} per-episode SDs above the expected ceiling: {100 * reach:.1f} % of {e['draws']:,} draws of "
             "Table I's data give an episode a ceiling this high")
     if reach < rare:
-        return head + f", fewer than {100 * rare:g} %: it rules the number out even for a single episode", SINGLE_EPISODE
+        return (head + f", fewer than {100 * rare:g} %: unlikely (one-sided {100 * rare:g} % level) even for a single "
+                "episode, and ruled out as a mean over episodes"), SINGLE_EPISODE
     n = math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)  # the mean of n ceilings spreads by SD / sqrt(n)
     return (head + f"; a mean over {n} or more episodes has one this high less than {100 * rare:g} % of the time",
             MEAN_OF_EPISODES)

@@ -240,8 +240,10 @@ def describe(name: str, n_layers: int | None = None) -> dict[str, Any]:
     cfg = backbone_config(name)
     if n_layers:
         cfg.num_hidden_layers = n_layers
-    n, _ = backbone_parameters(name, n_layers)
-    return {"#params, ours": f"{n / 1e6:.0f}M", "#layers": cfg.num_hidden_layers, "hidden size": cfg.hidden_size,
+    n, table = backbone_parameters(name, n_layers)
+    # a truncation the book trains is counted as the DT uses it: without the token-embedding table it never reads
+    used = n - table if n_layers else n
+    return {"#params, ours": f"{used / 1e6:.1f}M" if n_layers else f"{n / 1e6:.0f}M", "#layers": cfg.num_hidden_layers, "hidden size": cfg.hidden_size,
             "#heads": cfg.num_attention_heads, "weights here": "yes" if weights_available(name) else "no"}
 
 

@@ -218,7 +218,7 @@ _SWEEPS = tuple(_SYMBOL)
 
 
 @claim(f"LLM-CRDT up to {_paper.MAX_GAIN_OVER_DT_PCT:g} % more efficient than DT (the abstract)",
-       f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (the abstract, over DT; Section V-B puts it on the azimuth sweep, paper "
+       f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (the abstract, over DT; Section V-A puts it on the azimuth sweep, paper "
        "Fig. 5 (c), as a gain “than the benchmarks”)", "04_system_settings_omega_max", study=True)
 def gain_over_dt_azimuth(r: Results) -> Judgement:
     """Judged on the azimuth sweep, where Section V-B puts the abstract's number; the other sweeps'

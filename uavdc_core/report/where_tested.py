@@ -57,7 +57,7 @@ def _tests(c, name: str, gaps: frozenset[Gap], current: dict | None) -> bool:
     sc = study_config(prof)
     if c.study and study_overrides(prof, page_study(c.page)):
         return False
-    if Gap.GRID in gaps and c.grid is not None and c.grid(sc.to_dict()):
+    if c.grid is not None and c.grid(sc.to_dict()):  # its points cannot test the claim, whatever this build lacks
         return False
     if Gap.PLATEAU in gaps and current is not None:
         sections = prof.to_dict()["sections"]
