@@ -1,6 +1,7 @@
 """The built book as a reader sees it, in a real browser (issue 11): Debian's headless Chromium
 loads every page of the smoke book, and a small script in the page reports its visible text, its
-figures and anything wider than the content column.
+figures and anything wider than the content column. Each defect class of issue 32 has its check
+here (``defect_class_problems``), each seen to fail on a small page built to break it.
 
     python tests/test_book_browser.py _build/html cpu     # the same checks on any built book
 """
@@ -69,8 +70,18 @@ function check() {
   var captions = Array.prototype.slice.call(art.querySelectorAll('figcaption, caption')).map(function (c) {
     var n = c.querySelector('.caption-number'), t = c.querySelector('.caption-text');
     return [n ? n.innerText.trim() : '', t ? t.innerText.trim().slice(0, 40) : '']; });
+  // each table by itself, each row with the first link in it (a claims row's link to its page)
+  var tables = Array.prototype.slice.call(art.querySelectorAll('table')).map(function (t) {
+    return Array.prototype.slice.call(t.rows).map(function (tr) {
+      var a = tr.querySelector('a');
+      return {cells: Array.prototype.slice.call(tr.cells).map(function (c) { return c.innerText.trim(); }),
+              href: a ? (a.getAttribute('href') || '') : ''}; }); });
+  var figures = Array.prototype.slice.call(art.querySelectorAll('figure')).map(function (f) {
+    var c = f.querySelector('figcaption');
+    return {srcs: Array.prototype.slice.call(f.querySelectorAll('img')).map(function (i) { return i.getAttribute('src') || ''; }),
+            caption: c ? c.innerText.trim() : ''}; });
   var pre = document.createElement('pre'); pre.id = '__uavdc_check';
-  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, links: links, loaded: loaded, headings: headings, captions: captions, wide: wide.slice(0, 20), n_wide: wide.length,
+  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, tables: tables, figures: figures, links: links, loaded: loaded, headings: headings, captions: captions, wide: wide.slice(0, 20), n_wide: wide.length,
                                     images: imgs.length, uncaptioned: uncaptioned, admonitions: admonitions,
                                     column: Math.round(col.width)});
   document.body.appendChild(pre);
@@ -264,6 +275,335 @@ def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
     return out
 
 
+# -- the defect classes of issue 32, each one check of what the reader sees ---------------------------
+CLAIMS_PAGE = "generated/09_claims"
+CLAIMS_HEADER = ["claim", "the paper", "ours", "verdict", "note"]
+
+
+def table_rows(found: dict, header: list[str]) -> list[dict]:
+    """The rows (after the header) of every table of the page whose header row is ``header``, each
+    as {column: cell} with ``href``, the first link in the row."""
+    return [dict(zip(header, row["cells"]), href=row["href"]) for table in found.get("tables", [])
+            if table and table[0]["cells"] == header for row in table[1:] if len(row["cells"]) == len(header)]
+
+
+def linked_page(href: str, page: str) -> str:
+    """The page (``generated/<name>``) a link leads to; a link inside the page is to ``page``."""
+    m = re.search(r"([\w-]+)\.html", href)
+    return f"generated/{m.group(1)}" if m else page
+
+
+# Words that rule a number out for every flight, not only as a mean over many episodes.
+OUT_OF_REACH = re.compile(r"\bany (?:flight|episode)\b|\bno (?:flight|episode)\b[^.]*\breach|\beven once\b|"
+                          r"\beven for a single episode\b|\bout of reach\b")
+
+
+def ceiling_audit_problems(found: dict, page: str, claims: dict | None) -> list[str]:
+    """Issue 32, class 1 (the ceiling audit overstated): on the landing and the claims page, words
+    that put a number of the paper out of reach of any flight name only the rows the claims page's
+    results (``claims``) mark above the ceiling for a single episode, each audit row's note says what
+    its row's ``above_ceiling`` says, and the landing page's count of such numbers is theirs."""
+    from uavdc_core.report.audit import MEAN_OF_EPISODES, SINGLE_EPISODE
+    from uavdc_core.report.verdicts import CEILING_PREFIX
+
+    if page not in (INTRO, CLAIMS_PAGE) or not claims:
+        return []
+    # a ceiling-audit row is one with above_ceiling (ClaimRow.ceiling_audit), '' where nothing is ruled out
+    above = {r["claim"].removeprefix(CEILING_PREFIX).translate(STRAIGHT): r["above_ceiling"]
+             for r in claims["rows"] if r.get("above_ceiling") is not None}
+    out = []
+    for row in table_rows(found, CLAIMS_HEADER):
+        what, note = row["claim"].translate(STRAIGHT), row["note"].translate(STRAIGHT)
+        if not what.startswith(CEILING_PREFIX):
+            continue
+        what = what.removeprefix(CEILING_PREFIX)
+        if what not in above:
+            out.append(f"the ceiling-audit row {what!r} is not in the claims page's results")
+            continue
+        if bool(OUT_OF_REACH.search(note)) != (above[what] == SINGLE_EPISODE):
+            out.append(f"the ceiling-audit row {what!r} (above the ceiling for {above[what] or 'nothing'!r}) "
+                       f"{'does not say' if above[what] == SINGLE_EPISODE else 'says'} it is out of reach of a "
+                       f"single episode: {note[:160]!r}")
+        if above[what] == MEAN_OF_EPISODES and "a mean over" not in note:
+            out.append(f"the ceiling-audit row {what!r} does not say it rules out only a mean over episodes")
+        if not above[what] and not note.startswith("below the expected ceiling"):
+            out.append(f"the ceiling-audit row {what!r} is below the expected ceiling, its note does not say so")
+    prose = found["text"]
+    for cell in sorted({c for row in found.get("rows", []) for c in row if len(c) > 20}, key=len, reverse=True):
+        prose = prose.replace(cell, "\n")  # the tables' cells are judged above, row by row
+    prose = prose.translate(STRAIGHT)
+    for sentence in re.split(r"(?<=[.!?])\s+(?=[A-Z])|\n+", prose):
+        if not OUT_OF_REACH.search(sentence):
+            continue
+        named = [w for w in above if w in sentence]
+        if not named:
+            out.append(f"puts the paper's numbers out of reach of any flight without naming which: {sentence[:160]!r}")
+        out += [f"puts {w!r} out of reach of any flight, where the audit rules it out only for "
+                f"{above[w] or 'nothing'!r}: {sentence[:160]!r}" for w in named if above[w] != SINGLE_EPISODE]
+    single = sum(v == SINGLE_EPISODE for v in above.values())
+    m = re.search(r"(\d+) of the efficiencies the paper reports lie", prose)
+    if m and int(m.group(1)) != single:
+        out.append(f"says {m.group(1)} of the paper's efficiencies lie above the ceiling for a single episode, the "
+                   f"audit {single}")
+    if page == INTRO and single and not m:
+        out.append(f"the landing page does not give the ceiling audit's finding ({single} number(s) out of reach of a "
+                   "single episode)")
+    return out
+
+
+UP_TO = re.compile(r"\bup to [+−-]?\d[\d.,]*\s*%")
+# The range over every point of a sweep, as the claims rows give it: "from −9.0 % (N = 10) to +164.8 % (N = 20)".
+EVERY_POINT = re.compile(r"\bfrom [+−-]?\d[\d.,]* % \([^)]*\) to [+−-]?\d[\d.,]* % \(")
+
+
+def up_to_problems(found: dict) -> list[str]:
+    """Issue 32, class 2 ("up to X %" hides a negative point): an "up to" number in our columns of a
+    claims row (ours, note) comes with our range over every point, the smallest included, in the
+    same clause (between semicolons). The paper's own words (the claim and the paper's columns) may
+    say "up to"."""
+    return [f"{row['claim'][:60]!r}: {col} says {m.group(0)!r} without the range over every point "
+            f"(\"from … % (…) to … % (…)\"): {clause[:160]!r}"
+            for row in table_rows(found, CLAIMS_HEADER) for col in ("ours", "note") for clause in row[col].split("; ")
+            for m in UP_TO.finditer(clause) if not EVERY_POINT.search(clause)]
+
+
+SCHEDULER_PAGE = "generated/06_scheduler_comparison"
+
+
+def scheduler_findings_problems(found: dict, page: str, r06: dict | None) -> list[str]:
+    """Issue 32, class 6 (the scheduler page hides what it found): page 06 says where Algorithm 1
+    lies against each baseline, above, below or level, by page 06's results' paired gain (``r06``);
+    its largest gain carries its sign; and it counts the RB contention along LLM-CRDT's own flights."""
+    from uavdc_core.report.plotting import SCHEDULER_NAMES
+
+    if page != SCHEDULER_PAGE:
+        return []
+    text, out = found["text"].translate(STRAIGHT).replace("−", "-"), []
+    m = re.search(r"Algorithm 1 lies ([^\n]*)", text)
+    paired = ((r06 or {}).get("table_i_paired") or {}).get("llm_crdt") or {}
+    for sch in ("random", "data_aware", "gain_aware"):
+        name = SCHEDULER_NAMES[sch]
+        said = m and re.search(rf"(level with|(\d+\.\d) % (above|below)) {re.escape(name)}\b", m.group(1))
+        if not said:
+            out.append(f"page 06 does not say whether Algorithm 1 lies above or below {name} (\"Algorithm 1 lies "
+                       f"… % above|below {name}\")")
+            continue
+        g = (paired.get(sch) or {}).get("gain_pct")
+        if g:
+            want = "level with" if round(abs(g["mean"]), 1) == 0 else \
+                f"{abs(g['mean']):.1f} % {'below' if g['mean'] < 0 else 'above'}"
+            if said.group(1) != want:
+                out.append(f"page 06 says Algorithm 1 lies {said.group(1)} {name}, its results {want} "
+                           f"(paired gain {g['mean']:+.2f} %)")
+    for s in re.finditer(r"[^.\n]*\blargest gain\b(?:[^.\n]|\.(?=\d))*", text):
+        if not re.search(r"[+-]\d|\b(?:below|above)\b", s.group(0)):
+            out.append(f"page 06 gives a largest gain without its sign: {s.group(0).strip()[:160]!r}")
+    own = re.search(r"Along LLM-CRDT's own flights[^\n]*?more than M compete in (\d+\.\d) %", text)
+    rb = (r06 or {}).get("rb_contention_llm_crdt")
+    if not own:
+        out.append("page 06 does not count the RB contention along LLM-CRDT's own flights")
+    elif rb and own.group(1) != f"{100 * rb['share_contended']:.1f}":
+        out.append(f"page 06 says more than M compete in {own.group(1)} % of LLM-CRDT's slots, its results "
+                   f"{100 * rb['share_contended']:.1f} %")
+    return out
+
+
+RULES_HEADER = ["rule or verdict", "meaning"]
+RULES_WORDS = ("Student-t half-width", "n - 1 degrees of freedom", "critics undetermined", "at plateau")
+
+
+def rules_table_problems(found: dict, page: str) -> list[str]:
+    """Issue 32, class 8 (the verdict rules unclear): the claims page holds the rules table, which
+    says that ± is a Student-t half-width with n − 1 degrees of freedom, what "at plateau" and
+    "critics undetermined" mean, and gives each verdict a row."""
+    from uavdc_core.report.verdicts import NOT_TESTED
+
+    if page != CLAIMS_PAGE:
+        return []
+    rows = table_rows(found, RULES_HEADER)
+    if not rows:
+        return [f"the claims page has no rules table (columns {' | '.join(RULES_HEADER)})"]
+    said = " ".join(c for r in rows for c in (r["rule or verdict"], r["meaning"])).replace("−", "-")
+    out = [f"the rules table does not say {w!r}" for w in RULES_WORDS if w not in said]
+    labels = {r["rule or verdict"] for r in rows}
+    return out + [f"the rules table has no row for the verdict {v!r}" for v in VERDICTS
+                  if ("not tested" if v == NOT_TESTED else v) not in labels]
+
+
+# The sweeps of paper Fig. 5, as the claims rows name them, and the page of each.
+SWEEP_PAGES = {"device-count": "generated/04_system_settings_n_devices",
+               "data-amount": "generated/04_system_settings_d_max",
+               "azimuth": "generated/04_system_settings_omega_max", "height": "generated/04_system_settings_height"}
+# A sweep named in a row; its second group where the row says it is shown there, not judged.
+SWEEP_NAMED = re.compile(r"\bthe (device-count|data-amount|azimuth|height) sweep\b(?: \(paper Fig\. 5 \([a-d]\)\))?"
+                         r"( \([^()]*\bnot judged\b[^()]*\))?")
+
+
+def row_page_problems(found: dict, page: str, claims: dict | None) -> list[str]:
+    """Issue 32, class 9 (a row judged on one page but placed on another): each claims row links to
+    the page the claims page's results (``claims``) put it on, and every sweep its ours and note
+    columns judge (not those "not judged" there) is the sweep of that page."""
+    placed = {r["claim"].translate(STRAIGHT): f"generated/{r['page']}" for r in (claims or {}).get("rows", [])
+              if r.get("page")}
+    out = []
+    for row in table_rows(found, CLAIMS_HEADER):
+        claim, there = row["claim"].translate(STRAIGHT), linked_page(row["href"], page)
+        if claim in placed and there != placed[claim]:
+            out.append(f"{claim[:60]!r} links to {there}, the claims page places it on {placed[claim]}")
+        for col in ("ours", "note"):
+            out += [f"{claim[:60]!r} sits on {there} but its {col} judges the {m.group(1)} sweep, on "
+                    f"{SWEEP_PAGES[m.group(1)]}" for m in SWEEP_NAMED.finditer(row[col])
+                    if not m.group(2) and SWEEP_PAGES[m.group(1)] != there]
+    return out
+
+
+DT_FAMILY = {"DT": "dt", "LLM-DT": "llm_dt", "LLM-CRDT": "llm_crdt"}
+PARAMETER_PAGES = ("generated/03_offline_comparison", "generated/07_lora_rank", "generated/08_context_and_backbone")
+
+
+def _count(cell: str) -> int | None:
+    return int(cell.replace(",", "")) if re.fullmatch(r"\d[\d,]*", cell) else None
+
+
+def _at_zero_layers(sizes: dict[int, float]) -> float | None:
+    """Where a line through the sizes of a backbone cut to each depth (millions, {layers: size})
+    meets zero layers: about the token-embedding table where the sizes count it, about 0 where not;
+    None from fewer than two depths."""
+    if len(sizes) < 2:
+        return None
+    (n1, x1), (n2, x2) = min(sizes.items()), max(sizes.items())
+    return x1 - n1 * (x2 - x1) / (n2 - n1)
+
+
+def parameter_count_problems(found: dict, page: str, r03: dict | None, r07: dict | None) -> list[str]:
+    """Issue 32, class 10 (parameter counts include the token-embedding table, which a DT never
+    reads): on page 03 each decision transformer's counts, and on page 07 each rank's parameters
+    used, are the results' (``r03``, ``r07``) and below the trained backbone's own count with its
+    table (page 07's results); on page 08 the cut backbones' sizes, in its text and its backbone
+    table, leave the table out (across depths they meet zero layers near 0, not near the table;
+    one depth: not the trained backbone's count with it); on these pages "…M parameters" is never
+    the backbone with its table."""
+    text, out = found["text"].translate(STRAIGHT), []
+    counts = next(iter(((r07 or {}).get("trained_counts") or {}).values()), None)
+    same = r07 and r03 and all((r07.get("backbone") or {}).get(k) == (r03.get("backbone") or {}).get(k)
+                               for k in ("name", "n_layers"))
+    with_table = counts["backbone"] if counts and (page != "generated/03_offline_comparison" or same) else None
+
+    def against(what: str, cell: str, want: int | None) -> list[str]:
+        n = _count(cell)
+        if n is None:
+            return [f"{what} is not a count: {cell!r}"]
+        return ([f"{what} {cell} counts the token-embedding table: the trained backbone alone, with its table, "
+                 f"has {with_table:,}"] if with_table and n >= with_table else []) + \
+               ([f"{what} {cell} is not the results' {want:,}"] if want is not None and n != want else [])
+
+    if page == "generated/03_offline_comparison":
+        rows = table_rows(found, ["method", "trainable", "total", "trainable (%)"])
+        if not rows:
+            out.append("page 03 has no parameters table (method | trainable | total | trainable (%))")
+        elif "leaves out its backbone's token-embedding table" not in text:
+            out.append("page 03 does not say that a decision transformer's total leaves out the token-embedding table")
+        for row in rows:
+            if row["method"] not in DT_FAMILY:
+                continue   # the MLP methods have no backbone
+            s = ((r03 or {}).get("methods") or {}).get(DT_FAMILY[row["method"]]) or {}
+            for col, key in (("trainable", "n_trainable"), ("total", "n_total")):
+                out += against(f"{row['method']}'s {col} count", row[col], s.get(key))
+    if page == "generated/07_lora_rank":
+        for table in found.get("tables", []):
+            head = table[0]["cells"] if table else []
+            if head[:1] != ["rank"] or "params used" not in head:
+                continue
+            for row in table[1:]:
+                cells = dict(zip(head, row["cells"]))
+                rank = "full" if cells["rank"] == "full fine-tuning" else cells["rank"].removeprefix("r = ")
+                s = ((r07 or {}).get("efficiency") or {}).get(rank) or {}
+                out += against(f"rank {cells['rank']}'s parameters used", cells["params used"], s.get("n_total"))
+                if rank == "full" and cells.get("trainable (% of used)") not in (None, "100.00"):
+                    out.append(f"full fine-tuning trains {cells['trainable (% of used)']} % of the parameters it uses, "
+                               "not 100 %: the share counts the token-embedding table")
+    if page == "generated/08_context_and_backbone":
+        m = re.search(r"cut to its first (.*?) of \d+ layers \(not counting its token-embedding table of ([\d.]+)M", text)
+        said = {int(n): float(x) for n, x in re.findall(r"(\d+) \(([\d.]+)M parameters\)", m.group(1))} if m else {}
+        if not said:
+            out.append("page 08 does not give the cut backbones' sizes without the token-embedding table")
+        shown = {}
+        for row in table_rows(found, ["backbone", "#params, ours", "#layers", "hidden size", "#heads", "weights here",
+                                      "#params, the paper"]):
+            cut = re.fullmatch(r"SmolLM2, its first (\d+) layers?(?:\(s\))? \(trained here\)", row["backbone"])
+            size = re.fullmatch(r"([\d.]+)M", row["#params, ours"])
+            if cut and size:
+                shown[int(cut.group(1))] = float(size.group(1))
+        table = float(m.group(2)) if m else counts["token_embeddings"] / 1e6 if counts else None
+        trained = ((r07 or {}).get("backbone") or {}).get("n_layers")
+        for where, sizes in (("text", said), ("backbone table", shown)):
+            zero = _at_zero_layers(sizes)
+            if table and zero is not None and zero > table / 2:
+                out.append(f"page 08's {where} counts the token-embedding table in the cut backbones' sizes "
+                           f"({', '.join(f'{n} layer(s): {x:g}M' for n, x in sizes.items())}: {zero:.1f}M at zero "
+                           f"layers, the table {table:g}M)")
+            elif zero is None and with_table and trained in sizes and round(sizes[trained]) == round(with_table / 1e6):
+                out.append(f"page 08's {where} gives {sizes[trained]:g}M for {trained} layer(s): the backbone with its "
+                           f"token-embedding table ({with_table:,})")
+    if with_table and page in PARAMETER_PAGES:
+        out += [f"{x.group(0)!r}: the trained backbone's count with its token-embedding table: "
+                f"…{_snippet(text, x.start())}…"
+                for x in re.finditer(r"\b(\d+(?:\.\d+)?)M parameters\b", text)
+                if round(float(x.group(1))) == round(with_table / 1e6)]
+    return out
+
+
+def cut_caption_problems(found: dict, folder: Path) -> list[str]:
+    """Issue 32, class 11 (figures): a figure whose error bars are cut at the top of its panel (the
+    marks that panel_scale draws, read from its SVG in ``folder``, the page's) says so in its caption,
+    with their number."""
+    from uavdc_core.report.panel_scale import CUT_GID
+
+    out = []
+    for fig in found.get("figures", []):
+        for src in fig["srcs"]:
+            svg = folder / src
+            if svg.suffix != ".svg" or not svg.is_file():
+                continue
+            n, said = svg.read_text().count(f'id="{CUT_GID}"'), re.search(r"(\d+) error bars? reach", fig["caption"])
+            if n and not (said and "cut" in fig["caption"]):
+                out.append(f"{n} error bar(s) of {src} are cut at the top of the panel, its caption does not say so: "
+                           f"{fig['caption'][:100]!r}")
+            elif said and int(said.group(1)) != n:
+                out.append(f"the caption of {src} says {said.group(1)} error bar(s) are cut, the figure marks {n}")
+    return out
+
+
+# Wording a page must never have (issue 32, class 11).
+BAD_WORDING = [r"this build runs this build's system", r"(?<![\d.,])1 layers\b"]
+LONG_NOTE, NOTE_REPEATS = 200, 3
+
+
+def wording_problems(found: dict) -> list[str]:
+    """Issue 32, class 11 (wording): no "this build runs this build's system", no "1 layers", and no
+    note (or clause of one, between semicolons) of more than 200 characters said in more than 3
+    claims rows of one page: what such a note explains is said once, in the rules table."""
+    text = found["text"].translate(STRAIGHT)
+    out = [f"{m.group(0)!r}: …{_snippet(text, m.start())}…" for p in BAD_WORDING for m in re.finditer(p, text)]
+    seen: dict[str, int] = {}
+    for row in table_rows(found, CLAIMS_HEADER):
+        for part in {row["note"], *row["note"].split("; ")}:
+            if len(part) > LONG_NOTE:
+                seen[part] = seen.get(part, 0) + 1
+    repeated = [p for p, n in seen.items() if n > NOTE_REPEATS]
+    return out + [f"a note of {len(p)} characters said in {seen[p]} rows: {p[:120]!r}…" for p in repeated
+                  if not any(p != q and p in q for q in repeated)]   # a clause of a note said whole: the note
+
+
+def defect_class_problems(found: dict, page: str, folder: Path, results: dict[str, dict | None]) -> list[str]:
+    """The checks of issue 32's defect classes on one page; ``results``: the build's results files by page."""
+    return (ceiling_audit_problems(found, page, results.get("09_claims")) + up_to_problems(found)
+            + scheduler_findings_problems(found, page, results.get("06_scheduler_comparison"))
+            + rules_table_problems(found, page) + row_page_problems(found, page, results.get("09_claims"))
+            + parameter_count_problems(found, page, results.get("03_offline_comparison"), results.get("07_lora_rank"))
+            + cut_caption_problems(found, folder) + wording_problems(found))
+
+
 def problems(found: dict, profile: str, notebook_page: bool, page: str = "", table_i: bool = True) -> list[str]:
     out = content_problems(found, page, table_i)
     for pattern in FORBIDDEN:
@@ -290,8 +630,11 @@ def check_book(root: Path, html_root: Path, profile: str, results: Path | None =
     browser = chromium()
     assert browser, f"Chromium is missing: {INSTALL}"
     table_i = is_table_i(load_profile(profile).system)
-    r09 = (results or results_dir(profile)) / "09_claims.json"
-    claims = json.loads(r09.read_text()) if r09.is_file() else None
+    folder = results or results_dir(profile)
+    files = {name: folder / f"{name}.json" for name in ("03_offline_comparison", "06_scheduler_comparison",
+                                                         "07_lora_rank", "09_claims")}
+    loaded = {name: json.loads(f.read_text()) if f.is_file() else None for name, f in files.items()}
+    claims = loaded["09_claims"]
     report = {}
     for page in toc_pages(root):
         html = html_root / f"{page}.html"
@@ -299,10 +642,10 @@ def check_book(root: Path, html_root: Path, profile: str, results: Path | None =
         found = inspect(html, browser)
         report[page] = problems(found, profile, page.startswith("generated/0"), page, table_i)
         report[page] += findings_problems(found, page, claims)
+        report[page] += defect_class_problems(found, page, html.parent, loaded)
         if page == INTRO:
             report[page] += chapter_problems(found, toc_pages(root)[1:]) + forest_problems(found)
-            r03 = (results or results_dir(profile)) / "03_offline_comparison.json"
-            report[page] += intro_problems(found, profile, json.loads(r03.read_text()) if r03.is_file() else None)
+            report[page] += intro_problems(found, profile, loaded["03_offline_comparison"])
     return report
 
 
@@ -480,6 +823,248 @@ def test_the_findings_and_summary_figure_checks_catch_what_they_look_for(tmp_pat
     (tmp_path / "forest.svg").write_text("<svg xmlns='http://www.w3.org/2000/svg' width='200' height='100'>"
                                          "<rect width='200' height='100' fill='grey'/></svg>")
     assert not forest_problems(found("<figure><img src='forest.svg'><figcaption>Fig. 1</figcaption></figure>"))
+
+
+def _claims_table(*rows: tuple[str, str, str, str, str, str]) -> str:
+    """A claims table as the book renders it: (claim, its link, the paper, ours, verdict, note) per row."""
+    body = "".join(f"<tr><td><a href='{href}'>{claim}</a></td><td>{paper}</td><td>{ours}</td><td>{verdict}</td>"
+                   f"<td>{note}</td></tr>" for claim, href, paper, ours, verdict, note in rows)
+    head = "".join(f"<th>{h}</th>" for h in CLAIMS_HEADER)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def test_the_ceiling_audit_check_catches_what_it_looks_for(tmp_path):
+    """Issue 32, class 1: a number the audit rules out only as a mean, said to be out of reach of any
+    flight, a sweeping "no flight can reach" that names no number, a wrong count, or an audit row
+    whose note says more or less than its results, each fail; the build's own wording passes."""
+    from uavdc_core.report.audit import MEAN_OF_EPISODES, SINGLE_EPISODE
+
+    found = page_reader(tmp_path)
+    r32, r24, r0 = (f"LLM-CRDT, LoRA rank r = {r} (Table II)" for r in (32, 24, 0))
+    claims = {"rows": [{"claim": f"Ceiling audit: {w}", "page": "01_system_model", "above_ceiling": a}
+                       for w, a in ((r32, SINGLE_EPISODE), (r24, MEAN_OF_EPISODES), (r0, ""))]}
+    bad = found(f"<p>A finding about the paper itself. 2 of the efficiencies the paper reports lie above the ceiling "
+                f"of its own Table I system ({r32}; {r24}): no flight of that system can reach them. The paper’s "
+                "Table II numbers are out of reach of any flight.</p>")
+    p = ceiling_audit_problems(bad, INTRO, claims)
+    assert any(f"puts {r24!r} out of reach of any flight" in x for x in p)
+    assert not any(f"puts {r32!r}" in x for x in p)
+    assert any("without naming which" in x for x in p)
+    assert any("says 2 of the paper's efficiencies" in x for x in p)
+    assert any("does not give the ceiling audit's finding" in x for x in ceiling_audit_problems(
+        found("<p>The paper’s numbers.</p>"), INTRO, claims))
+    good = found(f"<p>A finding about the paper itself. 1 of the efficiencies the paper reports lies above the "
+                 f"efficiency ceiling of its own Table I system by more than its per-episode spread ({r32}: 2.4632 "
+                 "MB/J): fewer than 5 % of the episodes that system draws could reach it even once. "
+                 f"{r24} lies above the expected ceiling too, but within its per-episode spread: ruled out only as a "
+                 "mean over enough episodes.</p>")
+    assert not ceiling_audit_problems(good, INTRO, claims)
+
+    single = "1.80 per-episode SDs above the expected ceiling: it rules the number out even for a single episode"
+    mean = "0.31 per-episode SDs above the expected ceiling; a mean over 30 or more episodes has one this high"
+    below = "below the expected ceiling: it rules nothing out"
+    row = lambda w, note: (f"Ceiling audit: {w}", "01_system_model.html#ceiling", "2.4 MB/J", "103.5 %",  # noqa: E731
+                           "measured", note)
+    wrong = found(_claims_table(row(r32, mean), row(r24, single), row(r0, "0.5 per-episode SDs above it")))
+    p = ceiling_audit_problems(wrong, CLAIMS_PAGE, claims)
+    assert any(f"{r32!r} (above the ceiling for {SINGLE_EPISODE!r}) does not say" in x for x in p)
+    assert any(f"{r24!r} (above the ceiling for {MEAN_OF_EPISODES!r}) says" in x for x in p)
+    assert any(f"{r24!r} does not say it rules out only a mean" in x for x in p)
+    assert any(f"{r0!r} is below the expected ceiling" in x for x in p)
+    assert not ceiling_audit_problems(found(_claims_table(row(r32, single), row(r24, mean), row(r0, below))),
+                                      CLAIMS_PAGE, claims)
+
+
+def test_the_up_to_check_catches_what_it_looks_for(tmp_path):
+    """Issue 32, class 2: a bare "up to 156.2 %" in our columns fails; with our range over every
+    point beside it, it passes; the paper's "up to" in the claim and the paper's columns is its own."""
+    found = page_reader(tmp_path)
+    claim = ("LLM-CRDT up to 36.7 % more efficient than DT (the abstract)", "#", "up to 36.7 % (the abstract)")
+    bad = found(_claims_table((*claim, "the device-count sweep, LLM-CRDT over DT per seed: up to 156.2 % (N = 20), "
+                                       "2 points; the paper’s 29.5 % lies below our interval", "held",
+                               "per point: above 1 (of 2 points); up to +12.0 % over SAC")))
+    p = up_to_problems(bad)
+    assert [x.split(" without")[0].split(": ")[-1] for x in p] == ["ours says 'up to 156.2 %'",
+                                                                    "note says 'up to +12.0 %'"]
+    good = found(_claims_table((*claim, "the device-count sweep, LLM-CRDT over DT per seed: up to 164.8 %, from −9.0 % "
+                                        "(N = 10) to +164.8 % (N = 20), 2 points", "held", "per point: above 1, below 1")))
+    assert not up_to_problems(good)
+
+
+def test_the_scheduler_findings_check_catches_what_it_looks_for(tmp_path):
+    """Issue 32, class 6: page 06 without Algorithm 1's gap to each baseline, with a sign its
+    results do not have, with an unsigned largest gain, or without the contention on LLM-CRDT's own
+    flights fails; the build's wording passes."""
+    found = page_reader(tmp_path)
+    r06 = {"table_i_paired": {"llm_crdt": {s: {"gain_pct": {"mean": g}} for s, g in
+                                           (("random", 3.53), ("data_aware", -0.11), ("gain_aware", 0.01))}},
+           "rb_contention_llm_crdt": {"share_contended": 0.0}}
+    hidden = found("<p>Algorithm 1 gains 3.5 % over random and 0.1 % over remaining-data-aware.</p>"
+                   "<p>The largest gain of Algorithm 1 over a baseline scheduler: 2.4 %.</p>")
+    p = scheduler_findings_problems(hidden, SCHEDULER_PAGE, r06)
+    assert sum("does not say whether Algorithm 1 lies above or below" in x for x in p) == 3
+    assert any("largest gain without its sign" in x for x in p)
+    assert any("does not count the RB contention along LLM-CRDT's own flights" in x for x in p)
+    said = ("<p>With LLM-CRDT flying, Algorithm 1 lies <strong>3.5 % above</strong> random (+0.006 MB/J), "
+            "<strong>0.1 % {data}</strong> remaining-data-aware (+0.001 MB/J), <strong>level with</strong> "
+            "channel-gain-aware (+0.000 MB/J).</p><p>Along LLM-CRDT’s own flights (160 slots) a slot covers 0.4 on "
+            "average; more than M compete in <strong>{share} %</strong> of them.</p><p>Over random +0.1 to +2.4 % "
+            "(above it at every value). The largest gain of Algorithm 1 over a baseline scheduler: <strong>+2.4 "
+            "%</strong>.</p>")
+    p = scheduler_findings_problems(found(said.format(data="above", share="5.0")), SCHEDULER_PAGE, r06)
+    assert any("lies 0.1 % above remaining-data-aware, its results 0.1 % below" in x for x in p)
+    assert any("compete in 5.0 % of LLM-CRDT's slots, its results 0.0 %" in x for x in p) and len(p) == 2
+    good = found(said.format(data="below", share="0.0"))
+    assert not scheduler_findings_problems(good, SCHEDULER_PAGE, r06)
+    assert not scheduler_findings_problems(hidden, "generated/05_dataset_quality", r06)  # page 06's own check
+
+
+def test_the_rules_table_check_catches_what_it_looks_for(tmp_path):
+    """Issue 32, class 8: a claims page without its rules table, or with one that does not say what
+    ± and "at plateau" mean or leaves a verdict out, fails; a full table passes."""
+    from uavdc_core.report.verdicts import NOT_TESTED
+
+    found = page_reader(tmp_path)
+    assert rules_table_problems(found("<p>Verdicts.</p>"), CLAIMS_PAGE) == [
+        "the claims page has no rules table (columns rule or verdict | meaning)"]
+    head = "<table><tr><th>rule or verdict</th><th>meaning</th></tr>{}</table>"
+    tr = "<tr><td>{}</td><td>{}</td></tr>".format
+    verdicts = "".join(tr("not tested" if v == NOT_TESTED else v, "what it means") for v in VERDICTS[1:])
+    thin = found(head.format(tr("the ± of every row", "a 95 % interval") + verdicts))
+    p = rules_table_problems(thin, CLAIMS_PAGE)
+    assert {x.split("say ")[-1] for x in p if "does not say" in x} == {repr(w) for w in RULES_WORDS}
+    assert any("no row for the verdict 'held'" in x for x in p)
+    full = found(head.format(
+        tr("the ± of every row", "a 95 % Student-t half-width over the n training seeds, t × s / √n with n − 1 degrees "
+                                 "of freedom") + tr("held", "every comparison goes its way") + verdicts
+        + tr("“at plateau” (the budget check)", "the change from half to full budget lies inside ±5 %")
+        + tr("“critics undetermined”", "the same test on LLM-CRDT’s critics")))
+    assert not rules_table_problems(full, CLAIMS_PAGE)
+
+
+def test_the_row_page_check_catches_what_it_looks_for(tmp_path):
+    """Issue 32, class 9: a claims row that links to another page than the claims page places it on,
+    or whose note judges the sweep of another page, fails; the sweeps it shows "not judged here" do not."""
+    found = page_reader(tmp_path)
+    abstract = "LLM-CRDT up to 36.7 % more efficient than DT (the abstract)"
+    claims = {"rows": [{"claim": abstract, "page": "04_system_settings_omega_max"}]}
+    ours = ("the azimuth sweep (paper Fig. 5 (c)), LLM-CRDT over DT per seed: from +47.5 % (ω_max = 0.8) to +194.0 % "
+            "(ω_max = 1.0); the device-count sweep (paper Fig. 5 (a)) (not judged here): from +194.0 % (N = 20) to "
+            "+215.1 % (N = 10)")
+    note = "not at plateau (the {} sweep (paper Fig. 5 ({}))): LLM-CRDT, DT"
+    row = lambda href, sweep, panel: (abstract, href, "36.7 %", ours, "not tested",  # noqa: E731
+                                      note.format(sweep, panel))
+    judged_elsewhere = found(_claims_table(row("04_system_settings_omega_max.html", "device-count", "a")))
+    assert row_page_problems(judged_elsewhere, CLAIMS_PAGE, claims) == [
+        f"{abstract!r} sits on generated/04_system_settings_omega_max but its note judges the device-count sweep, on "
+        "generated/04_system_settings_n_devices"]
+    placed_elsewhere = found(_claims_table(row("04_system_settings_n_devices.html", "device-count", "a")))
+    p = row_page_problems(placed_elsewhere, CLAIMS_PAGE, claims)
+    assert any("links to generated/04_system_settings_n_devices, the claims page places it on generated/04_system_"
+               "settings_omega_max" in x for x in p)
+    assert any("its ours judges the azimuth sweep" in x for x in p)
+    good = found(_claims_table(row("04_system_settings_omega_max.html", "azimuth", "c")))
+    assert not row_page_problems(good, CLAIMS_PAGE, claims)
+    on_its_page = found(_claims_table(row("#", "azimuth", "c")))   # a study page's own verdict table
+    assert not row_page_problems(on_its_page, "generated/04_system_settings_omega_max", claims)
+    assert row_page_problems(on_its_page, "generated/04_system_settings_height", claims)
+
+
+def test_the_parameter_count_check_catches_what_it_looks_for(tmp_path):
+    """Issue 32, class 10: a decision transformer counted with its backbone's token-embedding table
+    (page 03's "31,906,947 trainable (100 %)", page 07's parameters used and its full fine-tuning's
+    share, page 08's "32M parameters" for one block) fails; the counts without it pass."""
+    found = page_reader(tmp_path)
+    backbone = {"name": "smollm2", "n_layers": 1}
+    r03 = {"backbone": backbone, "methods": {"dt": {"n_trainable": 3_595_395, "n_total": 3_595_395},
+                                             "llm_dt": {"n_trainable": 116_163, "n_total": 3_656_835}}}
+    r07 = {"backbone": backbone, "trained_counts": {"0": {"backbone": 31_852_224, "token_embeddings": 28_311_552}},
+           "efficiency": {"0": {"n_total": 3_618_053}, "full": {"n_total": 3_618_053}}}
+    params = ("<p>{caption}</p><table><tr><th>method</th><th>trainable</th><th>total</th><th>trainable (%)</th></tr>"
+              "<tr><td>BC</td><td>7,107</td><td>7,107</td><td>100.00</td></tr>"
+              "<tr><td>DT</td><td>{dt}</td><td>{dt}</td><td>100.00</td></tr>"
+              "<tr><td>LLM-DT</td><td>116,163</td><td>3,656,835</td><td>3.18</td></tr></table>")
+    p = parameter_count_problems(found(params.format(caption="Parameters of each trained model.", dt="31,906,947")),
+                                 "generated/03_offline_comparison", r03, r07)
+    assert {x.split(" 31,906,947")[0] for x in p if "counts the token-embedding table" in x} == {
+        "DT's trainable count", "DT's total count"}
+    assert any("is not the results' 3,595,395" in x for x in p)
+    assert any("does not say that a decision transformer's total leaves out" in x for x in p)
+    said = "A decision transformer’s total leaves out its backbone’s token-embedding table, which it never reads."
+    assert not parameter_count_problems(found(params.format(caption=said, dt="3,595,395")),
+                                        "generated/03_offline_comparison", r03, r07)
+
+    ranks = ("<table><tr><th>rank</th><th>ours (MB/J)</th><th>params used</th><th>trainable (% of used)</th></tr>"
+             "<tr><td>r = 0</td><td>0.294 ± 0.236</td><td>{used}</td><td>2.14</td></tr><tr><td>full fine-tuning</td>"
+             "<td>0.078 ± 0.485</td><td>3,618,053</td><td>{share}</td></tr></table>")
+    p = parameter_count_problems(found(ranks.format(used="31,929,605", share="11.33")), "generated/07_lora_rank",
+                                 r03, r07)
+    assert any(x.startswith("rank r = 0's parameters used 31,929,605 counts the token-embedding table") for x in p)
+    assert any("full fine-tuning trains 11.33 %" in x for x in p)
+    assert not parameter_count_problems(found(ranks.format(used="3,618,053", share="100.00")),
+                                        "generated/07_lora_rank", r03, r07)
+
+    text = ("<p>SmolLM2-135M cut to its first {} of 30 layers (not counting its token-embedding table of 28.3M, which "
+            "the DT never reads).</p>").format
+    head = "".join(f"<th>{h}</th>" for h in ("backbone", "#params, ours", "#layers", "hidden size", "#heads",
+                                               "weights here", "#params, the paper"))
+    row = "<tr><td>SmolLM2, its first {0} layer(s) (trained here)</td><td>{1}M</td><td>{0}</td><td>576</td><td>9</td>" \
+          "<td>yes</td><td>–</td></tr>".format
+    cuts = lambda a, b: f"<table><tr>{head}</tr>{row(1, a)}{row(2, b)}</table>"  # noqa: E731
+    page08 = "generated/08_context_and_backbone"
+    p = parameter_count_problems(found(text("1 (32M parameters) or 2 (35.4M parameters)") + cuts(32, 35)), page08,
+                                 r03, r07)
+    assert any(x.startswith("page 08's text counts the token-embedding table") for x in p)
+    assert any(x.startswith("page 08's backbone table counts the token-embedding table") for x in p)
+    assert any(x.startswith("'32M parameters': the trained backbone's count with its token-embedding table") for x in p)
+    one = found(text("1 (3.5M parameters)") + f"<table><tr>{head}</tr>{row(1, 32)}</table>")   # one depth
+    assert [x.split(" for 1")[0] for x in parameter_count_problems(one, page08, r03, r07)] == [
+        "page 08's backbone table gives 32M"]
+    assert any("does not give the cut backbones' sizes" in x for x in parameter_count_problems(
+        found("<p>SmolLM2-135M cut to its first 1 or 2 of 30 layers.</p>" + cuts(3.5, 7.1)), page08, r03, r07))
+    good = found(text("1 (3.5M parameters) or 2 (7.1M parameters)") + cuts(3.5, 7.1))
+    assert not parameter_count_problems(good, page08, r03, r07)
+
+def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
+    """Issue 32, class 11: a figure with cut error bars whose caption does not say so (or miscounts
+    them), "this build runs this build's system", "SmolLM2, 1 layers", and one long note said in
+    more than three rows of a page each fail; the mended page passes."""
+    from uavdc_core.report.panel_scale import CUT_GID
+
+    found = page_reader(tmp_path)
+    mark = f"<g id='{CUT_GID}'><path d='M 0 -3 L -3 3 L 3 3 z'/></g>".replace("'", '"')
+    (tmp_path / "cut.svg").write_text("<svg xmlns='http://www.w3.org/2000/svg' width='200' height='100'>"
+                                      f"<rect width='200' height='100' fill='grey'/>{mark}{mark}</svg>")
+    (tmp_path / "whole.svg").write_text("<svg xmlns='http://www.w3.org/2000/svg' width='200' height='100'>"
+                                        "<rect width='200' height='100' fill='grey'/></svg>")
+    figure = "<figure><img src='{}' width='200' height='100'><figcaption><p>Fig. 3.1 {}</p></figcaption></figure>".format
+    silent = found(figure("cut.svg", "Energy efficiency of each method.") + figure("whole.svg", "Training curves."))
+    assert [x.split(" are cut")[0] for x in cut_caption_problems(silent, tmp_path)] == ["2 error bar(s) of cut.svg"]
+    said = "Energy efficiency. {} error bars reach above the panel and are cut at its top (marked ▲)."
+    miscounted = found(figure("cut.svg", said.format(3)))
+    assert cut_caption_problems(miscounted, tmp_path) == [
+        "the caption of cut.svg says 3 error bar(s) are cut, the figure marks 2"]
+    assert not cut_caption_problems(found(figure("cut.svg", said.format(2)) + figure("whole.svg", "Curves.")), tmp_path)
+
+    cost = ("tested at profile full (695 jobs, 65.0 core-hours): the jobs and core-hours that the profile’s whole book "
+            "still has to run in this cache, as uavdc jobs plan --profile full prints them, counting every page of the "
+            "book and not only the jobs this claim needs")
+    assert len(cost) > LONG_NOTE
+    note = f"not at plateau (the offline comparison): DT; {cost}"
+    rows = [(f"Claim {i}", "#", "yes", "–", "not tested", note) for i in range(NOTE_REPEATS + 1)]
+    bad = found("<p>This caption says this build runs this build’s system; the legend says SmolLM2, 1 layers.</p>"
+                + _claims_table(*rows))
+    p = wording_problems(bad)
+    assert {x.split(":")[0] for x in p if not x.startswith("a note")} == {
+        "\"this build runs this build's system\"", "'1 layers'"}
+    assert [x.split(":")[0] for x in p if x.startswith("a note")] == [f"a note of {len(note)} characters said in 4 rows"]
+    other = [(f"Claim {i}", "#", "yes", "–", "not tested", f"not at plateau (the dataset study): BC (at {i} %); {cost}")
+             for i in range(NOTE_REPEATS + 1)]   # notes that differ, the long clause they share repeated
+    assert [x.split(":")[0] for x in wording_problems(found(_claims_table(*other))) if x.startswith("a note")] == [
+        f"a note of {len(cost)} characters said in 4 rows"]
+    good = found("<p>This caption names this build’s system once; the legend says SmolLM2, 1 layer and SmolLM2, 2 "
+                 "layers, of 11 layers.</p>" + _claims_table(*rows[:NOTE_REPEATS]))
+    assert not wording_problems(good)
 
 
 def test_the_landing_page_is_filled_from_the_build(tmp_path, monkeypatch):
