@@ -86,7 +86,7 @@ def test_the_plateau_test_is_paired_and_a_wide_interval_does_not_pass():
     assert ex.plateau_test([1.6, 1.64, 1.63], [1.9, 1.95, 1.92])["status"] == "falling"
     # a noisy method (TD3-like): a small mean change inside a wide interval is undetermined, not a plateau
     noisy = ex.plateau_test([0.3, 1.6, 0.9], [0.4, 1.5, 0.92])
-    assert noisy["status"] == "undetermined" and not noisy["at_plateau"] and "disagree too much" in noisy["decide"]
+    assert noisy["status"] == "undetermined" and not noisy["at_plateau"] and "disagree so much that only about" in noisy["decide"]
     close = ex.plateau_test([1.70, 1.75, 1.72], [1.64, 1.79, 1.67])   # a few more seeds would settle it
     assert close["status"] == "undetermined" and "about 15 training seeds" in close["decide"]
     beyond = ex.plateau_test([0.3, 1.6, 0.9], [0.5, 1.2, 0.7])    # mean change beyond the margin, wide interval

@@ -264,7 +264,8 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
     decide = ""
     if status == "undetermined":
         if abs(ci["mean"]) >= m:
-            decide = "the mean change is beyond the margin: a larger budget (or more seeds to confirm the trend)"
+            decide = ("the mean change is beyond the margin: " + ("a larger budget (or more seeds to confirm the rise)"
+                      if ci["mean"] > 0 else "more seeds, to tell a fall from the seeds' spread"))
         elif np.isfinite(ci["ci95"]) and ci["ci95"] > 0:
             room = m - abs(ci["mean"])
             need = int(np.ceil(len(change) * (ci["ci95"] / room) ** 2)) if room > 0 else None
@@ -276,8 +277,8 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
                 decide = (f"the mean change ({ci['mean']:+.3g}) lies close to the margin (±{m:.3g}), so no interval fits "
                           "between them: a larger budget, to see whether it keeps changing")
             else:
-                decide = (f"its seeds disagree too much for more seeds to settle it (about {need} would): a budget or "
-                          "setting that makes them agree")
+                decide = (f"its seeds disagree so much that only about {need} seeds would settle it: a budget or "
+                          "setting that makes them agree is the practical way")
         else:
             decide = "at least two training seeds"
     return {"change": ci["mean"], "change_ci95": ci["ci95"], "change_low": lo, "change_high": hi,

@@ -234,12 +234,17 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
     if not rows:
         return None
+    from ..profiles import load_profile
+    from .pages import is_table_i
+
     gains = {f.claim: f for f in (forest_rows(profile) if forest is None else forest) if f.has_interval}
+    # the paper's figures are Table I's: beside ours from another system they are what it claims, not a measurement of ours
+    theirs = "" if is_table_i(load_profile(profile).system) else " (at its Table I; ours at this build's system)"
     lines = [f"## {FOUND_HEADING}", ""]
     for row in rows:
         f = gains.get(row["claim"])
-        against = (f"our per-seed gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %" if f else
-                   f"ours: {row['ours']}; the paper: {row['paper']}")
+        against = (f"our per-seed gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %{theirs}"
+                   if f else f"ours: {row['ours']}; the paper: {row['paper']}")
         lines += [f"* **{row['claim']}** — {row['verdict']}: {against}.", ""]
     lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
     return "\n".join(lines) + "\n"

@@ -161,6 +161,12 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
             "episodes), with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
             "gain the paper states for it; the vertical line is no gain. A sweep's row is its point of largest gain, "
             "as the claims table's “up to” reads it; every point is on its page.")
+    from ..profiles import load_profile
+    from .pages import is_table_i, system_words
+    system = load_profile(profile).system
+    if not is_table_i(system):
+        text += (f" Ours come from {system_words(system)}, the paper's from its Table I: the diamonds mark what the "
+                 "paper claims, not the same measurement.")
     if cut:
         same: dict[str, list[str]] = {}  # rows with one gain (the same models) are named together
         for r in cut:

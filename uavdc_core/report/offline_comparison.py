@@ -44,8 +44,9 @@ def backbone_text(c: MainComparison) -> Text:
         f"The regularisation weight is used in its **{dtcfg.lam_mode}** form with λ = {dtcfg.lam:g}: "
         + ("the Q term is divided by the detached mean |Q| of the batch (as TD3+BC and QT do), so λ keeps one "
            "meaning whatever the scale of the rewards — with slot rewards of order 1e-3 MB/J the paper's literal "
-           "−λ·ΣQ with λ = 1 would be negligible against the action loss." if dtcfg.lam_mode == "normalised"
-           else "the paper's literal −λ·ΣQ over the window (eq. 25).")
+           "term with λ = 1 would be negligible against the action loss." if dtcfg.lam_mode == "normalised"
+           else "−λ times the mean of Q over the batch and the window, beside L_DT averaged the same way: the ratio "
+                "of the paper's two sums over the window (eq. 25).")
         + " The other settings of the DT family are in {numref}`tbl-p03-dt`.")
 
 
@@ -403,8 +404,8 @@ def q_guided_table(c: MainComparison) -> Table:
                   "LLM-CRDT + Q-guided inference": {"per seed (MB/J)": ", ".join(f"{v:.3f}" for v in per_seed.values()),
                                                     "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["summary"])},
                   "Q-guided − Algorithm 3 (paired)": {
-                      "per seed (MB/J)": ", ".join(f"{per_seed[s] - plain[s]:+.3f}" for s in per_seed),
-                      "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["minus_algorithm_3"])}},
+                      "per seed (MB/J)": ", ".join(f"{per_seed[s] - plain[s]:+.4f}" for s in per_seed),  # small: 4 digits
+                      "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["minus_algorithm_3"], digits=4, sign=True)}},
                  index="LLM-CRDT's models", name="p03-q-guided",
                  caption=f"LLM-CRDT's models flown by Algorithm 3 and by Q-guided inference (asks "
                          f"{', '.join(f'{f:g}' for f in q['factors'])} times the returns-to-go, the critics' minimum "

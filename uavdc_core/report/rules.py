@@ -191,7 +191,9 @@ def rules_rows() -> dict[str, dict[str, str]]:
                                   "interval over seeds. Only where a page records no per-seed values are the two "
                                   "methods' own intervals compared, and then they must be disjoint",
         "the ± of every row": f"a {c} Student-t half-width over the n training seeds, t × s / √n with n − 1 degrees of "
-                              f"freedom: t = {ts}. From one seed the interval is unknown, never zero",
+                              f"freedom: t = {ts}. From one seed the interval is unknown, never zero. The reference "
+                              "policies (random, the planner) learn nothing, so their ± is over the evaluation "
+                              "episodes instead",
         f"“within ±{m}”": f"a paired interval wholly inside ±{m} of its reference (the compared method's mean; for a gain "
                           f"in %, ±{m} itself): an effect too small to count, the budget check's margin (below)",
         **{verdict_badge(v): text for v, text in verdict_meanings().items()},
