@@ -1,8 +1,9 @@
 """The claims page's measured rows (verdict ``measured``): the paper's efficiencies audited against
 the ceiling of its own Table I system, and where this build's methods stand.
 
-The ceiling of an episode is its total data over delta * min_v P(v) (page 01): every slot flown at
-the minimum-power speed, none hovering, every bit collected, so no return exceeds it. Two bounds
+The ceiling of an episode is its total data over delta * min_v P(v) (page 01), the energy of one slot
+at the minimum-power speed: the return sums the slots' efficiencies, and no slot's exceeds its data over
+that energy, so no return exceeds the ceiling. Two bounds
 judge a number the paper reports:
 
 * the **expected ceiling** of Table I's system and its per-episode spread, over many draws of its
@@ -138,10 +139,10 @@ def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
     from ..pipeline.experiments import LABELS
 
     if not r03:
-        return [ClaimRow("Each method's share of the upper bound; LLM-CRDT against the planner", "–", "–", NOT_TESTED,
+        return [ClaimRow("Each method's share of the efficiency ceiling; LLM-CRDT against the planner", "–", "–", NOT_TESTED,
                          "page 03_offline_comparison has not run", "03_offline_comparison")]
     bound, fmt = r03.upper_bound, (lambda s: fmt_ci(s, unknown=""))  # noqa: E731
-    rows = [ClaimRow(f"{LABELS.get(m, m)}: share of the efficiency upper bound", "–",
+    rows = [ClaimRow(f"{LABELS.get(m, m)}: share of the efficiency ceiling", "–",
                      f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED, "", "03_offline_comparison")
             for m, s in r03.methods.items()]
     rows.append(ClaimRow("LLM-CRDT against the full-knowledge planner", "–",

@@ -176,13 +176,17 @@ def table1_ceiling(m: SystemModel) -> dict[str, Any]:
 def ceiling_text(m: SystemModel) -> Text:
     from ..sim.config import SystemConfig
     from ..sim.physics import min_power_speed
+    from .audit import expected_ceiling
     paper_cfg, cfg = SystemConfig(), m.profile.system
-    t = table1_ceiling(m)
+    t, e = table1_ceiling(m), expected_ceiling()
     return Text(f"On the {len(t['seeds'])} evaluation episodes, the ceiling of Table I's system is **{t['mean']:.3f} "
                 f"MB/J** on average ({t['min']:.3f} to {t['max']:.3f} per episode, with "
                 f"$\\min_v P(v)$ = {min_power_speed(paper_cfg)[1]:.2f} W and $\\delta$ = {paper_cfg.slot_s:g} s)"
                 + ("." if cfg == paper_cfg else "; this build's system differs from Table I, and its own ceiling is "
-                   f"{np.mean(m.bounds):.3f} MB/J."))
+                   f"{np.mean(m.bounds):.3f} MB/J.")
+                + f" Over {e['draws']:,} draws of Table I's data its expected ceiling is **{e['mean']:.3f} MB/J**, "
+                  f"with a per-episode standard deviation of {e['sd']:.3f}: the claims page audits the paper's numbers "
+                  "against this expected ceiling first, and against these episodes' ceilings second.")
 
 
 def results(m: SystemModel) -> SystemModelResults:
