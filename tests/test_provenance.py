@@ -141,6 +141,23 @@ def test_a_rate_counts_the_jobs_cpu_seconds_not_the_wall_clock(tmp_cache, monkey
     assert jobs.rates() == {"td3": pytest.approx(row["seconds_per_unit"])}
 
 
+def test_a_rate_measured_on_a_far_smaller_run_does_not_price_a_large_one(tmp_cache):
+    """A smoke job's seconds per unit are mostly its fixed costs: they price jobs up to RATE_SCALE
+    times its budget, not a cpu job's; rows from before the units were kept apply to every job."""
+    from uavdc_core.pipeline import jobgraph
+
+    tmp_cache.mkdir(parents=True)
+    fam = provenance.cpu_family()
+    rows = [{"method": "dt", "seconds_per_unit": 1e-2, "cpu_s": 1.0, "units": 100, "cpu_family": fam},
+            {"method": "dt", "seconds_per_unit": 1e-4, "cpu_s": 1.0, "units": 10_000, "cpu_family": fam},
+            {"method": "bc", "seconds_per_unit": 5e-3, "cpu_s": 1.0, "cpu_family": fam}]
+    (tmp_cache / jobgraph.RATES_FILE).write_text("".join(json.dumps(r) + "\n" for r in rows))
+    assert jobgraph.rates(units=1000)["dt"] == pytest.approx((1e-2 + 1e-4) / 2)  # both within 10x
+    assert jobgraph.rates(units=20_000) == {"dt": pytest.approx(1e-4), "bc": pytest.approx(5e-3)}
+    assert "dt" not in jobgraph.rates(units=10 ** 6)  # only the built-in rate prices it
+    assert jobgraph.rates()["dt"] == pytest.approx((1e-2 + 1e-4) / 2)
+
+
 def test_the_plan_says_its_cost_before_a_run(tmp_cache, monkeypatch):
     from uavdc_core.pipeline import jobs
 

@@ -78,8 +78,9 @@ class JobInputs:
 def _step_estimate(profile: Profile, job: Job) -> float | None:
     if LEARNERS[job.method].family is not DECISION_TRANSFORMERS:
         return None
-    rate = jobgraph.rates().get(job.method, builtin_rate(profile, job))
-    return rate * budget_units(profile, job) / LEARNERS[job.method].config(profile, job).steps
+    units = budget_units(profile, job)
+    rate = jobgraph.rates(units=units).get(job.method, builtin_rate(profile, job))
+    return rate * units / LEARNERS[job.method].config(profile, job).steps
 
 
 _LOADED: dict[str, Any] = {}

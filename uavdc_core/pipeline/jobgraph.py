@@ -39,7 +39,7 @@ from .. import cache
 from . import registry as reg
 from ..profiles import Profile, load_profile
 
-__all__ = ["Node", "graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys", "numbers",
+__all__ = ["Node", "graph", "plan", "format_plan", "run", "rates", "RATE_SCALE", "EXECUTORS", "referenced_keys", "numbers",
            "wall_estimate", "duration_words", "estimate_line", "default_workers", "Work", "RATES_FILE", "record_rate", "run_order"]
 
 EXECUTORS = ("local", "ray")
@@ -117,7 +117,7 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
             agent = add(profile, reg.Job(job.dataset, seed), ("optimal",), ("last",))
             agent.collects.setdefault(node.dataset, profile)
             node.deps.add(agent.key)
-    measured = rates()
+    measured = _rate_rows(None, None)
     for node in nodes.values():
         node.cached = node.is_cached()
         node.trained = node.cached or cache.lookup_key(node.key) is not None
@@ -129,31 +129,55 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
 
 
 # -- costs ---------------------------------------------------------------------------------------
-def rates(root: Path | None = None, family: str | None = None) -> dict[str, float]:
-    """Median measured training seconds per unit of budget, by method, from the runs recorded in
-    the cache (:func:`record_rate`) on CPUs of ``family`` (default: this machine's); methods never
-    measured on that family are missing. A method's rows timed in CPU seconds (``cpu_s``) count
-    once it has any; older rows, timed by the wall clock, only until then."""
+RATE_SCALE = 10
+"""A measured rate applies to a job of at most this many times the budget units it was measured on:
+a much smaller run is dominated by its fixed costs (building the model, compiling it, the first
+evaluations), and its seconds per unit would overstate a large job's (a smoke build's rates put the
+cpu book at 2-3 times the hours its own runs take)."""
+
+
+def _rate_rows(root: Path | None, family: str | None) -> dict[str, list[tuple[float | None, float, bool]]]:
+    """The cache's measured runs on CPUs of ``family`` (default: this machine's), by method: (budget
+    units or None where the row predates them, seconds per unit, whether timed in CPU seconds)."""
     from .. import provenance
     family = provenance.cpu_family() if family is None else family
     path = (cache.cache_root() if root is None else root) / RATES_FILE
-    by_method: dict[str, tuple[list[float], list[float]]] = {}  # (CPU-timed, wall-timed)
+    rows: dict[str, list[tuple[float | None, float, bool]]] = {}
     if path.is_file():
         for line in path.read_text().splitlines():
             try:
                 r = json.loads(line)
                 if r.get("cpu_family") != family:
                     continue  # another family's speed (or a line written before families were kept)
-                rate = float(r["seconds_per_unit"])
-                by_method.setdefault(r["method"], ([], []))[0 if "cpu_s" in r else 1].append(rate)
+                units = float(r["units"]) if "units" in r else None
+                rows.setdefault(r["method"], []).append((units, float(r["seconds_per_unit"]), "cpu_s" in r))
             except (ValueError, KeyError, TypeError, AttributeError):
                 continue  # a line cut by a killed writer
-    return {m: statistics.median(cpu or wall) for m, (cpu, wall) in by_method.items()}
+    return rows
 
 
-def _seconds(node: Node, measured: dict[str, float]) -> float:
-    rate = measured.get(node.method) or reg.builtin_rate(node.profile, node.job)
-    return rate * reg.budget_units(node.profile, node.job)
+def _median_rate(rows: list[tuple[float | None, float, bool]], units: float | None) -> float | None:
+    """The median rate of ``rows`` that apply to a job of ``units`` (:data:`RATE_SCALE`; all rows
+    where ``units`` is None); CPU-timed rows count once there are any. None where none apply."""
+    fit = [(rate, cpu) for u, rate, cpu in rows if units is None or u is None or u * RATE_SCALE >= units]
+    timed = [rate for rate, cpu in fit if cpu] or [rate for rate, _ in fit]
+    return statistics.median(timed) if timed else None
+
+
+def rates(root: Path | None = None, family: str | None = None, units: float | None = None) -> dict[str, float]:
+    """Median measured training seconds per unit of budget, by method, from the runs recorded in
+    the cache (:func:`record_rate`) on CPUs of ``family`` (default: this machine's); methods never
+    measured on that family are missing. With ``units``, only runs that apply to a job of that
+    budget count (:data:`RATE_SCALE`). A method's rows timed in CPU seconds (``cpu_s``) count once
+    it has any; older rows, timed by the wall clock, only until then."""
+    out = {m: _median_rate(rows, units) for m, rows in _rate_rows(root, family).items()}
+    return {m: r for m, r in out.items() if r is not None}
+
+
+def _seconds(node: Node, measured: dict[str, list[tuple[float | None, float, bool]]]) -> float:
+    units = reg.budget_units(node.profile, node.job)
+    rate = _median_rate(measured.get(node.method, []), units) or reg.builtin_rate(node.profile, node.job)
+    return rate * units
 
 
 def record_rate(node: Node) -> None:
@@ -168,7 +192,7 @@ def record_rate(node: Node) -> None:
     from .. import provenance
     units = max(1, reg.budget_units(node.profile, node.job))
     row = {"method": node.method, "key": node.key, "cpu_family": provenance.cpu_family(),
-           "wall_s": float(record["wall_s"])}
+           "wall_s": float(record["wall_s"]), "units": units}
     if "cpu_s" in record:
         row |= {"cpu_s": float(record["cpu_s"]), "seconds_per_unit": float(record["cpu_s"]) / units}
     else:
