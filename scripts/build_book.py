@@ -145,7 +145,7 @@ def main(argv: list[str] | None = None) -> None:
     before = entry_names()
     pages = book.load_pages(PAGES)
     workers = default_workers()
-    train_s, first, log = None, [], []
+    train_s, first, log, early_s = None, [], [], 0.0
     if not args.only:
         from uavdc_core.pipeline import studies
         train_s = train_all(args.profile, studies.main_work, "the main comparison's jobs first")
@@ -154,10 +154,11 @@ def main(argv: list[str] | None = None) -> None:
             first = main_pages(pages)
             t_pages = time.perf_counter()
             log = execute(args.profile, first)
+            early_s = time.perf_counter() - t_pages  # the pages' share of the wall time: their execution, not the render
             shown = [p for p in pages if "notebook" not in p or p["output"] in first]
             render(args.profile, log, pages, BuildStats(
                 built=len(entry_names() - before), reused=len(entry_names() & before), train_s=train_s,
-                pages_s=round(time.perf_counter() - t_pages, 1), workers=workers), not args.no_html, shown)
+                pages_s=round(early_s, 1), workers=workers), not args.no_html, shown)
             print(f"[book] the main comparison's pages ({', '.join(first)}) are ready"
                   + ("" if args.no_html else f" at {ROOT / '_build' / 'html' / 'index.html'}")
                   + f"; the studies train for about {duration_words(left)} more", flush=True)
@@ -166,7 +167,7 @@ def main(argv: list[str] | None = None) -> None:
     rest = [p for p in (args.only or book.executed_pages(pages)) if p not in first]
     order = book.executed_pages(pages)
     log = sorted(log + (execute(args.profile, rest) if rest else []), key=lambda r: order.index(r["page"]))
-    pages_s = round(time.perf_counter() - t_pages, 1)
+    pages_s = round(early_s + time.perf_counter() - t_pages, 1)
     after = entry_names()
     stats = BuildStats(built=len(after - before), reused=len(after & before), train_s=train_s, pages_s=pages_s,
                        workers=workers)

@@ -2,6 +2,7 @@
 is part of a job's key and of every results file, and results of two families are never mixed."""
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -95,10 +96,11 @@ def test_results_files_record_family_and_precision_and_are_not_mixed(tmp_path, m
     other = Page(x=2.0).save(prof, "07_lora_rank")
     results = Results(prof.results_name)
     assert results[Page, "03_offline_comparison"].x == 1.0 and results[Page, "07_lora_rank"].x == 2.0
-    other.write_text(json.dumps(json.loads(other.read_text()) | {"cpu_family": "AVX2"}))
+    elsewhere = "AVX2" if provenance.cpu_family() != "AVX2" else "AVX512+AMX"  # a family other than this machine's
+    other.write_text(json.dumps(json.loads(other.read_text()) | {"cpu_family": elsewhere}))
     mixed = Results(prof.results_name)
     mixed.get(Page, "03_offline_comparison")
-    with pytest.raises(StaleResults, match="07_lora_rank was written with CPU family AVX2"):
+    with pytest.raises(StaleResults, match=f"07_lora_rank was written with CPU family {re.escape(elsewhere)}"):
         mixed.get(Page, "07_lora_rank")
 
 

@@ -30,7 +30,6 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 import json
 import os
-import statistics
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable
@@ -38,12 +37,12 @@ from typing import Any, Callable, Iterable
 from .. import cache
 from . import registry as reg
 from ..profiles import Profile, load_profile
+from .rates import RATE_SCALE, RATES_FILE, median_rate, rate_rows, rates, record_rate  # noqa: F401  (named here too)
 
 __all__ = ["Node", "graph", "plan", "format_plan", "run", "rates", "RATE_SCALE", "EXECUTORS", "referenced_keys", "numbers",
            "wall_estimate", "duration_words", "estimate_line", "default_workers", "Work", "RATES_FILE", "record_rate", "run_order"]
 
 EXECUTORS = ("local", "ray")
-RATES_FILE = ".rates.jsonl"
 """Per-job measured training seconds per unit of budget, appended by the driver (cache root)."""
 Work = Callable[..., Any]
 """A worker task, ``work(profile, job, evals, collects)``: train the job, run its evaluations and
@@ -117,7 +116,7 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
             agent = add(profile, reg.Job(job.dataset, seed), ("optimal",), ("last",))
             agent.collects.setdefault(node.dataset, profile)
             node.deps.add(agent.key)
-    measured = _rate_rows(None, None)
+    measured = rate_rows(None, None)
     for node in nodes.values():
         node.cached = node.is_cached()
         node.trained = node.cached or cache.lookup_key(node.key) is not None
@@ -129,76 +128,12 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
 
 
 # -- costs ---------------------------------------------------------------------------------------
-RATE_SCALE = 10
-"""A measured rate applies to a job of at most this many times the budget units it was measured on:
-a much smaller run is dominated by its fixed costs (building the model, compiling it, the first
-evaluations), and its seconds per unit would overstate a large job's (a smoke build's rates put the
-cpu book at 2-3 times the hours its own runs take)."""
-
-
-def _rate_rows(root: Path | None, family: str | None) -> dict[str, list[tuple[float | None, float, bool]]]:
-    """The cache's measured runs on CPUs of ``family`` (default: this machine's), by method: (budget
-    units or None where the row predates them, seconds per unit, whether timed in CPU seconds)."""
-    from .. import provenance
-    family = provenance.cpu_family() if family is None else family
-    path = (cache.cache_root() if root is None else root) / RATES_FILE
-    rows: dict[str, list[tuple[float | None, float, bool]]] = {}
-    if path.is_file():
-        for line in path.read_text().splitlines():
-            try:
-                r = json.loads(line)
-                if r.get("cpu_family") != family:
-                    continue  # another family's speed (or a line written before families were kept)
-                units = float(r["units"]) if "units" in r else None
-                rows.setdefault(r["method"], []).append((units, float(r["seconds_per_unit"]), "cpu_s" in r))
-            except (ValueError, KeyError, TypeError, AttributeError):
-                continue  # a line cut by a killed writer
-    return rows
-
-
-def _median_rate(rows: list[tuple[float | None, float, bool]], units: float | None) -> float | None:
-    """The median rate of ``rows`` that apply to a job of ``units`` (:data:`RATE_SCALE`; all rows
-    where ``units`` is None); CPU-timed rows count once there are any. None where none apply."""
-    fit = [(rate, cpu) for u, rate, cpu in rows if units is None or u is None or u * RATE_SCALE >= units]
-    timed = [rate for rate, cpu in fit if cpu] or [rate for rate, _ in fit]
-    return statistics.median(timed) if timed else None
-
-
-def rates(root: Path | None = None, family: str | None = None, units: float | None = None) -> dict[str, float]:
-    """Median measured training seconds per unit of budget, by method, from the runs recorded in
-    the cache (:func:`record_rate`) on CPUs of ``family`` (default: this machine's); methods never
-    measured on that family are missing. With ``units``, only runs that apply to a job of that
-    budget count (:data:`RATE_SCALE`). A method's rows timed in CPU seconds (``cpu_s``) count once
-    it has any; older rows, timed by the wall clock, only until then."""
-    out = {m: _median_rate(rows, units) for m, rows in _rate_rows(root, family).items()}
-    return {m: r for m, r in out.items() if r is not None}
-
-
 def _seconds(node: Node, measured: dict[str, list[tuple[float | None, float, bool]]]) -> float:
+    """A node's training seconds: its budget units at the rate measured here (:func:`~.rates.median_rate`),
+    else the built-in one."""
     units = reg.budget_units(node.profile, node.job)
-    rate = _median_rate(measured.get(node.method, []), units) or reg.builtin_rate(node.profile, node.job)
+    rate = median_rate(measured.get(node.method, []), units) or reg.builtin_rate(node.profile, node.job)
     return rate * units
-
-
-def record_rate(node: Node) -> None:
-    """Append the measured seconds per unit of a job the driver just saw trained: the CPU seconds
-    its training took in its own process (``cpu_s`` of its record), which other processes on the
-    machine do not inflate as they do its wall time. A record without them (a model trained
-    before they were kept, or on a behaviour agent found in the cache) gives its wall time."""
-    entry = cache.lookup_key(node.key)
-    if entry is None:
-        return
-    record = json.loads((entry / "record.json").read_text())
-    from .. import provenance
-    units = max(1, reg.budget_units(node.profile, node.job))
-    row = {"method": node.method, "key": node.key, "cpu_family": provenance.cpu_family(),
-           "wall_s": float(record["wall_s"]), "units": units}
-    if "cpu_s" in record:
-        row |= {"cpu_s": float(record["cpu_s"]), "seconds_per_unit": float(record["cpu_s"]) / units}
-    else:
-        row["seconds_per_unit"] = row["wall_s"] / units
-    with open(cache.cache_root() / RATES_FILE, "a") as f:  # one short line: an atomic append
-        f.write(json.dumps(row) + "\n")
 
 
 # -- the plan ------------------------------------------------------------------------------------

@@ -153,6 +153,7 @@ def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
     names = lambda o: ", ".join(LABELS.get(m, m) for m, x in side.items() if x == o) or "none"  # noqa: E731
     rows.append(ClaimRow("Learned methods against the random policy", "–",
                          f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {fmt(rnd)})",
-                         MEASURED, "below the random policy, a method has not learned to fly at this profile's budget",
+                         MEASURED, "a method below the random policy has not learned to fly at this profile's budget"
+                         if -1 in side.values() else "no method lies below the random policy",
                          "03_offline_comparison"))
     return rows

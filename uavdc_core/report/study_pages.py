@@ -132,8 +132,10 @@ def gains_table(s: SystemSettings) -> Table:
         return {"the paper, largest (%)": paper_gain, "ours − the paper (points)": g - paper_gain} if table_i else {}
     return Table({f"{s.symbol} = {v:g}": {"ours (%)": g, **versus(g)} for v, g in gains(s).items()}, index="setting",
                  fmt={"ours (%)": "{:.1f}", "the paper, largest (%)": "{:.1f}", "ours − the paper (points)": "{:+.1f}"},
-                 caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}"
-                         + (", beside the paper's." if table_i else "."), name=f"p04-{s.sweep}-gain")
+                 caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}: the ratio of the "
+                         "means over training seeds (the claims page judges the mean of each seed's own gain, which "
+                         "differs where the seeds do)" + (", beside the paper's." if table_i else "."),
+                 name=f"p04-{s.sweep}-gain")
 
 
 def sweep_budget_table(s: SystemSettings):

@@ -1,0 +1,81 @@
+"""How fast this machine trains: the seconds per unit of budget that each job measured, by method and
+CPU family (``$UAVDC_CACHE/.rates.jsonl``), which the plan (:mod:`.jobgraph`) prices jobs with
+before the built-in rates (:data:`~.registry.SECONDS_PER_UNIT`)."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # prices jobs; decides no result (see cache.code_version)
+
+import json
+import statistics
+from pathlib import Path
+
+from .. import cache
+from . import registry as reg
+
+__all__ = ["RATES_FILE", "RATE_SCALE", "rate_rows", "median_rate", "rates", "record_rate"]
+
+RATES_FILE = ".rates.jsonl"
+RATE_SCALE = 10
+"""A measured rate applies to a job of at most this many times the budget units it was measured on:
+a much smaller run is dominated by its fixed costs (building the model, compiling it, the first
+evaluations), and its seconds per unit would overstate a large job's (a smoke build's rates put the
+cpu book at 2-3 times the hours its own runs take)."""
+
+
+def rate_rows(root: Path | None, family: str | None) -> dict[str, list[tuple[float | None, float, bool]]]:
+    """The cache's measured runs on CPUs of ``family`` (default: this machine's), by method: (budget
+    units or None where the row predates them, seconds per unit, whether timed in CPU seconds)."""
+    from .. import provenance
+    family = provenance.cpu_family() if family is None else family
+    path = (cache.cache_root() if root is None else root) / RATES_FILE
+    rows: dict[str, list[tuple[float | None, float, bool]]] = {}
+    if path.is_file():
+        for line in path.read_text().splitlines():
+            try:
+                r = json.loads(line)
+                if r.get("cpu_family") != family:
+                    continue  # another family's speed (or a line written before families were kept)
+                units = float(r["units"]) if "units" in r else None
+                rows.setdefault(r["method"], []).append((units, float(r["seconds_per_unit"]), "cpu_s" in r))
+            except (ValueError, KeyError, TypeError, AttributeError):
+                continue  # a line cut by a killed writer
+    return rows
+
+
+def median_rate(rows: list[tuple[float | None, float, bool]], units: float | None) -> float | None:
+    """The median rate of ``rows`` that apply to a job of ``units`` (:data:`RATE_SCALE`; all rows
+    where ``units`` is None); CPU-timed rows count once there are any. None where none apply."""
+    fit = [(rate, cpu) for u, rate, cpu in rows if units is None or u is None or u * RATE_SCALE >= units]
+    timed = [rate for rate, cpu in fit if cpu] or [rate for rate, _ in fit]
+    return statistics.median(timed) if timed else None
+
+
+def rates(root: Path | None = None, family: str | None = None, units: float | None = None) -> dict[str, float]:
+    """Median measured training seconds per unit of budget, by method, from the runs recorded in
+    the cache (:func:`record_rate`) on CPUs of ``family`` (default: this machine's); methods never
+    measured on that family are missing. With ``units``, only runs that apply to a job of that
+    budget count (:data:`RATE_SCALE`). A method's rows timed in CPU seconds (``cpu_s``) count once
+    it has any; older rows, timed by the wall clock, only until then."""
+    out = {m: median_rate(rows, units) for m, rows in rate_rows(root, family).items()}
+    return {m: r for m, r in out.items() if r is not None}
+
+
+def record_rate(node) -> None:
+    """Append the measured seconds per unit of a job (a :class:`~.jobgraph.Node`) the driver just saw
+    trained: the CPU seconds its training took in its own process (``cpu_s`` of its record), which
+    other processes on the machine do not inflate as they do its wall time. A record without them (a model trained
+    before they were kept, or on a behaviour agent found in the cache) gives its wall time."""
+    entry = cache.lookup_key(node.key)
+    if entry is None:
+        return
+    record = json.loads((entry / "record.json").read_text())
+    from .. import provenance
+    units = max(1, reg.budget_units(node.profile, node.job))
+    row = {"method": node.method, "key": node.key, "cpu_family": provenance.cpu_family(),
+           "wall_s": float(record["wall_s"]), "units": units}
+    if "cpu_s" in record:
+        row |= {"cpu_s": float(record["cpu_s"]), "seconds_per_unit": float(record["cpu_s"]) / units}
+    else:
+        row["seconds_per_unit"] = row["wall_s"] / units
+    with open(cache.cache_root() / RATES_FILE, "a") as f:  # one short line: an atomic append
+        f.write(json.dumps(row) + "\n")
