@@ -34,6 +34,12 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
     assert gain < 0 and f"**{abs(gain):.1f} % below** remaining-data-aware" in text
     assert "**level with** random (+0.000 MB/J" in text
+    assert "per seed -9.09 %, -9.09 %" in text and "differ in sign" not in text  # both seeds below: the means agree
+    # one seed above, one below: the mean difference is positive (+0.0025 MB/J), the mean gain negative (-2.4 %)
+    study.__dict__["table_i"] = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])
+    study.__dict__.pop("paired_table_i", None)
+    text = p06.table_i_text(study).markdown
+    assert "the mean difference and the mean gain differ in sign: the seeds disagree" in text
 
 
 def test_the_sweeps_range_is_said_with_its_sign(study):

@@ -124,10 +124,14 @@ def table_i_text(s: SchedulerStudy) -> Text:
         g = paired[sch]["gain_pct"]
         if not g:
             continue
-        size = abs(g["mean"])
+        size, d = abs(g["mean"]), paired[sch]["difference"]["mean"]
         where = "level with" if round(size, 1) == 0 else f"{size:.1f} % {'below' if g['mean'] < 0 else 'above'}"
-        parts.append(f"**{where}** {NAMES[sch]} ({paired[sch]['difference']['mean']:+.3f} MB/J, "
-                     f"95 % interval {g['low']:+.1f} to {g['high']:+.1f} %)")
+        # the mean of the differences and the mean of the per-seed gains can differ in sign where the seeds disagree
+        split = round(size, 1) != 0 and round(d, 3) != 0 and np.sign(d) != np.sign(g["mean"])
+        parts.append(f"**{where}** {NAMES[sch]} ({d:+.3f} MB/J, 95 % interval {g['low']:+.1f} to {g['high']:+.1f} %; "
+                     f"per seed {', '.join(f'{v:+.2f} %' for v in g['values'])}"
+                     + ("; the mean difference and the mean gain differ in sign: the seeds disagree" if split else "")
+                     + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
             settled.append(NAMES[sch])
     n = len(s.table_i["optimal"]["llm_crdt"]["values"])
