@@ -257,7 +257,7 @@ def critic_greedy(profile, seed: int, spreads=GREEDY_SPREADS, episodes: int = GR
     from .. import cache
     from . import experiments as ex
     from ..learn.agents import train_behaviour
-    from ..learn.crdt import CriticGreedyController, DTController, TrainedDT
+    from ..learn.crdt import UNIFORM, CriticGreedyController, DTController, TrainedDT
     from ..sim.evaluation import evaluate, fixed_threads, make_env
 
     ev = profile.evaluation
@@ -273,6 +273,9 @@ def critic_greedy(profile, seed: int, spreads=GREEDY_SPREADS, episodes: int = GR
             for base in GREEDY_BASES:
                 out[base] = {}
                 for spread in spreads:
+                    if spread == UNIFORM and base != GREEDY_BASES[0]:  # uniform draws ignore the base: one flight
+                        out[base][str(spread)] = out[GREEDY_BASES[0]][str(spread)]
+                        continue
                     policy = (DTController(model.model, model.cfg.context_len, model.default_target_return,
                                            model.cfg.precision) if base == "dt" else agent.model)
                     ctrl = CriticGreedyController(model, policy, spread, n_candidates, seed=seed)

@@ -31,7 +31,8 @@ def book_keys(profile: str | Profile) -> set[str]:
     evaluations its pages add beyond the graph (page 03's Q-guided inference and critic-greedy probe)."""
     from ..profiles import load_profile
     from .critic import greedy_keys, q_guided_keys
-    return referenced_keys(book_graph(profile)) | q_guided_keys(load_profile(profile)) | greedy_keys(load_profile(profile))
+    prof = load_profile(profile)
+    return referenced_keys(book_graph(prof)) | q_guided_keys(prof) | greedy_keys(prof)
 
 
 def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = None, address: str | None = None,

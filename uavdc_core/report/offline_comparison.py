@@ -331,10 +331,13 @@ def greedy_table(c: MainComparison) -> Table:
     g = c.greedy
     return Table({f"{_spread_words(sp)}, around the {_BASE_NAMES[base]}": {"per seed (MB/J)": _per_seed(g["minus_base"][base][sp]),
                                                    "mean ± 95 % CI (MB/J)": pages.fmt_ci(g["minus_base"][base][sp], sign=True)}
-                  for base in g["minus_base"] for sp in g["spreads"][1:]}, index="candidates, base",
+                  for base in g["minus_base"] for sp in g["spreads"][1:]
+                  if sp != "uniform" or base == next(iter(g["minus_base"]))},  # uniform draws ignore the base: one flight
+                 index="candidates, base",
                  caption="The critics' choice minus the action it starts from (spread 0), paired by training seed on "
                          "the same validation episodes: above zero where the critics' ranking improves on the base, "
-                         "below where it extrapolates (base: the SAC agent, or LLM-CRDT's own DT).", name="p03-greedy")
+                         "below where it extrapolates (base: the SAC agent, or LLM-CRDT's own DT; uniform candidates "
+                         "ignore the base, so they fly once, against the SAC agent).", name="p03-greedy")
 
 
 def greedy_text(c: MainComparison) -> Text:
