@@ -116,13 +116,14 @@ def main_pages(pages: list[dict]) -> list[str]:
 
 
 def render(profile: str, log: list[dict], pages: list[dict], stats, html: bool,
-           shown: list[dict] | None = None) -> None:
+           shown: list[dict] | None = None, early: str | None = None) -> None:
     """Everything the build writes besides the executed pages, then the HTML of the ``shown`` pages
-    (default: all ``pages``, book/pages.yml's)."""
+    (default: all ``pages``, book/pages.yml's); ``early``: what still trains, for the landing page's
+    banner of an early render."""
     write_reproducibility(log, profile, pages, ROOT, GENERATED, stats)
     book.write_verdicts(profile, GENERATED)
     forest.write_forest(profile, GENERATED)
-    book.write_intro(ROOT, profile, pages, GENERATED, stats.workers)
+    book.write_intro(ROOT, profile, pages, GENERATED, stats.workers, early=early)
     book.write_page_verdicts(profile, pages, GENERATED)
     book.write_toc(ROOT, shown or pages)
     if html:
@@ -131,7 +132,7 @@ def render(profile: str, log: list[dict], pages: list[dict], stats, html: bool,
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--profile", default="cpu", help="smoke, cpu, paper, or a path to a profile YAML")
+    ap.add_argument("--profile", default="cpu", help="smoke, cpu, full, paper, or a path to a profile YAML")
     ap.add_argument("--only", nargs="*", help="execute only these pages (by output name)")
     ap.add_argument("--no-html", action="store_true", help="execute the pages but do not render")
     args = ap.parse_args(argv)
@@ -156,9 +157,13 @@ def main(argv: list[str] | None = None) -> None:
             log = execute(args.profile, first)
             early_s = time.perf_counter() - t_pages  # the pages' share of the wall time: their execution, not the render
             shown = [p for p in pages if "notebook" not in p or p["output"] in first]
+            studies_first = next(p["output"] for p in pages if "notebook" in p and p["output"] not in first)
+            n = book.chapter_numbers(pages)  # plain numbers: links to pages not built yet would not resolve
+            early = (f"the studies and the claims (chapters {n[studies_first]}–{n[book.CLAIMS_PAGE]} of the whole "
+                     f"book) are not in it yet: they train for about {duration_words(left)} more")
             render(args.profile, log, pages, BuildStats(
                 built=len(entry_names() - before), reused=len(entry_names() & before), train_s=train_s,
-                pages_s=round(early_s, 1), workers=workers), not args.no_html, shown)
+                pages_s=round(early_s, 1), workers=workers), not args.no_html, shown, early)
             print(f"[book] the main comparison's pages ({', '.join(first)}) are ready"
                   + ("" if args.no_html else f" at {ROOT / '_build' / 'html' / 'index.html'}")
                   + f"; the studies train for about {duration_words(left)} more", flush=True)

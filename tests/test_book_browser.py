@@ -944,12 +944,14 @@ def test_the_rules_table_check_catches_what_it_looks_for(tmp_path):
 
 def test_the_row_page_check_catches_what_it_looks_for(tmp_path):
     """Issue 32, class 9: a claims row that links to another page than the claims page places it on,
-    or whose note judges the sweep of another page, fails; the sweeps it shows "not judged here" do not."""
+    or whose note judges the sweep of another page, fails; the sweeps it shows "for comparison, not
+    judged by this row" do not."""
     found = page_reader(tmp_path)
     abstract = "LLM-CRDT up to 36.7 % more efficient than DT (the abstract)"
     claims = {"rows": [{"claim": abstract, "page": "04_system_settings_omega_max"}]}
     ours = ("the azimuth sweep (paper Fig. 5 (c)), LLM-CRDT over DT per seed: from +47.5 % (ω_max = 0.8) to +194.0 % "
-            "(ω_max = 1.0); the device-count sweep (paper Fig. 5 (a)) (not judged here): from +194.0 % (N = 20) to "
+            "(ω_max = 1.0); the device-count sweep (paper Fig. 5 (a)) (for comparison, not judged by this row): from "
+            "+194.0 % (N = 20) to "
             "+215.1 % (N = 10)")
     note = "not at plateau (the {} sweep (paper Fig. 5 ({}))): LLM-CRDT, DT"
     row = lambda href, sweep, panel: (abstract, href, "36.7 %", ours, "not tested",  # noqa: E731

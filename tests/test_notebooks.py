@@ -103,6 +103,23 @@ def test_the_toc_is_written_from_pages_yml(tmp_path):
         book.load_pages(bad)
 
 
+
+def test_every_page_names_every_built_in_profile_it_takes():
+    """The reproducibility page lists each notebook's parameters from its parameters cell: a profile
+    parameter whose comment leaves a built-in profile out (it once read "smoke, cpu, paper") fails."""
+    from uavdc_core.profiles import PROFILE_NAMES
+    from uavdc_core.report.reproducibility import notebook_parameters
+
+    checked = 0
+    for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        for name, _, what in notebook_parameters(nb):
+            if name == "profile":
+                checked += 1
+                missing = [p for p in PROFILE_NAMES if not re.search(rf"\b{p}\b", what)]
+                assert not missing, f"{nb.name}: its profile parameter's comment omits {missing}: {what!r}"
+    assert checked >= 8
+    assert set(PROFILE_NAMES) >= {"smoke", "cpu", "full", "paper"}
+
 def test_every_toc_page_has_html_with_its_figures(smoke_book):
     root = smoke_book[0]
     toc = yaml.safe_load((root / "_toc.yml").read_text())

@@ -92,3 +92,20 @@ def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
     for sp in spreads[1:]:
         greedy["minus_base"]["behaviour"][sp] = d(0.1)
     assert "holds at every spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
+
+
+def test_an_early_renders_landing_page_says_what_is_still_training(tmp_path, monkeypatch):
+    """While the studies train, the landing page of the early render says so under its title; the
+    final render has no such banner."""
+    from pathlib import Path
+
+    from uavdc_core.report import book
+
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path / "results"))   # no results: every page not run yet
+    root = Path(__file__).resolve().parents[1]
+    pages = book.load_pages(root / "book" / "pages.yml")
+    early = book.write_intro(root, "smoke", pages, tmp_path, early="the studies train for about 2 h more").read_text()
+    title, _, rest = early.partition("\n")
+    assert title.startswith("# ") and rest.lstrip().startswith("```{warning}\nAn early render: the studies train")
+    final = book.write_intro(root, "smoke", pages, tmp_path).read_text()
+    assert "An early render" not in final and final.partition("\n")[0] == title

@@ -77,3 +77,27 @@ def test_contention_counts_the_slots_of_every_flight():
         studies.rb_contention("smoke", flown_by="dt")
     rb = studies.rb_contention("smoke")
     assert rb["slots"] > 0 and 0 <= rb["share_contended"] <= 1 and rb["max_covered"] >= rb["mean_covered"]
+
+
+def test_a_baseline_ahead_of_algorithm_1_is_explained_only_where_one_is(study):
+    """Algorithm 1 is each slot's optimum, not the episode's: the page says why a baseline can come
+    out ahead where one does (here remaining-data-aware, 9 % above), and says nothing where none does."""
+    text = p06.table_i_text(study).markdown
+    assert "Where a baseline comes out ahead (LLM-CRDT flying, remaining-data-aware" in text
+    assert "does not look ahead" in text
+    study.__dict__["table_i"] = _point([0.22, 0.33], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
+    study.__dict__.pop("paired_table_i", None)
+    assert not p06.myopia_words(study) and "look ahead" not in p06.table_i_text(study).markdown
+
+
+def test_page_06_gives_the_systems_values_once(study):
+    """The page's system caveat, with every value beside Table I's, is said once (it was repeated 9
+    times); the other mentions use its short name."""
+    from uavdc_core.report import pages
+    long = pages.system_words(study.profile.system)
+    assert long.startswith("this build's system, not Table I's (")
+    assert long in p06.models_text(study).markdown
+    for text in (p06.table_i_text(study), p06.contention_text(study), p06.twin_baselines_text(study),
+                 p06.best_gain_text(study)):
+        assert long not in text.markdown
+    assert "at Table I," not in p06.gain_table(study).caption

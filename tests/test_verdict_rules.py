@@ -162,7 +162,8 @@ def test_the_abstract_row_is_judged_on_the_azimuth_sweep_alone(tmp_path, monkeyp
              "04_system_settings_n_devices": _sweep({"10": ([0.5, 0.5, 0.5], [1.0, 1.0, 1.0])}, plateau=False)}
     row = _rows(tmp_path, monkeypatch, pages)[ABSTRACT]
     assert row.verdict == HELD, row                        # the device-count sweep's plateau does not decide it
-    assert row.ours.startswith("the azimuth sweep") and "the device-count sweep (paper Fig. 5 (a)) (not judged here)" in row.ours
+    assert row.ours.startswith("the azimuth sweep")
+    assert "the device-count sweep (paper Fig. 5 (a)) (for comparison, not judged by this row)" in row.ours
     assert "the paper's 36.7 % lies" in row.ours and "at ω_max = 0.8" in row.ours
     pages["04_system_settings_omega_max"] = _sweep(good, plateau=False)
     row = _rows(tmp_path, monkeypatch, pages)[ABSTRACT]
@@ -252,3 +253,37 @@ def test_the_forest_and_the_claims_page_pick_the_same_up_to_point(tmp_path, monk
     assert f"at ω_max = {best}" in rows[ABSTRACT].ours
     forest = next(f for f in forest_rows("syn") if f.claim == ABSTRACT)
     assert forest.where == f"ω_max = {best}" and forest.ours["mean"] == pytest.approx(gains[best]["mean"])
+
+
+# -- "than the benchmarks": the D_max row -----------------------------------------------------------
+def test_a_gain_than_the_benchmarks_is_measured_against_the_strongest_at_each_point(tmp_path, monkeypatch):
+    """Section V-A gives the D_max sweep's 25 % "than the benchmarks": the row judges LLM-CRDT
+    against the strongest other method at each point, not against DT (which it beats by far more)."""
+    claim = "LLM-CRDT over the benchmarks across maximum data amounts"
+    sweep = _sweep({"10": ([1.5, 1.52, 1.48], [1.0, 1.01, 0.99]), "30": ([1.6, 1.62, 1.58], [1.0, 1.0, 1.0])})
+    sweep["methods"]["sac"] = {"10": seeds(1.45, 1.47, 1.43), "30": seeds(1.0, 1.0, 1.0)}   # strong at D_max = 10 only
+    sweep["budget_check"]["sac"] = {"at_plateau": True}
+    row = _rows(tmp_path, monkeypatch, {"04_system_settings_d_max": sweep})[claim]
+    assert "LLM-CRDT over the strongest benchmark at each point (SAC at D_max = 10, DT at D_max = 30)" in row.ours
+    small = rules.seed_gain(sweep["methods"]["llm_crdt"]["10"], sweep["methods"]["sac"]["10"])
+    assert f"{small['mean']:+.1f} % (D_max = 10)".replace("-", "−") in row.ours      # about +3.4 %, not +50 %
+    sweep["budget_check"]["sac"] = {"at_plateau": False}    # the strongest benchmark must be at plateau too
+    row = _rows(tmp_path, monkeypatch, {"04_system_settings_d_max": sweep})[claim]
+    assert row.verdict == NOT_TESTED and "SAC" in row.note
+
+
+def test_the_lora_row_names_small_ranks_below_r0_on_every_seed(tmp_path, monkeypatch):
+    """A verdict read on the best small rank alone left unsaid that r = 4 lies below r = 0 on both
+    seeds (reader review); a rank below on only some seeds is not named."""
+    claim = "A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16"
+    page = {"efficiency": {"0": seeds(1.0, 1.1, 0.9), "4": seeds(0.8, 1.0, 0.7), "8": seeds(0.9, 1.2, 1.0),
+                           "16": seeds(1.9, 2.2, 1.8), "full": seeds(1.5, 1.6, 1.4)},
+            "budget_check": {"llm_crdt": {"at_plateau": True}}, "profile_sections": {"system": {}}}
+    row = _rows(tmp_path, monkeypatch, {"07_lora_rank": page})[claim]
+    assert "r = 4 lies below r = 0 on every seed (3 of 3)" in row.note and "r = 8" not in row.note
+
+
+def test_the_rules_table_says_what_a_demonstration_and_than_the_benchmarks_mean():
+    rows = rules.rules_rows()
+    assert "studies.demonstrations" in rows["“the study is a demonstration”"]["meaning"]
+    assert "strongest other method" in rows["“than the benchmarks”"]["meaning"]

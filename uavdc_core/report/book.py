@@ -422,9 +422,16 @@ def fill_intro(template: str, facts: dict[str, str], pages: list[dict]) -> str:
     return _PLACEHOLDER.sub(one, template)
 
 
-def write_intro(root: Path, profile: str, pages: list[dict], out_dir: Path, workers: int = 2) -> Path:
-    """``out_dir``/intro.md: :data:`INTRO_TEMPLATE` filled with this build's facts (:func:`intro_facts`)."""
+def write_intro(root: Path, profile: str, pages: list[dict], out_dir: Path, workers: int = 2,
+                early: str | None = None) -> Path:
+    """``out_dir``/intro.md: :data:`INTRO_TEMPLATE` filled with this build's facts (:func:`intro_facts`);
+    ``early``: what is still training, for a banner under the title while the build renders the main
+    comparison's pages before the studies."""
     text = fill_intro((Path(root) / INTRO_TEMPLATE).read_text(), intro_facts(profile, pages, workers), pages)
+    if early:
+        title, _, rest = text.partition("\n")
+        text = (f"{title}\n\n```{{warning}}\nAn early render: {early}. The verdicts below read only the pages "
+                "that have run; the build renders the whole book again when the studies are done.\n```\n" + rest)
     path = Path(out_dir) / f"{INTRO_PAGE}.md"
     path.write_text(text)
     return path

@@ -188,26 +188,36 @@ def _sweep_words(res: SystemSettingsResults, sweep: str, gains: dict) -> str:
     return text
 
 
-def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, ...] = ()) -> Judgement:
-    """An "up to" gain of LLM-CRDT over DT on one sweep of Fig. 5: ours is the range of the per-seed
-    gain over every point and the paper's number against our interval at our point of largest gain
-    (``context``: other sweeps whose range is shown beside it, not judged); the verdict reads every
-    point of the sweep."""
+def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, ...] = (),
+                  over: str = "dt") -> Judgement:
+    """An "up to" gain of LLM-CRDT over DT on one sweep of Fig. 5 (``over="benchmarks"``: over the
+    strongest other method at each point, where the paper says "than the benchmarks"): ours is the
+    range of the per-seed gain over every point and the paper's number against our interval at our
+    point of largest gain (``context``: other sweeps whose range is shown beside it, not judged);
+    the verdict reads every point of the sweep."""
     res = r[SystemSettingsResults, f"04_system_settings_{sweep}"]
-    gains = rules.point_gains(res.methods["llm_crdt"], res.methods["dt"], res.gain_over_dt_pct)
+    ref = res.methods["dt"] if over == "dt" else rules.strongest(res.methods, "llm_crdt")
+    crdt = res.methods["llm_crdt"]
+    ratio = {v: 100 * (crdt[v]["mean"] / ref[v]["mean"] - 1) for v in crdt if v in ref and ref[v]["mean"] > 0}
+    gains = rules.point_gains(crdt, ref, res.gain_over_dt_pct if over == "dt" else ratio)
     if not gains:
-        return Judgement.untested("–", "no sweep value has both LLM-CRDT and DT", frozenset({Gap.GRID}))
+        return Judgement.untested("–", f"no sweep value has both LLM-CRDT and {'DT' if over == 'dt' else 'a benchmark'}",
+                                  frozenset({Gap.GRID}))
     best = rules.largest(gains)
     system = (res.profile_sections or {}).get("system")
-    ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over DT per seed: {_sweep_words(res, sweep, gains)}; "
+    against = "DT" if over == "dt" else "the strongest benchmark at each point (" + ", ".join(
+        f"{_label(ref[v]['method'])} at {_SYMBOL[sweep]} = {v}" for v in sorted(gains, key=float)) + ")"
+    ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against} per seed: {_sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {_SYMBOL[sweep]} = {best}",
                                     other_system=system is not None and not pages.is_table_i(system)))
     others = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in context if s != sweep}
     for s, o in others.items():
         if o is not None:
             g = rules.point_gains(o.methods["llm_crdt"], o.methods["dt"], o.gain_over_dt_pct)
-            ours += f"; the {_SWEEP_NAME[s]} (not judged here): {rules.range_words(g, _SYMBOL[s])}" if g else ""
-    gap, gaps = budget_gap(res, ["llm_crdt", "dt"], f"the {_SWEEP_NAME[sweep]}", "sweeps")
+            ours += (f"; the {_SWEEP_NAME[s]} (for comparison, not judged by this row): "
+                     f"{rules.range_words(g, _SYMBOL[s])}") if g else ""
+    checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]
+    gap, gaps = budget_gap(res, checked, f"the {_SWEEP_NAME[sweep]}", "sweeps")
     if gap:
         return Judgement.untested(ours, gap, gaps)
     outcomes = [o for _, o in gains.values()]
@@ -232,11 +242,13 @@ def gain_over_dt_devices(r: Results) -> Judgement:
     return _gain_over_dt(r, "n_devices", _paper.GAIN_OVER_DT_PCT["n_devices"])
 
 
-@claim("LLM-CRDT over DT across maximum data amounts",
-       f"{_paper.GAIN_OVER_DT_PCT['d_max']:g} % (paper Fig. 5 (b), as a gain “than the benchmarks”)",
+@claim("LLM-CRDT over the benchmarks across maximum data amounts",
+       f"up to {_paper.GAIN_OVER_DT_PCT['d_max']:g} % (paper Fig. 5 (b), “than the benchmarks”)",
        "04_system_settings_d_max", study=True)
 def gain_over_dt_data(r: Results) -> Judgement:
-    return _gain_over_dt(r, "d_max", _paper.GAIN_OVER_DT_PCT["d_max"])
+    """Section V-A gives this gain "than the benchmarks", not over DT: it is judged against the
+    strongest other method at each point."""
+    return _gain_over_dt(r, "d_max", _paper.GAIN_OVER_DT_PCT["d_max"], over="benchmarks")
 
 
 @claim("LLM-CRDT over DT across heights", f"{_paper.GAIN_OVER_DT_PCT['height']:g} % (paper Fig. 5 (d))",
@@ -407,8 +419,10 @@ def lora(r: Results) -> Judgement:
     outcomes = [rules.outcome(e[best], e["0"]), rules.outcome(e[best], e["full"])]
     beyond = [e[k]["mean"] for k in small if int(k) > 16]
     little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < _MARGIN_PCT
+    below = rules.below_on_every_seed(e, small, "0")
     return Judgement(ours, NOT_HELD if little is False else verdict(outcomes),
             f"best small rank: r = {best}, against r = 0 and full fine-tuning: {_tally(outcomes, 'comparisons')}; "
+            + (f"{below}; " if below else "")
             + (f"judged on its first half only: {no_grid}" if little is None else
                f"{'less than' if little else 'as much as or more than'} {_MARGIN_PCT:g} % gain beyond r = 16 (the means)"),
             frozenset({Gap.GRID}) if no_grid else NO_GAPS)

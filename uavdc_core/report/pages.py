@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
-           "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_words", "backbone_words",
+           "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_name", "system_words", "backbone_words",
            "study_budget_words", "VERDICT_TAG", "budget_row", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
@@ -290,6 +290,12 @@ def is_table_i(system: Any) -> bool:
     """Whether ``system`` is the paper's (Table I): only then may a page compare its numbers with
     the paper's, or call its system Table I's."""
     return not system_differences(system)
+
+
+def system_name(system: Any) -> str:
+    """The short name of where a page's numbers were measured, for every mention after the first
+    (which gives :func:`system_words`' values)."""
+    return "Table I's system" if is_table_i(system) else "this build's system"
 
 
 def system_words(system: Any) -> str:

@@ -16,7 +16,7 @@ __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "ta
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
            "STYLE", "REFERENCE_STYLE", "SCHEDULER_STYLE", "SWEEP_AXIS", "MARKERS", "label", "legend_problems",
            "plot_schedulers", "plot_dataset_quality", "cut_words", "SCHEDULER_NAMES", "plot_scheduler_bars",
-           "system_settings_figure", "error_bars", "reference_key"]
+           "system_settings_figure", "error_bars", "reference_key", "NUDGE", "NUDGED"]
 
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*", "<", ">"]
 
@@ -335,6 +335,12 @@ def plot_method_bars(ax, summary: dict, reference: dict | None = None, paper: di
     legend_outside(ax)
 
 
+NUDGE = 0.02
+"""How far apart :func:`plot_sweep` draws the methods of a sweep along x (a share of the gap between
+its values), so that LLM-DT's line does not hide under LLM-CRDT's where the two coincide."""
+NUDGED = "The lines are nudged sideways so that methods that coincide stay visible."
+
+
 def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, ylabel: str = EFFICIENCY,
                legend: bool = True, styles: dict | None = None, dodge: float = 0.0) -> int:
     """Lines with markers over a swept value, one per series, 95 % CI error bars clipped at zero;
@@ -382,7 +388,7 @@ def plot_system_settings(axes, sweeps: dict) -> int:
     for k, (ax, (sweep, r)) in enumerate(zip(np.ravel(axes), sweeps.items())):
         reference = {"planner (full knowledge)": {v: ref["planner"] for v, ref in r["reference"].items()},
                      "efficiency ceiling": {v: ref["upper_bound"] for v, ref in r["reference"].items()}}
-        cut += plot_sweep(ax, r["methods"], SWEEP_AXIS[sweep], reference, legend=False)
+        cut += plot_sweep(ax, r["methods"], SWEEP_AXIS[sweep], reference, legend=False, dodge=NUDGE)
         ax.set_title(f"({'abcd'[k]})", loc="left")
     legend_outside(np.ravel(axes)[0], where="below", ncol=5)
     return cut
@@ -480,4 +486,4 @@ def system_settings_figure(prof):
                   "(a) the number of IoT devices $N$; (b) the maximum data amount $D_{\\max}$; (c) the maximum azimuth "
                   "angle $\\omega_{\\max}$; (d) the flight height $H$. "
                   + pages.intervals(prof, study="sweeps", what="error bars")
-                  + " Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")
+                  + " Dashed: the full-knowledge planner; dotted: the efficiency ceiling. " + NUDGED)

@@ -25,7 +25,7 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
                        compare, paired_outcome, verdict_badge)
 from .views import Table
 
-__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "seed_gain", "outcome", "point_gains", "largest",
+__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "seed_gain", "outcome", "point_gains", "strongest", "below_on_every_seed", "largest",
            "bounds", "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
 
@@ -76,6 +76,27 @@ def point_gains(a: dict[str, dict], b: dict[str, dict], page_gain: dict[str, flo
             g = {"mean": float(page_gain[v]), "ci95": float("nan")}
         out[v] = (g, outcome(a[v], b[v]))
     return out
+
+
+def strongest(methods: dict[str, dict[str, dict]], exclude: str) -> dict[str, dict]:
+    """At each point of a sweep, the summary of the strongest method other than ``exclude`` (the
+    highest mean; its name under "method"): what a gain "than the benchmarks" is measured against."""
+    points = {v for m, per in methods.items() if m != exclude for v in per}
+    out = {}
+    for v in points:
+        name = max((m for m, per in methods.items() if m != exclude and v in per), key=lambda m: methods[m][v]["mean"])
+        out[v] = {**methods[name][v], "method": name}
+    return out
+
+
+def below_on_every_seed(e: dict[str, dict], keys: list[str], ref: str) -> str:
+    """The points of ``keys`` that lie below ``ref`` on every training seed (paired by seed), which a
+    verdict on the best point alone would leave unsaid: "r = 4 lies below r = 0 on every seed (2 of 2)"."""
+    rv = np.asarray(e[ref].get("values") or [], float)
+    out = [k for k in keys if rv.size > 1 and np.shape(e[k].get("values") or []) == rv.shape
+           and (np.asarray(e[k]["values"], float) < rv).all()]
+    return ", ".join(f"r = {k}" for k in out) + (f" lie{'s' * (len(out) == 1)} below r = {ref} on every seed "
+                                                  f"({rv.size} of {rv.size})" if out else "")
 
 
 def largest(gains: dict[str, tuple[dict, int]]) -> str:
@@ -205,6 +226,13 @@ def rules_rows() -> dict[str, dict[str, str]]:
         "an “up to” row": "gives the range of our gain over every point of its sweep, the smallest and the largest, "
                           "negative points included",
         **_plateau_rows(),
+        "“the study is a demonstration”": "a study the profile names in `studies.demonstrations` runs at "
+                                          "`studies.overrides`' smaller budgets, on `studies.demonstration_seeds`, "
+                                          "with no budget check: its page shows how the figure is made, and its "
+                                          "claims read not tested, with the profile that would judge them",
+        "“than the benchmarks”": "where the paper gives a gain over “the benchmarks” instead of over one method, it is "
+                                 "measured against the strongest other method at each point (the highest mean), "
+                                 "seed by seed",
         "Remark 1": f"held when the LP's and the Hungarian algorithm's optimal values agree to {REMARK1_TOLERANCE_MB:.1e} MB "
                     "(the square root of float64's machine epsilon) on every instance page 01 solved",
     }

@@ -18,7 +18,7 @@ from .views import Figure, Table, Text
 from ..pipeline import studies
 
 __all__ = ["SchedulerStudy", "scheduler_study", "models_text", "table_i_figure", "table_i_gain_pct", "table_i_table",
-           "table_i_text", "contention_text", "proxy_matchings_agree", "twin_baselines", "twin_baselines_text",
+           "table_i_text", "myopia_words", "contention_text", "proxy_matchings_agree", "twin_baselines", "twin_baselines_text",
            "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table", "gain_ranges",
            "best_gain_text", "results"]
 BASELINES = ("random", "data_aware", "gain_aware")
@@ -41,7 +41,8 @@ class SchedulerStudy:
 
     @property
     def system(self) -> str:
-        return pages.system_words(self.profile.system)  # "Table I's system" only where it is
+        """The system's short name: the page gives its values once, in :func:`models_text`."""
+        return pages.system_name(self.profile.system)  # "Table I's system" only where it is
 
     @cached_property
     def table_i(self) -> dict[str, dict[str, dict[str, Any]]]:
@@ -74,7 +75,7 @@ def scheduler_study(prof, values: list | None = None) -> SchedulerStudy:
 
 def models_text(s: SchedulerStudy) -> Text:
     seeds = list(s.profile.evaluation.train_seeds)
-    return Text(f"The main comparison's system here: {s.system}. Its {len(seeds)} LLM-CRDT model{'s' * (len(seeds) > 1)} "
+    return Text(f"The main comparison's system here: {pages.system_words(s.profile.system)}. Its {len(seeds)} LLM-CRDT model{'s' * (len(seeds) > 1)} "
                 f"(training seed{'s' * (len(seeds) > 1)} {', '.join(map(str, seeds))}), and the planner, each flown under "
                 "the four schedulers.")
 
@@ -139,7 +140,23 @@ def table_i_text(s: SchedulerStudy) -> Text:
             f"No interval excludes zero: with {n} training seed{'s' * (n > 1)}, the sign of none of these gaps "
             "is settled.")
     return Text(f"At {s.system}, with LLM-CRDT flying, Algorithm 1 lies " + ", ".join(parts)
-                + f" (the paired means of {{numref}}`tbl-p06-table-i`). {sign}")
+                + f" (the paired means of {{numref}}`tbl-p06-table-i`). {sign}" + myopia_words(s))
+
+
+def myopia_words(s: SchedulerStudy) -> str:
+    """Why a baseline can beat Algorithm 1 over an episode, said only where one does (a mean gain
+    below zero, for either flier): the LP optimises each slot on its own."""
+    losing = [(ctrl, sch) for ctrl, per in s.paired_table_i.items() for sch, g in per.items()
+              if g["gain_pct"] and g["gain_pct"]["mean"] < 0]
+    if not losing:
+        return ""
+    from .plotting import SCHEDULER_NAMES as NAMES
+    who = "; ".join(f"{'LLM-CRDT' if c == 'llm_crdt' else 'the planner'} flying, {NAMES[sch]}" for c, sch in losing)
+    return (f" Where a baseline comes out ahead ({who}), it does so over the episode, not in a slot: Algorithm 1 uploads "
+            "the most data each slot allows (problem (15) of Section III-A, for that slot alone), but it does not look ahead. A "
+            "device it serves now may be covered again later, while one left waiting may not be, and the energy "
+            "efficiency sums over the slots, so a scheduler that drains the fullest devices first can upload more "
+            "over the episode than the slot-by-slot optimum.")
 
 
 def contention_text(s: SchedulerStudy) -> Text:
@@ -253,7 +270,7 @@ def gain_table(s: SchedulerStudy) -> Table:
     return Table({f"{s.symbol} = {v:g}": {f"over {NAMES[sch]}": g for sch, g in per.items()}
                   for v, per in gains(s).items()}, index="setting", fmt="{:+.1f}",
                  caption="The gain of Algorithm 1 over each baseline scheduler, LLM-CRDT flying (%): the ratio of the "
-                         "means over training seeds (at Table I, {numref}`tbl-p06-table-i` gives the mean of the "
+                         "means over training seeds (for the main comparison's system, {numref}`tbl-p06-table-i` gives the mean of the "
                          "per-seed ratios, paired).", name="p06-gain")
 
 
@@ -272,8 +289,10 @@ def best_gain_text(s: SchedulerStudy) -> Text:
         return "below it at every value" if hi < 0 else ("above it at every value" if lo > 0 else "on both sides of it")
     ranges = "; ".join(f"over {NAMES[sch]} {lo:+.1f} to {hi:+.1f} % ({side(lo, hi)})"
                        for sch, (lo, hi) in gain_ranges(s).items())
+    n = len(studies.study_seeds(s.profile, "schedulers"))
     return Text(f"Across {s.symbol} ({', '.join(f'{v:g}' for v in s.values)}), with LLM-CRDT flying, Algorithm 1's gain "
-                f"({{numref}}`tbl-p06-gain`) is {ranges}. "
+                f"({{numref}}`tbl-p06-gain`; the ratio of the means over {n} training seed{'s' * (n > 1)}, with no "
+                f"interval, so a side is not a settled sign) is {ranges}. "
                 f"The largest gain of Algorithm 1 over a baseline scheduler: **{best:+.1f} %**"
                 + (f" (the paper's: up to {theirs:g} %; difference {best - theirs:+.1f} points)."
                    if pages.is_table_i(s.profile.system) else

@@ -11,6 +11,7 @@ from functools import cached_property
 from typing import Any
 
 from . import pages, paper
+from .plotting import NUDGE, NUDGED
 from .results import DatasetQualityResults, SystemSettingsResults
 from .views import Figure, Table, Text
 from ..pipeline import experiments as ex
@@ -85,12 +86,12 @@ def sweep_figure(s: SystemSettings) -> Figure:
     reference = {"planner (full knowledge)": {v: s.refs[v]["planner"] for v in values},
                  "efficiency ceiling": {v: s.refs[v]["upper_bound"] for v in values}}
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
-    plot_sweep(ax, points, SWEEP_AXIS[s.sweep], reference)
+    plot_sweep(ax, points, SWEEP_AXIS[s.sweep], reference, dodge=NUDGE)
     item, words = pages.REPRODUCES[s.page]
     return Figure(fig, f"p04-{s.sweep}",
                   f"Energy efficiency of the eight methods against {s.symbol} (the paper's {item}: *{words}*), at "
                   f"{', '.join(f'{v:g}' for v in values)}. {pages.intervals(prof, study='sweeps', what='error bars')} "
-                  "Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")
+                  "Dashed: the full-knowledge planner; dotted: the efficiency ceiling. " + NUDGED)
 
 
 def means_table(s: SystemSettings, part: str) -> Table:
@@ -109,13 +110,13 @@ def means_table(s: SystemSettings, part: str) -> Table:
 
 def gains_text(s: SystemSettings) -> Text:
     g = paper.GAIN_OVER_DT_PCT
-    return Text(f"The paper reports LLM-CRDT's largest gain over DT as {g['n_devices']:g} % across device counts, "
-                f"{g['d_max']:g} % (over the benchmarks) across $D_{{\\max}}$, {g['omega_max']:g} % (over the "
-                f"benchmarks) across $\\omega_{{\\max}}$ and {g['height']:g} % across heights, each with the other "
-                f"settings of its Table I. {{numref}}`tbl-p04-{s.sweep}-gain` gives ours at each value of this sweep "
-                "(ratio of means)"
+    return Text(f"The paper reports LLM-CRDT's largest gain as {g['n_devices']:g} % over DT across device counts, up "
+                f"to {g['d_max']:g} % and {g['omega_max']:g} % “than the benchmarks” across $D_{{\\max}}$ and "
+                f"$\\omega_{{\\max}}$ (Section V-A), and {g['height']:g} % over DT across heights, each with the other "
+                f"settings of its Table I. {{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this "
+                "sweep (ratio of means)"
                 + (", beside the paper's largest." if pages.is_table_i(s.profile.system) else
-                   f", not beside the paper's: ours come from {pages.system_words(s.profile.system)}, so the two "
+                   f", not beside the paper's: ours come from {pages.system_name(s.profile.system)}, so the two "
                    "gains would come from different systems."))
 
 
@@ -216,7 +217,7 @@ def quality_figure(d: DatasetStudy) -> Figure:
     return Figure(fig, "p05-quality",
                   "Effect of dataset quality (the paper's Fig. 6 (b)): DT, LLM-DT and LLM-CRDT, each in its colour, "
                   "trained on the SAC dataset (solid) and on the TD3 dataset (hatched). "
-                  f"{pages.intervals(d.profile, study='dataset', what='error bars')}")
+                  f"{pages.intervals(d.profile, study='dataset', what='error bars')} {NUDGED}")
 
 
 def quality_table(d: DatasetStudy) -> Table:
@@ -234,11 +235,11 @@ def quantity_figure(d: DatasetStudy) -> Figure:
     from .plotting import plot_sweep
     fig, ax = plt.subplots(figsize=(6, 3.8))
     plot_sweep(ax, {m: {100 * f: d.n[f][m] for f in d.fractions} for m in ex.DT_FAMILY},
-                     "share of the SAC dataset (%)")
+               "share of the SAC dataset (%)", dodge=NUDGE)
     return Figure(fig, "p05-quantity",
                   "Effect of training data quantity (the paper's Fig. 6 (c)): the three DT variants trained on "
                   f"{', '.join(f'{100 * f:.0f} %' for f in d.fractions)} of the SAC dataset's episodes. "
-                  f"{pages.intervals(d.profile, study='dataset', what='error bars')}")
+                  f"{pages.intervals(d.profile, study='dataset', what='error bars')} {NUDGED}")
 
 
 def quantity_table(d: DatasetStudy) -> Table:
