@@ -267,6 +267,10 @@ def test_a_gain_than_the_benchmarks_is_measured_against_the_strongest_at_each_po
     assert "LLM-CRDT over the strongest benchmark at each point (SAC at D_max = 10, DT at D_max = 30)" in row.ours
     small = rules.seed_gain(sweep["methods"]["llm_crdt"]["10"], sweep["methods"]["sac"]["10"])
     assert f"{small['mean']:+.1f} % (D_max = 10)".replace("-", "−") in row.ours      # about +3.4 %, not +50 %
+    from uavdc_core.report.forest import forest_rows
+    forest = next(f for f in forest_rows("syn") if f.claim == claim)     # the landing page's figure agrees
+    big = rules.seed_gain(sweep["methods"]["llm_crdt"]["30"], sweep["methods"]["dt"]["30"])
+    assert forest.where == "D_max = 30" and forest.ours["mean"] == pytest.approx(big["mean"])
     sweep["budget_check"]["sac"] = {"at_plateau": False}    # the strongest benchmark must be at plateau too
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_d_max": sweep})[claim]
     assert row.verdict == NOT_TESTED and "SAC" in row.note

@@ -196,10 +196,7 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, 
     point of largest gain (``context``: other sweeps whose range is shown beside it, not judged);
     the verdict reads every point of the sweep."""
     res = r[SystemSettingsResults, f"04_system_settings_{sweep}"]
-    ref = res.methods["dt"] if over == "dt" else rules.strongest(res.methods, "llm_crdt")
-    crdt = res.methods["llm_crdt"]
-    ratio = {v: 100 * (crdt[v]["mean"] / ref[v]["mean"] - 1) for v in crdt if v in ref and ref[v]["mean"] > 0}
-    gains = rules.point_gains(crdt, ref, res.gain_over_dt_pct if over == "dt" else ratio)
+    ref, gains = rules.sweep_gains(res.methods, res.gain_over_dt_pct, over)
     if not gains:
         return Judgement.untested("–", f"no sweep value has both LLM-CRDT and {'DT' if over == 'dt' else 'a benchmark'}",
                                   frozenset({Gap.GRID}))
@@ -245,7 +242,7 @@ def gain_over_dt_devices(r: Results) -> Judgement:
 @claim("LLM-CRDT over the benchmarks across maximum data amounts",
        f"up to {_paper.GAIN_OVER_DT_PCT['d_max']:g} % (paper Fig. 5 (b), “than the benchmarks”)",
        "04_system_settings_d_max", study=True)
-def gain_over_dt_data(r: Results) -> Judgement:
+def gain_over_benchmarks_data(r: Results) -> Judgement:
     """Section V-A gives this gain "than the benchmarks", not over DT: it is judged against the
     strongest other method at each point."""
     return _gain_over_dt(r, "d_max", _paper.GAIN_OVER_DT_PCT["d_max"], over="benchmarks")

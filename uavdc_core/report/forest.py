@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from . import paper as _paper
-from .rules import SWEEP_SYMBOL, largest, point_gains
+from .rules import SWEEP_SYMBOL, largest, sweep_gains
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
@@ -38,7 +38,8 @@ _SCHEDULER = {"random": "random", "data_aware": "remaining-data-aware", "gain_aw
 _GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float]] = {
     "gain_over_dt_azimuth": ("LLM-CRDT over DT, azimuth (abstract)", ("omega_max",), _paper.MAX_GAIN_OVER_DT_PCT),
     "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.GAIN_OVER_DT_PCT["n_devices"]),
-    "gain_over_dt_data": ("LLM-CRDT over DT, data amount", ("d_max",), _paper.GAIN_OVER_DT_PCT["d_max"]),
+    "gain_over_benchmarks_data": ("LLM-CRDT over the benchmarks, data amount", ("d_max",),
+                                  _paper.GAIN_OVER_DT_PCT["d_max"]),
     "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.GAIN_OVER_DT_PCT["height"]),
     "scheduler": ("Algorithm 1 over a baseline scheduler", None, _paper.SCHEDULER_MAX_GAIN_PCT),
 }
@@ -63,18 +64,18 @@ class ForestRow:
         return self.ours is not None and bool(np.isfinite(self.ours.get("ci95", np.nan)))
 
 
-def _sweep_gain(profile: str, sweeps: tuple[str, ...]) -> tuple[str, dict | None]:
-    """At the sweep point where LLM-CRDT's mean per-seed gain over DT is largest (the claim's "up to"
-    point, as the claims page picks it, :func:`~uavdc_core.report.rules.largest`): where, and the
-    per-seed gain there."""
+def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tuple[str, dict | None]:
+    """At the sweep point where LLM-CRDT's mean per-seed gain over DT (``over="benchmarks"``: over
+    the strongest other method there) is largest (the claim's "up to" point, as the claims page
+    picks it, :func:`~uavdc_core.report.rules.largest`): where, and the per-seed gain there."""
     from .results import load_results
 
     points = {}
     for s in sweeps:
         r = load_results(f"04_system_settings_{s}", profile)
         if r:
-            m = r["methods"]
-            points |= {(s, v): g for v, g in point_gains(m["llm_crdt"], m["dt"], r.get("gain_over_dt_pct")).items()}
+            _, gains = sweep_gains(r["methods"], r.get("gain_over_dt_pct"), over)
+            points |= {(s, v): g for v, g in gains.items()}
     if not points:
         return "not run", None
     s, v = largest(points)
@@ -106,7 +107,8 @@ def forest_rows(profile: str) -> list[ForestRow]:
         if c.fn.__name__ not in _GAIN_CLAIMS:
             continue
         label, sweeps, paper = _GAIN_CLAIMS[c.fn.__name__]
-        where, ours = _sweep_gain(profile, sweeps) if sweeps else _scheduler_gain(profile)
+        over = "benchmarks" if "benchmarks" in c.fn.__name__ else "dt"
+        where, ours = _sweep_gain(profile, sweeps, over) if sweeps else _scheduler_gain(profile)
         rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED)))
     return rows
 

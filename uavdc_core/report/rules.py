@@ -25,8 +25,9 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
                        compare, paired_outcome, verdict_badge)
 from .views import Table
 
-__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "seed_gain", "outcome", "point_gains", "strongest", "below_on_every_seed", "largest",
-           "bounds", "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
+__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "seed_gain", "outcome",
+           "point_gains", "strongest", "sweep_gains", "below_on_every_seed", "largest", "bounds",
+           "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
 
 SWEEP_SYMBOL = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
@@ -87,6 +88,17 @@ def strongest(methods: dict[str, dict[str, dict]], exclude: str) -> dict[str, di
         name = max((m for m, per in methods.items() if m != exclude and v in per), key=lambda m: methods[m][v]["mean"])
         out[v] = {**methods[name][v], "method": name}
     return out
+
+
+def sweep_gains(methods: dict[str, dict[str, dict]], gain_over_dt: dict | None, over: str = "dt"
+                ) -> tuple[dict[str, dict], dict[str, tuple[dict, int]]]:
+    """LLM-CRDT's :func:`point_gains` on a sweep page's ``methods`` over DT (``gain_over_dt``: the
+    page's own ratio of means, where seeds are missing) or, ``over="benchmarks"``, over the
+    :func:`strongest` other method at each point. Returns (the reference at each point, the gains)."""
+    crdt = methods["llm_crdt"]
+    ref = methods["dt"] if over == "dt" else strongest(methods, "llm_crdt")
+    ratio = {v: 100 * (crdt[v]["mean"] / ref[v]["mean"] - 1) for v in crdt if v in ref and ref[v]["mean"] > 0}
+    return ref, point_gains(crdt, ref, gain_over_dt if over == "dt" else ratio)
 
 
 def below_on_every_seed(e: dict[str, dict], keys: list[str], ref: str) -> str:
