@@ -286,7 +286,8 @@ def test_llm_crdt_at_lambda_zero_is_llm_dt_exactly(dataset, tiny_gpt2):
     cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=12, lr=3e-3, critic_lr=1e-3,
                    lam_mode="normalised", device="cpu")
     llm_dt = _trainable(train_dt("llm_dt", dataset, cfg, seed=3))
-    crdt0 = train_dt("llm_crdt", dataset, cfg.replace(lam=0.0, critic_warmup=5, critic_updates=2), seed=3)
+    departures = {"critic_warmup": 5, "critic_updates": 2, "critic_cql": 0.5, "n_critics": 3}  # none move the DT
+    crdt0 = train_dt("llm_crdt", dataset, cfg.replace(lam=0.0, **departures), seed=3)
     assert crdt0.critics is not None and np.isfinite(crdt0.log["losses/critic"]).all()
     assert set(llm_dt) == set(_trainable(crdt0))
     for name, p in _trainable(crdt0).items():
@@ -552,3 +553,50 @@ def test_the_log_gives_each_term_of_eq_25s_pull_on_the_dts_actions(dataset, tiny
     for method, lam in (("llm_dt", 1.0), ("llm_crdt", 0.0)):
         log = train_dt(method, dataset, cfg.replace(lam=lam, steps=2), seed=0).log
         assert np.isnan(log["grad/dt"]).all() and np.isnan(log["grad/q_term"]).all(), method
+
+
+def test_an_ensemble_of_n_critics_bootstraps_from_the_minimum_of_all(dataset, tiny_gpt2):
+    """Departure ``n_critics`` (issue 33): eq. (23)'s target reads the minimum over every critic of
+    the ensemble, not over the first two; fewer than two is an error naming the field."""
+    from uavdc_core.learn.crdt import CRDTLearner
+
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=2, critic_warmup=0, n_critics=5,
+                   critic_hidden=16, critic_layers=2, device="cpu")
+    learner = CRDTLearner("llm_crdt", cfg, dataset.obs_dim, dataset.act_dim, 40, 1.0, seed=0)
+    assert len(learner.critics.critics) == len(learner.target_critics.critics) == 5
+    b = learner.batch(sample_segments(dataset, returns_to_go(dataset), 8, 4, np.random.default_rng(0)))
+    td, mask = learner.td_targets(b)
+    with torch.no_grad():
+        a_t = learner.target_dt.last_action(*learner.inputs(b)).float()
+        q = learner.target_critics(b["states"][:, -1], a_t)                                   # (5, B)
+    for boot, same in ((q.min(dim=0).values, True), (q[:2].min(dim=0).values, False)):
+        ref, _ = n_step_td_targets(b["rewards"], b["terminals"], b["mask"], boot, cfg.gamma)
+        assert torch.allclose(td[mask], ref[mask]) is same
+    with pytest.raises(ValueError, match="n_critics"):
+        DTConfig(n_critics=1)
+
+
+def test_the_conservative_penalty_lowers_q_away_from_the_datas_actions(dataset, tiny_gpt2):
+    """Departure ``critic_cql`` (CQL(H)): the same critic steps on the same segments leave the
+    critics ranking the data's actions further above uniform ones than eq. (24) alone does."""
+    from uavdc_core.learn.crdt import CRDTLearner
+
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=16, steps=2, critic_warmup=0, critic_lr=3e-3,
+                   critic_hidden=32, critic_layers=2, device="cpu")
+    rtg, probe = returns_to_go(dataset), None
+    gaps = {}
+    for alpha in (0.0, 0.3):
+        learner = CRDTLearner("llm_crdt", cfg.replace(critic_cql=alpha), dataset.obs_dim, dataset.act_dim, 40,
+                              1.0, seed=0)
+        rng = np.random.default_rng(0)
+        for _ in range(60):
+            b = learner.batch(sample_segments(dataset, rtg, 16, 4, rng))
+            learner.critic_update(b, *learner.td_targets(b))
+        probe = probe or learner.batch(sample_segments(dataset, rtg, 64, 4, np.random.default_rng(9)))
+        s, a = probe["states"], probe["actions"]
+        far = torch.rand(a.shape, generator=torch.Generator().manual_seed(1)) * 2 - 1
+        with torch.no_grad():
+            gaps[alpha] = (learner.critics(s, a) - learner.critics(s, far)).mean().item()
+    assert gaps[0.3] > gaps[0.0] + 0.01, gaps
+    with pytest.raises(ValueError, match="critic_cql"):
+        DTConfig(critic_cql=-1.0)

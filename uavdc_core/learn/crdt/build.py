@@ -36,13 +36,16 @@ def build_dt(method: str, cfg: DTConfig, obs_dim: int, act_dim: int, horizon: in
 
 
 def build_critics(cfg: DTConfig, obs_dim: int, act_dim: int, seed: int | None = None) -> CriticEnsemble:
-    """The twin critics Q_phi1, Q_phi2; with ``seed``, initialised from their own random stream
-    (:data:`CRITIC_SEED_OFFSET`). Without it (weights about to be loaded) the global stream is used."""
+    """The critics Q_phi1 ... Q_phi_N (``n_critics``; the paper's twin critics at 2); with ``seed``,
+    initialised from their own random stream (:data:`CRITIC_SEED_OFFSET`). Without it (weights about
+    to be loaded) the global stream is used."""
     if seed is None:
-        return CriticEnsemble(obs_dim, act_dim, n=2, hidden=cfg.critic_hidden, layers=cfg.critic_layers)
+        return CriticEnsemble(obs_dim, act_dim, n=cfg.n_critics, hidden=cfg.critic_hidden,
+                              layers=cfg.critic_layers)
     with torch.random.fork_rng(devices=[]):
         torch.manual_seed(seed + CRITIC_SEED_OFFSET)
-        return CriticEnsemble(obs_dim, act_dim, n=2, hidden=cfg.critic_hidden, layers=cfg.critic_layers)
+        return CriticEnsemble(obs_dim, act_dim, n=cfg.n_critics, hidden=cfg.critic_hidden,
+                              layers=cfg.critic_layers)
 
 
 def critic_autocast(cfg: DTConfig, device: torch.device):

@@ -99,6 +99,18 @@ class DTConfig(Checked):
     critic_precision: str = spec("same", choice("same", "fp32"))
     """'same': the critics run under the DT's precision; 'fp32': always in fp32 (they are small MLPs,
     and bf16 values near Q = 0.03 lie 1-2e-4 apart, the size of one action's effect on a slot)."""
+    n_critics: int = spec(2, integer(2))
+    """Critics in the ensemble. The TD target of eq. (23) bootstraps from the minimum over all of
+    them, and eq. (25) reads Q_phi1. Departure above 2: pessimism over a larger ensemble, as SAC-N
+    and EDAC use it (issue 33). 2: the paper's twin critics."""
+    critic_cql: float = spec(0.0, number(0))
+    """Departure (issue 33): the weight alpha of a conservative penalty on actions away from the
+    data (CQL(H), Kumar et al. 2020). Eq. (24) of each critic gains alpha (logsumexp_j Q(s, a_j) -
+    Q(s, a)), over ``cql_samples`` actions a_j drawn uniformly in the action box, in the critics'
+    units. It lowers Q where the data does not hold it, so that an argmax near the data's actions
+    stays near them. 0: the paper's critics."""
+    cql_samples: int = spec(10, integer(1))
+    """The uniform actions a state's penalty term draws (``critic_cql`` > 0)."""
     critic_reward_scale: float = spec(1.0, number(0, low_open=True))
     """The critics learn Q of the rewards times this factor; every Q reported is divided back. With
     ``lam_mode: normalised`` the DT's loss does not see the factor, only the critics' optimiser does."""
@@ -131,7 +143,8 @@ class DTConfig(Checked):
     # Fields only some methods read: the others' cache keys leave them out, so changing one
     # (say lam) retrains only the methods that use it. A field not listed here counts for all.
     ONLY = {**dict.fromkeys(("lam", "lam_mode", "critic_lr", "critic_hidden", "critic_layers", "gamma", "rho",
-                             "critic_warmup", "critic_updates", "critic_precision", "critic_reward_scale"),
+                             "critic_warmup", "critic_updates", "critic_precision", "critic_reward_scale",
+                             "n_critics", "critic_cql", "cql_samples"),
                             ("llm_crdt",)),
             "lora_rank": ("llm_dt", "llm_crdt"), "lora_alpha": ("llm_dt", "llm_crdt")}
 

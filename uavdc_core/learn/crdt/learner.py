@@ -7,8 +7,10 @@ loss; LLM-CRDT adds the critics (lines 7-9), the Q term of eq. (25) and the soft
 The departures from the paper are configuration fields, each one visible branch that the paper's
 values skip: ``critic_reward_scale`` (:meth:`CRDTLearner.scaled`), ``critic_updates``
 (:meth:`CRDTLearner.critic_update`), ``critic_precision`` (:func:`~.build.critic_autocast`),
-``lam_mode: normalised`` (:meth:`CRDTLearner.critic_term`) and ``critic_warmup``
-(:meth:`CRDTLearner.warm_up_critics`, called before the first step).
+``lam_mode: normalised`` (:meth:`CRDTLearner.critic_term`), ``critic_warmup``
+(:meth:`CRDTLearner.warm_up_critics`, called before the first step), and the critics' trust
+(issue 33): ``n_critics`` (:func:`~.build.build_critics`) and ``critic_cql``
+(:meth:`CRDTLearner.conservative_penalty`).
 """
 from __future__ import annotations
 
@@ -24,7 +26,7 @@ from ...provenance import warn_if_emulated
 from ..dt import DecisionTransformer
 from ..networks import soft_update
 from ..torch_support import autocast, compiled, compiled_function, frozen, resolve_device
-from .build import build_critics, build_dt, critic_autocast, q1, share_frozen
+from .build import CRITIC_SEED_OFFSET, build_critics, build_dt, critic_autocast, q1, share_frozen
 from .config import DTConfig, dt_method
 from .segments import discounted_returns, masked_mean, n_step_td_targets, view_rows
 
@@ -67,6 +69,8 @@ class CRDTLearner:
             self.target_critics = copy.deepcopy(self.critics).requires_grad_(False)
             self.critic_optim = torch.optim.AdamW(self.critics.parameters(), lr=cfg.critic_lr,
                                                   weight_decay=0.0, fused=True)
+            # the penalty's draws come from their own stream: the DT's (dropout) stays as without it
+            self.cql_draws = torch.Generator(self.device).manual_seed(seed + CRITIC_SEED_OFFSET + 1)
             self.target_dt = copy.deepcopy(self.model).eval().requires_grad_(False)
             share_frozen(self.target_dt, self.model)
             for critic in (*self.critics.critics, *self.target_critics.critics):
@@ -112,15 +116,32 @@ class CRDTLearner:
 
     def critic_step(self, states: torch.Tensor, actions: torch.Tensor, targets: torch.Tensor,
                     where: torch.Tensor) -> float:
-        """One gradient step of eq. (24) for both critics on (s, a) against fixed targets."""
+        """One gradient step of eq. (24) for every critic on (s, a) against fixed targets, with the
+        departure ``critic_cql``'s penalty (:meth:`conservative_penalty`) where it is on."""
         with critic_autocast(self.cfg, self.device):
-            q = self.critics(states, actions).float()                                      # (2, ...)
+            q = self.critics(states, actions).float()                                      # (N, ...)
         loss = sum(masked_mean((q_h - targets) ** 2, where) for q_h in q)
+        if self.cfg.critic_cql > 0:
+            loss = loss + self.cfg.critic_cql * self.conservative_penalty(states, q, where)
         self.critic_optim.zero_grad(set_to_none=True)
         loss.backward()
         nn.utils.clip_grad_norm_(self.critics.parameters(), self.cfg.grad_clip)
         self.critic_optim.step()
         return loss.item()
+
+    def conservative_penalty(self, states: torch.Tensor, q_data: torch.Tensor,
+                             where: torch.Tensor) -> torch.Tensor:
+        """Departure ``critic_cql`` (CQL(H)): summed over the critics, the masked mean of
+        logsumexp_j Q(s, a_j) - Q(s, a) over ``cql_samples`` actions a_j uniform in the box. Its
+        gradient lowers Q most where it is highest away from the data, and raises it at the data's
+        actions, so a critic cannot rank an action it never saw above the ones it did."""
+        m = self.cfg.cql_samples
+        drawn = torch.rand((m, *states.shape[:-1], self.act_dim), device=self.device,
+                           generator=self.cql_draws) * 2.0 - 1.0                              # (M, ..., act)
+        with critic_autocast(self.cfg, self.device):
+            q_far = self.critics(states.expand(m, *states.shape), drawn).float()              # (N, M, ...)
+        push = torch.logsumexp(q_far, dim=1) - q_data                                             # (N, ...)
+        return sum(masked_mean(p_h, where) for p_h in push)
 
     def dt_actions(self, b: Batch) -> torch.Tensor:
         """Line 10: the DT's actions a^ at every step of the window, (B, K, act)."""
