@@ -286,7 +286,7 @@ def test_llm_crdt_at_lambda_zero_is_llm_dt_exactly(dataset, tiny_gpt2):
     cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=12, lr=3e-3, critic_lr=1e-3,
                    lam_mode="normalised", device="cpu")
     llm_dt = _trainable(train_dt("llm_dt", dataset, cfg, seed=3))
-    departures = {"critic_warmup": 5, "critic_updates": 2, "critic_cql": 0.5, "n_critics": 3}  # none move the DT
+    departures = {"critic_warmup": 5, "critic_updates": 2, "critic_cql": 0.5, "n_critics": 3}  # leave the DT
     crdt0 = train_dt("llm_crdt", dataset, cfg.replace(lam=0.0, **departures), seed=3)
     assert crdt0.critics is not None and np.isfinite(crdt0.log["losses/critic"]).all()
     assert set(llm_dt) == set(_trainable(crdt0))
