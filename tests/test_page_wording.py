@@ -83,7 +83,10 @@ def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
         "behaviour": {"0.05": d(0.002, 0.05), "0.1": d(0.03), "0.3": d(-0.2), "uniform": d(-1.0)},
         "dt": {"0.05": d(0.0, 0.05), "0.1": d(0.0, 0.05), "0.3": d(-0.4), "uniform": d(-1.0)}}}
     text = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
-    assert "σ = 0.05 level with the base, σ = 0.1 above the base, σ = 0.3 below the base" in text
+    assert "σ = 0.05 undecided, σ = 0.1 above the base, σ = 0.3 below the base" in text
+    # uniform candidates ignore the base: page 03's table flies them once, against the SAC agent, as the text says
+    own = text.split("around LLM-CRDT's own action: ")[1].split(" (by the paired")[0]
+    assert "uniform" not in own and "level" not in text and "no worse" not in text
     assert "fails from σ = 0.3 around the data's actions on" in text
     greedy["minus_base"]["behaviour"]["0.3"] = d(0.0, 0.05)
     assert "fails only far from the data" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
@@ -109,3 +112,16 @@ def test_an_early_renders_landing_page_says_what_is_still_training(tmp_path, mon
     assert title.startswith("# ") and rest.lstrip().startswith("```{warning}\nAn early render: the studies train")
     final = book.write_intro(root, "smoke", pages, tmp_path).read_text()
     assert "An early render" not in final and final.partition("\n")[0] == title
+
+
+def test_a_sweep_page_says_where_llm_crdt_stands_among_all_the_methods():
+    """A sweep summary over DT alone hid that SAC led at every point (reader review): the closing
+    section names the strongest other method at each point and LLM-CRDT against it."""
+    from uavdc_core.report.study_pages import standing_words
+
+    res = {"sweep": "omega_max", "methods": {"llm_crdt": {"0.8": {"mean": 0.096}, "1.0": {"mean": 0.30}},
+                                             "dt": {"0.8": {"mean": 0.03}, "1.0": {"mean": 0.10}},
+                                             "sac": {"0.8": {"mean": 0.175}, "1.0": {"mean": 0.27}}}}
+    text = standing_words(res)
+    assert "at $\\omega_{\\max}$ = 0.8, 45.1 % below SAC (0.096 against 0.175 MB/J)" in text
+    assert "at $\\omega_{\\max}$ = 1, 11.1 % above SAC" in text

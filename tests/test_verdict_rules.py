@@ -291,3 +291,15 @@ def test_the_rules_table_says_what_a_demonstration_and_than_the_benchmarks_mean(
     rows = rules.rules_rows()
     assert "studies.demonstrations" in rows["“the study is a demonstration”"]["meaning"]
     assert "strongest other method" in rows["“than the benchmarks”"]["meaning"]
+
+
+def test_a_mean_gain_whose_seeds_disagree_says_so_with_the_ratio_of_the_means():
+    """The D_max row read +3.1 % over SAC where the means put LLM-CRDT 7.6 % below it: the seeds'
+    gains were -55.9 % and +62.2 % (reader review). The row now gives them and the ratio of the means."""
+    a, b = seeds(0.30, 0.05), seeds(0.10, 0.40)
+    g = rules.seed_gain(a, b)
+    words = rules.seeds_words(g, a, b)
+    assert g["mean"] > 0 and "per seed +200.0 %, −87.5 %" in words
+    assert "the ratio of the means −30.0 %: the seeds disagree" in words
+    agree = seeds(0.30, 0.40)
+    assert "disagree" not in rules.seeds_words(rules.seed_gain(agree, b), agree, b)

@@ -246,6 +246,11 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
         against = (f"our per-seed gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %{theirs}"
                    if f else f"ours: {row['ours']}; the paper: {row['paper']}")
         lines += [f"* **{row['claim']}** — {row['verdict']}: {against}.", ""]
+    if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods
+        from .results import load_results
+        from .study_pages import standing_words
+        standing = standing_words(load_results(page, profile) or {"methods": {"llm_crdt": {}}})
+        lines += [standing, ""] if standing else []
     lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
     return "\n".join(lines) + "\n"
 

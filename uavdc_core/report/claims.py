@@ -206,7 +206,8 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, 
         f"{_label(ref[v]['method'])} at {_SYMBOL[sweep]} = {v}" for v in sorted(gains, key=float)) + ")"
     ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against} per seed: {_sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {_SYMBOL[sweep]} = {best}",
-                                    other_system=system is not None and not pages.is_table_i(system)))
+                                    other_system=system is not None and not pages.is_table_i(system))
+            + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
     others = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in context if s != sweep}
     for s, o in others.items():
         if o is not None:

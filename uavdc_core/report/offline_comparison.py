@@ -292,7 +292,7 @@ def critic_effect_text(c: MainComparison) -> Text:
 
 
 GREEDY_BASE_WORDS = {"behaviour": "around the SAC agent's action (the data's policy)", "dt": "around LLM-CRDT's own action"}
-_BASE_NAMES = {"behaviour": "the SAC agent", "dt": "LLM-CRDT's DT"}
+_BASE_NAMES = {"behaviour": "the SAC agent", "dt": "LLM-CRDT's own DT"}
 
 
 def _spread_words(spread: str) -> str:
@@ -329,7 +329,7 @@ def greedy_figure(c: MainComparison) -> Figure:
 
 def greedy_table(c: MainComparison) -> Table:
     g = c.greedy
-    return Table({f"{_spread_words(sp)}, around the {_BASE_NAMES[base]}": {"per seed (MB/J)": _per_seed(g["minus_base"][base][sp]),
+    return Table({f"{_spread_words(sp)}, around {_BASE_NAMES[base]}": {"per seed (MB/J)": _per_seed(g["minus_base"][base][sp]),
                                                    "mean ± 95 % CI (MB/J)": pages.fmt_ci(g["minus_base"][base][sp], sign=True)}
                   for base in g["minus_base"] for sp in g["spreads"][1:]
                   if sp != "uniform" or base == next(iter(g["minus_base"]))},  # uniform draws ignore the base: one flight
@@ -346,18 +346,22 @@ def greedy_text(c: MainComparison) -> Text:
         ci = d.get("ci95")
         if ci is None or not np.isfinite(ci):
             return "above the base" if d["mean"] > 0 else "below the base"  # one seed: its sign alone
-        return "above the base" if d["low"] > 0 else "below the base" if d["high"] < 0 else "level with the base"
+        return "above the base" if d["low"] > 0 else "below the base" if d["high"] < 0 else "undecided"
 
     g = c.greedy
-    words = {b: {sp: side(g["minus_base"][b][sp]) for sp in g["spreads"][1:]} for b in g["minus_base"]}
-    first_below = {b: next((sp for sp in g["spreads"][1:] if w[sp] == "below the base"), None) for b, w in words.items()}
-    parts = [f"{GREEDY_BASE_WORDS[b]}: " + ", ".join(f"{_spread_words(sp)} {w[sp]}" for sp in g["spreads"][1:])
+    # uniform draws ignore the base: the table flies them once, against the first base, and so does the text
+    shown = {b: [sp for sp in g["spreads"][1:] if sp != "uniform" or b == next(iter(g["minus_base"]))]
+             for b in g["minus_base"]}
+    words = {b: {sp: side(g["minus_base"][b][sp]) for sp in shown[b]} for b in g["minus_base"]}
+    first_below = {b: next((sp for sp in shown[b] if w[sp] == "below the base"), None) for b, w in words.items()}
+    parts = [f"{GREEDY_BASE_WORDS[b]}: " + ", ".join(f"{_spread_words(sp)} {w[sp]}" for sp in shown[b])
              for b, w in words.items()]
     near = first_below["behaviour"]
     return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds; "
-                "level: it contains zero). "
-                + ("The critics' ranking fails only far from the data (candidates uniform in the box); at every "
-                   "spread tried near it, their choice is no worse than the data's own action." if near == "uniform" else
+                "undecided: it contains zero, so neither sign is shown). "
+                + ("The critics' ranking fails only far from the data (candidates uniform in the box); at the "
+                   "spreads tried near it, no interval shows their choice below the data's own action (nor above "
+                   "it, where it is undecided)." if near == "uniform" else
                    f"The critics' ranking fails from {_spread_words(near)} around the data's actions on, so eq. (25) "
                    "can pull the DT only nearer to the data than that, where its MSE term already holds it."
                    if near and near != g["spreads"][1] else

@@ -95,13 +95,14 @@ def figure(fig, name: str, caption: str):
     return Markdown(f"::::{{glue:figure}} {name}\n:name: fig-{name}\n\n{caption.strip()}\n::::\n")
 
 
-def intervals(prof: Any, study: str | None = None, what: str = "bars", kind: str = "ci") -> str:
+def intervals(prof: Any, study: str | None = None, what: str = "bars", kind: str = "ci", mark: str = "point") -> str:
     """The sentence a caption needs: how many seeds, how many episodes, what the interval is.
 
     :param study: the study whose seeds the figure shows (None: the main comparison's).
     :param what: what draws the interval ("error bars", "band").
     :param kind: ``"ci"`` (95 % confidence interval over training seeds, clipped at zero) or
         ``"range"`` (smallest to largest training seed).
+    :param mark: what shows a mean: "point" (a line's marker) or "bar".
     """
     from ..pipeline.studies import study_seeds
 
@@ -111,7 +112,7 @@ def intervals(prof: Any, study: str | None = None, what: str = "bars", kind: str
     spread = (f"95 % confidence interval over the {n} training seeds, clipped at zero" if kind == "ci"
               else f"the range from the lowest to the highest of the {n} training seeds")
     interval = f"{what}: {spread}" if n > 1 else f"one training seed ({seeds[0]}), so no interval"
-    return (f"Each point is the mean over {n} training seed{'s' * (n > 1)} of the return on "
+    return (f"Each {mark} is the mean over {n} training seed{'s' * (n > 1)} of the return on "
             f"{ev.episodes} fixed evaluation episodes; {interval}.")
 
 

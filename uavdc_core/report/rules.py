@@ -26,7 +26,7 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
 from .views import Table
 
 __all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "seed_gain", "outcome",
-           "point_gains", "strongest", "sweep_gains", "below_on_every_seed", "largest", "bounds",
+           "point_gains", "strongest", "sweep_gains", "seeds_words", "below_on_every_seed", "largest", "bounds",
            "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
 
@@ -99,6 +99,21 @@ def sweep_gains(methods: dict[str, dict[str, dict]], gain_over_dt: dict | None, 
     ref = methods["dt"] if over == "dt" else strongest(methods, "llm_crdt")
     ratio = {v: 100 * (crdt[v]["mean"] / ref[v]["mean"] - 1) for v in crdt if v in ref and ref[v]["mean"] > 0}
     return ref, point_gains(crdt, ref, gain_over_dt if over == "dt" else ratio)
+
+
+def seeds_words(gain: dict, a: dict, b: dict) -> str:
+    """The per-seed gains behind a mean gain of ``a`` over ``b``, and the ratio of their means where
+    the two differ in sign (the seeds then disagree, and the mean of the ratios can say "above"
+    while the means say "below"): "; per seed −55.9 %, +62.2 %, the ratio of the means −7.6 %"."""
+    vals = gain.get("values") or []
+    if len(vals) < 2:
+        return ""
+    text = "; per seed " + ", ".join(_signed(v, " %") for v in vals)
+    if b.get("mean", 0) > 0:
+        ratio = 100 * (a["mean"] / b["mean"] - 1)
+        if np.sign(round(ratio, 1)) != np.sign(round(gain["mean"], 1)):
+            text += f", the ratio of the means {_signed(ratio, ' %')}: the seeds disagree"
+    return text
 
 
 def below_on_every_seed(e: dict[str, dict], keys: list[str], ref: str) -> str:

@@ -87,9 +87,11 @@ def table_i_figure(s: SchedulerStudy) -> Figure:
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     plot_scheduler_bars(ax, s.table_i)
     return Figure(fig, "p06-table-i",
-                  f"The schedulers at {s.system} (the paper's Fig. 7 at its default setting): energy efficiency, in each "
+                  f"The schedulers at {s.system} (the paper's Fig. 7 at "
+                  + ("its default setting" if pages.is_table_i(s.profile.system) else "the main comparison's system, not "
+                     "the paper's default setting") + "): energy efficiency, in each "
                   "scheduler's colour, with the UAV flown by the main comparison's LLM-CRDT (solid) or by the "
-                  f"full-knowledge planner (hatched). {pages.intervals(s.profile, what='error bars (LLM-CRDT)')} The "
+                  f"full-knowledge planner (hatched). {pages.intervals(s.profile, what='error bars (LLM-CRDT)', mark='bar')} The "
                   "planner's bars: 95 % interval over the evaluation episodes.")
 
 

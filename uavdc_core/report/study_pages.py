@@ -17,7 +17,7 @@ from .views import Figure, Table, Text
 from ..pipeline import experiments as ex
 from ..pipeline import studies
 
-__all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "gains",
+__all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
            "quality_table", "quantity_figure", "quantity_table", "quality_words", "share_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
@@ -110,14 +110,39 @@ def means_table(s: SystemSettings, part: str) -> Table:
 
 def gains_text(s: SystemSettings) -> Text:
     g = paper.GAIN_OVER_DT_PCT
-    return Text(f"The paper reports LLM-CRDT's largest gain as {g['n_devices']:g} % over DT across device counts, up "
-                f"to {g['d_max']:g} % and {g['omega_max']:g} % “than the benchmarks” across $D_{{\\max}}$ and "
-                f"$\\omega_{{\\max}}$ (Section V-A), and {g['height']:g} % over DT across heights, each with the other "
-                f"settings of its Table I. {{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this "
-                "sweep (ratio of means)"
-                + (", beside the paper's largest." if pages.is_table_i(s.profile.system) else
+    return Text(f"The paper reports LLM-CRDT's gain over DT as {g['n_devices']:g} % across device counts (“a "
+                f"{g['n_devices']:g}% improvement”), up to {g['d_max']:g} % and {g['omega_max']:g} % “than the "
+                f"benchmarks” across $D_{{\\max}}$ and $\\omega_{{\\max}}$ (Section V-A), and {g['height']:g} % over DT "
+                f"across heights (“surpasses DT by {g['height']:g}%”), each with the other settings of its Table I; "
+                "where it gives no point, the claims page sets its number against our point of largest gain. "
+                f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep (ratio of means)"
+                + (", beside the paper's." if pages.is_table_i(s.profile.system) else
                    f", not beside the paper's: ours come from {pages.system_name(s.profile.system)}, so the two "
                    "gains would come from different systems."))
+
+
+def standing_words(res: dict) -> str:
+    """Where LLM-CRDT stands among all eight methods at each point of a sweep (its results file, as
+    a dict): the strongest other method there and LLM-CRDT against it (ratio of the means), which a
+    summary of the gain over DT alone would leave unsaid."""
+    from .plotting import label
+    from .rules import strongest
+
+    methods = res["methods"]
+    best, crdt = strongest(methods, "llm_crdt"), methods["llm_crdt"]
+    symbol = SYMBOL.get(res.get("sweep"), res.get("sweep"))
+    parts = []
+    for v in sorted(crdt, key=float):
+        if v not in best or best[v]["mean"] <= 0:
+            continue
+        gap = 100 * (crdt[v]["mean"] / best[v]["mean"] - 1)
+        side = f"{abs(gap):.1f} % {'above' if gap > 0 else 'below'}" if round(gap, 1) else "level with"
+        parts.append(f"at {symbol} = {float(v):g}, {side} {label(best[v]['method'])} "
+                     f"({crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J)")
+    if not parts:
+        return ""
+    return ("Against the strongest other method at each point (the ratio of the means over training seeds, no "
+            "interval), LLM-CRDT lies " + "; ".join(parts) + ".")
 
 
 def gains(s: SystemSettings) -> dict[Any, float]:
@@ -217,7 +242,7 @@ def quality_figure(d: DatasetStudy) -> Figure:
     return Figure(fig, "p05-quality",
                   "Effect of dataset quality (the paper's Fig. 6 (b)): DT, LLM-DT and LLM-CRDT, each in its colour, "
                   "trained on the SAC dataset (solid) and on the TD3 dataset (hatched). "
-                  f"{pages.intervals(d.profile, study='dataset', what='error bars')} {NUDGED}")
+                  f"{pages.intervals(d.profile, study='dataset', what='error bars', mark='bar')}")
 
 
 def quality_table(d: DatasetStudy) -> Table:
