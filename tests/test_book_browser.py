@@ -295,7 +295,8 @@ def linked_page(href: str, page: str) -> str:
 
 # Words that rule a number out for every flight, not only as a mean over many episodes.
 OUT_OF_REACH = re.compile(r"\bany (?:flight|episode)\b|\bno (?:flight|episode)\b[^.]*\breach|\beven once\b|"
-                          r"\beven for a single episode\b|\bout of reach\b")
+                          r"\beven for a single (?:episode|draw)\b|\ba single draw of its data would rarely\b|"
+                          r"\bout of reach\b")
 
 
 def ceiling_audit_problems(found: dict, page: str, claims: dict | None) -> list[str]:
@@ -855,7 +856,8 @@ def test_the_ceiling_audit_check_catches_what_it_looks_for(tmp_path):
         found("<p>The paper’s numbers.</p>"), INTRO, claims))
     good = found(f"<p>A finding about the paper itself. 1 of the efficiencies the paper reports lies above the "
                  f"efficiency ceiling of its own Table I system by more than its per-episode spread ({r32}: 2.4632 "
-                 "MB/J): fewer than 5 % of the episodes that system draws could reach it even once. "
+                 "MB/J): fewer than 5 % of the episodes that system draws have a ceiling that high, so a single draw "
+                 "of its data would rarely allow it. "
                  f"{r24} lies above the expected ceiling too, but within its per-episode spread: ruled out only as a "
                  "mean over enough episodes.</p>")
     assert not ceiling_audit_problems(good, INTRO, claims)

@@ -172,8 +172,10 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
     assert f"{100 * 2.4632 / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J" in r32.ours
     assert f"per-episode SD {e['sd']:.3f}" in r32.ours
     assert f"{(2.4632 - e['mean']) / e['sd']:.2f} per-episode SDs above" in r32.note
-    assert "unlikely (one-sided 5 % level) even for a single episode" in r32.note  # fewer than 5 % of draws reach it
-    assert r32.above_ceiling == SINGLE_EPISODE and "it cannot come from them" in r32.note   # 2.4632 > 2.44
+    assert "unlikely (one-sided 5 % level) even for a single draw of its data" in r32.note  # < 5 % of draws reach it
+    assert "whose data are drawn anew (the paper does not say" in r32.note    # what a mean's rule-out assumes
+    assert r32.above_ceiling == SINGLE_EPISODE                                 # 2.4632 > 2.44: above both episodes
+    assert "above the ceiling of each of this build's 2 evaluation episodes (an illustration" in r32.note
     # 2.3945: above the expected ceiling, but a third of single episodes reach it: only a mean over
     # many episodes is ruled out; above the mean of our episodes' ceilings, not above all of them
     assert "a mean over" in r24.note and "or more episodes" in r24.note and "single episode" not in r24.note

@@ -81,20 +81,22 @@ def _against_expected(v: float, e: dict[str, Any]) -> tuple[str, str]:
             "Table I's data give an episode a ceiling this high")
     if reach < rare:
         return (head + f", fewer than {100 * rare:g} %: unlikely (one-sided {100 * rare:g} % level) even for a single "
-                "episode, and ruled out as a mean over episodes"), SINGLE_EPISODE
+                "draw of its data, and ruled out as a mean over episodes whose data are drawn anew (the paper does "
+                "not say whether its are)"), SINGLE_EPISODE
     n = math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)  # the mean of n ceilings spreads by SD / sqrt(n)
-    return (head + f"; a mean over {n} or more episodes has one this high less than {100 * rare:g} % of the time",
-            MEAN_OF_EPISODES)
+    return (head + f"; a mean over {n} or more episodes whose data are drawn anew has one this high less than "
+            f"{100 * rare:g} % of the time (the paper says neither how many episodes it averaged nor whether it "
+            "redrew their data)", MEAN_OF_EPISODES)
 
 
 def _against_episodes(v: float, ceiling: dict[str, Any]) -> str:
     """What this build's evaluation episodes' ceilings say of ``v``."""
     per = ceiling.get("per_episode") or [ceiling["min"], ceiling["max"]]
     above = sum(v > c for c in per)
-    return (f"above the ceiling of each of this build's {len(per)} evaluation episodes: it cannot come from them"
-            if above == len(per) else
-            f"above the ceiling of {above} of this build's {len(per)} evaluation episodes" if above else
-            f"below the ceiling of each of this build's {len(per)} evaluation episodes")
+    where = (f"this build's {len(per)} evaluation episodes (an illustration: the paper did not fly them, and they "
+             "sample the spread above)")
+    return (f"above the ceiling of each of {where}" if above == len(per) else
+            f"above the ceiling of {above} of {where}" if above else f"below the ceiling of each of {where}")
 
 
 def _default_point_words(v: float, e: dict[str, Any], r01: SystemModelResults) -> str:

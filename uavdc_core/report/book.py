@@ -146,13 +146,15 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
     one, rare = len(above) == 1, 100 * (1 - ONE_SIDED)
     means = [what for what, row in audited if row.get("above_ceiling") == MEAN_OF_EPISODES]
     also = (f" {'; '.join(means)} {'lies' if len(means) == 1 else 'lie'} above the expected ceiling too, but within "
-            "its per-episode spread: ruled out only as a mean over enough episodes (the claims page says how many)."
-            if means else "")
+            "its per-episode spread: ruled out only as a mean over enough episodes whose data are drawn anew (the "
+            "claims page says how many)." if means else "")
     return ["", f"**A finding about the paper itself.** {len(above)} of the efficiencies the paper reports "
                 f"{'lies' if one else 'lie'} above the "
-                f"efficiency ceiling of its own Table I system by more than its per-episode spread ({which}): fewer "
-                f"than {rare:g} % of the episodes that system draws could reach {'it' if one else 'them'} even "
-                f"once.{also} The ceiling counts data in the paper's own "
+                f"expected efficiency ceiling of its own Table I system by more than its per-episode spread ({which}): "
+                f"fewer than {rare:g} % of the episodes that system draws have a ceiling that high, so a single draw "
+                "of its data would rarely allow it, and a mean over episodes whose data are drawn anew would not "
+                f"(the paper says neither how many episodes it averaged nor whether it redrew them).{also} The "
+                "ceiling counts data in the paper's own "
                 "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits; this book "
                 f"reads 1 MB as {bits:,.0f} bits (the reading that fits the paper's reported efficiencies), which sets "
                 "how fast data can be uploaded, not the ceiling. The derivation is on "
