@@ -371,3 +371,20 @@ def test_the_scheduler_row_names_the_system_it_ran_at(tmp_path, monkeypatch):
             **scheduler_table([1.0, 1.1], [1.0, 1.1], ("random",)), "gain_pct": {"10": {"random": 1.0}}})
         row = next(r for r in claims_table("syn", cost=_costs) if r.claim.startswith("The optimal scheduler"))
         assert words in row.ours, row.ours
+
+
+def test_the_forest_rows_scheduler_label_names_every_baselines_gain(tmp_path, monkeypatch):
+    """Fig. 1's scheduler row showed only the gain over random (+3.5 %), hiding the two negative
+    gains over the other baselines (reader review): its label names them."""
+    from uavdc_core.report.forest import forest_rows
+    from uavdc_core.report.results import save_results
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    page = scheduler_table([1.5, 1.52, 1.48], [1.0, 1.01, 0.99], ("random",))
+    worse = scheduler_table([1.5, 1.52, 1.48], [1.6, 1.62, 1.58], ("data_aware", "gain_aware"))
+    for key in ("table_i_paired",):
+        for ctrl in page[key]:
+            page[key][ctrl] |= worse[key][ctrl]
+    save_results("06_scheduler_comparison", "syn", page)
+    row = next(f for f in forest_rows("syn") if f.label.startswith("Algorithm 1"))
+    assert row.where.startswith("over random; over remaining-data-aware −6.3 %, channel-gain-aware −6.3 %"), row.where
+    assert row.ours["mean"] > 40

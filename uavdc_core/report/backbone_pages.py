@@ -148,8 +148,9 @@ def ranks_table(s: LoraStudy) -> Shown:
     info = s.results[s.ranks[0]][0]["info"]["backbone"]
     table_i = pages.is_table_i(s.profile.system)  # only there are the paper's efficiencies comparable with ours
     text = Text(f"Backbone: {pages.describe_backbone(info)}."
-                + ("" if table_i else " The paper's efficiencies (GPT-2, at its Table I system) are not set beside "
-                                      f"ours: ours come from {pages.system_words(s.profile.system)}."))
+                + ("" if table_i else
+                   f" {pages.other_system_words('The paper’s efficiencies (GPT-2)')}; ours come from "
+                   f"{pages.system_words(s.profile.system)}."))
 
     def versus(r) -> dict[str, Any]:
         return ({"the paper (MB/J, GPT-2)": theirs[r][0] if r in theirs else None,

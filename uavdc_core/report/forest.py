@@ -83,7 +83,8 @@ def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tupl
 
 
 def _scheduler_gain(profile: str) -> tuple[str, dict | None]:
-    """Algorithm 1's per-seed gain over the baseline scheduler it beats by most (LLM-CRDT flying, page 06)."""
+    """Algorithm 1's per-seed gain over the baseline scheduler it beats by most (LLM-CRDT flying, page 06),
+    its row's label naming the other baselines' gains too, negative ones included."""
     from .results import load_results
 
     r = load_results("06_scheduler_comparison", profile)
@@ -92,7 +93,9 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None]:
     if not gains:
         return "not run", None
     best = max(gains, key=lambda s: gains[s]["mean"])
-    return f"over {_SCHEDULER.get(best, best)}", gains[best]
+    rest = ", ".join(f"{_SCHEDULER.get(s, s)} " + f"{gains[s]['mean']:+.1f} %".replace("-", "−")
+                     for s in gains if s != best)
+    return f"over {_SCHEDULER.get(best, best)}" + (f"; over {rest}" if rest else ""), gains[best]
 
 
 def forest_rows(profile: str) -> list[ForestRow]:
@@ -162,7 +165,8 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
             "training seeds of each seed's gain (its model against the same seed's model, on the same evaluation "
             "episodes), with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
             "gain the paper states for it; the vertical line is no gain. A sweep's row is its point of largest gain, "
-            "as the claims table's “up to” reads it; every point is on its page.")
+            "as the claims table's “up to” reads it; every point is on its page. The schedulers' row is Algorithm "
+            "1's largest gain of the three, the other two named in its label.")
     from ..profiles import load_profile
     from .pages import is_table_i, system_words
     system = load_profile(profile).system

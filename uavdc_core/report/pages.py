@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
-           "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_name", "system_words", "backbone_words",
+           "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
            "study_budget_words", "VERDICT_TAG", "budget_row", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
@@ -297,6 +297,14 @@ def system_name(system: Any) -> str:
     """The short name of where a page's numbers were measured, for every mention after the first
     (which gives :func:`system_words`' values)."""
     return "Table I's system" if is_table_i(system) else "this build's system"
+
+
+def other_system_words(theirs: str) -> str:
+    """The one policy for the paper's numbers beside ours from another system than Table I, in the
+    words every page uses: the page's tables keep them apart; the closing section and the claims
+    page set them side by side, marked."""
+    return (f"{theirs} come from its Table I system and ours from this build's, so this page's tables do not set "
+            "them side by side; where its closing section and the claims page do, they mark the paper's as Table I's")
 
 
 def system_words(system: Any) -> str:

@@ -117,8 +117,7 @@ def gains_text(s: SystemSettings) -> Text:
                 "where it gives no point, the claims page sets its number against our point of largest gain. "
                 f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep (ratio of means)"
                 + (", beside the paper's." if pages.is_table_i(s.profile.system) else
-                   f", not beside the paper's: ours come from {pages.system_name(s.profile.system)}, so the two "
-                   "gains would come from different systems."))
+                   f". {pages.other_system_words('The paper’s gains')}."))
 
 
 def standing_words(res: dict) -> str:
