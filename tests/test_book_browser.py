@@ -201,12 +201,15 @@ STRAIGHT = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"', "\u201d":
 
 
 def findings_problems(found: dict, page: str, claims: dict | None) -> list[str]:
-    """A page with claims (the claims page's results ``claims``) ends with "What this page found",
-    which gives each of its claims with the claims page's verdict."""
+    """Every chapter (each executed page: not the landing page, nor the reproducibility page) ends
+    with "What this page found"; on a page with claims (the claims page's results ``claims``) it
+    gives each of them with the claims page's verdict."""
     rows = [r for r in (claims or {}).get("rows", []) if f"generated/{r['page']}" == page and r["verdict"] != "measured"]
-    if not rows:
-        return []
     heads, text = found.get("headings", []), found["text"]
+    chapter = re.fullmatch(r"generated/\d\d_\w+", page) is not None
+    if not rows:
+        return ([f"the chapter does not end with a '{FOUND}' section (last heading: {heads[-1] if heads else None!r})"]
+                if chapter and claims and (not heads or FOUND not in heads[-1]) else [])
     if not heads or FOUND not in heads[-1]:
         return [f"a page with {len(rows)} claim(s) does not end with a '{FOUND}' section (last heading: "
                 f"{heads[-1] if heads else None!r})"]
@@ -809,7 +812,10 @@ def test_the_findings_and_summary_figure_checks_catch_what_they_look_for(tmp_pat
     assert any("does not give the claim" in x for x in findings_problems(other, page, claims))
     good = found("<h1>Schedulers</h1>" + section.format(c=claim, v="inconclusive"))
     assert not findings_problems(good, page, claims)
-    assert not findings_problems(missing, "generated/01_system_model", claims)  # a page without claims
+    # a chapter without claims still ends with what it found (page 02 and the claims page had none)
+    assert any("the chapter does not end with" in x for x in findings_problems(missing, "generated/02_x", claims))
+    assert not findings_problems(good, "generated/02_x", claims)
+    assert not findings_problems(missing, "generated/reproducibility", claims)   # not a chapter
     # a claim with an apostrophe, curled on the page by smartquotes; and the longer of two verdicts
     # that share their start
     quoted = {"rows": [{"page": "06_scheduler_comparison", "claim": "The slot's matching", "verdict": NO_EFFECT}]}

@@ -125,3 +125,26 @@ def test_a_sweep_page_says_where_llm_crdt_stands_among_all_the_methods():
     text = standing_words(res)
     assert "at $\\omega_{\\max}$ = 0.8, 45.1 % below SAC (0.096 against 0.175 MB/J)" in text
     assert "at $\\omega_{\\max}$ = 1, 11.1 % above SAC" in text
+
+
+def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch):
+    """Page 02 and the claims page had no closing section (second reader review, class 12): page 02
+    says which behaviour policies lie below the random policy, the claims page tallies its verdicts."""
+    from uavdc_core.report import book
+    from uavdc_core.report.results import save_results
+
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
+    ci = lambda m: {"mean": m, "ci95": 0.1, "n": 2}  # noqa: E731
+    save_results("02_behaviour_policies", "syn", {
+        "methods": {"td3": ci(0.092), "sac": ci(0.270)}, "reference": {"random": ci(0.165)},
+        "datasets": {"SAC": {"mean return (MB/J)": 0.234}}})
+    text = book.page_found("02_behaviour_policies", "syn", {"rows": []}, forest=[])
+    assert text.startswith(f"## {book.FOUND_HEADING}")
+    assert "above the random policy's mean (0.165): SAC 0.270 ± 0.100; below it: TD3 0.092 ± 0.100" in text
+    assert "the SAC dataset's episodes 0.234 MB/J" in text
+    rows = [{"page": "03_offline_comparison", "claim": "A", "verdict": "held"},
+            {"page": "05_dataset_quality", "claim": "B", "verdict": "inconclusive"},
+            {"page": "01_system_model", "claim": "audit", "verdict": "measured"}]
+    claims = book.page_found(book.CLAIMS_PAGE, "syn", {"rows": rows}, forest=[])
+    assert "Of the 2 claims of the paper on this page, 1 held, 1 inconclusive" in claims
+    assert "* held: A." in claims and "* inconclusive: B." in claims

@@ -235,7 +235,7 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
 
     rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
     if not rows:
-        return None
+        return _found_without_claims(page, profile, r)
     from ..profiles import load_profile
     from .pages import is_table_i
 
@@ -255,6 +255,37 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
         lines += [standing, ""] if standing else []
     lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
     return "\n".join(lines) + "\n"
+
+
+def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None:
+    """The closing section of a page that no claim is judged on, from its own results: page 02's
+    behaviour agents against the random policy and its datasets' returns; the claims page's tally."""
+    from .results import load_results
+
+    if page == CLAIMS_PAGE and r:
+        judged = [row for row in r["rows"] if row["verdict"] != "measured"]
+        tally = ", ".join(f"{sum(row['verdict'] == v for row in judged)} {v}"
+                          for v in dict.fromkeys(row["verdict"] for row in judged))
+        named = [f"{v}: " + "; ".join(row["claim"] for row in judged if row["verdict"] == v)
+                 for v in ("held", "did not hold: no effect beyond 5 %", "did not hold", "inconclusive")
+                 if any(row["verdict"] == v for row in judged)]
+        body = f"Of the {len(judged)} claims of the paper on this page, {tally} (profile **{profile}**)."
+        return f"## {FOUND_HEADING}\n\n{body}\n\n" + "".join(f"* {n}.\n" for n in named)
+    r02 = load_results(page, profile) if page == "02_behaviour_policies" else None
+    if not r02:
+        return None
+    from .pages import fmt_ci
+    from .plotting import label
+    rnd, methods = r02["reference"]["random"]["mean"], r02["methods"]
+    group = {w: ", ".join(f"{label(m)} {fmt_ci(x)}" for m, x in methods.items() if (x["mean"] > rnd) == (w == "above"))
+             for w in ("above", "below")}
+    data = "; ".join(f"the {name} dataset's episodes {d['mean return (MB/J)']:.3f} MB/J on average"
+                     for name, d in (r02.get("datasets") or {}).items())
+    return (f"## {FOUND_HEADING}\n\nOn this page's evaluation episodes (MB/J), above the random policy's mean "
+            f"({rnd:.3f}): {group['above'] or 'none'}; below it: {group['below'] or 'none'}"
+            + (" (by the means: at this profile's budget, those are not yet policies that beat flying at random)"
+               if group["below"] else "") + "."
+            + (f" Offline learning starts from {data}.\n" if data else "\n"))
 
 
 def _set_found(nb, body: str | None) -> None:
