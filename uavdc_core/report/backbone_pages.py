@@ -313,13 +313,20 @@ def context_study(prof, context_lens: list[int] | None = None, layers: list[int]
 def backbone_words(key: str) -> str:
     """A row of page 08's backbone table in words."""
     return GPT2_SHOWN.get(key) or ("SmolLM2-135M (embedded)" if key == "smollm2 (embedded)" else
-                                   f"SmolLM2, its first {key.split(':')[1]} layer(s) (trained here)")
+                                   f"SmolLM2, its first {_layers(int(key.split(':')[1]))} (trained here)")
+
+
+def _layers(n: int) -> str:
+    return f"{n} layer{'s' * (n != 1)}"
 
 
 def backbones_table(c: ContextStudy) -> Table:
     return Table({backbone_words(k): v for k, v in c.rows.items()}, index="backbone",
                  caption="The backbones: the paper's GPT-2 family (its Table III) beside the configurations here, the "
-                         "SmolLM2 backbone this book embeds, and the truncations of it this page trains.",
+                         "SmolLM2 backbone this book embeds, and the truncations of it this page trains. A whole "
+                         "model's count (the GPT-2 family's, the embedded SmolLM2's) includes its token-embedding "
+                         "table, as Table III's does; a truncation's leaves it out, since the decision transformer "
+                         "feeds its own embeddings and never reads it.",
                  name="p08-backbones")
 
 

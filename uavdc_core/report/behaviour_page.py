@@ -40,10 +40,11 @@ def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
     fig.tight_layout()
+    n_sac, n_td3 = datasets["sac"].n_episodes, datasets["td3"].n_episodes
+    sizes = f"{n_sac} episodes each" if n_sac == n_td3 else f"SAC's {n_sac} episodes, TD3's {n_td3}"
     return Figure(fig, "p02-datasets",
-                  f"The two offline datasets ({datasets['sac'].n_episodes} and {datasets['td3'].n_episodes} episodes): "
-                  "the distribution of their episode returns and lengths, and the UAV positions each visited (the "
-                  "brighter, the more often; devices in cyan).")
+                  f"The two offline datasets, SAC's and TD3's ({sizes}): the distribution of their episode returns "
+                  "and lengths, and the UAV positions each visited (the brighter, the more often; devices in cyan).")
 
 
 def dataset_stats(datasets: dict[str, Any]) -> dict[str, dict[str, Any]]:
@@ -117,12 +118,12 @@ def methods_figure(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Figure
 
 def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
     bound, episodes = ref["upper_bound"]["mean"], prof.evaluation.episodes
-    rows = {ex.LABELS[m]: {"energy efficiency (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"], "seeds": s["n"],
+    rows = {ex.LABELS[m]: {"energy efficiency (MB/J)": s["mean"], "± 95 % half-width (MB/J)": s["ci95"], "seeds": s["n"],
                            "share of the ceiling (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"],
                            "trainable params": s["n_trainable"]}
             for m, s in summary.items()}
     for name in ("random", "planner"):
-        rows[name] = {"energy efficiency (MB/J)": ref[name]["mean"], "95 % CI (MB/J)": ref[name]["ci95"],
+        rows[name] = {"energy efficiency (MB/J)": ref[name]["mean"], "± 95 % half-width (MB/J)": ref[name]["ci95"],
                       "seeds": f"{episodes} episodes", "share of the ceiling (%)": 100 * ref[name]["mean"] / bound}
     rows["efficiency ceiling"] = {"energy efficiency (MB/J)": bound, "share of the ceiling (%)": 100.0}
     return Table(rows, index="method",

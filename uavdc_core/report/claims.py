@@ -100,7 +100,8 @@ _SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "d
                "omega_max": "azimuth sweep (paper Fig. 5 (c))", "height": "height sweep (paper Fig. 5 (d))"}
 
 
-@claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5)", "03_offline_comparison")
+@claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5; judged here at the main comparison's point, "
+       "Fig. 4's setting; the sweeps have rows of their own)", "03_offline_comparison")
 def beats_all(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m = r03.methods

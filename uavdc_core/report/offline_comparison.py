@@ -88,13 +88,13 @@ def methods_table(c: MainComparison) -> Table:
     shown, bound, ev, planner, data = shown_paper(c), c.upper_bound, c.profile.evaluation, c.reference["planner"], c.behaviour
     versus = lambda m, s: ({"the paper (MB/J)": shown.get(m), "ours − the paper": s["mean"] - shown[m] if m in shown  # noqa: E731
                             else None} if shown else {})
-    rows = {ex.LABELS[m]: {"ours (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"], **versus(m, s), "seeds": s["n"],
+    rows = {ex.LABELS[m]: {"ours (MB/J)": s["mean"], "± 95 % half-width (MB/J)": s["ci95"], **versus(m, s), "seeds": s["n"],
                            "share of the ceiling (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"]}
             for m, s in c.summary.items()}
-    rows["planner (full knowledge)"] = {"ours (MB/J)": planner["mean"], "95 % CI (MB/J)": planner["ci95"],
+    rows["planner (full knowledge)"] = {"ours (MB/J)": planner["mean"], "± 95 % half-width (MB/J)": planner["ci95"],
                                         "seeds": f"{ev.episodes} episodes",
                                         "share of the ceiling (%)": 100 * planner["mean"] / bound}
-    rows["SAC datasets (behaviour)"] = {"ours (MB/J)": data["mean"], "95 % CI (MB/J)": data["ci95"], "seeds": data["n"],
+    rows["SAC datasets (behaviour)"] = {"ours (MB/J)": data["mean"], "± 95 % half-width (MB/J)": data["ci95"], "seeds": data["n"],
                                         "share of the ceiling (%)": 100 * data["mean"] / bound}
     rows["efficiency ceiling"] = {"ours (MB/J)": bound, "share of the ceiling (%)": 100.0}
     return Table(rows, index="method", fmt={"the paper (MB/J)": "{:.4f}", "ours − the paper": "{:+.3f}",
@@ -426,12 +426,18 @@ def dt_table(c: MainComparison) -> Table:
 
 
 def verdict_text(c: MainComparison) -> Text:
-    from .verdicts import WORD_IT, compare
+    """LLM-CRDT against the best other method, paired by training seed where both have per-seed
+    values (the claims page's rule), else on disjoint intervals."""
+    from .rules import outcome, seed_gain
+    from .verdicts import WORD, WORD_IT, compare
     others = {m: s for m, s in c.summary.items() if m != "llm_crdt"}
     best = max(others, key=lambda m: others[m]["mean"])
+    gain = seed_gain(c.summary["llm_crdt"], others[best])
+    how = (f"{WORD_IT[compare(c.summary['llm_crdt'], others[best])]}" if gain is None else
+           f"{WORD[outcome(c.summary['llm_crdt'], others[best])]} it, paired by training seed (its per-seed gain "
+           f"{pages.fmt_ci(gain, 1, sign=True, unit=' %')})")
     return Text(f"LLM-CRDT reaches {pages.fmt_ci(c.summary['llm_crdt'])} MB/J; the best other "
-                f"method is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is "
-                f"{WORD_IT[compare(c.summary['llm_crdt'], others[best])]}. "
+                f"method is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is {how}. "
                 f"The verdict on the paper's claim, which also needs every model at its plateau, is on "
                 f"{pages.doc_link('09_claims', 'the claims page')}.")
 

@@ -147,12 +147,12 @@ def reference_rows(m: SystemModel) -> dict[str, dict[str, float]]:
     rows = {}
     for name, eps in m.runs.items():
         s = mean_ci([e.episode_return for e in eps])
-        rows[name] = {"energy efficiency (MB/J)": s["mean"], "95 % CI (MB/J)": s["ci95"],
+        rows[name] = {"energy efficiency (MB/J)": s["mean"], "± 95 % half-width (MB/J)": s["ci95"],
                       "share of the ceiling (%)": 100 * s["mean"] / np.mean(m.bounds),
                       "data collected (%)": 100 * np.mean([e.collected_fraction for e in eps]),
                       "slots used": np.mean([e.length for e in eps])}
     rows["efficiency ceiling"] = {"energy efficiency (MB/J)": float(np.mean(m.bounds)),
-                                  "95 % CI (MB/J)": mean_ci(m.bounds)["ci95"], "share of the ceiling (%)": 100.0,
+                                  "± 95 % half-width (MB/J)": mean_ci(m.bounds)["ci95"], "share of the ceiling (%)": 100.0,
                                   "data collected (%)": 100.0}
     return rows
 
@@ -160,7 +160,7 @@ def reference_rows(m: SystemModel) -> dict[str, dict[str, float]]:
 def reference_table(m: SystemModel) -> Table:
     seeds = m.profile.evaluation.seeds
     return Table(reference_rows(m), index="policy",
-                 fmt={"energy efficiency (MB/J)": "{:.3f}", "95 % CI (MB/J)": "{:.3f}",
+                 fmt={"energy efficiency (MB/J)": "{:.3f}", "± 95 % half-width (MB/J)": "{:.3f}",
                       "share of the ceiling (%)": "{:.1f}", "data collected (%)": "{:.1f}", "slots used": "{:.1f}"},
                  caption=f"The two reference policies on the {len(seeds)} fixed evaluation episodes (seeds "
                          f"{seeds[0]}–{seeds[-1]}): mean and 95 % confidence interval over episodes, against the "
@@ -198,7 +198,7 @@ def results(m: SystemModel) -> SystemModelResults:
         hover_power_w=float(propulsion_power(0.0, cfg)), min_power={"speed": v_star, "power_w": p_star},
         coverage_radius_m=cfg.coverage_radius, allocator_check=m.check, lp_hungarian_max_gap=m.worst_gap,
         reference={("upper bound" if k == "efficiency ceiling" else k):  # the results file's key, kept
-                   {"mean": v["energy efficiency (MB/J)"], "ci95": v["95 % CI (MB/J)"]}
+                   {"mean": v["energy efficiency (MB/J)"], "ci95": v["± 95 % half-width (MB/J)"]}
                    for k, v in reference_rows(m).items()},
         upper_bound=float(np.mean(m.bounds)), upper_bound_per_episode=m.bounds, table1_ceiling=table1_ceiling(m),
         eval_seeds=m.profile.evaluation.seeds)
