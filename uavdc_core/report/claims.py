@@ -101,7 +101,7 @@ _SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "d
 
 
 @claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5; judged here at the main comparison's point, "
-       "Fig. 4's setting; the sweeps have rows of their own)", "03_offline_comparison")
+       "paper Fig. 4's setting; the sweeps have rows of their own)", "03_offline_comparison")
 def beats_all(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m = r03.methods

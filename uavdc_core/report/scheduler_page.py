@@ -298,7 +298,7 @@ def best_gain_text(s: SchedulerStudy) -> Text:
                 f"The largest gain of Algorithm 1 over a baseline scheduler: **{best:+.1f} %**"
                 + (f" (the paper's: up to {theirs:g} %; difference {best - theirs:+.1f} points)."
                    if pages.is_table_i(s.profile.system) else
-                   f". {pages.other_system_words(f'The paper’s up to {theirs:g} % and its Fig. 7')}."))
+                   f". {pages.other_system_words(f'The paper’s up to {theirs:g} % and paper Fig. 7')}."))
 
 
 def results(s: SchedulerStudy) -> SchedulerComparisonResults:
