@@ -178,7 +178,8 @@ def test_remark_1_is_judged_on_page_01s_lp_against_hungarian_check(tmp_path, mon
               "allocator_check": {"100x10": {"max_gap": gap}, "5x10": {"max_gap": 0.0}}}
     row = _rows(tmp_path, monkeypatch, {"01_system_model": page01})[REMARK1]
     assert row.verdict == expected and row.page == "01_system_model"
-    assert f"{gap:.1e} MB" in row.ours and "100 × 10, 5 × 10" in row.ours
+    said = "agree to the last bit" if gap == 0 else f"{gap:.1e} MB"   # not "a gap of 0.0e+00 MB"
+    assert said in row.ours and "100 × 10, 5 × 10" in row.ours and "0.0e+00" not in row.ours
 
 
 def test_remark_1_is_not_tested_without_page_01(tmp_path, monkeypatch):
@@ -278,13 +279,17 @@ def test_a_gain_than_the_benchmarks_is_measured_against_the_strongest_at_each_po
 
 def test_the_lora_row_names_small_ranks_below_r0_on_every_seed(tmp_path, monkeypatch):
     """A verdict read on the best small rank alone left unsaid that r = 4 lies below r = 0 on both
-    seeds (reader review); a rank below on only some seeds is not named."""
+    seeds (reader review); a rank below on only some seeds is not named. The row's ours says it, so
+    page 07's closing section does too."""
     claim = "A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16"
     page = {"efficiency": {"0": seeds(1.0, 1.1, 0.9), "4": seeds(0.8, 1.0, 0.7), "8": seeds(0.9, 1.2, 1.0),
                            "16": seeds(1.9, 2.2, 1.8), "full": seeds(1.5, 1.6, 1.4)},
             "budget_check": {"llm_crdt": {"at_plateau": True}}, "profile_sections": {"system": {}}}
     row = _rows(tmp_path, monkeypatch, {"07_lora_rank": page})[claim]
-    assert "r = 4 lies below r = 0 on every seed (3 of 3)" in row.note and "r = 8" not in row.note
+    assert "r = 4 lies below r = 0 on every seed (3 of 3)" in row.ours and "r = 8 lie" not in row.ours
+    page["budget_check"]["llm_crdt"]["at_plateau"] = False    # said whether the row is judged or not
+    row = _rows(tmp_path, monkeypatch, {"07_lora_rank": page})[claim]
+    assert row.verdict == NOT_TESTED and "r = 4 lies below r = 0 on every seed" in row.ours
 
 
 def test_the_rules_table_says_what_a_demonstration_and_than_the_benchmarks_mean():

@@ -337,8 +337,9 @@ def remark1(r: Results) -> Judgement:
     if gap is None or not r01.allocator_check:
         return Judgement.untested("–", "page 01 wrote no LP-against-Hungarian check", NO_GAPS)
     sizes = ", ".join(k.replace("x", " × ") for k in r01.allocator_check)
-    ours = (f"largest gap between the LP's and the Hungarian algorithm's optimal values: {gap:.1e} MB, over page 01's "
-            f"random instances of N × M = {sizes}")
+    ours = (("the LP's and the Hungarian algorithm's optimal values agree to the last bit" if gap == 0 else
+             f"largest gap between the LP's and the Hungarian algorithm's optimal values: {gap:.1e} MB")
+            + f", over page 01's random instances of N × M = {sizes}")
     held = gap <= rules.REMARK1_TOLERANCE_MB
     return Judgement(ours, HELD if held else NOT_HELD,
                      "equal on every instance solved: a numerical check of the Remark on random instances, not a proof"
@@ -406,7 +407,8 @@ def lora(r: Results) -> Judgement:
     e = r07.efficiency
     small = [k for k in e if k not in ("0", "full")]
     system = (r07.profile_sections or {}).get("system")
-    ours = ", ".join(f"r={k} {_fmt(e[k])}" for k in e) + _table_ii_words(
+    below = rules.below_on_every_seed(e, [k for k in e if k not in ("0", "full")], "0") if "0" in e else ""
+    ours = ", ".join(f"r={k} {_fmt(e[k])}" for k in e) + (f"; {below}" if below else "") + _table_ii_words(
         e, other_system=system is not None and not pages.is_table_i(system))
     no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
@@ -418,10 +420,8 @@ def lora(r: Results) -> Judgement:
     outcomes = [rules.outcome(e[best], e["0"]), rules.outcome(e[best], e["full"])]
     beyond = [e[k]["mean"] for k in small if int(k) > 16]
     little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < _MARGIN_PCT
-    below = rules.below_on_every_seed(e, small, "0")
     return Judgement(ours, NOT_HELD if little is False else verdict(outcomes),
             f"best small rank: r = {best}, against r = 0 and full fine-tuning: {_tally(outcomes, 'comparisons')}; "
-            + (f"{below}; " if below else "")
             + (f"judged on its first half only: {no_grid}" if little is None else
                f"{'less than' if little else 'as much as or more than'} {_MARGIN_PCT:g} % gain beyond r = 16 (the means)"),
             frozenset({Gap.GRID}) if no_grid else NO_GAPS)

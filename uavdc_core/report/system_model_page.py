@@ -123,8 +123,9 @@ def lp_table(m: SystemModel) -> Table:
 
 
 def lp_text(m: SystemModel) -> Text:
-    return Text(f"Over {m.lp_instances} instances per size, the two optimal values differ by at most "
-                f"**{m.worst_gap:.1e} MB**.")
+    return Text(f"Over {m.lp_instances} instances per size, the two optimal values "
+                + ("**agree to the last bit** on every instance." if m.worst_gap == 0 else
+                   f"differ by at most **{m.worst_gap:.1e} MB**."))
 
 
 def trajectories_figure(m: SystemModel) -> Figure:
