@@ -584,11 +584,13 @@ def test_the_conservative_penalty_lowers_q_away_from_the_datas_actions(dataset, 
     cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=16, steps=2, critic_warmup=0, critic_lr=3e-3,
                    critic_hidden=32, critic_layers=2, device="cpu")
     rtg, probe = returns_to_go(dataset), None
-    gaps = {}
+    gaps, first = {}, {}
     for alpha in (0.0, 0.3):
         learner = CRDTLearner("llm_crdt", cfg.replace(critic_cql=alpha), dataset.obs_dim, dataset.act_dim, 40,
                               1.0, seed=0)
         rng = np.random.default_rng(0)
+        b = learner.batch(sample_segments(dataset, rtg, 16, 4, np.random.default_rng(5)))
+        first[alpha] = learner.critic_update(b, *learner.td_targets(b))
         for _ in range(60):
             b = learner.batch(sample_segments(dataset, rtg, 16, 4, rng))
             learner.critic_update(b, *learner.td_targets(b))
@@ -598,5 +600,6 @@ def test_the_conservative_penalty_lowers_q_away_from_the_datas_actions(dataset, 
         with torch.no_grad():
             gaps[alpha] = (learner.critics(s, a) - learner.critics(s, far)).mean().item()
     assert gaps[0.3] > gaps[0.0] + 0.01, gaps
+    assert first[0.3] == pytest.approx(first[0.0], rel=1e-6)   # the log's critic loss is eq. (24)'s, penalty or not
     with pytest.raises(ValueError, match="critic_cql"):
         DTConfig(critic_cql=-1.0)

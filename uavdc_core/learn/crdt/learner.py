@@ -120,14 +120,15 @@ class CRDTLearner:
         departure ``critic_cql``'s penalty (:meth:`conservative_penalty`) where it is on."""
         with critic_autocast(self.cfg, self.device):
             q = self.critics(states, actions).float()                                      # (N, ...)
-        loss = sum(masked_mean((q_h - targets) ** 2, where) for q_h in q)
+        td_loss = sum(masked_mean((q_h - targets) ** 2, where) for q_h in q)
+        loss = td_loss
         if self.cfg.critic_cql > 0:
-            loss = loss + self.cfg.critic_cql * self.conservative_penalty(states, q, where)
+            loss = td_loss + self.cfg.critic_cql * self.conservative_penalty(states, q, where)
         self.critic_optim.zero_grad(set_to_none=True)
         loss.backward()
         nn.utils.clip_grad_norm_(self.critics.parameters(), self.cfg.grad_clip)
         self.critic_optim.step()
-        return loss.item()
+        return td_loss.item()  # eq. (24)'s own loss: the log's losses/critic, in its units, penalty or not
 
     def conservative_penalty(self, states: torch.Tensor, q_data: torch.Tensor,
                              where: torch.Tensor) -> torch.Tensor:
