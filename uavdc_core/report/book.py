@@ -263,11 +263,12 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
     from .results import load_results
 
     if page == CLAIMS_PAGE and r:
+        from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD
         judged = [row for row in r["rows"] if row["verdict"] != "measured"]
         tally = ", ".join(f"{sum(row['verdict'] == v for row in judged)} {v}"
                           for v in dict.fromkeys(row["verdict"] for row in judged))
         named = [f"{v}: " + "; ".join(row["claim"] for row in judged if row["verdict"] == v)
-                 for v in ("held", "did not hold: no effect beyond 5 %", "did not hold", "inconclusive")
+                 for v in (HELD, NO_EFFECT, NOT_HELD, INCONCLUSIVE)
                  if any(row["verdict"] == v for row in judged)]
         body = f"Of the {len(judged)} claims of the paper on this page, {tally} (profile **{profile}**)."
         return f"## {FOUND_HEADING}\n\n{body}\n\n" + "".join(f"* {n}.\n" for n in named)

@@ -34,14 +34,17 @@ VERDICT_COLOUR = {HELD: "#2ca02c", NOT_HELD: "#d62728", NO_EFFECT: "#8c564b", IN
 
 _SCHEDULER = {"random": "random", "data_aware": "remaining-data-aware", "gain_aware": "channel-gain-aware"}
 # Each claim of claims.CLAIMS (by its function's name) that the figure shows: its row's label, the
-# sweeps it reads (None: the scheduler comparison) and the paper's gain in %.
-_GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float]] = {
-    "gain_over_dt_azimuth": ("LLM-CRDT over DT, azimuth (abstract)", ("omega_max",), _paper.MAX_GAIN_OVER_DT_PCT),
-    "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.GAIN_OVER_DT_PCT["n_devices"]),
+# sweeps it reads (None: the scheduler comparison), the paper's gain in % and what the gain is over
+# (DT, or "benchmarks": the strongest other method at each point, as the claims page reads it).
+_GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float, str]] = {
+    "gain_over_dt_azimuth": ("LLM-CRDT over DT, azimuth (abstract)", ("omega_max",), _paper.MAX_GAIN_OVER_DT_PCT,
+                             "dt"),
+    "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.GAIN_OVER_DT_PCT["n_devices"],
+                             "dt"),
     "gain_over_benchmarks_data": ("LLM-CRDT over the benchmarks, data amount", ("d_max",),
-                                  _paper.GAIN_OVER_DT_PCT["d_max"]),
-    "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.GAIN_OVER_DT_PCT["height"]),
-    "scheduler": ("Algorithm 1 over a baseline scheduler", None, _paper.SCHEDULER_MAX_GAIN_PCT),
+                                  _paper.GAIN_OVER_DT_PCT["d_max"], "benchmarks"),
+    "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.GAIN_OVER_DT_PCT["height"], "dt"),
+    "scheduler": ("Algorithm 1 over a baseline scheduler", None, _paper.SCHEDULER_MAX_GAIN_PCT, "dt"),
 }
 
 
@@ -109,8 +112,7 @@ def forest_rows(profile: str) -> list[ForestRow]:
     for c in CLAIMS:
         if c.fn.__name__ not in _GAIN_CLAIMS:
             continue
-        label, sweeps, paper = _GAIN_CLAIMS[c.fn.__name__]
-        over = "benchmarks" if "benchmarks" in c.fn.__name__ else "dt"
+        label, sweeps, paper, over = _GAIN_CLAIMS[c.fn.__name__]
         where, ours = _sweep_gain(profile, sweeps, over) if sweeps else _scheduler_gain(profile)
         rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED)))
     return rows
