@@ -1,0 +1,166 @@
+"""Critics whose ranking of actions can be trusted (issue 33, item 2): each critic variant trained
+alone, as Algorithm 2 trains LLM-CRDT's, then asked to improve on the policy it learned the value of.
+
+Eq. (25) can pull the DT towards better actions only where the critics rank actions correctly. Page
+03's critic-greedy probe (:func:`~.critic.critic_greedy`) shows that the paper's twin critics rank
+them up to about 0.1 from the data's own policy and no further. Finding critics that rank further out
+does not need an LLM-CRDT model per try, which costs half an hour of CPU: the critics' loss (eqs.
+23-24, with the profile's warm-up and every departure of the ``dt`` section) does not read the DT
+except through the action its target proposes at the window's last step.
+
+So here that action is the behaviour agent's (:class:`BehaviourBootstrap`): the training seed's SAC
+agent, deterministic, at the checkpoint that collected the dataset, whose noisy actions fill the data
+and which the DT learns to imitate. The critics then learn Q of the very policy the critic-greedy
+flight starts from, and one greedy step on a correct Q cannot fall below it (policy improvement). A
+variant whose greedy flight at spread sigma falls below its base ranks actions wrongly at that
+distance; one that beats its base there is *trusted* there. A variant costs a few CPU minutes a seed
+(no DT trains); the flights use validation episodes of each training seed, never evaluation ones.
+
+* :data:`TRUST_VARIANTS`: the candidates, each a set of ``dt`` fields (named departures);
+* :func:`train_critics`: one variant's critics on one seed's dataset;
+* :func:`trust_probe`: those critics flown greedily around the agent at each spread;
+* :func:`trust_summary`: per variant and spread, the paired difference to the base over seeds, and
+  the spreads where a variant is trusted.
+"""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # trains probe critics on cached datasets; no result of the book reads it but its page
+
+import time
+from typing import Any, Sequence
+
+import numpy as np
+import torch
+
+__all__ = ["TRUST_VARIANTS", "TRUST_SPREADS", "TRUST_EPISODES", "TRUST_CANDIDATES", "BehaviourBootstrap",
+           "train_critics", "trust_probe", "trust_summary", "trusted_spreads"]
+
+PAPER_VARIANT = "twin critics (the paper's)"
+TRUST_VARIANTS: dict[str, dict[str, Any]] = {
+    PAPER_VARIANT: {},
+    "minimum of 10 critics (SAC-N)": {"n_critics": 10},
+    "twin critics, CQL alpha 0.001": {"critic_cql": 0.001},
+    "twin critics, CQL alpha 0.01": {"critic_cql": 0.01},
+    "twin critics, CQL alpha 0.1": {"critic_cql": 0.1},
+}
+"""The critic variants: ``dt`` fields over the profile's LLM-CRDT config (:class:`~uavdc_core.learn.crdt.DTConfig`).
+Q is ~0.03 MB/J at ``cpu`` (rewards as they are) and one action moves a slot's Q by ~1e-4, so CQL's
+alpha, in Q's units, is tried from 0.001 (a penalty the size of the TD error) to 0.1."""
+TRUST_SPREADS = (0.0, 0.05, 0.1, 0.3, "uniform")
+"""The critic-greedy spreads (:class:`~uavdc_core.learn.crdt.CriticGreedyController`; 0: the base itself)."""
+TRUST_EPISODES = 20
+"""Validation episodes of each training seed (those of page 03's critic-greedy probe)."""
+TRUST_CANDIDATES = 64
+
+
+class BehaviourBootstrap:
+    """Stands in for Algorithm 2's target DT in eq. (23): the action of a policy with SB3's
+    ``predict`` (deterministic) at the window's last state, instead of a^_t of pi_theta'."""
+
+    def __init__(self, policy, device: torch.device):
+        self.policy, self.device = policy, device
+
+    def last_action(self, rtg, states: torch.Tensor, actions, timesteps, mask) -> torch.Tensor:
+        obs = states[:, -1].detach().cpu().numpy()                                          # (B, obs)
+        action = np.asarray(self.policy.predict(obs, deterministic=True)[0], np.float32)    # (B, act)
+        return torch.as_tensor(action, device=self.device)
+
+
+def _agent_and_data(profile, seed: int):
+    from . import experiments as ex
+    from ..learn.agents import train_behaviour
+    job = ex.Job("llm_crdt", seed)
+    agent = train_behaviour(profile, job.dataset, ex.dataset_seed(job), checkpoint="selected")
+    return job, agent, ex.job_dataset(profile, job)
+
+
+def variant_config(profile, seed: int, overrides: dict[str, Any]):
+    """The profile's LLM-CRDT config of training seed ``seed``'s main-comparison job with the variant's
+    fields, uncompiled (a few thousand critic steps take less time than compiling them)."""
+    from . import experiments as ex
+    return ex.LEARNERS["llm_crdt"].config(profile, ex.Job("llm_crdt", seed)).replace(**overrides, compile=False)
+
+
+def train_critics(profile, seed: int, overrides: dict[str, Any], policy=None, data=None):
+    """The critics of a variant, trained on training seed ``seed``'s dataset as Algorithm 2 trains
+    LLM-CRDT's (the warm-up, then ``steps`` updates of eq. (24) on eq. (23)'s targets, and eq. (26)'s
+    soft update of the target critics), eq. (23) bootstrapping from ``policy`` (default: the seed's
+    behaviour agent). Returns the run's :class:`~uavdc_core.learn.crdt.TrainedDT` (its DT untrained,
+    its critics trained) and the TD losses (MB/J squared), one per step."""
+    from ..learn.crdt import prepare, returns_to_go, sample_segments
+    from ..learn.networks import soft_update
+
+    if policy is None or data is None:
+        _, agent, job_data = _agent_and_data(profile, seed)
+        policy = agent if policy is None else policy
+        data = job_data if data is None else data
+    cfg = variant_config(profile, seed, overrides)
+    run = prepare("llm_crdt", data, cfg, seed, profile.system.horizon)
+    learner = run.learner
+    learner.target_dt = BehaviourBootstrap(policy, learner.device)
+    rng, rtg = np.random.default_rng(seed), returns_to_go(data)
+    losses = []
+    for _ in range(cfg.steps):
+        b = learner.batch(sample_segments(data, rtg, cfg.batch_size, cfg.context_len, rng))
+        td, where = learner.td_targets(b)
+        losses.append(learner.critic_update(b, td, where))
+        soft_update(learner.target_critics, learner.critics, cfg.rho)
+    return run.trained, losses
+
+
+def trust_probe(profile, seed: int, overrides: dict[str, Any], spreads: Sequence = TRUST_SPREADS,
+                episodes: int = TRUST_EPISODES, n_candidates: int = TRUST_CANDIDATES) -> dict[str, Any]:
+    """One variant's critics (:func:`train_critics`) flying the critic-greedy policy around the seed's
+    behaviour agent at each of ``spreads`` on ``episodes`` validation episodes of the seed: the mean
+    return (MB/J) per spread, the critics' mean Q1 over the mean discounted return on the training
+    data, the last tenth's TD loss and the process CPU seconds of the critics' training."""
+    from ..learn.agents import validation_seeds
+    from ..learn.crdt import UNIFORM, CriticGreedyController, discounted_returns
+    from ..sim.evaluation import evaluate, fixed_threads, make_env
+
+    _, agent, data = _agent_and_data(profile, seed)
+    ev = profile.evaluation
+    with fixed_threads(ev.torch_threads):
+        cpu = time.process_time()
+        trained, losses = train_critics(profile, seed, overrides, agent, data)
+        cpu = time.process_time() - cpu
+        env = make_env(profile.system, layout_seed=ev.layout_seed)
+        seeds = validation_seeds(seed, episodes)
+        returns = {}
+        for spread in spreads:
+            ctrl = CriticGreedyController(trained, agent, spread if spread == UNIFORM else float(spread),
+                                          n_candidates, seed=seed)
+            returns[str(spread)] = float(np.mean(evaluate(ctrl, env, seeds)))
+        with torch.inference_mode():
+            obs, act = torch.as_tensor(data.observations), torch.as_tensor(data.actions)
+            q = trained.q1(obs, act).cpu().numpy().ravel()
+    g = discounted_returns(data, trained.cfg.gamma)
+    tail = max(1, len(losses) // 10)
+    return {"returns": returns, "q_over_return": float(q.mean() / g.mean()),
+            "correlation": float(np.corrcoef(q, g)[0, 1]), "td_loss_last": float(np.mean(losses[-tail:])),
+            "critic_cpu_s": cpu, "validation_seeds": seeds, "candidates": n_candidates, "steps": trained.cfg.steps,
+            "warmup": trained.cfg.critic_warmup}
+
+
+def trust_summary(records: Sequence[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per variant (in the order first seen): the seeds, the mean return per spread and, per spread,
+    the paired difference to the base (spread 0) over the seeds (mean and 95 % interval)."""
+    from ..sim.evaluation import mean_ci
+    out: dict[str, dict[str, Any]] = {}
+    for name in dict.fromkeys(r["variant"] for r in records):
+        rs = sorted((r for r in records if r["variant"] == name), key=lambda r: r["seed"])
+        spreads = list(rs[0]["probe"]["returns"])
+        base = spreads[0]
+        out[name] = {"seeds": [r["seed"] for r in rs], "overrides": rs[0]["overrides"],
+                     "returns": {sp: float(np.mean([r["probe"]["returns"][sp] for r in rs])) for sp in spreads},
+                     "minus_base": {sp: mean_ci([r["probe"]["returns"][sp] - r["probe"]["returns"][base] for r in rs])
+                                    for sp in spreads[1:]},
+                     "q_over_return": float(np.mean([r["probe"]["q_over_return"] for r in rs])),
+                     "made_by": sorted({(r["commit"], r["cpu_family"]) for r in rs})}
+    return out
+
+
+def trusted_spreads(summary: dict[str, dict[str, Any]], name: str) -> list[str]:
+    """The spreads at which variant ``name`` beats its base paired over seeds: the 95 % interval of
+    the difference lies above zero (with one seed: never)."""
+    return [sp for sp, d in summary[name]["minus_base"].items() if d["n"] > 1 and d["low"] > 0]
