@@ -603,3 +603,50 @@ def test_the_conservative_penalty_lowers_q_away_from_the_datas_actions(dataset, 
     assert first[0.3] == pytest.approx(first[0.0], rel=1e-6)   # the log's critic loss is eq. (24)'s, penalty or not
     with pytest.raises(ValueError, match="critic_cql"):
         DTConfig(critic_cql=-1.0)
+
+
+def test_a_critic_variant_is_probed_alone_with_eq_23_bootstrapping_from_the_behaviour_policy(dataset, tiny_gpt2):
+    """Issue 33's critic-only probe (uavdc_core.pipeline.critic_trust): the stand-in for the target DT
+    gives eq. (23) the policy's own action at the window's last state, so critics trained on the same
+    data and seed differ only where the two policies do; the variant's fields reach the critics; the
+    summary pairs each spread with its base by seed and calls a spread trusted only if its interval
+    lies above zero."""
+    from uavdc_core.pipeline import critic_trust as ct
+
+    class Constant:  # a policy with SB3's predict
+        def __init__(self, value):
+            self.value, self.calls = value, 0
+
+        def predict(self, obs, deterministic=True):
+            self.calls += 1
+            return np.full((len(obs), 3), self.value, np.float32), None
+
+    states = torch.rand(5, 4, dataset.obs_dim)
+    a = ct.BehaviourBootstrap(Constant(0.5), torch.device("cpu")).last_action(None, states, None, None, None)
+    assert a.shape == (5, 3) and torch.all(a == 0.5)
+    prof = load_profile("smoke")
+    fields = {"backbone": tiny_gpt2, "n_layers": 2, "context_len": 4, "batch_size": 8, "steps": 30, "critic_warmup": 10,
+              "device": "cpu", "precision": "fp32"}
+    hover, up = Constant(-1.0), Constant(1.0)
+    first, losses = ct.train_critics(prof, 0, fields, hover, dataset)
+    assert len(losses) == 30 and np.all(np.isfinite(losses)) and hover.calls == 30
+    assert first.cfg.compile is False and len(first.critics.critics) == 2
+    again, _ = ct.train_critics(prof, 0, fields, Constant(-1.0), dataset)
+    other, _ = ct.train_critics(prof, 0, fields, up, dataset)
+    s, act = torch.as_tensor(dataset.observations[:50]), torch.as_tensor(dataset.actions[:50])
+    with torch.no_grad():
+        assert torch.equal(first.q1(s, act), again.q1(s, act))  # same data, seed and policy: the same critics
+        assert not torch.allclose(first.q1(s, act), other.q1(s, act))  # the bootstrap reads the policy
+    ten, _ = ct.train_critics(prof, 0, {**fields, "n_critics": 10, "steps": 2}, hover, dataset)
+    assert len(ten.critics.critics) == 10
+    with pytest.raises(ValueError, match="n_critic"):
+        ct.variant_config(prof, 0, {"n_critic": 3})
+
+    def record(variant, seed, base, far):
+        return {"variant": variant, "seed": seed, "overrides": {}, "commit": "abc", "cpu_family": "F",
+                "probe": {"returns": {"0.0": base, "0.3": far}, "q_over_return": 1.0}}
+    summary = ct.trust_summary([record("a", 1, 1.0, 1.25), record("a", 0, 1.0, 1.2), record("a", 2, 1.5, 1.8),
+                                record("b", 0, 1.0, 0.5), record("b", 1, 1.0, 1.3)])
+    assert list(summary) == ["a", "b"] and summary["a"]["seeds"] == [0, 1, 2]
+    assert summary["a"]["minus_base"]["0.3"]["mean"] == pytest.approx(0.25)
+    assert ct.trusted_spreads(summary, "a") == ["0.3"] and ct.trusted_spreads(summary, "b") == []
