@@ -148,3 +148,16 @@ def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch
     claims = book.page_found(book.CLAIMS_PAGE, "syn", {"rows": rows}, forest=[])
     assert "Of the 2 claims of the paper on this page, 1 held, 1 inconclusive" in claims
     assert "* held: A." in claims and "* inconclusive: B." in claims
+
+
+def test_page_05_says_when_the_dt_family_is_not_in_the_papers_order():
+    """Review 2, class 6: on the smoke book's TD3 data DT > LLM-DT > LLM-CRDT went unsaid, the reverse
+    of the paper's order; the closing section ranks the three on each dataset and says so."""
+    from uavdc_core.report.study_pages import order_words
+
+    res = {"quality": {"sac": {"dt": _summary(0.09), "llm_dt": _summary(0.24), "llm_crdt": _summary(0.25)},
+                       "td3": {"dt": _summary(0.21), "llm_dt": _summary(0.20), "llm_crdt": _summary(0.19)}}}
+    words = order_words(res)
+    assert "on the SAC data LLM-CRDT 0.250 > LLM-DT 0.240 > DT 0.090 (the paper's order)" in words
+    assert "on the TD3 data DT 0.210 > LLM-DT 0.200 > LLM-CRDT 0.190 (not the paper's LLM-CRDT > LLM-DT > DT)" in words
+    assert order_words({"quality": {}}) == ""

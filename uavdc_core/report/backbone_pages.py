@@ -253,6 +253,12 @@ def smollm2_words(n_layers: int) -> str:
     return f"SmolLM2, {n_layers} layer{'s' * (n_layers != 1)}"
 
 
+def legend_words(name: str) -> str:
+    """A backbone of page 08's study as its legends and budget table name it: "smollm2:<L>" (the
+    study's key) in :func:`smollm2_words`, any other as it is."""
+    return smollm2_words(int(name.split(":")[1])) if name.startswith("smollm2:") else name
+
+
 @dataclass
 class ContextStudy:
     """Page 08: LLM-CRDT at each context length K on each backbone depth."""
@@ -280,8 +286,7 @@ class ContextStudy:
     @property
     def series(self) -> dict[str, dict[int, dict]]:
         names = list(dict.fromkeys(name for name, _ in self.summary))
-        return {(smollm2_words(int(name.split(':')[1])) if name.startswith("smollm2:") else name):
-                {k: self.summary[(name, k)] for k in self.context_lens} for name in names}
+        return {legend_words(name): {k: self.summary[(name, k)] for k in self.context_lens} for name in names}
 
     @property
     def used(self) -> list[str]:
@@ -292,7 +297,7 @@ class ContextStudy:
         prof = self.profile
         return (studies.budget_checks(studies.context_points(prof, self.context_lens, self.layers),
                                       {k: {"llm_crdt": r} for k, r in self.results.items()},
-                                      lambda k: f"{k[0]}, K = {k[1]}") if studies.checked(prof, "context") else None)
+                                      lambda k: f"K = {k[1]} ({legend_words(k[0])})") if studies.checked(prof, "context") else None)
 
 
 def context_study(prof, context_lens: list[int] | None = None, layers: list[int] | None = None) -> ContextStudy:

@@ -253,6 +253,11 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
         from .study_pages import standing_words
         standing = standing_words(load_results(page, profile) or {"methods": {"llm_crdt": {}}})
         lines += [standing, ""] if standing else []
+    if page == "05_dataset_quality":  # the order among all three, which the claims read only against LLM-CRDT
+        from .results import load_results
+        from .study_pages import order_words
+        order = order_words(load_results(page, profile) or {})
+        lines += [order, ""] if order else []
     lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
     return "\n".join(lines) + "\n"
 

@@ -25,6 +25,7 @@ from . import paper as _paper
 from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .pages import fmt_ci
+from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
 from .where_tested import CANDIDATES, budget_gap, not_run, plan_cost, where_tested
@@ -202,12 +203,10 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, 
         return Judgement.untested("–", f"no sweep value has both LLM-CRDT and {'DT' if over == 'dt' else 'a benchmark'}",
                                   frozenset({Gap.GRID}))
     best = rules.largest(gains)
-    system = (res.profile_sections or {}).get("system")
     against = "DT" if over == "dt" else "the strongest benchmark at each point (" + ", ".join(
         f"{_label(ref[v]['method'])} at {_SYMBOL[sweep]} = {v}" for v in sorted(gains, key=float)) + ")"
     ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against} per seed: {_sweep_words(res, sweep, gains)}; "
-            + rules.magnitude_words(paper_pct, gains[best][0], f"at {_SYMBOL[sweep]} = {best}",
-                                    other_system=system is not None and not pages.is_table_i(system))
+            + rules.magnitude_words(paper_pct, gains[best][0], f"at {_SYMBOL[sweep]} = {best}")  # the system: said above
             + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
     others = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in context if s != sweep}
     for s, o in others.items():
@@ -260,7 +259,11 @@ def gain_over_dt_height(r: Results) -> Judgement:
 def theorem1(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m, b = r03.methods, r03.behaviour_dataset
-    ours = f"DT {_fmt(m['dt'])} vs the SAC dataset's episodes {_fmt(b)} (SAC, last checkpoint: {_fmt(m['sac'])})"
+    # Theorem 1 bounds DT by the data's own return: the dataset's episodes (their collection seeds, the
+    # agent's noisy actions), not the agent flown deterministically on the evaluation episodes
+    ours = (f"DT {_fmt(m['dt'])} on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} (other "
+            f"episodes, flown with the agent's noisy actions); the SAC agent itself on the evaluation episodes, "
+            f"deterministic, last checkpoint: {_fmt(m['sac'])}")
     gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
@@ -359,9 +362,9 @@ def scheduler(r: Results) -> Judgement:
     best = max(paired, key=lambda s: paired[s]["gain_pct"]["mean"])
     system = (r06.profile_sections or {}).get("system")
     ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's gain per seed: "
-            + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {s.replace('_', '-')}" for s, g in paired.items())
+            + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {SCHEDULER_NAMES[s]}" for s, g in paired.items())
             + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
-                                           f"over {best.replace('_', '-')}, where ours is largest",
+                                           f"over {SCHEDULER_NAMES[best]}, where ours is largest",
                                            other_system=system is not None and not pages.is_table_i(system)))
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the offline comparison", study=None)
     if gap:

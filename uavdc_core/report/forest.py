@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from . import paper as _paper
+from .plotting import SCHEDULER_NAMES
 from .rules import SWEEP_SYMBOL, largest, sweep_gains
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
@@ -32,7 +33,6 @@ VERDICT_COLOUR = {HELD: "#2ca02c", NOT_HELD: "#d62728", NO_EFFECT: "#8c564b", IN
                   NOT_TESTED: "0.45"}
 """The colour of a row's point and interval: the verdict of the claims page."""
 
-_SCHEDULER = {"random": "random", "data_aware": "remaining-data-aware", "gain_aware": "channel-gain-aware"}
 # Each claim of claims.CLAIMS (by its function's name) that the figure shows: its row's label, the
 # sweeps it reads (None: the scheduler comparison), the paper's gain in % and what the gain is over
 # (DT, or "benchmarks": the strongest other method at each point, as the claims page reads it).
@@ -96,9 +96,9 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None]:
     if not gains:
         return "not run", None
     best = max(gains, key=lambda s: gains[s]["mean"])
-    rest = ", ".join(f"{_SCHEDULER.get(s, s)} " + f"{gains[s]['mean']:+.1f} %".replace("-", "−")
+    rest = ", ".join(f"{SCHEDULER_NAMES.get(s, s)} " + f"{gains[s]['mean']:+.1f} %".replace("-", "−")
                      for s in gains if s != best)
-    return f"over {_SCHEDULER.get(best, best)}" + (f"; over {rest}" if rest else ""), gains[best]
+    return f"over {SCHEDULER_NAMES.get(best, best)}" + (f"; over {rest}" if rest else ""), gains[best]
 
 
 def forest_rows(profile: str) -> list[ForestRow]:

@@ -19,7 +19,7 @@ from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
-           "quality_table", "quantity_figure", "quantity_table", "quality_words", "share_words", "paired_table", "dataset_budget_table",
+           "quality_table", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
 SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
@@ -142,6 +142,31 @@ def standing_words(res: dict) -> str:
         return ""
     return ("Against the strongest other method at each point (the ratio of the means over training seeds, no "
             "interval), LLM-CRDT lies " + "; ".join(parts) + ".")
+
+
+PAPER_ORDER = ("llm_crdt", "llm_dt", "dt")
+"""The paper's order of the DT family on either dataset (Fig. 6 (a), (b)): LLM-CRDT > LLM-DT > DT."""
+
+
+def order_words(res: dict) -> str:
+    """Page 05's DT family ranked by mean on each behaviour dataset (its results file, as a dict),
+    and whether that is the paper's order: the claims judge LLM-CRDT against the others, and a
+    reversed order among the rest would go unsaid."""
+    from .plotting import label
+
+    parts = []
+    for algo, methods in (res.get("quality") or {}).items():
+        ranked = sorted((m for m in PAPER_ORDER if m in methods), key=lambda m: -methods[m]["mean"])
+        if len(ranked) < 2:
+            continue
+        order = " > ".join(f"{label(m)} {methods[m]['mean']:.3f}" for m in ranked)
+        same = tuple(ranked) == tuple(m for m in PAPER_ORDER if m in methods)
+        parts.append(f"on the {algo.upper()} data {order} (" + ("the paper's order" if same else
+                     "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods)) + ")")
+    if not parts:
+        return ""
+    return ("By their means over training seeds (MB/J; the intervals are in the tables above), the decision "
+            "transformers rank " + "; ".join(parts) + ".")
 
 
 def gains(s: SystemSettings) -> dict[Any, float]:
