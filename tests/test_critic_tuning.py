@@ -52,3 +52,50 @@ def test_committed_weight_average_probe_used_validation_seeds_and_shows_the_jitt
         last = np.array([row["last iterate"] for row in r["rows"]])
         avg = np.array([row["average 0.99"] for row in r["rows"]])
         assert np.abs(np.diff(avg)).mean() < np.abs(np.diff(last)).mean(), (r["method"], r["seed"])
+
+
+def _trust_record(variant, seed, base, far, near=None):
+    returns = {"0.0": base, "0.1": base if near is None else near, "0.3": far}
+    return {"variant": variant, "seed": seed, "overrides": {}, "commit": "abcdef0123", "cpu_family": "F",
+            "probe": {"returns": returns, "q_over_return": 0.9, "validation_seeds": [9_990 + seed]}}
+
+
+def test_a_critic_variant_is_chosen_only_where_it_beats_the_agent_where_the_papers_critics_fail():
+    """Issue 33's rule, fixed before the probe ran: the paper's twin critics fail at 0.3 (their mean
+    below the base); a variant whose paired interval there lies above zero is trusted and chosen,
+    one above zero only at 0.1 is not; page 03 says which and marks the trusted cells."""
+    from types import SimpleNamespace
+
+    from uavdc_core.pipeline import critic_trust as ct
+    from uavdc_core.report import offline_comparison as p03
+
+    paper, good, near = ct.PAPER_VARIANT, "min of 10", "CQL, near only"
+    records = [_trust_record(paper, s, 1.6, 1.2 + 0.1 * s) for s in range(3)]
+    records += [_trust_record(good, s, 1.6, 1.8 + 0.01 * s) for s in range(3)]
+    records += [_trust_record(near, s, 1.6, 1.0, near=1.7 + 0.01 * s) for s in range(3)]
+    summary = ct.trust_summary(records)
+    ch = ct.choice(summary)
+    assert ch["failing"] == ["0.3"] and ch["trusted"] == [good] and ch["chosen"] == good
+    assert ch["trusted_at"][near] == ["0.1"]
+    c = SimpleNamespace(trust=summary, profile=SimpleNamespace(name="cpu"))
+    words = p03.trust_text(c).markdown
+    assert "fall below the SAC agent (mean over seeds) at σ = 0.3" in words and f"**{good}**" in words
+    assert f"{near} at σ = 0.1" in words
+    table = p03.trust_table(c)
+    assert table.rows[good]["σ = 0.3 − base (MB/J)"].endswith("✓")
+    assert not table.rows[near]["σ = 0.3 − base (MB/J)"].endswith("✓") and "abcdef0" in table.caption
+    no_gain = ct.choice(ct.trust_summary(records[:3] + records[6:]))
+    assert no_gain["chosen"] is None and "none is chosen" in p03.trust_text(SimpleNamespace(trust=ct.trust_summary(
+        records[:3] + records[6:]), profile=c.profile)).markdown
+    assert p03.trust_text(SimpleNamespace(trust={}, profile=c.profile)) is None
+
+
+def test_the_committed_critic_trust_probe_flew_validation_episodes_only():
+    records = critic.tuning_records("cpu", kind="critic_trust")
+    ev = load_profile("cpu").evaluation
+    assert len({(r["variant"], r["seed"]) for r in records}) == len(records)
+    for r in records:
+        seeds = r["probe"]["validation_seeds"]
+        assert seeds and not set(seeds) & set(ev.seeds) and max(seeds) < ev.seed_base, r["variant"]
+    with pytest.raises(ValueError, match="kind must be one of"):
+        critic.tuning_records("cpu", kind="critics")

@@ -18,6 +18,7 @@ import numpy as np
 
 from . import critic
 from . import experiments as ex
+from .critic_trust import trust_summary
 from .datasets import collect_dataset
 from .studies import PAIRS, paired
 from ..profiles import Profile
@@ -59,6 +60,9 @@ class MainComparison:
     greedy: dict[str, Any]
     """The critics' own choice of action around the behaviour agent's and the DT's, per seed
     (:func:`~uavdc_core.pipeline.critic.greedy_summary`)."""
+    trust: dict[str, dict[str, Any]]
+    """The committed probe of critic variants trained alone (:func:`~uavdc_core.pipeline.critic_trust.trust_summary`;
+    empty where scripts/probe_critic_trust.py has not run at this profile)."""
 
     @property
     def upper_bound(self) -> float:
@@ -122,8 +126,10 @@ def main_comparison(profile: Profile) -> MainComparison:
     last = sac_n_last(records["sac_n"])
     evidence = critic.evidence_per_seed(profile, records["llm_crdt"], trends)
     tuning_runs = critic.tuning_records(profile.name)
+    trust_runs = critic.tuning_records(profile.name, kind="critic_trust")
     return MainComparison(
         profile, records, summary, reference, sac_data, dataset_returns, mean_ci(list(dataset_returns.values())),
         plateau, trends, probes, target_entropy, n_states, actions, last, evidence, paired(records, PAIRS),
         above_own_dataset(records, dataset_returns), tuning_runs, critic.tuning_summary(tuning_runs),
-        critic.q_guided_summary(profile, records["llm_crdt"]), critic.greedy_summary(profile, records["llm_crdt"]))
+        critic.q_guided_summary(profile, records["llm_crdt"]), critic.greedy_summary(profile, records["llm_crdt"]),
+        trust_summary(trust_runs) if trust_runs else {})

@@ -33,7 +33,8 @@ from ..learn.crdt import discounted_returns  # noqa: F401  (the page reads it fr
 
 __all__ = ["HELD_OUT_EPISODES", "held_out_dataset", "discounted_returns", "critic_evidence", "evidence_per_seed",
            "critic_trend", "critic_plateau", "q_guided_returns", "q_guided_summary", "q_guided_keys", "GREEDY_SPREADS",
-           "GREEDY_BASES", "GREEDY_EPISODES", "GREEDY_CANDIDATES", "critic_greedy", "greedy_keys", "greedy_summary", "tuning_records",
+           "GREEDY_BASES", "GREEDY_EPISODES", "GREEDY_CANDIDATES", "critic_greedy", "greedy_keys", "greedy_summary", "TUNING_KINDS",
+           "tuning_records",
            "tuning_summary"]
 
 HELD_OUT_EPISODES = 20
@@ -308,15 +309,20 @@ def greedy_summary(profile, records: Sequence[dict[str, Any]]) -> dict[str, Any]
             "candidates": GREEDY_CANDIDATES}
 
 
+TUNING_KINDS = ("critic", "weight_average", "critic_trust")
+"""The committed records of book/tuning/, each of one script (:func:`tuning_records`)."""
+
+
 def tuning_records(profile_name: str, folder=None, kind: str = "critic") -> list[dict[str, Any]]:
     """The committed records of a tuning script for a profile (``book/tuning/<kind>_<profile>.json``; empty
     when it was not run there), each scored on validation seeds, with the commit and CPU family that made
     it. ``kind="critic"``: ``scripts/tune_critic.py``, one per critic setting and training seed;
-    ``kind="weight_average"``: ``scripts/probe_weight_average.py``, one per probed training run."""
+    ``kind="weight_average"``: ``scripts/probe_weight_average.py``, one per probed training run;
+    ``kind="critic_trust"``: ``scripts/probe_critic_trust.py``, one per critic variant and training seed."""
     import json
     from pathlib import Path
-    if kind not in ("critic", "weight_average"):
-        raise ValueError(f"kind must be 'critic' or 'weight_average', got {kind!r}")
+    if kind not in TUNING_KINDS:
+        raise ValueError(f"kind must be one of {TUNING_KINDS}, got {kind!r}")
     path = Path(folder or Path(__file__).resolve().parents[2] / "book" / "tuning") / f"{kind}_{profile_name}.json"
     return json.loads(path.read_text()) if path.is_file() else []
 

@@ -33,7 +33,8 @@ import numpy as np
 import torch
 
 __all__ = ["TRUST_VARIANTS", "TRUST_SPREADS", "TRUST_EPISODES", "TRUST_CANDIDATES", "BehaviourBootstrap",
-           "train_critics", "trust_probe", "trust_summary", "trusted_spreads"]
+           "train_critics", "trust_probe", "trust_summary", "trusted_spreads", "failing_spreads", "PAPER_VARIANT",
+           "choice"]
 
 PAPER_VARIANT = "twin critics (the paper's)"
 TRUST_VARIANTS: dict[str, dict[str, Any]] = {
@@ -164,3 +165,23 @@ def trusted_spreads(summary: dict[str, dict[str, Any]], name: str) -> list[str]:
     """The spreads at which variant ``name`` beats its base paired over seeds: the 95 % interval of
     the difference lies above zero (with one seed: never)."""
     return [sp for sp, d in summary[name]["minus_base"].items() if d["n"] > 1 and d["low"] > 0]
+
+
+def failing_spreads(summary: dict[str, dict[str, Any]]) -> list[str]:
+    """The spreads at which the paper's twin critics' greedy choice falls below its base on the mean
+    over seeds: where a variant must do better to count as trusted."""
+    return [sp for sp, d in summary[PAPER_VARIANT]["minus_base"].items() if d["mean"] < 0]
+
+
+def choice(summary: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """The rule, fixed before the probe ran: a variant is *trusted* if it beats its base, paired over
+    seeds (:func:`trusted_spreads`), at every spread where the paper's critics fail
+    (:func:`failing_spreads`); among trusted variants the one with the largest mean gain at the
+    widest of those spreads is chosen for LLM-CRDT (None: no variant is trusted). Also, per variant,
+    the spreads where it is trusted."""
+    failing = failing_spreads(summary) if PAPER_VARIANT in summary else []
+    per_variant = {name: trusted_spreads(summary, name) for name in summary}
+    trusted = [n for n in summary if n != PAPER_VARIANT and failing and set(failing) <= set(per_variant[n])]
+    widest = failing[-1] if failing else None
+    chosen = max(trusted, key=lambda n: summary[n]["minus_base"][widest]["mean"]) if trusted else None
+    return {"failing": failing, "trusted_at": per_variant, "trusted": trusted, "chosen": chosen}

@@ -10,6 +10,7 @@ import numpy as np
 from . import pages, paper
 from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
+from ..pipeline.critic_trust import PAPER_VARIANT, choice
 from ..pipeline import experiments as ex
 from ..pipeline.comparison import MainComparison
 
@@ -17,7 +18,7 @@ __all__ = ["PAPER", "shown_paper", "dt_config", "backbone_text", "learning_figur
            "params_table", "budget_table", "averaging_table", "sac_n_figure", "actions_table", "sac_n_text",
            "critics_figure", "critic_table", "paired_table", "critic_effect_text", "tuning_tables",
            "q_guided_table", "dt_table", "verdict_text", "results", "GREEDY_BASE_WORDS", "greedy_figure", "greedy_table",
-           "greedy_text", "pull_ratio", "late_pull_ratio"]
+           "greedy_text", "trust_table", "trust_text", "pull_ratio", "late_pull_ratio"]
 
 PAPER = {"llm_crdt": paper.LLM_CRDT_DEFAULT}
 """The paper's Table II, r = 16: its only number for the default setting."""
@@ -370,6 +371,49 @@ def greedy_text(c: MainComparison) -> Text:
                    "The critics' ranking holds at every spread tried, so the probe does not explain a nil pull here."))
 
 
+def trust_table(c: MainComparison) -> Table | Text:
+    """The critic variants trained alone (:mod:`uavdc_core.pipeline.critic_trust`): each one's greedy
+    choice around the SAC agent minus the agent, paired by seed, at each spread."""
+    t = c.trust
+    if not t:
+        name = c.profile.name
+        return Text(f"No critic variant was probed at profile {name} (`scripts/probe_critic_trust.py --profile {name}` "
+                    "runs it).")
+    at = choice(t)["trusted_at"]
+    spreads = list(next(iter(t.values()))["minus_base"])
+    made = sorted({m for v in t.values() for m in v["made_by"]})
+    return Table({name: {**{f"{_spread_words(sp)} − base (MB/J)": pages.fmt_ci(v["minus_base"][sp], sign=True)
+                            + (" ✓" if sp in at[name] else "") for sp in spreads},
+                         "Q / return (training data)": f"{v['q_over_return']:.2f}"}
+                  for name, v in t.items()}, index="critics", name="p03-trust",
+                 caption="Critic variants trained alone, as Algorithm 2 trains LLM-CRDT's (warm-up, then eq. (24) on "
+                         "eq. (23)'s targets, eq. (26)'s soft update), with eq. (23) bootstrapping from the seed's SAC agent "
+                         "instead of the target DT: each learns Q of the agent whose noisy actions fill its data. Each flies "
+                         "the critic-greedy policy around that agent; the column is its return minus the agent's, paired "
+                         f"by training seed ({', '.join(map(str, next(iter(t.values()))['seeds']))}) on the validation "
+                         "episodes of the critic-greedy probe above. ✓: trusted there, its interval above zero. Made by "
+                         + "; ".join(f"commit {m[0][:7]} ({m[1]})" for m in made)
+                         + " (scripts/probe_critic_trust.py, book/tuning/).")
+
+
+def trust_text(c: MainComparison) -> Text | None:
+    """Which critic variants rank actions where the paper's critics do not, by the rule fixed before
+    the probe ran (:func:`~uavdc_core.pipeline.critic_trust.choice`)."""
+    if not c.trust:
+        return None
+    ch = choice(c.trust)
+    failing = ", ".join(_spread_words(sp) for sp in ch["failing"]) or "no spread"
+    trusted = {n: sp for n, sp in ch["trusted_at"].items() if sp and n != PAPER_VARIANT}
+    return Text(f"Trained alone, the paper's twin critics fall below the SAC agent (mean over seeds) at {failing}. "
+                + ("A variant counts as trusted if it beats the agent there, paired by seed. "
+                   + (f"Trusted: {', '.join(ch['trusted'])}; chosen for LLM-CRDT: **{ch['chosen']}**. " if ch["chosen"] else
+                      "No variant tried is trusted there, so none is chosen for LLM-CRDT. ")
+                   if ch["failing"] else "")
+                + ("Where a variant's interval does lie above zero: " + "; ".join(
+                    f"{n} at {', '.join(_spread_words(s) for s in sp)}" for n, sp in trusted.items()) + "."
+                   if trusted else "No variant's interval lies above zero at any spread."))
+
+
 def _tuning_table(c: MainComparison) -> Table:
     dtcfg, tuning, runs = dt_config(c), c.tuning, c.tuning_runs
     own = {k: dtcfg.to_dict()[k] for k in ("critic_warmup", "critic_precision", "critic_reward_scale", "critic_updates",
@@ -449,6 +493,7 @@ def results(c: MainComparison) -> OfflineComparisonResults:
         methods=c.summary, budget_check=c.plateau, paper=PAPER, reference=c.reference, upper_bound=c.upper_bound,
         behaviour_dataset=c.behaviour, behaviour_dataset_per_seed=c.dataset_returns, critic_evidence=c.evidence,
         critic_check=c.critic_check, paired=c.paired, above_own_dataset=c.above_data, critic_tuning=c.tuning,
-        q_guided=c.q_guided, critic_greedy=c.greedy, backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
+        q_guided=c.q_guided, critic_greedy=c.greedy, critic_trust={**c.trust, "choice": choice(c.trust)} if c.trust else None,
+        backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
         curves={m: [r["curve"] for r in rs] for m, rs in c.records.items()}, sac_n_last_log=c.sac_n_last,
         mean_actions={name: a.mean(axis=0).tolist() for name, a in c.actions.items()})
