@@ -99,3 +99,27 @@ def test_the_committed_critic_trust_probe_flew_validation_episodes_only():
         assert seeds and not set(seeds) & set(ev.seeds) and max(seeds) < ev.seed_base, r["variant"]
     with pytest.raises(ValueError, match="kind must be one of"):
         critic.tuning_records("cpu", kind="critics")
+
+
+def test_the_claims_page_has_a_beyond_the_paper_row_for_the_critic_variants():
+    """Issue 33, item 4: "Critic regularisation helps" keeps the paper's method; where the probe ran, a
+    separate row says whether a critic variant was trusted, which, and that none is judged untrained."""
+    from uavdc_core.pipeline import critic_trust as ct
+    from uavdc_core.report.audit import BEYOND_CRITIC, beyond_critic_row
+    from uavdc_core.report.results import OfflineComparisonResults
+    from uavdc_core.report.verdicts import MEASURED
+
+    def r03(trust):
+        return OfflineComparisonResults(methods={}, reference={}, upper_bound=1.0, behaviour_dataset={},
+                                        critic_trust=trust, origin_keys={"profile": "cpu"})
+
+    paper, good = ct.PAPER_VARIANT, "min of 10"
+    records = [_trust_record(paper, s, 1.6, 1.2 + 0.1 * s) for s in range(3)]
+    none = ct.trust_summary(records + [_trust_record("CQL", s, 1.6, 1.0) for s in range(3)])
+    row = beyond_critic_row(r03({**none, "choice": ct.choice(none)}))
+    assert row.claim == BEYOND_CRITIC and row.verdict == MEASURED
+    assert "fall below the SAC agent at σ = 0.3; trusted there: none" in row.ours and "no variant tried" in row.note
+    some = ct.trust_summary(records + [_trust_record(good, s, 1.6, 1.8 + 0.01 * s) for s in range(3)])
+    row = beyond_critic_row(r03({**some, "choice": ct.choice(some)}))
+    assert f"chosen: {good}" in row.ours and "no verdict" in row.note
+    assert beyond_critic_row(r03(None)) is None  # no probe at the profile: no row

@@ -139,8 +139,8 @@ def test_an_up_to_row_shows_the_range_of_every_point_and_places_the_paper_number
 def test_an_up_to_row_at_another_system_says_so(tmp_path, monkeypatch):
     points = {"20": ([1.5, 1.52, 1.48], [1.0, 1.01, 0.99])}
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_n_devices": _sweep(points, system={"n_devices": 20})})[DEVICES]
-    assert "at this build's system, not Table I's" in row.ours
-    assert "(measured at this build's system, not the paper's Table I)" in row.ours
+    assert row.ours.count("at this build's system, not Table I's") == 1
+    assert "not the paper's Table I" not in row.ours  # said once, by the range (review 2: it was said twice)
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_n_devices": _sweep(points)})[DEVICES]
     assert "at Table I's system" in row.ours and "not the paper's Table I" not in row.ours
 

@@ -27,7 +27,8 @@ from .pages import fmt_ci
 from .results import LoraRankResults, OfflineComparisonResults, SystemModelResults
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
-__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "expected_ceiling", "paper_efficiencies", "ceiling_rows", "context_rows"]
+__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "expected_ceiling", "paper_efficiencies", "ceiling_rows", "context_rows",
+           "BEYOND_CRITIC", "beyond_critic_row"]
 
 EXPECTED_DRAWS = 50_000
 """Draws of Table I's data behind the expected ceiling: its standard error, the per-episode spread
@@ -158,4 +159,27 @@ def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
                          MEASURED, "a method below the random policy has not learned to fly at this profile's budget"
                          if -1 in side.values() else "no method lies below the random policy",
                          "03_offline_comparison"))
-    return rows
+    beyond = beyond_critic_row(r03)
+    return ([beyond] if beyond else []) + rows
+
+
+BEYOND_CRITIC = "Beyond the paper: critics trusted further from the data, chosen on validation seeds"
+
+
+def beyond_critic_row(r03: OfflineComparisonResults | None) -> ClaimRow | None:
+    """Issue 33's row beside "Critic regularisation helps" (which keeps its verdict on the paper's
+    method), where page 03 shows the committed probe of critic variants (None elsewhere): which
+    variants rank actions where the paper's twin critics fail, on validation seeds, and which is chosen."""
+    trust = (r03.critic_trust or None) if r03 else None
+    if not trust:
+        return None
+    ch = trust["choice"]
+    variants = [n for n in trust if n != "choice"]
+    spreads = ", ".join(("uniform" if sp == "uniform" else f"σ = {float(sp):g}") for sp in ch["failing"]) or "no spread"
+    ours = (f"{len(variants) - 1} variants beside the paper's twin critics, {len(trust[variants[0]]['seeds'])} seeds; "
+            f"the twin critics fall below the SAC agent at {spreads}; trusted there: {', '.join(ch['trusted']) or 'none'}")
+    if ch["chosen"] is None:
+        return ClaimRow(BEYOND_CRITIC, "–", ours, MEASURED, "no variant tried is trusted where the paper's critics "
+                        "fail, so no LLM-CRDT with other critics is trained", "03_offline_comparison")
+    return ClaimRow(BEYOND_CRITIC, "–", ours + f"; chosen: {ch['chosen']}", MEASURED,
+                    "this book does not train LLM-CRDT with the chosen critics yet: no verdict", "03_offline_comparison")
