@@ -77,8 +77,11 @@ def test_a_critic_variant_is_chosen_only_where_it_beats_the_agent_where_the_pape
     ch = ct.choice(summary)
     assert ch["failing"] == ["0.3"] and ch["trusted"] == [good] and ch["chosen"] == good
     assert ch["trusted_at"][near] == ["0.1"]
-    c = SimpleNamespace(trust=summary, profile=SimpleNamespace(name="cpu"))
+    c = SimpleNamespace(trust=summary, profile=SimpleNamespace(name="cpu"), data_spread={
+        s: {"std": [0.1, 0.2, 0.3], "median_norm": 0.2 + 0.1 * s} for s in range(3)})
     words = p03.trust_text(c).markdown
+    assert "a dataset action lies a median 0.20–0.40 from its agent's" in words
+    assert f"{ct.candidate_distance(0.3):.2f} at σ = 0.3" in words and ct.candidate_distance(0.3) == pytest.approx(0.461, abs=1e-3)
     assert "fall below the SAC agent (mean over seeds) at σ = 0.3" in words and f"**{good}**" in words
     assert f"{near} at σ = 0.1" in words
     table = p03.trust_table(c)
@@ -86,8 +89,8 @@ def test_a_critic_variant_is_chosen_only_where_it_beats_the_agent_where_the_pape
     assert not table.rows[near]["σ = 0.3 − base (MB/J)"].endswith("✓") and "abcdef0" in table.caption
     no_gain = ct.choice(ct.trust_summary(records[:3] + records[6:]))
     assert no_gain["chosen"] is None and "none is chosen" in p03.trust_text(SimpleNamespace(trust=ct.trust_summary(
-        records[:3] + records[6:]), profile=c.profile)).markdown
-    assert p03.trust_text(SimpleNamespace(trust={}, profile=c.profile)) is None
+        records[:3] + records[6:]), profile=c.profile, data_spread={})).markdown
+    assert p03.trust_text(SimpleNamespace(trust={}, profile=c.profile, data_spread={})) is None
 
 
 def test_the_committed_critic_trust_probe_flew_validation_episodes_only():
@@ -116,10 +119,10 @@ def test_the_claims_page_has_a_beyond_the_paper_row_for_the_critic_variants():
     paper, good = ct.PAPER_VARIANT, "min of 10"
     records = [_trust_record(paper, s, 1.6, 1.2 + 0.1 * s) for s in range(3)]
     none = ct.trust_summary(records + [_trust_record("CQL", s, 1.6, 1.0) for s in range(3)])
-    row = beyond_critic_row(r03({**none, "choice": ct.choice(none)}))
+    row = beyond_critic_row(r03({"variants": none, "choice": ct.choice(none)}))
     assert row.claim == BEYOND_CRITIC and row.verdict == MEASURED
     assert "fall below the SAC agent at σ = 0.3; trusted there: none" in row.ours and "no variant tried" in row.note
     some = ct.trust_summary(records + [_trust_record(good, s, 1.6, 1.8 + 0.01 * s) for s in range(3)])
-    row = beyond_critic_row(r03({**some, "choice": ct.choice(some)}))
+    row = beyond_critic_row(r03({"variants": some, "choice": ct.choice(some)}))
     assert f"chosen: {good}" in row.ours and "no verdict" in row.note
     assert beyond_critic_row(r03(None)) is None  # no probe at the profile: no row

@@ -650,3 +650,19 @@ def test_a_critic_variant_is_probed_alone_with_eq_23_bootstrapping_from_the_beha
     assert list(summary) == ["a", "b"] and summary["a"]["seeds"] == [0, 1, 2]
     assert summary["a"]["minus_base"]["0.3"]["mean"] == pytest.approx(0.25)
     assert ct.trusted_spreads(summary, "a") == ["0.3"] and ct.trusted_spreads(summary, "b") == []
+
+
+def test_the_datas_spread_is_measured_around_the_agent_that_collected_it(dataset, monkeypatch):
+    """critic_trust.data_spread: a - mu(s) over the dataset's states, mu the agent's deterministic action."""
+    from uavdc_core.pipeline import critic_trust as ct
+
+    class Half:
+        def predict(self, obs, deterministic=True):
+            assert deterministic
+            return np.full((len(obs), 3), 0.5, np.float32), None
+
+    monkeypatch.setattr(ct, "_agent_and_data", lambda profile, seed: (None, Half(), dataset))
+    out = ct.data_spread(None, [4])[4]
+    gap = dataset.actions - 0.5
+    np.testing.assert_allclose(out["std"], gap.std(axis=0), rtol=1e-5)
+    assert out["median_norm"] == pytest.approx(float(np.median(np.linalg.norm(gap, axis=1))), rel=1e-5)

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import critic
 from . import experiments as ex
-from .critic_trust import trust_summary
+from .critic_trust import data_spread, trust_summary
 from .datasets import collect_dataset
 from .studies import PAIRS, paired
 from ..profiles import Profile
@@ -63,6 +63,9 @@ class MainComparison:
     trust: dict[str, dict[str, Any]]
     """The committed probe of critic variants trained alone (:func:`~uavdc_core.pipeline.critic_trust.trust_summary`;
     empty where scripts/probe_critic_trust.py has not run at this profile)."""
+    data_spread: dict[int, dict[str, Any]]
+    """Where the probe ran: how far each seed's data lie from the agent that collected them
+    (:func:`~uavdc_core.pipeline.critic_trust.data_spread`)."""
 
     @property
     def upper_bound(self) -> float:
@@ -132,4 +135,5 @@ def main_comparison(profile: Profile) -> MainComparison:
         plateau, trends, probes, target_entropy, n_states, actions, last, evidence, paired(records, PAIRS),
         above_own_dataset(records, dataset_returns), tuning_runs, critic.tuning_summary(tuning_runs),
         critic.q_guided_summary(profile, records["llm_crdt"]), critic.greedy_summary(profile, records["llm_crdt"]),
-        trust_summary(trust_runs) if trust_runs else {})
+        trust_summary(trust_runs) if trust_runs else {},
+        data_spread(profile, profile.evaluation.train_seeds) if trust_runs else {})

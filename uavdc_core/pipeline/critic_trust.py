@@ -34,7 +34,7 @@ import torch
 
 __all__ = ["TRUST_VARIANTS", "TRUST_SPREADS", "TRUST_EPISODES", "TRUST_CANDIDATES", "BehaviourBootstrap",
            "train_critics", "trust_probe", "trust_summary", "trusted_spreads", "failing_spreads", "PAPER_VARIANT",
-           "choice"]
+           "choice", "data_spread", "candidate_distance"]
 
 PAPER_VARIANT = "twin critics (the paper's)"
 TRUST_VARIANTS: dict[str, dict[str, Any]] = {
@@ -186,3 +186,23 @@ def choice(summary: dict[str, dict[str, Any]]) -> dict[str, Any]:
     widest = failing[-1] if failing else None
     chosen = max(trusted, key=lambda n: summary[n]["minus_base"][widest]["mean"]) if trusted else None
     return {"failing": failing, "trusted_at": per_variant, "trusted": trusted, "chosen": chosen}
+
+
+def data_spread(profile, seeds: Sequence[int]) -> dict[int, dict[str, Any]]:
+    """How far the data's own actions lie from the agent that collected them, per training seed: the
+    per-component standard deviation of a - mu(s) over the dataset's states (mu: the agent,
+    deterministic) and the median of |a - mu(s)|. A critic learns the ranking of actions only as far
+    as the data's noise reaches; candidates at a spread beyond it ask it to extrapolate."""
+    out = {}
+    for seed in seeds:
+        _, agent, data = _agent_and_data(profile, seed)
+        gap = data.actions - np.asarray(agent.predict(data.observations, deterministic=True)[0], np.float32)
+        out[seed] = {"std": gap.std(axis=0).tolist(), "median_norm": float(np.median(np.linalg.norm(gap, axis=1)))}
+    return out
+
+
+def candidate_distance(spread: float, act_dim: int = 3) -> float:
+    """The median distance of a Gaussian candidate at ``spread`` from its base, before clipping:
+    spread times the square root of the chi-square median with ``act_dim`` degrees of freedom."""
+    from scipy import stats
+    return float(spread * np.sqrt(stats.chi2.median(act_dim)))

@@ -411,7 +411,23 @@ def trust_text(c: MainComparison) -> Text | None:
                    if ch["failing"] else "")
                 + ("Where a variant's interval does lie above zero: " + "; ".join(
                     f"{n} at {', '.join(_spread_words(s) for s in sp)}" for n, sp in trusted.items()) + "."
-                   if trusted else "No variant's interval lies above zero at any spread."))
+                   if trusted else "No variant's interval lies above zero at any spread.")
+                + _spread_sentence(c))
+
+
+def _spread_sentence(c: MainComparison) -> str:
+    """How far the data reach from their agent, against how far the candidates at each spread lie."""
+    if not c.data_spread:
+        return ""
+    from ..pipeline.critic_trust import candidate_distance
+    spreads = [sp for sp in next(iter(c.trust.values()))["minus_base"] if sp != "uniform"]
+    near = [d["median_norm"] for d in c.data_spread.values()]
+    std = np.mean([d["std"] for d in c.data_spread.values()], axis=0)
+    return (f" The data themselves reach only so far: a dataset action lies a median {min(near):.2f}–{max(near):.2f} "
+            f"from its agent's (per component, standard deviations {', '.join(f'{v:.2f}' for v in std)}, mean over "
+            "seeds), while a candidate lies a median " + ", ".join(
+                f"{candidate_distance(float(sp)):.2f} at {_spread_words(sp)}" for sp in spreads)
+            + " from its base: beyond the data's own noise, the critics rank actions the data never tried.")
 
 
 def _tuning_table(c: MainComparison) -> Table:
@@ -493,7 +509,7 @@ def results(c: MainComparison) -> OfflineComparisonResults:
         methods=c.summary, budget_check=c.plateau, paper=PAPER, reference=c.reference, upper_bound=c.upper_bound,
         behaviour_dataset=c.behaviour, behaviour_dataset_per_seed=c.dataset_returns, critic_evidence=c.evidence,
         critic_check=c.critic_check, paired=c.paired, above_own_dataset=c.above_data, critic_tuning=c.tuning,
-        q_guided=c.q_guided, critic_greedy=c.greedy, critic_trust={**c.trust, "choice": choice(c.trust)} if c.trust else None,
+        q_guided=c.q_guided, critic_greedy=c.greedy, critic_trust={"variants": c.trust, "choice": choice(c.trust), "data_spread": c.data_spread} if c.trust else None,
         backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
         curves={m: [r["curve"] for r in rs] for m, rs in c.records.items()}, sac_n_last_log=c.sac_n_last,
         mean_actions={name: a.mean(axis=0).tolist() for name, a in c.actions.items()})

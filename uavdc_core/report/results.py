@@ -191,8 +191,9 @@ class OfflineComparisonResults(PageResults):
     """The critic-greedy probe (:func:`uavdc_core.pipeline.critic.greedy_summary`): per training seed, base
     and spread the mean validation return, and per base and spread the paired difference to the base."""
     critic_trust: dict[str, Any] | None = None
-    """The committed probe of critic variants (:func:`uavdc_core.pipeline.critic_trust.trust_summary`) and
-    its :func:`~uavdc_core.pipeline.critic_trust.choice` under the key "choice"."""
+    """The committed probe of critic variants: "variants" (:func:`uavdc_core.pipeline.critic_trust.trust_summary`),
+    "choice" (:func:`~uavdc_core.pipeline.critic_trust.choice`) and "data_spread"
+    (:func:`~uavdc_core.pipeline.critic_trust.data_spread`)."""
     backbone: dict[str, Any] | None = None
     lam_mode: str | None = None
     dt_config: dict[str, Any] | None = None
