@@ -40,14 +40,15 @@ PAPER_VARIANT = "twin critics (the paper's)"
 TRUST_VARIANTS: dict[str, dict[str, Any]] = {
     PAPER_VARIANT: {},
     "minimum of 10 critics (SAC-N)": {"n_critics": 10},
+    "twin critics, CQL alpha 0.001": {"critic_cql": 0.001, "cql_samples": 4},
     "twin critics, CQL alpha 0.01": {"critic_cql": 0.01, "cql_samples": 4},
     "twin critics, CQL alpha 0.1": {"critic_cql": 0.1, "cql_samples": 4},
 }
 """The critic variants: ``dt`` fields over the profile's LLM-CRDT config (:class:`~uavdc_core.learn.crdt.DTConfig`).
-At ``cpu`` Q is ~0.08 MB/J (rewards as they are) and the TD error's gradient on a row ~0.02, so CQL's
-alpha (in Q's units, the penalty's gradient on a data row) is tried at the TD error's size and at ten
-times it; with 4 uniform actions a state, not CQL's 10, as the penalty's passes multiply a critic
-step's rows by 1 + cql_samples."""
+CQL's alpha is in Q's units, and at ``cpu`` Q is ~0.08 MB/J (rewards as they are): the penalty lifts Q
+at the data's actions by about alpha / (2 (1 - gamma)) above the TD targets, 0.05 MB/J at alpha 0.001,
+so the larger alphas are there to show the penalty's failure, not to be chosen. 4 uniform actions a
+state, not CQL's 10: the penalty's passes multiply a critic step's rows by 1 + cql_samples."""
 TRUST_SPREADS = (0.0, 0.05, 0.1, 0.3, "uniform")
 """The critic-greedy spreads (:class:`~uavdc_core.learn.crdt.CriticGreedyController`; 0: the base itself)."""
 TRUST_EPISODES = 20
