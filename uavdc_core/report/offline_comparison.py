@@ -382,7 +382,8 @@ def trust_table(c: MainComparison) -> Table | Text:
     at = choice(t)["trusted_at"]
     spreads = list(next(iter(t.values()))["minus_base"])
     made = sorted({m for v in t.values() for m in v["made_by"]})
-    return Table({name: {**{f"{_spread_words(sp)} − base (MB/J)": pages.fmt_ci(v["minus_base"][sp], sign=True)
+    return Table({name: {"seeds": ", ".join(map(str, v["seeds"])),
+                         **{f"{_spread_words(sp)} − base (MB/J)": pages.fmt_ci(v["minus_base"][sp], sign=True)
                             + (" ✓" if sp in at[name] else "") for sp in spreads},
                          "Q / return (training data)": f"{v['q_over_return']:.2f}"}
                   for name, v in t.items()}, index="critics", name="p03-trust",
@@ -390,8 +391,8 @@ def trust_table(c: MainComparison) -> Table | Text:
                          "eq. (23)'s targets, eq. (26)'s soft update), with eq. (23) bootstrapping from the seed's SAC agent "
                          "instead of the target DT: each learns Q of the agent whose noisy actions fill its data. Each flies "
                          "the critic-greedy policy around that agent; the column is its return minus the agent's, paired "
-                         f"by training seed ({', '.join(map(str, next(iter(t.values()))['seeds']))}) on the validation "
-                         "episodes of the critic-greedy probe above. ✓: trusted there, its interval above zero. Made by "
+                         "by training seed on the validation episodes of the critic-greedy probe above (one seed: no "
+                         "interval). ✓: trusted there, its interval above zero. Made by "
                          + "; ".join(f"commit {m[0][:7]} ({m[1]})" for m in made)
                          + " (scripts/probe_critic_trust.py, book/tuning/).")
 
@@ -407,7 +408,9 @@ def trust_text(c: MainComparison) -> Text | None:
     return Text(f"Trained alone, the paper's twin critics fall below the SAC agent (mean over seeds) at {failing}. "
                 + ("A variant counts as trusted if it beats the agent there, paired by seed. "
                    + (f"Trusted: {', '.join(ch['trusted'])}; chosen for LLM-CRDT: **{ch['chosen']}**. " if ch["chosen"] else
-                      "No variant tried is trusted there, so none is chosen for LLM-CRDT. ")
+                      "No variant tried is trusted there, so none is chosen for LLM-CRDT"
+                      + (" (with one seed a row has no interval, so none could be). " if all(
+                          len(v["seeds"]) < 2 for n, v in c.trust.items() if n != PAPER_VARIANT) else ". "))
                    if ch["failing"] else "")
                 + ("Where a variant's interval does lie above zero: " + "; ".join(
                     f"{n} at {', '.join(_spread_words(s) for s in sp)}" for n, sp in trusted.items()) + "."
