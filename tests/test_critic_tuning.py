@@ -82,7 +82,7 @@ def test_a_critic_variant_is_chosen_only_where_it_beats_the_agent_where_the_pape
     words = p03.trust_text(c).markdown
     assert "a dataset action lies a median 0.20–0.40 from its agent's" in words
     assert f"{ct.candidate_distance(0.3):.2f} at σ = 0.3" in words and ct.candidate_distance(0.3) == pytest.approx(0.461, abs=1e-3)
-    assert "fall below the SAC agent (mean over seeds) at σ = 0.3" in words and f"**{good}**" in words
+    assert "fall below the SAC agent (mean over seeds) at σ = 0.3" in words and "{numref}`tbl-p03-trust`" in words and f"**{good}**" in words
     assert f"{near} at σ = 0.1" in words
     table = p03.trust_table(c)
     assert table.rows[good]["σ = 0.3 − base (MB/J)"].endswith("✓")

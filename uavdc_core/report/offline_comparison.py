@@ -405,7 +405,8 @@ def trust_text(c: MainComparison) -> Text | None:
     ch = choice(c.trust)
     failing = ", ".join(_spread_words(sp) for sp in ch["failing"]) or "no spread"
     trusted = {n: sp for n, sp in ch["trusted_at"].items() if sp and n != PAPER_VARIANT}
-    return Text(f"Trained alone, the paper's twin critics fall below the SAC agent (mean over seeds) at {failing}. "
+    return Text(f"Trained alone ({{numref}}`tbl-p03-trust`), the paper's twin critics fall below the SAC agent (mean "
+                f"over seeds) at {failing}. "
                 + ("A variant counts as trusted if it beats the agent there, paired by seed. "
                    + (f"Trusted: {', '.join(ch['trusted'])}; chosen for LLM-CRDT: **{ch['chosen']}**. " if ch["chosen"] else
                       "No variant tried is trusted there, so none is chosen for LLM-CRDT"
