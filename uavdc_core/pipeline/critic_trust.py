@@ -2,9 +2,9 @@
 alone, as Algorithm 2 trains LLM-CRDT's, then asked to improve on the policy it learned the value of.
 
 Eq. (25) can pull the DT towards better actions only where the critics rank actions correctly. Page
-03's critic-greedy probe (:func:`~.critic.critic_greedy`) shows that the paper's twin critics rank
-them up to about 0.1 from the data's own policy and no further. Finding critics that rank further out
-does not need an LLM-CRDT model per try, which costs half an hour of CPU: the critics' loss (eqs.
+03's critic-greedy probe (:func:`~.critic.critic_greedy`) measures how far from the data's own policy
+the paper's twin critics rank them. Finding critics that rank further out does not need an LLM-CRDT
+model per try, which costs about half an hour of CPU at ``cpu``: the critics' loss (eqs.
 23-24, with the profile's warm-up and every departure of the ``dt`` section) does not read the DT
 except through the action its target proposes at the window's last step.
 
@@ -13,18 +13,20 @@ agent, deterministic, at the checkpoint that collected the dataset, whose noisy 
 and which the DT learns to imitate. The critics then learn Q of the very policy the critic-greedy
 flight starts from, and one greedy step on a correct Q cannot fall below it (policy improvement). A
 variant whose greedy flight at spread sigma falls below its base ranks actions wrongly at that
-distance; one that beats its base there is *trusted* there. A variant costs a few CPU minutes a seed
-(no DT trains); the flights use validation episodes of each training seed, never evaluation ones.
+distance; one that beats its base there is *trusted* there. A variant costs 3 to 17 CPU minutes a
+seed at ``cpu`` (AVX2, the twin critics the least, ten critics or a CQL penalty the most; no DT
+trains); the flights use validation episodes of each training seed, never evaluation ones.
 
 * :data:`TRUST_VARIANTS`: the candidates, each a set of ``dt`` fields (named departures);
 * :func:`train_critics`: one variant's critics on one seed's dataset;
 * :func:`trust_probe`: those critics flown greedily around the agent at each spread;
-* :func:`trust_summary`: per variant and spread, the paired difference to the base over seeds, and
-  the spreads where a variant is trusted.
+* :func:`trust_summary`: per variant and spread, the paired difference to the base over seeds;
+* :func:`choice`: the spreads where each variant is trusted, and the variant chosen for LLM-CRDT;
+* :func:`data_spread`: how far the data's own actions lie from the agent that collected them.
 """
 from __future__ import annotations
 
-RESULT_NEUTRAL = True  # trains probe critics on cached datasets; no result of the book reads it but its page
+RESULT_NEUTRAL = True  # no cache entry is computed here: scripts/probe_critic_trust.py commits its records
 
 import time
 from typing import Any, Sequence
