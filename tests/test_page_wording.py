@@ -141,7 +141,7 @@ def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch
     text = book.page_found("02_behaviour_policies", "syn", {"rows": []}, forest=[])
     assert text.startswith(f"## {book.FOUND_HEADING}")
     assert "above the random policy's mean (0.165): SAC 0.270 ± 0.100; below it: TD3 0.092 ± 0.100" in text
-    assert "the SAC dataset's episodes 0.234 MB/J" in text
+    assert "the seed-0 SAC agent's dataset, whose episodes return 0.234 MB/J on average" in text  # review 3: one seed's
     rows = [{"page": "03_offline_comparison", "claim": "A", "verdict": "held"},
             {"page": "05_dataset_quality", "claim": "B", "verdict": "inconclusive"},
             {"page": "01_system_model", "claim": "audit", "verdict": "measured"}]
@@ -155,9 +155,10 @@ def test_page_05_says_when_the_dt_family_is_not_in_the_papers_order():
     of the paper's order; the closing section ranks the three on each dataset and says so."""
     from uavdc_core.report.study_pages import order_words
 
-    res = {"quality": {"sac": {"dt": _summary(0.09), "llm_dt": _summary(0.24), "llm_crdt": _summary(0.25)},
+    res = {"quality": {"sac": {"dt": _summary(0.09), "llm_dt": _summary(0.22), "llm_crdt": _summary(0.25)},
                        "td3": {"dt": _summary(0.21), "llm_dt": _summary(0.20), "llm_crdt": _summary(0.19)}}}
     words = order_words(res)
-    assert "on the SAC data LLM-CRDT 0.250 > LLM-DT 0.240 > DT 0.090 (the paper's order)" in words
-    assert "on the TD3 data DT 0.210 > LLM-DT 0.200 > LLM-CRDT 0.190 (not the paper's LLM-CRDT > LLM-DT > DT)" in words
+    assert "on the SAC data LLM-CRDT 0.250 > LLM-DT 0.220 > DT 0.090 (the paper's order)" in words
+    assert ("on the TD3 data DT 0.210 > LLM-DT 0.200 > LLM-CRDT 0.190 (not the paper's LLM-CRDT > LLM-DT > DT; the "
+            "intervals of DT and LLM-DT, LLM-DT and LLM-CRDT overlap)") in words  # review 3: ties said
     assert order_words({"quality": {}}) == ""

@@ -88,6 +88,11 @@ def test_a_baseline_ahead_of_algorithm_1_is_explained_only_where_one_is(study):
     study.__dict__["table_i"] = _point([0.22, 0.33], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
     study.__dict__.pop("paired_table_i", None)
     assert not p06.myopia_words(study) and "look ahead" not in p06.table_i_text(study).markdown
+    # seeds that disagree (per-seed gains -50 % and +40 %: their mean below zero, the paired difference
+    # above): neither is ahead, and the page explains nothing (review 3)
+    study.__dict__["table_i"] = _point([0.10, 0.42], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
+    study.__dict__.pop("paired_table_i", None)
+    assert not p06.myopia_words(study)
 
 
 def test_page_06_gives_the_systems_values_once(study):

@@ -83,7 +83,7 @@ def _against_expected(v: float, e: dict[str, Any]) -> tuple[str, str]:
     if reach < rare:
         return (head + f", fewer than {100 * rare:g} %: unlikely (one-sided {100 * rare:g} % level) even for a single "
                 "draw of its data, and ruled out as a mean over episodes whose data are drawn anew (the paper does "
-                "not say whether its are)"), SINGLE_EPISODE
+                "not say whether its were)"), SINGLE_EPISODE
     n = math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)  # the mean of n ceilings spreads by SD / sqrt(n)
     return (head + f"; a mean over {n} or more episodes whose data are drawn anew has one this high less than "
             f"{100 * rare:g} % of the time (the paper says neither how many episodes it averaged nor whether it "

@@ -285,13 +285,15 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
     rnd, methods = r02["reference"]["random"]["mean"], r02["methods"]
     group = {w: ", ".join(f"{label(m)} {fmt_ci(x)}" for m, x in methods.items() if (x["mean"] > rnd) == (w == "above"))
              for w in ("above", "below")}
-    data = "; ".join(f"the {name} dataset's episodes {d['mean return (MB/J)']:.3f} MB/J on average"
-                     for name, d in (r02.get("datasets") or {}).items())
+    data = "; ".join(f"the seed-0 {name} agent's dataset, whose episodes return {d['mean return (MB/J)']:.3f} MB/J on "
+                     "average" for name, d in (r02.get("datasets") or {}).items())
     return (f"## {FOUND_HEADING}\n\nOn this page's evaluation episodes (MB/J), above the random policy's mean "
             f"({rnd:.3f}): {group['above'] or 'none'}; below it: {group['below'] or 'none'}"
-            + (" (by the means: at this profile's budget, those are not yet policies that beat flying at random)"
+            + (" (by the means, where the claims page's row reads disjoint intervals: at this profile's budget, "
+               "those are not yet policies that beat flying at random)"
                if group["below"] else "") + "."
-            + (f" Offline learning starts from {data}.\n" if data else "\n"))
+            + (f" Offline learning starts from data like these: {data} (each training seed trains on its own "
+               "seed's dataset).\n" if data else "\n"))
 
 
 def _set_found(nb, body: str | None) -> None:

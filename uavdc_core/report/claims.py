@@ -114,7 +114,7 @@ def beats_all(r: Results) -> Judgement:
     best = max(others, key=lambda k: others[k]["mean"])
     g = rules.seed_gain(m["llm_crdt"], others[best])  # what decides: the per-seed gain
     ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
-            + (f", per seed {_fmt_pct(g)}" if g else ""))
+            + (f", per seed {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else ""))
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
     budget = r03.budget_check
@@ -360,12 +360,10 @@ def scheduler(r: Results) -> Judgement:
     paired = r06.table_i_paired["llm_crdt"]
     sweep = [g for d in r06.gain_pct.values() for g in d.values() if g is not None]
     best = max(paired, key=lambda s: paired[s]["gain_pct"]["mean"])
-    system = (r06.profile_sections or {}).get("system")
     ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's gain per seed: "
             + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {SCHEDULER_NAMES[s]}" for s, g in paired.items())
             + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
-                                           f"over {SCHEDULER_NAMES[best]}, where ours is largest",
-                                           other_system=system is not None and not pages.is_table_i(system)))
+                                           f"over {SCHEDULER_NAMES[best]}, where ours is largest"))  # system: said first
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)

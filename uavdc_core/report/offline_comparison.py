@@ -489,17 +489,22 @@ def dt_table(c: MainComparison) -> Table:
                  name="p03-dt")
 
 
+def _against(word: str) -> str:
+    """A paired outcome against the best other method as a clause: "above it", "undecided against it"."""
+    return f"{word} against it" if word == "undecided" else f"{word} it"
+
+
 def verdict_text(c: MainComparison) -> Text:
     """LLM-CRDT against the best other method, paired by training seed where both have per-seed
     values (the claims page's rule), else on disjoint intervals."""
-    from .rules import outcome, seed_gain
+    from .rules import outcome, seed_gain, seeds_words
     from .verdicts import WORD, WORD_IT, compare
     others = {m: s for m, s in c.summary.items() if m != "llm_crdt"}
     best = max(others, key=lambda m: others[m]["mean"])
     gain = seed_gain(c.summary["llm_crdt"], others[best])
     how = (f"{WORD_IT[compare(c.summary['llm_crdt'], others[best])]}" if gain is None else
-           f"{WORD[outcome(c.summary['llm_crdt'], others[best])]} it, paired by training seed (its per-seed gain "
-           f"{pages.fmt_ci(gain, 1, sign=True, unit=' %')})")
+           f"{_against(WORD[outcome(c.summary['llm_crdt'], others[best])])}, paired by training seed (its per-seed gain "
+           f"{pages.fmt_ci(gain, 1, sign=True, unit=' %')}{seeds_words(gain, c.summary['llm_crdt'], others[best])})")
     return Text(f"LLM-CRDT reaches {pages.fmt_ci(c.summary['llm_crdt'])} MB/J; the best other "
                 f"method is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is {how}. "
                 f"The verdict on the paper's claim, which also needs every model at its plateau, is on "

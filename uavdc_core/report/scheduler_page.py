@@ -146,10 +146,11 @@ def table_i_text(s: SchedulerStudy) -> Text:
 
 
 def myopia_words(s: SchedulerStudy) -> str:
-    """Why a baseline can beat Algorithm 1 over an episode, said only where one does (a mean gain
-    below zero, for either flier): the LP optimises each slot on its own."""
+    """Why a baseline can beat Algorithm 1 over an episode, said only where one does (for either
+    flier, the mean per-seed gain and the mean paired difference both below zero: where they differ in
+    sign the seeds disagree, and neither is ahead): the LP optimises each slot on its own."""
     losing = [(ctrl, sch) for ctrl, per in s.paired_table_i.items() for sch, g in per.items()
-              if g["gain_pct"] and g["gain_pct"]["mean"] < 0]
+              if g["gain_pct"] and g["gain_pct"]["mean"] < 0 and g.get("difference", {}).get("mean", -1.0) < 0]
     if not losing:
         return ""
     from .plotting import SCHEDULER_NAMES as NAMES

@@ -153,6 +153,7 @@ def order_words(res: dict) -> str:
     and whether that is the paper's order: the claims judge LLM-CRDT against the others, and a
     reversed order among the rest would go unsaid."""
     from .plotting import label
+    from .verdicts import compare
 
     parts = []
     for algo, methods in (res.get("quality") or {}).items():
@@ -161,12 +162,14 @@ def order_words(res: dict) -> str:
             continue
         order = " > ".join(f"{label(m)} {methods[m]['mean']:.3f}" for m in ranked)
         same = tuple(ranked) == tuple(m for m in PAPER_ORDER if m in methods)
+        ties = [f"{label(a)} and {label(b)}" for a, b in zip(ranked, ranked[1:]) if compare(methods[a], methods[b]) == 0]
         parts.append(f"on the {algo.upper()} data {order} (" + ("the paper's order" if same else
-                     "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods)) + ")")
+                     "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods))
+                     + (f"; the intervals of {', '.join(ties)} overlap" if ties else "") + ")")
     if not parts:
         return ""
-    return ("By their means over training seeds (MB/J; the intervals are in the tables above), the decision "
-            "transformers rank " + "; ".join(parts) + ".")
+    return ("By their means over training seeds (MB/J; the intervals are in the tables above, and where two "
+            "overlap the order is the means' alone), the decision transformers rank " + "; ".join(parts) + ".")
 
 
 def gains(s: SystemSettings) -> dict[Any, float]:
