@@ -114,7 +114,7 @@ def beats_all(r: Results) -> Judgement:
     best = max(others, key=lambda k: others[k]["mean"])
     g = rules.seed_gain(m["llm_crdt"], others[best])  # what decides: the per-seed gain
     ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
-            + (f", per seed {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else ""))
+            + (f", the mean per-seed gain {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else ""))
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
     budget = r03.budget_check
