@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -26,16 +25,11 @@ from uavdc_core import load_profile, provenance
 from uavdc_core.learn.agents import validation_seeds
 from uavdc_core.learn.crdt import Callback, DTConfig, WeightAverage, train_dt
 from uavdc_core.pipeline import experiments as ex
+from uavdc_core.pipeline.tuning import write_records
 from uavdc_core.sim.evaluation import evaluate, fixed_threads, make_env
 
 ROOT = Path(__file__).resolve().parents[1]
 VAL_EPISODES = 10
-
-
-def _write(path: Path, records: list[dict]) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(records, indent=1))
-    os.replace(tmp, path)
 
 
 class AverageScores(Callback):
@@ -69,7 +63,7 @@ class AverageScores(Callback):
             with a.swapped():
                 row[f"average {name}"] = self.score(run)
         self.record["rows"].append(row)
-        _write(self.out, self.records)
+        write_records(self.out, self.records)
         print(f"[probe] {run.learner.method} seed {run.trained.seed} step {step}: " +
               ", ".join(f"{k} {v:.3f}" for k, v in row.items() if k != "step"), flush=True)
 
@@ -88,7 +82,7 @@ def probe(profile_name: str, method: str, seed: int, steps: int | None, lr_scale
     records.append(scores.record)
     train_dt(method, ex.full_dataset(prof, "sac", seed), cfg, seed, horizon=prof.system.horizon, callbacks=[scores])
     scores.record["done"] = True
-    _write(out, records)
+    write_records(out, records)
     return scores.record
 
 

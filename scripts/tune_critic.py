@@ -18,12 +18,8 @@ LLM-DT's.
 """
 from __future__ import annotations
 
-import argparse
-import json
-import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -80,45 +76,19 @@ def _one(profile_name: str, name: str, seed: int) -> dict:
             "precision": cfg.precision}
 
 
-def _write(path: Path, records: list[dict]) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(records, indent=1))
-    os.replace(tmp, path)
+def _describe(r: dict) -> str:
+    c = r["critic"]
+    return (f"validation {r['validation_return']:.3f} (data {r['dataset_return']:.3f}), Q/G {c['q_over_return']:.2f}, "
+            f"corr {c['correlation']:.2f}, pull {c['pull']:+.3f}, {r['train_wall_s']:.0f} s")
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--profile", default="cpu")
-    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
-    ap.add_argument("--variants", nargs="+", default=list(VARIANTS), metavar="NAME")
-    ap.add_argument("--workers", type=int, default=1)
-    ap.add_argument("--out", type=Path, default=None)
-    ap.add_argument("--list", action="store_true")
+    from uavdc_core.pipeline.tuning import run_variants, variant_parser
+
+    ap = variant_parser(__doc__.split("\n\n")[0], VARIANTS, [0, 1])
     args = ap.parse_args(argv)
-    if args.list:
-        for k, v in VARIANTS.items():
-            print(f"{k!r}: {v}")
-        return 0
-    unknown = [v for v in args.variants if v not in VARIANTS]
-    if unknown:
-        ap.error(f"--variants: unknown {unknown}; allowed: {list(VARIANTS)}")
     out = args.out or ROOT / "book" / "tuning" / f"critic_{args.profile}.json"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    records = json.loads(out.read_text()) if out.is_file() else []
-    done = {(r["variant"], r["seed"]) for r in records}
-    todo = [(v, s) for v in args.variants for s in args.seeds if (v, s) not in done]
-    print(f"[tune_critic] {len(todo)} runs to do, {len(done)} done; writing {out}", flush=True)
-    with ProcessPoolExecutor(max(1, args.workers)) as pool:
-        futures = {pool.submit(_one, args.profile, v, s): (v, s) for v, s in todo}
-        for f in as_completed(futures):
-            r = f.result()
-            records.append(r)
-            _write(out, records)
-            c = r["critic"]
-            print(f"[tune_critic] {r['variant']!r} seed {r['seed']}: validation {r['validation_return']:.3f} "
-                  f"(data {r['dataset_return']:.3f}), Q/G {c['q_over_return']:.2f}, corr {c['correlation']:.2f}, "
-                  f"pull {c['pull']:+.3f}, {r['train_wall_s']:.0f} s", flush=True)
-    return 0
+    return run_variants(ap, args, VARIANTS, _one, out, "tune_critic", _describe)
 
 
 if __name__ == "__main__":

@@ -2,6 +2,8 @@
 and that no record ever scored a model on the book's evaluation seeds."""
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -126,3 +128,25 @@ def test_the_claims_page_has_a_beyond_the_paper_row_for_the_critic_variants():
     row = beyond_critic_row(r03({"variants": some, "choice": ct.choice(some)}))
     assert f"chosen: {good}" in row.ours and "no verdict" in row.note
     assert beyond_critic_row(r03(None)) is None  # no probe at the profile: no row
+
+
+def _stub_run(profile, variant, seed):
+    return {"variant": variant, "seed": seed, "profile": profile}
+
+
+def test_the_tuning_scripts_loop_resumes_and_names_what_is_allowed(tmp_path, capsys):
+    """uavdc_core.pipeline.tuning: a record per (variant, seed), written as it lands; a second run
+    does only what is missing; an unknown variant is an error naming the allowed ones."""
+    from uavdc_core.pipeline.tuning import run_variants, variant_parser
+
+    variants, out = {"a": {}, "b": {"lam": 0.0}}, tmp_path / "records.json"
+    ap = variant_parser("test", variants, [0, 1])
+    assert run_variants(ap, ap.parse_args(["--variants", "a"]), variants, _stub_run, out, "t", str) == 0
+    assert sorted((r["variant"], r["seed"]) for r in json.loads(out.read_text())) == [("a", 0), ("a", 1)]
+    run_variants(ap, ap.parse_args(["--profile", "smoke"]), variants, _stub_run, out, "t", str, seeds_first=True)
+    records = json.loads(out.read_text())
+    assert [(r["variant"], r["seed"]) for r in records][2:] in ([("b", 0), ("b", 1)], [("b", 1), ("b", 0)])
+    assert "2 runs to do, 2 done" in capsys.readouterr().out and records[-1]["profile"] == "smoke"
+    with pytest.raises(SystemExit):
+        run_variants(ap, ap.parse_args(["--variants", "c"]), variants, _stub_run, out, "t", str)
+    assert "allowed: ['a', 'b']" in capsys.readouterr().err
