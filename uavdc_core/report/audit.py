@@ -175,7 +175,8 @@ def beyond_critic_row(r03: OfflineComparisonResults | None) -> ClaimRow | None:
         return None
     ch, variants = trust["choice"], list(trust["variants"])
     spreads = ", ".join(("uniform" if sp == "uniform" else f"σ = {float(sp):g}") for sp in ch["failing"]) or "no spread"
-    ours = (f"{len(variants) - 1} variants beside the paper's twin critics, {len(trust['variants'][variants[0]]['seeds'])} seeds; "
+    seeds = ", ".join(str(len(v["seeds"])) for v in trust["variants"].values())
+    ours = (f"{len(variants) - 1} variants beside the paper's twin critics (training seeds each: {seeds}); "
             f"the twin critics fall below the SAC agent at {spreads}; trusted there: {', '.join(ch['trusted']) or 'none'}")
     if ch["chosen"] is None:
         return ClaimRow(BEYOND_CRITIC, "–", ours, MEASURED, "no variant tried is trusted where the paper's critics "

@@ -518,7 +518,8 @@ def results(c: MainComparison) -> OfflineComparisonResults:
         methods=c.summary, budget_check=c.plateau, paper=PAPER, reference=c.reference, upper_bound=c.upper_bound,
         behaviour_dataset=c.behaviour, behaviour_dataset_per_seed=c.dataset_returns, critic_evidence=c.evidence,
         critic_check=c.critic_check, paired=c.paired, above_own_dataset=c.above_data, critic_tuning=c.tuning,
-        q_guided=c.q_guided, critic_greedy=c.greedy, critic_trust={"variants": c.trust, "choice": choice(c.trust), "data_spread": c.data_spread} if c.trust else None,
+        q_guided=c.q_guided, critic_greedy=c.greedy,
+        critic_trust={"variants": c.trust, "choice": choice(c.trust), "data_spread": c.data_spread} if c.trust else None,
         backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
         curves={m: [r["curve"] for r in rs] for m, rs in c.records.items()}, sac_n_last_log=c.sac_n_last,
         mean_actions={name: a.mean(axis=0).tolist() for name, a in c.actions.items()})
