@@ -34,6 +34,8 @@ from typing import Any, Sequence
 import numpy as np
 import torch
 
+from .critic import GREEDY_CANDIDATES, GREEDY_EPISODES
+
 __all__ = ["TRUST_VARIANTS", "TRUST_SPREADS", "TRUST_EPISODES", "TRUST_CANDIDATES", "BehaviourBootstrap",
            "train_critics", "trust_probe", "trust_summary", "trusted_spreads", "failing_spreads", "PAPER_VARIANT",
            "choice", "data_spread", "candidate_distance"]
@@ -53,9 +55,9 @@ so the larger alphas are there to show the penalty's failure, not to be chosen. 
 state, not CQL's 10: the penalty's passes multiply a critic step's rows by 1 + cql_samples."""
 TRUST_SPREADS = (0.0, 0.05, 0.1, 0.3, "uniform")
 """The critic-greedy spreads (:class:`~uavdc_core.learn.crdt.CriticGreedyController`; 0: the base itself)."""
-TRUST_EPISODES = 20
-"""Validation episodes of each training seed (those of page 03's critic-greedy probe)."""
-TRUST_CANDIDATES = 64
+TRUST_EPISODES = GREEDY_EPISODES
+"""Validation episodes of each training seed: those of page 03's critic-greedy probe."""
+TRUST_CANDIDATES = GREEDY_CANDIDATES
 
 
 class BehaviourBootstrap:
