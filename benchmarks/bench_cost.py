@@ -49,19 +49,19 @@ KINDS = {
 
 
 def step_flops(learner: CRDTLearner, tokens: int, B: int) -> float:
-    """FLOPs of one training step: the backbone's blocks forward and backward (:func:`backbone_flops`),
-    the encoder and decoder (2 per weight and token forward, 4 backward), and for LLM-CRDT the target
-    DT's pass (forward only, about as many tokens) and both critics (forward and backward on B x K rows,
-    the target critics forward on B)."""
-    model = learner.model
-    flops = backbone_flops(model, tokens)
+    """FLOPs of one training step: the backbone's blocks forward and backward (:func:`backbone_flops`,
+    the last block at the K state tokens the decoder reads), the encoder and decoder (2 per weight and
+    token forward, 4 backward), and for LLM-CRDT the target DT's pass (forward only, its last block at
+    the last state token) and both critics (forward and backward on B x K rows, the target critics
+    forward on B)."""
+    model, rows = learner.model, tokens // 3   # tokens: B x 3K; the decoder reads B x K
+    seen = tokens - B                           # no state token sees a window's last action
+    flops = backbone_flops(model, seen, rows=rows)
     heads = sum(p.numel() for p in model.encoder_parameters() + model.decoder_parameters() if p.dim() == 2)
     flops += 6.0 * heads * tokens / 3
     if learner.regularised:
-        mats = [p for n, p in model.transformer.named_parameters() if p.dim() == 2 and "embed" not in n]
-        flops += 2.0 * tokens * sum(p.numel() for p in mats)
+        flops += backbone_flops(model, seen, rows=B, backward=False)
         critic = sum(p.numel() for p in learner.critics.parameters() if p.dim() == 2)
-        rows = tokens / 3
         flops += 6.0 * critic * rows * (learner.cfg.critic_updates + 1) + 2.0 * critic * B
     return flops
 

@@ -15,6 +15,7 @@ bf16 where the CPU only emulates it (40-60x slower than fp32) is refused unless 
 from __future__ import annotations
 
 import argparse
+import re
 import json
 import resource
 import time
@@ -91,13 +92,25 @@ def matmul_flops_per_s(dtype: torch.dtype, repeats: int = 5) -> float:
     return 2 * 2 * 1920 * 576 * 1536 / seconds
 
 
-def backbone_flops(model, tokens: int) -> float:
-    """Forward + backward FLOPs of the backbone's blocks at ``tokens`` tokens: per weight and token
-    2 forward and 2 for the gradient of its input, and 2 more for its own gradient if it trains
-    (a frozen LoRA backbone: about 4; the plain DT, trained in full: 6)."""
-    mats = [p for n, p in model.transformer.named_parameters()
-            if p.dim() == 2 and "embed" not in n and "wte" not in n and "wpe" not in n]
-    return float(tokens) * sum((6.0 if p.requires_grad else 4.0) * p.numel() for p in mats)
+def backbone_flops(model, tokens: int, rows: int | None = None, backward: bool = True) -> float:
+    """FLOPs of the backbone's blocks at ``tokens`` tokens: per weight and token 2 forward and, with
+    ``backward``, 2 for the gradient of its input and 2 more for its own gradient if it trains (a
+    frozen LoRA backbone: about 4; the plain DT, trained in full: 6). A Llama backbone's last block
+    runs at the ``rows`` positions the DT reads (:func:`uavdc_core.learn.backbones.hidden_at`; None:
+    all of them), but for its key and value projections, which every position needs."""
+    named = [(n, p) for n, p in model.transformer.named_parameters()
+             if p.dim() == 2 and "embed" not in n and "wte" not in n and "wpe" not in n]
+    llama = getattr(model.backbone_info, "family", "") == "llama"
+    last = max(int(m.group(1)) for n, _ in named if (m := re.search(r"layers\.(\d+)\.", n))) if llama else None
+
+    def positions(name: str) -> int:
+        in_last = llama and f"layers.{last}." in name
+        return tokens if rows is None or not in_last or "k_proj" in name or "v_proj" in name else rows
+
+    def per_token(p) -> float:
+        return 2.0 + ((4.0 if p.requires_grad else 2.0) if backward else 0.0)
+
+    return float(sum(per_token(p) * p.numel() * positions(n) for n, p in named))
 
 
 def main() -> None:

@@ -119,6 +119,38 @@ def test_last_action_is_the_full_forward_at_the_last_step(backbone, tiny_gpt2, r
     torch.testing.assert_close(last, full, atol=1e-5, rtol=1e-4)
 
 
+@pytest.mark.parametrize("backbone", ["tiny-gpt2", "smollm2"])
+def test_state_token_outputs_are_the_full_pass(backbone, tiny_gpt2, request):
+    """The DT reads the backbone at its state tokens only (backbones.hidden_at: for SmolLM2 the last
+    block runs at those K rows); its actions and every gradient must equal those of the backbone's
+    whole pass read at the same tokens, with trained adapters and padded rows (in eval mode: GPT-2's
+    dropout would draw differently in the two passes)."""
+    model = _two_block_dt(backbone, tiny_gpt2, request)
+    for name, p in model.named_parameters():
+        if "lora_B" in name:
+            p.data.normal_(0.0, 0.05)
+    rtg, s, a, ts, mask = _inputs(4, 6, 12)
+    mask[0, :5] = False
+    mask[1, :2] = False
+
+    def reference():
+        tokens, tok_mask, pos = model._tokens(rtg, s, a, ts, mask)
+        out = model.transformer(inputs_embeds=tokens, attention_mask=tok_mask, position_ids=pos).last_hidden_state
+        return torch.tanh(model.predict_action(out.reshape(4, 6, 3, -1)[:, :, 1]))
+
+    weights = torch.randn(4, 6, 3, generator=torch.Generator().manual_seed(1)) * mask[..., None]
+    trained = [p for p in model.parameters() if p.requires_grad]
+    grads = []
+    for actions in (model(rtg, s, a, ts, mask), reference()):
+        grads.append(torch.autograd.grad((actions * weights).sum(), trained))
+        if len(grads) == 1:
+            first = actions.detach()
+    torch.testing.assert_close(first[mask], actions.detach()[mask], atol=1e-6, rtol=1e-5)
+    assert torch.isfinite(first).all()  # padded rows too: they see no token, yet stay finite
+    for ours, full in zip(*grads):
+        torch.testing.assert_close(ours, full, atol=1e-6, rtol=1e-4)
+
+
 def test_sample_segments(dataset):
     rtg = returns_to_go(dataset)
     first = dataset.episode_slice(0)

@@ -28,7 +28,7 @@ from torch import nn
 
 __all__ = ["BackboneInfo", "GPT2_NAMES", "SMOLLM2", "weights_available", "smollm2_gguf", "smollm2_folder",
            "backbone_config", "load_backbone", "truncate_layers", "lora_target_modules",
-           "apply_lora", "backbone_family"]
+           "apply_lora", "backbone_family", "hidden_at"]
 
 SMOLLM2 = "smollm2"
 GPT2_NAMES = ("gpt2", "gpt2-medium", "gpt2-large", "gpt2-xl")
@@ -286,7 +286,7 @@ def apply_lora(model: nn.Module, rank: int | str, alpha: float = 32.0) -> nn.Mod
     return peft.get_peft_model(model, cfg)
 
 
-# -- the output at one position ----------------------------------------------------------------------
+# -- the outputs at some positions ---------------------------------------------------------------
 class _BeforeLastBlock(Exception):
     """Raised by a pre-hook to end the backbone's forward pass at its last block."""
 
@@ -297,24 +297,26 @@ def _base_model(model: nn.Module) -> nn.Module:
     return get() if callable(get) else model
 
 
-def last_token_hidden(model: nn.Module, inputs_embeds: torch.Tensor, attention_mask: torch.Tensor,
-                      position_ids: torch.Tensor) -> torch.Tensor:
-    """The backbone's final hidden state at the last position of each row, (B, C).
+def hidden_at(model: nn.Module, inputs_embeds: torch.Tensor, attention_mask: torch.Tensor,
+              position_ids: torch.Tensor, rows: torch.Tensor) -> torch.Tensor:
+    """The backbone's final hidden states at the positions ``rows`` of every sequence, (B, R, C).
 
-    Causal attention makes it equal ``model(...).last_hidden_state[:, -1]``. For Llama blocks the
-    last block runs at that position only: its keys and values still come from every position,
-    but its query, attention output, MLP and the final norm are computed for one row instead of T
-    (with one block, as the cpu profile has, that is most of the forward pass). Other families
-    (GPT-2) take the full forward pass. The caller must make the last position a real token.
+    Causal attention makes it equal ``model(...).last_hidden_state[:, rows]``, values and gradients.
+    For Llama blocks the last block runs at those positions only: its keys and values still come
+    from every position, but its query, attention output, MLP and the final norm are computed for R
+    rows instead of T. A DT reads its outputs at the state tokens only (eq. 20), a third of them, so
+    with one block, as the cpu profile has, this is most of the forward and backward pass
+    (benchmarks/bench_cost.py). Other families (GPT-2) take the full forward pass.
 
     :param inputs_embeds: (B, T, C).
     :param attention_mask: (B, T), 1 at real tokens (padding on the left).
     :param position_ids: (B, T).
+    :param rows: (R,) int64 positions in [0, T), the same for every sequence.
     """
     base = _base_model(model)
     if getattr(base.config, "model_type", "") != "llama":
         return model(inputs_embeds=inputs_embeds, attention_mask=attention_mask,
-                     position_ids=position_ids).last_hidden_state[:, -1]
+                     position_ids=position_ids).last_hidden_state[:, rows]
     from transformers.models.llama.modeling_llama import apply_rotary_pos_emb
     last = _decoder_layers(base)[1][-1]
     seen: dict[str, Any] = {}
@@ -333,18 +335,24 @@ def last_token_hidden(model: nn.Module, inputs_embeds: torch.Tensor, attention_m
         handle.remove()
     h, (cos, sin) = seen["h"], seen["cos_sin"]                              # (B, T, C), (B, T, D)
     attn = last.self_attn
-    B, T, _ = h.shape
+    (B, T, _), R = h.shape, rows.numel()
     x = last.input_layernorm(h)
-    q = attn.q_proj(x[:, -1:]).view(B, 1, -1, attn.head_dim).transpose(1, 2)   # (B, H, 1, D)
+    q = attn.q_proj(x[:, rows]).view(B, R, -1, attn.head_dim).transpose(1, 2)  # (B, H, R, D)
     k = attn.k_proj(x).view(B, T, -1, attn.head_dim).transpose(1, 2)           # (B, Hkv, T, D)
     v = attn.v_proj(x).view(B, T, -1, attn.head_dim).transpose(1, 2)
-    q, _ = apply_rotary_pos_emb(q, q, cos[:, -1:], sin[:, -1:])
+    q, _ = apply_rotary_pos_emb(q, q, cos[:, rows], sin[:, rows])
     k, _ = apply_rotary_pos_emb(k, k, cos, sin)
     k = k.repeat_interleave(attn.num_key_value_groups, dim=1)                  # (B, H, T, D)
     v = v.repeat_interleave(attn.num_key_value_groups, dim=1)
-    # the query is the last token, so "causal" only excludes the left padding
-    keep = attention_mask.bool()[:, None, None, :]                            # (B, 1, 1, T)
-    o = nn.functional.scaled_dot_product_attention(q, k, v, attn_mask=keep, scale=attn.scaling)
-    h = h[:, -1:] + attn.o_proj(o.transpose(1, 2).reshape(B, 1, -1))
+    # as the eager kernel computes it (at 3K = 30 tokens it beats the fused ones): a row sees the
+    # real tokens up to itself; a padded row sees none and gets finite, meaningless values
+    causal = torch.arange(T, device=h.device)[None, :] <= rows[:, None]       # (R, T)
+    keep = attention_mask.bool()[:, None, None, :] & causal                   # (B, 1, R, T)
+    scores = (q @ k.transpose(-2, -1)) * attn.scaling                         # (B, H, R, T)
+    scores = scores.masked_fill(~keep, torch.finfo(scores.dtype).min)
+    weights = torch.softmax(scores, dim=-1, dtype=torch.float32).to(q.dtype)
+    weights = nn.functional.dropout(weights, p=attn.attention_dropout, training=attn.training)
+    o = (weights @ v).transpose(1, 2).reshape(B, R, -1)                       # (B, R, H D)
+    h = h[:, rows] + attn.o_proj(o)
     h = h + last.mlp(last.post_attention_layernorm(h))
-    return base.norm(h)[:, 0]
+    return base.norm(h)                                                        # (B, R, C)

@@ -23,7 +23,7 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from .backbones import BackboneInfo, last_token_hidden
+from .backbones import BackboneInfo, hidden_at
 
 __all__ = ["DecisionTransformer"]
 
@@ -70,23 +70,27 @@ class DecisionTransformer(nn.Module):
         :param mask: (B, K) bool or 0/1, True at real steps; padding is on the left.
         :return: (B, K, act_dim) in [-1, 1]; values at padded steps are meaningless.
         """
-        B, K = states.shape[:2]
+        K = states.shape[1]
         tokens, tok_mask, position_ids = self._tokens(returns_to_go, states, actions, timesteps, mask)
-        out = self.transformer(inputs_embeds=tokens, attention_mask=tok_mask,
-                               position_ids=position_ids).last_hidden_state    # (B, 3K, C)
-        s_out = out.reshape(B, K, 3, self.hidden)[:, :, 1]                      # (B, K, C)
+        states_at = torch.arange(K, device=tokens.device) * 3 + 1                # s_i's token: 3i + 1
+        s_out = self._hidden_at(tokens, tok_mask, position_ids, states_at)       # (B, K, C)
         return torch.tanh(self.predict_action(s_out))                           # (B, K, act_dim)
 
     def last_action(self, returns_to_go: torch.Tensor, states: torch.Tensor, actions: torch.Tensor,
                     timesteps: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
         """a^_t at the last step of the window only, (B, act_dim): ``forward(...)[:, -1]``, computed
         without the tokens it cannot see (the last action token) and, for Llama backbones, with the
-        last block at the last state token only (:func:`~.backbones.last_token_hidden`). The last
+        last block at the last state token only (:func:`~.backbones.hidden_at`). The last
         step must be real (``mask[:, -1]`` True), as in every segment of Algorithm 2."""
         tokens, tok_mask, position_ids = self._tokens(returns_to_go, states, actions, timesteps, mask)
-        s_t = last_token_hidden(self.transformer, tokens[:, :-1], tok_mask[:, :-1],
-                                position_ids[:, :-1])                           # (B, C)
+        last_state = torch.tensor([tokens.shape[1] - 2], device=tokens.device)   # s_t's token: 3K - 2
+        s_t = self._hidden_at(tokens, tok_mask, position_ids, last_state)[:, 0]  # (B, C)
         return torch.tanh(self.predict_action(s_t))                              # (B, act_dim)
+
+    def _hidden_at(self, tokens, tok_mask, position_ids, rows):
+        """The backbone's outputs at the token positions ``rows`` (:func:`~.backbones.hidden_at`). The
+        window's last token, a_t, precedes none of the state tokens the decoder reads: it is left out."""
+        return hidden_at(self.transformer, tokens[:, :-1], tok_mask[:, :-1], position_ids[:, :-1], rows)
 
     def _tokens(self, returns_to_go, states, actions, timesteps, mask):
         """The data encoder (eq. 18): tokens (B, 3K, C), their mask (B, 3K) and positions (B, 3K)."""
