@@ -17,7 +17,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from uavdc_core.report.verdicts import NO_EFFECT, VERDICTS
+from uavdc_core.report.claims_page import AUDIT_HEADERS, CONTEXT_HEADERS
+from uavdc_core.report.verdicts import CLAIM_HEADERS, NO_EFFECT, VERDICTS
 
 ROOT = Path(__file__).resolve().parents[1]
 INSTALL = "apt-get install -y chromium   (Debian's package; .ci/run installs it)"
@@ -280,14 +281,18 @@ def content_problems(found: dict, page: str, table_i: bool) -> list[str]:
 
 # -- the defect classes of issue 32, each one check of what the reader sees ---------------------------
 CLAIMS_PAGE = "generated/09_claims"
-CLAIMS_HEADER = ["claim", "the paper", "ours", "verdict", "note"]
+CLAIMS_HEADER = list(CLAIM_HEADERS)
+ROW_HEADERS = [CLAIMS_HEADER, list(AUDIT_HEADERS), list(CONTEXT_HEADERS)]
+"""The headers of the tables of claims rows: the claims', the ceiling audit's, our context's."""
 
 
 def table_rows(found: dict, header: list[str]) -> list[dict]:
     """The rows (after the header) of every table of the page whose header row is ``header``, each
-    as {column: cell} with ``href``, the first link in the row."""
+    as {column: cell} with ``href``, the first link in the row. For :data:`CLAIMS_HEADER`, every table
+    of claims rows (:data:`ROW_HEADERS`), its cells named by the claims table's columns."""
+    headers = ROW_HEADERS if header == CLAIMS_HEADER else [header]
     return [dict(zip(header, row["cells"]), href=row["href"]) for table in found.get("tables", [])
-            if table and table[0]["cells"] == header for row in table[1:] if len(row["cells"]) == len(header)]
+            if table and table[0]["cells"] in headers for row in table[1:] if len(row["cells"]) == len(header)]
 
 
 def linked_page(href: str, page: str) -> str:

@@ -328,7 +328,7 @@ def test_a_study_at_the_main_budgets_is_judged_by_its_own_budget_check(tmp_path,
     _study_pages(tmp_path, monkeypatch, overrides={"dt.steps": 5})
     row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
     assert row.verdict == NOT_TESTED and "smaller budgets" in row.note
-    assert row.ours.startswith("TD3: 1.500")                       # what was measured, though not judged
+    assert row.ours.startswith("LLM-CRDT(TD3) 1.500")                       # what was measured, though not judged
     assert "tested at profile cpu (121 jobs, 1.5 core-hours)" in row.note   # cpu judges the dataset study
 
 

@@ -34,7 +34,7 @@ def smoke():
 
 def test_page_03s_methods_table_says_where_it_was_measured_once(smoke):
     c = SimpleNamespace(profile=smoke, summary={"dt": _summary(0.3), "llm_crdt": _summary(0.4)},
-                        reference={"planner": {"mean": 0.5, "ci95": 0.02}}, behaviour=_summary(0.2), upper_bound=0.6)
+                        reference={"planner": {"mean": 0.5, "ci95": 0.02}, "upper_bound": {"mean": 0.6, "ci95": 0.01}}, behaviour=_summary(0.2), upper_bound=0.6)
     table = offline_comparison.methods_table(c)
     assert "this build runs" not in table.caption
     assert table.caption.count("this build's system") == 1
@@ -89,7 +89,10 @@ def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
     assert "uniform" not in own and "level" not in text and "no worse" not in text
     assert "fails from σ = 0.3 around the data's actions on" in text
     greedy["minus_base"]["behaviour"]["0.3"] = d(0.0, 0.05)
-    assert "fails only far from the data" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
+    # where the ranking holds near the data, the closing names the cause the build shows: the critic term's weak pull
+    log = {"step": list(range(20)), "grad/q_term": [0.5] * 10 + [0.02] * 10, "grad/dt": [1.0] * 20}
+    far = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy, records={"llm_crdt": [{"log": log}]})).markdown
+    assert "fails only far from the data" in far and "critic term has 2 % of its MSE term's force" in far
     greedy["minus_base"]["behaviour"]["0.05"] = d(-0.1)
     assert "fails at the smallest spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
     for sp in spreads[1:]:

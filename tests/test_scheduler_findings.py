@@ -106,3 +106,18 @@ def test_page_06_gives_the_systems_values_once(study):
                  p06.best_gain_text(study)):
         assert long not in text.markdown
     assert "at Table I," not in p06.gain_table(study).caption
+
+
+def test_a_sweep_point_and_the_paired_table_that_disagree_in_sign_say_why(study):
+    """Review 3: the sweep at the main comparison's setting gave Algorithm 1 "above it at every value"
+    (ratio of the means) where the paired table said 0.1 % below (mean of the per-seed ratios): the page
+    must say why both stand."""
+    assert study.profile.system.n_devices == 20
+    assert p06.sign_split_words(study) == ""                     # both say below: nothing to reconcile
+    seeds_disagree = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])   # per seed -9.1 %, +4.3 %; means +0.6 %
+    study.__dict__["table_i"], study.__dict__["res"][20] = seeds_disagree, seeds_disagree
+    study.__dict__.pop("paired_table_i", None)
+    words = p06.sign_split_words(study)
+    assert "At $N$ = 20, the main comparison's setting, the sign differs" in words
+    assert "over remaining-data-aware +0.6 % here against −2.4 % there" in words
+    assert "the ratio of the means, and the seeds disagree" in words and words in p06.best_gain_text(study).markdown

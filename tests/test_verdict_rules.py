@@ -308,3 +308,17 @@ def test_a_mean_gain_whose_seeds_disagree_says_so_with_the_ratio_of_the_means():
     assert "the ratio of the means −30.0 %: the seeds disagree" in words
     agree = seeds(0.30, 0.40)
     assert "disagree" not in rules.seeds_words(rules.seed_gain(agree, b), agree, b)
+
+
+def test_a_gains_interval_is_cut_at_minus_100_percent_and_says_so():
+    """Issue 32 (review 3): a per-seed gain's symmetric t interval can run below -100 %, which no gain of
+    one efficiency over another can; it is cut there, and every formatter of it says so."""
+    from uavdc_core.report import forest, pages
+
+    wide = rules.seed_gain({"values": [0.1, 0.5]}, {"values": [0.4, 0.3]})   # per seed -75 %, +66.7 %
+    assert wide["low"] == rules.GAIN_FLOOR and wide["floor"] == rules.GAIN_FLOOR and wide["high"] > 800
+    for words in (pages.fmt_ci(wide, 1, sign=True, unit=" %"), forest.gain_words(wide), rules.magnitude_words(29.5, wide)):
+        assert "−100.0 to +895.9" in words and "cut at −100 %" in words
+    narrow = rules.seed_gain({"values": [0.5, 0.55]}, {"values": [0.4, 0.45]})
+    assert "floor" not in narrow and "cut at" not in pages.fmt_ci(narrow, 1, sign=True, unit=" %")
+    assert rules.outcome({"values": [0.1, 0.5]}, {"values": [0.4, 0.3]}) == 0   # the cut changes no verdict

@@ -125,7 +125,8 @@ def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
     for name in ("random", "planner"):
         rows[name] = {"energy efficiency (MB/J)": ref[name]["mean"], "± 95 % half-width (MB/J)": ref[name]["ci95"],
                       "seeds": f"{episodes} episodes", "share of the ceiling (%)": 100 * ref[name]["mean"] / bound}
-    rows["efficiency ceiling"] = {"energy efficiency (MB/J)": bound, "share of the ceiling (%)": 100.0}
+    rows["efficiency ceiling"] = {"energy efficiency (MB/J)": bound, "± 95 % half-width (MB/J)": ref["upper_bound"]["ci95"],
+                                  "seeds": f"{episodes} episodes", "share of the ceiling (%)": 100.0}
     return Table(rows, index="method",
                  fmt={"share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}", "trainable params": "{:,}"},
                  caption="Every method of this page on the same evaluation episodes; the intervals of the learned "

@@ -17,7 +17,7 @@ import yaml
 
 __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_text", "write_toc", "finish_page",
            "landing_facts", "ceiling_rows", "ceiling_finding", "write_verdicts", "page_verdict",
-           "write_page_verdicts", "FOUND_TAG", "FOUND_HEADING", "page_found", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
+           "write_page_verdicts", "FOUND_TAG", "FOUND_HEADING", "page_found", "height_shapes", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
            "profile_cost", "intro_facts", "fill_intro", "write_intro"]
 
 CLAIMS_PAGE = "09_claims"
@@ -251,8 +251,11 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods
         from .results import load_results
         from .study_pages import standing_words
-        standing = standing_words(load_results(page, profile) or {"methods": {"llm_crdt": {}}})
+        res = load_results(page, profile) or {"methods": {"llm_crdt": {}}}
+        standing = standing_words(res)
         lines += [standing, ""] if standing else []
+        if page == "04_system_settings_height" and res["methods"]["llm_crdt"]:  # the shape the claim reads
+            lines += [height_shapes(res), ""]
     if page == "05_dataset_quality":  # the order among all three, which the claims read only against LLM-CRDT
         from .results import load_results
         from .study_pages import order_words
@@ -260,6 +263,17 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
         lines += [order, ""] if order else []
     lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
     return "\n".join(lines) + "\n"
+
+
+def height_shapes(res: dict) -> str:
+    """The height curves' shapes, LLM-CRDT's and the planner's, by their means (paper Fig. 5 (d) claims a peak)."""
+    from .claims import shape_words
+    h, planner = res["methods"]["llm_crdt"], {v: p["planner"] for v, p in (res.get("reference") or {}).items()}
+    vals = sorted(h, key=float)
+    words = [shape_words(vals, [h[v]["mean"] for v in vals], "LLM-CRDT")]
+    if all(v in planner for v in vals):
+        words.append(shape_words(vals, [planner[v]["mean"] for v in vals], "the planner"))
+    return "By the means, " + "; ".join(words) + " (the verdict above reads their intervals)."
 
 
 def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None:

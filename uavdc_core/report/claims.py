@@ -35,7 +35,7 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
 
 __all__ = ["claims_table", "VERDICTS", "EQUAL_MARGIN", "verdict_badge", "claims_markdown", "CLAIMS", "Claim", "claim",
            "Results", "Missing", "StaleResults", "judge", "where_tested", "plan_cost", "CANDIDATES", "HELD", "NOT_HELD",
-           "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "ClaimRow", "Judgement", "Gap"]
+           "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "ClaimRow", "Judgement", "Gap", "shape_words"]
 
 _MARGIN_PCT = 100 * EQUAL_MARGIN
 """The margin in % of the reference: a gain beyond it is one the claims count."""
@@ -284,7 +284,7 @@ def theorem1(r: Results) -> Judgement:
 def td3_dataset(r: Results) -> Judgement:
     r05 = r[DatasetQualityResults]
     q = r05.quality
-    ours = (f"TD3: {_fmt(q['td3']['llm_crdt'])}; SAC: {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
+    ours = (f"LLM-CRDT(TD3) {_fmt(q['td3']['llm_crdt'])}; LLM-CRDT(SAC) {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
             f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}")
     gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset")
     if gap:
@@ -294,7 +294,8 @@ def td3_dataset(r: Results) -> Judgement:
     return Judgement(ours, NOT_HELD if not same else verdict(beats),
             ("its TD3 and SAC intervals overlap" if same else "its TD3 and SAC intervals are disjoint")
             + "; on TD3 against LLM-DT and DT on SAC: "
-            + ", ".join(f"{_label(m)} {WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)), NO_GAPS)
+            + ", ".join(f"{_label(m)} {WORD[o]} ({'above' if q['td3']['llm_crdt']['mean'] > q['sac'][m]['mean'] else 'below'} by the means)"
+                        for m, o in zip(("llm_dt", "dt"), beats)), NO_GAPS)
 
 
 @claim("Below 40 % of the data DT stalls while the LLM variants do not", "yes (paper Fig. 6 (c))", "05_dataset_quality",
@@ -476,14 +477,14 @@ def backbone_depth(r: Results) -> Judgement:
     return Judgement(ours, verdict([bigger]), f"the deepest backbone against the shallowest at K = {k_ref}: {WORD[bigger]}")
 
 
-def _shape(vals: list[str], means: list[float]) -> str:
-    """The shape of a curve in words (of the means alone; the verdict reads the intervals)."""
+def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean") -> str:
+    """The shape of a curve over height in words (of the means alone; the verdict reads the intervals)."""
     peak = int(np.argmax(means))
     if peak == 0:
-        return f"LLM-CRDT's mean is highest at the lowest height, H = {vals[0]}: it falls from there"
+        return f"{who} is highest at the lowest height, H = {vals[0]}: it falls from there"
     if peak == len(vals) - 1:
-        return f"LLM-CRDT's mean is highest at the greatest height, H = {vals[-1]}: it rises throughout"
-    return f"LLM-CRDT's mean rises from H = {vals[0]} to its peak at H = {vals[peak]}, then falls to H = {vals[-1]}"
+        return f"{who} is highest at the greatest height, H = {vals[-1]}: it rises throughout"
+    return f"{who} rises from H = {vals[0]} to its peak at H = {vals[peak]}, then falls to H = {vals[-1]}"
 
 
 @claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
@@ -497,7 +498,7 @@ def height(r: Results) -> Judgement:
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
     means = [h[v]["mean"] for v in vals]
-    shape = _shape(vals, means)
+    shape = shape_words(vals, means)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:
         return Judgement.untested(ours, f"{shape}; but {gap}", gaps)

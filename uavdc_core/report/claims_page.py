@@ -9,10 +9,15 @@ from collections import Counter
 
 from .results import ClaimsResults
 from .rules import rules_table
-from .verdicts import MEASURED, ClaimRow, claims_markdown, verdict_badge
+from .verdicts import CLAIM_HEADERS, MEASURED, ClaimRow, claims_markdown, verdict_badge
 from .views import Text
 
-__all__ = ["verdict_counts_text", "rules_table", "rows_table", "claims_results"]
+__all__ = ["verdict_counts_text", "rules_table", "rows_table", "claims_results", "AUDIT_HEADERS", "CONTEXT_HEADERS"]
+
+AUDIT_HEADERS = ("reported efficiency", "the paper", "share of the expected ceiling", "verdict",
+                 "what the ceiling rules out")
+"""The ceiling audit's columns: what :data:`~.verdicts.CLAIM_HEADERS` name, for a row that judges a number."""
+CONTEXT_HEADERS = ("what is measured", "the paper", "ours", "verdict", "note")
 
 
 def verdict_counts_text(rows: list[ClaimRow]) -> Text:
@@ -33,8 +38,10 @@ def rows_table(rows: list[ClaimRow], part: str) -> Text:
         "audit": ("Each efficiency the paper reports, as a share of the expected ceiling of its Table I system, and "
                   "what the expected ceiling with its per-episode spread and this build's evaluation episodes rule "
                   "out.", "p09-audit"),
-        "context": ("Where this build's methods stand (not claims of the paper).", "p09-context")}[part]
-    return Text(claims_markdown(chosen, caption=caption, name=name))
+        "context": ("Where this build's methods stand (not claims of the paper, so the paper's column is empty).",
+                    "p09-context")}[part]
+    headers = {"claims": CLAIM_HEADERS, "audit": AUDIT_HEADERS, "context": CONTEXT_HEADERS}[part]
+    return Text(claims_markdown(chosen, caption=caption, name=name, headers=headers))
 
 
 def claims_results(rows: list[ClaimRow]) -> ClaimsResults:

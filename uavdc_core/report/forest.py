@@ -19,7 +19,7 @@ import numpy as np
 
 from . import paper as _paper
 from .plotting import SCHEDULER_NAMES
-from .rules import SWEEP_SYMBOL, largest, sweep_gains
+from .rules import SWEEP_SYMBOL, floor_words, largest, sweep_gains
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
@@ -156,7 +156,7 @@ def plot_forest(ax, rows: list[ForestRow]) -> list[ForestRow]:
 
 def gain_words(s: dict) -> str:
     """A gain summary in words: "+12.3 % (95 % interval −4.0 to +28.6 %)"."""
-    return f"{s['mean']:+.1f} % (95 % interval {s['low']:+.1f} to {s['high']:+.1f} %)".replace("-", "−")
+    return f"{s['mean']:+.1f} % (95 % interval {s['low']:+.1f} to {s['high']:+.1f} %{floor_words(s)})".replace("-", "−")
 
 
 def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow], profile: str) -> str:

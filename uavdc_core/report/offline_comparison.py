@@ -97,7 +97,8 @@ def methods_table(c: MainComparison) -> Table:
                                         "share of the ceiling (%)": 100 * planner["mean"] / bound}
     rows["SAC datasets (behaviour)"] = {"ours (MB/J)": data["mean"], "± 95 % half-width (MB/J)": data["ci95"], "seeds": data["n"],
                                         "share of the ceiling (%)": 100 * data["mean"] / bound}
-    rows["efficiency ceiling"] = {"ours (MB/J)": bound, "share of the ceiling (%)": 100.0}
+    rows["efficiency ceiling"] = {"ours (MB/J)": bound, "± 95 % half-width (MB/J)": c.reference["upper_bound"]["ci95"],
+                                  "seeds": f"{ev.episodes} episodes", "share of the ceiling (%)": 100.0}
     return Table(rows, index="method", fmt={"the paper (MB/J)": "{:.4f}", "ours − the paper": "{:+.3f}",
                                             "share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}"},
                  caption="The eight methods, the planner, the SAC datasets' own episodes and the ceiling: "
@@ -368,7 +369,16 @@ def greedy_text(c: MainComparison) -> Text:
                    if near and near != g["spreads"][1] else
                    "The critics' ranking fails at the smallest spread around the data's actions, so eq. (25) has "
                    "nowhere to pull the DT that the MSE term does not already hold it." if near else
-                   "The critics' ranking holds at every spread tried, so the probe does not explain a nil pull here."))
+                   "The critics' ranking holds at every spread tried, so the probe does not explain a nil pull here.")
+                + pull_words(c, near == "uniform"))
+
+
+def pull_words(c: MainComparison, near_holds: bool) -> str:
+    """Where the ranking holds near the data, the cause of a nil critic that the build does show: a weak pull."""
+    ratio = late_pull_ratio(c) if near_holds else float("nan")
+    return (" So no failure of the ranking near the data is shown to limit what eq. (25) can do; what the build "
+            f"shows is a weak pull: eq. (25)'s critic term has {100 * ratio:.3g} % of its MSE term's force over the "
+            "last tenth of training ({numref}`fig-p03-critics`)." if np.isfinite(ratio) else "")
 
 
 def trust_table(c: MainComparison) -> Table | Text:

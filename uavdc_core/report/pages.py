@@ -129,13 +129,17 @@ def describe_backbone(info: dict) -> str:
 def fmt_ci(s: dict | None, digits: int = 3, sign: bool = False, unknown: str = " (one seed: no interval)",
            unit: str = "") -> str:
     """``mean ± half-width`` of a summary (``sign``: the mean with its sign; ``unit`` after both), or
-    the mean and ``unknown`` when the interval is unknown (one seed); "–" for no summary. The one
+    the mean and ``unknown`` when the interval is unknown (one seed); "–" for no summary; a gain whose
+    interval was cut at −100 % (:func:`~.rules.seed_gain`) as its mean and both ends. The one
     interval formatter of the book: the pages and the claims page use it."""
     if not s:
         return "–"
     ci = s.get("ci95")
     known = ci is not None and bool(np.isfinite(ci))
     mean = f"{s['mean']:+.{digits}f}" if sign else f"{s['mean']:.{digits}f}"
+    if known and s.get("floor") is not None:  # a gain's interval cut at -100 % (rules.seed_gain) is no longer mean ± h
+        return (f"{mean}{unit} (95 % interval {s['low']:+.{digits}f} to {s['high']:+.{digits}f}{unit}, cut at "
+                f"{s['floor']:+.0f}{unit})").replace("-", "−")
     return mean + (f" ± {ci:.{digits}f}" if known else unknown) + unit
 
 

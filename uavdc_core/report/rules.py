@@ -25,7 +25,7 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
                        compare, paired_outcome, verdict_badge)
 from .views import Table
 
-__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "seed_gain", "outcome",
+__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "outcome",
            "point_gains", "strongest", "sweep_gains", "seeds_words", "below_on_every_seed", "largest", "bounds",
            "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
@@ -42,6 +42,11 @@ float64's machine epsilon, the usual tolerance of a floating-point equality. The
 measured on its rounded matching, so a real gap is a whole edge weight, far above it."""
 
 
+GAIN_FLOOR = -100.0
+"""No gain in % of one efficiency over another falls below it: a per-seed gain's interval is cut
+there (its summary then says so under "floor"), as the efficiencies' intervals are cut at zero."""
+
+
 def seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
     """The per-seed gain in % of ``a`` over ``b`` (summaries whose ``values`` are the same training
     seeds in order), with its mean and 95 % interval; None where either lacks per-seed values."""
@@ -50,7 +55,10 @@ def seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
     va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
     if va.size == 0 or va.shape != vb.shape or not (vb > 0).all():
         return None
-    return mean_ci((100 * (va / vb - 1)).tolist(), CONFIDENCE)
+    g = mean_ci((100 * (va / vb - 1)).tolist(), CONFIDENCE)
+    if g["low"] < GAIN_FLOOR:  # the t interval is symmetric, a gain is not: an efficiency is >= 0
+        g = {**g, "low": GAIN_FLOOR, "floor": GAIN_FLOOR}
+    return g
 
 
 def outcome(a: dict, b: dict) -> int:
@@ -161,7 +169,13 @@ def magnitude_words(paper: float, s: dict, where: str = "", unit: str = " %", ot
     if pos is None:
         return f"the paper's {paper:g}{unit} cannot be placed: our interval{at} is unknown (one seed){system}"
     lo, hi = bounds(s)
-    return f"the paper's {paper:g}{unit} lies {pos} our 95 % interval{at} ({_signed(lo, '')} to {_signed(hi, unit)}){system}"
+    cut = floor_words(s)
+    return f"the paper's {paper:g}{unit} lies {pos} our 95 % interval{at} ({_signed(lo, '')} to {_signed(hi, unit)}{cut}){system}"
+
+
+def floor_words(s: dict) -> str:
+    """", cut at −100 %" where a gain's interval was cut at :data:`GAIN_FLOOR`, else nothing."""
+    return f", cut at {s['floor']:+g} %".replace("-", "−") if s.get("floor") is not None else ""
 
 
 def range_words(gains: dict[str, tuple[dict, int]], symbol: str) -> str:

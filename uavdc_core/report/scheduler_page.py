@@ -284,6 +284,30 @@ def gain_ranges(s: SchedulerStudy) -> dict[str, tuple[float, float]]:
             for sch in BASELINES}
 
 
+def sign_split_words(s: SchedulerStudy) -> str:
+    """Where the sweep's point with the main comparison's setting and the main comparison's paired gain
+    ({numref}`tbl-p06-table-i`) give Algorithm 1's gain over a baseline opposite signs, the sentence
+    that says why both stand: one is the ratio of the means, the other the mean of the per-seed
+    ratios, and the seeds disagree."""
+    from .plotting import SCHEDULER_NAMES as NAMES
+    main = getattr(s.profile.system, s.param, None)
+    at, paired = gains(s).get(main), table_i_gain_pct(s).get("llm_crdt", {})
+    split = [sch for sch in BASELINES if at and np.isfinite(at.get(sch, np.nan)) and np.isfinite(paired.get(sch, np.nan))
+             and round(at[sch], 1) != 0 and round(paired[sch], 1) != 0 and np.sign(at[sch]) != np.sign(paired[sch])]
+    if not split:
+        return ""
+    def pct(x: float) -> str:
+        return f"{x:+.1f} %".replace("-", "−")
+    parts = ", ".join(f"over {NAMES[sch]} {pct(at[sch])} here against {pct(paired[sch])} there" for sch in split)
+    own = (studies.study_overrides(s.profile, "schedulers")
+           or studies.study_seeds(s.profile, "schedulers") != list(s.profile.evaluation.train_seeds))
+    why = ("this sweep's models are its own (their own budgets or seeds), not the main comparison's" if own else
+           "the models are the same, but that table averages the per-seed ratios where this one takes the ratio of "
+           "the means, and the seeds disagree")
+    return (f"At {s.symbol} = {main:g}, the main comparison's setting, the sign differs from "
+            f"{{numref}}`tbl-p06-table-i`'s ({parts}): {why}. ")
+
+
 def best_gain_text(s: SchedulerStudy) -> Text:
     from .plotting import SCHEDULER_NAMES as NAMES
     best, theirs = best_gain(s), paper.SCHEDULER_MAX_GAIN_PCT
@@ -295,7 +319,7 @@ def best_gain_text(s: SchedulerStudy) -> Text:
     n = len(studies.study_seeds(s.profile, "schedulers"))
     return Text(f"Across {s.symbol} ({', '.join(f'{v:g}' for v in s.values)}), with LLM-CRDT flying, Algorithm 1's gain "
                 f"({{numref}}`tbl-p06-gain`; the ratio of the means over {n} training seed{'s' * (n > 1)}, with no "
-                f"interval, so a side is not a settled sign) is {ranges}. "
+                f"interval, so a side is not a settled sign) is {ranges}. {sign_split_words(s)}"
                 f"The largest gain of Algorithm 1 over a baseline scheduler: **{best:+.1f} %**"
                 + (f" (the paper's: up to {theirs:g} %; difference {best - theirs:+.1f} points)."
                    if pages.is_table_i(s.profile.system) else

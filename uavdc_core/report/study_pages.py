@@ -109,15 +109,19 @@ def means_table(s: SystemSettings, part: str) -> Table:
 
 
 def gains_text(s: SystemSettings) -> Text:
-    g = paper.GAIN_OVER_DT_PCT
-    return Text(f"The paper reports LLM-CRDT's gain over DT as {g['n_devices']:g} % across device counts (“a "
-                f"{g['n_devices']:g}% improvement”), up to {g['d_max']:g} % and {g['omega_max']:g} % “than the "
-                f"benchmarks” across $D_{{\\max}}$ and $\\omega_{{\\max}}$ (Section V-A), and {g['height']:g} % over DT "
-                f"across heights (“surpasses DT by {g['height']:g}%”), each with the other settings of its Table I; "
-                "where it gives no point, the claims page sets its number against our point of largest gain. "
+    """The paper's claim on this sweep alone (Section V-A), what it is a gain over, and this page's table."""
+    g = paper.GAIN_OVER_DT_PCT[s.sweep]
+    claim = {"n_devices": f"a gain of LLM-CRDT over DT of {g:g} % across device counts (“a {g:g}% improvement”)",
+             "d_max": f"up to {g:g} % higher efficiency “than the benchmarks” across $D_{{\\max}}$",
+             "omega_max": f"up to {g:g} % higher efficiency “than the benchmarks” across $\\omega_{{\\max}}$",
+             "height": f"that LLM-CRDT “surpasses DT by {g:g}%” across heights"}[s.sweep]
+    over = ("the claims page judges it against the strongest other method at each point, and where the paper gives "
+            "no point, at our point of largest gain" if s.sweep in ("d_max", "omega_max") else
+            "the claims page judges it on the per-seed gain over DT")
+    return Text(f"The paper reports {claim}, with the other settings of its Table I (Section V-A); {over}. "
                 f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep (ratio of means)"
                 + (", beside the paper's." if pages.is_table_i(s.profile.system) else
-                   f". {pages.other_system_words('The paper’s gains')}."))
+                   f". {pages.other_system_words('The paper’s gain')}."))
 
 
 def standing_words(res: dict) -> str:

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..pipeline.experiments import PLATEAU_MARGIN
 
-__all__ = ["VERDICTS", "HELD", "NOT_HELD", "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "EQUAL_MARGIN",
+__all__ = ["VERDICTS", "CLAIM_HEADERS", "HELD", "NOT_HELD", "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "EQUAL_MARGIN",
            "WITHIN", "verdict_badge", "overlap", "compare", "sign", "paired_outcome", "verdict", "equal", "WORD",
            "WORD_IT", "Gap", "NO_GAPS", "Judgement", "ClaimRow", "claims_markdown", "CEILING_PREFIX", "CEILING_REF"]
 
@@ -187,14 +187,19 @@ def _cell(text: str) -> str:
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
+CLAIM_HEADERS = ("claim", "the paper", "ours", "verdict", "note")
+"""The columns of :func:`claims_markdown`'s table; another table of rows names its own."""
+
+
 def claims_markdown(rows: list, only_claims: bool = False, caption: str | None = None,
-                    name: str | None = None) -> str:
+                    name: str | None = None, headers: tuple[str, ...] = CLAIM_HEADERS) -> str:
     """The claims x verdict table (MyST), each verdict a badge and each claim linked to the page
     that measures it. ``rows``: :class:`ClaimRow` (or their dicts, as the results file holds them).
-    ``only_claims`` leaves out our own context rows (verdict ``measured``)."""
+    ``only_claims`` leaves out our own context rows (verdict ``measured``); ``headers``: the five
+    columns' names."""
     from .pages import doc_link
     shown = [r for r in map(ClaimRow.from_dict, rows) if not (only_claims and r.verdict == MEASURED)]
-    lines = ["| claim | the paper | ours | verdict | note |", "|:--|:--|:--|:--|:--|"]
+    lines = ["| " + " | ".join(headers) + " |", "|:--|:--|:--|:--|:--|"]
     for r in shown:
         if r.ref:  # a label inside the page (the ceiling's derivation on page 01)
             claim = f"{{ref}}`{_cell(r.claim)} <{r.ref}>`"
