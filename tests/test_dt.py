@@ -671,6 +671,13 @@ def test_a_critic_variant_is_probed_alone_with_eq_23_bootstrapping_from_the_beha
         assert not torch.allclose(first.q1(s, act), other.q1(s, act))  # the bootstrap reads the policy
     ten, _ = ct.train_critics(prof, 0, {**fields, "n_critics": 10, "steps": 2}, hover, dataset)
     assert len(ten.critics.critics) == 10
+    # SARSA: eq. (23) bootstraps from the data's own action at the window's last step, and reads no policy
+    acts = torch.rand(5, 4, 3)
+    assert torch.equal(ct.DataBootstrap().last_action(None, states, acts, None, None), acts[:, -1])
+    sarsa_policy = Constant(-1.0)
+    sarsa, _ = ct.train_critics(prof, 0, {**fields, ct.BOOTSTRAP: ct.DATA}, sarsa_policy, dataset)
+    with torch.no_grad():
+        assert sarsa_policy.calls == 0 and not torch.allclose(sarsa.q1(s, act), first.q1(s, act))
     with pytest.raises(ValueError, match="n_critic"):
         ct.variant_config(prof, 0, {"n_critic": 3})
 

@@ -37,16 +37,21 @@ import torch
 from .critic import GREEDY_CANDIDATES, GREEDY_EPISODES
 
 __all__ = ["TRUST_VARIANTS", "TRUST_SPREADS", "TRUST_EPISODES", "TRUST_CANDIDATES", "BehaviourBootstrap",
+           "DataBootstrap", "BOOTSTRAP", "DATA",
            "train_critics", "trust_probe", "trust_summary", "trusted_spreads", "failing_spreads", "PAPER_VARIANT",
            "choice", "data_spread", "candidate_distance"]
 
 PAPER_VARIANT = "twin critics (the paper's)"
+BOOTSTRAP, DATA = "bootstrap", "data"
+"""A variant's one field that is not the ``dt`` section's: ``{BOOTSTRAP: DATA}`` bootstraps eq. (23) from
+the data's own action at the window's last step (:class:`DataBootstrap`, SARSA) instead of the agent's."""
 TRUST_VARIANTS: dict[str, dict[str, Any]] = {
     PAPER_VARIANT: {},
     "minimum of 10 critics (SAC-N)": {"n_critics": 10},
     "twin critics, CQL alpha 0.001": {"critic_cql": 0.001, "cql_samples": 4},
     "twin critics, CQL alpha 0.01": {"critic_cql": 0.01, "cql_samples": 4},
     "twin critics, CQL alpha 0.1": {"critic_cql": 0.1, "cql_samples": 4},
+    "twin critics, SARSA (the data's next action)": {BOOTSTRAP: DATA},
 }
 """The critic variants: ``dt`` fields over the profile's LLM-CRDT config (:class:`~uavdc_core.learn.crdt.DTConfig`).
 CQL's alpha is in Q's units, and at ``cpu`` Q is ~0.08 MB/J (rewards as they are): the penalty lifts Q
@@ -73,6 +78,15 @@ class BehaviourBootstrap:
         return torch.as_tensor(action, device=self.device)
 
 
+class DataBootstrap:
+    """Eq. (23) bootstrapped SARSA-style, from the action the data took at the window's last step: the
+    critics learn Q of the behaviour policy that filled the data (its noisy SAC agent), and no action
+    they bootstrap from lies off the data."""
+
+    def last_action(self, rtg, states, actions: torch.Tensor, timesteps, mask) -> torch.Tensor:
+        return actions[:, -1]
+
+
 def _agent_and_data(profile, seed: int):
     from . import experiments as ex
     from ..learn.agents import train_behaviour
@@ -92,7 +106,7 @@ def train_critics(profile, seed: int, overrides: dict[str, Any], policy=None, da
     """The critics of a variant, trained on training seed ``seed``'s dataset as Algorithm 2 trains
     LLM-CRDT's (the warm-up, then ``steps`` updates of eq. (24) on eq. (23)'s targets, and eq. (26)'s
     soft update of the target critics), eq. (23) bootstrapping from ``policy`` (default: the seed's
-    behaviour agent). Returns the run's :class:`~uavdc_core.learn.crdt.TrainedDT` (its DT untrained,
+    behaviour agent) or, where ``overrides`` say ``{BOOTSTRAP: DATA}``, from the data's own action. Returns the run's :class:`~uavdc_core.learn.crdt.TrainedDT` (its DT untrained,
     its critics trained) and the TD losses (MB/J squared), one per step."""
     from ..learn.crdt import prepare, returns_to_go, sample_segments
     from ..learn.networks import soft_update
@@ -101,10 +115,12 @@ def train_critics(profile, seed: int, overrides: dict[str, Any], policy=None, da
         _, agent, job_data = _agent_and_data(profile, seed)
         policy = agent if policy is None else policy
         data = job_data if data is None else data
-    cfg = variant_config(profile, seed, overrides)
+    fields = {k: v for k, v in overrides.items() if k != BOOTSTRAP}
+    cfg = variant_config(profile, seed, fields)
     run = prepare("llm_crdt", data, cfg, seed, profile.system.horizon)
     learner = run.learner
-    learner.target_dt = BehaviourBootstrap(policy, learner.device)
+    learner.target_dt = (DataBootstrap() if overrides.get(BOOTSTRAP) == DATA
+                         else BehaviourBootstrap(policy, learner.device))
     rng, rtg = np.random.default_rng(seed), returns_to_go(data)
     losses = []
     for _ in range(cfg.steps):
