@@ -174,4 +174,19 @@ def test_the_plan_says_its_cost_before_a_run(tmp_cache, monkeypatch):
     monkeypatch.setattr(provenance, "native_bf16", lambda: True)
     bf16 = ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0))
     monkeypatch.setattr(provenance, "native_bf16", lambda: False)
-    assert ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0)) == pytest.approx(bf16 * ex.FP32_FACTOR)
+    fp32 = ex.builtin_rate(ex.load_profile("cpu"), ex.Job("dt", 0))
+    assert fp32 == ex.FP32_SECONDS_PER_UNIT["dt"] and fp32 > bf16
+
+
+def test_a_dt_jobs_units_count_its_last_block_at_the_state_tokens_only():
+    """The decision transformers run their last block at the K state tokens of 3K (backbones.hidden_at):
+    the plan's units count it as LAST_BLOCK_SHARE of a block, so a one-block DT is priced below a
+    block's worth and each block more adds a whole one."""
+    from uavdc_core.pipeline import registry
+
+    prof, job = ex.load_profile("cpu"), ex.Job("llm_dt", 0)
+    one, two = ex.budget_units(prof, job), ex.budget_units(prof.override({"dt.n_layers": 2}), job)
+    cfg = ex.LEARNERS["llm_dt"].config(prof, job)
+    per_block = cfg.steps * cfg.batch_size * cfg.context_len
+    assert cfg.n_layers == 1 and 0 < registry.LAST_BLOCK_SHARE < 1
+    assert one == int(per_block * registry.LAST_BLOCK_SHARE) and two == int(per_block * (1 + registry.LAST_BLOCK_SHARE))

@@ -29,7 +29,7 @@ import numpy as np
 from .. import cache
 from . import jobgraph
 from .jobgraph import default_workers  # noqa: F401  (named here too)
-from .registry import (BASELINES, CHECKPOINTS, DECISION_TRANSFORMERS, DT_FAMILY, FP32_FACTOR, LABELS,  # noqa: F401
+from .registry import (BASELINES, CHECKPOINTS, DECISION_TRANSFORMERS, DT_FAMILY, FP32_SECONDS_PER_UNIT, LABELS,  # noqa: F401
                        LEARNERS, METHODS, ONLINE, Evals, Job, Learner, Task, budget_units, builtin_rate, dataset_seed,
                        episode_seeds, eval_config, eval_keys, eval_pairs, is_cached, job_code, job_config, job_key,
                        learning_curve_seeds, tasks)
@@ -40,7 +40,7 @@ __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", 
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
            "reference", "job_key", "budget_check", "plateau_test", "paired_difference", "PLATEAU_MARGIN",
            "budget_units", "builtin_rate", "dataset_seed", "full_dataset", "job_dataset", "learning_curve_fn",
-           "worker_task", "is_cached", "eval_keys", "job_code", "FP32_FACTOR"]
+           "worker_task", "is_cached", "eval_keys", "job_code", "FP32_SECONDS_PER_UNIT"]
 
 
 @dataclass
