@@ -121,7 +121,7 @@ def gains_text(s: SystemSettings) -> Text:
     return Text(f"The paper reports {claim}, with the other settings of its Table I (Section V-A); {over}. "
                 f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep (ratio of means)"
                 + (", beside the paper's." if pages.is_table_i(s.profile.system) else
-                   f". {pages.other_system_words('The paper’s gain')}."))
+                   f". {pages.other_system_words('The paper’s numbers')}."))
 
 
 def standing_words(res: dict) -> str:
