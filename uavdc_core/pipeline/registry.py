@@ -245,7 +245,7 @@ for AMX, not yet measured there."""
 FP32_SECONDS_PER_UNIT = {"dt": 8.5e-4, "llm_dt": 6.2e-4, "llm_crdt": 1.07e-3}
 """The decision transformers' rates in fp32 (a CPU without native bf16, or ``precision: fp32``), in the
 units of :data:`SECONDS_PER_UNIT`: the CPU seconds of the cpu profile's main-comparison jobs in a cold
-build on 2 AVX2 cores (AMD EPYC), the two workers side by side (51fe982: DT 428-441, LLM-DT 623-652,
+build on 2 AVX2 cores (AMD EPYC), the two workers side by side (51fe982: DT 418-441, LLM-DT 623-652,
 LLM-CRDT 1023-1151 CPU s). The MLP learners and the behaviour agents run in fp32 on either family: their
 rates above serve both."""
 LAST_BLOCK_SHARE = 0.5

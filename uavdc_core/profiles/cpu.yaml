@@ -48,7 +48,8 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents). 
 dataset:                # offline datasets (uavdc_core.pipeline.datasets): ~10-30 s of collection each
   n_trajectories: 200
   batch_envs: 50
-dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 min per method x seed on one core
+dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): 418-441, 623-652 and 1023-1151 CPU s a
+                        # model in a 2-worker build (AVX2, fp32, 51fe982), the last block at the state tokens only
   backbone: smollm2     # embedded SmolLM2-135M (the paper's GPT-2 weights cannot be downloaded here)
   n_layers: 1           # first block of 30
   context_len: 10
@@ -79,7 +80,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   llm_crdt:             # MB/J from 800 to 1600 steps; from 1600 to 3200: -0.007 +- 0.022 and -0.007 +- 0.029
     steps: 3200         # compiled (dt.compile), the same check: DT +0.004 +- 0.038, LLM-DT -0.009 +- 0.058, LLM-CRDT
                         # -0.013 +- 0.055, all at plateau. Half these budgets with lr_schedule: cosine left all three
-                        # undetermined (one seed rose by 0.09-0.13 in the second half; issue 30's note)
+                        # undetermined (one seed rose by 0.09-0.13 in the second half; issue 30's note). On AVX2
+                        # (AMD EPYC, fp32, 51fe982) the same check leaves all three undetermined: DT +0.035 +- 0.228,
+                        # LLM-DT +0.025 +- 0.077, LLM-CRDT +0.041 +- 0.149 (its seed 1 +0.107, as at 99d61a5)
 studies:                # Section V studies (uavdc_core.pipeline.studies). The four the design card names are judged:
                         # dataset quality and quantity (page 05), the LoRA rank (07), the context length (08), with
                         # the main comparison's budgets and seeds (a point equal to the main one is its job) and each
