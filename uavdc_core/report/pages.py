@@ -138,8 +138,8 @@ def fmt_ci(s: dict | None, digits: int = 3, sign: bool = False, unknown: str = "
     known = ci is not None and bool(np.isfinite(ci))
     mean = f"{s['mean']:+.{digits}f}" if sign else f"{s['mean']:.{digits}f}"
     if known and s.get("floor") is not None:  # a gain's interval cut at -100 % (rules.seed_gain) is no longer mean ± h
-        return (f"{mean}{unit} (95 % interval {s['low']:+.{digits}f} to {s['high']:+.{digits}f}{unit}, cut at "
-                f"{s['floor']:+.0f}{unit})").replace("-", "−")
+        from .rules import floor_words
+        return f"{mean}{unit} (95 % interval {s['low']:+.{digits}f} to {s['high']:+.{digits}f}{unit}{floor_words(s)})".replace("-", "−")
     return mean + (f" ± {ci:.{digits}f}" if known else unknown) + unit
 
 

@@ -287,8 +287,8 @@ def gain_ranges(s: SchedulerStudy) -> dict[str, tuple[float, float]]:
 def sign_split_words(s: SchedulerStudy) -> str:
     """Where the sweep's point with the main comparison's setting and the main comparison's paired gain
     ({numref}`tbl-p06-table-i`) give Algorithm 1's gain over a baseline opposite signs, the sentence
-    that says why both stand: one is the ratio of the means, the other the mean of the per-seed
-    ratios, and the seeds disagree."""
+    that says why both stand: the same models whose seeds disagree (one takes the ratio of the means,
+    the other the mean of the per-seed ratios), or the sweep's own models."""
     from .plotting import SCHEDULER_NAMES as NAMES
     main = getattr(s.profile.system, s.param, None)
     at, paired = gains(s).get(main), table_i_gain_pct(s).get("llm_crdt", {})
