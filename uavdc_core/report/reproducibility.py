@@ -163,7 +163,6 @@ def _summary(build: dict[str, Any], stats: BuildStats) -> list[str]:
 def _pages_table(records: list[dict], profile: str, downloads: set[str]) -> list[str]:
     """One row per page: its profile, parameters, wall time, the commit of its results file and
     the file's download link (``downloads``: the pages whose results file was copied)."""
-    from .pages import TITLES
     from .results import load_results
 
     lines = ["## Pages", "", "| page | profile | parameters | wall time (s) | results file written at commit | results file |",
@@ -172,7 +171,7 @@ def _pages_table(records: list[dict], profile: str, downloads: set[str]) -> list
         params = ", ".join(f"`{k}={v}`" for k, v in r["parameters"].items() if k != "profile")
         res = load_results(r["page"], r["parameters"].get("profile", profile)) or {}
         written = f"`{res['commit'][:7]}`" if res.get("commit") else "–"
-        link = f"{{doc}}`{TITLES.get(r['page'], r['page'])} <{r['page']}>`"
+        link = f"{{doc}}`{r['page']}`"  # no text: Sphinx shows the page's own title, the chapter's
         get = (f"{{download}}`{r['page']}.json <results/{r['page']}.json>`" if r["page"] in downloads else "–")
         lines.append(f"| {link} | `{r['parameters'].get('profile')}` | {params or '–'} | {r['wall_s']:.1f} | {written} | {get} |")
     return lines
