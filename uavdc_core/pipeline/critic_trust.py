@@ -106,7 +106,8 @@ def train_critics(profile, seed: int, overrides: dict[str, Any], policy=None, da
     """The critics of a variant, trained on training seed ``seed``'s dataset as Algorithm 2 trains
     LLM-CRDT's (the warm-up, then ``steps`` updates of eq. (24) on eq. (23)'s targets, and eq. (26)'s
     soft update of the target critics), eq. (23) bootstrapping from ``policy`` (default: the seed's
-    behaviour agent) or, where ``overrides`` say ``{BOOTSTRAP: DATA}``, from the data's own action. Returns the run's :class:`~uavdc_core.learn.crdt.TrainedDT` (its DT untrained,
+    behaviour agent) or, where ``overrides`` say ``{BOOTSTRAP: DATA}``, from the data's own action.
+    Returns the run's :class:`~uavdc_core.learn.crdt.TrainedDT` (its DT untrained,
     its critics trained) and the TD losses (MB/J squared), one per step."""
     from ..learn.crdt import prepare, returns_to_go, sample_segments
     from ..learn.networks import soft_update
