@@ -678,6 +678,15 @@ def test_a_critic_variant_is_probed_alone_with_eq_23_bootstrapping_from_the_beha
     sarsa, _ = ct.train_critics(prof, 0, {**fields, ct.BOOTSTRAP: ct.DATA}, sarsa_policy, dataset)
     with torch.no_grad():
         assert sarsa_policy.calls == 0 and not torch.allclose(sarsa.q1(s, act), first.q1(s, act))
+    # IQL: one-step targets on an expectile value, and no policy read either
+    iql_policy = Constant(-1.0)
+    iql, iql_losses = ct.train_critics(prof, 0, {**fields, ct.BOOTSTRAP: ct.EXPECTILE, ct.EXPECTILE: 0.9},
+                                       iql_policy, dataset)
+    with torch.no_grad():
+        assert iql_policy.calls == 0 and np.all(np.isfinite(iql_losses))
+        assert not torch.allclose(iql.q1(s, act), sarsa.q1(s, act))
+    with pytest.raises(ValueError, match="expectile must lie in"):
+        ct.train_critics(prof, 0, {**fields, ct.BOOTSTRAP: ct.EXPECTILE, ct.EXPECTILE: 1.0}, iql_policy, dataset)
     with pytest.raises(ValueError, match="n_critic"):
         ct.variant_config(prof, 0, {"n_critic": 3})
 
@@ -689,6 +698,36 @@ def test_a_critic_variant_is_probed_alone_with_eq_23_bootstrapping_from_the_beha
     assert list(summary) == ["a", "b"] and summary["a"]["seeds"] == [0, 1, 2]
     assert summary["a"]["minus_base"]["0.3"]["mean"] == pytest.approx(0.25)
     assert ct.trusted_spreads(summary, "a") == ["0.3"] and ct.trusted_spreads(summary, "b") == []
+
+
+@pytest.mark.parametrize("tau", [0.5, 0.9])
+def test_the_expectile_value_is_the_expectile_of_q_over_the_datas_actions_and_its_targets_one_step(tau):
+    """IQL's V (critic_trust.ExpectileValue): where Q of the data's actions at one state is 0 or 1 with
+    equal weight, the tau-expectile solves tau (1 - e) = (1 - tau) e, so V -> tau; the targets are
+    r_i + gamma V(s_{i+1}) in the critics' units, with nothing bootstrapped past a terminal."""
+    from types import SimpleNamespace
+
+    from uavdc_core.pipeline import critic_trust as ct
+
+    class QIsTheAction:  # min over two target critics of Q(s, a) = a_0
+        def __call__(self, states, actions):
+            return torch.stack([actions[..., 0], actions[..., 0] + 1.0])
+
+    cfg = SimpleNamespace(critic_hidden=8, critic_layers=1, critic_lr=1e-2, grad_clip=100.0, gamma=0.5)
+    learner = SimpleNamespace(cfg=cfg, device=torch.device("cpu"), target_critics=QIsTheAction(), act_dim=1,
+                              scaled=lambda r: 10.0 * r)
+    value = ct.ExpectileValue(learner, 2, tau, seed=0)
+    states = torch.zeros(64, 2)
+    actions = torch.cat([torch.zeros(32, 1), torch.ones(32, 1)])
+    for _ in range(800):
+        value.fit(states, actions, torch.ones(64, dtype=torch.bool))
+    with torch.no_grad():
+        assert value.value(states[:1]).item() == pytest.approx(tau, abs=0.02)
+        b = {"states": torch.zeros(1, 3, 2), "rewards": torch.tensor([[1.0, 2.0, 3.0]]),
+             "terminals": torch.tensor([[False, True, False]]), "mask": torch.tensor([[False, True, True]])}
+        td, where = value.targets(b)
+        v = value.value(torch.zeros(1, 2)).item()
+    assert td[0].tolist() == pytest.approx([10.0 + 0.5 * v, 20.0]) and where[0].tolist() == [False, True]
 
 
 def test_the_datas_spread_is_measured_around_the_agent_that_collected_it(dataset, monkeypatch):

@@ -37,14 +37,16 @@ import torch
 from .critic import GREEDY_CANDIDATES, GREEDY_EPISODES
 
 __all__ = ["TRUST_VARIANTS", "TRUST_SPREADS", "TRUST_EPISODES", "TRUST_CANDIDATES", "BehaviourBootstrap",
-           "DataBootstrap", "BOOTSTRAP", "DATA",
+           "DataBootstrap", "ExpectileValue", "BOOTSTRAP", "DATA", "EXPECTILE",
            "train_critics", "trust_probe", "trust_summary", "trusted_spreads", "failing_spreads", "PAPER_VARIANT",
            "choice", "data_spread", "candidate_distance"]
 
 PAPER_VARIANT = "twin critics (the paper's)"
-BOOTSTRAP, DATA = "bootstrap", "data"
-"""A variant's one field that is not the ``dt`` section's: ``{BOOTSTRAP: DATA}`` bootstraps eq. (23) from
-the data's own action at the window's last step (:class:`DataBootstrap`, SARSA) instead of the agent's."""
+BOOTSTRAP, DATA, EXPECTILE = "bootstrap", "data", "expectile"
+"""A variant's fields that are not the ``dt`` section's: ``{BOOTSTRAP: DATA}`` bootstraps eq. (23) from
+the data's own action at the window's last step (:class:`DataBootstrap`, SARSA) instead of the agent's;
+``{BOOTSTRAP: EXPECTILE, EXPECTILE: tau}`` replaces eq. (23) by IQL's one-step targets on a value
+network fitted to the tau-expectile of Q over the data's actions (:class:`ExpectileValue`)."""
 TRUST_VARIANTS: dict[str, dict[str, Any]] = {
     PAPER_VARIANT: {},
     "minimum of 10 critics (SAC-N)": {"n_critics": 10},
@@ -52,6 +54,8 @@ TRUST_VARIANTS: dict[str, dict[str, Any]] = {
     "twin critics, CQL alpha 0.01": {"critic_cql": 0.01, "cql_samples": 4},
     "twin critics, CQL alpha 0.1": {"critic_cql": 0.1, "cql_samples": 4},
     "twin critics, SARSA (the data's next action)": {BOOTSTRAP: DATA},
+    "twin critics, IQL (expectile 0.7 value, one-step targets)": {BOOTSTRAP: EXPECTILE, EXPECTILE: 0.7},
+    "twin critics, IQL (expectile 0.9 value, one-step targets)": {BOOTSTRAP: EXPECTILE, EXPECTILE: 0.9},
 }
 """The critic variants: ``dt`` fields over the profile's LLM-CRDT config (:class:`~uavdc_core.learn.crdt.DTConfig`).
 CQL's alpha is in Q's units, and at ``cpu`` Q is ~0.08 MB/J (rewards as they are): the penalty lifts Q
@@ -87,6 +91,63 @@ class DataBootstrap:
         return actions[:, -1]
 
 
+class ExpectileValue:
+    """IQL's value (Kostrikov et al., 2022) in place of eq. (23)'s bootstrap: V_psi(s) regresses onto the
+    tau-expectile of min_h Q_phi'_h(s, a) over the data's actions a, and each critic onto the one-step
+    targets r_i + gamma V_psi(s_{i+1}) at every step of the window. With tau = 0.5 V is the behaviour
+    policy's value (SARSA); as tau -> 1 it tends to the best action *the data holds* in s, so Q learns
+    the value of improving on the data without ever being asked about an action off it. An MLP as wide
+    and deep as a critic, on the critics' random stream shifted by 2 (the CQL draws take 1)."""
+
+    def __init__(self, learner, obs_dim: int, tau: float, seed: int):
+        from ..learn.crdt.build import CRITIC_SEED_OFFSET
+        from ..learn.networks import mlp
+        if not 0.5 <= tau < 1.0:
+            raise ValueError(f"{EXPECTILE} must lie in [0.5, 1), got {tau!r}")
+        cfg = learner.cfg
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed + CRITIC_SEED_OFFSET + 2)
+            self.net = mlp(obs_dim, 1, cfg.critic_hidden, cfg.critic_layers, torch.nn.Mish).to(learner.device)
+        self.optim = torch.optim.AdamW(self.net.parameters(), lr=cfg.critic_lr, weight_decay=0.0)
+        self.learner, self.tau = learner, tau
+
+    def value(self, states: torch.Tensor) -> torch.Tensor:
+        return self.net(states).squeeze(-1)                                             # (...,)
+
+    def fit(self, states: torch.Tensor, actions: torch.Tensor, where: torch.Tensor) -> float:
+        """One step of the expectile loss |tau - 1(u < 0)| u^2, u = min_h Q_phi'_h(s, a) - V(s)."""
+        from ..learn.crdt import masked_mean
+        with torch.no_grad():
+            q = self.learner.target_critics(states, actions).min(dim=0).values                # (...,)
+        u = q - self.value(states)
+        loss = masked_mean((self.tau - (u < 0).float()).abs() * u ** 2, where)
+        self.optim.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(self.net.parameters(), self.learner.cfg.grad_clip)
+        self.optim.step()
+        return loss.item()
+
+    def targets(self, b) -> tuple[torch.Tensor, torch.Tensor]:
+        """The one-step targets (B, K-1) of the window's first K-1 steps, in the critics' units, and
+        where they count; a transition that ends its episode bootstraps nothing."""
+        learner = self.learner
+        with torch.no_grad():
+            v_next = self.value(b["states"][:, 1:])                                          # (B, K-1)
+        cont = 1.0 - b["terminals"][:, :-1].to(v_next.dtype)
+        return learner.scaled(b["rewards"][:, :-1]) + learner.cfg.gamma * cont * v_next, b["mask"][:, :-1].bool()
+
+    def warm_up(self, data, steps: int, rng: np.random.Generator) -> None:
+        """Before the first step, as many expectile steps as the critics' warm-up, on B x K rows of the
+        data a step, against the warmed-up critics."""
+        from ..learn.crdt.segments import view_rows
+        cfg, dev = self.learner.cfg, self.learner.device
+        rows = view_rows(data)
+        obs, act = torch.as_tensor(data.observations, device=dev), torch.as_tensor(data.actions, device=dev)
+        for _ in range(steps):
+            idx = torch.as_tensor(rows[rng.integers(0, len(rows), cfg.batch_size * cfg.context_len)], device=dev)
+            self.fit(obs[idx], act[idx], torch.ones(len(idx), dtype=torch.bool, device=dev))
+
+
 def _agent_and_data(profile, seed: int):
     from . import experiments as ex
     from ..learn.agents import train_behaviour
@@ -106,7 +167,8 @@ def train_critics(profile, seed: int, overrides: dict[str, Any], policy=None, da
     """The critics of a variant, trained on training seed ``seed``'s dataset as Algorithm 2 trains
     LLM-CRDT's (the warm-up, then ``steps`` updates of eq. (24) on eq. (23)'s targets, and eq. (26)'s
     soft update of the target critics), eq. (23) bootstrapping from ``policy`` (default: the seed's
-    behaviour agent) or, where ``overrides`` say ``{BOOTSTRAP: DATA}``, from the data's own action.
+    behaviour agent) or, where ``overrides`` say ``{BOOTSTRAP: DATA}``, from the data's own action; with
+    ``{BOOTSTRAP: EXPECTILE}`` IQL's value and targets replace eq. (23) (:class:`ExpectileValue`).
     Returns the run's :class:`~uavdc_core.learn.crdt.TrainedDT` (its DT untrained,
     its critics trained) and the TD losses (MB/J squared), one per step."""
     from ..learn.crdt import prepare, returns_to_go, sample_segments
@@ -116,17 +178,25 @@ def train_critics(profile, seed: int, overrides: dict[str, Any], policy=None, da
         _, agent, job_data = _agent_and_data(profile, seed)
         policy = agent if policy is None else policy
         data = job_data if data is None else data
-    fields = {k: v for k, v in overrides.items() if k != BOOTSTRAP}
+    fields = {k: v for k, v in overrides.items() if k not in (BOOTSTRAP, EXPECTILE)}
     cfg = variant_config(profile, seed, fields)
     run = prepare("llm_crdt", data, cfg, seed, profile.system.horizon)
     learner = run.learner
     learner.target_dt = (DataBootstrap() if overrides.get(BOOTSTRAP) == DATA
                          else BehaviourBootstrap(policy, learner.device))
+    value = None
+    if overrides.get(BOOTSTRAP) == EXPECTILE:
+        value = ExpectileValue(learner, data.obs_dim, float(overrides[EXPECTILE]), seed)
+        value.warm_up(data, cfg.critic_warmup, np.random.default_rng([seed, 2]))
     rng, rtg = np.random.default_rng(seed), returns_to_go(data)
     losses = []
     for _ in range(cfg.steps):
         b = learner.batch(sample_segments(data, rtg, cfg.batch_size, cfg.context_len, rng))
-        td, where = learner.td_targets(b)
+        if value is None:
+            td, where = learner.td_targets(b)
+        else:
+            value.fit(b["states"], b["actions"], b["mask"].bool())
+            td, where = value.targets(b)
         losses.append(learner.critic_update(b, td, where))
         soft_update(learner.target_critics, learner.critics, cfg.rho)
     return run.trained, losses
