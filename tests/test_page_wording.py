@@ -126,8 +126,8 @@ def test_a_sweep_page_says_where_llm_crdt_stands_among_all_the_methods():
                                              "dt": {"0.8": {"mean": 0.03}, "1.0": {"mean": 0.10}},
                                              "sac": {"0.8": {"mean": 0.175}, "1.0": {"mean": 0.27}}}}
     text = standing_words(res)
-    assert "at $\\omega_{\\max}$ = 0.8, 45.1 % below SAC (0.096 against 0.175 MB/J)" in text
-    assert "at $\\omega_{\\max}$ = 1, 11.1 % above SAC" in text
+    assert "at $\\omega_{\\max}$ = 0.8 rad, 45.1 % below SAC (0.096 against 0.175 MB/J)" in text
+    assert "at $\\omega_{\\max}$ = 1.0 rad, 11.1 % above SAC" in text
 
 
 def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch):

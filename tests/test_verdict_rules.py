@@ -253,7 +253,7 @@ def test_the_forest_and_the_claims_page_pick_the_same_up_to_point(tmp_path, monk
     best = max(gains, key=lambda v: gains[v]["mean"])
     assert f"at ω_max = {best}" in rows[ABSTRACT].ours
     forest = next(f for f in forest_rows("syn") if f.claim == ABSTRACT)
-    assert forest.where == f"ω_max = {best}" and forest.ours["mean"] == pytest.approx(gains[best]["mean"])
+    assert forest.where == f"ω_max = {best} rad" and forest.ours["mean"] == pytest.approx(gains[best]["mean"])
 
 
 # -- "than the benchmarks": the D_max row -----------------------------------------------------------
@@ -265,13 +265,13 @@ def test_a_gain_than_the_benchmarks_is_measured_against_the_strongest_at_each_po
     sweep["methods"]["sac"] = {"10": seeds(1.45, 1.47, 1.43), "30": seeds(1.0, 1.0, 1.0)}   # strong at D_max = 10 only
     sweep["budget_check"]["sac"] = {"at_plateau": True}
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_d_max": sweep})[claim]
-    assert "LLM-CRDT over the strongest benchmark at each point (SAC at D_max = 10, DT at D_max = 30)" in row.ours
+    assert "LLM-CRDT over the strongest benchmark at each point (SAC at D_max = 10 MB, DT at D_max = 30 MB)" in row.ours
     small = rules.seed_gain(sweep["methods"]["llm_crdt"]["10"], sweep["methods"]["sac"]["10"])
-    assert f"{small['mean']:+.1f} % (D_max = 10)".replace("-", "−") in row.ours      # about +3.4 %, not +50 %
+    assert f"{small['mean']:+.1f} % (D_max = 10 MB)".replace("-", "−") in row.ours      # about +3.4 %, not +50 %
     from uavdc_core.report.forest import forest_rows
     forest = next(f for f in forest_rows("syn") if f.claim == claim)     # the landing page's figure agrees
     big = rules.seed_gain(sweep["methods"]["llm_crdt"]["30"], sweep["methods"]["dt"]["30"])
-    assert forest.where == "D_max = 30" and forest.ours["mean"] == pytest.approx(big["mean"])
+    assert forest.where == "D_max = 30 MB" and forest.ours["mean"] == pytest.approx(big["mean"])
     sweep["budget_check"]["sac"] = {"at_plateau": False}    # the strongest benchmark must be at plateau too
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_d_max": sweep})[claim]
     assert row.verdict == NOT_TESTED and "SAC" in row.note

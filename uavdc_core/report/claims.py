@@ -184,9 +184,9 @@ def _sweep_words(res: SystemSettingsResults, sweep: str, gains: dict) -> str:
     where = "" if system is None else ", at Table I's system" if pages.is_table_i(system) else \
         ", at this build's system, not Table I's"
     shared = _default_point(res, sweep)
-    text = rules.range_words(gains, _SYMBOL[sweep]) + where
+    text = rules.range_words(gains, sweep) + where
     if shared is not None and len(gains) > 1:
-        text += f"; {_SYMBOL[sweep]} = {shared} is the main comparison's point, whose models every sweep shares"
+        text += f"; {rules.point_words(sweep, shared)} is the main comparison's point, whose models every sweep shares"
     return text
 
 
@@ -204,16 +204,16 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, 
                                   frozenset({Gap.GRID}))
     best = rules.largest(gains)
     against = "DT" if over == "dt" else "the strongest benchmark at each point (" + ", ".join(
-        f"{_label(ref[v]['method'])} at {_SYMBOL[sweep]} = {v}" for v in sorted(gains, key=float)) + ")"
+        f"{_label(ref[v]['method'])} at {rules.point_words(sweep, v)}" for v in sorted(gains, key=float)) + ")"
     ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against} per seed: {_sweep_words(res, sweep, gains)}; "
-            + rules.magnitude_words(paper_pct, gains[best][0], f"at {_SYMBOL[sweep]} = {best}")  # the system: said above
+            + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
             + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
     others = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in context if s != sweep}
     for s, o in others.items():
         if o is not None:
             g = rules.point_gains(o.methods["llm_crdt"], o.methods["dt"], o.gain_over_dt_pct)
             ours += (f"; the {_SWEEP_NAME[s]} (for comparison, not judged by this row): "
-                     f"{rules.range_words(g, _SYMBOL[s])}") if g else ""
+                     f"{rules.range_words(g, s)}") if g else ""
     checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]
     gap, gaps = budget_gap(res, checked, f"the {_SWEEP_NAME[sweep]}", "sweeps")
     if gap:
@@ -480,11 +480,12 @@ def backbone_depth(r: Results) -> Judgement:
 def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean") -> str:
     """The shape of a curve over height in words (of the means alone; the verdict reads the intervals)."""
     peak = int(np.argmax(means))
+    h = [rules.point_words("height", v) for v in vals]
     if peak == 0:
-        return f"{who} is highest at the lowest height, H = {vals[0]}: it falls from there"
+        return f"{who} is highest at the lowest height, {h[0]}: it falls from there"
     if peak == len(vals) - 1:
-        return f"{who} is highest at the greatest height, H = {vals[-1]}: it rises throughout"
-    return f"{who} rises from H = {vals[0]} to its peak at H = {vals[peak]}, then falls to H = {vals[-1]}"
+        return f"{who} is highest at the greatest height, {h[-1]}: it rises throughout"
+    return f"{who} rises from {h[0]} to its peak at {h[peak]}, then falls to {h[-1]}"
 
 
 @claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
@@ -493,7 +494,7 @@ def height(r: Results) -> Judgement:
     res = r[SystemSettingsResults, "04_system_settings_height"]
     h = res.methods["llm_crdt"]
     vals = sorted(h, key=float)  # a curve's shape reads its points in order of height
-    ours = ", ".join(f"H={v}: {_fmt(h[v])}" for v in vals)
+    ours = ", ".join(f"{rules.point_words('height', v)}: {_fmt(h[v])}" for v in vals)
     no_grid = grids.height({"height": vals})
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import paper as _paper
 from .plotting import SCHEDULER_NAMES
-from .rules import SWEEP_SYMBOL, floor_words, largest, sweep_gains
+from .rules import floor_words, largest, point_words, sweep_gains
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
@@ -82,7 +82,7 @@ def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tupl
     if not points:
         return "not run", None
     s, v = largest(points)
-    return f"{SWEEP_SYMBOL[s]} = {v}", points[s, v][0]
+    return point_words(s, v), points[s, v][0]
 
 
 def _scheduler_gain(profile: str) -> tuple[str, dict | None]:

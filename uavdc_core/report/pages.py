@@ -177,14 +177,16 @@ def budget_table(check: dict | None, overrides: dict, name: str, point: str = ""
     return budget_view(check, overrides, name, point, episodes).show()
 
 
-def budget_view(check: dict | None, overrides: dict, name: str, point: str = "", episodes: str = "the same episodes"):
+def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "", episodes: str = "the same episodes"):
     """:func:`budget_table` as a record to show (:class:`~uavdc_core.report.views.Table`, or the
-    study budgets as :class:`~uavdc_core.report.views.Text`)."""
+    study budgets as :class:`~uavdc_core.report.views.Text`). ``point``: the words before each
+    point's key, or a function of the key that names the point."""
     from .views import Table, Text
     if check is None:
         return Text(overrides_table(overrides, name).data)
     from ..pipeline.experiments import LABELS
-    rows = {f"{point}{k} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
+    named = point if callable(point) else lambda k: f"{point}{k}"
+    rows = {f"{named(k)} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
     bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
     verdict = ("every model of this page is at its plateau" if not bad else
                "not shown at their plateau: " + "; ".join(f"{LABELS.get(m, m)} at {', '.join(c['not_at_plateau'])}"

@@ -25,12 +25,27 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
                        compare, paired_outcome, verdict_badge)
 from .views import Table
 
-__all__ = ["SWEEP_SYMBOL", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "outcome",
+__all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "outcome",
            "point_gains", "strongest", "sweep_gains", "seeds_words", "below_on_every_seed", "largest", "bounds",
            "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
 
 SWEEP_SYMBOL = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
+POINT_UNITS = {"n_devices": "", "d_max": " MB", "omega_max": " rad", "height": " m"}
+"""Each swept parameter's unit, as Table I gives it (ω_max in radians: R_max = H tan ω_max, eq. 6)."""
+
+
+def point_value(sweep: str, value: Any) -> str:
+    """A sweep's value as every page writes it, whatever the results file keys it as ("100.0", "100"):
+    as Table I writes it, ω_max with one decimal ("1.0"), the others without trailing zeros, and
+    its unit: "100 m", "1.0 rad", "50"."""
+    number = f"{float(value):.1f}" if sweep == "omega_max" else f"{float(value):g}"
+    return number + POINT_UNITS[sweep]
+
+
+def point_words(sweep: str, value: Any) -> str:
+    """One point of a sweep: "H = 100 m", "ω_max = 0.8 rad", "N = 50" (:func:`point_value`)."""
+    return f"{SWEEP_SYMBOL[sweep]} = {point_value(sweep, value)}"
 """The symbol of each system sweep of Fig. 5, as a row names its points."""
 CONFIDENCE = 0.95
 """The confidence of every interval the claims page reads (:func:`uavdc_core.sim.evaluation.mean_ci`)."""
@@ -178,15 +193,15 @@ def floor_words(s: dict) -> str:
     return f", cut at {s['floor']:+g} %".replace("-", "−") if s.get("floor") is not None else ""
 
 
-def range_words(gains: dict[str, tuple[dict, int]], symbol: str) -> str:
+def range_words(gains: dict[str, tuple[dict, int]], sweep: str) -> str:
     """The range of the gain over every point of a sweep, negative points included: "from −9.0 %
     (N = 10) to +164.8 % (N = 20), 2 points"."""
     lo = min(gains, key=lambda v: gains[v][0]["mean"])
     hi = largest(gains)
     if lo == hi:
-        return f"{_signed(gains[hi][0]['mean'], ' %')} ({symbol} = {hi}), one point"
-    return (f"from {_signed(gains[lo][0]['mean'], ' %')} ({symbol} = {lo}) to {_signed(gains[hi][0]['mean'], ' %')} "
-            f"({symbol} = {hi}), {len(gains)} points")
+        return f"{_signed(gains[hi][0]['mean'], ' %')} ({point_words(sweep, hi)}), one point"
+    return (f"from {_signed(gains[lo][0]['mean'], ' %')} ({point_words(sweep, lo)}) to "
+            f"{_signed(gains[hi][0]['mean'], ' %')} ({point_words(sweep, hi)}), {len(gains)} points")
 
 
 def t_multiplier(n: int) -> float:

@@ -12,6 +12,7 @@ from typing import Any
 
 from . import pages, paper
 from .plotting import NUDGE, NUDGED
+from .rules import POINT_UNITS, point_value
 from .results import DatasetQualityResults, SystemSettingsResults
 from .views import Figure, Table, Text
 from ..pipeline import experiments as ex
@@ -47,6 +48,10 @@ class SystemSettings:
     @property
     def symbol(self) -> str:
         return SYMBOL[self.sweep]
+
+    def point(self, v: Any) -> str:
+        """One value of the sweep, with its unit: "$H$ = 100 m" (:func:`~.rules.point_words`' form)."""
+        return f"{self.symbol} = {point_value(self.sweep, v)}"
 
     @cached_property
     def results(self) -> dict[Any, dict[str, list[dict]]]:
@@ -90,7 +95,7 @@ def sweep_figure(s: SystemSettings) -> Figure:
     item, words = pages.REPRODUCES[s.page]
     return Figure(fig, f"p04-{s.sweep}",
                   f"Energy efficiency of the eight methods against {s.symbol} (the paper's {item}: *{words}*), at "
-                  f"{', '.join(f'{v:g}' for v in values)}. {pages.intervals(prof, study='sweeps', what='error bars')} "
+                  f"{', '.join(point_value(s.sweep, v) for v in values)}. {pages.intervals(prof, study='sweeps', what='error bars')} "
                   "Dashed: the full-knowledge planner; dotted: the efficiency ceiling. " + NUDGED)
 
 
@@ -98,7 +103,7 @@ def means_table(s: SystemSettings, part: str) -> Table:
     """The means of the sweep's figure: part ``"a"`` the online and MLP offline methods, ``"b"`` the
     DT family and the references."""
     methods = studies.study_config(s.profile).sweep_methods
-    rows = {f"{s.symbol} = {v:g}": {**{ex.LABELS[m]: s.summary[v][m]["mean"] for m in methods},
+    rows = {s.point(v): {**{ex.LABELS[m]: s.summary[v][m]["mean"] for m in methods},
                                     "planner": s.refs[v]["planner"]["mean"], "efficiency ceiling": s.refs[v]["upper_bound"]["mean"]}
             for v in s.values}
     cols = list(next(iter(rows.values())))
@@ -140,7 +145,8 @@ def standing_words(res: dict) -> str:
             continue
         gap = 100 * (crdt[v]["mean"] / best[v]["mean"] - 1)
         side = f"{abs(gap):.1f} % {'above' if gap > 0 else 'below'}" if round(gap, 1) else "level with"
-        parts.append(f"at {symbol} = {float(v):g}, {side} {label(best[v]['method'])} "
+        at = point_value(res["sweep"], v) if res.get("sweep") in POINT_UNITS else f"{float(v):g}"
+        parts.append(f"at {symbol} = {at}, {side} {label(best[v]['method'])} "
                      f"({crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J)")
     if not parts:
         return ""
@@ -187,7 +193,7 @@ def gains_table(s: SystemSettings) -> Table:
 
     def versus(g: float) -> dict[str, float]:
         return {"the paper, largest (%)": paper_gain, "ours − the paper (points)": g - paper_gain} if table_i else {}
-    return Table({f"{s.symbol} = {v:g}": {"ours (%)": g, **versus(g)} for v, g in gains(s).items()}, index="setting",
+    return Table({s.point(v): {"ours (%)": g, **versus(g)} for v, g in gains(s).items()}, index="setting",
                  fmt={"ours (%)": "{:.1f}", "the paper, largest (%)": "{:.1f}", "ours − the paper (points)": "{:+.1f}"},
                  caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}: the ratio of the "
                          "means over training seeds (the claims page judges the mean of each seed's own gain, which "
@@ -197,7 +203,7 @@ def gains_table(s: SystemSettings) -> Table:
 
 def sweep_budget_table(s: SystemSettings):
     return pages.budget_view(s.check, studies.study_overrides(s.profile, "sweeps"), f"p04-{s.sweep}-budgets",
-                             point=f"{s.symbol} = ", episodes=pages.check_episode_words(s.profile))
+                             point=s.point, episodes=pages.check_episode_words(s.profile))
 
 
 def sweep_results(s: SystemSettings) -> SystemSettingsResults:
