@@ -86,18 +86,35 @@ def test_the_plateau_test_is_paired_and_a_wide_interval_does_not_pass():
     assert ex.plateau_test([1.6, 1.64, 1.63], [1.9, 1.95, 1.92])["status"] == "falling"
     # a noisy method (TD3-like): a small mean change inside a wide interval is undetermined, not a plateau
     noisy = ex.plateau_test([0.3, 1.6, 0.9], [0.4, 1.5, 0.92])
-    assert noisy["status"] == "undetermined" and not noisy["at_plateau"] and "disagree so much that only about" in noisy["decide"]
+    assert noisy["status"] == "undetermined" and not noisy["at_plateau"] and "about 27 training seeds" in noisy["decide"]
+    noisier = ex.plateau_test([0.3, 1.6, 0.9], [0.5, 1.4, 0.92])
+    assert noisier["status"] == "undetermined" and "disagree so much that only about" in noisier["decide"]
     close = ex.plateau_test([1.70, 1.75, 1.72], [1.64, 1.79, 1.67])   # a few more seeds would settle it
-    assert close["status"] == "undetermined" and "about 15 training seeds" in close["decide"]
+    assert close["status"] == "undetermined" and "about 6 training seeds" in close["decide"]
     beyond = ex.plateau_test([0.3, 1.6, 0.9], [0.5, 1.2, 0.7])    # mean change beyond the margin, wide interval
     assert beyond["status"] == "undetermined" and "larger budget" in beyond["decide"]
     # the seeds agree, but their mean change sits near the margin: more seeds cannot help, more budget may
-    near = ex.plateau_test([1.0 - 0.042, 1.0 - 0.024, 1.0 - 0.038], [1.0, 1.0, 1.0], margin=0.041)
-    assert near["status"] == "undetermined" and "close to the margin" in near["decide"]
+    near = ex.plateau_test([1.0 - 0.042, 1.0 - 0.024, 1.0 - 0.038], [1.0, 1.0, 1.0], margin=0.037)
+    assert near["status"] == "undetermined" and "but only" in near["decide"] and "the cheaper test" in near["decide"]
     # one seed has no interval: never at plateau
     assert ex.plateau_test([1.7], [1.7])["status"] == "undetermined"
     # the same scores, unpaired in their order, give another answer: the test pairs seed by seed
     assert ex.plateau_test([1.70, 1.75, 1.72], [1.74, 1.73, 1.69])["status"] != "at plateau"
+
+
+def test_the_seeds_that_would_settle_a_plateau_test_count_t_at_their_own_degrees_of_freedom():
+    """Review 4, item 4: with two seeds changing by +0.01107 and -0.00851 and 0.00181 of room inside
+    the margin, the interval t(n - 1) sd / sqrt(n) fits at about 226 seeds; keeping two seeds' t
+    (12.7) at every n gave 9476."""
+    from scipy import stats
+    sd = float(np.std([0.01107, -0.00851], ddof=1))
+    n = ex.seeds_to_settle(sd, 0.00181)
+    assert 220 <= n <= 232
+    assert stats.t.ppf(0.975, n - 1) * sd / np.sqrt(n) < 0.00181
+    assert stats.t.ppf(0.975, n - 6) * sd / np.sqrt(n - 5) >= 0.00181     # and hardly fewer would do
+    assert ex.seeds_to_settle(0.0, 0.1) is None and ex.seeds_to_settle(0.1, 0.0) is None
+    wide = ex.plateau_test([1.0 + 0.01107, 1.0 - 0.00851], [1.0, 1.0], margin=0.00309)
+    assert "would settle it" in wide["decide"] and "9476" not in wide["decide"]
 
 
 def test_paired_difference_pairs_by_seed():

@@ -40,7 +40,7 @@ __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", 
            "train", "load_policy", "evaluate_job", "run", "tasks", "prefetch", "default_workers", "summarise",
            "reference", "job_key", "budget_check", "plateau_test", "paired_difference", "PLATEAU_MARGIN",
            "budget_units", "builtin_rate", "dataset_seed", "full_dataset", "job_dataset", "learning_curve_fn",
-           "worker_task", "is_cached", "eval_keys", "job_code", "FP32_SECONDS_PER_UNIT"]
+           "worker_task", "is_cached", "eval_keys", "job_code", "FP32_SECONDS_PER_UNIT", "seeds_to_settle"]
 
 
 @dataclass
@@ -269,14 +269,15 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
                       if ci["mean"] > 0 else "more seeds, to tell a fall from the seeds' spread"))
         elif np.isfinite(ci["ci95"]) and ci["ci95"] > 0:
             room = m - abs(ci["mean"])
-            need = int(np.ceil(len(change) * (ci["ci95"] / room) ** 2)) if room > 0 else None
+            need = seeds_to_settle(float(np.std(change, ddof=1)), room, len(change) + 1) if room > 0 else None
             if not need:
                 decide = "a larger budget"
             elif need <= 30:
                 decide = f"about {need} training seeds would narrow the interval inside the margin, if the spread stays as it is"
             elif abs(ci["mean"]) > m / 2:
-                decide = (f"the mean change ({ci['mean']:+.3g}) lies close to the margin (±{m:.3g}), so no interval fits "
-                          "between them: a larger budget, to see whether it keeps changing")
+                decide = (f"the mean change ({ci['mean']:+.3g}) lies inside the margin (±{m:.3g}) but only {room:.2g} from "
+                          f"it, and an interval that narrow needs about {need} seeds: a larger budget, to see whether it "
+                          "keeps changing, is the cheaper test")
             else:
                 decide = (f"its seeds disagree so much that only about {need} seeds would settle it: a budget or "
                           "setting that makes them agree is the practical way")
@@ -285,6 +286,22 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
     return {"change": ci["mean"], "change_ci95": ci["ci95"], "change_low": lo, "change_high": hi,
             "per_seed_change": change.tolist(), "margin": m, "status": status,
             "at_plateau": status == "at plateau", "decide": decide}
+
+
+def seeds_to_settle(sd: float, room: float, least: int = 2) -> int | None:
+    """The fewest training seeds n (at least ``least``) whose 95 % interval of a mean, Student t with
+    n - 1 degrees of freedom at the spread ``sd`` of the seeds seen, is narrower than ``room``: t
+    shrinks with n as well as 1 / sqrt(n), so n is found by counting up from the normal
+    approximation's (1.96 sd / room)^2, which it never undercuts. None beyond a million."""
+    from scipy import stats
+    if not (sd > 0 and room > 0):
+        return None
+    n = max(least, 2, int(np.ceil((1.959964 * sd / room) ** 2)))
+    while n <= 1_000_000:
+        if stats.t.ppf(0.975, n - 1) * sd / np.sqrt(n) < room:
+            return n
+        n += max(1, n // 50)
+    return None
 
 
 def budget_check(records: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, Any]]:
