@@ -95,6 +95,21 @@ def test_a_critic_variant_is_chosen_only_where_it_beats_the_agent_where_the_pape
     assert p03.trust_text(SimpleNamespace(trust={}, profile=c.profile, data_spread={})) is None
 
 
+def test_page_03_says_what_every_critic_tried_leaves_for_eq_25():
+    """Issue 33's account: the largest mean gain of any variant's greedy choice where the paper's critics
+    do not fail, as a share of its base, against the spreads where they do."""
+    from uavdc_core.pipeline import critic_trust as ct
+    from uavdc_core.report.critic_trust_page import room_words
+    paper = ct.PAPER_VARIANT
+    records = [_trust_record(paper, s, 1.6, 1.2 + 0.1 * s, near=1.62) for s in range(3)]
+    records += [_trust_record("SARSA", s, 1.6, 1.0, near=1.68) for s in range(3)]
+    words = room_words(ct.trust_summary(records))
+    assert "the largest mean gain of a greedy choice near the data is +0.080 MB/J (+5.0 % of the agent's 1.600), by SARSA at σ = 0.1" in words
+    assert "at σ = 0.3, every one falls below the agent on the mean (−0.600 to −0.300 MB/J)" in words
+    assert "leaves eq. (25) 5.0 % to pull the DT towards, against the 29.5 % over DT" in words
+    assert room_words(ct.trust_summary([_trust_record(paper, s, 1.6, 1.7) for s in range(3)])) == ""
+
+
 def test_the_committed_critic_trust_probe_flew_validation_episodes_only():
     records = critic.tuning_records("cpu", kind="critic_trust")
     ev = load_profile("cpu").evaluation

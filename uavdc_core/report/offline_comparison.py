@@ -10,7 +10,8 @@ import numpy as np
 from . import pages, paper
 from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
-from ..pipeline.critic_trust import PAPER_VARIANT, choice
+from .critic_trust_page import spread_words, trust_table, trust_text  # noqa: F401  (page 03 shows them)
+from ..pipeline.critic_trust import choice
 from ..pipeline import experiments as ex
 from ..pipeline.comparison import MainComparison
 
@@ -297,10 +298,6 @@ GREEDY_BASE_WORDS = {"behaviour": "around the SAC agent's action (the data's pol
 _BASE_NAMES = {"behaviour": "the SAC agent", "dt": "LLM-CRDT's own DT"}
 
 
-def _spread_words(spread: str) -> str:
-    return "uniform in the box" if spread == "uniform" else f"σ = {float(spread):g}"
-
-
 def greedy_figure(c: MainComparison) -> Figure:
     import matplotlib.pyplot as plt
 
@@ -314,7 +311,7 @@ def greedy_figure(c: MainComparison) -> Figure:
             ax.plot(x, row, color=look["color"], lw=0.8, alpha=0.35)
         ax.plot(x, per_seed.mean(axis=0), color=look["color"], marker=look["marker"], lw=2,
                 label=f"critic-greedy {GREEDY_BASE_WORDS[base]}")
-    ax.set_xticks(x, ["0 (the base)"] + [_spread_words(sp) for sp in spreads[1:]])
+    ax.set_xticks(x, ["0 (the base)"] + [spread_words(sp) for sp in spreads[1:]])
     ax.set_xlabel("spread of the candidates around the base action")
     ax.set_ylabel(EFFICIENCY)
     ax.grid(alpha=0.3)
@@ -331,7 +328,7 @@ def greedy_figure(c: MainComparison) -> Figure:
 
 def greedy_table(c: MainComparison) -> Table:
     g = c.greedy
-    return Table({f"{_spread_words(sp)}, around {_BASE_NAMES[base]}": {"per seed (MB/J)": _per_seed(g["minus_base"][base][sp]),
+    return Table({f"{spread_words(sp)}, around {_BASE_NAMES[base]}": {"per seed (MB/J)": _per_seed(g["minus_base"][base][sp]),
                                                    "mean ± 95 % CI (MB/J)": pages.fmt_ci(g["minus_base"][base][sp], sign=True)}
                   for base in g["minus_base"] for sp in g["spreads"][1:]
                   if sp != "uniform" or base == next(iter(g["minus_base"]))},  # uniform draws ignore the base: one flight
@@ -356,7 +353,7 @@ def greedy_text(c: MainComparison) -> Text:
              for b in g["minus_base"]}
     words = {b: {sp: side(g["minus_base"][b][sp]) for sp in shown[b]} for b in g["minus_base"]}
     first_below = {b: next((sp for sp in shown[b] if w[sp] == "below the base"), None) for b, w in words.items()}
-    parts = [f"{GREEDY_BASE_WORDS[b]}: " + ", ".join(f"{_spread_words(sp)} {w[sp]}" for sp in shown[b])
+    parts = [f"{GREEDY_BASE_WORDS[b]}: " + ", ".join(f"{spread_words(sp)} {w[sp]}" for sp in shown[b])
              for b, w in words.items()]
     near = first_below["behaviour"]
     return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds; "
@@ -364,7 +361,7 @@ def greedy_text(c: MainComparison) -> Text:
                 + ("The critics' ranking fails only far from the data (candidates uniform in the box); at the "
                    "spreads tried near it, no interval shows their choice below the data's own action (nor above "
                    "it, where it is undecided)." if near == "uniform" else
-                   f"The critics' ranking fails from {_spread_words(near)} around the data's actions on, so eq. (25) "
+                   f"The critics' ranking fails from {spread_words(near)} around the data's actions on, so eq. (25) "
                    "can pull the DT only nearer to the data than that, where its MSE term already holds it."
                    if near and near != g["spreads"][1] else
                    "The critics' ranking fails at the smallest spread around the data's actions, so eq. (25) has "
@@ -379,69 +376,6 @@ def pull_words(c: MainComparison, near_holds: bool) -> str:
     return (" So no failure of the ranking near the data is shown to limit what eq. (25) can do; what the build "
             f"shows is a weak pull: eq. (25)'s critic term has {100 * ratio:.3g} % of its MSE term's force over the "
             "last tenth of training ({numref}`fig-p03-critics`)." if np.isfinite(ratio) else "")
-
-
-def trust_table(c: MainComparison) -> Table | Text:
-    """The critic variants trained alone (:mod:`uavdc_core.pipeline.critic_trust`): each one's greedy
-    choice around the SAC agent minus the agent, paired by seed, at each spread."""
-    t = c.trust
-    if not t:
-        name = c.profile.name
-        return Text(f"No critic variant was probed at profile {name} (`scripts/probe_critic_trust.py --profile {name}` "
-                    "runs it).")
-    at = choice(t)["trusted_at"]
-    spreads = list(next(iter(t.values()))["minus_base"])
-    made = sorted({m for v in t.values() for m in v["made_by"]})
-    return Table({name: {"seeds": ", ".join(map(str, v["seeds"])),
-                         **{f"{_spread_words(sp)} − base (MB/J)": pages.fmt_ci(v["minus_base"][sp], sign=True)
-                            + (" ✓" if sp in at[name] else "") for sp in spreads},
-                         "Q / return (training data)": f"{v['q_over_return']:.2f}"}
-                  for name, v in t.items()}, index="critics", name="p03-trust",
-                 caption="Critic variants trained alone, as Algorithm 2 trains LLM-CRDT's (warm-up, then eq. (24) on "
-                         "eq. (23)'s targets, eq. (26)'s soft update), with eq. (23) bootstrapping from the seed's SAC agent "
-                         "instead of the target DT: each learns Q of the agent whose noisy actions fill its data. Each flies "
-                         "the critic-greedy policy around that agent; the column is its return minus the agent's, paired "
-                         "by training seed on the validation episodes of the critic-greedy probe above (one seed: no "
-                         "interval). ✓: trusted there, its interval above zero. Made by "
-                         + "; ".join(f"commit {m[0][:7]} ({m[1]})" for m in made)
-                         + " (scripts/probe_critic_trust.py, book/tuning/).")
-
-
-def trust_text(c: MainComparison) -> Text | None:
-    """Which critic variants rank actions where the paper's critics do not, by the rule fixed before
-    the probe ran (:func:`~uavdc_core.pipeline.critic_trust.choice`)."""
-    if not c.trust:
-        return None
-    ch = choice(c.trust)
-    failing = ", ".join(_spread_words(sp) for sp in ch["failing"]) or "no spread"
-    trusted = {n: sp for n, sp in ch["trusted_at"].items() if sp and n != PAPER_VARIANT}
-    return Text(f"Trained alone ({{numref}}`tbl-p03-trust`), the paper's twin critics fall below the SAC agent (mean "
-                f"over seeds) at {failing}. "
-                + ("A variant counts as trusted if it beats the agent there, paired by seed. "
-                   + (f"Trusted: {', '.join(ch['trusted'])}; chosen for LLM-CRDT: **{ch['chosen']}**. " if ch["chosen"] else
-                      "No variant tried is trusted there, so none is chosen for LLM-CRDT"
-                      + (" (with one seed a row has no interval, so none could be). " if all(
-                          len(v["seeds"]) < 2 for n, v in c.trust.items() if n != PAPER_VARIANT) else ". "))
-                   if ch["failing"] else "")
-                + ("Where a variant's interval does lie above zero: " + "; ".join(
-                    f"{n} at {', '.join(_spread_words(s) for s in sp)}" for n, sp in trusted.items()) + "."
-                   if trusted else "No variant's interval lies above zero at any spread.")
-                + _spread_sentence(c))
-
-
-def _spread_sentence(c: MainComparison) -> str:
-    """How far the data reach from their agent, against how far the candidates at each spread lie."""
-    if not c.data_spread:
-        return ""
-    from ..pipeline.critic_trust import candidate_distance
-    spreads = [sp for sp in next(iter(c.trust.values()))["minus_base"] if sp != "uniform"]
-    near = [d["median_norm"] for d in c.data_spread.values()]
-    std = np.mean([d["std"] for d in c.data_spread.values()], axis=0)
-    return (f" The data themselves reach only so far: a dataset action lies a median {min(near):.2f}–{max(near):.2f} "
-            f"from its agent's (per component, standard deviations {', '.join(f'{v:.2f}' for v in std)}, mean over "
-            "seeds), while a candidate lies a median " + ", ".join(
-                f"{candidate_distance(float(sp)):.2f} at {_spread_words(sp)}" for sp in spreads)
-            + " from its base: beyond the data's own noise, the critics rank actions the data never tried.")
 
 
 def _tuning_table(c: MainComparison) -> Table:

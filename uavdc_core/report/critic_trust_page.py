@@ -1,0 +1,105 @@
+"""Page 03's critic variants trained alone (issue 33, :mod:`uavdc_core.pipeline.critic_trust`): the
+table of their greedy choices around the SAC agent, which of them can be trusted by the rule fixed
+before the probe ran, how far the data's own actions reach, and what all of them together leave for
+eq. (25) to pull the DT towards."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # words and tables from committed records; editing it retrains nothing
+
+import numpy as np
+
+from . import pages, paper
+from .views import Table, Text
+from ..pipeline.comparison import MainComparison
+from ..pipeline.critic_trust import PAPER_VARIANT, choice
+
+__all__ = ["spread_words", "trust_table", "trust_text", "spread_sentence", "room_words"]
+
+
+def spread_words(spread: str) -> str:
+    """A candidate spread of the critic-greedy probe in words: "σ = 0.1", "uniform in the box"."""
+    return "uniform in the box" if spread == "uniform" else f"σ = {float(spread):g}"
+
+
+def trust_table(c: MainComparison) -> Table | Text:
+    """The critic variants trained alone (:mod:`uavdc_core.pipeline.critic_trust`): each one's greedy
+    choice around the SAC agent minus the agent, paired by seed, at each spread."""
+    t = c.trust
+    if not t:
+        name = c.profile.name
+        return Text(f"No critic variant was probed at profile {name} (`scripts/probe_critic_trust.py --profile {name}` "
+                    "runs it).")
+    at = choice(t)["trusted_at"]
+    spreads = list(next(iter(t.values()))["minus_base"])
+    made = sorted({m for v in t.values() for m in v["made_by"]})
+    return Table({name: {"seeds": ", ".join(map(str, v["seeds"])),
+                         **{f"{spread_words(sp)} − base (MB/J)": pages.fmt_ci(v["minus_base"][sp], sign=True)
+                            + (" ✓" if sp in at[name] else "") for sp in spreads},
+                         "Q / return (training data)": f"{v['q_over_return']:.2f}"}
+                  for name, v in t.items()}, index="critics", name="p03-trust",
+                 caption="Critic variants trained alone, as Algorithm 2 trains LLM-CRDT's (warm-up, then eq. (24) on "
+                         "eq. (23)'s targets, eq. (26)'s soft update), with eq. (23) bootstrapping from the seed's SAC agent "
+                         "instead of the target DT: each learns Q of the agent whose noisy actions fill its data. Each flies "
+                         "the critic-greedy policy around that agent; the column is its return minus the agent's, paired "
+                         "by training seed on the validation episodes of the critic-greedy probe above (one seed: no "
+                         "interval). ✓: trusted there, its interval above zero. Made by "
+                         + "; ".join(f"commit {m[0][:7]} ({m[1]})" for m in made)
+                         + " (scripts/probe_critic_trust.py, book/tuning/).")
+
+
+def trust_text(c: MainComparison) -> Text | None:
+    """Which critic variants rank actions where the paper's critics do not, by the rule fixed before
+    the probe ran (:func:`~uavdc_core.pipeline.critic_trust.choice`)."""
+    if not c.trust:
+        return None
+    ch = choice(c.trust)
+    failing = ", ".join(spread_words(sp) for sp in ch["failing"]) or "no spread"
+    trusted = {n: sp for n, sp in ch["trusted_at"].items() if sp and n != PAPER_VARIANT}
+    return Text(f"Trained alone ({{numref}}`tbl-p03-trust`), the paper's twin critics fall below the SAC agent (mean "
+                f"over seeds) at {failing}. "
+                + ("A variant counts as trusted if it beats the agent there, paired by seed. "
+                   + (f"Trusted: {', '.join(ch['trusted'])}; chosen for LLM-CRDT: **{ch['chosen']}**. " if ch["chosen"] else
+                      "No variant tried is trusted there, so none is chosen for LLM-CRDT"
+                      + (" (with one seed a row has no interval, so none could be). " if all(
+                          len(v["seeds"]) < 2 for n, v in c.trust.items() if n != PAPER_VARIANT) else ". "))
+                   if ch["failing"] else "")
+                + ("Where a variant's interval does lie above zero: " + "; ".join(
+                    f"{n} at {', '.join(spread_words(s) for s in sp)}" for n, sp in trusted.items()) + "."
+                   if trusted else "No variant's interval lies above zero at any spread.")
+                + spread_sentence(c) + room_words(c.trust))
+
+
+def spread_sentence(c: MainComparison) -> str:
+    """How far the data reach from their agent, against how far the candidates at each spread lie."""
+    if not c.data_spread:
+        return ""
+    from ..pipeline.critic_trust import candidate_distance
+    spreads = [sp for sp in next(iter(c.trust.values()))["minus_base"] if sp != "uniform"]
+    near = [d["median_norm"] for d in c.data_spread.values()]
+    std = np.mean([d["std"] for d in c.data_spread.values()], axis=0)
+    return (f" The data themselves reach only so far: a dataset action lies a median {min(near):.2f}–{max(near):.2f} "
+            f"from its agent's (per component, standard deviations {', '.join(f'{v:.2f}' for v in std)}, mean over "
+            "seeds), while a candidate lies a median " + ", ".join(
+                f"{candidate_distance(float(sp)):.2f} at {spread_words(sp)}" for sp in spreads)
+            + " from its base: beyond the data's own noise, the critics rank actions the data never tried.")
+
+
+def room_words(t: dict) -> str:
+    """What every critic tried leaves for eq. (25): the largest mean gain of a greedy choice over the
+    agent at the spreads where the paper's critics do not fail, as a share of the agent's return,
+    against the mean at the spreads where they do."""
+    failing = choice(t)["failing"]
+    near = [(d["mean"], name, sp, v["returns"][next(iter(v["returns"]))]) for name, v in t.items()
+            for sp, d in v["minus_base"].items() if sp not in failing and sp != "uniform"]
+    if not near or not failing:
+        return ""
+    gain, name, sp, base = max(near)
+    far = [v["minus_base"][f]["mean"] for v in t.values() for f in failing if f in v["minus_base"]]
+    where = " and ".join(spread_words(f) for f in failing)
+    span = f"{min(far):+.3f} to {max(far):+.3f} MB/J".replace("-", "−")
+    beyond = (f"at {where}, every one falls below the agent on the mean ({span})" if max(far) < 0 else
+              f"at {where}, their means run from {span}")
+    return (f" Over the {len(t)} critics tried, the largest mean gain of a greedy choice near the data is "
+            f"{gain:+.3f} MB/J ({100 * gain / base:+.1f} % of the agent's {base:.3f}), by {name} at {spread_words(sp)}; "
+            f"{beyond}. Where these critics rank actions, the best of these probes leaves eq. (25) "
+            f"{100 * gain / base:.1f} % to pull the DT towards, against the {paper.GAIN_OVER_DT_PCT['n_devices']:g} % over DT that the paper reports.")
