@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import os
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -100,6 +101,51 @@ def test_shapes_range_and_padding_invariance(backbone, tiny_gpt2, request):
     assert not torch.allclose(out2[:, 3:], out[:, 3:])
 
 
+def test_sliding_inference_flies_the_full_pass_actions_slot_by_slot(smollm2, monkeypatch):
+    """Algorithm 3 with the one-block backbone's keys and values kept between slots
+    (learn/crdt/sliding.py): over a whole run of slots, the window filling and then full, E contexts
+    in lockstep, its a^_t equals the full pass's; every call after the first takes the kept keys; a
+    context that did not slide is computed afresh."""
+    from uavdc_core.learn.crdt import sliding as sl
+    from uavdc_core.learn.crdt.control import DTController
+
+    bb, info = load_backbone("smollm2", n_layers=1)
+    torch.manual_seed(0)
+    model = DecisionTransformer(apply_lora(bb, 4, 8), info.hidden, obs_dim=12, horizon=40, rtg_scale=2.0,
+                                info=info).eval()
+    for name, p in model.named_parameters():
+        if "lora_B" in name:
+            p.data.normal_(0.0, 0.05)
+    assert sl.SlidingContext.applies(model)
+    fast, slow = DTController(model, 4, 1.5), DTController(model, 4, 1.5)
+    E = 3
+    slow.keep_keys = False
+    fast.begin_episodes([None] * E)
+    slow.begin_episodes([None] * E)
+    assert slow.sliding is None and fast.sliding is not None
+    slid = []
+    real = sl.slid
+    monkeypatch.setattr(sl, "slid", lambda a, b: slid.append(real(a, b)) or slid[-1])
+    g = torch.Generator().manual_seed(1)
+    for _ in range(9):
+        obs = torch.rand(E, 12, generator=g).numpy()
+        a_fast, a_slow = fast.act_batch(obs), slow.act_batch(obs)
+        np.testing.assert_allclose(a_fast, a_slow, atol=2e-6, rtol=1e-5)
+        rewards = torch.rand(E, generator=g).numpy() * 0.1
+        fast.observe_batch(rewards)
+        slow.observe_batch(rewards)
+    assert slid == [True] * 8               # the first call of the episodes has nothing kept
+    fast.actions[:, 1] += 0.5                # a context changed other than by a slide
+    obs = torch.rand(E, 12, generator=g).numpy()
+    kept = fast.sliding.held
+    fast.sliding.held = {**kept, "k": torch.zeros_like(kept["k"]), "v": torch.zeros_like(kept["v"])}
+    slow.actions[:, 1] += 0.5
+    np.testing.assert_allclose(fast.act_batch(obs), slow.act_batch(obs), atol=2e-6, rtol=1e-5)
+    assert slid[-1] is False
+    with pytest.raises(ValueError, match="one-block Llama"):
+        sl.SlidingContext(_two_block_dt("smollm2", None, SimpleNamespace(getfixturevalue=lambda n: None)))
+
+
 @pytest.mark.parametrize("backbone", ["tiny-gpt2", "smollm2"])
 def test_last_action_is_the_full_forward_at_the_last_step(backbone, tiny_gpt2, request):
     """The target DT's a^_t (Algorithm 2, line 9) comes from DecisionTransformer.last_action; for
@@ -134,7 +180,7 @@ def test_state_token_outputs_are_the_full_pass(backbone, tiny_gpt2, request):
     mask[1, :2] = False
 
     def reference():
-        tokens, tok_mask, pos = model._tokens(rtg, s, a, ts, mask)
+        tokens, tok_mask, pos = model.tokens(rtg, s, a, ts, mask)
         out = model.transformer(inputs_embeds=tokens, attention_mask=tok_mask, position_ids=pos).last_hidden_state
         return torch.tanh(model.predict_action(out.reshape(4, 6, 3, -1)[:, :, 1]))
 

@@ -28,7 +28,7 @@ from torch import nn
 
 __all__ = ["BackboneInfo", "GPT2_NAMES", "SMOLLM2", "weights_available", "smollm2_gguf", "smollm2_folder",
            "backbone_config", "load_backbone", "truncate_layers", "lora_target_modules",
-           "apply_lora", "backbone_family", "hidden_at"]
+           "apply_lora", "backbone_family", "hidden_at", "one_block_llama", "rotary", "last_block_kv", "last_block_rows"]
 
 SMOLLM2 = "smollm2"
 GPT2_NAMES = ("gpt2", "gpt2-medium", "gpt2-large", "gpt2-xl")
@@ -317,7 +317,6 @@ def hidden_at(model: nn.Module, inputs_embeds: torch.Tensor, attention_mask: tor
     if getattr(base.config, "model_type", "") != "llama":
         return model(inputs_embeds=inputs_embeds, attention_mask=attention_mask,
                      position_ids=position_ids).last_hidden_state[:, rows]
-    from transformers.models.llama.modeling_llama import apply_rotary_pos_emb
     last = _decoder_layers(base)[1][-1]
     seen: dict[str, Any] = {}
 
@@ -334,25 +333,65 @@ def hidden_at(model: nn.Module, inputs_embeds: torch.Tensor, attention_mask: tor
     finally:
         handle.remove()
     h, (cos, sin) = seen["h"], seen["cos_sin"]                              # (B, T, C), (B, T, D)
-    attn = last.self_attn
-    (B, T, _), R = h.shape, rows.numel()
-    x = last.input_layernorm(h)
-    q = attn.q_proj(x[:, rows]).view(B, R, -1, attn.head_dim).transpose(1, 2)  # (B, H, R, D)
-    k = attn.k_proj(x).view(B, T, -1, attn.head_dim).transpose(1, 2)           # (B, Hkv, T, D)
+    k, v = last_block_kv(model, h)
+    return last_block_rows(model, h[:, rows], k, v, cos, sin, attention_mask, rows)
+
+
+def one_block_llama(model: nn.Module) -> bool:
+    """A Llama backbone of a single block: its block's input is the DT's tokens themselves, so a
+    token's keys and values depend on that token alone (:class:`~.crdt.sliding.SlidingContext`)."""
+    base = _base_model(model)
+    return getattr(base.config, "model_type", "") == "llama" and len(_decoder_layers(base)[1]) == 1
+
+
+def rotary(model: nn.Module, h: torch.Tensor, position_ids: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """A Llama backbone's rotary embedding (cos, sin), (B, T, D), at ``position_ids`` (B, T), in the
+    dtype of ``h``, as its forward pass computes it."""
+    return _base_model(model).rotary_emb(h, position_ids)
+
+
+def last_block_kv(model: nn.Module, h: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """A Llama backbone's last-block keys and values before the rotary embedding, (B, Hkv, T, D)
+    each, at every position of the block's input ``h`` (B, T, C)."""
+    last = _decoder_layers(_base_model(model))[1][-1]
+    attn, (B, T, _), x = last.self_attn, h.shape, last.input_layernorm(h)
+    k = attn.k_proj(x).view(B, T, -1, attn.head_dim).transpose(1, 2)
     v = attn.v_proj(x).view(B, T, -1, attn.head_dim).transpose(1, 2)
+    return k, v
+
+
+def _per_head(x: torch.Tensor, groups: int) -> torch.Tensor:
+    """Grouped-query attention's keys or values (B, Hkv, T, D) repeated for each of the ``groups``
+    query heads that share them, (B, Hkv groups, T, D): ``repeat_interleave``'s values, as a view
+    copied once (repeat_interleave took 2.6 of an evaluation's 23 s, AVX2)."""
+    B, Hkv, T, D = x.shape
+    return x[:, :, None].expand(B, Hkv, groups, T, D).reshape(B, Hkv * groups, T, D)
+
+
+def last_block_rows(model: nn.Module, h_rows: torch.Tensor, k: torch.Tensor, v: torch.Tensor, cos: torch.Tensor,
+                    sin: torch.Tensor, attention_mask: torch.Tensor, rows: torch.Tensor) -> torch.Tensor:
+    """A Llama backbone's last block and final norm at the positions ``rows``, (B, R, C), from the
+    block's input there ``h_rows`` (B, R, C), its keys and values at every position
+    (:func:`last_block_kv`, (B, Hkv, T, D)), the rotary embedding of every position (B, T, D) and the
+    attention mask (B, T)."""
+    from transformers.models.llama.modeling_llama import apply_rotary_pos_emb
+    base = _base_model(model)
+    last = _decoder_layers(base)[1][-1]
+    attn = last.self_attn
+    (B, R, _), T = h_rows.shape, k.shape[2]
+    q = attn.q_proj(last.input_layernorm(h_rows)).view(B, R, -1, attn.head_dim).transpose(1, 2)  # (B, H, R, D)
     q, _ = apply_rotary_pos_emb(q, q, cos[:, rows], sin[:, rows])
     k, _ = apply_rotary_pos_emb(k, k, cos, sin)
-    k = k.repeat_interleave(attn.num_key_value_groups, dim=1)                  # (B, H, T, D)
-    v = v.repeat_interleave(attn.num_key_value_groups, dim=1)
+    k, v = _per_head(k, attn.num_key_value_groups), _per_head(v, attn.num_key_value_groups)  # (B, H, T, D)
     # as the eager kernel computes it (at 3K = 30 tokens it beats the fused ones): a row sees the
     # real tokens up to itself; a padded row sees none and gets finite, meaningless values
-    causal = torch.arange(T, device=h.device)[None, :] <= rows[:, None]       # (R, T)
+    causal = torch.arange(T, device=h_rows.device)[None, :] <= rows[:, None]  # (R, T)
     keep = attention_mask.bool()[:, None, None, :] & causal                   # (B, 1, R, T)
     scores = (q @ k.transpose(-2, -1)) * attn.scaling                         # (B, H, R, T)
     scores = scores.masked_fill(~keep, torch.finfo(scores.dtype).min)
     weights = torch.softmax(scores, dim=-1, dtype=torch.float32).to(q.dtype)
     weights = nn.functional.dropout(weights, p=attn.attention_dropout, training=attn.training)
     o = (weights @ v).transpose(1, 2).reshape(B, R, -1)                       # (B, R, H D)
-    h = h[:, rows] + attn.o_proj(o)
+    h = h_rows + attn.o_proj(o)
     h = h + last.mlp(last.post_attention_layernorm(h))
     return base.norm(h)                                                        # (B, R, C)

@@ -71,7 +71,7 @@ class DecisionTransformer(nn.Module):
         :return: (B, K, act_dim) in [-1, 1]; values at padded steps are meaningless.
         """
         K = states.shape[1]
-        tokens, tok_mask, position_ids = self._tokens(returns_to_go, states, actions, timesteps, mask)
+        tokens, tok_mask, position_ids = self.tokens(returns_to_go, states, actions, timesteps, mask)
         states_at = torch.arange(K, device=tokens.device) * 3 + 1                # s_i's token: 3i + 1
         s_out = self._hidden_at(tokens, tok_mask, position_ids, states_at)       # (B, K, C)
         return torch.tanh(self.predict_action(s_out))                           # (B, K, act_dim)
@@ -82,7 +82,7 @@ class DecisionTransformer(nn.Module):
         without the tokens it cannot see (the last action token) and, for Llama backbones, with the
         last block at the last state token only (:func:`~.backbones.hidden_at`). The last
         step must be real (``mask[:, -1]`` True), as in every segment of Algorithm 2."""
-        tokens, tok_mask, position_ids = self._tokens(returns_to_go, states, actions, timesteps, mask)
+        tokens, tok_mask, position_ids = self.tokens(returns_to_go, states, actions, timesteps, mask)
         last_state = torch.tensor([tokens.shape[1] - 2], device=tokens.device)   # s_t's token: 3K - 2
         s_t = self._hidden_at(tokens, tok_mask, position_ids, last_state)[:, 0]  # (B, C)
         return torch.tanh(self.predict_action(s_t))                              # (B, act_dim)
@@ -92,7 +92,7 @@ class DecisionTransformer(nn.Module):
         window's last token, a_t, precedes none of the state tokens the decoder reads: it is left out."""
         return hidden_at(self.transformer, tokens[:, :-1], tok_mask[:, :-1], position_ids[:, :-1], rows)
 
-    def _tokens(self, returns_to_go, states, actions, timesteps, mask):
+    def tokens(self, returns_to_go, states, actions, timesteps, mask):
         """The data encoder (eq. 18): tokens (B, 3K, C), their mask (B, 3K) and positions (B, 3K)."""
         B, K = states.shape[:2]
         mask = mask.to(torch.long)

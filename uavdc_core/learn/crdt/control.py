@@ -22,6 +22,7 @@ import torch
 from ..dt import DecisionTransformer
 from ..torch_support import autocast
 from .build import critic_autocast
+from .sliding import SlidingContext
 
 if TYPE_CHECKING:
     from .checkpoint import TrainedDT
@@ -42,6 +43,10 @@ class DTController:
     that costs about what one context does. ``begin_episode`` / ``act`` / ``observe`` are the
     single-episode case, E = 1.
     """
+
+    keep_keys = True
+    """With a one-block Llama backbone, keep its keys and values from slot to slot
+    (:class:`~.sliding.SlidingContext`); False: the full pass every slot (the same actions, slower)."""
 
     def __init__(self, model: DecisionTransformer, context_len: int, target_return: float,
                  precision: str = "fp32"):
@@ -65,6 +70,8 @@ class DTController:
         self.timesteps = torch.zeros(E, K, dtype=torch.long, device=dev)
         self.mask = torch.zeros(E, K, dtype=torch.bool, device=dev)
         self.t, self.R = 0, np.full(E, self.target_return)  # float64, as the rewards
+        # the one-block backbone's keys and values, kept from slot to slot within these episodes
+        self.sliding = SlidingContext(m) if self.keep_keys and SlidingContext.applies(m) else None
 
     @torch.inference_mode()
     def act_batch(self, obs: np.ndarray, active: np.ndarray | None = None) -> np.ndarray:
@@ -94,7 +101,10 @@ class DTController:
         was_training = self.model.training
         self.model.eval()
         with autocast(self.precision, self.device):  # a^_t alone: the full pass's last row, fewer FLOPs
-            action = self.model.last_action(rtg, *ctx)
+            if reps == 1 and self.sliding is not None:
+                action = self.sliding(rtg, *ctx)
+            else:
+                action = self.model.last_action(rtg, *ctx)
         self.model.train(was_training)
         return action.float()
 
