@@ -1094,14 +1094,20 @@ def test_the_landing_page_is_filled_from_the_build(tmp_path, monkeypatch):
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path / "results"))
     monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "cache"))
     pages = book.load_pages(ROOT / "book" / "pages.yml")
-    text = book.fill_intro((ROOT / book.INTRO_TEMPLATE).read_text(), book.intro_facts("smoke", pages), pages)
+    text = book.fill_intro((ROOT / book.INTRO_TEMPLATE).read_text(), book.intro_facts("smoke", pages), pages, ROOT)
     assert "{{" not in text and "}}" not in text
+    # each chapter's card carries the chapter's own number and title (review 4, item 14), and no card
+    # holds links of its own that its stretched link would cover (item 5)
+    assert ":::{grid-item-card} 1. The system model and the optimal scheduler\n" in text
+    assert ":::{grid-item-card} 6. Energy efficiency against the maximum azimuth angle\n" in text
+    for card in text.split(":::{grid-item-card}")[1:]:
+        assert "{doc}" not in card.split("\n:::")[0], card
     assert "DT trains 20 steps, LLM-DT 20 and LLM-CRDT 20" in text and "`dt.lam_mode`: literal" in text
     n = book.chapter_numbers(pages)
     assert n["06_scheduler_comparison"] == 9 and n["04_system_settings_omega_max"] == 6
     assert f"{{doc}}`chapter 9 </generated/06_scheduler_comparison>` flies" in text
     assert "chapters {doc}`4 </generated/04_system_settings_n_devices>`–{doc}`11 </generated/08_" in text
-    for bad in ("{{no_such_fact}}", "{{chapter:99_no_such_page}}"):
+    for bad in ("{{no_such_fact}}", "{{chapter:99_no_such_page}}", "{{title:99_no_such_page}}"):
         with pytest.raises(KeyError):
             book.fill_intro(bad, {}, pages)
 

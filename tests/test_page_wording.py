@@ -92,7 +92,7 @@ def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
     # where the ranking holds near the data, the closing names the cause the build shows: the critic term's weak pull
     log = {"step": list(range(20)), "grad/q_term": [0.5] * 10 + [0.02] * 10, "grad/dt": [1.0] * 20}
     far = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy, records={"llm_crdt": [{"log": log}]})).markdown
-    assert "fails only far from the data" in far and "critic term has 2 % of its MSE term's force" in far
+    assert "ranking failing only far from the data" in far and "critic term has 2 % of its MSE term's force" in far
     greedy["minus_base"]["behaviour"]["0.05"] = d(-0.1)
     assert "fails at the smallest spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
     for sp in spreads[1:]:

@@ -83,8 +83,18 @@ def test_a_baseline_ahead_of_algorithm_1_is_explained_only_where_one_is(study):
     """Algorithm 1 is each slot's optimum, not the episode's: the page says why a baseline can come
     out ahead where one does (here remaining-data-aware, 9 % above), and says nothing where none does."""
     text = p06.table_i_text(study).markdown
-    assert "Where a baseline comes out ahead (LLM-CRDT flying, remaining-data-aware" in text
-    assert "does not look ahead" in text
+    paired = study.paired_table_i["llm_crdt"]["data_aware"]["gain_pct"]
+    ahead = "A baseline comes out ahead of Algorithm 1 (LLM-CRDT flying, remaining-data-aware"
+    maybe = "within an interval that contains zero, which this build does not show ahead"
+    assert paired["high"] < 0 and ahead in text and "does not look ahead" in text
+    # review 4, item 9: an interval that contains zero shows no baseline ahead, and the page says so
+    study.__dict__["paired_table_i"] = {**study.paired_table_i, "llm_crdt": {**study.paired_table_i["llm_crdt"],
+                                        "data_aware": {**study.paired_table_i["llm_crdt"]["data_aware"],
+                                                       "gain_pct": {**paired, "high": 3.0}}}}
+    words = p06.myopia_words(study)
+    assert maybe in words and "(LLM-CRDT flying, remaining-data-aware;" in words.split("mean lies ahead")[1]
+    study.__dict__["paired_table_i"]["llm_crdt"]["data_aware"]["gain_pct"]["high"] = -1.0
+    assert ahead in p06.myopia_words(study)
     study.__dict__["table_i"] = _point([0.22, 0.33], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
     study.__dict__.pop("paired_table_i", None)
     assert not p06.myopia_words(study) and "look ahead" not in p06.table_i_text(study).markdown

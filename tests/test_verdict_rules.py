@@ -154,7 +154,7 @@ def test_an_up_to_claim_with_every_point_within_the_margin_is_no_effect(tmp_path
 # -- the 36.7 % row: judged on the sweep its note names ---------------------------------------------
 def test_the_abstract_row_is_judged_on_the_azimuth_sweep_alone(tmp_path, monkeypatch):
     """Issue 32 item 9: the row sits on the azimuth page; its verdict and note judge that sweep, and
-    the other sweeps are shown beside it, not judged."""
+    the other sweeps, which have rows of their own, are not in it (review 4, item 8)."""
     from uavdc_core.report.claims import CLAIMS
     assert next(c for c in CLAIMS if c.text == ABSTRACT).page == "04_system_settings_omega_max"
     good = {"0.8": ([1.5, 1.52, 1.48], [1.0, 1.01, 0.99])}
@@ -163,7 +163,7 @@ def test_the_abstract_row_is_judged_on_the_azimuth_sweep_alone(tmp_path, monkeyp
     row = _rows(tmp_path, monkeypatch, pages)[ABSTRACT]
     assert row.verdict == HELD, row                        # the device-count sweep's plateau does not decide it
     assert row.ours.startswith("the azimuth sweep")
-    assert "the device-count sweep (paper Fig. 5 (a)) (for comparison, not judged by this row)" in row.ours
+    assert "device-count" not in row.ours
     assert "the paper's 36.7 % lies" in row.ours and "at ω_max = 0.8" in row.ours
     pages["04_system_settings_omega_max"] = _sweep(good, plateau=False)
     row = _rows(tmp_path, monkeypatch, pages)[ABSTRACT]
@@ -275,6 +275,22 @@ def test_a_gain_than_the_benchmarks_is_measured_against_the_strongest_at_each_po
     sweep["budget_check"]["sac"] = {"at_plateau": False}    # the strongest benchmark must be at plateau too
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_d_max": sweep})[claim]
     assert row.verdict == NOT_TESTED and "SAC" in row.note
+
+
+def test_the_azimuth_number_is_judged_in_both_of_the_papers_readings(tmp_path, monkeypatch):
+    """Review 4, item 1: the abstract gives 36.7 % over DT, Section V-A "than the benchmarks". Both rows
+    sit on the azimuth page; where SAC beats LLM-CRDT on every seed the benchmarks row does not hold,
+    while the row over DT does."""
+    from uavdc_core.report.claims import CLAIMS
+    bench = "LLM-CRDT over the benchmarks across azimuth angles"
+    assert next(c for c in CLAIMS if c.text == bench).page == "04_system_settings_omega_max"
+    sweep = _sweep({"0.8": ([1.5, 1.52, 1.48], [1.0, 1.01, 0.99]), "1.0": ([1.6, 1.62, 1.58], [1.0, 1.0, 1.0])})
+    sweep["methods"]["sac"] = {"0.8": seeds(2.0, 2.1, 1.9), "1.0": seeds(2.2, 2.3, 2.1)}
+    sweep["budget_check"]["sac"] = {"at_plateau": True}
+    rows = _rows(tmp_path, monkeypatch, {"04_system_settings_omega_max": sweep})
+    assert rows[ABSTRACT].verdict == HELD
+    assert rows[bench].verdict == NOT_HELD, rows[bench]
+    assert "(SAC at ω_max = 0.8 rad, SAC at ω_max = 1.0 rad)" in rows[bench].ours
 
 
 def test_the_lora_row_names_small_ranks_below_r0_on_every_seed(tmp_path, monkeypatch):

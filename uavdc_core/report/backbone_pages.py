@@ -192,7 +192,7 @@ def ranks_figure(s: LoraStudy) -> Figure:
     return Figure(fig, "p07-ranks",
                   "LLM-CRDT's energy efficiency at each LoRA rank $r$ (\"full\": full fine-tuning): bars are the mean, "
                   "dots each training seed's model" + (", hollow diamonds the paper's Table II" if table_i else "")
-                  + f". {pages.intervals(s.profile, study='lora', what='error bars')}")
+                  + f". {pages.intervals(s.profile, study='lora', what='error bars', mark='bar')}")
 
 
 def lora_budget_table(s: LoraStudy):

@@ -87,7 +87,7 @@ def heading_figure(cfg, datasets: dict[str, Any]) -> Figure:
         ax.bar(edges[:-1], share, width=edges[1] - edges[0], align="edge", alpha=0.7, color=style(algo)["color"])
         ax.plot(np.linspace(0, 2 * np.pi, 100), np.full(100, 1 / 16), "k--", lw=0.8)
         ax.set_yticklabels([])
-        ax.set_title(f"{algo.upper()} dataset: heading of each action")
+        ax.set_title(f"{algo.upper()} dataset: heading of every fifth action")
     fig.tight_layout()
     return Figure(fig, "p02-heading",
                   "The heading $\\theta$ of every fifth action in each dataset, as shares of 16 sectors (east at 0°, "

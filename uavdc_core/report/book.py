@@ -412,8 +412,9 @@ def _study_kinds_words(prof) -> str:
 
     judged = [STUDY_WORDS[s] for s in STUDIES if checked(prof, s)]
     shown = [STUDY_WORDS[s] for s in STUDIES if not checked(prof, s)]
-    if not shown:
-        return f"At profile {prof.name} every study is judged."
+    if not shown:  # page 06's sweep is the one part of a judged study that no claim reads
+        return (f"At profile {prof.name} every study is judged; the scheduler comparison's is judged at the main "
+                "comparison's system on its models, and its sweep over device counts is shown, not judged.")
     if not judged:
         return f"At profile {prof.name} every study is a demonstration."
     return (f"At profile {prof.name} {_and(judged)} {'are' if len(judged) > 1 else 'is'} judged, and "
@@ -466,13 +467,32 @@ def _number(x: float) -> str:
 _PLACEHOLDER = re.compile(r"\{\{([\w:.]+)\}\}")
 
 
-def fill_intro(template: str, facts: dict[str, str], pages: list[dict]) -> str:
+def chapter_title(root: Path, pages: list[dict], page: str) -> str:
+    """A page's chapter title, "N. Title", as the book's navigation shows it: its number
+    (:func:`chapter_numbers`) and its entry's ``title`` in book/pages.yml, or else its notebook's
+    first heading."""
+    entry = next((p for p in pages if p["output"] == page), None)
+    if entry is None:
+        raise KeyError(page)
+    title = entry.get("title")
+    if title is None:
+        import json
+        cells = json.loads((Path(root) / entry["notebook"]).read_text())["cells"]
+        first = "".join(cells[0]["source"]).splitlines()[0]
+        title = first.lstrip("#").strip()
+    return f"{chapter_numbers(pages)[page]}. {title}"
+
+
+def fill_intro(template: str, facts: dict[str, str], pages: list[dict], root: Path | None = None) -> str:
     """``template`` with each ``{{name}}`` replaced by ``facts[name]``, ``{{chapter:PAGE}}`` by a
-    link "chapter N" (``{{Chapter:PAGE}}`` "Chapter N") and ``{{chapters:FIRST..LAST}}`` by
-    "chapters N–M"; an unknown name is a KeyError."""
+    link "chapter N" (``{{Chapter:PAGE}}`` "Chapter N"), ``{{chapters:FIRST..LAST}}`` by
+    "chapters N–M" and ``{{title:PAGE}}`` by the chapter's "N. Title" (:func:`chapter_title`, read
+    under ``root``); an unknown name is a KeyError."""
     def one(m: re.Match) -> str:
         key = m.group(1)
         word, _, target = key.partition(":")
+        if word == "title":
+            return chapter_title(root, pages, target)
         if word.lower() == "chapter":
             return chapter_ref(pages, target, word=word)
         if word.lower() == "chapters":
@@ -487,7 +507,7 @@ def write_intro(root: Path, profile: str, pages: list[dict], out_dir: Path, work
     """``out_dir``/intro.md: :data:`INTRO_TEMPLATE` filled with this build's facts (:func:`intro_facts`);
     ``early``: what is still training, for a banner under the title while the build renders the main
     comparison's pages before the studies."""
-    text = fill_intro((Path(root) / INTRO_TEMPLATE).read_text(), intro_facts(profile, pages, workers), pages)
+    text = fill_intro((Path(root) / INTRO_TEMPLATE).read_text(), intro_facts(profile, pages, workers), pages, root)
     if early:
         title, _, rest = text.partition("\n")
         text = (f"{title}\n\n```{{warning}}\nAn early render: {early}. The verdicts below read only the pages "

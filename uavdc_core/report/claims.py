@@ -158,9 +158,6 @@ def critic_helps(r: Results) -> Judgement:
                 f"(±{EQUAL_MARGIN * abs(r03.methods['llm_dt']['mean']):.3f} MB/J)"}[o], NO_GAPS)
 
 
-_SYMBOL = rules.SWEEP_SYMBOL
-
-
 def _tally(outcomes: list[int], what: str = "points") -> str:
     """How many comparisons went each way: "above 1, undecided 1 (of 2 points)"."""
     counts = {o: outcomes.count(o) for o in WORD if o in outcomes}
@@ -190,13 +187,11 @@ def _sweep_words(res: SystemSettingsResults, sweep: str, gains: dict) -> str:
     return text
 
 
-def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, ...] = (),
-                  over: str = "dt") -> Judgement:
+def _gain_over_dt(r: Results, sweep: str, paper_pct: float, over: str = "dt") -> Judgement:
     """An "up to" gain of LLM-CRDT over DT on one sweep of Fig. 5 (``over="benchmarks"``: over the
     strongest other method at each point, where the paper says "than the benchmarks"): ours is the
     range of the per-seed gain over every point and the paper's number against our interval at our
-    point of largest gain (``context``: other sweeps whose range is shown beside it, not judged);
-    the verdict reads every point of the sweep."""
+    point of largest gain; the verdict reads every point of the sweep."""
     res = r[SystemSettingsResults, f"04_system_settings_{sweep}"]
     ref, gains = rules.sweep_gains(res.methods, res.gain_over_dt_pct, over)
     if not gains:
@@ -208,12 +203,6 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, 
     ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against} per seed: {_sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
             + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
-    others = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in context if s != sweep}
-    for s, o in others.items():
-        if o is not None:
-            g = rules.point_gains(o.methods["llm_crdt"], o.methods["dt"], o.gain_over_dt_pct)
-            ours += (f"; the {_SWEEP_NAME[s]} (for comparison, not judged by this row): "
-                     f"{rules.range_words(g, s)}") if g else ""
     checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]
     gap, gaps = budget_gap(res, checked, f"the {_SWEEP_NAME[sweep]}", "sweeps")
     if gap:
@@ -222,16 +211,22 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, context: tuple[str, 
     return Judgement(ours, verdict(outcomes, "some"), f"per point: {_tally(outcomes)}", NO_GAPS)
 
 
-_SWEEPS = tuple(_SYMBOL)
-
-
 @claim(f"LLM-CRDT up to {_paper.MAX_GAIN_OVER_DT_PCT:g} % more efficient than DT (the abstract)",
        f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (the abstract, over DT; Section V-A puts it on the azimuth sweep, paper "
        "Fig. 5 (c), as a gain “than the benchmarks”)", "04_system_settings_omega_max", study=True)
 def gain_over_dt_azimuth(r: Results) -> Judgement:
-    """Judged on the azimuth sweep, where Section V-B puts the abstract's number; the other sweeps'
-    ranges are shown beside it."""
-    return _gain_over_dt(r, "omega_max", _paper.MAX_GAIN_OVER_DT_PCT, context=_SWEEPS)
+    """Judged on the azimuth sweep, where Section V-A puts the abstract's number (the other sweeps
+    have rows of their own)."""
+    return _gain_over_dt(r, "omega_max", _paper.MAX_GAIN_OVER_DT_PCT)
+
+
+@claim("LLM-CRDT over the benchmarks across azimuth angles",
+       f"up to {_paper.GAIN_OVER_DT_PCT['omega_max']:g} % (paper Fig. 5 (c), “than the benchmarks”)",
+       "04_system_settings_omega_max", study=True)
+def gain_over_benchmarks_azimuth(r: Results) -> Judgement:
+    """Section V-A's reading of the same number: "than the benchmarks", judged against the strongest
+    other method at each point, as the data-amount row is."""
+    return _gain_over_dt(r, "omega_max", _paper.GAIN_OVER_DT_PCT["omega_max"], over="benchmarks")
 
 
 @claim("LLM-CRDT over DT across device counts", f"{_paper.GAIN_OVER_DT_PCT['n_devices']:g} % (paper Fig. 5 (a))",
@@ -410,7 +405,8 @@ def lora(r: Results) -> Judgement:
     small = [k for k in e if k not in ("0", "full")]
     system = (r07.profile_sections or {}).get("system")
     below = rules.below_on_every_seed(e, [k for k in e if k not in ("0", "full")], "0") if "0" in e else ""
-    ours = ", ".join(f"r={k} {_fmt(e[k])}" for k in e) + (f"; {below}" if below else "") + _table_ii_words(
+    ours = ", ".join(f"r = {k}: {_fmt(e[k])}" if k != "full" else f"full fine-tuning: {_fmt(e[k])}" for k in e) \
+        + (f"; {below}" if below else "") + _table_ii_words(
         e, other_system=system is not None and not pages.is_table_i(system))
     no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
@@ -468,7 +464,7 @@ def backbone_depth(r: Results) -> Judgement:
     no_grid = grids.depth({"backbone_layers": layers})
     if no_grid:
         return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
-    ours = (f"{layers[0]}→{layers[-1]} layers at K={k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
+    ours = (f"{layers[0]}→{layers[-1]} layers at K = {k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
             f"{eff[(layers[-1], k_ref)]['mean']:.3f}")
     gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
     if gap:

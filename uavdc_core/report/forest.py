@@ -39,6 +39,8 @@ VERDICT_COLOUR = {HELD: "#2ca02c", NOT_HELD: "#d62728", NO_EFFECT: "#8c564b", IN
 _GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float, str]] = {
     "gain_over_dt_azimuth": ("LLM-CRDT over DT, azimuth (abstract)", ("omega_max",), _paper.MAX_GAIN_OVER_DT_PCT,
                              "dt"),
+    "gain_over_benchmarks_azimuth": ("LLM-CRDT over the benchmarks, azimuth", ("omega_max",),
+                                     _paper.GAIN_OVER_DT_PCT["omega_max"], "benchmarks"),
     "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.GAIN_OVER_DT_PCT["n_devices"],
                              "dt"),
     "gain_over_benchmarks_data": ("LLM-CRDT over the benchmarks, data amount", ("d_max",),

@@ -358,9 +358,9 @@ def greedy_text(c: MainComparison) -> Text:
     near = first_below["behaviour"]
     return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds; "
                 "undecided: it contains zero, so neither sign is shown). "
-                + ("The critics' ranking fails only far from the data (candidates uniform in the box); at the "
-                   "spreads tried near it, no interval shows their choice below the data's own action (nor above "
-                   "it, where it is undecided)." if near == "uniform" else
+                + ("The probe shows the critics' ranking failing only far from the data (candidates uniform in the "
+                   "box). Near it no interval shows their choice below the data's own action, but where one is "
+                   "undecided none shows it above either: that the ranking holds there is not shown." if near == "uniform" else
                    f"The critics' ranking fails from {spread_words(near)} around the data's actions on, so eq. (25) "
                    "can pull the DT only nearer to the data than that, where its MSE term already holds it."
                    if near and near != g["spreads"][1] else

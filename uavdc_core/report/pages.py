@@ -140,7 +140,7 @@ def fmt_ci(s: dict | None, digits: int = 3, sign: bool = False, unknown: str = "
     if known and s.get("floor") is not None:  # a gain's interval cut at -100 % (rules.seed_gain) is no longer mean ± h
         from .rules import floor_words
         return f"{mean}{unit} (95 % interval {s['low']:+.{digits}f} to {s['high']:+.{digits}f}{unit}{floor_words(s)})".replace("-", "−")
-    return mean + (f" ± {ci:.{digits}f}" if known else unknown) + unit
+    return mean.replace("-", "−") + (f" ± {ci:.{digits}f}" if known else unknown) + unit  # a minus sign, as the cut form
 
 
 def overrides_table(overrides: dict, name: str):

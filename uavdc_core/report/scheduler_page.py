@@ -154,12 +154,21 @@ def myopia_words(s: SchedulerStudy) -> str:
     if not losing:
         return ""
     from .plotting import SCHEDULER_NAMES as NAMES
-    who = "; ".join(f"{'LLM-CRDT' if c == 'llm_crdt' else 'the planner'} flying, {NAMES[sch]}" for c, sch in losing)
-    return (f" Where a baseline comes out ahead ({who}), it does so over the episode, not in a slot: Algorithm 1 uploads "
-            "the most data each slot allows (problem (15) of Section III-A, for that slot alone), but it does not look ahead. A "
-            "device it serves now may be covered again later, while one left waiting may not be, and the energy "
-            "efficiency sums over the slots, so a scheduler that drains the fullest devices first can upload more "
-            "over the episode than the slot-by-slot optimum.")
+    def who(cases):
+        return "; ".join(f"{'LLM-CRDT' if c == 'llm_crdt' else 'the planner'} flying, {NAMES[sch]}" for c, sch in cases)
+    below = [(c, sch) for c, sch in losing if s.paired_table_i[c][sch]["gain_pct"].get("high", 0.0) < 0]
+    unsure = [x for x in losing if x not in below]
+    parts = [f"a baseline comes out ahead of Algorithm 1 ({who(below)}), its interval below zero"] if below else []
+    if unsure:
+        parts.append(f"a baseline's mean lies ahead of it ({who(unsure)}) within an interval that contains zero, which "
+                     "this build does not show ahead")
+    lead = " " + "; ".join(parts)[0].upper() + "; ".join(parts)[1:] + (". It can only be ahead" if below else
+                                                                      ". Were one ahead, it could only be")
+    return (f"{lead} over the episode, not in a slot: Algorithm 1 uploads the most data each slot allows (problem (15) "
+            "of Section III-A, for that slot alone), but it does not look ahead. A device it serves now may be covered "
+            "again later, while one left waiting may not be, and the energy efficiency sums over the slots, so a "
+            "scheduler that drains the fullest devices first can upload more over the episode than the slot-by-slot "
+            "optimum.")
 
 
 def contention_text(s: SchedulerStudy) -> Text:

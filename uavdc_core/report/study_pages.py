@@ -120,9 +120,13 @@ def gains_text(s: SystemSettings) -> Text:
              "d_max": f"up to {g:g} % higher efficiency “than the benchmarks” across $D_{{\\max}}$",
              "omega_max": f"up to {g:g} % higher efficiency “than the benchmarks” across $\\omega_{{\\max}}$",
              "height": f"that LLM-CRDT “surpasses DT by {g:g}%” across heights"}[s.sweep]
-    over = ("the claims page judges it against the strongest other method at each point, and where the paper gives "
-            "no point, at our point of largest gain" if s.sweep in ("d_max", "omega_max") else
-            "the claims page judges it on the per-seed gain over DT")
+    over = {"d_max": "the claims page judges it against the strongest other method at each point, and the paper's "
+                     "number at our point of largest gain",
+            "omega_max": "the abstract gives the same number as a gain over DT: the claims page judges both readings, "
+                         "over DT and against the strongest other method at each point, each with the paper's number "
+                         "at our point of largest gain",
+            }.get(s.sweep, "the claims page judges it on the per-seed gain over DT, and the paper's number, which is "
+                           "not an “up to”, at our point of largest gain")
     return Text(f"The paper reports {claim}, with the other settings of its Table I (Section V-A); {over}. "
                 f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep (ratio of means)"
                 + (", beside the paper's." if pages.is_table_i(s.profile.system) else
