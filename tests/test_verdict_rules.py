@@ -103,7 +103,9 @@ def test_the_critic_row_says_no_effect_when_its_paired_interval_fits_the_margin(
 def test_the_paired_interval_decides_where_seeds_are_shared():
     a, b = seeds(1.5, 1.0, 2.0), seeds(1.25, 1.0 / 1.2, 2.0 / 1.2)   # 20 % above on every seed, wide intervals
     assert compare(a, b) == 0 and rules.outcome(a, b) == 1
-    assert rules.seed_gain(a, b)["values"] == pytest.approx([20.0] * 3)
+    # each seed's difference in % of the reference's mean (1.25): the mean is the ratio of the means
+    assert rules.seed_gain(a, b)["values"] == pytest.approx([20.0, 40 / 3, 80 / 3])
+    assert rules.seed_gain(a, b)["mean"] == pytest.approx(100 * (a["mean"] / b["mean"] - 1))
     assert rules.outcome({"mean": 1.5, "ci95": 0.1}, {"mean": 1.0, "ci95": 0.1}) == 1   # no values: disjoint
     assert rules.outcome({"mean": 1.5, "ci95": 0.3}, {"mean": 1.0, "ci95": 0.3}) == 0
 
@@ -314,14 +316,15 @@ def test_the_rules_table_says_what_a_demonstration_and_than_the_benchmarks_mean(
     assert "strongest other method" in rows["“than the benchmarks”"]["meaning"]
 
 
-def test_a_mean_gain_whose_seeds_disagree_says_so_with_the_ratio_of_the_means():
-    """The D_max row read +3.1 % over SAC where the means put LLM-CRDT 7.6 % below it: the seeds'
-    gains were -55.9 % and +62.2 % (reader review). The row now gives them and the ratio of the means."""
+def test_a_gain_takes_the_sign_of_the_paired_difference_and_says_when_seeds_disagree():
+    """The D_max row read +3.1 % over SAC where the means put LLM-CRDT 7.6 % below it: the mean of the
+    per-seed ratios (-55.9 %, +62.2 %) (reader reviews 3 and 4). The gain is now each seed's difference
+    in % of the reference's mean: its mean is the ratio of the means, its sign the paired difference's."""
     a, b = seeds(0.30, 0.05), seeds(0.10, 0.40)
     g = rules.seed_gain(a, b)
+    assert g["mean"] == pytest.approx(-30.0) and a["mean"] < b["mean"]
     words = rules.seeds_words(g, a, b)
-    assert g["mean"] > 0 and "per seed +200.0 %, −87.5 %" in words
-    assert "the ratio of the means −30.0 %: the seeds disagree" in words
+    assert "per seed +80.0 %, −140.0 %: the seeds disagree" in words
     agree = seeds(0.30, 0.40)
     assert "disagree" not in rules.seeds_words(rules.seed_gain(agree, b), agree, b)
 
@@ -331,10 +334,10 @@ def test_a_gains_interval_is_cut_at_minus_100_percent_and_says_so():
     one efficiency over another can; it is cut there, and every formatter of it says so."""
     from uavdc_core.report import forest, pages
 
-    wide = rules.seed_gain({"values": [0.1, 0.5]}, {"values": [0.4, 0.3]})   # per seed -75 %, +66.7 %
+    wide = rules.seed_gain({"values": [0.1, 0.5]}, {"values": [0.4, 0.3]})   # per seed -85.7 %, +57.1 % of 0.35
     assert wide["low"] == rules.GAIN_FLOOR and wide["floor"] == rules.GAIN_FLOOR and wide["high"] > 800
     for words in (pages.fmt_ci(wide, 1, sign=True, unit=" %"), forest.gain_words(wide), rules.magnitude_words(29.5, wide)):
-        assert "−100.0 to +895.9" in words and "cut at −100 %" in words
+        assert "−100.0 to +893.3" in words and "cut at −100 %" in words
     narrow = rules.seed_gain({"values": [0.5, 0.55]}, {"values": [0.4, 0.45]})
     assert "floor" not in narrow and "cut at" not in pages.fmt_ci(narrow, 1, sign=True, unit=" %")
     assert rules.outcome({"values": [0.1, 0.5]}, {"values": [0.4, 0.3]}) == 0   # the cut changes no verdict

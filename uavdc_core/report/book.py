@@ -245,7 +245,7 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     lines = [f"## {FOUND_HEADING}", ""]
     for row in rows:
         f = gains.get(row["claim"])
-        against = (f"our per-seed gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %{theirs}"
+        against = (f"our paired gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %{theirs}"
                    if f else f"ours: {row['ours']}; the paper: {row['paper']}")
         lines += [f"* **{row['claim']}** — {row['verdict']}: {against}.", ""]
     if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods

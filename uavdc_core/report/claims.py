@@ -114,7 +114,7 @@ def beats_all(r: Results) -> Judgement:
     best = max(others, key=lambda k: others[k]["mean"])
     g = rules.seed_gain(m["llm_crdt"], others[best])  # what decides: the per-seed gain
     ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
-            + (f", the mean per-seed gain {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else ""))
+            + (f", the paired gain {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else ""))
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
     budget = r03.budget_check
@@ -200,7 +200,7 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, over: str = "dt") ->
     best = rules.largest(gains)
     against = "DT" if over == "dt" else "the strongest benchmark at each point (" + ", ".join(
         f"{_label(ref[v]['method'])} at {rules.point_words(sweep, v)}" for v in sorted(gains, key=float)) + ")"
-    ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against} per seed: {_sweep_words(res, sweep, gains)}; "
+    ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {_sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
             + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
     checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]

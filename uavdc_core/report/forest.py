@@ -3,7 +3,7 @@ build's paired gains, each row coloured by the claims page's verdict.
 
 A row is a claim of the paper that states a gain in % and that a page measures as a gain of the same
 kind (LLM-CRDT over DT in a system sweep, Algorithm 1 over a baseline scheduler): ours is the mean and
-95 % interval of the per-seed gains (each seed's model against the same seed's model), the paper's is
+95 % interval of the paired gains (each seed's model against the same seed's model, in % of the reference's mean), the paper's is
 its stated figure (:mod:`uavdc_core.report.paper`). Claims the paper states without a percentage, and
 claims without an interval at a profile, are left off and named in the caption.
 """
@@ -132,18 +132,20 @@ def plot_forest(ax, rows: list[ForestRow]) -> list[ForestRow]:
     from matplotlib.lines import Line2D
 
     lim, cut = _axis_limit(rows), []
+    left = -min(lim, 105.0)  # no gain lies below -100 %: the axis does not run into what cannot be
     for y, r in enumerate(reversed(rows)):
         colour, m, lo, hi = VERDICT_COLOUR.get(r.verdict, "0.45"), r.ours["mean"], r.ours["low"], r.ours["high"]
-        ax.plot([max(lo, -lim), min(hi, lim)], [y, y], color=colour, lw=2, solid_capstyle="butt", zorder=2)
+        low_cut = lo < left or r.ours.get("floor") is not None   # cut by the axis, or at -100 % (rules.seed_gain)
+        ax.plot([max(lo, left), min(hi, lim)], [y, y], color=colour, lw=2, solid_capstyle="butt", zorder=2)
         ax.plot(m, y, "o", color=colour, ms=7, zorder=3)
-        for end, marker in ((hi > lim and lim, ">"), (lo < -lim and -lim, "<")):
+        for end, marker in ((hi > lim and lim, ">"), (low_cut and max(lo, left), "<")):
             if end:
                 ax.plot(end, y, marker, color=colour, ms=7, zorder=3, clip_on=False)
-        if hi > lim or lo < -lim:
+        if hi > lim or low_cut:
             cut.insert(0, r)
         ax.plot(r.paper, y, "D", mfc="white", mec="k", mew=1.5, ms=7, zorder=4)
     ax.axvline(0, color="k", lw=1, zorder=1)
-    ax.set_xlim(-lim, lim)
+    ax.set_xlim(left, lim)
     ax.set_ylim(-0.6, len(rows) - 0.4)
     ax.set_yticks(range(len(rows)))
     ax.set_yticklabels([f"{r.label}\n({r.where}): {r.verdict.replace(' at this profile', '')}" for r in reversed(rows)])
@@ -165,9 +167,9 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
     from .claims import CLAIMS
 
     others = len(CLAIMS) - len(shown) - len(left)
-    text = (f"The paper's percentage claims against this build ({profile} profile). Each row: our gain, the mean over "
-            "training seeds of each seed's gain (its model against the same seed's model, on the same evaluation "
-            "episodes), with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
+    text = (f"The paper's percentage claims against this build ({profile} profile). Each row: our paired gain, the "
+            "mean over training seeds of each seed's difference (its model against the same seed's model, on the same "
+            "evaluation episodes) in % of the reference's mean, with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
             "gain the paper states for it; the vertical line is no gain. A sweep's row is its point of largest gain, "
             "as the claims table's “up to” reads it; every point is on its page. The schedulers' row is Algorithm "
             "1's largest gain of the three, the other two named in its label.")
@@ -181,7 +183,9 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
         same: dict[str, list[str]] = {}  # rows with one gain (the same models) are named together
         for r in cut:
             same.setdefault(gain_words(r.ours), []).append(r.label)
-        text += " Cut at the axis (arrow): " + "; ".join(f"{', '.join(labels)}: {g}" for g, labels in same.items()) + "."
+        text += " Cut at the axis (arrow): " + "; ".join(
+            (f"{' and '.join(labels)} (the same models): {g}" if len(labels) > 1 else f"{labels[0]}: {g}")
+            for g, labels in same.items()) + "."
     if left:
         text += (" Left off, with no interval at this profile: " + "; ".join(
             f"{r.label} ({'its page has not run' if r.ours is None else 'one seed'})" for r in left) + ".")

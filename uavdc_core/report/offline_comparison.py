@@ -447,7 +447,7 @@ def verdict_text(c: MainComparison) -> Text:
     best = max(others, key=lambda m: others[m]["mean"])
     gain = seed_gain(c.summary["llm_crdt"], others[best])
     how = (f"{WORD_IT[compare(c.summary['llm_crdt'], others[best])]}" if gain is None else
-           f"{_against(WORD[outcome(c.summary['llm_crdt'], others[best])])}, paired by training seed (its per-seed gain "
+           f"{_against(WORD[outcome(c.summary['llm_crdt'], others[best])])}, paired by training seed (its paired gain "
            f"{pages.fmt_ci(gain, 1, sign=True, unit=' %')}{seeds_words(gain, c.summary['llm_crdt'], others[best])})")
     return Text(f"LLM-CRDT reaches {pages.fmt_ci(c.summary['llm_crdt'])} MB/J; the best other "
                 f"method is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is {how}. "

@@ -58,19 +58,23 @@ measured on its rounded matching, so a real gap is a whole edge weight, far abov
 
 
 GAIN_FLOOR = -100.0
-"""No gain in % of one efficiency over another falls below it: a per-seed gain's interval is cut
+"""No gain in % of one efficiency over another falls below it: a paired gain's interval is cut
 there (its summary then says so under "floor"), as the efficiencies' intervals are cut at zero."""
 
 
 def seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
-    """The per-seed gain in % of ``a`` over ``b`` (summaries whose ``values`` are the same training
-    seeds in order), with its mean and 95 % interval; None where either lacks per-seed values."""
+    """The paired gain in % of ``a`` over ``b`` (summaries whose ``values`` are the same training
+    seeds in order): each seed's difference a_i - b_i as a share of ``b``'s mean over the seeds, with
+    its mean and 95 % interval; None where either lacks per-seed values. Its mean is the ratio of the
+    means, and its interval is the paired difference's in % of the reference, so its sign is always
+    the paired difference's. (The mean of the per-seed ratios a_i / b_i is not: seeds at -55.9 % and
+    +62.2 % average +3.1 % where the means, and the paired difference, say 7.6 % below; review 4.)"""
     from ..sim.evaluation import mean_ci
 
     va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
     if va.size == 0 or va.shape != vb.shape or not (vb > 0).all():
         return None
-    g = mean_ci((100 * (va / vb - 1)).tolist(), CONFIDENCE)
+    g = mean_ci((100 * (va - vb) / vb.mean()).tolist(), CONFIDENCE)
     if g["low"] < GAIN_FLOOR:  # the t interval is symmetric, a gain is not: an efficiency is >= 0
         g = {**g, "low": GAIN_FLOOR, "floor": GAIN_FLOOR}
     return g
@@ -125,18 +129,14 @@ def sweep_gains(methods: dict[str, dict[str, dict]], gain_over_dt: dict | None, 
 
 
 def seeds_words(gain: dict, a: dict, b: dict) -> str:
-    """The per-seed gains behind a mean gain of ``a`` over ``b``, and the ratio of their means where
-    the two differ in sign (the seeds then disagree, and the mean of the ratios can say "above"
-    while the means say "below"): "; per seed −55.9 %, +62.2 %, the ratio of the means −7.6 %"."""
+    """The seeds behind a paired gain of ``a`` over ``b`` (:func:`seed_gain`), each seed's difference
+    in % of ``b``'s mean, and whether they disagree in sign: "; per seed −29.3 %, +13.7 %: the seeds
+    disagree"."""
     vals = gain.get("values") or []
     if len(vals) < 2:
         return ""
-    text = "; per seed " + ", ".join(_signed(v, " %") for v in vals)
-    if b.get("mean", 0) > 0:
-        ratio = 100 * (a["mean"] / b["mean"] - 1)
-        if np.sign(round(ratio, 1)) != np.sign(round(gain["mean"], 1)):
-            text += f", the ratio of the means {_signed(ratio, ' %')}: the seeds disagree"
-    return text
+    signs = {np.sign(round(v, 1)) for v in vals} - {0.0}
+    return "; per seed " + ", ".join(_signed(v, " %") for v in vals) + (": the seeds disagree" if len(signs) > 1 else "")
 
 
 def below_on_every_seed(e: dict[str, dict], keys: list[str], ref: str) -> str:
@@ -264,8 +264,9 @@ def rules_rows() -> dict[str, dict[str, str]]:
     m, c = f"{100 * EQUAL_MARGIN:g} %", f"{100 * CONFIDENCE:g} %"
     rows = {
         "which interval decides": "a paired one: each training seed's model against the same seed's model on the same "
-                                  f"evaluation episodes (their difference, or the gain in % per seed), with its {c} "
-                                  "interval over seeds. Only where a page records no per-seed values are the two "
+                                  f"evaluation episodes (their difference, or that difference as a gain in % of the "
+                                  "reference's mean over the seeds, whose mean is the ratio of the two means), with "
+                                  f"its {c} interval over seeds. Only where a page records no per-seed values are the two "
                                   "methods' own intervals compared, and then they must be disjoint",
         "the ± of every row": f"a {c} Student-t half-width over the n training seeds, t × s / √n with n − 1 degrees of "
                               f"freedom: t = {ts}. From one seed the interval is unknown, never zero. The reference "
@@ -277,8 +278,9 @@ def rules_rows() -> dict[str, dict[str, str]]:
         "above, below, undecided": "a comparison's outcome in a note: its interval above zero, below zero, or neither "
                                    "(spanning zero and reaching beyond the margin)",
         "the paper's magnitude": "where the paper states a number, the row says whether it lies inside, above or below "
-                                 "our 95 % interval of the same paired quantity (for an “up to”: at our point of "
-                                 "largest gain), and says so when ours was measured at another system than Table I's",
+                                 "our 95 % interval of the same paired quantity (for an “up to”, and for a number the "
+                                 "paper gives for a whole sweep without naming a point: at our point of largest "
+                                 "gain), and says so when ours was measured at another system than Table I's",
         "an “up to” row": "gives the range of our gain over every point of its sweep, the smallest and the largest, "
                           "negative points included",
         **_plateau_rows(),
