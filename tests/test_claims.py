@@ -116,7 +116,9 @@ def test_scheduler_gains_pair_the_same_models_and_episodes():
     page = scheduler_table([1.5, 1.0, 2.0], [1.2, 0.7, 1.7])
     g = page["table_i_paired"]["llm_crdt"]["random"]
     assert g["difference"]["values"] == [pytest.approx(0.3)] * 3 and g["difference"]["ci95"] == pytest.approx(0.0, abs=1e-9)
-    assert g["gain_pct"]["values"] == pytest.approx([25.0, 100 * (1.0 / 0.7 - 1), 100 * (2.0 / 1.7 - 1)])
+    # each model's difference in % of the baseline's mean over the models (1.2): the mean is the ratio of the means
+    assert g["gain_pct"]["values"] == pytest.approx([25.0] * 3)
+    assert g["gain_pct"]["mean"] == pytest.approx(100 * (4.5 / 3.6 - 1))
     t1 = page["table_i"]
     t1["random"]["llm_crdt"]["values"] = [1.2, 0.7]
     with pytest.raises(ValueError, match="scheduler 'random' has 2 values of 'llm_crdt', optimal has 3"):

@@ -34,12 +34,13 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
     assert gain < 0 and f"**{abs(gain):.1f} % below** remaining-data-aware" in text
     assert "**level with** random (+0.000 MB/J" in text
-    assert "per seed -9.09 %, -9.09 %" in text and "differ in sign" not in text  # both seeds below: the means agree
-    # one seed above, one below: the mean difference is positive (+0.0025 MB/J), the mean gain negative (-2.4 %)
+    # each seed's difference in % of the baseline's mean (0.275): both below
+    assert "per seed -7.27 %, -10.91 %" in text and "disagree" not in text
+    # one seed above, one below: the gain takes the mean difference's sign (+0.0025 MB/J, +0.6 %)
     study.__dict__["table_i"] = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])
     study.__dict__.pop("paired_table_i", None)
     text = p06.table_i_text(study).markdown
-    assert "the mean difference and the mean gain differ in sign: the seeds disagree" in text
+    assert "**0.6 % above** remaining-data-aware (+0.003 MB/J" in text and "the seeds disagree in sign" in text
 
 
 def test_the_sweeps_range_is_said_with_its_sign(study):
@@ -86,20 +87,16 @@ def test_a_baseline_ahead_of_algorithm_1_is_explained_only_where_one_is(study):
     paired = study.paired_table_i["llm_crdt"]["data_aware"]["gain_pct"]
     ahead = "A baseline comes out ahead of Algorithm 1 (LLM-CRDT flying, remaining-data-aware"
     maybe = "within an interval that contains zero, which this build does not show ahead"
-    assert paired["high"] < 0 and ahead in text and "does not look ahead" in text
-    # review 4, item 9: an interval that contains zero shows no baseline ahead, and the page says so
-    study.__dict__["paired_table_i"] = {**study.paired_table_i, "llm_crdt": {**study.paired_table_i["llm_crdt"],
-                                        "data_aware": {**study.paired_table_i["llm_crdt"]["data_aware"],
-                                                       "gain_pct": {**paired, "high": 3.0}}}}
-    words = p06.myopia_words(study)
-    assert maybe in words and "(LLM-CRDT flying, remaining-data-aware;" in words.split("mean lies ahead")[1]
-    study.__dict__["paired_table_i"]["llm_crdt"]["data_aware"]["gain_pct"]["high"] = -1.0
+    # per seed -7.3 % and -10.9 %: below on both, yet two seeds' interval contains zero (review 4, item 9)
+    assert paired["low"] < 0 < paired["high"] and maybe in text and "does not look ahead" in text and ahead not in text
+    assert "(LLM-CRDT flying, remaining-data-aware;" in p06.myopia_words(study).split("mean lies ahead")[1]
+    study.paired_table_i["llm_crdt"]["data_aware"]["gain_pct"]["high"] = -1.0      # an interval below zero
     assert ahead in p06.myopia_words(study)
     study.__dict__["table_i"] = _point([0.22, 0.33], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
     study.__dict__.pop("paired_table_i", None)
     assert not p06.myopia_words(study) and "look ahead" not in p06.table_i_text(study).markdown
-    # seeds that disagree (per-seed gains -50 % and +40 %: their mean below zero, the paired difference
-    # above): neither is ahead, and the page explains nothing (review 3)
+    # seeds that disagree (-40 % and +48 % of the baseline's mean): the paired difference, and so the
+    # gain, above zero: no baseline is ahead, and the page explains nothing (review 3)
     study.__dict__["table_i"] = _point([0.10, 0.42], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
     study.__dict__.pop("paired_table_i", None)
     assert not p06.myopia_words(study)
@@ -119,15 +116,17 @@ def test_page_06_gives_the_systems_values_once(study):
 
 
 def test_a_sweep_point_and_the_paired_table_that_disagree_in_sign_say_why(study):
-    """Review 3: the sweep at the main comparison's setting gave Algorithm 1 "above it at every value"
-    (ratio of the means) where the paired table said 0.1 % below (mean of the per-seed ratios): the page
-    must say why both stand."""
+    """Review 3 gave Algorithm 1 "above it at every value" on the sweep (ratio of the means) beside 0.1 %
+    below in the paired table (then the mean of per-seed ratios). Both are now the ratio of the means, so
+    on the same models they agree; a sweep with models of its own can still differ, and says why."""
     assert study.profile.system.n_devices == 20
     assert p06.sign_split_words(study) == ""                     # both say below: nothing to reconcile
-    seeds_disagree = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])   # per seed -9.1 %, +4.3 %; means +0.6 %
+    seeds_disagree = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])   # per seed -7.3 %, +9.1 %; means +0.6 %
     study.__dict__["table_i"], study.__dict__["res"][20] = seeds_disagree, seeds_disagree
     study.__dict__.pop("paired_table_i", None)
+    assert p06.sign_split_words(study) == ""                     # the same models: the same ratio of the means
+    study.__dict__["res"][20] = _point([0.20, 0.30], [0.22, 0.33], [0.22, 0.33])   # the sweep's own models
     words = p06.sign_split_words(study)
     assert "At $N$ = 20, the main comparison's setting, the sign differs" in words
-    assert "over remaining-data-aware +0.6 % here against −2.4 % there" in words
-    assert "the ratio of the means, and the seeds disagree" in words and words in p06.best_gain_text(study).markdown
+    assert "over remaining-data-aware −9.1 % here against +0.6 % there" in words
+    assert "this sweep's models are its own" in words and words in p06.best_gain_text(study).markdown

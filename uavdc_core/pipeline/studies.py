@@ -307,7 +307,7 @@ def scheduler_gains(table: dict[str, dict[str, dict[str, Any]]], flown_by: str =
             raise ValueError(f"scheduler {sched!r} has {other.size} values of {flown_by!r}, optimal has {best.size}: "
                              "the pairs must be the same models on the same episodes")
         with np.errstate(divide="ignore", invalid="ignore"):  # a baseline at 0 MB/J has no gain in %
-            gain = 100 * (best / other - 1)
+            gain = 100 * (best - other) / other.mean()   # the paired difference in % of the baseline's mean
         out[sched] = {"difference": mean_ci((best - other).tolist()),
                       "gain_pct": mean_ci(gain.tolist()) if np.isfinite(gain).all() else None}
     return out

@@ -96,7 +96,8 @@ def table_i_figure(s: SchedulerStudy) -> Figure:
 
 
 def table_i_gain_pct(s: SchedulerStudy) -> dict[str, dict[str, float]]:
-    """Algorithm 1's gain over each scheduler at Table I's setting (%, mean of the paired ratios)."""
+    """Algorithm 1's gain over each scheduler at Table I's setting (%, the paired difference in % of the
+    baseline's mean: the ratio of the means)."""
     return {ctrl: {sch: g["gain_pct"]["mean"] if g["gain_pct"] else float("nan") for sch, g in per.items()}
             for ctrl, per in s.paired_table_i.items()}
 
@@ -129,12 +130,10 @@ def table_i_text(s: SchedulerStudy) -> Text:
             continue
         size, d = abs(g["mean"]), paired[sch]["difference"]["mean"]
         where = "level with" if round(size, 1) == 0 else f"{size:.1f} % {'below' if g['mean'] < 0 else 'above'}"
-        # the mean of the differences and the mean of the per-seed gains can differ in sign where the seeds disagree
-        split = round(size, 1) != 0 and round(d, 3) != 0 and np.sign(d) != np.sign(g["mean"])
+        disagree = len({np.sign(round(v, 2)) for v in g["values"]} - {0.0}) > 1
         parts.append(f"**{where}** {NAMES[sch]} ({d:+.3f} MB/J, 95 % interval {g['low']:+.1f} to {g['high']:+.1f} %; "
                      f"per seed {', '.join(f'{v:+.2f} %' for v in g['values'])}"
-                     + ("; the mean difference and the mean gain differ in sign: the seeds disagree" if split else "")
-                     + ")")
+                     + ("; the seeds disagree in sign" if disagree else "") + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
             settled.append(NAMES[sch])
     n = len(s.table_i["optimal"]["llm_crdt"]["values"])
@@ -296,8 +295,8 @@ def gain_ranges(s: SchedulerStudy) -> dict[str, tuple[float, float]]:
 def sign_split_words(s: SchedulerStudy) -> str:
     """Where the sweep's point with the main comparison's setting and the main comparison's paired gain
     ({numref}`tbl-p06-table-i`) give Algorithm 1's gain over a baseline opposite signs, the sentence
-    that says why both stand: the same models whose seeds disagree (one takes the ratio of the means,
-    the other the mean of the per-seed ratios), or the sweep's own models."""
+    that says why both stand: the sweep's own models. (On the same models both are the ratio of the
+    means, and so agree.)"""
     from .plotting import SCHEDULER_NAMES as NAMES
     main = getattr(s.profile.system, s.param, None)
     at, paired = gains(s).get(main), table_i_gain_pct(s).get("llm_crdt", {})
@@ -308,13 +307,9 @@ def sign_split_words(s: SchedulerStudy) -> str:
     def pct(x: float) -> str:
         return f"{x:+.1f} %".replace("-", "−")
     parts = ", ".join(f"over {NAMES[sch]} {pct(at[sch])} here against {pct(paired[sch])} there" for sch in split)
-    own = (studies.study_overrides(s.profile, "schedulers")
-           or studies.study_seeds(s.profile, "schedulers") != list(s.profile.evaluation.train_seeds))
-    why = ("this sweep's models are its own (their own budgets or seeds), not the main comparison's" if own else
-           "the models are the same, but that table averages the per-seed ratios where this one takes the ratio of "
-           "the means, and the seeds disagree")
     return (f"At {s.symbol} = {main:g}, the main comparison's setting, the sign differs from "
-            f"{{numref}}`tbl-p06-table-i`'s ({parts}): {why}. ")
+            f"{{numref}}`tbl-p06-table-i`'s ({parts}): this sweep's models are its own (their own budgets or seeds), "
+            "not the main comparison's. ")
 
 
 def best_gain_text(s: SchedulerStudy) -> Text:
