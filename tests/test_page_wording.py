@@ -165,3 +165,18 @@ def test_page_05_says_when_the_dt_family_is_not_in_the_papers_order():
     assert ("on the TD3 data DT 0.210 > LLM-DT 0.200 > LLM-CRDT 0.190 (not the paper's LLM-CRDT > LLM-DT > DT; the "
             "intervals of DT and LLM-DT, LLM-DT and LLM-CRDT overlap)") in words  # review 3: ties said
     assert order_words({"quality": {}}) == ""
+
+
+def test_page_05_checks_its_premise_that_the_td3_dataset_is_the_weaker():
+    """Review 4, item 6: the quality study takes the TD3 dataset to be weaker; the page says, seed by
+    seed, whether it is at this build."""
+    from uavdc_core.report import study_pages as p05
+    d = p05.DatasetStudy(load_profile("smoke"), [1.0])
+    d.__dict__["dataset_returns"] = {"sac": {0: 0.234, 1: 0.131}, "td3": {0: 0.186, 1: 0.20}}
+    text = p05.premise_text(d).markdown
+    assert "seed 0: SAC 0.234, TD3 0.186; seed 1: SAC 0.131, TD3 0.200" in text
+    assert "weaker on 1 of the 2 seeds (0) only" in text
+    d.__dict__["dataset_returns"] = {"sac": {0: 0.234, 1: 0.3}, "td3": {0: 0.186, 1: 0.20}}
+    assert "On every seed the TD3 dataset is the weaker" in p05.premise_text(d).markdown
+    d.__dict__["dataset_returns"] = {"sac": {0: 0.1, 1: 0.1}, "td3": {0: 0.186, 1: 0.20}}
+    assert "premise does not hold" in p05.premise_text(d).markdown

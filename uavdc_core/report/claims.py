@@ -102,7 +102,9 @@ _SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "d
 
 
 @claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5; judged here at the main comparison's point, "
-       "paper Fig. 4's setting; the sweeps have rows of their own)", "03_offline_comparison")
+       "paper Fig. 4's setting; across the sweeps, the data-amount and azimuth rows judge it against the strongest "
+       "benchmark at each point, the device-count and height rows only against DT, as the paper words them)",
+       "03_offline_comparison")
 def beats_all(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m = r03.methods

@@ -20,7 +20,7 @@ from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
-           "quality_table", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "paired_table", "dataset_budget_table",
+           "quality_table", "premise_text", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
 SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
@@ -258,6 +258,13 @@ class DatasetStudy:
                 "quantity": studies.paired_differences(self.quantity, studies.PAIRS)}
 
     @cached_property
+    def dataset_returns(self) -> dict[str, dict[int, float]]:
+        """Each training seed's SAC and TD3 datasets: the mean return of their episodes (MB/J)."""
+        seeds = studies.study_seeds(self.profile, "dataset")
+        return {algo: {s: float(ex.full_dataset(self.profile, algo, ex.dataset_seed(ex.Job("dt", s, dataset=algo)))
+                                .returns.mean()) for s in seeds} for algo in ("sac", "td3")}
+
+    @cached_property
     def check(self) -> dict | None:
         prof = self.profile
         if not studies.checked(prof, "dataset"):
@@ -293,6 +300,22 @@ def quality_table(d: DatasetStudy) -> Table:
                                  "TD3 − SAC (MB/J)": q["td3"][m]["mean"] - q["sac"][m]["mean"]} for m in ex.DT_FAMILY},
                  index="method", fmt={"TD3 − SAC (MB/J)": "{:+.3f}"},
                  caption="The means and 95 % intervals of {numref}`fig-p05-quality`.", name="p05-quality")
+
+
+def premise_text(d: DatasetStudy) -> Text:
+    """Whether the study's premise holds at this build: each seed's TD3 dataset weaker than its SAC
+    dataset (the mean return of their episodes), as the paper's Fig. 6 (b) takes it to be."""
+    r = d.dataset_returns
+    per = "; ".join(f"seed {s}: SAC {r['sac'][s]:.3f}, TD3 {r['td3'][s]:.3f}" for s in r["sac"])
+    weaker = [s for s in r["sac"] if r["td3"][s] < r["sac"][s]]
+    n = len(r["sac"])
+    verdict = ("On every seed the TD3 dataset is the weaker, as the paper's question assumes." if len(weaker) == n else
+               "On no seed is the TD3 dataset the weaker: the paper's premise does not hold at this build, so the "
+               "comparison asks something else here." if not weaker else
+               f"The TD3 dataset is the weaker on {len(weaker)} of the {n} seeds ({', '.join(map(str, weaker))}) only: "
+               "the paper's premise holds on those alone.")
+    return Text(f"Each training seed's models train on that seed's datasets, whose episodes return on average (MB/J) "
+                f"{per}. {verdict}")
 
 
 def quantity_figure(d: DatasetStudy) -> Figure:
