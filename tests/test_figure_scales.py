@@ -97,3 +97,16 @@ def test_every_error_bar_of_a_sweep_is_listed_once():
     cuts = cap_error_bars(fig)
     assert [c.name for c in cuts] == ["DT, $K$ = 10", "LLM-CRDT, $K$ = 10"]
     assert all(c.upper == pytest.approx(1.8) for c in cuts) and np.isfinite(cuts[0].top)
+
+
+def test_a_cut_bar_is_named_with_its_axis_unit():
+    """Review 4, item 27: "LLM-DT, 20: 0.782" on the data-quantity figure read as 20 what; the name
+    carries the x axis' unit where its label ends in one."""
+    fig, ax = plt.subplots()
+    points = {"llm_dt": {20.0: {"mean": 0.3, "ci95": 1.5}, 100.0: {"mean": 0.4, "ci95": 0.05}}}
+    P.plot_sweep(ax, points, "share of the SAC dataset (%)")
+    assert [c.name for c in cap_error_bars(fig)] == ["LLM-DT, 20 %"]
+    fig, ax = plt.subplots()
+    P.plot_sweep(ax, {"llm_dt": {20.0: {"mean": 0.3, "ci95": 1.5}, 30.0: {"mean": 0.4, "ci95": 0.05}}},
+                 "maximum data amount $D_{\\max}$ (MB)")
+    assert [c.name for c in cap_error_bars(fig)] == ["LLM-DT, $D_{\\max}$ = 20 MB"]

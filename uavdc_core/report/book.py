@@ -369,8 +369,9 @@ def chapter_ref(pages: list[dict], page: str, last: str | None = None, word: str
 
 
 def profile_cost(profile: str, workers: int) -> tuple[int, float, float]:
-    """The whole book at ``profile``, cached or not: jobs, core-hours and the wall seconds of the
-    local pool at ``workers`` (the rates of ``uavdc jobs plan``)."""
+    """The whole book at ``profile``: its jobs (cached or not), and the core-hours and wall seconds
+    of the local pool at ``workers`` that those not in this cache still need (the rates of ``uavdc
+    jobs plan``)."""
     from ..pipeline.jobgraph import wall_estimate
     from ..pipeline.jobs import book_graph
 
@@ -448,8 +449,8 @@ def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, 
             "budget_check": _budget_words(r03),
             "check_episodes": check_episode_words(prof),
             "study_kinds": _study_kinds_words(prof),
-            "cpu_cost": f"{jobs:,} jobs, {core_h:,.1f} core-hours, about {duration_words(wall_s)} on {workers} workers, "
-                        "as `uavdc jobs plan --profile cpu` plans them",
+            "cpu_cost": f"{jobs:,} jobs; those not in this build's cache still need {core_h:,.1f} core-hours, about "
+                        f"{duration_words(wall_s)} on {workers} workers, as `uavdc jobs plan --profile cpu` plans them",
             "critic_layers": str(crdt.critic_layers), "critic_hidden": str(crdt.critic_hidden),
             "critic_warmup": f"{crdt.critic_warmup:,}", "critic_precision": crdt.critic_precision,
             "precision": crdt.precision, "rho": f"{crdt.rho:g}",

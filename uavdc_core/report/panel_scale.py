@@ -75,12 +75,15 @@ def _ends(container) -> list[tuple[float, float, float]]:
 
 
 def _x_name(ax, x: float) -> str:
-    """What the reader sees under ``x``: the nearest tick's label, with the axis' symbol where it has one."""
+    """What the reader sees under ``x``: the nearest tick's label, with the axis' symbol where it has one
+    and its unit where the label ends in one ("share of the SAC dataset (%)": "20 %")."""
     ticks = np.asarray(ax.get_xticks(), float)
     labels = [t.get_text() for t in ax.get_xticklabels()]
     if not len(ticks) or len(labels) != len(ticks):
         return f"{x:g}"
     tick = labels[int(np.argmin(np.abs(ticks - x)))]
+    unit = re.findall(r"\(([^()$]+)\)\s*$", ax.get_xlabel())
+    tick = f"{tick} {unit[-1]}" if unit and tick else tick
     symbol = re.findall(r"\$[^$]+\$", ax.get_xlabel())
     return f"{symbol[-1]} = {tick}" if symbol and tick else tick
 
