@@ -341,3 +341,23 @@ def test_a_gains_interval_is_cut_at_minus_100_percent_and_says_so():
     narrow = rules.seed_gain({"values": [0.5, 0.55]}, {"values": [0.4, 0.45]})
     assert "floor" not in narrow and "cut at" not in pages.fmt_ci(narrow, 1, sign=True, unit=" %")
     assert rules.outcome({"values": [0.1, 0.5]}, {"values": [0.4, 0.3]}) == 0   # the cut changes no verdict
+
+
+def test_a_claims_plateau_note_names_only_the_points_it_compares():
+    """Review 4, item 18: the quality claim's note blamed LLM-CRDT's models at 20 % and 100 % of the data,
+    which it does not compare; a study's check counts against a claim only at the claim's points."""
+    from types import SimpleNamespace
+
+    from uavdc_core.report.verdicts import NO_GAPS
+    from uavdc_core.report.where_tested import budget_gap
+    res = SimpleNamespace(budget_check={"llm_crdt": {"at_plateau": False, "not_at_plateau": ["20 %", "100 %"]},
+                                        "dt": {"at_plateau": True}, "llm_dt": {"at_plateau": False}},
+                          profile_sections=None)
+    assert budget_gap(res, ["llm_crdt", "dt"], "the dataset study", "dataset", points=["SAC data", "TD3 data"]) == \
+        (None, NO_GAPS)
+    gap, _ = budget_gap(res, ["llm_crdt", "dt"], "the dataset study", "dataset", points=["20 %"])
+    assert gap == "not at plateau (the dataset study): LLM-CRDT (at 20 %)"
+    gap, _ = budget_gap(res, ["llm_crdt"], "the dataset study", "dataset")
+    assert gap == "not at plateau (the dataset study): LLM-CRDT (at 20 %, 100 %)"
+    gap, _ = budget_gap(res, ["llm_dt"], "the dataset study", "dataset", points=["SAC data"])   # not said where
+    assert gap == "not at plateau (the dataset study): LLM-DT"

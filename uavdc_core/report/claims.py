@@ -28,6 +28,7 @@ from .pages import fmt_ci
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
+from .study_pages import quality_words, share_words
 from .where_tested import CANDIDATES, budget_gap, not_run, plan_cost, where_tested
 from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO_GAPS, NOT_HELD, NOT_TESTED, VERDICTS,
                        WITHIN, WORD, ClaimRow, Gap, Judgement, claims_markdown, equal, overlap, paired_outcome, verdict,
@@ -283,7 +284,8 @@ def td3_dataset(r: Results) -> Judgement:
     q = r05.quality
     ours = (f"LLM-CRDT(TD3) {_fmt(q['td3']['llm_crdt'])}; LLM-CRDT(SAC) {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
             f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}")
-    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset")
+    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset",
+                           points=[quality_words(d) for d in ("sac", "td3")])
     if gap:
         return Judgement.untested(ours, gap, gaps)
     same = overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
@@ -306,7 +308,8 @@ def low_data(r: Results) -> Judgement:
     low = sorted((f for f in qn if float(f) < 0.4), key=float)
     if not low:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
-    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset")
+    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset",
+                           points=[share_words(float(f)) for f in low])
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     # the LLM variants against DT of the same seed on the same share, where page 05 paired them

@@ -8,7 +8,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 import functools
-from typing import Callable
+from typing import Callable, Collection
 
 from .verdicts import NO_GAPS, Gap
 
@@ -79,14 +79,16 @@ def not_run(what: str, profile: str, cost: Callable[[str], tuple[int, float] | N
     return f"{what} at this profile: make book PROFILE={profile} runs it ({_cost_words(profile, cost)})"
 
 
-def budget_gap(res, methods, where: str, study: str | None) -> tuple[str | None, frozenset[Gap]]:
+def budget_gap(res, methods, where: str, study: str | None, points: Collection[str] | None = None
+               ) -> tuple[str | None, frozenset[Gap]]:
     """Why the models a claim compares (``methods``, in the results ``res`` of a page) are not shown
     to be at their plateau (None if they are), and what a profile that tests the claim must have.
     ``study`` names the study whose models they are (None: the main comparison's). A study is judged
     on its own budget check, point by point
     (:func:`uavdc_core.pipeline.studies.budget_checks`): page 03's says only that the main
     comparison's models are at their plateau, not that a model on a tenth of the data or at another
-    context length is."""
+    context length is. ``points``: the points of the check the claim compares (their names in the
+    check); a model off plateau at other points only does not count against it."""
     from ..pipeline.experiments import LABELS
     from ..pipeline.studies import overrides_in
 
@@ -99,9 +101,16 @@ def budget_gap(res, methods, where: str, study: str | None) -> tuple[str | None,
     if not budget:
         return (f"{where} has no budget check at this profile: its models are not shown to be at their plateau",
                 frozenset({Gap.OVERRIDES if study else Gap.PLATEAU}))
-    bad = [LABELS.get(m, m) + (f" (at {', '.join(budget[m]['not_at_plateau'])})"
-                               if budget.get(m, {}).get("not_at_plateau") else "")
-           for m in methods if not budget.get(m, {}).get("at_plateau")]
+    def off(m: str) -> list[str] | None:  # where m is off its plateau (None: not said where)
+        c = budget.get(m, {})
+        if c.get("at_plateau"):
+            return []
+        where_off = c.get("not_at_plateau")
+        if not where_off:
+            return None
+        return [p for p in where_off if points is None or p in points]
+    bad = [LABELS.get(m, m) + (f" (at {', '.join(o)})" if o else "") for m in methods
+           if (o := off(m)) is None or o]
     if bad:
         return f"not at plateau ({where}): {', '.join(bad)}", frozenset({Gap.PLATEAU})
     return None, NO_GAPS
