@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from uavdc_core.sim.evaluation import mean_ci
 from uavdc_core.report.verdicts import (HELD, INCONCLUSIVE, MEASURED, NOT_HELD, NOT_TESTED, VERDICTS, compare, equal,
                                         overlap, verdict)
 
@@ -47,6 +48,20 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     # not ruled out, so equality is not shown.
     theorem1 = rows["DT performs like its behaviour policy (Theorem 1)"]
     assert theorem1.verdict == INCONCLUSIVE and "does not show equality" in theorem1.note
+    # where the page recorded DT against its own dataset seed by seed, the paired interval decides
+    # (review 4, item 17): within +-5 % of the data's return holds, clear of zero beyond it does not
+    for paired, expected in (((0.005, -0.004, 0.001), HELD), ((0.2, 0.21, 0.19), NOT_HELD),
+                             ((0.2, -0.2, 0.01), INCONCLUSIVE)):
+        save_results("03_offline_comparison", "syn", {
+            "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
+            "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)},
+            "above_own_dataset": {"dt": mean_ci(list(paired))}})
+        row = {r.claim: r for r in claims_table("syn")}["DT performs like its behaviour policy (Theorem 1)"]
+        assert row.verdict == expected, (paired, row)
+        assert "paired by seed (each seed's DT against its own dataset)" in row.ours
+    save_results("03_offline_comparison", "syn", {
+        "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
+        "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})
     assert "above: LLM-CRDT" in rows["Learned methods against the random policy"].ours
     # Pages whose results are missing are reported as such, never guessed.
     assert rows["Efficiency rises then falls with height"].verdict == NOT_TESTED

@@ -262,9 +262,22 @@ def theorem1(r: Results) -> Judgement:
     ours = (f"DT {_fmt(m['dt'])} on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} (other "
             f"episodes, flown with the agent's noisy actions); the SAC agent itself on the evaluation episodes, "
             f"deterministic, last checkpoint: {_fmt(m['sac'])}")
+    paired = (r03.above_own_dataset or {}).get("dt")
+    if paired and paired.get("n", 0) > 1:
+        ours += f"; paired by seed (each seed's DT against its own dataset): {_fmt(paired)}"
     gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
+    if paired and paired.get("n", 0) > 1:  # the paired interval decides (review 4, item 17)
+        o = paired_outcome(paired, b["mean"])
+        v = HELD if o == WITHIN else NOT_HELD if o in (1, -1) else INCONCLUSIVE
+        return Judgement(ours, v, {
+            HELD: f"the paired difference lies within ±{100 * EQUAL_MARGIN:.0f} % of the behaviour data's return",
+            NOT_HELD: "the paired difference's interval lies " + ("above" if o == 1 else "below") + " zero, beyond "
+                      f"±{100 * EQUAL_MARGIN:.0f} % of the behaviour data's return",
+            INCONCLUSIVE: "the paired difference's interval contains zero but reaches beyond "
+                          f"±{100 * EQUAL_MARGIN:.0f} % of the behaviour data's return "
+                          f"(±{EQUAL_MARGIN * abs(b['mean']):.3f} MB/J): equal is not shown"}[v], NO_GAPS)
     v = equal(m["dt"], b)
     bound = abs(m["dt"]["mean"] - b["mean"]) + (m["dt"].get("ci95") or float("nan")) + (b.get("ci95") or float("nan"))
     note = {NOT_HELD: "the intervals are disjoint: DT is " + ("above" if m["dt"]["mean"] > b["mean"] else "below")

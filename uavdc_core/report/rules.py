@@ -216,10 +216,11 @@ def verdict_meanings() -> dict[str, str]:
     meanings = {
         HELD: "every comparison the claim makes goes its way: its paired interval lies above zero and not wholly "
               f"within ±{m} of its reference (an “up to” claim: at least one point does, and none goes against it; a "
-              f"claim of equality: the difference's whole interval, both half-widths added, lies within {m} of the "
-              "reference)",
+              f"claim of equality: the paired difference's interval lies within ±{m} of the reference, or, where a "
+              f"page records no per-seed values, the difference with both half-widths added does)",
         NOT_HELD: "at least one comparison goes against the claim: its paired interval lies below zero (a claim of "
-                  "equality: the two intervals are disjoint; a claim of little gain or saturation: the means still "
+                  f"equality: the paired interval excludes zero and reaches beyond ±{m}, or, with no per-seed values, "
+                  "the two intervals are disjoint; a claim of little gain or saturation: the means still "
                   f"move by {m} or more)",
         NO_EFFECT: f"no comparison goes against the claim, but one it needs lies wholly within ±{m} of its reference "
                    "(an “up to” claim: every point does): an effect that small, if any, is not the effect the paper "
