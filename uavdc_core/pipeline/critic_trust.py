@@ -55,6 +55,7 @@ TRUST_VARIANTS: dict[str, dict[str, Any]] = {
     "twin critics, CQL alpha 0.1": {"critic_cql": 0.1, "cql_samples": 4},
     "twin critics, SARSA (the data's next action)": {BOOTSTRAP: DATA},
     "twin critics, SARSA, 4 TD updates a step": {BOOTSTRAP: DATA, "critic_updates": 4},
+    "twin critics (the paper's), twice the steps": {"steps": 6400},
     "twin critics, IQL (expectile 0.7 value, one-step targets)": {BOOTSTRAP: EXPECTILE, EXPECTILE: 0.7},
     "twin critics, IQL (expectile 0.9 value, one-step targets)": {BOOTSTRAP: EXPECTILE, EXPECTILE: 0.9},
 }
