@@ -267,7 +267,7 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
 
 def height_shapes(res: dict) -> str:
     """The height curves' shapes, LLM-CRDT's and the planner's, by their means (paper Fig. 5 (d) claims a peak)."""
-    from .claims import shape_words
+    from .rules import shape_words
     h, planner = res["methods"]["llm_crdt"], {v: p["planner"] for v, p in (res.get("reference") or {}).items()}
     vals = sorted(h, key=float)
     words = [shape_words(vals, [h[v]["mean"] for v in vals], "LLM-CRDT")]

@@ -31,12 +31,12 @@ from .results import (Missing, Results, StaleResults, ContextBackboneResults, Da
 from .study_pages import quality_words, share_words
 from .where_tested import CANDIDATES, budget_gap, not_run, plan_cost, where_tested
 from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO_GAPS, NOT_HELD, NOT_TESTED, VERDICTS,
-                       WITHIN, WORD, ClaimRow, Gap, Judgement, claims_markdown, equal, overlap, paired_outcome, verdict,
+                       WITHIN, WORD, ClaimRow, Gap, Judgement, claims_markdown, equal, overlap, paired_equal, paired_outcome, verdict,
                        verdict_badge)
 
 __all__ = ["claims_table", "VERDICTS", "EQUAL_MARGIN", "verdict_badge", "claims_markdown", "CLAIMS", "Claim", "claim",
            "Results", "Missing", "StaleResults", "judge", "where_tested", "plan_cost", "CANDIDATES", "HELD", "NOT_HELD",
-           "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "ClaimRow", "Judgement", "Gap", "shape_words"]
+           "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "ClaimRow", "Judgement", "Gap"]
 
 _MARGIN_PCT = 100 * EQUAL_MARGIN
 """The margin in % of the reference: a gain beyond it is one the claims count."""
@@ -269,15 +269,7 @@ def theorem1(r: Results) -> Judgement:
     if gap:
         return Judgement.untested(ours, gap, gaps)
     if paired and paired.get("n", 0) > 1:  # the paired interval decides (review 4, item 17)
-        o = paired_outcome(paired, b["mean"])
-        v = HELD if o == WITHIN else NOT_HELD if o in (1, -1) else INCONCLUSIVE
-        return Judgement(ours, v, {
-            HELD: f"the paired difference lies within ±{100 * EQUAL_MARGIN:.0f} % of the behaviour data's return",
-            NOT_HELD: "the paired difference's interval lies " + ("above" if o == 1 else "below") + " zero, beyond "
-                      f"±{100 * EQUAL_MARGIN:.0f} % of the behaviour data's return",
-            INCONCLUSIVE: "the paired difference's interval contains zero but reaches beyond "
-                          f"±{100 * EQUAL_MARGIN:.0f} % of the behaviour data's return "
-                          f"(±{EQUAL_MARGIN * abs(b['mean']):.3f} MB/J): equal is not shown"}[v], NO_GAPS)
+        return Judgement(ours, *paired_equal(paired, b["mean"], "the behaviour data's return"), NO_GAPS)
     v = equal(m["dt"], b)
     bound = abs(m["dt"]["mean"] - b["mean"]) + (m["dt"].get("ci95") or float("nan")) + (b.get("ci95") or float("nan"))
     note = {NOT_HELD: "the intervals are disjoint: DT is " + ("above" if m["dt"]["mean"] > b["mean"] else "below")
@@ -491,17 +483,6 @@ def backbone_depth(r: Results) -> Judgement:
     return Judgement(ours, verdict([bigger]), f"the deepest backbone against the shallowest at K = {k_ref}: {WORD[bigger]}")
 
 
-def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean") -> str:
-    """The shape of a curve over height in words (of the means alone; the verdict reads the intervals)."""
-    peak = int(np.argmax(means))
-    h = [rules.point_words("height", v) for v in vals]
-    if peak == 0:
-        return f"{who} is highest at the lowest height, {h[0]}: it falls from there"
-    if peak == len(vals) - 1:
-        return f"{who} is highest at the greatest height, {h[-1]}: it rises throughout"
-    return f"{who} rises from {h[0]} to its peak at {h[peak]}, then falls to {h[-1]}"
-
-
 @claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
        study=True, grid=grids.height)
 def height(r: Results) -> Judgement:
@@ -513,7 +494,7 @@ def height(r: Results) -> Judgement:
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
     means = [h[v]["mean"] for v in vals]
-    shape = shape_words(vals, means)
+    shape = rules.shape_words(vals, means)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:
         return Judgement.untested(ours, f"{shape}; but {gap}", gaps)

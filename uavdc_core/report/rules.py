@@ -25,7 +25,7 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
                        compare, paired_outcome, verdict_badge)
 from .views import Table
 
-__all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "outcome",
+__all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "outcome",
            "point_gains", "strongest", "sweep_gains", "seeds_words", "below_on_every_seed", "largest", "bounds",
            "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
@@ -302,3 +302,14 @@ def rules_table() -> Table:
     """The claims page's rules, one table (the notebook shows it)."""
     return Table(rules_rows(), caption="How the claims page decides: the interval, the verdicts and the budget check.",
                  name="p09-rules", index="rule or verdict", columns=["meaning"])
+
+
+def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean") -> str:
+    """The shape of a curve over height in words (of the means alone; the verdict reads the intervals)."""
+    peak = int(np.argmax(means))
+    h = [point_words("height", v) for v in vals]
+    if peak == 0:
+        return f"{who} is highest at the lowest height, {h[0]}: it falls from there"
+    if peak == len(vals) - 1:
+        return f"{who} is highest at the greatest height, {h[-1]}: it rises throughout"
+    return f"{who} rises from {h[0]} to its peak at {h[peak]}, then falls to {h[-1]}"

@@ -22,7 +22,7 @@ import numpy as np
 from ..pipeline.experiments import PLATEAU_MARGIN
 
 __all__ = ["VERDICTS", "CLAIM_HEADERS", "HELD", "NOT_HELD", "NO_EFFECT", "INCONCLUSIVE", "NOT_TESTED", "MEASURED", "EQUAL_MARGIN",
-           "WITHIN", "verdict_badge", "overlap", "compare", "sign", "paired_outcome", "verdict", "equal", "WORD",
+           "WITHIN", "verdict_badge", "overlap", "compare", "sign", "paired_outcome", "paired_equal", "verdict", "equal", "WORD",
            "WORD_IT", "Gap", "NO_GAPS", "Judgement", "ClaimRow", "claims_markdown", "CEILING_PREFIX", "CEILING_REF"]
 
 EQUAL_MARGIN = PLATEAU_MARGIN
@@ -86,6 +86,19 @@ def paired_outcome(d: dict, ref: float) -> int:
     if _known(ci) and abs(d["mean"]) + ci < EQUAL_MARGIN * abs(ref):
         return WITHIN
     return sign(d)
+
+
+def paired_equal(d: dict, ref: float, what: str) -> tuple[str, str]:
+    """A claim of equality judged on a paired difference ``d`` against ``ref`` (``what`` names it): held
+    within ±:data:`EQUAL_MARGIN` of it, not held where the interval lies clear of zero beyond that,
+    else inconclusive; the verdict and its note."""
+    o, m = paired_outcome(d, ref), f"±{100 * EQUAL_MARGIN:.0f} % of {what}"
+    if o == WITHIN:
+        return HELD, f"the paired difference lies within {m}"
+    if o in (1, -1):
+        return NOT_HELD, f"the paired difference's interval lies {'above' if o == 1 else 'below'} zero, beyond {m}"
+    return INCONCLUSIVE, (f"the paired difference's interval contains zero but reaches beyond {m} "
+                          f"(±{EQUAL_MARGIN * abs(ref):.3f} MB/J): equal is not shown")
 
 
 def verdict(outcomes: list[int], need: str = "all") -> str:
