@@ -263,12 +263,13 @@ def theorem1(r: Results) -> Judgement:
             f"episodes, flown with the agent's noisy actions); the SAC agent itself on the evaluation episodes, "
             f"deterministic, last checkpoint: {_fmt(m['sac'])}")
     paired = (r03.above_own_dataset or {}).get("dt")
-    if paired and paired.get("n", 0) > 1:
+    paired = paired if paired and paired.get("n", 0) > 1 else None
+    if paired:
         ours += f"; paired by seed (each seed's DT against its own dataset): {_fmt(paired)}"
     gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
-    if paired and paired.get("n", 0) > 1:  # the paired interval decides (review 4, item 17)
+    if paired:  # the paired interval decides (review 4, item 17)
         return Judgement(ours, *paired_equal(paired, b["mean"], "the behaviour data's return"), NO_GAPS)
     v = equal(m["dt"], b)
     bound = abs(m["dt"]["mean"] - b["mean"]) + (m["dt"].get("ci95") or float("nan")) + (b.get("ci95") or float("nan"))
