@@ -39,7 +39,8 @@ def trust_table(c: MainComparison) -> Table | Text:
                   for name, v in t.items()}, index="critics", name="p03-trust",
                  caption="Critic variants trained alone, as Algorithm 2 trains LLM-CRDT's (warm-up, then eq. (24) on "
                          "eq. (23)'s targets, eq. (26)'s soft update), with eq. (23) bootstrapping from the seed's SAC agent "
-                         "instead of the target DT: each learns Q of the agent whose noisy actions fill its data. Each flies "
+                         "instead of the target DT (the SARSA rows from the data's own next action, the IQL rows from "
+                         "one-step targets on an expectile value): each learns Q of the data's policy. Each flies "
                          "the critic-greedy policy around that agent; the column is its return minus the agent's, paired "
                          "by training seed on the validation episodes of the critic-greedy probe above (one seed: no "
                          "interval). ✓: trusted there, its interval above zero. Made by "
