@@ -190,3 +190,31 @@ def test_a_dt_jobs_units_count_its_last_block_at_the_state_tokens_only():
     per_block = cfg.steps * cfg.batch_size * cfg.context_len
     assert cfg.n_layers == 1 and 0 < registry.LAST_BLOCK_SHARE < 1
     assert one == int(per_block * registry.LAST_BLOCK_SHARE) and two == int(per_block * (1 + registry.LAST_BLOCK_SHARE))
+
+
+def test_the_plan_prices_the_evaluations_still_missing(tmp_cache, monkeypatch):
+    """A trained model whose evaluations are not in the cache still costs their seconds: the budget
+    check's episodes cost a cpu model as much as training BC. Each evaluation run records its own
+    CPU seconds per unit, and the plan prices the missing ones with them; a cached one costs nothing."""
+    from uavdc_core import RandomPolicy
+    from uavdc_core.learn import agents
+    from uavdc_core.pipeline import jobgraph
+    from uavdc_core.pipeline import registry as reg
+
+    monkeypatch.setattr(agents, "train_job", lambda method, cfg, inputs, folder: {
+        "wall_s": 0.0, "n_trainable": 1, "n_total": 1, "curve": {}, "log": {}, "info": {}})
+    prof, job = ex.load_profile("smoke"), ex.Job("td3", 0)
+    trained = ex.train(prof, job)
+    tmp_cache.joinpath(jobgraph.EVAL_RATES_FILE).write_text(json.dumps(
+        {"method": "td3", "cpu_family": provenance.cpu_family(), "units": 10, "cpu_s": 10.0, "seconds_per_unit": 1.0}) + "\n")
+    node = jobgraph.graph([(prof, job)], checkpoints=("last", "half"))[ex.job_key(prof, job)]
+    n_eval, n_check = len(reg.episode_seeds(prof, job)), len(reg.episode_seeds(prof, job, "check"))
+    assert node.trained and not node.cached
+    assert node.seconds == pytest.approx((n_eval + 2 * n_check) * prof.system.horizon)  # 1 s a unit, no training
+
+    monkeypatch.setattr(ex, "load_policy", lambda t, checkpoint="last": RandomPolicy(ex.make_env(prof.system).action_space))
+    ex.evaluate_job(prof, trained)
+    row = json.loads(tmp_cache.joinpath(jobgraph.EVAL_RATES_FILE).read_text().splitlines()[-1])
+    assert row["method"] == "td3" and row["units"] == n_eval * prof.system.horizon and row["cpu_s"] > 0
+    node = jobgraph.graph([(prof, job)], checkpoints=("last", "half"))[ex.job_key(prof, job)]
+    assert node.seconds == pytest.approx(2 * n_check * prof.system.horizon * jobgraph.eval_rates()["td3"])

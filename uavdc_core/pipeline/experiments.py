@@ -31,8 +31,9 @@ from . import jobgraph
 from .jobgraph import default_workers  # noqa: F401  (named here too)
 from .registry import (BASELINES, CHECKPOINTS, DECISION_TRANSFORMERS, DT_FAMILY, FP32_SECONDS_PER_UNIT, LABELS,  # noqa: F401
                        LEARNERS, METHODS, ONLINE, Evals, Job, Learner, Task, budget_units, builtin_rate, dataset_seed,
-                       episode_seeds, eval_config, eval_keys, eval_pairs, is_cached, job_code, job_config, job_key,
-                       learning_curve_seeds, tasks)
+                       episode_seeds, eval_config, eval_keys, eval_pairs, eval_units, is_cached, job_code, job_config,
+                       job_key, learning_curve_seeds, tasks)
+from .rates import record_eval_rate
 from ..sim.evaluation import curve_fn, evaluate, fixed_threads, make_env, mean_ci
 from ..profiles import Profile, load_profile
 
@@ -159,7 +160,12 @@ def evaluate_job(profile: str | Profile, trained: Trained, scheduler: str = "opt
     def compute():
         env = make_env(profile.system, layout_seed=ev.layout_seed, scheduler=scheduler)
         with fixed_threads(ev.torch_threads):
-            return evaluate(load_policy(trained, checkpoint), env, config["seeds"])
+            cpu = time.process_time()
+            returns = evaluate(load_policy(trained, checkpoint), env, config["seeds"])
+        # the plan prices evaluations too (a budget check costs a model at cpu as much as training BC)
+        record_eval_rate(trained.job.method, eval_units(profile, trained.job, len(config["seeds"])),
+                         time.process_time() - cpu)
+        return returns
 
     return cache.cached_value("eval", config, compute, job_code(trained.job))
 

@@ -10,8 +10,9 @@ comparison's is the same node), with
   dataset is cached);
 * ``cached``: whether the model, every evaluation it needs and every dataset it collects are in
   the cache;
-* ``seconds``: its estimated training time on one core, from the seconds per unit of budget
-  that earlier runs recorded (:func:`rates`; the constants of :mod:`registry` before any).
+* ``seconds``: its estimated time on one core, training and the evaluations still missing, from
+  the seconds per unit that earlier runs and evaluations recorded (:func:`rates`, :func:`eval_rates`;
+  the constants of :mod:`registry` before any).
 
 Two executors compute the missing nodes: ``local`` (a process pool of this machine, the default,
 what ``make book`` runs) and ``ray`` (a Ray cluster: each node one task with its resource
@@ -37,7 +38,8 @@ from typing import Any, Callable, Iterable
 from .. import cache
 from . import registry as reg
 from ..profiles import Profile, load_profile
-from .rates import RATE_SCALE, RATES_FILE, median_rate, rate_rows, rates, record_rate  # noqa: F401  (named here too)
+from .rates import (RATE_SCALE, RATES_FILE, EVAL_RATES_FILE, eval_rates, median_rate, rate_rows, rates,  # noqa: F401
+                    record_rate)  # (named here too)
 
 __all__ = ["Node", "graph", "plan", "format_plan", "run", "rates", "RATE_SCALE", "EXECUTORS", "referenced_keys", "numbers",
            "wall_estimate", "duration_words", "estimate_line", "default_workers", "Work", "RATES_FILE", "record_rate", "run_order"]
@@ -68,7 +70,8 @@ class Node:
     trained: bool = False
     """Whether the model is (its evaluations may still be missing: they cost no training)."""
     seconds: float = 0.0
-    """Estimated training seconds still to spend (0 once it is trained)."""
+    """Estimated seconds still to spend on one core: its training (none once it is trained) and its
+    evaluations not yet in the cache."""
 
     @property
     def method(self) -> str:
@@ -116,11 +119,11 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
             agent = add(profile, reg.Job(job.dataset, seed), ("optimal",), ("last",))
             agent.collects.setdefault(node.dataset, profile)
             node.deps.add(agent.key)
-    measured = rate_rows(None, None)
+    measured, measured_eval = rate_rows(None, None), eval_rates()
     for node in nodes.values():
         node.cached = node.is_cached()
         node.trained = node.cached or cache.lookup_key(node.key) is not None
-        node.seconds = 0.0 if node.trained else _seconds(node, measured)
+        node.seconds = (0.0 if node.trained else _seconds(node, measured)) + _eval_seconds(node, measured_eval)
     for node in nodes.values():  # a cached dataset is all an offline job needs of its agent
         if node.dataset is not None and cache.lookup_key(node.dataset) is not None:
             node.deps = set()
@@ -134,6 +137,18 @@ def _seconds(node: Node, measured: dict[str, list[tuple[float | None, float, boo
     units = reg.budget_units(node.profile, node.job)
     rate = median_rate(measured.get(node.method, []), units) or reg.builtin_rate(node.profile, node.job)
     return rate * units
+
+
+def _eval_seconds(node: Node, measured: dict[str, float]) -> float:
+    """The seconds of a node's evaluations not yet in the cache: their units (:func:`~.registry.eval_units`)
+    at the rate measured here (:func:`~.rates.eval_rates`), else the built-in one."""
+    rate = measured.get(node.method) or reg.SECONDS_PER_EVAL_UNIT[node.method]
+    missing: dict[str, int] = {}  # by key: two episode sets may be one entry (a profile without check_episodes)
+    for ev in node.evals:
+        key = reg.eval_keys(node.profile, node.job, node.key, [ev])[0]
+        if key not in missing and cache.lookup_key(key) is None:
+            missing[key] = reg.eval_units(node.profile, node.job, len(reg.episode_seeds(node.profile, node.job, ev[2])))
+    return rate * sum(missing.values())
 
 
 # -- the plan ------------------------------------------------------------------------------------
@@ -212,13 +227,15 @@ def duration_words(seconds: float) -> str:
 
 
 def estimate_line(todo: list[Node], workers: int, executor: str = "local") -> str:
-    """What a run will cost, said before it starts: core-hours, wall time at ``workers``, and the
-    CPU family and rates it assumes."""
+    """What a run will cost, said before it starts: core-hours (training and evaluations), wall time
+    at ``workers``, and the CPU family and rates it assumes."""
     from .. import provenance
     core_s = sum(n.seconds for n in todo)
-    measured = rates()
+    measured, measured_eval = rates(), eval_rates()
     source = (f"rates measured on this family ({len(measured)} of {len(reg.METHODS)} methods)" if measured
               else "built-in rates")
+    source += (f", evaluations' for {len(measured_eval)} of {len(reg.METHODS)}" if measured_eval
+               else ", built-in evaluation rates")
     wall = f", about {duration_words(wall_estimate(todo, workers))} on {workers} workers" if executor == "local" else ""
     return (f"[jobs] {len(todo)} jobs to run: {core_s / 3600:.2f} core-hours{wall} "
             f"(CPU family {provenance.cpu_family()}; {source})")

@@ -1,6 +1,7 @@
-"""How fast this machine trains: the seconds per unit of budget that each job measured, by method and
-CPU family (``$UAVDC_CACHE/.rates.jsonl``), which the plan (:mod:`.jobgraph`) prices jobs with
-before the built-in rates (:data:`~.registry.SECONDS_PER_UNIT`)."""
+"""How fast this machine trains and evaluates: the seconds per unit of budget that each job measured,
+by method and CPU family (``$UAVDC_CACHE/.rates.jsonl``), and the seconds per unit of each evaluation
+(``.eval_rates.jsonl``), which the plan (:mod:`.jobgraph`) prices jobs with before the built-in rates
+(:data:`~.registry.SECONDS_PER_UNIT`, :data:`~.registry.SECONDS_PER_EVAL_UNIT`)."""
 from __future__ import annotations
 
 RESULT_NEUTRAL = True  # prices jobs; decides no result (see cache.code_version)
@@ -12,9 +13,14 @@ from pathlib import Path
 from .. import cache
 from . import registry as reg
 
-__all__ = ["RATES_FILE", "RATE_SCALE", "rate_rows", "median_rate", "rates", "record_rate"]
+__all__ = ["RATES_FILE", "EVAL_RATES_FILE", "RATE_SCALE", "rate_rows", "median_rate", "rates", "record_rate",
+           "eval_rates", "record_eval_rate"]
 
 RATES_FILE = ".rates.jsonl"
+EVAL_RATES_FILE = ".eval_rates.jsonl"
+"""Per-evaluation measured seconds per unit (:func:`~.registry.eval_units`), appended by the process
+that ran it: the budget check's 2 x 200 episodes cost a model at cpu about 100 CPU s, as much as
+training BC or SAC-N, and a sixth of training DT (AVX2)."""
 RATE_SCALE = 10
 """A measured rate applies to a job of at most this many times the budget units it was measured on:
 a much smaller run is dominated by its fixed costs (building the model, compiling it, the first
@@ -22,12 +28,14 @@ evaluations), and its seconds per unit would overstate a large job's (a smoke bu
 cpu book at 2-3 times the hours its own runs take)."""
 
 
-def rate_rows(root: Path | None, family: str | None) -> dict[str, list[tuple[float | None, float, bool]]]:
-    """The cache's measured runs on CPUs of ``family`` (default: this machine's), by method: (budget
-    units or None where the row predates them, seconds per unit, whether timed in CPU seconds)."""
+def rate_rows(root: Path | None, family: str | None,
+              file: str = RATES_FILE) -> dict[str, list[tuple[float | None, float, bool]]]:
+    """The cache's measured runs (``file``: trainings, or :data:`EVAL_RATES_FILE`'s evaluations) on CPUs
+    of ``family`` (default: this machine's), by method: (units or None where the row predates them,
+    seconds per unit, whether timed in CPU seconds)."""
     from .. import provenance
     family = provenance.cpu_family() if family is None else family
-    path = (cache.cache_root() if root is None else root) / RATES_FILE
+    path = (cache.cache_root() if root is None else root) / file
     rows: dict[str, list[tuple[float | None, float, bool]]] = {}
     if path.is_file():
         for line in path.read_text().splitlines():
@@ -78,4 +86,21 @@ def record_rate(node) -> None:
     else:
         row["seconds_per_unit"] = row["wall_s"] / units
     with open(cache.cache_root() / RATES_FILE, "a") as f:  # one short line: an atomic append
+        f.write(json.dumps(row) + "\n")
+
+
+def eval_rates(root: Path | None = None, family: str | None = None) -> dict[str, float]:
+    """Median measured evaluation seconds per unit (:func:`~.registry.eval_units`), by method, on CPUs
+    of ``family`` (default: this machine's); methods never evaluated there are missing."""
+    out = {m: median_rate(rows, None) for m, rows in rate_rows(root, family, EVAL_RATES_FILE).items()}
+    return {m: r for m, r in out.items() if r is not None}
+
+
+def record_eval_rate(method: str, units: int, cpu_s: float) -> None:
+    """Append one evaluation's measured seconds per unit: the CPU seconds of the process that ran it."""
+    from .. import provenance
+    row = {"method": method, "cpu_family": provenance.cpu_family(), "units": int(units), "cpu_s": float(cpu_s),
+           "seconds_per_unit": float(cpu_s) / max(1, int(units))}
+    cache.cache_root().mkdir(parents=True, exist_ok=True)  # the evaluation's own entry is installed after this
+    with open(cache.cache_root() / EVAL_RATES_FILE, "a") as f:  # one short line: an atomic append
         f.write(json.dumps(row) + "\n")

@@ -19,7 +19,7 @@ __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", 
            "AGENTS", "MLP_BASELINES", "DECISION_TRANSFORMERS", "Learner", "Job", "dataset_seed", "job_key", "job_config",
            "job_code", "learning_curve_seeds", "Task", "tasks", "Evals", "EPISODE_SETS", "episode_seeds", "eval_pairs",
            "eval_config", "eval_keys", "is_cached", "SECONDS_PER_UNIT", "FP32_SECONDS_PER_UNIT", "LAST_BLOCK_SHARE", "builtin_rate",
-           "budget_units"]
+           "budget_units", "SECONDS_PER_EVAL_UNIT", "eval_units"]
 
 
 @dataclass(frozen=True)
@@ -230,7 +230,7 @@ def is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints
 
 SECONDS_PER_UNIT = {"sac": 4.4e-3, "td3": 2.75e-3, "bc": 4.1e-3, "td3_bc": 1.23e-2, "sac_n": 2.6e-2,
                     "dt": 2.4e-4, "llm_dt": 1.38e-4, "llm_crdt": 3.7e-4}
-"""Training seconds per unit of budget on one core (evaluations excluded), until this machine has
+"""Training seconds per unit of budget on one core (evaluations: :data:`SECONDS_PER_EVAL_UNIT`), until this machine has
 measured its own (:func:`uavdc_core.pipeline.jobgraph.rates`): the plan and the order of jobs depend
 on them, no result does. Units: environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and
 steps x batch x K x blocks (the decision transformers, in bf16 on AMX, compiled; the last block counts
@@ -273,3 +273,24 @@ def budget_units(profile: Profile, job: Job) -> int:
     if learner.family is DECISION_TRANSFORMERS:
         return int(cfg.steps * cfg.batch_size * cfg.context_len * ((cfg.n_layers or 30) - 1 + LAST_BLOCK_SHARE))
     return int(cfg.steps)
+
+
+SECONDS_PER_EVAL_UNIT = {"sac": 4.8e-4, "td3": 3.3e-4, "bc": 4.9e-4, "td3_bc": 3.0e-4, "sac_n": 4.7e-4,
+                         "dt": 5.5e-4, "llm_dt": 5.7e-4, "llm_crdt": 6.0e-4}
+"""Evaluation seconds per unit (:func:`eval_units`) on one core, until this machine has measured its
+own (:func:`uavdc_core.pipeline.rates.eval_rates`). Measured: 40 validation episodes of each method's
+main-comparison model at cpu (Table I, 500 slots an episode), process CPU seconds, 1 thread, beside a
+2-worker build (AVX2, AMD EPYC, fp32; the decision transformers keep their keys between slots). The
+simulator and the per-episode policy calls of the MLP policies cost about as much as a decision
+transformer's batched step: an evaluation episode costs 0.15-0.30 s whatever the method."""
+
+
+def eval_units(profile: Profile, job: Job, episodes: int) -> int:
+    """An evaluation's size in the units of :data:`SECONDS_PER_EVAL_UNIT`: episodes x slots, times
+    the backbone's blocks for a decision transformer (with more than one block each slot is a full
+    pass over the context)."""
+    learner = LEARNERS[job.method]
+    blocks = 1
+    if learner.family is DECISION_TRANSFORMERS:
+        blocks = max(1, learner.config(profile, job).n_layers or 30)
+    return int(episodes * profile.system.horizon * blocks)
