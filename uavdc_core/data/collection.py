@@ -48,9 +48,11 @@ def collection_seeds(profile, cfg: DatasetConfig, seed: int) -> list[int]:
     return seeds
 
 
-def dataset_id(profile, algo: str, seed: int = 0) -> str:
-    """The Minari id of a profile's dataset, ``uavdc/<algo>-<profile>-s<seed>-v0``."""
-    return f"uavdc/{algo}-{profile.name}-s{int(seed)}-v0"
+def dataset_id(algo: str, seed: int, entry_name: str) -> str:
+    """The Minari id of a dataset, ``uavdc/<algo>-s<seed>-<content>-v0``: ``content`` is the start of
+    its cache key's hash, so the id names what the data is (the system, the agent, the collection),
+    not which profile asked first; two profiles that collect the same data share one entry."""
+    return f"uavdc/{algo}-s{int(seed)}-{entry_name.rsplit('-', 1)[-1][:10]}-v0"
 
 
 COLLECTION_MODES = ("deterministic", "sample", "gaussian")

@@ -47,7 +47,7 @@ def to_minari(dataset: OfflineDataset, dataset_id: str, root: str | os.PathLike,
               layout_seed: int, algorithm_name: str | None = None, description: str | None = None):
     """Write every episode of ``dataset`` (all of them, not just a view's) as a Minari dataset.
 
-    :param dataset_id: the Minari id, e.g. ``uavdc/sac-cpu-s0-v0``.
+    :param dataset_id: the Minari id, e.g. ``uavdc/sac-s0-1f0c2a9b3d-v0`` (:func:`~uavdc_core.data.collection.dataset_id`).
     :param root: Minari datasets root (``MINARI_DATASETS_PATH`` for readers).
     :param system: ``SystemConfig.to_dict()`` of the environment (enters the env spec).
     :return: the :class:`minari.MinariDataset`.

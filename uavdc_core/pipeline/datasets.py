@@ -24,7 +24,7 @@ def _key_config(profile, algo: str, seed: int) -> dict[str, Any]:
     from ..learn.agents import behaviour_key
     return {"system": profile.system.to_dict(), "layout_seed": profile.evaluation.layout_seed,
             "dataset": profile.section("dataset", DatasetConfig).to_dict(), "algo": algo, "seed": int(seed),
-            "behaviour_key": behaviour_key(profile, algo, seed), "dataset_id": dataset_id(profile, algo, seed)}
+            "behaviour_key": behaviour_key(profile, algo, seed)}  # no profile name: another profile reuses the data
 
 
 def _checked_algo(algo: str) -> str:
@@ -68,9 +68,9 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
     seeds = collection_seeds(profile, cfg, int(seed))
     system = profile.system.to_dict()
     layout = profile.evaluation.layout_seed
-    did = dataset_id(profile, algo, seed)
     key_config = _key_config(profile, algo, seed)
     entry_name = _entry_name(algo, key_config)
+    did = dataset_id(algo, seed, entry_name)
 
     def build(folder: Path) -> None:
         agent = train_behaviour(profile, algo, seed, checkpoint="selected")
@@ -84,7 +84,7 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
                                rng_seed=cfg.seed_base + int(seed), batch_envs=cfg.batch_envs, progress=progress)
         data = OfflineDataset.from_episodes(episodes)
         data.metadata.update({
-            "profile": profile.name, "system": system, "layout_seed": layout, "dataset": cfg.to_dict(),
+            "system": system, "layout_seed": layout, "dataset": cfg.to_dict(),
             "collection_mode": mode, "episode_seeds": [e["seed"] for e in episodes],
             "behaviour": {"algo": algo, "seed": int(seed), "config": agent.config.to_dict(),
                           "total_timesteps": agent.config.total_timesteps,
@@ -95,7 +95,7 @@ def collect_dataset(profile, algo: str, seed: int = 0, progress: bool = True) ->
         })
         to_minari(data, did, folder / "minari", system, layout, algorithm_name=f"{agent.config.backend}-{algo}",
                   description=f"{cfg.n_trajectories} episodes of a {algo.upper()} behaviour agent on the "
-                              f"UAV data-collection env (profile {profile.name})")
+                              "UAV data-collection env (its system is in the metadata)")
         (folder / "dataset.json").write_text(json.dumps({"dataset_id": did, "metadata": data.metadata},
                                                         indent=1))
 

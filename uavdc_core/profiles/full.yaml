@@ -5,7 +5,8 @@
 # not build it (README, "More than one machine").
 system: {}
 evaluation:
-  episodes: 10
+  episodes: 5           # as at cpu: a job of both profiles is one cache entry (the behaviour agents' keys hold the
+                        # evaluation seeds), so full reuses every cpu job; the intervals are over training seeds
   train_seeds: [0, 1, 2, 3, 4]
   check_episodes: 200   # the budget check's own episodes (validation episodes of each training seed), as at cpu
 baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines)
