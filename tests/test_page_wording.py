@@ -143,7 +143,10 @@ def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch
         "datasets": {"SAC": {"mean return (MB/J)": 0.234}}})
     text = book.page_found("02_behaviour_policies", "syn", {"rows": []}, forest=[])
     assert text.startswith(f"## {book.FOUND_HEADING}")
-    assert "above the random policy's mean (0.165): SAC 0.270 ± 0.100; below it: TD3 0.092 ± 0.100" in text
+    assert "by the means alone, above the random policy's 0.165: SAC 0.270 ± 0.100; below it: TD3 0.092 ± 0.100" in text
+    # review 4, item 31: both lists are hedged, by the intervals the claims page reads
+    assert "above it: none; below it: none; overlapping it: TD3, SAC" in text
+    assert "no method of this page is shown to fly better than at random, nor worse" in text
     assert "the seed-0 SAC agent's dataset, whose episodes return 0.234 MB/J on average" in text  # review 3: one seed's
     rows = [{"page": "03_offline_comparison", "claim": "A", "verdict": "held"},
             {"page": "05_dataset_quality", "claim": "B", "verdict": "inconclusive"},
@@ -161,10 +164,29 @@ def test_page_05_says_when_the_dt_family_is_not_in_the_papers_order():
     res = {"quality": {"sac": {"dt": _summary(0.09), "llm_dt": _summary(0.22), "llm_crdt": _summary(0.25)},
                        "td3": {"dt": _summary(0.21), "llm_dt": _summary(0.20), "llm_crdt": _summary(0.19)}}}
     words = order_words(res)
-    assert "on the SAC data LLM-CRDT 0.250 > LLM-DT 0.220 > DT 0.090 (the paper's order)" in words
-    assert ("on the TD3 data DT 0.210 > LLM-DT 0.200 > LLM-CRDT 0.190 (not the paper's LLM-CRDT > LLM-DT > DT; the "
-            "intervals of DT and LLM-DT, LLM-DT and LLM-CRDT overlap)") in words  # review 3: ties said
+    assert "on the SAC data LLM-CRDT 0.250 > LLM-DT 0.220 > DT 0.090 (the paper's order;" in words
+    assert "on the TD3 data DT 0.210 > LLM-DT 0.200 > LLM-CRDT 0.190 (not the paper's LLM-CRDT > LLM-DT > DT;" in words
     assert order_words({"quality": {}}) == ""
+
+
+def test_page_05_decides_each_step_of_an_order_on_its_paired_difference():
+    """Review 4, item 15: page 05 ranked by whether the methods' own intervals overlap, against the
+    book's rule; each step "a > b" now reads the paired difference a − b of Table p05-paired."""
+    from uavdc_core.report.study_pages import order_words
+
+    fam = {"dt": _summary(0.214), "llm_dt": _summary(0.199), "llm_crdt": _summary(0.193)}
+    paired = {"llm_crdt-llm_dt": {"mean": -0.005, "ci95": 0.063}, "llm_crdt-dt": {"mean": -0.020, "ci95": 0.010},
+              "llm_dt-dt": {"mean": -0.015, "ci95": 0.111}}
+    words = order_words({"quality": {"td3": fam}, "paired": {"quality": {"td3": paired}}})
+    assert "DT − LLM-DT paired +0.015 ± 0.111, undecided" in words      # the sign turned for the step's way
+    assert "LLM-DT − LLM-CRDT paired +0.005 ± 0.063, undecided" in words
+    assert "overlap" not in words and "{numref}`tbl-p05-paired`" in words
+    paired["llm_dt-dt"] = {"mean": -0.015, "ci95": 0.005}              # now clear of zero: the step is shown
+    assert "DT − LLM-DT paired +0.015 ± 0.005, above" in order_words(
+        {"quality": {"td3": fam}, "paired": {"quality": {"td3": paired}}})
+    paired["llm_dt-dt"] = {"mean": -0.001, "ci95": 0.002}              # inside ±5 % of LLM-DT's mean: level
+    assert "within ±5 % of LLM-DT's mean: level" in order_words(
+        {"quality": {"td3": fam}, "paired": {"quality": {"td3": paired}}})
 
 
 def test_page_05_checks_its_premise_that_the_td3_dataset_is_the_weaker():
@@ -180,3 +202,148 @@ def test_page_05_checks_its_premise_that_the_td3_dataset_is_the_weaker():
     assert "On every seed the TD3 dataset is the weaker" in p05.premise_text(d).markdown
     d.__dict__["dataset_returns"] = {"sac": {0: 0.1, 1: 0.1}, "td3": {0: 0.186, 1: 0.20}}
     assert "premise does not hold" in p05.premise_text(d).markdown
+
+
+def test_a_sweeps_budget_check_names_its_points_with_their_units(monkeypatch):
+    """The sweep rows' budget notes said "LLM-CRDT (at 0.8, 1.0)": the sweep's check names a point as
+    the claims do ("ω_max = 0.8 rad"), its table row as the page's other tables ("$\\omega_{\\max}$ = 0.8 rad")."""
+    from uavdc_core.pipeline import studies
+    from uavdc_core.report import pages, study_pages
+    from uavdc_core.report.where_tested import budget_gap
+
+    monkeypatch.setattr(studies, "checked", lambda prof, study: True)
+    monkeypatch.setattr(studies, "sweep_points", lambda prof, sweep, values: {v: None for v in values})
+    monkeypatch.setattr(studies, "budget_checks", lambda points, results, label=str: {
+        "points": {label(k): {"llm_crdt": {}} for k in points},
+        "methods": {"llm_crdt": {"at_plateau": False, "not_at_plateau": [label(k) for k in points]}}})
+    s = study_pages.SystemSettings(load_profile("smoke"), "omega_max", [0.8, 1.0])
+    s.__dict__["results"] = {}
+    assert list(s.check["points"]) == ["ω_max = 0.8 rad", "ω_max = 1.0 rad"]
+    res = SimpleNamespace(budget_check=s.check["methods"], profile_sections=None)   # what budget_gap reads
+    note, _ = budget_gap(res, ["llm_crdt"], "the azimuth sweep", "sweeps")
+    assert note.endswith("LLM-CRDT (at ω_max = 0.8 rad, ω_max = 1.0 rad)"), note
+    check = {"points": {k: {"dt": {"half": 0.1, "full": 0.1, "change": 0.0, "change_ci95": 0.1, "margin": 0.005,
+                                   "status": "undetermined"}} for k in s.check["points"]},
+             "methods": {"dt": {"at_plateau": False, "not_at_plateau": ["ω_max = 0.8 rad"]}}}
+    point = {s.check_label(v): s.point(v) for v in s.values}
+    table = pages.budget_view(check, {}, "x", point=lambda k: point.get(k, k))
+    assert "$\\omega_{\\max}$ = 0.8 rad · DT" in table.rows
+    assert "DT at $\\omega_{\\max}$ = 0.8 rad;" in table.caption
+
+
+def _plateau(change: float, ci: float, margin: float, per: list[float], status: str = "undetermined") -> dict:
+    return {"change": change, "change_ci95": ci, "margin": margin, "per_seed_change": per, "status": status}
+
+
+def test_an_undetermined_budget_check_says_why_seeds_or_budget_would_decide_it():
+    """Review 4, item 28: "lies close to the margin ... so no interval fits between them: a larger
+    budget" left the reader to guess; the words say where the mean change lies against the margin,
+    how narrow an interval a plateau needs, and so why a larger budget (or more seeds) decides it."""
+    from uavdc_core.report.pages import decide_words
+
+    near = decide_words(_plateau(0.00922, 0.202, 0.0113, [0.025, -0.0066]))
+    assert "lies inside the margin (±0.0113) but only 0.0021 from its edge" in near
+    assert "a plateau needs an interval narrower than ±0.0021 (now ±0.202)" in near
+    assert "A larger budget is the cheaper test" in near and "between them" not in near
+    rise = decide_words(_plateau(0.075, 0.100, 0.013, [0.07, 0.08]))
+    assert rise.startswith("the mean change (+0.075) is already beyond the margin (±0.013): a larger budget")
+    fall = decide_words(_plateau(-0.127, 0.564, 0.004, [-0.1, -0.15]))
+    assert "is a fall beyond the margin (±0.004)" in fall and fall.endswith("from the seeds' spread")
+    spread = decide_words(_plateau(0.0013, 0.124, 0.0031, [0.0111, -0.0085]))
+    assert spread.startswith("the seeds' changes (+0.0111, −0.0085) disagree so much") and "seeds" in spread
+    few = decide_words(_plateau(0.0, 0.02, 0.01, [0.004, -0.004]))
+    assert few.startswith("about ") and "training seeds would narrow the interval (now ±0.02)" in few
+    crdt = {**_plateau(0.0, 0.0, 0.01, [0.0, 0.0], "critic undetermined"), "efficiency_status": "at plateau",
+            "critic": _plateau(0.0013, 0.124, 0.0031, [0.0111, -0.0085])}
+    assert decide_words(crdt).startswith("critics (their mean Q): the seeds' changes")
+    assert decide_words(_plateau(0.0, 0.001, 0.01, [0.0, 0.0], "at plateau")) == "–"
+
+
+def test_two_methods_whose_means_print_alike_by_chance_are_said_to_be_a_coincidence(smoke):
+    """Review 4, item 21: TD3 and DT both read 0.092 MB/J (19.2 % of the ceiling), a coincidence
+    at the 5th decimal that a reader takes for a copy bug; the page says so, only when it happens."""
+    from uavdc_core.report import audit, pages
+
+    td3 = {"mean": 0.0922146, "ci95": 0.68, "values": [0.146, 0.0383]}
+    dt = {"mean": 0.0922232, "ci95": 0.17, "values": [0.1057, 0.0788]}
+    crdt = {"mean": 0.2495, "ci95": 1.38, "values": [0.1408, 0.3583]}
+    llm_dt = {"mean": 0.2495, "ci95": 1.38, "values": [0.1406, 0.3583]}   # the same model nearly: seeds agree
+    summary = {"td3": td3, "dt": dt, "llm_dt": llm_dt, "llm_crdt": crdt}
+    assert pages.same_means(summary) == [("td3", "dt", 5)]
+    words = pages.same_means_words(summary)
+    assert words.startswith("TD3 and DT show the same mean, 0.092 MB/J, though they are different models")
+    assert "part only at the 5th decimal (0.09221 against 0.09222)" in words and "coincidence" in words
+    assert pages.same_means_words({"td3": td3, "dt": {**dt, "mean": 0.0931}}) == ""
+    c = SimpleNamespace(summary={"td3": td3, "dt": dt})
+    assert "coincidence" in offline_comparison.same_means_text(c).markdown
+    assert offline_comparison.same_means_text(SimpleNamespace(summary={"td3": td3})) is None
+    r03 = SimpleNamespace(upper_bound=0.48, methods={"td3": td3, "dt": dt, "llm_crdt": crdt}, critic_trust=None,
+                          reference={"planner": {"mean": 0.41, "ci95": 0.1}, "random": {"mean": 0.165, "ci95": 0.1}})
+    notes = {r.claim: r.note for r in audit.context_rows(r03)}
+    assert notes["TD3: share of the efficiency ceiling"].startswith("the same share as DT by chance")
+
+
+def test_page_01_and_page_08_say_what_their_own_measurements_mean():
+    """Review 4, item 29: page 01's closing section restated Remark 1's row (calling itself "page
+    01") and left its reference policies and ceilings unread; page 08's restated its two rows."""
+    from uavdc_core.report import backbone_pages, book, system_model_page
+
+    r01 = {"reference": {"random": {"mean": 0.165}, "planner": {"mean": 0.41}}, "upper_bound": 0.48,
+           "table1_ceiling": {"mean": 2.354}, "lp_hungarian_max_gap": 0.0,
+           "allocator_check": {"100x10": {"lp_ms": 96.5, "hungarian_ms": 0.068}, "5x10": {"lp_ms": 5.2, "hungarian_ms": 0.08}}}
+    words = system_model_page.found_words(r01, load_profile("smoke").system)
+    assert "between the full-knowledge planner's 0.410 MB/J (85.4 % of the ceiling) and the ceiling's 0.480" in words
+    assert "flying at random reaches 0.165 (34.4 %)" in words
+    assert "2.354 MB/J, is 4.9 times this build's" in words and "which alone gives 5.0 times" in words
+    assert "costs 65 to 1419 times the Hungarian algorithm's time" in words
+    assert "Table I's ceiling" not in system_model_page.found_words(r01, load_profile("paper").system)
+    r08 = {"smollm2": [{"layers": n, "context_len": k, "mean": m} for n, k, m in
+                       ((1, 3, 0.167), (1, 5, 0.250), (2, 3, 0.231), (2, 5, 0.273))]}
+    words = backbone_pages.context_found(r08)
+    assert "with SmolLM2, 1 layer, from 0.167 at K = 3 to 0.250 at K = 5 (+49.7 %)" in words
+    assert "every depth improves with the longer context" in words and "the deeper is the higher at every K" in words
+    r08["smollm2"][1]["mean"] = 0.1
+    assert "the depths disagree" in backbone_pages.context_found(r08)
+    rows = [{"page": "01_system_model", "claim": "Remark 1", "verdict": "held", "paper": "equal",
+             "ours": "agree to the last bit, over page 01's random instances"}]
+    text = book.page_found("01_system_model", "smoke", {"rows": rows}, forest=[])
+    assert "over this page's random instances" in text and "page 01's" not in text
+
+
+def test_the_figures_axes_say_what_the_papers_mb_is(smoke):
+    """Review 4, item 30: "MB" reads as a megabyte to a wireless reader; the axes write the book's
+    reading (10^6 bits: Mbit), every page's banner says it once, and the landing page says what
+    the paper's "maximum azimuth angle" is."""
+    from pathlib import Path
+
+    from uavdc_core.report import book, pages
+
+    assert plotting.data_unit(1e6) == "Mbit" and plotting.data_unit(8e6) == "MByte" and plotting.data_unit(1e3) == "MB"
+    assert plotting.EFFICIENCY == "energy efficiency (Mbit/J)" and "(Mbit)" in plotting.SWEEP_AXIS["d_max"]
+    fig, (a1, a2) = plt.subplots(1, 2)
+    plotting.plot_channel(a1, a2, smoke.system)
+    assert a2.get_ylabel() == "rate on one RB (Mbit/s)"
+    plt.close(fig)
+    words = pages.data_unit_words(smoke.system)
+    assert words.startswith("Data are in the paper's unit, MB, read here as 1,000,000 bits (a megabit, not a megabyte")
+    assert words.endswith("the figures' axes Mbit.")
+    root = Path(__file__).resolve().parents[1]
+    template = (root / book.INTRO_TEMPLATE).read_text()
+    assert "half-angle of the UAV's coverage cone from the vertical" in template and "{{data_unit}}" in template
+
+
+def test_the_two_sac_n_figures_point_to_each_other(smoke):
+    """Review 4, item 24: the same SAC-N models are drawn on page 02 and page 03 with other panels
+    and axes; each figure names the other."""
+    import json
+    from pathlib import Path
+
+    keys = ("sac_n/alpha", "sac_n/entropy", "q/mean", "q/policy", "q/std")
+    log = {"step": list(range(20)), **{k: [1.0 + 0.01 * i for i in range(20)] for k in keys}}
+    c = SimpleNamespace(records={"sac_n": [{"log": log}]}, target_entropy=-3.0)
+    fig = offline_comparison.sac_n_figure(c)
+    assert "{numref}`fig-p02-sacn`" in fig.caption
+    plt.close(fig.fig)
+    nb = json.loads((Path(__file__).resolve().parents[1] / "notebooks" / "02_behaviour_policies.ipynb").read_text())
+    cell = next("".join(x["source"]) for x in nb["cells"] if '"p02-sacn"' in "".join(x["source"]))
+    assert "{numref}`fig-p03-sac-n`" in cell

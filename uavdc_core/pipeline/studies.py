@@ -162,7 +162,10 @@ def budget_checks(points: Points, results: dict[Any, dict[str, list[dict]]],
     """A study's own budget check (page 03's, point by point): at each point, each method's
     :func:`experiments.budget_check` (LLM-CRDT's with its critics', :func:`critic.with_critic_check`);
     and for each method whether it is at its plateau at every point. Returns {"points": {label(point):
-    {method: check}}, "methods": {method: {"at_plateau", "status", "not_at_plateau": [labels]}}}."""
+    {method: check}}, "methods": {method: {"at_plateau", "status", "not_at_plateau": [labels]}}}.
+    ``label`` names a point where a reader sees it (the budget table, the claims' notes): the report
+    passes words with the unit ("ω_max = 0.8 rad", "TD3 data"); the default, the bare key, is for a
+    caller that only reads the check."""
     from .critic import with_critic_check
 
     per_point: dict[str, dict[str, Any]] = {}

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from .pages import fmt_ci
+from .pages import fmt_ci, ordinal, same_means
 from .results import LoraRankResults, OfflineComparisonResults, SystemModelResults
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
@@ -145,8 +145,12 @@ def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
         return [ClaimRow("Each method's share of the efficiency ceiling; LLM-CRDT against the planner", "–", "–", NOT_TESTED,
                          "page 03_offline_comparison has not run", "03_offline_comparison")]
     bound, fmt = r03.upper_bound, (lambda s: fmt_ci(s, unknown=""))  # noqa: E731
+    alike = {m: (o, d) for a, b, d in same_means(r03.methods) for m, o in ((a, b), (b, a))}
     rows = [ClaimRow(f"{LABELS.get(m, m)}: share of the efficiency ceiling", "–",
-                     f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED, "", "03_offline_comparison")
+                     f"{100 * s['mean'] / bound:.1f} % of {bound:.3f} MB/J", MEASURED,
+                     f"the same share as {LABELS.get(alike[m][0], alike[m][0])} by chance: their means part only at the "
+                     f"{ordinal(alike[m][1])} decimal, and their seeds' models score apart" if m in alike else "",
+                     "03_offline_comparison")
             for m, s in r03.methods.items()]
     rows.append(ClaimRow("LLM-CRDT against the full-knowledge planner", "–",
                          f"LLM-CRDT {fmt(r03.methods['llm_crdt'])} vs planner {fmt(r03.reference['planner'])}", MEASURED,

@@ -17,7 +17,7 @@ from .views import Figure, Shown, Table, Text
 from ..pipeline import experiments as ex
 from ..pipeline import studies
 
-__all__ = ["rank_words", "LoraStudy", "lora_study", "gpt2_counts", "gpt2_totals_table", "gpt2_lora_table",
+__all__ = ["context_found", "rank_words", "LoraStudy", "lora_study", "gpt2_counts", "gpt2_totals_table", "gpt2_lora_table",
            "increments_match", "gpt2_text", "ranks_table", "ranks_figure", "lora_budget_table", "lora_results", "PAPER_TABLE_III",
            "GPT2_SHOWN", "describe", "ContextStudy", "context_study", "backbone_words", "backbones_table", "depth_text",
            "context_figure", "context_table", "used_text", "context_budget_table", "context_results"]
@@ -172,7 +172,7 @@ def ranks_table(s: LoraStudy) -> Shown:
 def ranks_figure(s: LoraStudy) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import error_bars, legend_outside, style
+    from .plotting import EFFICIENCY, error_bars, legend_outside, style
     theirs, summary, ranks = paper.TABLE_II, s.summary, s.ranks
     table_i = pages.is_table_i(s.profile.system)
     fig, ax = plt.subplots(figsize=(6, 3.6))
@@ -186,7 +186,7 @@ def ranks_figure(s: LoraStudy) -> Figure:
         ax.plot([str(r) for r in ranks if r in theirs], [theirs[r][0] for r in ranks if r in theirs], "D", mfc="none",
                 mec="k", ms=8, label="the paper (GPT-2)")
     ax.set_xlabel("LoRA rank $r$")
-    ax.set_ylabel("energy efficiency (MB/J)")
+    ax.set_ylabel(EFFICIENCY)
     ax.grid(alpha=0.3, axis="y")
     legend_outside(ax)
     return Figure(fig, "p07-ranks",
@@ -392,3 +392,33 @@ def context_results(c: ContextStudy) -> ContextBackboneResults:
         smollm2=[{"layers": int(name.split(":")[1]), "context_len": int(k), **summary[(name, k)]}
                  for (name, k) in summary if name.startswith("smollm2:")],
         budget_check=check and check["methods"], budget_check_points=check and check["points"])
+
+
+def context_found(res: dict) -> str:
+    """Page 08's closing words beyond its two claim rows, by the means of its results (``res``, as a
+    dict): how each depth's LLM-CRDT moves from the shortest to the longest context, and whether the
+    deeper backbone is the higher at every K. The claim rows read intervals; these say the direction."""
+    eff = {(int(v["layers"]), int(v["context_len"])): v["mean"] for v in res.get("smollm2") or []}
+    layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
+    if len(ks) < 2 and len(layers) < 2:
+        return ""
+    pct = lambda a, b: f"{100 * (a / b - 1):+.1f} %".replace("-", "−") if b > 0 else "–"  # noqa: E731
+    parts, ups = [], []
+    for n in layers:
+        k0, k1 = ks[0], ks[-1]
+        if (n, k0) in eff and (n, k1) in eff and k0 != k1:
+            a, b = eff[(n, k0)], eff[(n, k1)]
+            parts.append(f"with {smollm2_words(n)}, from {a:.3f} at K = {k0} to {b:.3f} at K = {k1} ({pct(b, a)})")
+            ups.append(b > a)
+    words = ("By the means over training seeds (MB/J; the rows above read the intervals), LLM-CRDT goes "
+             + "; ".join(parts) + (": every depth improves with the longer context" if ups and all(ups) else
+                                   ": no depth improves with the longer context" if ups and not any(ups) else
+                                   ": the depths disagree") + "." if parts else "")
+    if len(layers) > 1:
+        deep, shallow = layers[-1], layers[0]
+        at = [(k, eff[(deep, k)], eff[(shallow, k)]) for k in ks if (deep, k) in eff and (shallow, k) in eff]
+        higher = all(d > s_ for _, d, s_ in at)
+        words += (f" {smollm2_words(deep)} against {smollm2_words(shallow)}: "
+                  + ", ".join(f"{pct(d, s_)} at K = {k}" for k, d, s_ in at)
+                  + (" (the deeper is the higher at every K)." if higher else " (the deeper is not the higher at every K)."))
+    return words.strip()

@@ -11,21 +11,21 @@ from .views import Figure, Table
 from ..pipeline import experiments as ex
 
 __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares", "heading_figure", "heading_table",
-           "methods_figure", "methods_table"]
+           "methods_figure", "methods_table", "random_words"]
 
 
 def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
     import matplotlib.pyplot as plt
     from matplotlib.ticker import MaxNLocator
 
-    from .plotting import style
+    from .plotting import MB, style
     fig, axes = plt.subplots(2, 2, figsize=(10, 8))
     axes = axes.ravel()
     for algo, d in datasets.items():
         colour = style(algo)["color"]
         axes[0].hist(d.returns, bins=20, alpha=0.6, color=colour, label=f"{algo.upper()} dataset")
         axes[1].hist(d.lengths, bins=20, alpha=0.6, color=colour, label=f"{algo.upper()} dataset")
-    axes[0].set_xlabel("episode return (MB/J)")
+    axes[0].set_xlabel(f"episode return ({MB}/J)")
     axes[1].set_xlabel("episode length (slots)")
     for ax in axes[:2]:
         ax.set_ylabel("episodes")
@@ -132,3 +132,27 @@ def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
                  caption="Every method of this page on the same evaluation episodes; the intervals of the learned "
                          "methods are over training seeds, those of the two reference policies over evaluation "
                          "episodes.", name="p02-methods")
+
+
+def random_words(methods: dict[str, dict], random: dict) -> str:
+    """The page's methods against the random policy: first by the means, then as the claims page
+    reads them (disjoint 95 % intervals, :func:`~.verdicts.compare`), so that neither list reads as
+    shown where only the means put it there."""
+    from .pages import fmt_ci
+    from .plotting import label
+    from .verdicts import compare
+
+    rnd = random["mean"]
+    means = {w: ", ".join(f"{label(m)} {fmt_ci(x)}" for m, x in methods.items() if (x["mean"] > rnd) == (w == "above"))
+             or "none" for w in ("above", "below")}
+    side = {m: compare(x, random) for m, x in methods.items()}
+    named = {o: ", ".join(label(m) for m, s in side.items() if s == o) or "none" for o in (1, -1, 0)}
+    verb = lambda o: "is" if "," not in named[o] else "are"  # noqa: E731
+    shown = [f"{named[o]} {verb(o)} shown to fly {w}" for o, w in ((1, "better than at random"), (-1, "worse than at random"))
+             if named[o] != "none"]
+    return (f"On this page's evaluation episodes (MB/J), by the means alone, above the random policy's {rnd:.3f}: "
+            f"{means['above']}; below it: {means['below']}. By the intervals, as the claims page reads a method against "
+            f"the random policy (disjoint 95 % intervals; the random policy's, {fmt_ci(random)}, is over evaluation "
+            f"episodes): above it: {named[1]}; below it: {named[-1]}; overlapping it: {named[0]}. "
+            + (f"At this profile's budget {' and '.join(shown)}." if shown else
+               "At this profile's budget no method of this page is shown to fly better than at random, nor worse."))

@@ -17,7 +17,7 @@ import yaml
 
 __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_text", "write_toc", "finish_page",
            "landing_facts", "ceiling_rows", "ceiling_finding", "write_verdicts", "page_verdict",
-           "write_page_verdicts", "FOUND_TAG", "FOUND_HEADING", "page_found", "height_shapes", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
+           "write_page_verdicts", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "height_shapes", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
            "profile_cost", "intro_facts", "fill_intro", "write_intro"]
 
 CLAIMS_PAGE = "09_claims"
@@ -247,22 +247,38 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
         f = gains.get(row["claim"])
         against = (f"our paired gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %{theirs}"
                    if f else f"ours: {row['ours']}; the paper: {row['paper']}")
+        # a row names its page for the claims page ("page 01's instances"); on that page it is "this page's"
+        against = against.replace(f"page {page[:2]}'s ", "this page's ")
         lines += [f"* **{row['claim']}** — {row['verdict']}: {against}.", ""]
-    if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods
-        from .results import load_results
-        from .study_pages import standing_words
-        res = load_results(page, profile) or {"methods": {"llm_crdt": {}}}
-        standing = standing_words(res)
-        lines += [standing, ""] if standing else []
-        if page == "04_system_settings_height" and res["methods"]["llm_crdt"]:  # the shape the claim reads
-            lines += [height_shapes(res), ""]
-    if page == "05_dataset_quality":  # the order among all three, which the claims read only against LLM-CRDT
-        from .results import load_results
-        from .study_pages import order_words
-        order = order_words(load_results(page, profile) or {})
-        lines += [order, ""] if order else []
+    lines += [x for words in page_remarks(page, profile) if words for x in (words, "")]
     lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
     return "\n".join(lines) + "\n"
+
+
+def page_remarks(page: str, profile: str) -> list[str]:
+    """What a page's closing section says beyond its claim rows, from the page's own results: page
+    01's reference policies, ceilings and LP cost; where LLM-CRDT stands among all the methods of a
+    sweep (and the height curves' shapes); the order of the whole DT family on page 05; which way
+    page 08's means move with K and depth."""
+    from .results import load_results
+
+    res = load_results(page, profile)
+    if page == "01_system_model" and res:
+        from ..profiles import load_profile
+        from .system_model_page import found_words
+        return [found_words(res, load_profile(profile).system)]
+    if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods
+        from .study_pages import standing_words
+        res = res or {"methods": {"llm_crdt": {}}}
+        shape = page == "04_system_settings_height" and res["methods"]["llm_crdt"]  # the shape the claim reads
+        return [standing_words(res), height_shapes(res) if shape else ""]
+    if page == "05_dataset_quality":  # the order among all three, which the claims read only against LLM-CRDT
+        from .study_pages import order_words
+        return [order_words(res or {})]
+    if page == "08_context_and_backbone" and res:
+        from .backbone_pages import context_found
+        return [context_found(res)]
+    return []
 
 
 def height_shapes(res: dict) -> str:
@@ -294,18 +310,10 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
     r02 = load_results(page, profile) if page == "02_behaviour_policies" else None
     if not r02:
         return None
-    from .pages import fmt_ci
-    from .plotting import label
-    rnd, methods = r02["reference"]["random"]["mean"], r02["methods"]
-    group = {w: ", ".join(f"{label(m)} {fmt_ci(x)}" for m, x in methods.items() if (x["mean"] > rnd) == (w == "above"))
-             for w in ("above", "below")}
+    from .behaviour_page import random_words
     data = "; ".join(f"the seed-0 {name} agent's dataset, whose episodes return {d['mean return (MB/J)']:.3f} MB/J on "
                      "average" for name, d in (r02.get("datasets") or {}).items())
-    return (f"## {FOUND_HEADING}\n\nOn this page's evaluation episodes (MB/J), above the random policy's mean "
-            f"({rnd:.3f}): {group['above'] or 'none'}; below it: {group['below'] or 'none'}"
-            + (" (by the means, where the claims page's row reads disjoint intervals: at this profile's budget, "
-               "those are not yet policies that beat flying at random)"
-               if group["below"] else "") + "."
+    return (f"## {FOUND_HEADING}\n\n{random_words(r02['methods'], r02['reference']['random'])}"
             + (f" Offline learning starts from data like these: {data} (each training seed trains on its own "
                "seed's dataset).\n" if data else "\n"))
 
@@ -433,7 +441,7 @@ def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, 
     from ..learn.crdt import DTConfig
     from ..pipeline.jobgraph import duration_words
     from ..profiles import load_profile
-    from .pages import check_episode_words
+    from .pages import check_episode_words, data_unit_reading
     from .results import load_results
 
     prof = load_profile(profile)
@@ -449,6 +457,7 @@ def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, 
             "budget_check": _budget_words(r03),
             "check_episodes": check_episode_words(prof),
             "study_kinds": _study_kinds_words(prof),
+            "data_unit": data_unit_reading(prof.system),
             "cpu_cost": f"{jobs:,} jobs; those not in this build's cache still need {core_h:,.1f} core-hours, about "
                         f"{duration_words(wall_s)} on {workers} workers, as `uavdc jobs plan --profile cpu` plans them",
             "critic_layers": str(crdt.critic_layers), "critic_hidden": str(crdt.critic_hidden),

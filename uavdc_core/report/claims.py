@@ -103,7 +103,7 @@ _SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "d
 
 
 @claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5; judged here at the main comparison's point, "
-       "paper Fig. 4's setting; across the sweeps, the data-amount and azimuth rows judge it against the strongest "
+       "paper Fig. 4's setting; across the sweeps, the data-amount and coverage-angle rows judge it against the strongest "
        "benchmark at each point, the device-count and height rows only against DT, as the paper words them)",
        "03_offline_comparison")
 def beats_all(r: Results) -> Judgement:

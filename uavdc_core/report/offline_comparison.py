@@ -16,7 +16,7 @@ from ..pipeline import experiments as ex
 from ..pipeline.comparison import MainComparison
 
 __all__ = ["PAPER", "shown_paper", "dt_config", "backbone_text", "learning_figure", "methods_figure", "methods_table",
-           "params_table", "budget_table", "averaging_table", "sac_n_figure", "actions_table", "sac_n_text",
+           "same_means_text", "params_table", "budget_table", "averaging_table", "sac_n_figure", "actions_table", "sac_n_text",
            "critics_figure", "critic_table", "paired_table", "critic_effect_text", "tuning_tables",
            "q_guided_table", "dt_table", "verdict_text", "results", "GREEDY_BASE_WORDS", "greedy_figure", "greedy_table",
            "greedy_text", "trust_table", "trust_text", "pull_ratio", "late_pull_ratio"]
@@ -110,6 +110,13 @@ def methods_table(c: MainComparison) -> Table:
                          "the planner: over evaluation episodes).", name="p03-methods")
 
 
+def same_means_text(c: MainComparison) -> Text | None:
+    """Two methods of :func:`methods_table` whose means print alike by chance, said as chance
+    (:func:`~.pages.same_means`); None where there are none."""
+    words = pages.same_means_words(c.summary)
+    return Text(words) if words else None
+
+
 def params_table(c: MainComparison) -> Table:
     return Table({ex.LABELS[m]: {"trainable": s["n_trainable"], "total": s["n_total"],
                                  "trainable (%)": 100 * s["n_trainable"] / s["n_total"] if s["n_total"] else None}
@@ -157,14 +164,14 @@ def averaging_table(c: MainComparison) -> Table | Printed:
 def sac_n_figure(c: MainComparison) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import plot_log
+    from .plotting import MB, plot_log
     sac_n = {"sac_n": c.records["sac_n"]}
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.3))
     plot_log(axes[0], sac_n, "sac_n/alpha", "temperature $\\alpha$", logy=True, legend=False)
     plot_log(axes[1], sac_n, "sac_n/entropy", "policy entropy (nats)", legend=False)
     axes[1].axhline(c.target_entropy, color="0.45", ls=":", lw=1.5, label="target")
-    plot_log(axes[2], sac_n, "q/mean", "mean Q (reward scale x MB/J)", legend=False)
-    plot_log(axes[2], sac_n, "q/policy", "mean Q (reward scale x MB/J)", legend=False)
+    plot_log(axes[2], sac_n, "q/mean", f"mean Q (reward scale x {MB}/J)", legend=False)
+    plot_log(axes[2], sac_n, "q/policy", f"mean Q (reward scale x {MB}/J)", legend=False)
     axes[2].lines[-1].set(ls="--", color="k", marker="", lw=1.0)   # the two nearly coincide
     axes[2].legend(["SAC-N: Q on the data's actions", "SAC-N: Q on the policy's actions"], fontsize=8)
     plot_log(axes[3], sac_n, "q/std", "std of Q across the N critics", legend=False)
@@ -175,7 +182,9 @@ def sac_n_figure(c: MainComparison) -> Figure:
                   "SAC-N during training: (a) the entropy temperature (log scale), (b) the policy's entropy and its "
                   "target (dotted), (c) the critics' mean Q on the dataset's actions (solid) and on the policy's own "
                   "actions (black, dashed), (d) the spread of Q across the N critics on the dataset's actions; means over "
-                  "training seeds, smoothed.")
+                  "training seeds, smoothed. These are the models of {numref}`fig-p02-sacn` on the behaviour page, "
+                  "which draws the smallest critic's Q instead and no entropy target (so its entropy axis spans "
+                  "the curve alone).")
 
 
 COMPONENTS = ("heading a0", "speed a1", "flight time a2")

@@ -14,7 +14,7 @@ import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
            "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
-           "study_budget_words", "VERDICT_TAG", "budget_row", "budget_table", "budget_view", "check_episode_words"]
+           "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
 REPRODUCES: dict[str, tuple[str, str]] = {
@@ -143,6 +143,45 @@ def fmt_ci(s: dict | None, digits: int = 3, sign: bool = False, unknown: str = "
     return mean.replace("-", "−") + (f" ± {ci:.{digits}f}" if known else unknown) + unit  # a minus sign, as the cut form
 
 
+def same_means(summary: dict[str, dict], digits: int = 3) -> list[tuple[str, str, int]]:
+    """The pairs of methods whose means print alike at ``digits`` decimals although their seeds'
+    models score apart at that precision: two models that agree only on average, by chance, which a
+    reader would take for one number copied. Each pair with the decimals at which its means part
+    (up to 9). A pair whose seeds agree too (LLM-CRDT and LLM-DT under a weak pull) is one model
+    nearly twice, not a coincidence, and its page says why."""
+    out, names = [], list(summary)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            ma, mb = summary[a]["mean"], summary[b]["mean"]
+            va, vb = summary[a].get("values") or [], summary[b].get("values") or []
+            if round(ma, digits) != round(mb, digits) or len(va) != len(vb) or not va:
+                continue
+            if all(round(x, digits) == round(y, digits) for x, y in zip(va, vb)):
+                continue
+            d = next((d for d in range(digits + 1, 10) if round(ma, d) != round(mb, d)), 9)
+            out.append((a, b, d))
+    return out
+
+
+def same_means_words(summary: dict[str, dict], digits: int = 3) -> str:
+    """:func:`same_means` as sentences ("" where there is none)."""
+    from ..pipeline.experiments import LABELS
+    words = []
+    for a, b, d in same_means(summary, digits):
+        sa, sb = summary[a], summary[b]
+        seeds = "; ".join(f"{LABELS.get(m, m)} {', '.join(f'{v:.{digits}f}' for v in s['values'])}"
+                          for m, s in ((a, sa), (b, sb)))
+        words.append(f"{LABELS.get(a, a)} and {LABELS.get(b, b)} show the same mean, {sa['mean']:.{digits}f} MB/J, "
+                     f"though they are different models: their means part only at the {ordinal(d)} decimal "
+                     f"({sa['mean']:.{d}f} against {sb['mean']:.{d}f}) and their seeds' models score apart ({seeds}). "
+                     "A coincidence of this build's averages, not one number copied.")
+    return " ".join(words)
+
+
+def ordinal(n: int) -> str:
+    return f"{n}{'th' if 10 <= n % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
+
+
 def overrides_table(overrides: dict, name: str):
     """A study's budgets (the profile's ``studies.overrides``, where the study is a demonstration)
     as a numbered table."""
@@ -167,7 +206,50 @@ def budget_row(b: dict) -> dict:
     """One method's budget check (:func:`uavdc_core.pipeline.experiments.plateau_test`) as a table row."""
     return {"half budget (MB/J)": b["half"], "full budget (MB/J)": b["full"],
             "change per seed (MB/J)": fmt_ci({"mean": b["change"], "ci95": b["change_ci95"]}),
-            "margin (MB/J)": b["margin"], "verdict": b["status"], "what would decide it": b.get("decide") or "–"}
+            "margin (MB/J)": b["margin"], "verdict": b["status"], "what would decide it": decide_words(b)}
+
+
+def decide_words(b: dict) -> str:
+    """What would settle an undetermined budget check (:func:`budget_row`'s last column), written
+    from its numbers; LLM-CRDT's adds its critics' (:func:`uavdc_core.pipeline.critic.with_critic_check`).
+    "–" where the check is decided, at plateau or not."""
+    parts = [_settle(b)] if b.get("efficiency_status", b["status"]) == "undetermined" else []
+    crit = b.get("critic") or {}
+    if crit.get("status") == "undetermined":
+        parts.append("critics (their mean Q): " + _settle(crit))
+    return "; ".join(parts) or "–"
+
+
+def _minus(text: str) -> str:
+    return text.replace("-", "−")
+
+
+def _settle(t: dict) -> str:
+    """One undetermined plateau test: where its mean change lies against the margin, and so whether
+    more seeds (a narrower interval) or a larger budget (a smaller change) would decide it."""
+    from ..pipeline.experiments import seeds_to_settle
+
+    mean, ci, m, per = t["change"], t["change_ci95"], t["margin"], t.get("per_seed_change") or []
+    if ci is None or not np.isfinite(ci):
+        return "at least two training seeds: one seed gives no interval"
+    where = f"the mean change ({_minus(f'{mean:+.3g}')}) "
+    if abs(mean) >= m:   # the change itself counts: more seeds can confirm it, not make it a plateau
+        return where + (f"is already beyond the margin (±{m:.3g}): a larger budget, to see where the score levels off "
+                        "(more seeds could confirm the rise, not show a plateau)" if mean > 0 else
+                        f"is a fall beyond the margin (±{m:.3g}), but its interval (±{ci:.3g}) reaches back inside "
+                        "it: more seeds, to tell a fall from the seeds' spread")
+    room = m - abs(mean)   # a plateau needs the interval's half-width below the mean's distance to the margin's edge
+    need = seeds_to_settle(float(np.std(per, ddof=1)), room, len(per) + 1) if len(per) > 1 else None
+    if need is not None and need <= 30:
+        return f"about {need} training seeds would narrow the interval (now ±{ci:.3g}) inside the margin (±{m:.3g})"
+    seeds = f"about {need} seeds" if need else "more seeds than any study can train"
+    if abs(mean) > m / 2:
+        return (where + f"lies inside the margin (±{m:.3g}) but only {room:.2g} from its edge, so a plateau needs an "
+                f"interval narrower than ±{room:.2g} (now ±{ci:.3g}): {seeds}. A larger budget is the cheaper test: "
+                "it shows whether the score keeps moving by about this much")
+    return (f"the seeds' changes ({', '.join(_minus(f'{v:+.3g}') for v in per)}) disagree so much that narrowing the interval "
+            f"(now ±{ci:.3g}) inside the margin (±{m:.3g}) takes {seeds}: a budget or setting that makes the seeds "
+            "agree is the practical way")
 
 
 def budget_table(check: dict | None, overrides: dict, name: str, point: str = "", episodes: str = "the same episodes"):
@@ -188,9 +270,8 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
     named = point if callable(point) else lambda k: f"{point}{k}"
     rows = {f"{named(k)} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
     bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
-    verdict = ("every model of this page is at its plateau" if not bad else
-               "not shown at their plateau: " + "; ".join(f"{LABELS.get(m, m)} at {', '.join(c['not_at_plateau'])}"
-                                                         for m, c in bad.items()))
+    verdict = ("every model of this page is at its plateau" if not bad else "not shown at their plateau: " + "; ".join(
+        f"{LABELS.get(m, m)} at {', '.join(map(named, c['not_at_plateau']))}" for m, c in bad.items()))
     return Table(rows, index="point · method", fmt="{:.3f}", name=name,
                  caption=f"This page's budget check (page 03's test, point by point): each method's score at half and "
                          f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "
@@ -369,6 +450,21 @@ VERDICT_TAG = "verdict"
 (``scripts/build_book.py``), so that a page and the claims page never disagree."""
 
 
+def data_unit_words(system: Any, page: str = "") -> str:
+    """The banner's sentence on the data unit (:func:`data_unit_reading`)."""
+    return f"Data are in the paper's unit, MB, read here as {data_unit_reading(system, page)}."
+
+
+def data_unit_reading(system: Any, page: str = "") -> str:
+    """The paper's "MB", which a wireless reader takes for a megabyte, in the bits this build reads
+    it as, and how the figures' axes write it: "1,000,000 bits (a megabit, not a megabyte; ...)"."""
+    from .plotting import data_unit
+    bits, axis = system.data_unit_bits, data_unit(system.data_unit_bits)
+    kind = {"Mbit": "a megabit, not a megabyte", "MByte": "a megabyte"}.get(axis, "neither a megabit nor a megabyte")
+    why = ("the Units paragraph below" if page == "01_system_model" else doc_link("01_system_model", "the system model page"))
+    return f"{bits:,.0f} bits ({kind}; {why} says why): the text and tables write MB, the figures' axes {axis}"
+
+
 def banner(page: str, prof: Any):
     """The page's opening admonition (rendered by the book as a MyST note): the paper's figure or
     table, the profile, the seeds and episodes, the system, the backbone and the studies' budgets,
@@ -395,6 +491,7 @@ def banner(page: str, prof: Any):
              + f", at {system_words(prof.system)}. Every learned method is trained with {trained(seeds)} and "
                f"scored on {ev.episodes} fixed evaluation episodes; an interval is the 95 % confidence interval over "
                "training seeds (none from one seed)."]
+    lines += ["", data_unit_words(prof.system, page)]
     if page not in ("01_system_model", "02_behaviour_policies", "09_claims"):
         layers = study_config(prof).backbone_layers if page == "08_context_and_backbone" else None
         lines += ["", f"Backbone: {backbone_words(study_profile(prof, study) if study else prof, layers)}."]

@@ -16,7 +16,7 @@ __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "ta
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
            "STYLE", "REFERENCE_STYLE", "SCHEDULER_STYLE", "SWEEP_AXIS", "MARKERS", "label", "legend_problems",
            "plot_schedulers", "plot_dataset_quality", "cut_words", "SCHEDULER_NAMES", "plot_scheduler_bars",
-           "system_settings_figure", "error_bars", "reference_key", "NUDGE", "NUDGED"]
+           "system_settings_figure", "error_bars", "reference_key", "NUDGE", "NUDGED", "MB", "data_unit", "EFFICIENCY"]
 
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*", "<", ">"]
 
@@ -50,10 +50,21 @@ SCHEDULER_NAMES = {"optimal": "Algorithm 1 (optimal)", "random": "random", "data
                    "gain_aware": "channel-gain-aware"}
 # Legend entries that share a method's look on purpose: the paper's scheduler is drawn as the paper's method.
 _SHARED_LOOK = {SCHEDULER_NAMES["optimal"]: "llm_crdt"}
+
+
+def data_unit(bits: float) -> str:
+    """The paper's data unit "MB" as a figure's axis writes it, read as ``bits`` bits: a wireless
+    reader takes "MB" for a megabyte, so an axis names the reading (10^6 bits "Mbit", 8·10^6 bits
+    "MByte"); any other reading keeps the paper's "MB" (the banner of every page says how many bits)."""
+    return {1e6: "Mbit", 8e6: "MByte"}.get(float(bits), "MB")
+
+
+MB = data_unit(SystemConfig().data_unit_bits)
+"""The data unit of every axis of the book (the profiles keep the paper's reading, ``data_unit_bits``)."""
 # The axis of each system-settings sweep: symbol and unit.
-SWEEP_AXIS = {"n_devices": "number of devices $N$", "d_max": "maximum data amount $D_{\\max}$ (MB)",
+SWEEP_AXIS = {"n_devices": "number of devices $N$", "d_max": f"maximum data amount $D_{{\\max}}$ ({MB})",
               "omega_max": "maximum azimuth angle $\\omega_{\\max}$ (rad)", "height": "flight height $H$ (m)"}
-EFFICIENCY = "energy efficiency (MB/J)"
+EFFICIENCY = f"energy efficiency ({MB}/J)"
 
 
 def plot_layout(ax, env, points=None) -> None:
@@ -103,7 +114,7 @@ def plot_channel(ax_gain, ax_rate, cfg: SystemConfig) -> None:
     i_w = 0.0 if cfg.interference_dbm is None else float(dbm_to_watt(cfg.interference_dbm))
     ax_rate.plot(d, achievable_rate(g, i_w, cfg) / cfg.data_unit_bits, color="k")
     ax_rate.set_xlabel("horizontal distance (m)")
-    ax_rate.set_ylabel("rate on one RB (MB/s)")
+    ax_rate.set_ylabel(f"rate on one RB ({data_unit(cfg.data_unit_bits)}/s)")
     for ax in (ax_gain, ax_rate):
         ax.axvline(cfg.coverage_radius, ls="--", color="tab:red", label="$R_{\\max}$")
         ax.grid(alpha=0.3)
@@ -116,7 +127,7 @@ def plot_trajectories(axes, env, episodes: dict) -> None:
         ax.scatter(env.device_xy[:, 0], env.device_xy[:, 1], s=10, color="tab:blue")
         ax.plot(ep.trajectory[:, 0], ep.trajectory[:, 1], "-", color="tab:red", lw=1)
         ax.plot(*ep.trajectory[0], "o", color="k", ms=6)
-        ax.set_title(f"{name}: {ep.episode_return:.2f} MB/J, {ep.length} slots", fontsize=9)
+        ax.set_title(f"{name}: {ep.episode_return:.2f} {MB}/J, {ep.length} slots", fontsize=9)
         ax.set_xlim(0, env.cfg.x_max)
         ax.set_ylim(0, env.cfg.y_max)
         ax.set_aspect("equal")
@@ -255,7 +266,7 @@ def _x_label(x: str, unit: str = "training steps") -> str:
     return "fraction of the training budget" if x == "fraction" else unit
 
 
-def plot_learning_curves(ax, records: dict, ylabel: str = "episode energy efficiency (MB/J)", x: str = "steps",
+def plot_learning_curves(ax, records: dict, ylabel: str = f"episode energy efficiency ({MB}/J)", x: str = "steps",
                          unit: str = "training steps", legend: bool = True) -> None:
     """Mean over training seeds of each method's evaluation curve, with a min-max band.
 

@@ -12,7 +12,7 @@ from typing import Any
 
 from . import pages, paper
 from .plotting import NUDGE, NUDGED
-from .rules import POINT_UNITS, point_value
+from .rules import POINT_UNITS, point_value, point_words
 from .results import DatasetQualityResults, SystemSettingsResults
 from .views import Figure, Table, Text
 from ..pipeline import experiments as ex
@@ -20,7 +20,7 @@ from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
-           "quality_table", "premise_text", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "paired_table", "dataset_budget_table",
+           "quality_table", "premise_text", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
 SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
@@ -65,11 +65,16 @@ class SystemSettings:
     def refs(self) -> dict[Any, dict]:
         return {v: ex.reference(studies.sweep_profile(self.profile, self.sweep, v)) for v in self.values}
 
+    def check_label(self, v: Any) -> str:
+        """A point as the budget check names it, in the claims' notes too: "ω_max = 0.8 rad"
+        (:func:`~.rules.point_words`), never the bare key "0.8"."""
+        return point_words(self.sweep, v)
+
     @cached_property
     def check(self) -> dict | None:
         prof = self.profile
-        return (studies.budget_checks(studies.sweep_points(prof, self.sweep, self.values), self.results)
-                if studies.checked(prof, "sweeps") else None)
+        return (studies.budget_checks(studies.sweep_points(prof, self.sweep, self.values), self.results,
+                                      self.check_label) if studies.checked(prof, "sweeps") else None)
 
 
 def system_settings(prof, sweep: str, values: list | None = None) -> SystemSettings:
@@ -165,9 +170,10 @@ PAPER_ORDER = ("llm_crdt", "llm_dt", "dt")
 def order_words(res: dict) -> str:
     """Page 05's DT family ranked by mean on each behaviour dataset (its results file, as a dict),
     and whether that is the paper's order: the claims judge LLM-CRDT against the others, and a
-    reversed order among the rest would go unsaid."""
+    reversed order among the rest would go unsaid. Each step of an order is decided as the claims
+    page decides (:mod:`~.rules`): by the paired difference of the two methods' models of the same
+    seed (:func:`paired_table`), not by whether their own intervals overlap."""
     from .plotting import label
-    from .verdicts import compare
 
     parts = []
     for algo, methods in (res.get("quality") or {}).items():
@@ -176,14 +182,33 @@ def order_words(res: dict) -> str:
             continue
         order = " > ".join(f"{label(m)} {methods[m]['mean']:.3f}" for m in ranked)
         same = tuple(ranked) == tuple(m for m in PAPER_ORDER if m in methods)
-        ties = [f"{label(a)} and {label(b)}" for a, b in zip(ranked, ranked[1:]) if compare(methods[a], methods[b]) == 0]
+        steps = [step_words(a, b, methods, ((res.get("paired") or {}).get("quality") or {}).get(algo) or {})
+                 for a, b in zip(ranked, ranked[1:])]
         parts.append(f"on the {algo.upper()} data {order} (" + ("the paper's order" if same else
                      "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods))
-                     + (f"; the intervals of {', '.join(ties)} overlap" if ties else "") + ")")
+                     + "; " + "; ".join(steps) + ")")
     if not parts:
         return ""
-    return ("By their means over training seeds (MB/J; the intervals are in the tables above, and where two "
-            "overlap the order is the means' alone), the decision transformers rank " + "; ".join(parts) + ".")
+    return ("By their means over training seeds (MB/J), the decision transformers rank " + "; ".join(parts)
+            + ". A step of an order is shown only where its paired difference, each seed's two models on the same "
+              "data, lies clear of zero ({numref}`tbl-p05-paired`); elsewhere the order is the means' alone.")
+
+
+def step_words(a: str, b: str, methods: dict[str, dict], paired: dict[str, dict]) -> str:
+    """One step "a > b" of a ranking by means, decided on the paired difference a − b (``paired``:
+    {"a-b": interval}, either way round): "DT − LLM-DT +0.015 ± 0.111, undecided"; without a paired
+    difference, the two intervals (disjoint or not)."""
+    from .plotting import label
+    from .verdicts import WITHIN, WORD, compare, paired_outcome
+
+    d = paired.get(f"{a}-{b}") or ({**paired[f"{b}-{a}"], "mean": -paired[f"{b}-{a}"]["mean"]}
+                                   if f"{b}-{a}" in paired else None)
+    if d is None:
+        return f"{label(a)} and {label(b)}: " + ("disjoint intervals" if compare(methods[a], methods[b])
+                                                 else "overlapping intervals, no paired difference")
+    outcome = paired_outcome(d, methods[b]["mean"])
+    said = f"{WORD[outcome]} of {label(b)}'s mean: level" if outcome == WITHIN else WORD[outcome]
+    return f"{label(a)} − {label(b)} paired {pages.fmt_ci(d, sign=True)}, {said}"
 
 
 def gains(s: SystemSettings) -> dict[Any, float]:
@@ -206,8 +231,10 @@ def gains_table(s: SystemSettings) -> Table:
 
 
 def sweep_budget_table(s: SystemSettings):
+    # the rows name a point as this page's other tables do ("$H$ = 60 m"), the check by its label
+    point = {s.check_label(v): s.point(v) for v in s.values}
     return pages.budget_view(s.check, studies.study_overrides(s.profile, "sweeps"), f"p04-{s.sweep}-budgets",
-                             point=s.point, episodes=pages.check_episode_words(s.profile))
+                             point=lambda k: point.get(k, k), episodes=pages.check_episode_words(s.profile))
 
 
 def sweep_results(s: SystemSettings) -> SystemSettingsResults:

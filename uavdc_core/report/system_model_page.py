@@ -15,7 +15,7 @@ from .views import Figure, Table, Text
 
 __all__ = ["SystemModel", "system_model", "table1", "layout_figure", "power_figure", "channel_figure", "lp_table",
            "lp_text", "trajectories_figure", "reference_rows", "reference_table", "table1_ceiling", "ceiling_text",
-           "results"]
+           "results", "found_words"]
 
 
 @dataclass
@@ -101,14 +101,16 @@ def power_figure(m: SystemModel) -> Figure:
 def channel_figure(m: SystemModel) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import plot_channel
+    from .plotting import data_unit, plot_channel
+    cfg = m.profile.system
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.3))
-    plot_channel(a1, a2, m.profile.system)
+    plot_channel(a1, a2, cfg)
     fig.tight_layout()
     return Figure(fig, "p01-channel",
                   "Left: the expected channel gain of eq. (6) against the horizontal distance from the UAV; right: the "
-                  "rate of one RB (eq. 7) at the mean interference, in MB/s. The dashed line is the coverage radius "
-                  "$R_{\\max}$.")
+                  f"rate of one RB (eq. 7) at the mean interference, in the paper's MB/s, 1 MB being "
+                  f"{cfg.data_unit_bits:,.0f} bits here (the axis writes {data_unit(cfg.data_unit_bits)}/s). The dashed "
+                  "line is the coverage radius $R_{\\max}$.")
 
 
 def lp_table(m: SystemModel) -> Table:
@@ -203,3 +205,35 @@ def results(m: SystemModel) -> SystemModelResults:
                    for k, v in reference_rows(m).items()},
         upper_bound=float(np.mean(m.bounds)), upper_bound_per_episode=m.bounds, table1_ceiling=table1_ceiling(m),
         eval_seeds=m.profile.evaluation.seeds)
+
+
+def found_words(res: dict, system) -> str:
+    """Page 01's closing words beyond Remark 1's row, from its results (``res``, as a dict) at this
+    build's ``system``: what the two reference policies bracket, why this build's ceiling differs
+    from Table I's, and what the LP route costs beside the Hungarian algorithm's same optimum."""
+    from ..sim.config import SystemConfig
+    from ..sim.physics import min_power_speed
+    ref, bound, t1 = res.get("reference") or {}, res.get("upper_bound"), (res.get("table1_ceiling") or {}).get("mean")
+    words = []
+    if bound and "planner" in ref and "random" in ref:
+        p, r = ref["planner"]["mean"], ref["random"]["mean"]
+        words.append(f"The best efficiency any policy reaches on this build's system lies between the full-knowledge "
+                     f"planner's {p:.3f} MB/J ({100 * p / bound:.1f} % of the ceiling) and the ceiling's {bound:.3f}; "
+                     f"flying at random reaches {r:.3f} ({100 * r / bound:.1f} %), the score a learned method must beat "
+                     "to show that it has learned where to fly.")
+    paper = SystemConfig()
+    if bound and t1 and system != paper:
+        # the ceiling is all the data over one slot's least energy: it scales with N D_max / (delta min P)
+        scale = lambda c: c.n_devices * c.d_max / (c.slot_s * min_power_speed(c)[1])  # noqa: E731
+        words.append(f"Table I's ceiling on the same episodes, {t1:.3f} MB/J, is {t1 / bound:.1f} times this build's: "
+                     f"the ceiling counts all the devices' data over one slot's least energy, so it scales with "
+                     f"$N D_{{\\max}}$ (here $N$ = {system.n_devices}, $D_{{\\max}}$ = {system.d_max:g} MB; Table I: "
+                     f"{paper.n_devices}, {paper.d_max:g} MB), which alone gives {scale(paper) / scale(system):.1f} "
+                     "times; the rest is the draw of the devices' data.")
+    lp = res.get("allocator_check") or {}
+    if lp and res.get("lp_hungarian_max_gap") == 0:
+        times = [v["lp_ms"] / v["hungarian_ms"] for v in lp.values()]
+        words.append(f"With the same optimum on every instance, the LP route costs {min(times):.0f} to "
+                     f"{max(times):.0f} times the Hungarian algorithm's time, so the environment finds Algorithm 1's "
+                     "allocation with the Hungarian algorithm.")
+    return " ".join(words)
