@@ -14,6 +14,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -604,13 +605,295 @@ def wording_problems(found: dict) -> list[str]:
                   if not any(p != q and p in q for q in repeated)]   # a clause of a note said whole: the note
 
 
-def defect_class_problems(found: dict, page: str, folder: Path, results: dict[str, dict | None]) -> list[str]:
-    """The checks of issue 32's defect classes on one page; ``results``: the build's results files by page."""
+# -- review 4, item 3: a gain's sign against the paired difference it is the mean of ------------------
+SWEEP_KEYS = {"device-count": "n_devices", "data-amount": "d_max", "azimuth": "omega_max", "height": "height"}
+FOREST_SWEEPS = {"devices": "n_devices", "data amount": "d_max", "azimuth": "omega_max", "height": "height"}
+SIGNED = r"[+−-]\d+(?:\.\d+)?"
+# A point as the claims rows name it: "N = 10", "D_max = 20 MB", "ω_max = 1.0 rad", "H = 100 m".
+POINT = re.compile(r"\b(N|D_max|ω_max|H) = (\d+(?:\.\d+)?)")
+SWEEP_GAIN = re.compile(r"the (device-count|data-amount|azimuth|height) sweep \(paper Fig\. 5 \([a-d]\)\), "
+                        r"LLM-CRDT over (DT|the strongest benchmark at each point)(?: \(([^)]*)\))?,? "
+                        r"(?:paired by seed|per seed): ")
+MAIN_GAIN = re.compile(rf"LLM-CRDT [\d.]+ ± [\d.]+ vs the best other \(([^)]+)\) [\d.]+ ± [\d.]+, "
+                       rf"the [\w -]*?gain ({SIGNED}) %")   # "the paired gain", review 4's "the mean per-seed gain"
+
+
+def _number(s: str) -> float:
+    return float(s.replace("−", "-"))
+
+
+def _at(per_point: dict, value: float) -> dict | None:
+    """The summary of a sweep's results at ``value``, whatever its key ("20.0", "20")."""
+    return next((s for k, s in (per_point or {}).items() if np.isclose(float(k), value)), None)
+
+
+def _differences(a: dict | None, b: dict | None) -> list[float] | None:
+    """Each training seed's difference a_i − b_i of two summaries with per-seed values (same seeds, in order)."""
+    va, vb = (a or {}).get("values"), (b or {}).get("values")
+    return list(np.subtract(va, vb)) if va and vb and len(va) == len(vb) else None
+
+
+def sweep_pair(results: dict, sweep: str, value: float, over: str) -> tuple[dict, dict] | None:
+    """LLM-CRDT's and its reference's summaries at one point of a sweep page's results: over DT,
+    over a method by its label ("SAC"), or over "benchmarks": the other method of highest mean there."""
+    from uavdc_core.pipeline.registry import LABELS
+
+    methods = (results.get(f"04_system_settings_{sweep}") or {}).get("methods") or {}
+    here = {m: s for m, per in methods.items() if (s := _at(per, value)) is not None}
+    if "llm_crdt" not in here:
+        return None
+    keys = {v: k for k, v in LABELS.items()}
+    ref = (max((m for m in here if m != "llm_crdt"), key=lambda m: here[m]["mean"], default=None)
+           if over == "benchmarks" else keys.get(over, over.lower()))
+    return (here["llm_crdt"], here[ref]) if ref in here else None
+
+
+def _sweep_clause(clause: str, results: dict) -> list[tuple[str, float, list[float] | None]]:
+    """The gains a sweep clause of a claims row states (each "+37.0 % (ω_max = 0.8 rad)"), each with
+    the paired differences per seed of its pair at its point."""
+    m = SWEEP_GAIN.search(clause)
+    sweep = SWEEP_KEYS[m.group(1)]
+    refs = {p: w for w, p in re.findall(r"([\w+-]+) at (\S+ = [\d.]+)", m.group(3) or "")}   # "SAC at D_max = 20"
+    out = []
+    for g in re.finditer(rf"({SIGNED}) % \(((?:N|D_max|ω_max|H) = [\d.]+)", clause[m.end():]):
+        over = "DT" if m.group(2) == "DT" else refs.get(g.group(2), "benchmarks")
+        pair = sweep_pair(results, sweep, float(POINT.search(g.group(2)).group(2)), over)
+        out.append((f"{g.group(1)} % ({g.group(2)}) over {over}", _number(g.group(1)),
+                    _differences(*pair) if pair else None))
+    return out
+
+
+def stated_gains(ours: str, results: dict) -> list[tuple[str, float, list[float] | None]]:
+    """Every gain in % that the "ours" cell of a claims row states for one method over another, each
+    with the per-seed differences of the same pair in the results (None where they record none): a
+    sweep's points, the main comparison's paired gain, Algorithm 1's over each baseline, each LoRA
+    rank's over r = 0, and the "per seed" gains that follow one of them (its pair's seeds)."""
+    from uavdc_core.pipeline.registry import LABELS
+    from uavdc_core.report.plotting import SCHEDULER_NAMES
+
+    out, last, sweep = [], None, None
+    r03, r06, r07 = (results.get(k) or {} for k in ("03_offline_comparison", "06_scheduler_comparison", "07_lora_rank"))
+    for clause in ours.split("; "):
+        got: list = []
+        if SWEEP_GAIN.search(clause):
+            got, sweep = _sweep_clause(clause, results), SWEEP_GAIN.search(clause)
+        elif m := MAIN_GAIN.search(clause):
+            ref = {v: k for k, v in LABELS.items()}.get(m.group(1))
+            d = _differences((r03.get("methods") or {}).get("llm_crdt"), (r03.get("methods") or {}).get(ref))
+            got = [(f"LLM-CRDT over {m.group(1)}: {m.group(2)} %", _number(m.group(2)), d)]
+        elif "Algorithm 1's gain per seed: " in clause.translate(STRAIGHT):
+            paired = (r06.get("table_i_paired") or {}).get("llm_crdt") or {}
+            got = [(f"Algorithm 1 over {name}: {g} %", _number(g),
+                    ((paired.get(s) or {}).get("difference") or {}).get("values"))
+                   for s, name in SCHEDULER_NAMES.items()
+                   for g in re.findall(rf"({SIGNED}) ± [\d.]+ % over {re.escape(name)}\b", clause)]
+        elif "per seed over r = 0" in clause:
+            e = r07.get("efficiency") or {}
+            got = [(f"{k} over r = 0: {g} %", _number(g),
+                    _differences(e.get("full" if k.startswith("full") else k.removeprefix("r = ")), e.get("0")))
+                   for k, g in re.findall(rf"(full fine-tuning|r = \d+): ({SIGNED}) %", clause)]
+        elif (p := re.search(r"interval at ((?:N|D_max|ω_max|H) = [\d.]+)", clause)) and sweep and last:
+            over = "DT" if sweep.group(2) == "DT" else "benchmarks"
+            pair = sweep_pair(results, SWEEP_KEYS[sweep.group(1)], float(POINT.search(p.group(1)).group(2)), over)
+            last = ("at " + p.group(1), _differences(*pair) if pair else None)
+        elif (s := re.match(rf"per seed ((?:{SIGNED} %(?:, )?)+)", clause)) and last:
+            out += [(f"per seed {last[0]}, seed {i}: {g} %", _number(g), [last[1][i]] if last[1] else None)
+                    for i, g in enumerate(re.findall(SIGNED, s.group(1))) if last[1] and i < len(last[1])]
+        if got:
+            out += got
+            last = (got[-1][0], got[-1][2])
+    return out
+
+
+def _sign(x: float) -> int:
+    return int(np.sign(x))
+
+
+SVG_NS = {"svg": "http://www.w3.org/2000/svg"}
+XLINK = "{http://www.w3.org/1999/xlink}href"
+
+
+def _svg_tree(path: Path):
+    """A matplotlib SVG as an element tree that keeps its comments (matplotlib writes each text as one)."""
+    import xml.etree.ElementTree as ET
+    return ET.fromstring(path.read_text(), parser=ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
+
+
+def _comments(el) -> str:
+    import xml.etree.ElementTree as ET
+    return "\n".join(c.text.strip() for c in el.iter() if c.tag is ET.Comment)
+
+
+def forest_dots(svg: Path) -> dict[str, int]:
+    """Each row of the forest plot (its y tick's text: label and point) with the side of the zero line
+    on which its dot, our gain's mean (the figure's one round marker), lies: +1, −1 or 0."""
+    root, g = _svg_tree(svg), "{http://www.w3.org/2000/svg}g"
+    ticks = {kind: {float(t.find(".//svg:use", SVG_NS).get(kind)): _comments(t) for t in root.iter(g)
+                    if re.fullmatch(f"{'x' if kind == 'x' else 'y'}tick_\\d+", t.get("id", ""))} for kind in ("x", "y")}
+    zero = next((x for x, label in ticks["x"].items() if label == "0"), None)
+    round_marks = {p.get("id") for p in root.iter("{http://www.w3.org/2000/svg}path") if " C " in (p.get("d") or "")}
+    out = {}
+    for axes in (a for a in root.iter(g) if a.get("id", "").startswith("axes_")):
+        for line in (c for c in axes if c.get("id", "").startswith("line2d_")):
+            for use in line.iter("{http://www.w3.org/2000/svg}use"):
+                y = float(use.get("y"))
+                row = next((label for t, label in ticks["y"].items() if abs(t - y) < 0.5), None)
+                if use.get(XLINK, "").lstrip("#") in round_marks and row and zero is not None:
+                    out[row] = _sign(round(float(use.get("x")) - zero, 1))
+    return out
+
+
+def forest_gains(found: dict, folder: Path, results: dict) -> list[tuple[str, float, list[float] | None]]:
+    """The landing page's summary figure: the side of zero of each row's dot (as ±1), and each gain its
+    caption gives for a row ("LLM-CRDT over DT, devices: +215.5 %"), each with the per-seed differences
+    of the row's pair at the row's point (from the figure's row labels)."""
+    from uavdc_core.report.plotting import SCHEDULER_NAMES
+
+    src = next((s for f in found.get("figures", []) for s in f["srcs"] if s.endswith(FOREST)), None)
+    dots = forest_dots(folder / src) if src and (folder / src).is_file() else {}
+    r06 = ((results.get("06_scheduler_comparison") or {}).get("table_i_paired") or {}).get("llm_crdt") or {}
+    names = {v: k for k, v in SCHEDULER_NAMES.items()}
+
+    def pair(label: str, where: str) -> list[float] | None:
+        m, p = re.match(r"LLM-CRDT over (DT|the benchmarks), (\w+(?: amount)?)", label), POINT.search(where)
+        if m and p and m.group(2) in FOREST_SWEEPS:
+            ab = sweep_pair(results, FOREST_SWEEPS[m.group(2)], float(p.group(2)), m.group(1).removeprefix("the "))
+            return _differences(*ab) if ab else None
+        s = re.match(r"\(over ([\w-]+)", where)
+        return ((r06.get(names.get(s.group(1)) or "") or {}).get("difference") or {}).get("values") if s else None
+
+    rows = {row.split("\n")[0]: row.split("\n", 1)[-1] for row in dots}
+    out = [(f"the summary figure's dot for {row!r}", float(side), pair(*row.split("\n", 1)))
+           for row, side in dots.items() if "\n" in row]
+    out += [(f"the summary figure's label {row!r}: {name} {g} %", _number(g),
+             ((r06.get(names[name]) or {}).get("difference") or {}).get("values"))
+            for row in dots for name, g in re.findall(rf"({'|'.join(map(re.escape, names))}) ({SIGNED}) %", row)]
+    caption = next((f["caption"] for f in found.get("figures", []) if src in f["srcs"]), "")
+    cut = re.search(r"Cut at the axis \(arrow\): (.*?)\.(?: |$)", caption)
+    for part in (cut.group(1).split("); ") if cut else []):
+        if m := re.match(rf"(.+?)(?: \(the same models\))?: ({SIGNED}) %", part):
+            labels = re.split(r" and (?=LLM-CRDT|Algorithm)", m.group(1))   # rows of the same models, named together
+            out += [(f"the summary figure's caption: {label}: {m.group(2)} %", _number(m.group(2)),
+                     pair(label, rows.get(label, ""))) for label in labels]
+    return out
+
+
+def gain_sign_problems(found: dict, page: str, folder: Path, results: dict[str, dict | None]) -> list[str]:
+    """Review 4, item 3 (a gain whose sign is not its paired difference's): every gain in % that a
+    claims row of any page (the landing and the claims page's tables among them) or the landing page's
+    summary figure (its dots, its labels, its caption) shows for one method over another has the sign
+    of the mean paired difference, each seed's model against the same seed's, of the same pair at the
+    same point in the build's results (``results``, by page): a gain of +3.1 % where the pair's paired
+    difference is −0.021 MB/J fails (a mean of per-seed ratios). A gain printed as ±0.0, or a pair the
+    results record no seeds of, is not judged."""
+    stated = [g for row in table_rows(found, CLAIMS_HEADER) for g in stated_gains(row["ours"], results)]
+    if page == INTRO:
+        stated += forest_gains(found, folder, results)
+    out = []
+    for what, gain, diffs in stated:
+        if diffs and _sign(gain) and _sign(float(np.mean(diffs))) != _sign(gain):
+            out.append(f"{what}: its sign is not the paired difference's ({float(np.mean(diffs)):+.4f} MB/J, per seed "
+                       + ", ".join(f"{d:+.4f}" for d in diffs) + ")")
+    return out
+
+
+# -- review 4, items 13 and 27: a system point, a share, an axis without its unit ---------------------
+# Each swept parameter with a unit (Table I's; N has none) as a page writes it: plain, in the browser's
+# rendering of its math (𝐷 max), or in a figure's mathtext ($D_{\max}$).
+POINT_SYMBOLS = {"d_max": r"(?:D_max|\$D_\{\\max\}\$|𝐷\s*max)", "omega_max": r"(?:ω_max|\$\\omega_\{\\max\}\$|𝜔\s*max)",
+                 "height": r"(?:(?<![\w$\\])H|\$H\$|𝐻)"}
+NUMBER = r"\d+(?:\.\d+)?"
+UNIT_NAMED = re.compile(r"\bthe (device-count|data-amount|azimuth|height) sweep\b[^\n]*")
+DATA_UNITS = re.compile(r"\b(MB|Mbit|MByte)\b")
+# A cut bar's point in a caption's note that is a bare number: "LLM-DT, 20: 0.782" (a share without its %).
+BARE_CUT_POINT = re.compile(r"(?<=[:;] )((?:[A-Z][\w+-]*)(?: \([^)]*\))?, )(\d+(?:\.\d+)?): \d+\.\d+")
+
+
+def _units(sweep: str, data_unit: str) -> set[str]:
+    from uavdc_core.report.rules import POINT_UNITS
+    return {POINT_UNITS[sweep].strip()} | ({data_unit} if sweep == "d_max" else set())
+
+
+def unit_less_points(text: str, sweep: str, data_unit: str) -> list[str]:
+    """The points of ``sweep`` that ``text`` names as "H = 60" without their unit ("H = 60 m"); the
+    end of an expression ("R_max = H tan ω_max = 155.7 m") is no point."""
+    units = "|".join(map(re.escape, _units(sweep, data_unit)))
+    return [f"{text[m.start():m.end()]!r}: …{_snippet(text, m.start())}…".replace("\n", " ")
+            for m in re.finditer(rf"{POINT_SYMBOLS[sweep]}\s*=\s*{NUMBER}(?![\d.])", text)
+            if not re.match(rf"\s*(?:{units})(?!\w)", text[m.end():])
+            and not re.search(r"(?:tan|\u2061)\s*$", text[max(0, m.start() - 8):m.start()])]
+
+
+def unit_less_lists(text: str, sweep: str, values: list[float], data_unit: str) -> list[str]:
+    """The lists of ``sweep``'s own points ("at 0.8, 1.0", "(at 60.0, 100.0)") in ``text`` that leave a
+    point without its unit ("at 0.8 rad, 1.0 rad")."""
+    units = "|".join(map(re.escape, _units(sweep, data_unit)))
+    item = rf"{NUMBER}(?:\s*(?:{units})(?!\w))?"
+    out = []
+    for m in re.finditer(rf"\bat ({item}(?:(?:, | and | or ){item})*)(?![\d.])(?!\s*[A-Za-z%])", text):
+        points = re.findall(rf"({NUMBER})(\s*(?:{units}))?", m.group(1))
+        if all(any(np.isclose(float(v), x) for x in values) for v, _ in points) and not all(u for _, u in points):
+            out.append(f"{m.group(0)!r}: …{_snippet(text, m.start())}…".replace("\n", " "))
+    return out
+
+
+def svg_axis_labels(svg: Path) -> list[str]:
+    """The label of each axis of a matplotlib SVG (its text, which matplotlib writes as a comment);
+    tick labels, titles and legends left out."""
+    g = "{http://www.w3.org/2000/svg}g"
+    return [_comments(t) for axis in _svg_tree(svg).iter(g) if axis.get("id", "").startswith("matplotlib.axis")
+            for t in axis if t.tag == g and t.get("id", "").startswith("text_")]
+
+
+def unit_problems(found: dict, page: str, folder: Path, values: dict[str, list[float]], data_unit: str) -> list[str]:
+    """Review 4, items 13 and 27 (a point without its unit): in a page's text, its tables and captions
+    among it, and in the text of its SVG figures, a point of a swept parameter is written with Table I's
+    unit ("H = 60 m", "D_max = 20 MB", "ω_max = 1.0 rad"; N has none), and so is each point of a list of
+    a sweep's own points (``values``) on that sweep's page or after a claims note's "the height sweep":
+    "at 0.8, 1.0" fails; a table column headed by the bare symbol holds no bare numbers; a caption's cut
+    bar names no bare-number point ("LLM-DT, 20: 0.782"); and every axis label that writes the data
+    unit writes the build's (``data_unit``, "Mbit"), not the paper's "MB" (the text and tables may)."""
+    text, out = found["text"].translate(STRAIGHT), []
+    svgs = [folder / s for f in found.get("figures", []) for s in f["srcs"]
+            if s.endswith(".svg") and (folder / s).is_file()]
+    texts = [text] + [_comments(_svg_tree(s)) for s in svgs]
+    for sweep in POINT_SYMBOLS:
+        out += [f"a point without its unit: {x}" for t in texts
+                for x in unit_less_points(t, sweep, data_unit)]
+        spans = [text] if page == f"generated/04_system_settings_{sweep}" else \
+            [m.group(0) for m in UNIT_NAMED.finditer(text) if SWEEP_KEYS[m.group(1)] == sweep]
+        out += [f"a list of points without their unit: {x}" for t in spans
+                for x in unit_less_lists(t, sweep, values.get(sweep) or [], data_unit)]
+        for table in found.get("tables", []):
+            head = table[0]["cells"] if table else []
+            out += [f"a column headed {h!r} without the unit of its points ({_units(sweep, data_unit)})"
+                    for j, h in enumerate(head) if re.fullmatch(rf"\s*{POINT_SYMBOLS[sweep]}\s*", h)
+                    and any(re.fullmatch(NUMBER, r["cells"][j]) for r in table[1:] if j < len(r["cells"]))]
+    for f in found.get("figures", []):
+        out += [f"a cut bar's point without its unit: {m.group(0)!r}" for m in BARE_CUT_POINT.finditer(f["caption"])]
+    for svg in svgs:
+        out += [f"the axis label {label!r} of {svg.name} writes the data unit {u}, the build's axes {data_unit}"
+                for label in svg_axis_labels(svg) for u in DATA_UNITS.findall(label) if u != data_unit]
+    return out
+
+
+def sweep_values(results: dict[str, dict | None]) -> dict[str, list[float]]:
+    """Each system sweep's points, as its page's results (``results``, by page) record them."""
+    return {s: [float(v) for v in r.get("values") or []] for s in POINT_SYMBOLS
+            if (r := results.get(f"04_system_settings_{s}"))}
+
+
+def defect_class_problems(found: dict, page: str, folder: Path, results: dict[str, dict | None],
+                          data_unit: str) -> list[str]:
+    """The checks of issue 32's defect classes on one page; ``results``: the build's results files by
+    page; ``data_unit``: the data unit the build's axes write (:func:`uavdc_core.report.plotting.data_unit`)."""
     return (ceiling_audit_problems(found, page, results.get("09_claims")) + up_to_problems(found)
             + scheduler_findings_problems(found, page, results.get("06_scheduler_comparison"))
             + rules_table_problems(found, page) + row_page_problems(found, page, results.get("09_claims"))
             + parameter_count_problems(found, page, results.get("03_offline_comparison"), results.get("07_lora_rank"))
-            + cut_caption_problems(found, folder) + wording_problems(found))
+            + cut_caption_problems(found, folder) + wording_problems(found)
+            + gain_sign_problems(found, page, folder, results)
+            + unit_problems(found, page, folder, sweep_values(results), data_unit))
 
 
 def problems(found: dict, profile: str, notebook_page: bool, page: str = "", table_i: bool = True) -> list[str]:
@@ -634,14 +917,17 @@ def check_book(root: Path, html_root: Path, profile: str, results: Path | None =
     folder of ``profile`` (default: ``$UAVDC_RESULTS``), against which the landing page's numbers are read."""
     from uavdc_core import load_profile
     from uavdc_core.report.pages import is_table_i
+    from uavdc_core.report.plotting import data_unit
     from uavdc_core.report.results import results_dir
 
     browser = chromium()
     assert browser, f"Chromium is missing: {INSTALL}"
     table_i = is_table_i(load_profile(profile).system)
+    unit = data_unit(load_profile(profile).system.data_unit_bits)
     folder = results or results_dir(profile)
     files = {name: folder / f"{name}.json" for name in ("03_offline_comparison", "06_scheduler_comparison",
-                                                         "07_lora_rank", "09_claims")}
+                                                         "07_lora_rank", "09_claims")
+             + tuple(f"04_system_settings_{s}" for s in SWEEP_KEYS.values())}
     loaded = {name: json.loads(f.read_text()) if f.is_file() else None for name, f in files.items()}
     claims = loaded["09_claims"]
     report = {}
@@ -651,7 +937,7 @@ def check_book(root: Path, html_root: Path, profile: str, results: Path | None =
         found = inspect(html, browser)
         report[page] = problems(found, profile, page.startswith("generated/0"), page, table_i)
         report[page] += findings_problems(found, page, claims)
-        report[page] += defect_class_problems(found, page, html.parent, loaded)
+        report[page] += defect_class_problems(found, page, html.parent, loaded, unit)
         if page == INTRO:
             report[page] += chapter_problems(found, toc_pages(root)[1:]) + forest_problems(found)
             report[page] += intro_problems(found, profile, loaded["03_offline_comparison"])
@@ -1080,6 +1366,124 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
     good = found("<p>This caption names this build’s system once; the legend says SmolLM2, 1 layer and SmolLM2, 2 "
                  "layers, of 11 layers.</p>" + _claims_table(*rows[:NOTE_REPEATS]))
     assert not wording_problems(good)
+
+
+def _forest_svg(path: Path, data_gain: float, other: str) -> None:
+    """The landing page's summary figure, drawn by the build's own code, with two rows: LLM-CRDT over the
+    benchmarks at D_max = 20 MB at ``data_gain`` %, and Algorithm 1 over random, its label giving
+    ``other`` for the remaining-data-aware baseline."""
+    from matplotlib.figure import Figure
+    from uavdc_core.report.forest import ForestRow, plot_forest
+    from uavdc_core.report.verdicts import NOT_TESTED
+
+    rows = [ForestRow("c1", "LLM-CRDT over the benchmarks, data amount", "04_system_settings_d_max", "D_max = 20 MB",
+                      {"mean": data_gain, "ci95": 40.0, "low": data_gain - 40, "high": data_gain + 40, "n": 2}, 25.0,
+                      NOT_TESTED),
+            ForestRow("c2", "Algorithm 1 over a baseline scheduler", "06_scheduler_comparison",
+                      f"over random; over remaining-data-aware {other}", {"mean": 2.4, "ci95": 10.0, "low": -7.6,
+                                                                           "high": 12.4, "n": 2}, 55.0, NOT_TESTED)]
+    fig = Figure(figsize=(6.5, 2.4))
+    plot_forest(fig.add_subplot(), rows)
+    fig.savefig(path)
+
+
+def test_the_gain_sign_check_catches_what_it_looks_for(tmp_path):
+    """Review 4, item 3: a gain shown as +3.1 % (a mean of per-seed ratios) where the pair's paired
+    difference is below zero fails, in a claims row (the main comparison, a sweep's points, a seed, a
+    scheduler, a LoRA rank) and in the landing page's summary figure (its dot, its label, its caption);
+    the same rows with the paired difference's sign pass, and ±0.0 is not judged."""
+    found = page_reader(tmp_path)
+    crdt, sac = {"mean": 0.250, "values": [0.141, 0.358]}, {"mean": 0.270, "values": [0.320, 0.220]}   # −0.179, +0.138
+    results = {"03_offline_comparison": {"methods": {"llm_crdt": crdt, "sac": sac}},
+               "04_system_settings_d_max": {"methods": {"llm_crdt": {"20.0": crdt, "30.0": crdt},
+                                                        "sac": {"20.0": sac, "30.0": sac},
+                                                        "dt": {"20.0": {"mean": 0.09, "values": [0.05, 0.13]}}}},
+               "06_scheduler_comparison": {"table_i_paired": {"llm_crdt": {
+                   "random": {"difference": {"values": [0.008, 0.004]}},
+                   "data_aware": {"difference": {"values": [0.001, 0.002]}}}}},
+               "07_lora_rank": {"efficiency": {"0": {"values": [0.28, 0.31]}, "full": {"values": [0.12, 0.04]}}}}
+    ours = ("LLM-CRDT 0.250 ± 1.382 vs the best other (SAC) 0.270 ± 0.626, the paired gain {g} % (95 % interval "
+            "−100.0 to +735.6 %); per seed −55.9 %, {s} %",
+            "the data-amount sweep (paper Fig. 5 (b)), LLM-CRDT over the strongest benchmark at each point (SAC at "
+            "D_max = 20 MB, SAC at D_max = 30 MB), paired by seed: from {g30} % (D_max = 30 MB) to {g} % "
+            "(D_max = 20 MB), 2 points; the paper’s 25 % lies inside our 95 % interval at D_max = 20 MB (−100.0 to "
+            "+735.6 %); per seed −55.9 %, {s} %",
+            "LLM-CRDT flying, Algorithm 1’s gain per seed: {r} ± 10.3 % over random, +0.0 ± 11.5 % over "
+            "remaining-data-aware",
+            "per seed over r = 0, against the paper’s gain over r = 0 (its Table II, GPT-2): full fine-tuning: {f} % "
+            "(95 % interval −100.0 to +171.6 %)")
+    caption = ("<figure><img src='forest.svg'><figcaption><p>Fig. 1 Our paired gains. Cut at the axis (arrow): "
+               "LLM-CRDT over the benchmarks, data amount: {g} % (95 % interval −100.0 to +735.6 %).</p></figcaption>"
+               "</figure>")
+
+    def page(g: str, g30: str, s: str, r: str, f: str, other: str) -> dict:
+        _forest_svg(tmp_path / "forest.svg", _number(g), other)
+        rows = [(f"Claim {i}", "#", "yes", o.format(g=g, g30=g30, s=s, r=r, f=f), "not tested", "") for i, o in
+                enumerate(ours)]
+        return found(caption.format(g=g) + _claims_table(*rows))
+
+    bad = gain_sign_problems(page("+3.1", "+2.2", "−62.2", "−2.4", "+73.7", "−0.3 %"), INTRO, tmp_path, results)
+    assert {x.split(":")[0] for x in bad} == {
+        "LLM-CRDT over SAC", "per seed LLM-CRDT over SAC", "+3.1 % (D_max = 20) over SAC",
+        "+2.2 % (D_max = 30) over SAC",
+        "per seed at D_max = 20, seed 1", "Algorithm 1 over random", "full fine-tuning over r = 0",
+        "the summary figure's dot for 'LLM-CRDT over the benchmarks, data amount\\n(D_max = 20 MB)",
+        "the summary figure's label 'Algorithm 1 over a baseline scheduler\\n(over random; over remaining-data-aware "
+        "−0.3 %)", "the summary figure's caption"}, bad
+    assert bad[0].endswith("its sign is not the paired difference's (-0.0205 MB/J, per seed -0.1790, +0.1380)")
+    good = page("−7.6", "−8.2", "+62.2", "+2.4", "−73.7", "+0.3 %")
+    assert not gain_sign_problems(good, INTRO, tmp_path, results)
+    assert len(stated_gains(table_rows(good, CLAIMS_HEADER)[1]["ours"], results)) == 4   # every gain of the row read
+
+
+def test_the_unit_check_catches_what_it_looks_for(tmp_path):
+    """Review 4, items 13 and 27: a point of a sweep without its unit ("H = 60", "ω_max=1.0", a table's
+    "𝜔max = 1", a column headed "H" of bare numbers), a list of a sweep's points without theirs ("at 0.8,
+    1.0" after a note's "the azimuth sweep", "TD3 at 60.0, 100.0" on the height page), a cut bar's bare
+    share ("LLM-DT, 20: 0.782"), a bare point in a figure's text and an axis label in the paper's "MB"
+    where the build's axes write Mbit each fail; the same page with its units passes, and so do
+    "R_max = H tan ω_max = 155.7 m", "N = 20" and "at 60 slots"."""
+    from matplotlib.figure import Figure
+
+    found = page_reader(tmp_path)
+    values = {"omega_max": [0.8, 1.0], "height": [60.0, 100.0, 150.0], "d_max": [20.0, 30.0]}
+
+    def figure(ylabel: str, legend: str, share: str) -> str:
+        fig = Figure(figsize=(3, 2))
+        ax = fig.add_subplot()
+        ax.plot([60, 100], [0.1, 0.2], label=legend)
+        ax.set(xlabel="flight height $H$ (m)", ylabel=ylabel, title="D_max = 20 MB")
+        ax.legend()
+        fig.savefig(tmp_path / "axes.svg")
+        return ("<figure><img src='axes.svg'><figcaption><p>Fig. 8.2 Cut at its top; the upper ends of their intervals "
+                f"(MB/J): LLM-DT, {share}: 0.782; LLM-CRDT, 100 %: 1.632.</p></figcaption></figure>")
+
+    body = ("<p>At H = {h}, 45.4 % below SAC; at ω_max={w} the gain is −7.6 %; N = 20 devices; the coverage radius "
+            "𝑅<sub>max</sub> = 𝐻 tan \u2061 𝜔<sub>max</sub> = 155.7 m. TD3 at 60 slots; TD3 at {hs};</p>"
+            "<table><tr><th>setting</th><th>DT</th></tr><tr><td>𝜔<sub>max</sub> = {w1}</td><td>0.092</td></tr></table>"
+            "<table><tr><th>{col}</th><th>DT</th></tr><tr><td>60</td><td>0.052</td></tr></table>")
+    note = "not at plateau (the azimuth sweep (paper Fig. 5 (c))): LLM-CRDT (at {0}, {1}), DT (at {0}, {1})"
+    bad = found(figure("energy efficiency (MB/J)", "H = 60", "20") + _claims_table(
+        ("Claim", "#", "36.7 %", "–", "not tested", note.format("0.8", "1.0")))
+        + body.format(h="60", w="1.0", hs="60.0, 100.0, 150.0", w1="1", col="H"))
+    p = unit_problems(bad, "generated/04_system_settings_height", tmp_path, values, "Mbit")
+    assert sorted(x.split(": ")[1].split(" …")[0] for x in p if x.startswith("a point without")) == [
+        "'H = 60'", "'H = 60'", "'ω_max=1.0'", "'𝜔max = 1'"], p   # the text's, the legend's, the text's, the table's
+    assert [x.split(": ")[1].split(" …")[0] for x in p if x.startswith("a list")] == [
+        "'at 0.8, 1.0'", "'at 0.8, 1.0'", "'at 60.0, 100.0, 150.0'"]   # the note's azimuth lists, the page's own
+    assert any(x.startswith("a column headed 'H' without the unit") for x in p)
+    assert [x.split(": ", 1)[1] for x in p if x.startswith("a cut bar")] == ["'LLM-DT, 20: 0.782'"]
+    assert [x.split(" of ")[0] for x in p if x.startswith("the axis label")] == [
+        "the axis label 'energy efficiency (MB/J)'"]
+    assert len(p) == 10, p
+    on_claims = unit_problems(bad, CLAIMS_PAGE, tmp_path, values, "Mbit")   # the note's lists, not the height page's
+    assert [x.split(": ")[1].split(" …")[0] for x in on_claims if x.startswith("a list")] == ["'at 0.8, 1.0'"] * 2
+
+    good = found(figure("energy efficiency (Mbit/J)", "H = 60 m", "20 %") + _claims_table(
+        ("Claim", "#", "36.7 %", "–", "not tested", note.format("ω_max = 0.8 rad", "ω_max = 1.0 rad")))
+        + body.format(h="60 m", w="1.0 rad", hs="60 m, 100 m, 150 m", w1="1.0 rad", col="H (m)"))
+    assert not unit_problems(good, "generated/04_system_settings_height", tmp_path, values, "Mbit")
+    assert not unit_problems(good, CLAIMS_PAGE, tmp_path, values, "Mbit")
 
 
 def test_the_landing_page_is_filled_from_the_build(tmp_path, monkeypatch):

@@ -347,3 +347,19 @@ def test_the_two_sac_n_figures_point_to_each_other(smoke):
     nb = json.loads((Path(__file__).resolve().parents[1] / "notebooks" / "02_behaviour_policies.ipynb").read_text())
     cell = next("".join(x["source"]) for x in nb["cells"] if '"p02-sacn"' in "".join(x["source"]))
     assert "{numref}`fig-p03-sac-n`" in cell
+
+
+def test_a_page_that_trains_in_its_kernel_prints_no_step_time_line(capsys, monkeypatch):
+    """With one worker a page's kernel trains its own models; the step-time line is for a terminal
+    and would show in the built page as a raw log line (the browser test's raw-name check)."""
+    import types
+
+    from uavdc_core.learn.crdt import training
+    from uavdc_core.report import pages
+
+    monkeypatch.setattr(training.StepTimeReport, "reported", False)
+    pages.setup()
+    run = types.SimpleNamespace(step_started=0.0, learner=types.SimpleNamespace(method="llm_crdt"),
+                                cfg=types.SimpleNamespace(precision="fp32"))
+    training.StepTimeReport(0.1).on_step(run, 2)
+    assert "a training step takes" not in capsys.readouterr().out

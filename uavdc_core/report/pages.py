@@ -69,11 +69,16 @@ def doc_link(page: str, text: str | None = None) -> str:
 
 
 def setup() -> None:
-    """The look shared by every page: sharp (SVG) figures and one set of matplotlib defaults."""
+    """The look shared by every page: sharp (SVG) figures, one set of matplotlib defaults, and no
+    training log lines in the page."""
     import matplotlib as mpl
     from matplotlib_inline.backend_inline import set_matplotlib_formats
 
     set_matplotlib_formats("svg")
+    # A page whose kernel trains a model (a build with one worker) would print the step-time line into
+    # the page: it is meant for a terminal, where a slow machine shows in the first minute.
+    from ..learn.crdt.training import StepTimeReport
+    StepTimeReport.reported = True
     mpl.rcParams.update({"figure.dpi": 100, "savefig.bbox": "tight", "font.size": 10, "axes.titlesize": 10,
                          "axes.labelsize": 10, "legend.fontsize": 8, "xtick.labelsize": 9, "ytick.labelsize": 9,
                          "axes.grid": True, "grid.alpha": 0.3, "svg.fonttype": "path"})
