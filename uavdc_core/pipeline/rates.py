@@ -20,7 +20,8 @@ RATES_FILE = ".rates.jsonl"
 EVAL_RATES_FILE = ".eval_rates.jsonl"
 """Per-evaluation measured seconds per unit (:func:`~.registry.eval_units`), appended by the process
 that ran it: the budget check's 2 x 200 episodes cost a model at cpu about 100 CPU s, as much as
-training BC or SAC-N, and a sixth of training DT (AVX2)."""
+training BC or SAC-N, and a sixth of training DT (AVX2). A Ray worker's evaluations are not recorded:
+they run in a private cache folder that is discarded (:func:`~.jobgraph._remote_job`)."""
 RATE_SCALE = 10
 """A measured rate applies to a job of at most this many times the budget units it was measured on:
 a much smaller run is dominated by its fixed costs (building the model, compiling it, the first
