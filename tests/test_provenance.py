@@ -205,8 +205,9 @@ def test_the_plan_prices_the_evaluations_still_missing(tmp_cache, monkeypatch):
         "wall_s": 0.0, "n_trainable": 1, "n_total": 1, "curve": {}, "log": {}, "info": {}})
     prof, job = ex.load_profile("smoke"), ex.Job("td3", 0)
     trained = ex.train(prof, job)
+    n_unit = prof.system.horizon  # one episode's units: the row prices evaluations up to RATE_SCALE episodes
     tmp_cache.joinpath(jobgraph.EVAL_RATES_FILE).write_text(json.dumps(
-        {"method": "td3", "cpu_family": provenance.cpu_family(), "units": 10, "cpu_s": 10.0, "seconds_per_unit": 1.0}) + "\n")
+        {"method": "td3", "cpu_family": provenance.cpu_family(), "units": n_unit, "cpu_s": n_unit, "seconds_per_unit": 1.0}) + "\n")
     node = jobgraph.graph([(prof, job)], checkpoints=("last", "half"))[ex.job_key(prof, job)]
     n_eval, n_check = len(reg.episode_seeds(prof, job)), len(reg.episode_seeds(prof, job, "check"))
     assert node.trained and not node.cached
@@ -217,4 +218,19 @@ def test_the_plan_prices_the_evaluations_still_missing(tmp_cache, monkeypatch):
     row = json.loads(tmp_cache.joinpath(jobgraph.EVAL_RATES_FILE).read_text().splitlines()[-1])
     assert row["method"] == "td3" and row["units"] == n_eval * prof.system.horizon and row["cpu_s"] > 0
     node = jobgraph.graph([(prof, job)], checkpoints=("last", "half"))[ex.job_key(prof, job)]
-    assert node.seconds == pytest.approx(2 * n_check * prof.system.horizon * jobgraph.eval_rates()["td3"])
+    rows = jobgraph.rate_rows(None, None, jobgraph.EVAL_RATES_FILE)["td3"]
+    units = n_check * prof.system.horizon
+    assert node.seconds == pytest.approx(2 * units * jobgraph.median_rate(rows, units))
+
+
+def test_an_evaluation_is_priced_by_evaluations_of_about_its_size(tmp_cache):
+    """Episodes run in lockstep: 5 of them cost about 4 times as much an episode as 200, so the rate
+    of LLM-CRDT's many 5-episode scheduler evaluations must not price its budget check's 2 x 200."""
+    from uavdc_core.pipeline import jobgraph
+
+    prof, job = ex.load_profile("cpu"), ex.Job("llm_crdt", 0)
+    node = jobgraph.graph([(prof, job)], checkpoints=("last", "half"))[ex.job_key(prof, job)]
+    small, large = 5 * prof.system.horizon, 200 * prof.system.horizon
+    rows = {"llm_crdt": [(small, 2.2e-3, True)] * 12 + [(large, 5.3e-4, True)] * 6}   # as a cpu build records them
+    assert jobgraph._eval_seconds(node, rows) == pytest.approx(
+        small * jobgraph.median_rate(rows["llm_crdt"], small) + 2 * large * 5.3e-4)

@@ -119,7 +119,7 @@ def graph(work: Iterable[tuple], schedulers: Iterable[str] = ("optimal",),
             agent = add(profile, reg.Job(job.dataset, seed), ("optimal",), ("last",))
             agent.collects.setdefault(node.dataset, profile)
             node.deps.add(agent.key)
-    measured, measured_eval = rate_rows(None, None), eval_rates()
+    measured, measured_eval = rate_rows(None, None), rate_rows(None, None, EVAL_RATES_FILE)
     for node in nodes.values():
         node.cached = node.is_cached()
         node.trained = node.cached or cache.lookup_key(node.key) is not None
@@ -139,16 +139,17 @@ def _seconds(node: Node, measured: dict[str, list[tuple[float | None, float, boo
     return rate * units
 
 
-def _eval_seconds(node: Node, measured: dict[str, float]) -> float:
-    """The seconds of a node's evaluations not yet in the cache: their units (:func:`~.registry.eval_units`)
-    at the rate measured here (:func:`~.rates.eval_rates`), else the built-in one."""
-    rate = measured.get(node.method) or reg.SECONDS_PER_EVAL_UNIT[node.method]
+def _eval_seconds(node: Node, measured: dict[str, list[tuple[float | None, float, bool]]]) -> float:
+    """The seconds of a node's evaluations not yet in the cache: each one's units (:func:`~.registry.eval_units`)
+    at the rate measured here on evaluations of about its size (:func:`~.rates.median_rate`: 5 episodes in
+    lockstep cost about 4 times as much an episode as 200), else the built-in one."""
     missing: dict[str, int] = {}  # by key: two episode sets may be one entry (a profile without check_episodes)
     for ev in node.evals:
         key = reg.eval_keys(node.profile, node.job, node.key, [ev])[0]
         if key not in missing and cache.lookup_key(key) is None:
             missing[key] = reg.eval_units(node.profile, node.job, len(reg.episode_seeds(node.profile, node.job, ev[2])))
-    return rate * sum(missing.values())
+    rows = measured.get(node.method, [])
+    return sum(units * (median_rate(rows, units) or reg.SECONDS_PER_EVAL_UNIT[node.method]) for units in missing.values())
 
 
 # -- the plan ------------------------------------------------------------------------------------
