@@ -681,13 +681,13 @@ def stated_gains(ours: str, results: dict) -> list[tuple[str, float, list[float]
             ref = {v: k for k, v in LABELS.items()}.get(m.group(1))
             d = _differences((r03.get("methods") or {}).get("llm_crdt"), (r03.get("methods") or {}).get(ref))
             got = [(f"LLM-CRDT over {m.group(1)}: {m.group(2)} %", _number(m.group(2)), d)]
-        elif "Algorithm 1's gain per seed: " in clause.translate(STRAIGHT):
+        elif any(w in clause.translate(STRAIGHT) for w in ("Algorithm 1's gain per seed: ", "Algorithm 1's paired gain: ")):
             paired = (r06.get("table_i_paired") or {}).get("llm_crdt") or {}
             got = [(f"Algorithm 1 over {name}: {g} %", _number(g),
                     ((paired.get(s) or {}).get("difference") or {}).get("values"))
                    for s, name in SCHEDULER_NAMES.items()
                    for g in re.findall(rf"({SIGNED}) ± [\d.]+ % over {re.escape(name)}\b", clause)]
-        elif "per seed over r = 0" in clause:
+        elif "per seed over r = 0" in clause or "paired gain over r = 0" in clause:
             e = r07.get("efficiency") or {}
             got = [(f"{k} over r = 0: {g} %", _number(g),
                     _differences(e.get("full" if k.startswith("full") else k.removeprefix("r = ")), e.get("0")))
@@ -696,7 +696,8 @@ def stated_gains(ours: str, results: dict) -> list[tuple[str, float, list[float]
             over = "DT" if sweep.group(2) == "DT" else "benchmarks"
             pair = sweep_pair(results, SWEEP_KEYS[sweep.group(1)], float(POINT.search(p.group(1)).group(2)), over)
             last = ("at " + p.group(1), _differences(*pair) if pair else None)
-        elif (s := re.match(rf"per seed ((?:{SIGNED} %(?:, )?)+)", clause)) and last:
+        elif (s := re.match(rf"per seed(?:, each seed.s own gain over the same seed.s model:)? ((?:{SIGNED} %(?:, )?)+)",
+                            clause.translate(STRAIGHT))) and last:   # review 5: each seed's own gain, named
             out += [(f"per seed {last[0]}, seed {i}: {g} %", _number(g), [last[1][i]] if last[1] else None)
                     for i, g in enumerate(re.findall(SIGNED, s.group(1))) if last[1] and i < len(last[1])]
         if got:

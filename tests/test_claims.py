@@ -319,7 +319,7 @@ def _study_pages(tmp_path, monkeypatch, overrides: dict, fractions=("0.2", "1.0"
         "profile_sections": sections, "methods": methods, "behaviour_dataset": ci(1.0, 0.01), "upper_bound": 2.0,
         "budget_check": {m: {"at_plateau": plateau} for m in methods},
         "reference": {"planner": ci(1.8, 0.01), "random": ci(0.5, 0.1)}})
-    fam = {"llm_crdt": ci(1.5, 0.05), "llm_dt": ci(1.2, 0.05), "dt": ci(1.0, 0.05)}
+    fam = {"llm_crdt": mean_ci([1.49, 1.5, 1.51]), "llm_dt": mean_ci([1.19, 1.2, 1.21]), "dt": mean_ci([0.99, 1.0, 1.01])}
     check = None if overrides or study_plateau is None else {
         m: {"at_plateau": study_plateau, "not_at_plateau": [] if study_plateau else ["TD3 data"]} for m in fam}
     save_results("05_dataset_quality", "syn", {"profile_sections": sections, "quality": {"sac": fam, "td3": fam},
@@ -345,7 +345,7 @@ def test_a_study_at_the_main_budgets_is_judged_by_its_own_budget_check(tmp_path,
     _study_pages(tmp_path, monkeypatch, overrides={"dt.steps": 5})
     row = {r.claim: r for r in claims_table("syn", cost=_costs)}[claim]
     assert row.verdict == NOT_TESTED and "smaller budgets" in row.note
-    assert row.ours.startswith("LLM-CRDT(TD3) 1.500")                       # what was measured, though not judged
+    assert row.ours.startswith("LLM-CRDT(TD3) − LLM-CRDT(SAC) paired +0.000")                       # what was measured, though not judged
     assert "tested at profile cpu (121 jobs, 1.5 core-hours)" in row.note   # cpu judges the dataset study
 
 
@@ -381,13 +381,14 @@ def test_a_grid_that_cannot_test_the_whole_claim_says_so():
 def test_the_scheduler_row_names_the_system_it_ran_at(tmp_path, monkeypatch):
     from uavdc_core.report.claims import claims_table
     from uavdc_core.report.results import save_results
-    for system, words in (({"n_devices": 20}, "this build's system, not Table I's ($N$ = 20"), ({}, "at Table I's system")):
+    for system, words in (({"n_devices": 20}, "at this build's system, LLM-CRDT flying"), ({}, "at Table I's system")):
         _study_pages(tmp_path, monkeypatch, overrides={}, system=system)
         save_results("06_scheduler_comparison", "syn", {
             "profile_sections": {"system": system, "studies": {"overrides": {}}, "dt": {"steps": 20}},
             **scheduler_table([1.0, 1.1], [1.0, 1.1], ("random",)), "gain_pct": {"10": {"random": 1.0}}})
         row = next(r for r in claims_table("syn", cost=_costs) if r.claim.startswith("The optimal scheduler"))
         assert words in row.ours, row.ours
+        assert "$N$ = 20" not in row.ours   # the banner gives the system's values (review 5, item 15)
 
 
 def test_the_forest_rows_scheduler_label_names_every_baselines_gain(tmp_path, monkeypatch):

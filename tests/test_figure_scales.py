@@ -39,7 +39,8 @@ def test_the_caption_names_the_cut_bar_and_where_its_interval_ends():
     fig, _ = _method_bars(ci_of_sac_n=2.0)
     caption = Figure(fig, "x", "Energy efficiency.").caption
     assert "1 error bar reaches above the panel" in caption
-    assert "SAC-N: 2.400" in caption and "(Mbit/J)" in caption   # the unit as the axis writes it (review 4, item 30)
+    # a caption is text: it writes the paper's MB, as every banner says, where the axis writes Mbit (review 5, item 13)
+    assert "SAC-N: 2.400" in caption and "(MB/J)" in caption and "Mbit" not in caption
     assert "BC:" not in caption and "LLM-CRDT:" not in caption   # only the cut bar is named
 
 

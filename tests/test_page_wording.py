@@ -128,6 +128,16 @@ def test_a_sweep_page_says_where_llm_crdt_stands_among_all_the_methods():
     text = standing_words(res)
     assert "at $\\omega_{\\max}$ = 0.8 rad, 45.1 % below SAC (0.096 against 0.175 MB/J)" in text
     assert "at $\\omega_{\\max}$ = 1.0 rad, 11.1 % above SAC" in text
+    assert "no interval where a point has no per-seed values" in text     # the page's file holds none here
+    # review 5, item 2: with per-seed values every point's gain has its paired interval, never "no interval"
+    from uavdc_core.sim.evaluation import mean_ci
+    for m, per in res["methods"].items():
+        for v, s in per.items():
+            per[v] = mean_ci([s["mean"] * 0.95, s["mean"] * 1.05])
+    text = standing_words(res)
+    assert "no interval" not in text and "the paired gain: each seed's difference in % of that method's mean" in text
+    assert "45.1 % below SAC (0.096 against 0.175 MB/J; 95 % interval −" in text
+    assert "per seed, each seed's own gain over the same seed's model: −45.1 %, −45.1 %" in text
 
 
 def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch):
@@ -195,9 +205,14 @@ def test_page_05_checks_its_premise_that_the_td3_dataset_is_the_weaker():
     from uavdc_core.report import study_pages as p05
     d = p05.DatasetStudy(load_profile("smoke"), [1.0])
     d.__dict__["dataset_returns"] = {"sac": {0: 0.234, 1: 0.131}, "td3": {0: 0.186, 1: 0.20}}
+    d.__dict__["q"] = {"sac": {m: {"mean": 0.2, "values": [0.2, 0.2]} for m in ("dt", "llm_dt", "llm_crdt")},
+                       "td3": {m: {"mean": 0.2, "values": [0.2, 0.2]} for m in ("dt", "llm_dt", "llm_crdt")}}
     text = p05.premise_text(d).markdown
     assert "seed 0: SAC 0.234, TD3 0.186; seed 1: SAC 0.131, TD3 0.200" in text
     assert "weaker on 1 of the 2 seeds (0) only" in text
+    # review 5, item 4: one seed is "that seed", and the average says which dataset is the weaker overall
+    assert "holds on that seed alone" in text and "those alone" not in text
+    assert "averaged over the seeds, SAC 0.182 and TD3 0.193 MB/J: the TD3 datasets are the stronger on average" in text
     d.__dict__["dataset_returns"] = {"sac": {0: 0.234, 1: 0.3}, "td3": {0: 0.186, 1: 0.20}}
     assert "On every seed the TD3 dataset is the weaker" in p05.premise_text(d).markdown
     d.__dict__["dataset_returns"] = {"sac": {0: 0.1, 1: 0.1}, "td3": {0: 0.186, 1: 0.20}}

@@ -34,8 +34,9 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
     assert gain < 0 and f"**{abs(gain):.1f} % below** remaining-data-aware" in text
     assert "**level with** random (+0.000 MB/J" in text
-    # each seed's difference in % of the baseline's mean (0.275): both below
-    assert "per seed -7.27 %, -10.91 %" in text and "disagree" not in text
+    # each seed's own gain, its difference in % of that seed's baseline (0.22, 0.33): both below (review 5, item 3)
+    assert "per seed, each seed's own gain over the same seed's model: -9.09 %, -9.09 %" in text
+    assert "disagree" not in text and "-7.27 %" not in text   # not each seed's difference in % of the two-seed mean
     # one seed above, one below: the gain takes the mean difference's sign (+0.0025 MB/J, +0.6 %)
     study.__dict__["table_i"] = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])
     study.__dict__.pop("paired_table_i", None)
@@ -46,7 +47,14 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
 def test_the_sweeps_range_is_said_with_its_sign(study):
     text = p06.best_gain_text(study).markdown
     lo, hi = p06.gain_ranges(study)["data_aware"]
-    assert hi < 0 and f"over remaining-data-aware {lo:+.1f} to {hi:+.1f} % (below it at every value)" in text
+    # review 5, items 2 and 16: a side is read on each value's paired interval, not on the means alone
+    assert hi < 0 and f"over remaining-data-aware {lo:+.1f} to {hi:+.1f} % (by the means below it at every value; " \
+        "paired by seed, its interval excludes zero at $N$ = 10 only)" in text
+    assert "no interval" not in text
+    study.__dict__["res"][10] = _point([0.10, 0.14], [0.11, 0.13], [0.11, 0.13])   # seeds -9.1 %, +7.7 %
+    text = p06.best_gain_text(study).markdown
+    assert "(on both sides of it; paired by seed, its interval excludes zero at no value, and the seeds disagree in " \
+        "sign at $N$ = 10)" in text.replace("by the means on both", "on both")
 
 
 def test_the_two_proxy_schedulers_agree_whenever_at_most_m_devices_are_covered():
@@ -86,12 +94,13 @@ def test_a_baseline_ahead_of_algorithm_1_is_explained_only_where_one_is(study):
     text = p06.table_i_text(study).markdown
     paired = study.paired_table_i["llm_crdt"]["data_aware"]["gain_pct"]
     ahead = "A baseline comes out ahead of Algorithm 1 (LLM-CRDT flying, remaining-data-aware"
-    maybe = "within an interval that contains zero, which this build does not show ahead"
-    # per seed -7.3 % and -10.9 %: below on both, yet two seeds' interval contains zero (review 4, item 9)
-    assert paired["low"] < 0 < paired["high"] and maybe in text and "does not look ahead" in text and ahead not in text
-    assert "(LLM-CRDT flying, remaining-data-aware;" in p06.myopia_words(study).split("mean lies ahead")[1]
+    maybe = "but within an interval that contains zero: this build does not show it ahead"
+    # per seed -7.3 % and -10.9 %: below on both, yet two seeds' interval contains zero (review 4, item 9);
+    # a lead not shown is not explained (review 5, item 16)
+    assert paired["low"] < 0 < paired["high"] and maybe in text and "does not look ahead" not in text and ahead not in text
+    assert "(LLM-CRDT flying, remaining-data-aware;" in p06.myopia_words(study).split("lies ahead of Algorithm 1")[1]
     study.paired_table_i["llm_crdt"]["data_aware"]["gain_pct"]["high"] = -1.0      # an interval below zero
-    assert ahead in p06.myopia_words(study)
+    assert ahead in p06.myopia_words(study) and "does not look ahead" in p06.myopia_words(study)
     study.__dict__["table_i"] = _point([0.22, 0.33], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
     study.__dict__.pop("paired_table_i", None)
     assert not p06.myopia_words(study) and "look ahead" not in p06.table_i_text(study).markdown

@@ -324,7 +324,10 @@ def test_a_gain_takes_the_sign_of_the_paired_difference_and_says_when_seeds_disa
     g = rules.seed_gain(a, b)
     assert g["mean"] == pytest.approx(-30.0) and a["mean"] < b["mean"]
     words = rules.seeds_words(g, a, b)
-    assert "per seed +80.0 %, −140.0 %: the seeds disagree" in words
+    # review 5, item 3: each seed's own gain (0.30 / 0.10, 0.05 / 0.40), never below −100 %, named so
+    assert "per seed, each seed's own gain over the same seed's model: +200.0 %, −87.5 %: the seeds disagree" in words
+    assert "−140.0" not in words and all(v >= rules.GAIN_FLOOR for v in rules.own_gains(a, b))
+    assert rules.own_gains(seeds(0.0766, 0.3), seeds(0.2724, 0.08))[0] == pytest.approx(-71.88, abs=0.01)
     agree = seeds(0.30, 0.40)
     assert "disagree" not in rules.seeds_words(rules.seed_gain(agree, b), agree, b)
 

@@ -161,7 +161,8 @@ def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
     rows.append(ClaimRow("Learned methods against the random policy", "–",
                          f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {fmt(rnd)})",
                          MEASURED, "a method below the random policy has not learned to fly at this profile's budget"
-                         if -1 in side.values() else "no method lies below the random policy",
+                         if -1 in side.values() else "no method is shown to fly better than at random, nor worse"
+                         if set(side.values()) == {0} else "no method is shown to lie below the random policy",
                          "03_offline_comparison"))
     beyond = beyond_critic_row(r03)
     return ([beyond] if beyond else []) + rows

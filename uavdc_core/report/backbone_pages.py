@@ -20,7 +20,7 @@ from ..pipeline import studies
 __all__ = ["context_found", "rank_words", "LoraStudy", "lora_study", "gpt2_counts", "gpt2_totals_table", "gpt2_lora_table",
            "increments_match", "gpt2_text", "ranks_table", "ranks_figure", "lora_budget_table", "lora_results", "PAPER_TABLE_III",
            "GPT2_SHOWN", "describe", "ContextStudy", "context_study", "backbone_words", "backbones_table", "depth_text",
-           "context_figure", "context_table", "used_text", "context_budget_table", "context_results"]
+           "context_figure", "context_table", "used_text", "context_budget_table", "context_results", "layer_words"]
 
 
 def rank_words(r) -> str:
@@ -56,7 +56,7 @@ class LoraStudy:
     def check(self) -> dict | None:
         prof = self.profile
         return (studies.budget_checks(studies.lora_points(prof, self.ranks),
-                                      {r: {"llm_crdt": self.results[r]} for r in self.ranks})
+                                      {r: {"llm_crdt": self.results[r]} for r in self.ranks}, rank_words)
                 if studies.checked(prof, "lora") else None)
 
 
@@ -177,26 +177,27 @@ def ranks_figure(s: LoraStudy) -> Figure:
     table_i = pages.is_table_i(s.profile.system)
     fig, ax = plt.subplots(figsize=(6, 3.6))
     means = [summary[r]["mean"] for r in ranks]
-    ax.bar([str(r) for r in ranks], means, yerr=error_bars(means, [summary[r]["ci95"] for r in ranks]), capsize=3,
+    ticks = [rank_words(r).removeprefix("r = ") for r in ranks]   # "0", "4", "full fine-tuning"
+    ax.bar(ticks, means, yerr=error_bars(means, [summary[r]["ci95"] for r in ranks]), capsize=3,
            color=style("llm_crdt")["color"], alpha=0.6, label="LLM-CRDT (ours)")
     for i, r in enumerate(ranks):
         vals = summary[r].get("values") or []
         ax.plot(np.full(len(vals), i), vals, ".", color="k", ms=4, label="one training seed" if i == 0 else None)
     if table_i:  # the paper's markers only beside numbers of the same system
-        ax.plot([str(r) for r in ranks if r in theirs], [theirs[r][0] for r in ranks if r in theirs], "D", mfc="none",
+        ax.plot([t for t, r in zip(ticks, ranks) if r in theirs], [theirs[r][0] for r in ranks if r in theirs], "D", mfc="none",
                 mec="k", ms=8, label="the paper (GPT-2)")
     ax.set_xlabel("LoRA rank $r$")
     ax.set_ylabel(EFFICIENCY)
     ax.grid(alpha=0.3, axis="y")
     legend_outside(ax)
     return Figure(fig, "p07-ranks",
-                  "LLM-CRDT's energy efficiency at each LoRA rank $r$ (\"full\": full fine-tuning): bars are the mean, "
-                  "dots each training seed's model" + (", hollow diamonds the paper's Table II" if table_i else "")
+                  "LLM-CRDT's energy efficiency at each LoRA rank $r$ and with full fine-tuning; dots are each "
+                  "training seed's model" + (", hollow diamonds the paper's Table II" if table_i else "")
                   + f". {pages.intervals(s.profile, study='lora', what='error bars', mark='bar')}")
 
 
 def lora_budget_table(s: LoraStudy):
-    return pages.budget_view(s.check, studies.study_overrides(s.profile, "lora"), "p07-budgets", point="r = ",
+    return pages.budget_view(s.check, studies.study_overrides(s.profile, "lora"), "p07-budgets", point="",
                              episodes=pages.check_episode_words(s.profile))
 
 
@@ -394,31 +395,49 @@ def context_results(c: ContextStudy) -> ContextBackboneResults:
         budget_check=check and check["methods"], budget_check_points=check and check["points"])
 
 
+def layer_words(n: int) -> str:
+    """A depth in words: "1 layer", "2 layers"."""
+    return f"{n} layer{'s' * (n != 1)}"
+
+
 def context_found(res: dict) -> str:
-    """Page 08's closing words beyond its two claim rows, by the means of its results (``res``, as a
-    dict): how each depth's LLM-CRDT moves from the shortest to the longest context, and whether the
-    deeper backbone is the higher at every K. The claim rows read intervals; these say the direction."""
-    eff = {(int(v["layers"]), int(v["context_len"])): v["mean"] for v in res.get("smollm2") or []}
+    """Page 08's closing words beyond its two claim rows (``res``, its results as a dict): how each
+    depth's LLM-CRDT moves from the shortest to the longest context, and whether the deeper backbone is
+    the higher at every K, by the means and paired by training seed (each seed's model at both settings
+    on the same episodes, :func:`~.claim_words.paired_words`), which says where the seeds disagree."""
+    from .claim_words import paired_words
+    points = {(int(v["layers"]), int(v["context_len"])): v for v in res.get("smollm2") or []}
+    eff = {k: v["mean"] for k, v in points.items()}
     layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
     if len(ks) < 2 and len(layers) < 2:
         return ""
     pct = lambda a, b: f"{100 * (a / b - 1):+.1f} %".replace("-", "−") if b > 0 else "–"  # noqa: E731
+
+    def paired(a, b, name):  # "; K = 5 − K = 3 paired +0.083 ± 1.140 MB/J, per seed −0.007, +0.173; the seeds disagree"
+        words, d = paired_words(points[a], points[b], name)
+        split = d is not None and len({v > 0 for v in d["values"] if v}) > 1
+        return "" if d is None else f"; {words}" + ("; the seeds disagree" if split else "")
     parts, ups = [], []
     for n in layers:
         k0, k1 = ks[0], ks[-1]
         if (n, k0) in eff and (n, k1) in eff and k0 != k1:
             a, b = eff[(n, k0)], eff[(n, k1)]
-            parts.append(f"with {smollm2_words(n)}, from {a:.3f} at K = {k0} to {b:.3f} at K = {k1} ({pct(b, a)})")
+            parts.append(f"with {smollm2_words(n)}, from {a:.3f} at K = {k0} to {b:.3f} at K = {k1} ({pct(b, a)}"
+                         f"{paired((n, k1), (n, k0), f'K = {k1} − K = {k0}')})")
             ups.append(b > a)
-    words = ("By the means over training seeds (MB/J; the rows above read the intervals), LLM-CRDT goes "
-             + "; ".join(parts) + (": every depth improves with the longer context" if ups and all(ups) else
-                                   ": no depth improves with the longer context" if ups and not any(ups) else
-                                   ": the depths disagree") + "." if parts else "")
+    words = ("By the means over training seeds (MB/J; paired by seed where the seeds' values are recorded), LLM-CRDT goes "
+             + "; ".join(parts) + (": by the means every depth improves with the longer context" if ups and all(ups) else
+                                   ": by the means no depth improves with the longer context" if ups and not any(ups)
+                                   else ": the depths disagree") + "." if parts else "")
     if len(layers) > 1:
         deep, shallow = layers[-1], layers[0]
-        at = [(k, eff[(deep, k)], eff[(shallow, k)]) for k in ks if (deep, k) in eff and (shallow, k) in eff]
-        higher = all(d > s_ for _, d, s_ in at)
-        words += (f" {smollm2_words(deep)} against {smollm2_words(shallow)}: "
-                  + ", ".join(f"{pct(d, s_)} at K = {k}" for k, d, s_ in at)
-                  + (" (the deeper is the higher at every K)." if higher else " (the deeper is not the higher at every K)."))
+        at = [k for k in ks if (deep, k) in eff and (shallow, k) in eff]
+        higher = all(eff[(deep, k)] > eff[(shallow, k)] for k in at)
+
+        def vs(k: int) -> str:
+            p = paired((deep, k), (shallow, k), f"{layer_words(deep)} − {layer_words(shallow)}")
+            return f"{pct(eff[(deep, k)], eff[(shallow, k)])} at K = {k}" + (f" ({p.removeprefix('; ')})" if p else "")
+        words += (f" {smollm2_words(deep)} against {smollm2_words(shallow)}: " + ", ".join(map(vs, at))
+                  + (" (by the means the deeper is the higher at every K)." if higher else
+                     " (by the means the deeper is not the higher at every K)."))
     return words.strip()

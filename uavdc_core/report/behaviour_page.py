@@ -11,7 +11,7 @@ from .views import Figure, Table
 from ..pipeline import experiments as ex
 
 __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares", "heading_figure", "heading_table",
-           "methods_figure", "methods_table", "random_words"]
+           "methods_figure", "methods_table", "random_words", "online_parts", "params_words"]
 
 
 def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
@@ -116,11 +116,47 @@ def methods_figure(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Figure
                   "checkpoints. Dashed: the full-knowledge planner; dotted: the efficiency ceiling.")
 
 
+def online_parts(prof) -> dict[str, dict[str, int]] | None:
+    """What the records' parameter count of SAC and TD3 holds (every weight of the agent's networks):
+    {algo: {"trained": actor and twin critics, "targets": their frozen target copies}}, counted on the
+    profile's networks built afresh; None for the SB3 backend (its policy holds targets as well)."""
+    from ..learn.agents import BehaviourConfig
+    from ..learn.online_rl import AgentNetworks
+    from ..sim.evaluation import make_env
+    cfg = prof.section("behaviour", BehaviourConfig)
+    if cfg.backend == "sb3":
+        return None
+    env = make_env(prof.system, layout_seed=prof.evaluation.layout_seed)
+    obs, act = env.observation_space.shape[0], env.action_space.shape[0]
+    out = {}
+    for algo in ex.ONLINE:
+        net = AgentNetworks(algo, obs, act, tuple(cfg.net_arch), cfg.features_of(algo))
+        trained = sum(p.numel() for p in net.parameters() if p.requires_grad)
+        out[algo] = {"trained": int(trained), "targets": int(sum(p.numel() for p in net.parameters()) - trained)}
+    return out
+
+
+def params_words(prof, summary: dict[str, Any]) -> str:
+    """What SAC's and TD3's parameter counts include, computed (:func:`online_parts`): their frozen
+    target copies, which no gradient trains and which the offline methods' counts leave out."""
+    parts = online_parts(prof)
+    if parts is None:
+        return ("SAC's and TD3's counts are every weight of the SB3 policy, their frozen target copies included, which "
+                "no gradient trains; the offline methods' counts leave their target copies out.")
+    bits = [f"{ex.LABELS[a]} {summary[a]['n_trainable']:,} = {p['trained']:,} trained (actor and twin critics) + "
+            f"{p['targets']:,} in frozen target copies" + ("" if p["trained"] + p["targets"] == summary[a]["n_trainable"]
+                                                           else " (the record counts otherwise)")
+            for a, p in parts.items() if a in summary]
+    return ("SAC's and TD3's counts are every weight of the agent's networks, their frozen target copies included, "
+            "which no gradient trains: " + "; ".join(bits) + ". The offline methods' counts leave their target "
+            "copies out.")
+
+
 def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
     bound, episodes = ref["upper_bound"]["mean"], prof.evaluation.episodes
     rows = {ex.LABELS[m]: {"energy efficiency (MB/J)": s["mean"], "± 95 % half-width (MB/J)": s["ci95"], "seeds": s["n"],
                            "share of the ceiling (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"],
-                           "trainable params": s["n_trainable"]}
+                           "parameters": s["n_trainable"]}
             for m, s in summary.items()}
     for name in ("random", "planner"):
         rows[name] = {"energy efficiency (MB/J)": ref[name]["mean"], "± 95 % half-width (MB/J)": ref[name]["ci95"],
@@ -128,10 +164,10 @@ def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
     rows["efficiency ceiling"] = {"energy efficiency (MB/J)": bound, "± 95 % half-width (MB/J)": ref["upper_bound"]["ci95"],
                                   "seeds": f"{episodes} episodes", "share of the ceiling (%)": 100.0}
     return Table(rows, index="method",
-                 fmt={"share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}", "trainable params": "{:,}"},
+                 fmt={"share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}", "parameters": "{:,}"},
                  caption="Every method of this page on the same evaluation episodes; the intervals of the learned "
                          "methods are over training seeds, those of the two reference policies over evaluation "
-                         "episodes.", name="p02-methods")
+                         f"episodes. {params_words(prof, summary)}", name="p02-methods")
 
 
 def random_words(methods: dict[str, dict], random: dict) -> str:

@@ -11,17 +11,18 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # writes pages from results; editing it retrains nothing (see cache.code_version)
 
 import re
+import os
 from pathlib import Path
 
 import yaml
 
+from .found_pages import CLAIMS_PAGE, FOUND_HEADING, FOUND_TAG, height_shapes, page_found, page_remarks  # noqa: F401
+
 __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_text", "write_toc", "finish_page",
            "landing_facts", "ceiling_rows", "ceiling_finding", "write_verdicts", "page_verdict",
-           "write_page_verdicts", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "height_shapes", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
+           "write_page_verdicts", "machine_workers", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "height_shapes", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
            "profile_cost", "intro_facts", "fill_intro", "write_intro"]
 
-CLAIMS_PAGE = "09_claims"
-"""The page that reads every other page's results: the build runs it last."""
 
 INTRO_TEMPLATE = Path("book") / "intro.md"
 """The landing page's text, with ``{{...}}`` placeholders that :func:`write_intro` fills."""
@@ -220,104 +221,6 @@ def page_verdict(page: str, profile: str, r: dict | None) -> str:
     return f"The claims page has not run at profile **{profile}**: this page has no verdict yet."
 
 
-FOUND_TAG = "found"
-"""The tag of the closing cell that :func:`write_page_verdicts` appends to a page with claims."""
-FOUND_HEADING = "What this page found"
-
-
-def page_found(page: str, profile: str, r: dict | None, forest: list | None = None) -> str | None:
-    """The closing section of ``page``: one sentence per claim the claims page (results ``r``)
-    judges on it, its verdict and ours against the paper's figure (the forest plot's per-seed gain
-    where the landing page's figure shows the claim); None for a page without claims. ``forest``:
-    the figure's rows (:func:`~.forest.forest_rows`), read here when not given."""
-    from .forest import forest_rows, gain_words
-    from .pages import doc_link
-
-    rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
-    if not rows:
-        return _found_without_claims(page, profile, r)
-    from ..profiles import load_profile
-    from .pages import is_table_i
-
-    gains = {f.claim: f for f in (forest_rows(profile) if forest is None else forest) if f.has_interval}
-    # the paper's figures are Table I's: beside ours from another system they are what it claims, not a measurement of ours
-    theirs = "" if is_table_i(load_profile(profile).system) else " (at its Table I; ours at this build's system)"
-    lines = [f"## {FOUND_HEADING}", ""]
-    for row in rows:
-        f = gains.get(row["claim"])
-        against = (f"our paired gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %{theirs}"
-                   if f else f"ours: {row['ours']}; the paper: {row['paper']}")
-        # a row names its page for the claims page ("page 01's instances"); on that page it is "this page's"
-        against = against.replace(f"page {page[:2]}'s ", "this page's ")
-        lines += [f"* **{row['claim']}** — {row['verdict']}: {against}.", ""]
-    lines += [x for words in page_remarks(page, profile) if words for x in (words, "")]
-    lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
-    return "\n".join(lines) + "\n"
-
-
-def page_remarks(page: str, profile: str) -> list[str]:
-    """What a page's closing section says beyond its claim rows, from the page's own results: page
-    01's reference policies, ceilings and LP cost; where LLM-CRDT stands among all the methods of a
-    sweep (and the height curves' shapes); the order of the whole DT family on page 05; which way
-    page 08's means move with K and depth."""
-    from .results import load_results
-
-    res = load_results(page, profile)
-    if page == "01_system_model" and res:
-        from ..profiles import load_profile
-        from .system_model_page import found_words
-        return [found_words(res, load_profile(profile).system)]
-    if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods
-        from .study_pages import standing_words
-        res = res or {"methods": {"llm_crdt": {}}}
-        shape = page == "04_system_settings_height" and res["methods"]["llm_crdt"]  # the shape the claim reads
-        return [standing_words(res), height_shapes(res) if shape else ""]
-    if page == "05_dataset_quality":  # the order among all three, which the claims read only against LLM-CRDT
-        from .study_pages import order_words
-        return [order_words(res or {})]
-    if page == "08_context_and_backbone" and res:
-        from .backbone_pages import context_found
-        return [context_found(res)]
-    return []
-
-
-def height_shapes(res: dict) -> str:
-    """The height curves' shapes, LLM-CRDT's and the planner's, by their means (paper Fig. 5 (d) claims a peak)."""
-    from .rules import shape_words
-    h, planner = res["methods"]["llm_crdt"], {v: p["planner"] for v, p in (res.get("reference") or {}).items()}
-    vals = sorted(h, key=float)
-    words = [shape_words(vals, [h[v]["mean"] for v in vals], "LLM-CRDT")]
-    if all(v in planner for v in vals):
-        words.append(shape_words(vals, [planner[v]["mean"] for v in vals], "the planner"))
-    return "By the means, " + "; ".join(words) + " (the verdict above reads their intervals)."
-
-
-def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None:
-    """The closing section of a page that no claim is judged on, from its own results: page 02's
-    behaviour agents against the random policy and its datasets' returns; the claims page's tally."""
-    from .results import load_results
-
-    if page == CLAIMS_PAGE and r:
-        from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD
-        judged = [row for row in r["rows"] if row["verdict"] != "measured"]
-        tally = ", ".join(f"{sum(row['verdict'] == v for row in judged)} {v}"
-                          for v in dict.fromkeys(row["verdict"] for row in judged))
-        named = [f"{v}: " + "; ".join(row["claim"] for row in judged if row["verdict"] == v)
-                 for v in (HELD, NO_EFFECT, NOT_HELD, INCONCLUSIVE)
-                 if any(row["verdict"] == v for row in judged)]
-        body = f"Of the {len(judged)} claims of the paper on this page, {tally} (profile **{profile}**)."
-        return f"## {FOUND_HEADING}\n\n{body}\n\n" + "".join(f"* {n}.\n" for n in named)
-    r02 = load_results(page, profile) if page == "02_behaviour_policies" else None
-    if not r02:
-        return None
-    from .behaviour_page import random_words
-    data = "; ".join(f"the seed-0 {name} agent's dataset, whose episodes return {d['mean return (MB/J)']:.3f} MB/J on "
-                     "average" for name, d in (r02.get("datasets") or {}).items())
-    return (f"## {FOUND_HEADING}\n\n{random_words(r02['methods'], r02['reference']['random'])}"
-            + (f" Offline learning starts from data like these: {data} (each training seed trains on its own "
-               "seed's dataset).\n" if data else "\n"))
-
-
 def _set_found(nb, body: str | None) -> None:
     """Replace the page's closing section (the cell tagged :data:`FOUND_TAG`) by ``body``, last."""
     import nbformat
@@ -434,9 +337,16 @@ def _and(words: list[str]) -> str:
     return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} and {words[-1]}"
 
 
-def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, str]:
+def machine_workers() -> int:
+    """The pool a plain build on this machine uses (:func:`~uavdc_core.pipeline.jobgraph.default_workers`
+    without ``$UAVDC_WORKERS``: one worker per core, at most 4), whatever this build was launched with."""
+    return max(1, min(4, os.cpu_count() or 1))
+
+
+def intro_facts(profile: str, pages: list[dict], workers: int | None = None) -> dict[str, str]:
     """Every number and finding the landing page states, from the profile and the results of this
-    build (``{{name}}`` in :data:`INTRO_TEMPLATE`)."""
+    build (``{{name}}`` in :data:`INTRO_TEMPLATE`); ``workers``: the pool the cpu book's wall time
+    assumes (default :func:`machine_workers`, so that it does not change with how a build was launched)."""
     from ..learn.baselines import BaselineConfig
     from ..learn.crdt import DTConfig
     from ..pipeline.jobgraph import duration_words
@@ -448,6 +358,7 @@ def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, 
     dt = {m: prof.section("dt", DTConfig, variant=m) for m in ("dt", "llm_dt", "llm_crdt")}
     crdt, paper = dt["llm_crdt"], load_profile("paper").section("dt", DTConfig, variant="llm_crdt")
     sac_n = prof.section("baselines", BaselineConfig, variant="sac_n")
+    workers = machine_workers() if workers is None else workers
     jobs, core_h, wall_s = profile_cost("cpu", workers)
     r03 = load_results("03_offline_comparison", profile)
     return {"profile": prof.name,
@@ -459,7 +370,8 @@ def intro_facts(profile: str, pages: list[dict], workers: int = 2) -> dict[str, 
             "study_kinds": _study_kinds_words(prof),
             "data_unit": data_unit_reading(prof.system),
             "cpu_cost": f"{jobs:,} jobs; those not in this build's cache still need {core_h:,.1f} core-hours, about "
-                        f"{duration_words(wall_s)} on {workers} workers, as `uavdc jobs plan --profile cpu` plans them",
+                        f"{duration_words(wall_s)} on {workers} worker{'s' * (workers != 1)} (this machine's "
+                        f"{os.cpu_count()} cores, at most 4 workers), as `uavdc jobs plan --profile cpu` plans them",
             "critic_layers": str(crdt.critic_layers), "critic_hidden": str(crdt.critic_hidden),
             "critic_warmup": f"{crdt.critic_warmup:,}", "critic_precision": crdt.critic_precision,
             "precision": crdt.precision, "rho": f"{crdt.rho:g}",
@@ -512,12 +424,13 @@ def fill_intro(template: str, facts: dict[str, str], pages: list[dict], root: Pa
     return _PLACEHOLDER.sub(one, template)
 
 
-def write_intro(root: Path, profile: str, pages: list[dict], out_dir: Path, workers: int = 2,
+def write_intro(root: Path, profile: str, pages: list[dict], out_dir: Path, workers: int | None = None,
                 early: str | None = None) -> Path:
     """``out_dir``/intro.md: :data:`INTRO_TEMPLATE` filled with this build's facts (:func:`intro_facts`);
     ``early``: what is still training, for a banner under the title while the build renders the main
-    comparison's pages before the studies."""
-    text = fill_intro((Path(root) / INTRO_TEMPLATE).read_text(), intro_facts(profile, pages, workers), pages, root)
+    comparison's pages before the studies. ``workers`` (this build's pages at a time) is not what the
+    cost estimate assumes: that is a plain build's pool on this machine (:func:`machine_workers`)."""
+    text = fill_intro((Path(root) / INTRO_TEMPLATE).read_text(), intro_facts(profile, pages), pages, root)
     if early:
         title, _, rest = text.partition("\n")
         text = (f"{title}\n\n```{{warning}}\nAn early render: {early}. The verdicts below read only the pages "

@@ -24,14 +24,17 @@ from . import pages
 from . import paper as _paper
 from . import grids, rules
 from .audit import ceiling_rows, context_rows
-from .pages import fmt_ci
+from .backbone_pages import layer_words
+from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels, paired_words,
+                          smollm2_grid as _smollm2_grid, sweep_words as _sweep_words, system_of as _system_of,
+                          table_ii_words as _table_ii_words, tally as _tally)
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
-from .study_pages import quality_words, share_words
+from .study_pages import premise_words, quality_words, share_words
 from .where_tested import CANDIDATES, budget_gap, not_run, plan_cost, where_tested
 from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO_GAPS, NOT_HELD, NOT_TESTED, VERDICTS,
-                       WITHIN, WORD, ClaimRow, Gap, Judgement, claims_markdown, equal, overlap, paired_equal, paired_outcome, verdict,
+                       WITHIN, WORD, ClaimRow, Gap, Judgement, claims_markdown, equal, paired_equal, paired_outcome, verdict,
                        verdict_badge)
 
 __all__ = ["claims_table", "VERDICTS", "EQUAL_MARGIN", "verdict_badge", "claims_markdown", "CLAIMS", "Claim", "claim",
@@ -40,23 +43,6 @@ __all__ = ["claims_table", "VERDICTS", "EQUAL_MARGIN", "verdict_badge", "claims_
 
 _MARGIN_PCT = 100 * EQUAL_MARGIN
 """The margin in % of the reference: a gain beyond it is one the claims count."""
-
-
-def _fmt(s: dict | None) -> str:
-    return fmt_ci(s, unknown="")
-
-
-def _fmt_pct(s: dict | None) -> str:
-    return fmt_ci(s, 1, sign=True, unknown="", unit=" %")
-
-
-def _label(m: str) -> str:
-    from ..pipeline.experiments import LABELS
-    return LABELS.get(m, m)
-
-
-def _labels(ms) -> str:
-    return ", ".join(_label(m) for m in ms)
 
 
 def _row(claim: str, paper: str, ours: str, v: str | None, note: str = "", page: str = "", **extra) -> ClaimRow:
@@ -102,10 +88,7 @@ _SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "d
                "omega_max": "azimuth sweep (paper Fig. 5 (c))", "height": "height sweep (paper Fig. 5 (d))"}
 
 
-@claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5; judged here at the main comparison's point, "
-       "paper Fig. 4's setting; across the sweeps, the data-amount and coverage-angle rows judge it against the strongest "
-       "benchmark at each point, the device-count and height rows only against DT, as the paper words them)",
-       "03_offline_comparison")
+@claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5)", "03_offline_comparison")
 def beats_all(r: Results) -> Judgement:
     r03 = r[OfflineComparisonResults]
     m = r03.methods
@@ -117,9 +100,12 @@ def beats_all(r: Results) -> Judgement:
     best = max(others, key=lambda k: others[k]["mean"])
     g = rules.seed_gain(m["llm_crdt"], others[best])  # what decides: the per-seed gain
     ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
-            + (f", the paired gain {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else ""))
+            + (f", the paired gain {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else "")
+            + " (at the main comparison's point, paper Fig. 4's setting; across the system the sweeps' rows judge it, "
+              "the data-amount and azimuth rows against the strongest benchmark, the others against DT, as the paper "
+              "words them)")
     if critic_effect is not None:
-        ours += f"; LLM-CRDT − LLM-DT per seed {_fmt(critic_effect)}"
+        ours += f"; LLM-CRDT − LLM-DT paired by seed {_fmt(critic_effect)}"
     budget = r03.budget_check
     gap, gaps = budget_gap(r03, m, "the offline comparison", study=None)
     if gap:
@@ -136,8 +122,6 @@ def beats_all(r: Results) -> Judgement:
     return Judgement(ours, verdict(list(outcomes.values())), note, NO_GAPS)
 
 
-
-
 @claim("Critic regularisation helps: LLM-CRDT above LLM-DT", "yes (paper Figs. 4-6, Table II)",
        "03_offline_comparison")
 def critic_helps(r: Results) -> Judgement:
@@ -147,7 +131,8 @@ def critic_helps(r: Results) -> Judgement:
     d = (r03.paired or {}).get("llm_crdt-llm_dt")
     if d is None:
         return Judgement.untested("–", "page 03 measured no paired difference", NO_GAPS)
-    ours = f"LLM-CRDT − LLM-DT per seed {_fmt(d)}"
+    ours = (f"LLM-CRDT − LLM-DT paired by seed {_fmt(d)} MB/J, "
+            + rules.effect_words(d, r03.methods["llm_dt"]["mean"], "LLM-DT", "the critic"))
     critic = (r03.budget_check or {}).get("llm_crdt", {}).get("critic")
     if critic is not None:
         ours += f"; critics {critic['status']}"
@@ -159,35 +144,6 @@ def critic_helps(r: Results) -> Judgement:
         1: "", 0: "the paired interval contains zero", -1: "the critic lowers the score",
         WITHIN: f"the paired interval lies within ±{_MARGIN_PCT:g} % of LLM-DT's mean "
                 f"(±{EQUAL_MARGIN * abs(r03.methods['llm_dt']['mean']):.3f} MB/J)"}[o], NO_GAPS)
-
-
-def _tally(outcomes: list[int], what: str = "points") -> str:
-    """How many comparisons went each way: "above 1, undecided 1 (of 2 points)"."""
-    counts = {o: outcomes.count(o) for o in WORD if o in outcomes}
-    return ", ".join(f"{WORD[o]} {n}" for o, n in counts.items()) + f" (of {len(outcomes)} {what})"
-
-
-def _default_point(res: SystemSettingsResults, sweep: str) -> str | None:
-    """The sweep's value at this build's system (the main comparison's point, whose models every
-    sweep shares), as the page keys it; None where the file does not say."""
-    from ..sim.config import SystemConfig
-    system = (res.profile_sections or {}).get("system")
-    if system is None:
-        return None
-    at = float(system.get(sweep, getattr(SystemConfig(), sweep)))
-    return next((v for v in res.methods["llm_crdt"] if float(v) == at), None)
-
-
-def _sweep_words(res: SystemSettingsResults, sweep: str, gains: dict) -> str:
-    """A sweep's range of LLM-CRDT's per-seed gain over DT, and at which system it was measured."""
-    system = (res.profile_sections or {}).get("system")
-    where = "" if system is None else ", at Table I's system" if pages.is_table_i(system) else \
-        ", at this build's system, not Table I's"
-    shared = _default_point(res, sweep)
-    text = rules.range_words(gains, sweep) + where
-    if shared is not None and len(gains) > 1:
-        text += f"; {rules.point_words(sweep, shared)} is the main comparison's point, whose models every sweep shares"
-    return text
 
 
 def _gain_over_dt(r: Results, sweep: str, paper_pct: float, over: str = "dt") -> Judgement:
@@ -286,21 +242,27 @@ def theorem1(r: Results) -> Judgement:
 @claim("LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC", "yes (paper Fig. 6 (b))",
        "05_dataset_quality", study=True)
 def td3_dataset(r: Results) -> Judgement:
+    """Judged across the datasets, paired by seed: each seed's LLM-CRDT on its TD3 data against the
+    same seed's LLM-CRDT (equal within the margin), LLM-DT and DT on its SAC data; whether the
+    paper's premise (the TD3 data the weaker) holds is said beside it."""
     r05 = r[DatasetQualityResults]
-    q = r05.quality
-    ours = (f"LLM-CRDT(TD3) {_fmt(q['td3']['llm_crdt'])}; LLM-CRDT(SAC) {_fmt(q['sac']['llm_crdt'])}; LLM-DT(SAC) "
-            f"{_fmt(q['sac']['llm_dt'])}; DT(SAC) {_fmt(q['sac']['dt'])}")
+    q, crdt = r05.quality, r05.quality["td3"]["llm_crdt"]
+    words, diffs = zip(*(paired_words(crdt, q["sac"][m], f"LLM-CRDT(TD3) − {_label(m)}(SAC)")
+                         for m in ("llm_crdt", "llm_dt", "dt")))
+    premise = premise_words(r05.dataset_returns).rstrip(".") if r05.dataset_returns else ""
+    ours = "; ".join(words) + (f"; {premise[0].lower()}{premise[1:]}" if premise else "")
     gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset",
                            points=[quality_words(d) for d in ("sac", "td3")])
     if gap:
         return Judgement.untested(ours, gap, gaps)
-    same = overlap(q["td3"]["llm_crdt"], q["sac"]["llm_crdt"])
-    beats = [rules.outcome(q["td3"]["llm_crdt"], q["sac"][m]) for m in ("llm_dt", "dt")]
-    return Judgement(ours, NOT_HELD if not same else verdict(beats),
-            ("its TD3 and SAC intervals overlap" if same else "its TD3 and SAC intervals are disjoint")
-            + "; on TD3 against LLM-DT and DT on SAC: "
-            + ", ".join(f"{_label(m)} {WORD[o]} ({'above' if q['td3']['llm_crdt']['mean'] > q['sac'][m]['mean'] else 'below'} by the means)"
-                        for m, o in zip(("llm_dt", "dt"), beats)), NO_GAPS)
+    if diffs[0] is None:  # one seed: the equivalence test on the two intervals (overlap never shows equality)
+        v, note = equal(crdt, q["sac"]["llm_crdt"]), "no per-seed values: the two intervals decide"
+    else:
+        v, note = paired_equal(diffs[0], q["sac"]["llm_crdt"]["mean"], "LLM-CRDT(SAC)'s mean")
+    beats = [rules.outcome(crdt, q["sac"][m]) for m in ("llm_dt", "dt")]
+    return Judgement(ours, NOT_HELD if v == NOT_HELD else verdict(beats + ([] if v == HELD else [0])),
+                     f"against itself on SAC: {note}; against LLM-DT and DT on SAC: "
+                     + ", ".join(f"{_label(m)} {WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)), NO_GAPS)
 
 
 @claim("Below 40 % of the data DT stalls while the LLM variants do not", "yes (paper Fig. 6 (c))", "05_dataset_quality",
@@ -329,11 +291,6 @@ def low_data(r: Results) -> Judgement:
             + (f"; judged without DT's stall: {no_grid}" if no_grid else
                f"; DT from {grids.pct(low[:1])} to {grids.pct(low[-1:])}: {WORD[rise]}"))
     return Judgement(ours, verdict(outcomes), note, frozenset({Gap.GRID}) if no_grid else NO_GAPS)
-
-
-def _system_of(res: dict) -> str:
-    sections = res.profile_sections
-    return f"at {pages.system_words(sections.get('system') or {})}" if sections else "at the main comparison's system"
 
 
 @claim("The LP relaxation of the slot's matching attains the matching's optimum (Remark 1)",
@@ -367,7 +324,7 @@ def scheduler(r: Results) -> Judgement:
     paired = r06.table_i_paired["llm_crdt"]
     sweep = [g for d in r06.gain_pct.values() for g in d.values() if g is not None]
     best = max(paired, key=lambda s: paired[s]["gain_pct"]["mean"])
-    ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's gain per seed: "
+    ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: "
             + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {SCHEDULER_NAMES[s]}" for s, g in paired.items())
             + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
                                            f"over {SCHEDULER_NAMES[best]}, where ours is largest"))  # system: said first
@@ -387,27 +344,12 @@ def scheduler(r: Results) -> Judgement:
             + (f" and {100 * own['share_contended']:.1f} % of LLM-CRDT's" if contention and own else ""), NO_GAPS)
 
 
-
-
 _T2 = _paper.TABLE_II
 
 
-def _table_ii_words(e: dict, other_system: bool) -> str:
-    """Each rank's per-seed gain over r = 0 against the paper's own gain over r = 0 (Table II, GPT-2):
-    the same paired quantity, in %."""
-    bits = []
-    for k in e:
-        if k == "0" or "0" not in e or grids.rank(k) not in _T2 or (g := rules.seed_gain(e[k], e["0"])) is None:
-            continue
-        paper_gain = round(100 * (_T2[grids.rank(k)].efficiency / _T2[0].efficiency - 1), 1)
-        name = "full fine-tuning" if k == "full" else f"r = {k}"
-        bits.append(f"{name}: {_fmt_pct(g)}, " + rules.magnitude_words(paper_gain, g, other_system=other_system))
-    return ("; per seed over r = 0, against the paper's gain over r = 0 (its Table II, GPT-2): " + "; ".join(bits)
-            if bits else "")
-
-
 @claim("A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16",
-       f"r=0 {_T2[0].efficiency:.2f}, r=16 {_T2[16].efficiency:.2f}, full {_T2['full'].efficiency:.2f} MB/J "
+       f"r = 0: {_T2[0].efficiency:.2f}, r = 16: {_T2[16].efficiency:.2f}, full fine-tuning: "
+       f"{_T2['full'].efficiency:.2f} MB/J "
        "(paper Table II, GPT-2)",
        "07_lora_rank", study=True, grid=grids.lora)
 def lora(r: Results) -> Judgement:
@@ -415,7 +357,7 @@ def lora(r: Results) -> Judgement:
     e = r07.efficiency
     small = [k for k in e if k not in ("0", "full")]
     system = (r07.profile_sections or {}).get("system")
-    below = rules.below_on_every_seed(e, [k for k in e if k not in ("0", "full")], "0") if "0" in e else ""
+    below = rules.below_on_every_seed(e, [k for k in e if k != "0"], "0") if "0" in e else ""  # full fine-tuning too
     ours = ", ".join(f"r = {k}: {_fmt(e[k])}" if k != "full" else f"full fine-tuning: {_fmt(e[k])}" for k in e) \
         + (f"; {below}" if below else "") + _table_ii_words(
         e, other_system=system is not None and not pages.is_table_i(system))
@@ -436,14 +378,6 @@ def lora(r: Results) -> Judgement:
             frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 
-def _smollm2_grid(r08) -> tuple[dict, list[int], list[int], int]:
-    """Page 08's SmolLM2 points as {(layers, K): summary}, their depths, their Ks and the K the
-    claims compare at (20 where it was trained)."""
-    eff = {(int(v["layers"]), int(v["context_len"])): v for v in r08.smollm2}
-    layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
-    return eff, layers, ks, (20 if 20 in ks else ks[-1])
-
-
 @claim("Longer contexts help, saturating near K = 20", "yes (paper Fig. 8)", "08_context_and_backbone",
        study=True, grid=grids.context)
 def context_length(r: Results) -> Judgement:
@@ -453,7 +387,9 @@ def context_length(r: Results) -> Judgement:
     if len(ks) < 2:
         return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
     mean_k = {k: np.mean([eff[(n, k)]["mean"] for n in layers]) for k in ks}
-    ours = "mean over depths by K: " + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items())
+    ours = "mean over depths by K: " + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()) + "".join(
+        "; " + paired_words(eff[(n, k_ref)], eff[(n, ks[0])], f"{layer_words(n)}, K = {k_ref} − K = {ks[0]}")[0]
+        for n in layers if k_ref != ks[0])
     gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
@@ -475,8 +411,9 @@ def backbone_depth(r: Results) -> Judgement:
     no_grid = grids.depth({"backbone_layers": layers})
     if no_grid:
         return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
-    ours = (f"{layers[0]}→{layers[-1]} layers at K = {k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
-            f"{eff[(layers[-1], k_ref)]['mean']:.3f}")
+    ours = (f"{layer_words(layers[0])} → {layer_words(layers[-1])} at K = {k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
+            f"{eff[(layers[-1], k_ref)]['mean']:.3f}; " + paired_words(
+                eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)], f"{layer_words(layers[-1])} − {layer_words(layers[0])}")[0])
     gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
     if gap:
         return Judgement.untested(ours, gap, gaps)
@@ -490,7 +427,9 @@ def height(r: Results) -> Judgement:
     res = r[SystemSettingsResults, "04_system_settings_height"]
     h = res.methods["llm_crdt"]
     vals = sorted(h, key=float)  # a curve's shape reads its points in order of height
-    ours = ", ".join(f"{rules.point_words('height', v)}: {_fmt(h[v])}" for v in vals)
+    ours = (", ".join(f"{rules.point_words('height', v)}: {_fmt(h[v])}" for v in vals) + "; judged on LLM-CRDT's "
+            f"curve alone, where the paper says all methods; every method's by the means: "
+            f"{rules.shapes_words(res.methods, _label)}")
     no_grid = grids.height({"height": vals})
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))

@@ -118,13 +118,16 @@ def same_means_text(c: MainComparison) -> Text | None:
 
 
 def params_table(c: MainComparison) -> Table:
+    from .behaviour_page import params_words
     return Table({ex.LABELS[m]: {"trainable": s["n_trainable"], "total": s["n_total"],
                                  "trainable (%)": 100 * s["n_trainable"] / s["n_total"] if s["n_total"] else None}
                   for m, s in c.summary.items()}, index="method",
                  fmt={"trainable": "{:,}", "total": "{:,}", "trainable (%)": "{:.2f}"},
                  caption="Parameters of each trained model: the LLM family trains only its adapters, encoder, decoder "
                          "(and critics). A decision transformer's total leaves out its backbone's token-embedding table, "
-                         "which it never reads (it feeds the backbone its own tokens).", name="p03-params")
+                         "which it never reads (it feeds the backbone its own tokens). "
+                         + params_words(c.profile, c.summary).replace("counts are", "counts (and their 100 %) are"),
+                 name="p03-params")
 
 
 def budget_table(c: MainComparison) -> Table:
@@ -221,13 +224,13 @@ def sac_n_text(c: MainComparison) -> Text:
 def critics_figure(c: MainComparison) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import legend_outside, plot_log
+    from .plotting import MB, legend_outside, plot_log
     crdt = {"llm_crdt": c.records["llm_crdt"]}
     ratio = {"llm_crdt": [{**r, "log": {**r["log"], "pull ratio": pull_ratio(r["log"])}} for r in c.records["llm_crdt"]]}
     fig, axes = plt.subplots(2, 2, figsize=(10, 6.5))
     axes = axes.ravel()
     plot_log(axes[0], crdt, "losses/critic", "critic loss (eq. 24)", logy=True, legend=False)
-    plot_log(axes[1], crdt, "q/mean", "mean Q of predicted actions", legend=False)
+    plot_log(axes[1], crdt, "q/mean", f"mean Q of predicted actions ({MB}/J)", legend=False)
     plot_log(axes[2], {m: c.records[m] for m in ex.DT_FAMILY}, "losses/action_mse", "action error (L_DT)", logy=True,
              legend=False)
     plot_log(axes[3], ratio, "pull ratio", "critic term's pull / L_DT's", logy=True, legend=False)
@@ -290,11 +293,10 @@ def paired_table(c: MainComparison) -> Table:
 
 
 def critic_effect_text(c: MainComparison) -> Text:
+    from .rules import effect_words
     d = c.paired["llm_crdt-llm_dt"]
     return Text("The critic's effect at this profile: LLM-CRDT − LLM-DT = " + pages.fmt_ci(d) + " MB/J, "
-                + ("an interval above zero: the critic helps." if d["low"] > 0 else
-                   "an interval below zero: the critic hurts." if d["high"] < 0 else
-                   "an interval that contains zero: no effect of the critic is shown.")
+                + effect_words(d, c.summary["llm_dt"]["mean"], "LLM-DT", "the critic") + "."
                 + f" Its critics' scale (held out, mean over seeds): Q / return = "
                 f"{np.mean([e['q_over_return'] for e in c.evidence.values()]):.2f}."
                 + (f" Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["REPRODUCES", "TITLES", "banner", "setup", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
+__all__ = ["REPRODUCES", "TITLES", "banner", "setup", "quiet_progress_bars", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
            "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
            "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
 
@@ -79,9 +79,27 @@ def setup() -> None:
     # the page: it is meant for a terminal, where a slow machine shows in the first minute.
     from ..learn.crdt.training import StepTimeReport
     StepTimeReport.reported = True
+    quiet_progress_bars()
     mpl.rcParams.update({"figure.dpi": 100, "savefig.bbox": "tight", "font.size": 10, "axes.titlesize": 10,
                          "axes.labelsize": 10, "legend.fontsize": 8, "xtick.labelsize": 9, "ytick.labelsize": 9,
                          "axes.grid": True, "grid.alpha": 0.3, "svg.fonttype": "path"})
+
+
+def quiet_progress_bars() -> None:
+    """No progress bar in a page (a collection's or a training's, in a kernel that trains): a bar is
+    for a terminal, and captured in a page it freezes at whatever share it had drawn ("0/5"), which
+    reads as a collection that failed. Every tqdm bar of the kernel is disabled from here on."""
+    import tqdm.std
+
+    if getattr(tqdm.std.tqdm, "quiet_in_pages", False):
+        return
+    init = tqdm.std.tqdm.__init__
+
+    def quiet(self, *args, **kwargs):
+        kwargs["disable"] = True
+        init(self, *args, **kwargs)
+    tqdm.std.tqdm.__init__ = quiet
+    tqdm.std.tqdm.quiet_in_pages = True
 
 
 def figure(fig, name: str, caption: str):
@@ -278,7 +296,7 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
     verdict = ("every model of this page is at its plateau" if not bad else "not shown at their plateau: " + "; ".join(
         f"{LABELS.get(m, m)} at {', '.join(map(named, c['not_at_plateau']))}" for m, c in bad.items()))
     return Table(rows, index="point · method", fmt="{:.3f}", name=name,
-                 caption=f"This page's budget check (page 03's test, point by point): each method's score at half and "
+                 caption=f"This page's budget check (the offline comparison's test, point by point): each method's score at half and "
                          f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "
                          f"margin of 5 % of the full budget's mean; LLM-CRDT's verdict includes its critics'. {verdict}; a "
                          "claim is judged only on models at their plateau.")

@@ -18,7 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CutBar", "error_bars", "cap_error_bars", "cut_words", "MARGIN", "ALLOW", "CUT_GID"]
+__all__ = ["CutBar", "error_bars", "cap_error_bars", "cut_words", "text_unit", "MARGIN", "ALLOW", "CUT_GID"]
+
+
+def text_unit(unit: str) -> str:
+    """An axis' unit as a caption writes it: the axes name the paper's MB by its reading ("Mbit",
+    "MByte", :func:`~.plotting.data_unit`), the text and tables keep "MB" (every banner says so)."""
+    return re.sub(r"\bM(?:bit|Byte)\b", "MB", unit)
 
 MARGIN = 1.15
 """The top of a panel with cut error bars: this factor above the highest thing it shows."""
@@ -81,11 +87,18 @@ def _x_name(ax, x: float) -> str:
     labels = [t.get_text() for t in ax.get_xticklabels()]
     if not len(ticks) or len(labels) != len(ticks):
         return f"{x:g}"
+    from .plotting import SWEEP_AXIS
+    from .rules import point_value
     tick = labels[int(np.argmin(np.abs(ticks - x)))]
     unit = re.findall(r"\(([^()$]+)\)\s*$", ax.get_xlabel())
-    tick = f"{tick} {unit[-1]}" if unit and tick else tick
+    sweep = next((k for k, v in SWEEP_AXIS.items() if v == ax.get_xlabel()), None)
+    if sweep and re.fullmatch(r"\d+(?:\.\d+)?", tick.replace("\u2212", "-")):  # a sweep's point, as the text writes it
+        tick = point_value(sweep, float(tick))
+    elif unit and tick:
+        tick = f"{tick} {text_unit(unit[-1])}"
     symbol = re.findall(r"\$[^$]+\$", ax.get_xlabel())
-    return f"{symbol[-1]} = {tick}" if symbol and tick else tick
+    numeric = bool(re.match(r"[\d\u2212-]", tick))   # a named setting ("full fine-tuning") is not "r = ..."
+    return f"{symbol[-1]} = {tick}" if symbol and tick and numeric else tick
 
 
 def _panels(fig_or_ax) -> list[list]:
@@ -159,7 +172,7 @@ def cut_words(cuts) -> str:
              "cut at its top")
     if isinstance(cuts, int):
         return words + ", so that the means stay readable."
-    unit = f" {cuts[0].unit}" if cuts[0].unit and all(c.unit == cuts[0].unit for c in cuts) else ""
+    unit = f" {text_unit(cuts[0].unit)}" if cuts[0].unit and all(c.unit == cuts[0].unit for c in cuts) else ""
     ends = "; ".join(f"{c.name}: {c.upper:.3f}" for c in cuts)
     return (f"{words} (marked ▲), so that the means stay readable; the upper end{'s' * (n > 1)} of "
             f"{'their intervals' if n > 1 else 'its interval'}{f' ({unit.strip()})' if unit else ''}: {ends}.")

@@ -155,9 +155,24 @@ def _summary(build: dict[str, Any], stats: BuildStats) -> list[str]:
                              f"; they ran {stats.workers or 'several'} at a time, the claims page last, so executing them took "
                              f"{stats.pages_s:.0f} s of wall-clock time")
             + f" (expensive steps are cached; a rebuild reuses them).{cache_line}",
-            "" if stats.train_s is None else
-            f"Before executing the pages, the build trained and evaluated every job the pages ask for in one "
-            f"pool of worker processes: {stats.train_s:.0f} s. The page times below are then mostly reading the cache.", ""]
+            _pool_words(stats), ""]
+
+
+def _pool_words(stats: BuildStats) -> str:
+    """What the up-front pool did: with one worker it trains nothing (the pages compute what they miss
+    as they run, :func:`~uavdc_core.pipeline.experiments.prefetch`), else it trained every missing job."""
+    if stats.train_s is None:
+        return ""
+    if (stats.workers or 0) <= 1:
+        return ("With one worker the build trains nothing before executing the pages: each page computed the jobs "
+                "it found missing as it ran" + (f" (this build's {stats.built} new cache entries)" if stats.built else "")
+                + ", so the page times below include that training.")
+    if stats.built == 0:
+        return (f"Every job the pages ask for was in the cache already: the build's pool of {stats.workers} worker "
+                f"processes found nothing to train ({stats.train_s:.0f} s), and the page times below read the cache.")
+    return (f"Before executing the pages, the build trained and evaluated every job the pages ask for in one pool of "
+            f"{stats.workers} worker processes: {stats.train_s:.0f} s. The page times below then read what it computed "
+            "from the cache.")
 
 
 def _pages_table(records: list[dict], profile: str, downloads: set[str]) -> list[str]:

@@ -226,6 +226,8 @@ class DatasetQualityResults(PageResults):
     seeds: list[int] | None = None
     study_overrides: dict[str, Any] | None = None
     paired: dict[str, Any] | None = None
+    dataset_returns: dict[str, Any] | None = None
+    """Each training seed's SAC and TD3 dataset: the mean return of its episodes (MB/J), by seed."""
     budget_check: dict[str, Any] | None = None
     budget_check_points: dict[str, Any] | None = None
 

@@ -25,9 +25,9 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
                        compare, paired_outcome, verdict_badge)
 from .views import Table
 
-__all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "outcome",
+__all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "own_gains", "paired_difference", "effect_words", "PER_SEED", "outcome",
            "point_gains", "strongest", "sweep_gains", "seeds_words", "below_on_every_seed", "largest", "bounds",
-           "paper_position", "magnitude_words", "range_words", "t_multiplier", "verdict_meanings",
+           "paper_position", "magnitude_words", "range_words", "shape_kind", "shapes_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
 
 SWEEP_SYMBOL = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
@@ -58,8 +58,9 @@ measured on its rounded matching, so a real gap is a whole edge weight, far abov
 
 
 GAIN_FLOOR = -100.0
-"""No gain in % of one efficiency over another falls below it: a paired gain's interval is cut
-there (its summary then says so under "floor"), as the efficiencies' intervals are cut at zero."""
+"""No gain in % of one efficiency over another falls below it, neither the paired gain (the ratio of
+the means) nor one seed's own gain (:func:`own_gains`): a paired gain's interval is cut there (its
+summary then says so under "floor"), as the efficiencies' intervals are cut at zero."""
 
 
 def seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
@@ -78,6 +79,31 @@ def seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
     if g["low"] < GAIN_FLOOR:  # the t interval is symmetric, a gain is not: an efficiency is >= 0
         g = {**g, "low": GAIN_FLOOR, "floor": GAIN_FLOOR}
     return g
+
+
+def paired_difference(a: dict, b: dict) -> dict[str, Any] | None:
+    """a - b paired by training seed (summaries whose ``values`` are the same seeds in order): each
+    seed's difference, with its mean and 95 % interval; None where either lacks per-seed values
+    (or has one seed)."""
+    from ..sim.evaluation import mean_ci
+
+    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
+    if va.size < 2 or va.shape != vb.shape:
+        return None
+    return mean_ci((va - vb).tolist(), CONFIDENCE)
+
+
+def effect_words(d: dict, ref: float, who: str, what: str) -> str:
+    """A paired difference ``d`` read as the claims page reads it (:func:`~.verdicts.paired_outcome`
+    against ``who``'s mean ``ref``), as a clause about ``what`` (the thing whose effect it is): "an
+    interval within ±5 % of LLM-DT's mean (±0.0125 MB/J): no effect of the critic beyond 5 %"."""
+    o, m = paired_outcome(d, ref), f"±{100 * EQUAL_MARGIN:g} %"
+    return {1: f"an interval above zero and beyond {m} of {who}'s mean: {what} helps",
+            -1: f"an interval below zero and beyond {m} of {who}'s mean: {what} hurts",
+            0: f"an interval that contains zero and reaches beyond {m} of {who}'s mean: neither an effect of {what} "
+               "nor its absence is shown",
+            WITHIN: f"an interval within {m} of {who}'s mean (±{EQUAL_MARGIN * abs(ref):.4f} MB/J): no effect of "
+                    f"{what} beyond {100 * EQUAL_MARGIN:g} %"}[o]
 
 
 def outcome(a: dict, b: dict) -> int:
@@ -128,25 +154,42 @@ def sweep_gains(methods: dict[str, dict[str, dict]], gain_over_dt: dict | None, 
     return ref, point_gains(crdt, ref, gain_over_dt if over == "dt" else ratio)
 
 
+def own_gains(a: dict, b: dict) -> list[float]:
+    """Each seed's own gain in % of ``a`` over ``b``: that seed's difference in % of that seed's
+    reference, 100 (a_i / b_i - 1), never below :data:`GAIN_FLOOR`; [] where either lacks per-seed
+    values. Their mean is not the paired gain (:func:`seed_gain`), which weighs every seed by the
+    reference's mean."""
+    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
+    if va.size == 0 or va.shape != vb.shape or not (vb > 0).all():
+        return []
+    return (100 * (va / vb - 1)).tolist()
+
+
+PER_SEED = "per seed, each seed's own gain over the same seed's model"
+"""How a row names the per-seed figures beside a paired gain (:func:`own_gains`)."""
+
+
 def seeds_words(gain: dict, a: dict, b: dict) -> str:
-    """The seeds behind a paired gain of ``a`` over ``b`` (:func:`seed_gain`), each seed's difference
-    in % of ``b``'s mean, and whether they disagree in sign: "; per seed −29.3 %, +13.7 %: the seeds
-    disagree"."""
-    vals = gain.get("values") or []
+    """The seeds behind a paired gain of ``a`` over ``b`` (:func:`seed_gain`): each seed's own gain
+    (:func:`own_gains`), and whether they disagree in sign: "; per seed, each seed's own gain over the
+    same seed's model: −55.9 %, +62.2 %: the seeds disagree"."""
+    vals = own_gains(a, b)
     if len(vals) < 2:
         return ""
     signs = {np.sign(round(v, 1)) for v in vals} - {0.0}
-    return "; per seed " + ", ".join(_signed(v, " %") for v in vals) + (": the seeds disagree" if len(signs) > 1 else "")
+    return f"; {PER_SEED}: " + ", ".join(_signed(v, " %") for v in vals) + (": the seeds disagree" if len(signs) > 1 else "")
 
 
 def below_on_every_seed(e: dict[str, dict], keys: list[str], ref: str) -> str:
     """The points of ``keys`` that lie below ``ref`` on every training seed (paired by seed), which a
-    verdict on the best point alone would leave unsaid: "r = 4 lies below r = 0 on every seed (2 of 2)"."""
+    verdict on the best point alone would leave unsaid: "r = 4, full fine-tuning lie below r = 0 on every seed
+    (2 of 2)"."""
     rv = np.asarray(e[ref].get("values") or [], float)
     out = [k for k in keys if rv.size > 1 and np.shape(e[k].get("values") or []) == rv.shape
            and (np.asarray(e[k]["values"], float) < rv).all()]
-    return ", ".join(f"r = {k}" for k in out) + (f" lie{'s' * (len(out) == 1)} below r = {ref} on every seed "
-                                                  f"({rv.size} of {rv.size})" if out else "")
+    name = lambda k: "full fine-tuning" if k == "full" else f"r = {k}"  # noqa: E731
+    return ", ".join(map(name, out)) + (f" lie{'s' * (len(out) == 1)} below {name(ref)} on every seed "
+                                        f"({rv.size} of {rv.size})" if out else "")
 
 
 def largest(gains: dict[str, tuple[dict, int]]) -> str:
@@ -172,6 +215,7 @@ def paper_position(paper: float, s: dict) -> str | None:
 
 
 def _signed(x: float, unit: str) -> str:
+    x = 0.0 if round(x, 1) == 0 else x   # never "−0.0 %"
     return f"{x:+.1f}{unit}".replace("-", "−")
 
 
@@ -267,7 +311,9 @@ def rules_rows() -> dict[str, dict[str, str]]:
         "which interval decides": "a paired one: each training seed's model against the same seed's model on the same "
                                   f"evaluation episodes (their difference, or that difference as a gain in % of the "
                                   "reference's mean over the seeds, whose mean is the ratio of the two means), with "
-                                  f"its {c} interval over seeds. Only where a page records no per-seed values are the two "
+                                  f"its {c} interval over seeds. The figures “per seed” beside a gain are each seed's "
+                                  "own gain, its difference in % of that seed's reference (never below −100 %), whose "
+                                  "mean is not the gain where the seeds' references differ. Only where a page records no per-seed values are the two "
                                   "methods' own intervals compared, and then they must be disjoint",
         "the ± of every row": f"a {c} Student-t half-width over the n training seeds, t × s / √n with n − 1 degrees of "
                               f"freedom: t = {ts}. From one seed the interval is unknown, never zero. The reference "
@@ -293,7 +339,7 @@ def rules_rows() -> dict[str, dict[str, str]]:
                                  "measured against the strongest other method at each point (the highest mean), "
                                  "seed by seed",
         "Remark 1": f"held when the LP's and the Hungarian algorithm's optimal values agree to {REMARK1_TOLERANCE_MB:.1e} MB "
-                    "(the square root of float64's machine epsilon) on every instance page 01 solved",
+                    "(the square root of float64's machine epsilon) on every instance the system model page solved",
     }
     return {k: {"meaning": v} for k, v in rows.items()}
 
@@ -304,8 +350,30 @@ def rules_table() -> Table:
                  name="p09-rules", index="rule or verdict", columns=["meaning"])
 
 
+def shape_kind(means: list[float]) -> str:
+    """A curve's shape by its means, in order: "rises throughout", "falls throughout", "rises then
+    falls", "falls then rises" or "moves both ways" (more than one turn)."""
+    steps = np.sign(np.diff(np.asarray(means, float)))
+    turns = int(np.count_nonzero(np.diff(steps[steps != 0]))) if steps.size else 0
+    if turns == 0:
+        return "rises throughout" if (steps >= 0).all() else "falls throughout"
+    if turns == 1:
+        return "rises then falls" if steps[steps != 0][0] > 0 else "falls then rises"
+    return "moves both ways"
+
+
+def shapes_words(methods: dict[str, dict[str, dict]], label) -> str:
+    """Every method's curve over a sweep by its means (:func:`shape_kind`), grouped by shape: "rises
+    then falls: none; rises throughout: SAC, DT; falls then rises: TD3" (``label``: a method's name)."""
+    kinds: dict[str, list[str]] = {"rises then falls": []}
+    for m, per in methods.items():
+        vals = sorted(per, key=float)
+        kinds.setdefault(shape_kind([per[v]["mean"] for v in vals]), []).append(label(m))
+    return "; ".join(f"{k}: {', '.join(v) or 'none'}" for k, v in kinds.items())
+
+
 def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean") -> str:
-    """The shape of a curve over height in words (of the means alone; the verdict reads the intervals)."""
+    """The shape of a curve over height in words, by its means alone."""
     peak = int(np.argmax(means))
     h = [point_words("height", v) for v in vals]
     if peak == 0:

@@ -13,13 +13,14 @@ import numpy as np
 
 from . import pages, paper
 from .results import SchedulerComparisonResults
+from .rules import PER_SEED, own_gains, seed_gain
 from .study_pages import SYMBOL, checked_values
 from .views import Figure, Table, Text
 from ..pipeline import studies
 
 __all__ = ["SchedulerStudy", "scheduler_study", "models_text", "table_i_figure", "table_i_gain_pct", "table_i_table",
            "table_i_text", "myopia_words", "contention_text", "proxy_matchings_agree", "twin_baselines", "twin_baselines_text",
-           "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table", "gain_ranges",
+           "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table", "gain_ranges", "side_words",
            "best_gain_text", "results"]
 BASELINES = ("random", "data_aware", "gain_aware")
 
@@ -130,9 +131,10 @@ def table_i_text(s: SchedulerStudy) -> Text:
             continue
         size, d = abs(g["mean"]), paired[sch]["difference"]["mean"]
         where = "level with" if round(size, 1) == 0 else f"{size:.1f} % {'below' if g['mean'] < 0 else 'above'}"
-        disagree = len({np.sign(round(v, 2)) for v in g["values"]} - {0.0}) > 1
-        parts.append(f"**{where}** {NAMES[sch]} ({d:+.3f} MB/J, 95 % interval {g['low']:+.1f} to {g['high']:+.1f} %; "
-                     f"per seed {', '.join(f'{v:+.2f} %' for v in g['values'])}"
+        own = own_gains(s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"])
+        disagree = len({np.sign(round(v, 2)) for v in own} - {0.0}) > 1
+        parts.append(f"**{where}** {NAMES[sch]} ({d:+.3f} MB/J, 95 % interval {g['low']:+.1f} to {g['high']:+.1f} %"
+                     + (f"; {PER_SEED}: {', '.join(f'{v:+.2f} %' for v in own)}" if own else "")
                      + ("; the seeds disagree in sign" if disagree else "") + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
             settled.append(NAMES[sch])
@@ -157,13 +159,12 @@ def myopia_words(s: SchedulerStudy) -> str:
         return "; ".join(f"{'LLM-CRDT' if c == 'llm_crdt' else 'the planner'} flying, {NAMES[sch]}" for c, sch in cases)
     below = [(c, sch) for c, sch in losing if s.paired_table_i[c][sch]["gain_pct"].get("high", 0.0) < 0]
     unsure = [x for x in losing if x not in below]
-    parts = [f"a baseline comes out ahead of Algorithm 1 ({who(below)}), its interval below zero"] if below else []
-    if unsure:
-        parts.append(f"a baseline's mean lies ahead of it ({who(unsure)}) within an interval that contains zero, which "
-                     "this build does not show ahead")
-    lead = " " + "; ".join(parts)[0].upper() + "; ".join(parts)[1:] + (". It can only be ahead" if below else
-                                                                      ". Were one ahead, it could only be")
-    return (f"{lead} over the episode, not in a slot: Algorithm 1 uploads the most data each slot allows (problem (15) "
+    doubt = (f" By the means a baseline lies ahead of Algorithm 1 ({who(unsure)}), but within an interval that "
+             "contains zero: this build does not show it ahead." if unsure else "")
+    if not below:  # no lead shown: nothing to explain
+        return doubt
+    return (f" A baseline comes out ahead of Algorithm 1 ({who(below)}), its interval below zero.{doubt} It can only be "
+            "ahead over the episode, not in a slot: Algorithm 1 uploads the most data each slot allows (problem (15) "
             "of Section III-A, for that slot alone), but it does not look ahead. A device it serves now may be covered "
             "again later, while one left waiting may not be, and the energy efficiency sums over the slots, so a "
             "scheduler that drains the fullest devices first can upload more over the episode than the slot-by-slot "
@@ -281,8 +282,9 @@ def gain_table(s: SchedulerStudy) -> Table:
     return Table({f"{s.symbol} = {v:g}": {f"over {NAMES[sch]}": g for sch, g in per.items()}
                   for v, per in gains(s).items()}, index="setting", fmt="{:+.1f}",
                  caption="The gain of Algorithm 1 over each baseline scheduler, LLM-CRDT flying (%): the ratio of the "
-                         "means over training seeds (for the main comparison's system, {numref}`tbl-p06-table-i` gives the mean of the "
-                         "per-seed ratios, paired).", name="p06-gain")
+                         "means over training seeds, which is the mean of the paired gain (each seed's difference in % "
+                         "of the baseline's mean) that {numref}`tbl-p06-table-i` gives with its interval at the main "
+                         "comparison's system.", name="p06-gain")
 
 
 def gain_ranges(s: SchedulerStudy) -> dict[str, tuple[float, float]]:
@@ -312,18 +314,35 @@ def sign_split_words(s: SchedulerStudy) -> str:
             "not the main comparison's. ")
 
 
+def side_words(s: SchedulerStudy, sch: str) -> str:
+    """Which side of baseline ``sch`` Algorithm 1 lies on across the sweep, LLM-CRDT flying: by the
+    means, then on the paired gain at each value (each seed's model under both schedulers, on the same
+    episodes): where its interval excludes zero, and where the seeds disagree in sign."""
+    g = {v: gains(s)[v][sch] for v in s.values}
+    means = ("above it at every value" if min(g.values()) > 0 else "below it at every value"
+             if max(g.values()) < 0 else "on both sides of it")
+    best, base = ({v: s.res[v][k]["llm_crdt"] for v in s.values} for k in ("optimal", sch))
+    paired = {v: seed_gain(best[v], base[v]) for v in s.values}
+    if any(p is None for p in paired.values()):
+        return f"by the means {means}; no per-seed values, so no side is settled"
+    settled = [v for v, p in paired.items() if np.isfinite(p["ci95"]) and (p["low"] > 0 or p["high"] < 0)]
+    split = [v for v in s.values if len({np.sign(round(x, 2)) for x in own_gains(best[v], base[v])} - {0.0}) > 1]
+    name = lambda vs: ", ".join(f"{s.symbol} = {v:g}" for v in vs)  # noqa: E731
+    return (f"by the means {means}; paired by seed, its interval excludes zero "
+            + (f"at {name(settled)} only" if settled and len(settled) < len(s.values) else
+               "at every value" if settled else "at no value")
+            + (f", and the seeds disagree in sign at {name(split)}" if split else ""))
+
+
 def best_gain_text(s: SchedulerStudy) -> Text:
     from .plotting import SCHEDULER_NAMES as NAMES
     best, theirs = best_gain(s), paper.SCHEDULER_MAX_GAIN_PCT
-
-    def side(lo: float, hi: float) -> str:
-        return "below it at every value" if hi < 0 else ("above it at every value" if lo > 0 else "on both sides of it")
-    ranges = "; ".join(f"over {NAMES[sch]} {lo:+.1f} to {hi:+.1f} % ({side(lo, hi)})"
+    ranges = "; ".join(f"over {NAMES[sch]} {lo:+.1f} to {hi:+.1f} % ({side_words(s, sch)})"
                        for sch, (lo, hi) in gain_ranges(s).items())
     n = len(studies.study_seeds(s.profile, "schedulers"))
     return Text(f"Across {s.symbol} ({', '.join(f'{v:g}' for v in s.values)}), with LLM-CRDT flying, Algorithm 1's gain "
-                f"({{numref}}`tbl-p06-gain`; the ratio of the means over {n} training seed{'s' * (n > 1)}, with no "
-                f"interval, so a side is not a settled sign) is {ranges}. {sign_split_words(s)}"
+                f"({{numref}}`tbl-p06-gain`: the ratio of the means over {n} training seed{'s' * (n > 1)}, the mean of "
+                f"the paired gain, whose interval at each value decides a side) is {ranges}. {sign_split_words(s)}"
                 f"The largest gain of Algorithm 1 over a baseline scheduler: **{best:+.1f} %**"
                 + (f" (the paper's: up to {theirs:g} %; difference {best - theirs:+.1f} points)."
                    if pages.is_table_i(s.profile.system) else

@@ -20,7 +20,7 @@ from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
-           "quality_table", "premise_text", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
+           "quality_table", "premise_words", "shift_words", "premise_text", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
 SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
@@ -143,24 +143,31 @@ def standing_words(res: dict) -> str:
     a dict): the strongest other method there and LLM-CRDT against it (ratio of the means), which a
     summary of the gain over DT alone would leave unsaid."""
     from .plotting import label
-    from .rules import strongest
+    from .rules import bounds, floor_words, seed_gain, seeds_words, strongest
 
     methods = res["methods"]
     best, crdt = strongest(methods, "llm_crdt"), methods["llm_crdt"]
     symbol = SYMBOL.get(res.get("sweep"), res.get("sweep"))
-    parts = []
+    parts, unpaired = [], False
     for v in sorted(crdt, key=float):
         if v not in best or best[v]["mean"] <= 0:
             continue
         gap = 100 * (crdt[v]["mean"] / best[v]["mean"] - 1)
         side = f"{abs(gap):.1f} % {'above' if gap > 0 else 'below'}" if round(gap, 1) else "level with"
         at = point_value(res["sweep"], v) if res.get("sweep") in POINT_UNITS else f"{float(v):g}"
+        g = seed_gain(crdt[v], best[v])
+        unpaired |= g is None
+        b = None if g is None else bounds(g)
+        interval = "" if g is None else ((f"; 95 % interval {b[0]:+.1f} to {b[1]:+.1f} %{floor_words(g)}"
+                                          .replace("-", "−") if b else "") + seeds_words(g, crdt[v], best[v]))
         parts.append(f"at {symbol} = {at}, {side} {label(best[v]['method'])} "
-                     f"({crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J)")
+                     f"({crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J{interval})")
     if not parts:
         return ""
-    return ("Against the strongest other method at each point (the ratio of the means over training seeds, no "
-            "interval), LLM-CRDT lies " + "; ".join(parts) + ".")
+    how = ("the ratio of the means over training seeds, no interval where a point has no per-seed values" if unpaired
+           else "the paired gain: each seed's difference in % of that method's mean, with its 95 % interval over "
+                "the seeds, whose mean is the ratio of the means")
+    return f"Against the strongest other method at each point ({how}), LLM-CRDT lies " + "; ".join(parts) + "."
 
 
 PAPER_ORDER = ("llm_crdt", "llm_dt", "dt")
@@ -182,11 +189,12 @@ def order_words(res: dict) -> str:
             continue
         order = " > ".join(f"{label(m)} {methods[m]['mean']:.3f}" for m in ranked)
         same = tuple(ranked) == tuple(m for m in PAPER_ORDER if m in methods)
-        steps = [step_words(a, b, methods, ((res.get("paired") or {}).get("quality") or {}).get(algo) or {})
-                 for a, b in zip(ranked, ranked[1:])]
-        parts.append(f"on the {algo.upper()} data {order} (" + ("the paper's order" if same else
-                     "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods))
-                     + "; " + "; ".join(steps) + ")")
+        paired = ((res.get("paired") or {}).get("quality") or {}).get(algo) or {}
+        steps = [step_words(a, b, methods, paired) for a, b in zip(ranked, ranked[1:])]
+        shown = all(s.endswith(", above") or s.endswith("disjoint intervals") for s in steps)
+        parts.append(f"on the {algo.upper()} data {order} (" + (
+            ("the paper's order" + ("" if shown else " by the means alone")) if same else
+            "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods)) + "; " + "; ".join(steps) + ")")
     if not parts:
         return ""
     return ("By their means over training seeds (MB/J), the decision transformers rank " + "; ".join(parts)
@@ -225,8 +233,9 @@ def gains_table(s: SystemSettings) -> Table:
     return Table({s.point(v): {"ours (%)": g, **versus(g)} for v, g in gains(s).items()}, index="setting",
                  fmt={"ours (%)": "{:.1f}", "the paper, largest (%)": "{:.1f}", "ours − the paper (points)": "{:+.1f}"},
                  caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}: the ratio of the "
-                         "means over training seeds (the claims page judges the mean of each seed's own gain, which "
-                         "differs where the seeds do)" + (", beside the paper's." if table_i else "."),
+                         "means over training seeds, which is the mean of the paired gain the claims page judges (each "
+                         "seed's difference in % of DT's mean; the claims page gives its interval)"
+                         + (", beside the paper's." if table_i else "."),
                  name=f"p04-{s.sweep}-gain")
 
 
@@ -321,28 +330,70 @@ def quality_figure(d: DatasetStudy) -> Figure:
 
 
 def quality_table(d: DatasetStudy) -> Table:
+    from .rules import paired_difference
     q = d.q
     return Table({ex.LABELS[m]: {"SAC dataset (MB/J)": pages.fmt_ci(q["sac"][m]),
                                  "TD3 dataset (MB/J)": pages.fmt_ci(q["td3"][m]),
-                                 "TD3 − SAC (MB/J)": q["td3"][m]["mean"] - q["sac"][m]["mean"]} for m in ex.DT_FAMILY},
-                 index="method", fmt={"TD3 − SAC (MB/J)": "{:+.3f}"},
-                 caption="The means and 95 % intervals of {numref}`fig-p05-quality`.", name="p05-quality")
+                                 "TD3 − SAC, paired (MB/J)": pages.fmt_ci(paired_difference(q["td3"][m], q["sac"][m]),
+                                                                          sign=True)} for m in ex.DT_FAMILY},
+                 index="method",
+                 caption="The means and 95 % intervals of {numref}`fig-p05-quality`, and each seed's model on its TD3 "
+                         "dataset against the same seed's model on its SAC dataset (the difference per seed, its mean "
+                         "and 95 % interval).", name="p05-quality")
+
+
+def premise_words(returns: dict[str, dict]) -> str:
+    """Whether the quality study's premise holds at this build: each seed's TD3 dataset weaker than its
+    SAC dataset (``returns``: {"sac" / "td3": {seed: the mean return of its episodes}}), seed by seed and
+    on average over the seeds, as the paper's Fig. 6 (b) takes it to be."""
+    import numpy as np
+    sac, td3 = returns["sac"], returns["td3"]
+    weaker, n = [s for s in sac if td3[s] < sac[s]], len(sac)
+    ms, mt = float(np.mean(list(sac.values()))), float(np.mean(list(td3.values())))
+    avg = (f"averaged over the seeds, SAC {ms:.3f} and TD3 {mt:.3f} MB/J: the TD3 datasets are the "
+           f"{'weaker' if mt < ms else 'stronger'} on average")
+    if len(weaker) == n:
+        return f"On every seed the TD3 dataset is the weaker, as the paper's question assumes ({avg})."
+    if not weaker:
+        return (f"On no seed is the TD3 dataset the weaker ({avg}): the paper's premise does not hold at this build, "
+                "so the comparison asks something else here.")
+    return (f"The TD3 dataset is the weaker on {len(weaker)} of the {n} seeds ({', '.join(map(str, weaker))}) only: "
+            f"the paper's premise holds on {'that seed' if len(weaker) == 1 else 'those seeds'} alone; {avg}.")
+
+
+def shift_words(q: dict[str, dict[str, dict]], returns: dict[str, dict] | None = None) -> str:
+    """Each DT variant's model on its seed's TD3 dataset against the same seed's model on its SAC
+    dataset, paired (``q``: {"sac" / "td3": {method: summary}}), decided as the claims page decides,
+    and where a rise holds on a seed whose TD3 dataset is the weaker (``returns``, :func:`premise_words`')."""
+    from .rules import paired_difference
+    from .verdicts import WORD, paired_outcome
+    parts, clear = [], []
+    seeds = list((returns or {}).get("sac") or [])
+    for m in ex.DT_FAMILY:
+        diff = paired_difference(q["td3"][m], q["sac"][m])
+        if diff is None:
+            continue
+        o = paired_outcome(diff, q["sac"][m]["mean"])
+        per = ", ".join(f"{v:+.3f}".replace("-", "−") for v in diff["values"])
+        parts.append(f"{ex.LABELS[m]} {pages.fmt_ci(diff, sign=True)} (per seed {per}), {WORD[o]}")
+        weak = [s for i, s in enumerate(seeds) if i < len(diff["values"]) and returns["td3"][s] < returns["sac"][s]
+                and diff["values"][i] > 0]
+        if o == 1 and weak:
+            clear.append(f"{ex.LABELS[m]}'s rise holds on seed {', '.join(map(str, weak))} too, where the TD3 "
+                         "dataset is the weaker")
+    if not parts:
+        return ""
+    return ("Each seed's model on its TD3 dataset against the same seed's model on its SAC dataset, paired (MB/J): "
+            + "; ".join(parts) + "." + (f" {'; '.join(clear)}." if clear else ""))
 
 
 def premise_text(d: DatasetStudy) -> Text:
-    """Whether the study's premise holds at this build: each seed's TD3 dataset weaker than its SAC
-    dataset (the mean return of their episodes), as the paper's Fig. 6 (b) takes it to be."""
+    """Whether the study's premise holds at this build (:func:`premise_words`), and what the models
+    trained on either dataset show, paired (:func:`shift_words`)."""
     r = d.dataset_returns
     per = "; ".join(f"seed {s}: SAC {r['sac'][s]:.3f}, TD3 {r['td3'][s]:.3f}" for s in r["sac"])
-    weaker = [s for s in r["sac"] if r["td3"][s] < r["sac"][s]]
-    n = len(r["sac"])
-    verdict = ("On every seed the TD3 dataset is the weaker, as the paper's question assumes." if len(weaker) == n else
-               "On no seed is the TD3 dataset the weaker: the paper's premise does not hold at this build, so the "
-               "comparison asks something else here." if not weaker else
-               f"The TD3 dataset is the weaker on {len(weaker)} of the {n} seeds ({', '.join(map(str, weaker))}) only: "
-               "the paper's premise holds on those alone.")
     return Text(f"Each training seed's models train on that seed's datasets, whose episodes return on average (MB/J) "
-                f"{per}. {verdict}")
+                f"{per}. {premise_words(r)} {shift_words(d.q, r)}")
 
 
 def quantity_figure(d: DatasetStudy) -> Figure:
@@ -363,14 +414,25 @@ def quantity_table(d: DatasetStudy) -> Table:
                  index="share", caption="The means of {numref}`fig-p05-quantity` (MB/J).", name="p05-quantity")
 
 
+CROSS_ROW = "LLM-CRDT on TD3 data, the other on SAC data"
+"""The row of :func:`paired_table` that holds the quality claim's differences across the datasets."""
+
+
 def paired_table(d: DatasetStudy) -> Table:
+    from .rules import paired_difference
     words = {"quality": quality_words, "quantity": lambda k: share_words(float(k))}
-    return Table({words[part](point): {f"{ex.LABELS[a]} − {ex.LABELS[b]} (MB/J)": pages.fmt_ci(diff[f"{a}-{b}"])
-                                       for a, b in studies.PAIRS}
-                  for part in d.paired for point, diff in d.paired[part].items()}, index="training data",
+    rows = {words[part](point): {f"{ex.LABELS[a]} − {ex.LABELS[b]} (MB/J)": pages.fmt_ci(diff[f"{a}-{b}"])
+                                 for a, b in studies.PAIRS}
+            for part in d.paired for point, diff in d.paired[part].items()}
+    # the quality claim compares across the datasets: LLM-CRDT on TD3 data against LLM-DT and DT on SAC data
+    rows[CROSS_ROW] = {f"{ex.LABELS[a]} − {ex.LABELS[b]} (MB/J)": pages.fmt_ci(
+        paired_difference(d.q["td3"][a], d.q["sac"][b]) if a == "llm_crdt" else None) for a, b in studies.PAIRS}
+    return Table(rows, index="training data",
                  caption="The differences the paper's claims make, paired: each training seed's LLM-CRDT, LLM-DT and DT "
                          "share that seed's dataset (or share of it), so a difference per seed takes the seed-to-seed "
-                         "variance they share out; mean and 95 % interval over the seeds.", name="p05-paired")
+                         "variance they share out; mean and 95 % interval over the seeds. The last row pairs each "
+                         "seed's LLM-CRDT on its TD3 dataset with the same seed's other model on its SAC dataset "
+                         "(its difference from LLM-CRDT on SAC data is in {numref}`tbl-p05-quality`).", name="p05-paired")
 
 
 def dataset_budget_table(d: DatasetStudy):
@@ -384,5 +446,5 @@ def dataset_results(d: DatasetStudy) -> DatasetQualityResults:
     return DatasetQualityResults(
         quality={k: d.q[k] for k in d.q}, quantity={str(f): d.n[f] for f in d.fractions}, fractions=d.fractions,
         seeds=studies.study_seeds(d.profile, "dataset"), study_overrides=studies.study_overrides(d.profile, "dataset"),
-        paired=d.paired,
+        paired=d.paired, dataset_returns={a: {str(k): v for k, v in r.items()} for a, r in d.dataset_returns.items()},
         budget_check=check and check["methods"], budget_check_points=check and check["points"])
