@@ -373,8 +373,14 @@ def test_a_page_that_trains_in_its_kernel_prints_no_step_time_line(capsys, monke
     from uavdc_core.report import pages
 
     monkeypatch.setattr(training.StepTimeReport, "reported", False)
+    monkeypatch.setenv("TQDM_DISABLE", "1")   # what scripts/build_book.py gives its kernels
     pages.setup()
     run = types.SimpleNamespace(step_started=0.0, learner=types.SimpleNamespace(method="llm_crdt"),
                                 cfg=types.SimpleNamespace(precision="fp32"))
     training.StepTimeReport(0.1).on_step(run, 2)
     assert "a training step takes" not in capsys.readouterr().out
+    monkeypatch.delenv("TQDM_DISABLE")        # a reader running the notebook keeps the line
+    monkeypatch.setattr(training.StepTimeReport, "reported", False)
+    pages.setup()
+    training.StepTimeReport(0.1).on_step(run, 2)
+    assert "a training step takes" in capsys.readouterr().out

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
+import os
 from typing import Any
 
 import numpy as np
@@ -69,17 +70,20 @@ def doc_link(page: str, text: str | None = None) -> str:
 
 
 def setup() -> None:
-    """The look shared by every page: sharp (SVG) figures, one set of matplotlib defaults, and no
-    training log lines in the page."""
+    """The look shared by every page: sharp (SVG) figures, one set of matplotlib defaults, and, in the
+    book's build, no training log lines or progress bars in the page."""
     import matplotlib as mpl
     from matplotlib_inline.backend_inline import set_matplotlib_formats
 
     set_matplotlib_formats("svg")
-    # A page whose kernel trains a model (a build with one worker) would print the step-time line into
-    # the page: it is meant for a terminal, where a slow machine shows in the first minute.
-    from ..learn.crdt.training import StepTimeReport
-    StepTimeReport.reported = True
-    quiet_progress_bars()
+    if os.environ.get("TQDM_DISABLE"):
+        # The book's build asks its kernels for no progress bars (scripts/build_book.py). A kernel that
+        # trains (a build with one worker) would still print the step-time line and the bars that code
+        # enables explicitly into the page: both are for a terminal. A reader running the notebook
+        # keeps them.
+        from ..learn.crdt.training import StepTimeReport
+        StepTimeReport.reported = True
+        quiet_progress_bars()
     mpl.rcParams.update({"figure.dpi": 100, "savefig.bbox": "tight", "font.size": 10, "axes.titlesize": 10,
                          "axes.labelsize": 10, "legend.fontsize": 8, "xtick.labelsize": 9, "ytick.labelsize": 9,
                          "axes.grid": True, "grid.alpha": 0.3, "svg.fonttype": "path"})
