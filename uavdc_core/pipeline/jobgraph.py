@@ -67,6 +67,7 @@ class Node:
     deps: set[str] = field(default_factory=set)
     cached: bool = False
     """Whether the model, its evaluations and its datasets are all in the cache."""
+    _eval_keys: dict = field(default_factory=dict, repr=False, compare=False)
     trained: bool = False
     """Whether the model is (its evaluations may still be missing: they cost no training)."""
     seconds: float = 0.0
@@ -86,7 +87,15 @@ class Node:
         self.evals = tuple(dict.fromkeys(self.evals + reg.eval_pairs(schedulers, checkpoints)))
 
     def eval_keys(self) -> list[str]:
-        return reg.eval_keys(self.profile, self.job, self.key, self.evals)
+        return list(dict.fromkeys(self.keys_by_eval().values()))
+
+    def keys_by_eval(self) -> dict[tuple[str, str, str], str]:
+        """Each evaluation's cache key, computed once per evaluation (the plan asks for them three times,
+        and each costs a hash of the job's config)."""
+        for ev in self.evals:
+            if ev not in self._eval_keys:
+                self._eval_keys[ev] = reg.eval_keys(self.profile, self.job, self.key, [ev])[0]
+        return {ev: self._eval_keys[ev] for ev in self.evals}
 
     def is_cached(self) -> bool:
         return all(cache.lookup_key(k) is not None for k in [self.key, *self.eval_keys(), *self.collects])
@@ -144,8 +153,7 @@ def _eval_seconds(node: Node, measured: dict[str, list[tuple[float | None, float
     at the rate measured here on evaluations of about its size (:func:`~.rates.median_rate`: 5 episodes in
     lockstep cost about 4 times as much an episode as 200), else the built-in one."""
     missing: dict[str, int] = {}  # by key: two episode sets may be one entry (a profile without check_episodes)
-    for ev in node.evals:
-        key = reg.eval_keys(node.profile, node.job, node.key, [ev])[0]
+    for ev, key in node.keys_by_eval().items():
         if key not in missing and cache.lookup_key(key) is None:
             missing[key] = reg.eval_units(node.profile, node.job, len(reg.episode_seeds(node.profile, node.job, ev[2])))
     rows = measured.get(node.method, [])
