@@ -102,6 +102,30 @@ def train_all(profile: str, work_of=None, what: str = "every job of the book") -
     return train_s
 
 
+def in_background(fn, *args):
+    """Start ``fn(*args)`` in a daemon thread; the returned function waits for it and returns its value
+    or raises its exception. Daemon, so that an interrupted build does not wait for the pool to drain
+    (its worker processes get the terminal's interrupt themselves)."""
+    import threading
+    out: dict = {}
+
+    def target() -> None:
+        try:
+            out["value"] = fn(*args)
+        except BaseException as e:  # re-raised in the caller's thread
+            out["error"] = e
+
+    thread = threading.Thread(target=target, name=getattr(fn, "__name__", "background"), daemon=True)
+    thread.start()
+
+    def wait():
+        thread.join()
+        if "error" in out:
+            raise out["error"]
+        return out["value"]
+    return wait
+
+
 def studies_wall_s(profile: str, workers: int) -> float:
     """The plan's wall time of what the whole book still has to train (the main comparison's jobs
     being done, the studies')."""
@@ -152,9 +176,12 @@ def main(argv: list[str] | None = None) -> None:
         train_s = train_all(args.profile, studies.main_work, "the main comparison's jobs first")
         left = studies_wall_s(args.profile, workers)
         if left > early_pages_after_s():
+            # The studies train while the main comparison's pages execute and render: those pages only
+            # read the cache, and waiting for them would leave the pool's cores idle for their minutes.
+            studies_done = in_background(train_all, args.profile)
             first = main_pages(pages)
             t_pages = time.perf_counter()
-            log = execute(args.profile, first)
+            log = execute(args.profile, first, workers=1)  # one kernel beside the pool's workers
             early_s = time.perf_counter() - t_pages  # the pages' share of the wall time: their execution, not the render
             shown = [p for p in pages if "notebook" not in p or p["output"] in first]
             studies_first = next(p["output"] for p in pages if "notebook" in p and p["output"] not in first)
@@ -167,7 +194,9 @@ def main(argv: list[str] | None = None) -> None:
             print(f"[book] the main comparison's pages ({', '.join(first)}) are ready"
                   + ("" if args.no_html else f" at {ROOT / '_build' / 'html' / 'index.html'}")
                   + f"; the studies train for about {duration_words(left)} more", flush=True)
-        train_s += train_all(args.profile)
+            train_s += studies_done()
+        else:
+            train_s += train_all(args.profile)
     t_pages = time.perf_counter()
     rest = [p for p in (args.only or book.executed_pages(pages)) if p not in first]
     order = book.executed_pages(pages)
