@@ -146,17 +146,18 @@ def test_every_toc_page_has_html_with_its_figures(smoke_book):
     assert "tex-chtml" in (root / "_build" / "html" / "generated" / "01_system_model.html").read_text()
 
 
-def test_the_main_comparison_is_rendered_before_the_studies_train(smoke_book):
+def test_the_main_comparison_is_rendered_while_the_studies_train(smoke_book):
     """make book renders pages 01-03 as soon as the main comparison's jobs are done (the fixture asks
-    for it whatever the studies cost), then trains the studies and renders the whole book; each page
-    is executed once."""
+    for it whatever the studies cost), the studies training beside them from then on, and renders the
+    whole book once they are trained; each page is executed once."""
     from uavdc_core.report import book
 
     out = (smoke_book[0] / "build.out").read_text()
     ready = out.index("[book] the main comparison's pages (01_system_model, 02_behaviour_policies, "
                       "03_offline_comparison) are ready at")
-    assert out.index("[book] training the main comparison's jobs first") < ready
-    assert ready < out.index("[book] training every job of the book") < out.index("[book] 04_system_settings_n_devices:")
+    studies = out.index("[book] training every job of the book")
+    assert out.index("[book] training the main comparison's jobs first") < studies < ready
+    assert ready < out.index("[book] 04_system_settings_n_devices:")
     assert out.count("[book] 03_offline_comparison: notebooks/") == 1
     log = json.loads((smoke_book[0] / "generated" / "build_log.json").read_text())
     assert [r["page"] for r in log["pages"]] == book.executed_pages(book.load_pages(smoke_book[0] / "book" / "pages.yml"))
