@@ -183,6 +183,7 @@ def main(argv: list[str] | None = None) -> None:
             t_pages = time.perf_counter()
             log = execute(args.profile, first, workers=1)  # one kernel beside the pool's workers
             early_s = time.perf_counter() - t_pages  # the pages' share of the wall time: their execution, not the render
+            left = max(left - early_s, 0.0)  # the studies trained meanwhile
             shown = [p for p in pages if "notebook" not in p or p["output"] in first]
             studies_first = next(p["output"] for p in pages if "notebook" in p and p["output"] not in first)
             n = book.chapter_numbers(pages)  # plain numbers: links to pages not built yet would not resolve
