@@ -82,8 +82,15 @@ function check() {
     var c = f.querySelector('figcaption');
     return {srcs: Array.prototype.slice.call(f.querySelectorAll('img')).map(function (i) { return i.getAttribute('src') || ''; }),
             caption: c ? c.innerText.trim() : ''}; });
+  // each text node a reader reads as prose or in a table, code, cell outputs and math left out (the minus check)
+  var prose = [], walk = document.createTreeWalker(art, NodeFilter.SHOW_TEXT, null);
+  while (walk.nextNode()) {
+    var p = walk.currentNode.parentElement;
+    if (p && !p.closest('pre, code, kbd, samp, script, style, svg, .cell_input, .highlight, .math, mjx-container'))
+      prose.push(walk.currentNode.nodeValue);
+  }
   var pre = document.createElement('pre'); pre.id = '__uavdc_check';
-  pre.textContent = JSON.stringify({text: art.innerText, rows: rows, tables: tables, figures: figures, links: links, loaded: loaded, headings: headings, captions: captions, wide: wide.slice(0, 20), n_wide: wide.length,
+  pre.textContent = JSON.stringify({text: art.innerText, prose: prose, rows: rows, tables: tables, figures: figures, links: links, loaded: loaded, headings: headings, captions: captions, wide: wide.slice(0, 20), n_wide: wide.length,
                                     images: imgs.length, uncaptioned: uncaptioned, admonitions: admonitions,
                                     column: Math.round(col.width)});
   document.body.appendChild(pre);
@@ -605,6 +612,21 @@ def wording_problems(found: dict) -> list[str]:
                   if not any(p != q and p in q for q in repeated)]   # a clause of a note said whole: the note
 
 
+# -- review 6, item 19: a negative number's sign is the true minus, in the text and in the tables ---------
+HYPHEN_SIGN = re.compile(r"(?<![\w\-])-\.?\d+(?:[.,]\d+)*")
+"""A hyphen-minus as a number's sign: before a digit (or ".5"), not after a letter, a digit or another
+hyphen, so that a range ("5-10"), a date, "GPT-2", "seed-0", "8.79e-04" or "tbl-p04-a" is no sign."""
+
+
+def minus_sign_problems(found: dict) -> list[str]:
+    """Review 6, item 19: every negative number in a page's prose and tables (each text node the
+    in-page script keeps: code, cell outputs and math left out) is written with the true minus
+    (U+2212), as the book's means and intervals are; "-7.9" beside "(−7.9 to +12.7 %)" fails."""
+    text = "\n".join(found.get("prose") or [])
+    return [f"a hyphen-minus as a sign (the book writes −): {m.group(0)!r} in …{_snippet(text, m.start())}…"
+            for m in HYPHEN_SIGN.finditer(text)]
+
+
 # -- review 4, item 3: a gain's sign against the paired difference it is the mean of ------------------
 SWEEP_KEYS = {"device-count": "n_devices", "data-amount": "d_max", "azimuth": "omega_max", "height": "height"}
 FOREST_SWEEPS = {"devices": "n_devices", "data amount": "d_max", "azimuth": "omega_max", "height": "height"}
@@ -893,7 +915,7 @@ def defect_class_problems(found: dict, page: str, folder: Path, results: dict[st
             + rules_table_problems(found, page) + row_page_problems(found, page, results.get("09_claims"))
             + parameter_count_problems(found, page, results.get("03_offline_comparison"), results.get("07_lora_rank"))
             + cut_caption_problems(found, folder) + wording_problems(found)
-            + gain_sign_problems(found, page, folder, results)
+            + gain_sign_problems(found, page, folder, results) + minus_sign_problems(found)
             + unit_problems(found, page, folder, sweep_values(results), data_unit))
 
 
@@ -1367,6 +1389,23 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
     good = found("<p>This caption names this build’s system once; the legend says SmolLM2, 1 layer and SmolLM2, 2 "
                  "layers, of 11 layers.</p>" + _claims_table(*rows[:NOTE_REPEATS]))
     assert not wording_problems(good)
+
+
+def test_the_minus_sign_check_catches_what_it_looks_for(tmp_path):
+    """Review 6, item 19: a hyphen-minus as a sign in the text (an interval, a target, an action
+    box) and in a table's cells (a per-seed column) fails, each once; ranges, dates, names with a
+    number ("GPT-2", "seed-0"), an exponent, a label, code, a cell's output and math do not; the
+    mended page passes."""
+    found = page_reader(tmp_path)
+    bad = found("<p>95 % interval -7.9 to +12.7 % (target -3), actions in [-1, 1]</p>"
+                "<table><tr><th>per seed</th><th>mean</th></tr><tr><td>-0.208, +0.1</td><td>−0.211 ± 0.034</td></tr>"
+                "<tr><td>-.5</td><td>0.1</td></tr></table>")
+    assert [x.split("'")[1] for x in minus_sign_problems(bad)] == ["-7.9", "-3", "-1", "-0.208", "-.5"]
+    fine = ("<p>Figs. 4-6, 5-10 slots, 2024-01-02, GPT-2 and SmolLM2-135M, the seed-0 dataset, 8.79e-04, "
+            "tbl-p04-a, <code>--profile -1</code></p><pre>x = -1</pre><div class='cell_input'><p>y = -2</p></div>"
+            "<span class='math notranslate nohighlight'>\\(-1 \\le a \\le 1\\)</span>"
+            "<table><tr><td>−7.9 to +12.7 %</td><td>−0.208, −0.213</td></tr></table>")
+    assert not minus_sign_problems(found(fine)), minus_sign_problems(found(fine))
 
 
 def _forest_svg(path: Path, data_gain: float, other: str) -> None:

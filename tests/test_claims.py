@@ -206,7 +206,8 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
 
 
 def test_the_paper_default_point_is_set_against_a_ceiling_without_hovering(tmp_path, monkeypatch):
-    """Issue 32 item 1: r = 16 against a ceiling that assumes no hovering, beside the planner's share."""
+    """Issue 32 item 1: r = 16 against a ceiling that assumes no hovering; review 6, item 2: beside the
+    computed ceiling that charges the least hover collection needs, not the planner's share of another system."""
     from uavdc_core.report.audit import expected_ceiling
     from uavdc_core.report.claims import claims_table
     from uavdc_core.report.results import save_results
@@ -215,9 +216,10 @@ def test_the_paper_default_point_is_set_against_a_ceiling_without_hovering(tmp_p
                                             "reference": {"planner": ci(0.41, 0.1)}, "upper_bound": 0.48})
     row = next(r for r in claims_table("syn") if r.ceiling_audit and "r = 16" in r.claim)
     e = expected_ceiling()
-    assert f"at {100 * 2.2975 / e['mean']:.1f} % of a ceiling that assumes no hovering at all" in row.note
+    assert f"at {100 * 2.2975 / e['mean']:.1f} % of the ceiling, which assumes no hovering at all" in row.note
     assert f"{e['hover_power_w']:.2f} W" in row.note and f"{e['min_power_w']:.2f} W" in row.note
-    assert f"the full-knowledge planner reaches {100 * 0.41 / 0.48:.1f} %" in row.note
+    assert f"lowers the expected ceiling to {e['hover_aware']:.3f} MB/J" in row.note
+    assert "almost no room" not in row.note and "planner" not in row.note
 
 
 def test_claims_markdown_has_badges_and_links(tmp_path, monkeypatch):
@@ -404,5 +406,8 @@ def test_the_forest_rows_scheduler_label_names_every_baselines_gain(tmp_path, mo
             page[key][ctrl] |= worse[key][ctrl]
     save_results("06_scheduler_comparison", "syn", page)
     row = next(f for f in forest_rows("syn") if f.label.startswith("Algorithm 1"))
-    assert row.where.startswith("over random; over remaining-data-aware −6.3 %, channel-gain-aware −6.3 %"), row.where
+    assert row.where == "over random", row.where     # review 6, item 15: each baseline beside its own number
+    assert row.others == "over remaining-data-aware and channel-gain-aware −6.3 % each", row.others
+    assert "(over random +" in row.figure_label and "; over remaining-data-aware and channel-gain-aware −6.3 % each)" \
+        in row.figure_label
     assert row.ours["mean"] > 40

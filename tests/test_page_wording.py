@@ -92,7 +92,7 @@ def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
     # where the ranking holds near the data, the closing names the cause the build shows: the critic term's weak pull
     log = {"step": list(range(20)), "grad/q_term": [0.5] * 10 + [0.02] * 10, "grad/dt": [1.0] * 20}
     far = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy, records={"llm_crdt": [{"log": log}]})).markdown
-    assert "ranking failing only far from the data" in far and "critic term has 2 % of its MSE term's force" in far
+    assert "ranking failing far from the data (candidates uniform in the box); near it, undecided" in far and "critic term has 2 % of its MSE term's force" in far
     greedy["minus_base"]["behaviour"]["0.05"] = d(-0.1)
     assert "fails at the smallest spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
     for sp in spreads[1:]:
@@ -157,7 +157,8 @@ def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch
     # review 4, item 31: both lists are hedged, by the intervals the claims page reads
     assert "above it: none; below it: none; overlapping it: TD3, SAC" in text
     assert "no method of this page is shown to fly better than at random, nor worse" in text
-    assert "the seed-0 SAC agent's dataset, whose episodes return 0.234 MB/J on average" in text  # review 3: one seed's
+    # review 3 named the datasets as seed 0's; review 6, item 7 compares every seed's (tests/test_review6_prose.py)
+    assert "seed-0 SAC agent's dataset" not in text and "seed by seed" not in text   # no per-seed values here
     rows = [{"page": "03_offline_comparison", "claim": "A", "verdict": "held"},
             {"page": "05_dataset_quality", "claim": "B", "verdict": "inconclusive"},
             {"page": "01_system_model", "claim": "audit", "verdict": "measured"}]
@@ -194,8 +195,8 @@ def test_page_05_decides_each_step_of_an_order_on_its_paired_difference():
     paired["llm_dt-dt"] = {"mean": -0.015, "ci95": 0.005}              # now clear of zero: the step is shown
     assert "DT − LLM-DT paired +0.015 ± 0.005, above" in order_words(
         {"quality": {"td3": fam}, "paired": {"quality": {"td3": paired}}})
-    paired["llm_dt-dt"] = {"mean": -0.001, "ci95": 0.002}              # inside ±5 % of LLM-DT's mean: level
-    assert "within ±5 % of LLM-DT's mean: level" in order_words(
+    paired["llm_dt-dt"] = {"mean": -0.001, "ci95": 0.002}              # inside ±5 % of LLM-DT's mean
+    assert "paired +0.001 ± 0.002, within ±5 % of LLM-DT's mean;" in order_words(
         {"quality": {"td3": fam}, "paired": {"quality": {"td3": paired}}})
 
 
@@ -261,9 +262,9 @@ def test_an_undetermined_budget_check_says_why_seeds_or_budget_would_decide_it()
     assert "a plateau needs an interval narrower than ±0.0021 (now ±0.202)" in near
     assert "A larger budget is the cheaper test" in near and "between them" not in near
     rise = decide_words(_plateau(0.075, 0.100, 0.013, [0.07, 0.08]))
-    assert rise.startswith("the mean change (+0.075) is already beyond the margin (±0.013): a larger budget")
+    assert rise.startswith("the mean change (+0.075) is a rise beyond the margin (±0.013)") and "; a larger budget" in rise
     fall = decide_words(_plateau(-0.127, 0.564, 0.004, [-0.1, -0.15]))
-    assert "is a fall beyond the margin (±0.004)" in fall and fall.endswith("from the seeds' spread")
+    assert "is a fall beyond the margin (±0.004)" in fall and "; a smaller or a larger budget" in fall   # review 6
     spread = decide_words(_plateau(0.0013, 0.124, 0.0031, [0.0111, -0.0085]))
     assert spread.startswith("the seeds' changes (+0.0111, −0.0085) disagree so much") and "seeds" in spread
     few = decide_words(_plateau(0.0, 0.02, 0.01, [0.004, -0.004]))

@@ -68,7 +68,7 @@ def _quality_pages(tmp_path, monkeypatch, fam_sac, fam_td3):
     sections = {"system": {"n_devices": 20}, "studies": {"overrides": {}}, "dt": {"steps": 20}}
     save_results("05_dataset_quality", "syn", {
         "profile_sections": sections, "quality": {"sac": fam_sac, "td3": fam_td3}, "quantity": {"1.0": fam_sac},
-        "fractions": [1.0], "dataset_returns": {"sac": {"0": 0.2, "1": 0.1}, "td3": {"0": 0.1, "1": 0.3}},
+        "fractions": [1.0], "dataset_returns": {"sac": {"0": 0.2, "1": 0.1}, "td3": {"0": 0.1, "1": 0.15}},   # weaker on average
         "budget_check": {m: {"at_plateau": True} for m in fam_sac}})
     return next(r for r in claims_table("syn", cost=lambda p: (1, 1.0)) if r.claim.startswith("LLM-CRDT on TD3 data"))
 
@@ -164,7 +164,7 @@ def test_the_landing_pages_cost_uses_the_machines_pool_and_counts_workers_right(
     monkeypatch.setattr(book.os, "cpu_count", lambda: 2)
     root = ROOT
     facts = book.intro_facts("smoke", book.load_pages(root / "book" / "pages.yml"))
-    assert "on 2 workers (this machine's 2 cores" in facts["cpu_cost"]
+    assert "on 2 workers (a plain build's pool: one worker per core, at most 4; this machine has 2 cores)" in facts["cpu_cost"]
     facts = book.intro_facts("smoke", book.load_pages(root / "book" / "pages.yml"), workers=1)
     assert "on 1 worker (" in facts["cpu_cost"] and "1 workers" not in facts["cpu_cost"]
 
@@ -241,7 +241,7 @@ def test_the_lora_rows_name_every_setting_with_its_name():
     assert [rank_words(r) for r in (0, "full")] == ["r = 0", "full fine-tuning"]
     e = {"0": mean_ci([0.3, 0.28]), "4": mean_ci([0.2, 0.27]), "full": mean_ci([0.1, 0.05])}
     assert rules.below_on_every_seed(e, ["4", "full"], "0") == \
-        "r = 4, full fine-tuning lie below r = 0 on every seed (2 of 2)"   # item 17
+        "r = 4 and full fine-tuning lie below r = 0 on every seed (2 of 2)"   # item 17, review 6 item 20
 
 
 # -- item 15: the claims rows say the system and the shared models once -----------------------------------

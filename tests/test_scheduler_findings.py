@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from uavdc_core import load_profile
-from uavdc_core.report import scheduler_page as p06
+from uavdc_core.report import rules, scheduler_page as p06
 from uavdc_core.sim.evaluation import mean_ci
 
 
@@ -33,9 +33,9 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     text = p06.table_i_text(study).markdown
     gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
     assert gain < 0 and f"**{abs(gain):.1f} % below** remaining-data-aware" in text
-    assert "**level with** random (+0.000 MB/J" in text
+    assert "**level with** random (0.000 MB/J" in text
     # each seed's own gain, its difference in % of that seed's baseline (0.22, 0.33): both below (review 5, item 3)
-    assert "per seed, each seed's own gain over the same seed's model: -9.09 %, -9.09 %" in text
+    assert "per seed, each seed's own gain over the same seed's model: −9.09 %, −9.09 %" in text
     assert "disagree" not in text and "-7.27 %" not in text   # not each seed's difference in % of the two-seed mean
     # one seed above, one below: the gain takes the mean difference's sign (+0.0025 MB/J, +0.6 %)
     study.__dict__["table_i"] = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])
@@ -48,7 +48,7 @@ def test_the_sweeps_range_is_said_with_its_sign(study):
     text = p06.best_gain_text(study).markdown
     lo, hi = p06.gain_ranges(study)["data_aware"]
     # review 5, items 2 and 16: a side is read on each value's paired interval, not on the means alone
-    assert hi < 0 and f"over remaining-data-aware {lo:+.1f} to {hi:+.1f} % (by the means below it at every value; " \
+    assert hi < 0 and f"over remaining-data-aware {rules.signed(lo, '')} to {rules.signed(hi)} (by the means below it at every value; " \
         "paired by seed, its interval excludes zero at $N$ = 10 only)" in text
     assert "no interval" not in text
     study.__dict__["res"][10] = _point([0.10, 0.14], [0.11, 0.13], [0.11, 0.13])   # seeds -9.1 %, +7.7 %

@@ -209,7 +209,7 @@ def test_the_lora_row_sets_table_ii_gains_beside_ours(tmp_path, monkeypatch):
     row = _rows(tmp_path, monkeypatch, {"07_lora_rank": page})[claim]
     paper16 = round(100 * (TABLE_II[16].efficiency / TABLE_II[0].efficiency - 1), 1)
     ours16 = rules.seed_gain(page["efficiency"]["16"], page["efficiency"]["0"])
-    assert f"r = 16: {ours16['mean']:+.1f} ± {ours16['ci95']:.1f} %, the paper's {paper16:g} % lies " \
+    assert f"r = 16: {ours16['mean']:+.1f} %, the paper's {paper16:g} % lies " \
            f"{rules.paper_position(paper16, ours16)} our 95 % interval" in row.ours
     assert "full fine-tuning: " in row.ours
 

@@ -244,8 +244,9 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
     and 95 % interval (Student t), against an equivalence margin (default :data:`PLATEAU_MARGIN`
     of the full mean's magnitude).
 
-    * **at plateau**: the interval lies inside (-margin, +margin): more budget would not change
-      the number by as much as a difference the claims count;
+    * **at plateau**: the interval lies inside (-margin, +margin): the score did not move between
+      half and full budget by as much as a difference the claims count (what a budget beyond the
+      full one would do, this check does not test);
     * **still rising** / **falling**: the interval lies above +margin / below -margin;
     * **undetermined**: neither; ``decide`` says roughly how many seeds would settle it (the interval
       shrinks as 1 / sqrt(n)), or that the budget must grow when the mean change itself is beyond
@@ -270,9 +271,11 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
         status = "undetermined"
     decide = ""
     if status == "undetermined":
-        if abs(ci["mean"]) >= m:
-            decide = ("the mean change is beyond the margin: " + ("a larger budget (or more seeds to confirm the rise)"
-                      if ci["mean"] > 0 else "more seeds, to tell a fall from the seeds' spread"))
+        if abs(ci["mean"]) >= m:   # a rise and a fall alike: more seeds confirm the move, a budget finds the plateau
+            move = "rise" if ci["mean"] > 0 else "fall"
+            decide = (f"the mean change is a {move} beyond the margin: more seeds could confirm the {move}, not show a "
+                      "plateau; " + ("a larger budget" if ci["mean"] > 0 else "a smaller or a larger budget")
+                      + ", to see where the score levels off")
         elif np.isfinite(ci["ci95"]) and ci["ci95"] > 0:
             room = m - abs(ci["mean"])
             need = seeds_to_settle(float(np.std(change, ddof=1)), room, len(change) + 1) if room > 0 else None
@@ -281,7 +284,7 @@ def plateau_test(full: Sequence[float], half: Sequence[float], margin: float | N
             elif need <= 30:
                 decide = f"about {need} training seeds would narrow the interval inside the margin, if the spread stays as it is"
             elif abs(ci["mean"]) > m / 2:
-                decide = (f"the mean change ({ci['mean']:+.3g}) lies inside the margin (±{m:.3g}) but only {room:.2g} from "
+                decide = (f"the mean change ({ci['mean']:+.3g})".replace("-", "−") + f" lies inside the margin (±{m:.3g}) but only {room:.2g} from "
                           f"it, and an interval that narrow needs about {need} seeds: a larger budget, to see whether it "
                           "keeps changing, is the cheaper test")
             else:

@@ -27,7 +27,7 @@ from ..checks import Checked, choice, integer, number, seq, spec
 from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "STUDIES", "study_overrides", "overrides_in", "study_seeds", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_ranks", "context_and_backbone", "main_work", "book_work"]
+           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 STUDIES = ("sweeps", "dataset", "schedulers", "lora", "context")
@@ -368,9 +368,22 @@ def contention_counts(p: Profile, jobs: list) -> dict[str, float]:
             "share_contended": float((n > m).mean()), "share_idle": float((n == 0).mean())}
 
 
+def lora_grid(profile: str | Profile) -> list[Any]:
+    """The LoRA study's ranks: the profile's ``studies.lora_ranks``, with the main comparison's own
+    rank (``dt.lora_rank``) added where the grid leaves it out. Its model is then the main
+    comparison's LLM-CRDT (the same cache key, where the study runs at the main budgets), so the
+    row costs nothing, and Table II's page shows the rank every other page flies."""
+    from ..learn.crdt import DTConfig
+    ranks = list(study_config(profile).lora_ranks)
+    main = load_profile(profile).section("dt", DTConfig, variant="llm_crdt").lora_rank
+    if main in ranks:
+        return ranks
+    return sorted(ranks + [main], key=lambda r: (r == "full", 0 if r == "full" else r))
+
+
 def lora_points(profile: str | Profile, ranks: Iterable[Any] | None = None) -> Points:
-    p, sc = study_profile(profile, "lora"), study_config(profile)
-    ranks = list(sc.lora_ranks if ranks is None else ranks)
+    p = study_profile(profile, "lora")
+    ranks = lora_grid(profile) if ranks is None else list(ranks)
     return {r: (p, {"dt_overrides": (("lora_rank", r),)}) for r in ranks}
 
 

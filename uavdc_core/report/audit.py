@@ -27,7 +27,8 @@ from .pages import fmt_ci, ordinal, same_means
 from .results import LoraRankResults, OfflineComparisonResults, SystemModelResults
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
-__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "expected_ceiling", "paper_efficiencies", "ceiling_rows", "context_rows",
+__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "expected_ceiling", "hover_aware_ceiling",
+           "paper_efficiencies", "ceiling_rows", "context_rows",
            "BEYOND_CRITIC", "beyond_critic_row"]
 
 EXPECTED_DRAWS = 50_000
@@ -41,17 +42,22 @@ DEFAULT_POINT = "LLM-CRDT at the default setting (Table II, r = 16)"
 @functools.lru_cache(maxsize=None)
 def expected_ceiling(draws: int = EXPECTED_DRAWS) -> dict[str, Any]:
     """The ceiling of Table I's system over ``draws`` resets of its environment (seeds 0, 1, ...):
-    mean, per-episode standard deviation and the draws; with Table I's minimum and hover powers."""
+    mean, per-episode standard deviation and the draws; with Table I's minimum and hover powers, and the
+    mean of :func:`hover_aware_ceiling` over the same draws with the best rate of one RB behind it."""
     from ..sim.config import SystemConfig
     from ..sim.evaluation import make_env
-    from ..sim.physics import min_power_speed
+    from ..sim.physics import achievable_rate, channel_gain, min_power_speed
     from ..sim.policies import energy_efficiency_upper_bound
 
     cfg = SystemConfig()
     env = make_env(cfg)
-    b = np.array([energy_efficiency_upper_bound(cfg, env.reset(seed=s)[1]["total_data"]) for s in range(draws)])
+    data = np.array([env.reset(seed=s)[1]["total_data"] for s in range(draws)])
+    b = np.array([energy_efficiency_upper_bound(cfg, d) for d in data])
     return {"mean": float(b.mean()), "sd": float(b.std(ddof=1)), "draws": draws, "values": b,
-            "min_power_w": min_power_speed(cfg)[1], "hover_power_w": cfg.hover_power_w}
+            "min_power_w": min_power_speed(cfg)[1], "hover_power_w": cfg.hover_power_w,
+            "hover_aware": float(np.mean(hover_aware_ceiling(cfg, data))),
+            "rb_rate": float(achievable_rate(channel_gain(0.0, cfg), 0.0, cfg)) / cfg.data_unit_bits,
+            "n_rbs": cfg.n_rbs, "horizon": cfg.horizon}
 
 
 def paper_efficiencies(r03: OfflineComparisonResults | None, r07: LoraRankResults | None) -> dict[str, float]:
@@ -100,20 +106,34 @@ def _against_episodes(v: float, ceiling: dict[str, Any]) -> str:
             f"above the ceiling of {above} of {where}" if above else f"below the ceiling of each of {where}")
 
 
-def _default_point_words(v: float, e: dict[str, Any], r01: SystemModelResults) -> str:
-    """The sentence the paper's default point deserves: how near a flight that never hovers it sits,
-    against the full-knowledge planner's share of its own ceiling."""
-    from .pages import is_table_i
+def hover_aware_ceiling(cfg, total_data):
+    """The ceiling with the least hover that collecting ``total_data`` needs (MB/J), a relaxation of
+    the episode: data are uploaded only while hovering, at most M RBs at once, each at most at the
+    best rate a device gets (directly below the UAV, no interference), so a slot that collects d
+    hovers at least d / (M r_max) s and costs at least delta * min P + that hover * (P(0) - min P).
+    Each slot's d / energy is concave in d, so spreading the data evenly over the T slots maximises
+    the return; the cap of a slot's hover at delta is dropped, which only raises the bound. Vectorised
+    over ``total_data`` (MB)."""
+    from ..sim.physics import achievable_rate, channel_gain, min_power_speed
 
-    planner = (r01.reference or {}).get("planner")
-    if not planner or not r01.upper_bound:
-        return ""
-    system = (r01.profile_sections or {}).get("system") or {}
-    where = "Table I's system" if is_table_i(system) else "this build's system"
-    return (f"; at {100 * v / e['mean']:.1f} % of a ceiling that assumes no hovering at all (every slot at the minimum "
-            f"power, {e['min_power_w']:.2f} W, where hovering costs {e['hover_power_w']:.2f} W), the paper's default "
-            f"leaves almost no room for the hovering that collection needs, while the full-knowledge planner reaches "
-            f"{100 * planner['mean'] / r01.upper_bound:.1f} % of the ceiling of {where} on this build's episodes")
+    rate = cfg.n_rbs * float(achievable_rate(channel_gain(0.0, cfg), 0.0, cfg)) / cfg.data_unit_bits   # MB/s
+    p_min = min_power_speed(cfg)[1]
+    hover_s = total_data / (cfg.horizon * rate)   # per slot, the data spread evenly
+    return total_data / (cfg.slot_s * p_min + hover_s * (cfg.hover_power_w - p_min))
+
+
+def _default_point_words(v: float, e: dict[str, Any]) -> str:
+    """The sentence the paper's default point deserves: its share of the ceiling without hovering, and
+    of the ceiling that charges the least hover collection needs (:func:`hover_aware_ceiling`), so
+    that a reader sees how much room hovering itself takes (review 6, item 2)."""
+    h = e["hover_aware"]
+    room = ("so the hover that collection needs does not by itself rule the paper's default out" if v < h else
+            "and the paper's default lies above that ceiling too")
+    return (f"; it lies at {100 * v / e['mean']:.1f} % of the ceiling, which assumes no hovering at all (every slot at "
+            f"the minimum power, {e['min_power_w']:.2f} W, where hovering costs {e['hover_power_w']:.2f} W); charging "
+            f"every slot the least hover its data need (at the best rate a device gets, directly below the UAV and without "
+            f"interference, {e['rb_rate']:.2f} MB/s on each of Table I's {e['n_rbs']} RBs, the data spread evenly over its {e['horizon']} slots) lowers the expected "
+            f"ceiling to {h:.3f} MB/J ({100 * h / e['mean']:.1f} % of it), {room}")
 
 
 def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults | None,
@@ -129,7 +149,7 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
     rows = []
     for what, v in paper.items():
         expected, above = _against_expected(v, e)
-        note = f"{expected}; {_against_episodes(v, ceiling)}" + (_default_point_words(v, e, r01) if what == DEFAULT_POINT else "")
+        note = f"{expected}; {_against_episodes(v, ceiling)}" + (_default_point_words(v, e) if what == DEFAULT_POINT else "")
         rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
                              f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
                              f"{e['sd']:.3f}); this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",

@@ -69,7 +69,7 @@ def lora_study(prof, ranks: list | None = None) -> LoraStudy:
     if dtcfg.n_layers:
         trained_cfg.num_hidden_layers = dtcfg.n_layers
     hidden = trained_cfg.hidden_size
-    ranks = list(studies.study_config(prof).lora_ranks) if ranks is None else ranks
+    ranks = studies.lora_grid(prof) if ranks is None else ranks   # with the main comparison's rank
     if not isinstance(ranks, (list, tuple)) or not ranks:
         raise ValueError(f"parameter 'ranks' must be a non-empty list of ints in [0, {hidden}] or 'full', got {ranks!r}")
     for r in ranks:
@@ -123,12 +123,13 @@ def gpt2_text() -> Text:
     offset = {r: gpt2[r]["total"] - theirs[r][1] for r in theirs}  # ours − the paper, as in the table
     constant = len({offset[r] for r in (0, 8, 16, 24, 32)}) == 1
     full_added = theirs["full"][1] - theirs[0][1]  # what the paper's full row adds over r = 0
+    full_offset = offset["full"]
     with torch.device("meta"):  # GPT-2 itself, counted without weights
         n_gpt2 = sum(p.numel() for p in GPT2Model(GPT2Config()).parameters())
     return Text(
         f"The LoRA increments {'equal' if match else 'differ from'} the paper's exactly. From $r = 0$ to "
         f"$r = 32$ the totals differ by {'a constant' if constant else 'between'} "
-        + (f"{offset[0]:+,}" if constant else f"{min(offset.values()):+,} and {max(offset.values()):+,}")
+        + pages.minus(f"{offset[0]:+,}" if constant else f"{min(offset.values()):+,} and {max(offset.values()):+,}")
         + " parameters (ours − the paper): the paper's encoder, decoder and critics are not described to the parameter, "
         "so ours (the architecture of Section III-B with 3×512 Mish critics) need not match, while the increments, which "
         "only depend on GPT-2 and the rank, do.\n\n"
@@ -136,7 +137,7 @@ def gpt2_text() -> Text:
         f"parameter trainable, so our total at full fine-tuning is our total at $r = 0$ ({gpt2['full']['total']:,}). The "
         f"paper's Table II gives {theirs['full'][1]:,} instead, {full_added:,} more than its own $r = 0$ row and "
         f"{theirs['full'][1] / n_gpt2:.1f} times the {n_gpt2:,} parameters of GPT-2 itself; hence our "
-        f"{offset['full']:+,} in that row. The paper does not say what its full-fine-tuning row counts. Our trainable "
+        f"{pages.minus(f'{full_offset:+,}')} in that row. The paper does not say what its full-fine-tuning row counts. Our trainable "
         f"share at full fine-tuning is {100 * gpt2['full']['trainable_fraction']:.1f} %, not 100 %: GPT-2's "
         f"token-embedding table ({gpt2['full']['token_embeddings']:,} parameters) is counted in the total, as the "
         "paper counts it, but never trains, because the DT feeds the backbone its own tokens (`inputs_embeds`).")
@@ -165,8 +166,20 @@ def ranks_table(s: LoraStudy) -> Shown:
                           "on this book's backbone, mean ± 95 % interval over training seeds; its parameters without the "
                           f"backbone's token-embedding table ({counts[s.ranks[0]]['token_embeddings']:,}), which the DT "
                           "never reads"
-                          + (", beside the paper's (on GPT-2)." if table_i else "."), name="p07-ranks")
+                          + (", beside the paper's (on GPT-2)." if table_i else ".") + main_rank_words(s), name="p07-ranks")
     return Shown((text, table))
+
+
+def main_rank_words(s: LoraStudy) -> str:
+    """Which row holds the main comparison's own models: its rank (``dt.lora_rank``), which the study
+    always trains (:func:`~uavdc_core.pipeline.studies.lora_grid`), is the same LLM-CRDT where the study
+    runs at the main comparison's budgets."""
+    from ..learn.crdt import DTConfig
+    main = s.profile.section("dt", DTConfig, variant="llm_crdt").lora_rank
+    if main not in s.ranks or not studies.checked(s.profile, "lora"):
+        return ""
+    return (f" The {rank_words(main)} row is the main comparison's LLM-CRDT ({{numref}}`tbl-p03-methods`): the same "
+            "models, this profile's own rank.")
 
 
 def ranks_figure(s: LoraStudy) -> Figure:

@@ -7,11 +7,12 @@ from typing import Any
 
 import numpy as np
 
-from .views import Figure, Table
+from .views import Figure, Table, Text
 from ..pipeline import experiments as ex
 
 __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares", "heading_figure", "heading_table",
-           "methods_figure", "methods_table", "random_words", "online_parts", "params_words"]
+           "methods_figure", "methods_table", "random_words", "online_parts", "params_words", "collecting_checkpoints",
+           "collecting_how", "collecting_clause", "collecting_text", "seed_datasets", "BEHAVIOUR_ORDER", "SECTOR"]
 
 
 def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
@@ -192,3 +193,96 @@ def random_words(methods: dict[str, dict], random: dict) -> str:
             f"episodes): above it: {named[1]}; below it: {named[-1]}; overlapping it: {named[0]}. "
             + (f"At this profile's budget {' and '.join(shown)}." if shown else
                "At this profile's budget no method of this page is shown to fly better than at random, nor worse."))
+
+
+# -- what collected the datasets, every training seed's ------------------------------------------------
+def collecting_checkpoints(prof) -> dict[str, dict[str, Any]] | None:
+    """Per agent, the checkpoint that collected each training seed's dataset
+    (:func:`~uavdc_core.pipeline.datasets.collect_dataset` asks for ``checkpoint="selected"``): its env
+    steps of the run's, its validation return, its returns on the evaluation episodes (MB/J, stored by
+    the agent's cache entry when it was trained) and their mean and interval over seeds; whether it was
+    chosen on validation (``keep_best``) or is the last. Read from the cache, nothing trained; None
+    where an agent's entry is missing."""
+    from .. import cache
+    from ..learn.agents import behaviour_key, load_behaviour
+    from ..sim.evaluation import mean_ci
+
+    out = {}
+    for algo in ex.ONLINE:
+        seeds = []
+        for seed in prof.evaluation.train_seeds:
+            entry = cache.lookup_key(behaviour_key(prof, algo, seed))
+            if entry is None:
+                return None
+            agent = load_behaviour(entry, "selected")
+            steps, val = np.asarray(agent.curve["steps"]), np.asarray(agent.curve.get("val_return", []), float)
+            at = np.flatnonzero(steps == agent.selected_steps)
+            seeds.append({"seed": int(seed), "steps": int(agent.selected_steps), "of_steps": int(steps[-1]),
+                          "validation": float(val[at[0]]) if at.size and val.size and np.isfinite(val[at[0]]) else None,
+                          "validation_episodes": int(agent.config.val_episodes),
+                          "efficiency": agent.final_efficiency, "keep_best": bool(agent.config.keep_best)})
+        out[algo] = {"per_seed": seeds, **mean_ci([x["efficiency"] for x in seeds])}
+    return out
+
+
+def collecting_how(collecting: dict[str, Any], algo: str) -> str:
+    """How ``algo``'s collecting checkpoints were chosen: "best on 5 validation episodes of its seed:
+    steps 400, 400 of 600", or "the last ones: keep_best is off"."""
+    c = collecting[algo]["per_seed"]
+    steps, total = ", ".join(str(x["steps"]) for x in c), ", ".join(sorted({str(x["of_steps"]) for x in c}))
+    # step 0 is the policy before any training: a reader would not guess that it collected data
+    untrained = "; step 0 is the untrained policy" if any(x["steps"] == 0 for x in c) else ""
+    return (f"best on {c[0]['validation_episodes']} validation episodes of its seed: steps {steps} of {total}{untrained}"
+            if all(x["keep_best"] for x in c) else "the last ones: keep_best is off")
+
+
+def collecting_clause(collecting: dict[str, Any], algo: str) -> str:
+    """What collected ``algo``'s datasets, as a clause for a sentence or a claim row: "the checkpoints
+    that collected the datasets (best on 5 validation episodes of its seed: steps 400, 400 of 600)
+    0.323 ± 0.017"."""
+    from .pages import fmt_ci
+    return f"the checkpoints that collected the datasets ({collecting_how(collecting, algo)}) {fmt_ci(collecting[algo])}"
+
+
+def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict]) -> Text:
+    """Page 02 §2.2's computed sentence: which checkpoint of each agent collected its datasets, against
+    the last checkpoint that the page's tables and figures score (``last``: their summaries)."""
+    from .pages import fmt_ci
+
+    if collecting is None:
+        return Text("The cache holds no entry of a behaviour agent of this profile, so which checkpoint collected the "
+                    "datasets is not shown here.")
+    chosen = all(x["keep_best"] for c in collecting.values() for x in c["per_seed"])
+    lead = ("The datasets are not collected by the checkpoints this page scores: each agent collects with the curve "
+            "point that scored best on validation episodes of its own training seed (`keep_best`), while every table "
+            "and figure here, and every later page's SAC and TD3, shows the last checkpoint." if chosen else
+            "Each agent collects its datasets with its last checkpoint (`keep_best` is off), the one this page scores.")
+    per = "; ".join(f"{ex.LABELS[a]}: {collecting_clause(collecting, a)}, the last checkpoints {fmt_ci(last[a])}"
+                    for a in BEHAVIOUR_ORDER if a in collecting and a in last)
+    return Text(f"{lead} On the evaluation episodes (MB/J), {per}.")
+
+
+BEHAVIOUR_ORDER = ("sac", "td3")
+"""The paper's order of the behaviour agents: SAC collects the main datasets, TD3 the weaker (Fig. 6 (a))."""
+SECTOR = "largest 45° sector (share of actions)"
+"""The heading statistic of :func:`heading_shares`, as every seed's dataset records it."""
+
+
+def seed_datasets(prof) -> dict[str, dict[str, dict[str, float]]]:
+    """Every training seed's SAC and TD3 dataset that the cache holds ({algo: {seed: ...}}): the mean and
+    spread of its episodes' returns (MB/J) and its largest heading share (:data:`SECTOR`); the page's
+    table and figures show seed 0's, the closing section compares them all (review 6, item 7)."""
+    from .. import cache
+    from ..pipeline.datasets import dataset_key, load_offline_dataset
+
+    out: dict[str, dict[str, dict[str, float]]] = {}
+    for algo in ex.ONLINE:
+        for seed in prof.evaluation.train_seeds:
+            entry = cache.lookup_key(dataset_key(prof, algo, seed))
+            if entry is None:   # a dataset no job of this build asked for: not collected for this page alone
+                continue
+            d = load_offline_dataset(entry)
+            out.setdefault(algo, {})[str(seed)] = {
+                "mean return (MB/J)": float(d.returns.mean()), "std (MB/J)": float(d.returns.std()),
+                SECTOR: heading_shares(prof.system, {algo: d})[algo.upper()][SECTOR]}
+    return out

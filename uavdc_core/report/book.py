@@ -21,7 +21,7 @@ from .found_pages import CLAIMS_PAGE, FOUND_HEADING, FOUND_TAG, height_shapes, p
 __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_text", "write_toc", "finish_page",
            "landing_facts", "ceiling_rows", "ceiling_finding", "write_verdicts", "page_verdict",
            "write_page_verdicts", "machine_workers", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "height_shapes", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
-           "profile_cost", "intro_facts", "fill_intro", "write_intro"]
+           "profile_cost", "pool_words", "intro_facts", "fill_intro", "write_intro"]
 
 
 INTRO_TEMPLATE = Path("book") / "intro.md"
@@ -343,6 +343,14 @@ def machine_workers() -> int:
     return max(1, min(4, os.cpu_count() or 1))
 
 
+def pool_words(workers: int) -> str:
+    """Where the cost estimate's pool comes from (review 6, item 17: "at most 4 workers" read as a limit
+    of the machine): a plain build's rule, one worker per core and at most 4, or the pool asked for."""
+    if workers == machine_workers():
+        return f"a plain build's pool: one worker per core, at most 4; this machine has {os.cpu_count()} cores"
+    return "the pool asked for, not a plain build's"
+
+
 def intro_facts(profile: str, pages: list[dict], workers: int | None = None) -> dict[str, str]:
     """Every number and finding the landing page states, from the profile and the results of this
     build (``{{name}}`` in :data:`INTRO_TEMPLATE`); ``workers``: the pool the cpu book's wall time
@@ -370,8 +378,8 @@ def intro_facts(profile: str, pages: list[dict], workers: int | None = None) -> 
             "study_kinds": _study_kinds_words(prof),
             "data_unit": data_unit_reading(prof.system),
             "cpu_cost": f"{jobs:,} jobs; those not in this build's cache still need {core_h:,.1f} core-hours, about "
-                        f"{duration_words(wall_s)} on {workers} worker{'s' * (workers != 1)} (this machine's "
-                        f"{os.cpu_count()} cores, at most 4 workers), as `uavdc jobs plan --profile cpu` plans them",
+                        f"{duration_words(wall_s)} on {workers} worker{'s' * (workers != 1)} ({pool_words(workers)}), as "
+                        "`uavdc jobs plan --profile cpu` plans them",
             "critic_layers": str(crdt.critic_layers), "critic_hidden": str(crdt.critic_hidden),
             "critic_warmup": f"{crdt.critic_warmup:,}", "critic_precision": crdt.critic_precision,
             "precision": crdt.precision, "rho": f"{crdt.rho:g}",

@@ -13,8 +13,8 @@ from . import paper as _paper
 from .pages import fmt_ci
 from .verdicts import WORD
 
-__all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "system_of",
-           "table_ii_words", "smollm2_grid", "paired_words"]
+__all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
+           "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words"]
 
 _T2 = _paper.TABLE_II
 
@@ -66,21 +66,43 @@ def sweep_words(res, sweep: str, gains: dict) -> str:
     return text
 
 
+def shortfall_words(pages_results: dict[str, Any], against: str = "the strongest other method") -> str:
+    """The sweep points where LLM-CRDT lies below the strongest other method on every training seed
+    (:func:`~.rules.below_every_seed_points`), over the sweep pages given ({sweep: its results}),
+    "" where there is none: "LLM-CRDT lies below the strongest other method on every seed at H = 60 m
+    (BC) and ω_max = 0.8 rad (SAC)"."""
+    points = [f"{p} ({label(m)})" for sweep, res in pages_results.items() if res is not None
+              for p, m in rules.below_every_seed_points(res.methods, sweep)]
+    return f"LLM-CRDT lies below {against} on every seed at {rules.and_list(points)}" if points else ""
+
+
 def system_of(res) -> str:
     sections = res.profile_sections
     return f"at {pages.system_name(sections.get('system') or {})}" if sections else "at the main comparison's system"
 
 
+def opposite_words(a: dict, b: dict, paper_gain: float) -> str:
+    """Where every seed's own gain of ``a`` over ``b`` (:func:`~.rules.own_gains`) has the opposite
+    sign of the paper's gain, the clause that says so, to come before where the paper's number lies
+    against our interval (an interval that holds it at two seeds, t = 12.7, says little): "every
+    seed's own gain goes the other way from the paper's (−58.0 %, −87.4 %), though "; else ""."""
+    own = rules.own_gains(a, b)
+    if len(own) < 2 or not all(v * paper_gain < 0 for v in own):
+        return ""
+    return f"every seed's own gain goes the other way from the paper's ({', '.join(map(rules.signed, own))}), though "
+
+
 def table_ii_words(e: dict, other_system: bool) -> str:
     """Each rank's paired gain over r = 0 against the paper's own gain over r = 0 (Table II, GPT-2):
-    the same paired quantity, in %."""
+    the same paired quantity, in %; its interval given once, where the paper's number is placed."""
     bits = []
     for k in e:
         if k == "0" or "0" not in e or grids.rank(k) not in _T2 or (g := rules.seed_gain(e[k], e["0"])) is None:
             continue
         paper_gain = round(100 * (_T2[grids.rank(k)].efficiency / _T2[0].efficiency - 1), 1)
         name = "full fine-tuning" if k == "full" else f"r = {k}"
-        bits.append(f"{name}: {fmt_pct(g)}, " + rules.magnitude_words(paper_gain, g, other_system=other_system))
+        bits.append(f"{name}: {rules.signed(g['mean'])}, " + opposite_words(e[k], e["0"], paper_gain)
+                    + rules.magnitude_words(paper_gain, g, other_system=other_system))
     return ("; paired gain over r = 0, against the paper's gain over r = 0 (its Table II, GPT-2): " + "; ".join(bits)
             if bits else "")
 
@@ -91,6 +113,18 @@ def smollm2_grid(r08) -> tuple[dict, list[int], list[int], int]:
     eff = {(int(v["layers"]), int(v["context_len"])): v for v in r08.smollm2}
     layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
     return eff, layers, ks, (20 if 20 in ks else ks[-1])
+
+
+def own_dataset_words(a: dict, data: dict) -> str:
+    """A model against its own seed's dataset, seed by seed: each seed's own gain and whether every
+    seed lies on one side: "each seed's own gain over its dataset: −54.8 %, −40.0 %: below on every
+    seed (2 of 2)"; "" without per-seed values."""
+    own = rules.own_gains(a, data)
+    if len(own) < 2:
+        return ""
+    side = "below" if rules.seeds_below(a, data) else "above" if rules.seeds_below(data, a) else ""
+    return (f"each seed's own gain over its dataset: {', '.join(map(rules.signed, own))}"
+            + (f": {side} on every seed ({len(own)} of {len(own)})" if side else ": the seeds disagree"))
 
 
 def paired_words(a: dict, b: dict, name: str) -> tuple[str, dict[str, Any] | None]:

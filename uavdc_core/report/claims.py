@@ -25,11 +25,11 @@ from . import paper as _paper
 from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .backbone_pages import layer_words
-from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels, paired_words,
-                          smollm2_grid as _smollm2_grid, sweep_words as _sweep_words, system_of as _system_of,
-                          table_ii_words as _table_ii_words, tally as _tally)
+from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels, own_dataset_words,
+                          paired_words, shortfall_words, smollm2_grid as _smollm2_grid, sweep_words as _sweep_words,
+                          system_of as _system_of, table_ii_words as _table_ii_words, tally as _tally)
 from .plotting import SCHEDULER_NAMES
-from .results import (Missing, Results, StaleResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
+from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
 from .study_pages import premise_words, quality_words, share_words
 from .where_tested import CANDIDATES, budget_gap, not_run, plan_cost, where_tested
@@ -47,10 +47,6 @@ _MARGIN_PCT = 100 * EQUAL_MARGIN
 
 def _row(claim: str, paper: str, ours: str, v: str | None, note: str = "", page: str = "", **extra) -> ClaimRow:
     return ClaimRow(claim, paper, ours, v or NOT_TESTED, note, page, **extra)
-
-
-def _gain(a: float, b: float) -> float:
-    return 100.0 * (a / b - 1.0) if b > 0 else float("nan")
 
 
 # Each claim of the paper: its text, the paper's figure, the page that measures it, and a function
@@ -104,6 +100,9 @@ def beats_all(r: Results) -> Judgement:
             + " (at the main comparison's point, paper Fig. 4's setting; across the system the sweeps' rows judge it, "
               "the data-amount and azimuth rows against the strongest benchmark, the others against DT, as the paper "
               "words them)")
+    short = shortfall_words({s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in _SWEEP_NAME})
+    if short:  # the points where every seed goes against the claim, which a verdict at one point leaves unsaid
+        ours += f"; across the sweeps, {short}"
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT paired by seed {_fmt(critic_effect)}"
     budget = r03.budget_check
@@ -162,6 +161,8 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, over: str = "dt") ->
     ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {_sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
             + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
+    short = shortfall_words({sweep: res}, "the strongest benchmark") if over == "benchmarks" else ""
+    ours += f"; {short}" if short else ""
     checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]
     gap, gaps = budget_gap(res, checked, f"the {_SWEEP_NAME[sweep]}", "sweeps")
     if gap:
@@ -216,12 +217,22 @@ def theorem1(r: Results) -> Judgement:
     # Theorem 1 bounds DT by the data's own return: the dataset's episodes (their collection seeds, the
     # agent's noisy actions), not the agent flown deterministically on the evaluation episodes
     ours = (f"DT {_fmt(m['dt'])} on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} (other "
-            f"episodes, flown with the agent's noisy actions); the SAC agent itself on the evaluation episodes, "
-            f"deterministic, last checkpoint: {_fmt(m['sac'])}")
+            f"episodes, flown with the agent's noisy actions); the SAC agent's last checkpoint on the evaluation "
+            f"episodes, deterministic: {_fmt(m['sac'])}")
+    r02 = r.get(BehaviourPoliciesResults)
+    if r02 is not None and r02.collecting:  # the policy that collected the data is another checkpoint (review 6, item 1)
+        from .behaviour_page import collecting_clause
+        ours += f"; {collecting_clause(r02.collecting, 'sac')}"
     paired = (r03.above_own_dataset or {}).get("dt")
     paired = paired if paired and paired.get("n", 0) > 1 else None
     if paired:
-        ours += f"; paired by seed (each seed's DT against its own dataset): {_fmt(paired)}"
+        ours += "; paired by seed (each seed's DT against its own dataset): " + _fmt(paired) + ", " \
+                + own_dataset_words(m["dt"], b)
+    agent = rules.paired_difference(m["dt"], m["sac"])
+    if agent:  # the paper's comparison: DT against SAC itself
+        n = agent["n"]
+        ours += ("; " + paired_words(m["dt"], m["sac"], "DT − the SAC agent")[0] + rules.seeds_words(agent, m["dt"], m["sac"])
+                 + (f": below on every seed ({n} of {n})" if rules.seeds_below(m["dt"], m["sac"]) else ""))
     gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
@@ -255,6 +266,11 @@ def td3_dataset(r: Results) -> Judgement:
                            points=[quality_words(d) for d in ("sac", "td3")])
     if gap:
         return Judgement.untested(ours, gap, gaps)
+    ret = r05.dataset_returns or {}
+    if ret and np.mean(list(ret["td3"].values())) >= np.mean(list(ret["sac"].values())):
+        # the claim is about learning from the weaker data: on stronger TD3 data a "held" would test another claim
+        return Judgement.untested(ours, "the paper's premise fails at this profile: its TD3 datasets are not the "
+                                        "weaker on the seeds' average, so these models do not test the claim", NO_GAPS)
     if diffs[0] is None:  # one seed: the equivalence test on the two intervals (overlap never shows equality)
         v, note = equal(crdt, q["sac"]["llm_crdt"]), "no per-seed values: the two intervals decide"
     else:
@@ -306,7 +322,7 @@ def remark1(r: Results) -> Judgement:
     sizes = ", ".join(k.replace("x", " × ") for k in r01.allocator_check)
     ours = (("the LP's and the Hungarian algorithm's optimal values agree to the last bit" if gap == 0 else
              f"largest gap between the LP's and the Hungarian algorithm's optimal values: {gap:.1e} MB")
-            + f", over page 01's random instances of N × M = {sizes}")
+            + f", over the system model page's random instances of N × M = {sizes}")
     held = gap <= rules.REMARK1_TOLERANCE_MB
     return Judgement(ours, HELD if held else NOT_HELD,
                      "equal on every instance solved: a numerical check of the Remark on random instances, not a proof"
@@ -337,7 +353,7 @@ def scheduler(r: Results) -> Judgement:
     contention, own = r06.rb_contention, r06.rb_contention_llm_crdt
     return Judgement(ours, verdict(outcomes),
             f"against the baselines: {_tally(outcomes, 'baselines')}; "
-            + (f"the device-count sweep (its own models, not judged): {min(sweep):+.1f} % to {max(sweep):+.1f} %"
+            + (f"the device-count sweep (its own models, not judged): {rules.signed(min(sweep))} to {rules.signed(max(sweep))}"
                if sweep else "the device-count sweep has no gain")
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
                "slots" if contention else "")
@@ -358,9 +374,12 @@ def lora(r: Results) -> Judgement:
     small = [k for k in e if k not in ("0", "full")]
     system = (r07.profile_sections or {}).get("system")
     below = rules.below_on_every_seed(e, [k for k in e if k != "0"], "0") if "0" in e else ""  # full fine-tuning too
+    top = max(small, key=lambda k: e[k]["mean"]) if small else None
+    above = rules.seeds_above(e[top], e["full"]) if top and "full" in e else None
     ours = ", ".join(f"r = {k}: {_fmt(e[k])}" if k != "full" else f"full fine-tuning: {_fmt(e[k])}" for k in e) \
-        + (f"; {below}" if below else "") + _table_ii_words(
-        e, other_system=system is not None and not pages.is_table_i(system))
+        + (f"; {below}" if below else "") \
+        + (f"; the best small rank, r = {top}, lies above full fine-tuning on {above[0]} of {above[1]} seeds"
+           if above else "") + _table_ii_words(e, other_system=system is not None and not pages.is_table_i(system))
     no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
@@ -369,13 +388,17 @@ def lora(r: Results) -> Judgement:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     best = max(small, key=lambda k: e[k]["mean"])
     outcomes = [rules.outcome(e[best], e["0"]), rules.outcome(e[best], e["full"])]
-    beyond = [e[k]["mean"] for k in small if int(k) > 16]
-    little = None if "16" not in e or not beyond else _gain(max(beyond), e["16"]["mean"]) < _MARGIN_PCT
-    return Judgement(ours, NOT_HELD if little is False else verdict(outcomes),
+    # "little gain beyond r = 16": each larger rank's paired gain over r = 16 (rules.no_gain_outcome)
+    beyond = {k: rules.no_gain_outcome(e[k], e["16"]) for k in small if "16" in e and int(k) > 16}
+    return Judgement(ours, verdict(outcomes + list(beyond.values())),
             f"best small rank: r = {best}, against r = 0 and full fine-tuning: {_tally(outcomes, 'comparisons')}; "
-            + (f"judged on its first half only: {no_grid}" if little is None else
-               f"{'less than' if little else 'as much as or more than'} {_MARGIN_PCT:g} % gain beyond r = 16 (the means)"),
+            + (f"judged on its first half only: {no_grid}" if not beyond else "beyond r = 16, each rank's paired gain "
+               "over r = 16: " + ", ".join(f"r = {k} {_NO_GAIN[o]}" for k, o in beyond.items())),
             frozenset({Gap.GRID}) if no_grid else NO_GAPS)
+
+
+_NO_GAIN = {1: f"below +{_MARGIN_PCT:g} %", -1: f"above +{_MARGIN_PCT:g} %", 0: "undecided"}
+"""A claim of little gain's outcome (:func:`~.rules.no_gain_outcome`) in the words of a note."""
 
 
 @claim("Longer contexts help, saturating near K = 20", "yes (paper Fig. 8)", "08_context_and_backbone",
@@ -394,12 +417,13 @@ def context_length(r: Results) -> Judgement:
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     rising = [rules.outcome(eff[(n, k_ref)], eff[(n, ks[0])]) for n in layers]
-    after = [k for k in ks if k > k_ref]
-    flat = all(abs(_gain(mean_k[k], mean_k[k_ref])) < _MARGIN_PCT for k in after) if after else None
-    return Judgement(ours, NOT_HELD if flat is False else verdict(rising),
+    # "saturating near K = 20": each longer K's paired gain over K = 20, depth by depth (rules.no_gain_outcome)
+    flat = {(n, k): rules.no_gain_outcome(eff[(n, k)], eff[(n, k_ref)]) for n in layers for k in ks if k > k_ref}
+    return Judgement(ours, verdict(rising + list(flat.values())),
                      f"K = {k_ref} against K = {ks[0]}, per depth: {', '.join(WORD[o] for o in rising)}; "
-                     + (f"judged without its saturation: {no_grid}" if flat is None else
-                        f"{'flat' if flat else 'not flat'} (the means within {_MARGIN_PCT:g} %) beyond K = {k_ref}"),
+                     + (f"judged without its saturation: {no_grid}" if not flat else f"beyond K = {k_ref}, the paired "
+                        f"gain over K = {k_ref}: " + ", ".join(f"{layer_words(n)}, K = {k} {_NO_GAIN[o]}"
+                                                              for (n, k), o in flat.items())),
                      frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
 

@@ -101,6 +101,7 @@ def room_words(t: dict) -> str:
     beyond = (f"at {where}, every one falls below the agent on the mean ({span})" if max(far) < 0 else
               f"at {where}, their means run from {span}")
     return (f" Over the {len(t)} critics tried, the largest mean gain of a greedy choice near the data is "
-            f"{gain:+.3f} MB/J ({100 * gain / base:+.1f} % of the agent's {base:.3f}), by {name} at {spread_words(sp)}; "
+            + pages.minus(f"{gain:+.3f} MB/J ({100 * gain / base:+.1f} % of the agent's {base:.3f})")
+            + f", by {name} at {spread_words(sp)}; "
             f"{beyond}. Where these critics rank actions, the best of these probes leaves eq. (25) "
-            f"{100 * gain / base:.1f} % to pull the DT towards, against the {paper.GAIN_OVER_DT_PCT['n_devices']:g} % over DT that the paper reports.")
+            f"{pages.minus(f'{100 * gain / base:.1f}')} % to pull the DT towards, against the {paper.GAIN_OVER_DT_PCT['n_devices']:g} % over DT that the paper reports.")

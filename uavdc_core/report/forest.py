@@ -19,11 +19,11 @@ import numpy as np
 
 from . import paper as _paper
 from .plotting import SCHEDULER_NAMES
-from .rules import floor_words, largest, point_words, sweep_gains
+from .rules import and_list, floor_words, largest, point_words, signed, sweep_gains
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
-           "forest_markdown", "write_forest", "gain_words"]
+           "forest_markdown", "write_forest", "gain_words", "gain_sentence"]
 
 FOREST_FILE = "forest.svg"
 """The figure's file, beside the landing page in the build's ``generated/`` folder."""
@@ -62,45 +62,68 @@ class ForestRow:
     ours: dict[str, Any] | None
     paper: float
     verdict: str
+    others: str = ""
+    """The schedulers' row: Algorithm 1's gains over the other baselines, in words ("over
+    remaining-data-aware and channel-gain-aware +0.3 % each"); "" for a sweep's row."""
+    figure_where: str = ""
+    """``where`` as the figure's axes write it (D_max in Mbit, as Fig. 5.1's axis); "": ``where``."""
 
     @property
     def has_interval(self) -> bool:
         """Whether ours has a 95 % interval (two seeds or more)."""
         return self.ours is not None and bool(np.isfinite(self.ours.get("ci95", np.nan)))
 
+    @property
+    def figure_label(self) -> str:
+        """The row's label on the figure: where ours was measured, each number beside its name ("over
+        random +2.4 %; over remaining-data-aware and channel-gain-aware +0.3 % each")."""
+        where = self.figure_where or self.where
+        if self.others and self.ours is not None:
+            where = f"{where} {signed(self.ours['mean'])}; {self.others}"
+        return f"{self.label}\n({where}): {self.verdict.replace(' at this profile', '')}"
 
-def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tuple[str, dict | None]:
+
+def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tuple[str, dict | None, str]:
     """At the sweep point where LLM-CRDT's mean per-seed gain over DT (``over="benchmarks"``: over
     the strongest other method there) is largest (the claim's "up to" point, as the claims page
-    picks it, :func:`~uavdc_core.report.rules.largest`): where, and the per-seed gain there."""
+    picks it, :func:`~uavdc_core.report.rules.largest`): where, the per-seed gain there, and where
+    in the figure's data unit (:attr:`ForestRow.figure_where`)."""
+    from ..sim.config import SystemConfig
+    from .plotting import data_unit
     from .results import load_results
 
-    points = {}
+    points, bits = {}, SystemConfig().data_unit_bits
     for s in sweeps:
         r = load_results(f"04_system_settings_{s}", profile)
         if r:
             _, gains = sweep_gains(r["methods"], r.get("gain_over_dt_pct"), over)
             points |= {(s, v): g for v, g in gains.items()}
+            bits = ((r.get("profile_sections") or {}).get("system") or {}).get("data_unit_bits", bits)
     if not points:
-        return "not run", None
+        return "not run", None, ""
     s, v = largest(points)
-    return point_words(s, v), points[s, v][0]
+    # the figures' axes write the data unit as Mbit (plotting.data_unit), the text and tables as the paper's MB
+    return point_words(s, v), points[s, v][0], point_words(s, v, data_unit(bits))
 
 
-def _scheduler_gain(profile: str) -> tuple[str, dict | None]:
+def _scheduler_gain(profile: str) -> tuple[str, dict | None, str]:
     """Algorithm 1's per-seed gain over the baseline scheduler it beats by most (LLM-CRDT flying, page 06),
-    its row's label naming the other baselines' gains too, negative ones included."""
+    and the other baselines' gains in words, negative ones included (:attr:`ForestRow.others`); baselines
+    with one gain are named together ("over remaining-data-aware and channel-gain-aware +0.3 % each")."""
     from .results import load_results
 
     r = load_results("06_scheduler_comparison", profile)
     gains = {s: g["gain_pct"] for s, g in ((r or {}).get("table_i_paired") or {}).get("llm_crdt", {}).items()
              if g.get("gain_pct")}
     if not gains:
-        return "not run", None
+        return "not run", None, ""
     best = max(gains, key=lambda s: gains[s]["mean"])
-    rest = ", ".join(f"{SCHEDULER_NAMES.get(s, s)} " + f"{gains[s]['mean']:+.1f} %".replace("-", "−")
-                     for s in gains if s != best)
-    return f"over {SCHEDULER_NAMES.get(best, best)}" + (f"; over {rest}" if rest else ""), gains[best]
+    by_gain: dict[str, list[str]] = {}
+    for s in gains:
+        if s != best:
+            by_gain.setdefault(signed(gains[s]["mean"]), []).append(SCHEDULER_NAMES.get(s, s))
+    rest = ", ".join(f"{and_list(names)} {g}" + (" each" if len(names) > 1 else "") for g, names in by_gain.items())
+    return f"over {SCHEDULER_NAMES.get(best, best)}", gains[best], f"over {rest}" if rest else ""
 
 
 def forest_rows(profile: str) -> list[ForestRow]:
@@ -115,8 +138,9 @@ def forest_rows(profile: str) -> list[ForestRow]:
         if c.fn.__name__ not in _GAIN_CLAIMS:
             continue
         label, sweeps, paper, over = _GAIN_CLAIMS[c.fn.__name__]
-        where, ours = _sweep_gain(profile, sweeps, over) if sweeps else _scheduler_gain(profile)
-        rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED)))
+        where, ours, extra = _sweep_gain(profile, sweeps, over) if sweeps else _scheduler_gain(profile)
+        rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED),
+                              **({"figure_where": extra} if sweeps else {"others": extra})))
     return rows
 
 
@@ -148,7 +172,7 @@ def plot_forest(ax, rows: list[ForestRow]) -> list[ForestRow]:
     ax.set_xlim(left, lim)
     ax.set_ylim(-0.6, len(rows) - 0.4)
     ax.set_yticks(range(len(rows)))
-    ax.set_yticklabels([f"{r.label}\n({r.where}): {r.verdict.replace(' at this profile', '')}" for r in reversed(rows)])
+    ax.set_yticklabels([r.figure_label for r in reversed(rows)])
     ax.set_xlabel("gain (%)")
     ax.grid(axis="y", visible=False)
     handles = [Line2D([], [], color=c, marker="o", lw=2, label=f"ours, {v.replace(' at this profile', '')}")
@@ -161,6 +185,14 @@ def plot_forest(ax, rows: list[ForestRow]) -> list[ForestRow]:
 def gain_words(s: dict) -> str:
     """A gain summary in words: "+12.3 % (95 % interval −4.0 to +28.6 %)"."""
     return f"{s['mean']:+.1f} % (95 % interval {s['low']:+.1f} to {s['high']:+.1f} %{floor_words(s)})".replace("-", "−")
+
+
+def gain_sentence(f: ForestRow, after: str = "") -> str:
+    """A row's gain as a closing section says it: "our paired gain over random is +2.4 % (95 % interval
+    −7.9 to +12.7 %); over remaining-data-aware and channel-gain-aware +0.3 % each", or, for a sweep's
+    row, "our paired gain at ω_max = 1.0 rad is …"; ``after`` follows the main gain (the paper's, say)."""
+    where = f.where if f.where.startswith("over ") else f"at {f.where}"
+    return f"our paired gain {where} is {gain_words(f.ours)}{after}" + (f"; {f.others}" if f.others else "")
 
 
 def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow], profile: str) -> str:

@@ -7,7 +7,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing (see cache.code_version)
 
 __all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "scheduler_found",
-           "lora_found", "height_shapes"]
+           "lora_found", "height_shapes", "behaviour_found", "seeds_above", "quality_found", "greedy_found", "rank_steps"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
@@ -22,7 +22,7 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     judges on it, its verdict and ours against the paper's figure (the forest plot's per-seed gain
     where the landing page's figure shows the claim); None for a page without claims. ``forest``:
     the figure's rows (:func:`~.forest.forest_rows`), read here when not given."""
-    from .forest import forest_rows, gain_words
+    from .forest import forest_rows, gain_sentence
     from .pages import doc_link
 
     rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
@@ -37,10 +37,12 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     lines = [f"## {FOUND_HEADING}", ""]
     for row in rows:
         f = gains.get(row["claim"])
-        against = (f"our paired gain ({f.where}) is {gain_words(f.ours)}, against the paper's {f.paper:g} %{theirs}"
+        against = (gain_sentence(f, f", against the paper's {f.paper:g} %{theirs}")
                    if f else f"ours: {row['ours']}; the paper: {row['paper']}")
         # a row names its page for the claims page ("page 01's instances"); on that page it is "this page's"
         against = against.replace(f"page {page[:2]}'s ", "this page's ")
+        if page == "01_system_model":  # the Remark 1 row names its page by what it shows
+            against = against.replace("the system model page's ", "this page's ")
         lines += [f"* **{row['claim']}** — {row['verdict']}: {against}.", ""]
     lines += [x for words in page_remarks(page, profile) if words for x in (words, "")]
     lines.append(f"Each verdict is decided as on {doc_link('09_claims', 'the claims page')}, where the notes say why.")
@@ -64,11 +66,9 @@ def page_remarks(page: str, profile: str) -> list[str]:
         res = res or {"methods": {"llm_crdt": {}}}
         shape = page == "04_system_settings_height" and res["methods"]["llm_crdt"]  # the shape the claim reads
         return [standing_words(res), height_shapes(res) if shape else ""]
-    if page == "05_dataset_quality":  # the premise, each variant across the datasets, the order among all three
-        from .study_pages import order_words, premise_words, shift_words
-        returns = (res or {}).get("dataset_returns")
-        return [premise_words(returns) if returns else "",
-                shift_words(res["quality"], returns) if res and res.get("quality") else "", order_words(res or {})]
+    if page == "05_dataset_quality":  # §8.1 states the premise and the shifts: here what the data differ in, and the order
+        from .study_pages import order_words
+        return [quality_found(res or {}, load_results("02_behaviour_policies", profile) or {}), order_words(res or {})]
     if page == "08_context_and_backbone" and res:
         from .backbone_pages import context_found
         return [context_found(res)]
@@ -86,6 +86,9 @@ def offline_found(res: dict) -> str:
     from .rules import effect_words
 
     m, out = res["methods"], []   # the critic's own effect is in its claim row above
+    steer = greedy_found(res.get("critic_greedy"), res.get("pull_ratio"))
+    if steer:
+        out.append(steer)
     q = ((res.get("q_guided") or {}).get("minus_algorithm_3"))
     if q:
         out.append(f"Q-guided inference against Algorithm 3, paired {fmt_ci(q, 5)} MB/J, "
@@ -100,6 +103,96 @@ def offline_found(res: dict) -> str:
                    + (f"; the interval lies clear of zero for {', '.join(clear)}." if clear else
                       ", though no paired interval lies clear of zero."))
     return " ".join(out)
+
+
+def quality_found(r05: dict, r02: dict) -> str:
+    """Page 05's reading of its quality study, which §8.1 states (the premise, each variant's paired shift
+    from SAC to TD3 data) and this does not repeat (review 6, item 13): what the two datasets differ in
+    beyond their returns, every seed's (page 02's spread of their returns and their largest heading
+    share), and which decided shifts go with that difference."""
+    from ..pipeline.experiments import DT_FAMILY, LABELS
+    from .behaviour_page import SECTOR
+    from .pages import doc_link
+    from .rules import paired_difference
+    from .verdicts import paired_outcome
+
+    data, q = r02.get("seed_datasets") or {}, r05.get("quality") or {}
+    sac, td3 = data.get("sac") or {}, data.get("td3") or {}
+    seeds = [s for s in sac if s in td3]
+    if not seeds:
+        return ""
+    stat = lambda d, k, f: ", ".join(f(d[s][k]) for s in seeds)  # noqa: E731
+    std, pct = "{:.3f}".format, lambda x: f"{100 * x:.0f} %"  # noqa: E731
+    narrow = all(td3[s]["std (MB/J)"] < sac[s]["std (MB/J)"] for s in seeds)
+    focused = all(td3[s][SECTOR] > sac[s][SECTOR] for s in seeds)
+    words = (f"What the two datasets differ in beyond their returns, seed by seed ({', '.join(seeds)}; "
+             f"{doc_link('02_behaviour_policies', 'the behaviour policies page')}): their episodes' returns spread by "
+             f"a standard deviation of {stat(td3, 'std (MB/J)', std)} MB/J in TD3's against {stat(sac, 'std (MB/J)', std)} "
+             f"in SAC's, and {stat(td3, SECTOR, pct)} of TD3's actions point into one 45° sector against "
+             f"{stat(sac, SECTOR, pct)} of SAC's (a uniform heading puts {100 * 45 / 360:g} % there).")
+    moved = {}
+    for m in DT_FAMILY if q.get("td3") and q.get("sac") else ():
+        d = paired_difference(q["td3"][m], q["sac"][m])
+        o = paired_outcome(d, q["sac"][m]["mean"]) if d else None
+        if o in (1, -1):
+            moved[LABELS[m]] = o
+    if not moved:
+        return words + (" No variant's shift from SAC to TD3 data is decided (the quality section above), so the "
+                        "build does not show that these differences matter to what the models learn.")
+    rises = [k for k, o in moved.items() if o == 1]
+    falls = [f"{k}'s fall on the TD3 data does not fit that reading." for k, o in moved.items() if o == -1]
+    if not (narrow or focused) or not rises:
+        return " ".join([words, *falls])
+    kind = " and ".join(w for w, on in (("narrower in return", narrow), ("more concentrated in heading", focused)) if on)
+    return " ".join([words, f"The TD3 data are {kind} on every seed, and the rise of "
+                     f"{' and '.join(rises)} on them (decided in the quality section above) goes with that: a decision "
+                     "transformer imitates its data, and episodes that return alike and fly few headings leave it little "
+                     "to tell apart by the return it is asked for. That reading is not tested here.", *falls])
+
+
+def greedy_found(g: dict | None, pull: float | None) -> str:
+    """Page 03's answer to why the critic does not steer (review 6, item 6), from its own results: the
+    critic-greedy probe's decided spreads (a paired interval clear of zero; uniform candidates ignore
+    the base, so they are read once, against the first base, as the page's table reads them) and the
+    share of eq. (25)'s MSE term's force that its critic term has late in training (``pull``)."""
+    import math
+
+    from .critic_trust_page import spread_words
+    from .offline_comparison import GREEDY_BASE_WORDS
+    from .pages import fmt_ci
+
+    parts = []
+    if g and g.get("minus_base"):
+        first = next(iter(g["minus_base"]))
+        decided, open_ = [], 0
+        for base, per in g["minus_base"].items():
+            for sp in g["spreads"][1:]:
+                d = per.get(sp)
+                if d is None or (sp == "uniform" and base != first):
+                    continue
+                ci = d.get("ci95")
+                if ci is not None and math.isfinite(ci) and (d["low"] > 0 or d["high"] < 0):
+                    n, vals = len(d["values"]), d["values"]
+                    every = all(v < 0 for v in vals) if d["high"] < 0 else all(v > 0 for v in vals)
+                    side = "below" if d["high"] < 0 else "above"
+                    among = (f"uniform in the box, their choice lies {side} "
+                             f"{GREEDY_BASE_WORDS[base].removeprefix('around ')}" if sp == "uniform" else
+                             f"{spread_words(sp)} {GREEDY_BASE_WORDS[base]}, their choice lies {side} that action")
+                    decided.append(f"among candidates {among}, {fmt_ci(d, sign=True)} MB/J"
+                                   + (f" ({side} on every seed, {n} of {n})" if every else ""))
+                else:
+                    open_ += 1
+        if decided:
+            parts.append("Why the critic does not steer, by the critic-greedy probe (the critics fly the UAV themselves "
+                         "on validation episodes; paired over training seeds): " + "; ".join(decided)
+                         + (f"; at the {open_} other spreads and bases the paired interval contains zero, so their "
+                            "ranking there is shown neither to hold nor to fail" if open_ else "") + ".")
+        else:
+            parts.append("The critic-greedy probe decides no spread: at every one its paired interval contains zero.")
+    if pull is not None and math.isfinite(pull):
+        parts.append(f"Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "
+                     f"{100 * pull:.3g} % of the force of its MSE term (the critics' section above).")
+    return " ".join(parts)
 
 
 def scheduler_found(res: dict) -> str:
@@ -128,6 +221,7 @@ def lora_found(res: dict) -> str:
         best = max(e, key=lambda k: e[k]["mean"])
         out.append(f"By the means over training seeds, {rank_words(best)} is the highest of this page's settings "
                    f"({e[best]['mean']:.3f} MB/J).")
+        out.append(rank_steps(e, res.get("trained_counts") or {}))
     if "full" in counts and "0" in counts:
         added = theirs["full"][1] - theirs[0][1]
         out.append(f"On GPT-2 our LoRA increments {'equal' if res.get('gpt2_increments_match_paper') else 'differ from'} "
@@ -135,6 +229,20 @@ def lora_found(res: dict) -> str:
                    f"{added:,} more than its own r = 0 row, where full fine-tuning adds none (ours: "
                    f"{counts['full']['total']:,} at both).")
     return " ".join(out)
+
+
+def rank_steps(e: dict[str, dict], counts: dict[str, dict]) -> str:
+    """Page 07's settings in the order of their means, each step read seed by seed (review 6, item 6: the
+    claim row judges the best point; the steps between the others went unsaid), and what each trains."""
+    from .backbone_pages import rank_words
+
+    order = sorted(e, key=lambda k: -e[k]["mean"])
+    per = {k: dict(enumerate(e[k].get("values") or [])) for k in order}
+    steps = [f"{rank_words(a)} lies above {rank_words(b)} {seeds_above(per[a], per[b])}" for a, b in zip(order, order[1:])
+             if len(per[a]) > 1 and len(per[a]) == len(per[b])]
+    trains = [f"{rank_words(k)}: {counts[k]['trainable']:,}" for k in order if k in counts]
+    return (("Each step down that order, paired by seed: " + "; ".join(steps) + "." if steps else "")
+            + (f" The parameters each setting trains: {', '.join(trains)}." if trains else "")).strip()
 
 
 def height_shapes(res: dict) -> str:
@@ -187,10 +295,60 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
     if not r02:
         return None
     from .behaviour_page import random_words
-    data = "; ".join(f"the seed-0 {name} agent's dataset, whose episodes return {d['mean return (MB/J)']:.3f} MB/J on "
-                     "average" for name, d in (r02.get("datasets") or {}).items())
-    return (f"## {FOUND_HEADING}\n\n{random_words(r02['methods'], r02['reference']['random'])}"
-            + (f" Offline learning starts from data like these: {data} (each training seed trains on its own "
-               "seed's dataset).\n" if data else "\n"))
+    more = behaviour_found(r02)
+    return (f"## {FOUND_HEADING}\n\n{random_words(r02['methods'], r02['reference']['random'])}\n"
+            + (f"\n{more}\n" if more else ""))
 
 
+def seeds_above(a: dict, b: dict) -> str:
+    """On how many seeds ``a`` lies above ``b`` ({seed: value}, the same seeds): "on every seed (2 of 2)",
+    "on 1 of the 2 seeds (0)", "on no seed (of 2)"."""
+    up = [s for s in a if s in b and a[s] > b[s]]
+    n = sum(s in b for s in a)
+    return (f"on every seed ({n} of {n})" if len(up) == n else f"on no seed (of {n})" if not up else
+            f"on {len(up)} of the {n} seeds ({', '.join(map(str, up))})")
+
+
+def behaviour_found(r02: dict) -> str:
+    """Page 02's comparison of its two agents, the one paper Fig. 6 (a) draws and Fig. 6 (b) takes as its
+    premise, seed by seed (review 6, item 7): SAC against TD3 as the last checkpoints the page scores, as
+    the checkpoints that collected the datasets, and as every seed's datasets; the dataset-quality page
+    takes the datasets up."""
+    from .behaviour_page import collecting_how
+    from .pages import doc_link
+
+    m, col, data = r02["methods"], r02.get("collecting"), r02.get("seed_datasets") or {}
+    if not {"sac", "td3"} <= set(m):
+        return ""
+    seeds = ((r02.get("profile_sections") or {}).get("evaluation") or {}).get("train_seeds") \
+        or list(range(len(m["sac"].get("values") or [])))
+    per = lambda vals: dict(zip(map(str, seeds), vals or []))  # noqa: E731
+
+    def line(what: str, sac: dict, td3: dict) -> str:
+        vals = "; ".join(f"seed {s}: SAC {sac[s]:.3f}, TD3 {td3[s]:.3f}" for s in sac if s in td3)
+        return f"{what}, {vals}: SAC above {seeds_above(sac, td3)}."
+
+    last = {a: per(m[a].get("values")) for a in ("sac", "td3")}
+    if not (last["sac"] and last["td3"]):   # a file without per-seed values: nothing to compare seed by seed
+        return ""
+    out = [line("SAC against TD3, seed by seed (MB/J). The last checkpoints this page scores, on the evaluation "
+                "episodes", last["sac"], last["td3"])]
+    if col:
+        how = "; ".join(f"{a.upper()} {collecting_how(col, a)}" for a in ("sac", "td3"))
+        out.append(line(f"The checkpoints that collected the datasets ({how}), on the same episodes",
+                        *(per(col[a]["values"]) for a in ("sac", "td3"))))
+    sets = {a: {s: d["mean return (MB/J)"] for s, d in data.get(a, {}).items()} for a in ("sac", "td3")}
+    if not (sets["sac"] and sets["td3"]):
+        return " ".join(out)
+    out.append(line("Every seed's datasets, the mean return of their episodes", sets["sac"], sets["td3"]))
+    out.append(f"Each training seed's offline models train on that seed's datasets; "
+               f"{doc_link('05_dataset_quality', 'the dataset-quality page')} asks what they learn from each.")
+    if seeds_above(last["sac"], last["td3"]) != seeds_above(sets["sac"], sets["td3"]):
+        other = col and any(x["steps"] != x["of_steps"] for a in col for x in col[a]["per_seed"])
+        noisy = "deterministic" not in {d.get("collection mode") for d in (r02.get("datasets") or {}).values()}
+        why = [w for w, on in (("by another checkpoint than the last", other),
+                               ("with sampled (SAC) or noisy (TD3) actions", noisy)) if on]
+        out.append("The agents' order does not carry over to their datasets on every seed"
+                   + (f": a dataset is flown {' and '.join(why)}, so an agent's score does not fix its data's." if why
+                      else "."))
+    return " ".join(out)

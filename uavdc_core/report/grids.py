@@ -36,7 +36,8 @@ def lora(g: dict) -> str | None:
     missing = ([] if 0 in ints and "full" in ranks and any(k > 0 for k in ints) else
                ["rank 0, full fine-tuning and a small rank"])
     if 16 not in ints or not any(k > 16 for k in ints):
-        missing.append("r = 16 and a rank above it, for “little gain beyond r = 16”")
+        missing.append(("a rank above r = 16" if 16 in ints else "r = 16 and a rank above it")
+                       + ", for “little gain beyond r = 16”")
     shown = ", ".join("full fine-tuning" if k == "full" else f"r = {k}" for k in ranks)
     return f"its ranks ({shown}) cannot test the whole claim: it needs {' and '.join(missing)}" if missing else None
 

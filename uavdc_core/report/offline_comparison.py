@@ -118,15 +118,24 @@ def same_means_text(c: MainComparison) -> Text | None:
 
 
 def params_table(c: MainComparison) -> Table:
-    from .behaviour_page import params_words
-    return Table({ex.LABELS[m]: {"trainable": s["n_trainable"], "total": s["n_total"],
-                                 "trainable (%)": 100 * s["n_trainable"] / s["n_total"] if s["n_total"] else None}
+    from .behaviour_page import online_parts, params_words
+    parts = online_parts(c.profile) or {}
+    # SAC's and TD3's records count their frozen target copies, which no gradient trains: the trainable
+    # column holds what their updates train, the total everything their networks hold
+    trained = {m: parts[m]["trained"] if m in parts else s["n_trainable"] for m, s in c.summary.items()}
+    targets = "; ".join(f"{ex.LABELS[a]} {c.summary[a]['n_total']:,} = {p['trained']:,} trained (actor and twin critics) "
+                        f"+ {p['targets']:,} in frozen target copies" for a, p in parts.items() if a in c.summary)
+    return Table({ex.LABELS[m]: {"trainable": trained[m], "total": s["n_total"],
+                                 "trainable (%)": 100 * trained[m] / s["n_total"] if s["n_total"] else None}
                   for m, s in c.summary.items()}, index="method",
                  fmt={"trainable": "{:,}", "total": "{:,}", "trainable (%)": "{:.2f}"},
                  caption="Parameters of each trained model: the LLM family trains only its adapters, encoder, decoder "
                          "(and critics). A decision transformer's total leaves out its backbone's token-embedding table, "
                          "which it never reads (it feeds the backbone its own tokens). "
-                         + params_words(c.profile, c.summary).replace("counts are", "counts (and their 100 %) are"),
+                         + (f"SAC's and TD3's totals hold their frozen target copies, which no gradient trains, and "
+                            f"their trainable column leaves them out: {targets}. The offline methods' counts leave "
+                            "their target copies out." if targets else
+                            params_words(c.profile, c.summary).replace("counts are", "counts (and their 100 %) are")),
                  name="p03-params")
 
 
@@ -196,25 +205,27 @@ COMPONENTS = ("heading a0", "speed a1", "flight time a2")
 def actions_table(c: MainComparison) -> Table:
     n, first = c.n_states, c.profile.evaluation.train_seeds[0]
     return Table({name: {f"mean {k}": float(a[:, i].mean()) for i, k in enumerate(COMPONENTS)}
-                  | {"share with speed a1 < -0.5 (%)": 100 * float((a[:, 1] < -0.5).mean())}
+                  | {"share with speed a1 < −0.5 (%)": 100 * float((a[:, 1] < -0.5).mean())}
                   for name, a in c.actions.items()},
-                 index=f"actions on {n:,} dataset states", fmt={"share with speed a1 < -0.5 (%)": "{:.1f}"},
-                 caption="Where the policies point: the mean of each action component (in [-1, 1]; a speed or flight "
-                         f"time of -1 is zero, +1 the maximum) of the deterministic actions on {n:,} states of the "
+                 index=f"actions on {n:,} dataset states", fmt={"share with speed a1 < −0.5 (%)": "{:.1f}"},
+                 caption="Where the policies point: the mean of each action component (in [−1, 1]; a speed or flight "
+                         f"time of −1 is zero, +1 the maximum) of the deterministic actions on {n:,} states of the "
                          f"seed-{first} SAC dataset, pooled over training seeds, against that dataset's own actions.",
                  name="p03-actions")
 
 
 def sac_n_text(c: MainComparison) -> Text:
     last, b = c.sac_n_last, c.plateau["sac_n"]
+    q = {k: pages.minus(f"{last[k]:.1f}") for k in ("q/policy", "q/mean")}   # a critic's Q may be negative
     return Text(
-        f"At its last step SAC-N's temperature is {last['sac_n/alpha']:.3f} and its entropy {last['sac_n/entropy']:.2f} "
-        f"(target {c.target_entropy:g}); its critics value the policy's own actions at {last['q/policy']:.1f} against "
-        f"{last['q/mean']:.1f} on the data's, and differ across the ensemble by {last['q/std']:.2f} — "
+        f"At its last step SAC-N's temperature is {last['sac_n/alpha']:.3f} and its entropy "
+        + pages.minus(f"{last['sac_n/entropy']:.2f} (target {c.target_entropy:g})")
+        + f"; its critics value the policy's own actions at {q['q/policy']} against "
+        f"{q['q/mean']} on the data's, and differ across the ensemble by {last['q/std']:.2f} — "
         f"{100 * last['q/std'] / max(abs(last['q/mean']), 1e-9):.1f} % of Q. "
         + ("The critics barely disagree, so the minimum over them is no more pessimistic than one critic, and "
            "nothing holds the actor to the data's actions. " if last["q/std"] < 0.01 * abs(last["q/mean"]) else "")
-        + f"Its score moved by {b['change']:+.3f} MB/J from half to full budget "
+        + f"Its score moved by {pages.minus(format(b['change'], '+.3f'))} MB/J from half to full budget "
         + ("(at plateau)." if b["at_plateau"] else
            f"(per seed {pages.fmt_ci({'mean': b['change'], 'ci95': b['change_ci95']})}, {b['status']} against a "
            f"margin of ±{b['margin']:.3f}): not shown to be at its plateau, so no claim that compares it is judged at "
@@ -252,6 +263,10 @@ def pull_ratio(log: dict) -> list[float]:
         return (q / dt).tolist()
 
 
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if np.isfinite(x) else None  # NaN is not JSON
+
+
 def late_pull_ratio(c: MainComparison, share: float = 0.1) -> float:
     """:func:`pull_ratio` over the last ``share`` of training: its median per seed, then the mean over seeds."""
     per_seed = [np.nanmedian(r[-max(1, int(share * len(r))):]) if np.isfinite(r).any() else np.nan
@@ -277,7 +292,7 @@ def critic_table(c: MainComparison) -> Table:
 
 
 def _per_seed(d: dict, fmt: str = "{:+.3f}") -> str:
-    return ", ".join(fmt.format(v) for v in d["values"])
+    return ", ".join(pages.minus(fmt.format(v)) for v in d["values"])
 
 
 def paired_table(c: MainComparison) -> Table:
@@ -369,16 +384,25 @@ def greedy_text(c: MainComparison) -> Text:
     near = first_below["behaviour"]
     return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds; "
                 "undecided: it contains zero, so neither sign is shown). "
-                + ("The probe shows the critics' ranking failing only far from the data (candidates uniform in the "
-                   "box). Near it no interval shows their choice below the data's own action, but where one is "
-                   "undecided none shows it above either: that the ranking holds there is not shown." if near == "uniform" else
+                + ("The probe shows the critics' ranking failing far from the data (candidates uniform in the "
+                   "box); near it, undecided: no interval shows their choice below the data's own action, and where "
+                   "one is undecided none shows it above either, so that the ranking holds there is not shown."
+                   if near == "uniform" else
                    f"The critics' ranking fails from {spread_words(near)} around the data's actions on, so eq. (25) "
                    "can pull the DT only nearer to the data than that, where its MSE term already holds it."
                    if near and near != g["spreads"][1] else
                    "The critics' ranking fails at the smallest spread around the data's actions, so eq. (25) has "
                    "nowhere to pull the DT that the MSE term does not already hold it." if near else
                    "The critics' ranking holds at every spread tried, so the probe does not explain a nil pull here.")
-                + pull_words(c, near == "uniform"))
+                + _own_action_words(first_below) + pull_words(c, near == "uniform"))
+
+
+def _own_action_words(first_below: dict) -> str:
+    """Where the ranking fails around the DT's own action: the reach of eq. (25), whose gradient is taken there."""
+    own = {b: sp for b, sp in first_below.items() if b != "behaviour" and sp is not None}
+    return "".join(f" {GREEDY_BASE_WORDS[b][0].upper()}{GREEDY_BASE_WORDS[b][1:]} it fails from {spread_words(sp)} on: eq. (25) reads the "
+                   "critic's slope at the DT's own action, so only a step smaller than that can follow it."
+                   for b, sp in own.items())
 
 
 def pull_words(c: MainComparison, near_holds: bool) -> str:
@@ -406,7 +430,21 @@ def _tuning_table(c: MainComparison) -> Table:
                          f"({len(next(iter(tuning.values()))['per_seed'])} models a row, "
                          f"{len(runs[0]['validation_seeds'])} validation episodes each), and the critics' evidence on "
                          "held-out episodes, as in the critic table above. Measured by scripts/tune_critic.py at "
-                         + "; ".join(f"commit {m[0]} ({m[1]}, {m[2]})" for m in made) + ".", name="p03-tuning")
+                         + "; ".join(f"commit {m[0]} ({m[1]}, {m[2]})" for m in made) + "."
+                         + _records_config(runs, c.profile.section("dt", type(dtcfg), variant="llm_crdt").steps),
+                 name="p03-tuning")
+
+
+def _records_config(runs: list[dict], steps_now: int) -> str:
+    """What the tuning records ran, against this profile's models: they keep the configuration of their
+    day, so they compare the critic's settings with each other, not with the models above."""
+    steps = sorted({int(r["dt"]["steps"]) for r in runs if "steps" in r.get("dt", {})})
+    if not steps:
+        return ""
+    averaged = all(r["dt"].get("ema", 0.0) for r in runs)
+    return (f" The records ran {', '.join(map(str, steps))} steps"
+            + ("" if averaged else " of the last iterate, before the averaged weights (dt.ema)")
+            + f"; this profile's LLM-CRDT models run {steps_now}.")
 
 
 def tuning_tables(c: MainComparison) -> Shown | Text:
@@ -430,7 +468,7 @@ def q_guided_table(c: MainComparison) -> Table:
                   "LLM-CRDT + Q-guided inference": {"per seed (MB/J)": ", ".join(f"{v:.3f}" for v in per_seed.values()),
                                                     "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["summary"])},
                   "Q-guided − Algorithm 3 (paired)": {
-                      "per seed (MB/J)": ", ".join(f"{per_seed[s] - plain[s]:+.4f}" for s in per_seed),  # small: 4 digits
+                      "per seed (MB/J)": ", ".join(pages.minus(f"{per_seed[s] - plain[s]:+.4f}") for s in per_seed),  # small: 4 digits
                       "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["minus_algorithm_3"], digits=4, sign=True)}},
                  index="LLM-CRDT's models", name="p03-q-guided",
                  caption=f"LLM-CRDT's models flown by Algorithm 3 and by Q-guided inference (asks "
@@ -473,7 +511,7 @@ def results(c: MainComparison) -> OfflineComparisonResults:
         methods=c.summary, budget_check=c.plateau, paper=PAPER, reference=c.reference, upper_bound=c.upper_bound,
         behaviour_dataset=c.behaviour, behaviour_dataset_per_seed=c.dataset_returns, critic_evidence=c.evidence,
         critic_check=c.critic_check, paired=c.paired, above_own_dataset=c.above_data, critic_tuning=c.tuning,
-        q_guided=c.q_guided, critic_greedy=c.greedy,
+        q_guided=c.q_guided, critic_greedy=c.greedy, pull_ratio=_finite_or_none(late_pull_ratio(c)),
         critic_trust={"variants": c.trust, "choice": choice(c.trust), "data_spread": c.data_spread} if c.trust else None,
         backbone=c.backbone, lam_mode=dtcfg.lam_mode, dt_config=dtcfg.to_dict(),
         curves={m: [r["curve"] for r in rs] for m, rs in c.records.items()}, sac_n_last_log=c.sac_n_last,

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "quiet_progress_bars", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
-           "fmt_ci", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
+           "fmt_ci", "minus", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
            "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
@@ -247,7 +247,9 @@ def decide_words(b: dict) -> str:
     return "; ".join(parts) or "–"
 
 
-def _minus(text: str) -> str:
+def minus(text: str) -> str:
+    """``text`` (a formatted number) with the true minus sign (U+2212) every page prints, not the
+    hyphen Python's formats write."""
     return text.replace("-", "−")
 
 
@@ -259,12 +261,13 @@ def _settle(t: dict) -> str:
     mean, ci, m, per = t["change"], t["change_ci95"], t["margin"], t.get("per_seed_change") or []
     if ci is None or not np.isfinite(ci):
         return "at least two training seeds: one seed gives no interval"
-    where = f"the mean change ({_minus(f'{mean:+.3g}')}) "
-    if abs(mean) >= m:   # the change itself counts: more seeds can confirm it, not make it a plateau
-        return where + (f"is already beyond the margin (±{m:.3g}): a larger budget, to see where the score levels off "
-                        "(more seeds could confirm the rise, not show a plateau)" if mean > 0 else
-                        f"is a fall beyond the margin (±{m:.3g}), but its interval (±{ci:.3g}) reaches back inside "
-                        "it: more seeds, to tell a fall from the seeds' spread")
+    where = f"the mean change ({minus(f'{mean:+.3g}')}) "
+    if abs(mean) >= m:   # the change itself counts, a rise or a fall alike: more seeds can confirm it, not make it a plateau
+        move = "rise" if mean > 0 else "fall"
+        budget = "a larger budget" if mean > 0 else "a smaller or a larger budget"   # a fall may follow a peak before it
+        return where + (f"is a {move} beyond the margin (±{m:.3g}), and its interval (±{ci:.3g}) reaches back inside "
+                        f"it: more seeds could confirm the {move}, not show a plateau; {budget}, to see where the "
+                        "score levels off")
     room = m - abs(mean)   # a plateau needs the interval's half-width below the mean's distance to the margin's edge
     need = seeds_to_settle(float(np.std(per, ddof=1)), room, len(per) + 1) if len(per) > 1 else None
     if need is not None and need <= 30:
@@ -274,7 +277,7 @@ def _settle(t: dict) -> str:
         return (where + f"lies inside the margin (±{m:.3g}) but only {room:.2g} from its edge, so a plateau needs an "
                 f"interval narrower than ±{room:.2g} (now ±{ci:.3g}): {seeds}. A larger budget is the cheaper test: "
                 "it shows whether the score keeps moving by about this much")
-    return (f"the seeds' changes ({', '.join(_minus(f'{v:+.3g}') for v in per)}) disagree so much that narrowing the interval "
+    return (f"the seeds' changes ({', '.join(minus(f'{v:+.3g}') for v in per)}) disagree so much that narrowing the interval "
             f"(now ±{ci:.3g}) inside the margin (±{m:.3g}) takes {seeds}: a budget or setting that makes the seeds "
             "agree is the practical way")
 
@@ -341,10 +344,10 @@ def _value(field: str, v: Any) -> str:
     if field == "data_unit_bits":
         return f"{v:,.0f}"
     if isinstance(v, tuple):
-        return "(" + ", ".join(f"{x:g}" for x in v) + ")"
+        return "(" + ", ".join(minus(f"{x:g}") for x in v) + ")"
     if isinstance(v, float):
-        return f"{v:g}"
-    return str(v)
+        return minus(f"{v:g}")
+    return minus(str(v)) if isinstance(v, int) else str(v)
 
 
 def table1(cfg: Any, name: str = "table1"):

@@ -225,10 +225,12 @@ def _fmt_cell(v, fmt: str) -> str:
         return "–"
     if isinstance(v, (bool, np.bool_)):
         return "yes" if v else "no"
+    # a number's sign is the true minus (U+2212), as every mean ± interval of the book prints it
     if isinstance(v, (float, np.floating)):
-        return "–" if np.isnan(v) else fmt.format(v)
+        return "–" if np.isnan(v) else fmt.format(v).replace("-", "−")
     if isinstance(v, (int, np.integer)):
-        return f"{int(v):,}" if fmt in ("{:,}", "int") else (fmt.format(v) if "d" in fmt or "," in fmt else str(v))
+        return (f"{int(v):,}" if fmt in ("{:,}", "int") else (fmt.format(v) if "d" in fmt or "," in fmt else str(v))
+                ).replace("-", "−")
     return str(v)
 
 

@@ -168,6 +168,11 @@ class BehaviourPoliciesResults(PageResults):
     heading: dict[str, Any]
     curves: dict[str, Any]
     behaviour_wall_s: dict[str, list[float]]
+    collecting: dict[str, Any] | None = None
+    """Per agent, the checkpoint that collected each seed's datasets (:func:`~.behaviour_page.collecting_checkpoints`):
+    not the last one that ``methods`` scores where ``keep_best`` chose another."""
+    seed_datasets: dict[str, Any] | None = None
+    """Every training seed's SAC and TD3 dataset (:func:`~.behaviour_page.seed_datasets`); ``datasets`` is seed 0's."""
 
 
 @dataclass(kw_only=True)
@@ -187,6 +192,9 @@ class OfflineComparisonResults(PageResults):
     above_own_dataset: dict[str, Any] | None = None
     critic_tuning: dict[str, Any] | None = None
     q_guided: dict[str, Any] | None = None
+    pull_ratio: float | None = None
+    """Eq. (25)'s critic term's pull on the DT's actions over its MSE term's, late in training
+    (:func:`~.offline_comparison.late_pull_ratio`); None where the page did not record it."""
     critic_greedy: dict[str, Any] | None = None
     """The critic-greedy probe (:func:`uavdc_core.pipeline.critic.greedy_summary`): per training seed, base
     and spread the mean validation return, and per base and spread the paired difference to the base."""

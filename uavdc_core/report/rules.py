@@ -11,7 +11,11 @@ that states them (:func:`rules_table`).
   (:func:`~uavdc_core.report.verdicts.paired_outcome`): a directional claim that rests on it reads
   :data:`~uavdc_core.report.verdicts.NO_EFFECT`, not "inconclusive".
 * **The paper's magnitude.** Where the paper states a number, the row says whether it lies inside,
-  above or below our 95 % interval of the same paired quantity (:func:`magnitude_words`).
+  above or below our 95 % interval of the same paired quantity (:func:`magnitude_words`). It never
+  decides a verdict: a verdict judges the paired interval's side of zero and of the margin, never the
+  size of a gain against the paper's.
+* **Little gain, saturation.** A claim that a gain stops (beyond r = 16, beyond K = 20) is judged on
+  the paired gain too (:func:`no_gain_outcome`), never on the means alone.
 """
 from __future__ import annotations
 
@@ -26,7 +30,8 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
 from .views import Table
 
 __all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "own_gains", "paired_difference", "effect_words", "PER_SEED", "outcome",
-           "point_gains", "strongest", "sweep_gains", "seeds_words", "below_on_every_seed", "largest", "bounds",
+           "point_gains", "strongest", "sweep_gains", "seeds_words", "and_list", "below_on_every_seed", "seeds_below",
+           "on_every_seed_words", "below_every_seed_points", "seeds_above", "no_gain_outcome", "signed", "largest", "bounds",
            "paper_position", "magnitude_words", "range_words", "shape_kind", "shapes_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
 
@@ -35,17 +40,18 @@ POINT_UNITS = {"n_devices": "", "d_max": " MB", "omega_max": " rad", "height": "
 """Each swept parameter's unit, as Table I gives it (ω_max in radians: R_max = H tan ω_max, eq. 6)."""
 
 
-def point_value(sweep: str, value: Any) -> str:
+def point_value(sweep: str, value: Any, data_unit: str = "MB") -> str:
     """A sweep's value as every page writes it, whatever the results file keys it as ("100.0", "100"):
     as Table I writes it, ω_max with one decimal ("1.0"), the others without trailing zeros, and
-    its unit: "100 m", "1.0 rad", "50"."""
+    its unit: "100 m", "1.0 rad", "50". ``data_unit``: D_max's unit, "MB" as the text and tables
+    write it, or the figures' axes' ("Mbit", :func:`~uavdc_core.report.plotting.data_unit`)."""
     number = f"{float(value):.1f}" if sweep == "omega_max" else f"{float(value):g}"
-    return number + POINT_UNITS[sweep]
+    return number + (f" {data_unit}" if sweep == "d_max" else POINT_UNITS[sweep])
 
 
-def point_words(sweep: str, value: Any) -> str:
+def point_words(sweep: str, value: Any, data_unit: str = "MB") -> str:
     """One point of a sweep: "H = 100 m", "ω_max = 0.8 rad", "N = 50" (:func:`point_value`)."""
-    return f"{SWEEP_SYMBOL[sweep]} = {point_value(sweep, value)}"
+    return f"{SWEEP_SYMBOL[sweep]} = {point_value(sweep, value, data_unit)}"
 """The symbol of each system sweep of Fig. 5, as a row names its points."""
 CONFIDENCE = 0.95
 """The confidence of every interval the claims page reads (:func:`uavdc_core.sim.evaluation.mean_ci`)."""
@@ -66,8 +72,8 @@ summary then says so under "floor"), as the efficiencies' intervals are cut at z
 def seed_gain(a: dict, b: dict) -> dict[str, Any] | None:
     """The paired gain in % of ``a`` over ``b`` (summaries whose ``values`` are the same training
     seeds in order): each seed's difference a_i - b_i as a share of ``b``'s mean over the seeds, with
-    its mean and 95 % interval; None where either lacks per-seed values. Its mean is the ratio of the
-    means, and its interval is the paired difference's in % of the reference, so its sign is always
+    its mean and 95 % interval; None where either lacks per-seed values. Its mean is (the ratio of
+    the means − 1) × 100, and its interval is the paired difference's in % of the reference, so its sign is always
     the paired difference's. (The mean of the per-seed ratios a_i / b_i is not: seeds at -55.9 % and
     +62.2 % average +3.1 % where the means, and the paired difference, say 7.6 % below; review 4.)"""
     from ..sim.evaluation import mean_ci
@@ -177,19 +183,65 @@ def seeds_words(gain: dict, a: dict, b: dict) -> str:
     if len(vals) < 2:
         return ""
     signs = {np.sign(round(v, 1)) for v in vals} - {0.0}
-    return f"; {PER_SEED}: " + ", ".join(_signed(v, " %") for v in vals) + (": the seeds disagree" if len(signs) > 1 else "")
+    return f"; {PER_SEED}: " + ", ".join(signed(v) for v in vals) + (": the seeds disagree" if len(signs) > 1 else "")
+
+
+def and_list(items: list[str]) -> str:
+    """Names in a sentence: "a", "a and b", "a, b and c"."""
+    return " and ".join(filter(None, [", ".join(items[:-1]), items[-1]])) if items else ""
+
+
+def seeds_below(a: dict, b: dict) -> bool:
+    """Whether ``a`` lies below ``b`` on every training seed (two seeds or more, paired by seed)."""
+    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
+    return vb.size > 1 and va.shape == vb.shape and bool((va < vb).all())
+
+
+def on_every_seed_words(e: dict[str, dict], keys: list[str], ref: str, side: str = "below") -> str:
+    """The points of ``keys`` that lie ``side`` ("below" or "above") ``ref`` on every training seed
+    (paired by seed), which a verdict on the best point alone would leave unsaid: "r = 4 and full
+    fine-tuning lie below r = 0 on every seed (2 of 2)"."""
+    n = len(e[ref].get("values") or [])
+    out = [k for k in keys if (seeds_below(e[k], e[ref]) if side == "below" else seeds_below(e[ref], e[k]))]
+    name = lambda k: "full fine-tuning" if k == "full" else f"r = {k}"  # noqa: E731
+    return and_list([name(k) for k in out]) + (f" lie{'s' * (len(out) == 1)} {side} {name(ref)} on every seed "
+                                               f"({n} of {n})" if out else "")
 
 
 def below_on_every_seed(e: dict[str, dict], keys: list[str], ref: str) -> str:
-    """The points of ``keys`` that lie below ``ref`` on every training seed (paired by seed), which a
-    verdict on the best point alone would leave unsaid: "r = 4, full fine-tuning lie below r = 0 on every seed
-    (2 of 2)"."""
-    rv = np.asarray(e[ref].get("values") or [], float)
-    out = [k for k in keys if rv.size > 1 and np.shape(e[k].get("values") or []) == rv.shape
-           and (np.asarray(e[k]["values"], float) < rv).all()]
-    name = lambda k: "full fine-tuning" if k == "full" else f"r = {k}"  # noqa: E731
-    return ", ".join(map(name, out)) + (f" lie{'s' * (len(out) == 1)} below {name(ref)} on every seed "
-                                        f"({rv.size} of {rv.size})" if out else "")
+    """:func:`on_every_seed_words` below ``ref``."""
+    return on_every_seed_words(e, keys, ref, "below")
+
+
+def below_every_seed_points(methods: dict[str, dict[str, dict]], sweep: str) -> list[tuple[str, str]]:
+    """The points of a sweep page's ``methods`` where LLM-CRDT lies below the strongest other method
+    there (:func:`strongest`) on every training seed, as (the point in words, that method's key):
+    what a claim of beating every benchmark, judged at one point, would otherwise leave to the sweep
+    pages' text."""
+    best, crdt = strongest(methods, "llm_crdt"), methods.get("llm_crdt") or {}
+    return [(point_words(sweep, v), best[v]["method"]) for v in sorted(crdt, key=float)
+            if v in best and seeds_below(crdt[v], best[v])]
+
+
+def seeds_above(a: dict, b: dict) -> tuple[int, int] | None:
+    """On how many of the training seeds ``a`` lies above ``b`` (paired by seed), and of how many;
+    None without per-seed values of both."""
+    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
+    return (int((va > vb).sum()), int(vb.size)) if vb.size > 1 and va.shape == vb.shape else None
+
+
+def no_gain_outcome(a: dict, b: dict) -> int:
+    """A claim of little gain or saturation (``a``, the larger rank or K, over ``b``, r = 16 or K = 20),
+    on the paired gain (:func:`seed_gain`): +1 (as claimed) where its 95 % interval lies wholly below
+    +:data:`~.verdicts.EQUAL_MARGIN`, -1 where it lies wholly above it (a gain the claims count), else
+    0. Without per-seed values it is 0: the means alone never decide (at two seeds a 5 % move of the
+    means is within the seeds' spread)."""
+    g = seed_gain(a, b)
+    lo_hi = bounds(g) if g else None
+    if lo_hi is None:
+        return 0
+    m = 100 * EQUAL_MARGIN
+    return 1 if lo_hi[1] < m else (-1 if lo_hi[0] > m else 0)
 
 
 def largest(gains: dict[str, tuple[dict, int]]) -> str:
@@ -214,9 +266,11 @@ def paper_position(paper: float, s: dict) -> str | None:
     return "inside" if b[0] <= paper <= b[1] else ("above" if paper > b[1] else "below")
 
 
-def _signed(x: float, unit: str) -> str:
-    x = 0.0 if round(x, 1) == 0 else x   # never "−0.0 %"
-    return f"{x:+.1f}{unit}".replace("-", "−")
+def signed(x: float, unit: str = " %", digits: int = 1) -> str:
+    """A signed number with a true minus: "+2.4 %", "−15.2 %". A negative that rounds to zero keeps
+    its sign ("−0.0 %"): a seed 0.01 % below its reference lies below it, which "+0.0 %" denied."""
+    text = f"{0.0:.{digits}f}" if x == 0 else f"{x:+.{digits}f}"
+    return text.replace("-", "−") + unit
 
 
 def magnitude_words(paper: float, s: dict, where: str = "", unit: str = " %", other_system: bool = False) -> str:
@@ -229,7 +283,7 @@ def magnitude_words(paper: float, s: dict, where: str = "", unit: str = " %", ot
         return f"the paper's {paper:g}{unit} cannot be placed: our interval{at} is unknown (one seed){system}"
     lo, hi = bounds(s)
     cut = floor_words(s)
-    return f"the paper's {paper:g}{unit} lies {pos} our 95 % interval{at} ({_signed(lo, '')} to {_signed(hi, unit)}{cut}){system}"
+    return f"the paper's {paper:g}{unit} lies {pos} our 95 % interval{at} ({signed(lo, '')} to {signed(hi, unit)}{cut}){system}"
 
 
 def floor_words(s: dict) -> str:
@@ -243,9 +297,9 @@ def range_words(gains: dict[str, tuple[dict, int]], sweep: str) -> str:
     lo = min(gains, key=lambda v: gains[v][0]["mean"])
     hi = largest(gains)
     if lo == hi:
-        return f"{_signed(gains[hi][0]['mean'], ' %')} ({point_words(sweep, hi)}), one point"
-    return (f"from {_signed(gains[lo][0]['mean'], ' %')} ({point_words(sweep, lo)}) to "
-            f"{_signed(gains[hi][0]['mean'], ' %')} ({point_words(sweep, hi)}), {len(gains)} points")
+        return f"{signed(gains[hi][0]['mean'], ' %')} ({point_words(sweep, hi)}), one point"
+    return (f"from {signed(gains[lo][0]['mean'], ' %')} ({point_words(sweep, lo)}) to "
+            f"{signed(gains[hi][0]['mean'], ' %')} ({point_words(sweep, hi)}), {len(gains)} points")
 
 
 def t_multiplier(n: int) -> float:
@@ -261,11 +315,13 @@ def verdict_meanings() -> dict[str, str]:
         HELD: "every comparison the claim makes goes its way: its paired interval lies above zero and not wholly "
               f"within ±{m} of its reference (an “up to” claim: at least one point does, and none goes against it; a "
               f"claim of equality: the paired difference's interval lies within ±{m} of the reference, or, where a "
-              f"page records no per-seed values, the difference with both half-widths added does)",
+              f"page records no per-seed values, the difference with both half-widths added does; a claim of little "
+              f"gain or saturation: the paired gain's interval lies wholly below +{m}), whatever the size of the gain "
+              "against the paper's (below)",
         NOT_HELD: "at least one comparison goes against the claim: its paired interval lies below zero (a claim of "
                   f"equality: the paired interval excludes zero and reaches beyond ±{m}, or, with no per-seed values, "
-                  "the two intervals are disjoint; a claim of little gain or saturation: the means still "
-                  f"move by {m} or more)",
+                  "the two intervals are disjoint; a claim of little gain or saturation: the paired gain's "
+                  f"interval lies wholly above +{m}, a gain the claims count)",
         NO_EFFECT: f"no comparison goes against the claim, but one it needs lies wholly within ±{m} of its reference "
                    "(an “up to” claim: every point does): an effect that small, if any, is not the effect the paper "
                    "claims",
@@ -273,7 +329,8 @@ def verdict_meanings() -> dict[str, str]:
                       "cannot tell the claim from its opposite (overlapping intervals never show that two numbers are "
                       "equal)",
         NOT_TESTED: "not judged: a page it needs has not run, the profile's grid lacks the points the claim's shape "
-                    "needs, or a model it compares is not at plateau (below). The row still shows what was measured "
+                    "needs, a model it compares is not at plateau (below), or the premise the claim rests on fails at this "
+                    "build (the quality claim's TD3 datasets not the weaker on the seeds' average). The row still shows what was measured "
                     "and names the first built-in profile that would judge it, with the jobs and core-hours that "
                     "profile's whole book still has to run in this cache (as `uavdc jobs plan --profile <name>` "
                     "prints them)",
@@ -291,8 +348,9 @@ def _plateau_rows() -> dict[str, str]:
     return {
         f"“{at}” (the budget check)": "each training seed's model is scored at half and at its full budget on the "
                                       "check's own episodes; the per-seed change full − half has a 95 % t-interval "
-                                      f"that lies inside ±{m} of the full budget's mean: more budget would not move "
-                                      "the number by as much as a difference the claims count. Only models at "
+                                      f"that lies inside ±{m} of the full budget's mean: the score did not move "
+                                      f"between half and full budget by ±{m} or more, a difference the claims count. "
+                                      "What a budget beyond the full one would do is not tested. Only models at "
                                       "plateau are judged; a study is checked point by point",
         f"“{rising}”, “{falling}”, “{undetermined}”": f"that interval lies above +{m}, below −{m}, or across the "
                                                       "margin (too wide, or its mean near the margin): not at plateau",
@@ -310,7 +368,7 @@ def rules_rows() -> dict[str, dict[str, str]]:
     rows = {
         "which interval decides": "a paired one: each training seed's model against the same seed's model on the same "
                                   f"evaluation episodes (their difference, or that difference as a gain in % of the "
-                                  "reference's mean over the seeds, whose mean is the ratio of the two means), with "
+                                  "reference's mean over the seeds, whose mean is (the ratio of the two means − 1) × 100), with "
                                   f"its {c} interval over seeds. The figures “per seed” beside a gain are each seed's "
                                   "own gain, its difference in % of that seed's reference (never below −100 %), whose "
                                   "mean is not the gain where the seeds' references differ. Only where a page records no per-seed values are the two "
@@ -327,7 +385,9 @@ def rules_rows() -> dict[str, dict[str, str]]:
         "the paper's magnitude": "where the paper states a number, the row says whether it lies inside, above or below "
                                  "our 95 % interval of the same paired quantity (for an “up to”, and for a number the "
                                  "paper gives for a whole sweep without naming a point: at our point of largest "
-                                 "gain), and says so when ours was measured at another system than Table I's",
+                                 "gain), and says so when ours was measured at another system than Table I's. It is reported beside the "
+                                 "verdict and never decides it: a verdict judges on which side of zero and of the "
+                                 "margin the paired interval lies, never the size of a gain against the paper's",
         "an “up to” row": "gives the range of our gain over every point of its sweep, the smallest and the largest, "
                           "negative points included",
         **_plateau_rows(),

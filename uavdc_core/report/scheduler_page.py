@@ -13,7 +13,7 @@ import numpy as np
 
 from . import pages, paper
 from .results import SchedulerComparisonResults
-from .rules import PER_SEED, own_gains, seed_gain
+from .rules import PER_SEED, own_gains, seed_gain, signed
 from .study_pages import SYMBOL, checked_values
 from .views import Figure, Table, Text
 from ..pipeline import studies
@@ -98,7 +98,7 @@ def table_i_figure(s: SchedulerStudy) -> Figure:
 
 def table_i_gain_pct(s: SchedulerStudy) -> dict[str, dict[str, float]]:
     """Algorithm 1's gain over each scheduler at Table I's setting (%, the paired difference in % of the
-    baseline's mean: the ratio of the means)."""
+    baseline's mean, whose mean is (the ratio of the means − 1) × 100)."""
     return {ctrl: {sch: g["gain_pct"]["mean"] if g["gain_pct"] else float("nan") for sch, g in per.items()}
             for ctrl, per in s.paired_table_i.items()}
 
@@ -133,8 +133,8 @@ def table_i_text(s: SchedulerStudy) -> Text:
         where = "level with" if round(size, 1) == 0 else f"{size:.1f} % {'below' if g['mean'] < 0 else 'above'}"
         own = own_gains(s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"])
         disagree = len({np.sign(round(v, 2)) for v in own} - {0.0}) > 1
-        parts.append(f"**{where}** {NAMES[sch]} ({d:+.3f} MB/J, 95 % interval {g['low']:+.1f} to {g['high']:+.1f} %"
-                     + (f"; {PER_SEED}: {', '.join(f'{v:+.2f} %' for v in own)}" if own else "")
+        parts.append(f"**{where}** {NAMES[sch]} ({signed(d, ' MB/J', 3)}, 95 % interval {signed(g['low'], '')} to "
+                     f"{signed(g['high'])}" + (f"; {PER_SEED}: {', '.join(signed(v, ' %', 2) for v in own)}" if own else "")
                      + ("; the seeds disagree in sign" if disagree else "") + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
             settled.append(NAMES[sch])
@@ -256,7 +256,7 @@ def schedulers_figure(s: SchedulerStudy) -> Figure:
 
 
 def gains(s: SchedulerStudy) -> dict[Any, dict[str, float]]:
-    """Algorithm 1's gain over each baseline scheduler, LLM-CRDT flying (%, ratio of the means)."""
+    """Algorithm 1's gain over each baseline scheduler, LLM-CRDT flying (%: (the ratio of the means − 1) × 100)."""
     from ..sim.allocator import SCHEDULERS
     res = s.res
     return {v: {sch: 100 * (res[v]["optimal"]["llm_crdt"]["mean"] / res[v][sch]["llm_crdt"]["mean"] - 1)
@@ -281,8 +281,8 @@ def gain_table(s: SchedulerStudy) -> Table:
     from .plotting import SCHEDULER_NAMES as NAMES
     return Table({f"{s.symbol} = {v:g}": {f"over {NAMES[sch]}": g for sch, g in per.items()}
                   for v, per in gains(s).items()}, index="setting", fmt="{:+.1f}",
-                 caption="The gain of Algorithm 1 over each baseline scheduler, LLM-CRDT flying (%): the ratio of the "
-                         "means over training seeds, which is the mean of the paired gain (each seed's difference in % "
+                 caption="The gain of Algorithm 1 over each baseline scheduler, LLM-CRDT flying (%): (the ratio of the "
+                         "means over training seeds − 1) × 100, which is the mean of the paired gain (each seed's difference in % "
                          "of the baseline's mean) that {numref}`tbl-p06-table-i` gives with its interval at the main "
                          "comparison's system.", name="p06-gain")
 
@@ -337,14 +337,14 @@ def side_words(s: SchedulerStudy, sch: str) -> str:
 def best_gain_text(s: SchedulerStudy) -> Text:
     from .plotting import SCHEDULER_NAMES as NAMES
     best, theirs = best_gain(s), paper.SCHEDULER_MAX_GAIN_PCT
-    ranges = "; ".join(f"over {NAMES[sch]} {lo:+.1f} to {hi:+.1f} % ({side_words(s, sch)})"
+    ranges = "; ".join(f"over {NAMES[sch]} {signed(lo, '')} to {signed(hi)} ({side_words(s, sch)})"
                        for sch, (lo, hi) in gain_ranges(s).items())
     n = len(studies.study_seeds(s.profile, "schedulers"))
     return Text(f"Across {s.symbol} ({', '.join(f'{v:g}' for v in s.values)}), with LLM-CRDT flying, Algorithm 1's gain "
-                f"({{numref}}`tbl-p06-gain`: the ratio of the means over {n} training seed{'s' * (n > 1)}, the mean of "
+                f"({{numref}}`tbl-p06-gain`: (the ratio of the means over {n} training seed{'s' * (n > 1)} − 1) × 100, the mean of "
                 f"the paired gain, whose interval at each value decides a side) is {ranges}. {sign_split_words(s)}"
-                f"The largest gain of Algorithm 1 over a baseline scheduler: **{best:+.1f} %**"
-                + (f" (the paper's: up to {theirs:g} %; difference {best - theirs:+.1f} points)."
+                f"The largest gain of Algorithm 1 over a baseline scheduler: **{signed(best)}**"
+                + (f" (the paper's: up to {theirs:g} %; difference {signed(best - theirs, ' points')})."
                    if pages.is_table_i(s.profile.system) else
                    f". {pages.other_system_words(f'The paper’s up to {theirs:g} % and paper Fig. 7')}."))
 

@@ -133,14 +133,14 @@ def gains_text(s: SystemSettings) -> Text:
             }.get(s.sweep, "the claims page judges it on the per-seed gain over DT, and the paper's number, which is "
                            "not an “up to”, at our point of largest gain")
     return Text(f"The paper reports {claim}, with the other settings of its Table I (Section V-A); {over}. "
-                f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep (ratio of means)"
+                f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep ((the ratio of the means − 1) × 100)"
                 + (", beside the paper's." if pages.is_table_i(s.profile.system) else
                    f". {pages.other_system_words('The paper’s numbers')}."))
 
 
 def standing_words(res: dict) -> str:
     """Where LLM-CRDT stands among all eight methods at each point of a sweep (its results file, as
-    a dict): the strongest other method there and LLM-CRDT against it (ratio of the means), which a
+    a dict): the strongest other method there and LLM-CRDT against it (the paired gain), which a
     summary of the gain over DT alone would leave unsaid."""
     from .plotting import label
     from .rules import bounds, floor_words, seed_gain, seeds_words, strongest
@@ -164,9 +164,9 @@ def standing_words(res: dict) -> str:
                      f"({crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J{interval})")
     if not parts:
         return ""
-    how = ("the ratio of the means over training seeds, no interval where a point has no per-seed values" if unpaired
-           else "the paired gain: each seed's difference in % of that method's mean, with its 95 % interval over "
-                "the seeds, whose mean is the ratio of the means")
+    how = ("(the ratio of the means over training seeds − 1) × 100, no interval where a point has no per-seed values"
+           if unpaired else "the paired gain: each seed's difference in % of that method's mean, with its 95 % interval "
+                            "over the seeds, whose mean is (the ratio of the means − 1) × 100")
     return f"Against the strongest other method at each point ({how}), LLM-CRDT lies " + "; ".join(parts) + "."
 
 
@@ -215,12 +215,12 @@ def step_words(a: str, b: str, methods: dict[str, dict], paired: dict[str, dict]
         return f"{label(a)} and {label(b)}: " + ("disjoint intervals" if compare(methods[a], methods[b])
                                                  else "overlapping intervals, no paired difference")
     outcome = paired_outcome(d, methods[b]["mean"])
-    said = f"{WORD[outcome]} of {label(b)}'s mean: level" if outcome == WITHIN else WORD[outcome]
+    said = f"{WORD[outcome]} of {label(b)}'s mean" if outcome == WITHIN else WORD[outcome]   # Table 12.1's words
     return f"{label(a)} − {label(b)} paired {pages.fmt_ci(d, sign=True)}, {said}"
 
 
 def gains(s: SystemSettings) -> dict[Any, float]:
-    """LLM-CRDT's gain over DT at each value (%, ratio of the means over seeds)."""
+    """LLM-CRDT's gain over DT at each value (%: (the ratio of the means over seeds − 1) × 100)."""
     return {v: 100 * (s.summary[v]["llm_crdt"]["mean"] / s.summary[v]["dt"]["mean"] - 1)
             if s.summary[v]["dt"]["mean"] > 0 else float("nan") for v in s.values}
 
@@ -232,8 +232,8 @@ def gains_table(s: SystemSettings) -> Table:
         return {"the paper, largest (%)": paper_gain, "ours − the paper (points)": g - paper_gain} if table_i else {}
     return Table({s.point(v): {"ours (%)": g, **versus(g)} for v, g in gains(s).items()}, index="setting",
                  fmt={"ours (%)": "{:.1f}", "the paper, largest (%)": "{:.1f}", "ours − the paper (points)": "{:+.1f}"},
-                 caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}: the ratio of the "
-                         "means over training seeds, which is the mean of the paired gain the claims page judges (each "
+                 caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}: (the ratio of the "
+                         "means over training seeds − 1) × 100, which is the mean of the paired gain the claims page judges (each "
                          "seed's difference in % of DT's mean; the claims page gives its interval)"
                          + (", beside the paper's." if table_i else "."),
                  name=f"p04-{s.sweep}-gain")
