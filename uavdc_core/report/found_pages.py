@@ -7,7 +7,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing (see cache.code_version)
 
 __all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "scheduler_found",
-           "lora_found", "height_shapes", "behaviour_found", "seeds_above", "quality_found", "greedy_found", "rank_steps"]
+           "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found", "greedy_found", "rank_steps"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
@@ -238,7 +238,7 @@ def rank_steps(e: dict[str, dict], counts: dict[str, dict]) -> str:
 
     order = sorted(e, key=lambda k: -e[k]["mean"])
     per = {k: dict(enumerate(e[k].get("values") or [])) for k in order}
-    steps = [f"{rank_words(a)} lies above {rank_words(b)} {seeds_above(per[a], per[b])}" for a, b in zip(order, order[1:])
+    steps = [f"{rank_words(a)} lies above {rank_words(b)} {seeds_above_words(per[a], per[b])}" for a, b in zip(order, order[1:])
              if len(per[a]) > 1 and len(per[a]) == len(per[b])]
     trains = [f"{rank_words(k)}: {counts[k]['trainable']:,}" for k in order if k in counts]
     return (("Each step down that order, paired by seed: " + "; ".join(steps) + "." if steps else "")
@@ -300,7 +300,7 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
             + (f"\n{more}\n" if more else ""))
 
 
-def seeds_above(a: dict, b: dict) -> str:
+def seeds_above_words(a: dict, b: dict) -> str:
     """On how many seeds ``a`` lies above ``b`` ({seed: value}, the same seeds): "on every seed (2 of 2)",
     "on 1 of the 2 seeds (0)", "on no seed (of 2)"."""
     up = [s for s in a if s in b and a[s] > b[s]]
@@ -326,7 +326,7 @@ def behaviour_found(r02: dict) -> str:
 
     def line(what: str, sac: dict, td3: dict) -> str:
         vals = "; ".join(f"seed {s}: SAC {sac[s]:.3f}, TD3 {td3[s]:.3f}" for s in sac if s in td3)
-        return f"{what}, {vals}: SAC above {seeds_above(sac, td3)}."
+        return f"{what}, {vals}: SAC above {seeds_above_words(sac, td3)}."
 
     last = {a: per(m[a].get("values")) for a in ("sac", "td3")}
     if not (last["sac"] and last["td3"]):   # a file without per-seed values: nothing to compare seed by seed
@@ -343,7 +343,7 @@ def behaviour_found(r02: dict) -> str:
     out.append(line("Every seed's datasets, the mean return of their episodes", sets["sac"], sets["td3"]))
     out.append(f"Each training seed's offline models train on that seed's datasets; "
                f"{doc_link('05_dataset_quality', 'the dataset-quality page')} asks what they learn from each.")
-    if seeds_above(last["sac"], last["td3"]) != seeds_above(sets["sac"], sets["td3"]):
+    if seeds_above_words(last["sac"], last["td3"]) != seeds_above_words(sets["sac"], sets["td3"]):
         other = col and any(x["steps"] != x["of_steps"] for a in col for x in col[a]["per_seed"])
         noisy = "deterministic" not in {d.get("collection mode") for d in (r02.get("datasets") or {}).values()}
         why = [w for w, on in (("by another checkpoint than the last", other),
