@@ -86,6 +86,8 @@ def test_a_critic_variant_is_chosen_only_where_it_beats_the_agent_where_the_pape
     assert f"{ct.candidate_distance(0.3):.2f} at σ = 0.3" in words and ct.candidate_distance(0.3) == pytest.approx(0.461, abs=1e-3)
     assert "fall below the SAC agent (mean over seeds) at σ = 0.3" in words and "{numref}`tbl-p03-trust`" in words and f"**{good}**" in words
     assert f"{near} at σ = 0.1" in words
+    # 0.08 and 0.15 lie within the data's 0.20-0.40, 0.46 beyond it: only σ = 0.3 asks about untried actions
+    assert "at σ = 0.3 the candidates lie beyond the data's own noise" in words and "σ = 0.1 the candidates" not in words
     table = p03.trust_table(c)
     assert table.rows[good]["σ = 0.3 − base (MB/J)"].endswith("✓")
     assert not table.rows[near]["σ = 0.3 − base (MB/J)"].endswith("✓") and "abcdef0" in table.caption

@@ -78,11 +78,16 @@ def spread_sentence(c: MainComparison) -> str:
     spreads = [sp for sp in next(iter(c.trust.values()))["minus_base"] if sp != "uniform"]
     near = [d["median_norm"] for d in c.data_spread.values()]
     std = np.mean([d["std"] for d in c.data_spread.values()], axis=0)
+    beyond = [spread_words(sp) for sp in spreads if candidate_distance(float(sp)) > max(near)]
     return (f" The data themselves reach only so far: a dataset action lies a median {min(near):.2f}–{max(near):.2f} "
             f"from its agent's (per component, standard deviations {', '.join(f'{v:.2f}' for v in std)}, mean over "
             "seeds), while a candidate lies a median " + ", ".join(
                 f"{candidate_distance(float(sp)):.2f} at {spread_words(sp)}" for sp in spreads)
-            + " from its base: beyond the data's own noise, the critics rank actions the data never tried.")
+            + " from its base: "
+            # only a spread whose candidates lie farther than the data's own noise asks about untried actions
+            + (f"at {', '.join(beyond)} the candidates lie beyond the data's own noise, where the critics rank actions "
+               "the data never tried; nearer, they stay within it." if beyond else
+               "every spread stays within the data's own noise, so the critics rank actions like the data's."))
 
 
 def room_words(t: dict) -> str:
