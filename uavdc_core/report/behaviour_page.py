@@ -269,19 +269,16 @@ SECTOR = "largest 45° sector (share of actions)"
 
 
 def seed_datasets(prof) -> dict[str, dict[str, dict[str, float]]]:
-    """Every training seed's SAC and TD3 dataset that the cache holds ({algo: {seed: ...}}): the mean and
-    spread of its episodes' returns (MB/J) and its largest heading share (:data:`SECTOR`); the page's
-    table and figures show seed 0's, the closing section compares them all (review 6, item 7)."""
-    from .. import cache
-    from ..pipeline.datasets import dataset_key, load_offline_dataset
+    """Every training seed's SAC and TD3 dataset ({algo: {seed: ...}}): the mean and spread of its episodes'
+    returns (MB/J) and its largest heading share (:data:`SECTOR`); the page's table and figures show seed
+    0's, the closing section compares them all (review 6, item 7). Each is collected where the cache lacks
+    it (the agents are the page's own): what the page reports must not depend on which other pages ran."""
+    from ..pipeline.experiments import full_dataset
 
     out: dict[str, dict[str, dict[str, float]]] = {}
     for algo in ex.ONLINE:
         for seed in prof.evaluation.train_seeds:
-            entry = cache.lookup_key(dataset_key(prof, algo, seed))
-            if entry is None:   # a dataset no job of this build asked for: not collected for this page alone
-                continue
-            d = load_offline_dataset(entry)
+            d = full_dataset(prof, algo, seed)
             out.setdefault(algo, {})[str(seed)] = {
                 "mean return (MB/J)": float(d.returns.mean()), "std (MB/J)": float(d.returns.std()),
                 SECTOR: heading_shares(prof.system, {algo: d})[algo.upper()][SECTOR]}
