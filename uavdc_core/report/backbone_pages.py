@@ -424,7 +424,7 @@ def context_found(res: dict) -> str:
     layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
     if len(ks) < 2 and len(layers) < 2:
         return ""
-    pct = lambda a, b: f"{100 * (a / b - 1):+.1f} %".replace("-", "−") if b > 0 else "–"  # noqa: E731
+    pct = lambda a, b: pages.minus(f"{100 * (a / b - 1):+.1f} %") if b > 0 else "–"  # noqa: E731
 
     def paired(a, b, name):  # "; K = 5 − K = 3 paired +0.083 ± 1.140 MB/J, per seed −0.007, +0.173; the seeds disagree"
         words, d = paired_words(points[a], points[b], name)

@@ -134,5 +134,5 @@ def paired_words(a: dict, b: dict, name: str) -> tuple[str, dict[str, Any] | Non
     d = rules.paired_difference(a, b)
     if d is None:
         return f"{name}: {a['mean']:.3f} against {b['mean']:.3f} (no per-seed values)", None
-    per = ", ".join(f"{v:+.3f}".replace("-", "−") for v in d["values"])
+    per = ", ".join(pages.minus(f"{v:+.3f}") for v in d["values"])
     return f"{name} paired {fmt_ci(d, sign=True)} MB/J, per seed {per}", d

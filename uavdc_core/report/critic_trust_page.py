@@ -102,7 +102,7 @@ def room_words(t: dict) -> str:
     gain, name, sp, base = max(near)
     far = [v["minus_base"][f]["mean"] for v in t.values() for f in failing if f in v["minus_base"]]
     where = " and ".join(spread_words(f) for f in failing)
-    span = f"{min(far):+.3f} to {max(far):+.3f} MB/J".replace("-", "−")
+    span = pages.minus(f"{min(far):+.3f} to {max(far):+.3f} MB/J")
     beyond = (f"at {where}, every one falls below the agent on the mean ({span})" if max(far) < 0 else
               f"at {where}, their means run from {span}")
     return (f" Over the {len(t)} critics tried, the largest mean gain of a greedy choice near the data is "

@@ -307,7 +307,7 @@ def sign_split_words(s: SchedulerStudy) -> str:
     if not split:
         return ""
     def pct(x: float) -> str:
-        return f"{x:+.1f} %".replace("-", "−")
+        return pages.minus(f"{x:+.1f} %")
     parts = ", ".join(f"over {NAMES[sch]} {pct(at[sch])} here against {pct(paired[sch])} there" for sch in split)
     return (f"At {s.symbol} = {main:g}, the main comparison's setting, the sign differs from "
             f"{{numref}}`tbl-p06-table-i`'s ({parts}): this sweep's models are its own (their own budgets or seeds), "

@@ -374,7 +374,7 @@ def shift_words(q: dict[str, dict[str, dict]], returns: dict[str, dict] | None =
         if diff is None:
             continue
         o = paired_outcome(diff, q["sac"][m]["mean"])
-        per = ", ".join(f"{v:+.3f}".replace("-", "−") for v in diff["values"])
+        per = ", ".join(pages.minus(f"{v:+.3f}") for v in diff["values"])
         parts.append(f"{ex.LABELS[m]} {pages.fmt_ci(diff, sign=True)} (per seed {per}), {WORD[o]}")
         weak = [s for i, s in enumerate(seeds) if i < len(diff["values"]) and returns["td3"][s] < returns["sac"][s]
                 and diff["values"][i] > 0]
