@@ -634,9 +634,9 @@ SIGNED = r"[+−-]\d+(?:\.\d+)?"
 # A point as the claims rows name it: "N = 10", "D_max = 20 MB", "ω_max = 1.0 rad", "H = 100 m".
 POINT = re.compile(r"\b(N|D_max|ω_max|H) = (\d+(?:\.\d+)?)")
 SWEEP_GAIN = re.compile(r"the (device-count|data-amount|azimuth|height) sweep \(paper Fig\. 5 \([a-d]\)\), "
-                        r"LLM-CRDT over (DT|the strongest benchmark at each point)(?: \(([^)]*)\))?,? "
+                        r"LLM-CRDT over (DT|the strongest other method at each point)(?: \(([^)]*)\))?,? "
                         r"(?:paired by seed|per seed): ")
-MAIN_GAIN = re.compile(rf"LLM-CRDT [\d.]+ ± [\d.]+ vs the best other \(([^)]+)\) [\d.]+ ± [\d.]+, "
+MAIN_GAIN = re.compile(rf"LLM-CRDT [\d.]+ ± [\d.]+ vs the strongest other method \(([^)]+)\) [\d.]+ ± [\d.]+, "
                        rf"the [\w -]*?gain ({SIGNED}) %")   # "the paired gain", review 4's "the mean per-seed gain"
 
 
@@ -1374,7 +1374,7 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
             "still has to run in this cache, as uavdc jobs plan --profile full prints them, counting every page of the "
             "book and not only the jobs this claim needs")
     assert len(cost) > LONG_NOTE
-    note = f"not at plateau (the offline comparison): DT; {cost}"
+    note = f"not at plateau (the main comparison): DT; {cost}"
     rows = [(f"Claim {i}", "#", "yes", "–", "not tested", note) for i in range(NOTE_REPEATS + 1)]
     bad = found("<p>This caption says this build runs this build’s system; the legend says SmolLM2, 1 layers.</p>"
                 + _claims_table(*rows))
@@ -1442,9 +1442,9 @@ def test_the_gain_sign_check_catches_what_it_looks_for(tmp_path):
                    "random": {"difference": {"values": [0.008, 0.004]}},
                    "data_aware": {"difference": {"values": [0.001, 0.002]}}}}},
                "07_lora_rank": {"efficiency": {"0": {"values": [0.28, 0.31]}, "full": {"values": [0.12, 0.04]}}}}
-    ours = ("LLM-CRDT 0.250 ± 1.382 vs the best other (SAC) 0.270 ± 0.626, the paired gain {g} % (95 % interval "
+    ours = ("LLM-CRDT 0.250 ± 1.382 vs the strongest other method (SAC) 0.270 ± 0.626, the paired gain {g} % (95 % interval "
             "−100.0 to +735.6 %); per seed −55.9 %, {s} %",
-            "the data-amount sweep (paper Fig. 5 (b)), LLM-CRDT over the strongest benchmark at each point (SAC at "
+            "the data-amount sweep (paper Fig. 5 (b)), LLM-CRDT over the strongest other method at each point (SAC at "
             "D_max = 20 MB, SAC at D_max = 30 MB), paired by seed: from {g30} % (D_max = 30 MB) to {g} % "
             "(D_max = 20 MB), 2 points; the paper’s 25 % lies inside our 95 % interval at D_max = 20 MB (−100.0 to "
             "+735.6 %); per seed −55.9 %, {s} %",

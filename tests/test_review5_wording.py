@@ -239,9 +239,11 @@ def test_the_lora_rows_name_every_setting_with_its_name():
     assert lora.paper.startswith("r = 0: 1.17, r = 16: 2.30, full fine-tuning: 1.78 MB/J")
     assert "(r = 0, r = 4, full fine-tuning)" in grids.lora({"lora_ranks": [0, 4, "full"]})
     assert [rank_words(r) for r in (0, "full")] == ["r = 0", "full fine-tuning"]
-    e = {"0": mean_ci([0.3, 0.28]), "4": mean_ci([0.2, 0.27]), "full": mean_ci([0.1, 0.05])}
+    e = {"0": mean_ci([0.3, 0.28]), "4": mean_ci([0.2, 0.22]), "full": mean_ci([0.1, 0.05])}
     assert rules.below_on_every_seed(e, ["4", "full"], "0") == \
         "r = 4 and full fine-tuning lie below r = 0 on every seed (2 of 2)"   # item 17, review 6 item 20
+    e["4"] = mean_ci([0.2, 0.27])   # seed 1 at −3.6 %: level, within the ±5 % margin, so it counts for neither side
+    assert rules.below_on_every_seed(e, ["4", "full"], "0") == "full fine-tuning lies below r = 0 on every seed (2 of 2)"
 
 
 # -- item 15: the claims rows say the system and the shared models once -----------------------------------

@@ -143,7 +143,9 @@ def test_page_07s_closing_reads_each_step_of_its_order_seed_by_seed():
     e = {"0": mean_ci([0.276, 0.313, 0.30]), "4": mean_ci([0.251, 0.300, 0.31]), "full": mean_ci([0.116, 0.039, 0.1])}
     text = lora_found({"efficiency": e, "trained_counts": {k: {"trainable": n} for k, n in
                                                             (("0", 77381), ("4", 92741), ("full", 3618053))}})
-    assert "r = 0 lies above r = 4 on 2 of the 3 seeds (0, 1); r = 4 lies above full fine-tuning on every seed (3 of 3)" in text
+    # seeds 1 and 2 lie 4.3 % and 3.2 % apart: within the ±5 % margin, level (review 7: one per-seed rule)
+    assert ("r = 0 lies above r = 4 on 1 of the 3 seeds (0; seeds 1, 2 level, within ±5 %); r = 4 lies above full "
+            "fine-tuning on every seed (3 of 3)") in text
     assert "r = 0: 77,381, r = 4: 92,741, full fine-tuning: 3,618,053" in text
 
 

@@ -11,34 +11,10 @@ from uavdc_core.report import rules
 from uavdc_core.report.verdicts import HELD, INCONCLUSIVE, NOT_HELD, NOT_TESTED
 from uavdc_core.sim.evaluation import mean_ci
 
-BEATS = "LLM-CRDT beats every benchmark"
-THEOREM1 = "DT performs like its behaviour policy (Theorem 1)"
-LORA = "A small LoRA rank beats freezing and full fine-tuning; little gain beyond r = 16"
+from claim_records import BEATS, LORA, QUALITY, SECTIONS, THEOREM1, claim_rows, main_page, seeds
+
 CONTEXT = "Longer contexts help, saturating near K = 20"
-QUALITY = "LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC"
 REMARK1 = "The LP relaxation of the slot's matching attains the matching's optimum (Remark 1)"
-SECTIONS = {"system": {}, "studies": {"overrides": {}}}
-
-
-def seeds(*values):
-    return mean_ci(list(values))
-
-
-def _rows(tmp_path, monkeypatch, pages: dict) -> dict:
-    from uavdc_core.report.claims import claims_table
-    from uavdc_core.report.results import save_results
-    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path))
-    for page, data in pages.items():
-        save_results(page, "syn", data)
-    return {r.claim: r for r in claims_table("syn", cost=lambda p: (1, 1.0))}
-
-
-def _main_page(**methods):
-    """Page 03 at plateau: every method at 1.0 ± (two seeds) but those given."""
-    m = {k: seeds(1.0, 1.1) for k in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt", "llm_crdt")} | methods
-    return {"methods": m, "behaviour_dataset": seeds(1.0, 1.1), "upper_bound": 2.5,
-            "budget_check": {k: {"at_plateau": True} for k in m}, "profile_sections": SECTIONS,
-            "reference": {"planner": seeds(2.0, 2.1), "random": seeds(0.2, 0.3)}}
 
 
 # -- item 3: the sweep points against "beats every benchmark" on every seed; −0.0 % keeps its sign ---
@@ -57,11 +33,11 @@ def test_the_benchmark_rows_name_the_sweep_points_below_the_strongest_on_every_s
     azimuth = {**height, "methods": {"llm_crdt": {"0.8": seeds(0.1, 0.12), "1.0": seeds(0.14, 0.36)},
                                      "sac": {"0.8": seeds(0.2, 0.21), "1.0": seeds(0.32, 0.22)},
                                      "dt": {"0.8": seeds(0.05, 0.1), "1.0": seeds(0.1, 0.08)}}}
-    rows = _rows(tmp_path, monkeypatch, {"03_offline_comparison": _main_page(),
+    rows = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(),
                                          "04_system_settings_height": height, "04_system_settings_omega_max": azimuth})
     assert ("across the sweeps, LLM-CRDT lies below the strongest other method on every seed at ω_max = 0.8 rad "
-            "(SAC), H = 60 m (BC) and H = 150 m (BC)") in rows[BEATS].ours   # H = 100 m: the seeds disagree
-    assert ("LLM-CRDT lies below the strongest benchmark on every seed at ω_max = 0.8 rad (SAC)"
+            "(SAC) and H = 60 m (BC)") in rows[BEATS].ours   # H = 100 m: the seeds disagree; H = 150 m: one is level
+    assert ("LLM-CRDT lies below the strongest other method on every seed at ω_max = 0.8 rad (SAC)"
             in rows["LLM-CRDT over the benchmarks across azimuth angles"].ours)
 
 
@@ -70,9 +46,9 @@ def test_the_lora_row_sets_the_best_small_rank_against_full_fine_tuning_and_says
         tmp_path, monkeypatch):
     page = {"efficiency": {"0": seeds(0.2755, 0.3125), "4": seeds(0.2505, 0.3004), "full": seeds(0.1157, 0.0393)},
             "budget_check": {"llm_crdt": {"at_plateau": False}}, "profile_sections": SECTIONS}
-    ours = _rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].ours
+    ours = claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].ours
     assert "the best small rank, r = 4, lies above full fine-tuning on 2 of 2 seeds" in ours
-    assert "r = 4 and full fine-tuning lie below r = 0 on every seed (2 of 2)" in ours          # item 20's grammar
+    assert "full fine-tuning lies below r = 0 on every seed (2 of 2)" in ours   # r = 4's seed 1 (−3.9 %) is level
     full = ours.split("full fine-tuning: ")[-1]
     assert full.startswith("−73.6 %, every seed's own gain goes the other way from the paper's (−58.0 %, −87.4 %), "
                            "though the paper's 51.9 % lies inside our 95 % interval (−100.0 to +171.4 %, cut at −100 %)")
@@ -98,12 +74,12 @@ def test_the_lora_study_always_trains_the_main_comparisons_rank():
 # -- item 5: Theorem 1's row counts its seeds and pairs DT with the SAC agent ---------------------------
 def test_the_theorem_1_row_counts_seeds_and_pairs_dt_with_the_sac_agent(tmp_path, monkeypatch):
     dt, data, sac = seeds(0.1057, 0.0788), seeds(0.2339, 0.1312), seeds(0.3194, 0.2209)
-    page = _main_page(dt=dt, sac=sac) | {"behaviour_dataset": data,
+    page = main_page(dt=dt, sac=sac) | {"behaviour_dataset": data,
                                          "above_own_dataset": {"dt": mean_ci([0.1057 - 0.2339, 0.0788 - 0.1312])}}
-    ours = _rows(tmp_path, monkeypatch, {"03_offline_comparison": page})[THEOREM1].ours
+    ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": page})[THEOREM1].ours
     assert "(each seed's DT against its own dataset): −0.090 ± 0.482, each seed's own gain over its dataset: −54.8 %, " \
            "−39.9 %: below on every seed (2 of 2)" in ours
-    assert "DT − the SAC agent paired −0.178 ± 0.455 MB/J, per seed −0.214, −0.142" in ours
+    assert "DT − the SAC row of paper Fig. 4 (its last checkpoint) paired −0.178 ± 0.455 MB/J, per seed −0.214, −0.142" in ours
     assert "−66.9 %, −64.3 %: below on every seed (2 of 2)" in ours
     assert "the SAC agent itself" not in ours and "the SAC agent's last checkpoint" in ours
 
@@ -138,7 +114,7 @@ def _quality(tmp_path, monkeypatch, td3_returns):
             "quantity": {"1.0": sac}, "fractions": [1.0],
             "dataset_returns": {"sac": {"0": 0.2, "1": 0.1}, "td3": dict(zip(("0", "1"), td3_returns))},
             "budget_check": {m: {"at_plateau": True} for m in sac}}
-    return _rows(tmp_path, monkeypatch, {"05_dataset_quality": page})[QUALITY]
+    return claim_rows(tmp_path, monkeypatch, {"05_dataset_quality": page})[QUALITY]
 
 
 def test_the_quality_claim_is_not_judged_where_its_premise_fails(tmp_path, monkeypatch):
@@ -160,16 +136,16 @@ def test_a_claim_of_little_gain_is_decided_by_the_paired_interval_not_the_means(
 def test_the_lora_and_context_rows_read_their_saturation_on_the_paired_gain(tmp_path, monkeypatch):
     page = {"efficiency": {"0": seeds(0.5, 0.6), "16": seeds(1.0, 1.2), "32": seeds(0.9, 1.6), "full": seeds(0.4, 0.5)},
             "budget_check": {"llm_crdt": {"at_plateau": True}}, "profile_sections": SECTIONS}
-    row = _rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA]
+    row = claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA]
     # the means move +13.6 % beyond r = 16 (which read "did not hold"), the seeds −9 % and +36 %: undecided
     assert row.verdict == INCONCLUSIVE and "beyond r = 16, each rank's paired gain over r = 16: r = 32 undecided" in row.note
     page["efficiency"]["32"] = seeds(1.2, 1.41)
-    assert _rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].verdict == NOT_HELD
+    assert claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].verdict == NOT_HELD
     grid = ((1, 5, [0.1, 0.12]), (1, 20, [1.0, 1.2]), (1, 40, [0.9, 1.6]))
     r08 = {"context_lens": [5, 20, 40], "layers": [1], "backbones": {}, "used": [], "efficiency": {},
            "smollm2": [{"layers": n, "context_len": k, **mean_ci(v)} for n, k, v in grid],
            "budget_check": {"llm_crdt": {"at_plateau": True}}, "profile_sections": SECTIONS}
-    row = _rows(tmp_path, monkeypatch, {"08_context_and_backbone": r08})[CONTEXT]
+    row = claim_rows(tmp_path, monkeypatch, {"08_context_and_backbone": r08})[CONTEXT]
     assert row.verdict == INCONCLUSIVE and "beyond K = 20, the paired gain over K = 20: 1 layer, K = 40 undecided" in row.note
 
 
@@ -244,7 +220,7 @@ def test_negative_numbers_in_tables_and_text_carry_the_true_minus():
 
 def test_the_remark_1_row_names_the_system_model_page_not_its_number(tmp_path, monkeypatch):
     r01 = {"lp_hungarian_max_gap": 0.0, "allocator_check": {"5x10": {}}, "table1_ceiling": {}, "profile_sections": SECTIONS}
-    ours = _rows(tmp_path, monkeypatch, {"01_system_model": r01})[REMARK1].ours
+    ours = claim_rows(tmp_path, monkeypatch, {"01_system_model": r01})[REMARK1].ours
     assert "over the system model page's random instances" in ours and "page 01's" not in ours
 
 
@@ -267,7 +243,7 @@ def test_the_theorem_1_row_names_the_checkpoint_that_collected_the_sac_data(tmp_
     collecting = {"sac": {"per_seed": per, **seeds(0.31, 0.335)}, "td3": {"per_seed": per, **seeds(0.31, 0.335)}}
     behaviour = {"profile_sections": SECTIONS, "collecting": collecting, "methods": {}, "reference": {}, "upper_bound": 2.5,
                  "datasets": {}, "heading": {}, "curves": {}, "behaviour_wall_s": {}}
-    ours = _rows(tmp_path, monkeypatch, {"03_offline_comparison": _main_page(),
+    ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(),
                                          "02_behaviour_policies": behaviour})[THEOREM1].ours
     assert "the checkpoints that collected the datasets (best on 5 validation episodes of its seed: steps 400, 400 of " \
            "600) 0.323 ±" in ours

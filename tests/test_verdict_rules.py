@@ -267,7 +267,7 @@ def test_a_gain_than_the_benchmarks_is_measured_against_the_strongest_at_each_po
     sweep["methods"]["sac"] = {"10": seeds(1.45, 1.47, 1.43), "30": seeds(1.0, 1.0, 1.0)}   # strong at D_max = 10 only
     sweep["budget_check"]["sac"] = {"at_plateau": True}
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_d_max": sweep})[claim]
-    assert "LLM-CRDT over the strongest benchmark at each point (SAC at D_max = 10 MB, DT at D_max = 30 MB)" in row.ours
+    assert "LLM-CRDT over the strongest other method at each point (SAC at D_max = 10 MB, DT at D_max = 30 MB)" in row.ours
     small = rules.seed_gain(sweep["methods"]["llm_crdt"]["10"], sweep["methods"]["sac"]["10"])
     assert f"{small['mean']:+.1f} % (D_max = 10 MB)".replace("-", "−") in row.ours      # about +3.4 %, not +50 %
     from uavdc_core.report.forest import forest_rows

@@ -12,11 +12,17 @@ judge a number the paper reports:
   ceiling reaches it, and over how many averaged episodes it could not arise;
 * the ceilings of **this build's evaluation episodes** (page 01's results): a number above every
   one of them cannot come from these episodes, whatever the paper averaged.
+
+Beside them every row gives the **hover-aware ceiling** (:func:`hover_aware_ceiling`), which also
+charges the least hover that uploading the data needs. The no-hover ceilings count MB on both sides and
+hold whatever a MB is in bits; the hover-aware one depends on how fast an RB uploads a MB, so it is
+given under each reading of :data:`MB_READINGS` (review 7, item 10).
 """
 from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
+import dataclasses
 import functools
 import math
 from typing import Any
@@ -27,7 +33,8 @@ from .pages import fmt_ci, ordinal, same_means
 from .results import LoraRankResults, OfflineComparisonResults, SystemModelResults
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
-__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "expected_ceiling", "hover_aware_ceiling",
+__all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "MB_READINGS", "expected_ceiling",
+           "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED",
            "paper_efficiencies", "ceiling_rows", "context_rows",
            "BEYOND_CRITIC", "beyond_critic_row"]
 
@@ -37,13 +44,23 @@ over about 224, lies below the third decimal the rows print (the draws take abou
 ONE_SIDED = 0.95
 """The confidence at which a bound rules a reported number out (one-sided: it lies above)."""
 DEFAULT_POINT = "LLM-CRDT at the default setting (Table II, r = 16)"
+MB_READINGS = (1e6, 8e6)
+"""The readings of the paper's MB under which the hover-aware ceiling is given: 10^6 bits (this book's,
+``data_unit_bits``) and 8·10^6 bits (a megabyte)."""
+
+
+def bits_words(bits: float) -> str:
+    """A reading of the MB as the text writes it: "10⁶ bits", "8·10⁶ bits", else "1,500,000 bits"."""
+    return {1e6: "10⁶ bits", 8e6: "8·10⁶ bits"}.get(float(bits), f"{bits:,.0f} bits")
 
 
 @functools.lru_cache(maxsize=None)
 def expected_ceiling(draws: int = EXPECTED_DRAWS) -> dict[str, Any]:
     """The ceiling of Table I's system over ``draws`` resets of its environment (seeds 0, 1, ...):
-    mean, per-episode standard deviation and the draws; with Table I's minimum and hover powers, and the
-    mean of :func:`hover_aware_ceiling` over the same draws with the best rate of one RB behind it."""
+    mean, per-episode standard deviation and the draws; with Table I's minimum and hover powers, the
+    mean of :func:`hover_aware_ceiling` over the same draws with the best rate of one RB behind it, and
+    under "hover" that ceiling's mean, SD and draws under each reading of the MB (this book's first,
+    then :data:`MB_READINGS`; the data drawn in MB are the same under every reading)."""
     from ..sim.config import SystemConfig
     from ..sim.evaluation import make_env
     from ..sim.physics import achievable_rate, channel_gain, min_power_speed
@@ -53,9 +70,12 @@ def expected_ceiling(draws: int = EXPECTED_DRAWS) -> dict[str, Any]:
     env = make_env(cfg)
     data = np.array([env.reset(seed=s)[1]["total_data"] for s in range(draws)])
     b = np.array([energy_efficiency_upper_bound(cfg, d) for d in data])
+    hover = {bits: hover_aware_ceiling(dataclasses.replace(cfg, data_unit_bits=bits), data)
+             for bits in dict.fromkeys((float(cfg.data_unit_bits), *MB_READINGS))}
     return {"mean": float(b.mean()), "sd": float(b.std(ddof=1)), "draws": draws, "values": b,
             "min_power_w": min_power_speed(cfg)[1], "hover_power_w": cfg.hover_power_w,
-            "hover_aware": float(np.mean(hover_aware_ceiling(cfg, data))),
+            "hover_aware": float(np.mean(hover[float(cfg.data_unit_bits)])), "data_unit_bits": float(cfg.data_unit_bits),
+            "hover": {bits: {"mean": float(h.mean()), "sd": float(h.std(ddof=1)), "values": h} for bits, h in hover.items()},
             "rb_rate": float(achievable_rate(channel_gain(0.0, cfg), 0.0, cfg)) / cfg.data_unit_bits,
             "n_rbs": cfg.n_rbs, "horizon": cfg.horizon}
 
@@ -96,12 +116,13 @@ def _against_expected(v: float, e: dict[str, Any]) -> tuple[str, str]:
             "redrew their data)", MEAN_OF_EPISODES)
 
 
-def _against_episodes(v: float, ceiling: dict[str, Any]) -> str:
-    """What this build's evaluation episodes' ceilings say of ``v``."""
+def _against_episodes(v: float, ceiling: dict[str, Any], first: bool = False) -> str:
+    """What this build's evaluation episodes' ceilings say of ``v``; the ``first`` row of the table says
+    once what the episodes are (review 7, item 13)."""
     per = ceiling.get("per_episode") or [ceiling["min"], ceiling["max"]]
     above = sum(v > c for c in per)
-    where = (f"this build's {len(per)} evaluation episodes (an illustration: the paper did not fly them, and they "
-             "sample the spread above)")
+    where = f"this build's {len(per)} evaluation episodes" + (
+        " (an illustration: the paper did not fly them, and they sample the spread above)" if first else "")
     return (f"above the ceiling of each of {where}" if above == len(per) else
             f"above the ceiling of {above} of {where}" if above else f"below the ceiling of each of {where}")
 
@@ -122,17 +143,59 @@ def hover_aware_ceiling(cfg, total_data):
     return total_data / (cfg.slot_s * p_min + hover_s * (cfg.hover_power_w - p_min))
 
 
+def _hover_verdict(v: float, h: dict[str, Any]) -> str:
+    """What one reading's hover-aware ceiling (mean, SD and draws) rules out of the paper's ``v``: the
+    rule of :func:`_against_expected`, in words that leave the row's ``above_ceiling`` (the no-hover
+    ceiling's, which holds under every reading) to decide what the landing page calls out of reach."""
+    if v <= h["mean"]:
+        return f"the paper's number at {100 * v / h['mean']:.1f} % of it, which rules nothing out"
+    z, reach, rare = (v - h["mean"]) / h["sd"], float(np.mean(h["values"] >= v)), 1 - ONE_SIDED
+    head = f"the paper's number {z:.2f} per-episode SDs above it ({100 * reach:.1f} % of the draws reach it"
+    if reach < rare:
+        return head + f", fewer than {100 * rare:g} %), which rules out a single draw (one-sided {100 * rare:g} % level)"
+    from scipy import stats
+    return head + f"), which rules out only a mean over {math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)} or more episodes"
+
+
+def _hover_words(v: float, e: dict[str, Any], explained: bool = False) -> str:
+    """The hover-aware ceiling against the paper's ``v`` under each reading of the MB, this book's
+    first: which of the paper's numbers each reading's bound rules out (review 7, item 10). In the row
+    that ``explained`` it (:func:`_default_point_words`), its value at this book's reading is not repeated."""
+    (own, h), *others = e["hover"].items()
+    head = ("; that ceiling depends on the reading of the MB, which sets how fast an RB uploads one: read as "
+            f"{bits_words(own)} (this book's reading) it leaves {_hover_verdict(v, h)}" if explained else
+            f"; the hover-aware ceiling, with 1 MB read as {bits_words(own)} (this book's reading), is {h['mean']:.3f} "
+            f"MB/J: {_hover_verdict(v, h)}")
+    return head + "".join(f"; read as {bits_words(b)} it is {o['mean']:.3f} MB/J: {_hover_verdict(v, o)}"
+                          for b, o in others)
+
+
+def hover_reading_words() -> str:
+    """What the hover-aware ceiling is under each reading of the MB, for a page that says the no-hover
+    ceiling holds whatever a MB is (the landing page's finding): "the hover-aware ceiling beside it in
+    the audit does not: 2.377 MB/J with 1 MB read as 10⁶ bits (this book's reading), 2.352 with 8·10⁶ bits"."""
+    e = expected_ceiling()
+    (own, h), *others = e["hover"].items()
+    return (f"the hover-aware ceiling beside it in the audit does not: {h['mean']:.3f} MB/J with 1 MB read as "
+            f"{bits_words(own)} (this book's reading)" + "".join(f", {o['mean']:.3f} with {bits_words(b)}" for b, o in others))
+
+
 def _default_point_words(v: float, e: dict[str, Any]) -> str:
     """The sentence the paper's default point deserves: its share of the ceiling without hovering, and
     of the ceiling that charges the least hover collection needs (:func:`hover_aware_ceiling`), so
-    that a reader sees how much room hovering itself takes (review 6, item 2)."""
-    h = e["hover_aware"]
+    that a reader sees how much room hovering itself takes (review 6, item 2), and which reading of the
+    MB that ceiling rests on (review 7, item 10)."""
+    from ..sim.config import SystemConfig
+
+    h, bits = e["hover_aware"], e.get("data_unit_bits", SystemConfig().data_unit_bits)   # Table I's reading
     room = ("so the hover that collection needs does not by itself rule the paper's default out" if v < h else
             "and the paper's default lies above that ceiling too")
     return (f"; it lies at {100 * v / e['mean']:.1f} % of the ceiling, which assumes no hovering at all (every slot at "
-            f"the minimum power, {e['min_power_w']:.2f} W, where hovering costs {e['hover_power_w']:.2f} W); charging "
+            f"the minimum power, {e['min_power_w']:.2f} W, where hovering costs {e['hover_power_w']:.2f} W) and holds "
+            "whatever a MB is in bits; charging "
             f"every slot the least hover its data need (at the best rate a device gets, directly below the UAV and without "
-            f"interference, {e['rb_rate']:.2f} MB/s on each of Table I's {e['n_rbs']} RBs, the data spread evenly over its {e['horizon']} slots) lowers the expected "
+            f"interference, {e['rb_rate']:.2f} MB/s on each of Table I's {e['n_rbs']} RBs with 1 MB read as "
+            f"{bits_words(bits)}, the data spread evenly over its {e['horizon']} slots) lowers the expected "
             f"ceiling to {h:.3f} MB/J ({100 * h / e['mean']:.1f} % of it), {room}")
 
 
@@ -146,20 +209,77 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
         return [ClaimRow("The paper's efficiencies against the ceiling of its own Table I", "–", "–", NOT_TESTED,
                          "page 01 or the pages that quote the paper's numbers have not run", "01_system_model")]
     e = expected_ceiling()
+    h, bits = e["hover_aware"], bits_words(e["data_unit_bits"])
     rows = []
-    for what, v in paper.items():
+    for i, (what, v) in enumerate(paper.items()):
         expected, above = _against_expected(v, e)
-        note = f"{expected}; {_against_episodes(v, ceiling)}" + (_default_point_words(v, e) if what == DEFAULT_POINT else "")
+        # the row that explains the hover-aware ceiling: the default point's, else the first
+        explain = what == DEFAULT_POINT or (i == 0 and DEFAULT_POINT not in paper)
+        note = (f"{expected}; {_against_episodes(v, ceiling, first=i == 0)}"
+                + (_default_point_words(v, e) if explain else "") + _hover_words(v, e, explained=explain))
         rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
                              f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
-                             f"{e['sd']:.3f}); this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",
+                             f"{e['sd']:.3f}), {100 * v / h:.1f} % of the hover-aware one {h:.3f} (1 MB = {bits}); this "
+                             f"build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",
                              MEASURED, note, "01_system_model", ref=CEILING_REF, above_ceiling=above))
     return rows
 
 
-def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
-    """Our own rows, not claims of the paper: where each method stands."""
+UNTRAINED = "Learned methods against the untrained behaviour agents"
+
+
+def _curves(r02) -> dict[str, list[dict]]:
+    """Page 02's learning curves, from its results file's dict or its typed record."""
+    return (r02.get("curves") if isinstance(r02, dict) else getattr(r02, "curves", None)) or {}
+
+
+def _untrained(r02) -> dict[str, dict[str, Any]]:
+    """Each behaviour agent untrained: the first point of its learning curve where that point is step 0
+    on every seed (the curves are scored on the evaluation episodes), as a summary over seeds."""
+    from ..sim.evaluation import mean_ci
+
+    curves = _curves(r02)
+    return {m: mean_ci([c["returns"][0] for c in curves[m]]) for m in ("sac", "td3")
+            if curves.get(m) and all(c.get("steps") and c["steps"][0] == 0 for c in curves[m])}
+
+
+def untrained_row(r03: OfflineComparisonResults, r02) -> ClaimRow | None:
+    """Review 7, item 1: the learned methods against the stronger untrained behaviour agent (step 0 of
+    its learning curve, the same evaluation episodes), paired by training seed as Table 12.1's rules
+    decide; what that agent scores against the random policy; and the behaviour agents that end below
+    their own untrained start. None where page 02's curves do not start at step 0."""
     from ..pipeline.experiments import LABELS
+    from .rules import outcome
+    from .verdicts import WORD
+
+    start = _untrained(r02)
+    if not start:
+        return None
+    top = max(start, key=lambda m: start[m]["mean"])
+    side = {m: outcome(s, start[top]) for m, s in r03.methods.items()}
+    groups = "; ".join(f"{WORD[o]}: " + (", ".join(LABELS.get(m, m) for m, x in side.items() if x == o) or "none")
+                       for o in sorted(set(WORD), key=[1, -1, 2, 0].index))
+    rnd = r03.reference["random"]
+    curves = _curves(r02)
+    ends = [f"{LABELS.get(m, m)} on {sum(c['returns'][-1] < c['returns'][0] for c in curves[m])} of "
+            f"{len(curves[m])} seeds" for m in start]
+    ours = ("untrained, at step 0 of each learning curve: "
+            + ", ".join(f"{LABELS.get(m, m)} {fmt_ci(s, unknown='')}" for m, s in start.items())
+            + f"; each method against the untrained {LABELS.get(top, top)}, paired by training seed: {groups}")
+    above = start[top]["mean"] > rnd["mean"]
+    note = (f"the untrained {LABELS.get(top, top)} agent {'already ' * above}scores {start[top]['mean'] / rnd['mean']:.2f} "
+            f"times the random policy ({start[top]['mean']:.3f} against {rnd['mean']:.3f} on the same evaluation episodes)"
+            + (", so lying above random does not by itself show that a method has learned where to fly" if above else "")
+            + f"; the behaviour agents' last checkpoints lie below their own untrained start: {', '.join(ends)}")
+    return ClaimRow(UNTRAINED, "–", ours, MEASURED, note, "02_behaviour_policies")
+
+
+def context_rows(r03: OfflineComparisonResults | None, r02=None) -> list[ClaimRow]:
+    """Our own rows, not claims of the paper: where each method stands. ``r02``: page 02's results (a
+    dict or :class:`~.results.BehaviourPoliciesResults`; their learning curves give the untrained
+    agents), read from ``r03``'s profile where not given."""
+    from ..pipeline.experiments import LABELS
+    from .results import load_results
 
     if not r03:
         return [ClaimRow("Each method's share of the efficiency ceiling; LLM-CRDT against the planner", "–", "–", NOT_TESTED,
@@ -178,14 +298,19 @@ def context_rows(r03: OfflineComparisonResults | None) -> list[ClaimRow]:
     rnd = r03.reference["random"]
     side = {m: compare(v, rnd) for m, v in r03.methods.items()}
     names = lambda o: ", ".join(LABELS.get(m, m) for m, x in side.items() if x == o) or "none"  # noqa: E731
+    profile = (getattr(r03, "origin_keys", None) or {}).get("profile")  # a typed record keeps it there
+    r02 = r02 if r02 is not None else load_results("02_behaviour_policies", profile) if profile else None
+    untrained, floor = untrained_row(r03, r02), max((s["mean"] for s in _untrained(r02).values()), default=None)
     rows.append(ClaimRow("Learned methods against the random policy", "–",
                          f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {fmt(rnd)})",
-                         MEASURED, "a method below the random policy has not learned to fly at this profile's budget"
+                         MEASURED, ("a method below the random policy has not learned to fly at this profile's budget"
                          if -1 in side.values() else "no method is shown to fly better than at random, nor worse"
-                         if set(side.values()) == {0} else "no method is shown to lie below the random policy",
+                         if set(side.values()) == {0} else "no method is shown to lie below the random policy")
+                         + ("; random is not the floor of learning: an untrained behaviour agent scores above it (next row)"
+                            if floor is not None and floor > rnd["mean"] else ""),
                          "03_offline_comparison"))
     beyond = beyond_critic_row(r03)
-    return ([beyond] if beyond else []) + rows
+    return ([beyond] if beyond else []) + rows + ([untrained] if untrained else [])
 
 
 BEYOND_CRITIC = "Beyond the paper: critics trusted further from the data, chosen on validation seeds"

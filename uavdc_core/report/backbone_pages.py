@@ -18,7 +18,7 @@ from ..pipeline import experiments as ex
 from ..pipeline import studies
 
 __all__ = ["context_found", "rank_words", "LoraStudy", "lora_study", "gpt2_counts", "gpt2_totals_table", "gpt2_lora_table",
-           "increments_match", "gpt2_text", "ranks_table", "ranks_figure", "lora_budget_table", "lora_results", "PAPER_TABLE_III",
+           "increments_match", "gpt2_text", "full_rank_words", "ranks_table", "ranks_figure", "lora_budget_table", "lora_results", "PAPER_TABLE_III",
            "GPT2_SHOWN", "describe", "ContextStudy", "context_study", "backbone_words", "backbones_table", "depth_text",
            "context_figure", "context_table", "used_text", "context_budget_table", "context_results", "layer_words"]
 
@@ -137,10 +137,26 @@ def gpt2_text() -> Text:
         f"parameter trainable, so our total at full fine-tuning is our total at $r = 0$ ({gpt2['full']['total']:,}). The "
         f"paper's Table II gives {theirs['full'][1]:,} instead, {full_added:,} more than its own $r = 0$ row and "
         f"{theirs['full'][1] / n_gpt2:.1f} times the {n_gpt2:,} parameters of GPT-2 itself; hence our "
-        f"{pages.minus(f'{full_offset:+,}')} in that row. The paper does not say what its full-fine-tuning row counts. Our trainable "
+        f"{pages.minus(f'{full_offset:+,}')} in that row. {full_rank_words(gpt2, full_added)} Our trainable "
         f"share at full fine-tuning is {100 * gpt2['full']['trainable_fraction']:.1f} %, not 100 %: GPT-2's "
         f"token-embedding table ({gpt2['full']['token_embeddings']:,} parameters) is counted in the total, as the "
         "paper counts it, but never trains, because the DT feeds the backbone its own tokens (`inputs_embeds`).")
+
+
+def full_rank_words(gpt2: dict, full_added: int) -> str:
+    """The paper's own reading of its full-fine-tuning row, r = d_LLM (Section V-D), checked against the
+    increment per rank that the LoRA rows share (``gpt2``: :func:`gpt2_counts`): LoRA at that rank would
+    add that increment × d_LLM, not the row's ``full_added``, so neither reading explains it (review 7)."""
+    from transformers import GPT2Config
+    d_llm, ranks = GPT2Config().n_embd, [r for r in gpt2 if r != "full" and r > 0]
+    per = {(gpt2[r]["total"] - gpt2[0]["total"]) / r for r in ranks}
+    if len(per) != 1:
+        return "The paper labels the row $r = d_{\\rm LLM}$, but our LoRA increments are not one count per rank."
+    step = int(per.pop())
+    return (f"The paper labels the row $r = d_{{\\rm LLM}}$ = {d_llm} (its Table II, and “$r=d_{{\\rm LLM}}$ represents "
+            f"full-parameter fine-tuning”); LoRA at that rank would add {step:,} × {d_llm} = {step * d_llm:,} parameters "
+            f"by the increment per rank of the rows above, not the row's {full_added:,}, so neither reading (full "
+            "fine-tuning, which adds none, or LoRA at that rank) explains its count.")
 
 
 def ranks_table(s: LoraStudy) -> Shown:
@@ -366,17 +382,17 @@ def depth_text(c: ContextStudy) -> Text:
 def context_figure(c: ContextStudy) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import plot_sweep
+    from .plotting import NUDGE, NUDGED, plot_sweep
     series = c.series
     reds = plt.get_cmap("Reds")
     styles = {s: {"color": reds(0.45 + 0.55 * i / max(1, len(series) - 1)), "marker": "*o^sD"[i % 5]}
               for i, s in enumerate(series)}
     fig, ax = plt.subplots(figsize=(6, 3.8))
-    plot_sweep(ax, series, "context length $K$", styles=styles)
+    plot_sweep(ax, series, "context length $K$", styles=styles, dodge=NUDGE)
     return Figure(fig, "p08-context",
                   "Comparison of different LLMs (the paper's Fig. 8): LLM-CRDT's energy efficiency against the context "
                   "length $K$, one line per backbone (the darker, the deeper). "
-                  f"{pages.intervals(c.profile, study='context', what='error bars')}")
+                  f"{pages.intervals(c.profile, study='context', what='error bars')} {NUDGED}")
 
 
 def context_table(c: ContextStudy) -> Table:

@@ -12,7 +12,9 @@ from ..pipeline import experiments as ex
 
 __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares", "heading_figure", "heading_table",
            "methods_figure", "methods_table", "random_words", "online_parts", "params_words", "collecting_checkpoints",
-           "collecting_how", "collecting_clause", "collecting_text", "seed_datasets", "BEHAVIOUR_ORDER", "SECTOR"]
+           "collecting_how", "collecting_clause", "collecting_text", "seed_datasets", "BEHAVIOUR_ORDER", "SECTOR",
+           "learning_figure", "untrained_scores", "untrained_label", "untrained_rows", "untrained_words",
+           "UNTRAINED_COLLECTOR", "untrained_collector_words", "untrained_seeds"]
 
 
 def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
@@ -99,7 +101,26 @@ def heading_figure(cfg, datasets: dict[str, Any]) -> Figure:
 def heading_table(shares: dict[str, dict[str, float]]) -> Table:
     return Table(shares, index="dataset", name="p02-heading",
                  caption="How concentrated the headings are: the largest share of actions in one 45° sector, against "
-                         "a uniform heading.")
+                         "a uniform heading. A 45° sector is two adjacent sectors of {numref}`fig-p02-heading` merged "
+                         "(east to 45°, 45° to 90°, …), so its share is the sum of their two bars.")
+
+
+def learning_figure(prof, online: dict[str, list[dict]], ref: dict[str, Any]) -> Figure:
+    """The paper's Fig. 6 (a): the agents' learning curves, beside the random policy and the planner on
+    the same evaluation episodes, so that where an agent starts and ends between them can be seen."""
+    import matplotlib.pyplot as plt
+
+    from .pages import intervals
+    from .plotting import REFERENCE_STYLE, plot_learning_curves
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    for name, key in (("planner (full knowledge)", "planner"), ("random policy", "random")):
+        ax.axhline(ref[key]["mean"], **{**REFERENCE_STYLE[key], "label": name})
+    plot_learning_curves(ax, {a: online[a] for a in BEHAVIOUR_ORDER if a in online}, unit="environment steps")
+    return Figure(fig, "p02-behaviour",
+                  "Learning performance of the behaviour policies (the paper's Fig. 6 (a)): energy efficiency on the "
+                  "evaluation episodes over environment steps; the first point (step 0) is each agent before any "
+                  "update. Dashed: the full-knowledge planner; dash-dotted: the random policy (both on the same "
+                  f"episodes, their means over them). {intervals(prof, what='band', kind='range')}")
 
 
 def methods_figure(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Figure:
@@ -153,22 +174,84 @@ def params_words(prof, summary: dict[str, Any]) -> str:
             "copies out.")
 
 
-def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any]) -> Table:
+def methods_table(prof, summary: dict[str, Any], ref: dict[str, Any], untrained: dict[str, dict] | None = None) -> Table:
+    """Every method of page 02 beside the references: the agents before any update (``untrained``,
+    :func:`untrained_scores`), the random policy, the planner and the ceiling."""
     bound, episodes = ref["upper_bound"]["mean"], prof.evaluation.episodes
     rows = {ex.LABELS[m]: {"energy efficiency (MB/J)": s["mean"], "± 95 % half-width (MB/J)": s["ci95"], "seeds": s["n"],
                            "share of the ceiling (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"],
                            "parameters": s["n_trainable"]}
             for m, s in summary.items()}
+    rows |= untrained_rows(untrained or {}, bound)
     for name in ("random", "planner"):
         rows[name] = {"energy efficiency (MB/J)": ref[name]["mean"], "± 95 % half-width (MB/J)": ref[name]["ci95"],
                       "seeds": f"{episodes} episodes", "share of the ceiling (%)": 100 * ref[name]["mean"] / bound}
     rows["efficiency ceiling"] = {"energy efficiency (MB/J)": bound, "± 95 % half-width (MB/J)": ref["upper_bound"]["ci95"],
                                   "seeds": f"{episodes} episodes", "share of the ceiling (%)": 100.0}
+    before = (" The untrained rows are each agent before any update (step 0 of {numref}`fig-p02-behaviour`), over "
+              "training seeds: the floor a learned method must pass to show that it has learned where to fly."
+              if untrained else "")
     return Table(rows, index="method",
-                 fmt={"share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}", "parameters": "{:,}"},
+                 fmt={"share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.1f}", "parameters": "{:,}"},
                  caption="Every method of this page on the same evaluation episodes; the intervals of the learned "
-                         "methods are over training seeds, those of the two reference policies over evaluation "
-                         f"episodes. {params_words(prof, summary)}", name="p02-methods")
+                         "methods are over training seeds, those of the random policy and the planner over evaluation "
+                         f"episodes.{before} {params_words(prof, summary)}", name="p02-methods")
+
+
+# -- the agents before any update: the floor of "has learned where to fly" (review 7, item 1) -------------
+def untrained_scores(curves: dict[str, list[dict]]) -> dict[str, dict]:
+    """Each behaviour agent before any update: step 0 of its learning curve on the evaluation episodes
+    (``curves``: {method: [each seed's curve]}, as page 02's results hold them), its mean and interval
+    over training seeds; only agents whose every curve starts at step 0 (the offline methods' start later)."""
+    from ..sim.evaluation import mean_ci
+    return {a: mean_ci([c["returns"][0] for c in curves[a]]) for a in ex.ONLINE
+            if curves.get(a) and all((c.get("steps") or [None])[0] == 0 for c in curves[a])}
+
+
+def untrained_label(algo: str) -> str:
+    """A table row's name for ``algo`` before any update: "SAC untrained (step 0)"."""
+    return f"{ex.LABELS[algo]} untrained (step 0)"
+
+
+def untrained_rows(untrained: dict[str, dict], bound: float, key: str = "energy efficiency (MB/J)") -> dict[str, dict]:
+    """The rows of :func:`untrained_scores` in a methods table whose efficiency column is ``key``."""
+    return {untrained_label(a): {key: u["mean"], "± 95 % half-width (MB/J)": u["ci95"], "seeds": u["n"],
+                                 "share of the ceiling (%)": 100 * u["mean"] / bound} for a, u in untrained.items()}
+
+
+def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random: dict) -> str:
+    """Page 02's closing words on the floor of "has learned where to fly": the agents before any update
+    (:func:`untrained_scores`) against the random policy, which methods pass the higher of them by the
+    means, and on how many seeds each agent's last checkpoint ends below its own untrained start."""
+    from .pages import fmt_ci
+    from .rules import and_list, seed_sides
+    from .verdicts import EQUAL_MARGIN
+    if not untrained:
+        return ""
+    per = lambda u: ", ".join(f"{v:.3f}" for v in u.get("values") or [])  # noqa: E731
+    rnd, top = random["mean"], max(untrained, key=lambda a: untrained[a]["mean"])
+    side = lambda x: "above" if x > rnd else "below"  # noqa: E731
+    at = "; ".join(f"{ex.LABELS[a]} {fmt_ci(u)} (per seed {per(u)}), {side(u['mean'])} the random policy's {rnd:.3f}"
+                   for a, u in untrained.items())
+    passed = [ex.LABELS[m] for m, x in methods.items() if x["mean"] > untrained[top]["mean"]]
+    words = [f"Before any update (step 0 of {{numref}}`fig-p02-behaviour`, the same evaluation episodes, by the means "
+             f"over training seeds): {at}."]
+    if untrained[top]["mean"] > rnd:
+        words.append("Beating the random policy therefore does not show that a method has learned where to fly: an "
+                     f"untrained agent already does. By the means, above the untrained {ex.LABELS[top]}'s "
+                     f"{untrained[top]['mean']:.3f}: {', '.join(passed) or 'none'}.")
+    ends = []
+    for a, u in untrained.items():   # a seed counts below its start only beyond the margin (rules.seed_sides)
+        sides = seed_sides(methods.get(a) or {}, u)
+        below = [f"{x:.3f} → {y:.3f}" for x, y, side in zip(u["values"], methods[a]["values"], sides) if side == -1] \
+            if sides else []
+        if below:
+            on = "every seed" if len(below) == len(sides) else f"{len(below)} of the {len(sides)} seeds"
+            ends.append(f"{ex.LABELS[a]} on {on} ({', '.join(below)})")
+    if ends:
+        words.append("Training lowers an agent below its own untrained start (step 0 → last checkpoint, beyond the "
+                     f"±{100 * EQUAL_MARGIN:g} % margin): {and_list(ends)}.")
+    return " ".join(words)
 
 
 def random_words(methods: dict[str, dict], random: dict) -> str:
@@ -231,7 +314,8 @@ def collecting_how(collecting: dict[str, Any], algo: str) -> str:
     c = collecting[algo]["per_seed"]
     steps, total = ", ".join(str(x["steps"]) for x in c), ", ".join(sorted({str(x["of_steps"]) for x in c}))
     # step 0 is the policy before any training: a reader would not guess that it collected data
-    untrained = "; step 0 is the untrained policy" if any(x["steps"] == 0 for x in c) else ""
+    untrained = (f"; step 0 is the untrained policy, so {UNTRAINED_COLLECTOR[algo]} flew its data"
+                 if any(x["steps"] == 0 for x in c) else "")
     return (f"best on {c[0]['validation_episodes']} validation episodes of its seed: steps {steps} of {total}{untrained}"
             if all(x["keep_best"] for x in c) else "the last ones: keep_best is off")
 
@@ -259,7 +343,34 @@ def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict]) ->
             "Each agent collects its datasets with its last checkpoint (`keep_best` is off), the one this page scores.")
     per = "; ".join(f"{ex.LABELS[a]}: {collecting_clause(collecting, a)}, the last checkpoints {fmt_ci(last[a])}"
                     for a in BEHAVIOUR_ORDER if a in collecting and a in last)
-    return Text(f"{lead} On the evaluation episodes (MB/J), {per}.")
+    unt = untrained_collector_words(collecting)
+    return Text(f"{lead} On the evaluation episodes (MB/J), {per}." + (f" {unt}." if unt else ""))
+
+
+UNTRAINED_COLLECTOR = {"td3": "the untrained actor (+ exploration noise)", "sac": "the untrained actor (its actions sampled)"}
+"""What flies a dataset that step 0 collected, per agent (TD3 adds Gaussian noise, SAC samples its policy)."""
+
+
+def untrained_seeds(collecting: dict | None) -> list[int]:
+    """The training seeds whose datasets an agent's step-0 checkpoint collected: its actor before any
+    update (``collecting``: one agent's record, as :func:`collecting_checkpoints` gives it)."""
+    return [x["seed"] for x in (collecting or {}).get("per_seed", []) if x["steps"] == 0]
+
+
+def untrained_collector_words(collecting: dict[str, Any] | None, algo: str = "td3") -> str:
+    """Where step 0 collected some seed's ``algo`` datasets, which seeds and what that means beside the
+    paper, whose TD3 data come from a trained agent (Section V-B: "we employ a trained TD3 agent"):
+    "On every seed (2 of 2) no update had shaped the TD3 actor that flew the TD3 datasets ..."; ""
+    where every seed's collector was trained (or nothing is known)."""
+    from .rules import and_list
+    seeds = list(map(str, untrained_seeds((collecting or {}).get(algo))))
+    if not seeds:
+        return ""
+    n = len(collecting[algo]["per_seed"])
+    on = "every seed" if len(seeds) == n else f"seed{'s' * (len(seeds) > 1)} {and_list(seeds)}"
+    name = ex.LABELS[algo]
+    return (f"On {on} ({len(seeds)} of {n}) no update had shaped the {name} actor that flew the {name} datasets (its "
+            f"step 0 scored best on validation), where the paper's {name} data come from a trained {name} agent")
 
 
 BEHAVIOUR_ORDER = ("sac", "td3")

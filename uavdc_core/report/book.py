@@ -136,7 +136,7 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
     from ..sim.config import SystemConfig
     from .pages import doc_link
 
-    from .audit import MEAN_OF_EPISODES, ONE_SIDED, SINGLE_EPISODE
+    from .audit import MEAN_OF_EPISODES, ONE_SIDED, SINGLE_EPISODE, hover_reading_words
 
     audited = ceiling_rows(rows)
     above = [(what, row) for what, row in audited if row.get("above_ceiling") == SINGLE_EPISODE]
@@ -156,7 +156,8 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
                 "of its data would rarely allow it, and a mean over episodes whose data are drawn anew would not "
                 f"(the paper says neither how many episodes it averaged nor whether it redrew them).{also} The "
                 "ceiling counts data in the paper's own "
-                "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits; this book "
+                "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits ("
+                f"{hover_reading_words()}); this book "
                 f"reads 1 MB as {bits:,.0f} bits (the reading that fits the paper's reported efficiencies), which sets "
                 "how fast data can be uploaded, not the ceiling. The derivation is on "
                 f"{doc_link('01_system_model', 'the system model page')}, the audit on "

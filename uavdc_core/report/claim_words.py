@@ -11,10 +11,11 @@ from typing import Any
 from . import grids, pages, rules
 from . import paper as _paper
 from .pages import fmt_ci
-from .verdicts import WORD
+from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, equal, paired_equal, paired_outcome
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
-           "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words"]
+           "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
+           "comparison_words", "critic_share_words", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
 
@@ -102,9 +103,10 @@ def table_ii_words(e: dict, other_system: bool) -> str:
         paper_gain = round(100 * (_T2[grids.rank(k)].efficiency / _T2[0].efficiency - 1), 1)
         name = "full fine-tuning" if k == "full" else f"r = {k}"
         bits.append(f"{name}: {rules.signed(g['mean'])}, " + opposite_words(e[k], e["0"], paper_gain)
-                    + rules.magnitude_words(paper_gain, g, other_system=other_system))
-    return ("; paired gain over r = 0, against the paper's gain over r = 0 (its Table II, GPT-2): " + "; ".join(bits)
-            if bits else "")
+                    + rules.magnitude_words(paper_gain, g))
+    system = "; ours measured at this build's system, not the paper's Table I" if other_system else ""  # said once
+    return (f"; paired gain over r = 0, against the paper's gain over r = 0 (its Table II, GPT-2{system}): "
+            + "; ".join(bits) if bits else "")
 
 
 def smollm2_grid(r08) -> tuple[dict, list[int], list[int], int]:
@@ -122,9 +124,7 @@ def own_dataset_words(a: dict, data: dict) -> str:
     own = rules.own_gains(a, data)
     if len(own) < 2:
         return ""
-    side = "below" if rules.seeds_below(a, data) else "above" if rules.seeds_below(data, a) else ""
-    return (f"each seed's own gain over its dataset: {', '.join(map(rules.signed, own))}"
-            + (f": {side} on every seed ({len(own)} of {len(own)})" if side else ": the seeds disagree"))
+    return f"each seed's own gain over its dataset: {', '.join(map(rules.signed, own))}: {rules.sides_words(a, data)}"
 
 
 def paired_words(a: dict, b: dict, name: str) -> tuple[str, dict[str, Any] | None]:
@@ -136,3 +136,80 @@ def paired_words(a: dict, b: dict, name: str) -> tuple[str, dict[str, Any] | Non
         return f"{name}: {a['mean']:.3f} against {b['mean']:.3f} (no per-seed values)", None
     per = ", ".join(pages.minus(f"{v:+.3f}") for v in d["values"])
     return f"{name} paired {fmt_ci(d, sign=True)} MB/J, per seed {per}", d
+
+
+def comparison_words(a: dict, b: dict, name: str) -> str:
+    """``name`` (a − b) paired by seed (:func:`paired_words`), its outcome as the claims page reads it
+    (:func:`~.rules.outcome`) and each seed's own gain, counted by the one per-seed rule
+    (:func:`~.rules.seeds_words`): "DT − … paired −0.231 ± 0.188 MB/J, per seed −0.216, −0.245: below;
+    per seed, each seed's own gain over the same seed's model: −67.1 %, −75.7 %: below on every seed
+    (2 of 2)"."""
+    words, d = paired_words(a, b, name)
+    return f"{words}: {WORD[rules.outcome(a, b)]}" + (rules.seeds_words(d, a, b) if d else "")
+
+
+def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
+    """Whose LLM-CRDT's gain over DT is on a sweep page (``methods``): LLM-CRDT − LLM-DT at each point,
+    read as the critic row reads it (paired, against ±5 % of LLM-DT's mean), and LLM-DT against DT
+    seed by seed (:func:`~.rules.pairs_words`); "" where the page lacks LLM-DT or per-seed values."""
+    crdt, lldt, dt = (methods.get(m) or {} for m in ("llm_crdt", "llm_dt", "dt"))
+    outs = {v: paired_outcome(d, lldt[v]["mean"]) for v in sorted(crdt, key=float)
+            if v in lldt and (d := rules.paired_difference(crdt[v], lldt[v])) is not None}
+    if not outs:
+        return ""
+    backbone = rules.pairs_words(lldt, dt, "LLM-DT", "DT")
+    if all(o == WITHIN for o in outs.values()):
+        return (f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at "
+                f"every point ({len(outs)} of {len(outs)}), so the gain over DT is LLM-DT's, its pre-trained "
+                "backbone's, not the critic's" + (f"; {backbone}" if backbone else ""))
+    return ("LLM-CRDT − LLM-DT, paired by seed: " + ", ".join(f"{WORD[o]} at {rules.point_words(sweep, v)}"
+                                                             for v, o in outs.items()) + (f"; {backbone}" if backbone else ""))
+
+
+def collector_words(collecting: dict | None) -> str:
+    """What collected the TD3 datasets, for the quality row: "the TD3 data come from an untrained
+    actor on seeds 0 and 1 (…), the paper's from a trained TD3 agent", or their checkpoints' steps."""
+    from .behaviour_page import untrained_seeds   # late: page 02's module loads the pipeline
+    if not collecting:
+        return ""
+    if seeds := untrained_seeds(collecting):
+        steps = collecting["per_seed"][0]["of_steps"]
+        return (f"the TD3 data come from an untrained actor on seed{'s' * (len(seeds) > 1)} "
+                f"{rules.and_list(list(map(str, seeds)))} (its collecting checkpoint is step 0 of {steps}, flown with "
+                "the collection's action noise), the paper's from a trained TD3 agent")
+    per = collecting["per_seed"]
+    return (f"the TD3 datasets' collecting checkpoints: steps {', '.join(str(x['steps']) for x in per)} of "
+            f"{per[0]['of_steps']}")
+
+
+def premise_failures(returns: dict | None, collecting: dict | None) -> list[str]:
+    """Where the quality claim's premise fails at this build, as clauses: the TD3 datasets not the weaker on
+    the seeds' average (``returns``: page 05's dataset returns), and any seed's TD3 data from an untrained
+    actor (``collecting``: page 02's TD3 record), where the paper's come from a trained agent."""
+    import numpy as np
+
+    from .behaviour_page import untrained_seeds
+    out = []
+    if returns and np.mean(list(returns["td3"].values())) >= np.mean(list(returns["sac"].values())):
+        out.append("its TD3 datasets are not the weaker on the seeds' average")
+    if seeds := untrained_seeds(collecting):
+        out.append(f"they come from an untrained actor on seed{'s' * (len(seeds) > 1)} "
+                   f"{rules.and_list(list(map(str, seeds)))}, not from a trained TD3 agent")
+    return out
+
+
+def dataset_equal(dt: dict, data: dict, paired: dict | None) -> tuple[str, str]:
+    """Theorem 1's verdict and note where page 02 recorded no collecting checkpoint: DT against its own
+    dataset's return, on the paired difference (``paired``, page 03's) where there is one (review 4,
+    item 17), else on the two intervals (an equivalence test: overlap never shows equality)."""
+    if paired:
+        return paired_equal(paired, data["mean"], "the behaviour data's return")
+    v = equal(dt, data)
+    bound = abs(dt["mean"] - data["mean"]) + (dt.get("ci95") or float("nan")) + (data.get("ci95") or float("nan"))
+    m = f"{100 * EQUAL_MARGIN:.0f} %"
+    return v, {NOT_HELD: "the intervals are disjoint: DT is " + ("above" if dt["mean"] > data["mean"] else "below")
+                         + " its behaviour data",
+               HELD: f"the difference is within {m} of the behaviour data's return, interval included",
+               INCONCLUSIVE: f"the intervals overlap, but the difference could be as large as {bound:.3f} MB/J "
+                             f"({100 * bound / data['mean']:.0f} % of the behaviour data's return; equal would need "
+                             f"{m}): overlap does not show equality"}[v]

@@ -26,6 +26,7 @@ from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .backbone_pages import layer_words
 from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels, own_dataset_words,
+                          collector_words, comparison_words, critic_share_words, dataset_equal, premise_failures,
                           paired_words, shortfall_words, smollm2_grid as _smollm2_grid, sweep_words as _sweep_words,
                           system_of as _system_of, table_ii_words as _table_ii_words, tally as _tally)
 from .plotting import SCHEDULER_NAMES
@@ -95,10 +96,10 @@ def beats_all(r: Results) -> Judgement:
         outcomes["llm_dt"] = paired_outcome(critic_effect, m["llm_dt"]["mean"])
     best = max(others, key=lambda k: others[k]["mean"])
     g = rules.seed_gain(m["llm_crdt"], others[best])  # what decides: the per-seed gain
-    ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the best other ({_label(best)}) {_fmt(others[best])}"
+    ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the strongest other method ({_label(best)}) {_fmt(others[best])}"
             + (f", the paired gain {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else "")
             + " (at the main comparison's point, paper Fig. 4's setting; across the system the sweeps' rows judge it, "
-              "the data-amount and azimuth rows against the strongest benchmark, the others against DT, as the paper "
+              "the data-amount and azimuth rows against the strongest other method, the others against DT, as the paper "
               "words them)")
     short = shortfall_words({s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in _SWEEP_NAME})
     if short:  # the points where every seed goes against the claim, which a verdict at one point leaves unsaid
@@ -106,7 +107,7 @@ def beats_all(r: Results) -> Judgement:
     if critic_effect is not None:
         ours += f"; LLM-CRDT − LLM-DT paired by seed {_fmt(critic_effect)}"
     budget = r03.budget_check
-    gap, gaps = budget_gap(r03, m, "the offline comparison", study=None)
+    gap, gaps = budget_gap(r03, m, "the main comparison", study=None)
     if gap:
         # Not judged; what the methods at their plateau show is still worth a line.
         at = {k: o for k, o in outcomes.items() if budget[k].get("at_plateau")} if budget else {}
@@ -135,7 +136,7 @@ def critic_helps(r: Results) -> Judgement:
     critic = (r03.budget_check or {}).get("llm_crdt", {}).get("critic")
     if critic is not None:
         ours += f"; critics {critic['status']}"
-    gap, gaps = budget_gap(r03, ["llm_crdt", "llm_dt"], "the offline comparison", study=None)
+    gap, gaps = budget_gap(r03, ["llm_crdt", "llm_dt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
     o = paired_outcome(d, r03.methods["llm_dt"]["mean"])
@@ -153,16 +154,18 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, over: str = "dt") ->
     res = r[SystemSettingsResults, f"04_system_settings_{sweep}"]
     ref, gains = rules.sweep_gains(res.methods, res.gain_over_dt_pct, over)
     if not gains:
-        return Judgement.untested("–", f"no sweep value has both LLM-CRDT and {'DT' if over == 'dt' else 'a benchmark'}",
+        return Judgement.untested("–", f"no sweep value has both LLM-CRDT and {'DT' if over == 'dt' else 'another method'}",
                                   frozenset({Gap.GRID}))
     best = rules.largest(gains)
-    against = "DT" if over == "dt" else "the strongest benchmark at each point (" + ", ".join(
+    against = "DT" if over == "dt" else "the strongest other method at each point (" + ", ".join(
         f"{_label(ref[v]['method'])} at {rules.point_words(sweep, v)}" for v in sorted(gains, key=float)) + ")"
     ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {_sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
             + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
-    short = shortfall_words({sweep: res}, "the strongest benchmark") if over == "benchmarks" else ""
-    ours += f"; {short}" if short else ""
+    # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)
+    pairs = rules.pairs_words(res.methods["llm_crdt"], ref, "LLM-CRDT", "DT" if over == "dt" else "the strongest other method")
+    short = shortfall_words({sweep: res}) if over == "benchmarks" else critic_share_words(res.methods, sweep)
+    ours += "".join(f"; {w}" for w in (pairs, short) if w)
     checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]
     gap, gaps = budget_gap(res, checked, f"the {_SWEEP_NAME[sweep]}", "sweeps")
     if gap:
@@ -212,42 +215,41 @@ def gain_over_dt_height(r: Results) -> Judgement:
 
 @claim("DT performs like its behaviour policy (Theorem 1)", "DT ≈ SAC", "03_offline_comparison")
 def theorem1(r: Results) -> Judgement:
+    """Judged on DT against the checkpoint that collected its seed's data, paired by seed on the
+    evaluation episodes: the policy Theorem 1 bounds DT by, and the paper's comparison ("SAC, which
+    is used to collect the training dataset"). Where page 02 recorded no collecting checkpoints, on DT
+    against its own dataset's return (paired where page 03 paired it), and the row says so."""
     r03 = r[OfflineComparisonResults]
     m, b = r03.methods, r03.behaviour_dataset
-    # Theorem 1 bounds DT by the data's own return: the dataset's episodes (their collection seeds, the
-    # agent's noisy actions), not the agent flown deterministically on the evaluation episodes
+    # the dataset's own episodes: their collection seeds, the agent's noisy actions
     ours = (f"DT {_fmt(m['dt'])} on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} (other "
             f"episodes, flown with the agent's noisy actions); the SAC agent's last checkpoint on the evaluation "
             f"episodes, deterministic: {_fmt(m['sac'])}")
     r02 = r.get(BehaviourPoliciesResults)
-    if r02 is not None and r02.collecting:  # the policy that collected the data is another checkpoint (review 6, item 1)
+    collecting = (r02.collecting or {}) if r02 is not None else {}
+    sac = collecting.get("sac")
+    if sac:  # the policy that collected the data is another checkpoint (review 6, item 1)
         from .behaviour_page import collecting_clause
-        ours += f"; {collecting_clause(r02.collecting, 'sac')}"
+        ours += f"; {collecting_clause(collecting, 'sac')}"
     paired = (r03.above_own_dataset or {}).get("dt")
     paired = paired if paired and paired.get("n", 0) > 1 else None
     if paired:
         ours += "; paired by seed (each seed's DT against its own dataset): " + _fmt(paired) + ", " \
                 + own_dataset_words(m["dt"], b)
-    agent = rules.paired_difference(m["dt"], m["sac"])
-    if agent:  # the paper's comparison: DT against SAC itself
-        n = agent["n"]
-        ours += ("; " + paired_words(m["dt"], m["sac"], "DT − the SAC agent")[0] + rules.seeds_words(agent, m["dt"], m["sac"])
-                 + (f": below on every seed ({n} of {n})" if rules.seeds_below(m["dt"], m["sac"]) else ""))
-    gap, gaps = budget_gap(r03, ["dt"], "the offline comparison", study=None)
+    collected = rules.paired_difference(m["dt"], sac) if sac else None
+    if collected:  # the paper's comparison (review 7, item 3)
+        ours += "; " + comparison_words(m["dt"], sac, "DT − the collecting checkpoint (the paper's comparison)")
+    if rules.paired_difference(m["dt"], m["sac"]):
+        ours += "; " + comparison_words(m["dt"], m["sac"], "DT − the SAC row of paper Fig. 4 (its last checkpoint)")
+    gap, gaps = budget_gap(r03, ["dt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
-    if paired:  # the paired interval decides (review 4, item 17)
-        return Judgement(ours, *paired_equal(paired, b["mean"], "the behaviour data's return"), NO_GAPS)
-    v = equal(m["dt"], b)
-    bound = abs(m["dt"]["mean"] - b["mean"]) + (m["dt"].get("ci95") or float("nan")) + (b.get("ci95") or float("nan"))
-    note = {NOT_HELD: "the intervals are disjoint: DT is " + ("above" if m["dt"]["mean"] > b["mean"] else "below")
-                      + " its behaviour data",
-            HELD: f"the difference is within {100 * EQUAL_MARGIN:.0f} % of the behaviour data's return, "
-                  "interval included",
-            INCONCLUSIVE: f"the intervals overlap, but the difference could be as large as {bound:.3f} MB/J "
-                          f"({100 * bound / b['mean']:.0f} % of the behaviour data's return; equal would need "
-                          f"{100 * EQUAL_MARGIN:.0f} %): overlap does not show equality"}[v]
-    return Judgement(ours, v, note, NO_GAPS)
+    if collected:
+        v, note = paired_equal(collected, sac["mean"], "the collecting checkpoint's mean")
+        return Judgement(ours, v, f"judged on DT against the checkpoint that collected its data: {note}", NO_GAPS)
+    v, note = dataset_equal(m["dt"], b, paired)
+    return Judgement(ours, v, f"page 02 recorded no collecting checkpoint, so judged on DT against its own dataset: {note}",
+                     NO_GAPS)
 
 
 @claim("LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC", "yes (paper Fig. 6 (b))",
@@ -261,16 +263,19 @@ def td3_dataset(r: Results) -> Judgement:
     words, diffs = zip(*(paired_words(crdt, q["sac"][m], f"LLM-CRDT(TD3) − {_label(m)}(SAC)")
                          for m in ("llm_crdt", "llm_dt", "dt")))
     premise = premise_words(r05.dataset_returns).rstrip(".") if r05.dataset_returns else ""
-    ours = "; ".join(words) + (f"; {premise[0].lower()}{premise[1:]}" if premise else "")
+    r02 = r.get(BehaviourPoliciesResults)
+    td3 = ((r02.collecting or {}) if r02 is not None else {}).get("td3")  # which checkpoint flew the TD3 data
+    ours = "; ".join([*words, *(w for w in (premise[:1].lower() + premise[1:], collector_words(td3)) if w)])
+    # the claim is about learning from a trained agent's weaker data: on other data a "held" would test
+    # another claim, whatever the budget (review 7, item 6)
+    failed = premise_failures(r05.dataset_returns, td3)
+    fails = (f"the paper's premise fails at this profile: {rules.and_list(failed)}, so these models do not test "
+             "the claim") if failed else ""
     gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset",
                            points=[quality_words(d) for d in ("sac", "td3")])
-    if gap:
-        return Judgement.untested(ours, gap, gaps)
-    ret = r05.dataset_returns or {}
-    if ret and np.mean(list(ret["td3"].values())) >= np.mean(list(ret["sac"].values())):
-        # the claim is about learning from the weaker data: on stronger TD3 data a "held" would test another claim
-        return Judgement.untested(ours, "the paper's premise fails at this profile: its TD3 datasets are not the "
-                                        "weaker on the seeds' average, so these models do not test the claim", NO_GAPS)
+    if gap or fails:
+        return Judgement.untested(ours, "; ".join(filter(None, [gap, fails])),
+                                  gaps | ({Gap.PREMISE} if fails else set()))
     if diffs[0] is None:  # one seed: the equivalence test on the two intervals (overlap never shows equality)
         v, note = equal(crdt, q["sac"]["llm_crdt"]), "no per-seed values: the two intervals decide"
     else:
@@ -344,7 +349,7 @@ def scheduler(r: Results) -> Judgement:
             + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {SCHEDULER_NAMES[s]}" for s, g in paired.items())
             + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
                                            f"over {SCHEDULER_NAMES[best]}, where ours is largest"))  # system: said first
-    gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the offline comparison", study=None)
+    gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
     # each baseline's paired difference against its own mean (Table I's results), as the margin reads it
@@ -435,14 +440,20 @@ def backbone_depth(r: Results) -> Judgement:
     no_grid = grids.depth({"backbone_layers": layers})
     if no_grid:
         return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
-    ours = (f"{layer_words(layers[0])} → {layer_words(layers[-1])} at K = {k_ref}: {eff[(layers[0], k_ref)]['mean']:.3f}→"
-            f"{eff[(layers[-1], k_ref)]['mean']:.3f}; " + paired_words(
-                eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)], f"{layer_words(layers[-1])} − {layer_words(layers[0])}")[0])
+    # Fig. 8 claims the order at every K ("consistently"): each K is one comparison (review 7, item 8)
+    deep, shallow = layers[-1], layers[0]
+    at = [k for k in ks if (deep, k) in eff and (shallow, k) in eff]
+    ours = f"{layer_words(shallow)} → {layer_words(deep)}, at each K: " + "; ".join(
+        f"K = {k}: {eff[(shallow, k)]['mean']:.3f}→{eff[(deep, k)]['mean']:.3f}, " + comparison_words(
+            eff[(deep, k)], eff[(shallow, k)], f"{layer_words(deep)} − {layer_words(shallow)}") for k in at)
+    rule = ("across the Ks: held only if the deepest backbone lies above the shallowest at every K, did not hold if below at any K, "
+            f"no effect if within ±{_MARGIN_PCT:g} % at some K and below at none, else inconclusive")
     gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
     if gap:
-        return Judgement.untested(ours, gap, gaps)
-    bigger = rules.outcome(eff[(layers[-1], k_ref)], eff[(layers[0], k_ref)])
-    return Judgement(ours, verdict([bigger]), f"the deepest backbone against the shallowest at K = {k_ref}: {WORD[bigger]}")
+        return Judgement.untested(ours, f"{gap}; {rule}", gaps)
+    bigger = [rules.outcome(eff[(deep, k)], eff[(shallow, k)]) for k in at]
+    return Judgement(ours, verdict(bigger), "the deepest backbone against the shallowest, per K: "
+                     + ", ".join(f"K = {k} {WORD[o]}" for k, o in zip(at, bigger)) + f"; {rule}")
 
 
 @claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
@@ -495,7 +506,7 @@ def claims_table(profile: str, cost: Callable[[str], tuple[int, float] | None] =
     rows = [judge(c, results, cost) for c in CLAIMS]
     rows += ceiling_rows(results.get(SystemModelResults), results.get(OfflineComparisonResults),
                          results.get(LoraRankResults))
-    rows += context_rows(results.get(OfflineComparisonResults))
+    rows += context_rows(results.get(OfflineComparisonResults), results.get(BehaviourPoliciesResults))
     # A row that could not be measured says which build would measure it, and its cost.
     return [r if r.verdict != NOT_TESTED or "profile" in r.note else
             r.with_note(not_run(r.note.removesuffix(" at this profile"), profile, cost)) for r in rows]

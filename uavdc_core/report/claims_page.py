@@ -36,8 +36,8 @@ def rows_table(rows: list[ClaimRow], part: str) -> Text:
     caption, name = {
         "claims": ("The paper's claims, each beside what this build measured, with its verdict.", "p09-claims"),
         "audit": ("Each efficiency the paper reports, as a share of the expected ceiling of its Table I system, and "
-                  "what the expected ceiling with its per-episode spread and this build's evaluation episodes rule "
-                  "out.", "p09-audit"),
+                  "what the expected ceiling with its per-episode spread, this build's evaluation episodes and the "
+                  "hover-aware ceiling (under both readings of a MB) rule out.", "p09-audit"),
         "context": ("Where this build's methods stand (not claims of the paper, so the paper's column is empty).",
                     "p09-context")}[part]
     headers = {"claims": CLAIM_HEADERS, "audit": AUDIT_HEADERS, "context": CONTEXT_HEADERS}[part]

@@ -4,8 +4,10 @@ build's paired gains, each row coloured by the claims page's verdict.
 A row is a claim of the paper that states a gain in % and that a page measures as a gain of the same
 kind (LLM-CRDT over DT in a system sweep, Algorithm 1 over a baseline scheduler): ours is the mean and
 95 % interval of the paired gains (each seed's model against the same seed's model, in % of the reference's mean), the paper's is
-its stated figure (:mod:`uavdc_core.report.paper`). Claims the paper states without a percentage, and
-claims without an interval at a profile, are left off and named in the caption.
+its stated figure (:mod:`uavdc_core.report.paper`). The LoRA claim states efficiencies, not a gain: its rows set a
+rank's paired gain over r = 0 against the gain the paper's Table II implies (the book's arithmetic,
+drawn with its own marker). Claims the paper states without a percentage, and claims without an
+interval at a profile, are left off and named in the caption.
 """
 from __future__ import annotations
 
@@ -23,7 +25,7 @@ from .rules import and_list, floor_words, largest, point_words, signed, sweep_ga
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
-           "forest_markdown", "write_forest", "gain_words", "gain_sentence"]
+           "forest_markdown", "write_forest", "gain_words", "gain_sentence", "claim_sentence", "table_ii_gain"]
 
 FOREST_FILE = "forest.svg"
 """The figure's file, beside the landing page in the build's ``generated/`` folder."""
@@ -48,6 +50,13 @@ _GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float, str]] = {
     "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.GAIN_OVER_DT_PCT["height"], "dt"),
     "scheduler": ("Algorithm 1 over a baseline scheduler", None, _paper.SCHEDULER_MAX_GAIN_PCT, "dt"),
 }
+# The claims whose rows set our paired gain of a setting over a reference setting against the gain the
+# paper's own table implies (review 7, item 9): by claim, each row's setting, its label and its
+# reference, as page 07's results key them. The paper states Table II's efficiencies, not these gains.
+_TABLE_GAIN_CLAIMS: dict[str, tuple[tuple[str, str, str], ...]] = {
+    "lora": (("16", "LoRA r = 16 over r = 0 (frozen backbone)", "0"),
+             ("full", "Full fine-tuning over r = 0 (frozen backbone)", "0")),
+}
 
 
 @dataclass(frozen=True)
@@ -67,6 +76,9 @@ class ForestRow:
     remaining-data-aware and channel-gain-aware +0.3 % each"); "" for a sweep's row."""
     figure_where: str = ""
     """``where`` as the figure's axes write it (D_max in Mbit, as Fig. 5.1's axis); "": ``where``."""
+    derived: bool = False
+    """Whether ``paper`` is a gain the book derives from the paper's table (LoRA, Table II), not one the
+    paper states: drawn as an open square, not a diamond."""
 
     @property
     def has_interval(self) -> bool:
@@ -126,6 +138,37 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None, str]:
     return f"over {SCHEDULER_NAMES.get(best, best)}", gains[best], f"over {rest}" if rest else ""
 
 
+def table_ii_gain(setting: str, reference: str = "0") -> float | None:
+    """The gain in % of LLM-CRDT at LoRA ``setting`` over ``reference`` ("16", "full", "0", as page 07's
+    results key them) that the paper's Table II (GPT-2) implies, rounded as the LoRA row prints it
+    (:func:`~.claim_words.table_ii_words`); None for a rank the table lacks."""
+    from .grids import rank
+
+    a, b = _paper.TABLE_II.get(rank(setting)), _paper.TABLE_II.get(rank(reference))
+    return None if a is None or b is None else round(100 * (a.efficiency / b.efficiency - 1), 1)
+
+
+def _table_gain_rows(profile: str, claim, verdict: str) -> list[ForestRow]:
+    """The rows of a claim of :data:`_TABLE_GAIN_CLAIMS`: each setting's paired gain over its reference
+    (page 07's per-seed efficiencies, :func:`~.rules.seed_gain`) against the paper's derived gain; a
+    setting this build's grid lacks has no row, and every row is kept without an interval where page 07
+    has not run."""
+    from .results import load_results
+    from .rules import seed_gain
+
+    e = (load_results(claim.page, profile) or {}).get("efficiency")
+    rows = []
+    for setting, label, ref in _TABLE_GAIN_CLAIMS[claim.fn.__name__]:
+        paper = table_ii_gain(setting, ref)
+        if paper is None or (e is not None and (setting not in e or ref not in e)):
+            continue
+        over = "full fine-tuning" if setting == "full" else f"r = {setting}"
+        rows.append(ForestRow(claim.text, label, claim.page, f"of {over} over r = {ref}",
+                              seed_gain(e[setting], e[ref]) if e else None, paper, verdict,
+                              figure_where="□: the gain the paper's Table II implies, GPT-2", derived=True))
+    return rows
+
+
 def forest_rows(profile: str) -> list[ForestRow]:
     """Every claim the figure can show, from the results of ``profile`` (the claims page's verdicts,
     the pages' per-seed values); rows without an interval are kept (:attr:`ForestRow.has_interval`)."""
@@ -135,6 +178,8 @@ def forest_rows(profile: str) -> list[ForestRow]:
     verdicts = {row["claim"]: row["verdict"] for row in (load_results("09_claims", profile) or {}).get("rows", [])}
     rows = []
     for c in CLAIMS:
+        if c.fn.__name__ in _TABLE_GAIN_CLAIMS:
+            rows += _table_gain_rows(profile, c, verdicts.get(c.text, NOT_TESTED))
         if c.fn.__name__ not in _GAIN_CLAIMS:
             continue
         label, sweeps, paper, over = _GAIN_CLAIMS[c.fn.__name__]
@@ -167,7 +212,7 @@ def plot_forest(ax, rows: list[ForestRow]) -> list[ForestRow]:
                 ax.plot(end, y, marker, color=colour, ms=7, zorder=3, clip_on=False)
         if hi > lim or low_cut:
             cut.insert(0, r)
-        ax.plot(r.paper, y, "D", mfc="white", mec="k", mew=1.5, ms=7, zorder=4)
+        ax.plot(r.paper, y, "s" if r.derived else "D", mfc="white", mec="k", mew=1.5, ms=7, zorder=4)
     ax.axvline(0, color="k", lw=1, zorder=1)
     ax.set_xlim(left, lim)
     ax.set_ylim(-0.6, len(rows) - 0.4)
@@ -178,6 +223,9 @@ def plot_forest(ax, rows: list[ForestRow]) -> list[ForestRow]:
     handles = [Line2D([], [], color=c, marker="o", lw=2, label=f"ours, {v.replace(' at this profile', '')}")
                for v, c in VERDICT_COLOUR.items() if any(r.verdict == v for r in rows)]
     handles.append(Line2D([], [], ls="", marker="D", mfc="white", mec="k", mew=1.5, label="the paper's claimed gain"))
+    if any(r.derived for r in rows):
+        handles.append(Line2D([], [], ls="", marker="s", mfc="white", mec="k", mew=1.5,
+                              label="the gain the paper's Table II implies"))
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.55 / (0.7 * len(rows))), ncol=3, frameon=False)
     return cut
 
@@ -191,26 +239,40 @@ def gain_sentence(f: ForestRow, after: str = "") -> str:
     """A row's gain as a closing section says it: "our paired gain over random is +2.4 % (95 % interval
     −7.9 to +12.7 %); over remaining-data-aware and channel-gain-aware +0.3 % each", or, for a sweep's
     row, "our paired gain at ω_max = 1.0 rad is …"; ``after`` follows the main gain (the paper's, say)."""
-    where = f.where if f.where.startswith("over ") else f"at {f.where}"
+    where = f.where if f.where.startswith(("over ", "of ")) else f"at {f.where}"
     return f"our paired gain {where} is {gain_words(f.ours)}{after}" + (f"; {f.others}" if f.others else "")
+
+
+def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
+    """Every row of one claim (the LoRA claim has two) as a closing section says it, joined by "; ",
+    each against the paper's figure, a derived one named as what the paper's Table II implies:
+    "our paired gain of r = 16 over r = 0 is −15.2 % (…), against the 96.3 % that the paper's Table II
+    implies; …". ``theirs`` follows each paper's figure (" (at its Table I; ours at this build's system)")."""
+    return "; ".join(gain_sentence(f, (f", against the {f.paper:g} % that the paper's Table II implies" if f.derived
+                                       else f", against the paper's {f.paper:g} %") + theirs) for f in rows)
 
 
 def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow], profile: str) -> str:
     from .claims import CLAIMS
 
-    others = len(CLAIMS) - len(shown) - len(left)
+    others = len(CLAIMS) - len({r.claim for r in shown + left})   # a claim may have several rows (LoRA)
+    derived = any(r.derived for r in shown)
     text = (f"The paper's percentage claims against this build ({profile} profile). Each row: our paired gain, the "
             "mean over training seeds of each seed's difference (its model against the same seed's model, on the same "
             "evaluation episodes) in % of the reference's mean, with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
             "gain the paper states for it; the vertical line is no gain. A sweep's row is its point of largest gain, "
             "as the claims table's “up to” reads it; every point is on its page. The schedulers' row is Algorithm "
             "1's largest gain of the three, the other two named in its label.")
+    if derived:
+        text += (" The LoRA rows are our paired gains of a rank over r = 0 (the frozen backbone); their open square is "
+                 "the gain that the paper's Table II efficiencies (GPT-2) imply, the book's arithmetic: the paper states "
+                 "the efficiencies, not the gains.")
     from ..profiles import load_profile
     from .pages import is_table_i, system_words
     system = load_profile(profile).system
     if not is_table_i(system):
-        text += (f" Ours come from {system_words(system)}, the paper's from its Table I: the diamonds mark what the "
-                 "paper claims, not the same measurement.")
+        text += (f" Ours come from {system_words(system)}, the paper's from its Table I: the "
+                 f"{'diamonds and squares' if derived else 'diamonds'} mark what the paper reports, not the same measurement.")
     if cut:
         same: dict[str, list[str]] = {}  # rows with one gain (the same models) are named together
         for r in cut:
@@ -221,8 +283,8 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
     if left:
         text += (" Left off, with no interval at this profile: " + "; ".join(
             f"{r.label} ({'its page has not run' if r.ours is None else 'one seed'})" for r in left) + ".")
-    return text + (f" The {others} other claims state no percentage of the paper's and are on the claims page."
-                   if others else "")
+    return text + (f" The {others} other claims state no gain in % (nor a table of efficiencies that implies one) and "
+                   "are on the claims page." if others else "")
 
 
 def forest_markdown(profile: str, out_dir: Path) -> str:

@@ -7,7 +7,8 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing (see cache.code_version)
 
 __all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "scheduler_found",
-           "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found", "greedy_found", "rank_steps"]
+           "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found", "greedy_found", "rank_steps",
+           "untrained_cause"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
@@ -22,7 +23,7 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     judges on it, its verdict and ours against the paper's figure (the forest plot's per-seed gain
     where the landing page's figure shows the claim); None for a page without claims. ``forest``:
     the figure's rows (:func:`~.forest.forest_rows`), read here when not given."""
-    from .forest import forest_rows, gain_sentence
+    from .forest import claim_sentence, forest_rows
     from .pages import doc_link
 
     rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
@@ -31,14 +32,16 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     from ..profiles import load_profile
     from .pages import is_table_i
 
-    gains = {f.claim: f for f in (forest_rows(profile) if forest is None else forest) if f.has_interval}
+    gains: dict[str, list] = {}   # a claim may have several rows (LoRA: r = 16 and full fine-tuning)
+    for f in (forest_rows(profile) if forest is None else forest):
+        if f.has_interval:
+            gains.setdefault(f.claim, []).append(f)
     # the paper's figures are Table I's: beside ours from another system they are what it claims, not a measurement of ours
     theirs = "" if is_table_i(load_profile(profile).system) else " (at its Table I; ours at this build's system)"
     lines = [f"## {FOUND_HEADING}", ""]
     for row in rows:
-        f = gains.get(row["claim"])
-        against = (gain_sentence(f, f", against the paper's {f.paper:g} %{theirs}")
-                   if f else f"ours: {row['ours']}; the paper: {row['paper']}")
+        fs = gains.get(row["claim"])
+        against = claim_sentence(fs, theirs) if fs else f"ours: {row['ours']}; the paper: {row['paper']}"
         # a row names its page for the claims page ("page 01's instances"); on that page it is "this page's"
         against = against.replace(f"page {page[:2]}'s ", "this page's ")
         if page == "01_system_model":  # the Remark 1 row names its page by what it shows
@@ -59,13 +62,15 @@ def page_remarks(page: str, profile: str) -> list[str]:
     res = load_results(page, profile)
     if page == "01_system_model" and res:
         from ..profiles import load_profile
+        from .behaviour_page import untrained_scores
         from .system_model_page import found_words
-        return [found_words(res, load_profile(profile).system)]
+        r02 = load_results("02_behaviour_policies", profile) or {}   # the agents before any update: page 02's curves
+        return [found_words(res, load_profile(profile).system, untrained_scores(r02.get("curves") or {}))]
     if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods
-        from .study_pages import standing_words
+        from .study_pages import over_dt_words, rise_words, standing_words
         res = res or {"methods": {"llm_crdt": {}}}
         shape = page == "04_system_settings_height" and res["methods"]["llm_crdt"]  # the shape the claim reads
-        return [standing_words(res), height_shapes(res) if shape else ""]
+        return [standing_words(res), height_shapes(res) if shape else rise_words(res), over_dt_words(res)]
     if page == "05_dataset_quality":  # §8.1 states the premise and the shifts: here what the data differ in, and the order
         from .study_pages import order_words
         return [quality_found(res or {}, load_results("02_behaviour_policies", profile) or {}), order_words(res or {})]
@@ -122,7 +127,8 @@ def quality_found(r05: dict, r02: dict) -> str:
     if not seeds:
         return ""
     stat = lambda d, k, f: ", ".join(f(d[s][k]) for s in seeds)  # noqa: E731
-    std, pct = "{:.3f}".format, lambda x: f"{100 * x:.0f} %"  # noqa: E731
+    # a share to 0.1 %, as Table 2.3's three decimals give it (0.525 is 52.5 %, not a rounded-to-even 52 %; 0.7 is 70 %)
+    std, pct = "{:.3f}".format, lambda x: f"{round(100 * x, 1):g} %"  # noqa: E731
     narrow = all(td3[s]["std (MB/J)"] < sac[s]["std (MB/J)"] for s in seeds)
     focused = all(td3[s][SECTOR] > sac[s][SECTOR] for s in seeds)
     words = (f"What the two datasets differ in beyond their returns, seed by seed ({', '.join(seeds)}; "
@@ -136,18 +142,40 @@ def quality_found(r05: dict, r02: dict) -> str:
         o = paired_outcome(d, q["sac"][m]["mean"]) if d else None
         if o in (1, -1):
             moved[LABELS[m]] = o
+    kind = " and ".join(w for w, on in (("narrower in return", narrow), ("more concentrated in heading", focused)) if on)
+    cause = untrained_cause(r02, kind) if kind else ""
     if not moved:
-        return words + (" No variant's shift from SAC to TD3 data is decided (the quality section above), so the "
-                        "build does not show that these differences matter to what the models learn.")
+        return " ".join(filter(None, [words + (
+            " No variant's shift from SAC to TD3 data is decided (the quality section above), so the build does not "
+            "show that these differences matter to what the models learn."), cause]))
     rises = [k for k, o in moved.items() if o == 1]
     falls = [f"{k}'s fall on the TD3 data does not fit that reading." for k, o in moved.items() if o == -1]
-    if not (narrow or focused) or not rises:
-        return " ".join([words, *falls])
-    kind = " and ".join(w for w, on in (("narrower in return", narrow), ("more concentrated in heading", focused)) if on)
-    return " ".join([words, f"The TD3 data are {kind} on every seed, and the rise of "
+    if not kind or not rises:
+        return " ".join(filter(None, [words, cause, *falls]))
+    return " ".join(filter(None, [words, f"The TD3 data are {kind} on every seed, and the rise of "
                      f"{' and '.join(rises)} on them (decided in the quality section above) goes with that: a decision "
                      "transformer imitates its data, and episodes that return alike and fly few headings leave it little "
-                     "to tell apart by the return it is asked for. That reading is not tested here.", *falls])
+                     "to tell apart by the return it is asked for. That reading is not tested here.", cause, *falls]))
+
+
+def untrained_cause(r02: dict, kind: str) -> str:
+    """The plain cause of narrow TD3 data where page 02's results (``r02``) show one: every seed's TD3
+    datasets flown by the untrained actor (step 0) plus Gaussian noise of the profile's ``td3_sigma``,
+    not by a trained agent as the paper's (review 7, item 2); "" where some seed's collector was trained."""
+    from .behaviour_page import UNTRAINED_COLLECTOR
+    per = ((r02.get("collecting") or {}).get("td3") or {}).get("per_seed") or []
+    if not per or any(x["steps"] != 0 for x in per):
+        return ""
+    noise = "Gaussian exploration noise"
+    from ..profiles import PROFILE_NAMES
+    if r02.get("profile") in PROFILE_NAMES:   # the noise the profile's agents collect with (page 02's Table 2.1)
+        from ..learn.agents import BehaviourConfig
+        from ..profiles import load_profile
+        noise = f"Gaussian noise of σ = {load_profile(r02['profile']).section('behaviour', BehaviourConfig).td3_sigma:g}"
+    return (f"A plainer cause comes first: on every seed ({len(per)} of {len(per)}) the TD3 data are flown by "
+            f"{UNTRAINED_COLLECTOR['td3']}, an actor no update has shaped plus {noise} (the behaviour policies page), "
+            f"where the paper's come from a trained TD3 agent; such a collector is the first cause to suspect for data "
+            f"{kind}, before anything a decision transformer learns from them.")
 
 
 def greedy_found(g: dict | None, pull: float | None) -> str:
@@ -294,19 +322,32 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
     r02 = load_results(page, profile) if page == "02_behaviour_policies" else None
     if not r02:
         return None
-    from .behaviour_page import random_words
+    from .behaviour_page import random_words, untrained_scores, untrained_words
     more = behaviour_found(r02)
+    floor = untrained_words(r02["methods"], untrained_scores(r02.get("curves") or {}), r02["reference"]["random"])
     return (f"## {FOUND_HEADING}\n\n{random_words(r02['methods'], r02['reference']['random'])}\n"
-            + (f"\n{more}\n" if more else ""))
+            + "".join(f"\n{x}\n" for x in (floor, more) if x))
 
 
 def seeds_above_words(a: dict, b: dict) -> str:
-    """On how many seeds ``a`` lies above ``b`` ({seed: value}, the same seeds): "on every seed (2 of 2)",
-    "on 1 of the 2 seeds (0)", "on no seed (of 2)"."""
-    up = [s for s in a if s in b and a[s] > b[s]]
-    n = sum(s in b for s in a)
-    return (f"on every seed ({n} of {n})" if len(up) == n else f"on no seed (of {n})" if not up else
-            f"on {len(up)} of the {n} seeds ({', '.join(map(str, up))})")
+    """On how many seeds ``a`` lies above ``b`` ({seed: value}, the same seeds), by the one per-seed rule
+    (:func:`~.rules.seed_sides`: a seed within ±5 % is level, for neither side): "on every seed (2 of 2)",
+    "on 1 of the 2 seeds (0; seed 1 level, within ±5 %)", "on no seed (of 2)"."""
+    from .rules import seed_sides
+    from .verdicts import EQUAL_MARGIN
+    common = [s for s in a if s in b]
+    sides = seed_sides({"values": [a[s] for s in common]}, {"values": [b[s] for s in common]}) \
+        or [1 if a[s] > b[s] else -1 for s in common]   # one seed: no margin to speak of
+    up = [s for s, side in zip(common, sides) if side == 1]
+    level = [s for s, side in zip(common, sides) if side == 0]
+    n = len(common)
+    lv = (f"seed{'s' * (len(level) > 1)} {', '.join(map(str, level))} level, within ±{100 * EQUAL_MARGIN:g} %"
+          if level else "")
+    if len(up) == n:
+        return f"on every seed ({n} of {n})"
+    if not up:
+        return f"on no seed (of {n}{'; ' + lv if lv else ''})"
+    return f"on {len(up)} of the {n} seeds ({', '.join(map(str, up))}{'; ' + lv if lv else ''})"
 
 
 def behaviour_found(r02: dict) -> str:

@@ -87,27 +87,35 @@ def methods_figure(c: MainComparison) -> Figure:
 
 
 def methods_table(c: MainComparison) -> Table:
+    from .behaviour_page import untrained_rows, untrained_scores
     shown, bound, ev, planner, data = shown_paper(c), c.upper_bound, c.profile.evaluation, c.reference["planner"], c.behaviour
     versus = lambda m, s: ({"the paper (MB/J)": shown.get(m), "ours − the paper": s["mean"] - shown[m] if m in shown  # noqa: E731
                             else None} if shown else {})
     rows = {ex.LABELS[m]: {"ours (MB/J)": s["mean"], "± 95 % half-width (MB/J)": s["ci95"], **versus(m, s), "seeds": s["n"],
                            "share of the ceiling (%)": 100 * s["mean"] / bound, "train time (s)": s["wall_s"]}
             for m, s in c.summary.items()}
-    rows["planner (full knowledge)"] = {"ours (MB/J)": planner["mean"], "± 95 % half-width (MB/J)": planner["ci95"],
-                                        "seeds": f"{ev.episodes} episodes",
-                                        "share of the ceiling (%)": 100 * planner["mean"] / bound}
+    # the floor of "has learned where to fly" is the agents before any update, not the random policy (review 7)
+    records = getattr(c, "records", None) or {}   # a comparison read back without its records has no curves
+    rows |= untrained_rows(untrained_scores({m: [r["curve"] for r in records[m]] for m in ex.ONLINE if m in records}),
+                           bound, key="ours (MB/J)")
+    for name, ref in (("random", c.reference.get("random")), ("planner (full knowledge)", planner)):
+        if ref is None:
+            continue
+        rows[name] = {"ours (MB/J)": ref["mean"], "± 95 % half-width (MB/J)": ref["ci95"], "seeds": f"{ev.episodes} episodes",
+                      "share of the ceiling (%)": 100 * ref["mean"] / bound}
     rows["SAC datasets (behaviour)"] = {"ours (MB/J)": data["mean"], "± 95 % half-width (MB/J)": data["ci95"], "seeds": data["n"],
                                         "share of the ceiling (%)": 100 * data["mean"] / bound}
     rows["efficiency ceiling"] = {"ours (MB/J)": bound, "± 95 % half-width (MB/J)": c.reference["upper_bound"]["ci95"],
                                   "seeds": f"{ev.episodes} episodes", "share of the ceiling (%)": 100.0}
     return Table(rows, index="method", fmt={"the paper (MB/J)": "{:.4f}", "ours − the paper": "{:+.3f}",
                                             "share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}"},
-                 caption="The eight methods, the planner, the SAC datasets' own episodes and the ceiling: "
+                 caption="The eight methods, the agents before any update (step 0 of their learning curves), the "
+                         "random policy, the planner, the SAC datasets' own episodes and the ceiling: "
                          + ("ours beside the paper's where it states one" if shown else
                             "ours alone: the paper measured Table I's system, and these were measured at "
                             f"{pages.system_words(c.profile.system)}")
                          + "; intervals over training seeds (the datasets: the mean return of each seed's dataset; "
-                         "the planner: over evaluation episodes).", name="p03-methods")
+                         "the random policy and the planner: over evaluation episodes).", name="p03-methods")
 
 
 def same_means_text(c: MainComparison) -> Text | None:
@@ -313,7 +321,8 @@ def critic_effect_text(c: MainComparison) -> Text:
     return Text("The critic's effect at this profile: LLM-CRDT − LLM-DT = " + pages.fmt_ci(d) + " MB/J, "
                 + effect_words(d, c.summary["llm_dt"]["mean"], "LLM-DT", "the critic") + "."
                 + f" Its critics' scale (held out, mean over seeds): Q / return = "
-                f"{np.mean([e['q_over_return'] for e in c.evidence.values()]):.2f}."
+                f"{np.mean([e['q_over_return'] for e in c.evidence.values()]):.2f} ("
+                + ", ".join(f"seed {k}: {e['q_over_return']:.2f}" for k, e in c.evidence.items()) + ")."
                 + (f" Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "
                    f"{100 * ratio:.3g} % of the force of its MSE term (the norms of their gradients with respect to "
                    "$\\hat a$, median over those steps, mean over seeds; {numref}`fig-p03-critics`)."

@@ -18,7 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CutBar", "error_bars", "cap_error_bars", "cut_words", "text_unit", "MARGIN", "ALLOW", "CUT_GID"]
+__all__ = ["CutBar", "error_bars", "cap_error_bars", "cut_words", "text_unit", "MARGIN", "ALLOW", "CUT_GID",
+           "CUT_ENDS_LISTED", "list_cut_ends_in"]
 
 
 def text_unit(unit: str) -> str:
@@ -32,6 +33,19 @@ ALLOW = 1.5
 """An error bar reaching up to this factor above the highest thing a panel shows is shown whole."""
 CUT_GID = "cut-error-bar"
 """The marks of cut error bars (so that a second pass neither counts nor doubles them)."""
+CUT_ENDS_LISTED = "_uavdc_cut_ends_listed_in"
+"""The attribute of a matplotlib figure that names where its cut bars' upper ends are listed already
+(:func:`list_cut_ends_in`): its caption then gives their count and that pointer, not the list."""
+SPREAD_PT = 7.0
+"""How far apart (points) the marks of cut error bars are drawn at least: a mark is 6 points wide, so
+bars cut at one x (or nudged a few points apart) each keep a mark of their own (review 7, item 13)."""
+
+
+def list_cut_ends_in(fig, where: str):
+    """Say that ``fig``'s cut error bars have their upper ends listed in ``where`` ("the captions of the
+    sweep pages' figures"), so that its caption counts them and points there (:func:`cut_words`)."""
+    setattr(fig, CUT_ENDS_LISTED, where)
+    return fig
 
 
 @dataclass(frozen=True)
@@ -41,6 +55,8 @@ class CutBar:
     upper: float
     top: float
     unit: str = ""
+    listed: str = ""
+    """Where the upper end is listed already (:func:`list_cut_ends_in`); "": in this caption."""
 
 
 def error_bars(means, cis):
@@ -135,16 +151,42 @@ def _cap_group(group: list, titled: bool) -> list[CutBar]:
     for ax in group:
         ax.set_ylim(lowest, top)
     units = [u for ax in group for u in re.findall(r"\(([^()]+)\)\s*$", ax.get_ylabel())]
-    cuts = []
+    cuts, marks = [], []
     for ax, label, x, _, hi in ends:
         if hi <= top * (1 + 1e-9):
             continue
-        ax.plot([x], [top], "^", color="k", ms=6, clip_on=False, zorder=20, gid=CUT_GID)
+        marks.append((ax, x))
         where = [ax.get_title(loc="left") or ax.get_title()] if titled else []
         series = [label] if label and not label.startswith("_") else []
         cuts.append(CutBar(", ".join(p for p in where + series + [_x_name(ax, x)] if p), hi, top,
-                           units[0] if units else ""))
+                           units[0] if units else "", getattr(ax.figure, CUT_ENDS_LISTED, "")))
+    _mark_cuts(marks, top)
     return cuts
+
+
+def _mark_cuts(marks: list[tuple], top: float) -> None:
+    """A triangle at the top edge over each cut error bar (``marks``: its axes and x); marks closer than
+    :data:`SPREAD_PT` on one axes are spread sideways around their middle, so that every cut bar shows
+    a mark of its own, as the caption counts them."""
+    from matplotlib.transforms import offset_copy
+
+    for ax in dict.fromkeys(a for a, _ in marks):
+        xs = sorted(x for a, x in marks if a is ax)
+        lo, hi = ax.get_xlim()
+        per_pt = (hi - lo) / max(ax.get_window_extent().width * 72 / ax.figure.dpi, 1.0)  # data x per point
+        clusters: list[list[float]] = []
+        for x in xs:   # neighbours closer than a mark's width form one cluster
+            if clusters and (x - clusters[-1][-1]) / per_pt < SPREAD_PT:
+                clusters[-1].append(x)
+            else:
+                clusters.append([x])
+        for c in clusters:
+            middle = np.mean(c) / per_pt
+            for j, x in enumerate(c):
+                shift = middle + SPREAD_PT * (j - (len(c) - 1) / 2) - x / per_pt if len(c) > 1 else 0.0
+                mark, = ax.plot([x], [top], "^", color="k", ms=6, clip_on=False, zorder=20, gid=CUT_GID)
+                if shift:  # set after plotting, so that the data limits are the mark's own x and top
+                    mark.set_transform(offset_copy(ax.transData, ax.figure, x=shift, units="points"))
 
 
 def cap_error_bars(fig_or_ax) -> list[CutBar]:
@@ -172,6 +214,10 @@ def cut_words(cuts) -> str:
              "cut at its top")
     if isinstance(cuts, int):
         return words + ", so that the means stay readable."
+    listed = {c.listed for c in cuts}
+    if len(listed) == 1 and "" not in listed:  # listed already elsewhere: the count and a pointer, one sentence
+        return (f"{words} (marked ▲), so that the means stay readable; the upper end{'s' * (n > 1)} of "
+                f"{'their intervals are' if n > 1 else 'its interval is'} given in {listed.pop()}.")
     unit = f" {text_unit(cuts[0].unit)}" if cuts[0].unit and all(c.unit == cuts[0].unit for c in cuts) else ""
     ends = "; ".join(f"{c.name}: {c.upper:.3f}" for c in cuts)
     return (f"{words} (marked ▲), so that the means stay readable; the upper end{'s' * (n > 1)} of "

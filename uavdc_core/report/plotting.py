@@ -10,7 +10,7 @@ import numpy as np
 
 from ..sim.config import SystemConfig
 from ..sim.physics import achievable_rate, channel_gain, dbm_to_watt, max_range_speed, min_power_speed, propulsion_power
-from .panel_scale import cap_error_bars, cut_words, error_bars  # the axis every efficiency panel shares
+from .panel_scale import cap_error_bars, cut_words, error_bars, list_cut_ends_in  # the axis every efficiency panel shares
 
 __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "table", "plot_learning_curves",
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
@@ -269,11 +269,14 @@ def _x_label(x: str, unit: str = "training steps") -> str:
 
 
 def plot_learning_curves(ax, records: dict, ylabel: str = f"episode energy efficiency ({MB}/J)", x: str = "steps",
-                         unit: str = "training steps", legend: bool = True) -> None:
+                         unit: str = "training steps", legend: bool = True, reference: dict | None = None) -> None:
     """Mean over training seeds of each method's evaluation curve, with a min-max band.
 
     :param x: ``"steps"``, or ``"fraction"`` of each method's own budget (methods with very
         different step counts on one axis).
+    :param reference: {name: summary or value} of policies scored on the same evaluation episodes (the
+        random policy, the planner), each drawn as a horizontal line in its reference look, so that a
+        curve can be read against them (review 7, item 1: an untrained agent already above random).
     """
     for i, (m, rs) in enumerate(records.items()):
         curves = [r["curve"] for r in rs if r["curve"].get("steps")]
@@ -286,6 +289,9 @@ def plot_learning_curves(ax, records: dict, ylabel: str = f"episode energy effic
         ax.plot(steps, ys.mean(0), **{**kw, "ms": kw.get("ms", 6) * 0.7})
         if len(ys) > 1:
             ax.fill_between(steps, ys.min(0), ys.max(0), alpha=0.12, color=kw.get("color"))
+    for name, value in (reference or {}).items():
+        ax.axhline(value["mean"] if isinstance(value, dict) else value,
+                   **{**REFERENCE_STYLE[reference_key(name)], "label": name})
     ax.set_xlabel(_x_label(x, unit))
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
@@ -355,7 +361,7 @@ NUDGED = "The lines are nudged sideways so that methods that coincide stay visib
 
 
 def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, ylabel: str = EFFICIENCY,
-               legend: bool = True, styles: dict | None = None, dodge: float = 0.0) -> int:
+               legend: bool = True, styles: dict | None = None, dodge: float = NUDGE) -> int:
     """Lines with markers over a swept value, one per series, 95 % CI error bars clipped at zero;
     the x ticks are the swept values. The y axis spans the means and reference lines: an error bar
     that reaches far above it is cut at the top of the panel (:func:`~.panel_scale.cap_error_bars`).
@@ -364,7 +370,8 @@ def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, yla
     :param reference: the same shape, drawn dashed (the planner, the efficiency ceiling).
     :param styles: {series name: style keywords} for series that are not methods.
     :param dodge: shift of each series along x, as a share of the smallest gap between x values,
-        so that series that coincide stay visible.
+        so that series that coincide stay visible (by default :data:`NUDGE`, as every sweep of the book:
+        a caller's caption says so with :data:`NUDGED`; 0 draws each series at its value).
     :returns: how many error bars are cut at the top (for the caption to say so).
     """
     xs_all = sorted({float(x) for series in points.values() for x in series})
@@ -492,6 +499,9 @@ def system_settings_figure(prof):
         return Text("Fig. 5 needs the results of all four system-settings pages at this profile; missing: "
                     + ", ".join(pages.TITLES[f"04_system_settings_{s}"] for s, r in sweeps.items() if not r) + ".")
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    # each sweep page's caption lists its cut bars' upper ends: this one counts them and points there
+    list_cut_ends_in(fig, "the captions of the sweep pages' figures ("
+                     + ", ".join(f"{{numref}}`fig-p04-{s}`" for s in sweeps) + ")")
     plot_system_settings(axes, sweeps)
     fig.tight_layout()
     return Figure(fig, "p09-fig5",

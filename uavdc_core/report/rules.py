@@ -4,8 +4,12 @@ that states them (:func:`rules_table`).
 * **Which interval decides.** Two methods trained on the same training seeds are compared seed by
   seed: each seed's model against the same seed's model on the same evaluation episodes
   (:func:`seed_gain`, :func:`outcome`), so that the seed-to-seed spread they share drops out.
-  Only where a page records no per-seed values are the two methods' own intervals compared, and
-  then they must be disjoint (:func:`~uavdc_core.report.verdicts.compare`).
+  Only where a page records no per-seed values, or against a reference policy (random, the
+  planner: no training seeds, its interval over evaluation episodes), are the two own intervals
+  compared, and then they must be disjoint (:func:`~uavdc_core.report.verdicts.compare`).
+* **One rule per seed.** A seed counts above or below its reference only where its own gain lies
+  beyond ±:data:`~.verdicts.EQUAL_MARGIN`; inside it the seed is level (:func:`seed_sides`). Every
+  count "on every seed", "n of n" and "the seeds disagree" reads it.
 * **No effect beyond the margin.** A paired interval inside ±:data:`~.verdicts.EQUAL_MARGIN` of its
   reference is an effect too small for the claims page to count, in either direction
   (:func:`~uavdc_core.report.verdicts.paired_outcome`): a directional claim that rests on it reads
@@ -30,7 +34,7 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
 from .views import Table
 
 __all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "own_gains", "paired_difference", "effect_words", "PER_SEED", "outcome",
-           "point_gains", "strongest", "sweep_gains", "seeds_words", "and_list", "below_on_every_seed", "seeds_below",
+           "point_gains", "strongest", "sweep_gains", "seed_sides", "sides_words", "pairs_words", "seeds_words", "and_list", "below_on_every_seed", "seeds_below",
            "on_every_seed_words", "below_every_seed_points", "seeds_above", "no_gain_outcome", "signed", "largest", "bounds",
            "paper_position", "magnitude_words", "range_words", "shape_kind", "shapes_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
@@ -175,15 +179,61 @@ PER_SEED = "per seed, each seed's own gain over the same seed's model"
 """How a row names the per-seed figures beside a paired gain (:func:`own_gains`)."""
 
 
+def seed_sides(a: dict, b: dict) -> list[int]:
+    """Each training seed's side of ``a`` against ``b`` (paired by seed), the one rule of every per-seed
+    count: +1 where that seed's own gain (:func:`own_gains`) lies above +:data:`~.verdicts.EQUAL_MARGIN`,
+    -1 below −it, 0 ("level") inside it, as a paired interval inside the margin counts for neither
+    side (a seed at −0.01 % is no seed "below"; review 7); [] without per-seed values of both, or from
+    one seed."""
+    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
+    if va.size < 2 or va.shape != vb.shape:
+        return []
+    return [1 if d > EQUAL_MARGIN * abs(r) else -1 if d < -EQUAL_MARGIN * abs(r) else 0 for d, r in zip(va - vb, vb)]
+
+
+def sides_words(a: dict, b: dict) -> str:
+    """:func:`seed_sides` in words: "below on every seed (2 of 2)", "the seeds disagree", "below on 1
+    of 2 seeds (one seed level, within ±5 %: −0.0 %)"; "" without per-seed values."""
+    sides = seed_sides(a, b)
+    n, own = len(sides), own_gains(a, b)
+    if not n:
+        return ""
+    if len(set(sides)) == 1 and sides[0]:
+        return f"{'above' if sides[0] == 1 else 'below'} on every seed ({n} of {n})"
+    level = [v for v, s in zip(own, sides) if s == 0]
+    head = "the seeds disagree" if {1, -1} <= set(sides) else \
+        next((f"{w} on {sides.count(s)} of {n} seeds" for s, w in ((1, "above"), (-1, "below")) if s in sides), "")
+    lv = (f"{'one seed' if sides.count(0) == 1 else f'{sides.count(0)} seeds'} level, within ±{100 * EQUAL_MARGIN:g} %"
+          + (f": {', '.join(map(signed, level))}" if level else ""))
+    if not head:
+        return f"level on every seed (within ±{100 * EQUAL_MARGIN:g} %)"
+    return f"{head} ({lv})" if 0 in sides else head
+
+
+def pairs_words(a: dict[str, dict], b: dict[str, dict], name: str, who: str) -> str:
+    """Every (point, seed) pair of a sweep, ``a`` against ``b`` at each point ({point: summary}), by the
+    one per-seed rule (:func:`seed_sides`), as a clause about ``name`` against ``who``: "LLM-CRDT lies
+    above DT on every seed at every point (4 of 4)", or "LLM-CRDT against SAC, per (point, seed) pair:
+    above 1, level 0, below 3 (of 4)"; "" without per-seed values."""
+    sides = [s for v in a if v in b for s in seed_sides(a[v], b[v])]
+    n = len(sides)
+    if not n:
+        return ""
+    if len(set(sides)) == 1 and sides[0]:
+        return f"{name} lies {'above' if sides[0] == 1 else 'below'} {who} on every seed at every point ({n} of {n})"
+    return (f"{name} against {who}, per (point, seed) pair: above {sides.count(1)}, level {sides.count(0)}, "
+            f"below {sides.count(-1)} (of {n})")
+
+
 def seeds_words(gain: dict, a: dict, b: dict) -> str:
     """The seeds behind a paired gain of ``a`` over ``b`` (:func:`seed_gain`): each seed's own gain
-    (:func:`own_gains`), and whether they disagree in sign: "; per seed, each seed's own gain over the
-    same seed's model: −55.9 %, +62.2 %: the seeds disagree"."""
+    (:func:`own_gains`) and their count by the one per-seed rule (:func:`sides_words`): "; per seed,
+    each seed's own gain over the same seed's model: −55.9 %, +62.2 %: the seeds disagree"."""
     vals = own_gains(a, b)
     if len(vals) < 2:
         return ""
-    signs = {np.sign(round(v, 1)) for v in vals} - {0.0}
-    return f"; {PER_SEED}: " + ", ".join(signed(v) for v in vals) + (": the seeds disagree" if len(signs) > 1 else "")
+    sides = sides_words(a, b)
+    return f"; {PER_SEED}: " + ", ".join(signed(v) for v in vals) + (f": {sides}" if sides else "")
 
 
 def and_list(items: list[str]) -> str:
@@ -192,17 +242,18 @@ def and_list(items: list[str]) -> str:
 
 
 def seeds_below(a: dict, b: dict) -> bool:
-    """Whether ``a`` lies below ``b`` on every training seed (two seeds or more, paired by seed)."""
-    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
-    return vb.size > 1 and va.shape == vb.shape and bool((va < vb).all())
+    """Whether ``a`` lies below ``b`` on every training seed (two seeds or more, paired by seed), each
+    seed beyond the margin (:func:`seed_sides`)."""
+    sides = seed_sides(a, b)
+    return bool(sides) and all(s == -1 for s in sides)
 
 
 def on_every_seed_words(e: dict[str, dict], keys: list[str], ref: str, side: str = "below") -> str:
     """The points of ``keys`` that lie ``side`` ("below" or "above") ``ref`` on every training seed
-    (paired by seed), which a verdict on the best point alone would leave unsaid: "r = 4 and full
-    fine-tuning lie below r = 0 on every seed (2 of 2)"."""
-    n = len(e[ref].get("values") or [])
-    out = [k for k in keys if (seeds_below(e[k], e[ref]) if side == "below" else seeds_below(e[ref], e[k]))]
+    (paired by seed, each seed beyond the margin: :func:`seed_sides`), which a verdict on the best
+    point alone would leave unsaid: "r = 4 and full fine-tuning lie below r = 0 on every seed (2 of 2)"."""
+    n, want = len(e[ref].get("values") or []), -1 if side == "below" else 1
+    out = [k for k in keys if (sides := seed_sides(e[k], e[ref])) and all(s == want for s in sides)]
     name = lambda k: "full fine-tuning" if k == "full" else f"r = {k}"  # noqa: E731
     return and_list([name(k) for k in out]) + (f" lie{'s' * (len(out) == 1)} {side} {name(ref)} on every seed "
                                                f"({n} of {n})" if out else "")
@@ -224,10 +275,10 @@ def below_every_seed_points(methods: dict[str, dict[str, dict]], sweep: str) -> 
 
 
 def seeds_above(a: dict, b: dict) -> tuple[int, int] | None:
-    """On how many of the training seeds ``a`` lies above ``b`` (paired by seed), and of how many;
-    None without per-seed values of both."""
-    va, vb = np.asarray(a.get("values") or [], float), np.asarray(b.get("values") or [], float)
-    return (int((va > vb).sum()), int(vb.size)) if vb.size > 1 and va.shape == vb.shape else None
+    """On how many of the training seeds ``a`` lies above ``b`` beyond the margin (:func:`seed_sides`),
+    and of how many; None without per-seed values of both."""
+    sides = seed_sides(a, b)
+    return (sides.count(1), len(sides)) if sides else None
 
 
 def no_gain_outcome(a: dict, b: dict) -> int:
@@ -316,7 +367,8 @@ def verdict_meanings() -> dict[str, str]:
               f"within ±{m} of its reference (an “up to” claim: at least one point does, and none goes against it; a "
               f"claim of equality: the paired difference's interval lies within ±{m} of the reference, or, where a "
               f"page records no per-seed values, the difference with both half-widths added does; a claim of little "
-              f"gain or saturation: the paired gain's interval lies wholly below +{m}), whatever the size of the gain "
+              f"gain or saturation: the paired gain's interval lies wholly below +{m}; a claim across a grid, such as "
+              "larger backbones at every K: each point is a comparison it makes), whatever the size of the gain "
               "against the paper's (below)",
         NOT_HELD: "at least one comparison goes against the claim: its paired interval lies below zero (a claim of "
                   f"equality: the paired interval excludes zero and reaches beyond ±{m}, or, with no per-seed values, "
@@ -330,7 +382,10 @@ def verdict_meanings() -> dict[str, str]:
                       "equal)",
         NOT_TESTED: "not judged: a page it needs has not run, the profile's grid lacks the points the claim's shape "
                     "needs, a model it compares is not at plateau (below), or the premise the claim rests on fails at this "
-                    "build (the quality claim's TD3 datasets not the weaker on the seeds' average). The row still shows what was measured "
+                    "build (the quality claim's TD3 datasets not the weaker on the seeds' average, or flown by an untrained "
+                    "actor on some seed, where the paper's come from a trained TD3 agent); the note then gives that "
+                    "premise too, and a profile named for it tests the claim only if its data meet the premise. The "
+                    "row still shows what was measured "
                     "and names the first built-in profile that would judge it, with the jobs and core-hours that "
                     "profile's whole book still has to run in this cache (as `uavdc jobs plan --profile <name>` "
                     "prints them)",
@@ -371,8 +426,15 @@ def rules_rows() -> dict[str, dict[str, str]]:
                                   "reference's mean over the seeds, whose mean is (the ratio of the two means − 1) × 100), with "
                                   f"its {c} interval over seeds. The figures “per seed” beside a gain are each seed's "
                                   "own gain, its difference in % of that seed's reference (never below −100 %), whose "
-                                  "mean is not the gain where the seeds' references differ. Only where a page records no per-seed values are the two "
-                                  "methods' own intervals compared, and then they must be disjoint",
+                                  "mean is not the gain where the seeds' references differ. Only where a page records no per-seed values, "
+                                  "and against a reference policy (random, the planner: it has no training seeds, so "
+                                  "a row such as “against the random policy” sets a method's interval over seeds "
+                                  "beside the policy's over evaluation episodes), are the two own intervals compared, "
+                                  "and then they must be disjoint",
+        "“on every seed”, “level”": f"a seed counts above or below its reference only where its own gain lies beyond "
+                                    f"±{m}; inside it the seed is level and counts for neither side. Every count of "
+                                    "seeds (“on every seed (2 of 2)”, “the seeds disagree”, the (point, seed) pairs "
+                                    "of a sweep) follows this one rule",
         "the ± of every row": f"a {c} Student-t half-width over the n training seeds, t × s / √n with n − 1 degrees of "
                               f"freedom: t = {ts}. From one seed the interval is unknown, never zero. The reference "
                               "policies (random, the planner) learn nothing, so their ± is over the evaluation "

@@ -20,7 +20,7 @@ from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
-           "quality_table", "premise_words", "shift_words", "premise_text", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
+           "quality_table", "over_dt_words", "rise_words", "RISE_CLAIM", "premise_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
 SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
@@ -170,6 +170,62 @@ def standing_words(res: dict) -> str:
     return f"Against the strongest other method at each point ({how}), LLM-CRDT lies " + "; ".join(parts) + "."
 
 
+def over_dt_words(res: dict) -> str:
+    """A sweep page's LLM-CRDT and LLM-DT against DT over all its points (its results file, as a dict):
+    on how many (point, seed) pairs each lies above DT (:func:`~.rules.pairs_words`, the claims' per-seed
+    rule; the paper: "LLM-DT achieves noticeable improvements over DT", Section V-A), and whether
+    LLM-CRDT − LLM-DT, paired, lies within the ±5 % margin of LLM-DT's mean at every point, where the
+    gain over DT is then LLM-DT's (review 7, item 4: no row said so)."""
+    from .rules import and_list, paired_difference, pairs_words
+    from .verdicts import EQUAL_MARGIN, WITHIN, paired_outcome
+    m, sweep = res.get("methods") or {}, res.get("sweep")
+    if not {"llm_crdt", "llm_dt", "dt"} <= set(m):
+        return ""
+    points = sorted((v for v in m["llm_crdt"] if v in m["dt"] and v in m["llm_dt"]), key=float)
+    crdt, llm = (pairs_words({v: m[a][v] for v in points}, m["dt"], name, "DT")
+                 for a, name in (("llm_crdt", "LLM-CRDT"), ("llm_dt", "LLM-DT")))
+    if not (points and crdt and llm):
+        return ""
+    margin = f"±{100 * EQUAL_MARGIN:g} %"
+    words = (f"Over all {len(points)} points of this sweep, seed by seed (a seed counts only beyond {margin}): {crdt}; "
+             f"{llm} (the paper: “LLM-DT achieves noticeable improvements over DT”).")
+    diffs = {v: paired_difference(m["llm_crdt"][v], m["llm_dt"][v]) for v in points}
+    within = [v for v, d in diffs.items() if d and paired_outcome(d, m["llm_dt"][v]["mean"]) == WITHIN]
+    if len(within) == len(points):
+        lo, hi = min(d["mean"] for d in diffs.values()), max(d["mean"] for d in diffs.values())
+        return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at every point (its mean "
+                        f"from {pages.minus(f'{lo:+.4f}')} to {pages.minus(f'{hi:+.4f}')} MB/J), so the gain over DT is "
+                        "LLM-DT's: the pre-trained backbone's, not the critic's.")
+    at = and_list([point_words(sweep, v) for v in within]) if sweep in POINT_UNITS else f"{len(within)} points"
+    return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at "
+                    + (f"{at} only" if within else "no point")
+                    + "; elsewhere its interval reaches beyond the margin, so the critic's share of the gain over DT "
+                      "is not settled there.")
+
+
+RISE_CLAIM = {"n_devices": "the paper's Fig. 5 (a) says it of all approaches (“energy efficiency of all approaches "
+                           "increasing with device number”, Section V-A)",
+              "d_max": "the paper's Fig. 5 (b) draws the same sweep but states no such trend"}
+"""What the paper says of the efficiency's rise along a sweep that :func:`rise_words` reads."""
+
+
+def rise_words(res: dict) -> str:
+    """Whether every method's efficiency rises along a sweep of :data:`RISE_CLAIM`, by the means over
+    training seeds (:func:`~.rules.shape_kind`), naming each method for which it does not (review 7,
+    item 12); "" for the other sweeps."""
+    from .plotting import label
+    from .rules import and_list, shape_kind
+    m, sweep = res.get("methods") or {}, res.get("sweep")
+    kinds = {k: shape_kind([per[v]["mean"] for v in sorted(per, key=float)]) for k, per in m.items() if len(per) > 1}
+    if sweep not in RISE_CLAIM or not kinds:
+        return ""
+    vals = sorted(next(iter(m.values())), key=float)
+    others = [f"{label(k)} ({kind})" for k, kind in kinds.items() if kind != "rises throughout"]
+    who = "for every method" if not others else f"for every method but {and_list(others)}"
+    return (f"By the means over training seeds alone, the efficiency rises with {SYMBOL[sweep]}, from "
+            f"{point_words(sweep, vals[0])} to {point_words(sweep, vals[-1])}, {who}; {RISE_CLAIM[sweep]}.")
+
+
 PAPER_ORDER = ("llm_crdt", "llm_dt", "dt")
 """The paper's order of the DT family on either dataset (Fig. 6 (a), (b)): LLM-CRDT > LLM-DT > DT."""
 
@@ -181,6 +237,7 @@ def order_words(res: dict) -> str:
     page decides (:mod:`~.rules`): by the paired difference of the two methods' models of the same
     seed (:func:`paired_table`), not by whether their own intervals overlap."""
     from .plotting import label
+    from .rules import sides_words
 
     parts = []
     for algo, methods in (res.get("quality") or {}).items():
@@ -192,9 +249,13 @@ def order_words(res: dict) -> str:
         paired = ((res.get("paired") or {}).get("quality") or {}).get(algo) or {}
         steps = [step_words(a, b, methods, paired) for a, b in zip(ranked, ranked[1:])]
         shown = all(s.endswith(", above") or s.endswith("disjoint intervals") for s in steps)
+        # each pair of the paper's order seed by seed, by the claims' one per-seed rule ("(2 of 2)")
+        pairs = [(a, b) for i, a in enumerate(PAPER_ORDER) for b in PAPER_ORDER[i + 1:] if a in methods and b in methods]
+        counts = [f"{label(a)} against {label(b)} {w}" for a, b in pairs if (w := sides_words(methods[a], methods[b]))]
         parts.append(f"on the {algo.upper()} data {order} (" + (
             ("the paper's order" + ("" if shown else " by the means alone")) if same else
-            "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods)) + "; " + "; ".join(steps) + ")")
+            "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods)) + "; " + "; ".join(steps)
+            + (f"; the paper's order seed by seed, {', '.join(counts)}" if counts else "") + ")")
     if not parts:
         return ""
     return ("By their means over training seeds (MB/J), the decision transformers rank " + "; ".join(parts)
@@ -393,7 +454,20 @@ def premise_text(d: DatasetStudy) -> Text:
     r = d.dataset_returns
     per = "; ".join(f"seed {s}: SAC {r['sac'][s]:.3f}, TD3 {r['td3'][s]:.3f}" for s in r["sac"])
     return Text(f"Each training seed's models train on that seed's datasets, whose episodes return on average (MB/J) "
-                f"{per}. {premise_words(r)} {shift_words(d.q, r)}")
+                f"{per}. {collector_words(d.profile)}{premise_words(r)} {shift_words(d.q, r)}")
+
+
+def collector_words(prof) -> str:
+    """Which checkpoint of the TD3 agent collected each seed's TD3 dataset, read from the cache as page 02
+    reads it (:func:`~.behaviour_page.collecting_checkpoints`), and where that is the untrained actor, what
+    that means beside the paper's trained TD3 agent (review 7, item 2); "" where the cache holds no agent."""
+    from .behaviour_page import collecting_checkpoints, collecting_how, untrained_collector_words
+    col = collecting_checkpoints(prof)
+    if not col or "td3" not in col:
+        return ""
+    unt = untrained_collector_words(col)
+    return (f"The TD3 agent's checkpoints that collected its datasets: {collecting_how(col, 'td3')}."
+            + (f" {unt}: the question below is then asked of data that no trained agent flew." if unt else "") + " ")
 
 
 def quantity_figure(d: DatasetStudy) -> Figure:
@@ -405,7 +479,8 @@ def quantity_figure(d: DatasetStudy) -> Figure:
                "share of the SAC dataset (%)", dodge=NUDGE)
     return Figure(fig, "p05-quantity",
                   "Effect of training data quantity (the paper's Fig. 6 (c)): the three DT variants trained on "
-                  f"{', '.join(f'{100 * f:.0f} %' for f in d.fractions)} of the SAC dataset's episodes. "
+                  f"{', '.join(f'{100 * f:.0f} %' for f in d.fractions)} of the SAC dataset's episodes (the paper's "
+                  f"grid: {', '.join(f'{100 * f:.0f}' for f in PAPER_FRACTIONS)} %). "
                   f"{pages.intervals(d.profile, study='dataset', what='error bars')} {NUDGED}")
 
 
@@ -413,6 +488,9 @@ def quantity_table(d: DatasetStudy) -> Table:
     return Table({f"{100 * f:.0f} %": {ex.LABELS[m]: d.n[f][m]["mean"] for m in ex.DT_FAMILY} for f in d.fractions},
                  index="share", caption="The means of {numref}`fig-p05-quantity` (MB/J).", name="p05-quantity")
 
+
+PAPER_FRACTIONS = (0.1, 0.2, 0.4, 0.8, 1.0)
+"""The paper's shares of the SAC dataset in Fig. 6 (c) (Section V-B: "10%, 20%, 40%, 80%, and 100%")."""
 
 CROSS_ROW = "LLM-CRDT on TD3 data, the other on SAC data"
 """The row of :func:`paired_table` that holds the quality claim's differences across the datasets."""

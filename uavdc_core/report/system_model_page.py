@@ -207,10 +207,12 @@ def results(m: SystemModel) -> SystemModelResults:
         eval_seeds=m.profile.evaluation.seeds)
 
 
-def found_words(res: dict, system) -> str:
+def found_words(res: dict, system, untrained: dict[str, dict] | None = None) -> str:
     """Page 01's closing words beyond Remark 1's row, from its results (``res``, as a dict) at this
-    build's ``system``: what the two reference policies bracket, why this build's ceiling differs
-    from Table I's, and what the LP route costs beside the Hungarian algorithm's same optimum."""
+    build's ``system``: what the two reference policies bracket, and where the behaviour agents start
+    before any update (``untrained``: page 02's :func:`~.behaviour_page.untrained_scores`), why this
+    build's ceiling differs from Table I's, and what the LP route costs beside the Hungarian algorithm's
+    same optimum."""
     from ..sim.config import SystemConfig
     from ..sim.physics import min_power_speed
     ref, bound, t1 = res.get("reference") or {}, res.get("upper_bound"), (res.get("table1_ceiling") or {}).get("mean")
@@ -219,8 +221,7 @@ def found_words(res: dict, system) -> str:
         p, r = ref["planner"]["mean"], ref["random"]["mean"]
         words.append(f"The best efficiency any policy reaches on this build's system lies between the full-knowledge "
                      f"planner's {p:.3f} MB/J ({100 * p / bound:.1f} % of the ceiling) and the ceiling's {bound:.3f}; "
-                     f"flying at random reaches {r:.3f} ({100 * r / bound:.1f} %), the score a learned method must beat "
-                     "to show that it has learned where to fly.")
+                     f"flying at random reaches {r:.3f} ({100 * r / bound:.1f} %)" + _untrained_clause(untrained, r, bound))
     paper = SystemConfig()
     if bound and t1 and system != paper:
         # the ceiling is all the data over one slot's least energy: it scales with N D_max / (delta min P)
@@ -237,3 +238,22 @@ def found_words(res: dict, system) -> str:
                      f"{max(times):.0f} times the Hungarian algorithm's time, so the environment finds Algorithm 1's "
                      "allocation with the Hungarian algorithm.")
     return " ".join(words)
+
+
+def _untrained_clause(untrained: dict[str, dict] | None, random: float, bound: float) -> str:
+    """The end of :func:`found_words`' first sentence: the random policy is not the floor of "has
+    learned where to fly" where an agent before any update already scores above it (review 7, item 1)."""
+    from ..pipeline.experiments import LABELS
+    from .pages import doc_link
+    if not untrained:
+        return "."
+    top = max(untrained, key=lambda a: untrained[a]["mean"])
+    u = untrained[top]["mean"]
+    link = doc_link("02_behaviour_policies", "the behaviour policies page")
+    if u <= random:
+        return (f"; the agents before any update reach less ({LABELS[top]}'s untrained "
+                f"actor {u:.3f}, {link}), so a learned method must beat the random policy to show that it has learned "
+                "where to fly.")
+    return (f"; an untrained agent already reaches {u:.3f} ({100 * u / bound:.1f} %: "
+            f"{LABELS[top]}'s actor before any update, on the same episodes; {link}), so beating the random policy "
+            "does not show that a method has learned where to fly: passing the untrained agent comes closer.")

@@ -45,7 +45,7 @@ WORD = {1: "above", 0: "undecided", -1: "below", WITHIN: f"within ±{100 * EQUAL
 says which interval decides."""
 WORD_IT = {1: "above it with disjoint 95 % intervals", 0: "within overlapping intervals of it",
            -1: "below it with disjoint 95 % intervals"}
-"""A :func:`compare` outcome in the words of a sentence ("LLM-CRDT is ... [the best other]")."""
+"""A :func:`compare` outcome in the words of a sentence ("LLM-CRDT is ... [the strongest other method]")."""
 
 
 def verdict_badge(v: str) -> str:
@@ -135,6 +135,9 @@ class Gap(enum.Enum):
     """No smaller study budgets (``studies.overrides``)."""
     PLATEAU = "plateau"
     """Other budgets than this profile's."""
+    PREMISE = "premise"
+    """Data that meet the claim's premise (the quality claim's weaker TD3 data, from a trained agent):
+    what training yields, which no profile's settings promise."""
 
 
 NO_GAPS: frozenset[Gap] = frozenset()

@@ -69,9 +69,10 @@ def where_tested(c, gaps: frozenset[Gap], profile: str, current: dict | None,
                  cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> str:
     """The sentence a claim this build cannot judge (fully) ends with: the first built-in profile
     that would judge it, and what that profile costs."""
+    premise = ", if its data meet the premise there" if Gap.PREMISE in gaps else ""  # no setting promises it
     for name in CANDIDATES:
-        if name != profile and _tests(c, name, gaps, current):
-            return f"tested at profile {name} ({_cost_words(name, cost)})"
+        if name != profile and _tests(c, name, gaps - {Gap.PREMISE}, current):
+            return f"tested at profile {name} ({_cost_words(name, cost)}){premise}"
     return "no built-in profile tests it: a profile with other budgets or points would"
 
 
