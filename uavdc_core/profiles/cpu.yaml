@@ -56,7 +56,10 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): 418-44
   batch_size: 64
   steps: 1600           # with ema, LLM-DT seed 2 (validation seeds): 1.37 at 400, 1.45 at 800, 1.45 at 1600 steps
   ema: 0.99             # averaged weights (not in the paper): at a constant lr the last iterate jumps by up to 0.5
-                        # MB/J between checkpoints (LLM-DT seed 2: 1.38 at 400, 0.93 at 800; averaged 1.37, 1.45)
+                        # MB/J between checkpoints (LLM-DT seed 2: 1.38 at 400, 0.93 at 800; averaged 1.37, 1.45).
+                        # A longer average (ema 0.999 over the last 30 % of the run, not in the code) left the
+                        # AVX2 budget check as undetermined: LLM-DT +0.015 +- 0.074, DT +0.042 +- 0.272 (seed 2
+                        # +0.168, +0.137 here: still rising at 1600 steps), margin 0.08 (issue 30's note)
   precision: auto       # bf16 where the CPU has AMX or AVX512_BF16 (an LLM-CRDT step 0.81 -> 0.46 s), else fp32:
                         # emulated bf16 runs 40-60x slower than fp32 (uavdc_core.provenance)
   compile: true         # torch.compile (Inductor) of the training forward and the critics, the eager attention kernel
