@@ -540,17 +540,20 @@ def parameter_count_problems(found: dict, page: str, r03: dict | None, r07: dict
                     out.append(f"full fine-tuning trains {cells['trainable (% of used)']} % of the parameters it uses, "
                                "not 100 %: the share counts the token-embedding table")
     if page == "generated/08_context_and_backbone":
-        m = re.search(r"cut to its first (.*?) of \d+ layers \(not counting its token-embedding table of ([\d.]+)M", text)
-        said = {int(n): float(x) for n, x in re.findall(r"(\d+) \(([\d.]+)M parameters\)", m.group(1))} if m else {}
+        m = re.search(r"cut to its first (.*?) of (?:its )?\d+ layers \(not counting its token-embedding table of "
+                      r"([\d.]+)M", text)
+        # "its first layer (3.5M parameters) or 2 layers (7.1M parameters)": a bare "layer" is one
+        said = {int(n or 1): float(x) for n, x in re.findall(r"(?:(\d+) )?layers? \(([\d.]+)M parameters\)",
+                                                              m.group(1))} if m else {}
         if not said:
             out.append("page 08 does not give the cut backbones' sizes without the token-embedding table")
         shown = {}
         for row in table_rows(found, ["backbone", "#params, ours", "#layers", "hidden size", "#heads", "weights here",
                                       "#params, the paper"]):
-            cut = re.fullmatch(r"SmolLM2, its first (\d+) layers?(?:\(s\))? \(trained here\)", row["backbone"])
+            cut = re.fullmatch(r"SmolLM2, its first (?:(\d+) layers|layer) \(of \d+(?: layers)?\)(?::.*)?", row["backbone"])
             size = re.fullmatch(r"([\d.]+)M", row["#params, ours"])
             if cut and size:
-                shown[int(cut.group(1))] = float(size.group(1))
+                shown[int(cut.group(1) or 1)] = float(size.group(1))
         table = float(m.group(2)) if m else counts["token_embeddings"] / 1e6 if counts else None
         trained = ((r07 or {}).get("backbone") or {}).get("n_layers")
         for where, sizes in (("text", said), ("backbone table", shown)):
@@ -1328,25 +1331,26 @@ def test_the_parameter_count_check_catches_what_it_looks_for(tmp_path):
     assert not parameter_count_problems(found(ranks.format(used="3,618,053", share="100.00")),
                                         "generated/07_lora_rank", r03, r07)
 
-    text = ("<p>SmolLM2-135M cut to its first {} of 30 layers (not counting its token-embedding table of 28.3M, which "
-            "the DT never reads).</p>").format
+    text = ("<p>SmolLM2-135M cut to its first {} of its 30 layers (not counting its token-embedding table of 28.3M, "
+            "which the DT never reads).</p>").format
     head = "".join(f"<th>{h}</th>" for h in ("backbone", "#params, ours", "#layers", "hidden size", "#heads",
                                                "weights here", "#params, the paper"))
-    row = "<tr><td>SmolLM2, its first {0} layer(s) (trained here)</td><td>{1}M</td><td>{0}</td><td>576</td><td>9</td>" \
-          "<td>yes</td><td>–</td></tr>".format
-    cuts = lambda a, b: f"<table><tr>{head}</tr>{row(1, a)}{row(2, b)}</table>"  # noqa: E731
+    row = ("<tr><td>SmolLM2, its first {2} (of 30): pre-trained, frozen and LoRA-adapted</td><td>{1}M</td><td>{0}</td>"
+           "<td>576</td><td>9</td><td>yes</td><td>–</td></tr>").format
+    first = {1: "layer", 2: "2 layers"}
+    cuts = lambda a, b: f"<table><tr>{head}</tr>{row(1, a, first[1])}{row(2, b, first[2])}</table>"  # noqa: E731
     page08 = "generated/08_context_and_backbone"
-    p = parameter_count_problems(found(text("1 (32M parameters) or 2 (35.4M parameters)") + cuts(32, 35)), page08,
+    p = parameter_count_problems(found(text("layer (32M parameters) or 2 layers (35.4M parameters)") + cuts(32, 35)), page08,
                                  r03, r07)
     assert any(x.startswith("page 08's text counts the token-embedding table") for x in p)
     assert any(x.startswith("page 08's backbone table counts the token-embedding table") for x in p)
     assert any(x.startswith("'32M parameters': the trained backbone's count with its token-embedding table") for x in p)
-    one = found(text("1 (3.5M parameters)") + f"<table><tr>{head}</tr>{row(1, 32)}</table>")   # one depth
+    one = found(text("layer (3.5M parameters)") + f"<table><tr>{head}</tr>{row(1, 32, first[1])}</table>")   # one depth
     assert [x.split(" for 1")[0] for x in parameter_count_problems(one, page08, r03, r07)] == [
         "page 08's backbone table gives 32M"]
     assert any("does not give the cut backbones' sizes" in x for x in parameter_count_problems(
         found("<p>SmolLM2-135M cut to its first 1 or 2 of 30 layers.</p>" + cuts(3.5, 7.1)), page08, r03, r07))
-    good = found(text("1 (3.5M parameters) or 2 (7.1M parameters)") + cuts(3.5, 7.1))
+    good = found(text("layer (3.5M parameters) or 2 layers (7.1M parameters)") + cuts(3.5, 7.1))
     assert not parameter_count_problems(good, page08, r03, r07)
 
 def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):

@@ -58,7 +58,7 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
             "above_own_dataset": {"dt": mean_ci(list(paired))}})
         row = {r.claim: r for r in claims_table("syn")}["DT performs like its behaviour policy (Theorem 1)"]
         assert row.verdict == expected, (paired, row)
-        assert "paired by seed (each seed's DT against its own dataset)" in row.ours
+        assert "DT − its seed's own dataset paired" in row.ours
     save_results("03_offline_comparison", "syn", {
         "methods": methods, "behaviour_dataset": ci(0.5, 0.01), "upper_bound": 2.0, "budget_check": budget,
         "reference": {"planner": ci(1.8, 0.01), "random": ci(1.0, 0.1)}})

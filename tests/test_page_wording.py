@@ -200,10 +200,14 @@ def test_page_05_decides_each_step_of_an_order_on_its_paired_difference():
         {"quality": {"td3": fam}, "paired": {"quality": {"td3": paired}}})
 
 
-def test_page_05_checks_its_premise_that_the_td3_dataset_is_the_weaker():
+def test_page_05_checks_its_premise_that_the_td3_dataset_is_the_weaker(monkeypatch):
     """Review 4, item 6: the quality study takes the TD3 dataset to be weaker; the page says, seed by
-    seed, whether it is at this build."""
+    seed, whether it is at this build (here with trained collectors; review 8's untrained ones below)."""
+    from uavdc_core.report import behaviour_page
     from uavdc_core.report import study_pages as p05
+    trained = {"td3": {"per_seed": [{"seed": s, "steps": 400, "of_steps": 600, "validation_episodes": 5,
+                                     "keep_best": True} for s in (0, 1)]}}
+    monkeypatch.setattr(behaviour_page, "collecting_checkpoints", lambda prof: trained)
     d = p05.DatasetStudy(load_profile("smoke"), [1.0])
     d.__dict__["dataset_returns"] = {"sac": {0: 0.234, 1: 0.131}, "td3": {0: 0.186, 1: 0.20}}
     d.__dict__["q"] = {"sac": {m: {"mean": 0.2, "values": [0.2, 0.2]} for m in ("dt", "llm_dt", "llm_crdt")},
@@ -218,6 +222,11 @@ def test_page_05_checks_its_premise_that_the_td3_dataset_is_the_weaker():
     assert "On every seed the TD3 dataset is the weaker" in p05.premise_text(d).markdown
     d.__dict__["dataset_returns"] = {"sac": {0: 0.1, 1: 0.1}, "td3": {0: 0.186, 1: 0.20}}
     assert "premise does not hold" in p05.premise_text(d).markdown
+    d.__dict__["dataset_returns"] = {"sac": {0: 0.234, 1: 0.3}, "td3": {0: 0.186, 1: 0.20}}
+    for x in trained["td3"]["per_seed"]:
+        x["steps"] = 0   # the untrained actor flew every seed's TD3 data: no seed meets the premise (review 8, B-6)
+    text = p05.premise_text(d).markdown
+    assert "holds on no seed" in text and "On every seed the TD3 dataset is the weaker" not in text
 
 
 def test_a_sweeps_budget_check_names_its_points_with_their_units(monkeypatch):

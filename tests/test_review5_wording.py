@@ -178,12 +178,14 @@ def test_the_height_and_context_remarks_say_they_read_the_means():
            "reference": ref}
     words = height_shapes(res)
     assert "reads their intervals" not in words and words.startswith("By the means alone")
-    assert "its peak lies within the 95 % intervals of both ends" in words and "the planner's is not judged" in words
+    # review 8: steps of +1.2 % and −2.9 % lie inside the ±5 % margin, so the planner is level, not turning
+    assert "the planner is level from H = 60 m to H = 150 m (each step within ±5 %" in words
+    assert "the planner's is not judged" in words
     r08 = {"smollm2": [{"layers": n, "context_len": k, **mean_ci(v)} for n, k, v in
                        ((1, 3, [0.15, 0.19]), (1, 5, [0.143, 0.363]), (2, 3, [0.2, 0.26]), (2, 5, [0.22, 0.33]))]}
     words = context_found(r08)
     assert "the rows above read the intervals" not in words
-    assert "K = 5 − K = 3 paired +0.083 ± 1." in words and "per seed −0.007, +0.173; the seeds disagree" in words
+    assert "K = 5 − K = 3 paired +0.083 ± 1." in words and "per seed −0.007, +0.173; above on 1 of 2 seeds (one seed level, within ±5 %: −4.7 %)" in words
 
 
 # -- item 11: the context and backbone rows pair by seed ------------------------------------------------
@@ -199,7 +201,7 @@ def test_the_context_and_backbone_rows_give_their_paired_differences(tmp_path, m
     rows = {r.claim: r for r in claims_table("syn", cost=lambda p: (1, 1.0))}
     assert "1 layer, K = 5 − K = 3 paired +0.083" in rows["Longer contexts help, saturating near K = 20"].ours
     assert "2 layers − 1 layer paired +0.024 ± 0." in rows["Larger backbones help"].ours
-    assert "per seed +0.071, −0.024" in rows["Larger backbones help"].ours
+    assert "per seed +0.071 (+49.7 %), −0.024 (−6.6 %)" in rows["Larger backbones help"].ours
 
 
 # -- item 12: no progress bar in a page -------------------------------------------------------------

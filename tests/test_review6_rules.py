@@ -47,7 +47,9 @@ def test_the_lora_row_sets_the_best_small_rank_against_full_fine_tuning_and_says
     page = {"efficiency": {"0": seeds(0.2755, 0.3125), "4": seeds(0.2505, 0.3004), "full": seeds(0.1157, 0.0393)},
             "budget_check": {"llm_crdt": {"at_plateau": False}}, "profile_sections": SECTIONS}
     ours = claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].ours
-    assert "the best small rank, r = 4, lies above full fine-tuning on 2 of 2 seeds" in ours
+    assert ("the best small rank, r = 4, each seed's own gain against r = 0 (freezing): −9.1 %, −3.9 %: below on 1 of 2 "
+            "seeds (one seed level, within ±5 %: −3.9 %); against full fine-tuning: +116.5 %, +664.4 %: above on every "
+            "seed (2 of 2)") in ours
     assert "full fine-tuning lies below r = 0 on every seed (2 of 2)" in ours   # r = 4's seed 1 (−3.9 %) is level
     full = ours.split("full fine-tuning: ")[-1]
     assert full.startswith("−73.6 %, every seed's own gain goes the other way from the paper's (−58.0 %, −87.4 %), "
@@ -77,10 +79,10 @@ def test_the_theorem_1_row_counts_seeds_and_pairs_dt_with_the_sac_agent(tmp_path
     page = main_page(dt=dt, sac=sac) | {"behaviour_dataset": data,
                                          "above_own_dataset": {"dt": mean_ci([0.1057 - 0.2339, 0.0788 - 0.1312])}}
     ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": page})[THEOREM1].ours
-    assert "(each seed's DT against its own dataset): −0.090 ± 0.482, each seed's own gain over its dataset: −54.8 %, " \
-           "−39.9 %: below on every seed (2 of 2)" in ours
-    assert "DT − the SAC row of paper Fig. 4 (its last checkpoint) paired −0.178 ± 0.455 MB/J, per seed −0.214, −0.142" in ours
-    assert "−66.9 %, −64.3 %: below on every seed (2 of 2)" in ours
+    assert "DT − its seed's own dataset paired −0.090 ± 0.482 MB/J: undecided; per seed −0.128 (−54.8 %), " \
+           "−0.052 (−39.9 %): below on every seed (2 of 2)" in ours
+    assert "DT − the SAC row of paper Fig. 4 (its last checkpoint) paired −0.178 ± 0.455 MB/J: undecided; per seed " \
+           "−0.214 (−66.9 %), −0.142 (−64.3 %): below on every seed (2 of 2)" in ours
     assert "the SAC agent itself" not in ours and "the SAC agent's last checkpoint" in ours
 
 

@@ -64,12 +64,11 @@ def test_theorem_1_is_judged_on_dt_against_the_collecting_checkpoint(tmp_path, m
                                          "above_own_dataset": {"dt": mean_ci([0.0057, -0.0012])}}
     page02 = _page02(_collecting({"sac": ([400, 400], [0.3214, 0.3242]), "td3": ([0, 0], [0.2, 0.19])}))
     row = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main, "02_behaviour_policies": page02})[THEOREM1]
-    assert ("DT − the collecting checkpoint (the paper's comparison) paired −0.231 ± 0.189 MB/J, per seed −0.216, "
-            "−0.245: below; per seed, each seed's own gain over the same seed's model: −67.1 %, −75.7 %: below on "
-            "every seed (2 of 2)") in row.ours
+    assert ("DT − the collecting checkpoint (the paper's comparison, which decides the verdict) paired −0.231 ± 0.189 "
+            "MB/J: below; per seed −0.216 (−67.1 %), −0.245 (−75.7 %): below on every seed (2 of 2)") in row.ours
     assert "DT − the SAC row of paper Fig. 4 (its last checkpoint) paired" in row.ours
     # DT matches its dataset within the margin, but not the policy that collected it: the latter decides
-    assert row.verdict == NOT_HELD and row.note.startswith("judged on DT against the checkpoint that collected its data")
+    assert row.verdict == NOT_HELD and row.note.startswith("judged on DT against the collecting checkpoint (deterministic)")
     row = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main, "02_behaviour_policies": page02 | {
         "collecting": _collecting({"sac": ([400, 400], [0.1056, 0.0788])})}})[THEOREM1]
     assert row.verdict == HELD
@@ -124,7 +123,7 @@ def test_larger_backbones_are_judged_and_reported_at_every_k(tmp_path, monkeypat
     grid = [(1, 3, [0.147, 0.188]), (2, 3, [0.233, 0.230]), (1, 5, [0.141, 0.358]), (2, 5, [0.212, 0.334])]
     row = _backbone(tmp_path, monkeypatch, grid)
     assert "K = 3: 0.167→0.232, 2 layers − 1 layer paired +0.064" in row.ours
-    assert "+58.5 %, +22.3 %: above on every seed (2 of 2); K = 5:" in row.ours and "the seeds disagree" in row.ours
+    assert "(+58.5 %), +0.042 (+22.3 %): above on every seed (2 of 2); K = 5:" in row.ours and "the seeds disagree" in row.ours
     assert row.verdict == INCONCLUSIVE and "per K: K = 3 undecided, K = 5 undecided" in row.note
     assert "held only if the deepest backbone lies above the shallowest at every K" in row.note
     clear = [(1, 3, [0.10, 0.11]), (2, 3, [0.20, 0.21]), (1, 5, [0.10, 0.11]), (2, 5, [0.30, 0.31])]
@@ -151,7 +150,7 @@ def test_the_over_dt_rows_count_every_point_and_seed_and_say_the_gain_is_the_bac
     ours = rows[DEVICES].ours
     assert "LLM-CRDT lies above DT on every seed at every point (4 of 4)" in ours
     assert ("LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), so the gain "
-            "over DT is LLM-DT's, its pre-trained backbone's, not the critic's") in ours
+            "over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's") in ours
     assert "LLM-DT lies above DT on every seed at every point (4 of 4)" in ours
     ours = rows[DATA].ours                                                  # item 13: one name for one concept
     assert "LLM-CRDT over the strongest other method at each point (SAC at D_max = 20 MB" in ours

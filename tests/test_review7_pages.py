@@ -47,7 +47,10 @@ def test_page_02_says_an_untrained_agent_beats_random_and_which_agents_end_below
     # SAC's seed 0 ends 2 % above its start: level, within the margin, so it counts for neither side
     methods = {"sac": _s(0.300, 0.221), "td3": _s(0.146, 0.038), "bc": _s(0.268, 0.190)}
     words = untrained_words(methods, u, mean_ci([0.177, 0.154]))
-    assert "SAC 0.307 ± " in words and "(per seed 0.294, 0.320), above the random policy's 0.165" in words
+    assert "SAC 0.307 ± " in words and "(per seed 0.294, 0.320), by the means above the random policy's 0.165" in words
+    # review 8, B-8: the intervals overlap random's, so "above" is by the means, and the per-episode fact is given
+    assert "(intervals overlapping; each seed's mean above every one of random's 2 episodes)" in words
+    assert "an untrained agent already lies above it by the means" in words
     assert "Beating the random policy therefore does not show that a method has learned where to fly" in words
     assert "above the untrained SAC's 0.307: none" in words
     assert "TD3 on every seed (0.198 → 0.146, 0.186 → 0.038) and SAC on 1 of the 2 seeds (0.320 → 0.221)" in words
@@ -71,7 +74,9 @@ def test_page_02s_table_and_figure_draw_the_references_beside_the_agents():
     fig = behaviour_page.learning_figure(smoke, online, ref)
     legend = [t.get_text() for ax in fig.fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
     assert {"random policy", "planner (full knowledge)", "SAC", "TD3"} <= set(legend)
-    assert "dash-dotted: the random policy" in fig.caption and "(step 0) is each agent before any update" in fig.caption
+    # review 8, B-12: the curve is flat up to learning_starts (200 at smoke): every point there is untrained
+    assert "dash-dotted: the random policy" in fig.caption and "(step 0, 200: the flat first segment) is each agent " \
+        "before any update" in fig.caption
     plt.close(fig.fig)
 
 
@@ -93,7 +98,7 @@ def test_page_01s_closing_no_longer_calls_random_the_floor_where_an_untrained_ag
     r01 = {"reference": {"random": {"mean": 0.165}, "planner": {"mean": 0.41}}, "upper_bound": 0.48}
     system = load_profile("smoke").system
     words = system_model_page.found_words(r01, system, untrained_scores(_curves({"sac": [0.294, 0.320]})))
-    assert "flying at random reaches 0.165 (34.4 %); an untrained agent already reaches 0.307 (64.0 %: SAC's" in words
+    assert "flying at random reaches 0.165 (34.4 %); an untrained agent already reaches 0.307 by the means (64.0 %: SAC's" in words
     assert "beating the random policy does not show that a method has learned where to fly" in words
     assert "the score a learned method must beat" not in words
     assert "flying at random reaches 0.165 (34.4 %)." in system_model_page.found_words(r01, system)
@@ -132,7 +137,8 @@ def test_page_05s_reading_of_narrow_td3_data_gives_the_untrained_collector_first
     r02 = {"seed_datasets": data, "collecting": _collecting([0, 0]), "profile": "smoke"}
     words = quality_found(r05, r02)
     assert "75 %, 52.5 % of TD3's actions point into one 45° sector against 22.5 %, 22.5 % of SAC's" in words
-    assert "A plainer cause comes first: on every seed (2 of 2) the TD3 data are flown by the untrained actor" in words
+    assert "A plainer cause comes first for the data themselves: on every seed (2 of 2) the TD3 data are flown by " \
+        "the untrained actor" in words
     assert "Gaussian noise of σ = 0.1" in words and "a trained TD3 agent" in words
     assert "plainer cause" not in quality_found(r05, {**r02, "collecting": _collecting([0, 400])})
 

@@ -41,7 +41,10 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     study.__dict__["table_i"] = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])
     study.__dict__.pop("paired_table_i", None)
     text = p06.table_i_text(study).markdown
-    assert "**0.6 % above** remaining-data-aware (+0.003 MB/J" in text and "the seeds disagree in sign" in text
+    assert "**0.6 % above** remaining-data-aware (+0.003 MB/J" in text
+    # review 8, B-7: per seed −9.09 %, +4.35 %: the second lies within ±5 %, level, no disagreement in sign
+    assert "−9.09 %, +4.35 %: below on 1 of 2 seeds (one seed level, within ±5 %: +4.3 %)" in text
+    assert "disagree" not in text
 
 
 def test_the_sweeps_range_is_said_with_its_sign(study):
@@ -53,8 +56,11 @@ def test_the_sweeps_range_is_said_with_its_sign(study):
     assert "no interval" not in text
     study.__dict__["res"][10] = _point([0.10, 0.14], [0.11, 0.13], [0.11, 0.13])   # seeds -9.1 %, +7.7 %
     text = p06.best_gain_text(study).markdown
-    assert "(on both sides of it; paired by seed, its interval excludes zero at no value, and the seeds disagree in " \
-        "sign at $N$ = 10)" in text.replace("by the means on both", "on both")
+    assert "(on both sides of it; paired by seed, its interval excludes zero at no value, and the seeds disagree " \
+        "(beyond ±5 % both ways) at $N$ = 10)" in text.replace("by the means on both", "on both")
+    study.__dict__["res"][10] = _point([0.10, 0.135], [0.099, 0.13], [0.099, 0.13])   # seeds +1.0 %, +3.8 %: level
+    text = p06.best_gain_text(study).markdown
+    assert "every seed lies level with it (within ±5 %) at $N$ = 10" in text and "disagree" not in text
 
 
 def test_the_two_proxy_schedulers_agree_whenever_at_most_m_devices_are_covered():

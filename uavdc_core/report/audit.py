@@ -162,12 +162,15 @@ def _hover_words(v: float, e: dict[str, Any], explained: bool = False) -> str:
     first: which of the paper's numbers each reading's bound rules out (review 7, item 10). In the row
     that ``explained`` it (:func:`_default_point_words`), its value at this book's reading is not repeated."""
     (own, h), *others = e["hover"].items()
-    head = ("; that ceiling depends on the reading of the MB, which sets how fast an RB uploads one: read as "
-            f"{bits_words(own)} (this book's reading) it leaves {_hover_verdict(v, h)}" if explained else
-            f"; the hover-aware ceiling, with 1 MB read as {bits_words(own)} (this book's reading), is {h['mean']:.3f} "
-            f"MB/J: {_hover_verdict(v, h)}")
-    return head + "".join(f"; read as {bits_words(b)} it is {o['mean']:.3f} MB/J: {_hover_verdict(v, o)}"
-                          for b, o in others)
+    # the explaining row has given this reading's bound and share already (review 8, B-12): only a verdict
+    # that says more than "rules nothing out" is added
+    own_verdict = f" (with this book's reading, {_hover_verdict(v, h)})" if v > h["mean"] else ""
+    rest = [f"read as {bits_words(b)} it is {o['mean']:.3f} MB/J: {_hover_verdict(v, o)}" for b, o in others]
+    if explained:
+        return ("; that ceiling depends on the reading of the MB, which sets how fast an RB uploads one" + own_verdict
+                + (": " + "; ".join(rest) if rest else ""))
+    return (f"; the hover-aware ceiling, with 1 MB read as {bits_words(own)} (this book's reading), is {h['mean']:.3f} "
+            f"MB/J: {_hover_verdict(v, h)}" + "".join(f"; {w}" for w in rest))
 
 
 def hover_reading_words() -> str:
@@ -243,11 +246,38 @@ def _untrained(r02) -> dict[str, dict[str, Any]]:
             if curves.get(m) and all(c.get("steps") and c["steps"][0] == 0 for c in curves[m])}
 
 
+def _seed_groups(methods: dict[str, dict], ref: dict) -> str:
+    """The methods grouped by their per-seed reading against ``ref``, by the one per-seed rule
+    (:func:`~.rules.sides_words`): "below on every seed (2 of 2): TD3, DT; the seeds disagree: SAC"."""
+    from ..pipeline.experiments import LABELS
+    from .rules import sides_words
+
+    groups: dict[str, list[str]] = {}
+    for m, s in methods.items():
+        groups.setdefault(sides_words(s, ref) or "no per-seed values", []).append(LABELS.get(m, m))
+    return "; ".join(f"{w}: {', '.join(ms)}" for w, ms in groups.items())
+
+
+def _below_start(curves: dict[str, list[dict]], agents) -> str:
+    """The behaviour agents whose last checkpoint lies below their own untrained start, seed by seed by
+    the one per-seed rule (:func:`~.rules.seed_sides`: beyond ±5 % of the start; review 8, B-7)."""
+    from ..pipeline.experiments import LABELS
+    from .rules import seed_sides
+
+    out = []
+    for m in agents:
+        sides = seed_sides({"values": [c["returns"][-1] for c in curves[m]]}, {"values": [c["returns"][0] for c in curves[m]]})
+        if sides:
+            out.append(f"{LABELS.get(m, m)} on {sides.count(-1)} of {len(sides)} seeds")
+    return ", ".join(out)
+
+
 def untrained_row(r03: OfflineComparisonResults, r02) -> ClaimRow | None:
     """Review 7, item 1: the learned methods against the stronger untrained behaviour agent (step 0 of
     its learning curve, the same evaluation episodes), paired by training seed as Table 12.1's rules
-    decide; what that agent scores against the random policy; and the behaviour agents that end below
-    their own untrained start. None where page 02's curves do not start at step 0."""
+    decide, and each method's per-seed reading by the one per-seed rule (review 8, B-1); what that
+    agent scores against the random policy; and the behaviour agents that end below their own
+    untrained start. None where page 02's curves do not start at step 0."""
     from ..pipeline.experiments import LABELS
     from .rules import outcome
     from .verdicts import WORD
@@ -259,18 +289,21 @@ def untrained_row(r03: OfflineComparisonResults, r02) -> ClaimRow | None:
     side = {m: outcome(s, start[top]) for m, s in r03.methods.items()}
     groups = "; ".join(f"{WORD[o]}: " + (", ".join(LABELS.get(m, m) for m, x in side.items() if x == o) or "none")
                        for o in sorted(set(WORD), key=[1, -1, 2, 0].index))
-    rnd = r03.reference["random"]
-    curves = _curves(r02)
-    ends = [f"{LABELS.get(m, m)} on {sum(c['returns'][-1] < c['returns'][0] for c in curves[m])} of "
-            f"{len(curves[m])} seeds" for m in start]
+    above_means = [LABELS.get(m, m) for m, s in r03.methods.items() if s["mean"] > start[top]["mean"]]
+    rnd, name = r03.reference["random"], LABELS.get(top, top)
     ours = ("untrained, at step 0 of each learning curve: "
             + ", ".join(f"{LABELS.get(m, m)} {fmt_ci(s, unknown='')}" for m, s in start.items())
-            + f"; each method against the untrained {LABELS.get(top, top)}, paired by training seed: {groups}")
-    above = start[top]["mean"] > rnd["mean"]
-    note = (f"the untrained {LABELS.get(top, top)} agent {'already ' * above}scores {start[top]['mean'] / rnd['mean']:.2f} "
-            f"times the random policy ({start[top]['mean']:.3f} against {rnd['mean']:.3f} on the same evaluation episodes)"
+            + f"; each method against the untrained {name}, paired by training seed: {groups}; "
+            f"by each seed's own gain: {_seed_groups(r03.methods, start[top])}; by the means, above it: "
+            + (", ".join(above_means) or "none"))
+    above, shown = start[top]["mean"] > rnd["mean"], compare(start[top], rnd) == 1
+    means = "" if shown else " by the means; their 95 % intervals overlap, so by the intervals it is not shown above random"
+    note = (f"the untrained {name} agent {'already ' * above}scores {start[top]['mean'] / rnd['mean']:.2f} "
+            f"times the random policy ({start[top]['mean']:.3f} against {rnd['mean']:.3f} on the same evaluation episodes"
+            f"{means if above else ''})"
             + (", so lying above random does not by itself show that a method has learned where to fly" if above else "")
-            + f"; the behaviour agents' last checkpoints lie below their own untrained start: {', '.join(ends)}")
+            + f"; the behaviour agents' last checkpoints lie below their own untrained start (beyond ±5 % of it): "
+            + _below_start(_curves(r02), start))
     return ClaimRow(UNTRAINED, "–", ours, MEASURED, note, "02_behaviour_policies")
 
 
@@ -306,7 +339,7 @@ def context_rows(r03: OfflineComparisonResults | None, r02=None) -> list[ClaimRo
                          MEASURED, ("a method below the random policy has not learned to fly at this profile's budget"
                          if -1 in side.values() else "no method is shown to fly better than at random, nor worse"
                          if set(side.values()) == {0} else "no method is shown to lie below the random policy")
-                         + ("; random is not the floor of learning: an untrained behaviour agent scores above it (next row)"
+                         + ("; random is not the floor of learning: an untrained behaviour agent scores above it by the means (next row)"
                             if floor is not None and floor > rnd["mean"] else ""),
                          "03_offline_comparison"))
     beyond = beyond_critic_row(r03)

@@ -346,13 +346,13 @@ def context_study(prof, context_lens: list[int] | None = None, layers: list[int]
 
 
 def backbone_words(key: str) -> str:
-    """A row of page 08's backbone table in words."""
-    return GPT2_SHOWN.get(key) or ("SmolLM2-135M (embedded)" if key == "smollm2 (embedded)" else
-                                   f"SmolLM2, its first {_layers(int(key.split(':')[1]))} (trained here)")
-
-
-def _layers(n: int) -> str:
-    return f"{n} layer{'s' * (n != 1)}"
+    """A row of page 08's backbone table in words: a truncation is pre-trained, frozen and LoRA-adapted in
+    the LLM-CRDT this page trains, not trained whole (review 8, B-12)."""
+    from ..learn.backbones import backbone_config
+    if key in GPT2_SHOWN or key == "smollm2 (embedded)":
+        return GPT2_SHOWN.get(key) or "SmolLM2-135M (embedded)"
+    depth = pages.first_layers_words([int(key.split(':')[1])], backbone_config("smollm2").num_hidden_layers)
+    return f"SmolLM2, {depth}: pre-trained, frozen and LoRA-adapted in this page's LLM-CRDT"
 
 
 def backbones_table(c: ContextStudy) -> Table:
@@ -371,8 +371,9 @@ def depth_text(c: ContextStudy) -> Text:
     t = PAPER_TABLE_III
     return Text(f"This page's size axis is not the paper's. Each GPT-2 of the paper's Table III "
                 f"({t['gpt2']}–{t['gpt2-xl']}) is a model pre-trained whole at its size. SmolLM2-135M cut to its first "
-                f"{' or '.join(f'{n} ({(cut[n][0] - cut[n][1]) / 1e6:.1f}M parameters)' for n in c.layers)} of "
-                f"{c.full_layers} layers (not counting its token-embedding table of {table / 1e6:.1f}M, which the DT "
+                + " or ".join(f"{'layer' if n == 1 else f'{n} layers'} ({(cut[n][0] - cut[n][1]) / 1e6:.1f}M parameters)"
+                              for n in c.layers)
+                + f" of its {c.full_layers} layers (not counting its token-embedding table of {table / 1e6:.1f}M, which the DT "
                 "never reads: it feeds the backbone its own tokens) is not a "
                 "pre-trained model of that size: its layers were trained as the bottom of a deeper network whose upper "
                 "layers are dropped here, so a deeper cut adds pre-trained layers, never the scale of pre-training. The "
@@ -382,7 +383,7 @@ def depth_text(c: ContextStudy) -> Text:
 def context_figure(c: ContextStudy) -> Figure:
     import matplotlib.pyplot as plt
 
-    from .plotting import NUDGE, NUDGED, plot_sweep
+    from .plotting import NUDGE, nudged_words, plot_sweep
     series = c.series
     reds = plt.get_cmap("Reds")
     styles = {s: {"color": reds(0.45 + 0.55 * i / max(1, len(series) - 1)), "marker": "*o^sD"[i % 5]}
@@ -392,7 +393,7 @@ def context_figure(c: ContextStudy) -> Figure:
     return Figure(fig, "p08-context",
                   "Comparison of different LLMs (the paper's Fig. 8): LLM-CRDT's energy efficiency against the context "
                   "length $K$, one line per backbone (the darker, the deeper). "
-                  f"{pages.intervals(c.profile, study='context', what='error bars')} {NUDGED}")
+                  f"{pages.intervals(c.profile, study='context', what='error bars')} {nudged_words('backbones')}")
 
 
 def context_table(c: ContextStudy) -> Table:
@@ -435,6 +436,7 @@ def context_found(res: dict) -> str:
     the higher at every K, by the means and paired by training seed (each seed's model at both settings
     on the same episodes, :func:`~.claim_words.paired_words`), which says where the seeds disagree."""
     from .claim_words import paired_words
+    from .rules import sides_words
     points = {(int(v["layers"]), int(v["context_len"])): v for v in res.get("smollm2") or []}
     eff = {k: v["mean"] for k, v in points.items()}
     layers, ks = sorted({n for n, _ in eff}), sorted({k for _, k in eff})
@@ -442,10 +444,10 @@ def context_found(res: dict) -> str:
         return ""
     pct = lambda a, b: pages.minus(f"{100 * (a / b - 1):+.1f} %") if b > 0 else "–"  # noqa: E731
 
-    def paired(a, b, name):  # "; K = 5 − K = 3 paired +0.083 ± 1.140 MB/J, per seed −0.007, +0.173; the seeds disagree"
+    def paired(a, b, name):  # "; K = 5 − K = 3 paired +0.083 ± 1.140 MB/J, per seed −0.007, +0.173; above on 1 of 2 …"
         words, d = paired_words(points[a], points[b], name)
-        split = d is not None and len({v > 0 for v in d["values"] if v}) > 1
-        return "" if d is None else f"; {words}" + ("; the seeds disagree" if split else "")
+        sides = sides_words(points[a], points[b])   # the one per-seed rule: a 4.7 % dip is level, not a disagreement
+        return "" if d is None else f"; {words}" + (f"; {sides}" if sides else "")
     parts, ups = [], []
     for n in layers:
         k0, k1 = ks[0], ks[-1]

@@ -14,7 +14,8 @@ __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares
            "methods_figure", "methods_table", "random_words", "online_parts", "params_words", "collecting_checkpoints",
            "collecting_how", "collecting_clause", "collecting_text", "seed_datasets", "BEHAVIOUR_ORDER", "SECTOR",
            "learning_figure", "untrained_scores", "untrained_label", "untrained_rows", "untrained_words",
-           "UNTRAINED_COLLECTOR", "untrained_collector_words", "untrained_seeds"]
+           "UNTRAINED_COLLECTOR", "untrained_collector_words", "untrained_seeds", "collector_match_words",
+           "quality_premise_words"]
 
 
 def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
@@ -116,10 +117,15 @@ def learning_figure(prof, online: dict[str, list[dict]], ref: dict[str, Any]) ->
     for name, key in (("planner (full knowledge)", "planner"), ("random policy", "random")):
         ax.axhline(ref[key]["mean"], **{**REFERENCE_STYLE[key], "label": name})
     plot_learning_curves(ax, {a: online[a] for a in BEHAVIOUR_ORDER if a in online}, unit="environment steps")
+    from ..learn.agents import BehaviourConfig
+    starts = prof.section("behaviour", BehaviourConfig).learning_starts   # no update before it: the curve is flat
+    later = sorted({x for a in online for r in online[a] for x in (r.get("curve") or {}).get("steps") or []
+                    if 0 < x <= starts})
+    before = (f"every point up to learning_starts = {starts:,} steps (step 0, {', '.join(f'{x:,}' for x in later)}: the "
+              "flat first segment) is" if later else "the first point (step 0) is")
     return Figure(fig, "p02-behaviour",
                   "Learning performance of the behaviour policies (the paper's Fig. 6 (a)): energy efficiency on the "
-                  "evaluation episodes over environment steps; the first point (step 0) is each agent before any "
-                  "update. Dashed: the full-knowledge planner; dash-dotted: the random policy (both on the same "
+                  f"evaluation episodes over environment steps; {before} each agent before any update. Dashed: the full-knowledge planner; dash-dotted: the random policy (both on the same "
                   f"episodes, their means over them). {intervals(prof, what='band', kind='range')}")
 
 
@@ -219,6 +225,18 @@ def untrained_rows(untrained: dict[str, dict], bound: float, key: str = "energy 
                                  "share of the ceiling (%)": 100 * u["mean"] / bound} for a, u in untrained.items()}
 
 
+def _episodes_words(u: dict, random: dict) -> str:
+    """Where an agent's interval overlaps the random policy's, what does separate them: every seed's mean
+    above every random episode's return ("", where the intervals are disjoint or the episodes unknown)."""
+    from .verdicts import overlap
+    eps, vals = random.get("values") or [], u.get("values") or []
+    if not (eps and vals) or not overlap(u, random):
+        return ""
+    if min(vals) > max(eps):
+        return f" (intervals overlapping; each seed's mean above every one of random's {len(eps)} episodes)"
+    return " (intervals overlapping: not shown above it)"
+
+
 def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random: dict) -> str:
     """Page 02's closing words on the floor of "has learned where to fly": the agents before any update
     (:func:`untrained_scores`) against the random policy, which methods pass the higher of them by the
@@ -230,15 +248,16 @@ def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random
         return ""
     per = lambda u: ", ".join(f"{v:.3f}" for v in u.get("values") or [])  # noqa: E731
     rnd, top = random["mean"], max(untrained, key=lambda a: untrained[a]["mean"])
+    # by the means only: the intervals overlap random's, which the rows above read as "not shown" (review 8, B-8)
     side = lambda x: "above" if x > rnd else "below"  # noqa: E731
-    at = "; ".join(f"{ex.LABELS[a]} {fmt_ci(u)} (per seed {per(u)}), {side(u['mean'])} the random policy's {rnd:.3f}"
-                   for a, u in untrained.items())
+    at = "; ".join(f"{ex.LABELS[a]} {fmt_ci(u)} (per seed {per(u)}), by the means {side(u['mean'])} the random "
+                   f"policy's {rnd:.3f}" + _episodes_words(u, random) for a, u in untrained.items())
     passed = [ex.LABELS[m] for m, x in methods.items() if x["mean"] > untrained[top]["mean"]]
     words = [f"Before any update (step 0 of {{numref}}`fig-p02-behaviour`, the same evaluation episodes, by the means "
              f"over training seeds): {at}."]
     if untrained[top]["mean"] > rnd:
         words.append("Beating the random policy therefore does not show that a method has learned where to fly: an "
-                     f"untrained agent already does. By the means, above the untrained {ex.LABELS[top]}'s "
+                     f"untrained agent already lies above it by the means. By the means, above the untrained {ex.LABELS[top]}'s "
                      f"{untrained[top]['mean']:.3f}: {', '.join(passed) or 'none'}.")
     ends = []
     for a, u in untrained.items():   # a seed counts below its start only beyond the margin (rules.seed_sides)
@@ -394,3 +413,38 @@ def seed_datasets(prof) -> dict[str, dict[str, dict[str, float]]]:
                 "mean return (MB/J)": float(d.returns.mean()), "std (MB/J)": float(d.returns.std()),
                 SECTOR: heading_shares(prof.system, {algo: d})[algo.upper()][SECTOR]}
     return out
+
+
+def collector_match_words(dt: dict | None, collector: dict) -> str:
+    """DT trained on the TD3 data (``dt``) against the checkpoint that flew them (``collector``, page 02's
+    score of it on the same evaluation episodes), paired by training seed: Theorem 1's "DT ≈ its behaviour
+    policy", which a collector of nearly one action makes easy to meet; "" without per-seed values."""
+    from .claim_words import comparison_words
+    if not dt or len(dt.get("values") or []) < 2 or len(collector.get("values") or []) != len(dt["values"]):
+        return ""
+    return (f"What DT learns from them: trained on the TD3 data it scores {dt['mean']:.3f} MB/J against that "
+            f"collector's {collector['mean']:.3f} on the same evaluation episodes ("
+            + comparison_words(dt, collector, "DT − the collector")
+            + "). Imitating a near-constant action plus noise reproduces that collector (Theorem 1's “DT ≈ its "
+              "behaviour policy”, seen on the TD3 data), so DT's score on these data may reflect a collector easy to "
+              "imitate, not better data.")
+
+
+def quality_premise_words(r02: dict) -> str:
+    """Whether the dataset-quality claim's premise (the TD3 datasets the weaker, flown by a trained TD3
+    agent, as the paper's) holds at this build, from page 02's datasets and collecting checkpoints."""
+    from .rules import and_list
+    data, col = r02.get("seed_datasets") or {}, r02.get("collecting") or {}
+    ret = {a: {s: d["mean return (MB/J)"] for s, d in (data.get(a) or {}).items()} for a in ("sac", "td3")}
+    seeds = [s for s in ret["sac"] if s in ret["td3"]]
+    if not seeds or not col.get("td3"):
+        return ""
+    weaker = [s for s in seeds if ret["td3"][s] < ret["sac"][s]]
+    untrained = list(map(str, untrained_seeds(col["td3"])))
+    n = len(seeds)
+    fails = bool(untrained) or sum(ret["td3"][s] for s in seeds) >= sum(ret["sac"][s] for s in seeds)   # the average
+    return (f"The dataset-quality claim's premise, weaker TD3 data from a trained TD3 agent (the paper's), "
+            f"{'fails' if fails else 'holds'} here: the TD3 datasets are the weaker by their mean return on "
+            + (f"seed{'s' * (len(weaker) > 1)} {and_list(weaker)} ({len(weaker)} of {n})" if weaker else f"no seed (of {n})")
+            + (f", and on seed{'s' * (len(untrained) > 1)} {and_list(untrained)} ({len(untrained)} of {n}) the "
+               "untrained actor flew them." if untrained else ", each flown by a trained TD3 checkpoint."))

@@ -169,12 +169,13 @@ def _verdicts_admonition(r: dict, profile: str, out_dir: Path) -> list[str]:
     landing facts, the ceiling finding and, at the smoke profile, a warning."""
     from .claims import verdict_badge
     from .pages import doc_link
+    from .reproducibility import commit_words
 
     counts = {v: n for v, n in r["counts"].items() if v != "measured"}
     smoke = r["profile"] == "smoke"
     return [f":::{{admonition}} The verdicts of this build — {r['profile']} profile",
             f":class: {'warning' if smoke else 'note'}",
-            f"Built at profile **{r['profile']}** from the results of commit `{(r.get('commit') or 'unknown')[:7]}` "
+            f"Built at profile **{r['profile']}** from the results of commit {commit_words(r.get('commit'), 7)} "
             f"(CPU family {r.get('cpu_family', 'unknown')}, decision transformers in {r.get('dt_precision', 'unknown')}): "
             + ", ".join(f"{verdict_badge(v)} {n}" for v, n in counts.items()) + ". "
             f"How each verdict is decided, and the rows that put them in context, are on {doc_link('09_claims', 'the claims page')}.",

@@ -15,7 +15,8 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "critic_share_words", "dataset_equal", "collector_words", "premise_failures"]
+           "comparison_words", "critic_share_words", "paper_side", "paper_seeds_words", "small_rank_words",
+           "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
 
@@ -82,15 +83,41 @@ def system_of(res) -> str:
     return f"at {pages.system_name(sections.get('system') or {})}" if sections else "at the main comparison's system"
 
 
-def opposite_words(a: dict, b: dict, paper_gain: float) -> str:
+def opposite_words(a: dict, b: dict, paper_gain: float, s: dict | None = None) -> str:
     """Where every seed's own gain of ``a`` over ``b`` (:func:`~.rules.own_gains`) has the opposite
     sign of the paper's gain, the clause that says so, to come before where the paper's number lies
     against our interval (an interval that holds it at two seeds, t = 12.7, says little): "every
-    seed's own gain goes the other way from the paper's (−58.0 %, −87.4 %), though "; else ""."""
+    seed's own gain goes the other way from the paper's (−58.0 %, −87.4 %), though "; where our
+    interval ``s`` holds the paper's number and every seed lies on one side of it, that side (review 8,
+    B-11): "every seed's own gain lies below the paper's (−48.9 %, +14.5 %), though "; else ""."""
     own = rules.own_gains(a, b)
-    if len(own) < 2 or not all(v * paper_gain < 0 for v in own):
+    if len(own) < 2:
         return ""
-    return f"every seed's own gain goes the other way from the paper's ({', '.join(map(rules.signed, own))}), though "
+    listed = ", ".join(map(rules.signed, own))
+    if all(v * paper_gain < 0 for v in own):
+        return f"every seed's own gain goes the other way from the paper's ({listed}), though "
+    side = paper_side(own, paper_gain)
+    if s is None or rules.paper_position(paper_gain, s) != "inside" or side not in ("above", "below"):
+        return ""
+    return f"every seed's own gain lies {side} the paper's ({listed}), though "
+
+
+def paper_side(own: list[float], paper_gain: float) -> str:
+    """Where the seeds' own gains lie against the paper's gain: "above", "below" or "on both sides of"."""
+    return "above" if all(v > paper_gain for v in own) else "below" if all(v < paper_gain for v in own) else \
+        "on both sides of"
+
+
+def paper_seeds_words(a: dict, b: dict, paper_gain: float, s: dict) -> str:
+    """Where our interval ``s`` holds the paper's gain, how each seed's own gain of ``a`` over ``b`` lies
+    against it (an interval over two seeds holds almost anything; review 8, B-11): "; every seed's own
+    gain lies above the paper's 29.5 %"; "" elsewhere or without per-seed values."""
+    own = rules.own_gains(a, b)
+    if len(own) < 2 or rules.paper_position(paper_gain, s) != "inside":
+        return ""
+    side = paper_side(own, paper_gain)
+    who = "every seed's own gain lies" if side != "on both sides of" else "the seeds' own gains lie"
+    return f"; {who} {side} the paper's {paper_gain:g} %"
 
 
 def table_ii_words(e: dict, other_system: bool) -> str:
@@ -102,7 +129,7 @@ def table_ii_words(e: dict, other_system: bool) -> str:
             continue
         paper_gain = round(100 * (_T2[grids.rank(k)].efficiency / _T2[0].efficiency - 1), 1)
         name = "full fine-tuning" if k == "full" else f"r = {k}"
-        bits.append(f"{name}: {rules.signed(g['mean'])}, " + opposite_words(e[k], e["0"], paper_gain)
+        bits.append(f"{name}: {rules.signed(g['mean'])}, " + opposite_words(e[k], e["0"], paper_gain, g)
                     + rules.magnitude_words(paper_gain, g))
     system = "; ours measured at this build's system, not the paper's Table I" if other_system else ""  # said once
     return (f"; paired gain over r = 0, against the paper's gain over r = 0 (its Table II, GPT-2{system}): "
@@ -138,14 +165,20 @@ def paired_words(a: dict, b: dict, name: str) -> tuple[str, dict[str, Any] | Non
     return f"{name} paired {fmt_ci(d, sign=True)} MB/J, per seed {per}", d
 
 
-def comparison_words(a: dict, b: dict, name: str) -> str:
-    """``name`` (a − b) paired by seed (:func:`paired_words`), its outcome as the claims page reads it
-    (:func:`~.rules.outcome`) and each seed's own gain, counted by the one per-seed rule
-    (:func:`~.rules.seeds_words`): "DT − … paired −0.231 ± 0.188 MB/J, per seed −0.216, −0.245: below;
-    per seed, each seed's own gain over the same seed's model: −67.1 %, −75.7 %: below on every seed
-    (2 of 2)"."""
-    words, d = paired_words(a, b, name)
-    return f"{words}: {WORD[rules.outcome(a, b)]}" + (rules.seeds_words(d, a, b) if d else "")
+def comparison_words(a: dict, b: dict, name: str, page: dict | None = None) -> str:
+    """``name`` (a − b) paired by seed, its outcome as the claims page reads it (:func:`~.rules.outcome`)
+    and, in one list, each seed's difference with its own gain, counted by the one per-seed rule
+    (:func:`~.rules.sides_words`): "DT − … paired −0.231 ± 0.188 MB/J: below; per seed −0.216 (−67.1 %),
+    −0.245 (−75.7 %): below on every seed (2 of 2)" (review 8, B-12: one list, not two)."""
+    d = rules.paired_difference(a, b)
+    own = rules.own_gains(a, b)
+    if (d is None or len(own) != len(d["values"])) and page:   # only the page's paired difference (``page``)
+        return f"{name} paired {fmt_ci(page, sign=True)} MB/J: {WORD[paired_outcome(page, b['mean'])]}"
+    if d is None or len(own) != len(d["values"]):
+        return paired_words(a, b, name)[0]
+    per = ", ".join(f"{pages.minus(f'{v:+.3f}')} ({rules.signed(g)})" for v, g in zip(d["values"], own))
+    return (f"{name} paired {fmt_ci(d, sign=True)} MB/J: {WORD[rules.outcome(a, b)]}; per seed {per}: "
+            + rules.sides_words(a, b))
 
 
 def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
@@ -160,8 +193,8 @@ def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
     backbone = rules.pairs_words(lldt, dt, "LLM-DT", "DT")
     if all(o == WITHIN for o in outs.values()):
         return (f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at "
-                f"every point ({len(outs)} of {len(outs)}), so the gain over DT is LLM-DT's, its pre-trained "
-                "backbone's, not the critic's" + (f"; {backbone}" if backbone else ""))
+                f"every point ({len(outs)} of {len(outs)}), so the gain over DT is LLM-DT's (pre-trained weights, "
+                "frozen and adapted with LoRA), not the critic's" + (f"; {backbone}" if backbone else ""))
     return ("LLM-CRDT − LLM-DT, paired by seed: " + ", ".join(f"{WORD[o]} at {rules.point_words(sweep, v)}"
                                                              for v, o in outs.items()) + (f"; {backbone}" if backbone else ""))
 
@@ -213,3 +246,77 @@ def dataset_equal(dt: dict, data: dict, paired: dict | None) -> tuple[str, str]:
                INCONCLUSIVE: f"the intervals overlap, but the difference could be as large as {bound:.3f} MB/J "
                              f"({100 * bound / data['mean']:.0f} % of the behaviour data's return; equal would need "
                              f"{m}): overlap does not show equality"}[v]
+
+
+def small_rank_words(e: dict[str, dict], top: str) -> str:
+    """The best small rank ``top`` against r = 0 (freezing) and against full fine-tuning, seed by seed by
+    the one per-seed rule (:func:`~.rules.sides_words`), both halves of the claim's first comparison
+    (review 8, B-5): "the best small rank, r = 4, each seed's own gain against r = 0 (freezing): −9.1 %,
+    −4.0 %: below on 1 of 2 seeds (one seed level, within ±5 %: −4.0 %); against full fine-tuning: …";
+    "" without per-seed values."""
+    bits = [f"against {name}: {', '.join(map(rules.signed, own))}: {sides}"
+            for ref, name in (("0", "r = 0 (freezing)"), ("full", "full fine-tuning"))
+            if ref in e and (own := rules.own_gains(e[top], e[ref])) and (sides := rules.sides_words(e[top], e[ref]))]
+    return f"the best small rank, r = {top}, each seed's own gain " + "; ".join(bits) if bits else ""
+
+
+ORDER_CLAIM = "LLM-CRDT outperforms LLM-DT and DT at every dataset share"
+"""Paper line 559 (Fig. 6 (c)): "LLM-CRDT consistently outperforms both LLM-DT and DT across all settings"."""
+
+
+def _order_words(a: dict, b: dict, d: dict | None, who: str) -> tuple[str, int]:
+    """LLM-CRDT (``a``) against ``who`` (``b``) at one share: the paired difference ``d`` read against
+    ``b``'s mean as the claims page reads one (else the two summaries), with each seed's own gain
+    counted by the one per-seed rule; (the words, the outcome)."""
+    o = paired_outcome(d, b["mean"]) if d else rules.outcome(a, b)
+    own, sides = rules.own_gains(a, b), rules.sides_words(a, b)
+    head = f"paired {fmt_ci(d, sign=True)} MB/J" if d else f"{a['mean']:.3f} against {b['mean']:.3f}"
+    per = f", per seed {', '.join(map(rules.signed, own))}: {sides}" if sides else ""
+    return f"LLM-CRDT − {who} {head}: {WORD[o]}{per}", o
+
+
+def quantity_order(r05):
+    """:data:`ORDER_CLAIM` judged at every dataset share of page 05's quantity study: LLM-CRDT − LLM-DT
+    and LLM-CRDT − DT of the same seed on the same share (page 05's paired differences where it recorded
+    them, as the low-data row reads them), each against the other method's mean within the margin, with
+    the per-seed counts beside them; every share is one pair of comparisons (review 8, B-13)."""
+    from .study_pages import share_words   # late: the study pages load the pipeline
+    from .verdicts import NO_GAPS, Judgement, verdict
+    from .where_tested import budget_gap
+
+    qn, paired = r05.quantity, (r05.paired or {}).get("quantity") or {}
+    parts, outcomes = [], []
+    for f in sorted(qn, key=float):
+        if "llm_crdt" not in qn[f]:
+            continue
+        got = [_order_words(qn[f]["llm_crdt"], qn[f][m], paired.get(f, {}).get(f"llm_crdt-{m}")
+                            or rules.paired_difference(qn[f]["llm_crdt"], qn[f][m]), label(m))
+               for m in ("llm_dt", "dt") if m in qn[f]]
+        parts.append(f"{share_words(float(f))}: " + "; ".join(w for w, _ in got))
+        outcomes += [o for _, o in got]
+    ours = "; ".join(parts) or "–"
+    gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset",
+                           points=[share_words(float(f)) for f in qn])
+    if gap or not outcomes:
+        return Judgement.untested(ours, gap or "page 05 trained no LLM-CRDT on a share", gaps)
+    return Judgement(ours, verdict(outcomes), f"per share, against LLM-DT and DT: {tally(outcomes, 'comparisons')}",
+                     NO_GAPS)
+
+
+COLLECTION_MODES = {"sample": "with actions sampled from its policy", "gaussian": "its mean action plus Gaussian noise",
+                    "deterministic": "deterministically (its mean action)"}
+"""How a dataset's episodes were flown (a dataset's ``collection_mode``), in the words of a row."""
+
+
+def theorem1_words(r02) -> tuple[str, str]:
+    """How Theorem 1's two behaviour references were flown (review 8, B-3): (the SAC dataset's own
+    episodes, as page 02 recorded their collection mode; the clause that says which comparison decides
+    the verdict and why). The collecting checkpoint is scored on the evaluation episodes with its mean
+    action, as every curve point is; the results hold no score of it flown as its data were."""
+    mode = (((getattr(r02, "datasets", None) or {}).get("SAC") or {}).get("collection mode")) if r02 else None
+    flown = COLLECTION_MODES.get(mode, f"in collection mode {mode}" if mode else "with the agent's noisy actions")
+    why = ("the behaviour policy Theorem 1 bounds DT by, on DT's own evaluation episodes and paired by seed; that "
+           "checkpoint is scored deterministically "
+           f"(its mean action), while its data were flown {flown}, which the results record only on the datasets' "
+           "own episodes (given beside it, not paired with DT's)")
+    return f"other episodes, flown {flown}", why

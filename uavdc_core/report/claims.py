@@ -25,10 +25,11 @@ from . import paper as _paper
 from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .backbone_pages import layer_words
-from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels, own_dataset_words,
+from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels,
                           collector_words, comparison_words, critic_share_words, dataset_equal, premise_failures,
                           paired_words, shortfall_words, smollm2_grid as _smollm2_grid, sweep_words as _sweep_words,
-                          system_of as _system_of, table_ii_words as _table_ii_words, tally as _tally)
+                          system_of as _system_of, table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM,
+                          paper_seeds_words, quantity_order, small_rank_words, theorem1_words)
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
@@ -161,7 +162,8 @@ def _gain_over_dt(r: Results, sweep: str, paper_pct: float, over: str = "dt") ->
         f"{_label(ref[v]['method'])} at {rules.point_words(sweep, v)}" for v in sorted(gains, key=float)) + ")"
     ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {_sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
-            + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best]))
+            + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best])
+            + paper_seeds_words(res.methods["llm_crdt"][best], ref[best], paper_pct, gains[best][0]))
     # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)
     pairs = rules.pairs_words(res.methods["llm_crdt"], ref, "LLM-CRDT", "DT" if over == "dt" else "the strongest other method")
     short = shortfall_words({sweep: res}) if over == "benchmarks" else critic_share_words(res.methods, sweep)
@@ -219,26 +221,24 @@ def theorem1(r: Results) -> Judgement:
     evaluation episodes: the policy Theorem 1 bounds DT by, and the paper's comparison ("SAC, which
     is used to collect the training dataset"). Where page 02 recorded no collecting checkpoints, on DT
     against its own dataset's return (paired where page 03 paired it), and the row says so."""
-    r03 = r[OfflineComparisonResults]
+    r03, r02 = r[OfflineComparisonResults], r.get(BehaviourPoliciesResults)
     m, b = r03.methods, r03.behaviour_dataset
-    # the dataset's own episodes: their collection seeds, the agent's noisy actions
-    ours = (f"DT {_fmt(m['dt'])} on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} (other "
-            f"episodes, flown with the agent's noisy actions); the SAC agent's last checkpoint on the evaluation "
-            f"episodes, deterministic: {_fmt(m['sac'])}")
-    r02 = r.get(BehaviourPoliciesResults)
+    flown, why = theorem1_words(r02)   # the dataset's own episodes: their collection seeds and mode
+    ours = (f"DT {_fmt(m['dt'])} on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} ({flown}); "
+            f"the SAC agent's last checkpoint on the evaluation episodes, deterministic: {_fmt(m['sac'])}")
     collecting = (r02.collecting or {}) if r02 is not None else {}
     sac = collecting.get("sac")
     if sac:  # the policy that collected the data is another checkpoint (review 6, item 1)
         from .behaviour_page import collecting_clause
-        ours += f"; {collecting_clause(collecting, 'sac')}"
+        ours += f"; {collecting_clause(collecting, 'sac')}, flown deterministically (its mean action)"
     paired = (r03.above_own_dataset or {}).get("dt")
     paired = paired if paired and paired.get("n", 0) > 1 else None
-    if paired:
-        ours += "; paired by seed (each seed's DT against its own dataset): " + _fmt(paired) + ", " \
-                + own_dataset_words(m["dt"], b)
+    if paired:  # an outcome word like the two comparisons after it (review 8, B-12)
+        ours += "; " + comparison_words(m["dt"], b, "DT − its seed's own dataset", paired)
     collected = rules.paired_difference(m["dt"], sac) if sac else None
     if collected:  # the paper's comparison (review 7, item 3)
-        ours += "; " + comparison_words(m["dt"], sac, "DT − the collecting checkpoint (the paper's comparison)")
+        ours += "; " + comparison_words(m["dt"], sac, "DT − the collecting checkpoint (the paper's comparison, "
+                                        "which decides the verdict)") + f"; it decides as {why}"
     if rules.paired_difference(m["dt"], m["sac"]):
         ours += "; " + comparison_words(m["dt"], m["sac"], "DT − the SAC row of paper Fig. 4 (its last checkpoint)")
     gap, gaps = budget_gap(r03, ["dt"], "the main comparison", study=None)
@@ -246,7 +246,7 @@ def theorem1(r: Results) -> Judgement:
         return Judgement.untested(ours, gap, gaps)
     if collected:
         v, note = paired_equal(collected, sac["mean"], "the collecting checkpoint's mean")
-        return Judgement(ours, v, f"judged on DT against the checkpoint that collected its data: {note}", NO_GAPS)
+        return Judgement(ours, v, f"judged on DT against the collecting checkpoint (deterministic): {note}", NO_GAPS)
     v, note = dataset_equal(m["dt"], b, paired)
     return Judgement(ours, v, f"page 02 recorded no collecting checkpoint, so judged on DT against its own dataset: {note}",
                      NO_GAPS)
@@ -262,9 +262,9 @@ def td3_dataset(r: Results) -> Judgement:
     q, crdt = r05.quality, r05.quality["td3"]["llm_crdt"]
     words, diffs = zip(*(paired_words(crdt, q["sac"][m], f"LLM-CRDT(TD3) − {_label(m)}(SAC)")
                          for m in ("llm_crdt", "llm_dt", "dt")))
-    premise = premise_words(r05.dataset_returns).rstrip(".") if r05.dataset_returns else ""
     r02 = r.get(BehaviourPoliciesResults)
     td3 = ((r02.collecting or {}) if r02 is not None else {}).get("td3")  # which checkpoint flew the TD3 data
+    premise = premise_words(r05.dataset_returns, td3).rstrip(".") if r05.dataset_returns else ""
     ours = "; ".join([*words, *(w for w in (premise[:1].lower() + premise[1:], collector_words(td3)) if w)])
     # the claim is about learning from a trained agent's weaker data: on other data a "held" would test
     # another claim, whatever the budget (review 7, item 6)
@@ -312,6 +312,12 @@ def low_data(r: Results) -> Judgement:
             + (f"; judged without DT's stall: {no_grid}" if no_grid else
                f"; DT from {grids.pct(low[:1])} to {grids.pct(low[-1:])}: {WORD[rise]}"))
     return Judgement(ours, verdict(outcomes), note, frozenset({Gap.GRID}) if no_grid else NO_GAPS)
+
+
+@claim(ORDER_CLAIM, "yes (paper Fig. 6 (c): “consistently outperforms both LLM-DT and DT across all settings”)",
+       "05_dataset_quality", study=True)
+def quantity_order_claim(r: Results) -> Judgement:
+    return quantity_order(r[DatasetQualityResults])
 
 
 @claim("The LP relaxation of the slot's matching attains the matching's optimum (Remark 1)",
@@ -379,12 +385,10 @@ def lora(r: Results) -> Judgement:
     small = [k for k in e if k not in ("0", "full")]
     system = (r07.profile_sections or {}).get("system")
     below = rules.below_on_every_seed(e, [k for k in e if k != "0"], "0") if "0" in e else ""  # full fine-tuning too
-    top = max(small, key=lambda k: e[k]["mean"]) if small else None
-    above = rules.seeds_above(e[top], e["full"]) if top and "full" in e else None
+    top = small_rank_words(e, max(small, key=lambda k: e[k]["mean"])) if small else ""
     ours = ", ".join(f"r = {k}: {_fmt(e[k])}" if k != "full" else f"full fine-tuning: {_fmt(e[k])}" for k in e) \
-        + (f"; {below}" if below else "") \
-        + (f"; the best small rank, r = {top}, lies above full fine-tuning on {above[0]} of {above[1]} seeds"
-           if above else "") + _table_ii_words(e, other_system=system is not None and not pages.is_table_i(system))
+        + "".join(f"; {w}" for w in (below, top) if w) \
+        + _table_ii_words(e, other_system=system is not None and not pages.is_table_i(system))
     no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))

@@ -8,7 +8,7 @@ RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing 
 
 __all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "scheduler_found",
            "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found", "greedy_found", "rank_steps",
-           "untrained_cause"]
+           "untrained_cause", "untrained_reference_words", "build_points", "learned_words"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
@@ -107,7 +107,32 @@ def offline_found(res: dict) -> str:
                    f"{'its' if len(above) == 1 else 'their'} own seed's dataset on every seed ({n} of {n}), paired"
                    + (f"; the interval lies clear of zero for {', '.join(clear)}." if clear else
                       ", though no paired interval lies clear of zero."))
-    return " ".join(out)
+    floor = untrained_reference_words(m, res.get("curves") or {})
+    return " ".join(out + ([floor] if floor else []))
+
+
+def untrained_reference_words(methods: dict[str, dict], curves: dict[str, list[dict]]) -> str:
+    """Every method of ``methods`` against the stronger untrained behaviour agent (step 0 of its learning
+    curve, ``curves`` as page 03's results hold them; review 8, B-1): which lie above it by the means,
+    and which lie below it on every seed by the one per-seed rule (:func:`~.rules.seed_sides`)."""
+    from ..pipeline.experiments import LABELS
+    from .behaviour_page import untrained_scores
+    from .rules import and_list, seed_sides
+    from .verdicts import EQUAL_MARGIN
+    untrained = untrained_scores(curves)
+    if not untrained:
+        return ""
+    top = max(untrained, key=lambda a: untrained[a]["mean"])
+    u, name = untrained[top], f"the untrained {LABELS[top]} actor"
+    above = [LABELS.get(k, k) for k, v in methods.items() if v["mean"] > u["mean"]]
+    below = [LABELS.get(k, k) for k, v in methods.items() if (sides := seed_sides(v, u)) and all(x == -1 for x in sides)]
+    n = len(u.get("values") or [])
+    return (f"Against {name} (step 0 of its learning curve, {u['mean']:.3f} MB/J on the same evaluation episodes): by "
+            f"the means {and_list(above) + (' lies' if len(above) == 1 else ' lie') if above else 'no method lies'} "
+            f"above it; {and_list(below) if below else 'no method'} {'lies' if len(below) == 1 else 'lie'} below it "
+            f"on every seed ({n} of {n}, each beyond ±{100 * EQUAL_MARGIN:g} %)"
+            + (": trained at this budget, they fly worse than an actor no gradient has touched." if below
+               else "."))
 
 
 def quality_found(r05: dict, r02: dict) -> str:
@@ -143,7 +168,7 @@ def quality_found(r05: dict, r02: dict) -> str:
         if o in (1, -1):
             moved[LABELS[m]] = o
     kind = " and ".join(w for w, on in (("narrower in return", narrow), ("more concentrated in heading", focused)) if on)
-    cause = untrained_cause(r02, kind) if kind else ""
+    cause = untrained_cause(r02, kind, (q.get("td3") or {}).get("dt")) if kind else ""
     if not moved:
         return " ".join(filter(None, [words + (
             " No variant's shift from SAC to TD3 data is decided (the quality section above), so the build does not "
@@ -158,10 +183,12 @@ def quality_found(r05: dict, r02: dict) -> str:
                      "to tell apart by the return it is asked for. That reading is not tested here.", cause, *falls]))
 
 
-def untrained_cause(r02: dict, kind: str) -> str:
+def untrained_cause(r02: dict, kind: str, dt_td3: dict | None = None) -> str:
     """The plain cause of narrow TD3 data where page 02's results (``r02``) show one: every seed's TD3
     datasets flown by the untrained actor (step 0) plus Gaussian noise of the profile's ``td3_sigma``,
-    not by a trained agent as the paper's (review 7, item 2); "" where some seed's collector was trained."""
+    not by a trained agent as the paper's (review 7, item 2); "" where some seed's collector was trained.
+    That cause explains the data, not what DT learns from them, so where ``dt_td3`` (DT trained on the
+    TD3 data) is given it is set against that collector on the same evaluation episodes (review 8, B-4)."""
     from .behaviour_page import UNTRAINED_COLLECTOR
     per = ((r02.get("collecting") or {}).get("td3") or {}).get("per_seed") or []
     if not per or any(x["steps"] != 0 for x in per):
@@ -172,10 +199,12 @@ def untrained_cause(r02: dict, kind: str) -> str:
         from ..learn.agents import BehaviourConfig
         from ..profiles import load_profile
         noise = f"Gaussian noise of σ = {load_profile(r02['profile']).section('behaviour', BehaviourConfig).td3_sigma:g}"
-    return (f"A plainer cause comes first: on every seed ({len(per)} of {len(per)}) the TD3 data are flown by "
-            f"{UNTRAINED_COLLECTOR['td3']}, an actor no update has shaped plus {noise} (the behaviour policies page), "
-            f"where the paper's come from a trained TD3 agent; such a collector is the first cause to suspect for data "
-            f"{kind}, before anything a decision transformer learns from them.")
+    words = (f"A plainer cause comes first for the data themselves: on every seed ({len(per)} of {len(per)}) the TD3 "
+             f"data are flown by {UNTRAINED_COLLECTOR['td3']}, an actor no update has shaped plus {noise} (the "
+             f"behaviour policies page), where the paper's come from a trained TD3 agent; such a collector is the "
+             f"first cause to suspect for data {kind}, before anything a decision transformer learns from them.")
+    from .behaviour_page import collector_match_words
+    return " ".join(filter(None, [words, collector_match_words(dt_td3, r02["collecting"]["td3"])]))
 
 
 def greedy_found(g: dict | None, pull: float | None) -> str:
@@ -275,15 +304,21 @@ def rank_steps(e: dict[str, dict], counts: dict[str, dict]) -> str:
 
 def height_shapes(res: dict) -> str:
     """The height curves' shapes, LLM-CRDT's and the planner's, by their means (paper Fig. 5 (d) claims a peak)."""
-    from .rules import shape_words
-    from .verdicts import overlap
+    from .rules import point_words, shape_words, signed
+    from .verdicts import EQUAL_MARGIN, overlap
     h, planner = res["methods"]["llm_crdt"], {v: p["planner"] for v, p in (res.get("reference") or {}).items()}
     vals = sorted(h, key=float)
     words = [shape_words(vals, [h[v]["mean"] for v in vals], "LLM-CRDT")]
     if all(v in planner for v in vals):
-        words.append(shape_words(vals, [planner[v]["mean"] for v in vals], "the planner"))
+        p = [planner[v]["mean"] for v in vals]
+        steps = [100 * (b / a - 1) for a, b in zip(p, p[1:]) if a > 0]
+        level = len(steps) == len(p) - 1 and all(abs(x) <= 100 * EQUAL_MARGIN for x in steps)
+        # steps inside the margin are no turn, as the per-seed rule reads a seed there (review 8, B-9)
+        words.append(f"the planner is level from {point_words('height', vals[0])} to {point_words('height', vals[-1])} "
+                     f"(each step within ±{100 * EQUAL_MARGIN:g} %: {', '.join(map(signed, steps))})" if level else
+                     shape_words(vals, p, "the planner"))
         peak = max(vals, key=lambda v: planner[v]["mean"])
-        if peak not in (vals[0], vals[-1]) and all(overlap(planner[peak], planner[v]) for v in (vals[0], vals[-1])):
+        if not level and peak not in (vals[0], vals[-1]) and all(overlap(planner[peak], planner[v]) for v in (vals[0], vals[-1])):
             words[-1] += (", but its peak lies within the 95 % intervals of both ends (over the evaluation episodes): "
                           "the means alone show its turn")
     return ("By the means alone, " + "; ".join(words) + " (the verdict above judges LLM-CRDT's curve on its "
@@ -303,6 +338,67 @@ def _audit_words(rows: list[dict]) -> str:
             f"more than its per-episode spread: {'; '.join(above)}. The audit rows above set each against the ceiling.")
 
 
+def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:
+    """Every distinct point at which the DT family trained, across pages 03-05: (its name, the behaviour
+    agent whose data it trained on, {method: summary}). A point two pages share (the main comparison's,
+    on every sweep) is the same models, so it counts once, under the first page's name."""
+    from .results import load_results
+    from .rules import point_words
+    out, seen = [], set()
+
+    def add(name: str, data: str, methods: dict[str, dict]) -> None:
+        key = tuple(tuple(round(x, 12) for x in (methods.get(m) or {}).get("values") or []) for m in ("dt", "llm_dt"))
+        if {"dt", "llm_dt"} <= set(methods) and key not in seen:
+            seen.add(key)
+            out.append((name, data, methods))
+    add("the main comparison's point", "sac", (load_results("03_offline_comparison", profile) or {}).get("methods") or {})
+    for sweep in ("n_devices", "d_max", "omega_max", "height"):
+        res = load_results(f"04_system_settings_{sweep}", profile) or {}
+        for v in (res.get("methods") or {}).get("dt") or {}:
+            add(point_words(sweep, v), "sac", {m: per[v] for m, per in res["methods"].items() if v in per})
+    r05 = load_results("05_dataset_quality", profile) or {}
+    for data, methods in (r05.get("quality") or {}).items():
+        add(f"the {data.upper()} data", data, methods)
+    for share, methods in (r05.get("quantity") or {}).items():
+        add(f"the {100 * float(share):g} % share", "sac", methods)
+    return out
+
+
+def learned_words(profile: str) -> str:
+    """The claims page's closing findings across the pages (review 8, B-13), each computed from the
+    results: LLM-DT against DT seed by seed at every SAC-data point and on the TD3 data, where the
+    critic's paired effect lies within the margin, the untrained reference, and the quality premise."""
+    from .results import load_results
+    from .rules import and_list, paired_difference, seed_sides, sides_words
+    from .verdicts import EQUAL_MARGIN, WITHIN, WORD, paired_outcome
+    pts, m = build_points(profile), f"±{100 * EQUAL_MARGIN:g} %"
+    out = []
+    sac = [s for _, data, ms in pts if data == "sac" for s in seed_sides(ms["llm_dt"], ms["dt"])]
+    if sac:
+        n = sum(data == "sac" for _, data, _ in pts)
+        head = (f"LLM-DT lies above DT on every seed at every point trained on SAC data ({len(sac)} of {len(sac)} "
+                f"point-seed pairs, at {n} distinct points)" if set(sac) == {1} else
+                f"LLM-DT against DT at the {n} distinct points trained on SAC data, per (point, seed) pair: above "
+                f"{sac.count(1)}, level {sac.count(0)}, below {sac.count(-1)} (of {len(sac)})")
+        td3 = [sides_words(ms["llm_dt"], ms["dt"]) for _, data, ms in pts if data == "td3"]
+        out.append(head + (f"; on the TD3 data {td3[0]}" if td3 and td3[0] else "") + ".")
+    both = [(name, paired_difference(ms["llm_crdt"], ms["llm_dt"]), ms["llm_dt"]["mean"]) for name, _, ms in pts
+            if "llm_crdt" in ms]
+    both = [(name, paired_outcome(d, ref)) for name, d, ref in both if d]
+    if both:
+        within = [name for name, o in both if o == WITHIN]
+        rest = {WORD[o]: [name for name, x in both if x == o] for _, o in both if o != WITHIN}
+        out.append(f"LLM-CRDT − LLM-DT, paired by seed, lies within {m} of LLM-DT's mean at {len(within)} of the "
+                   f"{len(both)} distinct points that train both" + "".join(f"; {w} at {and_list(names)}"
+                                                                              for w, names in rest.items()) + ".")
+    r03 = load_results("03_offline_comparison", profile) or {}
+    floor = untrained_reference_words(r03.get("methods") or {}, r03.get("curves") or {})
+    out += [f"On the main comparison's point: {floor[0].lower()}{floor[1:]}"] if floor else []
+    from .behaviour_page import quality_premise_words
+    out.append(quality_premise_words(load_results("02_behaviour_policies", profile) or {}))
+    return ("**What the build found across the pages.** " + " ".join(filter(None, out))) if any(out) else ""
+
+
 def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None:
     """The closing section of a page that no claim is judged on, from its own results: page 02's
     behaviour agents against the random policy and its datasets' returns; the claims page's tally."""
@@ -318,7 +414,9 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
                  if any(row["verdict"] == v for row in judged)]
         body = f"Of the {len(judged)} claims of the paper on this page, {tally} (profile **{profile}**)."
         audit = _audit_words(r["rows"])   # the page's own audit of the paper's numbers against its ceiling
-        return f"## {FOUND_HEADING}\n\n{body}\n\n" + "".join(f"* {n}.\n" for n in named) + (f"\n{audit}\n" if audit else "")
+        learned = learned_words(profile)
+        return (f"## {FOUND_HEADING}\n\n{body}\n\n" + "".join(f"* {n}.\n" for n in named)
+                + "".join(f"\n{x}\n" for x in (learned, audit) if x))
     r02 = load_results(page, profile) if page == "02_behaviour_policies" else None
     if not r02:
         return None

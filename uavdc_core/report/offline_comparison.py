@@ -108,7 +108,7 @@ def methods_table(c: MainComparison) -> Table:
     rows["efficiency ceiling"] = {"ours (MB/J)": bound, "± 95 % half-width (MB/J)": c.reference["upper_bound"]["ci95"],
                                   "seeds": f"{ev.episodes} episodes", "share of the ceiling (%)": 100.0}
     return Table(rows, index="method", fmt={"the paper (MB/J)": "{:.4f}", "ours − the paper": "{:+.3f}",
-                                            "share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.0f}"},
+                                            "share of the ceiling (%)": "{:.1f}", "train time (s)": "{:.1f}"},
                  caption="The eight methods, the agents before any update (step 0 of their learning curves), the "
                          "random policy, the planner, the SAC datasets' own episodes and the ceiling: "
                          + ("ours beside the paper's where it states one" if shown else
@@ -235,7 +235,8 @@ def sac_n_text(c: MainComparison) -> Text:
            "nothing holds the actor to the data's actions. " if last["q/std"] < 0.01 * abs(last["q/mean"]) else "")
         + f"Its score moved by {pages.minus(format(b['change'], '+.3f'))} MB/J from half to full budget "
         + ("(at plateau)." if b["at_plateau"] else
-           f"(per seed {pages.fmt_ci({'mean': b['change'], 'ci95': b['change_ci95']})}, {b['status']} against a "
+           f"(the change over seeds, its mean ± 95 % half-width {pages.fmt_ci({'mean': b['change'], 'ci95': b['change_ci95']})}: "
+           f"{b['status']} against a "
            f"margin of ±{b['margin']:.3f}): not shown to be at its plateau, so no claim that compares it is judged at "
            "this profile."))
 
@@ -311,8 +312,8 @@ def paired_table(c: MainComparison) -> Table:
              for m, d in c.above_data.items()}
     return Table(rows, index="paired difference", name="p03-paired",
                  caption=f"Paired differences over the {len(c.profile.evaluation.train_seeds)} training seeds (seed by "
-                         "seed, on the same evaluation episodes): what the critic adds to LLM-DT, what the pre-trained "
-                         "backbone adds, and each offline method against the mean return of its own seed's dataset.")
+                         "seed, on the same evaluation episodes): what the critic adds to LLM-DT, what LLM-DT's frozen "
+                         "pre-trained backbone with LoRA adds, and each offline method against the mean return of its own seed's dataset.")
 
 
 def critic_effect_text(c: MainComparison) -> Text:
@@ -492,12 +493,12 @@ def dt_table(c: MainComparison) -> Table:
 
 
 def _against(word: str) -> str:
-    """A paired outcome against the best other method as a clause: "above it", "undecided against it"."""
+    """A paired outcome against the strongest other method as a clause: "above it", "undecided against it"."""
     return f"{word} against it" if word == "undecided" else f"{word} it"
 
 
 def verdict_text(c: MainComparison) -> Text:
-    """LLM-CRDT against the best other method, paired by training seed where both have per-seed
+    """LLM-CRDT against the strongest other method, paired by training seed where both have per-seed
     values (the claims page's rule), else on disjoint intervals."""
     from .rules import outcome, seed_gain, seeds_words
     from .verdicts import WORD, WORD_IT, compare
@@ -507,8 +508,8 @@ def verdict_text(c: MainComparison) -> Text:
     how = (f"{WORD_IT[compare(c.summary['llm_crdt'], others[best])]}" if gain is None else
            f"{_against(WORD[outcome(c.summary['llm_crdt'], others[best])])}, paired by training seed (its paired gain "
            f"{pages.fmt_ci(gain, 1, sign=True, unit=' %')}{seeds_words(gain, c.summary['llm_crdt'], others[best])})")
-    return Text(f"LLM-CRDT reaches {pages.fmt_ci(c.summary['llm_crdt'])} MB/J; the best other "
-                f"method is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is {how}. "
+    return Text(f"LLM-CRDT reaches {pages.fmt_ci(c.summary['llm_crdt'])} MB/J; the strongest other "
+                f"method (the highest mean) is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is {how}. "
                 f"The verdict on the paper's claim, which also needs every model at its plateau, is on "
                 f"{pages.doc_link('09_claims', 'the claims page')}.")
 

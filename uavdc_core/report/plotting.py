@@ -16,7 +16,7 @@ __all__ = ["plot_layout", "plot_power", "plot_channel", "plot_trajectories", "ta
            "plot_log", "plot_method_bars", "plot_sweep", "plot_system_settings", "legend_outside", "style",
            "STYLE", "REFERENCE_STYLE", "SCHEDULER_STYLE", "SWEEP_AXIS", "MARKERS", "label", "legend_problems",
            "plot_schedulers", "plot_dataset_quality", "cut_words", "SCHEDULER_NAMES", "plot_scheduler_bars",
-           "system_settings_figure", "error_bars", "reference_key", "NUDGE", "NUDGED", "MB", "data_unit", "EFFICIENCY"]
+           "system_settings_figure", "error_bars", "reference_key", "NUDGE", "NUDGED", "nudged_words", "MB", "data_unit", "EFFICIENCY"]
 
 MARKERS = ["o", "s", "^", "v", "D", "P", "X", "*", "<", ">"]
 
@@ -357,7 +357,12 @@ def plot_method_bars(ax, summary: dict, reference: dict | None = None, paper: di
 NUDGE = 0.02
 """How far apart :func:`plot_sweep` draws the methods of a sweep along x (a share of the gap between
 its values), so that LLM-DT's line does not hide under LLM-CRDT's where the two coincide."""
-NUDGED = "The lines are nudged sideways so that methods that coincide stay visible."
+def nudged_words(what: str = "methods") -> str:
+    """The caption's note on :data:`NUDGE`, naming what the lines are ("methods", "backbones")."""
+    return f"The lines are nudged sideways so that {what} that coincide stay visible."
+
+
+NUDGED = nudged_words()
 
 
 def plot_sweep(ax, points: dict, xlabel: str, reference: dict | None = None, ylabel: str = EFFICIENCY,

@@ -20,7 +20,7 @@ from typing import Any
 
 from .book import executed_pages
 
-__all__ = ["KEY_PACKAGES", "CITATION", "BuildStats", "package_version", "machine_info", "notebook_parameters",
+__all__ = ["NO_COMMIT", "commit_words", "KEY_PACKAGES", "CITATION", "BuildStats", "package_version", "machine_info", "notebook_parameters",
            "copy_results", "write_build_log", "write_reproducibility"]
 
 KEY_PACKAGES = ["uavdc", "numpy", "scipy", "torch", "transformers", "peft", "gymnasium",
@@ -132,6 +132,17 @@ def write_build_log(log: list[dict], profile: str, pages: list[dict], out_dir: P
     return written
 
 
+NO_COMMIT = "not recorded (built outside a git checkout)"
+"""What the pages say where the build found no git commit to record (review 8, B-12: not "unknown")."""
+
+
+def commit_words(commit: str | None, digits: int | None = None) -> str:
+    """A commit as the pages write it: "`26d5455`", or :data:`NO_COMMIT` where none was recorded."""
+    if not commit or commit == "unknown":
+        return NO_COMMIT
+    return f"`{commit[:digits] if digits else commit}`"
+
+
 def _summary(build: dict[str, Any], stats: BuildStats) -> list[str]:
     """The page's title, its admonition (profile, commit, CPU family, precision) and the paragraphs
     on wall time and the cache."""
@@ -143,14 +154,14 @@ def _summary(build: dict[str, Any], stats: BuildStats) -> list[str]:
     return ["# Reproducibility", "",
             f":::{{admonition}} How this book was built — {profile} profile",
             f":class: {'warning' if profile == 'smoke' else 'note'}",
-            f"Built at profile **{profile}** from commit `{commit}` on a CPU of family **{machine['cpu_family']}**, "
+            f"Built at profile **{profile}** from commit {commit_words(commit)} on a CPU of family **{machine['cpu_family']}**, "
             f"the decision transformers in **{machine['dt_precision']}**. Every page below ran at that profile; "
             "the commit that wrote each page's results file is in its row. The same commit gives the same numbers "
             "on a CPU of the same family: kernels of other instruction sets round differently, even in fp32.",
             ":::", "",
             "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
             "each page ran at, its parameters and wall time, the package versions and the machine.", "",
-            f"Commit: `{commit}`. The pages' wall times below add up to {sum(r['wall_s'] for r in build['pages']):.0f} s of "
+            f"Commit: {commit_words(commit)}. The pages' wall times below add up to {sum(r['wall_s'] for r in build['pages']):.0f} s of "
             "kernel time" + ("" if stats.pages_s is None else
                              f"; they ran {stats.workers or 'several'} at a time, the claims page last, so executing them took "
                              f"{stats.pages_s:.0f} s of wall-clock time")
@@ -237,7 +248,7 @@ def _parameters_table(pages: list[dict], root: Path) -> list[str]:
 
 def _citation(commit: str, profile: str) -> list[str]:
     return ["", "## How to cite", "", "The paper:", "", "```bibtex", CITATION, "```", "",
-            f"This book: the repository at commit `{commit}`, built at profile `{profile}` (this page).", ""]
+            f"This book: the repository at commit {commit_words(commit)}, built at profile `{profile}` (this page).", ""]
 
 
 def write_reproducibility(log: list[dict], profile: str, pages: list[dict], root: Path, out_dir: Path,

@@ -13,8 +13,9 @@ import numpy as np
 
 from . import pages, paper
 from .results import SchedulerComparisonResults
-from .rules import PER_SEED, own_gains, seed_gain, signed
+from .rules import PER_SEED, own_gains, seed_gain, seed_sides, sides_words, signed
 from .study_pages import SYMBOL, checked_values
+from .verdicts import EQUAL_MARGIN
 from .views import Figure, Table, Text
 from ..pipeline import studies
 
@@ -131,11 +132,12 @@ def table_i_text(s: SchedulerStudy) -> Text:
             continue
         size, d = abs(g["mean"]), paired[sch]["difference"]["mean"]
         where = "level with" if round(size, 1) == 0 else f"{size:.1f} % {'below' if g['mean'] < 0 else 'above'}"
-        own = own_gains(s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"])
-        disagree = len({np.sign(round(v, 2)) for v in own} - {0.0}) > 1
+        # each seed read by the one per-seed rule (rules.seed_sides): ±1 % jitter is level, not a disagreement
+        a, b = s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"]
+        own, sides = own_gains(a, b), sides_words(a, b)
         parts.append(f"**{where}** {NAMES[sch]} ({signed(d, ' MB/J', 3)}, 95 % interval {signed(g['low'], '')} to "
                      f"{signed(g['high'])}" + (f"; {PER_SEED}: {', '.join(signed(v, ' %', 2) for v in own)}" if own else "")
-                     + ("; the seeds disagree in sign" if disagree else "") + ")")
+                     + (f": {sides}" if own and sides else "") + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
             settled.append(NAMES[sch])
     n = len(s.table_i["optimal"]["llm_crdt"]["values"])
@@ -326,12 +328,16 @@ def side_words(s: SchedulerStudy, sch: str) -> str:
     if any(p is None for p in paired.values()):
         return f"by the means {means}; no per-seed values, so no side is settled"
     settled = [v for v, p in paired.items() if np.isfinite(p["ci95"]) and (p["low"] > 0 or p["high"] < 0)]
-    split = [v for v in s.values if len({np.sign(round(x, 2)) for x in own_gains(best[v], base[v])} - {0.0}) > 1]
+    MARGIN = f"{100 * EQUAL_MARGIN:g} %"
+    sides = {v: seed_sides(best[v], base[v]) for v in s.values}   # the one per-seed rule, ±5 % level
+    split = [v for v in s.values if {1, -1} <= set(sides[v])]
+    level = [v for v in s.values if sides[v] and not any(sides[v])]
     name = lambda vs: ", ".join(f"{s.symbol} = {v:g}" for v in vs)  # noqa: E731
     return (f"by the means {means}; paired by seed, its interval excludes zero "
             + (f"at {name(settled)} only" if settled and len(settled) < len(s.values) else
                "at every value" if settled else "at no value")
-            + (f", and the seeds disagree in sign at {name(split)}" if split else ""))
+            + (f", and the seeds disagree (beyond ±{MARGIN} both ways) at {name(split)}" if split else "")
+            + (f", and every seed lies level with it (within ±{MARGIN}) at {name(level)}" if level else ""))
 
 
 def best_gain_text(s: SchedulerStudy) -> Text:

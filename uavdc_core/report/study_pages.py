@@ -195,7 +195,7 @@ def over_dt_words(res: dict) -> str:
         lo, hi = min(d["mean"] for d in diffs.values()), max(d["mean"] for d in diffs.values())
         return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at every point (its mean "
                         f"from {pages.minus(f'{lo:+.4f}')} to {pages.minus(f'{hi:+.4f}')} MB/J), so the gain over DT is "
-                        "LLM-DT's: the pre-trained backbone's, not the critic's.")
+                        "LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's.")
     at = and_list([point_words(sweep, v) for v in within]) if sweep in POINT_UNITS else f"{len(within)} points"
     return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at "
                     + (f"{at} only" if within else "no point")
@@ -403,16 +403,31 @@ def quality_table(d: DatasetStudy) -> Table:
                          "and 95 % interval).", name="p05-quality")
 
 
-def premise_words(returns: dict[str, dict]) -> str:
+def premise_words(returns: dict[str, dict], collecting: dict | None = None) -> str:
     """Whether the quality study's premise holds at this build: each seed's TD3 dataset weaker than its
     SAC dataset (``returns``: {"sac" / "td3": {seed: the mean return of its episodes}}), seed by seed and
-    on average over the seeds, as the paper's Fig. 6 (b) takes it to be."""
+    on average over the seeds, as the paper's Fig. 6 (b) takes it to be. The premise is a trained
+    agent's weaker data, so a seed whose TD3 data an untrained actor flew (``collecting``: page 02's TD3
+    record, :func:`~.behaviour_page.untrained_seeds`) meets it on no count of weakness (review 8, B-6)."""
     import numpy as np
+
+    from .behaviour_page import untrained_seeds
+    from .rules import and_list
     sac, td3 = returns["sac"], returns["td3"]
     weaker, n = [s for s in sac if td3[s] < sac[s]], len(sac)
     ms, mt = float(np.mean(list(sac.values()))), float(np.mean(list(td3.values())))
     avg = (f"averaged over the seeds, SAC {ms:.3f} and TD3 {mt:.3f} MB/J: the TD3 datasets are the "
            f"{'weaker' if mt < ms else 'stronger'} on average")
+    untrained = {str(x) for x in untrained_seeds(collecting)}
+    held = [s for s in weaker if str(s) not in untrained]
+    if untrained and len(held) < len(weaker):
+        on = "every seed" if len(untrained) == n else f"seed{'s' * (len(untrained) > 1)} {and_list(sorted(untrained))}"
+        which = ("on every seed" if len(weaker) == n else f"on {len(weaker)} of the {n} seeds "
+                 f"({', '.join(map(str, weaker))}) only" if weaker else "on no seed")
+        rest = (f"on {'that seed' if len(held) == 1 else 'those seeds'} alone ({', '.join(map(str, held))})" if held
+                else "on no seed")
+        return (f"The TD3 dataset is the weaker {which}; on {on} an untrained actor flew it, so the paper's premise "
+                f"(a trained agent's weaker data) holds {rest}; {avg}.")
     if len(weaker) == n:
         return f"On every seed the TD3 dataset is the weaker, as the paper's question assumes ({avg})."
     if not weaker:
@@ -451,10 +466,11 @@ def shift_words(q: dict[str, dict[str, dict]], returns: dict[str, dict] | None =
 def premise_text(d: DatasetStudy) -> Text:
     """Whether the study's premise holds at this build (:func:`premise_words`), and what the models
     trained on either dataset show, paired (:func:`shift_words`)."""
-    r = d.dataset_returns
+    from .behaviour_page import collecting_checkpoints
+    r, td3 = d.dataset_returns, (collecting_checkpoints(d.profile) or {}).get("td3")
     per = "; ".join(f"seed {s}: SAC {r['sac'][s]:.3f}, TD3 {r['td3'][s]:.3f}" for s in r["sac"])
     return Text(f"Each training seed's models train on that seed's datasets, whose episodes return on average (MB/J) "
-                f"{per}. {collector_words(d.profile)}{premise_words(r)} {shift_words(d.q, r)}")
+                f"{per}. {collector_words(d.profile)}{premise_words(r, td3)} {shift_words(d.q, r)}")
 
 
 def collector_words(prof) -> str:

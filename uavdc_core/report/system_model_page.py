@@ -254,6 +254,6 @@ def _untrained_clause(untrained: dict[str, dict] | None, random: float, bound: f
         return (f"; the agents before any update reach less ({LABELS[top]}'s untrained "
                 f"actor {u:.3f}, {link}), so a learned method must beat the random policy to show that it has learned "
                 "where to fly.")
-    return (f"; an untrained agent already reaches {u:.3f} ({100 * u / bound:.1f} %: "
+    return (f"; an untrained agent already reaches {u:.3f} by the means ({100 * u / bound:.1f} %: "
             f"{LABELS[top]}'s actor before any update, on the same episodes; {link}), so beating the random policy "
             "does not show that a method has learned where to fly: passing the untrained agent comes closer.")
