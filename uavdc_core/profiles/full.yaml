@@ -54,7 +54,10 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): ~2-4 m
   n_layers: 1           # first block of 30
   context_len: 10
   batch_size: 64
-  steps: 1600           # with ema, LLM-DT seed 2 (validation seeds): 1.37 at 400, 1.45 at 800, 1.45 at 1600 steps
+  steps: 3200           # DT too (1600 before): on AVX2 (AMD EPYC, fp32) DT's seed 2 still rose by 0.137 from 800 to
+                        # 1600 steps; from 1600 to 3200 the check reads -0.008 +- 0.066 (per seed +0.021, -0.015,
+                        # -0.031; margin 0.082): at plateau (26d5455's keys). With ema, LLM-DT seed 2 (validation
+                        # seeds): 1.37 at 400, 1.45 at 800, 1.45 at 1600 steps
   ema: 0.99             # averaged weights (not in the paper): at a constant lr the last iterate jumps by up to 0.5
                         # MB/J between checkpoints (LLM-DT seed 2: 1.38 at 400, 0.93 at 800; averaged 1.37, 1.45)
   precision: auto       # bf16 where the CPU has AMX or AVX512_BF16 (an LLM-CRDT step 0.81 -> 0.46 s), else fp32:
