@@ -192,11 +192,11 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
     assert "unlikely (one-sided 5 % level) even for a single draw of its data" in r32.note  # < 5 % of draws reach it
     assert "whose data are drawn anew (the paper does not say" in r32.note    # what a mean's rule-out assumes
     assert r32.above_ceiling == SINGLE_EPISODE                                 # 2.4632 > 2.44: above both episodes
-    assert "above the ceiling of each of this build's 2 evaluation episodes" in r32.note
+    assert "above Table I's ceiling on each of this build's 2 evaluation episodes" in r32.note
     # 2.3945: above the expected ceiling, but a third of single episodes reach it: only a mean over
     # many episodes is ruled out; above the mean of our episodes' ceilings, not above all of them
     assert "a mean over" in r24.note and "or more episodes" in r24.note and "single episode" not in r24.note
-    assert r24.above_ceiling == MEAN_OF_EPISODES and "above the ceiling of 1 of this build's 2 evaluation episodes" in r24.note
+    assert r24.above_ceiling == MEAN_OF_EPISODES and "above Table I's ceiling on 1 of this build's 2 evaluation episodes" in r24.note
     # the landing page's finding names r = 32 as out of reach of any episode, r = 24 only as a mean
     from uavdc_core.report.book import ceiling_finding
     finding = " ".join(ceiling_finding([r.to_dict() for r in audit.values()]))

@@ -467,6 +467,39 @@ def test_q_guided_inference_picks_the_candidate_the_critics_value_most(dataset, 
         QGuidedController(trained, factors=(0.0, 1.0))
 
 
+def test_the_candidate_recorder_flies_q_guided_inference_and_measures_its_candidates(dataset, env, tiny_gpt2):
+    """Page 03's probe of why Q-guided inference flies as Algorithm 3: it flies Q-guided inference itself;
+    one ask (1) has no spread and never another pick; with three asks its first slot's spread is the
+    largest component distance from the factor-1 candidate and its pick the critics' argmax."""
+    from uavdc_core.learn.crdt import QGuidedController
+    from uavdc_core.pipeline.q_candidates import CandidateRecorder
+    cfg = DTConfig(backbone=tiny_gpt2, context_len=4, batch_size=8, steps=20, lr=3e-3, critic_lr=1e-3,
+                   critic_warmup=20, lam_mode="normalised", device="cpu")
+    trained = train_dt("llm_crdt", dataset, cfg, seed=0)
+    factors = (0.5, 1.0, 2.0)
+    flown = run_episode(env, QGuidedController(trained, factors=factors), seed=9, record=False).rewards
+    rec = CandidateRecorder(trained, factors=factors)
+    np.testing.assert_array_equal(run_episode(env, rec, seed=9, record=False).rewards, flown)
+    s = rec.summary()
+    assert s["slots"] == len(flown) and abs(sum(s["pick_shares"]) - 1) < 1e-12
+    assert s["other_pick_share"] == pytest.approx(1 - s["pick_shares"][1])
+    first = CandidateRecorder(trained, factors=factors)
+    obs, _ = env.reset(seed=9)
+    first.begin_episode(env)
+    first.act(obs)
+    with torch.no_grad():
+        cands = torch.stack([first.actions_for(first.rtg * f)[0] for f in factors])
+        q = trained.critics(torch.as_tensor(obs, dtype=torch.float32).expand(3, -1), cands.clamp(-1, 1)).min(dim=0).values
+    assert first.spreads[0][0] == pytest.approx(float((cands - cands[1]).abs().max()), abs=1e-6)
+    assert first.spreads[0][0] > 0
+    assert first.picks[0][0] == int(q.argmax())
+    one = CandidateRecorder(trained, factors=(1.0,))
+    run_episode(env, one, seed=9, record=False)
+    assert one.summary()["max_spread"] == 0 and one.summary()["other_pick_share"] == 0
+    with pytest.raises(ValueError, match="factors must contain 1"):
+        CandidateRecorder(trained, factors=(0.5, 2.0))
+
+
 def test_the_critic_greedy_probe_flies_the_critics_choice_around_its_base(dataset, env, tiny_gpt2):
     """Issue 33's probe: spread 0 flies the base itself (the DT: Algorithm 3 exactly); a spread flies the
     candidate of the largest min-Q, one of them the base's action; the DT's context records the action

@@ -20,6 +20,7 @@ from . import critic
 from . import experiments as ex
 from .critic_trust import data_spread, trust_summary
 from .datasets import collect_dataset
+from .q_candidates import spread_summary
 from .studies import PAIRS, paired
 from ..profiles import Profile
 from ..sim.evaluation import mean_ci
@@ -57,6 +58,8 @@ class MainComparison:
     tuning_runs: list[dict[str, Any]]
     tuning: dict[str, dict[str, Any]]
     q_guided: dict[str, Any]
+    """Q-guided inference against Algorithm 3 (:func:`~uavdc_core.pipeline.critic.q_guided_summary`), with
+    its candidates' spread under "candidates" (:func:`~uavdc_core.pipeline.q_candidates.spread_summary`)."""
     greedy: dict[str, Any]
     """The critics' own choice of action around the behaviour agent's and the DT's, per seed
     (:func:`~uavdc_core.pipeline.critic.greedy_summary`)."""
@@ -134,6 +137,8 @@ def main_comparison(profile: Profile) -> MainComparison:
         profile, records, summary, reference, sac_data, dataset_returns, mean_ci(list(dataset_returns.values())),
         plateau, trends, probes, target_entropy, n_states, actions, last, evidence, paired(records, PAIRS),
         above_own_dataset(records, dataset_returns), tuning_runs, critic.tuning_summary(tuning_runs),
-        critic.q_guided_summary(profile, records["llm_crdt"]), critic.greedy_summary(profile, records["llm_crdt"]),
+        {**critic.q_guided_summary(profile, records["llm_crdt"]),
+         "candidates": spread_summary(profile, profile.evaluation.train_seeds)},
+        critic.greedy_summary(profile, records["llm_crdt"]),
         trust_summary(trust_runs) if trust_runs else {},
         data_spread(profile, profile.evaluation.train_seeds) if trust_runs else {})

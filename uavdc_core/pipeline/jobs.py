@@ -28,11 +28,12 @@ def book_graph(profile: str | Profile) -> dict[str, Node]:
 
 def book_keys(profile: str | Profile) -> set[str]:
     """Every cache entry the book at ``profile`` reads: its graph's (:func:`referenced_keys`) and the
-    evaluations its pages add beyond the graph (page 03's Q-guided inference and critic-greedy probe)."""
+    evaluations its pages add beyond the graph (page 03's Q-guided inference, its candidates' spread and the critic-greedy probe)."""
     from ..profiles import load_profile
     from .critic import greedy_keys, q_guided_keys
+    from .q_candidates import spread_keys
     prof = load_profile(profile)
-    return referenced_keys(book_graph(prof)) | q_guided_keys(prof) | greedy_keys(prof)
+    return referenced_keys(book_graph(prof)) | q_guided_keys(prof) | greedy_keys(prof) | spread_keys(prof)
 
 
 def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = None, address: str | None = None,

@@ -34,7 +34,7 @@ from .results import LoraRankResults, OfflineComparisonResults, SystemModelResul
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
 __all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "MB_READINGS", "expected_ceiling",
-           "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED",
+           "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED", "seed_groups",
            "paper_efficiencies", "ceiling_rows", "context_rows",
            "BEYOND_CRITIC", "beyond_critic_row"]
 
@@ -123,8 +123,8 @@ def _against_episodes(v: float, ceiling: dict[str, Any], first: bool = False) ->
     above = sum(v > c for c in per)
     where = f"this build's {len(per)} evaluation episodes" + (
         " (an illustration: the paper did not fly them, and they sample the spread above)" if first else "")
-    return (f"above the ceiling of each of {where}" if above == len(per) else
-            f"above the ceiling of {above} of {where}" if above else f"below the ceiling of each of {where}")
+    return (f"above Table I's ceiling on each of {where}" if above == len(per) else
+            f"above Table I's ceiling on {above} of {where}" if above else f"below Table I's ceiling on each of {where}")
 
 
 def hover_aware_ceiling(cfg, total_data):
@@ -183,6 +183,19 @@ def hover_reading_words() -> str:
             f"{bits_words(own)} (this book's reading)" + "".join(f", {o['mean']:.3f} with {bits_words(b)}" for b, o in others))
 
 
+def _planner_words(v: float, e: dict[str, Any], ceiling: dict[str, Any]) -> str:
+    """The full-knowledge planner of page 01 flown on Table I's system (issue 32, item 1): how much of the
+    expected ceiling a flight that knows every device's data reaches, beside the paper's default."""
+    p = ceiling.get("planner")
+    if not p:
+        return ""
+    n, share = len(p["per_episode"]), 100 * p["mean"] / e["mean"]
+    return (f"; page 01's planner, which knows every device's data and position, flying Table I's own system (whatever "
+            f"this build's) on this build's {n} evaluation episode{'s' * (n != 1)}, reaches {p['mean']:.3f} MB/J, {share:.1f} % of the "
+            f"expected ceiling: the paper's default lies {100 * v / e['mean'] - share:.1f} points of the ceiling "
+            + ("above" if v > p["mean"] else "below") + " that heuristic flight")
+
+
 def _default_point_words(v: float, e: dict[str, Any]) -> str:
     """The sentence the paper's default point deserves: its share of the ceiling without hovering, and
     of the ceiling that charges the least hover collection needs (:func:`hover_aware_ceiling`), so
@@ -219,11 +232,12 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
         # the row that explains the hover-aware ceiling: the default point's, else the first
         explain = what == DEFAULT_POINT or (i == 0 and DEFAULT_POINT not in paper)
         note = (f"{expected}; {_against_episodes(v, ceiling, first=i == 0)}"
-                + (_default_point_words(v, e) if explain else "") + _hover_words(v, e, explained=explain))
+                + (_default_point_words(v, e) + _planner_words(v, e, ceiling) if explain else "")
+                + _hover_words(v, e, explained=explain))
         rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
                              f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
-                             f"{e['sd']:.3f}), {100 * v / h:.1f} % of the hover-aware one {h:.3f} (1 MB = {bits}); this "
-                             f"build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",
+                             f"{e['sd']:.3f}), {100 * v / h:.1f} % of the hover-aware one {h:.3f} (1 MB = {bits}); Table I's "
+                             f"ceiling on this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",
                              MEASURED, note, "01_system_model", ref=CEILING_REF, above_ceiling=above))
     return rows
 
@@ -246,16 +260,21 @@ def _untrained(r02) -> dict[str, dict[str, Any]]:
             if curves.get(m) and all(c.get("steps") and c["steps"][0] == 0 for c in curves[m])}
 
 
-def _seed_groups(methods: dict[str, dict], ref: dict) -> str:
-    """The methods grouped by their per-seed reading against ``ref``, by the one per-seed rule
-    (:func:`~.rules.sides_words`): "below on every seed (2 of 2): TD3, DT; the seeds disagree: SAC"."""
-    from ..pipeline.experiments import LABELS
+def seed_groups(methods: dict[str, dict], ref: dict) -> dict[str, list[str]]:
+    """The methods (their keys) grouped by their per-seed reading against ``ref``, by the one per-seed
+    rule (:func:`~.rules.sides_words`): {"below on every seed (2 of 2)": ["td3", "dt"], "the seeds disagree": ["sac"]}."""
     from .rules import sides_words
 
     groups: dict[str, list[str]] = {}
     for m, s in methods.items():
-        groups.setdefault(sides_words(s, ref) or "no per-seed values", []).append(LABELS.get(m, m))
-    return "; ".join(f"{w}: {', '.join(ms)}" for w, ms in groups.items())
+        groups.setdefault(sides_words(s, ref) or "no per-seed values", []).append(m)
+    return groups
+
+
+def _seed_groups(methods: dict[str, dict], ref: dict) -> str:
+    """:func:`seed_groups` as the untrained row writes it: "below on every seed (2 of 2): TD3, DT; the seeds disagree: SAC"."""
+    from ..pipeline.experiments import LABELS
+    return "; ".join(f"{w}: {', '.join(LABELS.get(m, m) for m in ms)}" for w, ms in seed_groups(methods, ref).items())
 
 
 def _below_start(curves: dict[str, list[dict]], agents) -> str:

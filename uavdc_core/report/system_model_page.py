@@ -34,6 +34,10 @@ class SystemModel:
     """The ceiling of this build's system on each evaluation episode."""
     table1_bounds: list[float]
     """The ceiling of Table I's system on each evaluation episode."""
+    table1_planner: list[float]
+    """The full-knowledge planner's return on Table I's system on each evaluation episode (this build's
+    own planner episodes where its system is Table I's): what a flight that knows every device's data
+    reaches of the ceiling the claims page audits the paper against."""
 
     @property
     def worst_gap(self) -> float:
@@ -59,7 +63,13 @@ def system_model(prof, seed: int = 0, lp_instances: int = 100) -> SystemModel:
     paper_env = make_env(paper_cfg, layout_seed=ev.layout_seed)
     table1_bounds = [energy_efficiency_upper_bound(paper_cfg, paper_env.reset(seed=s)[1]["total_data"])
                      for s in ev.seeds]
-    return SystemModel(prof, env, seed, lp_instances, check, runs, bounds, table1_bounds)
+    if pages.is_table_i(cfg):
+        table1_planner = [ep.episode_return for ep in runs["planner"]]
+    else:
+        from ..sim.evaluation import evaluate
+        from ..sim.policies import HoverPlanner
+        table1_planner = [float(v) for v in evaluate(HoverPlanner(), paper_env, ev.seeds)]
+    return SystemModel(prof, env, seed, lp_instances, check, runs, bounds, table1_bounds, table1_planner)
 
 
 def table1(m: SystemModel) -> Text:
@@ -173,7 +183,8 @@ def reference_table(m: SystemModel) -> Table:
 def table1_ceiling(m: SystemModel) -> dict[str, Any]:
     b = m.table1_bounds
     return {"mean": float(np.mean(b)), "min": float(np.min(b)), "max": float(np.max(b)), "per_episode": b,
-            "seeds": list(m.profile.evaluation.seeds)}
+            "seeds": list(m.profile.evaluation.seeds),
+            "planner": {"mean": float(np.mean(m.table1_planner)), "per_episode": list(m.table1_planner)}}
 
 
 def ceiling_text(m: SystemModel) -> Text:
