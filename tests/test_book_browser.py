@@ -595,7 +595,7 @@ def cut_caption_problems(found: dict, folder: Path) -> list[str]:
 
 
 # Wording a page must never have (issue 32, class 11).
-BAD_WORDING = [r"this build runs this build's system", r"(?<![\d.,])1 layers\b"]
+BAD_WORDING = [r"this build runs this build's system", r"(?<![\d.,])1 layers\b", r"\bfirst 1 or \d+ layers\b"]
 LONG_NOTE, NOTE_REPEATS = 200, 3
 
 
@@ -1380,18 +1380,18 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
     assert len(cost) > LONG_NOTE
     note = f"not at plateau (the main comparison): DT; {cost}"
     rows = [(f"Claim {i}", "#", "yes", "–", "not tested", note) for i in range(NOTE_REPEATS + 1)]
-    bad = found("<p>This caption says this build runs this build’s system; the legend says SmolLM2, 1 layers.</p>"
-                + _claims_table(*rows))
+    bad = found("<p>This caption says this build runs this build’s system; the legend says SmolLM2, 1 layers; the "
+                "banner says its first 1 or 2 layers (of 30).</p>" + _claims_table(*rows))
     p = wording_problems(bad)
     assert {x.split(":")[0] for x in p if not x.startswith("a note")} == {
-        "\"this build runs this build's system\"", "'1 layers'"}
+        "\"this build runs this build's system\"", "'1 layers'", "'first 1 or 2 layers'"}
     assert [x.split(":")[0] for x in p if x.startswith("a note")] == [f"a note of {len(note)} characters said in 4 rows"]
     other = [(f"Claim {i}", "#", "yes", "–", "not tested", f"not at plateau (the dataset study): BC (at {i} %); {cost}")
              for i in range(NOTE_REPEATS + 1)]   # notes that differ, the long clause they share repeated
     assert [x.split(":")[0] for x in wording_problems(found(_claims_table(*other))) if x.startswith("a note")] == [
         f"a note of {len(cost)} characters said in 4 rows"]
     good = found("<p>This caption names this build’s system once; the legend says SmolLM2, 1 layer and SmolLM2, 2 "
-                 "layers, of 11 layers.</p>" + _claims_table(*rows[:NOTE_REPEATS]))
+                 "layers, of 11 layers; its first layer or first 2 layers (of 30).</p>" + _claims_table(*rows[:NOTE_REPEATS]))
     assert not wording_problems(good)
 
 

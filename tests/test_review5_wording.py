@@ -31,7 +31,8 @@ def test_the_sweep_gain_caption_says_its_ratio_is_the_claims_pages_paired_gain(s
     s = p04.SystemSettings(smoke, "d_max", [20.0, 30.0])
     s.__dict__["summary"] = {v: {"llm_crdt": {"mean": 0.25}, "dt": {"mean": 0.1}} for v in s.values}
     caption = p04.gains_table(s).caption
-    assert "which is the mean of the paired gain the claims page judges" in caption
+    assert "which is the mean of the paired gain" in caption   # D_max's claim is over the benchmarks (review 9)
+    assert "against the gain over the strongest other method" in caption
     assert "differs where the seeds do" not in caption and "each seed's own gain" not in caption
 
 
@@ -177,7 +178,7 @@ def test_the_height_and_context_remarks_say_they_read_the_means():
     res = {"methods": {"llm_crdt": {v: {"mean": m} for v, m in (("60", 0.2), ("100", 0.25), ("150", 0.3))}},
            "reference": ref}
     words = height_shapes(res)
-    assert "reads their intervals" not in words and words.startswith("By the means alone")
+    assert "reads their intervals" not in words and words.startswith("By the means (LLM-CRDT's also seed by seed)")
     # review 8: steps of +1.2 % and −2.9 % lie inside the ±5 % margin, so the planner is level, not turning
     assert "the planner is level from H = 60 m to H = 150 m (each step within ±5 %" in words
     assert "the planner's is not judged" in words
@@ -199,7 +200,8 @@ def test_the_context_and_backbone_rows_give_their_paired_differences(tmp_path, m
         "smollm2": [{"layers": n, "context_len": k, **mean_ci(v)} for n, k, v in grid],
         "profile_sections": {"system": {}, "studies": {"overrides": {"dt.steps": 5}}}})
     rows = {r.claim: r for r in claims_table("syn", cost=lambda p: (1, 1.0))}
-    assert "1 layer, K = 5 − K = 3 paired +0.083" in rows["Longer contexts help, saturating near K = 20"].ours
+    assert "1 layer: K = 3 0.170 → K = 5 0.253, K = 5 − K = 3 paired +0.083" in \
+        rows["Longer contexts help, saturating near K = 20"].ours
     assert "2 layers − 1 layer paired +0.024 ± 0." in rows["Larger backbones help"].ours
     assert "per seed +0.071 (+49.7 %), −0.024 (−6.6 %)" in rows["Larger backbones help"].ours
 
@@ -286,13 +288,14 @@ def test_the_random_policy_note_is_said_both_ways():
 # -- item 20: what pages 03, 06, 07 and the claims page found beyond their rows ---------------------------
 def test_the_closing_sections_say_what_their_pages_measured():
     from uavdc_core.report.found_pages import lora_found, offline_found, scheduler_found
-    r03 = {"methods": {"llm_dt": {"mean": 0.249}, "llm_crdt": {"mean": 0.25}},
+    r03 = {"methods": {"llm_dt": {"mean": 0.249}, "llm_crdt": {"mean": 0.25}, "bc": mean_ci([0.268, 0.190]),
+                       "dt": mean_ci([0.106, 0.079])}, "behaviour_dataset": mean_ci([0.234, 0.131]),
            "paired": {"llm_crdt-llm_dt": mean_ci([0.00013, -0.00002])},
            "q_guided": {"minus_algorithm_3": mean_ci([-0.00003, -0.000006])},
            "above_own_dataset": {"bc": mean_ci([0.034, 0.059]), "dt": mean_ci([-0.1, 0.05])}}
     words = offline_found(r03)
     assert "no effect of Q-guided inference beyond 5 %" in words and "the critic" not in words   # its row says it
-    assert "BC lies above its own seed's dataset on every seed (2 of 2)" in words and "DT lies" not in words
+    assert "BC lies above its own seed's dataset's return on every seed (2 of 2)" in words and "DT lies" not in words
     r06 = {"rb_contention": {"n_rbs": 10}, "rb_contention_llm_crdt": {"max_covered": 3, "share_contended": 0.0}}
     assert "a slot covers at most 3 devices that still hold data, against M = 10 RBs" in scheduler_found(r06)
     r07 = {"efficiency": {"0": {"mean": 0.294}, "4": {"mean": 0.275}}, "gpt2_increments_match_paper": True,

@@ -35,7 +35,9 @@ def test_page_02_says_which_checkpoint_collected_the_datasets():
     assert "The datasets are not collected by the checkpoints this page scores" in text
     assert "SAC: the checkpoints that collected the datasets (best on 5 validation episodes of its seed: steps 400, 400 " \
            "of 600) 0.323 ± 0.019, the last checkpoints 0.270 ± 0.623" in text
-    assert "step 0 is the untrained policy" in text and text.index("SAC:") < text.index("TD3:")
+    # step 0's collector is said once, by the closing sentence (review 9, B9-9), not in the clause too
+    assert "no update had shaped the TD3 actor" in text and "step 0 is the untrained policy" not in text
+    assert text.index("SAC:") < text.index("TD3:")
     # without keep_best the last checkpoint collects: the sentence says so and claims no other
     plain = collecting_text(_collecting({"sac": [600] * 3, "td3": [600] * 3}, {"sac": [0.3] * 3, "td3": [0.2] * 3},
                                         keep_best=False), last).markdown
@@ -130,7 +132,8 @@ def test_page_03s_closing_gives_the_probes_decided_result_and_the_critic_terms_f
     res = {"methods": {"llm_crdt": {"mean": 0.25}}, "critic_greedy": greedy, "pull_ratio": 0.0022}
     words = offline_found(res)
     assert ("among candidates uniform in the box, their choice lies below the SAC agent's action (the data's policy), "
-            "−0.211 ± 0.034 MB/J (below on every seed, 2 of 2)") in words
+            "−0.211 ± 0.034 MB/J") in words
+    assert "(below on every seed, 2 of 2)" not in words   # a raw sign: the seeds are read by the ±5 % rule (review 9)
     assert "at the 2 other spreads and bases the paired interval contains zero" in words   # dt's uniform: one flight
     assert "critic term pulls the DT's actions with 0.22 % of the force of its MSE term" in words
     undecided = {**greedy, "minus_base": {b: {**p, "uniform": _d(-0.1, 0.5, [0.1, -0.3])}
@@ -168,15 +171,15 @@ def test_page_02s_closing_gives_every_seeds_datasets_and_the_sac_td3_comparison(
     save_results("02_behaviour_policies", "syn", _r02([0, 1], [0.319, 0.221], [0.146, 0.038], [0.234, 0.131], [0.186, 0.2]))
     text = page_found("02_behaviour_policies", "syn", {"rows": []}, forest=[])
     assert "seed-0 SAC agent's dataset" not in text
-    assert "seed 0: SAC 0.319, TD3 0.146; seed 1: SAC 0.221, TD3 0.038: SAC above on every seed (2 of 2)." in text
+    assert "seed 0: SAC 0.319, TD3 0.146; seed 1: SAC 0.221, TD3 0.038: SAC lies above TD3 on every seed (2 of 2)." in text
     assert ("Every seed's datasets, the mean return of their episodes, seed 0: SAC 0.234, TD3 0.186; seed 1: SAC 0.131, "
-            "TD3 0.200: SAC above on 1 of the 2 seeds (0).") in text
+            "TD3 0.200: SAC against TD3: the seeds disagree (seed 0 above, seed 1 below).") in text   # review 9, B9-5
     assert "SAC best on 5 validation episodes of its seed: steps 400, 400 of 600" in text
     assert "</generated/05_dataset_quality>" in text and "does not carry over to their datasets on every seed" in text
     # three seeds, the order kept everywhere: no reversal is claimed
     save_results("02_behaviour_policies", "syn", _r02([0, 1, 2], [0.3, 0.3, 0.3], [0.1, 0.1, 0.1], [0.2] * 3, [0.1] * 3))
     text = page_found("02_behaviour_policies", "syn", {"rows": []}, forest=[])
-    assert "SAC above on every seed (3 of 3)." in text and "does not carry" not in text and "seed 2: SAC 0.200" in text
+    assert "SAC lies above TD3 on every seed (3 of 3)." in text and "does not carry" not in text and "seed 2: SAC 0.200" in text
 
 
 # -- item 11: no static number in the prose of pages 02 and 03 ------------------------------------------

@@ -197,7 +197,8 @@ def test_the_forest_labels_name_each_baseline_with_its_number_and_write_mbit(tmp
     assert gain_sentence(sched).startswith("our paired gain over random is +2.4 % (95 % interval")
     assert gain_sentence(sched).endswith("; over remaining-data-aware and channel-gain-aware +0.3 % each")
     data = rows["LLM-CRDT over the benchmarks, data amount"]
-    assert "(D_max = 20 Mbit)" in data.figure_label and data.where == "D_max = 20 MB"   # the text keeps MB
+    # a row's label is text beside a caption in MB, not an axis: MB too (review 9, B9-9)
+    assert "(D_max = 20 MB)" in data.figure_label and data.where == "D_max = 20 MB" and "Mbit" not in data.figure_label
 
 
 # -- item 18: Table 12.1's words for an outcome ----------------------------------------------------------

@@ -170,7 +170,7 @@ def test_the_n_and_d_max_pages_say_whether_every_method_rises():
     assert "the efficiency rises with $N$, from N = 10 to N = 20, for every method" in words
     assert "Fig. 5 (a) says it of all approaches" in words
     falls = rise_words(_sweep("d_max", td3=(0.092, 0.083)))
-    assert "for every method but TD3 (falls throughout)" in falls and "states no such trend" in falls
+    assert "for every method but TD3 (falls)" in falls and "states no such trend" in falls   # one step: no "throughout"
     assert rise_words(_sweep("height")) == ""
 
 
@@ -199,7 +199,8 @@ def test_a_backbone_cut_to_one_layer_is_its_first_layer():
     from uavdc_core.report.pages import describe_backbone, first_layers_words
     assert first_layers_words([1], 30) == "its first layer (of 30 layers)"
     assert first_layers_words([2], 30) == "its first 2 layers (of 30)"
-    assert first_layers_words([1, 2], 30) == "its first 1 or 2 layers (of 30)"
+    assert first_layers_words([1, 2], 30) == "its first layer or first 2 layers (of 30)"   # review 9, B9-9
+    assert first_layers_words([2, 4], 30) == "its first 2 or 4 layers (of 30)"
     assert "1 of 30" not in describe_backbone({"name": "smollm2", "n_layers": 1, "n_layers_full": 30})
 
 
@@ -235,4 +236,5 @@ def test_the_closing_sections_count_a_seed_within_the_margin_as_level():
     assert seeds_above_words({"0": 0.30, "1": 0.29}, {"0": 0.20, "1": 0.20}) == "on every seed (2 of 2)"
     assert seeds_above_words({"0": 0.30, "1": 0.3125}, {"0": 0.20, "1": 0.3004}) == \
         "on 1 of the 2 seeds (0; seed 1 level, within ±5 %)"
-    assert seeds_above_words({"0": 0.20, "1": 0.30}, {"0": 0.21, "1": 0.40}) == "on no seed (of 2; seed 0 level, within ±5 %)"
+    assert seeds_above_words({"0": 0.20, "1": 0.30}, {"0": 0.21, "1": 0.40}) == \
+        "on no seed (of 2; seed 0 level, within ±5 %; seed 1 below)"

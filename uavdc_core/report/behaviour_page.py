@@ -327,24 +327,26 @@ def collecting_checkpoints(prof) -> dict[str, dict[str, Any]] | None:
     return out
 
 
-def collecting_how(collecting: dict[str, Any], algo: str) -> str:
+def collecting_how(collecting: dict[str, Any], algo: str, note: bool = True) -> str:
     """How ``algo``'s collecting checkpoints were chosen: "best on 5 validation episodes of its seed:
-    steps 400, 400 of 600", or "the last ones: keep_best is off"."""
+    steps 400, 400 of 600", or "the last ones: keep_best is off"; ``note=False`` leaves out what step 0
+    means, for a sentence that says it next (:func:`untrained_collector_words`: once, not twice)."""
     c = collecting[algo]["per_seed"]
     steps, total = ", ".join(str(x["steps"]) for x in c), ", ".join(sorted({str(x["of_steps"]) for x in c}))
     # step 0 is the policy before any training: a reader would not guess that it collected data
     untrained = (f"; step 0 is the untrained policy, so {UNTRAINED_COLLECTOR[algo]} flew its data"
-                 if any(x["steps"] == 0 for x in c) else "")
+                 if note and any(x["steps"] == 0 for x in c) else "")
     return (f"best on {c[0]['validation_episodes']} validation episodes of its seed: steps {steps} of {total}{untrained}"
             if all(x["keep_best"] for x in c) else "the last ones: keep_best is off")
 
 
-def collecting_clause(collecting: dict[str, Any], algo: str) -> str:
+def collecting_clause(collecting: dict[str, Any], algo: str, note: bool = True) -> str:
     """What collected ``algo``'s datasets, as a clause for a sentence or a claim row: "the checkpoints
     that collected the datasets (best on 5 validation episodes of its seed: steps 400, 400 of 600)
-    0.323 ± 0.017"."""
+    0.323 ± 0.017" (``note``: :func:`collecting_how`'s)."""
     from .pages import fmt_ci
-    return f"the checkpoints that collected the datasets ({collecting_how(collecting, algo)}) {fmt_ci(collecting[algo])}"
+    return (f"the checkpoints that collected the datasets ({collecting_how(collecting, algo, note)}) "
+            f"{fmt_ci(collecting[algo])}")
 
 
 def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict]) -> Text:
@@ -360,10 +362,12 @@ def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict]) ->
             "point that scored best on validation episodes of its own training seed (`keep_best`), while every table "
             "and figure here, and every later page's SAC and TD3, shows the last checkpoint." if chosen else
             "Each agent collects its datasets with its last checkpoint (`keep_best` is off), the one this page scores.")
-    per = "; ".join(f"{ex.LABELS[a]}: {collecting_clause(collecting, a)}, the last checkpoints {fmt_ci(last[a])}"
-                    for a in BEHAVIOUR_ORDER if a in collecting and a in last)
-    unt = untrained_collector_words(collecting)
-    return Text(f"{lead} On the evaluation episodes (MB/J), {per}." + (f" {unt}." if unt else ""))
+    # an agent whose step 0 collected is said so once, by the closing sentence (review 9, B9-9)
+    unt = {a: untrained_collector_words(collecting, a) for a in BEHAVIOUR_ORDER if a in collecting}
+    per = "; ".join(f"{ex.LABELS[a]}: {collecting_clause(collecting, a, note=not unt[a])}, the last checkpoints "
+                    f"{fmt_ci(last[a])}" for a in BEHAVIOUR_ORDER if a in collecting and a in last)
+    unt = " ".join(f"{w}." for w in unt.values() if w)
+    return Text(f"{lead} On the evaluation episodes (MB/J), {per}." + (f" {unt}" if unt else ""))
 
 
 UNTRAINED_COLLECTOR = {"td3": "the untrained actor (+ exploration noise)", "sac": "the untrained actor (its actions sampled)"}

@@ -166,8 +166,10 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
 
 def _verdicts_admonition(r: dict, profile: str, out_dir: Path) -> list[str]:
     """The admonition that opens the landing page's verdicts: the build's origin and counts, the
-    landing facts, the ceiling finding and, at the smoke profile, a warning."""
+    landing facts, the claims page's findings across the pages, the ceiling finding and, at the smoke
+    profile, a warning."""
     from .claims import verdict_badge
+    from .found_pages import learned_words
     from .pages import doc_link
     from .reproducibility import commit_words
 
@@ -180,6 +182,7 @@ def _verdicts_admonition(r: dict, profile: str, out_dir: Path) -> list[str]:
             + ", ".join(f"{verdict_badge(v)} {n}" for v, n in counts.items()) + ". "
             f"How each verdict is decided, and the rows that put them in context, are on {doc_link('09_claims', 'the claims page')}.",
             *[x for fact in landing_facts(r, profile, out_dir) for x in ("", fact)],
+            *(["", learned] if (learned := learned_words(profile)) else []),   # the claims page's synthesis, as it says it
             *ceiling_finding(r["rows"]),
             *(["", "**Smoke profile:** toy budgets that only check that the book builds. These verdicts mean nothing "
                    "about the methods."] if smoke else []),

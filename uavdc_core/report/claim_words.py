@@ -15,7 +15,7 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "critic_share_words", "paper_side", "paper_seeds_words", "small_rank_words",
+           "comparison_words", "critic_share_words", "paper_side", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -118,6 +118,29 @@ def paper_seeds_words(a: dict, b: dict, paper_gain: float, s: dict) -> str:
     side = paper_side(own, paper_gain)
     who = "every seed's own gain lies" if side != "on both sides of" else "the seeds' own gains lie"
     return f"; {who} {side} the paper's {paper_gain:g} %"
+
+
+def paper_pairs_words(a: dict[str, dict], b: dict[str, dict], paper_gain: float, sweep: str,
+                      seed_ids: list[int] | None = None) -> str:
+    """How every (point, seed) pair's own gain of ``a`` over ``b`` ({point: summary}) lies against a
+    number the paper states of the whole sweep, not as an "up to" (review 9, B9-7): "; over the whole
+    sweep, each seed's own gain lies above the paper's 25 % at 5 of 6 (point, seed) pairs (seed 0 at
+    H = 60 m: +19.1 %)", "every" only where every pair is on one side; "" without per-seed values."""
+    pairs = [(v, s, g) for v in sorted(a, key=float) if v in b and len(own := rules.own_gains(a[v], b[v])) > 1
+             for s, g in zip(seed_ids if seed_ids and len(seed_ids) == len(own) else range(len(own)), own)]
+    n = len(pairs)
+    if not n:
+        return ""
+    above = [p for p in pairs if p[2] > paper_gain]
+    below = [p for p in pairs if p[2] < paper_gain]
+    if len(above) == n or len(below) == n:
+        return (f"; over the whole sweep, every seed's own gain lies {'above' if above else 'below'} the paper's "
+                f"{paper_gain:g} % at every point ({n} of {n} (point, seed) pairs)")
+    side, on = ("above", above) if len(above) >= len(below) else ("below", below)
+    others = [p for p in pairs if p not in on]    # the pairs the majority's count leaves out, named where few
+    named = "; ".join(f"seed {s} at {rules.point_words(sweep, v)}: {rules.signed(g)}" for v, s, g in others)
+    return (f"; over the whole sweep, each seed's own gain lies {side} the paper's {paper_gain:g} % at {len(on)} of {n} "
+            f"(point, seed) pairs" + (f" ({named})" if len(others) <= 3 else ""))
 
 
 def table_ii_words(e: dict, other_system: bool) -> str:

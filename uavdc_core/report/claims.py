@@ -26,14 +26,15 @@ from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .backbone_pages import layer_words
 from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels,
-                          collector_words, comparison_words, critic_share_words, dataset_equal, premise_failures,
-                          paired_words, shortfall_words, smollm2_grid as _smollm2_grid, sweep_words as _sweep_words,
-                          system_of as _system_of, table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM,
-                          paper_seeds_words, quantity_order, small_rank_words, theorem1_words)
+                          collector_words, comparison_words, dataset_equal, premise_failures, paired_words,
+                          shortfall_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
+                          table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
+                          small_rank_words, theorem1_words)
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
 from .study_pages import premise_words, quality_words, share_words
+from .sweep_claims import SWEEP_NAME as _SWEEP_NAME, sweep_gain as _gain_over_dt
 from .where_tested import CANDIDATES, budget_gap, not_run, plan_cost, where_tested
 from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO_GAPS, NOT_HELD, NOT_TESTED, VERDICTS,
                        WITHIN, WORD, ClaimRow, Gap, Judgement, claims_markdown, equal, paired_equal, paired_outcome, verdict,
@@ -81,9 +82,6 @@ def claim(text: str, paper: str, page: str, study: bool = False, grid: Callable[
     return register
 
 
-# The page that measures each claim (a link from the claims table to it).
-_SWEEP_NAME = {"n_devices": "device-count sweep (paper Fig. 5 (a))", "d_max": "data-amount sweep (paper Fig. 5 (b))",
-               "omega_max": "azimuth sweep (paper Fig. 5 (c))", "height": "height sweep (paper Fig. 5 (d))"}
 
 
 @claim("LLM-CRDT beats every benchmark", "yes (paper Figs. 4 and 5)", "03_offline_comparison")
@@ -147,35 +145,6 @@ def critic_helps(r: Results) -> Judgement:
                 f"(±{EQUAL_MARGIN * abs(r03.methods['llm_dt']['mean']):.3f} MB/J)"}[o], NO_GAPS)
 
 
-def _gain_over_dt(r: Results, sweep: str, paper_pct: float, over: str = "dt") -> Judgement:
-    """An "up to" gain of LLM-CRDT over DT on one sweep of Fig. 5 (``over="benchmarks"``: over the
-    strongest other method at each point, where the paper says "than the benchmarks"): ours is the
-    range of the per-seed gain over every point and the paper's number against our interval at our
-    point of largest gain; the verdict reads every point of the sweep."""
-    res = r[SystemSettingsResults, f"04_system_settings_{sweep}"]
-    ref, gains = rules.sweep_gains(res.methods, res.gain_over_dt_pct, over)
-    if not gains:
-        return Judgement.untested("–", f"no sweep value has both LLM-CRDT and {'DT' if over == 'dt' else 'another method'}",
-                                  frozenset({Gap.GRID}))
-    best = rules.largest(gains)
-    against = "DT" if over == "dt" else "the strongest other method at each point (" + ", ".join(
-        f"{_label(ref[v]['method'])} at {rules.point_words(sweep, v)}" for v in sorted(gains, key=float)) + ")"
-    ours = (f"the {_SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {_sweep_words(res, sweep, gains)}; "
-            + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
-            + rules.seeds_words(gains[best][0], res.methods["llm_crdt"][best], ref[best])
-            + paper_seeds_words(res.methods["llm_crdt"][best], ref[best], paper_pct, gains[best][0]))
-    # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)
-    pairs = rules.pairs_words(res.methods["llm_crdt"], ref, "LLM-CRDT", "DT" if over == "dt" else "the strongest other method")
-    short = shortfall_words({sweep: res}) if over == "benchmarks" else critic_share_words(res.methods, sweep)
-    ours += "".join(f"; {w}" for w in (pairs, short) if w)
-    checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]
-    gap, gaps = budget_gap(res, checked, f"the {_SWEEP_NAME[sweep]}", "sweeps")
-    if gap:
-        return Judgement.untested(ours, gap, gaps)
-    outcomes = [o for _, o in gains.values()]
-    return Judgement(ours, verdict(outcomes, "some"), f"per point: {_tally(outcomes)}", NO_GAPS)
-
-
 @claim(f"LLM-CRDT up to {_paper.MAX_GAIN_OVER_DT_PCT:g} % more efficient than DT (the abstract)",
        f"{_paper.MAX_GAIN_OVER_DT_PCT:g} % (the abstract, over DT; Section V-A puts it on the azimuth sweep, paper "
        "Fig. 5 (c), as a gain “than the benchmarks”)", "04_system_settings_omega_max", study=True)
@@ -197,7 +166,7 @@ def gain_over_benchmarks_azimuth(r: Results) -> Judgement:
 @claim("LLM-CRDT over DT across device counts", f"{_paper.GAIN_OVER_DT_PCT['n_devices']:g} % (paper Fig. 5 (a))",
        "04_system_settings_n_devices", study=True)
 def gain_over_dt_devices(r: Results) -> Judgement:
-    return _gain_over_dt(r, "n_devices", _paper.GAIN_OVER_DT_PCT["n_devices"])
+    return _gain_over_dt(r, "n_devices", _paper.GAIN_OVER_DT_PCT["n_devices"], up_to=False)  # "a 29.5% improvement"
 
 
 @claim("LLM-CRDT over the benchmarks across maximum data amounts",
@@ -212,7 +181,7 @@ def gain_over_benchmarks_data(r: Results) -> Judgement:
 @claim("LLM-CRDT over DT across heights", f"{_paper.GAIN_OVER_DT_PCT['height']:g} % (paper Fig. 5 (d))",
        "04_system_settings_height", study=True)
 def gain_over_dt_height(r: Results) -> Judgement:
-    return _gain_over_dt(r, "height", _paper.GAIN_OVER_DT_PCT["height"])
+    return _gain_over_dt(r, "height", _paper.GAIN_OVER_DT_PCT["height"], up_to=False)  # "surpasses DT by 25%"
 
 
 @claim("DT performs like its behaviour policy (Theorem 1)", "DT ≈ SAC", "03_offline_comparison")
@@ -265,7 +234,10 @@ def td3_dataset(r: Results) -> Judgement:
     r02 = r.get(BehaviourPoliciesResults)
     td3 = ((r02.collecting or {}) if r02 is not None else {}).get("td3")  # which checkpoint flew the TD3 data
     premise = premise_words(r05.dataset_returns, td3).rstrip(".") if r05.dataset_returns else ""
-    ours = "; ".join([*words, *(w for w in (premise[:1].lower() + premise[1:], collector_words(td3)) if w)])
+    from .behaviour_page import untrained_seeds   # late: page 02's module loads the pipeline
+    # the premise's words name an untrained collector already (review 9, B9-9): the collector clause once
+    collector = "" if premise and untrained_seeds(td3) else collector_words(td3)
+    ours = "; ".join([*words, *(w for w in (premise[:1].lower() + premise[1:], collector) if w)])
     # the claim is about learning from a trained agent's weaker data: on other data a "held" would test
     # another claim, whatever the budget (review 7, item 6)
     failed = premise_failures(r05.dataset_returns, td3)
@@ -418,10 +390,12 @@ def context_length(r: Results) -> Judgement:
     no_grid = grids.context({"context_lens": ks})
     if len(ks) < 2:
         return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
-    mean_k = {k: np.mean([eff[(n, k)]["mean"] for n in layers]) for k in ks}
-    ours = "mean over depths by K: " + ", ".join(f"{k}: {v:.3f}" for k, v in mean_k.items()) + "".join(
-        "; " + paired_words(eff[(n, k_ref)], eff[(n, ks[0])], f"{layer_words(n)}, K = {k_ref} − K = {ks[0]}")[0]
-        for n in layers if k_ref != ks[0])
+    # each depth's means along K, then its paired comparison with its outcome and per-seed reading, as the
+    # backbone row gives its own: a mean over depths leaves the seeds' disagreement to the reader (review 9, B9-6)
+    ours = "at each depth, the means by K" + (f" and K = {k_ref} − K = {ks[0]}" if k_ref != ks[0] else "") + ": " + "; ".join(
+        f"{layer_words(n)}: " + " → ".join(f"K = {k} {eff[(n, k)]['mean']:.3f}" for k in ks) + (
+            ", " + comparison_words(eff[(n, k_ref)], eff[(n, ks[0])], f"K = {k_ref} − K = {ks[0]}") if k_ref != ks[0]
+            else "") for n in layers)
     gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
@@ -467,13 +441,13 @@ def height(r: Results) -> Judgement:
     h = res.methods["llm_crdt"]
     vals = sorted(h, key=float)  # a curve's shape reads its points in order of height
     ours = (", ".join(f"{rules.point_words('height', v)}: {_fmt(h[v])}" for v in vals) + "; judged on LLM-CRDT's "
-            f"curve alone, where the paper says all methods; every method's by the means: "
-            f"{rules.shapes_words(res.methods, _label)}")
+            f"curve alone, where the paper says all methods; every method's, each step read by the ±5 % margin by "
+            f"the means and seed by seed: {rules.shapes_words(res.methods, _label)}")
     no_grid = grids.height({"height": vals})
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
     means = [h[v]["mean"] for v in vals]
-    shape = rules.shape_words(vals, means)
+    shape = rules.shape_words(vals, means, per=h)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:
         return Judgement.untested(ours, f"{shape}; but {gap}", gaps)

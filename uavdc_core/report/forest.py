@@ -42,12 +42,12 @@ _GAIN_CLAIMS: dict[str, tuple[str, tuple[str, ...] | None, float, str]] = {
     "gain_over_dt_azimuth": ("LLM-CRDT over DT, azimuth (abstract)", ("omega_max",), _paper.MAX_GAIN_OVER_DT_PCT,
                              "dt"),
     "gain_over_benchmarks_azimuth": ("LLM-CRDT over the benchmarks, azimuth", ("omega_max",),
-                                     _paper.GAIN_OVER_DT_PCT["omega_max"], "benchmarks"),
-    "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.GAIN_OVER_DT_PCT["n_devices"],
+                                     _paper.PAPER_SWEEP_GAIN_PCT["omega_max"], "benchmarks"),
+    "gain_over_dt_devices": ("LLM-CRDT over DT, devices", ("n_devices",), _paper.PAPER_SWEEP_GAIN_PCT["n_devices"],
                              "dt"),
     "gain_over_benchmarks_data": ("LLM-CRDT over the benchmarks, data amount", ("d_max",),
-                                  _paper.GAIN_OVER_DT_PCT["d_max"], "benchmarks"),
-    "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.GAIN_OVER_DT_PCT["height"], "dt"),
+                                  _paper.PAPER_SWEEP_GAIN_PCT["d_max"], "benchmarks"),
+    "gain_over_dt_height": ("LLM-CRDT over DT, height", ("height",), _paper.PAPER_SWEEP_GAIN_PCT["height"], "dt"),
     "scheduler": ("Algorithm 1 over a baseline scheduler", None, _paper.SCHEDULER_MAX_GAIN_PCT, "dt"),
 }
 # The claims whose rows set our paired gain of a setting over a reference setting against the gain the
@@ -75,7 +75,8 @@ class ForestRow:
     """The schedulers' row: Algorithm 1's gains over the other baselines, in words ("over
     remaining-data-aware and channel-gain-aware +0.3 % each"); "" for a sweep's row."""
     figure_where: str = ""
-    """``where`` as the figure's axes write it (D_max in Mbit, as Fig. 5.1's axis); "": ``where``."""
+    """What the figure's label writes in place of ``where`` (the LoRA rows name their open square); "":
+    ``where``, in the text's units (D_max in MB, as the caption beside it)."""
     derived: bool = False
     """Whether ``paper`` is a gain the book derives from the paper's table (LoRA, Table II), not one the
     paper states: drawn as an open square, not a diamond."""
@@ -98,24 +99,21 @@ class ForestRow:
 def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tuple[str, dict | None, str]:
     """At the sweep point where LLM-CRDT's mean per-seed gain over DT (``over="benchmarks"``: over
     the strongest other method there) is largest (the claim's "up to" point, as the claims page
-    picks it, :func:`~uavdc_core.report.rules.largest`): where, the per-seed gain there, and where
-    in the figure's data unit (:attr:`ForestRow.figure_where`)."""
-    from ..sim.config import SystemConfig
-    from .plotting import data_unit
+    picks it, :func:`~uavdc_core.report.rules.largest`): where, the per-seed gain there, and "" (a
+    sweep's row names nothing else). The point is written as the text and the caption write it ("D_max =
+    20 MB"): a row's label is text, not an axis (review 9, B9-9: it wrote Mbit beside a caption in MB)."""
     from .results import load_results
 
-    points, bits = {}, SystemConfig().data_unit_bits
+    points = {}
     for s in sweeps:
         r = load_results(f"04_system_settings_{s}", profile)
         if r:
             _, gains = sweep_gains(r["methods"], r.get("gain_over_dt_pct"), over)
             points |= {(s, v): g for v, g in gains.items()}
-            bits = ((r.get("profile_sections") or {}).get("system") or {}).get("data_unit_bits", bits)
     if not points:
         return "not run", None, ""
     s, v = largest(points)
-    # the figures' axes write the data unit as Mbit (plotting.data_unit), the text and tables as the paper's MB
-    return point_words(s, v), points[s, v][0], point_words(s, v, data_unit(bits))
+    return point_words(s, v), points[s, v][0], ""
 
 
 def _scheduler_gain(profile: str) -> tuple[str, dict | None, str]:
@@ -185,7 +183,7 @@ def forest_rows(profile: str) -> list[ForestRow]:
         label, sweeps, paper, over = _GAIN_CLAIMS[c.fn.__name__]
         where, ours, extra = _sweep_gain(profile, sweeps, over) if sweeps else _scheduler_gain(profile)
         rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED),
-                              **({"figure_where": extra} if sweeps else {"others": extra})))
+                              **({} if sweeps else {"others": extra})))
     return rows
 
 

@@ -4,11 +4,23 @@ the claims page judges on it, then what the page's own results say beyond its cl
 the executed page (:func:`~uavdc_core.report.book.write_page_verdicts`)."""
 from __future__ import annotations
 
+from ..pipeline.experiments import DT_FAMILY, LABELS
+from ..profiles import PROFILE_NAMES, load_profile
+from . import results
+from .behaviour_page import (SECTOR, UNTRAINED_COLLECTOR, collecting_how, collector_match_words, quality_premise_words,
+                             random_words, untrained_scores, untrained_words)
+from .pages import doc_link, fmt_ci, is_table_i
+from .rules import (and_list, effect_words, paired_difference, point_words, seed_sides, shape_words,
+                    sides_words, signed)
+from .verdicts import (CEILING_PREFIX, EQUAL_MARGIN, HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, WITHIN, WORD, overlap,
+                       paired_outcome)
+
 RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing (see cache.code_version)
 
-__all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "scheduler_found",
-           "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found", "greedy_found", "rank_steps",
-           "untrained_cause", "untrained_reference_words", "build_points", "learned_words"]
+__all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "stitching_words",
+           "scheduler_found", "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found",
+           "greedy_found", "rank_steps", "untrained_cause", "untrained_reference_words",
+           "build_points", "learned_words"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
@@ -19,18 +31,14 @@ FOUND_HEADING = "What this page found"
 
 
 def page_found(page: str, profile: str, r: dict | None, forest: list | None = None) -> str | None:
-    """The closing section of ``page``: one sentence per claim the claims page (results ``r``)
-    judges on it, its verdict and ours against the paper's figure (the forest plot's per-seed gain
-    where the landing page's figure shows the claim); None for a page without claims. ``forest``:
-    the figure's rows (:func:`~.forest.forest_rows`), read here when not given."""
+    """The closing section of ``page``: one sentence per claim the claims page (results ``r``) judges on it, its
+    verdict and ours against the paper's figure (the forest plot's per-seed gain where the landing page's figure
+    shows it); None for a page without claims. ``forest``: the figure's rows (:func:`~.forest.forest_rows`)."""
     from .forest import claim_sentence, forest_rows
-    from .pages import doc_link
 
     rows = [row for row in (r or {}).get("rows", []) if row["page"] == page and row["verdict"] != "measured"]
     if not rows:
         return _found_without_claims(page, profile, r)
-    from ..profiles import load_profile
-    from .pages import is_table_i
 
     gains: dict[str, list] = {}   # a claim may have several rows (LoRA: r = 16 and full fine-tuning)
     for f in (forest_rows(profile) if forest is None else forest):
@@ -53,18 +61,14 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
 
 
 def page_remarks(page: str, profile: str) -> list[str]:
-    """What a page's closing section says beyond its claim rows, from the page's own results: page
-    01's reference policies, ceilings and LP cost; where LLM-CRDT stands among all the methods of a
-    sweep (and the height curves' shapes); the order of the whole DT family on page 05; which way
-    page 08's means move with K and depth."""
-    from .results import load_results
+    """What a page's closing section says beyond its claim rows, from its own results: page 01's reference policies,
+    ceilings and LP cost; where LLM-CRDT stands among a sweep's methods (and the height curves' shapes); page 03's
+    probes and stitching; the order of the DT family on page 05; which way page 08's means move with K and depth."""
 
-    res = load_results(page, profile)
+    res = results.load_results(page, profile)
     if page == "01_system_model" and res:
-        from ..profiles import load_profile
-        from .behaviour_page import untrained_scores
         from .system_model_page import found_words
-        r02 = load_results("02_behaviour_policies", profile) or {}   # the agents before any update: page 02's curves
+        r02 = results.load_results("02_behaviour_policies", profile) or {}   # the agents before any update: page 02's curves
         return [found_words(res, load_profile(profile).system, untrained_scores(r02.get("curves") or {}))]
     if page.startswith("04_system_settings_"):  # beyond DT: where LLM-CRDT stands among all the methods
         from .study_pages import over_dt_words, rise_words, standing_words
@@ -73,22 +77,21 @@ def page_remarks(page: str, profile: str) -> list[str]:
         return [standing_words(res), height_shapes(res) if shape else rise_words(res), over_dt_words(res)]
     if page == "05_dataset_quality":  # §8.1 states the premise and the shifts: here what the data differ in, and the order
         from .study_pages import order_words
-        return [quality_found(res or {}, load_results("02_behaviour_policies", profile) or {}), order_words(res or {})]
+        return [quality_found(res or {}, results.load_results("02_behaviour_policies", profile) or {}), order_words(res or {})]
     if page == "08_context_and_backbone" and res:
         from .backbone_pages import context_found
         return [context_found(res)]
-    remark = {"03_offline_comparison": offline_found, "06_scheduler_comparison": scheduler_found,
-              "07_lora_rank": lora_found}.get(page)
+    if page == "03_offline_comparison" and res:   # its models against their data's collector: page 02's record
+        return [offline_found(res, results.load_results("02_behaviour_policies", profile))]
+    remark = {"06_scheduler_comparison": scheduler_found, "07_lora_rank": lora_found}.get(page)
     return [remark(res)] if remark and res else []
 
 
-def offline_found(res: dict) -> str:
+def offline_found(res: dict, r02: dict | None = None) -> str:
     """Page 03's own measurements beyond its claim rows: Q-guided inference's effect, read as the claims
-    page reads a paired difference (:func:`~.rules.effect_words`), and the offline methods that lie
-    above their own seed's dataset on every seed."""
-    from ..pipeline.experiments import LABELS
-    from .pages import fmt_ci
-    from .rules import effect_words
+    page reads a paired difference (:func:`~.rules.effect_words`), and the test of "stitching"
+    (:func:`stitching_words`; ``r02``: page 02's results, which name the checkpoint that collected the data)."""
+    from .q_guided_page import candidate_found
 
     m, out = res["methods"], []   # the critic's own effect is in its claim row above
     steer = greedy_found(res.get("critic_greedy"), res.get("pull_ratio"))
@@ -97,28 +100,51 @@ def offline_found(res: dict) -> str:
     q = ((res.get("q_guided") or {}).get("minus_algorithm_3"))
     if q:
         out.append(f"Q-guided inference against Algorithm 3, paired {fmt_ci(q, 5)} MB/J, "
-                   + effect_words(q, m["llm_crdt"]["mean"], "LLM-CRDT", "Q-guided inference") + ".")
-    above = [k for k, v in (res.get("above_own_dataset") or {}).items()
-             if len(v.get("values") or []) > 1 and min(v["values"]) > 0]
-    if above:
-        n = len(res["above_own_dataset"][above[0]]["values"])
-        clear = [LABELS.get(k, k) for k in above if res["above_own_dataset"][k].get("low", 0.0) > 0]
-        out.append(f"{', '.join(LABELS.get(k, k) for k in above)} {'lies' if len(above) == 1 else 'lie'} above "
-                   f"{'its' if len(above) == 1 else 'their'} own seed's dataset on every seed ({n} of {n}), paired"
-                   + (f"; the interval lies clear of zero for {', '.join(clear)}." if clear else
-                      ", though no paired interval lies clear of zero."))
+                   + effect_words(q, m["llm_crdt"]["mean"], "LLM-CRDT", "Q-guided inference") + "."
+                   + candidate_found(res["q_guided"].get("candidates")))
+    out.append(stitching_words(res, r02))
     floor = untrained_reference_words(m, res.get("curves") or {})
-    return " ".join(out + ([floor] if floor else []))
+    return " ".join(filter(None, out + [floor]))
+
+
+def stitching_words(res: dict, r02: dict | None) -> str:
+    """The paper's "stitching", a model above its own seed's dataset's return, by the one per-seed rule, and its
+    confound (review 9, B9-1): that return was flown on the datasets' own episodes as page 02 (``r02``) records,
+    the models with their mean action on the evaluation episodes. So each model is set against the checkpoint that
+    collected its data, where page 03's SAC curve holds that checkpoint's score (its step) on those same episodes."""
+    from .claim_words import COLLECTION_MODES
+    m, data, paired, r02 = res["methods"], res.get("behaviour_dataset") or {}, res.get("above_own_dataset") or {}, r02 or {}
+    name = lambda ks: and_list([LABELS.get(k, k) for k in ks])  # noqa: E731
+    above = [k for k in paired if k in m and set(seed_sides(m[k], data)) == {1}]
+    one, clear = len(above) == 1, [k for k in above if paired[k].get("low", 0.0) > 0]
+    mode = ((r02.get("datasets") or {}).get("SAC") or {}).get("collection mode")
+    flown = f" and {COLLECTION_MODES[mode]}".replace("its ", "the collecting checkpoint's ") if mode in COLLECTION_MODES else ""
+    out = [f"{name(above)} {'lies' if one else 'lie'} above {'its' if one else 'their'} own seed's dataset's return "
+           f"{sides_words(m[above[0]], data).removeprefix('above ')}, paired"
+           + (f"; the interval lies clear of zero for {name(clear)}." if clear else ", though no paired interval lies "
+              "clear of zero.") + f" That return is no test of stitching here: it was flown on the datasets' own "
+           f"episodes{flown}, while every model flies its mean action on the evaluation episodes."
+           + (" BC, which imitates its data and cannot stitch, shows how far that alone lifts a model above them."
+              if "bc" in above else "") + (" The SAC agent's own last checkpoint lies above them on every seed too."
+                                           if set(seed_sides(m.get("sac") or {}, data)) == {1} else "")] if above else []
+    col, curve = (r02.get("collecting") or {}).get("sac"), (res.get("curves") or {}).get("sac") or []
+    at = [c["returns"][c["steps"].index(x["steps"])] for x, c in zip((col or {}).get("per_seed") or [], curve)
+          if x["steps"] in c["steps"]]
+    if not col or len(at) != len(data.get("values") or []) or any(abs(a - b) > 1e-9 for a, b in zip(at, col["values"])):
+        return " ".join(out + ["The results do not score the checkpoint that collected the data on these evaluation "
+                               "episodes, so the models are not set against it here." if col else ""]).strip()
+    from .audit import seed_groups
+    groups = seed_groups({k: m[k] for k in paired if k in m}, col)   # by their per-seed reading against the collector
+    ep = ((res.get("profile_sections") or {}).get("evaluation") or {}).get("episodes")
+    return " ".join(out + [f"Against the checkpoint that collected each seed's data ({collecting_how({'sac': col}, 'sac')}; "
+                           f"{col['mean']:.3f} MB/J), flown as the models are, with its mean action on the same "
+                           f"{f'{ep} ' if ep else ''}evaluation episodes, paired by seed: "
+                           + "; ".join(f"{w}: {name(ks)}" for w, ks in groups.items()) + "."])
 
 
 def untrained_reference_words(methods: dict[str, dict], curves: dict[str, list[dict]]) -> str:
-    """Every method of ``methods`` against the stronger untrained behaviour agent (step 0 of its learning
-    curve, ``curves`` as page 03's results hold them; review 8, B-1): which lie above it by the means,
-    and which lie below it on every seed by the one per-seed rule (:func:`~.rules.seed_sides`)."""
-    from ..pipeline.experiments import LABELS
-    from .behaviour_page import untrained_scores
-    from .rules import and_list, seed_sides
-    from .verdicts import EQUAL_MARGIN
+    """Every method of ``methods`` against the stronger untrained behaviour agent (step 0 of its learning curve, page
+    03's ``curves``; review 8, B-1): which lie above it by the means, and which below it on every seed (seed_sides)."""
     untrained = untrained_scores(curves)
     if not untrained:
         return ""
@@ -131,21 +157,13 @@ def untrained_reference_words(methods: dict[str, dict], curves: dict[str, list[d
             f"the means {and_list(above) + (' lies' if len(above) == 1 else ' lie') if above else 'no method lies'} "
             f"above it; {and_list(below) if below else 'no method'} {'lies' if len(below) == 1 else 'lie'} below it "
             f"on every seed ({n} of {n}, each beyond ±{100 * EQUAL_MARGIN:g} %)"
-            + (": trained at this budget, they fly worse than an actor no gradient has touched." if below
-               else "."))
+            + (": trained at this budget, they fly worse than an actor no gradient has touched." if below else "."))
 
 
 def quality_found(r05: dict, r02: dict) -> str:
-    """Page 05's reading of its quality study, which §8.1 states (the premise, each variant's paired shift
-    from SAC to TD3 data) and this does not repeat (review 6, item 13): what the two datasets differ in
-    beyond their returns, every seed's (page 02's spread of their returns and their largest heading
-    share), and which decided shifts go with that difference."""
-    from ..pipeline.experiments import DT_FAMILY, LABELS
-    from .behaviour_page import SECTOR
-    from .pages import doc_link
-    from .rules import paired_difference
-    from .verdicts import paired_outcome
-
+    """Page 05's reading of its quality study beyond §8.1's premise and paired shifts (review 6, item 13): what the two
+    datasets differ in beyond their returns, every seed's (page 02's spread of their returns and their largest
+    heading share), and which decided shifts go with that difference."""
     data, q = r02.get("seed_datasets") or {}, r05.get("quality") or {}
     sac, td3 = data.get("sac") or {}, data.get("td3") or {}
     seeds = [s for s in sac if s in td3]
@@ -161,12 +179,8 @@ def quality_found(r05: dict, r02: dict) -> str:
              f"a standard deviation of {stat(td3, 'std (MB/J)', std)} MB/J in TD3's against {stat(sac, 'std (MB/J)', std)} "
              f"in SAC's, and {stat(td3, SECTOR, pct)} of TD3's actions point into one 45° sector against "
              f"{stat(sac, SECTOR, pct)} of SAC's (a uniform heading puts {100 * 45 / 360:g} % there).")
-    moved = {}
-    for m in DT_FAMILY if q.get("td3") and q.get("sac") else ():
-        d = paired_difference(q["td3"][m], q["sac"][m])
-        o = paired_outcome(d, q["sac"][m]["mean"]) if d else None
-        if o in (1, -1):
-            moved[LABELS[m]] = o
+    shifts = [(m, paired_difference(q["td3"][m], q["sac"][m])) for m in DT_FAMILY] if q.get("td3") and q.get("sac") else []
+    moved = {LABELS[m]: o for m, d in shifts if d and (o := paired_outcome(d, q["sac"][m]["mean"])) in (1, -1)}
     kind = " and ".join(w for w, on in (("narrower in return", narrow), ("more concentrated in heading", focused)) if on)
     cause = untrained_cause(r02, kind, (q.get("td3") or {}).get("dt")) if kind else ""
     if not moved:
@@ -184,72 +198,59 @@ def quality_found(r05: dict, r02: dict) -> str:
 
 
 def untrained_cause(r02: dict, kind: str, dt_td3: dict | None = None) -> str:
-    """The plain cause of narrow TD3 data where page 02's results (``r02``) show one: every seed's TD3
-    datasets flown by the untrained actor (step 0) plus Gaussian noise of the profile's ``td3_sigma``,
-    not by a trained agent as the paper's (review 7, item 2); "" where some seed's collector was trained.
-    That cause explains the data, not what DT learns from them, so where ``dt_td3`` (DT trained on the
-    TD3 data) is given it is set against that collector on the same evaluation episodes (review 8, B-4)."""
-    from .behaviour_page import UNTRAINED_COLLECTOR
+    """The plain cause of narrow TD3 data where page 02's results (``r02``) show one: every seed's TD3 datasets flown
+    by the untrained actor (step 0) plus the profile's Gaussian noise, not by a trained agent as the paper's (review 7,
+    item 2); "" where some seed's collector was trained. It explains the data, not what DT learns, so ``dt_td3`` (DT
+    on the TD3 data) is set against that collector on the same evaluation episodes (review 8, B-4)."""
     per = ((r02.get("collecting") or {}).get("td3") or {}).get("per_seed") or []
     if not per or any(x["steps"] != 0 for x in per):
         return ""
     noise = "Gaussian exploration noise"
-    from ..profiles import PROFILE_NAMES
     if r02.get("profile") in PROFILE_NAMES:   # the noise the profile's agents collect with (page 02's Table 2.1)
         from ..learn.agents import BehaviourConfig
-        from ..profiles import load_profile
         noise = f"Gaussian noise of σ = {load_profile(r02['profile']).section('behaviour', BehaviourConfig).td3_sigma:g}"
     words = (f"A plainer cause comes first for the data themselves: on every seed ({len(per)} of {len(per)}) the TD3 "
              f"data are flown by {UNTRAINED_COLLECTOR['td3']}, an actor no update has shaped plus {noise} (the "
              f"behaviour policies page), where the paper's come from a trained TD3 agent; such a collector is the "
              f"first cause to suspect for data {kind}, before anything a decision transformer learns from them.")
-    from .behaviour_page import collector_match_words
     return " ".join(filter(None, [words, collector_match_words(dt_td3, r02["collecting"]["td3"])]))
 
 
 def greedy_found(g: dict | None, pull: float | None) -> str:
-    """Page 03's answer to why the critic does not steer (review 6, item 6), from its own results: the
-    critic-greedy probe's decided spreads (a paired interval clear of zero; uniform candidates ignore
-    the base, so they are read once, against the first base, as the page's table reads them) and the
-    share of eq. (25)'s MSE term's force that its critic term has late in training (``pull``)."""
+    """Page 03's answer to why the critic does not steer (review 6, item 6): the critic-greedy probe's decided spreads
+    (a paired interval clear of zero), its seeds (:mod:`~.greedy_seeds`), and the share of eq. (25)'s MSE term's
+    force that its critic term has late in training (``pull``)."""
     import math
 
     from .critic_trust_page import spread_words
+    from .greedy_seeds import greedy_seed_words, near_data_words, shown_spreads
     from .offline_comparison import GREEDY_BASE_WORDS
-    from .pages import fmt_ci
 
     parts = []
     if g and g.get("minus_base"):
-        first = next(iter(g["minus_base"]))
-        decided, open_ = [], 0
-        for base, per in g["minus_base"].items():
-            for sp in g["spreads"][1:]:
-                d = per.get(sp)
-                if d is None or (sp == "uniform" and base != first):
-                    continue
-                ci = d.get("ci95")
-                if ci is not None and math.isfinite(ci) and (d["low"] > 0 or d["high"] < 0):
-                    n, vals = len(d["values"]), d["values"]
-                    every = all(v < 0 for v in vals) if d["high"] < 0 else all(v > 0 for v in vals)
-                    side = "below" if d["high"] < 0 else "above"
-                    among = (f"uniform in the box, their choice lies {side} "
-                             f"{GREEDY_BASE_WORDS[base].removeprefix('around ')}" if sp == "uniform" else
-                             f"{spread_words(sp)} {GREEDY_BASE_WORDS[base]}, their choice lies {side} that action")
-                    decided.append(f"among candidates {among}, {fmt_ci(d, sign=True)} MB/J"
-                                   + (f" ({side} on every seed, {n} of {n})" if every else ""))
-                else:
-                    open_ += 1
+        cells = [(b, sp) for b, sps in shown_spreads(g).items() for sp in sps if sp in g["minus_base"][b]]
+        decided = []
+        for base, sp in cells:
+            d = g["minus_base"][base][sp]
+            if d.get("ci95") is not None and math.isfinite(d["ci95"]) and (d["low"] > 0 or d["high"] < 0):
+                side = "below" if d["high"] < 0 else "above"
+                among = (f"uniform in the box, their choice lies {side} "
+                         f"{GREEDY_BASE_WORDS[base].removeprefix('around ')}" if sp == "uniform" else
+                         f"{spread_words(sp)} {GREEDY_BASE_WORDS[base]}, their choice lies {side} that action")
+                decided.append(f"among candidates {among}, {fmt_ci(d, sign=True)} MB/J")
         if decided:
+            open_ = len(cells) - len(decided)
             parts.append("Why the critic does not steer, by the critic-greedy probe (the critics fly the UAV themselves "
                          "on validation episodes; paired over training seeds): " + "; ".join(decided)
-                         + (f"; at the {open_} other spreads and bases the paired interval contains zero, so their "
-                            "ranking there is shown neither to hold nor to fail" if open_ else "") + ".")
+                         + (f"; at the {open_} other spreads and bases the paired interval contains zero, so by the "
+                            "intervals their ranking there is shown neither to hold nor to fail" if open_ else "") + ".")
         else:
             parts.append("The critic-greedy probe decides no spread: at every one its paired interval contains zero.")
+        parts += [greedy_seed_words(g), near_data_words(g)]   # the seeds, as page 03's §3.7 reads them
     if pull is not None and math.isfinite(pull):
         parts.append(f"Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "
                      f"{100 * pull:.3g} % of the force of its MSE term (the critics' section above).")
-    return " ".join(parts)
+    return " ".join(filter(None, parts))
 
 
 def scheduler_found(res: dict) -> str:
@@ -273,12 +274,9 @@ def lora_found(res: dict) -> str:
     from .backbone_pages import rank_words
 
     e, counts, theirs = res.get("efficiency") or {}, res.get("gpt2_counts") or {}, paper.TABLE_II
-    out = []
-    if e:
-        best = max(e, key=lambda k: e[k]["mean"])
-        out.append(f"By the means over training seeds, {rank_words(best)} is the highest of this page's settings "
-                   f"({e[best]['mean']:.3f} MB/J).")
-        out.append(rank_steps(e, res.get("trained_counts") or {}))
+    best = max(e, key=lambda k: e[k]["mean"]) if e else None
+    out = [f"By the means over training seeds, {rank_words(best)} is the highest of this page's settings "
+           f"({e[best]['mean']:.3f} MB/J).", rank_steps(e, res.get("trained_counts") or {})] if e else []
     if "full" in counts and "0" in counts:
         added = theirs["full"][1] - theirs[0][1]
         out.append(f"On GPT-2 our LoRA increments {'equal' if res.get('gpt2_increments_match_paper') else 'differ from'} "
@@ -295,7 +293,7 @@ def rank_steps(e: dict[str, dict], counts: dict[str, dict]) -> str:
 
     order = sorted(e, key=lambda k: -e[k]["mean"])
     per = {k: dict(enumerate(e[k].get("values") or [])) for k in order}
-    steps = [f"{rank_words(a)} lies above {rank_words(b)} {seeds_above_words(per[a], per[b])}" for a, b in zip(order, order[1:])
+    steps = [seeds_above_words(per[a], per[b], rank_words(a), rank_words(b)) for a, b in zip(order, order[1:])
              if len(per[a]) > 1 and len(per[a]) == len(per[b])]
     trains = [f"{rank_words(k)}: {counts[k]['trainable']:,}" for k in order if k in counts]
     return (("Each step down that order, paired by seed: " + "; ".join(steps) + "." if steps else "")
@@ -304,11 +302,9 @@ def rank_steps(e: dict[str, dict], counts: dict[str, dict]) -> str:
 
 def height_shapes(res: dict) -> str:
     """The height curves' shapes, LLM-CRDT's and the planner's, by their means (paper Fig. 5 (d) claims a peak)."""
-    from .rules import point_words, shape_words, signed
-    from .verdicts import EQUAL_MARGIN, overlap
     h, planner = res["methods"]["llm_crdt"], {v: p["planner"] for v, p in (res.get("reference") or {}).items()}
     vals = sorted(h, key=float)
-    words = [shape_words(vals, [h[v]["mean"] for v in vals], "LLM-CRDT")]
+    words = [shape_words(vals, [h[v]["mean"] for v in vals], "LLM-CRDT", per=h)]
     if all(v in planner for v in vals):
         p = [planner[v]["mean"] for v in vals]
         steps = [100 * (b / a - 1) for a, b in zip(p, p[1:]) if a > 0]
@@ -321,7 +317,7 @@ def height_shapes(res: dict) -> str:
         if not level and peak not in (vals[0], vals[-1]) and all(overlap(planner[peak], planner[v]) for v in (vals[0], vals[-1])):
             words[-1] += (", but its peak lies within the 95 % intervals of both ends (over the evaluation episodes): "
                           "the means alone show its turn")
-    return ("By the means alone, " + "; ".join(words) + " (the verdict above judges LLM-CRDT's curve on its "
+    return ("By the means (LLM-CRDT's also seed by seed), " + "; ".join(words) + " (the verdict above judges LLM-CRDT's curve on its "
             "intervals, and only where its models are at plateau; the planner's is not judged).")
 
 
@@ -329,7 +325,6 @@ def _audit_words(rows: list[dict]) -> str:
     """The claims page's own finding about the paper: which of its efficiencies lie above the expected
     ceiling of its own Table I system by more than its per-episode spread (the audit rows give each)."""
     from .audit import SINGLE_EPISODE
-    from .verdicts import CEILING_PREFIX
     above = [row["claim"].removeprefix(CEILING_PREFIX) for row in rows if row.get("above_ceiling") == SINGLE_EPISODE]
     if not above:
         return ""
@@ -339,11 +334,8 @@ def _audit_words(rows: list[dict]) -> str:
 
 
 def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:
-    """Every distinct point at which the DT family trained, across pages 03-05: (its name, the behaviour
-    agent whose data it trained on, {method: summary}). A point two pages share (the main comparison's,
-    on every sweep) is the same models, so it counts once, under the first page's name."""
-    from .results import load_results
-    from .rules import point_words
+    """Every distinct point at which the DT family trained, pages 03-05: (its name, the behaviour agent whose data it
+    trained on, {method: summary}); a point two pages share (the main comparison's) counts once, by its first name."""
     out, seen = [], set()
 
     def add(name: str, data: str, methods: dict[str, dict]) -> None:
@@ -351,12 +343,12 @@ def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:
         if {"dt", "llm_dt"} <= set(methods) and key not in seen:
             seen.add(key)
             out.append((name, data, methods))
-    add("the main comparison's point", "sac", (load_results("03_offline_comparison", profile) or {}).get("methods") or {})
+    add("the main comparison's point", "sac", (results.load_results("03_offline_comparison", profile) or {}).get("methods") or {})
     for sweep in ("n_devices", "d_max", "omega_max", "height"):
-        res = load_results(f"04_system_settings_{sweep}", profile) or {}
+        res = results.load_results(f"04_system_settings_{sweep}", profile) or {}
         for v in (res.get("methods") or {}).get("dt") or {}:
             add(point_words(sweep, v), "sac", {m: per[v] for m, per in res["methods"].items() if v in per})
-    r05 = load_results("05_dataset_quality", profile) or {}
+    r05 = results.load_results("05_dataset_quality", profile) or {}
     for data, methods in (r05.get("quality") or {}).items():
         add(f"the {data.upper()} data", data, methods)
     for share, methods in (r05.get("quantity") or {}).items():
@@ -365,12 +357,9 @@ def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:
 
 
 def learned_words(profile: str) -> str:
-    """The claims page's closing findings across the pages (review 8, B-13), each computed from the
-    results: LLM-DT against DT seed by seed at every SAC-data point and on the TD3 data, where the
-    critic's paired effect lies within the margin, the untrained reference, and the quality premise."""
-    from .results import load_results
-    from .rules import and_list, paired_difference, seed_sides, sides_words
-    from .verdicts import EQUAL_MARGIN, WITHIN, WORD, paired_outcome
+    """The claims page's closing findings across the pages (review 8, B-13): LLM-DT against DT seed by seed at every
+    SAC-data point and on the TD3 data, where the critic's paired effect lies within the margin, the untrained
+    reference, and the quality premise."""
     pts, m = build_points(profile), f"±{100 * EQUAL_MARGIN:g} %"
     out = []
     sac = [s for _, data, ms in pts if data == "sac" for s in seed_sides(ms["llm_dt"], ms["dt"])]
@@ -391,21 +380,17 @@ def learned_words(profile: str) -> str:
         out.append(f"LLM-CRDT − LLM-DT, paired by seed, lies within {m} of LLM-DT's mean at {len(within)} of the "
                    f"{len(both)} distinct points that train both" + "".join(f"; {w} at {and_list(names)}"
                                                                               for w, names in rest.items()) + ".")
-    r03 = load_results("03_offline_comparison", profile) or {}
+    r03 = results.load_results("03_offline_comparison", profile) or {}
     floor = untrained_reference_words(r03.get("methods") or {}, r03.get("curves") or {})
     out += [f"On the main comparison's point: {floor[0].lower()}{floor[1:]}"] if floor else []
-    from .behaviour_page import quality_premise_words
-    out.append(quality_premise_words(load_results("02_behaviour_policies", profile) or {}))
+    out.append(quality_premise_words(results.load_results("02_behaviour_policies", profile) or {}))
     return ("**What the build found across the pages.** " + " ".join(filter(None, out))) if any(out) else ""
 
 
 def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None:
     """The closing section of a page that no claim is judged on, from its own results: page 02's
     behaviour agents against the random policy and its datasets' returns; the claims page's tally."""
-    from .results import load_results
-
     if page == CLAIMS_PAGE and r:
-        from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD
         judged = [row for row in r["rows"] if row["verdict"] != "measured"]
         tally = ", ".join(f"{sum(row['verdict'] == v for row in judged)} {v}"
                           for v in dict.fromkeys(row["verdict"] for row in judged))
@@ -413,49 +398,42 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
                  for v in (HELD, NO_EFFECT, NOT_HELD, INCONCLUSIVE)
                  if any(row["verdict"] == v for row in judged)]
         body = f"Of the {len(judged)} claims of the paper on this page, {tally} (profile **{profile}**)."
-        audit = _audit_words(r["rows"])   # the page's own audit of the paper's numbers against its ceiling
-        learned = learned_words(profile)
-        return (f"## {FOUND_HEADING}\n\n{body}\n\n" + "".join(f"* {n}.\n" for n in named)
-                + "".join(f"\n{x}\n" for x in (learned, audit) if x))
-    r02 = load_results(page, profile) if page == "02_behaviour_policies" else None
+        return (f"## {FOUND_HEADING}\n\n{body}\n\n" + "".join(f"* {n}.\n" for n in named)   # then the page's audit of the paper
+                + "".join(f"\n{x}\n" for x in (learned_words(profile), _audit_words(r["rows"])) if x))
+    r02 = results.load_results(page, profile) if page == "02_behaviour_policies" else None
     if not r02:
         return None
-    from .behaviour_page import random_words, untrained_scores, untrained_words
     more = behaviour_found(r02)
     floor = untrained_words(r02["methods"], untrained_scores(r02.get("curves") or {}), r02["reference"]["random"])
     return (f"## {FOUND_HEADING}\n\n{random_words(r02['methods'], r02['reference']['random'])}\n"
             + "".join(f"\n{x}\n" for x in (floor, more) if x))
 
 
-def seeds_above_words(a: dict, b: dict) -> str:
-    """On how many seeds ``a`` lies above ``b`` ({seed: value}, the same seeds), by the one per-seed rule
-    (:func:`~.rules.seed_sides`: a seed within ±5 % is level, for neither side): "on every seed (2 of 2)",
-    "on 1 of the 2 seeds (0; seed 1 level, within ±5 %)", "on no seed (of 2)"."""
-    from .rules import seed_sides
-    from .verdicts import EQUAL_MARGIN
+def seeds_above_words(a: dict, b: dict, name: str = "", other: str = "") -> str:
+    """On how many seeds ``a`` lies above ``b`` ({seed: value}) by the one per-seed rule (:func:`~.rules.seed_sides`):
+    "on every seed (2 of 2)", "on 1 of the 2 seeds (0; seed 1 level, within ±5 %)", "on no seed (of 2; seed 1
+    below)", and "the seeds disagree (seed 0 above, seed 1 below)" as :func:`~.rules.sides_words` (review 9, B9-5).
+    With ``name`` and ``other``, the clause: "r = 0 lies above r = 4 on …", "r = 4 against r = 16: the seeds …"."""
     common = [s for s in a if s in b]
     sides = seed_sides({"values": [a[s] for s in common]}, {"values": [b[s] for s in common]}) \
         or [1 if a[s] > b[s] else -1 for s in common]   # one seed: no margin to speak of
-    up = [s for s, side in zip(common, sides) if side == 1]
-    level = [s for s, side in zip(common, sides) if side == 0]
-    n = len(common)
-    lv = (f"seed{'s' * (len(level) > 1)} {', '.join(map(str, level))} level, within ±{100 * EQUAL_MARGIN:g} %"
-          if level else "")
+    up, down, level = ([s for s, side in zip(common, sides) if side == k] for k in (1, -1, 0))
+    n, lead = len(common), f"{name} lies above {other} " if name else ""
+    said = lambda ss, w: f"seed{'s' * (len(ss) > 1)} {', '.join(map(str, ss))} {w}" if ss else ""  # noqa: E731
+    rest = "; ".join(filter(None, [said(level, f"level, within ±{100 * EQUAL_MARGIN:g} %"), said(down, "below")]))
+    if up and down:
+        return (f"{name} against {other}: " if name else "") + "the seeds disagree (" + ", ".join(
+            filter(None, [said(up, "above"), said(down, "below"), said(level, "level")])) + ")"
     if len(up) == n:
-        return f"on every seed ({n} of {n})"
-    if not up:
-        return f"on no seed (of {n}{'; ' + lv if lv else ''})"
-    return f"on {len(up)} of the {n} seeds ({', '.join(map(str, up))}{'; ' + lv if lv else ''})"
+        return f"{lead}on every seed ({n} of {n})"
+    head = f"{len(up)} of the {n} seeds ({', '.join(map(str, up))}" if up else f"no seed (of {n}"
+    return f"{lead}on {head}" + (f"; {rest})" if rest else ")")
 
 
 def behaviour_found(r02: dict) -> str:
-    """Page 02's comparison of its two agents, the one paper Fig. 6 (a) draws and Fig. 6 (b) takes as its
-    premise, seed by seed (review 6, item 7): SAC against TD3 as the last checkpoints the page scores, as
-    the checkpoints that collected the datasets, and as every seed's datasets; the dataset-quality page
-    takes the datasets up."""
-    from .behaviour_page import collecting_how
-    from .pages import doc_link
-
+    """Page 02's comparison of its two agents, which paper Fig. 6 (a) draws and Fig. 6 (b) takes as its premise, seed
+    by seed (review 6, item 7): SAC against TD3 as the last checkpoints the page scores, as the checkpoints that
+    collected the datasets, and as every seed's datasets, which the dataset-quality page takes up."""
     m, col, data = r02["methods"], r02.get("collecting"), r02.get("seed_datasets") or {}
     if not {"sac", "td3"} <= set(m):
         return ""
@@ -465,11 +443,10 @@ def behaviour_found(r02: dict) -> str:
 
     def line(what: str, sac: dict, td3: dict) -> str:
         vals = "; ".join(f"seed {s}: SAC {sac[s]:.3f}, TD3 {td3[s]:.3f}" for s in sac if s in td3)
-        return f"{what}, {vals}: SAC above {seeds_above_words(sac, td3)}."
+        return f"{what}, {vals}: {seeds_above_words(sac, td3, 'SAC', 'TD3')}."
 
-    last = {a: per(m[a].get("values")) for a in ("sac", "td3")}
-    if not (last["sac"] and last["td3"]):   # a file without per-seed values: nothing to compare seed by seed
-        return ""
+    if not all((last := {a: per(m[a].get("values")) for a in ("sac", "td3")}).values()):
+        return ""   # a file without per-seed values: nothing to compare seed by seed
     out = [line("SAC against TD3, seed by seed (MB/J). The last checkpoints this page scores, on the evaluation "
                 "episodes", last["sac"], last["td3"])]
     if col:
@@ -487,7 +464,6 @@ def behaviour_found(r02: dict) -> str:
         noisy = "deterministic" not in {d.get("collection mode") for d in (r02.get("datasets") or {}).values()}
         why = [w for w, on in (("by another checkpoint than the last", other),
                                ("with sampled (SAC) or noisy (TD3) actions", noisy)) if on]
-        out.append("The agents' order does not carry over to their datasets on every seed"
-                   + (f": a dataset is flown {' and '.join(why)}, so an agent's score does not fix its data's." if why
-                      else "."))
+        out.append("The agents' order does not carry over to their datasets on every seed" + (
+            f": a dataset is flown {' and '.join(why)}, so an agent's score does not fix its data's." if why else "."))
     return " ".join(out)

@@ -11,6 +11,8 @@ from . import pages, paper
 from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
 from .critic_trust_page import spread_words, trust_table, trust_text  # noqa: F401  (page 03 shows them)
+from .q_guided_page import q_guided_table  # noqa: F401  (page 03 shows it)
+from .greedy_seeds import greedy_seed_words, near_data_words
 from ..pipeline.critic_trust import choice
 from ..pipeline import experiments as ex
 from ..pipeline.comparison import MainComparison
@@ -295,9 +297,18 @@ def critic_table(c: MainComparison) -> Table:
                  fmt={"DT action preferred (%)": "{:.0f}", "TD loss (half)": "{:.2e}", "TD loss (full)": "{:.2e}"},
                  caption=f"Evidence that LLM-CRDT's critics have learned, per training seed: held out = "
                          f"{HELD_OUT_EPISODES} episodes of the seed's own SAC agent on reset seeds its dataset never "
-                         f"used ({ev[next(iter(ev))]['segments']} segments); log = the training log at half and at "
+                         f"used ({segments_words(c)}); log = the training log at half and at "
                          f"full budget. The critics' own budget check (mean Q, half against full): "
                          f"{c.critic_check['status']}.", name="p03-critic")
+
+
+def segments_words(c: MainComparison) -> str:
+    """Table 3.5's held-out sample (review 9, B9-8): Algorithm 2's sampler draws segments with replacement, each
+    scored at its last step, so they are not that many independent steps but draws from at most episodes × slots."""
+    from ..pipeline.critic import HELD_OUT_EPISODES
+    n, T = next(iter(c.evidence.values()))["segments"], c.profile.system.horizon
+    return (f"{n} segments drawn with replacement by Algorithm 2's sampler, each scored at its last step, from at most "
+            f"{HELD_OUT_EPISODES * T} distinct slots: {HELD_OUT_EPISODES} episodes × {T} slots")
 
 
 def _per_seed(d: dict, fmt: str = "{:+.3f}") -> str:
@@ -392,8 +403,9 @@ def greedy_text(c: MainComparison) -> Text:
     parts = [f"{GREEDY_BASE_WORDS[b]}: " + ", ".join(f"{spread_words(sp)} {w[sp]}" for sp in shown[b])
              for b, w in words.items()]
     near = first_below["behaviour"]
+    seeds = greedy_seed_words(g)   # the one per-seed rule beside the intervals (review 9, B9-4)
     return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds; "
-                "undecided: it contains zero, so neither sign is shown). "
+                "undecided: it contains zero, so neither sign is shown). " + (seeds + " " if seeds else "")
                 + ("The probe shows the critics' ranking failing far from the data (candidates uniform in the "
                    "box); near it, undecided: no interval shows their choice below the data's own action, and where "
                    "one is undecided none shows it above either, so that the ranking holds there is not shown."
@@ -404,7 +416,7 @@ def greedy_text(c: MainComparison) -> Text:
                    "The critics' ranking fails at the smallest spread around the data's actions, so eq. (25) has "
                    "nowhere to pull the DT that the MSE term does not already hold it." if near else
                    "The critics' ranking holds at every spread tried, so the probe does not explain a nil pull here.")
-                + _own_action_words(first_below) + pull_words(c, near == "uniform"))
+                + _own_action_words(first_below) + (" " + near_data_words(g)).rstrip() + pull_words(c, near == "uniform"))
 
 
 def _own_action_words(first_below: dict) -> str:
@@ -418,7 +430,7 @@ def _own_action_words(first_below: dict) -> str:
 def pull_words(c: MainComparison, near_holds: bool) -> str:
     """Where the ranking holds near the data, the cause of a nil critic that the build does show: a weak pull."""
     ratio = late_pull_ratio(c) if near_holds else float("nan")
-    return (" So no failure of the ranking near the data is shown to limit what eq. (25) can do; what the build "
+    return (" So no interval shows a failure of the ranking near the data that limits what eq. (25) can do; what the build "
             f"shows is a weak pull: eq. (25)'s critic term has {100 * ratio:.3g} % of its MSE term's force over the "
             "last tenth of training ({numref}`fig-p03-critics`)." if np.isfinite(ratio) else "")
 
@@ -468,22 +480,6 @@ def tuning_tables(c: MainComparison) -> Shown | Text:
                         "validation episodes asking for the mean return of its dataset, its largest (the paper's choice, "
                         "this book's default), 1.1 times the largest, and the planner's mean on those episodes.")
     return Shown((_tuning_table(c), ask))
-
-
-def q_guided_table(c: MainComparison) -> Table:
-    q, plain = c.q_guided, {r["seed"]: r["efficiency"] for r in c.records["llm_crdt"]}
-    per_seed = q["per_seed"]
-    return Table({"LLM-CRDT (Algorithm 3)": {"per seed (MB/J)": ", ".join(f"{plain[s]:.3f}" for s in per_seed),
-                                             "mean ± 95 % CI (MB/J)": pages.fmt_ci(c.summary["llm_crdt"])},
-                  "LLM-CRDT + Q-guided inference": {"per seed (MB/J)": ", ".join(f"{v:.3f}" for v in per_seed.values()),
-                                                    "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["summary"])},
-                  "Q-guided − Algorithm 3 (paired)": {
-                      "per seed (MB/J)": ", ".join(pages.minus(f"{per_seed[s] - plain[s]:+.4f}") for s in per_seed),  # small: 4 digits
-                      "mean ± 95 % CI (MB/J)": pages.fmt_ci(q["minus_algorithm_3"], digits=4, sign=True)}},
-                 index="LLM-CRDT's models", name="p03-q-guided",
-                 caption=f"LLM-CRDT's models flown by Algorithm 3 and by Q-guided inference (asks "
-                         f"{', '.join(f'{f:g}' for f in q['factors'])} times the returns-to-go, the critics' minimum "
-                         f"picks), on the same {c.profile.evaluation.episodes} evaluation episodes; beyond the paper.")
 
 
 def dt_table(c: MainComparison) -> Table:

@@ -144,10 +144,11 @@ def intervals(prof: Any, study: str | None = None, what: str = "bars", kind: str
 
 
 def first_layers_words(kept: list[int], total: int) -> str:
-    """A backbone cut to its first blocks: "its first layer (of 30 layers)", "its first 1 or 2 layers (of 30)"."""
+    """A backbone cut to its first blocks: "its first layer (of 30 layers)", "its first layer or first 2 layers (of 30)"."""
     if list(kept) == [1]:
         return f"its first layer (of {total} layers)"
-    return f"its first {' or '.join(map(str, kept))} layers (of {total})"
+    rest = " or ".join(str(k) for k in kept if k != 1)   # never "first 1 layers" (review 9, B9-9)
+    return f"its first {'layer or first ' if 1 in kept else ''}{rest} layers (of {total})"
 
 
 def describe_backbone(info: dict) -> str:

@@ -8,8 +8,8 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from typing import NamedTuple
 
-__all__ = ["TableIIRow", "TABLE_II", "LLM_CRDT_DEFAULT", "GAIN_OVER_DT_PCT", "MAX_GAIN_OVER_DT_PCT",
-           "SCHEDULER_MAX_GAIN_PCT"]
+__all__ = ["TableIIRow", "TABLE_II", "LLM_CRDT_DEFAULT", "PAPER_SWEEP_GAIN_PCT", "PAPER_SWEEP_GAIN_OVER",
+           "GAIN_OVER_DT_PCT", "MAX_GAIN_OVER_DT_PCT", "sweep_readings", "SCHEDULER_MAX_GAIN_PCT"]
 
 
 class TableIIRow(NamedTuple):
@@ -32,13 +32,29 @@ TABLE_II: dict[int | str, TableIIRow] = {
 LLM_CRDT_DEFAULT = TABLE_II[16].efficiency
 """LLM-CRDT at the default setting (Table II, r = 16): the paper's only number for it."""
 
-GAIN_OVER_DT_PCT = {"n_devices": 29.5, "d_max": 25.0, "omega_max": 36.7, "height": 25.0}
-"""LLM-CRDT's largest gain (%) in each system sweep of Fig. 5 (a)-(d), Section V-B. The paper states
-the gain over DT for the device count and the height, and over "the benchmarks" for D_max and
-omega_max."""
+PAPER_SWEEP_GAIN_PCT = {"n_devices": 29.5, "d_max": 25.0, "omega_max": 36.7, "height": 25.0}
+"""LLM-CRDT's gain (%) that Section V-A states for each system sweep of Fig. 5 (a)-(d); what each is a
+gain over is :data:`PAPER_SWEEP_GAIN_OVER` (not always DT)."""
+
+PAPER_SWEEP_GAIN_OVER = {"n_devices": "dt", "d_max": "benchmarks", "omega_max": "benchmarks", "height": "dt"}
+"""What each number of :data:`PAPER_SWEEP_GAIN_PCT` is a gain over: "dt" (“a 29.5% improvement” over DT,
+“surpasses DT by 25%”), or "benchmarks" (“than the benchmarks”: the claims page reads it against the
+strongest other method at each point)."""
+
+GAIN_OVER_DT_PCT = PAPER_SWEEP_GAIN_PCT
+"""The old name of :data:`PAPER_SWEEP_GAIN_PCT`, kept for its callers: two of its numbers are over the
+benchmarks, not over DT (review 9, B9-2)."""
 
 MAX_GAIN_OVER_DT_PCT = 36.7
-"""The abstract's "up to 36.7 % higher energy efficiency than" DT (the largest of Fig. 5)."""
+"""The abstract's "up to 36.7 % higher energy efficiency than" DT (the largest of Fig. 5), which Section V-A
+puts on the azimuth sweep as a gain "than the benchmarks"."""
+
+
+def sweep_readings(sweep: str) -> dict[str, float]:
+    """The paper's numbers for one system sweep, by what each is a gain over ("dt", "benchmarks"): Section
+    V-A's (:data:`PAPER_SWEEP_GAIN_PCT`), and on the azimuth sweep the abstract's over DT beside it."""
+    out = {PAPER_SWEEP_GAIN_OVER[sweep]: PAPER_SWEEP_GAIN_PCT[sweep]}
+    return {"dt": MAX_GAIN_OVER_DT_PCT, **out} if sweep == "omega_max" else out
 
 SCHEDULER_MAX_GAIN_PCT = 55.0
 """Fig. 7, Section V-C: Algorithm 1's largest gain over the baseline schedulers."""

@@ -18,8 +18,7 @@ that states them (:func:`rules_table`).
   above or below our 95 % interval of the same paired quantity (:func:`magnitude_words`). It never
   decides a verdict: a verdict judges the paired interval's side of zero and of the margin, never the
   size of a gain against the paper's.
-* **Little gain, saturation.** A claim that a gain stops (beyond r = 16, beyond K = 20) is judged on
-  the paired gain too (:func:`no_gain_outcome`), never on the means alone.
+* **Little gain, saturation.** A gain that stops (beyond r = 16, K = 20) is judged paired (:func:`no_gain_outcome`).
 """
 from __future__ import annotations
 
@@ -36,7 +35,7 @@ from .views import Table
 __all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "own_gains", "paired_difference", "effect_words", "PER_SEED", "outcome",
            "point_gains", "strongest", "sweep_gains", "seed_sides", "sides_words", "pairs_words", "seeds_words", "and_list", "below_on_every_seed", "seeds_below",
            "on_every_seed_words", "below_every_seed_points", "seeds_above", "no_gain_outcome", "signed", "largest", "bounds",
-           "paper_position", "magnitude_words", "range_words", "shape_kind", "shapes_words", "t_multiplier", "verdict_meanings",
+           "paper_position", "magnitude_words", "range_words", "shape_kind", "seed_shapes", "shape_reading", "shapes_words", "t_multiplier", "verdict_meanings",
            "rules_rows", "rules_table"]
 
 SWEEP_SYMBOL = {"n_devices": "N", "d_max": "D_max", "omega_max": "ω_max", "height": "H"}
@@ -446,10 +445,11 @@ def rules_rows() -> dict[str, dict[str, str]]:
                                    "(spanning zero and reaching beyond the margin)",
         "the paper's magnitude": "where the paper states a number, the row says whether it lies inside, above or below "
                                  "our 95 % interval of the same paired quantity (for an “up to”, and for a number the "
-                                 "paper gives for a whole sweep without naming a point: at our point of largest "
-                                 "gain), and says so when ours was measured at another system than Table I's. It is reported beside the "
-                                 "verdict and never decides it: a verdict judges on which side of zero and of the "
-                                 "margin the paired interval lies, never the size of a gain against the paper's",
+                                 "paper gives for a whole sweep without naming a point: at our point of largest gain; the "
+                                 "latter also against each (point, seed) pair's own gain), and says so when ours was "
+                                 "measured at another system than Table I's. It is reported beside the verdict and never "
+                                 "decides it: a verdict judges on which side of zero and of the margin the paired interval "
+                                 "lies, never the size of a gain against the paper's",
         "an “up to” row": "gives the range of our gain over every point of its sweep, the smallest and the largest, "
                           "negative points included",
         **_plateau_rows(),
@@ -472,34 +472,70 @@ def rules_table() -> Table:
                  name="p09-rules", index="rule or verdict", columns=["meaning"])
 
 
-def shape_kind(means: list[float]) -> str:
-    """A curve's shape by its means, in order: "rises throughout", "falls throughout", "rises then
-    falls", "falls then rises" or "moves both ways" (more than one turn)."""
-    steps = np.sign(np.diff(np.asarray(means, float)))
-    turns = int(np.count_nonzero(np.diff(steps[steps != 0]))) if steps.size else 0
-    if turns == 0:
-        return "rises throughout" if (steps >= 0).all() else "falls throughout"
-    if turns == 1:
-        return "rises then falls" if steps[steps != 0][0] > 0 else "falls then rises"
-    return "moves both ways"
+def _steps(xs: list[float]) -> list[int]:
+    """Each step of a curve, +1/-1 beyond ±5 % of its start, else 0, as :func:`seed_sides` reads a seed."""
+    return [1 if b - a > EQUAL_MARGIN * abs(a) else -1 if b - a < -EQUAL_MARGIN * abs(a) else 0 for a, b in zip(xs, xs[1:])]
 
 
-def shapes_words(methods: dict[str, dict[str, dict]], label) -> str:
-    """Every method's curve over a sweep by its means (:func:`shape_kind`), grouped by shape: "rises
-    then falls: none; rises throughout: SAC, DT; falls then rises: TD3" (``label``: a method's name)."""
+def shape_kind(means: list[float], steps: list[int] | None = None) -> str:
+    """A curve's shape by its means in order (or its ``steps``, :func:`_steps`), a step within ±5 % level
+    (review 8, B-9): "rises" or "falls" for one step (review 9, B9-9), "rises throughout", "stays level
+    throughout", "rises then falls", "rises then stays level", … or "moves both ways" (two turns or more)."""
+    s = _steps(list(means)) if steps is None else list(steps)
+    runs = [k for i, k in enumerate(s) if not i or k != s[i - 1]]
+    words = [{1: "rises", -1: "falls", 0: "stays level"}[k] for k in runs] or ["stays level"]
+    if np.count_nonzero(np.diff([k for k in s if k])) > 1:   # turns: a level step between two rises is none
+        return "moves both ways"
+    if len(words) == 1:
+        return words[0] + " throughout" * (len(s) > 1)
+    return ", ".join(words[:-1]) + (", then " if len(words) > 2 else " then ") + words[-1]
+
+
+def seed_shapes(per: dict[str, dict], sweep: str) -> tuple[str, bool]:
+    """Each seed's curve over a sweep ({point: summary}), each step by :func:`seed_sides`, and whether the
+    seeds disagree on a step: ("the seeds disagree at H = 100 m → H = 150 m (+140.3 %, −6.4 %): seed 0 rises
+    throughout, seed 1 rises then falls", True), ("so does every seed", False); ("", False) without values."""
+    vals = sorted(per, key=float)
+    steps = [seed_sides(per[b], per[a]) for a, b in zip(vals, vals[1:])]
+    if not steps or not all(steps) or len({len(s) for s in steps}) > 1:
+        return "", False
+    kinds = [shape_kind([], [s[i] for s in steps]) for i in range(len(steps[0]))]
+    if set(kinds) == {shape_kind([per[v]["mean"] for v in vals])}:
+        return "so does every seed", False
+    odd = [f"{point_words(sweep, a)} → {point_words(sweep, b)} ("   # each point with its unit, as every page writes it
+           + ", ".join(map(signed, own_gains(per[b], per[a]))) + ")" for (a, b), s in zip(zip(vals, vals[1:]), steps)
+           if {1, -1} <= set(s)]
+    seeds = ", ".join(f"seed {i} {k}" for i, k in enumerate(kinds))
+    return (f"the seeds disagree at {' and '.join(odd)}: {seeds}", True) if odd else (f"seed by seed {seeds}", False)
+
+
+def shape_reading(per: dict[str, dict], sweep: str) -> tuple[str, str]:
+    """A method's curve as the pages count it (review 9, item (c)): (its shape by the means (:func:`shape_kind`),
+    "" where its seeds disagree on a step (:func:`seed_shapes`); its words: that shape, or "by the means
+    rises; the seeds disagree at N = 10 → N = 20 (+196.8 %, −69.6 %): seed 0 rises, seed 1 falls")."""
+    kind = shape_kind([per[v]["mean"] for v in sorted(per, key=float)])
+    seeds, odd = seed_shapes(per, sweep)
+    return ("", f"by the means {kind}; {seeds}") if odd else (kind, kind)
+
+
+def shapes_words(methods: dict[str, dict[str, dict]], label, sweep: str = "height") -> str:
+    """Every method's curve over a sweep (:func:`shape_reading`) grouped by shape, those whose seeds disagree
+    apart: "rises then falls: none; rises throughout: SAC; the seeds disagree: LLM-CRDT (by the means …)"."""
     kinds: dict[str, list[str]] = {"rises then falls": []}
     for m, per in methods.items():
-        vals = sorted(per, key=float)
-        kinds.setdefault(shape_kind([per[v]["mean"] for v in vals]), []).append(label(m))
+        kind, words = shape_reading(per, sweep)
+        words = words.replace("; the seeds disagree at", "; at")   # the group says it once
+        kinds.setdefault(kind or "the seeds disagree on a step", []).append(label(m) + (f" ({words})" if not kind else ""))
     return "; ".join(f"{k}: {', '.join(v) or 'none'}" for k, v in kinds.items())
 
 
-def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean") -> str:
-    """The shape of a curve over height in words, by its means alone."""
-    peak = int(np.argmax(means))
+def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean", per: dict[str, dict] | None = None) -> str:
+    """The shape of a curve over height in words (:func:`shape_kind`), by its means, and with ``per``
+    ({point: summary with per-seed "values"}) seed by seed (:func:`seed_shapes`; review 9, B9-3)."""
+    peak, kind = int(np.argmax(means)), shape_kind(means)
     h = [point_words("height", v) for v in vals]
-    if peak == 0:
-        return f"{who} is highest at the lowest height, {h[0]}: it falls from there"
-    if peak == len(vals) - 1:
-        return f"{who} is highest at the greatest height, {h[-1]}: it rises throughout"
-    return f"{who} rises from {h[0]} to its peak at {h[peak]}, then falls to {h[-1]}"
+    seeds = seed_shapes(per, "height")[0] if per else ""
+    where = {0: f"is highest at the lowest height, {h[0]}", len(vals) - 1: f"is highest at the greatest height, {h[-1]}"}
+    head = (f"rises from {h[0]} to its peak at {h[peak]}, then falls to {h[-1]}" if kind == "rises then falls"
+            else f"{where.get(peak, f'peaks at {h[peak]}')}: it {kind}")
+    return f"{who} {head}" + (f" by the means; {seeds}" if seeds else "")

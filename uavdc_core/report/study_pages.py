@@ -11,6 +11,8 @@ from functools import cached_property
 from typing import Any
 
 from . import pages, paper
+from .dataset_words import (PAPER_ORDER, order_words, premise_words, shift_words, step_words,  # noqa: F401
+                            untrained_flew_words)  # re-exported: page 05's sentences, moved for size
 from .plotting import NUDGE, NUDGED
 from .rules import POINT_UNITS, point_value, point_words
 from .results import DatasetQualityResults, SystemSettingsResults
@@ -19,8 +21,8 @@ from ..pipeline import experiments as ex
 from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
-           "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
-           "quality_table", "over_dt_words", "rise_words", "RISE_CLAIM", "premise_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
+           "benchmark_gains", "GAIN_COLUMNS", "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
+           "quality_table", "over_dt_words", "rise_words", "RISE_CLAIM", "premise_words", "untrained_flew_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
 SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
@@ -120,7 +122,7 @@ def means_table(s: SystemSettings, part: str) -> Table:
 
 def gains_text(s: SystemSettings) -> Text:
     """The paper's claim on this sweep alone (Section V-A), what it is a gain over, and this page's table."""
-    g = paper.GAIN_OVER_DT_PCT[s.sweep]
+    g = paper.PAPER_SWEEP_GAIN_PCT[s.sweep]
     claim = {"n_devices": f"a gain of LLM-CRDT over DT of {g:g} % across device counts (“a {g:g}% improvement”)",
              "d_max": f"up to {g:g} % higher efficiency “than the benchmarks” across $D_{{\\max}}$",
              "omega_max": f"up to {g:g} % higher efficiency “than the benchmarks” across $\\omega_{{\\max}}$",
@@ -130,11 +132,12 @@ def gains_text(s: SystemSettings) -> Text:
             "omega_max": "the abstract gives the same number as a gain over DT: the claims page judges both readings, "
                          "over DT and against the strongest other method at each point, each with the paper's number "
                          "at our point of largest gain",
-            }.get(s.sweep, "the claims page judges it on the per-seed gain over DT, and the paper's number, which is "
-                           "not an “up to”, at our point of largest gain")
+            }.get(s.sweep, "the claims page judges it on the paired gain over DT, and the paper's number, which is "
+                           "not an “up to”, at our point of largest gain and against each seed's gain at every point")
+    ours = "ours over DT" + (" and over the strongest other method there, which it names," if _benchmarked(s) else "")
     return Text(f"The paper reports {claim}, with the other settings of its Table I (Section V-A); {over}. "
-                f"{{numref}}`tbl-p04-{s.sweep}-gain` gives ours over DT at each value of this sweep ((the ratio of the means − 1) × 100)"
-                + (", beside the paper's." if pages.is_table_i(s.profile.system) else
+                f"{{numref}}`tbl-p04-{s.sweep}-gain` gives {ours} at each value of this sweep ((the ratio of the means − 1) × 100)"
+                + (", each beside the paper's number for the same reference." if pages.is_table_i(s.profile.system) else
                    f". {pages.other_system_words('The paper’s numbers')}."))
 
 
@@ -210,74 +213,21 @@ RISE_CLAIM = {"n_devices": "the paper's Fig. 5 (a) says it of all approaches (�
 
 
 def rise_words(res: dict) -> str:
-    """Whether every method's efficiency rises along a sweep of :data:`RISE_CLAIM`, by the means over
-    training seeds (:func:`~.rules.shape_kind`), naming each method for which it does not (review 7,
-    item 12); "" for the other sweeps."""
+    """Whether every method's efficiency rises along a sweep of :data:`RISE_CLAIM`, each step read by the
+    ±5 % margin by the means and seed by seed (:func:`~.rules.shape_reading`), naming each method for which
+    it does not (review 7, item 12; review 9, item c); "" for the other sweeps."""
     from .plotting import label
-    from .rules import and_list, shape_kind
+    from .rules import and_list, shape_reading
     m, sweep = res.get("methods") or {}, res.get("sweep")
-    kinds = {k: shape_kind([per[v]["mean"] for v in sorted(per, key=float)]) for k, per in m.items() if len(per) > 1}
-    if sweep not in RISE_CLAIM or not kinds:
+    readings = {k: shape_reading(per, sweep) for k, per in m.items() if len(per) > 1} if sweep in RISE_CLAIM else {}
+    if not readings:
         return ""
     vals = sorted(next(iter(m.values())), key=float)
-    others = [f"{label(k)} ({kind})" for k, kind in kinds.items() if kind != "rises throughout"]
+    others = [f"{label(k)} ({w})" for k, (kind, w) in readings.items() if kind not in ("rises", "rises throughout")]
     who = "for every method" if not others else f"for every method but {and_list(others)}"
-    return (f"By the means over training seeds alone, the efficiency rises with {SYMBOL[sweep]}, from "
-            f"{point_words(sweep, vals[0])} to {point_words(sweep, vals[-1])}, {who}; {RISE_CLAIM[sweep]}.")
-
-
-PAPER_ORDER = ("llm_crdt", "llm_dt", "dt")
-"""The paper's order of the DT family on either dataset (Fig. 6 (a), (b)): LLM-CRDT > LLM-DT > DT."""
-
-
-def order_words(res: dict) -> str:
-    """Page 05's DT family ranked by mean on each behaviour dataset (its results file, as a dict),
-    and whether that is the paper's order: the claims judge LLM-CRDT against the others, and a
-    reversed order among the rest would go unsaid. Each step of an order is decided as the claims
-    page decides (:mod:`~.rules`): by the paired difference of the two methods' models of the same
-    seed (:func:`paired_table`), not by whether their own intervals overlap."""
-    from .plotting import label
-    from .rules import sides_words
-
-    parts = []
-    for algo, methods in (res.get("quality") or {}).items():
-        ranked = sorted((m for m in PAPER_ORDER if m in methods), key=lambda m: -methods[m]["mean"])
-        if len(ranked) < 2:
-            continue
-        order = " > ".join(f"{label(m)} {methods[m]['mean']:.3f}" for m in ranked)
-        same = tuple(ranked) == tuple(m for m in PAPER_ORDER if m in methods)
-        paired = ((res.get("paired") or {}).get("quality") or {}).get(algo) or {}
-        steps = [step_words(a, b, methods, paired) for a, b in zip(ranked, ranked[1:])]
-        shown = all(s.endswith(", above") or s.endswith("disjoint intervals") for s in steps)
-        # each pair of the paper's order seed by seed, by the claims' one per-seed rule ("(2 of 2)")
-        pairs = [(a, b) for i, a in enumerate(PAPER_ORDER) for b in PAPER_ORDER[i + 1:] if a in methods and b in methods]
-        counts = [f"{label(a)} against {label(b)} {w}" for a, b in pairs if (w := sides_words(methods[a], methods[b]))]
-        parts.append(f"on the {algo.upper()} data {order} (" + (
-            ("the paper's order" + ("" if shown else " by the means alone")) if same else
-            "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods)) + "; " + "; ".join(steps)
-            + (f"; the paper's order seed by seed, {', '.join(counts)}" if counts else "") + ")")
-    if not parts:
-        return ""
-    return ("By their means over training seeds (MB/J), the decision transformers rank " + "; ".join(parts)
-            + ". A step of an order is shown only where its paired difference, each seed's two models on the same "
-              "data, lies clear of zero ({numref}`tbl-p05-paired`); elsewhere the order is the means' alone.")
-
-
-def step_words(a: str, b: str, methods: dict[str, dict], paired: dict[str, dict]) -> str:
-    """One step "a > b" of a ranking by means, decided on the paired difference a − b (``paired``:
-    {"a-b": interval}, either way round): "DT − LLM-DT +0.015 ± 0.111, undecided"; without a paired
-    difference, the two intervals (disjoint or not)."""
-    from .plotting import label
-    from .verdicts import WITHIN, WORD, compare, paired_outcome
-
-    d = paired.get(f"{a}-{b}") or ({**paired[f"{b}-{a}"], "mean": -paired[f"{b}-{a}"]["mean"]}
-                                   if f"{b}-{a}" in paired else None)
-    if d is None:
-        return f"{label(a)} and {label(b)}: " + ("disjoint intervals" if compare(methods[a], methods[b])
-                                                 else "overlapping intervals, no paired difference")
-    outcome = paired_outcome(d, methods[b]["mean"])
-    said = f"{WORD[outcome]} of {label(b)}'s mean" if outcome == WITHIN else WORD[outcome]   # Table 12.1's words
-    return f"{label(a)} − {label(b)} paired {pages.fmt_ci(d, sign=True)}, {said}"
+    return (f"Each step read by the ±5 % margin, by the means and seed by seed, the efficiency rises with "
+            f"{SYMBOL[sweep]}, from {point_words(sweep, vals[0])} to {point_words(sweep, vals[-1])}, {who}; "
+            f"{RISE_CLAIM[sweep]}.")
 
 
 def gains(s: SystemSettings) -> dict[Any, float]:
@@ -286,17 +236,53 @@ def gains(s: SystemSettings) -> dict[Any, float]:
             if s.summary[v]["dt"]["mean"] > 0 else float("nan") for v in s.values}
 
 
-def gains_table(s: SystemSettings) -> Table:
-    table_i, paper_gain = pages.is_table_i(s.profile.system), paper.GAIN_OVER_DT_PCT[s.sweep]
+def _benchmarked(s: SystemSettings) -> bool:
+    """Whether the paper gives this sweep's number “than the benchmarks” (:func:`~.paper.sweep_readings`)."""
+    return "benchmarks" in paper.sweep_readings(s.sweep)
 
-    def versus(g: float) -> dict[str, float]:
-        return {"the paper, largest (%)": paper_gain, "ours − the paper (points)": g - paper_gain} if table_i else {}
-    return Table({s.point(v): {"ours (%)": g, **versus(g)} for v, g in gains(s).items()}, index="setting",
-                 fmt={"ours (%)": "{:.1f}", "the paper, largest (%)": "{:.1f}", "ours − the paper (points)": "{:+.1f}"},
-                 caption=f"LLM-CRDT's gain over DT in energy efficiency at each value of {s.symbol}: (the ratio of the "
-                         "means over training seeds − 1) × 100, which is the mean of the paired gain the claims page judges (each "
-                         "seed's difference in % of DT's mean; the claims page gives its interval)"
-                         + (", beside the paper's." if table_i else "."),
+
+def benchmark_gains(s: SystemSettings) -> dict[Any, tuple[str, float]]:
+    """At each value, the strongest method other than LLM-CRDT (:func:`~.rules.strongest`, as the claims
+    page reads “than the benchmarks”) and LLM-CRDT's gain over it (%: the ratio of the means − 1)."""
+    from .rules import strongest
+    methods = {m: {v: s.summary[v][m] for v in s.values if m in s.summary[v]}
+               for m in studies.study_config(s.profile).sweep_methods}
+    best = strongest({m: per for m, per in methods.items() if per}, "llm_crdt")
+    return {v: (ex.LABELS[best[v]["method"]], 100 * (s.summary[v]["llm_crdt"]["mean"] / best[v]["mean"] - 1)
+                if best[v]["mean"] > 0 else float("nan")) for v in s.values if v in best}
+
+
+GAIN_COLUMNS = {"dt": ("over DT (%)", "the paper, over DT (%)", "over DT − the paper (points)"),
+                "benchmarks": ("over it (%)", "the paper, over the benchmarks (%)", "over it − the paper (points)")}
+""":func:`gains_table`'s columns by what a gain is over: ours, the paper's number, their difference."""
+
+
+def gains_table(s: SystemSettings) -> Table:
+    """LLM-CRDT's gain over DT at each value and, where the paper's number is “than the benchmarks”, over
+    the strongest other method there (named); at Table I's system the paper's number beside the column of
+    the same reference only (review 9, B9-2: a gain over the benchmarks is no gain over DT)."""
+    readings, table_i = paper.sweep_readings(s.sweep), pages.is_table_i(s.profile.system)
+    bench = benchmark_gains(s) if "benchmarks" in readings else {}
+    rows = {}
+    for v, g in gains(s).items():
+        ours = {"dt": g, **({"benchmarks": bench[v][1]} if v in bench else {})}
+        row = {GAIN_COLUMNS["dt"][0]: g, **({"strongest other method": bench[v][0], GAIN_COLUMNS["benchmarks"][0]:
+                                               bench[v][1]} if v in bench else {})}
+        for over, pct in (readings.items() if table_i else ()):
+            row |= {GAIN_COLUMNS[over][1]: pct, GAIN_COLUMNS[over][2]: ours.get(over, float("nan")) - pct}
+        rows[s.point(v)] = row
+    fmt = {c: f for cols in GAIN_COLUMNS.values() for c, f in zip(cols, ("{:.1f}", "{:.1f}", "{:+.1f}"))}
+    judged = {("dt",): "the gain over DT", ("benchmarks",): "the gain over the strongest other method (“than the "
+              "benchmarks”)"}.get(tuple(readings), "both the gain over DT (the abstract's reading) and the gain over "
+                                                  "the strongest other method (Section V-A's “than the benchmarks”)")
+    return Table(rows, index="setting", fmt=fmt,
+                 caption=f"LLM-CRDT's gain in energy efficiency at each value of {s.symbol} over DT"
+                         + (" and over the strongest other method there (named in its row)" if bench else "")
+                         + ": (the ratio of the means over training seeds − 1) × 100, which is the mean of the paired "
+                           "gain (each seed's difference in % of the reference's mean; the claims page gives its "
+                           f"interval). The claims page judges the paper's number against {judged}"
+                         + (", and the paper's number stands beside the column of the same reference." if table_i
+                            else "."),
                  name=f"p04-{s.sweep}-gain")
 
 
@@ -313,7 +299,7 @@ def sweep_results(s: SystemSettings) -> SystemSettingsResults:
     return SystemSettingsResults(
         sweep=s.sweep, values=values, methods={m: {str(v): s.summary[v][m] for v in values} for m in sc.sweep_methods},
         reference={str(v): s.refs[v] for v in values}, gain_over_dt_pct={str(v): g for v, g in gains(s).items()},
-        paper_gain_over_dt_pct=paper.GAIN_OVER_DT_PCT[s.sweep], seeds=studies.study_seeds(s.profile, "sweeps"),
+        paper_gain_over_dt_pct=paper.PAPER_SWEEP_GAIN_PCT[s.sweep], seeds=studies.study_seeds(s.profile, "sweeps"),
         study_overrides=studies.study_overrides(s.profile, "sweeps"),
         budget_check=check and check["methods"], budget_check_points=check and check["points"])
 
@@ -403,66 +389,6 @@ def quality_table(d: DatasetStudy) -> Table:
                          "and 95 % interval).", name="p05-quality")
 
 
-def premise_words(returns: dict[str, dict], collecting: dict | None = None) -> str:
-    """Whether the quality study's premise holds at this build: each seed's TD3 dataset weaker than its
-    SAC dataset (``returns``: {"sac" / "td3": {seed: the mean return of its episodes}}), seed by seed and
-    on average over the seeds, as the paper's Fig. 6 (b) takes it to be. The premise is a trained
-    agent's weaker data, so a seed whose TD3 data an untrained actor flew (``collecting``: page 02's TD3
-    record, :func:`~.behaviour_page.untrained_seeds`) meets it on no count of weakness (review 8, B-6)."""
-    import numpy as np
-
-    from .behaviour_page import untrained_seeds
-    from .rules import and_list
-    sac, td3 = returns["sac"], returns["td3"]
-    weaker, n = [s for s in sac if td3[s] < sac[s]], len(sac)
-    ms, mt = float(np.mean(list(sac.values()))), float(np.mean(list(td3.values())))
-    avg = (f"averaged over the seeds, SAC {ms:.3f} and TD3 {mt:.3f} MB/J: the TD3 datasets are the "
-           f"{'weaker' if mt < ms else 'stronger'} on average")
-    untrained = {str(x) for x in untrained_seeds(collecting)}
-    held = [s for s in weaker if str(s) not in untrained]
-    if untrained and len(held) < len(weaker):
-        on = "every seed" if len(untrained) == n else f"seed{'s' * (len(untrained) > 1)} {and_list(sorted(untrained))}"
-        which = ("on every seed" if len(weaker) == n else f"on {len(weaker)} of the {n} seeds "
-                 f"({', '.join(map(str, weaker))}) only" if weaker else "on no seed")
-        rest = (f"on {'that seed' if len(held) == 1 else 'those seeds'} alone ({', '.join(map(str, held))})" if held
-                else "on no seed")
-        return (f"The TD3 dataset is the weaker {which}; on {on} an untrained actor flew it, so the paper's premise "
-                f"(a trained agent's weaker data) holds {rest}; {avg}.")
-    if len(weaker) == n:
-        return f"On every seed the TD3 dataset is the weaker, as the paper's question assumes ({avg})."
-    if not weaker:
-        return (f"On no seed is the TD3 dataset the weaker ({avg}): the paper's premise does not hold at this build, "
-                "so the comparison asks something else here.")
-    return (f"The TD3 dataset is the weaker on {len(weaker)} of the {n} seeds ({', '.join(map(str, weaker))}) only: "
-            f"the paper's premise holds on {'that seed' if len(weaker) == 1 else 'those seeds'} alone; {avg}.")
-
-
-def shift_words(q: dict[str, dict[str, dict]], returns: dict[str, dict] | None = None) -> str:
-    """Each DT variant's model on its seed's TD3 dataset against the same seed's model on its SAC
-    dataset, paired (``q``: {"sac" / "td3": {method: summary}}), decided as the claims page decides,
-    and where a rise holds on a seed whose TD3 dataset is the weaker (``returns``, :func:`premise_words`')."""
-    from .rules import paired_difference
-    from .verdicts import WORD, paired_outcome
-    parts, clear = [], []
-    seeds = list((returns or {}).get("sac") or [])
-    for m in ex.DT_FAMILY:
-        diff = paired_difference(q["td3"][m], q["sac"][m])
-        if diff is None:
-            continue
-        o = paired_outcome(diff, q["sac"][m]["mean"])
-        per = ", ".join(pages.minus(f"{v:+.3f}") for v in diff["values"])
-        parts.append(f"{ex.LABELS[m]} {pages.fmt_ci(diff, sign=True)} (per seed {per}), {WORD[o]}")
-        weak = [s for i, s in enumerate(seeds) if i < len(diff["values"]) and returns["td3"][s] < returns["sac"][s]
-                and diff["values"][i] > 0]
-        if o == 1 and weak:
-            clear.append(f"{ex.LABELS[m]}'s rise holds on seed {', '.join(map(str, weak))} too, where the TD3 "
-                         "dataset is the weaker")
-    if not parts:
-        return ""
-    return ("Each seed's model on its TD3 dataset against the same seed's model on its SAC dataset, paired (MB/J): "
-            + "; ".join(parts) + "." + (f" {'; '.join(clear)}." if clear else ""))
-
-
 def premise_text(d: DatasetStudy) -> Text:
     """Whether the study's premise holds at this build (:func:`premise_words`), and what the models
     trained on either dataset show, paired (:func:`shift_words`)."""
@@ -475,15 +401,14 @@ def premise_text(d: DatasetStudy) -> Text:
 
 def collector_words(prof) -> str:
     """Which checkpoint of the TD3 agent collected each seed's TD3 dataset, read from the cache as page 02
-    reads it (:func:`~.behaviour_page.collecting_checkpoints`), and where that is the untrained actor, what
-    that means beside the paper's trained TD3 agent (review 7, item 2); "" where the cache holds no agent."""
-    from .behaviour_page import collecting_checkpoints, collecting_how, untrained_collector_words
+    reads it (:func:`~.behaviour_page.collecting_checkpoints`); "" where the cache holds no agent, and
+    where the untrained actor collected some seed's, which :func:`premise_words` says next, with the steps
+    (review 7, item 2; review 9, B9-9: once, not twice)."""
+    from .behaviour_page import collecting_checkpoints, collecting_how, untrained_seeds
     col = collecting_checkpoints(prof)
-    if not col or "td3" not in col:
+    if not col or "td3" not in col or untrained_seeds(col["td3"]):
         return ""
-    unt = untrained_collector_words(col)
-    return (f"The TD3 agent's checkpoints that collected its datasets: {collecting_how(col, 'td3')}."
-            + (f" {unt}: the question below is then asked of data that no trained agent flew." if unt else "") + " ")
+    return f"The TD3 agent's checkpoints that collected its datasets: {collecting_how(col, 'td3')}. "
 
 
 def quantity_figure(d: DatasetStudy) -> Figure:

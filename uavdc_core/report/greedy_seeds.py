@@ -1,0 +1,82 @@
+"""The critic-greedy probe read seed by seed (review 9, B9-4): each spread's seeds against their own base
+action by the one per-seed rule (:func:`~.rules.seed_sides`), and what the seeds show near the data.
+Its input is :func:`uavdc_core.pipeline.critic.greedy_summary`'s dict (page 03's ``critic_greedy``)."""
+from __future__ import annotations
+
+RESULT_NEUTRAL = True  # words from results; editing it retrains nothing (see cache.code_version)
+
+__all__ = ["shown_spreads", "greedy_pair", "greedy_seed_words", "near_data_words"]
+
+NEAR = "behaviour"
+"""The base whose Gaussian candidates lie near the data: the data's own policy, the SAC agent."""
+
+
+def shown_spreads(g: dict) -> dict[str, list[str]]:
+    """The spreads page 03's table flies per base: uniform draws ignore the base, so only against the first."""
+    first = next(iter(g["minus_base"]))
+    return {b: [sp for sp in g["spreads"][1:] if sp != "uniform" or b == first] for b in g["minus_base"]}
+
+
+def greedy_pair(g: dict, base: str, sp: str) -> tuple[dict, dict]:
+    """The critics' choice at spread ``sp`` and their base action (spread 0), each as per-seed ``values``
+    in the order of the training seeds, as :func:`~.rules.seed_sides` pairs them."""
+    per = list((g.get("per_seed") or {}).values())
+    return ({"values": [v[base][sp] for v in per]}, {"values": [v[base][g["spreads"][0]] for v in per]})
+
+
+def greedy_seed_words(g: dict) -> str:
+    """Each shown spread's per-seed change from the base action and its count by the ±5 % rule:
+    "Per seed ...: around the SAC agent's action: σ = 0.05 +2.1 %, −17.0 %: below on 1 of 2 seeds (...)"."""
+    from .critic_trust_page import spread_words
+    from .offline_comparison import GREEDY_BASE_WORDS
+    from .rules import own_gains, sides_words, signed
+    from .verdicts import EQUAL_MARGIN
+    if len(g.get("per_seed") or {}) < 2:
+        return ""
+
+    def one(base: str, sp: str) -> str:
+        a, b = greedy_pair(g, base, sp)
+        return f"{spread_words(sp)} " + ", ".join(map(signed, own_gains(a, b))) + f": {sides_words(a, b)}"
+    said = [f"{GREEDY_BASE_WORDS[b]}, " + "; ".join(one(b, sp) for sp in sps) for b, sps in shown_spreads(g).items()]
+    return (f"Per seed (each seed's choice against the same seed's base action, a seed level within "
+            f"±{100 * EQUAL_MARGIN:g} %): " + ". ".join(w[0].upper() + w[1:] if i else w for i, w in enumerate(said)) + ".")
+
+
+def _count_words(counts: list[int], n: int, spreads: list[str]) -> str:
+    from .critic_trust_page import spread_words
+    from .rules import and_list
+    if not any(counts):
+        return "on no seed at any spread"
+    if len(set(counts)) == 1:
+        return f"on {'every seed' if counts[0] == n else f'{counts[0]} of {n} seeds'} at every spread"
+    return (f"on {and_list([str(k) for k in counts])} of {n} seeds at {and_list([spread_words(sp) for sp in spreads])} "
+            "respectively")
+
+
+def near_data_words(g: dict) -> str:
+    """One sentence of what the seeds show: near the data (Gaussian candidates around the SAC agent's
+    action) how many seeds' choice lies above and below the data's action, and around each other base a
+    seed the critics lift beyond the margin at every spread, by how much, from its base's return."""
+    from .critic_trust_page import spread_words
+    from .rules import and_list, own_gains, seed_sides, signed
+    n = len(g.get("per_seed") or {})
+    if n < 2 or NEAR not in g["minus_base"]:
+        return ""
+    gauss = {b: [sp for sp in sps if sp != "uniform"] for b, sps in shown_spreads(g).items()}
+    sides = {b: [seed_sides(*greedy_pair(g, b, sp)) for sp in sps] for b, sps in gauss.items()}
+    near = sides[NEAR]
+    lifted = []
+    for b in (b for b in gauss if b != NEAR and gauss[b]):
+        gains = list(zip(*[own_gains(*greedy_pair(g, b, sp)) for sp in gauss[b]]))   # (seeds, spreads)
+        base = greedy_pair(g, b, gauss[b][0])[1]["values"]
+        lifted += [f"seed {s} (its base at {base[i]:.3f} MB/J) by {signed(min(gains[i]))}"
+                   + (f" to {signed(max(gains[i]))}" if signed(max(gains[i])) != signed(min(gains[i])) else "")
+                   + f" over {spread_words(gauss[b][0])}–{gauss[b][-1]}" for i, s in enumerate(g["per_seed"])
+                   if all(ss[i] == 1 for ss in sides[b])]
+    from .offline_comparison import GREEDY_BASE_WORDS
+    up, down = [s.count(1) for s in near], [s.count(-1) for s in near]
+    return ("By the seeds, near the data (Gaussian candidates around the SAC agent's action) the critics' choice lies "
+            f"above the data's action {_count_words(up, n, gauss[NEAR])} and below it {_count_words(down, n, gauss[NEAR])}"
+            + (": no seed shows their ranking improving on the data there" if not any(up) else "")
+            + (f"; {and_list([GREEDY_BASE_WORDS[b] for b in gauss if b != NEAR])} they lift {and_list(lifted)}, so "
+               "their ranking can change what is flown" if lifted else "") + ".")
