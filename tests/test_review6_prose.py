@@ -63,7 +63,8 @@ def test_the_collecting_checkpoints_are_read_from_the_agents_cache_entries(monke
     col = behaviour_page.collecting_checkpoints(prof)
     assert col["sac"]["values"] == [0.5] * len(prof.evaluation.train_seeds)
     assert col["td3"]["per_seed"][0] | {} == {"seed": 0, "steps": 400, "of_steps": 600, "validation": 0.4,
-                                              "validation_episodes": 5, "efficiency": 0.2, "keep_best": True}
+                                              "validation_episodes": 5, "efficiency": 0.2, "keep_best": True,
+                                              "untrained": None}   # the curve's step 0 score: none stored here
     monkeypatch.setattr(cache, "lookup_key", lambda key: None)
     assert behaviour_page.collecting_checkpoints(prof) is None
 

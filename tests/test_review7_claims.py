@@ -159,7 +159,9 @@ def test_the_over_dt_rows_count_every_point_and_seed_and_say_the_gain_is_the_bac
     assert "benchmark at" not in ours and "LLM-DT's mean" not in ours
     crdt[0] = seeds(0.125, 0.1414)                                          # the critic +5.0 % on one seed: undecided
     ours = claim_rows(tmp_path, monkeypatch, {"04_system_settings_n_devices": _sweep(crdt, lldt, dt, sac)})[DEVICES].ours
-    assert "LLM-CRDT − LLM-DT, paired by seed: undecided at N = 10, within ±5 % at N = 20" in ours
+    # the undecided point gives its seeds by the one per-seed rule (review 10, B10-2)
+    assert "LLM-CRDT − LLM-DT, paired by seed: undecided at N = 10 (per seed +5.0 %, +0.4 %: above on 1 of 2 seeds " \
+           "(one seed level, within ±5 %: +0.4 %)), within ±5 % at N = 20" in ours
 
 
 # -- item 13: one name for the strongest other method; the LoRA row's system said once ---------------------

@@ -34,11 +34,11 @@ def test_a_whole_sweep_number_counts_every_point_and_seed_against_it():
     b = {"60.0": seeds(0.0643, 0.0399), "100.0": seeds(0.1057, 0.0788), "150.0": seeds(0.1817, 0.0868)}
     words = claim_words.paper_pairs_words(a, b, 25.0, "height", [0, 1])
     assert words == "; over the whole sweep, each seed's own gain lies above the paper's 25 % at 5 of 6 (point, seed) " \
-                    "pairs (seed 0 at H = 60 m: +19.1 %)"
+                    "pairs (seed 0 at H = 60 m: +19.1 %, below it)"
     assert "every" not in words
     # the seed is named by its training seed, not its place in the list
-    assert "(seed 3 at H = 60 m: +19.1 %)" in claim_words.paper_pairs_words(a, b, 25.0, "height", [3, 7])
-    devices = {"10": seeds(2.925, 3.377), "20": seeds(1.332, 4.548)}
+    assert "(seed 3 at H = 60 m: +19.1 %, below it)" in claim_words.paper_pairs_words(a, b, 25.0, "height", [3, 7])
+    devices = {"10": seeds(2.925, 3.377), "20": seeds(1.432, 4.548)}   # +43.2 %: beyond 5 points of 29.5 %
     assert claim_words.paper_pairs_words(devices, {"10": seeds(1.0, 1.0), "20": seeds(1.0, 1.0)}, 29.5, "n_devices") \
         == "; over the whole sweep, every seed's own gain lies above the paper's 29.5 % at every point (4 of 4 " \
            "(point, seed) pairs)"
@@ -55,7 +55,7 @@ def test_the_height_row_counts_the_whole_sweep_and_an_up_to_row_its_best_point(t
                                              "04_system_settings_omega_max": azimuth})
     ours = rows[HEIGHT].ours
     assert "every seed's own gain lies above the paper's 25 %" not in ours      # seed 0 at H = 60 m: +19.1 %
-    assert "each seed's own gain lies above the paper's 25 % at 5 of 6 (point, seed) pairs (seed 0 at H = 60 m: +19.1 %)" \
-        in ours
+    assert "each seed's own gain lies above the paper's 25 % at 5 of 6 (point, seed) pairs (seed 0 at H = 60 m: +19.1 %, " \
+           "below it)" in ours
     # an "up to" is read at our point of largest gain, as the rules table says
     assert "(point, seed) pairs" not in rows[AZIMUTH].ours and "the paper's 36.7 %" in rows[AZIMUTH].ours

@@ -26,7 +26,7 @@ def test_the_height_shape_says_the_seeds_disagree_where_one_seed_falls_beyond_th
     # seed 1 falling 3 % on that step is level, no disagreement: the seeds' reading then differs from the means' alone
     level = _curve(HEIGHTS, (0.0766, 0.1408, 0.3383), (0.0693, 0.3583, 0.3476))
     assert rules.shape_words(list(HEIGHTS), [level[v]["mean"] for v in HEIGHTS], per=level).endswith(
-        "by the means; seed by seed seed 0 rises throughout, seed 1 rises then stays level")
+        "by the means; seed by seed: seed 0 rises throughout, seed 1 rises then stays level")
     agree = _curve(HEIGHTS, (0.0766, 0.1408, 0.3383), (0.0693, 0.3583, 0.40))
     assert rules.shape_words(list(HEIGHTS), [agree[v]["mean"] for v in HEIGHTS], per=agree).endswith(
         "it rises throughout by the means; so does every seed")

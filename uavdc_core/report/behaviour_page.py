@@ -14,7 +14,8 @@ __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares
            "methods_figure", "methods_table", "random_words", "online_parts", "params_words", "collecting_checkpoints",
            "collecting_how", "collecting_clause", "collecting_text", "seed_datasets", "BEHAVIOUR_ORDER", "SECTOR",
            "learning_figure", "untrained_scores", "untrained_label", "untrained_rows", "untrained_words",
-           "UNTRAINED_COLLECTOR", "untrained_collector_words", "untrained_seeds", "collector_match_words",
+           "UNTRAINED_COLLECTOR", "untrained_collector_words", "untrained_seeds", "collector_gains",
+           "collector_trained_words", "collector_match_words",
            "quality_premise_words"]
 
 
@@ -318,11 +319,14 @@ def collecting_checkpoints(prof) -> dict[str, dict[str, Any]] | None:
                 return None
             agent = load_behaviour(entry, "selected")
             steps, val = np.asarray(agent.curve["steps"]), np.asarray(agent.curve.get("val_return", []), float)
-            at = np.flatnonzero(steps == agent.selected_steps)
+            at, zero = np.flatnonzero(steps == agent.selected_steps), np.flatnonzero(steps == 0)
+            # step 0 on the same evaluation episodes: whether the collector is shown trained (collector_gains)
+            start = np.asarray(agent.curve.get("mean_return", []), float)
             seeds.append({"seed": int(seed), "steps": int(agent.selected_steps), "of_steps": int(steps[-1]),
                           "validation": float(val[at[0]]) if at.size and val.size and np.isfinite(val[at[0]]) else None,
                           "validation_episodes": int(agent.config.val_episodes),
-                          "efficiency": agent.final_efficiency, "keep_best": bool(agent.config.keep_best)})
+                          "efficiency": agent.final_efficiency, "keep_best": bool(agent.config.keep_best),
+                          "untrained": float(start[zero[0]]) if zero.size and start.size > zero[0] else None})
         out[algo] = {"per_seed": seeds, **mean_ci([x["efficiency"] for x in seeds])}
     return out
 
@@ -349,9 +353,10 @@ def collecting_clause(collecting: dict[str, Any], algo: str, note: bool = True) 
             f"{fmt_ci(collecting[algo])}")
 
 
-def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict]) -> Text:
+def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict], curves: dict | None = None) -> Text:
     """Page 02 §2.2's computed sentence: which checkpoint of each agent collected its datasets, against
-    the last checkpoint that the page's tables and figures score (``last``: their summaries)."""
+    the last checkpoint that the page's tables and figures score (``last``: their summaries), and against
+    each seed's step 0 (:func:`collector_trained_words`; ``curves``, page 02's, where the record lacks it)."""
     from .pages import fmt_ci
 
     if collecting is None:
@@ -366,7 +371,9 @@ def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict]) ->
     unt = {a: untrained_collector_words(collecting, a) for a in BEHAVIOUR_ORDER if a in collecting}
     per = "; ".join(f"{ex.LABELS[a]}: {collecting_clause(collecting, a, note=not unt[a])}, the last checkpoints "
                     f"{fmt_ci(last[a])}" for a in BEHAVIOUR_ORDER if a in collecting and a in last)
-    unt = " ".join(f"{w}." for w in unt.values() if w)
+    # a collector that some update shaped may still fly level with step 0 (review 10, B10-1): said per seed
+    unt = " ".join(f"{w}." for w in [*unt.values(), *(collector_trained_words(collecting, a, (curves or {}).get(a))
+                                                       for a in BEHAVIOUR_ORDER if a in collecting)] if w)
     return Text(f"{lead} On the evaluation episodes (MB/J), {per}." + (f" {unt}" if unt else ""))
 
 
@@ -394,6 +401,50 @@ def untrained_collector_words(collecting: dict[str, Any] | None, algo: str = "td
     name = ex.LABELS[algo]
     return (f"On {on} ({len(seeds)} of {n}) no update had shaped the {name} actor that flew the {name} datasets (its "
             f"step 0 scored best on validation), where the paper's {name} data come from a trained {name} agent")
+
+
+def collector_gains(collecting: dict | None, curves: list[dict] | None = None) -> list[tuple[int, int, float, int]]:
+    """Each training seed's collecting checkpoint of one agent (``collecting``: its record, as
+    :func:`collecting_checkpoints` gives it) against that seed's step 0 of the same agent's learning curve, on the
+    same evaluation episodes (the record's ``untrained``, else ``curves``: that agent's curves as page 02's results
+    hold them, in seed order): (seed, its steps, its own gain in %, its side by the one per-seed rule,
+    :func:`~.rules.seed_sides`); [] where some seed's score or step 0 is unknown (review 10, B10-1)."""
+    from .rules import own_gains, seed_sides
+    per, curves = (collecting or {}).get("per_seed") or [], curves or []
+
+    def start(i: int, x: dict) -> float | None:
+        if x.get("untrained") is not None:
+            return x["untrained"]
+        c = curves[i] if i < len(curves) else {}
+        return c["returns"][0] if (c.get("steps") or [None])[0] == 0 else None
+
+    a = {"values": [x.get("efficiency") for x in per]}
+    b = {"values": [start(i, x) for i, x in enumerate(per)]}
+    if not per or None in a["values"] or None in b["values"]:
+        return []
+    sides, gains = seed_sides(a, b), own_gains(a, b)
+    return [(x["seed"], x["steps"], g, s) for x, g, s in zip(per, gains, sides)] if len(gains) == len(sides) else []
+
+
+def collector_trained_words(collecting: dict[str, Any] | None, algo: str, curves: list[dict] | None = None) -> str:
+    """Where some update shaped ``algo``'s collecting checkpoints (steps > 0; step 0 is said by
+    :func:`untrained_collector_words`), each seed's against that seed's untrained actor (:func:`collector_gains`):
+    "... lie above it on seed 0 (step 400: +9.6 %) and level with it on seed 1 (step 400: +1.2 %, within ±5 %):
+    so on seed 1 (1 of 2) the SAC datasets' collector is not shown trained"; "" where nothing is known."""
+    from .rules import and_list, signed
+    from .verdicts import EQUAL_MARGIN
+    rows = [r for r in collector_gains((collecting or {}).get(algo), curves) if r[1] > 0]
+    if not rows:
+        return ""
+    name, m, n = ex.LABELS[algo], f"±{100 * EQUAL_MARGIN:g} %", len(collecting[algo]["per_seed"])
+    side = {1: "above it", 0: "level with it", -1: "below it"}
+    parts = [f"{side[s]} on seed {seed} (step {st}: {signed(g)}{f', within {m}' if s == 0 else ''})"
+             for seed, st, g, s in rows]
+    weak = [str(seed) for seed, _, _, s in rows if s <= 0]
+    return (f"Against the untrained {name} actor (each seed's step 0 of the same learning curve, on the same evaluation "
+            f"episodes), the {name} checkpoints that collected the datasets lie {and_list(parts)}"
+            + (f": so on seed{'s' * (len(weak) > 1)} {and_list(weak)} ({len(weak)} of {n}) the {name} datasets' "
+               f"collector is not shown trained, by the {m} rule" if weak else f", each seed beyond {m}"))
 
 
 BEHAVIOUR_ORDER = ("sac", "td3")
@@ -438,6 +489,7 @@ def quality_premise_words(r02: dict) -> str:
     """Whether the dataset-quality claim's premise (the TD3 datasets the weaker, flown by a trained TD3
     agent, as the paper's) holds at this build, from page 02's datasets and collecting checkpoints."""
     from .rules import and_list
+    from .verdicts import EQUAL_MARGIN
     data, col = r02.get("seed_datasets") or {}, r02.get("collecting") or {}
     ret = {a: {s: d["mean return (MB/J)"] for s, d in (data.get(a) or {}).items()} for a in ("sac", "td3")}
     seeds = [s for s in ret["sac"] if s in ret["td3"]]
@@ -445,10 +497,15 @@ def quality_premise_words(r02: dict) -> str:
         return ""
     weaker = [s for s in seeds if ret["td3"][s] < ret["sac"][s]]
     untrained = list(map(str, untrained_seeds(col["td3"])))
+    # a trained checkpoint level with step 0 is no trained agent either (review 10, B10-1)
+    level = [str(x[0]) for x in collector_gains(col["td3"], (r02.get("curves") or {}).get("td3")) if x[1] > 0 and x[3] <= 0]
     n = len(seeds)
-    fails = bool(untrained) or sum(ret["td3"][s] for s in seeds) >= sum(ret["sac"][s] for s in seeds)   # the average
+    fails = bool(untrained or level) or sum(ret["td3"][s] for s in seeds) >= sum(ret["sac"][s] for s in seeds)
     return (f"The dataset-quality claim's premise, weaker TD3 data from a trained TD3 agent (the paper's), "
             f"{'fails' if fails else 'holds'} here: the TD3 datasets are the weaker by their mean return on "
             + (f"seed{'s' * (len(weaker) > 1)} {and_list(weaker)} ({len(weaker)} of {n})" if weaker else f"no seed (of {n})")
             + (f", and on seed{'s' * (len(untrained) > 1)} {and_list(untrained)} ({len(untrained)} of {n}) the "
-               "untrained actor flew them." if untrained else ", each flown by a trained TD3 checkpoint."))
+               "untrained actor flew them" if untrained else "")
+            + (f", and on seed{'s' * (len(level) > 1)} {and_list(level)} ({len(level)} of {n}) their collector "
+               f"is not shown above the untrained actor (its step 0, by the ±{100 * EQUAL_MARGIN:g} % rule)" if level else "")
+            + ("." if untrained or level else ", each flown by a trained TD3 checkpoint."))

@@ -158,7 +158,7 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
                 "ceiling counts data in the paper's own "
                 "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits ("
                 f"{hover_reading_words()}); this book "
-                f"reads 1 MB as {bits:,.0f} bits (the reading that fits the paper's reported efficiencies), which sets "
+                f"reads 1 MB as {bits:,.0f} bits (a choice: the audit gives the hover-aware ceiling under both readings), which sets "
                 "how fast data can be uploaded, not the ceiling. The derivation is on "
                 f"{doc_link('01_system_model', 'the system model page')}, the audit on "
                 f"{doc_link('09_claims', 'the claims page')}."]

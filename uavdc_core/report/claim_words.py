@@ -15,7 +15,7 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "critic_share_words", "paper_side", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
+           "comparison_words", "scheduler_words", "level_seeds_words", "critic_share_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -102,45 +102,79 @@ def opposite_words(a: dict, b: dict, paper_gain: float, s: dict | None = None) -
     return f"every seed's own gain lies {side} the paper's ({listed}), though "
 
 
+def paper_sides(own: list[float], paper_gain: float) -> list[int]:
+    """Each seed's own gain (in %) against the paper's gain by the one per-seed rule
+    (:func:`~.rules.seed_sides`; review 10, B10-6): +1 beyond +:data:`~.verdicts.EQUAL_MARGIN` of it (for a
+    gain in %, 5 points), -1 beyond −it, 0 ("level") within it."""
+    m = 100 * EQUAL_MARGIN
+    return [1 if g - paper_gain > m else -1 if g - paper_gain < -m else 0 for g in own]
+
+
+_SIDE = {1: "above", -1: "below", 0: "level with"}
+"""A side of a reference (:func:`~.rules.seed_sides`, :func:`paper_sides`) in words."""
+
+
 def paper_side(own: list[float], paper_gain: float) -> str:
-    """Where the seeds' own gains lie against the paper's gain: "above", "below" or "on both sides of"."""
-    return "above" if all(v > paper_gain for v in own) else "below" if all(v < paper_gain for v in own) else \
-        "on both sides of"
+    """Where the seeds' own gains lie against the paper's gain, by :func:`paper_sides`: "above" or
+    "below" (every seed beyond the margin), "level with" (every seed within it), else "on both sides of"."""
+    sides = set(paper_sides(own, paper_gain))
+    return _SIDE[sides.pop()] if len(sides) == 1 else "on both sides of"
 
 
-def paper_seeds_words(a: dict, b: dict, paper_gain: float, s: dict) -> str:
+_PAPER_SIDE = {1: "above it", -1: "below it", 0: f"level: within ±{100 * EQUAL_MARGIN:g} points of it"}
+"""A seed's side of the paper's number (:func:`paper_sides`), as a named seed's parenthesis says it."""
+
+
+def paper_count_words(items: list[tuple[str, float]], paper_gain: float, unit: str) -> str:
+    """Named own gains (("seed 0 at N = 20", +33.2), ...) against the paper's gain by :func:`paper_sides`,
+    counted over ``unit`` ("seeds", "(point, seed) pairs"): "every seed's own gain lies above the paper's
+    29.5 %" (of pairs: "… at every point (4 of 4 (point, seed) pairs)"), or "each seed's own gain lies above
+    the paper's 29.5 % at 3 of 4 (point, seed) pairs (seed 0 at N = 20: +33.2 %, level: within ±5 points of
+    it)", the others named where few; "" without two gains."""
+    n, sides = len(items), paper_sides([g for _, g in items], paper_gain)
+    if n < 2:
+        return ""
+    paper = f"the paper's {paper_gain:g} %"
+    if len(set(sides)) == 1:
+        within = f" (within ±{100 * EQUAL_MARGIN:g} points of it)" if not sides[0] else ""
+        return f"every seed's own gain lies {_SIDE[sides[0]]} {paper}{within}" + (
+            "" if unit == "seeds" else f" at every point ({n} of {n} {unit})")
+    both = {1, -1} <= set(sides)
+    side = 1 if sides.count(1) >= sides.count(-1) else -1
+    if both and unit == "seeds":   # two seeds: one above and one below is a disagreement, not a count
+        head, named = f"the seeds' own gains lie on both sides of {paper}", [i for i, s in enumerate(sides) if s == 0]
+    else:
+        at = "on" if unit == "seeds" else "at"
+        head = f"each seed's own gain lies {_SIDE[side]} {paper} {at} {sides.count(side)} of {n} {unit}"
+        named = [i for i, s in enumerate(sides) if s != side]
+    listed = "; ".join(f"{items[i][0]}: {rules.signed(items[i][1])}, {_PAPER_SIDE[sides[i]]}" for i in named)
+    return head + (f" ({listed})" if named and len(named) <= 3 else "")
+
+
+def paper_seeds_words(a: dict, b: dict, paper_gain: float, s: dict, seed_ids: list[int] | None = None) -> str:
     """Where our interval ``s`` holds the paper's gain, how each seed's own gain of ``a`` over ``b`` lies
-    against it (an interval over two seeds holds almost anything; review 8, B-11): "; every seed's own
-    gain lies above the paper's 29.5 %"; "" elsewhere or without per-seed values."""
+    against it (an interval over two seeds holds almost anything; review 8, B-11), by the ±5-point rule
+    (:func:`paper_count_words`): "; every seed's own gain lies above the paper's 29.5 %";
+    "" elsewhere or without per-seed values."""
     own = rules.own_gains(a, b)
     if len(own) < 2 or rules.paper_position(paper_gain, s) != "inside":
         return ""
-    side = paper_side(own, paper_gain)
-    who = "every seed's own gain lies" if side != "on both sides of" else "the seeds' own gains lie"
-    return f"; {who} {side} the paper's {paper_gain:g} %"
+    ids = seed_ids if seed_ids and len(seed_ids) == len(own) else range(len(own))
+    return "; " + paper_count_words([(f"seed {i}", g) for i, g in zip(ids, own)], paper_gain, "seeds")
 
 
 def paper_pairs_words(a: dict[str, dict], b: dict[str, dict], paper_gain: float, sweep: str,
                       seed_ids: list[int] | None = None) -> str:
     """How every (point, seed) pair's own gain of ``a`` over ``b`` ({point: summary}) lies against a
-    number the paper states of the whole sweep, not as an "up to" (review 9, B9-7): "; over the whole
-    sweep, each seed's own gain lies above the paper's 25 % at 5 of 6 (point, seed) pairs (seed 0 at
-    H = 60 m: +19.1 %)", "every" only where every pair is on one side; "" without per-seed values."""
-    pairs = [(v, s, g) for v in sorted(a, key=float) if v in b and len(own := rules.own_gains(a[v], b[v])) > 1
+    number the paper states of the whole sweep, not as an "up to" (review 9, B9-7), by the ±5-point rule
+    (:func:`paper_count_words`; review 10, B10-6): "; over the whole sweep, each seed's own gain lies above
+    the paper's 25 % at 5 of 6 (point, seed) pairs (seed 0 at H = 60 m: +19.1 %, below it)"; "" without
+    per-seed values."""
+    items = [(f"seed {s} at {rules.point_words(sweep, v)}", g) for v in sorted(a, key=float)
+             if v in b and len(own := rules.own_gains(a[v], b[v])) > 1
              for s, g in zip(seed_ids if seed_ids and len(seed_ids) == len(own) else range(len(own)), own)]
-    n = len(pairs)
-    if not n:
-        return ""
-    above = [p for p in pairs if p[2] > paper_gain]
-    below = [p for p in pairs if p[2] < paper_gain]
-    if len(above) == n or len(below) == n:
-        return (f"; over the whole sweep, every seed's own gain lies {'above' if above else 'below'} the paper's "
-                f"{paper_gain:g} % at every point ({n} of {n} (point, seed) pairs)")
-    side, on = ("above", above) if len(above) >= len(below) else ("below", below)
-    others = [p for p in pairs if p not in on]    # the pairs the majority's count leaves out, named where few
-    named = "; ".join(f"seed {s} at {rules.point_words(sweep, v)}: {rules.signed(g)}" for v, s, g in others)
-    return (f"; over the whole sweep, each seed's own gain lies {side} the paper's {paper_gain:g} % at {len(on)} of {n} "
-            f"(point, seed) pairs" + (f" ({named})" if len(others) <= 3 else ""))
+    words = paper_count_words(items, paper_gain, "(point, seed) pairs")
+    return f"; over the whole sweep, {words}" if words else ""
 
 
 def table_ii_words(e: dict, other_system: bool) -> str:
@@ -204,10 +238,39 @@ def comparison_words(a: dict, b: dict, name: str, page: dict | None = None) -> s
             + rules.sides_words(a, b))
 
 
+def scheduler_words(paired: dict[str, dict], table_i: dict | None, names: dict[str, str]) -> tuple[list[str], list[int]]:
+    """Algorithm 1 against each baseline (``paired``: page 06's {baseline: {"gain_pct", "difference"}},
+    LLM-CRDT flying): its paired gain, the outcome of the difference against the baseline's mean (the
+    margin's reference), and each seed's own gain counted by the one per-seed rule, from the same
+    Table I summaries page 06's own sentence reads (review 10, B10-3): ("+2.4 ± 10.3 % over random:
+    undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…)", …), and the outcomes."""
+    words, outcomes = [], []
+    for sch, g in paired.items():
+        a, b = ((table_i or {}).get(k, {}).get("llm_crdt") or {} for k in ("optimal", sch))
+        o = paired_outcome(g["difference"], b.get("mean", 0.0))
+        own, sides = rules.own_gains(a, b), rules.sides_words(a, b)
+        per = f", per seed {', '.join(rules.signed(v, ' %', 2) for v in own)}: {sides}" if own and sides else ""
+        words.append(f"{fmt_pct(g['gain_pct'])} over {names[sch]}: {WORD[o]}{per}")
+        outcomes.append(o)
+    return words, outcomes
+
+
+def level_seeds_words(a: dict, b: dict) -> str:
+    """For a claim of equality, on how many seeds ``a`` lies level with ``b`` (:func:`~.rules.seed_sides`),
+    which "the seeds disagree" leaves to the reader (review 10, B10-3): ", equal within ±5 % on no seed
+    (of 2)"; "" without per-seed values."""
+    sides = rules.seed_sides(a, b)
+    k, n = sides.count(0), len(sides)
+    on = "no seed" if not k else "every seed" if k == n else f"{k} seed{'s' * (k > 1)}"
+    return f", equal within ±{100 * EQUAL_MARGIN:g} % on {on} (of {n})" if n else ""
+
+
 def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
     """Whose LLM-CRDT's gain over DT is on a sweep page (``methods``): LLM-CRDT − LLM-DT at each point,
     read as the critic row reads it (paired, against ±5 % of LLM-DT's mean), and LLM-DT against DT
-    seed by seed (:func:`~.rules.pairs_words`); "" where the page lacks LLM-DT or per-seed values."""
+    seed by seed (:func:`~.rules.pairs_words`); where an interval is undecided, each seed's own gain and
+    their count by the one per-seed rule beside it: "undecided at ω_max = 0.8 rad (per seed −4.2 %, −0.0 %:
+    level on every seed (within ±5 %))"; "" where the page lacks LLM-DT or per-seed values."""
     crdt, lldt, dt = (methods.get(m) or {} for m in ("llm_crdt", "llm_dt", "dt"))
     outs = {v: paired_outcome(d, lldt[v]["mean"]) for v in sorted(crdt, key=float)
             if v in lldt and (d := rules.paired_difference(crdt[v], lldt[v])) is not None}
@@ -218,7 +281,10 @@ def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
         return (f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at "
                 f"every point ({len(outs)} of {len(outs)}), so the gain over DT is LLM-DT's (pre-trained weights, "
                 "frozen and adapted with LoRA), not the critic's" + (f"; {backbone}" if backbone else ""))
-    return ("LLM-CRDT − LLM-DT, paired by seed: " + ", ".join(f"{WORD[o]} at {rules.point_words(sweep, v)}"
+    # an undecided interval says nothing of the seeds: each seed's own gain beside it (review 10, B10-2)
+    seeds = {v: f" (per seed {', '.join(map(rules.signed, rules.own_gains(crdt[v], lldt[v])))}: {sides})" for v, o in outs.items()
+             if o == 0 and (sides := rules.sides_words(crdt[v], lldt[v]))}
+    return ("LLM-CRDT − LLM-DT, paired by seed: " + ", ".join(f"{WORD[o]} at {rules.point_words(sweep, v)}{seeds.get(v, '')}"
                                                              for v, o in outs.items()) + (f"; {backbone}" if backbone else ""))
 
 

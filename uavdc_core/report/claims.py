@@ -26,10 +26,10 @@ from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .backbone_pages import layer_words
 from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels,
-                          collector_words, comparison_words, dataset_equal, premise_failures, paired_words,
+                          collector_words, comparison_words, dataset_equal, premise_failures, level_seeds_words,
                           shortfall_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
                           table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
-                          small_rank_words, theorem1_words)
+                          small_rank_words, scheduler_words, theorem1_words)
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
@@ -198,8 +198,14 @@ def theorem1(r: Results) -> Judgement:
     collecting = (r02.collecting or {}) if r02 is not None else {}
     sac = collecting.get("sac")
     if sac:  # the policy that collected the data is another checkpoint (review 6, item 1)
-        from .behaviour_page import collecting_clause
+        from .behaviour_page import collecting_clause, collector_gains
         ours += f"; {collecting_clause(collecting, 'sac')}, flown deterministically (its mean action)"
+        # a collector no update lifted beyond ±5 % of step 0 is no trained behaviour policy (review 10, B10-1)
+        weak = [(s, g) for s, st, g, side in collector_gains(sac, (r02.curves or {}).get("sac")) if st > 0 and side <= 0]
+        if weak:
+            ours += (f"; the behaviour policy DT is judged against is, on seed{'s' * (len(weak) > 1)} "
+                     f"{rules.and_list([str(s) for s, _ in weak])}, level with or below an untrained SAC actor ("
+                     + ", ".join(f"{rules.signed(g)} over its step 0" for _, g in weak) + ", by the ±5 % rule)")
     paired = (r03.above_own_dataset or {}).get("dt")
     paired = paired if paired and paired.get("n", 0) > 1 else None
     if paired:  # an outcome word like the two comparisons after it (review 8, B-12)
@@ -229,8 +235,11 @@ def td3_dataset(r: Results) -> Judgement:
     paper's premise (the TD3 data the weaker) holds is said beside it."""
     r05 = r[DatasetQualityResults]
     q, crdt = r05.quality, r05.quality["td3"]["llm_crdt"]
-    words, diffs = zip(*(paired_words(crdt, q["sac"][m], f"LLM-CRDT(TD3) − {_label(m)}(SAC)")
-                         for m in ("llm_crdt", "llm_dt", "dt")))
+    # each comparison with its outcome and per-seed reading, as the context rows (review 10, B10-3); the
+    # equality says on how many seeds it is level
+    words = [comparison_words(crdt, q["sac"][m], f"LLM-CRDT(TD3) − {_label(m)}(SAC)")
+             + (level_seeds_words(crdt, q["sac"][m]) if m == "llm_crdt" else "") for m in ("llm_crdt", "llm_dt", "dt")]
+    itself = rules.paired_difference(crdt, q["sac"]["llm_crdt"])
     r02 = r.get(BehaviourPoliciesResults)
     td3 = ((r02.collecting or {}) if r02 is not None else {}).get("td3")  # which checkpoint flew the TD3 data
     premise = premise_words(r05.dataset_returns, td3).rstrip(".") if r05.dataset_returns else ""
@@ -248,10 +257,10 @@ def td3_dataset(r: Results) -> Judgement:
     if gap or fails:
         return Judgement.untested(ours, "; ".join(filter(None, [gap, fails])),
                                   gaps | ({Gap.PREMISE} if fails else set()))
-    if diffs[0] is None:  # one seed: the equivalence test on the two intervals (overlap never shows equality)
+    if itself is None:  # one seed: the equivalence test on the two intervals (overlap never shows equality)
         v, note = equal(crdt, q["sac"]["llm_crdt"]), "no per-seed values: the two intervals decide"
     else:
-        v, note = paired_equal(diffs[0], q["sac"]["llm_crdt"]["mean"], "LLM-CRDT(SAC)'s mean")
+        v, note = paired_equal(itself, q["sac"]["llm_crdt"]["mean"], "LLM-CRDT(SAC)'s mean")
     beats = [rules.outcome(crdt, q["sac"][m]) for m in ("llm_dt", "dt")]
     return Judgement(ours, NOT_HELD if v == NOT_HELD else verdict(beats + ([] if v == HELD else [0])),
                      f"against itself on SAC: {note}; against LLM-DT and DT on SAC: "
@@ -323,16 +332,15 @@ def scheduler(r: Results) -> Judgement:
     paired = r06.table_i_paired["llm_crdt"]
     sweep = [g for d in r06.gain_pct.values() for g in d.values() if g is not None]
     best = max(paired, key=lambda s: paired[s]["gain_pct"]["mean"])
-    ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: "
-            + ", ".join(f"{_fmt_pct(g['gain_pct'])} over {SCHEDULER_NAMES[s]}" for s, g in paired.items())
+    # each baseline's outcome (its paired difference against its own mean, Table I's results, as the margin
+    # reads it) and seeds, as page 06 reads them (review 10, B10-3)
+    words, outcomes = scheduler_words(paired, r06.table_i, SCHEDULER_NAMES)
+    ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words)
             + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
                                            f"over {SCHEDULER_NAMES[best]}, where ours is largest"))  # system: said first
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)
-    # each baseline's paired difference against its own mean (Table I's results), as the margin reads it
-    outcomes = [paired_outcome(g["difference"], ((r06.table_i or {}).get(s) or {}).get("llm_crdt", {}).get("mean", 0.0))
-                for s, g in paired.items()]
     contention, own = r06.rb_contention, r06.rb_contention_llm_crdt
     return Judgement(ours, verdict(outcomes),
             f"against the baselines: {_tally(outcomes, 'baselines')}; "

@@ -259,7 +259,9 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
             "mean over training seeds of each seed's difference (its model against the same seed's model, on the same "
             "evaluation episodes) in % of the reference's mean, with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
             "gain the paper states for it; the vertical line is no gain. A sweep's row is its point of largest gain, "
-            "as the claims table's “up to” reads it; every point is on its page. The schedulers' row is Algorithm "
+            "as the claims table reads the paper's number there (for an “up to”, and for a number the paper states "
+            "of a whole sweep, whose claims row also sets each (point, seed) pair against it); every point is on its "
+            "page. The schedulers' row is Algorithm "
             "1's largest gain of the three, the other two named in its label.")
     if derived:
         text += (" The LoRA rows are our paired gains of a rank over r = 0 (the frozen backbone); their open square is "

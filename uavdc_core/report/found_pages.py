@@ -7,11 +7,11 @@ from __future__ import annotations
 from ..pipeline.experiments import DT_FAMILY, LABELS
 from ..profiles import PROFILE_NAMES, load_profile
 from . import results
-from .behaviour_page import (SECTOR, UNTRAINED_COLLECTOR, collecting_how, collector_match_words, quality_premise_words,
-                             random_words, untrained_scores, untrained_words)
+from .behaviour_page import (SECTOR, UNTRAINED_COLLECTOR, collecting_how, collector_match_words, collector_trained_words,
+                             quality_premise_words, random_words, untrained_scores, untrained_words)
 from .pages import doc_link, fmt_ci, is_table_i
-from .rules import (and_list, effect_words, paired_difference, point_words, seed_sides, shape_words,
-                    sides_words, signed)
+from .rules import (and_list, effect_words, own_gains, paired_difference, pairs_words, point_words, seed_sides,
+                    shape_words, sides_words, signed)
 from .verdicts import (CEILING_PREFIX, EQUAL_MARGIN, HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, WITHIN, WORD, overlap,
                        paired_outcome)
 
@@ -20,7 +20,7 @@ RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing 
 __all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "stitching_words",
            "scheduler_found", "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found",
            "greedy_found", "rank_steps", "untrained_cause", "untrained_reference_words",
-           "build_points", "learned_words"]
+           "build_points", "learned_words", "critic_pairs_words"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
@@ -358,8 +358,9 @@ def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:
 
 def learned_words(profile: str) -> str:
     """The claims page's closing findings across the pages (review 8, B-13): LLM-DT against DT seed by seed at every
-    SAC-data point and on the TD3 data, where the critic's paired effect lies within the margin, the untrained
-    reference, and the quality premise."""
+    SAC-data point and on the TD3 data, where the critic's paired effect lies within the margin and seed by seed
+    (:func:`critic_pairs_words`), the untrained reference and whether the SAC data's own collector lies above it
+    (:func:`~.behaviour_page.collector_trained_words`), and the quality premise."""
     pts, m = build_points(profile), f"±{100 * EQUAL_MARGIN:g} %"
     out = []
     sac = [s for _, data, ms in pts if data == "sac" for s in seed_sides(ms["llm_dt"], ms["dt"])]
@@ -379,12 +380,37 @@ def learned_words(profile: str) -> str:
         rest = {WORD[o]: [name for name, x in both if x == o] for _, o in both if o != WITHIN}
         out.append(f"LLM-CRDT − LLM-DT, paired by seed, lies within {m} of LLM-DT's mean at {len(within)} of the "
                    f"{len(both)} distinct points that train both" + "".join(f"; {w} at {and_list(names)}"
-                                                                              for w, names in rest.items()) + ".")
+                                                                              for w, names in rest.items()) + "."
+                   + critic_pairs_words({name: ms for name, _, ms in pts if "llm_crdt" in ms}))
     r03 = results.load_results("03_offline_comparison", profile) or {}
+    r02 = results.load_results("02_behaviour_policies", profile) or {}
     floor = untrained_reference_words(r03.get("methods") or {}, r03.get("curves") or {})
     out += [f"On the main comparison's point: {floor[0].lower()}{floor[1:]}"] if floor else []
-    out.append(quality_premise_words(results.load_results("02_behaviour_policies", profile) or {}))
+    # the data behind that floor: their own collector may fly level with the untrained actor (review 10, B10-1)
+    collector = collector_trained_words(r02.get("collecting"), "sac", (r02.get("curves") or {}).get("sac"))
+    out += [f"{collector}."] if collector else []
+    out.append(quality_premise_words(r02))
     return ("**What the build found across the pages.** " + " ".join(filter(None, out))) if any(out) else ""
+
+
+def critic_pairs_words(points: dict[str, dict[str, dict]]) -> str:
+    """LLM-CRDT against LLM-DT seed by seed at every point of ``points`` ({name: {method: summary}}), by the one
+    per-seed rule (:func:`~.rules.pairs_words`), naming each pair off the level and each point whose interval is
+    undecided although every seed lies level (review 10, B10-2): the intervals alone read "undecided" there."""
+    a, b = ({k: ms[x] for k, ms in points.items()} for x in ("llm_crdt", "llm_dt"))
+    count = pairs_words(a, b, "LLM-CRDT", "LLM-DT")
+    if not count:
+        return ""
+    off = {1: [], -1: []}
+    for k in a:
+        for i, (g, s) in enumerate(zip(own_gains(a[k], b[k]), seed_sides(a[k], b[k]))):
+            off.get(s, []).append(f"at {k} on seed {i} ({signed(g)})")
+    named = ", ".join(f"{WORD[s]} {and_list(xs)}" for s, xs in off.items() if xs)
+    level = [k for k in a if (sides := seed_sides(a[k], b[k])) and set(sides) == {0}
+             and (d := paired_difference(a[k], b[k])) and paired_outcome(d, b[k]["mean"]) == 0]
+    return (f" By the one per-seed rule, {count}" + (f"; off the level: {named}" if named else "") + "."
+            + (f" At {and_list(level)} every seed lies level (within ±{100 * EQUAL_MARGIN:g} %), though the interval "
+               "is undecided." if level else ""))
 
 
 def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None:

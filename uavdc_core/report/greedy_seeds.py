@@ -5,7 +5,7 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # words from results; editing it retrains nothing (see cache.code_version)
 
-__all__ = ["shown_spreads", "greedy_pair", "greedy_seed_words", "near_data_words"]
+__all__ = ["shown_spreads", "greedy_pair", "greedy_seed_words", "near_data_words", "near_conclusion"]
 
 NEAR = "behaviour"
 """The base whose Gaussian candidates lie near the data: the data's own policy, the SAC agent."""
@@ -64,7 +64,6 @@ def near_data_words(g: dict) -> str:
         return ""
     gauss = {b: [sp for sp in sps if sp != "uniform"] for b, sps in shown_spreads(g).items()}
     sides = {b: [seed_sides(*greedy_pair(g, b, sp)) for sp in sps] for b, sps in gauss.items()}
-    near = sides[NEAR]
     lifted = []
     for b in (b for b in gauss if b != NEAR and gauss[b]):
         gains = list(zip(*[own_gains(*greedy_pair(g, b, sp)) for sp in gauss[b]]))   # (seeds, spreads)
@@ -74,9 +73,33 @@ def near_data_words(g: dict) -> str:
                    + f" over {spread_words(gauss[b][0])}–{gauss[b][-1]}" for i, s in enumerate(g["per_seed"])
                    if all(ss[i] == 1 for ss in sides[b])]
     from .offline_comparison import GREEDY_BASE_WORDS
-    up, down = [s.count(1) for s in near], [s.count(-1) for s in near]
+    up, down = _near_counts(sides)
     return ("By the seeds, near the data (Gaussian candidates around the SAC agent's action) the critics' choice lies "
             f"above the data's action {_count_words(up, n, gauss[NEAR])} and below it {_count_words(down, n, gauss[NEAR])}"
             + (": no seed shows their ranking improving on the data there" if not any(up) else "")
             + (f"; {and_list([GREEDY_BASE_WORDS[b] for b in gauss if b != NEAR])} they lift {and_list(lifted)}, so "
                "their ranking can change what is flown" if lifted else "") + ".")
+
+
+def _near_counts(sides: dict[str, list[list[int]]]) -> tuple[list[int], list[int]]:
+    """Near the data, at each Gaussian spread, how many seeds' choice lies above and how many below."""
+    return [s.count(1) for s in sides[NEAR]], [s.count(-1) for s in sides[NEAR]]
+
+
+def near_conclusion(g: dict) -> str:
+    """What the probe concludes near the data, by the intervals and then by the seeds, so the closing
+    agrees with the per-seed reading before it (review 10, B10-8: "no interval shows a failure" closed a
+    paragraph whose seeds lie below the data's action on one seed at every spread)."""
+    from .rules import seed_sides
+    head = "So no interval shows a failure of the ranking near the data that limits what eq. (25) can do"
+    n = len(g.get("per_seed") or {})
+    if n < 2 or NEAR not in g["minus_base"]:
+        return head
+    sps = [sp for sp in shown_spreads(g)[NEAR] if sp != "uniform"]
+    up, down = _near_counts({NEAR: [seed_sides(*greedy_pair(g, NEAR, sp)) for sp in sps]})
+    if not any(down):
+        return ("So neither the intervals nor the seeds show a failure of the ranking near the data that limits what "
+                "eq. (25) can do")
+    return ("So the intervals show no failure of the ranking near the data, but the seeds show it failing there "
+            f"{_count_words(down, n, sps)} and improving on the data {_count_words(up, n, sps)}: that such a failure "
+            "limits what eq. (25) can do is not ruled out")

@@ -12,7 +12,7 @@ from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
 from .critic_trust_page import spread_words, trust_table, trust_text  # noqa: F401  (page 03 shows them)
 from .q_guided_page import q_guided_table  # noqa: F401  (page 03 shows it)
-from .greedy_seeds import greedy_seed_words, near_data_words
+from .greedy_seeds import greedy_seed_words, near_conclusion, near_data_words
 from ..pipeline.critic_trust import choice
 from ..pipeline import experiments as ex
 from ..pipeline.comparison import MainComparison
@@ -430,9 +430,9 @@ def _own_action_words(first_below: dict) -> str:
 def pull_words(c: MainComparison, near_holds: bool) -> str:
     """Where the ranking holds near the data, the cause of a nil critic that the build does show: a weak pull."""
     ratio = late_pull_ratio(c) if near_holds else float("nan")
-    return (" So no interval shows a failure of the ranking near the data that limits what eq. (25) can do; what the build "
-            f"shows is a weak pull: eq. (25)'s critic term has {100 * ratio:.3g} % of its MSE term's force over the "
-            "last tenth of training ({numref}`fig-p03-critics`)." if np.isfinite(ratio) else "")
+    return (f" {near_conclusion(c.greedy)}; what the build does show is a weak pull: eq. (25)'s critic term has "
+            f"{100 * ratio:.3g} % of its MSE term's force over the last tenth of training "
+            "({numref}`fig-p03-critics`)." if np.isfinite(ratio) else "")
 
 
 def _tuning_table(c: MainComparison) -> Table:

@@ -118,6 +118,8 @@ def load_results(page: str, profile) -> dict[str, Any] | None:
 class PageResults:
     """The results one page writes (:meth:`save`) and the claims page reads by attribute (:class:`Results`)."""
     PAGE: ClassVar[str] = ""
+    RENAMED: ClassVar[dict[str, str]] = {}
+    """Old key -> field, for a file written before a field was renamed: it still loads under the new name."""
     origin_keys: dict[str, Any] = field(default_factory=dict, kw_only=True, repr=False, compare=False)
     """What :func:`save_results` adds to a file: the page, profile, its sections, commit and machine."""
 
@@ -129,6 +131,8 @@ class PageResults:
 
     @classmethod
     def from_dict(cls, raw: dict[str, Any], page: str | None = None):
+        renamed = {new: raw[old] for old, new in cls.RENAMED.items() if old in raw and new not in raw}
+        raw = {**{k: v for k, v in raw.items() if k not in cls.RENAMED}, **renamed}   # a file's own new key wins
         names = [f.name for f in fields(cls) if f.name != "origin_keys"]
         required = [f.name for f in fields(cls) if f.name != "origin_keys" and f.default is MISSING]
         missing = [n for n in required if n not in raw]
@@ -213,12 +217,17 @@ class OfflineComparisonResults(PageResults):
 @dataclass(kw_only=True)
 class SystemSettingsResults(PageResults):
     """Page 04, one file per sweep (``04_system_settings_<sweep>``)."""
+    RENAMED: ClassVar[dict[str, str]] = {"paper_gain_over_dt_pct": "paper_sweep_gain_pct"}
     sweep: str | None = None
     values: list[Any] | None = None
     methods: dict[str, Any]
     reference: dict[str, Any] | None = None
     gain_over_dt_pct: dict[str, float | None]
-    paper_gain_over_dt_pct: float | None = None
+    paper_sweep_gain_pct: float | None = None
+    """The paper's gain for this sweep (:data:`~.paper.PAPER_SWEEP_GAIN_PCT`), over what
+    :attr:`paper_sweep_gain_over` says: two of the four are "than the benchmarks", not over DT (review 10, B10-8)."""
+    paper_sweep_gain_over: str | None = None
+    """"dt" or "benchmarks" (:data:`~.paper.PAPER_SWEEP_GAIN_OVER`); None in a file written before it was stored."""
     seeds: list[int] | None = None
     study_overrides: dict[str, Any] | None = None
     budget_check: dict[str, Any] | None = None

@@ -446,7 +446,8 @@ def rules_rows() -> dict[str, dict[str, str]]:
         "the paper's magnitude": "where the paper states a number, the row says whether it lies inside, above or below "
                                  "our 95 % interval of the same paired quantity (for an “up to”, and for a number the "
                                  "paper gives for a whole sweep without naming a point: at our point of largest gain; the "
-                                 "latter also against each (point, seed) pair's own gain), and says so when ours was "
+                                 "latter also against each (point, seed) pair's own gain, which counts above or below the paper's number "
+                                 "only more than 5 points from it and is level with it otherwise), and says so when ours was "
                                  "measured at another system than Table I's. It is reported beside the verdict and never "
                                  "decides it: a verdict judges on which side of zero and of the margin the paired interval "
                                  "lies, never the size of a gain against the paper's",
@@ -472,70 +473,5 @@ def rules_table() -> Table:
                  name="p09-rules", index="rule or verdict", columns=["meaning"])
 
 
-def _steps(xs: list[float]) -> list[int]:
-    """Each step of a curve, +1/-1 beyond ±5 % of its start, else 0, as :func:`seed_sides` reads a seed."""
-    return [1 if b - a > EQUAL_MARGIN * abs(a) else -1 if b - a < -EQUAL_MARGIN * abs(a) else 0 for a, b in zip(xs, xs[1:])]
-
-
-def shape_kind(means: list[float], steps: list[int] | None = None) -> str:
-    """A curve's shape by its means in order (or its ``steps``, :func:`_steps`), a step within ±5 % level
-    (review 8, B-9): "rises" or "falls" for one step (review 9, B9-9), "rises throughout", "stays level
-    throughout", "rises then falls", "rises then stays level", … or "moves both ways" (two turns or more)."""
-    s = _steps(list(means)) if steps is None else list(steps)
-    runs = [k for i, k in enumerate(s) if not i or k != s[i - 1]]
-    words = [{1: "rises", -1: "falls", 0: "stays level"}[k] for k in runs] or ["stays level"]
-    if np.count_nonzero(np.diff([k for k in s if k])) > 1:   # turns: a level step between two rises is none
-        return "moves both ways"
-    if len(words) == 1:
-        return words[0] + " throughout" * (len(s) > 1)
-    return ", ".join(words[:-1]) + (", then " if len(words) > 2 else " then ") + words[-1]
-
-
-def seed_shapes(per: dict[str, dict], sweep: str) -> tuple[str, bool]:
-    """Each seed's curve over a sweep ({point: summary}), each step by :func:`seed_sides`, and whether the
-    seeds disagree on a step: ("the seeds disagree at H = 100 m → H = 150 m (+140.3 %, −6.4 %): seed 0 rises
-    throughout, seed 1 rises then falls", True), ("so does every seed", False); ("", False) without values."""
-    vals = sorted(per, key=float)
-    steps = [seed_sides(per[b], per[a]) for a, b in zip(vals, vals[1:])]
-    if not steps or not all(steps) or len({len(s) for s in steps}) > 1:
-        return "", False
-    kinds = [shape_kind([], [s[i] for s in steps]) for i in range(len(steps[0]))]
-    if set(kinds) == {shape_kind([per[v]["mean"] for v in vals])}:
-        return "so does every seed", False
-    odd = [f"{point_words(sweep, a)} → {point_words(sweep, b)} ("   # each point with its unit, as every page writes it
-           + ", ".join(map(signed, own_gains(per[b], per[a]))) + ")" for (a, b), s in zip(zip(vals, vals[1:]), steps)
-           if {1, -1} <= set(s)]
-    seeds = ", ".join(f"seed {i} {k}" for i, k in enumerate(kinds))
-    return (f"the seeds disagree at {' and '.join(odd)}: {seeds}", True) if odd else (f"seed by seed {seeds}", False)
-
-
-def shape_reading(per: dict[str, dict], sweep: str) -> tuple[str, str]:
-    """A method's curve as the pages count it (review 9, item (c)): (its shape by the means (:func:`shape_kind`),
-    "" where its seeds disagree on a step (:func:`seed_shapes`); its words: that shape, or "by the means
-    rises; the seeds disagree at N = 10 → N = 20 (+196.8 %, −69.6 %): seed 0 rises, seed 1 falls")."""
-    kind = shape_kind([per[v]["mean"] for v in sorted(per, key=float)])
-    seeds, odd = seed_shapes(per, sweep)
-    return ("", f"by the means {kind}; {seeds}") if odd else (kind, kind)
-
-
-def shapes_words(methods: dict[str, dict[str, dict]], label, sweep: str = "height") -> str:
-    """Every method's curve over a sweep (:func:`shape_reading`) grouped by shape, those whose seeds disagree
-    apart: "rises then falls: none; rises throughout: SAC; the seeds disagree: LLM-CRDT (by the means …)"."""
-    kinds: dict[str, list[str]] = {"rises then falls": []}
-    for m, per in methods.items():
-        kind, words = shape_reading(per, sweep)
-        words = words.replace("; the seeds disagree at", "; at")   # the group says it once
-        kinds.setdefault(kind or "the seeds disagree on a step", []).append(label(m) + (f" ({words})" if not kind else ""))
-    return "; ".join(f"{k}: {', '.join(v) or 'none'}" for k, v in kinds.items())
-
-
-def shape_words(vals: list[str], means: list[float], who: str = "LLM-CRDT's mean", per: dict[str, dict] | None = None) -> str:
-    """The shape of a curve over height in words (:func:`shape_kind`), by its means, and with ``per``
-    ({point: summary with per-seed "values"}) seed by seed (:func:`seed_shapes`; review 9, B9-3)."""
-    peak, kind = int(np.argmax(means)), shape_kind(means)
-    h = [point_words("height", v) for v in vals]
-    seeds = seed_shapes(per, "height")[0] if per else ""
-    where = {0: f"is highest at the lowest height, {h[0]}", len(vals) - 1: f"is highest at the greatest height, {h[-1]}"}
-    head = (f"rises from {h[0]} to its peak at {h[peak]}, then falls to {h[-1]}" if kind == "rises then falls"
-            else f"{where.get(peak, f'peaks at {h[peak]}')}: it {kind}")
-    return f"{who} {head}" + (f" by the means; {seeds}" if seeds else "")
+# The curves' shapes live in .shapes (one concept); re-exported here so every caller reads them from the rules.
+from .shapes import seed_shapes, shape_kind, shape_reading, shape_words, shapes_words  # noqa: E402,F401

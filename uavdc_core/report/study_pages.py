@@ -22,7 +22,7 @@ from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "benchmark_gains", "GAIN_COLUMNS", "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
-           "quality_table", "over_dt_words", "rise_words", "RISE_CLAIM", "premise_words", "untrained_flew_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
+           "quality_table", "over_dt_words", "critic_seed_words", "rise_words", "RISE_CLAIM", "premise_words", "untrained_flew_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
 SYMBOL = {"n_devices": "$N$", "d_max": "$D_{\\max}$", "omega_max": "$\\omega_{\\max}$", "height": "$H$"}
@@ -202,8 +202,29 @@ def over_dt_words(res: dict) -> str:
     at = and_list([point_words(sweep, v) for v in within]) if sweep in POINT_UNITS else f"{len(within)} points"
     return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at "
                     + (f"{at} only" if within else "no point")
-                    + "; elsewhere its interval reaches beyond the margin, so the critic's share of the gain over DT "
-                      "is not settled there.")
+                    + "; elsewhere its interval reaches beyond the margin, so by the intervals the critic's share of "
+                      "the gain over DT is not settled there." + critic_seed_words(m, points, within, sweep))
+
+
+def critic_seed_words(m: dict, points: list, within: list, sweep: str) -> str:
+    """Where the interval of LLM-CRDT − LLM-DT is undecided, the same points read seed by seed by the one
+    per-seed rule (:func:`~.rules.sides_words`), and every (point, seed) pair of the sweep counted
+    (:func:`~.rules.pairs_words`): review 10, B10-2, an interval wide against the margin says "not settled"
+    where both seeds lie level with LLM-DT."""
+    from .rules import own_gains, pairs_words, seed_sides, sides_words, signed
+    from .verdicts import EQUAL_MARGIN
+    crdt, llm = m["llm_crdt"], m["llm_dt"]
+    rest = [v for v in points if v not in within and seed_sides(crdt[v], llm[v])]
+    if not rest:
+        return ""
+    name = (lambda v: point_words(sweep, v)) if sweep in POINT_UNITS else (lambda v: f"{float(v):g}")
+    each = "; ".join(f"at {name(v)} " + ", ".join(map(signed, own_gains(crdt[v], llm[v])))
+                     + f": {sides_words(crdt[v], llm[v])}" for v in rest)
+    nil = all(s == 0 for v in rest for s in seed_sides(crdt[v], llm[v]))
+    return (f" Seed by seed (each seed's own gain over the same seed's LLM-DT, a seed level within "
+            f"±{100 * EQUAL_MARGIN:g} %): {each}"
+            + ("; so there the seeds show the critic changing nothing" if nil else "")
+            + f"; over all {len(points)} points, {pairs_words({v: crdt[v] for v in points}, llm, 'LLM-CRDT', 'LLM-DT')}.")
 
 
 RISE_CLAIM = {"n_devices": "the paper's Fig. 5 (a) says it of all approaches (“energy efficiency of all approaches "
@@ -299,7 +320,8 @@ def sweep_results(s: SystemSettings) -> SystemSettingsResults:
     return SystemSettingsResults(
         sweep=s.sweep, values=values, methods={m: {str(v): s.summary[v][m] for v in values} for m in sc.sweep_methods},
         reference={str(v): s.refs[v] for v in values}, gain_over_dt_pct={str(v): g for v, g in gains(s).items()},
-        paper_gain_over_dt_pct=paper.PAPER_SWEEP_GAIN_PCT[s.sweep], seeds=studies.study_seeds(s.profile, "sweeps"),
+        paper_sweep_gain_pct=paper.PAPER_SWEEP_GAIN_PCT[s.sweep],
+        paper_sweep_gain_over=paper.PAPER_SWEEP_GAIN_OVER[s.sweep], seeds=studies.study_seeds(s.profile, "sweeps"),
         study_overrides=studies.study_overrides(s.profile, "sweeps"),
         budget_check=check and check["methods"], budget_check_points=check and check["points"])
 

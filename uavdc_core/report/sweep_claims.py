@@ -35,7 +35,7 @@ def sweep_gain(r: Results, sweep: str, paper_pct: float, over: str = "dt", up_to
     best, crdt = rules.largest(gains), res.methods["llm_crdt"]
     against = "DT" if over == "dt" else "the strongest other method at each point (" + ", ".join(
         f"{label(ref[v]['method'])} at {rules.point_words(sweep, v)}" for v in sorted(gains, key=float)) + ")"
-    paper_seeds = (paper_seeds_words(crdt[best], ref[best], paper_pct, gains[best][0]) if up_to else
+    paper_seeds = (paper_seeds_words(crdt[best], ref[best], paper_pct, gains[best][0], res.seeds) if up_to else
                    paper_pairs_words({v: crdt[v] for v in gains}, ref, paper_pct, sweep, res.seeds))
     ours = (f"the {SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {sweep_words(res, sweep, gains)}; "
             + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above

@@ -60,7 +60,8 @@ class SystemConfig(Checked):
     """Mean co-channel interference per RB (the paper leaves it open: our assumption, drawn
     exponentially per RB per slot); None disables it."""
     data_unit_bits: float = spec(1e6, number(0, low_open=True))
-    """Bits in the paper's "MB". 1e6 fits the paper's reported efficiencies (see the book)."""
+    """Bits in the paper's "MB" (the paper does not say): 1e6 is this book's choice; the claims page's ceiling
+    audit gives the hover-aware ceiling under 1e6 and 8e6 (the data unit sets the upload rate, not the ceiling)."""
     start_xy: tuple[float, float] = spec((0.0, 0.0), seq(number()))
     """Where the UAV starts every episode, metres."""
     # Rotor constants of the propulsion model, eq. (2).
