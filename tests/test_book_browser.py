@@ -392,6 +392,7 @@ def scheduler_findings_problems(found: dict, page: str, r06: dict | None) -> lis
     lies against each baseline, above, below or level, by page 06's results' paired gain (``r06``);
     its largest gain carries its sign; and it counts the RB contention along LLM-CRDT's own flights."""
     from uavdc_core.report.plotting import SCHEDULER_NAMES
+    from uavdc_core.report.study_pages import mean_words
 
     if page != SCHEDULER_PAGE:
         return []
@@ -407,8 +408,7 @@ def scheduler_findings_problems(found: dict, page: str, r06: dict | None) -> lis
             continue
         g = (paired.get(sch) or {}).get("gain_pct")
         if g:
-            want = "level with" if round(abs(g["mean"]), 1) == 0 else \
-                f"{abs(g['mean']):.1f} % {'below' if g['mean'] < 0 else 'above'}"
+            want = mean_words(g["mean"])[0]   # by the ±5 % margin (review 11, B11-2)
             if said.group(1) != want:
                 out.append(f"page 06 says Algorithm 1 lies {said.group(1)} {name}, its results {want} "
                            f"(paired gain {g['mean']:+.2f} %)")
@@ -1222,7 +1222,7 @@ def test_the_scheduler_findings_check_catches_what_it_looks_for(tmp_path):
     flights fails; the build's wording passes."""
     found = page_reader(tmp_path)
     r06 = {"table_i_paired": {"llm_crdt": {s: {"gain_pct": {"mean": g}} for s, g in
-                                           (("random", 3.53), ("data_aware", -0.11), ("gain_aware", 0.01))}},
+                                           (("random", 13.53), ("data_aware", -6.11), ("gain_aware", 0.01))}},
            "rb_contention_llm_crdt": {"share_contended": 0.0}}
     hidden = found("<p>Algorithm 1 gains 3.5 % over random and 0.1 % over remaining-data-aware.</p>"
                    "<p>The largest gain of Algorithm 1 over a baseline scheduler: 2.4 %.</p>")
@@ -1230,14 +1230,14 @@ def test_the_scheduler_findings_check_catches_what_it_looks_for(tmp_path):
     assert sum("does not say whether Algorithm 1 lies above or below" in x for x in p) == 3
     assert any("largest gain without its sign" in x for x in p)
     assert any("does not count the RB contention along LLM-CRDT's own flights" in x for x in p)
-    said = ("<p>With LLM-CRDT flying, Algorithm 1 lies <strong>3.5 % above</strong> random (+0.006 MB/J), "
-            "<strong>0.1 % {data}</strong> remaining-data-aware (+0.001 MB/J), <strong>level with</strong> "
+    said = ("<p>With LLM-CRDT flying, Algorithm 1 lies <strong>13.5 % above</strong> random (+0.006 MB/J), "
+            "<strong>6.1 % {data}</strong> remaining-data-aware (+0.001 MB/J), <strong>level with</strong> "
             "channel-gain-aware (+0.000 MB/J).</p><p>Along LLM-CRDT’s own flights (160 slots) a slot covers 0.4 on "
             "average; more than M compete in <strong>{share} %</strong> of them.</p><p>Over random +0.1 to +2.4 % "
             "(above it at every value). The largest gain of Algorithm 1 over a baseline scheduler: <strong>+2.4 "
             "%</strong>.</p>")
     p = scheduler_findings_problems(found(said.format(data="above", share="5.0")), SCHEDULER_PAGE, r06)
-    assert any("lies 0.1 % above remaining-data-aware, its results 0.1 % below" in x for x in p)
+    assert any("lies 6.1 % above remaining-data-aware, its results 6.1 % below" in x for x in p)
     assert any("compete in 5.0 % of LLM-CRDT's slots, its results 0.0 %" in x for x in p) and len(p) == 2
     good = found(said.format(data="below", share="0.0"))
     assert not scheduler_findings_problems(good, SCHEDULER_PAGE, r06)

@@ -153,7 +153,8 @@ def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch
         "datasets": {"SAC": {"mean return (MB/J)": 0.234}}})
     text = book.page_found("02_behaviour_policies", "syn", {"rows": []}, forest=[])
     assert text.startswith(f"## {book.FOUND_HEADING}")
-    assert "by the means alone, above the random policy's 0.165: SAC 0.270 ± 0.100; below it: TD3 0.092 ± 0.100" in text
+    assert ("by the means alone, above the random policy's 0.165 (beyond +5 %): SAC 0.270 ± 0.100; level with it (by the "
+            "means, within ±5 %): none; below it: TD3 0.092 ± 0.100") in text
     # review 4, item 31: both lists are hedged, by the intervals the claims page reads
     assert "above it: none; below it: none; overlapping it: TD3, SAC" in text
     assert "no method of this page is shown to fly better than at random, nor worse" in text

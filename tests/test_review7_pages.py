@@ -52,7 +52,7 @@ def test_page_02_says_an_untrained_agent_beats_random_and_which_agents_end_below
     assert "(intervals overlapping; each seed's mean above every one of random's 2 episodes)" in words
     assert "an untrained agent already lies above it by the means" in words
     assert "Beating the random policy therefore does not show that a method has learned where to fly" in words
-    assert "above the untrained SAC's 0.307: none" in words
+    assert "above the untrained SAC's 0.307 (beyond +5 %): none" in words
     assert "TD3 on every seed (0.198 → 0.146, 0.186 → 0.038) and SAC on 1 of the 2 seeds (0.320 → 0.221)" in words
     # an agent that ends above its start on every seed is not named; a random policy above both: no "already does"
     up = untrained_words({"sac": _s(0.4, 0.4)}, untrained_scores(_curves({"sac": [0.2, 0.2]})), mean_ci([0.3, 0.3]))

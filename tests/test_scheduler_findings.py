@@ -33,7 +33,7 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     text = p06.table_i_text(study).markdown
     gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
     assert gain < 0 and f"**{abs(gain):.1f} % below** remaining-data-aware" in text
-    assert "**level with** random (0.000 MB/J" in text
+    assert "**level with** random (by the means, within ±5 %: 0.0 %; 0.000 MB/J" in text
     # each seed's own gain, its difference in % of that seed's baseline (0.22, 0.33): both below (review 5, item 3)
     assert "per seed, each seed's own gain over the same seed's model: −9.09 %, −9.09 %" in text
     assert "disagree" not in text and "-7.27 %" not in text   # not each seed's difference in % of the two-seed mean
@@ -41,7 +41,8 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     study.__dict__["table_i"] = _point([0.20, 0.60], [0.22, 0.575], [0.22, 0.575])
     study.__dict__.pop("paired_table_i", None)
     text = p06.table_i_text(study).markdown
-    assert "**0.6 % above** remaining-data-aware (+0.003 MB/J" in text
+    # +0.6 % by the means lies inside the ±5 % margin: level, not "above" (review 11, B11-2)
+    assert "**level with** remaining-data-aware (by the means, within ±5 %: +0.6 %; +0.003 MB/J" in text
     # review 8, B-7: per seed −9.09 %, +4.35 %: the second lies within ±5 %, level, no disagreement in sign
     assert "−9.09 %, +4.35 %: below on 1 of 2 seeds (one seed level, within ±5 %: +4.3 %)" in text
     assert "disagree" not in text
@@ -56,8 +57,9 @@ def test_the_sweeps_range_is_said_with_its_sign(study):
     assert "no interval" not in text
     study.__dict__["res"][10] = _point([0.10, 0.14], [0.11, 0.13], [0.11, 0.13])   # seeds -9.1 %, +7.7 %
     text = p06.best_gain_text(study).markdown
-    assert "(on both sides of it; paired by seed, its interval excludes zero at no value, and the seeds disagree " \
-        "(beyond ±5 % both ways) at $N$ = 10)" in text.replace("by the means on both", "on both")
+    # by the means 0.0 % at N = 10 (level, within ±5 %) and −9.1 % at N = 20 (review 11, B11-2)
+    assert "(by the means level with it (within ±5 %) at $N$ = 10 and below it at $N$ = 20; paired by seed, its " \
+        "interval excludes zero at no value, and the seeds disagree (beyond ±5 % both ways) at $N$ = 10)" in text
     study.__dict__["res"][10] = _point([0.10, 0.135], [0.099, 0.13], [0.099, 0.13])   # seeds +1.0 %, +3.8 %: level
     text = p06.best_gain_text(study).markdown
     assert "every seed lies level with it (within ±5 %) at $N$ = 10" in text and "disagree" not in text
@@ -105,16 +107,17 @@ def test_a_baseline_ahead_of_algorithm_1_is_explained_only_where_one_is(study):
     # a lead not shown is not explained (review 5, item 16)
     assert paired["low"] < 0 < paired["high"] and maybe in text and "does not look ahead" not in text and ahead not in text
     assert "(LLM-CRDT flying, remaining-data-aware;" in p06.myopia_words(study).split("lies ahead of Algorithm 1")[1]
-    study.paired_table_i["llm_crdt"]["data_aware"]["gain_pct"]["high"] = -1.0      # an interval below zero
+    g = study.paired_table_i["llm_crdt"]["data_aware"]["gain_pct"]
+    g["high"], g["ci95"] = -1.0, -1.0 - g["mean"]     # an interval below zero (mean ± ci95, as paired_outcome reads it)
     assert ahead in p06.myopia_words(study) and "does not look ahead" in p06.myopia_words(study)
     study.__dict__["table_i"] = _point([0.22, 0.33], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
     study.__dict__.pop("paired_table_i", None)
-    assert not p06.myopia_words(study) and "look ahead" not in p06.table_i_text(study).markdown
+    assert "ahead" not in p06.myopia_words(study) and "look ahead" not in p06.table_i_text(study).markdown
     # seeds that disagree (-40 % and +48 % of the baseline's mean): the paired difference, and so the
     # gain, above zero: no baseline is ahead, and the page explains nothing (review 3)
     study.__dict__["table_i"] = _point([0.10, 0.42], [0.20, 0.30], [0.20, 0.30], planner_gap=-0.01)
     study.__dict__.pop("paired_table_i", None)
-    assert not p06.myopia_words(study)
+    assert "ahead" not in p06.myopia_words(study)
 
 
 def test_page_06_gives_the_systems_values_once(study):

@@ -18,6 +18,11 @@ def test_page_01_flies_the_planner_on_table_i_where_its_system_differs():
     assert all(0 < p < b for p, b in zip(m.table1_planner, m.table1_bounds))     # no flight beats its ceiling
     assert not np.allclose(m.table1_planner, own)                                # another system than this build's
     assert t["planner"]["mean"] == np.mean(m.table1_planner)
+    from uavdc_core.report.audit import expected_ceiling
+    from uavdc_core.report.system_model_page import ceiling_text
+    shown = ceiling_text(m).markdown                                  # page 01 shows the flight the audit cites (B11-1)
+    e = expected_ceiling()
+    assert f"reaches **{t['planner']['mean']:.3f} MB/J**" in shown and f"{100 * t['planner']['mean'] / e['mean']:.1f} %" in shown
 
 
 def test_the_default_point_row_sets_the_paper_against_the_planner_on_table_i():
@@ -31,7 +36,7 @@ def test_the_default_point_row_sets_the_paper_against_the_planner_on_table_i():
     r03 = OfflineComparisonResults.from_dict({"methods": {"llm_crdt": ci}, "behaviour_dataset": ci, "upper_bound": 0.5,
                                               "paper": {"llm_crdt": 2.2975}, "reference": {"planner": ci, "random": ci}})
     row = next(r for r in ceiling_rows(r01, r03, None) if "r = 16" in r.claim)
-    assert "page 01's planner" in row.note and "on this build's 2 evaluation episodes" in row.note
+    assert "the full-knowledge planner of the system model page" in row.note and "on this build's 2 evaluation episodes" in row.note
     assert f"reaches {np.mean(planner):.3f} MB/J, 85.0 % of the expected ceiling" in row.note
     assert f"lies {100 * 2.2975 / e['mean'] - 85.0:.1f} points of the ceiling above that heuristic flight" in row.note
     assert "Table I's ceiling on this build's evaluation episodes: 2.340–2.360" in row.ours

@@ -88,7 +88,11 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): 418-44
                         # -0.013 +- 0.055, all at plateau. Half these budgets with lr_schedule: cosine left all three
                         # undetermined (one seed rose by 0.09-0.13 in the second half; issue 30's note). On AVX2
                         # (AMD EPYC, fp32, 51fe982) the same check leaves all three undetermined: DT +0.035 +- 0.228,
-                        # LLM-DT +0.025 +- 0.077, LLM-CRDT +0.041 +- 0.149 (its seed 1 +0.107, as at 99d61a5)
+                        # LLM-DT +0.025 +- 0.077, LLM-CRDT +0.041 +- 0.149 (its seed 1 +0.107, as at 99d61a5).
+                        # LLM-DT at 6400 steps (AVX2, 3e3bc4a's keys): from 3200 to 6400 +0.003 +- 0.032 (per seed
+                        # +0.014, -0.011, +0.007; margin 0.080), at plateau; eval 1.541, 1.619, 1.704 against 3200's
+                        # 1.520, 1.604, 1.691. Not adopted until LLM-CRDT is measured at 6400 too: the critic's
+                        # effect (LLM-CRDT - LLM-DT) is paired on the same budget (issue 30's note)
 studies:                # Section V studies (uavdc_core.pipeline.studies). The four the design card names are judged:
                         # dataset quality and quantity (page 05), the LoRA rank (07), the context length (08), with
                         # the main comparison's budgets and seeds (a point equal to the main one is its job) and each

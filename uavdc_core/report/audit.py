@@ -190,8 +190,9 @@ def _planner_words(v: float, e: dict[str, Any], ceiling: dict[str, Any]) -> str:
     if not p:
         return ""
     n, share = len(p["per_episode"]), 100 * p["mean"] / e["mean"]
-    return (f"; page 01's planner, which knows every device's data and position, flying Table I's own system (whatever "
-            f"this build's) on this build's {n} evaluation episode{'s' * (n != 1)}, reaches {p['mean']:.3f} MB/J, {share:.1f} % of the "
+    return (f"; the full-knowledge planner of the system model page (where it is shown), which knows every device's data and "
+            f"position, flying Table I's own system (whatever this build's) on this build's {n} evaluation "
+            f"episode{'s' * (n != 1)}, reaches {p['mean']:.3f} MB/J, {share:.1f} % of the "
             f"expected ceiling: the paper's default lies {100 * v / e['mean'] - share:.1f} points of the ceiling "
             + ("above" if v > p["mean"] else "below") + " that heuristic flight")
 

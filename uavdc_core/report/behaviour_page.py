@@ -250,16 +250,19 @@ def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random
     per = lambda u: ", ".join(f"{v:.3f}" for v in u.get("values") or [])  # noqa: E731
     rnd, top = random["mean"], max(untrained, key=lambda a: untrained[a]["mean"])
     # by the means only: the intervals overlap random's, which the rows above read as "not shown" (review 8, B-8)
-    side = lambda x: "above" if x > rnd else "below"  # noqa: E731
+    from .study_pages import mean_side   # a mean within ±5 % of random's is level with it (review 11, B11-2)
+    side = lambda x: {1: "above", -1: "below", 0: f"level (within ±{100 * EQUAL_MARGIN:g} %) with"}[  # noqa: E731
+        mean_side(100 * (x / rnd - 1)) if rnd > 0 else 0]
     at = "; ".join(f"{ex.LABELS[a]} {fmt_ci(u)} (per seed {per(u)}), by the means {side(u['mean'])} the random "
                    f"policy's {rnd:.3f}" + _episodes_words(u, random) for a, u in untrained.items())
-    passed = [ex.LABELS[m] for m, x in methods.items() if x["mean"] > untrained[top]["mean"]]
+    passed = [ex.LABELS[m] for m, x in methods.items()
+              if untrained[top]["mean"] > 0 and mean_side(100 * (x["mean"] / untrained[top]["mean"] - 1)) == 1]
     words = [f"Before any update (step 0 of {{numref}}`fig-p02-behaviour`, the same evaluation episodes, by the means "
              f"over training seeds): {at}."]
-    if untrained[top]["mean"] > rnd:
+    if side(untrained[top]["mean"]) == "above":
         words.append("Beating the random policy therefore does not show that a method has learned where to fly: an "
                      f"untrained agent already lies above it by the means. By the means, above the untrained {ex.LABELS[top]}'s "
-                     f"{untrained[top]['mean']:.3f}: {', '.join(passed) or 'none'}.")
+                     f"{untrained[top]['mean']:.3f} (beyond +{100 * EQUAL_MARGIN:g} %): {', '.join(passed) or 'none'}.")
     ends = []
     for a, u in untrained.items():   # a seed counts below its start only beyond the margin (rules.seed_sides)
         sides = seed_sides(methods.get(a) or {}, u)
@@ -280,18 +283,24 @@ def random_words(methods: dict[str, dict], random: dict) -> str:
     shown where only the means put it there."""
     from .pages import fmt_ci
     from .plotting import label
-    from .verdicts import compare
+    from .rules import signed
+    from .study_pages import mean_side
+    from .verdicts import EQUAL_MARGIN, compare
 
     rnd = random["mean"]
-    means = {w: ", ".join(f"{label(m)} {fmt_ci(x)}" for m, x in methods.items() if (x["mean"] > rnd) == (w == "above"))
-             or "none" for w in ("above", "below")}
+    # each mean's gain over random's read by the ±5 % margin of every per-seed count (review 11, B11-2)
+    gain = {m: 100 * (x["mean"] / rnd - 1) if rnd > 0 else float("nan") for m, x in methods.items()}
+    means = {o: ", ".join(f"{label(m)} {fmt_ci(x)}" + (f" ({signed(gain[m])})" if o == 0 else "")
+                          for m, x in methods.items() if mean_side(gain[m]) == o) or "none" for o in (1, 0, -1)}
     side = {m: compare(x, random) for m, x in methods.items()}
     named = {o: ", ".join(label(m) for m, s in side.items() if s == o) or "none" for o in (1, -1, 0)}
     verb = lambda o: "is" if "," not in named[o] else "are"  # noqa: E731
     shown = [f"{named[o]} {verb(o)} shown to fly {w}" for o, w in ((1, "better than at random"), (-1, "worse than at random"))
              if named[o] != "none"]
-    return (f"On this page's evaluation episodes (MB/J), by the means alone, above the random policy's {rnd:.3f}: "
-            f"{means['above']}; below it: {means['below']}. By the intervals, as the claims page reads a method against "
+    return (f"On this page's evaluation episodes (MB/J), by the means alone, above the random policy's {rnd:.3f} "
+            f"(beyond +{100 * EQUAL_MARGIN:g} %): "
+            f"{means[1]}; level with it (by the means, within ±{100 * EQUAL_MARGIN:g} %): {means[0]}; below it: "
+            f"{means[-1]}. By the intervals, as the claims page reads a method against "
             f"the random policy (disjoint 95 % intervals; the random policy's, {fmt_ci(random)}, is over evaluation "
             f"episodes): above it: {named[1]}; below it: {named[-1]}; overlapping it: {named[0]}. "
             + (f"At this profile's budget {' and '.join(shown)}." if shown else

@@ -201,11 +201,11 @@ def theorem1(r: Results) -> Judgement:
         from .behaviour_page import collecting_clause, collector_gains
         ours += f"; {collecting_clause(collecting, 'sac')}, flown deterministically (its mean action)"
         # a collector no update lifted beyond ±5 % of step 0 is no trained behaviour policy (review 10, B10-1)
-        weak = [(s, g) for s, st, g, side in collector_gains(sac, (r02.curves or {}).get("sac")) if st > 0 and side <= 0]
+        weak = [(s, g, side) for s, st, g, side in collector_gains(sac, (r02.curves or {}).get("sac")) if st > 0 and side <= 0]
         if weak:
-            ours += (f"; the behaviour policy DT is judged against is, on seed{'s' * (len(weak) > 1)} "
-                     f"{rules.and_list([str(s) for s, _ in weak])}, level with or below an untrained SAC actor ("
-                     + ", ".join(f"{rules.signed(g)} over its step 0" for _, g in weak) + ", by the ±5 % rule)")
+            ours += ("; the behaviour policy DT is judged against is, by the ±5 % rule, " + rules.and_list(
+                [f"on seed {s} {'level with' if side == 0 else 'below'} an untrained SAC actor ({rules.signed(g)} over its "
+                 "step 0)" for s, g, side in weak]))
     paired = (r03.above_own_dataset or {}).get("dt")
     paired = paired if paired and paired.get("n", 0) > 1 else None
     if paired:  # an outcome word like the two comparisons after it (review 8, B-12)
@@ -442,6 +442,11 @@ def backbone_depth(r: Results) -> Judgement:
                      + ", ".join(f"K = {k} {WORD[o]}" for k, o in zip(at, bigger)) + f"; {rule}")
 
 
+HEIGHT_RULE = ("a peak inside the sweep holds only if it lies above both ends, paired by seed; a highest point at an "
+               "end goes against the claim if it lies above every other point; else inconclusive")
+"""How the height row decides "rises then falls" (review 11, B11-3), said in its note as the backbone row says its rule."""
+
+
 @claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
        study=True, grid=grids.height)
 def height(r: Results) -> Judgement:
@@ -458,14 +463,14 @@ def height(r: Results) -> Judgement:
     shape = rules.shape_words(vals, means, per=h)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:
-        return Judgement.untested(ours, f"{shape}; but {gap}", gaps)
+        return Judgement.untested(ours, f"{shape}; but {gap} (when judged: {HEIGHT_RULE})", gaps)
     peak = int(np.argmax(means))
     interior = 0 < peak < len(vals) - 1
     # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim if
     # it stands above every other value.
     outcomes = ([rules.outcome(h[vals[peak]], h[vals[0]]), rules.outcome(h[vals[peak]], h[vals[-1]])] if interior
                 else [-1 if all(rules.outcome(h[vals[peak]], h[v]) == 1 for v in vals if v != vals[peak]) else 0])
-    return Judgement(ours, verdict(outcomes), shape, NO_GAPS)
+    return Judgement(ours, verdict(outcomes), f"{shape}; {HEIGHT_RULE}", NO_GAPS)
 
 
 def judge(c: Claim, results: Results, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> ClaimRow:

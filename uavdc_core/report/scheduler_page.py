@@ -14,8 +14,8 @@ import numpy as np
 from . import pages, paper
 from .results import SchedulerComparisonResults
 from .rules import PER_SEED, own_gains, seed_gain, seed_sides, sides_words, signed
-from .study_pages import SYMBOL, checked_values
-from .verdicts import EQUAL_MARGIN
+from .study_pages import SYMBOL, checked_values, mean_side, mean_words
+from .verdicts import EQUAL_MARGIN, WITHIN, paired_outcome
 from .views import Figure, Table, Text
 from ..pipeline import studies
 
@@ -130,12 +130,12 @@ def table_i_text(s: SchedulerStudy) -> Text:
         g = paired[sch]["gain_pct"]
         if not g:
             continue
-        size, d = abs(g["mean"]), paired[sch]["difference"]["mean"]
-        where = "level with" if round(size, 1) == 0 else f"{size:.1f} % {'below' if g['mean'] < 0 else 'above'}"
+        d = paired[sch]["difference"]["mean"]
+        where, note = mean_words(g["mean"])   # the ±5 % margin, as each seed's count (review 11, B11-2)
         # each seed read by the one per-seed rule (rules.seed_sides): ±1 % jitter is level, not a disagreement
         a, b = s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"]
         own, sides = own_gains(a, b), sides_words(a, b)
-        parts.append(f"**{where}** {NAMES[sch]} ({signed(d, ' MB/J', 3)}, 95 % interval {signed(g['low'], '')} to "
+        parts.append(f"**{where}** {NAMES[sch]} ({note}{signed(d, ' MB/J', 3)}, 95 % interval {signed(g['low'], '')} to "
                      f"{signed(g['high'])}" + (f"; {PER_SEED}: {', '.join(signed(v, ' %', 2) for v in own)}" if own else "")
                      + (f": {sides}" if own and sides else "") + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
@@ -149,26 +149,39 @@ def table_i_text(s: SchedulerStudy) -> Text:
 
 
 def myopia_words(s: SchedulerStudy) -> str:
-    """Why a baseline can beat Algorithm 1 over an episode, said only where one does (for either
-    flier, the mean per-seed gain and the mean paired difference both below zero: where they differ in
-    sign the seeds disagree, and neither is ahead): the LP optimises each slot on its own."""
-    losing = [(ctrl, sch) for ctrl, per in s.paired_table_i.items() for sch, g in per.items()
-              if g["gain_pct"] and g["gain_pct"]["mean"] < 0 and g.get("difference", {}).get("mean", -1.0) < 0]
-    if not losing:
-        return ""
+    """What the paired gains of Table I say beyond LLM-CRDT's sentence, by the claims' reading
+    (:func:`~.verdicts.paired_outcome`, the ±5 % margin): for each flier, the baselines whose paired
+    interval lies wholly within ±5 % (a decided outcome: level, review 11, B11-2); and why a baseline
+    can beat Algorithm 1 over an episode, said only where one does (its interval below zero, beyond the
+    margin), the LP optimising each slot on its own. A lead by the means alone (beyond −5 %, the paired
+    difference below zero too: where they differ in sign the seeds disagree) is named as not shown."""
     from .plotting import SCHEDULER_NAMES as NAMES
+    flier = {"llm_crdt": "LLM-CRDT", "planner": "the planner"}
+    out = {(c, sch): paired_outcome(g["gain_pct"], 100.0) for c, per in s.paired_table_i.items()
+           for sch, g in per.items() if g["gain_pct"]}
     def who(cases):
-        return "; ".join(f"{'LLM-CRDT' if c == 'llm_crdt' else 'the planner'} flying, {NAMES[sch]}" for c, sch in cases)
-    below = [(c, sch) for c, sch in losing if s.paired_table_i[c][sch]["gain_pct"].get("high", 0.0) < 0]
-    unsure = [x for x in losing if x not in below]
-    doubt = (f" By the means a baseline lies ahead of Algorithm 1 ({who(unsure)}), but within an interval that "
-             "contains zero: this build does not show it ahead." if unsure else "")
+        return "; ".join(f"{flier[c]} flying, {NAMES[sch]}" for c, sch in cases)
+    level = ""
+    for c in s.paired_table_i:
+        inside = [sch for (f, sch), o in out.items() if f == c and o == WITHIN]
+        if inside:
+            g = {sch: s.paired_table_i[c][sch]["gain_pct"] for sch in inside}
+            whom = "every baseline" if len(inside) == sum(f == c for f, _ in out) else " and ".join(NAMES[x] for x in inside)
+            level += (f" With {flier[c]} flying, Algorithm 1 lies within ±{100 * EQUAL_MARGIN:g} % of {whom} (an effect "
+                      "too small to count: the paired gain's 95 % interval " + ", ".join(
+                          f"over {NAMES[x]} {signed(v['low'], '')} to {signed(v['high'])}" for x, v in g.items()) + ").")
+    below = [k for k, o in out.items() if o == -1]
+    unsure = [(c, sch) for (c, sch), o in out.items() if o == 0 and mean_side(s.paired_table_i[c][sch]["gain_pct"]["mean"]) < 0
+              and s.paired_table_i[c][sch].get("difference", {}).get("mean", -1.0) < 0]
+    doubt = (f" By the means a baseline lies ahead of Algorithm 1, beyond {pages.minus(f'-{100 * EQUAL_MARGIN:g}')} % "
+             f"({who(unsure)}), but within an interval that contains zero: this build does not show it ahead."
+             if unsure else "")
     if not below:  # no lead shown: nothing to explain
-        return doubt
-    return (f" A baseline comes out ahead of Algorithm 1 ({who(below)}), its interval below zero.{doubt} It can only be "
-            "ahead over the episode, not in a slot: Algorithm 1 uploads the most data each slot allows (problem (15) "
-            "of Section III-A, for that slot alone), but it does not look ahead. A device it serves now may be covered "
-            "again later, while one left waiting may not be, and the energy efficiency sums over the slots, so a "
+        return level + doubt
+    return (f"{level} A baseline comes out ahead of Algorithm 1 ({who(below)}), its interval below zero.{doubt} It can "
+            "only be ahead over the episode, not in a slot: Algorithm 1 uploads the most data each slot allows (problem "
+            "(15) of Section III-A, for that slot alone), but it does not look ahead. A device it serves now may be "
+            "covered again later, while one left waiting may not be, and the energy efficiency sums over the slots, so a "
             "scheduler that drains the fullest devices first can upload more over the episode than the slot-by-slot "
             "optimum.")
 
@@ -316,13 +329,23 @@ def sign_split_words(s: SchedulerStudy) -> str:
             "not the main comparison's. ")
 
 
+def mean_sides_words(s: SchedulerStudy, g: dict) -> str:
+    """A baseline's side at each value of the sweep by the means (``g``: {value: gain %}), read by the
+    ±5 % margin (:func:`~.study_pages.mean_side`; review 11, B11-2): "above it at every value", or
+    "level with it (within ±5 %) at $N$ = 10 and above it at $N$ = 20"."""
+    words = {1: "above it", -1: "below it", 0: f"level with it (within ±{100 * EQUAL_MARGIN:g} %)"}
+    at = {o: [v for v in s.values if mean_side(g[v]) == o] for o in (1, 0, -1)}
+    if any(len(vs) == len(s.values) for vs in at.values()):
+        return next(f"{words[o]} at every value" for o, vs in at.items() if len(vs) == len(s.values))
+    return " and ".join(f"{words[o]} at " + ", ".join(f"{s.symbol} = {v:g}" for v in vs) for o, vs in at.items() if vs)
+
+
 def side_words(s: SchedulerStudy, sch: str) -> str:
     """Which side of baseline ``sch`` Algorithm 1 lies on across the sweep, LLM-CRDT flying: by the
     means, then on the paired gain at each value (each seed's model under both schedulers, on the same
     episodes): where its interval excludes zero, and where the seeds disagree in sign."""
     g = {v: gains(s)[v][sch] for v in s.values}
-    means = ("above it at every value" if min(g.values()) > 0 else "below it at every value"
-             if max(g.values()) < 0 else "on both sides of it")
+    means = mean_sides_words(s, g)
     best, base = ({v: s.res[v][k]["llm_crdt"] for v in s.values} for k in ("optimal", sch))
     paired = {v: seed_gain(best[v], base[v]) for v in s.values}
     if any(p is None for p in paired.values()):

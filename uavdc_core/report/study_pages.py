@@ -14,13 +14,14 @@ from . import pages, paper
 from .dataset_words import (PAPER_ORDER, order_words, premise_words, shift_words, step_words,  # noqa: F401
                             untrained_flew_words)  # re-exported: page 05's sentences, moved for size
 from .plotting import NUDGE, NUDGED
-from .rules import POINT_UNITS, point_value, point_words
+from .rules import POINT_UNITS, point_value, point_words, signed
 from .results import DatasetQualityResults, SystemSettingsResults
+from .verdicts import EQUAL_MARGIN
 from .views import Figure, Table, Text
 from ..pipeline import experiments as ex
 from ..pipeline import studies
 
-__all__ = ["SYMBOL", "checked_values", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
+__all__ = ["SYMBOL", "checked_values", "mean_side", "mean_words", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "benchmark_gains", "GAIN_COLUMNS", "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
            "quality_table", "over_dt_words", "critic_seed_words", "rise_words", "RISE_CLAIM", "premise_words", "untrained_flew_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
@@ -33,6 +34,24 @@ def checked_values(name: str, values: Any) -> None:
     """A page's list parameter: None or a non-empty list."""
     if values is not None and (not isinstance(values, (list, tuple)) or not values):
         raise ValueError(f"parameter '{name}' must be None or a non-empty list, got {values!r}")
+
+
+def mean_side(gain_pct: float) -> int:
+    """A gain of the means (%: (the ratio of the means − 1) × 100) read by the margin of the one per-seed
+    rule (:func:`~.rules.seed_sides`): +1 beyond +:data:`~.verdicts.EQUAL_MARGIN`, −1 beyond −it, 0 level
+    inside it, so that "above" and "below" mean by the means what they mean seed by seed and in the
+    claims' table (review 11, B11-2: a +0.3 % mean is no mean "above")."""
+    m = 100 * EQUAL_MARGIN
+    return 1 if gain_pct > m else -1 if gain_pct < -m else 0
+
+
+def mean_words(gain_pct: float) -> tuple[str, str]:
+    """:func:`mean_side` as the words before the reference's name and the note that opens the
+    parenthesis after it: ("7.6 % below", ""), or ("level with", "by the means, within ±5 %: −0.1 %; ")."""
+    side = mean_side(gain_pct)
+    if side:
+        return f"{abs(gain_pct):.1f} % {'above' if side > 0 else 'below'}", ""
+    return "level with", f"by the means, within ±{100 * EQUAL_MARGIN:g} %: {signed(gain_pct)}; "
 
 
 # -- page 04 ----------------------------------------------------------------------------------------
@@ -156,7 +175,7 @@ def standing_words(res: dict) -> str:
         if v not in best or best[v]["mean"] <= 0:
             continue
         gap = 100 * (crdt[v]["mean"] / best[v]["mean"] - 1)
-        side = f"{abs(gap):.1f} % {'above' if gap > 0 else 'below'}" if round(gap, 1) else "level with"
+        side, note = mean_words(gap)   # the ±5 % margin, as every seed's count (review 11, B11-2)
         at = point_value(res["sweep"], v) if res.get("sweep") in POINT_UNITS else f"{float(v):g}"
         g = seed_gain(crdt[v], best[v])
         unpaired |= g is None
@@ -164,7 +183,7 @@ def standing_words(res: dict) -> str:
         interval = "" if g is None else ((f"; 95 % interval {b[0]:+.1f} to {b[1]:+.1f} %{floor_words(g)}"
                                           .replace("-", "−") if b else "") + seeds_words(g, crdt[v], best[v]))
         parts.append(f"at {symbol} = {at}, {side} {label(best[v]['method'])} "
-                     f"({crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J{interval})")
+                     f"({note}{crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J{interval})")
     if not parts:
         return ""
     how = ("(the ratio of the means over training seeds − 1) × 100, no interval where a point has no per-seed values"

@@ -14,7 +14,7 @@ from .results import SystemModelResults
 from .views import Figure, Table, Text
 
 __all__ = ["SystemModel", "system_model", "table1", "layout_figure", "power_figure", "channel_figure", "lp_table",
-           "lp_text", "trajectories_figure", "reference_rows", "reference_table", "table1_ceiling", "ceiling_text",
+           "lp_text", "trajectories_figure", "reference_rows", "reference_table", "table1_ceiling", "ceiling_text", "planner_words",
            "results", "found_words"]
 
 
@@ -200,7 +200,22 @@ def ceiling_text(m: SystemModel) -> Text:
                    f"{np.mean(m.bounds):.3f} MB/J.")
                 + f" Over {e['draws']:,} draws of Table I's data its expected ceiling is **{e['mean']:.3f} MB/J**, "
                   f"with a per-episode standard deviation of {e['sd']:.3f}: the claims page audits the paper's numbers "
-                  "against this expected ceiling first, and against these episodes' ceilings second.")
+                  "against this expected ceiling first, and against these episodes' ceilings second."
+                + planner_words(t, e))
+
+
+def planner_words(t: dict[str, Any], e: dict[str, Any]) -> str:
+    """The full-knowledge planner flown on Table I's system (``t``: :func:`table1_ceiling`) against the expected
+    ceiling ``e``, the flight the claims page sets the paper's default point beside (review 11, B11-1)."""
+    p = t.get("planner")
+    if not p:
+        return ""
+    per = ", ".join(f"{v:.3f}" for v in p["per_episode"])
+    return (f" The full-knowledge planner, flying Table I's own system (whatever this build's) on the same "
+            f"{len(p['per_episode'])} episodes, "
+            f"reaches **{p['mean']:.3f} MB/J** ({per} per episode), {100 * p['mean'] / e['mean']:.1f} % of that "
+            "expected ceiling: a flight that knows every device's data and position, which the claims page sets "
+            "beside the paper's default point.")
 
 
 def results(m: SystemModel) -> SystemModelResults:
