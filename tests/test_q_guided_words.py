@@ -27,11 +27,12 @@ def test_close_candidates_say_the_dt_ignores_the_return_asked():
     assert ("seed 0's critics take the lowest ask (0.8) in 82.2 % of slots and the highest (1.2) in 17.0 %; "
             "seed 1's critics take the highest ask (1.2) in 75.5 % of slots and the lowest (0.8) in 22.0 %") in w
     assert "52." not in w   # no share averaged over seeds
-    assert "hardly depends on the return it is asked for" in w and "as little as their candidates do" in w
-    assert "cannot move the flight" in w and "the critics do choose" in w
+    assert "hardly depends on the return it is asked for" in w and "steps that small add up to" in w
+    assert "cannot steer the UAV onto another policy" in w and "the critics do choose" in w
+    assert "cannot move the flight" not in w    # at cpu (500 slots) such steps add up to ±3 % per seed (AVX2)
     found = candidate_found(_record(0.0089))
     assert "hardly depends" in found and "at most 0.009 from Algorithm 3's own action" in found
-    assert "nothing to choose" not in found and "cannot move the flight" in found
+    assert "nothing to choose" not in found and "cannot steer the UAV onto another policy" in found
 
 
 def test_spread_candidates_do_not_claim_the_dt_ignores_the_return():

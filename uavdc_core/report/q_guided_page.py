@@ -59,9 +59,10 @@ def candidate_words(candidates: dict[str, Any] | None) -> str:
     if max(r["max_spread"] for _, r in seeds) < HARDLY:
         chose = ("the critics do choose, but among candidates this close their choice" if
                  all(r["other_pick_share"] > 0.5 for _, r in seeds) else "whatever the critics pick, their choice")
-        return said + (f" So the DT's action hardly depends on the return it is asked for: {chose} cannot move the "
-                       "flight, which is Algorithm 3's action to within that spread, and the two rows can differ only as "
-                       "little as their candidates do.")
+        return said + (f" So the DT's action hardly depends on the return it is asked for: {chose} moves no slot's "
+                       "action by more than that spread from Algorithm 3's, so Q-guided inference cannot steer the UAV "
+                       "onto another policy; what the two rows' per-seed difference shows is what steps that small add "
+                       "up to over an episode's slots.")
     return said + (f" The candidates do differ (by more than {HARDLY:g} in some slot), so where the rows agree the "
                    "critics' choice changes the flight without changing its return.")
 
@@ -75,7 +76,7 @@ def candidate_found(candidates: dict[str, Any] | None) -> str:
     if top < HARDLY:
         return (f" Its candidates lie at most {top:.3f} from Algorithm 3's own action in any component, on every seed "
                 "(the box is 2 wide): the DT's action hardly depends on the return it is asked for, so the critics' "
-                "choice among them cannot move the flight.")
+                "choice among them cannot steer the UAV onto another policy.")
     return (f" Its candidates lie up to {top:.3f} from Algorithm 3's own action in some component, so the critics' "
             "choice can change the flight.")
 
