@@ -174,10 +174,13 @@ def test_page_05_says_when_the_dt_family_is_not_in_the_papers_order():
     from uavdc_core.report.study_pages import order_words
 
     res = {"quality": {"sac": {"dt": _summary(0.09), "llm_dt": _summary(0.22), "llm_crdt": _summary(0.25)},
-                       "td3": {"dt": _summary(0.21), "llm_dt": _summary(0.20), "llm_crdt": _summary(0.19)}}}
+                       "td3": {"dt": _summary(0.24), "llm_dt": _summary(0.20), "llm_crdt": _summary(0.17)}}}
     words = order_words(res)
     assert "on the SAC data LLM-CRDT 0.250 > LLM-DT 0.220 > DT 0.090 (the paper's order;" in words
-    assert "on the TD3 data DT 0.210 > LLM-DT 0.200 > LLM-CRDT 0.190 (not the paper's LLM-CRDT > LLM-DT > DT;" in words
+    assert "on the TD3 data DT 0.240 > LLM-DT 0.200 > LLM-CRDT 0.170 (not the paper's LLM-CRDT > LLM-DT > DT;" in words
+    res["quality"]["td3"] = {"dt": _summary(0.21), "llm_dt": _summary(0.20), "llm_crdt": _summary(0.191)}   # steps within ±5 %
+    assert ("on the TD3 data DT 0.210 ≈ LLM-DT 0.200 ≈ LLM-CRDT 0.191 (not the paper's LLM-CRDT > LLM-DT > DT, though "
+            "each step against it lies within ±5 % by the means (level);") in order_words(res)
     assert order_words({"quality": {}}) == ""
 
 

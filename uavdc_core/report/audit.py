@@ -34,7 +34,7 @@ from .results import LoraRankResults, OfflineComparisonResults, SystemModelResul
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
 __all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "MB_READINGS", "expected_ceiling",
-           "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED", "seed_groups",
+           "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED", "seed_groups", "planner_reading",
            "paper_efficiencies", "ceiling_rows", "context_rows",
            "BEYOND_CRITIC", "beyond_critic_row"]
 
@@ -191,7 +191,7 @@ def _planner_words(v: float, e: dict[str, Any], ceiling: dict[str, Any]) -> str:
         return ""
     n, share = len(p["per_episode"]), 100 * p["mean"] / e["mean"]
     return (f"; the full-knowledge planner of the system model page (where it is shown), which knows every device's data and "
-            f"position, flying Table I's own system (whatever this build's) on this build's {n} evaluation "
+            f"position, flying Table I's own system (whether or not this build flies it) on this build's {n} evaluation "
             f"episode{'s' * (n != 1)}, reaches {p['mean']:.3f} MB/J, {share:.1f} % of the "
             f"expected ceiling: the paper's default lies {100 * v / e['mean'] - share:.1f} points of the ceiling "
             + ("above" if v > p["mean"] else "below") + " that heuristic flight")
@@ -327,6 +327,21 @@ def untrained_row(r03: OfflineComparisonResults, r02) -> ClaimRow | None:
     return ClaimRow(UNTRAINED, "–", ours, MEASURED, note, "02_behaviour_policies")
 
 
+def planner_reading(crdt: dict, planner: dict) -> str:
+    """LLM-CRDT against the planner as the book reads a comparison with a reference policy (review 12, B12-2):
+    the two own intervals (the planner's over evaluation episodes), the means' gap by the ±5 % margin, and each
+    training seed's model against the planner's mean by the same margin."""
+    from .rules import signed
+    from .verdicts import EQUAL_MARGIN
+    word = {1: "above it", -1: "below it", 0: "intervals overlapping"}[compare(crdt, planner)]
+    gain, m = 100 * (crdt["mean"] / planner["mean"] - 1), 100 * EQUAL_MARGIN
+    means = f"by the means {signed(gain)}" + ("" if abs(gain) > m else f" (level, within ±{m:g} %)")
+    seeds = [100 * (v / planner["mean"] - 1) for v in crdt.get("values") or []]
+    below = sum(g < -m for g in seeds)
+    per = f"; {below} of {len(seeds)} seeds' models below the planner's mean beyond ±{m:g} %" if seeds else ""
+    return f"{word}; {means}{per}"
+
+
 def context_rows(r03: OfflineComparisonResults | None, r02=None) -> list[ClaimRow]:
     """Our own rows, not claims of the paper: where each method stands. ``r02``: page 02's results (a
     dict or :class:`~.results.BehaviourPoliciesResults`; their learning curves give the untrained
@@ -346,7 +361,8 @@ def context_rows(r03: OfflineComparisonResults | None, r02=None) -> list[ClaimRo
                      "03_offline_comparison")
             for m, s in r03.methods.items()]
     rows.append(ClaimRow("LLM-CRDT against the full-knowledge planner", "–",
-                         f"LLM-CRDT {fmt(r03.methods['llm_crdt'])} vs planner {fmt(r03.reference['planner'])}", MEASURED,
+                         f"LLM-CRDT {fmt(r03.methods['llm_crdt'])} vs planner {fmt(r03.reference['planner'])}: "
+                         + planner_reading(r03.methods["llm_crdt"], r03.reference["planner"]), MEASURED,
                          "the planner reads device positions, hidden from the learned methods", "03_offline_comparison"))
     rnd = r03.reference["random"]
     side = {m: compare(v, rnd) for m, v in r03.methods.items()}

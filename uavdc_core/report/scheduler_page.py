@@ -93,8 +93,8 @@ def table_i_figure(s: SchedulerStudy) -> Figure:
                   + ("its default setting" if pages.is_table_i(s.profile.system) else "the main comparison's system, not "
                      "the paper's default setting") + "): energy efficiency, in each "
                   "scheduler's colour, with the UAV flown by the main comparison's LLM-CRDT (solid) or by the "
-                  f"full-knowledge planner (hatched). {pages.intervals(s.profile, what='error bars (LLM-CRDT)', mark='bar')} The "
-                  "planner's bars: 95 % interval over the evaluation episodes.")
+                  f"full-knowledge planner (hatched). {pages.intervals(s.profile, what='error bars (LLM-CRDT)', mark='LLM-CRDT bar')} "
+                  "Each planner bar is the mean over the evaluation episodes, with its 95 % interval over them.")
 
 
 def table_i_gain_pct(s: SchedulerStudy) -> dict[str, dict[str, float]]:
@@ -266,8 +266,9 @@ def schedulers_figure(s: SchedulerStudy) -> Figure:
                   "Comparison of device selection and resource allocation approaches (the paper's Fig. 7): energy "
                   f"efficiency against {s.symbol} under each scheduler, the UAV flown by LLM-CRDT (left) or by the "
                   "full-knowledge planner (right); the lines are nudged sideways so that schedulers that coincide stay "
-                  f"visible. {pages.intervals(s.profile, study='schedulers', what='error bars')} The planner's bars: 95 % "
-                  "interval over the evaluation episodes.")
+                  f"visible. {pages.intervals(s.profile, study='schedulers', what='error bars', mark='point of the left panel')} "
+                  "Each point of the right panel is the planner's mean over the evaluation episodes, its bars the 95 % "
+                  "interval over them.")
 
 
 def gains(s: SchedulerStudy) -> dict[Any, dict[str, float]]:

@@ -211,7 +211,7 @@ def planner_words(t: dict[str, Any], e: dict[str, Any]) -> str:
     if not p:
         return ""
     per = ", ".join(f"{v:.3f}" for v in p["per_episode"])
-    return (f" The full-knowledge planner, flying Table I's own system (whatever this build's) on the same "
+    return (f" The full-knowledge planner, flying Table I's own system (whether or not this build flies it) on the same "
             f"{len(p['per_episode'])} episodes, "
             f"reaches **{p['mean']:.3f} MB/J** ({per} per episode), {100 * p['mean'] / e['mean']:.1f} % of that "
             "expected ceiling: a flight that knows every device's data and position, which the claims page sets "
