@@ -2,8 +2,10 @@
 
 :class:`~uavdc_core.learn.crdt.QGuidedController` asks the DT for the actions of several returns
 (each factor times the returns-to-go track) and flies the critics' choice among them. Where the
-DT's action hardly depends on the return it is asked for, every candidate is Algorithm 3's own
-action, and no choice of the critics can change the flight. This probe flies Q-guided inference on
+DT's action hardly depends on the return it is asked for, every candidate is close to Algorithm 3's
+own action, and no choice of the critics can steer the UAV onto another policy (over a long episode
+the small steps still add up: at cpu, AVX2, the two rows differ by up to 0.055 MB/J a seed with
+candidates within 0.012 of each other). This probe flies Q-guided inference on
 validation episodes of each training seed and records, slot by slot:
 
 - the candidates' spread: the largest component distance of any candidate from the factor-1
