@@ -104,7 +104,8 @@ def beats_all(r: Results) -> Judgement:
     if short:  # the points where every seed goes against the claim, which a verdict at one point leaves unsaid
         ours += f"; across the sweeps, {short}"
     if critic_effect is not None:
-        ours += f"; LLM-CRDT − LLM-DT paired by seed {_fmt(critic_effect)}"
+        ours += (f"; LLM-CRDT − LLM-DT paired by seed {_fmt(critic_effect)} MB/J: "   # read as critic_helps reads it
+                 + rules.effect_words(critic_effect, m["llm_dt"]["mean"], "LLM-DT", "the critic"))
     budget = r03.budget_check
     gap, gaps = budget_gap(r03, m, "the main comparison", study=None)
     if gap:
@@ -272,10 +273,14 @@ def td3_dataset(r: Results) -> Judgement:
 def low_data(r: Results) -> Judgement:
     r05 = r[DatasetQualityResults]
     qn = r05.quantity
-    ours = "; ".join(f"{100 * float(f):.0f} %: DT {qn[f]['dt']['mean']:.3f}, LLM-DT {qn[f]['llm_dt']['mean']:.3f}, "
-                     f"LLM-CRDT {qn[f]['llm_crdt']['mean']:.3f}" for f in qn)
+    ours = "; ".join(f"{100 * float(f):.0f} %: DT {_fmt(qn[f]['dt'])}, LLM-DT {_fmt(qn[f]['llm_dt'])}, "
+                     f"LLM-CRDT {_fmt(qn[f]['llm_crdt'])}" for f in qn)
     no_grid = grids.low_data({"fractions": list(qn)})
     low = sorted((f for f in qn if float(f) < 0.4), key=float)
+    paired = (r05.paired or {}).get("quantity") or {}
+    # each comparison the claim makes, paired with its per-seed reading (review 13, B13-1)
+    ours += "".join(f"; {comparison_words(qn[f][m], qn[f]['dt'], f'{_label(m)} − DT at {share_words(float(f))}', (paired.get(f) or {}).get(f'{m}-dt'))}"
+                    for f in low for m in ("llm_dt", "llm_crdt"))
     if not low:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
     gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset",
@@ -283,7 +288,6 @@ def low_data(r: Results) -> Judgement:
     if gap:
         return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
     # the LLM variants against DT of the same seed on the same share, where page 05 paired them
-    paired = (r05.paired or {}).get("quantity") or {}
     outcomes = [paired_outcome(paired[f][f"{m}-dt"], qn[f]["dt"]["mean"]) if f"{m}-dt" in paired.get(f, {})
                 else rules.outcome(qn[f][m], qn[f]["dt"]) for f in low for m in ("llm_dt", "llm_crdt")]
     rise = rules.outcome(qn[low[-1]]["dt"], qn[low[0]]["dt"])
