@@ -14,7 +14,7 @@ validation episodes of each training seed and records, slot by slot:
   the mean |Q|;
 - which factor the critics picked (and so how often another than 1).
 
-It is cached as an evaluation is, with the model's key. The page reads it beside the paired
+It is cached under its own kind (:data:`KIND`), with the model's key. The page reads it beside the paired
 difference of Q-guided inference and Algorithm 3 (:func:`~uavdc_core.pipeline.critic.q_guided_summary`).
 """
 from __future__ import annotations
@@ -27,8 +27,11 @@ import torch
 from ..learn.crdt import DEFAULT_FACTORS, QGuidedController, TrainedDT, critic_autocast
 
 RESULT_NEUTRAL = True  # reads trained models; retrains nothing (its own entries hash this module)
-__all__ = ["CandidateRecorder", "EPISODES", "candidate_spread", "spread_summary", "spread_keys"]
+__all__ = ["CandidateRecorder", "KIND", "EPISODES", "candidate_spread", "spread_summary", "spread_keys"]
 
+KIND = "q_candidates"
+"""Its cache entries' kind: a dict of statistics, not an evaluation's array of returns (an "eval-" entry
+holds returns, which :func:`~uavdc_core.pipeline.jobgraph.numbers` compares across executors)."""
 EPISODES = 10
 """Validation episodes of each training seed (the top of its seed range: never evaluation seeds)."""
 _CODE = ["uavdc_core.learn.crdt.control", "uavdc_core.sim.evaluation", __name__]
@@ -99,7 +102,7 @@ def candidate_spread(profile, seed: int, episodes: int = EPISODES) -> dict[str, 
             returns = evaluate(recorder, env, validation_seeds(seed, episodes))
         return {**recorder.summary(), "episodes": len(returns)}
 
-    return cache.cached_value("eval", _config(profile, seed, episodes), compute, _CODE)
+    return cache.cached_value(KIND, _config(profile, seed, episodes), compute, _CODE)
 
 
 def spread_summary(profile, seeds: Sequence[int]) -> dict[str, Any]:
@@ -116,4 +119,4 @@ def spread_keys(profile) -> set[str]:
     """The cache keys of :func:`spread_summary`'s entries at ``profile``, so that ``uavdc cache gc`` keeps them."""
     from .. import cache
     code = cache.code_version(_CODE)
-    return {cache.entry_key("eval", _config(profile, s, EPISODES), code) for s in profile.evaluation.train_seeds}
+    return {cache.entry_key(KIND, _config(profile, s, EPISODES), code) for s in profile.evaluation.train_seeds}
