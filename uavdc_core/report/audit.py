@@ -331,13 +331,13 @@ def planner_reading(crdt: dict, planner: dict) -> str:
     """LLM-CRDT against the planner as the book reads a comparison with a reference policy (review 12, B12-2):
     the two own intervals (the planner's over evaluation episodes), the means' gap by the ±5 % margin, and each
     training seed's model against the planner's mean by the same margin."""
-    from .rules import signed
+    from .rules import gain_side, signed
     from .verdicts import EQUAL_MARGIN
     word = {1: "above it", -1: "below it", 0: "intervals overlapping"}[compare(crdt, planner)]
     gain, m = 100 * (crdt["mean"] / planner["mean"] - 1), 100 * EQUAL_MARGIN
-    means = f"by the means {signed(gain)}" + ("" if abs(gain) > m else f" (level, within ±{m:g} %)")
-    seeds = [100 * (v / planner["mean"] - 1) for v in crdt.get("values") or []]
-    below = sum(g < -m for g in seeds)
+    means = f"by the means {signed(gain)}" + ("" if gain_side(gain) else f" (level, within ±{m:g} %)")
+    below = sum(gain_side(100 * (v / planner["mean"] - 1)) < 0 for v in crdt.get("values") or [])
+    seeds = crdt.get("values") or []
     per = f"; {below} of {len(seeds)} seeds' models below the planner's mean beyond ±{m:g} %" if seeds else ""
     return f"{word}; {means}{per}"
 

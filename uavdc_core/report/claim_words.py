@@ -106,8 +106,7 @@ def paper_sides(own: list[float], paper_gain: float) -> list[int]:
     """Each seed's own gain (in %) against the paper's gain by the one per-seed rule
     (:func:`~.rules.seed_sides`; review 10, B10-6): +1 beyond +:data:`~.verdicts.EQUAL_MARGIN` of it (for a
     gain in %, 5 points), -1 beyond −it, 0 ("level") within it."""
-    m = 100 * EQUAL_MARGIN
-    return [1 if g - paper_gain > m else -1 if g - paper_gain < -m else 0 for g in own]
+    return [rules.gain_side(g - paper_gain) for g in own]
 
 
 _SIDE = {1: "above", -1: "below", 0: "level with"}

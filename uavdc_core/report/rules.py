@@ -32,7 +32,7 @@ from .verdicts import (EQUAL_MARGIN, HELD, INCONCLUSIVE, MEASURED, NO_EFFECT, NO
                        compare, paired_outcome, verdict_badge)
 from .views import Table
 
-__all__ = ["SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "own_gains", "paired_difference", "effect_words", "PER_SEED", "outcome",
+__all__ = ["gain_side", "SWEEP_SYMBOL", "POINT_UNITS", "point_value", "point_words", "shape_words", "CONFIDENCE", "SEED_COUNTS", "REMARK1_TOLERANCE_MB", "GAIN_FLOOR", "floor_words", "seed_gain", "own_gains", "paired_difference", "effect_words", "PER_SEED", "outcome",
            "point_gains", "strongest", "sweep_gains", "seed_sides", "sides_words", "pairs_words", "seeds_words", "and_list", "below_on_every_seed", "seeds_below",
            "on_every_seed_words", "below_every_seed_points", "seeds_above", "no_gain_outcome", "signed", "largest", "bounds",
            "paper_position", "magnitude_words", "range_words", "shape_kind", "seed_shapes", "shape_reading", "shapes_words", "t_multiplier", "verdict_meanings",
@@ -176,6 +176,13 @@ def own_gains(a: dict, b: dict) -> list[float]:
 
 PER_SEED = "per seed, each seed's own gain over the same seed's model"
 """How a row names the per-seed figures beside a paired gain (:func:`own_gains`)."""
+
+
+def gain_side(gain_pct: float) -> int:
+    """A gain in % (a mean's, a seed's, or its distance from the paper's number) read by the one margin:
+    +1 beyond +:data:`~.verdicts.EQUAL_MARGIN`, -1 beyond −it, 0 ("level") inside it, as :func:`seed_sides`."""
+    m = 100 * EQUAL_MARGIN
+    return 1 if gain_pct > m else -1 if gain_pct < -m else 0
 
 
 def seed_sides(a: dict, b: dict) -> list[int]:

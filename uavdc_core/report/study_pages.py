@@ -41,8 +41,8 @@ def mean_side(gain_pct: float) -> int:
     rule (:func:`~.rules.seed_sides`): +1 beyond +:data:`~.verdicts.EQUAL_MARGIN`, −1 beyond −it, 0 level
     inside it, so that "above" and "below" mean by the means what they mean seed by seed and in the
     claims' table (review 11, B11-2: a +0.3 % mean is no mean "above")."""
-    m = 100 * EQUAL_MARGIN
-    return 1 if gain_pct > m else -1 if gain_pct < -m else 0
+    from .rules import gain_side
+    return gain_side(gain_pct)
 
 
 def mean_words(gain_pct: float) -> tuple[str, str]:
