@@ -696,17 +696,20 @@ def stated_gains(ours: str, results: dict) -> list[tuple[str, float, list[float]
     from uavdc_core.pipeline.registry import LABELS
     from uavdc_core.report.plotting import SCHEDULER_NAMES
 
-    out, last, sweep = [], None, None
+    out, last, sweep, algorithm_1 = [], None, None, False
     r03, r06, r07 = (results.get(k) or {} for k in ("03_offline_comparison", "06_scheduler_comparison", "07_lora_rank"))
     for clause in ours.split("; "):
         got: list = []
+        # the scheduler row names each baseline in its own clause: "… gain: +2.4 ± 10.3 % over random: …; +0.3 ± …"
+        opens = any(w in clause.translate(STRAIGHT) for w in ("Algorithm 1's gain per seed: ", "Algorithm 1's paired gain: "))
+        algorithm_1 = opens or (algorithm_1 and re.match(rf"{SIGNED} ± [\d.]+ % over ", clause) is not None)
         if SWEEP_GAIN.search(clause):
             got, sweep = _sweep_clause(clause, results), SWEEP_GAIN.search(clause)
         elif m := MAIN_GAIN.search(clause):
             ref = {v: k for k, v in LABELS.items()}.get(m.group(1))
             d = _differences((r03.get("methods") or {}).get("llm_crdt"), (r03.get("methods") or {}).get(ref))
             got = [(f"LLM-CRDT over {m.group(1)}: {m.group(2)} %", _number(m.group(2)), d)]
-        elif any(w in clause.translate(STRAIGHT) for w in ("Algorithm 1's gain per seed: ", "Algorithm 1's paired gain: ")):
+        elif algorithm_1:
             paired = (r06.get("table_i_paired") or {}).get("llm_crdt") or {}
             got = [(f"Algorithm 1 over {name}: {g} %", _number(g),
                     ((paired.get(s) or {}).get("difference") or {}).get("values"))
@@ -1478,6 +1481,26 @@ def test_the_gain_sign_check_catches_what_it_looks_for(tmp_path):
     good = page("−7.6", "−8.2", "+62.2", "+2.4", "−73.7", "+0.3 %")
     assert not gain_sign_problems(good, INTRO, tmp_path, results)
     assert len(stated_gains(table_rows(good, CLAIMS_HEADER)[1]["ours"], results)) == 4   # every gain of the row read
+
+
+def test_every_baseline_of_the_scheduler_row_is_read():
+    """The scheduler row gives Algorithm 1's paired gain over each baseline in a clause of its own
+    ("; " between them, as the claims page writes it since review 11): the gain check reads all three,
+    not only the first, and judges a wrong sign on the second."""
+    def paired(*values):
+        return {"difference": {"values": list(values)}}
+    results = {"06_scheduler_comparison": {"table_i_paired": {"llm_crdt": {
+        "random": paired(0.008, 0.004), "data_aware": paired(0.001, 0.002), "gain_aware": paired(-0.001, -0.002)}}}}
+    ours = ("Algorithm 1’s paired gain: +2.4 ± 10.3 % over random: undecided, per seed +5.95 %, +1.12 %: above on 1 "
+            "of 2 seeds; {d} ± 11.5 % over remaining-data-aware: undecided, per seed −1.07 %, +0.84 %: level on every "
+            "seed (within ±5 %); −0.3 ± 11.5 % over channel-gain-aware: undecided; the paper’s 55 % lies above "
+            "our 95 % interval over random, where ours is largest (−7.9 to +12.7 %)")
+    got = stated_gains(ours.format(d="+0.3"), results)
+    assert [(w, d) for w, _, d in got] == [
+        ("Algorithm 1 over random: +2.4 %", [0.008, 0.004]), ("Algorithm 1 over remaining-data-aware: +0.3 %", [0.001, 0.002]),
+        ("Algorithm 1 over channel-gain-aware: −0.3 %", [-0.001, -0.002])], got
+    wrong = [w for w, g, d in stated_gains(ours.format(d="−0.3"), results) if _sign(g) != _sign(float(np.mean(d)))]
+    assert wrong == ["Algorithm 1 over remaining-data-aware: −0.3 %"], wrong
 
 
 def test_the_unit_check_catches_what_it_looks_for(tmp_path):

@@ -145,6 +145,8 @@ def test_a_sweep_point_and_the_paired_table_that_disagree_in_sign_say_why(study)
     assert p06.sign_split_words(study) == ""                     # the same models: the same ratio of the means
     study.__dict__["res"][20] = _point([0.20, 0.30], [0.22, 0.33], [0.22, 0.33])   # the sweep's own models
     words = p06.sign_split_words(study)
-    assert "At $N$ = 20, the main comparison's setting, the sign differs" in words
-    assert "over remaining-data-aware −9.1 % here against +0.6 % there" in words
+    assert "At $N$ = 20, the main comparison's setting, the side differs" in words
+    assert "over remaining-data-aware −9.1 % (below it) here against +0.6 % (level, within ±5 %) there" in words
     assert "this sweep's models are its own" in words and words in p06.best_gain_text(study).markdown
+    study.__dict__["res"][20] = _point([0.20, 0.30], [0.2005, 0.3005], [0.2005, 0.3005])   # −0.2 % here, +0.6 % there
+    assert p06.sign_split_words(study) == ""                     # level on both sides of the margin: no split

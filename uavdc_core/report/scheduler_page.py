@@ -312,20 +312,23 @@ def gain_ranges(s: SchedulerStudy) -> dict[str, tuple[float, float]]:
 
 def sign_split_words(s: SchedulerStudy) -> str:
     """Where the sweep's point with the main comparison's setting and the main comparison's paired gain
-    ({numref}`tbl-p06-table-i`) give Algorithm 1's gain over a baseline opposite signs, the sentence
-    that says why both stand: the sweep's own models. (On the same models both are the ratio of the
-    means, and so agree.)"""
+    ({numref}`tbl-p06-table-i`) read Algorithm 1's gain over a baseline on different sides of the ±5 %
+    margin (:func:`~.study_pages.mean_side`: a −0.2 % beside a +0.3 % is level twice, nothing to
+    reconcile), the sentence that says why both stand: the sweep's own models. (On the same models both
+    are the ratio of the means, and so agree.)"""
     from .plotting import SCHEDULER_NAMES as NAMES
     main = getattr(s.profile.system, s.param, None)
     at, paired = gains(s).get(main), table_i_gain_pct(s).get("llm_crdt", {})
     split = [sch for sch in BASELINES if at and np.isfinite(at.get(sch, np.nan)) and np.isfinite(paired.get(sch, np.nan))
-             and round(at[sch], 1) != 0 and round(paired[sch], 1) != 0 and np.sign(at[sch]) != np.sign(paired[sch])]
+             and mean_side(at[sch]) != mean_side(paired[sch])]
     if not split:
         return ""
+    side = {1: "above it", -1: "below it", 0: f"level, within ±{100 * EQUAL_MARGIN:g} %"}
+
     def pct(x: float) -> str:
-        return pages.minus(f"{x:+.1f} %")
+        return pages.minus(f"{x:+.1f} %") + f" ({side[mean_side(x)]})"
     parts = ", ".join(f"over {NAMES[sch]} {pct(at[sch])} here against {pct(paired[sch])} there" for sch in split)
-    return (f"At {s.symbol} = {main:g}, the main comparison's setting, the sign differs from "
+    return (f"At {s.symbol} = {main:g}, the main comparison's setting, the side differs from "
             f"{{numref}}`tbl-p06-table-i`'s ({parts}): this sweep's models are its own (their own budgets or seeds), "
             "not the main comparison's. ")
 
