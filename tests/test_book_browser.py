@@ -639,7 +639,7 @@ POINT = re.compile(r"\b(N|D_max|ω_max|H) = (\d+(?:\.\d+)?)")
 SWEEP_GAIN = re.compile(r"the (device-count|data-amount|azimuth|height) sweep \(paper Fig\. 5 \([a-d]\)\), "
                         r"LLM-CRDT over (DT|the strongest other method at each point)(?: \(([^)]*)\))?,? "
                         r"(?:paired by seed|per seed): ")
-MAIN_GAIN = re.compile(rf"LLM-CRDT [\d.]+ ± [\d.]+ vs the strongest other method \(([^)]+)\) [\d.]+ ± [\d.]+, "
+MAIN_GAIN = re.compile(rf"LLM-CRDT [\d.]+ ± [\d.]+ vs the strongest other method \(([^)]+)\) [\d.]+ ± [\d.]+(?: MB/J)?, "
                        rf"the [\w -]*?gain ({SIGNED}) %")   # "the paired gain", review 4's "the mean per-seed gain"
 
 
@@ -1181,11 +1181,11 @@ def test_the_ceiling_audit_check_catches_what_it_looks_for(tmp_path):
     assert any("does not give the ceiling audit's finding" in x for x in ceiling_audit_problems(
         found("<p>The paper’s numbers.</p>"), INTRO, claims))
     good = found(f"<p>A finding about the paper itself. 1 of the efficiencies the paper reports lies above the "
-                 f"efficiency ceiling of its own Table I system by more than its per-episode spread ({r32}: 2.4632 "
-                 "MB/J): fewer than 5 % of the episodes that system draws have a ceiling that high, so a single draw "
-                 "of its data would rarely allow it. "
-                 f"{r24} lies above the expected ceiling too, but within its per-episode spread: ruled out only as a "
-                 "mean over enough episodes.</p>")
+                 f"efficiency ceiling of all but 3.5 % of the episodes its own Table I system draws ({r32}: 2.4632 "
+                 "MB/J): fewer than 5 % of single draws of its data reach it: ruled out at the one-sided 5 % level "
+                 "even for a single draw. "
+                 f"{r24} lies above the expected ceiling too, but 38.0 % of single draws reach it, 5 % or more: ruled "
+                 "out only as a mean over enough episodes.</p>")
     assert not ceiling_audit_problems(good, INTRO, claims)
 
     single = "1.80 per-episode SDs above the expected ceiling: it rules the number out even for a single episode"
@@ -1449,7 +1449,7 @@ def test_the_gain_sign_check_catches_what_it_looks_for(tmp_path):
                    "random": {"difference": {"values": [0.008, 0.004]}},
                    "data_aware": {"difference": {"values": [0.001, 0.002]}}}}},
                "07_lora_rank": {"efficiency": {"0": {"values": [0.28, 0.31]}, "full": {"values": [0.12, 0.04]}}}}
-    ours = ("LLM-CRDT 0.250 ± 1.382 vs the strongest other method (SAC) 0.270 ± 0.626, the paired gain {g} % (95 % interval "
+    ours = ("LLM-CRDT 0.250 ± 1.382 vs the strongest other method (SAC) 0.270 ± 0.626 MB/J, the paired gain {g} % (95 % interval "
             "−100.0 to +735.6 %); per seed −55.9 %, {s} %",
             "the data-amount sweep (paper Fig. 5 (b)), LLM-CRDT over the strongest other method at each point (SAC at "
             "D_max = 20 MB, SAC at D_max = 30 MB), paired by seed: from {g30} % (D_max = 30 MB) to {g} % "

@@ -189,7 +189,7 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
     assert f"{100 * 2.4632 / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J" in r32.ours
     assert f"per-episode SD {e['sd']:.3f}" in r32.ours
     assert f"{(2.4632 - e['mean']) / e['sd']:.2f} per-episode SDs above" in r32.note
-    assert "unlikely (one-sided 5 % level) even for a single draw of its data" in r32.note  # < 5 % of draws reach it
+    assert "ruled out at the one-sided 5 % level even for a single draw of its data" in r32.note  # < 5 % of draws reach it
     assert "whose data are drawn anew (the paper does not say" in r32.note    # what a mean's rule-out assumes
     assert r32.above_ceiling == SINGLE_EPISODE                                 # 2.4632 > 2.44: above both episodes
     assert "above Table I's ceiling on each of this build's 2 evaluation episodes" in r32.note
@@ -200,7 +200,7 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
     # the landing page's finding names r = 32 as out of reach of any episode, r = 24 only as a mean
     from uavdc_core.report.book import ceiling_finding
     finding = " ".join(ceiling_finding([r.to_dict() for r in audit.values()]))
-    head, also = finding.split("per-episode spread (", 1)[1].split("):", 1)
+    head, also = finding.split("episodes its own Table I system draws (", 1)[1].split("redrew them).", 1)
     assert "r = 32" in head and "r = 24" not in head and "r = 24" in also and "only as a mean" in also
     assert r0.note.startswith("below the expected ceiling: it rules nothing out") and r0.above_ceiling == ""
 

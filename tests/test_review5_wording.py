@@ -120,7 +120,10 @@ def test_the_critic_row_says_no_effect_beyond_5_percent_even_when_not_judged(tmp
         "budget_check": {m: {"at_plateau": False} for m in methods},
         "reference": {"planner": mean_ci([0.4, 0.41]), "random": mean_ci([0.1, 0.2])}})
     row = next(r for r in claims_table("syn", cost=lambda p: (1, 1.0)) if r.claim.startswith("Critic regularisation"))
-    assert "no effect of the critic beyond 5 %" in row.ours and "per seed" not in row.ours.split(";")[0]
+    assert "no effect of the critic beyond 5 %" in row.ours
+    # the interval and its outcome, then the seeds, as the dataset-share row gives them (review 14, B14-4)
+    assert row.ours.startswith("LLM-CRDT − LLM-DT paired +0.000 ± 0.001 MB/J: within ±5 %, per seed 0.0 %, 0.0 %: "
+                               "level on every seed (within ±5 %); an interval within ±5 % of LLM-DT's mean")
 
 
 def test_an_order_of_means_not_shown_by_its_paired_steps_says_so():
@@ -201,7 +204,7 @@ def test_the_context_and_backbone_rows_give_their_paired_differences(tmp_path, m
         "smollm2": [{"layers": n, "context_len": k, **mean_ci(v)} for n, k, v in grid],
         "profile_sections": {"system": {}, "studies": {"overrides": {"dt.steps": 5}}}})
     rows = {r.claim: r for r in claims_table("syn", cost=lambda p: (1, 1.0))}
-    assert "1 layer: K = 3 0.170 → K = 5 0.253, K = 5 − K = 3 paired +0.083" in \
+    assert "1 layer: K = 3 0.170 ± 0.254 → K = 5 0.253 ± 1.398 MB/J, K = 5 − K = 3 paired +0.083" in \
         rows["Longer contexts help, saturating near K = 20"].ours
     assert "2 layers − 1 layer paired +0.024 ± 0." in rows["Larger backbones help"].ours
     assert "per seed +0.071 (+49.7 %), −0.024 (−6.6 %)" in rows["Larger backbones help"].ours
@@ -308,7 +311,7 @@ def test_the_closing_sections_say_what_their_pages_measured():
     from uavdc_core.report.audit import SINGLE_EPISODE
     rows[0]["above_ceiling"] = SINGLE_EPISODE
     text = page_found(CLAIMS_PAGE, "smoke", {"rows": rows}, forest=[])
-    assert "1 of the efficiencies the paper reports lies above the expected efficiency ceiling" in text
+    assert "1 of the efficiencies the paper reports lies above the efficiency ceiling of all but" in text
     assert "LLM-CRDT, r = 32" in text and "out of reach" not in text
 
 

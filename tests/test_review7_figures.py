@@ -117,8 +117,8 @@ def test_every_audit_row_gives_the_hover_aware_ceiling_and_what_each_reading_rul
         assert f"read as 8·10⁶ bits it is {h8['mean']:.3f} MB/J" in row.note, claim
     note = {k: next(r.note for c, r in audit.items() if f"r = {k}" in c) for k in (0, 16, 24, 32)}
     assert note[0].endswith("which rules nothing out")
-    assert note[24].count("which rules out only a mean over") == 2         # above both readings' bound, by a mean
-    assert note[32].count("which rules out a single draw (one-sided 5 % level)") == 2
+    assert note[24].count("not ruled out for a single draw, only as a mean over") == 3   # every bound's, by a mean
+    assert note[32].count("ruled out at the one-sided 5 % level even for a single draw") == 3   # the same words
     assert "even for a single draw" not in note[24]   # the landing page's out-of-reach words stay the no-hover bound's
     # the default point says what the hover-aware bound rests on, and both of its values
     assert "with 1 MB read as 10⁶ bits" in note[16] and "holds whatever a MB is in bits" in note[16]

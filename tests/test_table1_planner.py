@@ -36,7 +36,7 @@ def test_the_default_point_row_sets_the_paper_against_the_planner_on_table_i():
     r03 = OfflineComparisonResults.from_dict({"methods": {"llm_crdt": ci}, "behaviour_dataset": ci, "upper_bound": 0.5,
                                               "paper": {"llm_crdt": 2.2975}, "reference": {"planner": ci, "random": ci}})
     row = next(r for r in ceiling_rows(r01, r03, None) if "r = 16" in r.claim)
-    assert "the full-knowledge planner of the system model page" in row.note and "on this build's 2 evaluation episodes" in row.note
+    assert "the full-knowledge planner of the system model page" in row.note and "on the seeds of the build's 2 evaluation episodes" in row.note
     assert f"reaches {np.mean(planner):.3f} MB/J, 85.0 % of the expected ceiling" in row.note
     assert f"lies {100 * 2.2975 / e['mean'] - 85.0:.1f} points of the ceiling above that heuristic flight" in row.note
     assert "Table I's ceiling on this build's evaluation episodes: 2.340–2.360" in row.ours

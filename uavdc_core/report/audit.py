@@ -34,6 +34,7 @@ from .results import LoraRankResults, OfflineComparisonResults, SystemModelResul
 from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRow, compare
 
 __all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "MB_READINGS", "expected_ceiling",
+           "tail_words", "reach_share", "beyond_draws_words", "single_draw_words", "reached_words", "TAIL_RULE", "table_i_flight",
            "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED", "seed_groups", "planner_reading",
            "paper_efficiencies", "ceiling_rows", "context_rows",
            "BEYOND_CRITIC", "beyond_critic_row"]
@@ -96,24 +97,87 @@ SINGLE_EPISODE, MEAN_OF_EPISODES = "a single episode", "a mean over episodes"
 episode's ceiling lies below it but for a rare draw; or only a mean over enough episodes), or ''."""
 
 
-def _against_expected(v: float, e: dict[str, Any]) -> tuple[str, str]:
-    """What the expected ceiling says of the paper's ``v``, and the row's ``above_ceiling``."""
+def tail_words(reach: float, z: float) -> str:
+    """The one-sided test of a bound, in the one wording every bound's verdict uses (review 14, B14-1): ``reach``, the
+    share of single draws of Table I's data whose bound reaches the number, below 5 % rules it out for a single draw,
+    else only a mean over enough episodes (the mean of n bounds spreads by SD / sqrt(n); ``z``: SDs above the mean)."""
     from scipy import stats
 
+    rare = 100 * (1 - ONE_SIDED)
+    if reach < 1 - ONE_SIDED:
+        return f"fewer than {rare:g} %: ruled out at the one-sided {rare:g} % level even for a single draw"
+    n = math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)
+    return (f"{rare:g} % or more: not ruled out for a single draw, only as a mean over {n} or more episodes whose data "
+            f"are drawn anew (one-sided {rare:g} % level)")
+
+
+def _against_expected(v: float, e: dict[str, Any]) -> tuple[str, str]:
+    """What the expected ceiling says of the paper's ``v``, and the row's ``above_ceiling``."""
     z = (v - e["mean"]) / e["sd"]
     if z <= 0:
         return "below the expected ceiling: it rules nothing out", ""
-    reach, rare = float(np.mean(e["values"] >= v)), 1 - ONE_SIDED
+    reach = float(np.mean(e["values"] >= v))
     head = (f"{z:.2f} per-episode SDs above the expected ceiling: {100 * reach:.1f} % of {e['draws']:,} draws of "
-            "Table I's data give an episode a ceiling this high")
-    if reach < rare:
-        return (head + f", fewer than {100 * rare:g} %: unlikely (one-sided {100 * rare:g} % level) even for a single "
-                "draw of its data, and ruled out as a mean over episodes whose data are drawn anew (the paper does "
-                "not say whether its were)"), SINGLE_EPISODE
-    n = math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)  # the mean of n ceilings spreads by SD / sqrt(n)
-    return (head + f"; a mean over {n} or more episodes whose data are drawn anew has one this high less than "
-            f"{100 * rare:g} % of the time (the paper says neither how many episodes it averaged nor whether it "
-            "redrew their data)", MEAN_OF_EPISODES)
+            f"Table I's data give an episode a ceiling this high, {tail_words(reach, z)}")
+    if reach < 1 - ONE_SIDED:
+        return (head + " of its data, and so as a mean over episodes whose data are drawn anew (the paper does not say "
+                "whether its were)"), SINGLE_EPISODE
+    return (head + ", and the paper says neither how many episodes it averaged nor whether it redrew their data",
+            MEAN_OF_EPISODES)
+
+
+def reach_share(row: dict) -> float | None:
+    """The percentage of single draws of Table I's data (:func:`expected_ceiling`) whose ceiling reaches an audit
+    row's paper number (its ``paper``, as :func:`ceiling_rows` writes it: "2.4632 MB/J"): the tail share that
+    decides the row's ``above_ceiling`` (review 14, B14-1); None where the row gives no number."""
+    try:
+        v = float(str(row["paper"]).split()[0])
+    except (KeyError, IndexError, ValueError):
+        return None
+    return 100 * float(np.mean(expected_ceiling()["values"] >= v))
+
+
+def _shares(rows: list[dict], unknown: str) -> str:
+    """The rows' :func:`reach_share` as the text lists them, "3.5 % and 1.2 %"; ``unknown`` where one has no number."""
+    shares = [reach_share(r) for r in rows]
+    if None in shares:
+        return unknown
+    words = [f"{x:.1f} %" for x in shares]
+    return ", ".join(words[:-1]) + " and " + words[-1] if len(words) > 1 else words[0]
+
+
+def beyond_draws_words(rows: list[dict]) -> str:
+    """How the rows the expected ceiling rules out for a single draw lie above it, by the share of draws that
+    decides it, for the landing and the claims page (review 14, B14-1): "lies above the efficiency ceiling of
+    all but 3.5 % of the episodes its own Table I system draws"."""
+    shares = _shares(rows, f"fewer than {100 * (1 - ONE_SIDED):g} %")
+    return (f"{'lies' if len(rows) == 1 else 'lie'} above the efficiency ceiling of all but {shares} of the episodes "
+            "its own Table I system draws" + ("" if len(rows) == 1 or " and " not in shares else " (in that order)"))
+
+
+def single_draw_words(n: int) -> str:
+    """:func:`tail_words`' verdict for ``n`` numbers below 5 %, as a sentence's clause: "fewer than 5 % of single
+    draws of its data reach it: ruled out at the one-sided 5 % level even for a single draw"."""
+    rare = 100 * (1 - ONE_SIDED)
+    return (f"fewer than {rare:g} % of single draws of its data reach {'it' if n == 1 else 'each'}: ruled out at the "
+            f"one-sided {rare:g} % level even for a single draw")
+
+
+def reached_words(rows: list[dict]) -> str:
+    """The rows the expected ceiling rules out only as a mean, by the same share: "38.0 % of single draws reach it,
+    5 % or more"."""
+    one, rare = len(rows) == 1, f"{100 * (1 - ONE_SIDED):g} %"
+    shares = _shares(rows, "")
+    if not shares:
+        return f"{rare} or more of single draws reach {'it' if one else 'each'}"
+    return (f"{shares} of single draws reach {'it' if one else 'them'}"
+            + ("" if one else " (in that order)") + f", {rare} or more")
+
+
+TAIL_RULE = (f"the share of single draws of Table I's data whose bound reaches the number: below "
+             f"{100 * (1 - ONE_SIDED):g} %, the number is ruled out for a single draw (one-sided "
+             f"{100 * (1 - ONE_SIDED):g} % level), else only as a mean over enough episodes whose data are drawn anew")
+"""The rule of :func:`tail_words` stated once, for a caption (review 14, B14-1)."""
 
 
 def _against_episodes(v: float, ceiling: dict[str, Any], first: bool = False) -> str:
@@ -145,16 +209,13 @@ def hover_aware_ceiling(cfg, total_data):
 
 def _hover_verdict(v: float, h: dict[str, Any]) -> str:
     """What one reading's hover-aware ceiling (mean, SD and draws) rules out of the paper's ``v``: the
-    rule of :func:`_against_expected`, in words that leave the row's ``above_ceiling`` (the no-hover
-    ceiling's, which holds under every reading) to decide what the landing page calls out of reach."""
+    rule and the words of :func:`tail_words`, as the expected ceiling's verdict; the row's ``above_ceiling``
+    stays the no-hover ceiling's, which holds under every reading."""
     if v <= h["mean"]:
         return f"the paper's number at {100 * v / h['mean']:.1f} % of it, which rules nothing out"
-    z, reach, rare = (v - h["mean"]) / h["sd"], float(np.mean(h["values"] >= v)), 1 - ONE_SIDED
-    head = f"the paper's number {z:.2f} per-episode SDs above it ({100 * reach:.1f} % of the draws reach it"
-    if reach < rare:
-        return head + f", fewer than {100 * rare:g} %), which rules out a single draw (one-sided {100 * rare:g} % level)"
-    from scipy import stats
-    return head + f"), which rules out only a mean over {math.ceil((stats.norm.ppf(ONE_SIDED) / z) ** 2)} or more episodes"
+    z, reach = (v - h["mean"]) / h["sd"], float(np.mean(h["values"] >= v))
+    return (f"the paper's number {z:.2f} per-episode SDs above it: {100 * reach:.1f} % of the draws reach it, "
+            + tail_words(reach, z))
 
 
 def _hover_words(v: float, e: dict[str, Any], explained: bool = False) -> str:
@@ -183,15 +244,24 @@ def hover_reading_words() -> str:
             f"{bits_words(own)} (this book's reading)" + "".join(f", {o['mean']:.3f} with {bits_words(b)}" for b, o in others))
 
 
-def _planner_words(v: float, e: dict[str, Any], ceiling: dict[str, Any]) -> str:
+def table_i_flight(system) -> str:
+    """What a flight on Table I's system is to this build (review 14, B14-12): "Table I's system" where the build's
+    ``system`` (a SystemConfig or a results file's section; None where unknown) is Table I's or unknown, else
+    "Table I's system, not the one this build trains on"."""
+    from .pages import is_table_i
+    return "Table I's system" + ("" if system is None or is_table_i(system) else ", not the one this build trains on,")
+
+
+def _planner_words(v: float, e: dict[str, Any], ceiling: dict[str, Any], system=None) -> str:
     """The full-knowledge planner of page 01 flown on Table I's system (issue 32, item 1): how much of the
-    expected ceiling a flight that knows every device's data reaches, beside the paper's default."""
+    expected ceiling a flight that knows every device's data reaches, beside the paper's default; ``system``:
+    the build's (:func:`table_i_flight`)."""
     p = ceiling.get("planner")
     if not p:
         return ""
     n, share = len(p["per_episode"]), 100 * p["mean"] / e["mean"]
     return (f"; the full-knowledge planner of the system model page (where it is shown), which knows every device's data and "
-            f"position, flying Table I's own system (whether or not this build flies it) on this build's {n} evaluation "
+            f"position, flying {table_i_flight(system)} on the seeds of the build's {n} evaluation "
             f"episode{'s' * (n != 1)}, reaches {p['mean']:.3f} MB/J, {share:.1f} % of the "
             f"expected ceiling: the paper's default lies {100 * v / e['mean'] - share:.1f} points of the ceiling "
             + ("above" if v > p["mean"] else "below") + " that heuristic flight")
@@ -227,13 +297,14 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
                          "page 01 or the pages that quote the paper's numbers have not run", "01_system_model")]
     e = expected_ceiling()
     h, bits = e["hover_aware"], bits_words(e["data_unit_bits"])
+    system = (r01.profile_sections or {}).get("system")   # the build's, None where its results do not say
     rows = []
     for i, (what, v) in enumerate(paper.items()):
         expected, above = _against_expected(v, e)
         # the row that explains the hover-aware ceiling: the default point's, else the first
         explain = what == DEFAULT_POINT or (i == 0 and DEFAULT_POINT not in paper)
         note = (f"{expected}; {_against_episodes(v, ceiling, first=i == 0)}"
-                + (_default_point_words(v, e) + _planner_words(v, e, ceiling) if explain else "")
+                + (_default_point_words(v, e) + _planner_words(v, e, ceiling, system) if explain else "")
                 + _hover_words(v, e, explained=explain))
         rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
                              f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
@@ -323,8 +394,10 @@ def untrained_row(r03: OfflineComparisonResults, r02) -> ClaimRow | None:
             f"{means if above else ''})"
             + (", so lying above random does not by itself show that a method has learned where to fly" if above else "")
             + f"; the behaviour agents' last checkpoints lie below their own untrained start (beyond ±5 % of it): "
-            + _below_start(_curves(r02), start))
-    return ClaimRow(UNTRAINED, "–", ours, MEASURED, note, "02_behaviour_policies")
+            + _below_start(_curves(r02), start) + "; the methods' comparisons are on the offline comparison page (03), "
+            "the untrained agents' learning curves on the behaviour policies page (02)")
+    # the row links to where its comparisons are (review 14, B14-10)
+    return ClaimRow(UNTRAINED, "–", ours, MEASURED, note, "03_offline_comparison")
 
 
 def planner_reading(crdt: dict, planner: dict) -> str:

@@ -136,7 +136,8 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
     from ..sim.config import SystemConfig
     from .pages import doc_link
 
-    from .audit import MEAN_OF_EPISODES, ONE_SIDED, SINGLE_EPISODE, hover_reading_words
+    from .audit import (MEAN_OF_EPISODES, SINGLE_EPISODE, beyond_draws_words, hover_reading_words, reached_words,
+                        single_draw_words)
 
     audited = ceiling_rows(rows)
     above = [(what, row) for what, row in audited if row.get("above_ceiling") == SINGLE_EPISODE]
@@ -144,16 +145,14 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
         return []
     bits = SystemConfig().data_unit_bits
     which = "; ".join(f"{what}: {row['paper']}, {row['ours']}" for what, row in above)
-    one, rare = len(above) == 1, 100 * (1 - ONE_SIDED)
-    means = [what for what, row in audited if row.get("above_ceiling") == MEAN_OF_EPISODES]
-    also = (f" {'; '.join(means)} {'lies' if len(means) == 1 else 'lie'} above the expected ceiling too, but within "
-            "its per-episode spread: ruled out only as a mean over enough episodes whose data are drawn anew (the "
-            "claims page says how many)." if means else "")
+    # the words state the rule that decides (review 14, B14-1): the share of single draws reaching the ceiling
+    means = [(what, row) for what, row in audited if row.get("above_ceiling") == MEAN_OF_EPISODES]
+    also = (f" {'; '.join(w for w, _ in means)} {'lies' if len(means) == 1 else 'lie'} above the expected ceiling "
+            f"too, but {reached_words([r for _, r in means])}: ruled out only as a mean over enough episodes whose "
+            "data are drawn anew (the claims page says how many)." if means else "")
     return ["", f"**A finding about the paper itself.** {len(above)} of the efficiencies the paper reports "
-                f"{'lies' if one else 'lie'} above the "
-                f"expected efficiency ceiling of its own Table I system by more than its per-episode spread ({which}): "
-                f"fewer than {rare:g} % of the episodes that system draws have a ceiling that high, so a single draw "
-                "of its data would rarely allow it, and a mean over episodes whose data are drawn anew would not "
+                f"{beyond_draws_words([r for _, r in above])} ({which}): {single_draw_words(len(above))}, "
+                "and so as a mean over episodes whose data are drawn anew "
                 f"(the paper says neither how many episodes it averaged nor whether it redrew them).{also} The "
                 "ceiling counts data in the paper's own "
                 "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits ("

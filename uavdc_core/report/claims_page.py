@@ -7,6 +7,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from collections import Counter
 
+from .audit import TAIL_RULE
 from .results import ClaimsResults
 from .rules import rules_table
 from .verdicts import CLAIM_HEADERS, MEASURED, ClaimRow, claims_markdown, verdict_badge
@@ -36,8 +37,8 @@ def rows_table(rows: list[ClaimRow], part: str) -> Text:
     caption, name = {
         "claims": ("The paper's claims, each beside what this build measured, with its verdict.", "p09-claims"),
         "audit": ("Each efficiency the paper reports, as a share of the expected ceiling of its Table I system, and "
-                  "what the expected ceiling with its per-episode spread, this build's evaluation episodes and the "
-                  "hover-aware ceiling (under both readings of a MB) rule out.", "p09-audit"),
+                  "what its bounds rule out: the ceilings of this build's evaluation episodes, and the expected "
+                  f"ceiling and the hover-aware one (under both readings of a MB), each by {TAIL_RULE}.", "p09-audit"),
         "context": ("Where this build's methods stand (not claims of the paper, so the paper's column is empty).",
                     "p09-context")}[part]
     headers = {"claims": CLAIM_HEADERS, "audit": AUDIT_HEADERS, "context": CONTEXT_HEADERS}[part]

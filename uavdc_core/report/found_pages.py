@@ -322,15 +322,15 @@ def height_shapes(res: dict) -> str:
 
 
 def _audit_words(rows: list[dict]) -> str:
-    """The claims page's own finding about the paper: which of its efficiencies lie above the expected
-    ceiling of its own Table I system by more than its per-episode spread (the audit rows give each)."""
-    from .audit import SINGLE_EPISODE
-    above = [row["claim"].removeprefix(CEILING_PREFIX) for row in rows if row.get("above_ceiling") == SINGLE_EPISODE]
+    """The claims page's own finding about the paper: which of its efficiencies the expected ceiling of its own
+    Table I system rules out for a single draw, by the rule that decides (review 14, B14-1)."""
+    from .audit import SINGLE_EPISODE, beyond_draws_words, single_draw_words
+    above = [row for row in rows if row.get("above_ceiling") == SINGLE_EPISODE]
     if not above:
         return ""
     return (f"**The page's audit of the paper itself.** {len(above)} of the efficiencies the paper reports "
-            f"{'lies' if len(above) == 1 else 'lie'} above the expected efficiency ceiling of its own Table I system by "
-            f"more than its per-episode spread: {'; '.join(above)}. The audit rows above set each against the ceiling.")
+            f"{beyond_draws_words(above)}: {'; '.join(r['claim'].removeprefix(CEILING_PREFIX) for r in above)}; "
+            f"{single_draw_words(len(above))}. The audit rows above set each against the ceiling.")
 
 
 def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:

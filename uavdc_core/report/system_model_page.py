@@ -14,7 +14,7 @@ from .results import SystemModelResults
 from .views import Figure, Table, Text
 
 __all__ = ["SystemModel", "system_model", "table1", "layout_figure", "power_figure", "channel_figure", "lp_table",
-           "lp_text", "trajectories_figure", "reference_rows", "reference_table", "table1_ceiling", "ceiling_text", "planner_words",
+           "lp_text", "lp_sizes_words", "trajectories_figure", "reference_rows", "reference_table", "table1_ceiling", "ceiling_text", "planner_words",
            "results", "found_words"]
 
 
@@ -135,9 +135,27 @@ def lp_table(m: SystemModel) -> Table:
 
 
 def lp_text(m: SystemModel) -> Text:
-    return Text(f"Over {m.lp_instances} instances per size, the two optimal values "
+    """The sizes the LP check solved, from its results (review 14, B14-3), and how far the two optima part."""
+    return Text(f"The sizes solved: {lp_sizes_words(m.check)}. Over {m.lp_instances} instances per size, the two "
+                "optimal values "
                 + ("**agree to the last bit** on every instance." if m.worst_gap == 0 else
                    f"differ by at most **{m.worst_gap:.1e} MB**."))
+
+
+def lp_sizes_words(check: dict[str, Any]) -> str:
+    """Each size of the LP check (``check``'s "NxM" keys) against the paper's and by devices against RBs:
+    "100 × 10, the paper's ($N$ = 100, $M$ = 10); 5 × 10, fewer devices than RBs; 10 × 10, as many"."""
+    from ..sim.config import SystemConfig
+    paper = SystemConfig()
+    words = []
+    for size in check:
+        n, rbs = map(int, size.split("x"))
+        if (n, rbs) == (paper.n_devices, paper.n_rbs):
+            words.append(f"{n} × {rbs}, the paper's ($N$ = {n}, $M$ = {rbs})")
+        else:
+            words.append(f"{n} × {rbs}, " + ("fewer devices than RBs" if n < rbs else "as many devices as RBs"
+                                              if n == rbs else "more devices than RBs"))
+    return "; ".join(words)
 
 
 def trajectories_figure(m: SystemModel) -> Figure:
@@ -201,17 +219,19 @@ def ceiling_text(m: SystemModel) -> Text:
                 + f" Over {e['draws']:,} draws of Table I's data its expected ceiling is **{e['mean']:.3f} MB/J**, "
                   f"with a per-episode standard deviation of {e['sd']:.3f}: the claims page audits the paper's numbers "
                   "against this expected ceiling first, and against these episodes' ceilings second."
-                + planner_words(t, e))
+                + planner_words(t, e, cfg))
 
 
-def planner_words(t: dict[str, Any], e: dict[str, Any]) -> str:
+def planner_words(t: dict[str, Any], e: dict[str, Any], system=None) -> str:
     """The full-knowledge planner flown on Table I's system (``t``: :func:`table1_ceiling`) against the expected
-    ceiling ``e``, the flight the claims page sets the paper's default point beside (review 11, B11-1)."""
+    ceiling ``e``, the flight the claims page sets the paper's default point beside (review 11, B11-1); ``system``:
+    this build's, which says whether that system is also the one it trains on (review 14, B14-12)."""
+    from .audit import table_i_flight
     p = t.get("planner")
     if not p:
         return ""
     per = ", ".join(f"{v:.3f}" for v in p["per_episode"])
-    return (f" The full-knowledge planner, flying Table I's own system (whether or not this build flies it) on the same "
+    return (f" The full-knowledge planner, flying {table_i_flight(system)} on the same "
             f"{len(p['per_episode'])} episodes, "
             f"reaches **{p['mean']:.3f} MB/J** ({per} per episode), {100 * p['mean'] / e['mean']:.1f} % of that "
             "expected ceiling: a flight that knows every device's data and position, which the claims page sets "
