@@ -47,9 +47,10 @@ def test_the_lora_row_sets_the_best_small_rank_against_full_fine_tuning_and_says
     page = {"efficiency": {"0": seeds(0.2755, 0.3125), "4": seeds(0.2505, 0.3004), "full": seeds(0.1157, 0.0393)},
             "budget_check": {"llm_crdt": {"at_plateau": False}}, "profile_sections": SECTIONS}
     ours = claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].ours
-    assert ("the best small rank, r = 4, each seed's own gain against r = 0 (freezing): −9.1 %, −3.9 %: below on 1 of 2 "
-            "seeds (one seed level, within ±5 %: −3.9 %); against full fine-tuning: +116.5 %, +664.4 %: above on every "
-            "seed (2 of 2)") in ours
+    assert ("the best small rank, r = 4: r = 4 − r = 0 (freezing) paired −0.019 ± 0.0") in ours   # review 14, B14-6
+    assert ("MB/J: undecided; per seed −0.025 (−9.1 %), −0.012 (−3.9 %): below on 1 of 2 seeds (one seed level, within "
+            "±5 %: −3.9 %); r = 4 − full fine-tuning paired +0.198 ± 0.") in ours
+    assert ("MB/J: undecided; per seed +0.135 (+116.5 %), +0.261 (+664.4 %): above on every seed (2 of 2)") in ours
     assert "full fine-tuning lies below r = 0 on every seed (2 of 2)" in ours   # r = 4's seed 1 (−3.9 %) is level
     full = ours.split("full fine-tuning: ")[-1]
     assert full.startswith("−73.6 %, every seed's own gain goes the other way from the paper's (−58.0 %, −87.4 %), "
@@ -154,14 +155,15 @@ def test_the_lora_and_context_rows_read_their_saturation_on_the_paired_gain(tmp_
 # -- item 12: the budget check's advice is the same for a rise and a fall --------------------------------
 def test_the_budget_check_advises_a_rise_and_a_fall_alike():
     from uavdc_core.pipeline.experiments import plateau_test
-    from uavdc_core.report.pages import decide_words
+    from uavdc_core.report.pages import decide_note, decide_words
 
     def check(mean, ci, margin, per):
         return {"change": mean, "change_ci95": ci, "margin": margin, "per_seed_change": per, "status": "undetermined"}
-    rise, fall = decide_words(check(0.075, 0.1, 0.013, [0.07, 0.08])), decide_words(check(-0.127, 0.56, 0.004, [-0.1, -0.15]))
+    up, down = check(0.075, 0.1, 0.013, [0.07, 0.08]), check(-0.127, 0.56, 0.004, [-0.1, -0.15])
+    rise, fall = decide_note([up]), decide_note([down])   # review 14, B14-11: said once under the table
     assert "more seeds could confirm the rise, not show a plateau; a larger budget" in rise
     assert "more seeds could confirm the fall, not show a plateau; a smaller or a larger budget" in fall
-    assert fall.startswith("the mean change (−0.127) is a fall beyond the margin")
+    assert decide_words(down).startswith("fall beyond the margin (−0.127 against ±0.004")
     t = plateau_test([1.0, 0.6], [1.2, 0.61])                                      # a fall, undetermined
     assert t["status"] == "undetermined" and "more seeds could confirm the fall, not show a plateau" in t["decide"]
     plateau = next(v["meaning"] for k, v in rules.rules_rows().items() if k.startswith("“at plateau”"))
@@ -195,7 +197,9 @@ def test_the_forest_labels_name_each_baseline_with_its_number_and_write_mbit(tmp
     assert sched.figure_label.startswith("Algorithm 1 over a baseline scheduler\n(over random +2.4 %; over "
                                          "remaining-data-aware and channel-gain-aware +0.3 % each): ")
     assert gain_sentence(sched).startswith("our paired gain over random is +2.4 % (95 % interval")
-    assert gain_sentence(sched).endswith("; over remaining-data-aware and channel-gain-aware +0.3 % each")
+    # the sentence gives each gain with its interval and outcome, as the claims row does (review 14, B14-8)
+    assert gain_sentence(sched).endswith("; +0.3 ± 12.7 % over each of remaining-data-aware and channel-gain-aware: "
+                                         "undecided")
     data = rows["LLM-CRDT over the benchmarks, data amount"]
     # a row's label is text beside a caption in MB, not an axis: MB too (review 9, B9-9)
     assert "(D_max = 20 MB)" in data.figure_label and data.where == "D_max = 20 MB" and "Mbit" not in data.figure_label

@@ -21,7 +21,7 @@ import numpy as np
 
 from . import paper as _paper
 from .plotting import SCHEDULER_NAMES
-from .rules import and_list, floor_words, largest, point_words, signed, sweep_gains
+from .rules import and_list, floor_words, largest, point_words, range_words, signed, sweep_gains
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
@@ -72,8 +72,16 @@ class ForestRow:
     paper: float
     verdict: str
     others: str = ""
-    """The schedulers' row: Algorithm 1's gains over the other baselines, in words ("over
+    """The schedulers' row: Algorithm 1's gains over the other baselines, the figure's summary ("over
     remaining-data-aware and channel-gain-aware +0.3 % each"); "" for a sweep's row."""
+    others_words: str = ""
+    """The same gains as a sentence says them (:func:`gain_sentence`), each with its interval, outcome and
+    per-seed reading, as the claims row does (:func:`~.claim_words.scheduler_words`; review 14, B14-8): a
+    label may stay a summary, a sentence must not hide a seed below; "": ``others``."""
+    spread: str = ""
+    """A sweep's row: the range of our gain over every point of the sweep, as the claims row gives it
+    (:func:`~.rules.range_words`; review 14, B14-2): "from +37.0 % (ω_max = 0.8 rad) to +170.6 % (ω_max =
+    1.0 rad), 2 points"; "" with one point, and for the other rows."""
     figure_where: str = ""
     """What the figure's label writes in place of ``where`` (the LoRA rows name their open square); "":
     ``where``, in the text's units (D_max in MB, as the caption beside it)."""
@@ -96,44 +104,66 @@ class ForestRow:
         return f"{self.label}\n({where}): {self.verdict.replace(' at this profile', '')}"
 
 
-def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tuple[str, dict | None, str]:
+def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tuple[str, dict | None, dict]:
     """At the sweep point where LLM-CRDT's mean per-seed gain over DT (``over="benchmarks"``: over
     the strongest other method there) is largest (the claim's "up to" point, as the claims page
-    picks it, :func:`~uavdc_core.report.rules.largest`): where, the per-seed gain there, and "" (a
-    sweep's row names nothing else). The point is written as the text and the caption write it ("D_max =
+    picks it, :func:`~uavdc_core.report.rules.largest`): where, the per-seed gain there, and the row's
+    :attr:`ForestRow.spread`, the range over every point in the claims row's words (B14-2). The point is written as the text and the caption write it ("D_max =
     20 MB"): a row's label is text, not an axis (review 9, B9-9: it wrote Mbit beside a caption in MB)."""
     from .results import load_results
 
-    points = {}
+    points, spreads = {}, []
     for s in sweeps:
         r = load_results(f"04_system_settings_{s}", profile)
         if r:
             _, gains = sweep_gains(r["methods"], r.get("gain_over_dt_pct"), over)
             points |= {(s, v): g for v, g in gains.items()}
+            if len(gains) > 1:   # one point is its own range: the sentence gives it with its interval
+                spreads.append(range_words(gains, s))
     if not points:
-        return "not run", None, ""
+        return "not run", None, {}
     s, v = largest(points)
-    return point_words(s, v), points[s, v][0], ""
+    return point_words(s, v), points[s, v][0], {"spread": "; ".join(spreads)}
 
 
-def _scheduler_gain(profile: str) -> tuple[str, dict | None, str]:
+def _scheduler_gain(profile: str) -> tuple[str, dict | None, dict]:
     """Algorithm 1's per-seed gain over the baseline scheduler it beats by most (LLM-CRDT flying, page 06),
-    and the other baselines' gains in words, negative ones included (:attr:`ForestRow.others`); baselines
-    with one gain are named together ("over remaining-data-aware and channel-gain-aware +0.3 % each")."""
+    and the other baselines' gains, negative ones included: the figure's summary (:attr:`ForestRow.others`,
+    "over remaining-data-aware and channel-gain-aware +0.3 % each") and the sentence's words
+    (:attr:`ForestRow.others_words`, :func:`_others_words`); baselines with one gain are named together."""
     from .results import load_results
 
-    r = load_results("06_scheduler_comparison", profile)
-    gains = {s: g["gain_pct"] for s, g in ((r or {}).get("table_i_paired") or {}).get("llm_crdt", {}).items()
-             if g.get("gain_pct")}
-    if not gains:
-        return "not run", None, ""
+    r = load_results("06_scheduler_comparison", profile) or {}
+    paired = {s: g for s, g in (r.get("table_i_paired") or {}).get("llm_crdt", {}).items() if g.get("gain_pct")}
+    if not paired:
+        return "not run", None, {}
+    gains = {s: g["gain_pct"] for s, g in paired.items()}
     best = max(gains, key=lambda s: gains[s]["mean"])
     by_gain: dict[str, list[str]] = {}
     for s in gains:
         if s != best:
             by_gain.setdefault(signed(gains[s]["mean"]), []).append(SCHEDULER_NAMES.get(s, s))
     rest = ", ".join(f"{and_list(names)} {g}" + (" each" if len(names) > 1 else "") for g, names in by_gain.items())
-    return f"over {SCHEDULER_NAMES.get(best, best)}", gains[best], f"over {rest}" if rest else ""
+    others = {s: g for s, g in paired.items() if s != best}
+    return f"over {SCHEDULER_NAMES.get(best, best)}", gains[best], {
+        "others": f"over {rest}" if rest else "", "others_words": _others_words(others, r.get("table_i"))}
+
+
+def _others_words(paired: dict[str, dict], table_i: dict | None) -> str:
+    """The other baselines' gains as the claims row's scheduler clause says them, by the one rule
+    (:func:`~.claim_words.scheduler_words`): "+0.3 ± 11.5 % over remaining-data-aware: undecided, per
+    seed −1.07 %, +0.84 %: level on every seed (within ±5 %)"; baselines whose words are the same (the
+    same gains, outcome and seeds) are named together ("over each of remaining-data-aware and
+    channel-gain-aware: …"); "" with none."""
+    from .claim_words import scheduler_words
+
+    mark = "\x00"   # each baseline's words without its name: equal words, one group; its names set in below
+    said: dict[str, list[str]] = {}
+    for s, g in paired.items():
+        (words,), _ = scheduler_words({s: g}, table_i, {s: mark})
+        said.setdefault(words, []).append(SCHEDULER_NAMES.get(s, s))
+    return "; ".join(w.replace(f"over {mark}", f"over each of {and_list(n)}" if len(n) > 1 else f"over {n[0]}")
+                     for w, n in said.items())
 
 
 def table_ii_gain(setting: str, reference: str = "0") -> float | None:
@@ -182,8 +212,7 @@ def forest_rows(profile: str) -> list[ForestRow]:
             continue
         label, sweeps, paper, over = _GAIN_CLAIMS[c.fn.__name__]
         where, ours, extra = _sweep_gain(profile, sweeps, over) if sweeps else _scheduler_gain(profile)
-        rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED),
-                              **({} if sweeps else {"others": extra})))
+        rows.append(ForestRow(c.text, label, c.page, where, ours, paper, verdicts.get(c.text, NOT_TESTED), **extra))
     return rows
 
 
@@ -235,10 +264,17 @@ def gain_words(s: dict) -> str:
 
 def gain_sentence(f: ForestRow, after: str = "") -> str:
     """A row's gain as a closing section says it: "our paired gain over random is +2.4 % (95 % interval
-    −7.9 to +12.7 %); over remaining-data-aware and channel-gain-aware +0.3 % each", or, for a sweep's
-    row, "our paired gain at ω_max = 1.0 rad is …"; ``after`` follows the main gain (the paper's, say)."""
-    where = f.where if f.where.startswith(("over ", "of ")) else f"at {f.where}"
-    return f"our paired gain {where} is {gain_words(f.ours)}{after}" + (f"; {f.others}" if f.others else "")
+    −7.9 to +12.7 %); +0.3 ± 11.5 % over each of remaining-data-aware and channel-gain-aware: undecided,
+    per seed …" (:attr:`ForestRow.others_words`), or, for a sweep's row, its range over every point, then
+    the point set against the paper's number: "our paired gain runs from +37.0 % (ω_max = 0.8 rad) to
+    +170.6 % (ω_max = 1.0 rad), 2 points; at ω_max = 1.0 rad, where it is largest, it is …" (B14-2);
+    ``after`` follows the main gain (the paper's, say)."""
+    if f.spread:
+        main = f"our paired gain runs {f.spread}; at {f.where}, where it is largest, it is"
+    else:
+        main = f"our paired gain {f.where if f.where.startswith(('over ', 'of ')) else f'at {f.where}'} is"
+    others = f.others_words or f.others
+    return f"{main} {gain_words(f.ours)}{after}" + (f"; {others}" if others else "")
 
 
 def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
