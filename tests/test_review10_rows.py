@@ -95,5 +95,6 @@ def test_an_undecided_critic_interval_gives_its_seeds():
                "llm_dt": {"0.8": seeds(0.1200, 0.35834), "1.0": seeds(0.1408, 0.3583)},
                "dt": {"0.8": seeds(0.05, 0.06), "1.0": seeds(0.05, 0.06)}}
     words = claim_words.critic_share_words(methods, "omega_max")
-    assert words.startswith("LLM-CRDT − LLM-DT, paired by seed: undecided at ω_max = 0.8 rad (per seed −4.2 %, −0.0 %: "
-                            "level on every seed (within ±5 %)), within ±5 % at ω_max = 1.0 rad; ")
+    assert words.startswith("LLM-CRDT − LLM-DT at ω_max = 0.8 rad paired −0.003 ± 0.0")   # review 14, B14-4
+    assert "MB/J: undecided, per seed −4.2 %, −0.0 %: level on every seed (within ±5 %); LLM-CRDT − LLM-DT at " \
+           "ω_max = 1.0 rad paired +0.000 ± 0.000 MB/J: within ±5 %, per seed 0.0 %, 0.0 %: level on every seed" in words

@@ -123,7 +123,7 @@ def _backbone(tmp_path, monkeypatch, grid):
 def test_larger_backbones_are_judged_and_reported_at_every_k(tmp_path, monkeypatch):
     grid = [(1, 3, [0.147, 0.188]), (2, 3, [0.233, 0.230]), (1, 5, [0.141, 0.358]), (2, 5, [0.212, 0.334])]
     row = _backbone(tmp_path, monkeypatch, grid)
-    assert "K = 3: 0.167→0.232, 2 layers − 1 layer paired +0.064" in row.ours
+    assert "K = 3: 0.167 ± 0.260 → 0.232 ± 0.019 MB/J, 2 layers − 1 layer paired +0.064" in row.ours   # review 14, B14-5
     assert "(+58.5 %), +0.042 (+22.3 %): above on every seed (2 of 2); K = 5:" in row.ours and "the seeds disagree" in row.ours
     assert row.verdict == INCONCLUSIVE and "per K: K = 3 undecided, K = 5 undecided" in row.note
     assert "held only if the deepest backbone lies above the shallowest at every K" in row.note
@@ -160,8 +160,10 @@ def test_the_over_dt_rows_count_every_point_and_seed_and_say_the_gain_is_the_bac
     crdt[0] = seeds(0.125, 0.1414)                                          # the critic +5.0 % on one seed: undecided
     ours = claim_rows(tmp_path, monkeypatch, {"04_system_settings_n_devices": _sweep(crdt, lldt, dt, sac)})[DEVICES].ours
     # the undecided point gives its seeds by the one per-seed rule (review 10, B10-2)
-    assert "LLM-CRDT − LLM-DT, paired by seed: undecided at N = 10 (per seed +5.0 %, +0.4 %: above on 1 of 2 seeds " \
-           "(one seed level, within ±5 %: +0.4 %)), within ±5 % at N = 20" in ours
+    # each point with its paired interval, outcome and seeds (review 14, B14-4)
+    assert "LLM-CRDT − LLM-DT at N = 10 paired +0.003 ± 0.0" in ours
+    assert "MB/J: undecided, per seed +5.0 %, +0.4 %: above on 1 of 2 seeds (one seed level, within ±5 %: +0.4 %); " \
+           "LLM-CRDT − LLM-DT at N = 20 paired +0.000 ± 0.0" in ours and "at every point (2 of 2)" not in ours
 
 
 # -- item 13: one name for the strongest other method; the LoRA row's system said once ---------------------

@@ -55,8 +55,9 @@ def test_theorem_1_says_how_each_reference_was_flown_and_which_decides(tmp_path,
     page02 = _page02(_collecting({"sac": ([400, 400], [0.3214, 0.3242])})) | {
         "datasets": {"SAC": {"collection mode": "sample"}}}
     ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main, "02_behaviour_policies": page02})[THEOREM1].ours
-    assert "the SAC dataset's own episodes 0.180 ± 0.635 (other episodes, flown with actions sampled from its policy)" in ours
-    assert "steps 400, 400 of 600) 0.323 ± 0.018, flown deterministically (its mean action)" in ours
+    assert "the SAC dataset's own episodes 0.180 ± 0.635 MB/J (other episodes, flown with actions sampled from its " \
+           "policy)" in ours
+    assert "steps 400, 400 of 600) 0.323 ± 0.018 MB/J, flown deterministically (its mean action)" in ours
     assert "(the paper's comparison, which decides the verdict)" in ours and "; it decides as the behaviour policy " \
         "Theorem 1 bounds DT by, on DT's own evaluation episodes and paired by seed" in ours
 
@@ -66,8 +67,9 @@ def test_the_lora_row_gives_the_best_small_rank_against_freezing(tmp_path, monke
     page = {"efficiency": {"0": seeds(0.2756, 0.3128), "4": seeds(0.2505, 0.3004), "full": seeds(0.1157, 0.0393)},
             "budget_check": {"llm_crdt": {"at_plateau": False}}, "profile_sections": SECTIONS}
     ours = claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].ours
-    assert "r = 4, each seed's own gain against r = 0 (freezing): −9.1 %, −4.0 %: below on 1 of 2 seeds (one seed " \
-           "level, within ±5 %: −4.0 %); against full fine-tuning: " in ours
+    assert "r = 4: r = 4 − r = 0 (freezing) paired −0.019 ± 0.0" in ours   # the paired interval first (review 14, B14-6)
+    assert "MB/J: undecided; per seed −0.025 (−9.1 %), −0.012 (−4.0 %): below on 1 of 2 seeds (one seed level, within " \
+           "±5 %: −4.0 %); r = 4 − full fine-tuning paired " in ours
 
 
 # -- B-6: an untrained collector meets the premise on no seed ------------------------------------------------

@@ -21,8 +21,9 @@ def test_the_context_row_reads_each_depth_by_its_outcome_and_its_seeds(tmp_path,
             "profile_sections": {"system": {}, "studies": {"overrides": {"dt.steps": 5}}}}
     ours = claim_rows(tmp_path, monkeypatch, {"08_context_and_backbone": page})[CONTEXT].ours
     assert "mean over depths" not in ours
-    assert ours.startswith("at each depth, the means by K and K = 5 − K = 3: 1 layer: K = 3 0.167 → K = 5 0.250, ")
-    assert "1 layer: K = 3 0.167 → K = 5 0.250, K = 5 − K = 3 paired +0.083 ± 1.1" in ours
+    assert ours.startswith("at each depth, the means by K and K = 5 − K = 3: 1 layer: K = 3 0.167 ± 0.242 → K = 5 "
+                           "0.250 ± 1.382 MB/J, ")   # each mean with its interval (review 14, B14-5)
+    assert "K = 5 0.250 ± 1.382 MB/J, K = 5 − K = 3 paired +0.083 ± 1.1" in ours
     assert ": undecided; per seed −0.007 (−4.7 %), +0.173 (+92.8 %): above on 1 of 2 seeds (one seed level, within " \
            "±5 %: −4.7 %); 2 layers: " in ours
     assert ours.endswith("per seed −0.022 (−9.5 %), +0.107 (+47.2 %): the seeds disagree")

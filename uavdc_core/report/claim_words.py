@@ -15,7 +15,7 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "scheduler_words", "level_seeds_words", "critic_share_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
+           "comparison_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -266,25 +266,23 @@ def level_seeds_words(a: dict, b: dict) -> str:
 
 def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
     """Whose LLM-CRDT's gain over DT is on a sweep page (``methods``): LLM-CRDT − LLM-DT at each point,
-    read as the critic row reads it (paired, against ±5 % of LLM-DT's mean), and LLM-DT against DT
-    seed by seed (:func:`~.rules.pairs_words`); where an interval is undecided, each seed's own gain and
-    their count by the one per-seed rule beside it: "undecided at ω_max = 0.8 rad (per seed −4.2 %, −0.0 %:
-    level on every seed (within ±5 %))"; "" where the page lacks LLM-DT or per-seed values."""
+    its paired interval in MB/J with its outcome against ±5 % of LLM-DT's mean and each seed's own gain by
+    the one per-seed rule, as the dataset-share row reads it (:func:`crdt_words`; review 14, B14-4), and
+    LLM-DT against DT seed by seed (:func:`~.rules.pairs_words`): "LLM-CRDT − LLM-DT at ω_max = 0.8 rad
+    paired −0.003 ± 0.034 MB/J: undecided, per seed −4.2 %, −0.0 %: level on every seed (within ±5 %); …";
+    "" where the page lacks LLM-DT or per-seed values."""
     crdt, lldt, dt = (methods.get(m) or {} for m in ("llm_crdt", "llm_dt", "dt"))
-    outs = {v: paired_outcome(d, lldt[v]["mean"]) for v in sorted(crdt, key=float)
-            if v in lldt and (d := rules.paired_difference(crdt[v], lldt[v])) is not None}
-    if not outs:
+    got = [crdt_words(crdt[v], lldt[v], d, f"LLM-DT at {rules.point_words(sweep, v)}") for v in sorted(crdt, key=float)
+           if v in lldt and (d := rules.paired_difference(crdt[v], lldt[v])) is not None]
+    if not got:
         return ""
+    words = [w for w, _ in got]
+    if all(o == WITHIN for _, o in got):  # every point inside the margin: the gain over DT is not the critic's
+        words.append(f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at "
+                     f"every point ({len(got)} of {len(got)}), so the gain over DT is LLM-DT's (pre-trained weights, "
+                     "frozen and adapted with LoRA), not the critic's")
     backbone = rules.pairs_words(lldt, dt, "LLM-DT", "DT")
-    if all(o == WITHIN for o in outs.values()):
-        return (f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at "
-                f"every point ({len(outs)} of {len(outs)}), so the gain over DT is LLM-DT's (pre-trained weights, "
-                "frozen and adapted with LoRA), not the critic's" + (f"; {backbone}" if backbone else ""))
-    # an undecided interval says nothing of the seeds: each seed's own gain beside it (review 10, B10-2)
-    seeds = {v: f" (per seed {', '.join(map(rules.signed, rules.own_gains(crdt[v], lldt[v])))}: {sides})" for v, o in outs.items()
-             if o == 0 and (sides := rules.sides_words(crdt[v], lldt[v]))}
-    return ("LLM-CRDT − LLM-DT, paired by seed: " + ", ".join(f"{WORD[o]} at {rules.point_words(sweep, v)}{seeds.get(v, '')}"
-                                                             for v, o in outs.items()) + (f"; {backbone}" if backbone else ""))
+    return "; ".join(words + ([backbone] if backbone else []))
 
 
 def collector_words(collecting: dict | None) -> str:
@@ -337,30 +335,40 @@ def dataset_equal(dt: dict, data: dict, paired: dict | None) -> tuple[str, str]:
 
 
 def small_rank_words(e: dict[str, dict], top: str) -> str:
-    """The best small rank ``top`` against r = 0 (freezing) and against full fine-tuning, seed by seed by
-    the one per-seed rule (:func:`~.rules.sides_words`), both halves of the claim's first comparison
-    (review 8, B-5): "the best small rank, r = 4, each seed's own gain against r = 0 (freezing): −9.1 %,
-    −4.0 %: below on 1 of 2 seeds (one seed level, within ±5 %: −4.0 %); against full fine-tuning: …";
-    "" without per-seed values."""
-    bits = [f"against {name}: {', '.join(map(rules.signed, own))}: {sides}"
-            for ref, name in (("0", "r = 0 (freezing)"), ("full", "full fine-tuning"))
-            if ref in e and (own := rules.own_gains(e[top], e[ref])) and (sides := rules.sides_words(e[top], e[ref]))]
-    return f"the best small rank, r = {top}, each seed's own gain " + "; ".join(bits) if bits else ""
+    """The best small rank ``top`` against r = 0 (freezing) and against full fine-tuning, both halves of the
+    claim's first comparison (review 8, B-5), each as the verdict reads it: the paired difference in MB/J
+    with its outcome word, then each seed's difference and own gain by the one per-seed rule
+    (:func:`comparison_words`; review 14, B14-6): "the best small rank, r = 4: r = 4 − r = 0 (freezing)
+    paired −0.019 ± 0.081 MB/J: undecided; per seed −0.019 (−9.1 %), −0.008 (−4.0 %): below on 1 of 2 seeds
+    (…); r = 4 − full fine-tuning paired …"; "" without per-seed values."""
+    bits = [comparison_words(e[top], e[ref], f"r = {top} − {name}") for ref, name in
+            (("0", "r = 0 (freezing)"), ("full", "full fine-tuning"))
+            if ref in e and rules.paired_difference(e[top], e[ref]) is not None]
+    return f"the best small rank, r = {top}: " + "; ".join(bits) if bits else ""
 
 
 ORDER_CLAIM = "LLM-CRDT outperforms LLM-DT and DT at every dataset share"
 """Paper line 559 (Fig. 6 (c)): "LLM-CRDT consistently outperforms both LLM-DT and DT across all settings"."""
 
 
-def _order_words(a: dict, b: dict, d: dict | None, who: str) -> tuple[str, int]:
-    """LLM-CRDT (``a``) against ``who`` (``b``) at one share: the paired difference ``d`` read against
-    ``b``'s mean as the claims page reads one (else the two summaries), with each seed's own gain
-    counted by the one per-seed rule; (the words, the outcome)."""
+def crdt_words(a: dict, b: dict, d: dict | None, who: str) -> tuple[str, int]:
+    """LLM-CRDT (``a``) against ``who`` (``b``), the clause of the dataset-share row and of every row that
+    gives LLM-CRDT − LLM-DT (review 14, B14-4): the paired difference ``d`` in MB/J read against ``b``'s
+    mean as the claims page reads one (else the two summaries), with each seed's own gain counted by the
+    one per-seed rule: ("LLM-CRDT − LLM-DT paired +0.000 ± 0.001 MB/J: within ±5 %, per seed +0.1 %, −0.0 %:
+    level on every seed (within ±5 %)", the outcome)."""
     o = paired_outcome(d, b["mean"]) if d else rules.outcome(a, b)
     own, sides = rules.own_gains(a, b), rules.sides_words(a, b)
-    head = f"paired {fmt_ci(d, sign=True)} MB/J" if d else f"{a['mean']:.3f} against {b['mean']:.3f}"
+    head = f"paired {fmt_ci(d, sign=True)} MB/J" if d else f"{a['mean']:.3f} against {b['mean']:.3f} MB/J"
     per = f", per seed {', '.join(map(rules.signed, own))}: {sides}" if sides else ""
     return f"LLM-CRDT − {who} {head}: {WORD[o]}{per}", o
+
+
+def critic_words(crdt: dict, lldt: dict, d: dict) -> str:
+    """The main comparison's LLM-CRDT − LLM-DT (``d``: page 03's paired difference), for the two rows that
+    read it: :func:`crdt_words`, as the dataset-share row gives the same difference, then what the
+    interval says of the critic (:func:`~.rules.effect_words`, with the margin in MB/J)."""
+    return f"{crdt_words(crdt, lldt, d, 'LLM-DT')[0]}; {rules.effect_words(d, lldt['mean'], 'LLM-DT', 'the critic')}"
 
 
 def quantity_order(r05):
@@ -377,7 +385,7 @@ def quantity_order(r05):
     for f in sorted(qn, key=float):
         if "llm_crdt" not in qn[f]:
             continue
-        got = [_order_words(qn[f]["llm_crdt"], qn[f][m], paired.get(f, {}).get(f"llm_crdt-{m}")
+        got = [crdt_words(qn[f]["llm_crdt"], qn[f][m], paired.get(f, {}).get(f"llm_crdt-{m}")
                             or rules.paired_difference(qn[f]["llm_crdt"], qn[f][m]), label(m))
                for m in ("llm_dt", "dt") if m in qn[f]]
         parts.append(f"{share_words(float(f))}: " + "; ".join(w for w, _ in got))

@@ -26,7 +26,7 @@ from . import grids, rules
 from .audit import ceiling_rows, context_rows
 from .backbone_pages import layer_words
 from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels,
-                          collector_words, comparison_words, dataset_equal, premise_failures, level_seeds_words,
+                          collector_words, comparison_words, critic_words, dataset_equal, premise_failures, level_seeds_words,
                           shortfall_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
                           table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
                           small_rank_words, scheduler_words, theorem1_words)
@@ -95,7 +95,7 @@ def beats_all(r: Results) -> Judgement:
         outcomes["llm_dt"] = paired_outcome(critic_effect, m["llm_dt"]["mean"])
     best = max(others, key=lambda k: others[k]["mean"])
     g = rules.seed_gain(m["llm_crdt"], others[best])  # what decides: the per-seed gain
-    ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the strongest other method ({_label(best)}) {_fmt(others[best])}"
+    ours = (f"LLM-CRDT {_fmt(m['llm_crdt'])} vs the strongest other method ({_label(best)}) {_fmt(others[best])} MB/J"
             + (f", the paired gain {_fmt_pct(g)}" + rules.seeds_words(g, m["llm_crdt"], others[best]) if g else "")
             + " (at the main comparison's point, paper Fig. 4's setting; across the system the sweeps' rows judge it, "
               "the data-amount and azimuth rows against the strongest other method, the others against DT, as the paper "
@@ -104,8 +104,7 @@ def beats_all(r: Results) -> Judgement:
     if short:  # the points where every seed goes against the claim, which a verdict at one point leaves unsaid
         ours += f"; across the sweeps, {short}"
     if critic_effect is not None:
-        ours += (f"; LLM-CRDT − LLM-DT paired by seed {_fmt(critic_effect)} MB/J: "   # read as critic_helps reads it
-                 + rules.effect_words(critic_effect, m["llm_dt"]["mean"], "LLM-DT", "the critic"))
+        ours += "; " + critic_words(m["llm_crdt"], m["llm_dt"], critic_effect)   # as critic_helps reads it
     budget = r03.budget_check
     gap, gaps = budget_gap(r03, m, "the main comparison", study=None)
     if gap:
@@ -131,8 +130,7 @@ def critic_helps(r: Results) -> Judgement:
     d = (r03.paired or {}).get("llm_crdt-llm_dt")
     if d is None:
         return Judgement.untested("–", "page 03 measured no paired difference", NO_GAPS)
-    ours = (f"LLM-CRDT − LLM-DT paired by seed {_fmt(d)} MB/J, "
-            + rules.effect_words(d, r03.methods["llm_dt"]["mean"], "LLM-DT", "the critic"))
+    ours = critic_words(r03.methods["llm_crdt"], r03.methods["llm_dt"], d)  # with its seeds (review 14, B14-4)
     critic = (r03.budget_check or {}).get("llm_crdt", {}).get("critic")
     if critic is not None:
         ours += f"; critics {critic['status']}"
@@ -194,13 +192,13 @@ def theorem1(r: Results) -> Judgement:
     r03, r02 = r[OfflineComparisonResults], r.get(BehaviourPoliciesResults)
     m, b = r03.methods, r03.behaviour_dataset
     flown, why = theorem1_words(r02)   # the dataset's own episodes: their collection seeds and mode
-    ours = (f"DT {_fmt(m['dt'])} on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} ({flown}); "
-            f"the SAC agent's last checkpoint on the evaluation episodes, deterministic: {_fmt(m['sac'])}")
+    ours = (f"DT {_fmt(m['dt'])} MB/J on the evaluation episodes vs the SAC dataset's own episodes {_fmt(b)} MB/J "
+            f"({flown}); the SAC agent's last checkpoint on the evaluation episodes, deterministic: {_fmt(m['sac'])} MB/J")
     collecting = (r02.collecting or {}) if r02 is not None else {}
     sac = collecting.get("sac")
     if sac:  # the policy that collected the data is another checkpoint (review 6, item 1)
         from .behaviour_page import collecting_clause, collector_gains
-        ours += f"; {collecting_clause(collecting, 'sac')}, flown deterministically (its mean action)"
+        ours += f"; {collecting_clause(collecting, 'sac')} MB/J, flown deterministically (its mean action)"
         # a collector no update lifted beyond ±5 % of step 0 is no trained behaviour policy (review 10, B10-1)
         weak = [(s, g, side) for s, st, g, side in collector_gains(sac, (r02.curves or {}).get("sac")) if st > 0 and side <= 0]
         if weak:
@@ -274,7 +272,7 @@ def low_data(r: Results) -> Judgement:
     r05 = r[DatasetQualityResults]
     qn = r05.quantity
     ours = "; ".join(f"{100 * float(f):.0f} %: DT {_fmt(qn[f]['dt'])}, LLM-DT {_fmt(qn[f]['llm_dt'])}, "
-                     f"LLM-CRDT {_fmt(qn[f]['llm_crdt'])}" for f in qn)
+                     f"LLM-CRDT {_fmt(qn[f]['llm_crdt'])} MB/J" for f in qn)
     no_grid = grids.low_data({"fractions": list(qn)})
     low = sorted((f for f in qn if float(f) < 0.4), key=float)
     paired = (r05.paired or {}).get("quantity") or {}
@@ -371,7 +369,7 @@ def lora(r: Results) -> Judgement:
     below = rules.below_on_every_seed(e, [k for k in e if k != "0"], "0") if "0" in e else ""  # full fine-tuning too
     top = small_rank_words(e, max(small, key=lambda k: e[k]["mean"])) if small else ""
     ours = ", ".join(f"r = {k}: {_fmt(e[k])}" if k != "full" else f"full fine-tuning: {_fmt(e[k])}" for k in e) \
-        + "".join(f"; {w}" for w in (below, top) if w) \
+        + " MB/J" + "".join(f"; {w}" for w in (below, top) if w) \
         + _table_ii_words(e, other_system=system is not None and not pages.is_table_i(system))
     no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
@@ -402,10 +400,11 @@ def context_length(r: Results) -> Judgement:
     no_grid = grids.context({"context_lens": ks})
     if len(ks) < 2:
         return Judgement.untested("–", no_grid, frozenset({Gap.GRID}))
-    # each depth's means along K, then its paired comparison with its outcome and per-seed reading, as the
-    # backbone row gives its own: a mean over depths leaves the seeds' disagreement to the reader (review 9, B9-6)
+    # each depth's means along K (each with its interval, in MB/J: review 14, B14-5), then its paired comparison with
+    # its outcome and per-seed reading, as the backbone row gives its own: a mean over depths leaves the seeds'
+    # disagreement to the reader (review 9, B9-6)
     ours = "at each depth, the means by K" + (f" and K = {k_ref} − K = {ks[0]}" if k_ref != ks[0] else "") + ": " + "; ".join(
-        f"{layer_words(n)}: " + " → ".join(f"K = {k} {eff[(n, k)]['mean']:.3f}" for k in ks) + (
+        f"{layer_words(n)}: " + " → ".join(f"K = {k} {_fmt(eff[(n, k)])}" for k in ks) + " MB/J" + (
             ", " + comparison_words(eff[(n, k_ref)], eff[(n, ks[0])], f"K = {k_ref} − K = {ks[0]}") if k_ref != ks[0]
             else "") for n in layers)
     gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
@@ -434,7 +433,7 @@ def backbone_depth(r: Results) -> Judgement:
     deep, shallow = layers[-1], layers[0]
     at = [k for k in ks if (deep, k) in eff and (shallow, k) in eff]
     ours = f"{layer_words(shallow)} → {layer_words(deep)}, at each K: " + "; ".join(
-        f"K = {k}: {eff[(shallow, k)]['mean']:.3f}→{eff[(deep, k)]['mean']:.3f}, " + comparison_words(
+        f"K = {k}: {_fmt(eff[(shallow, k)])} → {_fmt(eff[(deep, k)])} MB/J, " + comparison_words(
             eff[(deep, k)], eff[(shallow, k)], f"{layer_words(deep)} − {layer_words(shallow)}") for k in at)
     rule = ("across the Ks: held only if the deepest backbone lies above the shallowest at every K, did not hold if below at any K, "
             f"no effect if within ±{_MARGIN_PCT:g} % at some K and below at none, else inconclusive")
@@ -457,7 +456,7 @@ def height(r: Results) -> Judgement:
     res = r[SystemSettingsResults, "04_system_settings_height"]
     h = res.methods["llm_crdt"]
     vals = sorted(h, key=float)  # a curve's shape reads its points in order of height
-    ours = (", ".join(f"{rules.point_words('height', v)}: {_fmt(h[v])}" for v in vals) + "; judged on LLM-CRDT's "
+    ours = (", ".join(f"{rules.point_words('height', v)}: {_fmt(h[v])}" for v in vals) + " MB/J; judged on LLM-CRDT's "
             f"curve alone, where the paper says all methods; every method's, each step read by the ±5 % margin by "
             f"the means and seed by seed: {rules.shapes_words(res.methods, _label)}")
     no_grid = grids.height({"height": vals})
