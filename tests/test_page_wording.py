@@ -268,23 +268,29 @@ def test_an_undetermined_budget_check_says_why_seeds_or_budget_would_decide_it()
     """Review 4, item 28: "lies close to the margin ... so no interval fits between them: a larger
     budget" left the reader to guess; the words say where the mean change lies against the margin,
     how narrow an interval a plateau needs, and so why a larger budget (or more seeds) decides it."""
-    from uavdc_core.report.pages import decide_words
+    from uavdc_core.report.pages import decide_note, decide_words
 
-    near = decide_words(_plateau(0.00922, 0.202, 0.0113, [0.025, -0.0066]))
-    assert "lies inside the margin (±0.0113) but only 0.0021 from its edge" in near
-    assert "a plateau needs an interval narrower than ±0.0021 (now ±0.202)" in near
-    assert "A larger budget is the cheaper test" in near and "between them" not in near
-    rise = decide_words(_plateau(0.075, 0.100, 0.013, [0.07, 0.08]))
-    assert rise.startswith("the mean change (+0.075) is a rise beyond the margin (±0.013)") and "; a larger budget" in rise
-    fall = decide_words(_plateau(-0.127, 0.564, 0.004, [-0.1, -0.15]))
-    assert "is a fall beyond the margin (±0.004)" in fall and "; a smaller or a larger budget" in fall   # review 6
+    # review 14, B14-11: a row gives its kind and numbers, the remedy is said once under the table (decide_note)
+    near_check = _plateau(0.00922, 0.202, 0.0113, [0.025, -0.0066])
+    near = decide_words(near_check)
+    assert "near the margin's edge (+0.00922 inside ±0.0113, 0.0021 from its edge; interval ±0.202" in near
+    assert "a plateau needs an interval narrower than that distance" in decide_note([near_check])
+    assert "a larger budget, the cheaper test" in decide_note([near_check]) and "between them" not in near
+    rise_check = _plateau(0.075, 0.100, 0.013, [0.07, 0.08])
+    rise = decide_words(rise_check)
+    assert rise == "rise beyond the margin (+0.075 against ±0.013; interval ±0.1)"
+    assert "a larger budget would show where the score levels off" in decide_note([rise_check])
+    fall_check = _plateau(-0.127, 0.564, 0.004, [-0.1, -0.15])
+    fall = decide_words(fall_check)
+    assert fall == "fall beyond the margin (−0.127 against ±0.004; interval ±0.564)"   # review 6
+    assert "a smaller or a larger budget" in decide_note([fall_check])
     spread = decide_words(_plateau(0.0013, 0.124, 0.0031, [0.0111, -0.0085]))
-    assert spread.startswith("the seeds' changes (+0.0111, −0.0085) disagree so much") and "seeds" in spread
+    assert spread.startswith("the seeds disagree (changes +0.0111, −0.0085; interval ±0.124, margin ±0.0031: about ")
     few = decide_words(_plateau(0.0, 0.02, 0.01, [0.004, -0.004]))
     assert few.startswith("about ") and "training seeds would narrow the interval (now ±0.02)" in few
     crdt = {**_plateau(0.0, 0.0, 0.01, [0.0, 0.0], "critic undetermined"), "efficiency_status": "at plateau",
             "critic": _plateau(0.0013, 0.124, 0.0031, [0.0111, -0.0085])}
-    assert decide_words(crdt).startswith("critics (their mean Q): the seeds' changes")
+    assert decide_words(crdt).startswith("critics (their mean Q): the seeds disagree")
     assert decide_words(_plateau(0.0, 0.001, 0.01, [0.0, 0.0], "at plateau")) == "–"
 
 

@@ -156,7 +156,7 @@ def budget_table(c: MainComparison) -> Table:
                          f"{pages.check_episode_words(prof)}; the change is the mean over "
                          f"{len(prof.evaluation.train_seeds)} training seeds of each seed's change, with its 95 % "
                          "interval, against a margin of 5 % of the full budget's mean. LLM-CRDT's verdict includes its "
-                         "critics' check.", name="p03-budget")
+                         "critics' check." + pages.decide_note(c.plateau.values()), name="p03-budget")
 
 
 def averaging_table(c: MainComparison) -> Table | Printed:

@@ -1,9 +1,8 @@
 """What each page of the book says about itself: which figure or table of the paper it reproduces,
 and the banner that opens it (the profile, the seeds and episodes behind every interval).
 
-The banner is generated from the profile the page ran with, never typed, so a smoke build says
-it is a smoke build and a page run with overrides says so.
-"""
+The banner is generated from the profile the page ran with, never typed: a smoke build says so, as does a page
+run with overrides."""
 from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
@@ -15,7 +14,7 @@ import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "quiet_progress_bars", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
            "fmt_ci", "first_layers_words", "minus", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
-           "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
+           "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "decide_note", "DECIDE_KINDS", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
 REPRODUCES: dict[str, tuple[str, str]] = {
@@ -77,10 +76,8 @@ def setup() -> None:
 
     set_matplotlib_formats("svg")
     if os.environ.get("TQDM_DISABLE"):
-        # The book's build asks its kernels for no progress bars (scripts/build_book.py). A kernel that
-        # trains (a build with one worker) would still print the step-time line and the bars that code
-        # enables explicitly into the page: both are for a terminal. A reader running the notebook
-        # keeps them.
+        # The book's build asks for no progress bars (scripts/build_book.py); a kernel that trains would still print
+        # the step-time line and the bars code enables into the page, both for a terminal (a notebook reader keeps them).
         from ..learn.crdt.training import StepTimeReport
         StepTimeReport.reported = True
         quiet_progress_bars()
@@ -90,9 +87,8 @@ def setup() -> None:
 
 
 def quiet_progress_bars() -> None:
-    """No progress bar in a page (a collection's or a training's, in a kernel that trains): a bar is
-    for a terminal, and captured in a page it freezes at whatever share it had drawn ("0/5"), which
-    reads as a collection that failed. Every tqdm bar of the kernel is disabled from here on."""
+    """No progress bar in a page (a collection's or a training's): captured in a page, a terminal's bar freezes at
+    the share it had drawn ("0/5"), which reads as a failure. Every tqdm bar of the kernel is disabled from here on."""
     import tqdm.std
 
     if getattr(tqdm.std.tqdm, "quiet_in_pages", False):
@@ -107,8 +103,8 @@ def quiet_progress_bars() -> None:
 
 
 def figure(fig, name: str, caption: str):
-    """Glue ``fig`` under ``name`` and return the numbered, captioned figure that shows it (label
-    ``fig-<name>``, for ``{numref}`` references). The figure is closed, so it is not drawn twice."""
+    """Glue ``fig`` under ``name``; the numbered, captioned figure that shows it (label ``fig-<name>``, for
+    ``{numref}``). The figure is closed, so it is not drawn twice."""
     import matplotlib.pyplot as plt
     from IPython.display import Markdown
     from myst_nb import glue
@@ -123,14 +119,9 @@ def figure(fig, name: str, caption: str):
 
 
 def intervals(prof: Any, study: str | None = None, what: str = "bars", kind: str = "ci", mark: str = "point") -> str:
-    """The sentence a caption needs: how many seeds, how many episodes, what the interval is.
-
-    :param study: the study whose seeds the figure shows (None: the main comparison's).
-    :param what: what draws the interval ("error bars", "band").
-    :param kind: ``"ci"`` (95 % confidence interval over training seeds, clipped at zero) or
-        ``"range"`` (smallest to largest training seed).
-    :param mark: what shows a mean: "point" (a line's marker) or "bar".
-    """
+    """The sentence a caption needs: how many seeds, how many episodes, what the interval is. ``study``: whose seeds
+    (None: the main comparison's); ``what`` draws the interval ("error bars", "band"); ``kind``: "ci" (95 % interval
+    over training seeds, clipped at zero) or "range" (lowest to highest seed); ``mark`` shows a mean ("point", "bar")."""
     from ..pipeline.studies import study_seeds
 
     ev = prof.evaluation
@@ -179,11 +170,10 @@ def fmt_ci(s: dict | None, digits: int = 3, sign: bool = False, unknown: str = "
 
 
 def same_means(summary: dict[str, dict], digits: int = 3) -> list[tuple[str, str, int]]:
-    """The pairs of methods whose means print alike at ``digits`` decimals although their seeds'
-    models score apart at that precision: two models that agree only on average, by chance, which a
-    reader would take for one number copied. Each pair with the decimals at which its means part
-    (up to 9). A pair whose seeds agree too (LLM-CRDT and LLM-DT under a weak pull) is one model
-    nearly twice, not a coincidence, and its page says why."""
+    """The pairs of methods whose means print alike at ``digits`` decimals although their seeds' models score apart
+    there: models alike only on average, by chance, which a reader takes for one number copied. Each pair with the
+    decimals at which its means part (up to 9). A pair whose seeds agree too (LLM-CRDT and LLM-DT under a weak pull)
+    is one model nearly twice, not a coincidence, and its page says why."""
     out, names = [], list(summary)
     for i, a in enumerate(names):
         for b in names[i + 1:]:
@@ -245,49 +235,66 @@ def budget_row(b: dict) -> dict:
 
 
 def decide_words(b: dict) -> str:
-    """What would settle an undetermined budget check (:func:`budget_row`'s last column), written
-    from its numbers; LLM-CRDT's adds its critics' (:func:`uavdc_core.pipeline.critic.with_critic_check`).
-    "–" where the check is decided, at plateau or not."""
+    """What would settle an undetermined budget check (:func:`budget_row`'s last column): its kind and numbers (the
+    remedy is said once under the table, :func:`decide_note`), LLM-CRDT's with its critics'; "–" where decided."""
+    return "; ".join(words for _, words in _decide_parts(b)) or "–"
+
+
+def _decide_parts(b: dict) -> list[tuple[str | None, str]]:
+    """(kind of :data:`DECIDE_KINDS` or None, words) of the efficiency's and the critics' undetermined checks."""
     parts = [_settle(b)] if b.get("efficiency_status", b["status"]) == "undetermined" else []
-    crit = b.get("critic") or {}
+    crit = b.get("critic") or {}   # uavdc_core.pipeline.critic.with_critic_check
     if crit.get("status") == "undetermined":
-        parts.append("critics (their mean Q): " + _settle(crit))
-    return "; ".join(parts) or "–"
+        parts.append((_settle(crit)[0], "critics (their mean Q): " + _settle(crit)[1]))
+    return parts
+
+
+DECIDE_KINDS = {   # each kind of undetermined budget check (_settle) and what would decide it
+    "rise": "A “rise beyond the margin” (the mean change beyond it, its interval reaching back inside it): more seeds "
+            "could confirm the rise, not show a plateau; a larger budget would show where the score levels off.",
+    "fall": "A “fall beyond the margin” (the same, falling): more seeds could confirm the fall, not show a plateau; a "
+            "smaller or a larger budget (a fall may follow a peak) would show where the score levels off.",
+    "edge": "“Near the margin's edge” (the mean change inside the margin, nearer its edge than zero): a plateau needs an "
+            "interval narrower than that distance (the seeds given); a larger budget, the cheaper test, shows whether the "
+            "score keeps moving by about this much.",
+    "spread": "“The seeds disagree” (the mean change near zero, the seeds' changes far apart): narrowing the interval "
+              "inside the margin takes the seeds given; a budget or setting that makes the seeds agree is the practical way."}
+
+
+def decide_note(checks) -> str:
+    """Said once under a budget table, not in each row (review 14, B14-11): each kind of :data:`DECIDE_KINDS` it holds."""
+    held = {kind for b in checks for kind, _ in _decide_parts(b)}
+    said = [words for kind, words in DECIDE_KINDS.items() if kind in held]
+    return (" What would decide it, by kind (each row gives its numbers: the mean change, the margin, the interval's "
+            "half-width): " + " ".join(said)) if said else ""
 
 
 def minus(text: str) -> str:
-    """``text`` (a formatted number) with the true minus sign (U+2212) every page prints, not the
-    hyphen Python's formats write."""
+    """``text`` (a formatted number) with the true minus sign (U+2212) every page prints, not Python's hyphen."""
     return text.replace("-", "−")
 
 
-def _settle(t: dict) -> str:
-    """One undetermined plateau test: where its mean change lies against the margin, and so whether
-    more seeds (a narrower interval) or a larger budget (a smaller change) would decide it."""
+def _settle(t: dict) -> tuple[str | None, str]:
+    """One undetermined plateau test: its kind (:data:`DECIDE_KINDS`, None where its words say it all) and its
+    numbers, where its mean change lies against the margin, which say whether more seeds or a budget decide it."""
     from ..pipeline.experiments import seeds_to_settle
 
     mean, ci, m, per = t["change"], t["change_ci95"], t["margin"], t.get("per_seed_change") or []
     if ci is None or not np.isfinite(ci):
-        return "at least two training seeds: one seed gives no interval"
-    where = f"the mean change ({minus(f'{mean:+.3g}')}) "
+        return None, "at least two training seeds: one seed gives no interval"
     if abs(mean) >= m:   # the change itself counts, a rise or a fall alike: more seeds can confirm it, not make it a plateau
         move = "rise" if mean > 0 else "fall"
-        budget = "a larger budget" if mean > 0 else "a smaller or a larger budget"   # a fall may follow a peak before it
-        return where + (f"is a {move} beyond the margin (±{m:.3g}), and its interval (±{ci:.3g}) reaches back inside "
-                        f"it: more seeds could confirm the {move}, not show a plateau; {budget}, to see where the "
-                        "score levels off")
+        return move, f"{move} beyond the margin ({minus(f'{mean:+.3g}')} against ±{m:.3g}; interval ±{ci:.3g})"
     room = m - abs(mean)   # a plateau needs the interval's half-width below the mean's distance to the margin's edge
     need = seeds_to_settle(float(np.std(per, ddof=1)), room, len(per) + 1) if len(per) > 1 else None
     if need is not None and need <= 30:
-        return f"about {need} training seeds would narrow the interval (now ±{ci:.3g}) inside the margin (±{m:.3g})"
+        return None, f"about {need} training seeds would narrow the interval (now ±{ci:.3g}) inside the margin (±{m:.3g})"
     seeds = f"about {need} seeds" if need else "more seeds than any study can train"
     if abs(mean) > m / 2:
-        return (where + f"lies inside the margin (±{m:.3g}) but only {room:.2g} from its edge, so a plateau needs an "
-                f"interval narrower than ±{room:.2g} (now ±{ci:.3g}): {seeds}. A larger budget is the cheaper test: "
-                "it shows whether the score keeps moving by about this much")
-    return (f"the seeds' changes ({', '.join(minus(f'{v:+.3g}') for v in per)}) disagree so much that narrowing the interval "
-            f"(now ±{ci:.3g}) inside the margin (±{m:.3g}) takes {seeds}: a budget or setting that makes the seeds "
-            "agree is the practical way")
+        return "edge", (f"near the margin's edge ({minus(f'{mean:+.3g}')} inside ±{m:.3g}, {room:.2g} from its edge; "
+                        f"interval ±{ci:.3g}: {seeds})")
+    return "spread", (f"the seeds disagree (changes {', '.join(minus(f'{v:+.3g}') for v in per)}; interval ±{ci:.3g}, "
+                      f"margin ±{m:.3g}: {seeds})")
 
 
 def budget_table(check: dict | None, overrides: dict, name: str, point: str = "", episodes: str = "the same episodes"):
@@ -307,6 +314,7 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
     from ..pipeline.experiments import LABELS
     named = point if callable(point) else lambda k: f"{point}{k}"
     rows = {f"{named(k)} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
+    note = decide_note(b for per in check["points"].values() for b in per.values())
     bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
     verdict = ("every model of this page is at its plateau" if not bad else "not shown at their plateau: " + "; ".join(
         f"{LABELS.get(m, m)} at {', '.join(map(named, c['not_at_plateau']))}" for m, c in bad.items()))
@@ -314,14 +322,13 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
                  caption=f"This page's budget check (the offline comparison's test, point by point): each method's score at half and "
                          f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "
                          f"margin of 5 % of the full budget's mean; LLM-CRDT's verdict includes its critics'. {verdict}; a "
-                         "claim is judged only on models at their plateau.")
+                         f"claim is judged only on models at their plateau.{note}")
 
 
 def check_episode_words(prof: Any) -> str:
     """Which episodes the budget check plays at ``prof``."""
     ev = prof.evaluation
-    return (f"{ev.check_episodes} validation episodes of each training seed" if ev.check_episodes
-            else f"the same {ev.episodes} evaluation episodes")
+    return f"{ev.check_episodes} validation episodes of each training seed" if ev.check_episodes else f"the same {ev.episodes} evaluation episodes"
 
 
 # Table I of the paper (System Parameters): field of SystemConfig -> (symbol, unit). Its values are
@@ -503,9 +510,8 @@ def data_unit_reading(system: Any, page: str = "") -> str:
 
 
 def banner(page: str, prof: Any):
-    """The page's opening admonition (rendered by the book as a MyST note): the paper's figure or
-    table, the profile, the seeds and episodes, the system, the backbone and the studies' budgets,
-    each computed from the profile."""
+    """The page's opening admonition (a MyST note): the paper's figure or table, the profile, the seeds and
+    episodes, the system, the backbone and the studies' budgets, each computed from the profile."""
     from IPython.display import Markdown
 
     from ..pipeline.studies import study_config, study_profile, study_seeds

@@ -22,7 +22,7 @@ from ..pipeline import experiments as ex
 from ..pipeline import studies
 
 __all__ = ["SYMBOL", "checked_values", "mean_side", "mean_words", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
-           "benchmark_gains", "GAIN_COLUMNS", "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "quality_figure",
+           "benchmark_gains", "GAIN_COLUMNS", "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "full_share_words", "quality_figure",
            "quality_table", "over_dt_words", "critic_seed_words", "rise_words", "RISE_CLAIM", "premise_words", "untrained_flew_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
 
@@ -213,11 +213,12 @@ def over_dt_words(res: dict) -> str:
              f"{llm} (the paper: “LLM-DT achieves noticeable improvements over DT”).")
     diffs = {v: paired_difference(m["llm_crdt"][v], m["llm_dt"][v]) for v in points}
     within = [v for v, d in diffs.items() if d and paired_outcome(d, m["llm_dt"][v]["mean"]) == WITHIN]
-    if len(within) == len(points):
-        lo, hi = min(d["mean"] for d in diffs.values()), max(d["mean"] for d in diffs.values())
-        return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at every point (its mean "
-                        f"from {pages.minus(f'{lo:+.4f}')} to {pages.minus(f'{hi:+.4f}')} MB/J), so the gain over DT is "
-                        "LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's.")
+    if len(within) == len(points):   # each point's paired mean with the interval that decides it (review 14, B14-4)
+        name = (lambda v: point_words(sweep, v)) if sweep in POINT_UNITS else (lambda v: f"{float(v):g}")
+        each = ", ".join(f"at {name(v)} {pages.fmt_ci(d, digits=4, sign=True)}" for v, d in diffs.items())
+        return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at every point ({each} "
+                        "MB/J), so the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not "
+                        "the critic's.")
     at = and_list([point_words(sweep, v) for v in within]) if sweep in POINT_UNITS else f"{len(within)} points"
     return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at "
                     + (f"{at} only" if within else "no point")
@@ -389,6 +390,20 @@ class DatasetStudy:
                                 .returns.mean()) for s in seeds} for algo in ("sac", "td3")}
 
     @cached_property
+    def full_share(self) -> str:
+        """Whether the 100 % share trains the SAC-data models (the same job keys, method by method and seed by seed):
+        "main" where they are the main comparison's too, "sac" where only the SAC data row's, "" otherwise."""
+        if 1.0 not in self.fractions:
+            return ""
+        prof, seeds = self.profile, studies.study_seeds(self.profile, "dataset")
+
+        def keys(p, sd, **fields):
+            return [ex.job_key(pp, j) for pp, j in ex.tasks(p, ex.DT_FAMILY, sd, **fields)]
+        (pq, fq), (pn, fn) = studies.quality_points(prof)["sac"], studies.quantity_points(prof, [1.0])[1.0]
+        sac = keys(pq, seeds, **fq)
+        return "" if keys(pn, seeds, **fn) != sac else "main" if keys(prof, None) == sac else "sac"
+
+    @cached_property
     def check(self) -> dict | None:
         prof = self.profile
         if not studies.checked(prof, "dataset"):
@@ -403,6 +418,16 @@ def dataset_study(prof, fractions: list[float] | None = None) -> DatasetStudy:
     from ..checks import check_fraction_list
     sc = studies.study_config(prof)
     return DatasetStudy(prof, check_fraction_list("fractions", list(sc.fractions) if fractions is None else fractions))
+
+
+def full_share_words(d: DatasetStudy, repeats: str) -> str:
+    """The caption's sentence where the 100 % share's rows repeat ``repeats`` (:attr:`DatasetStudy.full_share`):
+    the same models under two labels (review 14, B14-9); "" where they are not."""
+    if not d.full_share:
+        return ""
+    main = ", the main comparison's ({numref}`tbl-p03-methods`)" if d.full_share == "main" else ""
+    return (f" The {share_words(1.0)} share's models are the {quality_words('sac')} models{main}: the same models under "
+            f"two labels, so its {'rows repeat' if 'rows' in repeats else 'row repeats'} {repeats}.")
 
 
 def quality_figure(d: DatasetStudy) -> Figure:
@@ -468,7 +493,8 @@ def quantity_figure(d: DatasetStudy) -> Figure:
 
 def quantity_table(d: DatasetStudy) -> Table:
     return Table({f"{100 * f:.0f} %": {ex.LABELS[m]: d.n[f][m]["mean"] for m in ex.DT_FAMILY} for f in d.fractions},
-                 index="share", caption="The means of {numref}`fig-p05-quantity` (MB/J).", name="p05-quantity")
+                 index="share", caption="The means of {numref}`fig-p05-quantity` (MB/J)." + full_share_words(
+                     d, f"the {quality_words('sac')} column of {{numref}}`tbl-p05-quality`"), name="p05-quantity")
 
 
 PAPER_FRACTIONS = (0.1, 0.2, 0.4, 0.8, 1.0)
@@ -492,12 +518,16 @@ def paired_table(d: DatasetStudy) -> Table:
                          "share that seed's dataset (or share of it), so a difference per seed takes the seed-to-seed "
                          "variance they share out; mean and 95 % interval over the seeds. The last row pairs each "
                          "seed's LLM-CRDT on its TD3 dataset with the same seed's other model on its SAC dataset "
-                         "(its difference from LLM-CRDT on SAC data is in {numref}`tbl-p05-quality`).", name="p05-paired")
+                         "(its difference from LLM-CRDT on SAC data is in {numref}`tbl-p05-quality`)."
+                         + full_share_words(d, f"the {quality_words('sac')} row"), name="p05-paired")
 
 
 def dataset_budget_table(d: DatasetStudy):
-    return pages.budget_view(d.check, studies.study_overrides(d.profile, "dataset"), "p05-budgets",
+    from dataclasses import replace
+    view = pages.budget_view(d.check, studies.study_overrides(d.profile, "dataset"), "p05-budgets",
                              episodes=pages.check_episode_words(d.profile))
+    same = full_share_words(d, f"the {quality_words('sac')} rows")
+    return replace(view, caption=view.caption + same) if isinstance(view, Table) else view
 
 
 def dataset_results(d: DatasetStudy) -> DatasetQualityResults:
