@@ -32,8 +32,10 @@ pages carry budget checks (about 2,100 numbers differ), the largest gap is 1.4e-
 half-to-full interval at one point of the D_max sweep (SAC-N's diverging critics amplify a last bit
 as the agents' training does). With the lean behaviour agents (a1d8e48) the largest gap is 2.4e-3
 absolute: TD3's interval at the 150 m height point, and a claims text printed 19.2 against 19.3 %,
-one unit of its last digit (a text's numbers may differ by that much). A changed formula moves
-numbers by far more than either bound."""
+one unit of its last digit (a text's numbers may differ by that much). An AMD EPYC with AVX512_BF16
+(family ``AVX512+AVX512_BF16``, fp32 at smoke) against the AVX2 copy: 1,502 of 4,241 numbers differ,
+none by more than 5.0e-3 absolute, one of 200 Q-guided picks (a pick share 0.22 against 0.225: two
+candidates' Q values nearly tied). A changed formula moves numbers by far more than either bound."""
 ABS_FLOOR = 5e-3
 """In the results' units (MB/J for efficiencies): well below any difference the book reports."""
 _MACHINE_TEXT = re.compile(r"\d[\d.,]* core-hours")
@@ -67,7 +69,9 @@ def _close(e, a, rel: float) -> bool:
     if isinstance(e, (int, float)) and isinstance(a, (int, float)):
         if math.isnan(e) or math.isnan(a):
             return math.isnan(e) and math.isnan(a)
-        return abs(e - a) <= max(rel * max(abs(e), abs(a)), ABS_FLOOR)
+        # the bound itself included: a difference of exactly ABS_FLOOR (one of 200 candidate picks, 0.22 against
+        # 0.225 between AVX2 and AVX512+AVX512_BF16) computes to a hair above it in floats
+        return abs(e - a) <= max(rel * max(abs(e), abs(a)), ABS_FLOOR) * (1 + 1e-9)
     if isinstance(e, str) and isinstance(a, str) and e != a:  # the same words, numbers within tolerance
         ne, na = _NUMBER.findall(e), _NUMBER.findall(a)
         return (_NUMBER.sub("#", e) == _NUMBER.sub("#", a) and len(ne) == len(na)
