@@ -76,8 +76,9 @@ def test_a_seed_below_is_said_as_a_disagreement():
 def test_the_probes_closing_reads_its_seeds():
     from uavdc_core.report.found_pages import greedy_found
     words = greedy_found(_greedy(), None)
-    assert "σ = 0.05 +2.1 %, −16.9 %: below on 1 of 2 seeds (one seed level" in words
-    assert "the critics' choice lies above the data's action on no seed at any spread" in words
+    # review 15, B15-14: the seeds are read beside §3.7's table, which the closing names; it gives their conclusion
+    assert "{numref}`tbl-p03-greedy`" in words and "σ = 0.05 +2.1 %, −16.9 %" not in words
+    assert "the seeds show it failing there on 1 of 2 seeds at every spread and improving on the data on no seed" in words
 
 
 def _greedy() -> dict:

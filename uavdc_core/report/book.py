@@ -132,34 +132,20 @@ def ceiling_rows(rows: list[dict]) -> list[tuple[str, dict]]:
 
 def ceiling_finding(rows: list[dict]) -> list[str]:
     """The book's one finding about the paper itself, from the claims page's ceiling audit: the
-    paper's efficiencies above the ceiling of its own Table I, with the unit reading it rests on."""
-    from ..sim.config import SystemConfig
+    paper's efficiencies above the ceiling of its own Table I, in the claims page's closing's two groups
+    (:func:`~.found_pages.ceiling_groups_words`, one sentence for both; review 15, B15-10), with the unit
+    reading it rests on, said once (review 15, B15-14)."""
+    from .audit import hover_reading_words
+    from .found_pages import ceiling_groups_words
     from .pages import doc_link
 
-    from .audit import (MEAN_OF_EPISODES, SINGLE_EPISODE, beyond_draws_words, hover_reading_words, reached_words,
-                        single_draw_words)
-
-    audited = ceiling_rows(rows)
-    above = [(what, row) for what, row in audited if row.get("above_ceiling") == SINGLE_EPISODE]
-    if not above:
+    groups = ceiling_groups_words(rows, landing=True)
+    if not groups:
         return []
-    bits = SystemConfig().data_unit_bits
-    which = "; ".join(f"{what}: {row['paper']}, {row['ours']}" for what, row in above)
-    # the words state the rule that decides (review 14, B14-1): the share of single draws reaching the ceiling
-    means = [(what, row) for what, row in audited if row.get("above_ceiling") == MEAN_OF_EPISODES]
-    also = (f" {'; '.join(w for w, _ in means)} {'lies' if len(means) == 1 else 'lie'} above the expected ceiling "
-            f"too, but {reached_words([r for _, r in means])}: ruled out only as a mean over enough episodes whose "
-            "data are drawn anew (the claims page says how many)." if means else "")
-    return ["", f"**A finding about the paper itself.** {len(above)} of the efficiencies the paper reports "
-                f"{beyond_draws_words([r for _, r in above])} ({which}): {single_draw_words(len(above))}, "
-                "and so as a mean over episodes whose data are drawn anew "
-                f"(the paper says neither how many episodes it averaged nor whether it redrew them).{also} The "
-                "ceiling counts data in the paper's own "
-                "unit, the MB of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits ("
-                f"{hover_reading_words()}); this book "
-                f"reads 1 MB as {bits:,.0f} bits (a choice: the audit gives the hover-aware ceiling under both readings), which sets "
-                "how fast data can be uploaded, not the ceiling. The derivation is on "
-                f"{doc_link('01_system_model', 'the system model page')}, the audit on "
+    return ["", f"**A finding about the paper itself.** {groups} The ceiling counts data in the paper's own unit, the MB "
+                "of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits "
+                f"({hover_reading_words()}); this book's reading of the MB is a choice: it sets how fast data can be "
+                f"uploaded, not the ceiling. The derivation is on {doc_link('01_system_model', 'the system model page')}, the audit on "
                 f"{doc_link('09_claims', 'the claims page')}."]
 
 

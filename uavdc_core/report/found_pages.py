@@ -10,8 +10,8 @@ from . import results
 from .behaviour_page import (SECTOR, UNTRAINED_COLLECTOR, collecting_how, collector_match_words, collector_trained_words,
                              quality_premise_words, random_words, untrained_scores, untrained_words)
 from .pages import doc_link, fmt_ci, is_table_i
-from .rules import (and_list, effect_words, own_gains, paired_difference, pairs_words, point_words, seed_sides,
-                    shape_words, sides_words, signed)
+from .rules import (and_list, effect_words, outcome, own_gains, paired_difference, pairs_words, point_words,
+                    seed_sides, shape_words, sides_words, signed)
 from .verdicts import (CEILING_PREFIX, EQUAL_MARGIN, HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, WITHIN, WORD, overlap,
                        paired_outcome)
 
@@ -19,7 +19,7 @@ RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing 
 
 __all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "stitching_words",
            "scheduler_found", "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found",
-           "greedy_found", "rank_steps", "untrained_cause", "untrained_reference_words",
+           "greedy_found", "rank_steps", "ceiling_groups_words", "untrained_cause", "untrained_reference_words",
            "build_points", "learned_words", "critic_pairs_words"]
 
 CLAIMS_PAGE = "09_claims"
@@ -93,18 +93,14 @@ def offline_found(res: dict, r02: dict | None = None) -> str:
     (:func:`stitching_words`; ``r02``: page 02's results, which name the checkpoint that collected the data)."""
     from .q_guided_page import candidate_found
 
-    m, out = res["methods"], []   # the critic's own effect is in its claim row above
-    steer = greedy_found(res.get("critic_greedy"), res.get("pull_ratio"))
-    if steer:
-        out.append(steer)
+    m, out = res["methods"], [greedy_found(res.get("critic_greedy"), res.get("pull_ratio"))]  # its effect: its row
     q = ((res.get("q_guided") or {}).get("minus_algorithm_3"))
     if q:
         out.append(f"Q-guided inference against Algorithm 3, paired {fmt_ci(q, 5)} MB/J, "
                    + effect_words(q, m["llm_crdt"]["mean"], "LLM-CRDT", "Q-guided inference") + "."
                    + candidate_found(res["q_guided"].get("candidates")))
     out.append(stitching_words(res, r02))
-    floor = untrained_reference_words(m, res.get("curves") or {})
-    return " ".join(filter(None, out + [floor]))
+    return " ".join(filter(None, out + [untrained_reference_words(m, res.get("curves") or {})]))
 
 
 def stitching_words(res: dict, r02: dict | None) -> str:
@@ -143,21 +139,28 @@ def stitching_words(res: dict, r02: dict | None) -> str:
 
 
 def untrained_reference_words(methods: dict[str, dict], curves: dict[str, list[dict]]) -> str:
-    """Every method of ``methods`` against the stronger untrained behaviour agent (step 0 of its learning curve, page
-    03's ``curves``; review 8, B-1): which lie above it by the means, and which below it on every seed (seed_sides)."""
-    untrained = untrained_scores(curves)
-    if not untrained:
+    """Every method of ``methods`` against the stronger untrained behaviour agent (step 0 of page 03's ``curves``;
+    review 8, B-1): above it by the means; below it on every seed (seed_sides) or paired by seed, as the claims page's
+    row (:func:`~.audit.untrained_row`) reads it: only an interval below says a method flies worse (review 15, B15-1)."""
+    if not (untrained := untrained_scores(curves)):
         return ""
     top = max(untrained, key=lambda a: untrained[a]["mean"])
-    u, name = untrained[top], f"the untrained {LABELS[top]} actor"
-    above = [LABELS.get(k, k) for k, v in methods.items() if v["mean"] > u["mean"]]
-    below = [LABELS.get(k, k) for k, v in methods.items() if (sides := seed_sides(v, u)) and all(x == -1 for x in sides)]
-    n = len(u.get("values") or [])
+    u, name, n = untrained[top], f"the untrained {LABELS[top]} actor", len(untrained[top].get("values") or [])
+    paired, groups = {k: outcome(v, u) for k, v in methods.items()}, {}
+    for k in sorted(methods, key=lambda k: paired[k] != -1):   # by the paired reading, those shown below first
+        if paired[k] == -1 or set(seed_sides(methods[k], u)) == {-1}:
+            groups.setdefault(paired[k], []).append(k)
+    lie = lambda ks: and_list([LABELS.get(k, k) for k in ks]) + (" lies" if len(ks) == 1 else " lie")  # noqa: E731
+    fly = lambda ks: f"{'it flies' if len(ks) == 1 else 'they fly'} worse than an actor no gradient has touched"  # noqa: E731
+    ivals = lambda ks: ", ".join(f"{LABELS.get(k, k)} {fmt_ci(paired_difference(methods[k], u), sign=True)}"  # noqa: E731
+                                 for k in ks) + " MB/J"
+    words = [f"{lie(ks)} below it " + (f"paired by seed ({ivals(ks)}): trained at this budget, {fly(ks)}" if o == -1 else
+             f"on every seed ({n} of {n}, each beyond ±{100 * EQUAL_MARGIN:g} %), but paired by seed {WORD[o]} "
+             f"({ivals(ks)}): that {fly(ks)} is not shown") for o, ks in groups.items()]
+    above = [k for k, v in methods.items() if v["mean"] > u["mean"]]
     return (f"Against {name} (step 0 of its learning curve, {u['mean']:.3f} MB/J on the same evaluation episodes): by "
-            f"the means {and_list(above) + (' lies' if len(above) == 1 else ' lie') if above else 'no method lies'} "
-            f"above it; {and_list(below) if below else 'no method'} {'lies' if len(below) == 1 else 'lie'} below it "
-            f"on every seed ({n} of {n}, each beyond ±{100 * EQUAL_MARGIN:g} %)"
-            + (": trained at this budget, they fly worse than an actor no gradient has touched." if below else "."))
+            f"the means {lie(above) if above else 'no method lies'} above it; "
+            + ("; ".join(words) or "no method lies below it on every seed or paired by seed") + ".")
 
 
 def quality_found(r05: dict, r02: dict) -> str:
@@ -218,35 +221,36 @@ def untrained_cause(r02: dict, kind: str, dt_td3: dict | None = None) -> str:
 
 def greedy_found(g: dict | None, pull: float | None) -> str:
     """Page 03's answer to why the critic does not steer (review 6, item 6): the critic-greedy probe's decided spreads
-    (a paired interval clear of zero), its seeds (:mod:`~.greedy_seeds`), and the share of eq. (25)'s MSE term's
-    force that its critic term has late in training (``pull``)."""
+    (a paired interval clear of zero), what its seeds conclude near the data (§3.7 reads each beside its table, which
+    the closing names instead; review 15, B15-14), and eq. (25)'s critic term's share of its force late (``pull``)."""
     import math
 
     from .critic_trust_page import spread_words
-    from .greedy_seeds import greedy_seed_words, near_data_words, shown_spreads
+    from .greedy_seeds import NEAR, near_conclusion, shown_spreads
     from .offline_comparison import GREEDY_BASE_WORDS
 
-    parts = []
+    parts, table = [], "{numref}`tbl-p03-greedy`"   # §3.7's table of the probe, its seeds read beside it
     if g and g.get("minus_base"):
         cells = [(b, sp) for b, sps in shown_spreads(g).items() for sp in sps if sp in g["minus_base"][b]]
-        decided = []
+        decided, failed_near = [], False
         for base, sp in cells:
             d = g["minus_base"][base][sp]
             if d.get("ci95") is not None and math.isfinite(d["ci95"]) and (d["low"] > 0 or d["high"] < 0):
                 side = "below" if d["high"] < 0 else "above"
+                failed_near |= base == NEAR and sp != "uniform" and side == "below"
                 among = (f"uniform in the box, their choice lies {side} "
                          f"{GREEDY_BASE_WORDS[base].removeprefix('around ')}" if sp == "uniform" else
                          f"{spread_words(sp)} {GREEDY_BASE_WORDS[base]}, their choice lies {side} that action")
                 decided.append(f"among candidates {among}, {fmt_ci(d, sign=True)} MB/J")
         if decided:
-            open_ = len(cells) - len(decided)
-            parts.append("Why the critic does not steer, by the critic-greedy probe (the critics fly the UAV themselves "
-                         "on validation episodes; paired over training seeds): " + "; ".join(decided)
-                         + (f"; at the {open_} other spreads and bases the paired interval contains zero, so by the "
-                            "intervals their ranking there is shown neither to hold nor to fail" if open_ else "") + ".")
+            parts.append(f"Why the critic does not steer, by the critic-greedy probe ({table}; the critics fly "
+                         "the UAV themselves on validation episodes; paired over training seeds): " + "; ".join(decided)
+                         + (f"; at the {len(cells) - len(decided)} other spreads and bases the paired interval contains zero, so "
+                            "by the intervals their ranking there is shown neither to hold nor to fail"
+                            if len(cells) > len(decided) else "") + ".")
         else:
-            parts.append("The critic-greedy probe decides no spread: at every one its paired interval contains zero.")
-        parts += [greedy_seed_words(g), near_data_words(g)]   # the seeds, as page 03's §3.7 reads them
+            parts.append(f"The critic-greedy probe ({table}) decides no spread: at every one its interval contains zero.")
+        parts += [] if failed_near else [f"{near_conclusion(g)}; each seed is read beside that table."]  # none fails near
     if pull is not None and math.isfinite(pull):
         parts.append(f"Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "
                      f"{100 * pull:.3g} % of the force of its MSE term (the critics' section above).")
@@ -259,12 +263,11 @@ def scheduler_found(res: dict) -> str:
     own, rb = res.get("rb_contention_llm_crdt"), res.get("rb_contention")
     if not own or not rb:
         return ""
-    few = own["max_covered"] <= rb["n_rbs"]
     return (f"Why the gains are small here: along LLM-CRDT's flights a slot covers at most {own['max_covered']} devices "
             f"that still hold data, against M = {rb['n_rbs']} RBs, and more than M compete in "
             f"{100 * own['share_contended']:.1f} % of its slots"
             + (": every covered device gets an RB whichever scheduler runs, which leaves Algorithm 1 only the choice "
-               "of which RB." if few else "."))
+               "of which RB." if own["max_covered"] <= rb["n_rbs"] else "."))
 
 
 def lora_found(res: dict) -> str:
@@ -278,10 +281,9 @@ def lora_found(res: dict) -> str:
     out = [f"By the means over training seeds, {rank_words(best)} is the highest of this page's settings "
            f"({e[best]['mean']:.3f} MB/J).", rank_steps(e, res.get("trained_counts") or {})] if e else []
     if "full" in counts and "0" in counts:
-        added = theirs["full"][1] - theirs[0][1]
         out.append(f"On GPT-2 our LoRA increments {'equal' if res.get('gpt2_increments_match_paper') else 'differ from'} "
                    f"the paper's Table II; its full-fine-tuning row counts {theirs['full'][1]:,} parameters, "
-                   f"{added:,} more than its own r = 0 row, where full fine-tuning adds none (ours: "
+                   f"{theirs['full'][1] - theirs[0][1]:,} more than its own r = 0 row, where full fine-tuning adds none (ours: "
                    f"{counts['full']['total']:,} at both).")
     return " ".join(out)
 
@@ -321,16 +323,27 @@ def height_shapes(res: dict) -> str:
             "intervals, and only where its models are at plateau; the planner's is not judged).")
 
 
+def ceiling_groups_words(rows: list[dict], landing: bool = False) -> str:
+    """The ceiling audit's two groups of the paper's efficiencies (in the claims page's ``rows``), one sentence for the
+    landing page and the claims page's closing (review 15, B15-10): ruled out even for a single draw, and only as a mean,
+    by the share of single draws that reach each (review 14, B14-1); the ``landing`` page adds the figures."""
+    from .audit import MEAN_OF_EPISODES, SINGLE_EPISODE, beyond_draws_words, reached_words, single_draw_words
+    single, means = ([r for r in rows if r.get("above_ceiling") == k] for k in (SINGLE_EPISODE, MEAN_OF_EPISODES))
+    what = lambda r: r["claim"].removeprefix(CEILING_PREFIX)  # noqa: E731  (ClaimRow.audited, on the row's dict)
+    which = "; ".join(f"{what(r)}: {r['paper']}, {r['ours']}" if landing else what(r) for r in single)
+    head = (f"{len(single)} of the efficiencies the paper reports {beyond_draws_words(single)} ({which}): "
+            f"{single_draw_words(len(single))}, and so as a mean over episodes whose data are drawn anew (the paper "
+            "says neither how many episodes it averaged nor whether it redrew them)." if single else "")
+    return " ".join(filter(None, [head, (
+        f"{'; '.join(map(what, means))} {'lies' if len(means) == 1 else 'lie'} above the expected ceiling"
+        f"{' too' * bool(single)}, but {reached_words(means)}: ruled out only as a mean over enough episodes whose "
+        f"data are drawn anew ({'the claims page says' if landing else 'the audit table says'} how many)." if means else "")]))
+
+
 def _audit_words(rows: list[dict]) -> str:
-    """The claims page's own finding about the paper: which of its efficiencies the expected ceiling of its own
-    Table I system rules out for a single draw, by the rule that decides (review 14, B14-1)."""
-    from .audit import SINGLE_EPISODE, beyond_draws_words, single_draw_words
-    above = [row for row in rows if row.get("above_ceiling") == SINGLE_EPISODE]
-    if not above:
-        return ""
-    return (f"**The page's audit of the paper itself.** {len(above)} of the efficiencies the paper reports "
-            f"{beyond_draws_words(above)}: {'; '.join(r['claim'].removeprefix(CEILING_PREFIX) for r in above)}; "
-            f"{single_draw_words(len(above))}. The audit rows above set each against the ceiling.")
+    """The claims page's own finding about the paper: the landing page's groups (:func:`ceiling_groups_words`)."""
+    return (f"**The page's audit of the paper itself.** {words} The audit rows of {{numref}}`tbl-p09-audit` set each "
+            "against the ceiling.") if (words := ceiling_groups_words(rows)) else ""
 
 
 def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:
@@ -361,8 +374,7 @@ def learned_words(profile: str) -> str:
     SAC-data point and on the TD3 data, where the critic's paired effect lies within the margin and seed by seed
     (:func:`critic_pairs_words`), the untrained reference and whether the SAC data's own collector lies above it
     (:func:`~.behaviour_page.collector_trained_words`), and the quality premise."""
-    pts, m = build_points(profile), f"±{100 * EQUAL_MARGIN:g} %"
-    out = []
+    pts, m, out = build_points(profile), f"±{100 * EQUAL_MARGIN:g} %", []
     sac = [s for _, data, ms in pts if data == "sac" for s in seed_sides(ms["llm_dt"], ms["dt"])]
     if sac:
         n = sum(data == "sac" for _, data, _ in pts)
@@ -429,10 +441,9 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
     r02 = results.load_results(page, profile) if page == "02_behaviour_policies" else None
     if not r02:
         return None
-    more = behaviour_found(r02)
     floor = untrained_words(r02["methods"], untrained_scores(r02.get("curves") or {}), r02["reference"]["random"])
     return (f"## {FOUND_HEADING}\n\n{random_words(r02['methods'], r02['reference']['random'])}\n"
-            + "".join(f"\n{x}\n" for x in (floor, more) if x))
+            + "".join(f"\n{x}\n" for x in (floor, behaviour_found(r02)) if x))
 
 
 def seeds_above_words(a: dict, b: dict, name: str = "", other: str = "") -> str:
