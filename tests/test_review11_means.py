@@ -14,8 +14,8 @@ from uavdc_core.sim.evaluation import mean_ci
 
 def test_a_mean_gain_counts_above_or_below_only_beyond_the_margin():
     assert [study_pages.mean_side(g) for g in (0.3, -2.2, 5.0, -5.0, 5.1, -7.6)] == [0, 0, 0, 0, 1, -1]
-    assert study_pages.mean_words(-7.6) == ("7.6 % below", "")
-    assert study_pages.mean_words(0.3) == ("level with", "by the means, within ±5 %: +0.3 %; ")
+    assert study_pages.mean_words(-7.6) == "by the means 7.6 % lower"   # not the rules' words (review 15, B15-3)
+    assert study_pages.mean_words(0.3) == "by the means close, +0.3 % (less than 5 % apart)"
 
 
 def _point(optimal, baseline, planner_base):
@@ -37,7 +37,8 @@ def study():
 
 def test_table_i_reads_a_small_mean_gain_as_level(study):
     text = p06.table_i_text(study).markdown
-    assert "**level with** remaining-data-aware (by the means, within ±5 %: +0.3 %; +0.001 MB/J" in text
+    assert "over remaining-data-aware: **within ±5 %** (+0.001 MB/J, 95 % interval −1.0 to +1.6 %; by the means close, " \
+        "+0.3 % (less than 5 % apart)" in text   # the headline is the paired outcome (review 15, B15-3)
     assert "% above**" not in text and "% below**" not in text
 
 
@@ -52,21 +53,22 @@ def test_a_flier_inside_the_margin_of_every_baseline_is_level_with_them(study):
 
 
 def test_the_sweep_reads_each_mean_by_the_margin(study):
-    assert p06.side_words(study, "random").startswith("by the means level with it (within ±5 %) at every value;")
+    assert p06.side_words(study, "random").startswith("by the means close to it (less than 5 % apart) at every value;")
     study.__dict__["res"][20] = _point([0.20, 0.30], [0.21, 0.33], [0.501, 0.6])      # −9.1 % by the means
     assert p06.side_words(study, "random").startswith(
-        "by the means level with it (within ±5 %) at $N$ = 10 and below it at $N$ = 20;")
+        "by the means close to it (less than 5 % apart) at $N$ = 10 and lower than it at $N$ = 20;")
 
 
 def test_the_strongest_other_method_within_the_margin_is_level():
     res = {"sweep": "n_devices", "methods": {"llm_crdt": {"10": mean_ci([0.15, 0.11])},
                                              "sac_n": {"10": mean_ci([0.13, 0.1302])}}}
     text = study_pages.standing_words(res)
-    assert "at $N$ = 10, level with SAC-N (by the means, within ±5 %: −0.1 %; 0.130 against 0.130 MB/J" in text
+    assert "at $N$ = 10, against SAC-N: undecided (95 % interval −100.0 to +196.2 %, cut at −100 %; by the means close, " \
+        "−0.1 % (less than 5 % apart): 0.130 against 0.130 MB/J" in text   # review 15, B15-3
     assert "below SAC-N" not in text
 
 
 def test_page_02_reads_the_means_against_random_by_the_margin():
     ci = lambda m: {"mean": m, "ci95": 0.1, "n": 2}  # noqa: E731
     words = p02.random_words({"td3": ci(0.092), "td3_bc": ci(0.162), "sac": ci(0.270)}, ci(0.165))
-    assert "level with it (by the means, within ±5 %): TD3+BC 0.162 ± 0.100 (−1.8 %); below it: TD3 0.092 ± 0.100." in words
+    assert "close to it (less than 5 % apart): TD3+BC 0.162 ± 0.100 (−1.8 %); lower (beyond −5 %): TD3 0.092 ± 0.100." in words

@@ -132,7 +132,7 @@ def test_an_order_of_means_not_shown_by_its_paired_steps_says_so():
            "dt": {"mean": 0.09, "ci95": 0.2}}
     paired = {"llm_crdt-llm_dt": {"mean": 0.00006, "ci95": 0.001}, "llm_dt-dt": {"mean": 0.16, "ci95": 1.5}}
     words = order_words({"quality": {"sac": fam}, "paired": {"quality": {"sac": paired}}})
-    assert "(the paper's order by the means alone, except LLM-CRDT against LLM-DT, level by the means (within ±5 %);" in words
+    assert "(the paper's order by the means alone, except LLM-CRDT against LLM-DT, close by the means (less than 5 % apart);" in words
     assert "LLM-CRDT 0.250 ≈ LLM-DT 0.250 > DT 0.090" in words        # a 0.02 % step is level (review 12, B12-1)
 
 

@@ -105,7 +105,8 @@ def test_page_05_sets_dt_on_td3_data_against_its_collector():
     words = quality_found(r05, r02)
     assert "trained on the TD3 data it scores 0.214 MB/J against that collector's 0.192 on the same evaluation " \
         "episodes (DT − the collector paired +0.022" in words and "above on every seed (2 of 2)" in words
-    assert "Imitating a near-constant action plus noise reproduces that collector" in words
+    # above it on every seed, the interval undecided: not "reproduces" (review 15, B15-2)
+    assert "Theorem 1's “DT ≈ its behaviour policy” is not shown on the TD3 data" in words and "reproduces" not in words
     r02["collecting"]["td3"]["per_seed"] = [{"seed": 0, "steps": 0}, {"seed": 1, "steps": 400}]
     assert "that collector" not in quality_found(r05, r02)   # only where the collector is step 0
 

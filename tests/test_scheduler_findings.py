@@ -32,8 +32,10 @@ def study():
 def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     text = p06.table_i_text(study).markdown
     gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
-    assert gain < 0 and f"**{abs(gain):.1f} % below** remaining-data-aware" in text
-    assert "**level with** random (by the means, within ±5 %: 0.0 %; 0.000 MB/J" in text
+    # the headline is the paired outcome, the ratio of the means only "by the means" (review 15, B15-3)
+    assert gain < 0 and f"over remaining-data-aware: **undecided** (−0.025 MB/J, 95 % interval −32.2 to +14.0 %; by " \
+        f"the means {abs(gain):.1f} % lower;" in text
+    assert "over random: **within ±5 %** (0.000 MB/J, 95 % interval 0.0 to 0.0 %; by the means close, 0.0 %" in text
     # each seed's own gain, its difference in % of that seed's baseline (0.22, 0.33): both below (review 5, item 3)
     assert "per seed, each seed's own gain over the same seed's model: −9.09 %, −9.09 %" in text
     assert "disagree" not in text and "-7.27 %" not in text   # not each seed's difference in % of the two-seed mean
@@ -42,7 +44,8 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     study.__dict__.pop("paired_table_i", None)
     text = p06.table_i_text(study).markdown
     # +0.6 % by the means lies inside the ±5 % margin: level, not "above" (review 11, B11-2)
-    assert "**level with** remaining-data-aware (by the means, within ±5 %: +0.6 %; +0.003 MB/J" in text
+    assert "over remaining-data-aware: **undecided** (+0.003 MB/J, 95 % interval −71.3 to +72.6 %; by the means close, " \
+        "+0.6 % (less than 5 % apart)" in text
     # review 8, B-7: per seed −9.09 %, +4.35 %: the second lies within ±5 %, level, no disagreement in sign
     assert "−9.09 %, +4.35 %: below on 1 of 2 seeds (one seed level, within ±5 %: +4.3 %)" in text
     assert "disagree" not in text
@@ -52,13 +55,13 @@ def test_the_sweeps_range_is_said_with_its_sign(study):
     text = p06.best_gain_text(study).markdown
     lo, hi = p06.gain_ranges(study)["data_aware"]
     # review 5, items 2 and 16: a side is read on each value's paired interval, not on the means alone
-    assert hi < 0 and f"over remaining-data-aware {rules.signed(lo, '')} to {rules.signed(hi)} (by the means below it at every value; " \
+    assert hi < 0 and f"over remaining-data-aware {rules.signed(lo, '')} to {rules.signed(hi)} (by the means lower than it at every value; " \
         "paired by seed, its interval excludes zero at $N$ = 10 only)" in text
     assert "no interval" not in text
     study.__dict__["res"][10] = _point([0.10, 0.14], [0.11, 0.13], [0.11, 0.13])   # seeds -9.1 %, +7.7 %
     text = p06.best_gain_text(study).markdown
     # by the means 0.0 % at N = 10 (level, within ±5 %) and −9.1 % at N = 20 (review 11, B11-2)
-    assert "(by the means level with it (within ±5 %) at $N$ = 10 and below it at $N$ = 20; paired by seed, its " \
+    assert "(by the means close to it (less than 5 % apart) at $N$ = 10 and lower than it at $N$ = 20; paired by seed, its " \
         "interval excludes zero at no value, and the seeds disagree (beyond ±5 % both ways) at $N$ = 10)" in text
     study.__dict__["res"][10] = _point([0.10, 0.135], [0.099, 0.13], [0.099, 0.13])   # seeds +1.0 %, +3.8 %: level
     text = p06.best_gain_text(study).markdown
@@ -146,7 +149,7 @@ def test_a_sweep_point_and_the_paired_table_that_disagree_in_sign_say_why(study)
     study.__dict__["res"][20] = _point([0.20, 0.30], [0.22, 0.33], [0.22, 0.33])   # the sweep's own models
     words = p06.sign_split_words(study)
     assert "At $N$ = 20, the main comparison's setting, the side differs" in words
-    assert "over remaining-data-aware −9.1 % (below it) here against +0.6 % (level, within ±5 %) there" in words
+    assert "over remaining-data-aware −9.1 % (lower) here against +0.6 % (close: less than 5 % apart) there" in words
     assert "this sweep's models are its own" in words and words in p06.best_gain_text(study).markdown
     study.__dict__["res"][20] = _point([0.20, 0.30], [0.2005, 0.3005], [0.2005, 0.3005])   # −0.2 % here, +0.6 % there
     assert p06.sign_split_words(study) == ""                     # level on both sides of the margin: no split

@@ -382,15 +382,16 @@ def untrained_row(r03: OfflineComparisonResults, r02) -> ClaimRow | None:
                        for o in sorted(set(WORD), key=[1, -1, 2, 0].index))
     above_means = [LABELS.get(m, m) for m, s in r03.methods.items() if s["mean"] > start[top]["mean"]]
     rnd, name = r03.reference["random"], LABELS.get(top, top)
+    # the unit once per list, as the claims rows give it (review 15, B15-9)
     ours = ("untrained, at step 0 of each learning curve: "
             + ", ".join(f"{LABELS.get(m, m)} {fmt_ci(s, unknown='')}" for m, s in start.items())
-            + f"; each method against the untrained {name}, paired by training seed: {groups}; "
+            + f" MB/J; each method against the untrained {name}, paired by training seed: {groups}; "
             f"by each seed's own gain: {_seed_groups(r03.methods, start[top])}; by the means, above it: "
             + (", ".join(above_means) or "none"))
     above, shown = start[top]["mean"] > rnd["mean"], compare(start[top], rnd) == 1
     means = "" if shown else " by the means; their 95 % intervals overlap, so by the intervals it is not shown above random"
     note = (f"the untrained {name} agent {'already ' * above}scores {start[top]['mean'] / rnd['mean']:.2f} "
-            f"times the random policy ({start[top]['mean']:.3f} against {rnd['mean']:.3f} on the same evaluation episodes"
+            f"times the random policy ({start[top]['mean']:.3f} against {rnd['mean']:.3f} MB/J on the same evaluation episodes"
             f"{means if above else ''})"
             + (", so lying above random does not by itself show that a method has learned where to fly" if above else "")
             + f"; the behaviour agents' last checkpoints lie below their own untrained start (beyond ±5 % of it): "
@@ -408,7 +409,8 @@ def planner_reading(crdt: dict, planner: dict) -> str:
     from .verdicts import EQUAL_MARGIN
     word = {1: "above it", -1: "below it", 0: "intervals overlapping"}[compare(crdt, planner)]
     gain, m = 100 * (crdt["mean"] / planner["mean"] - 1), 100 * EQUAL_MARGIN
-    means = f"by the means {signed(gain)}" + ("" if gain_side(gain) else f" (level, within ±{m:g} %)")
+    from .study_pages import CLOSE   # the means' words, not the rules table's "level" (review 15, B15-3)
+    means = f"by the means {signed(gain)}" + ("" if gain_side(gain) else f" ({CLOSE})")
     below = sum(gain_side(100 * (v / planner["mean"] - 1)) < 0 for v in crdt.get("values") or [])
     seeds = crdt.get("values") or []
     per = f"; {below} of {len(seeds)} seeds' models below the planner's mean beyond ±{m:g} %" if seeds else ""
@@ -434,7 +436,7 @@ def context_rows(r03: OfflineComparisonResults | None, r02=None) -> list[ClaimRo
                      "03_offline_comparison")
             for m, s in r03.methods.items()]
     rows.append(ClaimRow("LLM-CRDT against the full-knowledge planner", "–",
-                         f"LLM-CRDT {fmt(r03.methods['llm_crdt'])} vs planner {fmt(r03.reference['planner'])}: "
+                         f"LLM-CRDT {fmt(r03.methods['llm_crdt'])} vs planner {fmt(r03.reference['planner'])} MB/J: "
                          + planner_reading(r03.methods["llm_crdt"], r03.reference["planner"]), MEASURED,
                          "the planner reads device positions, hidden from the learned methods", "03_offline_comparison"))
     rnd = r03.reference["random"]
@@ -444,7 +446,7 @@ def context_rows(r03: OfflineComparisonResults | None, r02=None) -> list[ClaimRo
     r02 = r02 if r02 is not None else load_results("02_behaviour_policies", profile) if profile else None
     untrained, floor = untrained_row(r03, r02), max((s["mean"] for s in _untrained(r02).values()), default=None)
     rows.append(ClaimRow("Learned methods against the random policy", "–",
-                         f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {fmt(rnd)})",
+                         f"above: {names(1)}; below: {names(-1)}; overlapping: {names(0)} (random {fmt(rnd)} MB/J)",
                          MEASURED, ("a method below the random policy has not learned to fly at this profile's budget"
                          if -1 in side.values() else "no method is shown to fly better than at random, nor worse"
                          if set(side.values()) == {0} else "no method is shown to lie below the random policy")

@@ -250,8 +250,9 @@ def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random
     per = lambda u: ", ".join(f"{v:.3f}" for v in u.get("values") or [])  # noqa: E731
     rnd, top = random["mean"], max(untrained, key=lambda a: untrained[a]["mean"])
     # by the means only: the intervals overlap random's, which the rows above read as "not shown" (review 8, B-8)
-    from .study_pages import mean_side   # a mean within ±5 % of random's is level with it (review 11, B11-2)
-    side = lambda x: {1: "above", -1: "below", 0: f"level (within ±{100 * EQUAL_MARGIN:g} %) with"}[  # noqa: E731
+    # a mean within ±5 % of random's is no mean above it (review 11, B11-2), nor "level" (review 15, B15-3)
+    from .study_pages import CLOSE, MEAN_SIDE, mean_side
+    side = lambda x: {1: "above", -1: "below", 0: f"{MEAN_SIDE[0]} ({CLOSE}) to"}[  # noqa: E731
         mean_side(100 * (x / rnd - 1)) if rnd > 0 else 0]
     at = "; ".join(f"{ex.LABELS[a]} {fmt_ci(u)} (per seed {per(u)}), by the means {side(u['mean'])} the random "
                    f"policy's {rnd:.3f}" + _episodes_words(u, random) for a, u in untrained.items())
@@ -284,7 +285,7 @@ def random_words(methods: dict[str, dict], random: dict) -> str:
     from .pages import fmt_ci
     from .plotting import label
     from .rules import signed
-    from .study_pages import mean_side
+    from .study_pages import CLOSE, MEAN_SIDE, mean_side
     from .verdicts import EQUAL_MARGIN, compare
 
     rnd = random["mean"]
@@ -297,10 +298,9 @@ def random_words(methods: dict[str, dict], random: dict) -> str:
     verb = lambda o: "is" if "," not in named[o] else "are"  # noqa: E731
     shown = [f"{named[o]} {verb(o)} shown to fly {w}" for o, w in ((1, "better than at random"), (-1, "worse than at random"))
              if named[o] != "none"]
-    return (f"On this page's evaluation episodes (MB/J), by the means alone, above the random policy's {rnd:.3f} "
-            f"(beyond +{100 * EQUAL_MARGIN:g} %): "
-            f"{means[1]}; level with it (by the means, within ±{100 * EQUAL_MARGIN:g} %): {means[0]}; below it: "
-            f"{means[-1]}. By the intervals, as the claims page reads a method against "
+    return (f"On this page's evaluation episodes (MB/J), by the means alone, {MEAN_SIDE[1]} than the random policy's {rnd:.3f} "
+            f"(beyond +{100 * EQUAL_MARGIN:g} %): {means[1]}; {MEAN_SIDE[0]} to it ({CLOSE}): {means[0]}; {MEAN_SIDE[-1]} "
+            f"(beyond −{100 * EQUAL_MARGIN:g} %): {means[-1]}. By the intervals, as the claims page reads a method against "
             f"the random policy (disjoint 95 % intervals; the random policy's, {fmt_ci(random)}, is over evaluation "
             f"episodes): above it: {named[1]}; below it: {named[-1]}; overlapping it: {named[0]}. "
             + (f"At this profile's budget {' and '.join(shown)}." if shown else
@@ -482,16 +482,23 @@ def seed_datasets(prof) -> dict[str, dict[str, dict[str, float]]]:
 def collector_match_words(dt: dict | None, collector: dict) -> str:
     """DT trained on the TD3 data (``dt``) against the checkpoint that flew them (``collector``, page 02's
     score of it on the same evaluation episodes), paired by training seed: Theorem 1's "DT ≈ its behaviour
-    policy", which a collector of nearly one action makes easy to meet; "" without per-seed values."""
+    policy", said met only where the claims' test of equality holds (:func:`~.verdicts.paired_equal`), else what it
+    and the seeds show (review 15, B15-2: "reproduces" was said of DT above it on every seed); "" without per-seed values."""
     from .claim_words import comparison_words
+    from .rules import paired_difference, sides_words
+    from .verdicts import HELD, paired_equal
     if not dt or len(dt.get("values") or []) < 2 or len(collector.get("values") or []) != len(dt["values"]):
         return ""
+    (held, note), seeds = paired_equal(paired_difference(dt, collector), collector["mean"], "the collector's mean"), \
+        sides_words(dt, collector)
+    tail = ("Imitating a near-constant action plus noise reproduces that collector (" + note + ": Theorem 1's “DT ≈ "
+            "its behaviour policy”, seen on the TD3 data), so DT's score on these data may reflect a collector easy "
+            "to imitate, not better data." if held == HELD else
+            f"Theorem 1's “DT ≈ its behaviour policy” is not shown on the TD3 data: {note}"
+            + (f"; seed by seed, DT against that collector: {seeds}" if seeds else "") + ".")
     return (f"What DT learns from them: trained on the TD3 data it scores {dt['mean']:.3f} MB/J against that "
             f"collector's {collector['mean']:.3f} on the same evaluation episodes ("
-            + comparison_words(dt, collector, "DT − the collector")
-            + "). Imitating a near-constant action plus noise reproduces that collector (Theorem 1's “DT ≈ its "
-              "behaviour policy”, seen on the TD3 data), so DT's score on these data may reflect a collector easy to "
-              "imitate, not better data.")
+            + comparison_words(dt, collector, "DT − the collector") + "). " + tail)
 
 
 def quality_premise_words(r02: dict) -> str:

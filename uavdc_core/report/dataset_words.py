@@ -102,14 +102,14 @@ def order_words(res: dict) -> str:
     seed (:func:`~.study_pages.paired_table`), not by whether their own intervals overlap."""
     from .plotting import label
     from .rules import sides_words
-    from .study_pages import mean_side   # late: study_pages re-exports this module
+    from .study_pages import CLOSE, mean_side   # late: study_pages re-exports this module
 
     parts = []
     for algo, methods in (res.get("quality") or {}).items():
         ranked = sorted((m for m in PAPER_ORDER if m in methods), key=lambda m: -methods[m]["mean"])
         if len(ranked) < 2:
             continue
-        # a step of the means inside the ±5 % margin is level, as Table 12.1 reads a mean (review 12, B12-1)
+        # a step of the means inside the ±5 % margin is close, not a verdict (review 12, B12-1; review 15, B15-3)
         level = [mean_side(100 * (methods[a]["mean"] / methods[b]["mean"] - 1)) == 0 if methods[b]["mean"] else False
                  for a, b in zip(ranked, ranked[1:])]
         order = f"{label(ranked[0])} {methods[ranked[0]]['mean']:.3f}" + "".join(
@@ -127,15 +127,15 @@ def order_words(res: dict) -> str:
         counts = [f"{label(a)} against {label(b)} {w}" for a, b in pairs if (w := sides_words(methods[a], methods[b]))]
         parts.append(f"on the {algo.upper()} data {order} (" + (
             ("the paper's order" + ("" if shown else " by the means alone")
-             + (f", except {' and '.join(levels)}, level by the means (within ±5 %)" if levels else "")) if same else
+             + (f", except {' and '.join(levels)}, close by the means ({CLOSE})" if levels else "")) if same else
             "not the paper's " + " > ".join(label(m) for m in PAPER_ORDER if m in methods)
-            + (", though each step against it lies within ±5 % by the means (level)" if reversed_level else ""))
+            + (f", though each step against it is close by the means ({CLOSE})" if reversed_level else ""))
             + "; " + "; ".join(steps)
             + (f"; the paper's order seed by seed, {', '.join(counts)}" if counts else "") + ")")
     if not parts:
         return ""
     return ("By their means over training seeds (MB/J), the decision transformers rank " + "; ".join(parts)
-            + ". ≈ marks a step of the means within ±5 %. A step is shown only where its paired difference, each seed's "
+            + f". ≈ marks a step of the means {CLOSE}. A step is shown only where its paired difference, each seed's "
               "two models on the same data, lies clear of zero and not wholly within ±5 % ({numref}`tbl-p05-paired`); "
               "elsewhere the order is the means' alone.")
 

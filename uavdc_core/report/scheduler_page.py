@@ -14,15 +14,15 @@ import numpy as np
 from . import pages, paper
 from .results import SchedulerComparisonResults
 from .rules import PER_SEED, own_gains, seed_gain, seed_sides, sides_words, signed
-from .study_pages import SYMBOL, checked_values, mean_side, mean_words
-from .verdicts import EQUAL_MARGIN, WITHIN, paired_outcome
+from .study_pages import CLOSE, MEAN_SIDE, SYMBOL, checked_values, mean_side, mean_words
+from .verdicts import EQUAL_MARGIN, WITHIN, WORD, paired_outcome
 from .views import Figure, Table, Text
 from ..pipeline import studies
 
 __all__ = ["SchedulerStudy", "scheduler_study", "models_text", "table_i_figure", "table_i_gain_pct", "table_i_table",
            "table_i_text", "myopia_words", "contention_text", "proxy_matchings_agree", "twin_baselines", "twin_baselines_text",
            "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table", "gain_ranges", "side_words",
-           "best_gain_text", "results"]
+           "best_gain_words", "best_gain_text", "results"]
 BASELINES = ("random", "data_aware", "gain_aware")
 
 
@@ -122,8 +122,9 @@ def table_i_table(s: SchedulerStudy) -> Table:
 
 
 def table_i_text(s: SchedulerStudy) -> Text:
-    """What :func:`table_i_table` found, LLM-CRDT flying: Algorithm 1 above or below each baseline,
-    by how much, and whether the interval settles the sign."""
+    """What :func:`table_i_table` found, LLM-CRDT flying: Algorithm 1 against each baseline, the outcome of its
+    paired gain as the claims page reads it, the ratio of the means only "by the means" (review 15, B15-3: a
+    +2.4 % mean bolded "level with" beside an interval twice the margin), and whether an interval settles the sign."""
     from .plotting import SCHEDULER_NAMES as NAMES
     paired, parts, settled = s.paired_table_i["llm_crdt"], [], []
     for sch in BASELINES:
@@ -131,12 +132,12 @@ def table_i_text(s: SchedulerStudy) -> Text:
         if not g:
             continue
         d = paired[sch]["difference"]["mean"]
-        where, note = mean_words(g["mean"])   # the ±5 % margin, as each seed's count (review 11, B11-2)
         # each seed read by the one per-seed rule (rules.seed_sides): ±1 % jitter is level, not a disagreement
         a, b = s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"]
         own, sides = own_gains(a, b), sides_words(a, b)
-        parts.append(f"**{where}** {NAMES[sch]} ({note}{signed(d, ' MB/J', 3)}, 95 % interval {signed(g['low'], '')} to "
-                     f"{signed(g['high'])}" + (f"; {PER_SEED}: {', '.join(signed(v, ' %', 2) for v in own)}" if own else "")
+        parts.append(f"over {NAMES[sch]}: **{WORD[paired_outcome(g, 100.0)]}** ({signed(d, ' MB/J', 3)}, 95 % interval "
+                     f"{signed(g['low'], '')} to {signed(g['high'])}; {mean_words(g['mean'])}"
+                     + (f"; {PER_SEED}: {', '.join(signed(v, ' %', 2) for v in own)}" if own else "")
                      + (f": {sides}" if own and sides else "") + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
             settled.append(NAMES[sch])
@@ -144,8 +145,9 @@ def table_i_text(s: SchedulerStudy) -> Text:
     sign = (f"The interval excludes zero against {', '.join(settled)} only." if settled else
             f"No interval excludes zero: with {n} training seed{'s' * (n > 1)}, the sign of none of these gaps "
             "is settled.")
-    return Text(f"At {s.system}, with LLM-CRDT flying, Algorithm 1 lies " + ", ".join(parts)
-                + f" (the paired means of {{numref}}`tbl-p06-table-i`). {sign}" + myopia_words(s))
+    return Text(f"At {s.system}, with LLM-CRDT flying, Algorithm 1 against each baseline, paired by training seed "
+                f"({{numref}}`tbl-p06-table-i`; the outcome as the claims page reads it): " + "; ".join(parts)
+                + f". {sign}" + myopia_words(s))
 
 
 def myopia_words(s: SchedulerStudy) -> str:
@@ -323,7 +325,7 @@ def sign_split_words(s: SchedulerStudy) -> str:
              and mean_side(at[sch]) != mean_side(paired[sch])]
     if not split:
         return ""
-    side = {1: "above it", -1: "below it", 0: f"level, within ±{100 * EQUAL_MARGIN:g} %"}
+    side = {1: MEAN_SIDE[1], -1: MEAN_SIDE[-1], 0: f"{MEAN_SIDE[0]}: {CLOSE}"}   # by the means (review 15, B15-3)
 
     def pct(x: float) -> str:
         return pages.minus(f"{x:+.1f} %") + f" ({side[mean_side(x)]})"
@@ -335,9 +337,10 @@ def sign_split_words(s: SchedulerStudy) -> str:
 
 def mean_sides_words(s: SchedulerStudy, g: dict) -> str:
     """A baseline's side at each value of the sweep by the means (``g``: {value: gain %}), read by the
-    ±5 % margin (:func:`~.study_pages.mean_side`; review 11, B11-2): "above it at every value", or
-    "level with it (within ±5 %) at $N$ = 10 and above it at $N$ = 20"."""
-    words = {1: "above it", -1: "below it", 0: f"level with it (within ±{100 * EQUAL_MARGIN:g} %)"}
+    ±5 % margin (:func:`~.study_pages.mean_side`; review 11, B11-2), never in the rules table's words (review 15,
+    B15-3): "higher than it at every value", or "close to it (less than 5 % apart) at $N$ = 10 and higher than it
+    at $N$ = 20"."""
+    words = {1: f"{MEAN_SIDE[1]} than it", -1: f"{MEAN_SIDE[-1]} than it", 0: f"{MEAN_SIDE[0]} to it ({CLOSE})"}
     at = {o: [v for v in s.values if mean_side(g[v]) == o] for o in (1, 0, -1)}
     if any(len(vs) == len(s.values) for vs in at.values()):
         return next(f"{words[o]} at every value" for o, vs in at.items() if len(vs) == len(s.values))
@@ -367,6 +370,26 @@ def side_words(s: SchedulerStudy, sch: str) -> str:
             + (f", and every seed lies level with it (within ±{MARGIN}) at {name(level)}" if level else ""))
 
 
+def best_gain_words(s: SchedulerStudy) -> str:
+    """Where :func:`best_gain` lies and how its paired gain reads there, as the claims row writes one baseline's
+    clause (:func:`~.claim_words.scheduler_words`): its 95 % interval, its outcome and each seed's own gain (review
+    15, B15-7: bolded beside the paper's "up to 55 %" with none of them): ", at $N$ = 20 (paired by training seed,
+    with its 95 % interval: +2.4 ± 10.3 % over random: undecided, per seed +5.95 %, +1.12 %: above on 1 of 2
+    seeds (…))"; "" without per-seed values."""
+    from .claim_words import scheduler_words
+    from .plotting import SCHEDULER_NAMES as NAMES
+    from .rules import paired_difference
+    g = gains(s)
+    v, sch = max(((v, sch) for v in s.values for sch in BASELINES if np.isfinite(g[v][sch])),
+                 key=lambda k: g[k[0]][k[1]], default=(None, None))
+    a, b = (s.res[v][k]["llm_crdt"] for k in ("optimal", sch)) if v is not None else ({}, {})
+    gain, diff = seed_gain(a, b), paired_difference(a, b)
+    if gain is None or diff is None:   # no finite gain, or no per-seed values: the bare number stands alone
+        return ""
+    words, _ = scheduler_words({sch: {"gain_pct": gain, "difference": diff}}, s.res[v], NAMES)
+    return f", at {s.symbol} = {v:g} (paired by training seed, with its 95 % interval: {words[0]})"
+
+
 def best_gain_text(s: SchedulerStudy) -> Text:
     from .plotting import SCHEDULER_NAMES as NAMES
     best, theirs = best_gain(s), paper.SCHEDULER_MAX_GAIN_PCT
@@ -376,8 +399,8 @@ def best_gain_text(s: SchedulerStudy) -> Text:
     return Text(f"Across {s.symbol} ({', '.join(f'{v:g}' for v in s.values)}), with LLM-CRDT flying, Algorithm 1's gain "
                 f"({{numref}}`tbl-p06-gain`: (the ratio of the means over {n} training seed{'s' * (n > 1)} − 1) × 100, the mean of "
                 f"the paired gain, whose interval at each value decides a side) is {ranges}. {sign_split_words(s)}"
-                f"The largest gain of Algorithm 1 over a baseline scheduler: **{signed(best)}**"
-                + (f" (the paper's: up to {theirs:g} %; difference {signed(best - theirs, ' points')})."
+                f"The largest gain of Algorithm 1 over a baseline scheduler: **{signed(best)}**{best_gain_words(s)}"
+                + (f"; the paper's: up to {theirs:g} % (difference {signed(best - theirs, ' points')})."
                    if pages.is_table_i(s.profile.system) else
                    f". {pages.other_system_words(f'The paper’s up to {theirs:g} % and paper Fig. 7')}."))
 

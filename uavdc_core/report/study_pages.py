@@ -21,7 +21,7 @@ from .views import Figure, Table, Text
 from ..pipeline import experiments as ex
 from ..pipeline import studies
 
-__all__ = ["SYMBOL", "checked_values", "mean_side", "mean_words", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
+__all__ = ["SYMBOL", "checked_values", "mean_side", "CLOSE", "MEAN_SIDE", "mean_words", "SystemSettings", "system_settings", "sweep_figure", "means_table", "gains_text", "standing_words", "gains",
            "benchmark_gains", "GAIN_COLUMNS", "gains_table", "sweep_budget_table", "sweep_results", "DatasetStudy", "dataset_study", "full_share_words", "quality_figure",
            "quality_table", "over_dt_words", "critic_seed_words", "rise_words", "RISE_CLAIM", "premise_words", "untrained_flew_words", "shift_words", "premise_text", "collector_words", "PAPER_FRACTIONS", "CROSS_ROW", "quantity_figure", "quantity_table", "quality_words", "share_words", "order_words", "step_words", "paired_table", "dataset_budget_table",
            "dataset_results"]
@@ -37,21 +37,25 @@ def checked_values(name: str, values: Any) -> None:
 
 
 def mean_side(gain_pct: float) -> int:
-    """A gain of the means (%: (the ratio of the means − 1) × 100) read by the margin of the one per-seed
-    rule (:func:`~.rules.seed_sides`): +1 beyond +:data:`~.verdicts.EQUAL_MARGIN`, −1 beyond −it, 0 level
-    inside it, so that "above" and "below" mean by the means what they mean seed by seed and in the
-    claims' table (review 11, B11-2: a +0.3 % mean is no mean "above")."""
+    """A gain of the means in % by the one per-seed rule's margin (:func:`~.rules.seed_sides`): +1 beyond
+    +:data:`~.verdicts.EQUAL_MARGIN`, −1 beyond −it, 0 inside it (review 11, B11-2); :func:`mean_words` words it."""
     from .rules import gain_side
     return gain_side(gain_pct)
 
 
-def mean_words(gain_pct: float) -> tuple[str, str]:
-    """:func:`mean_side` as the words before the reference's name and the note that opens the
-    parenthesis after it: ("7.6 % below", ""), or ("level with", "by the means, within ±5 %: −0.1 %; ")."""
+CLOSE = f"less than {100 * EQUAL_MARGIN:g} % apart"
+"""Two means whose gain lies inside the margin, in words the rules table does not define: there "level"
+is a per-seed status and "within ±5 %" a paired interval wholly inside the margin (review 15, B15-3)."""
+MEAN_SIDE = {1: "higher", -1: "lower", 0: "close"}
+""":func:`mean_side` in words of the means alone, apart from the outcomes "above", "below" (review 15, B15-3)."""
+
+
+def mean_words(gain_pct: float) -> str:
+    """A comparison by the means alone (:func:`mean_side`), in words no verdict of the rules table uses (review 15,
+    B15-3): "by the means 7.6 % lower", "by the means close, −0.1 % (less than 5 % apart)"."""
     side = mean_side(gain_pct)
-    if side:
-        return f"{abs(gain_pct):.1f} % {'above' if side > 0 else 'below'}", ""
-    return "level with", f"by the means, within ±{100 * EQUAL_MARGIN:g} %: {signed(gain_pct)}; "
+    return (f"by the means {abs(gain_pct):.1f} % {MEAN_SIDE[side]}" if side else
+            f"by the means {MEAN_SIDE[0]}, {signed(gain_pct)} ({CLOSE})")
 
 
 # -- page 04 ----------------------------------------------------------------------------------------
@@ -162,10 +166,12 @@ def gains_text(s: SystemSettings) -> Text:
 
 def standing_words(res: dict) -> str:
     """Where LLM-CRDT stands among all eight methods at each point of a sweep (its results file, as
-    a dict): the strongest other method there and LLM-CRDT against it (the paired gain), which a
-    summary of the gain over DT alone would leave unsaid."""
+    a dict): the strongest other method there and LLM-CRDT against it, which a summary of the gain over
+    DT alone would leave unsaid. Its word is the outcome as the claims page reads it (:func:`~.rules.outcome`), the
+    means only "by the means" (review 15, B15-3: a mean inside ±5 % read "level with" beside seeds that disagree)."""
     from .plotting import label
-    from .rules import bounds, floor_words, seed_gain, seeds_words, strongest
+    from .rules import bounds, floor_words, outcome, seed_gain, seeds_words, strongest
+    from .verdicts import WORD
 
     methods = res["methods"]
     best, crdt = strongest(methods, "llm_crdt"), methods["llm_crdt"]
@@ -175,21 +181,22 @@ def standing_words(res: dict) -> str:
         if v not in best or best[v]["mean"] <= 0:
             continue
         gap = 100 * (crdt[v]["mean"] / best[v]["mean"] - 1)
-        side, note = mean_words(gap)   # the ±5 % margin, as every seed's count (review 11, B11-2)
         at = point_value(res["sweep"], v) if res.get("sweep") in POINT_UNITS else f"{float(v):g}"
         g = seed_gain(crdt[v], best[v])
         unpaired |= g is None
         b = None if g is None else bounds(g)
-        interval = "" if g is None else ((f"; 95 % interval {b[0]:+.1f} to {b[1]:+.1f} %{floor_words(g)}"
-                                          .replace("-", "−") if b else "") + seeds_words(g, crdt[v], best[v]))
-        parts.append(f"at {symbol} = {at}, {side} {label(best[v]['method'])} "
-                     f"({note}{crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J{interval})")
+        interval, seeds = (f"95 % interval {b[0]:+.1f} to {b[1]:+.1f} %{floor_words(g)}; ".replace("-", "−") if b else "",
+                           "" if g is None else seeds_words(g, crdt[v], best[v]))
+        parts.append(f"at {symbol} = {at}, against {label(best[v]['method'])}: {WORD[outcome(crdt[v], best[v])]} "
+                     f"({interval}{mean_words(gap)}: {crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J{seeds})")
     if not parts:
         return ""
-    how = ("(the ratio of the means over training seeds − 1) × 100, no interval where a point has no per-seed values"
-           if unpaired else "the paired gain: each seed's difference in % of that method's mean, with its 95 % interval "
-                            "over the seeds, whose mean is (the ratio of the means − 1) × 100")
-    return f"Against the strongest other method at each point ({how}), LLM-CRDT lies " + "; ".join(parts) + "."
+    how = ("(the ratio of the means over training seeds − 1) × 100, no interval where a point has no per-seed values, "
+           "whose outcome the two methods' own intervals decide" if unpaired else
+           "the paired gain: each seed's difference in % of that method's mean, with its 95 % interval "
+           "over the seeds, whose mean is (the ratio of the means − 1) × 100")
+    return (f"Against the strongest other method at each point ({how}), LLM-CRDT's outcome as the claims page "
+            "reads it: " + "; ".join(parts) + ".")
 
 
 def over_dt_words(res: dict) -> str:
@@ -213,14 +220,16 @@ def over_dt_words(res: dict) -> str:
              f"{llm} (the paper: “LLM-DT achieves noticeable improvements over DT”).")
     diffs = {v: paired_difference(m["llm_crdt"][v], m["llm_dt"][v]) for v in points}
     within = [v for v, d in diffs.items() if d and paired_outcome(d, m["llm_dt"][v]["mean"]) == WITHIN]
-    if len(within) == len(points):   # each point's paired mean with the interval that decides it (review 14, B14-4)
-        name = (lambda v: point_words(sweep, v)) if sweep in POINT_UNITS else (lambda v: f"{float(v):g}")
-        each = ", ".join(f"at {name(v)} {pages.fmt_ci(d, digits=4, sign=True)}" for v, d in diffs.items())
+    name = (lambda v: point_words(sweep, v)) if sweep in POINT_UNITS else (lambda v: f"{float(v):g}")
+    # each point's paired interval, in both branches: the undecided ones too (review 14, B14-4; review 15, B15-5)
+    each = ", ".join(f"at {name(v)} {pages.fmt_ci(d, digits=4, sign=True)}" for v, d in diffs.items() if d)
+    if len(within) == len(points):
         return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at every point ({each} "
                         "MB/J), so the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not "
                         "the critic's.")
     at = and_list([point_words(sweep, v) for v in within]) if sweep in POINT_UNITS else f"{len(within)} points"
-    return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at "
+    return words + (f" LLM-CRDT − LLM-DT, paired{f' ({each} MB/J)' if each else ''}, lies within {margin} of "
+                    "LLM-DT's mean at "
                     + (f"{at} only" if within else "no point")
                     + "; elsewhere its interval reaches beyond the margin, so by the intervals the critic's share of "
                       "the gain over DT is not settled there." + critic_seed_words(m, points, within, sweep))
