@@ -32,8 +32,8 @@ def test_an_up_to_sentence_gives_the_claims_rows_range_then_the_point_against_th
     words = gain_sentence(f, ", against the paper's 36.7 %")
     # the point below the paper's number shows, and the best point keeps its interval beside the paper's number
     assert words.startswith(f"our paired gain runs {spread}; at ω_max = 1.0 rad"), words
-    assert words.endswith(f"{gain_words(f.ours)}, against the paper's 36.7 %"), words
-    assert "from" not in f.figure_label     # the figure's label stays the point it draws
+    assert f"{gain_words(f.ours)}: " in words and words.endswith(", against the paper's 36.7 %"), words
+    assert spread in " ".join(f.figure_label.split("\n"))   # the label gives the range too (review 15, B15-8)
 
 
 def test_a_one_point_sweep_says_its_gain_once(tmp_path, monkeypatch):
@@ -66,7 +66,7 @@ def test_the_schedulers_sentence_gives_each_other_baseline_as_the_claims_row_doe
         assert "per seed" in clause and "±" in clause, clause
         assert clause in words, (clause, words)
     assert "per seed −9.09 %, +5.26 %" in words
-    assert "per seed" not in f.figure_label and "±" not in f.figure_label   # the label stays a summary
+    assert "per seed" not in f.figure_label   # the label stays a summary, with intervals (review 15, B15-6)
 
 
 def test_baselines_with_the_same_words_are_named_together(tmp_path, monkeypatch):
@@ -75,6 +75,7 @@ def test_baselines_with_the_same_words_are_named_together(tmp_path, monkeypatch)
     claim_rows(tmp_path, monkeypatch, {"06_scheduler_comparison": page})
     f = _forest(SCHEDULER)
     words = gain_sentence(f)
-    assert "over each of remaining-data-aware and channel-gain-aware: " in words and words.count("per seed") == 1, words
+    assert "over each of remaining-data-aware and channel-gain-aware: " in words and words.count("per seed") == 2, words  # and random's
     assert "−0.99 %, +1.01 %: level on every seed" in words, words
-    assert f.others.endswith("over remaining-data-aware and channel-gain-aware +0.3 % each"), f.others
+    assert f.others.startswith("over remaining-data-aware and channel-gain-aware +0.3 ± ") and \
+        f.others.endswith(" % each, undecided"), f.others

@@ -194,8 +194,8 @@ def test_the_forest_labels_name_each_baseline_with_its_number_and_write_mbit(tmp
         "llm_crdt": {"20.0": seeds(0.3, 0.4)}, "sac": {"20.0": seeds(0.2, 0.3)}, "dt": {"20.0": seeds(0.1, 0.2)}}})
     rows = {r.label: r for r in forest_rows("syn")}
     sched = rows["Algorithm 1 over a baseline scheduler"]
-    assert sched.figure_label.startswith("Algorithm 1 over a baseline scheduler\n(over random +2.4 %; over "
-                                         "remaining-data-aware and channel-gain-aware +0.3 % each): ")
+    assert " ".join(sched.figure_label.split("\n")).startswith("Algorithm 1 over a baseline scheduler (over random "
+                                         "+2.4 %; over remaining-data-aware and channel-gain-aware +0.3 ± 12.7 % each, undecided): ")
     assert gain_sentence(sched).startswith("our paired gain over random is +2.4 % (95 % interval")
     # the sentence gives each gain with its interval and outcome, as the claims row does (review 14, B14-8)
     assert gain_sentence(sched).endswith("; +0.3 ± 12.7 % over each of remaining-data-aware and channel-gain-aware: "

@@ -197,7 +197,7 @@ def test_the_scheduler_row_places_the_papers_55_percent(tmp_path, monkeypatch):
     page = {"table_i": t1, "table_i_paired": {"llm_crdt": scheduler_gains(t1, "llm_crdt")}, "gain_pct": {"50": {}},
             "profile_sections": _main_page()["profile_sections"]}
     row = _rows(tmp_path, monkeypatch, {"03_offline_comparison": _main_page(), "06_scheduler_comparison": page})[SCHEDULER]
-    assert "the paper's 55 % lies above our 95 % interval over random, where ours is largest" in row.ours
+    assert "the paper's 55 % lies above our 95 % interval over random, the baseline it beats by most at this point" in row.ours
     assert row.verdict == HELD
 
 

@@ -15,7 +15,7 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
+           "comparison_words", "seeds_outcome_words", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -237,19 +237,55 @@ def comparison_words(a: dict, b: dict, name: str, page: dict | None = None) -> s
             + rules.sides_words(a, b))
 
 
-def scheduler_words(paired: dict[str, dict], table_i: dict | None, names: dict[str, str]) -> tuple[list[str], list[int]]:
+def seeds_outcome_words(o: int, a: dict, b: dict, digits: int = 1) -> str:
+    """An outcome (:data:`~.verdicts.WORD`) with the seeds behind it: each seed's own gain of ``a`` over ``b``
+    (:func:`~.rules.own_gains`), counted by the one per-seed rule (:func:`~.rules.sides_words`): "undecided, per
+    seed +5.95 %, +1.12 %: above on 1 of 2 seeds (one seed level, within ±5 %: +1.12 %)"; the word alone
+    without per-seed values of both. One rule for every gain a row or a closing gives, the largest too
+    (review 15, B15-7)."""
+    own, sides = rules.own_gains(a, b), rules.sides_words(a, b)
+    per = f", per seed {', '.join(rules.signed(v, ' %', digits) for v in own)}: {sides}" if own and sides else ""
+    return WORD[o] + per
+
+
+def sweep_range_words(sweep: dict | None, sch: str, parameter: str = "n_devices") -> str:
+    """Algorithm 1's gain over ``sch`` across page 06's sweep (``sweep``: its results' ``gain_pct``, {value:
+    {baseline: gain in %, the ratio of the means}}), as the range an "up to" row gives (:func:`~.rules.range_words`;
+    the paper's "up to 55 %" is a maximum over its Fig. 7 sweep: review 15, B15-8): "across page 06's sweep of N
+    (its own models, not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"; "" without the sweep."""
+    import numpy as np
+
+    gains = {v: ({"mean": float(g[sch])}, 0) for v, g in (sweep or {}).items()
+             if g.get(sch) is not None and np.isfinite(g[sch])}
+    return (f"across page 06's sweep of {rules.SWEEP_SYMBOL[parameter]} (its own models, not judged): "
+            + rules.range_words(gains, parameter)) if gains else ""
+
+
+def baseline_words(sch: str, g: dict, table_i: dict | None, sweep: dict | None = None,
+                   parameter: str = "n_devices") -> tuple[str, int]:
+    """Algorithm 1 against baseline ``sch`` (``g``: page 06's {"gain_pct", "difference"}, LLM-CRDT flying) after
+    its gain: the outcome of the difference against the baseline's mean (the margin's reference) and each
+    seed's own gain, from the Table I summaries page 06's own sentence reads (review 10, B10-3), then the
+    range over page 06's sweep (:func:`sweep_range_words`): ("undecided, per seed +5.95 %, +1.12 %: above on 1
+    of 2 seeds (…); across page 06's sweep of N (…): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points", the
+    outcome)."""
+    a, b = ((table_i or {}).get(k, {}).get("llm_crdt") or {} for k in ("optimal", sch))
+    o = paired_outcome(g["difference"], b.get("mean", 0.0))
+    across = sweep_range_words(sweep, sch, parameter)
+    return seeds_outcome_words(o, a, b, 2) + (f"; {across}" if across else ""), o
+
+
+def scheduler_words(paired: dict[str, dict], table_i: dict | None, names: dict[str, str], sweep: dict | None = None,
+                    parameter: str = "n_devices") -> tuple[list[str], list[int]]:
     """Algorithm 1 against each baseline (``paired``: page 06's {baseline: {"gain_pct", "difference"}},
-    LLM-CRDT flying): its paired gain, the outcome of the difference against the baseline's mean (the
-    margin's reference), and each seed's own gain counted by the one per-seed rule, from the same
-    Table I summaries page 06's own sentence reads (review 10, B10-3): ("+2.4 ± 10.3 % over random:
-    undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…)", …), and the outcomes."""
+    LLM-CRDT flying): its paired gain, then :func:`baseline_words` (with ``sweep``, page 06's ``gain_pct``
+    over its sweep of ``parameter``, the range beside the point judged: review 15, B15-8): ("+2.4 ± 10.3 %
+    over random: undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…); across page 06's sweep of
+    N (…): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points", …), and the outcomes."""
     words, outcomes = [], []
     for sch, g in paired.items():
-        a, b = ((table_i or {}).get(k, {}).get("llm_crdt") or {} for k in ("optimal", sch))
-        o = paired_outcome(g["difference"], b.get("mean", 0.0))
-        own, sides = rules.own_gains(a, b), rules.sides_words(a, b)
-        per = f", per seed {', '.join(rules.signed(v, ' %', 2) for v in own)}: {sides}" if own and sides else ""
-        words.append(f"{fmt_pct(g['gain_pct'])} over {names[sch]}: {WORD[o]}{per}")
+        said, o = baseline_words(sch, g, table_i, sweep, parameter)
+        words.append(f"{fmt_pct(g['gain_pct'])} over {names[sch]}: {said}")
         outcomes.append(o)
     return words, outcomes
 

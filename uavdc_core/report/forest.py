@@ -13,6 +13,7 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # draws results; editing it retrains nothing (see cache.code_version)
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,7 +23,7 @@ import numpy as np
 from . import paper as _paper
 from .plotting import SCHEDULER_NAMES
 from .rules import and_list, floor_words, largest, point_words, range_words, signed, sweep_gains
-from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED
+from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED, WORD
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
            "forest_markdown", "write_forest", "gain_words", "gain_sentence", "claim_sentence", "table_ii_gain"]
@@ -72,12 +73,18 @@ class ForestRow:
     paper: float
     verdict: str
     others: str = ""
-    """The schedulers' row: Algorithm 1's gains over the other baselines, the figure's summary ("over
-    remaining-data-aware and channel-gain-aware +0.3 % each"); "" for a sweep's row."""
+    """The schedulers' row: Algorithm 1's gains over the other baselines, the figure's summary, each with its
+    interval and outcome ("over remaining-data-aware and channel-gain-aware +0.3 ± 11.5 % each, undecided"): a
+    bare mean hid an undecided interval (review 15, B15-6); "" for a sweep's row."""
     others_words: str = ""
     """The same gains as a sentence says them (:func:`gain_sentence`), each with its interval, outcome and
     per-seed reading, as the claims row does (:func:`~.claim_words.scheduler_words`; review 14, B14-8): a
-    label may stay a summary, a sentence must not hide a seed below; "": ``others``."""
+    label stays a summary, a sentence must not hide a seed below; "": ``others``."""
+    seeds: str = ""
+    """The main gain's outcome and per-seed reading, by the rule the claims rows give every other gain
+    (:func:`~.claim_words.seeds_outcome_words`; review 15, B15-7): "undecided, per seed −48.9 %, +14.5 %: the
+    seeds disagree"; for the schedulers' row also its range over page 06's sweep (B15-8); "" without per-seed
+    values."""
     spread: str = ""
     """A sweep's row: the range of our gain over every point of the sweep, as the claims row gives it
     (:func:`~.rules.range_words`; review 14, B14-2): "from +37.0 % (ω_max = 0.8 rad) to +170.6 % (ω_max =
@@ -97,11 +104,39 @@ class ForestRow:
     @property
     def figure_label(self) -> str:
         """The row's label on the figure: where ours was measured, each number beside its name ("over
-        random +2.4 %; over remaining-data-aware and channel-gain-aware +0.3 % each")."""
-        where = self.figure_where or self.where
+        random +2.4 %; over remaining-data-aware and channel-gain-aware +0.3 ± 11.5 % each, undecided"), and
+        for a sweep's row the range over every point after the point drawn ("ω_max = 1.0 rad; its sweep from
+        −45.4 % (ω_max = 0.8 rad) to −7.6 % (ω_max = 1.0 rad), 2 points": the largest point alone hid the
+        smallest, review 15, B15-8), wrapped at clause breaks (:func:`_label_lines`)."""
+        parts = [self.figure_where or self.where]
         if self.others and self.ours is not None:
-            where = f"{where} {signed(self.ours['mean'])}; {self.others}"
-        return f"{self.label}\n({where}): {self.verdict.replace(' at this profile', '')}"
+            parts = [f"{parts[0]} {signed(self.ours['mean'])}", *self.others.split("; ")]
+        elif self.spread:
+            parts.append(f"its sweep {self.spread}")
+        return _label_lines(self.label, parts, self.verdict.replace(" at this profile", ""))
+
+
+LABEL_WIDTH = 66
+"""The most characters a line of a row's label holds (beyond it the labels squeeze the plot); a clause
+longer than it keeps its own line."""
+_BREAK = re.compile(r" (?<!from )(?<!to )(?=[+−]\d)| (?=to [+−]\d)| (?=and )")
+"""Where a clause of a label may break: before a signed gain (not inside "from −45.4 %" or "to −7.6 %"),
+before a range's "to" and before the "and" of a list of names: names and numbers stay whole."""
+
+
+def _label_lines(label: str, parts: list[str], verdict: str) -> str:
+    """A row's label: ``label``, then ``parts`` ("; "-joined, in parentheses) and the verdict, set in lines of at
+    most :data:`LABEL_WIDTH` characters, broken only at :data:`_BREAK` or between parts."""
+    pieces = [p for i, part in enumerate(parts) for p in _BREAK.split(part + (";" if i < len(parts) - 1 else ""))]
+    pieces[0] = "(" + pieces[0]   # one after the other: the first piece may be the last
+    pieces[-1] += "):"
+    lines, line = [label], ""
+    for p in [*pieces, verdict]:
+        if line and len(line) + 1 + len(p) > LABEL_WIDTH:
+            lines, line = [*lines, line], p
+        else:
+            line = f"{line} {p}" if line else p
+    return "\n".join([*lines, line])
 
 
 def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tuple[str, dict | None, dict]:
@@ -110,57 +145,65 @@ def _sweep_gain(profile: str, sweeps: tuple[str, ...], over: str = "dt") -> tupl
     picks it, :func:`~uavdc_core.report.rules.largest`): where, the per-seed gain there, and the row's
     :attr:`ForestRow.spread`, the range over every point in the claims row's words (B14-2). The point is written as the text and the caption write it ("D_max =
     20 MB"): a row's label is text, not an axis (review 9, B9-9: it wrote Mbit beside a caption in MB)."""
+    from .claim_words import seeds_outcome_words
     from .results import load_results
 
-    points, spreads = {}, []
+    points, pairs, spreads = {}, {}, []
     for s in sweeps:
         r = load_results(f"04_system_settings_{s}", profile)
         if r:
-            _, gains = sweep_gains(r["methods"], r.get("gain_over_dt_pct"), over)
+            ref, gains = sweep_gains(r["methods"], r.get("gain_over_dt_pct"), over)
             points |= {(s, v): g for v, g in gains.items()}
+            pairs |= {(s, v): (r["methods"]["llm_crdt"][v], ref[v]) for v in gains}
             if len(gains) > 1:   # one point is its own range: the sentence gives it with its interval
                 spreads.append(range_words(gains, s))
     if not points:
         return "not run", None, {}
     s, v = largest(points)
-    return point_words(s, v), points[s, v][0], {"spread": "; ".join(spreads)}
+    g, o = points[s, v]   # the point's outcome and seeds, as every other gain's (B15-7)
+    return point_words(s, v), g, {"spread": "; ".join(spreads), "seeds": seeds_outcome_words(o, *pairs[s, v])}
 
 
 def _scheduler_gain(profile: str) -> tuple[str, dict | None, dict]:
     """Algorithm 1's per-seed gain over the baseline scheduler it beats by most (LLM-CRDT flying, page 06),
-    and the other baselines' gains, negative ones included: the figure's summary (:attr:`ForestRow.others`,
-    "over remaining-data-aware and channel-gain-aware +0.3 % each") and the sentence's words
-    (:attr:`ForestRow.others_words`, :func:`_others_words`); baselines with one gain are named together."""
+    with its outcome, seeds and range over page 06's sweep (:attr:`ForestRow.seeds`, B15-7, B15-8), and the
+    other baselines' gains, negative ones included: the figure's summary (:attr:`ForestRow.others`, "over
+    remaining-data-aware and channel-gain-aware +0.3 ± 11.5 % each, undecided": each gain with its interval
+    and outcome, review 15, B15-6) and the sentence's words (:attr:`ForestRow.others_words`,
+    :func:`_others_words`); baselines with one summary are named together."""
+    from .claim_words import baseline_words, fmt_pct
     from .results import load_results
 
     r = load_results("06_scheduler_comparison", profile) or {}
     paired = {s: g for s, g in (r.get("table_i_paired") or {}).get("llm_crdt", {}).items() if g.get("gain_pct")}
     if not paired:
         return "not run", None, {}
-    gains = {s: g["gain_pct"] for s, g in paired.items()}
-    best = max(gains, key=lambda s: gains[s]["mean"])
-    by_gain: dict[str, list[str]] = {}
-    for s in gains:
+    sweep = (r.get("gain_pct"), r.get("parameter") or "n_devices")
+    said = {s: baseline_words(s, g, r.get("table_i"), *sweep) for s, g in paired.items()}
+    best = max(paired, key=lambda s: paired[s]["gain_pct"]["mean"])
+    by_gain: dict[tuple[str, str], list[str]] = {}   # (gain, outcome): the baselines it is said of
+    for s in paired:
         if s != best:
-            by_gain.setdefault(signed(gains[s]["mean"]), []).append(SCHEDULER_NAMES.get(s, s))
-    rest = ", ".join(f"{and_list(names)} {g}" + (" each" if len(names) > 1 else "") for g, names in by_gain.items())
+            by_gain.setdefault((fmt_pct(paired[s]["gain_pct"]), WORD[said[s][1]]), []).append(SCHEDULER_NAMES.get(s, s))
+    rest = "; ".join(f"over {and_list(names)} {g}{' each' * (len(names) > 1)}, {o}" for (g, o), names in by_gain.items())
     others = {s: g for s, g in paired.items() if s != best}
-    return f"over {SCHEDULER_NAMES.get(best, best)}", gains[best], {
-        "others": f"over {rest}" if rest else "", "others_words": _others_words(others, r.get("table_i"))}
+    return f"over {SCHEDULER_NAMES.get(best, best)}", paired[best]["gain_pct"], {
+        "others": rest, "others_words": _others_words(others, r.get("table_i"), *sweep), "seeds": said[best][0]}
 
 
-def _others_words(paired: dict[str, dict], table_i: dict | None) -> str:
+def _others_words(paired: dict[str, dict], table_i: dict | None, sweep: dict | None = None,
+                  parameter: str = "n_devices") -> str:
     """The other baselines' gains as the claims row's scheduler clause says them, by the one rule
     (:func:`~.claim_words.scheduler_words`): "+0.3 ± 11.5 % over remaining-data-aware: undecided, per
     seed −1.07 %, +0.84 %: level on every seed (within ±5 %)"; baselines whose words are the same (the
     same gains, outcome and seeds) are named together ("over each of remaining-data-aware and
-    channel-gain-aware: …"); "" with none."""
+    channel-gain-aware: …"), each with its range over page 06's sweep (review 15, B15-8); "" with none."""
     from .claim_words import scheduler_words
 
     mark = "\x00"   # each baseline's words without its name: equal words, one group; its names set in below
     said: dict[str, list[str]] = {}
     for s, g in paired.items():
-        (words,), _ = scheduler_words({s: g}, table_i, {s: mark})
+        (words,), _ = scheduler_words({s: g}, table_i, {s: mark}, sweep, parameter)
         said.setdefault(words, []).append(SCHEDULER_NAMES.get(s, s))
     return "; ".join(w.replace(f"over {mark}", f"over each of {and_list(n)}" if len(n) > 1 else f"over {n[0]}")
                      for w, n in said.items())
@@ -181,8 +224,9 @@ def _table_gain_rows(profile: str, claim, verdict: str) -> list[ForestRow]:
     (page 07's per-seed efficiencies, :func:`~.rules.seed_gain`) against the paper's derived gain; a
     setting this build's grid lacks has no row, and every row is kept without an interval where page 07
     has not run."""
+    from .claim_words import seeds_outcome_words
     from .results import load_results
-    from .rules import seed_gain
+    from .rules import outcome, seed_gain
 
     e = (load_results(claim.page, profile) or {}).get("efficiency")
     rows = []
@@ -193,7 +237,8 @@ def _table_gain_rows(profile: str, claim, verdict: str) -> list[ForestRow]:
         over = "full fine-tuning" if setting == "full" else f"r = {setting}"
         rows.append(ForestRow(claim.text, label, claim.page, f"of {over} over r = {ref}",
                               seed_gain(e[setting], e[ref]) if e else None, paper, verdict,
-                              figure_where="□: the gain the paper's Table II implies, GPT-2", derived=True))
+                              figure_where="□: the gain the paper's Table II implies, GPT-2", derived=True,
+                              seeds=seeds_outcome_words(outcome(e[setting], e[ref]), e[setting], e[ref]) if e else ""))
     return rows
 
 
@@ -263,18 +308,21 @@ def gain_words(s: dict) -> str:
 
 
 def gain_sentence(f: ForestRow, after: str = "") -> str:
-    """A row's gain as a closing section says it: "our paired gain over random is +2.4 % (95 % interval
-    −7.9 to +12.7 %); +0.3 ± 11.5 % over each of remaining-data-aware and channel-gain-aware: undecided,
-    per seed …" (:attr:`ForestRow.others_words`), or, for a sweep's row, its range over every point, then
-    the point set against the paper's number: "our paired gain runs from +37.0 % (ω_max = 0.8 rad) to
-    +170.6 % (ω_max = 1.0 rad), 2 points; at ω_max = 1.0 rad, where it is largest, it is …" (B14-2);
-    ``after`` follows the main gain (the paper's, say)."""
+    """A row's gain as a closing section says it, with its outcome and per-seed reading as every other gain
+    has (:attr:`ForestRow.seeds`; review 15, B15-7): "our paired gain over random is +2.4 % (95 % interval
+    −7.9 to +12.7 %): undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…); across page 06's sweep
+    of N (…): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points; +0.3 ± 11.5 % over each of
+    remaining-data-aware and channel-gain-aware: undecided, per seed …" (:attr:`ForestRow.others_words`), or,
+    for a sweep's row, its range over every point, then the point set against the paper's number: "our
+    paired gain runs from +37.0 % (ω_max = 0.8 rad) to +170.6 % (ω_max = 1.0 rad), 2 points; at ω_max = 1.0
+    rad, where it is largest, it is …" (B14-2); ``after`` follows the main gain's words (the paper's, say)."""
     if f.spread:
         main = f"our paired gain runs {f.spread}; at {f.where}, where it is largest, it is"
     else:
         main = f"our paired gain {f.where if f.where.startswith(('over ', 'of ')) else f'at {f.where}'} is"
     others = f.others_words or f.others
-    return f"{main} {gain_words(f.ours)}{after}" + (f"; {others}" if others else "")
+    seeds = f": {f.seeds}" if f.seeds else ""
+    return f"{main} {gain_words(f.ours)}{seeds}{after}" + (f"; {others}" if others else "")
 
 
 def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
@@ -294,11 +342,13 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
     text = (f"The paper's percentage claims against this build ({profile} profile). Each row: our paired gain, the "
             "mean over training seeds of each seed's difference (its model against the same seed's model, on the same "
             "evaluation episodes) in % of the reference's mean, with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
-            "gain the paper states for it; the vertical line is no gain. A sweep's row is its point of largest gain, "
+            "gain the paper states for it; the vertical line is no gain. A sweep's row draws its point of largest gain, "
             "as the claims table reads the paper's number there (for an “up to”, and for a number the paper states "
-            "of a whole sweep, whose claims row also sets each (point, seed) pair against it); every point is on its "
-            "page. The schedulers' row is Algorithm "
-            "1's largest gain of the three, the other two named in its label.")
+            "of a whole sweep, whose claims row also sets each (point, seed) pair against it); its label names that point, "
+            "then the range of our gain over every point of the sweep, from the smallest mean to the largest, as the "
+            "claims table gives it; every point is on its page. The schedulers' row is Algorithm 1's largest gain of the "
+            "three; its label names the other two, each with its paired gain (mean ± the half-width of its 95 % "
+            "interval) and its outcome as the claims table reads it.")
     if derived:
         text += (" The LoRA rows are our paired gains of a rank over r = 0 (the frozen backbone); their open square is "
                  "the gain that the paper's Table II efficiencies (GPT-2) imply, the book's arithmetic: the paper states "
