@@ -392,25 +392,25 @@ def scheduler_findings_problems(found: dict, page: str, r06: dict | None) -> lis
     lies against each baseline, above, below or level, by page 06's results' paired gain (``r06``);
     its largest gain carries its sign; and it counts the RB contention along LLM-CRDT's own flights."""
     from uavdc_core.report.plotting import SCHEDULER_NAMES
-    from uavdc_core.report.study_pages import mean_words
+    from uavdc_core.report.verdicts import WORD, paired_outcome
 
     if page != SCHEDULER_PAGE:
         return []
     text, out = found["text"].translate(STRAIGHT).replace("−", "-"), []
-    m = re.search(r"Algorithm 1 lies ([^\n]*)", text)
+    m = re.search(r"Algorithm 1 against each baseline([^\n]*)", text)
     paired = ((r06 or {}).get("table_i_paired") or {}).get("llm_crdt") or {}
     for sch in ("random", "data_aware", "gain_aware"):
         name = SCHEDULER_NAMES[sch]
-        said = m and re.search(rf"(level with|(\d+\.\d) % (above|below)) {re.escape(name)}\b", m.group(1))
+        said = m and re.search(rf"over {re.escape(name)}: ({'|'.join(WORD.values())})", m.group(1))
         if not said:
-            out.append(f"page 06 does not say whether Algorithm 1 lies above or below {name} (\"Algorithm 1 lies "
-                       f"… % above|below {name}\")")
+            out.append(f"page 06 does not say whether Algorithm 1 lies above or below {name} (\"Algorithm 1 against "
+                       f"each baseline … over {name}: above|below|undecided|within\")")
             continue
         g = (paired.get(sch) or {}).get("gain_pct")
         if g:
-            want = mean_words(g["mean"])[0]   # by the ±5 % margin (review 11, B11-2)
+            want = WORD[paired_outcome(g, 100.0)]   # the paired outcome, not the means (review 15, B15-3)
             if said.group(1) != want:
-                out.append(f"page 06 says Algorithm 1 lies {said.group(1)} {name}, its results {want} "
+                out.append(f"page 06 says Algorithm 1 is {said.group(1)} over {name}, its results {want} "
                            f"(paired gain {g['mean']:+.2f} %)")
     for s in re.finditer(r"[^.\n]*\blargest gain\b(?:[^.\n]|\.(?=\d))*", text):
         if not re.search(r"[+-]\d|\b(?:below|above)\b", s.group(0)):
@@ -467,10 +467,11 @@ def row_page_problems(found: dict, page: str, claims: dict | None) -> list[str]:
         claim, there = row["claim"].translate(STRAIGHT), linked_page(row["href"], page)
         if claim in placed and there != placed[claim]:
             out.append(f"{claim[:60]!r} links to {there}, the claims page places it on {placed[claim]}")
+        # a sweep is judged by a row unless its own parenthesis or its clause (up to the next "; ") says it is not
         for col in ("ours", "note"):
             out += [f"{claim[:60]!r} sits on {there} but its {col} judges the {m.group(1)} sweep, on "
-                    f"{SWEEP_PAGES[m.group(1)]}" for m in SWEEP_NAMED.finditer(row[col])
-                    if not m.group(2) and SWEEP_PAGES[m.group(1)] != there]
+                    f"{SWEEP_PAGES[m.group(1)]}" for clause in row[col].split("; ") for m in SWEEP_NAMED.finditer(clause)
+                    if not m.group(2) and "not judged" not in clause and SWEEP_PAGES[m.group(1)] != there]
     return out
 
 
@@ -1224,7 +1225,7 @@ def test_the_scheduler_findings_check_catches_what_it_looks_for(tmp_path):
     results do not have, with an unsigned largest gain, or without the contention on LLM-CRDT's own
     flights fails; the build's wording passes."""
     found = page_reader(tmp_path)
-    r06 = {"table_i_paired": {"llm_crdt": {s: {"gain_pct": {"mean": g}} for s, g in
+    r06 = {"table_i_paired": {"llm_crdt": {s: {"gain_pct": {"mean": g, "ci95": 1.0}} for s, g in
                                            (("random", 13.53), ("data_aware", -6.11), ("gain_aware", 0.01))}},
            "rb_contention_llm_crdt": {"share_contended": 0.0}}
     hidden = found("<p>Algorithm 1 gains 3.5 % over random and 0.1 % over remaining-data-aware.</p>"
@@ -1233,14 +1234,14 @@ def test_the_scheduler_findings_check_catches_what_it_looks_for(tmp_path):
     assert sum("does not say whether Algorithm 1 lies above or below" in x for x in p) == 3
     assert any("largest gain without its sign" in x for x in p)
     assert any("does not count the RB contention along LLM-CRDT's own flights" in x for x in p)
-    said = ("<p>With LLM-CRDT flying, Algorithm 1 lies <strong>13.5 % above</strong> random (+0.006 MB/J), "
-            "<strong>6.1 % {data}</strong> remaining-data-aware (+0.001 MB/J), <strong>level with</strong> "
-            "channel-gain-aware (+0.000 MB/J).</p><p>Along LLM-CRDT’s own flights (160 slots) a slot covers 0.4 on "
+    said = ("<p>With LLM-CRDT flying, Algorithm 1 against each baseline: over random: <strong>above</strong> (+0.006 MB/J), "
+            "over remaining-data-aware: <strong>{data}</strong> (+0.001 MB/J), over channel-gain-aware: <strong>within ±5 "
+            "%</strong> (+0.000 MB/J).</p><p>Along LLM-CRDT’s own flights (160 slots) a slot covers 0.4 on "
             "average; more than M compete in <strong>{share} %</strong> of them.</p><p>Over random +0.1 to +2.4 % "
             "(above it at every value). The largest gain of Algorithm 1 over a baseline scheduler: <strong>+2.4 "
             "%</strong>.</p>")
     p = scheduler_findings_problems(found(said.format(data="above", share="5.0")), SCHEDULER_PAGE, r06)
-    assert any("lies 6.1 % above remaining-data-aware, its results 6.1 % below" in x for x in p)
+    assert any("is above over remaining-data-aware, its results below" in x for x in p)
     assert any("compete in 5.0 % of LLM-CRDT's slots, its results 0.0 %" in x for x in p) and len(p) == 2
     good = found(said.format(data="below", share="0.0"))
     assert not scheduler_findings_problems(good, SCHEDULER_PAGE, r06)
@@ -1297,6 +1298,16 @@ def test_the_row_page_check_catches_what_it_looks_for(tmp_path):
     assert not row_page_problems(good, CLAIMS_PAGE, claims)
     on_its_page = found(_claims_table(row("#", "azimuth", "c")))   # a study page's own verdict table
     assert not row_page_problems(on_its_page, "generated/04_system_settings_omega_max", claims)
+    # a clause that says its sweeps are shown, not judged, judges none of them (review 15, B15-12's links)
+    pointed = ("LLM-CRDT 0.250 vs SAC 0.270 MB/J; across the sweeps, below on every seed at ω_max = 0.8 rad, on the "
+               "azimuth sweep and the height sweep pages (shown there, not judged in this row); LLM-CRDT − LLM-DT +0.000")
+    main = {"rows": [{"claim": "LLM-CRDT beats every benchmark", "page": "03_offline_comparison"}]}
+    shown = found(_claims_table(("LLM-CRDT beats every benchmark", "03_offline_comparison.html", "yes", pointed,
+                                 "held", "")))
+    assert not row_page_problems(shown, CLAIMS_PAGE, main)
+    judged = found(_claims_table(("LLM-CRDT beats every benchmark", "03_offline_comparison.html", "yes",
+                                  pointed.replace(" (shown there, not judged in this row)", ""), "held", "")))
+    assert len(row_page_problems(judged, CLAIMS_PAGE, main)) == 2   # the azimuth and the height sweep
     assert row_page_problems(on_its_page, "generated/04_system_settings_height", claims)
 
 
@@ -1494,7 +1505,7 @@ def test_every_baseline_of_the_scheduler_row_is_read():
     ours = ("Algorithm 1’s paired gain: +2.4 ± 10.3 % over random: undecided, per seed +5.95 %, +1.12 %: above on 1 "
             "of 2 seeds; {d} ± 11.5 % over remaining-data-aware: undecided, per seed −1.07 %, +0.84 %: level on every "
             "seed (within ±5 %); −0.3 ± 11.5 % over channel-gain-aware: undecided; the paper’s 55 % lies above "
-            "our 95 % interval over random, where ours is largest (−7.9 to +12.7 %)")
+            "our 95 % interval over random, the baseline it beats by most at this point (−7.9 to +12.7 %)")
     got = stated_gains(ours.format(d="+0.3"), results)
     assert [(w, d) for w, _, d in got] == [
         ("Algorithm 1 over random: +2.4 %", [0.008, 0.004]), ("Algorithm 1 over remaining-data-aware: +0.3 %", [0.001, 0.002]),

@@ -126,8 +126,8 @@ def test_a_sweep_page_says_where_llm_crdt_stands_among_all_the_methods():
                                              "dt": {"0.8": {"mean": 0.03}, "1.0": {"mean": 0.10}},
                                              "sac": {"0.8": {"mean": 0.175}, "1.0": {"mean": 0.27}}}}
     text = standing_words(res)
-    assert "at $\\omega_{\\max}$ = 0.8 rad, 45.1 % below SAC (0.096 against 0.175 MB/J)" in text
-    assert "at $\\omega_{\\max}$ = 1.0 rad, 11.1 % above SAC" in text
+    assert "at $\\omega_{\\max}$ = 0.8 rad, against SAC: undecided (by the means 45.1 % lower: 0.096 against 0.175 MB/J)" in text
+    assert "at $\\omega_{\\max}$ = 1.0 rad, against SAC: undecided (by the means 11.1 % higher" in text
     assert "no interval where a point has no per-seed values" in text     # the page's file holds none here
     # review 5, item 2: with per-seed values every point's gain has its paired interval, never "no interval"
     from uavdc_core.sim.evaluation import mean_ci
@@ -136,7 +136,7 @@ def test_a_sweep_page_says_where_llm_crdt_stands_among_all_the_methods():
             per[v] = mean_ci([s["mean"] * 0.95, s["mean"] * 1.05])
     text = standing_words(res)
     assert "no interval" not in text and "the paired gain: each seed's difference in % of that method's mean" in text
-    assert "45.1 % below SAC (0.096 against 0.175 MB/J; 95 % interval −" in text
+    assert "against SAC: below (95 % interval −73.8 to −16.5 %; by the means 45.1 % lower: 0.096 against 0.175 MB/J" in text
     assert "per seed, each seed's own gain over the same seed's model: −45.1 %, −45.1 %" in text
 
 
@@ -153,8 +153,8 @@ def test_the_pages_without_claims_end_with_what_they_found(tmp_path, monkeypatch
         "datasets": {"SAC": {"mean return (MB/J)": 0.234}}})
     text = book.page_found("02_behaviour_policies", "syn", {"rows": []}, forest=[])
     assert text.startswith(f"## {book.FOUND_HEADING}")
-    assert ("by the means alone, above the random policy's 0.165 (beyond +5 %): SAC 0.270 ± 0.100; level with it (by the "
-            "means, within ±5 %): none; below it: TD3 0.092 ± 0.100") in text
+    assert ("by the means alone, higher than the random policy's 0.165 (beyond +5 %): SAC 0.270 ± 0.100; close to it (less "
+            "than 5 % apart): none; lower (beyond −5 %): TD3 0.092 ± 0.100") in text
     # review 4, item 31: both lists are hedged, by the intervals the claims page reads
     assert "above it: none; below it: none; overlapping it: TD3, SAC" in text
     assert "no method of this page is shown to fly better than at random, nor worse" in text
@@ -180,7 +180,7 @@ def test_page_05_says_when_the_dt_family_is_not_in_the_papers_order():
     assert "on the TD3 data DT 0.240 > LLM-DT 0.200 > LLM-CRDT 0.170 (not the paper's LLM-CRDT > LLM-DT > DT;" in words
     res["quality"]["td3"] = {"dt": _summary(0.21), "llm_dt": _summary(0.20), "llm_crdt": _summary(0.191)}   # steps within ±5 %
     assert ("on the TD3 data DT 0.210 ≈ LLM-DT 0.200 ≈ LLM-CRDT 0.191 (not the paper's LLM-CRDT > LLM-DT > DT, though "
-            "each step against it lies within ±5 % by the means (level);") in order_words(res)
+            "each step against it is close by the means (less than 5 % apart);") in order_words(res)
     assert order_words({"quality": {}}) == ""
 
 
@@ -285,12 +285,12 @@ def test_an_undetermined_budget_check_says_why_seeds_or_budget_would_decide_it()
     assert fall == "fall beyond the margin (−0.127 against ±0.004; interval ±0.564)"   # review 6
     assert "a smaller or a larger budget" in decide_note([fall_check])
     spread = decide_words(_plateau(0.0013, 0.124, 0.0031, [0.0111, -0.0085]))
-    assert spread.startswith("the seeds disagree (changes +0.0111, −0.0085; interval ±0.124, margin ±0.0031: about ")
+    assert spread.startswith("a wide interval near zero (changes +0.0111, −0.0085; interval ±0.124, margin ±0.0031: about ")
     few = decide_words(_plateau(0.0, 0.02, 0.01, [0.004, -0.004]))
     assert few.startswith("about ") and "training seeds would narrow the interval (now ±0.02)" in few
     crdt = {**_plateau(0.0, 0.0, 0.01, [0.0, 0.0], "critic undetermined"), "efficiency_status": "at plateau",
             "critic": _plateau(0.0013, 0.124, 0.0031, [0.0111, -0.0085])}
-    assert decide_words(crdt).startswith("critics (their mean Q): the seeds disagree")
+    assert decide_words(crdt).startswith("critics (their mean Q): a wide interval near zero")
     assert decide_words(_plateau(0.0, 0.001, 0.01, [0.0, 0.0], "at plateau")) == "–"
 
 

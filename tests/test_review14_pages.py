@@ -74,7 +74,7 @@ def test_a_budget_table_states_each_remedy_once_and_each_row_its_numbers():
     assert not any("more seeds could confirm" in c or "levels off" in c for c in cells)
     assert table.caption.count("more seeds could confirm the fall, not show a plateau; a smaller or a larger budget") == 1
     assert table.caption.count("more seeds could confirm the rise, not show a plateau; a larger budget") == 1
-    assert "seeds disagree" not in table.caption   # only the kinds the table holds
+    assert "wide interval near zero" not in table.caption   # only the kinds the table holds
 
 
 def test_the_main_comparisons_budget_table_states_its_remedies_under_it(smoke):
@@ -83,6 +83,6 @@ def test_the_main_comparisons_budget_table_states_its_remedies_under_it(smoke):
     c = SimpleNamespace(profile=smoke, plateau={"llm_crdt": spread})
     table = offline_comparison.budget_table(c)
     cell = table.rows["LLM-CRDT"]["what would decide it"]
-    assert cell.startswith("critics (their mean Q): the seeds disagree (changes +0.0111, −0.0085; interval ±0.124, "
+    assert cell.startswith("critics (their mean Q): a wide interval near zero (changes +0.0111, −0.0085; interval ±0.124, "
                            "margin ±0.0031: about ") and "practical way" not in cell
-    assert table.caption.count("a budget or setting that makes the seeds agree is the practical way") == 1
+    assert table.caption.count("a budget or setting at which the seeds' changes lie closer together is the practical way") == 1

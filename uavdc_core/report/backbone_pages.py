@@ -18,9 +18,9 @@ from ..pipeline import experiments as ex
 from ..pipeline import studies
 
 __all__ = ["context_found", "rank_words", "LoraStudy", "lora_study", "gpt2_counts", "gpt2_totals_table", "gpt2_lora_table",
-           "increments_match", "gpt2_text", "full_rank_words", "ranks_table", "ranks_figure", "lora_budget_table", "lora_results", "PAPER_TABLE_III",
+           "increments_match", "gpt2_text", "full_rank_words", "ranks_table", "main_point", "main_rank_words", "ranks_figure", "lora_budget_table", "lora_results", "PAPER_TABLE_III",
            "GPT2_SHOWN", "describe", "ContextStudy", "context_study", "backbone_words", "backbones_table", "depth_text",
-           "context_figure", "context_table", "used_text", "context_budget_table", "context_results", "layer_words"]
+           "context_figure", "context_table", "main_context_words", "used_text", "context_budget_table", "context_results", "layer_words"]
 
 
 def rank_words(r) -> str:
@@ -164,10 +164,10 @@ def ranks_table(s: LoraStudy) -> Shown:
     theirs, summary, counts = paper.TABLE_II, s.summary, s.counts
     info = s.results[s.ranks[0]][0]["info"]["backbone"]
     table_i = pages.is_table_i(s.profile.system)  # only there are the paper's efficiencies comparable with ours
+    # where ours come from, said once inside the policy's sentence (review 15, B15-14)
     text = Text(f"Backbone: {pages.describe_backbone(info)}."
                 + ("" if table_i else
-                   f" {pages.other_system_words('The paper’s efficiencies (GPT-2)')}; ours come from "
-                   f"{pages.system_words(s.profile.system)}."))
+                   f" {pages.other_system_words('The paper’s efficiencies (GPT-2)', pages.system_words(s.profile.system))}."))
 
     def versus(r) -> dict[str, Any]:
         return ({"the paper (MB/J, GPT-2)": theirs[r][0] if r in theirs else None,
@@ -186,13 +186,23 @@ def ranks_table(s: LoraStudy) -> Shown:
     return Shown((text, table))
 
 
+def main_point(prof, points: studies.Points, study: str):
+    """The point of ``study`` (``points``, :data:`~uavdc_core.pipeline.studies.Points`) whose LLM-CRDT models are the
+    main comparison's: the same job keys, seed by seed, as page 05 finds its 100 % share's (review 14, B14-9); None
+    where no point's are (another budget, other seeds or another setting). Pages 07 and 08 both read it (review 15,
+    B15-11), so that neither says "the same models" by a rule of its own."""
+    seeds = studies.study_seeds(prof, study)
+    main = [ex.job_key(p, j) for p, j in ex.tasks(prof, ["llm_crdt"])]
+    return next((k for k, (p, fields) in points.items()
+                 if [ex.job_key(pp, j) for pp, j in ex.tasks(p, ["llm_crdt"], seeds, **fields)] == main), None)
+
+
 def main_rank_words(s: LoraStudy) -> str:
-    """Which row holds the main comparison's own models: its rank (``dt.lora_rank``), which the study
-    always trains (:func:`~uavdc_core.pipeline.studies.lora_grid`), is the same LLM-CRDT where the study
-    runs at the main comparison's budgets."""
-    from ..learn.crdt import DTConfig
-    main = s.profile.section("dt", DTConfig, variant="llm_crdt").lora_rank
-    if main not in s.ranks or not studies.checked(s.profile, "lora"):
+    """Which row holds the main comparison's own models (:func:`main_point`): its rank (``dt.lora_rank``), which the
+    study always trains (:func:`~uavdc_core.pipeline.studies.lora_grid`), where the study runs at the main
+    comparison's budgets and seeds."""
+    main = main_point(s.profile, studies.lora_points(s.profile, s.ranks), "lora")
+    if main is None:
         return ""
     return (f" The {rank_words(main)} row is the main comparison's LLM-CRDT ({{numref}}`tbl-p03-methods`): the same "
             "models, this profile's own rank.")
@@ -397,8 +407,20 @@ def context_figure(c: ContextStudy) -> Figure:
 
 
 def context_table(c: ContextStudy) -> Table:
-    return Table({f"K = {k}": {name: s[k]["mean"] for name, s in c.series.items()} for k in c.context_lens},
-                 index="context", caption="The means of {numref}`fig-p08-context` (MB/J).", name="p08-context")
+    return Table({f"K = {k}": {name: s[k]["mean"] for name, s in c.series.items()} for k in c.context_lens}, index="context",
+                 caption="The means of {numref}`fig-p08-context` (MB/J)." + main_context_words(c), name="p08-context")
+
+
+def main_context_words(c: ContextStudy) -> str:
+    """Which entry holds the main comparison's own models (:func:`main_point`, as page 07 finds its rank; review 15,
+    B15-11): the backbone depth and context length the profile's LLM-CRDT flies, where the study runs at the main
+    comparison's budgets and seeds; "" where no point of the study is it."""
+    main = main_point(c.profile, studies.context_points(c.profile, c.context_lens, c.layers), "context")
+    if main is None:
+        return ""
+    name, k = main
+    return (f" Its {legend_words(name)} entry at K = {k} is the main comparison's LLM-CRDT ({{numref}}`tbl-p03-methods`): "
+            "the same models, this profile's own backbone and context length.")
 
 
 def used_text(c: ContextStudy) -> Text:

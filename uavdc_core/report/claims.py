@@ -100,9 +100,14 @@ def beats_all(r: Results) -> Judgement:
             + " (at the main comparison's point, paper Fig. 4's setting; across the system the sweeps' rows judge it, "
               "the data-amount and azimuth rows against the strongest other method, the others against DT, as the paper "
               "words them)")
-    short = shortfall_words({s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in _SWEEP_NAME})
+    sweeps = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in _SWEEP_NAME}
+    short = shortfall_words(sweeps)
     if short:  # the points where every seed goes against the claim, which a verdict at one point leaves unsaid
-        ours += f"; across the sweeps, {short}"
+        # linked to the sweep pages that hold them: the row's own link names page 03 only (review 15, B15-12)
+        held = [s for s, res in sweeps.items() if res is not None and rules.below_every_seed_points(res.methods, s)]
+        ours += f"; across the sweeps, {short}, on the " + rules.and_list(
+            [pages.doc_link(f"04_system_settings_{s}", _SWEEP_NAME[s].split(" (")[0]) for s in held]) + (
+            " pages (shown there, not judged in this row: their own rows judge them)")
     if critic_effect is not None:
         ours += "; " + critic_words(m["llm_crdt"], m["llm_dt"], critic_effect)   # as critic_helps reads it
     budget = r03.budget_check
@@ -336,10 +341,13 @@ def scheduler(r: Results) -> Judgement:
     best = max(paired, key=lambda s: paired[s]["gain_pct"]["mean"])
     # each baseline's outcome (its paired difference against its own mean, Table I's results, as the margin
     # reads it) and seeds, as page 06 reads them (review 10, B10-3)
-    words, outcomes = scheduler_words(paired, r06.table_i, SCHEDULER_NAMES)
+    # with each baseline's range over page 06's sweep beside the point judged: the paper's "up to" is a sweep's
+    # maximum (review 15, B15-8)
+    words, outcomes = scheduler_words(paired, r06.table_i, SCHEDULER_NAMES, r06.gain_pct, r06.parameter or "n_devices")
     ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words)
             + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
-                                           f"over {SCHEDULER_NAMES[best]}, where ours is largest"))  # system: said first
+                                           f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this "
+                                           "point"))  # system: said first
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)

@@ -227,74 +227,9 @@ def overrides_table(overrides: dict, name: str):
                     f"comparison's settings for every model of this page.\n:name: tbl-{name}\n:align: left\n\n{body}\n:::\n")
 
 
-def budget_row(b: dict) -> dict:
-    """One method's budget check (:func:`uavdc_core.pipeline.experiments.plateau_test`) as a table row."""
-    return {"half budget (MB/J)": b["half"], "full budget (MB/J)": b["full"],
-            "change per seed (MB/J)": fmt_ci({"mean": b["change"], "ci95": b["change_ci95"]}),
-            "margin (MB/J)": b["margin"], "verdict": b["status"], "what would decide it": decide_words(b)}
-
-
-def decide_words(b: dict) -> str:
-    """What would settle an undetermined budget check (:func:`budget_row`'s last column): its kind and numbers (the
-    remedy is said once under the table, :func:`decide_note`), LLM-CRDT's with its critics'; "–" where decided."""
-    return "; ".join(words for _, words in _decide_parts(b)) or "–"
-
-
-def _decide_parts(b: dict) -> list[tuple[str | None, str]]:
-    """(kind of :data:`DECIDE_KINDS` or None, words) of the efficiency's and the critics' undetermined checks."""
-    parts = [_settle(b)] if b.get("efficiency_status", b["status"]) == "undetermined" else []
-    crit = b.get("critic") or {}   # uavdc_core.pipeline.critic.with_critic_check
-    if crit.get("status") == "undetermined":
-        parts.append((_settle(crit)[0], "critics (their mean Q): " + _settle(crit)[1]))
-    return parts
-
-
-DECIDE_KINDS = {   # each kind of undetermined budget check (_settle) and what would decide it
-    "rise": "A “rise beyond the margin” (the mean change beyond it, its interval reaching back inside it): more seeds "
-            "could confirm the rise, not show a plateau; a larger budget would show where the score levels off.",
-    "fall": "A “fall beyond the margin” (the same, falling): more seeds could confirm the fall, not show a plateau; a "
-            "smaller or a larger budget (a fall may follow a peak) would show where the score levels off.",
-    "edge": "“Near the margin's edge” (the mean change inside the margin, nearer its edge than zero): a plateau needs an "
-            "interval narrower than that distance (the seeds given); a larger budget, the cheaper test, shows whether the "
-            "score keeps moving by about this much.",
-    "spread": "“The seeds disagree” (the mean change near zero, the seeds' changes far apart): narrowing the interval "
-              "inside the margin takes the seeds given; a budget or setting that makes the seeds agree is the practical way."}
-
-
-def decide_note(checks) -> str:
-    """Said once under a budget table, not in each row (review 14, B14-11): each kind of :data:`DECIDE_KINDS` it holds."""
-    held = {kind for b in checks for kind, _ in _decide_parts(b)}
-    said = [words for kind, words in DECIDE_KINDS.items() if kind in held]
-    return (" What would decide it, by kind (each row gives its numbers: the mean change, the margin, the interval's "
-            "half-width): " + " ".join(said)) if said else ""
-
-
 def minus(text: str) -> str:
     """``text`` (a formatted number) with the true minus sign (U+2212) every page prints, not Python's hyphen."""
     return text.replace("-", "−")
-
-
-def _settle(t: dict) -> tuple[str | None, str]:
-    """One undetermined plateau test: its kind (:data:`DECIDE_KINDS`, None where its words say it all) and its
-    numbers, where its mean change lies against the margin, which say whether more seeds or a budget decide it."""
-    from ..pipeline.experiments import seeds_to_settle
-
-    mean, ci, m, per = t["change"], t["change_ci95"], t["margin"], t.get("per_seed_change") or []
-    if ci is None or not np.isfinite(ci):
-        return None, "at least two training seeds: one seed gives no interval"
-    if abs(mean) >= m:   # the change itself counts, a rise or a fall alike: more seeds can confirm it, not make it a plateau
-        move = "rise" if mean > 0 else "fall"
-        return move, f"{move} beyond the margin ({minus(f'{mean:+.3g}')} against ±{m:.3g}; interval ±{ci:.3g})"
-    room = m - abs(mean)   # a plateau needs the interval's half-width below the mean's distance to the margin's edge
-    need = seeds_to_settle(float(np.std(per, ddof=1)), room, len(per) + 1) if len(per) > 1 else None
-    if need is not None and need <= 30:
-        return None, f"about {need} training seeds would narrow the interval (now ±{ci:.3g}) inside the margin (±{m:.3g})"
-    seeds = f"about {need} seeds" if need else "more seeds than any study can train"
-    if abs(mean) > m / 2:
-        return "edge", (f"near the margin's edge ({minus(f'{mean:+.3g}')} inside ±{m:.3g}, {room:.2g} from its edge; "
-                        f"interval ±{ci:.3g}: {seeds})")
-    return "spread", (f"the seeds disagree (changes {', '.join(minus(f'{v:+.3g}') for v in per)}; interval ±{ci:.3g}, "
-                      f"margin ±{m:.3g}: {seeds})")
 
 
 def budget_table(check: dict | None, overrides: dict, name: str, point: str = "", episodes: str = "the same episodes"):
@@ -431,11 +366,12 @@ def system_name(system: Any) -> str:
     return "Table I's system" if is_table_i(system) else "this build's system"
 
 
-def other_system_words(theirs: str) -> str:
+def other_system_words(theirs: str, ours: str = "this build's") -> str:
     """The one policy for the paper's numbers beside ours from another system than Table I, in the
     words every page uses: the page's tables keep them apart; the closing section and the claims
-    page set them side by side, marked."""
-    return (f"{theirs} come from its Table I system and ours from this build's, so this page's tables do not set "
+    page set them side by side, marked. ``ours``: where ours come from, the system's values where
+    the page gives them here, so that it says where ours come from once (review 15, B15-14)."""
+    return (f"{theirs} come from its Table I system and ours from {ours}, so this page's tables do not set "
             "them side by side; where its closing section and the claims page do, they mark the paper's as Table I's")
 
 
@@ -553,3 +489,8 @@ def banner(page: str, prof: Any):
     body = "\n".join(lines)
     title = f"Paper {item}" if item == what else f"The paper's {what}"
     return Markdown(f":::{{admonition}} {title} — {prof.name} profile\n:class: {kind}\n{body}\n:::\n")
+
+
+# The budget tables' last column and the note under them live in .budget_words (one concept); re-exported here so
+# every caller keeps reading them from the pages.
+from .budget_words import DECIDE_KINDS, budget_row, decide_note, decide_words  # noqa: E402,F401
