@@ -1504,7 +1504,7 @@ def test_every_baseline_of_the_scheduler_row_is_read():
         "random": paired(0.008, 0.004), "data_aware": paired(0.001, 0.002), "gain_aware": paired(-0.001, -0.002)}}}}
     ours = ("Algorithm 1’s paired gain: +2.4 ± 10.3 % over random: undecided, per seed +5.95 %, +1.12 %: above on 1 "
             "of 2 seeds; {d} ± 11.5 % over remaining-data-aware: undecided, per seed −1.07 %, +0.84 %: level on every "
-            "seed (within ±5 %); −0.3 ± 11.5 % over channel-gain-aware: undecided; the paper’s 55 % lies above "
+            "seed (each seed's own gain inside ±5 %); −0.3 ± 11.5 % over channel-gain-aware: undecided; the paper’s 55 % lies above "
             "our 95 % interval over random, the baseline it beats by most at this point (−7.9 to +12.7 %)")
     got = stated_gains(ours.format(d="+0.3"), results)
     assert [(w, d) for w, _, d in got] == [

@@ -92,7 +92,7 @@ def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
     # where the ranking holds near the data, the closing names the cause the build shows: the critic term's weak pull
     log = {"step": list(range(20)), "grad/q_term": [0.5] * 10 + [0.02] * 10, "grad/dt": [1.0] * 20}
     far = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy, records={"llm_crdt": [{"log": log}]})).markdown
-    assert "ranking failing far from the data (candidates uniform in the box); near it, undecided" in far and "critic term has 2 % of its MSE term's force" in far
+    assert "ranking failing far from the data (candidates uniform in the box); near it, undecided" in far and "critic term's share of its MSE term's force, given with" in far
     greedy["minus_base"]["behaviour"]["0.05"] = d(-0.1)
     assert "fails at the smallest spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
     for sp in spreads[1:]:
@@ -336,9 +336,9 @@ def test_page_01_and_page_08_say_what_their_own_measurements_mean():
                        ((1, 3, 0.167), (1, 5, 0.250), (2, 3, 0.231), (2, 5, 0.273))]}
     words = backbone_pages.context_found(r08)
     assert "with SmolLM2, 1 layer, from 0.167 at K = 3 to 0.250 at K = 5 (+49.7 %)" in words
-    assert "every depth improves with the longer context" in words and "the deeper is the higher at every K" in words
+    assert "undecided at every depth; by the means higher at every depth" in words and "by the means higher at every K" in words
     r08["smollm2"][1]["mean"] = 0.1
-    assert "the depths disagree" in backbone_pages.context_found(r08)
+    assert "by the means lower with 1 layer, higher with 2 layers" in backbone_pages.context_found(r08)
     rows = [{"page": "01_system_model", "claim": "Remark 1", "verdict": "held", "paper": "equal",
              "ours": "agree to the last bit, over page 01's random instances"}]
     text = book.page_found("01_system_model", "smoke", {"rows": rows}, forest=[])

@@ -26,7 +26,7 @@ def test_a_sac_collector_level_with_its_step_0_is_not_shown_trained():
     sides = [(seed, side) for seed, _, _, side in collector_gains(col["sac"], _curves(SAC_START, SAC_AT))]
     assert sides == [(0, 1), (1, 0)]
     words = collector_trained_words(col, "sac", _curves(SAC_START, SAC_AT))
-    assert "lie above it on seed 0 (step 400: +9.6 %) and level with it on seed 1 (step 400: +1.2 %, within ±5 %)" \
+    assert "lie above it on seed 0 (step 400: +9.6 %) and level with it on seed 1 (step 400: +1.2 %, inside ±5 %)" \
         in words
     assert "so on seed 1 (1 of 2) the SAC datasets' collector is not shown trained" in words
     # the record's own step 0 (collecting_checkpoints stores it) serves without the curves
@@ -81,7 +81,7 @@ def test_the_synthesis_reads_the_critic_seed_by_seed_and_names_the_level_collect
     words = learned_words("syn")
     assert "LLM-CRDT against LLM-DT, per (point, seed) pair: above 0, level 5, below 1 (of 6); off the level: below " \
         "at the TD3 data on seed 1 (−5.2 %)." in words
-    assert "At ω_max = 0.8 rad every seed lies level (within ±5 %), though the interval is undecided." in words
+    assert "At ω_max = 0.8 rad every seed lies level (each seed's own gain inside ±5 %), though the paired interval is undecided." in words
     assert "so on seed 1 (1 of 2) the SAC datasets' collector is not shown trained" in words
     floor, collector = words.index("On the main comparison's point"), words.index("the SAC checkpoints that collected")
     assert floor < collector   # next to the untrained floor
@@ -108,4 +108,4 @@ def test_the_collecting_record_keeps_each_seeds_step_0_score(monkeypatch):
     monkeypatch.setattr(agents, "load_behaviour", fake)
     col = behaviour_page.collecting_checkpoints(load_profile("smoke"))
     assert [x["untrained"] for x in col["sac"]["per_seed"]] == [0.3203] * len(col["sac"]["per_seed"])
-    assert "level with it on seed 0 (step 400: +1.2 %, within ±5 %)" in behaviour_page.collector_trained_words(col, "sac")
+    assert "level with it on seed 0 (step 400: +1.2 %, inside ±5 %)" in behaviour_page.collector_trained_words(col, "sac")

@@ -31,8 +31,8 @@ def test_an_undecided_critic_share_is_read_seed_by_seed():
     # page 04's recorded ω_max = 0.8 rad, rounded: −4.2 % and −0.0 %, an interval wide against the margin
     text = study_pages.over_dt_words(_sweep([0.1172, 0.06909], [0.1224, 0.0691]))
     assert "at ω_max = 1.0 rad only" in text and "so by the intervals the critic's share" in text
-    assert "at ω_max = 0.8 rad −4.2 %, −0.0 %: level on every seed (within ±5 %)" in text
-    assert "so there the seeds show the critic changing nothing" in text
+    assert "at ω_max = 0.8 rad −4.2 %, −0.0 %: level on every seed (each seed's own gain inside ±5 %)" in text
+    assert ", though paired by seed undecided (" in text and "changing nothing" not in text
     assert "over all 2 points, LLM-CRDT against LLM-DT, per (point, seed) pair: above 0, level 4, below 0 (of 4)" in text
     # one seed lifted beyond the margin: counted above, and no "changing nothing"
     lifted = study_pages.over_dt_words(_sweep([0.1300, 0.06909], [0.1224, 0.0691]))
@@ -68,7 +68,7 @@ def test_the_greedy_closing_agrees_with_the_seeds_near_the_data():
     assert closing.startswith(" So the intervals show no failure of the ranking near the data, but the seeds show it "
                               "failing there on 1 of 2 seeds at every spread and improving on the data on no seed at "
                               "any spread: that such a failure limits what eq. (25) can do is not ruled out")
-    assert "So no interval shows" not in text and "critic term has 2 % of its MSE term's force" in closing
+    assert "So no interval shows" not in text and "critic term's share of its MSE term's force, given with the critic's effect above" in closing
     # no seed below near the data: neither reading shows the ranking failing there
     up = {b: {sp: per["0.0"] * (1.0 if sp in ("0.0", "uniform") else 1.02) for sp in per} for b, per in p03.SEED_1.items()}
     up0 = {b: {sp: per["0.0"] * (1.0 if sp in ("0.0", "uniform") else 1.02) for sp in per} for b, per in p03.SEED_0.items()}

@@ -44,12 +44,12 @@ def test_the_scheduler_row_reads_each_baseline_by_its_outcome_and_its_seeds(tmp_
     ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(),
                                               "06_scheduler_comparison": page})[SCHEDULER].ours
     assert "Algorithm 1's paired gain: +3.5 ± 30.7 % over random: undecided, per seed +5.95 %, +1.12 %: above on 1 of " \
-           "2 seeds (one seed level, within ±5 %: +1.1 %); +3.5 ± 30.7 % over channel-gain-aware: undecided" in ours
+           "2 seeds (one seed level, its own gain inside ±5 %: +1.1 %); +3.5 ± 30.7 % over channel-gain-aware: undecided" in ours
     # a baseline level on every seed is said so
     page = scheduler_table([1.0112, 0.9893], [1.0, 1.0], ("random",)) | _NO_SWEEP
     ours = claim_rows(tmp_path / "b", monkeypatch, {"03_offline_comparison": main_page(),
                                                     "06_scheduler_comparison": page})[SCHEDULER].ours
-    assert "over random: undecided, per seed +1.12 %, −1.07 %: level on every seed (within ±5 %)" in ours
+    assert "over random: undecided, per seed +1.12 %, −1.07 %: level on every seed (each seed's own gain inside ±5 %)" in ours
 
 
 # -- B10-6: a seed within 5 points of the paper's number is level with it, as every per-seed count --------------
@@ -96,5 +96,5 @@ def test_an_undecided_critic_interval_gives_its_seeds():
                "dt": {"0.8": seeds(0.05, 0.06), "1.0": seeds(0.05, 0.06)}}
     words = claim_words.critic_share_words(methods, "omega_max")
     assert words.startswith("LLM-CRDT − LLM-DT at ω_max = 0.8 rad paired −0.003 ± 0.0")   # review 14, B14-4
-    assert "MB/J: undecided, per seed −4.2 %, −0.0 %: level on every seed (within ±5 %); LLM-CRDT − LLM-DT at " \
+    assert "MB/J: undecided, per seed −4.2 %, −0.0 %: level on every seed (each seed's own gain inside ±5 %); LLM-CRDT − LLM-DT at " \
            "ω_max = 1.0 rad paired +0.000 ± 0.000 MB/J: within ±5 %, per seed 0.0 %, 0.0 %: level on every seed" in words

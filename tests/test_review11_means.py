@@ -37,7 +37,7 @@ def study():
 
 def test_table_i_reads_a_small_mean_gain_as_level(study):
     text = p06.table_i_text(study).markdown
-    assert "over remaining-data-aware: **within ±5 %** (+0.001 MB/J, 95 % interval −1.0 to +1.6 %; by the means close, " \
+    assert "over remaining-data-aware: **within ±5 %** (+0.001 ± 0.003 MB/J; the paired gain's 95 % interval −1.0 to +1.6 %; by the means close, " \
         "+0.3 % (less than 5 % apart)" in text   # the headline is the paired outcome (review 15, B15-3)
     assert "% above**" not in text and "% below**" not in text
 

@@ -20,7 +20,7 @@ def test_both_main_rows_give_the_critics_difference_with_its_seeds(tmp_path, mon
     critic = next(r for c, r in rows.items() if c.startswith("Critic regularisation"))
     for row in (rows[BEATS], critic):
         assert "LLM-CRDT − LLM-DT paired +0.160 ± 1.779 MB/J: undecided, per seed +30.0 %, +2.0 %: above on 1 of 2 " \
-               "seeds (one seed level, within ±5 %: +2.0 %)" in row.ours, row.ours
+               "seeds (one seed level, its own gain inside ±5 %: +2.0 %)" in row.ours, row.ours
 
 
 def test_the_main_rows_means_carry_their_unit(tmp_path, monkeypatch):

@@ -93,10 +93,10 @@ def test_page_03s_closing_refers_to_the_probes_table_and_gives_its_conclusion_on
     from test_review9_found import _greedy
     g = _greedy()
     words = greedy_found(g, 0.0022)
-    assert "{numref}`tbl-p03-greedy`" in words and near_conclusion(g) in words
+    assert "{numref}`tbl-p03-greedy`" in words and near_conclusion(g) not in words   # §3.7's sentence, named (B16-10)
     assert greedy_seed_words(g) not in words and near_data_words(g) not in words and "Per seed (" not in words
     # where an interval near the data lies below, "the intervals show no failure there" is not said
     g["minus_base"]["behaviour"]["0.05"] = {"mean": -0.05, "ci95": 0.01, "low": -0.06, "high": -0.04, "n": 2}
     words = greedy_found(g, 0.0022)
     assert "among candidates σ = 0.05 around the SAC agent's action (the data's policy), their choice lies below" in words
-    assert "show no failure" not in words and "{numref}`tbl-p03-greedy`" in words
+    assert "shows the ranking failing" not in words and "{numref}`tbl-p03-greedy`" in words

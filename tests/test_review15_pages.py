@@ -57,7 +57,7 @@ def test_table_i_bolds_the_paired_outcome_not_a_level_by_the_means(study):
     text = p06.table_i_text(study).markdown
     g = study.paired_table_i["llm_crdt"]["random"]["gain_pct"]
     assert g["low"] < -5 and g["high"] > 5    # an interval wider than the margin both ways: undecided
-    assert "over random: **undecided** (+0.006 MB/J, 95 % interval −7.9 to +12.7 %; by the means close, +2.4 % " \
+    assert "over random: **undecided** (+0.006 ± 0.025 MB/J; the paired gain's 95 % interval −7.9 to +12.7 %; by the means close, +2.4 % " \
            "(less than 5 % apart); per seed" in text
     assert not any(w in text for w in RULE_WORDS)
 

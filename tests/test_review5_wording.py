@@ -123,7 +123,7 @@ def test_the_critic_row_says_no_effect_beyond_5_percent_even_when_not_judged(tmp
     assert "no effect of the critic beyond 5 %" in row.ours
     # the interval and its outcome, then the seeds, as the dataset-share row gives them (review 14, B14-4)
     assert row.ours.startswith("LLM-CRDT − LLM-DT paired +0.000 ± 0.001 MB/J: within ±5 %, per seed 0.0 %, 0.0 %: "
-                               "level on every seed (within ±5 %); an interval within ±5 % of LLM-DT's mean")
+                               "level on every seed (each seed's own gain inside ±5 %); an interval within ±5 % of LLM-DT's mean")
 
 
 def test_an_order_of_means_not_shown_by_its_paired_steps_says_so():
@@ -190,7 +190,7 @@ def test_the_height_and_context_remarks_say_they_read_the_means():
                        ((1, 3, [0.15, 0.19]), (1, 5, [0.143, 0.363]), (2, 3, [0.2, 0.26]), (2, 5, [0.22, 0.33]))]}
     words = context_found(r08)
     assert "the rows above read the intervals" not in words
-    assert "K = 5 − K = 3 paired +0.083 ± 1." in words and "per seed −0.007, +0.173; above on 1 of 2 seeds (one seed level, within ±5 %: −4.7 %)" in words
+    assert "K = 5 − K = 3 paired +0.083 ± 1." in words and "per seed −0.007, +0.173; above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: −4.7 %)" in words
 
 
 # -- item 11: the context and backbone rows pair by seed ------------------------------------------------

@@ -136,7 +136,7 @@ def test_page_03s_closing_gives_the_probes_decided_result_and_the_critic_terms_f
             "−0.211 ± 0.034 MB/J") in words
     assert "(below on every seed, 2 of 2)" not in words   # a raw sign: the seeds are read by the ±5 % rule (review 9)
     assert "at the 2 other spreads and bases the paired interval contains zero" in words   # dt's uniform: one flight
-    assert "critic term pulls the DT's actions with 0.22 % of the force of its MSE term" in words
+    assert "The critics' section above measures how hard eq. (25)'s critic term pulls" in words and "0.22 %" not in words
     undecided = {**greedy, "minus_base": {b: {**p, "uniform": _d(-0.1, 0.5, [0.1, -0.3])}
                                           for b, p in greedy["minus_base"].items()}}
     assert "decides no spread" in offline_found({**res, "critic_greedy": undecided, "pull_ratio": None})
@@ -148,8 +148,8 @@ def test_page_07s_closing_reads_each_step_of_its_order_seed_by_seed():
     text = lora_found({"efficiency": e, "trained_counts": {k: {"trainable": n} for k, n in
                                                             (("0", 77381), ("4", 92741), ("full", 3618053))}})
     # seeds 1 and 2 lie 4.3 % and 3.2 % apart: within the ±5 % margin, level (review 7: one per-seed rule)
-    assert ("r = 0 lies above r = 4 on 1 of the 3 seeds (0; seeds 1, 2 level, within ±5 %); r = 4 lies above full "
-            "fine-tuning on every seed (3 of 3)") in text
+    assert ("r = 0 lies above r = 4 on 1 of the 3 seeds (0; seeds 1, 2 level, their own gains inside ±5 %); r = 4 − full "
+            "fine-tuning: +0.202 ± 0.157 MB/J, above, and seed by seed r = 4 lies above full fine-tuning on every seed (3 of 3)") in text
     assert "r = 0: 77,381, r = 4: 92,741, full fine-tuning: 3,618,053" in text
 
 

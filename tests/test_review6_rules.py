@@ -48,7 +48,7 @@ def test_the_lora_row_sets_the_best_small_rank_against_full_fine_tuning_and_says
             "budget_check": {"llm_crdt": {"at_plateau": False}}, "profile_sections": SECTIONS}
     ours = claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].ours
     assert ("the best small rank, r = 4: r = 4 − r = 0 (freezing) paired −0.019 ± 0.0") in ours   # review 14, B14-6
-    assert ("MB/J: undecided; per seed −0.025 (−9.1 %), −0.012 (−3.9 %): below on 1 of 2 seeds (one seed level, within "
+    assert ("MB/J: undecided; per seed −0.025 (−9.1 %), −0.012 (−3.9 %): below on 1 of 2 seeds (one seed level, its own gain inside "
             "±5 %: −3.9 %); r = 4 − full fine-tuning paired +0.198 ± 0.") in ours
     assert ("MB/J: undecided; per seed +0.135 (+116.5 %), +0.261 (+664.4 %): above on every seed (2 of 2)") in ours
     assert "full fine-tuning lies below r = 0 on every seed (2 of 2)" in ours   # r = 4's seed 1 (−3.9 %) is level

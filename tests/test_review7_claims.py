@@ -30,7 +30,7 @@ def test_a_seed_within_the_margin_is_level_and_counts_for_neither_side(tmp_path,
     crdt, bc = seeds(0.2543, 0.335407), seeds(0.3000, 0.335453)        # −15.2 %, −0.014 % (review 7's H = 150 m)
     assert rules.seed_sides(crdt, bc) == [-1, 0] and not rules.seeds_below(crdt, bc)
     words = rules.seeds_words({}, crdt, bc)
-    assert words.endswith("−15.2 %, −0.0 %: below on 1 of 2 seeds (one seed level, within ±5 %: −0.0 %)")
+    assert words.endswith("−15.2 %, −0.0 %: below on 1 of 2 seeds (one seed level, its own gain inside ±5 %: −0.0 %)")
     assert rules.seeds_above(seeds(1.2, 1.04), seeds(1.0, 1.0)) == (1, 2)           # +4 %: level, not above
     e = {"0": seeds(0.28, 0.31), "4": seeds(0.20, 0.30), "full": seeds(0.1, 0.05)}  # r = 4: −28.6 %, −3.2 %
     assert rules.below_on_every_seed(e, ["4", "full"], "0") == "full fine-tuning lies below r = 0 on every seed (2 of 2)"
@@ -51,9 +51,9 @@ def test_the_per_seed_words_say_every_seed_and_disagreement_by_that_rule():
     from uavdc_core.report.claim_words import own_dataset_words
     assert rules.sides_words(seeds(1.2, 1.3), seeds(1.0, 1.0)) == "above on every seed (2 of 2)"
     assert rules.sides_words(seeds(1.2, 0.7), seeds(1.0, 1.0)) == "the seeds disagree"
-    assert rules.sides_words(seeds(1.01, 0.99), seeds(1.0, 1.0)) == "level on every seed (within ±5 %)"
+    assert rules.sides_words(seeds(1.01, 0.99), seeds(1.0, 1.0)) == "level on every seed (each seed's own gain inside ±5 %)"
     assert own_dataset_words(seeds(1.01, 0.5), seeds(1.0, 1.0)).endswith("below on 1 of 2 seeds (one seed level, "
-                                                                          "within ±5 %: +1.0 %)")
+                                                                          "its own gain inside ±5 %: +1.0 %)")
     assert "level" in rules.rules_rows()["“on every seed”, “level”"]["meaning"]
 
 
@@ -150,8 +150,8 @@ def test_the_over_dt_rows_count_every_point_and_seed_and_say_the_gain_is_the_bac
                                          "04_system_settings_d_max": _sweep(crdt, lldt, dt, sac, ("20.0", "30.0"))})
     ours = rows[DEVICES].ours
     assert "LLM-CRDT lies above DT on every seed at every point (4 of 4)" in ours
-    assert ("LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), so the gain "
-            "over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's") in ours
+    assert ("LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), but the gain "
+            "over DT is not shown at 2 of 2 points (paired interval over DT undecided at N = 10 and N = 20)") in ours
     assert "LLM-DT lies above DT on every seed at every point (4 of 4)" in ours
     ours = rows[DATA].ours                                                  # item 13: one name for one concept
     assert "LLM-CRDT over the strongest other method at each point (SAC at D_max = 20 MB" in ours
@@ -162,7 +162,7 @@ def test_the_over_dt_rows_count_every_point_and_seed_and_say_the_gain_is_the_bac
     # the undecided point gives its seeds by the one per-seed rule (review 10, B10-2)
     # each point with its paired interval, outcome and seeds (review 14, B14-4)
     assert "LLM-CRDT − LLM-DT at N = 10 paired +0.003 ± 0.0" in ours
-    assert "MB/J: undecided, per seed +5.0 %, +0.4 %: above on 1 of 2 seeds (one seed level, within ±5 %: +0.4 %); " \
+    assert "MB/J: undecided, per seed +5.0 %, +0.4 %: above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +0.4 %); " \
            "LLM-CRDT − LLM-DT at N = 20 paired +0.000 ± 0.0" in ours and "at every point (2 of 2)" not in ours
 
 

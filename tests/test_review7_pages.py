@@ -158,7 +158,7 @@ def test_a_sweep_page_says_llm_crdt_lies_above_dt_at_every_pair_and_whose_gain_t
     words = over_dt_words(_sweep("n_devices"))
     assert "LLM-CRDT lies above DT on every seed at every point (4 of 4)" in words
     assert "LLM-DT lies above DT on every seed at every point (4 of 4)" in words
-    assert "within ±5 % of LLM-DT's mean at every point" in words and "so the gain over DT is LLM-DT's" in words
+    assert "within ±5 % of LLM-DT's mean at every point" in words and "above at N = 20 only) it is LLM-DT's" in words
     apart = over_dt_words(_sweep("n_devices", crdt_llm_gap=0.05))   # the critic adds beyond the margin
     assert "at no point" in apart and "gain over DT is LLM-DT's" not in apart
     assert over_dt_words({"sweep": "n_devices", "methods": {"dt": {}}}) == ""
@@ -178,7 +178,7 @@ def test_page_05s_order_counts_the_seeds_of_each_step():
     from uavdc_core.report.study_pages import order_words
     fam = {"dt": _s(0.05, 0.13), "llm_dt": _s(0.09, 0.41), "llm_crdt": _s(0.09, 0.41)}
     words = order_words({"quality": {"sac": fam}})
-    assert "; the paper's order seed by seed, LLM-CRDT against LLM-DT level on every seed (within ±5 %), LLM-CRDT " \
+    assert "; the paper's order seed by seed, LLM-CRDT against LLM-DT level on every seed (each seed's own gain inside ±5 %), LLM-CRDT " \
            "against DT above on every seed (2 of 2), LLM-DT against DT above on every seed (2 of 2))" in words
     fam["dt"] = _s(0.3, 0.45)    # the TD3 data's reversal: DT above LLM-CRDT on both seeds
     assert "LLM-CRDT against DT below on every seed (2 of 2)" in order_words({"quality": {"td3": fam}})
@@ -235,6 +235,6 @@ def test_the_closing_sections_count_a_seed_within_the_margin_as_level():
     from uavdc_core.report.found_pages import seeds_above_words
     assert seeds_above_words({"0": 0.30, "1": 0.29}, {"0": 0.20, "1": 0.20}) == "on every seed (2 of 2)"
     assert seeds_above_words({"0": 0.30, "1": 0.3125}, {"0": 0.20, "1": 0.3004}) == \
-        "on 1 of the 2 seeds (0; seed 1 level, within ±5 %)"
+        "on 1 of the 2 seeds (0; seed 1 level, its own gain inside ±5 %)"
     assert seeds_above_words({"0": 0.20, "1": 0.30}, {"0": 0.21, "1": 0.40}) == \
-        "on no seed (of 2; seed 0 level, within ±5 %; seed 1 below)"
+        "on no seed (of 2; seed 0 level, its own gain inside ±5 %; seed 1 below)"

@@ -26,7 +26,7 @@ def test_the_untrained_row_groups_the_methods_by_their_per_seed_reading():
     r02 = _curves((0.2933, 0.3203), (0.2904, 0.2209), (0.198, 0.186), (0.146, 0.038))
     row = audit.untrained_row(r03, r02)
     assert "by each seed's own gain: below on every seed (2 of 2): TD3, DT; the seeds disagree: SAC; level on every " \
-           "seed (within ±5 %): BC" in row.ours
+           "seed (each seed's own gain inside ±5 %): BC" in row.ours
     assert "paired by training seed: above: none; below: none; within ±5 %: none; undecided: TD3, DT, SAC, BC; by " \
            "each seed's own gain: " in row.ours and row.ours.endswith("by the means, above it: none")
     assert "lie below their own untrained start (beyond ±5 % of it): SAC on 1 of 2 seeds, TD3 on 2 of 2" in row.note
@@ -45,7 +45,7 @@ def test_the_random_row_says_the_untrained_agent_is_above_it_by_the_means(tmp_pa
 def test_the_gain_over_dt_is_credited_to_llm_dt_not_to_its_pretraining_alone():
     methods = {"llm_crdt": {"10": seeds(1.0, 2.0)}, "llm_dt": {"10": seeds(1.0, 2.0)}, "dt": {"10": seeds(0.5, 0.6)}}
     words = claim_words.critic_share_words(methods, "n_devices")
-    assert "the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's" in words
+    assert "but the gain over DT is not shown at 1 of 1 point (paired interval over DT undecided at N = 10)" in words
     assert "backbone's" not in words
 
 
@@ -68,7 +68,7 @@ def test_the_lora_row_gives_the_best_small_rank_against_freezing(tmp_path, monke
             "budget_check": {"llm_crdt": {"at_plateau": False}}, "profile_sections": SECTIONS}
     ours = claim_rows(tmp_path, monkeypatch, {"07_lora_rank": page})[LORA].ours
     assert "r = 4: r = 4 − r = 0 (freezing) paired −0.019 ± 0.0" in ours   # the paired interval first (review 14, B14-6)
-    assert "MB/J: undecided; per seed −0.025 (−9.1 %), −0.012 (−4.0 %): below on 1 of 2 seeds (one seed level, within " \
+    assert "MB/J: undecided; per seed −0.025 (−9.1 %), −0.012 (−4.0 %): below on 1 of 2 seeds (one seed level, its own gain inside " \
            "±5 %: −4.0 %); r = 4 − full fine-tuning paired " in ours
 
 
@@ -123,7 +123,7 @@ def test_llm_crdt_is_judged_against_llm_dt_and_dt_at_every_dataset_share(tmp_pat
             "budget_check": {m: {"at_plateau": True} for m in ("llm_crdt", "llm_dt", "dt")}}
     row = claim_rows(tmp_path, monkeypatch, {"05_dataset_quality": page})[claim_words.ORDER_CLAIM]
     assert row.ours.startswith("20 %: LLM-CRDT − LLM-DT paired +0.000 ± 0.002 MB/J: within ±5 %, per seed +0.3 %, "
-                               "+0.3 %: level on every seed (within ±5 %); LLM-CRDT − DT paired")
+                               "+0.3 %: level on every seed (each seed's own gain inside ±5 %); LLM-CRDT − DT paired")
     assert "+17.8 %, +252.3 %: above on every seed (2 of 2); 100 %: " in row.ours
     assert row.verdict == NO_EFFECT and "per share, against LLM-DT and DT: undecided 2, within ±5 % 2 (of 4 comparisons)" in row.note
     page["budget_check"]["dt"] = {"at_plateau": False}

@@ -31,7 +31,7 @@ def test_page_08s_context_words_count_a_seed_within_the_margin_as_level():
     r08 = {"smollm2": [{"layers": n, "context_len": k, **mean_ci(v)} for n, k, v in
                        ((1, 3, [0.14768, 0.19]), (1, 5, [0.14078, 0.363]), (2, 3, [0.2, 0.26]), (2, 5, [0.22, 0.45]))]}
     words = context_found(r08)   # seed 0 at 1 layer: 0.14078 against 0.14768, −4.7 %: level, no disagreement
-    assert "K = 5 − K = 3 paired" in words and "above on 1 of 2 seeds (one seed level, within ±5 %: −4.7 %)" in words
+    assert "K = 5 − K = 3 paired" in words and "above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: −4.7 %)" in words
     assert "the seeds disagree" not in words
     r08["smollm2"][1] = {"layers": 1, "context_len": 5, **mean_ci([0.12, 0.363])}   # −18.7 %: now it disagrees
     assert "the seeds disagree" in context_found(r08)
@@ -44,7 +44,7 @@ def test_the_gain_over_dt_is_not_credited_to_pre_training_alone():
     fam = {v: _fam([0.05, 0.1], [0.2, 0.3]) for v in ("10", "20")}
     res["methods"] = {m: {v: fam[v][m] for v in fam} for m in ("dt", "llm_dt", "llm_crdt")}
     words = over_dt_words(res)
-    assert "so the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's" in words
+    assert "the critic's share of LLM-CRDT's gain over DT is within ±5 %, while that gain itself is not shown" in words
     assert "backbone's" not in words
 
 
@@ -80,7 +80,7 @@ def test_the_claims_page_gathers_what_the_build_found(monkeypatch):
     words = learned_words("syn")
     # the main point is on pages 03, 04 and 05: counted once; H = 60 m and the TD3 data are the others
     assert "LLM-DT lies above DT on every seed at every point trained on SAC data (4 of 4 point-seed pairs, at 2 " \
-        "distinct points); on the TD3 data" in words
+        "distinct points), but paired by seed (the interval that decides) LLM-DT − DT is undecided at both points; on the TD3 data" in words
     assert "lies within ±5 % of LLM-DT's mean at 2 of the 3 distinct points that train both; undecided at H = 60 m" \
         in words
     assert "On the main comparison's point: against the untrained SAC actor" in words

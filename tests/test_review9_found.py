@@ -42,7 +42,8 @@ def test_stitching_is_counted_by_the_margin_and_set_against_the_datas_collector(
     # the comparison that keeps the policy and the episodes fixed
     assert ("Against the checkpoint that collected each seed's data (best on 5 validation episodes of its seed: steps "
             "400, 400 of 600; 0.323 MB/J), flown as the models are, with its mean action on the same 2 evaluation "
-            "episodes, paired by seed: below on every seed (2 of 2): BC and DT.") in words
+            "episodes: DT lies below it on every seed (2 of 2), and paired by seed below (DT −0.230 ± 0.189 MB/J); BC lies "
+            "below it on every seed (2 of 2), but paired by seed undecided (BC −0.094 ± 0.513 MB/J).") in words
     # a seed 3 % above its data is level by the ±5 % rule, not "above" (a raw sign counted it)
     level = offline_found(_r03([0.241, 0.190], [0.234, 0.131], [0.3214, 0.3242]), r02)
     assert "BC lies above" not in level and "Against the checkpoint that collected" in level
@@ -78,7 +79,7 @@ def test_the_probes_closing_reads_its_seeds():
     words = greedy_found(_greedy(), None)
     # review 15, B15-14: the seeds are read beside §3.7's table, which the closing names; it gives their conclusion
     assert "{numref}`tbl-p03-greedy`" in words and "σ = 0.05 +2.1 %, −16.9 %" not in words
-    assert "the seeds show it failing there on 1 of 2 seeds at every spread and improving on the data on no seed" in words
+    assert "the seeds show it failing there" not in words and "what the seeds show there is read beside {numref}" in words
 
 
 def _greedy() -> dict:

@@ -27,7 +27,7 @@ def test_the_critic_greedy_text_reads_each_spread_seed_by_seed():
     text = offline_comparison.greedy_text(SimpleNamespace(records=RECORDS, greedy=_greedy({0: SEED_0, 1: SEED_1}))).markdown
     # the intervals stay, and beside them each spread's seeds by the ±5 % rule
     assert "σ = 0.05 undecided" in text
-    assert "σ = 0.05 +2.1 %, −16.9 %: below on 1 of 2 seeds (one seed level, within ±5 %: +2.1 %)" in text
+    assert "σ = 0.05 +2.1 %, −16.9 %: below on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +2.1 %)" in text
     assert "σ = 0.3 +133.7 %, −23.7 %: the seeds disagree" in text
     assert "uniform in the box −64.8 %, −68.2 %: below on every seed (2 of 2)" in text
     # uniform draws ignore the base: read once, against the SAC agent, as the table flies them

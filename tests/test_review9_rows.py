@@ -24,7 +24,7 @@ def test_the_context_row_reads_each_depth_by_its_outcome_and_its_seeds(tmp_path,
     assert ours.startswith("at each depth, the means by K and K = 5 − K = 3: 1 layer: K = 3 0.167 ± 0.242 → K = 5 "
                            "0.250 ± 1.382 MB/J, ")   # each mean with its interval (review 14, B14-5)
     assert "K = 5 0.250 ± 1.382 MB/J, K = 5 − K = 3 paired +0.083 ± 1.1" in ours
-    assert ": undecided; per seed −0.007 (−4.7 %), +0.173 (+92.8 %): above on 1 of 2 seeds (one seed level, within " \
+    assert ": undecided; per seed −0.007 (−4.7 %), +0.173 (+92.8 %): above on 1 of 2 seeds (one seed level, its own gain inside " \
            "±5 %: −4.7 %); 2 layers: " in ours
     assert ours.endswith("per seed −0.022 (−9.5 %), +0.107 (+47.2 %): the seeds disagree")
 

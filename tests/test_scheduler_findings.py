@@ -33,9 +33,9 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     text = p06.table_i_text(study).markdown
     gain = p06.table_i_gain_pct(study)["llm_crdt"]["data_aware"]
     # the headline is the paired outcome, the ratio of the means only "by the means" (review 15, B15-3)
-    assert gain < 0 and f"over remaining-data-aware: **undecided** (−0.025 MB/J, 95 % interval −32.2 to +14.0 %; by " \
+    assert gain < 0 and f"over remaining-data-aware: **undecided** (−0.025 ± 0.064 MB/J; the paired gain's 95 % interval −32.2 to +14.0 %; by " \
         f"the means {abs(gain):.1f} % lower;" in text
-    assert "over random: **within ±5 %** (0.000 MB/J, 95 % interval 0.0 to 0.0 %; by the means close, 0.0 %" in text
+    assert "over random: **within ±5 %** (+0.000 ± 0.000 MB/J; the paired gain's 95 % interval 0.0 to 0.0 %; by the means close, 0.0 %" in text
     # each seed's own gain, its difference in % of that seed's baseline (0.22, 0.33): both below (review 5, item 3)
     assert "per seed, each seed's own gain over the same seed's model: −9.09 %, −9.09 %" in text
     assert "disagree" not in text and "-7.27 %" not in text   # not each seed's difference in % of the two-seed mean
@@ -44,10 +44,10 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     study.__dict__.pop("paired_table_i", None)
     text = p06.table_i_text(study).markdown
     # +0.6 % by the means lies inside the ±5 % margin: level, not "above" (review 11, B11-2)
-    assert "over remaining-data-aware: **undecided** (+0.003 MB/J, 95 % interval −71.3 to +72.6 %; by the means close, " \
+    assert "over remaining-data-aware: **undecided** (+0.003 ± 0.286 MB/J; the paired gain's 95 % interval −71.3 to +72.6 %; by the means close, " \
         "+0.6 % (less than 5 % apart)" in text
     # review 8, B-7: per seed −9.09 %, +4.35 %: the second lies within ±5 %, level, no disagreement in sign
-    assert "−9.09 %, +4.35 %: below on 1 of 2 seeds (one seed level, within ±5 %: +4.3 %)" in text
+    assert "−9.09 %, +4.35 %: below on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +4.3 %)" in text
     assert "disagree" not in text
 
 
@@ -65,7 +65,7 @@ def test_the_sweeps_range_is_said_with_its_sign(study):
         "interval excludes zero at no value, and the seeds disagree (beyond ±5 % both ways) at $N$ = 10)" in text
     study.__dict__["res"][10] = _point([0.10, 0.135], [0.099, 0.13], [0.099, 0.13])   # seeds +1.0 %, +3.8 %: level
     text = p06.best_gain_text(study).markdown
-    assert "every seed lies level with it (within ±5 %) at $N$ = 10" in text and "disagree" not in text
+    assert "every seed lies level with it (each seed's own gain inside ±5 %) at $N$ = 10" in text and "disagree" not in text
 
 
 def test_the_two_proxy_schedulers_agree_whenever_at_most_m_devices_are_covered():

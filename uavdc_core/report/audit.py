@@ -306,10 +306,11 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
         note = (f"{expected}; {_against_episodes(v, ceiling, first=i == 0)}"
                 + (_default_point_words(v, e) + _planner_words(v, e, ceiling, system) if explain else "")
                 + _hover_words(v, e, explained=explain))
+        # every value with its unit, the spread and the range too (review 16, B16-10)
         rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
                              f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
-                             f"{e['sd']:.3f}), {100 * v / h:.1f} % of the hover-aware one {h:.3f} (1 MB = {bits}); Table I's "
-                             f"ceiling on this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f}",
+                             f"{e['sd']:.3f} MB/J), {100 * v / h:.1f} % of the hover-aware one {h:.3f} MB/J (1 MB = {bits}); "
+                             f"Table I's ceiling on this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f} MB/J",
                              MEASURED, note, "01_system_model", ref=CEILING_REF, above_ceiling=above))
     return rows
 

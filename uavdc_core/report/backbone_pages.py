@@ -447,16 +447,46 @@ def context_results(c: ContextStudy) -> ContextBackboneResults:
         budget_check=check and check["methods"], budget_check_points=check and check["points"])
 
 
+def backbone_once_words(backbone: str) -> str:
+    """What building a model with ``backbone`` pays once, in whichever job comes first (a model's train time holds
+    its building, :func:`~.offline_comparison.train_time_words`): SmolLM2's conversion from its GGUF file
+    (:func:`~uavdc_core.learn.backbones.smollm2_folder`, a cache entry) and each process's check of it (review 16, B16-8)."""
+    from ..learn.backbones import SMOLLM2
+    return (" (building holds loading the backbone: a build converts the pre-trained SmolLM2 once, in whichever job first "
+            "needs it, and each process checks that copy once, so one method's time can hold that one-off cost)"
+            if backbone == SMOLLM2 else "")
+
+
 def layer_words(n: int) -> str:
     """A depth in words: "1 layer", "2 layers"."""
     return f"{n} layer{'s' * (n != 1)}"
+
+
+def summary_words(pairs: list[tuple[dict, dict]], where: list[str], every: str) -> str:
+    """The closing of a family of comparisons (each pair a, b): first each pair's outcome as the claims page
+    reads it (:func:`~.rules.outcome`, paired by seed where both carry per-seed values), then the ratio of
+    the means only "by the means" (:data:`~.study_pages.MEAN_SIDE`): "paired by seed: undecided at every
+    depth; by the means higher at every depth". Review 16, B16-9: page 08 concluded "by the means every
+    depth improves" where every paired interval was undecided; the means are never the conclusion."""
+    from .rules import outcome, paired_difference
+    from .study_pages import MEAN_SIDE, mean_side
+    from .verdicts import WORD
+
+    def each(words: list[str]) -> str:
+        return f"{words[0]} at every {every}" if len(set(words)) == 1 else ", ".join(map(" ".join, zip(words, where)))
+    how = ("paired by seed" if all(paired_difference(a, b) for a, b in pairs) else
+           "by the 95 % intervals (not every pair has per-seed values)")
+    means = [MEAN_SIDE[mean_side(100 * (a["mean"] / b["mean"] - 1)) if b["mean"] > 0 else int(np.sign(a["mean"] - b["mean"]))]
+             for a, b in pairs]
+    return f"{how}: {each([WORD[outcome(a, b)] for a, b in pairs])}; by the means {each(means)}"
 
 
 def context_found(res: dict) -> str:
     """Page 08's closing words beyond its two claim rows (``res``, its results as a dict): how each
     depth's LLM-CRDT moves from the shortest to the longest context, and whether the deeper backbone is
     the higher at every K, by the means and paired by training seed (each seed's model at both settings
-    on the same episodes, :func:`~.claim_words.paired_words`), which says where the seeds disagree."""
+    on the same episodes, :func:`~.claim_words.paired_words`), which says where the seeds disagree; each
+    family closes on its paired outcomes, the means after them (:func:`summary_words`, review 16, B16-9)."""
     from .claim_words import paired_words
     from .rules import sides_words
     points = {(int(v["layers"]), int(v["context_len"])): v for v in res.get("smollm2") or []}
@@ -470,27 +500,26 @@ def context_found(res: dict) -> str:
         words, d = paired_words(points[a], points[b], name)
         sides = sides_words(points[a], points[b])   # the one per-seed rule: a 4.7 % dip is level, not a disagreement
         return "" if d is None else f"; {words}" + (f"; {sides}" if sides else "")
-    parts, ups = [], []
+    parts, longer, depths = [], [], []
+    k0, k1 = ks[0], ks[-1]
     for n in layers:
-        k0, k1 = ks[0], ks[-1]
         if (n, k0) in eff and (n, k1) in eff and k0 != k1:
             a, b = eff[(n, k0)], eff[(n, k1)]
             parts.append(f"with {smollm2_words(n)}, from {a:.3f} at K = {k0} to {b:.3f} at K = {k1} ({pct(b, a)}"
                          f"{paired((n, k1), (n, k0), f'K = {k1} − K = {k0}')})")
-            ups.append(b > a)
+            longer.append(((points[(n, k1)], points[(n, k0)]), f"with {layer_words(n)}"))
     words = ("By the means over training seeds (MB/J; paired by seed where the seeds' values are recorded), LLM-CRDT goes "
-             + "; ".join(parts) + (": by the means every depth improves with the longer context" if ups and all(ups) else
-                                   ": by the means no depth improves with the longer context" if ups and not any(ups)
-                                   else ": the depths disagree") + "." if parts else "")
+             + "; ".join(parts) + f". K = {k1} against K = {k0}, "
+             + summary_words(*map(list, zip(*longer)), "depth") + "." if parts else "")
     if len(layers) > 1:
         deep, shallow = layers[-1], layers[0]
         at = [k for k in ks if (deep, k) in eff and (shallow, k) in eff]
-        higher = all(eff[(deep, k)] > eff[(shallow, k)] for k in at)
+        depths = [((points[(deep, k)], points[(shallow, k)]), f"at K = {k}") for k in at]
 
         def vs(k: int) -> str:
             p = paired((deep, k), (shallow, k), f"{layer_words(deep)} − {layer_words(shallow)}")
             return f"{pct(eff[(deep, k)], eff[(shallow, k)])} at K = {k}" + (f" ({p.removeprefix('; ')})" if p else "")
         words += (f" {smollm2_words(deep)} against {smollm2_words(shallow)}: " + ", ".join(map(vs, at))
-                  + (" (by the means the deeper is the higher at every K)." if higher else
-                     " (by the means the deeper is not the higher at every K)."))
+                  + (f". {layer_words(deep).capitalize()} against {layer_words(shallow)}, "
+                     + summary_words(*map(list, zip(*depths)), "K") + "." if depths else "."))
     return words.strip()

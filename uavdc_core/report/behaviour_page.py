@@ -15,8 +15,7 @@ __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares
            "collecting_how", "collecting_clause", "collecting_text", "seed_datasets", "BEHAVIOUR_ORDER", "SECTOR",
            "learning_figure", "untrained_scores", "untrained_label", "untrained_rows", "untrained_words",
            "UNTRAINED_COLLECTOR", "untrained_collector_words", "untrained_seeds", "collector_gains",
-           "collector_trained_words", "collector_match_words",
-           "quality_premise_words"]
+           "collector_trained_words", "collector_match_words", "quality_premise_words"]
 
 
 def datasets_figure(cfg, env, datasets: dict[str, Any]) -> Figure:
@@ -239,9 +238,9 @@ def _episodes_words(u: dict, random: dict) -> str:
 
 
 def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random: dict) -> str:
-    """Page 02's closing words on the floor of "has learned where to fly": the agents before any update
-    (:func:`untrained_scores`) against the random policy, which methods pass the higher of them by the
-    means, and on how many seeds each agent's last checkpoint ends below its own untrained start."""
+    """Page 02's closing words on the floor of "has learned where to fly": the agents before any update against the
+    random policy (:func:`untrained_scores`), which methods pass the higher of them by the means, and where each agent's
+    last checkpoint ends below its own untrained start, seed by seed beside the paired change (review 16, B16-1)."""
     from .pages import fmt_ci
     from .rules import and_list, seed_sides
     from .verdicts import EQUAL_MARGIN
@@ -264,17 +263,18 @@ def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random
         words.append("Beating the random policy therefore does not show that a method has learned where to fly: an "
                      f"untrained agent already lies above it by the means. By the means, above the untrained {ex.LABELS[top]}'s "
                      f"{untrained[top]['mean']:.3f} (beyond +{100 * EQUAL_MARGIN:g} %): {', '.join(passed) or 'none'}.")
-    ends = []
+    from .paired_reading import paired_beside, paired_groups, paired_intervals
+    ends, pairs = {}, {}
     for a, u in untrained.items():   # a seed counts below its start only beyond the margin (rules.seed_sides)
-        sides = seed_sides(methods.get(a) or {}, u)
-        below = [f"{x:.3f} → {y:.3f}" for x, y, side in zip(u["values"], methods[a]["values"], sides) if side == -1] \
-            if sides else []
-        if below:
+        sides, last = seed_sides(methods.get(a) or {}, u), (methods.get(a) or {}).get("values") or []
+        if below := [f"{x:.3f} → {y:.3f}" for x, y, side in zip(u["values"], last, sides) if side == -1]:
             on = "every seed" if len(below) == len(sides) else f"{len(below)} of the {len(sides)} seeds"
-            ends.append(f"{ex.LABELS[a]} on {on} ({', '.join(below)})")
-    if ends:
-        words.append("Training lowers an agent below its own untrained start (step 0 → last checkpoint, beyond the "
-                     f"±{100 * EQUAL_MARGIN:g} % margin): {and_list(ends)}.")
+            ends[ex.LABELS[a]], pairs[ex.LABELS[a]] = f"{ex.LABELS[a]} on {on} ({', '.join(below)})", (methods[a], u)
+    for o, ks in paired_groups(pairs).items():   # "lowers" only where the paired change lies below too (review 16, B16-1)
+        words.append(("Training lowers an agent" if o == -1 else "An agent's last checkpoint lies") + " below its own "
+                     f"untrained start (step 0 → last checkpoint, beyond the ±{100 * EQUAL_MARGIN:g} % margin): "
+                     + and_list([ends[k] for k in ks]) + paired_beside(o, -1, paired_intervals(pairs, ks))
+                     + ("." if o == -1 else f": that training lowers {'it' if len(ks) == 1 else 'them'} is not shown."))
     return " ".join(words)
 
 
@@ -438,7 +438,7 @@ def collector_gains(collecting: dict | None, curves: list[dict] | None = None) -
 def collector_trained_words(collecting: dict[str, Any] | None, algo: str, curves: list[dict] | None = None) -> str:
     """Where some update shaped ``algo``'s collecting checkpoints (steps > 0; step 0 is said by
     :func:`untrained_collector_words`), each seed's against that seed's untrained actor (:func:`collector_gains`):
-    "... lie above it on seed 0 (step 400: +9.6 %) and level with it on seed 1 (step 400: +1.2 %, within ±5 %):
+    "... lie above it on seed 0 (step 400: +9.6 %) and level with it on seed 1 (step 400: +1.2 %, inside ±5 %):
     so on seed 1 (1 of 2) the SAC datasets' collector is not shown trained"; "" where nothing is known."""
     from .rules import and_list, signed
     from .verdicts import EQUAL_MARGIN
@@ -447,7 +447,7 @@ def collector_trained_words(collecting: dict[str, Any] | None, algo: str, curves
         return ""
     name, m, n = ex.LABELS[algo], f"±{100 * EQUAL_MARGIN:g} %", len(collecting[algo]["per_seed"])
     side = {1: "above it", 0: "level with it", -1: "below it"}
-    parts = [f"{side[s]} on seed {seed} (step {st}: {signed(g)}{f', within {m}' if s == 0 else ''})"
+    parts = [f"{side[s]} on seed {seed} (step {st}: {signed(g)}{f', inside {m}' if s == 0 else ''})"   # B16-3
              for seed, st, g, s in rows]
     weak = [str(seed) for seed, _, _, s in rows if s <= 0]
     return (f"Against the untrained {name} actor (each seed's step 0 of the same learning curve, on the same evaluation "

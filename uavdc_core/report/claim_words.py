@@ -15,7 +15,7 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "seeds_outcome_words", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
+           "comparison_words", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "over_dt_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -240,7 +240,7 @@ def comparison_words(a: dict, b: dict, name: str, page: dict | None = None) -> s
 def seeds_outcome_words(o: int, a: dict, b: dict, digits: int = 1) -> str:
     """An outcome (:data:`~.verdicts.WORD`) with the seeds behind it: each seed's own gain of ``a`` over ``b``
     (:func:`~.rules.own_gains`), counted by the one per-seed rule (:func:`~.rules.sides_words`): "undecided, per
-    seed +5.95 %, +1.12 %: above on 1 of 2 seeds (one seed level, within ±5 %: +1.12 %)"; the word alone
+    seed +5.95 %, +1.12 %: above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +1.1 %)"; the word alone
     without per-seed values of both. One rule for every gain a row or a closing gives, the largest too
     (review 15, B15-7)."""
     own, sides = rules.own_gains(a, b), rules.sides_words(a, b)
@@ -248,17 +248,30 @@ def seeds_outcome_words(o: int, a: dict, b: dict, digits: int = 1) -> str:
     return WORD[o] + per
 
 
-def sweep_range_words(sweep: dict | None, sch: str, parameter: str = "n_devices") -> str:
-    """Algorithm 1's gain over ``sch`` across page 06's sweep (``sweep``: its results' ``gain_pct``, {value:
-    {baseline: gain in %, the ratio of the means}}), as the range an "up to" row gives (:func:`~.rules.range_words`;
-    the paper's "up to 55 %" is a maximum over its Fig. 7 sweep: review 15, B15-8): "across page 06's sweep of N
-    (its own models, not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"; "" without the sweep."""
+SCHEDULER_PAGE = "06_scheduler_comparison"
+"""The page of Algorithm 1 against the baselines, whose sweep the scheduler rows give the range of."""
+
+
+def sweep_range(sweep: dict | None, sch: str, parameter: str = "n_devices") -> str:
+    """Algorithm 1's gain over ``sch`` across the scheduler page's sweep (``sweep``: its results' ``gain_pct``,
+    {value: {baseline: gain in %, the ratio of the means}}), as the range an "up to" row gives
+    (:func:`~.rules.range_words`): "from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"; "" without the sweep."""
     import numpy as np
 
     gains = {v: ({"mean": float(g[sch])}, 0) for v, g in (sweep or {}).items()
              if g.get(sch) is not None and np.isfinite(g[sch])}
-    return (f"across page 06's sweep of {rules.SWEEP_SYMBOL[parameter]} (its own models, not judged): "
-            + rules.range_words(gains, parameter)) if gains else ""
+    return rules.range_words(gains, parameter) if gains else ""
+
+
+def sweep_range_words(sweep: dict | None, sch: str, parameter: str = "n_devices") -> str:
+    """:func:`sweep_range` as a row's clause, the page named by its title and linked, as the book names its
+    chapters ("page 06" was a file's prefix no reader can find), and not judged; not "its own models": one point
+    may be the main comparison's (review 16, B16-5; the paper's "up to 55 %" is a maximum over its Fig. 7 sweep:
+    review 15, B15-8): "across the sweep of N on the {doc}`Device selection and RB allocation <…>` page (not
+    judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"; "" without the sweep."""
+    across = sweep_range(sweep, sch, parameter)
+    return (f"across the sweep of {rules.SWEEP_SYMBOL[parameter]} on the {pages.doc_link(SCHEDULER_PAGE)} page (not "
+            f"judged): {across}") if across else ""
 
 
 def baseline_words(sch: str, g: dict, table_i: dict | None, sweep: dict | None = None,
@@ -267,8 +280,8 @@ def baseline_words(sch: str, g: dict, table_i: dict | None, sweep: dict | None =
     its gain: the outcome of the difference against the baseline's mean (the margin's reference) and each
     seed's own gain, from the Table I summaries page 06's own sentence reads (review 10, B10-3), then the
     range over page 06's sweep (:func:`sweep_range_words`): ("undecided, per seed +5.95 %, +1.12 %: above on 1
-    of 2 seeds (…); across page 06's sweep of N (…): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points", the
-    outcome)."""
+    of 2 seeds (…); across the sweep of N on the … page (not judged): from +0.1 % (N = 10) to +2.4 % (N = 20),
+    2 points", the outcome)."""
     a, b = ((table_i or {}).get(k, {}).get("llm_crdt") or {} for k in ("optimal", sch))
     o = paired_outcome(g["difference"], b.get("mean", 0.0))
     across = sweep_range_words(sweep, sch, parameter)
@@ -280,8 +293,8 @@ def scheduler_words(paired: dict[str, dict], table_i: dict | None, names: dict[s
     """Algorithm 1 against each baseline (``paired``: page 06's {baseline: {"gain_pct", "difference"}},
     LLM-CRDT flying): its paired gain, then :func:`baseline_words` (with ``sweep``, page 06's ``gain_pct``
     over its sweep of ``parameter``, the range beside the point judged: review 15, B15-8): ("+2.4 ± 10.3 %
-    over random: undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…); across page 06's sweep of
-    N (…): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points", …), and the outcomes."""
+    over random: undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…); across the sweep of N on the
+    … page (not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points", …), and the outcomes."""
     words, outcomes = [], []
     for sch, g in paired.items():
         said, o = baseline_words(sch, g, table_i, sweep, parameter)
@@ -306,19 +319,44 @@ def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
     the one per-seed rule, as the dataset-share row reads it (:func:`crdt_words`; review 14, B14-4), and
     LLM-DT against DT seed by seed (:func:`~.rules.pairs_words`): "LLM-CRDT − LLM-DT at ω_max = 0.8 rad
     paired −0.003 ± 0.034 MB/J: undecided, per seed −4.2 %, −0.0 %: level on every seed (within ±5 %); …";
+    where every point lies within the margin, whose the gain over DT is (:func:`over_dt_share_words`);
     "" where the page lacks LLM-DT or per-seed values."""
     crdt, lldt, dt = (methods.get(m) or {} for m in ("llm_crdt", "llm_dt", "dt"))
-    got = [crdt_words(crdt[v], lldt[v], d, f"LLM-DT at {rules.point_words(sweep, v)}") for v in sorted(crdt, key=float)
-           if v in lldt and (d := rules.paired_difference(crdt[v], lldt[v])) is not None]
+    diffs = {v: d for v in sorted(crdt, key=float) if v in lldt and (d := rules.paired_difference(crdt[v], lldt[v]))}
+    got = [crdt_words(crdt[v], lldt[v], d, f"LLM-DT at {rules.point_words(sweep, v)}") for v, d in diffs.items()]
     if not got:
         return ""
     words = [w for w, _ in got]
-    if all(o == WITHIN for _, o in got):  # every point inside the margin: the gain over DT is not the critic's
-        words.append(f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at "
-                     f"every point ({len(got)} of {len(got)}), so the gain over DT is LLM-DT's (pre-trained weights, "
-                     "frozen and adapted with LoRA), not the critic's")
+    if all(o == WITHIN for _, o in got):  # every point inside the margin: the critic's share is too small to count
+        words.append(over_dt_share_words(crdt, dt, list(diffs), sweep))
     backbone = rules.pairs_words(lldt, dt, "LLM-DT", "DT")
     return "; ".join(words + ([backbone] if backbone else []))
+
+
+def over_dt_share_words(crdt: dict[str, dict], dt: dict[str, dict], points: list[str], sweep: str) -> str:
+    """Where LLM-CRDT − LLM-DT lies within the margin at every one of ``points``: the critic's share is too small
+    to count, and the gain over DT is LLM-DT's only at the points where LLM-CRDT's paired gain over DT is itself
+    decided above (:func:`~.rules.outcome`, as the claims read a gain); elsewhere that gain is not shown, and the
+    clause says so with its outcome at each such point (review 16, B16-1: +215.5 % with an interval from −100 %
+    was read as LLM-DT's gain): "LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every
+    point (2 of 2), but the gain over DT is not shown at 2 of 2 points (paired interval over DT undecided at N = 10
+    and N = 20)"."""
+    head = (f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at every "
+            f"point ({len(points)} of {len(points)})")
+    whose = "the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's"
+    over = {v: rules.outcome(crdt[v], dt[v]) if v in dt else None for v in points}
+    shown = [v for v, o in over.items() if o == 1]
+    if len(shown) == len(points):
+        return f"{head}, so {whose}"
+    by: dict[int | None, list[str]] = {}   # the points where the gain over DT is not shown, by their outcome
+    for v, o in over.items():
+        if o != 1:
+            by.setdefault(o, []).append(rules.point_words(sweep, v))
+    why = "; ".join(f"{WORD.get(o, 'not measured')} at {rules.and_list(at)}" for o, at in by.items())
+    return (f"{head}, but the gain over DT is not shown at {len(points) - len(shown)} of {len(points)} point"
+            f"{'s' * (len(points) > 1)} (paired interval over DT {why})"
+            + (f"; at {rules.and_list([rules.point_words(sweep, v) for v in shown])}, where it is shown above, {whose}"
+               if shown else ""))
 
 
 def collector_words(collecting: dict | None) -> str:

@@ -354,7 +354,7 @@ def scheduler(r: Results) -> Judgement:
     contention, own = r06.rb_contention, r06.rb_contention_llm_crdt
     return Judgement(ours, verdict(outcomes),
             f"against the baselines: {_tally(outcomes, 'baselines')}; "
-            + (f"the device-count sweep (its own models, not judged): {rules.signed(min(sweep))} to {rules.signed(max(sweep))}"
+            + (f"the device-count sweep (not judged): {rules.signed(min(sweep))} to {rules.signed(max(sweep))}"
                if sweep else "the device-count sweep has no gain")
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
                "slots" if contention else "")

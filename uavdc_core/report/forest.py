@@ -88,7 +88,9 @@ class ForestRow:
     spread: str = ""
     """A sweep's row: the range of our gain over every point of the sweep, as the claims row gives it
     (:func:`~.rules.range_words`; review 14, B14-2): "from +37.0 % (ω_max = 0.8 rad) to +170.6 % (ω_max =
-    1.0 rad), 2 points"; "" with one point, and for the other rows."""
+    1.0 rad), 2 points"; the schedulers' row: that of the gain it draws over the scheduler page's sweep
+    (:func:`~.claim_words.sweep_range`; review 16, B16-7), which its sentence gives in ``seeds``; "" with one
+    point, and for the other rows."""
     figure_where: str = ""
     """What the figure's label writes in place of ``where`` (the LoRA rows name their open square); "":
     ``where``, in the text's units (D_max in MB, as the caption beside it)."""
@@ -107,12 +109,13 @@ class ForestRow:
         random +2.4 %; over remaining-data-aware and channel-gain-aware +0.3 ± 11.5 % each, undecided"), and
         for a sweep's row the range over every point after the point drawn ("ω_max = 1.0 rad; its sweep from
         −45.4 % (ω_max = 0.8 rad) to −7.6 % (ω_max = 1.0 rad), 2 points": the largest point alone hid the
-        smallest, review 15, B15-8), wrapped at clause breaks (:func:`_label_lines`)."""
-        parts = [self.figure_where or self.where]
+        smallest, review 15, B15-8; the schedulers' row too, after the gain it draws: review 16, B16-7), wrapped
+        at clause breaks (:func:`_label_lines`)."""
+        parts, sweep = [self.figure_where or self.where], [f"its sweep {self.spread}"] if self.spread else []
         if self.others and self.ours is not None:
-            parts = [f"{parts[0]} {signed(self.ours['mean'])}", *self.others.split("; ")]
-        elif self.spread:
-            parts.append(f"its sweep {self.spread}")
+            parts = [f"{parts[0]} {signed(self.ours['mean'])}", *sweep, *self.others.split("; ")]
+        else:
+            parts += sweep
         return _label_lines(self.label, parts, self.verdict.replace(" at this profile", ""))
 
 
@@ -171,7 +174,7 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None, dict]:
     remaining-data-aware and channel-gain-aware +0.3 ± 11.5 % each, undecided": each gain with its interval
     and outcome, review 15, B15-6) and the sentence's words (:attr:`ForestRow.others_words`,
     :func:`_others_words`); baselines with one summary are named together."""
-    from .claim_words import baseline_words, fmt_pct
+    from .claim_words import baseline_words, fmt_pct, sweep_range
     from .results import load_results
 
     r = load_results("06_scheduler_comparison", profile) or {}
@@ -188,7 +191,9 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None, dict]:
     rest = "; ".join(f"over {and_list(names)} {g}{' each' * (len(names) > 1)}, {o}" for (g, o), names in by_gain.items())
     others = {s: g for s, g in paired.items() if s != best}
     return f"over {SCHEDULER_NAMES.get(best, best)}", paired[best]["gain_pct"], {
-        "others": rest, "others_words": _others_words(others, r.get("table_i"), *sweep), "seeds": said[best][0]}
+        "others": rest, "others_words": _others_words(others, r.get("table_i"), *sweep), "seeds": said[best][0],
+        # the label's range (B16-7; one point is no range), the sentence's being in the seeds' words
+        "spread": sweep_range(sweep[0], best, sweep[1]) if len(sweep[0] or {}) > 1 else ""}
 
 
 def _others_words(paired: dict[str, dict], table_i: dict | None, sweep: dict | None = None,
@@ -310,16 +315,17 @@ def gain_words(s: dict) -> str:
 def gain_sentence(f: ForestRow, after: str = "") -> str:
     """A row's gain as a closing section says it, with its outcome and per-seed reading as every other gain
     has (:attr:`ForestRow.seeds`; review 15, B15-7): "our paired gain over random is +2.4 % (95 % interval
-    −7.9 to +12.7 %): undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…); across page 06's sweep
-    of N (…): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points; +0.3 ± 11.5 % over each of
+    −7.9 to +12.7 %): undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…); across the sweep of N
+    on the … page (not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points; +0.3 ± 11.5 % over each of
     remaining-data-aware and channel-gain-aware: undecided, per seed …" (:attr:`ForestRow.others_words`), or,
     for a sweep's row, its range over every point, then the point set against the paper's number: "our
     paired gain runs from +37.0 % (ω_max = 0.8 rad) to +170.6 % (ω_max = 1.0 rad), 2 points; at ω_max = 1.0
     rad, where it is largest, it is …" (B14-2); ``after`` follows the main gain's words (the paper's, say)."""
-    if f.spread:
+    at_point = not f.where.startswith(("over ", "of "))   # a sweep's point; else a comparison (schedulers, LoRA)
+    if f.spread and at_point:   # the schedulers' range is in their seeds' words, beside each baseline's
         main = f"our paired gain runs {f.spread}; at {f.where}, where it is largest, it is"
     else:
-        main = f"our paired gain {f.where if f.where.startswith(('over ', 'of ')) else f'at {f.where}'} is"
+        main = f"our paired gain {f'at {f.where}' if at_point else f.where} is"
     others = f.others_words or f.others
     seeds = f": {f.seeds}" if f.seeds else ""
     return f"{main} {gain_words(f.ours)}{seeds}{after}" + (f"; {others}" if others else "")
@@ -335,10 +341,13 @@ def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
 
 
 def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow], profile: str) -> str:
+    from .claim_words import SCHEDULER_PAGE
     from .claims import CLAIMS
+    from .pages import doc_link
 
     others = len(CLAIMS) - len({r.claim for r in shown + left})   # a claim may have several rows (LoRA)
     derived = any(r.derived for r in shown)
+    # the schedulers' label gives its range too, its page named by its title (review 16, B16-5, B16-7)
     text = (f"The paper's percentage claims against this build ({profile} profile). Each row: our paired gain, the "
             "mean over training seeds of each seed's difference (its model against the same seed's model, on the same "
             "evaluation episodes) in % of the reference's mean, with its 95 % t-interval, coloured by the claims page's verdict; the open diamond is the "
@@ -347,8 +356,9 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
             "of a whole sweep, whose claims row also sets each (point, seed) pair against it); its label names that point, "
             "then the range of our gain over every point of the sweep, from the smallest mean to the largest, as the "
             "claims table gives it; every point is on its page. The schedulers' row is Algorithm 1's largest gain of the "
-            "three; its label names the other two, each with its paired gain (mean ± the half-width of its 95 % "
-            "interval) and its outcome as the claims table reads it.")
+            f"three; its label gives that gain's range over the sweep of the {doc_link(SCHEDULER_PAGE)} page "
+            "and names the other two, each with its paired gain (mean ± the half-width of its 95 % interval) and its "
+            "outcome as the claims table reads it.")
     if derived:
         text += (" The LoRA rows are our paired gains of a rank over r = 0 (the frozen backbone); their open square is "
                  "the gain that the paper's Table II efficiencies (GPT-2) imply, the book's arithmetic: the paper states "

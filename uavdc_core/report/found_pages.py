@@ -10,6 +10,9 @@ from . import results
 from .behaviour_page import (SECTOR, UNTRAINED_COLLECTOR, collecting_how, collector_match_words, collector_trained_words,
                              quality_premise_words, random_words, untrained_scores, untrained_words)
 from .pages import doc_link, fmt_ci, is_table_i
+# page 03's methods against its two reference checkpoints, read paired and seed by seed (review 16, B16-4); re-exported
+from .paired_reading import (paired_beside, paired_groups, paired_intervals, points_words, seeds_side, stitching_words,
+                             untrained_reference_words)
 from .rules import (and_list, effect_words, outcome, own_gains, paired_difference, pairs_words, point_words,
                     seed_sides, shape_words, sides_words, signed)
 from .verdicts import (CEILING_PREFIX, EQUAL_MARGIN, HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, WITHIN, WORD, overlap,
@@ -20,7 +23,7 @@ RESULT_NEUTRAL = True  # writes words from results; editing it retrains nothing 
 __all__ = ["CLAIMS_PAGE", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "offline_found", "stitching_words",
            "scheduler_found", "lora_found", "height_shapes", "behaviour_found", "seeds_above_words", "quality_found",
            "greedy_found", "rank_steps", "ceiling_groups_words", "untrained_cause", "untrained_reference_words",
-           "build_points", "learned_words", "critic_pairs_words"]
+           "build_points", "learned_words", "over_dt_seed_words", "critic_pairs_words"]
 
 CLAIMS_PAGE = "09_claims"
 """The page that reads every other page's results: the build runs it last."""
@@ -103,66 +106,6 @@ def offline_found(res: dict, r02: dict | None = None) -> str:
     return " ".join(filter(None, out + [untrained_reference_words(m, res.get("curves") or {})]))
 
 
-def stitching_words(res: dict, r02: dict | None) -> str:
-    """The paper's "stitching", a model above its own seed's dataset's return, by the one per-seed rule, and its
-    confound (review 9, B9-1): that return was flown on the datasets' own episodes as page 02 (``r02``) records,
-    the models with their mean action on the evaluation episodes. So each model is set against the checkpoint that
-    collected its data, where page 03's SAC curve holds that checkpoint's score (its step) on those same episodes."""
-    from .claim_words import COLLECTION_MODES
-    m, data, paired, r02 = res["methods"], res.get("behaviour_dataset") or {}, res.get("above_own_dataset") or {}, r02 or {}
-    name = lambda ks: and_list([LABELS.get(k, k) for k in ks])  # noqa: E731
-    above = [k for k in paired if k in m and set(seed_sides(m[k], data)) == {1}]
-    one, clear = len(above) == 1, [k for k in above if paired[k].get("low", 0.0) > 0]
-    mode = ((r02.get("datasets") or {}).get("SAC") or {}).get("collection mode")
-    flown = f" and {COLLECTION_MODES[mode]}".replace("its ", "the collecting checkpoint's ") if mode in COLLECTION_MODES else ""
-    out = [f"{name(above)} {'lies' if one else 'lie'} above {'its' if one else 'their'} own seed's dataset's return "
-           f"{sides_words(m[above[0]], data).removeprefix('above ')}, paired"
-           + (f"; the interval lies clear of zero for {name(clear)}." if clear else ", though no paired interval lies "
-              "clear of zero.") + f" That return is no test of stitching here: it was flown on the datasets' own "
-           f"episodes{flown}, while every model flies its mean action on the evaluation episodes."
-           + (" BC, which imitates its data and cannot stitch, shows how far that alone lifts a model above them."
-              if "bc" in above else "") + (" The SAC agent's own last checkpoint lies above them on every seed too."
-                                           if set(seed_sides(m.get("sac") or {}, data)) == {1} else "")] if above else []
-    col, curve = (r02.get("collecting") or {}).get("sac"), (res.get("curves") or {}).get("sac") or []
-    at = [c["returns"][c["steps"].index(x["steps"])] for x, c in zip((col or {}).get("per_seed") or [], curve)
-          if x["steps"] in c["steps"]]
-    if not col or len(at) != len(data.get("values") or []) or any(abs(a - b) > 1e-9 for a, b in zip(at, col["values"])):
-        return " ".join(out + ["The results do not score the checkpoint that collected the data on these evaluation "
-                               "episodes, so the models are not set against it here." if col else ""]).strip()
-    from .audit import seed_groups
-    groups = seed_groups({k: m[k] for k in paired if k in m}, col)   # by their per-seed reading against the collector
-    ep = ((res.get("profile_sections") or {}).get("evaluation") or {}).get("episodes")
-    return " ".join(out + [f"Against the checkpoint that collected each seed's data ({collecting_how({'sac': col}, 'sac')}; "
-                           f"{col['mean']:.3f} MB/J), flown as the models are, with its mean action on the same "
-                           f"{f'{ep} ' if ep else ''}evaluation episodes, paired by seed: "
-                           + "; ".join(f"{w}: {name(ks)}" for w, ks in groups.items()) + "."])
-
-
-def untrained_reference_words(methods: dict[str, dict], curves: dict[str, list[dict]]) -> str:
-    """Every method of ``methods`` against the stronger untrained behaviour agent (step 0 of page 03's ``curves``;
-    review 8, B-1): above it by the means; below it on every seed (seed_sides) or paired by seed, as the claims page's
-    row (:func:`~.audit.untrained_row`) reads it: only an interval below says a method flies worse (review 15, B15-1)."""
-    if not (untrained := untrained_scores(curves)):
-        return ""
-    top = max(untrained, key=lambda a: untrained[a]["mean"])
-    u, name, n = untrained[top], f"the untrained {LABELS[top]} actor", len(untrained[top].get("values") or [])
-    paired, groups = {k: outcome(v, u) for k, v in methods.items()}, {}
-    for k in sorted(methods, key=lambda k: paired[k] != -1):   # by the paired reading, those shown below first
-        if paired[k] == -1 or set(seed_sides(methods[k], u)) == {-1}:
-            groups.setdefault(paired[k], []).append(k)
-    lie = lambda ks: and_list([LABELS.get(k, k) for k in ks]) + (" lies" if len(ks) == 1 else " lie")  # noqa: E731
-    fly = lambda ks: f"{'it flies' if len(ks) == 1 else 'they fly'} worse than an actor no gradient has touched"  # noqa: E731
-    ivals = lambda ks: ", ".join(f"{LABELS.get(k, k)} {fmt_ci(paired_difference(methods[k], u), sign=True)}"  # noqa: E731
-                                 for k in ks) + " MB/J"
-    words = [f"{lie(ks)} below it " + (f"paired by seed ({ivals(ks)}): trained at this budget, {fly(ks)}" if o == -1 else
-             f"on every seed ({n} of {n}, each beyond ±{100 * EQUAL_MARGIN:g} %), but paired by seed {WORD[o]} "
-             f"({ivals(ks)}): that {fly(ks)} is not shown") for o, ks in groups.items()]
-    above = [k for k, v in methods.items() if v["mean"] > u["mean"]]
-    return (f"Against {name} (step 0 of its learning curve, {u['mean']:.3f} MB/J on the same evaluation episodes): by "
-            f"the means {lie(above) if above else 'no method lies'} above it; "
-            + ("; ".join(words) or "no method lies below it on every seed or paired by seed") + ".")
-
-
 def quality_found(r05: dict, r02: dict) -> str:
     """Page 05's reading of its quality study beyond §8.1's premise and paired shifts (review 6, item 13): what the two
     datasets differ in beyond their returns, every seed's (page 02's spread of their returns and their largest
@@ -221,12 +164,13 @@ def untrained_cause(r02: dict, kind: str, dt_td3: dict | None = None) -> str:
 
 def greedy_found(g: dict | None, pull: float | None) -> str:
     """Page 03's answer to why the critic does not steer (review 6, item 6): the critic-greedy probe's decided spreads
-    (a paired interval clear of zero), what its seeds conclude near the data (§3.7 reads each beside its table, which
-    the closing names instead; review 15, B15-14), and eq. (25)'s critic term's share of its force late (``pull``)."""
+    (a paired interval clear of zero), whether an interval fails near the data (§3.7 reads the seeds and concludes
+    beside its table, which the closing names instead; review 15, B15-14; review 16, B16-10), and where the critics'
+    section measures eq. (25)'s critic term's pull (``pull``: whether the page recorded it)."""
     import math
 
     from .critic_trust_page import spread_words
-    from .greedy_seeds import NEAR, near_conclusion, shown_spreads
+    from .greedy_seeds import NEAR, shown_spreads
     from .offline_comparison import GREEDY_BASE_WORDS
 
     parts, table = [], "{numref}`tbl-p03-greedy`"   # §3.7's table of the probe, its seeds read beside it
@@ -250,10 +194,12 @@ def greedy_found(g: dict | None, pull: float | None) -> str:
                             if len(cells) > len(decided) else "") + ".")
         else:
             parts.append(f"The critic-greedy probe ({table}) decides no spread: at every one its interval contains zero.")
-        parts += [] if failed_near else [f"{near_conclusion(g)}; each seed is read beside that table."]  # none fails near
-    if pull is not None and math.isfinite(pull):
-        parts.append(f"Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "
-                     f"{100 * pull:.3g} % of the force of its MSE term (the critics' section above).")
+        # §3.7 concludes beside that table; the closing names it, not its sentence again (review 16, B16-10)
+        parts += [] if failed_near or NEAR not in g["minus_base"] else [
+            f"Near the data no paired interval shows the ranking failing; what the seeds show there is read beside {table}."]
+    if pull is not None and math.isfinite(pull):   # its figure is the critics' section's, stated there (B16-10)
+        parts.append("The critics' section above measures how hard eq. (25)'s critic term pulls the DT's actions against "
+                     "its MSE term late in training ({numref}`fig-p03-critics`).")
     return " ".join(filter(None, parts))
 
 
@@ -289,17 +235,20 @@ def lora_found(res: dict) -> str:
 
 
 def rank_steps(e: dict[str, dict], counts: dict[str, dict]) -> str:
-    """Page 07's settings in the order of their means, each step read seed by seed (review 6, item 6: the
-    claim row judges the best point; the steps between the others went unsaid), and what each trains."""
+    """Page 07's settings in the order of their means, each step's paired interval in MB/J and its outcome, which
+    decide, then the step seed by seed (review 6, item 6: the claim row judges the best point; the steps between the
+    others went unsaid; review 16, B16-4: a count of seeds is no paired reading), and what each setting trains."""
     from .backbone_pages import rank_words
 
     order = sorted(e, key=lambda k: -e[k]["mean"])
     per = {k: dict(enumerate(e[k].get("values") or [])) for k in order}
-    steps = [seeds_above_words(per[a], per[b], rank_words(a), rank_words(b)) for a, b in zip(order, order[1:])
-             if len(per[a]) > 1 and len(per[a]) == len(per[b])]
+    pairs = {f"{rank_words(a)} − {rank_words(b)}": (a, b) for a, b in zip(order, order[1:])
+             if len(per[a]) > 1 and len(per[a]) == len(per[b])}
+    steps = [f"{paired_intervals({k: (e[a], e[b])}, sep=': ')}, {WORD[outcome(e[a], e[b])]}, and seed by seed "
+             + seeds_above_words(per[a], per[b], rank_words(a), rank_words(b)) for k, (a, b) in pairs.items()]
     trains = [f"{rank_words(k)}: {counts[k]['trainable']:,}" for k in order if k in counts]
-    return (("Each step down that order, paired by seed: " + "; ".join(steps) + "." if steps else "")
-            + (f" The parameters each setting trains: {', '.join(trains)}." if trains else "")).strip()
+    return (("Each step down that order, paired by seed (the interval that decides): " + "; ".join(steps) + "."
+             if steps else "") + (f" The parameters each setting trains: {', '.join(trains)}." if trains else "")).strip()
 
 
 def height_shapes(res: dict) -> str:
@@ -370,20 +319,12 @@ def build_points(profile: str) -> list[tuple[str, str, dict[str, dict]]]:
 
 
 def learned_words(profile: str) -> str:
-    """The claims page's closing findings across the pages (review 8, B-13): LLM-DT against DT seed by seed at every
-    SAC-data point and on the TD3 data, where the critic's paired effect lies within the margin and seed by seed
-    (:func:`critic_pairs_words`), the untrained reference and whether the SAC data's own collector lies above it
-    (:func:`~.behaviour_page.collector_trained_words`), and the quality premise."""
-    pts, m, out = build_points(profile), f"±{100 * EQUAL_MARGIN:g} %", []
-    sac = [s for _, data, ms in pts if data == "sac" for s in seed_sides(ms["llm_dt"], ms["dt"])]
-    if sac:
-        n = sum(data == "sac" for _, data, _ in pts)
-        head = (f"LLM-DT lies above DT on every seed at every point trained on SAC data ({len(sac)} of {len(sac)} "
-                f"point-seed pairs, at {n} distinct points)" if set(sac) == {1} else
-                f"LLM-DT against DT at the {n} distinct points trained on SAC data, per (point, seed) pair: above "
-                f"{sac.count(1)}, level {sac.count(0)}, below {sac.count(-1)} (of {len(sac)})")
-        td3 = [sides_words(ms["llm_dt"], ms["dt"]) for _, data, ms in pts if data == "td3"]
-        out.append(head + (f"; on the TD3 data {td3[0]}" if td3 and td3[0] else "") + ".")
+    """The claims page's closing findings across the pages (review 8, B-13): LLM-DT against DT seed by seed and paired
+    at every SAC-data point and on the TD3 data (:func:`over_dt_seed_words`), where the critic's paired effect lies
+    within the margin and seed by seed (:func:`critic_pairs_words`), the untrained reference and whether the SAC data's
+    own collector lies above it (:func:`~.behaviour_page.collector_trained_words`), and the quality premise."""
+    pts, m = build_points(profile), f"±{100 * EQUAL_MARGIN:g} %"
+    out = [over_dt_seed_words(pts)]
     both = [(name, paired_difference(ms["llm_crdt"], ms["llm_dt"]), ms["llm_dt"]["mean"]) for name, _, ms in pts
             if "llm_crdt" in ms]
     both = [(name, paired_outcome(d, ref)) for name, d, ref in both if d]
@@ -405,6 +346,29 @@ def learned_words(profile: str) -> str:
     return ("**What the build found across the pages.** " + " ".join(filter(None, out))) if any(out) else ""
 
 
+def over_dt_seed_words(pts: list[tuple[str, str, dict[str, dict]]]) -> str:
+    """LLM-DT against DT at every SAC-data point of ``pts`` (:func:`build_points`), its count of (point, seed) pairs and
+    beside it on how many points the paired interval, which decides, lies each way (review 16, B16-1: the count alone
+    read as the gain over DT the paper claims, where the smoke build's intervals leave 6 of its 7 points undecided);
+    on the TD3 data its seeds beside its interval."""
+    sac = {name: (ms["llm_dt"], ms["dt"]) for name, data, ms in pts if data == "sac"}
+    sides, paired = [s for ab in sac.values() for s in seed_sides(*ab)], points_words(sac)
+    if not sides:
+        return ""
+    n = len(sac)
+    head = (f"LLM-DT lies above DT on every seed at every point trained on SAC data ({len(sides)} of {len(sides)} "
+            f"point-seed pairs, at {n} distinct points)" if set(sides) == {1} else
+            f"LLM-DT against DT at the {n} distinct points trained on SAC data, per (point, seed) pair: above "
+            f"{sides.count(1)}, level {sides.count(0)}, below {sides.count(-1)} (of {len(sides)})")
+    agree = set(paired_groups({k: ab for k, ab in sac.items() if paired_difference(*ab)})) == {1}
+    head += (f"{(', and' if agree else ', but') if set(sides) == {1} else ';'} paired by seed (the interval that decides) "
+             f"LLM-DT − DT is {paired}" if paired else "")
+    td3 = [(ms["llm_dt"], ms["dt"]) for _, data, ms in pts if data == "td3"]
+    if td3 and (w := sides_words(*td3[0])):
+        head += f"; on the TD3 data {w}" + paired_beside(outcome(*td3[0]), seeds_side(*td3[0]), paired_intervals({"": td3[0]}))
+    return head + "."
+
+
 def critic_pairs_words(points: dict[str, dict[str, dict]]) -> str:
     """LLM-CRDT against LLM-DT seed by seed at every point of ``points`` ({name: {method: summary}}), by the one
     per-seed rule (:func:`~.rules.pairs_words`), naming each pair off the level and each point whose interval is
@@ -421,8 +385,8 @@ def critic_pairs_words(points: dict[str, dict[str, dict]]) -> str:
     level = [k for k in a if (sides := seed_sides(a[k], b[k])) and set(sides) == {0}
              and (d := paired_difference(a[k], b[k])) and paired_outcome(d, b[k]["mean"]) == 0]
     return (f" By the one per-seed rule, {count}" + (f"; off the level: {named}" if named else "") + "."
-            + (f" At {and_list(level)} every seed lies level (within ±{100 * EQUAL_MARGIN:g} %), though the interval "
-               "is undecided." if level else ""))
+            + (f" At {and_list(level)} every seed lies level (each seed's own gain inside ±{100 * EQUAL_MARGIN:g} %), "
+               "though the paired interval is undecided." if level else ""))   # the rules table's "level" (review 16, B16-3)
 
 
 def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None:
@@ -448,7 +412,7 @@ def _found_without_claims(page: str, profile: str, r: dict | None) -> str | None
 
 def seeds_above_words(a: dict, b: dict, name: str = "", other: str = "") -> str:
     """On how many seeds ``a`` lies above ``b`` ({seed: value}) by the one per-seed rule (:func:`~.rules.seed_sides`):
-    "on every seed (2 of 2)", "on 1 of the 2 seeds (0; seed 1 level, within ±5 %)", "on no seed (of 2; seed 1
+    "on every seed (2 of 2)", "on 1 of the 2 seeds (0; seed 1 level, its own gain inside ±5 %)", "on no seed (of 2; seed 1
     below)", and "the seeds disagree (seed 0 above, seed 1 below)" as :func:`~.rules.sides_words` (review 9, B9-5).
     With ``name`` and ``other``, the clause: "r = 0 lies above r = 4 on …", "r = 4 against r = 16: the seeds …"."""
     common = [s for s in a if s in b]
@@ -457,7 +421,8 @@ def seeds_above_words(a: dict, b: dict, name: str = "", other: str = "") -> str:
     up, down, level = ([s for s, side in zip(common, sides) if side == k] for k in (1, -1, 0))
     n, lead = len(common), f"{name} lies above {other} " if name else ""
     said = lambda ss, w: f"seed{'s' * (len(ss) > 1)} {', '.join(map(str, ss))} {w}" if ss else ""  # noqa: E731
-    rest = "; ".join(filter(None, [said(level, f"level, within ±{100 * EQUAL_MARGIN:g} %"), said(down, "below")]))
+    own = f"level, {'its own gain' if len(level) == 1 else 'their own gains'} inside ±{100 * EQUAL_MARGIN:g} %"   # B16-3
+    rest = "; ".join(filter(None, [said(level, own), said(down, "below")]))
     if up and down:
         return (f"{name} against {other}: " if name else "") + "the seeds disagree (" + ", ".join(
             filter(None, [said(up, "above"), said(down, "below"), said(level, "level")])) + ")"

@@ -38,8 +38,8 @@ def greedy_seed_words(g: dict) -> str:
         a, b = greedy_pair(g, base, sp)
         return f"{spread_words(sp)} " + ", ".join(map(signed, own_gains(a, b))) + f": {sides_words(a, b)}"
     said = [f"{GREEDY_BASE_WORDS[b]}, " + "; ".join(one(b, sp) for sp in sps) for b, sps in shown_spreads(g).items()]
-    return (f"Per seed (each seed's choice against the same seed's base action, a seed level within "
-            f"±{100 * EQUAL_MARGIN:g} %): " + ". ".join(w[0].upper() + w[1:] if i else w for i, w in enumerate(said)) + ".")
+    return (f"Per seed (each seed's choice against the same seed's base action, a seed level where "
+            f"its own gain lies inside ±{100 * EQUAL_MARGIN:g} %): " + ". ".join(w[0].upper() + w[1:] if i else w for i, w in enumerate(said)) + ".")
 
 
 def _count_words(counts: list[int], n: int, spreads: list[str]) -> str:

@@ -8,6 +8,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 import numpy as np
 
 from . import pages, paper
+from .backbone_pages import backbone_once_words
 from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
 from .critic_trust_page import spread_words, trust_table, trust_text  # noqa: F401  (page 03 shows them)
@@ -37,10 +38,6 @@ def dt_config(c: MainComparison):
     return c.profile.section("dt", DTConfig)
 
 
-def _seeds(c: MainComparison) -> str:
-    return pages.intervals(c.profile, what="band", kind="range")
-
-
 def backbone_text(c: MainComparison) -> Text:
     dtcfg = dt_config(c)
     return Text(
@@ -68,8 +65,8 @@ def learning_figure(c: MainComparison) -> Figure:
     legend_outside(a, where="below", ncol=6)
     return Figure(fig, "p03-learning",
                   "Comparison of learning performance for offline RL approaches (the paper's Fig. 4): (a) the "
-                  "action-prediction error on training batches (log scale, smoothed), (b) the energy efficiency on the "
-                  "evaluation episodes, against the fraction of each method's training budget. " + _seeds(c))
+                  "action-prediction error on training batches (log scale, smoothed), (b) the energy efficiency on the evaluation "
+                  "episodes, against the fraction of each method's training budget. " + pages.intervals(c.profile, what="band", kind="range"))
 
 
 def methods_figure(c: MainComparison) -> Figure:
@@ -117,7 +114,21 @@ def methods_table(c: MainComparison) -> Table:
                             "ours alone: the paper measured Table I's system, and these were measured at "
                             f"{pages.system_words(c.profile.system)}")
                          + "; intervals over training seeds (the datasets: the mean return of each seed's dataset; "
-                         "the random policy and the planner: over evaluation episodes).", name="p03-methods")
+                         "the random policy and the planner: over evaluation episodes). " + train_time_words(c), name="p03-methods")
+
+
+def train_time_words(c: MainComparison) -> str:
+    """What the train-time column holds, by the ``dt`` section and :func:`~.learn.crdt.training.train_dt`, the results
+    holding no split of it (review 16, B16-8: LLM-CRDT's 17.1 s against LLM-DT's 0.4 s at the same steps, no word why)."""
+    d = dt_config(c)
+    return (f"Train time (s): a model's wall-clock seconds, mean over training seeds; for the DT family from building it "
+            f"to its last step, its learning-curve evaluations left out{backbone_once_words(d.backbone)}, "
+            + ("each graph compiled on its first call, cached for later jobs (dt.compile)" if d.compile else
+               "nothing compiled (dt.compile off)") + f". Beyond LLM-DT's {d.steps} steps, LLM-CRDT's holds"
+            + (f" its critics' warm-up before the first step (dt.critic_warmup: {d.critic_warmup}) and," if d.critic_warmup else "")
+            + f" at each step the target DT's pass, the update of its {d.n_critics} critics (dt.critic_updates: {d.critic_updates})"
+            + (f" with their conservative penalty ({d.cql_samples} drawn actions a row)" if d.critic_cql > 0 else "")
+            + ", the critic term's pass through a critic and the soft update of the target critics and the target DT.")
 
 
 def same_means_text(c: MainComparison) -> Text | None:
@@ -428,11 +439,11 @@ def _own_action_words(first_below: dict) -> str:
 
 
 def pull_words(c: MainComparison, near_holds: bool) -> str:
-    """Where the ranking holds near the data, the cause of a nil critic that the build does show: a weak pull."""
-    ratio = late_pull_ratio(c) if near_holds else float("nan")
-    return (f" {near_conclusion(c.greedy)}; what the build does show is a weak pull: eq. (25)'s critic term has "
-            f"{100 * ratio:.3g} % of its MSE term's force over the last tenth of training "
-            "({numref}`fig-p03-critics`)." if np.isfinite(ratio) else "")
+    """Where the ranking holds near the data, the weak pull the build shows, referring to :func:`critic_effect_text`'s
+    figure, given once (review 16, B16-10)."""
+    return (f" {near_conclusion(c.greedy)}; what the build does show is a weak pull: eq. (25)'s critic term's share of "
+            "its MSE term's force, given with the critic's effect above ({numref}`fig-p03-critics`)."
+            if near_holds and np.isfinite(late_pull_ratio(c)) else "")
 
 
 def _tuning_table(c: MainComparison) -> Table:

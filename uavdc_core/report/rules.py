@@ -199,20 +199,24 @@ def seed_sides(a: dict, b: dict) -> list[int]:
 
 def sides_words(a: dict, b: dict) -> str:
     """:func:`seed_sides` in words: "below on every seed (2 of 2)", "the seeds disagree", "below on 1
-    of 2 seeds (one seed level, within ±5 %: −0.0 %)"; "" without per-seed values."""
+    of 2 seeds (one seed level, its own gain inside ±5 %: −0.0 %)", "level on every seed (each seed's own
+    gain inside ±5 %)"; "" without per-seed values. A seed's status is said as the rules table defines
+    "level" (its own gain inside the margin), never as its "within ±5 %", a paired interval wholly inside
+    the margin (review 16, B16-3)."""
     sides = seed_sides(a, b)
     n, own = len(sides), own_gains(a, b)
     if not n:
         return ""
     if len(set(sides)) == 1 and sides[0]:
         return f"{'above' if sides[0] == 1 else 'below'} on every seed ({n} of {n})"
-    level = [v for v, s in zip(own, sides) if s == 0]
+    level, m = [v for v, s in zip(own, sides) if s == 0], f"±{100 * EQUAL_MARGIN:g} %"
     head = "the seeds disagree" if {1, -1} <= set(sides) else \
         next((f"{w} on {sides.count(s)} of {n} seeds" for s, w in ((1, "above"), (-1, "below")) if s in sides), "")
-    lv = (f"{'one seed' if sides.count(0) == 1 else f'{sides.count(0)} seeds'} level, within ±{100 * EQUAL_MARGIN:g} %"
-          + (f": {', '.join(map(signed, level))}" if level else ""))
+    one = sides.count(0) == 1
+    lv = (f"{'one seed' if one else f'{sides.count(0)} seeds'} level, {'its own gain' if one else 'their own gains'} "
+          f"inside {m}" + (f": {', '.join(map(signed, level))}" if level else ""))
     if not head:
-        return f"level on every seed (within ±{100 * EQUAL_MARGIN:g} %)"
+        return f"level on every seed (each seed's own gain inside {m})"
     return f"{head} ({lv})" if 0 in sides else head
 
 

@@ -124,19 +124,21 @@ def table_i_table(s: SchedulerStudy) -> Table:
 def table_i_text(s: SchedulerStudy) -> Text:
     """What :func:`table_i_table` found, LLM-CRDT flying: Algorithm 1 against each baseline, the outcome of its
     paired gain as the claims page reads it, the ratio of the means only "by the means" (review 15, B15-3: a
-    +2.4 % mean bolded "level with" beside an interval twice the margin), and whether an interval settles the sign."""
+    +2.4 % mean bolded "level with" beside an interval twice the margin), and whether an interval settles the sign.
+    The difference in MB/J carries its own interval, the gain in % its own, each labelled (review 16, B16-10: an
+    interval in % beside a number in MB/J): "+0.006 ± 0.025 MB/J; the paired gain's 95 % interval −7.9 to +12.7 %"."""
     from .plotting import SCHEDULER_NAMES as NAMES
     paired, parts, settled = s.paired_table_i["llm_crdt"], [], []
     for sch in BASELINES:
         g = paired[sch]["gain_pct"]
         if not g:
             continue
-        d = paired[sch]["difference"]["mean"]
         # each seed read by the one per-seed rule (rules.seed_sides): ±1 % jitter is level, not a disagreement
         a, b = s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"]
         own, sides = own_gains(a, b), sides_words(a, b)
-        parts.append(f"over {NAMES[sch]}: **{WORD[paired_outcome(g, 100.0)]}** ({signed(d, ' MB/J', 3)}, 95 % interval "
-                     f"{signed(g['low'], '')} to {signed(g['high'])}; {mean_words(g['mean'])}"
+        diff = pages.fmt_ci(paired[sch]["difference"], sign=True)   # in MB/J, with its own interval (B16-10)
+        parts.append(f"over {NAMES[sch]}: **{WORD[paired_outcome(g, 100.0)]}** ({diff} MB/J; the paired gain's 95 % "
+                     f"interval {signed(g['low'], '')} to {signed(g['high'])}; {mean_words(g['mean'])}"
                      + (f"; {PER_SEED}: {', '.join(signed(v, ' %', 2) for v in own)}" if own else "")
                      + (f": {sides}" if own and sides else "") + ")")
         if np.isfinite(g["ci95"]) and (g["low"] > 0 or g["high"] < 0):
@@ -367,7 +369,7 @@ def side_words(s: SchedulerStudy, sch: str) -> str:
             + (f"at {name(settled)} only" if settled and len(settled) < len(s.values) else
                "at every value" if settled else "at no value")
             + (f", and the seeds disagree (beyond ±{MARGIN} both ways) at {name(split)}" if split else "")
-            + (f", and every seed lies level with it (within ±{MARGIN}) at {name(level)}" if level else ""))
+            + (f", and every seed lies level with it (each seed's own gain inside ±{MARGIN}) at {name(level)}" if level else ""))
 
 
 def best_gain_words(s: SchedulerStudy) -> str:

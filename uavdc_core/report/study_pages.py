@@ -13,6 +13,7 @@ from typing import Any
 from . import pages, paper
 from .dataset_words import (PAPER_ORDER, order_words, premise_words, shift_words, step_words,  # noqa: F401
                             untrained_flew_words)  # re-exported: page 05's sentences, moved for size
+from .gain_over_dt import critic_seed_words, over_dt_words  # noqa: F401  (re-exported: page 04's closing, for size)
 from .plotting import NUDGE, NUDGED
 from .rules import POINT_UNITS, point_value, point_words, signed
 from .results import DatasetQualityResults, SystemSettingsResults
@@ -96,6 +97,30 @@ class SystemSettings:
         return point_words(self.sweep, v)
 
     @cached_property
+    def main(self) -> Any:
+        """The point whose jobs are the main comparison's (:func:`~.backbone_pages.main_point`: LLM-CRDT's job keys,
+        seed by seed, as pages 05, 07 and 08 find theirs), or None: its rows repeat page 03's (review 16, B16-6)."""
+        from .backbone_pages import main_point
+        points, prof = studies.sweep_points(self.profile, self.sweep, self.values), self.profile
+        v = main_point(prof, points, "sweeps")
+        if v is None:
+            return None
+        # main_point reads LLM-CRDT's keys; these tables hold every method, so the others' keys must agree there too
+        # (a study override of one method's budget alone would part them): at that one point, seed by seed
+        methods, (p, fields) = studies.study_config(prof).sweep_methods, points[v]
+        ours, main = ex.tasks(p, methods, studies.study_seeds(prof, "sweeps"), **fields), ex.tasks(prof, methods)
+        return v if [ex.job_key(*t) for t in ours] == [ex.job_key(*t) for t in main] else None
+
+    def main_words(self, rows: str, what: str) -> str:
+        """A caption's sentence where :attr:`main` is a point of this sweep: its ``rows`` repeat ``what`` of page 03,
+        the same models under two labels (review 16, B16-6, as page 05 says of its 100 % share); "" where none is."""
+        if self.main is None:
+            return ""
+        return (f" At {self.point(self.main)} this sweep's point is the main comparison's: its jobs are the main "
+                f"comparison's own, shared by their keys seed by seed, so its {rows} repeat {what}: the same models "
+                "under two labels.")
+
+    @cached_property
     def check(self) -> dict | None:
         prof = self.profile
         return (studies.budget_checks(studies.sweep_points(prof, self.sweep, self.values), self.results,
@@ -140,7 +165,9 @@ def means_table(s: SystemSettings, part: str) -> Table:
     cols = cols[:5] if part == "a" else cols[5:]
     what = "the online and MLP offline methods" if part == "a" else "the DT family and the references"
     return Table({k: {c: r[c] for c in cols} for k, r in rows.items()}, index="setting",
-                 caption=f"The means of {{numref}}`fig-p04-{s.sweep}` (MB/J): {what}.", name=f"p04-{s.sweep}-{part}")
+                 caption=f"The means of {{numref}}`fig-p04-{s.sweep}` (MB/J): {what}."
+                         + s.main_words("means", "the main comparison's ({numref}`tbl-p03-methods`)"),
+                 name=f"p04-{s.sweep}-{part}")
 
 
 def gains_text(s: SystemSettings) -> Text:
@@ -197,63 +224,6 @@ def standing_words(res: dict) -> str:
            "over the seeds, whose mean is (the ratio of the means − 1) × 100")
     return (f"Against the strongest other method at each point ({how}), LLM-CRDT's outcome as the claims page "
             "reads it: " + "; ".join(parts) + ".")
-
-
-def over_dt_words(res: dict) -> str:
-    """A sweep page's LLM-CRDT and LLM-DT against DT over all its points (its results file, as a dict):
-    on how many (point, seed) pairs each lies above DT (:func:`~.rules.pairs_words`, the claims' per-seed
-    rule; the paper: "LLM-DT achieves noticeable improvements over DT", Section V-A), and whether
-    LLM-CRDT − LLM-DT, paired, lies within the ±5 % margin of LLM-DT's mean at every point, where the
-    gain over DT is then LLM-DT's (review 7, item 4: no row said so)."""
-    from .rules import and_list, paired_difference, pairs_words
-    from .verdicts import EQUAL_MARGIN, WITHIN, paired_outcome
-    m, sweep = res.get("methods") or {}, res.get("sweep")
-    if not {"llm_crdt", "llm_dt", "dt"} <= set(m):
-        return ""
-    points = sorted((v for v in m["llm_crdt"] if v in m["dt"] and v in m["llm_dt"]), key=float)
-    crdt, llm = (pairs_words({v: m[a][v] for v in points}, m["dt"], name, "DT")
-                 for a, name in (("llm_crdt", "LLM-CRDT"), ("llm_dt", "LLM-DT")))
-    if not (points and crdt and llm):
-        return ""
-    margin = f"±{100 * EQUAL_MARGIN:g} %"
-    words = (f"Over all {len(points)} points of this sweep, seed by seed (a seed counts only beyond {margin}): {crdt}; "
-             f"{llm} (the paper: “LLM-DT achieves noticeable improvements over DT”).")
-    diffs = {v: paired_difference(m["llm_crdt"][v], m["llm_dt"][v]) for v in points}
-    within = [v for v, d in diffs.items() if d and paired_outcome(d, m["llm_dt"][v]["mean"]) == WITHIN]
-    name = (lambda v: point_words(sweep, v)) if sweep in POINT_UNITS else (lambda v: f"{float(v):g}")
-    # each point's paired interval, in both branches: the undecided ones too (review 14, B14-4; review 15, B15-5)
-    each = ", ".join(f"at {name(v)} {pages.fmt_ci(d, digits=4, sign=True)}" for v, d in diffs.items() if d)
-    if len(within) == len(points):
-        return words + (f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at every point ({each} "
-                        "MB/J), so the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not "
-                        "the critic's.")
-    at = and_list([point_words(sweep, v) for v in within]) if sweep in POINT_UNITS else f"{len(within)} points"
-    return words + (f" LLM-CRDT − LLM-DT, paired{f' ({each} MB/J)' if each else ''}, lies within {margin} of "
-                    "LLM-DT's mean at "
-                    + (f"{at} only" if within else "no point")
-                    + "; elsewhere its interval reaches beyond the margin, so by the intervals the critic's share of "
-                      "the gain over DT is not settled there." + critic_seed_words(m, points, within, sweep))
-
-
-def critic_seed_words(m: dict, points: list, within: list, sweep: str) -> str:
-    """Where the interval of LLM-CRDT − LLM-DT is undecided, the same points read seed by seed by the one
-    per-seed rule (:func:`~.rules.sides_words`), and every (point, seed) pair of the sweep counted
-    (:func:`~.rules.pairs_words`): review 10, B10-2, an interval wide against the margin says "not settled"
-    where both seeds lie level with LLM-DT."""
-    from .rules import own_gains, pairs_words, seed_sides, sides_words, signed
-    from .verdicts import EQUAL_MARGIN
-    crdt, llm = m["llm_crdt"], m["llm_dt"]
-    rest = [v for v in points if v not in within and seed_sides(crdt[v], llm[v])]
-    if not rest:
-        return ""
-    name = (lambda v: point_words(sweep, v)) if sweep in POINT_UNITS else (lambda v: f"{float(v):g}")
-    each = "; ".join(f"at {name(v)} " + ", ".join(map(signed, own_gains(crdt[v], llm[v])))
-                     + f": {sides_words(crdt[v], llm[v])}" for v in rest)
-    nil = all(s == 0 for v in rest for s in seed_sides(crdt[v], llm[v]))
-    return (f" Seed by seed (each seed's own gain over the same seed's LLM-DT, a seed level within "
-            f"±{100 * EQUAL_MARGIN:g} %): {each}"
-            + ("; so there the seeds show the critic changing nothing" if nil else "")
-            + f"; over all {len(points)} points, {pairs_words({v: crdt[v] for v in points}, llm, 'LLM-CRDT', 'LLM-DT')}.")
 
 
 RISE_CLAIM = {"n_devices": "the paper's Fig. 5 (a) says it of all approaches (“energy efficiency of all approaches "
@@ -337,10 +307,13 @@ def gains_table(s: SystemSettings) -> Table:
 
 
 def sweep_budget_table(s: SystemSettings):
+    from dataclasses import replace
     # the rows name a point as this page's other tables do ("$H$ = 60 m"), the check by its label
     point = {s.check_label(v): s.point(v) for v in s.values}
-    return pages.budget_view(s.check, studies.study_overrides(s.profile, "sweeps"), f"p04-{s.sweep}-budgets",
+    view = pages.budget_view(s.check, studies.study_overrides(s.profile, "sweeps"), f"p04-{s.sweep}-budgets",
                              point=lambda k: point.get(k, k), episodes=pages.check_episode_words(s.profile))
+    same = s.main_words("rows", "the main comparison's budget check ({numref}`tbl-p03-budget`) row for row")
+    return replace(view, caption=view.caption + same) if isinstance(view, Table) and same else view
 
 
 def sweep_results(s: SystemSettings) -> SystemSettingsResults:
