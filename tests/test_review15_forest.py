@@ -119,8 +119,8 @@ def test_the_scheduler_clause_gives_its_range_over_page_06s_sweep():
     words, _ = scheduler_words(page["table_i_paired"]["llm_crdt"], page["table_i"], NAMES, SWEEP, "n_devices")
     for w, sch in zip(words, page["table_i_paired"]["llm_crdt"]):
         gains = {v: ({"mean": g[sch]}, 0) for v, g in SWEEP.items()}
-        assert w.endswith("; across the sweep of N on the {doc}`Device selection and RB allocation </generated/"
-                          f"06_scheduler_comparison>` page (not judged): "
+        assert w.endswith("; across paper Fig. 7's sweep of N (on the {doc}`Device selection and RB allocation "
+                          f"</generated/06_scheduler_comparison>` page, not judged): "
                           f"{rules.range_words(gains, 'n_devices')}"), w
     assert "from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points" in words[0]
     assert "from −0.3 % (N = 20) to +0.6 % (N = 10), 2 points" in words[1]
@@ -134,7 +134,7 @@ def test_the_schedulers_sentence_gives_each_baselines_range_over_the_sweep(tmp_p
     f, _ = _sched_row(tmp_path, monkeypatch, SWEEP)
     words = gain_sentence(f, ", against the paper's 55 %")
     main, rest = words.split(", against the paper's 55 %; ")
-    assert main.endswith("06_scheduler_comparison>` page (not judged): from +0.1 % (N = 10) to "
+    assert main.endswith("06_scheduler_comparison>` page, not judged): from +0.1 % (N = 10) to "
                          "+2.4 % (N = 20), 2 points"), main
     assert rest.startswith("+") and " over each of remaining-data-aware and channel-gain-aware: " in rest, rest
     assert rest.endswith("from −0.3 % (N = 20) to +0.6 % (N = 10), 2 points"), rest

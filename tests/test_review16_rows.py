@@ -43,7 +43,8 @@ def test_the_critics_share_does_not_credit_llm_dt_with_an_undecided_gain_over_dt
     assert WHOSE not in words and "LLM-DT's, not" not in words
     assert (f"{SHARE}, but the gain over DT is not shown at 2 of 2 points (paired interval over DT "
             f"{WORD[0]} at N = 10 and N = 20)") in words, words
-    assert words.endswith("; LLM-DT lies above DT on every seed at every point (4 of 4)")
+    assert words.endswith("; LLM-DT lies above DT on every seed at every point (4 of 4), and LLM-DT − DT paired by "
+                          "seed at N = 10 +0.089 ± 0.132 MB/J: undecided, at N = 20 +0.157 ± 1.554 MB/J: undecided"), words
 
 
 def test_the_critics_share_credits_llm_dt_where_the_gain_over_dt_is_shown_above():
@@ -61,7 +62,7 @@ def test_the_scheduler_rows_name_the_sweeps_page_by_its_title_and_not_its_own_mo
     words = claim_words.sweep_range_words(SWEEP, "random")
     link = pages.doc_link("06_scheduler_comparison")
     assert link.startswith(f"{{doc}}`{pages.TITLES['06_scheduler_comparison']} ")
-    assert words == f"across the sweep of N on the {link} page (not judged): {RANGE}"
+    assert words == f"across paper Fig. 7's sweep of N (on the {link} page, not judged): {RANGE}"
     assert "page 06" not in words and "its own models" not in words
     assert RANGE == "from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"
 
@@ -90,7 +91,7 @@ def test_the_schedulers_label_gives_the_range_of_the_gain_it_draws(tmp_path, mon
     # the sentence keeps its form: the range is in the seeds' words, beside each baseline's
     words = gain_sentence(f)
     assert words.startswith("our paired gain over random is ") and "runs from" not in words
-    assert words.count("its sweep") == 0 and words.count("(not judged): from") == 2   # random; the other two together
+    assert words.count("its sweep") == 0 and words.count("not judged): from") == 2   # random; the other two together
     one = _scheduler_row(tmp_path, monkeypatch, {"20": SWEEP["20"]})   # one point is no range
     assert "its sweep" not in one.figure_label
 
@@ -117,3 +118,18 @@ def test_page_07s_overview_says_what_full_fine_tuning_leaves_untrained():
     overview = "".join(nb["cells"][0]["source"])
     assert "fine-tunes every weight." not in overview and "fine-tunes every weight the model uses" in overview
     assert "token-embedding" in overview and "`inputs_embeds`" in overview   # as §10.1's count says it
+
+
+# -- review 17, B17-1: a sweep row's LLM-DT-over-DT count has its paired reading beside it -------------------------
+def test_a_sweep_rows_count_over_dt_has_its_paired_reading():
+    from uavdc_core.sim.evaluation import mean_ci
+
+    def s(*v):
+        return {**mean_ci(list(v)), "values": list(v)}
+    methods = {"llm_crdt": {"0.8": s(0.12, 0.13), "1.0": s(0.20, 0.31)},
+               "llm_dt": {"0.8": s(0.12, 0.13), "1.0": s(0.20, 0.31)},
+               "dt": {"0.8": s(0.09, 0.10), "1.0": s(0.10, 0.11)}}
+    words = claim_words.critic_share_words(methods, "omega_max")
+    assert "LLM-DT lies above DT on every seed at every point (4 of 4)" in words, words
+    assert ", and LLM-DT − DT paired by seed at ω_max = 0.8 rad +0.030 ± 0.000 MB/J: above, at ω_max = 1.0 rad " \
+           "+0.150 ± 0.635 MB/J: undecided" in words, words

@@ -267,11 +267,12 @@ def sweep_range_words(sweep: dict | None, sch: str, parameter: str = "n_devices"
     """:func:`sweep_range` as a row's clause, the page named by its title and linked, as the book names its
     chapters ("page 06" was a file's prefix no reader can find), and not judged; not "its own models": one point
     may be the main comparison's (review 16, B16-5; the paper's "up to 55 %" is a maximum over its Fig. 7 sweep:
-    review 15, B15-8): "across the sweep of N on the {doc}`Device selection and RB allocation <…>` page (not
-    judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"; "" without the sweep."""
+    review 15, B15-8): "across paper Fig. 7's sweep of N (on the {doc}`Device selection and RB allocation <…>`
+    page, not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"; "" without the sweep."""
     across = sweep_range(sweep, sch, parameter)
-    return (f"across the sweep of {rules.SWEEP_SYMBOL[parameter]} on the {pages.doc_link(SCHEDULER_PAGE)} page (not "
-            f"judged): {across}") if across else ""
+    # named by the paper's figure: the row stands on the landing and claims pages and on that page itself (B17-2)
+    return (f"across paper Fig. 7's sweep of {rules.SWEEP_SYMBOL[parameter]} (on the {pages.doc_link(SCHEDULER_PAGE)} "
+            f"page, not judged): {across}") if across else ""
 
 
 def baseline_words(sch: str, g: dict, table_i: dict | None, sweep: dict | None = None,
@@ -330,6 +331,12 @@ def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
     if all(o == WITHIN for _, o in got):  # every point inside the margin: the critic's share is too small to count
         words.append(over_dt_share_words(crdt, dt, list(diffs), sweep))
     backbone = rules.pairs_words(lldt, dt, "LLM-DT", "DT")
+    # the count with the paired reading that decides beside it, as the sweep pages' closings give it (review 17, B17-1)
+    from .gain_over_dt import over_dt_outcomes
+    paired = over_dt_outcomes({"llm_dt": lldt, "dt": dt}, sorted((v for v in lldt if v in dt), key=float), "llm_dt")
+    if paired:
+        backbone = (f"{backbone}, and " if backbone else "") + "LLM-DT − DT paired by seed " + ", ".join(
+            f"at {rules.point_words(sweep, v)} {fmt_ci(d, sign=True)} MB/J: {WORD[o]}" for v, (d, o) in paired.items())
     return "; ".join(words + ([backbone] if backbone else []))
 
 
