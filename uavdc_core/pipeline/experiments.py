@@ -198,8 +198,22 @@ def prefetch(work: Iterable[Task], schedulers: Iterable[str] = ("optimal",), wor
     workers = default_workers() if workers is None else workers
     if workers <= 1:
         return
+    work = list(work)
+    convert_backbones(work)
     jobgraph.run(jobgraph.graph(work, schedulers, checkpoints), "local", workers=workers, progress=progress,
                  work=worker_task)
+
+
+def convert_backbones(work: list) -> None:
+    """Convert the pre-trained SmolLM2 (a cache entry, about 15 s once) here, before a pool starts, where any job of
+    ``work`` needs it: in a worker the conversion falls inside the first DT-family job's timed build, and the other
+    workers wait for it (review 16, B16-8: the smoke LLM-CRDT's 17.1 s against LLM-DT's 0.4 s at the same steps)."""
+    from ..learn.backbones import SMOLLM2, smollm2_folder
+    for profile, job, *_ in work:
+        learner = LEARNERS[job.method]
+        if learner.family is DECISION_TRANSFORMERS and learner.config(profile, job).backbone == SMOLLM2:
+            smollm2_folder()
+            return
 
 
 def run(profile: str | Profile, methods: Iterable[str] = METHODS, seeds: Iterable[int] | None = None,

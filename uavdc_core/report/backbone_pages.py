@@ -448,13 +448,14 @@ def context_results(c: ContextStudy) -> ContextBackboneResults:
 
 
 def backbone_once_words(backbone: str) -> str:
-    """What building a model with ``backbone`` pays once, in whichever job comes first (a model's train time holds
-    its building, :func:`~.offline_comparison.train_time_words`): SmolLM2's conversion from its GGUF file
-    (:func:`~uavdc_core.learn.backbones.smollm2_folder`, a cache entry) and each process's check of it (review 16, B16-8)."""
+    """What building a model with ``backbone`` pays once (a model's train time holds its building,
+    :func:`~.offline_comparison.train_time_words`): SmolLM2's conversion from its GGUF file
+    (:func:`~uavdc_core.learn.backbones.smollm2_folder`, a cache entry), done before a pool starts
+    (:func:`~uavdc_core.pipeline.experiments.convert_backbones`), and each process's check of it (review 16, B16-8)."""
     from ..learn.backbones import SMOLLM2
-    return (" (building holds loading the backbone: a build converts the pre-trained SmolLM2 once, in whichever job first "
-            "needs it, and each process checks that copy once, so one method's time can hold that one-off cost)"
-            if backbone == SMOLLM2 else "")
+    return (" (building holds loading the backbone: a build converts the pre-trained SmolLM2 once, before its pool of "
+            "jobs starts (a single-process run, in the first job that needs it), and each process checks that copy once, "
+            "in its first such job)" if backbone == SMOLLM2 else "")
 
 
 def layer_words(n: int) -> str:
