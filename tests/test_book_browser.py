@@ -19,7 +19,7 @@ import pytest
 import yaml
 
 from uavdc_core.report.claims_page import AUDIT_HEADERS, CONTEXT_HEADERS
-from uavdc_core.report.verdicts import CLAIM_HEADERS, NO_EFFECT, VERDICTS
+from uavdc_core.report.verdicts import CLAIM_HEADERS, FULL_READING, NO_EFFECT, VERDICTS
 
 ROOT = Path(__file__).resolve().parents[1]
 INSTALL = "apt-get install -y chromium   (Debian's package; .ci/run installs it)"
@@ -44,6 +44,8 @@ window.addEventListener('load', function () { setTimeout(__uavdc_go, 0); });
 document.addEventListener('DOMContentLoaded', function () { setTimeout(__uavdc_go, 5000); });
 function check() {
   var art = document.querySelector('article.bd-article') || document.querySelector('main') || document.body;
+  // a claims row folds its whole reading under its lead (review 17, B17-3): the checks read it open, as a reader would
+  art.querySelectorAll('td details').forEach(function (d) { d.open = true; });
   var col = art.getBoundingClientRect();
   var wide = [];
   art.querySelectorAll('*').forEach(function (el) {
@@ -616,6 +618,19 @@ def wording_problems(found: dict) -> list[str]:
                   if not any(p != q and p in q for q in repeated)]   # a clause of a note said whole: the note
 
 
+LONG_CELL = 600
+"""Review 17, B17-3: a claims row's "ours" cell longer than this (characters) reads as one buried chain unless it
+opens with the reading its verdict rests on and folds the rest beneath (:data:`~uavdc_core.report.verdicts.FULL_READING`)."""
+
+
+def fold_problems(found: dict) -> list[str]:
+    """Issue 32, class 12 (what the book learned, at a glance): no claims row's "ours" cell over :data:`LONG_CELL`
+    characters without its lead and fold."""
+    return [f"{row['claim'][:60]!r}: its ours cell runs {len(row['ours'])} characters in one chain, with no lead "
+            f"and no fold ({FULL_READING!r})" for row in table_rows(found, CLAIMS_HEADER)
+            if len(row["ours"]) > LONG_CELL and FULL_READING not in row["ours"]]
+
+
 # -- review 6, item 19: a negative number's sign is the true minus, in the text and in the tables ---------
 HYPHEN_SIGN = re.compile(r"(?<![\w\-])-\.?\d+(?:[.,]\d+)*")
 """A hyphen-minus as a number's sign: before a digit (or ".5"), not after a letter, a digit or another
@@ -921,7 +936,7 @@ def defect_class_problems(found: dict, page: str, folder: Path, results: dict[st
             + scheduler_findings_problems(found, page, results.get("06_scheduler_comparison"))
             + rules_table_problems(found, page) + row_page_problems(found, page, results.get("09_claims"))
             + parameter_count_problems(found, page, results.get("03_offline_comparison"), results.get("07_lora_rank"))
-            + cut_caption_problems(found, folder) + wording_problems(found)
+            + cut_caption_problems(found, folder) + wording_problems(found) + fold_problems(found)
             + gain_sign_problems(found, page, folder, results) + minus_sign_problems(found)
             + unit_problems(found, page, folder, sweep_values(results), data_unit))
 
@@ -1309,6 +1324,20 @@ def test_the_row_page_check_catches_what_it_looks_for(tmp_path):
                                   pointed.replace(" (shown there, not judged in this row)", ""), "held", "")))
     assert len(row_page_problems(judged, CLAIMS_PAGE, main)) == 2   # the azimuth and the height sweep
     assert row_page_problems(on_its_page, "generated/04_system_settings_height", claims)
+
+
+def test_the_fold_check_catches_a_long_chain_without_its_lead(tmp_path):
+    """Review 17, B17-3: a claims row's long "ours" chain fails unless it opens with its lead and folds the rest; the
+    page's script opens the fold, so the other checks read the whole chain."""
+    found = page_reader(tmp_path)
+    chain = "; ".join(f"LLM-CRDT − LLM-DT at N = {n} paired +0.000 ± 0.001 MB/J: within ±5 %" for n in range(10, 20))
+    row = lambda ours: ("LLM-CRDT over DT across device counts", "#", "29.5 %", ours, "not tested", "")  # noqa: E731
+    long = found(_claims_table(row(chain)))
+    assert len(chain) > LONG_CELL and fold_problems(long)
+    folded = found(_claims_table(row(f"the lead <details><summary>{FULL_READING}</summary>{chain}</details>")))
+    assert not fold_problems(folded)
+    assert "N = 19 paired" in table_rows(folded, CLAIMS_HEADER)[0]["ours"]   # read open
+    assert not fold_problems(found(_claims_table(row(chain[:300]))))
 
 
 def test_the_parameter_count_check_catches_what_it_looks_for(tmp_path):

@@ -44,7 +44,8 @@ def test_the_gain_over_dt_is_not_credited_to_pre_training_alone():
     fam = {v: _fam([0.05, 0.1], [0.2, 0.3]) for v in ("10", "20")}
     res["methods"] = {m: {v: fam[v][m] for v in fam} for m in ("dt", "llm_dt", "llm_crdt")}
     words = over_dt_words(res)
-    assert "the critic's share of LLM-CRDT's gain over DT is within ±5 %, while that gain itself is not shown" in words
+    assert "but the gain over DT is not shown at 2 of 2 points (paired interval over DT undecided at N = 10 and " \
+           "N = 20)" in words
     assert "backbone's" not in words
 
 

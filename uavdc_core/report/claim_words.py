@@ -11,11 +11,12 @@ from typing import Any
 from . import grids, pages, rules
 from . import paper as _paper
 from .pages import fmt_ci
+from .gain_over_dt import over_dt_outcomes, whose_gain_words
 from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, equal, paired_equal, paired_outcome
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "over_dt_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
+           "comparison_words", "NO_GAIN_WORDS", "HEIGHT_RULE", "paired_head", "outcomes_lead", "point_gains_lead", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -221,20 +222,42 @@ def paired_words(a: dict, b: dict, name: str) -> tuple[str, dict[str, Any] | Non
     return f"{name} paired {fmt_ci(d, sign=True)} MB/J, per seed {per}", d
 
 
+def paired_head(a: dict, b: dict, name: str, page: dict | None = None) -> str:
+    """The paired reading of :func:`comparison_words` without its seeds: "DT − … paired −0.231 ± 0.188 MB/J: below",
+    what a claims row shows first where it decides the verdict (review 17, B17-3); ``page``: the page's own paired
+    difference, where the two summaries lack per-seed values."""
+    d = rules.paired_difference(a, b)
+    if d is not None and len(rules.own_gains(a, b)) == len(d["values"]):
+        return f"{name} paired {fmt_ci(d, sign=True)} MB/J: {WORD[rules.outcome(a, b)]}"
+    if page:
+        return f"{name} paired {fmt_ci(page, sign=True)} MB/J: {WORD[paired_outcome(page, b['mean'])]}"
+    return paired_words(a, b, name)[0]
+
+
 def comparison_words(a: dict, b: dict, name: str, page: dict | None = None) -> str:
-    """``name`` (a − b) paired by seed, its outcome as the claims page reads it (:func:`~.rules.outcome`)
+    """``name`` (a − b) paired by seed, its outcome as the claims page reads it (:func:`paired_head`)
     and, in one list, each seed's difference with its own gain, counted by the one per-seed rule
     (:func:`~.rules.sides_words`): "DT − … paired −0.231 ± 0.188 MB/J: below; per seed −0.216 (−67.1 %),
     −0.245 (−75.7 %): below on every seed (2 of 2)" (review 8, B-12: one list, not two)."""
-    d = rules.paired_difference(a, b)
-    own = rules.own_gains(a, b)
-    if (d is None or len(own) != len(d["values"])) and page:   # only the page's paired difference (``page``)
-        return f"{name} paired {fmt_ci(page, sign=True)} MB/J: {WORD[paired_outcome(page, b['mean'])]}"
+    d, own, head = rules.paired_difference(a, b), rules.own_gains(a, b), paired_head(a, b, name, page)
     if d is None or len(own) != len(d["values"]):
-        return paired_words(a, b, name)[0]
+        return head
     per = ", ".join(f"{pages.minus(f'{v:+.3f}')} ({rules.signed(g)})" for v, g in zip(d["values"], own))
-    return (f"{name} paired {fmt_ci(d, sign=True)} MB/J: {WORD[rules.outcome(a, b)]}; per seed {per}: "
-            + rules.sides_words(a, b))
+    return f"{head}; per seed {per}: {rules.sides_words(a, b)}"
+
+
+def outcomes_lead(what: str, outcomes: dict[str, int]) -> str:
+    """The outcomes a verdict reads, in one clause a claims row shows first (review 17, B17-3): "LLM-CRDT against
+    each other method, paired by seed: TD3 undecided, SAC undecided, …"."""
+    return f"{what}: " + ", ".join(f"{k} {WORD[o]}" for k, o in outcomes.items())
+
+
+def point_gains_lead(gains: dict, sweep: str, who: str) -> str:
+    """A sweep row's reading that decides (review 17, B17-3): LLM-CRDT's paired gain over ``who`` at each point
+    (``gains``: :func:`~.rules.sweep_gains`' {point: (gain in %, outcome)}) with its outcome: "LLM-CRDT over DT,
+    paired by seed, at each point: N = 10 +215.5 % (95 % interval …): undecided; N = 20 …"."""
+    return f"LLM-CRDT over {who}, paired by seed, at each point: " + "; ".join(
+        f"{rules.point_words(sweep, v)} {fmt_pct(gains[v][0])}: {WORD[gains[v][1]]}" for v in sorted(gains, key=float))
 
 
 def seeds_outcome_words(o: int, a: dict, b: dict, digits: int = 1) -> str:
@@ -320,7 +343,7 @@ def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
     the one per-seed rule, as the dataset-share row reads it (:func:`crdt_words`; review 14, B14-4), and
     LLM-DT against DT seed by seed (:func:`~.rules.pairs_words`): "LLM-CRDT − LLM-DT at ω_max = 0.8 rad
     paired −0.003 ± 0.034 MB/J: undecided, per seed −4.2 %, −0.0 %: level on every seed (within ±5 %); …";
-    where every point lies within the margin, whose the gain over DT is (:func:`over_dt_share_words`);
+    where every point lies within the margin, whose the gain over DT is (:func:`~.gain_over_dt.whose_gain_words`);
     "" where the page lacks LLM-DT or per-seed values."""
     crdt, lldt, dt = (methods.get(m) or {} for m in ("llm_crdt", "llm_dt", "dt"))
     diffs = {v: d for v in sorted(crdt, key=float) if v in lldt and (d := rules.paired_difference(crdt[v], lldt[v]))}
@@ -329,41 +352,14 @@ def critic_share_words(methods: dict[str, dict[str, dict]], sweep: str) -> str:
         return ""
     words = [w for w, _ in got]
     if all(o == WITHIN for _, o in got):  # every point inside the margin: the critic's share is too small to count
-        words.append(over_dt_share_words(crdt, dt, list(diffs), sweep))
+        words.append(whose_gain_words({"llm_crdt": crdt, "dt": dt}, list(diffs), sweep))
     backbone = rules.pairs_words(lldt, dt, "LLM-DT", "DT")
     # the count with the paired reading that decides beside it, as the sweep pages' closings give it (review 17, B17-1)
-    from .gain_over_dt import over_dt_outcomes
     paired = over_dt_outcomes({"llm_dt": lldt, "dt": dt}, sorted((v for v in lldt if v in dt), key=float), "llm_dt")
     if paired:
         backbone = (f"{backbone}, and " if backbone else "") + "LLM-DT − DT paired by seed " + ", ".join(
             f"at {rules.point_words(sweep, v)} {fmt_ci(d, sign=True)} MB/J: {WORD[o]}" for v, (d, o) in paired.items())
     return "; ".join(words + ([backbone] if backbone else []))
-
-
-def over_dt_share_words(crdt: dict[str, dict], dt: dict[str, dict], points: list[str], sweep: str) -> str:
-    """Where LLM-CRDT − LLM-DT lies within the margin at every one of ``points``: the critic's share is too small
-    to count, and the gain over DT is LLM-DT's only at the points where LLM-CRDT's paired gain over DT is itself
-    decided above (:func:`~.rules.outcome`, as the claims read a gain); elsewhere that gain is not shown, and the
-    clause says so with its outcome at each such point (review 16, B16-1: +215.5 % with an interval from −100 %
-    was read as LLM-DT's gain): "LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every
-    point (2 of 2), but the gain over DT is not shown at 2 of 2 points (paired interval over DT undecided at N = 10
-    and N = 20)"."""
-    head = (f"LLM-CRDT − LLM-DT, paired by seed, lies within ±{100 * EQUAL_MARGIN:g} % of LLM-DT's mean at every "
-            f"point ({len(points)} of {len(points)})")
-    whose = "the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's"
-    over = {v: rules.outcome(crdt[v], dt[v]) if v in dt else None for v in points}
-    shown = [v for v, o in over.items() if o == 1]
-    if len(shown) == len(points):
-        return f"{head}, so {whose}"
-    by: dict[int | None, list[str]] = {}   # the points where the gain over DT is not shown, by their outcome
-    for v, o in over.items():
-        if o != 1:
-            by.setdefault(o, []).append(rules.point_words(sweep, v))
-    why = "; ".join(f"{WORD.get(o, 'not measured')} at {rules.and_list(at)}" for o, at in by.items())
-    return (f"{head}, but the gain over DT is not shown at {len(points) - len(shown)} of {len(points)} point"
-            f"{'s' * (len(points) > 1)} (paired interval over DT {why})"
-            + (f"; at {rules.and_list([rules.point_words(sweep, v) for v in shown])}, where it is shown above, {whose}"
-               if shown else ""))
 
 
 def collector_words(collecting: dict | None) -> str:
@@ -415,14 +411,15 @@ def dataset_equal(dt: dict, data: dict, paired: dict | None) -> tuple[str, str]:
                              f"{m}): overlap does not show equality"}[v]
 
 
-def small_rank_words(e: dict[str, dict], top: str) -> str:
+def small_rank_words(e: dict[str, dict], top: str, head: bool = False) -> str:
     """The best small rank ``top`` against r = 0 (freezing) and against full fine-tuning, both halves of the
     claim's first comparison (review 8, B-5), each as the verdict reads it: the paired difference in MB/J
     with its outcome word, then each seed's difference and own gain by the one per-seed rule
     (:func:`comparison_words`; review 14, B14-6): "the best small rank, r = 4: r = 4 − r = 0 (freezing)
     paired −0.019 ± 0.081 MB/J: undecided; per seed −0.019 (−9.1 %), −0.008 (−4.0 %): below on 1 of 2 seeds
     (…); r = 4 − full fine-tuning paired …"; "" without per-seed values."""
-    bits = [comparison_words(e[top], e[ref], f"r = {top} − {name}") for ref, name in
+    words = paired_head if head else comparison_words   # head: the paired readings alone, the row's lead (B17-3)
+    bits = [words(e[top], e[ref], f"r = {top} − {name}") for ref, name in
             (("0", "r = 0 (freezing)"), ("full", "full fine-tuning"))
             if ref in e and rules.paired_difference(e[top], e[ref]) is not None]
     return f"the best small rank, r = {top}: " + "; ".join(bits) if bits else ""
@@ -497,3 +494,12 @@ def theorem1_words(r02) -> tuple[str, str]:
            f"(its mean action), while its data were flown {flown}, which the results record only on the datasets' "
            "own episodes (given beside it, not paired with DT's)")
     return f"other episodes, flown {flown}", why
+
+
+NO_GAIN_WORDS = {1: f"below +{100 * EQUAL_MARGIN:g} %", -1: f"above +{100 * EQUAL_MARGIN:g} %", 0: "undecided"}
+"""A claim of little gain's outcome (:func:`~.rules.no_gain_outcome`) in the words of a note."""
+
+
+HEIGHT_RULE = ("a peak inside the sweep holds only if it lies above both ends, paired by seed; a highest point at an "
+               "end goes against the claim if it lies above every other point; else inconclusive")
+"""How the height row decides "rises then falls" (review 11, B11-3), said in its note as the backbone row says its rule."""

@@ -29,7 +29,7 @@ from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, lab
                           collector_words, comparison_words, critic_words, dataset_equal, premise_failures, level_seeds_words,
                           shortfall_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
                           table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
-                          small_rank_words, scheduler_words, theorem1_words)
+                          small_rank_words, scheduler_words, theorem1_words, outcomes_lead, paired_head, HEIGHT_RULE, NO_GAIN_WORDS)
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
@@ -111,6 +111,7 @@ def beats_all(r: Results) -> Judgement:
     if critic_effect is not None:
         ours += "; " + critic_words(m["llm_crdt"], m["llm_dt"], critic_effect)   # as critic_helps reads it
     budget = r03.budget_check
+    lead = outcomes_lead("LLM-CRDT against each other method, paired by seed", {_label(k): o for k, o in outcomes.items()})
     gap, gaps = budget_gap(r03, m, "the main comparison", study=None)
     if gap:
         # Not judged; what the methods at their plateau show is still worth a line.
@@ -118,12 +119,12 @@ def beats_all(r: Results) -> Judgement:
         if at and budget["llm_crdt"].get("at_plateau"):
             gap += (f"; against the methods at their plateau it would be {verdict(list(at.values()))} "
                     f"(LLM-CRDT against {', '.join(f'{_label(k)}: {WORD[o]}' for k, o in at.items())})")
-        return Judgement.untested(ours, gap, gaps)
+        return Judgement.untested(ours, gap, gaps, lead)
     above = [k for k, o in outcomes.items() if o < 0]
     level = [k for k, o in outcomes.items() if o == WITHIN]
     note = "; ".join(filter(None, [f"above LLM-CRDT: {_labels(above)}" if above else "",
                                    f"within ±{_MARGIN_PCT:g} % of LLM-CRDT: {_labels(level)}" if level else ""]))
-    return Judgement(ours, verdict(list(outcomes.values())), note, NO_GAPS)
+    return Judgement(ours, verdict(list(outcomes.values())), note, NO_GAPS, lead)
 
 
 @claim("Critic regularisation helps: LLM-CRDT above LLM-DT", "yes (paper Figs. 4-6, Table II)",
@@ -215,20 +216,21 @@ def theorem1(r: Results) -> Judgement:
     if paired:  # an outcome word like the two comparisons after it (review 8, B-12)
         ours += "; " + comparison_words(m["dt"], b, "DT − its seed's own dataset", paired)
     collected = rules.paired_difference(m["dt"], sac) if sac else None
+    name = "DT − the collecting checkpoint (the paper's comparison, which decides the verdict)"
     if collected:  # the paper's comparison (review 7, item 3)
-        ours += "; " + comparison_words(m["dt"], sac, "DT − the collecting checkpoint (the paper's comparison, "
-                                        "which decides the verdict)") + f"; it decides as {why}"
+        ours += "; " + comparison_words(m["dt"], sac, name) + f"; it decides as {why}"
+    lead = paired_head(m["dt"], sac, name) if collected else paired_head(m["dt"], b, "DT − its own dataset", paired)
     if rules.paired_difference(m["dt"], m["sac"]):
         ours += "; " + comparison_words(m["dt"], m["sac"], "DT − the SAC row of paper Fig. 4 (its last checkpoint)")
     gap, gaps = budget_gap(r03, ["dt"], "the main comparison", study=None)
     if gap:
-        return Judgement.untested(ours, gap, gaps)
+        return Judgement.untested(ours, gap, gaps, lead)
     if collected:
         v, note = paired_equal(collected, sac["mean"], "the collecting checkpoint's mean")
-        return Judgement(ours, v, f"judged on DT against the collecting checkpoint (deterministic): {note}", NO_GAPS)
+        return Judgement(ours, v, f"judged on DT against the collecting checkpoint (deterministic): {note}", NO_GAPS, lead)
     v, note = dataset_equal(m["dt"], b, paired)
     return Judgement(ours, v, f"page 02 recorded no collecting checkpoint, so judged on DT against its own dataset: {note}",
-                     NO_GAPS)
+                     NO_GAPS, lead)
 
 
 @claim("LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC", "yes (paper Fig. 6 (b))",
@@ -244,6 +246,7 @@ def td3_dataset(r: Results) -> Judgement:
     words = [comparison_words(crdt, q["sac"][m], f"LLM-CRDT(TD3) − {_label(m)}(SAC)")
              + (level_seeds_words(crdt, q["sac"][m]) if m == "llm_crdt" else "") for m in ("llm_crdt", "llm_dt", "dt")]
     itself = rules.paired_difference(crdt, q["sac"]["llm_crdt"])
+    lead = "; ".join(paired_head(crdt, q["sac"][m], f"LLM-CRDT(TD3) − {_label(m)}(SAC)") for m in ("llm_crdt", "llm_dt", "dt"))
     r02 = r.get(BehaviourPoliciesResults)
     td3 = ((r02.collecting or {}) if r02 is not None else {}).get("td3")  # which checkpoint flew the TD3 data
     premise = premise_words(r05.dataset_returns, td3).rstrip(".") if r05.dataset_returns else ""
@@ -260,7 +263,7 @@ def td3_dataset(r: Results) -> Judgement:
                            points=[quality_words(d) for d in ("sac", "td3")])
     if gap or fails:
         return Judgement.untested(ours, "; ".join(filter(None, [gap, fails])),
-                                  gaps | ({Gap.PREMISE} if fails else set()))
+                                  gaps | ({Gap.PREMISE} if fails else set()), lead)
     if itself is None:  # one seed: the equivalence test on the two intervals (overlap never shows equality)
         v, note = equal(crdt, q["sac"]["llm_crdt"]), "no per-seed values: the two intervals decide"
     else:
@@ -268,7 +271,7 @@ def td3_dataset(r: Results) -> Judgement:
     beats = [rules.outcome(crdt, q["sac"][m]) for m in ("llm_dt", "dt")]
     return Judgement(ours, NOT_HELD if v == NOT_HELD else verdict(beats + ([] if v == HELD else [0])),
                      f"against itself on SAC: {note}; against LLM-DT and DT on SAC: "
-                     + ", ".join(f"{_label(m)} {WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)), NO_GAPS)
+                     + ", ".join(f"{_label(m)} {WORD[o]}" for m, o in zip(("llm_dt", "dt"), beats)), NO_GAPS, lead)
 
 
 @claim("Below 40 % of the data DT stalls while the LLM variants do not", "yes (paper Fig. 6 (c))", "05_dataset_quality",
@@ -344,13 +347,15 @@ def scheduler(r: Results) -> Judgement:
     # with each baseline's range over page 06's sweep beside the point judged: the paper's "up to" is a sweep's
     # maximum (review 15, B15-8)
     words, outcomes = scheduler_words(paired, r06.table_i, SCHEDULER_NAMES, r06.gain_pct, r06.parameter or "n_devices")
-    ours = (f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words)
-            + "; " + rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
-                                           f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this "
-                                           "point"))  # system: said first
+    paper_words = rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
+                                        f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point")
+    ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words) + f"; {paper_words}"
+    lead = outcomes_lead("Algorithm 1's paired gain over each baseline, LLM-CRDT flying", {
+        f"over {SCHEDULER_NAMES[s]} {_fmt_pct(paired[s]['gain_pct'])}:": o for s, o in zip(paired, outcomes)}) \
+        + f"; {paper_words}"
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
-        return Judgement.untested(ours, gap, gaps)
+        return Judgement.untested(ours, gap, gaps, lead)
     contention, own = r06.rb_contention, r06.rb_contention_llm_crdt
     return Judgement(ours, verdict(outcomes),
             f"against the baselines: {_tally(outcomes, 'baselines')}; "
@@ -358,7 +363,7 @@ def scheduler(r: Results) -> Judgement:
                if sweep else "the device-count sweep has no gain")
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
                "slots" if contention else "")
-            + (f" and {100 * own['share_contended']:.1f} % of LLM-CRDT's" if contention and own else ""), NO_GAPS)
+            + (f" and {100 * own['share_contended']:.1f} % of LLM-CRDT's" if contention and own else ""), NO_GAPS, lead)
 
 
 _T2 = _paper.TABLE_II
@@ -375,16 +380,17 @@ def lora(r: Results) -> Judgement:
     small = [k for k in e if k not in ("0", "full")]
     system = (r07.profile_sections or {}).get("system")
     below = rules.below_on_every_seed(e, [k for k in e if k != "0"], "0") if "0" in e else ""  # full fine-tuning too
-    top = small_rank_words(e, max(small, key=lambda k: e[k]["mean"])) if small else ""
+    top, lead = (small_rank_words(e, max(small, key=lambda k: e[k]["mean"]), head) if small else "" for head in (0, 1))
     ours = ", ".join(f"r = {k}: {_fmt(e[k])}" if k != "full" else f"full fine-tuning: {_fmt(e[k])}" for k in e) \
         + " MB/J" + "".join(f"; {w}" for w in (below, top) if w) \
         + _table_ii_words(e, other_system=system is not None and not pages.is_table_i(system))
     no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
-        return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
+        return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}), lead)
     gap, gaps = budget_gap(r07, ["llm_crdt"], "the LoRA-rank study", "lora")
     if gap:
-        return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()))
+        return Judgement.untested(ours, gap + (f"; {no_grid}" if no_grid else ""), gaps | ({Gap.GRID} if no_grid else set()),
+                                  lead)
     best = max(small, key=lambda k: e[k]["mean"])
     outcomes = [rules.outcome(e[best], e["0"]), rules.outcome(e[best], e["full"])]
     # "little gain beyond r = 16": each larger rank's paired gain over r = 16 (rules.no_gain_outcome)
@@ -392,12 +398,8 @@ def lora(r: Results) -> Judgement:
     return Judgement(ours, verdict(outcomes + list(beyond.values())),
             f"best small rank: r = {best}, against r = 0 and full fine-tuning: {_tally(outcomes, 'comparisons')}; "
             + (f"judged on its first half only: {no_grid}" if not beyond else "beyond r = 16, each rank's paired gain "
-               "over r = 16: " + ", ".join(f"r = {k} {_NO_GAIN[o]}" for k, o in beyond.items())),
-            frozenset({Gap.GRID}) if no_grid else NO_GAPS)
-
-
-_NO_GAIN = {1: f"below +{_MARGIN_PCT:g} %", -1: f"above +{_MARGIN_PCT:g} %", 0: "undecided"}
-"""A claim of little gain's outcome (:func:`~.rules.no_gain_outcome`) in the words of a note."""
+               "over r = 16: " + ", ".join(f"r = {k} {NO_GAIN_WORDS[o]}" for k, o in beyond.items())),
+            frozenset({Gap.GRID}) if no_grid else NO_GAPS, lead)
 
 
 @claim("Longer contexts help, saturating near K = 20", "yes (paper Fig. 8)", "08_context_and_backbone",
@@ -424,7 +426,7 @@ def context_length(r: Results) -> Judgement:
     return Judgement(ours, verdict(rising + list(flat.values())),
                      f"K = {k_ref} against K = {ks[0]}, per depth: {', '.join(WORD[o] for o in rising)}; "
                      + (f"judged without its saturation: {no_grid}" if not flat else f"beyond K = {k_ref}, the paired "
-                        f"gain over K = {k_ref}: " + ", ".join(f"{layer_words(n)}, K = {k} {_NO_GAIN[o]}"
+                        f"gain over K = {k_ref}: " + ", ".join(f"{layer_words(n)}, K = {k} {NO_GAIN_WORDS[o]}"
                                                               for (n, k), o in flat.items())),
                      frozenset({Gap.GRID}) if no_grid else NO_GAPS)
 
@@ -453,11 +455,6 @@ def backbone_depth(r: Results) -> Judgement:
                      + ", ".join(f"K = {k} {WORD[o]}" for k, o in zip(at, bigger)) + f"; {rule}")
 
 
-HEIGHT_RULE = ("a peak inside the sweep holds only if it lies above both ends, paired by seed; a highest point at an "
-               "end goes against the claim if it lies above every other point; else inconclusive")
-"""How the height row decides "rises then falls" (review 11, B11-3), said in its note as the backbone row says its rule."""
-
-
 @claim("Efficiency rises then falls with height", "yes (paper Fig. 5 (d))", "04_system_settings_height",
        study=True, grid=grids.height)
 def height(r: Results) -> Judgement:
@@ -474,14 +471,14 @@ def height(r: Results) -> Judgement:
     shape = rules.shape_words(vals, means, per=h)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:
-        return Judgement.untested(ours, f"{shape}; but {gap} (when judged: {HEIGHT_RULE})", gaps)
+        return Judgement.untested(ours, f"{shape}; but {gap} (when judged: {HEIGHT_RULE})", gaps, shape)
     peak = int(np.argmax(means))
     interior = 0 < peak < len(vals) - 1
     # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim if
     # it stands above every other value.
     outcomes = ([rules.outcome(h[vals[peak]], h[vals[0]]), rules.outcome(h[vals[peak]], h[vals[-1]])] if interior
                 else [-1 if all(rules.outcome(h[vals[peak]], h[v]) == 1 for v in vals if v != vals[peak]) else 0])
-    return Judgement(ours, verdict(outcomes), f"{shape}; {HEIGHT_RULE}", NO_GAPS)
+    return Judgement(ours, verdict(outcomes), f"{shape}; {HEIGHT_RULE}", NO_GAPS, shape)
 
 
 def judge(c: Claim, results: Results, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> ClaimRow:
@@ -493,8 +490,9 @@ def judge(c: Claim, results: Results, cost: Callable[[str], tuple[int, float] | 
         j = Judgement.untested("–", not_run(f"page {e} has not run", results.profile, cost), NO_GAPS)
     else:
         if j.gaps:
-            j = Judgement(j.ours, j.verdict, f"{j.note}; {where_tested(c, j.gaps, results.profile, results.sections(), cost)}")
-    return _row(c.text, c.paper, j.ours, j.verdict, j.note, c.page)
+            j = Judgement(j.ours, j.verdict, f"{j.note}; {where_tested(c, j.gaps, results.profile, results.sections(), cost)}",
+                          lead=j.lead)
+    return _row(c.text, c.paper, j.ours, j.verdict, j.note, c.page, lead=j.lead)
 
 
 def claims_table(profile: str, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> list[ClaimRow]:

@@ -11,7 +11,7 @@ from .rules import (POINT_UNITS, and_list, own_gains, paired_difference, pairs_w
                     sides_words, signed)
 from .verdicts import EQUAL_MARGIN, WITHIN, WORD, paired_outcome
 
-__all__ = ["PAPER_OVER_DT", "LLM_DT_GAIN", "point_namer", "over_dt_outcomes", "paired_over_dt_words", "critic_words",
+__all__ = ["PAPER_OVER_DT", "LLM_DT_GAIN", "point_namer", "over_dt_outcomes", "paired_over_dt_words", "whose_gain_words",
            "over_dt_words", "critic_seed_words"]
 
 PAPER_OVER_DT = "“LLM-DT achieves noticeable improvements over DT”"
@@ -55,23 +55,30 @@ def paired_over_dt_words(m: dict, points: list, sweep: str | None) -> str:
             f"{PAPER_OVER_DT} is shown {where}.")
 
 
-def critic_words(m: dict, points: list, sweep: str | None, each: str) -> str:
-    """Where LLM-CRDT − LLM-DT lies within the margin at every point (``each``: its intervals), whose the gain over DT
-    is: LLM-DT's only at the points where that gain (LLM-CRDT − DT, paired) is itself shown above; elsewhere the
-    critic's share is within the margin while the gain is not shown (review 16, B16-1)."""
-    margin, name = f"±{100 * EQUAL_MARGIN:g} %", point_namer(sweep)
-    head = f" LLM-CRDT − LLM-DT, paired, lies within {margin} of LLM-DT's mean at every point ({each} MB/J)"
+def whose_gain_words(m: dict, points: list, sweep: str | None, each: str = "") -> str:
+    """Where LLM-CRDT − LLM-DT lies within the margin at every one of ``points``, whose the gain over DT is: LLM-DT's
+    only at the points where that gain (LLM-CRDT − DT, paired by seed, :func:`over_dt_outcomes`) is itself shown above;
+    elsewhere it is not shown, and the clause gives its outcome at each such point (review 16, B16-1: +215.5 % with an
+    interval from −100 % was read as LLM-DT's gain). The one sentence of the sweep pages' closings and the claims rows
+    (``each``: the points' intervals, where the sentence gives them; else the count of points): "LLM-CRDT − LLM-DT,
+    paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), but the gain over DT is not shown at 2
+    of 2 points (paired interval over DT undecided at N = 10 and N = 20)"."""
+    margin, name, n = f"±{100 * EQUAL_MARGIN:g} %", point_namer(sweep), len(points)
+    head = (f"LLM-CRDT − LLM-DT, paired by seed, lies within {margin} of LLM-DT's mean at every point "
+            f"({f'{each} MB/J' if each else f'{n} of {n}'})")
+    whose = f"the gain over DT is {LLM_DT_GAIN}, not the critic's"
     gain = over_dt_outcomes(m, points, "llm_crdt")
-    shown = [v for v, (_, o) in gain.items() if o == 1]
-    if shown and len(shown) == len(points):
-        return head + f", so the gain over DT is {LLM_DT_GAIN}, not the critic's."
-    if shown:
-        at = and_list([name(v) for v in shown])
-        return head + (f", so where LLM-CRDT's gain over DT is shown (LLM-CRDT − DT, paired, above at {at} only) it "
-                       f"is {LLM_DT_GAIN}, not the critic's; elsewhere the critic's share is within {margin} while the "
-                       "gain over DT is not shown.")
-    return head + (f": the critic's share of LLM-CRDT's gain over DT is within {margin}, while that gain itself is not "
-                   "shown (LLM-CRDT − DT, paired, is above at no point).")
+    shown = [v for v in points if v in gain and gain[v][1] == 1]
+    if len(shown) == n:
+        return f"{head}, so {whose}"
+    by: dict[int | None, list[str]] = {}   # the points where the gain over DT is not shown, by their outcome
+    for v in points:
+        if v not in shown:
+            by.setdefault(gain[v][1] if v in gain else None, []).append(name(v))
+    why = "; ".join(f"{WORD.get(o, 'not measured')} at {and_list(at)}" for o, at in by.items())
+    return (f"{head}, but the gain over DT is not shown at {n - len(shown)} of {n} point{'s' * (n > 1)} (paired "
+            f"interval over DT {why})" + (f"; at {and_list([name(v) for v in shown])}, where it is shown above, {whose}"
+                                          if shown else ""))
 
 
 def over_dt_words(res: dict) -> str:
@@ -80,7 +87,7 @@ def over_dt_words(res: dict) -> str:
     rule), then each point's paired difference over DT with its outcome, beside which alone the paper's claim stands
     (:func:`paired_over_dt_words`; review 16, B16-1), and whether LLM-CRDT − LLM-DT, paired, lies within the ±5 %
     margin of LLM-DT's mean at every point, where a gain over DT that is shown is then LLM-DT's (review 7, item 4:
-    no row said so; :func:`critic_words`)."""
+    no row said so; :func:`whose_gain_words`)."""
     m, sweep = res.get("methods") or {}, res.get("sweep")
     if not {"llm_crdt", "llm_dt", "dt"} <= set(m):
         return ""
@@ -98,7 +105,7 @@ def over_dt_words(res: dict) -> str:
     # each point's paired interval, in both branches: the undecided ones too (review 14, B14-4; review 15, B15-5)
     each = ", ".join(f"at {name(v)} {pages.fmt_ci(d, digits=4, sign=True)}" for v, d in diffs.items() if d)
     if len(within) == len(points):
-        return words + critic_words(m, points, sweep, each)
+        return f"{words} {whose_gain_words(m, points, sweep, each)}."
     at = and_list([point_words(sweep, v) for v in within]) if sweep in POINT_UNITS else f"{len(within)} points"
     return words + (f" LLM-CRDT − LLM-DT, paired{f' ({each} MB/J)' if each else ''}, lies within {margin} of "
                     "LLM-DT's mean at "

@@ -249,7 +249,10 @@ def table(rows: dict, columns: list[str] | None = None, fmt: str | dict = "{:.3f
     fmts = fmt if isinstance(fmt, dict) else {}
     default = "{:.3f}" if isinstance(fmt, dict) else fmt
 
-    lines = ["| " + " | ".join([index] + columns) + " |", "|:--|" + "--:|" * len(columns)]
+    def prose(c: str) -> bool:   # a column of sentences (the claims page's rules) reads left-aligned, numbers right
+        cells = [r.get(c) for r in rows.values()]
+        return all(isinstance(v, str) for v in cells) and any(len(v) > 60 for v in cells)
+    lines = ["| " + " | ".join([index] + columns) + " |", "|:--|" + "".join(":--|" if prose(c) else "--:|" for c in columns)]
     lines += ["| " + " | ".join([str(r_name)] + [_fmt_cell(r.get(c, float("nan")), fmts.get(c, default))
                                                 for c in columns]) + " |"
               for r_name, r in rows.items()]

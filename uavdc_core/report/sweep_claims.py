@@ -6,7 +6,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 from . import rules
-from .claim_words import (critic_share_words, label, paper_pairs_words, paper_seeds_words, shortfall_words, sweep_words,
+from .claim_words import (critic_share_words, label, paper_pairs_words, point_gains_lead, paper_seeds_words, shortfall_words, sweep_words,
                           tally)
 from .results import Results, SystemSettingsResults
 from .verdicts import NO_GAPS, Gap, Judgement, verdict
@@ -37,9 +37,12 @@ def sweep_gain(r: Results, sweep: str, paper_pct: float, over: str = "dt", up_to
         f"{label(ref[v]['method'])} at {rules.point_words(sweep, v)}" for v in sorted(gains, key=float)) + ")"
     paper_seeds = (paper_seeds_words(crdt[best], ref[best], paper_pct, gains[best][0], res.seeds) if up_to else
                    paper_pairs_words({v: crdt[v] for v in gains}, ref, paper_pct, sweep, res.seeds))
+    paper = rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")
     ours = (f"the {SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {sweep_words(res, sweep, gains)}; "
-            + rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")  # the system: said above
+            + paper  # the system: said above
             + rules.seeds_words(gains[best][0], crdt[best], ref[best]) + paper_seeds)
+    # what the verdict reads, every point's paired gain, and the paper's number against ours, first (review 17, B17-3)
+    lead = point_gains_lead(gains, sweep, "DT" if over == "dt" else "the strongest other method") + f"; {paper}"
     # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)
     pairs = rules.pairs_words(crdt, ref, "LLM-CRDT", "DT" if over == "dt" else "the strongest other method")
     short = shortfall_words({sweep: res}) if over == "benchmarks" else critic_share_words(res.methods, sweep)
@@ -47,6 +50,6 @@ def sweep_gain(r: Results, sweep: str, paper_pct: float, over: str = "dt", up_to
     checked = ["llm_crdt", "dt"] if over == "dt" else ["llm_crdt", *sorted({ref[v]["method"] for v in gains})]
     gap, gaps = budget_gap(res, checked, f"the {SWEEP_NAME[sweep]}", "sweeps")
     if gap:
-        return Judgement.untested(ours, gap, gaps)
+        return Judgement.untested(ours, gap, gaps, lead)
     outcomes = [o for _, o in gains.values()]
-    return Judgement(ours, verdict(outcomes, "some"), f"per point: {tally(outcomes)}", NO_GAPS)
+    return Judgement(ours, verdict(outcomes, "some"), f"per point: {tally(outcomes)}", NO_GAPS, lead)

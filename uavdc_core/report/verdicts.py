@@ -151,10 +151,13 @@ class Judgement:
     verdict: str | None
     note: str = ""
     gaps: frozenset[Gap] = NO_GAPS
+    lead: str = ""
+    """The reading the verdict rests on (or would rest on, where not judged), which the row shows first: see
+    :attr:`ClaimRow.lead`."""
 
     @classmethod
-    def untested(cls, ours: str, reason: str, gaps: frozenset[Gap]) -> "Judgement":
-        return cls(ours, None, reason, gaps)
+    def untested(cls, ours: str, reason: str, gaps: frozenset[Gap], lead: str = "") -> "Judgement":
+        return cls(ours, None, reason, gaps, lead)
 
 
 CEILING_PREFIX = "Ceiling audit: "
@@ -177,6 +180,10 @@ class ClaimRow:
     above_ceiling: str | None = None
     """Ceiling-audit rows only: what the expected ceiling rules the paper's number out for
     (:data:`~.audit.SINGLE_EPISODE`, :data:`~.audit.MEAN_OF_EPISODES`) or ""; None on every other row."""
+    lead: str = ""
+    """The reading that decides the verdict, shown first in the row's "ours" cell, with ``ours`` (all that was
+    measured) folded beneath it (review 17, B17-3: cells of 1,100–1,500 characters in one chain buried it); "" where
+    ``ours`` is short enough to read whole."""
 
     @property
     def ceiling_audit(self) -> bool:
@@ -192,7 +199,8 @@ class ClaimRow:
         return ClaimRow(**{**asdict(self), "note": note})
 
     def to_dict(self) -> dict[str, str]:
-        return {k: v for k, v in asdict(self).items() if v is not None or k not in ("ref", "above_ceiling")}
+        return {k: v for k, v in asdict(self).items()
+                if (v is not None or k not in ("ref", "above_ceiling")) and (v or k != "lead")}
 
     @classmethod
     def from_dict(cls, d: "dict | ClaimRow") -> "ClaimRow":
@@ -201,6 +209,17 @@ class ClaimRow:
 
 def _cell(text: str) -> str:
     return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+FULL_READING = "all that this row measured"
+"""The label under which a row with a :attr:`ClaimRow.lead` folds its whole "ours" text."""
+
+
+def _ours_cell(r: ClaimRow) -> str:
+    """The "ours" cell: the deciding reading first, and everything measured folded beneath it."""
+    if not r.lead:
+        return _cell(r.ours)
+    return f"{_cell(r.lead)} <details><summary>{FULL_READING}</summary>{_cell(r.ours)}</details>"
 
 
 CLAIM_HEADERS = ("claim", "the paper", "ours", "verdict", "note")
@@ -223,7 +242,7 @@ def claims_markdown(rows: list, only_claims: bool = False, caption: str | None =
             claim = doc_link(r.page, _cell(r.claim))
         else:
             claim = _cell(r.claim)
-        lines.append(f"| {claim} | {_cell(r.paper)} | {_cell(r.ours)} | {verdict_badge(r.verdict)} | "
+        lines.append(f"| {claim} | {_cell(r.paper)} | {_ours_cell(r)} | {verdict_badge(r.verdict)} | "
                      f"{_cell(r.note) or '–'} |")
     body = "\n".join(lines)
     if caption is None:
