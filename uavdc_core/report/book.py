@@ -19,7 +19,7 @@ import yaml
 from .found_pages import CLAIMS_PAGE, FOUND_HEADING, FOUND_TAG, height_shapes, page_found, page_remarks  # noqa: F401
 
 __all__ = ["CLAIMS_PAGE", "TOC_HEADER", "load_pages", "executed_pages", "toc_text", "write_toc", "finish_page",
-           "landing_facts", "ceiling_rows", "ceiling_finding", "write_verdicts", "page_verdict",
+           "landing_facts", "ceiling_finding", "write_verdicts", "page_verdict",
            "write_page_verdicts", "machine_workers", "FOUND_TAG", "FOUND_HEADING", "page_found", "page_remarks", "height_shapes", "INTRO_TEMPLATE", "INTRO_PAGE", "chapter_numbers", "chapter_ref",
            "profile_cost", "pool_words", "intro_facts", "fill_intro", "write_intro"]
 
@@ -120,14 +120,6 @@ def landing_facts(r: dict, profile: str, out_dir: Path) -> list[str]:
             f"({', '.join(map(str, seeds))}) of every learned method, {studies}; every model is scored on "
             f"{ev.episodes} fixed evaluation episodes.",
             f"**Backbone:** {backbone_words(prof)}."]
-
-
-def ceiling_rows(rows: list[dict]) -> list[tuple[str, dict]]:
-    """The claims page's ceiling-audit rows (:attr:`~.verdicts.ClaimRow.ceiling_audit`), each as
-    (what it audits, the row)."""
-    from .verdicts import ClaimRow
-    audits = [ClaimRow.from_dict(row) for row in rows]
-    return [(row.audited, row.to_dict()) for row in audits if row.ceiling_audit]
 
 
 def ceiling_finding(rows: list[dict]) -> list[str]:
