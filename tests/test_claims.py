@@ -186,8 +186,8 @@ def test_ceiling_audit_says_which_bound_rules_each_paper_number_out(tmp_path, mo
     assert len(audit) == 4 and all(r.verdict == MEASURED and r.page == "01_system_model" for r in audit.values())
     r32, r24, r0 = (next(r for c, r in audit.items() if f"r = {k}" in c) for k in (32, 24, 0))
     e = expected_ceiling()
-    assert f"{100 * 2.4632 / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J" in r32.ours
-    assert f"per-episode SD {e['sd']:.3f}" in r32.ours
+    assert f"{100 * 2.4632 / e['mean']:.1f} % of the expected ceiling," in r32.ours
+    assert f"expected ceiling is {e['mean']:.3f} MB/J (per-episode SD {e['sd']:.3f}" in r32.context   # the caption's
     assert f"{(2.4632 - e['mean']) / e['sd']:.2f} per-episode SDs above" in r32.note
     assert "ruled out at the one-sided 5 % level even for a single draw of its data" in r32.note  # < 5 % of draws reach it
     assert "whose data are drawn anew (the paper does not say" in r32.note    # what a mean's rule-out assumes

@@ -43,8 +43,10 @@ def test_the_scheduler_row_reads_each_baseline_by_its_outcome_and_its_seeds(tmp_
     page = scheduler_table([1.0595, 1.0112], [1.0, 1.0], ("random", "gain_aware")) | _NO_SWEEP  # +5.95, +1.12 %
     ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(),
                                               "06_scheduler_comparison": page})[SCHEDULER].ours
-    assert "Algorithm 1's paired gain: +3.5 ± 30.7 % over random: undecided, per seed +5.95 %, +1.12 %: above on 1 of " \
-           "2 seeds (one seed level, its own gain inside ±5 %: +1.1 %); +3.5 ± 30.7 % over channel-gain-aware: undecided" in ours
+    # two baselines with the same gains are named together, said once (review 18, B18-9)
+    assert "Algorithm 1's paired gain: +3.5 ± 30.7 % over each of random and channel-gain-aware: undecided, per seed " \
+           "+5.95 %, +1.12 %: above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +1.1 %)" in ours
+    assert "the two identical here" not in ours   # page 06's reason is the twins', not random's
     # a baseline level on every seed is said so
     page = scheduler_table([1.0112, 0.9893], [1.0, 1.0], ("random",)) | _NO_SWEEP
     ours = claim_rows(tmp_path / "b", monkeypatch, {"03_offline_comparison": main_page(),

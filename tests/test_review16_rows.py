@@ -24,7 +24,8 @@ SWEEP = {"10": {"random": 0.15, "data_aware": 0.6, "gain_aware": 0.6},
 RANGE = rules.range_words({v: ({"mean": g["random"]}, 0) for v, g in SWEEP.items()}, "n_devices")
 """Algorithm 1's range over random across that sweep, as the claims row gives it."""
 SHARE = "LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2)"
-WHOSE = "so the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's"
+WHOSE = "so LLM-CRDT's gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's"
+WOULD = "so a gain of LLM-CRDT over DT would be LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's"
 
 
 def _devices(dt10=(0.04061, 0.04187), dt20=(0.10566, 0.07879)) -> dict:
@@ -41,7 +42,7 @@ def test_the_critics_share_does_not_credit_llm_dt_with_an_undecided_gain_over_dt
     assert all(rules.outcome(m["llm_crdt"][v], m["dt"][v]) == 0 for v in ("10", "20"))   # the smoke build's
     words = claim_words.critic_share_words(m, "n_devices")
     assert WHOSE not in words and "LLM-DT's, not" not in words
-    assert (f"{SHARE}, but the gain over DT is not shown at 2 of 2 points (paired interval over DT "
+    assert (f"{SHARE}, {WOULD}; but that gain is not shown at 2 of 2 points (LLM-CRDT − DT, paired by seed: "
             f"{WORD[0]} at N = 10 and N = 20)") in words, words
     assert words.endswith("; LLM-DT lies above DT on every seed at every point (4 of 4), and LLM-DT − DT paired by "
                           "seed at N = 10 +0.089 ± 0.132 MB/J: undecided, at N = 20 +0.157 ± 1.554 MB/J: undecided"), words
@@ -51,8 +52,8 @@ def test_the_critics_share_credits_llm_dt_where_the_gain_over_dt_is_shown_above(
     m = _devices(dt20=(0.09078, 0.30832))   # at N = 20 each seed 0.050 MB/J above DT: the gain shown above
     assert rules.outcome(m["llm_crdt"]["20"], m["dt"]["20"]) == 1
     words = claim_words.critic_share_words(m, "n_devices")
-    assert (f"{SHARE}, but the gain over DT is not shown at 1 of 2 points (paired interval over DT {WORD[0]} at "
-            f"N = 10); at N = 20, where it is shown above, the gain over DT is LLM-DT's") in words, words
+    assert (f"{SHARE}, {WOULD}; it is shown at N = 20 only, not at 1 of 2 points (LLM-CRDT − DT, paired by seed: "
+            f"{WORD[0]} at N = 10)") in words, words
     m = _devices(dt10=(0.08879, 0.11139), dt20=(0.09078, 0.30832))   # shown above at every point: the old sentence, rightly
     assert f"{SHARE}, {WHOSE}" in claim_words.critic_share_words(m, "n_devices")
 

@@ -47,9 +47,9 @@ def test_the_sweep_closing_gives_the_paired_gain_over_dt_beside_the_seeds_count(
     # the critic's share is within the margin, but the gain it is a share of is not shown: no "LLM-DT's"
     assert "lies within ±5 % of LLM-DT's mean at every point" in words
     # the claims rows' sentence, one function (gain_over_dt.whose_gain_words)
-    assert "but the gain over DT is not shown at 2 of 2 points (paired interval over DT undecided at N = 10 and " \
+    assert "but that gain is not shown at 2 of 2 points (LLM-CRDT − DT, paired by seed: undecided at N = 10 and " \
            "N = 20)" in words
-    assert "so the gain over DT is LLM-DT's" not in words
+    assert "so LLM-CRDT's gain over DT is LLM-DT's" not in words
 
 
 def test_the_gain_over_dt_is_llm_dts_only_at_the_points_where_it_is_shown():
@@ -57,12 +57,12 @@ def test_the_gain_over_dt_is_llm_dts_only_at_the_points_where_it_is_shown():
     words = study_pages.over_dt_words(shown)
     assert f"at N = 20 {_paired(shown, 'llm_dt', '20')}: above" in words
     assert "is shown at N = 20 only" in words
-    assert "but the gain over DT is not shown at 1 of 2 points (paired interval over DT undecided at N = 10); at " \
-           "N = 20, where it is shown above, the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with " \
-           "LoRA), not the critic's" in words
+    assert "so a gain of LLM-CRDT over DT would be LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not " \
+           "the critic's; it is shown at N = 20 only, not at 1 of 2 points (LLM-CRDT − DT, paired by seed: undecided " \
+           "at N = 10)" in words
     words = study_pages.over_dt_words(_devices([0.0406, 0.2583], (0.0372, 0.2150)))   # and so at N = 10
     assert "is shown at every point" in words
-    assert "so the gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the " \
+    assert "so LLM-CRDT's gain over DT is LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the " \
            "critic's" in words
 
 

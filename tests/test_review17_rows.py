@@ -49,8 +49,10 @@ def test_a_sweep_row_leads_with_each_points_paired_gain_and_the_papers_number(tm
 def test_the_main_row_leads_with_every_outcome_its_verdict_reads(tmp_path, monkeypatch):
     rows = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(llm_crdt=seeds(1.5, 1.6))})
     lead = rows[BEATS].lead
-    assert lead.startswith("LLM-CRDT against each other method, paired by seed: TD3 above, SAC above")
-    assert lead.endswith("LLM-DT above") and rows[BEATS].verdict == "held"
+    # each outcome with the number it reads (review 18, B18-3): the per-seed gain in %
+    assert lead.startswith("LLM-CRDT against each other method, paired by seed: TD3 +47.6 ± 0.0 %: above, SAC "
+                           "+47.6 ± 0.0 %: above")
+    assert lead.endswith("LLM-DT +47.6 ± 0.0 %: above") and rows[BEATS].verdict == "held"
 
 
 def test_theorem_1_leads_with_the_comparison_that_decides(tmp_path, monkeypatch):
@@ -67,4 +69,4 @@ def test_the_sweep_closing_and_the_claims_row_say_whose_the_gain_is_in_one_sente
         assert sentence in claim_words.critic_share_words(m, "n_devices")
         closing = study_pages.over_dt_words({"sweep": "n_devices", "methods": m})
         assert sentence.split(" (2 of 2)")[1] in closing   # the closing gives the intervals where the row counts
-    assert "at N = 20, where it is shown above, the gain over DT is LLM-DT's" in sentence
+    assert "so a gain of LLM-CRDT over DT would be LLM-DT's" in sentence and "it is shown at N = 20 only" in sentence

@@ -82,7 +82,7 @@ def test_the_theorem_1_row_counts_seeds_and_pairs_dt_with_the_sac_agent(tmp_path
     ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": page})[THEOREM1].ours
     assert "DT − its seed's own dataset paired −0.090 ± 0.482 MB/J: undecided; per seed −0.128 (−54.8 %), " \
            "−0.052 (−39.9 %): below on every seed (2 of 2)" in ours
-    assert "DT − the SAC row of paper Fig. 4 (its last checkpoint) paired −0.178 ± 0.455 MB/J: undecided; per seed " \
+    assert "DT − the SAC row of paper Fig. 4 (its last checkpoint, not the collector) paired −0.178 ± 0.455 MB/J: undecided; per seed " \
            "−0.214 (−66.9 %), −0.142 (−64.3 %): below on every seed (2 of 2)" in ours
     assert "the SAC agent itself" not in ours and "the SAC agent's last checkpoint" in ours
 

@@ -57,6 +57,10 @@ def test_the_per_seed_words_say_every_seed_and_disagreement_by_that_rule():
     assert "level" in rules.rules_rows()["“on every seed”, “level”"]["meaning"]
 
 
+N = "(Theorem 1's behaviour policy, the SAC “which is used to collect the training dataset”: it decides)"
+"""How the Theorem 1 row names the reference that decides (review 18, B18-5)."""
+
+
 # -- item 3: Theorem 1 pairs DT with the checkpoint that collected its data, and that decides -------------
 def test_theorem_1_is_judged_on_dt_against_the_collecting_checkpoint(tmp_path, monkeypatch):
     dt, sac, data = seeds(0.1057, 0.0788), seeds(0.3194, 0.2209), seeds(0.1000, 0.0800)
@@ -64,9 +68,10 @@ def test_theorem_1_is_judged_on_dt_against_the_collecting_checkpoint(tmp_path, m
                                          "above_own_dataset": {"dt": mean_ci([0.0057, -0.0012])}}
     page02 = _page02(_collecting({"sac": ([400, 400], [0.3214, 0.3242]), "td3": ([0, 0], [0.2, 0.19])}))
     row = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main, "02_behaviour_policies": page02})[THEOREM1]
-    assert ("DT − the collecting checkpoint (the paper's comparison, which decides the verdict) paired −0.231 ± 0.189 "
+    assert (f"DT − the collecting checkpoint {N} paired −0.231 ± 0.189 "
             "MB/J: below; per seed −0.216 (−67.1 %), −0.245 (−75.7 %): below on every seed (2 of 2)") in row.ours
-    assert "DT − the SAC row of paper Fig. 4 (its last checkpoint) paired" in row.ours
+    assert "DT − the SAC row of paper Fig. 4 (its last checkpoint, not the collector) paired" in row.ours
+    assert row.lead.startswith(f"DT − the collecting checkpoint {N} paired −0.231 ± 0.189 MB/J: below")   # B18-5
     # DT matches its dataset within the margin, but not the policy that collected it: the latter decides
     assert row.verdict == NOT_HELD and row.note.startswith("judged on DT against the collecting checkpoint (deterministic)")
     row = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main, "02_behaviour_policies": page02 | {
@@ -150,8 +155,10 @@ def test_the_over_dt_rows_count_every_point_and_seed_and_say_the_gain_is_the_bac
                                          "04_system_settings_d_max": _sweep(crdt, lldt, dt, sac, ("20.0", "30.0"))})
     ours = rows[DEVICES].ours
     assert "LLM-CRDT lies above DT on every seed at every point (4 of 4)" in ours
-    assert ("LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), but the gain "
-            "over DT is not shown at 2 of 2 points (paired interval over DT undecided at N = 10 and N = 20)") in ours
+    assert ("LLM-CRDT − LLM-DT, paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), so a gain of "
+            "LLM-CRDT over DT would be LLM-DT's (pre-trained weights, frozen and adapted with LoRA), not the critic's; "
+            "but that gain is not shown at 2 of 2 points (LLM-CRDT − DT, paired by seed: undecided at N = 10 and "
+            "N = 20)") in ours
     assert "LLM-DT lies above DT on every seed at every point (4 of 4)" in ours
     ours = rows[DATA].ours                                                  # item 13: one name for one concept
     assert "LLM-CRDT over the strongest other method at each point (SAC at D_max = 20 MB" in ours

@@ -158,7 +158,7 @@ def test_a_sweep_page_says_llm_crdt_lies_above_dt_at_every_pair_and_whose_gain_t
     words = over_dt_words(_sweep("n_devices"))
     assert "LLM-CRDT lies above DT on every seed at every point (4 of 4)" in words
     assert "LLM-DT lies above DT on every seed at every point (4 of 4)" in words
-    assert "within ±5 % of LLM-DT's mean at every point" in words and "at N = 20, where it is shown above, the gain over DT is LLM-DT's" in words
+    assert "within ±5 % of LLM-DT's mean at every point" in words and "it is shown at N = 20 only, not at 1 of 2 points" in words
     apart = over_dt_words(_sweep("n_devices", crdt_llm_gap=0.05))   # the critic adds beyond the margin
     assert "at no point" in apart and "gain over DT is LLM-DT's" not in apart
     assert over_dt_words({"sweep": "n_devices", "methods": {"dt": {}}}) == ""

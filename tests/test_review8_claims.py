@@ -45,7 +45,7 @@ def test_the_random_row_says_the_untrained_agent_is_above_it_by_the_means(tmp_pa
 def test_the_gain_over_dt_is_credited_to_llm_dt_not_to_its_pretraining_alone():
     methods = {"llm_crdt": {"10": seeds(1.0, 2.0)}, "llm_dt": {"10": seeds(1.0, 2.0)}, "dt": {"10": seeds(0.5, 0.6)}}
     words = claim_words.critic_share_words(methods, "n_devices")
-    assert "but the gain over DT is not shown at 1 of 1 point (paired interval over DT undecided at N = 10)" in words
+    assert "but that gain is not shown at 1 of 1 point (LLM-CRDT − DT, paired by seed: undecided at N = 10)" in words
     assert "backbone's" not in words
 
 
@@ -58,7 +58,7 @@ def test_theorem_1_says_how_each_reference_was_flown_and_which_decides(tmp_path,
     assert "the SAC dataset's own episodes 0.180 ± 0.635 MB/J (other episodes, flown with actions sampled from its " \
            "policy)" in ours
     assert "steps 400, 400 of 600) 0.323 ± 0.018 MB/J, flown deterministically (its mean action)" in ours
-    assert "(the paper's comparison, which decides the verdict)" in ours and "; it decides as the behaviour policy " \
+    assert "(Theorem 1's behaviour policy, the SAC “which is used to collect the training dataset”: it decides)" in ours and "; it decides as the behaviour policy " \
         "Theorem 1 bounds DT by, on DT's own evaluation episodes and paired by seed" in ours
 
 

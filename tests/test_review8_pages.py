@@ -44,7 +44,7 @@ def test_the_gain_over_dt_is_not_credited_to_pre_training_alone():
     fam = {v: _fam([0.05, 0.1], [0.2, 0.3]) for v in ("10", "20")}
     res["methods"] = {m: {v: fam[v][m] for v in fam} for m in ("dt", "llm_dt", "llm_crdt")}
     words = over_dt_words(res)
-    assert "but the gain over DT is not shown at 2 of 2 points (paired interval over DT undecided at N = 10 and " \
+    assert "but that gain is not shown at 2 of 2 points (LLM-CRDT − DT, paired by seed: undecided at N = 10 and " \
            "N = 20)" in words
     assert "backbone's" not in words
 

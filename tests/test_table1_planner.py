@@ -39,6 +39,6 @@ def test_the_default_point_row_sets_the_paper_against_the_planner_on_table_i():
     assert "the full-knowledge planner of the system model page" in row.note and "on the seeds of the build's 2 evaluation episodes" in row.note
     assert f"reaches {np.mean(planner):.3f} MB/J, 85.0 % of the expected ceiling" in row.note
     assert f"lies {100 * 2.2975 / e['mean'] - 85.0:.1f} points of the ceiling above that heuristic flight" in row.note
-    assert "Table I's ceiling on this build's evaluation episodes: 2.340–2.360" in row.ours
+    assert "Table I's ceiling on this build's evaluation episodes is 2.340–2.360" in row.context   # the caption's
     r01.table1_ceiling.pop("planner")                  # an older page 01: no planner words, the rest unchanged
     assert "planner" not in next(r for r in ceiling_rows(r01, r03, None) if "r = 16" in r.claim).note

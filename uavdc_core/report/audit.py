@@ -36,7 +36,7 @@ from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRo
 __all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "MB_READINGS", "expected_ceiling",
            "tail_words", "reach_share", "beyond_draws_words", "single_draw_words", "reached_words", "TAIL_RULE", "table_i_flight",
            "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED", "seed_groups", "planner_reading",
-           "paper_efficiencies", "ceiling_rows", "context_rows",
+           "paper_efficiencies", "AuditRow", "ceiling_context", "shared_context", "ceiling_rows", "context_rows",
            "BEYOND_CRITIC", "beyond_critic_row"]
 
 EXPECTED_DRAWS = 50_000
@@ -286,6 +286,39 @@ def _default_point_words(v: float, e: dict[str, Any]) -> str:
             f"ceiling to {h:.3f} MB/J ({100 * h / e['mean']:.1f} % of it), {room}")
 
 
+@dataclasses.dataclass(frozen=True)
+class AuditRow(ClaimRow):
+    """A ceiling-audit row that also carries what every audit row's shares rest on (:func:`ceiling_context`), for
+    the audit table's caption to say once, not each row (review 18, B18-11)."""
+    context: str = ""
+
+    def with_note(self, note: str) -> "AuditRow":
+        return dataclasses.replace(self, note=note)
+
+    def to_dict(self) -> dict[str, str]:
+        """A :class:`ClaimRow`'s dict (what :meth:`ClaimRow.from_dict` reads back): the context is the caption's."""
+        return {k: v for k, v in super().to_dict().items() if k != "context"}
+
+
+def ceiling_context(r01: SystemModelResults | None) -> str:
+    """What the audit rows' shares are of, said once (review 18, B18-11): the expected ceiling with its per-episode
+    SD, the hover-aware one with the reading of the MB it rests on, and Table I's ceiling on this build's evaluation
+    episodes, from :func:`expected_ceiling` and page 01's results as :func:`ceiling_rows` reads them; '' without them."""
+    ceiling = r01.table1_ceiling if r01 else None
+    if not ceiling:
+        return ""
+    e = expected_ceiling()
+    return (f"The expected ceiling is {e['mean']:.3f} MB/J (per-episode SD {e['sd']:.3f} MB/J) and the hover-aware one, "
+            f"with 1 MB read as {bits_words(e['data_unit_bits'])} (this book's reading), {e['hover_aware']:.3f} MB/J; "
+            f"Table I's ceiling on this build's evaluation episodes is {ceiling['min']:.3f}–{ceiling['max']:.3f} MB/J.")
+
+
+def shared_context(rows: list) -> str:
+    """The context the audit ``rows`` share (:attr:`AuditRow.context`), for their table's caption; '' where no row
+    carries one (rows read back from a results file, or page 01 has not run)."""
+    return next((c for r in rows if (c := getattr(r, "context", ""))), "")
+
+
 def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults | None,
                  r07: LoraRankResults | None) -> list[ClaimRow]:
     """One row per efficiency the paper reports: its share of the expected ceiling and what each
@@ -295,8 +328,7 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
     if not ceiling or not paper:
         return [ClaimRow("The paper's efficiencies against the ceiling of its own Table I", "–", "–", NOT_TESTED,
                          "page 01 or the pages that quote the paper's numbers have not run", "01_system_model")]
-    e = expected_ceiling()
-    h, bits = e["hover_aware"], bits_words(e["data_unit_bits"])
+    e, context = expected_ceiling(), ceiling_context(r01)
     system = (r01.profile_sections or {}).get("system")   # the build's, None where its results do not say
     rows = []
     for i, (what, v) in enumerate(paper.items()):
@@ -306,12 +338,12 @@ def ceiling_rows(r01: SystemModelResults | None, r03: OfflineComparisonResults |
         note = (f"{expected}; {_against_episodes(v, ceiling, first=i == 0)}"
                 + (_default_point_words(v, e) + _planner_words(v, e, ceiling, system) if explain else "")
                 + _hover_words(v, e, explained=explain))
-        # every value with its unit, the spread and the range too (review 16, B16-10)
-        rows.append(ClaimRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
-                             f"{100 * v / e['mean']:.1f} % of the expected ceiling {e['mean']:.3f} MB/J (per-episode SD "
-                             f"{e['sd']:.3f} MB/J), {100 * v / h:.1f} % of the hover-aware one {h:.3f} MB/J (1 MB = {bits}); "
-                             f"Table I's ceiling on this build's evaluation episodes: {ceiling['min']:.3f}–{ceiling['max']:.3f} MB/J",
-                             MEASURED, note, "01_system_model", ref=CEILING_REF, above_ceiling=above))
+        # the row's own shares; the ceilings' values, their units and the episodes' range are the caption's, once
+        # (review 16, B16-10; review 18, B18-11)
+        rows.append(AuditRow(f"{CEILING_PREFIX}{what}", f"{v:g} MB/J",
+                             f"{100 * v / e['mean']:.1f} % of the expected ceiling, "
+                             f"{100 * v / e['hover_aware']:.1f} % of the hover-aware one",
+                             MEASURED, note, "01_system_model", ref=CEILING_REF, above_ceiling=above, context=context))
     return rows
 
 

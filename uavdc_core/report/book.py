@@ -122,11 +122,12 @@ def landing_facts(r: dict, profile: str, out_dir: Path) -> list[str]:
             f"**Backbone:** {backbone_words(prof)}."]
 
 
-def ceiling_finding(rows: list[dict]) -> list[str]:
+def ceiling_finding(rows: list[dict], context: str = "") -> list[str]:
     """The book's one finding about the paper itself, from the claims page's ceiling audit: the
     paper's efficiencies above the ceiling of its own Table I, in the claims page's closing's two groups
     (:func:`~.found_pages.ceiling_groups_words`, one sentence for both; review 15, B15-10), with the unit
-    reading it rests on, said once (review 15, B15-14)."""
+    reading it rests on, said once (review 15, B15-14), and ``context``, the ceilings' values the rows' shares are
+    of (the claims results' ``audit_context``; review 18, B18-11)."""
     from .audit import hover_reading_words
     from .found_pages import ceiling_groups_words
     from .pages import doc_link
@@ -134,7 +135,7 @@ def ceiling_finding(rows: list[dict]) -> list[str]:
     groups = ceiling_groups_words(rows, landing=True)
     if not groups:
         return []
-    return ["", f"**A finding about the paper itself.** {groups} The ceiling counts data in the paper's own unit, the MB "
+    return ["", f"**A finding about the paper itself.** {groups}{f' {context}' if context else ''} The ceiling counts data in the paper's own unit, the MB "
                 "of its $D_{\\max}$ and of its MB/J, so it holds whatever a MB is in bits "
                 f"({hover_reading_words()}); this book's reading of the MB is a choice: it sets how fast data can be "
                 f"uploaded, not the ceiling. The derivation is on {doc_link('01_system_model', 'the system model page')}, the audit on "
@@ -160,7 +161,7 @@ def _verdicts_admonition(r: dict, profile: str, out_dir: Path) -> list[str]:
             f"How each verdict is decided, and the rows that put them in context, are on {doc_link('09_claims', 'the claims page')}.",
             *[x for fact in landing_facts(r, profile, out_dir) for x in ("", fact)],
             *(["", learned] if (learned := learned_words(profile)) else []),   # the claims page's synthesis, as it says it
-            *ceiling_finding(r["rows"]),
+            *ceiling_finding(r["rows"], r.get("audit_context", "")),
             *(["", "**Smoke profile:** toy budgets that only check that the book builds. These verdicts mean nothing "
                    "about the methods."] if smoke else []),
             ":::"]
@@ -220,7 +221,7 @@ def write_page_verdicts(profile: str, pages: list[dict], out_dir: Path) -> list[
     import nbformat
 
     from .forest import forest_rows
-    from .pages import VERDICT_TAG
+    from .pages import VERDICT_TAG, on_its_own_page
     from .results import load_results
 
     r = load_results(CLAIMS_PAGE, profile)
@@ -236,10 +237,10 @@ def write_page_verdicts(profile: str, pages: list[dict], out_dir: Path) -> list[
         found = page_found(page, profile, r, forest)
         if not cells and not found:
             continue
-        body = page_verdict(page, profile, r)
+        body = on_its_own_page(page_verdict(page, profile, r), page)
         for cell in cells:
             cell.source = f"::::{{admonition}} This page's verdict — {profile} profile\n:class: tip\n{body}\n::::\n"
-        _set_found(nb, found)
+        _set_found(nb, found and on_its_own_page(found, page))
         nbformat.write(nb, path)
         written.append(path)
     return written

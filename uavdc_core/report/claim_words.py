@@ -16,7 +16,7 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "NO_GAIN_WORDS", "HEIGHT_RULE", "paired_head", "outcomes_lead", "point_gains_lead", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
+           "comparison_words", "NO_GAIN_WORDS", "HEIGHT_RULE", "paired_head", "outcomes_lead", "beats_lead", "scheduler_lead", "peak_lead", "point_gains_lead", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -246,10 +246,11 @@ def comparison_words(a: dict, b: dict, name: str, page: dict | None = None) -> s
     return f"{head}; per seed {per}: {rules.sides_words(a, b)}"
 
 
-def outcomes_lead(what: str, outcomes: dict[str, int]) -> str:
-    """The outcomes a verdict reads, in one clause a claims row shows first (review 17, B17-3): "LLM-CRDT against
-    each other method, paired by seed: TD3 undecided, SAC undecided, …"."""
-    return f"{what}: " + ", ".join(f"{k} {WORD[o]}" for k, o in outcomes.items())
+def outcomes_lead(what: str, readings: dict[str, tuple[str, int]]) -> str:
+    """The readings a verdict reads, each its paired number and outcome, in one clause a claims row shows first
+    (review 17, B17-3; review 18, B18-3: the numbers too): "LLM-CRDT against each other method, paired by seed: TD3
+    +12.0 % (95 % interval …): undecided, …"; ``readings``: {name: (its number in words, its outcome)}."""
+    return f"{what}: " + ", ".join(f"{k} {x}: {WORD[o]}" if x else f"{k} {WORD[o]}" for k, (x, o) in readings.items())
 
 
 def point_gains_lead(gains: dict, sweep: str, who: str) -> str:
@@ -313,18 +314,34 @@ def baseline_words(sch: str, g: dict, table_i: dict | None, sweep: dict | None =
 
 
 def scheduler_words(paired: dict[str, dict], table_i: dict | None, names: dict[str, str], sweep: dict | None = None,
-                    parameter: str = "n_devices") -> tuple[list[str], list[int]]:
+                    parameter: str = "n_devices", why: bool = True) -> tuple[list[str], list[int]]:
     """Algorithm 1 against each baseline (``paired``: page 06's {baseline: {"gain_pct", "difference"}},
     LLM-CRDT flying): its paired gain, then :func:`baseline_words` (with ``sweep``, page 06's ``gain_pct``
     over its sweep of ``parameter``, the range beside the point judged: review 15, B15-8): ("+2.4 ± 10.3 %
     over random: undecided, per seed +5.95 %, +1.12 %: above on 1 of 2 seeds (…); across the sweep of N on the
-    … page (not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points", …), and the outcomes."""
-    words, outcomes = [], []
+    … page (not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points", …), and each baseline's outcome.
+    Baselines whose words are the same (the same gains, outcome, seeds and range) are named together, "over each of
+    remaining-data-aware and channel-gain-aware", said once (review 18, B18-9) and, with ``why``, with the reason
+    page 06 gives for such twins."""
+    mark, said, outcomes = "\x00", {}, []   # each baseline's words without its name: equal words, one group
     for sch, g in paired.items():
-        said, o = baseline_words(sch, g, table_i, sweep, parameter)
-        words.append(f"{fmt_pct(g['gain_pct'])} over {names[sch]}: {said}")
+        words, o = baseline_words(sch, g, table_i, sweep, parameter)
+        said.setdefault(f"{fmt_pct(g['gain_pct'])} over {mark}: {words}", []).append(sch)
         outcomes.append(o)
-    return words, outcomes
+
+    def who(group: list[str]) -> str:
+        if len(group) == 1:
+            return names[group[0]]
+        twins = why and set(group) == TWIN_BASELINES   # page 06's reason holds for these two only
+        return f"each of {rules.and_list([names[s] for s in group])}" + (
+            " (the two identical here: they rank the covered devices alike and can part only in a slot with more "
+            "covered devices than RBs)" if twins else "")
+    return [w.replace(mark, who(group)) for w, group in said.items()], outcomes
+
+
+TWIN_BASELINES = {"data_aware", "gain_aware"}
+"""The two baselines that rank the covered devices by one score each, alike on every RB: with at most M covered
+devices both serve them all (page 06's reason for their being identical)."""
 
 
 def level_seeds_words(a: dict, b: dict) -> str:
@@ -503,3 +520,36 @@ NO_GAIN_WORDS = {1: f"below +{100 * EQUAL_MARGIN:g} %", -1: f"above +{100 * EQUA
 HEIGHT_RULE = ("a peak inside the sweep holds only if it lies above both ends, paired by seed; a highest point at an "
                "end goes against the claim if it lies above every other point; else inconclusive")
 """How the height row decides "rises then falls" (review 11, B11-3), said in its note as the backbone row says its rule."""
+
+
+def beats_lead(m: dict[str, dict], outcomes: dict[str, int], critic_effect: dict | None) -> str:
+    """The main row's lead (review 17, B17-3; review 18, B18-3): LLM-CRDT against each other method of ``m`` with the
+    number each ``outcomes`` word reads, the per-seed gain in % (:func:`~.rules.seed_gain`), and for LLM-DT the page's
+    paired difference in MB/J where it has one (``critic_effect``), as the critic's row reads it."""
+    def number(k: str) -> str:
+        if k == "llm_dt" and critic_effect is not None:
+            return f"{fmt_ci(critic_effect, sign=True)} MB/J"
+        g = rules.seed_gain(m["llm_crdt"], m[k])
+        return fmt_pct(g) if g else ""
+    return outcomes_lead("LLM-CRDT against each other method, paired by seed",
+                         {label(k): (number(k), o) for k, o in outcomes.items()})
+
+
+def scheduler_lead(paired: dict[str, dict], outcomes: list[int], names: dict[str, str], paper_words: str) -> str:
+    """The scheduler row's lead: Algorithm 1's paired gain over each baseline with its outcome, baselines with the
+    same gain and outcome named together (review 18, B18-9), then the paper's number against ours."""
+    same: dict[tuple[str, int], list[str]] = {}
+    for s, o in zip(paired, outcomes):
+        same.setdefault((fmt_pct(paired[s]["gain_pct"]), o), []).append(names[s])
+    return outcomes_lead("Algorithm 1's paired gain over each baseline, LLM-CRDT flying", {
+        f"over {'each of ' * (len(n) > 1)}{rules.and_list(n)}": (x, o) for (x, o), n in same.items()}) + f"; {paper_words}"
+
+
+def peak_lead(h: dict[str, dict], vals: list[str]) -> str:
+    """The height row's lead (review 18, B18-1): what its rule (:data:`HEIGHT_RULE`) reads, LLM-CRDT at its highest
+    mean against each other height, paired by seed, with the outcome, and where that peak lies."""
+    peak = max(vals, key=lambda v: h[v]["mean"])
+    where = "inside the sweep" if peak not in (vals[0], vals[-1]) else "at an end of the sweep"
+    pw = lambda v: rules.point_words("height", v)  # noqa: E731
+    return f"the highest mean at {pw(peak)}, {where}: " + "; ".join(
+        paired_head(h[peak], h[v], f"{pw(peak)} − {pw(v)}") for v in vals if v != peak)

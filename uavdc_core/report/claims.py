@@ -29,7 +29,7 @@ from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, lab
                           collector_words, comparison_words, critic_words, dataset_equal, premise_failures, level_seeds_words,
                           shortfall_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
                           table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
-                          small_rank_words, scheduler_words, theorem1_words, outcomes_lead, paired_head, HEIGHT_RULE, NO_GAIN_WORDS)
+                          small_rank_words, scheduler_words, theorem1_words, paired_head, HEIGHT_RULE, NO_GAIN_WORDS, beats_lead, scheduler_lead, peak_lead)
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
@@ -111,7 +111,7 @@ def beats_all(r: Results) -> Judgement:
     if critic_effect is not None:
         ours += "; " + critic_words(m["llm_crdt"], m["llm_dt"], critic_effect)   # as critic_helps reads it
     budget = r03.budget_check
-    lead = outcomes_lead("LLM-CRDT against each other method, paired by seed", {_label(k): o for k, o in outcomes.items()})
+    lead = beats_lead(m, outcomes, critic_effect)
     gap, gaps = budget_gap(r03, m, "the main comparison", study=None)
     if gap:
         # Not judged; what the methods at their plateau show is still worth a line.
@@ -216,12 +216,13 @@ def theorem1(r: Results) -> Judgement:
     if paired:  # an outcome word like the two comparisons after it (review 8, B-12)
         ours += "; " + comparison_words(m["dt"], b, "DT − its seed's own dataset", paired)
     collected = rules.paired_difference(m["dt"], sac) if sac else None
-    name = "DT − the collecting checkpoint (the paper's comparison, which decides the verdict)"
+    name = ("DT − the collecting checkpoint (Theorem 1's behaviour policy, the SAC “which is used to collect the training "
+            "dataset”: it decides)")   # not "the paper's comparison" beside the paper's Fig. 4 SAC (review 18, B18-5)
     if collected:  # the paper's comparison (review 7, item 3)
         ours += "; " + comparison_words(m["dt"], sac, name) + f"; it decides as {why}"
     lead = paired_head(m["dt"], sac, name) if collected else paired_head(m["dt"], b, "DT − its own dataset", paired)
     if rules.paired_difference(m["dt"], m["sac"]):
-        ours += "; " + comparison_words(m["dt"], m["sac"], "DT − the SAC row of paper Fig. 4 (its last checkpoint)")
+        ours += "; " + comparison_words(m["dt"], m["sac"], "DT − the SAC row of paper Fig. 4 (its last checkpoint, not the collector)")
     gap, gaps = budget_gap(r03, ["dt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps, lead)
@@ -257,6 +258,7 @@ def td3_dataset(r: Results) -> Judgement:
     # the claim is about learning from a trained agent's weaker data: on other data a "held" would test
     # another claim, whatever the budget (review 7, item 6)
     failed = premise_failures(r05.dataset_returns, td3)
+    lead = f"the paper's premise fails here ({rules.and_list(failed)}); {lead}" if failed else lead   # B18-4
     fails = (f"the paper's premise fails at this profile: {rules.and_list(failed)}, so these models do not test "
              "the claim") if failed else ""
     gap, gaps = budget_gap(r05, ["llm_crdt", "llm_dt", "dt"], "the dataset study", "dataset",
@@ -350,9 +352,7 @@ def scheduler(r: Results) -> Judgement:
     paper_words = rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
                                         f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point")
     ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words) + f"; {paper_words}"
-    lead = outcomes_lead("Algorithm 1's paired gain over each baseline, LLM-CRDT flying", {
-        f"over {SCHEDULER_NAMES[s]} {_fmt_pct(paired[s]['gain_pct'])}:": o for s, o in zip(paired, outcomes)}) \
-        + f"; {paper_words}"
+    lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, paper_words)
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps, lead)
@@ -471,14 +471,14 @@ def height(r: Results) -> Judgement:
     shape = rules.shape_words(vals, means, per=h)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:
-        return Judgement.untested(ours, f"{shape}; but {gap} (when judged: {HEIGHT_RULE})", gaps, shape)
+        return Judgement.untested(ours, f"{shape}; but {gap} (when judged: {HEIGHT_RULE})", gaps, peak_lead(h, vals))
     peak = int(np.argmax(means))
     interior = 0 < peak < len(vals) - 1
     # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim if
     # it stands above every other value.
     outcomes = ([rules.outcome(h[vals[peak]], h[vals[0]]), rules.outcome(h[vals[peak]], h[vals[-1]])] if interior
                 else [-1 if all(rules.outcome(h[vals[peak]], h[v]) == 1 for v in vals if v != vals[peak]) else 0])
-    return Judgement(ours, verdict(outcomes), f"{shape}; {HEIGHT_RULE}", NO_GAPS, shape)
+    return Judgement(ours, verdict(outcomes), f"{shape}; {HEIGHT_RULE}", NO_GAPS, peak_lead(h, vals))
 
 
 def judge(c: Claim, results: Results, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> ClaimRow:

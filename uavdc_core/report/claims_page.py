@@ -7,7 +7,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from collections import Counter
 
-from .audit import TAIL_RULE
+from .audit import TAIL_RULE, shared_context
 from .results import ClaimsResults
 from .rules import rules_table
 from .verdicts import CLAIM_HEADERS, MEASURED, ClaimRow, claims_markdown, verdict_badge
@@ -30,15 +30,18 @@ def verdict_counts_text(rows: list[ClaimRow]) -> Text:
 
 
 def rows_table(rows: list[ClaimRow], part: str) -> Text:
-    """One of the claims page's three tables: ``part`` is "claims", "audit" or "context"."""
+    """One of the claims page's three tables: ``part`` is "claims", "audit" or "context". The audit's caption says
+    once what every row's shares are of (:func:`~.audit.shared_context`; review 18, B18-11)."""
     audit = [r for r in rows if r.ceiling_audit]
+    context = shared_context(audit)
     chosen = {"claims": [r for r in rows if r.verdict != MEASURED], "audit": audit,
               "context": [r for r in rows if r.verdict == MEASURED and r not in audit]}[part]
     caption, name = {
         "claims": ("The paper's claims, each beside what this build measured, with its verdict.", "p09-claims"),
         "audit": ("Each efficiency the paper reports, as a share of the expected ceiling of its Table I system, and "
                   "what its bounds rule out: the ceilings of this build's evaluation episodes, and the expected "
-                  f"ceiling and the hover-aware one (under both readings of a MB), each by {TAIL_RULE}.", "p09-audit"),
+                  f"ceiling and the hover-aware one (under both readings of a MB), each by {TAIL_RULE}."
+                  + (f" {context}" if context else ""), "p09-audit"),
         "context": ("Where this build's methods stand (not claims of the paper, so the paper's column is empty).",
                     "p09-context")}[part]
     headers = {"claims": CLAIM_HEADERS, "audit": AUDIT_HEADERS, "context": CONTEXT_HEADERS}[part]
@@ -47,4 +50,5 @@ def rows_table(rows: list[ClaimRow], part: str) -> Text:
 
 def claims_results(rows: list[ClaimRow]) -> ClaimsResults:
     """What the claims page writes: every row and the count of each verdict."""
-    return ClaimsResults(rows=[r.to_dict() for r in rows], counts=dict(Counter(r.verdict for r in rows)))
+    return ClaimsResults(rows=[r.to_dict() for r in rows], counts=dict(Counter(r.verdict for r in rows)),
+                         audit_context=shared_context(rows))

@@ -204,14 +204,7 @@ def _others_words(paired: dict[str, dict], table_i: dict | None, sweep: dict | N
     same gains, outcome and seeds) are named together ("over each of remaining-data-aware and
     channel-gain-aware: …"), each with its range over page 06's sweep (review 15, B15-8); "" with none."""
     from .claim_words import scheduler_words
-
-    mark = "\x00"   # each baseline's words without its name: equal words, one group; its names set in below
-    said: dict[str, list[str]] = {}
-    for s, g in paired.items():
-        (words,), _ = scheduler_words({s: g}, table_i, {s: mark}, sweep, parameter)
-        said.setdefault(words, []).append(SCHEDULER_NAMES.get(s, s))
-    return "; ".join(w.replace(f"over {mark}", f"over each of {and_list(n)}" if len(n) > 1 else f"over {n[0]}")
-                     for w, n in said.items())
+    return "; ".join(scheduler_words(paired, table_i, SCHEDULER_NAMES, sweep, parameter, why=False)[0])
 
 
 def table_ii_gain(setting: str, reference: str = "0") -> float | None:

@@ -61,24 +61,26 @@ def whose_gain_words(m: dict, points: list, sweep: str | None, each: str = "") -
     elsewhere it is not shown, and the clause gives its outcome at each such point (review 16, B16-1: +215.5 % with an
     interval from −100 % was read as LLM-DT's gain). The one sentence of the sweep pages' closings and the claims rows
     (``each``: the points' intervals, where the sentence gives them; else the count of points): "LLM-CRDT − LLM-DT,
-    paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), but the gain over DT is not shown at 2
-    of 2 points (paired interval over DT undecided at N = 10 and N = 20)"."""
+    paired by seed, lies within ±5 % of LLM-DT's mean at every point (2 of 2), so a gain of LLM-CRDT over DT would be
+    LLM-DT's …, not the critic's; but that gain is not shown at 2 of 2 points (LLM-CRDT − DT, paired by seed: undecided
+    at N = 10 and N = 20)"."""
     margin, name, n = f"±{100 * EQUAL_MARGIN:g} %", point_namer(sweep), len(points)
     head = (f"LLM-CRDT − LLM-DT, paired by seed, lies within {margin} of LLM-DT's mean at every point "
             f"({f'{each} MB/J' if each else f'{n} of {n}'})")
-    whose = f"the gain over DT is {LLM_DT_GAIN}, not the critic's"
     gain = over_dt_outcomes(m, points, "llm_crdt")
     shown = [v for v in points if v in gain and gain[v][1] == 1]
     if len(shown) == n:
-        return f"{head}, so {whose}"
+        return f"{head}, so LLM-CRDT's gain over DT is {LLM_DT_GAIN}, not the critic's"
     by: dict[int | None, list[str]] = {}   # the points where the gain over DT is not shown, by their outcome
     for v in points:
         if v not in shown:
             by.setdefault(gain[v][1] if v in gain else None, []).append(name(v))
     why = "; ".join(f"{WORD.get(o, 'not measured')} at {and_list(at)}" for o, at in by.items())
-    return (f"{head}, but the gain over DT is not shown at {n - len(shown)} of {n} point{'s' * (n > 1)} (paired "
-            f"interval over DT {why})" + (f"; at {and_list([name(v) for v in shown])}, where it is shown above, {whose}"
-                                          if shown else ""))
+    # what the "so" rests on is said first: a "but" without it contrasts with nothing (review 18, B18-2)
+    return (f"{head}, so a gain of LLM-CRDT over DT would be {LLM_DT_GAIN}, not the critic's; "
+            + (f"it is shown at {and_list([name(v) for v in shown])} only, not at {n - len(shown)} of {n} point"
+               f"{'s' * (n > 1)}" if shown else f"but that gain is not shown at {n - len(shown)} of {n} point{'s' * (n > 1)}")
+            + f" (LLM-CRDT − DT, paired by seed: {why})")
 
 
 def over_dt_words(res: dict) -> str:

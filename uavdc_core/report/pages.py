@@ -8,6 +8,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 import os
+import re
 from typing import Any
 
 import numpy as np
@@ -66,6 +67,13 @@ def page_study(page: str) -> str | None:
 def doc_link(page: str, text: str | None = None) -> str:
     """A MyST link to a page of the book (absolute, so it works from every page)."""
     return f"{{doc}}`{text or TITLES.get(page, page)} </generated/{page}>`"
+
+
+def on_its_own_page(text: str, page: str) -> str:
+    """``text`` as ``page`` itself shows it: "on the {doc}`Title </generated/page>` page", a link a row or a closing
+    makes to the page that holds it, reads "on this page" there (review 18, B18-8: a link to itself, no chapter
+    number, read as some other page)."""
+    return re.sub(r"the \{doc\}`[^`<]*</generated/" + re.escape(page) + r">` page", "this page", text)
 
 
 def setup() -> None:

@@ -302,6 +302,9 @@ class ClaimsResults(PageResults):
     PAGE: ClassVar[str] = "09_claims"
     rows: list[dict[str, Any]]
     counts: dict[str, int]
+    audit_context: str = ""
+    """What every ceiling-audit row's shares are of (:func:`~.audit.ceiling_context`), said once: the audit table's
+    caption and the landing page's finding give it (review 18, B18-11)."""
 
 
 # -- the results of one profile, read together -------------------------------------------------

@@ -235,15 +235,17 @@ def pairs_words(a: dict[str, dict], b: dict[str, dict], name: str, who: str) -> 
             f"below {sides.count(-1)} (of {n})")
 
 
-def seeds_words(gain: dict, a: dict, b: dict) -> str:
+def seeds_words(gain: dict, a: dict, b: dict, at: str = "") -> str:
     """The seeds behind a paired gain of ``a`` over ``b`` (:func:`seed_gain`): each seed's own gain
     (:func:`own_gains`) and their count by the one per-seed rule (:func:`sides_words`): "; per seed,
-    each seed's own gain over the same seed's model: −55.9 %, +62.2 %: the seeds disagree"."""
+    each seed's own gain over the same seed's model: −55.9 %, +62.2 %: the seeds disagree"; ``at``: the point
+    they are of, where a row gives several ("at ω_max = 1.0 rad": review 18, B18-10)."""
     vals = own_gains(a, b)
     if len(vals) < 2:
         return ""
     sides = sides_words(a, b)
-    return f"; {PER_SEED}: " + ", ".join(signed(v) for v in vals) + (f": {sides}" if sides else "")
+    where = f" {at}" if at else ""
+    return f"; {PER_SEED}{where}: " + ", ".join(signed(v) for v in vals) + (f": {sides}" if sides else "")
 
 
 def and_list(items: list[str]) -> str:
@@ -472,6 +474,10 @@ def rules_rows() -> dict[str, dict[str, str]]:
         "“than the benchmarks”": "where the paper gives a gain over “the benchmarks” instead of over one method, it is "
                                  "measured against the strongest other method at each point (the highest mean), "
                                  "seed by seed",
+        "“a small LoRA rank”": "the claim that some small rank beats both freezing (r = 0) and full fine-tuning is "
+                               "judged on the small rank with the highest mean at this build (the row names it), "
+                               "against each of the two, paired by seed: the claim names no rank, so the build's best "
+                               "one stands for it; “little gain beyond r = 16” reads every larger rank against r = 16",
         "Remark 1": f"held when the LP's and the Hungarian algorithm's optimal values agree to {REMARK1_TOLERANCE_MB:.1e} MB "
                     "(the square root of float64's machine epsilon) on every instance the system model page solved",
     }

@@ -40,7 +40,8 @@ def sweep_gain(r: Results, sweep: str, paper_pct: float, over: str = "dt", up_to
     paper = rules.magnitude_words(paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}")
     ours = (f"the {SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {sweep_words(res, sweep, gains)}; "
             + paper  # the system: said above
-            + rules.seeds_words(gains[best][0], crdt[best], ref[best]) + paper_seeds)
+            + rules.seeds_words(gains[best][0], crdt[best], ref[best], f"at {rules.point_words(sweep, best)}")
+            + paper_seeds)
     # what the verdict reads, every point's paired gain, and the paper's number against ours, first (review 17, B17-3)
     lead = point_gains_lead(gains, sweep, "DT" if over == "dt" else "the strongest other method") + f"; {paper}"
     # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)

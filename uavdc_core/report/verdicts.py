@@ -222,6 +222,19 @@ def _ours_cell(r: ClaimRow) -> str:
     return f"{_cell(r.lead)} <details><summary>{FULL_READING}</summary>{_cell(r.ours)}</details>"
 
 
+LONG_NOTE = 400
+"""A ceiling-audit note longer than this (characters) shows its first clause, what the ceiling rules out, and folds
+the rest beneath it (review 18, B18-11: notes of 800–1,300 characters)."""
+
+
+def _note_cell(r: ClaimRow) -> str:
+    """The note cell; a ceiling-audit row's long note leads with its verdict clause (its first, up to "; ")."""
+    head, _, rest = r.note.partition("; ")
+    if not (r.ceiling_audit and len(r.note) > LONG_NOTE and rest):
+        return _cell(r.note) or "–"
+    return f"{_cell(head)} <details><summary>{FULL_READING}</summary>{_cell(r.note)}</details>"
+
+
 CLAIM_HEADERS = ("claim", "the paper", "ours", "verdict", "note")
 """The columns of :func:`claims_markdown`'s table; another table of rows names its own."""
 
@@ -243,7 +256,7 @@ def claims_markdown(rows: list, only_claims: bool = False, caption: str | None =
         else:
             claim = _cell(r.claim)
         lines.append(f"| {claim} | {_cell(r.paper)} | {_ours_cell(r)} | {verdict_badge(r.verdict)} | "
-                     f"{_cell(r.note) or '–'} |")
+                     f"{_note_cell(r)} |")
     body = "\n".join(lines)
     if caption is None:
         return body
