@@ -73,7 +73,7 @@ def test_the_schedulers_main_gain_has_its_outcome_and_seeds(tmp_path, monkeypatc
     own = ", ".join(rules.signed(v, " %", 2) for v in rules.own_gains(a, b))
     words = gain_sentence(f, ", against the paper's 55 %")
     want = (f"our paired gain over random is {gain_words(f.ours)}: {WORD[rules.outcome(a, b)]}, per seed {own}: "
-            f"{rules.sides_words(a, b)}, against the paper's 55 %")
+            f"{rules.sides_words(a, b, 2)}, against the paper's 55 %")   # the list's own precision (B19-4)
     assert want in words and "on 1 of 2 seeds" in want, (want, words)
 
 

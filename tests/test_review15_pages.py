@@ -83,7 +83,7 @@ def test_the_largest_gain_carries_its_interval_outcome_and_seeds(study):
     own = ", ".join(rules.signed(v, " %", 2) for v in rules.own_gains(a, b))
     assert (f"The largest gain of Algorithm 1 over a baseline scheduler: **{rules.signed(p06.best_gain(study))}**, at $N$ = 20 "
             f"(paired by training seed, with its 95 % interval: {pages.fmt_ci(g, 1, sign=True, unit=' %')} over random: "
-            f"undecided, per seed {own}: {rules.sides_words(a, b)})") in text
+            f"undecided, per seed {own}: {rules.sides_words(a, b, 2)})") in text   # the list's precision (B19-4)
     assert "±" in text.split("largest gain")[1] and "undecided" in text.split("largest gain")[1]
 
 

@@ -90,7 +90,7 @@ def test_the_audit_rows_give_the_spread_the_hover_aware_ceiling_and_the_range_th
     from uavdc_core.report.claims_page import rows_table   # said once, in the caption (review 18, B18-11)
     caption = rows_table(ceiling_rows(r01, r03, None), "audit").markdown.splitlines()[0]
     assert f"(per-episode SD {e['sd']:.3f} MB/J)" in caption and row.ours.endswith("of the hover-aware one")
-    assert f"1 MB read as 10⁶ bits (this book's reading), {e['hover_aware']:.3f} MB/J" in caption
+    assert f"{e['hover_aware']:.3f} MB/J with 1 MB read as 10⁶ bits (this book's reading)" in caption
     assert "Table I's ceiling on this build's evaluation episodes is 2.348–2.361 MB/J." in caption
 
 

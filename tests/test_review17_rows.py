@@ -50,9 +50,11 @@ def test_the_main_row_leads_with_every_outcome_its_verdict_reads(tmp_path, monke
     rows = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(llm_crdt=seeds(1.5, 1.6))})
     lead = rows[BEATS].lead
     # each outcome with the number it reads (review 18, B18-3): the per-seed gain in %
-    assert lead.startswith("LLM-CRDT against each other method, paired by seed: TD3 +47.6 ± 0.0 %: above, SAC "
-                           "+47.6 ± 0.0 %: above")
-    assert lead.endswith("LLM-DT +47.6 ± 0.0 %: above") and rows[BEATS].verdict == "held"
+    # grouped by outcome, each with its gain and interval (review 19, B19-3)
+    assert lead.startswith("LLM-CRDT against each other method, paired by seed (gain in %, 95 % interval): above "
+                           "against TD3 +47.6 % (+47.6 to +47.6 %), SAC +47.6 % (+47.6 to +47.6 %)")
+    assert lead.endswith("and LLM-DT +47.6 % (+47.6 to +47.6 %)") and rows[BEATS].verdict == "held"
+    assert "cut at" not in lead
 
 
 def test_theorem_1_leads_with_the_comparison_that_decides(tmp_path, monkeypatch):

@@ -41,10 +41,10 @@ def test_the_audit_caption_says_the_shared_context_once_from_the_results():
     r01, rows = _audit_rows()
     md = rows_table(rows, "audit").markdown
     caption, body = md.splitlines()[0], "\n".join(md.splitlines()[1:])
-    said = (f"The expected ceiling is {e['mean']:.3f} MB/J (per-episode SD {e['sd']:.3f} MB/J) and the hover-aware one, "
-            f"with 1 MB read as {bits_words(e['data_unit_bits'])} (this book's reading), {e['hover_aware']:.3f} MB/J; "
-            "Table I's ceiling on this build's evaluation episodes is 2.348–2.361 MB/J.")
-    assert caption.endswith(said) and caption.count(f"{e['mean']:.3f} MB/J") == 1
+    said = (f"The expected ceiling is {e['mean']:.3f} MB/J (per-episode SD {e['sd']:.3f} MB/J); "
+            "Table I's ceiling on this build's evaluation episodes is 2.348–2.361 MB/J. The hover-aware ceiling is "
+            f"{e['hover_aware']:.3f} MB/J with 1 MB read as {bits_words(e['data_unit_bits'])} (this book's reading)")
+    assert said in caption and caption.count(f"{e['mean']:.3f} MB/J") == 1
     assert f"{e['mean']:.3f} MB/J (per-episode SD" not in body and "2.348–2.361" not in body   # not repeated per row
     # computed from page 01's results, not typed: another build's episodes give another range
     r01.table1_ceiling.update(min=2.301, max=2.402)

@@ -114,7 +114,7 @@ def test_every_audit_row_gives_the_hover_aware_ceiling_and_what_each_reading_rul
     for claim, row in audit.items():
         v = float(row.paper.split()[0])
         assert row.ours.endswith(f"{100 * v / h1['mean']:.1f} % of the hover-aware one")
-        assert f"1 MB read as 10⁶ bits (this book's reading), {h1['mean']:.3f} MB/J" in row.context   # the caption's
+        assert f"The expected ceiling is {e['mean']:.3f} MB/J" in row.context   # the caption's, with the hover values
         assert f"read as 8·10⁶ bits it is {h8['mean']:.3f} MB/J" in row.note, claim
     note = {k: next(r.note for c, r in audit.items() if f"r = {k}" in c) for k in (0, 16, 24, 32)}
     assert note[0].endswith("which rules nothing out")

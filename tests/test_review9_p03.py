@@ -36,7 +36,8 @@ def test_the_critic_greedy_text_reads_each_spread_seed_by_seed():
             "data's action on no seed at any spread and below it on 1 of 2 seeds at every spread: no seed shows "
             "their ranking improving on the data there") in text
     assert "they lift seed 0 (its base at 0.138 MB/J) by +51.9 % to +133.7 % over σ = 0.05–0.3" in text
-    assert "seed 1 (its base" not in text   # seed 1 lies level or below around its DT: not lifted
+    assert "lift seed 0 (its base at 0.138 MB/J) by +51.9 % to +133.7 % over σ = 0.05–0.3 and lower seed 1" in text
+    assert "lift seed 1" not in text   # seed 1 lies level or below around its DT: not lifted, but lowered (B19-6)
 
 
 def test_the_seeds_sentence_follows_the_seeds():

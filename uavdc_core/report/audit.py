@@ -36,7 +36,7 @@ from .verdicts import CEILING_PREFIX, CEILING_REF, MEASURED, NOT_TESTED, ClaimRo
 __all__ = ["EXPECTED_DRAWS", "ONE_SIDED", "SINGLE_EPISODE", "MEAN_OF_EPISODES", "MB_READINGS", "expected_ceiling",
            "tail_words", "reach_share", "beyond_draws_words", "single_draw_words", "reached_words", "TAIL_RULE", "table_i_flight",
            "hover_aware_ceiling", "bits_words", "hover_reading_words", "untrained_row", "UNTRAINED", "seed_groups", "planner_reading",
-           "paper_efficiencies", "AuditRow", "ceiling_context", "shared_context", "ceiling_rows", "context_rows",
+           "paper_efficiencies", "AuditRow", "ceiling_context", "hover_values_words", "shared_context", "ceiling_rows", "context_rows",
            "BEYOND_CRITIC", "beyond_critic_row"]
 
 EXPECTED_DRAWS = 50_000
@@ -308,9 +308,18 @@ def ceiling_context(r01: SystemModelResults | None) -> str:
     if not ceiling:
         return ""
     e = expected_ceiling()
-    return (f"The expected ceiling is {e['mean']:.3f} MB/J (per-episode SD {e['sd']:.3f} MB/J) and the hover-aware one, "
-            f"with 1 MB read as {bits_words(e['data_unit_bits'])} (this book's reading), {e['hover_aware']:.3f} MB/J; "
-            f"Table I's ceiling on this build's evaluation episodes is {ceiling['min']:.3f}–{ceiling['max']:.3f} MB/J.")
+    # the hover-aware values are the caption's (:func:`hover_values_words`): the landing page gives them its own way
+    # (:func:`hover_reading_words`), once (review 19, B19-8)
+    return (f"The expected ceiling is {e['mean']:.3f} MB/J (per-episode SD {e['sd']:.3f} MB/J); Table I's ceiling on "
+            f"this build's evaluation episodes is {ceiling['min']:.3f}–{ceiling['max']:.3f} MB/J.")
+
+
+def hover_values_words() -> str:
+    """The hover-aware ceiling under each reading of the MB, for the audit table's caption: "The hover-aware ceiling
+    is 2.377 MB/J with 1 MB read as 10⁶ bits (this book's reading), 2.352 with 8·10⁶ bits."."""
+    (own, h), *others = expected_ceiling()["hover"].items()
+    return (f"The hover-aware ceiling is {h['mean']:.3f} MB/J with 1 MB read as {bits_words(own)} (this book's reading)"
+            + "".join(f", {o['mean']:.3f} with {bits_words(b)}" for b, o in others) + ".")
 
 
 def shared_context(rows: list) -> str:

@@ -16,7 +16,7 @@ from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, 
 
 __all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
-           "comparison_words", "NO_GAIN_WORDS", "HEIGHT_RULE", "paired_head", "outcomes_lead", "beats_lead", "scheduler_lead", "peak_lead", "point_gains_lead", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
+           "comparison_words", "NO_GAIN_WORDS", "HEIGHT_RULE", "paired_head", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
 
 _T2 = _paper.TABLE_II
@@ -246,28 +246,13 @@ def comparison_words(a: dict, b: dict, name: str, page: dict | None = None) -> s
     return f"{head}; per seed {per}: {rules.sides_words(a, b)}"
 
 
-def outcomes_lead(what: str, readings: dict[str, tuple[str, int]]) -> str:
-    """The readings a verdict reads, each its paired number and outcome, in one clause a claims row shows first
-    (review 17, B17-3; review 18, B18-3: the numbers too): "LLM-CRDT against each other method, paired by seed: TD3
-    +12.0 % (95 % interval …): undecided, …"; ``readings``: {name: (its number in words, its outcome)}."""
-    return f"{what}: " + ", ".join(f"{k} {x}: {WORD[o]}" if x else f"{k} {WORD[o]}" for k, (x, o) in readings.items())
-
-
-def point_gains_lead(gains: dict, sweep: str, who: str) -> str:
-    """A sweep row's reading that decides (review 17, B17-3): LLM-CRDT's paired gain over ``who`` at each point
-    (``gains``: :func:`~.rules.sweep_gains`' {point: (gain in %, outcome)}) with its outcome: "LLM-CRDT over DT,
-    paired by seed, at each point: N = 10 +215.5 % (95 % interval …): undecided; N = 20 …"."""
-    return f"LLM-CRDT over {who}, paired by seed, at each point: " + "; ".join(
-        f"{rules.point_words(sweep, v)} {fmt_pct(gains[v][0])}: {WORD[gains[v][1]]}" for v in sorted(gains, key=float))
-
-
 def seeds_outcome_words(o: int, a: dict, b: dict, digits: int = 1) -> str:
     """An outcome (:data:`~.verdicts.WORD`) with the seeds behind it: each seed's own gain of ``a`` over ``b``
     (:func:`~.rules.own_gains`), counted by the one per-seed rule (:func:`~.rules.sides_words`): "undecided, per
     seed +5.95 %, +1.12 %: above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +1.1 %)"; the word alone
     without per-seed values of both. One rule for every gain a row or a closing gives, the largest too
     (review 15, B15-7)."""
-    own, sides = rules.own_gains(a, b), rules.sides_words(a, b)
+    own, sides = rules.own_gains(a, b), rules.sides_words(a, b, digits)
     per = f", per seed {', '.join(rules.signed(v, ' %', digits) for v in own)}: {sides}" if own and sides else ""
     return WORD[o] + per
 
@@ -520,36 +505,3 @@ NO_GAIN_WORDS = {1: f"below +{100 * EQUAL_MARGIN:g} %", -1: f"above +{100 * EQUA
 HEIGHT_RULE = ("a peak inside the sweep holds only if it lies above both ends, paired by seed; a highest point at an "
                "end goes against the claim if it lies above every other point; else inconclusive")
 """How the height row decides "rises then falls" (review 11, B11-3), said in its note as the backbone row says its rule."""
-
-
-def beats_lead(m: dict[str, dict], outcomes: dict[str, int], critic_effect: dict | None) -> str:
-    """The main row's lead (review 17, B17-3; review 18, B18-3): LLM-CRDT against each other method of ``m`` with the
-    number each ``outcomes`` word reads, the per-seed gain in % (:func:`~.rules.seed_gain`), and for LLM-DT the page's
-    paired difference in MB/J where it has one (``critic_effect``), as the critic's row reads it."""
-    def number(k: str) -> str:
-        if k == "llm_dt" and critic_effect is not None:
-            return f"{fmt_ci(critic_effect, sign=True)} MB/J"
-        g = rules.seed_gain(m["llm_crdt"], m[k])
-        return fmt_pct(g) if g else ""
-    return outcomes_lead("LLM-CRDT against each other method, paired by seed",
-                         {label(k): (number(k), o) for k, o in outcomes.items()})
-
-
-def scheduler_lead(paired: dict[str, dict], outcomes: list[int], names: dict[str, str], paper_words: str) -> str:
-    """The scheduler row's lead: Algorithm 1's paired gain over each baseline with its outcome, baselines with the
-    same gain and outcome named together (review 18, B18-9), then the paper's number against ours."""
-    same: dict[tuple[str, int], list[str]] = {}
-    for s, o in zip(paired, outcomes):
-        same.setdefault((fmt_pct(paired[s]["gain_pct"]), o), []).append(names[s])
-    return outcomes_lead("Algorithm 1's paired gain over each baseline, LLM-CRDT flying", {
-        f"over {'each of ' * (len(n) > 1)}{rules.and_list(n)}": (x, o) for (x, o), n in same.items()}) + f"; {paper_words}"
-
-
-def peak_lead(h: dict[str, dict], vals: list[str]) -> str:
-    """The height row's lead (review 18, B18-1): what its rule (:data:`HEIGHT_RULE`) reads, LLM-CRDT at its highest
-    mean against each other height, paired by seed, with the outcome, and where that peak lies."""
-    peak = max(vals, key=lambda v: h[v]["mean"])
-    where = "inside the sweep" if peak not in (vals[0], vals[-1]) else "at an end of the sweep"
-    pw = lambda v: rules.point_words("height", v)  # noqa: E731
-    return f"the highest mean at {pw(peak)}, {where}: " + "; ".join(
-        paired_head(h[peak], h[v], f"{pw(peak)} − {pw(v)}") for v in vals if v != peak)

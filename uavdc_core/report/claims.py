@@ -18,7 +18,6 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from typing import Callable, NamedTuple
 
-import numpy as np
 
 from . import pages
 from . import paper as _paper
@@ -29,7 +28,8 @@ from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, lab
                           collector_words, comparison_words, critic_words, dataset_equal, premise_failures, level_seeds_words,
                           shortfall_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
                           table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
-                          small_rank_words, scheduler_words, theorem1_words, paired_head, HEIGHT_RULE, NO_GAIN_WORDS, beats_lead, scheduler_lead, peak_lead)
+                          small_rank_words, scheduler_words, theorem1_words, paired_head, HEIGHT_RULE, NO_GAIN_WORDS)
+from .row_leads import beats_lead, peak_lead, peak_outcomes, scheduler_lead
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
                       SchedulerComparisonResults, SystemModelResults, SystemSettingsResults)
@@ -467,18 +467,12 @@ def height(r: Results) -> Judgement:
     no_grid = grids.height({"height": vals})
     if no_grid:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}))
-    means = [h[v]["mean"] for v in vals]
-    shape = rules.shape_words(vals, means, per=h)
+    outcomes = peak_outcomes(h, vals)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
-    if gap:
-        return Judgement.untested(ours, f"{shape}; but {gap} (when judged: {HEIGHT_RULE})", gaps, peak_lead(h, vals))
-    peak = int(np.argmax(means))
-    interior = 0 < peak < len(vals) - 1
-    # Interior peak: it must stand above both ends. Peak at an end: it goes against the claim if
-    # it stands above every other value.
-    outcomes = ([rules.outcome(h[vals[peak]], h[vals[0]]), rules.outcome(h[vals[peak]], h[vals[-1]])] if interior
-                else [-1 if all(rules.outcome(h[vals[peak]], h[v]) == 1 for v in vals if v != vals[peak]) else 0])
-    return Judgement(ours, verdict(outcomes), f"{shape}; {HEIGHT_RULE}", NO_GAPS, peak_lead(h, vals))
+    if gap:   # what the rule would read, not the shape by the means the fold and the page give (review 19, B19-2)
+        return Judgement.untested(ours, f"by its rule it would read {verdict(outcomes)} ({HEIGHT_RULE}); but {gap}", gaps,
+                                  peak_lead(h, vals))
+    return Judgement(ours, verdict(outcomes), HEIGHT_RULE, NO_GAPS, peak_lead(h, vals))
 
 
 def judge(c: Claim, results: Results, cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> ClaimRow:

@@ -7,7 +7,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 from collections import Counter
 
-from .audit import TAIL_RULE, shared_context
+from .audit import TAIL_RULE, hover_values_words, shared_context
 from .results import ClaimsResults
 from .rules import rules_table
 from .verdicts import CLAIM_HEADERS, MEASURED, ClaimRow, claims_markdown, verdict_badge
@@ -15,7 +15,7 @@ from .views import Text
 
 __all__ = ["verdict_counts_text", "rules_table", "rows_table", "claims_results", "AUDIT_HEADERS", "CONTEXT_HEADERS"]
 
-AUDIT_HEADERS = ("reported efficiency", "the paper", "share of the expected ceiling", "verdict",
+AUDIT_HEADERS = ("reported efficiency", "the paper", "share of the expected and the hover-aware ceiling", "verdict",
                  "what the ceiling rules out")
 """The ceiling audit's columns: what :data:`~.verdicts.CLAIM_HEADERS` name, for a row that judges a number."""
 CONTEXT_HEADERS = ("what is measured", "the paper", "ours", "verdict", "note")
@@ -41,7 +41,7 @@ def rows_table(rows: list[ClaimRow], part: str) -> Text:
         "audit": ("Each efficiency the paper reports, as a share of the expected ceiling of its Table I system, and "
                   "what its bounds rule out: the ceilings of this build's evaluation episodes, and the expected "
                   f"ceiling and the hover-aware one (under both readings of a MB), each by {TAIL_RULE}."
-                  + (f" {context}" if context else ""), "p09-audit"),
+                  + (f" {context} {hover_values_words()}" if context else ""), "p09-audit"),
         "context": ("Where this build's methods stand (not claims of the paper, so the paper's column is empty).",
                     "p09-context")}[part]
     headers = {"claims": CLAIM_HEADERS, "audit": AUDIT_HEADERS, "context": CONTEXT_HEADERS}[part]

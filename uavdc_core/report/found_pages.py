@@ -52,7 +52,9 @@ def page_found(page: str, profile: str, r: dict | None, forest: list | None = No
     lines = [f"## {FOUND_HEADING}", ""]
     for row in rows:
         fs = gains.get(row["claim"])
-        against = claim_sentence(fs, theirs) if fs else f"ours: {row['ours']}; the paper: {row['paper']}"
+        # a row's lead, the reading its verdict rests on, where it has one: the whole chain is the claims page's
+        # (review 19, B19-1: the fold a closing printed lacked the lead's numbers)
+        against = claim_sentence(fs, theirs) if fs else f"ours: {row.get('lead') or row['ours']}; the paper: {row['paper']}"
         # a row names its page for the claims page ("page 01's instances"); on that page it is "this page's"
         against = against.replace(f"page {page[:2]}'s ", "this page's ")
         if page == "01_system_model":  # the Remark 1 row names its page by what it shows

@@ -64,21 +64,30 @@ def near_data_words(g: dict) -> str:
         return ""
     gauss = {b: [sp for sp in sps if sp != "uniform"] for b, sps in shown_spreads(g).items()}
     sides = {b: [seed_sides(*greedy_pair(g, b, sp)) for sp in sps] for b, sps in gauss.items()}
-    lifted = []
+    lifted, lowered = [], []
     for b in (b for b in gauss if b != NEAR and gauss[b]):
         gains = list(zip(*[own_gains(*greedy_pair(g, b, sp)) for sp in gauss[b]]))   # (seeds, spreads)
         base = greedy_pair(g, b, gauss[b][0])[1]["values"]
-        lifted += [f"seed {s} (its base at {base[i]:.3f} MB/J) by {signed(min(gains[i]))}"
-                   + (f" to {signed(max(gains[i]))}" if signed(max(gains[i])) != signed(min(gains[i])) else "")
-                   + f" over {spread_words(gauss[b][0])}–{gauss[b][-1]}" for i, s in enumerate(g["per_seed"])
-                   if all(ss[i] == 1 for ss in sides[b])]
+        over = f" over {spread_words(gauss[b][0])}–{gauss[b][-1]}"
+
+        def span(i: int, up: bool) -> str:
+            a, z = (min(gains[i]), max(gains[i])) if up else (max(gains[i]), min(gains[i]))
+            return signed(a) + (f" to {signed(z)}" if signed(z) != signed(a) else "")
+        for i, s in enumerate(g["per_seed"]):
+            if all(ss[i] == 1 for ss in sides[b]):
+                lifted.append(f"seed {s} (its base at {base[i]:.3f} MB/J) by {span(i, True)}{over}")
+            elif any(ss[i] == -1 for ss in sides[b]):   # the other side too, beyond the margin at some spread (B19-6)
+                at = [sp for sp, ss in zip(gauss[b], sides[b]) if ss[i] == -1]
+                lowered.append(f"seed {s} (its base at {base[i]:.3f} MB/J) by {span(i, False)}{over}, below by more "
+                               f"than ±5 % at {and_list([spread_words(sp) for sp in at])}")
     from .offline_comparison import GREEDY_BASE_WORDS
     up, down = _near_counts(sides)
     return ("By the seeds, near the data (Gaussian candidates around the SAC agent's action) the critics' choice lies "
             f"above the data's action {_count_words(up, n, gauss[NEAR])} and below it {_count_words(down, n, gauss[NEAR])}"
             + (": no seed shows their ranking improving on the data there" if not any(up) else "")
-            + (f"; {and_list([GREEDY_BASE_WORDS[b] for b in gauss if b != NEAR])} they lift {and_list(lifted)}, so "
-               "their ranking can change what is flown" if lifted else "") + ".")
+            + (f"; {and_list([GREEDY_BASE_WORDS[b] for b in gauss if b != NEAR])} they lift {and_list(lifted)}"
+               + (f" and lower {and_list(lowered)}" if lowered else "") + ", so their ranking can change what is flown"
+               if lifted else "") + ".")
 
 
 def _near_counts(sides: dict[str, list[list[int]]]) -> tuple[list[int], list[int]]:

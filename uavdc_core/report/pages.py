@@ -259,8 +259,13 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
     rows = {f"{named(k)} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
     note = decide_note(b for per in check["points"].values() for b in per.values())
     bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
-    verdict = ("every model of this page is at its plateau" if not bad else "not shown at their plateau: " + "; ".join(
-        f"{LABELS.get(m, m)} at {', '.join(map(named, c['not_at_plateau']))}" for m, c in bad.items()))
+    # a method short at every point it has is said so, and all of them at once (review 19, B19-5)
+    every = {m for m, c in bad.items() if set(c["not_at_plateau"]) >= {k for k, per in check["points"].items() if m in per}}
+    verdict = ("every model of this page is at its plateau" if not bad else
+               "no model is shown at its plateau at any point" if every == set(check["methods"]) else
+               "not shown at their plateau: " + "; ".join(
+                   f"{LABELS.get(m, m)} at {'every point' if m in every else ', '.join(map(named, c['not_at_plateau']))}"
+                   for m, c in bad.items()))
     return Table(rows, index="point · method", fmt="{:.3f}", name=name,
                  caption=f"This page's budget check (the offline comparison's test, point by point): each method's score at half and "
                          f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "

@@ -197,12 +197,13 @@ def seed_sides(a: dict, b: dict) -> list[int]:
     return [1 if d > EQUAL_MARGIN * abs(r) else -1 if d < -EQUAL_MARGIN * abs(r) else 0 for d, r in zip(va - vb, vb)]
 
 
-def sides_words(a: dict, b: dict) -> str:
+def sides_words(a: dict, b: dict, digits: int = 1) -> str:
     """:func:`seed_sides` in words: "below on every seed (2 of 2)", "the seeds disagree", "below on 1
     of 2 seeds (one seed level, its own gain inside ±5 %: −0.0 %)", "level on every seed (each seed's own
     gain inside ±5 %)"; "" without per-seed values. A seed's status is said as the rules table defines
     "level" (its own gain inside the margin), never as its "within ±5 %", a paired interval wholly inside
-    the margin (review 16, B16-3)."""
+    the margin (review 16, B16-3). ``digits``: the level seeds' gains' decimals, as the list beside it gives them
+    (review 19, B19-4)."""
     sides = seed_sides(a, b)
     n, own = len(sides), own_gains(a, b)
     if not n:
@@ -214,7 +215,7 @@ def sides_words(a: dict, b: dict) -> str:
         next((f"{w} on {sides.count(s)} of {n} seeds" for s, w in ((1, "above"), (-1, "below")) if s in sides), "")
     one = sides.count(0) == 1
     lv = (f"{'one seed' if one else f'{sides.count(0)} seeds'} level, {'its own gain' if one else 'their own gains'} "
-          f"inside {m}" + (f": {', '.join(map(signed, level))}" if level else ""))
+          f"inside {m}" + (f": {', '.join(signed(v, ' %', digits) for v in level)}" if level else ""))
     if not head:
         return f"level on every seed (each seed's own gain inside {m})"
     return f"{head} ({lv})" if 0 in sides else head
@@ -475,7 +476,8 @@ def rules_rows() -> dict[str, dict[str, str]]:
                                  "measured against the strongest other method at each point (the highest mean), "
                                  "seed by seed",
         "“a small LoRA rank”": "the claim that some small rank beats both freezing (r = 0) and full fine-tuning is "
-                               "judged on the small rank with the highest mean at this build (the row names it), "
+                               "judged on the small rank with the highest mean at this build (the row names it; "
+                               "small: every rank the build trains between r = 0 and full fine-tuning), "
                                "against each of the two, paired by seed: the claim names no rank, so the build's best "
                                "one stands for it; “little gain beyond r = 16” reads every larger rank against r = 16",
         "Remark 1": f"held when the LP's and the Hungarian algorithm's optimal values agree to {REMARK1_TOLERANCE_MB:.1e} MB "

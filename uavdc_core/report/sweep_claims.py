@@ -6,9 +6,10 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 from . import rules
-from .claim_words import (critic_share_words, label, paper_pairs_words, point_gains_lead, paper_seeds_words, shortfall_words, sweep_words,
+from .claim_words import (critic_share_words, label, paper_pairs_words, paper_seeds_words, shortfall_words, sweep_words,
                           tally)
 from .results import Results, SystemSettingsResults
+from .row_leads import point_gains_lead
 from .verdicts import NO_GAPS, Gap, Judgement, verdict
 from .where_tested import budget_gap
 

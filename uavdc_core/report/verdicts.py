@@ -211,8 +211,9 @@ def _cell(text: str) -> str:
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
-FULL_READING = "all that this row measured"
-"""The label under which a row with a :attr:`ClaimRow.lead` folds its whole "ours" text."""
+FULL_READING = "what else this row measured"
+"""The label under which a row with a :attr:`ClaimRow.lead` folds the rest of its "ours" text: the lead above it and
+the fold together are all the row measured (review 19, B19-1: "all" named a fold without the lead's numbers)."""
 
 
 def _ours_cell(r: ClaimRow) -> str:
