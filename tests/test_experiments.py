@@ -231,6 +231,6 @@ def test_a_study_page_shows_its_budget_check_or_its_smaller_budgets():
              "methods": {"dt": {"at_plateau": False, "not_at_plateau": ["20 %"], "status": "not shown"}}}
     shown = pages.budget_table(check, {}, "p05-budgets", episodes="4 validation episodes of each training seed").data
     assert "| 20 % · DT |" in shown and "still rising" in shown and "0.370 ± 0.050" in shown
-    assert "no model is shown at its plateau at any point" in shown and "tbl-p05-budgets" in shown   # B19-5
+    assert "No model is shown at its plateau at any point" in shown and "tbl-p05-budgets" in shown   # B19-5
     smaller = pages.budget_table(None, {"dt.steps": 120}, "p05-budgets").data
     assert "studies.overrides" in smaller and "120" in smaller

@@ -40,7 +40,7 @@ def test_a_sweep_row_leads_with_each_points_paired_gain_and_the_papers_number(tm
     rows = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(),
                                               "04_system_settings_n_devices": _devices_page()})
     row = rows[DEVICES]
-    assert row.lead.startswith("LLM-CRDT over DT, paired by seed, at each point: N = 10 +")
+    assert row.lead.startswith("LLM-CRDT over DT, paired by seed, at each point (gain in %, 95 % interval): N = 10 +")
     assert "): undecided; N = 20 +" in row.lead and "; the paper's 29.5 % lies " in row.lead
     assert len(row.lead) < len(row.ours) / 2           # the chain itself is folded, whole
     assert "the paper's 29.5 % lies" in row.ours and "LLM-CRDT − LLM-DT at N = 10 paired" in row.ours

@@ -68,10 +68,10 @@ def test_a_budget_caption_says_at_every_point_and_no_model_at_once():
              "methods": {"dt": {"at_plateau": False, "not_at_plateau": ["10", "20"]},
                          "llm_dt": {"at_plateau": False, "not_at_plateau": ["10", "20"]}}}
     caption = budget_view(check, {}, "x", "N = ").caption
-    assert "no model is shown at its plateau at any point" in caption and "DT at N = 10" not in caption
+    assert "No model is shown at its plateau at any point" in caption and "DT at N = 10" not in caption
     check["methods"]["llm_dt"] = {"at_plateau": False, "not_at_plateau": ["20"]}
     caption = budget_view(check, {}, "x", "N = ").caption
-    assert "not shown at their plateau: DT at every point; LLM-DT at N = 20" in caption
+    assert "Not shown at their plateau: DT at every point; LLM-DT at N = 20" in caption
 
 
 # -- B19-6: the critics' ranking lowers a seed too ------------------------------------------------------------------

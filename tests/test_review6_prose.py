@@ -136,7 +136,7 @@ def test_page_03s_closing_gives_the_probes_decided_result_and_the_critic_terms_f
             "−0.211 ± 0.034 MB/J") in words
     assert "(below on every seed, 2 of 2)" not in words   # a raw sign: the seeds are read by the ±5 % rule (review 9)
     assert "at the 2 other spreads and bases the paired interval contains zero" in words   # dt's uniform: one flight
-    assert "The critics' section above measures how hard eq. (25)'s critic term pulls" in words and "0.22 %" not in words
+    assert "eq. (25)'s critic term pulls the DT's actions with 0.22 % of the force of its MSE term" in words   # B20-2
     undecided = {**greedy, "minus_base": {b: {**p, "uniform": _d(-0.1, 0.5, [0.1, -0.3])}
                                           for b, p in greedy["minus_base"].items()}}
     assert "decides no spread" in offline_found({**res, "critic_greedy": undecided, "pull_ratio": None})

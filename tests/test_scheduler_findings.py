@@ -47,7 +47,7 @@ def test_table_i_text_gives_algorithm_1s_gap_with_its_sign(study):
     assert "over remaining-data-aware: **undecided** (+0.003 ± 0.286 MB/J; the paired gain's 95 % interval −71.3 to +72.6 %; by the means close, " \
         "+0.6 % (less than 5 % apart)" in text
     # review 8, B-7: per seed −9.09 %, +4.35 %: the second lies within ±5 %, level, no disagreement in sign
-    assert "−9.09 %, +4.35 %: below on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +4.3 %)" in text
+    assert "−9.09 %, +4.35 %: below on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +4.35 %)" in text
     assert "disagree" not in text
 
 

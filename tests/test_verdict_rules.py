@@ -229,7 +229,7 @@ def test_the_rules_table_explains_every_verdict_the_t_multiplier_and_the_plateau
     assert "12.71 at n = 2" in text                                         # the issue's ×12.7 at 2 seeds
     assert f"±{100 * PLATEAU_MARGIN:g} %" in text and "n − 1 degrees of freedom" in text
     assert all(s in text for s in PLATEAU_STATUSES) and "critics undetermined" in text
-    assert "still has to run in this cache" in text and "uavdc jobs plan" in text
+    assert "the core-hours those not yet in this cache still need" in text and "uavdc jobs plan" in text
 
 
 def test_the_cost_sentence_is_said_once_not_on_every_row(tmp_path, monkeypatch):

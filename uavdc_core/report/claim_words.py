@@ -502,6 +502,4 @@ NO_GAIN_WORDS = {1: f"below +{100 * EQUAL_MARGIN:g} %", -1: f"above +{100 * EQUA
 """A claim of little gain's outcome (:func:`~.rules.no_gain_outcome`) in the words of a note."""
 
 
-HEIGHT_RULE = ("a peak inside the sweep holds only if it lies above both ends, paired by seed; a highest point at an "
-               "end goes against the claim if it lies above every other point; else inconclusive")
-"""How the height row decides "rises then falls" (review 11, B11-3), said in its note as the backbone row says its rule."""
+HEIGHT_RULE = rules.HEIGHT_RULE   # said in the rules table too (review 20, B20-3)

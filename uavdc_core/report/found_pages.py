@@ -172,7 +172,7 @@ def greedy_found(g: dict | None, pull: float | None) -> str:
     import math
 
     from .critic_trust_page import spread_words
-    from .greedy_seeds import NEAR, shown_spreads
+    from .greedy_seeds import NEAR, near_found, shown_spreads
     from .offline_comparison import GREEDY_BASE_WORDS
 
     parts, table = [], "{numref}`tbl-p03-greedy`"   # §3.7's table of the probe, its seeds read beside it
@@ -196,12 +196,11 @@ def greedy_found(g: dict | None, pull: float | None) -> str:
                             if len(cells) > len(decided) else "") + ".")
         else:
             parts.append(f"The critic-greedy probe ({table}) decides no spread: at every one its interval contains zero.")
-        # §3.7 concludes beside that table; the closing names it, not its sentence again (review 16, B16-10)
-        parts += [] if failed_near or NEAR not in g["minus_base"] else [
-            f"Near the data no paired interval shows the ranking failing; what the seeds show there is read beside {table}."]
-    if pull is not None and math.isfinite(pull):   # its figure is the critics' section's, stated there (B16-10)
-        parts.append("The critics' section above measures how hard eq. (25)'s critic term pulls the DT's actions against "
-                     "its MSE term late in training ({numref}`fig-p03-critics`).")
+        # §3.7's conclusion, the intervals' and the seeds', stated, not only pointed to (review 20, B20-2)
+        parts += [] if failed_near or NEAR not in g["minus_base"] else [f"{near_found(g)[:1].upper()}{near_found(g)[1:]} ({table})."]
+    if pull is not None and math.isfinite(pull):   # the number, not only where it is measured (B20-2)
+        parts.append(f"Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with {100 * pull:.3g} % "
+                     "of the force of its MSE term ({numref}`fig-p03-critics`).")
     return " ".join(filter(None, parts))
 
 

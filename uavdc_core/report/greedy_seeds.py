@@ -95,17 +95,34 @@ def _near_counts(sides: dict[str, list[list[int]]]) -> tuple[list[int], list[int
     return [s.count(1) for s in sides[NEAR]], [s.count(-1) for s in sides[NEAR]]
 
 
+def _near_seeds(g: dict) -> tuple[int, list[str], list[int], list[int]] | None:
+    """Near the data, per Gaussian spread shown: (seeds, spreads, seeds above, seeds below); None without two seeds."""
+    from .rules import seed_sides
+    n = len(g.get("per_seed") or {})
+    if n < 2 or NEAR not in g["minus_base"]:
+        return None
+    sps = [sp for sp in shown_spreads(g)[NEAR] if sp != "uniform"]
+    return (n, sps, *_near_counts({NEAR: [seed_sides(*greedy_pair(g, NEAR, sp)) for sp in sps]}))
+
+
+def near_found(g: dict) -> str:
+    """§3.7's conclusion near the data in the few words of a chapter's closing, not its sentence again (review 16,
+    B16-10) yet with what the seeds show (review 20, B20-2): "near the data no paired interval shows the critics'
+    ranking failing, but the seeds do on 1 of 2 seeds at every spread"."""
+    head = "near the data no paired interval shows the critics' ranking failing"
+    if (near := _near_seeds(g)) is None:
+        return head
+    n, sps, _, down = near
+    return head + (f", but the seeds do {_count_words(down, n, sps)}" if any(down) else ", nor do the seeds")
+
+
 def near_conclusion(g: dict) -> str:
     """What the probe concludes near the data, by the intervals and then by the seeds, so the closing
     agrees with the per-seed reading before it (review 10, B10-8: "no interval shows a failure" closed a
     paragraph whose seeds lie below the data's action on one seed at every spread)."""
-    from .rules import seed_sides
-    head = "So no interval shows a failure of the ranking near the data that limits what eq. (25) can do"
-    n = len(g.get("per_seed") or {})
-    if n < 2 or NEAR not in g["minus_base"]:
-        return head
-    sps = [sp for sp in shown_spreads(g)[NEAR] if sp != "uniform"]
-    up, down = _near_counts({NEAR: [seed_sides(*greedy_pair(g, NEAR, sp)) for sp in sps]})
+    if (near := _near_seeds(g)) is None:
+        return "So no interval shows a failure of the ranking near the data that limits what eq. (25) can do"
+    n, sps, up, down = near
     if not any(down):
         return ("So neither the intervals nor the seeds show a failure of the ranking near the data that limits what "
                 "eq. (25) can do")

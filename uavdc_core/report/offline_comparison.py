@@ -64,9 +64,9 @@ def learning_figure(c: MainComparison) -> Figure:
     fig.tight_layout()
     legend_outside(a, where="below", ncol=6)
     return Figure(fig, "p03-learning",
-                  "Comparison of learning performance for offline RL approaches (the paper's Fig. 4): (a) the "
-                  "action-prediction error on training batches (log scale, smoothed), (b) the energy efficiency on the evaluation "
-                  "episodes, against the fraction of each method's training budget. " + pages.intervals(c.profile, what="band", kind="range"))
+                  "Comparison of learning performance for offline RL approaches (the paper's Fig. 4): (a) the action-prediction "
+                  "error on training batches (log scale, smoothed), (b) the energy efficiency on the evaluation episodes, against "
+                  f"the fraction of each method's training budget ({pages.steps_words(c.profile, offline)}). {pages.intervals(c.profile, what='band', kind='range')}")
 
 
 def methods_figure(c: MainComparison) -> Figure:

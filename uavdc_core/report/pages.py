@@ -9,7 +9,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 import os
 import re
-from typing import Any
+from typing import Any, Iterable
 
 import numpy as np
 
@@ -269,8 +269,20 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
     return Table(rows, index="point · method", fmt="{:.3f}", name=name,
                  caption=f"This page's budget check (the offline comparison's test, point by point): each method's score at half and "
                          f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "
-                         f"margin of 5 % of the full budget's mean; LLM-CRDT's verdict includes its critics'. {verdict}; a "
+                         f"margin of 5 % of the full budget's mean; LLM-CRDT's verdict includes its critics'. "
+                         f"{verdict[:1].upper()}{verdict[1:]}; a "
                          f"claim is judged only on models at their plateau.{note}")
+
+
+def steps_words(prof: Any, methods: Iterable[str]) -> str:
+    """Each offline method's budget of gradient steps at ``prof``, as the jobs train it: "BC 2,000, TD3+BC 20,000,
+    SAC-N 4,000, DT 3,200 gradient steps" (review 20, B20-7/B20-8: a caption sent the reader to a page without them,
+    and page 03's prose typed how they compare)."""
+    from ..pipeline import registry
+    from ..pipeline.experiments import LABELS
+    steps = {job.method: registry.job_config(prof, job)["config"].get("steps")
+             for _, job in registry.tasks(prof, list(methods), [prof.evaluation.train_seeds[0]])}
+    return ", ".join(f"{LABELS.get(m, m)} {n:,}" for m, n in steps.items() if n) + " gradient steps"
 
 
 def check_episode_words(prof: Any) -> str:

@@ -20,12 +20,20 @@ def outcomes_lead(what: str, readings: dict[str, tuple[str, int]]) -> str:
     return f"{what}: " + ", ".join(f"{k} {x}: {WORD[o]}" if x else f"{k} {WORD[o]}" for k, (x, o) in readings.items())
 
 
-def point_gains_lead(gains: dict, sweep: str, who: str) -> str:
+def point_gains_lead(gains: dict, sweep: str, who: str, paper: str = "") -> str:
     """A sweep row's reading that decides (review 17, B17-3): LLM-CRDT's paired gain over ``who`` at each point
-    (``gains``: :func:`~.rules.sweep_gains`' {point: (gain in %, outcome)}) with its outcome: "LLM-CRDT over DT,
-    paired by seed, at each point: N = 10 +215.5 % (95 % interval …): undecided; N = 20 …"."""
-    return f"LLM-CRDT over {who}, paired by seed, at each point: " + "; ".join(
-        f"{rules.point_words(sweep, v)} {fmt_pct(gains[v][0])}: {WORD[gains[v][1]]}" for v in sorted(gains, key=float))
+    (``gains``: :func:`~.rules.sweep_gains`' {point: (gain in %, outcome)}) with its interval's ends and outcome, a
+    cut at −100 % said once (review 20, B20-5), then ``paper``, the paper's number against ours: "LLM-CRDT over DT,
+    paired by seed, at each point (gain in %, 95 % interval): N = 10 +215.5 % (−100.0 to +544.1 %): undecided; …"."""
+    def gain(g: dict) -> str:
+        if not g.get("ci95") or g["ci95"] != g["ci95"]:
+            return pages.minus(f"{g['mean']:+.1f} %")
+        low, high = g["mean"] - g["ci95"], g["mean"] + g["ci95"]
+        return pages.minus(f"{g['mean']:+.1f} % ({max(low, -100.0):+.1f} to {high:+.1f} %)")
+    cut = any(g.get("ci95") and g["mean"] - g["ci95"] < -100 for g, _ in gains.values())
+    return (f"LLM-CRDT over {who}, paired by seed, at each point (gain in %, 95 % interval): " + "; ".join(
+        f"{rules.point_words(sweep, v)} {gain(gains[v][0])}: {WORD[gains[v][1]]}" for v in sorted(gains, key=float))
+        + "".join(f"; {w}" for w in (paper, "intervals cut at −100 %" if cut else "") if w))
 
 
 def beats_lead(m: dict[str, dict], outcomes: dict[str, int], critic_effect: dict | None) -> str:

@@ -174,6 +174,11 @@ def own_gains(a: dict, b: dict) -> list[float]:
     return (100 * (va / vb - 1)).tolist()
 
 
+HEIGHT_RULE = ("a peak inside the sweep holds only if it lies above both ends, paired by seed; a highest point at an "
+               "end goes against the claim if it lies above every other point; else inconclusive")
+"""How the height row decides "rises then falls" (review 11, B11-3): in its note and in the rules table (review 20,
+B20-3: "one table holds every rule")."""
+
 PER_SEED = "per seed, each seed's own gain over the same seed's model"
 """How a row names the per-seed figures beside a paired gain (:func:`own_gains`)."""
 
@@ -337,14 +342,18 @@ def signed(x: float, unit: str = " %", digits: int = 1) -> str:
     return text.replace("-", "−") + unit
 
 
-def magnitude_words(paper: float, s: dict, where: str = "", unit: str = " %", other_system: bool = False) -> str:
+def magnitude_words(paper: float, s: dict, where: str = "", unit: str = " %", other_system: bool = False,
+                    ends_only: bool = False) -> str:
     """The sentence that sets the paper's number beside our interval of the same quantity, e.g.
-    "the paper's 29.5 % lies below our 95 % interval at N = 50 (+31.0 to +40.2 %)"."""
+    "the paper's 29.5 % lies below our 95 % interval at N = 50 (+31.0 to +40.2 %)"; ``ends_only``: without the
+    interval's ends, for a clause that has just given them (a row's lead: review 20, B20-5)."""
     at = f" {where}" if where else ""
     system = " (measured at this build's system, not the paper's Table I)" if other_system else ""
     pos = paper_position(paper, s)
     if pos is None:
         return f"the paper's {paper:g}{unit} cannot be placed: our interval{at} is unknown (one seed){system}"
+    if ends_only:
+        return f"the paper's {paper:g}{unit} lies {pos} our 95 % interval{at}{system}"
     lo, hi = bounds(s)
     cut = floor_words(s)
     return f"the paper's {paper:g}{unit} lies {pos} our 95 % interval{at} ({signed(lo, '')} to {signed(hi, unit)}{cut}){system}"
@@ -399,9 +408,9 @@ def verdict_meanings() -> dict[str, str]:
                     "actor on some seed, where the paper's come from a trained TD3 agent); the note then gives that "
                     "premise too, and a profile named for it tests the claim only if its data meet the premise. The "
                     "row still shows what was measured "
-                    "and names the first built-in profile that would judge it, with the jobs and core-hours that "
-                    "profile's whole book still has to run in this cache (as `uavdc jobs plan --profile <name>` "
-                    "prints them)",
+                    "and names the first built-in profile that would judge it, with the jobs of that profile's "
+                    "whole book and the core-hours those not yet in this cache still need (as `uavdc jobs plan "
+                    "--profile <name>` prints them)",
         MEASURED: "not a claim of the paper: context for the claims (the ceiling audit, where our methods stand)",
     }
     assert set(meanings) == set(VERDICTS), "a verdict without its meaning"
@@ -475,6 +484,7 @@ def rules_rows() -> dict[str, dict[str, str]]:
         "“than the benchmarks”": "where the paper gives a gain over “the benchmarks” instead of over one method, it is "
                                  "measured against the strongest other method at each point (the highest mean), "
                                  "seed by seed",
+        "“rises then falls” (height)": HEIGHT_RULE,
         "“a small LoRA rank”": "the claim that some small rank beats both freezing (r = 0) and full fine-tuning is "
                                "judged on the small rank with the highest mean at this build (the row names it; "
                                "small: every rank the build trains between r = 0 and full fine-tuning), "

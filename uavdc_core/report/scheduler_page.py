@@ -135,7 +135,7 @@ def table_i_text(s: SchedulerStudy) -> Text:
             continue
         # each seed read by the one per-seed rule (rules.seed_sides): ±1 % jitter is level, not a disagreement
         a, b = s.table_i["optimal"]["llm_crdt"], s.table_i[sch]["llm_crdt"]
-        own, sides = own_gains(a, b), sides_words(a, b)
+        own, sides = own_gains(a, b), sides_words(a, b, 2)   # the list's precision (review 20, B20-4)
         diff = pages.fmt_ci(paired[sch]["difference"], sign=True)   # in MB/J, with its own interval (B16-10)
         parts.append(f"over {NAMES[sch]}: **{WORD[paired_outcome(g, 100.0)]}** ({diff} MB/J; the paired gain's 95 % "
                      f"interval {signed(g['low'], '')} to {signed(g['high'])}; {mean_words(g['mean'])}"

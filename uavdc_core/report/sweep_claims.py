@@ -5,7 +5,7 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
-from . import rules
+from . import pages, rules
 from .claim_words import (critic_share_words, label, paper_pairs_words, paper_seeds_words, shortfall_words, sweep_words,
                           tally)
 from .results import Results, SystemSettingsResults
@@ -44,7 +44,11 @@ def sweep_gain(r: Results, sweep: str, paper_pct: float, over: str = "dt", up_to
             + rules.seeds_words(gains[best][0], crdt[best], ref[best], f"at {rules.point_words(sweep, best)}")
             + paper_seeds)
     # what the verdict reads, every point's paired gain, and the paper's number against ours, first (review 17, B17-3)
-    lead = point_gains_lead(gains, sweep, "DT" if over == "dt" else "the strongest other method") + f"; {paper}"
+    # the lead stands without the fold: it says where ours was measured, as the fold's first clause does (B20-1)
+    system = (res.profile_sections or {}).get("system")
+    other = system is not None and not pages.is_table_i(system)
+    lead = point_gains_lead(gains, sweep, "DT" if over == "dt" else "the strongest other method", rules.magnitude_words(
+        paper_pct, gains[best][0], f"at {rules.point_words(sweep, best)}", other_system=other, ends_only=True))
     # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)
     pairs = rules.pairs_words(crdt, ref, "LLM-CRDT", "DT" if over == "dt" else "the strongest other method")
     short = shortfall_words({sweep: res}) if over == "benchmarks" else critic_share_words(res.methods, sweep)

@@ -42,7 +42,7 @@ def _plan_cost(profile: str, _root: str) -> tuple[int, float] | None:
 
 
 def _cost_words(profile: str, cost: Callable[[str], tuple[int, float] | None]) -> str:
-    """The jobs and core-hours the profile's whole book still has to run in this cache, briefly."""
+    """The jobs of the profile's whole book and the core-hours those not in this cache still need, briefly."""
     c = cost(profile)
     return f"{c[0]:,} jobs, {c[1]:,.1f} core-hours" if c else f"its core-hours: `uavdc jobs plan --profile {profile}`"
 
