@@ -139,7 +139,7 @@ def test_page_03s_closing_names_the_probes_conclusion_and_the_pull_instead_of_re
     words = greedy_found(g, pull)
     assert near_conclusion(g) not in words   # §3.7's sentence, said there beside its table
     # its conclusion in the closing's few words, with what the seeds show (review 20, B20-2)
-    assert "Near the data no paired interval shows the critics' ranking failing, but the seeds do on 1 of 2 seeds at " \
-        "every spread ({numref}`tbl-p03-greedy`)." in words
+    assert "Near the data no paired interval shows the critics' ranking failing, but the seeds show it failing on 1 of " \
+        "2 seeds at every spread ({numref}`tbl-p03-greedy`)." in words
     assert f"with {100 * pull:.3g} % of the force of its MSE term" in words and "{numref}`fig-p03-critics`" in words
     assert "fig-p03-critics" not in greedy_found(g, None)   # a page that recorded no pull names none

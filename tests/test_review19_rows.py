@@ -37,7 +37,9 @@ def test_the_height_note_says_what_its_rule_would_read(tmp_path, monkeypatch):
     page["budget_check"]["llm_crdt"] = {"at_plateau": False, "not_at_plateau": ["150.0"]}
     row = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(),
                                              "04_system_settings_height": page})[HEIGHT]
-    assert row.note.startswith("by its rule it would read inconclusive (a peak inside the sweep holds only"), row.note
+    # the rule itself is the rules table's, named there once (review 21, B21-4)
+    assert row.note.startswith("by its rule (“rises then falls” in the claims page's rules table) it would read "
+                               "inconclusive; but not at plateau"), row.note
     assert "by the means" not in row.note and row.verdict == "not tested at this profile"
 
 

@@ -80,7 +80,7 @@ def test_the_probes_closing_reads_its_seeds():
     # review 15, B15-14: the seeds are read beside §3.7's table, which the closing names; it gives their conclusion
     assert "{numref}`tbl-p03-greedy`" in words and "σ = 0.05 +2.1 %, −16.9 %" not in words
     assert "the seeds show it failing there" not in words   # §3.7's sentence is not said again (B16-10)
-    assert "but the seeds do on 1 of 2 seeds at every spread ({numref}`tbl-p03-greedy`)" in words   # its gist (B20-2)
+    assert "but the seeds show it failing on 1 of 2 seeds at every spread ({numref}`tbl-p03-greedy`)" in words   # B20-2
 
 
 def _greedy() -> dict:

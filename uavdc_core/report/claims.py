@@ -354,7 +354,9 @@ def scheduler(r: Results) -> Judgement:
                                         f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point",
                                         other_system=system is not None and not pages.is_table_i(system))
     ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words) + f"; {paper_words}"
-    lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, paper_words)
+    lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, rules.magnitude_words(   # its ends given (B21-1)
+        _paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"], f"over {SCHEDULER_NAMES[best]}, the baseline it beats by "
+        "most at this point", other_system=system is not None and not pages.is_table_i(system), ends_only=True))
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps, lead)
@@ -472,7 +474,8 @@ def height(r: Results) -> Judgement:
     outcomes = peak_outcomes(h, vals)
     gap, gaps = budget_gap(res, ["llm_crdt"], "the height sweep", "sweeps")
     if gap:   # what the rule would read, not the shape by the means the fold and the page give (review 19, B19-2)
-        return Judgement.untested(ours, f"by its rule it would read {verdict(outcomes)} ({HEIGHT_RULE}); but {gap}", gaps,
+        return Judgement.untested(ours, f"by its rule (“rises then falls” in the claims page's rules table) it would read "
+                                        f"{verdict(outcomes)}; but {gap}", gaps,   # the rule said there once (B21-4)
                                   peak_lead(h, vals))
     return Judgement(ours, verdict(outcomes), HEIGHT_RULE, NO_GAPS, peak_lead(h, vals))
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import paper as _paper
 from .plotting import SCHEDULER_NAMES
-from .rules import and_list, floor_words, largest, point_words, range_words, signed, sweep_gains
+from .rules import and_list, floor_words, largest, paper_position, point_words, range_words, signed, sweep_gains
 from .verdicts import HELD, INCONCLUSIVE, NO_EFFECT, NOT_HELD, NOT_TESTED, WORD
 
 __all__ = ["ForestRow", "FOREST_FILE", "FOREST_LABEL", "VERDICT_COLOUR", "forest_rows", "plot_forest",
@@ -329,8 +329,12 @@ def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
     each against the paper's figure, a derived one named as what the paper's Table II implies:
     "our paired gain of r = 16 over r = 0 is −15.2 % (…), against the 96.3 % that the paper's Table II
     implies; …". ``theirs`` follows each paper's figure (" (at its Table I; ours at this build's system)")."""
-    return "; ".join(gain_sentence(f, (f", against the {f.paper:g} % that the paper's Table II implies" if f.derived
-                                       else f", against the paper's {f.paper:g} %") + theirs) for f in rows)
+    def against(f: ForestRow) -> str:   # where the paper's number lies against our interval (review 21, B21-5)
+        pos = paper_position(f.paper, f.ours) if f.ours else None
+        lies = f", which lies {pos} our 95 % interval" if pos else ""
+        return (f", against the {f.paper:g} % that the paper's Table II implies" if f.derived
+                else f", against the paper's {f.paper:g} %") + theirs + lies
+    return "; ".join(gain_sentence(f, against(f)) for f in rows)
 
 
 def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow], profile: str) -> str:

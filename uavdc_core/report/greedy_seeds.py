@@ -113,7 +113,7 @@ def near_found(g: dict) -> str:
     if (near := _near_seeds(g)) is None:
         return head
     n, sps, _, down = near
-    return head + (f", but the seeds do {_count_words(down, n, sps)}" if any(down) else ", nor do the seeds")
+    return head + (f", but the seeds show it failing {_count_words(down, n, sps)}" if any(down) else ", nor do the seeds")
 
 
 def near_conclusion(g: dict) -> str:

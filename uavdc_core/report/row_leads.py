@@ -6,11 +6,11 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # words results; editing it retrains nothing (see cache.code_version)
 
 from . import pages, rules
-from .claim_words import fmt_pct, label, paired_head
+from .claim_words import label, paired_head
 from .pages import fmt_ci
 from .verdicts import WITHIN, WORD
 
-__all__ = ["outcomes_lead", "point_gains_lead", "beats_lead", "scheduler_lead", "peak_lead", "peak_outcomes"]
+__all__ = ["gain_ends", "CUT", "outcomes_lead", "point_gains_lead", "beats_lead", "scheduler_lead", "peak_lead", "peak_outcomes"]
 
 
 def outcomes_lead(what: str, readings: dict[str, tuple[str, int]]) -> str:
@@ -20,20 +20,30 @@ def outcomes_lead(what: str, readings: dict[str, tuple[str, int]]) -> str:
     return f"{what}: " + ", ".join(f"{k} {x}: {WORD[o]}" if x else f"{k} {WORD[o]}" for k, (x, o) in readings.items())
 
 
+def gain_ends(g: dict) -> tuple[str, bool]:
+    """A paired gain in % with its 95 % interval's ends, the lower cut at −100 %: ("+170.6 % (−100.0 to +1854.3 %)",
+    whether it was cut), the one form of every lead (review 19, B19-3; review 20, B20-5; review 21, B21-1)."""
+    ci = g.get("ci95")
+    if ci is None or ci != ci:   # one seed: no interval (a zero-width one is still given)
+        return pages.minus(f"{g['mean']:+.1f} %"), False
+    low, high = g["mean"] - ci, g["mean"] + ci
+    return pages.minus(f"{g['mean']:+.1f} % ({max(low, -100.0):+.1f} to {high:+.1f} %)"), low < -100
+
+
+CUT = "intervals cut at −100 %"
+"""Said once at the end of a lead whose intervals reach below −100 % (a gain cannot)."""
+
+
 def point_gains_lead(gains: dict, sweep: str, who: str, paper: str = "") -> str:
     """A sweep row's reading that decides (review 17, B17-3): LLM-CRDT's paired gain over ``who`` at each point
     (``gains``: :func:`~.rules.sweep_gains`' {point: (gain in %, outcome)}) with its interval's ends and outcome, a
     cut at −100 % said once (review 20, B20-5), then ``paper``, the paper's number against ours: "LLM-CRDT over DT,
     paired by seed, at each point (gain in %, 95 % interval): N = 10 +215.5 % (−100.0 to +544.1 %): undecided; …"."""
-    def gain(g: dict) -> str:
-        if not g.get("ci95") or g["ci95"] != g["ci95"]:
-            return pages.minus(f"{g['mean']:+.1f} %")
-        low, high = g["mean"] - g["ci95"], g["mean"] + g["ci95"]
-        return pages.minus(f"{g['mean']:+.1f} % ({max(low, -100.0):+.1f} to {high:+.1f} %)")
-    cut = any(g.get("ci95") and g["mean"] - g["ci95"] < -100 for g, _ in gains.values())
+    ends = {v: gain_ends(gains[v][0]) for v in gains}
+    cut = any(c for _, c in ends.values())
     return (f"LLM-CRDT over {who}, paired by seed, at each point (gain in %, 95 % interval): " + "; ".join(
-        f"{rules.point_words(sweep, v)} {gain(gains[v][0])}: {WORD[gains[v][1]]}" for v in sorted(gains, key=float))
-        + "".join(f"; {w}" for w in (paper, "intervals cut at −100 %" if cut else "") if w))
+        f"{rules.point_words(sweep, v)} {ends[v][0]}: {WORD[gains[v][1]]}" for v in sorted(gains, key=float))
+        + "".join(f"; {w}" for w in (paper, CUT if cut else "") if w))
 
 
 def beats_lead(m: dict[str, dict], outcomes: dict[str, int], critic_effect: dict | None) -> str:
@@ -50,25 +60,30 @@ def beats_lead(m: dict[str, dict], outcomes: dict[str, int], critic_effect: dict
         g = rules.seed_gain(m["llm_crdt"], m[k])
         if not g:
             return ""
-        low, high = g["mean"] - g["ci95"], g["mean"] + g["ci95"]
-        cut |= low < -100
-        return pages.minus(f"{g['mean']:+.1f} % ({max(low, -100.0):+.1f} to {high:+.1f} %)")
+        words, was_cut = gain_ends(g)
+        cut |= was_cut
+        return words
     groups: dict[int, list[str]] = {}
     for k, o in outcomes.items():
         groups.setdefault(o, []).append(f"{label(k)} {number(k)}".strip())
     said = "; ".join(f"{WORD[o]} {'of' if o == WITHIN else 'against'} {rules.and_list(ws)}" for o, ws in groups.items())
     return (f"LLM-CRDT against each other method, paired by seed (gain in %, 95 % interval): {said}"
-            + ("; intervals cut at −100 %" if cut else ""))
+            + (f"; {CUT}" if cut else ""))
 
 
 def scheduler_lead(paired: dict[str, dict], outcomes: list[int], names: dict[str, str], paper_words: str) -> str:
-    """The scheduler row's lead: Algorithm 1's paired gain over each baseline with its outcome, baselines with the
-    same gain and outcome named together (review 18, B18-9), then the paper's number against ours."""
+    """The scheduler row's lead: Algorithm 1's paired gain over each baseline with its interval's ends and outcome,
+    baselines with the same gain and outcome named together (review 18, B18-9), then the paper's number against
+    ours (``paper_words``, without the ends it repeats)."""
     same: dict[tuple[str, int], list[str]] = {}
+    cut = False
     for s, o in zip(paired, outcomes):
-        same.setdefault((fmt_pct(paired[s]["gain_pct"]), o), []).append(names[s])
-    return outcomes_lead("Algorithm 1's paired gain over each baseline, LLM-CRDT flying", {
-        f"over {'each of ' * (len(n) > 1)}{rules.and_list(n)}": (x, o) for (x, o), n in same.items()}) + f"; {paper_words}"
+        words, was_cut = gain_ends(paired[s]["gain_pct"])
+        cut |= was_cut
+        same.setdefault((words, o), []).append(names[s])
+    return (outcomes_lead("Algorithm 1's paired gain over each baseline, LLM-CRDT flying (gain in %, 95 % interval)", {
+        f"over {'each of ' * (len(n) > 1)}{rules.and_list(n)}": (x, o) for (x, o), n in same.items()})
+        + f"; {paper_words}" + (f"; {CUT}" if cut else ""))
 
 
 def peak_lead(h: dict[str, dict], vals: list[str]) -> str:
