@@ -16,6 +16,7 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 
+from functools import partial
 from typing import Callable, NamedTuple
 
 
@@ -350,13 +351,11 @@ def scheduler(r: Results) -> Judgement:
     # maximum (review 15, B15-8)
     words, outcomes = scheduler_words(paired, r06.table_i, SCHEDULER_NAMES, r06.gain_pct, r06.parameter or "n_devices")
     system = (r06.profile_sections or {}).get("system")   # the lead stands without the fold (review 20, B20-1)
-    paper_words = rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
-                                        f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point",
-                                        other_system=system is not None and not pages.is_table_i(system))
-    ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words) + f"; {paper_words}"
-    lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, rules.magnitude_words(   # its ends given (B21-1)
-        _paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"], f"over {SCHEDULER_NAMES[best]}, the baseline it beats by "
-        "most at this point", other_system=system is not None and not pages.is_table_i(system), ends_only=True))
+    paper = partial(rules.magnitude_words, _paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
+                    f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point",
+                    other_system=system is not None and not pages.is_table_i(system))
+    ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words) + f"; {paper()}"
+    lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, paper(ends_only=True))   # its ends given (B21-1)
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps, lead)
