@@ -82,8 +82,8 @@ def test_the_greedy_summary_names_the_seed_the_critics_lower():
     g = json.loads((GOLDEN / "03_offline_comparison.json").read_text())["critic_greedy"]
     words = near_data_words(g)
     assert "they lift seed 0 (its base at 0.137 MB/J) by +52.0 % to +133.7 %" in words
-    assert ("and lower seed 1 (its base at 0.350 MB/J) by −1.6 % to −23.7 % over σ = 0.05–0.3, below by more than "
-            "±5 % at σ = 0.3") in words
+    assert ("and lower seed 1 (its base at 0.350 MB/J; −1.6 % to −23.7 % over σ = 0.05–0.3), below by more than "
+            "±5 % at σ = 0.3") in words   # no "lower … by −" (review 22, B22-3)
 
 
 # -- B19-7: which ranks are small ----------------------------------------------------------------------------------------

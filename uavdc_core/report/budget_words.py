@@ -83,7 +83,8 @@ def _settle(t: dict) -> tuple[str, str]:
     need = seeds_to_settle(float(np.std(per, ddof=1)), room, len(per) + 1) if len(per) > 1 else None
     if need is not None and need <= FEW_SEEDS:
         return "seeds", f"about {need} training seeds would narrow the interval (now ±{ci:.3g}) inside the margin (±{m:.3g})"
-    seeds = f"about {need} seeds" if need else "more seeds than any study can train"
+    # beyond FEW_SEEDS the count is said as what it is, more than a study trains (review 22, B22-2)
+    seeds = f"about {need:,} seeds, more than any study can train" if need else "more seeds than any study can train"
     if abs(mean) > m / 2:
         return "edge", (f"near the margin's edge ({minus(f'{mean:+.3g}')} inside ±{m:.3g}, {room:.2g} from its edge; "
                         f"interval ±{ci:.3g}: {seeds})")

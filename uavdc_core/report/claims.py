@@ -448,8 +448,8 @@ def backbone_depth(r: Results) -> Judgement:
     ours = f"{layer_words(shallow)} → {layer_words(deep)}, at each K: " + "; ".join(
         f"K = {k}: {_fmt(eff[(shallow, k)])} → {_fmt(eff[(deep, k)])} MB/J, " + comparison_words(
             eff[(deep, k)], eff[(shallow, k)], f"{layer_words(deep)} − {layer_words(shallow)}") for k in at)
-    rule = ("across the Ks: held only if the deepest backbone lies above the shallowest at every K, did not hold if below at any K, "
-            f"no effect if within ±{_MARGIN_PCT:g} % at some K and below at none, else inconclusive")
+    # the rest of the grid rule is the rules table's "held" (a claim across a grid), not said again (review 22, B22-1)
+    rule = "across the Ks, as the rules table reads a grid: held only if the deepest backbone lies above the shallowest at every K"
     gap, gaps = budget_gap(r08, ["llm_crdt"], "the context and backbone study", "context")
     if gap:
         return Judgement.untested(ours, f"{gap}; {rule}", gaps)

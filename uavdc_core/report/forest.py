@@ -331,7 +331,7 @@ def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
     implies; …". ``theirs`` follows each paper's figure (" (at its Table I; ours at this build's system)")."""
     def against(f: ForestRow) -> str:   # where the paper's number lies against our interval (review 21, B21-5)
         pos = paper_position(f.paper, f.ours) if f.ours else None
-        lies = f", which lies {pos} our 95 % interval" if pos else ""
+        lies = f", which lies {pos} our 95 % interval {f.where}" if pos else ""   # that gain's, not a sweep's range
         return (f", against the {f.paper:g} % that the paper's Table II implies" if f.derived
                 else f", against the paper's {f.paper:g} %") + theirs + lies
     return "; ".join(gain_sentence(f, against(f)) for f in rows)

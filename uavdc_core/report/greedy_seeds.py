@@ -78,7 +78,8 @@ def near_data_words(g: dict) -> str:
                 lifted.append(f"seed {s} (its base at {base[i]:.3f} MB/J) by {span(i, True)}{over}")
             elif any(ss[i] == -1 for ss in sides[b]):   # the other side too, beyond the margin at some spread (B19-6)
                 at = [sp for sp, ss in zip(gauss[b], sides[b]) if ss[i] == -1]
-                lowered.append(f"seed {s} (its base at {base[i]:.3f} MB/J) by {span(i, False)}{over}, below by more "
+                # its own gains, signed, after a colon: "lower … by −1.6 %" said the fall twice (review 22, B22-3)
+                lowered.append(f"seed {s} (its base at {base[i]:.3f} MB/J; {span(i, False)}{over}), below by more "
                                f"than ±5 % at {and_list([spread_words(sp) for sp in at])}")
     from .offline_comparison import GREEDY_BASE_WORDS
     up, down = _near_counts(sides)
