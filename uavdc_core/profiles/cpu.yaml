@@ -92,7 +92,11 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): 418-44
                         # LLM-DT at 6400 steps (AVX2, 3e3bc4a's keys): from 3200 to 6400 +0.003 +- 0.032 (per seed
                         # +0.014, -0.011, +0.007; margin 0.080), at plateau; eval 1.541, 1.619, 1.704 against 3200's
                         # 1.520, 1.604, 1.691. Not adopted until LLM-CRDT is measured at 6400 too: the critic's
-                        # effect (LLM-CRDT - LLM-DT) is paired on the same budget (issue 30's note)
+                        # effect (LLM-CRDT - LLM-DT) is paired on the same budget (issue 30's note). Measured on
+                        # AVX512+AVX512_BF16 (AMD EPYC, bf16, 8a8617d's keys; half checkpoints = the 3200-step models):
+                        # 3200 -> 6400 LLM-DT +0.016 +- 0.029 (margin 0.081), at plateau; LLM-CRDT +0.017 +- 0.075
+                        # (per seed -0.000, +0.052, -0.001; margin 0.082), still undetermined (its seed 1 +0.093 from
+                        # 1600 to 3200). LLM-CRDT - LLM-DT at 6400: +0.003 +- 0.184 MB/J, at 3200 +0.049 +- 0.220
 studies:                # Section V studies (uavdc_core.pipeline.studies). The four the design card names are judged:
                         # dataset quality and quantity (page 05), the LoRA rank (07), the context length (08), with
                         # the main comparison's budgets and seeds (a point equal to the main one is its job) and each
