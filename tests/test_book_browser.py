@@ -598,7 +598,12 @@ def cut_caption_problems(found: dict, folder: Path) -> list[str]:
 
 
 # Wording a page must never have (issue 32, class 11).
-BAD_WORDING = [r"this build runs this build's system", r"(?<![\d.,])1 layers\b", r"\bfirst 1 or \d+ layers\b"]
+BAD_WORDING = [r"this build runs this build's system", r"(?<![\d.,])1 layers\b", r"\bfirst 1 or \d+ layers\b",
+               # a behaviour agent at step 0 has one name, "the untrained SAC agent" (review 22, B22-4: it had five)
+               r"\buntrained (?:SAC|TD3)\b(?! agent)", r"\b(?:SAC|TD3) untrained\b", r"\buntrained (?:actor|policy)\b",
+               r"\b(?:SAC|TD3)'s actor before any update",
+               # a gain in % has one form, its interval's ends, as the leads give it (review 21, B21-1)
+               r"[+−-]\d+(?:\.\d+)? ± \d+(?:\.\d+)? %"]
 LONG_NOTE, NOTE_REPEATS = 200, 3
 
 
@@ -1436,6 +1441,13 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
     good = found("<p>This caption names this build’s system once; the legend says SmolLM2, 1 layer and SmolLM2, 2 "
                  "layers, of 11 layers; its first layer or first 2 layers (of 30).</p>" + _claims_table(*rows[:NOTE_REPEATS]))
     assert not wording_problems(good)
+    names = ["the untrained SAC actor", "SAC untrained (step 0)", "the untrained SAC's 0.307", "an untrained actor flew it",
+             "SAC's actor before any update", "the untrained policy",   # review 22's names of one agent (B22-4)
+             "a gain of +0.3 ± 11.5 % over"]                            # and the old form of a gain (B21-1)
+    assert [len(wording_problems(found(f"<p>Against {n}.</p>"))) for n in names] == [1] * len(names)
+    assert not wording_problems(found("<p>Against the untrained SAC agent (step 0: its actor before any update); "
+                                      "untrained TD3 agent (step 0), the untrained SAC agent's 0.307; +0.3 % (−11.2 to "
+                                      "+11.8 %) over it, within ±5 %; 0.307 ± 0.172 MB/J.</p>"))
 
 
 def test_the_minus_sign_check_catches_what_it_looks_for(tmp_path):

@@ -407,7 +407,7 @@ def test_the_forest_rows_scheduler_label_names_every_baselines_gain(tmp_path, mo
     save_results("06_scheduler_comparison", "syn", page)
     row = next(f for f in forest_rows("syn") if f.label.startswith("Algorithm 1"))
     assert row.where == "over random", row.where     # review 6, item 15: each baseline beside its own number
-    assert row.others == "over remaining-data-aware and channel-gain-aware −6.3 ± 0.0 % each, below", row.others
-    assert "(over random +" in row.figure_label and "; over remaining-data-aware and channel-gain-aware −6.3 ± 0.0 % each, " \
+    assert row.others == "over remaining-data-aware and channel-gain-aware −6.3 % (−6.3 to −6.3 %) each, below", row.others
+    assert "(over random +" in row.figure_label and "; over remaining-data-aware and channel-gain-aware −6.3 % (−6.3 to −6.3 %) each, " \
         "below)" in " ".join(row.figure_label.split("\n"))
     assert row.ours["mean"] > 40

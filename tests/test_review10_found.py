@@ -55,7 +55,7 @@ def test_the_quality_premise_fails_where_a_trained_td3_collector_is_level_with_s
            "collecting": {"td3": _per([400, 400], [0.25, 0.21])},
            "curves": {"td3": _curves([0.2, 0.205], [0.25, 0.21])}}   # +25 %, +2.4 %
     words = quality_premise_words(r02)
-    assert "fails here" in words and "on seed 1 (1 of 2) their collector is not shown above the untrained actor" in words
+    assert "fails here" in words and "on seed 1 (1 of 2) their collector is not shown above the untrained TD3 agent" in words
     r02["curves"]["td3"] = _curves([0.2, 0.15], [0.25, 0.21])
     assert "holds here" in quality_premise_words(r02)
 

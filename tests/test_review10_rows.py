@@ -44,7 +44,7 @@ def test_the_scheduler_row_reads_each_baseline_by_its_outcome_and_its_seeds(tmp_
     ours = claim_rows(tmp_path, monkeypatch, {"03_offline_comparison": main_page(),
                                               "06_scheduler_comparison": page})[SCHEDULER].ours
     # two baselines with the same gains are named together, said once (review 18, B18-9)
-    assert "Algorithm 1's paired gain: +3.5 ± 30.7 % over each of random and channel-gain-aware: undecided, per seed " \
+    assert "Algorithm 1's paired gain: +3.5 % (−27.2 to +34.2 %) over each of random and channel-gain-aware: undecided, per seed " \
            "+5.95 %, +1.12 %: above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +1.12 %)" in ours
     assert "the two identical here" not in ours   # page 06's reason is the twins', not random's
     # a baseline level on every seed is said so

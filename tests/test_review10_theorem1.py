@@ -17,13 +17,13 @@ def _row(tmp_path, monkeypatch, untrained):
 
 def test_a_collector_level_with_its_untrained_actor_is_named_in_the_theorem_1_row(tmp_path, monkeypatch):
     row = _row(tmp_path, monkeypatch, [0.2933, 0.3204])                 # +9.6 %, +1.2 % (review 10's smoke numbers)
-    assert ("the behaviour policy DT is judged against is, by the ±5 % rule, on seed 1 level with an untrained SAC "
-            "actor (+1.2 % over its step 0)") in row.ours
+    assert ("the behaviour policy DT is judged against is, by the ±5 % rule, on seed 1 level with the untrained SAC "
+            "agent (+1.2 % over its step 0)") in row.ours
     assert "or below" not in row.ours                                  # its own side, not a fixed phrase (B11-4)
     below = _row(tmp_path, monkeypatch, [0.2933, 0.3500]).ours          # −7.4 %: below
-    assert "on seed 1 below an untrained SAC actor (−7.4 % over its step 0)" in below
+    assert "on seed 1 below the untrained SAC agent (−7.4 % over its step 0)" in below
     assert "seed 0, level" not in row.ours
-    assert "untrained SAC actor" not in _row(tmp_path, monkeypatch, [0.2933, 0.2900]).ours   # both lifted beyond 5 %
+    assert "untrained SAC agent" not in _row(tmp_path, monkeypatch, [0.2933, 0.2900]).ours   # both lifted beyond 5 %
 
 
 def test_the_height_row_states_how_it_decides_a_peak(tmp_path, monkeypatch):

@@ -62,8 +62,8 @@ def test_the_schedulers_sentence_gives_each_other_baseline_as_the_claims_row_doe
     words = gain_sentence(f)
     assert words.startswith("our paired gain over random is ")
     for name in ("remaining-data-aware", "channel-gain-aware"):   # the claims row's clause, word for word
-        clause = next(c for c in row.ours.split("; ") if f" % over {name}:" in c)
-        assert "per seed" in clause and "±" in clause, clause
+        clause = next(c for c in row.ours.split("; ") if f" %) over {name}:" in c)
+        assert "per seed" in clause and " to " in clause, clause   # with its interval's ends (B21-1)
         assert clause in words, (clause, words)
     assert "per seed −9.09 %, +5.26 %" in words
     assert "per seed" not in f.figure_label   # the label stays a summary, with intervals (review 15, B15-6)
@@ -77,5 +77,5 @@ def test_baselines_with_the_same_words_are_named_together(tmp_path, monkeypatch)
     words = gain_sentence(f)
     assert "over each of remaining-data-aware and channel-gain-aware: " in words and words.count("per seed") == 2, words  # and random's
     assert "−0.99 %, +1.01 %: level on every seed" in words, words
-    assert f.others.startswith("over remaining-data-aware and channel-gain-aware +0.3 ± ") and \
-        f.others.endswith(" % each, undecided"), f.others
+    assert f.others.startswith("over remaining-data-aware and channel-gain-aware +0.3 % (") and \
+        f.others.endswith(" %) each, undecided"), f.others

@@ -72,9 +72,13 @@ def test_a_budget_table_states_each_remedy_once_and_each_row_its_numbers():
     assert cells[0] == "fall beyond the margin (−0.127 against ±0.004; interval ±0.564)"
     assert cells[1] == "rise beyond the margin (+0.075 against ±0.013; interval ±0.1)"
     assert not any("more seeds could confirm" in c or "levels off" in c for c in cells)
-    assert table.caption.count("more seeds could confirm the fall, not show a plateau; a smaller or a larger budget") == 1
-    assert table.caption.count("more seeds could confirm the rise, not show a plateau; a larger budget") == 1
+    # a study's table names its kinds and refers to the one legend, under page 03's table (review 19, B19-5)
+    assert table.caption.endswith(" What would decide its undetermined rows (“rise beyond the margin” and “fall beyond "
+                                  "the margin”) is said under {numref}`tbl-p03-budget`, the offline comparison's budget table.")
+    assert "more seeds could confirm" not in table.caption
     assert "wide interval near zero" not in table.caption   # only the kinds the table holds
+    legend = pages.decide_legend()   # which says every kind's remedy, once
+    assert all(legend.count(words) == 1 for words in pages.DECIDE_KINDS.values())
 
 
 def test_the_main_comparisons_budget_table_states_its_remedies_under_it(smoke):

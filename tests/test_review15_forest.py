@@ -53,7 +53,7 @@ def test_the_schedulers_label_gives_each_other_baselines_interval_and_outcome(tm
     o = paired_outcome(g["difference"], page["table_i"]["data_aware"]["llm_crdt"]["mean"])
     label = " ".join(f.figure_label.split("\n"))
     want = f"over remaining-data-aware and channel-gain-aware {fmt_pct(g['gain_pct'])} each, {WORD[o]}"
-    assert "±" in want and want in label, (want, label)
+    assert " to " in want and want in label, (want, label)
     assert f"{rules.signed(g['gain_pct']['mean'])} each" not in label   # the old bare mean
 
 

@@ -11,7 +11,7 @@ from uavdc_core.report.verdicts import CEILING_PREFIX
 from uavdc_core.sim.evaluation import mean_ci
 
 SAC_START = [0.2933, 0.3203]
-"""The untrained SAC actor, step 0 of each seed's learning curve (the smoke book's 0.307 MB/J)."""
+"""The untrained SAC agent, step 0 of each seed's learning curve (the smoke book's 0.307 MB/J)."""
 SMOKE = {"td3": [0.1461, 0.0383], "td3_bc": [0.2568, 0.0663], "sac_n": [0.2602, 0.2321], "bc": [0.2678, 0.1899],
          "dt": [0.1057, 0.0788]}
 """The smoke book's methods that lie below the untrained actor on both seeds, each interval undecided."""

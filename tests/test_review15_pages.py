@@ -11,6 +11,7 @@ import pytest
 from uavdc_core import load_profile
 from uavdc_core.report import behaviour_page as p02, pages, rules, scheduler_page as p06, study_pages
 from uavdc_core.report.verdicts import WORD
+from uavdc_core.report.claim_words import fmt_pct
 from uavdc_core.sim.evaluation import mean_ci
 
 RULE_WORDS = ("level with", "level (within", "by the means, within")
@@ -82,9 +83,9 @@ def test_the_largest_gain_carries_its_interval_outcome_and_seeds(study):
     g = rules.seed_gain(a, b)
     own = ", ".join(rules.signed(v, " %", 2) for v in rules.own_gains(a, b))
     assert (f"The largest gain of Algorithm 1 over a baseline scheduler: **{rules.signed(p06.best_gain(study))}**, at $N$ = 20 "
-            f"(paired by training seed, with its 95 % interval: {pages.fmt_ci(g, 1, sign=True, unit=' %')} over random: "
+            f"(paired by training seed, with its 95 % interval: {fmt_pct(g)} over random: "
             f"undecided, per seed {own}: {rules.sides_words(a, b, 2)})") in text   # the list's precision (B19-4)
-    assert "±" in text.split("largest gain")[1] and "undecided" in text.split("largest gain")[1]
+    assert " to +" in text.split("largest gain")[1] and "undecided" in text.split("largest gain")[1]
 
 
 # -- B15-5: every point's paired interval on the sweep closing ------------------------------------------

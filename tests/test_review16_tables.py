@@ -62,7 +62,7 @@ def test_table_3_1_says_what_llm_crdts_training_time_holds_beyond_llm_dts(name):
     assert f"the update of its {d.n_critics} critics (dt.critic_updates: {d.critic_updates})" in caption
     assert "the soft update of the target critics and the target DT" in caption
     # a one-off cost is paid before the pool starts, so that no job's building holds the backbone's conversion
-    assert "a build converts the pre-trained SmolLM2 once, before its pool of jobs starts" in caption
+    assert "a build converts the pre-trained SmolLM2 once, before its pool of jobs starts, or inside the first job" in caption
     assert ("each graph compiled on its first call" if d.compile else "nothing compiled (dt.compile off)") in caption
 
 

@@ -43,7 +43,7 @@ def test_a_sweep_row_leads_with_each_points_paired_gain_and_the_papers_number(tm
     assert row.lead.startswith("LLM-CRDT over DT, paired by seed, at each point (gain in %, 95 % interval): N = 10 +")
     assert "): undecided; N = 20 +" in row.lead and "; the paper's 29.5 % lies " in row.lead
     assert len(row.lead) < len(row.ours) / 2           # the chain itself is folded, whole
-    assert "the paper's 29.5 % lies" in row.ours and "LLM-CRDT − LLM-DT at N = 10 paired" in row.ours
+    assert "the paper's 29.5 % lies" not in row.ours and "LLM-CRDT − LLM-DT at N = 10 paired" in row.ours   # once (B21-2)
 
 
 def test_the_main_row_leads_with_every_outcome_its_verdict_reads(tmp_path, monkeypatch):

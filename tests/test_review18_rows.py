@@ -53,7 +53,7 @@ def test_the_quality_lead_says_first_that_the_premise_fails(tmp_path, monkeypatc
                                              "02_behaviour_policies": page02})[
         "LLM-CRDT on TD3 data matches itself on SAC and beats LLM-DT/DT on SAC"]
     assert row.lead.startswith("the paper's premise fails here (its TD3 datasets are not the weaker on the seeds' "
-                               "average and they come from an untrained actor on seeds 0 and 1"), row.lead
+                               "average and they come from the untrained TD3 agent on seeds 0 and 1"), row.lead
     assert "LLM-CRDT(TD3) − DT(SAC) paired +0.100 ± 0.000 MB/J: above" in row.lead
 
 

@@ -77,7 +77,7 @@ def test_page_02_shows_and_saves_the_collecting_checkpoints():
     assert shown == next(i for i, c in enumerate(code) if "p02.datasets_table(" in c) + 1   # under the table, §2.2
     assert "collecting=collecting, seed_datasets=p02.seed_datasets(prof)" in code[-1]
     assert {"collecting", "seed_datasets"} <= set(BehaviourPoliciesResults.__dataclass_fields__)
-    assert "one checkpoint of an agent, named below the table" in _markdown("02_behaviour_policies.ipynb")
+    assert "The checkpoint is named below the table" in _markdown("02_behaviour_policies.ipynb")
     assert "not the last checkpoint that the SAC row below scores" in _markdown("03_offline_comparison.ipynb")
 
 

@@ -195,10 +195,10 @@ def test_the_forest_labels_name_each_baseline_with_its_number_and_write_mbit(tmp
     rows = {r.label: r for r in forest_rows("syn")}
     sched = rows["Algorithm 1 over a baseline scheduler"]
     assert " ".join(sched.figure_label.split("\n")).startswith("Algorithm 1 over a baseline scheduler (over random "
-                                         "+2.4 %; over remaining-data-aware and channel-gain-aware +0.3 ± 12.7 % each, undecided): ")
+                                         "+2.4 %; over remaining-data-aware and channel-gain-aware +0.3 % (−12.4 to +13.0 %) each, undecided): ")
     assert gain_sentence(sched).startswith("our paired gain over random is +2.4 % (95 % interval")
     # the sentence gives each gain with its interval and outcome, as the claims row does (review 14, B14-8)
-    assert gain_sentence(sched).endswith("; +0.3 ± 12.7 % over each of remaining-data-aware and channel-gain-aware: "
+    assert gain_sentence(sched).endswith("; +0.3 % (−12.4 to +13.0 %) over each of remaining-data-aware and channel-gain-aware: "
                                          "undecided")
     data = rows["LLM-CRDT over the benchmarks, data amount"]
     # a row's label is text beside a caption in MB, not an axis: MB too (review 9, B9-9)

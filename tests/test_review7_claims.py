@@ -111,11 +111,11 @@ def test_the_quality_row_gives_its_failed_premise_beside_the_budget_gap(tmp_path
 def test_an_untrained_td3_collector_is_said_and_fails_the_premise(tmp_path, monkeypatch):
     assert _quality(tmp_path, monkeypatch, (0.1, 0.05), td3_steps=[400, 600]).verdict == HELD   # trained, weaker
     row = _quality(tmp_path, monkeypatch, (0.1, 0.05), td3_steps=[0, 600])
-    assert row.verdict == NOT_TESTED and "on seed 0 an untrained actor flew it (its collecting checkpoints: steps " \
-                                          "0, 600 of 600; step 0 is the actor before any update" in row.ours
+    assert row.verdict == NOT_TESTED and "on seed 0 the untrained TD3 agent flew it (its collecting checkpoints: steps " \
+                                          "0, 600 of 600; step 0 is its actor before any update" in row.ours
     assert "the paper's premise (a trained agent's weaker data) holds on that seed alone (1)" in row.ours
-    assert row.ours.count("untrained actor") == 1             # said once (review 9, B9-9)
-    assert row.note.startswith("the paper's premise fails at this profile: they come from an untrained actor on seed 0")
+    assert row.ours.count("untrained TD3 agent") == 1             # said once (review 9, B9-9)
+    assert row.note.startswith("the paper's premise fails at this profile: they come from the untrained TD3 agent on seed 0")
 
 
 # -- item 8: larger backbones at every K ----------------------------------------------------------------

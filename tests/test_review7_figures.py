@@ -161,7 +161,7 @@ def test_the_learned_methods_are_set_against_the_untrained_agents():
     rows = {r.claim: r for r in context_rows(_r03(), R02)}
     row, sac0 = rows[UNTRAINED], seeds(0.293, 0.320)
     assert f"SAC {fmt_ci(sac0, unknown='')}" in row.ours and "TD3 0.192" in row.ours and "BC" not in row.ours.split(";")[0]
-    assert "each method against the untrained SAC, paired by training seed: above: LLM-CRDT;" in row.ours
+    assert "each method against the untrained SAC agent, paired by training seed: above: LLM-CRDT;" in row.ours
     ratio = sac0["mean"] / 0.165
     assert f"already scores {ratio:.2f} times the random policy" in row.note
     assert "SAC on 1 of 2 seeds, TD3 on 2 of 2 seeds" in row.note   # their last checkpoints below their own start

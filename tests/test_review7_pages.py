@@ -52,7 +52,7 @@ def test_page_02_says_an_untrained_agent_beats_random_and_which_agents_end_below
     assert "(intervals overlapping; each seed's mean above every one of random's 2 episodes)" in words
     assert "an untrained agent already lies above it by the means" in words
     assert "Beating the random policy therefore does not show that a method has learned where to fly" in words
-    assert "above the untrained SAC's 0.307 (beyond +5 %): none" in words
+    assert "above the untrained SAC agent's 0.307 (beyond +5 %): none" in words
     assert "TD3 on every seed (0.198 → 0.146, 0.186 → 0.038) and SAC on 1 of the 2 seeds (0.320 → 0.221)" in words
     # an agent that ends above its start on every seed is not named; a random policy above both: no "already does"
     up = untrained_words({"sac": _s(0.4, 0.4)}, untrained_scores(_curves({"sac": [0.2, 0.2]})), mean_ci([0.3, 0.3]))
@@ -66,7 +66,7 @@ def test_page_02s_table_and_figure_draw_the_references_beside_the_agents():
     ref = {"planner": mean_ci([0.418, 0.401]), "random": mean_ci([0.177, 0.154]), "upper_bound": mean_ci([0.49, 0.47])}
     u = behaviour_page.untrained_scores(_curves({"sac": [0.293, 0.320]}))
     table = behaviour_page.methods_table(smoke, {"bc": _s(0.268, 0.190)}, ref, u)
-    assert "SAC untrained (step 0)" in table.rows and table.rows["SAC untrained (step 0)"]["seeds"] == 2
+    assert "untrained SAC agent (step 0)" in table.rows and table.rows["untrained SAC agent (step 0)"]["seeds"] == 2
     assert table.fmt["train time (s)"] == "{:.1f}"        # BC's 0.196 s printed "0"
     assert "step 0 of {numref}`fig-p02-behaviour`" in table.caption
     assert "untrained" not in behaviour_page.methods_table(smoke, {"bc": _s(0.268, 0.190)}, ref).caption
@@ -88,8 +88,8 @@ def test_page_03s_table_holds_the_random_policy_and_the_untrained_agents():
                         reference={"planner": mean_ci([0.418, 0.401]), "random": mean_ci([0.177, 0.154]),
                                    "upper_bound": mean_ci([0.49, 0.47])}, behaviour=_s(0.234, 0.131), upper_bound=0.48)
     rows = offline_comparison.methods_table(c).rows
-    assert {"SAC untrained (step 0)", "TD3 untrained (step 0)", "random"} <= set(rows)
-    assert rows["TD3 untrained (step 0)"]["ours (MB/J)"] == pytest.approx(0.192)
+    assert {"untrained SAC agent (step 0)", "untrained TD3 agent (step 0)", "random"} <= set(rows)
+    assert rows["untrained TD3 agent (step 0)"]["ours (MB/J)"] == pytest.approx(0.192)
 
 
 def test_page_01s_closing_no_longer_calls_random_the_floor_where_an_untrained_agent_beats_it():
@@ -98,13 +98,13 @@ def test_page_01s_closing_no_longer_calls_random_the_floor_where_an_untrained_ag
     r01 = {"reference": {"random": {"mean": 0.165}, "planner": {"mean": 0.41}}, "upper_bound": 0.48}
     system = load_profile("smoke").system
     words = system_model_page.found_words(r01, system, untrained_scores(_curves({"sac": [0.294, 0.320]})))
-    assert "flying at random reaches 0.165 (34.4 %); an untrained agent already reaches 0.307 by the means (64.0 %: SAC's" in words
+    assert "flying at random reaches 0.165 (34.4 %); the untrained SAC agent (step 0: its actor before any update) already reaches 0.307 by the means (64.0 % of the ceiling" in words
     assert "beating the random policy does not show that a method has learned where to fly" in words
     assert "the score a learned method must beat" not in words
     assert "flying at random reaches 0.165 (34.4 %)." in system_model_page.found_words(r01, system)
 
 
-# -- item 2: the TD3 datasets flown by the untrained actor -----------------------------------------------
+# -- item 2: the TD3 datasets flown by the untrained TD3 agent -----------------------------------------------
 def _collecting(td3_steps: list[int]) -> dict:
     per = lambda steps: [{"seed": i, "steps": s, "of_steps": 600, "validation": 0.2, "validation_episodes": 5,  # noqa: E731
                           "efficiency": 0.19, "keep_best": True} for i, s in enumerate(steps)]
@@ -115,7 +115,7 @@ def _collecting(td3_steps: list[int]) -> dict:
 def test_a_step_0_collector_is_named_the_untrained_actor_beside_the_papers_trained_agent():
     from uavdc_core.report.behaviour_page import collecting_how, collecting_text, untrained_collector_words
     col = _collecting([0, 0])
-    assert "step 0 is the untrained policy, so the untrained actor (+ exploration noise) flew its data" in \
+    assert "step 0 is its actor before any update, so the untrained TD3 agent (+ exploration noise) flew its data" in \
         collecting_how(col, "td3")
     words = untrained_collector_words(col)
     assert words.startswith("On every seed (2 of 2) no update had shaped the TD3 actor that flew the TD3 datasets") \
@@ -138,7 +138,7 @@ def test_page_05s_reading_of_narrow_td3_data_gives_the_untrained_collector_first
     words = quality_found(r05, r02)
     assert "75 %, 52.5 % of TD3's actions point into one 45° sector against 22.5 %, 22.5 % of SAC's" in words
     assert "A plainer cause comes first for the data themselves: on every seed (2 of 2) the TD3 data are flown by " \
-        "the untrained actor" in words
+        "the untrained TD3 agent, its actor before any update plus Gaussian noise" in words
     assert "Gaussian noise of σ = 0.1" in words and "a trained TD3 agent" in words
     assert "plainer cause" not in quality_found(r05, {**r02, "collecting": _collecting([0, 400])})
 

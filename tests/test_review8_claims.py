@@ -78,7 +78,7 @@ def test_the_premise_holds_on_no_seed_whose_td3_data_an_untrained_actor_flew(tmp
     returns = {"sac": {"0": 0.234, "1": 0.131}, "td3": {"0": 0.186, "1": 0.200}}
     assert "the paper's premise holds on that seed alone" in premise_words(returns)
     words = premise_words(returns, _collecting({"td3": ([0, 0], [0.2, 0.19])})["td3"])
-    assert "alone" not in words and "on every seed an untrained actor flew it (its collecting checkpoints: steps 0, " \
+    assert "alone" not in words and "on every seed the untrained TD3 agent flew it (its collecting checkpoints: steps 0, " \
                                    "0 of 600;" in words and "action noise), so the paper's premise (a trained " \
                                    "agent's weaker data) holds on no seed" in words
     # seed 0, the weaker, was flown by a trained actor: the premise holds there

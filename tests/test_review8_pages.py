@@ -56,7 +56,7 @@ def test_page_03_names_the_methods_below_the_untrained_actor_on_every_seed():
     methods = {"td3": mean_ci([0.146, 0.038]), "sac": mean_ci([0.319, 0.221]), "dt": mean_ci([0.106, 0.079]),
                "llm_crdt": mean_ci([0.141, 0.358])}
     words = untrained_reference_words(methods, curves)
-    assert words.startswith("Against the untrained SAC actor (step 0 of its learning curve, 0.307 MB/J")
+    assert words.startswith("Against the untrained SAC agent (step 0 of its learning curve, 0.307 MB/J")
     assert "by the means no method lies above it; TD3 and DT lie below it on every seed (2 of 2" in words
     methods["llm_crdt"] = mean_ci([0.4, 0.5])
     assert "by the means LLM-CRDT lies above it" in untrained_reference_words(methods, curves)
@@ -84,10 +84,10 @@ def test_the_claims_page_gathers_what_the_build_found(monkeypatch):
         "distinct points), but paired by seed (the interval that decides) LLM-DT − DT is undecided at both points; on the TD3 data" in words
     assert "lies within ±5 % of LLM-DT's mean at 2 of the 3 distinct points that train both; undecided at H = 60 m" \
         in words
-    assert "On the main comparison's point: against the untrained SAC actor" in words
+    assert "On the main comparison's point: against the untrained SAC agent" in words
     assert "by the means no method lies above it; DT and TD3 lie below it on every seed" in words
     assert "premise, weaker TD3 data from a trained TD3 agent (the paper's), fails here: the TD3 datasets are the " \
-        "weaker by their mean return on seed 0 (1 of 2), and on seeds 0 and 1 (2 of 2) the untrained actor flew them" \
+        "weaker by their mean return on seed 0 (1 of 2), and on seeds 0 and 1 (2 of 2) the untrained TD3 agent flew them" \
         in words
     files["02_behaviour_policies"]["collecting"]["td3"]["per_seed"] = [{"seed": 0, "steps": 400}, {"seed": 1, "steps": 400}]
     files["02_behaviour_policies"]["seed_datasets"]["td3"]["1"]["mean return (MB/J)"] = 0.1

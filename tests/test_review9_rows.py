@@ -59,4 +59,4 @@ def test_the_height_row_counts_the_whole_sweep_and_an_up_to_row_its_best_point(t
     assert "each seed's own gain lies above the paper's 25 % at 5 of 6 (point, seed) pairs (seed 0 at H = 60 m: +19.1 %, " \
            "below it)" in ours
     # an "up to" is read at our point of largest gain, as the rules table says
-    assert "(point, seed) pairs" not in rows[AZIMUTH].ours and "the paper's 36.7 %" in rows[AZIMUTH].ours
+    assert "(point, seed) pairs" not in rows[AZIMUTH].ours and "the paper's 36.7 %" in rows[AZIMUTH].lead

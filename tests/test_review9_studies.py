@@ -92,11 +92,11 @@ def test_the_premise_says_once_that_an_untrained_actor_flew_the_data_with_its_st
     from uavdc_core.report.study_pages import premise_words
     words = premise_words(RETURNS, _td3([0, 0]))
     assert words.count("untrained") == 1, words
-    assert "on every seed an untrained actor flew it (its collecting checkpoints: steps 0, 0 of 600;" in words
+    assert "on every seed the untrained TD3 agent flew it (its collecting checkpoints: steps 0, 0 of 600;" in words
     assert "holds on no seed" in words
     # the fact is said in every branch, not only where an untrained seed is among the weaker ones
     stronger = premise_words({"sac": {"0": 0.1, "1": 0.1}, "td3": {"0": 0.2, "1": 0.2}}, _td3([0, 400]))
-    assert "on seed 0 an untrained actor flew it (its collecting checkpoints: steps 0, 400 of 600;" in stronger
+    assert "on seed 0 the untrained TD3 agent flew it (its collecting checkpoints: steps 0, 400 of 600;" in stronger
     assert "untrained" not in premise_words(RETURNS, _td3([400, 400]))
 
 

@@ -130,12 +130,12 @@ def test_an_up_to_row_shows_the_range_of_every_point_and_places_the_paper_number
                                         "04_system_settings_n_devices": sweep})[DEVICES]
     lo, hi = (rules.seed_gain(sweep["methods"]["llm_crdt"][v], sweep["methods"]["dt"][v]) for v in ("10", "50"))
     assert f"from {lo['mean']:+.1f} % (N = 10) to {hi['mean']:+.1f} % (N = 50), 2 points".replace("-", "−") in row.ours
-    assert "the paper's 29.5 % lies below our 95 % interval at N = 50" in row.ours
+    assert "the paper's 29.5 % lies below our 95 % interval at N = 50" in row.lead
     assert row.verdict == NOT_HELD and "above 1" in row.note and "below 1" in row.note   # a point against it
     # a paper figure inside our interval says so
     sweep = _sweep({"50": ([1.2, 1.4, 1.3], [1.0, 1.0, 1.0])})
     row = _rows(tmp_path, monkeypatch, {"04_system_settings_n_devices": sweep})[DEVICES]
-    assert "the paper's 29.5 % lies inside our 95 % interval at N = 50" in row.ours
+    assert "the paper's 29.5 % lies inside our 95 % interval at N = 50" in row.lead
 
 
 def test_an_up_to_row_at_another_system_says_so(tmp_path, monkeypatch):
@@ -166,7 +166,7 @@ def test_the_abstract_row_is_judged_on_the_azimuth_sweep_alone(tmp_path, monkeyp
     assert row.verdict == HELD, row                        # the device-count sweep's plateau does not decide it
     assert row.ours.startswith("the azimuth sweep")
     assert "device-count" not in row.ours
-    assert "the paper's 36.7 % lies" in row.ours and "at ω_max = 0.8" in row.ours
+    assert "the paper's 36.7 % lies" in row.lead and "at ω_max = 0.8" in row.ours
     pages["04_system_settings_omega_max"] = _sweep(good, plateau=False)
     row = _rows(tmp_path, monkeypatch, pages)[ABSTRACT]
     assert row.verdict == NOT_TESTED and "not at plateau (the azimuth sweep" in row.note
@@ -197,7 +197,8 @@ def test_the_scheduler_row_places_the_papers_55_percent(tmp_path, monkeypatch):
     page = {"table_i": t1, "table_i_paired": {"llm_crdt": scheduler_gains(t1, "llm_crdt")}, "gain_pct": {"50": {}},
             "profile_sections": _main_page()["profile_sections"]}
     row = _rows(tmp_path, monkeypatch, {"03_offline_comparison": _main_page(), "06_scheduler_comparison": page})[SCHEDULER]
-    assert "the paper's 55 % lies above our 95 % interval over random, the baseline it beats by most at this point" in row.ours
+    assert "the paper's 55 % lies above our 95 % interval over random, the baseline it beats by most at this point" in row.lead
+    assert "the paper's" not in row.ours                     # the lead says it; the fold holds the rest (B21-2)
     assert row.verdict == HELD
 
 

@@ -427,7 +427,7 @@ def untrained_row(r03: OfflineComparisonResults, r02) -> ClaimRow | None:
     # the unit once per list, as the claims rows give it (review 15, B15-9)
     ours = ("untrained, at step 0 of each learning curve: "
             + ", ".join(f"{LABELS.get(m, m)} {fmt_ci(s, unknown='')}" for m, s in start.items())
-            + f" MB/J; each method against the untrained {name}, paired by training seed: {groups}; "
+            + f" MB/J; each method against the untrained {name} agent, paired by training seed: {groups}; "
             f"by each seed's own gain: {_seed_groups(r03.methods, start[top])}; by the means, above it: "
             + (", ".join(above_means) or "none"))
     above, shown = start[top]["mean"] > rnd["mean"], compare(start[top], rnd) == 1

@@ -453,9 +453,10 @@ def backbone_once_words(backbone: str) -> str:
     (:func:`~uavdc_core.learn.backbones.smollm2_folder`, a cache entry), done before a pool starts
     (:func:`~uavdc_core.pipeline.experiments.convert_backbones`), and each process's check of it (review 16, B16-8)."""
     from ..learn.backbones import SMOLLM2
+    # one level of brackets: the caption that holds these words is itself inside one (review 22, B22-3)
     return (" (building holds loading the backbone: a build converts the pre-trained SmolLM2 once, before its pool of "
-            "jobs starts (a single-process run, in the first job that needs it), and each process checks that copy once, "
-            "in its first such job)" if backbone == SMOLLM2 else "")
+            "jobs starts, or inside the first job that needs it where the build runs in one process; each process then "
+            "checks that copy once, in its first such job)" if backbone == SMOLLM2 else "")
 
 
 def layer_words(n: int) -> str:

@@ -13,7 +13,7 @@ from ..pipeline import experiments as ex
 __all__ = ["datasets_figure", "dataset_stats", "datasets_table", "heading_shares", "heading_figure", "heading_table",
            "methods_figure", "methods_table", "random_words", "online_parts", "params_words", "collecting_checkpoints",
            "collecting_how", "collecting_clause", "collecting_text", "seed_datasets", "BEHAVIOUR_ORDER", "SECTOR",
-           "learning_figure", "untrained_scores", "untrained_label", "untrained_rows", "untrained_words",
+           "learning_figure", "untrained_scores", "untrained_name", "untrained_rows", "untrained_words",
            "UNTRAINED_COLLECTOR", "untrained_collector_words", "untrained_seeds", "collector_gains",
            "collector_trained_words", "collector_match_words", "quality_premise_words"]
 
@@ -214,14 +214,14 @@ def untrained_scores(curves: dict[str, list[dict]]) -> dict[str, dict]:
             if curves.get(a) and all((c.get("steps") or [None])[0] == 0 for c in curves[a])}
 
 
-def untrained_label(algo: str) -> str:
-    """A table row's name for ``algo`` before any update: "SAC untrained (step 0)"."""
-    return f"{ex.LABELS[algo]} untrained (step 0)"
+def untrained_name(algo: str, article: str = "the ") -> str:
+    """``algo`` at step 0, its actor before any update: "the untrained SAC agent", one name (review 22, B22-4)."""
+    return f"{article}untrained {ex.LABELS[algo]} agent"
 
 
 def untrained_rows(untrained: dict[str, dict], bound: float, key: str = "energy efficiency (MB/J)") -> dict[str, dict]:
     """The rows of :func:`untrained_scores` in a methods table whose efficiency column is ``key``."""
-    return {untrained_label(a): {key: u["mean"], "± 95 % half-width (MB/J)": u["ci95"], "seeds": u["n"],
+    return {untrained_name(a, "") + " (step 0)": {key: u["mean"], "± 95 % half-width (MB/J)": u["ci95"], "seeds": u["n"],
                                  "share of the ceiling (%)": 100 * u["mean"] / bound} for a, u in untrained.items()}
 
 
@@ -261,7 +261,7 @@ def untrained_words(methods: dict[str, dict], untrained: dict[str, dict], random
              f"over training seeds): {at}."]
     if side(untrained[top]["mean"]) == "above":
         words.append("Beating the random policy therefore does not show that a method has learned where to fly: an "
-                     f"untrained agent already lies above it by the means. By the means, above the untrained {ex.LABELS[top]}'s "
+                     f"untrained agent already lies above it by the means. By the means, above {untrained_name(top)}'s "
                      f"{untrained[top]['mean']:.3f} (beyond +{100 * EQUAL_MARGIN:g} %): {', '.join(passed) or 'none'}.")
     from .paired_reading import paired_beside, paired_groups, paired_intervals
     ends, pairs = {}, {}
@@ -347,7 +347,7 @@ def collecting_how(collecting: dict[str, Any], algo: str, note: bool = True) -> 
     c = collecting[algo]["per_seed"]
     steps, total = ", ".join(str(x["steps"]) for x in c), ", ".join(sorted({str(x["of_steps"]) for x in c}))
     # step 0 is the policy before any training: a reader would not guess that it collected data
-    untrained = (f"; step 0 is the untrained policy, so {UNTRAINED_COLLECTOR[algo]} flew its data"
+    untrained = (f"; step 0 is its actor before any update, so {UNTRAINED_COLLECTOR[algo]} flew its data"
                  if note and any(x["steps"] == 0 for x in c) else "")
     return (f"best on {c[0]['validation_episodes']} validation episodes of its seed: steps {steps} of {total}{untrained}"
             if all(x["keep_best"] for x in c) else "the last ones: keep_best is off")
@@ -386,7 +386,7 @@ def collecting_text(collecting: dict[str, Any] | None, last: dict[str, dict], cu
     return Text(f"{lead} On the evaluation episodes (MB/J), {per}." + (f" {unt}" if unt else ""))
 
 
-UNTRAINED_COLLECTOR = {"td3": "the untrained actor (+ exploration noise)", "sac": "the untrained actor (its actions sampled)"}
+UNTRAINED_COLLECTOR = {"td3": "the untrained TD3 agent (+ exploration noise)", "sac": "the untrained SAC agent (its actions sampled)"}
 """What flies a dataset that step 0 collected, per agent (TD3 adds Gaussian noise, SAC samples its policy)."""
 
 
@@ -450,7 +450,7 @@ def collector_trained_words(collecting: dict[str, Any] | None, algo: str, curves
     parts = [f"{side[s]} on seed {seed} (step {st}: {signed(g)}{f', inside {m}' if s == 0 else ''})"   # B16-3
              for seed, st, g, s in rows]
     weak = [str(seed) for seed, _, _, s in rows if s <= 0]
-    return (f"Against the untrained {name} actor (each seed's step 0 of the same learning curve, on the same evaluation "
+    return (f"Against {untrained_name(algo)} (each seed's step 0 of the same learning curve, on the same evaluation "
             f"episodes), the {name} checkpoints that collected the datasets lie {and_list(parts)}"
             + (f": so on seed{'s' * (len(weak) > 1)} {and_list(weak)} ({len(weak)} of {n}) the {name} datasets' "
                f"collector is not shown trained, by the {m} rule" if weak else f", each seed beyond {m}"))
@@ -521,7 +521,7 @@ def quality_premise_words(r02: dict) -> str:
             f"{'fails' if fails else 'holds'} here: the TD3 datasets are the weaker by their mean return on "
             + (f"seed{'s' * (len(weaker) > 1)} {and_list(weaker)} ({len(weaker)} of {n})" if weaker else f"no seed (of {n})")
             + (f", and on seed{'s' * (len(untrained) > 1)} {and_list(untrained)} ({len(untrained)} of {n}) the "
-               "untrained actor flew them" if untrained else "")
+               "untrained TD3 agent flew them" if untrained else "")
             + (f", and on seed{'s' * (len(level) > 1)} {and_list(level)} ({len(level)} of {n}) their collector "
-               f"is not shown above the untrained actor (its step 0, by the ±{100 * EQUAL_MARGIN:g} % rule)" if level else "")
+               f"is not shown above the untrained TD3 agent (its step 0, by the ±{100 * EQUAL_MARGIN:g} % rule)" if level else "")
             + ("." if untrained or level else ", each flown by a trained TD3 checkpoint."))

@@ -1,5 +1,6 @@
 """What a budget table's last column says (:func:`budget_row`): each undetermined plateau test's kind and numbers,
-and, once under the table (:func:`decide_note`), what would decide each kind it holds. :mod:`~uavdc_core.report.pages`
+and, once in the book (:func:`decide_legend`, under page 03's budget table), what would decide each kind; a study's
+table names its kinds and points there (:func:`decide_note` with ``refer``). :mod:`~uavdc_core.report.pages`
 re-exports every name here, so the pages keep reading them from there."""
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 import numpy as np
 
-__all__ = ["budget_row", "decide_words", "decide_note", "DECIDE_KINDS", "FEW_SEEDS"]
+__all__ = ["budget_row", "decide_words", "decide_note", "decide_legend", "DECIDE_KINDS", "FEW_SEEDS"]
 
 FEW_SEEDS = 30
 """The most training seeds a row offers as the remedy ("about N training seeds would narrow the interval"); a test
@@ -59,12 +60,27 @@ DECIDE_KINDS = {   # each kind of undetermined budget check (_settle) and what w
                 "the test can be read at all."}
 
 
-def decide_note(checks) -> str:
-    """Said once under a budget table, not in each row (review 14, B14-11): each kind of :data:`DECIDE_KINDS` it holds."""
+def decide_note(checks, refer: str = "") -> str:
+    """Said once under a budget table, not in each row (review 14, B14-11): each kind of :data:`DECIDE_KINDS` it holds;
+    with ``refer`` (where :func:`decide_legend` stands) only the kinds' names and that place: the ~900 characters of
+    remedies were said again under every study's table (review 19, B19-5)."""
+    from .rules import and_list
     held = {kind for b in checks for kind, _ in _decide_parts(b)}
+    if refer:
+        quoted = [words.split("”")[0].split("“")[1] for kind, words in DECIDE_KINDS.items() if kind in held]
+        names = [n[:1].lower() + n[1:] for n in quoted]   # as the rows' cells begin (decide_words)
+        return (f" What would decide its undetermined rows ({and_list([f'“{n}”' for n in names])}) is said under "
+                f"{refer}." if names else "")
     said = [words for kind, words in DECIDE_KINDS.items() if kind in held]
     return (" What would decide it, by kind (each row gives its numbers: the mean change, the margin, the interval's "
             "half-width): " + " ".join(said)) if said else ""
+
+
+def decide_legend() -> str:
+    """What would decide each kind of :data:`DECIDE_KINDS`, every one, said once in the book: under page 03's budget
+    table, which the studies' tables refer to."""
+    return (" What would decide an undetermined check, by kind (here and in every study's budget table; each row "
+            "gives its numbers: the mean change, the margin, the interval's half-width): " + " ".join(DECIDE_KINDS.values()))
 
 
 def _settle(t: dict) -> tuple[str, str]:

@@ -27,7 +27,13 @@ def fmt(s: dict | None) -> str:
 
 
 def fmt_pct(s: dict | None) -> str:
-    return fmt_ci(s, 1, sign=True, unknown="", unit=" %")
+    """A paired gain in % as every lead gives one (:func:`~.row_leads.gain_ends`), "+2.4 % (−7.9 to +12.7 %)", a cut
+    at −100 % said in its brackets: one form on every page, not "+2.4 ± 10.3 %" beside it (review 21, B21-1)."""
+    if not s:
+        return "–"
+    from .row_leads import gain_ends   # late: row_leads words its leads with this module's helpers
+    words, cut = gain_ends(s)
+    return words[:-1] + ", cut at −100 %)" if cut else words
 
 
 def label(m: str) -> str:
@@ -372,7 +378,7 @@ def collector_words(collecting: dict | None) -> str:
         return ""
     if seeds := untrained_seeds(collecting):
         steps = collecting["per_seed"][0]["of_steps"]
-        return (f"the TD3 data come from an untrained actor on seed{'s' * (len(seeds) > 1)} "
+        return (f"the TD3 data come from the untrained TD3 agent on seed{'s' * (len(seeds) > 1)} "
                 f"{rules.and_list(list(map(str, seeds)))} (its collecting checkpoint is step 0 of {steps}, flown with "
                 "the collection's action noise), the paper's from a trained TD3 agent")
     per = collecting["per_seed"]
@@ -391,7 +397,7 @@ def premise_failures(returns: dict | None, collecting: dict | None) -> list[str]
     if returns and np.mean(list(returns["td3"].values())) >= np.mean(list(returns["sac"].values())):
         out.append("its TD3 datasets are not the weaker on the seeds' average")
     if seeds := untrained_seeds(collecting):
-        out.append(f"they come from an untrained actor on seed{'s' * (len(seeds) > 1)} "
+        out.append(f"they come from the untrained TD3 agent on seed{'s' * (len(seeds) > 1)} "
                    f"{rules.and_list(list(map(str, seeds)))}, not from a trained TD3 agent")
     return out
 

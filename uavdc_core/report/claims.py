@@ -16,7 +16,6 @@ from __future__ import annotations
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
 
-from functools import partial
 from typing import Callable, NamedTuple
 
 
@@ -210,7 +209,7 @@ def theorem1(r: Results) -> Judgement:
         weak = [(s, g, side) for s, st, g, side in collector_gains(sac, (r02.curves or {}).get("sac")) if st > 0 and side <= 0]
         if weak:
             ours += ("; the behaviour policy DT is judged against is, by the ±5 % rule, " + rules.and_list(
-                [f"on seed {s} {'level with' if side == 0 else 'below'} an untrained SAC actor ({rules.signed(g)} over its "
+                [f"on seed {s} {'level with' if side == 0 else 'below'} the untrained SAC agent ({rules.signed(g)} over its "
                  "step 0)" for s, g, side in weak]))
     paired = (r03.above_own_dataset or {}).get("dt")
     paired = paired if paired and paired.get("n", 0) > 1 else None
@@ -351,11 +350,12 @@ def scheduler(r: Results) -> Judgement:
     # maximum (review 15, B15-8)
     words, outcomes = scheduler_words(paired, r06.table_i, SCHEDULER_NAMES, r06.gain_pct, r06.parameter or "n_devices")
     system = (r06.profile_sections or {}).get("system")   # the lead stands without the fold (review 20, B20-1)
-    paper = partial(rules.magnitude_words, _paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
-                    f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point",
-                    other_system=system is not None and not pages.is_table_i(system))
-    ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words) + f"; {paper()}"
-    lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, paper(ends_only=True))   # its ends given (B21-1)
+    paper = rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
+                                  f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point",
+                                  other_system=system is not None and not pages.is_table_i(system), ends_only=True)
+    # the paper's number said once, in the lead (its ends given there: B21-1), not again in the fold (B21-2)
+    ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words)
+    lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, paper)
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps, lead)

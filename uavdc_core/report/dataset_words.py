@@ -59,8 +59,8 @@ def untrained_flew_words(collecting: dict | None, n: int) -> str:
     per = collecting["per_seed"]
     on = "every seed" if len(seeds) == n else f"seed{'s' * (len(seeds) > 1)} {and_list(seeds)}"
     steps = ", ".join(str(x["steps"]) for x in per)
-    return (f"on {on} an untrained actor flew it (its collecting checkpoint{'s' * (len(per) > 1)}: "
-            f"step{'s' * (len(per) > 1)} {steps} of {per[0]['of_steps']}; step 0 is the actor before any update, "
+    return (f"on {on} the untrained TD3 agent flew it (its collecting checkpoint{'s' * (len(per) > 1)}: "
+            f"step{'s' * (len(per) > 1)} {steps} of {per[0]['of_steps']}; step 0 is its actor before any update, "
             "flown with the collection's action noise)")
 
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 from ..pipeline.experiments import DT_FAMILY, LABELS
 from ..profiles import PROFILE_NAMES, load_profile
 from . import results
-from .behaviour_page import (SECTOR, UNTRAINED_COLLECTOR, collecting_how, collector_match_words, collector_trained_words,
+from .behaviour_page import (SECTOR, untrained_name, collecting_how, collector_match_words, collector_trained_words,
                              quality_premise_words, random_words, untrained_scores, untrained_words)
 from .pages import doc_link, fmt_ci, is_table_i
 # page 03's methods against its two reference checkpoints, read paired and seed by seed (review 16, B16-4); re-exported
@@ -158,7 +158,7 @@ def untrained_cause(r02: dict, kind: str, dt_td3: dict | None = None) -> str:
         from ..learn.agents import BehaviourConfig
         noise = f"Gaussian noise of σ = {load_profile(r02['profile']).section('behaviour', BehaviourConfig).td3_sigma:g}"
     words = (f"A plainer cause comes first for the data themselves: on every seed ({len(per)} of {len(per)}) the TD3 "
-             f"data are flown by {UNTRAINED_COLLECTOR['td3']}, an actor no update has shaped plus {noise} (the "
+             f"data are flown by {untrained_name('td3')}, its actor before any update plus {noise} (the "
              f"behaviour policies page), where the paper's come from a trained TD3 agent; such a collector is the "
              f"first cause to suspect for data {kind}, before anything a decision transformer learns from them.")
     return " ".join(filter(None, [words, collector_match_words(dt_td3, r02["collecting"]["td3"])]))

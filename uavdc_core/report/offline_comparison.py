@@ -7,7 +7,7 @@ RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see 
 
 import numpy as np
 
-from . import pages, paper
+from . import claim_words, pages, paper
 from .backbone_pages import backbone_once_words
 from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
@@ -167,7 +167,7 @@ def budget_table(c: MainComparison) -> Table:
                          f"{pages.check_episode_words(prof)}; the change is the mean over "
                          f"{len(prof.evaluation.train_seeds)} training seeds of each seed's change, with its 95 % "
                          "interval, against a margin of 5 % of the full budget's mean. LLM-CRDT's verdict includes its "
-                         "critics' check." + pages.decide_note(c.plateau.values()), name="p03-budget")
+                         "critics' check." + pages.decide_legend(), name="p03-budget")
 
 
 def averaging_table(c: MainComparison) -> Table | Printed:
@@ -514,7 +514,7 @@ def verdict_text(c: MainComparison) -> Text:
     gain = seed_gain(c.summary["llm_crdt"], others[best])
     how = (f"{WORD_IT[compare(c.summary['llm_crdt'], others[best])]}" if gain is None else
            f"{_against(WORD[outcome(c.summary['llm_crdt'], others[best])])}, paired by training seed (its paired gain "
-           f"{pages.fmt_ci(gain, 1, sign=True, unit=' %')}{seeds_words(gain, c.summary['llm_crdt'], others[best])})")
+           f"{claim_words.fmt_pct(gain)}{seeds_words(gain, c.summary['llm_crdt'], others[best])})")  # B21-1's one form
     return Text(f"LLM-CRDT reaches {pages.fmt_ci(c.summary['llm_crdt'])} MB/J; the strongest other "
                 f"method (the highest mean) is {ex.LABELS[best]} with {pages.fmt_ci(others[best])}: LLM-CRDT is {how}. "
                 f"The verdict on the paper's claim, which also needs every model at its plateau, is on "

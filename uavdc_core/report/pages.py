@@ -15,7 +15,7 @@ import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "quiet_progress_bars", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
            "fmt_ci", "first_layers_words", "minus", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
-           "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "decide_note", "DECIDE_KINDS", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
+           "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "decide_note", "decide_legend", "DECIDE_KINDS", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
 REPRODUCES: dict[str, tuple[str, str]] = {
@@ -257,7 +257,8 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
     from ..pipeline.experiments import LABELS
     named = point if callable(point) else lambda k: f"{point}{k}"
     rows = {f"{named(k)} · {LABELS.get(m, m)}": budget_row(b) for k, per in check["points"].items() for m, b in per.items()}
-    note = decide_note(b for per in check["points"].values() for b in per.values())
+    note = decide_note((b for per in check["points"].values() for b in per.values()),
+                       refer="{numref}`tbl-p03-budget`, the offline comparison's budget table")
     bad = {m: c for m, c in check["methods"].items() if not c["at_plateau"]}
     # a method short at every point it has is said so, and all of them at once (review 19, B19-5)
     every = {m for m, c in bad.items() if set(c["not_at_plateau"]) >= {k for k, per in check["points"].items() if m in per}}
@@ -518,4 +519,4 @@ def banner(page: str, prof: Any):
 
 # The budget tables' last column and the note under them live in .budget_words (one concept); re-exported here so
 # every caller keeps reading them from the pages.
-from .budget_words import DECIDE_KINDS, budget_row, decide_note, decide_words  # noqa: E402,F401
+from .budget_words import DECIDE_KINDS, budget_row, decide_legend, decide_note, decide_words  # noqa: E402,F401

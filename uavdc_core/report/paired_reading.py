@@ -7,7 +7,7 @@ checkpoint that collected the data (:func:`stitching_words`), are read here by t
 from __future__ import annotations
 
 from ..pipeline.experiments import LABELS
-from .behaviour_page import collecting_how, untrained_scores
+from .behaviour_page import collecting_how, untrained_name, untrained_scores
 from .pages import fmt_ci
 from .rules import and_list, outcome, paired_difference, seed_sides, sides_words
 from .verdicts import EQUAL_MARGIN, WITHIN, WORD
@@ -81,7 +81,7 @@ def untrained_reference_words(methods: dict[str, dict], curves: dict[str, list[d
     if not (untrained := untrained_scores(curves)):
         return ""
     top = max(untrained, key=lambda a: untrained[a]["mean"])
-    u, name, n = untrained[top], f"the untrained {LABELS[top]} actor", len(untrained[top].get("values") or [])
+    u, name, n = untrained[top], untrained_name(top), len(untrained[top].get("values") or [])
     pairs = {LABELS.get(k, k): (v, u) for k, v in methods.items()}
     groups = {o: [k for k in ks if o == -1 or set(seed_sides(*pairs[k])) == {-1}] for o, ks in paired_groups(pairs).items()}
     lie = lambda ks: and_list(ks) + (" lies" if len(ks) == 1 else " lie")  # noqa: E731

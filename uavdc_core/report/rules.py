@@ -404,8 +404,8 @@ def verdict_meanings() -> dict[str, str]:
                       "equal)",
         NOT_TESTED: "not judged: a page it needs has not run, the profile's grid lacks the points the claim's shape "
                     "needs, a model it compares is not at plateau (below), or the premise the claim rests on fails at this "
-                    "build (the quality claim's TD3 datasets not the weaker on the seeds' average, or flown by an untrained "
-                    "actor on some seed, where the paper's come from a trained TD3 agent); the note then gives that "
+                    "build (the quality claim's TD3 datasets not the weaker on the seeds' average, or flown by the untrained TD3 "
+                    "agent on some seed, where the paper's come from a trained TD3 agent); the note then gives that "
                     "premise too, and a profile named for it tests the claim only if its data meet the premise. The "
                     "row still shows what was measured "
                     "and names the first built-in profile that would judge it, with the jobs of that profile's "

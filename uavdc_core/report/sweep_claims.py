@@ -5,8 +5,6 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # moves results around; editing it retrains nothing (see cache.code_version)
 
-from functools import partial
-
 from . import pages, rules
 from .claim_words import (critic_share_words, label, paper_pairs_words, paper_seeds_words, shortfall_words, sweep_words,
                           tally)
@@ -41,15 +39,14 @@ def sweep_gain(r: Results, sweep: str, paper_pct: float, over: str = "dt", up_to
     paper_seeds = (paper_seeds_words(crdt[best], ref[best], paper_pct, gains[best][0], res.seeds) if up_to else
                    paper_pairs_words({v: crdt[v] for v in gains}, ref, paper_pct, sweep, res.seeds))
     at, who = f"at {rules.point_words(sweep, best)}", "DT" if over == "dt" else "the strongest other method"
-    paper = partial(rules.magnitude_words, paper_pct, gains[best][0], at)
-    ours = (f"the {SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {sweep_words(res, sweep, gains)}; "
-            + paper()  # the system: said above
+    ours = (f"the {SWEEP_NAME[sweep]}, LLM-CRDT over {against}, paired by seed: {sweep_words(res, sweep, gains)}"
             + rules.seeds_words(gains[best][0], crdt[best], ref[best], at) + paper_seeds)
     # what the verdict reads, every point's paired gain, and the paper's number against ours, first (review 17, B17-3);
-    # the lead stands without the fold: it says where ours was measured, as the fold's first clause does (B20-1)
+    # the lead stands without the fold: it says where ours was measured, as the fold's first clause does (B20-1);
+    # the fold holds what else the row measured, not the lead's paper clause again (review 21, B21-2)
     system = (res.profile_sections or {}).get("system")
-    lead = point_gains_lead(gains, sweep, who, paper(other_system=system is not None and not pages.is_table_i(system),
-                                                     ends_only=True))
+    lead = point_gains_lead(gains, sweep, who, rules.magnitude_words(
+        paper_pct, gains[best][0], at, other_system=system is not None and not pages.is_table_i(system), ends_only=True))
     # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)
     pairs = rules.pairs_words(crdt, ref, "LLM-CRDT", who)
     short = shortfall_words({sweep: res}) if over == "benchmarks" else critic_share_words(res.methods, sweep)

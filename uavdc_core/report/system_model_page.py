@@ -297,9 +297,9 @@ def _untrained_clause(untrained: dict[str, dict] | None, random: float, bound: f
     u = untrained[top]["mean"]
     link = doc_link("02_behaviour_policies", "the behaviour policies page")
     if u <= random:
-        return (f"; the agents before any update reach less ({LABELS[top]}'s untrained "
-                f"actor {u:.3f}, {link}), so a learned method must beat the random policy to show that it has learned "
+        return (f"; the agents before any update reach less (the untrained {LABELS[top]} agent "
+                f"{u:.3f}, {link}), so a learned method must beat the random policy to show that it has learned "
                 "where to fly.")
-    return (f"; an untrained agent already reaches {u:.3f} by the means ({100 * u / bound:.1f} %: "
-            f"{LABELS[top]}'s actor before any update, on the same episodes; {link}), so beating the random policy "
+    return (f"; the untrained {LABELS[top]} agent (step 0: its actor before any update) already reaches {u:.3f} "
+            f"by the means ({100 * u / bound:.1f} % of the ceiling, on the same episodes; {link}), so beating the random policy "
             "does not show that a method has learned where to fly: passing the untrained agent comes closer.")
