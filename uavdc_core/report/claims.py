@@ -349,10 +349,10 @@ def scheduler(r: Results) -> Judgement:
     # with each baseline's range over page 06's sweep beside the point judged: the paper's "up to" is a sweep's
     # maximum (review 15, B15-8)
     words, outcomes = scheduler_words(paired, r06.table_i, SCHEDULER_NAMES, r06.gain_pct, r06.parameter or "n_devices")
-    system = (r06.profile_sections or {}).get("system")   # the lead stands without the fold (review 20, B20-1)
+    # the lead stands without the fold (review 20, B20-1)
     paper = rules.magnitude_words(_paper.SCHEDULER_MAX_GAIN_PCT, paired[best]["gain_pct"],
                                   f"over {SCHEDULER_NAMES[best]}, the baseline it beats by most at this point",
-                                  other_system=system is not None and not pages.is_table_i(system), ends_only=True)
+                                  other_system=pages.measured_elsewhere(r06), ends_only=True)
     # the paper's number said once, in the lead (its ends given there: B21-1), not again in the fold (B21-2)
     ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words)
     lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, paper)
@@ -381,12 +381,11 @@ def lora(r: Results) -> Judgement:
     r07 = r[LoraRankResults]
     e = r07.efficiency
     small = [k for k in e if k not in ("0", "full")]
-    system = (r07.profile_sections or {}).get("system")
     below = rules.below_on_every_seed(e, [k for k in e if k != "0"], "0") if "0" in e else ""  # full fine-tuning too
     top, lead = (small_rank_words(e, max(small, key=lambda k: e[k]["mean"]), head) if small else "" for head in (0, 1))
     ours = ", ".join(f"r = {k}: {_fmt(e[k])}" if k != "full" else f"full fine-tuning: {_fmt(e[k])}" for k in e) \
         + " MB/J" + "".join(f"; {w}" for w in (below, top) if w) \
-        + _table_ii_words(e, other_system=system is not None and not pages.is_table_i(system))
+        + _table_ii_words(e, other_system=pages.measured_elsewhere(r07))
     no_grid = grids.lora({"lora_ranks": list(e)})
     if "0" not in e or "full" not in e or not small:
         return Judgement.untested(ours, no_grid, frozenset({Gap.GRID}), lead)

@@ -15,7 +15,7 @@ import numpy as np
 
 __all__ = ["REPRODUCES", "TITLES", "banner", "setup", "quiet_progress_bars", "figure", "intervals", "doc_link", "TABLE1", "table1", "describe_backbone",
            "fmt_ci", "first_layers_words", "minus", "overrides_table", "system_differences", "is_table_i", "system_name", "other_system_words", "system_words", "backbone_words",
-           "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "decide_note", "decide_legend", "DECIDE_KINDS", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "budget_table", "budget_view", "check_episode_words"]
+           "study_budget_words", "VERDICT_TAG", "budget_row", "decide_words", "decide_note", "decide_legend", "DECIDE_KINDS", "data_unit_words", "data_unit_reading", "same_means", "same_means_words", "ordinal", "measured_elsewhere", "budget_table", "budget_view", "check_episode_words"]
 
 # The paper's numbering, counted from its source: page -> (figure or table, the words of its caption).
 REPRODUCES: dict[str, tuple[str, str]] = {
@@ -384,6 +384,13 @@ def is_table_i(system: Any) -> bool:
     """Whether ``system`` is the paper's (Table I): only then may a page compare its numbers with
     the paper's, or call its system Table I's."""
     return not system_differences(system)
+
+
+def measured_elsewhere(res: Any) -> bool:
+    """Whether a results record (``res.profile_sections``) says its system and that it is not Table I's: where a row
+    sets the paper's number beside ours it then says so ("measured at this build's system, not the paper's Table I")."""
+    system = (getattr(res, "profile_sections", None) or {}).get("system")
+    return system is not None and not is_table_i(system)
 
 
 def system_name(system: Any) -> str:

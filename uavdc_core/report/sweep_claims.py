@@ -44,9 +44,8 @@ def sweep_gain(r: Results, sweep: str, paper_pct: float, over: str = "dt", up_to
     # what the verdict reads, every point's paired gain, and the paper's number against ours, first (review 17, B17-3);
     # the lead stands without the fold: it says where ours was measured, as the fold's first clause does (B20-1);
     # the fold holds what else the row measured, not the lead's paper clause again (review 21, B21-2)
-    system = (res.profile_sections or {}).get("system")
-    lead = point_gains_lead(gains, sweep, who, rules.magnitude_words(
-        paper_pct, gains[best][0], at, other_system=system is not None and not pages.is_table_i(system), ends_only=True))
+    lead = point_gains_lead(gains, sweep, who, rules.magnitude_words(paper_pct, gains[best][0], at, ends_only=True,
+                                                                     other_system=pages.measured_elsewhere(res)))
     # every point's seeds, not only the best point's, by the one per-seed rule (review 7, item 4)
     pairs = rules.pairs_words(crdt, ref, "LLM-CRDT", who)
     short = shortfall_words({sweep: res}) if over == "benchmarks" else critic_share_words(res.methods, sweep)
