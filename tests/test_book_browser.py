@@ -1302,7 +1302,7 @@ def test_the_row_page_check_catches_what_it_looks_for(tmp_path):
             "(ω_max = 1.0); the device-count sweep (paper Fig. 5 (a)) (for comparison, not judged by this row): from "
             "+194.0 % (N = 20) to "
             "+215.1 % (N = 10)")
-    note = "not at plateau (the {} sweep (paper Fig. 5 ({}))): LLM-CRDT, DT"
+    note = "not at plateau in the {} sweep (paper Fig. 5 ({})): LLM-CRDT, DT"
     row = lambda href, sweep, panel: (abstract, href, "36.7 %", ours, "not tested",  # noqa: E731
                                       note.format(sweep, panel))
     judged_elsewhere = found(_claims_table(row("04_system_settings_omega_max.html", "device-count", "a")))
@@ -1426,7 +1426,7 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
             "still has to run in this cache, as uavdc jobs plan --profile full prints them, counting every page of the "
             "book and not only the jobs this claim needs")
     assert len(cost) > LONG_NOTE
-    note = f"not at plateau (the main comparison): DT; {cost}"
+    note = f"not at plateau in the main comparison: DT; {cost}"
     rows = [(f"Claim {i}", "#", "yes", "–", "not tested", note) for i in range(NOTE_REPEATS + 1)]
     bad = found("<p>This caption says this build runs this build’s system; the legend says SmolLM2, 1 layers; the "
                 "banner says its first 1 or 2 layers (of 30).</p>" + _claims_table(*rows))
@@ -1434,7 +1434,7 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
     assert {x.split(":")[0] for x in p if not x.startswith("a note")} == {
         "\"this build runs this build's system\"", "'1 layers'", "'first 1 or 2 layers'"}
     assert [x.split(":")[0] for x in p if x.startswith("a note")] == [f"a note of {len(note)} characters said in 4 rows"]
-    other = [(f"Claim {i}", "#", "yes", "–", "not tested", f"not at plateau (the dataset study): BC (at {i} %); {cost}")
+    other = [(f"Claim {i}", "#", "yes", "–", "not tested", f"not at plateau in the dataset study: BC (at {i} %); {cost}")
              for i in range(NOTE_REPEATS + 1)]   # notes that differ, the long clause they share repeated
     assert [x.split(":")[0] for x in wording_problems(found(_claims_table(*other))) if x.startswith("a note")] == [
         f"a note of {len(cost)} characters said in 4 rows"]
@@ -1581,7 +1581,7 @@ def test_the_unit_check_catches_what_it_looks_for(tmp_path):
             "𝑅<sub>max</sub> = 𝐻 tan \u2061 𝜔<sub>max</sub> = 155.7 m. TD3 at 60 slots; TD3 at {hs};</p>"
             "<table><tr><th>setting</th><th>DT</th></tr><tr><td>𝜔<sub>max</sub> = {w1}</td><td>0.092</td></tr></table>"
             "<table><tr><th>{col}</th><th>DT</th></tr><tr><td>60</td><td>0.052</td></tr></table>")
-    note = "not at plateau (the azimuth sweep (paper Fig. 5 (c))): LLM-CRDT (at {0}, {1}), DT (at {0}, {1})"
+    note = "not at plateau in the azimuth sweep (paper Fig. 5 (c)): LLM-CRDT (at {0}, {1}), DT (at {0}, {1})"
     bad = found(figure("energy efficiency (MB/J)", "H = 60", "20") + _claims_table(
         ("Claim", "#", "36.7 %", "–", "not tested", note.format("0.8", "1.0")))
         + body.format(h="60", w="1.0", hs="60.0, 100.0, 150.0", w1="1", col="H"))

@@ -92,7 +92,7 @@ def test_page_03s_critic_greedy_sentence_says_where_the_ranking_fails():
     # where the ranking holds near the data, the closing names the cause the build shows: the critic term's weak pull
     log = {"step": list(range(20)), "grad/q_term": [0.5] * 10 + [0.02] * 10, "grad/dt": [1.0] * 20}
     far = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy, records={"llm_crdt": [{"log": log}]})).markdown
-    assert "ranking failing far from the data (candidates uniform in the box); near it, undecided" in far and "critic term's share of its MSE term's force, given with" in far
+    assert "ranking failing far from the data (candidates uniform in the box); near it no interval shows their choice below" in far and "critic term's share of its MSE term's force, given with" in far
     greedy["minus_base"]["behaviour"]["0.05"] = d(-0.1)
     assert "fails at the smallest spread" in offline_comparison.greedy_text(SimpleNamespace(greedy=greedy)).markdown
     for sp in spreads[1:]:

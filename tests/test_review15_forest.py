@@ -134,7 +134,10 @@ def test_the_schedulers_sentence_gives_each_baselines_range_over_the_sweep(tmp_p
     f, _ = _sched_row(tmp_path, monkeypatch, SWEEP)
     words = gain_sentence(f, ", against the paper's 55 %")
     main, rest = words.split(", against the paper's 55 %; ")
-    assert main.endswith("06_scheduler_comparison>` page, not judged): from +0.1 % (N = 10) to "
-                         "+2.4 % (N = 20), 2 points"), main
+    assert main.endswith("above on 1 of 2 seeds (one seed level, its own gain inside ±5 %: +2.56 %)"), main
+    # the range follows the paper's number, whose "our 95 % interval" is the main gain's (review 21, B21-5)
+    across, rest = rest.split("; ", 1)
+    assert across.startswith("across paper Fig. 7's sweep of N") and across.endswith(
+        "06_scheduler_comparison>` page, not judged): from +0.1 % (N = 10) to +2.4 % (N = 20), 2 points"), across
     assert rest.startswith("+") and " over each of remaining-data-aware and channel-gain-aware: " in rest, rest
     assert rest.endswith("from −0.3 % (N = 20) to +0.6 % (N = 10), 2 points"), rest

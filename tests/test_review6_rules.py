@@ -239,7 +239,7 @@ def test_a_list_of_ranks_reads_as_a_sentence_and_the_probe_says_near_it_undecide
     greedy = {"spreads": ["0.0", "0.05", "uniform"], "minus_base": {"behaviour": {"0.05": d(0.0, 0.05), "uniform": d(-1.0)}}}
     log = {"step": list(range(20)), "grad/q_term": [0.02] * 20, "grad/dt": [1.0] * 20}
     text = offline_comparison.greedy_text(SimpleNamespace(greedy=greedy, records={"llm_crdt": [{"log": log}]})).markdown
-    assert "failing far from the data (candidates uniform in the box); near it, undecided" in text
+    assert "failing far from the data (candidates uniform in the box); near it no interval shows" in text
     assert "failing only" not in text
 
 

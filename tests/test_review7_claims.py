@@ -102,7 +102,7 @@ def _quality(tmp_path, monkeypatch, td3_returns, at_plateau=True, td3_steps=None
 
 def test_the_quality_row_gives_its_failed_premise_beside_the_budget_gap(tmp_path, monkeypatch):
     row = _quality(tmp_path, monkeypatch, (0.1, 0.3), at_plateau=False)              # stronger on average
-    assert row.verdict == NOT_TESTED and row.note.startswith("not at plateau (the dataset study)")
+    assert row.verdict == NOT_TESTED and row.note.startswith("not at plateau in the dataset study")
     assert "; the paper's premise fails at this profile: its TD3 datasets are not the weaker" in row.note
     assert row.note.endswith("if its data meet the premise there")
     assert "premise fails" not in _quality(tmp_path, monkeypatch, (0.1, 0.05), at_plateau=False).note

@@ -169,7 +169,7 @@ def test_the_abstract_row_is_judged_on_the_azimuth_sweep_alone(tmp_path, monkeyp
     assert "the paper's 36.7 % lies" in row.lead and "at ω_max = 0.8" in row.ours
     pages["04_system_settings_omega_max"] = _sweep(good, plateau=False)
     row = _rows(tmp_path, monkeypatch, pages)[ABSTRACT]
-    assert row.verdict == NOT_TESTED and "not at plateau (the azimuth sweep" in row.note
+    assert row.verdict == NOT_TESTED and "not at plateau in the azimuth sweep" in row.note
     assert "device-count" not in row.note
 
 
@@ -360,8 +360,8 @@ def test_a_claims_plateau_note_names_only_the_points_it_compares():
     assert budget_gap(res, ["llm_crdt", "dt"], "the dataset study", "dataset", points=["SAC data", "TD3 data"]) == \
         (None, NO_GAPS)
     gap, _ = budget_gap(res, ["llm_crdt", "dt"], "the dataset study", "dataset", points=["20 %"])
-    assert gap == "not at plateau (the dataset study): LLM-CRDT (at 20 %)"
+    assert gap == "not at plateau in the dataset study: LLM-CRDT (at 20 %)"
     gap, _ = budget_gap(res, ["llm_crdt"], "the dataset study", "dataset")
-    assert gap == "not at plateau (the dataset study): LLM-CRDT (at 20 %, 100 %)"
+    assert gap == "not at plateau in the dataset study: LLM-CRDT (at 20 %, 100 %)"
     gap, _ = budget_gap(res, ["llm_dt"], "the dataset study", "dataset", points=["SAC data"])   # not said where
-    assert gap == "not at plateau (the dataset study): LLM-DT"
+    assert gap == "not at plateau in the dataset study: LLM-DT"

@@ -155,8 +155,8 @@ def _verdicts_admonition(r: dict, profile: str, out_dir: Path) -> list[str]:
     smoke = r["profile"] == "smoke"
     return [f":::{{admonition}} The verdicts of this build — {r['profile']} profile",
             f":class: {'warning' if smoke else 'note'}",
-            f"Built at profile **{r['profile']}** from the results of commit {commit_words(r.get('commit'), 7)} "
-            f"(CPU family {r.get('cpu_family', 'unknown')}, decision transformers in {r.get('dt_precision', 'unknown')}): "
+            f"Built at profile **{r['profile']}** on CPU family {r.get('cpu_family', 'unknown')} (decision transformers in "
+            f"{r.get('dt_precision', 'unknown')}) from the results of commit {commit_words(r.get('commit'), 7)}: "
             + ", ".join(f"{verdict_badge(v)} {n}" for v, n in counts.items()) + ". "
             f"How each verdict is decided, and the rows that put them in context, are on {doc_link('09_claims', 'the claims page')}.",
             *[x for fact in landing_facts(r, profile, out_dir) for x in ("", fact)],

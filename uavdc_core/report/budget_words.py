@@ -19,7 +19,8 @@ def budget_row(b: dict) -> dict:
     """One method's budget check (:func:`uavdc_core.pipeline.experiments.plateau_test`) as a table row."""
     from .pages import fmt_ci
     return {"half budget (MB/J)": b["half"], "full budget (MB/J)": b["full"],
-            "change per seed (MB/J)": fmt_ci({"mean": b["change"], "ci95": b["change_ci95"]}),
+            # the mean of the seeds' changes with its interval, not one seed's (review 23, B23-4)
+            "change, mean over seeds (MB/J)": fmt_ci({"mean": b["change"], "ci95": b["change_ci95"]}),
             "margin (MB/J)": b["margin"], "verdict": b["status"], "what would decide it": decide_words(b)}
 
 

@@ -14,7 +14,7 @@ from .pages import fmt_ci
 from .gain_over_dt import over_dt_outcomes, whose_gain_words
 from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, equal, paired_equal, paired_outcome
 
-__all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words",
+__all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words", "shortfall_pages_words", "OVER_BENCHMARKS",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
            "comparison_words", "NO_GAIN_WORDS", "HEIGHT_RULE", "paired_head", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
@@ -83,6 +83,29 @@ def shortfall_words(pages_results: dict[str, Any], against: str = "the strongest
     points = [f"{p} ({label(m)})" for sweep, res in pages_results.items() if res is not None
               for p, m in rules.below_every_seed_points(res.methods, sweep)]
     return f"LLM-CRDT lies below {against} on every seed at {rules.and_list(points)}" if points else ""
+
+
+OVER_BENCHMARKS = ("omega_max", "d_max")
+"""The sweeps whose rows judge LLM-CRDT against the strongest other method ("than the benchmarks"), not DT."""
+
+
+def shortfall_pages_words(sweeps: dict[str, Any]) -> str:
+    """:func:`shortfall_words` for the main row, linked to the sweep pages that hold them (the row's own link names page
+    03 only: review 15, B15-12), with which row judges each: a row over DT judges none against another method (review
+    23, B23-5); "" where no point falls short on every seed."""
+    from .sweep_claims import SWEEP_NAME   # late: that module words its rows with this one's helpers
+    if not (short := shortfall_words(sweeps)):
+        return ""
+    held = [s for s, res in sweeps.items() if res is not None and rules.below_every_seed_points(res.methods, s)]
+    name = {s: SWEEP_NAME[s].split(" (")[0] for s in held}
+    judged, unjudged = ([name[s] for s in held if (s in OVER_BENCHMARKS) == j] for j in (True, False))
+    whose = ", and ".join(filter(None, [   # one clause: it stays inside "not judged in this row"
+        judged and f"the {rules.and_list(judged)}'s row{'s' * (len(judged) > 1)} judge{'s' * (len(judged) == 1)} it "
+                   "against the strongest other method",
+        unjudged and f"no row judges the {rules.and_list(unjudged)}'s, {'its row' if len(unjudged) == 1 else 'their rows'} "
+                     "comparing LLM-CRDT with DT"]))
+    links = rules.and_list([pages.doc_link(f"04_system_settings_{s}", name[s]) for s in held])
+    return f"across the sweeps, {short}, on the {links} pages (shown there, not judged in this row: {whose})"
 
 
 def system_of(res) -> str:

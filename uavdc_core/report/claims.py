@@ -26,7 +26,7 @@ from .audit import ceiling_rows, context_rows
 from .backbone_pages import layer_words
 from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, labels as _labels,
                           collector_words, comparison_words, critic_words, dataset_equal, premise_failures, level_seeds_words,
-                          shortfall_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
+                          shortfall_pages_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
                           table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
                           small_rank_words, scheduler_words, theorem1_words, paired_head, HEIGHT_RULE, NO_GAIN_WORDS)
 from .row_leads import beats_lead, peak_lead, peak_outcomes, scheduler_lead
@@ -100,14 +100,9 @@ def beats_all(r: Results) -> Judgement:
             + " (at the main comparison's point, paper Fig. 4's setting; across the system the sweeps' rows judge it, "
               "the data-amount and azimuth rows against the strongest other method, the others against DT, as the paper "
               "words them)")
-    sweeps = {s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in _SWEEP_NAME}
-    short = shortfall_words(sweeps)
-    if short:  # the points where every seed goes against the claim, which a verdict at one point leaves unsaid
-        # linked to the sweep pages that hold them: the row's own link names page 03 only (review 15, B15-12)
-        held = [s for s, res in sweeps.items() if res is not None and rules.below_every_seed_points(res.methods, s)]
-        ours += f"; across the sweeps, {short}, on the " + rules.and_list(
-            [pages.doc_link(f"04_system_settings_{s}", _SWEEP_NAME[s].split(" (")[0]) for s in held]) + (
-            " pages (shown there, not judged in this row: their own rows judge them)")
+    # the points where every seed goes against the claim, which a verdict at one point leaves unsaid
+    short = shortfall_pages_words({s: r.get(SystemSettingsResults, f"04_system_settings_{s}") for s in _SWEEP_NAME})
+    ours += f"; {short}" if short else ""
     if critic_effect is not None:
         ours += "; " + critic_words(m["llm_crdt"], m["llm_dt"], critic_effect)   # as critic_helps reads it
     budget = r03.budget_check

@@ -83,13 +83,15 @@ class ForestRow:
     seeds: str = ""
     """The main gain's outcome and per-seed reading, by the rule the claims rows give every other gain
     (:func:`~.claim_words.seeds_outcome_words`; review 15, B15-7): "undecided, per seed −48.9 %, +14.5 %: the
-    seeds disagree"; for the schedulers' row also its range over page 06's sweep (B15-8); "" without per-seed
-    values."""
+    seeds disagree"; "" without per-seed values."""
+    across: str = ""
+    """The schedulers' row: its range over page 06's sweep as the claims row words it (B15-8), which a sentence
+    gives after the paper's number, so that "our 95 % interval" there is the main gain's (review 21, B21-5)."""
     spread: str = ""
     """A sweep's row: the range of our gain over every point of the sweep, as the claims row gives it
     (:func:`~.rules.range_words`; review 14, B14-2): "from +37.0 % (ω_max = 0.8 rad) to +170.6 % (ω_max =
     1.0 rad), 2 points"; the schedulers' row: that of the gain it draws over the scheduler page's sweep
-    (:func:`~.claim_words.sweep_range`; review 16, B16-7), which its sentence gives in ``seeds``; "" with one
+    (:func:`~.claim_words.sweep_range`; review 16, B16-7), which its sentence gives in ``across``; "" with one
     point, and for the other rows."""
     figure_where: str = ""
     """What the figure's label writes in place of ``where`` (the LoRA rows name their open square); "":
@@ -171,10 +173,10 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None, dict]:
     """Algorithm 1's per-seed gain over the baseline scheduler it beats by most (LLM-CRDT flying, page 06),
     with its outcome, seeds and range over page 06's sweep (:attr:`ForestRow.seeds`, B15-7, B15-8), and the
     other baselines' gains, negative ones included: the figure's summary (:attr:`ForestRow.others`, "over
-    remaining-data-aware and channel-gain-aware +0.3 ± 11.5 % each, undecided": each gain with its interval
+    remaining-data-aware and channel-gain-aware +0.3 % (−11.2 to +11.8 %) each, undecided": each gain with its interval
     and outcome, review 15, B15-6) and the sentence's words (:attr:`ForestRow.others_words`,
     :func:`_others_words`); baselines with one summary are named together."""
-    from .claim_words import baseline_words, fmt_pct, sweep_range
+    from .claim_words import baseline_words, fmt_pct, sweep_range, sweep_range_words
     from .results import load_results
 
     r = load_results("06_scheduler_comparison", profile) or {}
@@ -191,8 +193,9 @@ def _scheduler_gain(profile: str) -> tuple[str, dict | None, dict]:
     rest = "; ".join(f"over {and_list(names)} {g}{' each' * (len(names) > 1)}, {o}" for (g, o), names in by_gain.items())
     others = {s: g for s, g in paired.items() if s != best}
     return f"over {SCHEDULER_NAMES.get(best, best)}", paired[best]["gain_pct"], {
-        "others": rest, "others_words": _others_words(others, r.get("table_i"), *sweep), "seeds": said[best][0],
-        # the label's range (B16-7; one point is no range), the sentence's being in the seeds' words
+        "others": rest, "others_words": _others_words(others, r.get("table_i"), *sweep),
+        "seeds": baseline_words(best, paired[best], r.get("table_i"))[0], "across": sweep_range_words(sweep[0], best, sweep[1]),
+        # the label's range (B16-7; one point is no range), the sentence's being ``across``
         "spread": sweep_range(sweep[0], best, sweep[1]) if len(sweep[0] or {}) > 1 else ""}
 
 
@@ -314,14 +317,23 @@ def gain_sentence(f: ForestRow, after: str = "") -> str:
     for a sweep's row, its range over every point, then the point set against the paper's number: "our
     paired gain runs from +37.0 % (ω_max = 0.8 rad) to +170.6 % (ω_max = 1.0 rad), 2 points; at ω_max = 1.0
     rad, where it is largest, it is …" (B14-2); ``after`` follows the main gain's words (the paper's, say)."""
-    at_point = not f.where.startswith(("over ", "of "))   # a sweep's point; else a comparison (schedulers, LoRA)
-    if f.spread and at_point:   # the schedulers' range is in their seeds' words, beside each baseline's
+    if f.spread and _at_point(f):   # the schedulers' range is their ``across``, after the paper's number
         main = f"our paired gain runs {f.spread}; at {f.where}, where it is largest, it is"
     else:
-        main = f"our paired gain {f'at {f.where}' if at_point else f.where} is"
-    others = f.others_words or f.others
+        main = f"our paired gain {_where(f)} is"
     seeds = f": {f.seeds}" if f.seeds else ""
-    return f"{main} {gain_words(f.ours)}{seeds}{after}" + (f"; {others}" if others else "")
+    return f"{main} {gain_words(f.ours)}{seeds}{after}" + "".join(
+        f"; {w}" for w in (f.across, f.others_words or f.others) if w)
+
+
+def _at_point(f: ForestRow) -> bool:
+    """Whether a row's ``where`` is a sweep's point ("ω_max = 1.0 rad"), not a comparison (schedulers, LoRA)."""
+    return not f.where.startswith(("over ", "of "))
+
+
+def _where(f: ForestRow) -> str:
+    """A row's ``where`` after a gain or an interval: "at ω_max = 1.0 rad", "over random" (review 23, B23-1)."""
+    return f"at {f.where}" if _at_point(f) else f.where
 
 
 def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
@@ -331,7 +343,7 @@ def claim_sentence(rows: list[ForestRow], theirs: str = "") -> str:
     implies; …". ``theirs`` follows each paper's figure (" (at its Table I; ours at this build's system)")."""
     def against(f: ForestRow) -> str:   # where the paper's number lies against our interval (review 21, B21-5)
         pos = paper_position(f.paper, f.ours) if f.ours else None
-        lies = f", which lies {pos} our 95 % interval {f.where}" if pos else ""   # that gain's, not a sweep's range
+        lies = f", which lies {pos} our 95 % interval {_where(f)}" if pos else ""   # that gain's, not a sweep's range
         return (f", against the {f.paper:g} % that the paper's Table II implies" if f.derived
                 else f", against the paper's {f.paper:g} %") + theirs + lies
     return "; ".join(gain_sentence(f, against(f)) for f in rows)
@@ -354,7 +366,7 @@ def _caption(shown: list[ForestRow], left: list[ForestRow], cut: list[ForestRow]
             "then the range of our gain over every point of the sweep, from the smallest mean to the largest, as the "
             "claims table gives it; every point is on its page. The schedulers' row is Algorithm 1's largest gain of the "
             f"three; its label gives that gain's range over the sweep of the {doc_link(SCHEDULER_PAGE)} page "
-            "and names the other two, each with its paired gain (mean ± the half-width of its 95 % interval) and its "
+            "and names the other two, each with its paired gain (its mean, then its 95 % interval's ends) and its "
             "outcome as the claims table reads it.")
     if derived:
         text += (" The LoRA rows are our paired gains of a rank over r = 0 (the frozen backbone); their open square is "

@@ -269,8 +269,8 @@ def height_shapes(res: dict) -> str:
         if not level and peak not in (vals[0], vals[-1]) and all(overlap(planner[peak], planner[v]) for v in (vals[0], vals[-1])):
             words[-1] += (", but its peak lies within the 95 % intervals of both ends (over the evaluation episodes): "
                           "the means alone show its turn")
-    return ("By the means (LLM-CRDT's also seed by seed), " + "; ".join(words) + " (the verdict above judges LLM-CRDT's curve on its "
-            "intervals, and only where its models are at plateau; the planner's is not judged).")
+    return ("By the means (LLM-CRDT's also seed by seed), " + "; ".join(words) + ". The verdict above judges LLM-CRDT's curve on "
+            "its intervals, and only where its models are at plateau; the planner's is not judged.")   # no ") (": B23-3
 
 
 def ceiling_groups_words(rows: list[dict], landing: bool = False) -> str:

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # words from results; editing it retrains nothing (see cache.code_version)
 
-__all__ = ["shown_spreads", "greedy_pair", "greedy_seed_words", "near_data_words", "near_conclusion"]
+import numpy as np
+
+__all__ = ["shown_spreads", "greedy_pair", "greedy_side", "greedy_seed_words", "near_data_words", "near_conclusion"]
 
 NEAR = "behaviour"
 """The base whose Gaussian candidates lie near the data: the data's own policy, the SAC agent."""
@@ -22,6 +24,20 @@ def greedy_pair(g: dict, base: str, sp: str) -> tuple[dict, dict]:
     in the order of the training seeds, as :func:`~.rules.seed_sides` pairs them."""
     per = list((g.get("per_seed") or {}).values())
     return ({"values": [v[base][sp] for v in per]}, {"values": [v[base][g["spreads"][0]] for v in per]})
+
+
+def greedy_side(g: dict, base: str, sp: str) -> str:
+    """The critics' choice at spread ``sp`` against their ``base`` action, paired by seed as the claims page's rules
+    table reads an interval, its ±5 % margin of the base's score too (review 23, B23-6: the sign alone, before): "above
+    the base", "below the base", "within ±5 % of it" or "undecided"; one seed: its sign alone."""
+    from .verdicts import WITHIN, paired_outcome
+    d = g["minus_base"][base][sp]
+    ci = d.get("ci95")
+    if ci is None or not np.isfinite(ci):
+        return "above the base" if d["mean"] > 0 else "below the base"
+    scores = greedy_pair(g, base, sp)[1]["values"]   # none recorded: no margin to read, the sign alone
+    o = paired_outcome(d, float(np.mean(scores)) if scores else 0.0)
+    return {1: "above the base", -1: "below the base", 0: "undecided", WITHIN: "within ±5 % of it"}[o]
 
 
 def greedy_seed_words(g: dict) -> str:

@@ -13,7 +13,7 @@ from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
 from .critic_trust_page import spread_words, trust_table, trust_text  # noqa: F401  (page 03 shows them)
 from .q_guided_page import q_guided_table  # noqa: F401  (page 03 shows it)
-from .greedy_seeds import greedy_seed_words, near_conclusion, near_data_words
+from .greedy_seeds import greedy_seed_words, greedy_side, near_conclusion, near_data_words
 from ..pipeline.critic_trust import choice
 from ..pipeline import experiments as ex
 from ..pipeline.comparison import MainComparison
@@ -399,27 +399,23 @@ def greedy_table(c: MainComparison) -> Table:
 
 def greedy_text(c: MainComparison) -> Text:
     """What the critic-greedy probe says of eq. (25)'s pull, in two sentences computed from it."""
-    def side(d: dict) -> str:
-        ci = d.get("ci95")
-        if ci is None or not np.isfinite(ci):
-            return "above the base" if d["mean"] > 0 else "below the base"  # one seed: its sign alone
-        return "above the base" if d["low"] > 0 else "below the base" if d["high"] < 0 else "undecided"
-
     g = c.greedy
     # uniform draws ignore the base: the table flies them once, against the first base, and so does the text
     shown = {b: [sp for sp in g["spreads"][1:] if sp != "uniform" or b == next(iter(g["minus_base"]))]
              for b in g["minus_base"]}
-    words = {b: {sp: side(g["minus_base"][b][sp]) for sp in shown[b]} for b in g["minus_base"]}
+    words = {b: {sp: greedy_side(g, b, sp) for sp in shown[b]} for b in g["minus_base"]}
     first_below = {b: next((sp for sp in shown[b] if w[sp] == "below the base"), None) for b, w in words.items()}
     parts = [f"{GREEDY_BASE_WORDS[b]}: " + ", ".join(f"{spread_words(sp)} {w[sp]}" for sp in shown[b])
              for b, w in words.items()]
     near = first_below["behaviour"]
     seeds = greedy_seed_words(g)   # the one per-seed rule beside the intervals (review 9, B9-4)
-    return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds; "
-                "undecided: it contains zero, so neither sign is shown). " + (seeds + " " if seeds else "")
+    return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds, as the "
+                "claims page's rules table reads one: undecided where it spans zero and reaches beyond ±5 % of the "
+                "base's score). " + (seeds + " " if seeds else "")
                 + ("The probe shows the critics' ranking failing far from the data (candidates uniform in the "
-                   "box); near it, undecided: no interval shows their choice below the data's own action, and where "
-                   "one is undecided none shows it above either, so that the ranking holds there is not shown."
+                   "box); near it no interval shows their choice below the data's own action, and "
+                   + ("one shows it above: the ranking holds there." if "above the base" in words["behaviour"].values()
+                      else "none shows it above either, so that the ranking holds there is not shown.")
                    if near == "uniform" else
                    f"The critics' ranking fails from {spread_words(near)} around the data's actions on, so eq. (25) "
                    "can pull the DT only nearer to the data than that, where its MSE term already holds it."

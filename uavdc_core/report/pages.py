@@ -269,7 +269,7 @@ def budget_view(check: dict | None, overrides: dict, name: str, point: Any = "",
                    for m, c in bad.items()))
     return Table(rows, index="point · method", fmt="{:.3f}", name=name,
                  caption=f"This page's budget check (the offline comparison's test, point by point): each method's score at half and "
-                         f"at full budget on {episodes}, the change per training seed with its 95 % interval against a "
+                         f"at full budget on {episodes}, the mean over training seeds of each seed's change, with its 95 % interval, against a "
                          f"margin of 5 % of the full budget's mean; LLM-CRDT's verdict includes its critics'. "
                          f"{verdict[:1].upper()}{verdict[1:]}; a "
                          f"claim is judged only on models at their plateau.{note}")

@@ -20,7 +20,7 @@ from typing import Any
 
 from .book import executed_pages
 
-__all__ = ["NO_COMMIT", "commit_words", "KEY_PACKAGES", "CITATION", "BuildStats", "package_version", "machine_info", "notebook_parameters",
+__all__ = ["NO_COMMIT", "commit_recorded", "commit_words", "KEY_PACKAGES", "CITATION", "BuildStats", "package_version", "machine_info", "notebook_parameters",
            "copy_results", "write_build_log", "write_reproducibility"]
 
 KEY_PACKAGES = ["uavdc", "numpy", "scipy", "torch", "transformers", "peft", "gymnasium",
@@ -136,9 +136,14 @@ NO_COMMIT = "not recorded (built outside a git checkout)"
 """What the pages say where the build found no git commit to record (review 8, B-12: not "unknown")."""
 
 
+def commit_recorded(commit: str | None) -> bool:
+    """Whether the build recorded a git commit (a build outside a checkout writes none, or "unknown")."""
+    return bool(commit) and commit != "unknown"
+
+
 def commit_words(commit: str | None, digits: int | None = None) -> str:
     """A commit as the pages write it: "`26d5455`", or :data:`NO_COMMIT` where none was recorded."""
-    if not commit or commit == "unknown":
+    if not commit_recorded(commit):
         return NO_COMMIT
     return f"`{commit[:digits] if digits else commit}`"
 
@@ -155,9 +160,12 @@ def _summary(build: dict[str, Any], stats: BuildStats) -> list[str]:
             f":::{{admonition}} How this book was built — {profile} profile",
             f":class: {'warning' if profile == 'smoke' else 'note'}",
             f"Built at profile **{profile}** from commit {commit_words(commit)} on a CPU of family **{machine['cpu_family']}**, "
-            f"the decision transformers in **{machine['dt_precision']}**. Every page below ran at that profile; "
-            "the commit that wrote each page's results file is in its row. The same commit gives the same numbers "
-            "on a CPU of the same family: kernels of other instruction sets round differently, even in fp32.",
+            f"the decision transformers in **{machine['dt_precision']}**. Every page below ran at that profile"
+            # said only where a commit was recorded: else no row holds one (review 23, B23-7)
+            + ("; the commit that wrote each page's results file is in its row" if commit_recorded(commit) else "")
+            + ". The same "
+            "commit gives the same numbers on a CPU of the same family: kernels of other instruction sets round "
+            "differently, even in fp32.",
             ":::", "",
             "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
             "each page ran at, its parameters and wall time, the package versions and the machine.", "",
@@ -213,10 +221,13 @@ def _environment_tables(machine: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _rebuild(profile: str) -> list[str]:
-    """How to install and rebuild the book, and how to run a notebook with other parameters."""
+def _rebuild(profile: str, commit: str | None = None) -> list[str]:
+    """How to install and rebuild the book, and how to run a notebook with other parameters; without a ``commit``
+    recorded, which one to clone is not the page's to say (review 23, B23-7)."""
+    at = ("at the commit above" if commit_recorded(commit) else
+          "at the commit whose results you want (this build recorded none: it ran outside a git checkout)")
     return ["", "## Install and rebuild", "",
-            "On Linux with Python 3 and `make`: clone the repository at the commit above, then", "", "```",
+            f"On Linux with Python 3 and `make`: clone the repository {at}, then", "", "```",
             "make venv          # .venv from environment.lock (pip --no-deps)",
             f"make book PROFILE={profile}",
             "make test          # the test suite", "```", "",
@@ -259,7 +270,7 @@ def write_reproducibility(log: list[dict], profile: str, pages: list[dict], root
     build = write_build_log(log, profile, pages, out_dir, stats)
     downloads = {p.stem for p in copy_results(profile, pages, out_dir)}
     lines = [*_summary(build, stats), *_pages_table(build["pages"], profile, downloads),
-             *_environment_tables(build["machine"]), *_rebuild(profile), *_parameters_table(pages, root),
+             *_environment_tables(build["machine"]), *_rebuild(profile, build["commit"]), *_parameters_table(pages, root),
              *_citation(build["commit"], profile)]
     path = Path(out_dir) / "reproducibility.md"
     path.write_text("\n".join(lines) + "\n")

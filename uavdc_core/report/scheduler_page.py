@@ -106,14 +106,16 @@ def table_i_gain_pct(s: SchedulerStudy) -> dict[str, dict[str, float]]:
 
 def table_i_table(s: SchedulerStudy) -> Table:
     from ..sim.allocator import SCHEDULERS
+    from .claim_words import fmt_pct
     from .plotting import SCHEDULER_NAMES as NAMES
     t1, paired = s.table_i, s.paired_table_i
     none = {"difference": None, "gain_pct": None}
     return Table({NAMES[sch]: {"LLM-CRDT (MB/J)": pages.fmt_ci(t1[sch]["llm_crdt"]),
                                "planner (MB/J)": pages.fmt_ci(t1[sch]["planner"]),
                                "Algorithm 1 − it, LLM-CRDT (MB/J)": pages.fmt_ci(paired["llm_crdt"].get(sch, none)["difference"]),
-                               "Algorithm 1's gain, LLM-CRDT (%)": pages.fmt_ci(paired["llm_crdt"].get(sch, none)["gain_pct"], 1),
-                               "Algorithm 1's gain, planner (%)": pages.fmt_ci(paired["planner"].get(sch, none)["gain_pct"], 1)}
+                               # a gain in % in its one form, its interval's ends (review 23, B23-2)
+                               "Algorithm 1's gain, LLM-CRDT": fmt_pct(paired["llm_crdt"].get(sch, none)["gain_pct"]),
+                               "Algorithm 1's gain, planner": fmt_pct(paired["planner"].get(sch, none)["gain_pct"])}
                   for sch in SCHEDULERS}, index="scheduler",
                  caption=f"Each scheduler at {s.system}: the means and 95 % intervals of {{numref}}`fig-p06-table-i`, "
                  "and Algorithm 1 against it, paired: the same LLM-CRDT model on the same evaluation episodes under both "

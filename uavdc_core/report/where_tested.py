@@ -113,5 +113,5 @@ def budget_gap(res, methods, where: str, study: str | None, points: Collection[s
     bad = [LABELS.get(m, m) + (f" (at {', '.join(o)})" if o else "") for m in methods
            if (o := off(m)) is None or o]
     if bad:
-        return f"not at plateau ({where}): {', '.join(bad)}", frozenset({Gap.PLATEAU})
+        return f"not at plateau in {where}: {', '.join(bad)}", frozenset({Gap.PLATEAU})   # not "(the … sweep (paper Fig. 5 (c)))": B23-3
     return None, NO_GAPS
