@@ -30,14 +30,14 @@ def greedy_side(g: dict, base: str, sp: str) -> str:
     """The critics' choice at spread ``sp`` against their ``base`` action, paired by seed as the claims page's rules
     table reads an interval, its ±5 % margin of the base's score too (review 23, B23-6: the sign alone, before): "above
     the base", "below the base", "within ±5 % of it" or "undecided"; one seed: its sign alone."""
-    from .verdicts import WITHIN, paired_outcome
+    from .verdicts import WITHIN, WORD, paired_outcome
     d = g["minus_base"][base][sp]
     ci = d.get("ci95")
     if ci is None or not np.isfinite(ci):
         return "above the base" if d["mean"] > 0 else "below the base"
     scores = greedy_pair(g, base, sp)[1]["values"]   # none recorded: no margin to read, the sign alone
     o = paired_outcome(d, float(np.mean(scores)) if scores else 0.0)
-    return {1: "above the base", -1: "below the base", 0: "undecided", WITHIN: "within ±5 % of it"}[o]
+    return {1: "above the base", -1: "below the base", 0: "undecided", WITHIN: f"{WORD[WITHIN]} of it"}[o]
 
 
 def greedy_seed_words(g: dict) -> str:

@@ -399,6 +399,7 @@ def greedy_table(c: MainComparison) -> Table:
 
 def greedy_text(c: MainComparison) -> Text:
     """What the critic-greedy probe says of eq. (25)'s pull, in two sentences computed from it."""
+    from .verdicts import EQUAL_MARGIN
     g = c.greedy
     # uniform draws ignore the base: the table flies them once, against the first base, and so does the text
     shown = {b: [sp for sp in g["spreads"][1:] if sp != "uniform" or b == next(iter(g["minus_base"]))]
@@ -410,8 +411,8 @@ def greedy_text(c: MainComparison) -> Text:
     near = first_below["behaviour"]
     seeds = greedy_seed_words(g)   # the one per-seed rule beside the intervals (review 9, B9-4)
     return Text("The critics' own choice " + "; ".join(parts) + " (by the paired interval over training seeds, as the "
-                "claims page's rules table reads one: undecided where it spans zero and reaches beyond ±5 % of the "
-                "base's score). " + (seeds + " " if seeds else "")
+                f"claims page's rules table reads one: undecided where it spans zero and reaches beyond "
+                f"±{100 * EQUAL_MARGIN:g} % of the base's score). " + (seeds + " " if seeds else "")
                 + ("The probe shows the critics' ranking failing far from the data (candidates uniform in the "
                    "box); near it no interval shows their choice below the data's own action, and "
                    + ("one shows it above: the ranking holds there." if "above the base" in words["behaviour"].values()
