@@ -52,8 +52,12 @@ def test_page_05_says_its_100_percent_rows_are_the_sac_data_models(smoke):
     assert d.full_share == "main"   # the same job keys as the SAC data point's and the main comparison's
     same = "The 100 % share's models are the SAC data models, the main comparison's ({numref}`tbl-p03-methods`): the same models"
     assert same in study_pages.quantity_table(d).caption
-    assert same + " under two labels, so its row repeats the SAC data row." in study_pages.paired_table(d).caption
-    assert same + " under two labels, so its rows repeat the SAC data rows." in study_pages.dataset_budget_table(d).caption
+    # said whole once, under the quantity table; the later tables point there (review 24, B24-5)
+    assert same + " under two labels, so its row repeats" in study_pages.quantity_table(d).caption
+    assert ("The 100 % share's row repeats the SAC data row, the same models, as {numref}`tbl-p05-quantity` says."
+            in study_pages.paired_table(d).caption)
+    assert ("The 100 % share's rows repeat the SAC data rows, the same models, as {numref}`tbl-p05-quantity` says."
+            in study_pages.dataset_budget_table(d).caption)
     assert "100 % share" not in study_pages.paired_table(_dataset(smoke, [0.2, 0.5])).caption   # no 100 % row
 
 

@@ -105,12 +105,14 @@ def test_the_sweep_tables_say_which_point_is_the_main_comparisons_models(sweep):
     assert main is not None
     head = f"At {s.point(main)} this sweep's point is the main comparison's: its jobs are the main comparison's own, " \
            "shared by their keys seed by seed"
-    for part in ("a", "b"):
-        caption = study_pages.means_table(s, part).caption
-        assert head in caption and "so its means repeat the main comparison's ({numref}`tbl-p03-methods`): the same " \
-                                   "models under two labels." in caption
-    assert head + ", so its rows repeat the main comparison's budget check ({numref}`tbl-p03-budget`) row for " \
-                  "row: the same models under two labels." in study_pages.sweep_budget_table(s).caption
+    caption = study_pages.means_table(s, "a").caption   # said whole once; the later tables point there (B24-5)
+    assert head in caption and "so its means repeat the main comparison's ({numref}`tbl-p03-methods`): the same " \
+                               "models under two labels." in caption
+    short = f", the same models, as {{numref}}`tbl-p04-{sweep}-a` says."
+    assert f"At {s.point(main)} its means repeat the main comparison's ({{numref}}`tbl-p03-methods`){short}" in \
+        study_pages.means_table(s, "b").caption
+    assert (f"At {s.point(main)} its rows repeat the main comparison's budget check ({{numref}}`tbl-p03-budget`) row "
+            f"for row{short}") in study_pages.sweep_budget_table(s).caption
     assert s.main == main     # the shared helper's point, found by the job keys
     # a sweep without the main comparison's value says nothing of the kind
     other = _settings(prof, sweep, [v for v in values if v != main])

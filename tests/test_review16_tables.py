@@ -107,6 +107,6 @@ def test_page_03_gives_the_critic_terms_pull_once():
     assert "0.22 %" not in probe and "MSE term's force over the last tenth" not in probe
     paired = {"mean": 0.0, "ci95": 0.001, "low": -0.001, "high": 0.001}
     c = SimpleNamespace(records=records, paired={"llm_crdt-llm_dt": paired}, summary={"llm_dt": {"mean": 0.25}},
-                        evidence={"0": {"q_over_return": 1.4}})
+                        evidence={"0": {"q_over_return": 1.4, "correlation": 0.5}}, critic_check={"status": "at plateau"})
     effect = offline_comparison.critic_effect_text(c).markdown
     assert f"critic term pulls the DT's actions with {100 * np.median([0.0022] * 2):.3g} % of the force" in effect

@@ -104,7 +104,7 @@ def test_the_quality_row_gives_its_failed_premise_beside_the_budget_gap(tmp_path
     row = _quality(tmp_path, monkeypatch, (0.1, 0.3), at_plateau=False)              # stronger on average
     assert row.verdict == NOT_TESTED and row.note.startswith("not at plateau in the dataset study")
     assert "; the paper's premise fails at this profile: its TD3 datasets are not the weaker" in row.note
-    assert row.note.endswith("if its data meet the premise there")
+    assert row.note.endswith("would be tested at profile cpu (1 jobs, 1.0 core-hours), if its models reach their plateau and its data meet the premise there")   # B24-4
     assert "premise fails" not in _quality(tmp_path, monkeypatch, (0.1, 0.05), at_plateau=False).note
 
 

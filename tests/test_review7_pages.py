@@ -225,8 +225,15 @@ def test_table_2_3_says_it_merges_the_figures_sectors(monkeypatch):
     assert "two adjacent sectors of {numref}`fig-p02-heading` merged" in caption
     monkeypatch.setattr(offline_comparison, "late_pull_ratio", lambda c: float("nan"))
     c = SimpleNamespace(paired={"llm_crdt-llm_dt": mean_ci([0.0001, -0.0001])}, summary={"llm_dt": _s(0.25, 0.25)},
-                        evidence={0: {"q_over_return": 1.412}, 1: {"q_over_return": 1.019}})
-    assert "Q / return = 1.22 (seed 0: 1.41, seed 1: 1.02)." in offline_comparison.critic_effect_text(c).markdown
+                        evidence={0: {"q_over_return": 1.412, "correlation": 0.584}, 1: {"q_over_return": 1.019,
+                                                                                        "correlation": 0.369}},
+                        critic_check={"status": "undetermined"})
+    words = offline_comparison.critic_effect_text(c).markdown
+    assert "Q / return = 1.22 (seed 0: 1.41, seed 1: 1.02)." in words
+    # §3.6 answers its heading from these numbers (review 24, B24-6): seed 0's scale is 41 % off, the check undetermined
+    assert ("Has the critic learned? Held out, its Q is off the return by +41.2 % on seed 0 and +1.9 % on seed 1 and "
+            "correlates with it at 0.58 on seed 0 and 0.37 on seed 1") in words, words
+    assert "that the critics have learned the returns is not shown at this build" in words
 
 
 def test_the_closing_sections_count_a_seed_within_the_margin_as_level():

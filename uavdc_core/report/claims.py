@@ -135,6 +135,9 @@ def critic_helps(r: Results) -> Judgement:
     critic = (r03.budget_check or {}).get("llm_crdt", {}).get("critic")
     if critic is not None:
         ours += f"; critics {critic['status']}"
+    # the paper cites Figs. 4-6; this row judges one point and says so (review 24, B24-2)
+    ours += ("; judged at the main comparison's point only (paper Fig. 4's setting): the other points that train both, "
+             "on the sweep and dataset pages, are read in the claims page's closing, not judged in this row")
     gap, gaps = budget_gap(r03, ["llm_crdt", "llm_dt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps)

@@ -13,7 +13,7 @@ from .views import Table, Text
 from ..pipeline.comparison import MainComparison
 from ..pipeline.critic_trust import PAPER_VARIANT, choice
 
-__all__ = ["spread_words", "trust_table", "trust_text", "spread_sentence", "room_words"]
+__all__ = ["spread_words", "trust_table", "trust_text", "spread_sentence", "room_words", "learned_words"]
 
 
 def spread_words(spread: str) -> str:
@@ -110,3 +110,25 @@ def room_words(t: dict) -> str:
             + f", by {name} at {spread_words(sp)}; "
             f"{beyond}. Where these critics rank actions, the best of these probes leaves eq. (25) "
             f"{pages.minus(f'{100 * gain / base:.1f}')} % to pull the DT towards, against the {paper.GAIN_OVER_DT_PCT['n_devices']:g} % over DT that the paper reports.")
+
+
+def learned_words(evidence: dict[str, dict], check_status: str) -> str:
+    """§3.6's answer to its heading, "Has the critic learned?", from Table 3.5 (review 24, B24-6: the numbers stood
+    unread and the caption assumed the answer): each seed's held-out scale (Q / return, off by how much) and ranking
+    (the correlation of Q with the return), and the critics' own budget check. The scale is shown learned only where
+    every seed lies within the claims page's ±5 % margin of 1 and the check is at plateau; the ranking is read, not
+    judged (no rule of the book sets how high a correlation must be)."""
+    from .rules import and_list, signed
+    from .verdicts import EQUAL_MARGIN
+    if not evidence:
+        return ""
+    off = {s: 100 * (e["q_over_return"] - 1) for s, e in evidence.items()}
+    scale = all(abs(x) <= 100 * EQUAL_MARGIN for x in off.values()) and check_status == "at plateau"
+    return ("Has the critic learned? Held out, its Q is off the return by "
+            + and_list([f"{signed(x)} on seed {s}" for s, x in off.items()])
+            + " and correlates with it at " + and_list([f"{e['correlation']:.2f} on seed {s}" for s, e in evidence.items()])
+            + f" (1 would rank the held-out segments as their returns do); its own budget check reads {check_status}. "
+            + ("So the critics have learned the returns' scale here, each seed within the "
+               f"±{100 * EQUAL_MARGIN:g} % margin, at their plateau." if scale else
+               f"So that the critics have learned the returns is not shown at this build: that needs every seed's scale "
+               f"within ±{100 * EQUAL_MARGIN:g} % of the return and the critics at their plateau."))

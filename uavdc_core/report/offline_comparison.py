@@ -11,7 +11,8 @@ from . import claim_words, pages, paper
 from .backbone_pages import backbone_once_words
 from .results import OfflineComparisonResults
 from .views import Figure, Printed, Shown, Table, Text
-from .critic_trust_page import spread_words, trust_table, trust_text  # noqa: F401  (page 03 shows them)
+from .critic_trust_page import learned_words, spread_words, trust_table, trust_text  # noqa: F401  (page 03 shows them)
+from .policy_actions import COMPONENTS, actions_table, actions_words, entropy_words  # noqa: F401  (page 03 shows them)
 from .q_guided_page import q_guided_table  # noqa: F401  (page 03 shows it)
 from .greedy_seeds import greedy_seed_words, greedy_side, near_conclusion, near_data_words
 from ..pipeline.critic_trust import choice
@@ -220,21 +221,6 @@ def sac_n_figure(c: MainComparison) -> Figure:
                   "the curve alone).")
 
 
-COMPONENTS = ("heading a0", "speed a1", "flight time a2")
-
-
-def actions_table(c: MainComparison) -> Table:
-    n, first = c.n_states, c.profile.evaluation.train_seeds[0]
-    return Table({name: {f"mean {k}": float(a[:, i].mean()) for i, k in enumerate(COMPONENTS)}
-                  | {"share with speed a1 < −0.5 (%)": 100 * float((a[:, 1] < -0.5).mean())}
-                  for name, a in c.actions.items()},
-                 index=f"actions on {n:,} dataset states", fmt={"share with speed a1 < −0.5 (%)": "{:.1f}"},
-                 caption="Where the policies point: the mean of each action component (in [−1, 1]; a speed or flight "
-                         f"time of −1 is zero, +1 the maximum) of the deterministic actions on {n:,} states of the "
-                         f"seed-{first} SAC dataset, pooled over training seeds, against that dataset's own actions.",
-                 name="p03-actions")
-
-
 def sac_n_text(c: MainComparison) -> Text:
     last, b = c.sac_n_last, c.plateau["sac_n"]
     q = {k: pages.minus(f"{last[k]:.1f}") for k in ("q/policy", "q/mean")}   # a critic's Q may be negative
@@ -244,6 +230,7 @@ def sac_n_text(c: MainComparison) -> Text:
         + f"; its critics value the policy's own actions at {q['q/policy']} against "
         f"{q['q/mean']} on the data's, and differ across the ensemble by {last['q/std']:.2f} — "
         f"{100 * last['q/std'] / max(abs(last['q/mean']), 1e-9):.1f} % of Q. "
+        + entropy_words(last["sac_n/entropy"], c.target_entropy) + actions_words(c.actions)
         + ("The critics barely disagree, so the minimum over them is no more pessimistic than one critic, and "
            "nothing holds the actor to the data's actions. " if last["q/std"] < 0.01 * abs(last["q/mean"]) else "")
         + f"Its score moved by {pages.minus(format(b['change'], '+.3f'))} MB/J from half to full budget "
@@ -306,7 +293,7 @@ def critic_table(c: MainComparison) -> Table:
                                 "TD loss (half)": e["td_loss_half"], "TD loss (full)": e["td_loss_full"]}
                   for s, e in ev.items()}, index="LLM-CRDT model",
                  fmt={"DT action preferred (%)": "{:.0f}", "TD loss (half)": "{:.2e}", "TD loss (full)": "{:.2e}"},
-                 caption=f"Evidence that LLM-CRDT's critics have learned, per training seed: held out = "
+                 caption=f"What LLM-CRDT's critics have learned, per training seed (read at the end of this section): held out = "
                          f"{HELD_OUT_EPISODES} episodes of the seed's own SAC agent on reset seeds its dataset never "
                          f"used ({segments_words(c)}); log = the training log at half and at "
                          f"full budget. The critics' own budget check (mean Q, half against full): "
@@ -349,7 +336,8 @@ def critic_effect_text(c: MainComparison) -> Text:
                 + (f" Over the last tenth of training eq. (25)'s critic term pulls the DT's actions with "
                    f"{100 * ratio:.3g} % of the force of its MSE term (the norms of their gradients with respect to "
                    "$\\hat a$, median over those steps, mean over seeds; {numref}`fig-p03-critics`)."
-                   if np.isfinite(ratio := late_pull_ratio(c)) else ""))
+                   if np.isfinite(ratio := late_pull_ratio(c)) else "")
+                + " " + learned_words(c.evidence, c.critic_check["status"]))
 
 
 GREEDY_BASE_WORDS = {"behaviour": "around the SAC agent's action (the data's policy)", "dt": "around LLM-CRDT's own action"}

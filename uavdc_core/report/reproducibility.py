@@ -163,9 +163,9 @@ def _summary(build: dict[str, Any], stats: BuildStats) -> list[str]:
             f"the decision transformers in **{machine['dt_precision']}**. Every page below ran at that profile"
             # said only where a commit was recorded: else no row holds one (review 23, B23-7)
             + ("; the commit that wrote each page's results file is in its row" if commit_recorded(commit) else "")
-            + ". The same "
-            "commit gives the same numbers on a CPU of the same family: kernels of other instruction sets round "
-            "differently, even in fp32.",
+            + (". The same commit gives the same numbers" if commit_recorded(commit) else
+               ". This build recorded no commit; two builds of one commit give the same numbers")
+            + " on a CPU of the same family: kernels of other instruction sets round differently, even in fp32.",
             ":::", "",
             "This page is written by the build itself (`scripts/build_book.py`). It records the profile "
             "each page ran at, its parameters and wall time, the package versions and the machine.", "",
@@ -204,7 +204,7 @@ def _pages_table(records: list[dict], profile: str, downloads: set[str]) -> list
     for r in records:
         params = ", ".join(f"`{k}={v}`" for k, v in r["parameters"].items() if k != "profile")
         res = load_results(r["page"], r["parameters"].get("profile", profile)) or {}
-        written = f"`{res['commit'][:7]}`" if res.get("commit") else "–"
+        written = f"`{res['commit'][:7]}`" if commit_recorded(res.get("commit")) else "none recorded"   # B24: not "–"
         link = f"{{doc}}`{r['page']}`"  # no text: Sphinx shows the page's own title, the chapter's
         get = (f"{{download}}`{r['page']}.json <results/{r['page']}.json>`" if r["page"] in downloads else "–")
         lines.append(f"| {link} | `{r['parameters'].get('profile')}` | {params or '–'} | {r['wall_s']:.1f} | {written} | {get} |")
@@ -258,8 +258,11 @@ def _parameters_table(pages: list[dict], root: Path) -> list[str]:
 
 
 def _citation(commit: str, profile: str) -> list[str]:
+    # a commit no build recorded is no citation (review 24, B23-7's remainder): the repository and the profile then
+    this = (f"the repository at commit {commit_words(commit)}" if commit_recorded(commit) else
+            "the repository at the commit you build (this build recorded none)")
     return ["", "## How to cite", "", "The paper:", "", "```bibtex", CITATION, "```", "",
-            f"This book: the repository at commit {commit_words(commit)}, built at profile `{profile}` (this page).", ""]
+            f"This book: {this}, built at profile `{profile}` (this page).", ""]
 
 
 def write_reproducibility(log: list[dict], profile: str, pages: list[dict], root: Path, out_dir: Path,

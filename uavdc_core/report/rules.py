@@ -408,7 +408,8 @@ def verdict_meanings() -> dict[str, str]:
                     "agent on some seed, where the paper's come from a trained TD3 agent); the note then gives that "
                     "premise too, and a profile named for it tests the claim only if its data meet the premise. The "
                     "row still shows what was measured "
-                    "and names the first built-in profile that would judge it, with the jobs of that profile's "
+                    "and names the first built-in profile that would judge it if its models reach their plateau "
+                    "there (its budgets are larger, not shown to suffice), with the jobs of that profile's "
                     "whole book and the core-hours those not yet in this cache still need (as `uavdc jobs plan "
                     "--profile <name>` prints them)",
         MEASURED: "not a claim of the paper: context for the claims (the ceiling audit, where our methods stand)",

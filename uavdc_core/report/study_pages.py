@@ -111,11 +111,15 @@ class SystemSettings:
         ours, main = ex.tasks(p, methods, studies.study_seeds(prof, "sweeps"), **fields), ex.tasks(prof, methods)
         return v if [ex.job_key(*t) for t in ours] == [ex.job_key(*t) for t in main] else None
 
-    def main_words(self, rows: str, what: str) -> str:
+    def main_words(self, rows: str, what: str, first: bool = True) -> str:
         """A caption's sentence where :attr:`main` is a point of this sweep: its ``rows`` repeat ``what`` of page 03,
-        the same models under two labels (review 16, B16-6, as page 05 says of its 100 % share); "" where none is."""
+        the same models under two labels (review 16, B16-6, as page 05 says of its 100 % share); "" where none is. Said
+        whole under the page's first table, after it pointing there (review 24, B24-5: three times a page)."""
         if self.main is None:
             return ""
+        if not first:
+            return (f" At {self.point(self.main)} its {rows} repeat {what}, the same models, as "
+                    f"{{numref}}`tbl-p04-{self.sweep}-a` says.")
         return (f" At {self.point(self.main)} this sweep's point is the main comparison's: its jobs are the main "
                 f"comparison's own, shared by their keys seed by seed, so its {rows} repeat {what}: the same models "
                 "under two labels.")
@@ -166,7 +170,7 @@ def means_table(s: SystemSettings, part: str) -> Table:
     what = "the online and MLP offline methods" if part == "a" else "the DT family and the references"
     return Table({k: {c: r[c] for c in cols} for k, r in rows.items()}, index="setting",
                  caption=f"The means of {{numref}}`fig-p04-{s.sweep}` (MB/J): {what}."
-                         + s.main_words("means", "the main comparison's ({numref}`tbl-p03-methods`)"),
+                         + s.main_words("means", "the main comparison's ({numref}`tbl-p03-methods`)", part == "a"),
                  name=f"p04-{s.sweep}-{part}")
 
 
@@ -186,7 +190,7 @@ def gains_text(s: SystemSettings) -> Text:
                            "not an “up to”, at our point of largest gain and against each seed's gain at every point")
     ours = "ours over DT" + (" and over the strongest other method there, which it names," if _benchmarked(s) else "")
     return Text(f"The paper reports {claim}, with the other settings of its Table I (Section V-A); {over}. "
-                f"{{numref}}`tbl-p04-{s.sweep}-gain` gives {ours} at each value of this sweep ((the ratio of the means − 1) × 100)"
+                f"{{numref}}`tbl-p04-{s.sweep}-gain` gives {ours} at each value of this sweep, in % (100 × the ratio of the means, less 100)"
                 + (", each beside the paper's number for the same reference." if pages.is_table_i(s.profile.system) else
                    f". {pages.other_system_words('The paper’s numbers')}."))
 
@@ -218,10 +222,11 @@ def standing_words(res: dict) -> str:
                      f"({interval}{mean_words(gap)}: {crdt[v]['mean']:.3f} against {best[v]['mean']:.3f} MB/J{seeds})")
     if not parts:
         return ""
-    how = ("(the ratio of the means over training seeds − 1) × 100, no interval where a point has no per-seed values, "
-           "whose outcome the two methods' own intervals decide" if unpaired else
+    # one level of brackets: the sentence sets these words in one (review 24, B24-3)
+    how = ("100 × the ratio of the means over training seeds, less 100, no interval where a point has no per-seed "
+           "values, whose outcome the two methods' own intervals decide" if unpaired else
            "the paired gain: each seed's difference in % of that method's mean, with its 95 % interval "
-           "over the seeds, whose mean is (the ratio of the means − 1) × 100")
+           "over the seeds, whose mean is 100 × the ratio of the means, less 100")
     return (f"Against the strongest other method at each point ({how}), LLM-CRDT's outcome as the claims page "
             "reads it: " + "; ".join(parts) + ".")
 
@@ -312,7 +317,7 @@ def sweep_budget_table(s: SystemSettings):
     point = {s.check_label(v): s.point(v) for v in s.values}
     view = pages.budget_view(s.check, studies.study_overrides(s.profile, "sweeps"), f"p04-{s.sweep}-budgets",
                              point=lambda k: point.get(k, k), episodes=pages.check_episode_words(s.profile))
-    same = s.main_words("rows", "the main comparison's budget check ({numref}`tbl-p03-budget`) row for row")
+    same = s.main_words("rows", "the main comparison's budget check ({numref}`tbl-p03-budget`) row for row", False)
     return replace(view, caption=view.caption + same) if isinstance(view, Table) and same else view
 
 
@@ -402,11 +407,15 @@ def dataset_study(prof, fractions: list[float] | None = None) -> DatasetStudy:
     return DatasetStudy(prof, check_fraction_list("fractions", list(sc.fractions) if fractions is None else fractions))
 
 
-def full_share_words(d: DatasetStudy, repeats: str) -> str:
+def full_share_words(d: DatasetStudy, repeats: str, first: bool = True) -> str:
     """The caption's sentence where the 100 % share's rows repeat ``repeats`` (:attr:`DatasetStudy.full_share`):
-    the same models under two labels (review 14, B14-9); "" where they are not."""
+    the same models under two labels (review 14, B14-9); "" where they are not. Said whole under the quantity table,
+    after it pointing there (review 24, B24-5)."""
     if not d.full_share:
         return ""
+    if not first:
+        return (f" The {share_words(1.0)} share's {'rows repeat' if 'rows' in repeats else 'row repeats'} {repeats}, "
+                "the same models, as {numref}`tbl-p05-quantity` says.")
     main = ", the main comparison's ({numref}`tbl-p03-methods`)" if d.full_share == "main" else ""
     return (f" The {share_words(1.0)} share's models are the {quality_words('sac')} models{main}: the same models under "
             f"two labels, so its {'rows repeat' if 'rows' in repeats else 'row repeats'} {repeats}.")
@@ -501,14 +510,14 @@ def paired_table(d: DatasetStudy) -> Table:
                          "variance they share out; mean and 95 % interval over the seeds. The last row pairs each "
                          "seed's LLM-CRDT on its TD3 dataset with the same seed's other model on its SAC dataset "
                          "(its difference from LLM-CRDT on SAC data is in {numref}`tbl-p05-quality`)."
-                         + full_share_words(d, f"the {quality_words('sac')} row"), name="p05-paired")
+                         + full_share_words(d, f"the {quality_words('sac')} row", False), name="p05-paired")
 
 
 def dataset_budget_table(d: DatasetStudy):
     from dataclasses import replace
     view = pages.budget_view(d.check, studies.study_overrides(d.profile, "dataset"), "p05-budgets",
                              episodes=pages.check_episode_words(d.profile))
-    same = full_share_words(d, f"the {quality_words('sac')} rows")
+    same = full_share_words(d, f"the {quality_words('sac')} rows", False)
     return replace(view, caption=view.caption + same) if isinstance(view, Table) else view
 
 

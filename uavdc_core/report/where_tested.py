@@ -68,11 +68,14 @@ def _tests(c, name: str, gaps: frozenset[Gap], current: dict | None) -> bool:
 def where_tested(c, gaps: frozenset[Gap], profile: str, current: dict | None,
                  cost: Callable[[str], tuple[int, float] | None] = plan_cost) -> str:
     """The sentence a claim this build cannot judge (fully) ends with: the first built-in profile
-    that would judge it, and what that profile costs."""
-    premise = ", if its data meet the premise there" if Gap.PREMISE in gaps else ""  # no setting promises it
+    that would judge it, and what that profile costs: "would be", on the conditions no setting promises, its models'
+    plateau and the premise its data must meet (review 24, B24-4: "tested at" read as a result already had)."""
+    conds = [w for g, w in ((Gap.PLATEAU, "its models reach their plateau"), (Gap.PREMISE, "its data meet the premise"))
+             if g in gaps]
+    cond = f", if {' and '.join(conds)} there" if conds else ""
     for name in CANDIDATES:
         if name != profile and _tests(c, name, gaps - {Gap.PREMISE}, current):
-            return f"tested at profile {name} ({_cost_words(name, cost)}){premise}"
+            return f"would be tested at profile {name} ({_cost_words(name, cost)}){cond}"
     return "no built-in profile tests it: a profile with other budgets or points would"
 
 
