@@ -603,7 +603,9 @@ BAD_WORDING = [r"this build runs this build's system", r"(?<![\d.,])1 layers\b",
                r"\buntrained (?:SAC|TD3)\b(?! agent)", r"\b(?:SAC|TD3) untrained\b", r"\buntrained (?:actor|policy)\b",
                r"\b(?:SAC|TD3)'s actor before any update",
                # a gain in % has one form, its interval's ends, as the leads give it (review 21, B21-1)
-               r"[+−-]\d+(?:\.\d+)? ± \d+(?:\.\d+)? %"]
+               r"[+−-]\d+(?:\.\d+)? ± \d+(?:\.\d+)? %",
+               # the gain's formula has one form, "100 × the ratio of the means, less 100" (review 25, B25-1)
+               r"ratio of the (?:two )?means[^.;)]* − 1\) × 100"]
 LONG_NOTE, NOTE_REPEATS = 200, 3
 
 
@@ -1443,7 +1445,8 @@ def test_the_figure_and_wording_checks_catch_what_they_look_for(tmp_path):
     assert not wording_problems(good)
     names = ["the untrained SAC actor", "SAC untrained (step 0)", "the untrained SAC's 0.307", "an untrained actor flew it",
              "SAC's actor before any update", "the untrained policy",   # review 22's names of one agent (B22-4)
-             "a gain of +0.3 ± 11.5 % over"]                            # and the old form of a gain (B21-1)
+             "a gain of +0.3 ± 11.5 % over",                            # and the old form of a gain (B21-1)
+             "in % ((the ratio of the means over training seeds − 1) × 100)"]   # and of its formula (B25-1)
     assert [len(wording_problems(found(f"<p>Against {n}.</p>"))) for n in names] == [1] * len(names)
     assert not wording_problems(found("<p>Against the untrained SAC agent (step 0: its actor before any update); "
                                       "untrained TD3 agent (step 0), the untrained SAC agent's 0.307; +0.3 % (−11.2 to "

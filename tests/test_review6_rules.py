@@ -174,12 +174,12 @@ def test_the_budget_check_advises_a_rise_and_a_fall_alike():
 def test_a_gains_mean_is_called_the_ratio_of_the_means_less_one():
     from uavdc_core.report.study_pages import SystemSettings, gains_table, standing_words
     rows = {k: v["meaning"] for k, v in rules.rules_rows().items()}
-    assert "whose mean is (the ratio of the two means − 1) × 100" in rows["which interval decides"]
+    assert "whose mean is 100 × the ratio of the two means, less 100" in rows["which interval decides"]
     res = {"sweep": "height", "methods": {"llm_crdt": {"100": seeds(0.14, 0.36)}, "sac": {"100": seeds(0.32, 0.22)}}}
     assert "whose mean is 100 × the ratio of the means, less 100" in standing_words(res)
     s = SystemSettings(load_profile("smoke"), "height", [100.0])
     s.__dict__["summary"] = {100.0: {"llm_crdt": {"mean": 0.25}, "dt": {"mean": 0.1}}}
-    assert "(the ratio of the means over training seeds − 1) × 100" in gains_table(s).caption
+    assert "100 × the ratio of the means over training seeds, less 100" in gains_table(s).caption
 
 
 # -- items 15 and 16: the forest plot's labels -----------------------------------------------------------

@@ -127,8 +127,21 @@ def learned_words(evidence: dict[str, dict], check_status: str) -> str:
     return ("Has the critic learned? Held out, its Q is off the return by "
             + and_list([f"{signed(x)} on seed {s}" for s, x in off.items()])
             + " and correlates with it at " + and_list([f"{e['correlation']:.2f} on seed {s}" for s, e in evidence.items()])
-            + f" (1 would rank the held-out segments as their returns do); its own budget check reads {check_status}. "
+            + " (1 would rank the held-out segments as their returns do)" + _pull_words(evidence)
+            + f"; its own budget check reads {check_status}. "
             + ("So the critics have learned the returns' scale here, each seed within the "
                f"±{100 * EQUAL_MARGIN:g} % margin, at their plateau." if scale else
                f"So that the critics have learned the returns is not shown at this build: that needs every seed's scale "
                f"within ±{100 * EQUAL_MARGIN:g} % of the return and the critics at their plateau."))
+
+
+def _pull_words(evidence: dict[str, dict]) -> str:
+    """Table 3.5's pull columns read: eq. (25)'s pull on the DT's action and how often the critics prefer it to the
+    data's, held out (review 25: left unread); "" where the records lack them."""
+    from .rules import and_list, signed
+    if not all("pull" in e and "pull_positive_share" in e for e in evidence.values()):
+        return ""
+    return ("; eq. (25)'s pull on the DT's action, held out, is " + and_list(
+        [f"{signed(e['pull'], '', 3)} on seed {s}" for s, e in evidence.items()]) + ", the critics preferring the DT's "
+        "action to the data's on " + and_list([f"{100 * e['pull_positive_share']:.0f} %" for e in evidence.values()])
+        + " of segments")

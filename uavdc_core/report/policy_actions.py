@@ -42,9 +42,14 @@ def actions_words(actions: dict[str, np.ndarray]) -> str:
         return ""
     far = {k: max(range(len(COMPONENTS)), key=lambda i: abs(a[:, i].mean() - data[:, i].mean()))
            for k, a in actions.items() if k != "SAC dataset"}
+    # the share of slow slots too: a mean can sit near the data's while the policy never flies slowly (review 25, B25-2)
+    slow = {k: 100 * float((a[:, 1] < -0.5).mean()) for k, a in actions.items()}
+    policies = [v for k, v in slow.items() if k != "SAC dataset"]
     return ("In {numref}`tbl-p03-actions`, the component each policy moves farthest from the data's own actions: " + "; ".join(
         f"{k}: mean {COMPONENTS[i]} {_signed(actions[k][:, i].mean())} against {_signed(data[:, i].mean())}"
-        for k, i in far.items()) + ". ")
+        for k, i in far.items()) + f". The data fly slowly (speed a1 < −0.5) in {slow['SAC dataset']:.1f} % of their "
+        f"actions, the policies in {min(policies):.1f} to {max(policies):.1f} %"
+        + (": none keeps the data's slow slots. " if max(policies) < slow["SAC dataset"] / 2 else ". "))
 
 
 def _signed(x: float) -> str:

@@ -446,7 +446,7 @@ def rules_rows() -> dict[str, dict[str, str]]:
     rows = {
         "which interval decides": "a paired one: each training seed's model against the same seed's model on the same "
                                   f"evaluation episodes (their difference, or that difference as a gain in % of the "
-                                  "reference's mean over the seeds, whose mean is (the ratio of the two means − 1) × 100), with "
+                                  "reference's mean over the seeds, whose mean is 100 × the ratio of the two means, less 100), with "
                                   f"its {c} interval over seeds. The figures “per seed” beside a gain are each seed's "
                                   "own gain, its difference in % of that seed's reference (never below −100 %), whose "
                                   "mean is not the gain where the seeds' references differ. Only where a page records no per-seed values, "

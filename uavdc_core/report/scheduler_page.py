@@ -303,8 +303,8 @@ def gain_table(s: SchedulerStudy) -> Table:
     from .plotting import SCHEDULER_NAMES as NAMES
     return Table({f"{s.symbol} = {v:g}": {f"over {NAMES[sch]}": g for sch, g in per.items()}
                   for v, per in gains(s).items()}, index="setting", fmt="{:+.1f}",
-                 caption="The gain of Algorithm 1 over each baseline scheduler, LLM-CRDT flying (%): (the ratio of the "
-                         "means over training seeds − 1) × 100, which is the mean of the paired gain (each seed's difference in % "
+                 caption="The gain of Algorithm 1 over each baseline scheduler, LLM-CRDT flying (%): 100 × the ratio of "
+                         "the means over training seeds, less 100, which is the mean of the paired gain (each seed's difference in % "
                          "of the baseline's mean) that {numref}`tbl-p06-table-i` gives with its interval at the main "
                          "comparison's system.", name="p06-gain")
 
@@ -401,7 +401,7 @@ def best_gain_text(s: SchedulerStudy) -> Text:
                        for sch, (lo, hi) in gain_ranges(s).items())
     n = len(studies.study_seeds(s.profile, "schedulers"))
     return Text(f"Across {s.symbol} ({', '.join(f'{v:g}' for v in s.values)}), with LLM-CRDT flying, Algorithm 1's gain "
-                f"({{numref}}`tbl-p06-gain`: (the ratio of the means over {n} training seed{'s' * (n > 1)} − 1) × 100, the mean of "
+                f"({{numref}}`tbl-p06-gain`: 100 × the ratio of the means over {n} training seed{'s' * (n > 1)}, less 100, the mean of "
                 f"the paired gain, whose interval at each value decides a side) is {ranges}. {sign_split_words(s)}"
                 f"The largest gain of Algorithm 1 over a baseline scheduler: **{signed(best)}**{best_gain_words(s)}"
                 + (f"; the paper's: up to {theirs:g} % (difference {signed(best - theirs, ' points')})."

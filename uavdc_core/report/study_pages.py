@@ -303,7 +303,7 @@ def gains_table(s: SystemSettings) -> Table:
     return Table(rows, index="setting", fmt=fmt,
                  caption=f"LLM-CRDT's gain in energy efficiency at each value of {s.symbol} over DT"
                          + (" and over the strongest other method there (named in its row)" if bench else "")
-                         + ": (the ratio of the means over training seeds − 1) × 100, which is the mean of the paired "
+                         + ": 100 × the ratio of the means over training seeds, less 100, which is the mean of the paired "
                            "gain (each seed's difference in % of the reference's mean; the claims page gives its "
                            f"interval). The claims page judges the paper's number against {judged}"
                          + (", and the paper's number stands beside the column of the same reference." if table_i
