@@ -22,6 +22,14 @@ def test_the_critics_answer_reads_the_pull_columns():
           "1": {"q_over_return": 0.99, "correlation": 0.8, "pull": -0.008, "pull_positive_share": 0.46}}
     words = learned_words(ev, "at plateau")
     assert "eq. (25)'s pull on the DT's action, held out, is +0.002 on seed 0 and −0.008 on seed 1, the critics " \
-           "preferring the DT's action to the data's on 52 % and 46 % of segments" in words, words
+           "preferring the DT's action to the data's on 52 % of segments on seed 0 and 46 % of segments on seed 1: " \
+           "within 10 points of an even split on every seed, so the critics barely tell the DT's action from the " \
+           "data's" in words, words   # the split read, each share with its seed (review 26, B26-1)
     assert "So the critics have learned the returns' scale here" in words    # both within ±5 %, at plateau
     assert "not shown" in learned_words(ev, "undetermined")
+
+
+def test_a_preference_far_from_an_even_split_is_read_as_a_ranking():
+    from uavdc_core.report.critic_trust_page import learned_words
+    ev = {"0": {"q_over_return": 1.0, "correlation": 0.9, "pull": 0.02, "pull_positive_share": 0.8}}
+    assert "beyond 10 points of an even split on some seed" in learned_words(ev, "at plateau")

@@ -128,7 +128,7 @@ def learned_words(evidence: dict[str, dict], check_status: str) -> str:
             + and_list([f"{signed(x)} on seed {s}" for s, x in off.items()])
             + " and correlates with it at " + and_list([f"{e['correlation']:.2f} on seed {s}" for s, e in evidence.items()])
             + " (1 would rank the held-out segments as their returns do)" + _pull_words(evidence)
-            + f"; its own budget check reads {check_status}. "
+            + f"; the critics' own budget check reads {check_status}. "
             + ("So the critics have learned the returns' scale here, each seed within the "
                f"±{100 * EQUAL_MARGIN:g} % margin, at their plateau." if scale else
                f"So that the critics have learned the returns is not shown at this build: that needs every seed's scale "
@@ -141,7 +141,17 @@ def _pull_words(evidence: dict[str, dict]) -> str:
     from .rules import and_list, signed
     if not all("pull" in e and "pull_positive_share" in e for e in evidence.values()):
         return ""
+    share = {s: 100 * e["pull_positive_share"] for s, e in evidence.items()}
+    # what the split means (review 26, B26-1): near half, the critics barely tell the two actions apart
+    even = all(abs(x - 50) <= EVEN_SPLIT for x in share.values())
     return ("; eq. (25)'s pull on the DT's action, held out, is " + and_list(
         [f"{signed(e['pull'], '', 3)} on seed {s}" for s, e in evidence.items()]) + ", the critics preferring the DT's "
-        "action to the data's on " + and_list([f"{100 * e['pull_positive_share']:.0f} %" for e in evidence.values()])
-        + " of segments")
+        "action to the data's on " + and_list([f"{x:.0f} % of segments on seed {s}" for s, x in share.items()])
+        + (f": within {EVEN_SPLIT:g} points of an even split on every seed, so the critics barely tell the DT's action "
+           "from the data's, and their pull on it is weak, as the critic-greedy probe below reads it too" if even else
+           f": beyond {EVEN_SPLIT:g} points of an even split on some seed, so there the critics do rank one action above "
+           "the other"))
+
+
+EVEN_SPLIT = 10.0
+"""How far from 50 % the critics' preference for the DT's action may lie and still read as an even split (points)."""
