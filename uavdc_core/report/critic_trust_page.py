@@ -147,8 +147,9 @@ def _pull_words(evidence: dict[str, dict]) -> str:
     return ("; eq. (25)'s pull on the DT's action, held out, is " + and_list(
         [f"{signed(e['pull'], '', 3)} on seed {s}" for s, e in evidence.items()]) + ", the critics preferring the DT's "
         "action to the data's on " + and_list([f"{x:.0f} % of segments on seed {s}" for s, x in share.items()])
+        # read here, not sent to the probe below, which measures no pull of its own (review 27, B27-1)
         + (f": within {EVEN_SPLIT:g} points of an even split on every seed, so the critics barely tell the DT's action "
-           "from the data's, and their pull on it is weak, as the critic-greedy probe below reads it too" if even else
+           "from the data's" if even else
            f": beyond {EVEN_SPLIT:g} points of an even split on some seed, so there the critics do rank one action above "
            "the other"))
 

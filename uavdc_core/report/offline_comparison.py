@@ -129,7 +129,11 @@ def train_time_words(c: MainComparison) -> str:
             + (f" its critics' warm-up before the first step (dt.critic_warmup: {d.critic_warmup}) and," if d.critic_warmup else "")
             + f" at each step the target DT's pass, the update of its {d.n_critics} critics (dt.critic_updates: {d.critic_updates})"
             + (f" with their conservative penalty ({d.cql_samples} drawn actions a row)" if d.critic_cql > 0 else "")
-            + ", the critic term's pass through a critic and the soft update of the target critics and the target DT.")
+            + ", the critic term's pass through a critic and the soft update of the target critics and the target DT. "
+            # a one-off cost lands in whichever row trained first in its process (review 27, B27-2: 17.1 s against the
+            # same job's 0.5-1.2 s at the study points)
+            "A model trained first in its process also holds that process's one-off costs, such as the backbone's "
+            "conversion or first check, so a gap between two rows can be one-off, not per step.")
 
 
 def same_means_text(c: MainComparison) -> Text | None:
