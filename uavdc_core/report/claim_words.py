@@ -14,7 +14,7 @@ from .pages import fmt_ci
 from .gain_over_dt import over_dt_outcomes, whose_gain_words
 from .verdicts import EQUAL_MARGIN, HELD, INCONCLUSIVE, NOT_HELD, WITHIN, WORD, equal, paired_equal, paired_outcome
 
-__all__ = ["fmt", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words", "shortfall_pages_words", "OVER_BENCHMARKS",
+__all__ = ["fmt", "gain_ends", "fmt_pct", "label", "labels", "tally", "default_point", "sweep_words", "shortfall_words", "shortfall_pages_words", "OVER_BENCHMARKS",
            "system_of", "opposite_words", "table_ii_words", "smollm2_grid", "paired_words", "own_dataset_words",
            "comparison_words", "NO_GAIN_WORDS", "HEIGHT_RULE", "paired_head", "seeds_outcome_words", "sweep_range", "sweep_range_words", "baseline_words", "scheduler_words", "level_seeds_words", "critic_share_words", "crdt_words", "critic_words", "paper_side", "paper_sides", "paper_count_words", "paper_seeds_words", "paper_pairs_words", "small_rank_words",
            "quantity_order", "dataset_equal", "collector_words", "premise_failures"]
@@ -26,14 +26,23 @@ def fmt(s: dict | None) -> str:
     return fmt_ci(s, unknown="")
 
 
+def gain_ends(g: dict, say_cut: bool = False) -> tuple[str, bool]:
+    """A paired gain in % with its 95 % interval's ends, the lower cut at −100 %: ("+170.6 % (−100.0 to +1854.3 %)",
+    whether it was cut), the one form of every gain (review 19, B19-3; review 20, B20-5; review 21, B21-1); a lead
+    says a cut once at its end, ``say_cut`` says it in the brackets of a gain standing alone."""
+    ci = g.get("ci95")
+    if ci is None or ci != ci:   # one seed: no interval (a zero-width one is still given)
+        return pages.minus(f"{g['mean']:+.1f} %"), False
+    low, high = g["mean"] - ci, g["mean"] + ci
+    cut = low < -100
+    return pages.minus(f"{g['mean']:+.1f} % ({max(low, -100.0):+.1f} to {high:+.1f} %"
+                       + (", cut at −100 %" if cut and say_cut else "") + ")"), cut
+
+
 def fmt_pct(s: dict | None) -> str:
-    """A paired gain in % as every lead gives one (:func:`~.row_leads.gain_ends`), "+2.4 % (−7.9 to +12.7 %)", a cut
-    at −100 % said in its brackets: one form on every page, not "+2.4 ± 10.3 %" beside it (review 21, B21-1)."""
-    if not s:
-        return "–"
-    from .row_leads import gain_ends   # late: row_leads words its leads with this module's helpers
-    words, cut = gain_ends(s)
-    return words[:-1] + ", cut at −100 %)" if cut else words
+    """A paired gain in % standing alone, "+2.4 % (−7.9 to +12.7 %)", a cut at −100 % said in its brackets: one form
+    on every page, not "+2.4 ± 10.3 %" beside it (review 21, B21-1)."""
+    return gain_ends(s, say_cut=True)[0] if s else "–"
 
 
 def label(m: str) -> str:

@@ -10,15 +10,22 @@ from . import pages
 from .views import Table
 from ..pipeline.comparison import MainComparison
 
-__all__ = ["COMPONENTS", "actions_table", "actions_words", "entropy_words"]
+__all__ = ["COMPONENTS", "SLOW", "slow_share", "actions_table", "actions_words", "entropy_words"]
 
 COMPONENTS = ("heading a0", "speed a1", "flight time a2")
+SLOW = -0.5
+"""A speed a1 below this is a slow slot (a speed of −1 is zero), as Table 3.4's last column counts them."""
+
+
+def slow_share(a: np.ndarray) -> float:
+    """The share of actions ``a`` (rows of :data:`COMPONENTS`) that fly slowly, in %."""
+    return 100 * float((a[:, 1] < SLOW).mean())
 
 
 def actions_table(c: MainComparison) -> Table:
     n, first = c.n_states, c.profile.evaluation.train_seeds[0]
     return Table({name: {f"mean {k}": float(a[:, i].mean()) for i, k in enumerate(COMPONENTS)}
-                  | {"share with speed a1 < −0.5 (%)": 100 * float((a[:, 1] < -0.5).mean())}
+                  | {"share with speed a1 < −0.5 (%)": slow_share(a)}
                   for name, a in c.actions.items()},
                  index=f"actions on {n:,} dataset states", fmt={"share with speed a1 < −0.5 (%)": "{:.1f}"},
                  caption="Where the policies point: the mean of each action component (in [−1, 1]; a speed or flight "
@@ -43,7 +50,7 @@ def actions_words(actions: dict[str, np.ndarray]) -> str:
     far = {k: max(range(len(COMPONENTS)), key=lambda i: abs(a[:, i].mean() - data[:, i].mean()))
            for k, a in actions.items() if k != "SAC dataset"}
     # the share of slow slots too: a mean can sit near the data's while the policy never flies slowly (review 25, B25-2)
-    slow = {k: 100 * float((a[:, 1] < -0.5).mean()) for k, a in actions.items()}
+    slow = {k: slow_share(a) for k, a in actions.items()}
     policies = [v for k, v in slow.items() if k != "SAC dataset"]
     return ("In {numref}`tbl-p03-actions`, the component each policy moves farthest from the data's own actions: " + "; ".join(
         f"{k}: mean {COMPONENTS[i]} {_signed(actions[k][:, i].mean())} against {_signed(data[:, i].mean())}"

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 RESULT_NEUTRAL = True  # words results; editing it retrains nothing (see cache.code_version)
 
-from . import pages, rules
-from .claim_words import label, paired_head
+from . import rules
+from .claim_words import gain_ends, label, paired_head
 from .pages import fmt_ci
 from .verdicts import WITHIN, WORD
 
@@ -18,16 +18,6 @@ def outcomes_lead(what: str, readings: dict[str, tuple[str, int]]) -> str:
     (review 17, B17-3; review 18, B18-3: the numbers too): "LLM-CRDT against each other method, paired by seed: TD3
     +12.0 % (95 % interval …): undecided, …"; ``readings``: {name: (its number in words, its outcome)}."""
     return f"{what}: " + ", ".join(f"{k} {x}: {WORD[o]}" if x else f"{k} {WORD[o]}" for k, (x, o) in readings.items())
-
-
-def gain_ends(g: dict) -> tuple[str, bool]:
-    """A paired gain in % with its 95 % interval's ends, the lower cut at −100 %: ("+170.6 % (−100.0 to +1854.3 %)",
-    whether it was cut), the one form of every lead (review 19, B19-3; review 20, B20-5; review 21, B21-1)."""
-    ci = g.get("ci95")
-    if ci is None or ci != ci:   # one seed: no interval (a zero-width one is still given)
-        return pages.minus(f"{g['mean']:+.1f} %"), False
-    low, high = g["mean"] - ci, g["mean"] + ci
-    return pages.minus(f"{g['mean']:+.1f} % ({max(low, -100.0):+.1f} to {high:+.1f} %)"), low < -100
 
 
 CUT = "intervals cut at −100 %"
