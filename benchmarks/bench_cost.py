@@ -15,6 +15,10 @@ The behaviour agents' cost (SAC, TD3, on either backend) is ``benchmarks/bench_a
 
     .venv/bin/python benchmarks/bench_cost.py                       # cpu profile, 1 thread
     .venv/bin/python benchmarks/bench_cost.py --methods dt --rounds 3
+    .venv/bin/python benchmarks/bench_cost.py --methods llm_crdt --dt n_layers=8 context_len=20  # a Fig. 8 point
+
+The ``--dt`` shapes measure what a deeper backbone or a longer context costs against the main point's
+(registry.ONE_BLOCK_UNITS, the plan's units, is fitted on them).
 """
 from __future__ import annotations
 
@@ -29,6 +33,7 @@ from contextlib import contextmanager
 
 import numpy as np
 import torch
+import yaml
 
 from bench_dt_train import backbone_flops, matmul_flops_per_s, synthetic_dataset, timed
 from uavdc_core import load_profile, provenance
@@ -155,8 +160,9 @@ def first_steps_cpu_s(step, n: int = 2) -> float:
     return max(0.0, first - n * timed(step, n, time.process_time))
 
 
-def method_cost(prof, method: str, repeats: int, rounds: int, profile_steps: int, roofline: dict) -> dict:
-    cfg = prof.section("dt", DTConfig, variant=method)
+def method_cost(prof, method: str, repeats: int, rounds: int, profile_steps: int, roofline: dict,
+                overrides: dict | None = None) -> dict:
+    cfg = prof.section("dt", DTConfig, variant=method).replace(**(overrides or {}))
     system = prof.system
     data = synthetic_dataset(2 + 2 * system.n_devices, system.horizon)
     learner = CRDTLearner(method, cfg, data.obs_dim, 3, system.horizon, rtg_scale=2.0)
@@ -196,16 +202,21 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5, help="steps per timing")
     ap.add_argument("--rounds", type=int, default=3, help="timings per method; the median is reported")
     ap.add_argument("--profile-steps", type=int, default=5, help="steps under torch.profiler (0: none)")
+    ap.add_argument("--dt", nargs="*", default=[], metavar="FIELD=VALUE",
+                    help="DT config fields to override, e.g. n_layers=8 context_len=20 (a study point's shape)")
     args = ap.parse_args()
+    if any("=" not in a for a in args.dt):
+        ap.error(f"--dt takes FIELD=VALUE pairs (fields of the profile's dt section), got {args.dt}")
+    overrides = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in args.dt)}
     torch.set_num_threads(args.threads)
     prof = load_profile(args.profile)
     roofline = {"fp32": matmul_flops_per_s(torch.float32)}
     if provenance.native_bf16():
         roofline["bf16"] = matmul_flops_per_s(torch.bfloat16)
-    report = {"cpu_family": provenance.cpu_family(), "profile": args.profile, "threads": args.threads,
+    report = {"cpu_family": provenance.cpu_family(), "profile": args.profile, "threads": args.threads, "dt": overrides,
               "precision": prof.section("dt", DTConfig).precision,
               **{f"matmul_roofline_{k}_TFLOP_per_s": round(v / 1e12, 3) for k, v in roofline.items()},
-              "methods": {m: method_cost(prof, m, args.repeats, args.rounds, args.profile_steps, roofline)
+              "methods": {m: method_cost(prof, m, args.repeats, args.rounds, args.profile_steps, roofline, overrides)
                           for m in args.methods}}
     report["peak_rss_MiB"] = round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)
     print(json.dumps(report, indent=1))

@@ -267,13 +267,13 @@ def test_a_plan_over_two_hours_is_said_in_hours():
 def test_the_full_profile_reuses_every_cpu_job_outside_the_demonstrations(tmp_cache):
     """A cpu job and a full job with the same inputs are one cache entry: no key names a profile
     (a dataset's Minari id names its content), so a full build after a cpu one trains only what cpu
-    did not. The demonstrations run at their own budgets, and SAC-N's budget differs."""
+    did not. Only the demonstrations run at their own budgets."""
     from uavdc_core.pipeline import studies
 
     cpu, full = jobs.book_graph("cpu"), jobs.book_graph("full")
     small = studies.study_config("cpu").overrides["dataset.n_trajectories"]  # a demonstration's 30 trajectories
     demo = {k for k, n in cpu.items() if n.profile.sections["dataset"]["n_trajectories"] == small}
-    kept = {k for k, n in cpu.items() if n.method != "sac_n"} - demo
+    kept = set(cpu) - demo
     assert kept and kept <= set(full), sorted(cpu[k].job for k in kept - set(full))[:5]
-    assert {n.method for k, n in cpu.items() if k in kept} >= {"dt", "llm_dt", "llm_crdt", "bc", "sac", "td3"}
+    assert {n.method for k, n in cpu.items() if k in kept} >= {"dt", "llm_dt", "llm_crdt", "bc", "td3_bc", "sac_n", "sac", "td3"}
     assert studies.study_config("cpu").demonstrations and demo

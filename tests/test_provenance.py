@@ -107,8 +107,8 @@ def test_results_files_record_family_and_precision_and_are_not_mixed(tmp_path, m
 def test_rates_are_kept_per_cpu_family(tmp_path):
     from uavdc_core.pipeline import jobs
 
-    rows = [{"method": "dt", "seconds_per_unit": 1.0, "cpu_family": "AVX2"},
-            {"method": "dt", "seconds_per_unit": 3.0, "cpu_family": "AVX512+AMX"},
+    rows = [{"method": "dt", "seconds_per_unit": 1.0, "cpu_family": "AVX2", "unit_formula": 2},
+            {"method": "dt", "seconds_per_unit": 3.0, "cpu_family": "AVX512+AMX", "unit_formula": 2},
             {"method": "bc", "seconds_per_unit": 5.0}]            # a line from before families were kept
     (tmp_path / jobs.RATES_FILE).write_text("".join(json.dumps(r) + "\n" for r in rows) + '{"method": "dt", "sec')
     assert jobs.rates(tmp_path, "AVX2") == {"dt": 1.0}
@@ -150,8 +150,8 @@ def test_a_rate_measured_on_a_far_smaller_run_does_not_price_a_large_one(tmp_cac
 
     tmp_cache.mkdir(parents=True)
     fam = provenance.cpu_family()
-    rows = [{"method": "dt", "seconds_per_unit": 1e-2, "cpu_s": 1.0, "units": 100, "cpu_family": fam},
-            {"method": "dt", "seconds_per_unit": 1e-4, "cpu_s": 1.0, "units": 10_000, "cpu_family": fam},
+    rows = [{"method": "dt", "seconds_per_unit": 1e-2, "cpu_s": 1.0, "units": 100, "cpu_family": fam, "unit_formula": 2},
+            {"method": "dt", "seconds_per_unit": 1e-4, "cpu_s": 1.0, "units": 10_000, "cpu_family": fam, "unit_formula": 2},
             {"method": "bc", "seconds_per_unit": 5e-3, "cpu_s": 1.0, "cpu_family": fam}]
     (tmp_cache / jobgraph.RATES_FILE).write_text("".join(json.dumps(r) + "\n" for r in rows))
     assert jobgraph.rates(units=1000)["dt"] == pytest.approx((1e-2 + 1e-4) / 2)  # both within 10x
@@ -178,18 +178,43 @@ def test_the_plan_says_its_cost_before_a_run(tmp_cache, monkeypatch):
     assert fp32 == ex.FP32_SECONDS_PER_UNIT["dt"] and fp32 > bf16
 
 
-def test_a_dt_jobs_units_count_its_last_block_at_the_state_tokens_only():
-    """The decision transformers run their last block at the K state tokens of 3K (backbones.hidden_at):
-    the plan's units count it as LAST_BLOCK_SHARE of a block, so a one-block DT is priced below a
-    block's worth and each block more adds a whole one."""
+def test_a_dt_jobs_units_count_a_one_block_step_as_measured():
+    """A one-block DT runs its block at the K state tokens of 3K (backbones.hidden_at), and its encoder,
+    critics and optimiser do not grow with the blocks: the plan's units count a one-block step as
+    ONE_BLOCK_UNITS blocks and each block more as a whole one, so an eight-block step costs what
+    bench_cost.py measured (11.2 one-block steps at K = 10), not the 15 of the last block alone."""
     from uavdc_core.pipeline import registry
 
-    prof, job = ex.load_profile("cpu"), ex.Job("llm_dt", 0)
-    one, two = ex.budget_units(prof, job), ex.budget_units(prof.override({"dt.n_layers": 2}), job)
-    cfg = ex.LEARNERS["llm_dt"].config(prof, job)
+    prof, job = ex.load_profile("cpu"), ex.Job("llm_crdt", 0)
+    one, eight = ex.budget_units(prof, job), ex.budget_units(prof.override({"dt.n_layers": 8}), job)
+    cfg = ex.LEARNERS["llm_crdt"].config(prof, job)
     per_block = cfg.steps * cfg.batch_size * cfg.context_len
-    assert cfg.n_layers == 1 and 0 < registry.LAST_BLOCK_SHARE < 1
-    assert one == int(per_block * registry.LAST_BLOCK_SHARE) and two == int(per_block * (1 + registry.LAST_BLOCK_SHARE))
+    assert cfg.n_layers == 1 and 0.5 < registry.ONE_BLOCK_UNITS < 1
+    assert one == int(per_block * registry.ONE_BLOCK_UNITS) and eight == int(per_block * (7 + registry.ONE_BLOCK_UNITS))
+    assert eight / one == pytest.approx(11.2, rel=0.02)
+
+
+def test_a_rates_row_of_the_old_units_prices_a_one_block_job_as_it_did(tmp_cache):
+    """A DT row recorded before UNIT_FORMULA 2 counted a one-block step as 0.5 blocks: read in today's
+    units it prices the same one-block job at the same seconds; an MLP learner's row is as it was, and
+    a row in today's units is read as written."""
+    from uavdc_core.pipeline import jobgraph, registry
+
+    tmp_cache.mkdir(parents=True)
+    fam = provenance.cpu_family()
+    prof, job = ex.load_profile("cpu"), ex.Job("llm_crdt", 0)
+    units = ex.budget_units(prof, job)
+    old_units = units * 0.5 / registry.ONE_BLOCK_UNITS
+    rows = [{"method": "llm_crdt", "seconds_per_unit": 500.0 / old_units, "cpu_s": 500.0, "units": old_units,
+             "cpu_family": fam},
+            {"method": "bc", "seconds_per_unit": 5e-3, "cpu_s": 10.0, "units": 2000, "cpu_family": fam}]
+    (tmp_cache / jobgraph.RATES_FILE).write_text("".join(json.dumps(r) + "\n" for r in rows))
+    assert jobgraph.rates(units=units)["llm_crdt"] * units == pytest.approx(500.0)
+    assert jobgraph.rates(units=2000)["bc"] == pytest.approx(5e-3)
+    new = {"method": "llm_crdt", "seconds_per_unit": 1e-4, "cpu_s": 1.0, "units": units, "cpu_family": fam,
+           "unit_formula": registry.UNIT_FORMULA}
+    (tmp_cache / jobgraph.RATES_FILE).write_text(json.dumps(new) + "\n")
+    assert jobgraph.rates(units=units)["llm_crdt"] == pytest.approx(1e-4)
 
 
 def test_the_plan_prices_the_evaluations_still_missing(tmp_cache, monkeypatch):

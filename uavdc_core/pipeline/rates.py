@@ -44,11 +44,27 @@ def rate_rows(root: Path | None, family: str | None,
                 r = json.loads(line)
                 if r.get("cpu_family") != family:
                     continue  # another family's speed (or a line written before families were kept)
-                units = float(r["units"]) if "units" in r else None
-                rows.setdefault(r["method"], []).append((units, float(r["seconds_per_unit"]), "cpu_s" in r))
+                units, rate = _current_units(r) if file == RATES_FILE else (
+                    float(r["units"]) if "units" in r else None, float(r["seconds_per_unit"]))
+                rows.setdefault(r["method"], []).append((units, rate, "cpu_s" in r))
             except (ValueError, KeyError, TypeError, AttributeError):
                 continue  # a line cut by a killed writer
     return rows
+
+
+def _current_units(row: dict) -> tuple[float | None, float]:
+    """A row's units and seconds per unit in :func:`~.registry.budget_units`' current formula. A decision
+    transformer's row from before :data:`~.registry.UNIT_FORMULA` 2 counted a one-block step as 0.5 of a block
+    where it now counts :data:`~.registry.ONE_BLOCK_UNITS`: its units grow and its rate falls by that ratio,
+    exact for a one-block job. The cpu profile trains no deeper backbone; the smoke profile's two-block
+    context points are priced 18 % low by it (their units grow by 1.12, not 1.37), and their rows, a few
+    seconds of training, price jobs of smoke's size only (:data:`RATE_SCALE`)."""
+    units = float(row["units"]) if "units" in row else None
+    rate = float(row["seconds_per_unit"])
+    if row.get("unit_formula", 1) < 2 and row["method"] in reg.DT_FAMILY:
+        ratio = reg.ONE_BLOCK_UNITS / 0.5
+        units, rate = (None if units is None else units * ratio), rate / ratio
+    return units, rate
 
 
 def median_rate(rows: list[tuple[float | None, float, bool]], units: float | None) -> float | None:
@@ -81,7 +97,7 @@ def record_rate(node) -> None:
     from .. import provenance
     units = max(1, reg.budget_units(node.profile, node.job))
     row = {"method": node.method, "key": node.key, "cpu_family": provenance.cpu_family(),
-           "wall_s": float(record["wall_s"]), "units": units}
+           "wall_s": float(record["wall_s"]), "units": units, "unit_formula": reg.UNIT_FORMULA}
     if "cpu_s" in record:
         row |= {"cpu_s": float(record["cpu_s"]), "seconds_per_unit": float(record["cpu_s"]) / units}
     else:

@@ -18,7 +18,8 @@ from ..profiles import Profile, load_profile
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "CHECKPOINTS", "Family", "FAMILIES",
            "AGENTS", "MLP_BASELINES", "DECISION_TRANSFORMERS", "Learner", "Job", "dataset_seed", "job_key", "job_config",
            "job_code", "learning_curve_seeds", "Task", "tasks", "Evals", "EPISODE_SETS", "episode_seeds", "eval_pairs",
-           "eval_config", "eval_keys", "is_cached", "SECONDS_PER_UNIT", "FP32_SECONDS_PER_UNIT", "LAST_BLOCK_SHARE", "builtin_rate",
+           "eval_config", "eval_keys", "is_cached", "SECONDS_PER_UNIT", "FP32_SECONDS_PER_UNIT", "ONE_BLOCK_UNITS", "UNIT_FORMULA",
+           "builtin_rate",
            "budget_units", "SECONDS_PER_EVAL_UNIT", "eval_units"]
 
 
@@ -229,31 +230,38 @@ def is_cached(profile: Profile, job: Job, schedulers: Iterable[str], checkpoints
 
 
 SECONDS_PER_UNIT = {"sac": 4.4e-3, "td3": 2.75e-3, "bc": 4.1e-3, "td3_bc": 1.23e-2, "sac_n": 2.6e-2,
-                    "dt": 2.4e-4, "llm_dt": 1.38e-4, "llm_crdt": 3.7e-4}
+                    "dt": 1.75e-4, "llm_dt": 1.01e-4, "llm_crdt": 2.7e-4}
 """Training seconds per unit of budget on one core (evaluations: :data:`SECONDS_PER_EVAL_UNIT`), until this machine has
 measured its own (:func:`uavdc_core.pipeline.jobgraph.rates`): the plan and the order of jobs depend
 on them, no result does. Units: environment steps (SAC, TD3), gradient steps (BC, TD3+BC, SAC-N), and
-steps x batch x K x blocks (the decision transformers, in bf16 on AMX, compiled; the last block counts
-:data:`LAST_BLOCK_SHARE` of one). Measured: the CPU seconds of the cpu profile's main-comparison jobs in a
+steps x batch x K x blocks (the decision transformers, in bf16 on AMX, compiled; a one-block step counts
+:data:`ONE_BLOCK_UNITS` blocks). Measured: the CPU seconds of the cpu profile's main-comparison jobs in a
 cold build on 2 AVX512+AMX cores, the two workers side by side (48f8c84: DT 1600 and LLM-DT / LLM-CRDT
 3200 steps, the baselines, each with its learning curve; SAC 120k and TD3 80k env steps on SB3, from
 8154047: the lean backend's agents took 2.55e-3 and 1.78e-3). Two bf16 jobs side by side slow each other:
 LLM-CRDT took 715-727 CPU s beside another LLM-CRDT, 531 beside LLM-DT. The DT family's are those
 rates times each method's step ratio when its last block ran at the state tokens only (DT 0.44, LLM-DT
-0.50, LLM-CRDT 0.53: AVX2, fp32, benchmarks/bench_cost.py) over :data:`LAST_BLOCK_SHARE`: a projection
-for AMX, not yet measured there."""
-FP32_SECONDS_PER_UNIT = {"dt": 8.5e-4, "llm_dt": 6.2e-4, "llm_crdt": 1.07e-3}
+0.50, LLM-CRDT 0.53: AVX2, fp32, benchmarks/bench_cost.py) over a one-block step's units (0.5 blocks
+then, :data:`ONE_BLOCK_UNITS` now, the rates scaled by 0.5 / 0.684 so that a one-block job keeps its
+price): a projection for AMX, not yet measured there."""
+FP32_SECONDS_PER_UNIT = {"dt": 6.2e-4, "llm_dt": 4.5e-4, "llm_crdt": 7.8e-4}
 """The decision transformers' rates in fp32 (a CPU without native bf16, or ``precision: fp32``), in the
 units of :data:`SECONDS_PER_UNIT`: the CPU seconds of the cpu profile's main-comparison jobs in a cold
 build on 2 AVX2 cores (AMD EPYC), the two workers side by side (51fe982: DT 418-441, LLM-DT 623-652,
-LLM-CRDT 1023-1151 CPU s). The MLP learners and the behaviour agents run in fp32 on either family: their
-rates above serve both."""
-LAST_BLOCK_SHARE = 0.5
-"""What the backbone's last block costs against one of the others, at the same tokens: the decision
-transformers read it at the K state tokens of 3K only (:func:`uavdc_core.learn.backbones.hidden_at`).
-Its FLOPs fall to 0.375 of a block's at SmolLM2's shapes; a whole one-block step, with what does not
-shrink (the encoder, the critics, the optimiser), to 0.44 (DT), 0.50 (LLM-DT) and 0.53 (LLM-CRDT) of
-what it was (AVX2, fp32, 1 thread, benchmarks/bench_cost.py)."""
+LLM-CRDT 1023-1151 CPU s), over :data:`ONE_BLOCK_UNITS`. The MLP learners and the behaviour agents run
+in fp32 on either family: their rates above serve both."""
+ONE_BLOCK_UNITS = 0.684
+"""A one-block decision transformer's step, in blocks of a deeper one's: its one block runs at the K
+state tokens of 3K only (:func:`uavdc_core.learn.backbones.hidden_at`), and the work that does not
+grow with the blocks (the encoder and decoder, the critics, the optimiser, the soft updates, the weight
+average) comes on top. A step of L blocks costs L - 1 + ONE_BLOCK_UNITS of them. Measured on LLM-CRDT
+at cpu, 1 thread, bf16, compiled (AVX512+AVX512_BF16, AMD EPYC; benchmarks/bench_cost.py --dt n_layers=L
+context_len=K): 0.099 s a step at (L, K) = (1, 10), 1.115 s at (8, 10), so (7 + c) / c = 11.2 and c = 0.684;
+that c predicts (8, 20) at 2.23 s (measured 2.24) and (4, 30) at 1.60 s (1.64). The plan's units before
+counted the last block alone (0.5 of a block): an eight-block job cost 15 one-block jobs, 11 measured."""
+UNIT_FORMULA = 2
+"""The version of :func:`budget_units`' formula a rates row's units follow (:mod:`.rates`): 2 counts a
+one-block step as :data:`ONE_BLOCK_UNITS` blocks; rows without it counted 0.5."""
 
 
 def builtin_rate(profile: Profile, job: Job) -> float:
@@ -271,7 +279,7 @@ def budget_units(profile: Profile, job: Job) -> int:
     if learner.online:
         return int(cfg.total_timesteps)
     if learner.family is DECISION_TRANSFORMERS:
-        return int(cfg.steps * cfg.batch_size * cfg.context_len * ((cfg.n_layers or 30) - 1 + LAST_BLOCK_SHARE))
+        return int(cfg.steps * cfg.batch_size * cfg.context_len * ((cfg.n_layers or 30) - 1 + ONE_BLOCK_UNITS))
     return int(cfg.steps)
 
 

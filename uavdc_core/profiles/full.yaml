@@ -19,9 +19,9 @@ baselines:              # BC, TD3+BC, SAC-N (uavdc_core.learn.baselines)
   td3_bc:               # at 2k steps its half-fitted critic pulls the actor to the hover corner
     steps: 20000
     eval_every: 2000
-  sac_n:
-    steps: 10000
-    eval_every: 2000
+  sac_n:                 # as at cpu (it learns at no budget tried there, then diverges): one cache entry with cpu's
+    steps: 4000
+    eval_every: 1000
 behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents). The lean backend: SAC 120k ~330, TD3 80k
                         # ~170 CPU s (AVX512+AMX; SB3's: 517-549 and 219-225). Lean, 3 seeds: SAC last 1.60 / 1.69 /
                         # 1.44 (SB3 1.76 / 1.43 / 1.56), TD3 1.13 / 1.14 / 1.04 (SB3 0.77 / 0.66 / 1.32). One update
