@@ -277,3 +277,21 @@ def test_the_full_profile_reuses_every_cpu_job_outside_the_demonstrations(tmp_ca
     assert kept and kept <= set(full), sorted(cpu[k].job for k in kept - set(full))[:5]
     assert {n.method for k, n in cpu.items() if k in kept} >= {"dt", "llm_dt", "llm_crdt", "bc", "td3_bc", "sac_n", "sac", "td3"}
     assert studies.study_config("cpu").demonstrations and demo
+
+
+def test_the_plan_by_part_adds_up_to_the_plan_and_counts_each_job_once(tmp_cache):
+    """`uavdc jobs plan --by part`: each job (with its dataset's agent) counts in the first part of the
+    book that asks for it, the main comparison first, so the parts' jobs and core-hours are the plan's."""
+    from uavdc_core.pipeline.studies import main_work
+
+    nodes = jobs.book_graph("smoke")
+    by_method, by_part = jobs.plan(nodes), jobs.plan_by_part("smoke", nodes)
+    assert [r["part"] for r in by_part] == [*jobs.PART_NAMES.values(), "total"]
+    assert by_part[-1]["jobs"] == len(nodes) == by_method[-1]["jobs"]
+    assert by_part[-1]["core_hours"] == pytest.approx(by_method[-1]["core_hours"])
+    main = dict(zip(jobs.PART_NAMES, by_part))["main"]
+    assert main["jobs"] == len(jobs.graph(main_work("smoke")))
+    context = dict(zip(jobs.PART_NAMES, by_part))["context"]
+    assert 0 < context["jobs"] < by_part[-1]["jobs"]
+    text = jobs.format_plan(by_part)
+    assert text.splitlines()[0].startswith("part ") and "context and backbone (Fig. 8)" in text

@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     plan = jobs.add_parser("plan", help="how many jobs per method, how many cached, core-hours left")
     plan.add_argument("--profile", default="cpu", help="a built-in profile name or a YAML file (default: cpu)")
     plan.add_argument("--json", action="store_true", help="the table as JSON")
+    plan.add_argument("--by", default="method", choices=("method", "part"),
+                      help="a row per method (default) or per part of the book (the main comparison, each study)")
     run = jobs.add_parser("run", help="compute every missing job")
     run.add_argument("--profile", default="cpu")
     run.add_argument("--executor", default="local", choices=EXECUTORS)
@@ -61,7 +63,7 @@ def _jobs_plan(args) -> int:
 
     t0 = time.perf_counter()
     nodes = jobs.book_graph(args.profile)
-    rows = jobs.plan(nodes)
+    rows = jobs.plan(nodes) if args.by == "method" else jobs.plan_by_part(args.profile, nodes)
     if args.json:
         print(json.dumps(rows, indent=1))
     else:

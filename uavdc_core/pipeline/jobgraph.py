@@ -41,7 +41,7 @@ from ..profiles import Profile, load_profile
 from .rates import (RATE_SCALE, RATES_FILE, EVAL_RATES_FILE, eval_rates, median_rate, rate_rows, rates,  # noqa: F401
                     record_rate)  # (named here too)
 
-__all__ = ["Node", "graph", "plan", "format_plan", "run", "rates", "RATE_SCALE", "EXECUTORS", "referenced_keys", "numbers",
+__all__ = ["Node", "graph", "plan", "plan_row", "total_row", "format_plan", "run", "rates", "RATE_SCALE", "EXECUTORS", "referenced_keys", "numbers",
            "wall_estimate", "duration_words", "estimate_line", "default_workers", "Work", "RATES_FILE", "record_rate", "run_order"]
 
 EXECUTORS = ("local", "ray")
@@ -164,28 +164,36 @@ def _eval_seconds(node: Node, measured: dict[str, list[tuple[float | None, float
 def plan(nodes: dict[str, Node]) -> list[dict[str, Any]]:
     """One row per method (in the paper's order) and a total: jobs, cached, to run, evaluations
     to run, datasets to collect, estimated core-hours remaining."""
-    rows = []
-    for m in reg.METHODS:
-        ns = [n for n in nodes.values() if n.method == m]
-        if not ns:
-            continue
-        todo = [n for n in ns if not n.cached]
-        rows.append({"method": reg.LABELS[m], "jobs": len(ns), "cached": len(ns) - len(todo), "to_run": len(todo),
-                     "evaluations": sum(cache.lookup_key(k) is None for n in todo for k in n.eval_keys()),
-                     "datasets": sum(cache.lookup_key(k) is None for n in todo for k in n.collects),
-                     "core_hours": sum(n.seconds for n in todo) / 3600})
-    total = {"method": "total", **{k: sum(r[k] for r in rows) for k in
-                                   ("jobs", "cached", "to_run", "evaluations", "datasets", "core_hours")}}
-    return rows + [total]
+    rows = [plan_row("method", reg.LABELS[m], ns) for m in reg.METHODS
+            if (ns := [n for n in nodes.values() if n.method == m])]
+    return rows + [total_row("method", rows)]
+
+
+def plan_row(column: str, label: str, ns: list[Node]) -> dict[str, Any]:
+    """A plan's row of the nodes ``ns``, named ``label`` in its first ``column``."""
+    todo = [n for n in ns if not n.cached]
+    return {column: label, "jobs": len(ns), "cached": len(ns) - len(todo), "to_run": len(todo),
+            "evaluations": sum(cache.lookup_key(k) is None for n in todo for k in n.eval_keys()),
+            "datasets": sum(cache.lookup_key(k) is None for n in todo for k in n.collects),
+            "core_hours": sum(n.seconds for n in todo) / 3600}
+
+
+def total_row(column: str, rows: list[dict[str, Any]]) -> dict[str, Any]:
+    return {column: "total", **{k: sum(r[k] for r in rows) for k in
+                                ("jobs", "cached", "to_run", "evaluations", "datasets", "core_hours")}}
 
 
 def format_plan(rows: list[dict[str, Any]], title: str = "") -> str:
-    head = f"{'method':<10} {'jobs':>6} {'cached':>7} {'to run':>7} {'evals':>6} {'datasets':>9} {'core-h left':>12}"
+    """A plan's rows as a table, grouped by the rows' first column (a method, or a part of the book)."""
+    column = next(iter(rows[0])) if rows else "method"
+    width = max([10, len(column)] + [len(str(r[column])) for r in rows])
+    head = (f"{column:<{width}} {'jobs':>6} {'cached':>7} {'to run':>7} {'evals':>6} {'datasets':>9} "
+            f"{'core-h left':>12}")
     lines = [title, head, "-" * len(head)] if title else [head, "-" * len(head)]
     for r in rows:
-        if r["method"] == "total":
+        if r[column] == "total":
             lines.append("-" * len(head))
-        lines.append(f"{r['method']:<10} {r['jobs']:>6} {r['cached']:>7} {r['to_run']:>7} {r['evaluations']:>6} "
+        lines.append(f"{r[column]:<{width}} {r['jobs']:>6} {r['cached']:>7} {r['to_run']:>7} {r['evaluations']:>6} "
                      f"{r['datasets']:>9} {r['core_hours']:>12.2f}")
     return "\n".join(lines)
 

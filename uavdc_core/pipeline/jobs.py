@@ -16,7 +16,7 @@ from .jobgraph import (EXECUTORS, RATES_FILE, Node, estimate_line, format_plan, 
                        rates, record_rate, referenced_keys, run_order, wall_estimate)
 from ..profiles import Profile
 
-__all__ = ["Node", "graph", "book_graph", "plan", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys",
+__all__ = ["Node", "graph", "book_graph", "plan", "plan_by_part", "PART_NAMES", "format_plan", "run", "rates", "EXECUTORS", "referenced_keys",
            "numbers", "wall_estimate", "estimate_line", "RATES_FILE", "record_rate", "run_order"]
 
 
@@ -24,6 +24,29 @@ def book_graph(profile: str | Profile) -> dict[str, Node]:
     """Every job of every page of the book at ``profile`` (:func:`uavdc_core.pipeline.studies.book_work`)."""
     from .studies import book_work
     return graph(book_work(profile))
+
+
+PART_NAMES = {"main": "main comparison (pages 02-03)", "sweeps": "system sweeps (Fig. 5)",
+              "dataset": "dataset quality and amount (Fig. 6)", "schedulers": "schedulers (Fig. 7)",
+              "lora": "LoRA rank (Table II)", "context": "context and backbone (Fig. 8)"}
+
+
+def plan_by_part(profile: str | Profile, nodes: dict[str, Node] | None = None) -> list[dict]:
+    """:func:`plan`'s rows by part of the book (:func:`~uavdc_core.pipeline.studies.book_parts`) and a
+    total: each job counts in the first part that asks for it (the main comparison's models are not a
+    study's cost), so the parts add up to the plan. Every part lists the agents whose datasets its
+    offline jobs read (the behaviour methods are among its methods), so no node of the graph is left out."""
+    from ..profiles import load_profile
+    from .studies import book_parts
+    prof = load_profile(profile)
+    nodes = book_graph(prof) if nodes is None else nodes
+    owner: dict[str, str] = {}
+    for part, items in book_parts(prof).items():
+        for item in items:
+            owner.setdefault(ex.job_key(load_profile(item[0]), item[1]), part)
+    rows = [jobgraph.plan_row("part", PART_NAMES[part], [n for k, n in nodes.items() if owner.get(k) == part])
+            for part in PART_NAMES]  # a part whose jobs are all another's reads 0 (the schedulers fly page 03's models)
+    return rows + [jobgraph.total_row("part", rows)]
 
 
 def book_keys(profile: str | Profile) -> set[str]:

@@ -27,7 +27,7 @@ from ..checks import Checked, choice, integer, number, seq, spec
 from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "STUDIES", "study_overrides", "overrides_in", "study_seeds", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work"]
+           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work", "book_parts"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 STUDIES = ("sweeps", "dataset", "schedulers", "lora", "context")
@@ -430,21 +430,28 @@ def book_work(profile: str | Profile) -> list[tuple]:
     (profile, job, schedulers, checkpoints): the main comparison's (:func:`main_work`), then each
     study's points. ``make book`` computes them in one pool before executing the pages, so no core
     waits at the end of a page; each page still computes whatever it finds missing."""
+    return [item for items in book_parts(profile).values() for item in items]
+
+
+def book_parts(profile: str | Profile) -> dict[str, list[tuple]]:
+    """:func:`book_work`'s items by the part of the book that asks for them: ``"main"``
+    (:func:`main_work`), then each of :data:`STUDIES`. A job two parts ask for is in both (a study
+    point equal to the main one is the main comparison's job)."""
     from ..sim.allocator import SCHEDULERS
 
     prof, sc = load_profile(profile), study_config(profile)
-    work = main_work(prof)
+    parts: dict[str, list[tuple]] = {"main": main_work(prof), **{s: [] for s in STUDIES}}
 
     def add(points: Points, methods: Iterable[str], study: str) -> None:
-        work.extend((p, j, ("optimal",), _checkpoints(prof, study)) for p, fields in points.values()
-                    for p, j in ex.tasks(p, methods, study_seeds(prof, study), **fields))
+        parts[study].extend((p, j, ("optimal",), _checkpoints(prof, study)) for p, fields in points.values()
+                            for p, j in ex.tasks(p, methods, study_seeds(prof, study), **fields))
 
     for parameter in SWEEPS:
         add(sweep_points(prof, parameter), sc.sweep_methods, "sweeps")
     add(quality_points(prof), ex.DT_FAMILY, "dataset")
     add(quantity_points(prof), ex.DT_FAMILY, "dataset")
-    work.extend((p, j, SCHEDULERS, ("last",)) for p in scheduler_points(prof).values()
-                for p, j in ex.tasks(p, ["llm_crdt"], study_seeds(prof, "schedulers")))
+    parts["schedulers"].extend((p, j, SCHEDULERS, ("last",)) for p in scheduler_points(prof).values()
+                               for p, j in ex.tasks(p, ["llm_crdt"], study_seeds(prof, "schedulers")))
     add(lora_points(prof), ["llm_crdt"], "lora")
     add(context_points(prof), ["llm_crdt"], "context")
-    return work
+    return parts
