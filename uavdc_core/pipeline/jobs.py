@@ -34,8 +34,9 @@ PART_NAMES = {"main": "main comparison (pages 02-03)", "sweeps": "system sweeps 
 def plan_by_part(profile: str | Profile, nodes: dict[str, Node] | None = None) -> list[dict]:
     """:func:`plan`'s rows by part of the book (:func:`~uavdc_core.pipeline.studies.book_parts`) and a
     total: each job counts in the first part that asks for it (the main comparison's models are not a
-    study's cost), so the parts add up to the plan. Every part lists the agents whose datasets its
-    offline jobs read (the behaviour methods are among its methods), so no node of the graph is left out."""
+    study's cost), so the parts add up to the plan. An offline job's agent is some part's job too (the
+    main comparison trains the main point's agents, each sweep point lists its own), so no node of the
+    graph is left out."""
     from ..profiles import load_profile
     from .studies import book_parts
     prof = load_profile(profile)

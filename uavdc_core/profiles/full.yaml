@@ -1,7 +1,7 @@
 # full: the paper's whole grid (every sweep at its four points, five training seeds, every LoRA
 # rank, context length and backbone size) at the budgets the cpu profile's budget check shows to be
 # at their plateau (page 03). Every study job gets the main comparison's budgets: no overrides.
-# `uavdc jobs plan --profile full` gives its size in jobs and core-hours; it runs on a cluster with `uavdc jobs run --profile full --executor ray --address auto`; `make book` does
+# `uavdc jobs plan --profile full` gives its size in jobs and core-hours (`--by part`: per study); it runs on a cluster with `uavdc jobs run --profile full --executor ray --address auto`; `make book` does
 # not build it (README, "More than one machine").
 system: {}
 evaluation:
