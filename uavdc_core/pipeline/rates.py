@@ -44,15 +44,14 @@ def rate_rows(root: Path | None, family: str | None,
                 r = json.loads(line)
                 if r.get("cpu_family") != family:
                     continue  # another family's speed (or a line written before families were kept)
-                units, rate = _current_units(r) if file == RATES_FILE else (
-                    float(r["units"]) if "units" in r else None, float(r["seconds_per_unit"]))
+                units, rate = _current_units(r, training=file == RATES_FILE)
                 rows.setdefault(r["method"], []).append((units, rate, "cpu_s" in r))
             except (ValueError, KeyError, TypeError, AttributeError):
                 continue  # a line cut by a killed writer
     return rows
 
 
-def _current_units(row: dict) -> tuple[float | None, float]:
+def _current_units(row: dict, training: bool = True) -> tuple[float | None, float]:
     """A row's units and seconds per unit in :func:`~.registry.budget_units`' current formula. A decision
     transformer's row from before :data:`~.registry.UNIT_FORMULA` 2 counted a one-block step as 0.5 of a block
     where it now counts :data:`~.registry.ONE_BLOCK_UNITS`: its units grow and its rate falls by that ratio,
@@ -61,7 +60,7 @@ def _current_units(row: dict) -> tuple[float | None, float]:
     seconds of training, price jobs of smoke's size only (:data:`RATE_SCALE`)."""
     units = float(row["units"]) if "units" in row else None
     rate = float(row["seconds_per_unit"])
-    if row.get("unit_formula", 1) < 2 and row["method"] in reg.DT_FAMILY:
+    if training and row.get("unit_formula", 1) < 2 and row["method"] in reg.DT_FAMILY:  # evaluations' units never changed
         ratio = reg.ONE_BLOCK_UNITS / 0.5
         units, rate = (None if units is None else units * ratio), rate / ratio
     return units, rate
