@@ -102,6 +102,11 @@ studies:                # Section V studies (uavdc_core.pipeline.studies). The f
                         # the main comparison's budgets and seeds (a point equal to the main one is its job) and each
                         # point's own budget check; the schedulers are judged at Table I on page 03's models (06).
                         # The system sweeps of Fig. 5 and the schedulers' sweep stay demonstrations (overrides, seed 0)
+                        # First whole cpu build of the studies (050e44e's keys, AVX512+AVX512_BF16, bf16): 153 jobs,
+                        # 9.85 core-hours planned. Budget checks at plateau at 10 % and 40 % of the data (all three
+                        # methods), DT at 20 %, LoRA r = 32; undetermined elsewhere: LLM-CRDT's seed 1 rises by
+                        # 0.05-0.12 MB/J from 1600 to 3200 steps at every SAC-data point, each TD3 point's seed 0 by
+                        # 0.20-0.27. So every claim of the four studies read "not tested" there (issue 31's note)
   seeds: [0, 1, 2]
   demonstrations: [sweeps, schedulers]
   demonstration_seeds: [0]
