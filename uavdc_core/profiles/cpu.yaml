@@ -105,8 +105,10 @@ studies:                # Section V studies (uavdc_core.pipeline.studies). The f
                         # First whole cpu build of the studies (050e44e's keys, AVX512+AVX512_BF16, bf16): 153 jobs,
                         # 9.85 core-hours planned. Budget checks at plateau at 10 % and 40 % of the data (all three
                         # methods), DT at 20 %, LoRA r = 32; undetermined elsewhere: LLM-CRDT's seed 1 rises by
-                        # 0.05-0.12 MB/J from 1600 to 3200 steps at every SAC-data point, each TD3 point's seed 0 by
-                        # 0.20-0.27. So every claim of the four studies read "not tested" there (issue 31's note)
+                        # 0.05-0.12 MB/J from 1600 to 3200 steps at 6 of the 8 full-data SAC points, each TD3 point's
+                        # seed 0 by 0.18-0.27. So every claim of the four studies read "not tested" there. Main point,
+                        # 5 seeds (same family): LLM-CRDT at 6400 steps at plateau (+0.029 +- 0.043), DT at 3200 not
+                        # (+0.008 +- 0.082, margin 0.081); DT at 6400 is untried (issue 31's note, stop 49)
   seeds: [0, 1, 2]
   demonstrations: [sweeps, schedulers]
   demonstration_seeds: [0]
