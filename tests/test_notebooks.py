@@ -288,6 +288,32 @@ def test_a_parameter_the_page_does_not_have_is_an_error(tmp_path, monkeypatch):
                             parameters={"profile": "smoke", "seeds": [1]}, progress_bar=False, cwd=str(ROOT))
 
 
+def test_the_claims_page_reads_the_results_of_a_profile_yaml(tmp_path, monkeypatch):
+    """Pages 01-08 at a profile YAML write to results/<name>-<hash>/ (its content is no built-in
+    profile's); the claims page given the same path reads that folder, not results/<name>/, and
+    writes its own results beside them."""
+    from uavdc_core import load_profile
+    from uavdc_core.report.results import save_results
+    from uavdc_core.report.verdicts import HELD
+
+    monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path / "results"))
+    monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "cache"))
+    path = tmp_path / "mine.yaml"
+    shutil.copy(ROOT / "uavdc_core" / "profiles" / "smoke.yaml", path)
+    prof = load_profile(str(path))
+    ci = {"mean": 0.5, "ci95": 0.05}
+    methods = {m: ci for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")}
+    methods["llm_crdt"] = {"mean": 1.5, "ci95": 0.05}
+    folder = save_results("03_offline_comparison", prof, {
+        "methods": methods, "behaviour_dataset": {"mean": 0.5, "ci95": 0.01}, "upper_bound": 2.0,
+        "budget_check": {m: {"at_plateau": True} for m in methods},
+        "reference": {"planner": {"mean": 1.8, "ci95": 0.01}, "random": {"mean": 1.0, "ci95": 0.1}}}).parent
+    assert folder.name.startswith("mine-")
+    pm.execute_notebook(str(ROOT / "notebooks" / "09_claims.ipynb"), str(tmp_path / "out.ipynb"),
+                        parameters={"profile": str(path)}, progress_bar=False, cwd=str(ROOT))
+    rows = {r["claim"]: r for r in json.loads((folder / "09_claims.json").read_text())["rows"]}
+    assert rows["LLM-CRDT beats every benchmark"]["verdict"] == HELD, rows["LLM-CRDT beats every benchmark"]
+
 def _without_timings(obj):
     """A results file less what two builds of the same numbers differ in: timings, the commit and
     the plan's core-hours, which come from the cache's measured speed (golden.strip)."""
