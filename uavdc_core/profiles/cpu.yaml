@@ -108,7 +108,11 @@ studies:                # Section V studies (uavdc_core.pipeline.studies). The f
                         # 0.05-0.12 MB/J from 1600 to 3200 steps at 6 of the 8 full-data SAC points, each TD3 point's
                         # seed 0 by 0.18-0.27. So every claim of the four studies read "not tested" there. Main point,
                         # 5 seeds (same family): LLM-CRDT at 6400 steps at plateau (+0.029 +- 0.043), DT at 3200 not
-                        # (+0.008 +- 0.082, margin 0.081); DT at 6400 is untried (issue 31's note, stop 49)
+                        # (+0.008 +- 0.082, margin 0.081). All three at 6400 steps on 5 seeds (page 03 at a profile YAML,
+                        # 985a998's keys): at plateau, DT +0.010 +- 0.045, LLM-DT +0.026 +- 0.038, LLM-CRDT +0.029 +- 0.043;
+                        # LLM-CRDT - DT -0.011 +- 0.062 MB/J (-4.4 to +3.0 %), LLM-CRDT - LLM-DT +0.047 +- 0.103. Not adopted
+                        # here: 17.9 core-hours for this book (its cold plan), and on seeds 0-2 alone LLM-CRDT's check at
+                        # 6400 is still undetermined (+0.017 +- 0.075, margin 0.082; issue 31's note, stop 50)
   seeds: [0, 1, 2]
   demonstrations: [sweeps, schedulers]
   demonstration_seeds: [0]
