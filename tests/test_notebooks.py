@@ -314,6 +314,7 @@ def test_the_claims_page_reads_the_results_of_a_profile_yaml(tmp_path, monkeypat
     rows = {r["claim"]: r for r in json.loads((folder / "09_claims.json").read_text())["rows"]}
     assert rows["LLM-CRDT beats every benchmark"]["verdict"] == HELD, rows["LLM-CRDT beats every benchmark"]
 
+
 def _without_timings(obj):
     """A results file less what two builds of the same numbers differ in: timings, the commit and
     the plan's core-hours, which come from the cache's measured speed (golden.strip)."""
