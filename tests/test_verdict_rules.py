@@ -365,3 +365,27 @@ def test_a_claims_plateau_note_names_only_the_points_it_compares():
     assert gap == "not at plateau in the dataset study: LLM-CRDT (at 20 %, 100 %)"
     gap, _ = budget_gap(res, ["llm_dt"], "the dataset study", "dataset", points=["SAC data"])   # not said where
     assert gap == "not at plateau in the dataset study: LLM-DT"
+
+
+def test_a_claim_off_its_plateau_is_sent_to_a_profile_that_trains_longer_or_on_more_seeds():
+    """A build with larger budgets than cpu's (5 seeds, the DT family at 6400 steps) whose baselines are off their
+    plateau was told its claim "would be tested at profile cpu", which trains less on fewer seeds; a profile is named
+    for a plateau only where it has a larger budget or more training seeds (full: cpu's budgets on 5 seeds)."""
+    from uavdc_core import load_profile
+    from uavdc_core.report.claims import CLAIMS
+    from uavdc_core.report.verdicts import Gap
+    from uavdc_core.report.where_tested import trains_more, where_tested
+
+    def sections(name, overrides=None):
+        return load_profile(name, overrides).to_dict()["sections"]
+
+    cpu, full = sections("cpu"), sections("full")
+    longer = sections("cpu", {"evaluation.train_seeds": [0, 1, 2, 3, 4], "dt.steps": 6400, "dt.llm_crdt.steps": 6400})
+    assert trains_more(full, cpu) and trains_more(cpu, sections("smoke")) and trains_more(sections("paper"), longer)
+    assert not trains_more(cpu, cpu) and not trains_more(cpu, longer) and not trains_more(full, longer)
+    assert trains_more(sections("cpu", {"dt.llm_crdt.steps": 6400}), cpu)          # one method's budget is enough
+    main = next(c for c in CLAIMS if c.text == "LLM-CRDT beats every benchmark")
+    words = where_tested(main, frozenset({Gap.PLATEAU}), "mine-0123abcd", longer, cost=lambda p: (1, 1.0))
+    assert words.startswith("would be tested at profile paper"), words
+    assert where_tested(main, frozenset({Gap.PLATEAU}), "cpu", cpu, cost=lambda p: (1, 1.0)).startswith(
+        "would be tested at profile full"), "full trains cpu's models on more seeds"

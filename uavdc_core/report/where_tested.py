@@ -12,12 +12,14 @@ from typing import Callable, Collection
 
 from .verdicts import NO_GAPS, Gap
 
-__all__ = ["CANDIDATES", "plan_cost", "where_tested", "not_run", "budget_gap"]
+__all__ = ["CANDIDATES", "plan_cost", "where_tested", "not_run", "budget_gap", "trains_more"]
 
 CANDIDATES = ("cpu", "full", "paper")
 """The built-in profiles a reader could build instead, cheapest first."""
 _BUDGETS = ("behaviour", "dataset", "baselines", "dt")
 """The sections that hold a profile's training budgets."""
+_BUDGET_FIELDS = ("steps", "total_timesteps", "n_trajectories")
+"""Their fields that say how long a model trains, or on how much data."""
 
 
 def plan_cost(profile: str) -> tuple[int, float] | None:
@@ -60,9 +62,37 @@ def _tests(c, name: str, gaps: frozenset[Gap], current: dict | None) -> bool:
     if c.grid is not None and c.grid(sc.to_dict()):  # its points cannot test the claim, whatever this build lacks
         return False
     if Gap.PLATEAU in gaps and current is not None:
-        sections = prof.to_dict()["sections"]
-        return any(sections.get(k) != current.get(k) for k in _BUDGETS)
+        return trains_more(prof.to_dict()["sections"], current)
     return True
+
+
+def trains_more(candidate: dict, current: dict) -> bool:
+    """Whether the profile sections ``candidate`` train longer than ``current`` somewhere (a larger budget of
+    :data:`_BUDGET_FIELDS`, or one ``current`` does not set) or on more training seeds: what a plateau not yet shown
+    needs, a larger budget where the score still rises, more seeds where they disagree. A profile whose budgets
+    and seeds are all at most this build's cannot show it."""
+    def seeds(sections: dict) -> int:
+        return len((sections.get("evaluation") or {}).get("train_seeds") or ())
+
+    have, now = _budget_leaves(candidate), _budget_leaves(current)
+    return seeds(candidate) > seeds(current) or any(now.get(k) is None or v > now[k] for k, v in have.items())
+
+
+def _budget_leaves(sections: dict) -> dict[tuple[str, ...], float]:
+    """The numeric :data:`_BUDGET_FIELDS` of the budget sections, by path: ``("dt", "llm_crdt", "steps")``
+    (a dotted override key ``llm_crdt.steps`` of the ``dt`` section reads as the same path)."""
+    found: dict[tuple[str, ...], float] = {}
+
+    def walk(d: dict, path: tuple[str, ...]) -> None:
+        for k, v in (d or {}).items():
+            where = (*path, *str(k).split("."))
+            if isinstance(v, dict):
+                walk(v, where)
+            elif where[-1] in _BUDGET_FIELDS and isinstance(v, (int, float)) and not isinstance(v, bool):
+                found[where] = float(v)
+    for name in _BUDGETS:
+        walk(sections.get(name) or {}, (name,))
+    return found
 
 
 def where_tested(c, gaps: frozenset[Gap], profile: str, current: dict | None,
