@@ -404,3 +404,11 @@ def test_a_page_that_trains_in_its_kernel_prints_no_step_time_line(capsys, monke
     pages.setup()
     training.StepTimeReport(0.1).on_step(run, 2)
     assert "a training step takes" in capsys.readouterr().out
+
+
+def test_page_03s_verdict_says_level_as_within_the_margin_of_the_strongest_method():
+    """A 5-seed build at 6400 steps read "LLM-CRDT is within ±5 % it" on page 03: each paired outcome is a clause."""
+    from uavdc_core.report.offline_comparison import _against
+    from uavdc_core.report.verdicts import WITHIN, WORD
+    assert [_against(WORD[o]) for o in (1, -1, 0, WITHIN)] == ["above it", "below it", "undecided against it",
+                                                               "within ±5 % of it"]

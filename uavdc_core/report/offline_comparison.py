@@ -489,8 +489,9 @@ def dt_table(c: MainComparison) -> Table:
 
 
 def _against(word: str) -> str:
-    """A paired outcome against the strongest other method as a clause: "above it", "undecided against it"."""
-    return f"{word} against it" if word == "undecided" else f"{word} it"
+    """A paired outcome against the strongest other method as a clause: "above it", "undecided against it",
+    "within ±5 % of it"."""
+    return f"{word} against it" if word == "undecided" else f"{word} of it" if word.startswith("within") else f"{word} it"
 
 
 def verdict_text(c: MainComparison) -> Text:
