@@ -81,7 +81,7 @@ def test_claims_table_on_synthetic_results(tmp_path, monkeypatch):
     assert rows["LLM-CRDT beats every benchmark"].verdict == NOT_TESTED
     assert "not at plateau" in rows["LLM-CRDT beats every benchmark"].note
     # ... but the reader learns what the methods at their plateau show
-    assert "at their plateau it would be inconclusive" in rows["LLM-CRDT beats every benchmark"].note
+    assert "at their plateau it would read inconclusive" in rows["LLM-CRDT beats every benchmark"].note
     assert "SAC: undecided" in rows["LLM-CRDT beats every benchmark"].note
     assert "DT" in rows["DT performs like its behaviour policy (Theorem 1)"].note
 

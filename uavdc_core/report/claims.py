@@ -112,7 +112,7 @@ def beats_all(r: Results) -> Judgement:
         # Not judged; what the methods at their plateau show is still worth a line.
         at = {k: o for k, o in outcomes.items() if budget[k].get("at_plateau")} if budget else {}
         if at and budget["llm_crdt"].get("at_plateau"):
-            gap += (f"; against the methods at their plateau it would be {verdict(list(at.values()))} "
+            gap += (f"; against the methods at their plateau it would read {verdict(list(at.values()))} "
                     f"(LLM-CRDT against {', '.join(f'{_label(k)}: {WORD[o]}' for k, o in at.items())})")
         return Judgement.untested(ours, gap, gaps, lead)
     above = [k for k, o in outcomes.items() if o < 0]
