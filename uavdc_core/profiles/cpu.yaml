@@ -112,7 +112,8 @@ studies:                # Section V studies (uavdc_core.pipeline.studies). The f
                         # 985a998's keys): at plateau, DT +0.010 +- 0.045, LLM-DT +0.026 +- 0.038, LLM-CRDT +0.029 +- 0.043;
                         # LLM-CRDT - DT -0.011 +- 0.062 MB/J (-4.4 to +3.0 %), LLM-CRDT - LLM-DT +0.047 +- 0.103. Not adopted
                         # here: 17.9 core-hours for this book (its cold plan), and on seeds 0-2 alone LLM-CRDT's check at
-                        # 6400 is still undetermined (+0.017 +- 0.075, margin 0.082; issue 31's note, stop 50)
+                        # 6400 is still undetermined (+0.017 +- 0.075, margin 0.082), and on the TD3 data (Fig. 6 b) it
+                        # still rises from 3200 to 6400 on 5 seeds (+0.072 +- 0.078, margin 0.066; issue 31's note, stop 50)
   seeds: [0, 1, 2]
   demonstrations: [sweeps, schedulers]
   demonstration_seeds: [0]
