@@ -384,6 +384,8 @@ def test_a_claim_off_its_plateau_is_sent_to_a_profile_that_trains_longer_or_on_m
     assert trains_more(full, cpu) and trains_more(cpu, sections("smoke")) and trains_more(sections("paper"), longer)
     assert not trains_more(cpu, cpu) and not trains_more(cpu, longer) and not trains_more(full, longer)
     assert trains_more(sections("cpu", {"dt.llm_crdt.steps": 6400}), cpu)          # one method's budget is enough
+    shared = {k: v for k, v in cpu["dt"].items() if k not in ("llm_dt", "llm_crdt")}
+    assert not trains_more(cpu, {**cpu, "dt": {**shared, "steps": 6400}})   # its shared budget covers every method
     main = next(c for c in CLAIMS if c.text == "LLM-CRDT beats every benchmark")
     words = where_tested(main, frozenset({Gap.PLATEAU}), "mine-0123abcd", longer, cost=lambda p: (1, 1.0))
     assert words.startswith("would be tested at profile paper"), words

@@ -75,7 +75,12 @@ def trains_more(candidate: dict, current: dict) -> bool:
         return len((sections.get("evaluation") or {}).get("train_seeds") or ())
 
     have, now = _budget_leaves(candidate), _budget_leaves(current)
-    return seeds(candidate) > seeds(current) or any(now.get(k) is None or v > now[k] for k, v in have.items())
+
+    def current_of(path: tuple[str, ...]) -> float | None:  # a method's own budget, else its section's shared one
+        return now.get(path, now.get((path[0], path[-1])))
+
+    return seeds(candidate) > seeds(current) or any(
+        current_of(k) is None or v > current_of(k) for k, v in have.items())
 
 
 def _budget_leaves(sections: dict) -> dict[tuple[str, ...], float]:
