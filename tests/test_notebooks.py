@@ -295,19 +295,14 @@ def test_the_claims_page_reads_the_results_of_a_profile_yaml(tmp_path, monkeypat
     from uavdc_core import load_profile
     from uavdc_core.report.results import save_results
     from uavdc_core.report.verdicts import HELD
+    from claim_records import main_page, seeds
 
     monkeypatch.setenv("UAVDC_RESULTS", str(tmp_path / "results"))
     monkeypatch.setenv("UAVDC_CACHE", str(tmp_path / "cache"))
     path = tmp_path / "mine.yaml"
     shutil.copy(ROOT / "uavdc_core" / "profiles" / "smoke.yaml", path)
     prof = load_profile(str(path))
-    ci = {"mean": 0.5, "ci95": 0.05}
-    methods = {m: ci for m in ("td3", "sac", "td3_bc", "sac_n", "bc", "dt", "llm_dt")}
-    methods["llm_crdt"] = {"mean": 1.5, "ci95": 0.05}
-    folder = save_results("03_offline_comparison", prof, {
-        "methods": methods, "behaviour_dataset": {"mean": 0.5, "ci95": 0.01}, "upper_bound": 2.0,
-        "budget_check": {m: {"at_plateau": True} for m in methods},
-        "reference": {"planner": {"mean": 1.8, "ci95": 0.01}, "random": {"mean": 1.0, "ci95": 0.1}}}).parent
+    folder = save_results("03_offline_comparison", prof, main_page(llm_crdt=seeds(2.0, 2.1))).parent
     assert folder.name.startswith("mine-")
     pm.execute_notebook(str(ROOT / "notebooks" / "09_claims.ipynb"), str(tmp_path / "out.ipynb"),
                         parameters={"profile": str(path)}, progress_bar=False, cwd=str(ROOT))
