@@ -20,7 +20,8 @@ from ..pipeline import experiments as ex
 from ..pipeline.comparison import MainComparison
 
 __all__ = ["PAPER", "shown_paper", "dt_config", "backbone_text", "learning_figure", "methods_figure", "methods_table",
-           "same_means_text", "params_table", "budget_table", "averaging_table", "sac_n_figure", "actions_table", "sac_n_text",
+           "same_means_text", "params_table", "budget_table", "check_power_table", "averaging_table", "sac_n_figure",
+           "actions_table", "sac_n_text",
            "critics_figure", "critic_table", "paired_table", "critic_effect_text", "tuning_tables",
            "q_guided_table", "dt_table", "verdict_text", "results", "GREEDY_BASE_WORDS", "greedy_figure", "greedy_table",
            "greedy_text", "trust_table", "trust_text", "pull_ratio", "late_pull_ratio"]
@@ -173,6 +174,11 @@ def budget_table(c: MainComparison) -> Table:
                          f"{len(prof.evaluation.train_seeds)} training seeds of each seed's change, with its 95 % "
                          "interval, against a margin of 5 % of the full budget's mean. LLM-CRDT's verdict includes its "
                          "critics' check." + pages.decide_legend(), name="p03-budget")
+
+
+def check_power_table(c: MainComparison) -> Table:
+    from .check_power import power_table
+    return power_table(c.plateau, len(c.profile.evaluation.train_seeds), ex.LABELS, "p03-check-power")
 
 
 def averaging_table(c: MainComparison) -> Table | Printed:
