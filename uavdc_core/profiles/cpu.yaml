@@ -96,7 +96,12 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): 418-44
                         # AVX512+AVX512_BF16 (AMD EPYC, bf16, 8a8617d's keys; half checkpoints = the 3200-step models):
                         # 3200 -> 6400 LLM-DT +0.016 +- 0.029 (margin 0.081), at plateau; LLM-CRDT +0.017 +- 0.075
                         # (per seed -0.000, +0.052, -0.001; margin 0.082), still undetermined (its seed 1 +0.093 from
-                        # 1600 to 3200). LLM-CRDT - LLM-DT at 6400: +0.003 +- 0.184 MB/J, at 3200 +0.049 +- 0.220
+                        # 1600 to 3200). LLM-CRDT - LLM-DT at 6400: +0.003 +- 0.184 MB/J, at 3200 +0.049 +- 0.220.
+                        # A cosine restarted at half the budget (both checkpoints annealed; tried in a throw-away
+                        # clone, not in the code), 3200 steps, seeds 0-2, same family: DT -0.006 +- 0.084, LLM-DT
+                        # +0.023 +- 0.036, LLM-CRDT +0.025 +- 0.077 (per seed +0.009, +0.061, +0.005): its seeds' changes
+                        # spread as widely as the constant rate's; on validation episodes it scores as the constant rate
+                        # does (LLM-CRDT -0.035 +- 0.105, DT +0.007 +- 0.034). Not adopted (stop 51's note)
 studies:                # Section V studies (uavdc_core.pipeline.studies). The four the design card names are judged:
                         # dataset quality and quantity (page 05), the LoRA rank (07), the context length (08), with
                         # the main comparison's budgets and seeds (a point equal to the main one is its job) and each
@@ -111,9 +116,12 @@ studies:                # Section V studies (uavdc_core.pipeline.studies). The f
                         # (+0.008 +- 0.082, margin 0.081). All three at 6400 steps on 5 seeds (page 03 at a profile YAML,
                         # 985a998's keys): at plateau, DT +0.010 +- 0.045, LLM-DT +0.026 +- 0.038, LLM-CRDT +0.029 +- 0.043;
                         # LLM-CRDT - DT -0.011 +- 0.062 MB/J (-4.4 to +3.0 %), LLM-CRDT - LLM-DT +0.047 +- 0.103. Not adopted
-                        # here: 17.9 core-hours for this book (its cold plan), and on seeds 0-2 alone LLM-CRDT's check at
-                        # 6400 is still undetermined (+0.017 +- 0.075, margin 0.082), and on the TD3 data (Fig. 6 b) it
-                        # still rises from 3200 to 6400 on 5 seeds (+0.072 +- 0.078, margin 0.066; issue 31's note, stop 50)
+                        # here, for three reasons: this book's cold plan would be 17.9 core-hours; on seeds 0-2 alone
+                        # LLM-CRDT's check at 6400 is still undetermined (+0.017 +- 0.075, margin 0.082); on the TD3 data
+                        # (Fig. 6 b) it still rises from 3200 to 6400 on 5 seeds (+0.072 +- 0.078, margin 0.066; stop 50).
+                        # On 3 seeds the check is weak: at the spread of the DT family's per-seed changes here (0.48 of
+                        # the margin) it shows a model that no longer moves at its plateau 35 % of the time, 87 % on 5
+                        # seeds, > 99 % on 8 (page 03, tbl-p03-check-power; stop 51's note)
   seeds: [0, 1, 2]
   demonstrations: [sweeps, schedulers]
   demonstration_seeds: [0]

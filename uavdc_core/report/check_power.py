@@ -70,7 +70,8 @@ def power_table(checks: dict[str, dict], seeds_now: int, labels: dict[str, str],
     for n in sorted({*SEEDS_SHOWN, seeds_now}):
         key = f"{n} seed{'' if n == 1 else 's'}" + (" (this build)" if n == seeds_now else "")
         rows[key] = {_drift_words(d): (_percent(plateau_power(n, spread, d)) if df else "–") for d in DRIFTS}
-    family = ", ".join(labels[m] for m in DT_FAMILY if m in checks)
+    from .rules import and_list
+    family = and_list([labels[m] for m in DT_FAMILY if m in checks])
     spread_words = (f"{spread:.2f} of the margin ({df} degrees of freedom)" if df else
                     "not measured (no method has two seeds)")
     return Table(rows, index="training seeds", fmt="{}", name=name,
