@@ -37,3 +37,9 @@ def test_the_table_marks_this_builds_seeds_and_says_when_nothing_was_measured():
     assert "4 seeds (this build)" in rows and "3 seeds" in rows
     one = power_table({"dt": {"per_seed_change": [0.01], "margin": 0.08}}, 1, LABELS, "t")
     assert set(one.rows["1 seed (this build)"].values()) == {"–"}
+
+
+def test_the_rules_table_sends_an_undetermined_check_to_the_power_table():
+    from uavdc_core.report.rules import rules_rows
+    text = " ".join(str(v) for row in rules_rows().values() for v in (row.values() if isinstance(row, dict) else [row]))
+    assert "page 03's power table" in text

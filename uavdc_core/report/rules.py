@@ -431,7 +431,10 @@ def _plateau_rows() -> dict[str, str]:
                                       "What a budget beyond the full one would do is not tested. Only models at "
                                       "plateau are judged; a study is checked point by point",
         f"“{rising}”, “{falling}”, “{undetermined}”": f"that interval lies above +{m}, below −{m}, or across the "
-                                                      "margin (too wide, or its mean near the margin): not at plateau",
+                                                      "margin (too wide, or its mean near the margin): not at plateau. "
+                                                      "With few seeds a model whose score no longer moves often reads "
+                                                      "“undetermined”: page 03's power table says how often a check "
+                                                      "on this build's seeds can read “at plateau”",
         f"“critics {undetermined}” (and the other statuses after “critics”)":
             "the same test on LLM-CRDT's critics, on their mean Q at half and at full budget: LLM-CRDT is at plateau "
             "only if its critics are too",
