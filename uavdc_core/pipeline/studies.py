@@ -27,7 +27,8 @@ from ..checks import Checked, choice, integer, number, seq, spec
 from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "STUDIES", "study_overrides", "overrides_in", "study_seeds", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
-           "dataset_quantity", "schedulers", "schedulers_table_i", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work", "book_parts"]
+           "dataset_quantity", "schedulers", "schedulers_table_i", "contended_profile",
+           "schedulers_contended", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work", "book_parts"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 STUDIES = ("sweeps", "dataset", "schedulers", "lora", "context")
@@ -67,6 +68,9 @@ class StudyConfig(Checked):
     """Shares of the SAC dataset, Fig. 6 (c)."""
     scheduler_sweep: str = spec("n_devices", choice(*SWEEPS))
     """System parameter across which the schedulers are compared."""
+    contended_rbs: int = spec(1, integer(1))
+    """M at Fig. 7's contended point (:func:`contended_profile`): the main comparison's system with this many RBs,
+    where more covered devices than RBs compete in more slots than at Table I's M = 10."""
     lora_ranks: tuple[Any, ...] = spec((0, 8, 16, 24, 32, "full"), seq(integer(0, also=("full",))))
     """LoRA ranks of Table II ("full" = full fine-tuning)."""
     context_lens: tuple[int, ...] = spec((5, 10, 20, 30), seq(integer(1)))
@@ -261,19 +265,22 @@ def schedulers(profile: str | Profile, values: Iterable[Any] | None = None,
     return {v: _under_schedulers(p, method, seeds) for v, p in points.items()}
 
 
-def _under_schedulers(p: Profile, method: str, seeds: Iterable[int]) -> dict[str, dict[str, dict[str, Any]]]:
+def _under_schedulers(p: Profile, method: str, seeds: Iterable[int],
+                      flown_at: Profile | None = None) -> dict[str, dict[str, dict[str, Any]]]:
     """{scheduler: {method: interval over the training seeds' models, "planner": interval over the
-    evaluation episodes}} at one profile, the models trained (or found in the cache)."""
+    evaluation episodes}} at one profile, the models trained (or found in the cache); ``flown_at``: the
+    profile whose system they fly (default ``p``'s, where they were trained)."""
     from ..sim.allocator import SCHEDULERS
     from ..sim.evaluation import evaluate, make_env, mean_ci
     from ..sim.policies import HoverPlanner
 
-    ev = p.evaluation
+    fly = flown_at or p
+    ev = fly.evaluation
     trained = [ex.train(p, ex.Job(method, s)) for s in seeds]
     out: dict[str, dict[str, dict[str, Any]]] = {}
     for sched in SCHEDULERS:
-        per_seed = [float(np.mean(ex.evaluate_job(p, t, sched))) for t in trained]
-        planner = evaluate(HoverPlanner(), make_env(p.system, layout_seed=ev.layout_seed, scheduler=sched), ev.seeds)
+        per_seed = [float(np.mean(ex.evaluate_job(fly, t, sched))) for t in trained]
+        planner = evaluate(HoverPlanner(), make_env(fly.system, layout_seed=ev.layout_seed, scheduler=sched), ev.seeds)
         out[sched] = {method: mean_ci(per_seed), "planner": mean_ci(planner)}
     return out
 
@@ -288,6 +295,20 @@ def schedulers_table_i(profile: str | Profile, method: str = "llm_crdt") -> dict
     p = load_profile(profile)
     ex.prefetch(ex.tasks(p, [method]), SCHEDULERS)
     return _under_schedulers(p, method, p.evaluation.train_seeds)
+
+
+def contended_profile(profile: str | Profile) -> Profile:
+    """Fig. 7's contended point: the main comparison's profile with ``studies.contended_rbs`` RBs a slot."""
+    p = load_profile(profile)
+    return load_profile(p, {"system.n_rbs": study_config(p).contended_rbs})
+
+
+def schedulers_contended(profile: str | Profile, method: str = "llm_crdt") -> dict[str, dict[str, dict[str, Any]]]:
+    """:func:`schedulers_table_i` where the RBs are contended: the same models of ``method`` (trained at the main
+    comparison's system) fly :func:`contended_profile`'s. The observation holds the UAV's position and the devices'
+    remaining data and coverage, not M, so a model flies it unchanged (outside the slots it was trained on)."""
+    p = load_profile(profile)
+    return _under_schedulers(p, method, p.evaluation.train_seeds, flown_at=contended_profile(p))
 
 
 def scheduler_gains(table: dict[str, dict[str, dict[str, Any]]], flown_by: str = "llm_crdt") -> dict[str, dict[str, Any]]:
@@ -321,28 +342,31 @@ CONTENTION_FLIERS = ("planner", "llm_crdt")
 LLM-CRDT models' (one flight per training seed and evaluation episode)."""
 
 
-def rb_contention(profile: str | Profile, flown_by: str = "planner") -> dict[str, float]:
+def rb_contention(profile: str | Profile, flown_by: str = "planner", contended: bool = False) -> dict[str, float]:
     """Why the scheduler can matter: along ``flown_by``'s flights on the evaluation episodes at the
-    profile's system, how many covered devices still hold data in a slot, against the M RBs. A
-    scheduler only chooses when more than M of them compete; with M or fewer, every covered device
-    gets an RB and the schedulers differ only in which RB it gets. LLM-CRDT's count is cached with
-    its models' keys (its flights cost a DT pass a slot)."""
+    profile's system (``contended``: at :func:`contended_profile`'s, the same models flying), how many
+    covered devices still hold data in a slot, against the M RBs. A scheduler only chooses when more
+    than M of them compete; with M or fewer, every covered device gets an RB and the schedulers differ
+    only in which RB it gets. LLM-CRDT's count is cached with its models' keys (its flights cost a DT
+    pass a slot)."""
     from .. import cache
     from .registry import job_key, tasks
 
     if flown_by not in CONTENTION_FLIERS:
         raise ValueError(f"flown_by must be one of {CONTENTION_FLIERS}, got {flown_by!r}")
     p = load_profile(profile)
+    fly = contended_profile(p) if contended else p
     if flown_by == "planner":
-        return contention_counts(p, [None])
+        return contention_counts(fly, [None])
     jobs = [job for _, job in tasks(p, [flown_by])]
-    config = {"system": p.system.to_dict(), "layout_seed": p.evaluation.layout_seed, "seeds": list(p.evaluation.seeds),
+    config = {"system": fly.system.to_dict(), "layout_seed": p.evaluation.layout_seed, "seeds": list(p.evaluation.seeds),
               "flown_by": flown_by, "models": [job_key(p, job) for job in jobs]}
-    return cache.cached_value("contention", config, lambda: contention_counts(p, jobs), cache.code_version([__name__]))
+    return cache.cached_value("contention", config, lambda: contention_counts(fly, jobs, p), cache.code_version([__name__]))
 
 
-def contention_counts(p: Profile, jobs: list) -> dict[str, float]:
-    """:func:`rb_contention`'s count over the flights of each job's model (None: the planner)."""
+def contention_counts(p: Profile, jobs: list, trained_at: Profile | None = None) -> dict[str, float]:
+    """:func:`rb_contention`'s count over the flights of each job's model (None: the planner) at ``p``'s
+    system, the models those of ``trained_at`` (default ``p``)."""
     import gymnasium as gym
 
     from ..sim.evaluation import make_env, run_episodes
@@ -360,7 +384,7 @@ def contention_counts(p: Profile, jobs: list) -> dict[str, float]:
 
     env = Covered(make_env(p.system, layout_seed=p.evaluation.layout_seed))
     for job in jobs:
-        policy = HoverPlanner() if job is None else ex.load_policy(ex.train(p, job))
+        policy = HoverPlanner() if job is None else ex.load_policy(ex.train(trained_at or p, job))
         run_episodes(policy, env, p.evaluation.seeds, record=False, batch=1)  # one env: its counts are all
     n = np.asarray(env.counts)
     m = p.system.n_rbs

@@ -29,6 +29,7 @@ from .claim_words import (fmt as _fmt, fmt_pct as _fmt_pct, label as _label, lab
                           shortfall_pages_words, smollm2_grid as _smollm2_grid, system_of as _system_of,
                           table_ii_words as _table_ii_words, tally as _tally, ORDER_CLAIM, quantity_order,
                           small_rank_words, scheduler_words, theorem1_words, paired_head, HEIGHT_RULE, NO_GAIN_WORDS)
+from .contended_point import contended_point
 from .row_leads import beats_lead, peak_lead, peak_outcomes, scheduler_lead
 from .plotting import SCHEDULER_NAMES
 from .results import (Missing, Results, StaleResults, BehaviourPoliciesResults, ContextBackboneResults, DatasetQualityResults, LoraRankResults, OfflineComparisonResults,
@@ -335,9 +336,9 @@ def remark1(r: Results) -> Judgement:
 @claim(f"The optimal scheduler beats the baselines (by up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} %)",
        f"up to {_paper.SCHEDULER_MAX_GAIN_PCT:g} % (paper Fig. 7)", "06_scheduler_comparison")
 def scheduler(r: Results) -> Judgement:
-    # Judged at the main comparison's system, where the flight policy is the main comparison's
-    # LLM-CRDT with its budget check, on Algorithm 1 - each baseline of the same model on the same
-    # episodes (paired per training seed); the sweep's gains are shown beside it.
+    # Judged at the main comparison's system and at page 06's contended point (fewer RBs: issue 31), the flight
+    # policy the main comparison's LLM-CRDT with its budget check, on Algorithm 1 - each baseline of the same model
+    # on the same episodes (paired per training seed); the sweep's gains are shown beside it.
     r06 = r[SchedulerComparisonResults]
     paired = r06.table_i_paired["llm_crdt"]
     sweep = [g for d in r06.gain_pct.values() for g in d.values() if g is not None]
@@ -354,17 +355,21 @@ def scheduler(r: Results) -> Judgement:
     # the paper's number said once, in the lead (its ends given there: B21-1), not again in the fold (B21-2)
     ours = f"{_system_of(r06)}, LLM-CRDT flying, Algorithm 1's paired gain: " + "; ".join(words)
     lead = scheduler_lead(paired, outcomes, SCHEDULER_NAMES, paper)
+    at_m = contended_point(r06, pages.measured_elsewhere(r06))
+    if at_m:
+        ours, lead, outcomes = ours + at_m.ours, lead + at_m.lead, outcomes + at_m.outcomes
     gap, gaps = budget_gap(r[OfflineComparisonResults], ["llm_crdt"], "the main comparison", study=None)
     if gap:
         return Judgement.untested(ours, gap, gaps, lead)
     contention, own = r06.rb_contention, r06.rb_contention_llm_crdt
     return Judgement(ours, verdict(outcomes),
-            f"against the baselines: {_tally(outcomes, 'baselines')}; "
+            f"against the baselines: {_tally(outcomes, at_m.tally if at_m else 'baselines')}; "
             + (f"the device-count sweep (not judged): {rules.signed(min(sweep))} to {rules.signed(max(sweep))}"
                if sweep else "the device-count sweep has no gain")
             + (f"; more covered devices than RBs in {100 * contention['share_contended']:.1f} % of the planner's "
                "slots" if contention else "")
-            + (f" and {100 * own['share_contended']:.1f} % of LLM-CRDT's" if contention and own else ""), NO_GAPS, lead)
+            + (f" and {100 * own['share_contended']:.1f} % of LLM-CRDT's" if contention and own else "")
+            + (at_m.note if at_m else ""), NO_GAPS, lead)
 
 
 _T2 = _paper.TABLE_II

@@ -262,6 +262,9 @@ class SchedulerComparisonResults(PageResults):
     """:func:`~uavdc_core.pipeline.studies.rb_contention` along the planner's flights."""
     rb_contention_llm_crdt: dict[str, Any] | None = None
     """The same along the main comparison's LLM-CRDT flights."""
+    contended: dict[str, Any] | None = None
+    """Fig. 7's contended point (the same models, M = ``n_rbs``): its ``table``, ``paired`` gains and
+    ``rb_contention`` ({flier: counts})."""
     table_i_gain_pct: dict[str, Any] | None = None
     table_i_paired: dict[str, Any]
     table_i_seeds: list[int] | None = None

@@ -20,7 +20,8 @@ from .views import Figure, Table, Text
 from ..pipeline import studies
 
 __all__ = ["SchedulerStudy", "scheduler_study", "models_text", "table_i_figure", "table_i_gain_pct", "table_i_table",
-           "table_i_text", "myopia_words", "contention_text", "proxy_matchings_agree", "twin_baselines", "twin_baselines_text",
+           "table_i_text", "myopia_words", "contention_text",
+           "contended_table", "contended_text", "proxy_matchings_agree", "twin_baselines", "twin_baselines_text",
            "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table", "gain_ranges", "side_words",
            "best_gain_words", "best_gain_text", "results"]
 BASELINES = ("random", "data_aware", "gain_aware")
@@ -64,6 +65,19 @@ class SchedulerStudy:
         return studies.rb_contention(self.profile, flown_by="llm_crdt")
 
     @cached_property
+    def contended(self) -> dict[str, dict[str, dict[str, Any]]]:
+        """:attr:`table_i` at the contended point (:func:`~uavdc_core.pipeline.studies.contended_profile`)."""
+        return studies.schedulers_contended(self.profile)
+
+    @cached_property
+    def paired_contended(self) -> dict[str, dict[str, Any]]:
+        return {ctrl: studies.scheduler_gains(self.contended, ctrl) for ctrl in ("llm_crdt", "planner")}
+
+    @cached_property
+    def rb_contended(self) -> dict[str, dict[str, float]]:
+        return {who: studies.rb_contention(self.profile, who, contended=True) for who in ("planner", "llm_crdt")}
+
+    @cached_property
     def res(self) -> dict[Any, dict]:
         return studies.schedulers(self.profile, self.values)
 
@@ -105,10 +119,21 @@ def table_i_gain_pct(s: SchedulerStudy) -> dict[str, dict[str, float]]:
 
 
 def table_i_table(s: SchedulerStudy) -> Table:
+    return _schedulers_table(s.table_i, s.paired_table_i, f"Each scheduler at {s.system}: the means and 95 % intervals "
+                             "of {numref}`fig-p06-table-i`, and", "p06-table-i")
+
+
+def contended_table(s: SchedulerStudy) -> Table:
+    m = s.rb_contended["llm_crdt"]["n_rbs"]
+    return _schedulers_table(s.contended, s.paired_contended, f"Each scheduler at {s.system} with M = {m} RB"
+                             f"{'s' * (m > 1)} a slot, the main comparison's models flying: the means and 95 % "
+                             "intervals, and", "p06-contended")
+
+
+def _schedulers_table(t1: dict, paired: dict, what: str, name: str) -> Table:
     from ..sim.allocator import SCHEDULERS
     from .claim_words import fmt_pct
     from .plotting import SCHEDULER_NAMES as NAMES
-    t1, paired = s.table_i, s.paired_table_i
     none = {"difference": None, "gain_pct": None}
     return Table({NAMES[sch]: {"LLM-CRDT (MB/J)": pages.fmt_ci(t1[sch]["llm_crdt"]),
                                "planner (MB/J)": pages.fmt_ci(t1[sch]["planner"]),
@@ -117,10 +142,10 @@ def table_i_table(s: SchedulerStudy) -> Table:
                                "Algorithm 1's gain, LLM-CRDT": fmt_pct(paired["llm_crdt"].get(sch, none)["gain_pct"]),
                                "Algorithm 1's gain, planner": fmt_pct(paired["planner"].get(sch, none)["gain_pct"])}
                   for sch in SCHEDULERS}, index="scheduler",
-                 caption=f"Each scheduler at {s.system}: the means and 95 % intervals of {{numref}}`fig-p06-table-i`, "
-                 "and Algorithm 1 against it, paired: the same LLM-CRDT model on the same evaluation episodes under both "
-                 f"schedulers, one difference per training seed ({len(t1['optimal']['llm_crdt']['values'])} seeds; the "
-                 "interval is over them), and for the planner one per episode.", name="p06-table-i")
+                 caption=f"{what} Algorithm 1 against it, paired: the same LLM-CRDT model on the same evaluation "
+                 "episodes under both schedulers, one difference per training seed "
+                 f"({len(t1['optimal']['llm_crdt']['values'])} seeds; the interval is over them), and for the planner "
+                 "one per episode.", name=name)
 
 
 def table_i_text(s: SchedulerStudy) -> Text:
@@ -204,6 +229,26 @@ def contention_text(s: SchedulerStudy) -> Text:
                 f"none in {100 * own['share_idle']:.1f} %. In the other slots every covered device gets an RB whichever "
                 "scheduler runs, and the schedulers differ only in which RB it gets — which limits the gain that "
                 "Algorithm 1 can show at this system.")
+
+
+def contended_text(s: SchedulerStudy) -> Text:
+    """Why page 06 has a second point, and what Algorithm 1 gains there (the claims row's words per baseline)."""
+    from .claim_words import scheduler_words
+    from .plotting import SCHEDULER_NAMES as NAMES
+    own, rb = s.rb_llm_crdt, s.rb_contended
+    m = rb["llm_crdt"]["n_rbs"]
+    words, _ = scheduler_words(s.paired_contended["llm_crdt"], s.contended, NAMES)
+    fell = s.contended["optimal"]["llm_crdt"]["mean"] - s.table_i["optimal"]["llm_crdt"]["mean"]
+    return Text(f"With LLM-CRDT flying at {s.system}, more covered devices than RBs compete in "
+                f"{100 * own['share_contended']:.1f} % of the slots, so the scheduler has little to choose there. "
+                f"{{numref}}`tbl-p06-contended` adds a point where it has more: the same system with M = {m} RB"
+                f"{'s' * (m > 1)} a slot (`studies.contended_rbs`), flown by the same models. The observation holds "
+                "the UAV's position and the devices' remaining data and coverage, not M, so the models fly it "
+                f"unchanged, though in slots they were not trained on: Algorithm 1 with them scores "
+                f"{pages.minus(f'{fell:+.3f}')} MB/J against M = {own['n_rbs']}. There more covered devices than RBs "
+                f"compete in **{100 * rb['llm_crdt']['share_contended']:.1f} %** of LLM-CRDT's slots "
+                f"({rb['llm_crdt']['slots']}) and {100 * rb['planner']['share_contended']:.1f} % of the planner's. "
+                "Algorithm 1's paired gain there, LLM-CRDT flying: " + "; ".join(words) + ".")
 
 
 def proxy_matchings_agree(n_rbs: int, instances: int = 200, seed: int = 0) -> dict[str, int]:
@@ -416,6 +461,8 @@ def results(s: SchedulerStudy) -> SchedulerComparisonResults:
         parameter=s.param, values=s.values, results={str(v): s.res[v] for v in s.values},
         gain_pct={str(v): g[v] for v in s.values}, max_gain_pct=best_gain(s), table_i=s.table_i, rb_contention=s.rb,
         rb_contention_llm_crdt=s.rb_llm_crdt,
+        contended={"n_rbs": s.rb_contended["llm_crdt"]["n_rbs"], "table": s.contended, "paired": s.paired_contended,
+                   "rb_contention": s.rb_contended},
         table_i_gain_pct=table_i_gain_pct(s), table_i_paired=s.paired_table_i,
         table_i_seeds=list(s.profile.evaluation.train_seeds), paper_max_gain_pct=paper.SCHEDULER_MAX_GAIN_PCT,
         seeds=studies.study_seeds(s.profile, "schedulers"))
