@@ -238,14 +238,14 @@ def contended_text(s: SchedulerStudy) -> Text:
     own, rb = s.rb_llm_crdt, s.rb_contended
     m = rb["llm_crdt"]["n_rbs"]
     words, _ = scheduler_words(s.paired_contended["llm_crdt"], s.contended, NAMES)
-    fell = s.contended["optimal"]["llm_crdt"]["mean"] - s.table_i["optimal"]["llm_crdt"]["mean"]
+    there, here = (t["optimal"]["llm_crdt"]["mean"] for t in (s.contended, s.table_i))
     return Text(f"With LLM-CRDT flying at {s.system}, more covered devices than RBs compete in "
                 f"{100 * own['share_contended']:.1f} % of the slots, so the scheduler has little to choose there. "
                 f"{{numref}}`tbl-p06-contended` adds a point where it has more: the same system with M = {m} RB"
                 f"{'s' * (m > 1)} a slot (`studies.contended_rbs`), flown by the same models. The observation holds "
                 "the UAV's position and the devices' remaining data and coverage, not M, so the models fly it "
-                f"unchanged, though in slots they were not trained on: Algorithm 1 with them scores "
-                f"{pages.minus(f'{fell:+.3f}')} MB/J against M = {own['n_rbs']}. There more covered devices than RBs "
+                f"unchanged, though in slots they were not trained on: under Algorithm 1 they score {there:.3f} MB/J "
+                f"there, against {here:.3f} at M = {own['n_rbs']}. There more covered devices than RBs "
                 f"compete in **{100 * rb['llm_crdt']['share_contended']:.1f} %** of LLM-CRDT's slots "
                 f"({rb['llm_crdt']['slots']}) and {100 * rb['planner']['share_contended']:.1f} % of the planner's. "
                 "Algorithm 1's paired gain there, LLM-CRDT flying: " + "; ".join(words) + ".")
