@@ -105,7 +105,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): 418-44
 studies:                # Section V studies (uavdc_core.pipeline.studies). The four the design card names are judged:
                         # dataset quality and quantity (page 05), the LoRA rank (07), the context length (08), with
                         # the main comparison's budgets and seeds (a point equal to the main one is its job) and each
-                        # point's own budget check; the schedulers are judged at Table I on page 03's models (06).
+                        # point's own budget check; the schedulers are judged on page 03's models (06) at Table I and at
+                        # M = 1 RB (studies.contended_rbs), where more covered devices than RBs compete in 19.6 % of
+                        # LLM-CRDT's slots against 0.1 % at M = 10 (5 seeds at 6400 steps, AVX512+AVX512_BF16, stop 51).
                         # The system sweeps of Fig. 5 and the schedulers' sweep stay demonstrations (overrides, seed 0)
                         # First whole cpu build of the studies (050e44e's keys, AVX512+AVX512_BF16, bf16): 153 jobs,
                         # 9.85 core-hours planned. Budget checks at plateau at 10 % and 40 % of the data (all three
