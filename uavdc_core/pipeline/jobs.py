@@ -52,12 +52,15 @@ def plan_by_part(profile: str | Profile, nodes: dict[str, Node] | None = None) -
 
 def book_keys(profile: str | Profile) -> set[str]:
     """Every cache entry the book at ``profile`` reads: its graph's (:func:`referenced_keys`) and the
-    evaluations its pages add beyond the graph (page 03's Q-guided inference, its candidates' spread and the critic-greedy probe)."""
+    evaluations its pages add beyond the graph (page 03's Q-guided inference, its candidates' spread and the critic-greedy probe;
+    page 06's contended point)."""
     from ..profiles import load_profile
     from .critic import greedy_keys, q_guided_keys
     from .q_candidates import spread_keys
+    from .studies import contended_keys
     prof = load_profile(profile)
-    return referenced_keys(book_graph(prof)) | q_guided_keys(prof) | greedy_keys(prof) | spread_keys(prof)
+    return (referenced_keys(book_graph(prof)) | q_guided_keys(prof) | greedy_keys(prof) | spread_keys(prof)
+            | contended_keys(prof))
 
 
 def run(nodes: dict[str, Node], executor: str = "local", workers: int | None = None, address: str | None = None,

@@ -28,7 +28,7 @@ from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "STUDIES", "study_overrides", "overrides_in", "study_seeds", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
            "dataset_quantity", "schedulers", "schedulers_table_i", "contended_profile",
-           "schedulers_contended", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work", "book_parts"]
+           "schedulers_contended", "contended_keys", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work", "book_parts"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 STUDIES = ("sweeps", "dataset", "schedulers", "lora", "context")
@@ -309,6 +309,17 @@ def schedulers_contended(profile: str | Profile, method: str = "llm_crdt") -> di
     remaining data and coverage, not M, so a model flies it unchanged (outside the slots it was trained on)."""
     p = load_profile(profile)
     return _under_schedulers(p, method, p.evaluation.train_seeds, flown_at=contended_profile(p))
+
+
+def contended_keys(profile: str | Profile) -> set[str]:
+    """The cache keys of :func:`schedulers_contended`'s evaluations (beyond the job graph: its models are the main
+    comparison's, flown at another system), computed without loading anything, so that ``uavdc cache gc`` keeps them."""
+    from ..sim.allocator import SCHEDULERS
+    from .registry import eval_keys, eval_pairs, job_key, tasks
+
+    p = load_profile(profile)
+    q = contended_profile(p)
+    return {k for _, job in tasks(p, ["llm_crdt"]) for k in eval_keys(q, job, job_key(p, job), eval_pairs(SCHEDULERS))}
 
 
 def scheduler_gains(table: dict[str, dict[str, dict[str, Any]]], flown_by: str = "llm_crdt") -> dict[str, dict[str, Any]]:
