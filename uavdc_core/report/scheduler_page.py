@@ -25,6 +25,8 @@ __all__ = ["SchedulerStudy", "scheduler_study", "models_text", "table_i_figure",
            "schedulers_figure", "gains", "best_gain", "efficiency_table", "gain_table", "gain_ranges", "side_words",
            "best_gain_words", "best_gain_text", "results"]
 BASELINES = ("random", "data_aware", "gain_aware")
+FLIERS = ("llm_crdt", "planner")
+"""Who flies the UAV in the study: the main comparison's LLM-CRDT models, and the full-knowledge planner."""
 
 
 @dataclass
@@ -53,7 +55,7 @@ class SchedulerStudy:
 
     @cached_property
     def paired_table_i(self) -> dict[str, dict[str, Any]]:
-        return {ctrl: studies.scheduler_gains(self.table_i, ctrl) for ctrl in ("llm_crdt", "planner")}
+        return _paired(self.table_i)
 
     @cached_property
     def rb(self) -> dict[str, float]:
@@ -71,15 +73,25 @@ class SchedulerStudy:
 
     @cached_property
     def paired_contended(self) -> dict[str, dict[str, Any]]:
-        return {ctrl: studies.scheduler_gains(self.contended, ctrl) for ctrl in ("llm_crdt", "planner")}
+        return _paired(self.contended)
+
+    @property
+    def contended_rbs(self) -> int:
+        """M at the contended point: the profile's, not read off the flights (the table needs no flight)."""
+        return studies.contended_profile(self.profile).system.n_rbs
 
     @cached_property
     def rb_contended(self) -> dict[str, dict[str, float]]:
-        return {who: studies.rb_contention(self.profile, who, contended=True) for who in ("planner", "llm_crdt")}
+        return {who: studies.rb_contention(self.profile, who, contended=True) for who in FLIERS}
 
     @cached_property
     def res(self) -> dict[Any, dict]:
         return studies.schedulers(self.profile, self.values)
+
+
+def _paired(table: dict) -> dict[str, dict[str, Any]]:
+    """Algorithm 1 against each baseline at one point, for each flier (:func:`~uavdc_core.pipeline.studies.scheduler_gains`)."""
+    return {ctrl: studies.scheduler_gains(table, ctrl) for ctrl in FLIERS}
 
 
 def scheduler_study(prof, values: list | None = None) -> SchedulerStudy:
@@ -124,7 +136,7 @@ def table_i_table(s: SchedulerStudy) -> Table:
 
 
 def contended_table(s: SchedulerStudy) -> Table:
-    m = s.rb_contended["llm_crdt"]["n_rbs"]
+    m = s.contended_rbs
     return _schedulers_table(s.contended, s.paired_contended, f"Each scheduler at {s.system} with M = {m} RB"
                              f"{'s' * (m > 1)} a slot, the main comparison's models flying: the means and 95 % "
                              "intervals, and", "p06-contended")
@@ -236,7 +248,7 @@ def contended_text(s: SchedulerStudy) -> Text:
     from .claim_words import scheduler_words
     from .plotting import SCHEDULER_NAMES as NAMES
     own, rb = s.rb_llm_crdt, s.rb_contended
-    m = rb["llm_crdt"]["n_rbs"]
+    m = s.contended_rbs
     words, _ = scheduler_words(s.paired_contended["llm_crdt"], s.contended, NAMES)
     there, here = (t["optimal"]["llm_crdt"]["mean"] for t in (s.contended, s.table_i))
     return Text(f"With LLM-CRDT flying at {s.system}, more covered devices than RBs compete in "
@@ -279,7 +291,7 @@ def twin_baselines(s: SchedulerStudy) -> dict[str, float]:
     :func:`table_i_table`'s system, per model (LLM-CRDT) and per episode (the planner), in MB/J."""
     t = s.table_i
     return {ctrl: float(np.max(np.abs(np.subtract(t["data_aware"][ctrl]["values"], t["gain_aware"][ctrl]["values"]))))
-            for ctrl in ("llm_crdt", "planner")}
+            for ctrl in FLIERS}
 
 
 def twin_baselines_text(s: SchedulerStudy) -> Text:
@@ -461,7 +473,7 @@ def results(s: SchedulerStudy) -> SchedulerComparisonResults:
         parameter=s.param, values=s.values, results={str(v): s.res[v] for v in s.values},
         gain_pct={str(v): g[v] for v in s.values}, max_gain_pct=best_gain(s), table_i=s.table_i, rb_contention=s.rb,
         rb_contention_llm_crdt=s.rb_llm_crdt,
-        contended={"n_rbs": s.rb_contended["llm_crdt"]["n_rbs"], "table": s.contended, "paired": s.paired_contended,
+        contended={"n_rbs": s.contended_rbs, "table": s.contended, "paired": s.paired_contended,
                    "rb_contention": s.rb_contended},
         table_i_gain_pct=table_i_gain_pct(s), table_i_paired=s.paired_table_i,
         table_i_seeds=list(s.profile.evaluation.train_seeds), paper_max_gain_pct=paper.SCHEDULER_MAX_GAIN_PCT,
