@@ -3,11 +3,13 @@ sign and size from its tables, and why two baselines coincide for one flier only
 page's numbers show it."""
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from uavdc_core import load_profile
 from uavdc_core.report import rules, scheduler_page as p06
 from uavdc_core.sim.evaluation import mean_ci
+from uavdc_core.sim.policies import HoverPlanner
 
 
 def _point(optimal, data_aware, gain_aware, planner_gap=0.01):
@@ -97,6 +99,31 @@ def test_contention_counts_the_slots_of_every_flight():
         studies.rb_contention("smoke", flown_by="dt")
     rb = studies.rb_contention("smoke")
     assert rb["slots"] > 0 and 0 <= rb["share_contended"] <= 1 and rb["max_covered"] >= rb["mean_covered"]
+
+
+class _LockstepPlanner:
+    """The planner as a batched controller (as the decision transformers are): one planner a copy of the env."""
+
+    def begin_episodes(self, envs):
+        self.planners = [HoverPlanner() for _ in envs]
+        for planner, env in zip(self.planners, envs):
+            planner.begin_episode(env)
+
+    def act_batch(self, obs, active):
+        return np.stack([planner.act(o) for planner, o in zip(self.planners, obs)])
+
+    def observe_batch(self, rewards):
+        pass
+
+
+def test_contention_counts_every_lockstep_episodes_slots():
+    """A batched controller flies its episodes on deep copies of the env: the count must hold every
+    copy's slots, the same counts as the same flights one episode at a time."""
+    from uavdc_core.pipeline import studies
+    p = load_profile("smoke", {"evaluation.episodes": 3})
+    alone = studies.covered_counts(p, [HoverPlanner()])
+    assert alone["slots"] > p.system.horizon  # more than one episode's slots
+    assert studies.covered_counts(p, iter([_LockstepPlanner()])) == alone
 
 
 def test_a_baseline_ahead_of_algorithm_1_is_explained_only_where_one_is(study):

@@ -28,7 +28,7 @@ from ..profiles import Profile, load_profile
 
 __all__ = ["StudyConfig", "SWEEPS", "STUDIES", "study_overrides", "overrides_in", "study_seeds", "study_config", "study_profile", "sweep_profile", "sweep", "dataset_quality",
            "dataset_quantity", "schedulers", "schedulers_table_i", "contended_profile",
-           "schedulers_contended", "contended_keys", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work", "book_parts"]
+           "schedulers_contended", "contended_keys", "scheduler_gains", "checked", "budget_checks", "merged_checks", "PAIRS", "paired", "paired_differences", "CONTENTION_FLIERS", "rb_contention", "contention_counts", "covered_counts", "lora_grid", "lora_ranks", "context_and_backbone", "main_work", "book_work", "book_parts"]
 
 SWEEPS = ("n_devices", "d_max", "omega_max", "height")
 STUDIES = ("sweeps", "dataset", "schedulers", "lora", "context")
@@ -378,26 +378,34 @@ def rb_contention(profile: str | Profile, flown_by: str = "planner", contended: 
 def contention_counts(p: Profile, jobs: list, trained_at: Profile | None = None) -> dict[str, float]:
     """:func:`rb_contention`'s count over the flights of each job's model (None: the planner) at ``p``'s
     system, the models those of ``trained_at`` (default ``p``)."""
+    from ..sim.policies import HoverPlanner
+
+    return covered_counts(p, (HoverPlanner() if job is None else ex.load_policy(ex.train(trained_at or p, job))
+                              for job in jobs))  # one model loaded at a time
+
+
+def covered_counts(p: Profile, policies: Iterable[Any]) -> dict[str, float]:
+    """Each policy flown on ``p``'s evaluation episodes: how many covered devices hold data, slot by slot,
+    against the M RBs (:func:`contention_counts`' numbers). A decision transformer flies its episodes in
+    lockstep, each on a deep copy of the env (every copy adds to one list): the flights its evaluations
+    score, since a bf16 DT's actions move in their last bits with the batch's size. One at a time, the
+    count cost 3.9-4.4 times the CPU seconds (benchmarks/bench_contention.py)."""
     import gymnasium as gym
 
     from ..sim.evaluation import make_env, run_episodes
-    from ..sim.policies import HoverPlanner
 
-    class Covered(gym.Wrapper):  # keeps each slot's count of covered devices with data
-        def __init__(self, env):
-            super().__init__(env)
-            self.counts: list[int] = []
+    counts: list[int] = []
 
+    class Covered(gym.Wrapper):  # the list is the closure's, not the instance's: a deep copy adds to it too
         def step(self, action):
             out = super().step(action)
-            self.counts.append(out[4]["n_covered"])
+            counts.append(out[4]["n_covered"])
             return out
 
     env = Covered(make_env(p.system, layout_seed=p.evaluation.layout_seed))
-    for job in jobs:
-        policy = HoverPlanner() if job is None else ex.load_policy(ex.train(trained_at or p, job))
-        run_episodes(policy, env, p.evaluation.seeds, record=False, batch=1)  # one env: its counts are all
-    n = np.asarray(env.counts)
+    for policy in policies:
+        run_episodes(policy, env, p.evaluation.seeds, record=False)
+    n = np.asarray(counts)
     m = p.system.n_rbs
     return {"n_rbs": m, "slots": int(n.size), "mean_covered": float(n.mean()), "max_covered": int(n.max()),
             "share_contended": float((n > m).mean()), "share_idle": float((n == 0).mean())}
