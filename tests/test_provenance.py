@@ -132,15 +132,36 @@ def test_a_rate_counts_the_jobs_cpu_seconds_not_the_wall_clock(tmp_cache, monkey
     prof, job = ex.load_profile("smoke"), ex.Job("td3", 0)
     units = ex.budget_units(prof, job)
     tmp_cache.mkdir(parents=True)
-    old = {"method": "td3", "seconds_per_unit": 1.0 / units, "cpu_family": provenance.cpu_family()}
+    old = {"method": "td3", "rate_key": "td3/lean", "seconds_per_unit": 1.0 / units,
+           "cpu_family": provenance.cpu_family()}
     (tmp_cache / jobs.RATES_FILE).write_text(json.dumps(old) + "\n")
-    assert jobs.rates() == {"td3": pytest.approx(1.0 / units)}
+    assert jobs.rates() == {"td3/lean": pytest.approx(1.0 / units)}
     ex.train(prof, job)
     jobs.record_rate(jobs.Node(ex.job_key(prof, job), prof, job))
     row = json.loads((tmp_cache / jobs.RATES_FILE).read_text().splitlines()[-1])
     assert row["wall_s"] == 1.0 and row["cpu_s"] < 0.5  # it slept
-    assert row["seconds_per_unit"] == pytest.approx(row["cpu_s"] / units)
-    assert jobs.rates() == {"td3": pytest.approx(row["seconds_per_unit"])}
+    assert row["seconds_per_unit"] == pytest.approx(row["cpu_s"] / units) and row["rate_key"] == "td3/lean"
+    assert jobs.rates() == {"td3/lean": pytest.approx(row["seconds_per_unit"])}
+
+
+def test_a_behaviour_agent_is_priced_by_its_backends_rate(tmp_cache):
+    """SB3's agents train at about twice the lean backend's cost a step: a plan prices each by the runs
+    of its own backend (built-in, then measured), and a row that names no backend prices neither."""
+    from uavdc_core.pipeline import jobgraph, registry
+    job = ex.Job("sac", 0)
+    lean, sb3 = ex.load_profile("cpu", {"behaviour.backend": "lean"}), ex.load_profile("cpu")
+    units = ex.budget_units(sb3, job)
+    node = lambda p: jobgraph.Node(ex.job_key(p, job), p, job)  # noqa: E731
+    assert jobgraph._seconds(node(lean), {}) == pytest.approx(registry.LEAN_SECONDS_PER_UNIT["sac"] * units)
+    assert jobgraph._seconds(node(sb3), {}) == pytest.approx(registry.SECONDS_PER_UNIT["sac"] * units)
+    rows = [{"method": "sac", "seconds_per_unit": 1.0, "cpu_family": provenance.cpu_family()},  # no backend
+            {"method": "sac", "rate_key": "sac/lean", "units": units, "cpu_s": 2.0 * units,
+             "seconds_per_unit": 2.0, "cpu_family": provenance.cpu_family()}]
+    tmp_cache.mkdir(parents=True)
+    (tmp_cache / jobgraph.RATES_FILE).write_text("".join(json.dumps(r) + "\n" for r in rows))
+    measured = jobgraph.rate_rows(None, None)
+    assert jobgraph._seconds(node(lean), measured) == pytest.approx(2.0 * units)
+    assert jobgraph._seconds(node(sb3), measured) == pytest.approx(registry.SECONDS_PER_UNIT["sac"] * units)
 
 
 def test_a_rate_measured_on_a_far_smaller_run_does_not_price_a_large_one(tmp_cache):

@@ -144,7 +144,7 @@ def _seconds(node: Node, measured: dict[str, list[tuple[float | None, float, boo
     """A node's training seconds: its budget units at the rate measured here (:func:`~.rates.median_rate`),
     else the built-in one."""
     units = reg.budget_units(node.profile, node.job)
-    rate = median_rate(measured.get(node.method, []), units) or reg.builtin_rate(node.profile, node.job)
+    rate = median_rate(measured.get(reg.rate_key(node.profile, node.job), []), units) or reg.builtin_rate(node.profile, node.job)
     return rate * units
 
 
@@ -249,7 +249,8 @@ def estimate_line(todo: list[Node], workers: int, executor: str = "local") -> st
     from .. import provenance
     core_s = sum(n.seconds for n in todo)
     measured, measured_eval = rates(), eval_rates()
-    source = (f"rates measured on this family ({len(measured)} of {len(reg.METHODS)} methods)" if measured
+    methods = {key.split("/")[0] for key in measured}  # an agent's rates are kept by backend
+    source = (f"rates measured on this family ({len(methods)} of {len(reg.METHODS)} methods)" if measured
               else "built-in rates")
     source += (f", evaluations' for {len(measured_eval)} of {len(reg.METHODS)}" if measured_eval
                else ", built-in evaluation rates")

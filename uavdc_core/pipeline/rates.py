@@ -32,8 +32,10 @@ cpu book at 2-3 times the hours its own runs take)."""
 def rate_rows(root: Path | None, family: str | None,
               file: str = RATES_FILE) -> dict[str, list[tuple[float | None, float, bool]]]:
     """The cache's measured runs (``file``: trainings, or :data:`EVAL_RATES_FILE`'s evaluations) on CPUs
-    of ``family`` (default: this machine's), by method: (units or None where the row predates them,
-    seconds per unit, whether timed in CPU seconds)."""
+    of ``family`` (default: this machine's), by rate key (:func:`~.registry.rate_key`; an evaluation's, and
+    a training row from before the keys were kept, by method): (units or None where the row predates
+    them, seconds per unit, whether timed in CPU seconds). A behaviour agent's training row without a
+    key says no backend: it is left out."""
     from .. import provenance
     family = provenance.cpu_family() if family is None else family
     path = (cache.cache_root() if root is None else root) / file
@@ -44,8 +46,10 @@ def rate_rows(root: Path | None, family: str | None,
                 r = json.loads(line)
                 if r.get("cpu_family") != family:
                     continue  # another family's speed (or a line written before families were kept)
+                if file == RATES_FILE and r["method"] in reg.ONLINE and "rate_key" not in r:
+                    continue  # an agent's run from before the backend was kept: SB3's or the lean one's
                 units, rate = _current_units(r, training=file == RATES_FILE)
-                rows.setdefault(r["method"], []).append((units, rate, "cpu_s" in r))
+                rows.setdefault(r.get("rate_key", r["method"]), []).append((units, rate, "cpu_s" in r))
             except (ValueError, KeyError, TypeError, AttributeError):
                 continue  # a line cut by a killed writer
     return rows
@@ -75,9 +79,9 @@ def median_rate(rows: list[tuple[float | None, float, bool]], units: float | Non
 
 
 def rates(root: Path | None = None, family: str | None = None, units: float | None = None) -> dict[str, float]:
-    """Median measured training seconds per unit of budget, by method, from the runs recorded in
-    the cache (:func:`record_rate`) on CPUs of ``family`` (default: this machine's); methods never
-    measured on that family are missing. With ``units``, only runs that apply to a job of that
+    """Median measured training seconds per unit of budget, by rate key (:func:`~.registry.rate_key`),
+    from the runs recorded in the cache (:func:`record_rate`) on CPUs of ``family`` (default: this
+    machine's); methods never measured on that family are missing. With ``units``, only runs that apply to a job of that
     budget count (:data:`RATE_SCALE`). A method's rows timed in CPU seconds (``cpu_s``) count once
     it has any; older rows, timed by the wall clock, only until then."""
     out = {m: median_rate(rows, units) for m, rows in rate_rows(root, family).items()}
@@ -95,7 +99,8 @@ def record_rate(node) -> None:
     record = json.loads((entry / "record.json").read_text())
     from .. import provenance
     units = max(1, reg.budget_units(node.profile, node.job))
-    row = {"method": node.method, "key": node.key, "cpu_family": provenance.cpu_family(),
+    row = {"method": node.method, "rate_key": reg.rate_key(node.profile, node.job), "key": node.key,
+           "cpu_family": provenance.cpu_family(),
            "wall_s": float(record["wall_s"]), "units": units, "unit_formula": reg.UNIT_FORMULA}
     if "cpu_s" in record:
         row |= {"cpu_s": float(record["cpu_s"]), "seconds_per_unit": float(record["cpu_s"]) / units}

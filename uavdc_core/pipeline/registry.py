@@ -18,8 +18,8 @@ from ..profiles import Profile, load_profile
 __all__ = ["METHODS", "ONLINE", "BASELINES", "DT_FAMILY", "LABELS", "LEARNERS", "CHECKPOINTS", "Family", "FAMILIES",
            "AGENTS", "MLP_BASELINES", "DECISION_TRANSFORMERS", "Learner", "Job", "dataset_seed", "job_key", "job_config",
            "job_code", "learning_curve_seeds", "Task", "tasks", "Evals", "EPISODE_SETS", "episode_seeds", "eval_pairs",
-           "eval_config", "eval_keys", "is_cached", "SECONDS_PER_UNIT", "FP32_SECONDS_PER_UNIT", "ONE_BLOCK_UNITS", "UNIT_FORMULA",
-           "builtin_rate",
+           "eval_config", "eval_keys", "is_cached", "SECONDS_PER_UNIT", "FP32_SECONDS_PER_UNIT", "LEAN_SECONDS_PER_UNIT",
+           "ONE_BLOCK_UNITS", "UNIT_FORMULA", "rate_key", "builtin_rate",
            "budget_units", "SECONDS_PER_EVAL_UNIT", "eval_units"]
 
 
@@ -238,7 +238,7 @@ steps x batch x K x blocks (the decision transformers, in bf16 on AMX, compiled;
 :data:`ONE_BLOCK_UNITS` blocks). Measured: the CPU seconds of the cpu profile's main-comparison jobs in a
 cold build on 2 AVX512+AMX cores, the two workers side by side (48f8c84: DT 1600 and LLM-DT / LLM-CRDT
 3200 steps, the baselines, each with its learning curve; SAC 120k and TD3 80k env steps on SB3, from
-8154047: the lean backend's agents took 2.55e-3 and 1.78e-3). Two bf16 jobs side by side slow each other:
+8154047: the lean backend's are :data:`LEAN_SECONDS_PER_UNIT`). Two bf16 jobs side by side slow each other:
 LLM-CRDT took 715-727 CPU s beside another LLM-CRDT, 531 beside LLM-DT. The DT family's are those
 rates times each method's step ratio when its last block ran at the state tokens only (DT 0.44, LLM-DT
 0.50, LLM-CRDT 0.53: AVX2, fp32, benchmarks/bench_cost.py) over a one-block step's units (0.5 blocks
@@ -264,11 +264,29 @@ UNIT_FORMULA = 2
 one-block step as :data:`ONE_BLOCK_UNITS` blocks; rows without it counted 0.5."""
 
 
+LEAN_SECONDS_PER_UNIT = {"sac": 2.55e-3, "td3": 1.78e-3}
+"""The behaviour agents' rates on the lean backend (:mod:`uavdc_core.learn.online_rl`; :data:`SECONDS_PER_UNIT`
+holds SB3's), per environment step: SAC 120k and TD3 80k steps in a cold cpu build on 2 AVX512+AMX cores,
+the two workers side by side (48f8c84)."""
+
+
+def rate_key(profile: Profile, job: Job) -> str:
+    """The name a job's rate is recorded and looked up under (:mod:`.rates`): its method, and for a
+    behaviour agent its backend too, since the lean agents train at about half SB3's cost a step."""
+    learner = LEARNERS[job.method]
+    if learner.online:
+        return f"{job.method}/{learner.config(profile, job).backend}"
+    return job.method
+
+
 def builtin_rate(profile: Profile, job: Job) -> float:
-    """The built-in seconds per unit of a job, for the precision its config resolves to here."""
+    """The built-in seconds per unit of a job, for the precision (a decision transformer) or the
+    backend (a behaviour agent) its config resolves to here."""
     learner = LEARNERS[job.method]
     if learner.family is DECISION_TRANSFORMERS and learner.config(profile, job).precision == "fp32":
         return FP32_SECONDS_PER_UNIT[job.method]
+    if learner.online and learner.config(profile, job).backend == "lean":
+        return LEAN_SECONDS_PER_UNIT[job.method]
     return SECONDS_PER_UNIT[job.method]
 
 
