@@ -81,8 +81,8 @@ def median_rate(rows: list[tuple[float | None, float, bool]], units: float | Non
 def rates(root: Path | None = None, family: str | None = None, units: float | None = None) -> dict[str, float]:
     """Median measured training seconds per unit of budget, by rate key (:func:`~.registry.rate_key`),
     from the runs recorded in the cache (:func:`record_rate`) on CPUs of ``family`` (default: this
-    machine's); methods never measured on that family are missing. With ``units``, only runs that apply to a job of that
-    budget count (:data:`RATE_SCALE`). A method's rows timed in CPU seconds (``cpu_s``) count once
+    machine's); methods never measured on that family are missing. With ``units``, only runs that
+    apply to a job of that budget count (:data:`RATE_SCALE`). A method's rows timed in CPU seconds (``cpu_s``) count once
     it has any; older rows, timed by the wall clock, only until then."""
     out = {m: median_rate(rows, units) for m, rows in rate_rows(root, family).items()}
     return {m: r for m, r in out.items() if r is not None}

@@ -272,7 +272,8 @@ the two workers side by side (48f8c84)."""
 
 def rate_key(profile: Profile, job: Job) -> str:
     """The name a job's rate is recorded and looked up under (:mod:`.rates`): its method, and for a
-    behaviour agent its backend too, since the lean agents train at about half SB3's cost a step."""
+    behaviour agent its backend too: a lean agent's step costs SB3's about half on AVX512+AMX (48f8c84)
+    and 0.6-0.9 of it for SAC on AVX512+AVX512_BF16, where TD3's cost about the same."""
     learner = LEARNERS[job.method]
     if learner.online:
         return f"{job.method}/{learner.config(profile, job).backend}"

@@ -28,7 +28,13 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents). 
   backend: sb3          # kept until the DT family's budgets are checked on the lean agents' datasets: a cold
                         # build with the lean agents (48f8c84, AVX512+AMX) left DT, LLM-DT and LLM-CRDT
                         # undetermined by the budget check (seed 2 rose by 0.15-0.18 MB/J from half to full);
-                        # on SB3's datasets all three were at their plateau (8154047)
+                        # on SB3's datasets all three were at their plateau (8154047). Checked again at e3ade85's
+                        # keys (AVX512+AVX512_BF16, bf16, 3200 steps, 3 seeds): on the lean datasets every DT
+                        # method's per-seed change lies within +-0.072 MB/J (DT -0.006 +- 0.106, LLM-DT +0.023
+                        # +- 0.114, LLM-CRDT +0.024 +- 0.060: undetermined, as DT and LLM-CRDT are on SB3's),
+                        # all eight methods' means inside the SB3 build's intervals; lean SAC 400-448 CPU s
+                        # against SB3's 509-673, TD3 207-233 against 167-289: too small a saving for a change
+                        # of every cpu key
   total_timesteps: 80000  # TD3 (SB3's): its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
   sac:                    # SB3's SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
     total_timesteps: 120000
@@ -53,7 +59,9 @@ dt:                     # DT / LLM-DT / LLM-CRDT (uavdc_core.learn.crdt): 418-44
   backbone: smollm2     # embedded SmolLM2-135M (the paper's GPT-2 weights cannot be downloaded here)
   n_layers: 1           # first block of 30
   context_len: 10
-  batch_size: 64
+  batch_size: 64        # batch against steps, same samples (bench_cost.py, AVX512+AVX512_BF16, bf16, 1 thread): a
+                        # step of 128 costs LLM-CRDT 2.09x one of 64 (0.220 / 0.105 s) and DT 1.85x (0.144 / 0.078),
+                        # and the critics' warm-up doubles with it: <= 7 % fewer CPU s, so 128 x 1600 was not tried
   steps: 3200           # DT too (1600 before): on AVX2 (AMD EPYC, fp32) DT's seed 2 still rose by 0.137 from 800 to
                         # 1600 steps; from 1600 to 3200 the check reads -0.008 +- 0.066 (per seed +0.021, -0.015,
                         # -0.031; margin 0.082): at plateau (26d5455's keys). With ema, LLM-DT seed 2 (validation

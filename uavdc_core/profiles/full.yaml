@@ -29,7 +29,8 @@ behaviour:              # SAC / TD3 behaviour agents (uavdc_core.learn.agents). 
   backend: sb3          # kept until the DT family's budgets are checked on the lean agents' datasets: a cold
                         # build with the lean agents (48f8c84, AVX512+AMX) left DT, LLM-DT and LLM-CRDT
                         # undetermined by the budget check (seed 2 rose by 0.15-0.18 MB/J from half to full);
-                        # on SB3's datasets all three were at their plateau (8154047)
+                        # on SB3's datasets all three were at their plateau (8154047); cpu.yaml records the
+                        # recheck on AVX512+AVX512_BF16 (e3ade85's keys)
   total_timesteps: 80000  # TD3 (SB3's): its curve is flat and jumpy from 60k on (0.7-1.3 MB/J by seed)
   sac:                    # SB3's SAC (seed 0): 1.10 at 40k, 1.59 at 60k, 1.61 at 80k, 1.79 at 120k, 1.82 at 140k, 1.94 at 160k
     total_timesteps: 120000
