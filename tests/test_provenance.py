@@ -145,7 +145,7 @@ def test_a_rate_counts_the_jobs_cpu_seconds_not_the_wall_clock(tmp_cache, monkey
 
 
 def test_a_behaviour_agent_is_priced_by_its_backends_rate(tmp_cache):
-    """SB3's agents train at about twice the lean backend's cost a step: a plan prices each by the runs
+    """SB3's agents and the lean ones cost different seconds a step: a plan prices each by the runs
     of its own backend (built-in, then measured), and a row that names no backend prices neither."""
     from uavdc_core.pipeline import jobgraph, registry
     job = ex.Job("sac", 0)
